@@ -1,0 +1,161 @@
+//! LO*TZ (leading ones times trailing zeros): the bitstring example of the paper.
+//!
+//! One agent, `n` states (the bit index) and two actions (the bit's value). An episode makes one
+//! decision per bit, in order; its scores are the leading ones (`lo`), the trailing zeros (`tz`)
+//! and their product (`lotz`), all as raw counts.
+
+use super::{Chooser, Domain, DomainInfo, SubtaskInfo, WorldView};
+use crate::ids::{AgentId, StateId, SubtaskId};
+use crate::rng::Rng;
+
+/// Subtask ids, in the domain's order.
+pub const LO: SubtaskId = SubtaskId(0);
+pub const TZ: SubtaskId = SubtaskId(1);
+pub const LOTZ: SubtaskId = SubtaskId(2);
+
+/// A bit not decided yet in the running episode.
+pub const UNDECIDED: u8 = 2;
+
+/// The LO*TZ domain for one bitstring length.
+#[derive(Clone, Debug)]
+pub struct Lotz {
+    info: DomainInfo,
+}
+
+/// One episode's bitstring as it is being written.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct LotzWorld {
+    /// Bit values; [`UNDECIDED`] for bits the episode has not reached yet.
+    pub bits: Vec<u8>,
+    /// Bits decided so far (the time step).
+    pub t: usize,
+    /// The subtask the episode is scored on.
+    pub subtask: SubtaskId,
+}
+
+impl Lotz {
+    pub fn new(bits: usize) -> Self {
+        let n = bits as f64;
+        Self {
+            info: DomainInfo {
+                kind: "lotz",
+                agent_names: vec!["bitstring".to_string()],
+                states: bits,
+                action_names: vec!["0", "1"],
+                subtasks: vec![
+                    SubtaskInfo { id: "lo", name: "leading ones", integral: true, max: n },
+                    SubtaskInfo { id: "tz", name: "trailing zeros", integral: true, max: n },
+                    SubtaskInfo {
+                        id: "lotz",
+                        name: "LO*TZ",
+                        integral: true,
+                        max: (n / 2.0).floor() * (n / 2.0).ceil(),
+                    },
+                ],
+            },
+        }
+    }
+
+    pub fn bits(&self) -> usize {
+        self.info.states
+    }
+}
+
+/// Leading ones of a bitstring (undecided bits stop the count).
+pub fn leading_ones(bits: &[u8]) -> usize {
+    bits.iter().take_while(|&&b| b == 1).count()
+}
+
+/// Trailing zeros of a bitstring (undecided bits stop the count).
+pub fn trailing_zeros(bits: &[u8]) -> usize {
+    bits.iter().rev().take_while(|&&b| b == 0).count()
+}
+
+/// The score of a bitstring on one LO*TZ subtask.
+pub fn score_bits(bits: &[u8], subtask: SubtaskId) -> f64 {
+    let (lo, tz) = (leading_ones(bits), trailing_zeros(bits));
+    match subtask {
+        LO => lo as f64,
+        TZ => tz as f64,
+        _ => (lo * tz) as f64,
+    }
+}
+
+impl Domain for Lotz {
+    type World = LotzWorld;
+
+    fn info(&self) -> &DomainInfo {
+        &self.info
+    }
+
+    fn new_world(&self) -> LotzWorld {
+        LotzWorld { bits: vec![UNDECIDED; self.bits()], t: 0, subtask: LOTZ }
+    }
+
+    fn reset(&self, world: &mut LotzWorld, subtask: SubtaskId, _rng: &mut Rng) {
+        world.bits.clear();
+        world.bits.resize(self.bits(), UNDECIDED);
+        world.t = 0;
+        world.subtask = subtask;
+    }
+
+    fn step<C: Chooser>(&self, world: &mut LotzWorld, chooser: &mut C, rng: &mut Rng) -> u32 {
+        let Some(bit) = world.bits.get_mut(world.t) else {
+            return 0;
+        };
+        // State ids are u16 (scenario validation caps the length), so the cast is exact.
+        let action = chooser.choose(AgentId(0), StateId(world.t as u16), rng);
+        *bit = action.0.min(1);
+        world.t += 1;
+        // The score is the only reward, given with the last decision.
+        let reward = if world.t == world.bits.len() { score_bits(&world.bits, world.subtask) } else { 0.0 };
+        chooser.reward(AgentId(0), reward);
+        1
+    }
+
+    fn is_finished(&self, world: &LotzWorld) -> bool {
+        world.t >= world.bits.len()
+    }
+
+    fn time_step(&self, world: &LotzWorld) -> usize {
+        world.t
+    }
+
+    fn episode_length(&self, _subtask: SubtaskId) -> usize {
+        self.bits()
+    }
+
+    fn score(&self, world: &LotzWorld) -> f64 {
+        score_bits(&world.bits, world.subtask)
+    }
+
+    fn state_label(&self, state: StateId) -> String {
+        format!("bit {}", state.0)
+    }
+
+    fn view<'a>(&self, world: &'a LotzWorld) -> WorldView<'a> {
+        WorldView::Lotz(world)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn scores_count_prefix_and_suffix() {
+        let bits = [1, 1, 1, 0, 1, 0, 0, 0];
+        assert_eq!(score_bits(&bits, LO), 3.0);
+        assert_eq!(score_bits(&bits, TZ), 3.0);
+        assert_eq!(score_bits(&bits, LOTZ), 9.0);
+        assert_eq!(score_bits(&[1; 8], LOTZ), 0.0);
+        assert_eq!(score_bits(&[1, 1, 1, 1, 0, 0, 0, 0], LOTZ), 16.0);
+    }
+
+    #[test]
+    fn the_optimum_of_lotz_is_the_balanced_string() {
+        assert_eq!(Lotz::new(8).info().subtasks[2].max, 16.0);
+        assert_eq!(Lotz::new(20).info().subtasks[2].max, 100.0);
+        assert_eq!(Lotz::new(7).info().subtasks[2].max, 12.0);
+    }
+}

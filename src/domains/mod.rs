@@ -1,0 +1,115 @@
+//! Domains: the worlds an agent learns in. A domain numbers its states and actions, runs
+//! episodes one time step at a time, asking a [`Chooser`] for every decision, and scores every
+//! subtask it defines.
+
+pub mod lotz;
+
+use crate::ids::{ActionId, AgentId, StateId, SubtaskId};
+use crate::rng::Rng;
+
+pub use lotz::{Lotz, LotzWorld};
+
+/// What a subtask is called and how its score reads.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SubtaskInfo {
+    /// Stable id used in scenario files and outputs (`lo`, `refuel`, ...).
+    pub id: &'static str,
+    /// Human name for tables and panels.
+    pub name: &'static str,
+    /// Scores are whole numbers (raw counts) rather than fractions.
+    pub integral: bool,
+    /// The best score the subtask allows, for chart scales.
+    pub max: f64,
+}
+
+/// The static shape of a domain: its sizes and names.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DomainInfo {
+    /// `lotz` or `uav`.
+    pub kind: &'static str,
+    pub agent_names: Vec<String>,
+    pub states: usize,
+    pub action_names: Vec<&'static str>,
+    pub subtasks: Vec<SubtaskInfo>,
+}
+
+impl DomainInfo {
+    pub fn agents(&self) -> usize {
+        self.agent_names.len()
+    }
+
+    pub fn actions(&self) -> usize {
+        self.action_names.len()
+    }
+
+    /// The subtask with this id, if the domain has it.
+    pub fn subtask(&self, id: &str) -> Option<SubtaskId> {
+        self.subtasks
+            .iter()
+            .position(|s| s.id == id)
+            .and_then(|i| u8::try_from(i).ok())
+            .map(SubtaskId)
+    }
+
+    pub fn subtask_ids(&self) -> Vec<&'static str> {
+        self.subtasks.iter().map(|s| s.id).collect()
+    }
+}
+
+/// The learner's side of an episode: picks actions and hears rewards.
+pub trait Chooser {
+    /// The action of `agent` in `state`.
+    fn choose(&mut self, agent: AgentId, state: StateId, rng: &mut Rng) -> ActionId;
+    /// The reward of the action `agent` just took (only while the agent is active).
+    fn reward(&mut self, _agent: AgentId, _reward: f64) {}
+}
+
+/// A borrowed view of a world, for drivers that draw it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum WorldView<'a> {
+    Lotz(&'a LotzWorld),
+}
+
+/// A world in which agents learn.
+pub trait Domain: Clone + Send + Sync + 'static {
+    /// The state of one episode.
+    type World: Clone + Send + PartialEq + std::fmt::Debug;
+
+    fn info(&self) -> &DomainInfo;
+
+    /// A world ready for [`Domain::reset`].
+    fn new_world(&self) -> Self::World;
+
+    /// Starts a fresh episode of `subtask` in `world`.
+    fn reset(&self, world: &mut Self::World, subtask: SubtaskId, rng: &mut Rng);
+
+    /// Runs one time step (every active agent decides once). Returns the number of agent
+    /// decisions made.
+    fn step<C: Chooser>(&self, world: &mut Self::World, chooser: &mut C, rng: &mut Rng) -> u32;
+
+    /// True once the episode has run all its time steps.
+    fn is_finished(&self, world: &Self::World) -> bool;
+
+    /// The time steps completed in the current episode.
+    fn time_step(&self, world: &Self::World) -> usize;
+
+    /// The time steps an episode of `subtask` lasts.
+    fn episode_length(&self, subtask: SubtaskId) -> usize;
+
+    /// The score of the finished episode on the subtask it was run for.
+    fn score(&self, world: &Self::World) -> f64;
+
+    /// A state in words, for panels.
+    fn state_label(&self, state: StateId) -> String;
+
+    fn view<'a>(&self, world: &'a Self::World) -> WorldView<'a>;
+
+    /// Runs the rest of the episode; returns the agent decisions made.
+    fn run_to_end<C: Chooser>(&self, world: &mut Self::World, chooser: &mut C, rng: &mut Rng) -> u64 {
+        let mut decisions = 0u64;
+        while !self.is_finished(world) {
+            decisions += u64::from(self.step(world, chooser, rng));
+        }
+        decisions
+    }
+}

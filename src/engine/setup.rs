@@ -1,0 +1,78 @@
+//! A run's resolved setup: the effective scenario and its layer schedule in domain terms.
+
+use crate::domains::DomainInfo;
+use crate::error::{Error, Result};
+use crate::ids::SubtaskId;
+use crate::learners::EaParams;
+use crate::scenario::{LearnerKind, MemoryKind, Scenario};
+
+/// One layer of the schedule, resolved.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LayerPlan {
+    pub name: String,
+    pub subtask: SubtaskId,
+    pub episodes: u64,
+    pub halt_at: Option<f64>,
+    pub mutation_rate: f64,
+}
+
+/// Everything a run is made from. Cheap to share; never changes during the run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RunSetup {
+    /// The scenario as the user named it (built-in name or path).
+    pub source: String,
+    /// The effective scenario (command-line overrides applied).
+    pub scenario: Scenario,
+    /// [`Scenario::hash`] of the effective scenario.
+    pub hash: String,
+    pub layers: Vec<LayerPlan>,
+}
+
+impl RunSetup {
+    /// Resolves the schedule of a validated scenario against its domain.
+    pub fn new(source: &str, scenario: Scenario, info: &DomainInfo) -> Result<Self> {
+        let layers = scenario
+            .layers
+            .iter()
+            .enumerate()
+            .map(|(i, layer)| {
+                let subtask = info.subtask(&layer.subtask).ok_or_else(|| {
+                    Error::Usage(format!("{source}: layers[{i}].subtask: unknown subtask {:?}", layer.subtask))
+                })?;
+                Ok(LayerPlan {
+                    name: layer.name.clone(),
+                    subtask,
+                    episodes: layer.episodes,
+                    halt_at: layer.halt_at,
+                    mutation_rate: layer.mutation_rate.unwrap_or(scenario.ea.mutation_rate),
+                })
+            })
+            .collect::<Result<Vec<_>>>()?;
+        Ok(Self { source: source.to_string(), hash: scenario.hash(), scenario, layers })
+    }
+
+    pub fn seed(&self) -> u64 {
+        self.scenario.seed
+    }
+
+    pub fn learner(&self) -> LearnerKind {
+        self.scenario.learner
+    }
+
+    pub fn memory(&self) -> MemoryKind {
+        self.scenario.memory
+    }
+
+    pub fn ea(&self) -> EaParams {
+        EaParams {
+            draw: self.scenario.ea.mutation_draw,
+            accept_ties: self.scenario.ea.accept_ties,
+            ltm_probability: self.scenario.ltm_probability,
+        }
+    }
+
+    /// Total episode budget over all layers.
+    pub fn total_episodes(&self) -> u64 {
+        self.layers.iter().map(|l| l.episodes).sum()
+    }
+}

@@ -1,0 +1,5 @@
+//! Drivers that run whole experiments and shape their results.
+
+pub mod run;
+
+pub use run::{RunReport, run_report};

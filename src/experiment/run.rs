@@ -1,0 +1,226 @@
+//! The result of one run (`cll run`): scores at every layer end, pair changes and reversions,
+//! and forgetting metrics, as data that the CLI prints as a table or as JSON.
+
+use serde::ser::{Serialize, SerializeMap, Serializer};
+
+use crate::domains::DomainInfo;
+use crate::engine::LayerEnd;
+use crate::lab::Lab;
+use crate::metrics::{self, MeanSd, PairCounts, Reversions};
+
+/// Schema id of `cll run --format json`.
+pub const RUN_SCHEMA: &str = "cll-run/1";
+
+/// Scores of every subtask, in the domain's order; whole numbers for counting subtasks.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ScoreMap(pub Vec<(&'static str, f64, bool)>);
+
+impl ScoreMap {
+    fn new(info: &DomainInfo, scores: &[f64]) -> Self {
+        Self(info.subtasks.iter().zip(scores).map(|(s, v)| (s.id, *v, s.integral)).collect())
+    }
+
+    pub fn get(&self, id: &str) -> Option<f64> {
+        self.0.iter().find(|(k, _, _)| *k == id).map(|(_, v, _)| *v)
+    }
+}
+
+impl Serialize for ScoreMap {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        let mut map = serializer.serialize_map(Some(self.0.len()))?;
+        for (id, value, integral) in &self.0 {
+            if *integral && value.fract() == 0.0 && value.abs() < 9.0e15 {
+                map.serialize_entry(id, &(*value as i64))?;
+            } else {
+                map.serialize_entry(id, value)?;
+            }
+        }
+        map.end()
+    }
+}
+
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct LayerReport {
+    pub name: String,
+    pub subtask: &'static str,
+    /// Episodes the layer ran.
+    pub episodes: u64,
+    /// Every subtask's recorded score at the layer's last episode.
+    pub scores: ScoreMap,
+}
+
+/// Pair changes between two layer ends.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct PairChange {
+    pub from: usize,
+    pub to: usize,
+    #[serde(flatten)]
+    pub total: PairCounts,
+    pub per_agent: Vec<PairCounts>,
+}
+
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct PairsReport {
+    /// Every pair of layer ends `from < to`.
+    pub between: Vec<PairChange>,
+    pub reversions: Reversions,
+    /// REFERENCE-SIM §10.4's counts (runs of at least 3 layers).
+    pub repaired: Option<u64>,
+    pub permanently_damaged: Option<u64>,
+    /// Known pairs of the final policies, summed over agents.
+    pub final_pairs: usize,
+    /// Long-term memory entries at the end, summed over agents.
+    pub ltm_entries: usize,
+}
+
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct ForgettingReport {
+    pub pd: MeanSd,
+    pub dfm_even: MeanSd,
+    pub mfm_even: MeanSd,
+    pub dfm_50: MeanSd,
+    pub mfm_50: MeanSd,
+}
+
+/// The JSON object of `cll run` (schema `cll-run/1`).
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct RunReport {
+    pub schema: &'static str,
+    pub version: &'static str,
+    pub scenario: String,
+    pub scenario_hash: String,
+    pub seed: u64,
+    pub learner: &'static str,
+    pub memory: &'static str,
+    pub layers: Vec<LayerReport>,
+    pub pairs: PairsReport,
+    pub forgetting: ForgettingReport,
+    pub agent_steps: u64,
+    /// Mutations that fired, and how many took their action from long-term memory.
+    pub mutations: u64,
+    pub ltm_draws: u64,
+}
+
+fn pairs_report(ends: &[LayerEnd]) -> PairsReport {
+    let mut between = Vec::new();
+    for (i, a) in ends.iter().enumerate() {
+        for b in &ends[i + 1..] {
+            let per_agent: Vec<PairCounts> =
+                a.policies.iter().zip(&b.policies).map(|(p, q)| metrics::compare(p, q)).collect();
+            let mut total = PairCounts::default();
+            per_agent.iter().for_each(|c| total += *c);
+            between.push(PairChange { from: a.layer, to: b.layer, total, per_agent });
+        }
+    }
+    let repaired = metrics::repaired_damaged(ends);
+    PairsReport {
+        between,
+        reversions: metrics::reversions(ends),
+        repaired: repaired.map(|r| r.0),
+        permanently_damaged: repaired.map(|r| r.1),
+        final_pairs: ends.last().map_or(0, |e| e.policies.iter().map(|p| p.len()).sum()),
+        ltm_entries: ends.last().map_or(0, |e| e.ltm_entries.iter().sum()),
+    }
+}
+
+fn forgetting_report(lab: &Lab) -> ForgettingReport {
+    let curve = lab.curve();
+    let per_layer: Vec<Vec<f64>> =
+        lab.setup().layers.iter().map(|plan| curve.series(plan.subtask.index()).collect()).collect();
+    let f = metrics::forgetting_series(&per_layer);
+    ForgettingReport {
+        pd: MeanSd::of(&f.pd),
+        dfm_even: MeanSd::of(&f.dfm_even),
+        mfm_even: MeanSd::of(&f.mfm_even),
+        dfm_50: MeanSd::of(&f.dfm_50),
+        mfm_50: MeanSd::of(&f.mfm_50),
+    }
+}
+
+/// The report of a run (normally a finished one; layers not reached yet are absent).
+pub fn run_report(lab: &Lab) -> RunReport {
+    let snapshot = lab.snapshot();
+    let setup = snapshot.setup;
+    let info = snapshot.info;
+    let layers = lab
+        .layer_ends()
+        .iter()
+        .map(|end| {
+            let plan = &setup.layers[end.layer];
+            LayerReport {
+                name: plan.name.clone(),
+                subtask: info.subtasks.get(plan.subtask.index()).map_or("", |s| s.id),
+                episodes: end.episodes,
+                scores: ScoreMap::new(info, &end.scores),
+            }
+        })
+        .collect();
+    let counters = lab.counters();
+    RunReport {
+        schema: RUN_SCHEMA,
+        version: env!("CARGO_PKG_VERSION"),
+        scenario: setup.source.clone(),
+        scenario_hash: setup.hash.clone(),
+        seed: setup.seed(),
+        learner: setup.learner().id(),
+        memory: setup.memory().id(),
+        layers,
+        pairs: pairs_report(lab.layer_ends()),
+        forgetting: forgetting_report(lab),
+        agent_steps: counters.agent_steps,
+        mutations: counters.ea.mutations,
+        ltm_draws: counters.ea.ltm_draws,
+    }
+}
+
+impl RunReport {
+    /// The text form: one row per layer end and one column per subtask, then pair changes.
+    pub fn to_text(&self) -> String {
+        use std::fmt::Write as _;
+        let mut out = String::new();
+        let subtasks: Vec<&str> = self.layers.first().map_or(Vec::new(), |l| l.scores.0.iter().map(|s| s.0).collect());
+        let _ = writeln!(
+            out,
+            "{}  seed {}  learner {}  memory {}  agent-steps {}",
+            self.scenario, self.seed, self.learner, self.memory, self.agent_steps
+        );
+        let _ = write!(out, "{:<24} {:>9}", "layer end", "episodes");
+        for s in &subtasks {
+            let _ = write!(out, " {s:>10}");
+        }
+        out.push('\n');
+        for (i, layer) in self.layers.iter().enumerate() {
+            let _ = write!(out, "{:<24} {:>9}", format!("{} {}", i + 1, layer.name), layer.episodes);
+            for (_, value, integral) in &layer.scores.0 {
+                let cell = if *integral { format!("{value}") } else { format!("{value:.4}") };
+                let _ = write!(out, " {cell:>10}");
+            }
+            out.push('\n');
+        }
+        out.push('\n');
+        let _ = writeln!(out, "{:<24} {:>9} {:>10} {:>10}", "pairs between layer ends", "changed", "kept", "new");
+        for change in &self.pairs.between {
+            let _ = writeln!(
+                out,
+                "{:<24} {:>9} {:>10} {:>10}",
+                format!("{} -> {}", change.from + 1, change.to + 1),
+                change.total.changes,
+                change.total.same,
+                change.total.new
+            );
+        }
+        let r = &self.pairs.reversions;
+        let _ = write!(out, "reversions {}", r.total);
+        if let (Some(rep), Some(dam)) = (self.pairs.repaired, self.pairs.permanently_damaged) {
+            let _ = write!(out, "  repaired {rep}  permanently damaged {dam}");
+        }
+        let _ = writeln!(out, "  long-term memory entries {}", self.pairs.ltm_entries);
+        let f = &self.forgetting;
+        let _ = writeln!(
+            out,
+            "forgetting (mean per episode): PD {:.5}  DFM-Even {:.5}  MFM-Even {:.5}  DFM-50 {:.5}  MFM-50 {:.5}",
+            f.pd.mean, f.dfm_even.mean, f.mfm_even.mean, f.dfm_50.mean, f.mfm_50.mean
+        );
+        out
+    }
+}

@@ -1,0 +1,100 @@
+//! [`Lab`]: an engine over whichever domain a scenario names. Drivers (the CLI, batches,
+//! the TUI) hold a `Lab`; every call goes to the same engine methods.
+
+use crate::domains::{Domain, Lotz};
+use crate::engine::{Counters, Engine, LayerEnd, Moment, Position, RunSetup, ScoreCurve, Snapshot};
+use crate::error::Result;
+use crate::scenario::{self, DomainConfig, Overrides, Scenario};
+
+/// A run of any domain.
+#[derive(Clone, Debug)]
+pub enum Lab {
+    Lotz(Engine<Lotz>),
+}
+
+/// Calls the same method on the engine inside, whatever its domain.
+macro_rules! on_engine {
+    ($lab:expr, $engine:ident => $body:expr) => {
+        match $lab {
+            Lab::Lotz($engine) => $body,
+        }
+    };
+}
+
+impl Lab {
+    /// A run of `scenario` (already validated), named `source` in outputs.
+    pub fn new(source: &str, scenario: Scenario) -> Result<Self> {
+        match &scenario.domain {
+            DomainConfig::Lotz(config) => {
+                let domain = Lotz::new(config.bits as usize);
+                let setup = RunSetup::new(source, scenario.clone(), domain.info())?;
+                Ok(Self::Lotz(Engine::new(domain, setup)?))
+            }
+        }
+    }
+
+    /// Loads a scenario by built-in name or path, applies the command line's choices and
+    /// validates the result.
+    pub fn open(source: &str, overrides: &Overrides) -> Result<Self> {
+        let label = scenario::builtin(source).map_or(source.to_string(), |b| format!("builtin:{}", b.name));
+        let scenario = scenario::load(source)?.with_overrides(overrides);
+        scenario::check(&scenario, &label)?;
+        Self::new(source, scenario)
+    }
+
+    pub fn step(&mut self) {
+        on_engine!(self, e => e.step())
+    }
+
+    pub fn run_episode(&mut self) {
+        on_engine!(self, e => e.run_episode())
+    }
+
+    pub fn finish_layer(&mut self) {
+        on_engine!(self, e => e.finish_layer())
+    }
+
+    pub fn run_to_end(&mut self) {
+        on_engine!(self, e => e.run_to_end())
+    }
+
+    pub fn seek(&mut self, target: Moment) {
+        on_engine!(self, e => e.seek(target))
+    }
+
+    pub fn remember(&mut self) {
+        on_engine!(self, e => e.remember())
+    }
+
+    pub fn snapshot(&self) -> Snapshot<'_> {
+        on_engine!(self, e => e.snapshot())
+    }
+
+    pub fn setup(&self) -> &RunSetup {
+        on_engine!(self, e => e.setup())
+    }
+
+    pub fn position(&self) -> Position {
+        on_engine!(self, e => e.position())
+    }
+
+    pub fn moment(&self) -> Moment {
+        on_engine!(self, e => e.moment())
+    }
+
+    pub fn is_finished(&self) -> bool {
+        on_engine!(self, e => e.is_finished())
+    }
+
+    pub fn curve(&self) -> &ScoreCurve {
+        on_engine!(self, e => e.curve())
+    }
+
+    pub fn layer_ends(&self) -> &[LayerEnd] {
+        on_engine!(self, e => e.layer_ends())
+    }
+
+    pub fn counters(&self) -> Counters {
+        on_engine!(self, e => e.counters())
+    }
+}

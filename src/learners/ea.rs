@@ -1,0 +1,176 @@
+//! The (1+1) EA's decisions: lazy first-visit mutation, and CLL reintroduction from long-term
+//! memory in the final layer. Acceptance lives in the engine, which owns parent and offspring.
+
+use serde::{Deserialize, Serialize};
+
+use super::marks;
+use crate::domains::Chooser;
+use crate::ids::{ActionId, AgentId, StateId};
+use crate::memory::{LongTermMemory, PairOrigin, WorkingMemory};
+use crate::rng::Rng;
+
+/// How a mutation redraws an action.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum MutationDraw {
+    /// Uniform over all actions, the current one included (the reference simulator's rule).
+    #[default]
+    Any,
+    /// Uniform over the other actions, so a mutation always changes the pair (for two actions
+    /// this is the classic bit flip).
+    Other,
+}
+
+/// The EA's settings that do not vary by layer.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EaParams {
+    pub draw: MutationDraw,
+    /// Accept an offspring that ties the parent's best score (the reference rejects ties).
+    pub accept_ties: bool,
+    /// Probability that a final-layer CLL mutation takes its action from long-term memory.
+    pub ltm_probability: f64,
+}
+
+/// Counts of how decisions were made, summed over a run.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+pub struct EaCounters {
+    /// Unknown states that got a random action (training and evaluation episodes).
+    pub random_actions: u64,
+    /// Mutations that fired.
+    pub mutations: u64,
+    /// Mutations whose action came from long-term memory.
+    pub ltm_draws: u64,
+}
+
+/// The chooser of one EA episode over a set of working memories (offspring or a throw-away copy).
+pub struct EaActor<'a> {
+    pub tables: &'a mut [WorkingMemory],
+    /// Per agent and state, this episode's [`marks`].
+    pub marks: &'a mut [Vec<u8>],
+    /// Mutation rate of this episode (0 for evaluations).
+    pub rate: f64,
+    pub draw: MutationDraw,
+    /// Long-term memory and its probability, in the final layer of CLL.
+    pub ltm: Option<(&'a [LongTermMemory], f64)>,
+    pub counters: &'a mut EaCounters,
+}
+
+impl EaActor<'_> {
+    fn redraw(&mut self, agent: usize, state: StateId, current: ActionId, rng: &mut Rng) -> (ActionId, PairOrigin) {
+        if let Some((ltm, probability)) = self.ltm {
+            let stored = ltm.get(agent).map_or(&[][..], |m| m.entries(state));
+            if !stored.is_empty() && rng.chance(probability) {
+                self.counters.ltm_draws += 1;
+                let pick = stored[rng.index(stored.len())];
+                return (pick.action, PairOrigin::LongTerm);
+            }
+        }
+        let n = self.tables.get(agent).map_or(1, |t| t.num_actions()) as u32;
+        let action = match self.draw {
+            MutationDraw::Any => rng.below(n),
+            MutationDraw::Other if n > 1 => (u32::from(current.0) + 1 + rng.below(n - 1)) % n,
+            MutationDraw::Other => u32::from(current.0),
+        };
+        (ActionId(action as u8), PairOrigin::Mutation)
+    }
+}
+
+impl Chooser for EaActor<'_> {
+    fn choose(&mut self, agent: AgentId, state: StateId, rng: &mut Rng) -> ActionId {
+        let a = agent.index();
+        let Some(table) = self.tables.get_mut(a) else {
+            return ActionId(0);
+        };
+        let mut mark = 0;
+        let current = match table.action(state) {
+            Some(action) => action,
+            None => {
+                let action = ActionId(rng.below(table.num_actions() as u32) as u8);
+                table.set(state, action, PairOrigin::Random);
+                self.counters.random_actions += 1;
+                mark |= marks::NEW;
+                action
+            }
+        };
+        let flags = self.marks.get_mut(a).and_then(|m| m.get_mut(state.index()));
+        let Some(flags) = flags else {
+            return current;
+        };
+        if *flags & marks::DECIDED != 0 {
+            return current;
+        }
+        *flags |= marks::DECIDED | mark;
+        if self.rate <= 0.0 || !rng.chance(self.rate) {
+            return current;
+        }
+        self.counters.mutations += 1;
+        let (action, origin) = self.redraw(a, state, current, rng);
+        let mut flags_now = marks::MUTATED;
+        if origin == PairOrigin::LongTerm {
+            flags_now |= marks::FROM_LTM;
+        }
+        if action != current {
+            flags_now |= marks::CHANGED;
+            if let Some(table) = self.tables.get_mut(a) {
+                table.set(state, action, origin);
+            }
+        }
+        if let Some(flags) = self.marks.get_mut(a).and_then(|m| m.get_mut(state.index())) {
+            *flags |= flags_now;
+        }
+        action
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn actor_run(rate: f64, draw: MutationDraw, ltm: Option<(&[LongTermMemory], f64)>, seed: u64) -> (Vec<WorkingMemory>, Vec<Vec<u8>>, EaCounters) {
+        let mut tables = vec![WorkingMemory::new(4, 2, false)];
+        tables[0].set(StateId(0), ActionId(1), PairOrigin::Random);
+        let mut marks = vec![vec![0u8; 4]];
+        let mut counters = EaCounters::default();
+        let mut rng = Rng::from_seed(seed);
+        let mut actor = EaActor { tables: &mut tables, marks: &mut marks, rate, draw, ltm, counters: &mut counters };
+        for _ in 0..3 {
+            actor.choose(AgentId(0), StateId(0), &mut rng);
+        }
+        (tables, marks, counters)
+    }
+
+    #[test]
+    fn a_state_mutates_at_most_once_per_episode() {
+        let (tables, marks, counters) = actor_run(1.0, MutationDraw::Other, None, 3);
+        assert_eq!(counters.mutations, 1);
+        assert_eq!(tables[0].action(StateId(0)), Some(ActionId(0)), "other-draw always flips");
+        assert_eq!(marks[0][0] & (marks::DECIDED | marks::MUTATED | marks::CHANGED), 7);
+    }
+
+    #[test]
+    fn rate_zero_never_mutates_and_unknown_states_get_random_actions() {
+        let mut tables = vec![WorkingMemory::new(4, 2, false)];
+        let mut marks = vec![vec![0u8; 4]];
+        let mut counters = EaCounters::default();
+        let mut rng = Rng::from_seed(9);
+        let mut actor = EaActor { tables: &mut tables, marks: &mut marks, rate: 0.0, draw: MutationDraw::Any, ltm: None, counters: &mut counters };
+        let first = actor.choose(AgentId(0), StateId(3), &mut rng);
+        assert_eq!(actor.choose(AgentId(0), StateId(3), &mut rng), first);
+        assert_eq!(counters.random_actions, 1);
+        assert_eq!(counters.mutations, 0);
+        assert_eq!(tables[0].origin(StateId(3)), Some(PairOrigin::Random));
+    }
+
+    #[test]
+    fn final_layer_mutations_draw_from_long_term_memory() {
+        let mut stored = WorkingMemory::new(4, 2, false);
+        stored.set(StateId(0), ActionId(0), PairOrigin::Random);
+        let mut ltm = vec![LongTermMemory::new(4)];
+        ltm[0].store_layer(&stored, 0);
+        let (tables, marks, counters) = actor_run(1.0, MutationDraw::Any, Some((&ltm, 1.0)), 5);
+        assert_eq!(counters.ltm_draws, 1);
+        assert_eq!(tables[0].action(StateId(0)), Some(ActionId(0)));
+        assert_eq!(tables[0].origin(StateId(0)), Some(PairOrigin::LongTerm));
+        assert_ne!(marks[0][0] & marks::FROM_LTM, 0);
+    }
+}

@@ -1,0 +1,21 @@
+//! cll-lab: watch catastrophic forgetting happen in layered learning (LL) and complementary
+//! layered learning (CLL), step by step, and measure it.
+//!
+//! The engine ([`engine::Engine`], wrapped by [`lab::Lab`]) has no terminal code; the command
+//! line drives it through the same calls as every other driver.
+
+pub mod cli;
+pub mod domains;
+pub mod engine;
+pub mod error;
+pub mod experiment;
+pub mod ids;
+pub mod lab;
+pub mod learners;
+pub mod memory;
+pub mod metrics;
+pub mod rng;
+pub mod scenario;
+
+pub use error::{Error, Result};
+pub use lab::Lab;

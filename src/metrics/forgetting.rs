@@ -1,0 +1,117 @@
+//! Forgetting metrics of score curves, as the reference simulator defines them
+//! (REFERENCE-SIM §10.2).
+//!
+//! `P_l(g)` is the score of layer `l`'s subtask after episode `g`. Weights: one layer gets weight 1;
+//! otherwise the final layer gets `a` and every other layer `(1 - a) / (L - 1)`, with `a = 1/L`
+//! ("Even") or `a = 0.5` ("50"). `M_l(g)` is the best of `P_l` before `g`.
+//! PD(g) = P_last(g) - P_last(g-1); DFM(g) = Σ w_l (P_l(g) - P_l(g-1)); MFM(g) = Σ w_l (P_l(g) - M_l(g));
+//! all three are 0 at g = 0.
+
+use serde::Serialize;
+
+/// Per-episode forgetting series.
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct ForgettingSeries {
+    pub pd: Vec<f64>,
+    pub dfm_even: Vec<f64>,
+    pub mfm_even: Vec<f64>,
+    pub dfm_50: Vec<f64>,
+    pub mfm_50: Vec<f64>,
+}
+
+/// Mean and population standard deviation of a series.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct MeanSd {
+    pub mean: f64,
+    pub sd: f64,
+}
+
+impl MeanSd {
+    pub fn of(values: &[f64]) -> Self {
+        if values.is_empty() {
+            return Self::default();
+        }
+        let n = values.len() as f64;
+        let mean = values.iter().sum::<f64>() / n;
+        let var = values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / n;
+        Self { mean, sd: var.sqrt() }
+    }
+}
+
+fn weights(layers: usize, final_weight: f64) -> Vec<f64> {
+    if layers <= 1 {
+        return vec![1.0; layers];
+    }
+    let other = (1.0 - final_weight) / (layers - 1) as f64;
+    (0..layers).map(|l| if l + 1 == layers { final_weight } else { other }).collect()
+}
+
+/// The forgetting series of per-layer score curves `p[l][g]` (all of one length).
+pub fn forgetting_series(p: &[Vec<f64>]) -> ForgettingSeries {
+    let layers = p.len();
+    let generations = p.first().map_or(0, Vec::len);
+    let even = weights(layers, 1.0 / layers.max(1) as f64);
+    let half = weights(layers, 0.5);
+    let mut out = ForgettingSeries::default();
+    let mut best: Vec<f64> = p.iter().map(|s| s.first().copied().unwrap_or(0.0)).collect();
+    for g in 0..generations {
+        if g == 0 {
+            for series in [&mut out.pd, &mut out.dfm_even, &mut out.mfm_even, &mut out.dfm_50, &mut out.mfm_50] {
+                series.push(0.0);
+            }
+            continue;
+        }
+        for (m, s) in best.iter_mut().zip(p) {
+            *m = m.max(s[g - 1]);
+        }
+        let delta: Vec<f64> = p.iter().map(|s| s[g] - s[g - 1]).collect();
+        let below: Vec<f64> = p.iter().zip(&best).map(|(s, m)| s[g] - m).collect();
+        let dot = |w: &[f64], x: &[f64]| w.iter().zip(x).map(|(a, b)| a * b).sum::<f64>();
+        out.pd.push(delta.last().copied().unwrap_or(0.0));
+        out.dfm_even.push(dot(&even, &delta));
+        out.mfm_even.push(dot(&even, &below));
+        out.dfm_50.push(dot(&half, &delta));
+        out.mfm_50.push(dot(&half, &below));
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn close(a: &[f64], b: &[f64]) {
+        assert_eq!(a.len(), b.len());
+        for (x, y) in a.iter().zip(b) {
+            assert!((x - y).abs() < 5e-5, "{a:?} vs {b:?}");
+        }
+    }
+
+    #[test]
+    fn the_worked_example_is_reproduced() {
+        let p = vec![
+            vec![0.0, 0.8, 0.3, 0.3, 0.6],
+            vec![0.0, 0.0, 0.7, 0.4, 0.4],
+            vec![0.0, 0.0, 0.1, 0.3, 0.5],
+        ];
+        let f = forgetting_series(&p);
+        close(&f.pd, &[0.0, 0.0, 0.1, 0.2, 0.2]);
+        close(&f.dfm_even, &[0.0, 0.2667, 0.1, -0.0333, 0.1667]);
+        close(&f.mfm_even, &[0.0, 0.2667, 0.1, -0.2, -0.1]);
+        close(&f.dfm_50, &[0.0, 0.2, 0.1, 0.025, 0.175]);
+        close(&f.mfm_50, &[0.0, 0.2, 0.1, -0.1, -0.025]);
+    }
+
+    #[test]
+    fn a_single_layer_has_weight_one() {
+        let f = forgetting_series(&[vec![1.0, 3.0, 2.0]]);
+        assert_eq!(f.dfm_even, vec![0.0, 2.0, -1.0]);
+        assert_eq!(f.mfm_50, vec![0.0, 2.0, -1.0]);
+    }
+
+    #[test]
+    fn mean_sd_is_the_population_form() {
+        let m = MeanSd::of(&[1.0, 3.0]);
+        assert_eq!((m.mean, m.sd), (2.0, 1.0));
+    }
+}

@@ -1,0 +1,146 @@
+//! Pair statistics between layer-end policies.
+//!
+//! A pair is a state's action (the EA) or its arg-max set (Q-learning), held as an action mask.
+//! Counting is per member action, so for the EA each known state counts once.
+
+use serde::Serialize;
+
+use crate::engine::{LayerEnd, PolicySnapshot};
+use crate::memory::ActionMask;
+
+/// How one policy's pairs moved between two moments.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+pub struct PairCounts {
+    /// Pairs known before whose action is gone after.
+    pub changes: u64,
+    /// Pairs known before and kept after.
+    pub same: u64,
+    /// States known after minus states known before.
+    pub new: i64,
+}
+
+impl std::ops::AddAssign for PairCounts {
+    fn add_assign(&mut self, other: Self) {
+        self.changes += other.changes;
+        self.same += other.same;
+        self.new += other.new;
+    }
+}
+
+fn members(mask: ActionMask) -> impl Iterator<Item = ActionMask> {
+    (0..8).map(|a| 1 << a).filter(move |bit| mask & bit != 0)
+}
+
+/// Pair changes from policy `from` to policy `to`.
+pub fn compare(from: &PolicySnapshot, to: &PolicySnapshot) -> PairCounts {
+    let mut counts = PairCounts { new: to.len() as i64 - from.len() as i64, ..PairCounts::default() };
+    for (&before, &after) in from.masks.iter().zip(&to.masks) {
+        counts.changes += u64::from((before & !after).count_ones());
+        counts.same += u64::from((before & after).count_ones());
+    }
+    counts
+}
+
+/// Pairs that changed after a layer end and later came back to it.
+#[derive(Clone, Debug, Default, PartialEq, Eq, Serialize)]
+pub struct Reversions {
+    pub total: u64,
+    pub per_agent: Vec<u64>,
+    /// By the layer whose pair came back.
+    pub per_layer: Vec<u64>,
+}
+
+/// Reversions: a pair of layer end `i` that is missing at a later layer end `j` and present again
+/// at a layer end after `j`. Each pair of each layer end counts at most once.
+pub fn reversions(ends: &[LayerEnd]) -> Reversions {
+    let agents = ends.first().map_or(0, |e| e.policies.len());
+    let mut out = Reversions { total: 0, per_agent: vec![0; agents], per_layer: vec![0; ends.len()] };
+    for agent in 0..agents {
+        for (i, origin) in ends.iter().enumerate() {
+            let Some(base) = origin.policies.get(agent) else { continue };
+            for (state, &mask) in base.masks.iter().enumerate() {
+                for member in members(mask) {
+                    let present = |end: &LayerEnd| {
+                        end.policies.get(agent).and_then(|p| p.masks.get(state)).is_some_and(|m| m & member != 0)
+                    };
+                    let later = &ends[i + 1..];
+                    let reverted = later
+                        .iter()
+                        .position(|end| !present(end))
+                        .is_some_and(|gone| later[gone + 1..].iter().any(present));
+                    if reverted {
+                        out.total += 1;
+                        out.per_agent[agent] += 1;
+                        out.per_layer[i] += 1;
+                    }
+                }
+            }
+        }
+    }
+    out
+}
+
+/// The reference simulator's Repaired / PermanentlyDamaged counts (REFERENCE-SIM §10.4): for every
+/// layer end `i` up to the third-last, each pair missing at the second-last layer end is repaired if
+/// it is back at the last one, else permanently damaged. Summed over agents; `None` under 3 layers.
+pub fn repaired_damaged(ends: &[LayerEnd]) -> Option<(u64, u64)> {
+    let n = ends.len();
+    if n < 3 {
+        return None;
+    }
+    let (penultimate, last) = (&ends[n - 2], &ends[n - 1]);
+    let (mut repaired, mut damaged) = (0, 0);
+    for end in &ends[..n - 2] {
+        for (agent, policy) in end.policies.iter().enumerate() {
+            let (Some(mid), Some(fin)) = (penultimate.policies.get(agent), last.policies.get(agent)) else { continue };
+            for (state, &mask) in policy.masks.iter().enumerate() {
+                let lost = mask & !mid.masks.get(state).copied().unwrap_or(0);
+                let back = lost & fin.masks.get(state).copied().unwrap_or(0);
+                repaired += u64::from(back.count_ones());
+                damaged += u64::from((lost & !back).count_ones());
+            }
+        }
+    }
+    Some((repaired, damaged))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn end(layer: usize, masks: &[u8]) -> LayerEnd {
+        LayerEnd {
+            layer,
+            episodes: 1,
+            end_episode: 1,
+            scores: vec![],
+            reevaluated: None,
+            policies: vec![PolicySnapshot { masks: masks.to_vec() }],
+            ltm_entries: vec![0],
+        }
+    }
+
+    #[test]
+    fn compare_counts_changed_kept_and_new_pairs() {
+        let a = PolicySnapshot { masks: vec![0b01, 0b10, 0, 0] };
+        let b = PolicySnapshot { masks: vec![0b10, 0b10, 0b01, 0] };
+        assert_eq!(compare(&a, &b), PairCounts { changes: 1, same: 1, new: 1 });
+    }
+
+    #[test]
+    fn a_pair_that_leaves_and_returns_is_a_reversion() {
+        // State 0: A, B, A (reverts); state 1: A, B, B (does not); state 2: A, A, B (no).
+        let ends = [end(0, &[1, 1, 1]), end(1, &[2, 2, 1]), end(2, &[1, 2, 2])];
+        let r = reversions(&ends);
+        assert_eq!(r.total, 1);
+        assert_eq!(r.per_layer, vec![1, 0, 0]);
+        assert_eq!(repaired_damaged(&ends), Some((1, 1)));
+    }
+
+    #[test]
+    fn a_pair_that_never_left_is_not_a_reversion() {
+        let ends = [end(0, &[1]), end(1, &[1]), end(2, &[1])];
+        assert_eq!(reversions(&ends).total, 0);
+        assert_eq!(repaired_damaged(&ends[..2]), None);
+    }
+}

@@ -1,0 +1,112 @@
+//! Reading scenario text into a validated [`Scenario`], with errors that name the file, the
+//! field and what is allowed.
+
+use std::fmt;
+
+use super::{Scenario, builtin, validate};
+
+/// One thing wrong with a file: where (a field path, or a line and column) and what.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Problem {
+    pub location: String,
+    pub message: String,
+}
+
+/// A scenario that could not be read: every problem found, for one file.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub struct ScenarioError {
+    /// The file as the user named it (or `builtin:NAME`).
+    pub file: String,
+    pub problems: Vec<Problem>,
+}
+
+impl fmt::Display for ScenarioError {
+    /// One line per problem: `error: <file>: <location>: <message>` (the caller adds `error: `).
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        for (i, p) in self.problems.iter().enumerate() {
+            if i > 0 {
+                write!(f, "\nerror: ")?;
+            }
+            write!(f, "{}: {}: {}", self.file, p.location, p.message)?;
+        }
+        Ok(())
+    }
+}
+
+impl ScenarioError {
+    fn one(file: &str, location: impl Into<String>, message: impl Into<String>) -> Self {
+        Self { file: file.to_string(), problems: vec![Problem { location: location.into(), message: message.into() }] }
+    }
+}
+
+/// A scenario by built-in name or by path; returns it with the label used in outputs.
+pub fn load(source: &str) -> Result<Scenario, ScenarioError> {
+    if let Some(b) = builtin(source) {
+        return parse(b.text, &format!("builtin:{}", b.name));
+    }
+    match std::fs::read_to_string(source) {
+        Ok(text) => parse(&text, source),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+            let names: Vec<&str> = super::BUILTINS.iter().map(|b| b.name).collect();
+            Err(ScenarioError::one(
+                source,
+                "file",
+                format!("no such file and no built-in scenario of that name (built-ins: {})", names.join(", ")),
+            ))
+        }
+        Err(e) => Err(ScenarioError::one(source, "file", format!("cannot be read: {e}"))),
+    }
+}
+
+/// Parses and validates scenario text; `file` names it in errors.
+pub fn parse(text: &str, file: &str) -> Result<Scenario, ScenarioError> {
+    if text.trim().is_empty() {
+        return Err(ScenarioError::one(file, "file", "is empty; expected a scenario JSON object"));
+    }
+    let mut de = serde_json::Deserializer::from_str(text);
+    let scenario: Scenario = serde_path_to_error::deserialize(&mut de).map_err(|e| from_serde(file, &e))?;
+    de.end().map_err(|e| from_serde_json(file, "", &e))?;
+    let problems = validate::problems(&scenario);
+    if problems.is_empty() { Ok(scenario) } else { Err(ScenarioError { file: file.to_string(), problems }) }
+}
+
+/// Validates a scenario built in memory (after command-line overrides).
+pub fn check(scenario: &Scenario, file: &str) -> Result<(), ScenarioError> {
+    let problems = validate::problems(scenario);
+    if problems.is_empty() { Ok(()) } else { Err(ScenarioError { file: file.to_string(), problems }) }
+}
+
+fn from_serde(file: &str, e: &serde_path_to_error::Error<serde_json::Error>) -> ScenarioError {
+    let path = e.path().to_string();
+    from_serde_json(file, if path == "." { "" } else { &path }, e.inner())
+}
+
+/// Turns a serde_json error into a problem: syntax errors point at a line and column, data
+/// errors at the field path (a missing or unknown field is named in the path itself).
+fn from_serde_json(file: &str, path: &str, e: &serde_json::Error) -> ScenarioError {
+    let position = format!("line {}, column {}", e.line(), e.column());
+    let full = e.to_string();
+    let message = full.strip_suffix(&format!(" at line {} column {}", e.line(), e.column())).unwrap_or(&full);
+    match e.classify() {
+        serde_json::error::Category::Syntax | serde_json::error::Category::Eof => {
+            ScenarioError::one(file, position, message.to_string())
+        }
+        _ => {
+            let join = |field: &str| if path.is_empty() { field.to_string() } else { format!("{path}.{field}") };
+            if let Some(field) = quoted_after(message, "missing field `") {
+                ScenarioError::one(file, join(field), "is required but missing")
+            } else if let Some(field) = quoted_after(message, "unknown field `") {
+                let allowed = message.split_once(", expected ").map_or(String::new(), |(_, rest)| format!(" (allowed: {rest})"));
+                ScenarioError::one(file, join(field), format!("is not a known field{allowed}"))
+            } else {
+                let location = if path.is_empty() { position } else { format!("{path} ({position})") };
+                ScenarioError::one(file, location, message.to_string())
+            }
+        }
+    }
+}
+
+/// The text between `prefix` and the next backtick.
+fn quoted_after<'a>(message: &'a str, prefix: &str) -> Option<&'a str> {
+    message.strip_prefix(prefix).and_then(|rest| rest.split('`').next())
+}

@@ -1,0 +1,174 @@
+//! Scenario files: what to learn, with which learner and memory, layer by layer.
+//!
+//! Files are JSON, read strictly (unknown fields are errors) and validated as a whole, so a
+//! user sees every problem of a file at once. The format is documented in `docs/scenarios.md`.
+
+mod builtin;
+mod load;
+mod validate;
+
+use serde::{Deserialize, Serialize};
+
+use crate::learners::MutationDraw;
+
+pub use builtin::{BUILTINS, Builtin, builtin};
+pub use load::{Problem, ScenarioError, check, load, parse};
+
+/// Which learner trains the agents.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "snake_case")]
+pub enum LearnerKind {
+    /// The (1+1) evolutionary algorithm.
+    Ea,
+    /// Tabular Q-learning.
+    Q,
+}
+
+/// Standard layered learning, or complementary layered learning with a long-term memory.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "snake_case")]
+pub enum MemoryKind {
+    Ll,
+    Cll,
+}
+
+impl LearnerKind {
+    pub fn id(self) -> &'static str {
+        match self {
+            Self::Ea => "ea",
+            Self::Q => "q",
+        }
+    }
+}
+
+impl MemoryKind {
+    pub fn id(self) -> &'static str {
+        match self {
+            Self::Ll => "ll",
+            Self::Cll => "cll",
+        }
+    }
+}
+
+/// A scenario as written in its file.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// Short name shown in the lab and recorded in outputs.
+    pub name: String,
+    /// One line on what the scenario shows.
+    #[serde(default)]
+    pub description: String,
+    /// The seed used when the command line gives none.
+    pub seed: u64,
+    pub domain: DomainConfig,
+    pub learner: LearnerKind,
+    pub memory: MemoryKind,
+    /// Probability that CLL takes a final-layer change from long-term memory (T in the paper).
+    #[serde(default = "default_ltm_probability")]
+    pub ltm_probability: f64,
+    /// Settings of the (1+1) EA.
+    #[serde(default)]
+    pub ea: EaConfig,
+    /// The layers in training order.
+    pub layers: Vec<LayerConfig>,
+}
+
+/// The world and its size.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+pub enum DomainConfig {
+    Lotz(LotzConfig),
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LotzConfig {
+    /// Length of the bitstring.
+    pub bits: u32,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EaConfig {
+    /// Probability that a state's pair mutates when first met in a generation.
+    #[serde(default = "default_mutation_rate")]
+    pub mutation_rate: f64,
+    /// How a mutation redraws the action.
+    #[serde(default)]
+    pub mutation_draw: MutationDraw,
+    /// Accept an offspring that only ties its parent.
+    #[serde(default)]
+    pub accept_ties: bool,
+}
+
+impl Default for EaConfig {
+    fn default() -> Self {
+        Self { mutation_rate: default_mutation_rate(), mutation_draw: MutationDraw::Any, accept_ties: false }
+    }
+}
+
+/// One layer of the schedule.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LayerConfig {
+    pub name: String,
+    /// Id of the subtask the layer trains on.
+    pub subtask: String,
+    /// Episode budget (EA generations or Q-learning episodes).
+    pub episodes: u64,
+    /// Stop the layer early once its subtask's recorded score reaches this value.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub halt_at: Option<f64>,
+    /// This layer's EA mutation rate, instead of `ea.mutation_rate`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mutation_rate: Option<f64>,
+}
+
+fn default_ltm_probability() -> f64 {
+    0.75
+}
+
+fn default_mutation_rate() -> f64 {
+    0.25
+}
+
+/// Command-line choices that replace the scenario's.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Overrides {
+    pub seed: Option<u64>,
+    pub learner: Option<LearnerKind>,
+    pub memory: Option<MemoryKind>,
+    /// Replaces every layer's episode budget.
+    pub episodes: Option<u64>,
+}
+
+impl Scenario {
+    /// The scenario with the command line's choices applied.
+    pub fn with_overrides(mut self, overrides: &Overrides) -> Self {
+        if let Some(seed) = overrides.seed {
+            self.seed = seed;
+        }
+        if let Some(learner) = overrides.learner {
+            self.learner = learner;
+        }
+        if let Some(memory) = overrides.memory {
+            self.memory = memory;
+        }
+        if let Some(episodes) = overrides.episodes {
+            for layer in &mut self.layers {
+                layer.episodes = episodes;
+            }
+        }
+        self
+    }
+
+    /// Hex SHA-256 of the scenario's canonical JSON with the seed left out: identifies the
+    /// setup of a result (runs of one batch share it; the seed is recorded beside it).
+    pub fn hash(&self) -> String {
+        use sha2::{Digest, Sha256};
+        let unseeded = Self { seed: 0, ..self.clone() };
+        let canonical = serde_json::to_vec(&unseeded).unwrap_or_default();
+        Sha256::digest(&canonical).iter().map(|b| format!("{b:02x}")).collect()
+    }
+}

@@ -10,9 +10,7 @@ fn main() -> ExitCode {
     let mut stdout = std::io::stdout().lock();
     match cll_lab::cli::run(cli, &mut stdout) {
         Ok(()) => ExitCode::SUCCESS,
-        Err(cll_lab::Error::Io { source, .. }) if source.kind() == std::io::ErrorKind::BrokenPipe => {
-            ExitCode::SUCCESS
-        }
+        Err(cll_lab::Error::Io { source, .. }) if source.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {e}");
             ExitCode::from(e.exit_code())

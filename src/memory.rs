@@ -97,11 +97,7 @@ impl WorkingMemory {
 
     /// The known states in increasing order.
     pub fn known_states(&self) -> impl Iterator<Item = StateId> + '_ {
-        self.actions
-            .iter()
-            .enumerate()
-            .filter(|(_, a)| **a != UNSET)
-            .map(|(s, _)| StateId(s as u16))
+        self.actions.iter().enumerate().filter(|(_, a)| **a != UNSET).map(|(s, _)| StateId(s as u16))
     }
 
     /// Q-values of a state (empty for tables without values).
@@ -130,10 +126,7 @@ impl WorkingMemory {
         }
         let row = self.values(state);
         let best = row.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-        row.iter()
-            .enumerate()
-            .filter(|(_, v)| **v == best)
-            .fold(0, |mask, (a, _)| mask | (1 << a))
+        row.iter().enumerate().filter(|(_, v)| **v == best).fold(0, |mask, (a, _)| mask | (1 << a))
     }
 }
 
@@ -195,11 +188,7 @@ impl LongTermMemory {
 
     /// States with at least one stored pair, in increasing order.
     pub fn states(&self) -> impl Iterator<Item = StateId> + '_ {
-        self.entries
-            .iter()
-            .enumerate()
-            .filter(|(_, e)| !e.is_empty())
-            .map(|(s, _)| StateId(s as u16))
+        self.entries.iter().enumerate().filter(|(_, e)| !e.is_empty()).map(|(s, _)| StateId(s as u16))
     }
 }
 

@@ -20,9 +20,7 @@ pub struct Rng {
 impl Rng {
     /// The stream of one seed.
     pub fn from_seed(seed: u64) -> Self {
-        Self {
-            inner: ChaCha8Rng::seed_from_u64(seed),
-        }
+        Self { inner: ChaCha8Rng::seed_from_u64(seed) }
     }
 
     /// A uniform integer in `0..n`; `n` must be at least 1 (0 is treated as 1).

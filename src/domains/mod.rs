@@ -44,11 +44,7 @@ impl DomainInfo {
 
     /// The subtask with this id, if the domain has it.
     pub fn subtask(&self, id: &str) -> Option<SubtaskId> {
-        self.subtasks
-            .iter()
-            .position(|s| s.id == id)
-            .and_then(|i| u8::try_from(i).ok())
-            .map(SubtaskId)
+        self.subtasks.iter().position(|s| s.id == id).and_then(|i| u8::try_from(i).ok()).map(SubtaskId)
     }
 
     pub fn subtask_ids(&self) -> Vec<&'static str> {

@@ -313,9 +313,8 @@ impl<D: Domain> Engine<D> {
         let current = plan.subtask.index();
         let score = self.domain.score(&self.core.world);
         let best = self.core.best.get(current).copied().unwrap_or(0.0);
-        let accepted = self.core.position.episode == 0
-            || score > best
-            || (self.setup.ea().accept_ties && score >= best);
+        let accepted =
+            self.core.position.episode == 0 || score > best || (self.setup.ea().accept_ties && score >= best);
         if accepted {
             let mut scores = self.core.best.clone();
             for (j, slot) in scores.iter_mut().enumerate() {

@@ -3,9 +3,9 @@
 
 use serde::Serialize;
 
+use crate::ids::StateId;
 use crate::learners::EaCounters;
 use crate::memory::{ActionMask, WorkingMemory};
-use crate::ids::StateId;
 
 /// Scores of every subtask after every episode, stored row by row.
 #[derive(Clone, Debug, PartialEq, Default)]

@@ -6,6 +6,7 @@ use serde::ser::{Serialize, SerializeMap, Serializer};
 use crate::domains::DomainInfo;
 use crate::engine::LayerEnd;
 use crate::lab::Lab;
+use crate::memory::{PairOrigin, WorkingMemory};
 use crate::metrics::{self, MeanSd, PairCounts, Reversions};
 
 /// Schema id of `cll run --format json`.
@@ -71,6 +72,33 @@ pub struct PairsReport {
     pub final_pairs: usize,
     /// Long-term memory entries at the end, summed over agents.
     pub ltm_entries: usize,
+    /// Where the final policies' pairs came from, summed over agents.
+    pub origins: OriginCounts,
+}
+
+/// Pairs counted by where their action came from.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
+pub struct OriginCounts {
+    pub random: usize,
+    pub mutation: usize,
+    pub long_term: usize,
+}
+
+impl OriginCounts {
+    fn of(policies: &[WorkingMemory]) -> Self {
+        let mut counts = Self::default();
+        for table in policies {
+            for state in table.known_states() {
+                match table.origin(state) {
+                    Some(PairOrigin::Random) => counts.random += 1,
+                    Some(PairOrigin::Mutation) => counts.mutation += 1,
+                    Some(PairOrigin::LongTerm) => counts.long_term += 1,
+                    None => {}
+                }
+            }
+        }
+        counts
+    }
 }
 
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
@@ -101,7 +129,7 @@ pub struct RunReport {
     pub ltm_draws: u64,
 }
 
-fn pairs_report(ends: &[LayerEnd]) -> PairsReport {
+fn pairs_report(ends: &[LayerEnd], policies: &[WorkingMemory]) -> PairsReport {
     let mut between = Vec::new();
     for (i, a) in ends.iter().enumerate() {
         for b in &ends[i + 1..] {
@@ -120,6 +148,7 @@ fn pairs_report(ends: &[LayerEnd]) -> PairsReport {
         permanently_damaged: repaired.map(|r| r.1),
         final_pairs: ends.last().map_or(0, |e| e.policies.iter().map(|p| p.len()).sum()),
         ltm_entries: ends.last().map_or(0, |e| e.ltm_entries.iter().sum()),
+        origins: OriginCounts::of(policies),
     }
 }
 
@@ -165,7 +194,7 @@ pub fn run_report(lab: &Lab) -> RunReport {
         learner: setup.learner().id(),
         memory: setup.memory().id(),
         layers,
-        pairs: pairs_report(lab.layer_ends()),
+        pairs: pairs_report(lab.layer_ends(), snapshot.policies),
         forgetting: forgetting_report(lab),
         agent_steps: counters.agent_steps,
         mutations: counters.ea.mutations,
@@ -215,6 +244,12 @@ impl RunReport {
             let _ = write!(out, "  repaired {rep}  permanently damaged {dam}");
         }
         let _ = writeln!(out, "  long-term memory entries {}", self.pairs.ltm_entries);
+        let o = &self.pairs.origins;
+        let _ = writeln!(
+            out,
+            "final pairs {}: random {}  mutation {}  long-term memory {}",
+            self.pairs.final_pairs, o.random, o.mutation, o.long_term
+        );
         let f = &self.forgetting;
         let _ = writeln!(
             out,

@@ -126,7 +126,12 @@ impl Chooser for EaActor<'_> {
 mod tests {
     use super::*;
 
-    fn actor_run(rate: f64, draw: MutationDraw, ltm: Option<(&[LongTermMemory], f64)>, seed: u64) -> (Vec<WorkingMemory>, Vec<Vec<u8>>, EaCounters) {
+    fn actor_run(
+        rate: f64,
+        draw: MutationDraw,
+        ltm: Option<(&[LongTermMemory], f64)>,
+        seed: u64,
+    ) -> (Vec<WorkingMemory>, Vec<Vec<u8>>, EaCounters) {
         let mut tables = vec![WorkingMemory::new(4, 2, false)];
         tables[0].set(StateId(0), ActionId(1), PairOrigin::Random);
         let mut marks = vec![vec![0u8; 4]];
@@ -153,7 +158,14 @@ mod tests {
         let mut marks = vec![vec![0u8; 4]];
         let mut counters = EaCounters::default();
         let mut rng = Rng::from_seed(9);
-        let mut actor = EaActor { tables: &mut tables, marks: &mut marks, rate: 0.0, draw: MutationDraw::Any, ltm: None, counters: &mut counters };
+        let mut actor = EaActor {
+            tables: &mut tables,
+            marks: &mut marks,
+            rate: 0.0,
+            draw: MutationDraw::Any,
+            ltm: None,
+            counters: &mut counters,
+        };
         let first = actor.choose(AgentId(0), StateId(3), &mut rng);
         assert_eq!(actor.choose(AgentId(0), StateId(3), &mut rng), first);
         assert_eq!(counters.random_actions, 1);

@@ -89,11 +89,7 @@ mod tests {
 
     #[test]
     fn the_worked_example_is_reproduced() {
-        let p = vec![
-            vec![0.0, 0.8, 0.3, 0.3, 0.6],
-            vec![0.0, 0.0, 0.7, 0.4, 0.4],
-            vec![0.0, 0.0, 0.1, 0.3, 0.5],
-        ];
+        let p = vec![vec![0.0, 0.8, 0.3, 0.3, 0.6], vec![0.0, 0.0, 0.7, 0.4, 0.4], vec![0.0, 0.0, 0.1, 0.3, 0.5]];
         let f = forgetting_series(&p);
         close(&f.pd, &[0.0, 0.0, 0.1, 0.2, 0.2]);
         close(&f.dfm_even, &[0.0, 0.2667, 0.1, -0.0333, 0.1667]);

@@ -92,18 +92,37 @@ fn from_serde_json(file: &str, path: &str, e: &serde_json::Error) -> ScenarioErr
             ScenarioError::one(file, position, message.to_string())
         }
         _ => {
-            let join = |field: &str| if path.is_empty() { field.to_string() } else { format!("{path}.{field}") };
+            // serde names a missing field at its object, an unknown one at the field itself.
+            let join = |field: &str| match path {
+                "" => field.to_string(),
+                p if p == field || p.ends_with(&format!(".{field}")) => p.to_string(),
+                p => format!("{p}.{field}"),
+            };
             if let Some(field) = quoted_after(message, "missing field `") {
                 ScenarioError::one(file, join(field), "is required but missing")
             } else if let Some(field) = quoted_after(message, "unknown field `") {
-                let allowed = message.split_once(", expected ").map_or(String::new(), |(_, rest)| format!(" (allowed: {rest})"));
+                let allowed =
+                    message.split_once(", expected ").map_or(String::new(), |(_, rest)| format!(" (allowed: {rest})"));
                 ScenarioError::one(file, join(field), format!("is not a known field{allowed}"))
             } else {
                 let location = if path.is_empty() { position } else { format!("{path} ({position})") };
-                ScenarioError::one(file, location, message.to_string())
+                ScenarioError::one(file, location, plain_types(message))
             }
         }
     }
+}
+
+/// serde's type names in words a scenario author knows.
+fn plain_types(message: &str) -> String {
+    [
+        ("expected u64", "expected a whole number of 0 or more"),
+        ("expected u32", "expected a whole number of 0 or more"),
+        ("expected u16", "expected a whole number of 0 or more"),
+        ("expected f64", "expected a number"),
+        ("expected a boolean", "expected true or false"),
+    ]
+    .iter()
+    .fold(message.to_string(), |m, (from, to)| m.replace(from, to))
 }
 
 /// The text between `prefix` and the next backtick.

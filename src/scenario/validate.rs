@@ -1,7 +1,7 @@
 //! Checks of a parsed scenario, each naming the field, what is wrong and what is allowed.
 
-use super::{DomainConfig, LayerConfig, Scenario};
 use super::load::Problem;
+use super::{DomainConfig, LayerConfig, Scenario};
 
 /// Longest LO*TZ bitstring (state ids are 16-bit and panels must stay readable).
 pub const MAX_BITS: u32 = 4096;

@@ -203,3 +203,27 @@ fn unknown_builtin_to_print() {
     assert_eq!(stderr.lines().count(), 1, "expected one line: {stderr}");
     assert!(stderr.starts_with("error: ") && stderr.contains("nosuch"), "{stderr}");
 }
+
+#[test]
+fn a_scenario_written_as_a_list_is_rejected() {
+    let (file, code, stderr) = run_file("top_list", r#"["lotz-8", "", 1]"#);
+    assert_one_error(&file, code, &stderr, "file");
+}
+
+#[test]
+fn a_record_written_as_a_list_is_rejected() {
+    assert_edit_fails("ea_list", "ea", |s| s["ea"] = json!([0.1, "any", true]));
+    assert_edit_fails("layer_list", "layers[0]", |s| s["layers"][0] = json!(["LO", "lo", 10]));
+}
+
+#[test]
+fn two_domains_are_rejected() {
+    assert_edit_fails("two_domains", "domain", |s| s["domain"]["other"] = json!({}));
+}
+
+#[test]
+fn a_learner_the_domain_lacks_names_the_field() {
+    assert_edit_fails("q_on_lotz", "learner", |s| s["learner"] = json!("q"));
+    let (code, stderr) = cll(&["run", "lotz-8", "--learner", "q"]);
+    assert_one_error("builtin:lotz-8", code, &stderr, "learner");
+}

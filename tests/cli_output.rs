@@ -21,7 +21,10 @@ fn settings() -> insta::Settings {
 fn run_text_table_of_the_8_bit_example() {
     settings().bind(|| {
         insta::assert_snapshot!("cli_run_lotz-8_seed-1_ll", cll(&["run", "lotz-8", "--seed", "1"]));
-        insta::assert_snapshot!("cli_run_lotz-20_seed-1_cll", cll(&["run", "lotz-20", "--seed", "1", "--memory", "cll"]));
+        insta::assert_snapshot!(
+            "cli_run_lotz-20_seed-1_cll",
+            cll(&["run", "lotz-20", "--seed", "1", "--memory", "cll"])
+        );
     });
 }
 

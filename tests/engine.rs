@@ -40,7 +40,11 @@ fn lab(s: Scenario) -> Lab {
 
 #[test]
 fn time_steps_episodes_and_layers_reach_the_same_run() {
-    let s = builtin("lotz-8").with_overrides(&Overrides { seed: Some(5), memory: Some(MemoryKind::Cll), ..Overrides::default() });
+    let s = builtin("lotz-8").with_overrides(&Overrides {
+        seed: Some(5),
+        memory: Some(MemoryKind::Cll),
+        ..Overrides::default()
+    });
     let mut whole = lab(s.clone());
     whole.run_to_end();
     let mut by_step = lab(s.clone());
@@ -132,7 +136,8 @@ fn accepting_ties_accepts_more_offspring() {
 
 #[test]
 fn final_layer_cll_reintroduces_pairs_from_long_term_memory() {
-    let mut l = lab(builtin("lotz-20").with_overrides(&Overrides { memory: Some(MemoryKind::Cll), ..Overrides::default() }));
+    let mut l =
+        lab(builtin("lotz-20").with_overrides(&Overrides { memory: Some(MemoryKind::Cll), ..Overrides::default() }));
     l.run_to_end();
     assert!(l.counters().ea.ltm_draws > 0);
     let mut ll = lab(builtin("lotz-20"));

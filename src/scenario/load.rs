@@ -63,11 +63,67 @@ pub fn parse(text: &str, file: &str) -> Result<Scenario, ScenarioError> {
     if text.trim().is_empty() {
         return Err(ScenarioError::one(file, "file", "is empty; expected a scenario JSON object"));
     }
+    let value: serde_json::Value = serde_json::from_str(text).map_err(|e| from_serde_json(file, "", &e))?;
+    let shape = shape_problems(&value);
+    if !shape.is_empty() {
+        return Err(ScenarioError { file: file.to_string(), problems: shape });
+    }
     let mut de = serde_json::Deserializer::from_str(text);
     let scenario: Scenario = serde_path_to_error::deserialize(&mut de).map_err(|e| from_serde(file, &e))?;
     de.end().map_err(|e| from_serde_json(file, "", &e))?;
     let problems = validate::problems(&scenario);
     if problems.is_empty() { Ok(scenario) } else { Err(ScenarioError { file: file.to_string(), problems }) }
+}
+
+/// Fields whose value is a list; everywhere else a record must be a JSON object.
+const LIST_FIELDS: &[&str] = &["layers"];
+
+/// Records written as lists (which serde would read by position) and a domain that is not
+/// exactly one named world.
+fn shape_problems(value: &serde_json::Value) -> Vec<Problem> {
+    use serde_json::Value;
+    fn walk(value: &Value, path: &str, in_list_field: bool, out: &mut Vec<Problem>) {
+        match value {
+            Value::Object(fields) => {
+                for (key, v) in fields {
+                    let child = if path.is_empty() { key.clone() } else { format!("{path}.{key}") };
+                    walk(v, &child, LIST_FIELDS.contains(&key.as_str()), out);
+                }
+            }
+            Value::Array(items) if in_list_field => {
+                for (i, item) in items.iter().enumerate() {
+                    let child = format!("{path}[{i}]");
+                    if item.is_object() {
+                        walk(item, &child, false, out);
+                    } else {
+                        out.push(Problem {
+                            location: child,
+                            message: "must be a JSON object with named fields".into(),
+                        });
+                    }
+                }
+            }
+            Value::Array(_) => out.push(Problem {
+                location: if path.is_empty() { "file".into() } else { path.to_string() },
+                message: "must be a JSON object with named fields, not a list".into(),
+            }),
+            _ => {}
+        }
+    }
+    let mut out = Vec::new();
+    if !value.is_object() {
+        out.push(Problem { location: "file".into(), message: "must hold one JSON object (the scenario)".into() });
+        return out;
+    }
+    walk(value, "", false, &mut out);
+    if let Some(domain) = value.get("domain").and_then(Value::as_object).filter(|d| d.len() != 1) {
+        let names: Vec<&str> = domain.keys().map(String::as_str).collect();
+        out.push(Problem {
+            location: "domain".into(),
+            message: format!("must name exactly one domain (allowed: lotz), got {}", names.len()),
+        });
+    }
+    out
 }
 
 /// Validates a scenario built in memory (after command-line overrides).

@@ -1,7 +1,7 @@
 //! Checks of a parsed scenario, each naming the field, what is wrong and what is allowed.
 
 use super::load::Problem;
-use super::{DomainConfig, LayerConfig, Scenario};
+use super::{DomainConfig, LayerConfig, LearnerKind, Scenario};
 
 /// Longest LO*TZ bitstring (state ids are 16-bit and panels must stay readable).
 pub const MAX_BITS: u32 = 4096;
@@ -22,6 +22,9 @@ pub fn problems(scenario: &Scenario) -> Vec<Problem> {
         DomainConfig::Lotz(lotz) => {
             if !(1..=MAX_BITS).contains(&lotz.bits) {
                 fail("domain.lotz.bits".into(), format!("must be between 1 and {MAX_BITS}, got {}", lotz.bits));
+            }
+            if scenario.learner == LearnerKind::Q {
+                fail("learner".into(), "q (Q-learning) is not available for the lotz domain; allowed: ea".into());
             }
             vec!["lo", "tz", "lotz"]
         }

@@ -7,7 +7,7 @@ use clap::{Parser, Subcommand, ValueEnum};
 use crate::error::{Error, Result};
 use crate::experiment::run_report;
 use crate::lab::Lab;
-use crate::scenario::{self, LearnerKind, MemoryKind, Overrides};
+use crate::scenario::{self, LearnerKind, MemoryKind, Overrides, Profile};
 
 /// The default scenario of the lab.
 pub const DEFAULT_SCENARIO: &str = "lotz-8";
@@ -62,6 +62,9 @@ pub struct Choices {
     /// Memory: standard layered learning or complementary layered learning.
     #[arg(long, value_enum)]
     pub memory: Option<MemoryKind>,
+    /// Learner semantics: the paper's description or the reference simulator's (compat-2014).
+    #[arg(long, value_enum)]
+    pub profile: Option<Profile>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -72,7 +75,7 @@ pub enum Format {
 
 impl Choices {
     fn overrides(&self, episodes: Option<u64>) -> Overrides {
-        Overrides { seed: self.seed, learner: self.learner, memory: self.memory, episodes }
+        Overrides { seed: self.seed, learner: self.learner, memory: self.memory, episodes, profile: self.profile }
     }
 }
 

@@ -1,7 +1,7 @@
 //! [`Lab`]: an engine over whichever domain a scenario names. Drivers (the CLI, batches,
 //! the TUI) hold a `Lab`; every call goes to the same engine methods.
 
-use crate::domains::{Domain, Lotz};
+use crate::domains::{Domain, Lotz, Uav};
 use crate::engine::{Counters, Engine, LayerEnd, Moment, Position, RunSetup, ScoreCurve, Snapshot};
 use crate::error::Result;
 use crate::scenario::{self, DomainConfig, Overrides, Scenario};
@@ -10,6 +10,7 @@ use crate::scenario::{self, DomainConfig, Overrides, Scenario};
 #[derive(Clone, Debug)]
 pub enum Lab {
     Lotz(Engine<Lotz>),
+    Uav(Engine<Uav>),
 }
 
 /// Calls the same method on the engine inside, whatever its domain.
@@ -17,6 +18,7 @@ macro_rules! on_engine {
     ($lab:expr, $engine:ident => $body:expr) => {
         match $lab {
             Lab::Lotz($engine) => $body,
+            Lab::Uav($engine) => $body,
         }
     };
 }
@@ -28,7 +30,13 @@ impl Lab {
             DomainConfig::Lotz(config) => {
                 let domain = Lotz::new(config.bits as usize);
                 let setup = RunSetup::new(source, scenario.clone(), domain.info())?;
-                Ok(Self::Lotz(Engine::new(domain, setup)?))
+                Ok(Self::Lotz(Engine::new(domain, setup, None)?))
+            }
+            DomainConfig::Uav(config) => {
+                let domain = Uav::new(config.spec(scenario.options().scan));
+                let initial = scenario.initial_policy.as_deref().map(scenario::compile_policy);
+                let setup = RunSetup::new(source, scenario.clone(), domain.info())?;
+                Ok(Self::Uav(Engine::new(domain, setup, initial)?))
             }
         }
     }

@@ -18,6 +18,8 @@ pub enum PairOrigin {
     Mutation,
     /// Reintroduced from long-term memory.
     LongTerm,
+    /// Written by the scenario's initial policy.
+    Given,
 }
 
 /// The set of actions a pair stands for, as a bit mask (bit `a` for action `a`): one action for
@@ -27,6 +29,18 @@ pub type ActionMask = u8;
 /// The most actions a domain may have (masks are 8 bits wide).
 pub const MAX_ACTIONS: usize = 8;
 
+/// What a working memory keeps per state.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum TableKind {
+    /// One action per state (the EA).
+    Actions,
+    /// A row of Q-values per state.
+    Values,
+    /// Q-values plus, per pair, the latest reward and every successor state seen (the reference
+    /// simulator's Q-learning).
+    LinkedValues,
+}
+
 /// One agent's working memory: an action per known state, and Q-values for learners that keep
 /// them.
 #[derive(Clone, Debug, PartialEq)]
@@ -34,19 +48,105 @@ pub struct WorkingMemory {
     actions: Vec<u8>,
     origins: Vec<PairOrigin>,
     values: Vec<f64>,
+    /// Per state, the largest of its values (kept in step with `values`).
+    row_max: Vec<f64>,
+    /// Per pair, the latest reward (linked tables only).
+    rewards: Vec<f64>,
+    /// Per pair, the set of successor states as a 256-bit set (linked tables only).
+    successors: Vec<[u64; 4]>,
     num_actions: usize,
     known: usize,
 }
 
 impl WorkingMemory {
-    /// An empty table; `with_values` keeps a row of Q-values per state.
-    pub fn new(states: usize, num_actions: usize, with_values: bool) -> Self {
+    /// An empty table.
+    pub fn new(states: usize, num_actions: usize, kind: TableKind) -> Self {
+        let pairs = states * num_actions;
+        let (values, row_max) = match kind {
+            TableKind::Actions => (Vec::new(), Vec::new()),
+            _ => (vec![0.0; pairs], vec![0.0; states]),
+        };
+        let (rewards, successors) = match kind {
+            TableKind::LinkedValues => (vec![0.0; pairs], vec![[0u64; 4]; pairs]),
+            _ => (Vec::new(), Vec::new()),
+        };
         Self {
             actions: vec![UNSET; states],
             origins: vec![PairOrigin::Random; states],
-            values: if with_values { vec![0.0; states * num_actions] } else { Vec::new() },
+            values,
+            row_max,
+            rewards,
+            successors,
             num_actions,
             known: 0,
+        }
+    }
+
+    fn pair(&self, state: StateId, action: ActionId) -> usize {
+        state.index() * self.num_actions + action.index()
+    }
+
+    /// Q(s, a); 0 for tables without values.
+    pub fn value(&self, state: StateId, action: ActionId) -> f64 {
+        self.values.get(self.pair(state, action)).copied().unwrap_or(0.0)
+    }
+
+    /// Sets Q(s, a) and keeps the row's maximum current.
+    pub fn set_value(&mut self, state: StateId, action: ActionId, value: f64) {
+        let i = self.pair(state, action);
+        if let Some(slot) = self.values.get_mut(i) {
+            *slot = value;
+            let row = self.values(state).iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            if let Some(m) = self.row_max.get_mut(state.index()) {
+                *m = row;
+            }
+        }
+    }
+
+    /// max over actions of Q(s, ·) (0 for a state never met: its row is all zeros).
+    pub fn max_value(&self, state: StateId) -> f64 {
+        self.row_max.get(state.index()).copied().unwrap_or(0.0)
+    }
+
+    pub fn stored_reward(&self, state: StateId, action: ActionId) -> f64 {
+        self.rewards.get(self.pair(state, action)).copied().unwrap_or(0.0)
+    }
+
+    pub fn set_stored_reward(&mut self, state: StateId, action: ActionId, reward: f64) {
+        let i = self.pair(state, action);
+        if let Some(slot) = self.rewards.get_mut(i) {
+            *slot = reward;
+        }
+    }
+
+    /// Records that `next` followed the pair (state, action).
+    pub fn link_successor(&mut self, state: StateId, action: ActionId, next: StateId) {
+        let i = self.pair(state, action);
+        if let Some(set) = self.successors.get_mut(i) {
+            let n = next.index() & 255;
+            set[n / 64] |= 1 << (n % 64);
+        }
+    }
+
+    /// The largest value of any state that ever followed (state, action); 0 if none did.
+    pub fn max_over_successors(&self, state: StateId, action: ActionId) -> f64 {
+        let Some(set) = self.successors.get(self.pair(state, action)) else { return 0.0 };
+        let mut best: Option<f64> = None;
+        for (w, &word) in set.iter().enumerate() {
+            let mut bits = word;
+            while bits != 0 {
+                let s = w * 64 + bits.trailing_zeros() as usize;
+                bits &= bits - 1;
+                let v = self.row_max.get(s).copied().unwrap_or(0.0);
+                best = Some(best.map_or(v, |b: f64| b.max(v)));
+            }
+        }
+        best.unwrap_or(0.0)
+    }
+
+    pub fn set_origin(&mut self, state: StateId, origin: PairOrigin) {
+        if let Some(o) = self.origins.get_mut(state.index()) {
+            *o = origin;
         }
     }
 
@@ -104,11 +204,6 @@ impl WorkingMemory {
     pub fn values(&self, state: StateId) -> &[f64] {
         let start = state.index() * self.num_actions;
         self.values.get(start..start + self.num_actions).unwrap_or(&[])
-    }
-
-    pub fn values_mut(&mut self, state: StateId) -> &mut [f64] {
-        let start = state.index() * self.num_actions;
-        self.values.get_mut(start..start + self.num_actions).unwrap_or(&mut [])
     }
 
     pub fn has_values(&self) -> bool {
@@ -198,7 +293,7 @@ mod tests {
 
     #[test]
     fn a_table_knows_only_what_was_set() {
-        let mut wm = WorkingMemory::new(4, 2, false);
+        let mut wm = WorkingMemory::new(4, 2, TableKind::Actions);
         assert!(wm.is_empty());
         wm.set(StateId(2), ActionId(1), PairOrigin::Random);
         wm.set(StateId(2), ActionId(0), PairOrigin::Mutation);
@@ -212,15 +307,18 @@ mod tests {
 
     #[test]
     fn q_tables_pair_is_the_arg_max_set() {
-        let mut wm = WorkingMemory::new(2, 3, true);
+        let mut wm = WorkingMemory::new(2, 3, TableKind::Values);
         wm.set(StateId(0), ActionId(0), PairOrigin::Random);
-        wm.values_mut(StateId(0)).copy_from_slice(&[0.5, 0.1, 0.5]);
+        for (a, v) in [0.5, 0.1, 0.5].into_iter().enumerate() {
+            wm.set_value(StateId(0), ActionId(a as u8), v);
+        }
+        assert_eq!(wm.max_value(StateId(0)), 0.5);
         assert_eq!(wm.pair_mask(StateId(0)), 0b101);
     }
 
     #[test]
     fn long_term_memory_keeps_duplicates_and_skips_flat_rows() {
-        let mut wm = WorkingMemory::new(3, 2, false);
+        let mut wm = WorkingMemory::new(3, 2, TableKind::Actions);
         wm.set(StateId(0), ActionId(1), PairOrigin::Random);
         let mut ltm = LongTermMemory::new(3);
         ltm.store_layer(&wm, 0);
@@ -229,7 +327,7 @@ mod tests {
         assert_eq!(ltm.entries(StateId(0))[1].layer, 1);
         assert_eq!(ltm.len(), 2);
 
-        let mut q = WorkingMemory::new(1, 2, true);
+        let mut q = WorkingMemory::new(1, 2, TableKind::Values);
         q.set(StateId(0), ActionId(0), PairOrigin::Random);
         let mut ltm = LongTermMemory::new(1);
         ltm.store_layer(&q, 0);

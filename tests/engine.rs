@@ -114,7 +114,7 @@ fn a_single_layer_trains_monolithically_and_cll_has_nothing_to_recall() {
     l.run_to_end();
     assert_eq!(l.layer_ends().len(), 1);
     assert_eq!(l.layer_ends()[0].scores[2], 25.0);
-    assert_eq!(l.counters().ea.ltm_draws, 0);
+    assert_eq!(l.counters().decisions.ltm_draws, 0);
     assert!(l.snapshot().ltm.iter().all(|m| m.is_empty()));
 }
 
@@ -139,10 +139,10 @@ fn final_layer_cll_reintroduces_pairs_from_long_term_memory() {
     let mut l =
         lab(builtin("lotz-20").with_overrides(&Overrides { memory: Some(MemoryKind::Cll), ..Overrides::default() }));
     l.run_to_end();
-    assert!(l.counters().ea.ltm_draws > 0);
+    assert!(l.counters().decisions.ltm_draws > 0);
     let mut ll = lab(builtin("lotz-20"));
     ll.run_to_end();
-    assert_eq!(ll.counters().ea.ltm_draws, 0);
+    assert_eq!(ll.counters().decisions.ltm_draws, 0);
 }
 
 proptest! {

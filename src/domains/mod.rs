@@ -3,11 +3,13 @@
 //! subtask it defines.
 
 pub mod lotz;
+pub mod uav;
 
 use crate::ids::{ActionId, AgentId, StateId, SubtaskId};
 use crate::rng::Rng;
 
 pub use lotz::{Lotz, LotzWorld};
+pub use uav::{Uav, UavWorld};
 
 /// What a subtask is called and how its score reads.
 #[derive(Clone, Debug, PartialEq)]
@@ -58,12 +60,15 @@ pub trait Chooser {
     fn choose(&mut self, agent: AgentId, state: StateId, rng: &mut Rng) -> ActionId;
     /// The reward of the action `agent` just took (only while the agent is active).
     fn reward(&mut self, _agent: AgentId, _reward: f64) {}
+    /// The episode has ended.
+    fn finish_episode(&mut self) {}
 }
 
 /// A borrowed view of a world, for drivers that draw it.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum WorldView<'a> {
     Lotz(&'a LotzWorld),
+    Uav(&'a UavWorld),
 }
 
 /// A world in which agents learn.

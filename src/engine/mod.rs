@@ -8,7 +8,13 @@
 //! throw-away copy, so measuring never changes the policy. The best vector is recorded after every
 //! episode. At the end of a non-final layer CLL stores every pair in long-term memory and the
 //! parent is re-evaluated on every subtask.
+//!
+//! One Q-learning episode (§7.5) trains the policy in place on the layer's subtask and then plays
+//! every other subtask greedily (frozen, or on a learning throw-away copy in `compat-2014`); the
+//! training episode's score and those evaluations are recorded. CLL averages stored Q-values back
+//! into the table before the final layer.
 
+mod episode;
 mod record;
 mod setup;
 mod snapshot;
@@ -17,10 +23,11 @@ use std::sync::Arc;
 
 use crate::domains::Domain;
 use crate::error::{Error, Result};
-use crate::learners::EaActor;
-use crate::memory::{LongTermMemory, WorkingMemory};
+use crate::ids::{ActionId, StateId};
+use crate::learners::QTrace;
+use crate::memory::{LongTermMemory, PairOrigin, TableKind, WorkingMemory};
 use crate::rng::Rng;
-use crate::scenario::{LearnerKind, MemoryKind};
+use crate::scenario::LearnerKind;
 
 pub use record::{Counters, EpisodeOutcome, LayerEnd, PolicySnapshot, ScoreCurve};
 pub use setup::{LayerPlan, RunSetup};
@@ -30,9 +37,12 @@ pub use snapshot::{Moment, Position, Snapshot};
 #[derive(Clone, Debug)]
 struct Core<D: Domain> {
     rng: Rng,
+    /// Every agent's policy (the EA's parent; Q-learning trains it in place).
     parent: Vec<WorkingMemory>,
+    /// The EA's offspring of the running generation.
     offspring: Vec<WorkingMemory>,
     marks: Vec<Vec<u8>>,
+    trace: QTrace,
     ltm: Vec<LongTermMemory>,
     best: Vec<f64>,
     world: D::World,
@@ -61,6 +71,7 @@ impl<D: Domain> Checkpoint<D> {
 struct Scratch<D: Domain> {
     tables: Vec<WorkingMemory>,
     marks: Vec<Vec<u8>>,
+    trace: QTrace,
     world: D::World,
 }
 
@@ -78,23 +89,37 @@ pub struct Engine<D: Domain> {
 }
 
 impl<D: Domain> Engine<D> {
-    /// A run at its start.
-    pub fn new(domain: D, setup: RunSetup) -> Result<Self> {
-        if setup.learner() == LearnerKind::Q {
-            return Err(Error::Usage(format!(
-                "{}: learner q (Q-learning) is not available for the {} domain; use --learner ea",
-                setup.source,
-                domain.info().kind
-            )));
-        }
+    /// A run at its start. `initial` gives, per state, the action of a hand-written policy that
+    /// every agent starts from (EA only).
+    pub fn new(domain: D, setup: RunSetup, initial: Option<Vec<Option<ActionId>>>) -> Result<Self> {
         let info = domain.info();
-        let tables = vec![WorkingMemory::new(info.states, info.actions(), false); info.agents()];
+        let kind = match (setup.learner(), setup.options.q_update) {
+            (LearnerKind::Ea, _) => TableKind::Actions,
+            (LearnerKind::Q, crate::learners::QUpdate::OneStep) => TableKind::Values,
+            (LearnerKind::Q, crate::learners::QUpdate::AllActions) => TableKind::LinkedValues,
+        };
+        let mut table = WorkingMemory::new(info.states, info.actions(), kind);
+        if let Some(initial) = initial {
+            if setup.learner() == LearnerKind::Q {
+                return Err(Error::Usage(format!(
+                    "{}: initial_policy: seeds the EA's policy; Q-learning starts from zero values",
+                    setup.source
+                )));
+            }
+            for (s, action) in initial.iter().enumerate() {
+                if let Some(a) = action {
+                    table.set(StateId(s as u16), *a, PairOrigin::Given);
+                }
+            }
+        }
+        let tables = vec![table; info.agents()];
         let marks = vec![vec![0u8; info.states]; info.agents()];
         let core = Core {
             rng: Rng::from_seed(setup.seed()),
             offspring: tables.clone(),
             parent: tables.clone(),
             marks: marks.clone(),
+            trace: QTrace::new(info.agents()),
             ltm: vec![LongTermMemory::new(info.states); info.agents()],
             best: vec![0.0; info.subtasks.len()],
             world: domain.new_world(),
@@ -102,7 +127,7 @@ impl<D: Domain> Engine<D> {
             last: None,
             counters: Counters::default(),
         };
-        let scratch = Scratch { tables, marks, world: domain.new_world() };
+        let scratch = Scratch { tables, marks, trace: QTrace::new(info.agents()), world: domain.new_world() };
         let curve = ScoreCurve::new(info.subtasks.len());
         let mut engine = Self {
             domain,
@@ -153,37 +178,12 @@ impl<D: Domain> Engine<D> {
     /// Runs one time step of the current episode (starting the next episode first if none is
     /// running). Finishes the episode, and the layer, when that step was their last.
     pub fn step(&mut self) {
-        if self.core.position.finished {
-            return;
-        }
-        if !self.core.position.in_episode {
-            self.begin_episode();
-        }
-        let plan = self.plan().clone();
-        let final_layer = self.is_final_layer();
-        let ea = self.setup.ea();
-        let core = &mut self.core;
-        let mut actor = EaActor {
-            tables: &mut core.offspring,
-            marks: &mut core.marks,
-            rate: plan.mutation_rate,
-            draw: ea.draw,
-            ltm: (final_layer && self.setup.memory() == MemoryKind::Cll).then_some((&core.ltm[..], ea.ltm_probability)),
-            counters: &mut core.counters.ea,
-        };
-        let decisions = self.domain.step(&mut core.world, &mut actor, &mut core.rng);
-        core.counters.agent_steps += u64::from(decisions);
-        if self.domain.is_finished(&self.core.world) {
-            self.end_episode();
-        }
+        self.advance(false);
     }
 
     /// Runs to the end of the current (or next) episode.
     pub fn run_episode(&mut self) {
-        let episode = self.core.position.episode;
-        while !self.core.position.finished && self.core.position.episode == episode {
-            self.step();
-        }
+        self.advance(true);
     }
 
     /// Runs to the end of the current layer.
@@ -204,6 +204,7 @@ impl<D: Domain> Engine<D> {
     /// A value drivers read: borrowed, so taking it costs nothing.
     pub fn snapshot(&self) -> Snapshot<'_> {
         let core = &self.core;
+        let ea = self.setup.learner() == LearnerKind::Ea;
         Snapshot {
             setup: &self.setup,
             info: self.domain.info(),
@@ -211,7 +212,7 @@ impl<D: Domain> Engine<D> {
             time_step: if core.position.in_episode { self.domain.time_step(&core.world) } else { 0 },
             episode_length: self.domain.episode_length(self.plan().subtask),
             policies: &core.parent,
-            candidate: core.position.in_episode.then_some(&core.offspring[..]),
+            candidate: (ea && core.position.in_episode).then_some(&core.offspring[..]),
             marks: &core.marks,
             ltm: &core.ltm,
             best: &core.best,
@@ -262,7 +263,7 @@ impl<D: Domain> Engine<D> {
             }
         }
         while !self.core.position.finished && self.moment() < target {
-            if target.episode > self.core.position.episode && !self.core.position.in_episode {
+            if target.episode > self.core.position.episode {
                 self.run_episode();
             } else {
                 self.step();
@@ -278,99 +279,4 @@ impl<D: Domain> Engine<D> {
     fn is_final_layer(&self) -> bool {
         self.core.position.layer + 1 >= self.setup.layers.len()
     }
-
-    fn begin_episode(&mut self) {
-        let subtask = self.plan().subtask;
-        let core = &mut self.core;
-        core.offspring.clone_from(&core.parent);
-        core.marks.iter_mut().for_each(|m| m.fill(0));
-        self.domain.reset(&mut core.world, subtask, &mut core.rng);
-        core.position.in_episode = true;
-    }
-
-    /// Scores `tables` on `subtask` in a throw-away copy, without mutation.
-    fn evaluate(&mut self, use_parent: bool, subtask: crate::ids::SubtaskId) -> f64 {
-        let core = &mut self.core;
-        let source = if use_parent { &core.parent } else { &core.offspring };
-        let scratch = &mut self.scratch;
-        scratch.tables.clone_from(source);
-        scratch.marks.iter_mut().for_each(|m| m.fill(0));
-        self.domain.reset(&mut scratch.world, subtask, &mut core.rng);
-        let mut actor = EaActor {
-            tables: &mut scratch.tables,
-            marks: &mut scratch.marks,
-            rate: 0.0,
-            draw: self.setup.ea().draw,
-            ltm: None,
-            counters: &mut core.counters.ea,
-        };
-        core.counters.agent_steps += self.domain.run_to_end(&mut scratch.world, &mut actor, &mut core.rng);
-        self.domain.score(&scratch.world)
-    }
-
-    fn end_episode(&mut self) {
-        let plan = self.plan().clone();
-        let current = plan.subtask.index();
-        let score = self.domain.score(&self.core.world);
-        let best = self.core.best.get(current).copied().unwrap_or(0.0);
-        let accepted =
-            self.core.position.episode == 0 || score > best || (self.setup.ea().accept_ties && score >= best);
-        if accepted {
-            let mut scores = self.core.best.clone();
-            for (j, slot) in scores.iter_mut().enumerate() {
-                *slot = if j == current { score } else { self.evaluate(false, subtask_id(j)) };
-            }
-            std::mem::swap(&mut self.core.parent, &mut self.core.offspring);
-            self.core.best = scores;
-        }
-        self.curve.push(&self.core.best);
-        let position = &mut self.core.position;
-        self.core.last = Some(EpisodeOutcome { episode: position.episode, layer: position.layer, score, accepted });
-        position.episode += 1;
-        position.layer_episode += 1;
-        position.in_episode = false;
-        let halted = plan.halt_at.is_some_and(|h| self.core.best.get(current).is_some_and(|b| *b >= h));
-        if position.layer_episode >= plan.episodes || halted {
-            self.end_layer();
-        }
-    }
-
-    fn end_layer(&mut self) {
-        let layer = self.core.position.layer;
-        let final_layer = self.is_final_layer();
-        let policies = self.core.parent.iter().map(PolicySnapshot::of).collect();
-        let scores = self.core.best.clone();
-        if self.setup.memory() == MemoryKind::Cll && !final_layer {
-            let tag = u16::try_from(layer).unwrap_or(u16::MAX);
-            for (ltm, table) in self.core.ltm.iter_mut().zip(&self.core.parent) {
-                ltm.store_layer(table, tag);
-            }
-        }
-        let reevaluated = (!final_layer).then(|| {
-            let fresh: Vec<f64> = (0..self.core.best.len()).map(|j| self.evaluate(true, subtask_id(j))).collect();
-            self.core.best.clone_from(&fresh);
-            fresh
-        });
-        self.layer_ends.push(LayerEnd {
-            layer,
-            episodes: self.core.position.layer_episode,
-            end_episode: self.core.position.episode,
-            scores,
-            reevaluated,
-            policies,
-            ltm_entries: self.core.ltm.iter().map(LongTermMemory::len).collect(),
-        });
-        let position = &mut self.core.position;
-        if final_layer {
-            position.finished = true;
-        } else {
-            position.layer += 1;
-            position.layer_episode = 0;
-            self.remember();
-        }
-    }
-}
-
-fn subtask_id(index: usize) -> crate::ids::SubtaskId {
-    crate::ids::SubtaskId(u8::try_from(index).unwrap_or(u8::MAX))
 }

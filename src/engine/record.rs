@@ -4,7 +4,7 @@
 use serde::Serialize;
 
 use crate::ids::StateId;
-use crate::learners::EaCounters;
+use crate::learners::DecisionCounters;
 use crate::memory::{ActionMask, WorkingMemory};
 
 /// Scores of every subtask after every episode, stored row by row.
@@ -64,6 +64,17 @@ impl PolicySnapshot {
         Self { masks: (0..memory.states()).map(|s| memory.pair_mask(StateId(s as u16))).collect() }
     }
 
+    /// The reference's reading of a Q-table (REFERENCE-SIM §10.3): each known state's arg-max set
+    /// after one greedy-visit update, applied state by state to a copy of the table.
+    pub fn after_update(memory: &WorkingMemory, alpha: f64, gamma: f64) -> Self {
+        let mut copy = memory.clone();
+        let states: Vec<StateId> = copy.known_states().collect();
+        for s in states {
+            crate::learners::qlearning::update_all_actions(&mut copy, s, alpha, gamma);
+        }
+        Self::of(&copy)
+    }
+
     /// Known states.
     pub fn len(&self) -> usize {
         self.masks.iter().filter(|m| **m != 0).count()
@@ -108,5 +119,5 @@ pub struct EpisodeOutcome {
 pub struct Counters {
     /// Agent decisions simulated, evaluations included.
     pub agent_steps: u64,
-    pub ea: EaCounters,
+    pub decisions: DecisionCounters,
 }

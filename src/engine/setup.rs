@@ -3,8 +3,8 @@
 use crate::domains::DomainInfo;
 use crate::error::{Error, Result};
 use crate::ids::SubtaskId;
-use crate::learners::EaParams;
-use crate::scenario::{LearnerKind, MemoryKind, Scenario};
+use crate::learners::{EaParams, QParams};
+use crate::scenario::{LearnerKind, MemoryKind, Options, Profile, Scenario};
 
 /// One layer of the schedule, resolved.
 #[derive(Clone, Debug, PartialEq)]
@@ -14,6 +14,8 @@ pub struct LayerPlan {
     pub episodes: u64,
     pub halt_at: Option<f64>,
     pub mutation_rate: f64,
+    /// Q-learning's fixed exploitation parameter, if the layer sets one.
+    pub epsilon: Option<f64>,
 }
 
 /// Everything a run is made from. Cheap to share; never changes during the run.
@@ -25,6 +27,8 @@ pub struct RunSetup {
     pub scenario: Scenario,
     /// [`Scenario::hash`] of the effective scenario.
     pub hash: String,
+    /// The options in force (profile defaults and the scenario's choices).
+    pub options: Options,
     pub layers: Vec<LayerPlan>,
 }
 
@@ -45,10 +49,24 @@ impl RunSetup {
                     episodes: layer.episodes,
                     halt_at: layer.halt_at,
                     mutation_rate: layer.mutation_rate.unwrap_or(scenario.ea.mutation_rate),
+                    epsilon: layer.epsilon,
                 })
             })
             .collect::<Result<Vec<_>>>()?;
-        Ok(Self { source: source.to_string(), hash: scenario.hash(), scenario, layers })
+        Ok(Self { source: source.to_string(), hash: scenario.hash(), options: scenario.options(), scenario, layers })
+    }
+
+    pub fn profile(&self) -> Profile {
+        self.scenario.profile
+    }
+
+    pub fn q(&self) -> QParams {
+        QParams {
+            alpha: self.scenario.q.alpha,
+            gamma: self.scenario.q.gamma,
+            exploit: self.options.exploit_test,
+            update: self.options.q_update,
+        }
     }
 
     pub fn seed(&self) -> u64 {

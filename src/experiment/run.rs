@@ -82,6 +82,8 @@ pub struct OriginCounts {
     pub random: usize,
     pub mutation: usize,
     pub long_term: usize,
+    /// Written by the scenario's initial policy and never changed.
+    pub given: usize,
 }
 
 impl OriginCounts {
@@ -93,6 +95,7 @@ impl OriginCounts {
                     Some(PairOrigin::Random) => counts.random += 1,
                     Some(PairOrigin::Mutation) => counts.mutation += 1,
                     Some(PairOrigin::LongTerm) => counts.long_term += 1,
+                    Some(PairOrigin::Given) => counts.given += 1,
                     None => {}
                 }
             }
@@ -197,8 +200,8 @@ pub fn run_report(lab: &Lab) -> RunReport {
         pairs: pairs_report(lab.layer_ends(), snapshot.policies),
         forgetting: forgetting_report(lab),
         agent_steps: counters.agent_steps,
-        mutations: counters.ea.mutations,
-        ltm_draws: counters.ea.ltm_draws,
+        mutations: counters.decisions.mutations,
+        ltm_draws: counters.decisions.ltm_draws,
     }
 }
 

@@ -31,14 +31,14 @@ pub struct EaParams {
     pub ltm_probability: f64,
 }
 
-/// Counts of how decisions were made, summed over a run.
+/// Counts of how decisions were made, summed over a run (both learners).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
-pub struct EaCounters {
+pub struct DecisionCounters {
     /// Unknown states that got a random action (training and evaluation episodes).
     pub random_actions: u64,
     /// Mutations that fired.
     pub mutations: u64,
-    /// Mutations whose action came from long-term memory.
+    /// Changes (EA mutations, Q-learning explorations) whose action came from long-term memory.
     pub ltm_draws: u64,
 }
 
@@ -52,7 +52,7 @@ pub struct EaActor<'a> {
     pub draw: MutationDraw,
     /// Long-term memory and its probability, in the final layer of CLL.
     pub ltm: Option<(&'a [LongTermMemory], f64)>,
-    pub counters: &'a mut EaCounters,
+    pub counters: &'a mut DecisionCounters,
 }
 
 impl EaActor<'_> {
@@ -125,17 +125,18 @@ impl Chooser for EaActor<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::memory::TableKind;
 
     fn actor_run(
         rate: f64,
         draw: MutationDraw,
         ltm: Option<(&[LongTermMemory], f64)>,
         seed: u64,
-    ) -> (Vec<WorkingMemory>, Vec<Vec<u8>>, EaCounters) {
-        let mut tables = vec![WorkingMemory::new(4, 2, false)];
+    ) -> (Vec<WorkingMemory>, Vec<Vec<u8>>, DecisionCounters) {
+        let mut tables = vec![WorkingMemory::new(4, 2, TableKind::Actions)];
         tables[0].set(StateId(0), ActionId(1), PairOrigin::Random);
         let mut marks = vec![vec![0u8; 4]];
-        let mut counters = EaCounters::default();
+        let mut counters = DecisionCounters::default();
         let mut rng = Rng::from_seed(seed);
         let mut actor = EaActor { tables: &mut tables, marks: &mut marks, rate, draw, ltm, counters: &mut counters };
         for _ in 0..3 {
@@ -154,9 +155,9 @@ mod tests {
 
     #[test]
     fn rate_zero_never_mutates_and_unknown_states_get_random_actions() {
-        let mut tables = vec![WorkingMemory::new(4, 2, false)];
+        let mut tables = vec![WorkingMemory::new(4, 2, TableKind::Actions)];
         let mut marks = vec![vec![0u8; 4]];
-        let mut counters = EaCounters::default();
+        let mut counters = DecisionCounters::default();
         let mut rng = Rng::from_seed(9);
         let mut actor = EaActor {
             tables: &mut tables,
@@ -175,7 +176,7 @@ mod tests {
 
     #[test]
     fn final_layer_mutations_draw_from_long_term_memory() {
-        let mut stored = WorkingMemory::new(4, 2, false);
+        let mut stored = WorkingMemory::new(4, 2, TableKind::Actions);
         stored.set(StateId(0), ActionId(0), PairOrigin::Random);
         let mut ltm = vec![LongTermMemory::new(4)];
         ltm[0].store_layer(&stored, 0);

@@ -1,8 +1,10 @@
 //! Learners: how agents pick actions and change their working memory.
 
 pub mod ea;
+pub mod qlearning;
 
-pub use ea::{EaActor, EaCounters, EaParams, MutationDraw};
+pub use ea::{DecisionCounters, EaActor, EaParams, MutationDraw};
+pub use qlearning::{ExploitTest, QActor, QParams, QTrace, QUpdate};
 
 /// Per-state marks of the running episode, one byte per state and agent.
 pub mod marks {

@@ -14,7 +14,7 @@ macro_rules! builtins {
 }
 
 /// Every built-in scenario, in the order `cll scenarios` lists them.
-pub const BUILTINS: &[Builtin] = builtins!["lotz-8", "lotz-20"];
+pub const BUILTINS: &[Builtin] = builtins!["lotz-8", "lotz-20", "uav-paper", "uav-quick", "uav-mono"];
 
 /// The built-in scenario of that name.
 pub fn builtin(name: &str) -> Option<&'static Builtin> {

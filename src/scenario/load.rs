@@ -76,7 +76,7 @@ pub fn parse(text: &str, file: &str) -> Result<Scenario, ScenarioError> {
 }
 
 /// Fields whose value is a list; everywhere else a record must be a JSON object.
-const LIST_FIELDS: &[&str] = &["layers"];
+const LIST_FIELDS: &[&str] = &["layers", "depots", "uavs", "initial_policy", "when"];
 
 /// Records written as lists (which serde would read by position) and a domain that is not
 /// exactly one named world.
@@ -120,7 +120,7 @@ fn shape_problems(value: &serde_json::Value) -> Vec<Problem> {
         let names: Vec<&str> = domain.keys().map(String::as_str).collect();
         out.push(Problem {
             location: "domain".into(),
-            message: format!("must name exactly one domain (allowed: lotz), got {}", names.len()),
+            message: format!("must name exactly one domain (allowed: lotz, uav), got {}", names.len()),
         });
     }
     out

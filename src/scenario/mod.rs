@@ -5,6 +5,8 @@
 
 mod builtin;
 mod load;
+pub mod profile;
+mod uav;
 mod validate;
 
 use serde::{Deserialize, Serialize};
@@ -13,6 +15,8 @@ use crate::learners::MutationDraw;
 
 pub use builtin::{BUILTINS, Builtin, builtin};
 pub use load::{Problem, ScenarioError, check, load, parse};
+pub use profile::{OptionChoices, Options, Profile};
+pub use uav::{CellConfig, PolicyRule, TaskConfig, TasksConfig, UavConfig, UavStartConfig, compile_policy};
 
 /// Which learner trains the agents.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
@@ -64,12 +68,24 @@ pub struct Scenario {
     pub domain: DomainConfig,
     pub learner: LearnerKind,
     pub memory: MemoryKind,
+    /// Which defaults the options take: the paper's learners or the reference simulator's.
+    #[serde(default)]
+    pub profile: Profile,
+    /// Options set one by one, over the profile's defaults.
+    #[serde(default, skip_serializing_if = "is_default")]
+    pub options: OptionChoices,
     /// Probability that CLL takes a final-layer change from long-term memory (T in the paper).
     #[serde(default = "default_ltm_probability")]
     pub ltm_probability: f64,
     /// Settings of the (1+1) EA.
     #[serde(default)]
     pub ea: EaConfig,
+    /// Settings of Q-learning.
+    #[serde(default)]
+    pub q: QConfig,
+    /// Rules that fill every agent's working memory before the first layer (UAV world).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub initial_policy: Option<Vec<PolicyRule>>,
     /// The layers in training order.
     pub layers: Vec<LayerConfig>,
 }
@@ -79,6 +95,7 @@ pub struct Scenario {
 #[serde(rename_all = "snake_case", deny_unknown_fields)]
 pub enum DomainConfig {
     Lotz(LotzConfig),
+    Uav(UavConfig),
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -108,6 +125,35 @@ impl Default for EaConfig {
     }
 }
 
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct QConfig {
+    /// Learning rate α.
+    #[serde(default = "default_alpha")]
+    pub alpha: f64,
+    /// Discount factor γ.
+    #[serde(default = "default_gamma")]
+    pub gamma: f64,
+}
+
+impl Default for QConfig {
+    fn default() -> Self {
+        Self { alpha: default_alpha(), gamma: default_gamma() }
+    }
+}
+
+fn default_alpha() -> f64 {
+    0.2
+}
+
+fn default_gamma() -> f64 {
+    0.1
+}
+
+fn is_default<T: Default + PartialEq>(value: &T) -> bool {
+    *value == T::default()
+}
+
 /// One layer of the schedule.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -123,6 +169,10 @@ pub struct LayerConfig {
     /// This layer's EA mutation rate, instead of `ea.mutation_rate`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub mutation_rate: Option<f64>,
+    /// Q-learning's exploitation parameter for the whole layer; absent: it rises from 0 to 1
+    /// over the layer (k / G), and the layer's last episode is fully greedy either way.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub epsilon: Option<f64>,
 }
 
 fn default_ltm_probability() -> f64 {
@@ -141,6 +191,7 @@ pub struct Overrides {
     pub memory: Option<MemoryKind>,
     /// Replaces every layer's episode budget.
     pub episodes: Option<u64>,
+    pub profile: Option<Profile>,
 }
 
 impl Scenario {
@@ -155,12 +206,20 @@ impl Scenario {
         if let Some(memory) = overrides.memory {
             self.memory = memory;
         }
+        if let Some(profile) = overrides.profile {
+            self.profile = profile;
+        }
         if let Some(episodes) = overrides.episodes {
             for layer in &mut self.layers {
                 layer.episodes = episodes;
             }
         }
         self
+    }
+
+    /// The options in force: the profile's defaults with the scenario's own choices on top.
+    pub fn options(&self) -> Options {
+        Options::resolve(self.profile, &self.options)
     }
 
     /// Hex SHA-256 of the scenario's canonical JSON with the seed left out: identifies the

@@ -1,7 +1,8 @@
 //! Checks of a parsed scenario, each naming the field, what is wrong and what is allowed.
 
 use super::load::Problem;
-use super::{DomainConfig, LayerConfig, LearnerKind, Scenario};
+use super::{DomainConfig, LayerConfig, LearnerKind, Scenario, UavConfig};
+use crate::domains::uav::features::{FEATURE_IDS, action_by_name};
 
 /// Longest LO*TZ bitstring (state ids are 16-bit and panels must stay readable).
 pub const MAX_BITS: u32 = 4096;
@@ -26,9 +27,40 @@ pub fn problems(scenario: &Scenario) -> Vec<Problem> {
             if scenario.learner == LearnerKind::Q {
                 fail("learner".into(), "q (Q-learning) is not available for the lotz domain; allowed: ea".into());
             }
+            if scenario.initial_policy.is_some() {
+                fail("initial_policy".into(), "is only available for the uav domain".into());
+            }
             vec!["lo", "tz", "lotz"]
         }
+        DomainConfig::Uav(uav) => {
+            uav_problems(&mut fail, uav);
+            uav.tasks.defined().into_iter().map(|(id, _)| id).collect()
+        }
     };
+    if !(scenario.q.alpha > 0.0 && scenario.q.alpha <= 1.0) {
+        fail("q.alpha".into(), format!("must be above 0 and at most 1, got {}", scenario.q.alpha));
+    }
+    probability(&mut fail, "q.gamma", scenario.q.gamma);
+    for (i, rule) in scenario.initial_policy.iter().flatten().enumerate() {
+        for (j, feature) in rule.when.iter().enumerate() {
+            if !FEATURE_IDS.contains(&feature.trim_start_matches('!')) {
+                fail(
+                    format!("initial_policy[{i}].when[{j}]"),
+                    format!("unknown feature {feature:?}; allowed: {} (each may start with !)", FEATURE_IDS.join(", ")),
+                );
+            }
+        }
+        if action_by_name(&rule.action).is_none() {
+            fail(
+                format!("initial_policy[{i}].action"),
+                format!(
+                    "unknown action {:?}; allowed: {}",
+                    rule.action,
+                    crate::domains::uav::features::ACTION_IDS.join(", ")
+                ),
+            );
+        }
+    }
     probability(&mut fail, "ltm_probability", scenario.ltm_probability);
     probability(&mut fail, "ea.mutation_rate", scenario.ea.mutation_rate);
     if scenario.layers.is_empty() {
@@ -43,6 +75,72 @@ pub fn problems(scenario: &Scenario) -> Vec<Problem> {
     out
 }
 
+/// Largest grid side.
+pub const MAX_SIDE: u32 = 1000;
+/// Most UAVs.
+pub const MAX_UAVS: usize = 64;
+/// Longest episode.
+pub const MAX_TIME_STEPS: u32 = 1_000_000;
+
+fn uav_problems(fail: &mut impl FnMut(String, String), uav: &UavConfig) {
+    let (w, h) = (uav.width, uav.height);
+    for (field, side) in [("width", w), ("height", h)] {
+        if !(1..=MAX_SIDE).contains(&side) {
+            fail(format!("domain.uav.{field}"), format!("must be between 1 and {MAX_SIDE}, got {side}"));
+        }
+    }
+    let on_grid = |x: i32, y: i32| x >= 0 && y >= 0 && (x as u32) < w && (y as u32) < h;
+    let grid = format!("x 0..={}, y 0..={}", w.saturating_sub(1), h.saturating_sub(1));
+    if uav.depots.is_empty() {
+        fail("domain.uav.depots".into(), "must list at least one depot".into());
+    }
+    for (i, d) in uav.depots.iter().enumerate() {
+        if !on_grid(d.x, d.y) {
+            fail(format!("domain.uav.depots[{i}]"), format!("({}, {}) is outside the grid ({grid})", d.x, d.y));
+        }
+    }
+    let tasks = uav.tasks.defined();
+    if tasks.is_empty() {
+        fail("domain.uav.tasks".into(), "must define at least one of refuel, takeoff_survey, survey".into());
+    }
+    let uav_count = tasks.first().map_or(0, |(_, t)| t.uavs.len());
+    for (id, task) in tasks {
+        let at = |field: &str| format!("domain.uav.tasks.{id}.{field}");
+        if !(1..=MAX_TIME_STEPS).contains(&task.time_steps) {
+            fail(at("time_steps"), format!("must be between 1 and {MAX_TIME_STEPS}, got {}", task.time_steps));
+        }
+        if task.uavs.is_empty() || task.uavs.len() > MAX_UAVS {
+            fail(at("uavs"), format!("must list 1 to {MAX_UAVS} UAVs, got {}", task.uavs.len()));
+        } else if task.uavs.len() != uav_count {
+            fail(
+                at("uavs"),
+                format!("must list as many UAVs as every other task ({uav_count}), got {}", task.uavs.len()),
+            );
+        }
+        for (k, u) in task.uavs.iter().enumerate() {
+            let at = |field: &str| format!("domain.uav.tasks.{id}.uavs[{k}]{field}");
+            if !on_grid(u.x, u.y) {
+                fail(at(""), format!("starts at ({}, {}), outside the grid ({grid})", u.x, u.y));
+            }
+            if !(u.max_fuel.is_finite() && u.max_fuel > 0.0) {
+                fail(at(".max_fuel"), format!("must be above 0, got {}", u.max_fuel));
+            }
+            if !(u.fuel.is_finite() && u.fuel >= 0.0 && u.fuel <= u.max_fuel) {
+                fail(at(".fuel"), format!("must be between 0 and max_fuel ({}), got {}", u.max_fuel, u.fuel));
+            }
+            if !(u.depletion.is_finite() && u.depletion > 0.0) {
+                fail(at(".depletion"), format!("must be above 0, got {}", u.depletion));
+            }
+            if !(u.refuel_rate.is_finite() && u.refuel_rate >= 0.0) {
+                fail(at(".refuel_rate"), format!("must be 0 or more, got {}", u.refuel_rate));
+            }
+            if !(-1000..=1000).contains(&u.z) {
+                fail(at(".z"), format!("must be between -1000 and 1000, got {}", u.z));
+            }
+        }
+    }
+}
+
 fn probability(fail: &mut impl FnMut(String, String), path: &str, value: f64) {
     if !(0.0..=1.0).contains(&value) {
         fail(path.into(), format!("must be a probability between 0 and 1, got {value}"));
@@ -55,7 +153,14 @@ fn layer_problems(fail: &mut impl FnMut(String, String), i: usize, layer: &Layer
         fail(at("name"), "must not be empty".into());
     }
     if !subtasks.contains(&layer.subtask.as_str()) {
-        fail(at("subtask"), format!("unknown subtask {:?}; allowed: {}", layer.subtask, subtasks.join(", ")));
+        fail(
+            at("subtask"),
+            format!(
+                "unknown subtask {:?}; allowed: {} (the subtasks this scenario defines)",
+                layer.subtask,
+                subtasks.join(", ")
+            ),
+        );
     }
     if !(1..=MAX_EPISODES).contains(&layer.episodes) {
         fail(at("episodes"), format!("must be between 1 and {MAX_EPISODES}, got {}", layer.episodes));
@@ -67,5 +172,8 @@ fn layer_problems(fail: &mut impl FnMut(String, String), i: usize, layer: &Layer
     }
     if let Some(rate) = layer.mutation_rate {
         probability(fail, &at("mutation_rate"), rate);
+    }
+    if let Some(epsilon) = layer.epsilon {
+        probability(fail, &at("epsilon"), epsilon);
     }
 }

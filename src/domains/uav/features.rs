@@ -1,0 +1,88 @@
+//! The 8 state features of a UAV and the state id (REFERENCE-SIM §3), and the 7 actions (§4).
+
+use crate::ids::{ActionId, StateId};
+
+/// Actions in canonical order (the index is the action id).
+pub const ACTION_IDS: [&str; 7] =
+    ["move_to_unvisited", "take_off", "land", "nop", "move_to_depot", "refuel", "transmit"];
+
+/// The reference simulator's names of the actions, in the same order.
+pub const ACTION_NAMES: [&str; 7] = [
+    "moveToClosestUnvisitedCoordinate",
+    "takeOff",
+    "land",
+    "nop",
+    "moveToClosestRefuelingStation",
+    "refuel",
+    "transmitCoordinateBuffer",
+];
+
+pub const MOVE_TO_UNVISITED: ActionId = ActionId(0);
+pub const TAKE_OFF: ActionId = ActionId(1);
+pub const LAND: ActionId = ActionId(2);
+pub const NOP: ActionId = ActionId(3);
+pub const MOVE_TO_DEPOT: ActionId = ActionId(4);
+pub const REFUEL: ActionId = ActionId(5);
+pub const TRANSMIT: ActionId = ActionId(6);
+
+/// Feature names in bit order (bit i has value 2^i in the state id).
+pub const FEATURE_IDS: [&str; 8] =
+    ["fuel_low", "grounded", "at_depot", "fuel_above_90", "buffer_1", "buffer_5", "buffer_10", "buffer_20"];
+
+/// Short words for panels, in bit order.
+const FEATURE_WORDS: [&str; 8] = ["low", "grounded", "depot", ">90%", "buf≥1", "buf≥5", "buf≥10", "buf≥20"];
+
+pub const FUEL_LOW: u16 = 1;
+pub const GROUNDED: u16 = 2;
+pub const AT_DEPOT: u16 = 4;
+pub const ABOVE_90: u16 = 8;
+
+/// The state id of a UAV from its features and buffer length.
+pub fn state_id(fuel_low: bool, grounded: bool, at_depot: bool, above_90: bool, buffer: usize) -> StateId {
+    let mut id = u16::from(fuel_low) | u16::from(grounded) << 1 | u16::from(at_depot) << 2 | u16::from(above_90) << 3;
+    for (bit, threshold) in [(4, 1), (5, 5), (6, 10), (7, 20)] {
+        if buffer >= threshold {
+            id |= 1 << bit;
+        }
+    }
+    StateId(id)
+}
+
+/// A state id in words: the features that hold, or "airborne, fuel ok" style when few do.
+pub fn describe(state: StateId) -> String {
+    let words: Vec<&str> = (0..8).filter(|b| state.0 & (1 << b) != 0).map(|b| FEATURE_WORDS[b]).collect();
+    let air = if state.0 & GROUNDED == 0 { "airborne" } else { "" };
+    let mut parts: Vec<&str> = words.into_iter().filter(|w| *w != "buf≥1").collect();
+    if !air.is_empty() {
+        parts.insert(0, air);
+    }
+    parts.join(" ")
+}
+
+/// The action with this id (snake_case) or reference name.
+pub fn action_by_name(name: &str) -> Option<ActionId> {
+    ACTION_IDS.iter().chain(&ACTION_NAMES).position(|n| *n == name).map(|i| ActionId((i % 7) as u8))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn initial_states_of_the_reference() {
+        // Refuel layer start: airborne, low, one buffered cell -> 17.
+        assert_eq!(state_id(true, false, false, false, 1), StateId(17));
+        // Take-off and survey start: grounded on a depot, full -> 30.
+        assert_eq!(state_id(false, true, true, true, 1), StateId(30));
+        assert_eq!(state_id(false, false, false, false, 20), StateId(16 + 32 + 64 + 128));
+    }
+
+    #[test]
+    fn actions_are_found_by_either_name() {
+        assert_eq!(action_by_name("refuel"), Some(REFUEL));
+        assert_eq!(action_by_name("transmitCoordinateBuffer"), Some(TRANSMIT));
+        assert_eq!(action_by_name("fly"), None);
+        assert_eq!(describe(StateId(30)), "grounded depot >90%");
+        assert_eq!(describe(StateId(17)), "airborne low");
+    }
+}

@@ -1,0 +1,108 @@
+//! Grid geometry and cell bitmaps (row-major, 64 cells a word), the flat structures of the
+//! per-step loop.
+
+/// A set of grid cells.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Bitmap {
+    words_per_row: usize,
+    words: Vec<u64>,
+}
+
+impl Bitmap {
+    pub fn new(width: usize, height: usize) -> Self {
+        let words_per_row = width.div_ceil(64).max(1);
+        Self { words_per_row, words: vec![0; words_per_row * height] }
+    }
+
+    pub fn clear(&mut self) {
+        self.words.fill(0);
+    }
+
+    /// Sets a cell; returns true if it was not set before.
+    pub fn insert(&mut self, x: usize, y: usize) -> bool {
+        let i = y * self.words_per_row + x / 64;
+        let bit = 1u64 << (x % 64);
+        match self.words.get_mut(i) {
+            Some(w) if *w & bit == 0 => {
+                *w |= bit;
+                true
+            }
+            _ => false,
+        }
+    }
+
+    pub fn contains(&self, x: usize, y: usize) -> bool {
+        self.words.get(y * self.words_per_row + x / 64).is_some_and(|w| w & (1u64 << (x % 64)) != 0)
+    }
+
+    /// Cells not in the set on row `y` between columns `c0` and `c1` inclusive.
+    pub fn count_clear(&self, y: usize, c0: usize, c1: usize) -> u32 {
+        let mut count = 0;
+        self.for_clear_words(y, c0, c1, |_, free| {
+            count += free.count_ones();
+            false
+        });
+        count
+    }
+
+    /// The column of the `k`-th (0-based) cell not in the set on row `y` in `c0..=c1`.
+    pub fn nth_clear(&self, y: usize, c0: usize, c1: usize, mut k: u32) -> Option<usize> {
+        let mut found = None;
+        self.for_clear_words(y, c0, c1, |base, mut free| {
+            let n = free.count_ones();
+            if k >= n {
+                k -= n;
+                return false;
+            }
+            for _ in 0..k {
+                free &= free - 1;
+            }
+            found = Some(base + free.trailing_zeros() as usize);
+            true
+        });
+        found
+    }
+
+    /// Calls `f(first column of the word, mask of clear cells in range)` word by word until it
+    /// returns true.
+    fn for_clear_words(&self, y: usize, c0: usize, c1: usize, mut f: impl FnMut(usize, u64) -> bool) {
+        if c0 > c1 {
+            return;
+        }
+        let row = y * self.words_per_row;
+        for wi in c0 / 64..=c1 / 64 {
+            let base = wi * 64;
+            let lo = c0.max(base) - base;
+            let hi = c1.min(base + 63) - base;
+            let mask = (u64::MAX >> (63 - hi)) & (u64::MAX << lo);
+            let word = self.words.get(row + wi).copied().unwrap_or(u64::MAX);
+            if f(base, !word & mask) {
+                return;
+            }
+        }
+    }
+}
+
+/// One step toward a point: each coordinate moves by the sign of its difference (8-neighbourhood).
+pub fn step_toward(x: i32, y: i32, tx: i32, ty: i32) -> (i32, i32) {
+    (x + (tx - x).signum(), y + (ty - y).signum())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn counts_and_finds_clear_cells_across_words() {
+        let mut b = Bitmap::new(100, 3);
+        assert!(b.insert(3, 1));
+        assert!(!b.insert(3, 1));
+        b.insert(70, 1);
+        assert_eq!(b.count_clear(1, 0, 99), 98);
+        assert_eq!(b.count_clear(1, 3, 3), 0);
+        assert_eq!(b.nth_clear(1, 0, 99, 3), Some(4));
+        assert_eq!(b.nth_clear(1, 60, 99, 10), Some(71));
+        assert_eq!(b.nth_clear(1, 0, 99, 98), None);
+        assert!(b.contains(70, 1) && !b.contains(70, 0));
+    }
+}

@@ -1,0 +1,203 @@
+//! The UAV surveying world of the reference simulator (REFERENCE-SIM §1–§6): UAVs on a grid with
+//! refuelling depots, learning to refuel, to take off and survey, and to survey the whole grid.
+
+pub mod features;
+pub mod grid;
+pub mod scan;
+pub mod world;
+
+use super::{Chooser, Domain, DomainInfo, SubtaskInfo, WorldView};
+use crate::ids::{StateId, SubtaskId};
+use crate::rng::Rng;
+
+pub use scan::ScanRule;
+pub use world::{UavState, UavWorld};
+
+/// The three subtasks.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub enum TaskKind {
+    /// Low on fuel: reach a depot, land, refuel above 90 %.
+    Refuel,
+    /// Take off and cover distinct cells.
+    TakeoffSurvey,
+    /// Cover the whole grid (the aggregate task).
+    Survey,
+}
+
+impl TaskKind {
+    pub const ALL: [TaskKind; 3] = [TaskKind::Refuel, TaskKind::TakeoffSurvey, TaskKind::Survey];
+
+    pub fn id(self) -> &'static str {
+        match self {
+            Self::Refuel => "refuel",
+            Self::TakeoffSurvey => "takeoff_survey",
+            Self::Survey => "survey",
+        }
+    }
+
+    fn name(self) -> &'static str {
+        match self {
+            Self::Refuel => "refuel",
+            Self::TakeoffSurvey => "take-off and survey",
+            Self::Survey => "survey",
+        }
+    }
+}
+
+/// Where and how one UAV starts an episode.
+#[derive(Clone, Debug, PartialEq)]
+pub struct UavStart {
+    pub x: i32,
+    pub y: i32,
+    /// Altitude; it adds z² to every UAV-to-depot squared distance.
+    pub z: i32,
+    pub fuel: f64,
+    pub grounded: bool,
+    pub max_fuel: f64,
+    pub refuel_rate: f64,
+    pub depletion: f64,
+}
+
+/// The environment of one subtask.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TaskSpec {
+    pub kind: TaskKind,
+    pub time_steps: usize,
+    pub uavs: Vec<UavStart>,
+}
+
+/// A validated description of the world.
+#[derive(Clone, Debug, PartialEq)]
+pub struct UavSpec {
+    pub width: usize,
+    pub height: usize,
+    /// Depots in the order first-match rules use.
+    pub depots: Vec<(i32, i32)>,
+    /// One environment per measured subtask, in [`TaskKind`] order.
+    pub tasks: Vec<TaskSpec>,
+    pub scan: ScanRule,
+}
+
+/// The UAV domain: its spec and per-cell lookup tables.
+#[derive(Clone, Debug)]
+pub struct Uav {
+    spec: UavSpec,
+    info: DomainInfo,
+    is_depot: Vec<bool>,
+    /// Per cell: the smallest squared distance to a depot in the plane.
+    min_d2: Vec<f64>,
+    /// Per cell: the index of the nearest depot (first in depot order on ties).
+    nearest: Vec<usize>,
+}
+
+impl Uav {
+    pub fn new(spec: UavSpec) -> Self {
+        let agents = spec.tasks.first().map_or(0, |t| t.uavs.len());
+        let subtasks = spec
+            .tasks
+            .iter()
+            .map(|t| {
+                let max = match t.kind {
+                    TaskKind::TakeoffSurvey => t.time_steps as f64 / t.time_steps.saturating_sub(1).max(1) as f64,
+                    _ => 1.0,
+                };
+                SubtaskInfo { id: t.kind.id(), name: t.kind.name(), integral: false, max }
+            })
+            .collect();
+        let info = DomainInfo {
+            kind: "uav",
+            agent_names: (0..agents).map(agent_name).collect(),
+            states: 256,
+            action_names: features::ACTION_NAMES.to_vec(),
+            subtasks,
+        };
+        let cells = spec.width * spec.height;
+        let mut is_depot = vec![false; cells];
+        let mut min_d2 = vec![f64::INFINITY; cells];
+        let mut nearest = vec![0; cells];
+        for y in 0..spec.height {
+            for x in 0..spec.width {
+                let c = y * spec.width + x;
+                for (i, &(dx, dy)) in spec.depots.iter().enumerate() {
+                    let d2 = f64::from((dx - x as i32).pow(2) + (dy - y as i32).pow(2));
+                    if d2 < min_d2[c] {
+                        min_d2[c] = d2;
+                        nearest[c] = i;
+                    }
+                    if (dx, dy) == (x as i32, y as i32) {
+                        is_depot[c] = true;
+                    }
+                }
+            }
+        }
+        Self { spec, info, is_depot, min_d2, nearest }
+    }
+
+    pub fn spec(&self) -> &UavSpec {
+        &self.spec
+    }
+
+    fn task(&self, subtask: SubtaskId) -> Option<&TaskSpec> {
+        self.spec.tasks.get(subtask.index())
+    }
+}
+
+/// UAVs are named A, B, C, ... (then A1, B1, ... beyond 26).
+fn agent_name(i: usize) -> String {
+    let letter = char::from(b'A' + (i % 26) as u8);
+    if i < 26 { letter.to_string() } else { format!("{letter}{}", i / 26) }
+}
+
+impl Domain for Uav {
+    type World = UavWorld;
+
+    fn info(&self) -> &DomainInfo {
+        &self.info
+    }
+
+    fn new_world(&self) -> UavWorld {
+        UavWorld::new(self.spec.width, self.spec.height, self.info.agents())
+    }
+
+    fn reset(&self, world: &mut UavWorld, subtask: SubtaskId, _rng: &mut Rng) {
+        if let Some(task) = self.task(subtask) {
+            world.reset(task.kind, subtask, task.time_steps, &task.uavs);
+        }
+    }
+
+    fn step<C: Chooser>(&self, world: &mut UavWorld, chooser: &mut C, rng: &mut Rng) -> u32 {
+        if world.t >= world.time_steps {
+            return 0;
+        }
+        let mut decisions = 0;
+        for k in 0..world.uavs.len() {
+            decisions += u32::from(self.step_uav(world, k, chooser, rng));
+        }
+        world.t += 1;
+        decisions
+    }
+
+    fn is_finished(&self, world: &UavWorld) -> bool {
+        world.t >= world.time_steps
+    }
+
+    fn time_step(&self, world: &UavWorld) -> usize {
+        world.t
+    }
+
+    fn episode_length(&self, subtask: SubtaskId) -> usize {
+        self.task(subtask).map_or(0, |t| t.time_steps)
+    }
+
+    fn score(&self, world: &UavWorld) -> f64 {
+        world.score()
+    }
+
+    fn state_label(&self, state: StateId) -> String {
+        features::describe(state)
+    }
+
+    fn view<'a>(&self, world: &'a UavWorld) -> WorldView<'a> {
+        WorldView::Uav(world)
+    }
+}

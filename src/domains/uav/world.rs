@@ -1,0 +1,356 @@
+//! One episode of the UAV world: the state of every UAV and the step rules of REFERENCE-SIM
+//! §2–§6, in the reference's order (pre-step flags, buffer append, destination check, state,
+//! decision, action, fuel burn, deactivation, reward and stage flags, visited set).
+
+use super::features::{self, LAND, MOVE_TO_DEPOT, MOVE_TO_UNVISITED, NOP, REFUEL, TAKE_OFF, TRANSMIT};
+use super::grid::{Bitmap, step_toward};
+use super::scan::find_unvisited;
+use super::{TaskKind, Uav, UavStart};
+use crate::domains::Chooser;
+use crate::ids::{ActionId, AgentId, StateId, SubtaskId};
+use crate::rng::Rng;
+
+/// Refuel stage flags (REFERENCE-SIM §6.1), sticky within an episode.
+pub mod stage {
+    pub const ARRIVED: u8 = 1;
+    pub const LANDED: u8 = 2;
+    pub const REFUELED: u8 = 4;
+    pub const ABOVE_90: u8 = 8;
+}
+
+/// One UAV during an episode.
+#[derive(Clone, Debug, PartialEq)]
+pub struct UavState {
+    pub x: i32,
+    pub y: i32,
+    pub z: i32,
+    pub fuel: f64,
+    pub max_fuel: f64,
+    pub refuel_rate: f64,
+    pub depletion: f64,
+    pub grounded: bool,
+    /// False once the fuel ran out; an inactive UAV makes no more decisions.
+    pub active: bool,
+    pub destination: Option<(i32, i32)>,
+    /// [`stage`] flags.
+    pub stages: u8,
+    /// The state, action and reward of the UAV's latest decision.
+    pub last_state: Option<StateId>,
+    pub last_action: Option<ActionId>,
+    pub last_reward: Option<f64>,
+}
+
+impl UavState {
+    fn new(start: &UavStart) -> Self {
+        Self {
+            x: start.x,
+            y: start.y,
+            z: start.z,
+            fuel: start.fuel,
+            max_fuel: start.max_fuel,
+            refuel_rate: start.refuel_rate,
+            depletion: start.depletion,
+            grounded: start.grounded,
+            active: true,
+            destination: None,
+            stages: 0,
+            last_state: None,
+            last_action: None,
+            last_reward: None,
+        }
+    }
+
+    /// The per-UAV credit of the refuel subtask.
+    pub fn refuel_credit(&self) -> f64 {
+        use stage::*;
+        let s = self.stages;
+        let has = |f: u8| s & f == f;
+        if has(ARRIVED | LANDED | REFUELED | ABOVE_90) {
+            1.0
+        } else if has(ARRIVED | LANDED | REFUELED) {
+            0.75
+        } else if has(ARRIVED | LANDED) {
+            0.5
+        } else if has(ARRIVED) {
+            0.25
+        } else {
+            0.0
+        }
+    }
+}
+
+/// The state of one episode.
+#[derive(Clone, Debug, PartialEq)]
+pub struct UavWorld {
+    pub kind: TaskKind,
+    pub subtask: SubtaskId,
+    /// Time steps done.
+    pub t: usize,
+    pub time_steps: usize,
+    pub width: usize,
+    pub height: usize,
+    pub uavs: Vec<UavState>,
+    /// Cells any UAV occupied after a step (the score's set).
+    pub visited: Bitmap,
+    pub visited_count: usize,
+    /// Each UAV's own map of visited cells (its position and what others transmitted).
+    pub team_maps: Vec<Bitmap>,
+    /// Each UAV's buffered cells, duplicates kept, as `y * width + x`.
+    pub buffers: Vec<Vec<u32>>,
+}
+
+/// What held before a UAV's step; rewards and stage flags read these.
+#[derive(Clone, Copy, Debug)]
+struct PreStep {
+    at_depot: bool,
+    low: bool,
+    above_90: bool,
+    grounded: bool,
+    buffer_5: bool,
+}
+
+impl UavWorld {
+    pub fn new(width: usize, height: usize, agents: usize) -> Self {
+        Self {
+            kind: TaskKind::Survey,
+            subtask: SubtaskId(0),
+            t: 0,
+            time_steps: 0,
+            width,
+            height,
+            uavs: Vec::new(),
+            visited: Bitmap::new(width, height),
+            visited_count: 0,
+            team_maps: vec![Bitmap::new(width, height); agents],
+            buffers: vec![Vec::new(); agents],
+        }
+    }
+
+    /// Starts an episode with the UAVs at their starts.
+    pub fn reset(&mut self, kind: TaskKind, subtask: SubtaskId, time_steps: usize, starts: &[UavStart]) {
+        self.kind = kind;
+        self.subtask = subtask;
+        self.t = 0;
+        self.time_steps = time_steps;
+        self.uavs.clear();
+        self.uavs.extend(starts.iter().map(UavState::new));
+        self.visited.clear();
+        self.visited_count = 0;
+        self.team_maps.resize(starts.len(), Bitmap::new(self.width, self.height));
+        self.team_maps.iter_mut().for_each(Bitmap::clear);
+        self.buffers.resize(starts.len(), Vec::new());
+        self.buffers.iter_mut().for_each(Vec::clear);
+    }
+
+    /// The subtask score of the episode so far.
+    pub fn score(&self) -> f64 {
+        let n = self.uavs.len().max(1) as f64;
+        match self.kind {
+            TaskKind::Refuel => self.uavs.iter().map(UavState::refuel_credit).sum::<f64>() / n,
+            TaskKind::TakeoffSurvey => {
+                self.visited_count as f64 / (self.time_steps.saturating_sub(1).max(1) as f64 * n)
+            }
+            TaskKind::Survey => self.visited_count as f64 / (self.width * self.height).max(1) as f64,
+        }
+    }
+
+    fn mark_visited(&mut self, x: i32, y: i32) {
+        if self.visited.insert(x as usize, y as usize) {
+            self.visited_count += 1;
+        }
+    }
+}
+
+impl Uav {
+    /// Fuel is low unless some depot is reachable with a margin of five steps (REFERENCE-SIM §3).
+    pub fn fuel_low(&self, u: &UavState) -> bool {
+        let margin = u.fuel / u.depletion - 5.0;
+        let nearest = self.min_depot_d2(u.x, u.y) + f64::from(u.z * u.z);
+        !(margin >= 0.0 && margin * margin > nearest)
+    }
+
+    pub fn at_depot(&self, x: i32, y: i32) -> bool {
+        self.is_depot.get(self.cell(x, y)).copied().unwrap_or(false)
+    }
+
+    fn cell(&self, x: i32, y: i32) -> usize {
+        y as usize * self.spec.width + x as usize
+    }
+
+    fn min_depot_d2(&self, x: i32, y: i32) -> f64 {
+        self.min_d2.get(self.cell(x, y)).copied().unwrap_or(f64::INFINITY)
+    }
+
+    /// The state id of UAV `k` as it decides (its buffer already holds the current cell).
+    pub fn observe(&self, world: &UavWorld, k: usize) -> StateId {
+        let u = &world.uavs[k];
+        features::state_id(
+            self.fuel_low(u),
+            u.grounded,
+            self.at_depot(u.x, u.y),
+            u.fuel / u.max_fuel > 0.9,
+            world.buffers[k].len(),
+        )
+    }
+
+    /// One UAV's part of a time step (UAVs step in order within a time step). Returns whether it
+    /// made a decision.
+    pub fn step_uav<C: Chooser>(&self, w: &mut UavWorld, k: usize, chooser: &mut C, rng: &mut Rng) -> bool {
+        let (x, y) = (w.uavs[k].x, w.uavs[k].y);
+        let pre = PreStep {
+            at_depot: self.at_depot(x, y),
+            low: self.fuel_low(&w.uavs[k]),
+            above_90: w.uavs[k].fuel / w.uavs[k].max_fuel > 0.9,
+            grounded: w.uavs[k].grounded,
+            buffer_5: w.buffers[k].len() >= 5,
+        };
+        w.team_maps[k].insert(x as usize, y as usize);
+        w.buffers[k].push((self.cell(x, y)) as u32);
+        if !w.uavs[k].active {
+            w.mark_visited(x, y);
+            return false;
+        }
+        if w.uavs[k].destination == Some((x, y)) {
+            w.uavs[k].destination = None;
+        }
+        let state = self.observe(w, k);
+        let action = chooser.choose(AgentId(k as u8), state, rng);
+        self.execute(w, k, action, rng);
+        let u = &mut w.uavs[k];
+        if !(u.grounded && self.at_depot(u.x, u.y)) {
+            u.fuel -= u.depletion;
+        }
+        if u.fuel <= 0.0 {
+            u.active = false;
+        }
+        u.last_state = Some(state);
+        u.last_action = Some(action);
+        if u.active {
+            let reward = reward(w.kind, pre, action);
+            u.last_reward = Some(reward);
+            u.stages = next_stages(u.stages, pre, action);
+            chooser.reward(AgentId(k as u8), reward);
+        } else {
+            u.last_reward = None;
+        }
+        let (nx, ny) = (u.x, u.y);
+        w.mark_visited(nx, ny);
+        true
+    }
+
+    fn execute(&self, w: &mut UavWorld, k: usize, action: ActionId, rng: &mut Rng) {
+        let (width, height) = (self.spec.width as i32, self.spec.height as i32);
+        match action {
+            MOVE_TO_UNVISITED => {
+                let u = &w.uavs[k];
+                let target = u
+                    .destination
+                    .or_else(|| find_unvisited(&w.team_maps[k], self.spec.scan, (u.x, u.y), (width, height), rng));
+                let u = &mut w.uavs[k];
+                match target {
+                    Some(t) => {
+                        u.destination = Some(t);
+                        if !u.grounded {
+                            (u.x, u.y) = step_toward(u.x, u.y, t.0, t.1);
+                        }
+                    }
+                    None if !u.grounded => (u.x, u.y) = random_move(u.x, u.y, width, height, rng),
+                    None => {}
+                }
+            }
+            TAKE_OFF => w.uavs[k].grounded = false,
+            LAND => w.uavs[k].grounded = true,
+            NOP => w.uavs[k].destination = None,
+            MOVE_TO_DEPOT => {
+                let u = &mut w.uavs[k];
+                if !u.grounded {
+                    if let Some(&(dx, dy)) =
+                        self.nearest.get(self.cell(u.x, u.y)).and_then(|&i| self.spec.depots.get(i))
+                    {
+                        (u.x, u.y) = step_toward(u.x, u.y, dx, dy);
+                    }
+                }
+            }
+            REFUEL => {
+                let on_depot = self.at_depot(w.uavs[k].x, w.uavs[k].y);
+                let u = &mut w.uavs[k];
+                if u.grounded && on_depot {
+                    u.fuel = (u.fuel + u.refuel_rate).min(u.max_fuel);
+                }
+            }
+            TRANSMIT => {
+                let buffer = std::mem::take(&mut w.buffers[k]);
+                for j in (0..w.uavs.len()).filter(|&j| j != k && w.uavs[j].active) {
+                    for &cell in &buffer {
+                        let c = cell as usize;
+                        w.team_maps[j].insert(c % self.spec.width, c / self.spec.width);
+                    }
+                }
+                // Keep the allocation for the next buffer.
+                w.buffers[k] = buffer;
+                w.buffers[k].clear();
+            }
+            _ => {}
+        }
+    }
+}
+
+/// A random move: dx, dy uniform in {-1, 0, 1} until the cell is on the grid.
+fn random_move(x: i32, y: i32, width: i32, height: i32, rng: &mut Rng) -> (i32, i32) {
+    loop {
+        let (nx, ny) = (x + rng.below(3) as i32 - 1, y + rng.below(3) as i32 - 1);
+        if (0..width).contains(&nx) && (0..height).contains(&ny) {
+            return (nx, ny);
+        }
+    }
+}
+
+/// The refuel subtask's reward rule (REFERENCE-SIM §7.3), 0 when no condition applies.
+fn refuel_reward(pre: PreStep, action: ActionId) -> f64 {
+    let hit = if pre.low && !pre.at_depot && !pre.grounded {
+        action == MOVE_TO_DEPOT
+    } else if pre.low && pre.at_depot && !pre.grounded {
+        action == LAND
+    } else if pre.at_depot && pre.grounded && !pre.above_90 {
+        action == REFUEL
+    } else {
+        false
+    };
+    f64::from(u8::from(hit))
+}
+
+/// The take-off-and-survey subtask's reward rule.
+fn survey_reward(pre: PreStep, action: ActionId) -> f64 {
+    let hit = (pre.buffer_5 && action == TRANSMIT)
+        || (!pre.grounded && action == MOVE_TO_UNVISITED)
+        || (pre.grounded && action == TAKE_OFF);
+    f64::from(u8::from(hit))
+}
+
+fn reward(kind: TaskKind, pre: PreStep, action: ActionId) -> f64 {
+    match kind {
+        TaskKind::Refuel => refuel_reward(pre, action),
+        TaskKind::TakeoffSurvey => survey_reward(pre, action),
+        TaskKind::Survey => {
+            let r = refuel_reward(pre, action);
+            if r == 0.0 && !pre.low { survey_reward(pre, action) } else { r }
+        }
+    }
+}
+
+/// The refuel stage flags after a step: the first matching row fires (REFERENCE-SIM §6.1).
+fn next_stages(s: u8, pre: PreStep, action: ActionId) -> u8 {
+    use stage::*;
+    let has = |f: u8| s & f == f;
+    if has(ARRIVED | LANDED | REFUELED) && pre.above_90 {
+        s | ABOVE_90
+    } else if has(ARRIVED | LANDED) && action == REFUEL {
+        s | REFUELED
+    } else if pre.at_depot && action == LAND {
+        s | LANDED
+    } else if pre.at_depot {
+        s | ARRIVED
+    } else {
+        s
+    }
+}

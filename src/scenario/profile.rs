@@ -1,0 +1,126 @@
+//! Profiles: named sets of defaults for the options where the paper's description and the
+//! reference simulator differ (REFERENCE-SIM §15). Every option can also be set on its own.
+
+use serde::{Deserialize, Serialize};
+
+use crate::domains::uav::ScanRule;
+use crate::learners::{ExploitTest, QUpdate};
+
+/// A profile.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default, clap::ValueEnum)]
+pub enum Profile {
+    /// The learners as the paper describes them.
+    #[default]
+    #[serde(rename = "paper")]
+    #[value(name = "paper")]
+    Paper,
+    /// The reference simulator as shipped (2014 build), quirks included.
+    #[serde(rename = "compat-2014")]
+    #[value(name = "compat-2014")]
+    Compat2014,
+}
+
+impl Profile {
+    pub fn id(self) -> &'static str {
+        match self {
+            Self::Paper => "paper",
+            Self::Compat2014 => "compat-2014",
+        }
+    }
+}
+
+/// How subtasks other than the layer's are measured with Q-learning.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Evaluation {
+    /// Greedy, with the table frozen.
+    Frozen,
+    /// Greedy, on a throw-away copy that keeps learning during the episode (the reference).
+    Learning,
+}
+
+/// What CLL does with Q-learning.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum QCll {
+    /// Average Q-values from long-term memory before the final layer, and explore from it.
+    AverageAndSample,
+    /// Average only (the reference: its long-term-memory sampling is unreachable).
+    AverageOnly,
+}
+
+/// How pairs of Q-learning policies are read for pair statistics.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PairStats {
+    /// The arg-max set of the stored values.
+    Raw,
+    /// The arg-max set after one greedy-visit update of the row (the reference's reading).
+    UpdatedRow,
+}
+
+/// Options as a scenario writes them: any left out come from the profile.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OptionChoices {
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub scan: Option<ScanRule>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub exploit_test: Option<ExploitTest>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub q_update: Option<QUpdate>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub evaluation: Option<Evaluation>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub q_cll: Option<QCll>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pair_stats: Option<PairStats>,
+}
+
+/// Options in force for a run.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub struct Options {
+    pub scan: ScanRule,
+    pub exploit_test: ExploitTest,
+    pub q_update: QUpdate,
+    pub evaluation: Evaluation,
+    pub q_cll: QCll,
+    pub pair_stats: PairStats,
+}
+
+impl Options {
+    /// The defaults of a profile.
+    pub fn of(profile: Profile) -> Self {
+        match profile {
+            Profile::Paper => Self {
+                scan: ScanRule::Reference,
+                exploit_test: ExploitTest::Fair,
+                q_update: QUpdate::OneStep,
+                evaluation: Evaluation::Frozen,
+                q_cll: QCll::AverageAndSample,
+                pair_stats: PairStats::Raw,
+            },
+            Profile::Compat2014 => Self {
+                scan: ScanRule::Reference,
+                exploit_test: ExploitTest::IntegerCoin,
+                q_update: QUpdate::AllActions,
+                evaluation: Evaluation::Learning,
+                q_cll: QCll::AverageOnly,
+                pair_stats: PairStats::UpdatedRow,
+            },
+        }
+    }
+
+    /// The profile's defaults with a scenario's own choices on top.
+    pub fn resolve(profile: Profile, choices: &OptionChoices) -> Self {
+        let d = Self::of(profile);
+        Self {
+            scan: choices.scan.unwrap_or(d.scan),
+            exploit_test: choices.exploit_test.unwrap_or(d.exploit_test),
+            q_update: choices.q_update.unwrap_or(d.q_update),
+            evaluation: choices.evaluation.unwrap_or(d.evaluation),
+            q_cll: choices.q_cll.unwrap_or(d.q_cll),
+            pair_stats: choices.pair_stats.unwrap_or(d.pair_stats),
+        }
+    }
+}

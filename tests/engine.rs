@@ -28,6 +28,7 @@ fn lotz(bits: u32, layers: &[(&str, u64)], memory: MemoryKind, seed: u64) -> Sce
             episodes: *episodes,
             halt_at: None,
             mutation_rate: None,
+            epsilon: None,
         })
         .collect();
     scenario::check(&s, "test").unwrap();

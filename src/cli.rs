@@ -43,10 +43,57 @@ pub enum Command {
         #[arg(long, value_enum, default_value_t = Format::Text)]
         format: Format,
     },
-    /// List the built-in scenarios, or print one as JSON.
+    /// Measure the engine's speed (agent-steps per second, single thread).
+    Bench {
+        /// Episodes per layer of uav-paper for each measured condition.
+        #[arg(long, default_value_t = 300, value_parser = clap::value_parser!(u64).range(1..=1_000_000))]
+        episodes: u64,
+        /// Run whole uav-paper runs (10,000 episodes a layer) instead.
+        #[arg(long)]
+        full: bool,
+    },
+    /// Compare the lab with the reference simulator's measured behaviour.
+    Check {
+        #[command(subcommand)]
+        what: CheckCommand,
+    },
+    /// List the built-in scenarios, print one as JSON, or `import FILE.xml` (one of the
+    /// reference simulator's configs) as scenario JSON.
     Scenarios {
-        /// A built-in scenario to print.
+        /// A built-in scenario to print, or `import`.
         name: Option<String>,
+        /// With `import`: the XML config to convert.
+        file: Option<String>,
+    },
+}
+
+#[derive(Debug, Subcommand)]
+pub enum CheckCommand {
+    /// The hand-written policies NOP, P1, P2, P3 (REFERENCE-SIM §12 fact 16) on every subtask.
+    Policies {
+        /// Episodes per policy and subtask.
+        #[arg(long, default_value_t = 1000, value_parser = clap::value_parser!(u64).range(2..=10_000_000))]
+        episodes: u64,
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+    },
+    /// The original configs EA/QL x LL/CLL at reduced budgets against REFERENCE-SIM §13.3.
+    Reference {
+        /// Runs per condition.
+        #[arg(long, default_value_t = 24, value_parser = clap::value_parser!(u64).range(2..=100_000))]
+        runs: u64,
+        /// Episodes per layer.
+        #[arg(long, default_value_t = 300, value_parser = clap::value_parser!(u64).range(1..=1_000_000_000))]
+        episodes: u64,
+        /// Learner semantics; the bar |z| <= 3.5 applies to compat-2014 only.
+        #[arg(long, value_enum, default_value_t = Profile::Compat2014)]
+        profile: Profile,
+        /// Folder holding the authors' XML configs (EA_4UAV_LL.xml, ...); without it the built-in
+        /// uav-paper scenario stands in for them (the same world and schedule).
+        #[arg(long)]
+        configs: Option<String>,
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
     },
 }
 
@@ -99,7 +146,30 @@ pub fn run(cli: Cli, out: &mut impl Write) -> Result<()> {
             };
             write_out(out, &text)
         }
-        Some(Command::Scenarios { name: None }) => {
+        Some(Command::Bench { episodes, full }) => {
+            let rows = crate::experiment::bench::bench(episodes, full)?;
+            write_out(out, &crate::experiment::bench::to_text(&rows))
+        }
+        Some(Command::Check { what }) => check(what, out),
+        Some(Command::Scenarios { name: Some(name), file: Some(file) }) if name == "import" => {
+            let text = std::fs::read_to_string(&file)
+                .map_err(|e| Error::Usage(format!("{file}: file: cannot be read: {e}")))?;
+            let imported = scenario::import::import_xml(&text, &file)?;
+            for note in &imported.notes {
+                eprintln!("note: {note}");
+            }
+            let mut json = serde_json::to_string_pretty(&imported.scenario)
+                .map_err(|e| Error::Usage(format!("cannot encode the scenario: {e}")))?;
+            json.push('\n');
+            write_out(out, &json)
+        }
+        Some(Command::Scenarios { name: Some(name), file: None }) if name == "import" => {
+            Err(Error::Usage("scenarios import: name the XML config to convert (cll scenarios import FILE.xml)".into()))
+        }
+        Some(Command::Scenarios { file: Some(file), .. }) => {
+            Err(Error::Usage(format!("unexpected argument {file:?}; only `cll scenarios import FILE.xml` takes two")))
+        }
+        Some(Command::Scenarios { name: None, .. }) => {
             let mut text = String::new();
             for b in scenario::BUILTINS {
                 let description = scenario::parse(b.text, b.name).map(|s| s.description).unwrap_or_default();
@@ -107,13 +177,49 @@ pub fn run(cli: Cli, out: &mut impl Write) -> Result<()> {
             }
             write_out(out, &text)
         }
-        Some(Command::Scenarios { name: Some(name) }) => match scenario::builtin(&name) {
+        Some(Command::Scenarios { name: Some(name), file: None }) => match scenario::builtin(&name) {
             Some(b) => write_out(out, b.text),
             None => {
                 let names: Vec<&str> = scenario::BUILTINS.iter().map(|b| b.name).collect();
                 Err(Error::Usage(format!("no built-in scenario {name:?} (built-ins: {})", names.join(", "))))
             }
         },
+    }
+}
+
+fn check(what: CheckCommand, out: &mut impl Write) -> Result<()> {
+    use crate::experiment::check;
+    match what {
+        CheckCommand::Policies { episodes, seed } => {
+            let rows = check::check_policies(episodes, seed)?;
+            write_out(out, &check::comparisons_to_text(&rows, 3.0))?;
+            let outside = rows.iter().filter(|r| r.z.abs() > 3.0).count();
+            if outside > 0 {
+                return Err(Error::Failed(format!(
+                    "{outside} hand-policy means differ from the reference by over 3 SE"
+                )));
+            }
+            Ok(())
+        }
+        CheckCommand::Reference { runs, episodes, profile, configs, seed } => {
+            let result = check::check_reference(runs, episodes, profile, seed, configs.as_deref())?;
+            let mut text = check::comparisons_to_text(&result.rows, 3.5);
+            for (name, zero) in &result.ql_refuel_zero_after_takeoff {
+                text.push_str(&format!("{name}: refuel after the take-off layer is 0 in every run: {zero}\n"));
+            }
+            write_out(out, &text)?;
+            if profile != Profile::Compat2014 {
+                return write_out(out, "(profile paper: a finding, not a check; the bar applies to compat-2014)\n");
+            }
+            let outside = result.rows.iter().filter(|r| r.z.abs() > 3.5).count();
+            let refuel_ok = result.ql_refuel_zero_after_takeoff.iter().all(|(_, zero)| *zero);
+            if outside > 0 || !refuel_ok {
+                return Err(Error::Failed(format!(
+                    "{outside} layer-end means outside |z| <= 3.5; Q-learning refuel zero after take-off: {refuel_ok}"
+                )));
+            }
+            Ok(())
+        }
     }
 }
 

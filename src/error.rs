@@ -11,6 +11,9 @@ pub enum Error {
     /// The request is well-formed but names a combination the lab does not offer.
     #[error("{0}")]
     Usage(String),
+    /// A check ran and found a result outside its bound.
+    #[error("{0}")]
+    Failed(String),
     /// Reading or writing a file failed.
     #[error("{context}: {source}")]
     Io {
@@ -25,7 +28,7 @@ impl Error {
     pub fn exit_code(&self) -> u8 {
         match self {
             Self::Scenario(_) | Self::Usage(_) => 2,
-            Self::Io { .. } => 1,
+            Self::Io { .. } | Self::Failed(_) => 1,
         }
     }
 }

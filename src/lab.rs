@@ -9,8 +9,8 @@ use crate::scenario::{self, DomainConfig, Overrides, Scenario};
 /// A run of any domain.
 #[derive(Clone, Debug)]
 pub enum Lab {
-    Lotz(Engine<Lotz>),
-    Uav(Engine<Uav>),
+    Lotz(Box<Engine<Lotz>>),
+    Uav(Box<Engine<Uav>>),
 }
 
 /// Calls the same method on the engine inside, whatever its domain.
@@ -30,13 +30,13 @@ impl Lab {
             DomainConfig::Lotz(config) => {
                 let domain = Lotz::new(config.bits as usize);
                 let setup = RunSetup::new(source, scenario.clone(), domain.info())?;
-                Ok(Self::Lotz(Engine::new(domain, setup, None)?))
+                Ok(Self::Lotz(Box::new(Engine::new(domain, setup, None)?)))
             }
             DomainConfig::Uav(config) => {
                 let domain = Uav::new(config.spec(scenario.options().scan));
                 let initial = scenario.initial_policy.as_deref().map(scenario::compile_policy);
                 let setup = RunSetup::new(source, scenario.clone(), domain.info())?;
-                Ok(Self::Uav(Engine::new(domain, setup, initial)?))
+                Ok(Self::Uav(Box::new(Engine::new(domain, setup, initial)?)))
             }
         }
     }

@@ -75,36 +75,48 @@ pub struct QActor<'a> {
     pub counters: &'a mut DecisionCounters,
 }
 
-/// The greedy actions of a row: every action whose value equals the maximum exactly.
+/// A greedy action of a row: uniform among the actions whose value equals the maximum exactly
+/// (a draw only when there is a tie).
 fn greedy(row: &[f64], rng: &mut Rng) -> ActionId {
-    let best = row.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    let ties = row.iter().filter(|v| **v == best).count();
-    let pick = rng.index(ties.max(1));
-    let index = row.iter().enumerate().filter(|(_, v)| **v == best).nth(pick).map_or(0, |(a, _)| a);
-    ActionId(index as u8)
+    let (mut best, mut ties, mut first) = (f64::NEG_INFINITY, 0u32, 0usize);
+    for (a, &v) in row.iter().enumerate() {
+        if v > best {
+            (best, ties, first) = (v, 1, a);
+        } else if v == best {
+            ties += 1;
+        }
+    }
+    if ties > 1 {
+        let pick = rng.below(ties) as usize;
+        first = row.iter().enumerate().filter(|(_, v)| **v == best).nth(pick).map_or(first, |(a, _)| a);
+    }
+    ActionId(first as u8)
 }
 
 impl QActor<'_> {
+    /// The exploit test; certain outcomes (ε ≤ 0 or ε ≥ 1) draw nothing.
     fn exploit(&self, rng: &mut Rng) -> bool {
+        if self.epsilon <= 0.0 || self.epsilon >= 1.0 {
+            return self.epsilon >= 1.0;
+        }
         match self.params.exploit {
             ExploitTest::Fair => rng.chance(self.epsilon),
-            ExploitTest::IntegerCoin => self.epsilon > 0.0 && f64::from(rng.below(2)) <= self.epsilon,
+            // randint(0, 1) <= ε with 0 < ε < 1 holds exactly when the integer is 0.
+            ExploitTest::IntegerCoin => rng.below(2) == 0,
         }
     }
 
-    /// The one-step update of the agent's previous pair, now that its successor is `next`
-    /// (`None`: the episode ended, so no bootstrap).
-    fn settle(&mut self, agent: usize, next: Option<StateId>) {
+    /// The one-step update of the agent's last pair when the episode has ended: no successor, so
+    /// no bootstrap.
+    fn settle(&mut self, agent: usize) {
         let (Some(Some((s, a))), Some(reward)) =
             (self.trace.last.get(agent).copied(), self.trace.reward.get_mut(agent).and_then(Option::take))
         else {
             return;
         };
         let Some(table) = self.tables.get_mut(agent) else { return };
-        let future = next.map_or(0.0, |n| table.max_value(n));
         let q = table.value(s, a);
-        let target = reward + self.params.gamma * future;
-        table.set_value(s, a, q + self.params.alpha * (target - q));
+        table.set_value(s, a, q + self.params.alpha * (reward - q));
     }
 }
 
@@ -125,28 +137,32 @@ impl Chooser for QActor<'_> {
     fn choose(&mut self, agent: AgentId, state: StateId, rng: &mut Rng) -> ActionId {
         let k = agent.index();
         let compat = self.params.update == QUpdate::AllActions;
+        let (alpha, gamma) = (self.params.alpha, self.params.gamma);
+        let exploit = self.exploit(rng);
+        let Some(table) = self.tables.get_mut(k) else { return ActionId(0) };
+        let last = self.trace.last.get(k).copied().flatten();
         if self.learn {
-            if let Some(table) = self.tables.get_mut(k) {
-                if !table.is_known(state) {
-                    table.set(state, ActionId(0), PairOrigin::Random);
-                    self.counters.random_actions += 1;
-                }
+            if !table.is_known(state) {
+                table.set(state, ActionId(0), PairOrigin::Random);
+                self.counters.random_actions += 1;
             }
             if !compat {
-                self.settle(k, Some(state));
-            }
-        }
-        let action = if self.exploit(rng) {
-            if self.learn && compat {
-                if let Some(table) = self.tables.get_mut(k) {
-                    update_all_actions(table, state, self.params.alpha, self.params.gamma);
+                // The previous pair's one-step update, now that its successor is known.
+                if let (Some((s, a)), Some(r)) = (last, self.trace.reward.get_mut(k).and_then(Option::take)) {
+                    let q = table.value(s, a);
+                    table.set_value(s, a, q + alpha * (r + gamma * table.max_value(state) - q));
                 }
             }
-            let zeros = [0.0; crate::memory::MAX_ACTIONS];
-            let n = self.tables.get(k).map_or(0, WorkingMemory::num_actions);
-            match self.tables.get(k) {
-                Some(t) if t.is_known(state) => greedy(t.values(state), rng),
-                _ => greedy(&zeros[..n.max(1)], rng),
+        }
+        let action = if exploit {
+            if self.learn && compat {
+                update_all_actions(table, state, alpha, gamma);
+            }
+            if table.is_known(state) {
+                greedy(table.values(state), rng)
+            } else {
+                // An unseen state's values are all 0: every action ties.
+                ActionId(rng.below(table.num_actions() as u32) as u8)
             }
         } else {
             let stored = self.ltm.and_then(|(ltm, p)| Some((ltm.get(k)?.entries(state), p)));
@@ -158,19 +174,16 @@ impl Chooser for QActor<'_> {
                     }
                     entries[rng.index(entries.len())].action
                 }
-                _ => {
-                    let n = self.tables.get(k).map_or(1, WorkingMemory::num_actions);
-                    ActionId(rng.below(n as u32) as u8)
-                }
+                _ => ActionId(rng.below(table.num_actions() as u32) as u8),
             }
         };
         if self.learn && compat {
-            if let (Some(Some((ps, pa))), Some(table)) = (self.trace.last.get(k).copied(), self.tables.get_mut(k)) {
+            if let Some((ps, pa)) = last {
                 table.link_successor(ps, pa, state);
             }
         }
-        if let Some(last) = self.trace.last.get_mut(k) {
-            *last = Some((state, action));
+        if let Some(slot) = self.trace.last.get_mut(k) {
+            *slot = Some((state, action));
         }
         if let Some(m) = self.marks.get_mut(k).and_then(|m| m.get_mut(state.index())) {
             *m |= marks::DECIDED;
@@ -200,7 +213,7 @@ impl Chooser for QActor<'_> {
     fn finish_episode(&mut self) {
         if self.learn && self.params.update == QUpdate::OneStep {
             for k in 0..self.tables.len() {
-                self.settle(k, None);
+                self.settle(k);
             }
         }
     }

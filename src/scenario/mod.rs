@@ -4,6 +4,7 @@
 //! user sees every problem of a file at once. The format is documented in `docs/scenarios.md`.
 
 mod builtin;
+pub mod import;
 mod load;
 pub mod profile;
 mod uav;

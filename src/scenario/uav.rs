@@ -138,7 +138,9 @@ impl UavConfig {
 /// The action of every state id under a list of rules (first match wins; `None`: no rule
 /// matches). Rule names must have been validated.
 pub fn compile_policy(rules: &[PolicyRule]) -> Vec<Option<ActionId>> {
-    let conditions: Vec<(Vec<(u16, bool)>, Option<ActionId>)> = rules
+    // Per rule: the feature bits it tests with their wanted values, and its action.
+    type Rule = (Vec<(u16, bool)>, Option<ActionId>);
+    let conditions: Vec<Rule> = rules
         .iter()
         .map(|rule| {
             let when = rule

@@ -177,6 +177,19 @@ impl Domain for Uav {
         decisions
     }
 
+    fn run_to_end<C: Chooser>(&self, world: &mut UavWorld, chooser: &mut C, rng: &mut Rng) -> u64 {
+        let mut decisions = 0u64;
+        while world.t < world.time_steps {
+            if world.uavs.iter().all(|u| !u.active) {
+                // The rest of the episode changes nothing: every UAV is out of fuel.
+                world.t = world.time_steps;
+                break;
+            }
+            decisions += u64::from(self.step(world, chooser, rng));
+        }
+        decisions
+    }
+
     fn is_finished(&self, world: &UavWorld) -> bool {
         world.t >= world.time_steps
     }

@@ -164,7 +164,8 @@ impl UavWorld {
 impl Uav {
     /// Fuel is low unless some depot is reachable with a margin of five steps (REFERENCE-SIM §3).
     pub fn fuel_low(&self, u: &UavState) -> bool {
-        let margin = u.fuel / u.depletion - 5.0;
+        // Division is slow in the step loop and depletion is almost always 1.
+        let margin = if u.depletion == 1.0 { u.fuel } else { u.fuel / u.depletion } - 5.0;
         let nearest = self.min_depot_d2(u.x, u.y) + f64::from(u.z * u.z);
         !(margin >= 0.0 && margin * margin > nearest)
     }
@@ -196,24 +197,28 @@ impl Uav {
     /// One UAV's part of a time step (UAVs step in order within a time step). Returns whether it
     /// made a decision.
     pub fn step_uav<C: Chooser>(&self, w: &mut UavWorld, k: usize, chooser: &mut C, rng: &mut Rng) -> bool {
-        let (x, y) = (w.uavs[k].x, w.uavs[k].y);
+        let u = &w.uavs[k];
+        if !u.active {
+            // The reference still appends an inactive UAV's cell to its buffer and maps, but
+            // nothing reads them again: it cannot transmit, and its cell is already visited.
+            return false;
+        }
+        let (x, y) = (u.x, u.y);
+        // Position, fuel and grounding do not change before the decision, so these flags are
+        // both the pre-step flags and the state's features.
         let pre = PreStep {
             at_depot: self.at_depot(x, y),
-            low: self.fuel_low(&w.uavs[k]),
-            above_90: w.uavs[k].fuel / w.uavs[k].max_fuel > 0.9,
-            grounded: w.uavs[k].grounded,
+            low: self.fuel_low(u),
+            above_90: u.fuel / u.max_fuel > 0.9,
+            grounded: u.grounded,
             buffer_5: w.buffers[k].len() >= 5,
         };
         w.team_maps[k].insert(x as usize, y as usize);
         w.buffers[k].push((self.cell(x, y)) as u32);
-        if !w.uavs[k].active {
-            w.mark_visited(x, y);
-            return false;
-        }
         if w.uavs[k].destination == Some((x, y)) {
             w.uavs[k].destination = None;
         }
-        let state = self.observe(w, k);
+        let state = features::state_id(pre.low, pre.grounded, pre.at_depot, pre.above_90, w.buffers[k].len());
         let action = chooser.choose(AgentId(k as u8), state, rng);
         self.execute(w, k, action, rng);
         let u = &mut w.uavs[k];

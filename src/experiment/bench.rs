@@ -1,0 +1,99 @@
+//! `cll bench`: throughput of the engine in agent-steps per second, single thread, for each
+//! learner and profile on the UAV world, next to a baseline workload measured in the same
+//! command (so that a slow or busy machine shows up as a low baseline, not as a regression).
+
+use std::time::Instant;
+
+use crate::error::Result;
+use crate::lab::Lab;
+use crate::scenario::{LearnerKind, MemoryKind, Overrides, Profile};
+
+/// One measured workload.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct BenchRow {
+    pub name: String,
+    pub agent_steps: u64,
+    pub seconds: f64,
+    pub steps_per_second: f64,
+    /// Throughput relative to the baseline row.
+    pub ratio_to_baseline: f64,
+}
+
+fn timed(scenario: &str, overrides: &Overrides) -> Result<(u64, f64)> {
+    let mut lab = Lab::open(scenario, overrides)?;
+    let start = Instant::now();
+    lab.run_to_end();
+    Ok((lab.counters().agent_steps, start.elapsed().as_secs_f64()))
+}
+
+fn generator_baseline() -> (u64, f64) {
+    let mut rng = crate::rng::Rng::from_seed(1);
+    let start = Instant::now();
+    let mut acc = 0u32;
+    let draws = 20_000_000u64;
+    for _ in 0..draws {
+        acc = acc.wrapping_add(rng.below(7));
+    }
+    std::hint::black_box(acc);
+    (draws, start.elapsed().as_secs_f64())
+}
+
+/// The workloads: `episodes` per layer of `uav-paper` (CLL), or whole runs with `full`.
+pub fn bench(episodes: u64, full: bool) -> Result<Vec<BenchRow>> {
+    let budget = if full { None } else { Some(episodes) };
+    let condition = |learner, profile| Overrides {
+        learner: Some(learner),
+        memory: Some(MemoryKind::Cll),
+        profile: Some(profile),
+        episodes: budget,
+        seed: Some(1),
+    };
+    let mut rows = Vec::new();
+    // Baseline: generator draws, a workload no engine change touches; its rate is counted as
+    // agent-steps so that the ratio column compares like with like.
+    let (steps, secs) = generator_baseline();
+    let baseline = steps as f64 / secs.max(1e-9);
+    rows.push(("baseline: 20M generator draws".to_string(), steps, secs));
+    let size = if full { "full uav-paper run".to_string() } else { format!("uav-paper, {episodes} episodes a layer") };
+    for (learner, profile) in
+        [(LearnerKind::Ea, Profile::Paper), (LearnerKind::Q, Profile::Paper), (LearnerKind::Q, Profile::Compat2014)]
+    {
+        let (steps, secs) = timed("uav-paper", &condition(learner, profile))?;
+        rows.push((format!("{} {} ({size})", learner.id(), profile.id()), steps, secs));
+    }
+    Ok(rows
+        .into_iter()
+        .map(|(name, agent_steps, seconds)| {
+            let rate = agent_steps as f64 / seconds.max(1e-9);
+            BenchRow { name, agent_steps, seconds, steps_per_second: rate, ratio_to_baseline: rate / baseline }
+        })
+        .collect())
+}
+
+/// Peak resident memory of this process in bytes (Linux; `None` elsewhere).
+pub fn peak_memory_bytes() -> Option<u64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb * 1024)
+}
+
+/// The bench table as text.
+pub fn to_text(rows: &[BenchRow]) -> String {
+    let mut out =
+        format!("{:<48} {:>14} {:>9} {:>12} {:>9}\n", "workload", "agent-steps", "seconds", "M steps/s", "ratio");
+    for r in rows {
+        out.push_str(&format!(
+            "{:<48} {:>14} {:>9.3} {:>12.2} {:>9.3}\n",
+            r.name,
+            r.agent_steps,
+            r.seconds,
+            r.steps_per_second / 1e6,
+            r.ratio_to_baseline
+        ));
+    }
+    if let Some(bytes) = peak_memory_bytes() {
+        out.push_str(&format!("peak resident memory of the process: {:.1} MB\n", bytes as f64 / 1e6));
+    }
+    out
+}

@@ -1,0 +1,305 @@
+//! `cll check`: the lab against the reference simulator's measured behaviour.
+//!
+//! - `policies`: the hand-written policies of REFERENCE-SIM §12 fact 16, 1,000 episodes per
+//!   subtask, against the table's means.
+//! - `reference`: the original configs `EA_4UAV_LL`, `EA_4UAV_CLL`, `QL_4UAV_LL`, `QL_4UAV_CLL`
+//!   at 300 episodes a layer and 24 runs, against the layer-end means of §13.3, with a two-sample
+//!   z score per cell.
+
+use rayon::prelude::*;
+
+use crate::domains::uav::{ScanRule, Uav};
+use crate::domains::{Domain, DomainInfo};
+use crate::error::{Error, Result};
+use crate::experiment::run::run_report;
+use crate::ids::SubtaskId;
+use crate::lab::Lab;
+use crate::learners::{DecisionCounters, EaActor, MutationDraw};
+use crate::memory::{PairOrigin, TableKind, WorkingMemory};
+use crate::metrics::MeanSd;
+use crate::rng::{Rng, run_seed};
+use crate::scenario::{self, DomainConfig, LearnerKind, MemoryKind, Overrides, PolicyRule, Profile, Scenario};
+
+/// A measured mean next to a reference mean.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct Comparison {
+    pub condition: String,
+    pub row: String,
+    pub subtask: &'static str,
+    pub ours: MeanSd,
+    pub reference: MeanSd,
+    pub z: f64,
+}
+
+/// z of the difference of two means with population SDs over `n1` and `n2` samples; a
+/// difference between two constant samples is infinite, no difference is 0.
+pub fn two_sample_z(a: MeanSd, n1: f64, b: MeanSd, n2: f64) -> f64 {
+    let se = (a.sd * a.sd / n1 + b.sd * b.sd / n2).sqrt();
+    let diff = a.mean - b.mean;
+    // Constant samples can show a rounding-sized SD; below 1e-9 it is no spread at all.
+    if se > 1e-9 {
+        diff / se
+    } else if diff.abs() < 5e-6 {
+        // Equal to the reference's printed precision (3 to 6 digits).
+        0.0
+    } else {
+        diff.signum() * f64::INFINITY
+    }
+}
+
+fn rule(when: &[&str], action: &str) -> PolicyRule {
+    PolicyRule { when: when.iter().map(|s| s.to_string()).collect(), action: action.to_string() }
+}
+
+/// The hand-written policies of fact 16, by name.
+pub fn hand_policies() -> Vec<(&'static str, Vec<PolicyRule>)> {
+    let refuel_first = vec![
+        rule(&["grounded", "at_depot", "!fuel_above_90"], "refuel"),
+        rule(&["grounded"], "take_off"),
+        rule(&["fuel_low", "at_depot"], "land"),
+        rule(&["fuel_low"], "move_to_depot"),
+    ];
+    let mut p2 = refuel_first.clone();
+    p2.extend([rule(&["buffer_20"], "transmit"), rule(&[], "move_to_unvisited")]);
+    let mut p3 = refuel_first;
+    p3.push(rule(&[], "move_to_unvisited"));
+    vec![
+        ("NOP", vec![rule(&[], "nop")]),
+        ("P1", vec![rule(&["grounded"], "take_off"), rule(&[], "move_to_unvisited")]),
+        ("P2", p2),
+        ("P3", p3),
+    ]
+}
+
+/// Fact 16's table: per policy, (mean, population SD) for refuel, take-off and survey, survey.
+const FACT_16: [(&str, [(f64, f64); 3]); 4] = [
+    ("NOP", [(0.0, 0.0), (0.010101, 0.0), (0.0016, 0.0)]),
+    ("P1", [(0.0, 0.0), (0.70159, 0.03827), (0.11124, 0.00607)]),
+    ("P2", [(1.0, 0.0), (0.74308, 0.02654), (0.99994, 0.00020)]),
+    ("P3", [(1.0, 0.0), (0.67085, 0.03605), (0.51115, 0.01080)]),
+];
+
+fn paper_world() -> Result<Uav> {
+    match scenario::load("uav-paper")?.domain {
+        DomainConfig::Uav(config) => Ok(Uav::new(config.spec(ScanRule::Reference))),
+        DomainConfig::Lotz(_) => Err(Error::Usage("uav-paper is not a UAV scenario".into())),
+    }
+}
+
+/// Scores of `episodes` episodes of a fixed policy on one subtask.
+fn play_fixed(domain: &Uav, policy: &[WorkingMemory], subtask: SubtaskId, episodes: u64, rng: &mut Rng) -> Vec<f64> {
+    let info = domain.info();
+    let mut world = domain.new_world();
+    let mut tables = policy.to_vec();
+    let mut marks = vec![vec![0u8; info.states]; info.agents()];
+    let mut counters = DecisionCounters::default();
+    (0..episodes)
+        .map(|_| {
+            tables.clone_from_slice(policy);
+            marks.iter_mut().for_each(|m| m.fill(0));
+            domain.reset(&mut world, subtask, rng);
+            let mut actor = EaActor {
+                tables: &mut tables,
+                marks: &mut marks,
+                rate: 0.0,
+                draw: MutationDraw::Any,
+                ltm: None,
+                counters: &mut counters,
+            };
+            domain.run_to_end(&mut world, &mut actor, rng);
+            domain.score(&world)
+        })
+        .collect()
+}
+
+fn policy_tables(info: &DomainInfo, rules: &[PolicyRule]) -> Vec<WorkingMemory> {
+    let mut table = WorkingMemory::new(info.states, info.actions(), TableKind::Actions);
+    for (s, action) in scenario::compile_policy(rules).into_iter().enumerate() {
+        if let Some(a) = action {
+            table.set(crate::ids::StateId(s as u16), a, PairOrigin::Given);
+        }
+    }
+    vec![table; info.agents()]
+}
+
+/// Fact 16: every hand policy on every subtask, `episodes` episodes each.
+pub fn check_policies(episodes: u64, seed: u64) -> Result<Vec<Comparison>> {
+    let domain = paper_world()?;
+    let info = domain.info().clone();
+    let mut rows = Vec::new();
+    for ((name, rules), (_, reference)) in hand_policies().into_iter().zip(FACT_16) {
+        let tables = policy_tables(&info, &rules);
+        for (j, (sub, &(mean, sd))) in info.subtasks.iter().zip(&reference).enumerate() {
+            let mut rng = Rng::from_seed(run_seed(seed, j as u64));
+            let scores = play_fixed(&domain, &tables, SubtaskId(j as u8), episodes, &mut rng);
+            let ours = MeanSd::of(&scores);
+            let reference = MeanSd { mean, sd };
+            let z = two_sample_z(ours, episodes as f64, reference, 1000.0);
+            rows.push(Comparison {
+                condition: name.to_string(),
+                row: "episode".into(),
+                subtask: sub.id,
+                ours,
+                reference,
+                z,
+            });
+        }
+    }
+    Ok(rows)
+}
+
+/// Per layer end, the (mean, population SD) of refuel, take-off and survey, survey.
+type LayerEndTable = [[(f64, f64); 3]; 3];
+
+/// §13.3: per condition, its learner, memory and layer-end table.
+const SECTION_13_3: [(&str, LearnerKind, MemoryKind, LayerEndTable); 4] = [
+    (
+        "EA_4UAV_LL",
+        LearnerKind::Ea,
+        MemoryKind::Ll,
+        [
+            [(0.427, 0.122), (0.024, 0.035), (0.003, 0.006)],
+            [(0.245, 0.140), (0.460, 0.088), (0.071, 0.014)],
+            [(0.195, 0.170), (0.471, 0.162), (0.186, 0.150)],
+        ],
+    ),
+    (
+        "EA_4UAV_CLL",
+        LearnerKind::Ea,
+        MemoryKind::Cll,
+        [
+            [(0.440, 0.111), (0.028, 0.052), (0.005, 0.007)],
+            [(0.305, 0.163), (0.493, 0.088), (0.074, 0.021)],
+            [(0.305, 0.144), (0.484, 0.116), (0.236, 0.163)],
+        ],
+    ),
+    (
+        "QL_4UAV_LL",
+        LearnerKind::Q,
+        MemoryKind::Ll,
+        [
+            [(0.878, 0.091), (0.227, 0.117), (0.121, 0.145)],
+            [(0.000, 0.000), (0.831, 0.022), (0.128, 0.006)],
+            [(0.721, 0.102), (0.726, 0.028), (0.443, 0.205)],
+        ],
+    ),
+    (
+        "QL_4UAV_CLL",
+        LearnerKind::Q,
+        MemoryKind::Cll,
+        [
+            [(0.784, 0.133), (0.202, 0.126), (0.139, 0.170)],
+            [(0.000, 0.000), (0.818, 0.022), (0.128, 0.004)],
+            [(0.763, 0.108), (0.740, 0.023), (0.652, 0.226)],
+        ],
+    ),
+];
+
+/// The outcome of the reference check.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct ReferenceCheck {
+    pub rows: Vec<Comparison>,
+    /// Q-learning conditions whose refuel score after the take-off layer was 0 in every run.
+    pub ql_refuel_zero_after_takeoff: Vec<(String, bool)>,
+}
+
+/// The scenario of one condition: the imported config if `configs` names a folder, else the
+/// built-in `uav-paper` with the condition's learner and memory (the same world and schedule).
+fn condition_scenario(name: &str, learner: LearnerKind, memory: MemoryKind, configs: Option<&str>) -> Result<Scenario> {
+    match configs {
+        Some(dir) => {
+            let path = format!("{}/{name}.xml", dir.trim_end_matches('/'));
+            let text = std::fs::read_to_string(&path).map_err(|source| Error::Io { context: path.clone(), source })?;
+            Ok(scenario::import::import_xml(&text, &path)?.scenario)
+        }
+        None => Ok(scenario::load("uav-paper")?.with_overrides(&Overrides {
+            learner: Some(learner),
+            memory: Some(memory),
+            ..Overrides::default()
+        })),
+    }
+}
+
+/// Runs the four reduced-budget conditions (`runs` runs each, in parallel) under `profile`.
+pub fn check_reference(
+    runs: u64,
+    episodes: u64,
+    profile: Profile,
+    seed: u64,
+    configs: Option<&str>,
+) -> Result<ReferenceCheck> {
+    let mut rows = Vec::new();
+    let mut zero_refuel = Vec::new();
+    for (name, learner, memory, table) in SECTION_13_3 {
+        let base = condition_scenario(name, learner, memory, configs)?;
+        let overrides = Overrides { episodes: Some(episodes), profile: Some(profile), ..Overrides::default() };
+        let scenario = base.with_overrides(&overrides);
+        scenario::check(&scenario, name)?;
+        let reports = (0..runs)
+            .into_par_iter()
+            .map(|i| {
+                let mut s = scenario.clone();
+                s.seed = run_seed(seed, i);
+                let mut lab = Lab::new(name, s)?;
+                lab.run_to_end();
+                Ok(run_report(&lab))
+            })
+            .collect::<Result<Vec<_>>>()?;
+        for (layer, reference) in table.iter().enumerate() {
+            for (j, &(mean, sd)) in reference.iter().enumerate() {
+                let id = ["refuel", "takeoff_survey", "survey"][j];
+                let values: Vec<f64> =
+                    reports.iter().filter_map(|r| r.layers.get(layer).and_then(|l| l.scores.get(id))).collect();
+                let ours = MeanSd::of(&values);
+                let reference = MeanSd { mean, sd };
+                let z = two_sample_z(ours, values.len() as f64, reference, 24.0);
+                rows.push(Comparison {
+                    condition: name.to_string(),
+                    row: format!("end L{layer}"),
+                    subtask: id,
+                    ours,
+                    reference,
+                    z,
+                });
+            }
+        }
+        if learner == LearnerKind::Q {
+            let all_zero = reports.iter().all(|r| r.layers.get(1).and_then(|l| l.scores.get("refuel")) == Some(0.0));
+            zero_refuel.push((name.to_string(), all_zero));
+        }
+    }
+    Ok(ReferenceCheck { rows, ql_refuel_zero_after_takeoff: zero_refuel })
+}
+
+/// A comparison table as text, with the largest |z|.
+pub fn comparisons_to_text(rows: &[Comparison], bound: f64) -> String {
+    let mut out = format!(
+        "{:<14} {:<8} {:<15} {:>17} {:>17} {:>8}\n",
+        "condition", "row", "subtask", "ours mean (sd)", "reference", "z"
+    );
+    for r in rows {
+        let flag = if r.z.abs() <= bound { "" } else { "  <-- outside" };
+        out.push_str(&format!(
+            "{:<14} {:<8} {:<15} {:>8.4} ({:.4}) {:>8.4} ({:.4}) {:>8.2}{flag}\n",
+            r.condition, r.row, r.subtask, r.ours.mean, r.ours.sd, r.reference.mean, r.reference.sd, r.z
+        ));
+    }
+    let worst = rows.iter().map(|r| r.z.abs()).fold(0.0, f64::max);
+    let outside = rows.iter().filter(|r| r.z.abs() > bound).count();
+    out.push_str(&format!("largest |z| {worst:.2}; {outside} of {} cells outside |z| <= {bound}\n", rows.len()));
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn z_of_equal_constant_samples_is_zero() {
+        let a = MeanSd { mean: 0.0, sd: 0.0 };
+        assert_eq!(two_sample_z(a, 24.0, a, 24.0), 0.0);
+        assert!(two_sample_z(MeanSd { mean: 0.1, sd: 0.0 }, 24.0, a, 24.0).is_infinite());
+        let z = two_sample_z(MeanSd { mean: 0.5, sd: 0.1 }, 25.0, MeanSd { mean: 0.4, sd: 0.1 }, 25.0);
+        assert!((z - 0.1 / (0.0008f64).sqrt()).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,532 @@
+//! Converting one of the authors' XML configs (the reference simulator's experiment files, see
+//! `REFERENCE-SIM.md`) into a scenario.
+//!
+//! Only what a scenario can represent is accepted: anything else is an error at an XML path
+//! (`layer[2].subtask`, `layer[0].uav[1].xUpperBound`; indices 0-based in document order), never a
+//! guess. What is left out or assumed comes back as notes.
+
+use std::path::Path;
+use std::str::FromStr;
+
+use roxmltree::{Document, Node};
+
+use super::load::{Problem, ScenarioError};
+use super::validate::MAX_SIDE;
+use super::{
+    CellConfig, DomainConfig, EaConfig, LayerConfig, LearnerKind, MemoryKind, OptionChoices, Profile, QConfig,
+    Scenario, TaskConfig, TasksConfig, UavConfig, UavStartConfig,
+};
+use crate::learners::MutationDraw;
+
+/// A converted config: the scenario, and plain sentences on what was left out or assumed.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Imported {
+    pub scenario: Scenario,
+    pub notes: Vec<String>,
+}
+
+/// Probability that CLL takes a final-layer change from long-term memory (hard-coded, §9.2).
+const LTM_PROBABILITY: f64 = 0.75;
+/// Q-learning's learning rate and discount factor (hard-coded, §7.2).
+const ALPHA: f64 = 0.2;
+const GAMMA: f64 = 0.1;
+/// The simulator is unseeded; the scenario needs a seed.
+const SEED: u64 = 1;
+
+/// Converts the XML text of a config; `file` names it in errors and gives the scenario its name.
+pub fn import_xml(text: &str, file: &str) -> Result<Imported, ScenarioError> {
+    let fail = |problem: Problem| ScenarioError { file: file.to_string(), problems: vec![problem] };
+    let doc = Document::parse(text).map_err(|e| fail(syntax_problem(&e)))?;
+    let imported = convert(doc.root_element(), file).map_err(fail)?;
+    super::check(&imported.scenario, file)?;
+    Ok(imported)
+}
+
+/// The parser's message at its line and column.
+fn syntax_problem(e: &roxmltree::Error) -> Problem {
+    let pos = e.pos();
+    let full = e.to_string();
+    let message = full.strip_suffix(&format!(" at {pos}")).unwrap_or(&full);
+    problem(format!("line {}, column {}", pos.row, pos.col), format!("malformed XML: {message}"))
+}
+
+fn problem(location: impl Into<String>, message: impl Into<String>) -> Problem {
+    Problem { location: location.into(), message: message.into() }
+}
+
+fn convert(root: Node, file: &str) -> Result<Imported, Problem> {
+    let root = Element::root(root)?;
+    let config = root.child("configuration")?;
+    let learner = learner_kind(&config)?;
+    let memory = if config.flag("isComplementaryLearningEnabled")? { MemoryKind::Cll } else { MemoryKind::Ll };
+    if learner == LearnerKind::Ea {
+        require_pair_mutation(&config)?;
+    }
+    let layers = root.children("layer").iter().map(read_layer).collect::<Result<Vec<_>, _>>()?;
+    let first = layers.first().ok_or_else(|| problem("layer", "is required but missing: the config has no <layer>"))?;
+    same_world(first, &layers)?;
+    policy_count(&config, first.task.uavs.len())?;
+    let tasks = tasks(&layers)?;
+    let (schedule, mut notes) = schedule(&layers, memory, first.mutation_rate)?;
+    notes.extend(ignored_configuration(&config, learner));
+    notes.push(format!("The simulator is unseeded; the scenario's seed is {SEED} (choose another with --seed)."));
+
+    let stem = Path::new(file).file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+    let file_name = Path::new(file).file_name().map_or_else(|| file.to_string(), |s| s.to_string_lossy().into_owned());
+    let scenario = Scenario {
+        name: if stem.is_empty() { "imported".to_string() } else { stem },
+        description: format!("Imported from {file_name}, one of the authors' reference-simulator configs"),
+        seed: SEED,
+        domain: DomainConfig::Uav(UavConfig {
+            width: first.width,
+            height: first.height,
+            depots: corner_depots(first.width, first.height),
+            tasks,
+        }),
+        learner,
+        memory,
+        profile: Profile::Compat2014,
+        options: OptionChoices::default(),
+        ltm_probability: LTM_PROBABILITY,
+        ea: EaConfig { mutation_rate: first.mutation_rate, mutation_draw: MutationDraw::Any, accept_ties: false },
+        q: QConfig { alpha: ALPHA, gamma: GAMMA },
+        initial_policy: None,
+        layers: schedule,
+    };
+    Ok(Imported { scenario, notes })
+}
+
+/// An XML element with its path, for messages.
+struct Element<'a, 'input> {
+    node: Node<'a, 'input>,
+    path: String,
+}
+
+impl<'a, 'input> Element<'a, 'input> {
+    fn root(node: Node<'a, 'input>) -> Result<Self, Problem> {
+        if node.tag_name().name() != "UAVSim" {
+            return Err(problem(
+                "file",
+                format!(
+                    "the root element is <{}>; expected <UAVSim> (one of the authors' simulator configs)",
+                    node.tag_name().name()
+                ),
+            ));
+        }
+        Ok(Self { node, path: String::new() })
+    }
+
+    /// The path of a field of this element.
+    fn at(&self, field: &str) -> String {
+        if self.path.is_empty() { field.to_string() } else { format!("{}.{field}", self.path) }
+    }
+
+    /// Every child element of that name, in document order, with indexed paths.
+    fn children(&self, name: &str) -> Vec<Self> {
+        self.node
+            .children()
+            .filter(|n| n.is_element() && n.tag_name().name() == name)
+            .enumerate()
+            .map(|(i, node)| Self { node, path: self.at(&format!("{name}[{i}]")) })
+            .collect()
+    }
+
+    /// The first child element of that name, if any.
+    fn find(&self, name: &str) -> Option<Self> {
+        let node = self.node.children().find(|n| n.is_element() && n.tag_name().name() == name)?;
+        Some(Self { node, path: self.at(name) })
+    }
+
+    /// The first child element of that name.
+    fn child(&self, name: &str) -> Result<Self, Problem> {
+        self.find(name).ok_or_else(|| problem(self.at(name), "is required but missing"))
+    }
+
+    /// The trimmed text of this element.
+    fn own_text(&self) -> &'a str {
+        self.node.text().unwrap_or_default().trim()
+    }
+
+    /// The trimmed text of a required child element.
+    fn text(&self, name: &str) -> Result<&'a str, Problem> {
+        Ok(self.child(name)?.own_text())
+    }
+
+    /// A required child element read as a value of `T`, described as `kind` in errors.
+    fn number<T: FromStr>(&self, name: &str, kind: &str) -> Result<T, Problem> {
+        let text = self.text(name)?;
+        text.parse().map_err(|_| problem(self.at(name), format!("expected {kind}, got {text:?}")))
+    }
+
+    /// A required child element read as a finite number.
+    fn real(&self, name: &str) -> Result<f64, Problem> {
+        let value: f64 = self.number(name, "a number")?;
+        if value.is_finite() { Ok(value) } else { Err(problem(self.at(name), format!("must be finite, got {value}"))) }
+    }
+
+    /// A required child element read as `true` or `false`.
+    fn flag(&self, name: &str) -> Result<bool, Problem> {
+        let text = self.text(name)?;
+        match text.to_ascii_lowercase().as_str() {
+            "true" => Ok(true),
+            "false" => Ok(false),
+            _ => Err(problem(self.at(name), format!("expected true or false, got {text:?}"))),
+        }
+    }
+}
+
+const WHOLE: &str = "a whole number of 0 or more";
+const INTEGER: &str = "a whole number";
+
+fn learner_kind(config: &Element) -> Result<LearnerKind, Problem> {
+    match config.text("learningAlgorithm")? {
+        "EA1+1" => Ok(LearnerKind::Ea),
+        "QLearning" => Ok(LearnerKind::Q),
+        other => Err(problem(
+            config.at("learningAlgorithm"),
+            format!("unknown learning algorithm {other:?}; supported: EA1+1 (ea), QLearning (q)"),
+        )),
+    }
+}
+
+/// The EA of the lab mutates the pairs met in an evaluation (§8.2), as every config asks.
+fn require_pair_mutation(config: &Element) -> Result<(), Problem> {
+    if config.flag("mutatePairsInsteadOfPolicy")? {
+        return Ok(());
+    }
+    Err(problem(
+        config.at("mutatePairsInsteadOfPolicy"),
+        "false (mutate every known state before the evaluation) is not supported; supported: true (mutate the \
+         pairs met during the evaluation)",
+    ))
+}
+
+/// `numberOfPolicies`, when given, must be one policy per UAV.
+fn policy_count(config: &Element, uavs: usize) -> Result<(), Problem> {
+    let Some(element) = config.find("numberOfPolicies") else { return Ok(()) };
+    let count: usize = config.number("numberOfPolicies", WHOLE)?;
+    if count == uavs {
+        return Ok(());
+    }
+    Err(problem(
+        element.path,
+        format!("is {count} but every layer has {uavs} UAVs; supported: one policy per UAV ({uavs})"),
+    ))
+}
+
+/// The configuration elements with no counterpart in a scenario, as one note.
+fn ignored_configuration(config: &Element, learner: LearnerKind) -> Option<String> {
+    let mut read = vec!["learningAlgorithm", "isComplementaryLearningEnabled", "numberOfPolicies"];
+    if learner == LearnerKind::Ea {
+        read.push("mutatePairsInsteadOfPolicy");
+    }
+    let mut parts = Vec::new();
+    let mut others = Vec::new();
+    for node in config.node.children().filter(Node::is_element) {
+        let name = node.tag_name().name();
+        let value = node.text().unwrap_or_default().trim();
+        match name {
+            _ if read.contains(&name) => {}
+            "numberOfRuns" => {
+                parts.push(format!("numberOfRuns {value} is a batch setting: use cll batch --runs {value}"))
+            }
+            "numberOfThreads" => {
+                parts.push(format!("numberOfThreads {value} is a batch setting: use cll batch --jobs {value}"))
+            }
+            "mutatePairsInsteadOfPolicy" => parts.push("mutatePairsInsteadOfPolicy applies only to the EA".into()),
+            "getConcurrentSubPerformance" => parts.push(
+                "getConcurrentSubPerformance is ignored by the simulator too (every subtask is always measured)".into(),
+            ),
+            _ => others.push(name),
+        }
+    }
+    if !others.is_empty() {
+        parts.push(format!("{} control only the simulator's printing and output files", others.join(", ")));
+    }
+    (!parts.is_empty()).then(|| format!("Ignored configuration: {}.", parts.join("; ")))
+}
+
+/// The subtasks the lab has, by their simulator names (`ScoreCriteriaEnum`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Subtask {
+    Refuel,
+    TakeoffSurvey,
+    Survey,
+}
+
+impl Subtask {
+    const ALL: [Self; 3] = [Self::Refuel, Self::TakeoffSurvey, Self::Survey];
+
+    fn xml(self) -> &'static str {
+        match self {
+            Self::Refuel => "uavsRefuelingWithLowFuel",
+            Self::TakeoffSurvey => "surveyingUAVs",
+            Self::Survey => "visitedCoordinates",
+        }
+    }
+
+    fn id(self) -> &'static str {
+        match self {
+            Self::Refuel => "refuel",
+            Self::TakeoffSurvey => "takeoff_survey",
+            Self::Survey => "survey",
+        }
+    }
+
+    fn slot(self, tasks: &mut TasksConfig) -> &mut Option<TaskConfig> {
+        match self {
+            Self::Refuel => &mut tasks.refuel,
+            Self::TakeoffSurvey => &mut tasks.takeoff_survey,
+            Self::Survey => &mut tasks.survey,
+        }
+    }
+}
+
+/// The subtask a layer trains.
+fn subtask(layer: &Element, name: &str) -> Result<Subtask, Problem> {
+    let value = layer.text("subtask")?;
+    Subtask::ALL.into_iter().find(|s| s.xml() == value).ok_or_else(|| {
+        let supported: Vec<String> = Subtask::ALL.iter().map(|s| format!("{} ({})", s.xml(), s.id())).collect();
+        problem(
+            layer.at("subtask"),
+            format!(
+                "layer {name:?} trains subtask {value:?}, which the lab does not have; supported: {}",
+                supported.join(", ")
+            ),
+        )
+    })
+}
+
+/// One `<layer>`, as far as a scenario needs it.
+struct XmlLayer {
+    name: String,
+    subtask: Subtask,
+    generations: u64,
+    mutation_rate: f64,
+    epsilon: Option<f64>,
+    width: u32,
+    height: u32,
+    task: TaskConfig,
+}
+
+fn read_layer(layer: &Element) -> Result<XmlLayer, Problem> {
+    let name = layer.text("displayName")?.to_string();
+    let subtask = subtask(layer, &name)?;
+    let simulations: u64 = layer.number("numberOfSimulationsPerEvaluation", WHOLE)?;
+    if simulations != 1 {
+        return Err(problem(
+            layer.at("numberOfSimulationsPerEvaluation"),
+            format!("is {simulations}; supported: 1 (one episode per evaluation)"),
+        ));
+    }
+    let greedy = layer.real("eGreedy")?;
+    let uavs = layer
+        .children("uav")
+        .iter()
+        .enumerate()
+        .map(|(k, uav)| read_uav(uav, k, &name))
+        .collect::<Result<Vec<_>, _>>()?;
+    if uavs.is_empty() {
+        return Err(problem(layer.at("uav"), "is required but missing: a layer needs at least one <uav>"));
+    }
+    Ok(XmlLayer {
+        generations: generations(layer)?,
+        mutation_rate: layer.real("mutationRate")?,
+        epsilon: (greedy >= 0.0).then_some(greedy),
+        width: grid_side(layer, "colSize")?,
+        height: grid_side(layer, "rowSize")?,
+        task: TaskConfig { time_steps: layer.number("numberOfTimesteps", WHOLE)?, uavs },
+        name,
+        subtask,
+    })
+}
+
+/// `colSize` or `rowSize`, checked here so that a bad side is reported once, at its element.
+fn grid_side(layer: &Element, name: &str) -> Result<u32, Problem> {
+    let side: u32 = layer.number(name, WHOLE)?;
+    if (1..=MAX_SIDE).contains(&side) {
+        return Ok(side);
+    }
+    Err(problem(layer.at(name), format!("is {side}; supported: 1 to {MAX_SIDE} cells")))
+}
+
+/// `numberOfGenerations`: a fixed budget (-1, "until the best score reaches 0.99", is unbounded).
+fn generations(layer: &Element) -> Result<u64, Problem> {
+    let value: i64 = layer.number("numberOfGenerations", INTEGER)?;
+    let message = match value {
+        -1 => "is -1 (train until the best score reaches 0.99, with no bound), which a scenario cannot represent; \
+               supported: a fixed number of generations (a layer's halt_at can stop it early)"
+            .to_string(),
+        v if v < 0 => format!("is {v}; supported: a number of generations of 0 or more"),
+        _ => return Ok(value.unsigned_abs()),
+    };
+    Err(problem(layer.at("numberOfGenerations"), message))
+}
+
+/// How a UAV is named in messages: its display name, else its id, else its position.
+fn uav_label(uav: &Element, k: usize) -> String {
+    uav.find("displayName")
+        .map(|d| d.own_text().to_string())
+        .filter(|s| !s.is_empty())
+        .or_else(|| uav.node.attribute("id").map(str::to_string))
+        .unwrap_or_else(|| format!("#{k}"))
+}
+
+fn read_uav(uav: &Element, k: usize, layer_name: &str) -> Result<UavStartConfig, Problem> {
+    let who = format!("UAV {:?} of layer {layer_name:?}", uav_label(uav, k));
+    let policy: usize = uav.number("policyIndex", WHOLE)?;
+    if policy != k {
+        return Err(problem(
+            uav.at("policyIndex"),
+            format!(
+                "is {policy} but {who} is UAV {k} of its layer; supported: every UAV has its own policy, numbered \
+                 in file order (shared or permuted policies are not)"
+            ),
+        ));
+    }
+    let speed = uav.real("speed")?;
+    if speed != 1.0 {
+        return Err(problem(uav.at("speed"), format!("is {speed} for {who}; supported: 1 (one cell per step)")));
+    }
+    Ok(UavStartConfig {
+        x: fixed_start(uav, "x", &who)?,
+        y: fixed_start(uav, "y", &who)?,
+        z: fixed_start(uav, "z", &who)?,
+        fuel: uav.real("fuel")?,
+        grounded: uav.flag("grounded")?,
+        max_fuel: uav.real("maxFuelLevel")?,
+        refuel_rate: uav.real("refuelRate")?,
+        depletion: uav.real("deplitionRate")?,
+    })
+}
+
+/// A start coordinate: its lower and upper bounds must be equal.
+fn fixed_start(uav: &Element, axis: &str, who: &str) -> Result<i32, Problem> {
+    let lower_name = format!("{axis}LowerBound");
+    let upper_name = format!("{axis}UpperBound");
+    let lower: i32 = uav.number(&lower_name, INTEGER)?;
+    let upper: i32 = uav.number(&upper_name, INTEGER)?;
+    if lower == upper {
+        return Ok(lower);
+    }
+    Err(problem(
+        uav.at(&upper_name),
+        format!(
+            "is {upper} but {lower_name} is {lower} for {who}: random start ranges are not supported; supported: \
+             equal bounds (a fixed start)"
+        ),
+    ))
+}
+
+/// Every layer has the grid and the UAV count of the first.
+fn same_world(first: &XmlLayer, layers: &[XmlLayer]) -> Result<(), Problem> {
+    for (i, layer) in layers.iter().enumerate().skip(1) {
+        for (field, got, want) in [("colSize", layer.width, first.width), ("rowSize", layer.height, first.height)] {
+            if got != want {
+                return Err(problem(
+                    format!("layer[{i}].{field}"),
+                    format!("is {got} but layer[0] has {want}: the grid must be the same in every layer"),
+                ));
+            }
+        }
+        let (got, want) = (layer.task.uavs.len(), first.task.uavs.len());
+        if got != want {
+            return Err(problem(
+                format!("layer[{i}]"),
+                format!("has {got} UAVs but layer[0] has {want}: every layer must fly the same UAVs"),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// One environment per subtask, from the layers that train it (0-generation layers included).
+fn tasks(layers: &[XmlLayer]) -> Result<TasksConfig, Problem> {
+    let mut tasks = TasksConfig::default();
+    for (i, layer) in layers.iter().enumerate() {
+        let slot = layer.subtask.slot(&mut tasks);
+        match slot {
+            None => *slot = Some(layer.task.clone()),
+            Some(defined) if *defined == layer.task => {}
+            Some(defined) => {
+                let j = layers.iter().position(|l| l.subtask == layer.subtask).unwrap_or_default();
+                return Err(environment_mismatch(i, layer, j, defined));
+            }
+        }
+    }
+    Ok(tasks)
+}
+
+/// The first difference between layer `i`'s environment and the one layer `j` gave its subtask.
+fn environment_mismatch(i: usize, layer: &XmlLayer, j: usize, defined: &TaskConfig) -> Problem {
+    let (location, what) = if layer.task.time_steps == defined.time_steps {
+        let k = layer.task.uavs.iter().zip(&defined.uavs).position(|(a, b)| a != b).unwrap_or_default();
+        (format!("layer[{i}].uav[{k}]"), format!("a different start for UAV {k}"))
+    } else {
+        (
+            format!("layer[{i}].numberOfTimesteps"),
+            format!("{} time steps instead of {}", layer.task.time_steps, defined.time_steps),
+        )
+    };
+    problem(
+        location,
+        format!(
+            "layer {:?} trains {} like layer[{j}] but with {what}; supported: one environment per subtask",
+            layer.name,
+            layer.subtask.id()
+        ),
+    )
+}
+
+/// The layers to train, with a note for each 0-generation layer left out.
+fn schedule(
+    layers: &[XmlLayer],
+    memory: MemoryKind,
+    base_rate: f64,
+) -> Result<(Vec<LayerConfig>, Vec<String>), Problem> {
+    let mut schedule = Vec::new();
+    let mut notes = Vec::new();
+    for (i, layer) in layers.iter().enumerate() {
+        if layer.generations > 0 {
+            schedule.push(LayerConfig {
+                name: layer.name.clone(),
+                subtask: layer.subtask.id().to_string(),
+                episodes: layer.generations,
+                halt_at: None,
+                mutation_rate: (layer.mutation_rate != base_rate).then_some(layer.mutation_rate),
+                epsilon: layer.epsilon,
+            });
+        } else if memory == MemoryKind::Cll && !schedule.is_empty() {
+            // After a trained layer the simulator still takes a long-term snapshot at this layer's end
+            // (or, as the final layer, runs its CLL step with nothing to train): not representable.
+            return Err(problem(
+                format!("layer[{i}].numberOfGenerations"),
+                format!(
+                    "is 0 for layer {:?} with complementary learning enabled; the simulator would still store \
+                     long-term memory at this layer, which a scenario cannot represent; supported under CLL: \
+                     0-generation layers only before the first trained layer",
+                    layer.name
+                ),
+            ));
+        } else {
+            notes.push(format!(
+                "layer[{i}] {:?} ({}) has 0 generations: it is left out of the schedule; its subtask {} is still \
+                 measured, since every defined task is measured.",
+                layer.name,
+                layer.subtask.xml(),
+                layer.subtask.id()
+            ));
+        }
+    }
+    if schedule.is_empty() {
+        return Err(problem("layer", "every layer has 0 generations: there is nothing to train"));
+    }
+    Ok((schedule, notes))
+}
+
+/// The simulator's 4 depots at the corners, in its tie-breaking order: NE, NW, SW, SE.
+fn corner_depots(width: u32, height: u32) -> Vec<CellConfig> {
+    let east = i32::try_from(width.saturating_sub(1)).unwrap_or(i32::MAX);
+    let south = i32::try_from(height.saturating_sub(1)).unwrap_or(i32::MAX);
+    [(east, 0), (0, 0), (0, south), (east, south)].into_iter().map(|(x, y)| CellConfig { x, y }).collect()
+}

@@ -1,0 +1,350 @@
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+//! `scenario::import::import_xml` converts the authors' XML configs into scenarios, and rejects
+//! what a scenario cannot represent with an error at an XML path.
+
+use cll_lab::scenario::import::{Imported, import_xml};
+use cll_lab::scenario::{self, DomainConfig, LearnerKind, MemoryKind, Profile, ScenarioError, TaskConfig, UavConfig};
+
+const CONFIGS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/reference/original-configs/");
+
+/// Every config file name, sorted.
+fn config_names() -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(CONFIGS)
+        .unwrap()
+        .filter_map(|e| e.ok()?.file_name().into_string().ok())
+        .filter(|f| f.ends_with(".xml"))
+        .collect();
+    names.sort();
+    names
+}
+
+fn import(name: &str) -> Result<Imported, ScenarioError> {
+    let path = format!("{CONFIGS}{name}.xml");
+    import_xml(&std::fs::read_to_string(&path).unwrap(), &path)
+}
+
+fn imported(name: &str) -> Imported {
+    import(name).unwrap_or_else(|e| panic!("{name}: {e}"))
+}
+
+fn world(imported: &Imported) -> &UavConfig {
+    match &imported.scenario.domain {
+        DomainConfig::Uav(uav) => uav,
+        DomainConfig::Lotz(_) => panic!("an imported scenario is a UAV world"),
+    }
+}
+
+/// (subtask, episodes) of every layer.
+fn schedule(imported: &Imported) -> Vec<(&str, u64)> {
+    imported.scenario.layers.iter().map(|l| (l.subtask.as_str(), l.episodes)).collect()
+}
+
+fn defined_tasks(imported: &Imported) -> Vec<&'static str> {
+    world(imported).tasks.defined().into_iter().map(|(id, _)| id).collect()
+}
+
+fn zero_generation_notes(imported: &Imported) -> Vec<&String> {
+    imported.notes.iter().filter(|n| n.contains("0 generations")).collect()
+}
+
+#[test]
+fn every_original_config_imports() {
+    let names = config_names();
+    assert_eq!(names.len(), 13, "{names:?}");
+    let failures: Vec<String> =
+        names.iter().filter_map(|f| import(f.trim_end_matches(".xml")).err().map(|e| format!("{f}: {e}"))).collect();
+    assert!(failures.is_empty(), "configs that did not import:\n{}", failures.join("\n"));
+}
+
+#[test]
+fn zero_generation_layers_are_left_out_with_a_note() {
+    for (name, skipped, kept) in [
+        ("EA_4UAV_LL-Refuel", "takeoff_survey", vec![("refuel", 15000), ("survey", 15000)]),
+        ("EA_4UAV_LL-Survey", "refuel", vec![("takeoff_survey", 15000), ("survey", 15000)]),
+    ] {
+        let imp = imported(name);
+        assert_eq!(schedule(&imp), kept, "{name}");
+        let notes = zero_generation_notes(&imp);
+        assert_eq!(notes.len(), 1, "{name}: {:?}", imp.notes);
+        assert!(notes[0].contains(skipped) && notes[0].contains("left out"), "{}", notes[0]);
+        assert_eq!(
+            defined_tasks(&imp),
+            ["refuel", "takeoff_survey", "survey"],
+            "{name}: the skipped subtask is measured"
+        );
+    }
+    for name in config_names() {
+        let name = name.trim_end_matches(".xml");
+        if !name.starts_with("EA_4UAV_LL-") {
+            assert!(zero_generation_notes(&imported(name)).is_empty(), "{name}");
+        }
+    }
+}
+
+#[test]
+fn ea_cll_is_the_papers_protocol_in_the_simulators_semantics() {
+    let imp = imported("EA_4UAV_CLL");
+    let s = &imp.scenario;
+    assert_eq!(s.name, "EA_4UAV_CLL");
+    assert!(s.description.contains("EA_4UAV_CLL.xml"), "{}", s.description);
+    assert_eq!(s.seed, 1);
+    assert_eq!((s.learner, s.memory, s.profile), (LearnerKind::Ea, MemoryKind::Cll, Profile::Compat2014));
+    assert_eq!((s.learner.id(), s.memory.id(), s.profile.id()), ("ea", "cll", "compat-2014"));
+    assert_eq!(s.ltm_probability, 0.75);
+    assert_eq!((s.ea.mutation_rate, s.ea.accept_ties), (0.25, false));
+    assert_eq!((s.q.alpha, s.q.gamma), (0.2, 0.1));
+    assert_eq!(schedule(&imp), [("refuel", 10000), ("takeoff_survey", 10000), ("survey", 10000)]);
+    assert!(s.layers.iter().all(|l| l.mutation_rate.is_none() && l.epsilon.is_none() && l.halt_at.is_none()));
+    assert_eq!(s.layers[0].name, "DetectLowFuelAndRefuel");
+
+    let uav = world(&imp);
+    assert_eq!((uav.width, uav.height), (50, 50));
+    let depots: Vec<(i32, i32)> = uav.depots.iter().map(|d| (d.x, d.y)).collect();
+    assert_eq!(depots, [(49, 0), (0, 0), (0, 49), (49, 49)], "NE, NW, SW, SE");
+    let refuel: &TaskConfig = uav.tasks.refuel.as_ref().unwrap();
+    assert_eq!((refuel.time_steps, refuel.uavs.len()), (35, 4));
+    let a = &refuel.uavs[0];
+    assert_eq!((a.x, a.y, a.z, a.fuel, a.grounded), (14, 14, -1, 20.0, false));
+    assert_eq!((a.max_fuel, a.refuel_rate, a.depletion), (100.0, 10.0, 1.0));
+    let survey = uav.tasks.survey.as_ref().unwrap();
+    assert_eq!(survey.time_steps, 2000);
+    assert!(survey.uavs.iter().all(|u| u.z == 0 && u.grounded && u.fuel == 100.0));
+    assert_eq!(uav.tasks.takeoff_survey.as_ref().unwrap().time_steps, 100);
+
+    let batch = imp.notes.iter().find(|n| n.contains("numberOfRuns")).unwrap();
+    assert!(batch.contains("numberOfRuns 100 is a batch setting: use cll batch --runs 100"), "{batch}");
+    assert!(batch.contains("numberOfThreads 10"), "{batch}");
+    assert_eq!(imp.notes.iter().filter(|n| n.starts_with("Ignored configuration")).count(), 1, "{:?}", imp.notes);
+}
+
+#[test]
+fn ea_cll_matches_the_uav_paper_builtin_in_world_and_layers() {
+    let imp = imported("EA_4UAV_CLL");
+    let builtin = scenario::builtin("uav-paper").unwrap();
+    let paper = scenario::parse(builtin.text, builtin.name).unwrap();
+    assert_eq!(imp.scenario.domain, paper.domain);
+    let paper_schedule: Vec<(&str, u64)> = paper.layers.iter().map(|l| (l.subtask.as_str(), l.episodes)).collect();
+    assert_eq!(schedule(&imp), paper_schedule);
+    assert_eq!((imp.scenario.learner, imp.scenario.memory), (paper.learner, paper.memory));
+}
+
+#[test]
+fn layers_keep_file_order() {
+    for name in ["EA_4UAV_CLL_SurRefAgg", "EA_4UAV_LL_SurRefAgg", "QL_4UAV_CLL_SurRefAgg", "QL_4UAV_LL_SurRefAgg"] {
+        let imp = imported(name);
+        let order: Vec<&str> = schedule(&imp).into_iter().map(|(s, _)| s).collect();
+        assert_eq!(order, ["takeoff_survey", "refuel", "survey"], "{name}");
+    }
+    let imp = imported("EA_4UAV_LL_RefTakRef");
+    assert_eq!(schedule(&imp), [("refuel", 10000), ("takeoff_survey", 10000), ("refuel", 10000)]);
+    assert_eq!(defined_tasks(&imp), ["refuel", "takeoff_survey"]);
+}
+
+#[test]
+fn q_learning_and_the_monolithic_baseline() {
+    let imp = imported("QL_4UAV_Mono");
+    assert_eq!((imp.scenario.learner, imp.scenario.memory), (LearnerKind::Q, MemoryKind::Ll));
+    assert_eq!(schedule(&imp), [("survey", 30000)]);
+    assert_eq!(defined_tasks(&imp), ["survey"]);
+    let ql = imported("QL_4UAV_CLL");
+    assert_eq!((ql.scenario.learner, ql.scenario.memory), (LearnerKind::Q, MemoryKind::Cll));
+    assert!(ql.scenario.layers.iter().all(|l| l.epsilon.is_none()), "eGreedy -1 is the k/G schedule");
+}
+
+#[test]
+fn imported_scenarios_survive_a_json_round_trip() {
+    for name in config_names() {
+        let imp = imported(name.trim_end_matches(".xml"));
+        let json = serde_json::to_string(&imp.scenario).unwrap();
+        let back = scenario::parse(&json, &name).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(back, imp.scenario, "{name}");
+    }
+}
+
+// ---- errors, on small configs written inline ----
+
+/// A valid config with one survey layer and two UAVs; tests replace parts of it.
+const SMALL: &str = r#"<?xml version="1.0"?>
+<UAVSim>
+  <configuration>
+    <learningAlgorithm>EA1+1</learningAlgorithm>
+    <isComplementaryLearningEnabled>false</isComplementaryLearningEnabled>
+    <mutatePairsInsteadOfPolicy>true</mutatePairsInsteadOfPolicy>
+    <numberOfRuns>3</numberOfRuns>
+  </configuration>
+  <layer id="0">
+    <displayName>Survey</displayName>
+    <subtask>visitedCoordinates</subtask>
+    <numberOfGenerations>20</numberOfGenerations>
+    <numberOfTimesteps>50</numberOfTimesteps>
+    <numberOfSimulationsPerEvaluation>1</numberOfSimulationsPerEvaluation>
+    <colSize>10</colSize>
+    <rowSize>8</rowSize>
+    <mutationRate>.25</mutationRate>
+    <eGreedy>-1</eGreedy>
+    <uav id="A">
+      <policyIndex>0</policyIndex>
+      <grounded>true</grounded>
+      <xUpperBound>0</xUpperBound><xLowerBound>0</xLowerBound>
+      <yUpperBound>0</yUpperBound><yLowerBound>0</yLowerBound>
+      <zUpperBound>0</zUpperBound><zLowerBound>0</zLowerBound>
+      <speed>1</speed>
+      <fuel>100</fuel><maxFuelLevel>100</maxFuelLevel><refuelRate>10</refuelRate><deplitionRate>1</deplitionRate>
+    </uav>
+    <uav id="B">
+      <policyIndex>1</policyIndex>
+      <grounded>true</grounded>
+      <xUpperBound>9</xUpperBound><xLowerBound>9</xLowerBound>
+      <yUpperBound>7</yUpperBound><yLowerBound>7</yLowerBound>
+      <zUpperBound>0</zUpperBound><zLowerBound>0</zLowerBound>
+      <speed>1</speed>
+      <fuel>100</fuel><maxFuelLevel>100</maxFuelLevel><refuelRate>10</refuelRate><deplitionRate>1</deplitionRate>
+    </uav>
+  </layer>
+</UAVSim>
+"#;
+
+/// SMALL with one replacement (which must apply).
+fn small_with(from: &str, to: &str) -> String {
+    assert!(SMALL.contains(from), "{from}");
+    SMALL.replacen(from, to, 1)
+}
+
+/// The single problem of a config that must fail.
+fn only_problem(text: &str) -> (String, String) {
+    let e = import_xml(text, "small.xml").map(|i| i.scenario).unwrap_err();
+    assert_eq!(e.file, "small.xml");
+    assert_eq!(e.problems.len(), 1, "{e}");
+    (e.problems[0].location.clone(), e.problems[0].message.clone())
+}
+
+#[test]
+fn the_small_config_imports() {
+    let imp = import_xml(SMALL, "dir/small.xml").unwrap();
+    assert_eq!(imp.scenario.name, "small");
+    let uav = world(&imp);
+    let depots: Vec<(i32, i32)> = uav.depots.iter().map(|d| (d.x, d.y)).collect();
+    assert_eq!(depots, [(9, 0), (0, 0), (0, 7), (9, 7)]);
+    assert!(imp.notes.iter().any(|n| n.contains("use cll batch --runs 3")), "{:?}", imp.notes);
+}
+
+#[test]
+fn an_unsupported_subtask_is_named_with_the_supported_ones() {
+    let (location, message) = only_problem(&small_with("visitedCoordinates", "activeUAVs"));
+    assert_eq!(location, "layer[0].subtask");
+    for part in ["\"Survey\"", "activeUAVs", "uavsRefuelingWithLowFuel", "surveyingUAVs", "visitedCoordinates"] {
+        assert!(message.contains(part), "{message}");
+    }
+}
+
+#[test]
+fn unbounded_generations_cannot_be_represented() {
+    let (location, message) = only_problem(&small_with("<numberOfGenerations>20", "<numberOfGenerations>-1"));
+    assert_eq!(location, "layer[0].numberOfGenerations");
+    assert!(message.contains("-1") && message.contains("0.99"), "{message}");
+}
+
+#[test]
+fn random_start_ranges_are_not_supported() {
+    let (location, message) = only_problem(&small_with("<xUpperBound>9</xUpperBound>", "<xUpperBound>8</xUpperBound>"));
+    assert_eq!(location, "layer[0].uav[1].xUpperBound");
+    assert!(message.contains("xLowerBound is 9") && message.contains("\"B\""), "{message}");
+}
+
+#[test]
+fn only_speed_one_is_supported() {
+    let (location, message) = only_problem(&small_with("<speed>1</speed>", "<speed>2</speed>"));
+    assert_eq!(location, "layer[0].uav[0].speed");
+    assert!(message.contains("is 2") && message.contains("supported: 1"), "{message}");
+}
+
+#[test]
+fn malformed_xml_points_at_line_and_column() {
+    let (location, message) = only_problem(&small_with("</layer>", "</layr>"));
+    let line = SMALL[..SMALL.find("</layer>").unwrap()].matches('\n').count() + 1;
+    assert!(location.starts_with(&format!("line {line}, column ")), "{location}");
+    assert!(message.starts_with("malformed XML"), "{message}");
+}
+
+#[test]
+fn an_unknown_learning_algorithm_is_an_error() {
+    let (location, message) = only_problem(&small_with("EA1+1", "SARSA"));
+    assert_eq!(location, "configuration.learningAlgorithm");
+    assert!(message.contains("SARSA") && message.contains("EA1+1") && message.contains("QLearning"), "{message}");
+}
+
+#[test]
+fn other_unrepresentable_configs_are_errors() {
+    let cases = [
+        ("<policyIndex>1</policyIndex>", "<policyIndex>0</policyIndex>", "layer[0].uav[1].policyIndex"),
+        (
+            "<numberOfSimulationsPerEvaluation>1",
+            "<numberOfSimulationsPerEvaluation>10",
+            "layer[0].numberOfSimulationsPerEvaluation",
+        ),
+        (
+            "<mutatePairsInsteadOfPolicy>true",
+            "<mutatePairsInsteadOfPolicy>false",
+            "configuration.mutatePairsInsteadOfPolicy",
+        ),
+        ("<fuel>100</fuel>", "", "layer[0].uav[0].fuel"),
+        ("<UAVSim>", "<UAVSim><layer/>", "layer[0].displayName"),
+        ("<rowSize>8", "<rowSize>0", "layer[0].rowSize"),
+    ];
+    for (from, to, want) in cases {
+        let (location, message) = only_problem(&small_with(from, to));
+        assert_eq!(location, want, "{message}");
+    }
+    let (_, message) = only_problem(&small_with("<fuel>100</fuel>", ""));
+    assert_eq!(message, "is required but missing");
+}
+
+/// SMALL with a second layer: `layer` is the first layer's XML with replacements applied.
+fn two_layers(replacements: &[(&str, &str)]) -> String {
+    let start = SMALL.find("  <layer").unwrap();
+    let end = SMALL.find("</layer>").unwrap() + "</layer>\n".len();
+    let second = replacements.iter().fold(SMALL[start..end].to_string(), |l, (from, to)| l.replacen(from, to, 1));
+    format!("{}{second}{}", &SMALL[..end], &SMALL[end..])
+}
+
+#[test]
+fn layers_must_share_one_world() {
+    let same = import_xml(&two_layers(&[("<displayName>Survey", "<displayName>Again")]), "two.xml").unwrap();
+    assert_eq!(schedule(&same), [("survey", 20), ("survey", 20)]);
+
+    let (location, message) = only_problem(&two_layers(&[("<numberOfTimesteps>50", "<numberOfTimesteps>60")]));
+    assert_eq!(location, "layer[1].numberOfTimesteps");
+    assert!(message.contains("one environment per subtask"), "{message}");
+    let (location, _) = only_problem(&two_layers(&[("<fuel>100</fuel>", "<fuel>50</fuel>")]));
+    assert_eq!(location, "layer[1].uav[0]");
+    let (location, _) = only_problem(&two_layers(&[("<colSize>10", "<colSize>12")]));
+    assert_eq!(location, "layer[1].colSize");
+    let second_uav = SMALL.find("    <uav id=\"B\">").unwrap();
+    let uav_b = &SMALL[second_uav..SMALL[second_uav..].find("</uav>").unwrap() + second_uav + "</uav>\n".len()];
+    let (location, message) = only_problem(&two_layers(&[(uav_b, "")]));
+    assert_eq!(location, "layer[1]");
+    assert!(message.contains("has 1 UAVs but layer[0] has 2"), "{message}");
+}
+
+#[test]
+fn per_layer_settings_and_zero_generation_layers() {
+    let text = two_layers(&[
+        ("<subtask>visitedCoordinates", "<subtask>uavsRefuelingWithLowFuel"),
+        ("<mutationRate>.25", "<mutationRate>.5"),
+        ("<eGreedy>-1", "<eGreedy>0.3"),
+    ]);
+    let imp = import_xml(&text, "two.xml").unwrap();
+    let second = &imp.scenario.layers[1];
+    assert_eq!((second.mutation_rate, second.epsilon), (Some(0.5), Some(0.3)));
+    assert_eq!(imp.scenario.layers[0].mutation_rate, None);
+
+    let idle = two_layers(&[("<numberOfGenerations>20", "<numberOfGenerations>0")]);
+    let imp = import_xml(&idle, "two.xml").unwrap();
+    assert_eq!(schedule(&imp), [("survey", 20)]);
+    assert_eq!(zero_generation_notes(&imp).len(), 1);
+    let cll = idle.replacen("<isComplementaryLearningEnabled>false", "<isComplementaryLearningEnabled>true", 1);
+    let (location, _) = only_problem(&cll);
+    assert_eq!(location, "layer[1].numberOfGenerations");
+    let (location, _) = only_problem(&small_with("<numberOfGenerations>20", "<numberOfGenerations>0"));
+    assert_eq!(location, "layer");
+}

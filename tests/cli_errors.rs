@@ -221,9 +221,211 @@ fn two_domains_are_rejected() {
     assert_edit_fails("two_domains", "domain", |s| s["domain"]["other"] = json!({}));
 }
 
+// ---- the UAV world ----
+
+/// The built-in uav-quick scenario as a JSON value, to change one thing in.
+fn uav_quick() -> Value {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/uav-quick.json");
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+/// uav-quick with one edit, as file text.
+fn uav_edited(edit: impl FnOnce(&mut Value)) -> String {
+    let mut scenario = uav_quick();
+    edit(&mut scenario);
+    serde_json::to_string_pretty(&scenario).unwrap()
+}
+
+/// Runs uav-quick with one edit and asserts the one error line naming `location`.
+fn assert_uav_edit_fails(test: &str, location: &str, edit: impl FnOnce(&mut Value)) -> String {
+    let (file, code, stderr) = run_file(test, &uav_edited(edit));
+    assert_one_error(&file, code, &stderr, location)
+}
+
+/// The "refuel first" hand policy of `docs/scenarios.md`.
+fn refuel_first() -> Value {
+    json!([
+        { "when": ["grounded", "at_depot", "!fuel_above_90"], "action": "refuel" },
+        { "when": ["grounded"], "action": "take_off" },
+        { "when": ["fuel_low", "at_depot"], "action": "land" },
+        { "when": ["fuel_low"], "action": "move_to_depot" },
+        { "action": "move_to_unvisited" }
+    ])
+}
+
 #[test]
-fn a_learner_the_domain_lacks_names_the_field() {
-    assert_edit_fails("q_on_lotz", "learner", |s| s["learner"] = json!("q"));
-    let (code, stderr) = cll(&["run", "lotz-8", "--learner", "q"]);
-    assert_one_error("builtin:lotz-8", code, &stderr, "learner");
+fn uav_zero_width() {
+    // Depots and starts are not also reported as off a grid that does not exist.
+    let line = assert_uav_edit_fails("uav_zero_width", "domain.uav.width", |s| s["domain"]["uav"]["width"] = json!(0));
+    assert!(line.contains("got 0") && line.contains("between 1 and 1000"), "{line}");
+}
+
+#[test]
+fn uav_depot_outside_the_grid() {
+    let line = assert_uav_edit_fails("uav_depot", "domain.uav.depots[1]", |s| {
+        s["domain"]["uav"]["depots"][1] = json!({ "x": 50, "y": 0 });
+    });
+    assert!(line.contains("(50, 0)") && line.contains("outside the grid"), "{line}");
+}
+
+#[test]
+fn uav_negative_fuel() {
+    let line = assert_uav_edit_fails("uav_fuel", "domain.uav.tasks.refuel.uavs[0].fuel", |s| {
+        s["domain"]["uav"]["tasks"]["refuel"]["uavs"][0]["fuel"] = json!(-1);
+    });
+    assert!(line.contains("-1"), "{line}");
+}
+
+#[test]
+fn uav_unknown_action_in_initial_policy() {
+    let line = assert_uav_edit_fails("uav_action", "initial_policy[0].action", |s| {
+        s["initial_policy"] = json!([{ "action": "fly" }]);
+    });
+    assert!(line.contains("\"fly\"") && line.contains("move_to_unvisited"), "{line}");
+}
+
+#[test]
+fn uav_unknown_feature_in_initial_policy() {
+    let line = assert_uav_edit_fails("uav_feature", "initial_policy[0].when[0]", |s| {
+        s["initial_policy"] = json!([{ "when": ["nosuch"], "action": "nop" }]);
+    });
+    assert!(line.contains("unknown feature \"nosuch\"") && line.contains("fuel_low"), "{line}");
+}
+
+#[test]
+fn uav_documented_initial_policy_runs() {
+    let text = uav_edited(|s| {
+        s["initial_policy"] = refuel_first();
+        for layer in s["layers"].as_array_mut().unwrap() {
+            layer["episodes"] = json!(1);
+        }
+    });
+    let (file, code, stderr) = run_file("uav_initial_policy", &text);
+    assert_eq!(code, 0, "{file}: {stderr}");
+}
+
+#[test]
+fn uav_initial_policy_with_q_learning() {
+    let (file, code, stderr) = run_file(
+        "uav_policy_q",
+        &uav_edited(|s| {
+            s["initial_policy"] = json!([{ "action": "nop" }]);
+            s["learner"] = json!("q");
+        }),
+    );
+    assert_one_error(&file, code, &stderr, "initial_policy");
+}
+
+#[test]
+fn uav_zero_time_steps() {
+    let line = assert_uav_edit_fails("uav_time_steps", "domain.uav.tasks.survey.time_steps", |s| {
+        s["domain"]["uav"]["tasks"]["survey"]["time_steps"] = json!(0);
+    });
+    assert!(line.contains("got 0"), "{line}");
+}
+
+#[test]
+fn uav_layer_of_an_undefined_subtask() {
+    let line = assert_uav_edit_fails("uav_undefined_subtask", "layers[0].subtask", |s| {
+        s["domain"]["uav"]["tasks"].as_object_mut().unwrap().remove("refuel");
+    });
+    assert!(line.contains("\"refuel\"") && line.contains("takeoff_survey, survey"), "{line}");
+}
+
+#[test]
+fn uav_tasks_with_different_uav_counts() {
+    let line = assert_uav_edit_fails("uav_counts", "domain.uav.tasks.survey.uavs", |s| {
+        s["domain"]["uav"]["tasks"]["survey"]["uavs"].as_array_mut().unwrap().pop();
+    });
+    assert!(line.contains("(4), got 3"), "{line}");
+}
+
+#[test]
+fn uav_unknown_option_value() {
+    let line = assert_uav_edit_fails("uav_scan", "options.scan", |s| s["options"] = json!({ "scan": "spiral" }));
+    assert!(line.contains("spiral") && line.contains("`reference` or `ring`"), "{line}");
+}
+
+#[test]
+fn uav_unknown_profile() {
+    let line = assert_uav_edit_fails("uav_profile", "profile", |s| s["profile"] = json!("nosuch"));
+    assert!(line.contains("nosuch") && line.contains("compat-2014"), "{line}");
+}
+
+#[test]
+fn unknown_profile_on_the_command_line() {
+    let (code, stderr) = cll(&["run", "uav-quick", "--profile", "nosuch"]);
+    assert_eq!(code, 2, "exit code; stderr: {stderr}");
+    assert!(!stderr.contains("panicked"), "panic: {stderr}");
+    assert!(stderr.starts_with("error: ") && stderr.contains("--profile") && stderr.contains("nosuch"), "{stderr}");
+    assert!(stderr.contains("paper") && stderr.contains("compat-2014"), "allowed values not listed: {stderr}");
+}
+
+// ---- cll scenarios import ----
+
+/// A small config whose one layer trains `activeUAVs`, a subtask the lab does not have.
+const ACTIVE_UAVS_XML: &str = r#"<?xml version="1.0"?>
+<UAVSim>
+  <configuration>
+    <learningAlgorithm>EA1+1</learningAlgorithm>
+    <isComplementaryLearningEnabled>false</isComplementaryLearningEnabled>
+    <mutatePairsInsteadOfPolicy>true</mutatePairsInsteadOfPolicy>
+  </configuration>
+  <layer id="0">
+    <displayName>Stay up</displayName>
+    <subtask>activeUAVs</subtask>
+    <numberOfGenerations>20</numberOfGenerations>
+    <numberOfTimesteps>50</numberOfTimesteps>
+    <numberOfSimulationsPerEvaluation>1</numberOfSimulationsPerEvaluation>
+    <colSize>10</colSize>
+    <rowSize>8</rowSize>
+    <mutationRate>.25</mutationRate>
+    <eGreedy>-1</eGreedy>
+    <uav id="A">
+      <policyIndex>0</policyIndex>
+      <grounded>true</grounded>
+      <xUpperBound>0</xUpperBound><xLowerBound>0</xLowerBound>
+      <yUpperBound>0</yUpperBound><yLowerBound>0</yLowerBound>
+      <zUpperBound>0</zUpperBound><zLowerBound>0</zLowerBound>
+      <speed>1</speed>
+      <fuel>100</fuel><maxFuelLevel>100</maxFuelLevel><refuelRate>10</refuelRate><deplitionRate>1</deplitionRate>
+    </uav>
+  </layer>
+</UAVSim>
+"#;
+
+/// Runs `cll` with these arguments; returns the exit code, stdout and stderr.
+fn cll_output(args: &[&str]) -> (i32, String, String) {
+    let output = Command::new(env!("CARGO_BIN_EXE_cll")).args(args).output().unwrap();
+    let code = output.status.code().expect("cll ended by a signal");
+    (code, String::from_utf8(output.stdout).unwrap(), String::from_utf8(output.stderr).unwrap())
+}
+
+#[test]
+fn import_of_an_unsupported_subtask() {
+    let dir = std::env::temp_dir().join(format!("cll-cli-errors-import-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("active.xml");
+    std::fs::write(&path, ACTIVE_UAVS_XML).unwrap();
+    let file = path.to_str().unwrap().to_string();
+    let (code, stdout, stderr) = cll_output(&["scenarios", "import", &file]);
+    std::fs::remove_dir_all(&dir).unwrap();
+    let line = assert_one_error(&file, code, &stderr, "layer[0].subtask");
+    assert!(line.contains("\"Stay up\"") && line.contains("activeUAVs"), "layer not named: {line}");
+    assert!(line.contains("visitedCoordinates (survey)"), "supported subtasks not listed: {line}");
+    assert!(stdout.is_empty(), "{stdout}");
+}
+
+#[test]
+fn import_of_an_original_config_parses_back() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/original-configs/EA_4UAV_CLL.xml");
+    let (code, stdout, stderr) = cll_output(&["scenarios", "import", path]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(!stderr.contains("panicked"), "panic: {stderr}");
+    assert!(stderr.lines().all(|l| l.starts_with("note: ")), "{stderr}");
+    let scenario = cll_lab::scenario::parse(&stdout, "imported").unwrap_or_else(|e| panic!("{e}\n{stdout}"));
+    assert_eq!(scenario.name, "EA_4UAV_CLL");
+    assert_eq!(scenario.profile, cll_lab::scenario::Profile::Compat2014);
+    let subtasks: Vec<&str> = scenario.layers.iter().map(|l| l.subtask.as_str()).collect();
+    assert_eq!(subtasks, ["refuel", "takeoff_survey", "survey"]);
 }

@@ -5,7 +5,7 @@
 use cll_lab::scenario::import::{Imported, import_xml};
 use cll_lab::scenario::{self, DomainConfig, LearnerKind, MemoryKind, Profile, ScenarioError, TaskConfig, UavConfig};
 
-const CONFIGS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/reference/original-configs/");
+const CONFIGS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/original-configs/");
 
 /// Every config file name, sorted.
 fn config_names() -> Vec<String> {

@@ -45,8 +45,8 @@ fn place(w: &mut UavWorld, k: usize, (x, y): (i32, i32), fuel: f64, grounded: bo
 }
 
 /// A buffer entry / cell index of the 50-wide grid.
-fn cell(x: i32, y: i32) -> u32 {
-    (y * 50 + x) as u32
+fn cell(x: i32, y: i32) -> (u16, u16) {
+    (x as u16, y as u16)
 }
 
 /// A chooser that asks `pick` and logs every decision `(agent, state, action)`.

@@ -71,6 +71,9 @@ pub fn hand_policies() -> Vec<(&'static str, Vec<PolicyRule>)> {
     ]
 }
 
+/// Episodes behind each mean of fact 16.
+const FACT_16_EPISODES: f64 = 1000.0;
+
 /// Fact 16's table: per policy, (mean, population SD) for refuel, take-off and survey, survey.
 const FACT_16: [(&str, [(f64, f64); 3]); 4] = [
     ("NOP", [(0.0, 0.0), (0.010101, 0.0), (0.0016, 0.0)]),
@@ -122,30 +125,36 @@ fn policy_tables(info: &DomainInfo, rules: &[PolicyRule]) -> Vec<WorkingMemory> 
     vec![table; info.agents()]
 }
 
-/// Fact 16: every hand policy on every subtask, `episodes` episodes each.
+/// Fact 16: every hand policy on every subtask, `episodes` episodes each. Cell `c` (policy
+/// `c / 3`, subtask `c % 3`) plays from seed `run_seed(seed, c)`, so cells are independent and
+/// the result does not depend on the thread count.
 pub fn check_policies(episodes: u64, seed: u64) -> Result<Vec<Comparison>> {
     let domain = paper_world()?;
     let info = domain.info().clone();
-    let mut rows = Vec::new();
+    let mut cells = Vec::new();
     for ((name, rules), (_, reference)) in hand_policies().into_iter().zip(FACT_16) {
         let tables = policy_tables(&info, &rules);
-        for (j, (sub, &(mean, sd))) in info.subtasks.iter().zip(&reference).enumerate() {
-            let mut rng = Rng::from_seed(run_seed(seed, j as u64));
-            let scores = play_fixed(&domain, &tables, SubtaskId(j as u8), episodes, &mut rng);
-            let ours = MeanSd::of(&scores);
-            let reference = MeanSd { mean, sd };
-            let z = two_sample_z(ours, episodes as f64, reference, 1000.0);
-            rows.push(Comparison {
-                condition: name.to_string(),
-                row: "episode".into(),
-                subtask: sub.id,
-                ours,
-                reference,
-                z,
-            });
+        for (j, &(mean, sd)) in reference.iter().enumerate() {
+            cells.push((name, tables.clone(), j, MeanSd { mean, sd }));
         }
     }
-    Ok(rows)
+    Ok(cells
+        .into_par_iter()
+        .enumerate()
+        .map(|(c, (name, tables, j, reference))| {
+            let mut rng = Rng::from_seed(run_seed(seed, c as u64));
+            let scores = play_fixed(&domain, &tables, SubtaskId(j as u8), episodes, &mut rng);
+            let ours = MeanSd::of(&scores);
+            Comparison {
+                condition: name.to_string(),
+                row: "episode".into(),
+                subtask: info.subtasks[j].id,
+                ours,
+                reference,
+                z: two_sample_z(ours, episodes as f64, reference, FACT_16_EPISODES),
+            }
+        })
+        .collect())
 }
 
 /// Per layer end, the (mean, population SD) of refuel, take-off and survey, survey.

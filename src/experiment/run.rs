@@ -8,6 +8,7 @@ use crate::engine::LayerEnd;
 use crate::lab::Lab;
 use crate::memory::{PairOrigin, WorkingMemory};
 use crate::metrics::{self, MeanSd, PairCounts, Reversions};
+use crate::scenario::Options;
 
 /// Schema id of `cll run --format json`.
 pub const RUN_SCHEMA: &str = "cll-run/1";
@@ -123,6 +124,9 @@ pub struct RunReport {
     pub seed: u64,
     pub learner: &'static str,
     pub memory: &'static str,
+    /// The profile and the options in force.
+    pub profile: &'static str,
+    pub options: Options,
     pub layers: Vec<LayerReport>,
     pub pairs: PairsReport,
     pub forgetting: ForgettingReport,
@@ -196,6 +200,8 @@ pub fn run_report(lab: &Lab) -> RunReport {
         seed: setup.seed(),
         learner: setup.learner().id(),
         memory: setup.memory().id(),
+        profile: setup.profile().id(),
+        options: setup.options,
         layers,
         pairs: pairs_report(lab.layer_ends(), snapshot.policies),
         forgetting: forgetting_report(lab),
@@ -213,8 +219,8 @@ impl RunReport {
         let subtasks: Vec<&str> = self.layers.first().map_or(Vec::new(), |l| l.scores.0.iter().map(|s| s.0).collect());
         let _ = writeln!(
             out,
-            "{}  seed {}  learner {}  memory {}  agent-steps {}",
-            self.scenario, self.seed, self.learner, self.memory, self.agent_steps
+            "{}  seed {}  learner {}  memory {}  profile {}  agent-steps {}",
+            self.scenario, self.seed, self.learner, self.memory, self.profile, self.agent_steps
         );
         let _ = write!(out, "{:<24} {:>9}", "layer end", "episodes");
         for s in &subtasks {
@@ -250,8 +256,8 @@ impl RunReport {
         let o = &self.pairs.origins;
         let _ = writeln!(
             out,
-            "final pairs {}: random {}  mutation {}  long-term memory {}",
-            self.pairs.final_pairs, o.random, o.mutation, o.long_term
+            "final pairs {}: random {}  mutation {}  long-term memory {}  given {}",
+            self.pairs.final_pairs, o.random, o.mutation, o.long_term, o.given
         );
         let f = &self.forgetting;
         let _ = writeln!(

@@ -75,8 +75,10 @@ pub fn parse(text: &str, file: &str) -> Result<Scenario, ScenarioError> {
     if problems.is_empty() { Ok(scenario) } else { Err(ScenarioError { file: file.to_string(), problems }) }
 }
 
-/// Fields whose value is a list; everywhere else a record must be a JSON object.
-const LIST_FIELDS: &[&str] = &["layers", "depots", "uavs", "initial_policy", "when"];
+/// Fields whose value is a list of records; everywhere else a record must be a JSON object.
+const LIST_FIELDS: &[&str] = &["layers", "depots", "uavs", "initial_policy"];
+/// Fields whose value is a list of plain values (their types are checked when the file is read).
+const VALUE_LIST_FIELDS: &[&str] = &["when"];
 
 /// Records written as lists (which serde would read by position) and a domain that is not
 /// exactly one named world.
@@ -86,6 +88,9 @@ fn shape_problems(value: &serde_json::Value) -> Vec<Problem> {
         match value {
             Value::Object(fields) => {
                 for (key, v) in fields {
+                    if VALUE_LIST_FIELDS.contains(&key.as_str()) {
+                        continue;
+                    }
                     let child = if path.is_empty() { key.clone() } else { format!("{path}.{key}") };
                     walk(v, &child, LIST_FIELDS.contains(&key.as_str()), out);
                 }

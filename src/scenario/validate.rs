@@ -1,7 +1,7 @@
 //! Checks of a parsed scenario, each naming the field, what is wrong and what is allowed.
 
 use super::load::Problem;
-use super::{DomainConfig, LayerConfig, LearnerKind, Scenario, UavConfig};
+use super::{DomainConfig, LayerConfig, Scenario, UavConfig};
 use crate::domains::uav::features::{FEATURE_IDS, action_by_name};
 
 /// Longest LO*TZ bitstring (state ids are 16-bit and panels must stay readable).
@@ -23,9 +23,6 @@ pub fn problems(scenario: &Scenario) -> Vec<Problem> {
         DomainConfig::Lotz(lotz) => {
             if !(1..=MAX_BITS).contains(&lotz.bits) {
                 fail("domain.lotz.bits".into(), format!("must be between 1 and {MAX_BITS}, got {}", lotz.bits));
-            }
-            if scenario.learner == LearnerKind::Q {
-                fail("learner".into(), "q (Q-learning) is not available for the lotz domain; allowed: ea".into());
             }
             if scenario.initial_policy.is_some() {
                 fail("initial_policy".into(), "is only available for the uav domain".into());
@@ -84,12 +81,15 @@ pub const MAX_TIME_STEPS: u32 = 1_000_000;
 
 fn uav_problems(fail: &mut impl FnMut(String, String), uav: &UavConfig) {
     let (w, h) = (uav.width, uav.height);
+    let mut grid_valid = true;
     for (field, side) in [("width", w), ("height", h)] {
         if !(1..=MAX_SIDE).contains(&side) {
             fail(format!("domain.uav.{field}"), format!("must be between 1 and {MAX_SIDE}, got {side}"));
+            grid_valid = false;
         }
     }
-    let on_grid = |x: i32, y: i32| x >= 0 && y >= 0 && (x as u32) < w && (y as u32) < h;
+    // Positions are only judged against a valid grid; otherwise the side's own line says it all.
+    let on_grid = |x: i32, y: i32| !grid_valid || (x >= 0 && y >= 0 && (x as u32) < w && (y as u32) < h);
     let grid = format!("x 0..={}, y 0..={}", w.saturating_sub(1), h.saturating_sub(1));
     if uav.depots.is_empty() {
         fail("domain.uav.depots".into(), "must list at least one depot".into());

@@ -83,6 +83,56 @@ impl Bitmap {
     }
 }
 
+/// A set of cells kept both by rows and by columns, so that a search can count the unvisited
+/// cells of a row segment or of a column segment with a few word operations.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct CellMap {
+    rows: Bitmap,
+    /// Transposed: "row" x holds column x.
+    cols: Bitmap,
+}
+
+impl CellMap {
+    pub fn new(width: usize, height: usize) -> Self {
+        Self { rows: Bitmap::new(width, height), cols: Bitmap::new(height, width) }
+    }
+
+    pub fn clear(&mut self) {
+        self.rows.clear();
+        self.cols.clear();
+    }
+
+    pub fn insert(&mut self, x: usize, y: usize) {
+        if self.rows.insert(x, y) {
+            self.cols.insert(y, x);
+        }
+    }
+
+    pub fn contains(&self, x: usize, y: usize) -> bool {
+        self.rows.contains(x, y)
+    }
+
+    /// Cells not in the set on row `y`, columns `c0..=c1`.
+    pub fn clear_in_row(&self, y: usize, c0: usize, c1: usize) -> u32 {
+        self.rows.count_clear(y, c0, c1)
+    }
+
+    /// Cells not in the set in column `x`, rows `r0..=r1`.
+    pub fn clear_in_column(&self, x: usize, r0: usize, r1: usize) -> u32 {
+        self.cols.count_clear(x, r0, r1)
+    }
+
+    /// The `k`-th clear cell of a row segment: its column.
+    pub fn nth_clear_in_row(&self, y: usize, c0: usize, c1: usize, k: u32) -> Option<usize> {
+        self.rows.nth_clear(y, c0, c1, k)
+    }
+
+    /// The `k`-th clear cell of a column segment: its row.
+    pub fn nth_clear_in_column(&self, x: usize, r0: usize, r1: usize, k: u32) -> Option<usize> {
+        self.cols.nth_clear(x, r0, r1, k)
+    }
+}
+
 /// One step toward a point: each coordinate moves by the sign of its difference (8-neighbourhood).
 pub fn step_toward(x: i32, y: i32, tx: i32, ty: i32) -> (i32, i32) {
     (x + (tx - x).signum(), y + (ty - y).signum())

@@ -11,7 +11,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::grid::Bitmap;
+use super::grid::CellMap;
 use crate::rng::Rng;
 
 /// Which cells the search looks at.
@@ -44,29 +44,65 @@ impl Square {
     }
 
     const EMPTY: Self = Self { r0: 1, r1: 0, c0: 1, c1: 0 };
+}
 
-    fn has_row(&self, r: i32) -> bool {
-        self.r0 <= r && r <= self.r1
+/// A run of cells the square gained over the one before: part of a row or part of a column.
+#[derive(Clone, Copy, Debug)]
+enum Piece {
+    Row { y: usize, c0: usize, c1: usize },
+    Column { x: usize, r0: usize, r1: usize },
+}
+
+/// Calls `f` on the pieces of `square` that `before` lacks (rows it does not have, then the
+/// columns it gained on the rows both have) until `f` returns true.
+fn for_new_pieces(square: Square, before: Square, mut f: impl FnMut(Piece) -> bool) {
+    let (r0, r1) = (square.r0, square.r1);
+    let overlap = before.r0 <= before.r1 && before.c0 <= before.c1;
+    let (shared0, shared1) = if overlap { (r0.max(before.r0), r1.min(before.r1)) } else { (1, 0) };
+    let row = |y: i32| Piece::Row { y: y as usize, c0: square.c0 as usize, c1: square.c1 as usize };
+    for y in r0..=r1 {
+        if (y < shared0 || y > shared1) && f(row(y)) {
+            return;
+        }
+    }
+    if shared0 > shared1 {
+        return;
+    }
+    let left = square.c0..=(before.c0 - 1).min(square.c1);
+    let right = (before.c1 + 1).max(square.c0)..=square.c1;
+    for x in left.chain(right) {
+        if f(Piece::Column { x: x as usize, r0: shared0 as usize, r1: shared1 as usize }) {
+            return;
+        }
     }
 }
 
-/// The column segments of row `r` that `square` has and `before` has not.
-fn new_segments(square: Square, before: Square, r: i32) -> [(i32, i32); 2] {
-    if before.has_row(r) && before.c0 <= before.c1 {
-        [(square.c0, before.c0 - 1), (before.c1 + 1, square.c1)]
-    } else {
-        [(square.c0, square.c1), (1, 0)]
+fn clear_cells(map: &CellMap, piece: Piece) -> u32 {
+    match piece {
+        Piece::Row { y, c0, c1 } => map.clear_in_row(y, c0, c1),
+        Piece::Column { x, r0, r1 } => map.clear_in_column(x, r0, r1),
     }
 }
 
 /// Chooses an unvisited cell for a UAV at (x, y) with team map `map`; `None` if the search finds
 /// none.
 pub fn find_unvisited(
-    map: &Bitmap,
+    map: &CellMap,
+    rule: ScanRule,
+    at: (i32, i32),
+    size: (i32, i32),
+    rng: &mut Rng,
+) -> Option<(i32, i32)> {
+    nth_candidate(map, rule, at, size, |total| rng.below(total))
+}
+
+/// The candidate numbered `pick(number of candidates)` of the first square with any.
+fn nth_candidate(
+    map: &CellMap,
     rule: ScanRule,
     (x, y): (i32, i32),
     (width, height): (i32, i32),
-    rng: &mut Rng,
+    pick: impl FnOnce(u32) -> u32,
 ) -> Option<(i32, i32)> {
     let max_radius = 99.max(2 * width.max(height));
     let mut before = Square::EMPTY;
@@ -75,26 +111,27 @@ pub fn find_unvisited(
         if square == before {
             return None;
         }
-        let count_row = |r: i32| -> u32 {
-            new_segments(square, before, r)
-                .iter()
-                .filter(|(a, b)| a <= b)
-                .map(|&(a, b)| map.count_clear(r as usize, a as usize, b as usize))
-                .sum()
-        };
-        let total: u32 = (square.r0..=square.r1).map(count_row).sum();
+        let mut total = 0;
+        for_new_pieces(square, before, |piece| {
+            total += clear_cells(map, piece);
+            false
+        });
         if total > 0 {
-            let mut k = rng.below(total);
-            for r in square.r0..=square.r1 {
-                for (a, b) in new_segments(square, before, r).into_iter().filter(|(a, b)| a <= b) {
-                    let n = map.count_clear(r as usize, a as usize, b as usize);
-                    if k < n {
-                        return map.nth_clear(r as usize, a as usize, b as usize, k).map(|c| (c as i32, r));
-                    }
+            let mut k = pick(total);
+            let mut found = None;
+            for_new_pieces(square, before, |piece| {
+                let n = clear_cells(map, piece);
+                if k >= n {
                     k -= n;
+                    return false;
                 }
-            }
-            return None;
+                found = match piece {
+                    Piece::Row { y, c0, c1 } => map.nth_clear_in_row(y, c0, c1, k).map(|c| (c as i32, y as i32)),
+                    Piece::Column { x, r0, r1 } => map.nth_clear_in_column(x, r0, r1, k).map(|r| (x as i32, r as i32)),
+                };
+                true
+            });
+            return found;
         }
         before = square;
     }
@@ -104,10 +141,74 @@ pub fn find_unvisited(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use std::collections::BTreeMap;
+    use proptest::prelude::{prop_assert_eq, proptest};
+    use std::collections::{BTreeMap, BTreeSet};
+
+    /// The rule as REFERENCE-SIM §4 states it, cell by cell: the candidates of the first radius
+    /// that has any.
+    fn naive_candidates(map: &CellMap, rule: ScanRule, (x, y): (i32, i32), (w, h): (i32, i32)) -> BTreeSet<(i32, i32)> {
+        for d in 1..=99.max(2 * w.max(h)) {
+            let rows = match rule {
+                ScanRule::Reference => (if y - d < 0 { 1 } else { y - d })..=(y + d - 1),
+                ScanRule::Ring => (y - d)..=(y + d),
+            };
+            let mut found = BTreeSet::new();
+            for r in rows.filter(|&r| (0..h).contains(&r)) {
+                for c in ((x - d).max(0))..=((x + d).min(w - 1)) {
+                    let on_ring = (c - x).abs().max((r - y).abs()) == d;
+                    let looked_at = rule == ScanRule::Reference || on_ring;
+                    if looked_at && (c, r) != (x, y) && !map.contains(c as usize, r as usize) {
+                        found.insert((c, r));
+                    }
+                }
+            }
+            if !found.is_empty() {
+                return found;
+            }
+        }
+        BTreeSet::new()
+    }
+
+    /// Every candidate the fast search can return, by enumerating its pick.
+    fn fast_candidates(map: &CellMap, rule: ScanRule, at: (i32, i32), size: (i32, i32)) -> BTreeSet<(i32, i32)> {
+        let mut total = 0;
+        nth_candidate(map, rule, at, size, |n| {
+            total = n;
+            0
+        });
+        (0..total).filter_map(|k| nth_candidate(map, rule, at, size, |_| k)).collect()
+    }
+
+    proptest! {
+        #[test]
+        fn the_fast_search_offers_exactly_the_rule_s_candidates(
+            w in 1i32..70, h in 1i32..70, fill in 0.0f64..1.0, seed: u64, ring: bool,
+            px in 0.0f64..1.0, py in 0.0f64..1.0,
+        ) {
+            let rule = if ring { ScanRule::Ring } else { ScanRule::Reference };
+            let at = (((w as f64) * px) as i32 % w, ((h as f64) * py) as i32 % h);
+            let mut map = CellMap::new(w as usize, h as usize);
+            let mut rng = Rng::from_seed(seed);
+            for x in 0..w as usize {
+                for y in 0..h as usize {
+                    if rng.unit() < fill {
+                        map.insert(x, y);
+                    }
+                }
+            }
+            map.insert(at.0 as usize, at.1 as usize);
+            let fast = fast_candidates(&map, rule, at, (w, h));
+            prop_assert_eq!(fast.len(), {
+                let mut total = 0;
+                nth_candidate(&map, rule, at, (w, h), |n| { total = n; 0 });
+                total as usize
+            });
+            prop_assert_eq!(fast, naive_candidates(&map, rule, at, (w, h)));
+        }
+    }
 
     fn frequencies(rule: ScanRule, at: (i32, i32), marked: &[(usize, usize)]) -> BTreeMap<(i32, i32), u32> {
-        let mut map = Bitmap::new(50, 50);
+        let mut map = CellMap::new(50, 50);
         map.insert(at.0 as usize, at.1 as usize);
         for &(cx, cy) in marked {
             map.insert(cx, cy);
@@ -171,7 +272,7 @@ mod tests {
 
     #[test]
     fn a_full_map_has_nothing_to_find() {
-        let mut map = Bitmap::new(5, 5);
+        let mut map = CellMap::new(5, 5);
         for x in 0..5 {
             for y in 0..5 {
                 map.insert(x, y);

@@ -3,7 +3,7 @@
 //! decision, action, fuel burn, deactivation, reward and stage flags, visited set).
 
 use super::features::{self, LAND, MOVE_TO_DEPOT, MOVE_TO_UNVISITED, NOP, REFUEL, TAKE_OFF, TRANSMIT};
-use super::grid::{Bitmap, step_toward};
+use super::grid::{Bitmap, CellMap, step_toward};
 use super::scan::find_unvisited;
 use super::{TaskKind, Uav, UavStart};
 use crate::domains::Chooser;
@@ -94,9 +94,9 @@ pub struct UavWorld {
     pub visited: Bitmap,
     pub visited_count: usize,
     /// Each UAV's own map of visited cells (its position and what others transmitted).
-    pub team_maps: Vec<Bitmap>,
-    /// Each UAV's buffered cells, duplicates kept, as `y * width + x`.
-    pub buffers: Vec<Vec<u32>>,
+    pub team_maps: Vec<CellMap>,
+    /// Each UAV's buffered cells `(x, y)`, duplicates kept.
+    pub buffers: Vec<Vec<(u16, u16)>>,
 }
 
 /// What held before a UAV's step; rewards and stage flags read these.
@@ -121,7 +121,7 @@ impl UavWorld {
             uavs: Vec::new(),
             visited: Bitmap::new(width, height),
             visited_count: 0,
-            team_maps: vec![Bitmap::new(width, height); agents],
+            team_maps: vec![CellMap::new(width, height); agents],
             buffers: vec![Vec::new(); agents],
         }
     }
@@ -136,8 +136,8 @@ impl UavWorld {
         self.uavs.extend(starts.iter().map(UavState::new));
         self.visited.clear();
         self.visited_count = 0;
-        self.team_maps.resize(starts.len(), Bitmap::new(self.width, self.height));
-        self.team_maps.iter_mut().for_each(Bitmap::clear);
+        self.team_maps.resize(starts.len(), CellMap::new(self.width, self.height));
+        self.team_maps.iter_mut().for_each(CellMap::clear);
         self.buffers.resize(starts.len(), Vec::new());
         self.buffers.iter_mut().for_each(Vec::clear);
     }
@@ -214,7 +214,7 @@ impl Uav {
             buffer_5: w.buffers[k].len() >= 5,
         };
         w.team_maps[k].insert(x as usize, y as usize);
-        w.buffers[k].push((self.cell(x, y)) as u32);
+        w.buffers[k].push((x as u16, y as u16));
         if w.uavs[k].destination == Some((x, y)) {
             w.uavs[k].destination = None;
         }
@@ -286,9 +286,8 @@ impl Uav {
             TRANSMIT => {
                 let buffer = std::mem::take(&mut w.buffers[k]);
                 for j in (0..w.uavs.len()).filter(|&j| j != k && w.uavs[j].active) {
-                    for &cell in &buffer {
-                        let c = cell as usize;
-                        w.team_maps[j].insert(c % self.spec.width, c / self.spec.width);
+                    for &(cx, cy) in &buffer {
+                        w.team_maps[j].insert(usize::from(cx), usize::from(cy));
                     }
                 }
                 // Keep the allocation for the next buffer.

@@ -1,0 +1,113 @@
+//! Whole UAV runs: the hand-written policies of REFERENCE-SIM §12 fact 16 against the table,
+//! determinism, and the stepping grains agreeing.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
+use std::process::Command;
+
+use cll_lab::Lab;
+use cll_lab::experiment::check::check_policies;
+use cll_lab::experiment::run_report;
+use cll_lab::scenario::{self, LearnerKind, MemoryKind, Overrides, Profile};
+
+#[test]
+fn hand_policies_match_the_reference_means_within_3_standard_errors() {
+    let rows = check_policies(1000, 1).unwrap();
+    assert_eq!(rows.len(), 12);
+    for r in rows {
+        assert!(
+            r.z.abs() <= 3.0,
+            "{} {}: ours {:?} reference {:?} z {}",
+            r.condition,
+            r.subtask,
+            r.ours,
+            r.reference,
+            r.z
+        );
+    }
+}
+
+fn quick(learner: LearnerKind, memory: MemoryKind, profile: Profile, seed: u64) -> Lab {
+    let overrides = Overrides {
+        seed: Some(seed),
+        learner: Some(learner),
+        memory: Some(memory),
+        profile: Some(profile),
+        episodes: Some(12),
+    };
+    Lab::open("uav-quick", &overrides).unwrap()
+}
+
+#[test]
+fn time_steps_and_whole_episodes_give_the_same_run_for_every_learner() {
+    for (learner, profile) in
+        [(LearnerKind::Ea, Profile::Paper), (LearnerKind::Q, Profile::Paper), (LearnerKind::Q, Profile::Compat2014)]
+    {
+        let mut whole = quick(learner, MemoryKind::Cll, profile, 3);
+        whole.run_to_end();
+        let mut stepped = quick(learner, MemoryKind::Cll, profile, 3);
+        while !stepped.is_finished() {
+            stepped.step();
+        }
+        assert_eq!(run_report(&whole), run_report(&stepped), "{learner:?} {profile:?}");
+        assert_eq!(whole.snapshot(), stepped.snapshot(), "{learner:?} {profile:?}");
+    }
+}
+
+#[test]
+fn stepping_back_replays_a_uav_run_exactly() {
+    let mut lab = quick(LearnerKind::Q, MemoryKind::Cll, Profile::Compat2014, 8);
+    lab.finish_layer();
+    lab.run_episode();
+    for _ in 0..40 {
+        lab.step();
+    }
+    let reference = lab.clone();
+    let here = lab.moment();
+    lab.seek(cll_lab::engine::Moment { episode: here.episode - 2, time_step: 0 });
+    lab.seek(here);
+    assert_eq!(lab.snapshot(), reference.snapshot());
+}
+
+fn run_json(args: &[&str]) -> Vec<u8> {
+    let output = Command::new(env!("CARGO_BIN_EXE_cll")).args(args).output().unwrap();
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    output.stdout
+}
+
+#[test]
+fn uav_runs_are_deterministic_and_seeds_matter() {
+    for extra in [["--learner", "ea", "--profile", "paper"], ["--learner", "q", "--profile", "compat-2014"]] {
+        let args = |seed: &'static str| {
+            let mut a = vec!["run", "uav-quick", "--episodes", "8", "--format", "json", "--seed", seed];
+            a.extend(extra);
+            a
+        };
+        assert_eq!(run_json(&args("4")), run_json(&args("4")));
+        assert_ne!(run_json(&args("4")), run_json(&args("5")));
+    }
+}
+
+#[test]
+fn q_learning_forgets_refuelling_in_the_take_off_layer() {
+    // The forgetting exhibit of the paper: refuel collapses to 0 after layer 2, in both profiles.
+    for profile in [Profile::Paper, Profile::Compat2014] {
+        for seed in 1..=4 {
+            let mut lab = quick(LearnerKind::Q, MemoryKind::Ll, profile, seed);
+            lab.run_to_end();
+            let report = run_report(&lab);
+            assert_eq!(report.layers[1].scores.get("refuel"), Some(0.0), "{profile:?} seed {seed}");
+        }
+    }
+}
+
+#[test]
+fn the_profile_sets_option_defaults_and_the_scenario_can_override_one() {
+    let mut s = scenario::load("uav-quick").unwrap();
+    s.profile = Profile::Compat2014;
+    let compat = s.options();
+    assert_eq!(compat, scenario::Options::of(Profile::Compat2014));
+    s.options.exploit_test = Some(cll_lab::learners::ExploitTest::Fair);
+    let mixed = s.options();
+    assert_eq!(mixed.exploit_test, cll_lab::learners::ExploitTest::Fair);
+    assert_eq!(mixed.q_update, compat.q_update);
+}

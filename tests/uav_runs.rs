@@ -111,3 +111,28 @@ fn the_profile_sets_option_defaults_and_the_scenario_can_override_one() {
     assert_eq!(mixed.exploit_test, cll_lab::learners::ExploitTest::Fair);
     assert_eq!(mixed.q_update, compat.q_update);
 }
+
+#[test]
+fn the_imported_original_configs_match_the_reference_program_under_compat_2014() {
+    let configs = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/original-configs");
+    let check = cll_lab::experiment::check::check_reference(24, 300, Profile::Compat2014, 1, Some(configs)).unwrap();
+    assert_eq!(check.rows.len(), 36);
+    for r in &check.rows {
+        assert!(
+            r.z.abs() <= 3.5,
+            "{} {} {}: ours {:?} reference {:?} z {}",
+            r.condition,
+            r.row,
+            r.subtask,
+            r.ours,
+            r.reference,
+            r.z
+        );
+    }
+    assert_eq!(check.ql_refuel_zero_after_takeoff.len(), 2);
+    assert!(
+        check.ql_refuel_zero_after_takeoff.iter().all(|(_, zero)| *zero),
+        "{:?}",
+        check.ql_refuel_zero_after_takeoff
+    );
+}

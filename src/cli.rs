@@ -10,7 +10,7 @@ use crate::lab::Lab;
 use crate::scenario::{self, LearnerKind, MemoryKind, Overrides, Profile};
 
 /// The default scenario of the lab.
-pub const DEFAULT_SCENARIO: &str = "lotz-8";
+pub const DEFAULT_SCENARIO: &str = "uav-quick";
 
 #[derive(Debug, Parser)]
 #[command(name = "cll", version, about = "Watch catastrophic forgetting in layered and complementary layered learning")]
@@ -25,10 +25,10 @@ pub struct Cli {
 pub enum Command {
     /// Open the interactive lab.
     Tui {
-        /// Built-in scenario name or path to a scenario JSON file.
+        /// Built-in scenario name or path to a scenario JSON file (default: uav-quick).
         scenario: Option<String>,
         #[command(flatten)]
-        choices: Choices,
+        choices: LabChoices,
     },
     /// Run a scenario to its end and print the scores at every layer end.
     Run {
@@ -97,6 +97,23 @@ pub enum CheckCommand {
     },
 }
 
+/// The lab's choices: those of a run, with `both` memories side by side.
+#[derive(Debug, Clone, clap::Args)]
+pub struct LabChoices {
+    /// Seed of the run (a u64); the scenario's seed when absent.
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Learner: the (1+1) EA or Q-learning.
+    #[arg(long, value_enum)]
+    pub learner: Option<LearnerKind>,
+    /// Memory: LL, CLL, or both side by side from the same seed.
+    #[arg(long, value_enum)]
+    pub memory: Option<crate::ui::MemoryChoice>,
+    /// Learner semantics: the paper's description or the reference simulator's (compat-2014).
+    #[arg(long, value_enum)]
+    pub profile: Option<Profile>,
+}
+
 /// Choices that replace the scenario's own.
 #[derive(Debug, Clone, clap::Args)]
 pub struct Choices {
@@ -129,8 +146,8 @@ impl Choices {
 /// Runs one command line; output goes to `out`.
 pub fn run(cli: Cli, out: &mut impl Write) -> Result<()> {
     match cli.command {
-        None => tui(cli.scenario.as_deref()),
-        Some(Command::Tui { scenario, .. }) => tui(scenario.as_deref()),
+        None => tui(cli.scenario.as_deref(), None),
+        Some(Command::Tui { scenario, choices }) => tui(scenario.as_deref(), Some(&choices)),
         Some(Command::Run { scenario, choices, episodes, format }) => {
             let mut lab = Lab::open(&scenario, &choices.overrides(episodes))?;
             lab.run_to_end();
@@ -223,11 +240,17 @@ fn check(what: CheckCommand, out: &mut impl Write) -> Result<()> {
     }
 }
 
-fn tui(scenario: Option<&str>) -> Result<()> {
+fn tui(scenario: Option<&str>, choices: Option<&LabChoices>) -> Result<()> {
     let name = scenario.unwrap_or(DEFAULT_SCENARIO);
-    Err(Error::Usage(format!(
-        "the interactive lab is not part of this build yet; `cll run {name}` runs the scenario and prints its layer ends"
-    )))
+    let overrides = choices.map_or_else(Overrides::default, |c| Overrides {
+        seed: c.seed,
+        learner: c.learner,
+        memory: None,
+        episodes: None,
+        profile: c.profile,
+    });
+    let labs = crate::ui::open_labs(name, &overrides, choices.and_then(|c| c.memory))?;
+    crate::ui::run_terminal(labs)
 }
 
 fn write_out(out: &mut impl Write, text: &str) -> Result<()> {

@@ -78,6 +78,11 @@ impl Lab {
         on_engine!(self, e => e.snapshot())
     }
 
+    /// A state in words, for panels.
+    pub fn state_label(&self, state: crate::ids::StateId) -> String {
+        on_engine!(self, e => e.domain().state_label(state))
+    }
+
     pub fn setup(&self) -> &RunSetup {
         on_engine!(self, e => e.setup())
     }

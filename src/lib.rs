@@ -16,6 +16,7 @@ pub mod memory;
 pub mod metrics;
 pub mod rng;
 pub mod scenario;
+pub mod ui;
 
 pub use error::{Error, Result};
 pub use lab::Lab;

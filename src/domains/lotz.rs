@@ -42,6 +42,7 @@ impl Lotz {
                 agent_names: vec!["bitstring".to_string()],
                 states: bits,
                 action_names: vec!["0", "1"],
+                action_labels: vec!["0", "1"],
                 subtasks: vec![
                     SubtaskInfo { id: "lo", name: "leading ones", integral: true, max: n },
                     SubtaskInfo { id: "tz", name: "trailing zeros", integral: true, max: n },

@@ -32,6 +32,8 @@ pub struct DomainInfo {
     pub agent_names: Vec<String>,
     pub states: usize,
     pub action_names: Vec<&'static str>,
+    /// Short action names (at most 8 characters), for narrow panels.
+    pub action_labels: Vec<&'static str>,
     pub subtasks: Vec<SubtaskInfo>,
 }
 

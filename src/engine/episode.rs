@@ -218,7 +218,7 @@ impl<D: Domain> Engine<D> {
         } else {
             position.layer += 1;
             position.layer_episode = 0;
-            self.remember();
+            self.pin();
         }
     }
 }

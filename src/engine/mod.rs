@@ -51,6 +51,9 @@ struct Core<D: Domain> {
     counters: Counters,
 }
 
+/// Most checkpoints a driver's [`Engine::remember`] keeps.
+pub const DRIVER_CHECKPOINTS: usize = 48;
+
 /// A saved moment of a run; restoring it and stepping again replays the run exactly.
 #[derive(Clone, Debug)]
 pub struct Checkpoint<D: Domain> {
@@ -58,6 +61,8 @@ pub struct Checkpoint<D: Domain> {
     curve_len: usize,
     layer_ends_len: usize,
     moment: Moment,
+    /// The run's start and layer starts are kept for good; others may be thinned out.
+    pinned: bool,
 }
 
 impl<D: Domain> Checkpoint<D> {
@@ -138,7 +143,7 @@ impl<D: Domain> Engine<D> {
             layer_ends: Vec::new(),
             checkpoints: Vec::new(),
         };
-        engine.remember();
+        engine.pin();
         Ok(engine)
     }
 
@@ -224,11 +229,35 @@ impl<D: Domain> Engine<D> {
         }
     }
 
-    /// Saves the current moment so that [`Engine::seek`] can return to it quickly.
+    /// Saves the current moment so that [`Engine::seek`] can return to it quickly. Of the
+    /// moments a driver saves, at most [`DRIVER_CHECKPOINTS`] are kept: when there are more,
+    /// every other one of the older half goes, so recent moments stay dense and old ones sparse.
     pub fn remember(&mut self) {
+        self.save_checkpoint(false);
+        let unpinned = self.checkpoints.iter().filter(|c| !c.pinned).count();
+        if unpinned > DRIVER_CHECKPOINTS {
+            let mut seen = 0;
+            self.checkpoints.retain(|c| {
+                if c.pinned {
+                    return true;
+                }
+                seen += 1;
+                seen > unpinned / 2 || seen % 2 == 0
+            });
+        }
+    }
+
+    /// Saves the current moment for good (the run's start, a layer's start).
+    pub(crate) fn pin(&mut self) {
+        self.save_checkpoint(true);
+    }
+
+    fn save_checkpoint(&mut self, pinned: bool) {
         let moment = self.moment();
         self.checkpoints.retain(|c| c.moment() < moment);
-        self.checkpoints.push(self.checkpoint());
+        let mut checkpoint = self.checkpoint();
+        checkpoint.pinned = pinned;
+        self.checkpoints.push(checkpoint);
     }
 
     /// The current moment as a checkpoint.
@@ -238,6 +267,7 @@ impl<D: Domain> Engine<D> {
             curve_len: self.curve.len(),
             layer_ends_len: self.layer_ends.len(),
             moment: self.moment(),
+            pinned: false,
         }
     }
 

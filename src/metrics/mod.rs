@@ -1,8 +1,10 @@
 //! Measures of forgetting: pair changes and reversions between layer ends, and the forgetting
 //! metrics (PD, DFM, MFM) of score curves.
 
+pub mod events;
 pub mod forgetting;
 pub mod pairs;
 
+pub use events::{EventFinder, ForgettingEvent};
 pub use forgetting::{ForgettingSeries, MeanSd, forgetting_series};
 pub use pairs::{PairCounts, Reversions, compare, repaired_damaged, reversions};

@@ -17,6 +17,9 @@ pub const ACTION_NAMES: [&str; 7] = [
     "transmitCoordinateBuffer",
 ];
 
+/// Short names of the actions, for narrow panels.
+pub const ACTION_LABELS: [&str; 7] = ["unvisit", "takeoff", "land", "nop", "depot", "refuel", "transmit"];
+
 pub const MOVE_TO_UNVISITED: ActionId = ActionId(0);
 pub const TAKE_OFF: ActionId = ActionId(1);
 pub const LAND: ActionId = ActionId(2);

@@ -109,6 +109,7 @@ impl Uav {
             agent_names: (0..agents).map(agent_name).collect(),
             states: 256,
             action_names: features::ACTION_NAMES.to_vec(),
+            action_labels: features::ACTION_LABELS.to_vec(),
             subtasks,
         };
         let cells = spec.width * spec.height;

@@ -1,0 +1,146 @@
+//! The interactive lab: keys become [`Action`]s ([`keymap`]), [`App::update`] applies them,
+//! [`ViewModel`] gathers what a frame shows, and [`render`] draws it. Only this module (and
+//! the replay frame writer) touches the terminal.
+
+pub mod action;
+pub mod app;
+pub mod keymap;
+pub mod render;
+pub mod text;
+pub mod theme;
+pub mod view;
+
+use std::io::IsTerminal;
+use std::time::{Duration, Instant};
+
+use crossterm::event::Event;
+use ratatui::Terminal;
+use ratatui::backend::Backend;
+
+pub use action::Action;
+pub use app::{App, Budget, Panel};
+pub use view::ViewModel;
+
+use crate::error::{Error, Result};
+use crate::lab::Lab;
+use crate::scenario::{MemoryKind, Overrides};
+
+/// Engine work between two frames while the lab runs ahead: short enough that a key is
+/// answered within 50 ms.
+pub const SLICE: Duration = Duration::from_millis(20);
+/// Time between frames when playing at a set pace.
+pub const FRAME: Duration = Duration::from_millis(50);
+
+/// Which memories the lab shows: one, or both side by side from the same seed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum MemoryChoice {
+    Ll,
+    Cll,
+    /// LL and CLL side by side, from the same seed.
+    Both,
+}
+
+/// The runs of a lab: the scenario with the command line's choices, once or as LL and CLL.
+pub fn open_labs(scenario: &str, overrides: &Overrides, memory: Option<MemoryChoice>) -> Result<Vec<Lab>> {
+    let with = |memory| Lab::open(scenario, &Overrides { memory, ..overrides.clone() });
+    match memory {
+        Some(MemoryChoice::Both) => Ok(vec![with(Some(MemoryKind::Ll))?, with(Some(MemoryKind::Cll))?]),
+        Some(MemoryChoice::Ll) => Ok(vec![with(Some(MemoryKind::Ll))?]),
+        Some(MemoryChoice::Cll) => Ok(vec![with(Some(MemoryKind::Cll))?]),
+        None => Ok(vec![with(overrides.memory)?]),
+    }
+}
+
+/// Where the loop's events come from: the terminal, or a test's list.
+pub trait Events {
+    /// The next event, waiting at most `timeout`.
+    fn next(&mut self, timeout: Duration) -> std::io::Result<Option<Event>>;
+}
+
+/// The terminal's events.
+pub struct TerminalEvents;
+
+impl Events for TerminalEvents {
+    fn next(&mut self, timeout: Duration) -> std::io::Result<Option<Event>> {
+        if crossterm::event::poll(timeout)? { crossterm::event::read().map(Some) } else { Ok(None) }
+    }
+}
+
+/// The action of a terminal event, if any.
+pub fn action_of(event: &Event, app: &App) -> Option<Action> {
+    match event {
+        Event::Key(key) => {
+            if app.help && key.code == crossterm::event::KeyCode::Esc {
+                return Some(Action::ToggleHelp);
+            }
+            keymap::action_for(*key, app.prompt.is_some())
+        }
+        Event::Resize(w, h) => Some(Action::Resize(*w, *h)),
+        _ => None,
+    }
+}
+
+fn io(context: &str) -> impl Fn(std::io::Error) -> Error + '_ {
+    move |source| Error::Io { context: context.to_string(), source }
+}
+
+/// Draws, waits for input, applies it and lets the engine work, until the app quits. Generic
+/// over the backend, so tests run it on a `TestBackend`.
+pub fn event_loop<B: Backend>(terminal: &mut Terminal<B>, app: &mut App, events: &mut impl Events) -> Result<()>
+where
+    B::Error: Into<std::io::Error>,
+{
+    let mut next_frame = Instant::now();
+    loop {
+        let vm = ViewModel::build(app);
+        terminal.draw(|frame| render::draw(frame, &vm)).map_err(|e| io("drawing the lab")(e.into()))?;
+        if app.quit {
+            return Ok(());
+        }
+        let paced = app.playing && app.goal.is_none() && !matches!(app::SPEEDS[app.speed], app::Speed::Full);
+        let timeout = if app.goal.is_some() || (app.playing && !paced) {
+            Duration::ZERO
+        } else if paced {
+            next_frame.saturating_duration_since(Instant::now())
+        } else {
+            Duration::from_millis(250)
+        };
+        let mut waited = timeout;
+        while let Some(event) = events.next(waited).map_err(io("reading the terminal"))? {
+            if let Some(action) = action_of(&event, app) {
+                app.update(action);
+            }
+            waited = Duration::ZERO;
+            if app.quit {
+                break;
+            }
+        }
+        if app.quit {
+            continue;
+        }
+        if app.goal.is_some() || (app.playing && (!paced || Instant::now() >= next_frame)) {
+            app.update(Action::Tick);
+            next_frame = Instant::now() + FRAME;
+        }
+    }
+}
+
+/// Opens the lab in the terminal and runs it until the user quits. The terminal is restored
+/// on every way out, a panic included.
+pub fn run_terminal(labs: Vec<Lab>) -> Result<()> {
+    if !std::io::stdout().is_terminal() || !std::io::stdin().is_terminal() {
+        return Err(Error::Usage(
+            "the lab needs a terminal; `cll run SCENARIO` prints a run's results, `cll replay SCRIPT` renders frames"
+                .into(),
+        ));
+    }
+    let mut app = App::new(labs, Budget::Clock(SLICE));
+    app.color = std::env::var_os("NO_COLOR").is_none_or(|v| v.is_empty());
+    let mut terminal = ratatui::try_init().map_err(io("opening the terminal"))?;
+    if let Ok(size) = terminal.size() {
+        app.update(Action::Resize(size.width, size.height));
+    }
+    let result = event_loop(&mut terminal, &mut app, &mut TerminalEvents);
+    ratatui::try_restore().map_err(io("restoring the terminal"))?;
+    result
+}

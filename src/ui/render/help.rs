@@ -1,0 +1,38 @@
+//! Overlays: the help, generated from the keymap, and the episode prompt.
+
+use ratatui::Frame;
+use ratatui::layout::{Constraint, Flex, Layout, Rect};
+use ratatui::text::{Line, Span};
+use ratatui::widgets::{Block, Borders, Clear, Paragraph};
+
+use crate::ui::theme::Theme;
+
+fn centered(area: Rect, width: u16, height: u16) -> Rect {
+    let [row] = Layout::vertical([Constraint::Length(height.min(area.height))]).flex(Flex::Center).areas(area);
+    let [cell] = Layout::horizontal([Constraint::Length(width.min(area.width))]).flex(Flex::Center).areas(row);
+    cell
+}
+
+pub fn draw(frame: &mut Frame<'_>, area: Rect, bindings: &[(String, String)], theme: Theme) {
+    let key_width = bindings.iter().map(|(k, _)| k.chars().count()).max().unwrap_or(0);
+    let mut lines: Vec<Line<'_>> = bindings
+        .iter()
+        .map(|(keys, what)| {
+            Line::from(vec![Span::styled(format!(" {keys:<key_width$}  "), theme.agent()), Span::raw(what.as_str())])
+        })
+        .collect();
+    lines.push(Line::styled(" Marks: ▶ current state  Δ changed this layer  ↺ reverted  * mutated", theme.dim()));
+    lines.push(Line::styled(" ≠ differs from the other run  origin r random m mutation L long-term g given", theme.dim()));
+    let width = lines.iter().map(|l| l.width() as u16).max().unwrap_or(20) + 2;
+    let rect = centered(area, width, lines.len() as u16 + 2);
+    let block = Block::new().borders(Borders::ALL).border_style(theme.border(true)).title(" Help · ? or Esc closes ");
+    frame.render_widget(Clear, rect);
+    frame.render_widget(Paragraph::new(lines).block(block), rect);
+}
+
+pub fn prompt(frame: &mut Frame<'_>, area: Rect, digits: &str, theme: Theme) {
+    let rect = centered(area, 40, 3);
+    let block = Block::new().borders(Borders::ALL).border_style(theme.border(true)).title(" Jump to episode ");
+    frame.render_widget(Clear, rect);
+    frame.render_widget(Paragraph::new(format!(" {digits}▏ Enter jumps, Esc cancels")).block(block), rect);
+}

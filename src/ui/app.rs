@@ -185,13 +185,7 @@ impl App {
     pub fn update(&mut self, action: Action) {
         self.notice = None;
         match action {
-            Action::Quit => {
-                if self.help {
-                    self.help = false;
-                } else {
-                    self.quit = true;
-                }
-            }
+            Action::Quit => self.quit = true,
             Action::ToggleHelp => self.help = !self.help,
             Action::TogglePlay => {
                 if self.goal.take().is_some() {

@@ -20,7 +20,7 @@ const fn bind(keys: &'static [KeyCode], label: &'static str, action: Action, hel
 
 /// Every binding outside the prompt, in the order help lists them. Ctrl-C quits too.
 pub const BINDINGS: &[Binding] = &[
-    bind(&[KeyCode::Char('q'), KeyCode::Esc], "q Esc ^C", Action::Quit, "quit (Esc closes help first)"),
+    bind(&[KeyCode::Char('q'), KeyCode::Esc], "q Esc ^C", Action::Quit, "quit (Esc closes help when it is open)"),
     bind(&[KeyCode::Char('?')], "?", Action::ToggleHelp, "show or hide this help"),
     bind(&[KeyCode::Char(' ')], "space", Action::TogglePlay, "play / pause"),
     bind(&[KeyCode::Char('s'), KeyCode::Right], "s →", Action::Step, "one time step"),

@@ -105,6 +105,24 @@ fn compare_column(frame: &mut Frame<'_>, area: Rect, vm: &ViewModel, run: &RunVi
     }
 }
 
+/// Draws one panel of run `run` alone into `area` (for tests and documentation).
+pub fn draw_panel(frame: &mut Frame<'_>, area: Rect, vm: &ViewModel, which: Panel, run: usize) {
+    let theme = Theme { color: vm.color };
+    let Some(view) = vm.runs.get(run) else {
+        return;
+    };
+    let pf = panel(vm, which, "");
+    let scroll = vm.scroll_of(which);
+    match which {
+        Panel::World => world::draw(frame, area, view, pf, scroll, theme),
+        Panel::Agents => agents::draw(frame, area, view, pf, scroll, theme),
+        Panel::WorkingMemory => memory::working(frame, area, view, pf, scroll, theme),
+        Panel::LongTermMemory => memory::long_term(frame, area, view, pf, scroll, theme),
+        Panel::LayerEnds => layers::draw(frame, area, view, pf, scroll, theme),
+        Panel::Scores => scores::draw(frame, area, view, pf, theme),
+    }
+}
+
 /// How a panel is framed: its title and whether it has the focus.
 #[derive(Clone, Debug)]
 pub struct PanelFrame {

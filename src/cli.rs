@@ -51,6 +51,10 @@ pub enum Command {
         /// Run whole uav-paper runs (10,000 episodes a layer) instead.
         #[arg(long)]
         full: bool,
+        /// Measure the interactive lab instead: a full frame at 160×48, and the wait of a key
+        /// for its frame while training at full speed.
+        #[arg(long, conflicts_with = "full")]
+        ui: bool,
     },
     /// Compare the lab with the reference simulator's measured behaviour.
     Check {
@@ -163,7 +167,28 @@ pub fn run(cli: Cli, out: &mut impl Write) -> Result<()> {
             };
             write_out(out, &text)
         }
-        Some(Command::Bench { episodes, full }) => {
+        Some(Command::Bench { ui: true, .. }) => {
+            let b = crate::ui::bench::bench_ui((160, 48), 200, 100)?;
+            write_out(
+                out,
+                &format!(
+                    "full frame {}x{} (view model + draw), {} frames: mean {:.3} ms, max {:.3} ms\n\
+                     key to frame while training at full speed, {} keys: median {:.1} ms, max {:.1} ms \
+                     ({} episodes trained meanwhile; still training at the last key: {})\n",
+                    b.frame_size.0,
+                    b.frame_size.1,
+                    b.frames,
+                    b.frame_mean_ms,
+                    b.frame_max_ms,
+                    b.keys,
+                    b.latency_median_ms,
+                    b.latency_max_ms,
+                    b.episodes_trained,
+                    b.busy_throughout
+                ),
+            )
+        }
+        Some(Command::Bench { episodes, full, .. }) => {
             let rows = crate::experiment::bench::bench(episodes, full)?;
             write_out(out, &crate::experiment::bench::to_text(&rows))
         }

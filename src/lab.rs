@@ -70,6 +70,10 @@ impl Lab {
         on_engine!(self, e => e.seek(target))
     }
 
+    pub fn rewind(&mut self, target: Moment) {
+        on_engine!(self, e => e.rewind(target))
+    }
+
     pub fn remember(&mut self) {
         on_engine!(self, e => e.remember())
     }

@@ -283,15 +283,21 @@ impl<D: Domain> Engine<D> {
         &self.checkpoints
     }
 
-    /// Moves the run to `target` (backwards by restoring the latest checkpoint not after it and
-    /// replaying, forwards by stepping). Stops early at the end of the run.
-    pub fn seek(&mut self, target: Moment) {
+    /// Returns the run to the latest checkpoint not after `target` (if `target` is earlier than
+    /// now); stepping forward from there reaches `target` exactly.
+    pub fn rewind(&mut self, target: Moment) {
         if target < self.moment() {
             let start = self.checkpoints.iter().rev().find(|c| c.moment() <= target).cloned();
             if let Some(start) = start {
                 self.restore(&start);
             }
         }
+    }
+
+    /// Moves the run to `target` (backwards by restoring the latest checkpoint not after it and
+    /// replaying, forwards by stepping). Stops early at the end of the run.
+    pub fn seek(&mut self, target: Moment) {
+        self.rewind(target);
         while !self.core.position.finished && self.moment() < target {
             if target.episode > self.core.position.episode {
                 self.run_episode();

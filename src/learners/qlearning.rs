@@ -177,10 +177,12 @@ impl Chooser for QActor<'_> {
                 _ => ActionId(rng.below(table.num_actions() as u32) as u8),
             }
         };
-        if self.learn && compat
-            && let Some((ps, pa)) = last {
-                table.link_successor(ps, pa, state);
-            }
+        if self.learn
+            && compat
+            && let Some((ps, pa)) = last
+        {
+            table.link_successor(ps, pa, state);
+        }
         if let Some(slot) = self.trace.last.get_mut(k) {
             *slot = Some((state, action));
         }

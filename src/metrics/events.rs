@@ -32,7 +32,11 @@ impl EventFinder {
     /// A curve shorter than what was read (the run stepped back) restarts the search.
     pub fn update(&mut self, curve: &ScoreCurve, maxes: &[f64], drop: f64) {
         if curve.len() < self.seen || self.best.len() != curve.subtasks() {
-            *self = Self { best: vec![f64::NEG_INFINITY; curve.subtasks()], below: vec![false; curve.subtasks()], ..Self::default() };
+            *self = Self {
+                best: vec![f64::NEG_INFINITY; curve.subtasks()],
+                below: vec![false; curve.subtasks()],
+                ..Self::default()
+            };
         }
         for episode in self.seen..curve.len() {
             for (j, &score) in curve.episode(episode).iter().enumerate() {

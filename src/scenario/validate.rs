@@ -166,9 +166,10 @@ fn layer_problems(fail: &mut impl FnMut(String, String), i: usize, layer: &Layer
         fail(at("episodes"), format!("must be between 1 and {MAX_EPISODES}, got {}", layer.episodes));
     }
     if let Some(halt) = layer.halt_at
-        && (!halt.is_finite() || halt < 0.0) {
-            fail(at("halt_at"), format!("must be a score of 0 or more, got {halt}"));
-        }
+        && (!halt.is_finite() || halt < 0.0)
+    {
+        fail(at("halt_at"), format!("must be a score of 0 or more, got {halt}"));
+    }
     if let Some(rate) = layer.mutation_rate {
         probability(fail, &at("mutation_rate"), rate);
     }

@@ -225,9 +225,11 @@ impl App {
             Action::OpenJump => self.prompt = Some(String::new()),
             Action::PromptChar(c) => {
                 if let Some(p) = &mut self.prompt
-                    && c.is_ascii_digit() && p.len() < 12 {
-                        p.push(c);
-                    }
+                    && c.is_ascii_digit()
+                    && p.len() < 12
+                {
+                    p.push(c);
+                }
             }
             Action::PromptBackspace => {
                 if let Some(p) = &mut self.prompt {
@@ -245,15 +247,37 @@ impl App {
             Action::PrevEvent => self.prev_event(),
             Action::NextAgent => self.agent = (self.agent + 1) % self.agents(),
             Action::PrevAgent => self.agent = (self.agent + self.agents() - 1) % self.agents(),
-            Action::FocusNext => self.focus = PANELS[(self.focus.index() + 1) % PANELS.len()],
-            Action::FocusPrev => self.focus = PANELS[(self.focus.index() + PANELS.len() - 1) % PANELS.len()],
+            Action::FocusNext => self.move_focus(1),
+            Action::FocusPrev => self.move_focus(-1),
             Action::ScrollDown => self.scroll_by(1),
             Action::ScrollUp => self.scroll_by(-1),
             Action::PageDown => self.scroll_by(PAGE as isize),
             Action::PageUp => self.scroll_by(-(PAGE as isize)),
             Action::Tick => self.work(),
-            Action::Resize(w, h) => self.size = (w, h),
+            Action::Resize(w, h) => {
+                self.size = (w, h);
+                if !self.panels_on_screen().contains(&self.focus) {
+                    self.focus = Panel::World;
+                }
+            }
         }
+    }
+
+    /// The panels on screen, in focus order: all of them for one run; side by side, those the
+    /// columns have room for (see `render::compare_column`).
+    pub fn panels_on_screen(&self) -> Vec<Panel> {
+        if self.runs.len() == 1 {
+            return PANELS.to_vec();
+        }
+        let tall = self.size.1.saturating_sub(1) >= super::render::COMPARE_TALL;
+        PANELS.into_iter().filter(|p| *p != Panel::Agents && (tall || *p != Panel::LayerEnds)).collect()
+    }
+
+    fn move_focus(&mut self, step: isize) {
+        let panels = self.panels_on_screen();
+        let at = panels.iter().position(|p| *p == self.focus).unwrap_or(0) as isize;
+        let n = panels.len() as isize;
+        self.focus = panels[(at + step).rem_euclid(n) as usize];
     }
 
     fn agents(&self) -> usize {
@@ -287,19 +311,16 @@ impl App {
         self.work();
     }
 
-    /// Moves every run to `target`: back at once (from a checkpoint), forward as a goal.
+    /// Moves every run to `target`: back to the nearest saved moment before it, then forward
+    /// as a goal (in slices, like any run ahead).
     fn jump(&mut self, target: Moment) {
         self.stop();
         let total = self.lead().setup().total_episodes();
         let target = Moment { episode: target.episode.min(total), time_step: target.time_step };
-        if target <= self.lead().moment() {
-            for run in &mut self.runs {
-                run.lab.seek(target);
-            }
-            self.refresh();
-        } else {
-            self.start_goal(Goal::Moment(target));
+        for run in &mut self.runs {
+            run.lab.rewind(target);
         }
+        self.start_goal(Goal::Moment(target));
     }
 
     /// Forgetting events of every run, by episode.
@@ -328,7 +349,8 @@ impl App {
         let prev = self
             .all_events()
             .into_iter()
-            .map(|(_, e)| e.episode as u64 + 1).rfind(|&end| Moment { episode: end, time_step: 0 } < m);
+            .map(|(_, e)| e.episode as u64 + 1)
+            .rfind(|&end| Moment { episode: end, time_step: 0 } < m);
         match prev {
             Some(end) => self.jump(Moment { episode: end, time_step: 0 }),
             None => self.notice = Some("no earlier forgetting event".into()),

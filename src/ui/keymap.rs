@@ -20,27 +20,27 @@ const fn bind(keys: &'static [KeyCode], label: &'static str, action: Action, hel
 
 /// Every binding outside the prompt, in the order help lists them. Ctrl-C quits too.
 pub const BINDINGS: &[Binding] = &[
-    bind(&[KeyCode::Char('q'), KeyCode::Esc], "q Esc ^C", Action::Quit, "quit (Esc closes help when it is open)"),
-    bind(&[KeyCode::Char('?')], "?", Action::ToggleHelp, "show or hide this help"),
+    bind(&[KeyCode::Char('q'), KeyCode::Esc], "q Esc ^C", Action::Quit, "quit"),
+    bind(&[KeyCode::Char('?')], "?", Action::ToggleHelp, "show or hide help"),
     bind(&[KeyCode::Char(' ')], "space", Action::TogglePlay, "play / pause"),
     bind(&[KeyCode::Char('s'), KeyCode::Right], "s →", Action::Step, "one time step"),
     bind(&[KeyCode::Char('e')], "e", Action::FinishEpisode, "finish the episode"),
     bind(&[KeyCode::Char('L')], "L", Action::FinishLayer, "finish the layer"),
     bind(&[KeyCode::Char('b'), KeyCode::Left], "b ←", Action::BackStep, "back one time step"),
     bind(&[KeyCode::Char('B')], "B", Action::BackEpisode, "back one episode"),
-    bind(&[KeyCode::Char('+'), KeyCode::Char('=')], "+", Action::Faster, "faster (up to full-speed training)"),
-    bind(&[KeyCode::Char('-')], "-", Action::Slower, "slower (down to one time step a frame)"),
+    bind(&[KeyCode::Char('+'), KeyCode::Char('=')], "+", Action::Faster, "faster, to full speed"),
+    bind(&[KeyCode::Char('-')], "-", Action::Slower, "slower, to 1 step a frame"),
     bind(&[KeyCode::Char('g')], "g", Action::OpenJump, "jump to an episode"),
     bind(&[KeyCode::Char('n')], "n", Action::NextEvent, "next forgetting event"),
-    bind(&[KeyCode::Char('N')], "N", Action::PrevEvent, "previous forgetting event"),
+    bind(&[KeyCode::Char('N')], "N", Action::PrevEvent, "prev. forgetting event"),
     bind(&[KeyCode::Char('a')], "a", Action::NextAgent, "next agent"),
     bind(&[KeyCode::Char('A')], "A", Action::PrevAgent, "previous agent"),
-    bind(&[KeyCode::Tab], "Tab", Action::FocusNext, "focus the next panel"),
-    bind(&[KeyCode::BackTab], "S-Tab", Action::FocusPrev, "focus the previous panel"),
-    bind(&[KeyCode::Char('j'), KeyCode::Down], "j ↓", Action::ScrollDown, "scroll the focused panel down"),
-    bind(&[KeyCode::Char('k'), KeyCode::Up], "k ↑", Action::ScrollUp, "scroll the focused panel up"),
-    bind(&[KeyCode::PageDown], "PgDn", Action::PageDown, "scroll a page down"),
-    bind(&[KeyCode::PageUp], "PgUp", Action::PageUp, "scroll a page up"),
+    bind(&[KeyCode::Tab], "Tab", Action::FocusNext, "focus next panel"),
+    bind(&[KeyCode::BackTab], "S-Tab", Action::FocusPrev, "focus previous panel"),
+    bind(&[KeyCode::Char('j'), KeyCode::Down], "j ↓", Action::ScrollDown, "scroll down"),
+    bind(&[KeyCode::Char('k'), KeyCode::Up], "k ↑", Action::ScrollUp, "scroll up"),
+    bind(&[KeyCode::PageDown], "PgDn", Action::PageDown, "page down"),
+    bind(&[KeyCode::PageUp], "PgUp", Action::PageUp, "page up"),
 ];
 
 /// The action of a key, or `None` for a key that does nothing. `prompt_open` says whether the

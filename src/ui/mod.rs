@@ -4,6 +4,7 @@
 
 pub mod action;
 pub mod app;
+pub mod bench;
 pub mod keymap;
 pub mod render;
 pub mod text;
@@ -88,12 +89,12 @@ fn io(context: &str) -> impl Fn(std::io::Error) -> Error + '_ {
 /// over the backend, so tests run it on a `TestBackend`.
 pub fn event_loop<B: Backend>(terminal: &mut Terminal<B>, app: &mut App, events: &mut impl Events) -> Result<()>
 where
-    B::Error: Into<std::io::Error>,
+    B::Error: std::error::Error + Send + Sync + 'static,
 {
     let mut next_frame = Instant::now();
     loop {
         let vm = ViewModel::build(app);
-        terminal.draw(|frame| render::draw(frame, &vm)).map_err(|e| io("drawing the lab")(e.into()))?;
+        terminal.draw(|frame| render::draw(frame, &vm)).map_err(|e| io("drawing the lab")(std::io::Error::other(e)))?;
         if app.quit {
             return Ok(());
         }
@@ -106,16 +107,19 @@ where
             Duration::from_millis(250)
         };
         let mut waited = timeout;
+        let mut answered = false;
         while let Some(event) = events.next(waited).map_err(io("reading the terminal"))? {
             if let Some(action) = action_of(&event, app) {
                 app.update(action);
+                answered = true;
             }
             waited = Duration::ZERO;
             if app.quit {
                 break;
             }
         }
-        if app.quit {
+        // A key is answered with a frame before any more engine work.
+        if app.quit || answered {
             continue;
         }
         if app.goal.is_some() || (app.playing && (!paced || Instant::now() >= next_frame)) {

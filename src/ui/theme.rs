@@ -18,7 +18,11 @@ impl Theme {
     }
 
     pub fn title(self, focused: bool) -> Style {
-        if focused { self.fg(Color::Yellow).add_modifier(Modifier::BOLD) } else { Style::new().add_modifier(Modifier::BOLD) }
+        if focused {
+            self.fg(Color::Yellow).add_modifier(Modifier::BOLD)
+        } else {
+            Style::new().add_modifier(Modifier::BOLD)
+        }
     }
 
     pub fn dim(self) -> Style {

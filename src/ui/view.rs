@@ -196,9 +196,9 @@ impl ViewModel {
             runs,
             focus: app.focus,
             scroll: app.scroll.to_vec(),
-            help: app.help.then(|| {
-                BINDINGS.iter().map(|b| (b.label.to_string(), b.help.to_string())).collect::<Vec<_>>()
-            }),
+            help: app
+                .help
+                .then(|| BINDINGS.iter().map(|b| (b.label.to_string(), b.help.to_string())).collect::<Vec<_>>()),
             prompt: app.prompt.clone(),
             color: app.color,
         }
@@ -211,11 +211,16 @@ impl ViewModel {
 
 /// How many lines a panel's content has (for clamping its scroll).
 pub fn content_lines(app: &App, panel: Panel) -> usize {
-    let snap = app.lead().snapshot();
+    // The panels of every run scroll together, so the longest one sets the limit.
+    app.runs.iter().map(|run| run_content_lines(app, &run.lab, panel)).max().unwrap_or(0)
+}
+
+fn run_content_lines(app: &App, lab: &crate::lab::Lab, panel: Panel) -> usize {
+    let snap = lab.snapshot();
     let agent = app.agent.min(snap.policies.len().saturating_sub(1));
     match panel {
         Panel::WorkingMemory => shown_policy(&snap, agent).map_or(0, WorkingMemory::len),
-        // Two lines a state when the panel is narrow.
+        // Two lines a state: the state, then its entries.
         Panel::LongTermMemory => snap.ltm.get(agent).map_or(0, |m| 2 * m.states().count()),
         Panel::LayerEnds => layer_end_states(snap.layer_ends, agent).len(),
         Panel::Agents => snap.info.agents(),
@@ -268,7 +273,7 @@ fn label_mask(labels: &[&str], mask: ActionMask) -> String {
     match names.len() {
         0 => "·".into(),
         1 => names[0].to_string(),
-        n => format!("{} +{}", names[0], n - 1),
+        n => format!("{}+{}", names[0], n - 1),
     }
 }
 
@@ -385,9 +390,8 @@ fn world_model(app: &App, snap: &Snapshot<'_>, agent: usize) -> WorldModel {
         WorldView::Lotz(w) => {
             let n = w.bits.len();
             let policy_memory = shown_policy(snap, agent);
-            let policy: Vec<Option<u8>> = (0..n)
-                .map(|i| policy_memory.and_then(|p| p.action(StateId(i as u16))).map(|a| a.0))
-                .collect();
+            let policy: Vec<Option<u8>> =
+                (0..n).map(|i| policy_memory.and_then(|p| p.action(StateId(i as u16))).map(|a| a.0)).collect();
             let lo = policy.iter().take_while(|b| **b == Some(1)).count();
             let tz = policy.iter().rev().take_while(|b| **b == Some(0)).count();
             let marks = snap.marks.get(agent);
@@ -445,7 +449,7 @@ fn agent_rows(lab: &crate::lab::Lab, snap: &Snapshot<'_>, selected: usize) -> Ve
                 condition: if !u.active {
                     "out".into()
                 } else if u.grounded {
-                    "ground".into()
+                    "gnd".into()
                 } else {
                     "air".into()
                 },
@@ -533,7 +537,7 @@ fn scores_model(snap: &Snapshot<'_>, events: &[crate::metrics::ForgettingEvent])
     if !open_ended {
         boundaries.pop();
     }
-    let total = if open_ended { (end as f64).max(len as f64 * 1.25).max(10.0) } else { end as f64 };
+    let total = if open_ended { (end as f64).max((len as f64 * 1.25).ceil()).max(10.0) } else { end as f64 };
     let latest = match len.checked_sub(1) {
         Some(last) => curve
             .episode(last)
@@ -555,9 +559,11 @@ fn scores_model(snap: &Snapshot<'_>, events: &[crate::metrics::ForgettingEvent])
             })
             .collect(),
         total_episodes: total,
-        layer: snap.setup.layers.get(snap.position.layer).map_or(String::new(), |l| {
-            format!("L{} {}", snap.position.layer + 1, clean(&l.name))
-        }),
+        layer: snap
+            .setup
+            .layers
+            .get(snap.position.layer)
+            .map_or(String::new(), |l| format!("L{} {}", snap.position.layer + 1, clean(&l.name))),
         latest,
     }
 }

@@ -51,13 +51,14 @@ pub fn state_id(fuel_low: bool, grounded: bool, at_depot: bool, above_90: bool, 
     StateId(id)
 }
 
-/// A state id in words: the features that hold, or "airborne, fuel ok" style when few do.
+/// A state id in words: `airborne` or `grounded`, the fuel and depot features that hold, and
+/// the largest buffer threshold reached (the thresholds are nested; `buf≥1` always holds at a
+/// decision, so it is left out).
 pub fn describe(state: StateId) -> String {
-    let words: Vec<&str> = (0..8).filter(|b| state.0 & (1 << b) != 0).map(|b| FEATURE_WORDS[b]).collect();
-    let air = if state.0 & GROUNDED == 0 { "airborne" } else { "" };
-    let mut parts: Vec<&str> = words.into_iter().filter(|w| *w != "buf≥1").collect();
-    if !air.is_empty() {
-        parts.insert(0, air);
+    let mut parts: Vec<&str> = vec![if state.0 & GROUNDED == 0 { "airborne" } else { "grounded" }];
+    parts.extend([0, 2, 3].into_iter().filter(|b| state.0 & (1 << b) != 0).map(|b| FEATURE_WORDS[b]));
+    if let Some(b) = (5..8).rev().find(|b| state.0 & (1 << b) != 0) {
+        parts.push(FEATURE_WORDS[b]);
     }
     parts.join(" ")
 }

@@ -271,9 +271,9 @@ impl Uav {
                 if !u.grounded
                     && let Some(&(dx, dy)) =
                         self.nearest.get(self.cell(u.x, u.y)).and_then(|&i| self.spec.depots.get(i))
-                    {
-                        (u.x, u.y) = step_toward(u.x, u.y, dx, dy);
-                    }
+                {
+                    (u.x, u.y) = step_toward(u.x, u.y, dx, dy);
+                }
             }
             REFUEL => {
                 let on_depot = self.at_depot(w.uavs[k].x, w.uavs[k].y);

@@ -21,10 +21,10 @@ pub fn draw(frame: &mut Frame<'_>, area: Rect, run: &RunView, pf: PanelFrame, sc
             let head = format!("{}{} ", if a.selected { '▶' } else { ' ' }, a.name);
             let mut spans = vec![Span::styled(head, if a.selected { theme.selected() } else { theme.agent() })];
             if !a.condition.is_empty() {
-                spans.push(Span::raw(format!("{:<6} ", a.condition)));
+                spans.push(Span::raw(format!("{:<3} ", a.condition)));
             }
             if let Some(fuel) = a.fuel {
-                spans.push(Span::raw(format!("fuel {fuel:>5.1} ")));
+                spans.push(Span::raw(format!("fuel {:<6}", format!("{fuel:.1}"))));
             }
             let reward = a.reward.map_or(String::new(), |r| format!(" r {r}"));
             let tail = format!("→ {}{reward}", a.action);

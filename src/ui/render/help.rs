@@ -15,14 +15,32 @@ fn centered(area: Rect, width: u16, height: u16) -> Rect {
 
 pub fn draw(frame: &mut Frame<'_>, area: Rect, bindings: &[(String, String)], theme: Theme) {
     let key_width = bindings.iter().map(|(k, _)| k.chars().count()).max().unwrap_or(0);
-    let mut lines: Vec<Line<'_>> = bindings
-        .iter()
-        .map(|(keys, what)| {
-            Line::from(vec![Span::styled(format!(" {keys:<key_width$}  "), theme.agent()), Span::raw(what.as_str())])
+    let entry = |(keys, what): &(String, String)| {
+        vec![Span::styled(format!(" {keys:<key_width$}  "), theme.agent()), Span::raw(what.clone())]
+    };
+    // One binding a line, or two side by side when the screen is too short for one column.
+    let columns = if bindings.len() + 5 > area.height as usize { 2 } else { 1 };
+    let rows = bindings.len().div_ceil(columns);
+    let entry_width = bindings.iter().map(|b| entry(b).iter().map(|s| s.width()).sum::<usize>()).max().unwrap_or(0);
+    let mut lines: Vec<Line<'_>> = (0..rows)
+        .map(|r| {
+            let mut spans = Vec::new();
+            for c in 0..columns {
+                if let Some(b) = bindings.get(c * rows + r) {
+                    let e = entry(b);
+                    let used: usize = e.iter().map(|s| s.width()).sum();
+                    spans.extend(e);
+                    if c + 1 < columns {
+                        spans.push(Span::raw(" ".repeat(entry_width + 2 - used)));
+                    }
+                }
+            }
+            Line::from(spans)
         })
         .collect();
-    lines.push(Line::styled(" Marks: ▶ current state  Δ changed this layer  ↺ reverted  * mutated", theme.dim()));
-    lines.push(Line::styled(" ≠ differs from the other run  origin r random m mutation L long-term g given", theme.dim()));
+    lines.push(Line::styled(" Marks: ▶ current state  Δ changed this layer  ↺ reverted", theme.dim()));
+    lines.push(Line::styled(" * mutated  ≠ differs from the other run", theme.dim()));
+    lines.push(Line::styled(" Origin: r random  m mutation  L long-term memory  g given", theme.dim()));
     let width = lines.iter().map(|l| l.width() as u16).max().unwrap_or(20) + 2;
     let rect = centered(area, width, lines.len() as u16 + 2);
     let block = Block::new().borders(Borders::ALL).border_style(theme.border(true)).title(" Help · ? or Esc closes ");

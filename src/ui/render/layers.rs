@@ -11,8 +11,10 @@ use super::{PanelFrame, block, fit, visible};
 use crate::ui::theme::Theme;
 use crate::ui::view::RunView;
 
-/// Width of one layer-end column.
-const CELL: usize = 10;
+/// Widest layer-end column: a mark and the longest action label with a tie count.
+const CELL: usize = 11;
+/// Narrowest state label.
+const LABEL: usize = 8;
 
 pub fn draw(frame: &mut Frame<'_>, area: Rect, run: &RunView, pf: PanelFrame, scroll: usize, theme: Theme) {
     let model = &run.layer_ends;
@@ -25,8 +27,10 @@ pub fn draw(frame: &mut Frame<'_>, area: Rect, run: &RunView, pf: PanelFrame, sc
         return;
     }
     let width = inner.width as usize;
-    let label_width = width.saturating_sub(model.headers.len() * CELL).max(6);
-    let head: String = model.headers.iter().map(|h| fit(&format!(" {h}"), CELL)).collect();
+    // Every layer end keeps a column: narrower ones when there are many.
+    let cell = (width.saturating_sub(LABEL) / model.headers.len()).clamp(3, CELL);
+    let label_width = width.saturating_sub(model.headers.len() * cell);
+    let head: String = model.headers.iter().map(|h| fit(&format!(" {h}"), cell)).collect();
     let mut lines = vec![Line::styled(format!("{}{head}", fit("state", label_width)), theme.dim())];
     let rows = model
         .rows
@@ -41,7 +45,7 @@ pub fn draw(frame: &mut Frame<'_>, area: Rect, run: &RunView, pf: PanelFrame, sc
                 } else {
                     (" ", Style::new())
                 };
-                spans.push(Span::styled(fit(&format!("{mark}{}", c.action), CELL), style));
+                spans.push(Span::styled(fit(&format!("{mark}{}", c.action), cell), style));
             }
             Line::from(spans)
         })

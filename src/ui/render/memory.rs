@@ -38,8 +38,10 @@ pub fn working(frame: &mut Frame<'_>, area: Rect, run: &RunView, pf: PanelFrame,
     let show_values = run.q_actions.as_ref().filter(|a| width >= marks_width + 16 + a.len() * VALUE_WIDTH);
     if let Some(actions) = show_values {
         let label_width = width - marks_width - actions.len() * VALUE_WIDTH;
-        let head: String = actions.iter().map(|a| format!("{:>w$}", fit(a, VALUE_WIDTH - 1), w = VALUE_WIDTH)).collect();
-        lines.push(Line::styled(format!("{}{}{head}", " ".repeat(marks_width), fit("state", label_width)), theme.dim()));
+        let head: String =
+            actions.iter().map(|a| format!("{:>w$}", fit(a, VALUE_WIDTH - 1), w = VALUE_WIDTH)).collect();
+        lines
+            .push(Line::styled(format!("{}{}{head}", " ".repeat(marks_width), fit("state", label_width)), theme.dim()));
     }
     if run.pairs.is_empty() {
         lines.push(Line::styled("no state met yet", theme.dim()));
@@ -57,7 +59,8 @@ pub fn working(frame: &mut Frame<'_>, area: Rect, run: &RunView, pf: PanelFrame,
                 }
             }
             _ => {
-                let action_width = 9.min(width.saturating_sub(marks_width));
+                // A space, then the longest label (8) with a tie count (`+6`).
+                let action_width = 11.min(width.saturating_sub(marks_width));
                 let label_width = width.saturating_sub(marks_width + action_width);
                 spans.push(Span::raw(fit(&p.label, label_width)));
                 let style = if p.reverted {
@@ -90,17 +93,12 @@ pub fn long_term(frame: &mut Frame<'_>, area: Rect, run: &RunView, pf: PanelFram
     } else if run.ltm.is_empty() {
         vec![Line::styled("empty until a layer ends", theme.dim())]
     } else {
-        // Narrow: the entries under their state; wide: beside it.
-        let narrow = inner.width < 44;
+        // Each state, then its entries under it.
         run.ltm
             .iter()
             .flat_map(|r| {
                 let entries = Span::styled(r.entries.join(" "), theme.long_term());
-                if narrow {
-                    vec![Line::raw(r.label.clone()), Line::from(vec![Span::raw("  "), entries])]
-                } else {
-                    vec![Line::from(vec![Span::raw(format!("{} ", r.label)), entries])]
-                }
+                [Line::raw(r.label.clone()), Line::from(vec![Span::raw("  "), entries])]
             })
             .collect()
     };

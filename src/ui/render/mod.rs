@@ -53,7 +53,7 @@ pub fn draw(frame: &mut Frame<'_>, vm: &ViewModel) {
 }
 
 fn single(frame: &mut Frame<'_>, area: Rect, vm: &ViewModel, run: &RunView, theme: Theme) {
-    let [top, bottom] = Layout::vertical([Constraint::Percentage(50), Constraint::Percentage(50)]).areas(area);
+    let [top, bottom] = Layout::vertical([Constraint::Percentage(54), Constraint::Percentage(46)]).areas(area);
     let world_width = world::preferred_width(&run.world, top);
     let [world_area, right] = Layout::horizontal([Constraint::Length(world_width), Constraint::Min(0)]).areas(top);
     // The agents first, as long as the scores keep room for a chart.
@@ -78,12 +78,20 @@ fn single(frame: &mut Frame<'_>, area: Rect, vm: &ViewModel, run: &RunView, them
     layers::draw(frame, ends, run, panel(vm, Panel::LayerEnds, ""), vm.scroll_of(Panel::LayerEnds), theme);
 }
 
+/// Rows from which the side-by-side columns also show Layer ends.
+pub const COMPARE_TALL: u16 = 40;
+
 /// One run's column in the side-by-side comparison.
 fn compare_column(frame: &mut Frame<'_>, area: Rect, vm: &ViewModel, run: &RunView, theme: Theme) {
     let tag = run.memory.id().to_uppercase();
-    let tall = area.height >= 40;
+    let tall = area.height >= COMPARE_TALL;
     let constraints = if tall {
-        vec![Constraint::Percentage(30), Constraint::Percentage(18), Constraint::Percentage(30), Constraint::Percentage(22)]
+        vec![
+            Constraint::Percentage(30),
+            Constraint::Percentage(18),
+            Constraint::Percentage(30),
+            Constraint::Percentage(22),
+        ]
     } else {
         vec![Constraint::Percentage(38), Constraint::Percentage(24), Constraint::Percentage(38)]
     };

@@ -111,10 +111,18 @@ fn lotz_lines(strip: &LotzStrip, theme: Theme) -> Vec<Line<'static>> {
             Span::styled(bit(*b).to_string(), style)
         })
         .collect();
-    let regions: String =
-        (0..n).map(|i| if i < strip.lo { 'L' } else if i >= n - strip.tz { 'T' } else { ' ' }).collect();
-    let episode: String =
-        strip.episode.iter().map(|b| if *b > 1 { '·' } else { char::from(b'0' + *b) }).collect();
+    let regions: String = (0..n)
+        .map(|i| {
+            if i < strip.lo {
+                'L'
+            } else if i >= n - strip.tz {
+                'T'
+            } else {
+                ' '
+            }
+        })
+        .collect();
+    let episode: String = strip.episode.iter().map(|b| if *b > 1 { '·' } else { char::from(b'0' + *b) }).collect();
     let mutated: String = strip.mutated.iter().map(|m| if *m { '^' } else { ' ' }).collect();
     let mut lines = vec![
         Line::from([vec![Span::raw("policy  ")], spans].concat()),

@@ -1,0 +1,140 @@
+//! `cll bench --ui`: the cost of one full-screen frame, and how long a key waits for its frame
+//! while the lab trains at full speed. Both run the real code: the view model, the renderer and
+//! the event loop, on a `TestBackend`.
+
+use std::time::{Duration, Instant};
+
+use crossterm::event::{Event, KeyCode, KeyEvent, KeyModifiers};
+use ratatui::Terminal;
+use ratatui::backend::TestBackend;
+
+use super::app::{App, Budget, SPEEDS, Speed};
+use super::{Action, Events, SLICE, ViewModel, event_loop, open_labs, render};
+use crate::error::{Error, Result};
+use crate::scenario::Overrides;
+
+/// Timing of the UI, in milliseconds.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct UiBench {
+    pub frame_size: (u16, u16),
+    pub frames: usize,
+    /// Building the view model and drawing one full frame.
+    pub frame_mean_ms: f64,
+    pub frame_max_ms: f64,
+    pub keys: usize,
+    /// From a key becoming readable to the end of the frame that answers it.
+    pub latency_median_ms: f64,
+    pub latency_max_ms: f64,
+    /// Episodes trained during the latency measurement.
+    pub episodes_trained: u64,
+    /// The lab was still training when the last key came (so every key met a busy loop).
+    pub busy_throughout: bool,
+}
+
+fn ms(d: Duration) -> f64 {
+    d.as_secs_f64() * 1000.0
+}
+
+fn failed(e: impl std::fmt::Display) -> Error {
+    Error::Failed(format!("drawing into the test backend: {e}"))
+}
+
+/// A lab in the middle of a CLL run of `uav-paper`, mid-episode, with memories filled.
+fn busy_app() -> Result<App> {
+    // Budgets large enough that the final layer is still training when the keys come.
+    let overrides = Overrides { seed: Some(1), episodes: Some(60_000), ..Overrides::default() };
+    let mut app = App::new(open_labs("uav-paper", &overrides, None)?, Budget::Unlimited { episodes_per_tick: 1 });
+    app.update(Action::FinishLayer);
+    app.update(Action::FinishLayer);
+    for _ in 0..300 {
+        app.update(Action::Step);
+    }
+    Ok(app)
+}
+
+/// Keys arriving every `every` while the loop runs; records when each is read and when the
+/// loop comes back for input after drawing its answer.
+struct TimedKeys {
+    every: Duration,
+    left: usize,
+    due: Instant,
+    /// The due time of the key just handed out, until its frame is drawn.
+    pending: Option<Instant>,
+    /// Calls since the key was handed out: the second one follows the answering frame.
+    calls_since: u8,
+    latencies: Vec<Duration>,
+}
+
+impl Events for TimedKeys {
+    fn next(&mut self, timeout: Duration) -> std::io::Result<Option<Event>> {
+        let now = Instant::now();
+        if let Some(due) = self.pending {
+            self.calls_since += 1;
+            if self.calls_since >= 2 {
+                self.latencies.push(now.saturating_duration_since(due));
+                self.pending = None;
+            }
+        }
+        if self.pending.is_none() && now >= self.due {
+            if self.left == 0 {
+                return Ok(Some(Event::Key(KeyEvent::new(KeyCode::Char('q'), KeyModifiers::NONE))));
+            }
+            self.left -= 1;
+            self.pending = Some(self.due);
+            self.calls_since = 0;
+            self.due += self.every;
+            // Selecting the next agent: a key that changes the frame but not the training.
+            return Ok(Some(Event::Key(KeyEvent::new(KeyCode::Char('a'), KeyModifiers::NONE))));
+        }
+        // Waiting as the terminal would, but no longer than until the next key is due.
+        let wait = timeout.min(self.due.saturating_duration_since(now));
+        if !wait.is_zero() {
+            std::thread::sleep(wait);
+        }
+        Ok(None)
+    }
+}
+
+/// Measures `frames` full frames at `size`, then `keys` keys during full-speed training.
+pub fn bench_ui(size: (u16, u16), frames: usize, keys: usize) -> Result<UiBench> {
+    let mut app = busy_app()?;
+    let mut terminal = Terminal::new(TestBackend::new(size.0, size.1)).map_err(failed)?;
+    let mut times = Vec::with_capacity(frames);
+    for _ in 0..frames {
+        let start = Instant::now();
+        let vm = ViewModel::build(&app);
+        terminal.draw(|f| render::draw(f, &vm)).map_err(failed)?;
+        times.push(start.elapsed());
+    }
+    let frame_mean_ms = ms(times.iter().sum::<Duration>()) / frames.max(1) as f64;
+    let frame_max_ms = times.iter().copied().max().map_or(0.0, ms);
+
+    app.budget = Budget::Clock(SLICE);
+    app.speed = SPEEDS.iter().position(|s| *s == Speed::Full).unwrap_or(SPEEDS.len() - 1);
+    let before = app.lead().position().episode;
+    app.update(Action::TogglePlay);
+    let every = Duration::from_millis(37);
+    let mut source = TimedKeys {
+        every,
+        left: keys,
+        due: Instant::now() + every,
+        pending: None,
+        calls_since: 0,
+        latencies: Vec::with_capacity(keys),
+    };
+    event_loop(&mut terminal, &mut app, &mut source)?;
+    let busy_throughout = !app.all_finished();
+    let mut latencies = source.latencies;
+    latencies.sort();
+    Ok(UiBench {
+        frame_size: size,
+        frames,
+        frame_mean_ms,
+        frame_max_ms,
+        keys: latencies.len(),
+        latency_median_ms: latencies.get(latencies.len() / 2).copied().map_or(0.0, ms),
+        latency_max_ms: latencies.last().copied().map_or(0.0, ms),
+        episodes_trained: app.lead().position().episode - before,
+        busy_throughout,
+    })
+}

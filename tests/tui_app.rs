@@ -1,0 +1,656 @@
+//! The lab's state machine: every action's effect on `App`, stepping back and forth to identical
+//! moments, and the rule that only `src/ui/` touches the terminal libraries.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
+use std::path::Path;
+
+use cll_lab::engine::Moment;
+use cll_lab::scenario::{LearnerKind, Overrides, Profile};
+use cll_lab::ui::app::PANELS;
+use cll_lab::ui::view::content_lines;
+use cll_lab::ui::{self, Action, App, Budget, MemoryChoice, Panel, ViewModel};
+
+fn overrides(learner: Option<LearnerKind>, episodes: Option<u64>) -> Overrides {
+    Overrides { seed: Some(1), learner, memory: None, episodes, profile: None }
+}
+
+fn app_with(scenario: &str, overrides: &Overrides, memory: Option<MemoryChoice>) -> App {
+    let labs = ui::open_labs(scenario, overrides, memory).unwrap();
+    let mut app = App::new(labs, Budget::Unlimited { episodes_per_tick: 10 });
+    app.color = false;
+    app
+}
+
+/// uav-quick, EA with CLL, 6 episodes a layer (18 in all).
+fn uav() -> App {
+    app_with("uav-quick", &overrides(None, Some(6)), None)
+}
+
+/// uav-quick, Q-learning with the 2014 simulator's semantics, 6 episodes a layer.
+fn uav_q_compat() -> App {
+    app_with(
+        "uav-quick",
+        &Overrides { profile: Some(Profile::Compat2014), ..overrides(Some(LearnerKind::Q), Some(6)) },
+        None,
+    )
+}
+
+fn apply(app: &mut App, actions: &[Action]) {
+    for &action in actions {
+        app.update(action);
+    }
+}
+
+fn times(app: &mut App, action: Action, n: usize) {
+    for _ in 0..n {
+        app.update(action);
+    }
+}
+
+fn moment(app: &App) -> Moment {
+    app.lead().moment()
+}
+
+fn at(episode: u64, time_step: usize) -> Moment {
+    Moment { episode, time_step }
+}
+
+/// Asserts that `app` is at the very same moment as `recorded`: the same view model and the same
+/// engine snapshot of every run.
+#[track_caller]
+fn assert_same_moment(app: &App, recorded: &App, what: &str) {
+    assert_eq!(moment(app), moment(recorded), "{what}: moment");
+    assert_eq!(ViewModel::build(app), ViewModel::build(recorded), "{what}: view model");
+    for (run, (now, then)) in app.runs.iter().zip(&recorded.runs).enumerate() {
+        assert!(now.lab.snapshot() == then.lab.snapshot(), "{what}: engine snapshot of run {run} differs");
+        assert_eq!(now.events, then.events, "{what}: forgetting events of run {run}");
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Moving through a run
+
+#[test]
+fn finish_episode_advances_the_episode_by_one() {
+    let mut app = uav();
+    assert_eq!(moment(&app), at(0, 0));
+    app.update(Action::FinishEpisode);
+    assert_eq!(moment(&app), at(1, 0));
+    app.update(Action::FinishEpisode);
+    assert_eq!(moment(&app), at(2, 0));
+    // From inside an episode it finishes that episode, not the next one.
+    times(&mut app, Action::Step, 5);
+    assert_eq!(moment(&app), at(2, 5));
+    app.update(Action::FinishEpisode);
+    assert_eq!(moment(&app), at(3, 0));
+    assert_eq!(app.goal, None);
+    assert_eq!(ViewModel::build(&app).status.episode, "3/18");
+}
+
+#[test]
+fn step_advances_the_time_step() {
+    let mut app = uav();
+    app.update(Action::Step);
+    assert_eq!(moment(&app), at(0, 1));
+    app.update(Action::Step);
+    assert_eq!(moment(&app), at(0, 2));
+    let vm = ViewModel::build(&app);
+    assert_eq!(vm.status.time_step, "2/35");
+    assert_eq!(vm.status.episode, "0/18");
+    // The refuel layer's episodes last 35 steps: the 35th step ends the episode.
+    times(&mut app, Action::Step, 33);
+    assert_eq!(moment(&app), at(1, 0));
+}
+
+#[test]
+fn finish_layer_moves_to_the_next_layer() {
+    let mut app = uav();
+    assert_eq!(app.lead().position().layer, 0);
+    app.update(Action::FinishLayer);
+    assert_eq!(app.lead().position().layer, 1);
+    assert_eq!(moment(&app), at(6, 0));
+    assert_eq!(app.lead().layer_ends().len(), 1);
+    assert_eq!(ViewModel::build(&app).status.layer, "2/3");
+    // From the middle of a layer.
+    apply(&mut app, &[Action::FinishEpisode, Action::Step]);
+    app.update(Action::FinishLayer);
+    assert_eq!(app.lead().position().layer, 2);
+    assert_eq!(moment(&app), at(12, 0));
+    app.update(Action::FinishLayer);
+    assert!(app.all_finished());
+    assert_eq!(moment(&app).episode, 18);
+    assert_eq!(ViewModel::build(&app).status.activity, "finished");
+    // Nothing more to do: finishing again changes nothing.
+    let before = app.clone();
+    app.update(Action::FinishLayer);
+    assert_same_moment(&app, &before, "finish-layer at the end");
+}
+
+#[test]
+fn finish_layer_on_lotz_stops_where_the_layer_halts() {
+    let mut app = app_with("lotz-8", &overrides(None, None), None);
+    app.update(Action::FinishLayer);
+    let p = app.lead().position();
+    assert_eq!(p.layer, 1);
+    // lotz-8's first layer halts once leading ones reach 8, well before its 1000-episode budget.
+    assert_eq!(p.episode, app.lead().layer_ends()[0].end_episode);
+    assert!(p.episode < 1000);
+}
+
+#[test]
+fn jump_to_lands_at_the_episode_forward_and_backward() {
+    let mut app = uav();
+    app.update(Action::JumpTo(10));
+    assert_eq!(moment(&app), at(10, 0));
+    assert_eq!(app.lead().position().layer, 1);
+    app.update(Action::JumpTo(3));
+    assert_eq!(moment(&app), at(3, 0));
+    assert_eq!(app.lead().position().layer, 0);
+    // From the middle of an episode, back to its start.
+    times(&mut app, Action::Step, 4);
+    app.update(Action::JumpTo(3));
+    assert_eq!(moment(&app), at(3, 0));
+    app.update(Action::JumpTo(14));
+    assert_eq!(moment(&app), at(14, 0));
+    app.update(Action::JumpTo(0));
+    assert_eq!(moment(&app), at(0, 0));
+    // Beyond the run: to its end.
+    app.update(Action::JumpTo(1_000));
+    assert_eq!(moment(&app).episode, 18);
+    assert!(app.all_finished());
+    assert_eq!(app.goal, None);
+}
+
+#[test]
+fn a_jump_back_gives_the_same_moment_as_getting_there_directly() {
+    let mut direct = uav();
+    direct.update(Action::JumpTo(7));
+    let mut detour = uav();
+    apply(&mut detour, &[Action::JumpTo(15), Action::Step, Action::JumpTo(7)]);
+    assert_same_moment(&detour, &direct, "jump 15 then back to 7");
+}
+
+/// Back by steps and episodes, then forward to the recorded moment: everything is as it was.
+fn back_and_forth_returns_to_identical_moments(mut app: App) {
+    apply(&mut app, &[Action::FinishEpisode, Action::FinishEpisode]);
+    times(&mut app, Action::Step, 5);
+    assert_eq!(moment(&app), at(2, 5));
+    let recorded = app.clone();
+
+    // Back 3 steps, forward 3.
+    times(&mut app, Action::BackStep, 3);
+    assert_eq!(moment(&app), at(2, 2));
+    times(&mut app, Action::Step, 3);
+    assert_same_moment(&app, &recorded, "3 steps back, 3 forward");
+
+    // Back to the episode's start, forward 5 steps.
+    app.update(Action::BackEpisode);
+    assert_eq!(moment(&app), at(2, 0));
+    times(&mut app, Action::Step, 5);
+    assert_same_moment(&app, &recorded, "back-episode, 5 steps forward");
+
+    // Back over an episode boundary: the last step of the episode before.
+    app.update(Action::FinishEpisode);
+    let end = app.clone();
+    assert_eq!(moment(&end), at(3, 0));
+    app.update(Action::BackStep);
+    assert_eq!(moment(&app), at(2, 34));
+    app.update(Action::Step);
+    assert_same_moment(&app, &end, "back one step over an episode's end, one forward");
+
+    // Back two episodes, forward with finish-episode.
+    apply(&mut app, &[Action::BackEpisode, Action::BackEpisode]);
+    assert_eq!(moment(&app), at(1, 0));
+    apply(&mut app, &[Action::FinishEpisode, Action::FinishEpisode]);
+    assert_same_moment(&app, &end, "two episodes back, two forward");
+
+    // Over a layer's end: the layer's first step back lands in the layer before.
+    app.update(Action::FinishLayer);
+    let layer_start = app.clone();
+    assert_eq!(moment(&layer_start), at(6, 0));
+    assert_eq!(app.lead().position().layer, 1);
+    app.update(Action::BackStep);
+    assert_eq!(moment(&app), at(5, 34));
+    assert_eq!(app.lead().position().layer, 0);
+    app.update(Action::Step);
+    assert_same_moment(&app, &layer_start, "back over the layer end, one step forward");
+    app.update(Action::BackEpisode);
+    assert_eq!(moment(&app), at(5, 0));
+    app.update(Action::FinishEpisode);
+    assert_same_moment(&app, &layer_start, "back an episode over the layer end, finish it again");
+
+    // Deep into layer 2, back by steps, forward by steps.
+    times(&mut app, Action::Step, 60);
+    let deep = app.clone();
+    times(&mut app, Action::BackStep, 25);
+    assert_eq!(moment(&app), at(6, 35));
+    times(&mut app, Action::Step, 25);
+    assert_same_moment(&app, &deep, "25 steps back and forth in layer 2");
+}
+
+#[test]
+fn back_and_forth_is_identical_for_uav_ea_cll() {
+    back_and_forth_returns_to_identical_moments(uav());
+}
+
+#[test]
+fn back_and_forth_is_identical_for_uav_q_compat_2014() {
+    back_and_forth_returns_to_identical_moments(uav_q_compat());
+}
+
+#[test]
+fn back_and_forth_is_identical_for_memory_both() {
+    back_and_forth_returns_to_identical_moments(app_with(
+        "uav-quick",
+        &overrides(None, Some(6)),
+        Some(MemoryChoice::Both),
+    ));
+}
+
+#[test]
+fn back_step_at_the_start_of_the_run_stays_there() {
+    let mut app = uav();
+    let start = app.clone();
+    apply(&mut app, &[Action::BackStep, Action::BackEpisode]);
+    assert_same_moment(&app, &start, "back at the start");
+}
+
+#[test]
+fn back_and_forth_on_lotz_is_identical() {
+    let mut app = app_with("lotz-8", &overrides(None, None), Some(MemoryChoice::Cll));
+    apply(&mut app, &[Action::FinishLayer, Action::JumpTo(70)]);
+    times(&mut app, Action::Step, 3);
+    let recorded = app.clone();
+    times(&mut app, Action::BackStep, 11);
+    assert_eq!(moment(&app), at(69, 0));
+    times(&mut app, Action::Step, 11);
+    assert_same_moment(&app, &recorded, "lotz 11 steps back and forth");
+    apply(&mut app, &[Action::JumpTo(2), Action::JumpTo(70)]);
+    times(&mut app, Action::Step, 3);
+    assert_same_moment(&app, &recorded, "lotz jump back and forth");
+}
+
+// ---------------------------------------------------------------------------------------------
+// The lab's own state
+
+#[test]
+fn help_toggles() {
+    let mut app = uav();
+    assert!(!app.help);
+    assert_eq!(ViewModel::build(&app).help, None);
+    app.update(Action::ToggleHelp);
+    assert!(app.help);
+    let help = ViewModel::build(&app).help.unwrap();
+    assert!(help.iter().any(|(keys, what)| keys == "L" && what == "finish the layer"), "{help:?}");
+    app.update(Action::ToggleHelp);
+    assert!(!app.help);
+    assert_eq!(ViewModel::build(&app).help, None);
+}
+
+#[test]
+fn next_agent_cycles_through_the_four_uavs_and_wraps() {
+    let mut app = uav();
+    app.update(Action::FinishEpisode);
+    let names: Vec<String> = (0..5)
+        .map(|_| {
+            let vm = ViewModel::build(&app);
+            let selected: Vec<usize> =
+                vm.runs[0].agents.iter().enumerate().filter(|(_, a)| a.selected).map(|(i, _)| i).collect();
+            assert_eq!(selected, vec![app.agent]);
+            let name = vm.runs[0].agent_name.clone();
+            app.update(Action::NextAgent);
+            name
+        })
+        .collect();
+    assert_eq!(app.agent, 1);
+    assert_eq!(names[0], names[4]);
+    let distinct: std::collections::BTreeSet<&String> = names[..4].iter().collect();
+    assert_eq!(distinct.len(), 4, "{names:?}");
+    let order: Vec<usize> = {
+        let mut app = uav();
+        (0..9)
+            .map(|_| {
+                app.update(Action::NextAgent);
+                app.agent
+            })
+            .collect()
+    };
+    assert_eq!(order, vec![1, 2, 3, 0, 1, 2, 3, 0, 1]);
+    let mut app = uav();
+    app.update(Action::PrevAgent);
+    assert_eq!(app.agent, 3);
+}
+
+#[test]
+fn lotz_has_one_agent_to_cycle() {
+    let mut app = app_with("lotz-8", &overrides(None, None), None);
+    apply(&mut app, &[Action::NextAgent, Action::NextAgent, Action::PrevAgent]);
+    assert_eq!(app.agent, 0);
+}
+
+#[test]
+fn focus_next_cycles_the_six_panels() {
+    let mut app = uav();
+    assert_eq!(app.focus, Panel::World);
+    let mut seen = Vec::new();
+    for _ in 0..PANELS.len() {
+        seen.push(app.focus);
+        app.update(Action::FocusNext);
+    }
+    assert_eq!(seen, PANELS.to_vec());
+    assert_eq!(app.focus, Panel::World);
+    app.update(Action::FocusPrev);
+    assert_eq!(app.focus, Panel::Scores);
+    assert_eq!(ViewModel::build(&app).focus, Panel::Scores);
+}
+
+fn focus(app: &mut App, panel: Panel) {
+    while app.focus != panel {
+        app.update(Action::FocusNext);
+    }
+}
+
+#[test]
+fn scrolling_is_clamped_to_the_content() {
+    let mut app = uav();
+    apply(&mut app, &[Action::FinishLayer, Action::FinishLayer]);
+    for panel in PANELS {
+        focus(&mut app, panel);
+        let lines = content_lines(&app, panel);
+        times(&mut app, Action::ScrollDown, 500);
+        assert_eq!(app.scroll_of(panel), lines.saturating_sub(1), "{panel:?} after scrolling down");
+        times(&mut app, Action::PageDown, 50);
+        assert_eq!(app.scroll_of(panel), lines.saturating_sub(1), "{panel:?} after paging down");
+        assert_eq!(ViewModel::build(&app).scroll_of(panel), lines.saturating_sub(1));
+        times(&mut app, Action::ScrollUp, 3);
+        assert_eq!(app.scroll_of(panel), lines.saturating_sub(4), "{panel:?} after 3 up");
+        times(&mut app, Action::PageUp, 50);
+        assert_eq!(app.scroll_of(panel), 0, "{panel:?} after paging up");
+    }
+    // The working memory's lines are the selected agent's pairs.
+    focus(&mut app, Panel::WorkingMemory);
+    times(&mut app, Action::PageDown, 20);
+    let pairs = ViewModel::build(&app).runs[0].pairs.len();
+    assert!(pairs > 1);
+    assert_eq!(app.scroll_of(Panel::WorkingMemory), pairs - 1);
+}
+
+#[test]
+fn a_scroll_stays_inside_content_that_shrinks() {
+    let mut app = uav();
+    apply(&mut app, &[Action::FinishLayer, Action::FinishLayer]);
+    focus(&mut app, Panel::LayerEnds);
+    times(&mut app, Action::ScrollDown, 500);
+    assert!(app.scroll_of(Panel::LayerEnds) > 0);
+    // Back before any layer end: nothing to scroll.
+    app.update(Action::JumpTo(2));
+    assert_eq!(content_lines(&app, Panel::LayerEnds), 0);
+    assert_eq!(app.scroll_of(Panel::LayerEnds), 0);
+}
+
+#[test]
+fn the_jump_prompt_lands_at_the_typed_episode() {
+    let mut app = uav();
+    app.update(Action::OpenJump);
+    assert_eq!(app.prompt.as_deref(), Some(""));
+    apply(&mut app, &[Action::PromptChar('1'), Action::PromptChar('x'), Action::PromptChar('2')]);
+    assert_eq!(app.prompt.as_deref(), Some("12"));
+    assert_eq!(ViewModel::build(&app).prompt.as_deref(), Some("12"));
+    // The prompt does not move the run until it is submitted.
+    assert_eq!(moment(&app), at(0, 0));
+    app.update(Action::PromptSubmit);
+    assert_eq!(app.prompt, None);
+    assert_eq!(moment(&app), at(12, 0));
+
+    // Backspace and cancel.
+    apply(&mut app, &[Action::OpenJump, Action::PromptChar('4'), Action::PromptChar('5'), Action::PromptBackspace]);
+    assert_eq!(app.prompt.as_deref(), Some("4"));
+    app.update(Action::PromptCancel);
+    assert_eq!(app.prompt, None);
+    assert_eq!(moment(&app), at(12, 0));
+    // Submitting nothing does nothing.
+    apply(&mut app, &[Action::OpenJump, Action::PromptSubmit]);
+    assert_eq!(app.prompt, None);
+    assert_eq!(moment(&app), at(12, 0));
+    // Typing without an open prompt does nothing.
+    app.update(Action::PromptChar('3'));
+    assert_eq!(app.prompt, None);
+}
+
+#[test]
+fn quit_sets_quit() {
+    let mut app = uav();
+    assert!(!app.quit);
+    app.update(Action::Quit);
+    assert!(app.quit);
+}
+
+#[test]
+fn play_then_tick_advances() {
+    let mut app = uav();
+    app.update(Action::TogglePlay);
+    assert!(app.playing);
+    assert_eq!(ViewModel::build(&app).status.activity, "playing");
+    app.update(Action::Tick);
+    assert_eq!(moment(&app), at(0, 1), "1 step a frame");
+    app.update(Action::Faster);
+    app.update(Action::Tick);
+    assert_eq!(moment(&app), at(0, 11), "10 steps a frame");
+    app.update(Action::Faster);
+    app.update(Action::Tick);
+    assert_eq!(moment(&app), at(1, 0), "1 episode a frame finishes the running one");
+    app.update(Action::Tick);
+    assert_eq!(moment(&app), at(2, 0));
+    times(&mut app, Action::Faster, 10);
+    assert_eq!(ViewModel::build(&app).status.speed, "full speed");
+    app.update(Action::Tick);
+    assert_eq!(moment(&app), at(12, 0), "10 episodes a tick at full speed (Budget::Unlimited)");
+    app.update(Action::Tick);
+    assert!(app.all_finished());
+    assert!(!app.playing, "play stops at the end");
+    app.update(Action::TogglePlay);
+    assert!(!app.playing);
+    assert!(app.notice.is_some(), "a notice says the run has ended");
+    // Pausing.
+    let mut app = uav();
+    apply(&mut app, &[Action::TogglePlay, Action::TogglePlay, Action::Tick]);
+    assert!(!app.playing);
+    assert_eq!(moment(&app), at(0, 0));
+    // A manual step stops play.
+    apply(&mut app, &[Action::TogglePlay, Action::Step]);
+    assert!(!app.playing);
+}
+
+#[test]
+fn a_tick_while_paused_does_nothing() {
+    let mut app = uav();
+    app.update(Action::FinishEpisode);
+    let before = app.clone();
+    times(&mut app, Action::Tick, 3);
+    assert_same_moment(&app, &before, "ticks while paused");
+}
+
+#[test]
+fn with_memory_both_the_runs_move_together() {
+    let mut app = app_with("uav-quick", &overrides(None, Some(6)), Some(MemoryChoice::Both));
+    assert_eq!(app.runs.len(), 2);
+    assert_eq!(ViewModel::build(&app).status.memory, "ll | cll");
+    let together = |app: &App, what: &str| {
+        let (a, b) = (&app.runs[0].lab, &app.runs[1].lab);
+        assert_eq!(a.moment(), b.moment(), "{what}");
+        assert_eq!(a.position(), b.position(), "{what}");
+    };
+    let actions = [
+        Action::Step,
+        Action::FinishEpisode,
+        Action::Step,
+        Action::Step,
+        Action::BackStep,
+        Action::FinishLayer,
+        Action::JumpTo(9),
+        Action::BackEpisode,
+        Action::JumpTo(2),
+        Action::BackStep,
+        Action::TogglePlay,
+        Action::Tick,
+        Action::Faster,
+        Action::Faster,
+        Action::Tick,
+        Action::JumpTo(18),
+    ];
+    for action in actions {
+        app.update(action);
+        together(&app, &format!("after {action:?}"));
+    }
+    assert!(app.all_finished());
+    let vm = ViewModel::build(&app);
+    assert_eq!(vm.runs.len(), 2);
+    assert_eq!(vm.runs[0].memory, cll_lab::scenario::MemoryKind::Ll);
+    assert_eq!(vm.runs[1].memory, cll_lab::scenario::MemoryKind::Cll);
+}
+
+#[test]
+fn with_memory_both_on_lotz_the_runs_stay_at_the_same_episode() {
+    // The two runs may halt their layers at different episodes; they still share the episode.
+    let mut app = app_with("lotz-8", &overrides(None, None), Some(MemoryChoice::Both));
+    for action in [Action::FinishLayer, Action::FinishEpisode, Action::Step, Action::FinishLayer, Action::JumpTo(30)] {
+        app.update(action);
+        assert_eq!(app.runs[0].lab.moment(), app.runs[1].lab.moment(), "after {action:?}");
+    }
+}
+
+#[test]
+fn the_same_actions_on_two_fresh_apps_give_equal_view_models() {
+    let script = [
+        Action::Step,
+        Action::Step,
+        Action::FinishEpisode,
+        Action::NextAgent,
+        Action::FocusNext,
+        Action::ScrollDown,
+        Action::FinishLayer,
+        Action::BackStep,
+        Action::JumpTo(9),
+        Action::ToggleHelp,
+        Action::TogglePlay,
+        Action::Tick,
+        Action::Faster,
+        Action::Tick,
+        Action::BackEpisode,
+        Action::OpenJump,
+        Action::PromptChar('4'),
+    ];
+    for make in [uav as fn() -> App, uav_q_compat] {
+        let (mut a, mut b) = (make(), make());
+        for action in script {
+            a.update(action);
+            b.update(action);
+            assert_eq!(ViewModel::build(&a), ViewModel::build(&b), "after {action:?}");
+        }
+        assert!(a.lead().snapshot() == b.lead().snapshot());
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Architecture
+
+fn rust_files(dir: &Path, out: &mut Vec<std::path::PathBuf>) {
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.is_dir() {
+            rust_files(&path, out);
+        } else if path.extension().is_some_and(|e| e == "rs") {
+            out.push(path);
+        }
+    }
+}
+
+#[test]
+fn nothing_outside_src_ui_imports_ratatui_or_crossterm() {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let mut files = Vec::new();
+    rust_files(&src, &mut files);
+    assert!(files.len() > 10, "{files:?}");
+    let mut offenders = Vec::new();
+    for file in &files {
+        let relative = file.strip_prefix(&src).unwrap();
+        if relative.starts_with("ui") || relative == Path::new("cli.rs") {
+            continue;
+        }
+        let text = std::fs::read_to_string(file).unwrap();
+        for word in ["ratatui", "crossterm"] {
+            if text.contains(word) {
+                offenders.push(format!("{} mentions {word}", relative.display()));
+            }
+        }
+    }
+    assert!(offenders.is_empty(), "{offenders:#?}");
+}
+
+#[test]
+fn the_cli_reaches_the_terminal_only_through_crate_ui() {
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/src/cli.rs")).unwrap();
+    for word in ["ratatui", "crossterm"] {
+        let lines: Vec<(usize, &str)> =
+            text.lines().enumerate().filter(|(_, l)| l.contains(word)).map(|(i, l)| (i + 1, l)).collect();
+        assert!(lines.is_empty(), "src/cli.rs mentions {word}: {lines:#?}");
+    }
+    assert!(text.contains("crate::ui") || text.contains("ui::"), "src/cli.rs does not use crate::ui at all");
+}
+
+#[test]
+fn back_and_forth_over_a_long_survey_episode() {
+    let mut app = uav();
+    apply(&mut app, &[Action::FinishLayer, Action::FinishLayer, Action::FinishEpisode]);
+    assert_eq!(moment(&app), at(13, 0));
+    let end = app.clone();
+    app.update(Action::BackStep);
+    assert_eq!(moment(&app), at(12, 1999));
+    app.update(Action::Step);
+    assert_same_moment(&app, &end, "one step back over a 2000-step episode's end and forward");
+}
+
+#[test]
+fn next_and_previous_event_visit_the_forgetting_events_in_order() {
+    let mut app = app_with("lotz-8", &overrides(None, None), None);
+    let mut forward = Vec::new();
+    while !app.all_finished() {
+        app.update(Action::NextEvent);
+        assert_eq!(moment(&app).time_step, 0);
+        forward.push(moment(&app).episode);
+    }
+    app.update(Action::NextEvent);
+    assert_eq!(app.notice.as_deref(), Some("no later forgetting event"));
+    // Every stop but the run's end is just after an event's episode.
+    let ends: Vec<u64> = app.all_events().iter().map(|(_, e)| e.episode as u64 + 1).collect();
+    let total = moment(&app).episode;
+    assert!(forward.windows(2).all(|w| w[0] < w[1]), "{forward:?}");
+    assert!(forward.iter().all(|e| ends.contains(e) || *e == total), "{forward:?} vs {ends:?}");
+    let mut distinct = ends.clone();
+    distinct.dedup();
+    assert!(distinct.len() >= 2, "{ends:?}");
+    // Back through them, latest first.
+    let mut backward = Vec::new();
+    loop {
+        app.update(Action::PrevEvent);
+        if app.notice.is_some() {
+            break;
+        }
+        backward.push(moment(&app).episode);
+    }
+    assert_eq!(app.notice.as_deref(), Some("no earlier forgetting event"));
+    distinct.reverse();
+    assert_eq!(backward, distinct);
+}
+
+/// `--memory both`: the lead run is LL, which keeps no long-term memory; the CLL run's
+/// long-term memory has many lines, and the user should be able to scroll them.
+#[test]
+fn in_compare_mode_the_cll_long_term_memory_scrolls() {
+    let mut app = app_with("uav-quick", &overrides(None, Some(6)), Some(MemoryChoice::Both));
+    apply(&mut app, &[Action::FinishLayer, Action::FinishLayer]);
+    assert!(ViewModel::build(&app).runs[1].ltm.len() > 10);
+    focus(&mut app, Panel::LongTermMemory);
+    times(&mut app, Action::ScrollDown, 5);
+    assert_eq!(app.scroll_of(Panel::LongTermMemory), 5);
+}

@@ -1,0 +1,423 @@
+//! Snapshots of the lab's screens and panels, drawn into ratatui's `TestBackend` (kept in the
+//! top-level `snapshots/`), with a few facts about them asserted outright.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
+use cll_lab::scenario::{LearnerKind, Overrides};
+use cll_lab::ui::{self, Action, App, Budget, MemoryChoice, Panel, ViewModel, render};
+use ratatui::Terminal;
+use ratatui::backend::TestBackend;
+use ratatui::buffer::Buffer;
+use ratatui::layout::Rect;
+
+/// The two screen sizes every whole-screen state is drawn at.
+const SIZES: [(u16, u16); 2] = [(80, 24), (160, 48)];
+
+fn settings() -> insta::Settings {
+    let mut s = insta::Settings::clone_current();
+    s.set_snapshot_path(concat!(env!("CARGO_MANIFEST_DIR"), "/snapshots"));
+    s.set_omit_expression(true);
+    s.set_prepend_module_to_snapshot(false);
+    s
+}
+
+fn overrides(learner: Option<LearnerKind>, episodes: Option<u64>) -> Overrides {
+    Overrides { seed: Some(1), learner, memory: None, episodes, profile: None }
+}
+
+/// A headless lab over `scenario`, colours off.
+fn app(scenario: &str, overrides: &Overrides, memory: Option<MemoryChoice>) -> App {
+    let labs = ui::open_labs(scenario, overrides, memory).unwrap();
+    let mut app = App::new(labs, Budget::Unlimited { episodes_per_tick: 10 });
+    app.color = false;
+    app
+}
+
+fn apply(app: &mut App, actions: &[Action]) {
+    for &action in actions {
+        app.update(action);
+    }
+}
+
+fn repeat(action: Action, n: usize) -> Vec<Action> {
+    vec![action; n]
+}
+
+/// The whole screen at `w`×`h`.
+fn screen(app: &App, w: u16, h: u16) -> Terminal<TestBackend> {
+    let mut app = app.clone();
+    app.update(Action::Resize(w, h));
+    let vm = ViewModel::build(&app);
+    let mut terminal = Terminal::new(TestBackend::new(w, h)).unwrap();
+    terminal.draw(|f| render::draw(f, &vm)).unwrap();
+    terminal
+}
+
+/// One panel of run `run` alone, filling a `w`×`h` terminal.
+fn panel(app: &App, which: Panel, run: usize, w: u16, h: u16) -> Terminal<TestBackend> {
+    let vm = ViewModel::build(app);
+    let mut terminal = Terminal::new(TestBackend::new(w, h)).unwrap();
+    terminal.draw(|f| render::draw_panel(f, Rect::new(0, 0, w, h), &vm, which, run)).unwrap();
+    terminal
+}
+
+/// The buffer's rows as plain text (wide symbols keep their one cell; their shadow cells are
+/// skipped).
+fn rows(buffer: &Buffer) -> Vec<String> {
+    let width = buffer.area.width as usize;
+    buffer.content().chunks(width).map(|row| row.iter().map(|c| c.symbol()).collect()).collect()
+}
+
+fn text(terminal: &Terminal<TestBackend>) -> String {
+    format!("{}", terminal.backend())
+}
+
+/// Snapshots the state at both sizes as `tui_<name>_<W>x<H>`.
+fn snap_both(name: &str, app: &App) {
+    for (w, h) in SIZES {
+        let terminal = screen(app, w, h);
+        insta::assert_snapshot!(format!("tui_{name}_{w}x{h}"), text(&terminal));
+    }
+}
+
+fn panel_slug(which: Panel) -> &'static str {
+    match which {
+        Panel::World => "world",
+        Panel::Agents => "agents",
+        Panel::WorkingMemory => "working-memory",
+        Panel::LongTermMemory => "long-term-memory",
+        Panel::LayerEnds => "layer-ends",
+        Panel::Scores => "scores",
+    }
+}
+
+const ALL_PANELS: [Panel; 6] =
+    [Panel::World, Panel::Agents, Panel::WorkingMemory, Panel::LongTermMemory, Panel::LayerEnds, Panel::Scores];
+
+// ---------------------------------------------------------------------------------------------
+// Whole screens
+
+#[test]
+fn lotz_8_ll_after_each_layer() {
+    settings().bind(|| {
+        let mut app = app("lotz-8", &overrides(None, None), None);
+        for layer in 1..=3 {
+            app.update(Action::FinishLayer);
+            snap_both(&format!("lotz-8_ll_after-layer-{layer}"), &app);
+        }
+        assert!(app.all_finished());
+    });
+}
+
+#[test]
+fn uav_quick_ea_cll_mid_episode_and_layer_ends() {
+    settings().bind(|| {
+        let mut app = app("uav-quick", &overrides(None, Some(6)), None);
+        apply(&mut app, &[Action::FinishEpisode]);
+        apply(&mut app, &repeat(Action::Step, 17));
+        assert_eq!(app.lead().moment().episode, 1);
+        assert_eq!(app.lead().moment().time_step, 17);
+        snap_both("uav-quick_ea-cll_mid-episode-2_t17", &app);
+        for layer in 1..=3 {
+            app.update(Action::FinishLayer);
+            snap_both(&format!("uav-quick_ea-cll_after-layer-{layer}"), &app);
+        }
+        assert!(app.all_finished());
+    });
+}
+
+#[test]
+fn uav_quick_q_learning() {
+    settings().bind(|| {
+        let mut app = app("uav-quick", &overrides(Some(LearnerKind::Q), Some(6)), None);
+        app.update(Action::FinishLayer);
+        snap_both("uav-quick_q-cll_after-layer-1", &app);
+        apply(&mut app, &[Action::JumpTo(9)]);
+        apply(&mut app, &repeat(Action::Step, 40));
+        assert_eq!(app.lead().position().layer, 1);
+        assert_eq!(app.lead().moment().time_step, 40);
+        snap_both("uav-quick_q-cll_mid-layer-2", &app);
+    });
+}
+
+#[test]
+fn memory_both_side_by_side() {
+    settings().bind(|| {
+        let mut uav = app("uav-quick", &overrides(None, Some(6)), Some(MemoryChoice::Both));
+        apply(&mut uav, &[Action::FinishLayer, Action::FinishLayer]);
+        snap_both("uav-quick_both_after-layer-2", &uav);
+
+        let mut lotz = app("lotz-8", &overrides(None, None), Some(MemoryChoice::Both));
+        apply(&mut lotz, &[Action::FinishLayer, Action::FinishLayer, Action::FinishLayer]);
+        snap_both("lotz-8_both_after-layer-3", &lotz);
+    });
+}
+
+#[test]
+fn help_overlay() {
+    settings().bind(|| {
+        let mut app = app("uav-quick", &overrides(None, Some(6)), None);
+        apply(&mut app, &[Action::FinishLayer, Action::ToggleHelp]);
+        snap_both("uav-quick_ea-cll_help", &app);
+        let (w, h) = SIZES[0];
+        let all = rows(screen(&app, w, h).backend().buffer()).join("\n");
+        assert!(all.contains("Help"), "{all}");
+        assert!(all.contains("finish the layer"), "{all}");
+    });
+}
+
+#[test]
+fn too_small_terminal() {
+    settings().bind(|| {
+        let mut app = app("lotz-8", &overrides(None, None), None);
+        app.update(Action::FinishLayer);
+        let terminal = screen(&app, 50, 15);
+        insta::assert_snapshot!("tui_lotz-8_ll_too-small_50x15", text(&terminal));
+        let all = rows(terminal.backend().buffer()).join("");
+        assert!(all.contains("50×15"), "{all}");
+        assert!(all.contains("60×18"), "{all}");
+    });
+}
+
+// ---------------------------------------------------------------------------------------------
+// Facts asserted outright
+
+/// Every panel's title appears, at both sizes, for a UAV and a LO*TZ run.
+#[test]
+fn the_six_panel_titles_appear() {
+    for scenario in ["uav-quick", "lotz-8"] {
+        let mut app = app(scenario, &overrides(None, Some(6)), None);
+        app.update(Action::FinishLayer);
+        for (w, h) in SIZES {
+            let all = rows(screen(&app, w, h).backend().buffer()).join("\n");
+            for p in ALL_PANELS {
+                assert!(all.contains(p.title()), "{scenario} {w}x{h}: no title {:?} in\n{all}", p.title());
+            }
+        }
+    }
+}
+
+#[test]
+fn the_status_bar_shows_the_seed_and_the_episode() {
+    let mut app = app("uav-quick", &Overrides { seed: Some(7), ..overrides(None, Some(6)) }, None);
+    apply(&mut app, &[Action::FinishEpisode, Action::FinishEpisode, Action::Step]);
+    for (w, h) in SIZES {
+        let lines = rows(screen(&app, w, h).backend().buffer());
+        let bar = lines.last().unwrap();
+        assert!(bar.contains("uav-quick"), "{bar}");
+        assert!(bar.contains("seed 7"), "{bar}");
+        assert!(bar.contains("ep 2/18"), "{bar}");
+        assert!(bar.contains("t 1/35"), "{bar}");
+        assert!(bar.contains("L1/3"), "{bar}");
+    }
+    // Both runs of `--memory both` share the bar.
+    let mut both = app_both();
+    both.update(Action::FinishEpisode);
+    let lines = rows(screen(&both, 160, 48).backend().buffer());
+    let bar = lines.last().unwrap();
+    assert!(bar.contains("ll | cll"), "{bar}");
+    assert!(bar.contains("seed 1"), "{bar}");
+    assert!(bar.contains("ep 1/18"), "{bar}");
+}
+
+fn app_both() -> App {
+    app("uav-quick", &overrides(None, Some(6)), Some(MemoryChoice::Both))
+}
+
+#[test]
+fn a_control_character_in_a_scenario_name_never_reaches_the_terminal() {
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/uav-quick.json")).unwrap();
+    let mut scenario: serde_json::Value = serde_json::from_str(&text).unwrap();
+    scenario["name"] = serde_json::Value::String("evil\u{1b}[2J\u{7}".into());
+    for layer in scenario["layers"].as_array_mut().unwrap() {
+        layer["episodes"] = serde_json::Value::from(2);
+        layer["name"] = serde_json::Value::String("bad\u{1b}]0;title\u{7}layer".into());
+    }
+    let dir = std::env::temp_dir().join(format!("cll-tui-render-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("evil.json");
+    std::fs::write(&path, serde_json::to_string_pretty(&scenario).unwrap()).unwrap();
+
+    let labs = ui::open_labs(path.to_str().unwrap(), &Overrides::default(), None).unwrap();
+    let mut app = App::new(labs, Budget::Unlimited { episodes_per_tick: 10 });
+    app.color = false;
+    apply(&mut app, &[Action::FinishEpisode, Action::Step]);
+    for (w, h) in SIZES {
+        let terminal = screen(&app, w, h);
+        let buffer = terminal.backend().buffer();
+        for cell in buffer.content() {
+            assert!(!cell.symbol().chars().any(char::is_control), "control character {:?} in a cell", cell.symbol());
+        }
+        let all = rows(buffer).join("\n");
+        assert!(!all.contains('\u{1b}'));
+        assert!(all.contains("evil?[2J?"), "{all}");
+    }
+    // Each panel alone, too.
+    for p in ALL_PANELS {
+        let terminal = panel(&app, p, 0, 60, 16);
+        assert!(!rows(terminal.backend().buffer()).concat().chars().any(char::is_control), "{p:?}");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+// ---------------------------------------------------------------------------------------------
+// Every panel alone
+
+#[test]
+fn uav_panels_alone_after_two_layers() {
+    settings().bind(|| {
+        let mut app = app("uav-quick", &overrides(None, Some(6)), None);
+        apply(&mut app, &[Action::FinishLayer, Action::FinishLayer]);
+        for p in ALL_PANELS {
+            let terminal = panel(&app, p, 0, 60, 16);
+            insta::assert_snapshot!(
+                format!("tui_uav-quick_ea-cll_panel-{}_after-layer-2_60x16", panel_slug(p)),
+                text(&terminal)
+            );
+        }
+        // 50×50 cells in a 50×25 inner area (one line of it the legend): one character a cell
+        // across, scaled down the rows.
+        let terminal = panel(&app, Panel::World, 0, 52, 27);
+        insta::assert_snapshot!("tui_uav-quick_ea-cll_panel-world_after-layer-2_52x27", text(&terminal));
+        // Tall enough for one character a cell both ways.
+        let terminal = panel(&app, Panel::World, 0, 52, 53);
+        insta::assert_snapshot!("tui_uav-quick_ea-cll_panel-world_after-layer-2_52x53", text(&terminal));
+    });
+}
+
+#[test]
+fn lotz_panels_alone() {
+    settings().bind(|| {
+        let mut app = app("lotz-8", &overrides(None, None), Some(MemoryChoice::Cll));
+        apply(&mut app, &[Action::FinishLayer, Action::FinishLayer, Action::FinishEpisode, Action::Step]);
+        apply(&mut app, &repeat(Action::Step, 4));
+        for p in ALL_PANELS {
+            let terminal = panel(&app, p, 0, 60, 16);
+            insta::assert_snapshot!(format!("tui_lotz-8_cll_panel-{}_layer-3_60x16", panel_slug(p)), text(&terminal));
+        }
+    });
+}
+
+// ---------------------------------------------------------------------------------------------
+// Layout facts found while reviewing the snapshots
+
+/// The text of the columns `from..` of `lines` from row `top` down, up to `height` rows.
+fn region(lines: &[String], top: usize, height: usize, from: usize) -> String {
+    lines.iter().skip(top).take(height).map(|l| l.chars().skip(from).collect::<String>()).collect::<Vec<_>>().join("\n")
+}
+
+/// The column where `title` starts on row `row`.
+fn column_of(lines: &[String], row: usize, title: &str) -> usize {
+    let line = &lines[row];
+    let byte = line.find(title).unwrap_or_else(|| panic!("no {title:?} in {line:?}"));
+    line[..byte].chars().count()
+}
+
+#[test]
+fn layer_ends_show_every_layer_end_at_80x24() {
+    for scenario in ["uav-quick", "lotz-8"] {
+        let mut app = app(scenario, &overrides(None, Some(6)), None);
+        apply(&mut app, &[Action::FinishLayer, Action::FinishLayer, Action::FinishLayer]);
+        assert_eq!(ViewModel::build(&app).runs[0].layer_ends.headers, ["L1", "L2", "L3"]);
+        let lines = rows(screen(&app, 80, 24).backend().buffer());
+        let top = lines.iter().position(|l| l.contains("Layer ends")).unwrap();
+        let from = column_of(&lines, top, "Layer ends");
+        let panel = region(&lines, top, 24 - top - 1, from);
+        assert!(panel.contains("L3"), "{scenario}: no L3 column in\n{panel}");
+    }
+}
+
+#[test]
+fn the_status_bar_keeps_the_help_hint_at_80x24() {
+    let mut app = app("uav-quick", &overrides(None, Some(6)), None);
+    apply(&mut app, &[Action::FinishEpisode, Action::Step]);
+    let lines = rows(screen(&app, 80, 24).backend().buffer());
+    let bar = lines.last().unwrap();
+    assert!(bar.contains("? help"), "{bar}");
+}
+
+/// The whole help, its last legend line included, fits the default screen. (It did not at first:
+/// one binding a line made it 25 rows; src/ui now switches to two columns on short screens.)
+#[test]
+fn the_help_overlay_fits_80x24() {
+    let mut app = app("uav-quick", &overrides(None, Some(6)), None);
+    app.update(Action::ToggleHelp);
+    let all = rows(screen(&app, 80, 24).backend().buffer()).join("\n");
+    assert!(all.contains("r random"), "{all}");
+    assert!(all.contains("PgUp"), "{all}");
+    assert!(all.contains("Help"), "{all}");
+    // The status bar is not covered.
+    assert!(all.lines().last().unwrap().contains("seed 1"), "{all}");
+}
+
+/// Whether some border cell is bold: with colours off, only the focused panel's border is.
+fn focused_border_shown(terminal: &Terminal<TestBackend>) -> bool {
+    terminal.backend().buffer().content().iter().any(|c| {
+        ["┌", "┐", "└", "┘", "─", "│"].contains(&c.symbol()) && c.modifier.contains(ratatui::style::Modifier::BOLD)
+    })
+}
+
+#[test]
+fn the_focused_panel_is_marked_on_the_single_run_screen() {
+    let mut app = app("uav-quick", &overrides(None, Some(6)), None);
+    app.update(Action::FinishLayer);
+    for _ in 0..ALL_PANELS.len() {
+        for (w, h) in SIZES {
+            assert!(focused_border_shown(&screen(&app, w, h)), "{:?} at {w}x{h}", app.focus);
+        }
+        app.update(Action::FocusNext);
+    }
+}
+
+#[test]
+fn in_compare_mode_the_focus_never_lands_on_a_hidden_panel() {
+    for (w, h) in SIZES {
+        let mut app = app_both();
+        apply(&mut app, &[Action::FinishLayer, Action::Resize(w, h)]);
+        let mut visited = std::collections::BTreeSet::new();
+        for _ in 0..ALL_PANELS.len() {
+            visited.insert(app.focus);
+            assert!(focused_border_shown(&screen(&app, w, h)), "focus {:?} not on screen at {w}x{h}", app.focus);
+            app.update(Action::FocusNext);
+        }
+        // World, Scores and both memories always; Layer ends too on a tall screen.
+        assert!(visited.len() >= 4, "{w}x{h}: {visited:?}");
+        assert_eq!(visited.contains(&Panel::LayerEnds), h > 40, "{w}x{h}: {visited:?}");
+    }
+}
+
+#[test]
+fn one_scroll_up_from_the_end_of_a_wide_long_term_memory_moves_it() {
+    let mut app = app("uav-quick", &overrides(None, Some(6)), None);
+    apply(&mut app, &[Action::FinishLayer, Action::FinishLayer]);
+    while app.focus != Panel::LongTermMemory {
+        app.update(Action::FocusNext);
+    }
+    apply(&mut app, &repeat(Action::ScrollDown, 500));
+    let end = text(&panel(&app, Panel::LongTermMemory, 0, 60, 16));
+    app.update(Action::ScrollUp);
+    let up = text(&panel(&app, Panel::LongTermMemory, 0, 60, 16));
+    assert_ne!(end, up, "one ScrollUp from the end did not move the panel:\n{up}");
+}
+
+#[test]
+fn episode_axis_labels_are_whole_numbers() {
+    let mut app = app("lotz-8", &overrides(None, None), None);
+    apply(&mut app, &[Action::FinishLayer, Action::FinishLayer]);
+    let all = rows(panel(&app, Panel::Scores, 0, 60, 16).backend().buffer()).join("\n");
+    let axis = all.lines().find(|l| l.contains("episodes")).unwrap();
+    assert!(!axis.chars().any(|c| c == '.'), "{axis}");
+}
+
+#[test]
+fn a_tie_of_greedy_q_actions_stays_marked_in_working_memory() {
+    let mut app = app("uav-quick", &overrides(Some(LearnerKind::Q), Some(6)), None);
+    app.update(Action::FinishLayer);
+    let vm = ViewModel::build(&app);
+    let ties: Vec<String> =
+        vm.runs[0].pairs.iter().filter(|p| p.action.contains('+')).map(|p| p.action.clone()).collect();
+    assert!(!ties.is_empty());
+    let shown = rows(panel(&app, Panel::WorkingMemory, 0, 60, 40).backend().buffer()).join("\n");
+    for tie in &ties {
+        assert!(shown.contains(tie.as_str()), "{tie:?} not shown in\n{shown}");
+    }
+}

@@ -116,6 +116,9 @@ pub struct LabChoices {
     /// Learner semantics: the paper's description or the reference simulator's (compat-2014).
     #[arg(long, value_enum)]
     pub profile: Option<Profile>,
+    /// Replace every layer's episode budget.
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=1_000_000_000))]
+    pub episodes: Option<u64>,
 }
 
 /// Choices that replace the scenario's own.
@@ -271,7 +274,7 @@ fn tui(scenario: Option<&str>, choices: Option<&LabChoices>) -> Result<()> {
         seed: c.seed,
         learner: c.learner,
         memory: None,
-        episodes: None,
+        episodes: c.episodes,
         profile: c.profile,
     });
     let labs = crate::ui::open_labs(name, &overrides, choices.and_then(|c| c.memory))?;

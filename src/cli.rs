@@ -43,6 +43,37 @@ pub enum Command {
         #[arg(long, value_enum, default_value_t = Format::Text)]
         format: Format,
     },
+    /// A guided, narrated run of a lesson (built-in: lotz, uav-refuel; or a lesson file).
+    Walkthrough {
+        /// The lesson (default: lotz).
+        name: Option<String>,
+        /// Write the frame of every narration step instead of opening the lab.
+        #[arg(long, requires = "out")]
+        headless: bool,
+        /// With --headless: the folder for the frames (NN-<trigger>.txt).
+        #[arg(long, requires = "headless")]
+        out: Option<String>,
+        /// With --headless: terminal size WxH.
+        #[arg(long, value_parser = parse_size, default_value = "100x32")]
+        size: (u16, u16),
+    },
+    /// Run a replay script headless and write the frames it snapshots.
+    Replay {
+        /// The script (`*.replay`).
+        script: String,
+        /// Terminal size WxH, instead of the script's.
+        #[arg(long, value_parser = parse_size)]
+        size: Option<(u16, u16)>,
+        /// Folder to write every snapshot into, as NAME.txt (without it, frames go to stdout).
+        #[arg(long)]
+        out: Option<String>,
+        /// With --out, also write each snapshot with its styles as NAME.ansi.
+        #[arg(long, requires = "out")]
+        ansi: bool,
+        /// Write an asciicast v2 recording of the whole session.
+        #[arg(long)]
+        cast: Option<String>,
+    },
     /// Measure the engine's speed (agent-steps per second, single thread).
     Bench {
         /// Episodes per layer of uav-paper for each measured condition.
@@ -150,6 +181,41 @@ impl Choices {
     }
 }
 
+fn parse_size(text: &str) -> std::result::Result<(u16, u16), String> {
+    crate::replay::script::parse_size(text).ok_or_else(|| format!("expected WxH with sides 1 to 1000, got {text:?}"))
+}
+
+fn replay(
+    script_path: &str,
+    size: Option<(u16, u16)>,
+    dir: Option<&str>,
+    ansi: bool,
+    cast: Option<&str>,
+    out: &mut impl Write,
+) -> Result<()> {
+    let path = std::path::Path::new(script_path);
+    let script = crate::replay::load(path)?;
+    let session = crate::replay::run(&script, path, size.unwrap_or(script.size))?;
+    if let Some(dir) = dir {
+        let dir = std::path::Path::new(dir);
+        std::fs::create_dir_all(dir).map_err(|source| Error::Io { context: dir.display().to_string(), source })?;
+        for frame in &session.frames {
+            crate::replay::write_file(&dir.join(format!("{}.txt", frame.name)), &frame.plain)?;
+            if ansi {
+                crate::replay::write_file(&dir.join(format!("{}.ansi", frame.name)), &frame.ansi)?;
+            }
+        }
+    } else {
+        for frame in &session.frames {
+            write_out(out, &format!("── {} ──\n{}", frame.name, frame.plain))?;
+        }
+    }
+    if let Some(cast) = cast {
+        crate::replay::write_file(std::path::Path::new(cast), &session.cast.to_text())?;
+    }
+    Ok(())
+}
+
 /// Runs one command line; output goes to `out`.
 pub fn run(cli: Cli, out: &mut impl Write) -> Result<()> {
     match cli.command {
@@ -169,6 +235,24 @@ pub fn run(cli: Cli, out: &mut impl Write) -> Result<()> {
                 }
             };
             write_out(out, &text)
+        }
+        Some(Command::Walkthrough { name, headless, out: dir, size }) => {
+            let lesson = crate::lesson::load(name.as_deref().unwrap_or("lotz"))?;
+            match dir.filter(|_| headless) {
+                Some(dir) => {
+                    let dir = std::path::Path::new(&dir);
+                    std::fs::create_dir_all(dir)
+                        .map_err(|source| Error::Io { context: dir.display().to_string(), source })?;
+                    for frame in crate::replay::walkthrough_frames(lesson, size)? {
+                        crate::replay::write_file(&dir.join(format!("{}.txt", frame.name)), &frame.plain)?;
+                    }
+                    Ok(())
+                }
+                None => crate::ui::run_app(crate::ui::App::guided(lesson, crate::ui::Budget::Clock(crate::ui::SLICE))?),
+            }
+        }
+        Some(Command::Replay { script, size, out: dir, ansi, cast }) => {
+            replay(&script, size, dir.as_deref(), ansi, cast.as_deref(), out)
         }
         Some(Command::Bench { ui: true, .. }) => {
             let b = crate::ui::bench::bench_ui((160, 48), 200, 100)?;

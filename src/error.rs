@@ -8,6 +8,9 @@ pub enum Error {
     /// A scenario file (or the scenario after command-line overrides) is invalid.
     #[error(transparent)]
     Scenario(#[from] ScenarioError),
+    /// A replay script is invalid.
+    #[error(transparent)]
+    Script(#[from] crate::replay::ScriptError),
     /// The request is well-formed but names a combination the lab does not offer.
     #[error("{0}")]
     Usage(String),
@@ -27,7 +30,7 @@ impl Error {
     /// The process exit code for this error (see the README's exit codes).
     pub fn exit_code(&self) -> u8 {
         match self {
-            Self::Scenario(_) | Self::Usage(_) => 2,
+            Self::Scenario(_) | Self::Script(_) | Self::Usage(_) => 2,
             Self::Io { .. } | Self::Failed(_) => 1,
         }
     }

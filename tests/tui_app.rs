@@ -565,8 +565,9 @@ fn rust_files(dir: &Path, out: &mut Vec<std::path::PathBuf>) {
     }
 }
 
-#[test]
-fn nothing_outside_src_ui_imports_ratatui_or_crossterm() {
+/// The `.rs` files outside `src/ui/` (and other than `src/cli.rs`) that mention ratatui or
+/// crossterm, leaving out the files and folders in `allowed` (relative to `src/`).
+fn terminal_users_outside_ui(allowed: &[&str]) -> Vec<String> {
     let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
     let mut files = Vec::new();
     rust_files(&src, &mut files);
@@ -577,13 +578,24 @@ fn nothing_outside_src_ui_imports_ratatui_or_crossterm() {
         if relative.starts_with("ui") || relative == Path::new("cli.rs") {
             continue;
         }
+        if allowed.iter().any(|a| relative.starts_with(a)) {
+            continue;
+        }
         let text = std::fs::read_to_string(file).unwrap();
         for word in ["ratatui", "crossterm"] {
             if text.contains(word) {
-                offenders.push(format!("{} mentions {word}", relative.display()));
+                offenders.push(format!("src/{} mentions {word}", relative.display()));
             }
         }
     }
+    offenders
+}
+
+/// Only `src/ui/` and the replay frame writer (`src/replay/`) use the terminal libraries; any
+/// other file that starts using them fails this at once.
+#[test]
+fn nothing_else_outside_src_ui_imports_ratatui_or_crossterm() {
+    let offenders = terminal_users_outside_ui(&["replay"]);
     assert!(offenders.is_empty(), "{offenders:#?}");
 }
 

@@ -421,3 +421,40 @@ fn a_tie_of_greedy_q_actions_stays_marked_in_working_memory() {
         assert!(shown.contains(tie.as_str()), "{tie:?} not shown in\n{shown}");
     }
 }
+
+/// `label` as `row` shows it: in full, or cut and marked with `…`. Returns a complaint otherwise.
+fn cut_without_mark(row: &str, label: &str) -> Option<String> {
+    let chars: Vec<char> = label.chars().collect();
+    let shown = (1..=chars.len()).rev().find(|&k| row.contains(&chars[..k].iter().collect::<String>()))?;
+    if shown == chars.len() {
+        return None;
+    }
+    let prefix: String = chars[..shown].iter().collect();
+    let after = row[row.find(&prefix)? + prefix.len()..].chars().next();
+    (after != Some('…')).then(|| format!("{label:?} is cut to {prefix:?} with no mark in {row:?}"))
+}
+
+/// A state label cut to fit must not read as another label (`buf≥10` as `buf≥1`, `airborne depot
+/// >90%` as the state `airborne depot`).
+#[test]
+fn a_cut_state_label_is_marked_at_80x24() {
+    let mut app = app("uav-quick", &overrides(None, Some(6)), None);
+    apply(&mut app, &[Action::FinishLayer, Action::FinishLayer]);
+    let vm = ViewModel::build(&app);
+    let lines = rows(screen(&app, 80, 24).backend().buffer());
+    let mut complaints = Vec::new();
+    // The Agents panel's rows start on the second line, the Working memory's below the middle.
+    for (i, agent) in vm.runs[0].agents.iter().enumerate() {
+        let top = lines.iter().position(|l| l.contains("Agents")).unwrap();
+        let from = column_of(&lines, top, "Agents");
+        let row: String = lines[top + 1 + i].chars().skip(from).collect();
+        complaints.extend(cut_without_mark(&row, &agent.state));
+    }
+    let top = lines.iter().position(|l| l.contains("Working memory")).unwrap();
+    let to = column_of(&lines, top, "Long-term memory");
+    for (i, pair) in vm.runs[0].pairs.iter().enumerate().take(7) {
+        let row: String = lines[top + 1 + i].chars().take(to).collect();
+        complaints.extend(cut_without_mark(&row, &pair.label));
+    }
+    assert!(complaints.is_empty(), "{complaints:#?}");
+}

@@ -34,6 +34,8 @@ pub enum Action {
     PromptBackspace,
     PromptSubmit,
     PromptCancel,
+    /// Guided mode: run on to the lesson's next step.
+    Advance,
     /// Time passes: while playing, the engine does one slice of work.
     Tick,
     /// The terminal has a new size.
@@ -41,7 +43,7 @@ pub enum Action {
 }
 
 /// Script names of the actions that take no argument, as replay scripts write them.
-pub const NAMED: [(&str, Action); 22] = [
+pub const NAMED: [(&str, Action); 23] = [
     ("quit", Action::Quit),
     ("help", Action::ToggleHelp),
     ("play", Action::TogglePlay),
@@ -63,6 +65,7 @@ pub const NAMED: [(&str, Action); 22] = [
     ("scroll-up", Action::ScrollUp),
     ("page-down", Action::PageDown),
     ("page-up", Action::PageUp),
+    ("next-step", Action::Advance),
     ("tick", Action::Tick),
 ];
 

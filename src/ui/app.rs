@@ -5,6 +5,7 @@ use std::time::{Duration, Instant};
 use super::action::Action;
 use crate::engine::Moment;
 use crate::lab::Lab;
+use crate::lesson::{Lesson, Since};
 use crate::metrics::events::{DEFAULT_DROP, EventFinder, ForgettingEvent};
 use crate::scenario::MemoryKind;
 
@@ -82,6 +83,8 @@ pub enum Goal {
     Moment(Moment),
     /// Until a forgetting event beyond the first `n` known ones appears.
     NextEvent(usize),
+    /// Until the trigger of the lesson's step `n` holds.
+    Lesson(usize),
 }
 
 impl Goal {
@@ -91,6 +94,7 @@ impl Goal {
             Goal::EndOfLayer(l) => format!("finishing layer {}", l + 1),
             Goal::Moment(m) => format!("running to episode {}", m.episode),
             Goal::NextEvent(_) => "running to the next forgetting event".into(),
+            Goal::Lesson(_) => "running to the next step".into(),
         }
     }
 }
@@ -124,6 +128,16 @@ const CHECKPOINT_EVERY: u64 = 10;
 /// Lines a page scroll moves.
 const PAGE: usize = 10;
 
+/// Guided mode: the lesson and the step on screen.
+#[derive(Clone, Debug)]
+pub struct Guide {
+    pub lesson: Lesson,
+    /// The step whose narration is shown (none before the first).
+    pub shown: Option<usize>,
+    /// What had happened when the wait for the next step began.
+    since: Since,
+}
+
 /// Everything the lab shows besides the engine's own state.
 #[derive(Clone, Debug)]
 pub struct App {
@@ -144,6 +158,7 @@ pub struct App {
     pub size: (u16, u16),
     /// Colours on (off with `NO_COLOR`); marks always carry a symbol too.
     pub color: bool,
+    pub guide: Option<Guide>,
 }
 
 impl App {
@@ -164,7 +179,52 @@ impl App {
             budget,
             size: (80, 24),
             color: true,
+            guide: None,
         }
+    }
+
+    /// A lab in guided mode, on the lesson's run, showing its first step.
+    pub fn guided(lesson: Lesson, budget: Budget) -> crate::error::Result<Self> {
+        let mut app = Self::new(vec![lesson.run.open()?], budget);
+        app.guide = Some(Guide { lesson, shown: None, since: Since::default() });
+        app.update(Action::Advance);
+        Ok(app)
+    }
+
+    /// Whether every step of the lesson has been shown.
+    pub fn lesson_done(&self) -> bool {
+        self.guide.as_ref().is_some_and(|g| g.shown.is_some_and(|i| i + 1 >= g.lesson.steps.len()))
+    }
+
+    fn advance_lesson(&mut self) {
+        let Some(guide) = &self.guide else {
+            self.notice = Some("Enter moves a walkthrough on; this is not one (try cll walkthrough)".into());
+            return;
+        };
+        let next = guide.shown.map_or(0, |i| i + 1);
+        let Some(open) = guide.lesson.steps.get(next).map(|s| s.open.clone()) else {
+            self.notice = Some("the lesson is over; q quits".into());
+            return;
+        };
+        self.stop();
+        if let Some(open) = open {
+            match open.open() {
+                Ok(lab) => {
+                    self.runs = vec![Run::new(lab)];
+                    self.agent = 0;
+                }
+                Err(e) => {
+                    self.notice = Some(e.to_string());
+                    return;
+                }
+            }
+        }
+        let since =
+            Since { ltm_draws: self.lead().counters().decisions.ltm_draws, events: self.runs[0].events.events.len() };
+        if let Some(guide) = &mut self.guide {
+            guide.since = since;
+        }
+        self.start_goal(Goal::Lesson(next));
     }
 
     /// The first run, which every run moves in step with.
@@ -253,6 +313,7 @@ impl App {
             Action::ScrollUp => self.scroll_by(-1),
             Action::PageDown => self.scroll_by(PAGE as isize),
             Action::PageUp => self.scroll_by(-(PAGE as isize)),
+            Action::Advance => self.advance_lesson(),
             Action::Tick => self.work(),
             Action::Resize(w, h) => {
                 self.size = (w, h);
@@ -371,6 +432,11 @@ impl App {
                 Goal::EndOfLayer(layer) => p.layer != layer,
                 Goal::Moment(m) => lab.moment() >= m,
                 Goal::NextEvent(known) => self.all_events().len() > known,
+                Goal::Lesson(i) => self
+                    .guide
+                    .as_ref()
+                    .and_then(|g| g.lesson.steps.get(i).map(|s| (g, s)))
+                    .is_none_or(|(g, s)| s.when.holds(lab, g.since, &self.runs[0].events.events)),
             }
     }
 
@@ -389,6 +455,9 @@ impl App {
             }
             if self.goal_reached(goal) {
                 self.goal = None;
+                if let (Goal::Lesson(i), Some(guide)) = (goal, &mut self.guide) {
+                    guide.shown = Some(i);
+                }
             }
         } else if self.playing {
             match SPEEDS[self.speed] {
@@ -432,6 +501,21 @@ impl App {
             Goal::Moment(m) if m.episode == self.lead().moment().episode => self.each_run(|run| run.lab.step()),
             Goal::NextEvent(_) => {
                 self.each_run(Run::episode);
+                for run in &mut self.runs {
+                    run.refresh_events();
+                }
+            }
+            Goal::Lesson(i) => {
+                let by_step =
+                    self.guide.as_ref().and_then(|g| g.lesson.steps.get(i)).is_some_and(|s| s.when.by_time_step());
+                if by_step {
+                    self.each_run(|run| {
+                        run.remember_at_episode_start(false);
+                        run.lab.step();
+                    });
+                } else {
+                    self.each_run(Run::episode);
+                }
                 for run in &mut self.runs {
                     run.refresh_events();
                 }

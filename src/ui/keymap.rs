@@ -41,6 +41,7 @@ pub const BINDINGS: &[Binding] = &[
     bind(&[KeyCode::Char('k'), KeyCode::Up], "k ↑", Action::ScrollUp, "scroll up"),
     bind(&[KeyCode::PageDown], "PgDn", Action::PageDown, "page down"),
     bind(&[KeyCode::PageUp], "PgUp", Action::PageUp, "page up"),
+    bind(&[KeyCode::Enter], "Enter", Action::Advance, "walkthrough: next step"),
 ];
 
 /// The action of a key, or `None` for a key that does nothing. `prompt_open` says whether the

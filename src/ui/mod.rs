@@ -132,13 +132,17 @@ where
 /// Opens the lab in the terminal and runs it until the user quits. The terminal is restored
 /// on every way out, a panic included.
 pub fn run_terminal(labs: Vec<Lab>) -> Result<()> {
+    run_app(App::new(labs, Budget::Clock(SLICE)))
+}
+
+/// Runs a prepared app in the terminal (the lab, or a walkthrough).
+pub fn run_app(mut app: App) -> Result<()> {
     if !std::io::stdout().is_terminal() || !std::io::stdin().is_terminal() {
         return Err(Error::Usage(
             "the lab needs a terminal; `cll run SCENARIO` prints a run's results, `cll replay SCRIPT` renders frames"
                 .into(),
         ));
     }
-    let mut app = App::new(labs, Budget::Clock(SLICE));
     app.color = std::env::var_os("NO_COLOR").is_none_or(|v| v.is_empty());
     let mut terminal = ratatui::try_init().map_err(io("opening the terminal"))?;
     if let Ok(size) = terminal.size() {

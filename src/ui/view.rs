@@ -23,6 +23,20 @@ pub struct ViewModel {
     pub help: Option<Vec<(String, String)>>,
     pub prompt: Option<String>,
     pub color: bool,
+    /// Guided mode: the narration on screen.
+    pub narration: Option<Narration>,
+}
+
+/// The walkthrough's narration pane.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Narration {
+    pub title: String,
+    /// 1-based step on screen (0 before the first).
+    pub step: usize,
+    pub steps: usize,
+    pub text: String,
+    /// What Enter does now.
+    pub hint: String,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -201,6 +215,23 @@ impl ViewModel {
                 .then(|| BINDINGS.iter().map(|b| (b.label.to_string(), b.help.to_string())).collect::<Vec<_>>()),
             prompt: app.prompt.clone(),
             color: app.color,
+            narration: app.guide.as_ref().map(|g| {
+                let text = g.shown.and_then(|i| g.lesson.steps.get(i)).map_or(String::new(), |s| clean(&s.say));
+                let hint = if app.goal.is_some() {
+                    "running to the next step…".to_string()
+                } else if app.lesson_done() {
+                    "the lesson is over · q quits".to_string()
+                } else {
+                    "Enter: next step · the usual keys still work".to_string()
+                };
+                Narration {
+                    title: clean(&g.lesson.title),
+                    step: g.shown.map_or(0, |i| i + 1),
+                    steps: g.lesson.steps.len(),
+                    text,
+                    hint,
+                }
+            }),
         }
     }
 

@@ -48,6 +48,17 @@ pub fn draw(frame: &mut Frame<'_>, area: Rect, bindings: &[(String, String)], th
     frame.render_widget(Paragraph::new(lines).block(block), rect);
 }
 
+/// The walkthrough's narration pane.
+pub fn narration(frame: &mut Frame<'_>, area: Rect, n: &crate::ui::view::Narration, theme: Theme) {
+    let title = format!(" Narration · {} · step {}/{} ", n.title, n.step, n.steps);
+    let block = Block::new().borders(Borders::ALL).border_style(theme.border(true)).title(title);
+    let inner = block.inner(area);
+    frame.render_widget(block, area);
+    let [text, hint] = Layout::vertical([Constraint::Min(0), Constraint::Length(1)]).areas(inner);
+    frame.render_widget(Paragraph::new(n.text.as_str()).wrap(ratatui::widgets::Wrap { trim: true }), text);
+    frame.render_widget(Paragraph::new(Line::styled(n.hint.as_str(), theme.dim())), hint);
+}
+
 pub fn prompt(frame: &mut Frame<'_>, area: Rect, digits: &str, theme: Theme) {
     let rect = centered(area, 40, 3);
     let block = Block::new().borders(Borders::ALL).border_style(theme.border(true)).title(" Jump to episode ");

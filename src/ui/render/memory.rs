@@ -11,7 +11,7 @@ use crate::ui::theme::Theme;
 use crate::ui::view::{PairRow, RunView};
 
 /// Width of one Q-value column.
-const VALUE_WIDTH: usize = 7;
+const VALUE_WIDTH: usize = 6;
 
 /// The marks of a pair, one symbol each so that no meaning rests on colour.
 fn marks(p: &PairRow, theme: Theme) -> Vec<Span<'static>> {
@@ -35,7 +35,7 @@ pub fn working(frame: &mut Frame<'_>, area: Rect, run: &RunView, pf: PanelFrame,
     let width = inner.width as usize;
     let marks_width = 7;
     let mut lines = Vec::new();
-    let show_values = run.q_actions.as_ref().filter(|a| width >= marks_width + 16 + a.len() * VALUE_WIDTH);
+    let show_values = run.q_actions.as_ref().filter(|a| width >= marks_width + 14 + a.len() * VALUE_WIDTH);
     if let Some(actions) = show_values {
         let label_width = width - marks_width - actions.len() * VALUE_WIDTH;
         let head: String =
@@ -54,7 +54,7 @@ pub fn working(frame: &mut Frame<'_>, area: Rect, run: &RunView, pf: PanelFrame,
                 spans.push(Span::raw(fit(&p.label, label_width)));
                 for (a, v) in values.iter().enumerate() {
                     let greedy = p.greedy & (1 << a) != 0;
-                    let text = format!("{:>w$}", format!("{v:.3}{}", if greedy { "*" } else { " " }), w = VALUE_WIDTH);
+                    let text = format!("{:>w$}", format!("{v:.2}{}", if greedy { "*" } else { " " }), w = VALUE_WIDTH);
                     spans.push(Span::styled(text, if greedy { theme.agent() } else { theme.dim() }));
                 }
             }

@@ -34,6 +34,15 @@ pub fn draw(frame: &mut Frame<'_>, vm: &ViewModel) {
         return;
     }
     let [body, bar] = Layout::vertical([Constraint::Min(0), Constraint::Length(1)]).areas(area);
+    let body = match &vm.narration {
+        Some(narration) => {
+            let height = if area.height >= 40 { 8 } else { 6 };
+            let [main, pane] = Layout::vertical([Constraint::Min(0), Constraint::Length(height)]).areas(body);
+            help::narration(frame, pane, narration, theme);
+            main
+        }
+        None => body,
+    };
     match vm.runs.as_slice() {
         [run] => single(frame, body, vm, run, theme),
         runs => {
@@ -165,12 +174,17 @@ fn visible<'a>(mut lines: Vec<Line<'a>>, scroll: usize, height: u16, theme: Them
     lines
 }
 
-/// `text` cut to `width` characters.
+/// `text` padded or cut to `width` characters; a cut ends in `…`, so a shortened label never
+/// reads as another one.
 fn fit(text: &str, width: usize) -> String {
-    let mut out: String = text.chars().take(width).collect();
-    let len = out.chars().count();
-    if len < width {
+    let len = text.chars().count();
+    if len <= width {
+        let mut out = text.to_string();
         out.extend(std::iter::repeat_n(' ', width - len));
+        return out;
     }
-    out
+    match width {
+        0 => String::new(),
+        _ => text.chars().take(width - 1).chain(['…']).collect(),
+    }
 }

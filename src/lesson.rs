@@ -1,0 +1,262 @@
+//! Lessons: guided runs for a class. A lesson names a scenario and a list of narration steps,
+//! each shown when its trigger first holds (a layer starts or ends, the first forgetting event,
+//! an optimum, a pair brought back from long-term memory, ...). Lessons are JSON files
+//! (`scenarios/lessons/*.json`, embedded), read as strictly as scenarios.
+
+use serde::Deserialize;
+
+use crate::error::{Error, Result};
+use crate::lab::Lab;
+use crate::metrics::ForgettingEvent;
+use crate::scenario::{LearnerKind, MemoryKind, Overrides, Problem, Profile, ScenarioError};
+
+/// A lesson as written in its file.
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Lesson {
+    pub name: String,
+    pub title: String,
+    /// The run the lesson starts on.
+    pub run: RunChoice,
+    pub steps: Vec<Step>,
+}
+
+/// A scenario and the choices that replace its own.
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RunChoice {
+    pub scenario: String,
+    #[serde(default)]
+    pub seed: Option<u64>,
+    #[serde(default)]
+    pub learner: Option<LearnerKind>,
+    #[serde(default)]
+    pub memory: Option<MemoryKind>,
+    #[serde(default)]
+    pub profile: Option<Profile>,
+    #[serde(default)]
+    pub episodes: Option<u64>,
+}
+
+impl RunChoice {
+    pub fn open(&self) -> Result<Lab> {
+        let overrides = Overrides {
+            seed: self.seed,
+            learner: self.learner,
+            memory: self.memory,
+            episodes: self.episodes,
+            profile: self.profile,
+        };
+        Lab::open(&self.scenario, &overrides)
+    }
+}
+
+/// One narration step.
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Step {
+    /// When the run pauses to show this step.
+    pub when: Trigger,
+    /// What the narration says.
+    pub say: String,
+    /// Open another run before waiting for the trigger (the trigger then reads the new run).
+    #[serde(default)]
+    pub open: Option<RunChoice>,
+}
+
+/// Counts taken when a step's wait begins.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Since {
+    pub ltm_draws: u64,
+    pub events: usize,
+}
+
+/// What a step waits for.
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+pub enum Trigger {
+    /// At once.
+    Now,
+    /// Layer k (1-based) has started.
+    LayerStart(usize),
+    /// Layer k (1-based) has ended.
+    LayerEnd(usize),
+    /// Any subtask's score falls below its best by more than the threshold.
+    FirstForgetting,
+    /// The named subtask's score falls below its best by more than the threshold, after the
+    /// step before (so an earlier drop does not count).
+    Forgetting(String),
+    /// The named subtask's score reaches its highest value.
+    Optimum(String),
+    /// A changed pair takes its action from long-term memory.
+    LtmReintroduction,
+    /// This many episodes are done.
+    Episode(u64),
+    /// The run has ended.
+    End,
+}
+
+impl Trigger {
+    /// A short name for frame files and headings.
+    pub fn slug(&self) -> String {
+        match self {
+            Trigger::Now => "now".into(),
+            Trigger::LayerStart(k) => format!("layer-{k}-start"),
+            Trigger::LayerEnd(k) => format!("layer-{k}-end"),
+            Trigger::FirstForgetting => "first-forgetting".into(),
+            Trigger::Forgetting(s) => format!("forgetting-{s}"),
+            Trigger::Optimum(s) => format!("optimum-{s}"),
+            Trigger::LtmReintroduction => "ltm-reintroduction".into(),
+            Trigger::Episode(n) => format!("episode-{n}"),
+            Trigger::End => "end".into(),
+        }
+    }
+
+    /// Whether the trigger holds for `lab`. `since` is what had happened when the wait began.
+    pub fn holds(&self, lab: &Lab, since: Since, events: &[ForgettingEvent]) -> bool {
+        let snap = lab.snapshot();
+        let p = snap.position;
+        match self {
+            Trigger::Now => true,
+            Trigger::LayerStart(k) => p.layer + 1 >= *k,
+            Trigger::LayerEnd(k) => snap.layer_ends.len() >= *k,
+            Trigger::FirstForgetting => !events.is_empty(),
+            Trigger::Forgetting(id) => {
+                snap.info.subtask(id).is_some_and(|j| events.iter().skip(since.events).any(|e| e.subtask == j.index()))
+            }
+            Trigger::Optimum(id) => snap.info.subtask(id).is_some_and(|j| {
+                let max = snap.info.subtasks[j.index()].max;
+                let last = snap.curve.len().checked_sub(1).map(|e| snap.curve.episode(e)[j.index()]);
+                last.is_some_and(|v| v >= max - 1e-9)
+            }),
+            Trigger::LtmReintroduction => snap.counters.decisions.ltm_draws > since.ltm_draws,
+            Trigger::Episode(n) => p.episode >= *n,
+            Trigger::End => p.finished,
+        }
+    }
+
+    /// Whether the wait should advance a time step at a time (to stop right at the moment).
+    pub fn by_time_step(&self) -> bool {
+        matches!(self, Trigger::LtmReintroduction)
+    }
+}
+
+/// The built-in lessons, by name.
+pub const BUILTIN_LESSONS: [(&str, &str); 2] = [
+    ("lotz", include_str!("../scenarios/lessons/lotz.json")),
+    ("uav-refuel", include_str!("../scenarios/lessons/uav-refuel.json")),
+];
+
+/// Loads a lesson by built-in name or path, and checks it.
+pub fn load(name: &str) -> Result<Lesson> {
+    let (file, text) = match BUILTIN_LESSONS.iter().find(|(n, _)| *n == name) {
+        Some((n, text)) => (format!("builtin:lessons/{n}"), (*text).to_string()),
+        None => {
+            let text = std::fs::read_to_string(name).map_err(|e| {
+                let names: Vec<&str> = BUILTIN_LESSONS.iter().map(|(n, _)| *n).collect();
+                Error::Usage(format!("{name}: file: no such lesson ({e}); built-in lessons: {}", names.join(", ")))
+            })?;
+            (name.to_string(), text)
+        }
+    };
+    parse(&text, &file)
+}
+
+fn problem(file: &str, location: impl Into<String>, message: impl Into<String>) -> Error {
+    Error::Scenario(ScenarioError {
+        file: file.to_string(),
+        problems: vec![Problem { location: location.into(), message: message.into() }],
+    })
+}
+
+/// Parses and checks lesson text; `file` names it in errors.
+pub fn parse(text: &str, file: &str) -> Result<Lesson> {
+    if text.trim().is_empty() {
+        return Err(problem(file, "file", "is empty; expected a lesson JSON object"));
+    }
+    let mut de = serde_json::Deserializer::from_str(text);
+    let lesson: Lesson = serde_path_to_error::deserialize(&mut de).map_err(|e| {
+        let path = e.path().to_string();
+        let inner = e.into_inner();
+        let at = if inner.is_syntax() || inner.is_eof() || path == "." {
+            format!("line {}, column {}", inner.line(), inner.column())
+        } else {
+            format!("{path} (line {}, column {})", inner.line(), inner.column())
+        };
+        let message = inner.to_string();
+        let message = message.split(" at line ").next().unwrap_or(&message).to_string();
+        problem(file, at, message)
+    })?;
+    if lesson.steps.is_empty() {
+        return Err(problem(file, "steps", "must list at least one step"));
+    }
+    // Every run the lesson opens must load, and every optimum name one of its subtasks.
+    let mut run = lesson.run.open().map_err(|e| problem(file, "run", e.to_string()))?;
+    for (i, step) in lesson.steps.iter().enumerate() {
+        if let Some(open) = &step.open {
+            run = open.open().map_err(|e| problem(file, format!("steps[{i}].open"), e.to_string()))?;
+        }
+        if step.say.trim().is_empty() {
+            return Err(problem(file, format!("steps[{i}].say"), "must not be empty"));
+        }
+        let layers = run.setup().layers.len();
+        match &step.when {
+            Trigger::LayerStart(k) | Trigger::LayerEnd(k) if !(1..=layers).contains(k) => {
+                return Err(problem(
+                    file,
+                    format!("steps[{i}].when"),
+                    format!("layer {k} does not exist; the run has layers 1 to {layers}"),
+                ));
+            }
+            Trigger::Optimum(id) | Trigger::Forgetting(id) if run.snapshot().info.subtask(id).is_none() => {
+                return Err(problem(
+                    file,
+                    format!("steps[{i}].when"),
+                    format!("unknown subtask {id:?}; allowed: {}", run.snapshot().info.subtask_ids().join(", ")),
+                ));
+            }
+            Trigger::LtmReintroduction if run.setup().memory() != MemoryKind::Cll => {
+                return Err(problem(
+                    file,
+                    format!("steps[{i}].when"),
+                    "ltm_reintroduction needs a run with memory cll",
+                ));
+            }
+            _ => {}
+        }
+    }
+    Ok(lesson)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_built_in_lessons_parse() {
+        for (name, _) in BUILTIN_LESSONS {
+            let lesson = load(name).unwrap_or_else(|e| panic!("{name}: {e}"));
+            assert_eq!(lesson.name, name);
+        }
+    }
+
+    #[test]
+    fn a_malformed_lesson_is_one_clear_error() {
+        let e = parse(
+            r#"{"name": "x", "title": "t", "run": {"scenario": "lotz-8"}, "steps": [{"when": "soon", "say": "a"}]}"#,
+            "l.json",
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.starts_with("l.json: steps[0].when"), "{e}");
+        let e = parse(r#"{"name": "x", "title": "t", "run": {"scenario": "lotz-8"}, "steps": [{"when": {"optimum": "nope"}, "say": "a"}]}"#, "l.json")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("steps[0].when: unknown subtask \"nope\"; allowed: lo, tz, lotz"), "{e}");
+        let e =
+            parse(r#"{"name": "x", "title": "t", "run": {"scenario": "lotz-8"}, "steps": [], "extra": 1}"#, "l.json")
+                .unwrap_err()
+                .to_string();
+        assert!(e.contains("extra"), "{e}");
+    }
+}

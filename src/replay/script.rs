@@ -1,0 +1,271 @@
+//! Replay scripts (`*.replay`): a header naming the scenario, its overrides and the terminal
+//! size, then one command a line. `#` starts a comment.
+//!
+//! ```text
+//! scenario uav-quick        # a built-in name or a path (relative to the script's folder)
+//! seed 1
+//! learner ea                # ea | q
+//! memory both               # ll | cll | both
+//! profile paper             # paper | compat-2014
+//! episodes 6                # every layer's budget
+//! size 80x24
+//!
+//! finish-episode            # any action by its keymap name, with an optional count
+//! step 17
+//! jump 12                   # to the moment after 12 episodes
+//! snapshot mid-episode      # write a frame called mid-episode
+//! ```
+
+use std::path::Path;
+
+use crate::scenario::{LearnerKind, Profile};
+use crate::ui::{Action, MemoryChoice};
+
+/// A parsed script.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Script {
+    pub scenario: String,
+    pub seed: Option<u64>,
+    pub learner: Option<LearnerKind>,
+    pub memory: Option<MemoryChoice>,
+    pub profile: Option<Profile>,
+    pub episodes: Option<u64>,
+    pub size: (u16, u16),
+    pub commands: Vec<Command>,
+}
+
+/// One command line.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Command {
+    /// An action, `count` times.
+    Act { action: Action, count: u32, line: usize },
+    /// Write the current frame under this name.
+    Snapshot { name: String, line: usize },
+}
+
+/// A problem at a line and column of a script.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("{file}: line {line}, column {column}: {message}")]
+pub struct ScriptError {
+    pub file: String,
+    pub line: usize,
+    pub column: usize,
+    pub message: String,
+}
+
+/// Default terminal size of a replay.
+pub const DEFAULT_SIZE: (u16, u16) = (80, 24);
+/// Largest count of one command, and largest terminal side.
+const MAX_COUNT: u32 = 1_000_000;
+const MAX_SIDE: u16 = 1000;
+
+/// Parses `WxH`.
+pub fn parse_size(text: &str) -> Option<(u16, u16)> {
+    let (w, h) = text.split_once(['x', 'X'])?;
+    let (w, h) = (w.parse::<u16>().ok()?, h.parse::<u16>().ok()?);
+    ((1..=MAX_SIDE).contains(&w) && (1..=MAX_SIDE).contains(&h)).then_some((w, h))
+}
+
+fn allowed_actions() -> String {
+    let mut names: Vec<&str> = crate::ui::action::NAMED.iter().map(|(n, _)| *n).collect();
+    names.extend(["jump", "snapshot"]);
+    names.join(", ")
+}
+
+/// Parses script text; `file` names it in errors.
+pub fn parse(text: &str, file: &str) -> Result<Script, ScriptError> {
+    let mut script = Script {
+        scenario: String::new(),
+        seed: None,
+        learner: None,
+        memory: None,
+        profile: None,
+        episodes: None,
+        size: DEFAULT_SIZE,
+        commands: Vec::new(),
+    };
+    let mut has_scenario = false;
+    for (index, raw) in text.lines().enumerate() {
+        let line = index + 1;
+        let content = raw.split('#').next().unwrap_or("");
+        let words: Vec<(usize, &str)> = words(content);
+        let Some(&(col, word)) = words.first() else {
+            continue;
+        };
+        let fail = |column: usize, message: String| ScriptError { file: file.to_string(), line, column, message };
+        let argument = |what: &str| -> Result<(usize, &str), ScriptError> {
+            match words.as_slice() {
+                [_, arg] => Ok(*arg),
+                [_] => Err(fail(col + word.len(), format!("`{word}` needs {what}"))),
+                [_, _, (c, extra), ..] => Err(fail(*c, format!("unexpected {extra:?}; `{word}` takes one value"))),
+                [] => Err(fail(col, "empty line".into())),
+            }
+        };
+        let header = matches!(word, "scenario" | "seed" | "learner" | "memory" | "profile" | "episodes" | "size");
+        if header && !script.commands.is_empty() {
+            return Err(fail(col, format!("`{word}` belongs to the header, before the first command")));
+        }
+        match word {
+            "scenario" => {
+                let (_, name) = argument("a built-in scenario name or a path")?;
+                script.scenario = name.to_string();
+                has_scenario = true;
+            }
+            "seed" => {
+                let (c, v) = argument("a whole number")?;
+                script.seed = Some(v.parse().map_err(|_| fail(c, format!("seed must be 0 to 2^64 − 1, got {v:?}")))?);
+            }
+            "learner" => {
+                let (c, v) = argument("ea or q")?;
+                script.learner = Some(match v {
+                    "ea" => LearnerKind::Ea,
+                    "q" => LearnerKind::Q,
+                    _ => return Err(fail(c, format!("unknown learner {v:?}; allowed: ea, q"))),
+                });
+            }
+            "memory" => {
+                let (c, v) = argument("ll, cll or both")?;
+                script.memory = Some(match v {
+                    "ll" => MemoryChoice::Ll,
+                    "cll" => MemoryChoice::Cll,
+                    "both" => MemoryChoice::Both,
+                    _ => return Err(fail(c, format!("unknown memory {v:?}; allowed: ll, cll, both"))),
+                });
+            }
+            "profile" => {
+                let (c, v) = argument("paper or compat-2014")?;
+                script.profile = Some(match v {
+                    "paper" => Profile::Paper,
+                    "compat-2014" => Profile::Compat2014,
+                    _ => return Err(fail(c, format!("unknown profile {v:?}; allowed: paper, compat-2014"))),
+                });
+            }
+            "episodes" => {
+                let (c, v) = argument("a whole number")?;
+                let n = v.parse::<u64>().ok().filter(|n| (1..=1_000_000_000).contains(n));
+                script.episodes =
+                    Some(n.ok_or_else(|| fail(c, format!("episodes must be 1 to 1000000000, got {v:?}")))?);
+            }
+            "size" => {
+                let (c, v) = argument("a size WxH")?;
+                script.size = parse_size(v)
+                    .ok_or_else(|| fail(c, format!("size must be WxH with sides 1 to {MAX_SIDE}, got {v:?}")))?;
+            }
+            "snapshot" => {
+                let (c, name) = argument("a frame name")?;
+                let ok = name.chars().all(|ch| ch.is_ascii_alphanumeric() || ch == '-' || ch == '_');
+                if !ok {
+                    return Err(fail(c, format!("frame name {name:?} may use only letters, digits, - and _")));
+                }
+                script.commands.push(Command::Snapshot { name: name.to_string(), line });
+            }
+            "jump" => {
+                let (c, v) = argument("an episode number")?;
+                let n = v.parse::<u64>().map_err(|_| fail(c, format!("episode must be a whole number, got {v:?}")))?;
+                script.commands.push(Command::Act { action: Action::JumpTo(n), count: 1, line });
+            }
+            name => {
+                let action = Action::by_name(name)
+                    .ok_or_else(|| fail(col, format!("unknown action {name:?}; allowed: {}", allowed_actions())))?;
+                let count = match words.as_slice() {
+                    [_] => 1,
+                    [_, (c, v)] => v
+                        .parse::<u32>()
+                        .ok()
+                        .filter(|n| (1..=MAX_COUNT).contains(n))
+                        .ok_or_else(|| fail(*c, format!("count must be 1 to {MAX_COUNT}, got {v:?}")))?,
+                    [_, _, (c, extra), ..] => {
+                        return Err(fail(*c, format!("unexpected {extra:?}; `{name}` takes a count at most")));
+                    }
+                    [] => 1,
+                };
+                script.commands.push(Command::Act { action, count, line });
+            }
+        }
+    }
+    if !has_scenario {
+        return Err(ScriptError {
+            file: file.to_string(),
+            line: 1,
+            column: 1,
+            message: "no `scenario` line; the header must name the scenario".into(),
+        });
+    }
+    Ok(script)
+}
+
+/// The words of a line with their 1-based columns.
+fn words(line: &str) -> Vec<(usize, &str)> {
+    let mut out = Vec::new();
+    let mut start = None;
+    for (i, c) in line.char_indices() {
+        match (c.is_whitespace(), start) {
+            (false, None) => start = Some(i),
+            (true, Some(s)) => {
+                out.push((line[..s].chars().count() + 1, &line[s..i]));
+                start = None;
+            }
+            _ => {}
+        }
+    }
+    if let Some(s) = start {
+        out.push((line[..s].chars().count() + 1, &line[s..]));
+    }
+    out
+}
+
+/// The scenario a script names, as `Lab::open` takes it: a built-in, or a path resolved against
+/// the script's folder.
+pub fn scenario_source(script: &Script, script_path: &Path) -> String {
+    if crate::scenario::builtin(&script.scenario).is_some() {
+        return script.scenario.clone();
+    }
+    let relative = script_path.parent().map(|dir| dir.join(&script.scenario));
+    match relative {
+        Some(path) if path.exists() => path.to_string_lossy().into_owned(),
+        _ => script.scenario.clone(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_full_script_parses() {
+        let s = parse(
+            "# lesson\nscenario uav-quick\nseed 3\nmemory both\nsize 100x30\n\nfinish-episode 2 # two\nstep\njump 4\nsnapshot a-1\n",
+            "t.replay",
+        )
+        .unwrap();
+        assert_eq!(s.scenario, "uav-quick");
+        assert_eq!((s.seed, s.memory, s.size), (Some(3), Some(MemoryChoice::Both), (100, 30)));
+        assert_eq!(
+            s.commands,
+            vec![
+                Command::Act { action: Action::FinishEpisode, count: 2, line: 7 },
+                Command::Act { action: Action::Step, count: 1, line: 8 },
+                Command::Act { action: Action::JumpTo(4), count: 1, line: 9 },
+                Command::Snapshot { name: "a-1".into(), line: 10 },
+            ]
+        );
+    }
+
+    #[test]
+    fn errors_name_the_line_and_column() {
+        let e = parse("scenario lotz-8\n  fly 3\n", "t.replay").unwrap_err();
+        assert_eq!((e.line, e.column), (2, 3));
+        assert!(e.message.contains("unknown action \"fly\"") && e.message.contains("finish-episode"), "{e}");
+        let e = parse("scenario lotz-8\nstep x\n", "t.replay").unwrap_err();
+        assert_eq!((e.line, e.column), (2, 6));
+        let e = parse("scenario lotz-8\nstep\nseed 2\n", "t.replay").unwrap_err();
+        assert!(e.message.contains("header"), "{e}");
+        let e = parse("step\n", "t.replay").unwrap_err();
+        assert!(e.message.contains("scenario"), "{e}");
+        assert_eq!(e.to_string(), "t.replay: line 1, column 1: no `scenario` line; the header must name the scenario");
+        let e = parse("scenario lotz-8\nsize 0x5\n", "t.replay").unwrap_err();
+        assert_eq!(e.column, 6);
+        let e = parse("scenario lotz-8\nsnapshot a/b\n", "t.replay").unwrap_err();
+        assert!(e.message.contains("frame name"), "{e}");
+    }
+}

@@ -132,21 +132,34 @@ pub enum CheckCommand {
     },
 }
 
-/// The lab's choices: those of a run, with `both` memories side by side.
+/// The choices that replace a scenario's own, but for the memory.
 #[derive(Debug, Clone, clap::Args)]
-pub struct LabChoices {
+pub struct Common {
     /// Seed of the run (a u64); the scenario's seed when absent.
     #[arg(long)]
     pub seed: Option<u64>,
     /// Learner: the (1+1) EA or Q-learning.
     #[arg(long, value_enum)]
     pub learner: Option<LearnerKind>,
-    /// Memory: LL, CLL, or both side by side from the same seed.
-    #[arg(long, value_enum)]
-    pub memory: Option<crate::ui::MemoryChoice>,
     /// Learner semantics: the paper's description or the reference simulator's (compat-2014).
     #[arg(long, value_enum)]
     pub profile: Option<Profile>,
+}
+
+impl Common {
+    fn overrides(&self, memory: Option<MemoryKind>, episodes: Option<u64>) -> Overrides {
+        Overrides { seed: self.seed, learner: self.learner, memory, episodes, profile: self.profile }
+    }
+}
+
+/// The lab's choices: those of a run, with `both` memories side by side.
+#[derive(Debug, Clone, clap::Args)]
+pub struct LabChoices {
+    #[command(flatten)]
+    pub common: Common,
+    /// Memory: LL, CLL, or both side by side from the same seed.
+    #[arg(long, value_enum)]
+    pub memory: Option<crate::ui::MemoryChoice>,
     /// Replace every layer's episode budget.
     #[arg(long, value_parser = clap::value_parser!(u64).range(1..=1_000_000_000))]
     pub episodes: Option<u64>,
@@ -155,18 +168,11 @@ pub struct LabChoices {
 /// Choices that replace the scenario's own.
 #[derive(Debug, Clone, clap::Args)]
 pub struct Choices {
-    /// Seed of the run (a u64); the scenario's seed when absent.
-    #[arg(long)]
-    pub seed: Option<u64>,
-    /// Learner: the (1+1) EA or Q-learning.
-    #[arg(long, value_enum)]
-    pub learner: Option<LearnerKind>,
+    #[command(flatten)]
+    pub common: Common,
     /// Memory: standard layered learning or complementary layered learning.
     #[arg(long, value_enum)]
     pub memory: Option<MemoryKind>,
-    /// Learner semantics: the paper's description or the reference simulator's (compat-2014).
-    #[arg(long, value_enum)]
-    pub profile: Option<Profile>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -177,7 +183,7 @@ pub enum Format {
 
 impl Choices {
     fn overrides(&self, episodes: Option<u64>) -> Overrides {
-        Overrides { seed: self.seed, learner: self.learner, memory: self.memory, episodes, profile: self.profile }
+        self.common.overrides(self.memory, episodes)
     }
 }
 
@@ -354,13 +360,7 @@ fn check(what: CheckCommand, out: &mut impl Write) -> Result<()> {
 
 fn tui(scenario: Option<&str>, choices: Option<&LabChoices>) -> Result<()> {
     let name = scenario.unwrap_or(DEFAULT_SCENARIO);
-    let overrides = choices.map_or_else(Overrides::default, |c| Overrides {
-        seed: c.seed,
-        learner: c.learner,
-        memory: None,
-        episodes: c.episodes,
-        profile: c.profile,
-    });
+    let overrides = choices.map_or_else(Overrides::default, |c| c.common.overrides(None, c.episodes));
     let labs = crate::ui::open_labs(name, &overrides, choices.and_then(|c| c.memory))?;
     crate::ui::run_terminal(labs)
 }

@@ -26,8 +26,9 @@ pub fn draw(frame: &mut Frame<'_>, area: Rect, run: &RunView, pf: PanelFrame, sc
             if let Some(fuel) = a.fuel {
                 spans.push(Span::raw(format!("fuel {:<6}", format!("{fuel:.1}"))));
             }
-            let reward = a.reward.map_or(String::new(), |r| format!(" r {r}"));
-            let tail = format!("→ {}{reward}", a.action);
+            // A fixed-width tail, so the actions line up.
+            let reward = a.reward.map_or(String::new(), |r| format!("r {r}"));
+            let tail = format!("→ {:<8} {reward:<5}", a.action);
             let used: usize = spans.iter().map(|s| s.content.chars().count()).sum();
             let state_width = width.saturating_sub(used + tail.chars().count() + 1);
             spans.push(Span::styled(fit(&a.state, state_width), theme.dim()));

@@ -89,8 +89,9 @@ pub fn draw(frame: &mut Frame<'_>, area: Rect, run: &RunView, pf: PanelFrame, th
         None => Span::styled("no forgetting event yet (a score below its best by over 10 % of its range)", theme.dim()),
         Some(&(x, j, fraction)) => Span::styled(
             format!(
-                "▀ {} forgetting events; latest ep {x} {} at {:.0} % of max (n / N to visit)",
+                "▀ {} forgetting event{}; latest ep {x} {} at {:.0} % of max (n / N to visit)",
                 model.events.len(),
+                if model.events.len() == 1 { "" } else { "s" },
                 model.subtasks.get(j).map_or("?", String::as_str),
                 fraction * 100.0
             ),

@@ -57,6 +57,31 @@ pub enum Command {
         #[arg(long, value_parser = parse_size, default_value = "100x32")]
         size: (u16, u16),
     },
+    /// Run a scenario many times in parallel, one JSON line per finished run.
+    Batch {
+        /// Built-in scenario name or path to a scenario JSON file.
+        scenario: String,
+        /// Runs in the batch.
+        #[arg(long, value_parser = clap::value_parser!(u64).range(1..=10_000_000))]
+        runs: u64,
+        /// The JSONL file to write (appended to with --resume).
+        #[arg(long)]
+        out: String,
+        #[command(flatten)]
+        choices: Choices,
+        /// Replace every layer's episode budget.
+        #[arg(long, value_parser = clap::value_parser!(u64).range(1..=1_000_000_000))]
+        episodes: Option<u64>,
+        /// Worker threads (default: one per core). Results do not depend on it.
+        #[arg(long, value_parser = clap::value_parser!(u64).range(1..=4096))]
+        jobs: Option<u64>,
+        /// Run only the runs whose index is ≡ I-1 mod N (1-based I/N).
+        #[arg(long, value_parser = crate::experiment::batch::Shard::parse)]
+        shard: Option<crate::experiment::batch::Shard>,
+        /// Keep the whole records already in --out and run only the missing runs.
+        #[arg(long)]
+        resume: bool,
+    },
     /// Run a replay script headless and write the frames it snapshots.
     Replay {
         /// The script (`*.replay`).
@@ -241,6 +266,31 @@ pub fn run(cli: Cli, out: &mut impl Write) -> Result<()> {
                 }
             };
             write_out(out, &text)
+        }
+        Some(Command::Batch { scenario, runs, out: file, choices, episodes, jobs, shard, resume }) => {
+            use crate::experiment::batch;
+            let scenario_value = batch::batch_scenario(&scenario, &choices.overrides(episodes))?;
+            let options = batch::BatchOptions { runs, jobs: jobs.map(|j| j as usize), shard, resume };
+            let mut progress = crate::experiment::progress::Reporter::new(&scenario);
+            let summary = batch::run_batch(
+                &scenario,
+                &scenario_value,
+                &options,
+                std::path::Path::new(&file),
+                &mut |done, total, steps, secs| progress.update(done, total, steps, secs),
+            )?;
+            progress.finish();
+            eprintln!(
+                "{file}: {} runs written, {} kept, {} of {runs} in this {}; {:.1} s, {:.2} M agent-steps/s; base seed {}",
+                summary.written,
+                summary.kept,
+                summary.wanted,
+                if shard.is_some() { "shard" } else { "batch" },
+                summary.seconds,
+                summary.agent_steps as f64 / summary.seconds.max(1e-9) / 1e6,
+                scenario_value.seed
+            );
+            Ok(())
         }
         Some(Command::Walkthrough { name, headless, out: dir, size }) => {
             let lesson = crate::lesson::load(name.as_deref().unwrap_or("lotz"))?;

@@ -1,7 +1,10 @@
 //! Drivers that run whole experiments and shape their results.
 
+pub mod batch;
 pub mod bench;
 pub mod check;
+pub mod curve;
+pub mod progress;
 pub mod run;
 
 pub use run::{RunReport, run_report};

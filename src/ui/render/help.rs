@@ -41,7 +41,8 @@ pub fn draw(frame: &mut Frame<'_>, area: Rect, bindings: &[(String, String)], th
     lines.push(Line::styled(" Marks: ▶ current state  Δ changed this layer  ↺ reverted", theme.dim()));
     lines.push(Line::styled(" * mutated  ≠ differs from the other run", theme.dim()));
     lines.push(Line::styled(" Origin: r random  m mutation  L long-term memory  g given", theme.dim()));
-    lines.push(Line::styled(" World: A airborne a grounded ✗ out + target ▣ depot ▓░· seen all/some/none", theme.dim()));
+    lines
+        .push(Line::styled(" World: A airborne a grounded ✗ out + target ▣ depot ▓░· seen all/some/none", theme.dim()));
     let width = lines.iter().map(|l| l.width() as u16).max().unwrap_or(20) + 2;
     let rect = centered(area, width, lines.len() as u16 + 2);
     let block = Block::new().borders(Borders::ALL).border_style(theme.border(true)).title(" Help · ? or Esc closes ");

@@ -1,0 +1,162 @@
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+//! `cll batch`: records independent of `--jobs` and `--shard`, whole lines after a SIGKILL, and
+//! `--resume` completing a batch to the same records as an uninterrupted one.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::time::{Duration, Instant};
+
+fn cll(args: &[&str]) -> (i32, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_cll")).args(args).output().unwrap();
+    (out.status.code().unwrap_or(-1), String::from_utf8(out.stderr).unwrap())
+}
+
+fn dir(test: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("cll-batch-{test}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn sorted_lines(paths: &[&Path]) -> Vec<String> {
+    let mut lines: Vec<String> = paths
+        .iter()
+        .flat_map(|p| std::fs::read_to_string(p).unwrap().lines().map(String::from).collect::<Vec<_>>())
+        .collect();
+    lines.sort();
+    lines
+}
+
+fn batch(out: &Path, extra: &[&str]) {
+    let mut args = vec!["batch", "uav-quick", "--runs", "6", "--episodes", "10", "--out", out.to_str().unwrap()];
+    args.extend(extra);
+    let (code, stderr) = cll(&args);
+    assert_eq!(code, 0, "{stderr}");
+}
+
+#[test]
+fn records_do_not_depend_on_jobs_or_shards() {
+    let d = dir("jobs");
+    let (one, two, s1, s2) = (d.join("j1.jsonl"), d.join("j2.jsonl"), d.join("s1.jsonl"), d.join("s2.jsonl"));
+    batch(&one, &["--jobs", "1"]);
+    batch(&two, &["--jobs", "2"]);
+    // The two shards as separate processes, at the same time.
+    let spawn = |shard: &str, out: &Path| {
+        Command::new(env!("CARGO_BIN_EXE_cll"))
+            .args([
+                "batch",
+                "uav-quick",
+                "--runs",
+                "6",
+                "--episodes",
+                "10",
+                "--shard",
+                shard,
+                "--out",
+                out.to_str().unwrap(),
+            ])
+            .output()
+            .unwrap()
+    };
+    let (a, b) = std::thread::scope(|s| {
+        let a = s.spawn(|| spawn("1/2", &s1));
+        let b = s.spawn(|| spawn("2/2", &s2));
+        (a.join().unwrap(), b.join().unwrap())
+    });
+    assert!(a.status.success() && b.status.success());
+    let reference = sorted_lines(&[&one]);
+    assert_eq!(reference.len(), 6);
+    assert_eq!(reference, sorted_lines(&[&two]));
+    assert_eq!(reference, sorted_lines(&[&s1, &s2]));
+    assert_eq!(std::fs::read_to_string(&s1).unwrap().lines().count(), 3);
+    // Every record names its run, its seeds and the scenario it came from.
+    let first: serde_json::Value = serde_json::from_str(&reference[0]).unwrap();
+    assert_eq!(first["record"], "cll-batch/1");
+    assert_eq!(first["provenance"]["base_seed"], 1);
+    assert!(first["provenance"]["scenario_hash"].as_str().unwrap().len() == 64);
+    assert_eq!(first["curve"]["episodes"], 30);
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
+fn a_killed_batch_leaves_whole_lines_and_resume_completes_it() {
+    let d = dir("kill");
+    let (whole, killed) = (d.join("whole.jsonl"), d.join("killed.jsonl"));
+    let args = |out: &Path| {
+        vec![
+            "batch".to_string(),
+            "uav-quick".into(),
+            "--runs".into(),
+            "16".into(),
+            "--episodes".into(),
+            "40".into(),
+            "--jobs".into(),
+            "2".into(),
+            "--out".into(),
+            out.to_str().unwrap().to_string(),
+        ]
+    };
+    let (code, stderr) = cll(&args(&whole).iter().map(String::as_str).collect::<Vec<_>>());
+    assert_eq!(code, 0, "{stderr}");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_cll"))
+        .args(args(&killed))
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let start = Instant::now();
+    while std::fs::read_to_string(&killed).map_or(0, |t| t.lines().count()) < 3 {
+        assert!(start.elapsed() < Duration::from_secs(60), "the batch wrote nothing");
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    child.kill().unwrap(); // SIGKILL
+    child.wait().unwrap();
+    let text = std::fs::read_to_string(&killed).unwrap();
+    let lines = text.lines().count();
+    assert!(lines < 16, "the batch finished before it was killed; make the runs longer");
+    assert!(text.ends_with('\n'), "a torn last line");
+    for line in text.lines() {
+        serde_json::from_str::<serde_json::Value>(line).unwrap();
+    }
+    let mut resume = args(&killed);
+    resume.push("--resume".into());
+    let (code, stderr) = cll(&resume.iter().map(String::as_str).collect::<Vec<_>>());
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stderr.contains(&format!("{} kept", lines)), "{stderr}");
+    assert_eq!(sorted_lines(&[&whole]), sorted_lines(&[&killed]));
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
+fn resume_drops_a_torn_last_line_and_refuses_another_batch() {
+    let d = dir("torn");
+    let (whole, torn) = (d.join("whole.jsonl"), d.join("torn.jsonl"));
+    batch(&whole, &[]);
+    let text = std::fs::read_to_string(&whole).unwrap();
+    let mut lines: Vec<&str> = text.lines().collect();
+    lines.sort();
+    // Two whole lines and half of a third.
+    let cut = format!("{}\n{}\n{}", lines[0], lines[1], &lines[2][..lines[2].len() / 2]);
+    std::fs::write(&torn, cut).unwrap();
+    let (code, stderr) =
+        cll(&["batch", "uav-quick", "--runs", "6", "--episodes", "10", "--out", torn.to_str().unwrap()]);
+    assert_eq!(code, 2, "an existing file needs --resume: {stderr}");
+    assert!(stderr.contains("--resume"), "{stderr}");
+    batch(&torn, &["--resume"]);
+    assert_eq!(sorted_lines(&[&whole]), sorted_lines(&[&torn]));
+    let (code, stderr) = cll(&[
+        "batch",
+        "uav-quick",
+        "--runs",
+        "6",
+        "--episodes",
+        "10",
+        "--seed",
+        "9",
+        "--resume",
+        "--out",
+        torn.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("another batch") && !stderr.contains("panicked"), "{stderr}");
+    std::fs::remove_dir_all(&d).unwrap();
+}

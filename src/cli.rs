@@ -82,6 +82,18 @@ pub enum Command {
         #[arg(long)]
         resume: bool,
     },
+    /// The paper's tables from batch files: layer-end scores, the final task with its tests,
+    /// forgetting metrics, pair changes, transfer.
+    Report {
+        /// Batch files (JSONL from `cll batch`).
+        #[arg(required = true)]
+        files: Vec<String>,
+        #[arg(long, value_enum, default_value_t = ReportFormat::Md)]
+        format: ReportFormat,
+        /// Write SVG figures into this folder.
+        #[arg(long)]
+        figures: Option<String>,
+    },
     /// Run a replay script headless and write the frames it snapshots.
     Replay {
         /// The script (`*.replay`).
@@ -201,6 +213,13 @@ pub struct Choices {
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ReportFormat {
+    Md,
+    Csv,
+    Json,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum Format {
     Text,
     Json,
@@ -291,6 +310,24 @@ pub fn run(cli: Cli, out: &mut impl Write) -> Result<()> {
                 scenario_value.seed
             );
             Ok(())
+        }
+        Some(Command::Report { files, format, figures }) => {
+            let records = crate::experiment::report::read_records(&files)?;
+            let report = crate::experiment::report::build(&records);
+            if let Some(dir) = figures {
+                crate::experiment::figures::write_all(&report, std::path::Path::new(&dir))?;
+            }
+            let text = match format {
+                ReportFormat::Md => report.to_markdown(),
+                ReportFormat::Csv => report.to_csv(),
+                ReportFormat::Json => {
+                    let mut json = serde_json::to_string_pretty(&report)
+                        .map_err(|e| Error::Failed(format!("cannot encode the report: {e}")))?;
+                    json.push('\n');
+                    json
+                }
+            };
+            write_out(out, &text)
         }
         Some(Command::Walkthrough { name, headless, out: dir, size }) => {
             let lesson = crate::lesson::load(name.as_deref().unwrap_or("lotz"))?;

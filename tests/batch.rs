@@ -160,3 +160,49 @@ fn resume_drops_a_torn_last_line_and_refuses_another_batch() {
     assert!(stderr.contains("another batch") && !stderr.contains("panicked"), "{stderr}");
     std::fs::remove_dir_all(&d).unwrap();
 }
+
+#[test]
+fn report_reads_batches_and_prints_the_tables_in_every_format() {
+    let d = dir("report");
+    let (ll, cll_file) = (d.join("ll.jsonl"), d.join("cll.jsonl"));
+    batch(&ll, &["--memory", "ll"]);
+    batch(&cll_file, &["--memory", "cll"]);
+    let figures = d.join("figures");
+    let files = [ll.to_str().unwrap(), cll_file.to_str().unwrap()];
+    let run = |format: &str| {
+        let mut args = vec!["report", files[0], files[1], "--format", format];
+        if format == "md" {
+            args.extend(["--figures", figures.to_str().unwrap()]);
+        }
+        let out = Command::new(env!("CARGO_BIN_EXE_cll")).args(&args).output().unwrap();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        String::from_utf8(out.stdout).unwrap()
+    };
+    let md = run("md");
+    for heading in [
+        "## Layer-end scores",
+        "## Final task",
+        "## Tests",
+        "## Forgetting metrics",
+        "## Pairs",
+        "## Transfer",
+        "## Notes",
+    ] {
+        assert!(md.contains(heading), "{heading} missing:\n{md}");
+    }
+    assert!(md.contains("uav-quick ea cll paper (6 runs)") && md.contains("no published definition"), "{md}");
+    let json: serde_json::Value = serde_json::from_str(&run("json")).unwrap();
+    assert_eq!(json["conditions"].as_array().unwrap().len(), 2);
+    assert_eq!(json["comparisons"][0]["measure"], "final task");
+    let csv = run("csv");
+    assert!(csv.starts_with("section,condition,layer,subtask,statistic,value\n"));
+    assert!(csv.lines().skip(1).all(|l| l.split(',').count() == 6), "{csv}");
+    let svgs = std::fs::read_dir(&figures).unwrap().count();
+    assert_eq!(svgs, 6, "three figures per condition");
+    // A file that is not a batch is a clear error.
+    std::fs::write(d.join("bad.jsonl"), "{\"x\": 1}\n").unwrap();
+    let (code, stderr) = cll(&["report", d.join("bad.jsonl").to_str().unwrap()]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("line 1") && !stderr.contains("panicked"), "{stderr}");
+    std::fs::remove_dir_all(&d).unwrap();
+}

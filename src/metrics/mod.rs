@@ -4,6 +4,7 @@
 pub mod events;
 pub mod forgetting;
 pub mod pairs;
+pub mod stats;
 
 pub use events::{EventFinder, ForgettingEvent};
 pub use forgetting::{ForgettingSeries, MeanSd, forgetting_series};

@@ -1,0 +1,557 @@
+//! `cll report`: batch files grouped by condition (scenario, learner, memory, profile) into the
+//! paper's tables: layer-end scores, the final task with its tests, forgetting metrics, pair
+//! changes, and transfer metrics of CLL against LL.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+use super::batch::{Provenance, read_lines};
+use super::curve::CompactCurve;
+use crate::error::{Error, Result};
+use crate::metrics::stats::{self, TestResult};
+use crate::metrics::{MeanSd, forgetting_series};
+
+/// The parts of a batch record a report reads.
+#[derive(Clone, Debug, Deserialize)]
+pub struct Record {
+    pub run: u64,
+    pub provenance: Provenance,
+    pub layers: Vec<RecordLayer>,
+    pub pairs: RecordPairs,
+    pub curve: CompactCurve,
+    pub agent_steps: u64,
+    #[serde(default)]
+    pub ltm_draws: u64,
+}
+
+#[derive(Clone, Debug, Deserialize)]
+pub struct RecordLayer {
+    pub name: String,
+    pub subtask: String,
+    pub episodes: u64,
+    pub scores: BTreeMap<String, f64>,
+}
+
+#[derive(Clone, Debug, Deserialize)]
+pub struct RecordPairs {
+    pub between: Vec<RecordChange>,
+    pub reversions: RecordReversions,
+    pub repaired: Option<u64>,
+    pub permanently_damaged: Option<u64>,
+    pub ltm_entries: usize,
+}
+
+#[derive(Clone, Debug, Deserialize)]
+pub struct RecordChange {
+    pub from: usize,
+    pub to: usize,
+    pub changes: u64,
+}
+
+#[derive(Clone, Debug, Deserialize)]
+pub struct RecordReversions {
+    pub total: u64,
+}
+
+/// A condition: what a group of runs shares.
+#[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize)]
+pub struct Condition {
+    pub scenario: String,
+    pub learner: String,
+    pub memory: String,
+    pub profile: String,
+}
+
+impl Condition {
+    pub fn label(&self) -> String {
+        format!("{} {} {} {}", self.scenario, self.learner, self.memory, self.profile)
+    }
+}
+
+/// Reads every record of the files, in file order.
+pub fn read_records(paths: &[String]) -> Result<Vec<Record>> {
+    let mut out = Vec::new();
+    for path in paths {
+        let (values, _) = read_lines(Path::new(path))?;
+        for (i, v) in values.into_iter().enumerate() {
+            let record = serde_json::from_value::<Record>(v)
+                .map_err(|e| Error::Usage(format!("{path}: record {}: {e}", i + 1)))?;
+            out.push(record);
+        }
+    }
+    if out.is_empty() {
+        return Err(Error::Usage("no records in the files given".into()));
+    }
+    Ok(out)
+}
+
+/// Mean and sample SD of the scores, for tables.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Summary {
+    pub n: usize,
+    pub mean: f64,
+    pub sd: f64,
+}
+
+fn summary(x: &[f64]) -> Summary {
+    Summary { n: x.len(), mean: stats::mean(x), sd: stats::variance(x).sqrt() }
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct LayerRow {
+    pub layer: usize,
+    pub name: String,
+    /// Per subtask id.
+    pub scores: BTreeMap<String, Summary>,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ForgettingRow {
+    /// On the run-averaged curve (REFERENCE-SIM §10.2): mean and population SD over episodes.
+    pub pd: MeanSd,
+    pub dfm_even: MeanSd,
+    pub mfm_even: MeanSd,
+    pub dfm_50: MeanSd,
+    pub mfm_50: MeanSd,
+    /// Spread over runs of each run's own mean MFM-Even.
+    pub mfm_even_per_run: Summary,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct PairsRow {
+    /// Changes between consecutive layer ends, `L{i}->L{i+1}`.
+    pub changes: BTreeMap<String, Summary>,
+    pub reversions: Summary,
+    pub repaired: Option<Summary>,
+    pub permanently_damaged: Option<Summary>,
+    pub ltm_entries: Summary,
+    pub ltm_draws: Summary,
+}
+
+/// Everything reported of one condition.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ConditionReport {
+    pub condition: Condition,
+    pub runs: usize,
+    pub layers: Vec<LayerRow>,
+    /// The final layer's subtask and its score at the end of every run.
+    pub final_subtask: String,
+    pub final_scores: Summary,
+    pub final_iqm: f64,
+    pub forgetting: Option<ForgettingRow>,
+    pub pairs: PairsRow,
+    pub agent_steps: u64,
+    #[serde(skip)]
+    finals: Vec<f64>,
+    #[serde(skip)]
+    mfm_per_run: Vec<f64>,
+    /// The run-averaged curve of every subtask (for figures and transfer metrics).
+    #[serde(skip)]
+    pub mean_curve: Vec<(String, Vec<f64>)>,
+    #[serde(skip)]
+    pub layer_lengths: Vec<u64>,
+    /// Each layer's subtask, in training order.
+    #[serde(skip)]
+    pub layer_subtasks: Vec<String>,
+}
+
+/// A test of one condition against another on one measure.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Comparison {
+    pub measure: String,
+    pub a: Condition,
+    pub b: Condition,
+    pub mean_difference: f64,
+    pub z: Option<TestResult>,
+    pub welch: Option<TestResult>,
+    pub bootstrap_95: Option<(f64, f64)>,
+    pub probability_of_improvement: f64,
+}
+
+/// Transfer of CLL against LL on the final layer's own subtask, from run-averaged curves.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Transfer {
+    pub cll: Condition,
+    pub ll: Condition,
+    pub jumpstart: f64,
+    pub asymptotic: f64,
+    pub area_cll: f64,
+    pub area_ll: f64,
+    pub transfer_ratio: f64,
+    pub transfer_regret: f64,
+    pub calibrated_transfer_ratio: f64,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Report {
+    pub conditions: Vec<ConditionReport>,
+    pub comparisons: Vec<Comparison>,
+    pub transfer: Vec<Transfer>,
+    pub notes: Vec<String>,
+}
+
+fn condition_of(r: &Record) -> Condition {
+    let p = &r.provenance;
+    Condition {
+        scenario: p.scenario.clone(),
+        learner: p.learner.clone(),
+        memory: p.memory.clone(),
+        profile: p.profile.clone(),
+    }
+}
+
+fn condition_report(condition: Condition, runs: &[&Record]) -> ConditionReport {
+    let first = runs[0];
+    let layers = (0..first.layers.len())
+        .map(|l| {
+            let mut scores = BTreeMap::new();
+            for id in first.layers[l].scores.keys() {
+                let values: Vec<f64> = runs.iter().filter_map(|r| r.layers.get(l)?.scores.get(id).copied()).collect();
+                scores.insert(id.clone(), summary(&values));
+            }
+            LayerRow { layer: l + 1, name: first.layers[l].name.clone(), scores }
+        })
+        .collect();
+    let final_subtask = first.layers.last().map_or(String::new(), |l| l.subtask.clone());
+    let finals: Vec<f64> =
+        runs.iter().filter_map(|r| r.layers.last().and_then(|l| l.scores.get(&final_subtask)).copied()).collect();
+    // Run-averaged curves, over the episodes every run has.
+    let decoded: Vec<Vec<Vec<f64>>> = runs.iter().filter_map(|r| r.curve.decode()).collect();
+    let length = decoded.iter().flat_map(|c| c.iter().map(Vec::len)).min().unwrap_or(0);
+    let ids: Vec<String> = first.curve.series.iter().map(|s| s.subtask.clone()).collect();
+    let mean_curve: Vec<(String, Vec<f64>)> = ids
+        .iter()
+        .enumerate()
+        .map(|(j, id)| {
+            let avg =
+                (0..length).map(|g| decoded.iter().map(|c| c[j][g]).sum::<f64>() / decoded.len() as f64).collect();
+            (id.clone(), avg)
+        })
+        .collect();
+    let per_layer: Option<Vec<Vec<f64>>> = first
+        .layers
+        .iter()
+        .map(|l| mean_curve.iter().find(|(id, _)| *id == l.subtask).map(|(_, c)| c.clone()))
+        .collect();
+    let mfm_per_run: Vec<f64> = decoded
+        .iter()
+        .filter_map(|c| {
+            let series: Option<Vec<Vec<f64>>> =
+                first.layers.iter().map(|l| ids.iter().position(|id| *id == l.subtask).map(|j| c[j].clone())).collect();
+            series.map(|s| MeanSd::of(&forgetting_series(&s).mfm_even).mean)
+        })
+        .collect();
+    let forgetting = per_layer.filter(|_| length > 0 && decoded.len() == runs.len()).map(|p| {
+        let f = forgetting_series(&p);
+        ForgettingRow {
+            pd: MeanSd::of(&f.pd),
+            dfm_even: MeanSd::of(&f.dfm_even),
+            mfm_even: MeanSd::of(&f.mfm_even),
+            dfm_50: MeanSd::of(&f.dfm_50),
+            mfm_50: MeanSd::of(&f.mfm_50),
+            mfm_even_per_run: summary(&mfm_per_run),
+        }
+    });
+    let mut changes = BTreeMap::new();
+    for l in 1..first.layers.len() {
+        let values: Vec<f64> = runs
+            .iter()
+            .filter_map(|r| r.pairs.between.iter().find(|c| c.from + 1 == l && c.to == l).map(|c| c.changes as f64))
+            .collect();
+        changes.insert(format!("L{l}->L{}", l + 1), summary(&values));
+    }
+    let of = |f: &dyn Fn(&Record) -> Option<f64>| -> Vec<f64> { runs.iter().filter_map(|r| f(r)).collect() };
+    let repaired = of(&|r| r.pairs.repaired.map(|v| v as f64));
+    let damaged = of(&|r| r.pairs.permanently_damaged.map(|v| v as f64));
+    ConditionReport {
+        condition,
+        runs: runs.len(),
+        layers,
+        final_scores: summary(&finals),
+        final_iqm: stats::iqm(&finals),
+        final_subtask,
+        forgetting,
+        pairs: PairsRow {
+            changes,
+            reversions: summary(&of(&|r| Some(r.pairs.reversions.total as f64))),
+            repaired: (!repaired.is_empty()).then(|| summary(&repaired)),
+            permanently_damaged: (!damaged.is_empty()).then(|| summary(&damaged)),
+            ltm_entries: summary(&of(&|r| Some(r.pairs.ltm_entries as f64))),
+            ltm_draws: summary(&of(&|r| Some(r.ltm_draws as f64))),
+        },
+        agent_steps: runs.iter().map(|r| r.agent_steps).sum(),
+        finals,
+        mfm_per_run,
+        mean_curve,
+        layer_lengths: first.layers.iter().map(|l| l.episodes).collect(),
+        layer_subtasks: first.layers.iter().map(|l| l.subtask.clone()).collect(),
+    }
+}
+
+fn compare(measure: &str, a: &ConditionReport, b: &ConditionReport, x: &[f64], y: &[f64]) -> Comparison {
+    Comparison {
+        measure: measure.to_string(),
+        a: a.condition.clone(),
+        b: b.condition.clone(),
+        mean_difference: stats::mean(x) - stats::mean(y),
+        z: stats::z_test(x, y),
+        welch: stats::welch_t_test(x, y),
+        bootstrap_95: stats::bootstrap_ci(x, y),
+        probability_of_improvement: stats::probability_of_improvement(x, y),
+    }
+}
+
+/// The final layer's own-subtask curve of a condition over that layer's episodes.
+fn final_layer_curve(c: &ConditionReport) -> Option<&[f64]> {
+    let curve = &c.mean_curve.iter().find(|(id, _)| *id == c.final_subtask)?.1;
+    let start = c.layer_lengths.iter().rev().skip(1).sum::<u64>() as usize;
+    curve.get(start..)
+}
+
+fn transfer(cll: &ConditionReport, ll: &ConditionReport, max: f64) -> Option<Transfer> {
+    let (a, b) = (final_layer_curve(cll)?, final_layer_curve(ll)?);
+    let n = a.len().min(b.len());
+    if n == 0 {
+        return None;
+    }
+    let (a, b) = (&a[..n], &b[..n]);
+    let tail = (n / 10).max(1);
+    let area = |x: &[f64]| x.iter().sum::<f64>();
+    let (area_cll, area_ll) = (area(a), area(b));
+    let possible = max * n as f64 - area_ll;
+    Some(Transfer {
+        cll: cll.condition.clone(),
+        ll: ll.condition.clone(),
+        jumpstart: a[0] - b[0],
+        asymptotic: stats::mean(&a[n - tail..]) - stats::mean(&b[n - tail..]),
+        area_cll,
+        area_ll,
+        transfer_ratio: if area_ll != 0.0 { (area_cll - area_ll) / area_ll } else { f64::NAN },
+        transfer_regret: a.iter().zip(b).map(|(x, y)| (y - x).max(0.0)).sum::<f64>() / n as f64,
+        calibrated_transfer_ratio: if possible > 0.0 { (area_cll - area_ll) / possible } else { f64::NAN },
+    })
+}
+
+/// Notes printed with every report.
+const NOTES: [&str; 5] = [
+    "SD: sample standard deviation over runs (n − 1). Forgetting metrics: on the run-averaged per-episode curve of each layer's subtask, mean and population SD over episodes (REFERENCE-SIM §10.2); MFM-Even per run: the spread of each run's own mean MFM-Even.",
+    "Tests compare the final layer's subtask at the end of the run: the paper's two-tailed z-test (sample variances), Welch's t-test, a 95 % percentile bootstrap interval of the difference of means (10,000 resamples, ChaCha8 seed 0x5EEDB007), and the probability of improvement P(a > b) + ½ P(a = b).",
+    "Transfer (CLL against LL, same scenario, learner and profile; final layer's subtask, run-averaged, over the final layer's episodes): jumpstart = first-episode difference; asymptotic = difference of the means of the last 10 % of episodes; transfer ratio = (area_CLL − area_LL) / area_LL (Taylor & Stone 2009).",
+    "'Transfer regret' and 'calibrated transfer ratio' have no published definition; these are ours: transfer regret = the mean over the final layer's episodes of max(0, P_LL − P_CLL); calibrated transfer ratio = (area_CLL − area_LL) / (max × episodes − area_LL), the part of the possible improvement CLL realises.",
+    "Monolithic baselines are conditions with one layer training the same final subtask (e.g. uav-mono) and the same learner and profile.",
+];
+
+/// Builds the report of all records.
+pub fn build(records: &[Record]) -> Report {
+    let mut groups: BTreeMap<Condition, Vec<&Record>> = BTreeMap::new();
+    for r in records {
+        groups.entry(condition_of(r)).or_default().push(r);
+    }
+    let conditions: Vec<ConditionReport> = groups
+        .into_iter()
+        .map(|(c, mut runs)| {
+            runs.sort_by_key(|r| r.run);
+            condition_report(c, &runs)
+        })
+        .collect();
+    let mut comparisons = Vec::new();
+    let mut transfers = Vec::new();
+    for cll in conditions.iter().filter(|c| c.condition.memory == "cll") {
+        let Some(ll) = conditions.iter().find(|c| {
+            c.condition.memory == "ll"
+                && c.condition.scenario == cll.condition.scenario
+                && c.condition.learner == cll.condition.learner
+                && c.condition.profile == cll.condition.profile
+        }) else {
+            continue;
+        };
+        comparisons.push(compare("final task", cll, ll, &cll.finals, &ll.finals));
+        comparisons.push(compare("MFM-Even per run", cll, ll, &cll.mfm_per_run, &ll.mfm_per_run));
+        let max = records
+            .iter()
+            .find(|r| condition_of(r) == cll.condition)
+            .and_then(|r| r.curve.series.iter().find(|s| s.subtask == cll.final_subtask).map(|s| s.max))
+            .unwrap_or(1.0);
+        transfers.extend(transfer(cll, ll, max));
+    }
+    for ll in conditions.iter().filter(|c| c.layers.len() > 1 && c.condition.memory == "ll") {
+        for mono in conditions.iter().filter(|m| {
+            m.layers.len() == 1
+                && m.final_subtask == ll.final_subtask
+                && m.condition.learner == ll.condition.learner
+                && m.condition.profile == ll.condition.profile
+        }) {
+            comparisons.push(compare("final task", ll, mono, &ll.finals, &mono.finals));
+        }
+    }
+    Report { conditions, comparisons, transfer: transfers, notes: NOTES.iter().map(|n| n.to_string()).collect() }
+}
+
+fn num(x: f64) -> String {
+    if x.is_nan() { "–".into() } else { format!("{x:.4}") }
+}
+
+fn ms(s: &Summary) -> String {
+    format!("{} ({})", num(s.mean), num(s.sd))
+}
+
+fn test_text(t: &Option<TestResult>) -> String {
+    match t {
+        Some(t) => format!("{:.3} (p {:.3e})", t.statistic, t.p),
+        None => "–".into(),
+    }
+}
+
+impl Report {
+    /// Markdown tables.
+    pub fn to_markdown(&self) -> String {
+        let mut out = String::from("# Report\n\n## Layer-end scores, mean (SD) over runs\n\n");
+        for c in &self.conditions {
+            let ids: Vec<&String> = c.layers.first().map(|l| l.scores.keys().collect()).unwrap_or_default();
+            out += &format!("### {} ({} runs)\n\n| layer end |", c.condition.label(), c.runs);
+            for id in &ids {
+                out += &format!(" {id} |");
+            }
+            out += "\n|---|";
+            out += &"---|".repeat(ids.len());
+            out += "\n";
+            for l in &c.layers {
+                out += &format!("| {} {} |", l.layer, l.name);
+                for id in &ids {
+                    out += &format!(" {} |", l.scores.get(*id).map_or("–".into(), ms));
+                }
+                out += "\n";
+            }
+            out += "\n";
+        }
+        out += "## Final task\n\n| condition | subtask | mean (SD) | IQM |\n|---|---|---|---|\n";
+        for c in &self.conditions {
+            out += &format!(
+                "| {} | {} | {} | {} |\n",
+                c.condition.label(),
+                c.final_subtask,
+                ms(&c.final_scores),
+                num(c.final_iqm)
+            );
+        }
+        out += "\n## Tests\n\n| measure | a | b | mean a − b | z (p) | Welch t (p, df) | bootstrap 95 % | P(a > b) |\n|---|---|---|---|---|---|---|---|\n";
+        for t in &self.comparisons {
+            let welch = match &t.welch {
+                Some(w) => format!("{:.3} (p {:.3e}, df {:.1})", w.statistic, w.p, w.df.unwrap_or(f64::NAN)),
+                None => "–".into(),
+            };
+            let ci = t.bootstrap_95.map_or("–".into(), |(lo, hi)| format!("[{}, {}]", num(lo), num(hi)));
+            out += &format!(
+                "| {} | {} | {} | {} | {} | {} | {} | {:.3} |\n",
+                t.measure,
+                t.a.label(),
+                t.b.label(),
+                num(t.mean_difference),
+                test_text(&t.z),
+                welch,
+                ci,
+                t.probability_of_improvement
+            );
+        }
+        out += "\n## Forgetting metrics (run-averaged curve), mean (SD over episodes)\n\n| condition | PD | DFM-Even | MFM-Even | DFM-50 | MFM-50 | MFM-Even per run |\n|---|---|---|---|---|---|---|\n";
+        for c in &self.conditions {
+            if let Some(f) = &c.forgetting {
+                let m = |x: &MeanSd| format!("{} ({})", num(x.mean), num(x.sd));
+                out += &format!(
+                    "| {} | {} | {} | {} | {} | {} | {} |\n",
+                    c.condition.label(),
+                    m(&f.pd),
+                    m(&f.dfm_even),
+                    m(&f.mfm_even),
+                    m(&f.dfm_50),
+                    m(&f.mfm_50),
+                    ms(&f.mfm_even_per_run)
+                );
+            }
+        }
+        out += "\n## Pairs, mean (SD) over runs\n\n| condition | changes between layer ends | reversions | repaired | permanently damaged | LTM entries | LTM draws |\n|---|---|---|---|---|---|---|\n";
+        for c in &self.conditions {
+            let changes: Vec<String> = c.pairs.changes.iter().map(|(k, v)| format!("{k} {}", ms(v))).collect();
+            let opt = |s: &Option<Summary>| s.as_ref().map_or("–".into(), ms);
+            out += &format!(
+                "| {} | {} | {} | {} | {} | {} | {} |\n",
+                c.condition.label(),
+                changes.join("; "),
+                ms(&c.pairs.reversions),
+                opt(&c.pairs.repaired),
+                opt(&c.pairs.permanently_damaged),
+                ms(&c.pairs.ltm_entries),
+                ms(&c.pairs.ltm_draws)
+            );
+        }
+        out += "\n## Transfer, CLL against LL\n\n| CLL | LL | jumpstart | asymptotic | area CLL | area LL | transfer ratio | transfer regret* | calibrated transfer ratio* |\n|---|---|---|---|---|---|---|---|---|\n";
+        for t in &self.transfer {
+            out += &format!(
+                "| {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
+                t.cll.label(),
+                t.ll.label(),
+                num(t.jumpstart),
+                num(t.asymptotic),
+                num(t.area_cll),
+                num(t.area_ll),
+                num(t.transfer_ratio),
+                num(t.transfer_regret),
+                num(t.calibrated_transfer_ratio)
+            );
+        }
+        out += "\n## Notes\n\n";
+        for n in &self.notes {
+            out += &format!("- {n}\n");
+        }
+        out
+    }
+
+    /// One row per number: `section,condition,layer,subtask,statistic,value`.
+    pub fn to_csv(&self) -> String {
+        let mut out = String::from("section,condition,layer,subtask,statistic,value\n");
+        let mut row = |section: &str, condition: &str, layer: &str, subtask: &str, stat: &str, value: f64| {
+            out += &format!("{section},{condition},{layer},{subtask},{stat},{value}\n");
+        };
+        for c in &self.conditions {
+            let label = c.condition.label();
+            for l in &c.layers {
+                for (id, s) in &l.scores {
+                    row("layer_end", &label, &l.layer.to_string(), id, "mean", s.mean);
+                    row("layer_end", &label, &l.layer.to_string(), id, "sd", s.sd);
+                }
+            }
+            row("final", &label, "", &c.final_subtask, "mean", c.final_scores.mean);
+            row("final", &label, "", &c.final_subtask, "sd", c.final_scores.sd);
+            row("final", &label, "", &c.final_subtask, "iqm", c.final_iqm);
+            if let Some(f) = &c.forgetting {
+                for (name, m) in [
+                    ("pd", f.pd),
+                    ("dfm_even", f.dfm_even),
+                    ("mfm_even", f.mfm_even),
+                    ("dfm_50", f.dfm_50),
+                    ("mfm_50", f.mfm_50),
+                ] {
+                    row("forgetting", &label, "", "", &format!("{name}_mean"), m.mean);
+                    row("forgetting", &label, "", "", &format!("{name}_sd"), m.sd);
+                }
+            }
+            row("pairs", &label, "", "", "reversions_mean", c.pairs.reversions.mean);
+        }
+        for t in &self.comparisons {
+            let label = format!("{} vs {}", t.a.label(), t.b.label());
+            row("test", &label, "", &t.measure, "mean_difference", t.mean_difference);
+            if let Some(z) = t.z {
+                row("test", &label, "", &t.measure, "z", z.statistic);
+                row("test", &label, "", &t.measure, "z_p", z.p);
+            }
+            if let Some(w) = t.welch {
+                row("test", &label, "", &t.measure, "welch_t", w.statistic);
+                row("test", &label, "", &t.measure, "welch_p", w.p);
+            }
+            row("test", &label, "", &t.measure, "probability_of_improvement", t.probability_of_improvement);
+        }
+        out
+    }
+}

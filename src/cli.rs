@@ -231,6 +231,14 @@ impl Choices {
     }
 }
 
+/// A value as indented JSON with a final newline.
+fn pretty_json(value: &impl serde::Serialize) -> Result<String> {
+    let mut json =
+        serde_json::to_string_pretty(value).map_err(|e| Error::Failed(format!("cannot encode the output: {e}")))?;
+    json.push('\n');
+    Ok(json)
+}
+
 fn parse_size(text: &str) -> std::result::Result<(u16, u16), String> {
     crate::replay::script::parse_size(text).ok_or_else(|| format!("expected WxH with sides 1 to 1000, got {text:?}"))
 }
@@ -277,12 +285,7 @@ pub fn run(cli: Cli, out: &mut impl Write) -> Result<()> {
             let report = run_report(&lab);
             let text = match format {
                 Format::Text => report.to_text(),
-                Format::Json => {
-                    let mut json = serde_json::to_string_pretty(&report)
-                        .map_err(|e| Error::Usage(format!("cannot encode the report: {e}")))?;
-                    json.push('\n');
-                    json
-                }
+                Format::Json => pretty_json(&report)?,
             };
             write_out(out, &text)
         }
@@ -320,12 +323,7 @@ pub fn run(cli: Cli, out: &mut impl Write) -> Result<()> {
             let text = match format {
                 ReportFormat::Md => report.to_markdown(),
                 ReportFormat::Csv => report.to_csv(),
-                ReportFormat::Json => {
-                    let mut json = serde_json::to_string_pretty(&report)
-                        .map_err(|e| Error::Failed(format!("cannot encode the report: {e}")))?;
-                    json.push('\n');
-                    json
-                }
+                ReportFormat::Json => pretty_json(&report)?,
             };
             write_out(out, &text)
         }
@@ -380,10 +378,7 @@ pub fn run(cli: Cli, out: &mut impl Write) -> Result<()> {
             for note in &imported.notes {
                 eprintln!("note: {note}");
             }
-            let mut json = serde_json::to_string_pretty(&imported.scenario)
-                .map_err(|e| Error::Usage(format!("cannot encode the scenario: {e}")))?;
-            json.push('\n');
-            write_out(out, &json)
+            write_out(out, &pretty_json(&imported.scenario)?)
         }
         Some(Command::Scenarios { name: Some(name), file: None }) if name == "import" => {
             Err(Error::Usage("scenarios import: name the XML config to convert (cll scenarios import FILE.xml)".into()))

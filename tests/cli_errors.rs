@@ -6,6 +6,9 @@ use std::process::Command;
 
 use serde_json::{Value, json};
 
+#[path = "support/original_configs.rs"]
+mod original_configs;
+
 /// The built-in lotz-8 scenario as a JSON value, to change one thing in.
 fn lotz8() -> Value {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/lotz-8.json");
@@ -418,8 +421,12 @@ fn import_of_an_unsupported_subtask() {
 
 #[test]
 fn import_of_an_original_config_parses_back() {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/original-configs/EA_4UAV_CLL.xml");
-    let (code, stdout, stderr) = cll_output(&["scenarios", "import", path]);
+    let dir = std::env::temp_dir().join(format!("cll-cli-errors-original-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("EA_4UAV_CLL.xml");
+    std::fs::write(&path, original_configs::config_xml("EA_4UAV_CLL")).unwrap();
+    let (code, stdout, stderr) = cll_output(&["scenarios", "import", path.to_str().unwrap()]);
+    std::fs::remove_dir_all(&dir).unwrap();
     assert_eq!(code, 0, "{stderr}");
     assert!(!stderr.contains("panicked"), "panic: {stderr}");
     assert!(stderr.lines().all(|l| l.starts_with("note: ")), "{stderr}");

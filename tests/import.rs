@@ -5,22 +5,17 @@
 use cll_lab::scenario::import::{Imported, import_xml};
 use cll_lab::scenario::{self, DomainConfig, LearnerKind, MemoryKind, Profile, ScenarioError, TaskConfig, UavConfig};
 
-const CONFIGS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/original-configs/");
+#[path = "support/original_configs.rs"]
+mod original_configs;
 
-/// Every config file name, sorted.
-fn config_names() -> Vec<String> {
-    let mut names: Vec<String> = std::fs::read_dir(CONFIGS)
-        .unwrap()
-        .filter_map(|e| e.ok()?.file_name().into_string().ok())
-        .filter(|f| f.ends_with(".xml"))
-        .collect();
-    names.sort();
-    names
-}
+use original_configs::{config_names, config_xml};
 
+/// The authors' own files, outside the project; present only where the reference material is.
+const REFERENCE_CONFIGS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/reference/original-configs");
+
+/// Imports the generated text of a config, under its file name.
 fn import(name: &str) -> Result<Imported, ScenarioError> {
-    let path = format!("{CONFIGS}{name}.xml");
-    import_xml(&std::fs::read_to_string(&path).unwrap(), &path)
+    import_xml(&config_xml(name), &format!("{name}.xml"))
 }
 
 fn imported(name: &str) -> Imported {
@@ -51,8 +46,7 @@ fn zero_generation_notes(imported: &Imported) -> Vec<&String> {
 fn every_original_config_imports() {
     let names = config_names();
     assert_eq!(names.len(), 13, "{names:?}");
-    let failures: Vec<String> =
-        names.iter().filter_map(|f| import(f.trim_end_matches(".xml")).err().map(|e| format!("{f}: {e}"))).collect();
+    let failures: Vec<String> = names.iter().filter_map(|f| import(f).err().map(|e| format!("{f}: {e}"))).collect();
     assert!(failures.is_empty(), "configs that did not import:\n{}", failures.join("\n"));
 }
 
@@ -74,7 +68,6 @@ fn zero_generation_layers_are_left_out_with_a_note() {
         );
     }
     for name in config_names() {
-        let name = name.trim_end_matches(".xml");
         if !name.starts_with("EA_4UAV_LL-") {
             assert!(zero_generation_notes(&imported(name)).is_empty(), "{name}");
         }
@@ -154,10 +147,35 @@ fn q_learning_and_the_monolithic_baseline() {
 #[test]
 fn imported_scenarios_survive_a_json_round_trip() {
     for name in config_names() {
-        let imp = imported(name.trim_end_matches(".xml"));
+        let imp = imported(name);
         let json = serde_json::to_string(&imp.scenario).unwrap();
-        let back = scenario::parse(&json, &name).unwrap_or_else(|e| panic!("{e}"));
+        let back = scenario::parse(&json, name).unwrap_or_else(|e| panic!("{e}"));
         assert_eq!(back, imp.scenario, "{name}");
+    }
+}
+
+#[test]
+fn generated_configs_import_like_the_authors_files() {
+    let dir = std::path::Path::new(REFERENCE_CONFIGS);
+    if !dir.is_dir() {
+        println!("not run: the authors' configs are not at {REFERENCE_CONFIGS}");
+        return;
+    }
+    let mut files: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .filter_map(|e| e.ok()?.file_name().into_string().ok())
+        .filter(|f| f.ends_with(".xml"))
+        .collect();
+    files.sort();
+    let stems: Vec<&str> = files.iter().map(|f| f.trim_end_matches(".xml")).collect();
+    assert_eq!(stems, config_names(), "the generated configs are the authors' set, in file-name order");
+    for name in config_names() {
+        let file = format!("{name}.xml");
+        let real = import_xml(&std::fs::read_to_string(dir.join(&file)).unwrap(), &file)
+            .unwrap_or_else(|e| panic!("the authors' {file}: {e}"));
+        let generated = import(name).unwrap_or_else(|e| panic!("generated {file}: {e}"));
+        assert_eq!(generated.scenario, real.scenario, "{file}: scenario");
+        assert_eq!(generated.notes, real.notes, "{file}: notes");
     }
 }
 

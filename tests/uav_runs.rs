@@ -9,6 +9,9 @@ use cll_lab::experiment::check::check_policies;
 use cll_lab::experiment::run_report;
 use cll_lab::scenario::{self, LearnerKind, MemoryKind, Overrides, Profile};
 
+#[path = "support/original_configs.rs"]
+mod original_configs;
+
 #[test]
 fn hand_policies_match_the_reference_means_within_3_standard_errors() {
     let rows = check_policies(1000, 1).unwrap();
@@ -114,8 +117,12 @@ fn the_profile_sets_option_defaults_and_the_scenario_can_override_one() {
 
 #[test]
 fn the_imported_original_configs_match_the_reference_program_under_compat_2014() {
-    let configs = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/original-configs");
-    let check = cll_lab::experiment::check::check_reference(24, 300, Profile::Compat2014, 1, Some(configs)).unwrap();
+    let dir = std::env::temp_dir().join(format!("cll-uav-runs-original-configs-{}", std::process::id()));
+    original_configs::write_all(&dir);
+    let configs = dir.to_str().unwrap();
+    let check = cll_lab::experiment::check::check_reference(24, 300, Profile::Compat2014, 1, Some(configs));
+    std::fs::remove_dir_all(&dir).unwrap();
+    let check = check.unwrap();
     assert_eq!(check.rows.len(), 36);
     for r in &check.rows {
         assert!(

@@ -52,7 +52,8 @@ pub fn write_all(report: &Report, dir: &Path) -> Result<Vec<String>> {
 fn layer_ends(c: &ConditionReport, path: &Path) -> Result<()> {
     let root = SVGBackend::new(path, SIZE).into_drawing_area();
     root.fill(&WHITE).map_err(failed)?;
-    let ids: Vec<String> = c.layers.first().map(|l| l.scores.keys().cloned().collect()).unwrap_or_default();
+    // The curves' order, so that a subtask has the same colour in every figure.
+    let ids: Vec<String> = c.mean_curve.iter().map(|(id, _)| id.clone()).collect();
     let top = c.layers.iter().flat_map(|l| l.scores.values().map(|s| s.mean + s.sd)).fold(1.0f64, f64::max);
     let mut chart = ChartBuilder::on(&root)
         .caption(format!("Layer-end scores: {}", c.condition.label()), ("sans-serif", 22))
@@ -61,7 +62,14 @@ fn layer_ends(c: &ConditionReport, path: &Path) -> Result<()> {
         .y_label_area_size(50)
         .build_cartesian_2d(0.5f64..(c.layers.len() as f64 + 0.5), 0f64..top * 1.05)
         .map_err(failed)?;
-    chart.configure_mesh().x_desc("layer end").y_desc("score (mean ± SD over runs)").draw().map_err(failed)?;
+    chart
+        .configure_mesh()
+        .x_labels(c.layers.len() * 2 + 1)
+        .x_label_formatter(&|x| if x.fract().abs() < 1e-9 { format!("{x:.0}") } else { String::new() })
+        .x_desc("layer end")
+        .y_desc("score (mean ± SD over runs)")
+        .draw()
+        .map_err(failed)?;
     for (j, id) in ids.iter().enumerate() {
         let color = COLORS[j % COLORS.len()];
         let points: Vec<(f64, f64, f64)> = c
@@ -105,7 +113,13 @@ fn curves(c: &ConditionReport, path: &Path) -> Result<()> {
         .y_label_area_size(50)
         .build_cartesian_2d(0f64..episodes, 0f64..top * 1.05)
         .map_err(failed)?;
-    chart.configure_mesh().x_desc("episode").y_desc("score").draw().map_err(failed)?;
+    chart
+        .configure_mesh()
+        .x_label_formatter(&|x| format!("{x:.0}"))
+        .x_desc("episode")
+        .y_desc("score")
+        .draw()
+        .map_err(failed)?;
     for x in boundaries(c) {
         chart.draw_series(LineSeries::new([(x, 0.0), (x, top * 1.05)], BLACK.mix(0.4))).map_err(failed)?;
     }
@@ -142,7 +156,7 @@ fn forgetting(c: &ConditionReport, path: &Path) -> Result<()> {
         .y_label_area_size(60)
         .build_cartesian_2d(0f64..episodes, (lo - pad)..(hi + pad))
         .map_err(failed)?;
-    chart.configure_mesh().x_desc("episode").draw().map_err(failed)?;
+    chart.configure_mesh().x_label_formatter(&|x| format!("{x:.0}")).x_desc("episode").draw().map_err(failed)?;
     for x in boundaries(c) {
         chart.draw_series(LineSeries::new([(x, lo - pad), (x, hi + pad)], BLACK.mix(0.4))).map_err(failed)?;
     }

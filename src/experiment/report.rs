@@ -3,11 +3,10 @@
 //! changes, and transfer metrics of CLL against LL.
 
 use std::collections::BTreeMap;
-use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
-use super::batch::{Provenance, read_lines};
+use super::batch::{Provenance, RECORD_SCHEMA};
 use super::curve::CompactCurve;
 use crate::error::{Error, Result};
 use crate::metrics::stats::{self, TestResult};
@@ -16,6 +15,7 @@ use crate::metrics::{MeanSd, forgetting_series};
 /// The parts of a batch record a report reads.
 #[derive(Clone, Debug, Deserialize)]
 pub struct Record {
+    pub record: String,
     pub run: u64,
     pub provenance: Provenance,
     pub layers: Vec<RecordLayer>,
@@ -70,14 +70,20 @@ impl Condition {
     }
 }
 
-/// Reads every record of the files, in file order.
+/// Reads every record of the files, in file order, line by line (a torn last line, from a
+/// batch cut off while writing, is left out).
 pub fn read_records(paths: &[String]) -> Result<Vec<Record>> {
     let mut out = Vec::new();
     for path in paths {
-        let (values, _) = read_lines(Path::new(path))?;
-        for (i, v) in values.into_iter().enumerate() {
-            let record = serde_json::from_value::<Record>(v)
-                .map_err(|e| Error::Usage(format!("{path}: record {}: {e}", i + 1)))?;
+        let text = std::fs::read_to_string(path).map_err(|source| Error::Io { context: path.clone(), source })?;
+        for (i, line) in text.split_inclusive('\n').enumerate() {
+            if !line.ends_with('\n') {
+                break;
+            }
+            let record = serde_json::from_str::<Record>(line)
+                .ok()
+                .filter(|r| r.record == RECORD_SCHEMA)
+                .ok_or_else(|| Error::Usage(format!("{path}: line {}: not a {RECORD_SCHEMA} record", i + 1)))?;
             out.push(record);
         }
     }

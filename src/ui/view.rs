@@ -371,7 +371,7 @@ fn run_view(app: &App, lab: &crate::lab::Lab, events: &[crate::metrics::Forgetti
         .unwrap_or_default();
     RunView {
         memory: snap.setup.memory(),
-        world: world_model(app, &snap, agent),
+        world: world_model(&snap, agent),
         agents: agent_rows(lab, &snap, agent),
         agent_name: clean(info.agent_names.get(agent).map_or("", String::as_str)),
         q_actions: q.then(|| labels.iter().map(|l| l.to_string()).collect()),
@@ -382,7 +382,7 @@ fn run_view(app: &App, lab: &crate::lab::Lab, events: &[crate::metrics::Forgetti
     }
 }
 
-fn world_model(app: &App, snap: &Snapshot<'_>, agent: usize) -> WorldModel {
+fn world_model(snap: &Snapshot<'_>, agent: usize) -> WorldModel {
     match snap.world {
         WorldView::Uav(w) => {
             let depots = match &snap.setup.scenario.domain {
@@ -446,7 +446,6 @@ fn world_model(app: &App, snap: &Snapshot<'_>, agent: usize) -> WorldModel {
                 }
             }
             stored.sort_by_key(|(l, _)| *l);
-            let _ = app;
             WorldModel::Lotz(LotzStrip { policy, episode: w.bits.clone(), mutated, lo, tz, stored })
         }
     }

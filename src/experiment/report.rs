@@ -224,32 +224,33 @@ fn condition_report(condition: Condition, runs: &[&Record]) -> ConditionReport {
     let finals: Vec<f64> =
         runs.iter().filter_map(|r| r.layers.last().and_then(|l| l.scores.get(&final_subtask)).copied()).collect();
     // Run-averaged curves, over the episodes every run has.
-    let decoded: Vec<Vec<Vec<f64>>> = runs.iter().filter_map(|r| r.curve.decode()).collect();
-    let length = decoded.iter().flat_map(|c| c.iter().map(Vec::len)).min().unwrap_or(0);
+    // One run's curve decoded at a time: summed into the average, and its own MFM-Even taken.
     let ids: Vec<String> = first.curve.series.iter().map(|s| s.subtask.clone()).collect();
+    let length = first.curve.episodes;
+    let mut sums = vec![vec![0.0; length]; ids.len()];
+    let mut decoded = 0;
+    let mut mfm_per_run = Vec::new();
+    for c in runs.iter().filter(|r| r.curve.episodes == length).filter_map(|r| r.curve.decode()) {
+        for (sum, series) in sums.iter_mut().zip(&c) {
+            sum.iter_mut().zip(series).for_each(|(s, v)| *s += v);
+        }
+        let series: Option<Vec<Vec<f64>>> =
+            first.layers.iter().map(|l| ids.iter().position(|id| *id == l.subtask).map(|j| c[j].clone())).collect();
+        mfm_per_run.extend(series.map(|s| MeanSd::of(&forgetting_series(&s).mfm_even).mean));
+        decoded += 1;
+    }
     let mean_curve: Vec<(String, Vec<f64>)> = ids
         .iter()
-        .enumerate()
-        .map(|(j, id)| {
-            let avg =
-                (0..length).map(|g| decoded.iter().map(|c| c[j][g]).sum::<f64>() / decoded.len() as f64).collect();
-            (id.clone(), avg)
-        })
+        .zip(sums)
+        .map(|(id, sum)| (id.clone(), sum.into_iter().map(|s| s / decoded.max(1) as f64).collect()))
         .collect();
     let per_layer: Option<Vec<Vec<f64>>> = first
         .layers
         .iter()
         .map(|l| mean_curve.iter().find(|(id, _)| *id == l.subtask).map(|(_, c)| c.clone()))
         .collect();
-    let mfm_per_run: Vec<f64> = decoded
-        .iter()
-        .filter_map(|c| {
-            let series: Option<Vec<Vec<f64>>> =
-                first.layers.iter().map(|l| ids.iter().position(|id| *id == l.subtask).map(|j| c[j].clone())).collect();
-            series.map(|s| MeanSd::of(&forgetting_series(&s).mfm_even).mean)
-        })
-        .collect();
-    let forgetting = per_layer.filter(|_| length > 0 && decoded.len() == runs.len()).map(|p| {
+    // Runs of other lengths (a layer halted early) have no run-averaged curve.
+    let forgetting = per_layer.filter(|_| length > 0 && decoded == runs.len()).map(|p| {
         let f = forgetting_series(&p);
         ForgettingRow {
             pd: MeanSd::of(&f.pd),

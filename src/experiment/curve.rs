@@ -3,7 +3,8 @@
 //!
 //! Encoding of one series: a sequence of `(value: u16, count: u32)` pairs, little-endian, where
 //! `value / 65535 × max` is the score (max = the subtask's highest score), repeated `count`
-//! times. Quantisation error ≤ max / 131070 (7.6e-6 of the range).
+//! times; or, for a series that changes too often for runs to pay (`"rle": false`), one `u16`
+//! per episode. Quantisation error ≤ max / 131070 (7.6e-6 of the range).
 
 use base64::Engine as _;
 use base64::engine::general_purpose::STANDARD;
@@ -29,7 +30,14 @@ pub struct CompactCurve {
 pub struct EncodedSeries {
     pub subtask: String,
     pub max: f64,
+    /// Run-length pairs (true) or one value per episode (false).
+    #[serde(default = "run_length")]
+    pub rle: bool,
     pub data: String,
+}
+
+fn run_length() -> bool {
+    true
 }
 
 fn quantise(value: f64, max: f64) -> u16 {
@@ -47,9 +55,11 @@ impl CompactCurve {
             .enumerate()
             .map(|(j, &(id, max))| {
                 let mut bytes = Vec::new();
+                let mut raw = Vec::new();
                 let mut run: Option<(u16, u32)> = None;
                 for v in curve.series(j) {
                     let q = quantise(v, max);
+                    raw.extend_from_slice(&q.to_le_bytes());
                     run = match run {
                         Some((value, count)) if value == q && count < u32::MAX => Some((value, count + 1)),
                         Some((value, count)) => {
@@ -64,7 +74,10 @@ impl CompactCurve {
                     bytes.extend_from_slice(&value.to_le_bytes());
                     bytes.extend_from_slice(&count.to_le_bytes());
                 }
-                EncodedSeries { subtask: id.to_string(), max, data: STANDARD.encode(bytes) }
+                // Whichever is shorter: runs for piecewise-constant curves, values for noisy ones.
+                let rle = bytes.len() <= raw.len();
+                let data = STANDARD.encode(if rle { bytes } else { raw });
+                EncodedSeries { subtask: id.to_string(), max, rle, data }
             })
             .collect();
         Self { encoding: ENCODING.to_string(), episodes: curve.len(), series }
@@ -79,6 +92,12 @@ impl CompactCurve {
             .iter()
             .map(|s| {
                 let bytes = STANDARD.decode(&s.data).ok()?;
+                let score = |value: u16| f64::from(value) / 65535.0 * s.max;
+                if !s.rle {
+                    let out: Vec<f64> =
+                        bytes.chunks_exact(2).map(|c| score(u16::from_le_bytes([c[0], c[1]]))).collect();
+                    return (bytes.len() % 2 == 0 && out.len() == self.episodes).then_some(out);
+                }
                 if bytes.len() % 6 != 0 {
                     return None;
                 }
@@ -86,8 +105,7 @@ impl CompactCurve {
                 for chunk in bytes.chunks_exact(6) {
                     let value = u16::from_le_bytes([chunk[0], chunk[1]]);
                     let count = u32::from_le_bytes([chunk[2], chunk[3], chunk[4], chunk[5]]);
-                    let score = f64::from(value) / 65535.0 * s.max;
-                    out.extend(std::iter::repeat_n(score, count as usize));
+                    out.extend(std::iter::repeat_n(score(value), count as usize));
                 }
                 (out.len() == self.episodes).then_some(out)
             })
@@ -112,8 +130,19 @@ mod tests {
                 assert!((x - y).abs() <= max / 131070.0 + 1e-12, "{x} {y}");
             }
         }
-        // A piecewise-constant series is a handful of runs.
+        // A piecewise-constant series is a handful of runs; one that changes every episode is
+        // stored as plain values.
+        assert!(compact.series[0].rle);
         assert_eq!(STANDARD.decode(&compact.series[0].data).unwrap().len(), 10 * 6);
+        assert!(!compact.series[1].rle);
+        assert_eq!(STANDARD.decode(&compact.series[1].data).unwrap().len(), 1000 * 2);
+    }
+
+    #[test]
+    fn a_series_written_without_the_rle_field_is_run_length_coded() {
+        let json = r#"{"encoding": "u16-rle-base64", "episodes": 3, "series": [{"subtask": "a", "max": 1.0, "data": "//8DAAAA"}]}"#;
+        let c: CompactCurve = serde_json::from_str(json).unwrap();
+        assert_eq!(c.decode().unwrap(), vec![vec![1.0, 1.0, 1.0]]);
     }
 
     #[test]

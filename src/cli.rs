@@ -255,14 +255,7 @@ fn replay(
     let script = crate::replay::load(path)?;
     let session = crate::replay::run(&script, path, size.unwrap_or(script.size))?;
     if let Some(dir) = dir {
-        let dir = std::path::Path::new(dir);
-        std::fs::create_dir_all(dir).map_err(|source| Error::Io { context: dir.display().to_string(), source })?;
-        for frame in &session.frames {
-            crate::replay::write_file(&dir.join(format!("{}.txt", frame.name)), &frame.plain)?;
-            if ansi {
-                crate::replay::write_file(&dir.join(format!("{}.ansi", frame.name)), &frame.ansi)?;
-            }
-        }
+        crate::replay::write_frames(std::path::Path::new(dir), &session.frames, ansi)?;
     } else {
         for frame in &session.frames {
             write_out(out, &format!("── {} ──\n{}", frame.name, frame.plain))?;
@@ -302,16 +295,7 @@ pub fn run(cli: Cli, out: &mut impl Write) -> Result<()> {
                 &mut |done, total, steps, secs| progress.update(done, total, steps, secs),
             )?;
             progress.finish();
-            eprintln!(
-                "{file}: {} runs written, {} kept, {} of {runs} in this {}; {:.1} s, {:.2} M agent-steps/s; base seed {}",
-                summary.written,
-                summary.kept,
-                summary.wanted,
-                if shard.is_some() { "shard" } else { "batch" },
-                summary.seconds,
-                summary.agent_steps as f64 / summary.seconds.max(1e-9) / 1e6,
-                scenario_value.seed
-            );
+            eprintln!("{file}: {}", summary.describe(&options, scenario_value.seed));
             Ok(())
         }
         Some(Command::Report { files, format, figures }) => {
@@ -330,15 +314,11 @@ pub fn run(cli: Cli, out: &mut impl Write) -> Result<()> {
         Some(Command::Walkthrough { name, headless, out: dir, size }) => {
             let lesson = crate::lesson::load(name.as_deref().unwrap_or("lotz"))?;
             match dir.filter(|_| headless) {
-                Some(dir) => {
-                    let dir = std::path::Path::new(&dir);
-                    std::fs::create_dir_all(dir)
-                        .map_err(|source| Error::Io { context: dir.display().to_string(), source })?;
-                    for frame in crate::replay::walkthrough_frames(lesson, size)? {
-                        crate::replay::write_file(&dir.join(format!("{}.txt", frame.name)), &frame.plain)?;
-                    }
-                    Ok(())
-                }
+                Some(dir) => crate::replay::write_frames(
+                    std::path::Path::new(&dir),
+                    &crate::replay::walkthrough_frames(lesson, size)?,
+                    false,
+                ),
                 None => crate::ui::run_app(crate::ui::App::guided(lesson, crate::ui::Budget::Clock(crate::ui::SLICE))?),
             }
         }

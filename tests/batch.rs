@@ -27,10 +27,15 @@ fn sorted_lines(paths: &[&Path]) -> Vec<String> {
     lines
 }
 
-fn batch(out: &Path, extra: &[&str]) {
+/// The arguments of the small test batch (6 runs of uav-quick, 10 episodes a layer) into `out`.
+fn batch_args<'a>(out: &'a Path, extra: &[&'a str]) -> Vec<&'a str> {
     let mut args = vec!["batch", "uav-quick", "--runs", "6", "--episodes", "10", "--out", out.to_str().unwrap()];
     args.extend(extra);
-    let (code, stderr) = cll(&args);
+    args
+}
+
+fn batch(out: &Path, extra: &[&str]) {
+    let (code, stderr) = cll(&batch_args(out, extra));
     assert_eq!(code, 0, "{stderr}");
 }
 
@@ -42,21 +47,7 @@ fn records_do_not_depend_on_jobs_or_shards() {
     batch(&two, &["--jobs", "2"]);
     // The two shards as separate processes, at the same time.
     let spawn = |shard: &str, out: &Path| {
-        Command::new(env!("CARGO_BIN_EXE_cll"))
-            .args([
-                "batch",
-                "uav-quick",
-                "--runs",
-                "6",
-                "--episodes",
-                "10",
-                "--shard",
-                shard,
-                "--out",
-                out.to_str().unwrap(),
-            ])
-            .output()
-            .unwrap()
+        Command::new(env!("CARGO_BIN_EXE_cll")).args(batch_args(out, &["--shard", shard])).output().unwrap()
     };
     let (a, b) = std::thread::scope(|s| {
         let a = s.spawn(|| spawn("1/2", &s1));
@@ -137,25 +128,12 @@ fn resume_drops_a_torn_last_line_and_refuses_another_batch() {
     // Two whole lines and half of a third.
     let cut = format!("{}\n{}\n{}", lines[0], lines[1], &lines[2][..lines[2].len() / 2]);
     std::fs::write(&torn, cut).unwrap();
-    let (code, stderr) =
-        cll(&["batch", "uav-quick", "--runs", "6", "--episodes", "10", "--out", torn.to_str().unwrap()]);
+    let (code, stderr) = cll(&batch_args(&torn, &[]));
     assert_eq!(code, 2, "an existing file needs --resume: {stderr}");
     assert!(stderr.contains("--resume"), "{stderr}");
     batch(&torn, &["--resume"]);
     assert_eq!(sorted_lines(&[&whole]), sorted_lines(&[&torn]));
-    let (code, stderr) = cll(&[
-        "batch",
-        "uav-quick",
-        "--runs",
-        "6",
-        "--episodes",
-        "10",
-        "--seed",
-        "9",
-        "--resume",
-        "--out",
-        torn.to_str().unwrap(),
-    ]);
+    let (code, stderr) = cll(&batch_args(&torn, &["--seed", "9", "--resume"]));
     assert_eq!(code, 2, "{stderr}");
     assert!(stderr.contains("another batch") && !stderr.contains("panicked"), "{stderr}");
     std::fs::remove_dir_all(&d).unwrap();

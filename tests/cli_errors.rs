@@ -6,6 +6,10 @@ use std::process::Command;
 
 use serde_json::{Value, json};
 
+#[path = "support/small_config.rs"]
+mod small_config;
+use small_config::SMALL;
+
 #[path = "support/original_configs.rs"]
 mod original_configs;
 
@@ -366,36 +370,14 @@ fn unknown_profile_on_the_command_line() {
 
 // ---- cll scenarios import ----
 
-/// A small config whose one layer trains `activeUAVs`, a subtask the lab does not have.
-const ACTIVE_UAVS_XML: &str = r#"<?xml version="1.0"?>
-<UAVSim>
-  <configuration>
-    <learningAlgorithm>EA1+1</learningAlgorithm>
-    <isComplementaryLearningEnabled>false</isComplementaryLearningEnabled>
-    <mutatePairsInsteadOfPolicy>true</mutatePairsInsteadOfPolicy>
-  </configuration>
-  <layer id="0">
-    <displayName>Stay up</displayName>
-    <subtask>activeUAVs</subtask>
-    <numberOfGenerations>20</numberOfGenerations>
-    <numberOfTimesteps>50</numberOfTimesteps>
-    <numberOfSimulationsPerEvaluation>1</numberOfSimulationsPerEvaluation>
-    <colSize>10</colSize>
-    <rowSize>8</rowSize>
-    <mutationRate>.25</mutationRate>
-    <eGreedy>-1</eGreedy>
-    <uav id="A">
-      <policyIndex>0</policyIndex>
-      <grounded>true</grounded>
-      <xUpperBound>0</xUpperBound><xLowerBound>0</xLowerBound>
-      <yUpperBound>0</yUpperBound><yLowerBound>0</yLowerBound>
-      <zUpperBound>0</zUpperBound><zLowerBound>0</zLowerBound>
-      <speed>1</speed>
-      <fuel>100</fuel><maxFuelLevel>100</maxFuelLevel><refuelRate>10</refuelRate><deplitionRate>1</deplitionRate>
-    </uav>
-  </layer>
-</UAVSim>
-"#;
+/// The small config with its one layer training `activeUAVs`, a subtask the lab does not have.
+fn active_uavs_xml() -> String {
+    SMALL.replacen("<displayName>Survey</displayName>", "<displayName>Stay up</displayName>", 1).replacen(
+        "<subtask>visitedCoordinates</subtask>",
+        "<subtask>activeUAVs</subtask>",
+        1,
+    )
+}
 
 /// Runs `cll` with these arguments; returns the exit code, stdout and stderr.
 fn cll_output(args: &[&str]) -> (i32, String, String) {
@@ -409,7 +391,7 @@ fn import_of_an_unsupported_subtask() {
     let dir = std::env::temp_dir().join(format!("cll-cli-errors-import-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("active.xml");
-    std::fs::write(&path, ACTIVE_UAVS_XML).unwrap();
+    std::fs::write(&path, active_uavs_xml()).unwrap();
     let file = path.to_str().unwrap().to_string();
     let (code, stdout, stderr) = cll_output(&["scenarios", "import", &file]);
     std::fs::remove_dir_all(&dir).unwrap();

@@ -5,6 +5,10 @@
 use cll_lab::scenario::import::{Imported, import_xml};
 use cll_lab::scenario::{self, DomainConfig, LearnerKind, MemoryKind, Profile, ScenarioError, TaskConfig, UavConfig};
 
+#[path = "support/small_config.rs"]
+mod small_config;
+use small_config::SMALL;
+
 #[path = "support/original_configs.rs"]
 mod original_configs;
 
@@ -179,48 +183,7 @@ fn generated_configs_import_like_the_authors_files() {
     }
 }
 
-// ---- errors, on small configs written inline ----
-
-/// A valid config with one survey layer and two UAVs; tests replace parts of it.
-const SMALL: &str = r#"<?xml version="1.0"?>
-<UAVSim>
-  <configuration>
-    <learningAlgorithm>EA1+1</learningAlgorithm>
-    <isComplementaryLearningEnabled>false</isComplementaryLearningEnabled>
-    <mutatePairsInsteadOfPolicy>true</mutatePairsInsteadOfPolicy>
-    <numberOfRuns>3</numberOfRuns>
-  </configuration>
-  <layer id="0">
-    <displayName>Survey</displayName>
-    <subtask>visitedCoordinates</subtask>
-    <numberOfGenerations>20</numberOfGenerations>
-    <numberOfTimesteps>50</numberOfTimesteps>
-    <numberOfSimulationsPerEvaluation>1</numberOfSimulationsPerEvaluation>
-    <colSize>10</colSize>
-    <rowSize>8</rowSize>
-    <mutationRate>.25</mutationRate>
-    <eGreedy>-1</eGreedy>
-    <uav id="A">
-      <policyIndex>0</policyIndex>
-      <grounded>true</grounded>
-      <xUpperBound>0</xUpperBound><xLowerBound>0</xLowerBound>
-      <yUpperBound>0</yUpperBound><yLowerBound>0</yLowerBound>
-      <zUpperBound>0</zUpperBound><zLowerBound>0</zLowerBound>
-      <speed>1</speed>
-      <fuel>100</fuel><maxFuelLevel>100</maxFuelLevel><refuelRate>10</refuelRate><deplitionRate>1</deplitionRate>
-    </uav>
-    <uav id="B">
-      <policyIndex>1</policyIndex>
-      <grounded>true</grounded>
-      <xUpperBound>9</xUpperBound><xLowerBound>9</xLowerBound>
-      <yUpperBound>7</yUpperBound><yLowerBound>7</yLowerBound>
-      <zUpperBound>0</zUpperBound><zLowerBound>0</zLowerBound>
-      <speed>1</speed>
-      <fuel>100</fuel><maxFuelLevel>100</maxFuelLevel><refuelRate>10</refuelRate><deplitionRate>1</deplitionRate>
-    </uav>
-  </layer>
-</UAVSim>
-"#;
+// ---- errors, on variants of the small config (tests/support/small_config.rs) ----
 
 /// SMALL with one replacement (which must apply).
 fn small_with(from: &str, to: &str) -> String {

@@ -87,6 +87,22 @@ pub struct BatchSummary {
     pub seconds: f64,
 }
 
+impl BatchSummary {
+    /// One line for stderr: what was written and kept, how fast, from which base seed.
+    pub fn describe(&self, options: &BatchOptions, base_seed: u64) -> String {
+        format!(
+            "{} runs written, {} kept, {} of {} in this {}; {:.1} s, {:.2} M agent-steps/s; base seed {base_seed}",
+            self.written,
+            self.kept,
+            self.wanted,
+            options.runs,
+            if options.shard.is_some() { "shard" } else { "batch" },
+            self.seconds,
+            self.agent_steps as f64 / self.seconds.max(1e-9) / 1e6,
+        )
+    }
+}
+
 /// Progress after each finished run: (runs done, runs to do, agent-steps so far, seconds).
 pub type Progress<'a> = dyn FnMut(u64, u64, u64, f64) + 'a;
 

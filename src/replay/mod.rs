@@ -117,6 +117,18 @@ pub fn load(path: &Path) -> Result<Script> {
     Ok(script::parse(&text, &file)?)
 }
 
+/// Writes every frame into `dir` as `NAME.txt` (and `NAME.ansi` with `ansi`).
+pub fn write_frames(dir: &Path, frames: &[NamedFrame], ansi: bool) -> Result<()> {
+    std::fs::create_dir_all(dir).map_err(|source| Error::Io { context: dir.display().to_string(), source })?;
+    for frame in frames {
+        write_file(&dir.join(format!("{}.txt", frame.name)), &frame.plain)?;
+        if ansi {
+            write_file(&dir.join(format!("{}.ansi", frame.name)), &frame.ansi)?;
+        }
+    }
+    Ok(())
+}
+
 /// Writes `text` to `path` whole or not at all (through a temporary file and a rename), so an
 /// interrupted replay never leaves a half-written frame.
 pub fn write_file(path: &Path, text: &str) -> Result<()> {

@@ -18,6 +18,8 @@
 
 use std::path::Path;
 
+use clap::ValueEnum;
+
 use crate::scenario::{LearnerKind, Profile};
 use crate::ui::{Action, MemoryChoice};
 
@@ -115,30 +117,18 @@ pub fn parse(text: &str, file: &str) -> Result<Script, ScriptError> {
                 let (c, v) = argument("a whole number")?;
                 script.seed = Some(v.parse().map_err(|_| fail(c, format!("seed must be 0 to 2^64 − 1, got {v:?}")))?);
             }
+            // The same values the command line takes, from the same enums.
             "learner" => {
                 let (c, v) = argument("ea or q")?;
-                script.learner = Some(match v {
-                    "ea" => LearnerKind::Ea,
-                    "q" => LearnerKind::Q,
-                    _ => return Err(fail(c, format!("unknown learner {v:?}; allowed: ea, q"))),
-                });
+                script.learner = Some(choice::<LearnerKind>(word, v).map_err(|m| fail(c, m))?);
             }
             "memory" => {
                 let (c, v) = argument("ll, cll or both")?;
-                script.memory = Some(match v {
-                    "ll" => MemoryChoice::Ll,
-                    "cll" => MemoryChoice::Cll,
-                    "both" => MemoryChoice::Both,
-                    _ => return Err(fail(c, format!("unknown memory {v:?}; allowed: ll, cll, both"))),
-                });
+                script.memory = Some(choice::<MemoryChoice>(word, v).map_err(|m| fail(c, m))?);
             }
             "profile" => {
                 let (c, v) = argument("paper or compat-2014")?;
-                script.profile = Some(match v {
-                    "paper" => Profile::Paper,
-                    "compat-2014" => Profile::Compat2014,
-                    _ => return Err(fail(c, format!("unknown profile {v:?}; allowed: paper, compat-2014"))),
-                });
+                script.profile = Some(choice::<Profile>(word, v).map_err(|m| fail(c, m))?);
             }
             "episodes" => {
                 let (c, v) = argument("a whole number")?;
@@ -192,6 +182,18 @@ pub fn parse(text: &str, file: &str) -> Result<Script, ScriptError> {
         });
     }
     Ok(script)
+}
+
+/// A header value by the name the command line gives it; the message lists the allowed names.
+fn choice<T: ValueEnum>(what: &str, value: &str) -> Result<T, String> {
+    T::from_str(value, false).map_err(|_| {
+        let names: Vec<String> = T::value_variants()
+            .iter()
+            .filter_map(|v| v.to_possible_value())
+            .map(|p| p.get_name().to_string())
+            .collect();
+        format!("unknown {what} {value:?}; allowed: {}", names.join(", "))
+    })
 }
 
 /// The words of a line with their 1-based columns.

@@ -93,6 +93,10 @@ pub enum Command {
         /// Write SVG figures into this folder.
         #[arg(long)]
         figures: Option<String>,
+        /// Write every condition's run-averaged per-episode scores, one column per layer, as
+        /// CSV into this folder (the layout `cll check forgetting` reads).
+        #[arg(long)]
+        curves: Option<String>,
     },
     /// Run a replay script headless and write the frames it snapshots.
     Replay {
@@ -166,6 +170,18 @@ pub enum CheckCommand {
         configs: Option<String>,
         #[arg(long, default_value_t = 1)]
         seed: u64,
+    },
+    /// The forgetting metrics PD, DFM and MFM (REFERENCE-SIM §10.2) of a table of per-episode
+    /// averages: a CSV from `cll report --curves`, or the reference's `Avg` sheet saved as CSV.
+    Forgetting {
+        /// The table: a header row, an optional index column (episode, generation or g), then
+        /// one column per layer.
+        file: String,
+        /// Also write the per-episode series of every metric as CSV to this file.
+        #[arg(long)]
+        series: Option<String>,
+        #[arg(long, value_enum, default_value_t = Format::Text)]
+        format: Format,
     },
 }
 
@@ -298,11 +314,14 @@ pub fn run(cli: Cli, out: &mut impl Write) -> Result<()> {
             eprintln!("{file}: {}", summary.describe(&options, scenario_value.seed));
             Ok(())
         }
-        Some(Command::Report { files, format, figures }) => {
+        Some(Command::Report { files, format, figures, curves }) => {
             let records = crate::experiment::report::read_records(&files)?;
             let report = crate::experiment::report::build(&records);
             if let Some(dir) = figures {
                 crate::experiment::figures::write_all(&report, std::path::Path::new(&dir))?;
+            }
+            if let Some(dir) = curves {
+                report.write_curves(std::path::Path::new(&dir))?;
             }
             let text = match format {
                 ReportFormat::Md => report.to_markdown(),
@@ -401,6 +420,7 @@ fn check(what: CheckCommand, out: &mut impl Write) -> Result<()> {
         CheckCommand::Reference { runs, episodes, profile, configs, seed } => {
             let result = check::check_reference(runs, episodes, profile, seed, configs.as_deref())?;
             let mut text = check::comparisons_to_text(&result.rows, 3.5);
+            text.push_str(&check::forgetting_to_text(&result.forgetting));
             for (name, zero) in &result.ql_refuel_zero_after_takeoff {
                 text.push_str(&format!("{name}: refuel after the take-off layer is 0 in every run: {zero}\n"));
             }
@@ -409,13 +429,30 @@ fn check(what: CheckCommand, out: &mut impl Write) -> Result<()> {
                 return write_out(out, "(profile paper: a finding, not a check; the bar applies to compat-2014)\n");
             }
             let outside = result.rows.iter().filter(|r| r.z.abs() > 3.5).count();
+            let forgetting_outside = result.forgetting.iter().filter(|f| f.z.is_some_and(|z| z.abs() > 3.5)).count();
             let refuel_ok = result.ql_refuel_zero_after_takeoff.iter().all(|(_, zero)| *zero);
-            if outside > 0 || !refuel_ok {
+            if outside > 0 || forgetting_outside > 0 || !refuel_ok {
                 return Err(Error::Failed(format!(
-                    "{outside} layer-end means outside |z| <= 3.5; Q-learning refuel zero after take-off: {refuel_ok}"
+                    "{outside} layer-end means and {forgetting_outside} MFM Even means outside |z| <= 3.5; \
+                     Q-learning refuel zero after take-off: {refuel_ok}"
                 )));
             }
             Ok(())
+        }
+        CheckCommand::Forgetting { file, series, format } => {
+            let averages = crate::experiment::averages::read(&file)?;
+            let result = check::forgetting_of(&averages);
+            if let Some(path) = series {
+                let (names, columns): (Vec<String>, Vec<&[f64]>) =
+                    result.series.named().into_iter().map(|(name, s)| (name.replace(' ', "_"), s)).unzip();
+                let index = (averages.index.0.as_str(), averages.index.1);
+                crate::experiment::averages::write(std::path::Path::new(&path), index, &names, &columns)?;
+            }
+            let text = match format {
+                Format::Text => result.to_text(&file),
+                Format::Json => pretty_json(&result)?,
+            };
+            write_out(out, &text)
         }
     }
 }

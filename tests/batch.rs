@@ -184,3 +184,80 @@ fn report_reads_batches_and_prints_the_tables_in_every_format() {
     assert!(stderr.contains("line 1") && !stderr.contains("panicked"), "{stderr}");
     std::fs::remove_dir_all(&d).unwrap();
 }
+
+fn stdout_of(args: &[&str]) -> String {
+    let out = Command::new(env!("CARGO_BIN_EXE_cll")).args(args).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    String::from_utf8(out.stdout).unwrap()
+}
+
+#[test]
+fn check_forgetting_on_reported_curves_gives_the_reports_metrics() {
+    let d = dir("curves");
+    let file = d.join("cll.jsonl");
+    batch(&file, &["--memory", "cll"]);
+    let curves = d.join("curves");
+    let report: serde_json::Value = serde_json::from_str(&stdout_of(&[
+        "report",
+        file.to_str().unwrap(),
+        "--format",
+        "json",
+        "--curves",
+        curves.to_str().unwrap(),
+    ]))
+    .unwrap();
+    let table = curves.join("curves_uav-quick_ea_cll_paper.csv");
+    let text = std::fs::read_to_string(&table).unwrap();
+    assert!(text.starts_with("episode,L1_refuel,L2_takeoff_survey,L3_survey\n1,"), "{text}");
+    assert_eq!(text.lines().count(), 1 + 30, "a row per episode of the three 10-episode layers");
+    let check: serde_json::Value =
+        serde_json::from_str(&stdout_of(&["check", "forgetting", table.to_str().unwrap(), "--format", "json"]))
+            .unwrap();
+    let reported = &report["conditions"][0]["forgetting"];
+    for metric in ["pd", "dfm_even", "mfm_even", "dfm_50", "mfm_50"] {
+        assert_eq!(check["summary"][metric], reported[metric], "{metric}");
+    }
+    assert_ne!(reported["mfm_even"]["sd"], 0.0, "a curve that moves");
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
+fn check_forgetting_reproduces_the_worked_example() {
+    let d = dir("worked");
+    let (table, series) = (d.join("avg.csv"), d.join("series.csv"));
+    // Per-generation averages of refuel, take-off and survey, and the metrics printed beside them.
+    std::fs::write(
+        &table,
+        "g,refuel,takeoff,survey\n0,0,0,0\n1,0.8,0,0\n2,0.3,0.7,0.1\n3,0.3,0.4,0.3\n4,0.6,0.4,0.5\n",
+    )
+    .unwrap();
+    let expected = [
+        [0.0, 0.0, 0.0, 0.0, 0.0],
+        [0.0, 0.2667, 0.2667, 0.2, 0.2],
+        [0.1, 0.1, 0.1, 0.1, 0.1],
+        [0.2, -0.0333, -0.2, 0.025, -0.1],
+        [0.2, 0.1667, -0.1, 0.175, -0.025],
+    ];
+    let text = stdout_of(&["check", "forgetting", table.to_str().unwrap(), "--series", series.to_str().unwrap()]);
+    let written = std::fs::read_to_string(&series).unwrap();
+    let mut lines = written.lines();
+    assert_eq!(lines.next(), Some("g,PD,DFM_Even,MFM_Even,DFM_50,MFM_50"));
+    for (g, (line, want)) in lines.zip(expected).enumerate() {
+        let cells: Vec<f64> = line.split(',').map(|c| c.parse().unwrap()).collect();
+        assert_eq!(cells[0], g as f64);
+        for (got, want) in cells[1..].iter().zip(want) {
+            assert!((got - want).abs() < 5e-5, "g {g}: {line} vs {want:?}");
+        }
+    }
+    // AVG is the mean over the five generations, STD their population SD: MFM Even
+    // (0 + 0.2667 + 0.1 - 0.2 - 0.1) / 5 = 0.01333.
+    let mfm = text.lines().find(|l| l.starts_with("MFM Even")).unwrap();
+    let avg: f64 = mfm.split_whitespace().nth(2).unwrap().parse().unwrap();
+    assert!((avg - 0.013333).abs() < 1e-6, "{text}");
+    // A malformed table is a usage error naming the file, line and column.
+    std::fs::write(&table, "g,refuel\n0,0.1\n1,high\n").unwrap();
+    let (code, stderr) = cll(&["check", "forgetting", table.to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(stderr.contains("avg.csv: line 3, column refuel: \"high\" is not a finite number"), "{stderr}");
+    std::fs::remove_dir_all(&d).unwrap();
+}

@@ -136,6 +136,20 @@ fn the_imported_original_configs_match_the_reference_program_under_compat_2014()
             r.z
         );
     }
+    // The forgetting metrics of the run-averaged curves, against the reference's printed
+    // AVG MFM Even at the same budget (REFERENCE-SIM §13.3).
+    assert_eq!(check.forgetting.len(), 4);
+    for f in &check.forgetting {
+        assert!(f.mfm_even_se > 0.0 && f.ours.mfm_even.mean < 0.0, "{f:?}");
+        let z = f.z.unwrap();
+        assert!(
+            z.abs() <= 3.5,
+            "{}: ours {:?} reference {:?} z {z}",
+            f.condition,
+            f.ours.mfm_even,
+            f.reference_mfm_even
+        );
+    }
     assert_eq!(check.ql_refuel_zero_after_takeoff.len(), 2);
     assert!(
         check.ql_refuel_zero_after_takeoff.iter().all(|(_, zero)| *zero),

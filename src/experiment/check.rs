@@ -5,18 +5,21 @@
 //! - `reference`: the original configs `EA_4UAV_LL`, `EA_4UAV_CLL`, `QL_4UAV_LL`, `QL_4UAV_CLL`
 //!   at 300 episodes a layer and 24 runs, against the layer-end means of §13.3, with a two-sample
 //!   z score per cell.
+//! - `forgetting`: the forgetting metrics of a table of per-episode averages, printed like the
+//!   reference's "AVG X" / "STD X" lines, so that its `Avg` sheet can be checked against them.
 
 use rayon::prelude::*;
 
 use crate::domains::uav::{ScanRule, Uav};
 use crate::domains::{Domain, DomainInfo};
 use crate::error::{Error, Result};
-use crate::experiment::run::run_report;
+use crate::experiment::averages::Averages;
+use crate::experiment::run::{layer_curves, run_report};
 use crate::ids::SubtaskId;
 use crate::lab::Lab;
 use crate::learners::{DecisionCounters, EaActor, MutationDraw};
 use crate::memory::{PairOrigin, TableKind, WorkingMemory};
-use crate::metrics::MeanSd;
+use crate::metrics::{ForgettingSeries, ForgettingSummary, MeanSd, forgetting_series};
 use crate::rng::{Rng, run_seed};
 use crate::scenario::{self, DomainConfig, LearnerKind, MemoryKind, Overrides, PolicyRule, Profile, Scenario};
 
@@ -204,10 +207,120 @@ const SECTION_13_3: [(&str, LearnerKind, MemoryKind, LayerEndTable); 4] = [
     ),
 ];
 
+const fn ms(mean: f64, sd: f64) -> MeanSd {
+    MeanSd { mean, sd }
+}
+
+/// The forgetting metrics the reference printed at this budget, in `SECTION_13_3`'s order: the
+/// AVG MFM Even of §13.3 (24 runs), and AVG (STD) of every metric of §13.2 (8 runs).
+const PRINTED_FORGETTING: [(f64, ForgettingSummary); 4] = [
+    (
+        -0.0461,
+        ForgettingSummary {
+            pd: ms(1.98e-4, 1.97e-3),
+            dfm_even: ms(2.76e-4, 1.77e-3),
+            mfm_even: ms(-0.0507, 0.0287),
+            dfm_50: ms(2.56e-4, 1.57e-3),
+            mfm_50: ms(-0.0385, 0.0214),
+        },
+    ),
+    (
+        -0.0308,
+        ForgettingSummary {
+            pd: ms(2.26e-4, 2.05e-3),
+            dfm_even: ms(3.68e-4, 1.91e-3),
+            mfm_even: ms(-0.0302, 0.0186),
+            dfm_50: ms(3.33e-4, 1.69e-3),
+            mfm_50: ms(-0.0228, 0.0139),
+        },
+    ),
+    (
+        -0.2114,
+        ForgettingSummary {
+            pd: ms(5.19e-4, 0.0385),
+            dfm_even: ms(6.32e-4, 0.0219),
+            mfm_even: ms(-0.2152, 0.1149),
+            dfm_50: ms(6.04e-4, 0.0233),
+            mfm_50: ms(-0.2093, 0.0947),
+        },
+    ),
+    (
+        -0.1764,
+        ForgettingSummary {
+            pd: ms(7.00e-4, 0.0380),
+            dfm_even: ms(6.60e-4, 0.0238),
+            mfm_even: ms(-0.2064, 0.1196),
+            dfm_50: ms(6.70e-4, 0.0238),
+            mfm_50: ms(-0.1992, 0.1006),
+        },
+    ),
+];
+
+/// Resamples of runs behind the standard error of a run-averaged metric.
+const FORGETTING_RESAMPLES: usize = 200;
+
+/// The forgetting metrics of one condition's run-averaged curve beside the reference's.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct ForgettingComparison {
+    pub condition: String,
+    pub ours: ForgettingSummary,
+    /// Bootstrap (over runs) standard error of our MFM Even mean.
+    pub mfm_even_se: f64,
+    /// The reference's AVG MFM Even at our number of runs, where it printed one (8 runs:
+    /// §13.2, 24 runs: §13.3); MFM depends on the number of runs averaged, so no other count
+    /// is compared.
+    pub reference_mfm_even: Option<f64>,
+    /// z of ours against it, taking the reference's standard error to be ours.
+    pub z: Option<f64>,
+    /// Everything the reference printed at 8 runs (§13.2), for orientation.
+    pub printed_8_runs: ForgettingSummary,
+}
+
+/// The curves `p[l][g]` averaged over runs.
+fn run_averaged<'a>(runs: impl ExactSizeIterator<Item = &'a Vec<Vec<f64>>>) -> Vec<Vec<f64>> {
+    let n = runs.len().max(1) as f64;
+    let mut sum: Vec<Vec<f64>> = Vec::new();
+    for run in runs {
+        if sum.is_empty() {
+            sum = run.iter().map(|c| vec![0.0; c.len()]).collect();
+        }
+        for (s, c) in sum.iter_mut().zip(run) {
+            s.iter_mut().zip(c).for_each(|(s, v)| *s += v);
+        }
+    }
+    sum.into_iter().map(|s| s.into_iter().map(|v| v / n).collect()).collect()
+}
+
+fn compare_forgetting(
+    name: &str,
+    curves: &[Vec<Vec<f64>>],
+    seed: u64,
+    printed: (f64, ForgettingSummary),
+) -> ForgettingComparison {
+    let of = |runs: &[&Vec<Vec<f64>>]| ForgettingSummary::of(&forgetting_series(&run_averaged(runs.iter().copied())));
+    let all: Vec<&Vec<Vec<f64>>> = curves.iter().collect();
+    let ours = of(&all);
+    let mut rng = Rng::from_seed(seed);
+    let resampled: Vec<f64> = (0..FORGETTING_RESAMPLES)
+        .map(|_| of(&(0..all.len()).map(|_| all[rng.index(all.len())]).collect::<Vec<_>>()).mfm_even.mean)
+        .collect();
+    let se = MeanSd::of(&resampled).sd;
+    let (printed_24_runs, printed_8_runs) = printed;
+    let reference_mfm_even = match curves.len() {
+        8 => Some(printed_8_runs.mfm_even.mean),
+        24 => Some(printed_24_runs),
+        _ => None,
+    };
+    let z = reference_mfm_even.map(|r| two_sample_z(ms(ours.mfm_even.mean, se), 1.0, ms(r, se), 1.0));
+    ForgettingComparison { condition: name.to_string(), ours, mfm_even_se: se, reference_mfm_even, z, printed_8_runs }
+}
+
 /// The outcome of the reference check.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct ReferenceCheck {
     pub rows: Vec<Comparison>,
+    /// The forgetting metrics of every condition's run-averaged curve.
+    pub forgetting: Vec<ForgettingComparison>,
     /// Q-learning conditions whose refuel score after the take-off layer was 0 in every run.
     pub ql_refuel_zero_after_takeoff: Vec<(String, bool)>,
 }
@@ -239,7 +352,8 @@ pub fn check_reference(
 ) -> Result<ReferenceCheck> {
     let mut rows = Vec::new();
     let mut zero_refuel = Vec::new();
-    for (name, learner, memory, table) in SECTION_13_3 {
+    let mut forgetting = Vec::new();
+    for ((name, learner, memory, table), printed) in SECTION_13_3.into_iter().zip(PRINTED_FORGETTING) {
         let base = condition_scenario(name, learner, memory, configs)?;
         let overrides = Overrides { episodes: Some(episodes), profile: Some(profile), ..Overrides::default() };
         let scenario = base.with_overrides(&overrides);
@@ -251,9 +365,14 @@ pub fn check_reference(
                 s.seed = run_seed(seed, i);
                 let mut lab = Lab::new(name, s)?;
                 lab.run_to_end();
-                Ok(run_report(&lab))
+                Ok((run_report(&lab), layer_curves(&lab)))
             })
             .collect::<Result<Vec<_>>>()?;
+        let (reports, curves): (Vec<_>, Vec<_>) = reports.into_iter().unzip();
+        // Runs cut short (a layer that halts at a target) have no common run-averaged curve.
+        if curves.iter().all(|c| c.iter().map(Vec::len).eq(curves[0].iter().map(Vec::len))) {
+            forgetting.push(compare_forgetting(name, &curves, run_seed(seed, runs), printed));
+        }
         for (layer, reference) in table.iter().enumerate() {
             for (j, &(mean, sd)) in reference.iter().enumerate() {
                 let id = ["refuel", "takeoff_survey", "survey"][j];
@@ -277,7 +396,30 @@ pub fn check_reference(
             zero_refuel.push((name.to_string(), all_zero));
         }
     }
-    Ok(ReferenceCheck { rows, ql_refuel_zero_after_takeoff: zero_refuel })
+    Ok(ReferenceCheck { rows, forgetting, ql_refuel_zero_after_takeoff: zero_refuel })
+}
+
+/// The forgetting comparisons as text: ours beside the reference's 24-run MFM Even and its
+/// 8-run printed metrics.
+pub fn forgetting_to_text(rows: &[ForgettingComparison]) -> String {
+    let mut out = format!(
+        "forgetting metrics of the run-averaged curve, mean (SD) over episodes; MFM Even against the \
+         reference's at the same number of runs (8 or 24)\n{:<14} {:<9} {:>22} {:>22} {:>10} {:>6}\n",
+        "condition", "metric", "ours", "reference, 8 runs", "reference", "z"
+    );
+    for r in rows {
+        for ((name, ours), (_, printed)) in r.ours.named().into_iter().zip(r.printed_8_runs.named()) {
+            let (reference, z) = match (name, r.reference_mfm_even, r.z) {
+                ("MFM Even", Some(reference), Some(z)) => (format!("{reference:.4}"), format!("{z:.2}")),
+                _ => (String::new(), String::new()),
+            };
+            out.push_str(&format!(
+                "{:<14} {name:<9} {:>10.3e} ({:.2e}) {:>10.3e} ({:.2e}) {reference:>10} {z:>6}\n",
+                r.condition, ours.mean, ours.sd, printed.mean, printed.sd
+            ));
+        }
+    }
+    out
 }
 
 /// A comparison table as text, with the largest |z|.
@@ -297,6 +439,46 @@ pub fn comparisons_to_text(rows: &[Comparison], bound: f64) -> String {
     let outside = rows.iter().filter(|r| r.z.abs() > bound).count();
     out.push_str(&format!("largest |z| {worst:.2}; {outside} of {} cells outside |z| <= {bound}\n", rows.len()));
     out
+}
+
+/// The forgetting metrics of a table of per-episode averages.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct ForgettingCheck {
+    pub layers: Vec<String>,
+    pub rows: usize,
+    /// Mean and population SD over the rows of every series.
+    pub summary: ForgettingSummary,
+    #[serde(skip)]
+    pub series: ForgettingSeries,
+}
+
+pub fn forgetting_of(averages: &Averages) -> ForgettingCheck {
+    let series = forgetting_series(&averages.columns);
+    ForgettingCheck {
+        layers: averages.layers.clone(),
+        rows: averages.rows(),
+        summary: ForgettingSummary::of(&series),
+        series,
+    }
+}
+
+impl ForgettingCheck {
+    /// One line per metric, in full precision (the reference prints full doubles).
+    pub fn to_text(&self, file: &str) -> String {
+        let mut out = format!(
+            "{file}: {} layers ({}), {} rows\n{:<9} {:>24} {:>24}\n",
+            self.layers.len(),
+            self.layers.join(", "),
+            self.rows,
+            "metric",
+            "AVG (mean over rows)",
+            "STD (population SD)"
+        );
+        for (name, m) in self.summary.named() {
+            out += &format!("{name:<9} {:>24} {:>24}\n", m.mean, m.sd);
+        }
+        out
+    }
 }
 
 #[cfg(test)]

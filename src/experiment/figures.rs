@@ -20,10 +20,6 @@ fn failed(e: impl std::fmt::Display) -> Error {
     Error::Failed(format!("drawing a figure: {e}"))
 }
 
-fn slug(c: &ConditionReport) -> String {
-    c.condition.label().chars().map(|ch| if ch.is_ascii_alphanumeric() || ch == '-' { ch } else { '_' }).collect()
-}
-
 /// Every `step`-th point of a series, as (episode, value), so that plots stay small.
 fn thin(series: &[f64]) -> Vec<(f64, f64)> {
     let step = series.len().div_ceil(MAX_POINTS).max(1);
@@ -35,7 +31,7 @@ pub fn write_all(report: &Report, dir: &Path) -> Result<Vec<String>> {
     std::fs::create_dir_all(dir).map_err(|source| Error::Io { context: dir.display().to_string(), source })?;
     let mut written = Vec::new();
     for c in &report.conditions {
-        let name = slug(c);
+        let name = c.condition.slug();
         for (kind, draw) in [
             ("layer-ends", layer_ends as fn(&ConditionReport, &Path) -> Result<()>),
             ("curves", curves),

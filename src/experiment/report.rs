@@ -3,14 +3,16 @@
 //! changes, and transfer metrics of CLL against LL.
 
 use std::collections::BTreeMap;
+use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
+use super::averages;
 use super::batch::{Provenance, RECORD_SCHEMA};
 use super::curve::CompactCurve;
 use crate::error::{Error, Result};
 use crate::metrics::stats::{self, TestResult};
-use crate::metrics::{MeanSd, forgetting_series};
+use crate::metrics::{ForgettingSummary, MeanSd, forgetting_series};
 
 /// The parts of a batch record a report reads.
 #[derive(Clone, Debug, Deserialize)]
@@ -68,6 +70,11 @@ impl Condition {
     pub fn label(&self) -> String {
         format!("{} {} {} {}", self.scenario, self.learner, self.memory, self.profile)
     }
+
+    /// The label as a file-name part.
+    pub fn slug(&self) -> String {
+        self.label().chars().map(|ch| if ch.is_ascii_alphanumeric() || ch == '-' { ch } else { '_' }).collect()
+    }
 }
 
 /// Reads every record of the files, in file order, line by line (a torn last line, from a
@@ -116,11 +123,8 @@ pub struct LayerRow {
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct ForgettingRow {
     /// On the run-averaged curve (REFERENCE-SIM §10.2): mean and population SD over episodes.
-    pub pd: MeanSd,
-    pub dfm_even: MeanSd,
-    pub mfm_even: MeanSd,
-    pub dfm_50: MeanSd,
-    pub mfm_50: MeanSd,
+    #[serde(flatten)]
+    pub curve: ForgettingSummary,
     /// Spread over runs of each run's own mean MFM-Even.
     pub mfm_even_per_run: Summary,
 }
@@ -250,16 +254,9 @@ fn condition_report(condition: Condition, runs: &[&Record]) -> ConditionReport {
         .map(|l| mean_curve.iter().find(|(id, _)| *id == l.subtask).map(|(_, c)| c.clone()))
         .collect();
     // Runs of other lengths (a layer halted early) have no run-averaged curve.
-    let forgetting = per_layer.filter(|_| length > 0 && decoded == runs.len()).map(|p| {
-        let f = forgetting_series(&p);
-        ForgettingRow {
-            pd: MeanSd::of(&f.pd),
-            dfm_even: MeanSd::of(&f.dfm_even),
-            mfm_even: MeanSd::of(&f.mfm_even),
-            dfm_50: MeanSd::of(&f.dfm_50),
-            mfm_50: MeanSd::of(&f.mfm_50),
-            mfm_even_per_run: summary(&mfm_per_run),
-        }
+    let forgetting = per_layer.filter(|_| length > 0 && decoded == runs.len()).map(|p| ForgettingRow {
+        curve: ForgettingSummary::of(&forgetting_series(&p)),
+        mfm_even_per_run: summary(&mfm_per_run),
     });
     let mut changes = BTreeMap::new();
     for l in 1..first.layers.len() {
@@ -396,6 +393,29 @@ pub fn build(records: &[Record]) -> Report {
     Report { conditions, comparisons, transfer: transfers, notes: NOTES.iter().map(|n| n.to_string()).collect() }
 }
 
+impl Report {
+    /// Writes `curves_<condition>.csv` into `dir` for every condition: the run-averaged score of
+    /// every layer's subtask per episode, one column per layer. Returns the files written.
+    pub fn write_curves(&self, dir: &Path) -> Result<Vec<String>> {
+        std::fs::create_dir_all(dir).map_err(|source| Error::Io { context: dir.display().to_string(), source })?;
+        let mut written = Vec::new();
+        for c in &self.conditions {
+            let columns: Option<Vec<&[f64]>> = c
+                .layer_subtasks
+                .iter()
+                .map(|id| c.mean_curve.iter().find(|(s, _)| s == id).map(|(_, v)| v.as_slice()))
+                .collect();
+            let Some(columns) = columns.filter(|_| c.forgetting.is_some()) else { continue };
+            let names: Vec<String> =
+                c.layer_subtasks.iter().enumerate().map(|(l, id)| format!("L{}_{id}", l + 1)).collect();
+            let path = dir.join(format!("curves_{}.csv", c.condition.slug()));
+            averages::write(&path, ("episode", 1), &names, &columns)?;
+            written.push(path.display().to_string());
+        }
+        Ok(written)
+    }
+}
+
 fn num(x: f64) -> String {
     if x.is_nan() { "–".into() } else { format!("{x:.4}") }
 }
@@ -465,17 +485,11 @@ impl Report {
         out += "\n## Forgetting metrics (run-averaged curve), mean (SD over episodes)\n\n| condition | PD | DFM-Even | MFM-Even | DFM-50 | MFM-50 | MFM-Even per run |\n|---|---|---|---|---|---|---|\n";
         for c in &self.conditions {
             if let Some(f) = &c.forgetting {
-                let m = |x: &MeanSd| format!("{} ({})", num(x.mean), num(x.sd));
-                out += &format!(
-                    "| {} | {} | {} | {} | {} | {} | {} |\n",
-                    c.condition.label(),
-                    m(&f.pd),
-                    m(&f.dfm_even),
-                    m(&f.mfm_even),
-                    m(&f.dfm_50),
-                    m(&f.mfm_50),
-                    ms(&f.mfm_even_per_run)
-                );
+                out += &format!("| {} |", c.condition.label());
+                for (_, m) in f.curve.named() {
+                    out += &format!(" {} ({}) |", num(m.mean), num(m.sd));
+                }
+                out += &format!(" {} |\n", ms(&f.mfm_even_per_run));
             }
         }
         out += "\n## Pairs, mean (SD) over runs\n\n| condition | changes between layer ends | reversions | repaired | permanently damaged | LTM entries | LTM draws |\n|---|---|---|---|---|---|---|\n";
@@ -533,13 +547,8 @@ impl Report {
             row("final", &label, "", &c.final_subtask, "sd", c.final_scores.sd);
             row("final", &label, "", &c.final_subtask, "iqm", c.final_iqm);
             if let Some(f) = &c.forgetting {
-                for (name, m) in [
-                    ("pd", f.pd),
-                    ("dfm_even", f.dfm_even),
-                    ("mfm_even", f.mfm_even),
-                    ("dfm_50", f.dfm_50),
-                    ("mfm_50", f.mfm_50),
-                ] {
+                for (name, m) in f.curve.named() {
+                    let name = name.to_lowercase().replace(' ', "_");
                     row("forgetting", &label, "", "", &format!("{name}_mean"), m.mean);
                     row("forgetting", &label, "", "", &format!("{name}_sd"), m.sd);
                 }

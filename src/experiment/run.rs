@@ -7,7 +7,7 @@ use crate::domains::DomainInfo;
 use crate::engine::LayerEnd;
 use crate::lab::Lab;
 use crate::memory::{PairOrigin, WorkingMemory};
-use crate::metrics::{self, MeanSd, PairCounts, Reversions};
+use crate::metrics::{self, ForgettingSummary, PairCounts, Reversions};
 use crate::scenario::Options;
 
 /// Schema id of `cll run --format json`.
@@ -105,15 +105,6 @@ impl OriginCounts {
     }
 }
 
-#[derive(Clone, Debug, PartialEq, serde::Serialize)]
-pub struct ForgettingReport {
-    pub pd: MeanSd,
-    pub dfm_even: MeanSd,
-    pub mfm_even: MeanSd,
-    pub dfm_50: MeanSd,
-    pub mfm_50: MeanSd,
-}
-
 /// The JSON object of `cll run` (schema `cll-run/1`).
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct RunReport {
@@ -129,7 +120,7 @@ pub struct RunReport {
     pub options: Options,
     pub layers: Vec<LayerReport>,
     pub pairs: PairsReport,
-    pub forgetting: ForgettingReport,
+    pub forgetting: ForgettingSummary,
     pub agent_steps: u64,
     /// Mutations that fired, and how many took their action from long-term memory.
     pub mutations: u64,
@@ -159,18 +150,15 @@ fn pairs_report(ends: &[LayerEnd], policies: &[WorkingMemory]) -> PairsReport {
     }
 }
 
-fn forgetting_report(lab: &Lab) -> ForgettingReport {
+/// Per layer, the per-episode score of that layer's subtask over the whole run (the `P_l` of
+/// the forgetting metrics).
+pub fn layer_curves(lab: &Lab) -> Vec<Vec<f64>> {
     let curve = lab.curve();
-    let per_layer: Vec<Vec<f64>> =
-        lab.setup().layers.iter().map(|plan| curve.series(plan.subtask.index()).collect()).collect();
-    let f = metrics::forgetting_series(&per_layer);
-    ForgettingReport {
-        pd: MeanSd::of(&f.pd),
-        dfm_even: MeanSd::of(&f.dfm_even),
-        mfm_even: MeanSd::of(&f.mfm_even),
-        dfm_50: MeanSd::of(&f.dfm_50),
-        mfm_50: MeanSd::of(&f.mfm_50),
-    }
+    lab.setup().layers.iter().map(|plan| curve.series(plan.subtask.index()).collect()).collect()
+}
+
+fn forgetting_report(lab: &Lab) -> ForgettingSummary {
+    ForgettingSummary::of(&metrics::forgetting_series(&layer_curves(lab)))
 }
 
 /// The report of a run (normally a finished one; layers not reached yet are absent).

@@ -38,6 +38,53 @@ impl MeanSd {
     }
 }
 
+/// Every series' mean and population SD over generations: what the reference simulator prints
+/// as "AVG X" / "STD X".
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct ForgettingSummary {
+    pub pd: MeanSd,
+    pub dfm_even: MeanSd,
+    pub mfm_even: MeanSd,
+    pub dfm_50: MeanSd,
+    pub mfm_50: MeanSd,
+}
+
+impl ForgettingSummary {
+    pub fn of(f: &ForgettingSeries) -> Self {
+        Self {
+            pd: MeanSd::of(&f.pd),
+            dfm_even: MeanSd::of(&f.dfm_even),
+            mfm_even: MeanSd::of(&f.mfm_even),
+            dfm_50: MeanSd::of(&f.dfm_50),
+            mfm_50: MeanSd::of(&f.mfm_50),
+        }
+    }
+
+    /// The five metrics by their printed names, in the reference's order.
+    pub fn named(&self) -> [(&'static str, MeanSd); 5] {
+        [
+            ("PD", self.pd),
+            ("DFM Even", self.dfm_even),
+            ("MFM Even", self.mfm_even),
+            ("DFM 50", self.dfm_50),
+            ("MFM 50", self.mfm_50),
+        ]
+    }
+}
+
+impl ForgettingSeries {
+    /// The series by their printed names, in the reference's order.
+    pub fn named(&self) -> [(&'static str, &[f64]); 5] {
+        [
+            ("PD", &self.pd),
+            ("DFM Even", &self.dfm_even),
+            ("MFM Even", &self.mfm_even),
+            ("DFM 50", &self.dfm_50),
+            ("MFM 50", &self.mfm_50),
+        ]
+    }
+}
+
 fn weights(layers: usize, final_weight: f64) -> Vec<f64> {
     if layers <= 1 {
         return vec![1.0; layers];
@@ -96,6 +143,55 @@ mod tests {
         close(&f.mfm_even, &[0.0, 0.2667, 0.1, -0.2, -0.1]);
         close(&f.dfm_50, &[0.0, 0.2, 0.1, 0.025, 0.175]);
         close(&f.mfm_50, &[0.0, 0.2, 0.1, -0.1, -0.025]);
+    }
+
+    /// The printed "AVG" rows of REFERENCE-SIM §13.2 (8 runs, 3 layers of 300 generations):
+    /// (config, PD, DFM Even, DFM 50), each printed to three significant digits.
+    const PRINTED_13_2: [(&str, f64, f64, f64); 4] = [
+        ("EA LL", 1.98e-4, 2.76e-4, 2.56e-4),
+        ("EA CLL", 2.26e-4, 3.68e-4, 3.33e-4),
+        ("QL LL", 5.19e-4, 6.32e-4, 6.04e-4),
+        ("QL CLL", 7.00e-4, 6.60e-4, 6.70e-4),
+    ];
+
+    /// With three layers our weights make DFM-50 = 3/4 DFM-Even + 1/4 PD in every generation,
+    /// hence in the mean; the reference's printed means obey the same identity, which other
+    /// weights (or a weighted PD) would break.
+    #[test]
+    fn dfm_50_follows_from_pd_and_dfm_even_as_in_the_references_printed_means() {
+        let even = weights(3, 1.0 / 3.0);
+        let half = weights(3, 0.5);
+        let final_only = [0.0, 0.0, 1.0];
+        for l in 0..3 {
+            assert!((half[l] - (0.75 * even[l] + 0.25 * final_only[l])).abs() < 1e-15);
+        }
+        for (config, pd, dfm_even, dfm_50) in PRINTED_13_2 {
+            let implied = 0.75 * dfm_even + 0.25 * pd;
+            // Half a unit in the third digit of each printed number.
+            let rounding = 0.75 * 0.005e-4 + 0.25 * 0.005e-4 + 0.005e-4;
+            assert!((implied - dfm_50).abs() <= rounding, "{config}: {implied:e} vs printed {dfm_50:e}");
+        }
+    }
+
+    proptest::proptest! {
+        /// PD and DFM are differences, so their means over all G generations (g = 0 included)
+        /// telescope to (last - first) / G: the printed PD of §13.2 is fixed by the first and
+        /// last generations' averages alone.
+        #[test]
+        fn mean_pd_and_dfm_telescope_and_dfm_50_is_a_blend(
+            p in proptest::collection::vec(proptest::collection::vec(0.0f64..1.0, 12), 3),
+        ) {
+            let f = ForgettingSummary::of(&forgetting_series(&p));
+            let g = 12.0;
+            let span = |l: usize| p[l][11] - p[l][0];
+            proptest::prop_assert!((f.pd.mean - span(2) / g).abs() < 1e-12);
+            proptest::prop_assert!((f.dfm_even.mean - (span(0) + span(1) + span(2)) / (3.0 * g)).abs() < 1e-12);
+            proptest::prop_assert!((f.dfm_50.mean - (0.75 * f.dfm_even.mean + 0.25 * f.pd.mean)).abs() < 1e-12);
+            // The best of earlier generations is at least the previous one, so MFM <= DFM.
+            let s = forgetting_series(&p);
+            proptest::prop_assert!(s.mfm_even.iter().zip(&s.dfm_even).all(|(m, d)| *m <= d + 1e-12));
+            proptest::prop_assert!(s.mfm_50.iter().zip(&s.dfm_50).all(|(m, d)| *m <= d + 1e-12));
+        }
     }
 
     #[test]

@@ -278,7 +278,7 @@ fn replay(
         }
     }
     if let Some(cast) = cast {
-        crate::replay::write_file(std::path::Path::new(cast), &session.cast.to_text())?;
+        crate::output::write_whole(std::path::Path::new(cast), session.cast.to_text().as_bytes())?;
     }
     Ok(())
 }

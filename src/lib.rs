@@ -15,6 +15,7 @@ pub mod learners;
 pub mod lesson;
 pub mod memory;
 pub mod metrics;
+pub mod output;
 pub mod replay;
 pub mod rng;
 pub mod scenario;

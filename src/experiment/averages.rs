@@ -8,6 +8,7 @@
 use std::path::Path;
 
 use crate::error::{Error, Result};
+use crate::output::write_whole;
 
 /// Names accepted for the index column (first column only).
 const INDEX_NAMES: [&str; 3] = ["episode", "generation", "g"];
@@ -109,18 +110,25 @@ fn number(cell: &str) -> Option<f64> {
 }
 
 /// Writes `columns` (one per name) after an index column named `index.0` counting from
-/// `index.1`. Values are written in full precision, so that reading the file back gives the same
-/// numbers.
+/// `index.1`, whole or not at all. Values are written in full precision, so that reading the file
+/// back gives the same numbers.
 pub fn write(path: &Path, index: (&str, usize), names: &[String], columns: &[&[f64]]) -> Result<()> {
-    let io = |e: csv::Error| Error::Io { context: path.display().to_string(), source: e.into() };
-    let mut writer = csv::Writer::from_path(path).map_err(io)?;
-    writer.write_record(std::iter::once(index.0).chain(names.iter().map(String::as_str))).map_err(io)?;
+    let mut writer = csv::Writer::from_writer(Vec::new());
     let rows = columns.iter().map(|c| c.len()).min().unwrap_or(0);
-    for g in 0..rows {
-        let row = std::iter::once((index.1 + g).to_string()).chain(columns.iter().map(|c| c[g].to_string()));
-        writer.write_record(row).map_err(io)?;
+    let records =
+        std::iter::once(std::iter::once(index.0.to_string()).chain(names.iter().cloned()).collect::<Vec<_>>()).chain(
+            (0..rows).map(|g| {
+                std::iter::once((index.1 + g).to_string()).chain(columns.iter().map(|c| c[g].to_string())).collect()
+            }),
+        );
+    for record in records {
+        writer
+            .write_record(&record)
+            .map_err(|e| Error::Io { context: path.display().to_string(), source: e.into() })?;
     }
-    writer.flush().map_err(|source| Error::Io { context: path.display().to_string(), source })
+    let bytes =
+        writer.into_inner().map_err(|e| Error::Io { context: path.display().to_string(), source: e.into_error() })?;
+    write_whole(path, &bytes)
 }
 
 #[cfg(test)]

@@ -9,6 +9,7 @@ use plotters::prelude::*;
 use super::report::{ConditionReport, Report};
 use crate::error::{Error, Result};
 use crate::metrics::forgetting_series;
+use crate::output::write_whole;
 
 const SIZE: (u32, u32) = (960, 540);
 const COLORS: [RGBColor; 4] =
@@ -33,20 +34,22 @@ pub fn write_all(report: &Report, dir: &Path) -> Result<Vec<String>> {
     for c in &report.conditions {
         let name = c.condition.slug();
         for (kind, draw) in [
-            ("layer-ends", layer_ends as fn(&ConditionReport, &Path) -> Result<()>),
+            ("layer-ends", layer_ends as fn(&ConditionReport, &mut String) -> Result<()>),
             ("curves", curves),
             ("forgetting", forgetting),
         ] {
             let path = dir.join(format!("{kind}_{name}.svg"));
-            draw(c, &path)?;
+            let mut svg = String::new();
+            draw(c, &mut svg)?;
+            write_whole(&path, svg.as_bytes())?;
             written.push(path.display().to_string());
         }
     }
     Ok(written)
 }
 
-fn layer_ends(c: &ConditionReport, path: &Path) -> Result<()> {
-    let root = SVGBackend::new(path, SIZE).into_drawing_area();
+fn layer_ends(c: &ConditionReport, svg: &mut String) -> Result<()> {
+    let root = SVGBackend::with_string(svg, SIZE).into_drawing_area();
     root.fill(&WHITE).map_err(failed)?;
     // The curves' order, so that a subtask has the same colour in every figure.
     let ids: Vec<String> = c.mean_curve.iter().map(|(id, _)| id.clone()).collect();
@@ -97,8 +100,8 @@ fn boundaries(c: &ConditionReport) -> Vec<f64> {
     out
 }
 
-fn curves(c: &ConditionReport, path: &Path) -> Result<()> {
-    let root = SVGBackend::new(path, SIZE).into_drawing_area();
+fn curves(c: &ConditionReport, svg: &mut String) -> Result<()> {
+    let root = SVGBackend::with_string(svg, SIZE).into_drawing_area();
     root.fill(&WHITE).map_err(failed)?;
     let episodes = c.mean_curve.first().map_or(1, |(_, s)| s.len()).max(1) as f64;
     let top = c.mean_curve.iter().flat_map(|(_, s)| s.iter().copied()).fold(1.0f64, f64::max);
@@ -131,15 +134,10 @@ fn curves(c: &ConditionReport, path: &Path) -> Result<()> {
     root.present().map_err(failed)
 }
 
-fn forgetting(c: &ConditionReport, path: &Path) -> Result<()> {
-    let root = SVGBackend::new(path, SIZE).into_drawing_area();
+fn forgetting(c: &ConditionReport, svg: &mut String) -> Result<()> {
+    let root = SVGBackend::with_string(svg, SIZE).into_drawing_area();
     root.fill(&WHITE).map_err(failed)?;
-    let per_layer: Vec<Vec<f64>> = c
-        .layer_subtasks
-        .iter()
-        .filter_map(|id| c.mean_curve.iter().find(|(s, _)| s == id).map(|(_, v)| v.clone()))
-        .collect();
-    let f = forgetting_series(&per_layer);
+    let f = forgetting_series(&c.layer_curves().unwrap_or_default());
     let all = [("MFM-Even", &f.mfm_even), ("DFM-Even", &f.dfm_even), ("MFM-50", &f.mfm_50), ("PD", &f.pd)];
     let (lo, hi) =
         all.iter().flat_map(|(_, s)| s.iter().copied()).fold((0.0f64, 0.0f64), |(a, b), v| (a.min(v), b.max(v)));

@@ -393,6 +393,18 @@ pub fn build(records: &[Record]) -> Report {
     Report { conditions, comparisons, transfer: transfers, notes: NOTES.iter().map(|n| n.to_string()).collect() }
 }
 
+impl ConditionReport {
+    /// Per layer, the run-averaged curve of its subtask; none when the runs have no common
+    /// curve.
+    pub fn layer_curves(&self) -> Option<Vec<&[f64]>> {
+        self.forgetting.as_ref()?;
+        self.layer_subtasks
+            .iter()
+            .map(|id| self.mean_curve.iter().find(|(s, _)| s == id).map(|(_, v)| v.as_slice()))
+            .collect()
+    }
+}
+
 impl Report {
     /// Writes `curves_<condition>.csv` into `dir` for every condition: the run-averaged score of
     /// every layer's subtask per episode, one column per layer. Returns the files written.
@@ -400,12 +412,7 @@ impl Report {
         std::fs::create_dir_all(dir).map_err(|source| Error::Io { context: dir.display().to_string(), source })?;
         let mut written = Vec::new();
         for c in &self.conditions {
-            let columns: Option<Vec<&[f64]>> = c
-                .layer_subtasks
-                .iter()
-                .map(|id| c.mean_curve.iter().find(|(s, _)| s == id).map(|(_, v)| v.as_slice()))
-                .collect();
-            let Some(columns) = columns.filter(|_| c.forgetting.is_some()) else { continue };
+            let Some(columns) = c.layer_curves() else { continue };
             let names: Vec<String> =
                 c.layer_subtasks.iter().enumerate().map(|(l, id)| format!("L{}_{id}", l + 1)).collect();
             let path = dir.join(format!("curves_{}.csv", c.condition.slug()));

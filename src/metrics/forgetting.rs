@@ -94,9 +94,10 @@ fn weights(layers: usize, final_weight: f64) -> Vec<f64> {
 }
 
 /// The forgetting series of per-layer score curves `p[l][g]` (all of one length).
-pub fn forgetting_series(p: &[Vec<f64>]) -> ForgettingSeries {
+pub fn forgetting_series<S: AsRef<[f64]>>(p: &[S]) -> ForgettingSeries {
+    let p: Vec<&[f64]> = p.iter().map(AsRef::as_ref).collect();
     let layers = p.len();
-    let generations = p.first().map_or(0, Vec::len);
+    let generations = p.first().map_or(0, |s| s.len());
     let even = weights(layers, 1.0 / layers.max(1) as f64);
     let half = weights(layers, 0.5);
     let mut out = ForgettingSeries::default();
@@ -108,7 +109,7 @@ pub fn forgetting_series(p: &[Vec<f64>]) -> ForgettingSeries {
             }
             continue;
         }
-        for (m, s) in best.iter_mut().zip(p) {
+        for (m, s) in best.iter_mut().zip(&p) {
             *m = m.max(s[g - 1]);
         }
         let delta: Vec<f64> = p.iter().map(|s| s[g] - s[g - 1]).collect();

@@ -13,6 +13,7 @@ use ratatui::backend::TestBackend;
 pub use script::{Command, Script, ScriptError};
 
 use crate::error::{Error, Result};
+use crate::output::write_whole;
 use crate::scenario::Overrides;
 use crate::ui::{Action, App, Budget, ViewModel, open_labs, render};
 
@@ -121,19 +122,10 @@ pub fn load(path: &Path) -> Result<Script> {
 pub fn write_frames(dir: &Path, frames: &[NamedFrame], ansi: bool) -> Result<()> {
     std::fs::create_dir_all(dir).map_err(|source| Error::Io { context: dir.display().to_string(), source })?;
     for frame in frames {
-        write_file(&dir.join(format!("{}.txt", frame.name)), &frame.plain)?;
+        write_whole(&dir.join(format!("{}.txt", frame.name)), frame.plain.as_bytes())?;
         if ansi {
-            write_file(&dir.join(format!("{}.ansi", frame.name)), &frame.ansi)?;
+            write_whole(&dir.join(format!("{}.ansi", frame.name)), frame.ansi.as_bytes())?;
         }
     }
     Ok(())
-}
-
-/// Writes `text` to `path` whole or not at all (through a temporary file and a rename), so an
-/// interrupted replay never leaves a half-written frame.
-pub fn write_file(path: &Path, text: &str) -> Result<()> {
-    let io = |source| Error::Io { context: path.display().to_string(), source };
-    let tmp = path.with_extension(format!("{}.partial", path.extension().and_then(|e| e.to_str()).unwrap_or("tmp")));
-    std::fs::write(&tmp, text).map_err(io)?;
-    std::fs::rename(&tmp, path).map_err(io)
 }

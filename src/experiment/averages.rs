@@ -98,6 +98,14 @@ pub fn parse(text: &str, path: &str) -> Result<Averages> {
     if columns[0].is_empty() {
         return Err(invalid(path, "has a header but no rows"));
     }
+    // An index under another name would silently become a layer.
+    let counts = |c: &[f64]| c.len() > 2 && c.iter().enumerate().all(|(g, v)| *v == c[0] + g as f64);
+    if !indexed && counts(&columns[0]) {
+        return Err(invalid(
+            path,
+            format!("column {} counts up by one like an index; name it episode, generation or g", layers[0]),
+        ));
+    }
     let index = match (indexed, first_index) {
         (true, Some(first)) => (header[0].clone(), first as usize),
         _ => ("episode".to_string(), 1),
@@ -168,5 +176,9 @@ mod tests {
         assert_eq!(message("g,a\n0,1\n2,1\n"), "avg.csv: line 3, column g: must count up by one (expected 1, got 2)");
         assert_eq!(message("g,a\n5,1\n"), "avg.csv: line 2, column g: must count up by one (expected 0 or 1, got 5)");
         assert_eq!(message("g,a\n0,1,2\n"), "avg.csv: line 2: 3 values, expected 2 as in the header");
+        assert_eq!(
+            message("Gen,a\n0,0.1\n1,0.2\n2,0.3\n"),
+            "avg.csv: column Gen counts up by one like an index; name it episode, generation or g"
+        );
     }
 }

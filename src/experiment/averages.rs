@@ -121,21 +121,15 @@ fn number(cell: &str) -> Option<f64> {
 /// `index.1`, whole or not at all. Values are written in full precision, so that reading the file
 /// back gives the same numbers.
 pub fn write(path: &Path, index: (&str, usize), names: &[String], columns: &[&[f64]]) -> Result<()> {
+    let io = |source: std::io::Error| Error::Io { context: path.display().to_string(), source };
     let mut writer = csv::Writer::from_writer(Vec::new());
+    writer.write_record(std::iter::once(index.0).chain(names.iter().map(String::as_str))).map_err(|e| io(e.into()))?;
     let rows = columns.iter().map(|c| c.len()).min().unwrap_or(0);
-    let records =
-        std::iter::once(std::iter::once(index.0.to_string()).chain(names.iter().cloned()).collect::<Vec<_>>()).chain(
-            (0..rows).map(|g| {
-                std::iter::once((index.1 + g).to_string()).chain(columns.iter().map(|c| c[g].to_string())).collect()
-            }),
-        );
-    for record in records {
-        writer
-            .write_record(&record)
-            .map_err(|e| Error::Io { context: path.display().to_string(), source: e.into() })?;
+    for g in 0..rows {
+        let row = std::iter::once((index.1 + g).to_string()).chain(columns.iter().map(|c| c[g].to_string()));
+        writer.write_record(row).map_err(|e| io(e.into()))?;
     }
-    let bytes =
-        writer.into_inner().map_err(|e| Error::Io { context: path.display().to_string(), source: e.into_error() })?;
+    let bytes = writer.into_inner().map_err(|e| io(e.into_error()))?;
     write_whole(path, &bytes)
 }
 

@@ -493,4 +493,21 @@ mod tests {
         let z = two_sample_z(MeanSd { mean: 0.5, sd: 0.1 }, 25.0, MeanSd { mean: 0.4, sd: 0.1 }, 25.0);
         assert!((z - 0.1 / (0.0008f64).sqrt()).abs() < 1e-12);
     }
+
+    /// Our weights make DFM-50 = 3/4 DFM-Even + 1/4 PD for three layers; the reference's printed
+    /// means (three significant digits) obey it, which other weights, or a weighted PD, would not.
+    #[test]
+    fn the_references_printed_dfm_50_follows_from_its_pd_and_dfm_even() {
+        for (_, printed) in PRINTED_FORGETTING {
+            let implied = 0.75 * printed.dfm_even.mean + 0.25 * printed.pd.mean;
+            // Half a unit in the third digit of each printed number (all are of order 1e-4).
+            let rounding = (0.75 + 0.25 + 1.0) * 0.005e-4;
+            assert!((implied - printed.dfm_50.mean).abs() <= rounding, "{printed:?}: implied {implied:e}");
+        }
+        let blended = forgetting_series(&[vec![0.1, 0.5, 0.2], vec![0.0, 0.3, 0.9], vec![0.2, 0.1, 0.4]]);
+        for g in 0..3 {
+            let implied = 0.75 * blended.dfm_even[g] + 0.25 * blended.pd[g];
+            assert!((implied - blended.dfm_50[g]).abs() < 1e-15);
+        }
+    }
 }

@@ -146,31 +146,16 @@ mod tests {
         close(&f.mfm_50, &[0.0, 0.2, 0.1, -0.1, -0.025]);
     }
 
-    /// The printed "AVG" rows of REFERENCE-SIM §13.2 (8 runs, 3 layers of 300 generations):
-    /// (config, PD, DFM Even, DFM 50), each printed to three significant digits.
-    const PRINTED_13_2: [(&str, f64, f64, f64); 4] = [
-        ("EA LL", 1.98e-4, 2.76e-4, 2.56e-4),
-        ("EA CLL", 2.26e-4, 3.68e-4, 3.33e-4),
-        ("QL LL", 5.19e-4, 6.32e-4, 6.04e-4),
-        ("QL CLL", 7.00e-4, 6.60e-4, 6.70e-4),
-    ];
-
     /// With three layers our weights make DFM-50 = 3/4 DFM-Even + 1/4 PD in every generation,
-    /// hence in the mean; the reference's printed means obey the same identity, which other
-    /// weights (or a weighted PD) would break.
+    /// hence in the mean (the reference's printed means obey the same identity: a test of
+    /// `experiment::check`).
     #[test]
-    fn dfm_50_follows_from_pd_and_dfm_even_as_in_the_references_printed_means() {
+    fn with_three_layers_the_50_weights_blend_even_and_final_only() {
         let even = weights(3, 1.0 / 3.0);
         let half = weights(3, 0.5);
         let final_only = [0.0, 0.0, 1.0];
         for l in 0..3 {
             assert!((half[l] - (0.75 * even[l] + 0.25 * final_only[l])).abs() < 1e-15);
-        }
-        for (config, pd, dfm_even, dfm_50) in PRINTED_13_2 {
-            let implied = 0.75 * dfm_even + 0.25 * pd;
-            // Half a unit in the third digit of each printed number.
-            let rounding = 0.75 * 0.005e-4 + 0.25 * 0.005e-4 + 0.005e-4;
-            assert!((implied - dfm_50).abs() <= rounding, "{config}: {implied:e} vs printed {dfm_50:e}");
         }
     }
 

@@ -4,7 +4,8 @@
 //!   subtask, against the table's means.
 //! - `reference`: the original configs `EA_4UAV_LL`, `EA_4UAV_CLL`, `QL_4UAV_LL`, `QL_4UAV_CLL`
 //!   at 300 episodes a layer and 24 runs, against the layer-end means of §13.3, with a two-sample
-//!   z score per cell.
+//!   z score per cell, and the forgetting metrics of the run-averaged curves against the printed
+//!   ones of §13.2 and §13.3.
 //! - `forgetting`: the forgetting metrics of a table of per-episode averages, printed like the
 //!   reference's "AVG X" / "STD X" lines, so that its `Avg` sheet can be checked against them.
 
@@ -19,7 +20,7 @@ use crate::ids::SubtaskId;
 use crate::lab::Lab;
 use crate::learners::{DecisionCounters, EaActor, MutationDraw};
 use crate::memory::{PairOrigin, TableKind, WorkingMemory};
-use crate::metrics::{ForgettingSeries, ForgettingSummary, MeanSd, forgetting_series};
+use crate::metrics::{CurveMean, ForgettingSeries, ForgettingSummary, MeanSd, forgetting_series};
 use crate::rng::{Rng, run_seed};
 use crate::scenario::{self, DomainConfig, LearnerKind, MemoryKind, Overrides, PolicyRule, Profile, Scenario};
 
@@ -163,97 +164,108 @@ pub fn check_policies(episodes: u64, seed: u64) -> Result<Vec<Comparison>> {
 /// Per layer end, the (mean, population SD) of refuel, take-off and survey, survey.
 type LayerEndTable = [[(f64, f64); 3]; 3];
 
-/// §13.3: per condition, its learner, memory and layer-end table.
-const SECTION_13_3: [(&str, LearnerKind, MemoryKind, LayerEndTable); 4] = [
-    (
-        "EA_4UAV_LL",
-        LearnerKind::Ea,
-        MemoryKind::Ll,
-        [
+/// One condition of the reduced-budget runs of REFERENCE-SIM §13 and what the reference printed
+/// for it.
+struct ReferenceCondition {
+    name: &'static str,
+    learner: LearnerKind,
+    memory: MemoryKind,
+    /// Layer ends at 24 runs (§13.3).
+    layer_ends: LayerEndTable,
+    /// AVG MFM Even at 24 runs (§13.3).
+    mfm_even_24_runs: f64,
+    /// AVG (STD) of every forgetting metric at 8 runs (§13.2).
+    printed_8_runs: ForgettingSummary,
+}
+
+const fn mean_sd(mean: f64, sd: f64) -> MeanSd {
+    MeanSd { mean, sd }
+}
+
+/// The metrics in `ForgettingSummary`'s field order, as (AVG, STD) pairs.
+const fn printed(m: [(f64, f64); 5]) -> ForgettingSummary {
+    ForgettingSummary {
+        pd: mean_sd(m[0].0, m[0].1),
+        dfm_even: mean_sd(m[1].0, m[1].1),
+        mfm_even: mean_sd(m[2].0, m[2].1),
+        dfm_50: mean_sd(m[3].0, m[3].1),
+        mfm_50: mean_sd(m[4].0, m[4].1),
+    }
+}
+
+const SECTION_13: [ReferenceCondition; 4] = [
+    ReferenceCondition {
+        name: "EA_4UAV_LL",
+        learner: LearnerKind::Ea,
+        memory: MemoryKind::Ll,
+        layer_ends: [
             [(0.427, 0.122), (0.024, 0.035), (0.003, 0.006)],
             [(0.245, 0.140), (0.460, 0.088), (0.071, 0.014)],
             [(0.195, 0.170), (0.471, 0.162), (0.186, 0.150)],
         ],
-    ),
-    (
-        "EA_4UAV_CLL",
-        LearnerKind::Ea,
-        MemoryKind::Cll,
-        [
+        mfm_even_24_runs: -0.0461,
+        printed_8_runs: printed([
+            (1.98e-4, 1.97e-3),
+            (2.76e-4, 1.77e-3),
+            (-0.0507, 0.0287),
+            (2.56e-4, 1.57e-3),
+            (-0.0385, 0.0214),
+        ]),
+    },
+    ReferenceCondition {
+        name: "EA_4UAV_CLL",
+        learner: LearnerKind::Ea,
+        memory: MemoryKind::Cll,
+        layer_ends: [
             [(0.440, 0.111), (0.028, 0.052), (0.005, 0.007)],
             [(0.305, 0.163), (0.493, 0.088), (0.074, 0.021)],
             [(0.305, 0.144), (0.484, 0.116), (0.236, 0.163)],
         ],
-    ),
-    (
-        "QL_4UAV_LL",
-        LearnerKind::Q,
-        MemoryKind::Ll,
-        [
+        mfm_even_24_runs: -0.0308,
+        printed_8_runs: printed([
+            (2.26e-4, 2.05e-3),
+            (3.68e-4, 1.91e-3),
+            (-0.0302, 0.0186),
+            (3.33e-4, 1.69e-3),
+            (-0.0228, 0.0139),
+        ]),
+    },
+    ReferenceCondition {
+        name: "QL_4UAV_LL",
+        learner: LearnerKind::Q,
+        memory: MemoryKind::Ll,
+        layer_ends: [
             [(0.878, 0.091), (0.227, 0.117), (0.121, 0.145)],
             [(0.000, 0.000), (0.831, 0.022), (0.128, 0.006)],
             [(0.721, 0.102), (0.726, 0.028), (0.443, 0.205)],
         ],
-    ),
-    (
-        "QL_4UAV_CLL",
-        LearnerKind::Q,
-        MemoryKind::Cll,
-        [
+        mfm_even_24_runs: -0.2114,
+        printed_8_runs: printed([
+            (5.19e-4, 0.0385),
+            (6.32e-4, 0.0219),
+            (-0.2152, 0.1149),
+            (6.04e-4, 0.0233),
+            (-0.2093, 0.0947),
+        ]),
+    },
+    ReferenceCondition {
+        name: "QL_4UAV_CLL",
+        learner: LearnerKind::Q,
+        memory: MemoryKind::Cll,
+        layer_ends: [
             [(0.784, 0.133), (0.202, 0.126), (0.139, 0.170)],
             [(0.000, 0.000), (0.818, 0.022), (0.128, 0.004)],
             [(0.763, 0.108), (0.740, 0.023), (0.652, 0.226)],
         ],
-    ),
-];
-
-const fn ms(mean: f64, sd: f64) -> MeanSd {
-    MeanSd { mean, sd }
-}
-
-/// The forgetting metrics the reference printed at this budget, in `SECTION_13_3`'s order: the
-/// AVG MFM Even of §13.3 (24 runs), and AVG (STD) of every metric of §13.2 (8 runs).
-const PRINTED_FORGETTING: [(f64, ForgettingSummary); 4] = [
-    (
-        -0.0461,
-        ForgettingSummary {
-            pd: ms(1.98e-4, 1.97e-3),
-            dfm_even: ms(2.76e-4, 1.77e-3),
-            mfm_even: ms(-0.0507, 0.0287),
-            dfm_50: ms(2.56e-4, 1.57e-3),
-            mfm_50: ms(-0.0385, 0.0214),
-        },
-    ),
-    (
-        -0.0308,
-        ForgettingSummary {
-            pd: ms(2.26e-4, 2.05e-3),
-            dfm_even: ms(3.68e-4, 1.91e-3),
-            mfm_even: ms(-0.0302, 0.0186),
-            dfm_50: ms(3.33e-4, 1.69e-3),
-            mfm_50: ms(-0.0228, 0.0139),
-        },
-    ),
-    (
-        -0.2114,
-        ForgettingSummary {
-            pd: ms(5.19e-4, 0.0385),
-            dfm_even: ms(6.32e-4, 0.0219),
-            mfm_even: ms(-0.2152, 0.1149),
-            dfm_50: ms(6.04e-4, 0.0233),
-            mfm_50: ms(-0.2093, 0.0947),
-        },
-    ),
-    (
-        -0.1764,
-        ForgettingSummary {
-            pd: ms(7.00e-4, 0.0380),
-            dfm_even: ms(6.60e-4, 0.0238),
-            mfm_even: ms(-0.2064, 0.1196),
-            dfm_50: ms(6.70e-4, 0.0238),
-            mfm_50: ms(-0.1992, 0.1006),
-        },
-    ),
+        mfm_even_24_runs: -0.1764,
+        printed_8_runs: printed([
+            (7.00e-4, 0.0380),
+            (6.60e-4, 0.0238),
+            (-0.2064, 0.1196),
+            (6.70e-4, 0.0238),
+            (-0.1992, 0.1006),
+        ]),
+    },
 ];
 
 /// Resamples of runs behind the standard error of a run-averaged metric.
@@ -276,43 +288,33 @@ pub struct ForgettingComparison {
     pub printed_8_runs: ForgettingSummary,
 }
 
-/// The curves `p[l][g]` averaged over runs.
-fn run_averaged<'a>(runs: impl ExactSizeIterator<Item = &'a Vec<Vec<f64>>>) -> Vec<Vec<f64>> {
-    let n = runs.len().max(1) as f64;
-    let mut sum: Vec<Vec<f64>> = Vec::new();
-    for run in runs {
-        if sum.is_empty() {
-            sum = run.iter().map(|c| vec![0.0; c.len()]).collect();
-        }
-        for (s, c) in sum.iter_mut().zip(run) {
-            s.iter_mut().zip(c).for_each(|(s, v)| *s += v);
-        }
-    }
-    sum.into_iter().map(|s| s.into_iter().map(|v| v / n).collect()).collect()
-}
-
-fn compare_forgetting(
-    name: &str,
-    curves: &[Vec<Vec<f64>>],
-    seed: u64,
-    printed: (f64, ForgettingSummary),
-) -> ForgettingComparison {
-    let of = |runs: &[&Vec<Vec<f64>>]| ForgettingSummary::of(&forgetting_series(&run_averaged(runs.iter().copied())));
-    let all: Vec<&Vec<Vec<f64>>> = curves.iter().collect();
-    let ours = of(&all);
+fn compare_forgetting(reference: &ReferenceCondition, curves: &[Vec<Vec<f64>>], seed: u64) -> ForgettingComparison {
+    let of = |runs: &mut dyn Iterator<Item = &Vec<Vec<f64>>>| {
+        let mut mean = CurveMean::default();
+        runs.for_each(|run| mean.add(run));
+        ForgettingSummary::of(&forgetting_series(&mean.mean()))
+    };
+    let ours = of(&mut curves.iter());
     let mut rng = Rng::from_seed(seed);
     let resampled: Vec<f64> = (0..FORGETTING_RESAMPLES)
-        .map(|_| of(&(0..all.len()).map(|_| all[rng.index(all.len())]).collect::<Vec<_>>()).mfm_even.mean)
+        .map(|_| of(&mut (0..curves.len()).map(|_| &curves[rng.index(curves.len())])).mfm_even.mean)
         .collect();
     let se = MeanSd::of(&resampled).sd;
-    let (printed_24_runs, printed_8_runs) = printed;
     let reference_mfm_even = match curves.len() {
-        8 => Some(printed_8_runs.mfm_even.mean),
-        24 => Some(printed_24_runs),
+        8 => Some(reference.printed_8_runs.mfm_even.mean),
+        24 => Some(reference.mfm_even_24_runs),
         _ => None,
     };
-    let z = reference_mfm_even.map(|r| two_sample_z(ms(ours.mfm_even.mean, se), 1.0, ms(r, se), 1.0));
-    ForgettingComparison { condition: name.to_string(), ours, mfm_even_se: se, reference_mfm_even, z, printed_8_runs }
+    // Two means with one standard error each: the SDs stand for SEs, so n = 1.
+    let z = reference_mfm_even.map(|r| two_sample_z(mean_sd(ours.mfm_even.mean, se), 1.0, mean_sd(r, se), 1.0));
+    ForgettingComparison {
+        condition: reference.name.to_string(),
+        ours,
+        mfm_even_se: se,
+        reference_mfm_even,
+        z,
+        printed_8_runs: reference.printed_8_runs,
+    }
 }
 
 /// The outcome of the reference check.
@@ -353,7 +355,8 @@ pub fn check_reference(
     let mut rows = Vec::new();
     let mut zero_refuel = Vec::new();
     let mut forgetting = Vec::new();
-    for ((name, learner, memory, table), printed) in SECTION_13_3.into_iter().zip(PRINTED_FORGETTING) {
+    for condition in &SECTION_13 {
+        let ReferenceCondition { name, learner, memory, layer_ends: table, .. } = *condition;
         let base = condition_scenario(name, learner, memory, configs)?;
         let overrides = Overrides { episodes: Some(episodes), profile: Some(profile), ..Overrides::default() };
         let scenario = base.with_overrides(&overrides);
@@ -371,7 +374,7 @@ pub fn check_reference(
         let (reports, curves): (Vec<_>, Vec<_>) = reports.into_iter().unzip();
         // Runs cut short (a layer that halts at a target) have no common run-averaged curve.
         if curves.iter().all(|c| c.iter().map(Vec::len).eq(curves[0].iter().map(Vec::len))) {
-            forgetting.push(compare_forgetting(name, &curves, run_seed(seed, runs), printed));
+            forgetting.push(compare_forgetting(condition, &curves, run_seed(seed, runs)));
         }
         for (layer, reference) in table.iter().enumerate() {
             for (j, &(mean, sd)) in reference.iter().enumerate() {
@@ -498,7 +501,7 @@ mod tests {
     /// means (three significant digits) obey it, which other weights, or a weighted PD, would not.
     #[test]
     fn the_references_printed_dfm_50_follows_from_its_pd_and_dfm_even() {
-        for (_, printed) in PRINTED_FORGETTING {
+        for ReferenceCondition { printed_8_runs: printed, .. } in SECTION_13 {
             let implied = 0.75 * printed.dfm_even.mean + 0.25 * printed.pd.mean;
             // Half a unit in the third digit of each printed number (all are of order 1e-4).
             let rounding = (0.75 + 0.25 + 1.0) * 0.005e-4;

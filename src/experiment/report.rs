@@ -12,7 +12,7 @@ use super::batch::{Provenance, RECORD_SCHEMA};
 use super::curve::CompactCurve;
 use crate::error::{Error, Result};
 use crate::metrics::stats::{self, TestResult};
-use crate::metrics::{ForgettingSummary, MeanSd, forgetting_series};
+use crate::metrics::{CurveMean, ForgettingSummary, MeanSd, forgetting_series};
 
 /// The parts of a batch record a report reads.
 #[derive(Clone, Debug, Deserialize)]
@@ -231,33 +231,20 @@ fn condition_report(condition: Condition, runs: &[&Record]) -> ConditionReport {
     // One run's curve decoded at a time: summed into the average, and its own MFM-Even taken.
     let ids: Vec<String> = first.curve.series.iter().map(|s| s.subtask.clone()).collect();
     let length = first.curve.episodes;
-    let mut sums = vec![vec![0.0; length]; ids.len()];
-    let mut decoded = 0;
+    let layer_positions: Option<Vec<usize>> =
+        first.layers.iter().map(|l| ids.iter().position(|id| *id == l.subtask)).collect();
+    let mut mean = CurveMean::default();
     let mut mfm_per_run = Vec::new();
     for c in runs.iter().filter(|r| r.curve.episodes == length).filter_map(|r| r.curve.decode()) {
-        for (sum, series) in sums.iter_mut().zip(&c) {
-            sum.iter_mut().zip(series).for_each(|(s, v)| *s += v);
+        mean.add(&c);
+        if let Some(positions) = &layer_positions {
+            let per_layer: Vec<&[f64]> = positions.iter().map(|&j| c[j].as_slice()).collect();
+            mfm_per_run.push(MeanSd::of(&forgetting_series(&per_layer).mfm_even).mean);
         }
-        let series: Option<Vec<Vec<f64>>> =
-            first.layers.iter().map(|l| ids.iter().position(|id| *id == l.subtask).map(|j| c[j].clone())).collect();
-        mfm_per_run.extend(series.map(|s| MeanSd::of(&forgetting_series(&s).mfm_even).mean));
-        decoded += 1;
     }
-    let mean_curve: Vec<(String, Vec<f64>)> = ids
-        .iter()
-        .zip(sums)
-        .map(|(id, sum)| (id.clone(), sum.into_iter().map(|s| s / decoded.max(1) as f64).collect()))
-        .collect();
-    let per_layer: Option<Vec<Vec<f64>>> = first
-        .layers
-        .iter()
-        .map(|l| mean_curve.iter().find(|(id, _)| *id == l.subtask).map(|(_, c)| c.clone()))
-        .collect();
     // Runs of other lengths (a layer halted early) have no run-averaged curve.
-    let forgetting = per_layer.filter(|_| length > 0 && decoded == runs.len()).map(|p| ForgettingRow {
-        curve: ForgettingSummary::of(&forgetting_series(&p)),
-        mfm_even_per_run: summary(&mfm_per_run),
-    });
+    let common_curve = length > 0 && mean.runs() == runs.len();
+    let mean_curve: Vec<(String, Vec<f64>)> = ids.into_iter().zip(mean.mean()).collect();
     let mut changes = BTreeMap::new();
     for l in 1..first.layers.len() {
         let values: Vec<f64> = runs
@@ -269,14 +256,14 @@ fn condition_report(condition: Condition, runs: &[&Record]) -> ConditionReport {
     let of = |f: &dyn Fn(&Record) -> Option<f64>| -> Vec<f64> { runs.iter().filter_map(|r| f(r)).collect() };
     let repaired = of(&|r| r.pairs.repaired.map(|v| v as f64));
     let damaged = of(&|r| r.pairs.permanently_damaged.map(|v| v as f64));
-    ConditionReport {
+    let mut report = ConditionReport {
         condition,
         runs: runs.len(),
         layers,
         final_scores: summary(&finals),
         final_iqm: stats::iqm(&finals),
         final_subtask,
-        forgetting,
+        forgetting: None,
         pairs: PairsRow {
             changes,
             reversions: summary(&of(&|r| Some(r.pairs.reversions.total as f64))),
@@ -291,7 +278,14 @@ fn condition_report(condition: Condition, runs: &[&Record]) -> ConditionReport {
         mean_curve,
         layer_lengths: first.layers.iter().map(|l| l.episodes).collect(),
         layer_subtasks: first.layers.iter().map(|l| l.subtask.clone()).collect(),
+    };
+    if common_curve {
+        report.forgetting = report.per_layer().map(|p| ForgettingRow {
+            curve: ForgettingSummary::of(&forgetting_series(&p)),
+            mfm_even_per_run: summary(&report.mfm_per_run),
+        });
     }
+    report
 }
 
 fn compare(measure: &str, a: &ConditionReport, b: &ConditionReport, x: &[f64], y: &[f64]) -> Comparison {
@@ -398,6 +392,11 @@ impl ConditionReport {
     /// curve.
     pub fn layer_curves(&self) -> Option<Vec<&[f64]>> {
         self.forgetting.as_ref()?;
+        self.per_layer()
+    }
+
+    /// Per layer, the run-averaged curve of its subtask, if every layer's subtask has one.
+    fn per_layer(&self) -> Option<Vec<&[f64]>> {
         self.layer_subtasks
             .iter()
             .map(|id| self.mean_curve.iter().find(|(s, _)| s == id).map(|(_, v)| v.as_slice()))

@@ -62,26 +62,49 @@ impl ForgettingSummary {
 
     /// The five metrics by their printed names, in the reference's order.
     pub fn named(&self) -> [(&'static str, MeanSd); 5] {
-        [
-            ("PD", self.pd),
-            ("DFM Even", self.dfm_even),
-            ("MFM Even", self.mfm_even),
-            ("DFM 50", self.dfm_50),
-            ("MFM 50", self.mfm_50),
-        ]
+        let values = [self.pd, self.dfm_even, self.mfm_even, self.dfm_50, self.mfm_50];
+        std::array::from_fn(|i| (METRIC_NAMES[i], values[i]))
     }
 }
+
+/// The metrics' printed names, in the reference's order (the fields' order).
+pub const METRIC_NAMES: [&str; 5] = ["PD", "DFM Even", "MFM Even", "DFM 50", "MFM 50"];
 
 impl ForgettingSeries {
     /// The series by their printed names, in the reference's order.
     pub fn named(&self) -> [(&'static str, &[f64]); 5] {
-        [
-            ("PD", &self.pd),
-            ("DFM Even", &self.dfm_even),
-            ("MFM Even", &self.mfm_even),
-            ("DFM 50", &self.dfm_50),
-            ("MFM 50", &self.mfm_50),
-        ]
+        let series = [&self.pd, &self.dfm_even, &self.mfm_even, &self.dfm_50, &self.mfm_50];
+        std::array::from_fn(|i| (METRIC_NAMES[i], series[i].as_slice()))
+    }
+}
+
+/// The average over runs of per-run curves `run[k][g]` (every run of one shape): the
+/// run-averaged curves the forgetting metrics are taken on.
+#[derive(Clone, Debug, Default)]
+pub struct CurveMean {
+    sums: Vec<Vec<f64>>,
+    runs: usize,
+}
+
+impl CurveMean {
+    pub fn add<S: AsRef<[f64]>>(&mut self, run: &[S]) {
+        if self.runs == 0 {
+            self.sums = run.iter().map(|c| vec![0.0; c.as_ref().len()]).collect();
+        }
+        for (sum, curve) in self.sums.iter_mut().zip(run) {
+            sum.iter_mut().zip(curve.as_ref()).for_each(|(s, v)| *s += v);
+        }
+        self.runs += 1;
+    }
+
+    pub fn runs(&self) -> usize {
+        self.runs
+    }
+
+    /// The mean curves (none when no run was added).
+    pub fn mean(self) -> Vec<Vec<f64>> {
+        let n = self.runs.max(1) as f64;
+        self.sums.into_iter().map(|s| s.into_iter().map(|v| v / n).collect()).collect()
     }
 }
 
@@ -185,6 +208,16 @@ mod tests {
         let f = forgetting_series(&[vec![1.0, 3.0, 2.0]]);
         assert_eq!(f.dfm_even, vec![0.0, 2.0, -1.0]);
         assert_eq!(f.mfm_50, vec![0.0, 2.0, -1.0]);
+    }
+
+    #[test]
+    fn curve_mean_averages_runs_point_by_point() {
+        let mut m = CurveMean::default();
+        m.add(&[vec![1.0, 2.0], vec![0.0, 0.0]]);
+        m.add(&[[3.0, 4.0], [1.0, 2.0]]);
+        assert_eq!(m.runs(), 2);
+        assert_eq!(m.mean(), vec![vec![2.0, 3.0], vec![0.5, 1.0]]);
+        assert!(CurveMean::default().mean().is_empty());
     }
 
     #[test]

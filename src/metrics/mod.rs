@@ -7,5 +7,5 @@ pub mod pairs;
 pub mod stats;
 
 pub use events::{EventFinder, ForgettingEvent};
-pub use forgetting::{ForgettingSeries, ForgettingSummary, MeanSd, forgetting_series};
+pub use forgetting::{CurveMean, ForgettingSeries, ForgettingSummary, METRIC_NAMES, MeanSd, forgetting_series};
 pub use pairs::{PairCounts, Reversions, compare, repaired_damaged, reversions};

@@ -1,13 +1,18 @@
-//! The command line: clap definitions and dispatch to the drivers. No logic beyond that.
+//! The command line: clap definitions and dispatch to the drivers. No logic beyond that: what
+//! a command computes, decides and prints lives with the code it describes.
 
 use std::io::Write;
+use std::path::Path;
 
+use clap::builder::{PossibleValuesParser, TypedValueParser};
 use clap::{Parser, Subcommand, ValueEnum};
 
 use crate::error::{Error, Result};
-use crate::experiment::run_report;
+use crate::experiment::{Outcome, batch, check};
 use crate::lab::Lab;
+use crate::named::Named;
 use crate::scenario::{self, LearnerKind, MemoryKind, Overrides, Profile};
+use crate::ui::MemoryChoice;
 
 /// The default scenario of the lab.
 pub const DEFAULT_SCENARIO: &str = "uav-quick";
@@ -76,8 +81,8 @@ pub enum Command {
         #[arg(long, value_parser = clap::value_parser!(u64).range(1..=4096))]
         jobs: Option<u64>,
         /// Run only the runs whose index is ≡ I-1 mod N (1-based I/N).
-        #[arg(long, value_parser = crate::experiment::batch::Shard::parse)]
-        shard: Option<crate::experiment::batch::Shard>,
+        #[arg(long, value_parser = batch::Shard::parse)]
+        shard: Option<batch::Shard>,
         /// Keep the whole records already in --out and run only the missing runs.
         #[arg(long)]
         resume: bool,
@@ -162,7 +167,7 @@ pub enum CheckCommand {
         #[arg(long, default_value_t = 300, value_parser = clap::value_parser!(u64).range(1..=1_000_000_000))]
         episodes: u64,
         /// Learner semantics; the bar |z| <= 3.5 applies to compat-2014 only.
-        #[arg(long, value_enum, default_value_t = Profile::Compat2014)]
+        #[arg(long, value_parser = named::<Profile>(), default_value = "compat-2014")]
         profile: Profile,
         /// Folder holding the authors' XML configs (EA_4UAV_LL.xml, ...); without it the built-in
         /// uav-paper scenario stands in for them (the same world and schedule).
@@ -192,17 +197,28 @@ pub struct Common {
     #[arg(long)]
     pub seed: Option<u64>,
     /// Learner: the (1+1) EA or Q-learning.
-    #[arg(long, value_enum)]
+    #[arg(long, value_parser = named::<LearnerKind>())]
     pub learner: Option<LearnerKind>,
     /// Learner semantics: the paper's description or the reference simulator's (compat-2014).
-    #[arg(long, value_enum)]
+    #[arg(long, value_parser = named::<Profile>())]
     pub profile: Option<Profile>,
 }
 
 impl Common {
+    /// The one place the command line's choices become [`Overrides`].
     fn overrides(&self, memory: Option<MemoryKind>, episodes: Option<u64>) -> Overrides {
-        Overrides { seed: self.seed, learner: self.learner, memory, episodes, profile: self.profile }
+        Overrides::default()
+            .seed(self.seed)
+            .learner(self.learner)
+            .memory(memory)
+            .episodes(episodes)
+            .profile(self.profile)
     }
+}
+
+/// The parser of a closed set of names (the core types know nothing of clap).
+fn named<T: Named + Clone + Send + Sync>() -> impl TypedValueParser<Value = T> {
+    PossibleValuesParser::new(T::names()).try_map(|name| T::from_name(&name))
 }
 
 /// The lab's choices: those of a run, with `both` memories side by side.
@@ -211,8 +227,8 @@ pub struct LabChoices {
     #[command(flatten)]
     pub common: Common,
     /// Memory: LL, CLL, or both side by side from the same seed.
-    #[arg(long, value_enum)]
-    pub memory: Option<crate::ui::MemoryChoice>,
+    #[arg(long, value_parser = named::<MemoryChoice>())]
+    pub memory: Option<MemoryChoice>,
     /// Replace every layer's episode budget.
     #[arg(long, value_parser = clap::value_parser!(u64).range(1..=1_000_000_000))]
     pub episodes: Option<u64>,
@@ -224,7 +240,7 @@ pub struct Choices {
     #[command(flatten)]
     pub common: Common,
     /// Memory: standard layered learning or complementary layered learning.
-    #[arg(long, value_enum)]
+    #[arg(long, value_parser = named::<MemoryKind>())]
     pub memory: Option<MemoryKind>,
 }
 
@@ -259,30 +275,6 @@ fn parse_size(text: &str) -> std::result::Result<(u16, u16), String> {
     crate::replay::script::parse_size(text).ok_or_else(|| format!("expected WxH with sides 1 to 1000, got {text:?}"))
 }
 
-fn replay(
-    script_path: &str,
-    size: Option<(u16, u16)>,
-    dir: Option<&str>,
-    ansi: bool,
-    cast: Option<&str>,
-    out: &mut impl Write,
-) -> Result<()> {
-    let path = std::path::Path::new(script_path);
-    let script = crate::replay::load(path)?;
-    let session = crate::replay::run(&script, path, size.unwrap_or(script.size))?;
-    if let Some(dir) = dir {
-        crate::replay::write_frames(std::path::Path::new(dir), &session.frames, ansi)?;
-    } else {
-        for frame in &session.frames {
-            write_out(out, &format!("── {} ──\n{}", frame.name, frame.plain))?;
-        }
-    }
-    if let Some(cast) = cast {
-        crate::output::write_whole(std::path::Path::new(cast), session.cast.to_text().as_bytes())?;
-    }
-    Ok(())
-}
-
 /// Runs one command line; output goes to `out`.
 pub fn run(cli: Cli, out: &mut impl Write) -> Result<()> {
     match cli.command {
@@ -291,25 +283,21 @@ pub fn run(cli: Cli, out: &mut impl Write) -> Result<()> {
         Some(Command::Run { scenario, choices, episodes, format }) => {
             let mut lab = Lab::open(&scenario, &choices.overrides(episodes))?;
             lab.run_to_end();
-            let report = run_report(&lab);
+            let outcome = Outcome::of(&lab);
             let text = match format {
-                Format::Text => report.to_text(),
-                Format::Json => pretty_json(&report)?,
+                Format::Text => outcome.to_text(),
+                Format::Json => pretty_json(&outcome)?,
             };
             write_out(out, &text)
         }
         Some(Command::Batch { scenario, runs, out: file, choices, episodes, jobs, shard, resume }) => {
-            use crate::experiment::batch;
-            let scenario_value = batch::batch_scenario(&scenario, &choices.overrides(episodes))?;
+            let scenario_value = scenario::open(&scenario, &choices.overrides(episodes))?;
             let options = batch::BatchOptions { runs, jobs: jobs.map(|j| j as usize), shard, resume };
             let mut progress = crate::experiment::progress::Reporter::new(&scenario);
-            let summary = batch::run_batch(
-                &scenario,
-                &scenario_value,
-                &options,
-                std::path::Path::new(&file),
-                &mut |done, total, steps, secs| progress.update(done, total, steps, secs),
-            )?;
+            let summary =
+                batch::run_batch(&scenario_value, &options, Path::new(&file), &mut |done, total, steps, secs| {
+                    progress.update(done, total, steps, secs)
+                })?;
             progress.finish();
             eprintln!("{file}: {}", summary.describe(&options, scenario_value.seed));
             Ok(())
@@ -318,10 +306,10 @@ pub fn run(cli: Cli, out: &mut impl Write) -> Result<()> {
             let records = crate::experiment::report::read_records(&files)?;
             let report = crate::experiment::report::build(&records);
             if let Some(dir) = figures {
-                crate::experiment::figures::write_all(&report, std::path::Path::new(&dir))?;
+                crate::experiment::figures::write_all(&report, Path::new(&dir))?;
             }
             if let Some(dir) = curves {
-                report.write_curves(std::path::Path::new(&dir))?;
+                report.write_curves(Path::new(&dir))?;
             }
             let text = match format {
                 ReportFormat::Md => report.to_markdown(),
@@ -333,47 +321,24 @@ pub fn run(cli: Cli, out: &mut impl Write) -> Result<()> {
         Some(Command::Walkthrough { name, headless, out: dir, size }) => {
             let lesson = crate::lesson::load(name.as_deref().unwrap_or("lotz"))?;
             match dir.filter(|_| headless) {
-                Some(dir) => crate::replay::write_frames(
-                    std::path::Path::new(&dir),
-                    &crate::replay::walkthrough_frames(lesson, size)?,
-                    false,
-                ),
-                None => crate::ui::run_app(crate::ui::App::guided(lesson, crate::ui::Budget::Clock(crate::ui::SLICE))?),
+                Some(dir) => crate::replay::write_walkthrough(lesson, size, Path::new(&dir)),
+                None => crate::ui::run_lesson(lesson),
             }
         }
         Some(Command::Replay { script, size, out: dir, ansi, cast }) => {
-            replay(&script, size, dir.as_deref(), ansi, cast.as_deref(), out)
+            let options = crate::replay::Outputs { size, dir: dir.map(Into::into), ansi, cast: cast.map(Into::into) };
+            crate::replay::replay_file(Path::new(&script), &options, out)
         }
         Some(Command::Bench { ui: true, .. }) => {
-            let b = crate::ui::bench::bench_ui((160, 48), 200, 100)?;
-            write_out(
-                out,
-                &format!(
-                    "full frame {}x{} (view model + draw), {} frames: mean {:.3} ms, max {:.3} ms\n\
-                     key to frame while training at full speed, {} keys: median {:.1} ms, max {:.1} ms \
-                     ({} episodes trained meanwhile; still training at the last key: {})\n",
-                    b.frame_size.0,
-                    b.frame_size.1,
-                    b.frames,
-                    b.frame_mean_ms,
-                    b.frame_max_ms,
-                    b.keys,
-                    b.latency_median_ms,
-                    b.latency_max_ms,
-                    b.episodes_trained,
-                    b.busy_throughout
-                ),
-            )
+            write_out(out, &crate::ui::bench::bench_ui((160, 48), 200, 100)?.to_text())
         }
         Some(Command::Bench { episodes, full, .. }) => {
             let rows = crate::experiment::bench::bench(episodes, full)?;
             write_out(out, &crate::experiment::bench::to_text(&rows))
         }
-        Some(Command::Check { what }) => check(what, out),
+        Some(Command::Check { what }) => run_check(what, out),
         Some(Command::Scenarios { name: Some(name), file: Some(file) }) if name == "import" => {
-            let text = std::fs::read_to_string(&file)
-                .map_err(|e| Error::Usage(format!("{file}: file: cannot be read: {e}")))?;
-            let imported = scenario::import::import_xml(&text, &file)?;
+            let imported = scenario::import::import_file(&file)?;
             for note in &imported.notes {
                 eprintln!("note: {note}");
             }
@@ -385,14 +350,7 @@ pub fn run(cli: Cli, out: &mut impl Write) -> Result<()> {
         Some(Command::Scenarios { file: Some(file), .. }) => {
             Err(Error::Usage(format!("unexpected argument {file:?}; only `cll scenarios import FILE.xml` takes two")))
         }
-        Some(Command::Scenarios { name: None, .. }) => {
-            let mut text = String::new();
-            for b in scenario::BUILTINS {
-                let description = scenario::parse(b.text, b.name).map(|s| s.description).unwrap_or_default();
-                text.push_str(&format!("{:<12} {}\n", b.name, description));
-            }
-            write_out(out, &text)
-        }
+        Some(Command::Scenarios { name: None, .. }) => write_out(out, &scenario::listing()),
         Some(Command::Scenarios { name: Some(name), file: None }) => match scenario::builtin(&name) {
             Some(b) => write_out(out, b.text),
             None => {
@@ -403,50 +361,23 @@ pub fn run(cli: Cli, out: &mut impl Write) -> Result<()> {
     }
 }
 
-fn check(what: CheckCommand, out: &mut impl Write) -> Result<()> {
-    use crate::experiment::check;
+fn run_check(what: CheckCommand, out: &mut impl Write) -> Result<()> {
     match what {
         CheckCommand::Policies { episodes, seed } => {
             let rows = check::check_policies(episodes, seed)?;
-            write_out(out, &check::comparisons_to_text(&rows, 3.0))?;
-            let outside = rows.iter().filter(|r| r.z.abs() > 3.0).count();
-            if outside > 0 {
-                return Err(Error::Failed(format!(
-                    "{outside} hand-policy means differ from the reference by over 3 SE"
-                )));
-            }
-            Ok(())
+            write_out(out, &check::comparisons_to_text(&rows, check::POLICY_BOUND))?;
+            check::policies_verdict(&rows)
         }
         CheckCommand::Reference { runs, episodes, profile, configs, seed } => {
             let result = check::check_reference(runs, episodes, profile, seed, configs.as_deref())?;
-            let mut text = check::comparisons_to_text(&result.rows, 3.5);
-            text.push_str(&check::forgetting_to_text(&result.forgetting));
-            for (name, zero) in &result.ql_refuel_zero_after_takeoff {
-                text.push_str(&format!("{name}: refuel after the take-off layer is 0 in every run: {zero}\n"));
-            }
-            write_out(out, &text)?;
-            if profile != Profile::Compat2014 {
-                return write_out(out, "(profile paper: a finding, not a check; the bar applies to compat-2014)\n");
-            }
-            let outside = result.rows.iter().filter(|r| r.z.abs() > 3.5).count();
-            let forgetting_outside = result.forgetting.iter().filter(|f| f.z.is_some_and(|z| z.abs() > 3.5)).count();
-            let refuel_ok = result.ql_refuel_zero_after_takeoff.iter().all(|(_, zero)| *zero);
-            if outside > 0 || forgetting_outside > 0 || !refuel_ok {
-                return Err(Error::Failed(format!(
-                    "{outside} layer-end means and {forgetting_outside} MFM Even means outside |z| <= 3.5; \
-                     Q-learning refuel zero after take-off: {refuel_ok}"
-                )));
-            }
-            Ok(())
+            write_out(out, &result.to_text(profile))?;
+            result.verdict(profile)
         }
         CheckCommand::Forgetting { file, series, format } => {
             let averages = crate::experiment::averages::read(&file)?;
             let result = check::forgetting_of(&averages);
             if let Some(path) = series {
-                let (names, columns): (Vec<String>, Vec<&[f64]>) =
-                    result.series.named().into_iter().map(|(name, s)| (name.replace(' ', "_"), s)).unzip();
-                let index = (averages.index.0.as_str(), averages.index.1);
-                crate::experiment::averages::write(std::path::Path::new(&path), index, &names, &columns)?;
+                result.write_series(&averages, Path::new(&path))?;
             }
             let text = match format {
                 Format::Text => result.to_text(&file),
@@ -460,8 +391,7 @@ fn check(what: CheckCommand, out: &mut impl Write) -> Result<()> {
 fn tui(scenario: Option<&str>, choices: Option<&LabChoices>) -> Result<()> {
     let name = scenario.unwrap_or(DEFAULT_SCENARIO);
     let overrides = choices.map_or_else(Overrides::default, |c| c.common.overrides(None, c.episodes));
-    let labs = crate::ui::open_labs(name, &overrides, choices.and_then(|c| c.memory))?;
-    crate::ui::run_terminal(labs)
+    crate::ui::run_lab(name, &overrides, choices.and_then(|c| c.memory))
 }
 
 fn write_out(out: &mut impl Write, text: &str) -> Result<()> {

@@ -1,16 +1,56 @@
 //! The library's error type. Every variant says whether it is the user's input (exit 2) or a
-//! failure while running (exit 1).
+//! failure while running (exit 1). It sits at the bottom of the module layers: the error types of
+//! the layers above (a replay script's, say) convert into it, and it names none of them.
 
-use crate::scenario::ScenarioError;
+use std::fmt;
+
+/// One thing wrong with a file: where (a field path, or a line and column) and what.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Problem {
+    pub location: String,
+    pub message: String,
+}
+
+impl Problem {
+    pub fn new(location: impl Into<String>, message: impl Into<String>) -> Self {
+        Self { location: location.into(), message: message.into() }
+    }
+}
+
+/// A file that could not be used: every problem found in it (a scenario, lesson, script, batch
+/// or table file).
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub struct InputError {
+    /// The file as the user named it (or `builtin:NAME`).
+    pub file: String,
+    pub problems: Vec<Problem>,
+}
+
+impl InputError {
+    /// A file with one problem.
+    pub fn one(file: &str, location: impl Into<String>, message: impl Into<String>) -> Self {
+        Self { file: file.to_string(), problems: vec![Problem::new(location, message)] }
+    }
+}
+
+impl fmt::Display for InputError {
+    /// One line per problem: `<file>: <location>: <message>` (the caller adds `error: `).
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        for (i, p) in self.problems.iter().enumerate() {
+            if i > 0 {
+                write!(f, "\nerror: ")?;
+            }
+            write!(f, "{}: {}: {}", self.file, p.location, p.message)?;
+        }
+        Ok(())
+    }
+}
 
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
-    /// A scenario file (or the scenario after command-line overrides) is invalid.
+    /// An input file (or a scenario after command-line overrides) is invalid.
     #[error(transparent)]
-    Scenario(#[from] ScenarioError),
-    /// A replay script is invalid.
-    #[error(transparent)]
-    Script(#[from] crate::replay::ScriptError),
+    Input(#[from] InputError),
     /// The request is well-formed but names a combination the lab does not offer.
     #[error("{0}")]
     Usage(String),
@@ -30,9 +70,15 @@ impl Error {
     /// The process exit code for this error (see the README's exit codes).
     pub fn exit_code(&self) -> u8 {
         match self {
-            Self::Scenario(_) | Self::Script(_) | Self::Usage(_) => 2,
+            Self::Input(_) | Self::Usage(_) => 2,
             Self::Io { .. } | Self::Failed(_) => 1,
         }
+    }
+
+    /// A failed read or write of `context` (a path, or what was being written).
+    pub fn io(context: impl Into<String>) -> impl FnOnce(std::io::Error) -> Self {
+        let context = context.into();
+        move |source| Self::Io { context, source }
     }
 }
 

@@ -2,9 +2,9 @@
 //! the TUI) hold a `Lab`; every call goes to the same engine methods.
 
 use crate::domains::{Domain, Lotz, Uav};
-use crate::engine::{Counters, Engine, LayerEnd, Moment, Position, RunSetup, ScoreCurve, Snapshot};
+use crate::engine::{Counters, Engine, LayerEnd, Moment, Position, ScoreCurve, Setup, Snapshot};
 use crate::error::Result;
-use crate::scenario::{self, DomainConfig, Overrides, Scenario};
+use crate::scenario::{self, DomainConfig, Overrides, ValidScenario};
 
 /// A run of any domain.
 #[derive(Clone, Debug)]
@@ -24,30 +24,25 @@ macro_rules! on_engine {
 }
 
 impl Lab {
-    /// A run of `scenario` (already validated), named `source` in outputs.
-    pub fn new(source: &str, scenario: Scenario) -> Result<Self> {
+    /// A run of a validated scenario.
+    pub fn new(scenario: ValidScenario) -> Self {
         match &scenario.domain {
             DomainConfig::Lotz(config) => {
                 let domain = Lotz::new(config.bits as usize);
-                let setup = RunSetup::new(source, scenario.clone(), domain.info())?;
-                Ok(Self::Lotz(Box::new(Engine::new(domain, setup, None)?)))
+                Self::Lotz(Box::new(Engine::new(domain, Setup::new(scenario), None)))
             }
             DomainConfig::Uav(config) => {
                 let domain = Uav::new(config.spec(scenario.options().scan));
                 let initial = scenario.initial_policy.as_deref().map(scenario::compile_policy);
-                let setup = RunSetup::new(source, scenario.clone(), domain.info())?;
-                Ok(Self::Uav(Box::new(Engine::new(domain, setup, initial)?)))
+                Self::Uav(Box::new(Engine::new(domain, Setup::new(scenario), initial)))
             }
         }
     }
 
-    /// Loads a scenario by built-in name or path, applies the command line's choices and
-    /// validates the result.
+    /// A run of a scenario by built-in name or path, with `overrides` applied
+    /// ([`scenario::open`]).
     pub fn open(source: &str, overrides: &Overrides) -> Result<Self> {
-        let label = scenario::builtin(source).map_or(source.to_string(), |b| format!("builtin:{}", b.name));
-        let scenario = scenario::load(source)?.with_overrides(overrides);
-        scenario::check(&scenario, &label)?;
-        Self::new(source, scenario)
+        Ok(Self::new(scenario::open(source, overrides)?))
     }
 
     pub fn step(&mut self) {
@@ -87,7 +82,7 @@ impl Lab {
         on_engine!(self, e => e.domain().state_label(state))
     }
 
-    pub fn setup(&self) -> &RunSetup {
+    pub fn setup(&self) -> &Setup {
         on_engine!(self, e => e.setup())
     }
 

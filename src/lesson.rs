@@ -5,10 +5,10 @@
 
 use serde::Deserialize;
 
-use crate::error::{Error, Result};
+use crate::error::{Error, InputError, Result};
 use crate::lab::Lab;
 use crate::metrics::ForgettingEvent;
-use crate::scenario::{LearnerKind, MemoryKind, Overrides, Problem, Profile, ScenarioError};
+use crate::scenario::{MemoryKind, Request};
 
 /// A lesson as written in its file.
 #[derive(Clone, Debug, PartialEq, Deserialize)]
@@ -17,38 +17,8 @@ pub struct Lesson {
     pub name: String,
     pub title: String,
     /// The run the lesson starts on.
-    pub run: RunChoice,
+    pub run: Request,
     pub steps: Vec<Step>,
-}
-
-/// A scenario and the choices that replace its own.
-#[derive(Clone, Debug, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RunChoice {
-    pub scenario: String,
-    #[serde(default)]
-    pub seed: Option<u64>,
-    #[serde(default)]
-    pub learner: Option<LearnerKind>,
-    #[serde(default)]
-    pub memory: Option<MemoryKind>,
-    #[serde(default)]
-    pub profile: Option<Profile>,
-    #[serde(default)]
-    pub episodes: Option<u64>,
-}
-
-impl RunChoice {
-    pub fn open(&self) -> Result<Lab> {
-        let overrides = Overrides {
-            seed: self.seed,
-            learner: self.learner,
-            memory: self.memory,
-            episodes: self.episodes,
-            profile: self.profile,
-        };
-        Lab::open(&self.scenario, &overrides)
-    }
 }
 
 /// One narration step.
@@ -61,7 +31,7 @@ pub struct Step {
     pub say: String,
     /// Open another run before waiting for the trigger (the trigger then reads the new run).
     #[serde(default)]
-    pub open: Option<RunChoice>,
+    pub open: Option<Request>,
 }
 
 /// Counts taken when a step's wait begins.
@@ -141,6 +111,11 @@ impl Trigger {
     }
 }
 
+/// The run a lesson (or one of its steps) asks for.
+pub fn open(request: &Request) -> Result<Lab> {
+    Ok(Lab::new(request.open()?))
+}
+
 /// The built-in lessons, by name.
 pub const BUILTIN_LESSONS: [(&str, &str); 2] = [
     ("lotz", include_str!("../scenarios/lessons/lotz.json")),
@@ -163,10 +138,7 @@ pub fn load(name: &str) -> Result<Lesson> {
 }
 
 fn problem(file: &str, location: impl Into<String>, message: impl Into<String>) -> Error {
-    Error::Scenario(ScenarioError {
-        file: file.to_string(),
-        problems: vec![Problem { location: location.into(), message: message.into() }],
-    })
+    Error::Input(InputError::one(file, location, message))
 }
 
 /// Parses and checks lesson text; `file` names it in errors.
@@ -191,10 +163,10 @@ pub fn parse(text: &str, file: &str) -> Result<Lesson> {
         return Err(problem(file, "steps", "must list at least one step"));
     }
     // Every run the lesson opens must load, and every optimum name one of its subtasks.
-    let mut run = lesson.run.open().map_err(|e| problem(file, "run", e.to_string()))?;
+    let mut run = open(&lesson.run).map_err(|e| problem(file, "run", e.to_string()))?;
     for (i, step) in lesson.steps.iter().enumerate() {
         if let Some(open) = &step.open {
-            run = open.open().map_err(|e| problem(file, format!("steps[{i}].open"), e.to_string()))?;
+            run = self::open(open).map_err(|e| problem(file, format!("steps[{i}].open"), e.to_string()))?;
         }
         if step.say.trim().is_empty() {
             return Err(problem(file, format!("steps[{i}].say"), "must not be empty"));

@@ -15,10 +15,12 @@ pub mod learners;
 pub mod lesson;
 pub mod memory;
 pub mod metrics;
+pub mod named;
 pub mod output;
 pub mod replay;
 pub mod rng;
 pub mod scenario;
+pub mod text;
 pub mod ui;
 
 pub use error::{Error, Result};

@@ -4,13 +4,13 @@
 
 use cll_lab::Lab;
 use cll_lab::engine::Moment;
-use cll_lab::experiment::run_report;
+use cll_lab::experiment::Outcome;
 use cll_lab::ids::StateId;
 use cll_lab::scenario::{self, MemoryKind, Overrides, Scenario};
 use proptest::prelude::*;
 
 fn builtin(name: &str) -> Scenario {
-    scenario::load(name).unwrap()
+    scenario::load(name).unwrap().into_inner()
 }
 
 /// A LO*TZ scenario with the given layers `(subtask, episodes)` and no halting.
@@ -31,12 +31,11 @@ fn lotz(bits: u32, layers: &[(&str, u64)], memory: MemoryKind, seed: u64) -> Sce
             epsilon: None,
         })
         .collect();
-    scenario::check(&s, "test").unwrap();
     s
 }
 
 fn lab(s: Scenario) -> Lab {
-    Lab::new("test", s).unwrap()
+    Lab::new(scenario::validate(s, "test").unwrap())
 }
 
 #[test]
@@ -56,8 +55,8 @@ fn time_steps_episodes_and_layers_reach_the_same_run() {
     while !by_layer.is_finished() {
         by_layer.finish_layer();
     }
-    assert_eq!(run_report(&whole), run_report(&by_step));
-    assert_eq!(run_report(&whole), run_report(&by_layer));
+    assert_eq!(Outcome::of(&whole), Outcome::of(&by_step));
+    assert_eq!(Outcome::of(&whole), Outcome::of(&by_layer));
     assert_eq!(whole.snapshot(), by_step.snapshot());
 }
 
@@ -95,7 +94,7 @@ fn stepping_back_and_forward_returns_to_an_identical_snapshot() {
     a.run_to_end();
     let mut straight = lab(s);
     straight.run_to_end();
-    assert_eq!(run_report(&a), run_report(&straight));
+    assert_eq!(Outcome::of(&a), Outcome::of(&straight));
 }
 
 #[test]

@@ -25,7 +25,7 @@ fn domain() -> &'static Uav {
     static DOMAIN: OnceLock<Uav> = OnceLock::new();
     DOMAIN.get_or_init(|| {
         let scenario = scenario::load("uav-paper").unwrap();
-        let DomainConfig::Uav(config) = scenario.domain else { panic!("uav-paper is not a UAV scenario") };
+        let DomainConfig::Uav(config) = scenario.into_inner().domain else { panic!("uav-paper is not a UAV scenario") };
         Uav::new(config.spec(ScanRule::Reference))
     })
 }

@@ -5,8 +5,8 @@
 use std::process::Command;
 
 use cll_lab::Lab;
+use cll_lab::experiment::Outcome;
 use cll_lab::experiment::check::check_policies;
-use cll_lab::experiment::run_report;
 use cll_lab::scenario::{self, LearnerKind, MemoryKind, Overrides, Profile};
 
 #[path = "support/original_configs.rs"]
@@ -51,7 +51,7 @@ fn time_steps_and_whole_episodes_give_the_same_run_for_every_learner() {
         while !stepped.is_finished() {
             stepped.step();
         }
-        assert_eq!(run_report(&whole), run_report(&stepped), "{learner:?} {profile:?}");
+        assert_eq!(Outcome::of(&whole), Outcome::of(&stepped), "{learner:?} {profile:?}");
         assert_eq!(whole.snapshot(), stepped.snapshot(), "{learner:?} {profile:?}");
     }
 }
@@ -97,7 +97,7 @@ fn q_learning_forgets_refuelling_in_the_take_off_layer() {
         for seed in 1..=4 {
             let mut lab = quick(LearnerKind::Q, MemoryKind::Ll, profile, seed);
             lab.run_to_end();
-            let report = run_report(&lab);
+            let report = Outcome::of(&lab);
             assert_eq!(report.layers[1].scores.get("refuel"), Some(0.0), "{profile:?} seed {seed}");
         }
     }
@@ -105,7 +105,7 @@ fn q_learning_forgets_refuelling_in_the_take_off_layer() {
 
 #[test]
 fn the_profile_sets_option_defaults_and_the_scenario_can_override_one() {
-    let mut s = scenario::load("uav-quick").unwrap();
+    let mut s = scenario::load("uav-quick").unwrap().into_inner();
     s.profile = Profile::Compat2014;
     let compat = s.options();
     assert_eq!(compat, scenario::Options::of(Profile::Compat2014));

@@ -13,6 +13,9 @@ pub const LO: SubtaskId = SubtaskId(0);
 pub const TZ: SubtaskId = SubtaskId(1);
 pub const LOTZ: SubtaskId = SubtaskId(2);
 
+/// The subtasks' ids, in the domain's order.
+pub const SUBTASK_IDS: [&str; 3] = ["lo", "tz", "lotz"];
+
 /// A bit not decided yet in the running episode.
 pub const UNDECIDED: u8 = 2;
 
@@ -44,10 +47,10 @@ impl Lotz {
                 action_names: vec!["0", "1"],
                 action_labels: vec!["0", "1"],
                 subtasks: vec![
-                    SubtaskInfo { id: "lo", name: "leading ones", integral: true, max: n },
-                    SubtaskInfo { id: "tz", name: "trailing zeros", integral: true, max: n },
+                    SubtaskInfo { id: SUBTASK_IDS[0], name: "leading ones", integral: true, max: n },
+                    SubtaskInfo { id: SUBTASK_IDS[1], name: "trailing zeros", integral: true, max: n },
                     SubtaskInfo {
-                        id: "lotz",
+                        id: SUBTASK_IDS[2],
                         name: "LO*TZ",
                         integral: true,
                         max: (n / 2.0).floor() * (n / 2.0).ceil(),

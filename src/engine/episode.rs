@@ -5,7 +5,7 @@ use super::{Engine, EpisodeOutcome, LayerEnd, PolicySnapshot};
 use crate::domains::{Chooser, Domain};
 use crate::ids::SubtaskId;
 use crate::learners::qlearning::average_from_long_term;
-use crate::learners::{EaActor, QActor};
+use crate::learners::{EaActor, QActor, ea};
 use crate::memory::LongTermMemory;
 use crate::rng::Rng;
 use crate::scenario::profile::{Evaluation, PairStats, QCll};
@@ -107,15 +107,15 @@ impl<D: Domain> Engine<D> {
         let steps = match setup.learner() {
             LearnerKind::Ea => {
                 scratch.tables.clone_from(if from_parent { &core.parent } else { &core.offspring });
-                let mut actor = EaActor {
-                    tables: &mut scratch.tables,
-                    marks: &mut scratch.marks,
-                    rate: 0.0,
-                    draw: setup.ea().draw,
-                    ltm: None,
-                    counters: &mut core.counters.decisions,
-                };
-                drive(domain, &mut scratch.world, &mut actor, &mut core.rng, true)
+                ea::play_unmutated(
+                    domain,
+                    &mut scratch.world,
+                    &mut scratch.tables,
+                    &mut scratch.marks,
+                    setup.ea().draw,
+                    &mut core.counters.decisions,
+                    &mut core.rng,
+                )
             }
             LearnerKind::Q => {
                 let learning = setup.options.evaluation == Evaluation::Learning;

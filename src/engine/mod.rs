@@ -22,7 +22,6 @@ mod snapshot;
 use std::sync::Arc;
 
 use crate::domains::Domain;
-use crate::error::{Error, Result};
 use crate::ids::{ActionId, StateId};
 use crate::learners::QTrace;
 use crate::memory::{LongTermMemory, PairOrigin, TableKind, WorkingMemory};
@@ -30,7 +29,7 @@ use crate::rng::Rng;
 use crate::scenario::LearnerKind;
 
 pub use record::{Counters, EpisodeOutcome, LayerEnd, PolicySnapshot, ScoreCurve};
-pub use setup::{LayerPlan, RunSetup};
+pub use setup::{LayerPlan, Setup};
 pub use snapshot::{Moment, Position, Snapshot};
 
 /// The state a checkpoint restores (everything but the append-only records).
@@ -84,7 +83,7 @@ struct Scratch<D: Domain> {
 #[derive(Clone, Debug)]
 pub struct Engine<D: Domain> {
     domain: D,
-    setup: Arc<RunSetup>,
+    setup: Arc<Setup>,
     core: Core<D>,
     scratch: Scratch<D>,
     curve: ScoreCurve,
@@ -95,8 +94,8 @@ pub struct Engine<D: Domain> {
 
 impl<D: Domain> Engine<D> {
     /// A run at its start. `initial` gives, per state, the action of a hand-written policy that
-    /// every agent starts from (EA only).
-    pub fn new(domain: D, setup: RunSetup, initial: Option<Vec<Option<ActionId>>>) -> Result<Self> {
+    /// every agent starts from (EA only; validation refuses it for Q-learning).
+    pub fn new(domain: D, setup: Setup, initial: Option<Vec<Option<ActionId>>>) -> Self {
         let info = domain.info();
         let kind = match (setup.learner(), setup.options.q_update) {
             (LearnerKind::Ea, _) => TableKind::Actions,
@@ -105,12 +104,6 @@ impl<D: Domain> Engine<D> {
         };
         let mut table = WorkingMemory::new(info.states, info.actions(), kind);
         if let Some(initial) = initial {
-            if setup.learner() == LearnerKind::Q {
-                return Err(Error::Usage(format!(
-                    "{}: initial_policy: seeds the EA's policy; Q-learning starts from zero values",
-                    setup.source
-                )));
-            }
             for (s, action) in initial.iter().enumerate() {
                 if let Some(a) = action {
                     table.set(StateId(s as u16), *a, PairOrigin::Given);
@@ -144,14 +137,14 @@ impl<D: Domain> Engine<D> {
             checkpoints: Vec::new(),
         };
         engine.pin();
-        Ok(engine)
+        engine
     }
 
     pub fn domain(&self) -> &D {
         &self.domain
     }
 
-    pub fn setup(&self) -> &RunSetup {
+    pub fn setup(&self) -> &Setup {
         &self.setup
     }
 

@@ -1,10 +1,8 @@
 //! A run's resolved setup: the effective scenario and its layer schedule in domain terms.
 
-use crate::domains::DomainInfo;
-use crate::error::{Error, Result};
 use crate::ids::SubtaskId;
 use crate::learners::{EaParams, QParams};
-use crate::scenario::{LearnerKind, MemoryKind, Options, Profile, Scenario};
+use crate::scenario::{LearnerKind, MemoryKind, Options, Profile, Scenario, ValidScenario};
 
 /// One layer of the schedule, resolved.
 #[derive(Clone, Debug, PartialEq)]
@@ -20,7 +18,7 @@ pub struct LayerPlan {
 
 /// Everything a run is made from. Cheap to share; never changes during the run.
 #[derive(Clone, Debug, PartialEq)]
-pub struct RunSetup {
+pub struct Setup {
     /// The scenario as the user named it (built-in name or path).
     pub source: String,
     /// The effective scenario (command-line overrides applied).
@@ -32,28 +30,26 @@ pub struct RunSetup {
     pub layers: Vec<LayerPlan>,
 }
 
-impl RunSetup {
-    /// Resolves the schedule of a validated scenario against its domain.
-    pub fn new(source: &str, scenario: Scenario, info: &DomainInfo) -> Result<Self> {
+impl Setup {
+    /// The schedule of a validated scenario.
+    pub fn new(valid: ValidScenario) -> Self {
+        let source = valid.source().to_string();
+        let subtasks = valid.layer_subtasks().to_vec();
+        let scenario = valid.into_inner();
         let layers = scenario
             .layers
             .iter()
-            .enumerate()
-            .map(|(i, layer)| {
-                let subtask = info.subtask(&layer.subtask).ok_or_else(|| {
-                    Error::Usage(format!("{source}: layers[{i}].subtask: unknown subtask {:?}", layer.subtask))
-                })?;
-                Ok(LayerPlan {
-                    name: layer.name.clone(),
-                    subtask,
-                    episodes: layer.episodes,
-                    halt_at: layer.halt_at,
-                    mutation_rate: layer.mutation_rate.unwrap_or(scenario.ea.mutation_rate),
-                    epsilon: layer.epsilon,
-                })
+            .zip(subtasks)
+            .map(|(layer, subtask)| LayerPlan {
+                name: layer.name.clone(),
+                subtask,
+                episodes: layer.episodes,
+                halt_at: layer.halt_at,
+                mutation_rate: layer.mutation_rate.unwrap_or(scenario.ea.mutation_rate),
+                epsilon: layer.epsilon,
             })
-            .collect::<Result<Vec<_>>>()?;
-        Ok(Self { source: source.to_string(), hash: scenario.hash(), options: scenario.options(), scenario, layers })
+            .collect();
+        Self { source, hash: scenario.hash(), options: scenario.options(), scenario, layers }
     }
 
     pub fn profile(&self) -> Profile {

@@ -1,6 +1,6 @@
 //! What drivers read from the engine: where the run is and what every memory holds.
 
-use super::{Counters, EpisodeOutcome, LayerEnd, RunSetup, ScoreCurve};
+use super::{Counters, EpisodeOutcome, LayerEnd, ScoreCurve, Setup};
 use crate::domains::{DomainInfo, WorldView};
 use crate::memory::{LongTermMemory, WorkingMemory};
 
@@ -37,7 +37,7 @@ impl Position {
 /// A borrowed view of the whole engine at one moment.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Snapshot<'a> {
-    pub setup: &'a RunSetup,
+    pub setup: &'a Setup,
     pub info: &'a DomainInfo,
     pub position: Position,
     /// Time steps done in the running episode (0 between episodes).

@@ -6,23 +6,18 @@
 //! the file (dropping a torn last one) and runs only the missing runs.
 
 use std::collections::BTreeSet;
-use std::io::Write;
+use std::io::{Seek, Write};
 use std::path::Path;
 use std::sync::mpsc;
 use std::time::Instant;
 
 use rayon::prelude::*;
-use serde::{Deserialize, Serialize};
 
-use super::curve::CompactCurve;
-use super::run::run_report;
+use super::record::{self, BatchRecord};
 use crate::error::{Error, Result};
 use crate::lab::Lab;
 use crate::rng::run_seed;
-use crate::scenario::{self, Overrides, Scenario};
-
-/// Schema id of a batch line.
-pub const RECORD_SCHEMA: &str = "cll-batch/1";
+use crate::scenario::ValidScenario;
 
 /// Which runs of a batch this process runs: those whose index is ≡ `index − 1` mod `count`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -47,22 +42,6 @@ impl Shard {
     pub fn includes(self, run: u64) -> bool {
         run % self.count == self.index - 1
     }
-}
-
-/// Where a record came from: enough to rerun it alone (`cll run SCENARIO --seed <seed>` with the
-/// same choices) and to tell batches apart.
-#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub struct Provenance {
-    pub crate_version: String,
-    pub scenario: String,
-    pub scenario_hash: String,
-    pub learner: String,
-    pub memory: String,
-    pub profile: String,
-    /// The batch's base seed; the run's own seed is `run_seed(base_seed, run)`.
-    pub base_seed: u64,
-    pub seed: u64,
-    pub runs: u64,
 }
 
 /// How a batch is run.
@@ -106,90 +85,18 @@ impl BatchSummary {
 /// Progress after each finished run: (runs done, runs to do, agent-steps so far, seconds).
 pub type Progress<'a> = dyn FnMut(u64, u64, u64, f64) + 'a;
 
-/// The effective scenario of a batch and its label in messages.
-pub fn batch_scenario(source: &str, overrides: &Overrides) -> Result<Scenario> {
-    let label = scenario::builtin(source).map_or(source.to_string(), |b| format!("builtin:{}", b.name));
-    let scenario = scenario::load(source)?.with_overrides(overrides);
-    scenario::check(&scenario, &label)?;
-    Ok(scenario)
-}
-
-/// One run's record line (without the newline).
-pub fn record_line(source: &str, scenario: &Scenario, runs: u64, run: u64) -> Result<(String, u64)> {
+/// One run's record line (without the newline), and its agent-steps.
+pub fn record_line(scenario: &ValidScenario, runs: u64, run: u64) -> Result<(String, u64)> {
     let base_seed = scenario.seed;
-    let mut s = scenario.clone();
-    s.seed = run_seed(base_seed, run);
-    let mut lab = Lab::new(source, s)?;
+    let mut lab = Lab::new(scenario.clone().with_seed(run_seed(base_seed, run)));
     lab.run_to_end();
-    let report = run_report(&lab);
-    let snap = lab.snapshot();
-    let subtasks: Vec<(&str, f64)> = snap.info.subtasks.iter().map(|t| (t.id, t.max)).collect();
-    let provenance = Provenance {
-        crate_version: env!("CARGO_PKG_VERSION").to_string(),
-        scenario: source.to_string(),
-        scenario_hash: report.scenario_hash.clone(),
-        learner: report.learner.to_string(),
-        memory: report.memory.to_string(),
-        profile: report.profile.to_string(),
-        base_seed,
-        seed: report.seed,
-        runs,
-    };
-    let encode = |e: serde_json::Error| Error::Failed(format!("encoding run {run}: {e}"));
-    let mut value = serde_json::to_value(&report).map_err(encode)?;
-    if let Some(map) = value.as_object_mut() {
-        map.insert("record".into(), RECORD_SCHEMA.into());
-        map.insert("run".into(), run.into());
-        map.insert("provenance".into(), serde_json::to_value(&provenance).map_err(encode)?);
-        let ltm: Vec<usize> = lab.layer_ends().iter().map(|e| e.ltm_entries.iter().sum()).collect();
-        map.insert("ltm_entries_per_layer".into(), serde_json::to_value(ltm).map_err(encode)?);
-        let curve = CompactCurve::encode(lab.curve(), &subtasks);
-        map.insert("curve".into(), serde_json::to_value(curve).map_err(encode)?);
-    }
-    Ok((serde_json::to_string(&value).map_err(encode)?, report.agent_steps))
-}
-
-/// The whole lines of a batch file: each parsed, with the byte length of the part to keep. A
-/// last line without its newline (a run cut off while writing) is dropped; any other line that is
-/// not a record is an error.
-pub fn read_lines(path: &Path) -> Result<(Vec<serde_json::Value>, usize)> {
-    let file = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|source| Error::Io { context: file.clone(), source })?;
-    let mut values = Vec::new();
-    let mut keep = 0;
-    let mut offset = 0;
-    for (i, line) in text.split_inclusive('\n').enumerate() {
-        offset += line.len();
-        let complete = line.ends_with('\n');
-        let parsed = serde_json::from_str::<serde_json::Value>(line.trim_end());
-        match parsed {
-            Ok(v) if complete && v.get("record").and_then(|r| r.as_str()) == Some(RECORD_SCHEMA) => {
-                values.push(v);
-                keep = offset;
-            }
-            _ if !complete => break,
-            Ok(_) => {
-                return Err(Error::Usage(format!("{file}: line {}: not a {RECORD_SCHEMA} record", i + 1)));
-            }
-            Err(e) => return Err(Error::Usage(format!("{file}: line {}: {e}", i + 1))),
-        }
-    }
-    Ok((values, keep))
-}
-
-fn provenance_of(value: &serde_json::Value, file: &str, line: usize) -> Result<(u64, Provenance)> {
-    let run = value.get("run").and_then(serde_json::Value::as_u64);
-    let provenance = value.get("provenance").cloned().map(serde_json::from_value::<Provenance>);
-    match (run, provenance) {
-        (Some(run), Some(Ok(p))) => Ok((run, p)),
-        _ => Err(Error::Usage(format!("{file}: line {line}: a record without `run` or `provenance`"))),
-    }
+    let record = BatchRecord::of(&lab, run, runs, base_seed);
+    Ok((record.to_line()?, record.outcome.agent_steps))
 }
 
 /// Runs the batch into `out`. `progress` hears of every finished run.
 pub fn run_batch(
-    source: &str,
-    scenario: &Scenario,
+    scenario: &ValidScenario,
     options: &BatchOptions,
     out: &Path,
     progress: &mut Progress<'_>,
@@ -205,22 +112,24 @@ pub fn run_batch(
         )));
     }
     if exists {
-        let (values, keep) = read_lines(out)?;
+        let existing = record::read(out)?;
         let hash = scenario.hash();
-        for (i, value) in values.iter().enumerate() {
-            let (run, p) = provenance_of(value, &file, i + 1)?;
+        for (line, r) in &existing.records {
+            let p = &r.provenance;
             let same = p.scenario_hash == hash && p.base_seed == scenario.seed && p.runs == options.runs;
             if !same {
                 return Err(Error::Usage(format!(
-                    "{file}: line {}: written by another batch (scenario hash, seed or --runs differ); --resume needs the same command",
-                    i + 1
+                    "{file}: line {line}: written by another batch (scenario hash, seed or --runs differ); --resume needs the same command"
                 )));
             }
-            done.insert(run);
+            done.insert(r.run);
         }
         // Drop a torn last line before appending.
         let f = std::fs::OpenOptions::new().write(true).open(out).map_err(io)?;
-        f.set_len(keep as u64).map_err(io)?;
+        f.set_len(existing.whole_bytes).map_err(io)?;
+        if existing.unterminated {
+            (&f).seek(std::io::SeekFrom::End(0)).and_then(|_| (&f).write_all(b"\n")).map_err(io)?;
+        }
     }
     let pending: Vec<u64> = wanted.iter().copied().filter(|i| !done.contains(i)).collect();
     let kept = (wanted.len() - pending.len()) as u64;
@@ -239,7 +148,7 @@ pub fn run_batch(
             pool.install(|| {
                 pending.par_iter().for_each_with(tx, |tx, &run| {
                     // A closed channel means the writer stopped on an error; nothing to do then.
-                    let _ = tx.send(record_line(source, scenario, options.runs, run));
+                    let _ = tx.send(record_line(scenario, options.runs, run));
                 });
             });
         });

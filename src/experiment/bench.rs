@@ -2,6 +2,7 @@
 //! learner and profile on the UAV world, next to a baseline workload measured in the same
 //! command (so that a slow or busy machine shows up as a low baseline, not as a regression).
 
+use crate::named::Named;
 use std::time::Instant;
 
 use crate::error::Result;
@@ -59,7 +60,7 @@ pub fn bench(episodes: u64, full: bool) -> Result<Vec<BenchRow>> {
         [(LearnerKind::Ea, Profile::Paper), (LearnerKind::Q, Profile::Paper), (LearnerKind::Q, Profile::Compat2014)]
     {
         let (steps, secs) = timed("uav-paper", &condition(learner, profile))?;
-        rows.push((format!("{} {} ({size})", learner.id(), profile.id()), steps, secs));
+        rows.push((format!("{} {} ({size})", learner.name(), profile.name()), steps, secs));
     }
     Ok(rows
         .into_iter()

@@ -6,8 +6,10 @@ pub mod bench;
 pub mod check;
 pub mod curve;
 pub mod figures;
+pub mod outcome;
 pub mod progress;
+pub mod record;
 pub mod report;
-pub mod run;
 
-pub use run::{RunReport, run_report};
+pub use outcome::Outcome;
+pub use record::BatchRecord;

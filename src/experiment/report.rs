@@ -5,70 +5,33 @@
 use std::collections::BTreeMap;
 use std::path::Path;
 
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
 
 use super::averages;
-use super::batch::{Provenance, RECORD_SCHEMA};
-use super::curve::CompactCurve;
+use super::record::{self, BatchRecord};
 use crate::error::{Error, Result};
 use crate::metrics::stats::{self, TestResult};
 use crate::metrics::{CurveMean, ForgettingSummary, MeanSd, forgetting_series};
+use crate::named::Named;
+use crate::scenario::{LearnerKind, MemoryKind, Profile};
 
-/// The parts of a batch record a report reads.
-#[derive(Clone, Debug, Deserialize)]
-pub struct Record {
-    pub record: String,
-    pub run: u64,
-    pub provenance: Provenance,
-    pub layers: Vec<RecordLayer>,
-    pub pairs: RecordPairs,
-    pub curve: CompactCurve,
-    pub agent_steps: u64,
-    #[serde(default)]
-    pub ltm_draws: u64,
-}
-
-#[derive(Clone, Debug, Deserialize)]
-pub struct RecordLayer {
-    pub name: String,
-    pub subtask: String,
-    pub episodes: u64,
-    pub scores: BTreeMap<String, f64>,
-}
-
-#[derive(Clone, Debug, Deserialize)]
-pub struct RecordPairs {
-    pub between: Vec<RecordChange>,
-    pub reversions: RecordReversions,
-    pub repaired: Option<u64>,
-    pub permanently_damaged: Option<u64>,
-    pub ltm_entries: usize,
-}
-
-#[derive(Clone, Debug, Deserialize)]
-pub struct RecordChange {
-    pub from: usize,
-    pub to: usize,
-    pub changes: u64,
-}
-
-#[derive(Clone, Debug, Deserialize)]
-pub struct RecordReversions {
-    pub total: u64,
-}
-
-/// A condition: what a group of runs shares.
-#[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize)]
+/// A condition: what a group of runs shares. Conditions are listed in the order of their names.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
 pub struct Condition {
     pub scenario: String,
-    pub learner: String,
-    pub memory: String,
-    pub profile: String,
+    pub learner: LearnerKind,
+    pub memory: MemoryKind,
+    pub profile: Profile,
 }
 
 impl Condition {
+    fn names(&self) -> (&str, &str, &str, &str) {
+        (&self.scenario, self.learner.name(), self.memory.name(), self.profile.name())
+    }
+
     pub fn label(&self) -> String {
-        format!("{} {} {} {}", self.scenario, self.learner, self.memory, self.profile)
+        let (scenario, learner, memory, profile) = self.names();
+        format!("{scenario} {learner} {memory} {profile}")
     }
 
     /// The label as a file-name part.
@@ -77,22 +40,23 @@ impl Condition {
     }
 }
 
-/// Reads every record of the files, in file order, line by line (a torn last line, from a
-/// batch cut off while writing, is left out).
-pub fn read_records(paths: &[String]) -> Result<Vec<Record>> {
+impl Ord for Condition {
+    fn cmp(&self, other: &Self) -> std::cmp::Ordering {
+        self.names().cmp(&other.names())
+    }
+}
+
+impl PartialOrd for Condition {
+    fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+/// Reads every record of the files, in file order ([`record::read`]).
+pub fn read_records(paths: &[String]) -> Result<Vec<BatchRecord>> {
     let mut out = Vec::new();
     for path in paths {
-        let text = std::fs::read_to_string(path).map_err(|source| Error::Io { context: path.clone(), source })?;
-        for (i, line) in text.split_inclusive('\n').enumerate() {
-            if !line.ends_with('\n') {
-                break;
-            }
-            let record = serde_json::from_str::<Record>(line)
-                .ok()
-                .filter(|r| r.record == RECORD_SCHEMA)
-                .ok_or_else(|| Error::Usage(format!("{path}: line {}: not a {RECORD_SCHEMA} record", i + 1)))?;
-            out.push(record);
-        }
+        out.extend(record::read(Path::new(path))?.records.into_iter().map(|(_, r)| r));
     }
     if out.is_empty() {
         return Err(Error::Usage("no records in the files given".into()));
@@ -202,37 +166,36 @@ pub struct Report {
     pub notes: Vec<String>,
 }
 
-fn condition_of(r: &Record) -> Condition {
+fn condition_of(r: &BatchRecord) -> Condition {
     let p = &r.provenance;
-    Condition {
-        scenario: p.scenario.clone(),
-        learner: p.learner.clone(),
-        memory: p.memory.clone(),
-        profile: p.profile.clone(),
-    }
+    Condition { scenario: p.scenario.clone(), learner: p.learner, memory: p.memory, profile: p.profile }
 }
 
-fn condition_report(condition: Condition, runs: &[&Record]) -> ConditionReport {
+fn condition_report(condition: Condition, runs: &[&BatchRecord]) -> ConditionReport {
     let first = runs[0];
-    let layers = (0..first.layers.len())
-        .map(|l| {
+    let first_layers = &first.outcome.layers;
+    let layers = first_layers
+        .iter()
+        .enumerate()
+        .map(|(l, layer)| {
             let mut scores = BTreeMap::new();
-            for id in first.layers[l].scores.keys() {
-                let values: Vec<f64> = runs.iter().filter_map(|r| r.layers.get(l)?.scores.get(id).copied()).collect();
+            for score in &layer.scores.0 {
+                let id = &score.subtask;
+                let values: Vec<f64> = runs.iter().filter_map(|r| r.outcome.layers.get(l)?.scores.get(id)).collect();
                 scores.insert(id.clone(), summary(&values));
             }
-            LayerRow { layer: l + 1, name: first.layers[l].name.clone(), scores }
+            LayerRow { layer: l + 1, name: layer.name.clone(), scores }
         })
         .collect();
-    let final_subtask = first.layers.last().map_or(String::new(), |l| l.subtask.clone());
+    let final_subtask = first_layers.last().map_or(String::new(), |l| l.subtask.clone());
     let finals: Vec<f64> =
-        runs.iter().filter_map(|r| r.layers.last().and_then(|l| l.scores.get(&final_subtask)).copied()).collect();
+        runs.iter().filter_map(|r| r.outcome.layers.last().and_then(|l| l.scores.get(&final_subtask))).collect();
     // Run-averaged curves, over the episodes every run has.
     // One run's curve decoded at a time: summed into the average, and its own MFM-Even taken.
     let ids: Vec<String> = first.curve.series.iter().map(|s| s.subtask.clone()).collect();
     let length = first.curve.episodes;
     let layer_positions: Option<Vec<usize>> =
-        first.layers.iter().map(|l| ids.iter().position(|id| *id == l.subtask)).collect();
+        first_layers.iter().map(|l| ids.iter().position(|id| *id == l.subtask)).collect();
     let mut mean = CurveMean::default();
     let mut mfm_per_run = Vec::new();
     for c in runs.iter().filter(|r| r.curve.episodes == length).filter_map(|r| r.curve.decode()) {
@@ -246,16 +209,18 @@ fn condition_report(condition: Condition, runs: &[&Record]) -> ConditionReport {
     let common_curve = length > 0 && mean.runs() == runs.len();
     let mean_curve: Vec<(String, Vec<f64>)> = ids.into_iter().zip(mean.mean()).collect();
     let mut changes = BTreeMap::new();
-    for l in 1..first.layers.len() {
+    for l in 1..first_layers.len() {
         let values: Vec<f64> = runs
             .iter()
-            .filter_map(|r| r.pairs.between.iter().find(|c| c.from + 1 == l && c.to == l).map(|c| c.changes as f64))
+            .filter_map(|r| {
+                r.outcome.pairs.between.iter().find(|c| c.from + 1 == l && c.to == l).map(|c| c.total.changes as f64)
+            })
             .collect();
         changes.insert(format!("L{l}->L{}", l + 1), summary(&values));
     }
-    let of = |f: &dyn Fn(&Record) -> Option<f64>| -> Vec<f64> { runs.iter().filter_map(|r| f(r)).collect() };
-    let repaired = of(&|r| r.pairs.repaired.map(|v| v as f64));
-    let damaged = of(&|r| r.pairs.permanently_damaged.map(|v| v as f64));
+    let of = |f: &dyn Fn(&BatchRecord) -> Option<f64>| -> Vec<f64> { runs.iter().filter_map(|r| f(r)).collect() };
+    let repaired = of(&|r| r.outcome.pairs.repaired.map(|v| v as f64));
+    let damaged = of(&|r| r.outcome.pairs.permanently_damaged.map(|v| v as f64));
     let mut report = ConditionReport {
         condition,
         runs: runs.len(),
@@ -266,18 +231,18 @@ fn condition_report(condition: Condition, runs: &[&Record]) -> ConditionReport {
         forgetting: None,
         pairs: PairsRow {
             changes,
-            reversions: summary(&of(&|r| Some(r.pairs.reversions.total as f64))),
+            reversions: summary(&of(&|r| Some(r.outcome.pairs.reversions.total as f64))),
             repaired: (!repaired.is_empty()).then(|| summary(&repaired)),
             permanently_damaged: (!damaged.is_empty()).then(|| summary(&damaged)),
-            ltm_entries: summary(&of(&|r| Some(r.pairs.ltm_entries as f64))),
-            ltm_draws: summary(&of(&|r| Some(r.ltm_draws as f64))),
+            ltm_entries: summary(&of(&|r| Some(r.outcome.pairs.ltm_entries as f64))),
+            ltm_draws: summary(&of(&|r| Some(r.outcome.ltm_draws as f64))),
         },
-        agent_steps: runs.iter().map(|r| r.agent_steps).sum(),
+        agent_steps: runs.iter().map(|r| r.outcome.agent_steps).sum(),
         finals,
         mfm_per_run,
         mean_curve,
-        layer_lengths: first.layers.iter().map(|l| l.episodes).collect(),
-        layer_subtasks: first.layers.iter().map(|l| l.subtask.clone()).collect(),
+        layer_lengths: first_layers.iter().map(|l| l.episodes).collect(),
+        layer_subtasks: first_layers.iter().map(|l| l.subtask.clone()).collect(),
     };
     if common_curve {
         report.forgetting = report.per_layer().map(|p| ForgettingRow {
@@ -342,8 +307,8 @@ const NOTES: [&str; 5] = [
 ];
 
 /// Builds the report of all records.
-pub fn build(records: &[Record]) -> Report {
-    let mut groups: BTreeMap<Condition, Vec<&Record>> = BTreeMap::new();
+pub fn build(records: &[BatchRecord]) -> Report {
+    let mut groups: BTreeMap<Condition, Vec<&BatchRecord>> = BTreeMap::new();
     for r in records {
         groups.entry(condition_of(r)).or_default().push(r);
     }
@@ -356,9 +321,9 @@ pub fn build(records: &[Record]) -> Report {
         .collect();
     let mut comparisons = Vec::new();
     let mut transfers = Vec::new();
-    for cll in conditions.iter().filter(|c| c.condition.memory == "cll") {
+    for cll in conditions.iter().filter(|c| c.condition.memory == MemoryKind::Cll) {
         let Some(ll) = conditions.iter().find(|c| {
-            c.condition.memory == "ll"
+            c.condition.memory == MemoryKind::Ll
                 && c.condition.scenario == cll.condition.scenario
                 && c.condition.learner == cll.condition.learner
                 && c.condition.profile == cll.condition.profile
@@ -374,7 +339,7 @@ pub fn build(records: &[Record]) -> Report {
             .unwrap_or(1.0);
         transfers.extend(transfer(cll, ll, max));
     }
-    for ll in conditions.iter().filter(|c| c.layers.len() > 1 && c.condition.memory == "ll") {
+    for ll in conditions.iter().filter(|c| c.layers.len() > 1 && c.condition.memory == MemoryKind::Ll) {
         for mono in conditions.iter().filter(|m| {
             m.layers.len() == 1
                 && m.final_subtask == ll.final_subtask

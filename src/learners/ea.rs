@@ -4,7 +4,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::marks;
-use crate::domains::Chooser;
+use crate::domains::{Chooser, Domain};
 use crate::ids::{ActionId, AgentId, StateId};
 use crate::memory::{LongTermMemory, PairOrigin, WorkingMemory};
 use crate::rng::Rng;
@@ -120,6 +120,22 @@ impl Chooser for EaActor<'_> {
         }
         action
     }
+}
+
+/// Plays the rest of an episode in `world` on `tables` with mutation off, as the EA measures a
+/// policy: only states met for the first time get an action (a random one). Returns the agent
+/// decisions made.
+pub fn play_unmutated<D: Domain>(
+    domain: &D,
+    world: &mut D::World,
+    tables: &mut [WorkingMemory],
+    marks: &mut [Vec<u8>],
+    draw: MutationDraw,
+    counters: &mut DecisionCounters,
+    rng: &mut Rng,
+) -> u64 {
+    let mut actor = EaActor { tables, marks, rate: 0.0, draw, ltm: None, counters };
+    domain.run_to_end(world, &mut actor, rng)
 }
 
 #[cfg(test)]

@@ -7,7 +7,7 @@
 //! PD(g) = P_last(g) - P_last(g-1); DFM(g) = Σ w_l (P_l(g) - P_l(g-1)); MFM(g) = Σ w_l (P_l(g) - M_l(g));
 //! all three are 0 at g = 0.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// Per-episode forgetting series.
 #[derive(Clone, Debug, Default, PartialEq, Serialize)]
@@ -20,7 +20,7 @@ pub struct ForgettingSeries {
 }
 
 /// Mean and population standard deviation of a series.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct MeanSd {
     pub mean: f64,
     pub sd: f64,
@@ -40,7 +40,7 @@ impl MeanSd {
 
 /// Every series' mean and population SD over generations: what the reference simulator prints
 /// as "AVG X" / "STD X".
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct ForgettingSummary {
     pub pd: MeanSd,
     pub dfm_even: MeanSd,

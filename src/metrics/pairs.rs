@@ -3,13 +3,13 @@
 //! A pair is a state's action (the EA) or its arg-max set (Q-learning), held as an action mask.
 //! Counting is per member action, so for the EA each known state counts once.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::engine::{LayerEnd, PolicySnapshot};
 use crate::memory::ActionMask;
 
 /// How one policy's pairs moved between two moments.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub struct PairCounts {
     /// Pairs known before whose action is gone after.
     pub changes: u64,
@@ -42,7 +42,7 @@ pub fn compare(from: &PolicySnapshot, to: &PolicySnapshot) -> PairCounts {
 }
 
 /// Pairs that changed after a layer end and later came back to it.
-#[derive(Clone, Debug, Default, PartialEq, Eq, Serialize)]
+#[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Reversions {
     pub total: u64,
     pub per_agent: Vec<u64>,

@@ -5,17 +5,14 @@
 pub mod frames;
 pub mod script;
 
-use std::path::Path;
-
-use ratatui::Terminal;
-use ratatui::backend::TestBackend;
+use std::io::Write;
+use std::path::{Path, PathBuf};
 
 pub use script::{Command, Script, ScriptError};
 
 use crate::error::{Error, Result};
 use crate::output::write_whole;
-use crate::scenario::Overrides;
-use crate::ui::{Action, App, Budget, ViewModel, open_labs, render};
+use crate::ui::{Action, App, Budget, open_labs};
 
 /// One frame a script asked for.
 #[derive(Clone, Debug, PartialEq)]
@@ -23,6 +20,13 @@ pub struct NamedFrame {
     pub name: String,
     pub plain: String,
     pub ansi: String,
+}
+
+impl NamedFrame {
+    fn of(name: String, app: &App, size: (u16, u16)) -> Self {
+        let buffer = crate::ui::frame(app, size);
+        Self { name, plain: frames::plain(&buffer), ansi: frames::ansi(&buffer) }
+    }
 }
 
 /// What a replay produced.
@@ -36,25 +40,10 @@ pub struct Session {
 /// Seconds between the frames of a recording.
 pub const CAST_STEP: f64 = 0.5;
 
-/// Draws the app's current frame.
-pub fn render_app(app: &App, size: (u16, u16)) -> Result<ratatui::buffer::Buffer> {
-    let failed = |e: std::convert::Infallible| Error::Failed(format!("drawing a frame: {e}"));
-    let mut terminal = Terminal::new(TestBackend::new(size.0, size.1)).map_err(failed)?;
-    let vm = ViewModel::build(app);
-    terminal.draw(|f| render::draw(f, &vm)).map_err(failed)?;
-    Ok(terminal.backend().buffer().clone())
-}
-
 /// The app a script starts from, `source` being its scenario as `Lab::open` takes it.
 pub fn start(script: &Script, source: &str, size: (u16, u16)) -> Result<App> {
-    let overrides = Overrides {
-        seed: script.seed,
-        learner: script.learner,
-        memory: None,
-        episodes: script.episodes,
-        profile: script.profile,
-    };
-    let mut app = App::new(open_labs(source, &overrides, script.memory)?, Budget::Unlimited { episodes_per_tick: 1 });
+    let mut app =
+        App::new(open_labs(source, &script.overrides, script.memory)?, Budget::Unlimited { episodes_per_tick: 1 });
     app.update(Action::Resize(size.0, size.1));
     Ok(app)
 }
@@ -64,7 +53,7 @@ pub fn run(script: &Script, path: &Path, size: (u16, u16)) -> Result<Session> {
     let source = script::scenario_source(script, path);
     let mut app = start(script, &source, size)?;
     let mut session = Session { frames: Vec::new(), cast: frames::Cast::new(size.0, size.1, CAST_STEP) };
-    session.cast.push(&render_app(&app, size)?);
+    session.cast.push(&crate::ui::frame(&app, size));
     for command in &script.commands {
         match command {
             Command::Act { action, count, .. } => {
@@ -72,16 +61,9 @@ pub fn run(script: &Script, path: &Path, size: (u16, u16)) -> Result<Session> {
                     app.update(*action);
                 }
             }
-            Command::Snapshot { name, .. } => {
-                let buffer = render_app(&app, size)?;
-                session.frames.push(NamedFrame {
-                    name: name.clone(),
-                    plain: frames::plain(&buffer),
-                    ansi: frames::ansi(&buffer),
-                });
-            }
+            Command::Snapshot { name, .. } => session.frames.push(NamedFrame::of(name.clone(), &app, size)),
         }
-        session.cast.push(&render_app(&app, size)?);
+        session.cast.push(&crate::ui::frame(&app, size));
         if app.quit {
             break;
         }
@@ -97,18 +79,18 @@ pub fn walkthrough_frames(lesson: crate::lesson::Lesson, size: (u16, u16)) -> Re
     let mut frames = Vec::new();
     while let Some((step, slug)) = app.guide.as_ref().and_then(|g| g.shown.map(|i| (i, g.lesson.steps[i].when.slug())))
     {
-        let buffer = render_app(&app, size)?;
-        frames.push(NamedFrame {
-            name: format!("{:02}-{slug}", step + 1),
-            plain: frames::plain(&buffer),
-            ansi: frames::ansi(&buffer),
-        });
+        frames.push(NamedFrame::of(format!("{:02}-{slug}", step + 1), &app, size));
         if app.lesson_done() {
             break;
         }
         app.update(Action::Advance);
     }
     Ok(frames)
+}
+
+/// Writes the frames of a walkthrough into `dir`.
+pub fn write_walkthrough(lesson: crate::lesson::Lesson, size: (u16, u16), dir: &Path) -> Result<()> {
+    write_frames(dir, &walkthrough_frames(lesson, size)?, false)
 }
 
 /// Reads and parses a script file.
@@ -118,9 +100,42 @@ pub fn load(path: &Path) -> Result<Script> {
     Ok(script::parse(&text, &file)?)
 }
 
+/// Where a replay's frames go.
+#[derive(Clone, Debug, Default)]
+pub struct Outputs {
+    /// Terminal size, instead of the script's.
+    pub size: Option<(u16, u16)>,
+    /// Folder for the frames (`NAME.txt`); without it they go to the output stream.
+    pub dir: Option<PathBuf>,
+    /// Also write each frame with its styles as `NAME.ansi`.
+    pub ansi: bool,
+    /// An asciicast v2 recording of the whole session.
+    pub cast: Option<PathBuf>,
+}
+
+/// `cll replay`: runs the script at `path` and writes what `outputs` asks for.
+pub fn replay_file(path: &Path, outputs: &Outputs, out: &mut impl Write) -> Result<()> {
+    let script = load(path)?;
+    let session = run(&script, path, outputs.size.unwrap_or(script.size))?;
+    match &outputs.dir {
+        Some(dir) => write_frames(dir, &session.frames, outputs.ansi)?,
+        None => {
+            for frame in &session.frames {
+                out.write_all(format!("── {} ──\n{}", frame.name, frame.plain).as_bytes())
+                    .map_err(Error::io("writing the output"))?;
+            }
+            out.flush().map_err(Error::io("writing the output"))?;
+        }
+    }
+    if let Some(cast) = &outputs.cast {
+        write_whole(cast, session.cast.to_text().as_bytes())?;
+    }
+    Ok(())
+}
+
 /// Writes every frame into `dir` as `NAME.txt` (and `NAME.ansi` with `ansi`).
 pub fn write_frames(dir: &Path, frames: &[NamedFrame], ansi: bool) -> Result<()> {
-    std::fs::create_dir_all(dir).map_err(|source| Error::Io { context: dir.display().to_string(), source })?;
+    std::fs::create_dir_all(dir).map_err(Error::io(dir.display().to_string()))?;
     for frame in frames {
         write_whole(&dir.join(format!("{}.txt", frame.name)), frame.plain.as_bytes())?;
         if ansi {

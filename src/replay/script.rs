@@ -18,20 +18,18 @@
 
 use std::path::Path;
 
-use clap::ValueEnum;
-
-use crate::scenario::{LearnerKind, Profile};
+use crate::named::Named;
+use crate::scenario::{LearnerKind, Overrides, Profile};
 use crate::ui::{Action, MemoryChoice};
 
 /// A parsed script.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Script {
     pub scenario: String,
-    pub seed: Option<u64>,
-    pub learner: Option<LearnerKind>,
+    /// The header's seed, learner, profile and episodes.
+    pub overrides: Overrides,
+    /// One memory, or both side by side.
     pub memory: Option<MemoryChoice>,
-    pub profile: Option<Profile>,
-    pub episodes: Option<u64>,
     pub size: (u16, u16),
     pub commands: Vec<Command>,
 }
@@ -53,6 +51,13 @@ pub struct ScriptError {
     pub line: usize,
     pub column: usize,
     pub message: String,
+}
+
+impl From<ScriptError> for crate::error::Error {
+    fn from(e: ScriptError) -> Self {
+        let location = format!("line {}, column {}", e.line, e.column);
+        Self::Input(crate::error::InputError::one(&e.file, location, e.message))
+    }
 }
 
 /// Default terminal size of a replay.
@@ -78,11 +83,8 @@ fn allowed_actions() -> String {
 pub fn parse(text: &str, file: &str) -> Result<Script, ScriptError> {
     let mut script = Script {
         scenario: String::new(),
-        seed: None,
-        learner: None,
+        overrides: Overrides::default(),
         memory: None,
-        profile: None,
-        episodes: None,
         size: DEFAULT_SIZE,
         commands: Vec::new(),
     };
@@ -115,26 +117,27 @@ pub fn parse(text: &str, file: &str) -> Result<Script, ScriptError> {
             }
             "seed" => {
                 let (c, v) = argument("a whole number")?;
-                script.seed = Some(v.parse().map_err(|_| fail(c, format!("seed must be 0 to 2^64 − 1, got {v:?}")))?);
+                let seed = v.parse::<u64>().map_err(|_| fail(c, format!("seed must be 0 to 2^64 − 1, got {v:?}")))?;
+                script.overrides = script.overrides.clone().seed(seed);
             }
-            // The same values the command line takes, from the same enums.
+            // The same names the command line takes, from the same types.
             "learner" => {
                 let (c, v) = argument("ea or q")?;
-                script.learner = Some(choice::<LearnerKind>(word, v).map_err(|m| fail(c, m))?);
+                script.overrides = script.overrides.clone().learner(LearnerKind::from_name(v).map_err(|m| fail(c, m))?);
             }
             "memory" => {
                 let (c, v) = argument("ll, cll or both")?;
-                script.memory = Some(choice::<MemoryChoice>(word, v).map_err(|m| fail(c, m))?);
+                script.memory = Some(MemoryChoice::from_name(v).map_err(|m| fail(c, m))?);
             }
             "profile" => {
                 let (c, v) = argument("paper or compat-2014")?;
-                script.profile = Some(choice::<Profile>(word, v).map_err(|m| fail(c, m))?);
+                script.overrides = script.overrides.clone().profile(Profile::from_name(v).map_err(|m| fail(c, m))?);
             }
             "episodes" => {
                 let (c, v) = argument("a whole number")?;
                 let n = v.parse::<u64>().ok().filter(|n| (1..=1_000_000_000).contains(n));
-                script.episodes =
-                    Some(n.ok_or_else(|| fail(c, format!("episodes must be 1 to 1000000000, got {v:?}")))?);
+                let n = n.ok_or_else(|| fail(c, format!("episodes must be 1 to 1000000000, got {v:?}")))?;
+                script.overrides = script.overrides.clone().episodes(n);
             }
             "size" => {
                 let (c, v) = argument("a size WxH")?;
@@ -184,18 +187,6 @@ pub fn parse(text: &str, file: &str) -> Result<Script, ScriptError> {
     Ok(script)
 }
 
-/// A header value by the name the command line gives it; the message lists the allowed names.
-fn choice<T: ValueEnum>(what: &str, value: &str) -> Result<T, String> {
-    T::from_str(value, false).map_err(|_| {
-        let names: Vec<String> = T::value_variants()
-            .iter()
-            .filter_map(|v| v.to_possible_value())
-            .map(|p| p.get_name().to_string())
-            .collect();
-        format!("unknown {what} {value:?}; allowed: {}", names.join(", "))
-    })
-}
-
 /// The words of a line with their 1-based columns.
 fn words(line: &str) -> Vec<(usize, &str)> {
     let mut out = Vec::new();
@@ -241,7 +232,7 @@ mod tests {
         )
         .unwrap();
         assert_eq!(s.scenario, "uav-quick");
-        assert_eq!((s.seed, s.memory, s.size), (Some(3), Some(MemoryChoice::Both), (100, 30)));
+        assert_eq!((s.overrides.seed, s.memory, s.size), (Some(3), Some(MemoryChoice::Both), (100, 30)));
         assert_eq!(
             s.commands,
             vec![

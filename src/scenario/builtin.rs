@@ -16,6 +16,11 @@ macro_rules! builtins {
 /// Every built-in scenario, in the order `cll scenarios` lists them.
 pub const BUILTINS: &[Builtin] = builtins!["lotz-8", "lotz-20", "uav-paper", "uav-quick", "uav-mono"];
 
+/// How outputs and messages name a scenario: `builtin:NAME` for a built-in, else the path.
+pub fn label_of(source: &str) -> String {
+    builtin(source).map_or_else(|| source.to_string(), |b| format!("builtin:{}", b.name))
+}
+
 /// The built-in scenario of that name.
 pub fn builtin(name: &str) -> Option<&'static Builtin> {
     BUILTINS.iter().find(|b| b.name == name)

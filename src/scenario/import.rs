@@ -10,12 +10,12 @@ use std::str::FromStr;
 
 use roxmltree::{Document, Node};
 
-use super::load::{Problem, ScenarioError};
 use super::validate::MAX_SIDE;
 use super::{
     CellConfig, DomainConfig, EaConfig, LayerConfig, LearnerKind, MemoryKind, OptionChoices, Profile, QConfig,
     Scenario, TaskConfig, TasksConfig, UavConfig, UavStartConfig,
 };
+use crate::error::{InputError, Problem};
 use crate::learners::MutationDraw;
 
 /// A converted config: the scenario, and plain sentences on what was left out or assumed.
@@ -34,12 +34,19 @@ const GAMMA: f64 = 0.1;
 const SEED: u64 = 1;
 
 /// Converts the XML text of a config; `file` names it in errors and gives the scenario its name.
-pub fn import_xml(text: &str, file: &str) -> Result<Imported, ScenarioError> {
-    let fail = |problem: Problem| ScenarioError { file: file.to_string(), problems: vec![problem] };
+pub fn import_xml(text: &str, file: &str) -> Result<Imported, InputError> {
+    let fail = |problem: Problem| InputError { file: file.to_string(), problems: vec![problem] };
     let doc = Document::parse(text).map_err(|e| fail(syntax_problem(&e)))?;
     let imported = convert(doc.root_element(), file).map_err(fail)?;
-    super::check(&imported.scenario, file)?;
+    super::validate(imported.scenario.clone(), file)?;
     Ok(imported)
+}
+
+/// Reads and converts the config at `path`.
+pub fn import_file(path: &str) -> Result<Imported, InputError> {
+    let text =
+        std::fs::read_to_string(path).map_err(|e| InputError::one(path, "file", format!("cannot be read: {e}")))?;
+    import_xml(&text, path)
 }
 
 /// The parser's message at its line and column.
@@ -51,7 +58,7 @@ fn syntax_problem(e: &roxmltree::Error) -> Problem {
 }
 
 fn problem(location: impl Into<String>, message: impl Into<String>) -> Problem {
-    Problem { location: location.into(), message: message.into() }
+    Problem::new(location, message)
 }
 
 fn convert(root: Node, file: &str) -> Result<Imported, Problem> {

@@ -1,78 +1,61 @@
 //! Reading scenario text into a validated [`Scenario`], with errors that name the file, the
 //! field and what is allowed.
 
-use std::fmt;
+use super::builtin::{BUILTINS, builtin, label_of};
+use super::validate::{ValidScenario, validate};
+use super::{Overrides, Scenario};
+use crate::error::{InputError, Problem};
 
-use super::{Scenario, builtin, validate};
-
-/// One thing wrong with a file: where (a field path, or a line and column) and what.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct Problem {
-    pub location: String,
-    pub message: String,
+/// The one way a run's scenario is opened: a built-in name or a path, with the command line's
+/// (or a lesson's, or a script's) choices applied, validated as a whole.
+pub fn open(source: &str, overrides: &Overrides) -> Result<ValidScenario, InputError> {
+    load(source)?.with_overrides(overrides)
 }
 
-/// A scenario that could not be read: every problem found, for one file.
-#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
-pub struct ScenarioError {
-    /// The file as the user named it (or `builtin:NAME`).
-    pub file: String,
-    pub problems: Vec<Problem>,
-}
-
-impl fmt::Display for ScenarioError {
-    /// One line per problem: `error: <file>: <location>: <message>` (the caller adds `error: `).
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        for (i, p) in self.problems.iter().enumerate() {
-            if i > 0 {
-                write!(f, "\nerror: ")?;
-            }
-            write!(f, "{}: {}: {}", self.file, p.location, p.message)?;
-        }
-        Ok(())
-    }
-}
-
-impl ScenarioError {
-    fn one(file: &str, location: impl Into<String>, message: impl Into<String>) -> Self {
-        Self { file: file.to_string(), problems: vec![Problem { location: location.into(), message: message.into() }] }
-    }
-}
-
-/// A scenario by built-in name or by path; returns it with the label used in outputs.
-pub fn load(source: &str) -> Result<Scenario, ScenarioError> {
+/// A scenario by built-in name or by path, validated.
+pub fn load(source: &str) -> Result<ValidScenario, InputError> {
     if let Some(b) = builtin(source) {
-        return parse(b.text, &format!("builtin:{}", b.name));
+        return parse(b.text, &label_of(source)).map(|s| s.named(source));
     }
     match std::fs::read_to_string(source) {
         Ok(text) => parse(&text, source),
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
-            let names: Vec<&str> = super::BUILTINS.iter().map(|b| b.name).collect();
-            Err(ScenarioError::one(
+            let names: Vec<&str> = BUILTINS.iter().map(|b| b.name).collect();
+            Err(InputError::one(
                 source,
                 "file",
                 format!("no such file and no built-in scenario of that name (built-ins: {})", names.join(", ")),
             ))
         }
-        Err(e) => Err(ScenarioError::one(source, "file", format!("cannot be read: {e}"))),
+        Err(e) => Err(InputError::one(source, "file", format!("cannot be read: {e}"))),
     }
 }
 
+/// `cll scenarios`: one line per built-in, its name and its description.
+pub fn listing() -> String {
+    BUILTINS
+        .iter()
+        .map(|b| {
+            let description = parse(b.text, b.name).map(|s| s.into_inner().description).unwrap_or_default();
+            format!("{:<12} {description}\n", b.name)
+        })
+        .collect()
+}
+
 /// Parses and validates scenario text; `file` names it in errors.
-pub fn parse(text: &str, file: &str) -> Result<Scenario, ScenarioError> {
+pub fn parse(text: &str, file: &str) -> Result<ValidScenario, InputError> {
     if text.trim().is_empty() {
-        return Err(ScenarioError::one(file, "file", "is empty; expected a scenario JSON object"));
+        return Err(InputError::one(file, "file", "is empty; expected a scenario JSON object"));
     }
     let value: serde_json::Value = serde_json::from_str(text).map_err(|e| from_serde_json(file, "", &e))?;
     let shape = shape_problems(&value);
     if !shape.is_empty() {
-        return Err(ScenarioError { file: file.to_string(), problems: shape });
+        return Err(InputError { file: file.to_string(), problems: shape });
     }
     let mut de = serde_json::Deserializer::from_str(text);
     let scenario: Scenario = serde_path_to_error::deserialize(&mut de).map_err(|e| from_serde(file, &e))?;
     de.end().map_err(|e| from_serde_json(file, "", &e))?;
-    let problems = validate::problems(&scenario);
-    if problems.is_empty() { Ok(scenario) } else { Err(ScenarioError { file: file.to_string(), problems }) }
+    validate(scenario, file)
 }
 
 /// Fields whose value is a list of records; everywhere else a record must be a JSON object.
@@ -131,26 +114,20 @@ fn shape_problems(value: &serde_json::Value) -> Vec<Problem> {
     out
 }
 
-/// Validates a scenario built in memory (after command-line overrides).
-pub fn check(scenario: &Scenario, file: &str) -> Result<(), ScenarioError> {
-    let problems = validate::problems(scenario);
-    if problems.is_empty() { Ok(()) } else { Err(ScenarioError { file: file.to_string(), problems }) }
-}
-
-fn from_serde(file: &str, e: &serde_path_to_error::Error<serde_json::Error>) -> ScenarioError {
+fn from_serde(file: &str, e: &serde_path_to_error::Error<serde_json::Error>) -> InputError {
     let path = e.path().to_string();
     from_serde_json(file, if path == "." { "" } else { &path }, e.inner())
 }
 
 /// Turns a serde_json error into a problem: syntax errors point at a line and column, data
 /// errors at the field path (a missing or unknown field is named in the path itself).
-fn from_serde_json(file: &str, path: &str, e: &serde_json::Error) -> ScenarioError {
+fn from_serde_json(file: &str, path: &str, e: &serde_json::Error) -> InputError {
     let position = format!("line {}, column {}", e.line(), e.column());
     let full = e.to_string();
     let message = full.strip_suffix(&format!(" at line {} column {}", e.line(), e.column())).unwrap_or(&full);
     match e.classify() {
         serde_json::error::Category::Syntax | serde_json::error::Category::Eof => {
-            ScenarioError::one(file, position, message.to_string())
+            InputError::one(file, position, message.to_string())
         }
         _ => {
             // serde names a missing field at its object, an unknown one at the field itself.
@@ -160,14 +137,14 @@ fn from_serde_json(file: &str, path: &str, e: &serde_json::Error) -> ScenarioErr
                 p => format!("{p}.{field}"),
             };
             if let Some(field) = quoted_after(message, "missing field `") {
-                ScenarioError::one(file, join(field), "is required but missing")
+                InputError::one(file, join(field), "is required but missing")
             } else if let Some(field) = quoted_after(message, "unknown field `") {
                 let allowed =
                     message.split_once(", expected ").map_or(String::new(), |(_, rest)| format!(" (allowed: {rest})"));
-                ScenarioError::one(file, join(field), format!("is not a known field{allowed}"))
+                InputError::one(file, join(field), format!("is not a known field{allowed}"))
             } else {
                 let location = if path.is_empty() { position } else { format!("{path} ({position})") };
-                ScenarioError::one(file, location, plain_types(message))
+                InputError::one(file, location, plain_types(message))
             }
         }
     }

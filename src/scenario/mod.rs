@@ -14,13 +14,14 @@ use serde::{Deserialize, Serialize};
 
 use crate::learners::MutationDraw;
 
-pub use builtin::{BUILTINS, Builtin, builtin};
-pub use load::{Problem, ScenarioError, check, load, parse};
+pub use builtin::{BUILTINS, Builtin, builtin, label_of};
+pub use load::{listing, load, open, parse};
 pub use profile::{OptionChoices, Options, Profile};
 pub use uav::{CellConfig, PolicyRule, TaskConfig, TasksConfig, UavConfig, UavStartConfig, compile_policy};
+pub use validate::{ValidScenario, validate};
 
 /// Which learner trains the agents.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum LearnerKind {
     /// The (1+1) evolutionary algorithm.
@@ -30,30 +31,15 @@ pub enum LearnerKind {
 }
 
 /// Standard layered learning, or complementary layered learning with a long-term memory.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum MemoryKind {
     Ll,
     Cll,
 }
 
-impl LearnerKind {
-    pub fn id(self) -> &'static str {
-        match self {
-            Self::Ea => "ea",
-            Self::Q => "q",
-        }
-    }
-}
-
-impl MemoryKind {
-    pub fn id(self) -> &'static str {
-        match self {
-            Self::Ll => "ll",
-            Self::Cll => "cll",
-        }
-    }
-}
+crate::named!(LearnerKind, "learner", LearnerKind::Ea => "ea", LearnerKind::Q => "q");
+crate::named!(MemoryKind, "memory", MemoryKind::Ll => "ll", MemoryKind::Cll => "cll");
 
 /// A scenario as written in its file.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -184,7 +170,8 @@ fn default_mutation_rate() -> f64 {
     0.25
 }
 
-/// Command-line choices that replace the scenario's.
+/// Choices that replace the scenario's own (from the command line, a lesson or a replay
+/// script). Built with the methods below, so every driver states them the same way.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Overrides {
     pub seed: Option<u64>,
@@ -193,6 +180,77 @@ pub struct Overrides {
     /// Replaces every layer's episode budget.
     pub episodes: Option<u64>,
     pub profile: Option<Profile>,
+}
+
+/// A scenario as a user asks for it: a built-in name or a path, and the choices that replace
+/// its own. Lesson files write it as one object (`{"scenario": "lotz-8", "seed": 1}`).
+#[derive(Clone, Debug, Default, PartialEq, Deserialize)]
+#[serde(from = "RequestFields")]
+pub struct Request {
+    pub source: String,
+    pub overrides: Overrides,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RequestFields {
+    scenario: String,
+    #[serde(default)]
+    seed: Option<u64>,
+    #[serde(default)]
+    learner: Option<LearnerKind>,
+    #[serde(default)]
+    memory: Option<MemoryKind>,
+    #[serde(default)]
+    profile: Option<Profile>,
+    #[serde(default)]
+    episodes: Option<u64>,
+}
+
+impl From<RequestFields> for Request {
+    fn from(f: RequestFields) -> Self {
+        let overrides = Overrides::default()
+            .seed(f.seed)
+            .learner(f.learner)
+            .memory(f.memory)
+            .profile(f.profile)
+            .episodes(f.episodes);
+        Self { source: f.scenario, overrides }
+    }
+}
+
+impl Request {
+    /// Opens the scenario ([`open`]).
+    pub fn open(&self) -> Result<ValidScenario, crate::error::InputError> {
+        open(&self.source, &self.overrides)
+    }
+}
+
+impl Overrides {
+    pub fn seed(mut self, seed: impl Into<Option<u64>>) -> Self {
+        self.seed = seed.into();
+        self
+    }
+
+    pub fn learner(mut self, learner: impl Into<Option<LearnerKind>>) -> Self {
+        self.learner = learner.into();
+        self
+    }
+
+    pub fn memory(mut self, memory: impl Into<Option<MemoryKind>>) -> Self {
+        self.memory = memory.into();
+        self
+    }
+
+    pub fn episodes(mut self, episodes: impl Into<Option<u64>>) -> Self {
+        self.episodes = episodes.into();
+        self
+    }
+
+    pub fn profile(mut self, profile: impl Into<Option<Profile>>) -> Self {
+        self.profile = profile.into();
+        self
+    }
 }
 
 impl Scenario {

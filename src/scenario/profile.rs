@@ -7,27 +7,18 @@ use crate::domains::uav::ScanRule;
 use crate::learners::{ExploitTest, QUpdate};
 
 /// A profile.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default, clap::ValueEnum)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
 pub enum Profile {
     /// The learners as the paper describes them.
     #[default]
     #[serde(rename = "paper")]
-    #[value(name = "paper")]
     Paper,
     /// The reference simulator as shipped (2014 build), quirks included.
     #[serde(rename = "compat-2014")]
-    #[value(name = "compat-2014")]
     Compat2014,
 }
 
-impl Profile {
-    pub fn id(self) -> &'static str {
-        match self {
-            Self::Paper => "paper",
-            Self::Compat2014 => "compat-2014",
-        }
-    }
-}
+crate::named!(Profile, "profile", Profile::Paper => "paper", Profile::Compat2014 => "compat-2014");
 
 /// How subtasks other than the layer's are measured with Q-learning.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -78,7 +69,7 @@ pub struct OptionChoices {
 }
 
 /// Options in force for a run.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Options {
     pub scan: ScanRule,
     pub exploit_test: ExploitTest,

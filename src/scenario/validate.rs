@@ -1,8 +1,103 @@
-//! Checks of a parsed scenario, each naming the field, what is wrong and what is allowed.
+//! Checks of a parsed scenario, each naming the field, what is wrong and what is allowed. Every
+//! rule about a scenario lives here: what passes becomes a [`ValidScenario`], the only kind of
+//! scenario a run is made from, so the engine trusts what it gets.
 
-use super::load::Problem;
-use super::{DomainConfig, LayerConfig, Scenario, UavConfig};
-use crate::domains::uav::features::{FEATURE_IDS, action_by_name};
+use super::{DomainConfig, LayerConfig, LearnerKind, Overrides, Scenario, UavConfig};
+use crate::domains::lotz;
+use crate::domains::uav::features::{ACTION_IDS, FEATURE_IDS, action_by_name};
+use crate::error::{InputError, Problem};
+use crate::ids::SubtaskId;
+
+/// A scenario that passed every check, with what the checks found out: each layer's subtask
+/// as the domain numbers it. Only [`validate`] makes one.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ValidScenario {
+    scenario: Scenario,
+    /// The scenario as the user named it (a built-in name or a path).
+    source: String,
+    layer_subtasks: Vec<SubtaskId>,
+}
+
+impl ValidScenario {
+    pub fn scenario(&self) -> &Scenario {
+        &self.scenario
+    }
+
+    /// The scenario as the user named it; outputs record it.
+    pub fn source(&self) -> &str {
+        &self.source
+    }
+
+    /// How messages name the scenario (`builtin:NAME` or the path).
+    pub fn label(&self) -> String {
+        super::builtin::label_of(&self.source)
+    }
+
+    /// Each layer's subtask, in training order.
+    pub fn layer_subtasks(&self) -> &[SubtaskId] {
+        &self.layer_subtasks
+    }
+
+    pub fn into_inner(self) -> Scenario {
+        self.scenario
+    }
+
+    /// The same scenario under another name (the label of errors stays the file's).
+    pub(super) fn named(mut self, source: &str) -> Self {
+        self.source = source.to_string();
+        self
+    }
+
+    /// The scenario with `overrides` applied, checked again.
+    pub fn with_overrides(self, overrides: &Overrides) -> Result<Self, InputError> {
+        if *overrides == Overrides::default() {
+            return Ok(self);
+        }
+        let label = self.label();
+        let source = self.source.clone();
+        validate(self.scenario.with_overrides(overrides), &label).map(|v| v.named(&source))
+    }
+
+    /// The same scenario with another seed (no rule depends on the seed).
+    pub fn with_seed(mut self, seed: u64) -> Self {
+        self.scenario.seed = seed;
+        self
+    }
+}
+
+impl std::ops::Deref for ValidScenario {
+    type Target = Scenario;
+
+    fn deref(&self) -> &Scenario {
+        &self.scenario
+    }
+}
+
+/// Checks `scenario`; `file` names it in errors (and is its source).
+pub fn validate(scenario: Scenario, file: &str) -> Result<ValidScenario, InputError> {
+    let problems = problems(&scenario);
+    if !problems.is_empty() {
+        return Err(InputError { file: file.to_string(), problems });
+    }
+    let subtasks = subtask_ids(&scenario.domain);
+    let layer_subtasks = scenario
+        .layers
+        .iter()
+        .map(|l| {
+            let index = subtasks.iter().position(|id| *id == l.subtask).unwrap_or(0);
+            SubtaskId(u8::try_from(index).unwrap_or(u8::MAX))
+        })
+        .collect();
+    Ok(ValidScenario { scenario, source: file.to_string(), layer_subtasks })
+}
+
+/// The subtasks a scenario's domain defines, in the domain's order.
+fn subtask_ids(domain: &DomainConfig) -> Vec<&'static str> {
+    match domain {
+        DomainConfig::Lotz(_) => lotz::SUBTASK_IDS.to_vec(),
+        DomainConfig::Uav(uav) => uav.tasks.defined().into_iter().map(|(id, _)| id).collect(),
+    }
+}
 
 /// Longest LO*TZ bitstring (state ids are 16-bit and panels must stay readable).
 pub const MAX_BITS: u32 = 4096;
@@ -12,14 +107,14 @@ pub const MAX_EPISODES: u64 = 1_000_000_000;
 pub const MAX_LAYERS: usize = 64;
 
 /// Every problem of the scenario, in file order.
-pub fn problems(scenario: &Scenario) -> Vec<Problem> {
+fn problems(scenario: &Scenario) -> Vec<Problem> {
     let mut out = Vec::new();
     let mut fail = |path: String, message: String| out.push(Problem { location: path, message });
 
     if scenario.name.trim().is_empty() {
         fail("name".into(), "must not be empty".into());
     }
-    let subtasks = match &scenario.domain {
+    match &scenario.domain {
         DomainConfig::Lotz(lotz) => {
             if !(1..=MAX_BITS).contains(&lotz.bits) {
                 fail("domain.lotz.bits".into(), format!("must be between 1 and {MAX_BITS}, got {}", lotz.bits));
@@ -27,13 +122,13 @@ pub fn problems(scenario: &Scenario) -> Vec<Problem> {
             if scenario.initial_policy.is_some() {
                 fail("initial_policy".into(), "is only available for the uav domain".into());
             }
-            vec!["lo", "tz", "lotz"]
         }
-        DomainConfig::Uav(uav) => {
-            uav_problems(&mut fail, uav);
-            uav.tasks.defined().into_iter().map(|(id, _)| id).collect()
-        }
-    };
+        DomainConfig::Uav(uav) => uav_problems(&mut fail, uav),
+    }
+    let subtasks = subtask_ids(&scenario.domain);
+    if scenario.initial_policy.is_some() && scenario.learner == LearnerKind::Q {
+        fail("initial_policy".into(), "seeds the EA's policy; Q-learning starts from zero values".into());
+    }
     if !(scenario.q.alpha > 0.0 && scenario.q.alpha <= 1.0) {
         fail("q.alpha".into(), format!("must be above 0 and at most 1, got {}", scenario.q.alpha));
     }
@@ -50,11 +145,7 @@ pub fn problems(scenario: &Scenario) -> Vec<Problem> {
         if action_by_name(&rule.action).is_none() {
             fail(
                 format!("initial_policy[{i}].action"),
-                format!(
-                    "unknown action {:?}; allowed: {}",
-                    rule.action,
-                    crate::domains::uav::features::ACTION_IDS.join(", ")
-                ),
+                format!("unknown action {:?}; allowed: {}", rule.action, ACTION_IDS.join(", ")),
             );
         }
     }

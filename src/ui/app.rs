@@ -185,7 +185,7 @@ impl App {
 
     /// A lab in guided mode, on the lesson's run, showing its first step.
     pub fn guided(lesson: Lesson, budget: Budget) -> crate::error::Result<Self> {
-        let mut app = Self::new(vec![lesson.run.open()?], budget);
+        let mut app = Self::new(vec![crate::lesson::open(&lesson.run)?], budget);
         app.guide = Some(Guide { lesson, shown: None, since: Since::default() });
         app.update(Action::Advance);
         Ok(app)
@@ -208,7 +208,7 @@ impl App {
         };
         self.stop();
         if let Some(open) = open {
-            match open.open() {
+            match crate::lesson::open(&open) {
                 Ok(lab) => {
                     self.runs = vec![Run::new(lab)];
                     self.agent = 0;

@@ -31,6 +31,27 @@ pub struct UiBench {
     pub busy_throughout: bool,
 }
 
+impl UiBench {
+    /// The measurements as two lines of text.
+    pub fn to_text(&self) -> String {
+        format!(
+            "full frame {}x{} (view model + draw), {} frames: mean {:.3} ms, max {:.3} ms\n\
+             key to frame while training at full speed, {} keys: median {:.1} ms, max {:.1} ms \
+             ({} episodes trained meanwhile; still training at the last key: {})\n",
+            self.frame_size.0,
+            self.frame_size.1,
+            self.frames,
+            self.frame_mean_ms,
+            self.frame_max_ms,
+            self.keys,
+            self.latency_median_ms,
+            self.latency_max_ms,
+            self.episodes_trained,
+            self.busy_throughout
+        )
+    }
+}
+
 fn ms(d: Duration) -> f64 {
     d.as_secs_f64() * 1000.0
 }

@@ -7,7 +7,6 @@ pub mod app;
 pub mod bench;
 pub mod keymap;
 pub mod render;
-pub mod text;
 pub mod theme;
 pub mod view;
 
@@ -33,7 +32,7 @@ pub const SLICE: Duration = Duration::from_millis(20);
 pub const FRAME: Duration = Duration::from_millis(50);
 
 /// Which memories the lab shows: one, or both side by side from the same seed.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum MemoryChoice {
     Ll,
     Cll,
@@ -41,9 +40,11 @@ pub enum MemoryChoice {
     Both,
 }
 
+crate::named!(MemoryChoice, "memory", MemoryChoice::Ll => "ll", MemoryChoice::Cll => "cll", MemoryChoice::Both => "both");
+
 /// The runs of a lab: the scenario with the command line's choices, once or as LL and CLL.
 pub fn open_labs(scenario: &str, overrides: &Overrides, memory: Option<MemoryChoice>) -> Result<Vec<Lab>> {
-    let with = |memory| Lab::open(scenario, &Overrides { memory, ..overrides.clone() });
+    let with = |memory| Lab::open(scenario, &overrides.clone().memory(memory));
     match memory {
         Some(MemoryChoice::Both) => Ok(vec![with(Some(MemoryKind::Ll))?, with(Some(MemoryKind::Cll))?]),
         Some(MemoryChoice::Ll) => Ok(vec![with(Some(MemoryKind::Ll))?]),
@@ -129,10 +130,23 @@ where
     }
 }
 
-/// Opens the lab in the terminal and runs it until the user quits. The terminal is restored
-/// on every way out, a panic included.
-pub fn run_terminal(labs: Vec<Lab>) -> Result<()> {
-    run_app(App::new(labs, Budget::Clock(SLICE)))
+/// The app's current frame at `size`, drawn off screen (replays, tests, handouts).
+pub fn frame(app: &App, size: (u16, u16)) -> ratatui::buffer::Buffer {
+    let Ok(mut terminal) = Terminal::new(ratatui::backend::TestBackend::new(size.0, size.1));
+    let vm = ViewModel::build(app);
+    let Ok(_) = terminal.draw(|f| render::draw(f, &vm));
+    terminal.backend().buffer().clone()
+}
+
+/// Opens the lab on a scenario in the terminal and runs it until the user quits. The terminal
+/// is restored on every way out, a panic included.
+pub fn run_lab(scenario: &str, overrides: &Overrides, memory: Option<MemoryChoice>) -> Result<()> {
+    run_app(App::new(open_labs(scenario, overrides, memory)?, Budget::Clock(SLICE)))
+}
+
+/// Opens a walkthrough of a lesson in the terminal.
+pub fn run_lesson(lesson: crate::lesson::Lesson) -> Result<()> {
+    run_app(App::guided(lesson, Budget::Clock(SLICE))?)
 }
 
 /// Runs a prepared app in the terminal (the lab, or a walkthrough).

@@ -3,14 +3,15 @@
 
 use super::app::{App, Panel, SPEEDS};
 use super::keymap::BINDINGS;
-use super::text::clean;
 use crate::domains::WorldView;
 use crate::domains::lotz::UNDECIDED;
 use crate::engine::{LayerEnd, Snapshot};
 use crate::ids::StateId;
 use crate::learners::marks;
 use crate::memory::{ActionMask, PairOrigin, WorkingMemory};
+use crate::named::Named;
 use crate::scenario::{DomainConfig, LearnerKind, MemoryKind};
+use crate::text::clean;
 
 /// One frame's worth of data.
 #[derive(Clone, Debug, PartialEq)]
@@ -269,7 +270,7 @@ fn status(app: &App) -> Status {
     let setup = snap.setup;
     let p = snap.position;
     let layers = setup.layers.len();
-    let memory = if app.runs.len() > 1 { "ll | cll".to_string() } else { setup.memory().id().to_string() };
+    let memory = if app.runs.len() > 1 { "ll | cll".to_string() } else { setup.memory().name().to_string() };
     let activity = if let Some(goal) = app.goal {
         format!("{}…", goal.label())
     } else if app.all_finished() {
@@ -281,8 +282,8 @@ fn status(app: &App) -> Status {
     };
     Status {
         scenario: clean(&setup.scenario.name),
-        profile: setup.profile().id().to_string(),
-        learner: setup.learner().id().to_string(),
+        profile: setup.profile().name().to_string(),
+        learner: setup.learner().name().to_string(),
         memory,
         seed: setup.seed(),
         layer: format!("{}/{}", p.layer + 1, layers),

@@ -8,6 +8,7 @@ mod scores;
 mod status;
 mod world;
 
+use crate::named::Named;
 use ratatui::Frame;
 use ratatui::layout::{Constraint, Layout, Rect};
 use ratatui::text::Line;
@@ -92,7 +93,7 @@ pub const COMPARE_TALL: u16 = 40;
 
 /// One run's column in the side-by-side comparison.
 fn compare_column(frame: &mut Frame<'_>, area: Rect, vm: &ViewModel, run: &RunView, theme: Theme) {
-    let tag = run.memory.id().to_uppercase();
+    let tag = run.memory.name().to_uppercase();
     let tall = area.height >= COMPARE_TALL;
     let constraints = if tall {
         vec![

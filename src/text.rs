@@ -1,5 +1,5 @@
-//! Text from files (scenario names, labels) made safe to print: control characters never reach
-//! the terminal.
+//! Text from outside (scenario names, labels, paths, provenance) made safe to print: control
+//! characters never reach a terminal.
 
 /// `text` with every control character replaced by `?`.
 pub fn clean(text: &str) -> String {

@@ -1,165 +1,19 @@
-//! `cll check`: the lab against the reference simulator's measured behaviour.
-//!
-//! - `policies`: the hand-written policies of REFERENCE-SIM §12 fact 16, 1,000 episodes per
-//!   subtask, against the table's means.
-//! - `reference`: the original configs `EA_4UAV_LL`, `EA_4UAV_CLL`, `QL_4UAV_LL`, `QL_4UAV_CLL`
-//!   at 300 episodes a layer and 24 runs, against the layer-end means of §13.3, with a two-sample
-//!   z score per cell, and the forgetting metrics of the run-averaged curves against the printed
-//!   ones of §13.2 and §13.3.
-//! - `forgetting`: the forgetting metrics of a table of per-episode averages, printed like the
-//!   reference's "AVG X" / "STD X" lines, so that its `Avg` sheet can be checked against them.
+//! `cll check reference`: the original configs `EA_4UAV_LL`, `EA_4UAV_CLL`, `QL_4UAV_LL`,
+//! `QL_4UAV_CLL` at 300 episodes a layer and 24 runs, against the layer-end means of
+//! REFERENCE-SIM §13.3 and the forgetting metrics printed in §13.2 and §13.3.
 
 use rayon::prelude::*;
 
-use crate::domains::uav::{ScanRule, Uav};
-use crate::domains::{Domain, DomainInfo};
+use super::{Comparison, comparisons_to_text, two_sample_z};
 use crate::error::{Error, Result};
-use crate::experiment::averages::Averages;
-use crate::experiment::run::{layer_curves, run_report};
-use crate::ids::SubtaskId;
+use crate::experiment::outcome::{Outcome, layer_curves};
 use crate::lab::Lab;
-use crate::learners::{DecisionCounters, EaActor, MutationDraw};
-use crate::memory::{PairOrigin, TableKind, WorkingMemory};
-use crate::metrics::{CurveMean, ForgettingSeries, ForgettingSummary, MeanSd, forgetting_series};
+use crate::metrics::{CurveMean, ForgettingSummary, MeanSd, forgetting_series};
 use crate::rng::{Rng, run_seed};
-use crate::scenario::{self, DomainConfig, LearnerKind, MemoryKind, Overrides, PolicyRule, Profile, Scenario};
+use crate::scenario::{self, LearnerKind, MemoryKind, Overrides, Profile, Scenario};
 
-/// A measured mean next to a reference mean.
-#[derive(Clone, Debug, PartialEq, serde::Serialize)]
-pub struct Comparison {
-    pub condition: String,
-    pub row: String,
-    pub subtask: &'static str,
-    pub ours: MeanSd,
-    pub reference: MeanSd,
-    pub z: f64,
-}
-
-/// z of the difference of two means with population SDs over `n1` and `n2` samples; a
-/// difference between two constant samples is infinite, no difference is 0.
-pub fn two_sample_z(a: MeanSd, n1: f64, b: MeanSd, n2: f64) -> f64 {
-    let se = (a.sd * a.sd / n1 + b.sd * b.sd / n2).sqrt();
-    let diff = a.mean - b.mean;
-    // Constant samples can show a rounding-sized SD; below 1e-9 it is no spread at all.
-    if se > 1e-9 {
-        diff / se
-    } else if diff.abs() < 5e-6 {
-        // Equal to the reference's printed precision (3 to 6 digits).
-        0.0
-    } else {
-        diff.signum() * f64::INFINITY
-    }
-}
-
-fn rule(when: &[&str], action: &str) -> PolicyRule {
-    PolicyRule { when: when.iter().map(|s| s.to_string()).collect(), action: action.to_string() }
-}
-
-/// The hand-written policies of fact 16, by name.
-pub fn hand_policies() -> Vec<(&'static str, Vec<PolicyRule>)> {
-    let refuel_first = vec![
-        rule(&["grounded", "at_depot", "!fuel_above_90"], "refuel"),
-        rule(&["grounded"], "take_off"),
-        rule(&["fuel_low", "at_depot"], "land"),
-        rule(&["fuel_low"], "move_to_depot"),
-    ];
-    let mut p2 = refuel_first.clone();
-    p2.extend([rule(&["buffer_20"], "transmit"), rule(&[], "move_to_unvisited")]);
-    let mut p3 = refuel_first;
-    p3.push(rule(&[], "move_to_unvisited"));
-    vec![
-        ("NOP", vec![rule(&[], "nop")]),
-        ("P1", vec![rule(&["grounded"], "take_off"), rule(&[], "move_to_unvisited")]),
-        ("P2", p2),
-        ("P3", p3),
-    ]
-}
-
-/// Episodes behind each mean of fact 16.
-const FACT_16_EPISODES: f64 = 1000.0;
-
-/// Fact 16's table: per policy, (mean, population SD) for refuel, take-off and survey, survey.
-const FACT_16: [(&str, [(f64, f64); 3]); 4] = [
-    ("NOP", [(0.0, 0.0), (0.010101, 0.0), (0.0016, 0.0)]),
-    ("P1", [(0.0, 0.0), (0.70159, 0.03827), (0.11124, 0.00607)]),
-    ("P2", [(1.0, 0.0), (0.74308, 0.02654), (0.99994, 0.00020)]),
-    ("P3", [(1.0, 0.0), (0.67085, 0.03605), (0.51115, 0.01080)]),
-];
-
-fn paper_world() -> Result<Uav> {
-    match scenario::load("uav-paper")?.domain {
-        DomainConfig::Uav(config) => Ok(Uav::new(config.spec(ScanRule::Reference))),
-        DomainConfig::Lotz(_) => Err(Error::Usage("uav-paper is not a UAV scenario".into())),
-    }
-}
-
-/// Scores of `episodes` episodes of a fixed policy on one subtask.
-fn play_fixed(domain: &Uav, policy: &[WorkingMemory], subtask: SubtaskId, episodes: u64, rng: &mut Rng) -> Vec<f64> {
-    let info = domain.info();
-    let mut world = domain.new_world();
-    let mut tables = policy.to_vec();
-    let mut marks = vec![vec![0u8; info.states]; info.agents()];
-    let mut counters = DecisionCounters::default();
-    (0..episodes)
-        .map(|_| {
-            tables.clone_from_slice(policy);
-            marks.iter_mut().for_each(|m| m.fill(0));
-            domain.reset(&mut world, subtask, rng);
-            let mut actor = EaActor {
-                tables: &mut tables,
-                marks: &mut marks,
-                rate: 0.0,
-                draw: MutationDraw::Any,
-                ltm: None,
-                counters: &mut counters,
-            };
-            domain.run_to_end(&mut world, &mut actor, rng);
-            domain.score(&world)
-        })
-        .collect()
-}
-
-fn policy_tables(info: &DomainInfo, rules: &[PolicyRule]) -> Vec<WorkingMemory> {
-    let mut table = WorkingMemory::new(info.states, info.actions(), TableKind::Actions);
-    for (s, action) in scenario::compile_policy(rules).into_iter().enumerate() {
-        if let Some(a) = action {
-            table.set(crate::ids::StateId(s as u16), a, PairOrigin::Given);
-        }
-    }
-    vec![table; info.agents()]
-}
-
-/// Fact 16: every hand policy on every subtask, `episodes` episodes each. Cell `c` (policy
-/// `c / 3`, subtask `c % 3`) plays from seed `run_seed(seed, c)`, so cells are independent and
-/// the result does not depend on the thread count.
-pub fn check_policies(episodes: u64, seed: u64) -> Result<Vec<Comparison>> {
-    let domain = paper_world()?;
-    let info = domain.info().clone();
-    let mut cells = Vec::new();
-    for ((name, rules), (_, reference)) in hand_policies().into_iter().zip(FACT_16) {
-        let tables = policy_tables(&info, &rules);
-        for (j, &(mean, sd)) in reference.iter().enumerate() {
-            cells.push((name, tables.clone(), j, MeanSd { mean, sd }));
-        }
-    }
-    Ok(cells
-        .into_par_iter()
-        .enumerate()
-        .map(|(c, (name, tables, j, reference))| {
-            let mut rng = Rng::from_seed(run_seed(seed, c as u64));
-            let scores = play_fixed(&domain, &tables, SubtaskId(j as u8), episodes, &mut rng);
-            let ours = MeanSd::of(&scores);
-            Comparison {
-                condition: name.to_string(),
-                row: "episode".into(),
-                subtask: info.subtasks[j].id,
-                ours,
-                reference,
-                z: two_sample_z(ours, episodes as f64, reference, FACT_16_EPISODES),
-            }
-        })
-        .collect())
-}
+/// The largest |z| a layer-end mean or an MFM Even may have under `compat-2014`.
+pub const REFERENCE_BOUND: f64 = 3.5;
 
 /// Per layer end, the (mean, population SD) of refuel, take-off and survey, survey.
 type LayerEndTable = [[(f64, f64); 3]; 3];
@@ -333,14 +187,12 @@ fn condition_scenario(name: &str, learner: LearnerKind, memory: MemoryKind, conf
     match configs {
         Some(dir) => {
             let path = format!("{}/{name}.xml", dir.trim_end_matches('/'));
-            let text = std::fs::read_to_string(&path).map_err(|source| Error::Io { context: path.clone(), source })?;
+            let text = std::fs::read_to_string(&path).map_err(Error::io(&path))?;
             Ok(scenario::import::import_xml(&text, &path)?.scenario)
         }
-        None => Ok(scenario::load("uav-paper")?.with_overrides(&Overrides {
-            learner: Some(learner),
-            memory: Some(memory),
-            ..Overrides::default()
-        })),
+        None => Ok(scenario::load("uav-paper")?
+            .into_inner()
+            .with_overrides(&Overrides::default().learner(learner).memory(memory))),
     }
 }
 
@@ -358,19 +210,16 @@ pub fn check_reference(
     for condition in &SECTION_13 {
         let ReferenceCondition { name, learner, memory, layer_ends: table, .. } = *condition;
         let base = condition_scenario(name, learner, memory, configs)?;
-        let overrides = Overrides { episodes: Some(episodes), profile: Some(profile), ..Overrides::default() };
-        let scenario = base.with_overrides(&overrides);
-        scenario::check(&scenario, name)?;
-        let reports = (0..runs)
+        let overrides = Overrides::default().episodes(episodes).profile(profile);
+        let scenario = scenario::validate(base.with_overrides(&overrides), name)?;
+        let reports: Vec<_> = (0..runs)
             .into_par_iter()
             .map(|i| {
-                let mut s = scenario.clone();
-                s.seed = run_seed(seed, i);
-                let mut lab = Lab::new(name, s)?;
+                let mut lab = Lab::new(scenario.clone().with_seed(run_seed(seed, i)));
                 lab.run_to_end();
-                Ok((run_report(&lab), layer_curves(&lab)))
+                (Outcome::of(&lab), layer_curves(&lab))
             })
-            .collect::<Result<Vec<_>>>()?;
+            .collect();
         let (reports, curves): (Vec<_>, Vec<_>) = reports.into_iter().unzip();
         // Runs cut short (a layer that halts at a target) have no common run-averaged curve.
         if curves.iter().all(|c| c.iter().map(Vec::len).eq(curves[0].iter().map(Vec::len))) {
@@ -402,6 +251,41 @@ pub fn check_reference(
     Ok(ReferenceCheck { rows, forgetting, ql_refuel_zero_after_takeoff: zero_refuel })
 }
 
+impl ReferenceCheck {
+    /// The whole check as text: every cell, the forgetting metrics, the refuel collapse.
+    pub fn to_text(&self, profile: Profile) -> String {
+        let mut text = comparisons_to_text(&self.rows, REFERENCE_BOUND);
+        text.push_str(&forgetting_to_text(&self.forgetting));
+        for (name, zero) in &self.ql_refuel_zero_after_takeoff {
+            text.push_str(&format!("{name}: refuel after the take-off layer is 0 in every run: {zero}\n"));
+        }
+        if profile != Profile::Compat2014 {
+            text.push_str("(profile paper: a finding, not a check; the bar applies to compat-2014)\n");
+        }
+        text
+    }
+
+    /// The verdict: under `compat-2014` every layer-end mean and MFM Even within
+    /// [`REFERENCE_BOUND`], and Q-learning's refuel 0 after the take-off layer; under `paper` a
+    /// finding, always passed.
+    pub fn verdict(&self, profile: Profile) -> Result<()> {
+        if profile != Profile::Compat2014 {
+            return Ok(());
+        }
+        let outside = self.rows.iter().filter(|r| r.z.abs() > REFERENCE_BOUND).count();
+        let forgetting_outside =
+            self.forgetting.iter().filter(|f| f.z.is_some_and(|z| z.abs() > REFERENCE_BOUND)).count();
+        let refuel_ok = self.ql_refuel_zero_after_takeoff.iter().all(|(_, zero)| *zero);
+        if outside > 0 || forgetting_outside > 0 || !refuel_ok {
+            return Err(Error::Failed(format!(
+                "{outside} layer-end means and {forgetting_outside} MFM Even means outside |z| <= 3.5; \
+                 Q-learning refuel zero after take-off: {refuel_ok}"
+            )));
+        }
+        Ok(())
+    }
+}
+
 /// The forgetting comparisons as text: ours beside the reference's 24-run MFM Even and its
 /// 8-run printed metrics.
 pub fn forgetting_to_text(rows: &[ForgettingComparison]) -> String {
@@ -425,77 +309,9 @@ pub fn forgetting_to_text(rows: &[ForgettingComparison]) -> String {
     out
 }
 
-/// A comparison table as text, with the largest |z|.
-pub fn comparisons_to_text(rows: &[Comparison], bound: f64) -> String {
-    let mut out = format!(
-        "{:<14} {:<8} {:<15} {:>17} {:>17} {:>8}\n",
-        "condition", "row", "subtask", "ours mean (sd)", "reference", "z"
-    );
-    for r in rows {
-        let flag = if r.z.abs() <= bound { "" } else { "  <-- outside" };
-        out.push_str(&format!(
-            "{:<14} {:<8} {:<15} {:>8.4} ({:.4}) {:>8.4} ({:.4}) {:>8.2}{flag}\n",
-            r.condition, r.row, r.subtask, r.ours.mean, r.ours.sd, r.reference.mean, r.reference.sd, r.z
-        ));
-    }
-    let worst = rows.iter().map(|r| r.z.abs()).fold(0.0, f64::max);
-    let outside = rows.iter().filter(|r| r.z.abs() > bound).count();
-    out.push_str(&format!("largest |z| {worst:.2}; {outside} of {} cells outside |z| <= {bound}\n", rows.len()));
-    out
-}
-
-/// The forgetting metrics of a table of per-episode averages.
-#[derive(Clone, Debug, PartialEq, serde::Serialize)]
-pub struct ForgettingCheck {
-    pub layers: Vec<String>,
-    pub rows: usize,
-    /// Mean and population SD over the rows of every series.
-    pub summary: ForgettingSummary,
-    #[serde(skip)]
-    pub series: ForgettingSeries,
-}
-
-pub fn forgetting_of(averages: &Averages) -> ForgettingCheck {
-    let series = forgetting_series(&averages.columns);
-    ForgettingCheck {
-        layers: averages.layers.clone(),
-        rows: averages.rows(),
-        summary: ForgettingSummary::of(&series),
-        series,
-    }
-}
-
-impl ForgettingCheck {
-    /// One line per metric, in full precision (the reference prints full doubles).
-    pub fn to_text(&self, file: &str) -> String {
-        let mut out = format!(
-            "{file}: {} layers ({}), {} rows\n{:<9} {:>24} {:>24}\n",
-            self.layers.len(),
-            self.layers.join(", "),
-            self.rows,
-            "metric",
-            "AVG (mean over rows)",
-            "STD (population SD)"
-        );
-        for (name, m) in self.summary.named() {
-            out += &format!("{name:<9} {:>24} {:>24}\n", m.mean, m.sd);
-        }
-        out
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn z_of_equal_constant_samples_is_zero() {
-        let a = MeanSd { mean: 0.0, sd: 0.0 };
-        assert_eq!(two_sample_z(a, 24.0, a, 24.0), 0.0);
-        assert!(two_sample_z(MeanSd { mean: 0.1, sd: 0.0 }, 24.0, a, 24.0).is_infinite());
-        let z = two_sample_z(MeanSd { mean: 0.5, sd: 0.1 }, 25.0, MeanSd { mean: 0.4, sd: 0.1 }, 25.0);
-        assert!((z - 0.1 / (0.0008f64).sqrt()).abs() < 1e-12);
-    }
 
     /// Our weights make DFM-50 = 3/4 DFM-Even + 1/4 PD for three layers; the reference's printed
     /// means (three significant digits) obey it, which other weights, or a weighted PD, would not.

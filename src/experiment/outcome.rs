@@ -1,50 +1,93 @@
-//! The result of one run (`cll run`): scores at every layer end, pair changes and reversions,
-//! and forgetting metrics, as data that the CLI prints as a table or as JSON.
+//! What one finished run came to (`cll run`, and the heart of every batch record): scores at
+//! every layer end, pair changes and reversions, and forgetting metrics, as data that the CLI
+//! prints as a table or as JSON and that a report reads back.
 
-use serde::ser::{Serialize, SerializeMap, Serializer};
+use serde::de::{MapAccess, Visitor};
+use serde::ser::{SerializeMap, Serializer};
+use serde::{Deserialize, Deserializer, Serialize};
 
 use crate::domains::DomainInfo;
 use crate::engine::LayerEnd;
 use crate::lab::Lab;
 use crate::memory::{PairOrigin, WorkingMemory};
 use crate::metrics::{self, ForgettingSummary, PairCounts, Reversions};
-use crate::scenario::Options;
+use crate::named::Named;
+use crate::scenario::{LearnerKind, MemoryKind, Options, Profile};
 
 /// Schema id of `cll run --format json`.
 pub const RUN_SCHEMA: &str = "cll-run/1";
 
-/// Scores of every subtask, in the domain's order; whole numbers for counting subtasks.
+/// Scores of every subtask, in the domain's order (a record read back keeps the file's order);
+/// whole numbers for counting subtasks.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct ScoreMap(pub Vec<Score>);
+
+/// One subtask's score.
 #[derive(Clone, Debug, PartialEq)]
-pub struct ScoreMap(pub Vec<(&'static str, f64, bool)>);
+pub struct Score {
+    pub subtask: String,
+    pub value: f64,
+    /// A raw count, written as a whole number.
+    pub integral: bool,
+}
 
 impl ScoreMap {
     fn new(info: &DomainInfo, scores: &[f64]) -> Self {
-        Self(info.subtasks.iter().zip(scores).map(|(s, v)| (s.id, *v, s.integral)).collect())
+        Self(
+            info.subtasks
+                .iter()
+                .zip(scores)
+                .map(|(s, v)| Score { subtask: s.id.to_string(), value: *v, integral: s.integral })
+                .collect(),
+        )
     }
 
     pub fn get(&self, id: &str) -> Option<f64> {
-        self.0.iter().find(|(k, _, _)| *k == id).map(|(_, v, _)| *v)
+        self.0.iter().find(|s| s.subtask == id).map(|s| s.value)
     }
 }
 
 impl Serialize for ScoreMap {
     fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
         let mut map = serializer.serialize_map(Some(self.0.len()))?;
-        for (id, value, integral) in &self.0 {
-            if *integral && value.fract() == 0.0 && value.abs() < 9.0e15 {
-                map.serialize_entry(id, &(*value as i64))?;
+        for s in &self.0 {
+            if s.integral && s.value.fract() == 0.0 && s.value.abs() < 9.0e15 {
+                map.serialize_entry(&s.subtask, &(s.value as i64))?;
             } else {
-                map.serialize_entry(id, value)?;
+                map.serialize_entry(&s.subtask, &s.value)?;
             }
         }
         map.end()
     }
 }
 
-#[derive(Clone, Debug, PartialEq, serde::Serialize)]
-pub struct LayerReport {
+impl<'de> Deserialize<'de> for ScoreMap {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct Scores;
+        impl<'de> Visitor<'de> for Scores {
+            type Value = ScoreMap;
+
+            fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str("an object of subtask scores")
+            }
+
+            fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<ScoreMap, A::Error> {
+                let mut out = Vec::new();
+                while let Some((subtask, value)) = map.next_entry::<String, serde_json::Number>()? {
+                    let integral = value.is_i64() || value.is_u64();
+                    out.push(Score { subtask, value: value.as_f64().unwrap_or(f64::NAN), integral });
+                }
+                Ok(ScoreMap(out))
+            }
+        }
+        deserializer.deserialize_map(Scores)
+    }
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct LayerOutcome {
     pub name: String,
-    pub subtask: &'static str,
+    pub subtask: String,
     /// Episodes the layer ran.
     pub episodes: u64,
     /// Every subtask's recorded score at the layer's last episode.
@@ -52,7 +95,7 @@ pub struct LayerReport {
 }
 
 /// Pair changes between two layer ends.
-#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct PairChange {
     pub from: usize,
     pub to: usize,
@@ -61,8 +104,8 @@ pub struct PairChange {
     pub per_agent: Vec<PairCounts>,
 }
 
-#[derive(Clone, Debug, PartialEq, serde::Serialize)]
-pub struct PairsReport {
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PairsOutcome {
     /// Every pair of layer ends `from < to`.
     pub between: Vec<PairChange>,
     pub reversions: Reversions,
@@ -78,7 +121,7 @@ pub struct PairsReport {
 }
 
 /// Pairs counted by where their action came from.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub struct OriginCounts {
     pub random: usize,
     pub mutation: usize,
@@ -106,28 +149,30 @@ impl OriginCounts {
 }
 
 /// The JSON object of `cll run` (schema `cll-run/1`).
-#[derive(Clone, Debug, PartialEq, serde::Serialize)]
-pub struct RunReport {
-    pub schema: &'static str,
-    pub version: &'static str,
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Outcome {
+    pub schema: String,
+    pub version: String,
     pub scenario: String,
     pub scenario_hash: String,
     pub seed: u64,
-    pub learner: &'static str,
-    pub memory: &'static str,
+    pub learner: LearnerKind,
+    pub memory: MemoryKind,
     /// The profile and the options in force.
-    pub profile: &'static str,
+    pub profile: Profile,
     pub options: Options,
-    pub layers: Vec<LayerReport>,
-    pub pairs: PairsReport,
+    pub layers: Vec<LayerOutcome>,
+    pub pairs: PairsOutcome,
     pub forgetting: ForgettingSummary,
     pub agent_steps: u64,
     /// Mutations that fired, and how many took their action from long-term memory.
+    #[serde(default)]
     pub mutations: u64,
+    #[serde(default)]
     pub ltm_draws: u64,
 }
 
-fn pairs_report(ends: &[LayerEnd], policies: &[WorkingMemory]) -> PairsReport {
+fn pairs_outcome(ends: &[LayerEnd], policies: &[WorkingMemory]) -> PairsOutcome {
     let mut between = Vec::new();
     for (i, a) in ends.iter().enumerate() {
         for b in &ends[i + 1..] {
@@ -139,7 +184,7 @@ fn pairs_report(ends: &[LayerEnd], policies: &[WorkingMemory]) -> PairsReport {
         }
     }
     let repaired = metrics::repaired_damaged(ends);
-    PairsReport {
+    PairsOutcome {
         between,
         reversions: metrics::reversions(ends),
         repaired: repaired.map(|r| r.0),
@@ -157,58 +202,60 @@ pub fn layer_curves(lab: &Lab) -> Vec<Vec<f64>> {
     lab.setup().layers.iter().map(|plan| curve.series(plan.subtask.index()).collect()).collect()
 }
 
-fn forgetting_report(lab: &Lab) -> ForgettingSummary {
-    ForgettingSummary::of(&metrics::forgetting_series(&layer_curves(lab)))
-}
-
-/// The report of a run (normally a finished one; layers not reached yet are absent).
-pub fn run_report(lab: &Lab) -> RunReport {
-    let snapshot = lab.snapshot();
-    let setup = snapshot.setup;
-    let info = snapshot.info;
-    let layers = lab
-        .layer_ends()
-        .iter()
-        .map(|end| {
-            let plan = &setup.layers[end.layer];
-            LayerReport {
-                name: plan.name.clone(),
-                subtask: info.subtasks.get(plan.subtask.index()).map_or("", |s| s.id),
-                episodes: end.episodes,
-                scores: ScoreMap::new(info, &end.scores),
-            }
-        })
-        .collect();
-    let counters = lab.counters();
-    RunReport {
-        schema: RUN_SCHEMA,
-        version: env!("CARGO_PKG_VERSION"),
-        scenario: setup.source.clone(),
-        scenario_hash: setup.hash.clone(),
-        seed: setup.seed(),
-        learner: setup.learner().id(),
-        memory: setup.memory().id(),
-        profile: setup.profile().id(),
-        options: setup.options,
-        layers,
-        pairs: pairs_report(lab.layer_ends(), snapshot.policies),
-        forgetting: forgetting_report(lab),
-        agent_steps: counters.agent_steps,
-        mutations: counters.decisions.mutations,
-        ltm_draws: counters.decisions.ltm_draws,
+impl Outcome {
+    /// The outcome of a run (normally a finished one; layers not reached yet are absent).
+    pub fn of(lab: &Lab) -> Self {
+        let snapshot = lab.snapshot();
+        let setup = snapshot.setup;
+        let info = snapshot.info;
+        let layers = lab
+            .layer_ends()
+            .iter()
+            .map(|end| {
+                let plan = &setup.layers[end.layer];
+                LayerOutcome {
+                    name: plan.name.clone(),
+                    subtask: info.subtasks.get(plan.subtask.index()).map_or("", |s| s.id).to_string(),
+                    episodes: end.episodes,
+                    scores: ScoreMap::new(info, &end.scores),
+                }
+            })
+            .collect();
+        let counters = lab.counters();
+        Self {
+            schema: RUN_SCHEMA.to_string(),
+            version: env!("CARGO_PKG_VERSION").to_string(),
+            scenario: setup.source.clone(),
+            scenario_hash: setup.hash.clone(),
+            seed: setup.seed(),
+            learner: setup.learner(),
+            memory: setup.memory(),
+            profile: setup.profile(),
+            options: setup.options,
+            layers,
+            pairs: pairs_outcome(lab.layer_ends(), snapshot.policies),
+            forgetting: ForgettingSummary::of(&metrics::forgetting_series(&layer_curves(lab))),
+            agent_steps: counters.agent_steps,
+            mutations: counters.decisions.mutations,
+            ltm_draws: counters.decisions.ltm_draws,
+        }
     }
-}
 
-impl RunReport {
     /// The text form: one row per layer end and one column per subtask, then pair changes.
     pub fn to_text(&self) -> String {
         use std::fmt::Write as _;
         let mut out = String::new();
-        let subtasks: Vec<&str> = self.layers.first().map_or(Vec::new(), |l| l.scores.0.iter().map(|s| s.0).collect());
+        let subtasks: Vec<&str> =
+            self.layers.first().map_or(Vec::new(), |l| l.scores.0.iter().map(|s| s.subtask.as_str()).collect());
         let _ = writeln!(
             out,
             "{}  seed {}  learner {}  memory {}  profile {}  agent-steps {}",
-            self.scenario, self.seed, self.learner, self.memory, self.profile, self.agent_steps
+            self.scenario,
+            self.seed,
+            self.learner.name(),
+            self.memory.name(),
+            self.profile.name(),
+            self.agent_steps
         );
         let _ = write!(out, "{:<24} {:>9}", "layer end", "episodes");
         for s in &subtasks {
@@ -217,8 +264,9 @@ impl RunReport {
         out.push('\n');
         for (i, layer) in self.layers.iter().enumerate() {
             let _ = write!(out, "{:<24} {:>9}", format!("{} {}", i + 1, layer.name), layer.episodes);
-            for (_, value, integral) in &layer.scores.0 {
-                let cell = if *integral { format!("{value}") } else { format!("{value:.4}") };
+            for score in &layer.scores.0 {
+                let value = score.value;
+                let cell = if score.integral { format!("{value}") } else { format!("{value:.4}") };
                 let _ = write!(out, " {cell:>10}");
             }
             out.push('\n');

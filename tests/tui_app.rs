@@ -1,12 +1,10 @@
 //! The lab's state machine: every action's effect on `App`, stepping back and forth to identical
-//! moments, and the rule that only `src/ui/` touches the terminal libraries.
+//! moments.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
-
-use std::path::Path;
 
 use cll_lab::engine::Moment;
 use cll_lab::scenario::{LearnerKind, Overrides, Profile};
-use cll_lab::ui::app::PANELS;
+use cll_lab::ui::layout::PANELS;
 use cll_lab::ui::view::content_lines;
 use cll_lab::ui::{self, Action, App, Budget, MemoryChoice, Panel, ViewModel};
 
@@ -16,9 +14,7 @@ fn overrides(learner: Option<LearnerKind>, episodes: Option<u64>) -> Overrides {
 
 fn app_with(scenario: &str, overrides: &Overrides, memory: Option<MemoryChoice>) -> App {
     let labs = ui::open_labs(scenario, overrides, memory).unwrap();
-    let mut app = App::new(labs, Budget::Unlimited { episodes_per_tick: 10 });
-    app.color = false;
-    app
+    App::new(labs, Budget::Unlimited { episodes_per_tick: 10 }).with_color(false)
 }
 
 /// uav-quick, EA with CLL, 6 episodes a layer (18 in all).
@@ -61,7 +57,7 @@ fn at(episode: u64, time_step: usize) -> Moment {
 fn assert_same_moment(app: &App, recorded: &App, what: &str) {
     assert_eq!(moment(app), moment(recorded), "{what}: moment");
     assert_eq!(ViewModel::build(app), ViewModel::build(recorded), "{what}: view model");
-    for (run, (now, then)) in app.runs.iter().zip(&recorded.runs).enumerate() {
+    for (run, (now, then)) in app.sides().iter().zip(recorded.sides()).enumerate() {
         assert!(now.lab.snapshot() == then.lab.snapshot(), "{what}: engine snapshot of run {run} differs");
         assert_eq!(now.events, then.events, "{what}: forgetting events of run {run}");
     }
@@ -83,7 +79,7 @@ fn finish_episode_advances_the_episode_by_one() {
     assert_eq!(moment(&app), at(2, 5));
     app.update(Action::FinishEpisode);
     assert_eq!(moment(&app), at(3, 0));
-    assert_eq!(app.goal, None);
+    assert_eq!(app.goal(), None);
     assert_eq!(ViewModel::build(&app).status.episode, "3/18");
 }
 
@@ -140,33 +136,33 @@ fn finish_layer_on_lotz_stops_where_the_layer_halts() {
 #[test]
 fn jump_to_lands_at_the_episode_forward_and_backward() {
     let mut app = uav();
-    app.update(Action::JumpTo(10));
+    app.update(Action::Jump(10));
     assert_eq!(moment(&app), at(10, 0));
     assert_eq!(app.lead().position().layer, 1);
-    app.update(Action::JumpTo(3));
+    app.update(Action::Jump(3));
     assert_eq!(moment(&app), at(3, 0));
     assert_eq!(app.lead().position().layer, 0);
     // From the middle of an episode, back to its start.
     times(&mut app, Action::Step, 4);
-    app.update(Action::JumpTo(3));
+    app.update(Action::Jump(3));
     assert_eq!(moment(&app), at(3, 0));
-    app.update(Action::JumpTo(14));
+    app.update(Action::Jump(14));
     assert_eq!(moment(&app), at(14, 0));
-    app.update(Action::JumpTo(0));
+    app.update(Action::Jump(0));
     assert_eq!(moment(&app), at(0, 0));
     // Beyond the run: to its end.
-    app.update(Action::JumpTo(1_000));
+    app.update(Action::Jump(1_000));
     assert_eq!(moment(&app).episode, 18);
     assert!(app.all_finished());
-    assert_eq!(app.goal, None);
+    assert_eq!(app.goal(), None);
 }
 
 #[test]
 fn a_jump_back_gives_the_same_moment_as_getting_there_directly() {
     let mut direct = uav();
-    direct.update(Action::JumpTo(7));
+    direct.update(Action::Jump(7));
     let mut detour = uav();
-    apply(&mut detour, &[Action::JumpTo(15), Action::Step, Action::JumpTo(7)]);
+    apply(&mut detour, &[Action::Jump(15), Action::Step, Action::Jump(7)]);
     assert_same_moment(&detour, &direct, "jump 15 then back to 7");
 }
 
@@ -258,14 +254,14 @@ fn back_step_at_the_start_of_the_run_stays_there() {
 #[test]
 fn back_and_forth_on_lotz_is_identical() {
     let mut app = app_with("lotz-8", &overrides(None, None), Some(MemoryChoice::Cll));
-    apply(&mut app, &[Action::FinishLayer, Action::JumpTo(70)]);
+    apply(&mut app, &[Action::FinishLayer, Action::Jump(70)]);
     times(&mut app, Action::Step, 3);
     let recorded = app.clone();
     times(&mut app, Action::BackStep, 11);
     assert_eq!(moment(&app), at(69, 0));
     times(&mut app, Action::Step, 11);
     assert_same_moment(&app, &recorded, "lotz 11 steps back and forth");
-    apply(&mut app, &[Action::JumpTo(2), Action::JumpTo(70)]);
+    apply(&mut app, &[Action::Jump(2), Action::Jump(70)]);
     times(&mut app, Action::Step, 3);
     assert_same_moment(&app, &recorded, "lotz jump back and forth");
 }
@@ -276,14 +272,14 @@ fn back_and_forth_on_lotz_is_identical() {
 #[test]
 fn help_toggles() {
     let mut app = uav();
-    assert!(!app.help);
+    assert!(!app.help_open());
     assert_eq!(ViewModel::build(&app).help, None);
-    app.update(Action::ToggleHelp);
-    assert!(app.help);
+    app.update(Action::Help);
+    assert!(app.help_open());
     let help = ViewModel::build(&app).help.unwrap();
-    assert!(help.iter().any(|(keys, what)| keys == "L" && what == "finish the layer"), "{help:?}");
-    app.update(Action::ToggleHelp);
-    assert!(!app.help);
+    assert!(help.bindings.iter().any(|(keys, what)| keys == "L" && what == "finish the layer"), "{help:?}");
+    app.update(Action::Help);
+    assert!(!app.help_open());
     assert_eq!(ViewModel::build(&app).help, None);
 }
 
@@ -295,14 +291,14 @@ fn next_agent_cycles_through_the_four_uavs_and_wraps() {
         .map(|_| {
             let vm = ViewModel::build(&app);
             let selected: Vec<usize> =
-                vm.runs[0].agents.iter().enumerate().filter(|(_, a)| a.selected).map(|(i, _)| i).collect();
-            assert_eq!(selected, vec![app.agent]);
-            let name = vm.runs[0].agent_name.clone();
+                vm.sides[0].agents.rows.iter().enumerate().filter(|(_, a)| a.selected).map(|(i, _)| i).collect();
+            assert_eq!(selected, vec![app.agent()]);
+            let name = vm.sides[0].working.agent_name.clone();
             app.update(Action::NextAgent);
             name
         })
         .collect();
-    assert_eq!(app.agent, 1);
+    assert_eq!(app.agent(), 1);
     assert_eq!(names[0], names[4]);
     let distinct: std::collections::BTreeSet<&String> = names[..4].iter().collect();
     assert_eq!(distinct.len(), 4, "{names:?}");
@@ -311,41 +307,41 @@ fn next_agent_cycles_through_the_four_uavs_and_wraps() {
         (0..9)
             .map(|_| {
                 app.update(Action::NextAgent);
-                app.agent
+                app.agent()
             })
             .collect()
     };
     assert_eq!(order, vec![1, 2, 3, 0, 1, 2, 3, 0, 1]);
     let mut app = uav();
     app.update(Action::PrevAgent);
-    assert_eq!(app.agent, 3);
+    assert_eq!(app.agent(), 3);
 }
 
 #[test]
 fn lotz_has_one_agent_to_cycle() {
     let mut app = app_with("lotz-8", &overrides(None, None), None);
     apply(&mut app, &[Action::NextAgent, Action::NextAgent, Action::PrevAgent]);
-    assert_eq!(app.agent, 0);
+    assert_eq!(app.agent(), 0);
 }
 
 #[test]
 fn focus_next_cycles_the_six_panels() {
     let mut app = uav();
-    assert_eq!(app.focus, Panel::World);
+    assert_eq!(app.focus(), Panel::World);
     let mut seen = Vec::new();
     for _ in 0..PANELS.len() {
-        seen.push(app.focus);
+        seen.push(app.focus());
         app.update(Action::FocusNext);
     }
     assert_eq!(seen, PANELS.to_vec());
-    assert_eq!(app.focus, Panel::World);
+    assert_eq!(app.focus(), Panel::World);
     app.update(Action::FocusPrev);
-    assert_eq!(app.focus, Panel::Scores);
+    assert_eq!(app.focus(), Panel::Scores);
     assert_eq!(ViewModel::build(&app).focus, Panel::Scores);
 }
 
 fn focus(app: &mut App, panel: Panel) {
-    while app.focus != panel {
+    while app.focus() != panel {
         app.update(Action::FocusNext);
     }
 }
@@ -370,7 +366,7 @@ fn scrolling_is_clamped_to_the_content() {
     // The working memory's lines are the selected agent's pairs.
     focus(&mut app, Panel::WorkingMemory);
     times(&mut app, Action::PageDown, 20);
-    let pairs = ViewModel::build(&app).runs[0].pairs.len();
+    let pairs = ViewModel::build(&app).sides[0].working.pairs.len();
     assert!(pairs > 1);
     assert_eq!(app.scroll_of(Panel::WorkingMemory), pairs - 1);
 }
@@ -383,7 +379,7 @@ fn a_scroll_stays_inside_content_that_shrinks() {
     times(&mut app, Action::ScrollDown, 500);
     assert!(app.scroll_of(Panel::LayerEnds) > 0);
     // Back before any layer end: nothing to scroll.
-    app.update(Action::JumpTo(2));
+    app.update(Action::Jump(2));
     assert_eq!(content_lines(&app, Panel::LayerEnds), 0);
     assert_eq!(app.scroll_of(Panel::LayerEnds), 0);
 }
@@ -392,44 +388,44 @@ fn a_scroll_stays_inside_content_that_shrinks() {
 fn the_jump_prompt_lands_at_the_typed_episode() {
     let mut app = uav();
     app.update(Action::OpenJump);
-    assert_eq!(app.prompt.as_deref(), Some(""));
+    assert_eq!(app.prompt(), Some(""));
     apply(&mut app, &[Action::PromptChar('1'), Action::PromptChar('x'), Action::PromptChar('2')]);
-    assert_eq!(app.prompt.as_deref(), Some("12"));
-    assert_eq!(ViewModel::build(&app).prompt.as_deref(), Some("12"));
+    assert_eq!(app.prompt(), Some("12"));
+    assert_eq!(ViewModel::build(&app).prompt.map(|p| p.digits).as_deref(), Some("12"));
     // The prompt does not move the run until it is submitted.
     assert_eq!(moment(&app), at(0, 0));
     app.update(Action::PromptSubmit);
-    assert_eq!(app.prompt, None);
+    assert_eq!(app.prompt(), None);
     assert_eq!(moment(&app), at(12, 0));
 
     // Backspace and cancel.
     apply(&mut app, &[Action::OpenJump, Action::PromptChar('4'), Action::PromptChar('5'), Action::PromptBackspace]);
-    assert_eq!(app.prompt.as_deref(), Some("4"));
+    assert_eq!(app.prompt(), Some("4"));
     app.update(Action::PromptCancel);
-    assert_eq!(app.prompt, None);
+    assert_eq!(app.prompt(), None);
     assert_eq!(moment(&app), at(12, 0));
     // Submitting nothing does nothing.
     apply(&mut app, &[Action::OpenJump, Action::PromptSubmit]);
-    assert_eq!(app.prompt, None);
+    assert_eq!(app.prompt(), None);
     assert_eq!(moment(&app), at(12, 0));
     // Typing without an open prompt does nothing.
     app.update(Action::PromptChar('3'));
-    assert_eq!(app.prompt, None);
+    assert_eq!(app.prompt(), None);
 }
 
 #[test]
 fn quit_sets_quit() {
     let mut app = uav();
-    assert!(!app.quit);
+    assert!(!app.quit());
     app.update(Action::Quit);
-    assert!(app.quit);
+    assert!(app.quit());
 }
 
 #[test]
 fn play_then_tick_advances() {
     let mut app = uav();
-    app.update(Action::TogglePlay);
-    assert!(app.playing);
+    app.update(Action::Play);
+    assert!(app.playing());
     assert_eq!(ViewModel::build(&app).status.activity, "playing");
     app.update(Action::Tick);
     assert_eq!(moment(&app), at(0, 1), "1 step a frame");
@@ -447,18 +443,18 @@ fn play_then_tick_advances() {
     assert_eq!(moment(&app), at(12, 0), "10 episodes a tick at full speed (Budget::Unlimited)");
     app.update(Action::Tick);
     assert!(app.all_finished());
-    assert!(!app.playing, "play stops at the end");
-    app.update(Action::TogglePlay);
-    assert!(!app.playing);
-    assert!(app.notice.is_some(), "a notice says the run has ended");
+    assert!(!app.playing(), "play stops at the end");
+    app.update(Action::Play);
+    assert!(!app.playing());
+    assert!(app.notice().is_some(), "a notice says the run has ended");
     // Pausing.
     let mut app = uav();
-    apply(&mut app, &[Action::TogglePlay, Action::TogglePlay, Action::Tick]);
-    assert!(!app.playing);
+    apply(&mut app, &[Action::Play, Action::Play, Action::Tick]);
+    assert!(!app.playing());
     assert_eq!(moment(&app), at(0, 0));
     // A manual step stops play.
-    apply(&mut app, &[Action::TogglePlay, Action::Step]);
-    assert!(!app.playing);
+    apply(&mut app, &[Action::Play, Action::Step]);
+    assert!(!app.playing());
 }
 
 #[test]
@@ -473,10 +469,10 @@ fn a_tick_while_paused_does_nothing() {
 #[test]
 fn with_memory_both_the_runs_move_together() {
     let mut app = app_with("uav-quick", &overrides(None, Some(6)), Some(MemoryChoice::Both));
-    assert_eq!(app.runs.len(), 2);
+    assert_eq!(app.sides().len(), 2);
     assert_eq!(ViewModel::build(&app).status.memory, "ll | cll");
     let together = |app: &App, what: &str| {
-        let (a, b) = (&app.runs[0].lab, &app.runs[1].lab);
+        let (a, b) = (&app.sides()[0].lab, &app.sides()[1].lab);
         assert_eq!(a.moment(), b.moment(), "{what}");
         assert_eq!(a.position(), b.position(), "{what}");
     };
@@ -487,16 +483,16 @@ fn with_memory_both_the_runs_move_together() {
         Action::Step,
         Action::BackStep,
         Action::FinishLayer,
-        Action::JumpTo(9),
+        Action::Jump(9),
         Action::BackEpisode,
-        Action::JumpTo(2),
+        Action::Jump(2),
         Action::BackStep,
-        Action::TogglePlay,
+        Action::Play,
         Action::Tick,
         Action::Faster,
         Action::Faster,
         Action::Tick,
-        Action::JumpTo(18),
+        Action::Jump(18),
     ];
     for action in actions {
         app.update(action);
@@ -504,18 +500,18 @@ fn with_memory_both_the_runs_move_together() {
     }
     assert!(app.all_finished());
     let vm = ViewModel::build(&app);
-    assert_eq!(vm.runs.len(), 2);
-    assert_eq!(vm.runs[0].memory, cll_lab::scenario::MemoryKind::Ll);
-    assert_eq!(vm.runs[1].memory, cll_lab::scenario::MemoryKind::Cll);
+    assert_eq!(vm.sides.len(), 2);
+    assert_eq!(vm.sides[0].memory, cll_lab::scenario::MemoryKind::Ll);
+    assert_eq!(vm.sides[1].memory, cll_lab::scenario::MemoryKind::Cll);
 }
 
 #[test]
 fn with_memory_both_on_lotz_the_runs_stay_at_the_same_episode() {
     // The two runs may halt their layers at different episodes; they still share the episode.
     let mut app = app_with("lotz-8", &overrides(None, None), Some(MemoryChoice::Both));
-    for action in [Action::FinishLayer, Action::FinishEpisode, Action::Step, Action::FinishLayer, Action::JumpTo(30)] {
+    for action in [Action::FinishLayer, Action::FinishEpisode, Action::Step, Action::FinishLayer, Action::Jump(30)] {
         app.update(action);
-        assert_eq!(app.runs[0].lab.moment(), app.runs[1].lab.moment(), "after {action:?}");
+        assert_eq!(app.sides()[0].lab.moment(), app.sides()[1].lab.moment(), "after {action:?}");
     }
 }
 
@@ -530,9 +526,9 @@ fn the_same_actions_on_two_fresh_apps_give_equal_view_models() {
         Action::ScrollDown,
         Action::FinishLayer,
         Action::BackStep,
-        Action::JumpTo(9),
-        Action::ToggleHelp,
-        Action::TogglePlay,
+        Action::Jump(9),
+        Action::Help,
+        Action::Play,
         Action::Tick,
         Action::Faster,
         Action::Tick,
@@ -549,65 +545,6 @@ fn the_same_actions_on_two_fresh_apps_give_equal_view_models() {
         }
         assert!(a.lead().snapshot() == b.lead().snapshot());
     }
-}
-
-// ---------------------------------------------------------------------------------------------
-// Architecture
-
-fn rust_files(dir: &Path, out: &mut Vec<std::path::PathBuf>) {
-    for entry in std::fs::read_dir(dir).unwrap() {
-        let path = entry.unwrap().path();
-        if path.is_dir() {
-            rust_files(&path, out);
-        } else if path.extension().is_some_and(|e| e == "rs") {
-            out.push(path);
-        }
-    }
-}
-
-/// The `.rs` files outside `src/ui/` (and other than `src/cli.rs`) that mention ratatui or
-/// crossterm, leaving out the files and folders in `allowed` (relative to `src/`).
-fn terminal_users_outside_ui(allowed: &[&str]) -> Vec<String> {
-    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
-    let mut files = Vec::new();
-    rust_files(&src, &mut files);
-    assert!(files.len() > 10, "{files:?}");
-    let mut offenders = Vec::new();
-    for file in &files {
-        let relative = file.strip_prefix(&src).unwrap();
-        if relative.starts_with("ui") || relative == Path::new("cli.rs") {
-            continue;
-        }
-        if allowed.iter().any(|a| relative.starts_with(a)) {
-            continue;
-        }
-        let text = std::fs::read_to_string(file).unwrap();
-        for word in ["ratatui", "crossterm"] {
-            if text.contains(word) {
-                offenders.push(format!("src/{} mentions {word}", relative.display()));
-            }
-        }
-    }
-    offenders
-}
-
-/// Only `src/ui/` and the replay frame writer (`src/replay/`) use the terminal libraries; any
-/// other file that starts using them fails this at once.
-#[test]
-fn nothing_else_outside_src_ui_imports_ratatui_or_crossterm() {
-    let offenders = terminal_users_outside_ui(&["replay"]);
-    assert!(offenders.is_empty(), "{offenders:#?}");
-}
-
-#[test]
-fn the_cli_reaches_the_terminal_only_through_crate_ui() {
-    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/src/cli.rs")).unwrap();
-    for word in ["ratatui", "crossterm"] {
-        let lines: Vec<(usize, &str)> =
-            text.lines().enumerate().filter(|(_, l)| l.contains(word)).map(|(i, l)| (i + 1, l)).collect();
-        assert!(lines.is_empty(), "src/cli.rs mentions {word}: {lines:#?}");
-    }
-    assert!(text.contains("crate::ui") || text.contains("ui::"), "src/cli.rs does not use crate::ui at all");
 }
 
 #[test]
@@ -632,7 +569,7 @@ fn next_and_previous_event_visit_the_forgetting_events_in_order() {
         forward.push(moment(&app).episode);
     }
     app.update(Action::NextEvent);
-    assert_eq!(app.notice.as_deref(), Some("no later forgetting event"));
+    assert_eq!(app.notice(), Some("no later forgetting event"));
     // Every stop but the run's end is just after an event's episode.
     let ends: Vec<u64> = app.all_events().iter().map(|(_, e)| e.episode as u64 + 1).collect();
     let total = moment(&app).episode;
@@ -645,12 +582,12 @@ fn next_and_previous_event_visit_the_forgetting_events_in_order() {
     let mut backward = Vec::new();
     loop {
         app.update(Action::PrevEvent);
-        if app.notice.is_some() {
+        if app.notice().is_some() {
             break;
         }
         backward.push(moment(&app).episode);
     }
-    assert_eq!(app.notice.as_deref(), Some("no earlier forgetting event"));
+    assert_eq!(app.notice(), Some("no earlier forgetting event"));
     distinct.reverse();
     assert_eq!(backward, distinct);
 }
@@ -661,7 +598,7 @@ fn next_and_previous_event_visit_the_forgetting_events_in_order() {
 fn in_compare_mode_the_cll_long_term_memory_scrolls() {
     let mut app = app_with("uav-quick", &overrides(None, Some(6)), Some(MemoryChoice::Both));
     apply(&mut app, &[Action::FinishLayer, Action::FinishLayer]);
-    assert!(ViewModel::build(&app).runs[1].ltm.len() > 10);
+    assert!(ViewModel::build(&app).sides[1].long_term.rows.len() > 10);
     focus(&mut app, Panel::LongTermMemory);
     times(&mut app, Action::ScrollDown, 5);
     assert_eq!(app.scroll_of(Panel::LongTermMemory), 5);

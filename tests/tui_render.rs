@@ -27,9 +27,7 @@ fn overrides(learner: Option<LearnerKind>, episodes: Option<u64>) -> Overrides {
 /// A headless lab over `scenario`, colours off.
 fn app(scenario: &str, overrides: &Overrides, memory: Option<MemoryChoice>) -> App {
     let labs = ui::open_labs(scenario, overrides, memory).unwrap();
-    let mut app = App::new(labs, Budget::Unlimited { episodes_per_tick: 10 });
-    app.color = false;
-    app
+    App::new(labs, Budget::Unlimited { episodes_per_tick: 10 }).with_color(false)
 }
 
 fn apply(app: &mut App, actions: &[Action]) {
@@ -131,7 +129,7 @@ fn uav_quick_q_learning() {
         let mut app = app("uav-quick", &overrides(Some(LearnerKind::Q), Some(6)), None);
         app.update(Action::FinishLayer);
         snap_both("uav-quick_q-cll_after-layer-1", &app);
-        apply(&mut app, &[Action::JumpTo(9)]);
+        apply(&mut app, &[Action::Jump(9)]);
         apply(&mut app, &repeat(Action::Step, 40));
         assert_eq!(app.lead().position().layer, 1);
         assert_eq!(app.lead().moment().time_step, 40);
@@ -156,7 +154,7 @@ fn memory_both_side_by_side() {
 fn help_overlay() {
     settings().bind(|| {
         let mut app = app("uav-quick", &overrides(None, Some(6)), None);
-        apply(&mut app, &[Action::FinishLayer, Action::ToggleHelp]);
+        apply(&mut app, &[Action::FinishLayer, Action::Help]);
         snap_both("uav-quick_ea-cll_help", &app);
         let (w, h) = SIZES[0];
         let all = rows(screen(&app, w, h).backend().buffer()).join("\n");
@@ -238,8 +236,7 @@ fn a_control_character_in_a_scenario_name_never_reaches_the_terminal() {
     std::fs::write(&path, serde_json::to_string_pretty(&scenario).unwrap()).unwrap();
 
     let labs = ui::open_labs(path.to_str().unwrap(), &Overrides::default(), None).unwrap();
-    let mut app = App::new(labs, Budget::Unlimited { episodes_per_tick: 10 });
-    app.color = false;
+    let mut app = App::new(labs, Budget::Unlimited { episodes_per_tick: 10 }).with_color(false);
     apply(&mut app, &[Action::FinishEpisode, Action::Step]);
     for (w, h) in SIZES {
         let terminal = screen(&app, w, h);
@@ -317,7 +314,7 @@ fn layer_ends_show_every_layer_end_at_80x24() {
     for scenario in ["uav-quick", "lotz-8"] {
         let mut app = app(scenario, &overrides(None, Some(6)), None);
         apply(&mut app, &[Action::FinishLayer, Action::FinishLayer, Action::FinishLayer]);
-        assert_eq!(ViewModel::build(&app).runs[0].layer_ends.headers, ["L1", "L2", "L3"]);
+        assert_eq!(ViewModel::build(&app).sides[0].layer_ends.headers, ["L1", "L2", "L3"]);
         let lines = rows(screen(&app, 80, 24).backend().buffer());
         let top = lines.iter().position(|l| l.contains("Layer ends")).unwrap();
         let from = column_of(&lines, top, "Layer ends");
@@ -340,7 +337,7 @@ fn the_status_bar_keeps_the_help_hint_at_80x24() {
 #[test]
 fn the_help_overlay_fits_80x24() {
     let mut app = app("uav-quick", &overrides(None, Some(6)), None);
-    app.update(Action::ToggleHelp);
+    app.update(Action::Help);
     let all = rows(screen(&app, 80, 24).backend().buffer()).join("\n");
     assert!(all.contains("r random"), "{all}");
     assert!(all.contains("PgUp"), "{all}");
@@ -362,7 +359,7 @@ fn the_focused_panel_is_marked_on_the_single_run_screen() {
     app.update(Action::FinishLayer);
     for _ in 0..ALL_PANELS.len() {
         for (w, h) in SIZES {
-            assert!(focused_border_shown(&screen(&app, w, h)), "{:?} at {w}x{h}", app.focus);
+            assert!(focused_border_shown(&screen(&app, w, h)), "{:?} at {w}x{h}", app.focus());
         }
         app.update(Action::FocusNext);
     }
@@ -375,8 +372,8 @@ fn in_compare_mode_the_focus_never_lands_on_a_hidden_panel() {
         apply(&mut app, &[Action::FinishLayer, Action::Resize(w, h)]);
         let mut visited = std::collections::BTreeSet::new();
         for _ in 0..ALL_PANELS.len() {
-            visited.insert(app.focus);
-            assert!(focused_border_shown(&screen(&app, w, h)), "focus {:?} not on screen at {w}x{h}", app.focus);
+            visited.insert(app.focus());
+            assert!(focused_border_shown(&screen(&app, w, h)), "focus {:?} not on screen at {w}x{h}", app.focus());
             app.update(Action::FocusNext);
         }
         // World, Scores and both memories always; Layer ends too on a tall screen.
@@ -389,7 +386,7 @@ fn in_compare_mode_the_focus_never_lands_on_a_hidden_panel() {
 fn one_scroll_up_from_the_end_of_a_wide_long_term_memory_moves_it() {
     let mut app = app("uav-quick", &overrides(None, Some(6)), None);
     apply(&mut app, &[Action::FinishLayer, Action::FinishLayer]);
-    while app.focus != Panel::LongTermMemory {
+    while app.focus() != Panel::LongTermMemory {
         app.update(Action::FocusNext);
     }
     apply(&mut app, &repeat(Action::ScrollDown, 500));
@@ -414,7 +411,7 @@ fn a_tie_of_greedy_q_actions_stays_marked_in_working_memory() {
     app.update(Action::FinishLayer);
     let vm = ViewModel::build(&app);
     let ties: Vec<String> =
-        vm.runs[0].pairs.iter().filter(|p| p.action.contains('+')).map(|p| p.action.clone()).collect();
+        vm.sides[0].working.pairs.iter().filter(|p| p.action.contains('+')).map(|p| p.action.clone()).collect();
     assert!(!ties.is_empty());
     let shown = rows(panel(&app, Panel::WorkingMemory, 0, 60, 40).backend().buffer()).join("\n");
     for tie in &ties {
@@ -444,7 +441,7 @@ fn a_cut_state_label_is_marked_at_80x24() {
     let lines = rows(screen(&app, 80, 24).backend().buffer());
     let mut complaints = Vec::new();
     // The Agents panel's rows start on the second line, the Working memory's below the middle.
-    for (i, agent) in vm.runs[0].agents.iter().enumerate() {
+    for (i, agent) in vm.sides[0].agents.rows.iter().enumerate() {
         let top = lines.iter().position(|l| l.contains("Agents")).unwrap();
         let from = column_of(&lines, top, "Agents");
         let row: String = lines[top + 1 + i].chars().skip(from).collect();
@@ -452,7 +449,7 @@ fn a_cut_state_label_is_marked_at_80x24() {
     }
     let top = lines.iter().position(|l| l.contains("Working memory")).unwrap();
     let to = column_of(&lines, top, "Long-term memory");
-    for (i, pair) in vm.runs[0].pairs.iter().enumerate().take(7) {
+    for (i, pair) in vm.sides[0].working.pairs.iter().enumerate().take(7) {
         let row: String = lines[top + 1 + i].chars().take(to).collect();
         complaints.extend(cut_without_mark(&row, &pair.label));
     }

@@ -137,7 +137,7 @@ impl Domain for Lotz {
         format!("bit {}", state.0)
     }
 
-    fn view<'a>(&self, world: &'a LotzWorld) -> WorldView<'a> {
+    fn view<'a>(&'a self, world: &'a LotzWorld) -> WorldView<'a> {
         WorldView::Lotz(world)
     }
 }

@@ -70,7 +70,23 @@ pub trait Chooser {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum WorldView<'a> {
     Lotz(&'a LotzWorld),
-    Uav(&'a UavWorld),
+    Uav(UavView<'a>),
+}
+
+/// A UAV episode with the fixed parts of its world.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct UavView<'a> {
+    pub world: &'a UavWorld,
+    /// Refuelling depots, in tie-breaking order.
+    pub depots: &'a [(i32, i32)],
+}
+
+impl std::ops::Deref for UavView<'_> {
+    type Target = UavWorld;
+
+    fn deref(&self) -> &UavWorld {
+        self.world
+    }
 }
 
 /// A world in which agents learn.
@@ -105,7 +121,7 @@ pub trait Domain: Clone + Send + Sync + 'static {
     /// A state in words, for panels.
     fn state_label(&self, state: StateId) -> String;
 
-    fn view<'a>(&self, world: &'a Self::World) -> WorldView<'a>;
+    fn view<'a>(&'a self, world: &'a Self::World) -> WorldView<'a>;
 
     /// Runs the rest of the episode; returns the agent decisions made.
     fn run_to_end<C: Chooser>(&self, world: &mut Self::World, chooser: &mut C, rng: &mut Rng) -> u64 {

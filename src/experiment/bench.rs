@@ -42,12 +42,8 @@ fn generator_baseline() -> (u64, f64) {
 /// The workloads: `episodes` per layer of `uav-paper` (CLL), or whole runs with `full`.
 pub fn bench(episodes: u64, full: bool) -> Result<Vec<BenchRow>> {
     let budget = if full { None } else { Some(episodes) };
-    let condition = |learner, profile| Overrides {
-        learner: Some(learner),
-        memory: Some(MemoryKind::Cll),
-        profile: Some(profile),
-        episodes: budget,
-        seed: Some(1),
+    let condition = |learner, profile| {
+        Overrides::default().learner(learner).memory(MemoryKind::Cll).profile(profile).episodes(budget).seed(1)
     };
     let mut rows = Vec::new();
     // Baseline: generator draws, a workload no engine change touches; its rate is counted as

@@ -8,4 +8,4 @@ pub mod stats;
 
 pub use events::{EventFinder, ForgettingEvent};
 pub use forgetting::{CurveMean, ForgettingSeries, ForgettingSummary, METRIC_NAMES, MeanSd, forgetting_series};
-pub use pairs::{PairCounts, Reversions, compare, repaired_damaged, reversions};
+pub use pairs::{PairCounts, Reversions, compare, repaired_damaged, returns_at, reversions, reverted};

@@ -50,25 +50,43 @@ pub struct Reversions {
     pub per_layer: Vec<u64>,
 }
 
+/// The reversion rule, the one every count and every mark uses: action `a` (a member of a pair's
+/// action mask) returns at position `k` of a sequence of one state's pairs if it is held there,
+/// and was held at some earlier position and missing at one in between.
+pub fn returns_at(pairs: &[ActionMask], k: usize, a: ActionMask) -> bool {
+    let Some(now) = pairs.get(k) else { return false };
+    if now & a == 0 {
+        return false;
+    }
+    let before = &pairs[..k];
+    before.iter().position(|m| m & a != 0).is_some_and(|held| before[held + 1..].iter().any(|m| m & a == 0))
+}
+
+/// Whether a pair `now`, after layer-end pairs `history`, is a reversion: one of its actions
+/// returns ([`returns_at`]) after a layer end had lost it.
+pub fn reverted(history: &[ActionMask], now: ActionMask) -> bool {
+    let mut pairs = history.to_vec();
+    pairs.push(now);
+    members(now).any(|a| returns_at(&pairs, history.len(), a))
+}
+
 /// Reversions: a pair of layer end `i` that is missing at a later layer end `j` and present again
-/// at a layer end after `j`. Each pair of each layer end counts at most once.
+/// at a layer end after `j` ([`returns_at`] on the layer ends from `i` on). Each pair of each
+/// layer end counts at most once.
 pub fn reversions(ends: &[LayerEnd]) -> Reversions {
     let agents = ends.first().map_or(0, |e| e.policies.len());
     let mut out = Reversions { total: 0, per_agent: vec![0; agents], per_layer: vec![0; ends.len()] };
     for agent in 0..agents {
-        for (i, origin) in ends.iter().enumerate() {
-            let Some(base) = origin.policies.get(agent) else { continue };
-            for (state, &mask) in base.masks.iter().enumerate() {
+        let states = ends.first().and_then(|e| e.policies.get(agent)).map_or(0, |p| p.masks.len());
+        for state in 0..states {
+            let pairs: Vec<ActionMask> = ends
+                .iter()
+                .map(|e| e.policies.get(agent).and_then(|p| p.masks.get(state)).copied().unwrap_or(0))
+                .collect();
+            for (i, &mask) in pairs.iter().enumerate() {
                 for member in members(mask) {
-                    let present = |end: &LayerEnd| {
-                        end.policies.get(agent).and_then(|p| p.masks.get(state)).is_some_and(|m| m & member != 0)
-                    };
-                    let later = &ends[i + 1..];
-                    let reverted = later
-                        .iter()
-                        .position(|end| !present(end))
-                        .is_some_and(|gone| later[gone + 1..].iter().any(present));
-                    if reverted {
+                    let later = &pairs[i..];
+                    if (2..later.len()).any(|k| returns_at(later, k, member)) {
                         out.total += 1;
                         out.per_agent[agent] += 1;
                         out.per_layer[i] += 1;
@@ -135,6 +153,19 @@ mod tests {
         assert_eq!(r.total, 1);
         assert_eq!(r.per_layer, vec![1, 0, 0]);
         assert_eq!(repaired_damaged(&ends), Some((1, 1)));
+    }
+
+    #[test]
+    fn the_rule_needs_a_loss_in_between_and_reads_actions_not_whole_sets() {
+        assert!(reverted(&[1, 2], 1));
+        assert!(!reverted(&[1, 1], 1));
+        assert!(!reverted(&[2], 2));
+        assert!(reverted(&[0, 4, 8, 8], 4));
+        assert!(!reverted(&[1, 2], 0));
+        // A Q-learning arg-max set: action 0 was lost at the second end and is back.
+        assert!(reverted(&[0b11, 0b10], 0b01));
+        assert!(!reverted(&[0b11, 0b11], 0b01));
+        assert!(returns_at(&[1, 2, 1], 2, 1) && !returns_at(&[1, 2, 1], 1, 1));
     }
 
     #[test]

@@ -64,7 +64,7 @@ pub fn run(script: &Script, path: &Path, size: (u16, u16)) -> Result<Session> {
             Command::Snapshot { name, .. } => session.frames.push(NamedFrame::of(name.clone(), &app, size)),
         }
         session.cast.push(&crate::ui::frame(&app, size));
-        if app.quit {
+        if app.quit() {
             break;
         }
     }
@@ -77,13 +77,12 @@ pub fn walkthrough_frames(lesson: crate::lesson::Lesson, size: (u16, u16)) -> Re
     let mut app = App::guided(lesson, Budget::Unlimited { episodes_per_tick: 1 })?;
     app.update(Action::Resize(size.0, size.1));
     let mut frames = Vec::new();
-    while let Some((step, slug)) = app.guide.as_ref().and_then(|g| g.shown.map(|i| (i, g.lesson.steps[i].when.slug())))
-    {
+    while let Some((step, slug)) = app.guide().and_then(|g| g.shown.map(|i| (i, g.lesson.steps[i].when.slug()))) {
         frames.push(NamedFrame::of(format!("{:02}-{slug}", step + 1), &app, size));
         if app.lesson_done() {
             break;
         }
-        app.update(Action::Advance);
+        app.update(Action::NextStep);
     }
     Ok(frames)
 }

@@ -74,7 +74,7 @@ pub fn parse_size(text: &str) -> Option<(u16, u16)> {
 }
 
 fn allowed_actions() -> String {
-    let mut names: Vec<&str> = crate::ui::action::NAMED.iter().map(|(n, _)| *n).collect();
+    let mut names: Vec<&str> = Action::scripted().map(Action::name).collect();
     names.extend(["jump", "snapshot"]);
     names.join(", ")
 }
@@ -155,7 +155,7 @@ pub fn parse(text: &str, file: &str) -> Result<Script, ScriptError> {
             "jump" => {
                 let (c, v) = argument("an episode number")?;
                 let n = v.parse::<u64>().map_err(|_| fail(c, format!("episode must be a whole number, got {v:?}")))?;
-                script.commands.push(Command::Act { action: Action::JumpTo(n), count: 1, line });
+                script.commands.push(Command::Act { action: Action::Jump(n), count: 1, line });
             }
             name => {
                 let action = Action::by_name(name)
@@ -238,7 +238,7 @@ mod tests {
             vec![
                 Command::Act { action: Action::FinishEpisode, count: 2, line: 7 },
                 Command::Act { action: Action::Step, count: 1, line: 8 },
-                Command::Act { action: Action::JumpTo(4), count: 1, line: 9 },
+                Command::Act { action: Action::Jump(4), count: 1, line: 9 },
                 Command::Snapshot { name: "a-1".into(), line: 10 },
             ]
         );

@@ -1,12 +1,20 @@
 //! What a user (or a replay script) can ask of the lab. Every key and every script line becomes
 //! one of these; [`super::App::update`] is the only place that acts on them.
+//!
+//! A script writes an action by its variant's name in kebab-case (`FinishEpisode` is
+//! `finish-episode`); the names come from the enum itself, so scripts and code cannot disagree.
+
+use strum::{EnumIter, EnumString, IntoEnumIterator, IntoStaticStr};
 
 /// One request to the lab.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, EnumString, IntoStaticStr, EnumIter)]
+#[strum(serialize_all = "kebab-case")]
 pub enum Action {
     Quit,
-    ToggleHelp,
-    TogglePlay,
+    /// Shows or hides the help overlay.
+    Help,
+    /// Starts or pauses play.
+    Play,
     /// One time step (one decision of every active agent).
     Step,
     FinishEpisode,
@@ -17,8 +25,8 @@ pub enum Action {
     Slower,
     /// Opens the prompt for an episode number.
     OpenJump,
-    /// Moves to the moment after this many episodes.
-    JumpTo(u64),
+    /// Moves to the moment after this many episodes (`jump N` in scripts).
+    Jump(u64),
     NextEvent,
     PrevEvent,
     NextAgent,
@@ -35,57 +43,41 @@ pub enum Action {
     PromptSubmit,
     PromptCancel,
     /// Guided mode: run on to the lesson's next step.
-    Advance,
+    NextStep,
     /// Time passes: while playing, the engine does one slice of work.
     Tick,
     /// The terminal has a new size.
     Resize(u16, u16),
 }
 
-/// Script names of the actions that take no argument, as replay scripts write them.
-pub const NAMED: [(&str, Action); 23] = [
-    ("quit", Action::Quit),
-    ("help", Action::ToggleHelp),
-    ("play", Action::TogglePlay),
-    ("step", Action::Step),
-    ("finish-episode", Action::FinishEpisode),
-    ("finish-layer", Action::FinishLayer),
-    ("back-step", Action::BackStep),
-    ("back-episode", Action::BackEpisode),
-    ("faster", Action::Faster),
-    ("slower", Action::Slower),
-    ("open-jump", Action::OpenJump),
-    ("next-event", Action::NextEvent),
-    ("prev-event", Action::PrevEvent),
-    ("next-agent", Action::NextAgent),
-    ("prev-agent", Action::PrevAgent),
-    ("focus-next", Action::FocusNext),
-    ("focus-prev", Action::FocusPrev),
-    ("scroll-down", Action::ScrollDown),
-    ("scroll-up", Action::ScrollUp),
-    ("page-down", Action::PageDown),
-    ("page-up", Action::PageUp),
-    ("next-step", Action::Advance),
-    ("tick", Action::Tick),
-];
-
 impl Action {
-    /// The script name of an action; `jump` for [`Action::JumpTo`].
+    /// The script name of an action.
     pub fn name(self) -> &'static str {
-        match self {
-            Action::JumpTo(_) => "jump",
-            Action::PromptChar(_) => "type",
-            Action::PromptBackspace => "backspace",
-            Action::PromptSubmit => "submit",
-            Action::PromptCancel => "cancel",
-            Action::Resize(..) => "resize",
-            other => NAMED.iter().find(|(_, a)| *a == other).map_or("?", |(n, _)| n),
-        }
+        self.into()
     }
 
-    /// The argument-free action of this script name.
+    /// Whether a script names this action by itself: not those that carry a value (`jump N` is
+    /// read apart) nor the prompt's own keys.
+    fn is_scripted(self) -> bool {
+        !matches!(
+            self,
+            Self::Jump(_)
+                | Self::PromptChar(_)
+                | Self::PromptBackspace
+                | Self::PromptSubmit
+                | Self::PromptCancel
+                | Self::Resize(..)
+        )
+    }
+
+    /// The action of a script name.
     pub fn by_name(name: &str) -> Option<Self> {
-        NAMED.iter().find(|(n, _)| *n == name).map(|(_, a)| *a)
+        name.parse().ok().filter(|a: &Self| a.is_scripted())
+    }
+
+    /// Every action a script can name by itself, in declaration order.
+    pub fn scripted() -> impl Iterator<Item = Self> {
+        Self::iter().filter(|a| a.is_scripted())
     }
 }
 
@@ -95,11 +87,14 @@ mod tests {
 
     #[test]
     fn names_round_trip() {
-        for (name, action) in NAMED {
-            assert_eq!(action.name(), name);
-            assert_eq!(Action::by_name(name), Some(action));
+        let names: Vec<&str> = Action::scripted().map(Action::name).collect();
+        assert!(names.contains(&"finish-episode") && names.contains(&"next-step") && names.contains(&"help"));
+        for action in Action::scripted() {
+            assert_eq!(Action::by_name(action.name()), Some(action));
         }
-        assert_eq!(Action::JumpTo(3).name(), "jump");
+        assert_eq!(Action::Jump(3).name(), "jump");
+        assert_eq!(Action::by_name("jump"), None, "jump takes an argument");
+        assert_eq!(Action::by_name("resize"), None);
         assert_eq!(Action::by_name("fly"), None);
     }
 }

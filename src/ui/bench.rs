@@ -8,8 +8,8 @@ use crossterm::event::{Event, KeyCode, KeyEvent, KeyModifiers};
 use ratatui::Terminal;
 use ratatui::backend::TestBackend;
 
-use super::app::{App, Budget, SPEEDS, Speed};
-use super::{Action, Events, SLICE, ViewModel, event_loop, open_labs, render};
+use super::app::{App, Budget, SLICE, Speed};
+use super::{Action, Events, ViewModel, event_loop, open_labs, render};
 use crate::error::{Error, Result};
 use crate::scenario::Overrides;
 
@@ -63,7 +63,7 @@ fn failed(e: impl std::fmt::Display) -> Error {
 /// A lab in the middle of a CLL run of `uav-paper`, mid-episode, with memories filled.
 fn busy_app() -> Result<App> {
     // Budgets large enough that the final layer is still training when the keys come.
-    let overrides = Overrides { seed: Some(1), episodes: Some(60_000), ..Overrides::default() };
+    let overrides = Overrides::default().seed(1).episodes(60_000);
     let mut app = App::new(open_labs("uav-paper", &overrides, None)?, Budget::Unlimited { episodes_per_tick: 1 });
     app.update(Action::FinishLayer);
     app.update(Action::FinishLayer);
@@ -118,7 +118,7 @@ impl Events for TimedKeys {
 
 /// Measures `frames` full frames at `size`, then `keys` keys during full-speed training.
 pub fn bench_ui(size: (u16, u16), frames: usize, keys: usize) -> Result<UiBench> {
-    let mut app = busy_app()?;
+    let app = busy_app()?;
     let mut terminal = Terminal::new(TestBackend::new(size.0, size.1)).map_err(failed)?;
     let mut times = Vec::with_capacity(frames);
     for _ in 0..frames {
@@ -130,10 +130,12 @@ pub fn bench_ui(size: (u16, u16), frames: usize, keys: usize) -> Result<UiBench>
     let frame_mean_ms = ms(times.iter().sum::<Duration>()) / frames.max(1) as f64;
     let frame_max_ms = times.iter().copied().max().map_or(0.0, ms);
 
-    app.budget = Budget::Clock(SLICE);
-    app.speed = SPEEDS.iter().position(|s| *s == Speed::Full).unwrap_or(SPEEDS.len() - 1);
+    let mut app = app.with_budget(Budget::Clock(SLICE));
+    while app.speed() != Speed::Full {
+        app.update(Action::Faster);
+    }
     let before = app.lead().position().episode;
-    app.update(Action::TogglePlay);
+    app.update(Action::Play);
     let every = Duration::from_millis(37);
     let mut source = TimedKeys {
         every,

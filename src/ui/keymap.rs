@@ -21,8 +21,8 @@ const fn bind(keys: &'static [KeyCode], label: &'static str, action: Action, hel
 /// Every binding outside the prompt, in the order help lists them. Ctrl-C quits too.
 pub const BINDINGS: &[Binding] = &[
     bind(&[KeyCode::Char('q'), KeyCode::Esc], "q Esc ^C", Action::Quit, "quit"),
-    bind(&[KeyCode::Char('?')], "?", Action::ToggleHelp, "show or hide help"),
-    bind(&[KeyCode::Char(' ')], "space", Action::TogglePlay, "play / pause"),
+    bind(&[KeyCode::Char('?')], "?", Action::Help, "show or hide help"),
+    bind(&[KeyCode::Char(' ')], "space", Action::Play, "play / pause"),
     bind(&[KeyCode::Char('s'), KeyCode::Right], "s →", Action::Step, "one time step"),
     bind(&[KeyCode::Char('e')], "e", Action::FinishEpisode, "finish the episode"),
     bind(&[KeyCode::Char('L')], "L", Action::FinishLayer, "finish the layer"),
@@ -41,7 +41,7 @@ pub const BINDINGS: &[Binding] = &[
     bind(&[KeyCode::Char('k'), KeyCode::Up], "k ↑", Action::ScrollUp, "scroll up"),
     bind(&[KeyCode::PageDown], "PgDn", Action::PageDown, "page down"),
     bind(&[KeyCode::PageUp], "PgUp", Action::PageUp, "page up"),
-    bind(&[KeyCode::Enter], "Enter", Action::Advance, "walkthrough: next step"),
+    bind(&[KeyCode::Enter], "Enter", Action::NextStep, "walkthrough: next step"),
 ];
 
 /// The action of a key, or `None` for a key that does nothing. `prompt_open` says whether the
@@ -79,8 +79,8 @@ mod tests {
         assert_eq!(action_for(key(KeyCode::Esc), false), Some(Action::Quit));
         assert_eq!(action_for(KeyEvent::new(KeyCode::Char('c'), KeyModifiers::CONTROL), false), Some(Action::Quit));
         assert_eq!(action_for(KeyEvent::new(KeyCode::Char('c'), KeyModifiers::CONTROL), true), Some(Action::Quit));
-        assert_eq!(action_for(key(KeyCode::Char('?')), false), Some(Action::ToggleHelp));
-        assert_eq!(action_for(key(KeyCode::Char(' ')), false), Some(Action::TogglePlay));
+        assert_eq!(action_for(key(KeyCode::Char('?')), false), Some(Action::Help));
+        assert_eq!(action_for(key(KeyCode::Char(' ')), false), Some(Action::Play));
         assert_eq!(action_for(key(KeyCode::Char('e')), false), Some(Action::FinishEpisode));
         assert_eq!(action_for(key(KeyCode::Char('L')), false), Some(Action::FinishLayer));
     }

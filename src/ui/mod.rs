@@ -1,11 +1,12 @@
 //! The interactive lab: keys become [`Action`]s ([`keymap`]), [`App::update`] applies them,
-//! [`ViewModel`] gathers what a frame shows, and [`render`] draws it. Only this module (and
-//! the replay frame writer) touches the terminal.
+//! [`ViewModel`] gathers what a frame shows, [`layout`] places the panels and [`render`] draws
+//! them. Only this module (and the replay frame writer) touches the terminal.
 
 pub mod action;
 pub mod app;
 pub mod bench;
 pub mod keymap;
+pub mod layout;
 pub mod render;
 pub mod theme;
 pub mod view;
@@ -18,18 +19,16 @@ use ratatui::Terminal;
 use ratatui::backend::Backend;
 
 pub use action::Action;
-pub use app::{App, Budget, Panel};
+pub use app::{App, Budget};
+pub use layout::Panel;
 pub use view::ViewModel;
 
 use crate::error::{Error, Result};
 use crate::lab::Lab;
 use crate::scenario::{MemoryKind, Overrides};
 
-/// Engine work between two frames while the lab runs ahead: short enough that a key is
-/// answered within 50 ms.
-pub const SLICE: Duration = Duration::from_millis(20);
-/// Time between frames when playing at a set pace.
-pub const FRAME: Duration = Duration::from_millis(50);
+/// How long the event loop waits for input when nothing is due.
+const IDLE: Duration = Duration::from_millis(250);
 
 /// Which memories the lab shows: one, or both side by side from the same seed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -72,60 +71,46 @@ impl Events for TerminalEvents {
 pub fn action_of(event: &Event, app: &App) -> Option<Action> {
     match event {
         Event::Key(key) => {
-            if app.help && key.code == crossterm::event::KeyCode::Esc {
-                return Some(Action::ToggleHelp);
+            if app.help_open() && key.code == crossterm::event::KeyCode::Esc {
+                return Some(Action::Help);
             }
-            keymap::action_for(*key, app.prompt.is_some())
+            keymap::action_for(*key, app.prompt().is_some())
         }
         Event::Resize(w, h) => Some(Action::Resize(*w, *h)),
         _ => None,
     }
 }
 
-fn io(context: &str) -> impl Fn(std::io::Error) -> Error + '_ {
-    move |source| Error::Io { context: context.to_string(), source }
-}
-
 /// Draws, waits for input, applies it and lets the engine work, until the app quits. Generic
-/// over the backend, so tests run it on a `TestBackend`.
+/// over the backend, so tests run it on a `TestBackend`. When the engine works is the app's to
+/// say ([`App::wait`]); the loop only waits that long for a key.
 pub fn event_loop<B: Backend>(terminal: &mut Terminal<B>, app: &mut App, events: &mut impl Events) -> Result<()>
 where
     B::Error: std::error::Error + Send + Sync + 'static,
 {
-    let mut next_frame = Instant::now();
     loop {
         let vm = ViewModel::build(app);
-        terminal.draw(|frame| render::draw(frame, &vm)).map_err(|e| io("drawing the lab")(std::io::Error::other(e)))?;
-        if app.quit {
+        terminal
+            .draw(|frame| render::draw(frame, &vm))
+            .map_err(|e| Error::io("drawing the lab")(std::io::Error::other(e)))?;
+        if app.quit() {
             return Ok(());
         }
-        let paced = app.playing && app.goal.is_none() && !matches!(app::SPEEDS[app.speed], app::Speed::Full);
-        let timeout = if app.goal.is_some() || (app.playing && !paced) {
-            Duration::ZERO
-        } else if paced {
-            next_frame.saturating_duration_since(Instant::now())
-        } else {
-            Duration::from_millis(250)
-        };
-        let mut waited = timeout;
+        let mut waited = app.wait(Instant::now()).unwrap_or(IDLE);
         let mut answered = false;
-        while let Some(event) = events.next(waited).map_err(io("reading the terminal"))? {
+        while let Some(event) = events.next(waited).map_err(Error::io("reading the terminal"))? {
             if let Some(action) = action_of(&event, app) {
                 app.update(action);
                 answered = true;
             }
             waited = Duration::ZERO;
-            if app.quit {
+            if app.quit() {
                 break;
             }
         }
         // A key is answered with a frame before any more engine work.
-        if app.quit || answered {
-            continue;
-        }
-        if app.goal.is_some() || (app.playing && (!paced || Instant::now() >= next_frame)) {
+        if !app.quit() && !answered && app.wait(Instant::now()) == Some(Duration::ZERO) {
             app.update(Action::Tick);
-            next_frame = Instant::now() + FRAME;
         }
     }
 }
@@ -141,28 +126,28 @@ pub fn frame(app: &App, size: (u16, u16)) -> ratatui::buffer::Buffer {
 /// Opens the lab on a scenario in the terminal and runs it until the user quits. The terminal
 /// is restored on every way out, a panic included.
 pub fn run_lab(scenario: &str, overrides: &Overrides, memory: Option<MemoryChoice>) -> Result<()> {
-    run_app(App::new(open_labs(scenario, overrides, memory)?, Budget::Clock(SLICE)))
+    run_app(App::new(open_labs(scenario, overrides, memory)?, Budget::Clock(app::SLICE)))
 }
 
 /// Opens a walkthrough of a lesson in the terminal.
 pub fn run_lesson(lesson: crate::lesson::Lesson) -> Result<()> {
-    run_app(App::guided(lesson, Budget::Clock(SLICE))?)
+    run_app(App::guided(lesson, Budget::Clock(app::SLICE))?)
 }
 
 /// Runs a prepared app in the terminal (the lab, or a walkthrough).
-pub fn run_app(mut app: App) -> Result<()> {
+pub fn run_app(app: App) -> Result<()> {
     if !std::io::stdout().is_terminal() || !std::io::stdin().is_terminal() {
         return Err(Error::Usage(
             "the lab needs a terminal; `cll run SCENARIO` prints a run's results, `cll replay SCRIPT` renders frames"
                 .into(),
         ));
     }
-    app.color = std::env::var_os("NO_COLOR").is_none_or(|v| v.is_empty());
-    let mut terminal = ratatui::try_init().map_err(io("opening the terminal"))?;
+    let mut app = app.with_color(std::env::var_os("NO_COLOR").is_none_or(|v| v.is_empty()));
+    let mut terminal = ratatui::try_init().map_err(Error::io("opening the terminal"))?;
     if let Ok(size) = terminal.size() {
         app.update(Action::Resize(size.width, size.height));
     }
     let result = event_loop(&mut terminal, &mut app, &mut TerminalEvents);
-    ratatui::try_restore().map_err(io("restoring the terminal"))?;
+    ratatui::try_restore().map_err(Error::io("restoring the terminal"))?;
     result
 }

@@ -8,6 +8,12 @@ pub struct Theme {
     pub color: bool,
 }
 
+impl Default for Theme {
+    fn default() -> Self {
+        Self { color: true }
+    }
+}
+
 impl Theme {
     fn fg(self, color: Color) -> Style {
         if self.color { Style::new().fg(color) } else { Style::new() }

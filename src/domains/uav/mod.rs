@@ -211,7 +211,7 @@ impl Domain for Uav {
         features::describe(state)
     }
 
-    fn view<'a>(&self, world: &'a UavWorld) -> WorldView<'a> {
-        WorldView::Uav(world)
+    fn view<'a>(&'a self, world: &'a UavWorld) -> WorldView<'a> {
+        WorldView::Uav(super::UavView { world, depots: &self.spec.depots })
     }
 }

@@ -6,17 +6,21 @@
 //! guess. What is left out or assumed comes back as notes.
 
 use std::path::Path;
-use std::str::FromStr;
 
 use roxmltree::{Document, Node};
 
-use super::validate::MAX_SIDE;
 use super::{
     CellConfig, DomainConfig, EaConfig, LayerConfig, LearnerKind, MemoryKind, OptionChoices, Profile, QConfig,
-    Scenario, TaskConfig, TasksConfig, UavConfig, UavStartConfig,
+    Scenario, TaskConfig, TasksConfig, UavConfig,
 };
 use crate::error::{InputError, Problem};
 use crate::learners::MutationDraw;
+
+mod element;
+mod layer;
+
+use element::{Element, WHOLE, problem};
+use layer::{XmlLayer, read_layer};
 
 /// A converted config: the scenario, and plain sentences on what was left out or assumed.
 #[derive(Clone, Debug, PartialEq)]
@@ -55,10 +59,6 @@ fn syntax_problem(e: &roxmltree::Error) -> Problem {
     let full = e.to_string();
     let message = full.strip_suffix(&format!(" at {pos}")).unwrap_or(&full);
     problem(format!("line {}, column {}", pos.row, pos.col), format!("malformed XML: {message}"))
-}
-
-fn problem(location: impl Into<String>, message: impl Into<String>) -> Problem {
-    Problem::new(location, message)
 }
 
 fn convert(root: Node, file: &str) -> Result<Imported, Problem> {
@@ -102,88 +102,6 @@ fn convert(root: Node, file: &str) -> Result<Imported, Problem> {
     };
     Ok(Imported { scenario, notes })
 }
-
-/// An XML element with its path, for messages.
-struct Element<'a, 'input> {
-    node: Node<'a, 'input>,
-    path: String,
-}
-
-impl<'a, 'input> Element<'a, 'input> {
-    fn root(node: Node<'a, 'input>) -> Result<Self, Problem> {
-        if node.tag_name().name() != "UAVSim" {
-            return Err(problem(
-                "file",
-                format!(
-                    "the root element is <{}>; expected <UAVSim> (one of the authors' simulator configs)",
-                    node.tag_name().name()
-                ),
-            ));
-        }
-        Ok(Self { node, path: String::new() })
-    }
-
-    /// The path of a field of this element.
-    fn at(&self, field: &str) -> String {
-        if self.path.is_empty() { field.to_string() } else { format!("{}.{field}", self.path) }
-    }
-
-    /// Every child element of that name, in document order, with indexed paths.
-    fn children(&self, name: &str) -> Vec<Self> {
-        self.node
-            .children()
-            .filter(|n| n.is_element() && n.tag_name().name() == name)
-            .enumerate()
-            .map(|(i, node)| Self { node, path: self.at(&format!("{name}[{i}]")) })
-            .collect()
-    }
-
-    /// The first child element of that name, if any.
-    fn find(&self, name: &str) -> Option<Self> {
-        let node = self.node.children().find(|n| n.is_element() && n.tag_name().name() == name)?;
-        Some(Self { node, path: self.at(name) })
-    }
-
-    /// The first child element of that name.
-    fn child(&self, name: &str) -> Result<Self, Problem> {
-        self.find(name).ok_or_else(|| problem(self.at(name), "is required but missing"))
-    }
-
-    /// The trimmed text of this element.
-    fn own_text(&self) -> &'a str {
-        self.node.text().unwrap_or_default().trim()
-    }
-
-    /// The trimmed text of a required child element.
-    fn text(&self, name: &str) -> Result<&'a str, Problem> {
-        Ok(self.child(name)?.own_text())
-    }
-
-    /// A required child element read as a value of `T`, described as `kind` in errors.
-    fn number<T: FromStr>(&self, name: &str, kind: &str) -> Result<T, Problem> {
-        let text = self.text(name)?;
-        text.parse().map_err(|_| problem(self.at(name), format!("expected {kind}, got {text:?}")))
-    }
-
-    /// A required child element read as a finite number.
-    fn real(&self, name: &str) -> Result<f64, Problem> {
-        let value: f64 = self.number(name, "a number")?;
-        if value.is_finite() { Ok(value) } else { Err(problem(self.at(name), format!("must be finite, got {value}"))) }
-    }
-
-    /// A required child element read as `true` or `false`.
-    fn flag(&self, name: &str) -> Result<bool, Problem> {
-        let text = self.text(name)?;
-        match text.to_ascii_lowercase().as_str() {
-            "true" => Ok(true),
-            "false" => Ok(false),
-            _ => Err(problem(self.at(name), format!("expected true or false, got {text:?}"))),
-        }
-    }
-}
-
-const WHOLE: &str = "a whole number of 0 or more";
-const INTEGER: &str = "a whole number";
 
 fn learner_kind(config: &Element) -> Result<LearnerKind, Problem> {
     match config.text("learningAlgorithm")? {
@@ -251,178 +169,6 @@ fn ignored_configuration(config: &Element, learner: LearnerKind) -> Option<Strin
         parts.push(format!("{} control only the simulator's printing and output files", others.join(", ")));
     }
     (!parts.is_empty()).then(|| format!("Ignored configuration: {}.", parts.join("; ")))
-}
-
-/// The subtasks the lab has, by their simulator names (`ScoreCriteriaEnum`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Subtask {
-    Refuel,
-    TakeoffSurvey,
-    Survey,
-}
-
-impl Subtask {
-    const ALL: [Self; 3] = [Self::Refuel, Self::TakeoffSurvey, Self::Survey];
-
-    fn xml(self) -> &'static str {
-        match self {
-            Self::Refuel => "uavsRefuelingWithLowFuel",
-            Self::TakeoffSurvey => "surveyingUAVs",
-            Self::Survey => "visitedCoordinates",
-        }
-    }
-
-    fn id(self) -> &'static str {
-        match self {
-            Self::Refuel => "refuel",
-            Self::TakeoffSurvey => "takeoff_survey",
-            Self::Survey => "survey",
-        }
-    }
-
-    fn slot(self, tasks: &mut TasksConfig) -> &mut Option<TaskConfig> {
-        match self {
-            Self::Refuel => &mut tasks.refuel,
-            Self::TakeoffSurvey => &mut tasks.takeoff_survey,
-            Self::Survey => &mut tasks.survey,
-        }
-    }
-}
-
-/// The subtask a layer trains.
-fn subtask(layer: &Element, name: &str) -> Result<Subtask, Problem> {
-    let value = layer.text("subtask")?;
-    Subtask::ALL.into_iter().find(|s| s.xml() == value).ok_or_else(|| {
-        let supported: Vec<String> = Subtask::ALL.iter().map(|s| format!("{} ({})", s.xml(), s.id())).collect();
-        problem(
-            layer.at("subtask"),
-            format!(
-                "layer {name:?} trains subtask {value:?}, which the lab does not have; supported: {}",
-                supported.join(", ")
-            ),
-        )
-    })
-}
-
-/// One `<layer>`, as far as a scenario needs it.
-struct XmlLayer {
-    name: String,
-    subtask: Subtask,
-    generations: u64,
-    mutation_rate: f64,
-    epsilon: Option<f64>,
-    width: u32,
-    height: u32,
-    task: TaskConfig,
-}
-
-fn read_layer(layer: &Element) -> Result<XmlLayer, Problem> {
-    let name = layer.text("displayName")?.to_string();
-    let subtask = subtask(layer, &name)?;
-    let simulations: u64 = layer.number("numberOfSimulationsPerEvaluation", WHOLE)?;
-    if simulations != 1 {
-        return Err(problem(
-            layer.at("numberOfSimulationsPerEvaluation"),
-            format!("is {simulations}; supported: 1 (one episode per evaluation)"),
-        ));
-    }
-    let greedy = layer.real("eGreedy")?;
-    let uavs = layer
-        .children("uav")
-        .iter()
-        .enumerate()
-        .map(|(k, uav)| read_uav(uav, k, &name))
-        .collect::<Result<Vec<_>, _>>()?;
-    if uavs.is_empty() {
-        return Err(problem(layer.at("uav"), "is required but missing: a layer needs at least one <uav>"));
-    }
-    Ok(XmlLayer {
-        generations: generations(layer)?,
-        mutation_rate: layer.real("mutationRate")?,
-        epsilon: (greedy >= 0.0).then_some(greedy),
-        width: grid_side(layer, "colSize")?,
-        height: grid_side(layer, "rowSize")?,
-        task: TaskConfig { time_steps: layer.number("numberOfTimesteps", WHOLE)?, uavs },
-        name,
-        subtask,
-    })
-}
-
-/// `colSize` or `rowSize`, checked here so that a bad side is reported once, at its element.
-fn grid_side(layer: &Element, name: &str) -> Result<u32, Problem> {
-    let side: u32 = layer.number(name, WHOLE)?;
-    if (1..=MAX_SIDE).contains(&side) {
-        return Ok(side);
-    }
-    Err(problem(layer.at(name), format!("is {side}; supported: 1 to {MAX_SIDE} cells")))
-}
-
-/// `numberOfGenerations`: a fixed budget (-1, "until the best score reaches 0.99", is unbounded).
-fn generations(layer: &Element) -> Result<u64, Problem> {
-    let value: i64 = layer.number("numberOfGenerations", INTEGER)?;
-    let message = match value {
-        -1 => "is -1 (train until the best score reaches 0.99, with no bound), which a scenario cannot represent; \
-               supported: a fixed number of generations (a layer's halt_at can stop it early)"
-            .to_string(),
-        v if v < 0 => format!("is {v}; supported: a number of generations of 0 or more"),
-        _ => return Ok(value.unsigned_abs()),
-    };
-    Err(problem(layer.at("numberOfGenerations"), message))
-}
-
-/// How a UAV is named in messages: its display name, else its id, else its position.
-fn uav_label(uav: &Element, k: usize) -> String {
-    uav.find("displayName")
-        .map(|d| d.own_text().to_string())
-        .filter(|s| !s.is_empty())
-        .or_else(|| uav.node.attribute("id").map(str::to_string))
-        .unwrap_or_else(|| format!("#{k}"))
-}
-
-fn read_uav(uav: &Element, k: usize, layer_name: &str) -> Result<UavStartConfig, Problem> {
-    let who = format!("UAV {:?} of layer {layer_name:?}", uav_label(uav, k));
-    let policy: usize = uav.number("policyIndex", WHOLE)?;
-    if policy != k {
-        return Err(problem(
-            uav.at("policyIndex"),
-            format!(
-                "is {policy} but {who} is UAV {k} of its layer; supported: every UAV has its own policy, numbered \
-                 in file order (shared or permuted policies are not)"
-            ),
-        ));
-    }
-    let speed = uav.real("speed")?;
-    if speed != 1.0 {
-        return Err(problem(uav.at("speed"), format!("is {speed} for {who}; supported: 1 (one cell per step)")));
-    }
-    Ok(UavStartConfig {
-        x: fixed_start(uav, "x", &who)?,
-        y: fixed_start(uav, "y", &who)?,
-        z: fixed_start(uav, "z", &who)?,
-        fuel: uav.real("fuel")?,
-        grounded: uav.flag("grounded")?,
-        max_fuel: uav.real("maxFuelLevel")?,
-        refuel_rate: uav.real("refuelRate")?,
-        depletion: uav.real("deplitionRate")?,
-    })
-}
-
-/// A start coordinate: its lower and upper bounds must be equal.
-fn fixed_start(uav: &Element, axis: &str, who: &str) -> Result<i32, Problem> {
-    let lower_name = format!("{axis}LowerBound");
-    let upper_name = format!("{axis}UpperBound");
-    let lower: i32 = uav.number(&lower_name, INTEGER)?;
-    let upper: i32 = uav.number(&upper_name, INTEGER)?;
-    if lower == upper {
-        return Ok(lower);
-    }
-    Err(problem(
-        uav.at(&upper_name),
-        format!(
-            "is {upper} but {lower_name} is {lower} for {who}: random start ranges are not supported; supported: \
-             equal bounds (a fixed start)"
-        ),
-    ))
 }
 
 /// Every layer has the grid and the UAV count of the first.

@@ -1,17 +1,12 @@
-//! The command line: clap definitions and dispatch to the drivers. No logic beyond that: what
-//! a command computes, decides and prints lives with the code it describes.
-
-use std::io::Write;
-use std::path::Path;
+//! The command line's words: clap definitions of every command and option. The core types
+//! know nothing of clap; their parsers here are built from their names ([`Named`]).
 
 use clap::builder::{PossibleValuesParser, TypedValueParser};
 use clap::{Parser, Subcommand, ValueEnum};
 
-use crate::error::{Error, Result};
-use crate::experiment::{Outcome, batch, check};
-use crate::lab::Lab;
+use crate::experiment::batch;
 use crate::named::Named;
-use crate::scenario::{self, LearnerKind, MemoryKind, Overrides, Profile};
+use crate::scenario::{LearnerKind, MemoryKind, Overrides, Profile};
 use crate::ui::MemoryChoice;
 
 /// The default scenario of the lab.
@@ -206,7 +201,7 @@ pub struct Common {
 
 impl Common {
     /// The one place the command line's choices become [`Overrides`].
-    fn overrides(&self, memory: Option<MemoryKind>, episodes: Option<u64>) -> Overrides {
+    pub(super) fn overrides(&self, memory: Option<MemoryKind>, episodes: Option<u64>) -> Overrides {
         Overrides::default()
             .seed(self.seed)
             .learner(self.learner)
@@ -258,144 +253,11 @@ pub enum Format {
 }
 
 impl Choices {
-    fn overrides(&self, episodes: Option<u64>) -> Overrides {
+    pub(super) fn overrides(&self, episodes: Option<u64>) -> Overrides {
         self.common.overrides(self.memory, episodes)
     }
 }
 
-/// A value as indented JSON with a final newline.
-fn pretty_json(value: &impl serde::Serialize) -> Result<String> {
-    let mut json =
-        serde_json::to_string_pretty(value).map_err(|e| Error::Failed(format!("cannot encode the output: {e}")))?;
-    json.push('\n');
-    Ok(json)
-}
-
-fn parse_size(text: &str) -> std::result::Result<(u16, u16), String> {
+pub(super) fn parse_size(text: &str) -> std::result::Result<(u16, u16), String> {
     crate::replay::script::parse_size(text).ok_or_else(|| format!("expected WxH with sides 1 to 1000, got {text:?}"))
-}
-
-/// Runs one command line; output goes to `out`.
-pub fn run(cli: Cli, out: &mut impl Write) -> Result<()> {
-    match cli.command {
-        None => tui(cli.scenario.as_deref(), None),
-        Some(Command::Tui { scenario, choices }) => tui(scenario.as_deref(), Some(&choices)),
-        Some(Command::Run { scenario, choices, episodes, format }) => {
-            let mut lab = Lab::open(&scenario, &choices.overrides(episodes))?;
-            lab.run_to_end();
-            let outcome = Outcome::of(&lab);
-            let text = match format {
-                Format::Text => outcome.to_text(),
-                Format::Json => pretty_json(&outcome)?,
-            };
-            write_out(out, &text)
-        }
-        Some(Command::Batch { scenario, runs, out: file, choices, episodes, jobs, shard, resume }) => {
-            let scenario_value = scenario::open(&scenario, &choices.overrides(episodes))?;
-            let options = batch::BatchOptions { runs, jobs: jobs.map(|j| j as usize), shard, resume };
-            let mut progress = crate::experiment::progress::Reporter::new(&scenario);
-            let summary =
-                batch::run_batch(&scenario_value, &options, Path::new(&file), &mut |done, total, steps, secs| {
-                    progress.update(done, total, steps, secs)
-                })?;
-            progress.finish();
-            eprintln!("{file}: {}", summary.describe(&options, scenario_value.seed));
-            Ok(())
-        }
-        Some(Command::Report { files, format, figures, curves }) => {
-            let records = crate::experiment::report::read_records(&files)?;
-            let report = crate::experiment::report::build(&records);
-            if let Some(dir) = figures {
-                crate::experiment::figures::write_all(&report, Path::new(&dir))?;
-            }
-            if let Some(dir) = curves {
-                report.write_curves(Path::new(&dir))?;
-            }
-            let text = match format {
-                ReportFormat::Md => report.to_markdown(),
-                ReportFormat::Csv => report.to_csv(),
-                ReportFormat::Json => pretty_json(&report)?,
-            };
-            write_out(out, &text)
-        }
-        Some(Command::Walkthrough { name, headless, out: dir, size }) => {
-            let lesson = crate::lesson::load(name.as_deref().unwrap_or("lotz"))?;
-            match dir.filter(|_| headless) {
-                Some(dir) => crate::replay::write_walkthrough(lesson, size, Path::new(&dir)),
-                None => crate::ui::run_lesson(lesson),
-            }
-        }
-        Some(Command::Replay { script, size, out: dir, ansi, cast }) => {
-            let options = crate::replay::Outputs { size, dir: dir.map(Into::into), ansi, cast: cast.map(Into::into) };
-            crate::replay::replay_file(Path::new(&script), &options, out)
-        }
-        Some(Command::Bench { ui: true, .. }) => {
-            write_out(out, &crate::ui::bench::bench_ui((160, 48), 200, 100)?.to_text())
-        }
-        Some(Command::Bench { episodes, full, .. }) => {
-            let rows = crate::experiment::bench::bench(episodes, full)?;
-            write_out(out, &crate::experiment::bench::to_text(&rows))
-        }
-        Some(Command::Check { what }) => run_check(what, out),
-        Some(Command::Scenarios { name: Some(name), file: Some(file) }) if name == "import" => {
-            let imported = scenario::import::import_file(&file)?;
-            for note in &imported.notes {
-                eprintln!("note: {note}");
-            }
-            write_out(out, &pretty_json(&imported.scenario)?)
-        }
-        Some(Command::Scenarios { name: Some(name), file: None }) if name == "import" => {
-            Err(Error::Usage("scenarios import: name the XML config to convert (cll scenarios import FILE.xml)".into()))
-        }
-        Some(Command::Scenarios { file: Some(file), .. }) => {
-            Err(Error::Usage(format!("unexpected argument {file:?}; only `cll scenarios import FILE.xml` takes two")))
-        }
-        Some(Command::Scenarios { name: None, .. }) => write_out(out, &scenario::listing()),
-        Some(Command::Scenarios { name: Some(name), file: None }) => match scenario::builtin(&name) {
-            Some(b) => write_out(out, b.text),
-            None => {
-                let names: Vec<&str> = scenario::BUILTINS.iter().map(|b| b.name).collect();
-                Err(Error::Usage(format!("no built-in scenario {name:?} (built-ins: {})", names.join(", "))))
-            }
-        },
-    }
-}
-
-fn run_check(what: CheckCommand, out: &mut impl Write) -> Result<()> {
-    match what {
-        CheckCommand::Policies { episodes, seed } => {
-            let rows = check::check_policies(episodes, seed)?;
-            write_out(out, &check::comparisons_to_text(&rows, check::POLICY_BOUND))?;
-            check::policies_verdict(&rows)
-        }
-        CheckCommand::Reference { runs, episodes, profile, configs, seed } => {
-            let result = check::check_reference(runs, episodes, profile, seed, configs.as_deref())?;
-            write_out(out, &result.to_text(profile))?;
-            result.verdict(profile)
-        }
-        CheckCommand::Forgetting { file, series, format } => {
-            let averages = crate::experiment::averages::read(&file)?;
-            let result = check::forgetting_of(&averages);
-            if let Some(path) = series {
-                result.write_series(&averages, Path::new(&path))?;
-            }
-            let text = match format {
-                Format::Text => result.to_text(&file),
-                Format::Json => pretty_json(&result)?,
-            };
-            write_out(out, &text)
-        }
-    }
-}
-
-fn tui(scenario: Option<&str>, choices: Option<&LabChoices>) -> Result<()> {
-    let name = scenario.unwrap_or(DEFAULT_SCENARIO);
-    let overrides = choices.map_or_else(Overrides::default, |c| c.common.overrides(None, c.episodes));
-    crate::ui::run_lab(name, &overrides, choices.and_then(|c| c.memory))
-}
-
-fn write_out(out: &mut impl Write, text: &str) -> Result<()> {
-    out.write_all(text.as_bytes())
-        .and_then(|()| out.flush())
-        .map_err(|source| Error::Io { context: "writing the output".into(), source })
 }

@@ -1,0 +1,94 @@
+//! An element of the authors' XML configs, read with its path for messages (`layer[2].uav[1]`),
+//! and its values read strictly.
+
+use std::str::FromStr;
+
+use roxmltree::Node;
+
+use crate::error::Problem;
+
+pub(super) fn problem(location: impl Into<String>, message: impl Into<String>) -> Problem {
+    Problem::new(location, message)
+}
+
+/// An XML element with its path, for messages.
+pub(super) struct Element<'a, 'input> {
+    pub(super) node: Node<'a, 'input>,
+    pub(super) path: String,
+}
+
+impl<'a, 'input> Element<'a, 'input> {
+    pub(super) fn root(node: Node<'a, 'input>) -> Result<Self, Problem> {
+        if node.tag_name().name() != "UAVSim" {
+            return Err(problem(
+                "file",
+                format!(
+                    "the root element is <{}>; expected <UAVSim> (one of the authors' simulator configs)",
+                    node.tag_name().name()
+                ),
+            ));
+        }
+        Ok(Self { node, path: String::new() })
+    }
+
+    /// The path of a field of this element.
+    pub(super) fn at(&self, field: &str) -> String {
+        if self.path.is_empty() { field.to_string() } else { format!("{}.{field}", self.path) }
+    }
+
+    /// Every child element of that name, in document order, with indexed paths.
+    pub(super) fn children(&self, name: &str) -> Vec<Self> {
+        self.node
+            .children()
+            .filter(|n| n.is_element() && n.tag_name().name() == name)
+            .enumerate()
+            .map(|(i, node)| Self { node, path: self.at(&format!("{name}[{i}]")) })
+            .collect()
+    }
+
+    /// The first child element of that name, if any.
+    pub(super) fn find(&self, name: &str) -> Option<Self> {
+        let node = self.node.children().find(|n| n.is_element() && n.tag_name().name() == name)?;
+        Some(Self { node, path: self.at(name) })
+    }
+
+    /// The first child element of that name.
+    pub(super) fn child(&self, name: &str) -> Result<Self, Problem> {
+        self.find(name).ok_or_else(|| problem(self.at(name), "is required but missing"))
+    }
+
+    /// The trimmed text of this element.
+    pub(super) fn own_text(&self) -> &'a str {
+        self.node.text().unwrap_or_default().trim()
+    }
+
+    /// The trimmed text of a required child element.
+    pub(super) fn text(&self, name: &str) -> Result<&'a str, Problem> {
+        Ok(self.child(name)?.own_text())
+    }
+
+    /// A required child element read as a value of `T`, described as `kind` in errors.
+    pub(super) fn number<T: FromStr>(&self, name: &str, kind: &str) -> Result<T, Problem> {
+        let text = self.text(name)?;
+        text.parse().map_err(|_| problem(self.at(name), format!("expected {kind}, got {text:?}")))
+    }
+
+    /// A required child element read as a finite number.
+    pub(super) fn real(&self, name: &str) -> Result<f64, Problem> {
+        let value: f64 = self.number(name, "a number")?;
+        if value.is_finite() { Ok(value) } else { Err(problem(self.at(name), format!("must be finite, got {value}"))) }
+    }
+
+    /// A required child element read as `true` or `false`.
+    pub(super) fn flag(&self, name: &str) -> Result<bool, Problem> {
+        let text = self.text(name)?;
+        match text.to_ascii_lowercase().as_str() {
+            "true" => Ok(true),
+            "false" => Ok(false),
+            _ => Err(problem(self.at(name), format!("expected true or false, got {text:?}"))),
+        }
+    }
+}
+
+pub(super) const WHOLE: &str = "a whole number of 0 or more";
+pub(super) const INTEGER: &str = "a whole number";

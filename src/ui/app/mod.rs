@@ -1,0 +1,284 @@
+//! The lab's state and its one way to change: [`App::update`]. The state is private; drivers
+//! read it through the accessors below and change it only with actions.
+
+mod guide;
+mod navigate;
+mod play;
+mod side;
+
+use std::time::Instant;
+
+pub use guide::Guide;
+pub use play::{Budget, FRAME, Goal, SLICE, SPEEDS, Speed};
+pub use side::Side;
+
+use super::action::Action;
+use super::layout::{PANELS, Panel, Shape};
+use crate::engine::Moment;
+use crate::lab::Lab;
+use crate::lesson::Lesson;
+
+/// Everything the lab shows besides the engine's own state.
+#[derive(Clone, Debug)]
+pub struct App {
+    sides: Vec<Side>,
+    playing: bool,
+    /// Index into [`SPEEDS`].
+    speed: usize,
+    agent: usize,
+    focus: Panel,
+    scroll: [usize; PANELS.len()],
+    help: bool,
+    /// The episode prompt's digits, when open.
+    prompt: Option<String>,
+    goal: Option<Goal>,
+    quit: bool,
+    /// A one-line message for the status bar.
+    notice: Option<String>,
+    budget: Budget,
+    size: (u16, u16),
+    /// Colours on (off with `NO_COLOR`); marks always carry a symbol too.
+    color: bool,
+    guide: Option<Guide>,
+    /// When the next frame of paced play is due.
+    next_frame: Instant,
+}
+
+impl App {
+    /// A lab over these runs (one, or LL and CLL of the same seed).
+    pub fn new(labs: Vec<Lab>, budget: Budget) -> Self {
+        Self {
+            sides: labs.into_iter().map(Side::new).collect(),
+            playing: false,
+            speed: 0,
+            agent: 0,
+            focus: Panel::World,
+            scroll: [0; PANELS.len()],
+            help: false,
+            prompt: None,
+            goal: None,
+            quit: false,
+            notice: None,
+            budget,
+            size: (80, 24),
+            color: true,
+            guide: None,
+            next_frame: Instant::now(),
+        }
+    }
+
+    /// A lab in guided mode, on the lesson's run, showing its first step.
+    pub fn guided(lesson: Lesson, budget: Budget) -> crate::error::Result<Self> {
+        let mut app = Self::new(vec![crate::lesson::open(&lesson.run)?], budget);
+        app.guide = Some(Guide::new(lesson));
+        app.update(Action::NextStep);
+        Ok(app)
+    }
+
+    /// The same lab drawn with colours or without (`NO_COLOR`).
+    pub fn with_color(mut self, color: bool) -> Self {
+        self.color = color;
+        self
+    }
+
+    /// The same lab with another work budget (how its driver paces it).
+    pub fn with_budget(mut self, budget: Budget) -> Self {
+        self.budget = budget;
+        self
+    }
+
+    pub fn sides(&self) -> &[Side] {
+        &self.sides
+    }
+
+    /// The first run, which every run moves in step with.
+    pub fn lead(&self) -> &Lab {
+        &self.sides[0].lab
+    }
+
+    pub fn playing(&self) -> bool {
+        self.playing
+    }
+
+    pub fn speed(&self) -> Speed {
+        SPEEDS[self.speed]
+    }
+
+    /// The selected agent.
+    pub fn agent(&self) -> usize {
+        self.agent
+    }
+
+    pub fn focus(&self) -> Panel {
+        self.focus
+    }
+
+    pub fn scroll_of(&self, panel: Panel) -> usize {
+        self.scroll[panel.index()]
+    }
+
+    pub fn help_open(&self) -> bool {
+        self.help
+    }
+
+    pub fn prompt(&self) -> Option<&str> {
+        self.prompt.as_deref()
+    }
+
+    pub fn goal(&self) -> Option<Goal> {
+        self.goal
+    }
+
+    pub fn quit(&self) -> bool {
+        self.quit
+    }
+
+    pub fn notice(&self) -> Option<&str> {
+        self.notice.as_deref()
+    }
+
+    pub fn size(&self) -> (u16, u16) {
+        self.size
+    }
+
+    pub fn color(&self) -> bool {
+        self.color
+    }
+
+    pub fn guide(&self) -> Option<&Guide> {
+        self.guide.as_ref()
+    }
+
+    /// What the layout depends on besides the screen's size.
+    pub fn shape(&self) -> Shape {
+        let labs: Vec<&Lab> = self.sides.iter().map(|s| &s.lab).collect();
+        Shape::of(&labs, self.guide.is_some())
+    }
+
+    /// True while the engine has work to do without a key: playing or running to a goal.
+    pub fn is_busy(&self) -> bool {
+        self.goal.is_some() || self.playing
+    }
+
+    /// playing, paused, finished, or what the lab is running to.
+    pub fn activity(&self) -> String {
+        if let Some(goal) = self.goal {
+            format!("{}…", goal.label())
+        } else if self.all_finished() {
+            "finished".into()
+        } else if self.playing {
+            "playing".into()
+        } else {
+            "paused".into()
+        }
+    }
+
+    /// Applies one action. The only place the lab's state changes.
+    pub fn update(&mut self, action: Action) {
+        self.notice = None;
+        self.apply(action);
+        let shortens = matches!(
+            action,
+            Action::BackStep
+                | Action::BackEpisode
+                | Action::Jump(_)
+                | Action::PromptSubmit
+                | Action::NextEvent
+                | Action::PrevEvent
+                | Action::NextAgent
+                | Action::PrevAgent
+                | Action::NextStep
+        );
+        if shortens {
+            self.clamp_scrolls();
+        }
+    }
+
+    fn apply(&mut self, action: Action) {
+        match action {
+            Action::Quit => self.quit = true,
+            Action::Help => self.help = !self.help,
+            Action::Play => {
+                if self.goal.take().is_some() {
+                    self.playing = false;
+                } else if self.all_finished() {
+                    self.notice = Some("the run has ended; step back or jump to an earlier episode".into());
+                } else {
+                    self.playing = !self.playing;
+                }
+            }
+            Action::Step => self.manual(|side| side.step(true)),
+            Action::FinishEpisode => {
+                let target = self.lead().position().episode + 1;
+                self.start_goal(Goal::EndOfEpisode(target));
+            }
+            Action::FinishLayer => {
+                let layer = self.lead().position().layer;
+                self.start_goal(Goal::EndOfLayer(layer));
+            }
+            Action::BackStep => self.manual(Side::back_one_step),
+            Action::BackEpisode => {
+                let m = self.lead().moment();
+                let episode = if m.time_step > 0 { m.episode } else { m.episode.saturating_sub(1) };
+                self.jump(Moment { episode, time_step: 0 });
+            }
+            Action::Faster => self.speed = (self.speed + 1).min(SPEEDS.len() - 1),
+            Action::Slower => self.speed = self.speed.saturating_sub(1),
+            Action::OpenJump => self.prompt = Some(String::new()),
+            Action::PromptChar(c) => {
+                if let Some(p) = &mut self.prompt
+                    && c.is_ascii_digit()
+                    && p.len() < 12
+                {
+                    p.push(c);
+                }
+            }
+            Action::PromptBackspace => {
+                if let Some(p) = &mut self.prompt {
+                    p.pop();
+                }
+            }
+            Action::PromptCancel => self.prompt = None,
+            Action::PromptSubmit => {
+                if let Some(n) = self.prompt.take().and_then(|p| p.parse::<u64>().ok()) {
+                    self.jump(Moment { episode: n, time_step: 0 });
+                }
+            }
+            Action::Jump(n) => self.jump(Moment { episode: n, time_step: 0 }),
+            Action::NextEvent => self.next_event(),
+            Action::PrevEvent => self.prev_event(),
+            Action::NextAgent => self.agent = (self.agent + 1) % self.agents(),
+            Action::PrevAgent => self.agent = (self.agent + self.agents() - 1) % self.agents(),
+            Action::FocusNext => self.move_focus(1),
+            Action::FocusPrev => self.move_focus(-1),
+            Action::ScrollDown => self.scroll_by(1),
+            Action::ScrollUp => self.scroll_by(-1),
+            Action::PageDown => self.page(true),
+            Action::PageUp => self.page(false),
+            Action::NextStep => self.advance_lesson(),
+            Action::Tick => self.work(),
+            Action::Resize(w, h) => {
+                self.size = (w, h);
+                if !self.panels_on_screen().contains(&self.focus) {
+                    self.focus = Panel::World;
+                }
+            }
+        }
+    }
+
+    fn agents(&self) -> usize {
+        self.lead().snapshot().info.agents().max(1)
+    }
+
+    /// A request that acts on every run at once and stops play.
+    fn manual(&mut self, f: impl FnMut(&mut Side)) {
+        self.stop();
+        self.each_side(f);
+        self.refresh();
+    }
+
+    /// Brings the forgetting events up to date with the runs.
+    fn refresh(&mut self) {
+        self.each_side(Side::refresh_events);
+    }
+}

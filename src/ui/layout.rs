@@ -1,0 +1,208 @@
+//! Where every panel goes: one function of the screen's size and the lab's shape, read both by
+//! the renderer (to draw) and by the app (to know which panels are on screen), so the two can
+//! never disagree.
+
+use ratatui::layout::{Constraint, Layout as Split, Rect};
+
+use crate::domains::WorldView;
+use crate::lab::Lab;
+
+/// The panels, in focus order.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Panel {
+    World,
+    Agents,
+    WorkingMemory,
+    LongTermMemory,
+    LayerEnds,
+    Scores,
+}
+
+pub const PANELS: [Panel; 6] =
+    [Panel::World, Panel::Agents, Panel::WorkingMemory, Panel::LongTermMemory, Panel::LayerEnds, Panel::Scores];
+
+impl Panel {
+    pub fn title(self) -> &'static str {
+        match self {
+            Panel::World => "World",
+            Panel::Agents => "Agents",
+            Panel::WorkingMemory => "Working memory",
+            Panel::LongTermMemory => "Long-term memory",
+            Panel::LayerEnds => "Layer ends",
+            Panel::Scores => "Scores",
+        }
+    }
+
+    pub fn index(self) -> usize {
+        PANELS.iter().position(|p| *p == self).unwrap_or(0)
+    }
+}
+
+/// The smallest terminal the layout is drawn in.
+pub const MIN_WIDTH: u16 = 60;
+pub const MIN_HEIGHT: u16 = 18;
+/// Rows from which the side-by-side columns also show Layer ends.
+pub const COMPARE_TALL: u16 = 40;
+
+/// What the layout depends on besides the screen's size.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Shape {
+    /// Runs shown side by side (1 or 2).
+    pub sides: usize,
+    /// A walkthrough's narration pane takes the bottom rows.
+    pub narration: bool,
+    pub world: WorldSize,
+    pub agents: usize,
+}
+
+/// The world's own size, which decides the World panel's width.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum WorldSize {
+    /// A UAV grid this many cells wide.
+    Grid(usize),
+    /// A LO*TZ bitstring of this many bits.
+    Bits(usize),
+}
+
+impl Shape {
+    /// The shape of a lab over `labs` (the first run decides the world).
+    pub fn of(labs: &[&Lab], narration: bool) -> Self {
+        let snap = labs.first().map(|l| l.snapshot());
+        let world = match snap.as_ref().map(|s| s.world) {
+            Some(WorldView::Uav(w)) => WorldSize::Grid(w.width),
+            Some(WorldView::Lotz(w)) => WorldSize::Bits(w.bits.len()),
+            None => WorldSize::Bits(0),
+        };
+        Self { sides: labs.len().max(1), narration, world, agents: snap.map_or(0, |s| s.info.agents()) }
+    }
+}
+
+/// The areas of one frame.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Areas {
+    /// Below the minimum size nothing but a message is drawn.
+    pub too_small: bool,
+    pub status: Rect,
+    pub narration: Option<Rect>,
+    /// Per side, the panels it shows and where, in focus order.
+    pub sides: Vec<Vec<(Panel, Rect)>>,
+}
+
+impl Areas {
+    /// The panels on screen, in focus order.
+    pub fn panels(&self) -> Vec<Panel> {
+        let mut on: Vec<Panel> = self.sides.iter().flatten().map(|(p, _)| *p).collect();
+        on.sort();
+        on.dedup();
+        on
+    }
+
+    /// Where side `side` shows `panel`, if it does.
+    pub fn area(&self, side: usize, panel: Panel) -> Option<Rect> {
+        self.sides.get(side)?.iter().find(|(p, _)| *p == panel).map(|(_, r)| *r)
+    }
+}
+
+/// The narration pane's height: taller on tall screens.
+fn narration_height(area: Rect) -> u16 {
+    if area.height >= 40 { 8 } else { 6 }
+}
+
+/// The areas of every panel in `area` for a lab of this shape.
+pub fn areas(area: Rect, shape: &Shape) -> Areas {
+    let too_small = area.width < MIN_WIDTH || area.height < MIN_HEIGHT;
+    let [body, status] = Split::vertical([Constraint::Min(0), Constraint::Length(1)]).areas(area);
+    let (body, narration) = if shape.narration {
+        let [main, pane] =
+            Split::vertical([Constraint::Min(0), Constraint::Length(narration_height(area))]).areas(body);
+        (main, Some(pane))
+    } else {
+        (body, None)
+    };
+    let sides = if shape.sides <= 1 {
+        vec![single(body, shape)]
+    } else {
+        let columns = Split::horizontal(vec![Constraint::Ratio(1, shape.sides as u32); shape.sides]).split(body);
+        columns.iter().map(|c| compare_column(*c)).collect()
+    };
+    Areas { too_small, status, narration, sides }
+}
+
+/// The width the World panel asks for within `area`.
+fn world_width(world: WorldSize, area: Rect) -> u16 {
+    let want = match world {
+        // The grid at one character a cell, or as much of it as two fifths of the screen allow.
+        WorldSize::Grid(w) => (w as u16 + 2).min(area.width * 2 / 5).max(24),
+        WorldSize::Bits(n) => (n as u16 + 12).min(area.width / 2).max(30),
+    };
+    want.min(area.width)
+}
+
+fn single(area: Rect, shape: &Shape) -> Vec<(Panel, Rect)> {
+    let [top, bottom] = Split::vertical([Constraint::Percentage(54), Constraint::Percentage(46)]).areas(area);
+    let [world, right] =
+        Split::horizontal([Constraint::Length(world_width(shape.world, top)), Constraint::Min(0)]).areas(top);
+    // The agents first, as long as the scores keep room for a chart.
+    let agents_height = (shape.agents as u16 + 2).min(right.height.saturating_sub(5)).max(3);
+    let [agents, scores] = Split::vertical([Constraint::Length(agents_height), Constraint::Min(0)]).areas(right);
+    let [wm, ltm, ends] =
+        Split::horizontal([Constraint::Percentage(42), Constraint::Percentage(24), Constraint::Percentage(34)])
+            .areas(bottom);
+    vec![
+        (Panel::World, world),
+        (Panel::Agents, agents),
+        (Panel::WorkingMemory, wm),
+        (Panel::LongTermMemory, ltm),
+        (Panel::LayerEnds, ends),
+        (Panel::Scores, scores),
+    ]
+}
+
+/// One run's column in the side-by-side comparison: no Agents, and Layer ends only when tall.
+fn compare_column(area: Rect) -> Vec<(Panel, Rect)> {
+    let tall = area.height >= COMPARE_TALL;
+    let constraints = if tall {
+        vec![
+            Constraint::Percentage(30),
+            Constraint::Percentage(18),
+            Constraint::Percentage(30),
+            Constraint::Percentage(22),
+        ]
+    } else {
+        vec![Constraint::Percentage(38), Constraint::Percentage(24), Constraint::Percentage(38)]
+    };
+    let rows = Split::vertical(constraints).split(area);
+    let [wm, ltm] = Split::horizontal([Constraint::Percentage(58), Constraint::Percentage(42)]).areas(rows[2]);
+    let mut out = vec![
+        (Panel::World, rows[0]),
+        (Panel::WorkingMemory, wm),
+        (Panel::LongTermMemory, ltm),
+        (Panel::Scores, rows[1]),
+    ];
+    if tall {
+        out.insert(3, (Panel::LayerEnds, rows[3]));
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn shape(sides: usize, narration: bool) -> Shape {
+        Shape { sides, narration, world: WorldSize::Grid(50), agents: 4 }
+    }
+
+    #[test]
+    fn one_run_shows_every_panel_and_two_runs_drop_agents_and_short_of_rows_layer_ends() {
+        let all = areas(Rect::new(0, 0, 80, 24), &shape(1, false)).panels();
+        assert_eq!(all, PANELS.to_vec());
+        let short = areas(Rect::new(0, 0, 160, 40), &shape(2, false)).panels();
+        assert!(!short.contains(&Panel::Agents) && !short.contains(&Panel::LayerEnds), "{short:?}");
+        let tall = areas(Rect::new(0, 0, 160, 41), &shape(2, false)).panels();
+        assert!(tall.contains(&Panel::LayerEnds), "{tall:?}");
+        // The narration pane takes rows from the columns, so the same screen can lose Layer ends.
+        let guided = areas(Rect::new(0, 0, 160, 41), &shape(2, true)).panels();
+        assert!(!guided.contains(&Panel::LayerEnds), "{guided:?}");
+    }
+}

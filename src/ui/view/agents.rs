@@ -1,0 +1,124 @@
+//! The Agents panel: per agent its condition, fuel, decoded state, last action and reward.
+
+use ratatui::buffer::Buffer;
+use ratatui::layout::Rect;
+use ratatui::text::{Line, Span};
+use ratatui::widgets::{Paragraph, Widget};
+
+use super::panel::{PanelFrame, PanelInput, fit, visible};
+use crate::domains::WorldView;
+use crate::domains::lotz::UNDECIDED;
+use crate::text::clean;
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct AgentsPanel {
+    pub frame: PanelFrame,
+    pub rows: Vec<AgentRow>,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct AgentRow {
+    pub name: String,
+    pub selected: bool,
+    /// e.g. `air`, `gnd`, `out`; empty for LO*TZ.
+    pub condition: String,
+    pub fuel: Option<f64>,
+    pub state: String,
+    pub action: String,
+    pub reward: Option<f64>,
+}
+
+impl AgentsPanel {
+    pub fn build(input: &PanelInput<'_>, frame: PanelFrame) -> Self {
+        Self { frame, rows: rows(input) }
+    }
+
+    pub fn lines(&self) -> usize {
+        self.rows.len()
+    }
+}
+
+fn rows(input: &PanelInput<'_>) -> Vec<AgentRow> {
+    let (snap, selected) = (&input.snap, input.agent);
+    let labels = &snap.info.action_labels;
+    match snap.world {
+        WorldView::Uav(w) if w.uavs.is_empty() => snap
+            .info
+            .agent_names
+            .iter()
+            .enumerate()
+            .map(|(k, name)| AgentRow {
+                name: clean(name),
+                selected: k == selected,
+                condition: String::new(),
+                fuel: None,
+                state: "waiting for the first episode".into(),
+                action: "-".into(),
+                reward: None,
+            })
+            .collect(),
+        WorldView::Uav(w) => w
+            .uavs
+            .iter()
+            .enumerate()
+            .map(|(k, u)| AgentRow {
+                name: clean(snap.info.agent_names.get(k).map_or("?", String::as_str)),
+                selected: k == selected,
+                condition: if !u.active {
+                    "out".into()
+                } else if u.grounded {
+                    "gnd".into()
+                } else {
+                    "air".into()
+                },
+                fuel: Some(u.fuel),
+                state: u.last_state.map_or_else(|| "-".into(), |s| clean(&input.lab.state_label(s))),
+                action: u.last_action.map_or("-", |a| labels.get(a.index()).copied().unwrap_or("?")).to_string(),
+                reward: u.last_reward,
+            })
+            .collect(),
+        WorldView::Lotz(w) => {
+            let decided = w.bits.iter().filter(|b| **b != UNDECIDED).count();
+            vec![AgentRow {
+                name: clean(snap.info.agent_names.first().map_or("?", String::as_str)),
+                selected: true,
+                condition: String::new(),
+                fuel: None,
+                state: format!("{decided}/{} bits decided", w.bits.len()),
+                action: w.t.checked_sub(1).and_then(|i| w.bits.get(i)).map_or("-".into(), |b| b.to_string()),
+                reward: snap.last.map(|o| o.score),
+            }]
+        }
+    }
+}
+
+impl Widget for &AgentsPanel {
+    fn render(self, area: Rect, buf: &mut Buffer) {
+        let theme = self.frame.theme;
+        let inner = self.frame.draw("", area, buf);
+        let width = inner.width as usize;
+        let lines = self
+            .rows
+            .iter()
+            .map(|a| {
+                let head = format!("{}{} ", if a.selected { '▶' } else { ' ' }, a.name);
+                let mut spans = vec![Span::styled(head, if a.selected { theme.selected() } else { theme.agent() })];
+                if !a.condition.is_empty() {
+                    spans.push(Span::raw(format!("{:<3} ", a.condition)));
+                }
+                if let Some(fuel) = a.fuel {
+                    spans.push(Span::raw(format!("fuel {:<6}", format!("{fuel:.1}"))));
+                }
+                // A fixed-width tail, so the actions line up.
+                let reward = a.reward.map_or(String::new(), |r| format!("r {r}"));
+                let tail = format!("→ {:<8} {reward:<5}", a.action);
+                let used: usize = spans.iter().map(|s| s.content.chars().count()).sum();
+                let state_width = width.saturating_sub(used + tail.chars().count() + 1);
+                spans.push(Span::styled(fit(&a.state, state_width), theme.dim()));
+                spans.push(Span::raw(format!(" {tail}")));
+                Line::from(spans)
+            })
+            .collect();
+        Paragraph::new(visible(lines, self.frame.scroll, inner.height, theme)).render(inner, buf);
+    }
+}

@@ -1,0 +1,91 @@
+//! The Long-term memory panel: per state of the selected agent, its stored pairs
+//! (`action@layer`, in storing order).
+
+use ratatui::buffer::Buffer;
+use ratatui::layout::Rect;
+use ratatui::text::{Line, Span};
+use ratatui::widgets::{Paragraph, Widget};
+
+use super::panel::{PanelFrame, PanelInput, visible};
+use crate::scenario::MemoryKind;
+use crate::text::clean;
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct LongTermPanel {
+    pub frame: PanelFrame,
+    pub memory: MemoryKind,
+    pub agent_name: String,
+    pub rows: Vec<LtmRow>,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct LtmRow {
+    pub label: String,
+    /// `action@layer` per stored entry, in storing order.
+    pub entries: Vec<String>,
+}
+
+impl LongTermPanel {
+    pub fn build(input: &PanelInput<'_>, frame: PanelFrame) -> Self {
+        let snap = &input.snap;
+        let labels = &snap.info.action_labels;
+        let rows = snap
+            .ltm
+            .get(input.agent)
+            .map(|memory| {
+                memory
+                    .states()
+                    .map(|s| LtmRow {
+                        label: clean(&input.lab.state_label(s)),
+                        entries: memory
+                            .entries(s)
+                            .iter()
+                            .map(|e| {
+                                format!("{}@L{}", labels.get(e.action.index()).copied().unwrap_or("?"), e.layer + 1)
+                            })
+                            .collect(),
+                    })
+                    .collect()
+            })
+            .unwrap_or_default();
+        Self {
+            frame,
+            memory: snap.setup.memory(),
+            agent_name: clean(snap.info.agent_names.get(input.agent).map_or("", String::as_str)),
+            rows,
+        }
+    }
+
+    /// The content's lines: two a state, the state and then its entries.
+    fn content(&self) -> Vec<Line<'static>> {
+        let theme = self.frame.theme;
+        if self.memory == MemoryKind::Ll {
+            return vec![Line::styled("none: LL keeps no long-term memory", theme.dim())];
+        }
+        if self.rows.is_empty() {
+            return vec![Line::styled("empty until a layer ends", theme.dim())];
+        }
+        self.rows
+            .iter()
+            .flat_map(|r| {
+                let entries = Span::styled(r.entries.join(" "), theme.long_term());
+                [Line::raw(r.label.clone()), Line::from(vec![Span::raw("  "), entries])]
+            })
+            .collect()
+    }
+
+    pub fn lines(&self) -> usize {
+        if self.rows.is_empty() { 0 } else { self.content().len() }
+    }
+}
+
+impl Widget for &LongTermPanel {
+    fn render(self, area: Rect, buf: &mut Buffer) {
+        let total: usize = self.rows.iter().map(|r| r.entries.len()).sum();
+        let note =
+            if self.memory == MemoryKind::Cll { format!("{} · {total}", self.agent_name) } else { String::new() };
+        let inner = self.frame.draw(&note, area, buf);
+        let lines = visible(self.content(), self.frame.scroll, inner.height, self.frame.theme);
+        Paragraph::new(lines).render(inner, buf);
+    }
+}

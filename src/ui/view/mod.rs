@@ -1,0 +1,175 @@
+//! The view model: everything a frame shows, built from the engine's snapshots and the lab's
+//! state. Rendering reads only this. Each panel's model, its builder, its line count and its
+//! widget live side by side in one file of this folder.
+
+pub mod agents;
+pub mod layer_ends;
+pub mod long_term;
+pub mod overlays;
+pub mod panel;
+pub mod scores;
+pub mod status;
+pub mod working;
+pub mod world;
+
+use self::agents::AgentsPanel;
+use self::layer_ends::LayerEndsPanel;
+use self::long_term::LongTermPanel;
+use self::overlays::{Help, Narration, Prompt};
+use self::panel::{PanelFrame, PanelInput};
+use self::scores::ScoresPanel;
+use self::status::StatusBar;
+use self::working::WorkingPanel;
+use self::world::WorldPanel;
+use super::app::App;
+use super::layout::{Panel, Shape};
+use super::theme::Theme;
+use crate::memory::ActionMask;
+use crate::named::Named;
+use crate::scenario::MemoryKind;
+use crate::text::clean;
+
+/// One frame's worth of data.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ViewModel {
+    pub shape: Shape,
+    pub theme: Theme,
+    pub status: StatusBar,
+    pub sides: Vec<SideView>,
+    pub focus: Panel,
+    /// The help overlay, when open.
+    pub help: Option<Help>,
+    pub prompt: Option<Prompt>,
+    /// Guided mode: the narration on screen.
+    pub narration: Option<Narration>,
+}
+
+/// One run's panels.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SideView {
+    /// `LL` or `CLL`.
+    pub memory: MemoryKind,
+    pub world: WorldPanel,
+    pub agents: AgentsPanel,
+    pub working: WorkingPanel,
+    pub long_term: LongTermPanel,
+    pub layer_ends: LayerEndsPanel,
+    pub scores: ScoresPanel,
+}
+
+/// The panel builder's input for side `side` of the app.
+fn input(app: &App, side: usize) -> Option<PanelInput<'_>> {
+    let s = app.sides().get(side)?;
+    Some(PanelInput::new(&s.lab, app.agent(), &s.events.events))
+}
+
+/// How many lines a panel's content has, the longest over the sides (they scroll together).
+pub fn content_lines(app: &App, panel: Panel) -> usize {
+    (0..app.sides().len())
+        .filter_map(|side| input(app, side))
+        .map(|input| {
+            let frame = PanelFrame::default();
+            match panel {
+                Panel::World => WorldPanel::build(&input, frame).lines(),
+                Panel::Agents => AgentsPanel::build(&input, frame).lines(),
+                Panel::WorkingMemory => WorkingPanel::build(&input, frame).lines(),
+                Panel::LongTermMemory => LongTermPanel::build(&input, frame).lines(),
+                Panel::LayerEnds => LayerEndsPanel::build(&input, frame).lines(),
+                Panel::Scores => 0,
+            }
+        })
+        .max()
+        .unwrap_or(0)
+}
+
+impl ViewModel {
+    pub fn build(app: &App) -> Self {
+        let theme = Theme { color: app.color() };
+        let multi = app.sides().len() > 1;
+        let sides = (0..app.sides().len())
+            .filter_map(|i| {
+                let input = input(app, i)?;
+                let memory = input.snap.setup.memory();
+                let tag = if multi { memory.name().to_uppercase() } else { String::new() };
+                let frame =
+                    |panel: Panel| PanelFrame::new(panel, &tag, app.focus() == panel, app.scroll_of(panel), theme);
+                Some(SideView {
+                    memory,
+                    world: WorldPanel::build(&input, frame(Panel::World)),
+                    agents: AgentsPanel::build(&input, frame(Panel::Agents)),
+                    working: WorkingPanel::build(&input, frame(Panel::WorkingMemory)),
+                    long_term: LongTermPanel::build(&input, frame(Panel::LongTermMemory)),
+                    layer_ends: LayerEndsPanel::build(&input, frame(Panel::LayerEnds)),
+                    scores: ScoresPanel::build(&input, frame(Panel::Scores)),
+                })
+            })
+            .collect();
+        Self {
+            shape: app.shape(),
+            theme,
+            status: StatusBar::build(
+                app.lead(),
+                app.sides().len(),
+                app.activity(),
+                app.speed().label(),
+                app.notice(),
+                theme,
+            ),
+            sides: mark_differences(sides),
+            focus: app.focus(),
+            help: app.help_open().then(|| Help::new(theme)),
+            prompt: app.prompt().map(|digits| Prompt { theme, digits: digits.to_string() }),
+            narration: app.guide().map(|g| {
+                let text = g.shown.and_then(|i| g.lesson.steps.get(i)).map_or(String::new(), |s| clean(&s.say));
+                let hint = if app.goal().is_some() {
+                    "running to the next step…".to_string()
+                } else if app.lesson_done() {
+                    "the lesson is over · q quits".to_string()
+                } else {
+                    "Enter: next step · the usual keys still work".to_string()
+                };
+                Narration {
+                    theme,
+                    title: clean(&g.lesson.title),
+                    step: g.shown.map_or(0, |i| i + 1),
+                    steps: g.lesson.steps.len(),
+                    text,
+                    hint,
+                }
+            }),
+        }
+    }
+
+    /// Where a panel is scrolled to.
+    pub fn scroll_of(&self, panel: Panel) -> usize {
+        let frame = self.sides.first().map(|s| match panel {
+            Panel::World => &s.world.frame,
+            Panel::Agents => &s.agents.frame,
+            Panel::WorkingMemory => &s.working.frame,
+            Panel::LongTermMemory => &s.long_term.frame,
+            Panel::LayerEnds => &s.layer_ends.frame,
+            Panel::Scores => &s.scores.frame,
+        });
+        frame.map_or(0, |f| f.scroll)
+    }
+}
+
+/// With two runs, marks the pairs on which they differ.
+fn mark_differences(mut sides: Vec<SideView>) -> Vec<SideView> {
+    if sides.len() != 2 {
+        return sides;
+    }
+    let pairs =
+        |s: &SideView| -> Vec<(u16, ActionMask)> { s.working.pairs.iter().map(|p| (p.state, p.greedy)).collect() };
+    let (first, other) = (pairs(&sides[0]), pairs(&sides[1]));
+    let differs = |set: &[(u16, ActionMask)], state: u16, mask: ActionMask| {
+        set.iter().find(|(s, _)| *s == state).is_none_or(|(_, m)| *m != mask)
+    };
+    for p in &mut sides[0].working.pairs {
+        p.differs = differs(&other, p.state, p.greedy);
+    }
+    for p in &mut sides[1].working.pairs {
+        p.differs = differs(&first, p.state, p.greedy);
+    }
+    sides
+}

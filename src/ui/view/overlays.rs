@@ -1,0 +1,116 @@
+//! What is drawn over or below the panels: the help (generated from the keymap), the episode
+//! prompt, and a walkthrough's narration pane.
+
+use ratatui::buffer::Buffer;
+use ratatui::layout::{Constraint, Flex, Layout, Rect};
+use ratatui::text::{Line, Span};
+use ratatui::widgets::{Block, Borders, Clear, Paragraph, Widget, Wrap};
+
+use crate::ui::keymap::BINDINGS;
+use crate::ui::theme::Theme;
+
+fn centered(area: Rect, width: u16, height: u16) -> Rect {
+    let [row] = Layout::vertical([Constraint::Length(height.min(area.height))]).flex(Flex::Center).areas(area);
+    let [cell] = Layout::horizontal([Constraint::Length(width.min(area.width))]).flex(Flex::Center).areas(row);
+    cell
+}
+
+/// The help overlay: every binding, then the legend of marks.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Help {
+    pub theme: Theme,
+    /// (keys, what they do), in the keymap's order.
+    pub bindings: Vec<(String, String)>,
+}
+
+impl Help {
+    pub fn new(theme: Theme) -> Self {
+        Self { theme, bindings: BINDINGS.iter().map(|b| (b.label.to_string(), b.help.to_string())).collect() }
+    }
+}
+
+impl Widget for &Help {
+    /// Drawn centred in `area` (the whole screen).
+    fn render(self, area: Rect, buf: &mut Buffer) {
+        let (theme, bindings) = (self.theme, &self.bindings);
+        let key_width = bindings.iter().map(|(k, _)| k.chars().count()).max().unwrap_or(0);
+        let entry = |(keys, what): &(String, String)| {
+            vec![Span::styled(format!(" {keys:<key_width$}  "), theme.agent()), Span::raw(what.clone())]
+        };
+        // One binding a line, or two side by side when the screen is too short for one column.
+        let columns = if bindings.len() + 5 > area.height as usize { 2 } else { 1 };
+        let rows = bindings.len().div_ceil(columns);
+        let entry_width = bindings.iter().map(|b| entry(b).iter().map(|s| s.width()).sum::<usize>()).max().unwrap_or(0);
+        let mut lines: Vec<Line<'_>> = (0..rows)
+            .map(|r| {
+                let mut spans = Vec::new();
+                for c in 0..columns {
+                    if let Some(b) = bindings.get(c * rows + r) {
+                        let e = entry(b);
+                        let used: usize = e.iter().map(|s| s.width()).sum();
+                        spans.extend(e);
+                        if c + 1 < columns {
+                            spans.push(Span::raw(" ".repeat(entry_width + 2 - used)));
+                        }
+                    }
+                }
+                Line::from(spans)
+            })
+            .collect();
+        lines.push(Line::styled(" Marks: ▶ current state  Δ changed this layer  ↺ reverted", theme.dim()));
+        lines.push(Line::styled(" * mutated  ≠ differs from the other run", theme.dim()));
+        lines.push(Line::styled(" Origin: r random  m mutation  L long-term memory  g given", theme.dim()));
+        lines.push(Line::styled(
+            " World: A airborne a grounded ✗ out + target ▣ depot ▓░· seen all/some/none",
+            theme.dim(),
+        ));
+        let width = lines.iter().map(|l| l.width() as u16).max().unwrap_or(20) + 2;
+        let rect = centered(area, width, lines.len() as u16 + 2);
+        let block =
+            Block::new().borders(Borders::ALL).border_style(theme.border(true)).title(" Help · ? or Esc closes ");
+        Clear.render(rect, buf);
+        Paragraph::new(lines).block(block).render(rect, buf);
+    }
+}
+
+/// The episode prompt.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Prompt {
+    pub theme: Theme,
+    pub digits: String,
+}
+
+impl Widget for &Prompt {
+    /// Drawn centred in `area` (the whole screen).
+    fn render(self, area: Rect, buf: &mut Buffer) {
+        let rect = centered(area, 40, 3);
+        let block = Block::new().borders(Borders::ALL).border_style(self.theme.border(true)).title(" Jump to episode ");
+        Clear.render(rect, buf);
+        Paragraph::new(format!(" {}▏ Enter jumps, Esc cancels", self.digits)).block(block).render(rect, buf);
+    }
+}
+
+/// The walkthrough's narration pane.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Narration {
+    pub theme: Theme,
+    pub title: String,
+    /// 1-based step on screen (0 before the first).
+    pub step: usize,
+    pub steps: usize,
+    pub text: String,
+    /// What Enter does now.
+    pub hint: String,
+}
+
+impl Widget for &Narration {
+    fn render(self, area: Rect, buf: &mut Buffer) {
+        let title = format!(" Narration · {} · step {}/{} ", self.title, self.step, self.steps);
+        let block = Block::new().borders(Borders::ALL).border_style(self.theme.border(true)).title(title);
+        let inner = block.inner(area);
+        block.render(area, buf);
+        let [text, hint] = Layout::vertical([Constraint::Min(0), Constraint::Length(1)]).areas(inner);
+        Paragraph::new(self.text.as_str()).wrap(Wrap { trim: true }).render(text, buf);
+        Paragraph::new(Line::styled(self.hint.as_str(), self.theme.dim())).render(hint, buf);
+    }
+}

@@ -1,0 +1,123 @@
+//! What every panel shares: the engine state a panel is built from, its frame (title, focus,
+//! scroll, theme) and the small text helpers of drawing.
+
+use ratatui::buffer::Buffer;
+use ratatui::layout::Rect;
+use ratatui::text::{Line, Span};
+use ratatui::widgets::{Block, Borders, Widget};
+
+use crate::engine::Snapshot;
+use crate::lab::Lab;
+use crate::memory::{ActionMask, PairOrigin, WorkingMemory};
+use crate::metrics::ForgettingEvent;
+use crate::ui::layout::Panel;
+use crate::ui::theme::Theme;
+
+/// The state one side's panels are built from.
+#[derive(Clone, Copy)]
+pub struct PanelInput<'a> {
+    pub lab: &'a Lab,
+    pub snap: Snapshot<'a>,
+    /// The selected agent, within the run's agents.
+    pub agent: usize,
+    pub events: &'a [ForgettingEvent],
+}
+
+impl<'a> PanelInput<'a> {
+    pub fn new(lab: &'a Lab, agent: usize, events: &'a [ForgettingEvent]) -> Self {
+        let snap = lab.snapshot();
+        let agent = agent.min(snap.info.agents().saturating_sub(1));
+        Self { lab, snap, agent, events }
+    }
+
+    /// The policy the selected agent is playing: the offspring during an EA episode, else the
+    /// parent.
+    pub fn shown_policy(&self) -> Option<&'a WorkingMemory> {
+        self.snap.candidate.and_then(|c| c.get(self.agent)).or_else(|| self.snap.policies.get(self.agent))
+    }
+}
+
+/// How a panel is framed: its title, whether it has the focus, where it is scrolled to, and the
+/// theme it is drawn in.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct PanelFrame {
+    pub title: String,
+    pub focused: bool,
+    pub scroll: usize,
+    pub theme: Theme,
+}
+
+impl PanelFrame {
+    /// The frame of `panel`; `tag` names the side when two are shown.
+    pub fn new(panel: Panel, tag: &str, focused: bool, scroll: usize, theme: Theme) -> Self {
+        let title = if tag.is_empty() { panel.title().to_string() } else { format!("{} · {tag}", panel.title()) };
+        Self { title, focused, scroll, theme }
+    }
+
+    /// Draws the panel's bordered block, with an extra note in its title, and returns the area
+    /// inside it.
+    pub fn draw(&self, note: &str, area: Rect, buf: &mut Buffer) -> Rect {
+        let block = self.block(note);
+        let inner = block.inner(area);
+        block.render(area, buf);
+        inner
+    }
+
+    fn block<'a>(&self, note: &str) -> Block<'a> {
+        let theme = self.theme;
+        let mut title = vec![Span::styled(format!(" {} ", self.title), theme.title(self.focused))];
+        if !note.is_empty() {
+            title.push(Span::styled(format!("{note} "), theme.dim()));
+        }
+        Block::new().borders(Borders::ALL).border_style(theme.border(self.focused)).title(Line::from(title))
+    }
+}
+
+/// Lines `scroll..` that fit in `height`, with a `↓ n more` last line when some are cut.
+pub fn visible<'a>(mut lines: Vec<Line<'a>>, scroll: usize, height: u16, theme: Theme) -> Vec<Line<'a>> {
+    let height = height as usize;
+    let start = scroll.min(lines.len().saturating_sub(1));
+    lines.drain(..start);
+    if lines.len() > height && height > 0 {
+        let more = lines.len() - (height - 1);
+        lines.truncate(height - 1);
+        lines.push(Line::styled(format!("↓ {more} more"), theme.dim()));
+    }
+    lines
+}
+
+/// `text` padded or cut to `width` characters; a cut ends in `…`, so a shortened label never
+/// reads as another one.
+pub fn fit(text: &str, width: usize) -> String {
+    let len = text.chars().count();
+    if len <= width {
+        let mut out = text.to_string();
+        out.extend(std::iter::repeat_n(' ', width - len));
+        return out;
+    }
+    match width {
+        0 => String::new(),
+        _ => text.chars().take(width - 1).chain(['…']).collect(),
+    }
+}
+
+/// An action mask by short names: one name, or the first and the count of the others (`unvisit+6`).
+pub fn label_mask(labels: &[&str], mask: ActionMask) -> String {
+    let names: Vec<&str> = (0..8).filter(|a| mask & (1 << a) != 0).filter_map(|a| labels.get(a).copied()).collect();
+    match names.len() {
+        0 => "·".into(),
+        1 => names[0].to_string(),
+        n => format!("{}+{}", names[0], n - 1),
+    }
+}
+
+/// The origin letter of a pair.
+pub fn origin_char(origin: Option<PairOrigin>) -> char {
+    match origin {
+        Some(PairOrigin::Random) => 'r',
+        Some(PairOrigin::Mutation) => 'm',
+        Some(PairOrigin::LongTerm) => 'L',
+        Some(PairOrigin::Given) => 'g',
+        None => ' ',
+    }
+}

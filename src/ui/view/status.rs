@@ -1,0 +1,103 @@
+//! The status bar: where the run is and how it is being played.
+
+use ratatui::buffer::Buffer;
+use ratatui::layout::Rect;
+use ratatui::style::Style;
+use ratatui::text::{Line, Span};
+use ratatui::widgets::{Paragraph, Widget};
+
+use crate::lab::Lab;
+use crate::named::Named;
+use crate::text::clean;
+use crate::ui::theme::Theme;
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct StatusBar {
+    pub theme: Theme,
+    pub scenario: String,
+    pub profile: String,
+    pub learner: String,
+    pub memory: String,
+    pub seed: u64,
+    /// `2/3`.
+    pub layer: String,
+    pub episode: String,
+    pub time_step: String,
+    pub speed: String,
+    /// playing, paused, finished, or what the lab is running to.
+    pub activity: String,
+    pub notice: Option<String>,
+}
+
+impl StatusBar {
+    /// The bar of a lab led by `lead` over `sides` runs.
+    pub fn build(
+        lead: &Lab,
+        sides: usize,
+        activity: String,
+        speed: String,
+        notice: Option<&str>,
+        theme: Theme,
+    ) -> Self {
+        let snap = lead.snapshot();
+        let setup = snap.setup;
+        let p = snap.position;
+        let memory = if sides > 1 { "ll | cll".to_string() } else { setup.memory().name().to_string() };
+        Self {
+            theme,
+            scenario: clean(&setup.scenario.name),
+            profile: setup.profile().name().to_string(),
+            learner: setup.learner().name().to_string(),
+            memory,
+            seed: setup.seed(),
+            layer: format!("{}/{}", p.layer + 1, setup.layers.len()),
+            episode: format!("{}/{}", p.episode, setup.total_episodes()),
+            time_step: format!("{}/{}", snap.time_step, snap.episode_length),
+            speed,
+            activity,
+            notice: notice.map(clean),
+        }
+    }
+}
+
+impl Widget for &StatusBar {
+    fn render(self, area: Rect, buf: &mut Buffer) {
+        let theme = self.theme;
+        let details = match &self.notice {
+            // A notice takes the place of the run's details until the next action.
+            Some(notice) => notice.clone(),
+            None => format!(
+                "{} {} {} seed {} │ L{} ep {} t {}",
+                self.learner, self.memory, self.profile, self.seed, self.layer, self.episode, self.time_step
+            ),
+        };
+        let scenario = format!(" {} ", self.scenario);
+        let activity = format!(" {} ", self.activity);
+        let speed = format!("{} ", self.speed);
+        let help = "│ ? help";
+        let width = |parts: &[&str]| parts.iter().map(|p| p.chars().count()).sum::<usize>();
+        // The help hint goes first when space runs short, then the speed.
+        let room = area.width as usize;
+        let parts = [scenario.as_str(), " ", details.as_str(), " │", activity.as_str(), speed.as_str(), help];
+        let keep = if width(&parts) <= room {
+            parts.len()
+        } else if width(&parts[..6]) <= room {
+            6
+        } else {
+            5
+        };
+        let mut spans = vec![Span::styled(scenario.clone(), theme.selected())];
+        let style = if self.notice.is_some() { theme.warning() } else { Style::new() };
+        spans.push(Span::raw(" "));
+        spans.push(Span::styled(details, style));
+        spans.push(Span::raw(" │"));
+        spans.push(Span::styled(activity, theme.agent()));
+        if keep >= 6 {
+            spans.push(Span::raw(speed));
+        }
+        if keep >= 7 {
+            spans.push(Span::styled(help, theme.dim()));
+        }
+        Paragraph::new(Line::from(spans)).render(area, buf);
+    }
+}

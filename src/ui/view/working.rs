@@ -1,0 +1,180 @@
+//! The Working memory panel: every known state of the selected agent's policy in words, with
+//! its action (EA) or its Q-row with the greedy actions starred, and the marks of each pair.
+
+use ratatui::buffer::Buffer;
+use ratatui::layout::Rect;
+use ratatui::style::Style;
+use ratatui::text::{Line, Span};
+use ratatui::widgets::{Paragraph, Widget};
+
+use super::panel::{PanelFrame, PanelInput, fit, label_mask, origin_char, visible};
+use crate::domains::WorldView;
+use crate::ids::StateId;
+use crate::learners::marks;
+use crate::memory::ActionMask;
+use crate::metrics::reverted;
+use crate::scenario::LearnerKind;
+use crate::text::clean;
+use crate::ui::theme::Theme;
+
+/// Width of one Q-value column.
+const VALUE_WIDTH: usize = 6;
+/// The marks column: five marks, the origin and a space.
+const MARKS_WIDTH: usize = 7;
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct WorkingPanel {
+    pub frame: PanelFrame,
+    pub agent_name: String,
+    /// Q-learning: the short action names heading the value columns.
+    pub q_actions: Option<Vec<String>>,
+    pub pairs: Vec<PairRow>,
+}
+
+/// One known state of the selected agent's working memory.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PairRow {
+    pub state: u16,
+    pub label: String,
+    /// The action (EA) or the greedy actions (Q-learning), by short name.
+    pub action: String,
+    /// Q-learning: the row of values; the greedy ones are in `greedy`.
+    pub values: Option<Vec<f64>>,
+    pub greedy: ActionMask,
+    /// Differs from the pair at the start of the layer.
+    pub changed: bool,
+    /// Back to an earlier layer end's pair after a later layer end had lost it
+    /// ([`crate::metrics::reverted`]).
+    pub reverted: bool,
+    /// Mutated (or redrawn) in the running episode.
+    pub mutated: bool,
+    /// Differs from the other run's pair (`--memory both`).
+    pub differs: bool,
+    pub origin: char,
+    /// The selected agent's latest state.
+    pub current: bool,
+}
+
+impl WorkingPanel {
+    pub fn build(input: &PanelInput<'_>, frame: PanelFrame) -> Self {
+        let snap = &input.snap;
+        let info = snap.info;
+        let agent = input.agent;
+        let labels = &info.action_labels;
+        let q = snap.setup.learner() == LearnerKind::Q;
+        let history = |s: usize| -> Vec<ActionMask> {
+            snap.layer_ends
+                .iter()
+                .map(|e| e.policies.get(agent).and_then(|p| p.masks.get(s)).copied().unwrap_or(0))
+                .collect()
+        };
+        let current_state = match snap.world {
+            WorldView::Uav(w) => w.uavs.get(agent).and_then(|u| u.last_state),
+            WorldView::Lotz(w) => (w.t > 0).then(|| StateId((w.t - 1) as u16)),
+        };
+        let mut pairs = Vec::new();
+        if let Some(policy) = input.shown_policy() {
+            for s in policy.known_states() {
+                let mask = policy.pair_mask(s);
+                let past = history(s.index());
+                let start = past.last().copied().unwrap_or(0);
+                let m = snap.marks.get(agent).and_then(|m| m.get(s.index())).copied().unwrap_or(0);
+                pairs.push(PairRow {
+                    state: s.0,
+                    label: clean(&input.lab.state_label(s)),
+                    action: label_mask(labels, mask),
+                    values: q.then(|| policy.values(s).to_vec()),
+                    greedy: mask,
+                    changed: start != 0 && start != mask,
+                    reverted: reverted(&past, mask),
+                    mutated: m & (marks::MUTATED | marks::FROM_LTM) != 0,
+                    differs: false,
+                    origin: origin_char(policy.origin(s)),
+                    current: current_state == Some(s),
+                });
+            }
+        }
+        Self {
+            frame,
+            agent_name: clean(info.agent_names.get(agent).map_or("", String::as_str)),
+            q_actions: q.then(|| labels.iter().map(|l| l.to_string()).collect()),
+            pairs,
+        }
+    }
+
+    pub fn lines(&self) -> usize {
+        self.pairs.len()
+    }
+}
+
+/// The marks of a pair, one symbol each so that no meaning rests on colour.
+fn marks_of(p: &PairRow, theme: Theme) -> Vec<Span<'static>> {
+    let one = |on: bool, symbol: &'static str, style| Span::styled(if on { symbol } else { " " }, style);
+    vec![
+        one(p.current, "▶", theme.agent()),
+        one(p.changed, "Δ", theme.changed()),
+        one(p.reverted, "↺", theme.reverted()),
+        one(p.mutated, "*", theme.changed()),
+        one(p.differs, "≠", theme.warning()),
+        Span::styled(p.origin.to_string(), if p.origin == 'L' { theme.long_term() } else { theme.dim() }),
+        Span::raw(" "),
+    ]
+}
+
+impl Widget for &WorkingPanel {
+    fn render(self, area: Rect, buf: &mut Buffer) {
+        let theme = self.frame.theme;
+        let note = format!("{} · {} pairs", self.agent_name, self.pairs.len());
+        let inner = self.frame.draw(&note, area, buf);
+        let width = inner.width as usize;
+        let mut lines = Vec::new();
+        let show_values = self.q_actions.as_ref().filter(|a| width >= MARKS_WIDTH + 14 + a.len() * VALUE_WIDTH);
+        if let Some(actions) = show_values {
+            let label_width = width - MARKS_WIDTH - actions.len() * VALUE_WIDTH;
+            let head: String =
+                actions.iter().map(|a| format!("{:>w$}", fit(a, VALUE_WIDTH - 1), w = VALUE_WIDTH)).collect();
+            lines.push(Line::styled(
+                format!("{}{}{head}", " ".repeat(MARKS_WIDTH), fit("state", label_width)),
+                theme.dim(),
+            ));
+        }
+        if self.pairs.is_empty() {
+            lines.push(Line::styled("no state met yet", theme.dim()));
+        }
+        for p in &self.pairs {
+            let mut spans = marks_of(p, theme);
+            match (show_values, &p.values) {
+                (Some(actions), Some(values)) => {
+                    let label_width = width - MARKS_WIDTH - actions.len() * VALUE_WIDTH;
+                    spans.push(Span::raw(fit(&p.label, label_width)));
+                    for (a, v) in values.iter().enumerate() {
+                        let greedy = p.greedy & (1 << a) != 0;
+                        let text =
+                            format!("{:>w$}", format!("{v:.2}{}", if greedy { "*" } else { " " }), w = VALUE_WIDTH);
+                        spans.push(Span::styled(text, if greedy { theme.agent() } else { theme.dim() }));
+                    }
+                }
+                _ => {
+                    // A space, then the longest label (8) with a tie count (`+6`).
+                    let action_width = 11.min(width.saturating_sub(MARKS_WIDTH));
+                    let label_width = width.saturating_sub(MARKS_WIDTH + action_width);
+                    spans.push(Span::raw(fit(&p.label, label_width)));
+                    let style = if p.reverted {
+                        theme.reverted()
+                    } else if p.changed {
+                        theme.changed()
+                    } else {
+                        Style::new()
+                    };
+                    spans.push(Span::styled(fit(&format!(" {}", p.action), action_width), style));
+                }
+            }
+            lines.push(Line::from(spans));
+        }
+        // The header stays; the rows scroll.
+        let keep = usize::from(show_values.is_some());
+        let rows = lines.split_off(keep);
+        lines.extend(visible(rows, self.frame.scroll, inner.height.saturating_sub(keep as u16), theme));
+        Paragraph::new(lines).render(inner, buf);
+    }
+}

@@ -1,0 +1,260 @@
+//! The World panel: the UAV grid, scaled to fit, or the LO*TZ bitstring.
+
+use ratatui::buffer::Buffer;
+use ratatui::layout::Rect;
+use ratatui::style::Style;
+use ratatui::text::{Line, Span};
+use ratatui::widgets::{Paragraph, Widget};
+
+use super::panel::{PanelFrame, PanelInput, visible};
+use crate::domains::WorldView;
+use crate::ids::StateId;
+use crate::learners::marks;
+use crate::ui::theme::Theme;
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct WorldPanel {
+    pub frame: PanelFrame,
+    pub world: WorldModel,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum WorldModel {
+    Uav(UavGrid),
+    Lotz(LotzStrip),
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct UavGrid {
+    pub width: usize,
+    pub height: usize,
+    /// Row-major: cells any UAV occupied in this episode.
+    pub visited: Vec<bool>,
+    pub visited_count: usize,
+    pub depots: Vec<(i32, i32)>,
+    pub uavs: Vec<UavMark>,
+    pub task: String,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct UavMark {
+    pub letter: char,
+    pub x: i32,
+    pub y: i32,
+    pub grounded: bool,
+    pub active: bool,
+    pub target: Option<(i32, i32)>,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct LotzStrip {
+    /// The policy's bit for every position (`None`: not yet met).
+    pub policy: Vec<Option<u8>>,
+    /// The running (or last) episode's bits; `lotz::UNDECIDED` for bits not reached yet.
+    pub episode: Vec<u8>,
+    /// Bits whose pair mutated in this episode.
+    pub mutated: Vec<bool>,
+    pub lo: usize,
+    pub tz: usize,
+    /// Long-term memory: per layer of origin, the stored bit of every position.
+    pub stored: Vec<(u16, Vec<Option<u8>>)>,
+}
+
+impl WorldPanel {
+    pub fn build(input: &PanelInput<'_>, frame: PanelFrame) -> Self {
+        Self { frame, world: world_model(input) }
+    }
+
+    /// Lines the panel's content has (for scrolling).
+    pub fn lines(&self) -> usize {
+        match &self.world {
+            WorldModel::Lotz(strip) => lotz_lines(strip, self.frame.theme).len(),
+            WorldModel::Uav(_) => 0,
+        }
+    }
+}
+
+fn world_model(input: &PanelInput<'_>) -> WorldModel {
+    let snap = &input.snap;
+    match snap.world {
+        WorldView::Uav(w) => {
+            let mut visited = vec![false; w.width * w.height];
+            for y in 0..w.height {
+                for x in 0..w.width {
+                    visited[y * w.width + x] = w.visited.contains(x, y);
+                }
+            }
+            let names = &snap.info.agent_names;
+            WorldModel::Uav(UavGrid {
+                width: w.width,
+                height: w.height,
+                visited,
+                visited_count: w.visited_count,
+                depots: w.depots.to_vec(),
+                uavs: w
+                    .uavs
+                    .iter()
+                    .enumerate()
+                    .map(|(k, u)| UavMark {
+                        letter: names.get(k).and_then(|n| n.chars().next()).unwrap_or('?'),
+                        x: u.x,
+                        y: u.y,
+                        grounded: u.grounded,
+                        active: u.active,
+                        target: u.destination,
+                    })
+                    .collect(),
+                task: snap.info.subtasks.get(w.subtask.index()).map_or("", |s| s.name).to_string(),
+            })
+        }
+        WorldView::Lotz(w) => {
+            let n = w.bits.len();
+            let policy_memory = input.shown_policy();
+            let policy: Vec<Option<u8>> =
+                (0..n).map(|i| policy_memory.and_then(|p| p.action(StateId(i as u16))).map(|a| a.0)).collect();
+            let lo = policy.iter().take_while(|b| **b == Some(1)).count();
+            let tz = policy.iter().rev().take_while(|b| **b == Some(0)).count();
+            let marks = snap.marks.get(input.agent);
+            let mutated =
+                (0..n).map(|i| marks.and_then(|m| m.get(i)).is_some_and(|m| m & marks::MUTATED != 0)).collect();
+            let mut stored: Vec<(u16, Vec<Option<u8>>)> = Vec::new();
+            if let Some(memory) = snap.ltm.get(input.agent) {
+                for s in memory.states() {
+                    for e in memory.entries(s) {
+                        let row = match stored.iter().position(|(l, _)| *l == e.layer) {
+                            Some(i) => i,
+                            None => {
+                                stored.push((e.layer, vec![None; n]));
+                                stored.len() - 1
+                            }
+                        };
+                        if let Some(cell) = stored[row].1.get_mut(s.index()) {
+                            *cell = Some(e.action.0);
+                        }
+                    }
+                }
+            }
+            stored.sort_by_key(|(l, _)| *l);
+            WorldModel::Lotz(LotzStrip { policy, episode: w.bits.clone(), mutated, lo, tz, stored })
+        }
+    }
+}
+
+impl Widget for &WorldPanel {
+    fn render(self, area: Rect, buf: &mut Buffer) {
+        let theme = self.frame.theme;
+        match &self.world {
+            WorldModel::Uav(grid) => {
+                let note = format!("{}/{} seen", grid.visited_count, grid.width * grid.height);
+                let inner = self.frame.draw(&note, area, buf);
+                let lines = uav_lines(grid, inner.width as usize, inner.height.saturating_sub(1) as usize, theme);
+                Paragraph::new(lines).render(inner, buf);
+            }
+            WorldModel::Lotz(strip) => {
+                let note = format!("LO {}  TZ {}", strip.lo, strip.tz);
+                let inner = self.frame.draw(&note, area, buf);
+                let lines = visible(lotz_lines(strip, theme), self.frame.scroll, inner.height, theme);
+                Paragraph::new(lines).render(inner, buf);
+            }
+        }
+    }
+}
+
+/// The grid in `width` × `height` characters (each one a block of cells), then a legend line.
+fn uav_lines(grid: &UavGrid, width: usize, height: usize, theme: Theme) -> Vec<Line<'static>> {
+    if width == 0 || height == 0 || grid.width == 0 || grid.height == 0 {
+        return Vec::new();
+    }
+    let sx = grid.width.div_ceil(width).max(1);
+    let sy = grid.height.div_ceil(height).max(1);
+    let (cols, rows) = (grid.width.div_ceil(sx), grid.height.div_ceil(sy));
+    let mut lines = Vec::with_capacity(rows + 1);
+    for cy in 0..rows {
+        let mut spans = Vec::with_capacity(cols);
+        for cx in 0..cols {
+            let (x0, y0) = (cx * sx, cy * sy);
+            let inside = |x: i32, y: i32| x >= 0 && y >= 0 && (x as usize) / sx == cx && (y as usize) / sy == cy;
+            let (symbol, style) = if let Some(u) = grid.uavs.iter().find(|u| inside(u.x, u.y)) {
+                let c = if !u.active {
+                    '✗'
+                } else if u.grounded {
+                    u.letter.to_ascii_lowercase()
+                } else {
+                    u.letter.to_ascii_uppercase()
+                };
+                (c, theme.agent())
+            } else if grid.depots.iter().any(|&(x, y)| inside(x, y)) {
+                ('▣', theme.depot())
+            } else if grid.uavs.iter().any(|u| u.active && u.target.is_some_and(|(x, y)| inside(x, y))) {
+                ('+', theme.changed())
+            } else {
+                let mut seen = 0;
+                let mut all = 0;
+                for y in y0..(y0 + sy).min(grid.height) {
+                    for x in x0..(x0 + sx).min(grid.width) {
+                        all += 1;
+                        seen += usize::from(grid.visited[y * grid.width + x]);
+                    }
+                }
+                match seen {
+                    0 => ('·', theme.dim()),
+                    s if s == all => ('▓', Style::new()),
+                    _ => ('░', Style::new()),
+                }
+            };
+            spans.push(Span::styled(symbol.to_string(), style));
+        }
+        lines.push(Line::from(spans));
+    }
+    let scale = if sx == 1 && sy == 1 { String::new() } else { format!(" 1:{sx}×{sy}") };
+    lines.push(Line::styled(format!("A air a ground ✗ out + target ▣ depot ▓ seen{scale}"), theme.dim()));
+    lines
+}
+
+fn bit(b: Option<u8>) -> char {
+    match b {
+        Some(1) => '1',
+        Some(0) => '0',
+        _ => '·',
+    }
+}
+
+fn lotz_lines(strip: &LotzStrip, theme: Theme) -> Vec<Line<'static>> {
+    let n = strip.policy.len();
+    let spans: Vec<Span<'static>> = strip
+        .policy
+        .iter()
+        .enumerate()
+        .map(|(i, b)| {
+            let style = if i < strip.lo || i >= n - strip.tz { theme.agent() } else { Style::new() };
+            Span::styled(bit(*b).to_string(), style)
+        })
+        .collect();
+    let regions: String = (0..n)
+        .map(|i| {
+            if i < strip.lo {
+                'L'
+            } else if i >= n - strip.tz {
+                'T'
+            } else {
+                ' '
+            }
+        })
+        .collect();
+    let episode: String = strip.episode.iter().map(|b| if *b > 1 { '·' } else { char::from(b'0' + *b) }).collect();
+    let mutated: String = strip.mutated.iter().map(|m| if *m { '^' } else { ' ' }).collect();
+    let mut lines = vec![
+        Line::from([vec![Span::raw("policy  ")], spans].concat()),
+        Line::styled(format!("        {regions}"), theme.dim()),
+        Line::raw(format!("episode {episode}")),
+        Line::styled(format!("mutated {mutated}"), theme.changed()),
+    ];
+    if strip.stored.is_empty() {
+        lines.push(Line::styled("LTM     (none)".to_string(), theme.dim()));
+    }
+    for (layer, bits) in &strip.stored {
+        let row: String = bits.iter().map(|b| bit(*b)).collect();
+        lines.push(Line::styled(format!("LTM L{:<3}{row}", layer + 1), theme.long_term()));
+    }
+    lines
+}

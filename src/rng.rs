@@ -25,16 +25,20 @@ impl Rng {
 
     /// A uniform integer in `0..n`; `n` must be at least 1 (0 is treated as 1).
     ///
-    /// Lemire's multiply-and-reject method: unbiased, one draw in the common case.
+    /// Lemire's multiply-and-reject method: unbiased, one draw in the common case. A draw is
+    /// rejected when the low half of its product is below `threshold = 2^32 mod n`; as
+    /// `threshold < n`, a low half of at least `n` is accepted without computing it, so the
+    /// division is only paid when a rejection is possible, and the values are the same.
     pub fn below(&mut self, n: u32) -> u32 {
         let n = n.max(1);
-        let threshold = n.wrapping_neg() % n;
-        loop {
-            let product = u64::from(self.inner.next_u32()) * u64::from(n);
-            if (product as u32) >= threshold {
-                return (product >> 32) as u32;
+        let mut product = u64::from(self.inner.next_u32()) * u64::from(n);
+        if (product as u32) < n {
+            let threshold = n.wrapping_neg() % n;
+            while (product as u32) < threshold {
+                product = u64::from(self.inner.next_u32()) * u64::from(n);
             }
         }
+        (product >> 32) as u32
     }
 
     /// A uniform index into a slice of length `len` (at least 1).
@@ -84,6 +88,36 @@ mod tests {
         let draws: Vec<u32> = (0..6).map(|_| rng.below(7)).collect();
         assert_eq!(draws, vec![0, 1, 1, 1, 1, 4]);
         assert_eq!(run_seed(1, 0), 0x9e01_6029_3a33_aaf7);
+    }
+
+    /// `below` as first written: the threshold computed on every call.
+    fn below_with_division(rng: &mut Rng, n: u32) -> u32 {
+        let n = n.max(1);
+        let threshold = n.wrapping_neg() % n;
+        loop {
+            let product = u64::from(rng.inner.next_u32()) * u64::from(n);
+            if (product as u32) >= threshold {
+                return (product >> 32) as u32;
+            }
+        }
+    }
+
+    #[test]
+    fn below_draws_what_the_division_on_every_call_drew() {
+        // Large n reject often (2^31 + 1 about half the time), so the loop is well exercised.
+        let fixed = [0, 1, 2, 3, 5, 7, 8, 100, 1 << 16, (1 << 31) - 1, 1 << 31, (1 << 31) + 1, u32::MAX - 1, u32::MAX];
+        let mut ns = Rng::from_seed(99);
+        for seed in 0..200u64 {
+            let (mut new, mut old) = (Rng::from_seed(seed), Rng::from_seed(seed));
+            for i in 0..2_000usize {
+                let n = match fixed.get(i % 20) {
+                    Some(&n) => n,
+                    None => ns.inner.next_u32() >> (ns.inner.next_u32() % 32),
+                };
+                assert_eq!(new.below(n), below_with_division(&mut old, n), "seed {seed} draw {i} n {n}");
+            }
+            assert_eq!(new, old, "seed {seed}: both streams consumed the same draws");
+        }
     }
 
     #[test]

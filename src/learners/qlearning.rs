@@ -124,13 +124,7 @@ impl QActor<'_> {
 /// order and in place, from its stored reward and the best value of any successor ever seen.
 /// The arithmetic order (γ·m, + r, − Q, · α, Q +) is the reference's, so exact ties stay ties.
 pub fn update_all_actions(table: &mut WorkingMemory, s: StateId, alpha: f64, gamma: f64) {
-    for a in 0..table.num_actions() {
-        let a = ActionId(a as u8);
-        let m = table.max_over_successors(s, a);
-        let q = table.value(s, a);
-        let r = table.stored_reward(s, a);
-        table.set_value(s, a, q + alpha * ((gamma * m + r) - q));
-    }
+    table.update_row(s, |q, r, m| q + alpha * ((gamma * m + r) - q));
 }
 
 impl Chooser for QActor<'_> {

@@ -37,6 +37,11 @@ impl Bitmap {
 
     /// Cells not in the set on row `y` between columns `c0` and `c1` inclusive.
     pub fn count_clear(&self, y: usize, c0: usize, c1: usize) -> u32 {
+        if let Some(free) = self.clear_in_one_word(y, c0, c1) {
+            // Most segments a search looks at are all visited, and without a popcnt instruction
+            // (the baseline x86-64 target) a count takes a dozen.
+            return if free == 0 { 0 } else { free.count_ones() };
+        }
         let mut count = 0;
         self.for_clear_words(y, c0, c1, |_, free| {
             count += free.count_ones();
@@ -47,20 +52,31 @@ impl Bitmap {
 
     /// The column of the `k`-th (0-based) cell not in the set on row `y` in `c0..=c1`.
     pub fn nth_clear(&self, y: usize, c0: usize, c1: usize, mut k: u32) -> Option<usize> {
+        if let Some(free) = self.clear_in_one_word(y, c0, c1) {
+            return nth_bit(free, k).map(|bit| c0 / 64 * 64 + bit);
+        }
         let mut found = None;
-        self.for_clear_words(y, c0, c1, |base, mut free| {
+        self.for_clear_words(y, c0, c1, |base, free| {
             let n = free.count_ones();
             if k >= n {
                 k -= n;
                 return false;
             }
-            for _ in 0..k {
-                free &= free - 1;
-            }
-            found = Some(base + free.trailing_zeros() as usize);
+            found = nth_bit(free, k).map(|bit| base + bit);
             true
         });
         found
+    }
+
+    /// The clear cells of a segment that lies within one word (most do: a grid up to 64 wide has
+    /// one word a row), as a mask of that word; `None` for an empty or a wider segment.
+    fn clear_in_one_word(&self, y: usize, c0: usize, c1: usize) -> Option<u64> {
+        if c0 > c1 || c0 / 64 != c1 / 64 {
+            return None;
+        }
+        let mask = (u64::MAX >> (63 - c1 % 64)) & (u64::MAX << (c0 % 64));
+        let word = self.words.get(y * self.words_per_row + c0 / 64).copied().unwrap_or(u64::MAX);
+        Some(!word & mask)
     }
 
     /// Calls `f(first column of the word, mask of clear cells in range)` word by word until it
@@ -81,6 +97,17 @@ impl Bitmap {
             }
         }
     }
+}
+
+/// The position of the `k`-th (0-based) set bit of `bits`.
+fn nth_bit(mut bits: u64, k: u32) -> Option<usize> {
+    for _ in 0..k {
+        if bits == 0 {
+            return None;
+        }
+        bits &= bits - 1;
+    }
+    (bits != 0).then(|| bits.trailing_zeros() as usize)
 }
 
 /// A set of cells kept both by rows and by columns, so that a search can count the unvisited
@@ -141,6 +168,35 @@ pub fn step_toward(x: i32, y: i32, tx: i32, ty: i32) -> (i32, i32) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use proptest::prelude::{prop_assert_eq, proptest};
+
+    proptest! {
+        #[test]
+        fn counts_and_picks_match_a_cell_by_cell_reading(
+            width in 1usize..200, height in 1usize..4, cells in proptest::collection::vec((0usize..200, 0usize..4), 0..300),
+            y in 0usize..5, c0 in 0usize..210, len in 0usize..140,
+        ) {
+            let mut b = Bitmap::new(width, height);
+            for (x, row) in cells {
+                if x < width && row < height {
+                    b.insert(x, row);
+                }
+            }
+            // An empty segment now and then (c1 < c0).
+            let c1 = if len % 7 == 6 && c0 > 0 { c0 - 1 } else { c0 + len };
+            // Cell by cell: rows past the map read as full, columns past its width as clear
+            // while their word is stored (the word reading of the bitmap).
+            let clear: Vec<usize> = (c0..=c1.max(c0)).filter(|&x| {
+                let word = b.words.get(y * b.words_per_row + x / 64).copied().unwrap_or(u64::MAX);
+                c1 >= c0 && word & (1 << (x % 64)) == 0
+            }).collect();
+            prop_assert_eq!(b.count_clear(y, c0, c1) as usize, clear.len());
+            for k in 0..=clear.len() as u32 {
+                prop_assert_eq!(b.nth_clear(y, c0, c1, k), clear.get(k as usize).copied());
+            }
+            prop_assert_eq!(b.nth_clear(y, c0, c1, u32::MAX), None);
+        }
+    }
 
     #[test]
     fn counts_and_finds_clear_cells_across_words() {

@@ -136,7 +136,10 @@ impl UavWorld {
         self.uavs.extend(starts.iter().map(UavState::new));
         self.visited.clear();
         self.visited_count = 0;
-        self.team_maps.resize(starts.len(), CellMap::new(self.width, self.height));
+        if self.team_maps.len() != starts.len() {
+            // Only when the number of UAVs changes: a new map for the resize costs two allocations.
+            self.team_maps.resize(starts.len(), CellMap::new(self.width, self.height));
+        }
         self.team_maps.iter_mut().for_each(CellMap::clear);
         self.buffers.resize(starts.len(), Vec::new());
         self.buffers.iter_mut().for_each(Vec::clear);

@@ -1,9 +1,13 @@
 //! [`Lab`]: an engine over whichever domain a scenario names. Drivers (the CLI, batches,
 //! the TUI) hold a `Lab`; every call goes to the same engine methods.
 
+use crate::domains::Watch;
 use crate::domains::{Domain, Lotz, Uav};
-use crate::engine::{Counters, Engine, LayerEnd, Moment, Position, ScoreCurve, Setup, Snapshot};
+use crate::engine::{Counters, Engine, LayerEnd, Moment, Position, Probe, ScoreCurve, Setup, Snapshot};
 use crate::error::Result;
+use crate::ids::SubtaskId;
+use crate::memory::WorkingMemory;
+use crate::metrics::events::{EventFinder, RULE, Schedule};
 use crate::scenario::{self, DomainConfig, Overrides, ValidScenario};
 
 /// A run of any domain.
@@ -69,6 +73,11 @@ impl Lab {
         on_engine!(self, e => e.rewind(target))
     }
 
+    /// Keeps every moment of the run close for jumps and steps back ([`Engine::navigate`]).
+    pub fn navigate(&mut self) {
+        on_engine!(self, e => e.navigate())
+    }
+
     pub fn remember(&mut self) {
         on_engine!(self, e => e.remember())
     }
@@ -104,6 +113,29 @@ impl Lab {
 
     pub fn layer_ends(&self) -> &[LayerEnd] {
         on_engine!(self, e => e.layer_ends())
+    }
+
+    /// Brings `finder` up to date with the run's forgetting events ([`crate::metrics::events`]).
+    pub fn update_events(&self, finder: &mut EventFinder) {
+        let setup = self.setup();
+        let layer_subtasks: Vec<usize> = setup.layers.iter().map(|l| l.subtask.index()).collect();
+        let layer_ends: Vec<u64> = self.layer_ends().iter().map(|e| e.end_episode).collect();
+        let maxes: Vec<f64> = self.snapshot().info.subtasks.iter().map(|s| s.max).collect();
+        finder.update(
+            self.curve(),
+            Schedule { layer_subtasks: &layer_subtasks, layer_ends: &layer_ends, maxes: &maxes },
+            RULE,
+        );
+    }
+
+    /// The evaluation behind `subtask`'s recorded score at curve row `row` ([`Engine::probe`]).
+    pub fn probe(&self, row: usize, subtask: SubtaskId) -> Option<Probe> {
+        on_engine!(self, e => e.probe(row, subtask))
+    }
+
+    /// A probe's evaluation replayed on another policy ([`Engine::replay_probe`]).
+    pub fn replay_probe<W: Watch>(&self, probe: &Probe, policy: &[WorkingMemory], watch: &mut W) -> f64 {
+        on_engine!(self, e => e.replay_probe(probe, policy, watch))
     }
 
     pub fn counters(&self) -> Counters {

@@ -59,7 +59,7 @@ fn assert_same_moment(app: &App, recorded: &App, what: &str) {
     assert_eq!(ViewModel::build(app), ViewModel::build(recorded), "{what}: view model");
     for (run, (now, then)) in app.sides().iter().zip(recorded.sides()).enumerate() {
         assert!(now.lab.snapshot() == then.lab.snapshot(), "{what}: engine snapshot of run {run} differs");
-        assert_eq!(now.events, then.events, "{what}: forgetting events of run {run}");
+        assert_eq!(now.events_now(), then.events_now(), "{what}: forgetting events of run {run}");
     }
 }
 
@@ -150,9 +150,11 @@ fn jump_to_lands_at_the_episode_forward_and_backward() {
     assert_eq!(moment(&app), at(14, 0));
     app.update(Action::Jump(0));
     assert_eq!(moment(&app), at(0, 0));
-    // Beyond the run: to its end.
+    // Beyond the run: a message, and the lab stays where it was.
     app.update(Action::Jump(1_000));
-    assert_eq!(moment(&app).episode, 18);
+    assert_eq!(moment(&app), at(0, 0));
+    assert_eq!(app.notice(), Some("episode 1000 is past the run's end (18 episodes)"));
+    app.update(Action::Jump(18));
     assert!(app.all_finished());
     assert_eq!(app.goal(), None);
 }
@@ -350,7 +352,8 @@ fn focus(app: &mut App, panel: Panel) {
 fn scrolling_is_clamped_to_the_content() {
     let mut app = uav();
     apply(&mut app, &[Action::FinishLayer, Action::FinishLayer]);
-    for panel in PANELS {
+    // Working memory and Layer ends move a selected row (tested below); the others scroll.
+    for panel in PANELS.into_iter().filter(|p| !matches!(p, Panel::WorkingMemory | Panel::LayerEnds)) {
         focus(&mut app, panel);
         let lines = content_lines(&app, panel);
         times(&mut app, Action::ScrollDown, 500);
@@ -363,12 +366,19 @@ fn scrolling_is_clamped_to_the_content() {
         times(&mut app, Action::PageUp, 50);
         assert_eq!(app.scroll_of(panel), 0, "{panel:?} after paging up");
     }
-    // The working memory's lines are the selected agent's pairs.
+    // The working memory's rows are the selected agent's pairs: j / k move the selected one, and
+    // the panel scrolls to keep it on screen, down to the last and back up to the first.
     focus(&mut app, Panel::WorkingMemory);
     times(&mut app, Action::PageDown, 20);
-    let pairs = ViewModel::build(&app).sides[0].working.pairs.len();
-    assert!(pairs > 1);
-    assert_eq!(app.scroll_of(Panel::WorkingMemory), pairs - 1);
+    let vm = ViewModel::build(&app);
+    let pairs = &vm.sides[0].working.pairs;
+    assert!(pairs.len() > 1);
+    assert_eq!(app.selected(), pairs.last().map(|p| p.state));
+    assert!(pairs.last().is_some_and(|p| p.selected));
+    assert!(app.scroll_of(Panel::WorkingMemory) > 0 && app.scroll_of(Panel::WorkingMemory) < pairs.len());
+    times(&mut app, Action::PageUp, 20);
+    assert_eq!(app.selected(), pairs.first().map(|p| p.state));
+    assert_eq!(app.scroll_of(Panel::WorkingMemory), 0);
 }
 
 #[test]
@@ -571,20 +581,21 @@ fn next_and_previous_event_visit_the_forgetting_events_in_order() {
     app.update(Action::NextEvent);
     assert_eq!(app.notice(), Some("no later forgetting event"));
     // Every stop but the run's end is just after an event's episode.
-    let ends: Vec<u64> = app.all_events().iter().map(|(_, e)| e.episode as u64 + 1).collect();
+    let ends: Vec<u64> = app.all_events().iter().map(|(_, e)| e.drop.episode as u64 + 1).collect();
     let total = moment(&app).episode;
     assert!(forward.windows(2).all(|w| w[0] < w[1]), "{forward:?}");
     assert!(forward.iter().all(|e| ends.contains(e) || *e == total), "{forward:?} vs {ends:?}");
     let mut distinct = ends.clone();
     distinct.dedup();
     assert!(distinct.len() >= 2, "{ends:?}");
-    // Back through them, latest first.
+    // Back through them, latest first; each stop says which event it is.
     let mut backward = Vec::new();
     loop {
         app.update(Action::PrevEvent);
-        if app.notice().is_some() {
+        if app.notice() == Some("no earlier forgetting event") {
             break;
         }
+        assert!(app.notice().is_some_and(|n| n.contains(" → ") && n.contains("at ep")), "{:?}", app.notice());
         backward.push(moment(&app).episode);
     }
     assert_eq!(app.notice(), Some("no earlier forgetting event"));

@@ -98,6 +98,34 @@ pub enum Command {
         #[arg(long)]
         curves: Option<String>,
     },
+    /// Run a scenario and explain its forgetting events: the pairs whose change caused each
+    /// drop, and what restoring them gives back (or one pair's history with --pair).
+    Explain {
+        /// Built-in scenario name or path to a scenario JSON file.
+        scenario: String,
+        #[command(flatten)]
+        choices: Choices,
+        /// Replace every layer's episode budget.
+        #[arg(long, value_parser = clap::value_parser!(u64).range(1..=1_000_000_000))]
+        episodes: Option<u64>,
+        /// Only events of this subtask.
+        #[arg(long)]
+        subtask: Option<String>,
+        /// Only events during this layer (1-based).
+        #[arg(long)]
+        layer: Option<usize>,
+        /// Only the K-th event of the run (1-based).
+        #[arg(long)]
+        event: Option<usize>,
+        /// The history of one pair instead: AGENT:STATE (agent name or index, state id).
+        #[arg(long, value_parser = parse_pair)]
+        pair: Option<(String, u16)>,
+        /// Compare the pairs at the drop's first episode or at its lowest score.
+        #[arg(long, value_parser = named::<crate::experiment::explain::At>(), default_value = "drop")]
+        at: crate::experiment::explain::At,
+        #[arg(long, value_enum, default_value_t = ExplainFormat::Md)]
+        format: ExplainFormat,
+    },
     /// Run a replay script headless and write the frames it snapshots.
     Replay {
         /// The script (`*.replay`).
@@ -247,6 +275,12 @@ pub enum ReportFormat {
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ExplainFormat {
+    Md,
+    Json,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum Format {
     Text,
     Json,
@@ -260,4 +294,14 @@ impl Choices {
 
 pub(super) fn parse_size(text: &str) -> std::result::Result<(u16, u16), String> {
     crate::replay::script::parse_size(text).ok_or_else(|| format!("expected WxH with sides 1 to 1000, got {text:?}"))
+}
+
+pub(super) fn parse_pair(text: &str) -> Result<(String, u16), String> {
+    let bad = || format!("expected AGENT:STATE (an agent name or index, a state id 0 to 65535), got {text:?}");
+    let (agent, state) = text.split_once(':').ok_or_else(bad)?;
+    let state = state.trim().parse::<u16>().map_err(|_| bad())?;
+    if agent.trim().is_empty() {
+        return Err(bad());
+    }
+    Ok((agent.trim().to_string(), state))
 }

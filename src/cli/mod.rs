@@ -6,7 +6,9 @@ use std::path::Path;
 
 mod args;
 
-pub use args::{CheckCommand, Choices, Cli, Command, Common, DEFAULT_SCENARIO, Format, LabChoices, ReportFormat};
+pub use args::{
+    CheckCommand, Choices, Cli, Command, Common, DEFAULT_SCENARIO, ExplainFormat, Format, LabChoices, ReportFormat,
+};
 
 use crate::error::{Error, Result};
 use crate::experiment::{Outcome, batch, check};
@@ -70,6 +72,18 @@ pub fn run(cli: Cli, out: &mut impl Write) -> Result<()> {
                 Some(dir) => crate::replay::write_walkthrough(lesson, size, Path::new(&dir)),
                 None => crate::ui::run_lesson(lesson),
             }
+        }
+        Some(Command::Explain { scenario, choices, episodes, subtask, layer, event, pair, at, format }) => {
+            let mut lab = Lab::open(&scenario, &choices.overrides(episodes))?;
+            lab.navigate();
+            lab.run_to_end();
+            let request = crate::experiment::explain::Request { subtask, layer, event, pair, at };
+            let explanation = crate::experiment::explain::explain(&lab, &request)?;
+            let text = match format {
+                ExplainFormat::Json => pretty_json(&explanation)?,
+                ExplainFormat::Md => explanation.to_markdown(),
+            };
+            write_out(out, &text)
         }
         Some(Command::Replay { script, size, out: dir, ansi, cast }) => {
             let options = crate::replay::Outputs { size, dir: dir.map(Into::into), ansi, cast: cast.map(Into::into) };

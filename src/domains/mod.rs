@@ -51,6 +51,18 @@ impl DomainInfo {
         self.subtasks.iter().position(|s| s.id == id).and_then(|i| u8::try_from(i).ok()).map(SubtaskId)
     }
 
+    /// A pair's action mask by short action names: one name, or the first and how many more tie
+    /// with it (`unvisit+6`); `·` for an unknown state.
+    pub fn mask_label(&self, mask: u8) -> String {
+        let names: Vec<&str> =
+            (0..8).filter(|a| mask & (1 << a) != 0).filter_map(|a| self.action_labels.get(a).copied()).collect();
+        match names.as_slice() {
+            [] => "·".into(),
+            [one] => one.to_string(),
+            [first, ..] => format!("{first}+{}", names.len() - 1),
+        }
+    }
+
     pub fn subtask_ids(&self) -> Vec<&'static str> {
         self.subtasks.iter().map(|s| s.id).collect()
     }
@@ -64,6 +76,38 @@ pub trait Chooser {
     fn reward(&mut self, _agent: AgentId, _reward: f64) {}
     /// The episode has ended.
     fn finish_episode(&mut self) {}
+}
+
+/// Sees every decision of an episode: which agent decided in which state. Drivers that count
+/// visits wrap a chooser in [`Watched`]; `()` watches nothing and costs nothing.
+pub trait Watch {
+    fn visit(&mut self, agent: AgentId, state: StateId);
+}
+
+impl Watch for () {
+    #[inline(always)]
+    fn visit(&mut self, _agent: AgentId, _state: StateId) {}
+}
+
+/// A chooser whose decisions a [`Watch`] sees.
+pub struct Watched<'w, C, W> {
+    pub chooser: C,
+    pub watch: &'w mut W,
+}
+
+impl<C: Chooser, W: Watch> Chooser for Watched<'_, C, W> {
+    fn choose(&mut self, agent: AgentId, state: StateId, rng: &mut Rng) -> ActionId {
+        self.watch.visit(agent, state);
+        self.chooser.choose(agent, state, rng)
+    }
+
+    fn reward(&mut self, agent: AgentId, reward: f64) {
+        self.chooser.reward(agent, reward);
+    }
+
+    fn finish_episode(&mut self) {
+        self.chooser.finish_episode();
+    }
 }
 
 /// A borrowed view of a world, for drivers that draw it.

@@ -1,12 +1,16 @@
 //! What happens inside and at the ends of episodes and layers: the learners' decisions,
 //! acceptance, measuring every subtask, long-term memory, re-evaluation.
 
-use super::{Engine, EpisodeOutcome, LayerEnd, PolicySnapshot};
-use crate::domains::{Chooser, Domain};
+use super::Engine;
+use super::core::{Measure, Scratch, Training};
+use super::record::{EpisodeOutcome, LayerEnd, PolicySnapshot};
+use super::setup::Setup;
+use crate::domains::{Chooser, Domain, Watch, Watched};
 use crate::ids::SubtaskId;
 use crate::learners::qlearning::average_from_long_term;
-use crate::learners::{EaActor, QActor, ea};
+use crate::learners::{DecisionCounters, EaActor, QActor, QTrace, ea};
 use crate::memory::LongTermMemory;
+use crate::memory::WorkingMemory;
 use crate::rng::Rng;
 use crate::scenario::profile::{Evaluation, PairStats, QCll};
 use crate::scenario::{LearnerKind, MemoryKind};
@@ -31,6 +35,7 @@ impl<D: Domain> Engine<D> {
         if self.core.position.finished {
             return;
         }
+        self.checkpoint_if_due(!to_end);
         if !self.core.position.in_episode {
             self.begin_episode();
         }
@@ -43,6 +48,12 @@ impl<D: Domain> Engine<D> {
 
     fn begin_episode(&mut self) {
         let subtask = self.plan().subtask;
+        if self.capture.as_ref().is_some_and(|c| c.subtask == subtask) {
+            let training = self.training();
+            if let Some(capture) = &mut self.capture {
+                capture.seen_training(&self.core.rng, &self.core.parent, training);
+            }
+        }
         let ea = self.setup.learner() == LearnerKind::Ea;
         let core = &mut self.core;
         if ea {
@@ -54,90 +65,71 @@ impl<D: Domain> Engine<D> {
         core.position.in_episode = true;
     }
 
-    /// Q-learning's exploitation parameter for this episode (REFERENCE-SIM §7.5): the layer's fixed
-    /// value or k / G, and 1 on the layer's last episode.
-    fn epsilon(&self) -> f64 {
+    /// The settings of the running (or next) training episode.
+    pub(super) fn training(&self) -> Training {
         let plan = self.plan();
         let k = self.core.position.layer_episode;
-        if k + 1 >= plan.episodes { 1.0 } else { plan.epsilon.unwrap_or(k as f64 / plan.episodes as f64) }
+        // Q-learning's exploitation parameter (REFERENCE-SIM §7.5): the layer's fixed value or
+        // k / G, and 1 on the layer's last episode.
+        let epsilon =
+            if k + 1 >= plan.episodes { 1.0 } else { plan.epsilon.unwrap_or(k as f64 / plan.episodes as f64) };
+        Training {
+            mutation_rate: plan.mutation_rate,
+            epsilon,
+            final_cll: self.is_final_layer() && self.setup.memory() == MemoryKind::Cll,
+        }
     }
 
     fn train(&mut self, to_end: bool) -> u64 {
-        let rate = self.plan().mutation_rate;
-        let epsilon = self.epsilon();
-        let final_cll = self.is_final_layer() && self.setup.memory() == MemoryKind::Cll;
+        let training = self.training();
         let (setup, domain, core) = (&self.setup, &self.domain, &mut self.core);
-        match setup.learner() {
-            LearnerKind::Ea => {
-                let ea = setup.ea();
-                let mut actor = EaActor {
-                    tables: &mut core.offspring,
-                    marks: &mut core.marks,
-                    rate,
-                    draw: ea.draw,
-                    ltm: final_cll.then_some((&core.ltm[..], ea.ltm_probability)),
-                    counters: &mut core.counters.decisions,
-                };
-                drive(domain, &mut core.world, &mut actor, &mut core.rng, to_end)
-            }
-            LearnerKind::Q => {
-                let sample = final_cll && setup.options.q_cll == QCll::AverageAndSample;
-                let mut actor = QActor {
-                    tables: &mut core.parent,
-                    marks: &mut core.marks,
-                    trace: &mut core.trace,
-                    epsilon,
-                    learn: true,
-                    params: setup.q(),
-                    ltm: sample.then_some((&core.ltm[..], setup.scenario.ltm_probability)),
-                    counters: &mut core.counters.decisions,
-                };
-                drive(domain, &mut core.world, &mut actor, &mut core.rng, to_end)
-            }
-        }
+        let tables = match setup.learner() {
+            LearnerKind::Ea => &mut core.offspring,
+            LearnerKind::Q => &mut core.parent,
+        };
+        let episode = Episode {
+            world: &mut core.world,
+            tables,
+            marks: &mut core.marks,
+            trace: &mut core.trace,
+            rng: &mut core.rng,
+            counters: &mut core.counters.decisions,
+        };
+        play_training(domain, setup, training, episode, &core.ltm, &mut (), to_end)
     }
 
     /// Plays `subtask` greedily, without changing the policy: the EA on a throw-away copy with
     /// mutation off; Q-learning frozen, or on a learning throw-away copy (`compat-2014`).
     fn evaluate(&mut self, from_parent: bool, subtask: SubtaskId) -> f64 {
+        if let Some(capture) = self.capture.as_mut().filter(|c| c.subtask == subtask) {
+            let source = if from_parent { &self.core.parent } else { &self.core.offspring };
+            capture.seen_evaluation(&self.core.rng, source);
+        }
+        // The episode whose end runs this evaluation (a layer's re-evaluation follows its last).
+        let position = self.core.position;
+        let during = if position.in_episode { position.episode } else { position.episode.saturating_sub(1) };
+        if let Some(slot) = self.core.measured_at.get_mut(subtask.index()) {
+            *slot = Measure::Evaluated(during);
+        }
         let (setup, domain, core, scratch) = (&self.setup, &self.domain, &mut self.core, &mut self.scratch);
-        scratch.marks.iter_mut().for_each(|m| m.fill(0));
-        scratch.trace.clear();
-        domain.reset(&mut scratch.world, subtask, &mut core.rng);
-        let steps = match setup.learner() {
-            LearnerKind::Ea => {
-                scratch.tables.clone_from(if from_parent { &core.parent } else { &core.offspring });
-                ea::play_unmutated(
-                    domain,
-                    &mut scratch.world,
-                    &mut scratch.tables,
-                    &mut scratch.marks,
-                    setup.ea().draw,
-                    &mut core.counters.decisions,
-                    &mut core.rng,
-                )
-            }
-            LearnerKind::Q => {
-                let learning = setup.options.evaluation == Evaluation::Learning;
-                let tables = if learning {
-                    scratch.tables.clone_from(&core.parent);
-                    &mut scratch.tables
-                } else {
-                    &mut core.parent
-                };
-                let mut actor = QActor {
-                    tables,
-                    marks: &mut scratch.marks,
-                    trace: &mut scratch.trace,
-                    epsilon: 1.0,
-                    learn: learning,
-                    params: setup.q(),
-                    ltm: None,
-                    counters: &mut core.counters.decisions,
-                };
-                drive(domain, &mut scratch.world, &mut actor, &mut core.rng, true)
-            }
+        let learning = setup.options.evaluation == Evaluation::Learning;
+        let source = match setup.learner() {
+            LearnerKind::Ea if from_parent => Source::Copy(&core.parent),
+            LearnerKind::Ea => Source::Copy(&core.offspring),
+            LearnerKind::Q if learning => Source::Copy(&core.parent),
+            // A frozen evaluation writes nothing: it plays the policy itself.
+            LearnerKind::Q => Source::InPlace(&mut core.parent),
         };
+        let steps = play_evaluation(
+            domain,
+            setup,
+            scratch,
+            source,
+            subtask,
+            &mut core.rng,
+            &mut core.counters.decisions,
+            &mut (),
+        );
         core.counters.agent_steps += steps;
         domain.score(&scratch.world)
     }
@@ -156,21 +148,30 @@ impl<D: Domain> Engine<D> {
             for (j, slot) in scores.iter_mut().enumerate() {
                 *slot = if j == current { score } else { self.evaluate(!ea, subtask_id(j)) };
             }
+            if let Some(slot) = self.core.measured_at.get_mut(current) {
+                *slot = Measure::Trained(self.core.position.episode);
+            }
             if ea {
                 std::mem::swap(&mut self.core.parent, &mut self.core.offspring);
             }
             self.core.best = scores;
         }
         self.curve.push(&self.core.best);
+        self.core.recorded_measures.clone_from(&self.core.measured_at);
+        if let Some(capture) = &mut self.capture {
+            capture.recorded(self.curve.len() - 1);
+        }
         let position = &mut self.core.position;
         self.core.last = Some(EpisodeOutcome { episode: position.episode, layer: position.layer, score, accepted });
         position.episode += 1;
         position.layer_episode += 1;
         position.in_episode = false;
         let halted = halt_at.is_some_and(|h| self.core.best.get(current).is_some_and(|b| *b >= h));
-        if position.layer_episode >= budget || halted {
+        let layer_end = position.layer_episode >= budget || halted;
+        if layer_end {
             self.end_layer();
         }
+        self.recorded_ahead(layer_end);
     }
 
     fn end_layer(&mut self) {
@@ -219,6 +220,118 @@ impl<D: Domain> Engine<D> {
             position.layer += 1;
             position.layer_episode = 0;
             self.pin();
+        }
+    }
+}
+
+/// The policy an evaluation plays: a copy (the EA's, and Q-learning's that learns while it is
+/// measured), or the policy itself (a frozen Q-learning evaluation).
+pub(super) enum Source<'a> {
+    Copy(&'a [WorkingMemory]),
+    InPlace(&'a mut [WorkingMemory]),
+}
+
+/// One evaluation episode of `subtask` in the scratch world: the one definition of how a policy
+/// is measured, used by the run and by replays of its evaluations ([`super::probe`]). `watch`
+/// sees every decision. Returns the agent decisions made.
+#[allow(clippy::too_many_arguments)]
+pub(super) fn play_evaluation<D: Domain, W: Watch>(
+    domain: &D,
+    setup: &Setup,
+    scratch: &mut Scratch<D>,
+    source: Source<'_>,
+    subtask: SubtaskId,
+    rng: &mut Rng,
+    counters: &mut DecisionCounters,
+    watch: &mut W,
+) -> u64 {
+    scratch.marks.iter_mut().for_each(|m| m.fill(0));
+    scratch.trace.clear();
+    domain.reset(&mut scratch.world, subtask, rng);
+    let tables = match source {
+        Source::Copy(tables) => {
+            scratch.tables.clone_from_slice(tables);
+            &mut scratch.tables[..]
+        }
+        Source::InPlace(tables) => tables,
+    };
+    match setup.learner() {
+        LearnerKind::Ea => ea::play_unmutated(
+            domain,
+            &mut scratch.world,
+            tables,
+            &mut scratch.marks,
+            setup.ea().draw,
+            counters,
+            rng,
+            watch,
+        ),
+        LearnerKind::Q => {
+            let chooser = QActor {
+                tables,
+                marks: &mut scratch.marks,
+                trace: &mut scratch.trace,
+                epsilon: 1.0,
+                learn: setup.options.evaluation == Evaluation::Learning,
+                params: setup.q(),
+                ltm: None,
+                counters,
+            };
+            drive(domain, &mut scratch.world, &mut Watched { chooser, watch }, rng, true)
+        }
+    }
+}
+
+/// The state an episode plays in.
+pub(super) struct Episode<'a, W> {
+    pub world: &'a mut W,
+    /// The policy it trains (the EA's offspring, Q-learning's table).
+    pub tables: &'a mut [WorkingMemory],
+    pub marks: &'a mut [Vec<u8>],
+    pub trace: &'a mut QTrace,
+    pub rng: &'a mut Rng,
+    pub counters: &'a mut DecisionCounters,
+}
+
+/// One time step (or the rest) of a training episode: the one definition of how the learners
+/// train, used by the run and by replays of its episodes ([`super::probe`]). `watch` sees every
+/// decision. Returns the agent decisions made.
+pub(super) fn play_training<D: Domain, W: Watch>(
+    domain: &D,
+    setup: &Setup,
+    training: Training,
+    episode: Episode<'_, D::World>,
+    ltm: &[LongTermMemory],
+    watch: &mut W,
+    to_end: bool,
+) -> u64 {
+    let Episode { world, tables, marks, trace, rng, counters } = episode;
+    match setup.learner() {
+        LearnerKind::Ea => {
+            let ea = setup.ea();
+            let chooser = EaActor {
+                tables,
+                marks,
+                rate: training.mutation_rate,
+                draw: ea.draw,
+                ltm: training.final_cll.then_some((ltm, ea.ltm_probability)),
+                counters,
+            };
+            drive(domain, world, &mut Watched { chooser, watch }, rng, to_end)
+        }
+        LearnerKind::Q => {
+            let sample = training.final_cll && setup.options.q_cll == QCll::AverageAndSample;
+            let chooser = QActor {
+                tables,
+                marks,
+                trace,
+                epsilon: training.epsilon,
+                learn: true,
+                params: setup.q(),
+                ltm: sample.then_some((ltm, setup.scenario.ltm_probability)),
+                counters,
+            };
+            drive(domain, world, &mut Watched { chooser, watch }, rng, to_end)
         }
     }
 }

@@ -14,13 +14,19 @@
 //! training episode's score and those evaluations are recorded. CLL averages stored Q-values back
 //! into the table before the final layer.
 
+mod capture;
+mod core;
 mod episode;
+mod probe;
 mod record;
+mod saved;
 mod setup;
 mod snapshot;
+mod timeline;
 
 use std::sync::Arc;
 
+use self::core::{Core, Measure, Scratch};
 use crate::domains::Domain;
 use crate::ids::{ActionId, StateId};
 use crate::learners::QTrace;
@@ -28,56 +34,11 @@ use crate::memory::{LongTermMemory, PairOrigin, TableKind, WorkingMemory};
 use crate::rng::Rng;
 use crate::scenario::LearnerKind;
 
+pub use probe::Probe;
 pub use record::{Counters, EpisodeOutcome, LayerEnd, PolicySnapshot, ScoreCurve};
+pub use saved::{Checkpoint, Tier};
 pub use setup::{LayerPlan, Setup};
 pub use snapshot::{Moment, Position, Snapshot};
-
-/// The state a checkpoint restores (everything but the append-only records).
-#[derive(Clone, Debug)]
-struct Core<D: Domain> {
-    rng: Rng,
-    /// Every agent's policy (the EA's parent; Q-learning trains it in place).
-    parent: Vec<WorkingMemory>,
-    /// The EA's offspring of the running generation.
-    offspring: Vec<WorkingMemory>,
-    marks: Vec<Vec<u8>>,
-    trace: QTrace,
-    ltm: Vec<LongTermMemory>,
-    best: Vec<f64>,
-    world: D::World,
-    position: Position,
-    last: Option<EpisodeOutcome>,
-    counters: Counters,
-}
-
-/// Most checkpoints a driver's [`Engine::remember`] keeps.
-pub const DRIVER_CHECKPOINTS: usize = 48;
-
-/// A saved moment of a run; restoring it and stepping again replays the run exactly.
-#[derive(Clone, Debug)]
-pub struct Checkpoint<D: Domain> {
-    core: Core<D>,
-    curve_len: usize,
-    layer_ends_len: usize,
-    moment: Moment,
-    /// The run's start and layer starts are kept for good; others may be thinned out.
-    pinned: bool,
-}
-
-impl<D: Domain> Checkpoint<D> {
-    pub fn moment(&self) -> Moment {
-        self.moment
-    }
-}
-
-/// Scratch space for evaluations on throw-away copies.
-#[derive(Clone, Debug)]
-struct Scratch<D: Domain> {
-    tables: Vec<WorkingMemory>,
-    marks: Vec<Vec<u8>>,
-    trace: QTrace,
-    world: D::World,
-}
 
 /// One run of a scenario.
 #[derive(Clone, Debug)]
@@ -88,8 +49,11 @@ pub struct Engine<D: Domain> {
     scratch: Scratch<D>,
     curve: ScoreCurve,
     layer_ends: Vec<LayerEnd>,
-    /// Checkpoints in time order: the run's start, every layer start, and any a driver added.
-    checkpoints: Vec<Checkpoint<D>>,
+    /// Saved moments, and the records beyond the present kept from a later point the run had
+    /// reached ([`timeline`]).
+    timeline: saved::Timeline<D>,
+    /// Set only while a probe replays the run ([`Engine::probe`]).
+    capture: Option<capture::Capture>,
 }
 
 impl<D: Domain> Engine<D> {
@@ -120,6 +84,8 @@ impl<D: Domain> Engine<D> {
             trace: QTrace::new(info.agents()),
             ltm: vec![LongTermMemory::new(info.states); info.agents()],
             best: vec![0.0; info.subtasks.len()],
+            measured_at: vec![Measure::Never; info.subtasks.len()],
+            recorded_measures: vec![Measure::Never; info.subtasks.len()],
             world: domain.new_world(),
             position: Position::default(),
             last: None,
@@ -127,6 +93,7 @@ impl<D: Domain> Engine<D> {
         };
         let scratch = Scratch { tables, marks, trace: QTrace::new(info.agents()), world: domain.new_world() };
         let curve = ScoreCurve::new(info.subtasks.len());
+        let total_episodes = setup.total_episodes();
         let mut engine = Self {
             domain,
             setup: Arc::new(setup),
@@ -134,7 +101,8 @@ impl<D: Domain> Engine<D> {
             scratch,
             curve,
             layer_ends: Vec::new(),
-            checkpoints: Vec::new(),
+            timeline: saved::Timeline::new(total_episodes),
+            capture: None,
         };
         engine.pin();
         engine
@@ -219,84 +187,6 @@ impl<D: Domain> Engine<D> {
             curve: &self.curve,
             layer_ends: &self.layer_ends,
             counters: core.counters,
-        }
-    }
-
-    /// Saves the current moment so that [`Engine::seek`] can return to it quickly. Of the
-    /// moments a driver saves, at most [`DRIVER_CHECKPOINTS`] are kept: when there are more,
-    /// every other one of the older half goes, so recent moments stay dense and old ones sparse.
-    pub fn remember(&mut self) {
-        self.save_checkpoint(false);
-        let unpinned = self.checkpoints.iter().filter(|c| !c.pinned).count();
-        if unpinned > DRIVER_CHECKPOINTS {
-            let mut seen = 0;
-            self.checkpoints.retain(|c| {
-                if c.pinned {
-                    return true;
-                }
-                seen += 1;
-                seen > unpinned / 2 || seen % 2 == 0
-            });
-        }
-    }
-
-    /// Saves the current moment for good (the run's start, a layer's start).
-    pub(crate) fn pin(&mut self) {
-        self.save_checkpoint(true);
-    }
-
-    fn save_checkpoint(&mut self, pinned: bool) {
-        let moment = self.moment();
-        self.checkpoints.retain(|c| c.moment() < moment);
-        let mut checkpoint = self.checkpoint();
-        checkpoint.pinned = pinned;
-        self.checkpoints.push(checkpoint);
-    }
-
-    /// The current moment as a checkpoint.
-    pub fn checkpoint(&self) -> Checkpoint<D> {
-        Checkpoint {
-            core: self.core.clone(),
-            curve_len: self.curve.len(),
-            layer_ends_len: self.layer_ends.len(),
-            moment: self.moment(),
-            pinned: false,
-        }
-    }
-
-    /// Returns the run to a checkpoint taken from it.
-    pub fn restore(&mut self, checkpoint: &Checkpoint<D>) {
-        self.core = checkpoint.core.clone();
-        self.curve.truncate(checkpoint.curve_len);
-        self.layer_ends.truncate(checkpoint.layer_ends_len);
-    }
-
-    /// Checkpoints kept, in time order.
-    pub fn checkpoints(&self) -> &[Checkpoint<D>] {
-        &self.checkpoints
-    }
-
-    /// Returns the run to the latest checkpoint not after `target` (if `target` is earlier than
-    /// now); stepping forward from there reaches `target` exactly.
-    pub fn rewind(&mut self, target: Moment) {
-        if target < self.moment() {
-            let start = self.checkpoints.iter().rev().find(|c| c.moment() <= target).cloned();
-            if let Some(start) = start {
-                self.restore(&start);
-            }
-        }
-    }
-
-    /// Moves the run to `target` (backwards by restoring the latest checkpoint not after it and
-    /// replaying, forwards by stepping). Stops early at the end of the run.
-    pub fn seek(&mut self, target: Moment) {
-        self.rewind(target);
-        while !self.core.position.finished && self.moment() < target {
-            if target.episode > self.core.position.episode {
-                self.run_episode();
-            } else {
-                self.step();
-            }
         }
     }
 

@@ -48,8 +48,14 @@ impl ScoreCurve {
         self.values.iter().skip(subtask).step_by(self.subtasks.max(1)).copied()
     }
 
-    pub fn truncate(&mut self, episodes: usize) {
-        self.values.truncate(episodes * self.subtasks);
+    /// Removes the rows from `episodes` on and returns their values.
+    pub fn split_off(&mut self, episodes: usize) -> Vec<f64> {
+        self.values.split_off((episodes * self.subtasks).min(self.values.len()))
+    }
+
+    /// Appends whole rows of values (as [`ScoreCurve::split_off`] returned them).
+    pub fn extend(&mut self, values: &[f64]) {
+        self.values.extend_from_slice(values);
     }
 }
 

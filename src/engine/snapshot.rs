@@ -1,6 +1,7 @@
 //! What drivers read from the engine: where the run is and what every memory holds.
 
-use super::{Counters, EpisodeOutcome, LayerEnd, ScoreCurve, Setup};
+use super::record::{Counters, EpisodeOutcome, LayerEnd, ScoreCurve};
+use super::setup::Setup;
 use crate::domains::{DomainInfo, WorldView};
 use crate::memory::{LongTermMemory, WorkingMemory};
 

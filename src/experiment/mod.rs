@@ -5,6 +5,7 @@ pub mod batch;
 pub mod bench;
 pub mod check;
 pub mod curve;
+pub mod explain;
 pub mod figures;
 pub mod outcome;
 pub mod progress;

@@ -4,7 +4,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::marks;
-use crate::domains::{Chooser, Domain};
+use crate::domains::{Chooser, Domain, Watch, Watched};
 use crate::ids::{ActionId, AgentId, StateId};
 use crate::memory::{LongTermMemory, PairOrigin, WorkingMemory};
 use crate::rng::Rng;
@@ -123,9 +123,10 @@ impl Chooser for EaActor<'_> {
 }
 
 /// Plays the rest of an episode in `world` on `tables` with mutation off, as the EA measures a
-/// policy: only states met for the first time get an action (a random one). Returns the agent
-/// decisions made.
-pub fn play_unmutated<D: Domain>(
+/// policy: only states met for the first time get an action (a random one). `watch` sees every
+/// decision. Returns the agent decisions made.
+#[allow(clippy::too_many_arguments)]
+pub fn play_unmutated<D: Domain, W: Watch>(
     domain: &D,
     world: &mut D::World,
     tables: &mut [WorkingMemory],
@@ -133,9 +134,10 @@ pub fn play_unmutated<D: Domain>(
     draw: MutationDraw,
     counters: &mut DecisionCounters,
     rng: &mut Rng,
+    watch: &mut W,
 ) -> u64 {
-    let mut actor = EaActor { tables, marks, rate: 0.0, draw, ltm: None, counters };
-    domain.run_to_end(world, &mut actor, rng)
+    let chooser = EaActor { tables, marks, rate: 0.0, draw, ltm: None, counters };
+    domain.run_to_end(world, &mut Watched { chooser, watch }, rng)
 }
 
 #[cfg(test)]

@@ -221,6 +221,37 @@ impl WorkingMemory {
         }
     }
 
+    /// Makes `state`'s pair what it is in `other` (a table of the same shape): its action, origin,
+    /// Q-row, stored rewards and successors, known or unknown alike. The unit a driver restores
+    /// when it asks what an earlier pair would have done.
+    pub fn restore_state_from(&mut self, other: &WorkingMemory, state: StateId) {
+        let i = state.index();
+        let (Some(&theirs), Some(&was)) = (other.actions.get(i), self.actions.get(i)) else { return };
+        match (was == UNSET, theirs == UNSET) {
+            (true, false) => self.known += 1,
+            (false, true) => self.known -= 1,
+            _ => {}
+        }
+        self.actions[i] = theirs;
+        if let Some(&o) = other.origins.get(i) {
+            self.origins[i] = o;
+        }
+        let row = i * self.num_actions..(i + 1) * self.num_actions;
+        for (mine, theirs) in [(&mut self.values, &other.values), (&mut self.rewards, &other.rewards)] {
+            if let (Some(to), Some(from)) = (mine.get_mut(row.clone()), theirs.get(row.clone())) {
+                to.copy_from_slice(from);
+            }
+        }
+        if let (Some(to), Some(from)) = (self.successors.get_mut(row.clone()), other.successors.get(row)) {
+            to.copy_from_slice(from);
+        }
+        if let (Some(to), Some(from)) = (self.row_max.get_mut(i), other.row_max.get(i)) {
+            *to = *from;
+        }
+        // The row now differs from a new table's wherever either table had written it.
+        self.touch(i);
+    }
+
     /// The known states in increasing order.
     pub fn known_states(&self) -> impl Iterator<Item = StateId> + '_ {
         self.actions.iter().enumerate().filter(|(_, a)| **a != UNSET).map(|(s, _)| StateId(s as u16))

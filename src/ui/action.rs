@@ -11,6 +11,8 @@ use strum::{EnumIter, EnumString, IntoEnumIterator, IntoStaticStr};
 #[strum(serialize_all = "kebab-case")]
 pub enum Action {
     Quit,
+    /// Closes the topmost overlay or prompt (and does nothing else).
+    Close,
     /// Shows or hides the help overlay.
     Help,
     /// Starts or pauses play.
@@ -29,6 +31,24 @@ pub enum Action {
     Jump(u64),
     NextEvent,
     PrevEvent,
+    /// Shows or hides the list of forgetting events.
+    Events,
+    /// Cycles the subtask the events are filtered by (all, then each subtask).
+    EventSubtask,
+    /// Cycles the layer the events are filtered by.
+    EventLayer,
+    /// Explains the selected event (in the list) or the latest one up to now: the pairs behind
+    /// the drop.
+    Inspect,
+    /// The history of the selected Working memory row's pair.
+    History,
+    /// Cycles which rows the memory panels show: all, changed, reverted, from long-term memory,
+    /// named by the inspected event.
+    MemoryFilter,
+    /// Opens the prompt for words a state's name must contain.
+    Search,
+    /// Acts on the selected row of the open list (Enter).
+    Select,
     NextAgent,
     PrevAgent,
     FocusNext,

@@ -20,7 +20,8 @@ const fn bind(keys: &'static [KeyCode], label: &'static str, action: Action, hel
 
 /// Every binding outside the prompt, in the order help lists them. Ctrl-C quits too.
 pub const BINDINGS: &[Binding] = &[
-    bind(&[KeyCode::Char('q'), KeyCode::Esc], "q Esc ^C", Action::Quit, "quit"),
+    bind(&[KeyCode::Char('q')], "q ^C", Action::Quit, "quit"),
+    bind(&[KeyCode::Esc], "Esc", Action::Close, "close the topmost overlay"),
     bind(&[KeyCode::Char('?')], "?", Action::Help, "show or hide help"),
     bind(&[KeyCode::Char(' ')], "space", Action::Play, "play / pause"),
     bind(&[KeyCode::Char('s'), KeyCode::Right], "s →", Action::Step, "one time step"),
@@ -33,36 +34,54 @@ pub const BINDINGS: &[Binding] = &[
     bind(&[KeyCode::Char('g')], "g", Action::OpenJump, "jump to an episode"),
     bind(&[KeyCode::Char('n')], "n", Action::NextEvent, "next forgetting event"),
     bind(&[KeyCode::Char('N')], "N", Action::PrevEvent, "prev. forgetting event"),
+    bind(&[KeyCode::Char('v')], "v", Action::Events, "list forgetting events"),
+    bind(&[KeyCode::Char('f')], "f", Action::EventSubtask, "events of a subtask / all"),
+    bind(&[KeyCode::Char('l')], "l", Action::EventLayer, "events of one layer / all"),
+    bind(&[KeyCode::Char('i')], "i", Action::Inspect, "explain an event's pairs"),
+    bind(&[KeyCode::Char('h')], "h", Action::History, "history of selected pair"),
+    bind(&[KeyCode::Char('F')], "F", Action::MemoryFilter, "memory rows: all, Δ, ↺, …"),
+    bind(&[KeyCode::Char('/')], "/", Action::Search, "memory rows: search words"),
     bind(&[KeyCode::Char('a')], "a", Action::NextAgent, "next agent"),
     bind(&[KeyCode::Char('A')], "A", Action::PrevAgent, "previous agent"),
     bind(&[KeyCode::Tab], "Tab", Action::FocusNext, "focus next panel"),
     bind(&[KeyCode::BackTab], "S-Tab", Action::FocusPrev, "focus previous panel"),
-    bind(&[KeyCode::Char('j'), KeyCode::Down], "j ↓", Action::ScrollDown, "scroll down"),
-    bind(&[KeyCode::Char('k'), KeyCode::Up], "k ↑", Action::ScrollUp, "scroll up"),
+    bind(&[KeyCode::Char('j'), KeyCode::Down], "j ↓", Action::ScrollDown, "next row / scroll down"),
+    bind(&[KeyCode::Char('k'), KeyCode::Up], "k ↑", Action::ScrollUp, "previous row / scroll up"),
     bind(&[KeyCode::PageDown], "PgDn", Action::PageDown, "page down"),
     bind(&[KeyCode::PageUp], "PgUp", Action::PageUp, "page up"),
-    bind(&[KeyCode::Enter], "Enter", Action::NextStep, "walkthrough: next step"),
+    bind(&[KeyCode::Enter], "Enter", Action::NextStep, "open selected / next step"),
 ];
 
-/// The action of a key, or `None` for a key that does nothing. `prompt_open` says whether the
-/// episode prompt takes the keys.
-pub fn action_for(key: KeyEvent, prompt_open: bool) -> Option<Action> {
+/// Who takes the keys now.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Mode {
+    Lab,
+    /// A list overlay is open: Enter acts on its selected row.
+    List,
+    /// The episode prompt: digits only.
+    Digits,
+    /// The search prompt: any text.
+    Text,
+}
+
+/// The action of a key, or `None` for a key that does nothing.
+pub fn action_for(key: KeyEvent, mode: Mode) -> Option<Action> {
     if key.kind == KeyEventKind::Release {
         return None;
     }
     if key.modifiers.contains(KeyModifiers::CONTROL) {
         return matches!(key.code, KeyCode::Char('c')).then_some(Action::Quit);
     }
-    if prompt_open {
-        return match key.code {
-            KeyCode::Char(c) if c.is_ascii_digit() => Some(Action::PromptChar(c)),
-            KeyCode::Backspace => Some(Action::PromptBackspace),
-            KeyCode::Enter => Some(Action::PromptSubmit),
-            KeyCode::Esc => Some(Action::PromptCancel),
-            _ => None,
-        };
+    match (mode, key.code) {
+        (Mode::Digits | Mode::Text, KeyCode::Backspace) => Some(Action::PromptBackspace),
+        (Mode::Digits | Mode::Text, KeyCode::Enter) => Some(Action::PromptSubmit),
+        (Mode::Digits | Mode::Text, KeyCode::Esc) => Some(Action::PromptCancel),
+        (Mode::Digits, KeyCode::Char(c)) if c.is_ascii_digit() => Some(Action::PromptChar(c)),
+        (Mode::Text, KeyCode::Char(c)) => Some(Action::PromptChar(c)),
+        (Mode::Digits | Mode::Text, _) => None,
+        (Mode::List, KeyCode::Enter) => Some(Action::Select),
+        _ => BINDINGS.iter().find(|b| b.keys.contains(&key.code)).map(|b| b.action),
     }
-    BINDINGS.iter().find(|b| b.keys.contains(&key.code)).map(|b| b.action)
 }
 
 #[cfg(test)]
@@ -75,22 +94,26 @@ mod tests {
 
     #[test]
     fn the_keys_scripts_rely_on() {
-        assert_eq!(action_for(key(KeyCode::Char('q')), false), Some(Action::Quit));
-        assert_eq!(action_for(key(KeyCode::Esc), false), Some(Action::Quit));
-        assert_eq!(action_for(KeyEvent::new(KeyCode::Char('c'), KeyModifiers::CONTROL), false), Some(Action::Quit));
-        assert_eq!(action_for(KeyEvent::new(KeyCode::Char('c'), KeyModifiers::CONTROL), true), Some(Action::Quit));
-        assert_eq!(action_for(key(KeyCode::Char('?')), false), Some(Action::Help));
-        assert_eq!(action_for(key(KeyCode::Char(' ')), false), Some(Action::Play));
-        assert_eq!(action_for(key(KeyCode::Char('e')), false), Some(Action::FinishEpisode));
-        assert_eq!(action_for(key(KeyCode::Char('L')), false), Some(Action::FinishLayer));
+        let lab = Mode::Lab;
+        assert_eq!(action_for(key(KeyCode::Char('q')), lab), Some(Action::Quit));
+        assert_eq!(action_for(key(KeyCode::Esc), lab), Some(Action::Close), "Esc never quits");
+        assert_eq!(action_for(KeyEvent::new(KeyCode::Char('c'), KeyModifiers::CONTROL), lab), Some(Action::Quit));
+        let ctrl_c = KeyEvent::new(KeyCode::Char('c'), KeyModifiers::CONTROL);
+        assert_eq!(action_for(ctrl_c, Mode::Digits), Some(Action::Quit));
+        assert_eq!(action_for(key(KeyCode::Char('?')), lab), Some(Action::Help));
+        assert_eq!(action_for(key(KeyCode::Char(' ')), lab), Some(Action::Play));
+        assert_eq!(action_for(key(KeyCode::Char('e')), lab), Some(Action::FinishEpisode));
+        assert_eq!(action_for(key(KeyCode::Char('L')), lab), Some(Action::FinishLayer));
+        assert_eq!(action_for(key(KeyCode::Enter), Mode::List), Some(Action::Select));
     }
 
     #[test]
     fn the_prompt_takes_digits_and_nothing_else() {
-        assert_eq!(action_for(key(KeyCode::Char('7')), true), Some(Action::PromptChar('7')));
-        assert_eq!(action_for(key(KeyCode::Char('q')), true), None);
-        assert_eq!(action_for(key(KeyCode::Enter), true), Some(Action::PromptSubmit));
-        assert_eq!(action_for(key(KeyCode::Esc), true), Some(Action::PromptCancel));
+        assert_eq!(action_for(key(KeyCode::Char('7')), Mode::Digits), Some(Action::PromptChar('7')));
+        assert_eq!(action_for(key(KeyCode::Char('q')), Mode::Digits), None);
+        assert_eq!(action_for(key(KeyCode::Char('q')), Mode::Text), Some(Action::PromptChar('q')));
+        assert_eq!(action_for(key(KeyCode::Enter), Mode::Digits), Some(Action::PromptSubmit));
+        assert_eq!(action_for(key(KeyCode::Esc), Mode::Digits), Some(Action::PromptCancel));
     }
 
     #[test]
@@ -103,6 +126,6 @@ mod tests {
         }
         let mut release = key(KeyCode::Char('q'));
         release.kind = KeyEventKind::Release;
-        assert_eq!(action_for(release, false), None);
+        assert_eq!(action_for(release, Mode::Lab), None);
     }
 }

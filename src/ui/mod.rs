@@ -70,12 +70,7 @@ impl Events for TerminalEvents {
 /// The action of a terminal event, if any.
 pub fn action_of(event: &Event, app: &App) -> Option<Action> {
     match event {
-        Event::Key(key) => {
-            if app.help_open() && key.code == crossterm::event::KeyCode::Esc {
-                return Some(Action::Help);
-            }
-            keymap::action_for(*key, app.prompt().is_some())
-        }
+        Event::Key(key) => keymap::action_for(*key, app.mode()),
         Event::Resize(w, h) => Some(Action::Resize(*w, *h)),
         _ => None,
     }

@@ -30,11 +30,16 @@ pub fn draw(frame: &mut Frame<'_>, vm: &ViewModel) {
         }
     }
     vm.status.render(layout.status, buf);
+    // Overlays keep the status bar in sight.
+    let above = Rect { height: area.height.saturating_sub(layout.status.height), ..area };
+    if let Some(overlay) = &vm.overlay {
+        overlay.render(above, buf);
+    }
     if let Some(help) = &vm.help {
-        help.render(area, buf);
+        help.render(above, buf);
     }
     if let Some(prompt) = &vm.prompt {
-        prompt.render(area, buf);
+        prompt.render(above, buf);
     }
 }
 

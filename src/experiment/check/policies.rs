@@ -71,7 +71,16 @@ fn play_fixed(domain: &Uav, policy: &[WorkingMemory], subtask: SubtaskId, episod
             tables.clone_from_slice(policy);
             marks.iter_mut().for_each(|m| m.fill(0));
             domain.reset(&mut world, subtask, rng);
-            ea::play_unmutated(domain, &mut world, &mut tables, &mut marks, MutationDraw::Any, &mut counters, rng);
+            ea::play_unmutated(
+                domain,
+                &mut world,
+                &mut tables,
+                &mut marks,
+                MutationDraw::Any,
+                &mut counters,
+                rng,
+                &mut (),
+            );
             domain.score(&world)
         })
         .collect()

@@ -173,3 +173,21 @@ fn q_tables_pair_is_the_arg_max_set() {
     assert_eq!(wm.max_value(StateId(0)), 0.5);
     assert_eq!(wm.pair_mask(StateId(0)), 0b101);
 }
+
+#[test]
+fn restoring_a_state_copies_its_whole_row_known_or_not() {
+    let mut before = WorkingMemory::new(3, 2, TableKind::Values);
+    before.set(StateId(0), ActionId(1), PairOrigin::Random);
+    before.set_value(StateId(0), ActionId(1), 0.7);
+    let mut after = before.clone();
+    after.set_value(StateId(0), ActionId(0), 0.9);
+    after.set(StateId(2), ActionId(0), PairOrigin::Random);
+    after.restore_state_from(&before, StateId(0));
+    after.restore_state_from(&before, StateId(2));
+    assert_eq!(after, before);
+    assert_eq!(after.len(), 1);
+    // A copy made from the restored table holds the restored rows.
+    let mut copy = WorkingMemory::new(3, 2, TableKind::Values);
+    copy.clone_from(&after);
+    assert_eq!(copy, before);
+}

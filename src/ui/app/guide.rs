@@ -51,7 +51,7 @@ impl App {
             }
         }
         let since =
-            Since { ltm_draws: self.lead().counters().decisions.ltm_draws, events: self.sides[0].events.events.len() };
+            Since { ltm_draws: self.lead().counters().decisions.ltm_draws, events: self.sides[0].events_now().len() };
         if let Some(guide) = &mut self.guide {
             guide.since = since;
         }
@@ -63,7 +63,7 @@ impl App {
         self.guide
             .as_ref()
             .and_then(|g| g.lesson.steps.get(i).map(|s| (g, s)))
-            .is_none_or(|(g, s)| s.when.holds(self.lead(), g.since, &self.sides[0].events.events))
+            .is_none_or(|(g, s)| s.when.holds(self.lead(), g.since, self.sides[0].events_now()))
     }
 
     /// Whether the wait for step `i` goes a time step at a time.

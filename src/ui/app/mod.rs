@@ -2,6 +2,7 @@
 //! read it through the accessors below and change it only with actions.
 
 mod guide;
+mod inspect;
 mod navigate;
 mod play;
 mod side;
@@ -9,6 +10,7 @@ mod side;
 use std::time::Instant;
 
 pub use guide::Guide;
+pub use inspect::{EventFilter, Overlay, RowFilter};
 pub use play::{Budget, FRAME, Goal, SLICE, SPEEDS, Speed};
 pub use side::Side;
 
@@ -17,6 +19,21 @@ use super::layout::{PANELS, Panel, Shape};
 use crate::engine::Moment;
 use crate::lab::Lab;
 use crate::lesson::Lesson;
+
+/// What a prompt asks for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PromptKind {
+    /// An episode to jump to.
+    Episode,
+    /// Words the memory rows' states must contain.
+    Search,
+}
+
+#[derive(Clone, Debug, PartialEq, Eq)]
+struct Prompt {
+    kind: PromptKind,
+    text: String,
+}
 
 /// Everything the lab shows besides the engine's own state.
 #[derive(Clone, Debug)]
@@ -29,8 +46,20 @@ pub struct App {
     focus: Panel,
     scroll: [usize; PANELS.len()],
     help: bool,
-    /// The episode prompt's digits, when open.
-    prompt: Option<String>,
+    /// The open prompt and what is typed in it.
+    prompt: Option<Prompt>,
+    /// Lists and views over the panels, the topmost last.
+    overlays: Vec<Overlay>,
+    event_filter: EventFilter,
+    /// The event the user last went to (its side, and the event).
+    current_event: Option<(usize, crate::metrics::ForgettingEvent)>,
+    row_filter: RowFilter,
+    /// Words a memory row's state must contain.
+    search: Option<String>,
+    /// The selected state of the memory panels.
+    selected: Option<u16>,
+    /// The pairs (side, agent, state) the inspected event names.
+    named: Vec<(usize, usize, u16)>,
     goal: Option<Goal>,
     quit: bool,
     /// A one-line message for the status bar.
@@ -56,6 +85,13 @@ impl App {
             scroll: [0; PANELS.len()],
             help: false,
             prompt: None,
+            overlays: Vec::new(),
+            event_filter: EventFilter::default(),
+            current_event: None,
+            row_filter: RowFilter::default(),
+            search: None,
+            selected: None,
+            named: Vec::new(),
             goal: None,
             quit: false,
             notice: None,
@@ -121,8 +157,50 @@ impl App {
         self.help
     }
 
+    /// The open prompt's text.
     pub fn prompt(&self) -> Option<&str> {
-        self.prompt.as_deref()
+        self.prompt.as_ref().map(|p| p.text.as_str())
+    }
+
+    pub fn prompt_kind(&self) -> Option<PromptKind> {
+        self.prompt.as_ref().map(|p| p.kind)
+    }
+
+    pub fn overlays(&self) -> &[Overlay] {
+        &self.overlays
+    }
+
+    pub fn event_filter(&self) -> EventFilter {
+        self.event_filter
+    }
+
+    pub fn row_filter(&self) -> RowFilter {
+        self.row_filter
+    }
+
+    pub fn search(&self) -> Option<&str> {
+        self.search.as_deref()
+    }
+
+    /// The selected state of the memory panels.
+    pub fn selected(&self) -> Option<u16> {
+        self.selected
+    }
+
+    /// The pairs (side, agent, state) the inspected event names.
+    pub fn named(&self) -> &[(usize, usize, u16)] {
+        &self.named
+    }
+
+    /// Who takes the keys now.
+    pub fn mode(&self) -> super::keymap::Mode {
+        use super::keymap::Mode;
+        match self.prompt_kind() {
+            Some(PromptKind::Episode) => Mode::Digits,
+            Some(PromptKind::Search) => Mode::Text,
+            None if !self.overlays.is_empty() => Mode::List,
+            None => Mode::Lab,
+        }
     }
 
     pub fn goal(&self) -> Option<Goal> {
@@ -197,6 +275,7 @@ impl App {
     fn apply(&mut self, action: Action) {
         match action {
             Action::Quit => self.quit = true,
+            Action::Close => self.close(),
             Action::Help => self.help = !self.help,
             Action::Play => {
                 if self.goal.take().is_some() {
@@ -224,35 +303,58 @@ impl App {
             }
             Action::Faster => self.speed = (self.speed + 1).min(SPEEDS.len() - 1),
             Action::Slower => self.speed = self.speed.saturating_sub(1),
-            Action::OpenJump => self.prompt = Some(String::new()),
+            Action::OpenJump => self.prompt = Some(Prompt { kind: PromptKind::Episode, text: String::new() }),
+            Action::Search => {
+                let text = self.search.clone().unwrap_or_default();
+                self.prompt = Some(Prompt { kind: PromptKind::Search, text });
+            }
             Action::PromptChar(c) => {
-                if let Some(p) = &mut self.prompt
-                    && c.is_ascii_digit()
-                    && p.len() < 12
-                {
-                    p.push(c);
+                if let Some(p) = &mut self.prompt {
+                    let fits = match p.kind {
+                        PromptKind::Episode => c.is_ascii_digit() && p.text.len() < 12,
+                        PromptKind::Search => !c.is_control() && p.text.chars().count() < 40,
+                    };
+                    if fits {
+                        p.text.push(c);
+                    }
                 }
             }
             Action::PromptBackspace => {
                 if let Some(p) = &mut self.prompt {
-                    p.pop();
+                    p.text.pop();
                 }
             }
             Action::PromptCancel => self.prompt = None,
-            Action::PromptSubmit => {
-                if let Some(n) = self.prompt.take().and_then(|p| p.parse::<u64>().ok()) {
-                    self.jump(Moment { episode: n, time_step: 0 });
+            Action::PromptSubmit => match self.prompt.take() {
+                Some(Prompt { kind: PromptKind::Episode, text }) => {
+                    if let Ok(n) = text.parse::<u64>() {
+                        self.jump_to_episode(n);
+                    }
                 }
-            }
-            Action::Jump(n) => self.jump(Moment { episode: n, time_step: 0 }),
+                Some(Prompt { kind: PromptKind::Search, text }) => {
+                    let words = text.trim().to_string();
+                    self.search = (!words.is_empty()).then_some(words);
+                    self.scroll[Panel::WorkingMemory.index()] = 0;
+                    self.scroll[Panel::LayerEnds.index()] = 0;
+                }
+                None => {}
+            },
+            Action::Events => self.toggle_events(),
+            Action::EventSubtask => self.cycle_event_subtask(),
+            Action::EventLayer => self.cycle_event_layer(),
+            Action::Inspect => self.inspect_key(),
+            Action::History => self.history(),
+            Action::MemoryFilter => self.cycle_row_filter(),
+            Action::Select => self.select(),
+            Action::Jump(n) => self.jump_to_episode(n),
             Action::NextEvent => self.next_event(),
             Action::PrevEvent => self.prev_event(),
             Action::NextAgent => self.agent = (self.agent + 1) % self.agents(),
             Action::PrevAgent => self.agent = (self.agent + self.agents() - 1) % self.agents(),
             Action::FocusNext => self.move_focus(1),
             Action::FocusPrev => self.move_focus(-1),
-            Action::ScrollDown => self.scroll_by(1),
-            Action::ScrollUp => self.scroll_by(-1),
+            Action::ScrollDown => self.move_by(1),
+            Action::ScrollUp => self.move_by(-1),
             Action::PageDown => self.page(true),
             Action::PageUp => self.page(false),
             Action::NextStep => self.advance_lesson(),
@@ -278,7 +380,7 @@ impl App {
     }
 
     /// Brings the forgetting events up to date with the runs.
-    fn refresh(&mut self) {
+    pub(super) fn refresh(&mut self) {
         self.each_side(Side::refresh_events);
     }
 }

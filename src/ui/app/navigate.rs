@@ -27,32 +27,59 @@ impl App {
     pub fn all_events(&self) -> Vec<(usize, ForgettingEvent)> {
         let mut all: Vec<(usize, ForgettingEvent)> =
             self.sides.iter().enumerate().flat_map(|(i, r)| r.events.events.iter().map(move |e| (i, *e))).collect();
-        all.sort_by_key(|(i, e)| (e.episode, *i, e.subtask));
+        all.sort_by_key(|(i, e)| (e.drop.episode, *i, e.subtask));
         all
     }
 
+    /// Moves to the moment after `episode` episodes, or says why it cannot.
+    pub(super) fn jump_to_episode(&mut self, episode: u64) {
+        let total = self.lead().setup().total_episodes();
+        if episode > total {
+            self.notice = Some(format!("episode {episode} is past the run's end ({total} episodes)"));
+            return;
+        }
+        self.jump(Moment { episode, time_step: 0 });
+        if let Some(end) = self.reached_end_before(episode) {
+            self.notice = Some(format!("the run ends after episode {end}; it has no episode {episode}"));
+        }
+    }
+
+    /// The run's last episode, if the run ended (a layer halted early) before `episode`.
+    pub fn reached_end_before(&self, episode: u64) -> Option<u64> {
+        let m = self.lead().moment();
+        (self.all_finished() && m.episode < episode).then_some(m.episode)
+    }
+
+    /// The moment a listed event is shown at: just after its drop's first episode.
+    fn event_moment(event: &ForgettingEvent) -> Moment {
+        Moment { episode: event.drop.episode as u64 + 1, time_step: 0 }
+    }
+
+    /// Goes to an event and says what it is.
+    pub(super) fn go_to_event(&mut self, side: usize, event: ForgettingEvent) {
+        self.jump(Self::event_moment(&event));
+        self.current_event = Some((side, event));
+        self.notice = Some(self.describe_event(side, &event));
+    }
+
     pub(super) fn next_event(&mut self) {
-        let done = self.lead().moment().episode;
-        let next = self.all_events().into_iter().map(|(_, e)| e.episode as u64 + 1).find(|&end| end > done);
+        let now = self.lead().moment();
+        let next = self.listed_events().into_iter().find(|(_, e)| Self::event_moment(e) > now);
         match next {
-            Some(end) => self.jump(Moment { episode: end, time_step: 0 }),
+            Some((side, event)) => self.go_to_event(side, event),
             None if self.all_finished() => self.notice = Some("no later forgetting event".into()),
             None => {
-                let known = self.all_events().len();
+                let known = self.listed_events().len();
                 self.start_goal(Goal::NextEvent(known));
             }
         }
     }
 
     pub(super) fn prev_event(&mut self) {
-        let m = self.lead().moment();
-        let prev = self
-            .all_events()
-            .into_iter()
-            .map(|(_, e)| e.episode as u64 + 1)
-            .rfind(|&end| Moment { episode: end, time_step: 0 } < m);
+        let now = self.lead().moment();
+        let prev = self.listed_events().into_iter().rfind(|(_, e)| Self::event_moment(e) < now);
         match prev {
-            Some(end) => self.jump(Moment { episode: end, time_step: 0 }),
+            Some((side, event)) => self.go_to_event(side, event),
             None => self.notice = Some("no earlier forgetting event".into()),
         }
     }
@@ -68,6 +95,56 @@ impl App {
         let at = panels.iter().position(|p| *p == self.focus).unwrap_or(0) as isize;
         let n = panels.len() as isize;
         self.focus = panels[(at + step).rem_euclid(n) as usize];
+    }
+
+    /// `j` / `k`: moves the topmost list's selection, the selected memory row (Working memory
+    /// and Layer ends share it), or scrolls the focused panel.
+    pub(super) fn move_by(&mut self, delta: isize) {
+        if !self.overlays.is_empty() {
+            self.move_in_overlay(delta);
+        } else if matches!(self.focus, Panel::WorkingMemory | Panel::LayerEnds) {
+            self.move_selection(delta);
+        } else {
+            self.scroll_by(delta);
+        }
+    }
+
+    /// Moves the selected memory row and scrolls so that it is on screen.
+    fn move_selection(&mut self, delta: isize) {
+        let rows = crate::ui::view::memory_rows(self, self.focus);
+        if rows.is_empty() {
+            return;
+        }
+        let at = self.selected.and_then(|s| rows.iter().position(|r| *r == s));
+        let next = match at {
+            Some(i) => i.saturating_add_signed(delta).min(rows.len() - 1),
+            None => 0,
+        };
+        self.selected = Some(rows[next]);
+        self.follow_selection();
+    }
+
+    /// Scrolls Working memory and Layer ends so that both show the selected state.
+    pub(super) fn follow_selection(&mut self) {
+        let Some(state) = self.selected else { return };
+        for panel in [Panel::WorkingMemory, Panel::LayerEnds] {
+            let rows = crate::ui::view::memory_rows(self, panel);
+            let Some(at) = rows.iter().position(|r| *r == state) else { continue };
+            let height = self.visible_rows(panel).max(1);
+            let i = panel.index();
+            if at < self.scroll[i] {
+                self.scroll[i] = at;
+            } else if at >= self.scroll[i] + height {
+                self.scroll[i] = at + 1 - height;
+            }
+        }
+    }
+
+    /// Rows a panel shows at once (its height within the borders, less its header lines).
+    pub(super) fn visible_rows(&self, panel: Panel) -> usize {
+        let (w, h) = self.size;
+        let area = areas(ratatui::layout::Rect::new(0, 0, w, h), &self.shape()).area(0, panel);
+        area.map_or(1, |a| usize::from(a.height.saturating_sub(4)))
     }
 
     /// Scrolls the focused panel, within its content (the panel's own line count).
@@ -89,6 +166,6 @@ impl App {
     }
 
     pub(super) fn page(&mut self, down: bool) {
-        self.scroll_by(if down { PAGE as isize } else { -(PAGE as isize) });
+        self.move_by(if down { PAGE as isize } else { -(PAGE as isize) });
     }
 }

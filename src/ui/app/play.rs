@@ -110,7 +110,7 @@ impl App {
                 Goal::EndOfEpisode(target) => p.episode >= target,
                 Goal::EndOfLayer(layer) => p.layer != layer,
                 Goal::Moment(m) => lab.moment() >= m,
-                Goal::NextEvent(known) => self.all_events().len() > known,
+                Goal::NextEvent(known) => self.listed_events().len() > known,
                 Goal::Lesson(i) => self.lesson_step_reached(i),
             }
     }
@@ -130,8 +130,15 @@ impl App {
             }
             if self.goal_reached(goal) {
                 self.goal = None;
-                if let Goal::Lesson(i) = goal {
-                    self.show_lesson_step(i);
+                match goal {
+                    Goal::Lesson(i) => self.show_lesson_step(i),
+                    // An event is found a few episodes after its drop began; the lab shows the drop.
+                    Goal::NextEvent(known) => {
+                        if let Some(&(side, event)) = self.listed_events().get(known) {
+                            self.go_to_event(side, event);
+                        }
+                    }
+                    _ => {}
                 }
             }
         } else if self.playing {

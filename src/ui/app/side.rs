@@ -3,7 +3,7 @@
 
 use crate::engine::Moment;
 use crate::lab::Lab;
-use crate::metrics::events::{DEFAULT_DROP, EventFinder};
+use crate::metrics::events::EventFinder;
 use crate::scenario::MemoryKind;
 
 /// Saved moments: one every this many episodes while running, for fast stepping back.
@@ -16,15 +16,20 @@ pub struct Side {
 }
 
 impl Side {
-    pub fn new(lab: Lab) -> Self {
+    pub fn new(mut lab: Lab) -> Self {
+        lab.navigate();
         let mut side = Self { lab, events: EventFinder::default() };
         side.refresh_events();
         side
     }
 
     pub(super) fn refresh_events(&mut self) {
-        let maxes: Vec<f64> = self.lab.snapshot().info.subtasks.iter().map(|s| s.max).collect();
-        self.events.update(self.lab.curve(), &maxes, DEFAULT_DROP);
+        self.lab.update_events(&mut self.events);
+    }
+
+    /// The forgetting events up to the present.
+    pub fn events_now(&self) -> &[crate::metrics::ForgettingEvent] {
+        self.events.up_to(self.lab.curve().len())
     }
 
     pub fn memory(&self) -> MemoryKind {

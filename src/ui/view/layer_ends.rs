@@ -7,10 +7,10 @@ use ratatui::style::Style;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Paragraph, Widget};
 
-use super::panel::{PanelFrame, PanelInput, fit, label_mask, visible};
+use super::panel::{PanelFrame, PanelInput, fit, fit_state, visible};
 use crate::engine::LayerEnd;
 use crate::ids::StateId;
-use crate::memory::ActionMask;
+use crate::memory::{ActionMask, PairOrigin};
 use crate::metrics::reverted;
 use crate::text::clean;
 
@@ -24,7 +24,17 @@ pub struct LayerEndsPanel {
     pub frame: PanelFrame,
     /// `L1`, `L2`, ... for the layer ends so far.
     pub headers: Vec<String>,
-    pub rows: Vec<(String, Vec<EndCell>)>,
+    pub rows: Vec<EndRow>,
+}
+
+/// One state's pairs at the layer ends.
+#[derive(Clone, Debug, PartialEq)]
+pub struct EndRow {
+    pub state: u16,
+    pub label: String,
+    pub cells: Vec<EndCell>,
+    pub selected: bool,
+    pub named: bool,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -43,23 +53,37 @@ fn layer_end_states(ends: &[LayerEnd], agent: usize) -> Vec<usize> {
 impl LayerEndsPanel {
     pub fn build(input: &PanelInput<'_>, frame: PanelFrame) -> Self {
         let (ends, agent) = (input.snap.layer_ends, input.agent);
-        let labels = &input.snap.info.action_labels;
+        let info = input.snap.info;
         let headers = ends.iter().map(|e| format!("L{}", e.layer + 1)).collect();
+        let policy = input.shown_policy();
         let rows = layer_end_states(ends, agent)
             .into_iter()
             .map(|s| {
                 let history: Vec<ActionMask> =
                     ends.iter().map(|e| e.policies.get(agent).map_or(0, |p| p.masks[s])).collect();
-                let cells = history
+                let cells: Vec<EndCell> = history
                     .iter()
                     .enumerate()
                     .map(|(j, &mask)| EndCell {
-                        action: label_mask(labels, mask),
+                        action: info.mask_label(mask),
                         changed: j > 0 && history[j - 1] != 0 && history[j - 1] != mask,
                         reverted: reverted(&history[..j], mask),
                     })
                     .collect();
-                (clean(&input.lab.state_label(StateId(s as u16))), cells)
+                let state = s as u16;
+                EndRow {
+                    state,
+                    label: clean(&input.lab.state_label(StateId(state))),
+                    selected: input.rows.selected == Some(state),
+                    named: input.rows.named.contains(&state),
+                    cells,
+                }
+            })
+            .filter(|row| {
+                let from_ltm = policy.and_then(|p| p.origin(StateId(row.state))) == Some(PairOrigin::LongTerm);
+                let changed = row.cells.iter().any(|c| c.changed);
+                let reverted = row.cells.iter().any(|c| c.reverted);
+                input.rows.keeps(row.state, &row.label, changed, reverted, from_ltm)
             })
             .collect();
         Self { frame, headers, rows }
@@ -87,9 +111,11 @@ impl Widget for &LayerEndsPanel {
         let rows = self
             .rows
             .iter()
-            .map(|(label, cells)| {
-                let mut spans = vec![Span::raw(fit(label, label_width))];
-                for c in cells {
+            .map(|row| {
+                let label = format!("{}{}", if row.named { "!" } else { "" }, row.label);
+                let style = if row.selected { theme.selected() } else { Style::new() };
+                let mut spans = vec![Span::styled(fit_state(&label, row.state, label_width), style)];
+                for c in &row.cells {
                     let (mark, style) = if c.reverted {
                         ("↺", theme.reverted())
                     } else if c.changed {

@@ -3,6 +3,7 @@
 //! widget live side by side in one file of this folder.
 
 pub mod agents;
+pub mod explain;
 pub mod layer_ends;
 pub mod long_term;
 pub mod overlays;
@@ -16,7 +17,7 @@ use self::agents::AgentsPanel;
 use self::layer_ends::LayerEndsPanel;
 use self::long_term::LongTermPanel;
 use self::overlays::{Help, Narration, Prompt};
-use self::panel::{PanelFrame, PanelInput};
+use self::panel::{PanelFrame, PanelInput, RowChoice};
 use self::scores::ScoresPanel;
 use self::status::StatusBar;
 use self::working::WorkingPanel;
@@ -39,6 +40,8 @@ pub struct ViewModel {
     pub focus: Panel,
     /// The help overlay, when open.
     pub help: Option<Help>,
+    /// The event list, an event's inspector or a pair's history: the topmost one open.
+    pub overlay: Option<explain::OverlayView>,
     pub prompt: Option<Prompt>,
     /// Guided mode: the narration on screen.
     pub narration: Option<Narration>,
@@ -60,7 +63,22 @@ pub struct SideView {
 /// The panel builder's input for side `side` of the app.
 fn input(app: &App, side: usize) -> Option<PanelInput<'_>> {
     let s = app.sides().get(side)?;
-    Some(PanelInput::new(&s.lab, app.agent(), &s.events.events))
+    let rows = RowChoice {
+        filter: app.row_filter(),
+        search: app.search().map(str::to_string),
+        selected: app.selected(),
+        named: app.named().iter().filter(|(sd, a, _)| *sd == side && *a == app.agent()).map(|(_, _, s)| *s).collect(),
+    };
+    Some(PanelInput::new(&s.lab, app.agent(), s.events_now(), rows))
+}
+
+/// The states the lead side's Working memory or Layer ends panel shows, in order.
+pub fn memory_rows(app: &App, panel: Panel) -> Vec<u16> {
+    let Some(input) = input(app, 0) else { return Vec::new() };
+    match panel {
+        Panel::LayerEnds => LayerEndsPanel::build(&input, PanelFrame::default()).rows.iter().map(|r| r.state).collect(),
+        _ => WorkingPanel::build(&input, PanelFrame::default()).pairs.iter().map(|p| p.state).collect(),
+    }
 }
 
 /// How many lines a panel's content has, the longest over the sides (they scroll together).
@@ -118,6 +136,7 @@ impl ViewModel {
             sides: mark_differences(sides),
             focus: app.focus(),
             help: app.help_open().then(|| Help::new(theme)),
+            overlay: explain::OverlayView::build(app, theme),
             prompt: app.prompt().map(|digits| Prompt { theme, digits: digits.to_string() }),
             narration: app.guide().map(|g| {
                 let text = g.shown.and_then(|i| g.lesson.steps.get(i)).map_or(String::new(), |s| clean(&s.say));

@@ -15,6 +15,16 @@ fn centered(area: Rect, width: u16, height: u16) -> Rect {
     cell
 }
 
+/// What every mark and short word on screen means.
+pub const LEGEND: [&str; 6] = [
+    " Marks: ▶ current state  Δ changed this layer  ↺ reverted  * mutated",
+    " ▸ selected ! event's ≠ other run · Origin: r random m mutation L LTM g given",
+    " unvisit/depot: closest unvisited cell/depot; +6: 6 more tie; …#17: state 17",
+    " low, >90%: fuel; depot: at one; buf≥5: 5+ cells buffered; air/gnd/out",
+    " World: A airborne a grounded ✗ out + target ▣ depot ▓░· seen all/some/none",
+    " LO*TZ: L/T prefix/suffix ^ mutated ? tie offspr. offspring ▀ event",
+];
+
 /// The help overlay: every binding, then the legend of marks.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Help {
@@ -57,13 +67,9 @@ impl Widget for &Help {
                 Line::from(spans)
             })
             .collect();
-        lines.push(Line::styled(" Marks: ▶ current state  Δ changed this layer  ↺ reverted", theme.dim()));
-        lines.push(Line::styled(" * mutated  ≠ differs from the other run", theme.dim()));
-        lines.push(Line::styled(" Origin: r random  m mutation  L long-term memory  g given", theme.dim()));
-        lines.push(Line::styled(
-            " World: A airborne a grounded ✗ out + target ▣ depot ▓░· seen all/some/none",
-            theme.dim(),
-        ));
+        for legend in LEGEND {
+            lines.push(Line::styled(legend, theme.dim()));
+        }
         let width = lines.iter().map(|l| l.width() as u16).max().unwrap_or(20) + 2;
         let rect = centered(area, width, lines.len() as u16 + 2);
         let block =

@@ -8,26 +8,54 @@ use ratatui::widgets::{Block, Borders, Widget};
 
 use crate::engine::Snapshot;
 use crate::lab::Lab;
-use crate::memory::{ActionMask, PairOrigin, WorkingMemory};
+use crate::memory::{PairOrigin, WorkingMemory};
 use crate::metrics::ForgettingEvent;
+use crate::ui::app::RowFilter;
 use crate::ui::layout::Panel;
 use crate::ui::theme::Theme;
 
 /// The state one side's panels are built from.
-#[derive(Clone, Copy)]
+#[derive(Clone)]
 pub struct PanelInput<'a> {
     pub lab: &'a Lab,
     pub snap: Snapshot<'a>,
     /// The selected agent, within the run's agents.
     pub agent: usize,
     pub events: &'a [ForgettingEvent],
+    /// Which memory rows to show, and which is selected.
+    pub rows: RowChoice,
+}
+
+/// Which rows the memory panels show: the filter, the search words, the selected state and the
+/// states the inspected event names (of the selected agent).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct RowChoice {
+    pub filter: RowFilter,
+    pub search: Option<String>,
+    pub selected: Option<u16>,
+    pub named: Vec<u16>,
+}
+
+impl RowChoice {
+    /// Whether a row passes the search (case apart) and the filter, given what it is.
+    pub fn keeps(&self, state: u16, label: &str, changed: bool, reverted: bool, from_ltm: bool) -> bool {
+        let found = self.search.as_ref().is_none_or(|w| label.to_lowercase().contains(&w.to_lowercase()));
+        found
+            && match self.filter {
+                RowFilter::All => true,
+                RowFilter::Changed => changed,
+                RowFilter::Reverted => reverted,
+                RowFilter::FromLtm => from_ltm,
+                RowFilter::Named => self.named.contains(&state),
+            }
+    }
 }
 
 impl<'a> PanelInput<'a> {
-    pub fn new(lab: &'a Lab, agent: usize, events: &'a [ForgettingEvent]) -> Self {
+    pub fn new(lab: &'a Lab, agent: usize, events: &'a [ForgettingEvent], rows: RowChoice) -> Self {
         let snap = lab.snapshot();
         let agent = agent.min(snap.info.agents().saturating_sub(1));
-        Self { lab, snap, agent, events }
+        Self { lab, snap, agent, events, rows }
     }
 
     /// The policy the selected agent is playing: the offspring during an EA episode, else the
@@ -101,14 +129,19 @@ pub fn fit(text: &str, width: usize) -> String {
     }
 }
 
-/// An action mask by short names: one name, or the first and the count of the others (`unvisit+6`).
-pub fn label_mask(labels: &[&str], mask: ActionMask) -> String {
-    let names: Vec<&str> = (0..8).filter(|a| mask & (1 << a) != 0).filter_map(|a| labels.get(a).copied()).collect();
-    match names.len() {
-        0 => "·".into(),
-        1 => names[0].to_string(),
-        n => format!("{}+{}", names[0], n - 1),
+/// A state's label fitted to `width`; a cut one ends in `…#id`, so two cut rows never read
+/// alike.
+pub fn fit_state(label: &str, state: u16, width: usize) -> String {
+    if label.chars().count() <= width {
+        return fit(label, width);
     }
+    let id = format!("…#{state}");
+    let keep = width.saturating_sub(id.chars().count());
+    // Too narrow for words and the id: the id alone tells the rows apart.
+    if keep < 3 {
+        return fit(&format!("#{state}"), width);
+    }
+    label.chars().take(keep).chain(id.chars()).collect()
 }
 
 /// The origin letter of a pair.

@@ -28,6 +28,8 @@ pub struct ScoresPanel {
     pub boundaries: Vec<f64>,
     /// (episode, subtask, fraction) of every forgetting event.
     pub events: Vec<(f64, usize, f64)>,
+    /// The latest event in words.
+    pub latest_event: Option<String>,
     pub total_episodes: f64,
     /// The running layer, as `L2 Take-off and survey`.
     pub layer: String,
@@ -91,9 +93,22 @@ impl ScoresPanel {
                 .iter()
                 .map(|e| {
                     let max = subtasks.get(e.subtask).map_or(1.0, |s| if s.max > 0.0 { s.max } else { 1.0 });
-                    ((e.episode + 1) as f64, e.subtask, e.score / max)
+                    ((e.drop.episode + 1) as f64, e.subtask, e.drop.score / max)
                 })
                 .collect(),
+            latest_event: input.events.last().map(|e| {
+                let sub = subtasks.get(e.subtask);
+                let shown =
+                    |x: f64| if sub.is_some_and(|t| t.integral) { format!("{x:.0}") } else { format!("{x:.2}") };
+                format!(
+                    "{} {} → {} at ep {} (L{})",
+                    sub.map_or("?", |t| t.id),
+                    shown(e.reference.score),
+                    shown(e.drop.score),
+                    e.drop.episode,
+                    e.layer + 1
+                )
+            }),
             total_episodes: total,
             layer: snap
                 .setup
@@ -172,17 +187,16 @@ impl Widget for &ScoresPanel {
         if events_line == 0 {
             return;
         }
-        let text = match self.events.last() {
-            None => {
-                Span::styled("no forgetting event yet (a score below its best by over 10 % of its range)", theme.dim())
-            }
-            Some(&(x, j, fraction)) => Span::styled(
+        let text = match &self.latest_event {
+            None => Span::styled(
+                "no forgetting event yet (a learned subtask 10 % of its range below its best, 5 episodes)",
+                theme.dim(),
+            ),
+            Some(latest) => Span::styled(
                 format!(
-                    "▀ {} forgetting event{}; latest ep {x} {} at {:.0} % of max (n / N to visit)",
+                    "▀ {} forgetting event{}; latest {latest} (n / N, v lists)",
                     self.events.len(),
                     if self.events.len() == 1 { "" } else { "s" },
-                    self.subtasks.get(j).map_or("?", String::as_str),
-                    fraction * 100.0
                 ),
                 theme.warning(),
             ),

@@ -7,7 +7,7 @@ use ratatui::style::Style;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Paragraph, Widget};
 
-use super::panel::{PanelFrame, PanelInput, fit, label_mask, origin_char, visible};
+use super::panel::{PanelFrame, PanelInput, fit, fit_state, origin_char, visible};
 use crate::domains::WorldView;
 use crate::ids::StateId;
 use crate::learners::marks;
@@ -19,7 +19,7 @@ use crate::ui::theme::Theme;
 
 /// Width of one Q-value column.
 const VALUE_WIDTH: usize = 6;
-/// The marks column: five marks, the origin and a space.
+/// The marks column: five marks, the origin and the inspected event's mark (`!`).
 const MARKS_WIDTH: usize = 7;
 
 #[derive(Clone, Debug, PartialEq)]
@@ -29,6 +29,12 @@ pub struct WorkingPanel {
     /// Q-learning: the short action names heading the value columns.
     pub q_actions: Option<Vec<String>>,
     pub pairs: Vec<PairRow>,
+    /// The policy shown is the offspring of the running EA episode, not the parent.
+    pub offspring: bool,
+    /// The filter or search in force, in words (empty: every row).
+    pub filter: String,
+    /// The selected row in full: its state in words, id, action and origin.
+    pub detail: Option<String>,
 }
 
 /// One known state of the selected agent's working memory.
@@ -53,6 +59,9 @@ pub struct PairRow {
     pub origin: char,
     /// The selected agent's latest state.
     pub current: bool,
+    /// Named by the inspected event.
+    pub named: bool,
+    pub selected: bool,
 }
 
 impl WorkingPanel {
@@ -79,10 +88,10 @@ impl WorkingPanel {
                 let past = history(s.index());
                 let start = past.last().copied().unwrap_or(0);
                 let m = snap.marks.get(agent).and_then(|m| m.get(s.index())).copied().unwrap_or(0);
-                pairs.push(PairRow {
+                let row = PairRow {
                     state: s.0,
                     label: clean(&input.lab.state_label(s)),
-                    action: label_mask(labels, mask),
+                    action: info.mask_label(mask),
                     values: q.then(|| policy.values(s).to_vec()),
                     greedy: mask,
                     changed: start != 0 && start != mask,
@@ -91,20 +100,41 @@ impl WorkingPanel {
                     differs: false,
                     origin: origin_char(policy.origin(s)),
                     current: current_state == Some(s),
-                });
+                    named: input.rows.named.contains(&s.0),
+                    selected: input.rows.selected == Some(s.0),
+                };
+                if input.rows.keeps(row.state, &row.label, row.changed, row.reverted, row.origin == 'L') {
+                    pairs.push(row);
+                }
             }
+        }
+        let detail = pairs
+            .iter()
+            .find(|p| p.selected)
+            .map(|p| format!("▸ #{} {}: {} (origin {})", p.state, p.label, p.action, p.origin));
+        let mut filter = input.rows.filter.label().to_string();
+        if let Some(words) = &input.rows.search {
+            filter = if filter.is_empty() { format!("/{words}") } else { format!("{filter} /{words}") };
         }
         Self {
             frame,
             agent_name: clean(info.agent_names.get(agent).map_or("", String::as_str)),
             q_actions: q.then(|| labels.iter().map(|l| l.to_string()).collect()),
             pairs,
+            offspring: snap.candidate.is_some(),
+            filter,
+            detail,
         }
     }
 
     pub fn lines(&self) -> usize {
         self.pairs.len()
     }
+}
+
+/// The selected row stands out (its detail line names it too, without colour).
+fn row_style(p: &PairRow, theme: Theme) -> Style {
+    if p.selected { theme.selected() } else { Style::new() }
 }
 
 /// The marks of a pair, one symbol each so that no meaning rests on colour.
@@ -117,14 +147,16 @@ fn marks_of(p: &PairRow, theme: Theme) -> Vec<Span<'static>> {
         one(p.mutated, "*", theme.changed()),
         one(p.differs, "≠", theme.warning()),
         Span::styled(p.origin.to_string(), if p.origin == 'L' { theme.long_term() } else { theme.dim() }),
-        Span::raw(" "),
+        one(p.named, "!", theme.warning()),
     ]
 }
 
 impl Widget for &WorkingPanel {
     fn render(self, area: Rect, buf: &mut Buffer) {
         let theme = self.frame.theme;
-        let note = format!("{} · {} pairs", self.agent_name, self.pairs.len());
+        let whose = if self.offspring { " · offspring" } else { "" };
+        let shown = if self.filter.is_empty() { String::new() } else { format!(" · {}", self.filter) };
+        let note = format!("{}{whose} · {} pairs{shown}", self.agent_name, self.pairs.len());
         let inner = self.frame.draw(&note, area, buf);
         let width = inner.width as usize;
         let mut lines = Vec::new();
@@ -146,7 +178,7 @@ impl Widget for &WorkingPanel {
             match (show_values, &p.values) {
                 (Some(actions), Some(values)) => {
                     let label_width = width - MARKS_WIDTH - actions.len() * VALUE_WIDTH;
-                    spans.push(Span::raw(fit(&p.label, label_width)));
+                    spans.push(Span::styled(fit_state(&p.label, p.state, label_width), row_style(p, theme)));
                     for (a, v) in values.iter().enumerate() {
                         let greedy = p.greedy & (1 << a) != 0;
                         let text =
@@ -158,7 +190,7 @@ impl Widget for &WorkingPanel {
                     // A space, then the longest label (8) with a tie count (`+6`).
                     let action_width = 11.min(width.saturating_sub(MARKS_WIDTH));
                     let label_width = width.saturating_sub(MARKS_WIDTH + action_width);
-                    spans.push(Span::raw(fit(&p.label, label_width)));
+                    spans.push(Span::styled(fit_state(&p.label, p.state, label_width), row_style(p, theme)));
                     let style = if p.reverted {
                         theme.reverted()
                     } else if p.changed {
@@ -171,10 +203,17 @@ impl Widget for &WorkingPanel {
             }
             lines.push(Line::from(spans));
         }
-        // The header stays; the rows scroll.
+        // The header stays; the rows scroll; the selected row's detail takes the last line.
         let keep = usize::from(show_values.is_some());
+        let detail = u16::from(self.detail.is_some());
         let rows = lines.split_off(keep);
-        lines.extend(visible(rows, self.frame.scroll, inner.height.saturating_sub(keep as u16), theme));
+        lines.extend(visible(rows, self.frame.scroll, inner.height.saturating_sub(keep as u16 + detail), theme));
         Paragraph::new(lines).render(inner, buf);
+        if let Some(text) = &self.detail
+            && inner.height > 0
+        {
+            let last = Rect { y: inner.y + inner.height - 1, height: 1, ..inner };
+            Paragraph::new(Line::styled(fit(text, width), theme.selected())).render(last, buf);
+        }
     }
 }

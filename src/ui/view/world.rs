@@ -48,8 +48,11 @@ pub struct UavMark {
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct LotzStrip {
-    /// The policy's bit for every position (`None`: not yet met).
-    pub policy: Vec<Option<u8>>,
+    /// The policy's bit for every position, the one the Scores measure (the EA's parent,
+    /// Q-learning's greedy bits): `0`, `1`, `?` when both actions are greedy, `·` not yet met.
+    pub policy: Vec<char>,
+    /// The EA's offspring of the running episode, when one is running.
+    pub offspring: Option<Vec<char>>,
     /// The running (or last) episode's bits; `lotz::UNDECIDED` for bits not reached yet.
     pub episode: Vec<u8>,
     /// Bits whose pair mutated in this episode.
@@ -109,11 +112,13 @@ fn world_model(input: &PanelInput<'_>) -> WorldModel {
         }
         WorldView::Lotz(w) => {
             let n = w.bits.len();
-            let policy_memory = input.shown_policy();
-            let policy: Vec<Option<u8>> =
-                (0..n).map(|i| policy_memory.and_then(|p| p.action(StateId(i as u16))).map(|a| a.0)).collect();
-            let lo = policy.iter().take_while(|b| **b == Some(1)).count();
-            let tz = policy.iter().rev().take_while(|b| **b == Some(0)).count();
+            let bits = |memory: &crate::memory::WorkingMemory| -> Vec<char> {
+                (0..n).map(|i| bit(memory.pair_mask(StateId(i as u16)))).collect()
+            };
+            let policy = snap.policies.get(input.agent).map_or_else(|| vec!['·'; n], bits);
+            let offspring = snap.candidate.and_then(|c| c.get(input.agent)).map(bits);
+            let lo = policy.iter().take_while(|b| **b == '1').count();
+            let tz = policy.iter().rev().take_while(|b| **b == '0').count();
             let marks = snap.marks.get(input.agent);
             let mutated =
                 (0..n).map(|i| marks.and_then(|m| m.get(i)).is_some_and(|m| m & marks::MUTATED != 0)).collect();
@@ -135,7 +140,7 @@ fn world_model(input: &PanelInput<'_>) -> WorldModel {
                 }
             }
             stored.sort_by_key(|(l, _)| *l);
-            WorldModel::Lotz(LotzStrip { policy, episode: w.bits.clone(), mutated, lo, tz, stored })
+            WorldModel::Lotz(LotzStrip { policy, offspring, episode: w.bits.clone(), mutated, lo, tz, stored })
         }
     }
 }
@@ -211,11 +216,13 @@ fn uav_lines(grid: &UavGrid, width: usize, height: usize, theme: Theme) -> Vec<L
     lines
 }
 
-fn bit(b: Option<u8>) -> char {
-    match b {
-        Some(1) => '1',
-        Some(0) => '0',
-        _ => '·',
+/// A bit's pair: its action, `?` when both tie, `·` when unknown.
+fn bit(mask: crate::memory::ActionMask) -> char {
+    match mask {
+        0b01 => '0',
+        0b10 => '1',
+        0 => '·',
+        _ => '?',
     }
 }
 
@@ -227,7 +234,7 @@ fn lotz_lines(strip: &LotzStrip, theme: Theme) -> Vec<Line<'static>> {
         .enumerate()
         .map(|(i, b)| {
             let style = if i < strip.lo || i >= n - strip.tz { theme.agent() } else { Style::new() };
-            Span::styled(bit(*b).to_string(), style)
+            Span::styled(b.to_string(), style)
         })
         .collect();
     let regions: String = (0..n)
@@ -246,14 +253,17 @@ fn lotz_lines(strip: &LotzStrip, theme: Theme) -> Vec<Line<'static>> {
     let mut lines = vec![
         Line::from([vec![Span::raw("policy  ")], spans].concat()),
         Line::styled(format!("        {regions}"), theme.dim()),
-        Line::raw(format!("episode {episode}")),
-        Line::styled(format!("mutated {mutated}"), theme.changed()),
     ];
+    if let Some(offspring) = &strip.offspring {
+        lines.push(Line::raw(format!("offspr. {}", offspring.iter().collect::<String>())));
+    }
+    lines
+        .extend([Line::raw(format!("episode {episode}")), Line::styled(format!("mutated {mutated}"), theme.changed())]);
     if strip.stored.is_empty() {
         lines.push(Line::styled("LTM     (none)".to_string(), theme.dim()));
     }
     for (layer, bits) in &strip.stored {
-        let row: String = bits.iter().map(|b| bit(*b)).collect();
+        let row: String = bits.iter().map(|b| b.map_or('·', |v| if v == 1 { '1' } else { '0' })).collect();
         lines.push(Line::styled(format!("LTM L{:<3}{row}", layer + 1), theme.long_term()));
     }
     lines

@@ -1,0 +1,204 @@
+//! An event's pairs: which changed, when and why, and what restoring them gives back.
+
+use super::{At, Cause, ChangedPair, ExplainedEvent, Restoring};
+use crate::domains::Watch;
+use crate::engine::{Moment, Probe};
+use crate::ids::{AgentId, StateId, SubtaskId};
+use crate::lab::Lab;
+use crate::memory::{ActionMask, WorkingMemory};
+use crate::metrics::ForgettingEvent;
+use crate::text::clean;
+
+/// Decisions per agent and state.
+#[derive(Clone, Debug, Default)]
+pub(super) struct Visits(Vec<Vec<u32>>);
+
+impl Watch for Visits {
+    fn visit(&mut self, agent: AgentId, state: StateId) {
+        let (a, s) = (agent.index(), state.index());
+        if self.0.len() <= a {
+            self.0.resize(a + 1, Vec::new());
+        }
+        let row = &mut self.0[a];
+        if row.len() <= s {
+            row.resize(s + 1, 0);
+        }
+        row[s] += 1;
+    }
+}
+
+impl Visits {
+    fn of(&self, agent: usize, state: usize) -> u32 {
+        self.0.get(agent).and_then(|r| r.get(state)).copied().unwrap_or(0)
+    }
+}
+
+/// The events of `lab`'s run, explained; `keep` picks which (by 1-based index and event).
+pub fn explain_events(
+    lab: &Lab,
+    events: &[ForgettingEvent],
+    at: At,
+    keep: impl Fn(usize, &ForgettingEvent) -> bool,
+) -> Vec<ExplainedEvent> {
+    events
+        .iter()
+        .enumerate()
+        .filter(|(i, e)| keep(i + 1, e))
+        .filter_map(|(i, e)| explain_event(lab, i + 1, e, at))
+        .collect()
+}
+
+/// One event explained at `at`; `None` if the run has not reached that moment.
+pub fn explain_event(lab: &Lab, index: usize, event: &ForgettingEvent, at: At) -> Option<ExplainedEvent> {
+    let subtask = SubtaskId(u8::try_from(event.subtask).ok()?);
+    let moment = match at {
+        At::Drop => event.drop,
+        At::Lowest => event.lowest,
+    };
+    let reference = lab.probe(event.reference.episode, subtask)?;
+    let drop = lab.probe(moment.episode, subtask)?;
+    let changed = changed_pairs(&reference.policy, &drop.policy);
+    let trace = trace_changes(lab, &reference, moment.episode, &changed);
+    let (mut at_reference, mut at_drop) = (Visits::default(), Visits::default());
+    lab.replay_probe(&reference, &reference.played, &mut at_reference);
+    let unrestored = lab.replay_probe(&drop, &drop.played, &mut at_drop);
+    let snap = lab.snapshot();
+    let info = snap.info;
+    let mut pairs: Vec<ChangedPair> = changed
+        .iter()
+        .zip(&trace)
+        .map(|(&(agent, state), &(changed_at, cause))| {
+            let mut policy = drop.played.clone();
+            restore(&mut policy, &reference.policy, agent, state);
+            ChangedPair {
+                agent,
+                agent_name: clean(info.agent_names.get(agent).map_or("?", String::as_str)),
+                state: state.0,
+                state_label: clean(&lab.state_label(state)),
+                before: info.mask_label(mask(&reference.policy, agent, state)),
+                after: info.mask_label(mask(&drop.policy, agent, state)),
+                changed_at,
+                cause,
+                visits_reference: at_reference.of(agent, state.index()),
+                visits_drop: at_drop.of(agent, state.index()),
+                restored_score: lab.replay_probe(&drop, &policy, &mut ()),
+            }
+        })
+        .collect();
+    // The pairs that give back most first; among equals, those the drop's evaluation meets.
+    pairs.sort_by(|a, b| {
+        b.restored_score
+            .total_cmp(&a.restored_score)
+            .then(b.visits_drop.cmp(&a.visits_drop))
+            .then((a.agent, a.state).cmp(&(b.agent, b.state)))
+    });
+    let mut all = drop.played.clone();
+    for &(agent, state) in &changed {
+        restore(&mut all, &reference.policy, agent, state);
+    }
+    let max = info.subtasks.get(event.subtask).map_or(1.0, |s| s.max);
+    let enough = event.reference.score - crate::metrics::events::RULE.drop * max;
+    let restoring = smallest_restoring(lab, &drop, &reference, &pairs, enough);
+    Some(ExplainedEvent {
+        index,
+        subtask: info.subtasks.get(event.subtask).map_or("?", |s| s.id).to_string(),
+        layer: event.layer + 1,
+        reference: event.reference,
+        drop: event.drop,
+        lowest: event.lowest,
+        explained_at: at,
+        pairs,
+        restored_all_score: lab.replay_probe(&drop, &all, &mut ()),
+        unrestored_score: unrestored,
+        restoring,
+        integral: info.subtasks.get(event.subtask).is_some_and(|s| s.integral),
+    })
+}
+
+/// A small set of pairs whose restoring brings the score to `enough`: all of them restored,
+/// then each put back to its drop value in turn, least useful first, where the score stays at
+/// `enough` without it (so no pair of the set can be left out alone).
+fn smallest_restoring(lab: &Lab, drop: &Probe, reference: &Probe, ranked: &[ChangedPair], enough: f64) -> Restoring {
+    let mut policy = drop.played.clone();
+    for pair in ranked {
+        restore(&mut policy, &reference.policy, pair.agent, StateId(pair.state));
+    }
+    let mut score = lab.replay_probe(drop, &policy, &mut ());
+    let mut kept: Vec<bool> = vec![true; ranked.len()];
+    if score >= enough {
+        for (i, pair) in ranked.iter().enumerate().rev() {
+            let state = StateId(pair.state);
+            restore(&mut policy, &drop.played, pair.agent, state);
+            let without = lab.replay_probe(drop, &policy, &mut ());
+            if without >= enough {
+                kept[i] = false;
+                score = without;
+            } else {
+                restore(&mut policy, &reference.policy, pair.agent, state);
+            }
+        }
+    }
+    let pairs = ranked.iter().zip(&kept).filter(|(_, k)| **k).map(|(p, _)| (p.agent, p.state)).collect();
+    Restoring { pairs, score }
+}
+
+fn mask(policy: &[WorkingMemory], agent: usize, state: StateId) -> ActionMask {
+    policy.get(agent).map_or(0, |t| t.pair_mask(state))
+}
+
+/// Every (agent, state) whose pair differs between two policies, in agent and state order.
+fn changed_pairs(before: &[WorkingMemory], after: &[WorkingMemory]) -> Vec<(usize, StateId)> {
+    let mut out = Vec::new();
+    for (agent, (a, b)) in before.iter().zip(after).enumerate() {
+        for s in 0..a.states().min(b.states()) {
+            let state = StateId(s as u16);
+            if a.pair_mask(state) != b.pair_mask(state) {
+                out.push((agent, state));
+            }
+        }
+    }
+    out
+}
+
+fn restore(policy: &mut [WorkingMemory], from: &[WorkingMemory], agent: usize, state: StateId) {
+    if let (Some(to), Some(from)) = (policy.get_mut(agent), from.get(agent)) {
+        to.restore_state_from(from, state);
+    }
+}
+
+/// Replays the run from the reference's row to `drop_row`, episode by episode, and notes for
+/// each changed pair the last episode its pair changed and why.
+fn trace_changes(
+    lab: &Lab,
+    reference: &Probe,
+    drop_row: usize,
+    changed: &[(usize, StateId)],
+) -> Vec<(Option<usize>, Option<Cause>)> {
+    let mut out = vec![(None, None); changed.len()];
+    let mut replay = lab.clone();
+    replay.seek(Moment { episode: reference.row as u64 + 1, time_step: 0 });
+    let masks_now =
+        |lab: &Lab| -> Vec<ActionMask> { changed.iter().map(|&(a, s)| mask(lab.snapshot().policies, a, s)).collect() };
+    // What the reference's evaluation played may differ from the policy after its row: CLL's
+    // Q-averaging runs after a layer's last evaluation.
+    let mut previous: Vec<ActionMask> = changed.iter().map(|&(a, s)| mask(&reference.policy, a, s)).collect();
+    let mut note =
+        |now: &[ActionMask], previous: &mut Vec<ActionMask>, at: usize, cause: &dyn Fn(usize, ActionMask) -> Cause| {
+            for (i, (&now, before)) in now.iter().zip(previous.iter_mut()).enumerate() {
+                if now != *before {
+                    out[i] = (Some(at), Some(cause(i, *before)));
+                    *before = now;
+                }
+            }
+        };
+    note(&masks_now(&replay), &mut previous, reference.row, &|_, _| Cause::Averaging);
+    for episode in reference.row + 1..=drop_row {
+        let ends_before = replay.layer_ends().len();
+        replay.run_episode();
+        let ended = replay.layer_ends().len() > ends_before;
+        let now = masks_now(&replay);
+        let cause = |i: usize, before: ActionMask| Cause::of(&replay, changed[i].0, changed[i].1, before, ended);
+        note(&now, &mut previous, episode, &cause);
+    }
+    out
+}

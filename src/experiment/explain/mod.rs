@@ -1,0 +1,253 @@
+//! `cll explain`: from a forgetting event to the pairs behind it. For each event of a run
+//! ([`crate::metrics::events`]) the working memories at the reference moment and at the drop
+//! are compared; every pair whose action changed (for Q-learning: whose greedy actions changed)
+//! is named with when and why it changed and how often the dropped subtask's evaluation met its
+//! state; then that evaluation is replayed at the drop, with the same random stream, once per
+//! changed pair restored alone and once with all restored.
+//!
+//! Everything here works from the run's checkpoints and replays; the run itself does no extra
+//! work for it.
+
+mod attribute;
+mod history;
+mod markdown;
+
+use serde::Serialize;
+
+pub use attribute::{explain_event, explain_events};
+pub use history::{PairHistory, pair_history};
+
+use crate::ids::StateId;
+use crate::lab::Lab;
+use crate::learners::marks;
+use crate::memory::{ActionMask, PairOrigin};
+use crate::metrics::events::Point;
+use crate::scenario::{LearnerKind, MemoryKind};
+
+/// Schema id of `cll explain --format json`.
+pub const EXPLAIN_SCHEMA: &str = "cll-explain/1";
+
+/// Why a pair changed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Cause {
+    /// An EA mutation redrew the action at random.
+    Mutation,
+    /// The new action came from long-term memory (a CLL reintroduction).
+    Ltm,
+    /// Q-learning updates moved the state's greedy action.
+    QUpdate,
+    /// The state was met for the first time and got a random action.
+    FirstVisit,
+    /// CLL averaged stored Q-values back into the row before the final layer.
+    Averaging,
+    /// The scenario's initial policy wrote it.
+    Given,
+}
+
+crate::named!(
+    Cause,
+    "cause",
+    Cause::Mutation => "mutation",
+    Cause::Ltm => "ltm",
+    Cause::QUpdate => "q_update",
+    Cause::FirstVisit => "first_visit",
+    Cause::Averaging => "averaging",
+    Cause::Given => "given",
+);
+
+impl Cause {
+    /// Why `agent`'s pair in `state` changed in the episode `lab` has just run, `before` being
+    /// its mask before; `layer_ended` says whether that episode ended a layer.
+    fn of(lab: &Lab, agent: usize, state: StateId, before: ActionMask, layer_ended: bool) -> Self {
+        let setup = lab.setup();
+        let q = setup.learner() == LearnerKind::Q;
+        // CLL's Q-averaging runs at the end of the layer before the final one.
+        let averaged =
+            q && setup.memory() == MemoryKind::Cll && layer_ended && lab.layer_ends().len() + 1 == setup.layers.len();
+        let snap = lab.snapshot();
+        let flags = snap.marks.get(agent).and_then(|m| m.get(state.index())).copied().unwrap_or(0);
+        let origin = snap.policies.get(agent).and_then(|t| t.origin(state));
+        if averaged && origin == Some(PairOrigin::LongTerm) {
+            Cause::Averaging
+        } else if flags & marks::FROM_LTM != 0 {
+            Cause::Ltm
+        } else if flags & marks::NEW != 0 || before == 0 {
+            Cause::FirstVisit
+        } else if q {
+            Cause::QUpdate
+        } else {
+            Cause::Mutation
+        }
+    }
+}
+
+/// A pair that changed between an event's reference moment and its drop.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ChangedPair {
+    pub agent: usize,
+    pub agent_name: String,
+    pub state: u16,
+    pub state_label: String,
+    /// The action (or greedy actions) at the reference moment, and at the drop.
+    pub before: String,
+    pub after: String,
+    /// The episode (0-based) after which the pair last changed to its drop value.
+    pub changed_at: Option<usize>,
+    pub cause: Option<Cause>,
+    /// Decisions in the state during the dropped subtask's evaluation at each moment.
+    pub visits_reference: u32,
+    pub visits_drop: u32,
+    /// The drop's evaluation replayed with this pair alone restored.
+    pub restored_score: f64,
+}
+
+/// Which moment of an event is explained.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum At {
+    /// The first episode of the drop.
+    #[default]
+    Drop,
+    /// The drop's lowest score.
+    Lowest,
+}
+
+crate::named!(At, "moment", At::Drop => "drop", At::Lowest => "lowest");
+
+/// The fewest pairs, taken in rank order, whose restoring ends the drop (brings the score back
+/// within the event threshold of the reference), or all of them if none does.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Restoring {
+    /// (agent, state) of each pair.
+    pub pairs: Vec<(usize, u16)>,
+    pub score: f64,
+}
+
+/// One event with its pairs, ranked by the score restoring each gives back.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ExplainedEvent {
+    /// 1-based, in the order of the run's events.
+    pub index: usize,
+    pub subtask: String,
+    /// 1-based layer during which the drop happened.
+    pub layer: usize,
+    pub reference: Point,
+    pub drop: Point,
+    pub lowest: Point,
+    /// The moment the pairs below are compared at (`drop` or `lowest`).
+    pub explained_at: At,
+    pub pairs: Vec<ChangedPair>,
+    /// The drop's evaluation replayed with every named pair restored, and with none.
+    pub restored_all_score: f64,
+    pub unrestored_score: f64,
+    pub restoring: Restoring,
+    /// Scores are whole numbers (LO*TZ counts).
+    #[serde(skip)]
+    pub integral: bool,
+}
+
+/// The JSON object of `cll explain` (schema `cll-explain/1`).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Explanation {
+    pub schema: &'static str,
+    pub version: &'static str,
+    pub scenario: String,
+    pub scenario_hash: String,
+    pub seed: u64,
+    pub learner: crate::scenario::LearnerKind,
+    pub memory: crate::scenario::MemoryKind,
+    pub profile: crate::scenario::Profile,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub events: Option<Vec<ExplainedEvent>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub history: Option<PairHistory>,
+}
+
+impl Explanation {
+    /// The header of an explanation of `lab`'s run.
+    pub fn of(lab: &Lab) -> Self {
+        let setup = lab.setup();
+        Self {
+            schema: EXPLAIN_SCHEMA,
+            version: env!("CARGO_PKG_VERSION"),
+            scenario: setup.source.clone(),
+            scenario_hash: setup.hash.clone(),
+            seed: setup.seed(),
+            learner: setup.learner(),
+            memory: setup.memory(),
+            profile: setup.profile(),
+            events: None,
+            history: None,
+        }
+    }
+}
+
+/// What `cll explain` is asked for.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Request {
+    /// Only events of this subtask (its id).
+    pub subtask: Option<String>,
+    /// Only events during this layer (1-based).
+    pub layer: Option<usize>,
+    /// Only this event (1-based, among all the run's events).
+    pub event: Option<usize>,
+    /// A pair's history instead of events: the agent (its name or 0-based index) and the state.
+    pub pair: Option<(String, u16)>,
+    /// The moment of each event to explain.
+    pub at: At,
+}
+
+/// The explanation of a finished run's events (or of one pair's history).
+pub fn explain(lab: &Lab, request: &Request) -> crate::error::Result<Explanation> {
+    use crate::error::Error;
+    let snap = lab.snapshot();
+    let info = snap.info;
+    let mut out = Explanation::of(lab);
+    if let Some((agent, state)) = &request.pair {
+        let index = info
+            .agent_names
+            .iter()
+            .position(|n| n == agent)
+            .or_else(|| agent.parse::<usize>().ok().filter(|&i| i < info.agents()))
+            .ok_or_else(|| {
+                Error::Usage(format!(
+                    "--pair: no agent {agent:?}; the run's agents are {} (or 0 to {})",
+                    info.agent_names.join(", "),
+                    info.agents().saturating_sub(1)
+                ))
+            })?;
+        out.history = Some(pair_history(lab, index, *state).ok_or_else(|| {
+            Error::Usage(format!(
+                "--pair: no state {state}; the domain's states are 0 to {}",
+                info.states.saturating_sub(1)
+            ))
+        })?);
+        return Ok(out);
+    }
+    let subtask = match &request.subtask {
+        Some(id) => Some(info.subtask(id).ok_or_else(|| {
+            Error::Usage(format!("--subtask: unknown subtask {id:?}; allowed: {}", info.subtask_ids().join(", ")))
+        })?),
+        None => None,
+    };
+    let layers = lab.setup().layers.len();
+    if let Some(layer) = request.layer.filter(|l| !(1..=layers).contains(l)) {
+        return Err(Error::Usage(format!("--layer: no layer {layer}; the run has layers 1 to {layers}")));
+    }
+    let mut finder = crate::metrics::EventFinder::default();
+    lab.update_events(&mut finder);
+    let events = finder.events;
+    if let Some(k) = request.event.filter(|k| *k == 0 || *k > events.len()) {
+        return Err(Error::Usage(match events.len() {
+            0 => format!("--event {k}: the run has no forgetting event"),
+            n => format!("--event {k}: the run has {n} forgetting events (1 to {n})"),
+        }));
+    }
+    out.events = Some(explain_events(lab, &events, request.at, |index, e| {
+        request.event.is_none_or(|k| k == index)
+            && subtask.is_none_or(|j| j.index() == e.subtask)
+            && request.layer.is_none_or(|l| l == e.layer + 1)
+    }));
+    Ok(out)
+}

@@ -1,0 +1,272 @@
+//! Explaining forgetting in the lab: the list of events (filtered by subtask and layer), the
+//! inspector of one event (the pairs behind its drop), a pair's history, and the filter, search
+//! and selection of the memory panels' rows.
+
+use super::App;
+use crate::engine::Moment;
+use crate::experiment::explain::{At, ExplainedEvent, PairHistory, explain_event, pair_history};
+use crate::metrics::ForgettingEvent;
+
+/// A list or view drawn over the panels; they stack (the inspector over the event list, a
+/// pair's history over the inspector), and `Esc` closes the topmost.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Overlay {
+    /// The forgetting events that pass the filter, one selected.
+    Events { selected: usize },
+    /// One event explained.
+    Inspect { side: usize, event: ForgettingEvent, explained: Box<ExplainedEvent>, selected: usize },
+    /// One pair's history.
+    History { history: Box<PairHistory>, scroll: usize },
+}
+
+/// Which events the list, `n` and `N` show.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct EventFilter {
+    pub subtask: Option<usize>,
+    /// 0-based layer.
+    pub layer: Option<usize>,
+}
+
+impl EventFilter {
+    pub fn keeps(&self, event: &ForgettingEvent) -> bool {
+        self.subtask.is_none_or(|j| j == event.subtask) && self.layer.is_none_or(|l| l == event.layer)
+    }
+}
+
+/// Which rows the memory panels show.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum RowFilter {
+    #[default]
+    All,
+    /// Changed since the layer began.
+    Changed,
+    /// Back to an earlier layer end's pair.
+    Reverted,
+    /// Taken from long-term memory.
+    FromLtm,
+    /// Named by the inspected event.
+    Named,
+}
+
+impl RowFilter {
+    pub fn label(self) -> &'static str {
+        match self {
+            Self::All => "",
+            Self::Changed => "only Δ",
+            Self::Reverted => "only ↺",
+            Self::FromLtm => "only from LTM",
+            Self::Named => "only the event's",
+        }
+    }
+
+    fn next(self, named: bool) -> Self {
+        match self {
+            Self::All => Self::Changed,
+            Self::Changed => Self::Reverted,
+            Self::Reverted => Self::FromLtm,
+            Self::FromLtm if named => Self::Named,
+            Self::FromLtm | Self::Named => Self::All,
+        }
+    }
+}
+
+impl App {
+    /// The forgetting events of every side that pass the filter, by drop episode, with their
+    /// side.
+    pub fn listed_events(&self) -> Vec<(usize, ForgettingEvent)> {
+        self.all_events().into_iter().filter(|(_, e)| self.event_filter.keeps(e)).collect()
+    }
+
+    /// An event in one line: `CLL refuel 1.00 → 0.88 at ep 10006 (L2)`.
+    pub fn describe_event(&self, side: usize, event: &ForgettingEvent) -> String {
+        let Some(s) = self.sides.get(side) else { return String::new() };
+        let snap = s.lab.snapshot();
+        let sub = snap.info.subtasks.get(event.subtask);
+        let shown = |x: f64| if sub.is_some_and(|t| t.integral) { format!("{x:.0}") } else { format!("{x:.2}") };
+        let tag =
+            if self.sides.len() > 1 { format!("{} ", s.memory().to_string().to_uppercase()) } else { String::new() };
+        format!(
+            "{tag}{} {} → {} at ep {} (L{})",
+            sub.map_or("?", |t| t.id),
+            shown(event.reference.score),
+            shown(event.drop.score),
+            event.drop.episode,
+            event.layer + 1
+        )
+    }
+
+    pub(super) fn toggle_events(&mut self) {
+        if matches!(self.overlays.last(), Some(Overlay::Events { .. })) {
+            self.overlays.pop();
+        } else {
+            let selected = self.current_event_index().unwrap_or(0);
+            self.overlays.push(Overlay::Events { selected });
+        }
+    }
+
+    /// The listed event the user last went to, if it is still listed.
+    fn current_event_index(&self) -> Option<usize> {
+        let current = self.current_event?;
+        self.listed_events().iter().position(|e| *e == current)
+    }
+
+    pub(super) fn cycle_event_subtask(&mut self) {
+        let subtasks = self.lead().snapshot().info.subtasks.len();
+        self.event_filter.subtask = match self.event_filter.subtask {
+            None if subtasks > 0 => Some(0),
+            Some(j) if j + 1 < subtasks => Some(j + 1),
+            _ => None,
+        };
+        self.notice = Some(self.filter_notice());
+        self.reselect_event();
+    }
+
+    pub(super) fn cycle_event_layer(&mut self) {
+        let layers = self.lead().setup().layers.len();
+        self.event_filter.layer = match self.event_filter.layer {
+            None if layers > 0 => Some(0),
+            Some(l) if l + 1 < layers => Some(l + 1),
+            _ => None,
+        };
+        self.notice = Some(self.filter_notice());
+        self.reselect_event();
+    }
+
+    fn filter_notice(&self) -> String {
+        let info = self.lead().snapshot().info;
+        let subtask = self.event_filter.subtask.and_then(|j| info.subtasks.get(j)).map_or("every subtask", |s| s.id);
+        let layer = self.event_filter.layer.map_or("every layer".to_string(), |l| format!("layer {}", l + 1));
+        format!("events of {subtask}, {layer}: {}", self.listed_events().len())
+    }
+
+    fn reselect_event(&mut self) {
+        let n = self.listed_events().len();
+        if let Some(Overlay::Events { selected }) = self.overlays.last_mut() {
+            *selected = (*selected).min(n.saturating_sub(1));
+        }
+    }
+
+    /// Moves the selection of the topmost list by `delta` rows.
+    pub(super) fn move_in_overlay(&mut self, delta: isize) {
+        let listed = self.listed_events().len();
+        match self.overlays.last_mut() {
+            Some(Overlay::Events { selected }) => {
+                *selected = selected.saturating_add_signed(delta).min(listed.saturating_sub(1));
+            }
+            Some(Overlay::Inspect { explained, selected, .. }) => {
+                *selected = selected.saturating_add_signed(delta).min(explained.pairs.len().saturating_sub(1));
+            }
+            Some(Overlay::History { history, scroll }) => {
+                *scroll = scroll.saturating_add_signed(delta).min(history.history.len().saturating_sub(1));
+            }
+            None => {}
+        }
+        self.follow_inspected_pair();
+    }
+
+    /// Enter on the topmost list: an event opens its inspector, a pair its history.
+    pub(super) fn select(&mut self) {
+        match self.overlays.last() {
+            Some(Overlay::Events { selected }) => {
+                if let Some(&(side, event)) = self.listed_events().get(*selected) {
+                    self.inspect(side, event);
+                }
+            }
+            Some(Overlay::Inspect { .. }) => self.history(),
+            _ => {}
+        }
+    }
+
+    /// `i`: the selected event of the list, else the latest listed event up to now.
+    pub(super) fn inspect_key(&mut self) {
+        if let Some(Overlay::Events { .. }) = self.overlays.last() {
+            return self.select();
+        }
+        let now = self.lead().moment().episode as usize;
+        let latest =
+            self.current_event.or_else(|| self.listed_events().into_iter().rfind(|(_, e)| e.drop.episode < now));
+        match latest {
+            Some((side, event)) => self.inspect(side, event),
+            None => self.notice = Some("no forgetting event up to now to explain (n runs to the next)".into()),
+        }
+    }
+
+    /// Opens the inspector of one event, at the moment after its drop.
+    fn inspect(&mut self, side: usize, event: ForgettingEvent) {
+        let target = Moment { episode: event.drop.episode as u64 + 1, time_step: 0 };
+        if self.lead().moment() != target {
+            // At once, not in slices: the explanation needs the run at the drop.
+            self.stop();
+            self.each_side(|side| side.lab.seek(target));
+            self.refresh();
+        }
+        self.current_event = Some((side, event));
+        let index =
+            self.sides.get(side).map_or(0, |s| s.events.events.iter().position(|e| *e == event).unwrap_or(0) + 1);
+        let explained = self.sides.get(side).and_then(|s| explain_event(&s.lab, index, &event, At::Drop));
+        match explained {
+            Some(explained) => {
+                self.named = explained.pairs.iter().map(|p| (side, p.agent, p.state)).collect();
+                self.overlays.push(Overlay::Inspect { side, event, explained: Box::new(explained), selected: 0 });
+                self.follow_inspected_pair();
+            }
+            None => self.notice = Some("this event cannot be explained from here".into()),
+        }
+    }
+
+    /// The lab's selection follows the inspector's selected pair: its agent, its row.
+    fn follow_inspected_pair(&mut self) {
+        if let Some(Overlay::Inspect { explained, selected, .. }) = self.overlays.last()
+            && let Some(pair) = explained.pairs.get(*selected)
+        {
+            self.agent = pair.agent;
+            self.selected = Some(pair.state);
+            self.follow_selection();
+        }
+    }
+
+    /// `h` (or Enter in the inspector): the history of the selected pair.
+    pub(super) fn history(&mut self) {
+        let (side, agent, state) = match self.overlays.last() {
+            Some(Overlay::Inspect { side, explained, selected, .. }) => match explained.pairs.get(*selected) {
+                Some(p) => (*side, p.agent, p.state),
+                None => return,
+            },
+            _ => match self.selected {
+                Some(state) => (0, self.agent, state),
+                None => {
+                    self.notice = Some("select a Working memory row first (Tab to the panel, j / k)".into());
+                    return;
+                }
+            },
+        };
+        match self.sides.get(side).and_then(|s| pair_history(&s.lab, agent, state)) {
+            Some(history) => self.overlays.push(Overlay::History { history: Box::new(history), scroll: 0 }),
+            None => self.notice = Some("no such pair".into()),
+        }
+    }
+
+    pub(super) fn cycle_row_filter(&mut self) {
+        self.row_filter = self.row_filter.next(!self.named.is_empty());
+        self.scroll[crate::ui::layout::Panel::WorkingMemory.index()] = 0;
+        self.scroll[crate::ui::layout::Panel::LayerEnds.index()] = 0;
+        let label = self.row_filter.label();
+        self.notice = Some(if label.is_empty() { "memory rows: all".into() } else { format!("memory rows: {label}") });
+    }
+
+    /// `Esc`: closes the topmost overlay or prompt; nothing else.
+    pub(super) fn close(&mut self) {
+        if self.prompt.is_some() {
+            self.prompt = None;
+        } else if self.overlays.pop().is_some() {
+            if !self.overlays.iter().any(|o| matches!(o, Overlay::Inspect { .. })) {
+                self.named.clear();
+                if self.row_filter == RowFilter::Named {
+                    self.row_filter = RowFilter::All;
+                }
+            }
+        } else if self.help {
+            self.help = false;
+        }
+    }
+}

@@ -69,6 +69,10 @@ impl Lab {
         on_engine!(self, e => e.seek(target))
     }
 
+    pub fn fast_forward(&mut self, target: Moment) {
+        on_engine!(self, e => e.fast_forward(target))
+    }
+
     pub fn rewind(&mut self, target: Moment) {
         on_engine!(self, e => e.rewind(target))
     }

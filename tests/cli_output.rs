@@ -32,3 +32,41 @@ fn run_text_table_of_the_8_bit_example() {
 fn scenario_list() {
     settings().bind(|| insta::assert_snapshot!("cli_scenarios", cll(&["scenarios"])));
 }
+
+#[test]
+fn explain_in_markdown_and_json() {
+    settings().bind(|| {
+        insta::assert_snapshot!("cli_explain_lotz-8_ll", cll(&["explain", "lotz-8", "--memory", "ll"]));
+        insta::assert_snapshot!(
+            "cli_explain_lotz-8_ll_event-1_json",
+            cll(&["explain", "lotz-8", "--memory", "ll", "--event", "1", "--format", "json"])
+        );
+        insta::assert_snapshot!(
+            "cli_explain_lotz-8_ll_pair-0-3",
+            cll(&["explain", "lotz-8", "--memory", "ll", "--pair", "0:3"])
+        );
+    });
+}
+
+/// What `cll explain` cannot find is a usage error (exit 2) that names what there is.
+#[test]
+fn explain_refuses_events_and_pairs_the_run_does_not_have() {
+    for (args, message) in [
+        (&["--event", "99"][..], "error: --event 99: the run has 2 forgetting events (1 to 2)"),
+        (&["--subtask", "fly"][..], "error: --subtask: unknown subtask \"fly\"; allowed: lo, tz, lotz"),
+        (&["--layer", "4"][..], "error: --layer: no layer 4; the run has layers 1 to 3"),
+        (&["--pair", "B:1"][..], "error: --pair: no agent \"B\"; the run's agents are bitstring (or 0 to 0)"),
+        (&["--pair", "bitstring:8"][..], "error: --pair: no state 8; the domain's states are 0 to 7"),
+        (&["--pair", "x"][..], "expected AGENT:STATE"),
+    ] {
+        let output = Command::new(env!("CARGO_BIN_EXE_cll"))
+            .args(["explain", "lotz-8", "--memory", "ll"])
+            .args(args)
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert_eq!(output.status.code(), Some(2), "{args:?}: {stderr}");
+        assert!(stderr.contains(message), "{args:?}: {stderr}");
+        assert!(!stderr.contains("panicked"), "{stderr}");
+    }
+}

@@ -68,6 +68,9 @@ fn the_replays_show_what_they_are_named_after() {
     assert!(frame("uav-refuel-collapse-q.replay", "after-refuel-layer").contains("•refuel 1.000"));
     assert!(frame("uav-refuel-collapse-q.replay", "after-take-off-layer").contains("•refuel 0.000"));
     assert!(frame("side-by-side.replay", "both-in-the-final-layer").contains('≠'));
+    // Back to episode 5000 of the paper's 30,000 after the first layer, and forward again.
+    assert!(frame("jump-anywhere.replay", "back-at-5000").contains("ep 5000/30000"));
+    assert_eq!(frame("jump-anywhere.replay", "after-layer-1"), frame("jump-anywhere.replay", "forward-at-10000"));
 }
 
 #[test]
@@ -160,6 +163,17 @@ fn a_malformed_script_is_one_clear_error() {
     std::fs::write(&path, "scenario lotz-8\nstep 2\n  fly 3\n").unwrap();
     let (code, _, stderr) = cll(&["replay", path.to_str().unwrap()]);
     assert_one_error(code, &stderr, &format!("error: {}: line 3, column 3: unknown action \"fly\"", path.display()));
+    // A jump the run cannot make stops the script at its line.
+    std::fs::write(&path, "scenario lotz-8\nstep\njump 5000\nsnapshot never\n").unwrap();
+    let (code, _, stderr) = cll(&["replay", path.to_str().unwrap()]);
+    assert_one_error(
+        code,
+        &stderr,
+        &format!(
+            "error: {}: line 3, column 1: jump 5000: episode 5000 is past the run's end (3000 episodes)",
+            path.display()
+        ),
+    );
     std::fs::write(&path, "scenario nosuch\nstep\n").unwrap();
     let (code, _, stderr) = cll(&["replay", path.to_str().unwrap()]);
     assert_eq!(code, 2, "{stderr}");

@@ -614,3 +614,141 @@ fn in_compare_mode_the_cll_long_term_memory_scrolls() {
     times(&mut app, Action::ScrollDown, 5);
     assert_eq!(app.scroll_of(Panel::LongTermMemory), 5);
 }
+
+// ---------------------------------------------------------------------------------------------
+// Explaining forgetting
+
+fn lotz_ll() -> App {
+    app_with("lotz-8", &Overrides { memory: Some(cll_lab::scenario::MemoryKind::Ll), ..overrides(None, None) }, None)
+}
+
+#[test]
+fn esc_closes_the_topmost_overlay_or_prompt_and_never_quits() {
+    use cll_lab::ui::keymap::{Mode, action_for};
+    use crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
+    let esc = KeyEvent::new(KeyCode::Esc, KeyModifiers::NONE);
+    assert_eq!(action_for(esc, Mode::Lab), Some(Action::Close));
+    assert_eq!(action_for(esc, Mode::List), Some(Action::Close));
+    assert_eq!(action_for(esc, Mode::Digits), Some(Action::PromptCancel));
+    let mut app = lotz_ll();
+    app.update(Action::Close);
+    assert!(!app.quit());
+    app.update(Action::Help);
+    app.update(Action::Close);
+    assert!(!app.help_open());
+    app.update(Action::OpenJump);
+    app.update(Action::Close);
+    assert_eq!(app.prompt(), None);
+    // The event list, an event's inspector over it, a pair's history over that.
+    app.update(Action::NextEvent);
+    app.update(Action::Events);
+    app.update(Action::Select);
+    app.update(Action::Select);
+    assert_eq!(app.overlays().len(), 3);
+    assert!(!app.named().is_empty());
+    for open in [2, 1, 0] {
+        app.update(Action::Close);
+        assert_eq!(app.overlays().len(), open);
+    }
+    assert!(!app.named().is_empty(), "the panels keep the inspected event's rows marked");
+    app.update(Action::Close);
+    assert!(!app.quit());
+}
+
+#[test]
+fn events_are_filtered_by_subtask_and_layer_and_visited_in_order() {
+    let mut app = lotz_ll();
+    app.update(Action::Jump(app.lead().setup().total_episodes()));
+    let all = app.listed_events();
+    assert!(all.len() >= 2, "{all:?}");
+    app.update(Action::EventSubtask);
+    assert!(app.listed_events().iter().all(|(_, e)| e.subtask == 0));
+    assert!(app.notice().is_some_and(|n| n.starts_with("events of lo, every layer")), "{:?}", app.notice());
+    app.update(Action::EventSubtask);
+    app.update(Action::EventSubtask);
+    app.update(Action::EventSubtask);
+    assert_eq!(app.listed_events(), all, "back to every subtask");
+    app.update(Action::EventLayer);
+    app.update(Action::EventLayer);
+    assert!(app.listed_events().iter().all(|(_, e)| e.layer == 1));
+    // n visits only what is listed, and says which event it is.
+    app.update(Action::Jump(0));
+    app.update(Action::NextEvent);
+    let (_, first) = app.listed_events()[0];
+    assert_eq!(moment(&app), at(first.drop.episode as u64 + 1, 0));
+    assert_eq!(app.notice(), Some(app.describe_event(0, &first).as_str()));
+    assert!(app.notice().is_some_and(|n| n.contains(" → ") && n.ends_with("(L2)")), "{:?}", app.notice());
+}
+
+#[test]
+fn the_inspector_selects_the_agent_and_rows_it_names_and_filters_them() {
+    let mut app = lotz_ll();
+    app.update(Action::NextEvent);
+    app.update(Action::Inspect);
+    let Some(cll_lab::ui::app::Overlay::Inspect { explained, .. }) = app.overlays().last().cloned() else {
+        panic!("no inspector: {:?}", app.overlays());
+    };
+    assert_eq!(app.selected(), Some(explained.pairs[0].state));
+    app.update(Action::ScrollDown);
+    assert_eq!(app.selected(), Some(explained.pairs[1].state));
+    app.update(Action::Close);
+    // Only the event's rows, in both memory panels.
+    for _ in 0..4 {
+        app.update(Action::MemoryFilter);
+    }
+    assert_eq!(app.row_filter(), cll_lab::ui::app::RowFilter::Named);
+    let vm = ViewModel::build(&app);
+    let shown: Vec<u16> = vm.sides[0].working.pairs.iter().map(|p| p.state).collect();
+    let mut named: Vec<u16> = explained.pairs.iter().map(|p| p.state).collect();
+    named.sort();
+    assert_eq!(shown, named);
+    assert!(vm.sides[0].working.pairs.iter().all(|p| p.named));
+    let ends: Vec<u16> = vm.sides[0].layer_ends.rows.iter().map(|r| r.state).collect();
+    assert_eq!(ends, named);
+    // A search keeps the rows whose state has the words.
+    app.update(Action::MemoryFilter);
+    app.update(Action::Search);
+    for c in "bit 7".chars() {
+        app.update(Action::PromptChar(c));
+    }
+    app.update(Action::PromptSubmit);
+    let vm = ViewModel::build(&app);
+    assert_eq!(vm.sides[0].working.pairs.iter().map(|p| p.state).collect::<Vec<_>>(), vec![7]);
+}
+
+#[test]
+fn a_batch_run_opens_in_the_lab_exactly_and_at_its_event() {
+    let dir = std::env::temp_dir().join(format!("cll-tui-from-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("b.jsonl");
+    let status = std::process::Command::new(env!("CARGO_BIN_EXE_cll"))
+        .args(["batch", "lotz-8", "--runs", "3", "--memory", "ll", "--out", file.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(status.status.success());
+    let app = cll_lab::ui::open_from(&file, 2, Some(1)).unwrap();
+    assert_eq!(app.lead().setup().seed(), cll_lab::rng::run_seed(1, 2));
+    let Some(cll_lab::ui::app::Overlay::Inspect { event, .. }) = app.overlays().last() else { panic!() };
+    assert_eq!(moment(&app), at(event.drop.episode as u64 + 1, 0));
+    for (run, event, message) in [(9, None, "holds no run 9 (it holds 0, 1, 2)"), (0, Some(50), "--event takes 1 to")] {
+        let e = cll_lab::ui::open_from(&file, run, event).unwrap_err();
+        assert_eq!(e.exit_code(), 2);
+        assert!(e.to_string().contains(message), "{e}");
+    }
+    // A scenario file changed since the batch is refused with both hashes.
+    let scenario = dir.join("s.json");
+    std::fs::write(&scenario, cll_lab::scenario::builtin("lotz-8").unwrap().text).unwrap();
+    let other = dir.join("c.jsonl");
+    let ok = std::process::Command::new(env!("CARGO_BIN_EXE_cll"))
+        .args(["batch", scenario.to_str().unwrap(), "--runs", "1", "--out", other.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(ok.status.success());
+    let edited =
+        std::fs::read_to_string(&scenario).unwrap().replace("\"mutation_rate\": 0.125", "\"mutation_rate\": 0.25");
+    std::fs::write(&scenario, edited).unwrap();
+    let e = cll_lab::ui::open_from(&other, 0, None).unwrap_err();
+    assert!(e.to_string().contains("has changed since the batch (hash then"), "{e}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -455,3 +455,38 @@ fn a_cut_state_label_is_marked_at_80x24() {
     }
     assert!(complaints.is_empty(), "{complaints:#?}");
 }
+
+/// The overlays that explain forgetting, and the memory panels filtered, searched and with a
+/// selected row, at both sizes.
+#[test]
+fn explaining_overlays() {
+    let _guard = settings().bind_to_scope();
+    let mut lotz =
+        app("lotz-8", &Overrides { memory: Some(cll_lab::scenario::MemoryKind::Ll), ..overrides(None, None) }, None);
+    apply(&mut lotz, &[Action::NextEvent]);
+    apply(&mut lotz, &[Action::Events]);
+    snap_both("lotz-8_ll_event-list", &lotz);
+    apply(&mut lotz, &[Action::Select]);
+    snap_both("lotz-8_ll_inspector", &lotz);
+    apply(&mut lotz, &[Action::Select]);
+    snap_both("lotz-8_ll_pair-history", &lotz);
+    // Closing the history and the inspector leaves the event's rows selected in the panels.
+    apply(&mut lotz, &[Action::Close, Action::ScrollDown, Action::Close]);
+    snap_both("lotz-8_ll_after-inspecting", &lotz);
+
+    let mut uav = app("uav-quick", &overrides(Some(LearnerKind::Q), Some(40)), None);
+    apply(&mut uav, &[Action::FinishLayer]);
+    apply(&mut uav, &repeat(Action::FinishEpisode, 5));
+    while uav.focus() != Panel::WorkingMemory {
+        uav.update(Action::FocusNext);
+    }
+    apply(&mut uav, &[Action::MemoryFilter]);
+    apply(&mut uav, &repeat(Action::ScrollDown, 3));
+    snap_both("uav-quick_q_changed-rows-selected", &uav);
+    apply(&mut uav, &[Action::MemoryFilter, Action::MemoryFilter, Action::MemoryFilter, Action::Search]);
+    for c in "low".chars() {
+        uav.update(Action::PromptChar(c));
+    }
+    apply(&mut uav, &[Action::PromptSubmit]);
+    snap_both("uav-quick_q_search-low", &uav);
+}

@@ -26,9 +26,19 @@ pub enum Command {
     /// Open the interactive lab.
     Tui {
         /// Built-in scenario name or path to a scenario JSON file (default: uav-quick).
+        #[arg(conflicts_with = "from")]
         scenario: Option<String>,
         #[command(flatten)]
         choices: LabChoices,
+        /// Open a run of a batch file instead (with --run): its scenario, choices and seed.
+        #[arg(long, requires = "run")]
+        from: Option<String>,
+        /// The run of --from to open (its index in the batch, from 0).
+        #[arg(long, requires = "from")]
+        run: Option<u64>,
+        /// With --from: open at the run's K-th forgetting event (1-based), explained.
+        #[arg(long, requires = "from")]
+        event: Option<usize>,
     },
     /// Run a scenario to its end and print the scores at every layer end.
     Run {

@@ -27,7 +27,10 @@ fn pretty_json(value: &impl serde::Serialize) -> Result<String> {
 pub fn run(cli: Cli, out: &mut impl Write) -> Result<()> {
     match cli.command {
         None => tui(cli.scenario.as_deref(), None),
-        Some(Command::Tui { scenario, choices }) => tui(scenario.as_deref(), Some(&choices)),
+        Some(Command::Tui { from: Some(file), run: Some(run), event, .. }) => {
+            crate::ui::run_from(Path::new(&file), run, event)
+        }
+        Some(Command::Tui { scenario, choices, .. }) => tui(scenario.as_deref(), Some(&choices)),
         Some(Command::Run { scenario, choices, episodes, format }) => {
             let mut lab = Lab::open(&scenario, &choices.overrides(episodes))?;
             lab.run_to_end();

@@ -60,7 +60,10 @@ impl<D: Domain> Engine<D> {
             return None;
         }
         replay.capture = Some(Capture { subtask, row, trained, latest: None, taken: None });
-        replay.seek(end);
+        // Played, not skipped ahead: the capture must see the measurement happen.
+        while !replay.core.position.finished && replay.moment() < end {
+            replay.run_episode();
+        }
         let (rng, played, training) = replay.capture.take()?.taken?;
         let (policy, kind) = match training {
             Some(training) => (at_row.core.parent.clone(), Kind::Training(training, at_row.core.ltm.clone())),

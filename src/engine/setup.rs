@@ -2,7 +2,7 @@
 
 use crate::ids::SubtaskId;
 use crate::learners::{EaParams, QParams};
-use crate::scenario::{LearnerKind, MemoryKind, Options, Profile, Scenario, ValidScenario};
+use crate::scenario::{LearnerKind, MemoryKind, Options, Overrides, Profile, Scenario, ValidScenario};
 
 /// One layer of the schedule, resolved.
 #[derive(Clone, Debug, PartialEq)]
@@ -25,6 +25,8 @@ pub struct Setup {
     pub scenario: Scenario,
     /// [`Scenario::hash`] of the effective scenario.
     pub hash: String,
+    /// The choices applied over the scenario file's own.
+    pub overrides: Overrides,
     /// The options in force (profile defaults and the scenario's choices).
     pub options: Options,
     pub layers: Vec<LayerPlan>,
@@ -34,6 +36,7 @@ impl Setup {
     /// The schedule of a validated scenario.
     pub fn new(valid: ValidScenario) -> Self {
         let source = valid.source().to_string();
+        let overrides = valid.overrides().clone();
         let subtasks = valid.layer_subtasks().to_vec();
         let scenario = valid.into_inner();
         let layers = scenario
@@ -49,7 +52,7 @@ impl Setup {
                 epsilon: layer.epsilon,
             })
             .collect();
-        Self { source, hash: scenario.hash(), options: scenario.options(), scenario, layers }
+        Self { source, hash: scenario.hash(), overrides, options: scenario.options(), scenario, layers }
     }
 
     pub fn profile(&self) -> Profile {

@@ -141,8 +141,9 @@ impl<D: Domain> Engine<D> {
         }
     }
 
-    /// Jumps to the latest checkpoint kept from ahead that is not after `target`.
-    fn fast_forward(&mut self, target: Moment) {
+    /// Jumps to the latest checkpoint kept from ahead that is not after `target` (if the run
+    /// had been there), so that stepping from it reaches `target` without training again.
+    pub fn fast_forward(&mut self, target: Moment) {
         let now = self.moment();
         let Some(ahead) = &mut self.timeline.ahead else { return };
         let Some(at) = ahead.checkpoints.iter().rposition(|c| c.moment <= target && c.moment > now) else { return };

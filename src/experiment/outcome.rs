@@ -161,6 +161,9 @@ pub struct Outcome {
     /// The profile and the options in force.
     pub profile: Profile,
     pub options: Options,
+    /// The choices applied over the scenario file's own (command line, lesson, script).
+    #[serde(default)]
+    pub overrides: crate::scenario::Overrides,
     pub layers: Vec<LayerOutcome>,
     pub pairs: PairsOutcome,
     pub forgetting: ForgettingSummary,
@@ -232,6 +235,7 @@ impl Outcome {
             memory: setup.memory(),
             profile: setup.profile(),
             options: setup.options,
+            overrides: setup.overrides.clone(),
             layers,
             pairs: pairs_outcome(lab.layer_ends(), snapshot.policies),
             forgetting: ForgettingSummary::of(&metrics::forgetting_series(&layer_curves(lab))),

@@ -34,6 +34,9 @@ pub struct Provenance {
     pub base_seed: u64,
     pub seed: u64,
     pub runs: u64,
+    /// The choices the batch applied over the scenario file's own (its base seed apart).
+    #[serde(default)]
+    pub overrides: crate::scenario::Overrides,
 }
 
 /// One batch line.
@@ -68,6 +71,7 @@ impl BatchRecord {
             base_seed,
             seed: outcome.seed,
             runs,
+            overrides: lab.setup().overrides.clone().seed(None),
         };
         Self {
             record: RECORD_SCHEMA.to_string(),
@@ -142,6 +146,59 @@ pub fn read(path: &Path) -> Result<RecordFile> {
                 return Err(InputError::one(&file, format!("line {}", i + 1), message).into());
             }
         }
+    }
+    Ok(out)
+}
+
+/// Run `run` of the batch file at `path`, ready to open again exactly: the record and its
+/// scenario (the record's scenario, choices and run seed). A scenario whose hash is not the
+/// record's (the file changed since) is refused with both hashes.
+pub fn reopen(path: &Path, run: u64) -> Result<(crate::scenario::ValidScenario, BatchRecord)> {
+    let file = path.display().to_string();
+    let records = read(path)?.records;
+    let Some((_, record)) = records.iter().find(|(_, r)| r.run == run) else {
+        let mut held: Vec<u64> = records.iter().map(|(_, r)| r.run).collect();
+        held.sort_unstable();
+        let runs: Vec<String> = held.iter().map(u64::to_string).collect();
+        let held = if runs.len() > 12 {
+            format!("{} runs, {} to {}", runs.len(), runs[0], runs[runs.len() - 1])
+        } else {
+            runs.join(", ")
+        };
+        return Err(Error::Usage(format!("{file}: holds no run {run} (it holds {held})")));
+    };
+    let p = &record.provenance;
+    let overrides = p.overrides.clone().seed(p.seed).learner(p.learner).memory(p.memory).profile(p.profile);
+    let scenario = crate::scenario::open(&p.scenario, &overrides)?;
+    if scenario.hash() != p.scenario_hash {
+        return Err(Error::Usage(format!(
+            "{file}: run {run}: its scenario {:?} has changed since the batch (hash then {}, now {})",
+            p.scenario,
+            p.scenario_hash,
+            scenario.hash()
+        )));
+    }
+    Ok((scenario, record.clone()))
+}
+
+/// A record and where it was read.
+#[derive(Clone, Debug)]
+pub struct Sourced {
+    pub file: String,
+    /// 1-based line.
+    pub line: usize,
+    pub record: BatchRecord,
+}
+
+/// Reads every record of the files, in file order ([`read`]).
+pub fn read_records(paths: &[String]) -> Result<Vec<Sourced>> {
+    let mut out = Vec::new();
+    for path in paths {
+        let records = read(Path::new(path))?.records;
+        out.extend(records.into_iter().map(|(line, record)| Sourced { file: path.clone(), line, record }));
+    }
+    if out.is_empty() {
+        return Err(Error::Usage("no records in the files given".into()));
     }
     Ok(out)
 }

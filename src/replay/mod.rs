@@ -56,9 +56,22 @@ pub fn run(script: &Script, path: &Path, size: (u16, u16)) -> Result<Session> {
     session.cast.push(&crate::ui::frame(&app, size));
     for command in &script.commands {
         match command {
-            Command::Act { action, count, .. } => {
+            Command::Act { action, count, line } => {
                 for _ in 0..*count {
                     app.update(*action);
+                }
+                if let Action::Jump(episode) = action
+                    && app.lead().moment() != (crate::engine::Moment { episode: *episode, time_step: 0 })
+                {
+                    let message = app.notice().unwrap_or("the jump did not land there").to_string();
+                    let file = path.display().to_string();
+                    return Err(ScriptError {
+                        file,
+                        line: *line,
+                        column: 1,
+                        message: format!("jump {episode}: {message}"),
+                    }
+                    .into());
                 }
             }
             Command::Snapshot { name, .. } => session.frames.push(NamedFrame::of(name.clone(), &app, size)),

@@ -171,14 +171,21 @@ fn default_mutation_rate() -> f64 {
 }
 
 /// Choices that replace the scenario's own (from the command line, a lesson or a replay
-/// script). Built with the methods below, so every driver states them the same way.
-#[derive(Clone, Debug, Default, PartialEq)]
+/// script). Built with the methods below, so every driver states them the same way; recorded
+/// with every result (only the choices made).
+#[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Overrides {
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub seed: Option<u64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub learner: Option<LearnerKind>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub memory: Option<MemoryKind>,
     /// Replaces every layer's episode budget.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub episodes: Option<u64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub profile: Option<Profile>,
 }
 
@@ -227,6 +234,17 @@ impl Request {
 }
 
 impl Overrides {
+    /// These choices with `later`'s on top.
+    pub fn then(&self, later: &Overrides) -> Overrides {
+        Overrides {
+            seed: later.seed.or(self.seed),
+            learner: later.learner.or(self.learner),
+            memory: later.memory.or(self.memory),
+            episodes: later.episodes.or(self.episodes),
+            profile: later.profile.or(self.profile),
+        }
+    }
+
     pub fn seed(mut self, seed: impl Into<Option<u64>>) -> Self {
         self.seed = seed.into();
         self

@@ -15,6 +15,8 @@ pub struct ValidScenario {
     scenario: Scenario,
     /// The scenario as the user named it (a built-in name or a path).
     source: String,
+    /// The choices applied over the file's own.
+    overrides: Overrides,
     layer_subtasks: Vec<SubtaskId>,
 }
 
@@ -31,6 +33,11 @@ impl ValidScenario {
     /// How messages name the scenario (`builtin:NAME` or the path).
     pub fn label(&self) -> String {
         super::builtin::label_of(&self.source)
+    }
+
+    /// The choices applied over the file's own (the seed of a batch's run apart).
+    pub fn overrides(&self) -> &Overrides {
+        &self.overrides
     }
 
     /// Each layer's subtask, in training order.
@@ -55,7 +62,10 @@ impl ValidScenario {
         }
         let label = self.label();
         let source = self.source.clone();
-        validate(self.scenario.with_overrides(overrides), &label).map(|v| v.named(&source))
+        let applied = self.overrides.then(overrides);
+        let mut valid = validate(self.scenario.with_overrides(overrides), &label)?.named(&source);
+        valid.overrides = applied;
+        Ok(valid)
     }
 
     /// The same scenario with another seed (no rule depends on the seed).
@@ -88,7 +98,7 @@ pub fn validate(scenario: Scenario, file: &str) -> Result<ValidScenario, InputEr
             SubtaskId(u8::try_from(index).unwrap_or(u8::MAX))
         })
         .collect();
-    Ok(ValidScenario { scenario, source: file.to_string(), layer_subtasks })
+    Ok(ValidScenario { scenario, source: file.to_string(), overrides: Overrides::default(), layer_subtasks })
 }
 
 /// The subtasks a scenario's domain defines, in the domain's order.

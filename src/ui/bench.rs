@@ -29,15 +29,25 @@ pub struct UiBench {
     pub episodes_trained: u64,
     /// The lab was still training when the last key came (so every key met a busy loop).
     pub busy_throughout: bool,
+    /// Jumps to random episodes of a whole `uav-paper` run (Q-learning) once it has been run.
+    pub jumps: usize,
+    pub jump_median_ms: f64,
+    pub jump_max_ms: f64,
+    /// Steps back after stepping far ahead, one time step at a time.
+    pub back_steps: usize,
+    pub back_step_mean_ms: f64,
+    pub back_step_max_ms: f64,
 }
 
 impl UiBench {
-    /// The measurements as two lines of text.
+    /// The measurements as lines of text.
     pub fn to_text(&self) -> String {
         format!(
             "full frame {}x{} (view model + draw), {} frames: mean {:.3} ms, max {:.3} ms\n\
              key to frame while training at full speed, {} keys: median {:.1} ms, max {:.1} ms \
-             ({} episodes trained meanwhile; still training at the last key: {})\n",
+             ({} episodes trained meanwhile; still training at the last key: {})\n\
+             jump anywhere in a 30,000-episode run, {} jumps: median {:.1} ms, max {:.1} ms\n\
+             back one time step after stepping ahead, {} steps: mean {:.3} ms, max {:.3} ms\n",
             self.frame_size.0,
             self.frame_size.1,
             self.frames,
@@ -47,7 +57,13 @@ impl UiBench {
             self.latency_median_ms,
             self.latency_max_ms,
             self.episodes_trained,
-            self.busy_throughout
+            self.busy_throughout,
+            self.jumps,
+            self.jump_median_ms,
+            self.jump_max_ms,
+            self.back_steps,
+            self.back_step_mean_ms,
+            self.back_step_max_ms
         )
     }
 }
@@ -116,7 +132,45 @@ impl Events for TimedKeys {
     }
 }
 
-/// Measures `frames` full frames at `size`, then `keys` keys during full-speed training.
+/// Jumps to `jumps` episodes of a whole uav-paper run (Q-learning, the costlier learner), drawn
+/// from a fixed seed; each is timed from the key to the lab standing at its episode.
+fn bench_jumps(jumps: usize) -> Result<Vec<Duration>> {
+    let overrides = Overrides::default().seed(1).learner(crate::scenario::LearnerKind::Q);
+    let mut app = App::new(open_labs("uav-paper", &overrides, None)?, Budget::Unlimited { episodes_per_tick: 1 });
+    let total = app.lead().setup().total_episodes();
+    app.update(Action::Jump(total));
+    let mut rng = crate::rng::Rng::from_seed(7);
+    Ok((0..jumps)
+        .map(|_| {
+            let target = u64::from(rng.below(u32::try_from(total).unwrap_or(u32::MAX)));
+            let start = Instant::now();
+            app.update(Action::Jump(target));
+            start.elapsed()
+        })
+        .collect())
+}
+
+/// Steps `steps` time steps into uav-paper's survey layer, then back as many, timing each step
+/// back.
+fn bench_back_steps(steps: usize) -> Result<Vec<Duration>> {
+    let overrides = Overrides::default().seed(1).episodes(20);
+    let mut app = App::new(open_labs("uav-paper", &overrides, None)?, Budget::Unlimited { episodes_per_tick: 1 });
+    app.update(Action::FinishLayer);
+    app.update(Action::FinishLayer);
+    for _ in 0..steps {
+        app.update(Action::Step);
+    }
+    Ok((0..steps)
+        .map(|_| {
+            let start = Instant::now();
+            app.update(Action::BackStep);
+            start.elapsed()
+        })
+        .collect())
+}
+
+/// Measures `frames` full frames at `size`, then `keys` keys during full-speed training, then
+/// jumps and steps back.
 pub fn bench_ui(size: (u16, u16), frames: usize, keys: usize) -> Result<UiBench> {
     let app = busy_app()?;
     let mut terminal = Terminal::new(TestBackend::new(size.0, size.1)).map_err(failed)?;
@@ -147,6 +201,9 @@ pub fn bench_ui(size: (u16, u16), frames: usize, keys: usize) -> Result<UiBench>
     };
     event_loop(&mut terminal, &mut app, &mut source)?;
     let busy_throughout = !app.all_finished();
+    let mut jumps = bench_jumps(20)?;
+    jumps.sort();
+    let back = bench_back_steps(3000)?;
     let mut latencies = source.latencies;
     latencies.sort();
     Ok(UiBench {
@@ -159,5 +216,11 @@ pub fn bench_ui(size: (u16, u16), frames: usize, keys: usize) -> Result<UiBench>
         latency_max_ms: latencies.last().copied().map_or(0.0, ms),
         episodes_trained: app.lead().position().episode - before,
         busy_throughout,
+        jumps: jumps.len(),
+        jump_median_ms: jumps.get(jumps.len() / 2).copied().map_or(0.0, ms),
+        jump_max_ms: jumps.last().copied().map_or(0.0, ms),
+        back_steps: back.len(),
+        back_step_mean_ms: ms(back.iter().sum::<Duration>()) / back.len().max(1) as f64,
+        back_step_max_ms: back.iter().copied().max().map_or(0.0, ms),
     })
 }

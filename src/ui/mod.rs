@@ -124,6 +124,38 @@ pub fn run_lab(scenario: &str, overrides: &Overrides, memory: Option<MemoryChoic
     run_app(App::new(open_labs(scenario, overrides, memory)?, Budget::Clock(app::SLICE)))
 }
 
+/// The lab on run `run` of a batch file, exactly as the batch ran it, at its `event`-th
+/// forgetting event (1-based) with that event explained.
+pub fn open_from(path: &std::path::Path, run: u64, event: Option<usize>) -> Result<App> {
+    let (scenario, _) = crate::experiment::record::reopen(path, run)?;
+    let mut app = App::new(vec![Lab::new(scenario)], Budget::Unlimited { episodes_per_tick: 1 });
+    if let Some(k) = event {
+        app.update(Action::Jump(app.lead().setup().total_episodes()));
+        let n = app.listed_events().len();
+        if k == 0 || k > n {
+            return Err(Error::Usage(match n {
+                0 => format!("{}: run {run} has no forgetting event", path.display()),
+                _ => format!(
+                    "{}: run {run} has {n} forgetting event{}; --event takes 1 to {n}",
+                    path.display(),
+                    if n == 1 { "" } else { "s" }
+                ),
+            }));
+        }
+        app.update(Action::Events);
+        for _ in 1..k {
+            app.update(Action::ScrollDown);
+        }
+        app.update(Action::Select);
+    }
+    Ok(app)
+}
+
+/// [`open_from`] in the terminal.
+pub fn run_from(path: &std::path::Path, run: u64, event: Option<usize>) -> Result<()> {
+    run_app(open_from(path, run, event)?.with_budget(Budget::Clock(app::SLICE)))
+}
+
 /// Opens a walkthrough of a lesson in the terminal.
 pub fn run_lesson(lesson: crate::lesson::Lesson) -> Result<()> {
     run_app(App::guided(lesson, Budget::Clock(app::SLICE))?)

@@ -1,6 +1,6 @@
 //! The report as CSV, one row per number.
 
-use super::Report;
+use super::tables::Report;
 
 impl Report {
     /// One row per number: `section,condition,layer,subtask,statistic,value`.

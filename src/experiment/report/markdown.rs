@@ -1,6 +1,6 @@
 //! The report as Markdown tables.
 
-use super::{Report, Summary};
+use super::tables::{Report, Summary};
 use crate::metrics::stats::TestResult;
 
 fn num(x: f64) -> String {
@@ -108,6 +108,17 @@ impl Report {
                 num(t.transfer_regret),
                 num(t.calibrated_transfer_ratio)
             );
+        }
+        out += "\n## Runs that forgot most\n\n";
+        for c in &self.conditions {
+            if c.forgot_most.is_empty() {
+                continue;
+            }
+            out += &format!("### {}\n\n", c.condition.label());
+            for w in &c.forgot_most {
+                out += &format!("- run {} (seed {}): {} — `{}`\n", w.run, w.seed, w.why, w.command);
+            }
+            out += "\n";
         }
         out += "\n## Notes\n\n";
         for n in &self.notes {

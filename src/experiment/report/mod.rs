@@ -5,177 +5,34 @@
 
 mod csv;
 mod markdown;
+mod tables;
+mod transfer;
+mod worst;
+
+pub use crate::experiment::record::{Sourced, read_records};
+pub use tables::{
+    Comparison, Condition, ConditionReport, ForgettingRow, LayerRow, PairsRow, Report, Summary, Transfer, WorstRun,
+};
+
+use tables::summary;
 
 use std::collections::BTreeMap;
 use std::path::Path;
 
-use serde::Serialize;
-
 use super::averages;
-use super::record::{self, BatchRecord};
+use super::record::BatchRecord;
 use crate::error::{Error, Result};
-use crate::metrics::stats::{self, TestResult};
+use crate::metrics::stats;
 use crate::metrics::{CurveMean, ForgettingSummary, MeanSd, forgetting_series};
-use crate::named::Named;
-use crate::scenario::{LearnerKind, MemoryKind, Profile};
-
-/// A condition: what a group of runs shares. Conditions are listed in the order of their names.
-#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
-pub struct Condition {
-    pub scenario: String,
-    pub learner: LearnerKind,
-    pub memory: MemoryKind,
-    pub profile: Profile,
-}
-
-impl Condition {
-    fn names(&self) -> (&str, &str, &str, &str) {
-        (&self.scenario, self.learner.name(), self.memory.name(), self.profile.name())
-    }
-
-    pub fn label(&self) -> String {
-        let (scenario, learner, memory, profile) = self.names();
-        format!("{scenario} {learner} {memory} {profile}")
-    }
-
-    /// The label as a file-name part.
-    pub fn slug(&self) -> String {
-        self.label().chars().map(|ch| if ch.is_ascii_alphanumeric() || ch == '-' { ch } else { '_' }).collect()
-    }
-}
-
-impl Ord for Condition {
-    fn cmp(&self, other: &Self) -> std::cmp::Ordering {
-        self.names().cmp(&other.names())
-    }
-}
-
-impl PartialOrd for Condition {
-    fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
-        Some(self.cmp(other))
-    }
-}
-
-/// Reads every record of the files, in file order ([`record::read`]).
-pub fn read_records(paths: &[String]) -> Result<Vec<BatchRecord>> {
-    let mut out = Vec::new();
-    for path in paths {
-        out.extend(record::read(Path::new(path))?.records.into_iter().map(|(_, r)| r));
-    }
-    if out.is_empty() {
-        return Err(Error::Usage("no records in the files given".into()));
-    }
-    Ok(out)
-}
-
-/// Mean and sample SD of the scores, for tables.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-pub struct Summary {
-    pub n: usize,
-    pub mean: f64,
-    pub sd: f64,
-}
-
-fn summary(x: &[f64]) -> Summary {
-    Summary { n: x.len(), mean: stats::mean(x), sd: stats::variance(x).sqrt() }
-}
-
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct LayerRow {
-    pub layer: usize,
-    pub name: String,
-    /// Per subtask id.
-    pub scores: BTreeMap<String, Summary>,
-}
-
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct ForgettingRow {
-    /// On the run-averaged curve (REFERENCE-SIM §10.2): mean and population SD over episodes.
-    #[serde(flatten)]
-    pub curve: ForgettingSummary,
-    /// Spread over runs of each run's own mean MFM-Even.
-    pub mfm_even_per_run: Summary,
-}
-
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct PairsRow {
-    /// Changes between consecutive layer ends, `L{i}->L{i+1}`.
-    pub changes: BTreeMap<String, Summary>,
-    pub reversions: Summary,
-    pub repaired: Option<Summary>,
-    pub permanently_damaged: Option<Summary>,
-    pub ltm_entries: Summary,
-    pub ltm_draws: Summary,
-}
-
-/// Everything reported of one condition.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct ConditionReport {
-    pub condition: Condition,
-    pub runs: usize,
-    pub layers: Vec<LayerRow>,
-    /// The final layer's subtask and its score at the end of every run.
-    pub final_subtask: String,
-    pub final_scores: Summary,
-    pub final_iqm: f64,
-    pub forgetting: Option<ForgettingRow>,
-    pub pairs: PairsRow,
-    pub agent_steps: u64,
-    #[serde(skip)]
-    finals: Vec<f64>,
-    #[serde(skip)]
-    mfm_per_run: Vec<f64>,
-    /// The run-averaged curve of every subtask (for figures and transfer metrics).
-    #[serde(skip)]
-    pub mean_curve: Vec<(String, Vec<f64>)>,
-    #[serde(skip)]
-    pub layer_lengths: Vec<u64>,
-    /// Each layer's subtask, in training order.
-    #[serde(skip)]
-    pub layer_subtasks: Vec<String>,
-}
-
-/// A test of one condition against another on one measure.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct Comparison {
-    pub measure: String,
-    pub a: Condition,
-    pub b: Condition,
-    pub mean_difference: f64,
-    pub z: Option<TestResult>,
-    pub welch: Option<TestResult>,
-    pub bootstrap_95: Option<(f64, f64)>,
-    pub probability_of_improvement: f64,
-}
-
-/// Transfer of CLL against LL on the final layer's own subtask, from run-averaged curves.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct Transfer {
-    pub cll: Condition,
-    pub ll: Condition,
-    pub jumpstart: f64,
-    pub asymptotic: f64,
-    pub area_cll: f64,
-    pub area_ll: f64,
-    pub transfer_ratio: f64,
-    pub transfer_regret: f64,
-    pub calibrated_transfer_ratio: f64,
-}
-
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct Report {
-    pub conditions: Vec<ConditionReport>,
-    pub comparisons: Vec<Comparison>,
-    pub transfer: Vec<Transfer>,
-    pub notes: Vec<String>,
-}
+use crate::scenario::MemoryKind;
 
 fn condition_of(r: &BatchRecord) -> Condition {
     let p = &r.provenance;
     Condition { scenario: p.scenario.clone(), learner: p.learner, memory: p.memory, profile: p.profile }
 }
 
-fn condition_report(condition: Condition, runs: &[&BatchRecord]) -> ConditionReport {
+fn condition_report(condition: Condition, sourced: &[&Sourced]) -> ConditionReport {
+    let runs: Vec<&BatchRecord> = sourced.iter().map(|s| &s.record).collect();
     let first = runs[0];
     let first_layers = &first.outcome.layers;
     let layers = first_layers
@@ -242,6 +99,11 @@ fn condition_report(condition: Condition, runs: &[&BatchRecord]) -> ConditionRep
             ltm_draws: summary(&of(&|r| Some(r.outcome.ltm_draws as f64))),
         },
         agent_steps: runs.iter().map(|r| r.outcome.agent_steps).sum(),
+        forgot_most: if mfm_per_run.len() == sourced.len() {
+            worst::worst_runs(sourced, &mfm_per_run)
+        } else {
+            worst::worst_runs(sourced, &[])
+        },
         finals,
         mfm_per_run,
         mean_curve,
@@ -270,56 +132,27 @@ fn compare(measure: &str, a: &ConditionReport, b: &ConditionReport, x: &[f64], y
     }
 }
 
-/// The final layer's own-subtask curve of a condition over that layer's episodes.
-fn final_layer_curve(c: &ConditionReport) -> Option<&[f64]> {
-    let curve = &c.mean_curve.iter().find(|(id, _)| *id == c.final_subtask)?.1;
-    let start = c.layer_lengths.iter().rev().skip(1).sum::<u64>() as usize;
-    curve.get(start..)
-}
-
-fn transfer(cll: &ConditionReport, ll: &ConditionReport, max: f64) -> Option<Transfer> {
-    let (a, b) = (final_layer_curve(cll)?, final_layer_curve(ll)?);
-    let n = a.len().min(b.len());
-    if n == 0 {
-        return None;
-    }
-    let (a, b) = (&a[..n], &b[..n]);
-    let tail = (n / 10).max(1);
-    let area = |x: &[f64]| x.iter().sum::<f64>();
-    let (area_cll, area_ll) = (area(a), area(b));
-    let possible = max * n as f64 - area_ll;
-    Some(Transfer {
-        cll: cll.condition.clone(),
-        ll: ll.condition.clone(),
-        jumpstart: a[0] - b[0],
-        asymptotic: stats::mean(&a[n - tail..]) - stats::mean(&b[n - tail..]),
-        area_cll,
-        area_ll,
-        transfer_ratio: if area_ll != 0.0 { (area_cll - area_ll) / area_ll } else { f64::NAN },
-        transfer_regret: a.iter().zip(b).map(|(x, y)| (y - x).max(0.0)).sum::<f64>() / n as f64,
-        calibrated_transfer_ratio: if possible > 0.0 { (area_cll - area_ll) / possible } else { f64::NAN },
-    })
-}
-
 /// Notes printed with every report.
-const NOTES: [&str; 5] = [
+const NOTES: [&str; 6] = [
     "SD: sample standard deviation over runs (n − 1). Forgetting metrics: on the run-averaged per-episode curve of each layer's subtask, mean and population SD over episodes (REFERENCE-SIM §10.2); MFM-Even per run: the spread of each run's own mean MFM-Even.",
     "Tests compare the final layer's subtask at the end of the run: the paper's two-tailed z-test (sample variances), Welch's t-test, a 95 % percentile bootstrap interval of the difference of means (10,000 resamples, ChaCha8 seed 0x5EEDB007), and the probability of improvement P(a > b) + ½ P(a = b).",
     "Transfer (CLL against LL, same scenario, learner and profile; final layer's subtask, run-averaged, over the final layer's episodes): jumpstart = first-episode difference; asymptotic = difference of the means of the last 10 % of episodes; transfer ratio = (area_CLL − area_LL) / area_LL (Taylor & Stone 2009).",
     "'Transfer regret' and 'calibrated transfer ratio' have no published definition; these are ours: transfer regret = the mean over the final layer's episodes of max(0, P_LL − P_CLL); calibrated transfer ratio = (area_CLL − area_LL) / (max × episodes − area_LL), the part of the possible improvement CLL realises.",
     "Monolithic baselines are conditions with one layer training the same final subtask (e.g. uav-mono) and the same learner and profile.",
+    "Forgetting events (Runs that forgot most, the lab, cll explain): a subtask trained by an earlier layer and not by the current one whose recorded score stays more than 10 % of its range below its reference for 5 episodes in a row (or is below it at the layer's last episode); the reference is its score at the previous layer's end, raised by any higher score since; one event per drop: a subtask is watched again only after 5 episodes back at the reference. A drop's size is reference minus its lowest score.",
 ];
 
 /// Builds the report of all records.
-pub fn build(records: &[BatchRecord]) -> Report {
-    let mut groups: BTreeMap<Condition, Vec<&BatchRecord>> = BTreeMap::new();
-    for r in records {
-        groups.entry(condition_of(r)).or_default().push(r);
+pub fn build(sourced: &[Sourced]) -> Report {
+    let records: Vec<&BatchRecord> = sourced.iter().map(|s| &s.record).collect();
+    let mut groups: BTreeMap<Condition, Vec<&Sourced>> = BTreeMap::new();
+    for s in sourced {
+        groups.entry(condition_of(&s.record)).or_default().push(s);
     }
     let conditions: Vec<ConditionReport> = groups
         .into_iter()
         .map(|(c, mut runs)| {
-            runs.sort_by_key(|r| r.run);
+            runs.sort_by_key(|s| s.record.run);
             condition_report(c, &runs)
         })
         .collect();
@@ -338,10 +171,11 @@ pub fn build(records: &[BatchRecord]) -> Report {
         comparisons.push(compare("MFM-Even per run", cll, ll, &cll.mfm_per_run, &ll.mfm_per_run));
         let max = records
             .iter()
+            .copied()
             .find(|r| condition_of(r) == cll.condition)
             .and_then(|r| r.curve.series.iter().find(|s| s.subtask == cll.final_subtask).map(|s| s.max))
             .unwrap_or(1.0);
-        transfers.extend(transfer(cll, ll, max));
+        transfers.extend(transfer::transfer(cll, ll, max));
     }
     for ll in conditions.iter().filter(|c| c.layers.len() > 1 && c.condition.memory == MemoryKind::Ll) {
         for mono in conditions.iter().filter(|m| {
@@ -354,23 +188,6 @@ pub fn build(records: &[BatchRecord]) -> Report {
         }
     }
     Report { conditions, comparisons, transfer: transfers, notes: NOTES.iter().map(|n| n.to_string()).collect() }
-}
-
-impl ConditionReport {
-    /// Per layer, the run-averaged curve of its subtask; none when the runs have no common
-    /// curve.
-    pub fn layer_curves(&self) -> Option<Vec<&[f64]>> {
-        self.forgetting.as_ref()?;
-        self.per_layer()
-    }
-
-    /// Per layer, the run-averaged curve of its subtask, if every layer's subtask has one.
-    fn per_layer(&self) -> Option<Vec<&[f64]>> {
-        self.layer_subtasks
-            .iter()
-            .map(|id| self.mean_curve.iter().find(|(s, _)| s == id).map(|(_, v)| v.as_slice()))
-            .collect()
-    }
 }
 
 impl Report {

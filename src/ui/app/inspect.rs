@@ -259,12 +259,7 @@ impl App {
         if self.prompt.is_some() {
             self.prompt = None;
         } else if self.overlays.pop().is_some() {
-            if !self.overlays.iter().any(|o| matches!(o, Overlay::Inspect { .. })) {
-                self.named.clear();
-                if self.row_filter == RowFilter::Named {
-                    self.row_filter = RowFilter::All;
-                }
-            }
+            // The inspected event's rows stay marked (`!`) in the panels until another is.
         } else if self.help {
             self.help = false;
         }

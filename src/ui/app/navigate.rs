@@ -19,6 +19,7 @@ impl App {
         let target = Moment { episode: target.episode.min(total), time_step: target.time_step };
         for side in &mut self.sides {
             side.lab.rewind(target);
+            side.lab.fast_forward(target);
         }
         self.start_goal(Goal::Moment(target));
     }

@@ -63,25 +63,41 @@ impl OverlayView {
                 let e = explained;
                 let n = e.integral;
                 let restoring = &e.restoring;
+                let head_line = format!(
+                    "restoring {} pair{} returns {} from {} to {} of its {}",
+                    restoring.pairs.len(),
+                    if restoring.pairs.len() == 1 { "" } else { "s" },
+                    e.subtask,
+                    score(e.unrestored_score, n),
+                    score(restoring.score, n),
+                    score(e.reference.score, n)
+                );
+                let agent_w = e.pairs.iter().map(|p| p.agent_name.chars().count()).max().unwrap_or(1).clamp(5, 9);
+                let state_w = e
+                    .pairs
+                    .iter()
+                    .map(|p| format!("#{} {}", p.state, p.state_label).chars().count())
+                    .max()
+                    .unwrap_or(5)
+                    .clamp(5, 30);
+                let move_w = e
+                    .pairs
+                    .iter()
+                    .map(|p| p.before.chars().count() + p.after.chars().count() + 3)
+                    .max()
+                    .unwrap_or(6)
+                    .clamp(6, 21);
                 let head = vec![
+                    head_line,
                     format!(
-                        "restoring {} pair{} returns {} from {} to {} of its {}",
-                        restoring.pairs.len(),
-                        if restoring.pairs.len() == 1 { "" } else { "s" },
-                        e.subtask,
-                        score(e.unrestored_score, n),
-                        score(restoring.score, n),
-                        score(e.reference.score, n)
-                    ),
-                    format!(
-                        "{} pairs changed since ep {}; all restored: {}. The drop's evaluation replayed with the same stream.",
+                        "{} pairs changed since ep {}; all restored: {}",
                         e.pairs.len(),
                         e.reference.episode,
                         score(e.restored_all_score, n)
                     ),
                     format!(
-                        "{:>8}  {:<5} {:<28} {:<20} {:>7} {:<11} {:>9}",
-                        "restored", "agent", "state", "before → after", "changed", "cause", "visits"
+                        "{:>8}  {:<agent_w$} {:<state_w$} {:<move_w$} {:>7} {:<11} {:>9}",
+                        "restored", "agent", "state", "change", "at ep", "cause", "visits r/d"
                     ),
                 ];
                 let rows = e
@@ -90,12 +106,12 @@ impl OverlayView {
                     .map(|p| {
                         let member = restoring.pairs.contains(&(p.agent, p.state));
                         format!(
-                            "{:>8}{} {:<5} {} {:<20} {:>7} {:<11} {:>4}/{:<4}",
+                            "{:>8}{} {:<agent_w$} {} {:<move_w$} {:>7} {:<11} {:>4}/{:<4}",
                             score(p.restored_score, n),
                             if member { "!" } else { " " },
-                            fit(&p.agent_name, 5),
-                            fit_state(&format!("#{} {}", p.state, p.state_label), p.state, 28),
-                            fit(&format!("{} → {}", p.before, p.after), 20),
+                            fit(&p.agent_name, agent_w),
+                            fit_state(&format!("#{} {}", p.state, p.state_label), p.state, state_w),
+                            fit(&format!("{} → {}", p.before, p.after), move_w),
                             p.changed_at.map_or("–".into(), |c| c.to_string()),
                             p.cause.map_or("–", Named::name),
                             p.visits_reference,
@@ -126,7 +142,15 @@ impl OverlayView {
                     .history
                     .iter()
                     .map(|c| {
-                        let scores: Vec<String> = c.scores.iter().map(|(id, v)| format!("{id} {v:.2}")).collect();
+                        let scores: Vec<String> = c
+                            .scores
+                            .iter()
+                            .map(
+                                |(id, v)| {
+                                    if v.fract() == 0.0 { format!("{id} {v:.0}") } else { format!("{id} {v:.2}") }
+                                },
+                            )
+                            .collect();
                         format!(
                             "after ep {:>7}  {:<20} {:<11} {}",
                             c.episode,

@@ -35,6 +35,12 @@ impl LongTermPanel {
             .map(|memory| {
                 memory
                     .states()
+                    .filter(|s| {
+                        // The search and the inspected event's rows apply here too.
+                        let choice = &input.rows;
+                        let named = choice.filter != crate::ui::app::RowFilter::Named || choice.named.contains(&s.0);
+                        named && choice.keeps(s.0, &clean(&input.lab.state_label(*s)), true, true, true)
+                    })
                     .map(|s| LtmRow {
                         label: clean(&input.lab.state_label(s)),
                         entries: memory

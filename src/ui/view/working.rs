@@ -171,7 +171,12 @@ impl Widget for &WorkingPanel {
             ));
         }
         if self.pairs.is_empty() {
-            lines.push(Line::styled("no state met yet", theme.dim()));
+            let why = if self.filter.is_empty() {
+                "no state met yet".to_string()
+            } else {
+                format!("no row is {}", self.filter)
+            };
+            lines.push(Line::styled(why, theme.dim()));
         }
         for p in &self.pairs {
             let mut spans = marks_of(p, theme);

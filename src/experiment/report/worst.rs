@@ -1,0 +1,83 @@
+//! The runs of a condition that forgot most, with the command that opens each in the lab at
+//! its event: the largest drop of a learned subtask (a forgetting event, from its reference to
+//! its lowest score, as a fraction of the subtask's range) and the lowest per-run MFM-Even.
+
+use super::tables::WorstRun;
+use crate::engine::ScoreCurve;
+use crate::experiment::record::Sourced;
+use crate::metrics::events::{EventFinder, RULE, Schedule};
+
+/// How many runs of each kind a condition lists.
+const LISTED: usize = 3;
+
+/// A run's largest drop: its event's 1-based index, words, and size as a fraction of range.
+fn largest_drop(s: &Sourced) -> Option<(usize, String, f64)> {
+    let r = &s.record;
+    let decoded = r.curve.decode()?;
+    let ids: Vec<&str> = r.curve.series.iter().map(|e| e.subtask.as_str()).collect();
+    let maxes: Vec<f64> = r.curve.series.iter().map(|e| e.max).collect();
+    let mut curve = ScoreCurve::new(decoded.len());
+    for row in 0..r.curve.episodes {
+        let values: Vec<f64> = decoded.iter().map(|series| series.get(row).copied().unwrap_or(0.0)).collect();
+        curve.push(&values);
+    }
+    let layers = &r.outcome.layers;
+    let layer_subtasks: Option<Vec<usize>> =
+        layers.iter().map(|l| ids.iter().position(|id| *id == l.subtask)).collect();
+    let layer_ends: Vec<u64> = layers
+        .iter()
+        .scan(0, |end, l| {
+            *end += l.episodes;
+            Some(*end)
+        })
+        .collect();
+    let schedule = Schedule { layer_subtasks: &layer_subtasks?, layer_ends: &layer_ends, maxes: &maxes };
+    let events = EventFinder::all(&curve, schedule, RULE);
+    events
+        .iter()
+        .enumerate()
+        .map(|(i, e)| {
+            let max = maxes.get(e.subtask).copied().filter(|m| *m > 0.0).unwrap_or(1.0);
+            let size = (e.reference.score - e.lowest.score) / max;
+            let words = format!(
+                "{} {:.2} → {:.2} (lowest, at ep {}) from ep {}, L{}",
+                ids.get(e.subtask).unwrap_or(&"?"),
+                e.reference.score,
+                e.lowest.score,
+                e.lowest.episode,
+                e.reference.episode,
+                e.layer + 1
+            );
+            (i + 1, words, size)
+        })
+        .max_by(|a, b| a.2.total_cmp(&b.2))
+}
+
+/// The runs of one condition (with their per-run MFM-Even, in the same order) that forgot most.
+pub fn worst_runs(runs: &[&Sourced], mfm_per_run: &[f64]) -> Vec<WorstRun> {
+    let open = |s: &Sourced| format!("cll tui --from {} --run {}", s.file, s.record.run);
+    let mut drops: Vec<(&Sourced, usize, String, f64)> =
+        runs.iter().filter_map(|s| largest_drop(s).map(|(k, words, size)| (*s, k, words, size))).collect();
+    drops.sort_by(|a, b| b.3.total_cmp(&a.3).then(a.0.record.run.cmp(&b.0.record.run)));
+    let mut out: Vec<WorstRun> = drops
+        .into_iter()
+        .take(LISTED)
+        .map(|(s, k, words, size)| WorstRun {
+            file: s.file.clone(),
+            run: s.record.run,
+            seed: s.record.provenance.seed,
+            why: format!("largest drop: {words} ({:.0} % of range)", size * 100.0),
+            command: format!("{} --event {k}", open(s)),
+        })
+        .collect();
+    let mut by_mfm: Vec<(&Sourced, f64)> = runs.iter().copied().zip(mfm_per_run.iter().copied()).collect();
+    by_mfm.sort_by(|a, b| a.1.total_cmp(&b.1).then(a.0.record.run.cmp(&b.0.record.run)));
+    out.extend(by_mfm.into_iter().take(LISTED).map(|(s, mfm)| WorstRun {
+        file: s.file.clone(),
+        run: s.record.run,
+        seed: s.record.provenance.seed,
+        why: format!("lowest MFM-Even: {mfm:.4}"),
+        command: open(s),
+    }));
+    out
+}

@@ -1,14 +1,41 @@
 //! Text from outside (scenario names, labels, paths, provenance) made safe to print: control
 //! characters never reach a terminal.
 
-/// `text` with every control character replaced by `?`.
+/// `text` with every control character replaced by `?`: what every name, path or value from
+/// outside goes through before it reaches a terminal.
 pub fn clean(text: &str) -> String {
     text.chars().map(|c| if c.is_control() { '?' } else { c }).collect()
+}
+
+/// [`clean`] for a message of several lines: line breaks are kept, every line is clipped.
+pub fn clean_lines(text: &str) -> String {
+    text.split('\n').map(|line| clip(&clean(line))).collect::<Vec<_>>().join("\n")
+}
+
+/// Most characters of one value or line shown in a message.
+pub const CLIP: usize = 300;
+
+/// `text` cut to [`CLIP`] characters, saying how much was left out (a value from a file can be
+/// megabytes long).
+pub fn clip(text: &str) -> String {
+    let n = text.chars().count();
+    if n <= CLIP {
+        return text.to_string();
+    }
+    let kept: String = text.chars().take(CLIP).collect();
+    format!("{kept}… ({} more characters)", n - CLIP)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn messages_keep_their_lines_and_clip_long_values() {
+        assert_eq!(clean_lines("a\u{1b}]0;x\u{7}\nb"), "a?]0;x?\nb");
+        let long = "x".repeat(CLIP + 5);
+        assert!(clip(&long).ends_with("… (5 more characters)"));
+    }
 
     #[test]
     fn escapes_and_newlines_are_replaced() {

@@ -258,6 +258,9 @@ fn check_forgetting_reproduces_the_worked_example() {
     std::fs::write(&table, "g,refuel\n0,0.1\n1,high\n").unwrap();
     let (code, stderr) = cll(&["check", "forgetting", table.to_str().unwrap()]);
     assert_eq!(code, 2);
-    assert!(stderr.contains("avg.csv: line 3, column refuel: \"high\" is not a finite number"), "{stderr}");
+    assert!(
+        stderr.contains("avg.csv: line 3, column refuel: \"high\" is not a number between -1e12 and 1e12"),
+        "{stderr}"
+    );
     std::fs::remove_dir_all(&d).unwrap();
 }

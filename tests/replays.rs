@@ -29,7 +29,7 @@ fn scripts() -> Vec<PathBuf> {
 
 fn frames(path: &Path) -> Vec<replay::NamedFrame> {
     let script = replay::load(path).unwrap();
-    replay::run(&script, path, script.size).unwrap().frames
+    replay::frames_of(&script, path, script.size).unwrap()
 }
 
 #[test]

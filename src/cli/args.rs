@@ -57,12 +57,16 @@ pub enum Command {
     Walkthrough {
         /// The lesson (default: lotz).
         name: Option<String>,
-        /// Write the frame of every narration step instead of opening the lab.
-        #[arg(long, requires = "out")]
+        /// Write the frame of every narration step instead of opening the lab (to --out, or to
+        /// the output stream).
+        #[arg(long)]
         headless: bool,
         /// With --headless: the folder for the frames (NN-<trigger>.txt).
         #[arg(long, requires = "headless")]
         out: Option<String>,
+        /// Replace frames that exist already.
+        #[arg(long, requires = "out")]
+        force: bool,
         /// With --headless: terminal size WxH.
         #[arg(long, value_parser = parse_size, default_value = "100x32")]
         size: (u16, u16),
@@ -107,6 +111,13 @@ pub enum Command {
         /// CSV into this folder (the layout `cll check forgetting` reads).
         #[arg(long)]
         curves: Option<String>,
+        /// Replace figures or curve tables that exist already.
+        #[arg(long)]
+        force: bool,
+        /// Keep the first of records that hold the same run twice (with a warning) instead of
+        /// refusing the files.
+        #[arg(long)]
+        dedupe: bool,
     },
     /// Run a scenario and explain its forgetting events: the pairs whose change caused each
     /// drop, and what restoring them gives back (or one pair's history with --pair).
@@ -152,6 +163,9 @@ pub enum Command {
         /// Write an asciicast v2 recording of the whole session.
         #[arg(long)]
         cast: Option<String>,
+        /// Replace frames or a recording that exist already.
+        #[arg(long)]
+        force: bool,
     },
     /// Measure the engine's speed (agent-steps per second, single thread).
     Bench {
@@ -218,6 +232,9 @@ pub enum CheckCommand {
         /// Also write the per-episode series of every metric as CSV to this file.
         #[arg(long)]
         series: Option<String>,
+        /// Replace the --series file if it exists.
+        #[arg(long, requires = "series")]
+        force: bool,
         #[arg(long, value_enum, default_value_t = Format::Text)]
         format: Format,
     },

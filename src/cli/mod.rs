@@ -50,17 +50,21 @@ pub fn run(cli: Cli, out: &mut impl Write) -> Result<()> {
                     progress.update(done, total, steps, secs)
                 })?;
             progress.finish();
-            eprintln!("{file}: {}", summary.describe(&options, scenario_value.seed));
+            warn(&format!("{file}: {}", summary.describe(&options, scenario_value.seed)));
             Ok(())
         }
-        Some(Command::Report { files, format, figures, curves }) => {
-            let records = crate::experiment::report::read_records(&files)?;
+        Some(Command::Report { files, format, figures, curves, force, dedupe }) => {
+            let (records, warnings) = crate::experiment::report::read_records(&files, dedupe)?;
+            for warning in warnings {
+                warn(&format!("warning: {warning}"));
+            }
             let report = crate::experiment::report::build(&records);
+            let inputs: Vec<&Path> = files.iter().map(Path::new).collect();
             if let Some(dir) = figures {
-                crate::experiment::figures::write_all(&report, Path::new(&dir))?;
+                crate::experiment::figures::write_all(&report, Path::new(&dir), replace(force), &inputs)?;
             }
             if let Some(dir) = curves {
-                report.write_curves(Path::new(&dir))?;
+                report.write_curves(Path::new(&dir), replace(force), &inputs)?;
             }
             let text = match format {
                 ReportFormat::Md => report.to_markdown(),
@@ -69,11 +73,12 @@ pub fn run(cli: Cli, out: &mut impl Write) -> Result<()> {
             };
             write_out(out, &text)
         }
-        Some(Command::Walkthrough { name, headless, out: dir, size }) => {
+        Some(Command::Walkthrough { name, headless, out: dir, force, size }) => {
             let lesson = crate::lesson::load(name.as_deref().unwrap_or("lotz"))?;
-            match dir.filter(|_| headless) {
-                Some(dir) => crate::replay::write_walkthrough(lesson, size, Path::new(&dir)),
-                None => crate::ui::run_lesson(lesson),
+            if headless {
+                crate::replay::write_walkthrough(lesson, size, dir.as_deref().map(Path::new), replace(force), out)
+            } else {
+                crate::ui::run_lesson(lesson)
             }
         }
         Some(Command::Explain { scenario, choices, episodes, subtask, layer, event, pair, at, format }) => {
@@ -88,8 +93,14 @@ pub fn run(cli: Cli, out: &mut impl Write) -> Result<()> {
             };
             write_out(out, &text)
         }
-        Some(Command::Replay { script, size, out: dir, ansi, cast }) => {
-            let options = crate::replay::Outputs { size, dir: dir.map(Into::into), ansi, cast: cast.map(Into::into) };
+        Some(Command::Replay { script, size, out: dir, ansi, cast, force }) => {
+            let options = crate::replay::Outputs {
+                size,
+                dir: dir.map(Into::into),
+                ansi,
+                cast: cast.map(Into::into),
+                replace: replace(force),
+            };
             crate::replay::replay_file(Path::new(&script), &options, out)
         }
         Some(Command::Bench { ui: true, .. }) => {
@@ -103,7 +114,7 @@ pub fn run(cli: Cli, out: &mut impl Write) -> Result<()> {
         Some(Command::Scenarios { name: Some(name), file: Some(file) }) if name == "import" => {
             let imported = scenario::import::import_file(&file)?;
             for note in &imported.notes {
-                eprintln!("note: {note}");
+                warn(&format!("note: {note}"));
             }
             write_out(out, &pretty_json(&imported.scenario)?)
         }
@@ -136,11 +147,14 @@ fn run_check(what: CheckCommand, out: &mut impl Write) -> Result<()> {
             write_out(out, &result.to_text(profile))?;
             result.verdict(profile)
         }
-        CheckCommand::Forgetting { file, series, format } => {
+        CheckCommand::Forgetting { file, series, force, format } => {
+            if let Some(path) = &series {
+                crate::fsio::not_an_input(&[Path::new(path)], &[Path::new(&file)])?;
+            }
             let averages = crate::experiment::averages::read(&file)?;
             let result = check::forgetting_of(&averages);
             if let Some(path) = series {
-                result.write_series(&averages, Path::new(&path))?;
+                result.write_series(&averages, Path::new(&path), replace(force))?;
             }
             let text = match format {
                 Format::Text => result.to_text(&file),
@@ -155,6 +169,15 @@ fn tui(scenario: Option<&str>, choices: Option<&LabChoices>) -> Result<()> {
     let name = scenario.unwrap_or(DEFAULT_SCENARIO);
     let overrides = choices.map_or_else(Overrides::default, |c| c.common.overrides(None, c.episodes));
     crate::ui::run_lab(name, &overrides, choices.and_then(|c| c.memory))
+}
+
+/// A line on stderr; a stderr that cannot be written is no reason to stop.
+pub fn warn(text: &str) {
+    let _ = writeln!(std::io::stderr(), "{}", crate::text::clean_lines(text));
+}
+
+fn replace(force: bool) -> crate::fsio::Replace {
+    if force { crate::fsio::Replace::Yes } else { crate::fsio::Replace::No }
 }
 
 fn write_out(out: &mut impl Write, text: &str) -> Result<()> {

@@ -8,7 +8,7 @@
 use std::path::Path;
 
 use crate::error::{Error, Result};
-use crate::output::write_whole;
+use crate::fsio::{self, Kind, Replace};
 
 /// Names accepted for the index column (first column only).
 const INDEX_NAMES: [&str; 3] = ["episode", "generation", "g"];
@@ -31,14 +31,14 @@ impl Averages {
 }
 
 fn invalid(path: &str, what: impl std::fmt::Display) -> Error {
-    Error::Usage(format!("{path}: {what}"))
+    Error::Usage(format!("{}: {}", crate::text::clean(path), crate::text::clip(&what.to_string())))
 }
 
 /// Reads an averages table. The first row names the columns; a first column named `episode`,
 /// `generation` or `g` is an index that must count up by one from 0 or 1; every other column is
 /// a layer. Values are finite numbers.
 pub fn read(path: &str) -> Result<Averages> {
-    let text = std::fs::read_to_string(path).map_err(|e| invalid(path, format!("cannot be read: {e}")))?;
+    let text = fsio::read_text(Path::new(path), Kind::Table)?;
     parse(&text, path)
 }
 
@@ -90,8 +90,9 @@ pub fn parse(text: &str, path: &str) -> Result<Averages> {
             }
         }
         for ((name, column), cell) in layers.iter().zip(&mut columns).zip(cells) {
-            let value = number(cell)
-                .ok_or_else(|| invalid(path, format!("line {line}, column {name}: {cell:?} is not a finite number")))?;
+            let value = number(cell).ok_or_else(|| {
+                invalid(path, format!("line {line}, column {name}: {cell:?} is not a number between -1e12 and 1e12"))
+            })?;
             column.push(value);
         }
     }
@@ -113,14 +114,18 @@ pub fn parse(text: &str, path: &str) -> Result<Averages> {
     Ok(Averages { index, layers, columns })
 }
 
+/// Largest magnitude a value may have: sums and differences of averages stay exact far beyond
+/// any score, and never overflow.
+const MAX_VALUE: f64 = 1e12;
+
 fn number(cell: &str) -> Option<f64> {
-    cell.parse::<f64>().ok().filter(|v| v.is_finite())
+    cell.parse::<f64>().ok().filter(|v| v.is_finite() && v.abs() <= MAX_VALUE)
 }
 
 /// Writes `columns` (one per name) after an index column named `index.0` counting from
 /// `index.1`, whole or not at all. Values are written in full precision, so that reading the file
 /// back gives the same numbers.
-pub fn write(path: &Path, index: (&str, usize), names: &[String], columns: &[&[f64]]) -> Result<()> {
+pub fn write(path: &Path, index: (&str, usize), names: &[String], columns: &[&[f64]], replace: Replace) -> Result<()> {
     let io = |source: std::io::Error| Error::Io { context: path.display().to_string(), source };
     let mut writer = csv::Writer::from_writer(Vec::new());
     writer.write_record(std::iter::once(index.0).chain(names.iter().map(String::as_str))).map_err(|e| io(e.into()))?;
@@ -130,7 +135,7 @@ pub fn write(path: &Path, index: (&str, usize), names: &[String], columns: &[&[f
         writer.write_record(row).map_err(|e| io(e.into()))?;
     }
     let bytes = writer.into_inner().map_err(|e| io(e.into_error()))?;
-    write_whole(path, &bytes)
+    fsio::write_file(path, &bytes, replace)
 }
 
 #[cfg(test)]
@@ -165,8 +170,15 @@ mod tests {
         assert!(message("0,1\n").starts_with("avg.csv: line 1: holds numbers"));
         assert_eq!(message("g\n0\n"), "avg.csv: line 1: needs at least one layer column after the index");
         assert_eq!(message("g,a\n"), "avg.csv: has a header but no rows");
-        assert_eq!(message("g,a\n0,x\n"), "avg.csv: line 2, column a: \"x\" is not a finite number");
-        assert_eq!(message("g,a\n0,NaN\n"), "avg.csv: line 2, column a: \"NaN\" is not a finite number");
+        assert_eq!(message("g,a\n0,x\n"), "avg.csv: line 2, column a: \"x\" is not a number between -1e12 and 1e12");
+        assert_eq!(
+            message("g,a\n0,NaN\n"),
+            "avg.csv: line 2, column a: \"NaN\" is not a number between -1e12 and 1e12"
+        );
+        assert_eq!(
+            message("g,a\n0,1e300\n"),
+            "avg.csv: line 2, column a: \"1e300\" is not a number between -1e12 and 1e12"
+        );
         assert_eq!(message("g,a\n0,1\n2,1\n"), "avg.csv: line 3, column g: must count up by one (expected 1, got 2)");
         assert_eq!(message("g,a\n5,1\n"), "avg.csv: line 2, column g: must count up by one (expected 0 or 1, got 5)");
         assert_eq!(message("g,a\n0,1,2\n"), "avg.csv: line 2: 3 values, expected 2 as in the header");

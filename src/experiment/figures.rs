@@ -8,8 +8,8 @@ use plotters::prelude::*;
 
 use super::report::{ConditionReport, Report};
 use crate::error::{Error, Result};
+use crate::fsio::{self, Replace};
 use crate::metrics::forgetting_series;
-use crate::output::write_whole;
 
 const SIZE: (u32, u32) = (960, 540);
 const COLORS: [RGBColor; 4] =
@@ -27,10 +27,11 @@ fn thin(series: &[f64]) -> Vec<(f64, f64)> {
     series.iter().enumerate().step_by(step).map(|(g, v)| ((g + 1) as f64, *v)).collect()
 }
 
-/// Writes every figure of `report` into `dir`; returns the files written.
-pub fn write_all(report: &Report, dir: &Path) -> Result<Vec<String>> {
-    std::fs::create_dir_all(dir).map_err(|source| Error::Io { context: dir.display().to_string(), source })?;
-    let mut written = Vec::new();
+/// Writes every figure of `report` into `dir`; returns the files written. Nothing is written if
+/// any of them may not be.
+pub fn write_all(report: &Report, dir: &Path, replace: Replace, inputs: &[&Path]) -> Result<Vec<String>> {
+    fsio::make_dir(dir)?;
+    let mut figures = Vec::new();
     for c in &report.conditions {
         let name = c.condition.slug();
         for (kind, draw) in [
@@ -38,14 +39,18 @@ pub fn write_all(report: &Report, dir: &Path) -> Result<Vec<String>> {
             ("curves", curves),
             ("forgetting", forgetting),
         ] {
-            let path = dir.join(format!("{kind}_{name}.svg"));
             let mut svg = String::new();
             draw(c, &mut svg)?;
-            write_whole(&path, svg.as_bytes())?;
-            written.push(path.display().to_string());
+            figures.push((dir.join(format!("{kind}_{name}.svg")), svg));
         }
     }
-    Ok(written)
+    let paths: Vec<_> = figures.iter().map(|(p, _)| p.clone()).collect();
+    fsio::can_write_all(&paths, replace)?;
+    fsio::not_an_input(&paths.iter().map(|p| p.as_path()).collect::<Vec<_>>(), inputs)?;
+    for (path, svg) in &figures {
+        fsio::write_file(path, svg.as_bytes(), replace)?;
+    }
+    Ok(paths.iter().map(|p| p.display().to_string()).collect())
 }
 
 fn layer_ends(c: &ConditionReport, svg: &mut String) -> Result<()> {

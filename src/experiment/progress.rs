@@ -1,7 +1,7 @@
 //! Progress of a batch on stderr: a bar with runs done, ETA and agent-steps per second on a
 //! terminal; otherwise a plain line now and then (every 10 % of the runs, at most every 30 s).
 
-use std::io::IsTerminal;
+use std::io::{IsTerminal, Write};
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
@@ -30,7 +30,7 @@ impl Reporter {
                 {
                     bar.set_style(style);
                 }
-                bar.set_prefix(self.label.clone());
+                bar.set_prefix(crate::text::clean(&self.label));
                 bar
             });
             bar.set_position(done);
@@ -39,7 +39,9 @@ impl Reporter {
         }
         let tenth = done * 10 / total.max(1);
         if tenth > self.last_tenth || seconds - self.last_line >= 30.0 || done == total {
-            eprintln!("{}: {done}/{total} runs, {rate:.2} M agent-steps/s, ETA {eta:.0} s", self.label);
+            // A stderr that cannot be written stops nothing.
+            let line = format!("{}: {done}/{total} runs, {rate:.2} M agent-steps/s, ETA {eta:.0} s", self.label);
+            let _ = writeln!(std::io::stderr(), "{}", crate::text::clean(&line));
             self.last_tenth = tenth;
             self.last_line = seconds;
         }

@@ -90,13 +90,67 @@ impl BatchRecord {
         serde_json::to_string(&value).map_err(encode)
     }
 
-    /// A line of a batch file; the message says what is wrong.
+    /// A line of a batch file, checked as the writer writes it; the message names the field.
     pub fn from_line(line: &str) -> std::result::Result<Self, String> {
-        let record: Self = serde_json::from_str(line).map_err(|e| e.to_string())?;
-        if record.record != RECORD_SCHEMA {
-            return Err(format!("`record` is {:?}, not {RECORD_SCHEMA:?}", record.record));
-        }
+        let mut de = serde_json::Deserializer::from_str(line);
+        let record: Self = serde_path_to_error::deserialize(&mut de).map_err(|e| {
+            let path = e.path().to_string();
+            let inner = e.into_inner().to_string();
+            let inner = inner.split(" at line ").next().unwrap_or(&inner).to_string();
+            if path == "." { inner } else { format!("{path}: {inner}") }
+        })?;
+        de.end().map_err(|e| e.to_string())?;
+        record.check()?;
         Ok(record)
+    }
+
+    /// What a record must be beyond its shape: the schema, sizes within the limits, scores within
+    /// their subtasks' ranges.
+    fn check(&self) -> std::result::Result<(), String> {
+        if self.record != RECORD_SCHEMA {
+            return Err(format!("record: is {:?}, not {RECORD_SCHEMA:?}", self.record));
+        }
+        let layers = &self.outcome.layers;
+        if layers.is_empty() || layers.len() > crate::scenario::MAX_LAYERS {
+            return Err(format!("layers: must list 1 to {} layers, got {}", crate::scenario::MAX_LAYERS, layers.len()));
+        }
+        let series = &self.curve.series;
+        if series.is_empty() || series.len() > 16 {
+            return Err(format!("curve.series: must hold 1 to 16 subtasks, got {}", series.len()));
+        }
+        let episodes: u64 = layers.iter().map(|l| l.episodes).sum();
+        if self.curve.episodes as u64 != episodes {
+            return Err(format!("curve.episodes: is {}, but the layers ran {episodes}", self.curve.episodes));
+        }
+        let bytes = (self.curve.episodes as u64).saturating_mul(series.len() as u64).saturating_mul(8);
+        let limit = crate::limits::current().curve_bytes;
+        if bytes > limit {
+            return Err(format!(
+                "curve.episodes: {} episodes of {} subtasks is over the {} MB of scores a run may record (--max-curve-mb)",
+                self.curve.episodes,
+                series.len(),
+                limit >> 20
+            ));
+        }
+        for (k, s) in series.iter().enumerate() {
+            if !(s.max.is_finite() && s.max > 0.0 && s.max <= 1e9) {
+                return Err(format!("curve.series[{k}].max: must be above 0 and at most 1e9, got {}", s.max));
+            }
+        }
+        for (l, layer) in layers.iter().enumerate() {
+            for score in &layer.scores.0 {
+                let Some(s) = series.iter().find(|s| s.subtask == score.subtask) else {
+                    return Err(format!("layers[{l}].scores.{}: is not a subtask of the curve", score.subtask));
+                };
+                if !(score.value.is_finite() && score.value >= 0.0 && score.value <= s.max * (1.0 + 1e-9)) {
+                    return Err(format!(
+                        "layers[{l}].scores.{}: must be between 0 and {}, got {}",
+                        score.subtask, s.max, score.value
+                    ));
+                }
+            }
+        }
+        Ok(())
     }
 
     /// The command that replays this run alone.
@@ -124,26 +178,34 @@ pub struct RecordFile {
     pub unterminated: bool,
 }
 
-/// Reads a batch file. A last line cut off while being written (no newline, not a record) is
-/// left out; any other line that is not a record is an error naming the file and the line.
+/// Whether a line is the start of a record cut off while being written (and nothing else).
+fn torn(text: &str) -> bool {
+    text.starts_with("{\"") && serde_json::from_str::<serde_json::Value>(text).is_err_and(|e| e.is_eof())
+}
+
+/// Reads a batch file. Blank lines are passed over; a last line without its newline is a record
+/// if it is one, and left out if it is the start of one cut off while being written; any other
+/// line that is not a record is an error naming the file, the line and the field.
 pub fn read(path: &Path) -> Result<RecordFile> {
     let file = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(Error::io(&file))?;
+    let lines = crate::fsio::lines(path)?;
     let mut out = RecordFile::default();
-    let mut offset = 0u64;
-    for (i, line) in text.split_inclusive('\n').enumerate() {
-        offset += line.len() as u64;
-        let complete = line.ends_with('\n');
-        match BatchRecord::from_line(line.trim_end_matches(['\n', '\r'])) {
+    let last = lines.len();
+    for line in lines {
+        if line.text.trim().is_empty() {
+            out.whole_bytes = line.end;
+            continue;
+        }
+        match BatchRecord::from_line(&line.text) {
             Ok(record) => {
-                out.records.push((i + 1, record));
-                out.whole_bytes = offset;
-                out.unterminated = !complete;
+                out.records.push((line.number, record));
+                out.whole_bytes = line.end;
+                out.unterminated = !line.terminated;
             }
-            Err(_) if !complete => break,
+            Err(_) if line.number == last && !line.terminated && torn(&line.text) => break,
             Err(e) => {
-                let message = format!("not a {RECORD_SCHEMA} record: {e}");
-                return Err(InputError::one(&file, format!("line {}", i + 1), message).into());
+                let message = format!("not a {RECORD_SCHEMA} record: {}", crate::text::clip(&e));
+                return Err(InputError::one(&file, format!("line {}", line.number), message).into());
             }
         }
     }
@@ -190,15 +252,36 @@ pub struct Sourced {
     pub record: BatchRecord,
 }
 
-/// Reads every record of the files, in file order ([`read`]).
-pub fn read_records(paths: &[String]) -> Result<Vec<Sourced>> {
-    let mut out = Vec::new();
+/// Reads every record of the files, in file order ([`read`]). The same run of the same batch
+/// twice (two batches that wrote one file, a file given twice) is refused with both places, or
+/// with `dedupe` kept once (the first), the others said in the warnings returned.
+pub fn read_records(paths: &[String], dedupe: bool) -> Result<(Vec<Sourced>, Vec<String>)> {
+    let mut out: Vec<Sourced> = Vec::new();
+    let mut warnings = Vec::new();
+    let mut seen: std::collections::BTreeMap<String, (String, usize)> = std::collections::BTreeMap::new();
     for path in paths {
-        let records = read(Path::new(path))?.records;
-        out.extend(records.into_iter().map(|(line, record)| Sourced { file: path.clone(), line, record }));
+        for (line, record) in read(Path::new(path))?.records {
+            let key = format!("{:?} run {}", record.provenance, record.run);
+            if let Some((file, first)) = seen.get(&key) {
+                let place = |f: &str, l: usize| format!("{}:{l}", crate::text::clean(f));
+                let what = format!(
+                    "{} and {} hold the same run {} of one batch",
+                    place(file, *first),
+                    place(path, line),
+                    record.run
+                );
+                if !dedupe {
+                    return Err(Error::Usage(format!("{what}; --dedupe keeps the first")));
+                }
+                warnings.push(format!("{what}; the first is kept"));
+                continue;
+            }
+            seen.insert(key, (path.clone(), line));
+            out.push(Sourced { file: path.clone(), line, record });
+        }
     }
     if out.is_empty() {
         return Err(Error::Usage("no records in the files given".into()));
     }
-    Ok(out)
+    Ok((out, warnings))
 }

@@ -86,46 +86,42 @@ pub fn ansi(buffer: &Buffer) -> String {
     out
 }
 
-/// An asciicast v2 recording built frame by frame on a fixed clock, so that two recordings of
-/// the same session are byte-identical.
-#[derive(Clone, Debug)]
-pub struct Cast {
-    width: u16,
-    height: u16,
+/// An asciicast v2 recording written as it is made: a header line, then one output event per
+/// frame on a fixed clock, so that two recordings of the same session are byte-identical.
+pub struct Cast<W: std::io::Write> {
+    out: W,
     /// Seconds between frames.
     step: f64,
-    frames: Vec<String>,
+    frames: usize,
 }
 
-impl Cast {
-    pub fn new(width: u16, height: u16, step: f64) -> Self {
-        Self { width, height, step, frames: Vec::new() }
+impl<W: std::io::Write> Cast<W> {
+    /// A recording of a `width` × `height` screen into `out`.
+    pub fn new(width: u16, height: u16, step: f64, mut out: W) -> std::io::Result<Self> {
+        let header = serde_json::json!({
+            "version": 2,
+            "width": width,
+            "height": height,
+            "env": { "TERM": "xterm-256color" },
+        });
+        writeln!(out, "{header}")?;
+        Ok(Self { out, step, frames: 0 })
     }
 
     /// Adds a frame: the whole screen, redrawn from the top left.
-    pub fn push(&mut self, buffer: &Buffer) {
+    pub fn push(&mut self, buffer: &Buffer) -> std::io::Result<()> {
         let mut data = String::from("\u{1b}[H\u{1b}[2J");
         data.push_str(&ansi(buffer).replace('\n', "\r\n"));
-        self.frames.push(data);
+        let time = self.frames as f64 * self.step;
+        let event = serde_json::json!([(time * 1000.0).round() / 1000.0, "o", data]);
+        self.frames += 1;
+        writeln!(self.out, "{event}")
     }
 
-    /// The recording: a header line, then one output event per frame.
-    pub fn to_text(&self) -> String {
-        let header = serde_json::json!({
-            "version": 2,
-            "width": self.width,
-            "height": self.height,
-            "env": { "TERM": "xterm-256color" },
-        });
-        let mut out = header.to_string();
-        out.push('\n');
-        for (i, data) in self.frames.iter().enumerate() {
-            let time = i as f64 * self.step;
-            let event = serde_json::json!([(time * 1000.0).round() / 1000.0, "o", data]);
-            out.push_str(&event.to_string());
-            out.push('\n');
-        }
-        out
+    /// The writer, flushed.
+    pub fn finish(mut self) -> std::io::Result<W> {
+        self.out.flush()?;
+        Ok(self.out)
     }
 }
 
@@ -148,10 +144,10 @@ mod tests {
     #[test]
     fn a_cast_has_a_v2_header_and_only_output_events() {
         let b = Buffer::empty(Rect::new(0, 0, 2, 1));
-        let mut cast = Cast::new(2, 1, 0.5);
-        cast.push(&b);
-        cast.push(&b);
-        let text = cast.to_text();
+        let mut cast = Cast::new(2, 1, 0.5, Vec::new()).unwrap();
+        cast.push(&b).unwrap();
+        cast.push(&b).unwrap();
+        let text = String::from_utf8(cast.finish().unwrap()).unwrap();
         let mut lines = text.lines();
         let header: serde_json::Value = serde_json::from_str(lines.next().unwrap()).unwrap();
         assert_eq!(

@@ -1,6 +1,6 @@
 //! Headless sessions: replay scripts drive the lab's own [`crate::ui::App::update`] with the
 //! keymap's actions and render with its own view code, into frames, styled frames and asciicast
-//! recordings.
+//! recordings. Frames are written as the script asks for them, never kept.
 
 pub mod frames;
 pub mod script;
@@ -11,7 +11,7 @@ use std::path::{Path, PathBuf};
 pub use script::{Command, Script, ScriptError};
 
 use crate::error::{Error, Result};
-use crate::output::write_whole;
+use crate::fsio::{self, Kind, Replace};
 use crate::ui::{Action, App, Budget, open_labs};
 
 /// One frame a script asked for.
@@ -29,14 +29,6 @@ impl NamedFrame {
     }
 }
 
-/// What a replay produced.
-#[derive(Clone, Debug)]
-pub struct Session {
-    pub frames: Vec<NamedFrame>,
-    /// The whole session, a frame after every command.
-    pub cast: frames::Cast,
-}
-
 /// Seconds between the frames of a recording.
 pub const CAST_STEP: f64 = 0.5;
 
@@ -48,12 +40,72 @@ pub fn start(script: &Script, source: &str, size: (u16, u16)) -> Result<App> {
     Ok(app)
 }
 
-/// Runs `script` (read from `path`) at `size`.
-pub fn run(script: &Script, path: &Path, size: (u16, u16)) -> Result<Session> {
+/// Where a session's frames go, one at a time.
+pub trait Sink {
+    fn frame(&mut self, frame: NamedFrame) -> Result<()>;
+}
+
+impl Sink for Vec<NamedFrame> {
+    fn frame(&mut self, frame: NamedFrame) -> Result<()> {
+        self.push(frame);
+        Ok(())
+    }
+}
+
+/// Frames as `NAME.txt` (and `NAME.ansi`) files in a folder.
+struct ToDir<'a> {
+    dir: &'a Path,
+    ansi: bool,
+    replace: Replace,
+}
+
+impl ToDir<'_> {
+    fn paths(&self, name: &str) -> Vec<PathBuf> {
+        let mut out = vec![self.dir.join(format!("{name}.txt"))];
+        if self.ansi {
+            out.push(self.dir.join(format!("{name}.ansi")));
+        }
+        out
+    }
+}
+
+impl Sink for ToDir<'_> {
+    fn frame(&mut self, frame: NamedFrame) -> Result<()> {
+        fsio::write_file(&self.dir.join(format!("{}.txt", frame.name)), frame.plain.as_bytes(), self.replace)?;
+        if self.ansi {
+            fsio::write_file(&self.dir.join(format!("{}.ansi", frame.name)), frame.ansi.as_bytes(), self.replace)?;
+        }
+        Ok(())
+    }
+}
+
+/// Frames on an output stream, each under a `── NAME ──` line.
+struct ToStream<'a, W: Write>(&'a mut W);
+
+impl<W: Write> Sink for ToStream<'_, W> {
+    fn frame(&mut self, frame: NamedFrame) -> Result<()> {
+        write!(self.0, "── {} ──\n{}", frame.name, frame.plain).map_err(Error::io("writing the output"))
+    }
+}
+
+/// Runs `script` (read from `path`) at `size`, handing every snapshot to `sink` and, with
+/// `cast`, every frame to the recording.
+pub fn run<W: Write>(
+    script: &Script,
+    path: &Path,
+    size: (u16, u16),
+    sink: &mut impl Sink,
+    mut cast: Option<&mut frames::Cast<W>>,
+) -> Result<()> {
     let source = script::scenario_source(script, path);
     let mut app = start(script, &source, size)?;
-    let mut session = Session { frames: Vec::new(), cast: frames::Cast::new(size.0, size.1, CAST_STEP) };
-    session.cast.push(&crate::ui::frame(&app, size));
+    let recording = |app: &App, cast: &mut Option<&mut frames::Cast<W>>| -> Result<()> {
+        match cast {
+            Some(cast) => cast.push(&crate::ui::frame(app, size)).map_err(Error::io("writing the recording")),
+            None => Ok(()),
+        }
+    };
+    recording(&app, &mut cast)?;
     for command in &script.commands {
         match command {
             Command::Act { action, count, line } => {
@@ -74,45 +126,46 @@ pub fn run(script: &Script, path: &Path, size: (u16, u16)) -> Result<Session> {
                     .into());
                 }
             }
-            Command::Snapshot { name, .. } => session.frames.push(NamedFrame::of(name.clone(), &app, size)),
+            Command::Snapshot { name, .. } => sink.frame(NamedFrame::of(name.clone(), &app, size))?,
         }
-        session.cast.push(&crate::ui::frame(&app, size));
+        recording(&app, &mut cast)?;
         if app.quit() {
             break;
         }
     }
-    Ok(session)
+    Ok(())
+}
+
+/// Every snapshot of `script`, kept (for tests and small scripts).
+pub fn frames_of(script: &Script, path: &Path, size: (u16, u16)) -> Result<Vec<NamedFrame>> {
+    let mut frames = Vec::new();
+    run::<Vec<u8>>(script, path, size, &mut frames, None)?;
+    Ok(frames)
 }
 
 /// The frames of a walkthrough without a terminal: one after each narration step, named
-/// `NN-<trigger>`.
-pub fn walkthrough_frames(lesson: crate::lesson::Lesson, size: (u16, u16)) -> Result<Vec<NamedFrame>> {
+/// `NN-<trigger>`, handed to `sink` one at a time.
+pub fn walkthrough(lesson: crate::lesson::Lesson, size: (u16, u16), sink: &mut impl Sink) -> Result<()> {
     let mut app = App::guided(lesson, Budget::Unlimited { episodes_per_tick: 1 })?;
     app.update(Action::Resize(size.0, size.1));
-    let mut frames = Vec::new();
     while let Some((step, slug)) = app.guide().and_then(|g| g.shown.map(|i| (i, g.lesson.steps[i].when.slug()))) {
-        frames.push(NamedFrame::of(format!("{:02}-{slug}", step + 1), &app, size));
+        sink.frame(NamedFrame::of(format!("{:02}-{slug}", step + 1), &app, size))?;
         if app.lesson_done() {
             break;
         }
         app.update(Action::NextStep);
     }
+    Ok(())
+}
+
+/// The frames of a walkthrough, kept.
+pub fn walkthrough_frames(lesson: crate::lesson::Lesson, size: (u16, u16)) -> Result<Vec<NamedFrame>> {
+    let mut frames = Vec::new();
+    walkthrough(lesson, size, &mut frames)?;
     Ok(frames)
 }
 
-/// Writes the frames of a walkthrough into `dir`.
-pub fn write_walkthrough(lesson: crate::lesson::Lesson, size: (u16, u16), dir: &Path) -> Result<()> {
-    write_frames(dir, &walkthrough_frames(lesson, size)?, false)
-}
-
-/// Reads and parses a script file.
-pub fn load(path: &Path) -> Result<Script> {
-    let file = path.to_string_lossy().into_owned();
-    let text = std::fs::read_to_string(path).map_err(|e| Error::Usage(format!("{file}: file: cannot be read: {e}")))?;
-    Ok(script::parse(&text, &file)?)
-}
-
-/// Where a replay's frames go.
+/// Where a session's frames go.
 #[derive(Clone, Debug, Default)]
 pub struct Outputs {
     /// Terminal size, instead of the script's.
@@ -123,36 +176,78 @@ pub struct Outputs {
     pub ansi: bool,
     /// An asciicast v2 recording of the whole session.
     pub cast: Option<PathBuf>,
+    /// Existing files may be replaced (`--force`).
+    pub replace: Replace,
 }
 
-/// `cll replay`: runs the script at `path` and writes what `outputs` asks for.
+/// Reads and parses a script file.
+pub fn load(path: &Path) -> Result<Script> {
+    let text = fsio::read_text(path, Kind::Script)?;
+    Ok(script::parse(&text, &path.display().to_string())?)
+}
+
+/// `cll replay`: runs the script at `path` and writes what `outputs` asks for. Every file it
+/// would write is checked first, so a refused one leaves nothing half done.
 pub fn replay_file(path: &Path, outputs: &Outputs, out: &mut impl Write) -> Result<()> {
     let script = load(path)?;
-    let session = run(&script, path, outputs.size.unwrap_or(script.size))?;
-    match &outputs.dir {
-        Some(dir) => write_frames(dir, &session.frames, outputs.ansi)?,
-        None => {
-            for frame in &session.frames {
-                out.write_all(format!("── {} ──\n{}", frame.name, frame.plain).as_bytes())
-                    .map_err(Error::io("writing the output"))?;
-            }
-            out.flush().map_err(Error::io("writing the output"))?;
-        }
+    let size = outputs.size.unwrap_or(script.size);
+    let names: Vec<&str> = script
+        .commands
+        .iter()
+        .filter_map(|c| if let Command::Snapshot { name, .. } = c { Some(name.as_str()) } else { None })
+        .collect();
+    let cast_path = outputs.cast.as_deref();
+    if let Some(dir) = &outputs.dir {
+        let sink = ToDir { dir, ansi: outputs.ansi, replace: outputs.replace };
+        let mut planned: Vec<PathBuf> = names.iter().flat_map(|n| sink.paths(n)).collect();
+        planned.extend(cast_path.map(Path::to_path_buf));
+        fsio::can_write_all(&planned, outputs.replace)?;
+        fsio::not_an_input(&planned.iter().map(PathBuf::as_path).collect::<Vec<_>>(), &[path])?;
+        fsio::make_dir(dir)?;
+        with_cast(cast_path, size, outputs.replace, |cast| run(&script, path, size, &mut ToDir { ..sink }, cast))
+    } else {
+        fsio::can_write_all(&cast_path.map(Path::to_path_buf).into_iter().collect::<Vec<_>>(), outputs.replace)?;
+        with_cast(cast_path, size, outputs.replace, |cast| run(&script, path, size, &mut ToStream(out), cast))?;
+        out.flush().map_err(Error::io("writing the output"))
     }
-    if let Some(cast) = &outputs.cast {
-        write_whole(cast, session.cast.to_text().as_bytes())?;
-    }
-    Ok(())
 }
 
-/// Writes every frame into `dir` as `NAME.txt` (and `NAME.ansi` with `ansi`).
-pub fn write_frames(dir: &Path, frames: &[NamedFrame], ansi: bool) -> Result<()> {
-    std::fs::create_dir_all(dir).map_err(Error::io(dir.display().to_string()))?;
-    for frame in frames {
-        write_whole(&dir.join(format!("{}.txt", frame.name)), frame.plain.as_bytes())?;
-        if ansi {
-            write_whole(&dir.join(format!("{}.ansi", frame.name)), frame.ansi.as_bytes())?;
+/// Runs `body` with a recording into `path` (if any), which is written whole at the end or not
+/// at all.
+fn with_cast(
+    path: Option<&Path>,
+    size: (u16, u16),
+    replace: Replace,
+    body: impl FnOnce(Option<&mut frames::Cast<std::io::BufWriter<fsio::Writing>>>) -> Result<()>,
+) -> Result<()> {
+    let Some(path) = path else { return body(None) };
+    let file = path.display().to_string();
+    let out = std::io::BufWriter::new(fsio::create(path, replace)?);
+    let mut cast = frames::Cast::new(size.0, size.1, CAST_STEP, out).map_err(Error::io(&file))?;
+    body(Some(&mut cast))?;
+    let out = cast.finish().map_err(Error::io(&file))?;
+    out.into_inner().map_err(|e| Error::io(&file)(e.into_error()))?.commit()
+}
+
+/// `cll walkthrough --headless`: the lesson's frames into `dir`, or onto `out` without one.
+pub fn write_walkthrough(
+    lesson: crate::lesson::Lesson,
+    size: (u16, u16),
+    dir: Option<&Path>,
+    replace: Replace,
+    out: &mut impl Write,
+) -> Result<()> {
+    match dir {
+        Some(dir) => {
+            let sink = ToDir { dir, ansi: false, replace };
+            let names = lesson.steps.iter().enumerate().map(|(i, s)| format!("{:02}-{}", i + 1, s.when.slug()));
+            fsio::can_write_all(&names.flat_map(|n| sink.paths(&n)).collect::<Vec<_>>(), replace)?;
+            fsio::make_dir(dir)?;
+            walkthrough(lesson, size, &mut ToDir { ..sink })
+        }
+        None => {
+            walkthrough(lesson, size, &mut ToStream(out))?;
+            out.flush().map_err(Error::io("writing the output"))
         }
     }
-    Ok(())
 }

@@ -18,7 +18,7 @@ pub use builtin::{BUILTINS, Builtin, builtin, label_of};
 pub use load::{listing, load, open, parse};
 pub use profile::{OptionChoices, Options, Profile};
 pub use uav::{CellConfig, PolicyRule, TaskConfig, TasksConfig, UavConfig, UavStartConfig, compile_policy};
-pub use validate::{ValidScenario, validate};
+pub use validate::{MAX_BITS, MAX_EPISODES, MAX_LAYERS, MAX_SIDE, MAX_TIME_STEPS, MAX_UAVS, ValidScenario, validate};
 
 /// Which learner trains the agents.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]

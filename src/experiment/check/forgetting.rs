@@ -30,10 +30,10 @@ pub fn forgetting_of(averages: &Averages) -> ForgettingCheck {
 
 impl ForgettingCheck {
     /// Writes the per-row series of every metric as CSV, indexed like the table they came from.
-    pub fn write_series(&self, table: &Averages, path: &Path) -> Result<()> {
+    pub fn write_series(&self, table: &Averages, path: &Path, replace: crate::fsio::Replace) -> Result<()> {
         let (names, columns): (Vec<String>, Vec<&[f64]>) =
             self.series.named().into_iter().map(|(name, s)| (name.replace(' ', "_"), s)).unzip();
-        averages::write(path, (table.index.0.as_str(), table.index.1), &names, &columns)
+        averages::write(path, (table.index.0.as_str(), table.index.1), &names, &columns, replace)
     }
 
     /// One line per metric, in full precision (the reference prints full doubles).

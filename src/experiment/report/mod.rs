@@ -21,7 +21,8 @@ use std::path::Path;
 
 use super::averages;
 use super::record::BatchRecord;
-use crate::error::{Error, Result};
+use crate::error::Result;
+use crate::fsio::{self, Replace};
 use crate::metrics::stats;
 use crate::metrics::{CurveMean, ForgettingSummary, MeanSd, forgetting_series};
 use crate::scenario::MemoryKind;
@@ -193,16 +194,21 @@ pub fn build(sourced: &[Sourced]) -> Report {
 impl Report {
     /// Writes `curves_<condition>.csv` into `dir` for every condition: the run-averaged score of
     /// every layer's subtask per episode, one column per layer. Returns the files written.
-    pub fn write_curves(&self, dir: &Path) -> Result<Vec<String>> {
-        std::fs::create_dir_all(dir).map_err(|source| Error::Io { context: dir.display().to_string(), source })?;
+    pub fn write_curves(&self, dir: &Path, replace: Replace, inputs: &[&Path]) -> Result<Vec<String>> {
+        fsio::make_dir(dir)?;
+        let path = |c: &ConditionReport| dir.join(format!("curves_{}.csv", c.condition.slug()));
+        let with_curves: Vec<&ConditionReport> =
+            self.conditions.iter().filter(|c| c.layer_curves().is_some()).collect();
+        let planned: Vec<_> = with_curves.iter().map(|c| path(c)).collect();
+        fsio::can_write_all(&planned, replace)?;
+        fsio::not_an_input(&planned.iter().map(|p| p.as_path()).collect::<Vec<_>>(), inputs)?;
         let mut written = Vec::new();
-        for c in &self.conditions {
+        for c in with_curves {
             let Some(columns) = c.layer_curves() else { continue };
             let names: Vec<String> =
                 c.layer_subtasks.iter().enumerate().map(|(l, id)| format!("L{}_{id}", l + 1)).collect();
-            let path = dir.join(format!("curves_{}.csv", c.condition.slug()));
-            averages::write(&path, ("episode", 1), &names, &columns)?;
-            written.push(path.display().to_string());
+            averages::write(&path(c), ("episode", 1), &names, &columns, replace)?;
+            written.push(path(c).display().to_string());
         }
         Ok(written)
     }

@@ -1,0 +1,40 @@
+//! What one run may cost, checked before it starts (docs/limits.md): the scores it records, the
+//! agent decisions it simulates, and the work of setting up its world. A scenario over a limit
+//! is refused with the limit named and the option that raises it.
+
+use std::sync::atomic::{AtomicU64, Ordering};
+
+/// The limits in force.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Limits {
+    /// Bytes of recorded scores (8 per subtask and episode), `--max-curve-mb`.
+    pub curve_bytes: u64,
+    /// Agent decisions, evaluations included (an upper estimate), `--max-agent-steps`.
+    pub agent_steps: u64,
+    /// Grid cells times depots of a UAV world's set-up, `--max-setup`.
+    pub setup: u64,
+}
+
+/// The defaults: 1 GB of scores, 10^12 agent decisions (hours of training), 10^9 cell-depot
+/// pairs (a second or two of set-up).
+pub const DEFAULT: Limits = Limits { curve_bytes: 1 << 30, agent_steps: 1_000_000_000_000, setup: 1_000_000_000 };
+
+static CURVE_BYTES: AtomicU64 = AtomicU64::new(DEFAULT.curve_bytes);
+static AGENT_STEPS: AtomicU64 = AtomicU64::new(DEFAULT.agent_steps);
+static SETUP: AtomicU64 = AtomicU64::new(DEFAULT.setup);
+
+/// The limits in force (the defaults unless the command line raised them).
+pub fn current() -> Limits {
+    Limits {
+        curve_bytes: CURVE_BYTES.load(Ordering::Relaxed),
+        agent_steps: AGENT_STEPS.load(Ordering::Relaxed),
+        setup: SETUP.load(Ordering::Relaxed),
+    }
+}
+
+/// Sets the limits for the rest of the process (the command line, once, before any run).
+pub fn set(limits: Limits) {
+    CURVE_BYTES.store(limits.curve_bytes, Ordering::Relaxed);
+    AGENT_STEPS.store(limits.agent_steps, Ordering::Relaxed);
+    SETUP.store(limits.setup, Ordering::Relaxed);
+}

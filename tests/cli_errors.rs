@@ -418,3 +418,22 @@ fn import_of_an_original_config_parses_back() {
     let subtasks: Vec<&str> = scenario.layers.iter().map(|l| l.subtask.as_str()).collect();
     assert_eq!(subtasks, ["refuel", "takeoff_survey", "survey"]);
 }
+
+/// Options of `tui` that belong together are refused apart, before any terminal is needed.
+#[test]
+fn tui_refuses_batch_options_without_from_and_run_options_with_it() {
+    for (args, message) in [
+        (&["tui", "lotz-8", "--run", "2"][..], "--run, --line and --event open a run of a batch file"),
+        (&["tui", "--event", "1"][..], "--run, --line and --event open a run of a batch file"),
+        (&["tui", "--from", "b.jsonl"][..], "--from needs the run to open: --run I or --line L"),
+        (&["tui", "--from", "b.jsonl", "--run", "0", "--seed", "5"][..], "cannot be used with"),
+        (&["tui", "--from", "b.jsonl", "--run", "0", "--memory", "cll"][..], "cannot be used with"),
+        (&["tui", "--from", "b.jsonl", "--run", "0", "--episodes", "3"][..], "cannot be used with"),
+        (&["tui", "--from", "b.jsonl", "--run", "0", "--line", "1"][..], "cannot be used with"),
+        (&["tui", "--from", "b.jsonl", "--line", "0"][..], "--line"),
+    ] {
+        let (code, stderr) = cll(args);
+        assert_eq!(code, 2, "{args:?}: {stderr}");
+        assert!(stderr.contains(message), "{args:?}: {stderr}");
+    }
+}

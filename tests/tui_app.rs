@@ -3,6 +3,7 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use cll_lab::engine::Moment;
+use cll_lab::experiment::record::Pick;
 use cll_lab::scenario::{LearnerKind, Overrides, Profile};
 use cll_lab::ui::layout::PANELS;
 use cll_lab::ui::view::content_lines;
@@ -727,12 +728,16 @@ fn a_batch_run_opens_in_the_lab_exactly_and_at_its_event() {
         .output()
         .unwrap();
     assert!(status.status.success());
-    let app = cll_lab::ui::open_from(&file, 2, Some(1)).unwrap();
+    let app = cll_lab::ui::open_from(&file, Pick::Run(2), Some(1)).unwrap();
     assert_eq!(app.lead().setup().seed(), cll_lab::rng::run_seed(1, 2));
     let Some(cll_lab::ui::app::Overlay::Inspect { event, .. }) = app.overlays().last() else { panic!() };
     assert_eq!(moment(&app), at(event.drop.episode as u64 + 1, 0));
-    for (run, event, message) in [(9, None, "holds no run 9 (it holds 0, 1, 2)"), (0, Some(50), "--event takes 1 to")] {
-        let e = cll_lab::ui::open_from(&file, run, event).unwrap_err();
+    for (pick, event, message) in [
+        (Pick::Run(9), None, "holds no run 9 (it holds runs 0 to 2)"),
+        (Pick::Line(4), None, "line 4 holds no record (records are on 1 to 3)"),
+        (Pick::Run(0), Some(50), "--event takes 1 to"),
+    ] {
+        let e = cll_lab::ui::open_from(&file, pick, event).unwrap_err();
         assert_eq!(e.exit_code(), 2);
         assert!(e.to_string().contains(message), "{e}");
     }
@@ -748,7 +753,34 @@ fn a_batch_run_opens_in_the_lab_exactly_and_at_its_event() {
     let edited =
         std::fs::read_to_string(&scenario).unwrap().replace("\"mutation_rate\": 0.125", "\"mutation_rate\": 0.25");
     std::fs::write(&scenario, edited).unwrap();
-    let e = cll_lab::ui::open_from(&other, 0, None).unwrap_err();
+    let e = cll_lab::ui::open_from(&other, Pick::Run(0), None).unwrap_err();
     assert!(e.to_string().contains("has changed since the batch (hash then"), "{e}");
+    // A file holding two batches names both records of a run number; --line picks one.
+    let mixed = dir.join("mixed.jsonl");
+    let both = std::fs::read_to_string(&file).unwrap() + &std::fs::read_to_string(&other).unwrap();
+    std::fs::write(&mixed, both).unwrap();
+    let e = cll_lab::ui::open_from(&mixed, Pick::Run(0), None).unwrap_err();
+    assert!(
+        e.to_string().contains("holds 2 records of run 0 (lines 1, 4), from different batches; choose one with --line"),
+        "{e}"
+    );
+    let app = cll_lab::ui::open_from(&mixed, Pick::Line(3), None).unwrap();
+    assert_eq!(app.lead().setup().seed(), cll_lab::rng::run_seed(1, 2));
+    let empty = dir.join("empty.jsonl");
+    std::fs::write(&empty, "").unwrap();
+    let e = cll_lab::ui::open_from(&empty, Pick::Run(0), None).unwrap_err();
+    assert!(e.to_string().ends_with("empty.jsonl: holds no batch record"), "{e}");
+    // A scenario named relative to the folder the batch ran in is found beside the batch file.
+    let nested = dir.join("nested");
+    std::fs::create_dir_all(&nested).unwrap();
+    std::fs::write(nested.join("mine.json"), cll_lab::scenario::builtin("lotz-8").unwrap().text).unwrap();
+    let ran = std::process::Command::new(env!("CARGO_BIN_EXE_cll"))
+        .current_dir(&nested)
+        .args(["batch", "mine.json", "--runs", "1", "--out", "m.jsonl"])
+        .output()
+        .unwrap();
+    assert!(ran.status.success());
+    let app = cll_lab::ui::open_from(&nested.join("m.jsonl"), Pick::Run(0), None).unwrap();
+    assert_eq!(app.lead().setup().seed(), cll_lab::rng::run_seed(1, 0));
     std::fs::remove_dir_all(&dir).unwrap();
 }

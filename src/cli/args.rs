@@ -30,14 +30,18 @@ pub enum Command {
         scenario: Option<String>,
         #[command(flatten)]
         choices: LabChoices,
-        /// Open a run of a batch file instead (with --run): its scenario, choices and seed.
-        #[arg(long, requires = "run")]
+        /// Open a run of a batch file instead (with --run or --line): its scenario, choices and
+        /// seed, as the batch ran it.
+        #[arg(long, conflicts_with_all = ["seed", "learner", "profile", "memory", "episodes"])]
         from: Option<String>,
-        /// The run of --from to open (its index in the batch, from 0).
-        #[arg(long, requires = "from")]
+        /// The run of --from to open (its run number in the batch, from 0).
+        #[arg(long, conflicts_with = "line")]
         run: Option<u64>,
+        /// The record of --from on this line (1-based), for a file that holds several batches.
+        #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
+        line: Option<u64>,
         /// With --from: open at the run's K-th forgetting event (1-based), explained.
-        #[arg(long, requires = "from")]
+        #[arg(long)]
         event: Option<usize>,
     },
     /// Run a scenario to its end and print the scores at every layer end.

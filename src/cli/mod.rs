@@ -11,6 +11,7 @@ pub use args::{
 };
 
 use crate::error::{Error, Result};
+use crate::experiment::record::Pick;
 use crate::experiment::{Outcome, batch, check};
 use crate::lab::Lab;
 use crate::scenario::{self, Overrides};
@@ -27,10 +28,15 @@ fn pretty_json(value: &impl serde::Serialize) -> Result<String> {
 pub fn run(cli: Cli, out: &mut impl Write) -> Result<()> {
     match cli.command {
         None => tui(cli.scenario.as_deref(), None),
-        Some(Command::Tui { from: Some(file), run: Some(run), event, .. }) => {
-            crate::ui::run_from(Path::new(&file), run, event)
-        }
-        Some(Command::Tui { scenario, choices, .. }) => tui(scenario.as_deref(), Some(&choices)),
+        Some(Command::Tui { scenario, choices, from, run, line, event }) => match (from, run, line) {
+            (Some(file), Some(run), None) => crate::ui::run_from(Path::new(&file), Pick::Run(run), event),
+            (Some(file), None, Some(line)) => crate::ui::run_from(Path::new(&file), Pick::Line(line as usize), event),
+            (Some(_), None, None) => Err(Error::Usage("--from needs the run to open: --run I or --line L".into())),
+            (None, ..) if run.is_some() || line.is_some() || event.is_some() => Err(Error::Usage(
+                "--run, --line and --event open a run of a batch file: give it with --from FILE".into(),
+            )),
+            _ => tui(scenario.as_deref(), Some(&choices)),
+        },
         Some(Command::Run { scenario, choices, episodes, format }) => {
             let mut lab = Lab::open(&scenario, &choices.overrides(episodes))?;
             lab.run_to_end();

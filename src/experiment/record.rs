@@ -212,35 +212,107 @@ pub fn read(path: &Path) -> Result<RecordFile> {
     Ok(out)
 }
 
-/// Run `run` of the batch file at `path`, ready to open again exactly: the record and its
-/// scenario (the record's scenario, choices and run seed). A scenario whose hash is not the
-/// record's (the file changed since) is refused with both hashes.
-pub fn reopen(path: &Path, run: u64) -> Result<(crate::scenario::ValidScenario, BatchRecord)> {
-    let file = path.display().to_string();
+/// Which record of a batch file to open again.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Pick {
+    /// The record of this run number (refused when the file holds it more than once).
+    Run(u64),
+    /// The record on this 1-based line.
+    Line(usize),
+}
+
+/// A record of the batch file at `path`, ready to open again exactly: the record and its
+/// scenario (the record's scenario, choices and run seed). A scenario file named relative to
+/// the folder the batch ran in is looked for there and beside the batch file. A scenario whose
+/// hash is not the record's (the file changed since) is refused with both hashes.
+pub fn reopen(path: &Path, pick: Pick) -> Result<(crate::scenario::ValidScenario, BatchRecord)> {
+    let file = crate::text::clean(&path.display().to_string());
     let records = read(path)?.records;
-    let Some((_, record)) = records.iter().find(|(_, r)| r.run == run) else {
-        let mut held: Vec<u64> = records.iter().map(|(_, r)| r.run).collect();
-        held.sort_unstable();
-        let runs: Vec<String> = held.iter().map(u64::to_string).collect();
-        let held = if runs.len() > 12 {
-            format!("{} runs, {} to {}", runs.len(), runs[0], runs[runs.len() - 1])
-        } else {
-            runs.join(", ")
-        };
-        return Err(Error::Usage(format!("{file}: holds no run {run} (it holds {held})")));
+    if records.is_empty() {
+        return Err(Error::Usage(format!("{file}: holds no batch record")));
+    }
+    let record = match pick {
+        Pick::Line(line) => match records.iter().find(|(l, _)| *l == line) {
+            Some((_, record)) => record,
+            None => {
+                let lines: Vec<usize> = records.iter().map(|(l, _)| *l).collect();
+                return Err(Error::Usage(format!(
+                    "{file}: line {line} holds no record (records are on {})",
+                    spans(&lines)
+                )));
+            }
+        },
+        Pick::Run(run) => {
+            let matching: Vec<&(usize, BatchRecord)> = records.iter().filter(|(_, r)| r.run == run).collect();
+            match matching.as_slice() {
+                [(_, record)] => record,
+                [] => {
+                    let mut held: Vec<usize> = records.iter().map(|(_, r)| r.run as usize).collect();
+                    held.sort_unstable();
+                    held.dedup();
+                    return Err(Error::Usage(format!("{file}: holds no run {run} (it holds runs {})", spans(&held))));
+                }
+                several => {
+                    let lines: Vec<String> = several.iter().map(|(l, _)| l.to_string()).collect();
+                    return Err(Error::Usage(format!(
+                        "{file}: holds {} records of run {run} (lines {}), from different batches; choose one with --line",
+                        several.len(),
+                        lines.join(", ")
+                    )));
+                }
+            }
+        }
     };
     let p = &record.provenance;
     let overrides = p.overrides.clone().seed(p.seed).learner(p.learner).memory(p.memory).profile(p.profile);
-    let scenario = crate::scenario::open(&p.scenario, &overrides)?;
+    let scenario = crate::scenario::open(&scenario_near(&p.scenario, path), &overrides)?;
     if scenario.hash() != p.scenario_hash {
         return Err(Error::Usage(format!(
-            "{file}: run {run}: its scenario {:?} has changed since the batch (hash then {}, now {})",
-            p.scenario,
+            "{file}: run {}: its scenario {} has changed since the batch (hash then {}, now {})",
+            record.run,
+            crate::text::clean(&format!("{:?}", p.scenario)),
             p.scenario_hash,
             scenario.hash()
         )));
     }
     Ok((scenario, record.clone()))
+}
+
+/// `scenario` as the batch named it: a built-in name or a path that exists from here, else
+/// the same relative path beside the batch file (the batch may have run in that folder).
+fn scenario_near(scenario: &str, batch: &Path) -> String {
+    let named = Path::new(scenario);
+    if crate::scenario::builtin(scenario).is_some() || named.is_absolute() || named.exists() {
+        return scenario.to_string();
+    }
+    match batch.parent().map(|dir| dir.join(named)) {
+        Some(beside) if beside.exists() => beside.display().to_string(),
+        _ => scenario.to_string(),
+    }
+}
+
+/// `1, 2, 5 to 9`: sorted numbers with runs of consecutive ones shortened.
+fn spans(numbers: &[usize]) -> String {
+    let mut parts: Vec<String> = Vec::new();
+    let mut i = 0;
+    while i < numbers.len() {
+        let mut j = i;
+        while j + 1 < numbers.len() && numbers[j + 1] == numbers[j] + 1 {
+            j += 1;
+        }
+        parts.push(match j - i {
+            0 => numbers[i].to_string(),
+            1 => format!("{}, {}", numbers[i], numbers[j]),
+            _ => format!("{} to {}", numbers[i], numbers[j]),
+        });
+        i = j + 1;
+    }
+    if parts.len() > 12 {
+        let rest = parts.len() - 12;
+        parts.truncate(12);
+        parts.push(format!("and {rest} more"));
+    }
+    parts.join(", ")
 }
 
 /// A record and where it was read.

@@ -24,6 +24,7 @@ pub use layout::Panel;
 pub use view::ViewModel;
 
 use crate::error::{Error, Result};
+use crate::experiment::record::Pick;
 use crate::lab::Lab;
 use crate::scenario::{MemoryKind, Overrides};
 
@@ -126,8 +127,9 @@ pub fn run_lab(scenario: &str, overrides: &Overrides, memory: Option<MemoryChoic
 
 /// The lab on run `run` of a batch file, exactly as the batch ran it, at its `event`-th
 /// forgetting event (1-based) with that event explained.
-pub fn open_from(path: &std::path::Path, run: u64, event: Option<usize>) -> Result<App> {
-    let (scenario, _) = crate::experiment::record::reopen(path, run)?;
+pub fn open_from(path: &std::path::Path, pick: Pick, event: Option<usize>) -> Result<App> {
+    let (scenario, record) = crate::experiment::record::reopen(path, pick)?;
+    let run = record.run;
     let mut app = App::new(vec![Lab::new(scenario)], Budget::Unlimited { episodes_per_tick: 1 });
     if let Some(k) = event {
         app.update(Action::Jump(app.lead().setup().total_episodes()));
@@ -152,8 +154,8 @@ pub fn open_from(path: &std::path::Path, run: u64, event: Option<usize>) -> Resu
 }
 
 /// [`open_from`] in the terminal.
-pub fn run_from(path: &std::path::Path, run: u64, event: Option<usize>) -> Result<()> {
-    run_app(open_from(path, run, event)?.with_budget(Budget::Clock(app::SLICE)))
+pub fn run_from(path: &std::path::Path, pick: Pick, event: Option<usize>) -> Result<()> {
+    run_app(open_from(path, pick, event)?.with_budget(Budget::Clock(app::SLICE)))
 }
 
 /// Opens a walkthrough of a lesson in the terminal.

@@ -26,6 +26,11 @@ pub fn clip(text: &str) -> String {
     format!("{kept}… ({} more characters)", n - CLIP)
 }
 
+/// `1 thing`, `n things`.
+pub fn count(n: usize, thing: &str) -> String {
+    if n == 1 { format!("1 {thing}") } else { format!("{n} {thing}s") }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -45,6 +45,21 @@ fn explain_in_markdown_and_json() {
             "cli_explain_lotz-8_ll_pair-0-3",
             cll(&["explain", "lotz-8", "--memory", "ll", "--pair", "0:3"])
         );
+        insta::assert_snapshot!(
+            "cli_explain_lotz-8_ll_pair-0-3_json",
+            cll(&["explain", "lotz-8", "--memory", "ll", "--pair", "0:3", "--format", "json"])
+        );
+        // Filters that leave nothing say so, with how many events the run has.
+        insta::assert_snapshot!(
+            "cli_explain_lotz-8_ll_no_match",
+            cll(&["explain", "lotz-8", "--memory", "ll", "--event", "1", "--subtask", "tz"])
+        );
+        // Q-learning's reference is its training episode's score: a drop restoring cannot end is
+        // said to be one, with what the reference policy scores greedily.
+        insta::assert_snapshot!(
+            "cli_explain_lotz-8_q_ll_event-1",
+            cll(&["explain", "lotz-8", "--learner", "q", "--memory", "ll", "--event", "1"])
+        );
     });
 }
 
@@ -58,6 +73,10 @@ fn explain_refuses_events_and_pairs_the_run_does_not_have() {
         (&["--pair", "B:1"][..], "error: --pair: no agent \"B\"; the run's agents are bitstring (or 0 to 0)"),
         (&["--pair", "bitstring:8"][..], "error: --pair: no state 8; the domain's states are 0 to 7"),
         (&["--pair", "x"][..], "expected AGENT:STATE"),
+        (&["--pair", "0:2", "--event", "99"][..], "cannot be used with"),
+        (&["--pair", "0:2", "--layer", "7"][..], "cannot be used with"),
+        (&["--pair", "0:2", "--subtask", "nope"][..], "cannot be used with"),
+        (&["--pair", "0:2", "--at", "lowest"][..], "cannot be used with"),
     ] {
         let output = Command::new(env!("CARGO_BIN_EXE_cll"))
             .args(["explain", "lotz-8", "--memory", "ll"])
@@ -69,4 +88,25 @@ fn explain_refuses_events_and_pairs_the_run_does_not_have() {
         assert!(stderr.contains(message), "{args:?}: {stderr}");
         assert!(!stderr.contains("panicked"), "{stderr}");
     }
+}
+
+/// Every README block that shows a `$ cll …` command (a line of its own, right after the
+/// block's opening fence) shows what that command prints now; a block ending in `...` shows
+/// its beginning.
+#[test]
+fn the_readmes_shown_outputs_are_what_the_commands_print() {
+    let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
+    let mut checked = 0;
+    for block in readme.split("```\n$ cll ").skip(1) {
+        let (command, rest) = block.split_once('\n').unwrap();
+        let shown = &rest[..rest.find("```").unwrap()];
+        let args: Vec<&str> = command.split_whitespace().collect();
+        let printed = cll(&args);
+        match shown.strip_suffix("...\n") {
+            Some(start) => assert!(printed.starts_with(start), "README: $ cll {command}\n{printed}"),
+            None => assert_eq!(printed.trim_end(), shown.trim_end(), "README: $ cll {command}"),
+        }
+        checked += 1;
+    }
+    assert!(checked >= 1);
 }

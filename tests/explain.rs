@@ -82,7 +82,12 @@ fn the_pairs_behind_a_lost_lo_are_prefix_bits_turned_to_zero() {
             let lo = first.reference.score as u16;
             for p in &explained.pairs {
                 assert!(p.state < lo.min(bits), "{source} seed {seed}: bit {} outside the LO prefix {lo}", p.state);
-                assert_eq!((p.before.as_str(), p.after.as_str()), ("1", "0"), "{source} seed {seed}: bit {}", p.state);
+                assert_eq!(
+                    (p.before.as_deref(), p.after.as_deref()),
+                    (Some("1"), Some("0")),
+                    "{source} seed {seed}: bit {}",
+                    p.state
+                );
             }
             assert_eq!(explained.restored_all_score, first.reference.score, "{source} seed {seed}");
             assert_eq!(explained.unrestored_score, first.drop.score, "{source} seed {seed}");
@@ -137,8 +142,9 @@ fn restoring_the_named_rows_gives_back_most_of_the_refuel_collapse() {
         let back = (explained.restored_all_score - explained.unrestored_score)
             / (refuel.reference.score - explained.unrestored_score);
         assert!(back >= 0.75, "seed {seed}: restoring gives back {back:.2} of the collapse: {explained:?}");
-        assert!(explained.restoring.score >= refuel.reference.score - 0.1, "seed {seed}");
-        assert!(explained.restoring.pairs.len() < explained.pairs.len(), "seed {seed}");
+        let restoring = explained.restoring.as_ref().unwrap_or_else(|| panic!("seed {seed}: no restoring set"));
+        assert!(restoring.score >= refuel.reference.score - 0.1, "seed {seed}");
+        assert!(restoring.pairs.len() < explained.pairs.len(), "seed {seed}");
     }
 }
 
@@ -176,7 +182,7 @@ fn an_explanation_is_filtered_and_refuses_what_the_run_does_not_have() {
             .history
             .unwrap();
     assert!(!history.history.is_empty());
-    assert_eq!(history.layer_ends.len(), 3);
+    assert_eq!(history.pair.layer_ends.len(), 3);
     assert!(history.history.windows(2).all(|w| w[0].episode < w[1].episode && w[0].after == w[1].before));
 }
 
@@ -235,4 +241,49 @@ fn the_world_shows_the_policy_the_scores_measured() {
             let _ = Moment::default();
         }
     }
+}
+
+/// What the explanation prints about restoring holds when replayed here: the named set ends
+/// the drop, leaving out any one of its pairs does not, and a drop said not to end by
+/// restoring every changed pair does not.
+#[test]
+fn the_restoring_claims_hold_when_replayed() {
+    let cases = [
+        ("lotz-8", Overrides::default().memory(MemoryKind::Ll).seed(1), None),
+        ("lotz-8", Overrides::default().memory(MemoryKind::Ll).learner(LearnerKind::Q).seed(1), None),
+        ("lotz-20", Overrides::default().memory(MemoryKind::Cll).seed(4), None),
+        ("uav-paper", Overrides::default().learner(LearnerKind::Q).seed(1), Some(2)),
+    ];
+    let mut checked = 0;
+    for (source, overrides, layers) in cases {
+        let lab = finished(source, &overrides, layers);
+        for (i, e) in events(&lab).iter().enumerate() {
+            let explained = explain_event(&lab, i + 1, e, At::Drop).unwrap();
+            let subtask = SubtaskId(e.subtask as u8);
+            let drop = lab.probe(e.drop.episode, subtask).unwrap();
+            let reference = lab.probe(e.reference.episode, subtask).unwrap();
+            let with = |set: &[(usize, u16)]| {
+                let mut policy = drop.played.clone();
+                for &(agent, state) in set {
+                    policy[agent].restore_state_from(&reference.policy[agent], cll_lab::ids::StateId(state));
+                }
+                lab.replay_probe(&drop, &policy, &mut ())
+            };
+            let all: Vec<(usize, u16)> = explained.pairs.iter().map(|p| (p.agent, p.state)).collect();
+            assert_eq!(with(&all).to_bits(), explained.restored_all_score.to_bits(), "{source} event {}", i + 1);
+            match &explained.restoring {
+                Some(r) => {
+                    assert!(with(&r.pairs) >= explained.ended_from, "{source} event {}", i + 1);
+                    for left_out in 0..r.pairs.len() {
+                        let mut fewer = r.pairs.clone();
+                        fewer.remove(left_out);
+                        assert!(with(&fewer) < explained.ended_from, "{source} event {}: {left_out}", i + 1);
+                    }
+                }
+                None => assert!(with(&all) < explained.ended_from, "{source} event {}", i + 1),
+            }
+            checked += 1;
+        }
+    }
+    assert!(checked >= 5, "{checked} events checked");
 }

@@ -170,7 +170,7 @@ fn a_malformed_script_is_one_clear_error() {
         code,
         &stderr,
         &format!(
-            "error: {}: line 3, column 1: jump 5000: episode 5000 is past the run's end (3000 episodes)",
+            "error: {}: line 3, column 1: jump 5000: episode 5000 is past the run's budget (3000 episodes)",
             path.display()
         ),
     );

@@ -154,7 +154,7 @@ fn jump_to_lands_at_the_episode_forward_and_backward() {
     // Beyond the run: a message, and the lab stays where it was.
     app.update(Action::Jump(1_000));
     assert_eq!(moment(&app), at(0, 0));
-    assert_eq!(app.notice(), Some("episode 1000 is past the run's end (18 episodes)"));
+    assert_eq!(app.notice(), Some("episode 1000 is past the run's budget (18 episodes)"));
     app.update(Action::Jump(18));
     assert!(app.all_finished());
     assert_eq!(app.goal(), None);
@@ -402,7 +402,7 @@ fn the_jump_prompt_lands_at_the_typed_episode() {
     assert_eq!(app.prompt(), Some(""));
     apply(&mut app, &[Action::PromptChar('1'), Action::PromptChar('x'), Action::PromptChar('2')]);
     assert_eq!(app.prompt(), Some("12"));
-    assert_eq!(ViewModel::build(&app).prompt.map(|p| p.digits).as_deref(), Some("12"));
+    assert_eq!(ViewModel::build(&app).prompt.map(|p| p.text).as_deref(), Some("12"));
     // The prompt does not move the run until it is submitted.
     assert_eq!(moment(&app), at(0, 0));
     app.update(Action::PromptSubmit);
@@ -669,7 +669,7 @@ fn events_are_filtered_by_subtask_and_layer_and_visited_in_order() {
     app.update(Action::EventSubtask);
     app.update(Action::EventSubtask);
     assert_eq!(app.listed_events(), all, "back to every subtask");
-    app.update(Action::EventLayer);
+    // Layer 1 is skipped: nothing trained before it can be forgotten there.
     app.update(Action::EventLayer);
     assert!(app.listed_events().iter().all(|(_, e)| e.layer == 1));
     // n visits only what is listed, and says which event it is.

@@ -143,7 +143,7 @@ pub enum Command {
         #[arg(long)]
         event: Option<usize>,
         /// The history of one pair instead: AGENT:STATE (agent name or index, state id).
-        #[arg(long, value_parser = parse_pair)]
+        #[arg(long, value_parser = parse_pair, conflicts_with_all = ["subtask", "layer", "event", "at"])]
         pair: Option<(String, u16)>,
         /// Compare the pairs at the drop's first episode or at its lowest score.
         #[arg(long, value_parser = named::<crate::experiment::explain::At>(), default_value = "drop")]

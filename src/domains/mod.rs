@@ -63,6 +63,13 @@ impl DomainInfo {
         }
     }
 
+    /// Every action of `mask` by name, joined by `|` (tied greedy actions); `None` for no action.
+    pub fn mask_text(&self, mask: u8) -> Option<String> {
+        let names: Vec<&str> =
+            (0..8).filter(|a| mask & (1 << a) != 0).filter_map(|a| self.action_labels.get(a).copied()).collect();
+        (!names.is_empty()).then(|| names.join("|"))
+    }
+
     pub fn subtask_ids(&self) -> Vec<&'static str> {
         self.subtasks.iter().map(|s| s.id).collect()
     }

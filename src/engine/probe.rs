@@ -40,6 +40,14 @@ pub struct Probe {
     kind: Kind,
 }
 
+impl Probe {
+    /// Whether the score is a training episode's own (Q-learning explores in it; the EA's is
+    /// its accepted offspring's), not a greedy evaluation's.
+    pub fn trained(&self) -> bool {
+        matches!(self.kind, Kind::Training(..))
+    }
+}
+
 impl<D: Domain> Engine<D> {
     /// The measurement behind `subtask`'s score at curve row `row`, found by replaying the run
     /// from the latest checkpoint before it; `None` for a row not reached yet.

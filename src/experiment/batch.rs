@@ -2,16 +2,17 @@
 //!
 //! Run `i` plays seed `run_seed(base, i)` (`rng::run_seed`), whatever the thread count or the
 //! shard, so a record depends only on the scenario, the base seed and `i`. A line is written
-//! whole, and flushed, only when its run has ended; `--resume` keeps the whole lines already in
-//! the file (dropping a torn last one) and runs only the missing runs.
+//! whole, and flushed, only when its run has ended, and lines are written in run order (workers
+//! take runs in order; one finished early waits for those before it), so the file is the same
+//! whatever the thread count. `--resume` keeps the whole lines already in the file (dropping a
+//! torn last one) and runs only the missing runs.
 
-use std::collections::BTreeSet;
+use std::collections::{BTreeMap, BTreeSet};
 use std::io::{Seek, Write};
 use std::path::Path;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::mpsc;
 use std::time::Instant;
-
-use rayon::prelude::*;
 
 use super::record::{self, BatchRecord};
 use crate::error::{Error, Result};
@@ -142,25 +143,50 @@ pub fn run_batch(
     let start = Instant::now();
     let total = pending.len() as u64;
     let mut summary = BatchSummary { wanted: wanted.len() as u64, kept, written: 0, agent_steps: 0, seconds: 0.0 };
-    let (tx, rx) = mpsc::channel::<Result<(String, u64)>>();
+    let (tx, rx) = mpsc::channel::<(usize, Result<(String, u64)>)>();
+    let next = AtomicUsize::new(0);
+    let stop = AtomicBool::new(false);
+    let workers = pool.current_num_threads().min(pending.len()).max(1);
     std::thread::scope(|scope| -> Result<()> {
         scope.spawn(|| {
-            pool.install(|| {
-                pending.par_iter().for_each_with(tx, |tx, &run| {
-                    // A closed channel means the writer stopped on an error; nothing to do then.
-                    let _ = tx.send(record_line(scenario, options.runs, run));
-                });
+            pool.scope(|s| {
+                for _ in 0..workers {
+                    let tx = tx.clone();
+                    let (next, stop, pending) = (&next, &stop, &pending);
+                    s.spawn(move |_| {
+                        // Runs are taken in order, so at most one per worker waits to be written.
+                        while !stop.load(Ordering::Relaxed) {
+                            let i = next.fetch_add(1, Ordering::Relaxed);
+                            let Some(&run) = pending.get(i) else { break };
+                            if tx.send((i, record_line(scenario, options.runs, run))).is_err() {
+                                break;
+                            }
+                        }
+                    });
+                }
             });
+            drop(tx);
         });
-        for result in rx {
-            let (line, steps) = result?;
-            writer.write_all(format!("{line}\n").as_bytes()).map_err(io)?;
-            writer.flush().map_err(io)?;
-            summary.written += 1;
-            summary.agent_steps += steps;
-            progress(summary.written, total, summary.agent_steps, start.elapsed().as_secs_f64());
-        }
-        Ok(())
+        let mut early = BTreeMap::new();
+        let mut written = 0;
+        let outcome = (|| -> Result<()> {
+            for (i, result) in &rx {
+                early.insert(i, result?);
+                while let Some((line, steps)) = early.remove(&written) {
+                    writer.write_all(format!("{line}\n").as_bytes()).map_err(io)?;
+                    writer.flush().map_err(io)?;
+                    written += 1;
+                    summary.written += 1;
+                    summary.agent_steps += steps;
+                    progress(summary.written, total, summary.agent_steps, start.elapsed().as_secs_f64());
+                }
+            }
+            Ok(())
+        })();
+        // On an error the workers finish the run in hand and take no other.
+        stop.store(true, Ordering::Relaxed);
+        drop(rx);
+        outcome
     })?;
     summary.seconds = start.elapsed().as_secs_f64();
     Ok(summary)

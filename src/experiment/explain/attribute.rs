@@ -1,6 +1,6 @@
 //! An event's pairs: which changed, when and why, and what restoring them gives back.
 
-use super::{At, Cause, ChangedPair, ExplainedEvent, Restoring};
+use super::{At, Cause, ChangedPair, ExplainedEvent, Measured, Restoring};
 use crate::domains::Watch;
 use crate::engine::{Moment, Probe};
 use crate::ids::{AgentId, StateId, SubtaskId};
@@ -67,7 +67,7 @@ pub fn explain_event(lab: &Lab, index: usize, event: &ForgettingEvent, at: At) -
     let mut pairs: Vec<ChangedPair> = changed
         .iter()
         .zip(&trace)
-        .map(|(&(agent, state), &(changed_at, cause))| {
+        .map(|(&(agent, state), &(changed_at, at_layer_start, cause))| {
             let mut policy = drop.played.clone();
             restore(&mut policy, &reference.policy, agent, state);
             ChangedPair {
@@ -75,9 +75,10 @@ pub fn explain_event(lab: &Lab, index: usize, event: &ForgettingEvent, at: At) -
                 agent_name: clean(info.agent_names.get(agent).map_or("?", String::as_str)),
                 state: state.0,
                 state_label: clean(&lab.state_label(state)),
-                before: info.mask_label(mask(&reference.policy, agent, state)),
-                after: info.mask_label(mask(&drop.policy, agent, state)),
+                before: info.mask_text(mask(&reference.policy, agent, state)),
+                after: info.mask_text(mask(&drop.policy, agent, state)),
                 changed_at,
+                at_layer_start,
                 cause,
                 visits_reference: at_reference.of(agent, state.index()),
                 visits_drop: at_drop.of(agent, state.index()),
@@ -98,26 +99,30 @@ pub fn explain_event(lab: &Lab, index: usize, event: &ForgettingEvent, at: At) -
     }
     let max = info.subtasks.get(event.subtask).map_or(1.0, |s| s.max);
     let enough = event.reference.score - crate::metrics::events::RULE.drop * max;
-    let restoring = smallest_restoring(lab, &drop, &reference, &pairs, enough);
+    let restored_all_score = lab.replay_probe(&drop, &all, &mut ());
+    let restoring = (restored_all_score >= enough).then(|| smallest_restoring(lab, &drop, &reference, &pairs, enough));
     Some(ExplainedEvent {
         index,
         subtask: info.subtasks.get(event.subtask).map_or("?", |s| s.id).to_string(),
         layer: event.layer + 1,
         reference: event.reference,
+        reference_measured_by: if reference.trained() { Measured::Training } else { Measured::Evaluation },
         drop: event.drop,
         lowest: event.lowest,
         explained_at: at,
         pairs,
-        restored_all_score: lab.replay_probe(&drop, &all, &mut ()),
+        restored_all_score,
         unrestored_score: unrestored,
+        reference_policy_score: lab.replay_probe(&drop, &reference.policy, &mut ()),
+        ended_from: enough,
         restoring,
         integral: info.subtasks.get(event.subtask).is_some_and(|s| s.integral),
     })
 }
 
-/// A small set of pairs whose restoring brings the score to `enough`: all of them restored,
-/// then each put back to its drop value in turn, least useful first, where the score stays at
-/// `enough` without it (so no pair of the set can be left out alone).
+/// A small set of pairs whose restoring brings the score to `enough`, restoring all of them
+/// doing so: all restored, then each put back to its drop value in turn, least useful first,
+/// where the score stays at `enough` without it (so no pair of the set can be left out alone).
 fn smallest_restoring(lab: &Lab, drop: &Probe, reference: &Probe, ranked: &[ChangedPair], enough: f64) -> Restoring {
     let mut policy = drop.played.clone();
     for pair in ranked {
@@ -125,17 +130,15 @@ fn smallest_restoring(lab: &Lab, drop: &Probe, reference: &Probe, ranked: &[Chan
     }
     let mut score = lab.replay_probe(drop, &policy, &mut ());
     let mut kept: Vec<bool> = vec![true; ranked.len()];
-    if score >= enough {
-        for (i, pair) in ranked.iter().enumerate().rev() {
-            let state = StateId(pair.state);
-            restore(&mut policy, &drop.played, pair.agent, state);
-            let without = lab.replay_probe(drop, &policy, &mut ());
-            if without >= enough {
-                kept[i] = false;
-                score = without;
-            } else {
-                restore(&mut policy, &reference.policy, pair.agent, state);
-            }
+    for (i, pair) in ranked.iter().enumerate().rev() {
+        let state = StateId(pair.state);
+        restore(&mut policy, &drop.played, pair.agent, state);
+        let without = lab.replay_probe(drop, &policy, &mut ());
+        if without >= enough {
+            kept[i] = false;
+            score = without;
+        } else {
+            restore(&mut policy, &reference.policy, pair.agent, state);
         }
     }
     let pairs = ranked.iter().zip(&kept).filter(|(_, k)| **k).map(|(p, _)| (p.agent, p.state)).collect();
@@ -167,30 +170,33 @@ fn restore(policy: &mut [WorkingMemory], from: &[WorkingMemory], agent: usize, s
 }
 
 /// Replays the run from the reference's row to `drop_row`, episode by episode, and notes for
-/// each changed pair the last episode its pair changed and why.
+/// each changed pair the last episode its pair changed, whether a layer's start changed it, and
+/// why.
 fn trace_changes(
     lab: &Lab,
     reference: &Probe,
     drop_row: usize,
     changed: &[(usize, StateId)],
-) -> Vec<(Option<usize>, Option<Cause>)> {
-    let mut out = vec![(None, None); changed.len()];
+) -> Vec<(Option<usize>, Option<usize>, Option<Cause>)> {
+    let mut out = vec![(None, None, None); changed.len()];
     let mut replay = lab.clone();
     replay.seek(Moment { episode: reference.row as u64 + 1, time_step: 0 });
     let masks_now =
         |lab: &Lab| -> Vec<ActionMask> { changed.iter().map(|&(a, s)| mask(lab.snapshot().policies, a, s)).collect() };
-    // What the reference's evaluation played may differ from the policy after its row: CLL's
-    // Q-averaging runs after a layer's last evaluation.
-    let mut previous: Vec<ActionMask> = changed.iter().map(|&(a, s)| mask(&reference.policy, a, s)).collect();
+    let final_layer = lab.setup().layers.len();
     let mut note =
         |now: &[ActionMask], previous: &mut Vec<ActionMask>, at: usize, cause: &dyn Fn(usize, ActionMask) -> Cause| {
             for (i, (&now, before)) in now.iter().zip(previous.iter_mut()).enumerate() {
                 if now != *before {
-                    out[i] = (Some(at), Some(cause(i, *before)));
+                    let cause = cause(i, *before);
+                    out[i] = (Some(at), (cause == Cause::Averaging).then_some(final_layer), Some(cause));
                     *before = now;
                 }
             }
         };
+    // What the reference's evaluation played may differ from the policy after its row: CLL's
+    // Q-averaging runs after a layer's last evaluation, at the final layer's start.
+    let mut previous: Vec<ActionMask> = changed.iter().map(|&(a, s)| mask(&reference.policy, a, s)).collect();
     note(&masks_now(&replay), &mut previous, reference.row, &|_, _| Cause::Averaging);
     for episode in reference.row + 1..=drop_row {
         let ends_before = replay.layer_ends().len();

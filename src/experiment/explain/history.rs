@@ -14,25 +14,62 @@ use crate::text::clean;
 pub struct PairChange {
     /// The episode (0-based) after which the pair had its new value.
     pub episode: usize,
-    pub before: String,
-    pub after: String,
+    /// The layer (1-based) whose start made the change (CLL's Q-averaging), if one did: the
+    /// pair then still had its old value at the end of the episode's layer.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub at_layer_start: Option<usize>,
+    /// The action (or tied greedy actions, `a|b`) before and after; `None` for no action.
+    pub before: Option<String>,
+    pub after: Option<String>,
     pub cause: Cause,
-    /// Every subtask's recorded score after that episode, by id.
+    /// Every subtask's recorded score after that episode, by id, in the domain's order.
+    #[serde(serialize_with = "in_order")]
     pub scores: Vec<(String, f64)>,
+}
+
+/// Scores as a JSON object whose keys keep the domain's order.
+fn in_order<S: serde::Serializer>(scores: &[(String, f64)], serializer: S) -> Result<S::Ok, S::Error> {
+    use serde::ser::SerializeMap;
+    let mut map = serializer.serialize_map(Some(scores.len()))?;
+    for (id, value) in scores {
+        map.serialize_entry(id, value)?;
+    }
+    map.end()
+}
+
+/// The pair's value at one layer end.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct LayerEndValue {
+    /// 1-based.
+    pub layer: usize,
+    pub action: Option<String>,
+}
+
+/// One long-term memory entry for the pair's state.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct LongTermValue {
+    pub action: String,
+    /// The layer (1-based) that stored it.
+    pub layer: usize,
+}
+
+/// Which pair, and where it stood at the layer ends and in long-term memory.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Pair {
+    pub agent: usize,
+    pub agent_name: String,
+    pub state: u16,
+    pub state_label: String,
+    pub layer_ends: Vec<LayerEndValue>,
+    /// Long-term memory's entries for the state at the moment explained.
+    pub long_term: Vec<LongTermValue>,
 }
 
 /// Every change of one agent's pair in one state.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct PairHistory {
-    pub agent: usize,
-    pub agent_name: String,
-    pub state: u16,
-    pub state_label: String,
+    pub pair: Pair,
     pub history: Vec<PairChange>,
-    /// The pair at each layer end (1-based layer, action).
-    pub layer_ends: Vec<(usize, String)>,
-    /// Long-term memory's entries for the state at the run's end (`action@layer`).
-    pub long_term: Vec<String>,
 }
 
 /// The history of `agent`'s pair in `state` over the part of the run `lab` has done, found by
@@ -57,15 +94,17 @@ pub fn pair_history(lab: &Lab, agent: usize, state: u16) -> Option<PairHistory> 
         if now == previous {
             continue;
         }
-        let cause = Cause::of(&replay, agent, state_id, previous, replay.layer_ends().len() > ends_before);
+        let layer_started = replay.layer_ends().len() > ends_before;
+        let cause = Cause::of(&replay, agent, state_id, previous, layer_started);
         let snap = replay.snapshot();
         let episode = snap.curve.len().saturating_sub(1);
         let scores =
             info.subtasks.iter().zip(snap.curve.episode(episode)).map(|(s, v)| (s.id.to_string(), *v)).collect();
         history.push(PairChange {
             episode,
-            before: info.mask_label(previous),
-            after: info.mask_label(now),
+            at_layer_start: (cause == Cause::Averaging).then(|| replay.layer_ends().len() + 1),
+            before: info.mask_text(previous),
+            after: info.mask_text(now),
             cause,
             scores,
         });
@@ -74,13 +113,10 @@ pub fn pair_history(lab: &Lab, agent: usize, state: u16) -> Option<PairHistory> 
     let layer_ends = lab
         .layer_ends()
         .iter()
-        .map(|e| {
-            (
-                e.layer + 1,
-                info.mask_label(
-                    e.policies.get(agent).and_then(|p| p.masks.get(usize::from(state))).copied().unwrap_or(0),
-                ),
-            )
+        .map(|e| LayerEndValue {
+            layer: e.layer + 1,
+            action: info
+                .mask_text(e.policies.get(agent).and_then(|p| p.masks.get(usize::from(state))).copied().unwrap_or(0)),
         })
         .collect();
     let long_term = snap
@@ -89,17 +125,17 @@ pub fn pair_history(lab: &Lab, agent: usize, state: u16) -> Option<PairHistory> 
         .map(|m| {
             m.entries(state_id)
                 .iter()
-                .map(|e| format!("{}@L{}", info.mask_label(1 << e.action.0), e.layer + 1))
+                .map(|e| LongTermValue { action: info.mask_label(1 << e.action.0), layer: usize::from(e.layer) + 1 })
                 .collect()
         })
         .unwrap_or_default();
-    Some(PairHistory {
+    let pair = Pair {
         agent,
         agent_name: clean(info.agent_names.get(agent).map_or("?", String::as_str)),
         state,
         state_label: clean(&lab.state_label(state_id)),
-        history,
         layer_ends,
         long_term,
-    })
+    };
+    Some(PairHistory { pair, history })
 }

@@ -1,6 +1,7 @@
 //! The explanation as Markdown, for reading.
 
-use super::Explanation;
+use super::{ExplainedEvent, Explanation, Measured, PairHistory, compact};
+use crate::text::count;
 
 fn score(x: f64) -> String {
     format!("{x:.4}")
@@ -23,87 +24,141 @@ impl Explanation {
         );
         if let Some(events) = &self.events {
             if events.is_empty() {
-                out += "No forgetting event in this run.\n";
+                out += &match self.events_in_run {
+                    Some(n) if n > 0 => format!(
+                        "No event matches {} (the run has {}; `cll explain` without filters lists them).\n",
+                        self.filters.join(" "),
+                        count(n, "forgetting event")
+                    ),
+                    _ => "No forgetting event in this run.\n".into(),
+                };
             }
             for e in events {
-                let n = e.integral;
-                out += &format!(
-                    "## Event {}: {} {} → {} at ep {} (L{})\n\nReference: episode {}, score {}. Drop: episode {}, score {}; \
-                     lowest {} at episode {}. Pairs compared at the {}.\n\
-                     Replaying that evaluation: {} with no pair restored, {} with all {} restored; restoring {} of \
-                     them ({}) gives {}.\n\n",
-                    e.index,
-                    e.subtask,
-                    shown(e.reference.score, n),
-                    shown(e.drop.score, n),
-                    e.drop.episode,
-                    e.layer,
-                    e.reference.episode,
-                    score(e.reference.score),
-                    e.drop.episode,
-                    score(e.drop.score),
-                    score(e.lowest.score),
-                    e.lowest.episode,
-                    crate::named::Named::name(e.explained_at),
-                    score(e.unrestored_score),
-                    score(e.restored_all_score),
-                    e.pairs.len(),
-                    e.restoring.pairs.len(),
-                    e.restoring.pairs.iter().map(|(a, s)| format!("{a}:{s}")).collect::<Vec<_>>().join(" "),
-                    score(e.restoring.score)
-                );
-                if e.pairs.is_empty() {
-                    out += "No pair changed between the two moments.\n\n";
-                    continue;
-                }
-                out += "| restored alone | agent | state | before → after | changed at | cause | visits ref / drop |\n\
-                        |---|---|---|---|---|---|---|\n";
-                for p in &e.pairs {
-                    out += &format!(
-                        "| {} | {} | {} ({}) | {} → {} | {} | {} | {} / {} |\n",
-                        score(p.restored_score),
-                        p.agent_name,
-                        p.state_label,
-                        p.state,
-                        p.before,
-                        p.after,
-                        p.changed_at.map_or("–".into(), |e| e.to_string()),
-                        p.cause.map_or("–", crate::named::Named::name),
-                        p.visits_reference,
-                        p.visits_drop
-                    );
-                }
-                out += "\n";
+                out += &event_section(e);
             }
         }
         if let Some(h) = &self.history {
-            out += &format!("## History of {} in state {} ({})\n\n", h.agent_name, h.state_label, h.state);
-            if h.history.is_empty() {
-                out += "The pair never changed.\n";
-            } else {
-                out += "| after episode | before → after | cause | scores |\n|---|---|---|---|\n";
-                for c in &h.history {
-                    let scores: Vec<String> = c.scores.iter().map(|(id, v)| format!("{id} {}", score(*v))).collect();
-                    out += &format!(
-                        "| {} | {} → {} | {} | {} |\n",
-                        c.episode,
-                        c.before,
-                        c.after,
-                        crate::named::Named::name(c.cause),
-                        scores.join(", ")
-                    );
-                }
-            }
-            let ends: Vec<String> = h.layer_ends.iter().map(|(l, a)| format!("L{l} {a}")).collect();
-            out += &format!(
-                "\nAt the layer ends: {}.\n",
-                if ends.is_empty() { "none yet".into() } else { ends.join(", ") }
-            );
-            out += &format!(
-                "In long-term memory: {}.\n",
-                if h.long_term.is_empty() { "nothing".into() } else { h.long_term.join(" ") }
-            );
+            out += &history_section(h);
         }
         out
     }
+}
+
+/// Where a pair changed: after an episode, or at a layer's start after it.
+fn changed_at(episode: Option<usize>, at_layer_start: Option<usize>) -> String {
+    match (episode, at_layer_start) {
+        (None, _) => "–".into(),
+        (Some(e), None) => e.to_string(),
+        (Some(e), Some(layer)) => format!("{e}, at L{layer}'s start"),
+    }
+}
+
+fn event_section(e: &ExplainedEvent) -> String {
+    let n = e.integral;
+    let mut out = format!(
+        "## Event {}: {} {} → {} at ep {} (L{})\n\nReference: episode {}, score {} ({}). Drop: episode {}, score {}; \
+         lowest {} at episode {}. Pairs compared at the {}; the drop ends at {} or more.\n",
+        e.index,
+        e.subtask,
+        shown(e.reference.score, n),
+        shown(e.drop.score, n),
+        e.drop.episode,
+        e.layer,
+        e.reference.episode,
+        score(e.reference.score),
+        match e.reference_measured_by {
+            Measured::Evaluation => "a greedy evaluation",
+            Measured::Training => "its training episode's own score",
+        },
+        e.drop.episode,
+        score(e.drop.score),
+        score(e.lowest.score),
+        e.lowest.episode,
+        crate::named::Named::name(e.explained_at),
+        score(e.ended_from),
+    );
+    out += &format!(
+        "Replaying that evaluation: {} with no pair restored, {} with {} restored",
+        score(e.unrestored_score),
+        score(e.restored_all_score),
+        match e.pairs.len() {
+            1 => "the 1 changed pair".to_string(),
+            k => format!("all {k} changed pairs"),
+        }
+    );
+    out += &match &e.restoring {
+        Some(r) if r.pairs.len() < e.pairs.len() => format!(
+            "; restoring {} ({}) is enough: {}.\n",
+            count(r.pairs.len(), "pair"),
+            r.pairs.iter().map(|(a, s)| format!("{a}:{s}")).collect::<Vec<_>>().join(" "),
+            score(r.score)
+        ),
+        Some(_) if e.pairs.len() == 1 => ": restoring it ends the drop.\n".into(),
+        Some(_) => ": every one of them is needed to end the drop.\n".into(),
+        None if e.pairs.is_empty() => ".\n".into(),
+        None => ": restoring them does not end the drop, so no set of these pairs explains it.\n".into(),
+    };
+    if e.restoring.is_none() && e.reference_policy_score < e.ended_from {
+        out += &format!(
+            "Measured as the drop is, the whole policy of the reference moment scores {}: {}\n",
+            score(e.reference_policy_score),
+            match e.reference_measured_by {
+                Measured::Training => {
+                    "the reference is a training episode's score (exploration included), not a greedy \
+                     evaluation of the policy, so this drop is partly a change of measure, not forgetting."
+                }
+                Measured::Evaluation => "the drop is not undone by going back to that policy.",
+            }
+        );
+    }
+    out += "\n";
+    if e.pairs.is_empty() {
+        out += "No pair changed between the two moments.\n\n";
+        return out;
+    }
+    out += "| restored alone | agent | state | before → after | changed at | cause | visits ref / drop |\n\
+            |---|---|---|---|---|---|---|\n";
+    for p in &e.pairs {
+        out += &format!(
+            "| {} | {} | {} ({}) | {} → {} | {} | {} | {} / {} |\n",
+            score(p.restored_score),
+            p.agent_name,
+            p.state_label,
+            p.state,
+            compact(p.before.as_deref()),
+            compact(p.after.as_deref()),
+            changed_at(p.changed_at, p.at_layer_start),
+            p.cause.map_or("–", crate::named::Named::name),
+            p.visits_reference,
+            p.visits_drop
+        );
+    }
+    out + "\n"
+}
+
+fn history_section(h: &PairHistory) -> String {
+    let p = &h.pair;
+    let mut out = format!("## History of {} in state {} ({})\n\n", p.agent_name, p.state_label, p.state);
+    if h.history.is_empty() {
+        out += "The pair never changed.\n";
+    } else {
+        out += "| after episode | before → after | cause | scores |\n|---|---|---|---|\n";
+        for c in &h.history {
+            let scores: Vec<String> = c.scores.iter().map(|(id, v)| format!("{id} {}", score(*v))).collect();
+            out += &format!(
+                "| {} | {} → {} | {} | {} |\n",
+                changed_at(Some(c.episode), c.at_layer_start),
+                compact(c.before.as_deref()),
+                compact(c.after.as_deref()),
+                crate::named::Named::name(c.cause),
+                scores.join(", ")
+            );
+        }
+    }
+    let ends: Vec<String> =
+        p.layer_ends.iter().map(|v| format!("L{} {}", v.layer, compact(v.action.as_deref()))).collect();
+    out += &format!("\nAt the layer ends: {}.\n", if ends.is_empty() { "none yet".into() } else { ends.join(", ") });
+    let stored: Vec<String> = p.long_term.iter().map(|v| format!("{}@L{}", v.action, v.layer)).collect();
+    out += &format!("In long-term memory: {}.\n", if stored.is_empty() { "nothing".into() } else { stored.join(" ") });
+    out
 }

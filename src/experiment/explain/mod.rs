@@ -15,7 +15,7 @@ mod markdown;
 use serde::Serialize;
 
 pub use attribute::{explain_event, explain_events};
-pub use history::{PairHistory, pair_history};
+pub use history::{LayerEndValue, LongTermValue, Pair, PairChange, PairHistory, pair_history};
 
 use crate::ids::StateId;
 use crate::lab::Lab;
@@ -89,11 +89,15 @@ pub struct ChangedPair {
     pub agent_name: String,
     pub state: u16,
     pub state_label: String,
-    /// The action (or greedy actions) at the reference moment, and at the drop.
-    pub before: String,
-    pub after: String,
+    /// The action (or tied greedy actions, `a|b`) at the reference moment, and at the drop;
+    /// `None` where the policy held no action for the state.
+    pub before: Option<String>,
+    pub after: Option<String>,
     /// The episode (0-based) after which the pair last changed to its drop value.
     pub changed_at: Option<usize>,
+    /// The layer (1-based) whose start made that change (CLL's Q-averaging), if one did.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub at_layer_start: Option<usize>,
     pub cause: Option<Cause>,
     /// Decisions in the state during the dropped subtask's evaluation at each moment.
     pub visits_reference: u32,
@@ -115,8 +119,19 @@ pub enum At {
 
 crate::named!(At, "moment", At::Drop => "drop", At::Lowest => "lowest");
 
-/// The fewest pairs, taken in rank order, whose restoring ends the drop (brings the score back
-/// within the event threshold of the reference), or all of them if none does.
+/// How a recorded score was measured.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Measured {
+    /// A greedy evaluation of the policy.
+    Evaluation,
+    /// The score of the training episode that measured it (Q-learning's explores; the EA's is
+    /// its accepted offspring's).
+    Training,
+}
+
+/// A small set of pairs whose restoring ends the drop (brings the score back within the event
+/// threshold of the reference): no pair of it can be left out alone.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Restoring {
     /// (agent, state) of each pair.
@@ -133,6 +148,8 @@ pub struct ExplainedEvent {
     /// 1-based layer during which the drop happened.
     pub layer: usize,
     pub reference: Point,
+    /// How the reference score was measured.
+    pub reference_measured_by: Measured,
     pub drop: Point,
     pub lowest: Point,
     /// The moment the pairs below are compared at (`drop` or `lowest`).
@@ -141,7 +158,13 @@ pub struct ExplainedEvent {
     /// The drop's evaluation replayed with every named pair restored, and with none.
     pub restored_all_score: f64,
     pub unrestored_score: f64,
-    pub restoring: Restoring,
+    /// The drop's evaluation replayed on the whole policy of the reference moment: what the
+    /// reference policy scores when measured as the drop was.
+    pub reference_policy_score: f64,
+    /// The score from which the drop counts as ended (the reference less the event threshold).
+    pub ended_from: f64,
+    /// The smallest set that ends the drop; `None` when restoring every changed pair does not.
+    pub restoring: Option<Restoring>,
     /// Scores are whole numbers (LO*TZ counts).
     #[serde(skip)]
     pub integral: bool,
@@ -158,10 +181,17 @@ pub struct Explanation {
     pub learner: crate::scenario::LearnerKind,
     pub memory: crate::scenario::MemoryKind,
     pub profile: crate::scenario::Profile,
+    /// Every forgetting event of the run, before any filter.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub events_in_run: Option<usize>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub events: Option<Vec<ExplainedEvent>>,
-    #[serde(skip_serializing_if = "Option::is_none")]
+    /// With `--pair`: `pair` (the pair at the layer ends and in long-term memory) and `history`.
+    #[serde(flatten, skip_serializing_if = "Option::is_none")]
     pub history: Option<PairHistory>,
+    /// The filters asked for, as the command line gives them (for "no event matches").
+    #[serde(skip)]
+    pub filters: Vec<String>,
 }
 
 impl Explanation {
@@ -177,8 +207,10 @@ impl Explanation {
             learner: setup.learner(),
             memory: setup.memory(),
             profile: setup.profile(),
+            events_in_run: None,
             events: None,
             history: None,
+            filters: Vec::new(),
         }
     }
 }
@@ -196,6 +228,35 @@ pub struct Request {
     pub pair: Option<(String, u16)>,
     /// The moment of each event to explain.
     pub at: At,
+}
+
+impl Request {
+    /// The event filters as command-line options.
+    fn filters(&self) -> Vec<String> {
+        let mut out = Vec::new();
+        if let Some(k) = self.event {
+            out.push(format!("--event {k}"));
+        }
+        if let Some(s) = &self.subtask {
+            out.push(format!("--subtask {}", crate::text::clean(s)));
+        }
+        if let Some(l) = self.layer {
+            out.push(format!("--layer {l}"));
+        }
+        out
+    }
+}
+
+/// A pair's value for narrow columns: one action, or the first tied one and how many more
+/// (`unvisit+6`); `·` for none.
+pub fn compact(actions: Option<&str>) -> String {
+    match actions {
+        None => "·".into(),
+        Some(text) => match text.split_once('|') {
+            None => text.to_string(),
+            Some((first, rest)) => format!("{first}+{}", rest.split('|').count()),
+        },
+    }
 }
 
 /// The explanation of a finished run's events (or of one pair's history).
@@ -244,6 +305,8 @@ pub fn explain(lab: &Lab, request: &Request) -> crate::error::Result<Explanation
             n => format!("--event {k}: the run has {n} forgetting events (1 to {n})"),
         }));
     }
+    out.events_in_run = Some(events.len());
+    out.filters = request.filters();
     out.events = Some(explain_events(lab, &events, request.at, |index, e| {
         request.event.is_none_or(|k| k == index)
             && subtask.is_none_or(|j| j.index() == e.subtask)

@@ -121,15 +121,37 @@ impl App {
         self.reselect_event();
     }
 
+    /// `l`: every layer in which the filter's subtask (or any) can have an event, then all.
     pub(super) fn cycle_event_layer(&mut self) {
-        let layers = self.lead().setup().layers.len();
+        let possible: Vec<usize> = (0..self.lead().setup().layers.len()).filter(|&l| self.can_forget_in(l)).collect();
         self.event_filter.layer = match self.event_filter.layer {
-            None if layers > 0 => Some(0),
-            Some(l) if l + 1 < layers => Some(l + 1),
-            _ => None,
+            None => possible.first().copied(),
+            Some(l) => possible.iter().copied().find(|&p| p > l),
         };
         self.notice = Some(self.filter_notice());
         self.reselect_event();
+    }
+
+    /// Whether layer `layer` (0-based) can hold an event of the filter's subtask (or of any):
+    /// only a subtask trained in an earlier layer can be forgotten.
+    fn can_forget_in(&self, layer: usize) -> bool {
+        let setup = self.lead().setup();
+        setup.layers[..layer.min(setup.layers.len())]
+            .iter()
+            .any(|earlier| self.event_filter.subtask.is_none_or(|j| earlier.subtask.index() == j))
+    }
+
+    /// The filter in words, for messages: empty when every event is listed.
+    pub fn filter_words(&self) -> String {
+        let info = self.lead().snapshot().info;
+        let mut parts = Vec::new();
+        if let Some(s) = self.event_filter.subtask.and_then(|j| info.subtasks.get(j)) {
+            parts.push(s.id.to_string());
+        }
+        if let Some(l) = self.event_filter.layer {
+            parts.push(format!("layer {}", l + 1));
+        }
+        parts.join(", ")
     }
 
     fn filter_notice(&self) -> String {
@@ -228,6 +250,8 @@ impl App {
     /// `h` (or Enter in the inspector): the history of the selected pair.
     pub(super) fn history(&mut self) {
         let (side, agent, state) = match self.overlays.last() {
+            // One history at a time: `h` on it again would only stack a copy.
+            Some(Overlay::History { .. }) => return,
             Some(Overlay::Inspect { side, explained, selected, .. }) => match explained.pairs.get(*selected) {
                 Some(p) => (*side, p.agent, p.state),
                 None => return,

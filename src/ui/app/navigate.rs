@@ -35,8 +35,12 @@ impl App {
     /// Moves to the moment after `episode` episodes, or says why it cannot.
     pub(super) fn jump_to_episode(&mut self, episode: u64) {
         let total = self.lead().setup().total_episodes();
+        if let Some(end) = self.reached_end_before(episode) {
+            self.notice = Some(format!("the run ends after episode {end}; it has no episode {episode}"));
+            return;
+        }
         if episode > total {
-            self.notice = Some(format!("episode {episode} is past the run's end ({total} episodes)"));
+            self.notice = Some(format!("episode {episode} is past the run's budget ({total} episodes)"));
             return;
         }
         self.jump(Moment { episode, time_step: 0 });
@@ -68,7 +72,7 @@ impl App {
         let next = self.listed_events().into_iter().find(|(_, e)| Self::event_moment(e) > now);
         match next {
             Some((side, event)) => self.go_to_event(side, event),
-            None if self.all_finished() => self.notice = Some("no later forgetting event".into()),
+            None if self.all_finished() => self.notice = Some(self.none_listed("later")),
             None => {
                 let known = self.listed_events().len();
                 self.start_goal(Goal::NextEvent(known));
@@ -81,7 +85,15 @@ impl App {
         let prev = self.listed_events().into_iter().rfind(|(_, e)| Self::event_moment(e) < now);
         match prev {
             Some((side, event)) => self.go_to_event(side, event),
-            None => self.notice = Some("no earlier forgetting event".into()),
+            None => self.notice = Some(self.none_listed("earlier")),
+        }
+    }
+
+    /// `no later forgetting event`, naming the filter if one hides events.
+    fn none_listed(&self, which: &str) -> String {
+        match self.filter_words() {
+            words if words.is_empty() => format!("no {which} forgetting event"),
+            words => format!("no {which} forgetting event of {words} (f / l change the filter)"),
         }
     }
 

@@ -7,7 +7,9 @@ use ratatui::text::{Line, Span};
 use ratatui::widgets::{Block, Borders, Clear, Paragraph, Widget};
 
 use super::panel::{fit, fit_state, visible};
+use crate::experiment::explain::{ExplainedEvent, Measured, PairHistory, compact};
 use crate::named::Named;
+use crate::text::count;
 use crate::ui::app::{App, Overlay};
 use crate::ui::theme::Theme;
 
@@ -28,28 +30,53 @@ fn score(x: f64, integral: bool) -> String {
     if integral { format!("{x:.0}") } else { format!("{x:.2}") }
 }
 
+/// Where an overlay is drawn on a screen of `area`: nearly all of a narrow screen, nine tenths
+/// of a wide one.
+fn frame(area: Rect) -> Rect {
+    let w = if area.width < 100 { area.width.saturating_sub(2).max(area.width.min(60)) } else { area.width * 9 / 10 };
+    let h = (area.height * 4 / 5).max(area.height.min(12));
+    Rect { x: area.x + (area.width - w) / 2, y: area.y + (area.height - h) / 2, width: w, height: h }
+}
+
+/// Characters a row has on a screen of `size` (inside the border, after the selection mark).
+fn row_room(size: (u16, u16)) -> usize {
+    usize::from(frame(Rect::new(0, 0, size.0, size.1)).width.saturating_sub(3))
+}
+
+/// Widest of `texts` (in characters), at least `least`.
+fn widest<'a>(texts: impl Iterator<Item = &'a str>, least: usize) -> usize {
+    texts.map(|t| t.chars().count()).max().unwrap_or(0).max(least)
+}
+
+/// Table cells, each padded to its column's width; the last column takes the rest.
+fn cells(values: &[String], widths: &[usize]) -> String {
+    values.iter().zip(widths).map(|(v, &w)| fit(v, w)).collect::<Vec<_>>().join(" ")
+}
+
 impl OverlayView {
     pub fn build(app: &App, theme: Theme) -> Option<Self> {
+        let room = row_room(app.size());
         let view = match app.overlays().last()? {
             Overlay::Events { selected } => {
                 let filter = app.event_filter();
                 let info = app.lead().snapshot().info;
                 let subtask = filter.subtask.and_then(|j| info.subtasks.get(j)).map_or("every subtask", |s| s.id);
                 let layer = filter.layer.map_or("every layer".to_string(), |l| format!("layer {}", l + 1));
+                let so_far = if app.all_finished() { "" } else { " so far" };
                 let rows: Vec<String> = app
                     .listed_events()
                     .iter()
                     .map(|(side, e)| {
                         let integral = info.subtasks.get(e.subtask).is_some_and(|s| s.integral);
                         format!(
-                            "{} · lowest {} at ep {}",
+                            "{} · lowest{so_far} {} at ep {}",
                             app.describe_event(*side, e),
                             score(e.lowest.score, integral),
                             e.lowest.episode
                         )
                     })
                     .collect();
-                let head = vec![format!("{} events of {subtask}, {layer}", rows.len())];
+                let head = vec![format!("{} of {subtask}, {layer}", count(rows.len(), "event"))];
                 Self {
                     theme,
                     title: "Forgetting events".into(),
@@ -60,121 +87,169 @@ impl OverlayView {
                 }
             }
             Overlay::Inspect { side, event, explained, selected } => {
-                let e = explained;
-                let n = e.integral;
-                let restoring = &e.restoring;
-                let head_line = format!(
-                    "restoring {} pair{} returns {} from {} to {} of its {}",
-                    restoring.pairs.len(),
-                    if restoring.pairs.len() == 1 { "" } else { "s" },
-                    e.subtask,
-                    score(e.unrestored_score, n),
-                    score(restoring.score, n),
-                    score(e.reference.score, n)
-                );
-                let agent_w = e.pairs.iter().map(|p| p.agent_name.chars().count()).max().unwrap_or(1).clamp(5, 9);
-                let state_w = e
-                    .pairs
-                    .iter()
-                    .map(|p| format!("#{} {}", p.state, p.state_label).chars().count())
-                    .max()
-                    .unwrap_or(5)
-                    .clamp(5, 30);
-                let move_w = e
-                    .pairs
-                    .iter()
-                    .map(|p| p.before.chars().count() + p.after.chars().count() + 3)
-                    .max()
-                    .unwrap_or(6)
-                    .clamp(6, 21);
-                let head = vec![
-                    head_line,
-                    format!(
-                        "{} pairs changed since ep {}; all restored: {}",
-                        e.pairs.len(),
-                        e.reference.episode,
-                        score(e.restored_all_score, n)
-                    ),
-                    format!(
-                        "{:>8}  {:<agent_w$} {:<state_w$} {:<move_w$} {:>7} {:<11} {:>9}",
-                        "restored", "agent", "state", "change", "at ep", "cause", "visits r/d"
-                    ),
-                ];
-                let rows = e
-                    .pairs
-                    .iter()
-                    .map(|p| {
-                        let member = restoring.pairs.contains(&(p.agent, p.state));
-                        format!(
-                            "{:>8}{} {:<agent_w$} {} {:<move_w$} {:>7} {:<11} {:>4}/{:<4}",
-                            score(p.restored_score, n),
-                            if member { "!" } else { " " },
-                            fit(&p.agent_name, agent_w),
-                            fit_state(&format!("#{} {}", p.state, p.state_label), p.state, state_w),
-                            fit(&format!("{} → {}", p.before, p.after), move_w),
-                            p.changed_at.map_or("–".into(), |c| c.to_string()),
-                            p.cause.map_or("–", Named::name),
-                            p.visits_reference,
-                            p.visits_drop
-                        )
-                    })
-                    .collect();
-                Self {
-                    theme,
-                    title: format!("Event · {}", app.describe_event(*side, event)),
-                    head,
-                    rows,
-                    selected: Some(*selected),
-                    hint: "! the smallest set that ends the drop · j / k select · Enter history · Esc closes".into(),
-                }
+                inspector(app, theme, *side, event, explained, *selected, room)
             }
-            Overlay::History { history, scroll } => {
-                let h = history;
-                let ends: Vec<String> = h.layer_ends.iter().map(|(l, a)| format!("L{l} {a}")).collect();
-                let head = vec![
-                    format!("at the layer ends: {}", if ends.is_empty() { "none yet".into() } else { ends.join(", ") }),
-                    format!(
-                        "in long-term memory: {}",
-                        if h.long_term.is_empty() { "nothing".into() } else { h.long_term.join(" ") }
-                    ),
-                ];
-                let mut rows: Vec<String> = h
-                    .history
-                    .iter()
-                    .map(|c| {
-                        let scores: Vec<String> = c
-                            .scores
-                            .iter()
-                            .map(
-                                |(id, v)| {
-                                    if v.fract() == 0.0 { format!("{id} {v:.0}") } else { format!("{id} {v:.2}") }
-                                },
-                            )
-                            .collect();
-                        format!(
-                            "after ep {:>7}  {:<20} {:<11} {}",
-                            c.episode,
-                            format!("{} → {}", c.before, c.after),
-                            c.cause.name(),
-                            scores.join(" ")
-                        )
-                    })
-                    .collect();
-                if rows.is_empty() {
-                    rows.push("the pair has not changed up to now".into());
-                }
-                let rows = rows.split_off((*scroll).min(rows.len().saturating_sub(1)));
-                Self {
-                    theme,
-                    title: format!("History · {} in #{} {}", h.agent_name, h.state, h.state_label),
-                    head,
-                    rows,
-                    selected: None,
-                    hint: "j / k scroll · Esc closes".into(),
-                }
-            }
+            Overlay::History { history, scroll } => history_view(theme, history, *scroll),
         };
         Some(view)
+    }
+}
+
+fn inspector(
+    app: &App,
+    theme: Theme,
+    side: usize,
+    event: &crate::metrics::ForgettingEvent,
+    e: &ExplainedEvent,
+    selected: usize,
+    room: usize,
+) -> OverlayView {
+    let n = e.integral;
+    let summary = match &e.restoring {
+        Some(r) => format!(
+            "restoring {} gives {} back {} (from {}; it was {})",
+            count(r.pairs.len(), "pair"),
+            e.subtask,
+            score(r.score, n),
+            score(e.unrestored_score, n),
+            score(e.reference.score, n)
+        ),
+        None if e.pairs.is_empty() => {
+            format!("no pair changed; {} stays at {}", e.subtask, score(e.unrestored_score, n))
+        }
+        None => format!(
+            "restoring them all gives {} (needs {}): no set of these pairs ends the drop",
+            score(e.restored_all_score, n),
+            score(e.ended_from, n)
+        ),
+    };
+    let mut head = vec![
+        summary,
+        format!(
+            "{} changed since ep {}; all restored: {}",
+            count(e.pairs.len(), "pair"),
+            e.reference.episode,
+            score(e.restored_all_score, n)
+        ),
+    ];
+    if e.restoring.is_none() && e.reference_measured_by == Measured::Training && e.reference_policy_score < e.ended_from
+    {
+        head.push(format!(
+            "the reference {} was a training episode's (exploring); greedily that policy scores {}",
+            score(e.reference.score, n),
+            score(e.reference_policy_score, n)
+        ));
+    }
+    let table: Vec<[String; 7]> = e
+        .pairs
+        .iter()
+        .map(|p| {
+            let member = e.restoring.as_ref().is_some_and(|r| r.pairs.contains(&(p.agent, p.state)));
+            [
+                format!("{}{}", score(p.restored_score, n), if member { "!" } else { "" }),
+                p.agent_name.clone(),
+                format!("#{} {}", p.state, p.state_label),
+                format!("{} → {}", compact(p.before.as_deref()), compact(p.after.as_deref())),
+                match (p.changed_at, p.at_layer_start) {
+                    (None, _) => "–".into(),
+                    (Some(c), None) => c.to_string(),
+                    (Some(c), Some(l)) => format!("{c}→L{l}"),
+                },
+                p.cause.map_or("–", Named::name).to_string(),
+                format!("{}/{}", p.visits_reference, p.visits_drop),
+            ]
+        })
+        .collect();
+    let titles = ["alone", "agent", "state", "change", "at ep", "cause", "visits"];
+    let mut widths: Vec<usize> =
+        (0..titles.len()).map(|c| widest(table.iter().map(|r| r[c].as_str()), titles[c].chars().count())).collect();
+    // The state's words take what is left; on a narrow screen the visits, then the cause, go.
+    let mut columns: Vec<usize> = (0..titles.len()).collect();
+    let fixed = |columns: &[usize], widths: &[usize]| -> usize {
+        columns.iter().filter(|&&c| c != 2).map(|&c| widths[c] + 1).sum()
+    };
+    for dropped in [6, 5] {
+        if room.saturating_sub(fixed(&columns, &widths)) >= 14 {
+            break;
+        }
+        columns.retain(|&c| c != dropped);
+    }
+    widths[2] = widths[2].min(room.saturating_sub(fixed(&columns, &widths)).max(5));
+    let pick =
+        |row: &[String]| -> (Vec<String>, Vec<usize>) { columns.iter().map(|&c| (row[c].clone(), widths[c])).unzip() };
+    let (names, name_widths) = pick(&titles.map(String::from));
+    head.push(format!(" {}", cells(&names, &name_widths)));
+    let rows = table
+        .iter()
+        .zip(&e.pairs)
+        .map(|(row, p)| {
+            let (mut values, widths) = pick(row);
+            if let Some(at) = columns.iter().position(|&c| c == 2) {
+                values[at] = fit_state(&row[2], p.state, widths[at]);
+            }
+            cells(&values, &widths)
+        })
+        .collect();
+    OverlayView {
+        theme,
+        title: format!("Event · {}", app.describe_event(side, event)),
+        head,
+        rows,
+        selected: Some(selected),
+        hint: match e.restoring {
+            Some(_) => "! the smallest set that ends the drop · j / k select · Enter history · Esc closes".into(),
+            None => "j / k select · Enter history · Esc closes".into(),
+        },
+    }
+}
+
+fn history_view(theme: Theme, h: &PairHistory, scroll: usize) -> OverlayView {
+    let p = &h.pair;
+    let ends: Vec<String> =
+        p.layer_ends.iter().map(|v| format!("L{} {}", v.layer, compact(v.action.as_deref()))).collect();
+    let stored: Vec<String> = p.long_term.iter().map(|v| format!("{}@L{}", v.action, v.layer)).collect();
+    let ids: Vec<&str> =
+        h.history.first().map(|c| c.scores.iter().map(|(id, _)| id.as_str()).collect()).unwrap_or_default();
+    let table: Vec<Vec<String>> = h
+        .history
+        .iter()
+        .map(|c| {
+            let mut row = vec![
+                match c.at_layer_start {
+                    None => c.episode.to_string(),
+                    Some(l) => format!("{}→L{l}", c.episode),
+                },
+                format!("{} → {}", compact(c.before.as_deref()), compact(c.after.as_deref())),
+                c.cause.name().to_string(),
+            ];
+            row.extend(
+                c.scores.iter().map(|(_, v)| if v.fract() == 0.0 { format!("{v:.0}") } else { format!("{v:.2}") }),
+            );
+            row
+        })
+        .collect();
+    let mut titles: Vec<String> = ["after ep", "change", "cause"].map(String::from).to_vec();
+    titles.extend(ids.iter().map(|id| id.to_string()));
+    let widths: Vec<usize> =
+        (0..titles.len()).map(|c| widest(table.iter().map(|r| r[c].as_str()), titles[c].chars().count())).collect();
+    let mut head = vec![
+        format!("at the layer ends: {}", if ends.is_empty() { "none yet".into() } else { ends.join(", ") }),
+        format!("in long-term memory: {}", if stored.is_empty() { "nothing".into() } else { stored.join(" ") }),
+    ];
+    let mut rows: Vec<String> = table.iter().map(|r| cells(r, &widths)).collect();
+    if rows.is_empty() {
+        rows.push("the pair has not changed up to now".into());
+    } else {
+        head.push(format!(" {}", cells(&titles, &widths)));
+    }
+    let rows = rows.split_off(scroll.min(rows.len().saturating_sub(1)));
+    OverlayView {
+        theme,
+        title: format!("History · {} in #{} {}", p.agent_name, p.state, p.state_label),
+        head,
+        rows,
+        selected: None,
+        hint: "j / k scroll · Esc closes".into(),
     }
 }
 
@@ -182,8 +257,7 @@ impl Widget for &OverlayView {
     /// Drawn over most of `area` (the whole screen).
     fn render(self, area: Rect, buf: &mut Buffer) {
         let theme = self.theme;
-        let (w, h) = ((area.width * 9 / 10).max(area.width.min(60)), (area.height * 4 / 5).max(area.height.min(12)));
-        let rect = Rect { x: area.x + (area.width - w) / 2, y: area.y + (area.height - h) / 2, width: w, height: h };
+        let rect = frame(area);
         let title = format!(" {} ", crate::text::clean(&self.title));
         let block = Block::new().borders(Borders::ALL).border_style(theme.border(true)).title(title);
         let inner = block.inner(rect);

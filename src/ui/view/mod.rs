@@ -137,7 +137,11 @@ impl ViewModel {
             focus: app.focus(),
             help: app.help_open().then(|| Help::new(theme)),
             overlay: explain::OverlayView::build(app, theme),
-            prompt: app.prompt().map(|digits| Prompt { theme, digits: digits.to_string() }),
+            prompt: app.prompt().zip(app.prompt_kind()).map(|(text, kind)| Prompt {
+                theme,
+                kind,
+                text: text.to_string(),
+            }),
             narration: app.guide().map(|g| {
                 let text = g.shown.and_then(|i| g.lesson.steps.get(i)).map_or(String::new(), |s| clean(&s.say));
                 let hint = if app.goal().is_some() {

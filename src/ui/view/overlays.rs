@@ -6,6 +6,7 @@ use ratatui::layout::{Constraint, Flex, Layout, Rect};
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Block, Borders, Clear, Paragraph, Widget, Wrap};
 
+use crate::ui::app::PromptKind;
 use crate::ui::keymap::BINDINGS;
 use crate::ui::theme::Theme;
 
@@ -79,20 +80,26 @@ impl Widget for &Help {
     }
 }
 
-/// The episode prompt.
+/// The open prompt: an episode to jump to, or words to search the memory rows for.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Prompt {
     pub theme: Theme,
-    pub digits: String,
+    pub kind: PromptKind,
+    pub text: String,
 }
 
 impl Widget for &Prompt {
     /// Drawn centred in `area` (the whole screen).
     fn render(self, area: Rect, buf: &mut Buffer) {
-        let rect = centered(area, 40, 3);
-        let block = Block::new().borders(Borders::ALL).border_style(self.theme.border(true)).title(" Jump to episode ");
+        let (title, enter) = match self.kind {
+            PromptKind::Episode => (" Jump to episode ", "Enter jumps"),
+            PromptKind::Search => (" Search memory rows ", "Enter filters"),
+        };
+        let rect = centered(area, 44, 3);
+        let block = Block::new().borders(Borders::ALL).border_style(self.theme.border(true)).title(title);
         Clear.render(rect, buf);
-        Paragraph::new(format!(" {}▏ Enter jumps, Esc cancels", self.digits)).block(block).render(rect, buf);
+        let text = format!(" {}▏ {enter}, Esc cancels", crate::text::clean(&self.text));
+        Paragraph::new(text).block(block).render(rect, buf);
     }
 }
 

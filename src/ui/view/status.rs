@@ -51,7 +51,12 @@ impl StatusBar {
             memory,
             seed: setup.seed(),
             layer: format!("{}/{}", p.layer + 1, setup.layers.len()),
-            episode: format!("{}/{}", p.episode, setup.total_episodes()),
+            // A run that halted early has no more episodes than it played.
+            episode: if p.finished {
+                format!("{} (end)", p.episode)
+            } else {
+                format!("{}/{}", p.episode, setup.total_episodes())
+            },
             time_step: format!("{}/{}", snap.time_step, snap.episode_length),
             speed,
             activity,

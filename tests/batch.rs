@@ -55,6 +55,8 @@ fn records_do_not_depend_on_jobs_or_shards() {
         (a.join().unwrap(), b.join().unwrap())
     });
     assert!(a.status.success() && b.status.success());
+    // Lines are written in run order, so the files are byte-identical whatever the thread count.
+    assert_eq!(std::fs::read(&one).unwrap(), std::fs::read(&two).unwrap());
     let reference = sorted_lines(&[&one]);
     assert_eq!(reference.len(), 6);
     assert_eq!(reference, sorted_lines(&[&two]));

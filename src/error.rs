@@ -64,6 +64,9 @@ pub enum Error {
         #[source]
         source: std::io::Error,
     },
+    /// A signal ended the command (the terminal restored first).
+    #[error("ended by signal {0}")]
+    Signal(i32),
 }
 
 impl Error {
@@ -72,6 +75,8 @@ impl Error {
         match self {
             Self::Input(_) | Self::Usage(_) => 2,
             Self::Io { .. } | Self::Failed(_) => 1,
+            // The shell's convention for a process a signal ended.
+            Self::Signal(signal) => 128u8.saturating_add(u8::try_from(*signal).unwrap_or(0)),
         }
     }
 

@@ -32,6 +32,9 @@ pub const TEXT_CAP: u64 = 4 << 20;
 pub const TABLE_CAP: u64 = 64 << 20;
 /// Bytes one line of a batch file may hold (a Q-learning record of `uav-paper` is ~250 KB).
 pub const RECORD_LINE_CAP: u64 = 16 << 20;
+/// Bytes and lines a whole batch file may hold.
+pub const BATCH_FILE_CAP: u64 = 4 << 30;
+pub const BATCH_LINES_CAP: usize = 1_000_000;
 
 impl Kind {
     fn cap(self) -> u64 {
@@ -106,7 +109,8 @@ pub struct Line {
     pub end: u64,
 }
 
-/// The lines of a batch file, each read up to [`RECORD_LINE_CAP`].
+/// The lines of a batch file, each read up to [`RECORD_LINE_CAP`], the whole up to
+/// [`BATCH_LINES_CAP`] lines and [`BATCH_FILE_CAP`] bytes.
 pub fn lines(path: &Path) -> Result<Vec<Line>> {
     let file = path.display().to_string();
     if path.is_dir() {
@@ -124,6 +128,13 @@ pub fn lines(path: &Path) -> Result<Vec<Line>> {
             return Ok(out);
         }
         let number = out.len() + 1;
+        if number > BATCH_LINES_CAP || end + read as u64 > BATCH_FILE_CAP {
+            let message = format!(
+                "the file goes on past the {BATCH_LINES_CAP} lines or {} a batch file may hold (docs/limits.md)",
+                megabytes(BATCH_FILE_CAP)
+            );
+            return Err(InputError::one(&file, format!("line {number}"), message).into());
+        }
         if bytes.len() as u64 > RECORD_LINE_CAP {
             let message =
                 format!("is longer than the {} a record may have (docs/limits.md)", megabytes(RECORD_LINE_CAP));

@@ -127,10 +127,16 @@ pub fn load(name: &str) -> Result<Lesson> {
     let (file, text) = match BUILTIN_LESSONS.iter().find(|(n, _)| *n == name) {
         Some((n, text)) => (format!("builtin:lessons/{n}"), (*text).to_string()),
         None => {
-            let text = std::fs::read_to_string(name).map_err(|e| {
+            let path = std::path::Path::new(name);
+            if !path.exists() {
                 let names: Vec<&str> = BUILTIN_LESSONS.iter().map(|(n, _)| *n).collect();
-                Error::Usage(format!("{name}: file: no such lesson ({e}); built-in lessons: {}", names.join(", ")))
-            })?;
+                return Err(Error::Usage(format!(
+                    "{}: file: no such file and no built-in lesson of that name (built-in lessons: {})",
+                    crate::text::clean(name),
+                    names.join(", ")
+                )));
+            }
+            let text = crate::fsio::read_text(path, crate::fsio::Kind::Lesson)?;
             (name.to_string(), text)
         }
     };

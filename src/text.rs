@@ -7,6 +7,12 @@ pub fn clean(text: &str) -> String {
     text.chars().map(|c| if c.is_control() { '?' } else { c }).collect()
 }
 
+/// [`clean`] for a text of several lines (a table, a report): line breaks are kept, nothing is
+/// clipped.
+pub fn printable(text: &str) -> String {
+    text.chars().map(|c| if c.is_control() && c != '\n' { '?' } else { c }).collect()
+}
+
 /// [`clean`] for a message of several lines: line breaks are kept, every line is clipped.
 pub fn clean_lines(text: &str) -> String {
     text.split('\n').map(|line| clip(&clean(line))).collect::<Vec<_>>().join("\n")

@@ -2,7 +2,8 @@
 //! End to end in a real pseudo-terminal: `cll tui uav-quick` opens the lab with every panel,
 //! `e` finishes an episode (the status bar moves from `ep 0/180` to `ep 1/180`), `?` shows the
 //! help overlay, and `q` quits with exit code 0 after leaving the alternate screen, so the
-//! user's terminal is restored.
+//! user's terminal is restored; so do the signals that end a process, and a stop (Ctrl-Z,
+//! SIGTSTP) gives the terminal back until SIGCONT redraws the lab.
 
 use std::io::{Read, Write};
 use std::num::NonZeroU16;
@@ -18,6 +19,7 @@ const TIMEOUT: Duration = Duration::from_secs(10);
 const POLL: Duration = Duration::from_millis(20);
 const LEAVE_ALTERNATE_SCREEN: &[u8] = b"\x1b[?1049l";
 const ENTER_ALTERNATE_SCREEN: &[u8] = b"\x1b[?1049h";
+const SHOW_CURSOR: &[u8] = b"\x1b[?25h";
 
 /// The lab running in a pty, with everything it has written so far.
 struct Session {
@@ -201,4 +203,66 @@ fn tui_opens_steps_shows_help_and_quits_cleanly() {
     assert!(left > entered, "the alternate screen was entered again after leaving it");
     assert!(left >= frames_end, "the alternate screen was not left after the last frame");
     assert!(!lab.parser.screen().alternate_screen(), "the terminal is still on the alternate screen");
+}
+
+fn signal(lab: &Session, name: &str) {
+    let pid = lab.child.process_id().expect("the child's pid").to_string();
+    let status = std::process::Command::new("kill").args([&format!("-{name}"), &pid]).status().unwrap();
+    assert!(status.success(), "kill -{name} {pid}");
+}
+
+/// The bytes written since `from`.
+fn since(lab: &Session, from: usize) -> Vec<u8> {
+    lab.output.lock().unwrap()[from..].to_vec()
+}
+
+fn wait_for_panels(lab: &mut Session) {
+    lab.wait_for("the lab's panels", |screen| screen.contents().contains("Working memory"));
+}
+
+/// A signal that ends the process ends the lab first: the terminal leaves the alternate screen
+/// with its cursor shown and cooked mode back, and the exit status is 128 + the signal.
+#[test]
+fn ending_signals_restore_the_terminal() {
+    for (name, number) in [("TERM", 15), ("HUP", 1), ("INT", 2), ("QUIT", 3)] {
+        let mut lab = Session::spawn(&["tui", "lotz-8"]);
+        wait_for_panels(&mut lab);
+        let drawn = lab.parsed;
+        signal(&lab, name);
+        let status = lab.wait_exit();
+        assert_eq!(status.exit_code(), 128 + number, "SIG{name}: {status}\n{}", lab.dump());
+        let after = since(&lab, drawn);
+        assert!(rfind(&after, LEAVE_ALTERNATE_SCREEN).is_some(), "SIG{name}: the alternate screen was not left");
+        assert!(rfind(&after, SHOW_CURSOR).is_some(), "SIG{name}: the cursor was not shown again");
+        assert!(!lab.parser.screen().alternate_screen(), "SIG{name}: still on the alternate screen");
+        assert!(!lab.parser.screen().hide_cursor(), "SIG{name}: the cursor is hidden");
+    }
+}
+
+/// Ctrl-Z (and SIGTSTP) gives the terminal back and stops the lab; continued, it takes the
+/// alternate screen again and redraws every panel; `q` still quits cleanly.
+#[test]
+fn a_stop_gives_the_terminal_back_and_a_continue_redraws() {
+    for stop in ["ctrl-z", "TSTP"] {
+        let mut lab = Session::spawn(&["tui", "lotz-8"]);
+        wait_for_panels(&mut lab);
+        let drawn = lab.parsed;
+        match stop {
+            "ctrl-z" => lab.press(b"\x1a"),
+            _ => signal(&lab, stop),
+        }
+        lab.wait_for("the terminal given back", |screen| !screen.alternate_screen());
+        assert!(!lab.parser.screen().hide_cursor(), "{stop}: the cursor is hidden while stopped");
+        let stopped = lab.parsed;
+        assert!(rfind(&since(&lab, drawn), LEAVE_ALTERNATE_SCREEN).is_some());
+        signal(&lab, "CONT");
+        lab.wait_for("the lab redrawn", |screen| {
+            screen.alternate_screen() && screen.contents().contains("Working memory")
+        });
+        assert!(rfind(&since(&lab, stopped), ENTER_ALTERNATE_SCREEN).is_some(), "{stop}");
+        lab.press(b"q");
+        let status = lab.wait_exit();
+        assert_eq!(status.exit_code(), 0, "{stop}: {status}\n{}", lab.dump());
+        assert!(!lab.parser.screen().alternate_screen());
+    }
 }

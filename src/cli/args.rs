@@ -14,11 +14,44 @@ pub const DEFAULT_SCENARIO: &str = "uav-quick";
 
 #[derive(Debug, Parser)]
 #[command(name = "cll", version, about = "Watch catastrophic forgetting in layered and complementary layered learning")]
+#[command(args_conflicts_with_subcommands = true)]
 pub struct Cli {
     #[command(subcommand)]
     pub command: Option<Command>,
     /// Scenario to open in the lab (built-in name or JSON file), when no command is given.
     pub scenario: Option<String>,
+    /// The lab's choices, as `cll tui` takes them.
+    #[command(flatten)]
+    pub choices: LabChoices,
+    #[command(flatten)]
+    pub limits: LimitOptions,
+}
+
+/// What one run may cost before it is refused (docs/limits.md); every command takes them.
+#[derive(Debug, Clone, clap::Args)]
+pub struct LimitOptions {
+    /// Most megabytes of recorded scores a run may hold (8 bytes per subtask and episode).
+    #[arg(long, global = true, value_name = "MB", default_value_t = crate::limits::DEFAULT.curve_bytes >> 20,
+          value_parser = clap::value_parser!(u64).range(1..=1 << 24))]
+    pub max_curve_mb: u64,
+    /// Most agent decisions a run may simulate (an upper estimate, evaluations included).
+    #[arg(long, global = true, value_name = "N", default_value_t = crate::limits::DEFAULT.agent_steps,
+          value_parser = clap::value_parser!(u64).range(1..))]
+    pub max_agent_steps: u64,
+    /// Most grid cells times depots a UAV world may set up.
+    #[arg(long, global = true, value_name = "N", default_value_t = crate::limits::DEFAULT.setup,
+          value_parser = clap::value_parser!(u64).range(1..))]
+    pub max_setup: u64,
+}
+
+impl LimitOptions {
+    pub fn limits(&self) -> crate::limits::Limits {
+        crate::limits::Limits {
+            curve_bytes: self.max_curve_mb << 20,
+            agent_steps: self.max_agent_steps,
+            setup: self.max_setup,
+        }
+    }
 }
 
 #[derive(Debug, Subcommand)]

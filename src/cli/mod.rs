@@ -1,7 +1,7 @@
 //! The command line: clap definitions and dispatch to the drivers. No logic beyond that: what
 //! a command computes, decides and prints lives with the code it describes.
 
-use std::io::Write;
+use std::io::{IsTerminal, Write};
 use std::path::Path;
 
 mod args;
@@ -26,8 +26,14 @@ fn pretty_json(value: &impl serde::Serialize) -> Result<String> {
 
 /// Runs one command line; output goes to `out`.
 pub fn run(cli: Cli, out: &mut impl Write) -> Result<()> {
+    crate::limits::set(cli.limits.limits());
     match cli.command {
-        None => tui(cli.scenario.as_deref(), None),
+        None => {
+            if let Some(word) = cli.scenario.as_deref() {
+                refuse_command_typo(word)?;
+            }
+            tui(cli.scenario.as_deref(), Some(&cli.choices))
+        }
         Some(Command::Tui { scenario, choices, from, run, line, event }) => match (from, run, line) {
             (Some(file), Some(run), None) => crate::ui::run_from(Path::new(&file), Pick::Run(run), event),
             (Some(file), None, Some(line)) => crate::ui::run_from(Path::new(&file), Pick::Line(line as usize), event),
@@ -42,7 +48,7 @@ pub fn run(cli: Cli, out: &mut impl Write) -> Result<()> {
             lab.run_to_end();
             let outcome = Outcome::of(&lab);
             let text = match format {
-                Format::Text => outcome.to_text(),
+                Format::Text => crate::text::printable(&outcome.to_text()),
                 Format::Json => pretty_json(&outcome)?,
             };
             write_out(out, &text)
@@ -72,8 +78,10 @@ pub fn run(cli: Cli, out: &mut impl Write) -> Result<()> {
             if let Some(dir) = curves {
                 report.write_curves(Path::new(&dir), replace(force), &inputs)?;
             }
+            // JSON escapes control characters itself; a CSV stays exact unless it goes to a terminal.
             let text = match format {
-                ReportFormat::Md => report.to_markdown(),
+                ReportFormat::Md => crate::text::printable(&report.to_markdown()),
+                ReportFormat::Csv if std::io::stdout().is_terminal() => crate::text::printable(&report.to_csv()),
                 ReportFormat::Csv => report.to_csv(),
                 ReportFormat::Json => pretty_json(&report)?,
             };
@@ -168,6 +176,28 @@ fn run_check(what: CheckCommand, out: &mut impl Write) -> Result<()> {
             };
             write_out(out, &text)
         }
+    }
+}
+
+/// A bare word that is neither a scenario nor a file but close to a command's name is taken for
+/// a mistyped command.
+fn refuse_command_typo(word: &str) -> Result<()> {
+    if scenario::builtin(word).is_some() || Path::new(word).exists() {
+        return Ok(());
+    }
+    let command = <Cli as clap::CommandFactory>::command();
+    let closest = command
+        .get_subcommands()
+        .map(|c| c.get_name())
+        .map(|name| (strsim::jaro_winkler(word, name), name))
+        .filter(|(score, _)| *score > 0.8)
+        .max_by(|a, b| a.0.total_cmp(&b.0));
+    match closest {
+        Some((_, name)) => Err(Error::Usage(format!(
+            "{}: no such command, scenario or file; did you mean `cll {name}`?",
+            crate::text::clean(word)
+        ))),
+        None => Ok(()),
     }
 }
 

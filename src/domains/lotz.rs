@@ -38,7 +38,6 @@ pub struct LotzWorld {
 
 impl Lotz {
     pub fn new(bits: usize) -> Self {
-        let n = bits as f64;
         Self {
             info: DomainInfo {
                 kind: "lotz",
@@ -47,14 +46,9 @@ impl Lotz {
                 action_names: vec!["0", "1"],
                 action_labels: vec!["0", "1"],
                 subtasks: vec![
-                    SubtaskInfo { id: SUBTASK_IDS[0], name: "leading ones", integral: true, max: n },
-                    SubtaskInfo { id: SUBTASK_IDS[1], name: "trailing zeros", integral: true, max: n },
-                    SubtaskInfo {
-                        id: SUBTASK_IDS[2],
-                        name: "LO*TZ",
-                        integral: true,
-                        max: (n / 2.0).floor() * (n / 2.0).ceil(),
-                    },
+                    SubtaskInfo { id: SUBTASK_IDS[0], name: "leading ones", integral: true, max: score_max(bits, 0) },
+                    SubtaskInfo { id: SUBTASK_IDS[1], name: "trailing zeros", integral: true, max: score_max(bits, 1) },
+                    SubtaskInfo { id: SUBTASK_IDS[2], name: "LO*TZ", integral: true, max: score_max(bits, 2) },
                 ],
             },
         }
@@ -62,6 +56,15 @@ impl Lotz {
 
     pub fn bits(&self) -> usize {
         self.info.states
+    }
+}
+
+/// The best score of subtask `index` (`SUBTASK_IDS` order) on `bits` bits.
+pub fn score_max(bits: usize, index: usize) -> f64 {
+    let n = bits as f64;
+    match index {
+        2 => (n / 2.0).floor() * (n / 2.0).ceil(),
+        _ => n,
     }
 }
 

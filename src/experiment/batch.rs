@@ -8,7 +8,7 @@
 //! torn last one) and runs only the missing runs.
 
 use std::collections::{BTreeMap, BTreeSet};
-use std::io::{Seek, Write};
+use std::io::Write;
 use std::path::Path;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::mpsc;
@@ -106,11 +106,24 @@ pub fn run_batch(
     let io = |source| Error::Io { context: file.clone(), source };
     let wanted: Vec<u64> = (0..options.runs).filter(|&i| options.shard.is_none_or(|s| s.includes(i))).collect();
     let mut done = BTreeSet::new();
+    if out.is_dir() {
+        return Err(Error::Usage(format!("{file}: is a folder; --out names the batch file to write")));
+    }
     let exists = out.metadata().is_ok_and(|m| m.len() > 0);
     if exists && !options.resume {
         return Err(Error::Usage(format!(
             "{file}: already holds records; --resume completes the batch, or choose another --out"
         )));
+    }
+    let mut writer = std::fs::OpenOptions::new().create(true).append(true).open(out).map_err(io)?;
+    // One batch writes a file at a time; the lock lasts as long as `writer`.
+    if let Err(e) = writer.try_lock() {
+        return Err(match e {
+            std::fs::TryLockError::WouldBlock => Error::Usage(format!(
+                "{file}: another batch is writing this file; wait for it, or choose another --out"
+            )),
+            std::fs::TryLockError::Error(e) => io(e),
+        });
     }
     if exists {
         let existing = record::read(out)?;
@@ -123,18 +136,21 @@ pub fn run_batch(
                     "{file}: line {line}: written by another batch (scenario hash, seed or --runs differ); --resume needs the same command"
                 )));
             }
-            done.insert(r.run);
+            if !done.insert(r.run) {
+                return Err(Error::Usage(format!(
+                    "{file}: line {line}: run {} is there twice; the file is not one batch's, --resume leaves it alone",
+                    r.run
+                )));
+            }
         }
-        // Drop a torn last line before appending.
-        let f = std::fs::OpenOptions::new().write(true).open(out).map_err(io)?;
-        f.set_len(existing.whole_bytes).map_err(io)?;
+        // Drop a torn last record before appending.
+        writer.set_len(existing.whole_bytes).map_err(io)?;
         if existing.unterminated {
-            (&f).seek(std::io::SeekFrom::End(0)).and_then(|_| (&f).write_all(b"\n")).map_err(io)?;
+            writer.write_all(b"\n").map_err(io)?;
         }
     }
     let pending: Vec<u64> = wanted.iter().copied().filter(|i| !done.contains(i)).collect();
     let kept = (wanted.len() - pending.len()) as u64;
-    let mut writer = std::fs::OpenOptions::new().create(true).append(true).open(out).map_err(io)?;
     let mut builder = rayon::ThreadPoolBuilder::new();
     if let Some(jobs) = options.jobs {
         builder = builder.num_threads(jobs);

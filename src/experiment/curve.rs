@@ -101,6 +101,12 @@ impl CompactCurve {
                 if bytes.len() % 6 != 0 {
                     return None;
                 }
+                // The counts are checked before anything is allocated: a line of a few bytes
+                // may claim billions of episodes.
+                let counts = bytes.chunks_exact(6).map(|c| u64::from(u32::from_le_bytes([c[2], c[3], c[4], c[5]])));
+                if counts.sum::<u64>() != self.episodes as u64 {
+                    return None;
+                }
                 let mut out = Vec::with_capacity(self.episodes);
                 for chunk in bytes.chunks_exact(6) {
                     let value = u16::from_le_bytes([chunk[0], chunk[1]]);

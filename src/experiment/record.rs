@@ -118,7 +118,7 @@ impl BatchRecord {
         if series.is_empty() || series.len() > 16 {
             return Err(format!("curve.series: must hold 1 to 16 subtasks, got {}", series.len()));
         }
-        let episodes: u64 = layers.iter().map(|l| l.episodes).sum();
+        let episodes = layers.iter().fold(0u64, |sum, l| sum.saturating_add(l.episodes));
         if self.curve.episodes as u64 != episodes {
             return Err(format!("curve.episodes: is {}, but the layers ran {episodes}", self.curve.episodes));
         }
@@ -135,6 +135,16 @@ impl BatchRecord {
         for (k, s) in series.iter().enumerate() {
             if !(s.max.is_finite() && s.max > 0.0 && s.max <= 1e9) {
                 return Err(format!("curve.series[{k}].max: must be above 0 and at most 1e9, got {}", s.max));
+            }
+        }
+        for (k, change) in self.outcome.pairs.between.iter().enumerate() {
+            if !(change.from < change.to && change.to < layers.len()) {
+                return Err(format!(
+                    "outcome.pairs.between[{k}]: from {} to {} must name two layers in order (0 to {})",
+                    change.from,
+                    change.to,
+                    layers.len() - 1
+                ));
             }
         }
         for (l, layer) in layers.iter().enumerate() {
@@ -178,9 +188,13 @@ pub struct RecordFile {
     pub unterminated: bool,
 }
 
-/// Whether a line is the start of a record cut off while being written (and nothing else).
+/// How every record line begins (the writer sorts keys, and this is the first).
+const RECORD_HEAD: &str = "{\"agent_steps\":";
+
+/// A record cut off while being written: the start of a record line, not yet whole JSON.
 fn torn(text: &str) -> bool {
-    text.starts_with("{\"") && serde_json::from_str::<serde_json::Value>(text).is_err_and(|e| e.is_eof())
+    (text.starts_with(RECORD_HEAD) || RECORD_HEAD.starts_with(text))
+        && serde_json::from_str::<serde_json::Value>(text).is_err_and(|e| e.is_eof())
 }
 
 /// Reads a batch file. Blank lines are passed over; a last line without its newline is a record

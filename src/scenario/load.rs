@@ -17,18 +17,16 @@ pub fn load(source: &str) -> Result<ValidScenario, InputError> {
     if let Some(b) = builtin(source) {
         return parse(b.text, &label_of(source)).map(|s| s.named(source));
     }
-    match std::fs::read_to_string(source) {
-        Ok(text) => parse(&text, source),
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
-            let names: Vec<&str> = BUILTINS.iter().map(|b| b.name).collect();
-            Err(InputError::one(
-                source,
-                "file",
-                format!("no such file and no built-in scenario of that name (built-ins: {})", names.join(", ")),
-            ))
-        }
-        Err(e) => Err(InputError::one(source, "file", format!("cannot be read: {e}"))),
+    let path = std::path::Path::new(source);
+    if !path.exists() {
+        let names: Vec<&str> = BUILTINS.iter().map(|b| b.name).collect();
+        return Err(InputError::one(
+            source,
+            "file",
+            format!("no such file and no built-in scenario of that name (built-ins: {})", names.join(", ")),
+        ));
     }
+    parse(&crate::fsio::read_text(path, crate::fsio::Kind::Scenario)?, source)
 }
 
 /// `cll scenarios`: one line per built-in, its name and its description.
@@ -56,6 +54,17 @@ pub fn parse(text: &str, file: &str) -> Result<ValidScenario, InputError> {
     let scenario: Scenario = serde_path_to_error::deserialize(&mut de).map_err(|e| from_serde(file, &e))?;
     de.end().map_err(|e| from_serde_json(file, "", &e))?;
     validate(scenario, file)
+}
+
+fn json_kind(value: &serde_json::Value) -> &'static str {
+    match value {
+        serde_json::Value::Null => "null",
+        serde_json::Value::Bool(_) => "a boolean",
+        serde_json::Value::Number(_) => "a number",
+        serde_json::Value::String(_) => "a string",
+        serde_json::Value::Array(_) => "a list",
+        serde_json::Value::Object(_) => "an object",
+    }
 }
 
 /// Fields whose value is a list of records; everywhere else a record must be a JSON object.
@@ -104,6 +113,15 @@ fn shape_problems(value: &serde_json::Value) -> Vec<Problem> {
         return out;
     }
     walk(value, "", false, &mut out);
+    if let Some(domain) = value.get("domain").filter(|d| !d.is_object()) {
+        out.push(Problem {
+            location: "domain".into(),
+            message: format!(
+                "must be an object naming one domain ({{\"lotz\": {{...}}}} or {{\"uav\": {{...}}}}), got {}",
+                json_kind(domain)
+            ),
+        });
+    }
     if let Some(domain) = value.get("domain").and_then(Value::as_object).filter(|d| d.len() != 1) {
         let names: Vec<&str> = domain.keys().map(String::as_str).collect();
         out.push(Problem {

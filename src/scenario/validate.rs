@@ -145,10 +145,13 @@ fn problems(scenario: &Scenario) -> Vec<Problem> {
     probability(&mut fail, "q.gamma", scenario.q.gamma);
     for (i, rule) in scenario.initial_policy.iter().flatten().enumerate() {
         for (j, feature) in rule.when.iter().enumerate() {
-            if !FEATURE_IDS.contains(&feature.trim_start_matches('!')) {
+            if !FEATURE_IDS.contains(&feature.strip_prefix('!').unwrap_or(feature)) {
                 fail(
                     format!("initial_policy[{i}].when[{j}]"),
-                    format!("unknown feature {feature:?}; allowed: {} (each may start with !)", FEATURE_IDS.join(", ")),
+                    format!(
+                        "unknown feature {feature:?}; allowed: {} (each may start with one !)",
+                        FEATURE_IDS.join(", ")
+                    ),
                 );
             }
         }
@@ -169,8 +172,84 @@ fn problems(scenario: &Scenario) -> Vec<Problem> {
     }
     for (i, layer) in scenario.layers.iter().enumerate() {
         layer_problems(&mut fail, i, layer, &subtasks);
+        if let (Some(halt), Some(max)) = (layer.halt_at, score_max(&scenario.domain, &layer.subtask))
+            && halt > max
+        {
+            fail(
+                format!("layers[{i}].halt_at"),
+                format!("is {halt}, above the best score {} allows ({max}); the layer would never halt", layer.subtask),
+            );
+        }
+    }
+    // A scenario's cost is judged only once its sizes are valid.
+    if out.is_empty() {
+        cost_problems(&mut |location, message| out.push(Problem { location, message }), scenario, subtasks.len());
     }
     out
+}
+
+/// The best score of a subtask; `None` where the domain's sizes are invalid (their own lines
+/// say so).
+fn score_max(domain: &DomainConfig, subtask: &str) -> Option<f64> {
+    match domain {
+        DomainConfig::Lotz(l) if !(1..=MAX_BITS).contains(&l.bits) => None,
+        DomainConfig::Lotz(l) => {
+            let index = lotz::SUBTASK_IDS.iter().position(|id| *id == subtask)?;
+            Some(lotz::score_max(l.bits as usize, index))
+        }
+        DomainConfig::Uav(u) => {
+            let kind = crate::domains::uav::TaskKind::ALL.into_iter().find(|k| k.id() == subtask)?;
+            let task = u.tasks.defined().into_iter().find(|(id, _)| *id == subtask)?.1;
+            (1..=MAX_TIME_STEPS).contains(&task.time_steps).then(|| kind.score_max(task.time_steps as usize))
+        }
+    }
+}
+
+/// What a run of the scenario would cost, against the limits in force (docs/limits.md).
+fn cost_problems(fail: &mut impl FnMut(String, String), scenario: &Scenario, subtasks: usize) {
+    let limits = crate::limits::current();
+    let episodes: u64 = scenario.layers.iter().map(|l| l.episodes).sum();
+    let curve = episodes.saturating_mul(subtasks as u64).saturating_mul(8);
+    if curve > limits.curve_bytes {
+        fail(
+            "layers[].episodes".into(),
+            format!(
+                "{episodes} episodes of {subtasks} subtasks record {} MB of scores, over the limit of {} MB (--max-curve-mb raises it)",
+                curve >> 20,
+                limits.curve_bytes >> 20
+            ),
+        );
+    }
+    // Every episode trains once and may evaluate every subtask: an upper estimate.
+    let (agents, steps, cells, depots) = match &scenario.domain {
+        DomainConfig::Lotz(l) => (1, u64::from(l.bits), 0, 0),
+        DomainConfig::Uav(u) => {
+            let tasks = u.tasks.defined();
+            let steps = tasks.iter().map(|(_, t)| u64::from(t.time_steps)).max().unwrap_or(0);
+            let agents = tasks.first().map_or(0, |(_, t)| t.uavs.len() as u64);
+            (agents, steps, u64::from(u.width) * u64::from(u.height), u.depots.len() as u64)
+        }
+    };
+    let decisions = episodes.saturating_mul(1 + subtasks as u64).saturating_mul(agents).saturating_mul(steps);
+    if decisions > limits.agent_steps {
+        fail(
+            "layers[].episodes".into(),
+            format!(
+                "a run may simulate up to {decisions} agent decisions, over the limit of {} (--max-agent-steps raises it)",
+                limits.agent_steps
+            ),
+        );
+    }
+    let setup = cells.saturating_mul(depots);
+    if setup > limits.setup {
+        fail(
+            "domain.uav.depots".into(),
+            format!(
+                "{cells} cells times {depots} depots is {setup} to set up, over the limit of {} (--max-setup raises it)",
+                limits.setup
+            ),
+        );
+    }
 }
 
 /// Largest grid side.

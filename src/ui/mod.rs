@@ -5,9 +5,11 @@
 pub mod action;
 pub mod app;
 pub mod bench;
+pub mod events;
 pub mod keymap;
 pub mod layout;
 pub mod render;
+pub mod terminal;
 pub mod theme;
 pub mod view;
 
@@ -20,6 +22,7 @@ use ratatui::backend::Backend;
 
 pub use action::Action;
 pub use app::{App, Budget};
+pub use events::{Events, Request};
 pub use layout::Panel;
 pub use view::ViewModel;
 
@@ -53,21 +56,6 @@ pub fn open_labs(scenario: &str, overrides: &Overrides, memory: Option<MemoryCho
     }
 }
 
-/// Where the loop's events come from: the terminal, or a test's list.
-pub trait Events {
-    /// The next event, waiting at most `timeout`.
-    fn next(&mut self, timeout: Duration) -> std::io::Result<Option<Event>>;
-}
-
-/// The terminal's events.
-pub struct TerminalEvents;
-
-impl Events for TerminalEvents {
-    fn next(&mut self, timeout: Duration) -> std::io::Result<Option<Event>> {
-        if crossterm::event::poll(timeout)? { crossterm::event::read().map(Some) } else { Ok(None) }
-    }
-}
-
 /// The action of a terminal event, if any.
 pub fn action_of(event: &Event, app: &App) -> Option<Action> {
     match event {
@@ -85,6 +73,19 @@ where
     B::Error: std::error::Error + Send + Sync + 'static,
 {
     loop {
+        match events.request() {
+            Some(Request::End(signal)) => return Err(Error::Signal(signal)),
+            Some(Request::Suspend) => {
+                events.suspend().map_err(Error::io("suspending the lab"))?;
+                // The screen was cleared: with both buffers blank, the next frame is drawn whole.
+                terminal.swap_buffers();
+                terminal.swap_buffers();
+                if let Ok(size) = terminal.size() {
+                    app.update(Action::Resize(size.width, size.height));
+                }
+            }
+            None => {}
+        }
         let vm = ViewModel::build(app);
         terminal
             .draw(|frame| render::draw(frame, &vm))
@@ -172,11 +173,12 @@ pub fn run_app(app: App) -> Result<()> {
         ));
     }
     let mut app = app.with_color(std::env::var_os("NO_COLOR").is_none_or(|v| v.is_empty()));
+    let mut events = terminal::TerminalEvents::install().map_err(Error::io("handling signals"))?;
     let mut terminal = ratatui::try_init().map_err(Error::io("opening the terminal"))?;
     if let Ok(size) = terminal.size() {
         app.update(Action::Resize(size.width, size.height));
     }
-    let result = event_loop(&mut terminal, &mut app, &mut TerminalEvents);
+    let result = event_loop(&mut terminal, &mut app, &mut events);
     ratatui::try_restore().map_err(Error::io("restoring the terminal"))?;
     result
 }

@@ -27,6 +27,14 @@ pub enum TaskKind {
 impl TaskKind {
     pub const ALL: [TaskKind; 3] = [TaskKind::Refuel, TaskKind::TakeoffSurvey, TaskKind::Survey];
 
+    /// The best score an episode of `time_steps` steps allows.
+    pub fn score_max(self, time_steps: usize) -> f64 {
+        match self {
+            TaskKind::TakeoffSurvey => time_steps as f64 / time_steps.saturating_sub(1).max(1) as f64,
+            _ => 1.0,
+        }
+    }
+
     pub fn id(self) -> &'static str {
         match self {
             Self::Refuel => "refuel",
@@ -96,12 +104,11 @@ impl Uav {
         let subtasks = spec
             .tasks
             .iter()
-            .map(|t| {
-                let max = match t.kind {
-                    TaskKind::TakeoffSurvey => t.time_steps as f64 / t.time_steps.saturating_sub(1).max(1) as f64,
-                    _ => 1.0,
-                };
-                SubtaskInfo { id: t.kind.id(), name: t.kind.name(), integral: false, max }
+            .map(|t| SubtaskInfo {
+                id: t.kind.id(),
+                name: t.kind.name(),
+                integral: false,
+                max: t.kind.score_max(t.time_steps),
             })
             .collect();
         let info = DomainInfo {

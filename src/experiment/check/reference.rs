@@ -187,7 +187,7 @@ fn condition_scenario(name: &str, learner: LearnerKind, memory: MemoryKind, conf
     match configs {
         Some(dir) => {
             let path = format!("{}/{name}.xml", dir.trim_end_matches('/'));
-            let text = std::fs::read_to_string(&path).map_err(Error::io(&path))?;
+            let text = crate::fsio::read_text(std::path::Path::new(&path), crate::fsio::Kind::Xml)?;
             Ok(scenario::import::import_xml(&text, &path)?.scenario)
         }
         None => Ok(scenario::load("uav-paper")?
@@ -204,6 +204,14 @@ pub fn check_reference(
     seed: u64,
     configs: Option<&str>,
 ) -> Result<ReferenceCheck> {
+    if let Some(dir) = configs.filter(|d| !std::path::Path::new(d).is_dir()) {
+        return Err(crate::error::InputError::one(
+            dir,
+            "--configs",
+            "is not a folder; expected the folder of the original XML configs",
+        )
+        .into());
+    }
     let mut rows = Vec::new();
     let mut zero_refuel = Vec::new();
     let mut forgetting = Vec::new();

@@ -99,7 +99,7 @@ fn condition_report(condition: Condition, sourced: &[&Sourced]) -> ConditionRepo
             ltm_entries: summary(&of(&|r| Some(r.outcome.pairs.ltm_entries as f64))),
             ltm_draws: summary(&of(&|r| Some(r.outcome.ltm_draws as f64))),
         },
-        agent_steps: runs.iter().map(|r| r.outcome.agent_steps).sum(),
+        agent_steps: runs.iter().fold(0u64, |sum, r| sum.saturating_add(r.outcome.agent_steps)),
         forgot_most: if mfm_per_run.len() == sourced.len() {
             worst::worst_runs(sourced, &mfm_per_run)
         } else {

@@ -46,25 +46,38 @@ impl<'a, 'input> Element<'a, 'input> {
             .collect()
     }
 
-    /// The first child element of that name, if any.
-    pub(super) fn find(&self, name: &str) -> Option<Self> {
-        let node = self.node.children().find(|n| n.is_element() && n.tag_name().name() == name)?;
-        Some(Self { node, path: self.at(name) })
+    /// The child element of that name, if any; one that appears twice is refused (which one
+    /// would count is not for the importer to guess).
+    pub(super) fn find(&self, name: &str) -> Result<Option<Self>, Problem> {
+        let mut found = self.node.children().filter(|n| n.is_element() && n.tag_name().name() == name);
+        let Some(node) = found.next() else { return Ok(None) };
+        if let Some(again) = found.next() {
+            let line = again.document().text_pos_at(again.range().start).row;
+            return Err(problem(
+                self.at(name),
+                format!("appears more than once (again on line {line}); expected once"),
+            ));
+        }
+        Ok(Some(Self { node, path: self.at(name) }))
     }
 
-    /// The first child element of that name.
+    /// The child element of that name.
     pub(super) fn child(&self, name: &str) -> Result<Self, Problem> {
-        self.find(name).ok_or_else(|| problem(self.at(name), "is required but missing"))
+        self.find(name)?.ok_or_else(|| problem(self.at(name), "is required but missing"))
     }
 
-    /// The trimmed text of this element.
-    pub(super) fn own_text(&self) -> &'a str {
-        self.node.text().unwrap_or_default().trim()
+    /// The trimmed text of this element, which holds only text (a comment or an element
+    /// inside a value is refused rather than read as part of it or not).
+    pub(super) fn own_text(&self) -> Result<&'a str, Problem> {
+        if self.node.children().any(|n| !n.is_text()) {
+            return Err(problem(&self.path, "holds a comment or an element inside its value; expected plain text"));
+        }
+        Ok(self.node.text().unwrap_or_default().trim())
     }
 
     /// The trimmed text of a required child element.
     pub(super) fn text(&self, name: &str) -> Result<&'a str, Problem> {
-        Ok(self.child(name)?.own_text())
+        self.child(name)?.own_text()
     }
 
     /// A required child element read as a value of `T`, described as `kind` in errors.

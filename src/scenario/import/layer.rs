@@ -124,7 +124,9 @@ fn generations(layer: &Element) -> Result<u64, Problem> {
 /// How a UAV is named in messages: its display name, else its id, else its position.
 fn uav_label(uav: &Element, k: usize) -> String {
     uav.find("displayName")
-        .map(|d| d.own_text().to_string())
+        .ok()
+        .flatten()
+        .and_then(|d| d.own_text().ok().map(str::to_string))
         .filter(|s| !s.is_empty())
         .or_else(|| uav.node.attribute("id").map(str::to_string))
         .unwrap_or_else(|| format!("#{k}"))

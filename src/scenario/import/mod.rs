@@ -40,7 +40,7 @@ const SEED: u64 = 1;
 /// Converts the XML text of a config; `file` names it in errors and gives the scenario its name.
 pub fn import_xml(text: &str, file: &str) -> Result<Imported, InputError> {
     let fail = |problem: Problem| InputError { file: file.to_string(), problems: vec![problem] };
-    let doc = Document::parse(text).map_err(|e| fail(syntax_problem(&e)))?;
+    let doc = Document::parse(text).map_err(|e| fail(syntax_problem(&e, text)))?;
     let imported = convert(doc.root_element(), file).map_err(fail)?;
     super::validate(imported.scenario.clone(), file)?;
     Ok(imported)
@@ -48,13 +48,20 @@ pub fn import_xml(text: &str, file: &str) -> Result<Imported, InputError> {
 
 /// Reads and converts the config at `path`.
 pub fn import_file(path: &str) -> Result<Imported, InputError> {
-    let text =
-        std::fs::read_to_string(path).map_err(|e| InputError::one(path, "file", format!("cannot be read: {e}")))?;
+    let text = crate::fsio::read_text(std::path::Path::new(path), crate::fsio::Kind::Xml)?;
     import_xml(&text, path)
 }
 
 /// The parser's message at its line and column.
-fn syntax_problem(e: &roxmltree::Error) -> Problem {
+fn syntax_problem(e: &roxmltree::Error, text: &str) -> Problem {
+    if matches!(e, roxmltree::Error::UnexpectedEndOfStream) {
+        let line = text.lines().count().max(1);
+        let column = text.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+        return problem(
+            format!("line {line}, column {column}"),
+            "malformed XML: the file ends before its elements are closed (cut off?)",
+        );
+    }
     let pos = e.pos();
     let full = e.to_string();
     let message = full.strip_suffix(&format!(" at {pos}")).unwrap_or(&full);
@@ -128,7 +135,7 @@ fn require_pair_mutation(config: &Element) -> Result<(), Problem> {
 
 /// `numberOfPolicies`, when given, must be one policy per UAV.
 fn policy_count(config: &Element, uavs: usize) -> Result<(), Problem> {
-    let Some(element) = config.find("numberOfPolicies") else { return Ok(()) };
+    let Some(element) = config.find("numberOfPolicies")? else { return Ok(()) };
     let count: usize = config.number("numberOfPolicies", WHOLE)?;
     if count == uavs {
         return Ok(());

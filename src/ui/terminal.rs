@@ -1,0 +1,73 @@
+//! The lab's terminal: raw mode and the alternate screen while it runs, the user's terminal
+//! back on every way out. A signal that ends the process (TERM, HUP, INT, QUIT) ends the lab
+//! first; a stop (TSTP, or Ctrl-Z, which raw mode delivers as a key) gives the terminal back
+//! until the shell continues the process, then the lab redraws whole.
+
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::time::Duration;
+
+use crossterm::event::{Event, KeyCode, KeyEvent, KeyModifiers};
+use signal_hook::consts::{SIGHUP, SIGINT, SIGQUIT, SIGTERM, SIGTSTP};
+
+use super::events::{Events, Request};
+
+/// Signals that end the lab.
+const ENDING: [i32; 4] = [SIGTERM, SIGHUP, SIGINT, SIGQUIT];
+
+/// The terminal's events, with the signals that arrived since the last look.
+pub struct TerminalEvents {
+    ended_by: Arc<AtomicUsize>,
+    suspend: Arc<AtomicBool>,
+}
+
+impl TerminalEvents {
+    /// Handles the signals from now on (the handlers only set flags the loop reads).
+    pub fn install() -> std::io::Result<Self> {
+        let ended_by = Arc::new(AtomicUsize::new(0));
+        let suspend = Arc::new(AtomicBool::new(false));
+        for signal in ENDING {
+            signal_hook::flag::register_usize(signal, Arc::clone(&ended_by), signal as usize)?;
+        }
+        signal_hook::flag::register(SIGTSTP, Arc::clone(&suspend))?;
+        Ok(Self { ended_by, suspend })
+    }
+}
+
+impl Events for TerminalEvents {
+    fn next(&mut self, timeout: Duration) -> std::io::Result<Option<Event>> {
+        if self.request().is_some() || !crossterm::event::poll(timeout)? {
+            return Ok(None);
+        }
+        let event = crossterm::event::read()?;
+        if let Event::Key(KeyEvent { code: KeyCode::Char('z'), modifiers, .. }) = event
+            && modifiers.contains(KeyModifiers::CONTROL)
+        {
+            self.suspend.store(true, Ordering::SeqCst);
+            return Ok(None);
+        }
+        Ok(Some(event))
+    }
+
+    fn request(&mut self) -> Option<Request> {
+        match self.ended_by.load(Ordering::SeqCst) {
+            0 if self.suspend.swap(false, Ordering::SeqCst) => Some(Request::Suspend),
+            0 => None,
+            signal => Some(Request::End(signal as i32)),
+        }
+    }
+
+    fn suspend(&mut self) -> std::io::Result<()> {
+        ratatui::try_restore()?;
+        crossterm::execute!(std::io::stdout(), crossterm::cursor::Show)?;
+        // The default action of SIGTSTP: stop here until SIGCONT.
+        signal_hook::low_level::emulate_default_handler(SIGTSTP)?;
+        crossterm::terminal::enable_raw_mode()?;
+        crossterm::execute!(
+            std::io::stdout(),
+            crossterm::terminal::EnterAlternateScreen,
+            crossterm::terminal::Clear(crossterm::terminal::ClearType::All),
+            crossterm::cursor::Hide
+        )
+    }
+}

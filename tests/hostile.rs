@@ -1,0 +1,335 @@
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+//! Hostile input and faults, one case of each class: every test runs the command line in a
+//! temporary folder and asserts the file system after it as well as the exit code and the
+//! message. Nothing is lost, nothing raw reaches a terminal, nothing is read or allocated
+//! without bound.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+
+struct Ran {
+    code: i32,
+    stdout: String,
+    stderr: String,
+}
+
+fn cll_in(dir: &Path, args: &[&str]) -> Ran {
+    let out = Command::new(env!("CARGO_BIN_EXE_cll")).current_dir(dir).args(args).output().unwrap();
+    Ran {
+        code: out.status.code().unwrap_or(-1),
+        stdout: String::from_utf8_lossy(&out.stdout).into_owned(),
+        stderr: String::from_utf8_lossy(&out.stderr).into_owned(),
+    }
+}
+
+fn dir(test: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("cll-hostile-{test}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn refused(ran: &Ran, message: &str) {
+    assert_eq!(ran.code, 2, "{}", ran.stderr);
+    assert!(ran.stderr.contains(message), "expected {message:?} in:\n{}", ran.stderr);
+}
+
+const TABLE: &str = "g,refuel,takeoff,survey\n0,0,0,0\n1,0.8,0,0\n2,0.3,0.7,0.1\n";
+const NOTES: &str = "notes of a colleague\nwithout a final newline";
+
+fn scenario_json(name: &str) -> serde_json::Value {
+    let text = cll_in(Path::new("."), &["scenarios", name]).stdout;
+    serde_json::from_str(&text).unwrap()
+}
+
+/// Outputs are never put in place of what they should not replace: a device stays a device, an
+/// existing file or an input is refused without `--force`, a planted link is not followed.
+#[test]
+fn outputs_replace_nothing_they_should_not() {
+    let d = dir("outputs");
+    std::fs::write(d.join("in.csv"), TABLE).unwrap();
+    // A device is written in place, never replaced by a regular file.
+    let ran = cll_in(&d, &["check", "forgetting", "in.csv", "--series", "/dev/null"]);
+    assert_eq!(ran.code, 0, "{}", ran.stderr);
+    assert!(!std::fs::metadata("/dev/null").unwrap().is_file());
+    // The input as output: refused, the input intact, even with --force.
+    for force in [false, true] {
+        let mut args = vec!["check", "forgetting", "in.csv", "--series", "in.csv"];
+        if force {
+            args.push("--force");
+        }
+        refused(&cll_in(&d, &args), "is also an input of this command");
+        assert_eq!(std::fs::read_to_string(d.join("in.csv")).unwrap(), TABLE);
+    }
+    // An existing file: refused, kept; --force replaces it.
+    std::fs::write(d.join("series.csv"), "mine").unwrap();
+    refused(&cll_in(&d, &["check", "forgetting", "in.csv", "--series", "series.csv"]), "already exists; --force");
+    assert_eq!(std::fs::read_to_string(d.join("series.csv")).unwrap(), "mine");
+    assert_eq!(cll_in(&d, &["check", "forgetting", "in.csv", "--series", "series.csv", "--force"]).code, 0);
+    assert!(std::fs::read_to_string(d.join("series.csv")).unwrap().starts_with("g,PD"));
+    // A link planted where an output goes is not followed: its target is left alone.
+    std::fs::write(d.join("precious.txt"), "keep").unwrap();
+    std::os::unix::fs::symlink(d.join("precious.txt"), d.join("out.csv")).unwrap();
+    std::os::unix::fs::symlink(d.join("precious.txt"), d.join("out.csv.partial")).unwrap();
+    refused(&cll_in(&d, &["check", "forgetting", "in.csv", "--series", "out.csv"]), "is a symbolic link");
+    assert_eq!(std::fs::read_to_string(d.join("precious.txt")).unwrap(), "keep");
+    // Replay frames and casts: a second run into the same place is refused, the first kept.
+    let script = d.join("s.replay");
+    std::fs::write(&script, "scenario lotz-8\nsize 80x24\nsnapshot start\nfinish-episode\nsnapshot two\n").unwrap();
+    let first = cll_in(&d, &["replay", "s.replay", "--out", "frames", "--cast", "c.cast"]);
+    assert_eq!(first.code, 0, "{}", first.stderr);
+    let kept = std::fs::read(d.join("c.cast")).unwrap();
+    let frames: Vec<_> = std::fs::read_dir(d.join("frames")).unwrap().collect();
+    assert!(frames.len() >= 2);
+    refused(&cll_in(&d, &["replay", "s.replay", "--out", "frames"]), "already exists; --force");
+    refused(&cll_in(&d, &["replay", "s.replay", "--cast", "c.cast"]), "already exists; --force");
+    assert_eq!(std::fs::read(d.join("c.cast")).unwrap(), kept);
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+/// `--resume` completes only a file that is this batch's: any other text, a file holding a run
+/// twice, or another batch's records are refused with exit 2 and left byte for byte.
+#[test]
+fn resume_touches_only_this_batchs_file() {
+    let d = dir("resume");
+    std::fs::write(d.join("notes.txt"), NOTES).unwrap();
+    refused(
+        &cll_in(&d, &["batch", "lotz-8", "--runs", "2", "--resume", "--out", "notes.txt"]),
+        "notes.txt: line 1: not a cll-batch/1 record",
+    );
+    assert_eq!(std::fs::read_to_string(d.join("notes.txt")).unwrap(), NOTES);
+    // A lone line that starts like JSON but is no record is not taken for a torn one.
+    std::fs::write(d.join("brace.txt"), "{\"a\": 1, \"b\"").unwrap();
+    refused(&cll_in(&d, &["batch", "lotz-8", "--runs", "2", "--resume", "--out", "brace.txt"]), "line 1");
+    assert_eq!(std::fs::read_to_string(d.join("brace.txt")).unwrap(), "{\"a\": 1, \"b\"");
+    assert_eq!(cll_in(&d, &["batch", "lotz-8", "--runs", "3", "--out", "b.jsonl"]).code, 0);
+    let batch = std::fs::read_to_string(d.join("b.jsonl")).unwrap();
+    std::fs::write(d.join("twice.jsonl"), batch.repeat(2)).unwrap();
+    refused(
+        &cll_in(&d, &["batch", "lotz-8", "--runs", "3", "--resume", "--out", "twice.jsonl"]),
+        "line 4: run 0 is there twice",
+    );
+    assert_eq!(std::fs::read_to_string(d.join("twice.jsonl")).unwrap(), batch.repeat(2));
+    refused(
+        &cll_in(&d, &["batch", "lotz-8", "--runs", "3", "--seed", "9", "--resume", "--out", "b.jsonl"]),
+        "written by another batch",
+    );
+    assert_eq!(std::fs::read_to_string(d.join("b.jsonl")).unwrap(), batch);
+    // A folder as --out is named as such; a trailing blank line is whole and kept.
+    std::fs::create_dir(d.join("folder")).unwrap();
+    refused(&cll_in(&d, &["batch", "lotz-8", "--runs", "2", "--out", "folder"]), "folder: is a folder");
+    std::fs::write(d.join("blank.jsonl"), format!("{batch}\n")).unwrap();
+    let ran = cll_in(&d, &["batch", "lotz-8", "--runs", "3", "--resume", "--out", "blank.jsonl"]);
+    assert_eq!(ran.code, 0, "{}", ran.stderr);
+    assert!(ran.stderr.contains("0 runs written, 3 kept"), "{}", ran.stderr);
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+/// Two batches onto one file at once: the second is refused while the first writes, and the
+/// file ends with exactly one batch's records.
+#[test]
+fn a_batch_file_is_written_by_one_batch_at_a_time() {
+    let d = dir("lock");
+    let args = ["batch", "lotz-20", "--runs", "40", "--jobs", "1", "--out", "same.jsonl"];
+    let first =
+        Command::new(env!("CARGO_BIN_EXE_cll")).current_dir(&d).args(args).stderr(Stdio::null()).spawn().unwrap();
+    let mut first = first;
+    // Wait until the first batch holds the file (it creates it before any run).
+    while !d.join("same.jsonl").exists() {
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    let second = cll_in(&d, &["batch", "lotz-20", "--runs", "40", "--resume", "--out", "same.jsonl"]);
+    let status = first.wait().unwrap();
+    assert!(status.success());
+    // The first may have finished before the second looked: then there was nothing to do.
+    if second.code == 2 {
+        assert!(second.stderr.contains("another batch is writing this file"), "{}", second.stderr);
+    } else {
+        assert!(second.stderr.contains("0 runs written, 40 kept"), "{}", second.stderr);
+    }
+    assert_eq!(std::fs::read_to_string(d.join("same.jsonl")).unwrap().lines().count(), 40);
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+/// Batch files read strictly: the same runs twice are refused with both lines (or dropped with
+/// `--dedupe`), a last record without its newline counts, a record claiming a huge curve is
+/// refused before anything is allocated.
+#[test]
+fn batch_records_are_read_strictly_and_without_unbounded_allocation() {
+    let d = dir("records");
+    assert_eq!(cll_in(&d, &["batch", "lotz-8", "--runs", "3", "--out", "f.jsonl"]).code, 0);
+    refused(&cll_in(&d, &["report", "f.jsonl", "f.jsonl"]), "f.jsonl:1 and f.jsonl:1 hold the same run 0");
+    let deduped = cll_in(&d, &["report", "f.jsonl", "f.jsonl", "--dedupe"]);
+    assert_eq!(deduped.code, 0, "{}", deduped.stderr);
+    assert!(deduped.stdout.contains("3 runs"), "{}", deduped.stdout);
+    let text = std::fs::read_to_string(d.join("f.jsonl")).unwrap();
+    std::fs::write(d.join("open.jsonl"), text.trim_end()).unwrap();
+    let open = cll_in(&d, &["report", "open.jsonl"]);
+    assert_eq!(open.code, 0, "{}", open.stderr);
+    assert!(open.stdout.contains("3 runs"), "{}", open.stdout);
+    let first: serde_json::Value = serde_json::from_str(text.lines().next().unwrap()).unwrap();
+    for (name, edit) in [("episodes", serde_json::json!(1e15)), ("episodes", serde_json::json!(u64::MAX))] {
+        let mut record = first.clone();
+        record["curve"][name] = edit;
+        std::fs::write(d.join("huge.jsonl"), format!("{record}\n")).unwrap();
+        refused(&cll_in(&d, &["report", "huge.jsonl"]), "huge.jsonl: line 1");
+    }
+    // A run-length count of 2^32 − 1 in a short line: its counts do not add up, refused.
+    let mut record = first.clone();
+    let rle = base64::Engine::encode(&base64::engine::general_purpose::STANDARD, [1, 0, 0xFF, 0xFF, 0xFF, 0xFF]);
+    record["curve"]["series"][0]["data"] = serde_json::json!(rle);
+    record["curve"]["series"][0]["rle"] = serde_json::json!(true);
+    std::fs::write(d.join("rle.jsonl"), format!("{record}\n")).unwrap();
+    let ran = cll_in(&d, &["report", "rle.jsonl"]);
+    assert_ne!(ran.code, 101, "{}", ran.stderr);
+    assert!(!ran.stderr.contains("memory allocation"), "{}", ran.stderr);
+    // A record naming only its schema names the field it lacks.
+    std::fs::write(d.join("bare.jsonl"), "{\"record\":\"cll-batch/1\"}\n").unwrap();
+    let bare = cll_in(&d, &["report", "bare.jsonl"]);
+    refused(&bare, "bare.jsonl: line 1");
+    assert!(bare.stderr.contains("missing field"), "{}", bare.stderr);
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+/// Control characters in a user's strings never reach the terminal raw.
+#[test]
+fn escapes_in_names_are_not_printed_raw() {
+    let d = dir("escapes");
+    let mut s = scenario_json("lotz-8");
+    s["layers"][0]["name"] = serde_json::json!("\u{1b}[2J\u{1b}]0;pwned\u{7}");
+    std::fs::write(d.join("esc.json"), s.to_string()).unwrap();
+    let run = cll_in(&d, &["run", "esc.json"]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    assert!(!run.stdout.contains('\u{1b}') && !run.stdout.contains('\u{7}'), "{:?}", run.stdout);
+    // A file name is a user's string too.
+    let named = "e\u{1b}[2J.json";
+    std::fs::write(d.join(named), s.to_string()).unwrap();
+    assert_eq!(cll_in(&d, &["batch", named, "--runs", "2", "--out", "e.jsonl"]).code, 0);
+    let report = cll_in(&d, &["report", "e.jsonl"]);
+    assert_eq!(report.code, 0, "{}", report.stderr);
+    assert!(!report.stdout.contains('\u{1b}'), "{:?}", report.stdout);
+    // A CSV into a file or a pipe stays exact (it reaches a terminal cleaned).
+    let csv = cll_in(&d, &["report", "e.jsonl", "--format", "csv"]);
+    assert!(csv.stdout.contains("\u{1b}[2J"), "{:?}", csv.stdout);
+    // A word of megabytes is clipped in the error that echoes it.
+    let mut long = scenario_json("lotz-8");
+    long["learner"] = serde_json::json!("x".repeat(3 << 20));
+    std::fs::write(d.join("long.json"), long.to_string()).unwrap();
+    let ran = cll_in(&d, &["run", "long.json"]);
+    refused(&ran, "long.json: learner");
+    assert!(ran.stderr.len() < 10_000, "{} bytes of error", ran.stderr.len());
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+/// Files that never end, or end wrong: each refused at once with exit 2, named.
+#[test]
+fn endless_and_malformed_files_are_refused_with_their_place() {
+    let d = dir("files");
+    for (args, message) in [
+        (vec!["run", "/dev/zero"], "more than the 4 MB a scenario may have"),
+        (vec!["walkthrough", "/dev/zero", "--headless"], "more than the 4 MB a lesson may have"),
+        (vec!["replay", "/dev/zero"], "more than the 4 MB a replay script may have"),
+        (vec!["scenarios", "import", "/dev/zero"], "more than the 4 MB a config may have"),
+        (vec!["report", "/dev/zero"], "line 1: is longer than the 16 MB a record may have"),
+        (vec!["check", "forgetting", "/dev/zero"], "/dev/zero"),
+        (vec!["report", "missing.jsonl"], "missing.jsonl: file: cannot be read"),
+        (vec!["check", "reference", "--configs", "/nonexistent"], "/nonexistent: --configs: is not a folder"),
+        (vec!["bach"], "did you mean `cll batch`?"),
+    ] {
+        refused(&cll_in(&d, &args), message);
+    }
+    std::fs::write(d.join("latin1.jsonl"), b"\xff\xfe{}\n").unwrap();
+    refused(&cll_in(&d, &["report", "latin1.jsonl"]), "latin1.jsonl: line 1, column 1: is not UTF-8 text");
+    // A byte-order mark is not an error; `"domain": null` and `!!!grounded` are, by name.
+    let lotz = scenario_json("lotz-8");
+    std::fs::write(d.join("bom.json"), format!("\u{feff}{lotz}")).unwrap();
+    assert_eq!(cll_in(&d, &["run", "bom.json"]).code, 0);
+    let mut null = lotz.clone();
+    null["domain"] = serde_json::Value::Null;
+    std::fs::write(d.join("null.json"), null.to_string()).unwrap();
+    refused(&cll_in(&d, &["run", "null.json"]), "null.json: domain: must be an object naming one domain");
+    let mut uav = scenario_json("uav-quick");
+    uav["learner"] = serde_json::json!("ea");
+    uav["initial_policy"] = serde_json::json!([{ "when": ["!!!grounded"], "action": "refuel" }]);
+    std::fs::write(d.join("bang.json"), uav.to_string()).unwrap();
+    refused(&cll_in(&d, &["run", "bang.json"]), "initial_policy[0].when[0]: unknown feature \"!!!grounded\"");
+    let mut halt = lotz.clone();
+    halt["layers"][0]["halt_at"] = serde_json::json!(99);
+    std::fs::write(d.join("halt.json"), halt.to_string()).unwrap();
+    refused(&cll_in(&d, &["run", "halt.json"]), "layers[0].halt_at: is 99, above the best score lo allows (8)");
+    // A bare scenario takes the lab's options (and then needs a terminal).
+    refused(&cll_in(&d, &["lotz-8", "--seed", "3"]), "the lab needs a terminal");
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+/// The authors' XML read strictly: a comment inside a value, an element given twice and a cut
+/// off file are errors with their place.
+#[test]
+fn xml_configs_are_read_strictly() {
+    let d = dir("xml");
+    let original = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../shared/reference/original-configs/EA_4UAV_LL.xml"
+    ))
+    .or_else(|_| std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/EA_4UAV_LL.xml")))
+    .unwrap();
+    let first_fuel = original.find("<fuel>20</fuel>").unwrap();
+    let edit = |with: &str| format!("{}{with}{}", &original[..first_fuel], &original[first_fuel + 15..]);
+    for (name, text, message) in [
+        ("comment.xml", edit("<fuel>2<!-- c -->0</fuel>"), "fuel: holds a comment or an element inside its value"),
+        ("twice.xml", edit("<fuel>20</fuel><fuel>30</fuel>"), "fuel: appears more than once"),
+        ("cut.xml", original[..5000].to_string(), "malformed XML: the file ends before its elements are closed"),
+    ] {
+        std::fs::write(d.join(name), &text).unwrap();
+        let ran = cll_in(&d, &["scenarios", "import", name]);
+        refused(&ran, message);
+        assert!(ran.stdout.is_empty());
+    }
+    let cut = cll_in(&d, &["scenarios", "import", "cut.xml"]);
+    assert!(!cut.stderr.contains("line 1, column 1"), "{}", cut.stderr);
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+/// What a run may cost is checked before it starts, with the option that raises the limit.
+#[test]
+fn runs_over_the_limits_are_refused_before_they_start() {
+    let d = dir("limits");
+    refused(
+        &cll_in(&d, &["run", "lotz-8", "--episodes", "1000000000"]),
+        "over the limit of 1024 MB (--max-curve-mb raises it)",
+    );
+    let mut big = scenario_json("uav-quick");
+    big["domain"]["uav"]["width"] = serde_json::json!(1000);
+    big["domain"]["uav"]["height"] = serde_json::json!(1000);
+    let depots: Vec<_> = (0..20_000).map(|i| serde_json::json!({ "x": i % 1000, "y": i / 1000 })).collect();
+    big["domain"]["uav"]["depots"] = serde_json::json!(depots);
+    std::fs::write(d.join("big.json"), big.to_string()).unwrap();
+    refused(&cll_in(&d, &["run", "big.json"]), "1000000 cells times 20000 depots");
+    refused(&cll_in(&d, &["run", "big.json", "--max-setup", "10"]), "(--max-setup raises it)");
+    refused(&cll_in(&d, &["run", "uav-quick", "--max-agent-steps", "1000"]), "(--max-agent-steps raises it)");
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+/// A failed write ends the command with a message and exit 1, never a panic; an unwritable
+/// stderr does not stop a batch.
+#[test]
+fn output_failures_are_errors_not_panics() {
+    let d = dir("full");
+    let full = std::fs::OpenOptions::new().write(true).open("/dev/full").unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_cll"))
+        .current_dir(&d)
+        .args(["batch", "lotz-8", "--runs", "5", "--out", "f.jsonl"])
+        .stderr(full)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    assert_eq!(std::fs::read_to_string(d.join("f.jsonl")).unwrap().lines().count(), 5);
+    let onto = cll_in(&d, &["batch", "lotz-20", "--runs", "50", "--out", "/dev/full"]);
+    assert_eq!(onto.code, 1, "{}", onto.stderr);
+    assert!(onto.stderr.contains("/dev/full: No space left on device"), "{}", onto.stderr);
+    let full = std::fs::OpenOptions::new().write(true).open("/dev/full").unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_cll")).args(["run", "lotz-8"]).stdout(full).output().unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("No space left on device"));
+    std::fs::remove_dir_all(&d).unwrap();
+}

@@ -111,7 +111,9 @@ pub struct Line {
 
 /// The lines of a batch file, each read up to [`RECORD_LINE_CAP`], the whole up to
 /// [`BATCH_LINES_CAP`] lines and [`BATCH_FILE_CAP`] bytes.
-pub fn lines(path: &Path) -> Result<Vec<Line>> {
+/// Each is handed to `each` as soon as it is read, so a file that is not a batch file is refused
+/// at its first bad line, not after reading it all.
+pub fn each_line(path: &Path, mut each: impl FnMut(Line) -> Result<()>) -> Result<()> {
     let file = path.display().to_string();
     if path.is_dir() {
         return Err(InputError::one(&file, "file", "is a directory; expected a batch file").into());
@@ -119,15 +121,15 @@ pub fn lines(path: &Path) -> Result<Vec<Line>> {
     let handle =
         std::fs::File::open(path).map_err(|e| InputError::one(&file, "file", format!("cannot be read: {e}")))?;
     let mut reader = std::io::BufReader::new(handle);
-    let mut out = Vec::new();
+    let mut number = 0;
     let mut end = 0u64;
     loop {
         let mut bytes = Vec::new();
         let read = (&mut reader).take(RECORD_LINE_CAP + 1).read_until(b'\n', &mut bytes).map_err(Error::io(&file))?;
         if read == 0 {
-            return Ok(out);
+            return Ok(());
         }
-        let number = out.len() + 1;
+        number += 1;
         if number > BATCH_LINES_CAP || end + read as u64 > BATCH_FILE_CAP {
             let message = format!(
                 "the file goes on past the {BATCH_LINES_CAP} lines or {} a batch file may hold (docs/limits.md)",
@@ -152,7 +154,7 @@ pub fn lines(path: &Path) -> Result<Vec<Line>> {
             let column = e.utf8_error().valid_up_to() + 1;
             InputError::one(&file, format!("line {number}, column {column}"), "is not UTF-8 text")
         })?;
-        out.push(Line { number, text: text.trim_end_matches('\r').to_string(), terminated, end });
+        each(Line { number, text: text.trim_end_matches('\r').to_string(), terminated, end })?;
     }
 }
 
@@ -243,6 +245,15 @@ enum Into {
     InPlace(std::fs::File),
 }
 
+/// The mode a new file gets (0666 less the umask), or the one of the file it replaces; not the
+/// temporary file's private 0600.
+#[cfg(unix)]
+fn output_permissions(path: &Path) -> std::fs::Permissions {
+    use std::os::unix::fs::PermissionsExt;
+    let mode = std::fs::metadata(path).map_or(0o666, |m| m.permissions().mode() & 0o7777);
+    std::fs::Permissions::from_mode(mode)
+}
+
 /// Starts writing `path`.
 pub fn create(path: &Path, replace: Replace) -> Result<Writing> {
     let file = path.display().to_string();
@@ -253,11 +264,11 @@ pub fn create(path: &Path, replace: Replace) -> Result<Writing> {
                 Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
                 _ => PathBuf::from("."),
             };
-            let tmp = tempfile::Builder::new()
-                .prefix(".cll-")
-                .suffix(".partial")
-                .tempfile_in(&dir)
-                .map_err(Error::io(dir.display().to_string()))?;
+            let mut builder = tempfile::Builder::new();
+            builder.prefix(".cll-").suffix(".partial");
+            #[cfg(unix)]
+            builder.permissions(output_permissions(path));
+            let tmp = builder.tempfile_in(&dir).map_err(Error::io(dir.display().to_string()))?;
             Into::Temporary(tmp, matches!(target, Target::Replace))
         }
     };

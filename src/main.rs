@@ -6,6 +6,12 @@ use clap::Parser;
 
 fn main() -> ExitCode {
     // clap prints usage errors itself and exits with 2 (0 for --help and --version).
+    if let Some(message) =
+        std::env::args_os().nth(1).and_then(|w| w.into_string().ok()).and_then(|w| cll_lab::cli::mistyped_command(&w))
+    {
+        cll_lab::cli::warn(&format!("error: {message}"));
+        return ExitCode::from(2);
+    }
     let cli = cll_lab::cli::Cli::parse();
     let mut stdout = std::io::stdout().lock();
     match cll_lab::cli::run(cli, &mut stdout) {

@@ -1,16 +1,22 @@
 //! Text from outside (scenario names, labels, paths, provenance) made safe to print: control
 //! characters never reach a terminal.
 
-/// `text` with every control character replaced by `?`: what every name, path or value from
+/// Whether a character may change how a terminal shows what follows it: a control character,
+/// or a bidirectional override or isolate (which can make text read backwards).
+fn unsafe_to_print(c: char) -> bool {
+    c.is_control() || matches!(c, '\u{202A}'..='\u{202E}' | '\u{2066}'..='\u{2069}' | '\u{200E}' | '\u{200F}')
+}
+
+/// `text` with every such character replaced by `?`: what every name, path or value from
 /// outside goes through before it reaches a terminal.
 pub fn clean(text: &str) -> String {
-    text.chars().map(|c| if c.is_control() { '?' } else { c }).collect()
+    text.chars().map(|c| if unsafe_to_print(c) { '?' } else { c }).collect()
 }
 
 /// [`clean`] for a text of several lines (a table, a report): line breaks are kept, nothing is
 /// clipped.
 pub fn printable(text: &str) -> String {
-    text.chars().map(|c| if c.is_control() && c != '\n' { '?' } else { c }).collect()
+    text.chars().map(|c| if unsafe_to_print(c) && c != '\n' { '?' } else { c }).collect()
 }
 
 /// [`clean`] for a message of several lines: line breaks are kept, every line is clipped.

@@ -784,3 +784,24 @@ fn a_batch_run_opens_in_the_lab_exactly_and_at_its_event() {
     assert_eq!(app.lead().setup().seed(), cll_lab::rng::run_seed(1, 0));
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// The event loop on a terminal that claims an absurd size: the lab draws a corner of at most
+/// `MAX_AREA`, so no frame buffer grows with the claim; keys still work, `q` quits.
+#[test]
+fn a_terminal_claiming_a_huge_size_gets_a_bounded_frame() {
+    use crossterm::event::{Event, KeyCode, KeyEvent, KeyModifiers};
+    struct Scripted(Vec<Event>);
+    impl ui::Events for Scripted {
+        fn next(&mut self, _: std::time::Duration) -> std::io::Result<Option<Event>> {
+            Ok(if self.0.is_empty() { None } else { Some(self.0.remove(0)) })
+        }
+    }
+    let key = |c| Event::Key(KeyEvent::new(KeyCode::Char(c), KeyModifiers::NONE));
+    let mut events = Scripted(vec![Event::Resize(60_000, 60_000), key('e'), key('q')]);
+    let mut terminal = ratatui::Terminal::new(ratatui::backend::TestBackend::new(80, 24)).unwrap();
+    let mut app = uav();
+    ui::event_loop(&mut terminal, &mut app, &mut events).unwrap();
+    assert!(app.quit());
+    assert_eq!(app.size(), ui::MAX_AREA);
+    assert_eq!(moment(&app), at(1, 0));
+}

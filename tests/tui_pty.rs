@@ -224,7 +224,8 @@ fn wait_for_panels(lab: &mut Session) {
 /// with its cursor shown and cooked mode back, and the exit status is 128 + the signal.
 #[test]
 fn ending_signals_restore_the_terminal() {
-    for (name, number) in [("TERM", 15), ("HUP", 1), ("INT", 2), ("QUIT", 3)] {
+    for (name, number) in [("TERM", 15), ("HUP", 1), ("INT", 2), ("QUIT", 3), ("USR1", 10), ("ALRM", 14), ("XCPU", 24)]
+    {
         let mut lab = Session::spawn(&["tui", "lotz-8"]);
         wait_for_panels(&mut lab);
         let drawn = lab.parsed;

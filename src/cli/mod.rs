@@ -29,8 +29,8 @@ pub fn run(cli: Cli, out: &mut impl Write) -> Result<()> {
     crate::limits::set(cli.limits.limits());
     match cli.command {
         None => {
-            if let Some(word) = cli.scenario.as_deref() {
-                refuse_command_typo(word)?;
+            if let Some(message) = cli.scenario.as_deref().and_then(mistyped_command) {
+                return Err(Error::Usage(message));
             }
             tui(cli.scenario.as_deref(), Some(&cli.choices))
         }
@@ -158,7 +158,7 @@ fn run_check(what: CheckCommand, out: &mut impl Write) -> Result<()> {
         }
         CheckCommand::Reference { runs, episodes, profile, configs, seed } => {
             let result = check::check_reference(runs, episodes, profile, seed, configs.as_deref())?;
-            write_out(out, &result.to_text(profile))?;
+            write_out(out, &crate::text::printable(&result.to_text(profile)))?;
             result.verdict(profile)
         }
         CheckCommand::Forgetting { file, series, force, format } => {
@@ -171,7 +171,7 @@ fn run_check(what: CheckCommand, out: &mut impl Write) -> Result<()> {
                 result.write_series(&averages, Path::new(&path), replace(force))?;
             }
             let text = match format {
-                Format::Text => result.to_text(&file),
+                Format::Text => crate::text::printable(&result.to_text(&file)),
                 Format::Json => pretty_json(&result)?,
             };
             write_out(out, &text)
@@ -179,26 +179,28 @@ fn run_check(what: CheckCommand, out: &mut impl Write) -> Result<()> {
     }
 }
 
-/// A bare word that is neither a scenario nor a file but close to a command's name is taken for
-/// a mistyped command.
-fn refuse_command_typo(word: &str) -> Result<()> {
-    if scenario::builtin(word).is_some() || Path::new(word).exists() {
-        return Ok(());
+/// A first word that is neither a command, a scenario nor a file but close to a command's name
+/// is taken for a mistyped command: the message saying so. `main` asks before parsing, so that
+/// `cll bach lotz-8 --runs 3` gets it rather than clap's complaint about the words after.
+pub fn mistyped_command(word: &str) -> Option<String> {
+    if word.starts_with('-') || scenario::builtin(word).is_some() || Path::new(word).exists() {
+        return None;
     }
     let command = <Cli as clap::CommandFactory>::command();
+    if command.get_subcommands().any(|c| c.get_name() == word) {
+        return None;
+    }
     let closest = command
         .get_subcommands()
         .map(|c| c.get_name())
         .map(|name| (strsim::jaro_winkler(word, name), name))
         .filter(|(score, _)| *score > 0.8)
-        .max_by(|a, b| a.0.total_cmp(&b.0));
-    match closest {
-        Some((_, name)) => Err(Error::Usage(format!(
-            "{}: no such command, scenario or file; did you mean `cll {name}`?",
-            crate::text::clean(word)
-        ))),
-        None => Ok(()),
-    }
+        .max_by(|a, b| a.0.total_cmp(&b.0))?;
+    Some(format!(
+        "{}: no such command, scenario or file; did you mean `cll {}`?",
+        crate::text::clip(&crate::text::clean(word)),
+        closest.1
+    ))
 }
 
 fn tui(scenario: Option<&str>, choices: Option<&LabChoices>) -> Result<()> {

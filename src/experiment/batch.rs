@@ -109,6 +109,9 @@ pub fn run_batch(
     if out.is_dir() {
         return Err(Error::Usage(format!("{file}: is a folder; --out names the batch file to write")));
     }
+    if std::fs::symlink_metadata(out).is_ok_and(|m| m.file_type().is_symlink()) {
+        return Err(Error::Usage(format!("{file}: is a symbolic link; name the batch file itself")));
+    }
     let exists = out.metadata().is_ok_and(|m| m.len() > 0);
     if exists && !options.resume {
         return Err(Error::Usage(format!(
@@ -134,6 +137,14 @@ pub fn run_batch(
             if !same {
                 return Err(Error::Usage(format!(
                     "{file}: line {line}: written by another batch (scenario hash, seed or --runs differ); --resume needs the same command"
+                )));
+            }
+            if r.run >= options.runs || p.seed != run_seed(scenario.seed, r.run) {
+                return Err(Error::Usage(format!(
+                    "{file}: line {line}: run {} with seed {} is not a run of this batch (runs 0 to {}, seeds by rng::run_seed); --resume leaves the file alone",
+                    r.run,
+                    p.seed,
+                    options.runs - 1
                 )));
             }
             if !done.insert(r.run) {

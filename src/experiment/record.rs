@@ -186,6 +186,8 @@ pub struct RecordFile {
     pub whole_bytes: u64,
     /// The last line had no newline but was a whole record.
     pub unterminated: bool,
+    /// The line of a record cut off while being written, left out.
+    pub torn_line: Option<usize>,
 }
 
 /// How every record line begins (the writer sorts keys, and this is the first).
@@ -202,27 +204,30 @@ fn torn(text: &str) -> bool {
 /// line that is not a record is an error naming the file, the line and the field.
 pub fn read(path: &Path) -> Result<RecordFile> {
     let file = path.display().to_string();
-    let lines = crate::fsio::lines(path)?;
     let mut out = RecordFile::default();
-    let last = lines.len();
-    for line in lines {
+    crate::fsio::each_line(path, |line| {
         if line.text.trim().is_empty() {
             out.whole_bytes = line.end;
-            continue;
+            return Ok(());
         }
         match BatchRecord::from_line(&line.text) {
             Ok(record) => {
                 out.records.push((line.number, record));
                 out.whole_bytes = line.end;
                 out.unterminated = !line.terminated;
+                Ok(())
             }
-            Err(_) if line.number == last && !line.terminated && torn(&line.text) => break,
+            // Only the last line can lack its newline.
+            Err(_) if !line.terminated && torn(&line.text) => {
+                out.torn_line = Some(line.number);
+                Ok(())
+            }
             Err(e) => {
                 let message = format!("not a {RECORD_SCHEMA} record: {}", crate::text::clip(&e));
-                return Err(InputError::one(&file, format!("line {}", line.number), message).into());
+                Err(InputError::one(&file, format!("line {}", line.number), message).into())
             }
         }
-    }
+    })?;
     Ok(out)
 }
 
@@ -346,7 +351,14 @@ pub fn read_records(paths: &[String], dedupe: bool) -> Result<(Vec<Sourced>, Vec
     let mut warnings = Vec::new();
     let mut seen: std::collections::BTreeMap<String, (String, usize)> = std::collections::BTreeMap::new();
     for path in paths {
-        for (line, record) in read(Path::new(path))?.records {
+        let file = read(Path::new(path))?;
+        if let Some(line) = file.torn_line {
+            warnings.push(format!(
+                "{}:{line}: a record cut off while being written is left out (`cll batch --resume` completes it)",
+                crate::text::clean(path)
+            ));
+        }
+        for (line, record) in file.records {
             let key = format!("{:?} run {}", record.provenance, record.run);
             if let Some((file, first)) = seen.get(&key) {
                 let place = |f: &str, l: usize| format!("{}:{l}", crate::text::clean(f));

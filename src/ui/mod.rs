@@ -31,6 +31,14 @@ use crate::experiment::record::Pick;
 use crate::lab::Lab;
 use crate::scenario::{MemoryKind, Overrides};
 
+/// The largest area the lab draws: a terminal reporting more (`stty rows 20000`) gets this
+/// corner, so that no frame's buffers grow with what a terminal claims.
+pub const MAX_AREA: (u16, u16) = (1000, 1000);
+
+fn drawn_area(width: u16, height: u16) -> ratatui::layout::Rect {
+    ratatui::layout::Rect::new(0, 0, width.min(MAX_AREA.0), height.min(MAX_AREA.1))
+}
+
 /// How long the event loop waits for input when nothing is due.
 const IDLE: Duration = Duration::from_millis(250);
 
@@ -80,8 +88,10 @@ where
                 // The screen was cleared: with both buffers blank, the next frame is drawn whole.
                 terminal.swap_buffers();
                 terminal.swap_buffers();
-                if let Ok(size) = terminal.size() {
-                    app.update(Action::Resize(size.width, size.height));
+                if let Ok((w, h)) = crossterm::terminal::size() {
+                    let area = drawn_area(w, h);
+                    terminal.resize(area).map_err(|e| Error::io("resizing the lab")(std::io::Error::other(e)))?;
+                    app.update(Action::Resize(area.width, area.height));
                 }
             }
             None => {}
@@ -95,7 +105,12 @@ where
         }
         let mut waited = app.wait(Instant::now()).unwrap_or(IDLE);
         let mut answered = false;
-        while let Some(event) = events.next(waited).map_err(Error::io("reading the terminal"))? {
+        while let Some(mut event) = events.next(waited).map_err(Error::io("reading the terminal"))? {
+            if let Event::Resize(w, h) = event {
+                let area = drawn_area(w, h);
+                terminal.resize(area).map_err(|e| Error::io("resizing the lab")(std::io::Error::other(e)))?;
+                event = Event::Resize(area.width, area.height);
+            }
             if let Some(action) = action_of(&event, app) {
                 app.update(action);
                 answered = true;
@@ -174,10 +189,14 @@ pub fn run_app(app: App) -> Result<()> {
     }
     let mut app = app.with_color(std::env::var_os("NO_COLOR").is_none_or(|v| v.is_empty()));
     let mut events = terminal::TerminalEvents::install().map_err(Error::io("handling signals"))?;
-    let mut terminal = ratatui::try_init().map_err(Error::io("opening the terminal"))?;
-    if let Ok(size) = terminal.size() {
-        app.update(Action::Resize(size.width, size.height));
-    }
+    let size = crossterm::terminal::size().map_err(Error::io("reading the terminal's size"))?;
+    let area = drawn_area(size.0, size.1);
+    let options = ratatui::TerminalOptions { viewport: ratatui::Viewport::Fixed(area) };
+    // As `ratatui::try_init` (raw mode, the panic hook that restores), with a bounded viewport.
+    let mut terminal = ratatui::try_init_with_options(options).map_err(Error::io("opening the terminal"))?;
+    crossterm::execute!(std::io::stdout(), crossterm::terminal::EnterAlternateScreen)
+        .map_err(Error::io("opening the terminal"))?;
+    app.update(Action::Resize(area.width, area.height));
     let result = event_loop(&mut terminal, &mut app, &mut events);
     ratatui::try_restore().map_err(Error::io("restoring the terminal"))?;
     result

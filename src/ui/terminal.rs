@@ -1,5 +1,5 @@
 //! The lab's terminal: raw mode and the alternate screen while it runs, the user's terminal
-//! back on every way out. A signal that ends the process (TERM, HUP, INT, QUIT) ends the lab
+//! back on every way out. A signal that would end the process (TERM, HUP, INT, QUIT, USR1, ...) ends the lab
 //! first; a stop (TSTP, or Ctrl-Z, which raw mode delivers as a key) gives the terminal back
 //! until the shell continues the process, then the lab redraws whole.
 
@@ -8,12 +8,16 @@ use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::time::Duration;
 
 use crossterm::event::{Event, KeyCode, KeyEvent, KeyModifiers};
-use signal_hook::consts::{SIGHUP, SIGINT, SIGQUIT, SIGTERM, SIGTSTP};
+use signal_hook::consts::{
+    SIGALRM, SIGHUP, SIGINT, SIGPROF, SIGQUIT, SIGSYS, SIGTERM, SIGTSTP, SIGUSR1, SIGUSR2, SIGVTALRM, SIGXCPU, SIGXFSZ,
+};
 
 use super::events::{Events, Request};
 
-/// Signals that end the lab.
-const ENDING: [i32; 4] = [SIGTERM, SIGHUP, SIGINT, SIGQUIT];
+/// Signals whose default action ends the process and that a handler may catch (SIGKILL cannot
+/// be, and faults such as SIGSEGV must not be).
+const ENDING: [i32; 12] =
+    [SIGTERM, SIGHUP, SIGINT, SIGQUIT, SIGUSR1, SIGUSR2, SIGALRM, SIGXCPU, SIGXFSZ, SIGVTALRM, SIGPROF, SIGSYS];
 
 /// The terminal's events, with the signals that arrived since the last look.
 pub struct TerminalEvents {

@@ -100,7 +100,7 @@ pub fn explain_event(lab: &Lab, index: usize, event: &ForgettingEvent, at: At) -
     let max = info.subtasks.get(event.subtask).map_or(1.0, |s| s.max);
     let enough = event.reference.score - crate::metrics::events::RULE.drop * max;
     let restored_all_score = lab.replay_probe(&drop, &all, &mut ());
-    let restoring = (restored_all_score >= enough).then(|| smallest_restoring(lab, &drop, &reference, &pairs, enough));
+    let restoring = smallest_restoring(lab, &drop, &reference, &pairs, enough);
     Some(ExplainedEvent {
         index,
         subtask: info.subtasks.get(event.subtask).map_or("?", |s| s.id).to_string(),
@@ -120,17 +120,31 @@ pub fn explain_event(lab: &Lab, index: usize, event: &ForgettingEvent, at: At) -
     })
 }
 
-/// A small set of pairs whose restoring brings the score to `enough`, restoring all of them
-/// doing so: all restored, then each put back to its drop value in turn, least useful first,
-/// where the score stays at `enough` without it (so no pair of the set can be left out alone).
-fn smallest_restoring(lab: &Lab, drop: &Probe, reference: &Probe, ranked: &[ChangedPair], enough: f64) -> Restoring {
+/// A small set of pairs whose restoring brings the score to `enough`, if one is found: the
+/// shortest run of the ranked pairs (most useful first) that does, or all of them; then each
+/// put back to its drop value in turn, least useful first, where the score stays at `enough`
+/// without it (so no pair of the set can be left out alone). Restoring pairs can interfere, so
+/// a run of the best may end the drop where restoring all does not.
+fn smallest_restoring(
+    lab: &Lab,
+    drop: &Probe,
+    reference: &Probe,
+    ranked: &[ChangedPair],
+    enough: f64,
+) -> Option<Restoring> {
     let mut policy = drop.played.clone();
-    for pair in ranked {
+    let mut taken = None;
+    for (i, pair) in ranked.iter().enumerate() {
         restore(&mut policy, &reference.policy, pair.agent, StateId(pair.state));
+        let score = lab.replay_probe(drop, &policy, &mut ());
+        if score >= enough {
+            taken = Some((i + 1, score));
+            break;
+        }
     }
-    let mut score = lab.replay_probe(drop, &policy, &mut ());
-    let mut kept: Vec<bool> = vec![true; ranked.len()];
-    for (i, pair) in ranked.iter().enumerate().rev() {
+    let (len, mut score) = taken?;
+    let mut kept: Vec<bool> = vec![true; len];
+    for (i, pair) in ranked[..len].iter().enumerate().rev() {
         let state = StateId(pair.state);
         restore(&mut policy, &drop.played, pair.agent, state);
         let without = lab.replay_probe(drop, &policy, &mut ());
@@ -142,7 +156,7 @@ fn smallest_restoring(lab: &Lab, drop: &Probe, reference: &Probe, ranked: &[Chan
         }
     }
     let pairs = ranked.iter().zip(&kept).filter(|(_, k)| **k).map(|(p, _)| (p.agent, p.state)).collect();
-    Restoring { pairs, score }
+    Some(Restoring { pairs, score })
 }
 
 fn mask(policy: &[WorkingMemory], agent: usize, state: StateId) -> ActionMask {

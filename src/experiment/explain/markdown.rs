@@ -82,23 +82,30 @@ fn event_section(e: &ExplainedEvent) -> String {
         score(e.unrestored_score),
         score(e.restored_all_score),
         match e.pairs.len() {
+            0 => "no changed pair".to_string(),
             1 => "the 1 changed pair".to_string(),
             k => format!("all {k} changed pairs"),
         }
     );
+    let named = |r: &super::Restoring| r.pairs.iter().map(|(a, s)| format!("{a}:{s}")).collect::<Vec<_>>().join(" ");
     out += &match &e.restoring {
-        Some(r) if r.pairs.len() < e.pairs.len() => format!(
-            "; restoring {} ({}) is enough: {}.\n",
+        Some(r) if e.restored_all_score < e.ended_from => format!(
+            ": restoring them all does not end the drop (the pairs interfere), but restoring {} ({}) does: {}.\n",
             count(r.pairs.len(), "pair"),
-            r.pairs.iter().map(|(a, s)| format!("{a}:{s}")).collect::<Vec<_>>().join(" "),
+            named(r),
             score(r.score)
         ),
+        Some(r) if r.pairs.len() < e.pairs.len() => {
+            format!("; restoring {} ({}) is enough: {}.\n", count(r.pairs.len(), "pair"), named(r), score(r.score))
+        }
         Some(_) if e.pairs.len() == 1 => ": restoring it ends the drop.\n".into(),
         Some(_) => ": every one of them is needed to end the drop.\n".into(),
         None if e.pairs.is_empty() => ".\n".into(),
-        None => ": restoring them does not end the drop, so no set of these pairs explains it.\n".into(),
+        None => ": restoring them one by one, most useful first, never ends the drop.\n".into(),
     };
-    if e.restoring.is_none() && e.reference_policy_score < e.ended_from {
+    if e.pairs.is_empty() {
+        out += "The policy is the same at both moments: the drop is in how the score was measured, not forgetting.\n";
+    } else if e.reference_policy_score < e.ended_from {
         out += &format!(
             "Measured as the drop is, the whole policy of the reference moment scores {}: {}\n",
             score(e.reference_policy_score),

@@ -54,7 +54,7 @@ pub fn import_file(path: &str) -> Result<Imported, InputError> {
 
 /// The parser's message at its line and column.
 fn syntax_problem(e: &roxmltree::Error, text: &str) -> Problem {
-    if matches!(e, roxmltree::Error::UnexpectedEndOfStream) {
+    if matches!(e, roxmltree::Error::UnexpectedEndOfStream | roxmltree::Error::UnclosedRootNode) {
         let line = text.lines().count().max(1);
         let column = text.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
         return problem(

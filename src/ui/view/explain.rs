@@ -115,10 +115,10 @@ fn inspector(
             score(e.reference.score, n)
         ),
         None if e.pairs.is_empty() => {
-            format!("no pair changed; {} stays at {}", e.subtask, score(e.unrestored_score, n))
+            format!("no pair changed: the drop to {} is in the measure, not forgetting", score(e.unrestored_score, n))
         }
         None => format!(
-            "restoring them all gives {} (needs {}): no set of these pairs ends the drop",
+            "restoring them, best first, never ends the drop: all give {} (needs {})",
             score(e.restored_all_score, n),
             score(e.ended_from, n)
         ),
@@ -132,8 +132,7 @@ fn inspector(
             score(e.restored_all_score, n)
         ),
     ];
-    if e.restoring.is_none() && e.reference_measured_by == Measured::Training && e.reference_policy_score < e.ended_from
-    {
+    if !e.pairs.is_empty() && e.reference_measured_by == Measured::Training && e.reference_policy_score < e.ended_from {
         head.push(format!(
             "the reference {} was a training episode's (exploring); greedily that policy scores {}",
             score(e.reference.score, n),

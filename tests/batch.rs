@@ -175,8 +175,16 @@ fn report_reads_batches_and_prints_the_tables_in_every_format() {
     assert_eq!(json["conditions"].as_array().unwrap().len(), 2);
     assert_eq!(json["comparisons"][0]["measure"], "final task");
     let csv = run("csv");
-    assert!(csv.starts_with("section,condition,layer,subtask,statistic,value\n"));
-    assert!(csv.lines().skip(1).all(|l| l.split(',').count() == 6), "{csv}");
+    assert!(csv.starts_with("section,condition,layer,subtask,statistic,value,method\n"));
+    assert!(csv.lines().skip(1).all(|l| l.split(',').count() == 7), "{csv}");
+    // Layer-end columns in training order, in every form that lists them.
+    assert!(md.contains("| layer end | refuel | takeoff_survey | survey |"), "{md}");
+    let subtasks: Vec<&str> = csv
+        .lines()
+        .filter(|l| l.contains(",1,") && l.contains(",runs_mean,"))
+        .map(|l| l.split(',').nth(3).unwrap())
+        .collect();
+    assert_eq!(subtasks[..3], ["refuel", "takeoff_survey", "survey"], "{csv}");
     let svgs = std::fs::read_dir(&figures).unwrap().count();
     assert_eq!(svgs, 6, "three figures per condition");
     // A file that is not a batch is a clear error.
@@ -217,9 +225,10 @@ fn check_forgetting_on_reported_curves_gives_the_reports_metrics() {
             .unwrap();
     let reported = &report["conditions"][0]["forgetting"];
     for metric in ["pd", "dfm_even", "mfm_even", "dfm_50", "mfm_50"] {
-        assert_eq!(check["summary"][metric], reported[metric], "{metric}");
+        assert_eq!(check["summary"][metric]["mean"], reported[metric]["curve_mean"], "{metric}");
+        assert_eq!(check["summary"][metric]["sd"], reported[metric]["curve_sd_over_episodes"], "{metric}");
     }
-    assert_ne!(reported["mfm_even"]["sd"], 0.0, "a curve that moves");
+    assert_ne!(reported["mfm_even"]["curve_sd_over_episodes"], 0.0, "a curve that moves");
     std::fs::remove_dir_all(&d).unwrap();
 }
 
@@ -264,5 +273,57 @@ fn check_forgetting_reproduces_the_worked_example() {
         stderr.contains("avg.csv: line 3, column refuel: \"high\" is not a number between -1e12 and 1e12"),
         "{stderr}"
     );
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+/// The report's comparison of CLL against LL on the final task, as JSON.
+fn final_task_comparison(files: &[&Path]) -> serde_json::Value {
+    let mut args = vec!["report"];
+    args.extend(files.iter().map(|f| f.to_str().unwrap()));
+    args.extend(["--format", "json"]);
+    let report: serde_json::Value = serde_json::from_str(&stdout_of(&args)).unwrap();
+    report["comparisons"].as_array().unwrap().iter().find(|c| c["measure"] == "final task").unwrap().clone()
+}
+
+#[test]
+fn report_pairs_conditions_only_when_every_run_seed_matches() {
+    let d = dir("design");
+    let (ll, cll_same, cll_other) = (d.join("ll.jsonl"), d.join("cll.jsonl"), d.join("cll9.jsonl"));
+    batch(&ll, &["--memory", "ll"]);
+    batch(&cll_same, &["--memory", "cll"]);
+    batch(&cll_other, &["--memory", "cll", "--seed", "9"]);
+    // Half the runs from the same base seed, half from another: seeds match only in places.
+    let (half_same, half_other) = (d.join("h1.jsonl"), d.join("h2.jsonl"));
+    batch(&half_same, &["--memory", "cll", "--shard", "1/2"]);
+    batch(&half_other, &["--memory", "cll", "--seed", "9", "--shard", "2/2"]);
+
+    let paired = final_task_comparison(&[&ll, &cll_same]);
+    assert_eq!(paired["design"], "paired_on_run_seed");
+    let tests: Vec<&str> = paired["tests"].as_array().unwrap().iter().map(|t| t["test"].as_str().unwrap()).collect();
+    assert_eq!(tests, ["paired t", "Wilcoxon signed-rank", "z-test as the paper computes it"]);
+    assert_eq!(paired["tests"][0]["headline"], true);
+    assert_eq!(paired["tests"][0]["df"], 5.0);
+    assert_eq!(paired["mean_difference_95"]["method"], "BCa bootstrap resampling pairs");
+    assert_eq!(paired["probability_of_improvement_over"], "pairs");
+
+    for files in [[ll.as_path(), cll_other.as_path()], [ll.as_path(), half_same.as_path()]] {
+        let unpaired = final_task_comparison(&files);
+        assert_eq!(unpaired["design"], "unpaired", "{files:?}");
+        assert_eq!(unpaired["tests"][0]["test"], "Welch t");
+        assert_eq!(unpaired["tests"][0]["headline"], true);
+        assert_eq!(unpaired["probability_of_improvement_over"], "all pairs of runs");
+    }
+    let mixed = final_task_comparison(&[&ll, &half_same, &half_other]);
+    assert_eq!((mixed["design"].as_str(), mixed["n_a"].as_u64()), (Some("unpaired"), Some(6)), "{mixed}");
+
+    // The Markdown says which design each row used; the CSV names it beside the numbers.
+    let md = stdout_of(&["report", ll.to_str().unwrap(), cll_same.to_str().unwrap()]);
+    assert!(md.contains("| paired on run seed | 6 |") && md.contains("paired t "), "{md}");
+    assert!(md.contains("2 comparisons, 6 tests made"), "{md}");
+    let md = stdout_of(&["report", ll.to_str().unwrap(), cll_other.to_str().unwrap()]);
+    assert!(md.contains("| unpaired (run seeds differ) | 6 |") && md.contains("Welch t "), "{md}");
+    let csv = stdout_of(&["report", ll.to_str().unwrap(), cll_same.to_str().unwrap(), "--format", "csv"]);
+    assert!(csv.contains(",final task,paired,1,paired on run seed\n"), "{csv}");
+    assert!(csv.contains(",final task,df,5,paired t\n"), "{csv}");
     std::fs::remove_dir_all(&d).unwrap();
 }

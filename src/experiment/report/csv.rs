@@ -1,47 +1,114 @@
-//! The report as CSV, one row per number.
+//! The report as CSV, one row per number: `section,condition,layer,subtask,statistic,value,method`.
+//! `method` names the test, interval or design a number comes from (empty for plain
+//! descriptions). Statistics are named as in the JSON: `runs_mean`/`runs_sd` over runs,
+//! `curve_mean`/`curve_sd_over_episodes` of the run-averaged curve.
 
-use super::tables::Report;
+use super::document::Report;
+use super::tables::{Interval, Summary};
+
+/// A field as CSV: quoted when it holds a comma, a quote or a line break, text kept exact.
+fn field(text: &str) -> String {
+    if text.contains([',', '"', '\n', '\r']) { format!("\"{}\"", text.replace('"', "\"\"")) } else { text.to_string() }
+}
+
+#[derive(Default)]
+struct Rows(String);
+
+impl Rows {
+    fn row(&mut self, place: [&str; 4], statistic: &str, value: f64, method: &str) {
+        let [section, condition, layer, subtask] = place.map(field);
+        self.0 += &format!("{section},{condition},{layer},{subtask},{},{value},{}\n", field(statistic), field(method));
+    }
+
+    fn summary(&mut self, place: [&str; 4], prefix: &str, s: &Summary) {
+        self.row(place, &format!("{prefix}n"), s.n as f64, "");
+        self.row(place, &format!("{prefix}runs_mean"), s.mean, "");
+        self.row(place, &format!("{prefix}runs_sd"), s.sd, "");
+    }
+
+    fn interval(&mut self, place: [&str; 4], name: &str, i: &Option<Interval>) {
+        if let Some(i) = i {
+            self.row(place, &format!("{name}_95_low"), i.low, i.method);
+            self.row(place, &format!("{name}_95_high"), i.high, i.method);
+        }
+    }
+}
 
 impl Report {
-    /// One row per number: `section,condition,layer,subtask,statistic,value`.
     pub fn to_csv(&self) -> String {
-        let mut out = String::from("section,condition,layer,subtask,statistic,value\n");
-        let mut row = |section: &str, condition: &str, layer: &str, subtask: &str, stat: &str, value: f64| {
-            out += &format!("{section},{condition},{layer},{subtask},{stat},{value}\n");
-        };
+        let mut out = Rows(String::from("section,condition,layer,subtask,statistic,value,method\n"));
         for c in &self.conditions {
             let label = c.condition.label();
             for l in &c.layers {
-                for (id, s) in &l.scores {
-                    row("layer_end", &label, &l.layer.to_string(), id, "mean", s.mean);
-                    row("layer_end", &label, &l.layer.to_string(), id, "sd", s.sd);
+                let layer = l.layer.to_string();
+                for id in c.score_ids() {
+                    if let Some(s) = l.scores.get(&id) {
+                        out.summary(["layer_end", &label, &layer, &id], "", s);
+                    }
                 }
             }
-            row("final", &label, "", &c.final_subtask, "mean", c.final_scores.mean);
-            row("final", &label, "", &c.final_subtask, "sd", c.final_scores.sd);
-            row("final", &label, "", &c.final_subtask, "iqm", c.final_iqm);
+            let place = ["final", label.as_str(), "", c.final_subtask.as_str()];
+            out.summary(place, "", &c.final_scores);
+            out.row(place, "iqm", c.final_iqm, "");
+            out.interval(place, "iqm", &c.final_iqm_95);
             if let Some(f) = &c.forgetting {
+                let place = ["forgetting", label.as_str(), "", ""];
                 for (name, m) in f.curve.named() {
                     let name = name.to_lowercase().replace(' ', "_");
-                    row("forgetting", &label, "", "", &format!("{name}_mean"), m.mean);
-                    row("forgetting", &label, "", "", &format!("{name}_sd"), m.sd);
+                    out.row(place, &format!("{name}_curve_mean"), m.mean, "");
+                    out.row(place, &format!("{name}_curve_sd_over_episodes"), m.sd, "");
                 }
+                out.summary(place, "mfm_even_per_run_", &f.mfm_even_per_run);
             }
-            row("pairs", &label, "", "", "reversions_mean", c.pairs.reversions.mean);
+            let place = ["pairs", label.as_str(), "", ""];
+            for (step, s) in &c.pairs.changes {
+                out.summary(place, &format!("changes_{step}_"), s);
+            }
+            out.summary(place, "reversions_", &c.pairs.reversions);
+            if let Some(s) = &c.pairs.repaired {
+                out.summary(place, "repaired_", s);
+            }
+            if let Some(s) = &c.pairs.permanently_damaged {
+                out.summary(place, "permanently_damaged_", s);
+            }
+            out.summary(place, "ltm_entries_", &c.pairs.ltm_entries);
+            out.summary(place, "ltm_draws_", &c.pairs.ltm_draws);
         }
         for t in &self.comparisons {
             let label = format!("{} vs {}", t.a.label(), t.b.label());
-            row("test", &label, "", &t.measure, "mean_difference", t.mean_difference);
-            if let Some(z) = t.z {
-                row("test", &label, "", &t.measure, "z", z.statistic);
-                row("test", &label, "", &t.measure, "z_p", z.p);
+            let place = ["test", label.as_str(), "", t.measure.as_str()];
+            let design = t.design.words();
+            out.row(place, "paired", f64::from(u8::from(t.design == super::Design::PairedOnRunSeed)), design);
+            out.row(place, "n_a", t.n_a as f64, design);
+            out.row(place, "n_b", t.n_b as f64, design);
+            out.row(place, "mean_difference", t.mean_difference, "");
+            out.interval(place, "mean_difference", &t.mean_difference_95);
+            let over = format!("over {}", t.probability_of_improvement_over);
+            out.row(place, "probability_of_improvement", t.probability_of_improvement, &over);
+            out.interval(place, "probability_of_improvement", &t.probability_of_improvement_95);
+            if let Some(r) = t.pair_correlation {
+                out.row(place, "pair_correlation", r, "Pearson r");
             }
-            if let Some(w) = t.welch {
-                row("test", &label, "", &t.measure, "welch_t", w.statistic);
-                row("test", &label, "", &t.measure, "welch_p", w.p);
+            for test in &t.tests {
+                out.row(place, "statistic", test.statistic, test.test);
+                if let Some(df) = test.df {
+                    out.row(place, "df", df, test.test);
+                }
+                out.row(place, "p", test.p, test.test);
+                out.row(place, "p_holm", test.p_holm, test.test);
+                out.row(place, "headline", f64::from(u8::from(test.headline)), test.test);
             }
-            row("test", &label, "", &t.measure, "probability_of_improvement", t.probability_of_improvement);
         }
-        out
+        let m = &self.multiplicity;
+        out.row(["multiplicity", "", "", ""], "comparisons", m.comparisons as f64, m.adjustment);
+        out.row(["multiplicity", "", "", ""], "tests", m.tests as f64, m.adjustment);
+        for t in &self.transfer {
+            let label = format!("{} vs {}", t.cll.label(), t.ll.label());
+            let place = ["transfer", label.as_str(), "", ""];
+            for (name, value) in t.named() {
+                out.row(place, name, value, "run-averaged curves");
+            }
+        }
+        out.0
     }
 }

@@ -1,122 +1,66 @@
-//! The report as Markdown tables.
+//! The report as Markdown tables. Every name from a batch file goes through `text::clean`, since
+//! Markdown is read on a terminal; the CSV and JSON keep names exact.
 
-use super::tables::{Report, Summary};
-use crate::metrics::stats::TestResult;
+use super::compare::{Comparison, NamedTest, WILCOXON};
+use super::document::Report;
+use super::tables::{ConditionReport, Interval, Summary};
+use crate::text::clean;
 
 fn num(x: f64) -> String {
     if x.is_nan() { "–".into() } else { format!("{x:.4}") }
 }
 
-fn ms(s: &Summary) -> String {
-    format!("{} ({})", num(s.mean), num(s.sd))
+/// A p-value: small ones in scientific notation.
+fn p(x: f64) -> String {
+    if x.is_nan() {
+        "–".into()
+    } else if x < 1e-3 {
+        format!("{x:.2e}")
+    } else {
+        format!("{x:.4}")
+    }
 }
 
-fn test_text(t: &Option<TestResult>) -> String {
+/// `runs_mean (runs_sd)` of `s`, saying when fewer runs than `runs` gave it; one run has no SD.
+fn over_runs(s: &Summary, runs: usize, digits: usize) -> String {
+    let sd = if s.n < 2 { "–".into() } else { format!("{:.digits$}", s.sd) };
+    let text = if s.n == 0 { "–".into() } else { format!("{:.digits$} ({sd})", s.mean) };
+    if s.n < runs { format!("{text} (n = {})", s.n) } else { text }
+}
+
+fn interval(i: &Option<Interval>) -> String {
+    i.as_ref().map_or("–".into(), |i| format!("[{}, {}]", num(i.low), num(i.high)))
+}
+
+fn test_text(t: Option<&NamedTest>) -> String {
     match t {
-        Some(t) => format!("{:.3} (p {:.3e})", t.statistic, t.p),
+        Some(t) => {
+            let df = t.df.map_or(String::new(), |df| format!(", df {df:.1}"));
+            format!("{} {:.3}{df}, p {}, Holm p {}", t.test, t.statistic, p(t.p), p(t.p_holm))
+        }
         None => "–".into(),
     }
+}
+
+fn label(c: &ConditionReport) -> String {
+    clean(&c.condition.label())
 }
 
 impl Report {
     /// Markdown tables.
     pub fn to_markdown(&self) -> String {
-        let mut out = String::from("# Report\n\n## Layer-end scores, mean (SD) over runs\n\n");
-        for c in &self.conditions {
-            let ids: Vec<&String> = c.layers.first().map(|l| l.scores.keys().collect()).unwrap_or_default();
-            out += &format!("### {} ({} runs)\n\n| layer end |", c.condition.label(), c.runs);
-            for id in &ids {
-                out += &format!(" {id} |");
-            }
-            out += "\n|---|";
-            out += &"---|".repeat(ids.len());
-            out += "\n";
-            for l in &c.layers {
-                out += &format!("| {} {} |", l.layer, l.name);
-                for id in &ids {
-                    out += &format!(" {} |", l.scores.get(*id).map_or("–".into(), ms));
-                }
-                out += "\n";
-            }
-            out += "\n";
-        }
-        out += "## Final task\n\n| condition | subtask | mean (SD) | IQM |\n|---|---|---|---|\n";
-        for c in &self.conditions {
-            out += &format!(
-                "| {} | {} | {} | {} |\n",
-                c.condition.label(),
-                c.final_subtask,
-                ms(&c.final_scores),
-                num(c.final_iqm)
-            );
-        }
-        out += "\n## Tests\n\n| measure | a | b | mean a − b | z (p) | Welch t (p, df) | bootstrap 95 % | P(a > b) |\n|---|---|---|---|---|---|---|---|\n";
-        for t in &self.comparisons {
-            let welch = match &t.welch {
-                Some(w) => format!("{:.3} (p {:.3e}, df {:.1})", w.statistic, w.p, w.df.unwrap_or(f64::NAN)),
-                None => "–".into(),
-            };
-            let ci = t.bootstrap_95.map_or("–".into(), |(lo, hi)| format!("[{}, {}]", num(lo), num(hi)));
-            out += &format!(
-                "| {} | {} | {} | {} | {} | {} | {} | {:.3} |\n",
-                t.measure,
-                t.a.label(),
-                t.b.label(),
-                num(t.mean_difference),
-                test_text(&t.z),
-                welch,
-                ci,
-                t.probability_of_improvement
-            );
-        }
-        out += "\n## Forgetting metrics (run-averaged curve), mean (SD over episodes)\n\n| condition | PD | DFM-Even | MFM-Even | DFM-50 | MFM-50 | MFM-Even per run |\n|---|---|---|---|---|---|---|\n";
-        for c in &self.conditions {
-            if let Some(f) = &c.forgetting {
-                out += &format!("| {} |", c.condition.label());
-                for (_, m) in f.curve.named() {
-                    out += &format!(" {} ({}) |", num(m.mean), num(m.sd));
-                }
-                out += &format!(" {} |\n", ms(&f.mfm_even_per_run));
-            }
-        }
-        out += "\n## Pairs, mean (SD) over runs\n\n| condition | changes between layer ends | reversions | repaired | permanently damaged | LTM entries | LTM draws |\n|---|---|---|---|---|---|---|\n";
-        for c in &self.conditions {
-            let changes: Vec<String> = c.pairs.changes.iter().map(|(k, v)| format!("{k} {}", ms(v))).collect();
-            let opt = |s: &Option<Summary>| s.as_ref().map_or("–".into(), ms);
-            out += &format!(
-                "| {} | {} | {} | {} | {} | {} | {} |\n",
-                c.condition.label(),
-                changes.join("; "),
-                ms(&c.pairs.reversions),
-                opt(&c.pairs.repaired),
-                opt(&c.pairs.permanently_damaged),
-                ms(&c.pairs.ltm_entries),
-                ms(&c.pairs.ltm_draws)
-            );
-        }
-        out += "\n## Transfer, CLL against LL\n\n| CLL | LL | jumpstart | asymptotic | area CLL | area LL | transfer ratio | transfer regret* | calibrated transfer ratio* |\n|---|---|---|---|---|---|---|---|---|\n";
-        for t in &self.transfer {
-            out += &format!(
-                "| {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
-                t.cll.label(),
-                t.ll.label(),
-                num(t.jumpstart),
-                num(t.asymptotic),
-                num(t.area_cll),
-                num(t.area_ll),
-                num(t.transfer_ratio),
-                num(t.transfer_regret),
-                num(t.calibrated_transfer_ratio)
-            );
-        }
+        let mut out = String::from("# Report\n\n");
+        out += &self.layer_tables();
+        out += &self.final_table();
+        out += &self.test_table();
+        out += &self.forgetting_table();
+        out += &self.pairs_table();
+        out += &self.transfer_table();
         out += "\n## Runs that forgot most\n\n";
-        for c in &self.conditions {
-            if c.forgot_most.is_empty() {
-                continue;
-            }
-            out += &format!("### {}\n\n", c.condition.label());
+        for c in self.conditions.iter().filter(|c| !c.forgot_most.is_empty()) {
+            out += &format!("### {}\n\n", label(c));
             for w in &c.forgot_most {
-                out += &format!("- run {} (seed {}): {} — `{}`\n", w.run, w.seed, w.why, w.command);
+                out += &format!("- run {} (seed {}): {} — `{}`\n", w.run, w.seed, clean(&w.why), clean(&w.command));
             }
             out += "\n";
         }
@@ -126,4 +70,130 @@ impl Report {
         }
         out
     }
+
+    fn layer_tables(&self) -> String {
+        let mut out = String::from("## Layer-end scores, runs_mean (runs_sd) over runs\n\n");
+        for c in &self.conditions {
+            let ids = c.score_ids();
+            out += &format!("### {} ({} runs)\n\n| layer end |", label(c), c.runs);
+            for id in &ids {
+                out += &format!(" {} |", clean(id));
+            }
+            out += &format!("\n|---|{}\n", "---|".repeat(ids.len()));
+            for l in &c.layers {
+                out += &format!("| {} {} |", l.layer, clean(&l.name));
+                for id in &ids {
+                    out += &format!(" {} |", l.scores.get(id).map_or("–".into(), |s| over_runs(s, c.runs, 4)));
+                }
+                out += "\n";
+            }
+            out += "\n";
+        }
+        out
+    }
+
+    fn final_table(&self) -> String {
+        let mut out = String::from(
+            "## Final task\n\n| condition | subtask | runs_mean (runs_sd) | IQM | IQM 95 % BCa |\n|---|---|---|---|---|\n",
+        );
+        for c in &self.conditions {
+            out += &format!(
+                "| {} | {} | {} | {} | {} |\n",
+                label(c),
+                clean(&c.final_subtask),
+                over_runs(&c.final_scores, c.runs, 4),
+                num(c.final_iqm),
+                interval(&c.final_iqm_95)
+            );
+        }
+        out
+    }
+
+    fn test_table(&self) -> String {
+        let mut out = String::from(
+            "\n## Tests\n\n| measure | a | b | design | n | mean a − b [95 % BCa] | headline test | Wilcoxon signed-rank | P(a > b) [95 % BCa] | z-test as the paper computes it |\n|---|---|---|---|---|---|---|---|---|---|\n",
+        );
+        for t in &self.comparisons {
+            out += &comparison_row(t);
+        }
+        let m = &self.multiplicity;
+        out += &format!(
+            "\n{} comparisons, {} tests made; Holm p: {}. The headline test is the paired t-test when the runs are paired on run seed, Welch's t-test otherwise.\n",
+            m.comparisons, m.tests, m.adjustment
+        );
+        out
+    }
+
+    fn forgetting_table(&self) -> String {
+        let mut out = String::from(
+            "\n## Forgetting metrics\n\nPD, DFM and MFM of the run-averaged curve: curve_mean (curve_sd_over_episodes), a spread over episodes, not over runs. MFM-Even per run: each run's own mean MFM-Even, runs_mean (runs_sd) over runs.\n\n| condition | PD | DFM-Even | MFM-Even | DFM-50 | MFM-50 | MFM-Even per run |\n|---|---|---|---|---|---|---|\n",
+        );
+        for c in &self.conditions {
+            if let Some(f) = &c.forgetting {
+                out += &format!("| {} |", label(c));
+                for (_, m) in f.curve.named() {
+                    out += &format!(" {} ({}) |", num(m.mean), num(m.sd));
+                }
+                out += &format!(" {} |\n", over_runs(&f.mfm_even_per_run, c.runs, 4));
+            }
+        }
+        out
+    }
+
+    fn pairs_table(&self) -> String {
+        let mut out = String::from(
+            "\n## Pairs\n\nCounts per run, summed over the agents' policies; each cell is runs_mean (runs_sd) over runs.\n\n| condition | changes between layer ends | reversions | repaired | permanently damaged | LTM entries | LTM draws |\n|---|---|---|---|---|---|---|\n",
+        );
+        for c in &self.conditions {
+            let count = |s: &Summary| over_runs(s, c.runs, 1);
+            let changes: Vec<String> = c.pairs.changes.iter().map(|(k, v)| format!("{k} {}", count(v))).collect();
+            let opt = |s: &Option<Summary>| s.as_ref().map_or("–".into(), count);
+            out += &format!(
+                "| {} | {} | {} | {} | {} | {} | {} |\n",
+                label(c),
+                changes.join("; "),
+                count(&c.pairs.reversions),
+                opt(&c.pairs.repaired),
+                opt(&c.pairs.permanently_damaged),
+                count(&c.pairs.ltm_entries),
+                count(&c.pairs.ltm_draws)
+            );
+        }
+        out
+    }
+
+    fn transfer_table(&self) -> String {
+        let mut out = String::from(
+            "\n## Transfer, CLL against LL\n\n| CLL | LL | jumpstart | asymptotic | area CLL | area LL | transfer ratio | transfer regret* | calibrated transfer ratio* |\n|---|---|---|---|---|---|---|---|---|\n",
+        );
+        for t in &self.transfer {
+            out += &format!("| {} | {} |", clean(&t.cll.label()), clean(&t.ll.label()));
+            for (_, value) in t.named() {
+                out += &format!(" {} |", num(value));
+            }
+            out += "\n";
+        }
+        out
+    }
+}
+
+fn comparison_row(t: &Comparison) -> String {
+    let n = if t.n_a == t.n_b { t.n_a.to_string() } else { format!("{} / {}", t.n_a, t.n_b) };
+    let z = t.test(super::compare::PAPER_Z).map_or("–".into(), |z| format!("{:.3} (p {})", z.statistic, p(z.p)));
+    format!(
+        "| {} | {} | {} | {} | {} | {} {} | {} | {} | {:.3} {} over {} | {} |\n",
+        clean(&t.measure),
+        clean(&t.a.label()),
+        clean(&t.b.label()),
+        t.design.words(),
+        n,
+        num(t.mean_difference),
+        interval(&t.mean_difference_95),
+        test_text(t.headline()),
+        t.test(WILCOXON).map_or("–".into(), |w| test_text(Some(w))),
+        t.probability_of_improvement,
+        interval(&t.probability_of_improvement_95),
+        t.probability_of_improvement_over,
+        z
+    )
 }

@@ -3,17 +3,22 @@
 //! changes, and transfer metrics of CLL against LL. The Markdown and CSV forms are written by
 //! `markdown.rs` and `csv.rs`.
 
+mod compare;
 mod csv;
+mod document;
 mod markdown;
 mod tables;
 mod transfer;
 mod worst;
 
 pub use crate::experiment::record::{Sourced, read_records};
+pub use compare::{Comparison, Design, Multiplicity, NamedTest};
+pub use document::Report;
 pub use tables::{
-    Comparison, Condition, ConditionReport, ForgettingRow, LayerRow, PairsRow, Report, Summary, Transfer, WorstRun,
+    Condition, ConditionReport, ForgettingRow, Interval, LayerRow, PairsRow, Summary, Transfer, WorstRun,
 };
 
+use compare::{Sample, compare};
 use tables::summary;
 
 use std::collections::BTreeMap;
@@ -29,7 +34,13 @@ use crate::scenario::MemoryKind;
 
 fn condition_of(r: &BatchRecord) -> Condition {
     let p = &r.provenance;
-    Condition { scenario: p.scenario.clone(), learner: p.learner, memory: p.memory, profile: p.profile }
+    Condition {
+        scenario: p.scenario.clone(),
+        learner: p.learner,
+        memory: p.memory,
+        profile: p.profile,
+        monolithic: r.outcome.layers.len() == 1,
+    }
 }
 
 fn condition_report(condition: Condition, sourced: &[&Sourced]) -> ConditionReport {
@@ -50,8 +61,12 @@ fn condition_report(condition: Condition, sourced: &[&Sourced]) -> ConditionRepo
         })
         .collect();
     let final_subtask = first_layers.last().map_or(String::new(), |l| l.subtask.clone());
-    let finals: Vec<f64> =
-        runs.iter().filter_map(|r| r.outcome.layers.last().and_then(|l| l.scores.get(&final_subtask))).collect();
+    let (finals, final_seeds): (Vec<f64>, Vec<u64>) = runs
+        .iter()
+        .filter_map(|r| {
+            r.outcome.layers.last().and_then(|l| l.scores.get(&final_subtask)).map(|v| (v, r.provenance.seed))
+        })
+        .unzip();
     // Run-averaged curves, over the episodes every run has.
     // One run's curve decoded at a time: summed into the average, and its own MFM-Even taken.
     let ids: Vec<String> = first.curve.series.iter().map(|s| s.subtask.clone()).collect();
@@ -59,12 +74,17 @@ fn condition_report(condition: Condition, sourced: &[&Sourced]) -> ConditionRepo
     let layer_positions: Option<Vec<usize>> =
         first_layers.iter().map(|l| ids.iter().position(|id| *id == l.subtask)).collect();
     let mut mean = CurveMean::default();
-    let mut mfm_per_run = Vec::new();
-    for c in runs.iter().filter(|r| r.curve.episodes == length).filter_map(|r| r.curve.decode()) {
+    let (mut mfm_per_run, mut mfm_seeds) = (Vec::new(), Vec::new());
+    for (c, seed) in runs
+        .iter()
+        .filter(|r| r.curve.episodes == length)
+        .filter_map(|r| r.curve.decode().map(|c| (c, r.provenance.seed)))
+    {
         mean.add(&c);
         if let Some(positions) = &layer_positions {
             let per_layer: Vec<&[f64]> = positions.iter().map(|&j| c[j].as_slice()).collect();
             mfm_per_run.push(MeanSd::of(&forgetting_series(&per_layer).mfm_even).mean);
+            mfm_seeds.push(seed);
         }
     }
     // Runs of other lengths (a layer halted early) have no run-averaged curve.
@@ -89,6 +109,8 @@ fn condition_report(condition: Condition, sourced: &[&Sourced]) -> ConditionRepo
         layers,
         final_scores: summary(&finals),
         final_iqm: stats::iqm(&finals),
+        final_iqm_95: stats::stratified_bootstrap_ci(&[&finals], |s| stats::iqm(s[0]), stats::BootstrapMethod::Bca)
+            .map(|(low, high)| Interval { method: compare::BCA_STRATIFIED, low, high }),
         final_subtask,
         forgetting: None,
         pairs: PairsRow {
@@ -106,7 +128,9 @@ fn condition_report(condition: Condition, sourced: &[&Sourced]) -> ConditionRepo
             worst::worst_runs(sourced, &[])
         },
         finals,
+        final_seeds,
         mfm_per_run,
+        mfm_seeds,
         mean_curve,
         layer_lengths: first_layers.iter().map(|l| l.episodes).collect(),
         layer_subtasks: first_layers.iter().map(|l| l.subtask.clone()).collect(),
@@ -120,26 +144,23 @@ fn condition_report(condition: Condition, sourced: &[&Sourced]) -> ConditionRepo
     report
 }
 
-fn compare(measure: &str, a: &ConditionReport, b: &ConditionReport, x: &[f64], y: &[f64]) -> Comparison {
-    Comparison {
-        measure: measure.to_string(),
-        a: a.condition.clone(),
-        b: b.condition.clone(),
-        mean_difference: stats::mean(x) - stats::mean(y),
-        z: stats::z_test(x, y),
-        welch: stats::welch_t_test(x, y),
-        bootstrap_95: stats::bootstrap_ci(x, y),
-        probability_of_improvement: stats::probability_of_improvement(x, y),
-    }
+fn finals(c: &ConditionReport) -> Sample<'_> {
+    Sample { values: &c.finals, seeds: &c.final_seeds }
 }
 
-/// Notes printed with every report.
-const NOTES: [&str; 6] = [
-    "SD: sample standard deviation over runs (n − 1). Forgetting metrics: on the run-averaged per-episode curve of each layer's subtask, mean and population SD over episodes (REFERENCE-SIM §10.2); MFM-Even per run: the spread of each run's own mean MFM-Even.",
-    "Tests compare the final layer's subtask at the end of the run: the paper's two-tailed z-test (sample variances), Welch's t-test, a 95 % percentile bootstrap interval of the difference of means (10,000 resamples, ChaCha8 seed 0x5EEDB007), and the probability of improvement P(a > b) + ½ P(a = b).",
+fn mfm(c: &ConditionReport) -> Sample<'_> {
+    Sample { values: &c.mfm_per_run, seeds: &c.mfm_seeds }
+}
+
+/// Notes printed with every report; docs/metrics.md defines each term with its formula and source.
+const NOTES: [&str; 8] = [
+    "Definitions of every metric, weighting, count and test: docs/metrics.md. runs_mean, runs_sd: mean and sample standard deviation (n − 1) over runs; a cell computed from fewer runs than its heading states gives its n, and a single run has no SD. curve_mean, curve_sd_over_episodes: a forgetting metric of the run-averaged curve and its population SD over episodes, a spread over episodes, not over runs.",
+    "Design: two conditions are paired on run seed when they have the same number of runs and the same seed run by run (batches of one base seed); they are then compared by the paired t-test (the headline test), the Wilcoxon signed-rank test, a BCa bootstrap interval of the mean difference resampling the pairs, and P(a > b) + ½ P(a = b) over the pairs. Otherwise they are unpaired: Welch's t-test (headline), a BCa bootstrap resampling each condition on its own, and P(a > b) over all pairs of runs. The z-test is shown as the paper computes it (sample variances, normal p-value), never as the headline.",
+    "Intervals are 95 % BCa bootstrap intervals (10,000 resamples, ChaCha8 seed 0x5EEDB007, so a report gives the same intervals every time). Holm p: each test's p-values adjusted together over the comparisons that made it; the Tests section states how many comparisons and tests the report made.",
+    "Layer weightings of DFM and MFM: 'Even' weights each of the L layers' subtasks 1/L; '50' weights the final layer's subtask ½ and the others (1 − ½)/(L − 1). They are weights, not episode intervals.",
     "Transfer (CLL against LL, same scenario, learner and profile; final layer's subtask, run-averaged, over the final layer's episodes): jumpstart = first-episode difference; asymptotic = difference of the means of the last 10 % of episodes; transfer ratio = (area_CLL − area_LL) / area_LL (Taylor & Stone 2009).",
     "'Transfer regret' and 'calibrated transfer ratio' have no published definition; these are ours: transfer regret = the mean over the final layer's episodes of max(0, P_LL − P_CLL); calibrated transfer ratio = (area_CLL − area_LL) / (max × episodes − area_LL), the part of the possible improvement CLL realises.",
-    "Monolithic baselines are conditions with one layer training the same final subtask (e.g. uav-mono) and the same learner and profile.",
+    "Monolithic baselines (labelled mono) are conditions with one layer training the same final subtask (e.g. uav-mono) and the same learner and profile.",
     "Forgetting events (Runs that forgot most, the lab, cll explain): a subtask trained by an earlier layer and not by the current one whose recorded score stays more than 10 % of its range below its reference for 5 episodes in a row (or is below it at the layer's last episode); the reference is its score at the previous layer's end, raised by any higher score since; one event per drop: a subtask is watched again only after 5 episodes back at the reference. A drop's size is reference minus its lowest score.",
 ];
 
@@ -168,8 +189,8 @@ pub fn build(sourced: &[Sourced]) -> Report {
         }) else {
             continue;
         };
-        comparisons.push(compare("final task", cll, ll, &cll.finals, &ll.finals));
-        comparisons.push(compare("MFM-Even per run", cll, ll, &cll.mfm_per_run, &ll.mfm_per_run));
+        comparisons.push(compare("final task", cll, ll, finals(cll), finals(ll)));
+        comparisons.push(compare("MFM-Even per run", cll, ll, mfm(cll), mfm(ll)));
         let max = records
             .iter()
             .copied()
@@ -185,10 +206,17 @@ pub fn build(sourced: &[Sourced]) -> Report {
                 && m.condition.learner == ll.condition.learner
                 && m.condition.profile == ll.condition.profile
         }) {
-            comparisons.push(compare("final task", ll, mono, &ll.finals, &mono.finals));
+            comparisons.push(compare("final task", ll, mono, finals(ll), finals(mono)));
         }
     }
-    Report { conditions, comparisons, transfer: transfers, notes: NOTES.iter().map(|n| n.to_string()).collect() }
+    let multiplicity = compare::adjust(&mut comparisons);
+    Report {
+        conditions,
+        comparisons,
+        multiplicity,
+        transfer: transfers,
+        notes: NOTES.iter().map(|n| n.to_string()).collect(),
+    }
 }
 
 impl Report {

@@ -6,7 +6,7 @@ use std::collections::BTreeMap;
 use serde::Serialize;
 
 use crate::metrics::ForgettingSummary;
-use crate::metrics::stats::{self, TestResult};
+use crate::metrics::stats;
 use crate::named::Named;
 use crate::scenario::{LearnerKind, MemoryKind, Profile};
 
@@ -17,11 +17,14 @@ pub struct Condition {
     pub learner: LearnerKind,
     pub memory: MemoryKind,
     pub profile: Profile,
+    /// One layer only: labelled `mono`, as its memory kind does nothing between layers.
+    pub monolithic: bool,
 }
 
 impl Condition {
     fn names(&self) -> (&str, &str, &str, &str) {
-        (&self.scenario, self.learner.name(), self.memory.name(), self.profile.name())
+        let memory = if self.monolithic { "mono" } else { self.memory.name() };
+        (&self.scenario, self.learner.name(), memory, self.profile.name())
     }
 
     pub fn label(&self) -> String {
@@ -37,7 +40,7 @@ impl Condition {
 
 impl Ord for Condition {
     fn cmp(&self, other: &Self) -> std::cmp::Ordering {
-        self.names().cmp(&other.names())
+        (self.names(), self.memory.name()).cmp(&(other.names(), other.memory.name()))
     }
 }
 
@@ -47,11 +50,22 @@ impl PartialOrd for Condition {
     }
 }
 
-/// Mean and sample SD of the scores, for tables.
+/// A 95 % interval and how it was found.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Interval {
+    pub method: &'static str,
+    pub low: f64,
+    pub high: f64,
+}
+
+/// Mean and sample SD (n − 1) over runs, for tables; named `runs_mean` and `runs_sd` wherever
+/// printed, so that they are never taken for the spread over episodes of a run-averaged curve.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Summary {
     pub n: usize,
+    #[serde(rename = "runs_mean")]
     pub mean: f64,
+    #[serde(rename = "runs_sd")]
     pub sd: f64,
 }
 
@@ -67,13 +81,32 @@ pub struct LayerRow {
     pub scores: BTreeMap<String, Summary>,
 }
 
-#[derive(Clone, Debug, PartialEq, Serialize)]
+/// Serialized as `{"pd": {"curve_mean", "curve_sd_over_episodes"}, …, "mfm_even_per_run":
+/// {"n", "runs_mean", "runs_sd"}}`.
+#[derive(Clone, Debug, PartialEq)]
 pub struct ForgettingRow {
     /// On the run-averaged curve (REFERENCE-SIM §10.2): mean and population SD over episodes.
-    #[serde(flatten)]
     pub curve: ForgettingSummary,
     /// Spread over runs of each run's own mean MFM-Even.
     pub mfm_even_per_run: Summary,
+}
+
+impl Serialize for ForgettingRow {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        #[derive(Serialize)]
+        struct OfCurve {
+            curve_mean: f64,
+            curve_sd_over_episodes: f64,
+        }
+        let mut map = serializer.serialize_map(Some(6))?;
+        for (name, m) in self.curve.named() {
+            let key = name.to_lowercase().replace(' ', "_");
+            map.serialize_entry(&key, &OfCurve { curve_mean: m.mean, curve_sd_over_episodes: m.sd })?;
+        }
+        map.serialize_entry("mfm_even_per_run", &self.mfm_even_per_run)?;
+        map.end()
+    }
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -97,6 +130,7 @@ pub struct ConditionReport {
     pub final_subtask: String,
     pub final_scores: Summary,
     pub final_iqm: f64,
+    pub final_iqm_95: Option<Interval>,
     pub forgetting: Option<ForgettingRow>,
     pub pairs: PairsRow,
     pub agent_steps: u64,
@@ -104,8 +138,13 @@ pub struct ConditionReport {
     pub forgot_most: Vec<WorstRun>,
     #[serde(skip)]
     pub(super) finals: Vec<f64>,
+    /// The seeds of the runs behind `finals`, in run order.
+    #[serde(skip)]
+    pub(super) final_seeds: Vec<u64>,
     #[serde(skip)]
     pub(super) mfm_per_run: Vec<f64>,
+    #[serde(skip)]
+    pub(super) mfm_seeds: Vec<u64>,
     /// The run-averaged curve of every subtask (for figures and transfer metrics).
     #[serde(skip)]
     pub mean_curve: Vec<(String, Vec<f64>)>,
@@ -114,27 +153,6 @@ pub struct ConditionReport {
     /// Each layer's subtask, in training order.
     #[serde(skip)]
     pub layer_subtasks: Vec<String>,
-}
-
-/// A test of one condition against another on one measure.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct Comparison {
-    pub measure: String,
-    pub a: Condition,
-    pub b: Condition,
-    pub mean_difference: f64,
-    pub z: Option<TestResult>,
-    pub welch: Option<TestResult>,
-    pub bootstrap_95: Option<(f64, f64)>,
-    pub probability_of_improvement: f64,
-}
-
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct Report {
-    pub conditions: Vec<ConditionReport>,
-    pub comparisons: Vec<Comparison>,
-    pub transfer: Vec<Transfer>,
-    pub notes: Vec<String>,
 }
 
 /// Transfer of CLL against LL on the final layer's own subtask, from run-averaged curves.
@@ -163,7 +181,35 @@ pub struct WorstRun {
     pub command: String,
 }
 
+impl Transfer {
+    /// Every number by its JSON name, in the struct's order.
+    pub fn named(&self) -> [(&'static str, f64); 7] {
+        [
+            ("jumpstart", self.jumpstart),
+            ("asymptotic", self.asymptotic),
+            ("area_cll", self.area_cll),
+            ("area_ll", self.area_ll),
+            ("transfer_ratio", self.transfer_ratio),
+            ("transfer_regret", self.transfer_regret),
+            ("calibrated_transfer_ratio", self.calibrated_transfer_ratio),
+        ]
+    }
+}
+
 impl ConditionReport {
+    /// The subtask ids of the layer-end tables: the layers' own in training order, then any
+    /// other.
+    pub fn score_ids(&self) -> Vec<String> {
+        let mut ids: Vec<String> = Vec::new();
+        let all = self.layers.iter().flat_map(|l| l.scores.keys());
+        for id in self.layer_subtasks.iter().chain(all) {
+            if !ids.contains(id) {
+                ids.push(id.clone());
+            }
+        }
+        ids
+    }
+
     /// Per layer, the run-averaged curve of its subtask; none when the runs have no common
     /// curve.
     pub fn layer_curves(&self) -> Option<Vec<&[f64]>> {

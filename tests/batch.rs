@@ -300,7 +300,8 @@ fn report_pairs_conditions_only_when_every_run_seed_matches() {
     let paired = final_task_comparison(&[&ll, &cll_same]);
     assert_eq!(paired["design"], "paired_on_run_seed");
     let tests: Vec<&str> = paired["tests"].as_array().unwrap().iter().map(|t| t["test"].as_str().unwrap()).collect();
-    assert_eq!(tests, ["paired t", "Wilcoxon signed-rank", "z-test as the paper computes it"]);
+    assert_eq!(tests, ["paired t", "Wilcoxon signed-rank", "Welch t", "z-test as the paper computes it"]);
+    assert_eq!(paired["tests"][2]["headline"], false, "Welch's test only beside the paired ones");
     assert_eq!(paired["tests"][0]["headline"], true);
     assert_eq!(paired["tests"][0]["df"], 5.0);
     assert_eq!(paired["mean_difference_95"]["method"], "BCa bootstrap resampling pairs");
@@ -319,7 +320,7 @@ fn report_pairs_conditions_only_when_every_run_seed_matches() {
     // The Markdown says which design each row used; the CSV names it beside the numbers.
     let md = stdout_of(&["report", ll.to_str().unwrap(), cll_same.to_str().unwrap()]);
     assert!(md.contains("| paired on run seed | 6 |") && md.contains("paired t "), "{md}");
-    assert!(md.contains("2 comparisons, 6 tests made"), "{md}");
+    assert!(md.contains("2 comparisons, 8 tests made"), "{md}");
     let md = stdout_of(&["report", ll.to_str().unwrap(), cll_other.to_str().unwrap()]);
     assert!(md.contains("| unpaired (run seeds differ) | 6 |") && md.contains("Welch t "), "{md}");
     let csv = stdout_of(&["report", ll.to_str().unwrap(), cll_same.to_str().unwrap(), "--format", "csv"]);

@@ -168,6 +168,18 @@ mod tests {
         assert!(returns_at(&[1, 2, 1], 2, 1) && !returns_at(&[1, 2, 1], 1, 1));
     }
 
+    // docs/metrics.md: with three layers, reversions and repaired count the same actions.
+    #[test]
+    fn with_three_layers_reversions_equal_repaired() {
+        let mut rng = crate::rng::Rng::from_seed(3);
+        for _ in 0..500 {
+            let mut masks = || (0..6).map(|_| rng.index(16) as u8).collect::<Vec<u8>>();
+            let ends = [end(0, &masks()), end(1, &masks()), end(2, &masks())];
+            let (repaired, _) = repaired_damaged(&ends).unwrap();
+            assert_eq!(reversions(&ends).total, repaired, "{:?}", ends.map(|e| e.policies[0].masks.clone()));
+        }
+    }
+
     #[test]
     fn a_pair_that_never_left_is_not_a_reversion() {
         let ends = [end(0, &[1]), end(1, &[1]), end(2, &[1])];

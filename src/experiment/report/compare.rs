@@ -118,6 +118,8 @@ pub fn compare(measure: &str, a: &ConditionReport, b: &ConditionReport, x: Sampl
     let (difference_95, improvement, over, improvement_95, correlation) = if paired {
         tests.extend(named(PAIRED_T, true, stats::paired_t_test(x, y)));
         tests.extend(named(WILCOXON, false, stats::wilcoxon_signed_rank(x, y)));
+        // Beside the paired tests, what ignoring the pairing would give.
+        tests.extend(named(WELCH_T, false, stats::welch_t_test(x, y)));
         (
             interval(BCA_PAIRS, stats::paired_bootstrap_ci(x, y, BootstrapMethod::Bca)),
             stats::probability_of_improvement_paired(x, y).unwrap_or(0.5),

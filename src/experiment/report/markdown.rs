@@ -1,7 +1,7 @@
 //! The report as Markdown tables. Every name from a batch file goes through `text::clean`, since
 //! Markdown is read on a terminal; the CSV and JSON keep names exact.
 
-use super::compare::{Comparison, NamedTest, WILCOXON};
+use super::compare::{Comparison, Design, NamedTest, WELCH_T, WILCOXON};
 use super::document::Report;
 use super::tables::{ConditionReport, Interval, Summary};
 use crate::text::clean;
@@ -111,7 +111,7 @@ impl Report {
 
     fn test_table(&self) -> String {
         let mut out = String::from(
-            "\n## Tests\n\n| measure | a | b | design | n | mean a − b [95 % BCa] | headline test | Wilcoxon signed-rank | P(a > b) [95 % BCa] | z-test as the paper computes it |\n|---|---|---|---|---|---|---|---|---|---|\n",
+            "\n## Tests\n\n| measure | a | b | design | n | mean a − b [95 % BCa] | headline test | Wilcoxon signed-rank | Welch t, ignoring pairs | P(a > b) [95 % BCa] | z-test as the paper computes it |\n|---|---|---|---|---|---|---|---|---|---|---|\n",
         );
         for t in &self.comparisons {
             out += &comparison_row(t);
@@ -181,7 +181,7 @@ fn comparison_row(t: &Comparison) -> String {
     let n = if t.n_a == t.n_b { t.n_a.to_string() } else { format!("{} / {}", t.n_a, t.n_b) };
     let z = t.test(super::compare::PAPER_Z).map_or("–".into(), |z| format!("{:.3} (p {})", z.statistic, p(z.p)));
     format!(
-        "| {} | {} | {} | {} | {} | {} {} | {} | {} | {:.3} {} over {} | {} |\n",
+        "| {} | {} | {} | {} | {} | {} {} | {} | {} | {} | {:.3} {} over {} | {} |\n",
         clean(&t.measure),
         clean(&t.a.label()),
         clean(&t.b.label()),
@@ -191,9 +191,34 @@ fn comparison_row(t: &Comparison) -> String {
         interval(&t.mean_difference_95),
         test_text(t.headline()),
         t.test(WILCOXON).map_or("–".into(), |w| test_text(Some(w))),
+        if t.design == Design::PairedOnRunSeed { test_text(t.test(WELCH_T)) } else { "(headline)".into() },
         t.probability_of_improvement,
         interval(&t.probability_of_improvement_95),
         t.probability_of_improvement_over,
         z
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    // The first note: a cell from fewer runs than its heading gives its n; one run has no SD.
+    #[test]
+    fn cells_from_fewer_runs_say_so_and_one_run_has_no_sd() {
+        let s = |n, mean, sd| Summary { n, mean, sd };
+        assert_eq!(over_runs(&s(30, 0.5, 0.1), 30, 4), "0.5000 (0.1000)");
+        assert_eq!(over_runs(&s(12, 0.5, 0.1), 30, 4), "0.5000 (0.1000) (n = 12)");
+        assert_eq!(over_runs(&s(1, 0.5, 0.0), 30, 4), "0.5000 (–) (n = 1)");
+        assert_eq!(over_runs(&s(1, 0.5, 0.0), 1, 4), "0.5000 (–)");
+        assert_eq!(over_runs(&s(0, 0.0, 0.0), 30, 4), "– (n = 0)");
+        assert_eq!(over_runs(&s(30, 40876.5, 301.25), 30, 1), "40876.5 (301.2)");
+    }
+
+    #[test]
+    fn p_values_small_ones_in_scientific_notation() {
+        assert_eq!(p(0.0470), "0.0470");
+        assert_eq!(p(3.58e-14), "3.58e-14");
+        assert_eq!(p(f64::NAN), "–");
+    }
 }

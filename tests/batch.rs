@@ -328,3 +328,37 @@ fn report_pairs_conditions_only_when_every_run_seed_matches() {
     assert!(csv.contains(",final task,df,5,paired t\n"), "{csv}");
     std::fs::remove_dir_all(&d).unwrap();
 }
+
+#[test]
+fn report_keeps_other_scenario_hashes_and_crate_versions_apart_and_names_them() {
+    let d = dir("hashes");
+    let (ten, twelve, older) = (d.join("e10.jsonl"), d.join("e12.jsonl"), d.join("old.jsonl"));
+    batch(&ten, &["--memory", "ll"]);
+    let mut args = batch_args(&twelve, &["--memory", "ll"]);
+    args[5] = "12";
+    let (code, stderr) = cll(&args);
+    assert_eq!(code, 0, "{stderr}");
+    // The same runs as `ten`, as an older version of the lab would have recorded them.
+    let text = std::fs::read_to_string(&ten).unwrap();
+    let version = format!("\"crate_version\":\"{}\"", env!("CARGO_PKG_VERSION"));
+    assert!(text.contains(&version), "{text}");
+    std::fs::write(&older, text.replace(&version, "\"crate_version\":\"0.0.1\"")).unwrap();
+
+    let files = [ten.to_str().unwrap(), twelve.to_str().unwrap(), older.to_str().unwrap()];
+    let json: serde_json::Value =
+        serde_json::from_str(&stdout_of(&["report", files[0], files[1], files[2], "--format", "json"])).unwrap();
+    let conditions = json["conditions"].as_array().unwrap();
+    assert_eq!(conditions.len(), 3, "{json}");
+    for c in conditions {
+        assert_eq!(c["runs"], 6);
+        assert!(c["forgetting"].is_object(), "each condition has its own run-averaged curve: {c}");
+        let words = c["condition"]["distinguished_by"].as_str().unwrap();
+        assert!(words.starts_with("scenario hash ") && words.contains(", cll-lab "), "{words}");
+    }
+    let md = stdout_of(&["report", files[0], files[1], files[2]]);
+    assert!(md.contains("uav-quick ea ll paper [scenario hash ") && md.contains("cll-lab 0.0.1] (6 runs)"), "{md}");
+    // One condition alone needs no such words.
+    let md = stdout_of(&["report", files[0]]);
+    assert!(md.contains("### uav-quick ea ll paper (6 runs)"), "{md}");
+    std::fs::remove_dir_all(&d).unwrap();
+}

@@ -40,6 +40,9 @@ fn condition_of(r: &BatchRecord) -> Condition {
         memory: p.memory,
         profile: p.profile,
         monolithic: r.outcome.layers.len() == 1,
+        scenario_hash: p.scenario_hash.clone(),
+        crate_version: p.crate_version.clone(),
+        distinguished_by: None,
     }
 }
 
@@ -171,33 +174,41 @@ pub fn build(sourced: &[Sourced]) -> Report {
     for s in sourced {
         groups.entry(condition_of(&s.record)).or_default().push(s);
     }
+    let names: Vec<String> = groups.keys().map(Condition::name).collect();
     let conditions: Vec<ConditionReport> = groups
         .into_iter()
-        .map(|(c, mut runs)| {
+        .map(|(mut c, mut runs)| {
+            // Another condition of the same name differs in scenario hash or crate version.
+            if names.iter().filter(|n| **n == c.name()).count() > 1 {
+                c.distinguished_by = Some(c.provenance_words());
+            }
             runs.sort_by_key(|s| s.record.run);
             condition_report(c, &runs)
         })
         .collect();
     let mut comparisons = Vec::new();
     let mut transfers = Vec::new();
-    for cll in conditions.iter().filter(|c| c.condition.memory == MemoryKind::Cll) {
-        let Some(ll) = conditions.iter().find(|c| {
+    // CLL against every LL condition of its scenario, learner, profile and version (their
+    // scenario hashes differ by the memory kind itself).
+    for cll in conditions.iter().filter(|c| c.condition.memory == MemoryKind::Cll && !c.condition.monolithic) {
+        for ll in conditions.iter().filter(|c| {
             c.condition.memory == MemoryKind::Ll
+                && !c.condition.monolithic
                 && c.condition.scenario == cll.condition.scenario
                 && c.condition.learner == cll.condition.learner
                 && c.condition.profile == cll.condition.profile
-        }) else {
-            continue;
-        };
-        comparisons.push(compare("final task", cll, ll, finals(cll), finals(ll)));
-        comparisons.push(compare("MFM-Even per run", cll, ll, mfm(cll), mfm(ll)));
-        let max = records
-            .iter()
-            .copied()
-            .find(|r| condition_of(r) == cll.condition)
-            .and_then(|r| r.curve.series.iter().find(|s| s.subtask == cll.final_subtask).map(|s| s.max))
-            .unwrap_or(1.0);
-        transfers.extend(transfer::transfer(cll, ll, max));
+                && c.condition.crate_version == cll.condition.crate_version
+        }) {
+            comparisons.push(compare("final task", cll, ll, finals(cll), finals(ll)));
+            comparisons.push(compare("MFM-Even per run", cll, ll, mfm(cll), mfm(ll)));
+            let max = records
+                .iter()
+                .copied()
+                .find(|r| condition_of(r) == cll.condition)
+                .and_then(|r| r.curve.series.iter().find(|s| s.subtask == cll.final_subtask).map(|s| s.max))
+                .unwrap_or(1.0);
+            transfers.extend(transfer::transfer(cll, ll, max));
+        }
     }
     for ll in conditions.iter().filter(|c| c.layers.len() > 1 && c.condition.memory == MemoryKind::Ll) {
         for mono in conditions.iter().filter(|m| {
@@ -205,6 +216,7 @@ pub fn build(sourced: &[Sourced]) -> Report {
                 && m.final_subtask == ll.final_subtask
                 && m.condition.learner == ll.condition.learner
                 && m.condition.profile == ll.condition.profile
+                && m.condition.crate_version == ll.condition.crate_version
         }) {
             comparisons.push(compare("final task", ll, mono, finals(ll), finals(mono)));
         }

@@ -11,7 +11,9 @@ use crate::named::Named;
 use crate::scenario::{LearnerKind, MemoryKind, Profile};
 
 /// A condition: what a group of runs shares. Conditions are listed in the order of their names.
-#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
+/// Runs of different scenario hashes (other budgets, other `--set` values) or crate versions are
+/// different conditions, never merged.
+#[derive(Clone, Debug, Serialize)]
 pub struct Condition {
     pub scenario: String,
     pub learner: LearnerKind,
@@ -19,6 +21,12 @@ pub struct Condition {
     pub profile: Profile,
     /// One layer only: labelled `mono`, as its memory kind does nothing between layers.
     pub monolithic: bool,
+    pub scenario_hash: String,
+    pub crate_version: String,
+    /// What tells this condition from another of the report with the same name (its scenario
+    /// hash and crate version); part of its label. Set by the report, not part of its identity.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub distinguished_by: Option<String>,
 }
 
 impl Condition {
@@ -27,20 +35,47 @@ impl Condition {
         (&self.scenario, self.learner.name(), memory, self.profile.name())
     }
 
-    pub fn label(&self) -> String {
+    /// The label without what tells it from conditions of the same name.
+    pub fn name(&self) -> String {
         let (scenario, learner, memory, profile) = self.names();
         format!("{scenario} {learner} {memory} {profile}")
+    }
+
+    pub fn label(&self) -> String {
+        match &self.distinguished_by {
+            Some(d) => format!("{} [{d}]", self.name()),
+            None => self.name(),
+        }
+    }
+
+    /// What `distinguished_by` says of this condition: a short scenario hash and the version.
+    pub fn provenance_words(&self) -> String {
+        let hash: String = self.scenario_hash.chars().take(12).collect();
+        format!("scenario hash {hash}, cll-lab {}", self.crate_version)
     }
 
     /// The label as a file-name part.
     pub fn slug(&self) -> String {
         self.label().chars().map(|ch| if ch.is_ascii_alphanumeric() || ch == '-' { ch } else { '_' }).collect()
     }
+
+    #[allow(clippy::type_complexity)]
+    fn key(&self) -> ((&str, &str, &str, &str), &str, &str, &str) {
+        (self.names(), self.memory.name(), &self.scenario_hash, &self.crate_version)
+    }
 }
+
+impl PartialEq for Condition {
+    fn eq(&self, other: &Self) -> bool {
+        self.key() == other.key()
+    }
+}
+
+impl Eq for Condition {}
 
 impl Ord for Condition {
     fn cmp(&self, other: &Self) -> std::cmp::Ordering {
-        (self.names(), self.memory.name()).cmp(&(other.names(), other.memory.name()))
+        self.key().cmp(&other.key())
     }
 }
 

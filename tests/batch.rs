@@ -362,3 +362,40 @@ fn report_keeps_other_scenario_hashes_and_crate_versions_apart_and_names_them() 
     assert!(md.contains("### uav-quick ea ll paper (6 runs)"), "{md}");
     std::fs::remove_dir_all(&d).unwrap();
 }
+
+#[test]
+fn report_figures_refuse_a_score_of_1e308_and_draw_the_largest_allowed_at_once() {
+    let d = dir("huge");
+    let file = d.join("ll.jsonl");
+    batch(&file, &["--memory", "ll"]);
+    let lines: Vec<serde_json::Value> =
+        std::fs::read_to_string(&file).unwrap().lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    let write = |name: &str, max: f64, score: f64| {
+        let mut text = String::new();
+        for (i, line) in lines.iter().enumerate() {
+            let mut r = line.clone();
+            r["curve"]["series"][0]["max"] = max.into();
+            if i == 0 {
+                r["layers"][0]["scores"]["refuel"] = score.into();
+            }
+            text += &format!("{r}\n");
+        }
+        let path = d.join(name);
+        std::fs::write(&path, text).unwrap();
+        path
+    };
+    let huge = write("huge.jsonl", 1.0, 1e308);
+    let started = Instant::now();
+    let (code, stderr) = cll(&["report", huge.to_str().unwrap(), "--figures", d.join("f1").to_str().unwrap()]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(
+        stderr.contains("huge.jsonl: line 1") && stderr.contains("layers[0].scores.refuel: must be between 0 and 1")
+    );
+    assert!(!d.join("f1").join("curves_uav-quick_ea_ll_paper.svg").exists());
+    let largest = write("largest.jsonl", 1e9, 1e9);
+    let (code, stderr) = cll(&["report", largest.to_str().unwrap(), "--figures", d.join("f2").to_str().unwrap()]);
+    assert_eq!(code, 0, "{stderr}");
+    assert_eq!(std::fs::read_dir(d.join("f2")).unwrap().count(), 3);
+    assert!(started.elapsed() < Duration::from_secs(20), "{:?}", started.elapsed());
+    std::fs::remove_dir_all(&d).unwrap();
+}

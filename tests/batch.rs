@@ -186,13 +186,39 @@ fn report_reads_batches_and_prints_the_tables_in_every_format() {
         .collect();
     assert_eq!(subtasks[..3], ["refuel", "takeoff_survey", "survey"], "{csv}");
     let svgs = std::fs::read_dir(&figures).unwrap().count();
-    assert_eq!(svgs, 6, "three figures per condition");
+    assert_eq!(svgs, 7, "three figures per condition, and CLL against LL");
+    let compared = svg_texts(&figures.join("curves_uav-quick_ea_cll_paper_vs_uav-quick_ea_ll_paper.svg"));
+    for label in ["refuel cll", "refuel ll", "survey cll", "survey ll", "band: 95 % over runs"] {
+        assert!(compared.iter().any(|(_, t)| t == label), "{label} missing from {compared:?}");
+    }
+    let forgetting = svg_texts(&figures.join("forgetting_uav-quick_ea_cll_paper.svg"));
+    let legend: Vec<&(f64, String)> = forgetting.iter().filter(|(_, t)| t.contains("FM-") || t == "PD").collect();
+    assert_eq!(legend.len(), 5, "MFM and DFM, Even and 50, and PD: {forgetting:?}");
+    // The legend stands right of the plotted area (760 of the 960 pixels), never on the data.
+    assert!(legend.iter().all(|(x, _)| *x >= 760.0), "{legend:?}");
+    assert!(
+        forgetting.iter().all(|(_, t)| !t.starts_with("-0") || !t.trim_start_matches(['-', '0', '.']).is_empty()),
+        "{forgetting:?}"
+    );
     // A file that is not a batch is a clear error.
     std::fs::write(d.join("bad.jsonl"), "{\"x\": 1}\n").unwrap();
     let (code, stderr) = cll(&["report", d.join("bad.jsonl").to_str().unwrap()]);
     assert_eq!(code, 2, "{stderr}");
     assert!(stderr.contains("line 1") && !stderr.contains("panicked"), "{stderr}");
     std::fs::remove_dir_all(&d).unwrap();
+}
+
+/// Every text of an SVG file with its x position.
+fn svg_texts(path: &Path) -> Vec<(f64, String)> {
+    let svg = std::fs::read_to_string(path).unwrap();
+    svg.split("<text ")
+        .skip(1)
+        .map(|t| {
+            let x = t.split("x=\"").nth(1).and_then(|r| r.split('"').next()).unwrap().parse().unwrap();
+            let body = t.split_once('>').unwrap().1.split("</text>").next().unwrap().trim().to_string();
+            (x, body)
+        })
+        .collect()
 }
 
 fn stdout_of(args: &[&str]) -> String {

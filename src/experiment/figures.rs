@@ -1,9 +1,12 @@
 //! `cll report --figures DIR`: SVG plots of a report: per condition, the layer-end scores of
 //! every subtask (the paper's Figure 4), the run-averaged per-episode curves of every subtask
-//! across all layers with the layer boundaries, and the forgetting series.
+//! across all layers with the layer boundaries and 95 % bands, and the forgetting series; per CLL
+//! condition and its LL condition, both conditions' curves on the same axes with their bands.
+//! Legends stand in a column beside the plotted area, never on the data.
 
 use std::path::Path;
 
+use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::report::{ConditionReport, Report};
@@ -12,10 +15,19 @@ use crate::fsio::{self, Replace};
 use crate::metrics::forgetting_series;
 
 const SIZE: (u32, u32) = (960, 540);
-const COLORS: [RGBColor; 4] =
-    [RGBColor(214, 39, 40), RGBColor(44, 160, 44), RGBColor(31, 119, 180), RGBColor(148, 103, 189)];
+/// Width of the legend column right of the plotted area.
+const LEGEND_WIDTH: u32 = 200;
+const COLORS: [RGBColor; 5] = [
+    RGBColor(214, 39, 40),
+    RGBColor(44, 160, 44),
+    RGBColor(31, 119, 180),
+    RGBColor(148, 103, 189),
+    RGBColor(255, 127, 14),
+];
 /// Most points a plotted series keeps.
 const MAX_POINTS: usize = 2000;
+
+type Area<'a> = DrawingArea<SVGBackend<'a>, Shift>;
 
 fn failed(e: impl std::fmt::Display) -> Error {
     Error::Failed(format!("drawing a figure: {e}"))
@@ -25,6 +37,37 @@ fn failed(e: impl std::fmt::Display) -> Error {
 fn thin(series: &[f64]) -> Vec<(f64, f64)> {
     let step = series.len().div_ceil(MAX_POINTS).max(1);
     series.iter().enumerate().step_by(step).map(|(g, v)| ((g + 1) as f64, *v)).collect()
+}
+
+/// A tick label with as many decimals as the axis' span needs, and never `-0`.
+fn tick(value: f64, span: f64) -> String {
+    let decimals = if span > 0.0 { (2.0 - span.log10().floor()).clamp(0.0, 8.0) as usize } else { 2 };
+    let text = format!("{value:.decimals$}");
+    if text.trim_start_matches('-').chars().all(|c| c == '0' || c == '.') {
+        text.trim_start_matches('-').into()
+    } else {
+        text
+    }
+}
+
+/// One legend entry: its words and colour; a faint entry is the reference (LL) of a comparison.
+struct Entry {
+    label: String,
+    color: RGBColor,
+    faint: bool,
+}
+
+/// The plotted area, and right of it the legend's column with `entries` drawn in it.
+fn with_legend<'a>(root: &Area<'a>, entries: &[Entry]) -> Result<Area<'a>> {
+    let (plot, legend) = root.split_horizontally(SIZE.0 - LEGEND_WIDTH);
+    for (k, e) in entries.iter().enumerate() {
+        let y = 60 + 24 * k as i32;
+        let color = if e.faint { e.color.mix(0.45) } else { e.color.to_rgba() };
+        let width = if e.faint { 1 } else { 2 };
+        legend.draw(&PathElement::new(vec![(6, y), (30, y)], color.stroke_width(width))).map_err(failed)?;
+        legend.draw(&Text::new(e.label.clone(), (36, y - 7), ("sans-serif", 14))).map_err(failed)?;
+    }
+    Ok(plot)
 }
 
 /// Writes every figure of `report` into `dir`; returns the files written. Nothing is written if
@@ -44,6 +87,13 @@ pub fn write_all(report: &Report, dir: &Path, replace: Replace, inputs: &[&Path]
             figures.push((dir.join(format!("{kind}_{name}.svg")), svg));
         }
     }
+    for t in &report.transfer {
+        let find = |x: &crate::experiment::report::Condition| report.conditions.iter().find(|c| c.condition == *x);
+        let (Some(cll), Some(ll)) = (find(&t.cll), find(&t.ll)) else { continue };
+        let mut svg = String::new();
+        compared_curves(cll, ll, &mut svg)?;
+        figures.push((dir.join(format!("curves_{}_vs_{}.svg", cll.condition.slug(), ll.condition.slug())), svg));
+    }
     let paths: Vec<_> = figures.iter().map(|(p, _)| p.clone()).collect();
     fsio::can_write_all(&paths, replace)?;
     fsio::not_an_input(&paths.iter().map(|p| p.as_path()).collect::<Vec<_>>(), inputs)?;
@@ -58,18 +108,25 @@ fn layer_ends(c: &ConditionReport, svg: &mut String) -> Result<()> {
     root.fill(&WHITE).map_err(failed)?;
     // The curves' order, so that a subtask has the same colour in every figure.
     let ids: Vec<String> = c.mean_curve.iter().map(|(id, _)| id.clone()).collect();
+    let entries: Vec<Entry> = ids
+        .iter()
+        .enumerate()
+        .map(|(j, id)| Entry { label: id.clone(), color: COLORS[j % COLORS.len()], faint: false })
+        .collect();
+    let plot = with_legend(&root, &entries)?;
     let top = c.layers.iter().flat_map(|l| l.scores.values().map(|s| s.mean + s.sd)).fold(1.0f64, f64::max);
-    let mut chart = ChartBuilder::on(&root)
+    let mut chart = ChartBuilder::on(&plot)
         .caption(format!("Layer-end scores: {}", c.condition.label()), ("sans-serif", 22))
         .margin(20)
         .x_label_area_size(40)
-        .y_label_area_size(50)
+        .y_label_area_size(60)
         .build_cartesian_2d(0.5f64..(c.layers.len() as f64 + 0.5), 0f64..top * 1.05)
         .map_err(failed)?;
     chart
         .configure_mesh()
         .x_labels(c.layers.len() * 2 + 1)
         .x_label_formatter(&|x| if x.fract().abs() < 1e-9 { format!("{x:.0}") } else { String::new() })
+        .y_label_formatter(&|y| tick(*y, top))
         .x_desc("layer end")
         .y_desc("score (mean ± SD over runs)")
         .draw()
@@ -83,15 +140,12 @@ fn layer_ends(c: &ConditionReport, svg: &mut String) -> Result<()> {
             .collect();
         chart
             .draw_series(LineSeries::new(points.iter().map(|&(x, m, _)| (x, m)), color.stroke_width(2)))
-            .map_err(failed)?
-            .label(id.clone())
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color));
+            .map_err(failed)?;
         chart
             .draw_series(points.iter().map(|&(x, m, sd)| PathElement::new(vec![(x, m - sd), (x, m + sd)], color)))
             .map_err(failed)?;
         chart.draw_series(points.iter().map(|&(x, m, _)| Circle::new((x, m), 4, color.filled()))).map_err(failed)?;
     }
-    chart.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).draw().map_err(failed)?;
     root.present().map_err(failed)
 }
 
@@ -105,68 +159,144 @@ fn boundaries(c: &ConditionReport) -> Vec<f64> {
     out
 }
 
-fn curves(c: &ConditionReport, svg: &mut String) -> Result<()> {
+/// A curve and its 95 % band, as thinned points.
+struct Banded<'a> {
+    mean: &'a [f64],
+    half_width: &'a [f64],
+}
+
+impl Banded<'_> {
+    fn band(&self) -> Vec<(f64, f64)> {
+        let at = |sign: f64| -> Vec<f64> {
+            self.mean
+                .iter()
+                .enumerate()
+                .map(|(g, m)| m + sign * self.half_width.get(g).copied().unwrap_or(0.0))
+                .collect()
+        };
+        let mut points = thin(&at(1.0));
+        points.extend(thin(&at(-1.0)).into_iter().rev());
+        points
+    }
+}
+
+/// The curves of the conditions `shown` (each with whether it is the faint reference) on one
+/// chart titled `title`.
+fn draw_curves(shown: &[(&ConditionReport, bool)], title: String, svg: &mut String) -> Result<()> {
     let root = SVGBackend::with_string(svg, SIZE).into_drawing_area();
     root.fill(&WHITE).map_err(failed)?;
-    let episodes = c.mean_curve.first().map_or(1, |(_, s)| s.len()).max(1) as f64;
-    let top = c.mean_curve.iter().flat_map(|(_, s)| s.iter().copied()).fold(1.0f64, f64::max);
-    let mut chart = ChartBuilder::on(&root)
-        .caption(format!("Scores per episode, mean over runs: {}", c.condition.label()), ("sans-serif", 22))
+    let Some(&(first, _)) = shown.first() else { return root.present().map_err(failed) };
+    let mut entries = Vec::new();
+    for &(c, faint) in shown {
+        for (j, (id, _)) in c.mean_curve.iter().enumerate() {
+            let label = if shown.len() > 1 { format!("{id} {}", c.condition.memory_name()) } else { id.clone() };
+            entries.push(Entry { label, color: COLORS[j % COLORS.len()], faint });
+        }
+    }
+    entries.push(Entry { label: "band: 95 % over runs".into(), color: RGBColor(160, 160, 160), faint: true });
+    let plot = with_legend(&root, &entries)?;
+    let episodes = first.mean_curve.first().map_or(1, |(_, s)| s.len()).max(1) as f64;
+    let top = shown
+        .iter()
+        .flat_map(|(c, _)| c.mean_curve.iter().zip(&c.curve_band))
+        .flat_map(|((_, s), h)| s.iter().zip(h).map(|(m, h)| m + h))
+        .fold(1.0f64, f64::max);
+    let mut chart = ChartBuilder::on(&plot)
+        .caption(title, ("sans-serif", 20))
         .margin(20)
         .x_label_area_size(40)
-        .y_label_area_size(50)
+        .y_label_area_size(60)
         .build_cartesian_2d(0f64..episodes, 0f64..top * 1.05)
         .map_err(failed)?;
     chart
         .configure_mesh()
         .x_label_formatter(&|x| format!("{x:.0}"))
+        .y_label_formatter(&|y| tick(*y, top))
         .x_desc("episode")
-        .y_desc("score")
+        .y_desc("score, mean over runs")
         .draw()
         .map_err(failed)?;
-    for x in boundaries(c) {
+    for x in boundaries(first) {
         chart.draw_series(LineSeries::new([(x, 0.0), (x, top * 1.05)], BLACK.mix(0.4))).map_err(failed)?;
     }
-    for (j, (id, series)) in c.mean_curve.iter().enumerate() {
-        let color = COLORS[j % COLORS.len()];
-        chart
-            .draw_series(LineSeries::new(thin(series), color))
-            .map_err(failed)?
-            .label(id.clone())
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color));
+    for &(c, faint) in shown {
+        for (j, ((_, mean), half_width)) in c.mean_curve.iter().zip(&c.curve_band).enumerate() {
+            let color = COLORS[j % COLORS.len()];
+            let banded = Banded { mean, half_width };
+            chart.draw_series([Polygon::new(banded.band(), color.mix(0.15).filled())]).map_err(failed)?;
+            let line = if faint { color.mix(0.45).stroke_width(1) } else { color.stroke_width(1) };
+            chart.draw_series(LineSeries::new(thin(mean), line)).map_err(failed)?;
+        }
     }
-    chart.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).draw().map_err(failed)?;
     root.present().map_err(failed)
+}
+
+fn curves(c: &ConditionReport, svg: &mut String) -> Result<()> {
+    draw_curves(&[(c, false)], format!("Scores per episode, mean over runs: {}", c.condition.label()), svg)
+}
+
+/// CLL and LL on the same axes: CLL's lines full, LL's faint.
+fn compared_curves(cll: &ConditionReport, ll: &ConditionReport, svg: &mut String) -> Result<()> {
+    let title = format!("{} against {}", cll.condition.label(), ll.condition.memory_name());
+    draw_curves(&[(cll, false), (ll, true)], title, svg)
 }
 
 fn forgetting(c: &ConditionReport, svg: &mut String) -> Result<()> {
     let root = SVGBackend::with_string(svg, SIZE).into_drawing_area();
     root.fill(&WHITE).map_err(failed)?;
     let f = forgetting_series(&c.layer_curves().unwrap_or_default());
-    let all = [("MFM-Even", &f.mfm_even), ("DFM-Even", &f.dfm_even), ("MFM-50", &f.mfm_50), ("PD", &f.pd)];
+    let all = [
+        ("MFM-Even", &f.mfm_even),
+        ("DFM-Even", &f.dfm_even),
+        ("MFM-50", &f.mfm_50),
+        ("DFM-50", &f.dfm_50),
+        ("PD", &f.pd),
+    ];
+    let entries: Vec<Entry> = all
+        .iter()
+        .enumerate()
+        .map(|(j, (name, _))| Entry { label: name.to_string(), color: COLORS[j % COLORS.len()], faint: false })
+        .collect();
+    let plot = with_legend(&root, &entries)?;
     let (lo, hi) =
         all.iter().flat_map(|(_, s)| s.iter().copied()).fold((0.0f64, 0.0f64), |(a, b), v| (a.min(v), b.max(v)));
     let episodes = f.pd.len().max(1) as f64;
     let pad = ((hi - lo) * 0.05).max(1e-6);
-    let mut chart = ChartBuilder::on(&root)
-        .caption(format!("Forgetting series (run-averaged): {}", c.condition.label()), ("sans-serif", 22))
+    let span = hi - lo + 2.0 * pad;
+    let mut chart = ChartBuilder::on(&plot)
+        .caption(format!("Forgetting series (run-averaged): {}", c.condition.label()), ("sans-serif", 20))
         .margin(20)
         .x_label_area_size(40)
-        .y_label_area_size(60)
+        .y_label_area_size(70)
         .build_cartesian_2d(0f64..episodes, (lo - pad)..(hi + pad))
         .map_err(failed)?;
-    chart.configure_mesh().x_label_formatter(&|x| format!("{x:.0}")).x_desc("episode").draw().map_err(failed)?;
+    chart
+        .configure_mesh()
+        .x_label_formatter(&|x| format!("{x:.0}"))
+        .y_label_formatter(&|y| tick(*y, span))
+        .x_desc("episode")
+        .draw()
+        .map_err(failed)?;
     for x in boundaries(c) {
         chart.draw_series(LineSeries::new([(x, lo - pad), (x, hi + pad)], BLACK.mix(0.4))).map_err(failed)?;
     }
-    for (j, (name, series)) in all.iter().enumerate() {
-        let color = COLORS[j % COLORS.len()];
-        chart
-            .draw_series(LineSeries::new(thin(series), color))
-            .map_err(failed)?
-            .label(*name)
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color));
+    for (j, (_, series)) in all.iter().enumerate() {
+        chart.draw_series(LineSeries::new(thin(series), COLORS[j % COLORS.len()])).map_err(failed)?;
     }
-    chart.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).draw().map_err(failed)?;
     root.present().map_err(failed)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ticks_never_read_minus_zero_and_keep_the_digits_the_span_needs() {
+        assert_eq!(tick(-0.0, 1.0), "0.00");
+        assert_eq!(tick(-0.0001, 0.5), "0.000");
+        assert_eq!(tick(-0.05, 0.5), "-0.050");
+        assert_eq!(tick(0.25, 1.0), "0.25");
+        assert_eq!(tick(-0.00002, 0.0004), "-0.000020");
+        assert_eq!(tick(1200.0, 5000.0), "1200");
+    }
 }

@@ -79,10 +79,12 @@ impl ForgettingSeries {
 }
 
 /// The average over runs of per-run curves `run[k][g]` (every run of one shape): the
-/// run-averaged curves the forgetting metrics are taken on.
+/// run-averaged curves the forgetting metrics are taken on, and how far each episode's mean may
+/// be off (the half-width of its 95 % t interval over runs, for the figures' bands).
 #[derive(Clone, Debug, Default)]
 pub struct CurveMean {
     sums: Vec<Vec<f64>>,
+    squares: Vec<Vec<f64>>,
     runs: usize,
 }
 
@@ -90,15 +92,42 @@ impl CurveMean {
     pub fn add<S: AsRef<[f64]>>(&mut self, run: &[S]) {
         if self.runs == 0 {
             self.sums = run.iter().map(|c| vec![0.0; c.as_ref().len()]).collect();
+            self.squares = self.sums.clone();
         }
-        for (sum, curve) in self.sums.iter_mut().zip(run) {
-            sum.iter_mut().zip(curve.as_ref()).for_each(|(s, v)| *s += v);
+        for ((sum, square), curve) in self.sums.iter_mut().zip(&mut self.squares).zip(run) {
+            for ((s, q), v) in sum.iter_mut().zip(square.iter_mut()).zip(curve.as_ref()) {
+                *s += v;
+                *q += v * v;
+            }
         }
         self.runs += 1;
     }
 
     pub fn runs(&self) -> usize {
         self.runs
+    }
+
+    /// Per curve and episode, t₀.₉₇₅(n − 1) · sd / √n over the runs; 0 below two runs.
+    pub fn half_width_95(&self) -> Vec<Vec<f64>> {
+        use statrs::distribution::{ContinuousCDF, StudentsT};
+        let n = self.runs as f64;
+        let t = StudentsT::new(0.0, 1.0, n - 1.0).map_or(0.0, |d| d.inverse_cdf(0.975));
+        self.sums
+            .iter()
+            .zip(&self.squares)
+            .map(|(sum, square)| {
+                sum.iter()
+                    .zip(square)
+                    .map(|(s, q)| {
+                        if self.runs < 2 {
+                            return 0.0;
+                        }
+                        let variance = ((q - s * s / n) / (n - 1.0)).max(0.0);
+                        t * (variance / n).sqrt()
+                    })
+                    .collect()
+            })
+            .collect()
     }
 
     /// The mean curves (none when no run was added).
@@ -150,6 +179,22 @@ pub fn forgetting_series<S: AsRef<[f64]>>(p: &[S]) -> ForgettingSeries {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    // SciPy 1.17.1: stats.t.ppf(0.975, 2) * np.std([0.2, 0.4, 0.9], ddof=1) / np.sqrt(3)
+    //   → 0.8956685895029599
+    #[test]
+    fn curve_bands_are_t_intervals_over_runs() {
+        let mut m = CurveMean::default();
+        for v in [0.2, 0.4, 0.9] {
+            m.add(&[vec![v, 1.0]]);
+        }
+        let h = m.half_width_95();
+        assert!((h[0][0] - 0.8956685895029599).abs() < 1e-9, "{h:?}");
+        assert_eq!(h[0][1], 0.0);
+        let mut one = CurveMean::default();
+        one.add(&[vec![0.5]]);
+        assert_eq!(one.half_width_95(), vec![vec![0.0]]);
+    }
 
     fn close(a: &[f64], b: &[f64]) {
         assert_eq!(a.len(), b.len());

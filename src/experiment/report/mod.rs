@@ -92,6 +92,7 @@ fn condition_report(condition: Condition, sourced: &[&Sourced]) -> ConditionRepo
     }
     // Runs of other lengths (a layer halted early) have no run-averaged curve.
     let common_curve = length > 0 && mean.runs() == runs.len();
+    let curve_band = mean.half_width_95();
     let mean_curve: Vec<(String, Vec<f64>)> = ids.into_iter().zip(mean.mean()).collect();
     let mut changes = BTreeMap::new();
     for l in 1..first_layers.len() {
@@ -135,6 +136,7 @@ fn condition_report(condition: Condition, sourced: &[&Sourced]) -> ConditionRepo
         mfm_per_run,
         mfm_seeds,
         mean_curve,
+        curve_band,
         layer_lengths: first_layers.iter().map(|l| l.episodes).collect(),
         layer_subtasks: first_layers.iter().map(|l| l.subtask.clone()).collect(),
     };

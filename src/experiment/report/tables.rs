@@ -54,6 +54,11 @@ impl Condition {
         format!("scenario hash {hash}, cll-lab {}", self.crate_version)
     }
 
+    /// `mono`, or the memory kind's name.
+    pub fn memory_name(&self) -> &str {
+        self.names().2
+    }
+
     /// The label as a file-name part.
     pub fn slug(&self) -> String {
         self.label().chars().map(|ch| if ch.is_ascii_alphanumeric() || ch == '-' { ch } else { '_' }).collect()
@@ -183,6 +188,9 @@ pub struct ConditionReport {
     /// The run-averaged curve of every subtask (for figures and transfer metrics).
     #[serde(skip)]
     pub mean_curve: Vec<(String, Vec<f64>)>,
+    /// Per curve of `mean_curve` and episode, the half-width of its 95 % t interval over runs.
+    #[serde(skip)]
+    pub curve_band: Vec<Vec<f64>>,
     #[serde(skip)]
     pub layer_lengths: Vec<u64>,
     /// Each layer's subtask, in training order.

@@ -343,6 +343,27 @@ fn report_pairs_conditions_only_when_every_run_seed_matches() {
     let mixed = final_task_comparison(&[&ll, &half_same, &half_other]);
     assert_eq!((mixed["design"].as_str(), mixed["n_a"].as_u64()), (Some("unpaired"), Some(6)), "{mixed}");
 
+    // Transfer intervals resample the runs by the same design.
+    for (other, design, method) in [
+        (&cll_same, "paired_on_run_seed", "BCa bootstrap resampling pairs"),
+        (&cll_other, "unpaired", "BCa bootstrap resampling each condition on its own"),
+    ] {
+        let json: serde_json::Value = serde_json::from_str(&stdout_of(&[
+            "report",
+            ll.to_str().unwrap(),
+            other.to_str().unwrap(),
+            "--format",
+            "json",
+        ]))
+        .unwrap();
+        let t = &json["transfer"][0];
+        assert_eq!(t["design"], design, "{t}");
+        for metric in ["jumpstart", "asymptotic", "transfer_ratio", "calibrated_transfer_ratio"] {
+            let i = &t[format!("{metric}_95")];
+            assert_eq!(i["method"], method, "{metric}: {t}");
+            assert!(i["low"].as_f64().unwrap() <= i["high"].as_f64().unwrap(), "{metric}: {t}");
+        }
+    }
     // The Markdown says which design each row used; the CSV names it beside the numbers.
     let md = stdout_of(&["report", ll.to_str().unwrap(), cll_same.to_str().unwrap()]);
     assert!(md.contains("| paired on run seed | 6 |") && md.contains("paired t "), "{md}");
@@ -423,5 +444,31 @@ fn report_figures_refuse_a_score_of_1e308_and_draw_the_largest_allowed_at_once()
     assert_eq!(code, 0, "{stderr}");
     assert_eq!(std::fs::read_dir(d.join("f2")).unwrap().count(), 3);
     assert!(started.elapsed() < Duration::from_secs(20), "{:?}", started.elapsed());
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
+fn report_markdown_cleans_names_from_records_and_json_keeps_them_exact() {
+    let d = dir("escapes");
+    let file = d.join("ll.jsonl");
+    batch(&file, &["--memory", "ll"]);
+    let hostile = "refuel\u{1b}[2J\u{1b}]0;pwned\u{7}";
+    let text: String = std::fs::read_to_string(&file)
+        .unwrap()
+        .lines()
+        .map(|l| {
+            let mut r: serde_json::Value = serde_json::from_str(l).unwrap();
+            r["layers"][0]["name"] = hostile.into();
+            format!("{r}\n")
+        })
+        .collect();
+    let edited = d.join("edited.jsonl");
+    std::fs::write(&edited, text).unwrap();
+    let md = stdout_of(&["report", edited.to_str().unwrap()]);
+    assert!(!md.contains('\u{1b}') && !md.contains('\u{7}'), "{md:?}");
+    assert!(md.contains("| 1 refuel?[2J?]0;pwned? |"), "{md}");
+    let json: serde_json::Value =
+        serde_json::from_str(&stdout_of(&["report", edited.to_str().unwrap(), "--format", "json"])).unwrap();
+    assert_eq!(json["conditions"][0]["layers"][0]["name"], hostile);
     std::fs::remove_dir_all(&d).unwrap();
 }

@@ -6,36 +6,17 @@
 
 use serde::Serialize;
 
-use super::tables::{Condition, ConditionReport, Interval};
+use super::tables::{Condition, ConditionReport, Design, Interval};
 use crate::metrics::stats::{self, BootstrapMethod};
 
-/// How two conditions' runs are compared.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Design {
-    /// Same number of runs and the same seed run by run.
-    PairedOnRunSeed,
-    /// Seeds differ somewhere (or the counts do): independent samples.
-    Unpaired,
-}
-
-impl Design {
-    pub fn words(self) -> &'static str {
-        match self {
-            Design::PairedOnRunSeed => "paired on run seed",
-            Design::Unpaired => "unpaired (run seeds differ)",
-        }
-    }
-
-    /// Paired exactly when both measures come from the same runs, in run order, with one seed
-    /// each, and those seeds are equal place by place.
-    pub fn of(a: &Sample, b: &Sample) -> Design {
-        let whole = |s: &Sample| s.values.len() == s.seeds.len();
-        if whole(a) && whole(b) && stats::paired_by_seed(a.seeds, b.seeds) {
-            Design::PairedOnRunSeed
-        } else {
-            Design::Unpaired
-        }
+/// Paired on run seed exactly when both measures come from the same runs, in run order, with
+/// one seed each, and those seeds are equal place by place.
+pub fn design_of(a: &Sample, b: &Sample) -> Design {
+    let whole = |s: &Sample| s.values.len() == s.seeds.len();
+    if whole(a) && whole(b) && stats::paired_by_seed(a.seeds, b.seeds) {
+        Design::PairedOnRunSeed
+    } else {
+        Design::Unpaired
     }
 }
 
@@ -111,7 +92,7 @@ fn named(test: &'static str, headline: bool, result: Option<stats::TestResult>) 
 
 /// Compares `x` (of `a`) with `y` (of `b`) by the design their seeds allow.
 pub fn compare(measure: &str, a: &ConditionReport, b: &ConditionReport, x: Sample, y: Sample) -> Comparison {
-    let design = Design::of(&x, &y);
+    let design = design_of(&x, &y);
     let (x, y) = (x.values, y.values);
     let paired = design == Design::PairedOnRunSeed;
     let mut tests = Vec::new();
@@ -212,14 +193,14 @@ mod tests {
     fn paired_only_when_every_value_has_its_seed_and_the_seeds_match() {
         let (x, y) = ([0.1, 0.2, 0.3], [0.2, 0.1, 0.4]);
         let sample = |values: &'static [f64], seeds: &'static [u64]| Sample { values, seeds };
-        let same = Design::of(&Sample { values: &x, seeds: &[1, 2, 3] }, &Sample { values: &y, seeds: &[1, 2, 3] });
+        let same = design_of(&Sample { values: &x, seeds: &[1, 2, 3] }, &Sample { values: &y, seeds: &[1, 2, 3] });
         assert_eq!(same, Design::PairedOnRunSeed);
         let one_differs =
-            Design::of(&Sample { values: &x, seeds: &[1, 2, 3] }, &Sample { values: &y, seeds: &[1, 2, 4] });
+            design_of(&Sample { values: &x, seeds: &[1, 2, 3] }, &Sample { values: &y, seeds: &[1, 2, 4] });
         assert_eq!(one_differs, Design::Unpaired);
         // A run without the measure leaves its seed out of the pairing: no pairs then.
-        assert_eq!(Design::of(&sample(&[0.1, 0.2], &[1, 2, 3]), &sample(&[0.1, 0.2], &[1, 2, 3])), Design::Unpaired);
-        assert_eq!(Design::of(&sample(&[], &[]), &sample(&[], &[])), Design::Unpaired);
+        assert_eq!(design_of(&sample(&[0.1, 0.2], &[1, 2, 3]), &sample(&[0.1, 0.2], &[1, 2, 3])), Design::Unpaired);
+        assert_eq!(design_of(&sample(&[], &[]), &sample(&[], &[])), Design::Unpaired);
     }
 
     // The same values as `holm_matches_statsmodels`: multipletests([0.01, 0.04, 0.03], 'holm')

@@ -4,7 +4,7 @@
 //! `curve_mean`/`curve_sd_over_episodes` of the run-averaged curve.
 
 use super::document::Report;
-use super::tables::{Interval, Summary};
+use super::tables::{Design, Interval, Summary};
 
 /// A field as CSV: quoted when it holds a comma, a quote or a line break, text kept exact.
 fn field(text: &str) -> String {
@@ -78,7 +78,7 @@ impl Report {
             let label = format!("{} vs {}", t.a.label(), t.b.label());
             let place = ["test", label.as_str(), "", t.measure.as_str()];
             let design = t.design.words();
-            out.row(place, "paired", f64::from(u8::from(t.design == super::Design::PairedOnRunSeed)), design);
+            out.row(place, "paired", f64::from(u8::from(t.design == Design::PairedOnRunSeed)), design);
             out.row(place, "n_a", t.n_a as f64, design);
             out.row(place, "n_b", t.n_b as f64, design);
             out.row(place, "mean_difference", t.mean_difference, "");
@@ -107,6 +107,15 @@ impl Report {
             let place = ["transfer", label.as_str(), "", ""];
             for (name, value) in t.named() {
                 out.row(place, name, value, "run-averaged curves");
+            }
+            out.row(place, "paired", f64::from(u8::from(t.design == Design::PairedOnRunSeed)), t.design.words());
+            for (name, i) in [
+                ("jumpstart", &t.jumpstart_95),
+                ("asymptotic", &t.asymptotic_95),
+                ("transfer_ratio", &t.transfer_ratio_95),
+                ("calibrated_transfer_ratio", &t.calibrated_transfer_ratio_95),
+            ] {
+                out.interval(place, name, i);
             }
         }
         out.0

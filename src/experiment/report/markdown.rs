@@ -1,9 +1,9 @@
 //! The report as Markdown tables. Every name from a batch file goes through `text::clean`, since
 //! Markdown is read on a terminal; the CSV and JSON keep names exact.
 
-use super::compare::{Comparison, Design, NamedTest, WELCH_T, WILCOXON};
+use super::compare::{Comparison, NamedTest, WELCH_T, WILCOXON};
 use super::document::Report;
-use super::tables::{ConditionReport, Interval, Summary};
+use super::tables::{ConditionReport, Design, Interval, Summary};
 use crate::text::clean;
 
 fn num(x: f64) -> String {
@@ -164,14 +164,23 @@ impl Report {
 
     fn transfer_table(&self) -> String {
         let mut out = String::from(
-            "\n## Transfer, CLL against LL\n\n| CLL | LL | jumpstart | asymptotic | area CLL | area LL | transfer ratio | transfer regret* | calibrated transfer ratio* |\n|---|---|---|---|---|---|---|---|---|\n",
+            "\n## Transfer, CLL against LL\n\nEach value with its 95 % BCa interval over runs, the runs resampled by the design.\n\n| CLL | LL | design | jumpstart | asymptotic | area CLL | area LL | transfer ratio | transfer regret* | calibrated transfer ratio* |\n|---|---|---|---|---|---|---|---|---|---|\n",
         );
         for t in &self.transfer {
-            out += &format!("| {} | {} |", clean(&t.cll.label()), clean(&t.ll.label()));
-            for (_, value) in t.named() {
-                out += &format!(" {} |", num(value));
-            }
-            out += "\n";
+            let with = |value: f64, i: &Option<Interval>| format!("{} {}", num(value), interval(i));
+            out += &format!(
+                "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
+                clean(&t.cll.label()),
+                clean(&t.ll.label()),
+                t.design.words(),
+                with(t.jumpstart, &t.jumpstart_95),
+                with(t.asymptotic, &t.asymptotic_95),
+                num(t.area_cll),
+                num(t.area_ll),
+                with(t.transfer_ratio, &t.transfer_ratio_95),
+                num(t.transfer_regret),
+                with(t.calibrated_transfer_ratio, &t.calibrated_transfer_ratio_95)
+            );
         }
         out
     }

@@ -12,10 +12,10 @@ mod transfer;
 mod worst;
 
 pub use crate::experiment::record::{Sourced, read_records};
-pub use compare::{Comparison, Design, Multiplicity, NamedTest};
+pub use compare::{Comparison, Multiplicity, NamedTest};
 pub use document::Report;
 pub use tables::{
-    Condition, ConditionReport, ForgettingRow, Interval, LayerRow, PairsRow, Summary, Transfer, WorstRun,
+    Condition, ConditionReport, Design, ForgettingRow, Interval, LayerRow, PairsRow, Summary, Transfer, WorstRun,
 };
 
 use compare::{Sample, compare};
@@ -78,12 +78,18 @@ fn condition_report(condition: Condition, sourced: &[&Sourced]) -> ConditionRepo
         first_layers.iter().map(|l| ids.iter().position(|id| *id == l.subtask)).collect();
     let mut mean = CurveMean::default();
     let (mut mfm_per_run, mut mfm_seeds) = (Vec::new(), Vec::new());
+    let final_position = ids.iter().position(|id| *id == final_subtask);
+    let final_start = first_layers.iter().rev().skip(1).map(|l| l.episodes).sum::<u64>() as usize;
+    let mut final_layer_runs = Vec::new();
     for (c, seed) in runs
         .iter()
         .filter(|r| r.curve.episodes == length)
         .filter_map(|r| r.curve.decode().map(|c| (c, r.provenance.seed)))
     {
         mean.add(&c);
+        if let Some(curve) = final_position.and_then(|j| c[j].get(final_start..)) {
+            final_layer_runs.push((seed, curve.to_vec()));
+        }
         if let Some(positions) = &layer_positions {
             let per_layer: Vec<&[f64]> = positions.iter().map(|&j| c[j].as_slice()).collect();
             mfm_per_run.push(MeanSd::of(&forgetting_series(&per_layer).mfm_even).mean);
@@ -137,6 +143,7 @@ fn condition_report(condition: Condition, sourced: &[&Sourced]) -> ConditionRepo
         mfm_seeds,
         mean_curve,
         curve_band,
+        final_layer_runs,
         layer_lengths: first_layers.iter().map(|l| l.episodes).collect(),
         layer_subtasks: first_layers.iter().map(|l| l.subtask.clone()).collect(),
     };
@@ -163,7 +170,7 @@ const NOTES: [&str; 8] = [
     "Design: two conditions are paired on run seed when they have the same number of runs and the same seed run by run (batches of one base seed); they are then compared by the paired t-test (the headline test), the Wilcoxon signed-rank test, a BCa bootstrap interval of the mean difference resampling the pairs, and P(a > b) + ½ P(a = b) over the pairs, with Welch's t-test beside them to show what ignoring the pairing would give. Otherwise they are unpaired: Welch's t-test (headline), a BCa bootstrap resampling each condition on its own, and P(a > b) over all pairs of runs. The z-test is shown as the paper computes it (sample variances, normal p-value), never as the headline.",
     "Intervals are 95 % BCa bootstrap intervals (10,000 resamples, ChaCha8 seed 0x5EEDB007, so a report gives the same intervals every time). Holm p: each test's p-values adjusted together over the comparisons that made it; the Tests section states how many comparisons and tests the report made.",
     "Layer weightings of DFM and MFM: 'Even' weights each of the L layers' subtasks 1/L; '50' weights the final layer's subtask ½ and the others (1 − ½)/(L − 1). They are weights, not episode intervals.",
-    "Transfer (CLL against LL, same scenario, learner and profile; final layer's subtask, run-averaged, over the final layer's episodes): jumpstart = first-episode difference; asymptotic = difference of the means of the last 10 % of episodes; transfer ratio = (area_CLL − area_LL) / area_LL (Taylor & Stone 2009).",
+    "Transfer (CLL against LL, same scenario, learner and profile; final layer's subtask, run-averaged, over the final layer's episodes): jumpstart = first-episode difference; asymptotic = difference of the means of the last 10 % of episodes; transfer ratio = (area_CLL − area_LL) / area_LL (Taylor & Stone 2009). Each but the transfer regret has a 95 % BCa interval over runs, resampled by the comparisons' design.",
     "'Transfer regret' and 'calibrated transfer ratio' have no published definition; these are ours: transfer regret = the mean over the final layer's episodes of max(0, P_LL − P_CLL); calibrated transfer ratio = (area_CLL − area_LL) / (max × episodes − area_LL), the part of the possible improvement CLL realises.",
     "Monolithic baselines (labelled mono) are conditions with one layer training the same final subtask (e.g. uav-mono) and the same learner and profile.",
     "Forgetting events (Runs that forgot most, the lab, cll explain): a subtask trained by an earlier layer and not by the current one whose recorded score stays more than 10 % of its range below its reference for 5 episodes in a row (or is below it at the layer's last episode); the reference is its score at the previous layer's end, raised by any higher score since; one event per drop: a subtask is watched again only after 5 episodes back at the reference. A drop's size is reference minus its lowest score.",

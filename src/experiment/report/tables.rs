@@ -90,6 +90,25 @@ impl PartialOrd for Condition {
     }
 }
 
+/// How two conditions' runs are compared.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Design {
+    /// Same number of runs and the same seed run by run.
+    PairedOnRunSeed,
+    /// Seeds differ somewhere (or the counts do): independent samples.
+    Unpaired,
+}
+
+impl Design {
+    pub fn words(self) -> &'static str {
+        match self {
+            Design::PairedOnRunSeed => "paired on run seed",
+            Design::Unpaired => "unpaired (run seeds differ)",
+        }
+    }
+}
+
 /// A 95 % interval and how it was found.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Interval {
@@ -191,6 +210,9 @@ pub struct ConditionReport {
     /// Per curve of `mean_curve` and episode, the half-width of its 95 % t interval over runs.
     #[serde(skip)]
     pub curve_band: Vec<Vec<f64>>,
+    /// Each run's seed and its final layer's own-subtask curve, for the transfer intervals.
+    #[serde(skip)]
+    pub(super) final_layer_runs: Vec<(u64, Vec<f64>)>,
     #[serde(skip)]
     pub layer_lengths: Vec<u64>,
     /// Each layer's subtask, in training order.
@@ -210,6 +232,13 @@ pub struct Transfer {
     pub transfer_ratio: f64,
     pub transfer_regret: f64,
     pub calibrated_transfer_ratio: f64,
+    /// How the runs behind the intervals were resampled (as the comparisons' design).
+    pub design: Design,
+    /// 95 % BCa intervals over runs; transfer regret, not a function of per-run values, has none.
+    pub jumpstart_95: Option<Interval>,
+    pub asymptotic_95: Option<Interval>,
+    pub transfer_ratio_95: Option<Interval>,
+    pub calibrated_transfer_ratio_95: Option<Interval>,
 }
 
 /// One run that forgot much.

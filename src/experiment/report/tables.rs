@@ -270,11 +270,12 @@ impl Transfer {
 
 impl ConditionReport {
     /// The subtask ids of the layer-end tables: the layers' own in training order, then any
-    /// other.
+    /// other in the order of the run's curves (the scenario's order of subtasks).
     pub fn score_ids(&self) -> Vec<String> {
         let mut ids: Vec<String> = Vec::new();
+        let curves = self.mean_curve.iter().map(|(id, _)| id);
         let all = self.layers.iter().flat_map(|l| l.scores.keys());
-        for id in self.layer_subtasks.iter().chain(all) {
+        for id in self.layer_subtasks.iter().chain(curves).chain(all) {
             if !ids.contains(id) {
                 ids.push(id.clone());
             }

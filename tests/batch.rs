@@ -343,6 +343,27 @@ fn report_pairs_conditions_only_when_every_run_seed_matches() {
     let mixed = final_task_comparison(&[&ll, &half_same, &half_other]);
     assert_eq!((mixed["design"].as_str(), mixed["n_a"].as_u64()), (Some("unpaired"), Some(6)), "{mixed}");
 
+    // Percentile intervals only when asked, and said so.
+    let json: serde_json::Value = serde_json::from_str(&stdout_of(&[
+        "report",
+        ll.to_str().unwrap(),
+        cll_same.to_str().unwrap(),
+        "--format",
+        "json",
+        "--bootstrap",
+        "percentile",
+    ]))
+    .unwrap();
+    let c = &json["comparisons"][0];
+    assert_eq!(c["mean_difference_95"]["method"], "percentile bootstrap resampling pairs", "{c}");
+    assert_eq!(c["tests"], paired["tests"], "the tests do not depend on the intervals");
+    assert!(
+        json["notes"][2].as_str().unwrap().starts_with("Intervals are 95 % percentile bootstrap intervals, as asked")
+    );
+    assert_eq!(json["transfer"][0]["jumpstart_95"]["method"], "percentile bootstrap resampling pairs");
+    let (code, stderr) = cll(&["report", ll.to_str().unwrap(), "--bootstrap", "normal"]);
+    assert_eq!(code, 2, "{stderr}");
+
     // Transfer intervals resample the runs by the same design.
     for (other, design, method) in [
         (&cll_same, "paired_on_run_seed", "BCa bootstrap resampling pairs"),

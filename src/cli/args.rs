@@ -122,6 +122,10 @@ pub enum Command {
         /// refusing the files.
         #[arg(long)]
         dedupe: bool,
+        /// How bootstrap intervals are read off: bca (bias-corrected and accelerated, the
+        /// default) or percentile.
+        #[arg(long, value_enum, default_value_t = BootstrapKind::Bca)]
+        bootstrap: BootstrapKind,
     },
     /// Run a scenario and explain its forgetting events: the pairs whose change caused each
     /// drop, and what restoring them gives back (or one pair's history with --pair).
@@ -296,6 +300,12 @@ pub struct Choices {
     /// Memory: standard layered learning or complementary layered learning.
     #[arg(long, value_parser = named::<MemoryKind>())]
     pub memory: Option<MemoryKind>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum BootstrapKind {
+    Bca,
+    Percentile,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]

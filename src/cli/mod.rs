@@ -7,7 +7,8 @@ use std::path::Path;
 mod args;
 
 pub use args::{
-    CheckCommand, Choices, Cli, Command, Common, DEFAULT_SCENARIO, ExplainFormat, Format, LabChoices, ReportFormat,
+    BootstrapKind, CheckCommand, Choices, Cli, Command, Common, DEFAULT_SCENARIO, ExplainFormat, Format, LabChoices,
+    ReportFormat,
 };
 
 use crate::error::{Error, Result};
@@ -59,12 +60,16 @@ pub fn run(cli: Cli, out: &mut impl Write) -> Result<()> {
             warn(&format!("{file}: {}", summary.describe(&options, scenario_value.seed)));
             Ok(())
         }
-        Some(Command::Report { files, format, figures, curves, force, dedupe }) => {
+        Some(Command::Report { files, format, figures, curves, force, dedupe, bootstrap }) => {
             let (records, warnings) = crate::experiment::report::read_records(&files, dedupe)?;
             for warning in warnings {
                 warn(&format!("warning: {warning}"));
             }
-            let report = crate::experiment::report::build(&records);
+            let method = match bootstrap {
+                BootstrapKind::Bca => crate::metrics::stats::BootstrapMethod::Bca,
+                BootstrapKind::Percentile => crate::metrics::stats::BootstrapMethod::Percentile,
+            };
+            let report = crate::experiment::report::build_with(&records, method);
             let inputs: Vec<&Path> = files.iter().map(Path::new).collect();
             if let Some(dir) = figures {
                 crate::experiment::figures::write_all(&report, Path::new(&dir), replace(force), &inputs)?;

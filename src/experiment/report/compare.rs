@@ -46,11 +46,30 @@ pub struct NamedTest {
     pub headline: bool,
 }
 
-pub const BCA_PAIRS: &str = "BCa bootstrap resampling pairs";
-pub const BCA_STRATIFIED: &str = "BCa bootstrap resampling each condition on its own";
+/// How an interval was found, in the words JSON and CSV print.
+pub fn method_words(method: BootstrapMethod, design: Design) -> &'static str {
+    match (method, design) {
+        (BootstrapMethod::Bca, Design::PairedOnRunSeed) => "BCa bootstrap resampling pairs",
+        (BootstrapMethod::Bca, Design::Unpaired) => "BCa bootstrap resampling each condition on its own",
+        (BootstrapMethod::Percentile, Design::PairedOnRunSeed) => "percentile bootstrap resampling pairs",
+        (BootstrapMethod::Percentile, Design::Unpaired) => "percentile bootstrap resampling each condition on its own",
+    }
+}
 
-fn interval(method: &'static str, bounds: Option<(f64, f64)>) -> Option<Interval> {
-    bounds.map(|(low, high)| Interval { method, low, high })
+/// The 95 % bootstrap interval of `statistic` of the values `a` and `b`: the pairs resampled
+/// when paired, each sample on its own otherwise.
+pub fn bootstrap_interval(
+    design: Design,
+    method: BootstrapMethod,
+    a: &[f64],
+    b: &[f64],
+    statistic: impl Fn(&[f64], &[f64]) -> f64,
+) -> Option<Interval> {
+    let bounds = match design {
+        Design::PairedOnRunSeed => stats::paired_bootstrap_ci_of(a, b, &statistic, method),
+        Design::Unpaired => stats::stratified_bootstrap_ci(&[a, b], |s| statistic(s[0], s[1]), method),
+    };
+    bounds.map(|(low, high)| Interval { method: method_words(method, design), low, high })
 }
 
 /// A test of condition `a` against condition `b` on one measure.
@@ -90,48 +109,32 @@ fn named(test: &'static str, headline: bool, result: Option<stats::TestResult>) 
     result.map(|r| NamedTest { test, statistic: r.statistic, df: r.df, p: r.p, p_holm: r.p, headline })
 }
 
-/// Compares `x` (of `a`) with `y` (of `b`) by the design their seeds allow.
-pub fn compare(measure: &str, a: &ConditionReport, b: &ConditionReport, x: Sample, y: Sample) -> Comparison {
+/// A statistic of two samples.
+type Statistic = fn(&[f64], &[f64]) -> f64;
+
+/// Compares `x` (of `a`) with `y` (of `b`) by the design their seeds allow, with intervals by
+/// `method`.
+pub fn compare(
+    measure: &str,
+    (a, b): (&ConditionReport, &ConditionReport),
+    x: Sample,
+    y: Sample,
+    method: BootstrapMethod,
+) -> Comparison {
     let design = design_of(&x, &y);
     let (x, y) = (x.values, y.values);
     let paired = design == Design::PairedOnRunSeed;
     let mut tests = Vec::new();
-    let (difference_95, improvement, over, improvement_95, correlation) = if paired {
+    let difference = |a: &[f64], b: &[f64]| stats::mean(a) - stats::mean(b);
+    let (improvement, over, correlation): (Statistic, _, _) = if paired {
         tests.extend(named(PAIRED_T, true, stats::paired_t_test(x, y)));
         tests.extend(named(WILCOXON, false, stats::wilcoxon_signed_rank(x, y)));
         // Beside the paired tests, what ignoring the pairing would give.
         tests.extend(named(WELCH_T, false, stats::welch_t_test(x, y)));
-        (
-            interval(BCA_PAIRS, stats::paired_bootstrap_ci(x, y, BootstrapMethod::Bca)),
-            stats::probability_of_improvement_paired(x, y).unwrap_or(0.5),
-            "pairs",
-            interval(
-                BCA_PAIRS,
-                stats::paired_bootstrap_ci_of(
-                    x,
-                    y,
-                    |a, b| stats::probability_of_improvement_paired(a, b).unwrap_or(f64::NAN),
-                    BootstrapMethod::Bca,
-                ),
-            ),
-            stats::pearson_r(x, y),
-        )
+        (|a, b| stats::probability_of_improvement_paired(a, b).unwrap_or(f64::NAN), "pairs", stats::pearson_r(x, y))
     } else {
         tests.extend(named(WELCH_T, true, stats::welch_t_test(x, y)));
-        (
-            interval(BCA_STRATIFIED, stats::bootstrap_ci_bca(x, y)),
-            stats::probability_of_improvement(x, y),
-            "all pairs of runs",
-            interval(
-                BCA_STRATIFIED,
-                stats::stratified_bootstrap_ci(
-                    &[x, y],
-                    |s| stats::probability_of_improvement(s[0], s[1]),
-                    BootstrapMethod::Bca,
-                ),
-            ),
-            None,
-        )
+        (stats::probability_of_improvement, "all pairs of runs", None)
     };
     tests.extend(named(PAPER_Z, false, stats::z_test(x, y)));
     Comparison {
@@ -141,11 +144,11 @@ pub fn compare(measure: &str, a: &ConditionReport, b: &ConditionReport, x: Sampl
         design,
         n_a: x.len(),
         n_b: y.len(),
-        mean_difference: stats::mean(x) - stats::mean(y),
-        mean_difference_95: difference_95,
-        probability_of_improvement: improvement,
+        mean_difference: difference(x, y),
+        mean_difference_95: bootstrap_interval(design, method, x, y, difference),
+        probability_of_improvement: improvement(x, y),
         probability_of_improvement_over: over,
-        probability_of_improvement_95: improvement_95,
+        probability_of_improvement_95: bootstrap_interval(design, method, x, y, improvement),
         pair_correlation: correlation,
         tests,
     }

@@ -94,7 +94,7 @@ impl Report {
 
     fn final_table(&self) -> String {
         let mut out = String::from(
-            "## Final task\n\n| condition | subtask | runs_mean (runs_sd) | IQM | IQM 95 % BCa |\n|---|---|---|---|---|\n",
+            "## Final task\n\n| condition | subtask | runs_mean (runs_sd) | IQM | IQM 95 % |\n|---|---|---|---|---|\n",
         );
         for c in &self.conditions {
             out += &format!(
@@ -111,7 +111,7 @@ impl Report {
 
     fn test_table(&self) -> String {
         let mut out = String::from(
-            "\n## Tests\n\n| measure | a | b | design | n | mean a − b [95 % BCa] | headline test | Wilcoxon signed-rank | Welch t, ignoring pairs | P(a > b) [95 % BCa] | z-test as the paper computes it |\n|---|---|---|---|---|---|---|---|---|---|---|\n",
+            "\n## Tests\n\n| measure | a | b | design | n | mean a − b [95 %] | headline test | Wilcoxon signed-rank | Welch t, ignoring pairs | P(a > b) [95 %] | z-test as the paper computes it |\n|---|---|---|---|---|---|---|---|---|---|---|\n",
         );
         for t in &self.comparisons {
             out += &comparison_row(t);
@@ -164,7 +164,7 @@ impl Report {
 
     fn transfer_table(&self) -> String {
         let mut out = String::from(
-            "\n## Transfer, CLL against LL\n\nEach value with its 95 % BCa interval over runs, the runs resampled by the design.\n\n| CLL | LL | design | jumpstart | asymptotic | area CLL | area LL | transfer ratio | transfer regret* | calibrated transfer ratio* |\n|---|---|---|---|---|---|---|---|---|---|\n",
+            "\n## Transfer, CLL against LL\n\nEach value with its 95 % bootstrap interval over runs, the runs resampled by the design.\n\n| CLL | LL | design | jumpstart | asymptotic | area CLL | area LL | transfer ratio | transfer regret* | calibrated transfer ratio* |\n|---|---|---|---|---|---|---|---|---|---|\n",
         );
         for t in &self.transfer {
             let with = |value: f64, i: &Option<Interval>| format!("{} {}", num(value), interval(i));

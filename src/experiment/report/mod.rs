@@ -28,7 +28,7 @@ use super::averages;
 use super::record::BatchRecord;
 use crate::error::Result;
 use crate::fsio::{self, Replace};
-use crate::metrics::stats;
+use crate::metrics::stats::{self, BootstrapMethod};
 use crate::metrics::{CurveMean, ForgettingSummary, MeanSd, forgetting_series};
 use crate::scenario::MemoryKind;
 
@@ -46,7 +46,7 @@ fn condition_of(r: &BatchRecord) -> Condition {
     }
 }
 
-fn condition_report(condition: Condition, sourced: &[&Sourced]) -> ConditionReport {
+fn condition_report(condition: Condition, sourced: &[&Sourced], method: BootstrapMethod) -> ConditionReport {
     let runs: Vec<&BatchRecord> = sourced.iter().map(|s| &s.record).collect();
     let first = runs[0];
     let first_layers = &first.outcome.layers;
@@ -119,8 +119,8 @@ fn condition_report(condition: Condition, sourced: &[&Sourced]) -> ConditionRepo
         layers,
         final_scores: summary(&finals),
         final_iqm: stats::iqm(&finals),
-        final_iqm_95: stats::stratified_bootstrap_ci(&[&finals], |s| stats::iqm(s[0]), stats::BootstrapMethod::Bca)
-            .map(|(low, high)| Interval { method: compare::BCA_STRATIFIED, low, high }),
+        final_iqm_95: stats::stratified_bootstrap_ci(&[&finals], |s| stats::iqm(s[0]), method)
+            .map(|(low, high)| Interval { method: compare::method_words(method, Design::Unpaired), low, high }),
         final_subtask,
         forgetting: None,
         pairs: PairsRow {
@@ -176,8 +176,16 @@ const NOTES: [&str; 8] = [
     "Forgetting events (Runs that forgot most, the lab, cll explain): a subtask trained by an earlier layer and not by the current one whose recorded score stays more than 10 % of its range below its reference for 5 episodes in a row (or is below it at the layer's last episode); the reference is its score at the previous layer's end, raised by any higher score since; one event per drop: a subtask is watched again only after 5 episodes back at the reference. A drop's size is reference minus its lowest score.",
 ];
 
-/// Builds the report of all records.
+/// The third note when the intervals are percentile ones.
+const PERCENTILE_NOTE: &str = "Intervals are 95 % percentile bootstrap intervals, as asked (--bootstrap percentile; BCa, the default, corrects them for bias and skew) (10,000 resamples, ChaCha8 seed 0x5EEDB007, so a report gives the same intervals every time). Holm p: each test's p-values adjusted together over the comparisons that made it; the Tests section states how many comparisons and tests the report made.";
+
+/// Builds the report of all records, with BCa intervals.
 pub fn build(sourced: &[Sourced]) -> Report {
+    build_with(sourced, BootstrapMethod::Bca)
+}
+
+/// Builds the report of all records, with bootstrap intervals by `method`.
+pub fn build_with(sourced: &[Sourced], method: BootstrapMethod) -> Report {
     let records: Vec<&BatchRecord> = sourced.iter().map(|s| &s.record).collect();
     let mut groups: BTreeMap<Condition, Vec<&Sourced>> = BTreeMap::new();
     for s in sourced {
@@ -192,7 +200,7 @@ pub fn build(sourced: &[Sourced]) -> Report {
                 c.distinguished_by = Some(c.provenance_words());
             }
             runs.sort_by_key(|s| s.record.run);
-            condition_report(c, &runs)
+            condition_report(c, &runs, method)
         })
         .collect();
     let mut comparisons = Vec::new();
@@ -208,15 +216,15 @@ pub fn build(sourced: &[Sourced]) -> Report {
                 && c.condition.profile == cll.condition.profile
                 && c.condition.crate_version == cll.condition.crate_version
         }) {
-            comparisons.push(compare("final task", cll, ll, finals(cll), finals(ll)));
-            comparisons.push(compare("MFM-Even per run", cll, ll, mfm(cll), mfm(ll)));
+            comparisons.push(compare("final task", (cll, ll), finals(cll), finals(ll), method));
+            comparisons.push(compare("MFM-Even per run", (cll, ll), mfm(cll), mfm(ll), method));
             let max = records
                 .iter()
                 .copied()
                 .find(|r| condition_of(r) == cll.condition)
                 .and_then(|r| r.curve.series.iter().find(|s| s.subtask == cll.final_subtask).map(|s| s.max))
                 .unwrap_or(1.0);
-            transfers.extend(transfer::transfer(cll, ll, max));
+            transfers.extend(transfer::transfer(cll, ll, max, method));
         }
     }
     for ll in conditions.iter().filter(|c| c.layers.len() > 1 && c.condition.memory == MemoryKind::Ll) {
@@ -227,7 +235,7 @@ pub fn build(sourced: &[Sourced]) -> Report {
                 && m.condition.profile == ll.condition.profile
                 && m.condition.crate_version == ll.condition.crate_version
         }) {
-            comparisons.push(compare("final task", ll, mono, finals(ll), finals(mono)));
+            comparisons.push(compare("final task", (ll, mono), finals(ll), finals(mono), method));
         }
     }
     let multiplicity = compare::adjust(&mut comparisons);
@@ -236,7 +244,12 @@ pub fn build(sourced: &[Sourced]) -> Report {
         comparisons,
         multiplicity,
         transfer: transfers,
-        notes: NOTES.iter().map(|n| n.to_string()).collect(),
+        notes: NOTES
+            .iter()
+            .enumerate()
+            .map(|(k, n)| if k == 2 && method == BootstrapMethod::Percentile { PERCENTILE_NOTE } else { n })
+            .map(|n| n.to_string())
+            .collect(),
     }
 }
 

@@ -1,12 +1,12 @@
 //! Transfer of CLL against LL on the final layer's own subtask, from run-averaged curves, with
-//! 95 % BCa intervals over runs. Every metric but the transfer regret is a function of per-run
+//! 95 % bootstrap intervals over runs. Every metric but the transfer regret is a function of per-run
 //! values (a run's first score, the mean of its last tenth, its area), since the run-averaged
 //! curve's first value, tail mean and area are the means of the runs' own; so the runs are
 //! resampled (pairs when the conditions are paired on run seed, each condition on its own
 //! otherwise) and those values recomputed.
 
-use super::compare::{BCA_PAIRS, BCA_STRATIFIED, Sample, design_of};
-use super::tables::{ConditionReport, Design, Interval, Transfer};
+use super::compare::{Sample, bootstrap_interval, design_of};
+use super::tables::{ConditionReport, Transfer};
 use crate::metrics::stats::{self, BootstrapMethod};
 
 /// The final layer's own-subtask curve of a condition over that layer's episodes.
@@ -37,17 +37,12 @@ fn per_run(c: &ConditionReport, n: usize, tail: usize) -> PerRun {
     out
 }
 
-/// The 95 % BCa interval of `statistic` of the per-run values `a` and `b`, by the design.
-fn interval(design: Design, a: &[f64], b: &[f64], statistic: impl Fn(&[f64], &[f64]) -> f64) -> Option<Interval> {
-    let bounds = match design {
-        Design::PairedOnRunSeed => stats::paired_bootstrap_ci_of(a, b, &statistic, BootstrapMethod::Bca),
-        Design::Unpaired => stats::stratified_bootstrap_ci(&[a, b], |s| statistic(s[0], s[1]), BootstrapMethod::Bca),
-    };
-    let method = if design == Design::PairedOnRunSeed { BCA_PAIRS } else { BCA_STRATIFIED };
-    bounds.map(|(low, high)| Interval { method, low, high })
-}
-
-pub(super) fn transfer(cll: &ConditionReport, ll: &ConditionReport, max: f64) -> Option<Transfer> {
+pub(super) fn transfer(
+    cll: &ConditionReport,
+    ll: &ConditionReport,
+    max: f64,
+    method: BootstrapMethod,
+) -> Option<Transfer> {
     let (a, b) = (final_layer_curve(cll)?, final_layer_curve(ll)?);
     let n = a.len().min(b.len());
     if n == 0 {
@@ -80,9 +75,9 @@ pub(super) fn transfer(cll: &ConditionReport, ll: &ConditionReport, max: f64) ->
         transfer_regret: a.iter().zip(b).map(|(x, y)| (y - x).max(0.0)).sum::<f64>() / n as f64,
         calibrated_transfer_ratio: if possible > 0.0 { (area_cll - area_ll) / possible } else { f64::NAN },
         design,
-        jumpstart_95: interval(design, &x.first, &y.first, difference),
-        asymptotic_95: interval(design, &x.tail, &y.tail, difference),
-        transfer_ratio_95: interval(design, &x.area, &y.area, ratio),
-        calibrated_transfer_ratio_95: interval(design, &x.area, &y.area, calibrated),
+        jumpstart_95: bootstrap_interval(design, method, &x.first, &y.first, difference),
+        asymptotic_95: bootstrap_interval(design, method, &x.tail, &y.tail, difference),
+        transfer_ratio_95: bootstrap_interval(design, method, &x.area, &y.area, ratio),
+        calibrated_transfer_ratio_95: bootstrap_interval(design, method, &x.area, &y.area, calibrated),
     })
 }

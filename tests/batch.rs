@@ -175,16 +175,50 @@ fn report_reads_batches_and_prints_the_tables_in_every_format() {
     assert_eq!(json["conditions"].as_array().unwrap().len(), 2);
     assert_eq!(json["comparisons"][0]["measure"], "final task");
     let csv = run("csv");
-    assert!(csv.starts_with("section,condition,layer,subtask,statistic,value\n"));
-    assert!(csv.lines().skip(1).all(|l| l.split(',').count() == 6), "{csv}");
+    assert!(csv.starts_with("section,condition,layer,subtask,statistic,value,method\n"));
+    assert!(csv.lines().skip(1).all(|l| l.split(',').count() == 7), "{csv}");
+    // Layer-end columns in training order, in every form that lists them.
+    assert!(md.contains("| layer end | refuel | takeoff_survey | survey |"), "{md}");
+    let subtasks: Vec<&str> = csv
+        .lines()
+        .filter(|l| l.contains(",1,") && l.contains(",runs_mean,"))
+        .map(|l| l.split(',').nth(3).unwrap())
+        .collect();
+    assert_eq!(subtasks[..3], ["refuel", "takeoff_survey", "survey"], "{csv}");
     let svgs = std::fs::read_dir(&figures).unwrap().count();
-    assert_eq!(svgs, 6, "three figures per condition");
+    assert_eq!(svgs, 7, "three figures per condition, and CLL against LL");
+    let compared = svg_texts(&figures.join("curves_uav-quick_ea_cll_paper_vs_uav-quick_ea_ll_paper.svg"));
+    for label in ["refuel cll", "refuel ll", "survey cll", "survey ll", "band: 95 % over runs"] {
+        assert!(compared.iter().any(|(_, t)| t == label), "{label} missing from {compared:?}");
+    }
+    let forgetting = svg_texts(&figures.join("forgetting_uav-quick_ea_cll_paper.svg"));
+    let legend: Vec<&(f64, String)> = forgetting.iter().filter(|(_, t)| t.contains("FM-") || t == "PD").collect();
+    assert_eq!(legend.len(), 5, "MFM and DFM, Even and 50, and PD: {forgetting:?}");
+    // The legend stands right of the plotted area (760 of the 960 pixels), never on the data.
+    assert!(legend.iter().all(|(x, _)| *x >= 760.0), "{legend:?}");
+    assert!(
+        forgetting.iter().all(|(_, t)| !t.starts_with("-0") || !t.trim_start_matches(['-', '0', '.']).is_empty()),
+        "{forgetting:?}"
+    );
     // A file that is not a batch is a clear error.
     std::fs::write(d.join("bad.jsonl"), "{\"x\": 1}\n").unwrap();
     let (code, stderr) = cll(&["report", d.join("bad.jsonl").to_str().unwrap()]);
     assert_eq!(code, 2, "{stderr}");
     assert!(stderr.contains("line 1") && !stderr.contains("panicked"), "{stderr}");
     std::fs::remove_dir_all(&d).unwrap();
+}
+
+/// Every text of an SVG file with its x position.
+fn svg_texts(path: &Path) -> Vec<(f64, String)> {
+    let svg = std::fs::read_to_string(path).unwrap();
+    svg.split("<text ")
+        .skip(1)
+        .map(|t| {
+            let x = t.split("x=\"").nth(1).and_then(|r| r.split('"').next()).unwrap().parse().unwrap();
+            let body = t.split_once('>').unwrap().1.split("</text>").next().unwrap().trim().to_string();
+            (x, body)
+        })
+        .collect()
 }
 
 fn stdout_of(args: &[&str]) -> String {
@@ -217,9 +251,10 @@ fn check_forgetting_on_reported_curves_gives_the_reports_metrics() {
             .unwrap();
     let reported = &report["conditions"][0]["forgetting"];
     for metric in ["pd", "dfm_even", "mfm_even", "dfm_50", "mfm_50"] {
-        assert_eq!(check["summary"][metric], reported[metric], "{metric}");
+        assert_eq!(check["summary"][metric]["mean"], reported[metric]["curve_mean"], "{metric}");
+        assert_eq!(check["summary"][metric]["sd"], reported[metric]["curve_sd_over_episodes"], "{metric}");
     }
-    assert_ne!(reported["mfm_even"]["sd"], 0.0, "a curve that moves");
+    assert_ne!(reported["mfm_even"]["curve_sd_over_episodes"], 0.0, "a curve that moves");
     std::fs::remove_dir_all(&d).unwrap();
 }
 
@@ -264,5 +299,197 @@ fn check_forgetting_reproduces_the_worked_example() {
         stderr.contains("avg.csv: line 3, column refuel: \"high\" is not a number between -1e12 and 1e12"),
         "{stderr}"
     );
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+/// The report's comparison of CLL against LL on the final task, as JSON.
+fn final_task_comparison(files: &[&Path]) -> serde_json::Value {
+    let mut args = vec!["report"];
+    args.extend(files.iter().map(|f| f.to_str().unwrap()));
+    args.extend(["--format", "json"]);
+    let report: serde_json::Value = serde_json::from_str(&stdout_of(&args)).unwrap();
+    report["comparisons"].as_array().unwrap().iter().find(|c| c["measure"] == "final task").unwrap().clone()
+}
+
+#[test]
+fn report_pairs_conditions_only_when_every_run_seed_matches() {
+    let d = dir("design");
+    let (ll, cll_same, cll_other) = (d.join("ll.jsonl"), d.join("cll.jsonl"), d.join("cll9.jsonl"));
+    batch(&ll, &["--memory", "ll"]);
+    batch(&cll_same, &["--memory", "cll"]);
+    batch(&cll_other, &["--memory", "cll", "--seed", "9"]);
+    // Half the runs from the same base seed, half from another: seeds match only in places.
+    let (half_same, half_other) = (d.join("h1.jsonl"), d.join("h2.jsonl"));
+    batch(&half_same, &["--memory", "cll", "--shard", "1/2"]);
+    batch(&half_other, &["--memory", "cll", "--seed", "9", "--shard", "2/2"]);
+
+    let paired = final_task_comparison(&[&ll, &cll_same]);
+    assert_eq!(paired["design"], "paired_on_run_seed");
+    let tests: Vec<&str> = paired["tests"].as_array().unwrap().iter().map(|t| t["test"].as_str().unwrap()).collect();
+    assert_eq!(tests, ["paired t", "Wilcoxon signed-rank", "Welch t", "z-test as the paper computes it"]);
+    assert_eq!(paired["tests"][2]["headline"], false, "Welch's test only beside the paired ones");
+    assert_eq!(paired["tests"][0]["headline"], true);
+    assert_eq!(paired["tests"][0]["df"], 5.0);
+    assert_eq!(paired["mean_difference_95"]["method"], "BCa bootstrap resampling pairs");
+    assert_eq!(paired["probability_of_improvement_over"], "pairs");
+
+    for files in [[ll.as_path(), cll_other.as_path()], [ll.as_path(), half_same.as_path()]] {
+        let unpaired = final_task_comparison(&files);
+        assert_eq!(unpaired["design"], "unpaired", "{files:?}");
+        assert_eq!(unpaired["tests"][0]["test"], "Welch t");
+        assert_eq!(unpaired["tests"][0]["headline"], true);
+        assert_eq!(unpaired["probability_of_improvement_over"], "all pairs of runs");
+    }
+    let mixed = final_task_comparison(&[&ll, &half_same, &half_other]);
+    assert_eq!((mixed["design"].as_str(), mixed["n_a"].as_u64()), (Some("unpaired"), Some(6)), "{mixed}");
+
+    // Percentile intervals only when asked, and said so.
+    let json: serde_json::Value = serde_json::from_str(&stdout_of(&[
+        "report",
+        ll.to_str().unwrap(),
+        cll_same.to_str().unwrap(),
+        "--format",
+        "json",
+        "--bootstrap",
+        "percentile",
+    ]))
+    .unwrap();
+    let c = &json["comparisons"][0];
+    assert_eq!(c["mean_difference_95"]["method"], "percentile bootstrap resampling pairs", "{c}");
+    assert_eq!(c["tests"], paired["tests"], "the tests do not depend on the intervals");
+    assert!(
+        json["notes"][2].as_str().unwrap().starts_with("Intervals are 95 % percentile bootstrap intervals, as asked")
+    );
+    assert_eq!(json["transfer"][0]["jumpstart_95"]["method"], "percentile bootstrap resampling pairs");
+    let (code, stderr) = cll(&["report", ll.to_str().unwrap(), "--bootstrap", "normal"]);
+    assert_eq!(code, 2, "{stderr}");
+
+    // Transfer intervals resample the runs by the same design.
+    for (other, design, method) in [
+        (&cll_same, "paired_on_run_seed", "BCa bootstrap resampling pairs"),
+        (&cll_other, "unpaired", "BCa bootstrap resampling each condition on its own"),
+    ] {
+        let json: serde_json::Value = serde_json::from_str(&stdout_of(&[
+            "report",
+            ll.to_str().unwrap(),
+            other.to_str().unwrap(),
+            "--format",
+            "json",
+        ]))
+        .unwrap();
+        let t = &json["transfer"][0];
+        assert_eq!(t["design"], design, "{t}");
+        for metric in ["jumpstart", "asymptotic", "transfer_ratio", "calibrated_transfer_ratio"] {
+            let i = &t[format!("{metric}_95")];
+            assert_eq!(i["method"], method, "{metric}: {t}");
+            assert!(i["low"].as_f64().unwrap() <= i["high"].as_f64().unwrap(), "{metric}: {t}");
+        }
+    }
+    // The Markdown says which design each row used; the CSV names it beside the numbers.
+    let md = stdout_of(&["report", ll.to_str().unwrap(), cll_same.to_str().unwrap()]);
+    assert!(md.contains("| paired on run seed | 6 |") && md.contains("paired t "), "{md}");
+    assert!(md.contains("2 comparisons, 8 tests made"), "{md}");
+    let md = stdout_of(&["report", ll.to_str().unwrap(), cll_other.to_str().unwrap()]);
+    assert!(md.contains("| unpaired (run seeds differ) | 6 |") && md.contains("Welch t "), "{md}");
+    let csv = stdout_of(&["report", ll.to_str().unwrap(), cll_same.to_str().unwrap(), "--format", "csv"]);
+    assert!(csv.contains(",final task,paired,1,paired on run seed\n"), "{csv}");
+    assert!(csv.contains(",final task,df,5,paired t\n"), "{csv}");
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
+fn report_keeps_other_scenario_hashes_and_crate_versions_apart_and_names_them() {
+    let d = dir("hashes");
+    let (ten, twelve, older) = (d.join("e10.jsonl"), d.join("e12.jsonl"), d.join("old.jsonl"));
+    batch(&ten, &["--memory", "ll"]);
+    let mut args = batch_args(&twelve, &["--memory", "ll"]);
+    args[5] = "12";
+    let (code, stderr) = cll(&args);
+    assert_eq!(code, 0, "{stderr}");
+    // The same runs as `ten`, as an older version of the lab would have recorded them.
+    let text = std::fs::read_to_string(&ten).unwrap();
+    let version = format!("\"crate_version\":\"{}\"", env!("CARGO_PKG_VERSION"));
+    assert!(text.contains(&version), "{text}");
+    std::fs::write(&older, text.replace(&version, "\"crate_version\":\"0.0.1\"")).unwrap();
+
+    let files = [ten.to_str().unwrap(), twelve.to_str().unwrap(), older.to_str().unwrap()];
+    let json: serde_json::Value =
+        serde_json::from_str(&stdout_of(&["report", files[0], files[1], files[2], "--format", "json"])).unwrap();
+    let conditions = json["conditions"].as_array().unwrap();
+    assert_eq!(conditions.len(), 3, "{json}");
+    for c in conditions {
+        assert_eq!(c["runs"], 6);
+        assert!(c["forgetting"].is_object(), "each condition has its own run-averaged curve: {c}");
+        let words = c["condition"]["distinguished_by"].as_str().unwrap();
+        assert!(words.starts_with("scenario hash ") && words.contains(", cll-lab "), "{words}");
+    }
+    let md = stdout_of(&["report", files[0], files[1], files[2]]);
+    assert!(md.contains("uav-quick ea ll paper [scenario hash ") && md.contains("cll-lab 0.0.1] (6 runs)"), "{md}");
+    // One condition alone needs no such words.
+    let md = stdout_of(&["report", files[0]]);
+    assert!(md.contains("### uav-quick ea ll paper (6 runs)"), "{md}");
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
+fn report_figures_refuse_a_score_of_1e308_and_draw_the_largest_allowed_at_once() {
+    let d = dir("huge");
+    let file = d.join("ll.jsonl");
+    batch(&file, &["--memory", "ll"]);
+    let lines: Vec<serde_json::Value> =
+        std::fs::read_to_string(&file).unwrap().lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    let write = |name: &str, max: f64, score: f64| {
+        let mut text = String::new();
+        for (i, line) in lines.iter().enumerate() {
+            let mut r = line.clone();
+            r["curve"]["series"][0]["max"] = max.into();
+            if i == 0 {
+                r["layers"][0]["scores"]["refuel"] = score.into();
+            }
+            text += &format!("{r}\n");
+        }
+        let path = d.join(name);
+        std::fs::write(&path, text).unwrap();
+        path
+    };
+    let huge = write("huge.jsonl", 1.0, 1e308);
+    let started = Instant::now();
+    let (code, stderr) = cll(&["report", huge.to_str().unwrap(), "--figures", d.join("f1").to_str().unwrap()]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(
+        stderr.contains("huge.jsonl: line 1") && stderr.contains("layers[0].scores.refuel: must be between 0 and 1")
+    );
+    assert!(!d.join("f1").join("curves_uav-quick_ea_ll_paper.svg").exists());
+    let largest = write("largest.jsonl", 1e9, 1e9);
+    let (code, stderr) = cll(&["report", largest.to_str().unwrap(), "--figures", d.join("f2").to_str().unwrap()]);
+    assert_eq!(code, 0, "{stderr}");
+    assert_eq!(std::fs::read_dir(d.join("f2")).unwrap().count(), 3);
+    assert!(started.elapsed() < Duration::from_secs(20), "{:?}", started.elapsed());
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
+fn report_markdown_cleans_names_from_records_and_json_keeps_them_exact() {
+    let d = dir("escapes");
+    let file = d.join("ll.jsonl");
+    batch(&file, &["--memory", "ll"]);
+    let hostile = "refuel\u{1b}[2J\u{1b}]0;pwned\u{7}";
+    let text: String = std::fs::read_to_string(&file)
+        .unwrap()
+        .lines()
+        .map(|l| {
+            let mut r: serde_json::Value = serde_json::from_str(l).unwrap();
+            r["layers"][0]["name"] = hostile.into();
+            format!("{r}\n")
+        })
+        .collect();
+    let edited = d.join("edited.jsonl");
+    std::fs::write(&edited, text).unwrap();
+    let md = stdout_of(&["report", edited.to_str().unwrap()]);
+    assert!(!md.contains('\u{1b}') && !md.contains('\u{7}'), "{md:?}");
+    assert!(md.contains("| 1 refuel?[2J?]0;pwned? |"), "{md}");
+    let json: serde_json::Value =
+        serde_json::from_str(&stdout_of(&["report", edited.to_str().unwrap(), "--format", "json"])).unwrap();
+    assert_eq!(json["conditions"][0]["layers"][0]["name"], hostile);
     std::fs::remove_dir_all(&d).unwrap();
 }

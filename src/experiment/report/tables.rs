@@ -6,38 +6,81 @@ use std::collections::BTreeMap;
 use serde::Serialize;
 
 use crate::metrics::ForgettingSummary;
-use crate::metrics::stats::{self, TestResult};
+use crate::metrics::stats;
 use crate::named::Named;
 use crate::scenario::{LearnerKind, MemoryKind, Profile};
 
 /// A condition: what a group of runs shares. Conditions are listed in the order of their names.
-#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
+/// Runs of different scenario hashes (other budgets, other `--set` values) or crate versions are
+/// different conditions, never merged.
+#[derive(Clone, Debug, Serialize)]
 pub struct Condition {
     pub scenario: String,
     pub learner: LearnerKind,
     pub memory: MemoryKind,
     pub profile: Profile,
+    /// One layer only: labelled `mono`, as its memory kind does nothing between layers.
+    pub monolithic: bool,
+    pub scenario_hash: String,
+    pub crate_version: String,
+    /// What tells this condition from another of the report with the same name (its scenario
+    /// hash and crate version); part of its label. Set by the report, not part of its identity.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub distinguished_by: Option<String>,
 }
 
 impl Condition {
     fn names(&self) -> (&str, &str, &str, &str) {
-        (&self.scenario, self.learner.name(), self.memory.name(), self.profile.name())
+        let memory = if self.monolithic { "mono" } else { self.memory.name() };
+        (&self.scenario, self.learner.name(), memory, self.profile.name())
+    }
+
+    /// The label without what tells it from conditions of the same name.
+    pub fn name(&self) -> String {
+        let (scenario, learner, memory, profile) = self.names();
+        format!("{scenario} {learner} {memory} {profile}")
     }
 
     pub fn label(&self) -> String {
-        let (scenario, learner, memory, profile) = self.names();
-        format!("{scenario} {learner} {memory} {profile}")
+        match &self.distinguished_by {
+            Some(d) => format!("{} [{d}]", self.name()),
+            None => self.name(),
+        }
+    }
+
+    /// What `distinguished_by` says of this condition: a short scenario hash and the version.
+    pub fn provenance_words(&self) -> String {
+        let hash: String = self.scenario_hash.chars().take(12).collect();
+        format!("scenario hash {hash}, cll-lab {}", self.crate_version)
+    }
+
+    /// `mono`, or the memory kind's name.
+    pub fn memory_name(&self) -> &str {
+        self.names().2
     }
 
     /// The label as a file-name part.
     pub fn slug(&self) -> String {
         self.label().chars().map(|ch| if ch.is_ascii_alphanumeric() || ch == '-' { ch } else { '_' }).collect()
     }
+
+    #[allow(clippy::type_complexity)]
+    fn key(&self) -> ((&str, &str, &str, &str), &str, &str, &str) {
+        (self.names(), self.memory.name(), &self.scenario_hash, &self.crate_version)
+    }
 }
+
+impl PartialEq for Condition {
+    fn eq(&self, other: &Self) -> bool {
+        self.key() == other.key()
+    }
+}
+
+impl Eq for Condition {}
 
 impl Ord for Condition {
     fn cmp(&self, other: &Self) -> std::cmp::Ordering {
-        self.names().cmp(&other.names())
+        self.key().cmp(&other.key())
     }
 }
 
@@ -47,11 +90,41 @@ impl PartialOrd for Condition {
     }
 }
 
-/// Mean and sample SD of the scores, for tables.
+/// How two conditions' runs are compared.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Design {
+    /// Same number of runs and the same seed run by run.
+    PairedOnRunSeed,
+    /// Seeds differ somewhere (or the counts do): independent samples.
+    Unpaired,
+}
+
+impl Design {
+    pub fn words(self) -> &'static str {
+        match self {
+            Design::PairedOnRunSeed => "paired on run seed",
+            Design::Unpaired => "unpaired (run seeds differ)",
+        }
+    }
+}
+
+/// A 95 % interval and how it was found.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Interval {
+    pub method: &'static str,
+    pub low: f64,
+    pub high: f64,
+}
+
+/// Mean and sample SD (n − 1) over runs, for tables; named `runs_mean` and `runs_sd` wherever
+/// printed, so that they are never taken for the spread over episodes of a run-averaged curve.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Summary {
     pub n: usize,
+    #[serde(rename = "runs_mean")]
     pub mean: f64,
+    #[serde(rename = "runs_sd")]
     pub sd: f64,
 }
 
@@ -67,13 +140,32 @@ pub struct LayerRow {
     pub scores: BTreeMap<String, Summary>,
 }
 
-#[derive(Clone, Debug, PartialEq, Serialize)]
+/// Serialized as `{"pd": {"curve_mean", "curve_sd_over_episodes"}, …, "mfm_even_per_run":
+/// {"n", "runs_mean", "runs_sd"}}`.
+#[derive(Clone, Debug, PartialEq)]
 pub struct ForgettingRow {
     /// On the run-averaged curve (REFERENCE-SIM §10.2): mean and population SD over episodes.
-    #[serde(flatten)]
     pub curve: ForgettingSummary,
     /// Spread over runs of each run's own mean MFM-Even.
     pub mfm_even_per_run: Summary,
+}
+
+impl Serialize for ForgettingRow {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        #[derive(Serialize)]
+        struct OfCurve {
+            curve_mean: f64,
+            curve_sd_over_episodes: f64,
+        }
+        let mut map = serializer.serialize_map(Some(6))?;
+        for (name, m) in self.curve.named() {
+            let key = name.to_lowercase().replace(' ', "_");
+            map.serialize_entry(&key, &OfCurve { curve_mean: m.mean, curve_sd_over_episodes: m.sd })?;
+        }
+        map.serialize_entry("mfm_even_per_run", &self.mfm_even_per_run)?;
+        map.end()
+    }
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -97,6 +189,7 @@ pub struct ConditionReport {
     pub final_subtask: String,
     pub final_scores: Summary,
     pub final_iqm: f64,
+    pub final_iqm_95: Option<Interval>,
     pub forgetting: Option<ForgettingRow>,
     pub pairs: PairsRow,
     pub agent_steps: u64,
@@ -104,37 +197,27 @@ pub struct ConditionReport {
     pub forgot_most: Vec<WorstRun>,
     #[serde(skip)]
     pub(super) finals: Vec<f64>,
+    /// The seeds of the runs behind `finals`, in run order.
+    #[serde(skip)]
+    pub(super) final_seeds: Vec<u64>,
     #[serde(skip)]
     pub(super) mfm_per_run: Vec<f64>,
+    #[serde(skip)]
+    pub(super) mfm_seeds: Vec<u64>,
     /// The run-averaged curve of every subtask (for figures and transfer metrics).
     #[serde(skip)]
     pub mean_curve: Vec<(String, Vec<f64>)>,
+    /// Per curve of `mean_curve` and episode, the half-width of its 95 % t interval over runs.
+    #[serde(skip)]
+    pub curve_band: Vec<Vec<f64>>,
+    /// Each run's seed and its final layer's own-subtask curve, for the transfer intervals.
+    #[serde(skip)]
+    pub(super) final_layer_runs: Vec<(u64, Vec<f64>)>,
     #[serde(skip)]
     pub layer_lengths: Vec<u64>,
     /// Each layer's subtask, in training order.
     #[serde(skip)]
     pub layer_subtasks: Vec<String>,
-}
-
-/// A test of one condition against another on one measure.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct Comparison {
-    pub measure: String,
-    pub a: Condition,
-    pub b: Condition,
-    pub mean_difference: f64,
-    pub z: Option<TestResult>,
-    pub welch: Option<TestResult>,
-    pub bootstrap_95: Option<(f64, f64)>,
-    pub probability_of_improvement: f64,
-}
-
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct Report {
-    pub conditions: Vec<ConditionReport>,
-    pub comparisons: Vec<Comparison>,
-    pub transfer: Vec<Transfer>,
-    pub notes: Vec<String>,
 }
 
 /// Transfer of CLL against LL on the final layer's own subtask, from run-averaged curves.
@@ -149,6 +232,13 @@ pub struct Transfer {
     pub transfer_ratio: f64,
     pub transfer_regret: f64,
     pub calibrated_transfer_ratio: f64,
+    /// How the runs behind the intervals were resampled (as the comparisons' design).
+    pub design: Design,
+    /// 95 % BCa intervals over runs; transfer regret, not a function of per-run values, has none.
+    pub jumpstart_95: Option<Interval>,
+    pub asymptotic_95: Option<Interval>,
+    pub transfer_ratio_95: Option<Interval>,
+    pub calibrated_transfer_ratio_95: Option<Interval>,
 }
 
 /// One run that forgot much.
@@ -163,7 +253,36 @@ pub struct WorstRun {
     pub command: String,
 }
 
+impl Transfer {
+    /// Every number by its JSON name, in the struct's order.
+    pub fn named(&self) -> [(&'static str, f64); 7] {
+        [
+            ("jumpstart", self.jumpstart),
+            ("asymptotic", self.asymptotic),
+            ("area_cll", self.area_cll),
+            ("area_ll", self.area_ll),
+            ("transfer_ratio", self.transfer_ratio),
+            ("transfer_regret", self.transfer_regret),
+            ("calibrated_transfer_ratio", self.calibrated_transfer_ratio),
+        ]
+    }
+}
+
 impl ConditionReport {
+    /// The subtask ids of the layer-end tables: the layers' own in training order, then any
+    /// other in the order of the run's curves (the scenario's order of subtasks).
+    pub fn score_ids(&self) -> Vec<String> {
+        let mut ids: Vec<String> = Vec::new();
+        let curves = self.mean_curve.iter().map(|(id, _)| id);
+        let all = self.layers.iter().flat_map(|l| l.scores.keys());
+        for id in self.layer_subtasks.iter().chain(curves).chain(all) {
+            if !ids.contains(id) {
+                ids.push(id.clone());
+            }
+        }
+        ids
+    }
+
     /// Per layer, the run-averaged curve of its subtask; none when the runs have no common
     /// curve.
     pub fn layer_curves(&self) -> Option<Vec<&[f64]>> {

@@ -4,6 +4,7 @@
 //! The engine ([`engine::Engine`], wrapped by [`lab::Lab`]) has no terminal code; the command
 //! line drives it through the same calls as every other driver.
 
+pub mod claim;
 pub mod cli;
 pub mod domains;
 pub mod engine;

@@ -27,9 +27,13 @@ fn scripts() -> Vec<PathBuf> {
     paths
 }
 
-fn frames(path: &Path) -> Vec<replay::NamedFrame> {
+fn session(path: &Path) -> replay::Kept {
     let script = replay::load(path).unwrap();
-    replay::frames_of(&script, path, script.size).unwrap()
+    replay::session_of(&script, path, script.size).unwrap()
+}
+
+fn frames(path: &Path) -> Vec<replay::NamedFrame> {
+    session(path).frames
 }
 
 #[test]
@@ -38,12 +42,15 @@ fn every_replay_script_matches_its_snapshots_and_replays_identically() {
     assert!(paths.len() >= 6, "{paths:?}");
     for path in paths {
         let stem = path.file_stem().unwrap().to_str().unwrap().to_string();
-        let first = frames(&path);
-        assert!(!first.is_empty(), "{stem}: no snapshot line");
-        assert_eq!(first, frames(&path), "{stem}: a second replay differs");
+        let first = session(&path);
+        assert!(!first.frames.is_empty(), "{stem}: no snapshot line");
+        assert_eq!(first, session(&path), "{stem}: a second replay differs");
         settings().bind(|| {
-            for frame in &first {
+            for frame in &first.frames {
                 insta::assert_snapshot!(format!("replay_{stem}_{}", frame.name), frame.plain);
+            }
+            for (name, json) in &first.states {
+                insta::assert_snapshot!(format!("replay_{stem}_{name}_json"), json);
             }
         });
     }
@@ -209,4 +216,151 @@ fn cll_walkthrough_headless_writes_every_step() {
     assert_eq!(names.len(), cll_lab::lesson::load("lotz").unwrap().steps.len(), "{names:?}");
     assert_eq!(names[0], "01-now.txt");
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// Writes `body` as a script in `dir` and runs `cll replay` on it.
+fn replay_text(dir: &Path, body: &str) -> (PathBuf, i32, String, String) {
+    let path = dir.join("s.replay");
+    std::fs::write(&path, body).unwrap();
+    let (code, stdout, stderr) = cll(&["replay", path.to_str().unwrap()]);
+    (path, code, stdout, stderr)
+}
+
+#[test]
+fn every_strict_rule_is_an_error_at_its_line() {
+    let dir = temp_dir("strict");
+    let cases = [
+        (
+            "scenario lotz-8\nsnapshot a\nstep\nsnapshot a\n",
+            "line 4, column 10: snapshot name \"a\" is taken already at line 2",
+        ),
+        (
+            "scenario lotz-8\nsnapshot a\nsnapshot-json a\n",
+            "line 3, column 15: snapshot name \"a\" is taken already at line 2",
+        ),
+        ("scenario lotz-8\nstep\nquit\nstep\n", "line 4, column 1: nothing runs after `quit` (line 3)"),
+        (
+            "scenario lotz-8\nscenario lotz-20\n",
+            "line 2, column 1: a second `scenario` line; the script's scenario is named at line 1",
+        ),
+        ("scenario lotz-8\nsize 10x5\n", "line 2, column 6: size must be WxH from 60x18 to 1000x1000, got \"10x5\""),
+        ("scenario lotz-8\nsize 59x18\n", "line 2, column 6: size must be WxH from 60x18"),
+        (
+            "scenario lotz-8\nsnapshot first\nstep\njump 3001\nsnapshot never\n",
+            "line 4, column 1: jump 3001: episode 3001 is past the run's budget (3000 episodes)",
+        ),
+        ("# header\nscenario nope\nstep\n", "line 2, column 10: unknown scenario \"nope\": no built-in of that name"),
+        (
+            "scenario lotz-8\nexpect refuel == 1\n",
+            "line 2, column 8: unknown subtask \"refuel\"; allowed: lo, tz, lotz",
+        ),
+        (
+            "scenario lotz-8\nmemory cll\nexpect ll.lo == 1\n",
+            "line 3, column 8: no ll run on screen; the script shows cll",
+        ),
+        ("scenario lotz-8\nexpect lo = 1\n", "line 2, column 11: unknown comparison \"=\""),
+        ("scenario lotz-8\nexpect lo ==\n", "line 2, column 1: `expect` takes three words"),
+        (
+            "scenario lotz-8\nexpect action:0:9 == 1\n",
+            "line 2, column 8: state 9 does not exist; the run has states 0 to 7",
+        ),
+    ];
+    for (body, message) in cases {
+        let (path, code, stdout, stderr) = replay_text(&dir, body);
+        assert_one_error(code, &stderr, &format!("error: {}: {message}", path.display()));
+        // Refused before anything runs: no frame was written.
+        assert!(stdout.is_empty(), "{body}: {stdout}");
+    }
+    // The command line's --size holds to the same minimum.
+    let (code, _, stderr) = cll(&["replay", &format!("{REPLAYS}/lotz-example.replay"), "--size", "20x5"]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("expected WxH from 60x18 to 1000x1000, got \"20x5\""), "{stderr}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_failing_expect_stops_the_replay_with_its_line_and_the_measured_value() {
+    let dir = temp_dir("expect");
+    let body = "scenario lotz-8\nseed 1\nmemory ll\nfinish-layer\nsnapshot-json before\nexpect lo == 8\nexpect tz > 0\nsnapshot never\n";
+    let (path, code, stdout, stderr) = replay_text(&dir, body);
+    assert_eq!(code, 1, "{stderr}");
+    assert_eq!(
+        stderr.trim_end(),
+        format!("error: {}: line 7, column 8: expected tz > 0, got 0 (after episode 54, time step 0)", path.display())
+    );
+    assert!(stdout.starts_with("── before.json ──\n{"), "{stdout}");
+    assert!(!stdout.contains("never"), "{stdout}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn snapshot_json_follows_its_schema_and_goes_to_a_file_with_out() {
+    let dir = temp_dir("state");
+    let out = dir.join("frames");
+    let (code, _, stderr) = cll(&["replay", &format!("{REPLAYS}/claims.replay"), "--out", out.to_str().unwrap()]);
+    assert_eq!(code, 0, "{stderr}");
+    let names: Vec<String> = files(&out).into_iter().map(|(n, _)| n).collect();
+    assert_eq!(names, ["after-leading-ones.json", "after-lotz-state.json", "after-lotz.txt"]);
+    let text = std::fs::read_to_string(out.join("after-leading-ones.json")).unwrap();
+    let state: serde_json::Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(state["schema"], "cll-lab/replay-state/1");
+    assert_eq!(state["name"], "after-leading-ones");
+    assert_eq!((state["scenario"].as_str(), state["seed"].as_u64()), (Some("lotz-8"), Some(1)));
+    assert_eq!(state["moment"]["layer"], 2);
+    let runs = state["runs"].as_array().unwrap();
+    assert_eq!(runs.iter().map(|r| r["memory"].as_str().unwrap()).collect::<Vec<_>>(), ["ll", "cll"]);
+    for run in runs {
+        assert_eq!(run["scores"]["lo"], 8.0);
+        let pairs = run["working_memory"][0]["pairs"].as_array().unwrap();
+        assert_eq!(pairs.len(), 8);
+        assert!(pairs.iter().all(|p| p["action"] == 1 && p["action_name"] == "1"), "{pairs:?}");
+        assert_eq!(run["layer_ends"][0]["scores"]["lo"], 8.0);
+    }
+    // The same claims the script makes, read from the data.
+    assert_eq!(runs[0]["long_term_memory"][0]["entries"].as_array().unwrap().len(), 0);
+    assert_eq!(runs[1]["long_term_memory"][0]["entries"].as_array().unwrap().len(), 8);
+    // Nothing is replaced unless asked.
+    let (code, _, stderr) = cll(&["replay", &format!("{REPLAYS}/claims.replay"), "--out", out.to_str().unwrap()]);
+    assert_eq!(code, 2, "{stderr}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn replay_and_walkthrough_headless_both_write_to_the_output_stream_without_out() {
+    let (code, stdout, stderr) = cll(&["replay", &format!("{REPLAYS}/lotz-example.replay")]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stdout.starts_with("── after-leading-ones ──\n"), "{stdout}");
+    let (code, stdout, stderr) = cll(&["walkthrough", "lotz", "--headless"]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stdout.starts_with("── 01-now ──\n"), "{stdout}");
+    let steps = cll_lab::lesson::load("lotz").unwrap().steps.len();
+    assert_eq!(stdout.lines().filter(|l| l.starts_with("── ")).count(), steps);
+    let (code, _, stderr) = cll(&["walkthrough", "lotz", "--headless", "--size", "59x18"]);
+    assert_eq!(code, 2, "{stderr}");
+}
+
+/// Whether every field of `part` is in `whole`, every list's items matching items of `whole`'s.
+fn contained(part: &serde_json::Value, whole: &serde_json::Value) -> bool {
+    use serde_json::Value;
+    match (part, whole) {
+        (Value::Object(p), Value::Object(w)) => p.iter().all(|(k, v)| w.get(k).is_some_and(|x| contained(v, x))),
+        (Value::Array(p), Value::Array(w)) => p.iter().all(|v| w.iter().any(|x| contained(v, x))),
+        _ => part == whole,
+    }
+}
+
+#[test]
+fn the_documented_state_is_an_excerpt_of_the_real_one() {
+    let docs = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/lessons.md")).unwrap();
+    let section = docs.split("### `snapshot-json`").nth(1).unwrap();
+    let example = section.split("```json\n").nth(1).unwrap().split("```").next().unwrap();
+    let example: serde_json::Value = serde_json::from_str(example).unwrap();
+    let kept = session(&Path::new(REPLAYS).join("claims.replay"));
+    let (_, json) = kept.states.iter().find(|(n, _)| n == "after-lotz-state").unwrap();
+    let real: serde_json::Value = serde_json::from_str(json).unwrap();
+    assert!(contained(&example, &real), "docs/lessons.md's example is not in the state:\n{json}");
+    // Every field of the schema is shown.
+    let keys = |v: &serde_json::Value| v.as_object().unwrap().keys().cloned().collect::<Vec<_>>();
+    assert_eq!(keys(&example), keys(&real));
+    assert_eq!(keys(&example["runs"][0]), keys(&real["runs"][1]));
 }

@@ -152,13 +152,17 @@ pub enum Command {
         format: ExplainFormat,
     },
     /// Run a replay script headless and write the frames it snapshots.
+    ///
+    /// Every script command, claim (`expect QUANTITY OP VALUE`) and the `snapshot-json` schema
+    /// are listed in docs/lessons.md, "Writing replay scripts".
     Replay {
         /// The script (`*.replay`).
         script: String,
         /// Terminal size WxH, instead of the script's.
         #[arg(long, value_parser = parse_size)]
         size: Option<(u16, u16)>,
-        /// Folder to write every snapshot into, as NAME.txt (without it, frames go to stdout).
+        /// Folder to write every snapshot into, as NAME.txt and NAME.json (without it, they go
+        /// to stdout).
         #[arg(long)]
         out: Option<String>,
         /// With --out, also write each snapshot with its styles as NAME.ansi.
@@ -324,7 +328,8 @@ impl Choices {
 }
 
 pub(super) fn parse_size(text: &str) -> std::result::Result<(u16, u16), String> {
-    crate::replay::script::parse_size(text).ok_or_else(|| format!("expected WxH with sides 1 to 1000, got {text:?}"))
+    let range = crate::replay::script::size_range();
+    crate::replay::script::parse_size(text).ok_or_else(|| format!("expected {range}, got {text:?}"))
 }
 
 pub(super) fn parse_pair(text: &str) -> Result<(String, u16), String> {

@@ -4,14 +4,19 @@
 
 pub mod frames;
 pub mod script;
+pub mod state;
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
 pub use script::{Command, Script, ScriptError};
 
+use crate::claim::{Claim, Shown};
+use crate::named::Named;
+
 use crate::error::{Error, Result};
 use crate::fsio::{self, Kind, Replace};
+use crate::ui::app::Side;
 use crate::ui::{Action, App, Budget, open_labs};
 
 /// One frame a script asked for.
@@ -40,14 +45,67 @@ pub fn start(script: &Script, source: &str, size: (u16, u16)) -> Result<App> {
     Ok(app)
 }
 
-/// Where a session's frames go, one at a time.
-pub trait Sink {
-    fn frame(&mut self, frame: NamedFrame) -> Result<()>;
+/// The app a script file starts from, once what can be known before running holds: the
+/// scenario exists, and every `jump` is within the run's budget.
+fn prepare(script: &Script, path: &Path, size: (u16, u16)) -> Result<App> {
+    let file = path.display().to_string();
+    let at = |line: usize, column: usize, message: String| ScriptError { file: file.clone(), line, column, message };
+    let source = script::scenario_source(script, path);
+    if crate::scenario::builtin(&source).is_none() && !Path::new(&source).exists() {
+        let names: Vec<&str> = crate::scenario::BUILTINS.iter().map(|b| b.name).collect();
+        let message = format!(
+            "unknown scenario {:?}: no built-in of that name (built-ins: {}) and no such file beside the script",
+            script.scenario,
+            names.join(", ")
+        );
+        return Err(at(script.scenario_line, script.scenario_column, message).into());
+    }
+    let app = start(script, &source, size)?;
+    let total = app.lead().setup().total_episodes();
+    for command in &script.commands {
+        match command {
+            Command::Act { action: Action::Jump(episode), line, .. } if *episode > total => {
+                let message = format!("jump {episode}: episode {episode} is past the run's budget ({total} episodes)");
+                return Err(at(*line, 1, message).into());
+            }
+            Command::Expect { claim, line, column } => {
+                let Some(side) = side_of(claim, app.sides()) else {
+                    let memories: Vec<&str> = app.sides().iter().map(|s| s.memory().name()).collect();
+                    let wanted = claim.side.map_or("", |m| m.name());
+                    let message = format!("no {wanted} run on screen; the script shows {}", memories.join(" and "));
+                    return Err(at(*line, *column, message).into());
+                };
+                claim.check_against(&side.lab).map_err(|message| at(*line, *column, message))?;
+            }
+            _ => {}
+        }
+    }
+    Ok(app)
 }
 
-impl Sink for Vec<NamedFrame> {
+/// Where a session's frames and states go, one at a time.
+pub trait Sink {
+    fn frame(&mut self, frame: NamedFrame) -> Result<()>;
+    /// A `snapshot-json` state, as indented JSON with a final newline.
+    fn state(&mut self, name: &str, json: String) -> Result<()>;
+}
+
+/// Everything a session wrote, kept (for tests and small scripts).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Kept {
+    pub frames: Vec<NamedFrame>,
+    /// `snapshot-json` states by name, in script order.
+    pub states: Vec<(String, String)>,
+}
+
+impl Sink for Kept {
     fn frame(&mut self, frame: NamedFrame) -> Result<()> {
-        self.push(frame);
+        self.frames.push(frame);
+        Ok(())
+    }
+
+    fn state(&mut self, name: &str, json: String) -> Result<()> {
+        self.states.push((name.to_string(), json));
         Ok(())
     }
 }
@@ -60,6 +118,10 @@ struct ToDir<'a> {
 }
 
 impl ToDir<'_> {
+    fn state_path(&self, name: &str) -> PathBuf {
+        self.dir.join(format!("{name}.json"))
+    }
+
     fn paths(&self, name: &str) -> Vec<PathBuf> {
         let mut out = vec![self.dir.join(format!("{name}.txt"))];
         if self.ansi {
@@ -77,6 +139,10 @@ impl Sink for ToDir<'_> {
         }
         Ok(())
     }
+
+    fn state(&mut self, name: &str, json: String) -> Result<()> {
+        fsio::write_file(&self.state_path(name), json.as_bytes(), self.replace)
+    }
 }
 
 /// Frames on an output stream, each under a `── NAME ──` line.
@@ -85,6 +151,10 @@ struct ToStream<'a, W: Write>(&'a mut W);
 impl<W: Write> Sink for ToStream<'_, W> {
     fn frame(&mut self, frame: NamedFrame) -> Result<()> {
         write!(self.0, "── {} ──\n{}", frame.name, frame.plain).map_err(Error::io("writing the output"))
+    }
+
+    fn state(&mut self, name: &str, json: String) -> Result<()> {
+        write!(self.0, "── {name}.json ──\n{json}").map_err(Error::io("writing the output"))
     }
 }
 
@@ -97,8 +167,7 @@ pub fn run<W: Write>(
     sink: &mut impl Sink,
     mut cast: Option<&mut frames::Cast<W>>,
 ) -> Result<()> {
-    let source = script::scenario_source(script, path);
-    let mut app = start(script, &source, size)?;
+    let mut app = prepare(script, path, size)?;
     let recording = |app: &App, cast: &mut Option<&mut frames::Cast<W>>| -> Result<()> {
         match cast {
             Some(cast) => cast.push(&crate::ui::frame(app, size)).map_err(Error::io("writing the recording")),
@@ -127,6 +196,8 @@ pub fn run<W: Write>(
                 }
             }
             Command::Snapshot { name, .. } => sink.frame(NamedFrame::of(name.clone(), &app, size))?,
+            Command::SnapshotJson { name, .. } => sink.state(name, state_json(name, &app)?)?,
+            Command::Expect { claim, line, column } => expect(claim, &app, path, *line, *column)?,
         }
         recording(&app, &mut cast)?;
         if app.quit() {
@@ -136,11 +207,49 @@ pub fn run<W: Write>(
     Ok(())
 }
 
+/// The lab's state as `snapshot-json` writes it.
+fn state_json(name: &str, app: &App) -> Result<String> {
+    let mut json = serde_json::to_string_pretty(&state::LabState::of(name, app))
+        .map_err(|e| Error::Failed(format!("cannot encode the state {name:?}: {e}")))?;
+    json.push('\n');
+    Ok(json)
+}
+
+/// The run a claim reads: the side of its memory, or the lead run.
+fn side_of<'a>(claim: &Claim, sides: &'a [Side]) -> Option<&'a Side> {
+    match claim.side {
+        Some(memory) => sides.iter().find(|s| s.memory() == memory),
+        None => sides.first(),
+    }
+}
+
+/// An `expect` line: an error naming the line, the claim and the measured value unless it holds.
+fn expect(claim: &Claim, app: &App, path: &Path, line: usize, column: usize) -> Result<()> {
+    let measured = side_of(claim, app.sides()).and_then(|side| claim.measure(&side.lab, side.events_now()));
+    if claim.holds(measured) {
+        return Ok(());
+    }
+    let m = app.lead().moment();
+    Err(Error::Failed(format!(
+        "{}: line {line}, column {column}: expected {}, got {} (after episode {}, time step {})",
+        path.display(),
+        claim.text,
+        Shown(measured),
+        m.episode,
+        m.time_step
+    )))
+}
+
 /// Every snapshot of `script`, kept (for tests and small scripts).
 pub fn frames_of(script: &Script, path: &Path, size: (u16, u16)) -> Result<Vec<NamedFrame>> {
-    let mut frames = Vec::new();
-    run::<Vec<u8>>(script, path, size, &mut frames, None)?;
-    Ok(frames)
+    Ok(session_of(script, path, size)?.frames)
+}
+
+/// Every frame and state of `script`, kept.
+pub fn session_of(script: &Script, path: &Path, size: (u16, u16)) -> Result<Kept> {
+    let mut kept = Kept::default();
+    run::<Vec<u8>>(script, path, size, &mut kept, None)?;
+    Ok(kept)
 }
 
 /// The frames of a walkthrough without a terminal: one after each narration step, named
@@ -160,9 +269,9 @@ pub fn walkthrough(lesson: crate::lesson::Lesson, size: (u16, u16), sink: &mut i
 
 /// The frames of a walkthrough, kept.
 pub fn walkthrough_frames(lesson: crate::lesson::Lesson, size: (u16, u16)) -> Result<Vec<NamedFrame>> {
-    let mut frames = Vec::new();
-    walkthrough(lesson, size, &mut frames)?;
-    Ok(frames)
+    let mut kept = Kept::default();
+    walkthrough(lesson, size, &mut kept)?;
+    Ok(kept.frames)
 }
 
 /// Where a session's frames go.
@@ -191,15 +300,18 @@ pub fn load(path: &Path) -> Result<Script> {
 pub fn replay_file(path: &Path, outputs: &Outputs, out: &mut impl Write) -> Result<()> {
     let script = load(path)?;
     let size = outputs.size.unwrap_or(script.size);
-    let names: Vec<&str> = script
-        .commands
-        .iter()
-        .filter_map(|c| if let Command::Snapshot { name, .. } = c { Some(name.as_str()) } else { None })
-        .collect();
     let cast_path = outputs.cast.as_deref();
     if let Some(dir) = &outputs.dir {
         let sink = ToDir { dir, ansi: outputs.ansi, replace: outputs.replace };
-        let mut planned: Vec<PathBuf> = names.iter().flat_map(|n| sink.paths(n)).collect();
+        let mut planned: Vec<PathBuf> = script
+            .commands
+            .iter()
+            .flat_map(|c| match c {
+                Command::Snapshot { name, .. } => sink.paths(name),
+                Command::SnapshotJson { name, .. } => vec![sink.state_path(name)],
+                _ => Vec::new(),
+            })
+            .collect();
         planned.extend(cast_path.map(Path::to_path_buf));
         fsio::can_write_all(&planned, outputs.replace)?;
         fsio::not_an_input(&planned.iter().map(PathBuf::as_path).collect::<Vec<_>>(), &[path])?;

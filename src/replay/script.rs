@@ -14,18 +14,28 @@
 //! step 17
 //! jump 12                   # to the moment after 12 episodes
 //! snapshot mid-episode      # write a frame called mid-episode
+//! snapshot-json state       # write the lab's state as state.json
+//! expect lo >= 4            # stop with an error unless the claim holds
 //! ```
+//!
+//! docs/lessons.md ("Writing replay scripts") lists every command.
 
+use std::collections::BTreeMap;
 use std::path::Path;
 
+use crate::claim::Claim;
 use crate::named::Named;
 use crate::scenario::{LearnerKind, Overrides, Profile};
+use crate::ui::layout::{MIN_HEIGHT, MIN_WIDTH};
 use crate::ui::{Action, MemoryChoice};
 
 /// A parsed script.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Script {
     pub scenario: String,
+    /// The line and column that name the scenario.
+    pub scenario_line: usize,
+    pub scenario_column: usize,
     /// The header's seed, learner, profile and episodes.
     pub overrides: Overrides,
     /// One memory, or both side by side.
@@ -41,6 +51,10 @@ pub enum Command {
     Act { action: Action, count: u32, line: usize },
     /// Write the current frame under this name.
     Snapshot { name: String, line: usize },
+    /// Write the lab's state as JSON under this name (`NAME.json`).
+    SnapshotJson { name: String, line: usize },
+    /// Stop with an error unless the claim holds.
+    Expect { claim: Claim, line: usize, column: usize },
 }
 
 /// A problem at a line and column of a script.
@@ -66,16 +80,22 @@ pub const DEFAULT_SIZE: (u16, u16) = (80, 24);
 const MAX_COUNT: u32 = 1_000_000;
 const MAX_SIDE: u16 = 1000;
 
-/// Parses `WxH`.
+/// Parses `WxH`, from the lab's smallest layout (below it every frame would only say the
+/// terminal is too small) to [`MAX_SIDE`].
 pub fn parse_size(text: &str) -> Option<(u16, u16)> {
     let (w, h) = text.split_once(['x', 'X'])?;
     let (w, h) = (w.parse::<u16>().ok()?, h.parse::<u16>().ok()?);
-    ((1..=MAX_SIDE).contains(&w) && (1..=MAX_SIDE).contains(&h)).then_some((w, h))
+    ((MIN_WIDTH..=MAX_SIDE).contains(&w) && (MIN_HEIGHT..=MAX_SIDE).contains(&h)).then_some((w, h))
+}
+
+/// What `parse_size` accepts, for error messages.
+pub fn size_range() -> String {
+    format!("WxH from {MIN_WIDTH}x{MIN_HEIGHT} to {MAX_SIDE}x{MAX_SIDE}")
 }
 
 fn allowed_actions() -> String {
     let mut names: Vec<&str> = Action::scripted().map(Action::name).collect();
-    names.extend(["jump", "snapshot"]);
+    names.extend(["jump", "snapshot", "snapshot-json", "expect"]);
     names.join(", ")
 }
 
@@ -83,12 +103,15 @@ fn allowed_actions() -> String {
 pub fn parse(text: &str, file: &str) -> Result<Script, ScriptError> {
     let mut script = Script {
         scenario: String::new(),
+        scenario_line: 0,
+        scenario_column: 0,
         overrides: Overrides::default(),
         memory: None,
         size: DEFAULT_SIZE,
         commands: Vec::new(),
     };
-    let mut has_scenario = false;
+    let mut snapshots: BTreeMap<String, usize> = BTreeMap::new();
+    let mut quit_line: Option<usize> = None;
     for (index, raw) in text.lines().enumerate() {
         let line = index + 1;
         let content = raw.split('#').next().unwrap_or("");
@@ -105,15 +128,26 @@ pub fn parse(text: &str, file: &str) -> Result<Script, ScriptError> {
                 [] => Err(fail(col, "empty line".into())),
             }
         };
+        if let Some(at) = quit_line {
+            return Err(fail(col, format!("nothing runs after `quit` (line {at}); remove this line or the `quit`")));
+        }
         let header = matches!(word, "scenario" | "seed" | "learner" | "memory" | "profile" | "episodes" | "size");
         if header && !script.commands.is_empty() {
             return Err(fail(col, format!("`{word}` belongs to the header, before the first command")));
         }
         match word {
             "scenario" => {
-                let (_, name) = argument("a built-in scenario name or a path")?;
+                let (c, name) = argument("a built-in scenario name or a path")?;
+                if script.scenario_line > 0 {
+                    let first = script.scenario_line;
+                    return Err(fail(
+                        col,
+                        format!("a second `scenario` line; the script's scenario is named at line {first}"),
+                    ));
+                }
                 script.scenario = name.to_string();
-                has_scenario = true;
+                script.scenario_line = line;
+                script.scenario_column = c;
             }
             "seed" => {
                 let (c, v) = argument("a whole number")?;
@@ -141,16 +175,38 @@ pub fn parse(text: &str, file: &str) -> Result<Script, ScriptError> {
             }
             "size" => {
                 let (c, v) = argument("a size WxH")?;
-                script.size = parse_size(v)
-                    .ok_or_else(|| fail(c, format!("size must be WxH with sides 1 to {MAX_SIDE}, got {v:?}")))?;
+                script.size =
+                    parse_size(v).ok_or_else(|| fail(c, format!("size must be {}, got {v:?}", size_range())))?;
             }
-            "snapshot" => {
-                let (c, name) = argument("a frame name")?;
+            "snapshot" | "snapshot-json" => {
+                let (c, name) = argument("a snapshot name")?;
                 let ok = name.chars().all(|ch| ch.is_ascii_alphanumeric() || ch == '-' || ch == '_');
                 if !ok {
-                    return Err(fail(c, format!("frame name {name:?} may use only letters, digits, - and _")));
+                    return Err(fail(c, format!("snapshot name {name:?} may use only letters, digits, - and _")));
                 }
-                script.commands.push(Command::Snapshot { name: name.to_string(), line });
+                if let Some(first) = snapshots.insert(name.to_string(), line) {
+                    return Err(fail(
+                        c,
+                        format!("snapshot name {name:?} is taken already at line {first}; every name is one file"),
+                    ));
+                }
+                let name = name.to_string();
+                script.commands.push(if word == "snapshot" {
+                    Command::Snapshot { name, line }
+                } else {
+                    Command::SnapshotJson { name, line }
+                });
+            }
+            "expect" => {
+                let [_, (qc, quantity), (oc, op), (vc, value)] = words.as_slice() else {
+                    let at = words.get(4).map_or(col, |w| w.0);
+                    return Err(fail(
+                        at,
+                        "`expect` takes three words: QUANTITY OP VALUE (e.g. `expect lo == 8`)".into(),
+                    ));
+                };
+                let claim = Claim::parse(quantity, op, value).map_err(|e| fail([*qc, *oc, *vc][e.word], e.message))?;
+                script.commands.push(Command::Expect { claim, line, column: *qc });
             }
             "jump" => {
                 let (c, v) = argument("an episode number")?;
@@ -172,11 +228,14 @@ pub fn parse(text: &str, file: &str) -> Result<Script, ScriptError> {
                     }
                     [] => 1,
                 };
+                if action == Action::Quit {
+                    quit_line = Some(line);
+                }
                 script.commands.push(Command::Act { action, count, line });
             }
         }
     }
-    if !has_scenario {
+    if script.scenario_line == 0 {
         return Err(ScriptError {
             file: file.to_string(),
             line: 1,
@@ -259,6 +318,19 @@ mod tests {
         let e = parse("scenario lotz-8\nsize 0x5\n", "t.replay").unwrap_err();
         assert_eq!(e.column, 6);
         let e = parse("scenario lotz-8\nsnapshot a/b\n", "t.replay").unwrap_err();
-        assert!(e.message.contains("frame name"), "{e}");
+        assert!(e.message.contains("snapshot name"), "{e}");
+        let e = parse("scenario lotz-8\nexpect lo == 8 now\n", "t.replay").unwrap_err();
+        assert_eq!((e.line, e.column), (2, 16));
+        let e = parse("scenario lotz-8\nexpect lo == eight\n", "t.replay").unwrap_err();
+        assert_eq!((e.line, e.column), (2, 14));
+    }
+
+    #[test]
+    fn expect_and_snapshot_json_lines_parse() {
+        let s = parse("scenario lotz-8\nexpect cll.lo >= 4\nsnapshot-json state\n", "t.replay").unwrap();
+        let Command::Expect { claim, line, column } = &s.commands[0] else { panic!("{:?}", s.commands) };
+        assert_eq!((claim.text.as_str(), *line, *column), ("cll.lo >= 4", 2, 8));
+        assert_eq!(s.commands[1], Command::SnapshotJson { name: "state".into(), line: 3 });
+        assert_eq!((s.scenario_line, s.scenario_column), (1, 10));
     }
 }

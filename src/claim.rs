@@ -28,6 +28,8 @@ pub enum Quantity {
     Events,
     /// The action index of an agent's pair (`action:0:3`); none while the state is unknown.
     Action { agent: usize, state: u16 },
+    /// A subtask's score at the end of layer N, from 1 (`end:2:lo`); none before that end.
+    LayerEnd { layer: usize, subtask: String },
 }
 
 /// How a measured value is compared.
@@ -70,7 +72,8 @@ pub struct ClaimError {
 }
 
 /// Every quantity's form, for messages.
-pub const QUANTITIES: &str = "SUBTASK, best.SUBTASK, episode, layer, ltm-size, reintroductions, events, action:AGENT:STATE (each may start ll. or cll.)";
+pub const QUANTITIES: &str = "SUBTASK, best.SUBTASK, end:LAYER:SUBTASK, episode, layer, ltm-size, reintroductions, events, \
+     action:AGENT:STATE (each may start ll. or cll.)";
 
 fn parse_quantity(text: &str) -> Result<Quantity, String> {
     let bad = || format!("unknown quantity {text:?}; allowed: {QUANTITIES}");
@@ -80,6 +83,19 @@ fn parse_quantity(text: &str) -> Result<Quantity, String> {
         "ltm-size" => Quantity::LtmSize,
         "reintroductions" => Quantity::Reintroductions,
         "events" => Quantity::Events,
+        _ if text.starts_with("end:") => {
+            let bad = || format!("{text:?} must be end:LAYER:SUBTASK (a layer from 1, a subtask id)");
+            let mut parts = text.split(':').skip(1);
+            let (Some(layer), Some(subtask), None) = (parts.next(), parts.next(), parts.next()) else {
+                return Err(bad());
+            };
+            match layer.parse::<usize>() {
+                Ok(layer) if layer >= 1 && is_word(subtask) => {
+                    Quantity::LayerEnd { layer, subtask: subtask.to_string() }
+                }
+                _ => return Err(bad()),
+            }
+        }
         _ if text.starts_with("action:") => {
             let mut parts = text.split(':').skip(1);
             let (Some(agent), Some(state), None) = (parts.next(), parts.next(), parts.next()) else {
@@ -130,8 +146,13 @@ impl Claim {
     pub fn check_against(&self, lab: &Lab) -> Result<(), String> {
         let snap = lab.snapshot();
         match &self.quantity {
-            Quantity::Score(id) | Quantity::Best(id) if snap.info.subtask(id).is_none() => {
+            Quantity::Score(id) | Quantity::Best(id) | Quantity::LayerEnd { subtask: id, .. }
+                if snap.info.subtask(id).is_none() =>
+            {
                 Err(format!("unknown subtask {id:?}; allowed: {}", snap.info.subtask_ids().join(", ")))
+            }
+            Quantity::LayerEnd { layer, .. } if *layer > lab.setup().layers.len() => {
+                Err(format!("layer {layer} does not exist; the run has layers 1 to {}", lab.setup().layers.len()))
             }
             Quantity::Action { agent, state } => {
                 let (agents, states) = (snap.info.agents(), snap.info.states);
@@ -165,7 +186,17 @@ impl Claim {
             Quantity::Action { agent, state } => {
                 snap.policies.get(*agent)?.action(crate::ids::StateId(*state)).map(|a| f64::from(a.0))
             }
+            Quantity::LayerEnd { layer, subtask: id } => {
+                let j = subtask(id)?;
+                snap.layer_ends.iter().find(|end| end.layer + 1 == *layer).and_then(|end| end.scores.get(j).copied())
+            }
         }
+    }
+
+    /// The claim measured on `lab` now, and judged.
+    pub fn judge(&self, lab: &Lab, events: &[ForgettingEvent]) -> Verdict {
+        let measured = self.measure(lab, events);
+        Verdict { claim: self.text.clone(), measured, holds: self.holds(measured) }
     }
 
     /// Whether `measured` satisfies the claim.
@@ -187,6 +218,21 @@ impl Claim {
             Op::Gt => got > want && !equal,
             Op::Ge => got >= want || equal,
         }
+    }
+}
+
+/// A claim with the value it was measured at.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Verdict {
+    pub claim: String,
+    pub measured: Option<f64>,
+    pub holds: bool,
+}
+
+impl fmt::Display for Verdict {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let mark = if self.holds { "holds" } else { "FAILS" };
+        write!(f, "{mark}  {}  (measured {})", self.claim, Shown(self.measured))
     }
 }
 
@@ -226,6 +272,8 @@ mod tests {
         assert!(claim("action:0:3", "!=", "none").holds(Some(1.0)));
         assert_eq!(claim("action:1:7", "==", "1").quantity, Quantity::Action { agent: 1, state: 7 });
         assert_eq!(claim("best.tz", "==", "3").quantity, Quantity::Best("tz".into()));
+        assert_eq!(claim("end:2:lo", "==", "0").quantity, Quantity::LayerEnd { layer: 2, subtask: "lo".into() });
+        assert_eq!(Claim::parse("end:0:lo", "==", "0").unwrap_err().word, 0);
     }
 
     #[test]
@@ -246,5 +294,10 @@ mod tests {
         assert!(claim("action:0:8", "==", "1").check_against(&lab).unwrap_err().contains("states 0 to 7"));
         assert_eq!(claim("lo", "==", "none").measure(&lab, &[]), None);
         assert_eq!(claim("layer", "==", "1").measure(&lab, &[]), Some(1.0));
+        assert!(claim("end:4:lo", "==", "1").check_against(&lab).unwrap_err().contains("layers 1 to 3"));
+        let mut lab = lab;
+        lab.finish_layer();
+        assert_eq!(claim("end:1:lo", "==", "8").judge(&lab, &[]).to_string(), "holds  end:1:lo == 8  (measured 8)");
+        assert_eq!(claim("end:2:lo", "==", "8").judge(&lab, &[]).to_string(), "FAILS  end:2:lo == 8  (measured none)");
     }
 }

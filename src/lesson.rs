@@ -5,6 +5,7 @@
 
 use serde::Deserialize;
 
+use crate::claim::Claim;
 use crate::error::{Error, InputError, Result};
 use crate::lab::Lab;
 use crate::metrics::ForgettingEvent;
@@ -32,6 +33,25 @@ pub struct Step {
     /// Open another run before waiting for the trigger (the trigger then reads the new run).
     #[serde(default)]
     pub open: Option<Request>,
+    /// Claims that hold when the step is shown (`"lo == 8"`), as `cll walkthrough --check`
+    /// measures them: what the narration says, checked on the run.
+    #[serde(default)]
+    pub expect: Vec<String>,
+}
+
+impl Step {
+    /// The step's claims, parsed (a lesson that loaded has only valid ones).
+    pub fn claims(&self) -> Vec<Claim> {
+        self.expect.iter().filter_map(|text| parse_claim(text).ok()).collect()
+    }
+}
+
+/// A claim written as one string of three words.
+fn parse_claim(text: &str) -> std::result::Result<Claim, String> {
+    match text.split_whitespace().collect::<Vec<_>>().as_slice() {
+        [quantity, op, value] => Claim::parse(quantity, op, value).map_err(|e| e.message),
+        _ => Err(format!("{text:?} must be three words: QUANTITY OP VALUE (e.g. \"lo == 8\")")),
+    }
 }
 
 /// Counts taken when a step's wait begins.
@@ -171,6 +191,14 @@ pub fn parse(text: &str, file: &str) -> Result<Lesson> {
         if step.say.trim().is_empty() {
             return Err(problem(file, format!("steps[{i}].say"), "must not be empty"));
         }
+        for (j, text) in step.expect.iter().enumerate() {
+            let at = format!("steps[{i}].expect[{j}]");
+            let claim = parse_claim(text).map_err(|m| problem(file, &at, m))?;
+            if claim.side.is_some_and(|side| side != run.setup().memory()) {
+                return Err(problem(file, &at, "names a memory the step's run does not have; leave out ll. / cll."));
+            }
+            claim.check_against(&run).map_err(|m| problem(file, &at, m))?;
+        }
         let layers = run.setup().layers.len();
         match &step.when {
             Trigger::LayerStart(k) | Trigger::LayerEnd(k) if !(1..=layers).contains(k) => {
@@ -230,5 +258,14 @@ mod tests {
                 .unwrap_err()
                 .to_string();
         assert!(e.contains("extra"), "{e}");
+        let bad = |claim: &str| {
+            let text = format!(
+                r#"{{"name": "x", "title": "t", "run": {{"scenario": "lotz-8"}}, "steps": [{{"when": "now", "say": "a", "expect": ["{claim}"]}}]}}"#
+            );
+            parse(&text, "l.json").unwrap_err().to_string()
+        };
+        assert!(bad("lo == 8 now").contains("steps[0].expect[0]: \"lo == 8 now\" must be three words"));
+        assert!(bad("refuel < 1").contains("steps[0].expect[0]: unknown subtask \"refuel\""));
+        assert!(bad("cll.lo == 1").contains("steps[0].expect[0]: names a memory"));
     }
 }

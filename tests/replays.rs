@@ -85,7 +85,7 @@ fn the_walkthroughs_write_a_frame_per_narration_step() {
     for name in ["lotz", "uav-refuel"] {
         let lesson = cll_lab::lesson::load(name).unwrap();
         let steps = lesson.steps.len();
-        let frames = replay::walkthrough_frames(lesson, (100, 32)).unwrap();
+        let frames = replay::walkthrough::walkthrough_frames(lesson, (100, 32)).unwrap();
         assert_eq!(frames.len(), steps, "{name}");
         settings().bind(|| {
             for frame in &frames {

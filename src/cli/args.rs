@@ -74,6 +74,10 @@ pub enum Command {
         /// With --headless: terminal size WxH.
         #[arg(long, value_parser = parse_size, default_value = "100x32")]
         size: (u16, u16),
+        /// Run the lesson without a terminal and print every claim its steps make with the value
+        /// measured; exit 1 if one does not hold.
+        #[arg(long, conflicts_with_all = ["headless", "out"])]
+        check: bool,
     },
     /// Run a scenario many times in parallel, one JSON line per finished run.
     Batch {

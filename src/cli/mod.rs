@@ -79,10 +79,18 @@ pub fn run(cli: Cli, out: &mut impl Write) -> Result<()> {
             };
             write_out(out, &text)
         }
-        Some(Command::Walkthrough { name, headless, out: dir, force, size }) => {
+        Some(Command::Walkthrough { name, headless, out: dir, force, size, check }) => {
             let lesson = crate::lesson::load(name.as_deref().unwrap_or("lotz"))?;
-            if headless {
-                crate::replay::write_walkthrough(lesson, size, dir.as_deref().map(Path::new), replace(force), out)
+            if check {
+                crate::replay::walkthrough::check_lesson(lesson, out)
+            } else if headless {
+                crate::replay::walkthrough::write_walkthrough(
+                    lesson,
+                    size,
+                    dir.as_deref().map(Path::new),
+                    replace(force),
+                    out,
+                )
             } else {
                 crate::ui::run_lesson(lesson)
             }

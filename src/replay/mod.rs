@@ -5,6 +5,7 @@
 pub mod frames;
 pub mod script;
 pub mod state;
+pub mod walkthrough;
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -252,28 +253,6 @@ pub fn session_of(script: &Script, path: &Path, size: (u16, u16)) -> Result<Kept
     Ok(kept)
 }
 
-/// The frames of a walkthrough without a terminal: one after each narration step, named
-/// `NN-<trigger>`, handed to `sink` one at a time.
-pub fn walkthrough(lesson: crate::lesson::Lesson, size: (u16, u16), sink: &mut impl Sink) -> Result<()> {
-    let mut app = App::guided(lesson, Budget::Unlimited { episodes_per_tick: 1 })?;
-    app.update(Action::Resize(size.0, size.1));
-    while let Some((step, slug)) = app.guide().and_then(|g| g.shown.map(|i| (i, g.lesson.steps[i].when.slug()))) {
-        sink.frame(NamedFrame::of(format!("{:02}-{slug}", step + 1), &app, size))?;
-        if app.lesson_done() {
-            break;
-        }
-        app.update(Action::NextStep);
-    }
-    Ok(())
-}
-
-/// The frames of a walkthrough, kept.
-pub fn walkthrough_frames(lesson: crate::lesson::Lesson, size: (u16, u16)) -> Result<Vec<NamedFrame>> {
-    let mut kept = Kept::default();
-    walkthrough(lesson, size, &mut kept)?;
-    Ok(kept.frames)
-}
-
 /// Where a session's frames go.
 #[derive(Clone, Debug, Default)]
 pub struct Outputs {
@@ -339,27 +318,4 @@ fn with_cast(
     body(Some(&mut cast))?;
     let out = cast.finish().map_err(Error::io(&file))?;
     out.into_inner().map_err(|e| Error::io(&file)(e.into_error()))?.commit()
-}
-
-/// `cll walkthrough --headless`: the lesson's frames into `dir`, or onto `out` without one.
-pub fn write_walkthrough(
-    lesson: crate::lesson::Lesson,
-    size: (u16, u16),
-    dir: Option<&Path>,
-    replace: Replace,
-    out: &mut impl Write,
-) -> Result<()> {
-    match dir {
-        Some(dir) => {
-            let sink = ToDir { dir, ansi: false, replace };
-            let names = lesson.steps.iter().enumerate().map(|(i, s)| format!("{:02}-{}", i + 1, s.when.slug()));
-            fsio::can_write_all(&names.flat_map(|n| sink.paths(&n)).collect::<Vec<_>>(), replace)?;
-            fsio::make_dir(dir)?;
-            walkthrough(lesson, size, &mut ToDir { ..sink })
-        }
-        None => {
-            walkthrough(lesson, size, &mut ToStream(out))?;
-            out.flush().map_err(Error::io("writing the output"))
-        }
-    }
 }

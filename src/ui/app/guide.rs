@@ -2,6 +2,7 @@
 
 use super::play::Goal;
 use super::{App, Side};
+use crate::claim::Verdict;
 use crate::lesson::{Lesson, Since};
 
 /// The lesson and the step on screen.
@@ -12,11 +13,13 @@ pub struct Guide {
     pub shown: Option<usize>,
     /// What had happened when the wait for the next step began.
     since: Since,
+    /// The shown step's claims, measured when it was shown.
+    pub verdicts: Vec<Verdict>,
 }
 
 impl Guide {
     pub fn new(lesson: Lesson) -> Self {
-        Self { lesson, shown: None, since: Since::default() }
+        Self { lesson, shown: None, since: Since::default(), verdicts: Vec::new() }
     }
 }
 
@@ -72,8 +75,11 @@ impl App {
     }
 
     pub(super) fn show_lesson_step(&mut self, i: usize) {
+        let claims = self.guide.as_ref().and_then(|g| g.lesson.steps.get(i)).map(|s| s.claims()).unwrap_or_default();
+        let verdicts = claims.iter().map(|c| c.judge(self.lead(), self.sides[0].events_now())).collect();
         if let Some(guide) = &mut self.guide {
             guide.shown = Some(i);
+            guide.verdicts = verdicts;
         }
     }
 }

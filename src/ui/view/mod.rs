@@ -143,7 +143,12 @@ impl ViewModel {
                 text: text.to_string(),
             }),
             narration: app.guide().map(|g| {
-                let text = g.shown.and_then(|i| g.lesson.steps.get(i)).map_or(String::new(), |s| clean(&s.say));
+                let mut text = g.shown.and_then(|i| g.lesson.steps.get(i)).map_or(String::new(), |s| clean(&s.say));
+                // A claim that does not hold is said plainly, never hidden.
+                for failed in g.verdicts.iter().filter(|v| !v.holds) {
+                    let measured = crate::claim::Shown(failed.measured);
+                    text.push_str(&format!("\n✗ Claim fails here: {} (measured {measured})", clean(&failed.claim)));
+                }
                 let hint = if app.goal().is_some() {
                     "running to the next step…".to_string()
                 } else if app.lesson_done() {

@@ -1,0 +1,79 @@
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+//! Lessons say what holds: `cll walkthrough NAME --check` on every built-in lesson, and a lesson
+//! with a false claim failing by name, on the command line and in the narration.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+use cll_lab::lesson::{self, BUILTIN_LESSONS};
+
+fn cll(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_cll")).args(args).output().unwrap();
+    (out.status.code().unwrap(), String::from_utf8(out.stdout).unwrap(), String::from_utf8(out.stderr).unwrap())
+}
+
+#[test]
+fn every_built_in_lesson_checks_and_prints_every_claim() {
+    for (name, _) in BUILTIN_LESSONS {
+        let (code, stdout, stderr) = cll(&["walkthrough", name, "--check"]);
+        assert_eq!(code, 0, "{name}: {stdout}{stderr}");
+        let lesson = lesson::load(name).unwrap();
+        let claims: Vec<&String> = lesson.steps.iter().flat_map(|s| &s.expect).collect();
+        // Every step says something checked.
+        assert!(lesson.steps.iter().all(|s| !s.expect.is_empty()), "{name}: a step without claims");
+        let held: Vec<&str> = stdout.lines().filter(|l| l.starts_with("  holds  ")).collect();
+        assert_eq!(held.len(), claims.len(), "{name}: {stdout}");
+        for (line, claim) in held.iter().zip(&claims) {
+            assert!(line.starts_with(&format!("  holds  {claim}  (measured ")), "{name}: {line}");
+        }
+        assert!(stdout.ends_with(&format!("{} claims, all hold\n", claims.len())), "{name}: {stdout}");
+    }
+}
+
+#[test]
+fn the_refuel_lesson_measures_what_it_says() {
+    let (_, stdout, _) = cll(&["walkthrough", "uav-refuel", "--check"]);
+    // LL and CLL end with the same refuel score on this seed, and the lesson says so.
+    assert_eq!(stdout.matches("holds  end:3:refuel == 0.75  (measured 0.75)").count(), 2, "{stdout}");
+    assert!(stdout.contains("holds  end:2:refuel == 0  (measured 0)"), "{stdout}");
+}
+
+fn false_lesson() -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("cll-lessons-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("false.json");
+    std::fs::write(
+        &path,
+        r#"{"name": "false", "title": "A false claim", "run": {"scenario": "lotz-8", "seed": 1},
+            "steps": [
+              {"when": {"layer_end": 1}, "say": "Layer 1 is solved.", "expect": ["lo == 8"]},
+              {"when": {"layer_end": 2}, "say": "The ones survive.", "expect": ["lo == 8", "tz == 8"]}
+            ]}"#,
+    )
+    .unwrap();
+    path
+}
+
+#[test]
+fn a_false_claim_fails_the_check_by_name_and_value() {
+    let path = false_lesson();
+    let (code, stdout, stderr) = cll(&["walkthrough", path.to_str().unwrap(), "--check"]);
+    assert_eq!(code, 1, "{stdout}{stderr}");
+    assert!(
+        stdout.contains(
+            "step 2 layer-2-end (episode 149, time step 0)\n  FAILS  lo == 8  (measured 0)\n  holds  tz == 8"
+        ),
+        "{stdout}"
+    );
+    assert_eq!(stderr.trim_end(), "error: lesson false: 1 of 3 claims fail: step 2: lo == 8 (measured 0)");
+}
+
+#[test]
+fn the_narration_says_plainly_when_a_claim_fails() {
+    let lesson = lesson::load(false_lesson().to_str().unwrap()).unwrap();
+    let frames = cll_lab::replay::walkthrough::walkthrough_frames(lesson, (100, 32)).unwrap();
+    assert!(!frames[0].plain.contains("claim fails"), "{}", frames[0].plain);
+    let last = frames[1].plain.replace(['│', '\n'], " ");
+    let words: Vec<&str> = last.split_whitespace().collect();
+    assert!(words.join(" ").contains("✗ Claim fails here: lo == 8 (measured 0)"), "{}", frames[1].plain);
+}

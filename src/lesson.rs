@@ -137,8 +137,9 @@ pub fn open(request: &Request) -> Result<Lab> {
 }
 
 /// The built-in lessons, by name.
-pub const BUILTIN_LESSONS: [(&str, &str); 2] = [
+pub const BUILTIN_LESSONS: [(&str, &str); 3] = [
     ("lotz", include_str!("../scenarios/lessons/lotz.json")),
+    ("lotz-ll-cll", include_str!("../scenarios/lessons/lotz-ll-cll.json")),
     ("uav-refuel", include_str!("../scenarios/lessons/uav-refuel.json")),
 ];
 

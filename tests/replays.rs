@@ -82,7 +82,7 @@ fn the_replays_show_what_they_are_named_after() {
 
 #[test]
 fn the_walkthroughs_write_a_frame_per_narration_step() {
-    for name in ["lotz", "uav-refuel"] {
+    for name in ["lotz", "lotz-ll-cll", "uav-refuel"] {
         let lesson = cll_lab::lesson::load(name).unwrap();
         let steps = lesson.steps.len();
         let frames = replay::walkthrough::walkthrough_frames(lesson, (100, 32)).unwrap();

@@ -77,3 +77,35 @@ fn the_narration_says_plainly_when_a_claim_fails() {
     let words: Vec<&str> = last.split_whitespace().collect();
     assert!(words.join(" ").contains("✗ Claim fails here: lo == 8 (measured 0)"), "{}", frames[1].plain);
 }
+
+fn screen(app: &cll_lab::ui::App) -> String {
+    cll_lab::replay::frames::plain(&cll_lab::ui::frame(app, (100, 32)))
+}
+
+#[test]
+fn previous_step_and_restart_land_on_the_frames_seen_before() {
+    use cll_lab::ui::{Action, App, Budget};
+    for (name, _) in BUILTIN_LESSONS {
+        let mut app = App::guided(lesson::load(name).unwrap(), Budget::Unlimited { episodes_per_tick: 1 }).unwrap();
+        app.update(Action::Resize(100, 32));
+        let mut seen = vec![screen(&app)];
+        while !app.lesson_done() {
+            app.update(Action::NextStep);
+            seen.push(screen(&app));
+        }
+        // Back through every step to the first: each frame exactly as it was.
+        for (i, frame) in seen.iter().enumerate().rev().skip(1) {
+            app.update(Action::PrevStep);
+            assert_eq!(app.guide().unwrap().shown, Some(i), "{name}");
+            assert_eq!(&screen(&app), frame, "{name}: back at step {}", i + 1);
+        }
+        app.update(Action::PrevStep);
+        assert!(app.notice().is_some_and(|n| n.contains("first step")), "{name}");
+        // Forward again from a step reached by going back, then restart.
+        app.update(Action::NextStep);
+        assert_eq!(screen(&app), seen[1], "{name}: step 2 again");
+        app.update(Action::NextStep);
+        app.update(Action::RestartLesson);
+        assert_eq!(screen(&app), seen[0], "{name}: restarted");
+    }
+}

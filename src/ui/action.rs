@@ -64,6 +64,10 @@ pub enum Action {
     PromptCancel,
     /// Guided mode: run on to the lesson's next step.
     NextStep,
+    /// Guided mode: back to the moment the previous step was shown.
+    PrevStep,
+    /// Guided mode: the lesson from its first step, on a fresh run.
+    RestartLesson,
     /// Time passes: while playing, the engine does one slice of work.
     Tick,
     /// The terminal has a new size.

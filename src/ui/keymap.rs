@@ -50,6 +50,8 @@ pub const BINDINGS: &[Binding] = &[
     bind(&[KeyCode::PageDown], "PgDn", Action::PageDown, "page down"),
     bind(&[KeyCode::PageUp], "PgUp", Action::PageUp, "page up"),
     bind(&[KeyCode::Enter], "Enter", Action::NextStep, "open selected / next step"),
+    bind(&[KeyCode::Char('p')], "p", Action::PrevStep, "walkthrough: previous step"),
+    bind(&[KeyCode::Char('r')], "r", Action::RestartLesson, "walkthrough: restart"),
 ];
 
 /// Who takes the keys now.

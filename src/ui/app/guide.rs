@@ -3,7 +3,9 @@
 use super::play::Goal;
 use super::{App, Side};
 use crate::claim::Verdict;
+use crate::engine::Moment;
 use crate::lesson::{Lesson, Since};
+use crate::scenario::Request;
 
 /// The lesson and the step on screen.
 #[derive(Clone, Debug)]
@@ -15,11 +17,30 @@ pub struct Guide {
     since: Since,
     /// The shown step's claims, measured when it was shown.
     pub verdicts: Vec<Verdict>,
+    /// Where each step shown so far was shown, by step: going back returns there.
+    stops: Vec<Stop>,
+}
+
+/// The moment a step was shown, and its claims as measured then.
+#[derive(Clone, Debug)]
+struct Stop {
+    moment: Moment,
+    verdicts: Vec<Verdict>,
 }
 
 impl Guide {
     pub fn new(lesson: Lesson) -> Self {
-        Self { lesson, shown: None, since: Since::default(), verdicts: Vec::new() }
+        Self { lesson, shown: None, since: Since::default(), verdicts: Vec::new(), stops: Vec::new() }
+    }
+
+    /// The step whose run is on screen at step `i`: the last one up to `i` that opens a run
+    /// (none: the lesson's own run).
+    fn opener(&self, i: usize) -> Option<usize> {
+        (0..=i).rev().find(|&j| self.lesson.steps.get(j).is_some_and(|s| s.open.is_some()))
+    }
+
+    fn run_of(&self, opener: Option<usize>) -> &Request {
+        opener.and_then(|j| self.lesson.steps[j].open.as_ref()).unwrap_or(&self.lesson.run)
     }
 }
 
@@ -76,10 +97,73 @@ impl App {
 
     pub(super) fn show_lesson_step(&mut self, i: usize) {
         let claims = self.guide.as_ref().and_then(|g| g.lesson.steps.get(i)).map(|s| s.claims()).unwrap_or_default();
-        let verdicts = claims.iter().map(|c| c.judge(self.lead(), self.sides[0].events_now())).collect();
+        let verdicts: Vec<Verdict> = claims.iter().map(|c| c.judge(self.lead(), self.sides[0].events_now())).collect();
+        let moment = self.lead().moment();
         if let Some(guide) = &mut self.guide {
             guide.shown = Some(i);
+            guide.stops.truncate(i);
+            guide.stops.push(Stop { moment, verdicts: verdicts.clone() });
             guide.verdicts = verdicts;
         }
+    }
+
+    /// Opens `request` as the only run on screen, or says why it cannot.
+    fn reopen(&mut self, request: &Request) -> bool {
+        match crate::lesson::open(request) {
+            Ok(lab) => {
+                self.sides = vec![Side::new(lab)];
+                self.agent = 0;
+                true
+            }
+            Err(e) => {
+                self.notice = Some(e.to_string());
+                false
+            }
+        }
+    }
+
+    /// Back to the moment the previous step was shown, on its run, with its claims as measured.
+    pub(super) fn back_lesson_step(&mut self) {
+        let Some(guide) = &self.guide else {
+            self.notice = Some("p goes back a step of a walkthrough; this is not one".into());
+            return;
+        };
+        let Some(i) = guide.shown.filter(|&i| i > 0) else {
+            self.notice = Some("this is the lesson's first step".into());
+            return;
+        };
+        let Some(stop) = guide.stops.get(i - 1).cloned() else { return };
+        let request = guide.run_of(guide.opener(i - 1)).clone();
+        self.stop();
+        // A fresh run, not a jump back in this one: this one knows events found after that
+        // moment, and the step must look exactly as it did.
+        if !self.reopen(&request) {
+            return;
+        }
+        self.jump(stop.moment);
+        if let Some(guide) = &mut self.guide {
+            guide.shown = Some(i - 1);
+            guide.stops.truncate(i);
+            guide.verdicts = stop.verdicts;
+        }
+    }
+
+    /// The lesson from its first step, on a fresh copy of its run.
+    pub(super) fn restart_lesson(&mut self) {
+        let Some(guide) = &self.guide else {
+            self.notice = Some("r restarts a walkthrough; this is not one".into());
+            return;
+        };
+        let request = guide.lesson.run.clone();
+        self.stop();
+        if !self.reopen(&request) {
+            return;
+        }
+        if let Some(guide) = &mut self.guide {
+            guide.shown = None;
+            guide.stops.clear();
+            guide.verdicts.clear();
+        }
+        self.advance_lesson();
     }
 }

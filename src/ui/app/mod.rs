@@ -266,6 +266,8 @@ impl App {
                 | Action::NextAgent
                 | Action::PrevAgent
                 | Action::NextStep
+                | Action::PrevStep
+                | Action::RestartLesson
         );
         if shortens {
             self.clamp_scrolls();
@@ -358,6 +360,8 @@ impl App {
             Action::PageDown => self.page(true),
             Action::PageUp => self.page(false),
             Action::NextStep => self.advance_lesson(),
+            Action::PrevStep => self.back_lesson_step(),
+            Action::RestartLesson => self.restart_lesson(),
             Action::Tick => self.work(),
             Action::Resize(w, h) => {
                 self.size = (w, h);

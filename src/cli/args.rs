@@ -90,7 +90,7 @@ pub enum Command {
         #[arg(long, value_enum, default_value_t = Format::Text)]
         format: Format,
     },
-    /// A guided, narrated run of a lesson (built-in: lotz, uav-refuel; or a lesson file).
+    /// A guided, narrated run of a lesson (built-in: lotz, lotz-ll-cll, uav-refuel; or a lesson file).
     Walkthrough {
         /// The lesson (default: lotz).
         name: Option<String>,
@@ -107,6 +107,10 @@ pub enum Command {
         /// With --headless: terminal size WxH.
         #[arg(long, value_parser = parse_size, default_value = "100x32")]
         size: (u16, u16),
+        /// Run the lesson without a terminal and print every claim its steps make with the value
+        /// measured; exit 1 if one does not hold.
+        #[arg(long, conflicts_with_all = ["headless", "out"])]
+        check: bool,
     },
     /// Run a scenario many times in parallel, one JSON line per finished run.
     Batch {
@@ -189,13 +193,17 @@ pub enum Command {
         format: ExplainFormat,
     },
     /// Run a replay script headless and write the frames it snapshots.
+    ///
+    /// Every script command, claim (`expect QUANTITY OP VALUE`) and the `snapshot-json` schema
+    /// are listed in docs/lessons.md, "Writing replay scripts".
     Replay {
         /// The script (`*.replay`).
         script: String,
         /// Terminal size WxH, instead of the script's.
         #[arg(long, value_parser = parse_size)]
         size: Option<(u16, u16)>,
-        /// Folder to write every snapshot into, as NAME.txt (without it, frames go to stdout).
+        /// Folder to write every snapshot into, as NAME.txt and NAME.json (without it, they go
+        /// to stdout).
         #[arg(long)]
         out: Option<String>,
         /// With --out, also write each snapshot with its styles as NAME.ansi.
@@ -367,7 +375,8 @@ impl Choices {
 }
 
 pub(super) fn parse_size(text: &str) -> std::result::Result<(u16, u16), String> {
-    crate::replay::script::parse_size(text).ok_or_else(|| format!("expected WxH with sides 1 to 1000, got {text:?}"))
+    let range = crate::replay::script::size_range();
+    crate::replay::script::parse_size(text).ok_or_else(|| format!("expected {range}, got {text:?}"))
 }
 
 pub(super) fn parse_pair(text: &str) -> Result<(String, u16), String> {

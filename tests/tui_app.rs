@@ -10,7 +10,7 @@ use cll_lab::ui::view::content_lines;
 use cll_lab::ui::{self, Action, App, Budget, MemoryChoice, Panel, ViewModel};
 
 fn overrides(learner: Option<LearnerKind>, episodes: Option<u64>) -> Overrides {
-    Overrides { seed: Some(1), learner, memory: None, episodes, profile: None }
+    Overrides { seed: Some(1), learner, memory: None, episodes, profile: None, set: Vec::new() }
 }
 
 fn app_with(scenario: &str, overrides: &Overrides, memory: Option<MemoryChoice>) -> App {

@@ -21,7 +21,7 @@ fn settings() -> insta::Settings {
 }
 
 fn overrides(learner: Option<LearnerKind>, episodes: Option<u64>) -> Overrides {
-    Overrides { seed: Some(1), learner, memory: None, episodes, profile: None }
+    Overrides { seed: Some(1), learner, memory: None, episodes, profile: None, set: Vec::new() }
 }
 
 /// A headless lab over `scenario`, colours off.

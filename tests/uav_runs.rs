@@ -36,6 +36,7 @@ fn quick(learner: LearnerKind, memory: MemoryKind, profile: Profile, seed: u64) 
         memory: Some(memory),
         profile: Some(profile),
         episodes: Some(12),
+        set: Vec::new(),
     };
     Lab::open("uav-quick", &overrides).unwrap()
 }

@@ -6,7 +6,7 @@ use clap::{Parser, Subcommand, ValueEnum};
 
 use crate::experiment::batch;
 use crate::named::Named;
-use crate::scenario::{LearnerKind, MemoryKind, Overrides, Profile};
+use crate::scenario::{LearnerKind, MemoryKind, Overrides, Profile, Setting};
 use crate::ui::MemoryChoice;
 
 /// The default scenario of the lab.
@@ -32,7 +32,7 @@ pub enum Command {
         choices: LabChoices,
         /// Open a run of a batch file instead (with --run or --line): its scenario, choices and
         /// seed, as the batch ran it.
-        #[arg(long, conflicts_with_all = ["seed", "learner", "profile", "memory", "episodes"])]
+        #[arg(long, conflicts_with_all = ["seed", "learner", "profile", "memory", "episodes", "set"])]
         from: Option<String>,
         /// The run of --from to open (its run number in the batch, from 0).
         #[arg(long, conflicts_with = "line")]
@@ -256,6 +256,11 @@ pub struct Common {
     /// Learner semantics: the paper's description or the reference simulator's (compat-2014).
     #[arg(long, value_parser = named::<Profile>())]
     pub profile: Option<Profile>,
+    /// Set a scenario field by its JSON path, as the scenario format names it
+    /// (ltm_probability=0.5, ea.mutation_rate=0.1, layers.2.episodes=500); repeatable, applied
+    /// in order after the options above, and checked like the file.
+    #[arg(long = "set", value_name = "PATH=VALUE", value_parser = Setting::parse)]
+    pub set: Vec<Setting>,
 }
 
 impl Common {
@@ -267,6 +272,7 @@ impl Common {
             .memory(memory)
             .episodes(episodes)
             .profile(self.profile)
+            .set(self.set.clone())
     }
 }
 

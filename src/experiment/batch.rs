@@ -7,11 +7,9 @@
 //! whatever the thread count. `--resume` keeps the whole lines already in the file (dropping a
 //! torn last one) and runs only the missing runs.
 
-use std::collections::{BTreeMap, BTreeSet};
+use std::collections::BTreeSet;
 use std::io::{Seek, Write};
 use std::path::Path;
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
-use std::sync::mpsc;
 use std::time::Instant;
 
 use super::record::{self, BatchRecord};
@@ -95,19 +93,15 @@ pub fn record_line(scenario: &ValidScenario, runs: u64, run: u64) -> Result<(Str
     Ok((record.to_line()?, record.outcome.agent_steps))
 }
 
-/// Runs the batch into `out`. `progress` hears of every finished run.
-pub fn run_batch(
-    scenario: &ValidScenario,
-    options: &BatchOptions,
-    out: &Path,
-    progress: &mut Progress<'_>,
-) -> Result<BatchSummary> {
+/// The runs already whole in `out` (none for a new file). A file that holds records is refused
+/// without `resume`, and with it when they are another batch's; a torn last line is dropped so
+/// that appending continues the file.
+pub fn kept_runs(scenario: &ValidScenario, runs: u64, out: &Path, resume: bool) -> Result<BTreeSet<u64>> {
     let file = out.display().to_string();
     let io = |source| Error::Io { context: file.clone(), source };
-    let wanted: Vec<u64> = (0..options.runs).filter(|&i| options.shard.is_none_or(|s| s.includes(i))).collect();
     let mut done = BTreeSet::new();
     let exists = out.metadata().is_ok_and(|m| m.len() > 0);
-    if exists && !options.resume {
+    if exists && !resume {
         return Err(Error::Usage(format!(
             "{file}: already holds records; --resume completes the batch, or choose another --out"
         )));
@@ -117,7 +111,7 @@ pub fn run_batch(
         let hash = scenario.hash();
         for (line, r) in &existing.records {
             let p = &r.provenance;
-            let same = p.scenario_hash == hash && p.base_seed == scenario.seed && p.runs == options.runs;
+            let same = p.scenario_hash == hash && p.base_seed == scenario.seed && p.runs == runs;
             if !same {
                 return Err(Error::Usage(format!(
                     "{file}: line {line}: written by another batch (scenario hash, seed or --runs differ); --resume needs the same command"
@@ -132,61 +126,34 @@ pub fn run_batch(
             (&f).seek(std::io::SeekFrom::End(0)).and_then(|_| (&f).write_all(b"\n")).map_err(io)?;
         }
     }
+    Ok(done)
+}
+
+/// Runs the batch into `out`. `progress` hears of every finished run.
+pub fn run_batch(
+    scenario: &ValidScenario,
+    options: &BatchOptions,
+    out: &Path,
+    progress: &mut Progress<'_>,
+) -> Result<BatchSummary> {
+    let file = out.display().to_string();
+    let io = |source| Error::Io { context: file.clone(), source };
+    let wanted: Vec<u64> = (0..options.runs).filter(|&i| options.shard.is_none_or(|s| s.includes(i))).collect();
+    let done = kept_runs(scenario, options.runs, out, options.resume)?;
     let pending: Vec<u64> = wanted.iter().copied().filter(|i| !done.contains(i)).collect();
     let kept = (wanted.len() - pending.len()) as u64;
     let mut writer = std::fs::OpenOptions::new().create(true).append(true).open(out).map_err(io)?;
-    let mut builder = rayon::ThreadPoolBuilder::new();
-    if let Some(jobs) = options.jobs {
-        builder = builder.num_threads(jobs);
-    }
-    let pool = builder.build().map_err(|e| Error::Failed(format!("starting the workers: {e}")))?;
     let start = Instant::now();
     let total = pending.len() as u64;
     let mut summary = BatchSummary { wanted: wanted.len() as u64, kept, written: 0, agent_steps: 0, seconds: 0.0 };
-    let (tx, rx) = mpsc::channel::<(usize, Result<(String, u64)>)>();
-    let next = AtomicUsize::new(0);
-    let stop = AtomicBool::new(false);
-    let workers = pool.current_num_threads().min(pending.len()).max(1);
-    std::thread::scope(|scope| -> Result<()> {
-        scope.spawn(|| {
-            pool.scope(|s| {
-                for _ in 0..workers {
-                    let tx = tx.clone();
-                    let (next, stop, pending) = (&next, &stop, &pending);
-                    s.spawn(move |_| {
-                        // Runs are taken in order, so at most one per worker waits to be written.
-                        while !stop.load(Ordering::Relaxed) {
-                            let i = next.fetch_add(1, Ordering::Relaxed);
-                            let Some(&run) = pending.get(i) else { break };
-                            if tx.send((i, record_line(scenario, options.runs, run))).is_err() {
-                                break;
-                            }
-                        }
-                    });
-                }
-            });
-            drop(tx);
-        });
-        let mut early = BTreeMap::new();
-        let mut written = 0;
-        let outcome = (|| -> Result<()> {
-            for (i, result) in &rx {
-                early.insert(i, result?);
-                while let Some((line, steps)) = early.remove(&written) {
-                    writer.write_all(format!("{line}\n").as_bytes()).map_err(io)?;
-                    writer.flush().map_err(io)?;
-                    written += 1;
-                    summary.written += 1;
-                    summary.agent_steps += steps;
-                    progress(summary.written, total, summary.agent_steps, start.elapsed().as_secs_f64());
-                }
-            }
-            Ok(())
-        })();
-        // On an error the workers finish the run in hand and take no other.
-        stop.store(true, Ordering::Relaxed);
-        drop(rx);
-        outcome
+    let work = |&run: &u64| record_line(scenario, options.runs, run);
+    super::in_order::run_in_order(&pending, options.jobs, work, |_, (line, steps)| {
+        writer.write_all(format!("{line}\n").as_bytes()).map_err(io)?;
+        writer.flush().map_err(io)?;
+        summary.written += 1;
+        summary.agent_steps += steps;
+        progress(summary.written, total, summary.agent_steps, start.elapsed().as_secs_f64());
+        Ok(())
     })?;
     summary.seconds = start.elapsed().as_secs_f64();
     Ok(summary)

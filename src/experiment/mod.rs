@@ -7,6 +7,7 @@ pub mod check;
 pub mod curve;
 pub mod explain;
 pub mod figures;
+pub mod in_order;
 pub mod outcome;
 pub mod progress;
 pub mod record;

@@ -156,14 +156,31 @@ impl BatchRecord {
     /// The command that replays this run alone.
     pub fn rerun_command(&self) -> String {
         let p = &self.provenance;
-        format!(
+        let mut command = format!(
             "cll run {} --seed {} --learner {} --memory {} --profile {}",
-            p.scenario,
+            shell_word(&p.scenario),
             p.seed,
             p.learner.name(),
             p.memory.name(),
             p.profile.name()
-        )
+        );
+        if let Some(episodes) = p.overrides.episodes {
+            command.push_str(&format!(" --episodes {episodes}"));
+        }
+        for setting in &p.overrides.set {
+            command.push_str(&format!(" --set {}", shell_word(&setting.to_string())));
+        }
+        command
+    }
+}
+
+/// A word a POSIX shell reads back as itself: single-quoted unless it is plain.
+fn shell_word(word: &str) -> String {
+    let plain = |c: char| c.is_ascii_alphanumeric() || "-_.,/=:+@%".contains(c);
+    if !word.is_empty() && word.chars().all(plain) {
+        word.to_string()
+    } else {
+        format!("'{}'", word.replace('\'', "'\\''"))
     }
 }
 

@@ -1,10 +1,10 @@
-//! Reading scenario text into a validated [`Scenario`], with errors that name the file, the
+//! Reading scenario text into a validated scenario, with errors that name the file, the
 //! field and what is allowed.
 
+use super::Overrides;
 use super::builtin::{BUILTINS, builtin, label_of};
 use super::validate::{ValidScenario, validate};
-use super::{Overrides, Scenario};
-use crate::error::{InputError, Problem};
+use crate::error::InputError;
 
 /// The one way a run's scenario is opened: a built-in name or a path, with the command line's
 /// (or a lesson's, or a script's) choices applied, validated as a whole.
@@ -44,126 +44,5 @@ pub fn listing() -> String {
 
 /// Parses and validates scenario text; `file` names it in errors.
 pub fn parse(text: &str, file: &str) -> Result<ValidScenario, InputError> {
-    if text.trim().is_empty() {
-        return Err(InputError::one(file, "file", "is empty; expected a scenario JSON object"));
-    }
-    let value: serde_json::Value = serde_json::from_str(text).map_err(|e| from_serde_json(file, "", &e))?;
-    let shape = shape_problems(&value);
-    if !shape.is_empty() {
-        return Err(InputError { file: file.to_string(), problems: shape });
-    }
-    let mut de = serde_json::Deserializer::from_str(text);
-    let scenario: Scenario = serde_path_to_error::deserialize(&mut de).map_err(|e| from_serde(file, &e))?;
-    de.end().map_err(|e| from_serde_json(file, "", &e))?;
-    validate(scenario, file)
-}
-
-/// Fields whose value is a list of records; everywhere else a record must be a JSON object.
-const LIST_FIELDS: &[&str] = &["layers", "depots", "uavs", "initial_policy"];
-/// Fields whose value is a list of plain values (their types are checked when the file is read).
-const VALUE_LIST_FIELDS: &[&str] = &["when"];
-
-/// Records written as lists (which serde would read by position) and a domain that is not
-/// exactly one named world.
-fn shape_problems(value: &serde_json::Value) -> Vec<Problem> {
-    use serde_json::Value;
-    fn walk(value: &Value, path: &str, in_list_field: bool, out: &mut Vec<Problem>) {
-        match value {
-            Value::Object(fields) => {
-                for (key, v) in fields {
-                    if VALUE_LIST_FIELDS.contains(&key.as_str()) {
-                        continue;
-                    }
-                    let child = if path.is_empty() { key.clone() } else { format!("{path}.{key}") };
-                    walk(v, &child, LIST_FIELDS.contains(&key.as_str()), out);
-                }
-            }
-            Value::Array(items) if in_list_field => {
-                for (i, item) in items.iter().enumerate() {
-                    let child = format!("{path}[{i}]");
-                    if item.is_object() {
-                        walk(item, &child, false, out);
-                    } else {
-                        out.push(Problem {
-                            location: child,
-                            message: "must be a JSON object with named fields".into(),
-                        });
-                    }
-                }
-            }
-            Value::Array(_) => out.push(Problem {
-                location: if path.is_empty() { "file".into() } else { path.to_string() },
-                message: "must be a JSON object with named fields, not a list".into(),
-            }),
-            _ => {}
-        }
-    }
-    let mut out = Vec::new();
-    if !value.is_object() {
-        out.push(Problem { location: "file".into(), message: "must hold one JSON object (the scenario)".into() });
-        return out;
-    }
-    walk(value, "", false, &mut out);
-    if let Some(domain) = value.get("domain").and_then(Value::as_object).filter(|d| d.len() != 1) {
-        let names: Vec<&str> = domain.keys().map(String::as_str).collect();
-        out.push(Problem {
-            location: "domain".into(),
-            message: format!("must name exactly one domain (allowed: lotz, uav), got {}", names.len()),
-        });
-    }
-    out
-}
-
-fn from_serde(file: &str, e: &serde_path_to_error::Error<serde_json::Error>) -> InputError {
-    let path = e.path().to_string();
-    from_serde_json(file, if path == "." { "" } else { &path }, e.inner())
-}
-
-/// Turns a serde_json error into a problem: syntax errors point at a line and column, data
-/// errors at the field path (a missing or unknown field is named in the path itself).
-fn from_serde_json(file: &str, path: &str, e: &serde_json::Error) -> InputError {
-    let position = format!("line {}, column {}", e.line(), e.column());
-    let full = e.to_string();
-    let message = full.strip_suffix(&format!(" at line {} column {}", e.line(), e.column())).unwrap_or(&full);
-    match e.classify() {
-        serde_json::error::Category::Syntax | serde_json::error::Category::Eof => {
-            InputError::one(file, position, message.to_string())
-        }
-        _ => {
-            // serde names a missing field at its object, an unknown one at the field itself.
-            let join = |field: &str| match path {
-                "" => field.to_string(),
-                p if p == field || p.ends_with(&format!(".{field}")) => p.to_string(),
-                p => format!("{p}.{field}"),
-            };
-            if let Some(field) = quoted_after(message, "missing field `") {
-                InputError::one(file, join(field), "is required but missing")
-            } else if let Some(field) = quoted_after(message, "unknown field `") {
-                let allowed =
-                    message.split_once(", expected ").map_or(String::new(), |(_, rest)| format!(" (allowed: {rest})"));
-                InputError::one(file, join(field), format!("is not a known field{allowed}"))
-            } else {
-                let location = if path.is_empty() { position } else { format!("{path} ({position})") };
-                InputError::one(file, location, plain_types(message))
-            }
-        }
-    }
-}
-
-/// serde's type names in words a scenario author knows.
-fn plain_types(message: &str) -> String {
-    [
-        ("expected u64", "expected a whole number of 0 or more"),
-        ("expected u32", "expected a whole number of 0 or more"),
-        ("expected u16", "expected a whole number of 0 or more"),
-        ("expected f64", "expected a number"),
-        ("expected a boolean", "expected true or false"),
-    ]
-    .iter()
-    .fold(message.to_string(), |m, (from, to)| m.replace(from, to))
-}
-
-/// The text between `prefix` and the next backtick.
-fn quoted_after<'a>(message: &'a str, prefix: &str) -> Option<&'a str> {
-    message.strip_prefix(prefix).and_then(|rest| rest.split('`').next())
+    validate(super::read::from_text(text, file)?, file)
 }

@@ -7,6 +7,8 @@ mod builtin;
 pub mod import;
 mod load;
 pub mod profile;
+mod read;
+mod set;
 mod uav;
 mod validate;
 
@@ -17,6 +19,7 @@ use crate::learners::MutationDraw;
 pub use builtin::{BUILTINS, Builtin, builtin, label_of};
 pub use load::{listing, load, open, parse};
 pub use profile::{OptionChoices, Options, Profile};
+pub use set::Setting;
 pub use uav::{CellConfig, PolicyRule, TaskConfig, TasksConfig, UavConfig, UavStartConfig, compile_policy};
 pub use validate::{MAX_BITS, MAX_EPISODES, MAX_LAYERS, MAX_SIDE, MAX_TIME_STEPS, MAX_UAVS, ValidScenario, validate};
 
@@ -187,6 +190,9 @@ pub struct Overrides {
     pub episodes: Option<u64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub profile: Option<Profile>,
+    /// Fields set by their JSON path (`--set PATH=VALUE`), in order, after the choices above.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub set: Vec<Setting>,
 }
 
 /// A scenario as a user asks for it: a built-in name or a path, and the choices that replace
@@ -212,6 +218,8 @@ struct RequestFields {
     profile: Option<Profile>,
     #[serde(default)]
     episodes: Option<u64>,
+    #[serde(default)]
+    set: Vec<Setting>,
 }
 
 impl From<RequestFields> for Request {
@@ -221,7 +229,8 @@ impl From<RequestFields> for Request {
             .learner(f.learner)
             .memory(f.memory)
             .profile(f.profile)
-            .episodes(f.episodes);
+            .episodes(f.episodes)
+            .set(f.set);
         Self { source: f.scenario, overrides }
     }
 }
@@ -242,7 +251,13 @@ impl Overrides {
             memory: later.memory.or(self.memory),
             episodes: later.episodes.or(self.episodes),
             profile: later.profile.or(self.profile),
+            set: self.set.iter().chain(&later.set).cloned().collect(),
         }
+    }
+
+    pub fn set(mut self, settings: Vec<Setting>) -> Self {
+        self.set = settings;
+        self
     }
 
     pub fn seed(mut self, seed: impl Into<Option<u64>>) -> Self {

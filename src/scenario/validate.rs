@@ -60,10 +60,14 @@ impl ValidScenario {
         if *overrides == Overrides::default() {
             return Ok(self);
         }
-        let label = self.label();
+        // Errors name the settings with the file, since either may be at fault.
+        let label = super::set::label_with(&self.label(), &overrides.set);
         let source = self.source.clone();
         let applied = self.overrides.then(overrides);
-        let mut valid = validate(self.scenario.with_overrides(overrides), &label)?.named(&source);
+        let flagged = self.scenario.with_overrides(overrides);
+        let scenario =
+            if overrides.set.is_empty() { flagged } else { super::set::apply(&flagged, &overrides.set, &label)? };
+        let mut valid = validate(scenario, &label)?.named(&source);
         valid.overrides = applied;
         Ok(valid)
     }

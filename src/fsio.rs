@@ -25,6 +25,8 @@ pub enum Kind {
     Xml,
     /// A CSV table of averages.
     Table,
+    /// A sweep's manifest.
+    Manifest,
 }
 
 /// Bytes a file of each kind may hold (docs/limits.md).
@@ -48,6 +50,7 @@ impl Kind {
             Self::Script => "replay script",
             Self::Xml => "config",
             Self::Table => "table",
+            Self::Manifest => "sweep manifest",
         }
     }
 }

@@ -26,6 +26,16 @@ pub fn clip(text: &str) -> String {
     format!("{kept}… ({} more characters)", n - CLIP)
 }
 
+/// A word a POSIX shell reads back as itself: single-quoted unless it is plain.
+pub fn shell_word(word: &str) -> String {
+    let plain = |c: char| c.is_ascii_alphanumeric() || "-_.,/=:+@%".contains(c);
+    if !word.is_empty() && word.chars().all(plain) {
+        word.to_string()
+    } else {
+        format!("'{}'", word.replace('\'', "'\\''"))
+    }
+}
+
 /// `1 thing`, `n things`.
 pub fn count(n: usize, thing: &str) -> String {
     if n == 1 { format!("1 {thing}") } else { format!("{n} {thing}s") }

@@ -4,7 +4,7 @@
 use clap::builder::{PossibleValuesParser, TypedValueParser};
 use clap::{Parser, Subcommand, ValueEnum};
 
-use crate::experiment::batch;
+use crate::experiment::{batch, sweep};
 use crate::named::Named;
 use crate::scenario::{LearnerKind, MemoryKind, Overrides, Profile, Setting};
 use crate::ui::MemoryChoice;
@@ -99,6 +99,45 @@ pub enum Command {
         /// Keep the whole records already in --out and run only the missing runs.
         #[arg(long)]
         resume: bool,
+    },
+    /// Run a grid of settings: one batch file per grid point in a folder, with a manifest
+    /// naming each point's settings; or run (or resume, or shard) the sweep of a folder.
+    Sweep {
+        /// Built-in scenario name or scenario file; or a sweep folder (holding manifest.json)
+        /// to run as its manifest says.
+        target: String,
+        /// An axis of the grid: a scenario field by its JSON path and its values
+        /// (ltm_probability=0,0.25,0.5); repeatable, the first axis varying slowest.
+        #[arg(long, value_name = "PATH=V1,V2,...", value_parser = sweep::Axis::parse)]
+        grid: Vec<sweep::Axis>,
+        /// Runs of every grid point.
+        #[arg(long, value_parser = clap::value_parser!(u64).range(1..=10_000_000))]
+        runs: Option<u64>,
+        /// The sweep's folder (made if missing): manifest.json and one point-K.jsonl per point.
+        #[arg(long)]
+        out: Option<String>,
+        #[command(flatten)]
+        choices: Choices,
+        /// Replace every layer's episode budget.
+        #[arg(long, value_parser = clap::value_parser!(u64).range(1..=1_000_000_000))]
+        episodes: Option<u64>,
+        /// Worker threads (default: one per core). Results do not depend on it.
+        #[arg(long, value_parser = clap::value_parser!(u64).range(1..=4096))]
+        jobs: Option<u64>,
+        /// Run only the point × run jobs whose index (point × runs + run) is ≡ I-1 mod N;
+        /// each point's lines go to point-K.shard-I-of-N.jsonl.
+        #[arg(long, value_parser = batch::Shard::parse, conflicts_with = "slurm")]
+        shard: Option<batch::Shard>,
+        /// Keep the whole records already in the folder and run only the missing runs.
+        #[arg(long, conflicts_with = "slurm")]
+        resume: bool,
+        /// Write the manifest (for a new sweep) and print a Slurm job-array script that runs
+        /// the sweep, one array task per shard, instead of running it here.
+        #[arg(long)]
+        slurm: bool,
+        /// With --slurm: array tasks (shards); default one per grid point.
+        #[arg(long, requires = "slurm", value_parser = clap::value_parser!(u64).range(1..))]
+        array_size: Option<u64>,
     },
     /// The paper's tables from batch files: layer-end scores, the final task with its tests,
     /// forgetting metrics, pair changes, transfer.

@@ -12,7 +12,7 @@ pub use args::{
 
 use crate::error::{Error, Result};
 use crate::experiment::record::Pick;
-use crate::experiment::{Outcome, batch, check};
+use crate::experiment::{Outcome, batch, check, sweep};
 use crate::lab::Lab;
 use crate::scenario::{self, Overrides};
 
@@ -57,6 +57,34 @@ pub fn run(cli: Cli, out: &mut impl Write) -> Result<()> {
                 })?;
             progress.finish();
             warn(&format!("{file}: {}", summary.describe(&options, scenario_value.seed)));
+            Ok(())
+        }
+        Some(Command::Sweep {
+            target,
+            grid,
+            runs,
+            out: dir,
+            choices,
+            episodes,
+            jobs,
+            shard,
+            resume,
+            slurm,
+            array_size,
+        }) => {
+            let request = sweep::Request { target, grid, runs, out: dir, overrides: choices.overrides(episodes) };
+            let plan = sweep::Sweep::resolve(&request)?;
+            if slurm {
+                plan.write_manifest()?;
+                return write_out(out, &sweep::slurm_script(&plan, array_size)?);
+            }
+            let options = sweep::SweepOptions { jobs: jobs.map(|j| j as usize), shard, resume };
+            let mut progress = crate::experiment::progress::Reporter::new(&format!("sweep {}", plan.dir.display()));
+            let summary = sweep::run_sweep(&plan, &options, &mut |done, total, steps, secs| {
+                progress.update(done, total, steps, secs)
+            })?;
+            progress.finish();
+            warn(&format!("{}: {}", plan.dir.display(), summary.describe(&options)));
             Ok(())
         }
         Some(Command::Report { files, format, figures, curves, force, dedupe }) => {

@@ -12,6 +12,7 @@ pub mod outcome;
 pub mod progress;
 pub mod record;
 pub mod report;
+pub mod sweep;
 
 pub use outcome::Outcome;
 pub use record::BatchRecord;

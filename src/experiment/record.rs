@@ -158,7 +158,7 @@ impl BatchRecord {
         let p = &self.provenance;
         let mut command = format!(
             "cll run {} --seed {} --learner {} --memory {} --profile {}",
-            shell_word(&p.scenario),
+            crate::text::shell_word(&p.scenario),
             p.seed,
             p.learner.name(),
             p.memory.name(),
@@ -168,19 +168,9 @@ impl BatchRecord {
             command.push_str(&format!(" --episodes {episodes}"));
         }
         for setting in &p.overrides.set {
-            command.push_str(&format!(" --set {}", shell_word(&setting.to_string())));
+            command.push_str(&format!(" --set {}", crate::text::shell_word(&setting.to_string())));
         }
         command
-    }
-}
-
-/// A word a POSIX shell reads back as itself: single-quoted unless it is plain.
-fn shell_word(word: &str) -> String {
-    let plain = |c: char| c.is_ascii_alphanumeric() || "-_.,/=:+@%".contains(c);
-    if !word.is_empty() && word.chars().all(plain) {
-        word.to_string()
-    } else {
-        format!("'{}'", word.replace('\'', "'\\''"))
     }
 }
 

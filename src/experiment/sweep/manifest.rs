@@ -1,0 +1,112 @@
+//! A sweep's manifest (`manifest.json`, schema `cll-sweep/1`): the scenario, the shared options,
+//! the grid, and each point's settings, batch file and scenario hash.
+
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+use super::Axis;
+use crate::error::{Error, InputError, Result};
+use crate::scenario::{Overrides, Setting};
+
+/// The manifest's name in a sweep folder.
+pub const MANIFEST: &str = "manifest.json";
+/// Schema id of a manifest.
+pub const SWEEP_SCHEMA: &str = "cll-sweep/1";
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Manifest {
+    /// Always [`SWEEP_SCHEMA`].
+    pub schema: String,
+    /// The scenario as the user named it (a built-in name or a path).
+    pub scenario: String,
+    /// Runs of every point.
+    pub runs: u64,
+    /// The base seed of every point's batch.
+    pub base_seed: u64,
+    /// The options every point shares (settings of its own come after them).
+    pub overrides: Overrides,
+    pub grid: Vec<Axis>,
+    /// Every point, first axis slowest.
+    pub points: Vec<Point>,
+}
+
+/// One grid point.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Point {
+    /// Its batch file in the folder (shards write `<stem>.shard-I-of-N.jsonl` beside it).
+    pub file: String,
+    /// Its settings, one per axis.
+    pub set: Vec<Setting>,
+    /// The hash of its scenario (every record of the point carries it).
+    pub scenario_hash: String,
+}
+
+impl Manifest {
+    /// Reads a manifest; errors name the file and the field.
+    pub fn read(path: &Path) -> Result<Self> {
+        let file = path.display().to_string();
+        let text = crate::fsio::read_text(path, crate::fsio::Kind::Manifest)?;
+        let mut de = serde_json::Deserializer::from_str(&text);
+        let manifest: Self = serde_path_to_error::deserialize(&mut de).map_err(|e| {
+            let location = match e.path().to_string() {
+                p if p == "." => "file".to_string(),
+                p => p,
+            };
+            InputError::one(&file, location, e.into_inner().to_string())
+        })?;
+        if manifest.schema != SWEEP_SCHEMA {
+            return Err(
+                InputError::one(&file, "schema", format!("is {:?}, not {SWEEP_SCHEMA:?}", manifest.schema)).into()
+            );
+        }
+        if manifest.points.is_empty() || manifest.points.len() > super::MAX_POINTS {
+            return Err(InputError::one(&file, "points", format!("must list 1 to {} points", super::MAX_POINTS)).into());
+        }
+        for (k, point) in manifest.points.iter().enumerate() {
+            let plain =
+                point.file.ends_with(".jsonl") && !point.file.contains(['/', '\\']) && !point.file.starts_with('.');
+            if !plain {
+                return Err(InputError::one(
+                    &file,
+                    format!("points[{k}].file"),
+                    "must be a plain *.jsonl file name in the folder",
+                )
+                .into());
+            }
+        }
+        Ok(manifest)
+    }
+
+    /// The manifest as written: indented JSON with a final newline.
+    pub fn to_text(&self) -> Result<String> {
+        let mut text = serde_json::to_string_pretty(self)
+            .map_err(|e| Error::Failed(format!("cannot encode the manifest: {e}")))?;
+        text.push('\n');
+        Ok(text)
+    }
+
+    /// Writes the manifest to `path` unless it is there already; one there that is not this
+    /// sweep's is refused (two sweeps never share a folder).
+    pub fn write_new(&self, path: &Path) -> Result<()> {
+        let same_or_refuse = |path: &Path| -> Result<()> {
+            if Self::read(path)? == *self {
+                return Ok(());
+            }
+            Err(Error::Usage(format!(
+                "{}: belongs to another sweep (scenario, grid, runs or options differ); choose another --out",
+                crate::text::clean(&path.display().to_string())
+            )))
+        };
+        if path.exists() {
+            return same_or_refuse(path);
+        }
+        match crate::fsio::write_file(path, self.to_text()?.as_bytes(), crate::fsio::Replace::No) {
+            // Another shard wrote it meanwhile.
+            Err(Error::Usage(_)) if path.exists() => same_or_refuse(path),
+            other => other,
+        }
+    }
+}

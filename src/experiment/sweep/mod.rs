@@ -1,0 +1,148 @@
+//! `cll sweep`: one batch per point of a grid of settings, in one folder with a manifest that
+//! names each point's settings and its batch file.
+//!
+//! Every point's run `i` plays `run_seed(base, i)`, the seed its own batch would give it, so a
+//! point's file holds exactly the lines `cll batch` would write for it. The sweep runs all
+//! points × runs as one list of jobs (run-major), in parallel, and `--shard I/N` takes the jobs
+//! whose index (point × runs + run) is ≡ I − 1 mod N.
+
+mod grid;
+mod manifest;
+mod run;
+mod slurm;
+
+use std::path::{Path, PathBuf};
+
+pub use grid::{Axis, MAX_POINTS, points};
+pub use manifest::{MANIFEST, Manifest, Point, SWEEP_SCHEMA};
+pub use run::{SweepOptions, SweepSummary, run_sweep};
+pub use slurm::slurm_script;
+
+use crate::error::{Error, Result};
+use crate::experiment::batch::Shard;
+use crate::scenario::{self, Overrides, ValidScenario};
+
+/// A sweep ready to run: its folder, its manifest and each point's scenario.
+#[derive(Clone, Debug)]
+pub struct Sweep {
+    pub dir: PathBuf,
+    pub manifest: Manifest,
+    pub scenarios: Vec<ValidScenario>,
+}
+
+/// What the command line asks for: a new sweep, or the one a folder's manifest describes.
+#[derive(Clone, Debug, Default)]
+pub struct Request {
+    pub target: String,
+    pub grid: Vec<Axis>,
+    pub runs: Option<u64>,
+    pub out: Option<String>,
+    pub overrides: Overrides,
+}
+
+impl Sweep {
+    /// The sweep a request names. A folder holding a manifest is that sweep (and takes no
+    /// grid, runs, folder or run options); anything else is a scenario, which needs all three.
+    pub fn resolve(request: &Request) -> Result<Self> {
+        let dir = Path::new(&request.target);
+        let manifest_only = dir.join(MANIFEST).is_file();
+        if manifest_only {
+            let extra = !request.grid.is_empty()
+                || request.runs.is_some()
+                || request.out.is_some()
+                || request.overrides != Overrides::default();
+            if extra {
+                return Err(Error::Usage(format!(
+                    "{}: is a sweep folder; its manifest gives the scenario, grid, runs and options (give only --shard, --jobs, --resume or --slurm)",
+                    crate::text::clean(&request.target)
+                )));
+            }
+            return Self::open(dir);
+        }
+        let missing: Vec<&str> =
+            [("--grid", request.grid.is_empty()), ("--runs", request.runs.is_none()), ("--out", request.out.is_none())]
+                .iter()
+                .filter(|(_, absent)| *absent)
+                .map(|(name, _)| *name)
+                .collect();
+        match (request.runs, &request.out) {
+            (Some(runs), Some(out)) if missing.is_empty() => {
+                Self::new(&request.target, &request.overrides, &request.grid, runs, Path::new(out))
+            }
+            _ => Err(Error::Usage(format!(
+                "sweep {}: needs {} (or name a sweep folder that holds {MANIFEST})",
+                crate::text::clean(&request.target),
+                missing.join(", ")
+            ))),
+        }
+    }
+
+    /// A new sweep of `source` over the grid, every point with `overrides` under its settings.
+    pub fn new(source: &str, overrides: &Overrides, axes: &[Axis], runs: u64, dir: &Path) -> Result<Self> {
+        let grid = points(axes).map_err(Error::Usage)?;
+        let width = grid.len().to_string().len();
+        let mut scenarios = Vec::new();
+        let mut entries = Vec::new();
+        for (k, settings) in grid.into_iter().enumerate() {
+            let valid = scenario::open(source, &overrides.then(&Overrides::default().set(settings.clone())))?;
+            entries.push(Point {
+                file: format!("point-{:0width$}.jsonl", k + 1),
+                set: settings,
+                scenario_hash: valid.hash(),
+            });
+            scenarios.push(valid);
+        }
+        let base_seed = scenarios.first().map_or(0, |s| s.seed);
+        let manifest = Manifest {
+            schema: SWEEP_SCHEMA.to_string(),
+            scenario: source.to_string(),
+            runs,
+            base_seed,
+            overrides: overrides.clone(),
+            grid: axes.to_vec(),
+            points: entries,
+        };
+        Ok(Self { dir: dir.to_path_buf(), manifest, scenarios })
+    }
+
+    /// The sweep of a folder, as its manifest says; a point whose scenario no longer has the
+    /// manifest's hash (the scenario file changed) is refused.
+    pub fn open(dir: &Path) -> Result<Self> {
+        let manifest = Manifest::read(&dir.join(MANIFEST))?;
+        let mut scenarios = Vec::new();
+        for point in &manifest.points {
+            let set = Overrides::default().set(point.set.clone());
+            let valid = scenario::open(&manifest.scenario, &manifest.overrides.then(&set))?;
+            if valid.hash() != point.scenario_hash {
+                return Err(Error::Usage(format!(
+                    "{}: point {}: its scenario has changed since the sweep began (hash then {}, now {})",
+                    crate::text::clean(&dir.join(MANIFEST).display().to_string()),
+                    point.file,
+                    point.scenario_hash,
+                    valid.hash()
+                )));
+            }
+            scenarios.push(valid);
+        }
+        Ok(Self { dir: dir.to_path_buf(), manifest, scenarios })
+    }
+
+    /// The batch file of point `k` (0-based) that this shard writes.
+    pub fn point_path(&self, k: usize, shard: Option<Shard>) -> PathBuf {
+        let file = &self.manifest.points[k].file;
+        match shard {
+            None => self.dir.join(file),
+            Some(s) => {
+                let stem = file.strip_suffix(".jsonl").unwrap_or(file);
+                self.dir.join(format!("{stem}.shard-{}-of-{}.jsonl", s.index, s.count))
+            }
+        }
+    }
+
+    /// Writes the manifest into the folder (made if missing); a manifest there already must
+    /// be this sweep's, and is left as it is.
+    pub fn write_manifest(&self) -> Result<()> {
+        crate::fsio::make_dir(&self.dir)?;
+        self.manifest.write_new(&self.dir.join(MANIFEST))
+    }
+}

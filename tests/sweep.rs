@@ -121,6 +121,22 @@ fn every_point_is_its_own_batch_whatever_the_shards_and_threads() {
         sorted.sort();
         assert_eq!(union, sorted, "point {k}");
     }
+    // The table reads a point's shard files as its file.
+    let table = |d: &Path| ok(&["sweep", d.to_str().unwrap(), "--table", "--format", "json"]);
+    assert_eq!(table(&whole), table(&shards));
+    let t: serde_json::Value = serde_json::from_str(&table(&whole)).unwrap();
+    let rows = t["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), 4);
+    assert!(rows.iter().all(|r| r["runs"] == 3 && r["final_subtask"] == "lotz"));
+    // CLL that never draws from long-term memory (T = 0) is LL, run by run.
+    assert_eq!(rows[1]["ltm_draws_mean"], 0.0);
+    assert_eq!(rows[0]["final_mean"], rows[1]["final_mean"]);
+    let (lo, hi) = (rows[3]["final_ci_95"][0].as_f64().unwrap(), rows[3]["final_ci_95"][1].as_f64().unwrap());
+    let mean = rows[3]["final_mean"].as_f64().unwrap();
+    assert!(lo <= mean && mean <= hi, "{lo} {mean} {hi}");
+    let md = ok(&["sweep", whole.to_str().unwrap(), "--table"]);
+    assert!(md.contains("| lo at end | tz at end | lotz at end |"), "columns in training order: {md}");
+    assert!(md.contains("| point-4 | ltm_probability=0.5 memory=cll | 3/3 |"), "{md}");
     std::fs::remove_dir_all(&d).unwrap();
 }
 
@@ -184,7 +200,7 @@ fn the_slurm_script_runs_the_manifests_sweep_by_shards() {
     assert!(script.starts_with("#!/bin/bash\n"), "{script}");
     assert!(script.contains("#SBATCH --array=1-4\n"), "{script}");
     assert!(script.contains(&format!("cll sweep {out} --shard \"$SLURM_ARRAY_TASK_ID/4\" --resume")), "{script}");
-    assert!(script.contains(&format!("cll report {out}/point-*.jsonl")), "{script}");
+    assert!(script.contains(&format!("cll sweep {out} --table > {out}/table.md")), "{script}");
     assert!(Path::new(out).join("manifest.json").is_file());
     assert!(!Path::new(out).join("point-1.jsonl").exists(), "--slurm runs nothing here");
     let again = ok(&["sweep", out, "--slurm", "--array-size", "12"]);

@@ -135,6 +135,14 @@ pub enum Command {
         /// the sweep, one array task per shard, instead of running it here.
         #[arg(long)]
         slurm: bool,
+        /// Print the sweep's table instead of running it: per grid point the final task's mean
+        /// with a 95 % bootstrap interval, MFM-Even, every subtask at the end, mutations and
+        /// long-term-memory draws, from the point files and shard files in the folder.
+        #[arg(long, conflicts_with_all = ["slurm", "shard", "resume", "jobs"])]
+        table: bool,
+        /// With --table: Markdown or JSON.
+        #[arg(long, value_enum, default_value_t = ExplainFormat::Md, requires = "table")]
+        format: ExplainFormat,
         /// With --slurm: array tasks (shards); default one per grid point.
         #[arg(long, requires = "slurm", value_parser = clap::value_parser!(u64).range(1..))]
         array_size: Option<u64>,

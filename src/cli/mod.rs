@@ -70,10 +70,22 @@ pub fn run(cli: Cli, out: &mut impl Write) -> Result<()> {
             shard,
             resume,
             slurm,
+            table,
+            format,
             array_size,
         }) => {
             let request = sweep::Request { target, grid, runs, out: dir, overrides: choices.overrides(episodes) };
             let plan = sweep::Sweep::resolve(&request)?;
+            if table {
+                let table = sweep::sweep_table(&plan)?;
+                return write_out(
+                    out,
+                    &match format {
+                        ExplainFormat::Md => table.to_markdown(plan.manifest.runs),
+                        ExplainFormat::Json => pretty_json(&table)?,
+                    },
+                );
+            }
             if slurm {
                 plan.write_manifest()?;
                 return write_out(out, &sweep::slurm_script(&plan, array_size)?);

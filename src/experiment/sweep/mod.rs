@@ -10,6 +10,7 @@ mod grid;
 mod manifest;
 mod run;
 mod slurm;
+mod table;
 
 use std::path::{Path, PathBuf};
 
@@ -17,6 +18,7 @@ pub use grid::{Axis, MAX_POINTS, points};
 pub use manifest::{MANIFEST, Manifest, Point, SWEEP_SCHEMA};
 pub use run::{SweepOptions, SweepSummary, run_sweep};
 pub use slurm::slurm_script;
+pub use table::{PointRow, SweepTable, TABLE_SCHEMA, sweep_table};
 
 use crate::error::{Error, Result};
 use crate::experiment::batch::Shard;

@@ -1,12 +1,12 @@
 //! `cll sweep DIR --slurm`: a Slurm job-array script that runs a sweep, one array task per
-//! shard, each resuming its shard, and the report once the array is done.
+//! shard, each resuming its shard, and the sweep's table once the array is done.
 
 use super::Sweep;
 use crate::error::{Error, Result};
 use crate::text::shell_word;
 
 /// The script for `sweep` in `tasks` array tasks (default: one per point). `sbatch` runs the
-/// array alone; `bash` submits the array and a report job that waits for it.
+/// array alone; `bash` submits the array and a table job that waits for it.
 pub fn slurm_script(sweep: &Sweep, tasks: Option<u64>) -> Result<String> {
     let jobs = sweep.manifest.points.len() as u64 * sweep.manifest.runs;
     let tasks = tasks.unwrap_or(sweep.manifest.points.len() as u64);
@@ -21,7 +21,7 @@ pub fn slurm_script(sweep: &Sweep, tasks: Option<u64>) -> Result<String> {
     Ok(format!(
         r#"#!/bin/bash
 # The sweep in {dir} ({points} points x {runs} runs) as a Slurm job array, one task per shard.
-#   bash this-script     submits the array and a report job that runs when every task succeeded
+#   bash this-script     submits the array and a job that writes the sweep's table when every task succeeded
 #   sbatch this-script   submits the array alone
 # A requeued or rerun task continues its shard (--resume). Submit from the folder that holds
 # {dir}; cll must be on the path of the jobs.
@@ -33,10 +33,10 @@ pub fn slurm_script(sweep: &Sweep, tasks: Option<u64>) -> Result<String> {
 set -euo pipefail
 if [ -z "${{SLURM_ARRAY_TASK_ID:-}}" ]; then
   array=$(sbatch --parsable "$0")
-  report=$(sbatch --parsable --dependency=afterok:"$array" --job-name=cll-sweep-report \
-    --output={dir}/slurm-report-%j.log \
-    --wrap 'cll report {dir}/point-*.jsonl > {dir}/report.md')
-  echo "submitted array $array and report job $report ({dir}/report.md)"
+  table=$(sbatch --parsable --dependency=afterok:"$array" --job-name=cll-sweep-table \
+    --output={dir}/slurm-table-%j.log \
+    --wrap 'cll sweep {dir} --table > {dir}/table.md')
+  echo "submitted array $array and table job $table ({dir}/table.md)"
   exit 0
 fi
 cll sweep {dir} --shard "$SLURM_ARRAY_TASK_ID/{tasks}" --resume --jobs "${{SLURM_CPUS_PER_TASK:-1}}"

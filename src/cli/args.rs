@@ -231,6 +231,13 @@ pub enum Command {
         #[arg(long, conflicts_with = "full")]
         ui: bool,
     },
+    /// Print a shell completion script (source it, or put it where the shell loads completions).
+    Completions {
+        /// The shell.
+        shell: clap_complete::Shell,
+    },
+    /// Print the man page (roff): `cll man > cll.1; man ./cll.1`.
+    Man,
     /// Compare the lab with the reference simulator's measured behaviour.
     Check {
         #[command(subcommand)]

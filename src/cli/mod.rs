@@ -2,9 +2,12 @@
 //! a command computes, decides and prints lives with the code it describes.
 
 use std::io::Write;
+
+use clap::CommandFactory;
 use std::path::Path;
 
 mod args;
+mod generated;
 
 pub use args::{
     CheckCommand, Choices, Cli, Command, Common, DEFAULT_SCENARIO, ExplainFormat, Format, LabChoices, ReportFormat,
@@ -157,6 +160,8 @@ pub fn run(cli: Cli, out: &mut impl Write) -> Result<()> {
             write_out(out, &crate::experiment::bench::to_text(&rows))
         }
         Some(Command::Check { what }) => run_check(what, out),
+        Some(Command::Completions { shell }) => write_out(out, &generated::completions(shell, Cli::command())?),
+        Some(Command::Man) => write_out(out, &generated::man_page(Cli::command())?),
         Some(Command::Scenarios { name: Some(name), file: Some(file) }) if name == "import" => {
             let imported = scenario::import::import_file(&file)?;
             for note in &imported.notes {

@@ -135,7 +135,7 @@ fn every_point_is_its_own_batch_whatever_the_shards_and_threads() {
     let mean = rows[3]["final_mean"].as_f64().unwrap();
     assert!(lo <= mean && mean <= hi, "{lo} {mean} {hi}");
     let md = ok(&["sweep", whole.to_str().unwrap(), "--table"]);
-    assert!(md.contains("| lo at end | tz at end | lotz at end |"), "columns in training order: {md}");
+    assert!(md.contains("| lo at end | tz at end | lotz at end | ACC | BWT | FWT | forgetting |"), "columns: {md}");
     assert!(md.contains("| point-4 | ltm_probability=0.5 memory=cll | 3/3 |"), "{md}");
     std::fs::remove_dir_all(&d).unwrap();
 }

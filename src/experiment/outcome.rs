@@ -173,6 +173,26 @@ pub struct Outcome {
     pub mutations: u64,
     #[serde(default)]
     pub ltm_draws: u64,
+    /// Average accuracy, BWT, FWT and per-layer forgetting of the layer-end scores, each score
+    /// as a fraction of its subtask's best (docs/continual.md).
+    #[serde(default)]
+    pub continual: metrics::ContinualMetrics,
+}
+
+/// The layer-end score matrix as fractions of each subtask's best (`r[j][i]`: layer `i`'s
+/// subtask at the end of layer `j`), and each layer's subtask after the run's first episode
+/// (the earliest score the lab records), for [`metrics::continual_metrics`].
+fn continual_of(lab: &Lab, info: &DomainInfo) -> metrics::ContinualMetrics {
+    let ends = lab.layer_ends();
+    let subtasks: Vec<usize> = lab.setup().layers.iter().take(ends.len()).map(|p| p.subtask.index()).collect();
+    let scale = |s: usize, v: f64| v / info.subtasks.get(s).map_or(1.0, |t| t.max).max(f64::MIN_POSITIVE);
+    let r: Vec<Vec<f64>> = ends
+        .iter()
+        .map(|end| subtasks.iter().map(|&s| scale(s, end.scores.get(s).copied().unwrap_or(0.0))).collect())
+        .collect();
+    let baseline: Vec<f64> =
+        subtasks.iter().filter_map(|&s| lab.curve().series(s).next().map(|v| scale(s, v))).collect();
+    metrics::continual_metrics(&r, &baseline)
 }
 
 fn pairs_outcome(ends: &[LayerEnd], policies: &[WorkingMemory]) -> PairsOutcome {
@@ -242,6 +262,7 @@ impl Outcome {
             agent_steps: counters.agent_steps,
             mutations: counters.decisions.mutations,
             ltm_draws: counters.decisions.ltm_draws,
+            continual: continual_of(lab, info),
         }
     }
 

@@ -38,6 +38,11 @@ pub struct PointRow {
     pub at_end: Vec<(String, f64)>,
     pub mutations_mean: Option<f64>,
     pub ltm_draws_mean: Option<f64>,
+    /// Means over runs of the continual-learning metrics (docs/continual.md).
+    pub average_accuracy: Option<f64>,
+    pub bwt: Option<f64>,
+    pub fwt: Option<f64>,
+    pub average_forgetting: Option<f64>,
 }
 
 /// Schema id of the table's JSON.
@@ -103,6 +108,7 @@ pub fn sweep_table(sweep: &Sweep) -> Result<SweepTable> {
                 (id.clone(), stats::mean(&values))
             })
             .collect();
+        let over_runs = |f: fn(&BatchRecord) -> Option<f64>| mean_of(&records.iter().filter_map(f).collect::<Vec<_>>());
         let counts = |f: fn(&BatchRecord) -> u64| mean_of(&records.iter().map(|r| f(r) as f64).collect::<Vec<_>>());
         rows.push(PointRow {
             file: point.file.clone(),
@@ -115,6 +121,10 @@ pub fn sweep_table(sweep: &Sweep) -> Result<SweepTable> {
             at_end,
             mutations_mean: counts(|r| r.outcome.mutations),
             ltm_draws_mean: counts(|r| r.outcome.ltm_draws),
+            average_accuracy: over_runs(|r| Some(r.outcome.continual.average_accuracy)),
+            bwt: over_runs(|r| r.outcome.continual.bwt),
+            fwt: over_runs(|r| r.outcome.continual.fwt),
+            average_forgetting: over_runs(|r| r.outcome.continual.average_forgetting),
         });
     }
     Ok(SweepTable { schema: TABLE_SCHEMA.to_string(), rows })
@@ -137,9 +147,11 @@ impl SweepTable {
         for s in &subtasks {
             let _ = write!(out, " {s} at end |");
         }
-        out.push_str(" mutations (mean) | LTM draws (mean) |\n|---|---|---:|---:|---|---:|");
-        out.push_str(&"---:|".repeat(subtasks.len()));
-        out.push_str("---:|---:|\n");
+        out.push_str(
+            " ACC | BWT | FWT | forgetting | mutations (mean) | LTM draws (mean) |\n|---|---|---:|---:|---|---:|",
+        );
+        out.push_str(&"---:|".repeat(subtasks.len() + 6));
+        out.push('\n');
         for row in &self.rows {
             let ci = row.final_ci_95.map_or_else(|| "–".to_string(), |(lo, hi)| format!("[{lo:.4}, {hi:.4}]"));
             let _ = write!(
@@ -155,10 +167,19 @@ impl SweepTable {
             for s in &subtasks {
                 let _ = write!(out, " {} |", cell(row.at_end.iter().find(|(id, _)| id == s).map(|(_, v)| *v), 4));
             }
-            let _ = writeln!(out, " {} | {} |", cell(row.mutations_mean, 1), cell(row.ltm_draws_mean, 1));
+            let _ = writeln!(
+                out,
+                " {} | {} | {} | {} | {} | {} |",
+                cell(row.average_accuracy, 4),
+                cell(row.bwt, 4),
+                cell(row.fwt, 4),
+                cell(row.average_forgetting, 4),
+                cell(row.mutations_mean, 1),
+                cell(row.ltm_draws_mean, 1)
+            );
         }
         out.push_str(&format!(
-            "\nFinal task: the final layer's subtask at the end of each run, mean over runs; 95 % CI: percentile bootstrap of that mean ({} resamples, seed {:#x}). MFM-Even: each run's mean MFM-Even, averaged over runs. Subtasks at end: mean over runs. Mutations and LTM draws: counts per run, mean over runs.\n",
+            "\nFinal task: the final layer's subtask at the end of each run, mean over runs; 95 % CI: percentile bootstrap of that mean ({} resamples, seed {:#x}). MFM-Even: each run's mean MFM-Even, averaged over runs. Subtasks at end: mean over runs. ACC, BWT, FWT, forgetting: average accuracy, backward and forward transfer, average forgetting of each run (docs/continual.md), mean over runs. Mutations and LTM draws: counts per run, mean over runs.\n",
             stats::BOOTSTRAP_RESAMPLES,
             stats::BOOTSTRAP_SEED
         ));

@@ -134,3 +134,19 @@ fn a_batch_records_its_settings_and_resume_holds_to_them() {
     assert_eq!(code, 2, "{stderr}");
     std::fs::remove_dir_all(&d).unwrap();
 }
+
+#[test]
+fn a_lessons_run_takes_settings_as_the_command_line_does() {
+    let request: cll_lab::scenario::Request =
+        serde_json::from_str(r#"{"scenario": "lotz-8", "set": ["ltm_probability=0.5", "layers[0].episodes=3"]}"#)
+            .unwrap();
+    let scenario = request.open().unwrap();
+    assert_eq!((scenario.ltm_probability, scenario.layers[0].episodes), (0.5, 3));
+    assert_eq!(scenario.overrides().set.len(), 2);
+    let bad: Result<cll_lab::scenario::Request, _> = serde_json::from_str(r#"{"scenario": "lotz-8", "set": ["ltm"]}"#);
+    assert!(bad.unwrap_err().to_string().contains("expected PATH=VALUE"));
+    let out_of_range: cll_lab::scenario::Request =
+        serde_json::from_str(r#"{"scenario": "lotz-8", "set": ["ltm_probability=2"]}"#).unwrap();
+    let error = out_of_range.open().unwrap_err().to_string();
+    assert!(error.contains("ltm_probability: must be a probability between 0 and 1, got 2"), "{error}");
+}

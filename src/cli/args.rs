@@ -1,12 +1,14 @@
 //! The command line's words: clap definitions of every command and option. The core types
 //! know nothing of clap; their parsers here are built from their names ([`Named`]).
+//! Longer than 400 lines: every command's options in one place, which is what the help and
+//! the completions are generated from.
 
 use clap::builder::{PossibleValuesParser, TypedValueParser};
 use clap::{Parser, Subcommand, ValueEnum};
 
-use crate::experiment::batch;
+use crate::experiment::{batch, sweep};
 use crate::named::Named;
-use crate::scenario::{LearnerKind, MemoryKind, Overrides, Profile};
+use crate::scenario::{LearnerKind, MemoryKind, Overrides, Profile, Setting};
 use crate::ui::MemoryChoice;
 
 /// The default scenario of the lab.
@@ -65,7 +67,7 @@ pub enum Command {
         choices: LabChoices,
         /// Open a run of a batch file instead (with --run or --line): its scenario, choices and
         /// seed, as the batch ran it.
-        #[arg(long, conflicts_with_all = ["seed", "learner", "profile", "memory", "episodes"])]
+        #[arg(long, conflicts_with_all = ["seed", "learner", "profile", "memory", "episodes", "set"])]
         from: Option<String>,
         /// The run of --from to open (its run number in the batch, from 0).
         #[arg(long, conflicts_with = "line")]
@@ -136,6 +138,53 @@ pub enum Command {
         /// Keep the whole records already in --out and run only the missing runs.
         #[arg(long)]
         resume: bool,
+    },
+    /// Run a grid of settings: one batch file per grid point in a folder, with a manifest
+    /// naming each point's settings; or run (or resume, or shard) the sweep of a folder.
+    Sweep {
+        /// Built-in scenario name or scenario file; or a sweep folder (holding manifest.json)
+        /// to run as its manifest says.
+        target: String,
+        /// An axis of the grid: a scenario field by its JSON path and its values
+        /// (ltm_probability=0,0.25,0.5); repeatable, the first axis varying slowest.
+        #[arg(long, value_name = "PATH=V1,V2,...", value_parser = sweep::Axis::parse)]
+        grid: Vec<sweep::Axis>,
+        /// Runs of every grid point.
+        #[arg(long, value_parser = clap::value_parser!(u64).range(1..=10_000_000))]
+        runs: Option<u64>,
+        /// The sweep's folder (made if missing): manifest.json and one point-K.jsonl per point.
+        #[arg(long)]
+        out: Option<String>,
+        #[command(flatten)]
+        choices: Choices,
+        /// Replace every layer's episode budget.
+        #[arg(long, value_parser = clap::value_parser!(u64).range(1..=1_000_000_000))]
+        episodes: Option<u64>,
+        /// Worker threads (default: one per core). Results do not depend on it.
+        #[arg(long, value_parser = clap::value_parser!(u64).range(1..=4096))]
+        jobs: Option<u64>,
+        /// Run only the point × run jobs whose index (point × runs + run) is ≡ I-1 mod N;
+        /// each point's lines go to point-K.shard-I-of-N.jsonl.
+        #[arg(long, value_parser = batch::Shard::parse, conflicts_with = "slurm")]
+        shard: Option<batch::Shard>,
+        /// Keep the whole records already in the folder and run only the missing runs.
+        #[arg(long, conflicts_with = "slurm")]
+        resume: bool,
+        /// Write the manifest (for a new sweep) and print a Slurm job-array script that runs
+        /// the sweep, one array task per shard, instead of running it here.
+        #[arg(long)]
+        slurm: bool,
+        /// Print the sweep's table instead of running it: per grid point the final task's mean
+        /// with a 95 % bootstrap interval, MFM-Even, every subtask at the end, mutations and
+        /// long-term-memory draws, from the point files and shard files in the folder.
+        #[arg(long, conflicts_with_all = ["slurm", "shard", "resume", "jobs"])]
+        table: bool,
+        /// With --table: Markdown or JSON.
+        #[arg(long, value_enum, default_value_t = ExplainFormat::Md, requires = "table")]
+        format: ExplainFormat,
+        /// With --slurm: array tasks (shards); default one per grid point.
+        #[arg(long, requires = "slurm", value_parser = clap::value_parser!(u64).range(1..))]
+        array_size: Option<u64>,
     },
     /// The paper's tables from batch files: layer-end scores, the final task with its tests,
     /// forgetting metrics, pair changes, transfer.
@@ -229,6 +278,13 @@ pub enum Command {
         #[arg(long, conflicts_with = "full")]
         ui: bool,
     },
+    /// Print a shell completion script (source it, or put it where the shell loads completions).
+    Completions {
+        /// The shell.
+        shell: clap_complete::Shell,
+    },
+    /// Print the man page (roff): `cll man > cll.1; man ./cll.1`.
+    Man,
     /// Compare the lab with the reference simulator's measured behaviour.
     Check {
         #[command(subcommand)]
@@ -301,6 +357,11 @@ pub struct Common {
     /// Learner semantics: the paper's description or the reference simulator's (compat-2014).
     #[arg(long, value_parser = named::<Profile>())]
     pub profile: Option<Profile>,
+    /// Set a scenario field by its JSON path, as the scenario format names it
+    /// (ltm_probability=0.5, ea.mutation_rate=0.1, layers.2.episodes=500); repeatable, applied
+    /// in order after the options above, and checked like the file.
+    #[arg(long = "set", value_name = "PATH=VALUE", value_parser = Setting::parse)]
+    pub set: Vec<Setting>,
 }
 
 impl Common {
@@ -312,6 +373,7 @@ impl Common {
             .memory(memory)
             .episodes(episodes)
             .profile(self.profile)
+            .set(self.set.clone())
     }
 }
 

@@ -2,9 +2,12 @@
 //! a command computes, decides and prints lives with the code it describes.
 
 use std::io::{IsTerminal, Write};
+
+use clap::CommandFactory;
 use std::path::Path;
 
 mod args;
+mod generated;
 
 pub use args::{
     BootstrapKind, CheckCommand, Choices, Cli, Command, Common, DEFAULT_SCENARIO, ExplainFormat, Format, LabChoices,
@@ -13,7 +16,7 @@ pub use args::{
 
 use crate::error::{Error, Result};
 use crate::experiment::record::Pick;
-use crate::experiment::{Outcome, batch, check};
+use crate::experiment::{Outcome, batch, check, sweep};
 use crate::lab::Lab;
 use crate::scenario::{self, Overrides};
 
@@ -64,6 +67,46 @@ pub fn run(cli: Cli, out: &mut impl Write) -> Result<()> {
                 })?;
             progress.finish();
             warn(&format!("{file}: {}", summary.describe(&options, scenario_value.seed)));
+            Ok(())
+        }
+        Some(Command::Sweep {
+            target,
+            grid,
+            runs,
+            out: dir,
+            choices,
+            episodes,
+            jobs,
+            shard,
+            resume,
+            slurm,
+            table,
+            format,
+            array_size,
+        }) => {
+            let request = sweep::Request { target, grid, runs, out: dir, overrides: choices.overrides(episodes) };
+            let plan = sweep::Sweep::resolve(&request)?;
+            if table {
+                let table = sweep::sweep_table(&plan)?;
+                return write_out(
+                    out,
+                    &match format {
+                        ExplainFormat::Md => table.to_markdown(plan.manifest.runs),
+                        ExplainFormat::Json => pretty_json(&table)?,
+                    },
+                );
+            }
+            if slurm {
+                plan.write_manifest()?;
+                return write_out(out, &sweep::slurm_script(&plan, array_size)?);
+            }
+            let options = sweep::SweepOptions { jobs: jobs.map(|j| j as usize), shard, resume };
+            let mut progress = crate::experiment::progress::Reporter::new(&format!("sweep {}", plan.dir.display()));
+            let summary = sweep::run_sweep(&plan, &options, &mut |done, total, steps, secs| {
+                progress.update(done, total, steps, secs)
+            })?;
+            progress.finish();
+            warn(&format!("{}: {}", plan.dir.display(), summary.describe(&options)));
             Ok(())
         }
         Some(Command::Report { files, format, figures, curves, force, dedupe, bootstrap }) => {
@@ -138,6 +181,8 @@ pub fn run(cli: Cli, out: &mut impl Write) -> Result<()> {
             write_out(out, &crate::experiment::bench::to_text(&rows))
         }
         Some(Command::Check { what }) => run_check(what, out),
+        Some(Command::Completions { shell }) => write_out(out, &generated::completions(shell, Cli::command())?),
+        Some(Command::Man) => write_out(out, &generated::man_page(Cli::command())?),
         Some(Command::Scenarios { name: Some(name), file: Some(file) }) if name == "import" => {
             let imported = scenario::import::import_file(&file)?;
             for note in &imported.notes {
@@ -199,7 +244,7 @@ pub fn mistyped_command(word: &str) -> Option<String> {
     if word.starts_with('-') || scenario::builtin(word).is_some() || Path::new(word).exists() {
         return None;
     }
-    let command = <Cli as clap::CommandFactory>::command();
+    let command = Cli::command();
     if command.get_subcommands().any(|c| c.get_name() == word) {
         return None;
     }

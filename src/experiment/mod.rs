@@ -7,10 +7,12 @@ pub mod check;
 pub mod curve;
 pub mod explain;
 pub mod figures;
+pub mod in_order;
 pub mod outcome;
 pub mod progress;
 pub mod record;
 pub mod report;
+pub mod sweep;
 
 pub use outcome::Outcome;
 pub use record::BatchRecord;

@@ -166,14 +166,21 @@ impl BatchRecord {
     /// The command that replays this run alone.
     pub fn rerun_command(&self) -> String {
         let p = &self.provenance;
-        format!(
+        let mut command = format!(
             "cll run {} --seed {} --learner {} --memory {} --profile {}",
-            p.scenario,
+            crate::text::shell_word(&p.scenario),
             p.seed,
             p.learner.name(),
             p.memory.name(),
             p.profile.name()
-        )
+        );
+        if let Some(episodes) = p.overrides.episodes {
+            command.push_str(&format!(" --episodes {episodes}"));
+        }
+        for setting in &p.overrides.set {
+            command.push_str(&format!(" --set {}", crate::text::shell_word(&setting.to_string())));
+        }
+        command
     }
 }
 

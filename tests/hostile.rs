@@ -84,6 +84,20 @@ fn outputs_replace_nothing_they_should_not() {
     refused(&cll_in(&d, &["replay", "s.replay", "--out", "frames"]), "already exists; --force");
     refused(&cll_in(&d, &["replay", "s.replay", "--cast", "c.cast"]), "already exists; --force");
     assert_eq!(std::fs::read(d.join("c.cast")).unwrap(), kept);
+    // Not even --force puts an output on an input: the script, the scenario it names, a lesson.
+    let script_text = std::fs::read_to_string(&script).unwrap();
+    refused(&cll_in(&d, &["replay", "s.replay", "--cast", "s.replay", "--force"]), "is also an input");
+    assert_eq!(std::fs::read_to_string(&script).unwrap(), script_text);
+    let lotz = cll_in(&d, &["scenarios", "lotz-8"]).stdout;
+    std::fs::write(d.join("mine.json"), &lotz).unwrap();
+    std::fs::write(d.join("m.replay"), "scenario mine.json\nsize 80x24\nsnapshot a\n").unwrap();
+    refused(&cll_in(&d, &["replay", "m.replay", "--cast", "mine.json", "--force"]), "is also an input");
+    assert_eq!(std::fs::read_to_string(d.join("mine.json")).unwrap(), lotz);
+    std::fs::create_dir(d.join("w")).unwrap();
+    let lesson = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/lessons/lotz.json")).unwrap();
+    std::fs::write(d.join("w/01-now.txt"), &lesson).unwrap();
+    refused(&cll_in(&d, &["walkthrough", "w/01-now.txt", "--headless", "--out", "w", "--force"]), "is also an input");
+    assert_eq!(std::fs::read_to_string(d.join("w/01-now.txt")).unwrap(), lesson);
     std::fs::remove_dir_all(&d).unwrap();
 }
 

@@ -137,6 +137,10 @@ pub fn run(cli: Cli, out: &mut impl Write) -> Result<()> {
         }
         Some(Command::Walkthrough { name, headless, out: dir, force, size, check }) => {
             let lesson = crate::lesson::load(name.as_deref().unwrap_or("lotz"))?;
+            // The lesson's file and every scenario file it opens are inputs.
+            let requests = std::iter::once(&lesson.run).chain(lesson.steps.iter().filter_map(|s| s.open.as_ref()));
+            let input_names: Vec<String> = name.iter().cloned().chain(requests.map(|r| r.source.clone())).collect();
+            let inputs: Vec<&Path> = input_names.iter().map(Path::new).collect();
             if check {
                 crate::replay::walkthrough::check_lesson(lesson, out)
             } else if headless {
@@ -145,6 +149,7 @@ pub fn run(cli: Cli, out: &mut impl Write) -> Result<()> {
                     size,
                     dir.as_deref().map(Path::new),
                     replace(force),
+                    &inputs,
                     out,
                 )
             } else {

@@ -280,6 +280,10 @@ pub fn replay_file(path: &Path, outputs: &Outputs, out: &mut impl Write) -> Resu
     let script = load(path)?;
     let size = outputs.size.unwrap_or(script.size);
     let cast_path = outputs.cast.as_deref();
+    // No output may be the script or the scenario file it names, --force or not.
+    let scenario = PathBuf::from(script::scenario_source(&script, path));
+    let inputs = [path, scenario.as_path()];
+    fsio::not_an_input(&cast_path.into_iter().collect::<Vec<_>>(), &inputs)?;
     if let Some(dir) = &outputs.dir {
         let sink = ToDir { dir, ansi: outputs.ansi, replace: outputs.replace };
         let mut planned: Vec<PathBuf> = script
@@ -293,7 +297,7 @@ pub fn replay_file(path: &Path, outputs: &Outputs, out: &mut impl Write) -> Resu
             .collect();
         planned.extend(cast_path.map(Path::to_path_buf));
         fsio::can_write_all(&planned, outputs.replace)?;
-        fsio::not_an_input(&planned.iter().map(PathBuf::as_path).collect::<Vec<_>>(), &[path])?;
+        fsio::not_an_input(&planned.iter().map(PathBuf::as_path).collect::<Vec<_>>(), &inputs)?;
         fsio::make_dir(dir)?;
         with_cast(cast_path, size, outputs.replace, |cast| run(&script, path, size, &mut ToDir { ..sink }, cast))
     } else {

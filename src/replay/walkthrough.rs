@@ -71,18 +71,22 @@ pub fn walkthrough_frames(lesson: crate::lesson::Lesson, size: (u16, u16)) -> Re
 }
 
 /// `cll walkthrough --headless`: the lesson's frames into `dir`, or onto `out` without one.
+/// No frame may land on one of `inputs` (the lesson's file, the scenario files it names).
 pub fn write_walkthrough(
     lesson: crate::lesson::Lesson,
     size: (u16, u16),
     dir: Option<&Path>,
     replace: Replace,
+    inputs: &[&Path],
     out: &mut impl Write,
 ) -> Result<()> {
     match dir {
         Some(dir) => {
             let sink = ToDir { dir, ansi: false, replace };
             let names = lesson.steps.iter().enumerate().map(|(i, s)| format!("{:02}-{}", i + 1, s.when.slug()));
-            fsio::can_write_all(&names.flat_map(|n| sink.paths(&n)).collect::<Vec<_>>(), replace)?;
+            let planned: Vec<_> = names.flat_map(|n| sink.paths(&n)).collect();
+            fsio::can_write_all(&planned, replace)?;
+            fsio::not_an_input(&planned.iter().map(|p| p.as_path()).collect::<Vec<_>>(), inputs)?;
             fsio::make_dir(dir)?;
             walkthrough(lesson, size, &mut ToDir { ..sink })
         }

@@ -7,6 +7,9 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 
+#[path = "support/original_configs.rs"]
+mod original_configs;
+
 struct Ran {
     code: i32,
     stdout: String,
@@ -281,12 +284,7 @@ fn endless_and_malformed_files_are_refused_with_their_place() {
 #[test]
 fn xml_configs_are_read_strictly() {
     let d = dir("xml");
-    let original = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../shared/reference/original-configs/EA_4UAV_LL.xml"
-    ))
-    .or_else(|_| std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/EA_4UAV_LL.xml")))
-    .unwrap();
+    let original = original_configs::config_xml("EA_4UAV_LL");
     let first_fuel = original.find("<fuel>20</fuel>").unwrap();
     let edit = |with: &str| format!("{}{with}{}", &original[..first_fuel], &original[first_fuel + 15..]);
     for (name, text, message) in [

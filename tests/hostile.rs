@@ -179,6 +179,14 @@ fn batch_records_are_read_strictly_and_without_unbounded_allocation() {
     let deduped = cll_in(&d, &["report", "f.jsonl", "f.jsonl", "--dedupe"]);
     assert_eq!(deduped.code, 0, "{}", deduped.stderr);
     assert!(deduped.stdout.contains("3 runs"), "{}", deduped.stdout);
+    // Runs that halted at different episodes have no run-averaged curve: said, not silent.
+    let curves = cll_in(&d, &["report", "f.jsonl", "--curves", "curves"]);
+    assert_eq!(curves.code, 0, "{}", curves.stderr);
+    assert!(
+        curves.stderr.contains("no curves written: its runs ran different numbers of episodes"),
+        "{}",
+        curves.stderr
+    );
     let text = std::fs::read_to_string(d.join("f.jsonl")).unwrap();
     std::fs::write(d.join("open.jsonl"), text.trim_end()).unwrap();
     let open = cll_in(&d, &["report", "open.jsonl"]);

@@ -124,7 +124,18 @@ pub fn run(cli: Cli, out: &mut impl Write) -> Result<()> {
                 crate::experiment::figures::write_all(&report, Path::new(&dir), replace(force), &inputs)?;
             }
             if let Some(dir) = curves {
-                report.write_curves(Path::new(&dir), replace(force), &inputs)?;
+                let written = report.write_curves(Path::new(&dir), replace(force), &inputs)?;
+                // A condition whose runs ran different lengths (a layer halted early) has no
+                // run-averaged curve: say so rather than write nothing in silence.
+                for c in report.conditions.iter().filter(|c| c.layer_curves().is_none()) {
+                    warn(&format!(
+                        "warning: {}: no curves written: its runs ran different numbers of episodes (a layer halted early)",
+                        crate::text::clean(&c.condition.label())
+                    ));
+                }
+                if written.is_empty() {
+                    warn(&format!("warning: {dir}: no condition has a run-averaged curve; nothing written"));
+                }
             }
             // JSON escapes control characters itself; a CSV stays exact unless it goes to a terminal.
             let text = match format {

@@ -226,12 +226,12 @@ fn the_world_shows_the_policy_the_scores_measured() {
                     assert_eq!(strip.policy.iter().collect::<String>(), bits, "{learner:?} moment {i}");
                     assert_eq!(strip.offspring.is_some(), snap.candidate.is_some());
                     // Between episodes, a policy without ties scores as its bits say on every
-                    // subtask the run measured by evaluation (and, for the EA, on its own).
+                    // subtask the run measured by evaluation (and, for the EA, on its own); the
+                    // one Q-learning's training episode scored is said to be.
                     let row = snap.curve.episode(snap.curve.len() - 1);
                     if !snap.position.in_episode && !bits.contains('?') && !bits.contains('·') {
-                        let training = snap.setup.layers[snap.position.layer.min(2)].subtask.index();
                         for (j, expected) in [(0, strip.lo as f64), (1, strip.tz as f64)] {
-                            if learner == LearnerKind::Ea || j != training {
+                            if snap.scored_in_training != Some(j) {
                                 assert_eq!(row[j], expected, "{learner:?} moment {i} subtask {j}: {bits}");
                             }
                         }
@@ -286,4 +286,33 @@ fn the_restoring_claims_hold_when_replayed() {
         }
     }
     assert!(checked >= 5, "{checked} events checked");
+}
+
+/// Where a Q-learning layer halts on its training episode's score, World shows the greedy policy
+/// and Scores that episode's score: the Scores say so (`~`), and World's episode row scores
+/// exactly what they show.
+#[test]
+fn a_score_from_q_learnings_training_episode_is_said_to_be_and_matches_the_episode_row() {
+    use cll_lab::ui::view::world::WorldModel;
+    use cll_lab::ui::{Action, App, Budget, ViewModel};
+    for seed in 1..=3 {
+        let overrides = Overrides::default().learner(LearnerKind::Q).seed(seed);
+        let mut app = App::new(
+            cll_lab::ui::open_labs("lotz-8", &overrides, None).unwrap(),
+            Budget::Unlimited { episodes_per_tick: 1 },
+        );
+        app.update(Action::FinishLayer);
+        let snap = app.lead().snapshot();
+        let Some(j) = snap.scored_in_training else {
+            panic!("seed {seed}: the halting score is the training episode's")
+        };
+        let vm = ViewModel::build(&app);
+        let side = &vm.sides[0];
+        assert!(side.scores.latest.get(j).is_some() && side.scores.scored_in_training == Some(j));
+        let WorldModel::Lotz(strip) = &side.world.world else { panic!() };
+        let row = snap.curve.episode(snap.curve.len() - 1);
+        let episode_lo = strip.episode.iter().take_while(|b| **b == 1).count() as f64;
+        assert_eq!(j, 0, "seed {seed}");
+        assert_eq!(row[0], episode_lo, "seed {seed}: the Scores' lo is the episode row's");
+    }
 }

@@ -187,6 +187,11 @@ impl<D: Domain> Engine<D> {
             curve: &self.curve,
             layer_ends: &self.layer_ends,
             counters: core.counters,
+            scored_in_training: if ea {
+                None
+            } else {
+                core.recorded_measures.iter().position(|m| matches!(m, core::Measure::Trained(_)))
+            },
         }
     }
 

@@ -59,6 +59,10 @@ pub struct Snapshot<'a> {
     pub curve: &'a ScoreCurve,
     pub layer_ends: &'a [LayerEnd],
     pub counters: Counters,
+    /// Q-learning only: the subtask whose latest score is its training episode's own (that
+    /// episode explores; World's `episode` row shows what it played), not a greedy evaluation
+    /// of the policy the other panels show.
+    pub scored_in_training: Option<usize>,
 }
 
 impl Snapshot<'_> {

@@ -17,13 +17,14 @@ fn centered(area: Rect, width: u16, height: u16) -> Rect {
 }
 
 /// What every mark and short word on screen means.
-pub const LEGEND: [&str; 6] = [
+pub const LEGEND: [&str; 7] = [
     " Marks: ▶ current state  Δ changed this layer  ↺ reverted  * mutated",
     " ▸ selected ! event's ≠ other run · Origin: r random m mutation L LTM g given",
     " unvisit/depot: closest unvisited cell/depot; +6: 6 more tie; …#17: state 17",
     " low, >90%: fuel; depot: at one; buf≥5: 5+ cells buffered; air/gnd/out",
     " World: A airborne a grounded ✗ out + target ▣ depot ▓░· seen all/some/none",
     " LO*TZ: L/T prefix/suffix ^ mutated ? tie offspr. offspring ▀ event",
+    " Scores: 0.81~ scored by Q-learning's exploring episode (World: episode)",
 ];
 
 /// The help overlay: every binding, then the legend of marks.

@@ -35,6 +35,8 @@ pub struct ScoresPanel {
     pub layer: String,
     /// The latest recorded score of every subtask, as shown (raw counts for LO*TZ).
     pub latest: Vec<String>,
+    /// The subtask whose latest score is a Q-learning training episode's, marked `~`.
+    pub scored_in_training: Option<usize>,
 }
 
 impl ScoresPanel {
@@ -116,6 +118,7 @@ impl ScoresPanel {
                 .get(snap.position.layer)
                 .map_or(String::new(), |l| format!("L{} {}", snap.position.layer + 1, clean(&l.name))),
             latest,
+            scored_in_training: snap.scored_in_training,
         }
     }
 }
@@ -136,7 +139,8 @@ impl Widget for &ScoresPanel {
                 } else {
                     id.clone()
                 };
-                [Span::styled(format!("{symbol}{id} "), theme.subtask(j)), Span::raw(format!("{latest} "))]
+                let source = if self.scored_in_training == Some(j) { "~" } else { "" };
+                [Span::styled(format!("{symbol}{id} "), theme.subtask(j)), Span::raw(format!("{latest}{source} "))]
             })
             .collect();
         // The events count goes in the title, so a short panel keeps its rows for the curves.

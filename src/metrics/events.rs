@@ -7,7 +7,9 @@
 //!   not (a subtask nobody has trained cannot be forgotten; the layer that trains it is learning
 //!   it, not forgetting it).
 //! - At the start of such a layer the subtask's reference is its score at the previous layer's
-//!   end; while watched, the reference rises with every higher score (its best since then).
+//!   end (or, where that layer halted on an exploring training episode's score of the subtask —
+//!   Q-learning — its first greedy score in this layer); while watched, the reference rises with
+//!   every higher score (its best since then).
 //! - An event fires when the score stays more than `drop` × the subtask's highest score below the
 //!   reference for `sustain` episodes in a row, or is below it at the layer's last episode (so a
 //!   drop from one layer end to the next is never missed). The event is dated at the first
@@ -92,6 +94,11 @@ pub struct Schedule<'a> {
     pub layer_ends: &'a [u64],
     /// Each subtask's highest score.
     pub maxes: &'a [f64],
+    /// Per ended layer: its last row scored its subtask by an exploring training episode
+    /// (Q-learning's layer that halted before its fully greedy last episode). Such a score is
+    /// no reference: the next layer takes the subtask's first greedy score instead. Empty when
+    /// unknown.
+    pub explored_ends: &'a [bool],
 }
 
 impl EventFinder {
@@ -156,7 +163,10 @@ impl EventFinder {
         let training = schedule.layer_subtasks.get(layer).copied();
         for (j, watch) in self.watches.iter_mut().enumerate() {
             let watched = trained.contains(&j) && training != Some(j) && start > 0;
-            let reference = watched.then(|| {
+            let explored = layer > 0
+                && schedule.explored_ends.get(layer - 1) == Some(&true)
+                && schedule.layer_subtasks.get(layer - 1) == Some(&j);
+            let reference = (watched && !explored).then(|| {
                 let episode = start - 1;
                 Point { episode, score: curve.episode(episode).get(j).copied().unwrap_or(0.0) }
             });
@@ -168,10 +178,14 @@ impl EventFinder {
 impl Watch {
     /// Reads one row; returns an event (without subtask and layer) when one fires.
     fn read(&mut self, point: Point, threshold: f64, sustain: usize) -> Option<ForgettingEvent> {
-        let reference = self.reference?;
         if !self.watched {
             return None;
         }
+        // A layer start without a reference takes the first score it reads.
+        let Some(reference) = self.reference else {
+            self.reference = Some(point);
+            return None;
+        };
         if !self.armed {
             self.recovered = if point.score >= reference.score { self.recovered + 1 } else { 0 };
             if self.recovered >= sustain {
@@ -222,7 +236,7 @@ mod tests {
     const QUICK: EventRule = EventRule { drop: 0.1, sustain: 2 };
 
     fn found(rows: &[[f64; 2]], layers: &[usize], ends: &[u64]) -> Vec<(usize, usize, usize, usize)> {
-        let schedule = Schedule { layer_subtasks: layers, layer_ends: ends, maxes: &[1.0, 1.0] };
+        let schedule = Schedule { layer_subtasks: layers, layer_ends: ends, maxes: &[1.0, 1.0], explored_ends: &[] };
         EventFinder::all(&curve(rows), schedule, QUICK)
             .iter()
             .map(|e| (e.subtask, e.layer, e.reference.episode, e.drop.episode))
@@ -261,6 +275,26 @@ mod tests {
     }
 
     #[test]
+    fn an_exploring_layer_end_score_is_no_reference() {
+        // Layer 1 trains subtask 0 and halts on an exploring episode's 1.0; greedily the
+        // policy scores 0.0 from the next layer on: no forgetting, only another measure.
+        let rows = [[0.0, 0.0], [1.0, 0.0], [0.0, 0.0], [0.0, 0.0], [0.0, 0.0]];
+        let at = |explored: &[bool]| {
+            let schedule =
+                Schedule { layer_subtasks: &[0, 1], layer_ends: &[2, 5], maxes: &[1.0, 1.0], explored_ends: explored };
+            EventFinder::all(&curve(&rows), schedule, QUICK).len()
+        };
+        assert_eq!(at(&[false, false]), 1);
+        assert_eq!(at(&[true, false]), 0);
+        // Taken from the first greedy score, the reference still catches a later drop.
+        let rows = [[0.0, 0.0], [1.0, 0.0], [0.5, 0.0], [0.0, 0.0], [0.0, 0.0]];
+        let schedule =
+            Schedule { layer_subtasks: &[0, 1], layer_ends: &[2, 5], maxes: &[1.0, 1.0], explored_ends: &[true] };
+        let events = EventFinder::all(&curve(&rows), schedule, QUICK);
+        assert_eq!(events.iter().map(|e| (e.reference.episode, e.drop.episode)).collect::<Vec<_>>(), vec![(2, 3)]);
+    }
+
+    #[test]
     fn reading_in_pieces_or_after_stepping_back_finds_the_same_events() {
         let rows = [[1.0, 1.0], [0.0, 1.0], [0.0, 0.0], [1.0, 0.5], [0.0, 1.0], [0.0, 1.0], [0.0, 1.0]];
         let layers = [0, 1, 1];
@@ -269,6 +303,7 @@ mod tests {
             layer_subtasks: &layers,
             layer_ends: &ends[..ends.iter().filter(|&&e| e as usize <= n).count()],
             maxes: &[1.0, 1.0],
+            explored_ends: &[],
         };
         let whole = EventFinder::all(&curve(&rows), schedule(rows.len()), QUICK);
         let mut pieces = EventFinder::default();

@@ -31,7 +31,10 @@ fn largest_drop(s: &Sourced) -> Option<(usize, String, f64)> {
             Some(*end)
         })
         .collect();
-    let schedule = Schedule { layer_subtasks: &layer_subtasks?, layer_ends: &layer_ends, maxes: &maxes };
+    // A record does not say which layers halted, so Q-learning's exploring layer-end scores are
+    // references here (the lab, which knows, takes the next greedy score instead).
+    let schedule =
+        Schedule { layer_subtasks: &layer_subtasks?, layer_ends: &layer_ends, maxes: &maxes, explored_ends: &[] };
     let events = EventFinder::all(&curve, schedule, RULE);
     events
         .iter()

@@ -241,6 +241,8 @@ pub fn can_write_all(paths: &[PathBuf], replace: Replace) -> Result<()> {
 pub struct Writing {
     path: PathBuf,
     to: Into,
+    /// The temporary file on the list of those a signal removes.
+    _registered: Option<crate::interrupt::Registered>,
 }
 
 enum Into {
@@ -275,7 +277,11 @@ pub fn create(path: &Path, replace: Replace) -> Result<Writing> {
             Into::Temporary(tmp, matches!(target, Target::Replace))
         }
     };
-    Ok(Writing { path: path.to_path_buf(), to })
+    let registered = match &to {
+        Into::Temporary(tmp, _) => Some(crate::interrupt::Registered::new(tmp.path().to_path_buf())),
+        Into::InPlace(_) => None,
+    };
+    Ok(Writing { path: path.to_path_buf(), to, _registered: registered })
 }
 
 impl Write for Writing {

@@ -12,6 +12,7 @@ pub mod error;
 pub mod experiment;
 pub mod fsio;
 pub mod ids;
+pub mod interrupt;
 pub mod lab;
 pub mod learners;
 pub mod lesson;

@@ -13,6 +13,9 @@ fn main() -> ExitCode {
         return ExitCode::from(2);
     }
     let cli = cll_lab::cli::Cli::parse();
+    if let Err(e) = cll_lab::interrupt::install() {
+        cll_lab::cli::warn(&format!("warning: signals: {e}"));
+    }
     let mut stdout = std::io::stdout().lock();
     match cll_lab::cli::run(cli, &mut stdout) {
         Ok(()) => ExitCode::SUCCESS,

@@ -353,3 +353,40 @@ fn output_failures_are_errors_not_panics() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("No space left on device"));
     std::fs::remove_dir_all(&d).unwrap();
 }
+
+/// A command ended by a signal while it writes a file leaves no temporary file behind, and no
+/// output half written: the recording never appears.
+#[test]
+fn a_signal_during_a_write_leaves_nothing_half_written() {
+    let d = dir("signal");
+    let mut script = String::from("scenario uav-quick\nsize 80x24\n");
+    for i in 0..20_000 {
+        script += &format!("step\nsnapshot s{i}\n");
+    }
+    std::fs::write(d.join("long.replay"), script).unwrap();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_cll"))
+        .current_dir(&d)
+        .args(["replay", "long.replay", "--cast", "long.cast"])
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let partials = || {
+        std::fs::read_dir(&d)
+            .unwrap()
+            .filter(|e| e.as_ref().unwrap().file_name().to_string_lossy().ends_with(".partial"))
+            .count()
+    };
+    let started = std::time::Instant::now();
+    while partials() == 0 {
+        assert!(started.elapsed() < std::time::Duration::from_secs(20), "no temporary file appeared");
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
+    let pid = child.id().to_string();
+    assert!(Command::new("kill").args(["-TERM", &pid]).status().unwrap().success());
+    let status = child.wait().unwrap();
+    assert_eq!(status.code(), Some(143));
+    assert_eq!(partials(), 0, "a temporary file was left behind");
+    assert!(!d.join("long.cast").exists());
+    std::fs::remove_dir_all(&d).unwrap();
+}

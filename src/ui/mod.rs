@@ -189,6 +189,7 @@ pub fn run_app(app: App) -> Result<()> {
     }
     let mut app = app.with_color(std::env::var_os("NO_COLOR").is_none_or(|v| v.is_empty()));
     let mut events = terminal::TerminalEvents::install().map_err(Error::io("handling signals"))?;
+    crate::interrupt::set_terminal_owned(true);
     let size = crossterm::terminal::size().map_err(Error::io("reading the terminal's size"))?;
     let area = drawn_area(size.0, size.1);
     let options = ratatui::TerminalOptions { viewport: ratatui::Viewport::Fixed(area) };

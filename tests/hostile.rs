@@ -147,6 +147,18 @@ fn resume_touches_only_this_batchs_file() {
 #[test]
 fn a_batch_file_is_written_by_one_batch_at_a_time() {
     let d = dir("lock");
+    // Held by another process's lock (here, this test's), the file is refused and left as it is.
+    let held = std::fs::OpenOptions::new().create(true).append(true).open(d.join("held.jsonl")).unwrap();
+    held.try_lock().unwrap();
+    for resume in [false, true] {
+        let mut args = vec!["batch", "lotz-8", "--runs", "2", "--out", "held.jsonl"];
+        if resume {
+            args.push("--resume");
+        }
+        refused(&cll_in(&d, &args), "another batch is writing this file");
+        assert_eq!(std::fs::metadata(d.join("held.jsonl")).unwrap().len(), 0);
+    }
+    drop(held);
     let args = ["batch", "lotz-20", "--runs", "40", "--jobs", "1", "--out", "same.jsonl"];
     let first =
         Command::new(env!("CARGO_BIN_EXE_cll")).current_dir(&d).args(args).stderr(Stdio::null()).spawn().unwrap();

@@ -59,7 +59,8 @@ pub fn run(cli: Cli, out: &mut impl Write) -> Result<()> {
         }
         Some(Command::Batch { scenario, runs, out: file, choices, episodes, jobs, shard, resume }) => {
             let scenario_value = scenario::open(&scenario, &choices.overrides(episodes))?;
-            let options = batch::BatchOptions { runs, jobs: jobs.map(|j| j as usize), shard, resume };
+            let options =
+                batch::BatchOptions { runs, running: batch::Running { jobs: jobs.map(|j| j as usize), shard, resume } };
             let mut progress = crate::experiment::progress::Reporter::new(&scenario);
             let summary =
                 batch::run_batch(&scenario_value, &options, Path::new(&file), &mut |done, total, steps, secs| {
@@ -100,7 +101,7 @@ pub fn run(cli: Cli, out: &mut impl Write) -> Result<()> {
                 plan.write_manifest()?;
                 return write_out(out, &sweep::slurm_script(&plan, array_size)?);
             }
-            let options = sweep::SweepOptions { jobs: jobs.map(|j| j as usize), shard, resume };
+            let options = batch::Running { jobs: jobs.map(|j| j as usize), shard, resume };
             let mut progress = crate::experiment::progress::Reporter::new(&format!("sweep {}", plan.dir.display()));
             let summary = sweep::run_sweep(&plan, &options, &mut |done, total, steps, secs| {
                 progress.update(done, total, steps, secs)

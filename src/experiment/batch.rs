@@ -43,14 +43,20 @@ impl Shard {
     }
 }
 
-/// How a batch is run.
-#[derive(Clone, Debug)]
-pub struct BatchOptions {
-    pub runs: u64,
+/// How runs are carried out, by a batch or a sweep: none of it changes a record.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Running {
     /// Worker threads (default: one per core).
     pub jobs: Option<usize>,
     pub shard: Option<Shard>,
     pub resume: bool,
+}
+
+/// How a batch is run.
+#[derive(Clone, Debug)]
+pub struct BatchOptions {
+    pub runs: u64,
+    pub running: Running,
 }
 
 /// What a batch did.
@@ -74,7 +80,7 @@ impl BatchSummary {
             self.kept,
             self.wanted,
             options.runs,
-            if options.shard.is_some() { "shard" } else { "batch" },
+            if options.running.shard.is_some() { "shard" } else { "batch" },
             self.seconds,
             self.agent_steps as f64 / self.seconds.max(1e-9) / 1e6,
         )
@@ -185,16 +191,16 @@ pub fn run_batch(
 ) -> Result<BatchSummary> {
     let file = out.display().to_string();
     let io = |source| Error::Io { context: file.clone(), source };
-    let wanted: Vec<u64> = (0..options.runs).filter(|&i| options.shard.is_none_or(|s| s.includes(i))).collect();
+    let wanted: Vec<u64> = (0..options.runs).filter(|&i| options.running.shard.is_none_or(|s| s.includes(i))).collect();
     let mut writer = open_locked(out)?;
-    let done = kept_runs(scenario, options.runs, out, options.resume)?;
+    let done = kept_runs(scenario, options.runs, out, options.running.resume)?;
     let pending: Vec<u64> = wanted.iter().copied().filter(|i| !done.contains(i)).collect();
     let kept = (wanted.len() - pending.len()) as u64;
     let start = Instant::now();
     let total = pending.len() as u64;
     let mut summary = BatchSummary { wanted: wanted.len() as u64, kept, written: 0, agent_steps: 0, seconds: 0.0 };
     let work = |&run: &u64| record_line(scenario, options.runs, run);
-    super::in_order::run_in_order(&pending, options.jobs, work, |_, (line, steps)| {
+    super::in_order::run_in_order(&pending, options.running.jobs, work, |_, (line, steps)| {
         writer.write_all(format!("{line}\n").as_bytes()).map_err(io)?;
         writer.flush().map_err(io)?;
         summary.written += 1;

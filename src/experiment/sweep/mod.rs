@@ -16,7 +16,7 @@ use std::path::{Path, PathBuf};
 
 pub use grid::{Axis, MAX_POINTS, points};
 pub use manifest::{MANIFEST, Manifest, Point, SWEEP_SCHEMA};
-pub use run::{SweepOptions, SweepSummary, run_sweep};
+pub use run::{SweepSummary, run_sweep};
 pub use slurm::slurm_script;
 pub use table::{PointRow, SweepTable, TABLE_SCHEMA, sweep_table};
 

@@ -7,16 +7,7 @@ use std::time::Instant;
 
 use super::Sweep;
 use crate::error::{Error, Result};
-use crate::experiment::batch::{self, Progress, Shard};
-
-/// How a sweep is run.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct SweepOptions {
-    /// Worker threads (default: one per core).
-    pub jobs: Option<usize>,
-    pub shard: Option<Shard>,
-    pub resume: bool,
-}
+use crate::experiment::batch::{self, Progress};
 
 /// What a sweep did.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -33,7 +24,7 @@ pub struct SweepSummary {
 
 impl SweepSummary {
     /// One line for stderr.
-    pub fn describe(&self, options: &SweepOptions) -> String {
+    pub fn describe(&self, options: &batch::Running) -> String {
         format!(
             "{} points; {} runs written, {} kept, of {} in this {}; {:.1} s, {:.2} M agent-steps/s",
             self.points,
@@ -49,7 +40,7 @@ impl SweepSummary {
 
 /// Runs the sweep's jobs into its folder (the manifest written first). `progress` hears of
 /// every finished run of the whole sweep.
-pub fn run_sweep(sweep: &Sweep, options: &SweepOptions, progress: &mut Progress<'_>) -> Result<SweepSummary> {
+pub fn run_sweep(sweep: &Sweep, options: &batch::Running, progress: &mut Progress<'_>) -> Result<SweepSummary> {
     sweep.write_manifest()?;
     let runs = sweep.manifest.runs;
     let points = sweep.scenarios.len();

@@ -128,7 +128,11 @@ pub fn each_line(path: &Path, mut each: impl FnMut(Line) -> Result<()>) -> Resul
     let mut end = 0u64;
     loop {
         let mut bytes = Vec::new();
-        let read = (&mut reader).take(RECORD_LINE_CAP + 1).read_until(b'\n', &mut bytes).map_err(Error::io(&file))?;
+        let read = (&mut reader)
+            .take(RECORD_LINE_CAP + 1)
+            .read_until(b'\n', &mut bytes)
+            // As any other input that cannot be read: the file is named, exit 2.
+            .map_err(|e| InputError::one(&file, format!("line {}", number + 1), format!("cannot be read: {e}")))?;
         if read == 0 {
             return Ok(());
         }

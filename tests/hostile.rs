@@ -270,6 +270,8 @@ fn endless_and_malformed_files_are_refused_with_their_place() {
         (vec!["report", "/dev/zero"], "line 1: is longer than the 16 MB a record may have"),
         (vec!["check", "forgetting", "/dev/zero"], "/dev/zero"),
         (vec!["report", "missing.jsonl"], "missing.jsonl: file: cannot be read"),
+        (vec!["report", "/proc/self/mem"], "/proc/self/mem: line 1: cannot be read"),
+        (vec!["run", "/proc/self/mem"], "/proc/self/mem: file: cannot be read"),
         (vec!["check", "reference", "--configs", "/nonexistent"], "/nonexistent: --configs: is not a folder"),
         (vec!["bach"], "did you mean `cll batch`?"),
     ] {

@@ -4,7 +4,7 @@
 use crate::domains::Watch;
 use crate::domains::{Domain, Lotz, Uav};
 use crate::engine::{Counters, Engine, LayerEnd, Moment, Position, Probe, ScoreCurve, Setup, Snapshot};
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::ids::SubtaskId;
 use crate::memory::WorkingMemory;
 use crate::metrics::events::{EventFinder, RULE, Schedule};
@@ -47,6 +47,29 @@ impl Lab {
     /// ([`scenario::open`]).
     pub fn open(source: &str, overrides: &Overrides) -> Result<Self> {
         Ok(Self::new(scenario::open(source, overrides)?))
+    }
+
+    /// A run made to be forked at its final layer's start ([`Engine::fork`]).
+    pub fn prefix(scenario: ValidScenario) -> Self {
+        let mut lab = Self::new(scenario);
+        on_engine!(&mut lab, e => e.keep_prefix());
+        lab
+    }
+
+    /// Runs to the final layer's start.
+    pub fn run_to_final_layer(&mut self) {
+        on_engine!(self, e => e.run_to_final_layer())
+    }
+
+    /// This prefix, at its final layer's start, forked into the run of `scenario`
+    /// ([`crate::engine::same_prefix`] with the prefix's scenario).
+    pub fn fork(&self, scenario: ValidScenario) -> Result<Self> {
+        let setup = Setup::new(scenario);
+        let fork = match self {
+            Lab::Lotz(e) => e.fork(setup).map(|f| Lab::Lotz(Box::new(f))),
+            Lab::Uav(e) => e.fork(setup).map(|f| Lab::Uav(Box::new(f))),
+        };
+        fork.map_err(Error::Failed)
     }
 
     pub fn step(&mut self) {

@@ -58,7 +58,9 @@ fn manifest(dir: &Path) -> serde_json::Value {
 fn every_point_is_its_own_batch_whatever_the_shards_and_threads() {
     let d = dir("points");
     let whole = d.join("whole");
-    ok(&sweep_args(whole.to_str().unwrap(), &["--jobs", "2"]));
+    let (code, _, stderr) = cll(&sweep_args(whole.to_str().unwrap(), &["--jobs", "2"]));
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stderr.contains("points 1–4 forked at the final layer's start"), "{stderr}");
     let m = manifest(&whole);
     assert_eq!(m["schema"], "cll-sweep/1");
     let points = m["points"].as_array().unwrap();
@@ -72,25 +74,21 @@ fn every_point_is_its_own_batch_whatever_the_shards_and_threads() {
             r#"["ltm_probability=0.5","memory=cll"]"#
         ]
     );
-    // A point's file is byte for byte the batch of that point.
-    let alone = d.join("alone.jsonl");
-    ok(&[
-        "batch",
-        "lotz-8",
-        "--runs",
-        "3",
-        "--episodes",
-        "6",
-        "--set",
-        "ea.mutation_rate=0.3",
-        "--set",
-        "ltm_probability=0.5",
-        "--set",
-        "memory=cll",
-        "--out",
-        alone.to_str().unwrap(),
-    ]);
-    assert_eq!(std::fs::read(whole.join("point-4.jsonl")).unwrap(), std::fs::read(&alone).unwrap());
+    // Every point's file is byte for byte the batch of that point, though the four points,
+    // equal but for memory and T, were forked from one run of the first two layers.
+    for (k, set) in points.iter().enumerate() {
+        let alone = d.join(format!("alone-{k}.jsonl"));
+        let mut args = vec!["batch", "lotz-8", "--runs", "3", "--episodes", "6", "--set", "ea.mutation_rate=0.3"];
+        let settings: Vec<String> =
+            set["set"].as_array().unwrap().iter().map(|v| v.as_str().unwrap().to_string()).collect();
+        for setting in &settings {
+            args.extend(["--set", setting.as_str()]);
+        }
+        args.extend(["--out", alone.to_str().unwrap()]);
+        ok(&args);
+        let point = whole.join(format!("point-{}.jsonl", k + 1));
+        assert_eq!(lines(&point), lines(&alone), "point {}", k + 1);
+    }
     // Three shards as separate processes at once, into one folder, on one thread each.
     let shards = d.join("shards");
     let shards_s = shards.to_str().unwrap();
@@ -187,7 +185,90 @@ fn bad_grids_are_refused_naming_the_field() {
     let (code, _, stderr) = cll(&["sweep", "lotz-8", "--grid", "ltm_probability=0,,1", "--runs", "2", "--out", out]);
     assert_eq!(code, 2);
     assert!(stderr.contains("value 2 is empty"), "{stderr}");
+    let (code, _, stderr) = cll(&[
+        "sweep",
+        "lotz-8",
+        "--grid",
+        "ltm_probability=0.5,1",
+        "--point",
+        "ltm_probability=0.50",
+        "--runs",
+        "2",
+        "--out",
+        out,
+    ]);
+    assert_eq!(code, 2);
+    assert!(
+        stderr.contains("point 3 (ltm_probability=0.50) is the same scenario as point 1 (ltm_probability=0.5)"),
+        "{stderr}"
+    );
+    let (code, _, stderr) = cll(&["sweep", "lotz-8", "--point", "memory=ll,memory=cll", "--runs", "2", "--out", out]);
+    assert_eq!(code, 2);
+    assert!(stderr.contains("memory: is given twice"), "{stderr}");
     assert!(!Path::new(out).exists(), "nothing is written for a refused sweep");
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
+fn points_beside_the_grid_are_crossed_with_the_axes_they_do_not_set_and_fork_with_the_rest() {
+    let d = dir("beside");
+    let out = d.join("s");
+    let args = [
+        "sweep",
+        "lotz-8",
+        "--memory",
+        "cll",
+        "--grid",
+        "learner=ea,q",
+        "--grid",
+        "ltm_probability=0,1",
+        "--point",
+        "memory=ll,ltm_probability=0.75",
+        "--runs",
+        "2",
+        "--episodes",
+        "8",
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    let (code, _, stderr) = cll(&args);
+    assert_eq!(code, 0, "{stderr}");
+    let m = manifest(&out);
+    let sets: Vec<String> = m["points"].as_array().unwrap().iter().map(|p| p["set"].to_string()).collect();
+    assert_eq!(
+        sets[4..],
+        [r#"["learner=ea","memory=ll","ltm_probability=0.75"]"#, r#"["learner=q","memory=ll","ltm_probability=0.75"]"#]
+    );
+    assert_eq!(m["beside"].to_string(), r#"[["memory=ll","ltm_probability=0.75"]]"#);
+    // Each learner's two CLL points and its LL reference are one run until the final layer.
+    assert!(stderr.contains("points 1, 2, 5 and 3, 4, 6 forked at the final layer's start"), "{stderr}");
+    // The reference's file is its own batch's (the same overrides, in the same order).
+    let alone = d.join("ll-q.jsonl");
+    let batch = [
+        "batch",
+        "lotz-8",
+        "--memory",
+        "cll",
+        "--set",
+        "learner=q",
+        "--set",
+        "memory=ll",
+        "--set",
+        "ltm_probability=0.75",
+        "--runs",
+        "2",
+        "--episodes",
+        "8",
+        "--out",
+        alone.to_str().unwrap(),
+    ];
+    ok(&batch);
+    assert_eq!(lines(&alone).len(), 2);
+    assert_eq!(lines(&out.join("point-6.jsonl")), lines(&alone));
+    // The folder is the sweep: it runs as its manifest says and takes no grid of its own.
+    let (code, _, stderr) = cll(&["sweep", out.to_str().unwrap(), "--point", "memory=ll"]);
+    assert_eq!(code, 2);
+    assert!(stderr.contains("is a sweep folder"), "{stderr}");
     std::fs::remove_dir_all(&d).unwrap();
 }
 

@@ -149,6 +149,10 @@ pub enum Command {
         /// (ltm_probability=0,0.25,0.5); repeatable, the first axis varying slowest.
         #[arg(long, value_name = "PATH=V1,V2,...", value_parser = sweep::Axis::parse)]
         grid: Vec<sweep::Axis>,
+        /// A point beside the grid (memory=ll,ltm_probability=0.75), crossed with the axes whose
+        /// paths it does not set; repeatable.
+        #[arg(long, value_name = "PATH=V,...", value_parser = sweep::Beside::parse)]
+        point: Vec<sweep::Beside>,
         /// Runs of every grid point.
         #[arg(long, value_parser = clap::value_parser!(u64).range(1..=10_000_000))]
         runs: Option<u64>,

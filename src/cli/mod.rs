@@ -73,6 +73,7 @@ pub fn run(cli: Cli, out: &mut impl Write) -> Result<()> {
         Some(Command::Sweep {
             target,
             grid,
+            point,
             runs,
             out: dir,
             choices,
@@ -85,7 +86,14 @@ pub fn run(cli: Cli, out: &mut impl Write) -> Result<()> {
             format,
             array_size,
         }) => {
-            let request = sweep::Request { target, grid, runs, out: dir, overrides: choices.overrides(episodes) };
+            let request = sweep::Request {
+                target,
+                grid,
+                beside: point.into_iter().map(|p| p.0).collect(),
+                runs,
+                out: dir,
+                overrides: choices.overrides(episodes),
+            };
             let plan = sweep::Sweep::resolve(&request)?;
             if table {
                 let table = sweep::sweep_table(&plan)?;

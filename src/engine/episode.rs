@@ -187,7 +187,11 @@ impl<D: Domain> Engine<D> {
             .map(|t| if updated { PolicySnapshot::after_update(t, q.alpha, q.gamma) } else { PolicySnapshot::of(t) })
             .collect();
         let scores = self.core.best.clone();
-        let cll = self.setup.memory() == MemoryKind::Cll;
+        // A prefix runs as LL and keeps the tables a fork into CLL stores ([`super::fork`]).
+        if let Some(kept) = self.prefix_tables.as_mut().filter(|_| !final_layer) {
+            kept.push(self.core.parent.clone());
+        }
+        let cll = self.setup.memory() == MemoryKind::Cll && self.prefix_tables.is_none();
         if cll && !final_layer {
             let tag = u16::try_from(layer).unwrap_or(u16::MAX);
             for (ltm, table) in self.core.ltm.iter_mut().zip(&self.core.parent) {

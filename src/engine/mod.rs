@@ -17,6 +17,7 @@
 mod capture;
 mod core;
 mod episode;
+mod fork;
 mod probe;
 mod record;
 mod saved;
@@ -34,6 +35,7 @@ use crate::memory::{LongTermMemory, PairOrigin, TableKind, WorkingMemory};
 use crate::rng::Rng;
 use crate::scenario::LearnerKind;
 
+pub use fork::same_prefix;
 pub use probe::Probe;
 pub use record::{Counters, EpisodeOutcome, LayerEnd, PolicySnapshot, ScoreCurve};
 pub use saved::{Checkpoint, Tier};
@@ -54,6 +56,8 @@ pub struct Engine<D: Domain> {
     timeline: saved::Timeline<D>,
     /// Set only while a probe replays the run ([`Engine::probe`]).
     capture: Option<capture::Capture>,
+    /// A prefix's tables at every non-final layer end, kept to fork it ([`fork`]).
+    prefix_tables: Option<Vec<Vec<WorkingMemory>>>,
 }
 
 impl<D: Domain> Engine<D> {
@@ -103,6 +107,7 @@ impl<D: Domain> Engine<D> {
             layer_ends: Vec::new(),
             timeline: saved::Timeline::new(total_episodes),
             capture: None,
+            prefix_tables: None,
         };
         engine.pin();
         engine

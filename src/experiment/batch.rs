@@ -99,6 +99,27 @@ pub fn record_line(scenario: &ValidScenario, runs: u64, run: u64) -> Result<(Str
     Ok((record.to_line()?, record.outcome.agent_steps))
 }
 
+/// Run `run` of points that are one run until the final layer ([`crate::engine::same_prefix`]):
+/// the layers before it run once and every point forks from there. Each point's line is the one
+/// [`record_line`] gives it; also returns the agent-steps simulated (the shared layers once).
+pub fn forked_lines(scenarios: &[&ValidScenario], runs: u64, run: u64) -> Result<(Vec<String>, u64)> {
+    let Some(first) = scenarios.first() else { return Ok((Vec::new(), 0)) };
+    let seed = run_seed(first.seed, run);
+    let mut prefix = Lab::prefix((*first).clone().with_seed(seed));
+    prefix.run_to_final_layer();
+    let shared = prefix.counters().agent_steps;
+    let mut simulated = shared;
+    let mut lines = Vec::with_capacity(scenarios.len());
+    for scenario in scenarios {
+        let mut lab = prefix.fork((*scenario).clone().with_seed(seed))?;
+        lab.run_to_end();
+        let record = BatchRecord::of(&lab, run, runs, scenario.seed);
+        simulated += record.outcome.agent_steps - shared;
+        lines.push(record.to_line()?);
+    }
+    Ok((lines, simulated))
+}
+
 /// The runs already whole in `out` (none for a new file). A folder or a link is refused; a file
 /// that holds records is refused without `resume`, and with it unless every line is a record of
 /// this batch (a run it has, once, with its seed); a torn last record is dropped so that

@@ -1,4 +1,5 @@
-//! The grid of a sweep: axes of settings (`--grid PATH=V1,V2,...`) and the points they span.
+//! The grid of a sweep: axes of settings (`--grid PATH=V1,V2,...`), points beside it
+//! (`--point PATH=V,...`), and the points they span.
 
 use serde::{Deserialize, Serialize};
 
@@ -59,9 +60,55 @@ fn split_values(list: &str) -> Vec<String> {
     out
 }
 
-/// The points of the grid, each as its settings (one per axis, in axis order); the first axis
-/// varies slowest. An axis named twice, or a grid of more than [`MAX_POINTS`], is refused.
-pub fn points(axes: &[Axis]) -> Result<Vec<Vec<Setting>>, String> {
+/// A point beside the grid: its settings, one value per field.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Beside(pub Vec<Setting>);
+
+impl Beside {
+    /// Parses `PATH=VALUE,PATH=VALUE,...`.
+    pub fn parse(text: &str) -> Result<Self, String> {
+        parse_point(text).map(Self)
+    }
+}
+
+/// Parses a point beside the grid, `PATH=VALUE,PATH=VALUE,...` (commas inside brackets, braces
+/// or quotes belong to a value); a path given twice is refused.
+pub fn parse_point(text: &str) -> Result<Vec<Setting>, String> {
+    let mut settings: Vec<Setting> = Vec::new();
+    for part in split_values(text) {
+        let setting = Setting::parse(&part)
+            .map_err(|e| format!("expected PATH=VALUE,PATH=VALUE,... (one value for each field): {e}"))?;
+        if setting.value.trim().is_empty() {
+            return Err(format!("{}: has no value, in {text:?}", setting.path));
+        }
+        if settings.iter().any(|s| s.path == setting.path) {
+            return Err(format!("{}: is given twice, in {text:?}", setting.path));
+        }
+        settings.push(setting);
+    }
+    Ok(settings)
+}
+
+/// The points of the grid, each as its settings (one per axis, in axis order; the first axis
+/// varies slowest), then every point beside it crossed with the axes whose paths it does not
+/// set (its own settings after theirs). An axis named twice, or more than [`MAX_POINTS`]
+/// points, is refused.
+pub fn points(axes: &[Axis], beside: &[Vec<Setting>]) -> Result<Vec<Vec<Setting>>, String> {
+    let mut out = grid(axes)?;
+    for extra in beside {
+        let free: Vec<Axis> = axes.iter().filter(|a| extra.iter().all(|s| s.path != a.path)).cloned().collect();
+        for mut point in grid(&free)? {
+            point.extend(extra.iter().cloned());
+            out.push(point);
+        }
+        if out.len() > MAX_POINTS {
+            return Err(format!("the sweep spans more than {MAX_POINTS} points"));
+        }
+    }
+    Ok(out)
+}
+
+fn grid(axes: &[Axis]) -> Result<Vec<Vec<Setting>>, String> {
     for (k, axis) in axes.iter().enumerate() {
         if axes[..k].iter().any(|a| a.path == axis.path) {
             return Err(format!("--grid {}: is given twice; list every value in one --grid", axis.path));
@@ -95,7 +142,7 @@ mod tests {
     fn axes_parse_and_span_the_grid_first_axis_slowest() {
         let t = Axis::parse("ltm_probability=0,0.5").unwrap();
         let l = Axis::parse("learner=ea,q").unwrap();
-        let grid = points(&[t, l]).unwrap();
+        let grid = points(&[t, l], &[]).unwrap();
         let names: Vec<String> =
             grid.iter().map(|p| p.iter().map(Setting::to_string).collect::<Vec<_>>().join(" ")).collect();
         assert_eq!(
@@ -110,6 +157,24 @@ mod tests {
         assert_eq!(Axis::parse("initial_policy=[1,2],null").unwrap().values, ["[1,2]", "null"]);
         assert!(Axis::parse("x=1,,2").is_err() && Axis::parse("x=1,1").is_err() && Axis::parse("x").is_err());
         let twice = Axis::parse("x=1").unwrap();
-        assert!(points(&[twice.clone(), twice]).is_err());
+        assert!(points(&[twice.clone(), twice], &[]).is_err());
+    }
+
+    #[test]
+    fn points_beside_the_grid_cross_the_axes_they_do_not_set() {
+        let t = Axis::parse("ltm_probability=0,0.5").unwrap();
+        let l = Axis::parse("learner=ea,q").unwrap();
+        let ll = parse_point("memory=ll,ltm_probability=0.75").unwrap();
+        let all = points(&[t, l], &[ll]).unwrap();
+        let names: Vec<String> =
+            all.iter().map(|p| p.iter().map(Setting::to_string).collect::<Vec<_>>().join(" ")).collect();
+        assert_eq!(names.len(), 6);
+        assert_eq!(
+            names[4..],
+            ["learner=ea memory=ll ltm_probability=0.75", "learner=q memory=ll ltm_probability=0.75"]
+        );
+        assert_eq!(parse_point("initial_policy=[1,2],seed=3").unwrap().len(), 2);
+        assert!(parse_point("memory=ll,memory=cll").is_err());
+        assert!(parse_point("memory").is_err() && parse_point("memory=").is_err());
     }
 }

@@ -28,7 +28,10 @@ pub struct Manifest {
     /// The options every point shares (settings of its own come after them).
     pub overrides: Overrides,
     pub grid: Vec<Axis>,
-    /// Every point, first axis slowest.
+    /// Points beside the grid (`--point`), each crossed with the axes it does not set.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub beside: Vec<Vec<Setting>>,
+    /// Every point: the grid's, first axis slowest, then those beside it.
     pub points: Vec<Point>,
 }
 

@@ -2,9 +2,11 @@
 //! names each point's settings and its batch file.
 //!
 //! Every point's run `i` plays `run_seed(base, i)`, the seed its own batch would give it, so a
-//! point's file holds exactly the lines `cll batch` would write for it. The sweep runs all
-//! points × runs as one list of jobs (run-major), in parallel, and `--shard I/N` takes the jobs
-//! whose index (point × runs + run) is ≡ I − 1 mod N.
+//! point's file holds exactly the lines `cll batch` would write for it. `--shard I/N` owns the
+//! point × run pairs whose index (point × runs + run) is ≡ I − 1 mod N. The sweep runs them as
+//! one list of jobs (run-major), in parallel: one job per run and group of points that are the
+//! same run until the final layer ([`crate::engine::same_prefix`]), which runs the earlier
+//! layers once and forks into each point of the group.
 
 mod grid;
 mod manifest;
@@ -14,7 +16,7 @@ mod table;
 
 use std::path::{Path, PathBuf};
 
-pub use grid::{Axis, MAX_POINTS, points};
+pub use grid::{Axis, Beside, MAX_POINTS, parse_point, points};
 pub use manifest::{MANIFEST, Manifest, Point, SWEEP_SCHEMA};
 pub use run::{SweepSummary, run_sweep};
 pub use slurm::slurm_script;
@@ -22,7 +24,7 @@ pub use table::{PointRow, SweepTable, TABLE_SCHEMA, sweep_table};
 
 use crate::error::{Error, Result};
 use crate::experiment::batch::Shard;
-use crate::scenario::{self, Overrides, ValidScenario};
+use crate::scenario::{self, Overrides, Setting, ValidScenario};
 
 /// A sweep ready to run: its folder, its manifest and each point's scenario.
 #[derive(Clone, Debug)]
@@ -37,6 +39,8 @@ pub struct Sweep {
 pub struct Request {
     pub target: String,
     pub grid: Vec<Axis>,
+    /// Points beside the grid (`--point`).
+    pub beside: Vec<Vec<Setting>>,
     pub runs: Option<u64>,
     pub out: Option<String>,
     pub overrides: Overrides,
@@ -50,6 +54,7 @@ impl Sweep {
         let manifest_only = dir.join(MANIFEST).is_file();
         if manifest_only {
             let extra = !request.grid.is_empty()
+                || !request.beside.is_empty()
                 || request.runs.is_some()
                 || request.out.is_some()
                 || request.overrides != Overrides::default();
@@ -61,15 +66,18 @@ impl Sweep {
             }
             return Self::open(dir);
         }
-        let missing: Vec<&str> =
-            [("--grid", request.grid.is_empty()), ("--runs", request.runs.is_none()), ("--out", request.out.is_none())]
-                .iter()
-                .filter(|(_, absent)| *absent)
-                .map(|(name, _)| *name)
-                .collect();
+        let missing: Vec<&str> = [
+            ("--grid or --point", request.grid.is_empty() && request.beside.is_empty()),
+            ("--runs", request.runs.is_none()),
+            ("--out", request.out.is_none()),
+        ]
+        .iter()
+        .filter(|(_, absent)| *absent)
+        .map(|(name, _)| *name)
+        .collect();
         match (request.runs, &request.out) {
             (Some(runs), Some(out)) if missing.is_empty() => {
-                Self::new(&request.target, &request.overrides, &request.grid, runs, Path::new(out))
+                Self::new(&request.target, &request.overrides, (&request.grid, &request.beside), runs, Path::new(out))
             }
             _ => Err(Error::Usage(format!(
                 "sweep {}: needs {} (or name a sweep folder that holds {MANIFEST})",
@@ -79,14 +87,31 @@ impl Sweep {
         }
     }
 
-    /// A new sweep of `source` over the grid, every point with `overrides` under its settings.
-    pub fn new(source: &str, overrides: &Overrides, axes: &[Axis], runs: u64, dir: &Path) -> Result<Self> {
-        let grid = points(axes).map_err(Error::Usage)?;
+    /// A new sweep of `source` over the grid's axes and the points beside it, every point with
+    /// `overrides` under its settings. Two points that make the same scenario are refused.
+    pub fn new(
+        source: &str,
+        overrides: &Overrides,
+        (axes, beside): (&[Axis], &[Vec<Setting>]),
+        runs: u64,
+        dir: &Path,
+    ) -> Result<Self> {
+        let grid = points(axes, beside).map_err(Error::Usage)?;
         let width = grid.len().to_string().len();
         let mut scenarios = Vec::new();
-        let mut entries = Vec::new();
+        let mut entries: Vec<Point> = Vec::new();
         for (k, settings) in grid.into_iter().enumerate() {
             let valid = scenario::open(source, &overrides.then(&Overrides::default().set(settings.clone())))?;
+            if let Some(same) = scenarios.iter().position(|s: &ValidScenario| s.hash() == valid.hash()) {
+                let named = |p: &[Setting]| p.iter().map(Setting::to_string).collect::<Vec<_>>().join(" ");
+                return Err(Error::Usage(format!(
+                    "point {} ({}) is the same scenario as point {} ({}); give each point once",
+                    k + 1,
+                    named(&settings),
+                    same + 1,
+                    named(&entries[same].set)
+                )));
+            }
             entries.push(Point {
                 file: format!("point-{:0width$}.jsonl", k + 1),
                 set: settings,
@@ -102,6 +127,7 @@ impl Sweep {
             base_seed,
             overrides: overrides.clone(),
             grid: axes.to_vec(),
+            beside: beside.to_vec(),
             points: entries,
         };
         Ok(Self { dir: dir.to_path_buf(), manifest, scenarios })

@@ -203,6 +203,14 @@ pub fn open_locked(out: &Path) -> Result<std::fs::File> {
     }
 }
 
+/// Appends one record line to a batch file and flushes it, so that an interrupted batch loses at
+/// most the line being written.
+pub fn append_line(writer: &mut std::fs::File, path: &Path, line: &str) -> Result<()> {
+    let io = |source| Error::Io { context: path.display().to_string(), source };
+    writer.write_all(format!("{line}\n").as_bytes()).map_err(io)?;
+    writer.flush().map_err(io)
+}
+
 /// Runs the batch into `out`. `progress` hears of every finished run.
 pub fn run_batch(
     scenario: &ValidScenario,
@@ -210,8 +218,6 @@ pub fn run_batch(
     out: &Path,
     progress: &mut Progress<'_>,
 ) -> Result<BatchSummary> {
-    let file = out.display().to_string();
-    let io = |source| Error::Io { context: file.clone(), source };
     let wanted: Vec<u64> = (0..options.runs).filter(|&i| options.running.shard.is_none_or(|s| s.includes(i))).collect();
     let mut writer = open_locked(out)?;
     let done = kept_runs(scenario, options.runs, out, options.running.resume)?;
@@ -222,8 +228,7 @@ pub fn run_batch(
     let mut summary = BatchSummary { wanted: wanted.len() as u64, kept, written: 0, agent_steps: 0, seconds: 0.0 };
     let work = |&run: &u64| record_line(scenario, options.runs, run);
     super::in_order::run_in_order(&pending, options.running.jobs, work, |_, (line, steps)| {
-        writer.write_all(format!("{line}\n").as_bytes()).map_err(io)?;
-        writer.flush().map_err(io)?;
+        append_line(&mut writer, out, &line)?;
         summary.written += 1;
         summary.agent_steps += steps;
         progress(summary.written, total, summary.agent_steps, start.elapsed().as_secs_f64());

@@ -20,6 +20,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::domains::SubtaskInfo;
 use crate::engine::ScoreCurve;
 
 /// How deep and how long a drop must be.
@@ -55,6 +56,22 @@ pub struct ForgettingEvent {
     /// The lowest score of the drop (the first episode it was reached), until the subtask
     /// recovered or the run's latest episode.
     pub lowest: Point,
+}
+
+impl ForgettingEvent {
+    /// The event in one line, `refuel 1.00 → 0.88 at ep 10006 (L2)` (whole numbers for a
+    /// subtask that counts, such as LO*TZ's).
+    pub fn describe(&self, subtask: Option<&SubtaskInfo>) -> String {
+        let shown = |x: f64| if subtask.is_some_and(|t| t.integral) { format!("{x:.0}") } else { format!("{x:.2}") };
+        format!(
+            "{} {} → {} at ep {} (L{})",
+            subtask.map_or("?", |t| t.id),
+            shown(self.reference.score),
+            shown(self.drop.score),
+            self.drop.episode,
+            self.layer + 1
+        )
+    }
 }
 
 /// What the finder knows of one subtask in the current layer.

@@ -2,12 +2,11 @@
 //! point's file in run order.
 
 use std::collections::BTreeSet;
-use std::io::Write;
 use std::time::Instant;
 
 use super::Sweep;
 use crate::engine::same_prefix;
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::experiment::batch::{self, Progress};
 
 /// What a sweep did.
@@ -94,14 +93,11 @@ pub fn run_sweep(sweep: &Sweep, options: &batch::Running, progress: &mut Progres
     };
     crate::experiment::in_order::run_in_order(&jobs, options.jobs, work, |i, (lines, steps)| {
         for (&k, line) in jobs[i].0.iter().zip(lines) {
-            let file = paths[k].display().to_string();
-            let io = |source| Error::Io { context: file.clone(), source };
             let writer = match &mut writers[k] {
                 Some(w) => w,
                 slot => slot.insert(batch::open_locked(&paths[k])?),
             };
-            writer.write_all(format!("{line}\n").as_bytes()).map_err(io)?;
-            writer.flush().map_err(io)?;
+            batch::append_line(writer, &paths[k], &line)?;
             summary.written += 1;
         }
         summary.agent_steps += steps;

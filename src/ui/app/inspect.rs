@@ -81,18 +81,9 @@ impl App {
     pub fn describe_event(&self, side: usize, event: &ForgettingEvent) -> String {
         let Some(s) = self.sides.get(side) else { return String::new() };
         let snap = s.lab.snapshot();
-        let sub = snap.info.subtasks.get(event.subtask);
-        let shown = |x: f64| if sub.is_some_and(|t| t.integral) { format!("{x:.0}") } else { format!("{x:.2}") };
         let tag =
             if self.sides.len() > 1 { format!("{} ", s.memory().to_string().to_uppercase()) } else { String::new() };
-        format!(
-            "{tag}{} {} → {} at ep {} (L{})",
-            sub.map_or("?", |t| t.id),
-            shown(event.reference.score),
-            shown(event.drop.score),
-            event.drop.episode,
-            event.layer + 1
-        )
+        format!("{tag}{}", event.describe(snap.info.subtasks.get(event.subtask)))
     }
 
     pub(super) fn toggle_events(&mut self) {

@@ -98,19 +98,7 @@ impl ScoresPanel {
                     ((e.drop.episode + 1) as f64, e.subtask, e.drop.score / max)
                 })
                 .collect(),
-            latest_event: input.events.last().map(|e| {
-                let sub = subtasks.get(e.subtask);
-                let shown =
-                    |x: f64| if sub.is_some_and(|t| t.integral) { format!("{x:.0}") } else { format!("{x:.2}") };
-                format!(
-                    "{} {} → {} at ep {} (L{})",
-                    sub.map_or("?", |t| t.id),
-                    shown(e.reference.score),
-                    shown(e.drop.score),
-                    e.drop.episode,
-                    e.layer + 1
-                )
-            }),
+            latest_event: input.events.last().map(|e| e.describe(subtasks.get(e.subtask))),
             total_episodes: total,
             layer: snap
                 .setup

@@ -88,3 +88,29 @@ fn only_runs_equal_before_the_final_layer_fork() {
     let not_prefix = Lab::new(group[0].clone()).fork(group[1].clone()).unwrap_err().to_string();
     assert!(not_prefix.contains("only a prefix"), "{not_prefix}");
 }
+
+/// CLL with T = 0 never draws from long-term memory, and drawing its chance of 0 takes no random
+/// number, so the EA under CLL at T = 0 is LL draw for draw: every score of every episode is
+/// equal (a stronger statement than "statistically indistinguishable"). Q-learning's CLL is not:
+/// it averages the stored values into the table before the final layer, whatever T.
+#[test]
+fn cll_at_t_zero_is_ll_for_the_ea_but_not_for_q_learning() {
+    for (learner, same) in [("ea", true), ("q", false)] {
+        let mut differing = 0;
+        for seed in ["1", "2", "3"] {
+            let run = |memory: &str| {
+                let settings = [("learner", learner), ("memory", memory), ("ltm_probability", "0"), ("seed", seed)];
+                let mut lab = Lab::new(point("uav-quick", &settings));
+                lab.run_to_end();
+                let curve = lab.curve();
+                (0..curve.len()).map(|e| curve.episode(e).to_vec()).collect::<Vec<_>>()
+            };
+            let (ll, cll) = (run("ll"), run("cll"));
+            assert_eq!(ll.len(), cll.len());
+            if ll != cll {
+                differing += 1;
+            }
+        }
+        assert_eq!(differing == 0, same, "{learner}: {differing} of 3 seeds differ");
+    }
+}

@@ -107,6 +107,8 @@ struct PreStep {
     above_90: bool,
     grounded: bool,
     buffer_5: bool,
+    /// More than one UAV flies: only then is `transmit` rewarded (REFERENCE-SIM §7.3).
+    team: bool,
 }
 
 impl UavWorld {
@@ -215,6 +217,7 @@ impl Uav {
             above_90: u.fuel / u.max_fuel > 0.9,
             grounded: u.grounded,
             buffer_5: w.buffers[k].len() >= 5,
+            team: w.uavs.len() > 1,
         };
         w.team_maps[k].insert(x as usize, y as usize);
         w.buffers[k].push((x as u16, y as u16));
@@ -325,9 +328,10 @@ fn refuel_reward(pre: PreStep, action: ActionId) -> f64 {
     f64::from(u8::from(hit))
 }
 
-/// The take-off-and-survey subtask's reward rule.
+/// The take-off-and-survey subtask's reward rule. A lone UAV has nobody to transmit to, and the
+/// reference never rewards its `transmit` (it tests the number of UAVs first).
 fn survey_reward(pre: PreStep, action: ActionId) -> f64 {
-    let hit = (pre.buffer_5 && action == TRANSMIT)
+    let hit = (pre.team && pre.buffer_5 && action == TRANSMIT)
         || (!pre.grounded && action == MOVE_TO_UNVISITED)
         || (pre.grounded && action == TAKE_OFF);
     f64::from(u8::from(hit))

@@ -1,0 +1,112 @@
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+//! Rules of the reference simulator that its own configs never exercise: a lone UAV is never
+//! rewarded for `transmit` (REFERENCE-SIM §7.3).
+
+use cll_lab::Lab;
+use cll_lab::domains::uav::features::{MOVE_TO_UNVISITED, TAKE_OFF, TRANSMIT};
+use cll_lab::domains::uav::{ScanRule, UavWorld};
+use cll_lab::domains::{Chooser, Domain, Uav};
+use cll_lab::ids::{ActionId, AgentId, StateId};
+use cll_lab::rng::Rng;
+use cll_lab::scenario::{self, DomainConfig, LearnerKind, Overrides, Profile, Setting};
+
+/// The UAV of each task of uav-quick that starts first, alone.
+const ONE_UAV: [&str; 3] = [
+    r#"domain.uav.tasks.refuel.uavs=[{"x":14,"y":14,"z":-1,"fuel":20,"grounded":false}]"#,
+    r#"domain.uav.tasks.takeoff_survey.uavs=[{"x":0,"y":0,"z":-1,"fuel":100,"grounded":true}]"#,
+    r#"domain.uav.tasks.survey.uavs=[{"x":0,"y":0,"z":0,"fuel":100,"grounded":true}]"#,
+];
+
+fn one_uav() -> Overrides {
+    Overrides::default().set(ONE_UAV.iter().map(|s| Setting::parse(s).unwrap()).collect())
+}
+
+fn domain(overrides: &Overrides) -> Uav {
+    let scenario = scenario::open("uav-quick", overrides).unwrap();
+    let DomainConfig::Uav(config) = scenario.into_inner().domain else { panic!("uav-quick is a UAV scenario") };
+    Uav::new(config.spec(ScanRule::Reference))
+}
+
+/// Takes off, then transmits whenever at least 10 cells are buffered and moves otherwise; keeps
+/// every reward a transmit earned.
+#[derive(Default)]
+struct Transmitter {
+    last: Vec<ActionId>,
+    transmit_rewards: Vec<f64>,
+    transmits: usize,
+}
+
+impl Chooser for Transmitter {
+    fn choose(&mut self, agent: AgentId, state: StateId, _rng: &mut Rng) -> ActionId {
+        let (grounded, buffer_10) = (state.0 & 2 != 0, state.0 & 64 != 0);
+        let action = if grounded {
+            TAKE_OFF
+        } else if buffer_10 {
+            TRANSMIT
+        } else {
+            MOVE_TO_UNVISITED
+        };
+        let k = agent.index();
+        if self.last.len() <= k {
+            self.last.resize(k + 1, MOVE_TO_UNVISITED);
+        }
+        self.last[k] = action;
+        self.transmits += usize::from(action == TRANSMIT);
+        action
+    }
+
+    fn reward(&mut self, agent: AgentId, reward: f64) {
+        if self.last[agent.index()] == TRANSMIT {
+            self.transmit_rewards.push(reward);
+        }
+    }
+}
+
+/// One episode of `task` with the [`Transmitter`].
+fn transmitting_episode(d: &Uav, task: &str) -> Transmitter {
+    let mut w: UavWorld = d.new_world();
+    let mut rng = Rng::from_seed(7);
+    d.reset(&mut w, d.info().subtask(task).unwrap(), &mut rng);
+    let mut chooser = Transmitter::default();
+    for _ in 0..w.time_steps {
+        for k in 0..w.uavs.len() {
+            d.step_uav(&mut w, k, &mut chooser, &mut rng);
+        }
+    }
+    chooser
+}
+
+#[test]
+fn a_lone_uav_is_never_rewarded_for_transmit() {
+    let alone = domain(&one_uav());
+    let team = domain(&Overrides::default());
+    for task in ["takeoff_survey", "survey"] {
+        let one = transmitting_episode(&alone, task);
+        // A transmit in the step that empties the tank gets no reward at all.
+        assert!(one.transmit_rewards.len() >= 5, "{task}: the lone UAV transmits ({} times)", one.transmits);
+        assert!(one.transmit_rewards.iter().all(|&r| r == 0.0), "{task}: {:?}", one.transmit_rewards);
+        // Four UAVs: a transmit with at least 5 cells buffered before the step earns 1 (in the
+        // survey task only while the fuel is not low).
+        let four = transmitting_episode(&team, task);
+        let earned = four.transmit_rewards.iter().filter(|&&r| r == 1.0).count();
+        assert!(earned >= 5, "{task}: {:?}", four.transmit_rewards);
+    }
+}
+
+#[test]
+fn a_lone_uavs_q_table_never_stores_a_transmit_reward() {
+    // The reward is the world's (no profile changes it); compat-2014's all-actions update keeps
+    // the latest reward of every pair, so a whole run shows it: transmit's is 0 in every state.
+    let overrides = one_uav().learner(LearnerKind::Q).profile(Profile::Compat2014).episodes(40);
+    let mut lab = Lab::open("uav-quick", &overrides).unwrap();
+    lab.run_to_end();
+    let snapshot = lab.snapshot();
+    assert_eq!(snapshot.policies.len(), 1, "one policy");
+    let table = &snapshot.policies[0];
+    let states: Vec<StateId> = table.known_states().collect();
+    assert!(states.len() > 5, "{states:?}");
+    let rewarded = |action| states.iter().filter(|&&s| table.stored_reward(s, action) > 0.0).count();
+    assert_eq!(rewarded(TRANSMIT), 0);
+    assert!(rewarded(MOVE_TO_UNVISITED) > 0, "other actions are rewarded");
+}
+

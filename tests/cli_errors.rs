@@ -402,6 +402,24 @@ fn import_of_an_unsupported_subtask() {
 }
 
 #[test]
+fn import_of_uav_ids_the_simulator_cannot_tell_apart() {
+    let dir = std::env::temp_dir().join(format!("cll-cli-errors-ids-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("numbered.xml");
+    std::fs::write(
+        &path,
+        SMALL.replacen("<uav id=\"A\">", "<uav id=\"U1\">", 1).replacen("<uav id=\"B\">", "<uav id=\"U2\">", 1),
+    )
+    .unwrap();
+    let file = path.to_str().unwrap().to_string();
+    let (code, stdout, stderr) = cll_output(&["scenarios", "import", &file]);
+    std::fs::remove_dir_all(&dir).unwrap();
+    let line = assert_one_error(&file, code, &stderr, "layer[0].uav[1].id");
+    assert!(line.contains("\"U2\"") && line.contains("\"U1\"") && line.contains("first character"), "{line}");
+    assert!(stdout.is_empty(), "{stdout}");
+}
+
+#[test]
 fn import_of_an_original_config_parses_back() {
     let dir = std::env::temp_dir().join(format!("cll-cli-errors-original-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();

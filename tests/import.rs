@@ -329,3 +329,31 @@ fn per_layer_settings_and_zero_generation_layers() {
     let (location, _) = only_problem(&small_with("<numberOfGenerations>20", "<numberOfGenerations>0"));
     assert_eq!(location, "layer");
 }
+
+#[test]
+fn uav_ids_must_differ_in_their_first_character() {
+    // The simulator compares UAVs by the first character of their id: with U1 and U2 each would
+    // skip the other when transmitting.
+    let numbered = small_with("<uav id=\"A\">", "<uav id=\"U1\">").replacen("<uav id=\"B\">", "<uav id=\"U2\">", 1);
+    let (location, message) = only_problem(&numbered);
+    assert_eq!(location, "layer[0].uav[1].id");
+    assert!(message.starts_with("is \"U2\" but UAV 0 of layer \"Survey\" has id \"U1\""), "{message}");
+    assert!(message.contains("first character of their id only ('U')"), "{message}");
+    assert!(message.contains("such as A, B, C, D"), "{message}");
+    let (location, message) = only_problem(&small_with("<uav id=\"B\">", "<uav>"));
+    assert_eq!(location, "layer[0].uav[1].id");
+    assert!(message.starts_with("is missing or empty for UAV 1 of layer \"Survey\""), "{message}");
+    let (location, _) = only_problem(&small_with("<uav id=\"B\">", "<uav id=\"\">"));
+    assert_eq!(location, "layer[0].uav[1].id");
+    // Ids that differ in the first character import, whatever follows it; a lone UAV has no one
+    // to be confused with.
+    import_xml(
+        &small_with("<uav id=\"A\">", "<uav id=\"Alpha\">").replacen("<uav id=\"B\">", "<uav id=\"B7\">", 1),
+        "ok.xml",
+    )
+    .unwrap();
+    let second_uav = SMALL.find("    <uav id=\"B\">").unwrap();
+    let end = SMALL[second_uav..].find("</uav>").unwrap() + second_uav + "</uav>\n".len();
+    let alone = format!("{}{}", &SMALL[..second_uav], &SMALL[end..]).replacen("<uav id=\"A\">", "<uav id=\"U1\">", 1);
+    import_xml(&alone, "alone.xml").unwrap();
+}

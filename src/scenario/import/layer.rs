@@ -78,12 +78,9 @@ pub(super) fn read_layer(layer: &Element) -> Result<XmlLayer, Problem> {
         ));
     }
     let greedy = layer.real("eGreedy")?;
-    let uavs = layer
-        .children("uav")
-        .iter()
-        .enumerate()
-        .map(|(k, uav)| read_uav(uav, k, &name))
-        .collect::<Result<Vec<_>, _>>()?;
+    let elements = layer.children("uav");
+    let uavs = elements.iter().enumerate().map(|(k, uav)| read_uav(uav, k, &name)).collect::<Result<Vec<_>, _>>()?;
+    distinct_ids(&elements, &name)?;
     if uavs.is_empty() {
         return Err(problem(layer.at("uav"), "is required but missing: a layer needs at least one <uav>"));
     }
@@ -119,6 +116,42 @@ fn generations(layer: &Element) -> Result<u64, Problem> {
         _ => return Ok(value.unsigned_abs()),
     };
     Err(problem(layer.at("numberOfGenerations"), message))
+}
+
+/// The simulator tells two UAVs apart by the first character of their `id` attribute only:
+/// `transmit` skips every UAV that "equals" the sender, so UAVs whose ids share a first character
+/// (`U1`, `U2`, ...) never receive each other's cells, while the reward for transmitting still
+/// comes. A scenario's UAVs are always distinct, so such a layer is refused rather than run as
+/// something the simulator would not do; a missing or empty id, which the simulator cannot
+/// compare, is refused too.
+fn distinct_ids(uavs: &[Element], layer_name: &str) -> Result<(), Problem> {
+    let mut seen: Vec<(char, &str, usize)> = Vec::new();
+    for (k, uav) in uavs.iter().enumerate() {
+        let id = uav.node.attribute("id").unwrap_or_default();
+        let Some(first) = id.chars().next() else {
+            return Err(problem(
+                uav.at("id"),
+                format!(
+                    "is missing or empty for UAV {k} of layer {layer_name:?}; the simulator tells UAVs apart by the \
+                     first character of their id; supported: an id attribute whose first character differs from \
+                     every other UAV's of the layer (such as A, B, C, D)"
+                ),
+            ));
+        };
+        if let Some(&(_, other, j)) = seen.iter().find(|(c, _, _)| *c == first) {
+            return Err(problem(
+                uav.at("id"),
+                format!(
+                    "is {id:?} but UAV {j} of layer {layer_name:?} has id {other:?}: the simulator tells UAVs apart by \
+                     the first character of their id only ({first:?}), so their transmits would reach neither of \
+                     them (and still be rewarded); supported: ids whose first characters differ (such as A, B, C, D, as \
+                     in the authors' configs)"
+                ),
+            ));
+        }
+        seen.push((first, id, k));
+    }
+    Ok(())
 }
 
 /// How a UAV is named in messages: its display name, else its id, else its position.

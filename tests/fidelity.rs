@@ -1,6 +1,7 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
-//! Rules of the reference simulator that its own configs never exercise: a lone UAV is never
-//! rewarded for `transmit` (REFERENCE-SIM §7.3).
+//! Rules of the reference simulator that its own configs never exercise — a lone UAV is never
+//! rewarded for `transmit` (REFERENCE-SIM §7.3) — and the forgetting metrics it printed for its
+//! own run-averaged curves (tests/data/avg-sheets).
 
 use cll_lab::Lab;
 use cll_lab::domains::uav::features::{MOVE_TO_UNVISITED, TAKE_OFF, TRANSMIT};
@@ -110,3 +111,41 @@ fn a_lone_uavs_q_table_never_stores_a_transmit_reward() {
     assert!(rewarded(MOVE_TO_UNVISITED) > 0, "other actions are rewarded");
 }
 
+/// The `AVG X: v` / `STD X: v` lines the reference printed, as (metric key, mean or sd, value).
+fn printed(text: &str) -> Vec<(String, &'static str, f64)> {
+    text.lines()
+        .map(|line| {
+            let (name, value) = line.split_once(": ").unwrap_or_else(|| panic!("{line}"));
+            let (stat, metric) = name.split_once(' ').unwrap();
+            let stat = match stat {
+                "AVG" => "mean",
+                "STD" => "sd",
+                other => panic!("{other} in {line}"),
+            };
+            (metric.to_lowercase().replace(' ', "_"), stat, value.parse().unwrap())
+        })
+        .collect()
+}
+
+#[test]
+fn check_forgetting_reproduces_every_number_the_reference_printed_for_its_avg_sheets() {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/avg-sheets");
+    for learner in ["ea", "ql"] {
+        let csv = format!("{dir}/{learner}-ll-8x300-avg.csv");
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_cll"))
+            .args(["check", "forgetting", &csv, "--format", "json"])
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let check: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        assert_eq!(check["rows"], 900, "{learner}: 3 layers of 300 generations");
+        let text = std::fs::read_to_string(format!("{dir}/{learner}-ll-8x300-avg.printed.txt")).unwrap();
+        let lines = printed(&text);
+        assert_eq!(lines.len(), 10, "{learner}: PD, DFM and MFM Even and 50, each AVG and STD");
+        for (metric, stat, want) in lines {
+            let got = check["summary"][&metric][stat].as_f64().unwrap_or_else(|| panic!("{learner} {metric} {stat}"));
+            // The same double: Java's Double.toString reads back as the double it printed.
+            assert_eq!(got.to_bits(), want.to_bits(), "{learner} {metric} {stat}: {got} against the printed {want}");
+        }
+    }
+}

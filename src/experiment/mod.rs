@@ -9,6 +9,7 @@ pub mod explain;
 pub mod figures;
 pub mod in_order;
 pub mod outcome;
+mod plot;
 pub mod progress;
 pub mod record;
 pub mod report;

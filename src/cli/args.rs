@@ -189,7 +189,7 @@ pub enum Command {
     /// The paper's tables from batch files: layer-end scores, the final task with its tests,
     /// forgetting metrics, pair changes, transfer.
     Report {
-        /// Batch files (JSONL from `cll batch`).
+        /// Batch files (JSONL from `cll batch`), or a sweep's folder (its point and shard files).
         #[arg(required = true)]
         files: Vec<String>,
         #[arg(long, value_enum, default_value_t = ReportFormat::Md)]

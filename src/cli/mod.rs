@@ -111,6 +111,17 @@ pub fn run(cli: Cli, out: &mut impl Write) -> Result<()> {
             Ok(())
         }
         Some(Command::Report { files, format, figures, curves, force, dedupe, bootstrap }) => {
+            // A sweep's folder stands for its point files and shard files.
+            let mut expanded = Vec::new();
+            for f in files {
+                let dir = Path::new(&f);
+                if dir.join(sweep::MANIFEST).is_file() {
+                    expanded.extend(sweep::batch_files(dir)?);
+                } else {
+                    expanded.push(f);
+                }
+            }
+            let files = expanded;
             let (records, warnings) = crate::experiment::report::read_records(&files, dedupe)?;
             for warning in warnings {
                 warn(&format!("warning: {warning}"));

@@ -222,6 +222,7 @@ mod tests {
                     monolithic: false,
                     scenario_hash: "h".into(),
                     crate_version: "v".into(),
+                    settings: Vec::new(),
                     distinguished_by: None,
                 },
                 b: Condition {
@@ -232,6 +233,7 @@ mod tests {
                     monolithic: false,
                     scenario_hash: "h".into(),
                     crate_version: "v".into(),
+                    settings: Vec::new(),
                     distinguished_by: None,
                 },
                 design: Design::PairedOnRunSeed,

@@ -73,6 +73,21 @@ impl Report {
             }
             out.summary(place, "ltm_entries_", &c.pairs.ltm_entries);
             out.summary(place, "ltm_draws_", &c.pairs.ltm_draws);
+            let place = ["continual", label.as_str(), "", ""];
+            let k = &c.continual;
+            out.summary(place, "average_accuracy_", &k.average_accuracy);
+            for (name, s) in [("bwt_", &k.bwt), ("fwt_", &k.fwt), ("average_forgetting_", &k.average_forgetting)] {
+                if let Some(s) = s {
+                    out.summary(place, name, s);
+                }
+            }
+            for f in &k.forgetting {
+                out.summary(
+                    ["continual", label.as_str(), &f.layer.to_string(), &f.subtask],
+                    "forgetting_",
+                    &f.forgetting,
+                );
+            }
         }
         for t in &self.comparisons {
             let label = format!("{} vs {}", t.a.label(), t.b.label());
@@ -116,6 +131,28 @@ impl Report {
                 ("calibrated_transfer_ratio", &t.calibrated_transfer_ratio_95),
             ] {
                 out.interval(place, name, i);
+            }
+        }
+        if let Some(sweep) = &self.sweep {
+            for r in &sweep.rows {
+                let label = r.condition.label();
+                let place = ["sweep", label.as_str(), "", r.final_subtask.as_str()];
+                out.summary(place, "final_", &r.final_scores);
+                out.interval(place, "final_mean", &r.final_mean_95);
+                out.summary(place, "mfm_even_per_run_", &r.mfm_even_per_run);
+                out.interval(place, "mfm_even_per_run_mean", &r.mfm_even_mean_95);
+                for (name, a) in
+                    [("final", &r.final_against_reference), ("mfm_even_per_run", &r.mfm_even_against_reference)]
+                {
+                    let Some(a) = a else { continue };
+                    let design = a.design.words();
+                    out.row(place, &format!("{name}_against_ll_mean_difference"), a.mean_difference, design);
+                    out.interval(place, &format!("{name}_against_ll_mean_difference"), &a.mean_difference_95);
+                    if let (Some(test), Some(p), Some(holm)) = (a.test, a.p, a.p_holm) {
+                        out.row(place, &format!("{name}_against_ll_p"), p, test);
+                        out.row(place, &format!("{name}_against_ll_p_holm"), holm, test);
+                    }
+                }
             }
         }
         out.0

@@ -3,6 +3,7 @@
 use serde::Serialize;
 
 use super::compare::{Comparison, Multiplicity};
+use super::sweep::SweepSection;
 use super::tables::{ConditionReport, Transfer};
 
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -11,5 +12,8 @@ pub struct Report {
     pub comparisons: Vec<Comparison>,
     pub multiplicity: Multiplicity,
     pub transfer: Vec<Transfer>,
+    /// When the conditions differ in their settings (a sweep): one row per condition.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sweep: Option<SweepSection>,
     pub notes: Vec<String>,
 }

@@ -3,7 +3,8 @@
 
 use super::compare::{Comparison, NamedTest, WELCH_T, WILCOXON};
 use super::document::Report;
-use super::tables::{ConditionReport, Design, Interval, Summary};
+use super::sweep::{AgainstReference, SweepSection};
+use super::tables::{ConditionReport, ContinualRow, Design, Interval, Summary};
 use crate::text::clean;
 
 fn num(x: f64) -> String {
@@ -54,8 +55,12 @@ impl Report {
         out += &self.final_table();
         out += &self.test_table();
         out += &self.forgetting_table();
+        out += &self.continual_table();
         out += &self.pairs_table();
         out += &self.transfer_table();
+        if let Some(sweep) = &self.sweep {
+            out += &sweep_table(sweep);
+        }
         out += "\n## Runs that forgot most\n\n";
         for c in self.conditions.iter().filter(|c| !c.forgot_most.is_empty()) {
             out += &format!("### {}\n\n", label(c));
@@ -140,6 +145,23 @@ impl Report {
         out
     }
 
+    fn continual_table(&self) -> String {
+        let mut out = String::from(
+            "\n## Continual-learning metrics\n\nFrom each run's layer-end scores as fractions of each subtask's best (docs/continual.md): average accuracy (ACC), backward and forward transfer (BWT, FWT; Lopez-Paz & Ranzato 2017), forgetting (Chaudhry et al. 2018) on average and per layer but the last; runs_mean (runs_sd) over runs.\n\n| condition | ACC | BWT | FWT | forgetting | forgetting per layer |\n|---|---|---|---|---|---|\n",
+        );
+        for c in &self.conditions {
+            let k = &c.continual;
+            let per_layer: Vec<String> = k
+                .forgetting
+                .iter()
+                .map(|f| format!("L{} {} {}", f.layer, clean(&f.subtask), over_runs(&f.forgetting, c.runs, 4)))
+                .collect();
+            let [acc, bwt, fwt, forgetting] = continual_cells(k, c.runs);
+            out += &format!("| {} | {acc} | {bwt} | {fwt} | {forgetting} | {} |\n", label(c), per_layer.join("; "));
+        }
+        out
+    }
+
     fn pairs_table(&self) -> String {
         let mut out = String::from(
             "\n## Pairs\n\nCounts per run, summed over the agents' policies; each cell is runs_mean (runs_sd) over runs.\n\n| condition | changes between layer ends | reversions | repaired | permanently damaged | LTM entries | LTM draws |\n|---|---|---|---|---|---|---|\n",
@@ -184,6 +206,77 @@ impl Report {
         }
         out
     }
+}
+
+/// ACC, BWT, FWT and average forgetting as table cells.
+fn continual_cells(k: &ContinualRow, runs: usize) -> [String; 4] {
+    let opt = |s: &Option<Summary>| s.as_ref().map_or("–".into(), |s| over_runs(s, runs, 4));
+    [over_runs(&k.average_accuracy, runs, 4), opt(&k.bwt), opt(&k.fwt), opt(&k.average_forgetting)]
+}
+
+/// `Δ [95 %] design` and `test p (Holm p)` of a comparison with the LL reference.
+fn against_cells(a: &Option<AgainstReference>) -> (String, String) {
+    match a {
+        Some(a) => {
+            let design = if a.design == Design::PairedOnRunSeed { "paired" } else { "unpaired" };
+            let test = match (a.test, a.p, a.p_holm) {
+                (Some(test), Some(x), Some(holm)) => format!("{test} p {} (Holm {})", p(x), p(holm)),
+                _ => "– (every difference the same)".into(),
+            };
+            (format!("{:+.4} {} {design}", a.mean_difference, interval(&a.mean_difference_95)), test)
+        }
+        None => ("–".into(), "–".into()),
+    }
+}
+
+/// The sweep's table: one row per condition, labelled by the settings that vary.
+fn sweep_table(sweep: &SweepSection) -> String {
+    let subtasks: Vec<&str> = sweep
+        .rows
+        .iter()
+        .find(|r| !r.at_end.is_empty())
+        .map_or(Vec::new(), |r| r.at_end.iter().map(|(s, _)| s.as_str()).collect());
+    let axes: Vec<String> = sweep.axes.iter().map(|a| clean(&a.path)).collect();
+    let mut out = format!(
+        "\n## Sweep\n\nOne row per condition, in the order of the settings that vary ({}). Final task: the final layer's subtask at the end of each run; MFM-Even: each run's own mean MFM-Even; both runs_mean (runs_sd) over runs, with the 95 % bootstrap interval of the mean. Against LL: this condition minus its LL reference (same scenario, learner, profile and other settings) with the 95 % bootstrap interval of the difference, paired on run seed when the seeds are shared, and the headline test with its Holm p (the Tests section). Subtasks at the end, ACC, BWT, FWT, forgetting (docs/continual.md) and LTM draws: runs_mean over runs.\n\n| settings | condition | runs | final task | 95 % | against LL | test | MFM-Even per run | 95 % | against LL | test |",
+        axes.join(", ")
+    );
+    for s in &subtasks {
+        out += &format!(" {} at end |", clean(s));
+    }
+    out += " ACC | BWT | FWT | forgetting | LTM draws |\n|---|---|---:|---|---|---|---|---|---|---|---|";
+    out += &"---:|".repeat(subtasks.len() + 5);
+    out += "\n";
+    for r in &sweep.rows {
+        let settings = if r.settings.is_empty() { "(none)".to_string() } else { clean(&r.settings.join(" ")) };
+        let (final_delta, final_test) = against_cells(&r.final_against_reference);
+        let (mfm_delta, mfm_test) = against_cells(&r.mfm_even_against_reference);
+        out += &format!(
+            "| {settings} | {} | {} | {} {} | {} | {final_delta} | {final_test} | {} | {} | {mfm_delta} | {mfm_test} |",
+            clean(&r.condition.name()),
+            r.runs,
+            clean(&r.final_subtask),
+            over_runs(&r.final_scores, r.runs, 4),
+            interval(&r.final_mean_95),
+            over_runs(&r.mfm_even_per_run, r.runs, 5),
+            interval(&r.mfm_even_mean_95),
+        );
+        for s in &subtasks {
+            let cell = r.at_end.iter().find(|(id, _)| id == s).map_or("–".into(), |(_, v)| num(v.mean));
+            out += &format!(" {cell} |");
+        }
+        let mean = |s: &Option<Summary>| s.as_ref().map_or("–".into(), |s| num(s.mean));
+        let k = &r.continual;
+        out += &format!(
+            " {} | {} | {} | {} | {:.1} |\n",
+            num(k.average_accuracy.mean),
+            mean(&k.bwt),
+            mean(&k.fwt),
+            mean(&k.average_forgetting),
+            r.ltm_draws.mean
+        );
+    }
+    out
 }
 
 fn comparison_row(t: &Comparison) -> String {

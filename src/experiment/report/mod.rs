@@ -7,6 +7,7 @@ mod compare;
 mod csv;
 mod document;
 mod markdown;
+mod sweep;
 mod tables;
 mod transfer;
 mod worst;
@@ -14,8 +15,10 @@ mod worst;
 pub use crate::experiment::record::{Sourced, read_records};
 pub use compare::{Comparison, Multiplicity, NamedTest};
 pub use document::Report;
+pub use sweep::{AgainstReference, SweepAxis, SweepRow, SweepSection, number, path_of};
 pub use tables::{
-    Condition, ConditionReport, Design, ForgettingRow, Interval, LayerRow, PairsRow, Summary, Transfer, WorstRun,
+    Condition, ConditionReport, ContinualRow, Design, ForgettingRow, Interval, LayerForgetting, LayerRow, PairsRow,
+    Summary, Transfer, WorstRun,
 };
 
 use compare::{Sample, compare};
@@ -42,8 +45,82 @@ fn condition_of(r: &BatchRecord) -> Condition {
         monolithic: r.outcome.layers.len() == 1,
         scenario_hash: p.scenario_hash.clone(),
         crate_version: p.crate_version.clone(),
+        settings: p.overrides.set.iter().map(ToString::to_string).collect(),
         distinguished_by: None,
     }
+}
+
+/// The continual-learning metrics of `runs`, over runs.
+fn continual_row(runs: &[&BatchRecord], subtasks: &[String]) -> ContinualRow {
+    let of = |f: &dyn Fn(&BatchRecord) -> Option<f64>| -> Option<Summary> {
+        let values: Vec<f64> = runs.iter().filter_map(|r| f(r)).collect();
+        (!values.is_empty()).then(|| summary(&values))
+    };
+    ContinualRow {
+        average_accuracy: summary(&runs.iter().map(|r| r.outcome.continual.average_accuracy).collect::<Vec<_>>()),
+        bwt: of(&|r| r.outcome.continual.bwt),
+        fwt: of(&|r| r.outcome.continual.fwt),
+        average_forgetting: of(&|r| r.outcome.continual.average_forgetting),
+        forgetting: subtasks
+            .iter()
+            .enumerate()
+            .filter_map(|(l, id)| {
+                of(&|r| r.outcome.continual.forgetting.get(l).copied().flatten()).map(|forgetting| LayerForgetting {
+                    layer: l + 1,
+                    subtask: id.clone(),
+                    forgetting,
+                })
+            })
+            .collect(),
+    }
+}
+
+/// A condition's settings that not every other condition of `same` (those of its name) has.
+fn own_settings(c: &Condition, same: &[Condition]) -> String {
+    let own: Vec<&str> =
+        c.settings.iter().filter(|s| !same.iter().all(|o| o.settings.contains(s))).map(String::as_str).collect();
+    own.join(" ")
+}
+
+/// What tells `c` from the other conditions of its name: the settings that differ, when they
+/// alone do; else the scenario hash and crate version too.
+fn distinguishing_words(c: &Condition, same: &[Condition]) -> String {
+    let words = own_settings(c, same);
+    let alone = !words.is_empty() && same.iter().filter(|o| *o != c).all(|o| own_settings(o, same) != words);
+    match (alone, words.is_empty()) {
+        (true, _) => words,
+        (false, true) => c.provenance_words(),
+        (false, false) => format!("{words}, {}", c.provenance_words()),
+    }
+}
+
+/// Settings an LL run ignores or its label already states: they do not keep a CLL condition
+/// from its LL reference.
+const NOT_FOR_REFERENCE: [&str; 5] = ["memory", "ltm_probability", "options.q_cll", "learner", "profile"];
+
+/// The settings that must match between a CLL condition and its LL reference, sorted.
+fn reference_settings(c: &Condition) -> Vec<&str> {
+    let mut out: Vec<&str> =
+        c.settings.iter().map(String::as_str).filter(|s| !NOT_FOR_REFERENCE.contains(&path_of(s))).collect();
+    out.sort_unstable();
+    out
+}
+
+/// The LL conditions `cll` is compared with, of those of its scenario, learner, profile and
+/// version: with no settings other than the CLL's own, all of them (as without settings); the
+/// one with exactly its other settings if there is one (a sweep that also sweeps T under LL has
+/// one LL point per T, the same runs); else the first with the same remaining settings.
+fn references<'a>(cll: &Condition, candidates: Vec<&'a ConditionReport>) -> Vec<&'a ConditionReport> {
+    let matching: Vec<&ConditionReport> =
+        candidates.into_iter().filter(|ll| reference_settings(&ll.condition) == reference_settings(cll)).collect();
+    let without_memory = |c: &Condition| -> Vec<String> {
+        let mut s: Vec<String> = c.settings.iter().filter(|s| path_of(s) != "memory").cloned().collect();
+        s.sort_unstable();
+        s
+    };
+    let exact: Vec<&ConditionReport> =
+        matching.iter().copied().filter(|ll| without_memory(&ll.condition) == without_memory(cll)).collect();
+    if !exact.is_empty() { exact } else { matching.into_iter().take(1).collect() }
 }
 
 fn condition_report(condition: Condition, sourced: &[&Sourced], method: BootstrapMethod) -> ConditionReport {
@@ -81,14 +158,16 @@ fn condition_report(condition: Condition, sourced: &[&Sourced], method: Bootstra
     let final_position = ids.iter().position(|id| *id == final_subtask);
     let final_start = first_layers.iter().rev().skip(1).map(|l| l.episodes).sum::<u64>() as usize;
     let mut final_layer_runs = Vec::new();
-    for (c, seed) in runs
-        .iter()
-        .filter(|r| r.curve.episodes == length)
-        .filter_map(|r| r.curve.decode().map(|c| (c, r.provenance.seed)))
+    // A run of another length (a layer halted early) has its own MFM-Even, but no place in the
+    // run-averaged curve.
+    for (c, seed, common) in
+        runs.iter().filter_map(|r| r.curve.decode().map(|c| (c, r.provenance.seed, r.curve.episodes == length)))
     {
-        mean.add(&c);
-        if let Some(curve) = final_position.and_then(|j| c[j].get(final_start..)) {
-            final_layer_runs.push((seed, curve.to_vec()));
+        if common {
+            mean.add(&c);
+            if let Some(curve) = final_position.and_then(|j| c[j].get(final_start..)) {
+                final_layer_runs.push((seed, curve.to_vec()));
+            }
         }
         if let Some(positions) = &layer_positions {
             let per_layer: Vec<&[f64]> = positions.iter().map(|&j| c[j].as_slice()).collect();
@@ -113,6 +192,7 @@ fn condition_report(condition: Condition, sourced: &[&Sourced], method: Bootstra
     let of = |f: &dyn Fn(&BatchRecord) -> Option<f64>| -> Vec<f64> { runs.iter().filter_map(|r| f(r)).collect() };
     let repaired = of(&|r| r.outcome.pairs.repaired.map(|v| v as f64));
     let damaged = of(&|r| r.outcome.pairs.permanently_damaged.map(|v| v as f64));
+    let layer_subtasks: Vec<String> = first_layers.iter().map(|l| l.subtask.clone()).collect();
     let mut report = ConditionReport {
         condition,
         runs: runs.len(),
@@ -131,6 +211,7 @@ fn condition_report(condition: Condition, sourced: &[&Sourced], method: Bootstra
             ltm_entries: summary(&of(&|r| Some(r.outcome.pairs.ltm_entries as f64))),
             ltm_draws: summary(&of(&|r| Some(r.outcome.ltm_draws as f64))),
         },
+        continual: continual_row(&runs, &layer_subtasks),
         agent_steps: runs.iter().fold(0u64, |sum, r| sum.saturating_add(r.outcome.agent_steps)),
         forgot_most: if mfm_per_run.len() == sourced.len() {
             worst::worst_runs(sourced, &mfm_per_run)
@@ -145,7 +226,7 @@ fn condition_report(condition: Condition, sourced: &[&Sourced], method: Bootstra
         curve_band,
         final_layer_runs,
         layer_lengths: first_layers.iter().map(|l| l.episodes).collect(),
-        layer_subtasks: first_layers.iter().map(|l| l.subtask.clone()).collect(),
+        layer_subtasks,
     };
     if common_curve {
         report.forgetting = report.per_layer().map(|p| ForgettingRow {
@@ -191,13 +272,15 @@ pub fn build_with(sourced: &[Sourced], method: BootstrapMethod) -> Report {
     for s in sourced {
         groups.entry(condition_of(&s.record)).or_default().push(s);
     }
-    let names: Vec<String> = groups.keys().map(Condition::name).collect();
+    let keys: Vec<Condition> = groups.keys().cloned().collect();
     let conditions: Vec<ConditionReport> = groups
         .into_iter()
         .map(|(mut c, mut runs)| {
-            // Another condition of the same name differs in scenario hash or crate version.
-            if names.iter().filter(|n| **n == c.name()).count() > 1 {
-                c.distinguished_by = Some(c.provenance_words());
+            // Other conditions of the same name differ in their settings, scenario hash or
+            // crate version.
+            let same: Vec<Condition> = keys.iter().filter(|k| k.name() == c.name()).cloned().collect();
+            if same.len() > 1 {
+                c.distinguished_by = Some(distinguishing_words(&c, &same));
             }
             runs.sort_by_key(|s| s.record.run);
             condition_report(c, &runs, method)
@@ -208,14 +291,18 @@ pub fn build_with(sourced: &[Sourced], method: BootstrapMethod) -> Report {
     // CLL against every LL condition of its scenario, learner, profile and version (their
     // scenario hashes differ by the memory kind itself).
     for cll in conditions.iter().filter(|c| c.condition.memory == MemoryKind::Cll && !c.condition.monolithic) {
-        for ll in conditions.iter().filter(|c| {
-            c.condition.memory == MemoryKind::Ll
-                && !c.condition.monolithic
-                && c.condition.scenario == cll.condition.scenario
-                && c.condition.learner == cll.condition.learner
-                && c.condition.profile == cll.condition.profile
-                && c.condition.crate_version == cll.condition.crate_version
-        }) {
+        let candidates = conditions
+            .iter()
+            .filter(|c| {
+                c.condition.memory == MemoryKind::Ll
+                    && !c.condition.monolithic
+                    && c.condition.scenario == cll.condition.scenario
+                    && c.condition.learner == cll.condition.learner
+                    && c.condition.profile == cll.condition.profile
+                    && c.condition.crate_version == cll.condition.crate_version
+            })
+            .collect();
+        for ll in references(&cll.condition, candidates) {
             comparisons.push(compare("final task", (cll, ll), finals(cll), finals(ll), method));
             comparisons.push(compare("MFM-Even per run", (cll, ll), mfm(cll), mfm(ll), method));
             let max = records
@@ -239,7 +326,13 @@ pub fn build_with(sourced: &[Sourced], method: BootstrapMethod) -> Report {
         }
     }
     let multiplicity = compare::adjust(&mut comparisons);
+    let sweep = sweep::section(&conditions, &comparisons, method);
+    // Conditions of one name in the order of their settings (a sweep's grid order).
+    let axes = sweep.as_ref().map(|s| s.axes.clone()).unwrap_or_default();
+    let mut conditions = conditions;
+    conditions.sort_by_cached_key(|c| (c.condition.name(), sweep::position(&c.condition, &axes)));
     Report {
+        sweep,
         conditions,
         comparisons,
         multiplicity,

@@ -23,8 +23,13 @@ pub struct Condition {
     pub monolithic: bool,
     pub scenario_hash: String,
     pub crate_version: String,
-    /// What tells this condition from another of the report with the same name (its scenario
-    /// hash and crate version); part of its label. Set by the report, not part of its identity.
+    /// The fields its runs set by path (`--set`, a sweep's grid point), as `path=value`;
+    /// informative, not part of its identity (the scenario hash is).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub settings: Vec<String>,
+    /// What tells this condition from another of the report with the same name (the settings
+    /// that differ, else its scenario hash and crate version); part of its label. Set by the
+    /// report, not part of its identity.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub distinguished_by: Option<String>,
 }
@@ -179,6 +184,25 @@ pub struct PairsRow {
     pub ltm_draws: Summary,
 }
 
+/// The continual-learning metrics of docs/continual.md, runs_mean (runs_sd) over runs; a
+/// metric no run has (BWT, FWT and forgetting with one layer) is absent.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ContinualRow {
+    pub average_accuracy: Summary,
+    pub bwt: Option<Summary>,
+    pub fwt: Option<Summary>,
+    pub average_forgetting: Option<Summary>,
+    /// Per layer but the last, in training order.
+    pub forgetting: Vec<LayerForgetting>,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct LayerForgetting {
+    pub layer: usize,
+    pub subtask: String,
+    pub forgetting: Summary,
+}
+
 /// Everything reported of one condition.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct ConditionReport {
@@ -192,6 +216,7 @@ pub struct ConditionReport {
     pub final_iqm_95: Option<Interval>,
     pub forgetting: Option<ForgettingRow>,
     pub pairs: PairsRow,
+    pub continual: ContinualRow,
     pub agent_steps: u64,
     /// The runs that forgot most, and how to open each in the lab.
     pub forgot_most: Vec<WorstRun>,

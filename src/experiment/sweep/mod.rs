@@ -18,7 +18,7 @@ pub use grid::{Axis, MAX_POINTS, points};
 pub use manifest::{MANIFEST, Manifest, Point, SWEEP_SCHEMA};
 pub use run::{SweepSummary, run_sweep};
 pub use slurm::slurm_script;
-pub use table::{PointRow, SweepTable, TABLE_SCHEMA, sweep_table};
+pub use table::{PointRow, SweepTable, TABLE_SCHEMA, batch_files, sweep_table};
 
 use crate::error::{Error, Result};
 use crate::experiment::batch::Shard;

@@ -1,6 +1,8 @@
 //! `cll sweep DIR --table`: one row per grid point from its batch files (the point's file and
-//! any shard files beside it): the final layer's subtask at the end, its mean with a 95 %
-//! bootstrap interval (the report's statistics), MFM-Even, every subtask at the end,
+//! any shard files beside it), by the report's statistics (`report::SweepSection`): the final
+//! layer's subtask at the end with the 95 % bootstrap interval of its mean, MFM-Even per run with
+//! its interval, each CLL point against its LL point (paired on run seed, as the points of a
+//! sweep share their seeds), every subtask at the end, the continual-learning metrics,
 //! mutations and long-term-memory draws.
 
 use std::collections::BTreeMap;
@@ -8,11 +10,11 @@ use std::fmt::Write as _;
 
 use serde::Serialize;
 
-use super::Sweep;
+use super::{MANIFEST, Manifest, Sweep};
 use crate::error::{Error, Result};
-use crate::experiment::record::{self, BatchRecord};
-use crate::metrics::stats::{self, BootstrapMethod};
-
+use crate::experiment::record::{self, BatchRecord, Sourced};
+use crate::experiment::report::{self, AgainstReference, Design, SweepRow};
+use crate::metrics::stats;
 /// The table of a sweep.
 #[derive(Clone, Debug, Serialize)]
 pub struct SweepTable {
@@ -36,8 +38,14 @@ pub struct PointRow {
     pub mfm_even: Option<f64>,
     /// Every subtask's mean score at the end of the run, in training order.
     pub at_end: Vec<(String, f64)>,
+    /// 95 % bootstrap interval of the mean of MFM-Even per run.
+    pub mfm_even_ci_95: Option<(f64, f64)>,
     pub mutations_mean: Option<f64>,
     pub ltm_draws_mean: Option<f64>,
+    /// The LL point a CLL point is compared with, and the comparisons (the report's).
+    pub reference: Option<String>,
+    pub final_against_reference: Option<AgainstReference>,
+    pub mfm_even_against_reference: Option<AgainstReference>,
     /// Means over runs of the continual-learning metrics (docs/continual.md).
     pub average_accuracy: Option<f64>,
     pub bwt: Option<f64>,
@@ -46,7 +54,7 @@ pub struct PointRow {
 }
 
 /// Schema id of the table's JSON.
-pub const TABLE_SCHEMA: &str = "cll-sweep-table/1";
+pub const TABLE_SCHEMA: &str = "cll-sweep-table/2";
 
 /// The records of point `k`: its file and its shard files, each run once; a record of another
 /// scenario (hash) or a run found twice is refused naming the files.
@@ -84,47 +92,72 @@ fn mean_of(values: &[f64]) -> Option<f64> {
     (!values.is_empty()).then(|| stats::mean(values))
 }
 
+/// The batch files of the sweep in `dir`: every point's file and shard files that exist, in
+/// the manifest's order (what `cll report DIR` reads).
+pub fn batch_files(dir: &std::path::Path) -> Result<Vec<String>> {
+    let manifest = Manifest::read(&dir.join(MANIFEST))?;
+    let listing = std::fs::read_dir(dir).map_err(Error::io(dir.display().to_string()))?;
+    let mut names: Vec<String> =
+        listing.filter_map(|e| e.ok().map(|e| e.file_name().to_string_lossy().into_owned())).collect();
+    names.sort();
+    let mut files = Vec::new();
+    for point in &manifest.points {
+        let stem = point.file.strip_suffix(".jsonl").unwrap_or(&point.file);
+        let shard_prefix = format!("{stem}.shard-");
+        let own = names.iter().filter(|n| **n == point.file);
+        let shards = names.iter().filter(|n| n.starts_with(&shard_prefix) && n.ends_with(".jsonl"));
+        files.extend(own.chain(shards).map(|n| dir.join(n).display().to_string()));
+    }
+    Ok(files)
+}
+
 /// The table of every point of the sweep.
 pub fn sweep_table(sweep: &Sweep) -> Result<SweepTable> {
-    let mut rows = Vec::new();
+    let mut sourced = Vec::new();
+    let mut per_point = Vec::new();
     for (k, point) in sweep.manifest.points.iter().enumerate() {
         let records = point_records(sweep, k)?;
+        per_point.push(records.len());
+        let file = sweep.dir.join(&point.file).display().to_string();
+        sourced.extend(records.into_iter().map(|record| Sourced { file: file.clone(), line: 0, record }));
+    }
+    let built = report::build(&sourced);
+    let section = built.sweep.as_ref();
+    let mut rows = Vec::new();
+    for (k, point) in sweep.manifest.points.iter().enumerate() {
+        let records: Vec<&BatchRecord> =
+            sourced.iter().map(|s| &s.record).filter(|r| r.provenance.scenario_hash == point.scenario_hash).collect();
+        let row: Option<&SweepRow> =
+            section.and_then(|s| s.rows.iter().find(|r| r.condition.scenario_hash == point.scenario_hash));
+        // Without a sweep section (one point) the report's condition gives the same numbers.
+        let condition = built.conditions.iter().find(|c| c.condition.scenario_hash == point.scenario_hash);
         let final_subtask = sweep.scenarios[k].layers.last().map_or(String::new(), |l| l.subtask.clone());
-        let last_scores = |r: &BatchRecord| r.outcome.layers.last().map(|l| l.scores.clone()).unwrap_or_default();
-        let finals: Vec<f64> = records.iter().filter_map(|r| last_scores(r).get(&final_subtask)).collect();
-        // Training order first (records keep their keys sorted), then any subtask no layer trains.
-        let mut subtasks: Vec<String> = Vec::new();
-        let recorded =
-            records.first().map_or(Vec::new(), |r| last_scores(r).0.iter().map(|s| s.subtask.clone()).collect());
-        for id in sweep.scenarios[k].layers.iter().map(|l| &l.subtask).chain(&recorded) {
-            if recorded.contains(id) && !subtasks.contains(id) {
-                subtasks.push(id.clone());
-            }
-        }
-        let at_end = subtasks
-            .iter()
-            .map(|id| {
-                let values: Vec<f64> = records.iter().filter_map(|r| last_scores(r).get(id)).collect();
-                (id.clone(), stats::mean(&values))
-            })
-            .collect();
-        let over_runs = |f: fn(&BatchRecord) -> Option<f64>| mean_of(&records.iter().filter_map(f).collect::<Vec<_>>());
+        let over_runs =
+            |f: fn(&BatchRecord) -> Option<f64>| mean_of(&records.iter().filter_map(|r| f(r)).collect::<Vec<_>>());
         let counts = |f: fn(&BatchRecord) -> u64| mean_of(&records.iter().map(|r| f(r) as f64).collect::<Vec<_>>());
+        let bounds = |i: &Option<report::Interval>| i.as_ref().map(|i| (i.low, i.high));
         rows.push(PointRow {
             file: point.file.clone(),
             set: point.set.iter().map(ToString::to_string).collect(),
-            runs: records.len(),
-            final_mean: mean_of(&finals),
-            final_ci_95: stats::stratified_bootstrap_ci(&[&finals], |s| stats::mean(s[0]), BootstrapMethod::Percentile),
+            runs: per_point[k],
+            final_mean: condition.filter(|c| c.final_scores.n > 0).map(|c| c.final_scores.mean),
+            final_ci_95: row.and_then(|r| bounds(&r.final_mean_95)),
             final_subtask,
-            mfm_even: mean_of(&records.iter().map(|r| r.outcome.forgetting.mfm_even.mean).collect::<Vec<_>>()),
-            at_end,
+            mfm_even: row.filter(|r| r.mfm_even_per_run.n > 0).map(|r| r.mfm_even_per_run.mean),
+            mfm_even_ci_95: row.and_then(|r| bounds(&r.mfm_even_mean_95)),
+            at_end: row.map_or(Vec::new(), |r| r.at_end.iter().map(|(id, s)| (id.clone(), s.mean)).collect()),
             mutations_mean: counts(|r| r.outcome.mutations),
             ltm_draws_mean: counts(|r| r.outcome.ltm_draws),
             average_accuracy: over_runs(|r| Some(r.outcome.continual.average_accuracy)),
             bwt: over_runs(|r| r.outcome.continual.bwt),
             fwt: over_runs(|r| r.outcome.continual.fwt),
             average_forgetting: over_runs(|r| r.outcome.continual.average_forgetting),
+            reference: row.and_then(|r| r.reference.as_ref()).map(|c| {
+                let point = sweep.manifest.points.iter().find(|p| p.scenario_hash == c.scenario_hash);
+                point.map_or_else(|| c.label(), |p| p.file.trim_end_matches(".jsonl").to_string())
+            }),
+            final_against_reference: row.and_then(|r| r.final_against_reference.clone()),
+            mfm_even_against_reference: row.and_then(|r| r.mfm_even_against_reference.clone()),
         });
     }
     Ok(SweepTable { schema: TABLE_SCHEMA.to_string(), rows })
@@ -132,6 +165,19 @@ pub fn sweep_table(sweep: &Sweep) -> Result<SweepTable> {
 
 fn cell(value: Option<f64>, digits: usize) -> String {
     value.map_or_else(|| "–".to_string(), |v| format!("{v:.digits$}"))
+}
+
+/// `Δ [95 %] paired|unpaired` and `test p (Holm p)` of a comparison with the LL point.
+fn against(a: &Option<AgainstReference>) -> (String, String) {
+    let Some(a) = a else { return ("–".into(), "–".into()) };
+    let design = if a.design == Design::PairedOnRunSeed { "paired" } else { "unpaired" };
+    let interval = a.mean_difference_95.as_ref().map_or("–".into(), |i| format!("[{:.4}, {:.4}]", i.low, i.high));
+    let p = |x: f64| if x < 1e-3 { format!("{x:.2e}") } else { format!("{x:.4}") };
+    let test = match (a.test, a.p, a.p_holm) {
+        (Some(test), Some(x), Some(holm)) => format!("{test} p {} (Holm {})", p(x), p(holm)),
+        _ => "– (every difference the same)".into(),
+    };
+    (format!("{:+.4} {interval} {design}", a.mean_difference), test)
 }
 
 impl SweepTable {
@@ -143,26 +189,36 @@ impl SweepTable {
             .iter()
             .find(|r| !r.at_end.is_empty())
             .map_or(Vec::new(), |r| r.at_end.iter().map(|(s, _)| s.as_str()).collect());
-        let _ = write!(out, "| point | settings | runs | final task mean | 95 % CI | MFM-Even |");
+        let _ = write!(
+            out,
+            "| point | settings | runs | final task mean | 95 % CI | against LL | test | MFM-Even | 95 % CI | against LL | test |"
+        );
         for s in &subtasks {
             let _ = write!(out, " {s} at end |");
         }
         out.push_str(
-            " ACC | BWT | FWT | forgetting | mutations (mean) | LTM draws (mean) |\n|---|---|---:|---:|---|---:|",
+            " ACC | BWT | FWT | forgetting | mutations (mean) | LTM draws (mean) |\n|---|---|---:|---:|---|---|---|---:|---|---|---|",
         );
         out.push_str(&"---:|".repeat(subtasks.len() + 6));
         out.push('\n');
+        let ci = |c: Option<(f64, f64)>| c.map_or_else(|| "–".to_string(), |(lo, hi)| format!("[{lo:.4}, {hi:.4}]"));
         for row in &self.rows {
-            let ci = row.final_ci_95.map_or_else(|| "–".to_string(), |(lo, hi)| format!("[{lo:.4}, {hi:.4}]"));
+            let (final_delta, final_test) = against(&row.final_against_reference);
+            let (mfm_delta, mfm_test) = against(&row.mfm_even_against_reference);
+            let vs = row.reference.as_ref().map_or(String::new(), |r| format!("{} ", crate::text::clean(r)));
             let _ = write!(
                 out,
-                "| {} | {} | {}/{runs} | {} ({}) | {ci} | {} |",
+                "| {} | {} | {}/{runs} | {} ({}) | {} | {}{final_delta} | {final_test} | {} | {} | {}{mfm_delta} | {mfm_test} |",
                 row.file.trim_end_matches(".jsonl"),
                 crate::text::clean(&row.set.join(" ")),
                 row.runs,
                 cell(row.final_mean, 4),
                 row.final_subtask,
+                ci(row.final_ci_95),
+                if row.final_against_reference.is_some() { &vs } else { "" },
                 cell(row.mfm_even, 5),
+                ci(row.mfm_even_ci_95),
+                if row.mfm_even_against_reference.is_some() { &vs } else { "" },
             );
             for s in &subtasks {
                 let _ = write!(out, " {} |", cell(row.at_end.iter().find(|(id, _)| id == s).map(|(_, v)| *v), 4));
@@ -179,7 +235,7 @@ impl SweepTable {
             );
         }
         out.push_str(&format!(
-            "\nFinal task: the final layer's subtask at the end of each run, mean over runs; 95 % CI: percentile bootstrap of that mean ({} resamples, seed {:#x}). MFM-Even: each run's mean MFM-Even, averaged over runs. Subtasks at end: mean over runs. ACC, BWT, FWT, forgetting: average accuracy, backward and forward transfer, average forgetting of each run (docs/continual.md), mean over runs. Mutations and LTM draws: counts per run, mean over runs.\n",
+            "\nThe report's statistics (`cll report DIR` gives this table with the whole report). Final task: the final layer's subtask at the end of each run, mean over runs; 95 % CI: BCa bootstrap of that mean ({} resamples, seed {:#x}). Against LL: a CLL point minus the LL point with the same other settings (named first), with the 95 % BCa interval of the difference, paired on run seed (a sweep's points share their seeds), and the headline test's p (the paired t-test when paired, Welch's otherwise), Holm-adjusted over the table's comparisons. MFM-Even: each run's mean MFM-Even, averaged over runs, with the same interval and comparison. Subtasks at end: mean over runs. ACC, BWT, FWT, forgetting: average accuracy, backward and forward transfer, average forgetting of each run (docs/continual.md), mean over runs. Mutations and LTM draws: counts per run, mean over runs.\n",
             stats::BOOTSTRAP_RESAMPLES,
             stats::BOOTSTRAP_SEED
         ));

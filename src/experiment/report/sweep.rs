@@ -1,0 +1,226 @@
+//! The sweep table of a report: when its conditions differ in the fields their runs set by path
+//! (the points of a `cll sweep`, or batches run with other `--set` values), one row per
+//! condition labelled by those settings, with the report's statistics — the final task and
+//! MFM-Even per run with 95 % bootstrap intervals, every subtask at the end, the
+//! continual-learning metrics, long-term-memory draws, and each CLL point against its LL
+//! reference by the report's comparisons (paired on run seed where the seeds are shared).
+
+use serde::Serialize;
+
+use super::compare::{Comparison, method_words};
+use super::tables::{Condition, ConditionReport, ContinualRow, Design, Interval, Summary};
+use crate::metrics::stats::{self, BootstrapMethod};
+use crate::scenario::MemoryKind;
+
+/// A field the conditions set to more than one value.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SweepAxis {
+    pub path: String,
+    /// In the table's order: numerically when every value is a number.
+    pub values: Vec<String>,
+    pub numeric: bool,
+}
+
+/// A condition against its LL reference on one measure (from the report's comparisons).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct AgainstReference {
+    pub design: Design,
+    /// mean(this) − mean(LL).
+    pub mean_difference: f64,
+    pub mean_difference_95: Option<Interval>,
+    /// The headline test: the paired t-test when paired, Welch's otherwise; none when it
+    /// cannot be computed (every difference the same, as when both conditions give equal runs).
+    pub test: Option<&'static str>,
+    pub p: Option<f64>,
+    pub p_holm: Option<f64>,
+}
+
+/// One condition of the sweep.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SweepRow {
+    pub condition: Condition,
+    /// `path=value` of every axis this condition sets, in the axes' order.
+    pub settings: Vec<String>,
+    pub runs: usize,
+    pub final_subtask: String,
+    pub final_scores: Summary,
+    /// 95 % bootstrap interval of the mean over runs.
+    pub final_mean_95: Option<Interval>,
+    pub mfm_even_per_run: Summary,
+    pub mfm_even_mean_95: Option<Interval>,
+    /// Every subtask at the end of the run, in training order.
+    pub at_end: Vec<(String, Summary)>,
+    pub continual: ContinualRow,
+    pub ltm_draws: Summary,
+    /// The LL condition it is compared with (CLL conditions only), and the comparisons.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub reference: Option<Condition>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub final_against_reference: Option<AgainstReference>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub mfm_even_against_reference: Option<AgainstReference>,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SweepSection {
+    pub axes: Vec<SweepAxis>,
+    pub rows: Vec<SweepRow>,
+}
+
+/// The path of a `path=value` setting.
+pub fn path_of(setting: &str) -> &str {
+    setting.split_once('=').map_or(setting, |(p, _)| p)
+}
+
+fn value_of<'a>(c: &'a Condition, path: &str) -> Option<&'a str> {
+    c.settings.iter().find(|s| path_of(s) == path).and_then(|s| s.split_once('=')).map(|(_, v)| v)
+}
+
+/// A setting's value as a number, for ordering and plotting.
+pub fn number(value: &str) -> Option<f64> {
+    value.trim().parse::<f64>().ok().filter(|v| v.is_finite())
+}
+
+/// The fields set to more than one value over `conditions`, in the order they are first met in
+/// the conditions' settings (a sweep's grid order).
+pub fn axes(conditions: &[&Condition]) -> Vec<SweepAxis> {
+    let mut paths: Vec<&str> = Vec::new();
+    for s in conditions.iter().flat_map(|c| &c.settings) {
+        if !paths.contains(&path_of(s)) {
+            paths.push(path_of(s));
+        }
+    }
+    paths
+        .into_iter()
+        .filter_map(|path| {
+            let mut values: Vec<String> = Vec::new();
+            for v in conditions.iter().filter_map(|c| value_of(c, path)) {
+                if !values.iter().any(|x| x == v) {
+                    values.push(v.to_string());
+                }
+            }
+            let numeric = values.iter().all(|v| number(v).is_some());
+            if numeric {
+                values.sort_by(|a, b| number(a).unwrap_or(0.0).total_cmp(&number(b).unwrap_or(0.0)));
+            }
+            (values.len() > 1).then(|| SweepAxis { path: path.to_string(), values, numeric })
+        })
+        .collect()
+}
+
+/// Where a condition stands on each axis (a condition without the setting comes last).
+pub(super) fn position(c: &Condition, axes: &[SweepAxis]) -> Vec<usize> {
+    axes.iter()
+        .map(|a| value_of(c, &a.path).and_then(|v| a.values.iter().position(|x| x == v)).unwrap_or(a.values.len()))
+        .collect()
+}
+
+fn against(c: Option<&Comparison>) -> Option<AgainstReference> {
+    let c = c?;
+    let headline = c.headline();
+    Some(AgainstReference {
+        design: c.design,
+        mean_difference: c.mean_difference,
+        mean_difference_95: c.mean_difference_95.clone(),
+        test: headline.map(|t| t.test),
+        p: headline.map(|t| t.p),
+        p_holm: headline.map(|t| t.p_holm),
+    })
+}
+
+fn mean_interval(values: &[f64], method: BootstrapMethod) -> Option<Interval> {
+    stats::stratified_bootstrap_ci(&[values], |s| stats::mean(s[0]), method).map(|(low, high)| Interval {
+        method: method_words(method, Design::Unpaired),
+        low,
+        high,
+    })
+}
+
+/// The sweep table of a report's conditions, if they differ in any setting.
+pub fn section(
+    conditions: &[ConditionReport],
+    comparisons: &[Comparison],
+    method: BootstrapMethod,
+) -> Option<SweepSection> {
+    let all: Vec<&Condition> = conditions.iter().map(|c| &c.condition).collect();
+    let axes = axes(&all);
+    if axes.is_empty() {
+        return None;
+    }
+    let mut order: Vec<&ConditionReport> = conditions.iter().collect();
+    order.sort_by_key(|c| position(&c.condition, &axes));
+    let rows = order
+        .into_iter()
+        .map(|c| {
+            let find = |measure: &str| {
+                comparisons.iter().find(|t| {
+                    t.measure == measure && t.a == c.condition && t.b.memory == MemoryKind::Ll && !t.b.monolithic
+                })
+            };
+            let last = c.layers.last();
+            let at_end = c
+                .score_ids()
+                .into_iter()
+                .filter_map(|id| last.and_then(|l| l.scores.get(&id)).map(|s| (id, *s)))
+                .collect();
+            SweepRow {
+                condition: c.condition.clone(),
+                settings: axes
+                    .iter()
+                    .filter_map(|a| value_of(&c.condition, &a.path).map(|v| format!("{}={v}", a.path)))
+                    .collect(),
+                runs: c.runs,
+                final_subtask: c.final_subtask.clone(),
+                final_scores: c.final_scores,
+                final_mean_95: mean_interval(&c.finals, method),
+                mfm_even_per_run: super::tables::summary(&c.mfm_per_run),
+                mfm_even_mean_95: mean_interval(&c.mfm_per_run, method),
+                at_end,
+                continual: c.continual.clone(),
+                ltm_draws: c.pairs.ltm_draws,
+                reference: find("final task").map(|t| t.b.clone()),
+                final_against_reference: against(find("final task")),
+                mfm_even_against_reference: against(find("MFM-Even per run")),
+            }
+        })
+        .collect();
+    Some(SweepSection { axes, rows })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn condition(settings: &[&str]) -> Condition {
+        Condition {
+            scenario: "s".into(),
+            learner: crate::scenario::LearnerKind::Ea,
+            memory: MemoryKind::Cll,
+            profile: crate::scenario::Profile::Paper,
+            monolithic: false,
+            scenario_hash: settings.join(" "),
+            crate_version: "v".into(),
+            settings: settings.iter().map(|s| s.to_string()).collect(),
+            distinguished_by: None,
+        }
+    }
+
+    #[test]
+    fn axes_are_the_fields_set_to_more_than_one_value_numbers_in_numeric_order() {
+        let cs = [
+            condition(&["ltm_probability=1", "learner=ea", "ea.mutation_rate=0.3"]),
+            condition(&["ltm_probability=0.25", "learner=q", "ea.mutation_rate=0.3"]),
+            condition(&["ltm_probability=10", "learner=ea", "ea.mutation_rate=0.3"]),
+            condition(&[]),
+        ];
+        let refs: Vec<&Condition> = cs.iter().collect();
+        let axes = axes(&refs);
+        assert_eq!(axes.len(), 2, "{axes:?}");
+        assert_eq!((axes[0].path.as_str(), axes[0].numeric), ("ltm_probability", true));
+        assert_eq!(axes[0].values, ["0.25", "1", "10"]);
+        assert_eq!((axes[1].path.as_str(), axes[1].numeric), ("learner", false));
+        assert_eq!(axes[1].values, ["ea", "q"]);
+        assert_eq!(position(&cs[0], &axes), [1, 0]);
+        assert_eq!(position(&cs[3], &axes), [3, 2], "a condition without the settings comes last");
+    }
+}

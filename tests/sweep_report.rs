@@ -1,7 +1,8 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 //! `cll report` over a sweep: a sweep folder reads as its files, points are conditions named by
 //! their settings, the sweep table carries the report's statistics (each CLL point against its
-//! LL reference, paired on run seed), and the continual-learning metrics are reported.
+//! LL reference, paired on run seed), the continual-learning metrics are reported, and the
+//! stability–plasticity figure draws one line per learner with LL as a reference.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -160,6 +161,73 @@ fn a_sweep_folder_reports_its_points_by_their_settings_against_ll() {
     let alone = json(&["report", s(&q_ll), "--format", "json"]);
     assert!(alone.get("sweep").is_none(), "{alone}");
     assert!(!ok(&["report", s(&q_ll)]).contains("## Sweep"));
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+/// Every `<polyline>` of an SVG drawn with width 2 left of the legend column, as (colour,
+/// opacity, points).
+fn plotted_lines(svg: &str) -> Vec<(String, String, usize)> {
+    let attr = |tag: &str, name: &str| -> String {
+        let start = tag.find(&format!(" {name}=\"")).unwrap() + name.len() + 3;
+        tag[start..].split('"').next().unwrap().to_string()
+    };
+    svg.split("<polyline")
+        .skip(1)
+        .map(|t| t.split("/>").next().unwrap())
+        .filter(|t| attr(t, "stroke-width") == "2")
+        .filter_map(|t| {
+            let text = attr(t, "points");
+            let points: Vec<&str> = text.split_whitespace().collect();
+            let x: i32 = points.first()?.split(',').next()?.parse().ok()?;
+            (x < 760).then(|| (attr(t, "stroke"), attr(t, "opacity"), points.len()))
+        })
+        .collect()
+}
+
+fn texts(svg: &str) -> Vec<String> {
+    svg.split("<text")
+        .skip(1)
+        .filter_map(|t| t.split_once('>'))
+        .map(|(_, rest)| rest.split("</text>").next().unwrap().trim().to_string())
+        .collect()
+}
+
+#[test]
+fn the_stability_plasticity_figure_has_a_line_per_learner_and_ll_as_reference() {
+    let d = dir("figure");
+    let (sweep, [ea_ll, q_ll]) = uav_sweep(&d);
+    let figures = d.join("figures");
+    ok(&["report", s(&sweep), s(&ea_ll), s(&q_ll), "--figures", s(&figures)]);
+    let svg = std::fs::read_to_string(figures.join("stability-plasticity_ltm_probability.svg")).unwrap();
+    assert!(
+        !figures.join("stability-plasticity_learner.svg").exists(),
+        "no curve against a setting that is not a number"
+    );
+    let words = texts(&svg);
+    for label in ["ea cll", "q cll", "ea ll (reference)", "q ll (reference)", "band: 95 % of the mean"] {
+        assert!(words.iter().any(|w| w == label), "legend lacks {label:?}: {words:?}");
+    }
+    for axis in ["ltm_probability", "survey at the end", "MFM-Even per run"] {
+        assert_eq!(
+            words.iter().filter(|w| *w == axis).count(),
+            if axis == "ltm_probability" { 2 } else { 1 },
+            "{axis}"
+        );
+    }
+    assert!(words.iter().any(|w| w.starts_with("Stability and plasticity against ltm_probability")), "{words:?}");
+    // Above: the final task; below: MFM-Even. Each CLL learner is a full line through both values
+    // of T in both panels; each LL reference a faint line across the axis.
+    let lines = plotted_lines(&svg);
+    let (red, green) = ("#D62728", "#2CA02C");
+    for color in [red, green] {
+        let full: Vec<_> = lines.iter().filter(|(c, o, _)| c == color && o == "1").collect();
+        assert_eq!(full.len(), 2, "{color}: {lines:?}");
+        assert!(full.iter().all(|(_, _, n)| *n == 2), "{full:?}");
+        let faint: Vec<_> = lines.iter().filter(|(c, o, _)| c == color && o == "0.45").collect();
+        assert_eq!(faint.len(), 2, "{color}: {lines:?}");
+    }
+    assert_eq!(lines.len(), 8, "{lines:?}");
+    assert_eq!(svg.matches("<circle").count(), 8, "a marker per CLL point and panel");
     std::fs::remove_dir_all(&d).unwrap();
 }
 

@@ -1,7 +1,8 @@
 //! `cll report --figures DIR`: SVG plots of a report: per condition, the layer-end scores of
 //! every subtask (the paper's Figure 4), the run-averaged per-episode curves of every subtask
 //! across all layers with the layer boundaries and 95 % bands, and the forgetting series; per CLL
-//! condition and its LL condition, both conditions' curves on the same axes with their bands.
+//! condition and its LL condition, both conditions' curves on the same axes with their bands;
+//! for a sweep, the stability–plasticity curve (`sweep_figure.rs`).
 //! Legends stand in a column beside the plotted area, never on the data.
 
 use std::path::Path;
@@ -46,6 +47,9 @@ pub fn write_all(report: &Report, dir: &Path, replace: Replace, inputs: &[&Path]
         let mut svg = String::new();
         compared_curves(cll, ll, &mut svg)?;
         figures.push((dir.join(format!("curves_{}_vs_{}.svg", cll.condition.slug(), ll.condition.slug())), svg));
+    }
+    for (name, svg) in super::sweep_figure::stability_plasticity(report)? {
+        figures.push((dir.join(name), svg));
     }
     let paths: Vec<_> = figures.iter().map(|(p, _)| p.clone()).collect();
     fsio::can_write_all(&paths, replace)?;

@@ -14,6 +14,7 @@ pub mod progress;
 pub mod record;
 pub mod report;
 pub mod sweep;
+mod sweep_figure;
 
 pub use outcome::Outcome;
 pub use record::BatchRecord;

@@ -9,10 +9,12 @@ pub mod explain;
 pub mod figures;
 pub mod in_order;
 pub mod outcome;
+mod plot;
 pub mod progress;
 pub mod record;
 pub mod report;
 pub mod sweep;
+mod sweep_figure;
 
 pub use outcome::Outcome;
 pub use record::BatchRecord;

@@ -109,3 +109,44 @@ fn previous_step_and_restart_land_on_the_frames_seen_before() {
         assert_eq!(screen(&app), seen[0], "{name}: restarted");
     }
 }
+
+#[test]
+fn going_to_step_n_lands_on_the_frame_going_forward_shows() {
+    use cll_lab::ui::{Action, App, Budget};
+    let open = |name: &str| {
+        let mut app = App::guided(lesson::load(name).unwrap(), Budget::Unlimited { episodes_per_tick: 1 }).unwrap();
+        app.update(Action::Resize(100, 32));
+        app
+    };
+    for (name, _) in BUILTIN_LESSONS {
+        let mut app = open(name);
+        let mut seen = vec![screen(&app)];
+        while !app.lesson_done() {
+            app.update(Action::NextStep);
+            seen.push(screen(&app));
+        }
+        let steps = seen.len();
+        // From the first step straight to each step.
+        for (i, frame) in seen.iter().enumerate() {
+            let mut fresh = open(name);
+            fresh.update(Action::GoToStep(i + 1));
+            assert_eq!(fresh.guide().unwrap().shown, Some(i), "{name}");
+            assert_eq!(&screen(&fresh), frame, "{name}: went to step {}", i + 1);
+        }
+        // From the last step back to each, and on again from there to the last.
+        for (i, frame) in seen.iter().enumerate() {
+            app.update(Action::GoToStep(i + 1));
+            assert_eq!(&screen(&app), frame, "{name}: back to step {}", i + 1);
+            app.update(Action::GoToStep(steps));
+            assert_eq!(screen(&app), seen[steps - 1], "{name}: from step {} to the last", i + 1);
+        }
+        // The prompt (G, digits, Enter) does the same; a step the lesson does not have is said.
+        app.update(Action::OpenGoToStep);
+        app.update(Action::PromptChar('2'));
+        app.update(Action::PromptSubmit);
+        assert_eq!(screen(&app), seen[1], "{name}: G 2 Enter");
+        app.update(Action::GoToStep(steps + 1));
+        assert!(app.notice().is_some_and(|n| n.contains(&format!("steps 1 to {steps}"))), "{name}");
+        assert_eq!(app.guide().unwrap().shown, Some(1), "{name}");
+    }
+}

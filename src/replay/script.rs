@@ -13,6 +13,7 @@
 //! finish-episode            # any action by its keymap name, with an optional count
 //! step 17
 //! jump 12                   # to the moment after 12 episodes
+//! go-to-step 3              # a walkthrough's step 3, as going forward shows it
 //! snapshot mid-episode      # write a frame called mid-episode
 //! snapshot-json state       # write the lab's state as state.json
 //! expect lo >= 4            # stop with an error unless the claim holds
@@ -95,7 +96,7 @@ pub fn size_range() -> String {
 
 fn allowed_actions() -> String {
     let mut names: Vec<&str> = Action::scripted().map(Action::name).collect();
-    names.extend(["jump", "snapshot", "snapshot-json", "expect"]);
+    names.extend(["jump", "go-to-step", "snapshot", "snapshot-json", "expect"]);
     names.join(", ")
 }
 
@@ -213,6 +214,12 @@ pub fn parse(text: &str, file: &str) -> Result<Script, ScriptError> {
                 let n = v.parse::<u64>().map_err(|_| fail(c, format!("episode must be a whole number, got {v:?}")))?;
                 script.commands.push(Command::Act { action: Action::Jump(n), count: 1, line });
             }
+            "go-to-step" => {
+                let (c, v) = argument("a step number")?;
+                let n = v.parse::<usize>().ok().filter(|n| *n >= 1);
+                let n = n.ok_or_else(|| fail(c, format!("step must be a whole number from 1, got {v:?}")))?;
+                script.commands.push(Command::Act { action: Action::GoToStep(n), count: 1, line });
+            }
             name => {
                 let action = Action::by_name(name)
                     .ok_or_else(|| fail(col, format!("unknown action {name:?}; allowed: {}", allowed_actions())))?;
@@ -286,7 +293,7 @@ mod tests {
     #[test]
     fn a_full_script_parses() {
         let s = parse(
-            "# lesson\nscenario uav-quick\nseed 3\nmemory both\nsize 100x30\n\nfinish-episode 2 # two\nstep\njump 4\nsnapshot a-1\n",
+            "# lesson\nscenario uav-quick\nseed 3\nmemory both\nsize 100x30\n\nfinish-episode 2 # two\nstep\njump 4\nsnapshot a-1\ngo-to-step 2\n",
             "t.replay",
         )
         .unwrap();
@@ -299,6 +306,7 @@ mod tests {
                 Command::Act { action: Action::Step, count: 1, line: 8 },
                 Command::Act { action: Action::Jump(4), count: 1, line: 9 },
                 Command::Snapshot { name: "a-1".into(), line: 10 },
+                Command::Act { action: Action::GoToStep(2), count: 1, line: 11 },
             ]
         );
     }
@@ -321,6 +329,8 @@ mod tests {
         assert!(e.message.contains("snapshot name"), "{e}");
         let e = parse("scenario lotz-8\nexpect lo == 8 now\n", "t.replay").unwrap_err();
         assert_eq!((e.line, e.column), (2, 16));
+        let e = parse("scenario lotz-8\ngo-to-step 0\n", "t.replay").unwrap_err();
+        assert_eq!((e.line, e.column, e.message.as_str()), (2, 12, "step must be a whole number from 1, got \"0\""));
         let e = parse("scenario lotz-8\nexpect lo == eight\n", "t.replay").unwrap_err();
         assert_eq!((e.line, e.column), (2, 14));
     }

@@ -68,6 +68,11 @@ pub enum Action {
     PrevStep,
     /// Guided mode: the lesson from its first step, on a fresh run.
     RestartLesson,
+    /// Guided mode: opens the prompt for a step number to go to.
+    OpenGoToStep,
+    /// Guided mode: to step N (from 1) exactly as going forward shows it (`go-to-step N` in
+    /// scripts).
+    GoToStep(usize),
     /// Time passes: while playing, the engine does one slice of work.
     Tick,
     /// The terminal has a new size.
@@ -86,6 +91,7 @@ impl Action {
         !matches!(
             self,
             Self::Jump(_)
+                | Self::GoToStep(_)
                 | Self::PromptChar(_)
                 | Self::PromptBackspace
                 | Self::PromptSubmit
@@ -118,6 +124,8 @@ mod tests {
         }
         assert_eq!(Action::Jump(3).name(), "jump");
         assert_eq!(Action::by_name("jump"), None, "jump takes an argument");
+        assert_eq!(Action::GoToStep(2).name(), "go-to-step");
+        assert_eq!(Action::by_name("go-to-step"), None, "go-to-step takes an argument");
         assert_eq!(Action::by_name("resize"), None);
         assert_eq!(Action::by_name("fly"), None);
     }

@@ -52,6 +52,7 @@ pub const BINDINGS: &[Binding] = &[
     bind(&[KeyCode::Enter], "Enter", Action::NextStep, "open selected / next step"),
     bind(&[KeyCode::Char('p')], "p", Action::PrevStep, "walkthrough: previous step"),
     bind(&[KeyCode::Char('r')], "r", Action::RestartLesson, "walkthrough: restart"),
+    bind(&[KeyCode::Char('G')], "G", Action::OpenGoToStep, "walkthrough: go to step N"),
 ];
 
 /// Who takes the keys now.

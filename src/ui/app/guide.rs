@@ -19,6 +19,8 @@ pub struct Guide {
     pub verdicts: Vec<Verdict>,
     /// Where each step shown so far was shown, by step: going back returns there.
     stops: Vec<Stop>,
+    /// A step further on that going to a step runs on to, a step at a time.
+    target: Option<usize>,
 }
 
 /// The moment a step was shown, and its claims as measured then.
@@ -30,7 +32,7 @@ struct Stop {
 
 impl Guide {
     pub fn new(lesson: Lesson) -> Self {
-        Self { lesson, shown: None, since: Since::default(), verdicts: Vec::new(), stops: Vec::new() }
+        Self { lesson, shown: None, since: Since::default(), verdicts: Vec::new(), stops: Vec::new(), target: None }
     }
 
     /// The step whose run is on screen at step `i`: the last one up to `i` that opens a run
@@ -105,6 +107,13 @@ impl App {
             guide.stops.push(Stop { moment, verdicts: verdicts.clone() });
             guide.verdicts = verdicts;
         }
+        // Going to a later step shows every step on the way, as Enter would.
+        let onward = self.guide.as_ref().and_then(|g| g.target).is_some_and(|t| t > i);
+        if onward {
+            self.advance_lesson();
+        } else if let Some(guide) = &mut self.guide {
+            guide.target = None;
+        }
     }
 
     /// Opens `request` as the only run on screen, or says why it cannot.
@@ -132,8 +141,14 @@ impl App {
             self.notice = Some("this is the lesson's first step".into());
             return;
         };
-        let Some(stop) = guide.stops.get(i - 1).cloned() else { return };
-        let request = guide.run_of(guide.opener(i - 1)).clone();
+        self.back_to(i - 1);
+    }
+
+    /// Back to the moment step `i` (shown before the one on screen) was shown.
+    fn back_to(&mut self, i: usize) {
+        let Some(guide) = &self.guide else { return };
+        let Some(stop) = guide.stops.get(i).cloned() else { return };
+        let request = guide.run_of(guide.opener(i)).clone();
         self.stop();
         // A fresh run, not a jump back in this one: this one knows events found after that
         // moment, and the step must look exactly as it did.
@@ -142,9 +157,35 @@ impl App {
         }
         self.jump(stop.moment);
         if let Some(guide) = &mut self.guide {
-            guide.shown = Some(i - 1);
-            guide.stops.truncate(i);
+            guide.shown = Some(i);
+            guide.stops.truncate(i + 1);
             guide.verdicts = stop.verdicts;
+            guide.target = None;
+        }
+    }
+
+    /// To step `n` (from 1): back to it if it was shown before, or on through every step up to
+    /// it, so it looks exactly as going forward shows it.
+    pub(super) fn go_to_step(&mut self, n: usize) {
+        let Some(guide) = &self.guide else {
+            self.notice = Some("go-to-step moves within a walkthrough; this is not one".into());
+            return;
+        };
+        let steps = guide.lesson.steps.len();
+        if !(1..=steps).contains(&n) {
+            self.notice = Some(format!("the lesson has steps 1 to {steps}; there is no step {n}"));
+            return;
+        }
+        let i = n - 1;
+        match guide.shown {
+            Some(shown) if shown == i => {}
+            Some(shown) if i < shown => self.back_to(i),
+            _ => {
+                if let Some(guide) = &mut self.guide {
+                    guide.target = Some(i);
+                }
+                self.advance_lesson();
+            }
         }
     }
 
@@ -163,6 +204,7 @@ impl App {
             guide.shown = None;
             guide.stops.clear();
             guide.verdicts.clear();
+            guide.target = None;
         }
         self.advance_lesson();
     }

@@ -27,6 +27,8 @@ pub enum PromptKind {
     Episode,
     /// Words the memory rows' states must contain.
     Search,
+    /// A walkthrough's step to go to.
+    Step,
 }
 
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -196,7 +198,7 @@ impl App {
     pub fn mode(&self) -> super::keymap::Mode {
         use super::keymap::Mode;
         match self.prompt_kind() {
-            Some(PromptKind::Episode) => Mode::Digits,
+            Some(PromptKind::Episode | PromptKind::Step) => Mode::Digits,
             Some(PromptKind::Search) => Mode::Text,
             None if !self.overlays.is_empty() => Mode::List,
             None => Mode::Lab,
@@ -268,6 +270,7 @@ impl App {
                 | Action::NextStep
                 | Action::PrevStep
                 | Action::RestartLesson
+                | Action::GoToStep(_)
         );
         if shortens {
             self.clamp_scrolls();
@@ -313,7 +316,7 @@ impl App {
             Action::PromptChar(c) => {
                 if let Some(p) = &mut self.prompt {
                     let fits = match p.kind {
-                        PromptKind::Episode => c.is_ascii_digit() && p.text.len() < 12,
+                        PromptKind::Episode | PromptKind::Step => c.is_ascii_digit() && p.text.len() < 12,
                         PromptKind::Search => !c.is_control() && p.text.chars().count() < 40,
                     };
                     if fits {
@@ -331,6 +334,11 @@ impl App {
                 Some(Prompt { kind: PromptKind::Episode, text }) => {
                     if let Ok(n) = text.parse::<u64>() {
                         self.jump_to_episode(n);
+                    }
+                }
+                Some(Prompt { kind: PromptKind::Step, text }) => {
+                    if let Ok(n) = text.parse::<usize>() {
+                        self.go_to_step(n);
                     }
                 }
                 Some(Prompt { kind: PromptKind::Search, text }) => {
@@ -362,6 +370,14 @@ impl App {
             Action::NextStep => self.advance_lesson(),
             Action::PrevStep => self.back_lesson_step(),
             Action::RestartLesson => self.restart_lesson(),
+            Action::OpenGoToStep => {
+                if self.guide.is_some() {
+                    self.prompt = Some(Prompt { kind: PromptKind::Step, text: String::new() });
+                } else {
+                    self.notice = Some("G goes to a step of a walkthrough; this is not one".into());
+                }
+            }
+            Action::GoToStep(n) => self.go_to_step(n),
             Action::Tick => self.work(),
             Action::Resize(w, h) => {
                 self.size = (w, h);

@@ -95,6 +95,7 @@ impl Widget for &Prompt {
         let (title, enter) = match self.kind {
             PromptKind::Episode => (" Jump to episode ", "Enter jumps"),
             PromptKind::Search => (" Search memory rows ", "Enter filters"),
+            PromptKind::Step => (" Go to step ", "Enter goes"),
         };
         let rect = centered(area, 44, 3);
         let block = Block::new().borders(Borders::ALL).border_style(self.theme.border(true)).title(title);

@@ -37,7 +37,20 @@ pub struct Step {
     /// measures them: what the narration says, checked on the run.
     #[serde(default)]
     pub expect: Vec<String>,
+    /// A question shown before the narration: the step first asks, and the next key reveals
+    /// the answer (its narration and claims).
+    #[serde(default)]
+    pub ask: Option<String>,
+    /// The panel the narration talks about, by its title (one of [`PANEL_NAMES`]).
+    #[serde(default)]
+    pub focus: Option<String>,
+    /// The rows (state ids) the narration talks about, marked in the memory panels.
+    #[serde(default)]
+    pub rows: Vec<u16>,
 }
+
+/// The lab's panels by title: what a step's `focus` may name.
+pub const PANEL_NAMES: [&str; 6] = ["World", "Agents", "Working memory", "Long-term memory", "Layer ends", "Scores"];
 
 impl Step {
     /// The step's claims, parsed (a lesson that loaded has only valid ones).
@@ -198,6 +211,30 @@ pub fn parse(text: &str, file: &str) -> Result<Lesson> {
         if step.say.trim().is_empty() {
             return Err(problem(file, format!("steps[{i}].say"), "must not be empty"));
         }
+        if step.ask.as_ref().is_some_and(|a| a.trim().is_empty()) {
+            return Err(problem(
+                file,
+                format!("steps[{i}].ask"),
+                "must not be empty; leave it out for a step that asks nothing",
+            ));
+        }
+        if let Some(focus) = step.focus.as_ref().filter(|f| !PANEL_NAMES.contains(&f.as_str())) {
+            return Err(problem(
+                file,
+                format!("steps[{i}].focus"),
+                format!("unknown panel {:?}; allowed: {}", crate::text::clean(focus), PANEL_NAMES.join(", ")),
+            ));
+        }
+        let states = run.snapshot().info.states;
+        for (j, state) in step.rows.iter().enumerate() {
+            if usize::from(*state) >= states {
+                return Err(problem(
+                    file,
+                    format!("steps[{i}].rows[{j}]"),
+                    format!("state {state} does not exist; the run has states 0 to {}", states.saturating_sub(1)),
+                ));
+            }
+        }
         for (j, text) in step.expect.iter().enumerate() {
             let at = format!("steps[{i}].expect[{j}]");
             let claim = parse_claim(text).map_err(|m| problem(file, &at, m))?;
@@ -274,5 +311,22 @@ mod tests {
         assert!(bad("lo == 8 now").contains("steps[0].expect[0]: \"lo == 8 now\" must be three words"));
         assert!(bad("refuel < 1").contains("steps[0].expect[0]: unknown subtask \"refuel\""));
         assert!(bad("cll.lo == 1").contains("steps[0].expect[0]: names a memory"));
+        let field = |field: &str| {
+            let text = format!(
+                r#"{{"name": "x", "title": "t", "run": {{"scenario": "lotz-8"}}, "steps": [{{"when": "now", "say": "a", {field}}}]}}"#
+            );
+            parse(&text, "l.json").map(|_| ()).map_err(|e| e.to_string())
+        };
+        assert_eq!(
+            field(r#""focus": "Wrld""#).unwrap_err(),
+            "l.json: steps[0].focus: unknown panel \"Wrld\"; allowed: World, Agents, Working memory, Long-term memory, Layer ends, Scores"
+        );
+        assert_eq!(field(r#""focus": "Working memory", "rows": [0, 7]"#), Ok(()));
+        assert_eq!(
+            field(r#""rows": [3, 8]"#).unwrap_err(),
+            "l.json: steps[0].rows[1]: state 8 does not exist; the run has states 0 to 7"
+        );
+        assert!(field(r#""ask": " ""#).unwrap_err().starts_with("l.json: steps[0].ask: must not be empty"));
+        assert_eq!(field(r#""ask": "What happens to LO?""#), Ok(()));
     }
 }

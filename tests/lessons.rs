@@ -82,17 +82,49 @@ fn screen(app: &cll_lab::ui::App) -> String {
     cll_lab::replay::frames::plain(&cll_lab::ui::frame(app, (100, 32)))
 }
 
+/// The lesson on `app` walked to its end: the first frame of every step (its question, when it
+/// asks one).
+fn walk(app: &mut cll_lab::ui::App) -> Vec<String> {
+    let mut seen = vec![screen(app)];
+    while !app.lesson_done() {
+        let before = app.guide().unwrap().shown;
+        app.update(cll_lab::ui::Action::NextStep);
+        if app.guide().unwrap().shown != before {
+            seen.push(screen(app));
+        }
+    }
+    seen
+}
+
+/// Enter until the next step is on screen (past a question's answer), or the lesson is over.
+fn next_step(app: &mut cll_lab::ui::App) {
+    let before = app.guide().unwrap().shown;
+    while app.guide().unwrap().shown == before && !app.lesson_done() {
+        app.update(cll_lab::ui::Action::NextStep);
+    }
+}
+
+fn guided(path: &str, present: bool) -> cll_lab::ui::App {
+    use cll_lab::ui::{Action, App, Budget};
+    let lesson = lesson::load(path).unwrap();
+    let mut app = App::guided(lesson, Budget::Unlimited { episodes_per_tick: 1 }).unwrap().with_present(present);
+    app.update(Action::Resize(100, 32));
+    app
+}
+
+/// Every built-in lesson, and the classroom lesson below (questions, focus, rows).
+fn every_lesson() -> Vec<String> {
+    let mut all: Vec<String> = BUILTIN_LESSONS.iter().map(|(n, _)| n.to_string()).collect();
+    all.push(classroom_lesson().to_str().unwrap().to_string());
+    all
+}
+
 #[test]
 fn previous_step_and_restart_land_on_the_frames_seen_before() {
-    use cll_lab::ui::{Action, App, Budget};
-    for (name, _) in BUILTIN_LESSONS {
-        let mut app = App::guided(lesson::load(name).unwrap(), Budget::Unlimited { episodes_per_tick: 1 }).unwrap();
-        app.update(Action::Resize(100, 32));
-        let mut seen = vec![screen(&app)];
-        while !app.lesson_done() {
-            app.update(Action::NextStep);
-            seen.push(screen(&app));
-        }
+    use cll_lab::ui::Action;
+    for name in every_lesson() {
+        let mut app = guided(&name, false);
+        let seen = walk(&mut app);
         // Back through every step to the first: each frame exactly as it was.
         for (i, frame) in seen.iter().enumerate().rev().skip(1) {
             app.update(Action::PrevStep);
@@ -102,9 +134,9 @@ fn previous_step_and_restart_land_on_the_frames_seen_before() {
         app.update(Action::PrevStep);
         assert!(app.notice().is_some_and(|n| n.contains("first step")), "{name}");
         // Forward again from a step reached by going back, then restart.
-        app.update(Action::NextStep);
+        next_step(&mut app);
         assert_eq!(screen(&app), seen[1], "{name}: step 2 again");
-        app.update(Action::NextStep);
+        next_step(&mut app);
         app.update(Action::RestartLesson);
         assert_eq!(screen(&app), seen[0], "{name}: restarted");
     }
@@ -112,23 +144,14 @@ fn previous_step_and_restart_land_on_the_frames_seen_before() {
 
 #[test]
 fn going_to_step_n_lands_on_the_frame_going_forward_shows() {
-    use cll_lab::ui::{Action, App, Budget};
-    let open = |name: &str| {
-        let mut app = App::guided(lesson::load(name).unwrap(), Budget::Unlimited { episodes_per_tick: 1 }).unwrap();
-        app.update(Action::Resize(100, 32));
-        app
-    };
-    for (name, _) in BUILTIN_LESSONS {
-        let mut app = open(name);
-        let mut seen = vec![screen(&app)];
-        while !app.lesson_done() {
-            app.update(Action::NextStep);
-            seen.push(screen(&app));
-        }
+    use cll_lab::ui::Action;
+    for name in every_lesson() {
+        let mut app = guided(&name, false);
+        let seen = walk(&mut app);
         let steps = seen.len();
         // From the first step straight to each step.
         for (i, frame) in seen.iter().enumerate() {
-            let mut fresh = open(name);
+            let mut fresh = guided(&name, false);
             fresh.update(Action::GoToStep(i + 1));
             assert_eq!(fresh.guide().unwrap().shown, Some(i), "{name}");
             assert_eq!(&screen(&fresh), frame, "{name}: went to step {}", i + 1);
@@ -149,4 +172,90 @@ fn going_to_step_n_lands_on_the_frame_going_forward_shows() {
         assert!(app.notice().is_some_and(|n| n.contains(&format!("steps 1 to {steps}"))), "{name}");
         assert_eq!(app.guide().unwrap().shown, Some(1), "{name}");
     }
+}
+
+/// A lesson with a question, a focus panel and rows.
+fn classroom_lesson() -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("cll-lessons-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("classroom.json");
+    std::fs::write(
+        &path,
+        r#"{"name": "classroom", "title": "Ask, focus, rows", "run": {"scenario": "lotz-8", "seed": 1, "memory": "cll"},
+            "steps": [
+              {"when": {"layer_end": 1}, "say": "Layer 1 ends with eight leading ones.", "expect": ["lo == 8"],
+               "focus": "World"},
+              {"when": {"layer_end": 2}, "ask": "What happens to LO in layer 2?",
+               "say": "Trailing zeros drove every one out: LO is 0, and bits 0 to 3 now hold a 0.",
+               "expect": ["lo == 0", "lo == 8"], "focus": "Layer ends", "rows": [0, 1, 2, 3]}
+            ]}"#,
+    )
+    .unwrap();
+    path
+}
+
+fn words(frame: &str) -> String {
+    frame.replace(['│', '┃', '\n'], " ").split_whitespace().collect::<Vec<_>>().join(" ")
+}
+
+#[test]
+fn a_step_that_asks_shows_its_question_first_and_the_answer_on_the_next_key() {
+    use cll_lab::ui::Action;
+    let mut app = guided(classroom_lesson().to_str().unwrap(), false);
+    next_step(&mut app);
+    let question = words(&screen(&app));
+    assert!(question.contains("? What happens to LO in layer 2?"), "{question}");
+    assert!(question.contains("Enter: the answer"), "{question}");
+    // Neither the narration nor its claims (one of them false) before the answer.
+    assert!(!question.contains("Trailing zeros drove") && !question.contains("Claim fails"), "{question}");
+    assert!(!app.lesson_done());
+    app.update(Action::NextStep);
+    assert_eq!(app.guide().unwrap().shown, Some(1), "the answer is the same step");
+    let answer = words(&screen(&app));
+    assert!(answer.contains("? What happens to LO in layer 2?"), "{answer}");
+    assert!(answer.contains("Trailing zeros drove every one out"), "{answer}");
+    assert!(answer.contains("✗ Claim fails here: lo == 8 (measured 0)"), "{answer}");
+    assert!(app.lesson_done());
+    // The headless frames: the question's, then the answer's; --check names the question.
+    let lesson = lesson::load(classroom_lesson().to_str().unwrap()).unwrap();
+    let frames = cll_lab::replay::walkthrough::walkthrough_frames(lesson, (100, 32)).unwrap();
+    let names: Vec<&str> = frames.iter().map(|f| f.name.as_str()).collect();
+    assert_eq!(names, ["01-layer-1-end", "02-layer-2-end-question", "02-layer-2-end"]);
+    let (code, stdout, _) = cll(&["walkthrough", classroom_lesson().to_str().unwrap(), "--check"]);
+    assert_eq!(code, 1);
+    assert!(
+        stdout.contains(
+            "step 2 layer-2-end (episode 149, time step 0)\n  asks   What happens to LO in layer 2?\n  holds  lo == 0"
+        ),
+        "{stdout}"
+    );
+}
+
+#[test]
+fn the_presenter_layout_shows_the_narration_large_and_marks_the_panel_and_rows_a_step_names() {
+    let mut app = guided(classroom_lesson().to_str().unwrap(), true);
+    next_step(&mut app);
+    app.update(cll_lab::ui::Action::NextStep);
+    let frame = screen(&app);
+    // Layer ends in a thick border, marked ◆; bits 0 to 3 marked » there; the narration two
+    // fifths of the screen.
+    assert!(frame.contains("┏ ◆ Layer ends"), "{frame}");
+    for bit in 0..4 {
+        assert!(frame.contains(&format!("»bit {bit}")), "{frame}");
+    }
+    assert!(!frame.contains("»bit 4"), "{frame}");
+    let narration_rows = frame.lines().skip_while(|l| !l.contains("Narration")).count();
+    assert_eq!(narration_rows, 32 * 2 / 5 + 1, "{frame}");
+    // The normal layout marks the same panel and rows, with the narration pane small.
+    let mut plain = guided(classroom_lesson().to_str().unwrap(), false);
+    next_step(&mut plain);
+    plain.update(cll_lab::ui::Action::NextStep);
+    let small = screen(&plain);
+    assert!(small.contains("┏ ◆ Layer ends") && small.contains("»bit 0"), "{small}");
+    assert_eq!(small.lines().skip_while(|l| !l.contains("Narration")).count(), 6 + 1, "{small}");
+    let mut settings = insta::Settings::clone_current();
+    settings.set_snapshot_path(concat!(env!("CARGO_MANIFEST_DIR"), "/snapshots"));
+    settings.set_omit_expression(true);
+    settings.set_prepend_module_to_snapshot(false);
+    settings.bind(|| insta::assert_snapshot!("walkthrough_present_classroom_02-layer-2-end_100x32", frame));
 }

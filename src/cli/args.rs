@@ -113,6 +113,10 @@ pub enum Command {
         /// measured; exit 1 if one does not hold.
         #[arg(long, conflicts_with_all = ["headless", "out"])]
         check: bool,
+        /// The presenter layout: the narration large (two fifths of the screen, in bold), the
+        /// panel and rows each step names marked.
+        #[arg(long, conflicts_with = "check")]
+        present: bool,
     },
     /// Run a scenario many times in parallel, one JSON line per finished run.
     Batch {

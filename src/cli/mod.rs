@@ -147,7 +147,7 @@ pub fn run(cli: Cli, out: &mut impl Write) -> Result<()> {
             };
             write_out(out, &text)
         }
-        Some(Command::Walkthrough { name, headless, out: dir, force, size, check }) => {
+        Some(Command::Walkthrough { name, headless, out: dir, force, size, check, present }) => {
             let lesson = crate::lesson::load(name.as_deref().unwrap_or("lotz"))?;
             // The lesson's file and every scenario file it opens are inputs.
             let requests = std::iter::once(&lesson.run).chain(lesson.steps.iter().filter_map(|s| s.open.as_ref()));
@@ -159,13 +159,14 @@ pub fn run(cli: Cli, out: &mut impl Write) -> Result<()> {
                 crate::replay::walkthrough::write_walkthrough(
                     lesson,
                     size,
+                    present,
                     dir.as_deref().map(Path::new),
                     replace(force),
                     &inputs,
                     out,
                 )
             } else {
-                crate::ui::run_lesson(lesson)
+                crate::ui::run_lesson(lesson, present)
             }
         }
         Some(Command::Explain { scenario, choices, episodes, subtask, layer, event, pair, at, format }) => {

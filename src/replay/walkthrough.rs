@@ -10,13 +10,32 @@ use crate::error::{Error, Result};
 use crate::fsio::{self, Replace};
 use crate::ui::{Action, App, Budget};
 
+/// The name of step `i`'s frame (`NN-<trigger>`), or of its question's (`NN-<trigger>-question`).
+pub fn frame_name(lesson: &crate::lesson::Lesson, i: usize, question: bool) -> String {
+    let slug = lesson.steps.get(i).map_or_else(String::new, |s| s.when.slug());
+    format!("{:02}-{slug}{}", i + 1, if question { "-question" } else { "" })
+}
+
+/// Every frame name of a walkthrough, in order.
+pub fn frame_names(lesson: &crate::lesson::Lesson) -> Vec<String> {
+    let mut names = Vec::new();
+    for (i, step) in lesson.steps.iter().enumerate() {
+        if step.ask.is_some() {
+            names.push(frame_name(lesson, i, true));
+        }
+        names.push(frame_name(lesson, i, false));
+    }
+    names
+}
+
 /// The frames of a walkthrough without a terminal: one after each narration step, named
-/// `NN-<trigger>`, handed to `sink` one at a time.
-pub fn walkthrough(lesson: crate::lesson::Lesson, size: (u16, u16), sink: &mut impl Sink) -> Result<()> {
-    let mut app = App::guided(lesson, Budget::Unlimited { episodes_per_tick: 1 })?;
+/// `NN-<trigger>` (and before it `NN-<trigger>-question` for a step that asks), handed to
+/// `sink` one at a time.
+pub fn walkthrough(lesson: crate::lesson::Lesson, size: (u16, u16), present: bool, sink: &mut impl Sink) -> Result<()> {
+    let mut app = App::guided(lesson, Budget::Unlimited { episodes_per_tick: 1 })?.with_present(present);
     app.update(Action::Resize(size.0, size.1));
-    while let Some((step, slug)) = app.guide().and_then(|g| g.shown.map(|i| (i, g.lesson.steps[i].when.slug()))) {
-        sink.frame(NamedFrame::of(format!("{:02}-{slug}", step + 1), &app, size))?;
+    while let Some(name) = app.guide().and_then(|g| g.shown.map(|i| frame_name(&g.lesson, i, g.asking))) {
+        sink.frame(NamedFrame::of(name, &app, size))?;
         if app.lesson_done() {
             break;
         }
@@ -37,6 +56,9 @@ pub fn check_lesson(lesson: crate::lesson::Lesson, out: &mut impl Write) -> Resu
         let m = app.lead().moment();
         let slug = guide.lesson.steps[i].when.slug();
         report.push_str(&format!("step {} {slug} (episode {}, time step {})\n", i + 1, m.episode, m.time_step));
+        if let Some(question) = &guide.lesson.steps[i].ask {
+            report.push_str(&format!("  asks   {}\n", crate::text::clean(question)));
+        }
         for verdict in &guide.verdicts {
             report.push_str(&format!("  {}\n", crate::text::clean(&verdict.to_string())));
             claims += 1;
@@ -65,16 +87,23 @@ pub fn check_lesson(lesson: crate::lesson::Lesson, out: &mut impl Write) -> Resu
 
 /// The frames of a walkthrough, kept.
 pub fn walkthrough_frames(lesson: crate::lesson::Lesson, size: (u16, u16)) -> Result<Vec<NamedFrame>> {
+    presenter_frames(lesson, size, false)
+}
+
+/// The frames of a walkthrough in the presenter layout (or not), kept.
+pub fn presenter_frames(lesson: crate::lesson::Lesson, size: (u16, u16), present: bool) -> Result<Vec<NamedFrame>> {
     let mut kept = Kept::default();
-    walkthrough(lesson, size, &mut kept)?;
+    walkthrough(lesson, size, present, &mut kept)?;
     Ok(kept.frames)
 }
 
 /// `cll walkthrough --headless`: the lesson's frames into `dir`, or onto `out` without one.
 /// No frame may land on one of `inputs` (the lesson's file, the scenario files it names).
+#[allow(clippy::too_many_arguments)]
 pub fn write_walkthrough(
     lesson: crate::lesson::Lesson,
     size: (u16, u16),
+    present: bool,
     dir: Option<&Path>,
     replace: Replace,
     inputs: &[&Path],
@@ -83,15 +112,14 @@ pub fn write_walkthrough(
     match dir {
         Some(dir) => {
             let sink = ToDir { dir, ansi: false, replace };
-            let names = lesson.steps.iter().enumerate().map(|(i, s)| format!("{:02}-{}", i + 1, s.when.slug()));
-            let planned: Vec<_> = names.flat_map(|n| sink.paths(&n)).collect();
+            let planned: Vec<_> = frame_names(&lesson).iter().flat_map(|n| sink.paths(n)).collect();
             fsio::can_write_all(&planned, replace)?;
             fsio::not_an_input(&planned.iter().map(|p| p.as_path()).collect::<Vec<_>>(), inputs)?;
             fsio::make_dir(dir)?;
-            walkthrough(lesson, size, &mut ToDir { ..sink })
+            walkthrough(lesson, size, present, &mut ToDir { ..sink })
         }
         None => {
-            walkthrough(lesson, size, &mut ToStream(out))?;
+            walkthrough(lesson, size, present, &mut ToStream(out))?;
             out.flush().map_err(Error::io("writing the output"))
         }
     }

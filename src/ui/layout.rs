@@ -36,6 +36,11 @@ impl Panel {
     pub fn index(self) -> usize {
         PANELS.iter().position(|p| *p == self).unwrap_or(0)
     }
+
+    /// The panel of a title, as a lesson step's `focus` names it.
+    pub fn by_title(title: &str) -> Option<Self> {
+        PANELS.into_iter().find(|p| p.title() == title)
+    }
 }
 
 /// The smallest terminal the layout is drawn in.
@@ -51,6 +56,8 @@ pub struct Shape {
     pub sides: usize,
     /// A walkthrough's narration pane takes the bottom rows.
     pub narration: bool,
+    /// The presenter layout (`--present`): the narration pane takes two fifths of the screen.
+    pub present: bool,
     pub world: WorldSize,
     pub agents: usize,
 }
@@ -66,14 +73,20 @@ pub enum WorldSize {
 
 impl Shape {
     /// The shape of a lab over `labs` (the first run decides the world).
-    pub fn of(labs: &[&Lab], narration: bool) -> Self {
+    pub fn of(labs: &[&Lab], narration: bool, present: bool) -> Self {
         let snap = labs.first().map(|l| l.snapshot());
         let world = match snap.as_ref().map(|s| s.world) {
             Some(WorldView::Uav(w)) => WorldSize::Grid(w.width),
             Some(WorldView::Lotz(w)) => WorldSize::Bits(w.bits.len()),
             None => WorldSize::Bits(0),
         };
-        Self { sides: labs.len().max(1), narration, world, agents: snap.map_or(0, |s| s.info.agents()) }
+        Self {
+            sides: labs.len().max(1),
+            narration,
+            present: narration && present,
+            world,
+            agents: snap.map_or(0, |s| s.info.agents()),
+        }
     }
 }
 
@@ -103,9 +116,14 @@ impl Areas {
     }
 }
 
-/// The narration pane's height: taller on tall screens.
-fn narration_height(area: Rect) -> u16 {
-    if area.height >= 40 { 8 } else { 6 }
+/// The narration pane's height: taller on tall screens, two fifths of the screen (at least 10
+/// rows) for a presenter.
+fn narration_height(area: Rect, present: bool) -> u16 {
+    match (present, area.height >= 40) {
+        (true, _) => (area.height * 2 / 5).max(10),
+        (false, true) => 8,
+        (false, false) => 6,
+    }
 }
 
 /// The areas of every panel in `area` for a lab of this shape.
@@ -114,7 +132,8 @@ pub fn areas(area: Rect, shape: &Shape) -> Areas {
     let [body, status] = Split::vertical([Constraint::Min(0), Constraint::Length(1)]).areas(area);
     let (body, narration) = if shape.narration {
         let [main, pane] =
-            Split::vertical([Constraint::Min(0), Constraint::Length(narration_height(area))]).areas(body);
+            Split::vertical([Constraint::Min(0), Constraint::Length(narration_height(area, shape.present))])
+                .areas(body);
         (main, Some(pane))
     } else {
         (body, None)
@@ -190,7 +209,15 @@ mod tests {
     use super::*;
 
     fn shape(sides: usize, narration: bool) -> Shape {
-        Shape { sides, narration, world: WorldSize::Grid(50), agents: 4 }
+        Shape { sides, narration, present: false, world: WorldSize::Grid(50), agents: 4 }
+    }
+
+    #[test]
+    fn lessons_name_the_panels_by_their_titles() {
+        let titles: Vec<&str> = PANELS.iter().map(|p| p.title()).collect();
+        assert_eq!(titles, crate::lesson::PANEL_NAMES);
+        assert_eq!(Panel::by_title("Layer ends"), Some(Panel::LayerEnds));
+        assert_eq!(Panel::by_title("layer ends"), None);
     }
 
     #[test]
@@ -204,5 +231,9 @@ mod tests {
         // The narration pane takes rows from the columns, so the same screen can lose Layer ends.
         let guided = areas(Rect::new(0, 0, 160, 41), &shape(2, true)).panels();
         assert!(!guided.contains(&Panel::LayerEnds), "{guided:?}");
+        // The presenter's pane is two fifths of the screen.
+        let present = Shape { present: true, ..shape(1, true) };
+        assert_eq!(areas(Rect::new(0, 0, 100, 40), &present).narration.map(|r| r.height), Some(16));
+        assert_eq!(areas(Rect::new(0, 0, 100, 40), &shape(1, true)).narration.map(|r| r.height), Some(8));
     }
 }

@@ -175,8 +175,8 @@ pub fn run_from(path: &std::path::Path, pick: Pick, event: Option<usize>) -> Res
 }
 
 /// Opens a walkthrough of a lesson in the terminal.
-pub fn run_lesson(lesson: crate::lesson::Lesson) -> Result<()> {
-    run_app(App::guided(lesson, Budget::Clock(app::SLICE))?)
+pub fn run_lesson(lesson: crate::lesson::Lesson, present: bool) -> Result<()> {
+    run_app(App::guided(lesson, Budget::Clock(app::SLICE))?.with_present(present))
 }
 
 /// Runs a prepared app in the terminal (the lab, or a walkthrough).

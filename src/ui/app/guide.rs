@@ -21,6 +21,8 @@ pub struct Guide {
     stops: Vec<Stop>,
     /// A step further on that going to a step runs on to, a step at a time.
     target: Option<usize>,
+    /// The shown step asks a question and its answer is not shown yet.
+    pub asking: bool,
 }
 
 /// The moment a step was shown, and its claims as measured then.
@@ -32,7 +34,15 @@ struct Stop {
 
 impl Guide {
     pub fn new(lesson: Lesson) -> Self {
-        Self { lesson, shown: None, since: Since::default(), verdicts: Vec::new(), stops: Vec::new(), target: None }
+        Self {
+            lesson,
+            shown: None,
+            since: Since::default(),
+            verdicts: Vec::new(),
+            stops: Vec::new(),
+            target: None,
+            asking: false,
+        }
     }
 
     /// The step whose run is on screen at step `i`: the last one up to `i` that opens a run
@@ -47,9 +57,9 @@ impl Guide {
 }
 
 impl App {
-    /// Whether every step of the lesson has been shown.
+    /// Whether every step of the lesson has been shown (the last one's answer too).
     pub fn lesson_done(&self) -> bool {
-        self.guide.as_ref().is_some_and(|g| g.shown.is_some_and(|i| i + 1 >= g.lesson.steps.len()))
+        self.guide.as_ref().is_some_and(|g| !g.asking && g.shown.is_some_and(|i| i + 1 >= g.lesson.steps.len()))
     }
 
     /// Runs on to the lesson's next step (opening its run first if it names one).
@@ -58,6 +68,13 @@ impl App {
             self.notice = Some("Enter moves a walkthrough on; this is not one (try cll walkthrough)".into());
             return;
         };
+        if guide.asking {
+            // The answer to the step's question: its narration and claims.
+            if let Some(guide) = &mut self.guide {
+                guide.asking = false;
+            }
+            return;
+        }
         let next = guide.shown.map_or(0, |i| i + 1);
         let Some(open) = guide.lesson.steps.get(next).map(|s| s.open.clone()) else {
             self.notice = Some("the lesson is over; q quits".into());
@@ -101,15 +118,21 @@ impl App {
         let claims = self.guide.as_ref().and_then(|g| g.lesson.steps.get(i)).map(|s| s.claims()).unwrap_or_default();
         let verdicts: Vec<Verdict> = claims.iter().map(|c| c.judge(self.lead(), self.sides[0].events_now())).collect();
         let moment = self.lead().moment();
+        let asks = self.guide.as_ref().and_then(|g| g.lesson.steps.get(i)).is_some_and(|s| s.ask.is_some());
         if let Some(guide) = &mut self.guide {
             guide.shown = Some(i);
+            guide.asking = asks;
             guide.stops.truncate(i);
             guide.stops.push(Stop { moment, verdicts: verdicts.clone() });
             guide.verdicts = verdicts;
         }
-        // Going to a later step shows every step on the way, as Enter would.
+        // Going to a later step shows every step on the way, as Enter would (a question's
+        // answer too).
         let onward = self.guide.as_ref().and_then(|g| g.target).is_some_and(|t| t > i);
         if onward {
+            if asks && let Some(guide) = &mut self.guide {
+                guide.asking = false;
+            }
             self.advance_lesson();
         } else if let Some(guide) = &mut self.guide {
             guide.target = None;
@@ -148,6 +171,7 @@ impl App {
     fn back_to(&mut self, i: usize) {
         let Some(guide) = &self.guide else { return };
         let Some(stop) = guide.stops.get(i).cloned() else { return };
+        let asks = guide.lesson.steps.get(i).is_some_and(|s| s.ask.is_some());
         let request = guide.run_of(guide.opener(i)).clone();
         self.stop();
         // A fresh run, not a jump back in this one: this one knows events found after that
@@ -161,6 +185,8 @@ impl App {
             guide.stops.truncate(i + 1);
             guide.verdicts = stop.verdicts;
             guide.target = None;
+            // A step is entered at its first frame: its question, when it asks one.
+            guide.asking = asks;
         }
     }
 
@@ -178,7 +204,13 @@ impl App {
         }
         let i = n - 1;
         match guide.shown {
-            Some(shown) if shown == i => {}
+            // Already there: to its first frame (its question, when it asks one).
+            Some(shown) if shown == i => {
+                let asks = guide.lesson.steps.get(i).is_some_and(|s| s.ask.is_some());
+                if let Some(guide) = &mut self.guide {
+                    guide.asking = asks;
+                }
+            }
             Some(shown) if i < shown => self.back_to(i),
             _ => {
                 if let Some(guide) = &mut self.guide {
@@ -205,6 +237,7 @@ impl App {
             guide.stops.clear();
             guide.verdicts.clear();
             guide.target = None;
+            guide.asking = false;
         }
         self.advance_lesson();
     }

@@ -71,6 +71,8 @@ pub struct App {
     /// Colours on (off with `NO_COLOR`); marks always carry a symbol too.
     color: bool,
     guide: Option<Guide>,
+    /// The presenter layout of a walkthrough.
+    present: bool,
     /// When the next frame of paced play is due.
     next_frame: Instant,
 }
@@ -101,6 +103,7 @@ impl App {
             size: (80, 24),
             color: true,
             guide: None,
+            present: false,
             next_frame: Instant::now(),
         }
     }
@@ -117,6 +120,17 @@ impl App {
     pub fn with_color(mut self, color: bool) -> Self {
         self.color = color;
         self
+    }
+
+    /// The same lab in the presenter layout (a walkthrough's narration large).
+    pub fn with_present(mut self, present: bool) -> Self {
+        self.present = present;
+        self
+    }
+
+    /// Whether the presenter layout is on.
+    pub fn present(&self) -> bool {
+        self.present
     }
 
     /// The same lab with another work budget (how its driver paces it).
@@ -232,7 +246,7 @@ impl App {
     /// What the layout depends on besides the screen's size.
     pub fn shape(&self) -> Shape {
         let labs: Vec<&Lab> = self.sides.iter().map(|s| &s.lab).collect();
-        Shape::of(&labs, self.guide.is_some())
+        Shape::of(&labs, self.guide.is_some(), self.present)
     }
 
     /// True while the engine has work to do without a key: playing or running to a goal.

@@ -35,6 +35,8 @@ pub struct EndRow {
     pub cells: Vec<EndCell>,
     pub selected: bool,
     pub named: bool,
+    /// Named by the walkthrough's step.
+    pub spotlit: bool,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -76,6 +78,7 @@ impl LayerEndsPanel {
                     label: clean(&input.lab.state_label(StateId(state))),
                     selected: input.rows.selected == Some(state),
                     named: input.rows.named.contains(&state),
+                    spotlit: input.rows.spotlight.contains(&state),
                     cells,
                 }
             })
@@ -112,8 +115,21 @@ impl Widget for &LayerEndsPanel {
             .rows
             .iter()
             .map(|row| {
-                let label = format!("{}{}", if row.named { "!" } else { "" }, row.label);
-                let style = if row.selected { theme.selected() } else { Style::new() };
+                let mark = if row.named {
+                    "!"
+                } else if row.spotlit {
+                    "»"
+                } else {
+                    ""
+                };
+                let label = format!("{mark}{}", row.label);
+                let style = if row.selected {
+                    theme.selected()
+                } else if row.spotlit {
+                    theme.title(true)
+                } else {
+                    Style::new()
+                };
                 let mut spans = vec![Span::styled(fit_state(&label, row.state, label_width), style)];
                 for c in &row.cells {
                     let (mark, style) = if c.reverted {

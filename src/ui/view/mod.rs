@@ -68,8 +68,19 @@ fn input(app: &App, side: usize) -> Option<PanelInput<'_>> {
         search: app.search().map(str::to_string),
         selected: app.selected(),
         named: app.named().iter().filter(|(sd, a, _)| *sd == side && *a == app.agent()).map(|(_, _, s)| *s).collect(),
+        spotlight: shown_step(app).map(|s| s.rows.clone()).unwrap_or_default(),
     };
     Some(PanelInput::new(&s.lab, app.agent(), s.events_now(), rows))
+}
+
+/// The walkthrough's step on screen.
+fn shown_step(app: &App) -> Option<&crate::lesson::Step> {
+    app.guide().and_then(|g| g.shown.and_then(|i| g.lesson.steps.get(i)))
+}
+
+/// The panel the walkthrough's step on screen names.
+fn spotlit_panel(app: &App) -> Option<Panel> {
+    shown_step(app).and_then(|s| s.focus.as_deref()).and_then(Panel::by_title)
 }
 
 /// The states the lead side's Working memory or Layer ends panel shows, in order.
@@ -109,8 +120,11 @@ impl ViewModel {
                 let input = input(app, i)?;
                 let memory = input.snap.setup.memory();
                 let tag = if multi { memory.name().to_uppercase() } else { String::new() };
-                let frame =
-                    |panel: Panel| PanelFrame::new(panel, &tag, app.focus() == panel, app.scroll_of(panel), theme);
+                let lit = spotlit_panel(app);
+                let frame = |panel: Panel| {
+                    PanelFrame::new(panel, &tag, app.focus() == panel, app.scroll_of(panel), theme)
+                        .spotlit(lit == Some(panel))
+                };
                 Some(SideView {
                     memory,
                     world: WorldPanel::build(&input, frame(Panel::World)),
@@ -143,14 +157,18 @@ impl ViewModel {
                 text: text.to_string(),
             }),
             narration: app.guide().map(|g| {
-                let mut text = g.shown.and_then(|i| g.lesson.steps.get(i)).map_or(String::new(), |s| clean(&s.say));
-                // A claim that does not hold is said plainly, never hidden.
-                for failed in g.verdicts.iter().filter(|v| !v.holds) {
+                let step = shown_step(app);
+                let question = step.and_then(|s| s.ask.as_deref()).map(clean);
+                let mut text = if g.asking { String::new() } else { step.map_or(String::new(), |s| clean(&s.say)) };
+                // A claim that does not hold is said plainly, never hidden (once the answer is shown).
+                for failed in g.verdicts.iter().filter(|v| !v.holds && !g.asking) {
                     let measured = crate::claim::Shown(failed.measured);
                     text.push_str(&format!("\n✗ Claim fails here: {} (measured {measured})", clean(&failed.claim)));
                 }
                 let hint = if app.goal().is_some() {
                     "running to the next step…".to_string()
+                } else if g.asking {
+                    "Enter: the answer · think first".to_string()
                 } else if app.lesson_done() {
                     "the lesson is over · q quits".to_string()
                 } else {
@@ -161,6 +179,9 @@ impl ViewModel {
                     title: clean(&g.lesson.title),
                     step: g.shown.map_or(0, |i| i + 1),
                     steps: g.lesson.steps.len(),
+                    question,
+                    asking: g.asking,
+                    present: app.present(),
                     text,
                     hint,
                 }

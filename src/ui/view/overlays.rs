@@ -3,8 +3,9 @@
 
 use ratatui::buffer::Buffer;
 use ratatui::layout::{Constraint, Flex, Layout, Rect};
+use ratatui::style::{Modifier, Style};
 use ratatui::text::{Line, Span};
-use ratatui::widgets::{Block, Borders, Clear, Paragraph, Widget, Wrap};
+use ratatui::widgets::{Block, Borders, Clear, Padding, Paragraph, Widget, Wrap};
 
 use crate::ui::app::PromptKind;
 use crate::ui::keymap::BINDINGS;
@@ -113,6 +114,12 @@ pub struct Narration {
     /// 1-based step on screen (0 before the first).
     pub step: usize,
     pub steps: usize,
+    /// The step's question (`ask`), shown above its answer.
+    pub question: Option<String>,
+    /// The question is on screen and its answer not yet.
+    pub asking: bool,
+    /// The presenter layout: the text in bold, with a margin.
+    pub present: bool,
     pub text: String,
     /// What Enter does now.
     pub hint: String,
@@ -125,7 +132,21 @@ impl Widget for &Narration {
         let inner = block.inner(area);
         block.render(area, buf);
         let [text, hint] = Layout::vertical([Constraint::Min(0), Constraint::Length(1)]).areas(inner);
-        Paragraph::new(self.text.as_str()).wrap(Wrap { trim: true }).render(text, buf);
+        let (body, margin) = if self.present {
+            (Style::new().add_modifier(Modifier::BOLD), Padding::new(2, 2, 1, 0))
+        } else {
+            (Style::new(), Padding::ZERO)
+        };
+        let mut lines: Vec<Line<'_>> = Vec::new();
+        if let Some(question) = &self.question {
+            lines.push(Line::styled(format!("? {question}"), self.theme.title(true)));
+            // A presenter's screen has room for a line between the question and its answer.
+            if !self.asking && self.present {
+                lines.push(Line::raw(""));
+            }
+        }
+        lines.extend(self.text.lines().map(|l| Line::styled(l, body)));
+        Paragraph::new(lines).block(Block::new().padding(margin)).wrap(Wrap { trim: true }).render(text, buf);
         Paragraph::new(Line::styled(self.hint.as_str(), self.theme.dim())).render(hint, buf);
     }
 }

@@ -4,7 +4,7 @@
 use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
 use ratatui::text::{Line, Span};
-use ratatui::widgets::{Block, Borders, Widget};
+use ratatui::widgets::{Block, BorderType, Borders, Widget};
 
 use crate::engine::Snapshot;
 use crate::lab::Lab;
@@ -34,6 +34,8 @@ pub struct RowChoice {
     pub search: Option<String>,
     pub selected: Option<u16>,
     pub named: Vec<u16>,
+    /// The states a walkthrough's step names (`rows`), marked `»`.
+    pub spotlight: Vec<u16>,
 }
 
 impl RowChoice {
@@ -73,13 +75,21 @@ pub struct PanelFrame {
     pub focused: bool,
     pub scroll: usize,
     pub theme: Theme,
+    /// The panel a walkthrough's step names (`focus`): a thick border and `◆` in its title.
+    pub spotlight: bool,
 }
 
 impl PanelFrame {
     /// The frame of `panel`; `tag` names the side when two are shown.
     pub fn new(panel: Panel, tag: &str, focused: bool, scroll: usize, theme: Theme) -> Self {
         let title = if tag.is_empty() { panel.title().to_string() } else { format!("{} · {tag}", panel.title()) };
-        Self { title, focused, scroll, theme }
+        Self { title, focused, scroll, theme, spotlight: false }
+    }
+
+    /// The same frame, marked as the one a walkthrough's step names.
+    pub fn spotlit(mut self, on: bool) -> Self {
+        self.spotlight = on;
+        self
     }
 
     /// Draws the panel's bordered block, with an extra note in its title, and returns the area
@@ -93,11 +103,14 @@ impl PanelFrame {
 
     fn block<'a>(&self, note: &str) -> Block<'a> {
         let theme = self.theme;
-        let mut title = vec![Span::styled(format!(" {} ", self.title), theme.title(self.focused))];
+        let lit = self.focused || self.spotlight;
+        let name = if self.spotlight { format!(" ◆ {} ", self.title) } else { format!(" {} ", self.title) };
+        let mut title = vec![Span::styled(name, theme.title(lit))];
         if !note.is_empty() {
             title.push(Span::styled(format!("{note} "), theme.dim()));
         }
-        Block::new().borders(Borders::ALL).border_style(theme.border(self.focused)).title(Line::from(title))
+        let kind = if self.spotlight { BorderType::Thick } else { BorderType::Plain };
+        Block::new().borders(Borders::ALL).border_type(kind).border_style(theme.border(lit)).title(Line::from(title))
     }
 }
 

@@ -61,6 +61,8 @@ pub struct PairRow {
     pub current: bool,
     /// Named by the inspected event.
     pub named: bool,
+    /// Named by the walkthrough's step.
+    pub spotlit: bool,
     pub selected: bool,
 }
 
@@ -101,6 +103,7 @@ impl WorkingPanel {
                     origin: origin_char(policy.origin(s)),
                     current: current_state == Some(s),
                     named: input.rows.named.contains(&s.0),
+                    spotlit: input.rows.spotlight.contains(&s.0),
                     selected: input.rows.selected == Some(s.0),
                 };
                 if input.rows.keeps(row.state, &row.label, row.changed, row.reverted, row.origin == 'L') {
@@ -134,7 +137,13 @@ impl WorkingPanel {
 
 /// The selected row stands out (its detail line names it too, without colour).
 fn row_style(p: &PairRow, theme: Theme) -> Style {
-    if p.selected { theme.selected() } else { Style::new() }
+    if p.selected {
+        theme.selected()
+    } else if p.spotlit {
+        theme.title(true)
+    } else {
+        Style::new()
+    }
 }
 
 /// The marks of a pair, one symbol each so that no meaning rests on colour.
@@ -147,7 +156,7 @@ fn marks_of(p: &PairRow, theme: Theme) -> Vec<Span<'static>> {
         one(p.mutated, "*", theme.changed()),
         one(p.differs, "≠", theme.warning()),
         Span::styled(p.origin.to_string(), if p.origin == 'L' { theme.long_term() } else { theme.dim() }),
-        one(p.named, "!", theme.warning()),
+        if p.named { one(true, "!", theme.warning()) } else { one(p.spotlit, "»", theme.title(true)) },
     ]
 }
 

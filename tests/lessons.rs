@@ -259,3 +259,66 @@ fn the_presenter_layout_shows_the_narration_large_and_marks_the_panel_and_rows_a
     settings.set_prepend_module_to_snapshot(false);
     settings.bind(|| insta::assert_snapshot!("walkthrough_present_classroom_02-layer-2-end_100x32", frame));
 }
+
+#[test]
+fn the_handouts_of_the_lessons_are_their_steps_claims_and_frames_without_key_hints() {
+    let mut settings = insta::Settings::clone_current();
+    settings.set_snapshot_path(concat!(env!("CARGO_MANIFEST_DIR"), "/snapshots"));
+    settings.set_omit_expression(true);
+    settings.set_prepend_module_to_snapshot(false);
+    for (name, _) in BUILTIN_LESSONS {
+        let lesson = lesson::load(name).unwrap();
+        let text = cll_lab::replay::handout::handout(lesson.clone(), (100, 32)).unwrap();
+        // Deterministic: the same lesson, the same handout.
+        assert_eq!(text, cll_lab::replay::handout::handout(lesson.clone(), (100, 32)).unwrap(), "{name}");
+        // Every step with its narration and claims, every claim with its value, a frame each.
+        assert_eq!(text.matches("\n## Step ").count(), lesson.steps.len(), "{name}");
+        for step in &lesson.steps {
+            assert!(text.contains(&step.say), "{name}: {}", step.say);
+            for claim in &step.expect {
+                assert!(text.contains(&format!("| `{claim}` | ")), "{name}: {claim}");
+            }
+        }
+        assert_eq!(text.matches("```text\n").count(), lesson.steps.len(), "{name}");
+        assert!(!text.contains("**fails**"), "{name}");
+        // No key hints in the frames: neither the narration pane's (the handout prints the
+        // narration itself) nor the status bar's nor a panel's.
+        let frames: Vec<&str> = text.split("```text\n").skip(1).map(|f| f.split("```").next().unwrap()).collect();
+        for hint in ["Enter", "? help", "q quits", "(n / N", "step/f", "Narration ·"] {
+            assert!(frames.iter().all(|f| !f.contains(hint)), "{name}: {hint:?} in a frame");
+        }
+        settings.bind(|| insta::assert_snapshot!(format!("handout_{name}"), text));
+    }
+}
+
+#[test]
+fn a_handout_is_written_as_every_output_is() {
+    let dir = std::env::temp_dir().join(format!("cll-handout-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("lotz.md");
+    let path = file.to_str().unwrap();
+    let (code, stdout, stderr) = cll(&["walkthrough", "lotz-ll-cll", "--handout", path]);
+    assert_eq!((code, stdout.as_str(), stderr.as_str()), (0, "", ""));
+    let first = std::fs::read_to_string(&file).unwrap();
+    assert!(first.starts_with("# LO*TZ: LL and CLL on the same seed\n"), "{first}");
+    // Not over a file that exists, unless --force.
+    let (code, _, stderr) = cll(&["walkthrough", "lotz-ll-cll", "--handout", path]);
+    assert_eq!(code, 2, "{stderr}");
+    assert_eq!(stderr.trim_end(), format!("error: {path}: already exists; --force replaces it"));
+    let (code, _, stderr) = cll(&["walkthrough", "lotz-ll-cll", "--handout", path, "--force"]);
+    assert_eq!(code, 0, "{stderr}");
+    assert_eq!(std::fs::read_to_string(&file).unwrap(), first, "the same handout again");
+    // Never onto its own lesson, --force or not.
+    let lesson = dir.join("mine.json");
+    std::fs::copy(false_lesson(), &lesson).unwrap();
+    let before = std::fs::read_to_string(&lesson).unwrap();
+    let mine = lesson.to_str().unwrap();
+    let (code, _, stderr) = cll(&["walkthrough", mine, "--handout", mine, "--force"]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("is also an input of this command"), "{stderr}");
+    assert_eq!(std::fs::read_to_string(&lesson).unwrap(), before);
+    // --force needs an output to replace.
+    let (code, _, _) = cll(&["walkthrough", "lotz", "--force"]);
+    assert_eq!(code, 2);
+}

@@ -101,12 +101,16 @@ pub enum Command {
         #[arg(long)]
         headless: bool,
         /// With --headless: the folder for the frames (NN-<trigger>.txt).
-        #[arg(long, requires = "headless")]
+        #[arg(long, requires = "headless", group = "written")]
         out: Option<String>,
-        /// Replace frames that exist already.
-        #[arg(long, requires = "out")]
+        /// Write the lesson as a Markdown handout: every step's narration, its claims with their
+        /// measured values, and its frame as text (no key hints).
+        #[arg(long, value_name = "FILE.md", group = "written", conflicts_with_all = ["headless", "check", "present"])]
+        handout: Option<String>,
+        /// Replace frames (or a handout) that exist already.
+        #[arg(long, requires = "written")]
         force: bool,
-        /// With --headless: terminal size WxH.
+        /// With --headless or --handout: terminal size WxH.
         #[arg(long, value_parser = parse_size, default_value = "100x32")]
         size: (u16, u16),
         /// Run the lesson without a terminal and print every claim its steps make with the value

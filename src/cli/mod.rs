@@ -147,13 +147,15 @@ pub fn run(cli: Cli, out: &mut impl Write) -> Result<()> {
             };
             write_out(out, &text)
         }
-        Some(Command::Walkthrough { name, headless, out: dir, force, size, check, present }) => {
+        Some(Command::Walkthrough { name, headless, out: dir, force, size, check, present, handout }) => {
             let lesson = crate::lesson::load(name.as_deref().unwrap_or("lotz"))?;
             // The lesson's file and every scenario file it opens are inputs.
             let requests = std::iter::once(&lesson.run).chain(lesson.steps.iter().filter_map(|s| s.open.as_ref()));
             let input_names: Vec<String> = name.iter().cloned().chain(requests.map(|r| r.source.clone())).collect();
             let inputs: Vec<&Path> = input_names.iter().map(Path::new).collect();
-            if check {
+            if let Some(file) = handout {
+                crate::replay::handout::write_handout(lesson, size, Path::new(&file), replace(force), &inputs)
+            } else if check {
                 crate::replay::walkthrough::check_lesson(lesson, out)
             } else if headless {
                 crate::replay::walkthrough::write_walkthrough(

@@ -3,6 +3,7 @@
 //! recordings. Frames are written as the script asks for them, never kept.
 
 pub mod frames;
+pub mod handout;
 pub mod script;
 pub mod state;
 pub mod walkthrough;

@@ -73,6 +73,8 @@ pub struct App {
     guide: Option<Guide>,
     /// The presenter layout of a walkthrough.
     present: bool,
+    /// Frames for a printed handout: no narration pane (the handout prints it) and no key hints.
+    handout: bool,
     /// When the next frame of paced play is due.
     next_frame: Instant,
 }
@@ -104,6 +106,7 @@ impl App {
             color: true,
             guide: None,
             present: false,
+            handout: false,
             next_frame: Instant::now(),
         }
     }
@@ -126,6 +129,17 @@ impl App {
     pub fn with_present(mut self, present: bool) -> Self {
         self.present = present;
         self
+    }
+
+    /// The same lab drawn for a printed handout: no narration pane, no key hints.
+    pub fn with_handout(mut self, handout: bool) -> Self {
+        self.handout = handout;
+        self
+    }
+
+    /// Whether frames are drawn for a handout.
+    pub fn handout(&self) -> bool {
+        self.handout
     }
 
     /// Whether the presenter layout is on.
@@ -246,7 +260,7 @@ impl App {
     /// What the layout depends on besides the screen's size.
     pub fn shape(&self) -> Shape {
         let labs: Vec<&Lab> = self.sides.iter().map(|s| &s.lab).collect();
-        Shape::of(&labs, self.guide.is_some(), self.present)
+        Shape::of(&labs, self.guide.is_some() && !self.handout, self.present)
     }
 
     /// True while the engine has work to do without a key: playing or running to a goal.

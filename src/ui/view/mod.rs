@@ -124,6 +124,7 @@ impl ViewModel {
                 let frame = |panel: Panel| {
                     PanelFrame::new(panel, &tag, app.focus() == panel, app.scroll_of(panel), theme)
                         .spotlit(lit == Some(panel))
+                        .without_hints(app.handout())
                 };
                 Some(SideView {
                     memory,
@@ -146,7 +147,8 @@ impl ViewModel {
                 app.speed().label(),
                 app.notice(),
                 theme,
-            ),
+            )
+            .without_hints(app.handout()),
             sides: mark_differences(sides),
             focus: app.focus(),
             help: app.help_open().then(|| Help::new(theme)),
@@ -156,7 +158,7 @@ impl ViewModel {
                 kind,
                 text: text.to_string(),
             }),
-            narration: app.guide().map(|g| {
+            narration: app.guide().filter(|_| !app.handout()).map(|g| {
                 let step = shown_step(app);
                 let question = step.and_then(|s| s.ask.as_deref()).map(clean);
                 let mut text = if g.asking { String::new() } else { step.map_or(String::new(), |s| clean(&s.say)) };

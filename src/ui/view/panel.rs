@@ -77,13 +77,21 @@ pub struct PanelFrame {
     pub theme: Theme,
     /// The panel a walkthrough's step names (`focus`): a thick border and `◆` in its title.
     pub spotlight: bool,
+    /// Keys are named where they help (not in a printed handout).
+    pub hints: bool,
 }
 
 impl PanelFrame {
     /// The frame of `panel`; `tag` names the side when two are shown.
     pub fn new(panel: Panel, tag: &str, focused: bool, scroll: usize, theme: Theme) -> Self {
         let title = if tag.is_empty() { panel.title().to_string() } else { format!("{} · {tag}", panel.title()) };
-        Self { title, focused, scroll, theme, spotlight: false }
+        Self { title, focused, scroll, theme, spotlight: false, hints: true }
+    }
+
+    /// The same frame without key hints (`off`), for print.
+    pub fn without_hints(mut self, off: bool) -> Self {
+        self.hints = !off;
+        self
     }
 
     /// The same frame, marked as the one a walkthrough's step names.

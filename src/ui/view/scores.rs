@@ -198,9 +198,10 @@ impl Widget for &ScoresPanel {
             ),
             Some(latest) => Span::styled(
                 format!(
-                    "▀ {} forgetting event{}; latest {latest} (n / N, v lists)",
+                    "▀ {} forgetting event{}; latest {latest}{}",
                     self.events.len(),
                     if self.events.len() == 1 { "" } else { "s" },
+                    if self.frame.hints { " (n / N, v lists)" } else { "" },
                 ),
                 theme.warning(),
             ),

@@ -27,6 +27,8 @@ pub struct StatusBar {
     /// playing, paused, finished, or what the lab is running to.
     pub activity: String,
     pub notice: Option<String>,
+    /// The play speed and the help key are shown (not in a printed handout).
+    pub hints: bool,
 }
 
 impl StatusBar {
@@ -61,7 +63,14 @@ impl StatusBar {
             speed,
             activity,
             notice: notice.map(clean),
+            hints: true,
         }
+    }
+
+    /// The same bar without the play speed and the help key (`on`), for print.
+    pub fn without_hints(mut self, on: bool) -> Self {
+        self.hints = !on;
+        self
     }
 }
 
@@ -84,7 +93,9 @@ impl Widget for &StatusBar {
         // The help hint goes first when space runs short, then the speed.
         let room = area.width as usize;
         let parts = [scenario.as_str(), " ", details.as_str(), " │", activity.as_str(), speed.as_str(), help];
-        let keep = if width(&parts) <= room {
+        let keep = if !self.hints {
+            4
+        } else if width(&parts) <= room {
             parts.len()
         } else if width(&parts[..6]) <= room {
             6

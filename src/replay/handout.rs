@@ -1,0 +1,74 @@
+//! `cll walkthrough NAME --handout FILE.md`: a lesson as a printable Markdown handout. Each step
+//! gives its moment, its question, its narration, its claims with the values measured when it
+//! was shown, and its frame as a text block, drawn without the narration pane (printed above it)
+//! and without key hints. The same lesson gives the same handout, byte for byte.
+
+use std::path::Path;
+
+use super::frames;
+use crate::claim::Shown;
+use crate::error::Result;
+use crate::fsio::{self, Replace};
+use crate::lesson::Lesson;
+use crate::text::clean;
+use crate::ui::{Action, App, Budget};
+
+/// The handout of `lesson`, its frames `size` large.
+pub fn handout(lesson: Lesson, size: (u16, u16)) -> Result<String> {
+    let steps = lesson.steps.len();
+    let mut text = format!("# {}\n\n", clean(&lesson.title));
+    text.push_str(&format!(
+        "Lesson `{}`, {steps} steps. Every claim was measured on the run when its step was shown; every \
+         frame is the lab at that moment ({} × {}).\n",
+        clean(&lesson.name),
+        size.0,
+        size.1
+    ));
+    let mut app = App::guided(lesson, Budget::Unlimited { episodes_per_tick: 1 })?.with_handout(true);
+    app.update(Action::Resize(size.0, size.1));
+    while let Some(guide) = app.guide() {
+        let Some(i) = guide.shown else { break };
+        let step = &guide.lesson.steps[i];
+        let m = app.lead().moment();
+        text.push_str(&format!(
+            "\n## Step {} of {steps} · {} (episode {}, time step {})\n\n",
+            i + 1,
+            step.when.slug(),
+            m.episode,
+            m.time_step
+        ));
+        if let Some(question) = &step.ask {
+            text.push_str(&format!("**Question.** {}\n\n**Answer.** ", clean(question)));
+        }
+        text.push_str(&format!("{}\n", clean(&step.say)));
+        if !guide.verdicts.is_empty() {
+            text.push_str("\n| Claim | Measured | |\n| --- | --- | --- |\n");
+            for v in &guide.verdicts {
+                let mark = if v.holds { "holds" } else { "**fails**" };
+                text.push_str(&format!("| `{}` | {} | {mark} |\n", clean(&v.claim), Shown(v.measured)));
+            }
+        }
+        let frame = frames::plain(&crate::ui::frame(&app, size));
+        text.push_str(&format!("\n```text\n{}\n```\n", frame.trim_end_matches('\n')));
+        if app.lesson_done() {
+            break;
+        }
+        // On to the next step (past a question's answer, which the handout has printed).
+        while app.guide().and_then(|g| g.shown) == Some(i) && !app.lesson_done() {
+            app.update(Action::NextStep);
+        }
+        if app.guide().and_then(|g| g.shown) == Some(i) {
+            break;
+        }
+    }
+    Ok(text)
+}
+
+/// Writes the handout to `path` as every output is written: never onto one of `inputs` (the
+/// lesson's file, the scenario files it names), never over a file unless `replace` allows it.
+pub fn write_handout(lesson: Lesson, size: (u16, u16), path: &Path, replace: Replace, inputs: &[&Path]) -> Result<()> {
+    fsio::can_write_all(&[path.to_path_buf()], replace)?;
+    fsio::not_an_input(&[path], inputs)?;
+    let text = handout(lesson, size)?;
+    fsio::write_file(path, text.as_bytes(), replace)
+}

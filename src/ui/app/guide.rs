@@ -57,6 +57,37 @@ impl Guide {
 }
 
 impl App {
+    /// The same lab in the presenter layout (a walkthrough's narration large).
+    pub fn with_present(mut self, present: bool) -> Self {
+        self.present = present;
+        self
+    }
+
+    /// The same lab drawn for a printed handout: no narration pane, no key hints.
+    pub fn with_handout(mut self, handout: bool) -> Self {
+        self.handout = handout;
+        self
+    }
+
+    /// Whether frames are drawn for a handout.
+    pub fn handout(&self) -> bool {
+        self.handout
+    }
+
+    /// Whether the presenter layout is on.
+    pub fn present(&self) -> bool {
+        self.present
+    }
+
+    /// Opens the prompt for a step to go to.
+    pub(super) fn open_go_to_step(&mut self) {
+        if self.guide.is_some() {
+            self.prompt = Some(super::Prompt { kind: super::PromptKind::Step, text: String::new() });
+        } else {
+            self.notice = Some("G goes to a step of a walkthrough; this is not one".into());
+        }
+    }
+
     /// Whether every step of the lesson has been shown (the last one's answer too).
     pub fn lesson_done(&self) -> bool {
         self.guide.as_ref().is_some_and(|g| !g.asking && g.shown.is_some_and(|i| i + 1 >= g.lesson.steps.len()))

@@ -125,28 +125,6 @@ impl App {
         self
     }
 
-    /// The same lab in the presenter layout (a walkthrough's narration large).
-    pub fn with_present(mut self, present: bool) -> Self {
-        self.present = present;
-        self
-    }
-
-    /// The same lab drawn for a printed handout: no narration pane, no key hints.
-    pub fn with_handout(mut self, handout: bool) -> Self {
-        self.handout = handout;
-        self
-    }
-
-    /// Whether frames are drawn for a handout.
-    pub fn handout(&self) -> bool {
-        self.handout
-    }
-
-    /// Whether the presenter layout is on.
-    pub fn present(&self) -> bool {
-        self.present
-    }
-
     /// The same lab with another work budget (how its driver paces it).
     pub fn with_budget(mut self, budget: Budget) -> Self {
         self.budget = budget;
@@ -358,25 +336,7 @@ impl App {
                 }
             }
             Action::PromptCancel => self.prompt = None,
-            Action::PromptSubmit => match self.prompt.take() {
-                Some(Prompt { kind: PromptKind::Episode, text }) => {
-                    if let Ok(n) = text.parse::<u64>() {
-                        self.jump_to_episode(n);
-                    }
-                }
-                Some(Prompt { kind: PromptKind::Step, text }) => {
-                    if let Ok(n) = text.parse::<usize>() {
-                        self.go_to_step(n);
-                    }
-                }
-                Some(Prompt { kind: PromptKind::Search, text }) => {
-                    let words = text.trim().to_string();
-                    self.search = (!words.is_empty()).then_some(words);
-                    self.scroll[Panel::WorkingMemory.index()] = 0;
-                    self.scroll[Panel::LayerEnds.index()] = 0;
-                }
-                None => {}
-            },
+            Action::PromptSubmit => self.submit_prompt(),
             Action::Events => self.toggle_events(),
             Action::EventSubtask => self.cycle_event_subtask(),
             Action::EventLayer => self.cycle_event_layer(),
@@ -398,13 +358,7 @@ impl App {
             Action::NextStep => self.advance_lesson(),
             Action::PrevStep => self.back_lesson_step(),
             Action::RestartLesson => self.restart_lesson(),
-            Action::OpenGoToStep => {
-                if self.guide.is_some() {
-                    self.prompt = Some(Prompt { kind: PromptKind::Step, text: String::new() });
-                } else {
-                    self.notice = Some("G goes to a step of a walkthrough; this is not one".into());
-                }
-            }
+            Action::OpenGoToStep => self.open_go_to_step(),
             Action::GoToStep(n) => self.go_to_step(n),
             Action::Tick => self.work(),
             Action::Resize(w, h) => {

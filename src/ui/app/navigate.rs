@@ -11,6 +11,29 @@ use crate::ui::layout::{Panel, areas};
 const PAGE: usize = 10;
 
 impl App {
+    /// Acts on what was typed into the prompt, and closes it.
+    pub(super) fn submit_prompt(&mut self) {
+        match self.prompt.take() {
+            Some(super::Prompt { kind: super::PromptKind::Episode, text }) => {
+                if let Ok(n) = text.parse::<u64>() {
+                    self.jump_to_episode(n);
+                }
+            }
+            Some(super::Prompt { kind: super::PromptKind::Step, text }) => {
+                if let Ok(n) = text.parse::<usize>() {
+                    self.go_to_step(n);
+                }
+            }
+            Some(super::Prompt { kind: super::PromptKind::Search, text }) => {
+                let words = text.trim().to_string();
+                self.search = (!words.is_empty()).then_some(words);
+                self.scroll[Panel::WorkingMemory.index()] = 0;
+                self.scroll[Panel::LayerEnds.index()] = 0;
+            }
+            None => {}
+        }
+    }
+
     /// Moves every run to `target`: back to the nearest saved moment before it, then forward
     /// as a goal (in slices, like any run ahead).
     pub(super) fn jump(&mut self, target: Moment) {

@@ -1,13 +1,26 @@
 //! Claims about a run at one moment: `<quantity> <op> <value>`, as replay scripts write them
 //! (`expect lo == 8`, `expect cll.ltm-size > 0`). A claim is parsed once, checked against the
 //! run it will read (its subtask, agent and state exist), then measured and judged.
+//!
+//! The value may be another quantity (`cll.end:3:lotz >= ll.end:3:lotz`), and either side may
+//! name runs besides the one on screen: another learner or memory (`q.`, `ea.`, `ll.`, `cll.`)
+//! and a mean over seeds (`seeds:1-10.`). `==` and `!=` take a tolerance (`eq1+-0.01`).
+//! [`runs`] opens and measures the runs a lesson's claims name.
+
+mod measure;
+pub mod runs;
+#[cfg(test)]
+mod tests;
+
+use measure::check_quantity;
+pub use measure::measure;
 
 use std::fmt;
 
 use crate::lab::Lab;
 use crate::metrics::ForgettingEvent;
 use crate::named::Named;
-use crate::scenario::MemoryKind;
+use crate::scenario::{LearnerKind, MemoryKind};
 
 /// What a claim measures.
 #[derive(Clone, Debug, PartialEq)]
@@ -30,6 +43,53 @@ pub enum Quantity {
     Action { agent: usize, state: u16 },
     /// A subtask's score at the end of layer N, from 1 (`end:2:lo`); none before that end.
     LayerEnd { layer: usize, subtask: String },
+    /// The (1+1) EA's mutations in the current layer's training episodes whose drawn action is
+    /// one an earlier layer's end had for that state (a previous layer's pair drawn again).
+    PriorDraws,
+    /// Of those, the ones that changed the pair.
+    PriorChanges,
+    /// Agent decisions (steps) of the current layer's training episodes.
+    TrainedSteps,
+    /// `prior-draws` per trained step; none before the first.
+    PriorRate,
+    /// `prior-changes` per trained step; none before the first.
+    PriorChangeRate,
+    /// The paper's Equation 1 for the current layer: M·E/|A| (mutation rate, layers ended before
+    /// it, actions).
+    Eq1,
+    /// Equation 2: M·E/|A| + T (T the long-term memory probability).
+    Eq2,
+}
+
+/// Which runs a quantity reads, besides the one on screen: its memory, its learner, and a mean
+/// over seeds `from..=to`.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Pick {
+    pub memory: Option<MemoryKind>,
+    pub learner: Option<LearnerKind>,
+    pub seeds: Option<(u64, u64)>,
+}
+
+/// Most seeds a claim may average over.
+pub const MAX_SEEDS: u64 = 100;
+
+impl Pick {
+    /// Whether the run on screen (of this memory and learner) is the one read.
+    pub fn is_on_screen(&self, memory: MemoryKind, learner: LearnerKind) -> bool {
+        self.seeds.is_none() && self.memory.is_none_or(|m| m == memory) && self.learner.is_none_or(|l| l == learner)
+    }
+
+    /// Whether it names a learner or seeds: runs a replay does not have on screen.
+    pub fn names_other_runs(&self) -> bool {
+        self.learner.is_some() || self.seeds.is_some()
+    }
+}
+
+/// A quantity of some runs.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Term {
+    pub pick: Pick,
+    pub quantity: Quantity,
 }
 
 /// How a measured value is compared.
@@ -55,10 +115,16 @@ const EQUAL_WITHIN: f64 = 1e-9;
 pub struct Claim {
     /// The run it reads when two are side by side (`ll.` or `cll.` before the quantity).
     pub side: Option<MemoryKind>,
+    /// The runs the quantity reads (`side` is its memory).
+    pub pick: Pick,
     pub quantity: Quantity,
     pub op: Op,
     /// The value to compare with; `None` is written `none` (no score yet, an unknown state).
     pub value: Option<f64>,
+    /// A quantity to compare with instead of `value`.
+    pub other: Option<Term>,
+    /// With `==` and `!=`: equal means within this much (`+-TOL` after the value).
+    pub within: f64,
     /// The claim as written, for messages.
     pub text: String,
 }
@@ -73,11 +139,46 @@ pub struct ClaimError {
 
 /// Every quantity's form, for messages.
 pub const QUANTITIES: &str = "SUBTASK, best.SUBTASK, end:LAYER:SUBTASK, episode, layer, ltm-size, reintroductions, events, \
-     action:AGENT:STATE (each may start ll. or cll.)";
+     action:AGENT:STATE, prior-draws, prior-changes, trained-steps, prior-rate, prior-change-rate, eq1, eq2 \
+     (each may start with runs: ll. cll. ea. q. seeds:FROM-TO.)";
 
-fn parse_quantity(text: &str) -> Result<Quantity, String> {
-    let bad = || format!("unknown quantity {text:?}; allowed: {QUANTITIES}");
+/// A quantity with the runs it reads before it (`seeds:1-10.cll.prior-rate`).
+fn parse_term(text: &str) -> Result<Term, String> {
+    let mut pick = Pick::default();
+    let mut rest = text;
+    while let Some((word, after)) = rest.split_once('.') {
+        match word {
+            "ll" | "cll" if pick.memory.is_none() => pick.memory = MemoryKind::from_name(word).ok(),
+            "ea" | "q" if pick.learner.is_none() => pick.learner = LearnerKind::from_name(word).ok(),
+            _ if word.starts_with("seeds:") && pick.seeds.is_none() => {
+                let range = word.trim_start_matches("seeds:");
+                let seeds = range
+                    .split_once('-')
+                    .and_then(|(a, b)| Some((a.parse::<u64>().ok()?, b.parse::<u64>().ok()?)))
+                    .filter(|(a, b)| a <= b && b - a < MAX_SEEDS);
+                pick.seeds =
+                    Some(seeds.ok_or_else(|| {
+                        format!("{word:?} must be seeds:FROM-TO, FROM <= TO, at most {MAX_SEEDS} seeds")
+                    })?);
+            }
+            "ll" | "cll" | "ea" | "q" => return Err(format!("{text:?} names a memory or a learner twice")),
+            _ => break,
+        }
+        rest = after;
+    }
+    Ok(Term { pick, quantity: parse_quantity(rest, text)? })
+}
+
+fn parse_quantity(text: &str, whole: &str) -> Result<Quantity, String> {
+    let bad = || format!("unknown quantity {whole:?}; allowed: {QUANTITIES}");
     Ok(match text {
+        "prior-draws" => Quantity::PriorDraws,
+        "prior-changes" => Quantity::PriorChanges,
+        "trained-steps" => Quantity::TrainedSteps,
+        "prior-rate" => Quantity::PriorRate,
+        "prior-change-rate" => Quantity::PriorChangeRate,
+        "eq1" => Quantity::Eq1,
+        "eq2" => Quantity::Eq2,
         "episode" => Quantity::Episode,
         "layer" => Quantity::Layer,
         "ltm-size" => Quantity::LtmSize,
@@ -121,95 +222,103 @@ fn is_word(text: &str) -> bool {
 impl Claim {
     /// A claim from its three words.
     pub fn parse(quantity: &str, op: &str, value: &str) -> Result<Self, ClaimError> {
-        let (side, rest) = match quantity.split_once('.') {
-            Some((side, rest)) if side == "ll" || side == "cll" => (MemoryKind::from_name(side).ok(), rest),
-            _ => (None, quantity),
-        };
-        let quantity_value = parse_quantity(rest).map_err(|message| ClaimError { word: 0, message })?;
+        let term = parse_term(quantity).map_err(|message| ClaimError { word: 0, message })?;
         let op_value = OPS.iter().find(|(name, _)| *name == op).map(|(_, o)| *o).ok_or_else(|| {
             let names: Vec<&str> = OPS.iter().map(|(n, _)| *n).collect();
             ClaimError { word: 1, message: format!("unknown comparison {op:?}; allowed: {}", names.join(" ")) }
         })?;
-        let number = match value {
-            "none" if matches!(op_value, Op::Eq | Op::Ne) => None,
-            "none" => return Err(ClaimError { word: 2, message: "`none` compares only with == or !=".into() }),
-            _ => Some(value.parse::<f64>().ok().filter(|v| v.is_finite()).ok_or_else(|| ClaimError {
-                word: 2,
-                message: format!("value must be a number or none, got {value:?}"),
-            })?),
+        let bad = |message: String| ClaimError { word: 2, message };
+        let (base, within) = match value.rsplit_once("+-") {
+            Some(_) if !matches!(op_value, Op::Eq | Op::Ne) => {
+                return Err(bad("a tolerance (+-TOL) goes only with == or !=".into()));
+            }
+            Some((base, tol)) => {
+                let tol = tol.parse::<f64>().ok().filter(|t| t.is_finite() && *t >= 0.0);
+                (base, tol.ok_or_else(|| bad(format!("tolerance must be a number from 0, got {value:?}")))?)
+            }
+            None => (value, 0.0),
+        };
+        let (number, other) = match base {
+            "none" if within > 0.0 => return Err(bad("`none` takes no tolerance".into())),
+            "none" if matches!(op_value, Op::Eq | Op::Ne) => (None, None),
+            "none" => return Err(bad("`none` compares only with == or !=".into())),
+            _ => match base.parse::<f64>() {
+                Ok(v) if v.is_finite() => (Some(v), None),
+                Ok(_) => return Err(bad(format!("value must be a finite number, got {value:?}"))),
+                Err(_) => match parse_term(base) {
+                    Ok(term) => (None, Some(term)),
+                    Err(m) => return Err(bad(format!("value must be a number, none or a quantity ({m})"))),
+                },
+            },
         };
         let text = format!("{quantity} {op} {value}");
-        Ok(Self { side, quantity: quantity_value, op: op_value, value: number, text })
+        Ok(Self {
+            side: term.pick.memory,
+            pick: term.pick,
+            quantity: term.quantity,
+            op: op_value,
+            value: number,
+            other,
+            within,
+            text,
+        })
+    }
+
+    /// Every term the claim reads: its quantity, and the one it compares with.
+    pub fn terms(&self) -> Vec<Term> {
+        let mut terms = vec![Term { pick: self.pick.clone(), quantity: self.quantity.clone() }];
+        terms.extend(self.other.clone());
+        terms
+    }
+
+    /// Whether the claim reads runs other than those a replay shows (a learner, seeds).
+    pub fn names_other_runs(&self) -> bool {
+        self.terms().iter().any(|t| t.pick.names_other_runs())
     }
 
     /// Whether the claim can be measured on `lab`: its subtask, agent and state exist.
     pub fn check_against(&self, lab: &Lab) -> Result<(), String> {
-        let snap = lab.snapshot();
-        match &self.quantity {
-            Quantity::Score(id) | Quantity::Best(id) | Quantity::LayerEnd { subtask: id, .. }
-                if snap.info.subtask(id).is_none() =>
-            {
-                Err(format!("unknown subtask {id:?}; allowed: {}", snap.info.subtask_ids().join(", ")))
-            }
-            Quantity::LayerEnd { layer, .. } if *layer > lab.setup().layers.len() => {
-                Err(format!("layer {layer} does not exist; the run has layers 1 to {}", lab.setup().layers.len()))
-            }
-            Quantity::Action { agent, state } => {
-                let (agents, states) = (snap.info.agents(), snap.info.states);
-                if *agent >= agents {
-                    Err(format!("agent {agent} does not exist; the run has agents 0 to {}", agents.saturating_sub(1)))
-                } else if usize::from(*state) >= states {
-                    Err(format!("state {state} does not exist; the run has states 0 to {}", states.saturating_sub(1)))
-                } else {
-                    Ok(())
-                }
-            }
-            _ => Ok(()),
-        }
+        self.terms().iter().try_for_each(|t| check_quantity(&t.quantity, lab))
     }
 
     /// The claim's quantity on `lab` now; `events` are the run's forgetting events so far.
     pub fn measure(&self, lab: &Lab, events: &[ForgettingEvent]) -> Option<f64> {
-        let snap = lab.snapshot();
-        let subtask = |id: &str| snap.info.subtask(id).map(|j| j.index());
-        match &self.quantity {
-            Quantity::Score(id) => {
-                let last = snap.curve.len().checked_sub(1)?;
-                subtask(id).map(|j| snap.curve.episode(last)[j])
-            }
-            Quantity::Best(id) => subtask(id).and_then(|j| highest(snap.curve, j)),
-            Quantity::Episode => Some(snap.position.episode as f64),
-            Quantity::Layer => Some((snap.position.layer + 1) as f64),
-            Quantity::LtmSize => Some(snap.ltm.iter().map(|m| m.len()).sum::<usize>() as f64),
-            Quantity::Reintroductions => Some(snap.counters.decisions.ltm_draws as f64),
-            Quantity::Events => Some(events.len() as f64),
-            Quantity::Action { agent, state } => {
-                snap.policies.get(*agent)?.action(crate::ids::StateId(*state)).map(|a| f64::from(a.0))
-            }
-            Quantity::LayerEnd { layer, subtask: id } => {
-                let j = subtask(id)?;
-                snap.layer_ends.iter().find(|end| end.layer + 1 == *layer).and_then(|end| end.scores.get(j).copied())
-            }
-        }
+        measure(&self.quantity, lab, events)
     }
 
-    /// The claim measured on `lab` now, and judged.
+    /// The claim measured on `lab` now (its other quantity too), and judged.
     pub fn judge(&self, lab: &Lab, events: &[ForgettingEvent]) -> Verdict {
-        let measured = self.measure(lab, events);
-        Verdict { claim: self.text.clone(), measured, holds: self.holds(measured) }
+        self.judge_with(|term| measure(&term.quantity, lab, events))
+    }
+
+    /// The claim judged on the values `read` gives its terms.
+    pub fn judge_with(&self, mut read: impl FnMut(&Term) -> Option<f64>) -> Verdict {
+        let terms = self.terms();
+        let measured = read(&terms[0]);
+        let against = terms.get(1).map(&mut read);
+        let holds = self.compare(measured, against.unwrap_or(self.value));
+        Verdict { claim: self.text.clone(), measured, against, holds }
     }
 
     /// Whether `measured` satisfies the claim.
     pub fn holds(&self, measured: Option<f64>) -> bool {
-        let (Some(got), Some(want)) = (measured, self.value) else {
-            let same = measured.is_none() && self.value.is_none();
+        self.compare(measured, self.value)
+    }
+
+    fn compare(&self, measured: Option<f64>, want: Option<f64>) -> bool {
+        let (Some(got), Some(want)) = (measured, want) else {
+            // A comparison with a quantity that has no value fails, whatever the operator.
+            if self.other.is_some() {
+                return false;
+            }
+            let same = measured.is_none() && want.is_none();
             return match self.op {
                 Op::Eq => same,
                 Op::Ne => !same,
                 _ => false,
             };
         };
-        let equal = (got - want).abs() <= EQUAL_WITHIN;
+        let equal = (got - want).abs() <= EQUAL_WITHIN.max(self.within + EQUAL_WITHIN);
         match self.op {
             Op::Eq => equal,
             Op::Ne => !equal,
@@ -221,18 +330,29 @@ impl Claim {
     }
 }
 
-/// A claim with the value it was measured at.
+/// A claim with the value it was measured at (and the value of the quantity it compares with).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Verdict {
     pub claim: String,
     pub measured: Option<f64>,
+    pub against: Option<Option<f64>>,
     pub holds: bool,
+}
+
+impl Verdict {
+    /// The measured values as messages show them: `8`, or `16 vs 12` for a comparison.
+    pub fn values(&self) -> String {
+        match self.against {
+            None => Shown(self.measured).to_string(),
+            Some(other) => format!("{} vs {}", Shown(self.measured), Shown(other)),
+        }
+    }
 }
 
 impl fmt::Display for Verdict {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let mark = if self.holds { "holds" } else { "FAILS" };
-        write!(f, "{mark}  {}  (measured {})", self.claim, Shown(self.measured))
+        write!(f, "{mark}  {}  (measured {})", self.claim, self.values())
     }
 }
 
@@ -250,54 +370,5 @@ impl fmt::Display for Shown {
             None => write!(f, "none"),
             Some(v) => write!(f, "{v}"),
         }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn claim(q: &str, op: &str, v: &str) -> Claim {
-        Claim::parse(q, op, v).unwrap()
-    }
-
-    #[test]
-    fn claims_parse_and_judge() {
-        let c = claim("cll.lo", ">=", "8");
-        assert_eq!((c.side, &c.quantity), (Some(MemoryKind::Cll), &Quantity::Score("lo".into())));
-        assert!(c.holds(Some(8.0)) && !c.holds(Some(7.0)) && !c.holds(None));
-        assert!(claim("refuel", "<", "0.1").holds(Some(0.05)));
-        assert!(!claim("refuel", "<", "0.1").holds(Some(0.1)));
-        assert!(claim("action:0:3", "==", "none").holds(None));
-        assert!(claim("action:0:3", "!=", "none").holds(Some(1.0)));
-        assert_eq!(claim("action:1:7", "==", "1").quantity, Quantity::Action { agent: 1, state: 7 });
-        assert_eq!(claim("best.tz", "==", "3").quantity, Quantity::Best("tz".into()));
-        assert_eq!(claim("end:2:lo", "==", "0").quantity, Quantity::LayerEnd { layer: 2, subtask: "lo".into() });
-        assert_eq!(Claim::parse("end:0:lo", "==", "0").unwrap_err().word, 0);
-    }
-
-    #[test]
-    fn bad_claims_name_the_wrong_word() {
-        assert_eq!(Claim::parse("lo", "=", "8").unwrap_err().word, 1);
-        assert_eq!(Claim::parse("lo", "==", "eight").unwrap_err().word, 2);
-        assert_eq!(Claim::parse("lo", "<", "none").unwrap_err().word, 2);
-        let e = Claim::parse("action:x:3", "==", "1").unwrap_err();
-        assert_eq!(e.word, 0);
-        assert!(Claim::parse("lo lo", "==", "1").unwrap_err().message.contains("allowed"));
-    }
-
-    #[test]
-    fn claims_are_checked_against_the_run() {
-        let lab = Lab::open("lotz-8", &crate::scenario::Overrides::default()).unwrap();
-        assert!(claim("lo", "==", "8").check_against(&lab).is_ok());
-        assert!(claim("refuel", "==", "1").check_against(&lab).unwrap_err().contains("lo, tz, lotz"));
-        assert!(claim("action:0:8", "==", "1").check_against(&lab).unwrap_err().contains("states 0 to 7"));
-        assert_eq!(claim("lo", "==", "none").measure(&lab, &[]), None);
-        assert_eq!(claim("layer", "==", "1").measure(&lab, &[]), Some(1.0));
-        assert!(claim("end:4:lo", "==", "1").check_against(&lab).unwrap_err().contains("layers 1 to 3"));
-        let mut lab = lab;
-        lab.finish_layer();
-        assert_eq!(claim("end:1:lo", "==", "8").judge(&lab, &[]).to_string(), "holds  end:1:lo == 8  (measured 8)");
-        assert_eq!(claim("end:2:lo", "==", "8").judge(&lab, &[]).to_string(), "FAILS  end:2:lo == 8  (measured none)");
     }
 }

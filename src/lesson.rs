@@ -150,9 +150,11 @@ pub fn open(request: &Request) -> Result<Lab> {
 }
 
 /// The built-in lessons, by name.
-pub const BUILTIN_LESSONS: [(&str, &str); 3] = [
+pub const BUILTIN_LESSONS: [(&str, &str); 5] = [
     ("lotz", include_str!("../scenarios/lessons/lotz.json")),
     ("lotz-ll-cll", include_str!("../scenarios/lessons/lotz-ll-cll.json")),
+    ("lotz-ea-q", include_str!("../scenarios/lessons/lotz-ea-q.json")),
+    ("lotz-reintroduction", include_str!("../scenarios/lessons/lotz-reintroduction.json")),
     ("uav-refuel", include_str!("../scenarios/lessons/uav-refuel.json")),
 ];
 
@@ -204,9 +206,11 @@ pub fn parse(text: &str, file: &str) -> Result<Lesson> {
     }
     // Every run the lesson opens must load, and every optimum name one of its subtasks.
     let mut run = open(&lesson.run).map_err(|e| problem(file, "run", e.to_string()))?;
+    let mut request = &lesson.run;
     for (i, step) in lesson.steps.iter().enumerate() {
         if let Some(open) = &step.open {
             run = self::open(open).map_err(|e| problem(file, format!("steps[{i}].open"), e.to_string()))?;
+            request = open;
         }
         if step.say.trim().is_empty() {
             return Err(problem(file, format!("steps[{i}].say"), "must not be empty"));
@@ -238,10 +242,7 @@ pub fn parse(text: &str, file: &str) -> Result<Lesson> {
         for (j, text) in step.expect.iter().enumerate() {
             let at = format!("steps[{i}].expect[{j}]");
             let claim = parse_claim(text).map_err(|m| problem(file, &at, m))?;
-            if claim.side.is_some_and(|side| side != run.setup().memory()) {
-                return Err(problem(file, &at, "names a memory the step's run does not have; leave out ll. / cll."));
-            }
-            claim.check_against(&run).map_err(|m| problem(file, &at, m))?;
+            crate::claim::runs::Runs::check(&claim, &run, request).map_err(|m| problem(file, &at, m))?;
         }
         let layers = run.setup().layers.len();
         match &step.when {
@@ -310,7 +311,9 @@ mod tests {
         };
         assert!(bad("lo == 8 now").contains("steps[0].expect[0]: \"lo == 8 now\" must be three words"));
         assert!(bad("refuel < 1").contains("steps[0].expect[0]: unknown subtask \"refuel\""));
-        assert!(bad("cll.lo == 1").contains("steps[0].expect[0]: names a memory"));
+        assert!(bad("q.seeds:1-3.prior-rate < 1").contains("steps[0].expect[0]: prior draws and the equations read"));
+        assert!(bad("seeds:5-1.lo == 1").contains("steps[0].expect[0]: \"seeds:5-1\" must be seeds:FROM-TO"));
+        assert!(bad("lo == cll.refuel").contains("steps[0].expect[0]: unknown subtask \"refuel\""));
         let field = |field: &str| {
             let text = format!(
                 r#"{{"name": "x", "title": "t", "run": {{"scenario": "lotz-8"}}, "steps": [{{"when": "now", "say": "a", {field}}}]}}"#

@@ -92,7 +92,8 @@ pub enum Command {
         #[arg(long, value_enum, default_value_t = Format::Text)]
         format: Format,
     },
-    /// A guided, narrated run of a lesson (built-in: lotz, lotz-ll-cll, uav-refuel; or a lesson file).
+    /// A guided, narrated run of a lesson (built-in: lotz, lotz-ll-cll, lotz-ea-q, lotz-reintroduction,
+    /// uav-refuel; or a lesson file).
     Walkthrough {
         /// The lesson (default: lotz).
         name: Option<String>,

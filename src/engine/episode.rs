@@ -8,7 +8,7 @@ use super::setup::Setup;
 use crate::domains::{Chooser, Domain, Watch, Watched};
 use crate::ids::SubtaskId;
 use crate::learners::qlearning::average_from_long_term;
-use crate::learners::{DecisionCounters, EaActor, QActor, QTrace, ea};
+use crate::learners::{DecisionCounters, EaActor, QActor, QTrace, ea, marks as ea_marks};
 use crate::memory::LongTermMemory;
 use crate::memory::WorkingMemory;
 use crate::rng::Rng;
@@ -41,6 +41,7 @@ impl<D: Domain> Engine<D> {
         }
         let decisions = self.train(to_end);
         self.core.counters.agent_steps += decisions;
+        self.core.counters.trained_steps += decisions;
         if self.domain.is_finished(&self.core.world) {
             self.end_episode();
         }
@@ -134,7 +135,36 @@ impl<D: Domain> Engine<D> {
         domain.score(&scratch.world)
     }
 
+    /// Counts the EA's mutations of the episode that drew an action an earlier layer's end had
+    /// for the state (`DecisionCounters::prior_draws`), from the episode's marks.
+    fn count_prior_draws(&mut self) {
+        if self.setup.learner() != LearnerKind::Ea || self.layer_ends.is_empty() {
+            return;
+        }
+        let core = &mut self.core;
+        for (agent, (marks, table)) in core.marks.iter().zip(&core.offspring).enumerate() {
+            for (s, &m) in marks.iter().enumerate() {
+                if m & ea_marks::MUTATED == 0 {
+                    continue;
+                }
+                let Some(action) = table.action(crate::ids::StateId(s as u16)) else { continue };
+                let prior = self
+                    .layer_ends
+                    .iter()
+                    .filter_map(|e| e.policies.get(agent).and_then(|p| p.masks.get(s)))
+                    .any(|mask| mask & (1 << action.0) != 0);
+                if prior {
+                    core.counters.decisions.prior_draws += 1;
+                    if m & ea_marks::CHANGED != 0 {
+                        core.counters.decisions.prior_changes += 1;
+                    }
+                }
+            }
+        }
+    }
+
     fn end_episode(&mut self) {
+        self.count_prior_draws();
         let plan = self.plan();
         let (current, halt_at, budget) = (plan.subtask.index(), plan.halt_at, plan.episodes);
         let score = self.domain.score(&self.core.world);
@@ -212,6 +242,7 @@ impl<D: Domain> Engine<D> {
             reevaluated,
             policies,
             ltm_entries: self.core.ltm.iter().map(LongTermMemory::len).collect(),
+            counters: self.core.counters,
         });
         let position = &mut self.core.position;
         if final_layer {

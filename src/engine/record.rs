@@ -107,6 +107,8 @@ pub struct LayerEnd {
     pub policies: Vec<PolicySnapshot>,
     /// Long-term memory size of every agent after the layer's store.
     pub ltm_entries: Vec<usize>,
+    /// The run's totals when the layer ended.
+    pub counters: Counters,
 }
 
 /// How the last finished episode went.
@@ -125,5 +127,7 @@ pub struct EpisodeOutcome {
 pub struct Counters {
     /// Agent decisions simulated, evaluations included.
     pub agent_steps: u64,
+    /// Agent decisions of training episodes.
+    pub trained_steps: u64,
     pub decisions: DecisionCounters,
 }

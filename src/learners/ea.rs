@@ -40,6 +40,11 @@ pub struct DecisionCounters {
     pub mutations: u64,
     /// Changes (EA mutations, Q-learning explorations) whose action came from long-term memory.
     pub ltm_draws: u64,
+    /// EA mutations in training episodes whose drawn action is one an earlier layer's end had
+    /// for that state (counted when the episode ends), whether or not it changed the pair.
+    pub prior_draws: u64,
+    /// Of those, the ones that changed the pair.
+    pub prior_changes: u64,
 }
 
 /// The chooser of one EA episode over a set of working memories (offspring or a throw-away copy).

@@ -135,6 +135,7 @@ mod tests {
             reevaluated: None,
             policies: vec![PolicySnapshot { masks: masks.to_vec() }],
             ltm_entries: vec![0],
+            counters: Default::default(),
         }
     }
 

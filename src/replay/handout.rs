@@ -6,7 +6,6 @@
 use std::path::Path;
 
 use super::frames;
-use crate::claim::Shown;
 use crate::error::Result;
 use crate::fsio::{self, Replace};
 use crate::lesson::Lesson;
@@ -45,7 +44,7 @@ pub fn handout(lesson: Lesson, size: (u16, u16)) -> Result<String> {
             text.push_str("\n| Claim | Measured | |\n| --- | --- | --- |\n");
             for v in &guide.verdicts {
                 let mark = if v.holds { "holds" } else { "**fails**" };
-                text.push_str(&format!("| `{}` | {} | {mark} |\n", clean(&v.claim), Shown(v.measured)));
+                text.push_str(&format!("| `{}` | {} | {mark} |\n", clean(&v.claim), v.values()));
             }
         }
         let frame = frames::plain(&crate::ui::frame(&app, size));

@@ -13,7 +13,7 @@ use std::path::{Path, PathBuf};
 
 pub use script::{Command, Script, ScriptError};
 
-use crate::claim::{Claim, Shown};
+use crate::claim::Claim;
 use crate::named::Named;
 
 use crate::error::{Error, Result};
@@ -71,13 +71,21 @@ fn prepare(script: &Script, path: &Path, size: (u16, u16)) -> Result<App> {
                 return Err(at(*line, 1, message).into());
             }
             Command::Expect { claim, line, column } => {
-                let Some(side) = side_of(claim, app.sides()) else {
-                    let memories: Vec<&str> = app.sides().iter().map(|s| s.memory().name()).collect();
-                    let wanted = claim.side.map_or("", |m| m.name());
-                    let message = format!("no {wanted} run on screen; the script shows {}", memories.join(" and "));
-                    return Err(at(*line, *column, message).into());
-                };
-                claim.check_against(&side.lab).map_err(|message| at(*line, *column, message))?;
+                if claim.names_other_runs() {
+                    let message =
+                        "`ea.`, `q.` and `seeds:` name runs a replay does not show; a lesson's claims may name them";
+                    return Err(at(*line, *column, message.into()).into());
+                }
+                for term in claim.terms() {
+                    let Some(side) = side_of(term.pick.memory, app.sides()) else {
+                        let memories: Vec<&str> = app.sides().iter().map(|s| s.memory().name()).collect();
+                        let wanted = term.pick.memory.map_or("", |m| m.name());
+                        let message = format!("no {wanted} run on screen; the script shows {}", memories.join(" and "));
+                        return Err(at(*line, *column, message).into());
+                    };
+                    let one = Claim { other: None, quantity: term.quantity.clone(), ..claim.clone() };
+                    one.check_against(&side.lab).map_err(|message| at(*line, *column, message))?;
+                }
             }
             _ => {}
         }
@@ -217,9 +225,9 @@ fn state_json(name: &str, app: &App) -> Result<String> {
     Ok(json)
 }
 
-/// The run a claim reads: the side of its memory, or the lead run.
-fn side_of<'a>(claim: &Claim, sides: &'a [Side]) -> Option<&'a Side> {
-    match claim.side {
+/// The run a claim's term reads: the side of its memory, or the lead run.
+fn side_of(memory: Option<crate::scenario::MemoryKind>, sides: &[Side]) -> Option<&Side> {
+    match memory {
         Some(memory) => sides.iter().find(|s| s.memory() == memory),
         None => sides.first(),
     }
@@ -227,8 +235,11 @@ fn side_of<'a>(claim: &Claim, sides: &'a [Side]) -> Option<&'a Side> {
 
 /// An `expect` line: an error naming the line, the claim and the measured value unless it holds.
 fn expect(claim: &Claim, app: &App, path: &Path, line: usize, column: usize) -> Result<()> {
-    let measured = side_of(claim, app.sides()).and_then(|side| claim.measure(&side.lab, side.events_now()));
-    if claim.holds(measured) {
+    let verdict = claim.judge_with(|term| {
+        side_of(term.pick.memory, app.sides())
+            .and_then(|side| crate::claim::measure(&term.quantity, &side.lab, side.events_now()))
+    });
+    if verdict.holds {
         return Ok(());
     }
     let m = app.lead().moment();
@@ -236,7 +247,7 @@ fn expect(claim: &Claim, app: &App, path: &Path, line: usize, column: usize) -> 
         "{}: line {line}, column {column}: expected {}, got {} (after episode {}, time step {})",
         path.display(),
         claim.text,
-        Shown(measured),
+        verdict.values(),
         m.episode,
         m.time_step
     )))

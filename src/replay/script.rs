@@ -331,7 +331,7 @@ mod tests {
         assert_eq!((e.line, e.column), (2, 16));
         let e = parse("scenario lotz-8\ngo-to-step 0\n", "t.replay").unwrap_err();
         assert_eq!((e.line, e.column, e.message.as_str()), (2, 12, "step must be a whole number from 1, got \"0\""));
-        let e = parse("scenario lotz-8\nexpect lo == eight\n", "t.replay").unwrap_err();
+        let e = parse("scenario lotz-8\nexpect lo == eight!\n", "t.replay").unwrap_err();
         assert_eq!((e.line, e.column), (2, 14));
     }
 

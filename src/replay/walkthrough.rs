@@ -5,7 +5,6 @@ use std::io::Write;
 use std::path::Path;
 
 use super::{Kept, NamedFrame, Sink, ToDir, ToStream};
-use crate::claim::Shown;
 use crate::error::{Error, Result};
 use crate::fsio::{self, Replace};
 use crate::ui::{Action, App, Budget};
@@ -63,13 +62,19 @@ pub fn check_lesson(lesson: crate::lesson::Lesson, out: &mut impl Write) -> Resu
             report.push_str(&format!("  {}\n", crate::text::clean(&verdict.to_string())));
             claims += 1;
             if !verdict.holds {
-                failed.push(format!("step {}: {} (measured {})", i + 1, verdict.claim, Shown(verdict.measured)));
+                failed.push(format!("step {}: {} (measured {})", i + 1, verdict.claim, verdict.values()));
             }
         }
         if app.lesson_done() {
             break;
         }
-        app.update(Action::NextStep);
+        // On to the next step, past a question's answer (its claims are printed already).
+        while app.guide().and_then(|g| g.shown) == Some(i) && !app.lesson_done() {
+            app.update(Action::NextStep);
+        }
+        if app.guide().and_then(|g| g.shown) == Some(i) {
+            break;
+        }
     }
     if failed.is_empty() {
         report.push_str(&format!("{claims} claims, all hold\n"));

@@ -23,6 +23,8 @@ pub struct Guide {
     target: Option<usize>,
     /// The shown step asks a question and its answer is not shown yet.
     pub asking: bool,
+    /// The runs the claims name besides the one on screen, run once.
+    runs: crate::claim::runs::Runs,
 }
 
 /// The moment a step was shown, and its claims as measured then.
@@ -42,6 +44,7 @@ impl Guide {
             stops: Vec::new(),
             target: None,
             asking: false,
+            runs: Default::default(),
         }
     }
 
@@ -147,7 +150,12 @@ impl App {
 
     pub(super) fn show_lesson_step(&mut self, i: usize) {
         let claims = self.guide.as_ref().and_then(|g| g.lesson.steps.get(i)).map(|s| s.claims()).unwrap_or_default();
-        let verdicts: Vec<Verdict> = claims.iter().map(|c| c.judge(self.lead(), self.sides[0].events_now())).collect();
+        let mut verdicts: Vec<Verdict> = Vec::new();
+        if let Some(guide) = &mut self.guide {
+            let request = guide.run_of(guide.opener(i)).clone();
+            let (lab, events) = (&self.sides[0].lab, self.sides[0].events_now());
+            verdicts = claims.iter().map(|c| guide.runs.judge(c, lab, events, &request)).collect();
+        }
         let moment = self.lead().moment();
         let asks = self.guide.as_ref().and_then(|g| g.lesson.steps.get(i)).is_some_and(|s| s.ask.is_some());
         if let Some(guide) = &mut self.guide {
@@ -246,6 +254,8 @@ impl App {
             _ => {
                 if let Some(guide) = &mut self.guide {
                     guide.target = Some(i);
+                    // On past the question of the step on screen.
+                    guide.asking = false;
                 }
                 self.advance_lesson();
             }

@@ -164,7 +164,7 @@ impl ViewModel {
                 let mut text = if g.asking { String::new() } else { step.map_or(String::new(), |s| clean(&s.say)) };
                 // A claim that does not hold is said plainly, never hidden (once the answer is shown).
                 for failed in g.verdicts.iter().filter(|v| !v.holds && !g.asking) {
-                    let measured = crate::claim::Shown(failed.measured);
+                    let measured = failed.values();
                     text.push_str(&format!("\n✗ Claim fails here: {} (measured {measured})", clean(&failed.claim)));
                 }
                 let hint = if app.goal().is_some() {

@@ -258,6 +258,14 @@ fn every_strict_rule_is_an_error_at_its_line() {
             "scenario lotz-8\nmemory cll\nexpect ll.lo == 1\n",
             "line 3, column 8: no ll run on screen; the script shows cll",
         ),
+        (
+            "scenario lotz-8\nmemory cll\nexpect lo == ll.lo\n",
+            "line 3, column 8: no ll run on screen; the script shows cll",
+        ),
+        (
+            "scenario lotz-8\nexpect seeds:1-3.lo == q.lo\n",
+            "line 2, column 8: `ea.`, `q.` and `seeds:` name runs a replay does not show",
+        ),
         ("scenario lotz-8\nexpect lo = 1\n", "line 2, column 11: unknown comparison \"=\""),
         ("scenario lotz-8\nexpect lo ==\n", "line 2, column 1: `expect` takes three words"),
         (
@@ -363,4 +371,23 @@ fn the_documented_state_is_an_excerpt_of_the_real_one() {
     let keys = |v: &serde_json::Value| v.as_object().unwrap().keys().cloned().collect::<Vec<_>>();
     assert_eq!(keys(&example), keys(&real));
     assert_eq!(keys(&example["runs"][0]), keys(&real["runs"][1]));
+}
+
+#[test]
+fn an_expect_compares_the_runs_on_screen() {
+    let dir = temp_dir("compare");
+    let script = dir.join("c.replay");
+    std::fs::write(
+        &script,
+        "scenario lotz-8\nseed 1\nmemory both\nsize 100x32\nfinish-layer 3\nexpect cll.end:3:lotz == ll.end:3:lotz\nexpect ll.episode > cll.episode\nexpect cll.episode > ll.episode\n",
+    )
+    .unwrap();
+    let (code, _, stderr) = cll(&["replay", script.to_str().unwrap()]);
+    assert_eq!(code, 1, "{stderr}");
+    assert!(
+        stderr.trim_end().ends_with(
+            "line 8, column 8: expected cll.episode > ll.episode, got 222 vs 260 (after episode 260, time step 0)"
+        ),
+        "{stderr}"
+    );
 }

@@ -37,7 +37,20 @@ pub struct Step {
     /// measures them: what the narration says, checked on the run.
     #[serde(default)]
     pub expect: Vec<String>,
+    /// A question shown before the narration: the step first asks, and the next key reveals
+    /// the answer (its narration and claims).
+    #[serde(default)]
+    pub ask: Option<String>,
+    /// The panel the narration talks about, by its title (one of [`PANEL_NAMES`]).
+    #[serde(default)]
+    pub focus: Option<String>,
+    /// The rows (state ids) the narration talks about, marked in the memory panels.
+    #[serde(default)]
+    pub rows: Vec<u16>,
 }
+
+/// The lab's panels by title: what a step's `focus` may name.
+pub const PANEL_NAMES: [&str; 6] = ["World", "Agents", "Working memory", "Long-term memory", "Layer ends", "Scores"];
 
 impl Step {
     /// The step's claims, parsed (a lesson that loaded has only valid ones).
@@ -137,9 +150,11 @@ pub fn open(request: &Request) -> Result<Lab> {
 }
 
 /// The built-in lessons, by name.
-pub const BUILTIN_LESSONS: [(&str, &str); 3] = [
+pub const BUILTIN_LESSONS: [(&str, &str); 5] = [
     ("lotz", include_str!("../scenarios/lessons/lotz.json")),
     ("lotz-ll-cll", include_str!("../scenarios/lessons/lotz-ll-cll.json")),
+    ("lotz-ea-q", include_str!("../scenarios/lessons/lotz-ea-q.json")),
+    ("lotz-reintroduction", include_str!("../scenarios/lessons/lotz-reintroduction.json")),
     ("uav-refuel", include_str!("../scenarios/lessons/uav-refuel.json")),
 ];
 
@@ -191,20 +206,43 @@ pub fn parse(text: &str, file: &str) -> Result<Lesson> {
     }
     // Every run the lesson opens must load, and every optimum name one of its subtasks.
     let mut run = open(&lesson.run).map_err(|e| problem(file, "run", e.to_string()))?;
+    let mut request = &lesson.run;
     for (i, step) in lesson.steps.iter().enumerate() {
         if let Some(open) = &step.open {
             run = self::open(open).map_err(|e| problem(file, format!("steps[{i}].open"), e.to_string()))?;
+            request = open;
         }
         if step.say.trim().is_empty() {
             return Err(problem(file, format!("steps[{i}].say"), "must not be empty"));
         }
+        if step.ask.as_ref().is_some_and(|a| a.trim().is_empty()) {
+            return Err(problem(
+                file,
+                format!("steps[{i}].ask"),
+                "must not be empty; leave it out for a step that asks nothing",
+            ));
+        }
+        if let Some(focus) = step.focus.as_ref().filter(|f| !PANEL_NAMES.contains(&f.as_str())) {
+            return Err(problem(
+                file,
+                format!("steps[{i}].focus"),
+                format!("unknown panel {:?}; allowed: {}", crate::text::clean(focus), PANEL_NAMES.join(", ")),
+            ));
+        }
+        let states = run.snapshot().info.states;
+        for (j, state) in step.rows.iter().enumerate() {
+            if usize::from(*state) >= states {
+                return Err(problem(
+                    file,
+                    format!("steps[{i}].rows[{j}]"),
+                    format!("state {state} does not exist; the run has states 0 to {}", states.saturating_sub(1)),
+                ));
+            }
+        }
         for (j, text) in step.expect.iter().enumerate() {
             let at = format!("steps[{i}].expect[{j}]");
             let claim = parse_claim(text).map_err(|m| problem(file, &at, m))?;
-            if claim.side.is_some_and(|side| side != run.setup().memory()) {
-                return Err(problem(file, &at, "names a memory the step's run does not have; leave out ll. / cll."));
-            }
-            claim.check_against(&run).map_err(|m| problem(file, &at, m))?;
+            crate::claim::runs::Runs::check(&claim, &run, request).map_err(|m| problem(file, &at, m))?;
         }
         let layers = run.setup().layers.len();
         match &step.when {
@@ -273,6 +311,25 @@ mod tests {
         };
         assert!(bad("lo == 8 now").contains("steps[0].expect[0]: \"lo == 8 now\" must be three words"));
         assert!(bad("refuel < 1").contains("steps[0].expect[0]: unknown subtask \"refuel\""));
-        assert!(bad("cll.lo == 1").contains("steps[0].expect[0]: names a memory"));
+        assert!(bad("q.seeds:1-3.prior-rate < 1").contains("steps[0].expect[0]: prior draws and the equations read"));
+        assert!(bad("seeds:5-1.lo == 1").contains("steps[0].expect[0]: \"seeds:5-1\" must be seeds:FROM-TO"));
+        assert!(bad("lo == cll.refuel").contains("steps[0].expect[0]: unknown subtask \"refuel\""));
+        let field = |field: &str| {
+            let text = format!(
+                r#"{{"name": "x", "title": "t", "run": {{"scenario": "lotz-8"}}, "steps": [{{"when": "now", "say": "a", {field}}}]}}"#
+            );
+            parse(&text, "l.json").map(|_| ()).map_err(|e| e.to_string())
+        };
+        assert_eq!(
+            field(r#""focus": "Wrld""#).unwrap_err(),
+            "l.json: steps[0].focus: unknown panel \"Wrld\"; allowed: World, Agents, Working memory, Long-term memory, Layer ends, Scores"
+        );
+        assert_eq!(field(r#""focus": "Working memory", "rows": [0, 7]"#), Ok(()));
+        assert_eq!(
+            field(r#""rows": [3, 8]"#).unwrap_err(),
+            "l.json: steps[0].rows[1]: state 8 does not exist; the run has states 0 to 7"
+        );
+        assert!(field(r#""ask": " ""#).unwrap_err().starts_with("l.json: steps[0].ask: must not be empty"));
+        assert_eq!(field(r#""ask": "What happens to LO?""#), Ok(()));
     }
 }

@@ -19,6 +19,12 @@ pub struct Guide {
     pub verdicts: Vec<Verdict>,
     /// Where each step shown so far was shown, by step: going back returns there.
     stops: Vec<Stop>,
+    /// A step further on that going to a step runs on to, a step at a time.
+    target: Option<usize>,
+    /// The shown step asks a question and its answer is not shown yet.
+    pub asking: bool,
+    /// The runs the claims name besides the one on screen, run once.
+    runs: crate::claim::runs::Runs,
 }
 
 /// The moment a step was shown, and its claims as measured then.
@@ -30,7 +36,16 @@ struct Stop {
 
 impl Guide {
     pub fn new(lesson: Lesson) -> Self {
-        Self { lesson, shown: None, since: Since::default(), verdicts: Vec::new(), stops: Vec::new() }
+        Self {
+            lesson,
+            shown: None,
+            since: Since::default(),
+            verdicts: Vec::new(),
+            stops: Vec::new(),
+            target: None,
+            asking: false,
+            runs: Default::default(),
+        }
     }
 
     /// The step whose run is on screen at step `i`: the last one up to `i` that opens a run
@@ -45,9 +60,40 @@ impl Guide {
 }
 
 impl App {
-    /// Whether every step of the lesson has been shown.
+    /// The same lab in the presenter layout (a walkthrough's narration large).
+    pub fn with_present(mut self, present: bool) -> Self {
+        self.present = present;
+        self
+    }
+
+    /// The same lab drawn for a printed handout: no narration pane, no key hints.
+    pub fn with_handout(mut self, handout: bool) -> Self {
+        self.handout = handout;
+        self
+    }
+
+    /// Whether frames are drawn for a handout.
+    pub fn handout(&self) -> bool {
+        self.handout
+    }
+
+    /// Whether the presenter layout is on.
+    pub fn present(&self) -> bool {
+        self.present
+    }
+
+    /// Opens the prompt for a step to go to.
+    pub(super) fn open_go_to_step(&mut self) {
+        if self.guide.is_some() {
+            self.prompt = Some(super::Prompt { kind: super::PromptKind::Step, text: String::new() });
+        } else {
+            self.notice = Some("G goes to a step of a walkthrough; this is not one".into());
+        }
+    }
+
+    /// Whether every step of the lesson has been shown (the last one's answer too).
     pub fn lesson_done(&self) -> bool {
-        self.guide.as_ref().is_some_and(|g| g.shown.is_some_and(|i| i + 1 >= g.lesson.steps.len()))
+        self.guide.as_ref().is_some_and(|g| !g.asking && g.shown.is_some_and(|i| i + 1 >= g.lesson.steps.len()))
     }
 
     /// Runs on to the lesson's next step (opening its run first if it names one).
@@ -56,6 +102,13 @@ impl App {
             self.notice = Some("Enter moves a walkthrough on; this is not one (try cll walkthrough)".into());
             return;
         };
+        if guide.asking {
+            // The answer to the step's question: its narration and claims.
+            if let Some(guide) = &mut self.guide {
+                guide.asking = false;
+            }
+            return;
+        }
         let next = guide.shown.map_or(0, |i| i + 1);
         let Some(open) = guide.lesson.steps.get(next).map(|s| s.open.clone()) else {
             self.notice = Some("the lesson is over; q quits".into());
@@ -97,13 +150,31 @@ impl App {
 
     pub(super) fn show_lesson_step(&mut self, i: usize) {
         let claims = self.guide.as_ref().and_then(|g| g.lesson.steps.get(i)).map(|s| s.claims()).unwrap_or_default();
-        let verdicts: Vec<Verdict> = claims.iter().map(|c| c.judge(self.lead(), self.sides[0].events_now())).collect();
+        let mut verdicts: Vec<Verdict> = Vec::new();
+        if let Some(guide) = &mut self.guide {
+            let request = guide.run_of(guide.opener(i)).clone();
+            let (lab, events) = (&self.sides[0].lab, self.sides[0].events_now());
+            verdicts = claims.iter().map(|c| guide.runs.judge(c, lab, events, &request)).collect();
+        }
         let moment = self.lead().moment();
+        let asks = self.guide.as_ref().and_then(|g| g.lesson.steps.get(i)).is_some_and(|s| s.ask.is_some());
         if let Some(guide) = &mut self.guide {
             guide.shown = Some(i);
+            guide.asking = asks;
             guide.stops.truncate(i);
             guide.stops.push(Stop { moment, verdicts: verdicts.clone() });
             guide.verdicts = verdicts;
+        }
+        // Going to a later step shows every step on the way, as Enter would (a question's
+        // answer too).
+        let onward = self.guide.as_ref().and_then(|g| g.target).is_some_and(|t| t > i);
+        if onward {
+            if asks && let Some(guide) = &mut self.guide {
+                guide.asking = false;
+            }
+            self.advance_lesson();
+        } else if let Some(guide) = &mut self.guide {
+            guide.target = None;
         }
     }
 
@@ -132,8 +203,15 @@ impl App {
             self.notice = Some("this is the lesson's first step".into());
             return;
         };
-        let Some(stop) = guide.stops.get(i - 1).cloned() else { return };
-        let request = guide.run_of(guide.opener(i - 1)).clone();
+        self.back_to(i - 1);
+    }
+
+    /// Back to the moment step `i` (shown before the one on screen) was shown.
+    fn back_to(&mut self, i: usize) {
+        let Some(guide) = &self.guide else { return };
+        let Some(stop) = guide.stops.get(i).cloned() else { return };
+        let asks = guide.lesson.steps.get(i).is_some_and(|s| s.ask.is_some());
+        let request = guide.run_of(guide.opener(i)).clone();
         self.stop();
         // A fresh run, not a jump back in this one: this one knows events found after that
         // moment, and the step must look exactly as it did.
@@ -142,9 +220,45 @@ impl App {
         }
         self.jump(stop.moment);
         if let Some(guide) = &mut self.guide {
-            guide.shown = Some(i - 1);
-            guide.stops.truncate(i);
+            guide.shown = Some(i);
+            guide.stops.truncate(i + 1);
             guide.verdicts = stop.verdicts;
+            guide.target = None;
+            // A step is entered at its first frame: its question, when it asks one.
+            guide.asking = asks;
+        }
+    }
+
+    /// To step `n` (from 1): back to it if it was shown before, or on through every step up to
+    /// it, so it looks exactly as going forward shows it.
+    pub(super) fn go_to_step(&mut self, n: usize) {
+        let Some(guide) = &self.guide else {
+            self.notice = Some("go-to-step moves within a walkthrough; this is not one".into());
+            return;
+        };
+        let steps = guide.lesson.steps.len();
+        if !(1..=steps).contains(&n) {
+            self.notice = Some(format!("the lesson has steps 1 to {steps}; there is no step {n}"));
+            return;
+        }
+        let i = n - 1;
+        match guide.shown {
+            // Already there: to its first frame (its question, when it asks one).
+            Some(shown) if shown == i => {
+                let asks = guide.lesson.steps.get(i).is_some_and(|s| s.ask.is_some());
+                if let Some(guide) = &mut self.guide {
+                    guide.asking = asks;
+                }
+            }
+            Some(shown) if i < shown => self.back_to(i),
+            _ => {
+                if let Some(guide) = &mut self.guide {
+                    guide.target = Some(i);
+                    // On past the question of the step on screen.
+                    guide.asking = false;
+                }
+                self.advance_lesson();
+            }
         }
     }
 
@@ -163,6 +277,8 @@ impl App {
             guide.shown = None;
             guide.stops.clear();
             guide.verdicts.clear();
+            guide.target = None;
+            guide.asking = false;
         }
         self.advance_lesson();
     }

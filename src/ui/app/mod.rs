@@ -27,6 +27,8 @@ pub enum PromptKind {
     Episode,
     /// Words the memory rows' states must contain.
     Search,
+    /// A walkthrough's step to go to.
+    Step,
 }
 
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -69,6 +71,10 @@ pub struct App {
     /// Colours on (off with `NO_COLOR`); marks always carry a symbol too.
     color: bool,
     guide: Option<Guide>,
+    /// The presenter layout of a walkthrough.
+    present: bool,
+    /// Frames for a printed handout: no narration pane (the handout prints it) and no key hints.
+    handout: bool,
     /// When the next frame of paced play is due.
     next_frame: Instant,
 }
@@ -99,6 +105,8 @@ impl App {
             size: (80, 24),
             color: true,
             guide: None,
+            present: false,
+            handout: false,
             next_frame: Instant::now(),
         }
     }
@@ -196,7 +204,7 @@ impl App {
     pub fn mode(&self) -> super::keymap::Mode {
         use super::keymap::Mode;
         match self.prompt_kind() {
-            Some(PromptKind::Episode) => Mode::Digits,
+            Some(PromptKind::Episode | PromptKind::Step) => Mode::Digits,
             Some(PromptKind::Search) => Mode::Text,
             None if !self.overlays.is_empty() => Mode::List,
             None => Mode::Lab,
@@ -230,7 +238,7 @@ impl App {
     /// What the layout depends on besides the screen's size.
     pub fn shape(&self) -> Shape {
         let labs: Vec<&Lab> = self.sides.iter().map(|s| &s.lab).collect();
-        Shape::of(&labs, self.guide.is_some())
+        Shape::of(&labs, self.guide.is_some() && !self.handout, self.present)
     }
 
     /// True while the engine has work to do without a key: playing or running to a goal.
@@ -268,6 +276,7 @@ impl App {
                 | Action::NextStep
                 | Action::PrevStep
                 | Action::RestartLesson
+                | Action::GoToStep(_)
         );
         if shortens {
             self.clamp_scrolls();
@@ -313,7 +322,7 @@ impl App {
             Action::PromptChar(c) => {
                 if let Some(p) = &mut self.prompt {
                     let fits = match p.kind {
-                        PromptKind::Episode => c.is_ascii_digit() && p.text.len() < 12,
+                        PromptKind::Episode | PromptKind::Step => c.is_ascii_digit() && p.text.len() < 12,
                         PromptKind::Search => !c.is_control() && p.text.chars().count() < 40,
                     };
                     if fits {
@@ -327,20 +336,7 @@ impl App {
                 }
             }
             Action::PromptCancel => self.prompt = None,
-            Action::PromptSubmit => match self.prompt.take() {
-                Some(Prompt { kind: PromptKind::Episode, text }) => {
-                    if let Ok(n) = text.parse::<u64>() {
-                        self.jump_to_episode(n);
-                    }
-                }
-                Some(Prompt { kind: PromptKind::Search, text }) => {
-                    let words = text.trim().to_string();
-                    self.search = (!words.is_empty()).then_some(words);
-                    self.scroll[Panel::WorkingMemory.index()] = 0;
-                    self.scroll[Panel::LayerEnds.index()] = 0;
-                }
-                None => {}
-            },
+            Action::PromptSubmit => self.submit_prompt(),
             Action::Events => self.toggle_events(),
             Action::EventSubtask => self.cycle_event_subtask(),
             Action::EventLayer => self.cycle_event_layer(),
@@ -362,6 +358,8 @@ impl App {
             Action::NextStep => self.advance_lesson(),
             Action::PrevStep => self.back_lesson_step(),
             Action::RestartLesson => self.restart_lesson(),
+            Action::OpenGoToStep => self.open_go_to_step(),
+            Action::GoToStep(n) => self.go_to_step(n),
             Action::Tick => self.work(),
             Action::Resize(w, h) => {
                 self.size = (w, h);

@@ -105,6 +105,12 @@ impl Lab {
         on_engine!(self, e => e.navigate())
     }
 
+    /// Counts the EA's mutations that draw a pair an earlier layer's end had
+    /// ([`Engine::count_prior_draws`]); the lab and lessons turn it on, batches leave it off.
+    pub fn count_prior_draws(&mut self) {
+        on_engine!(self, e => e.count_prior_draws())
+    }
+
     pub fn remember(&mut self) {
         on_engine!(self, e => e.remember())
     }

@@ -51,6 +51,7 @@ impl Runs {
         let key = format!("{request:?}");
         if !self.done.contains_key(&key) {
             let mut lab = Lab::new(request.open()?);
+            lab.count_prior_draws();
             lab.run_to_end();
             let mut finder = EventFinder::default();
             lab.update_events(&mut finder);

@@ -54,6 +54,7 @@ fn claims_name_other_runs_compare_quantities_and_take_a_tolerance() {
 #[test]
 fn prior_draws_and_the_equations_are_measured_on_the_final_layer() {
     let mut lab = Lab::open("lotz-8", &crate::scenario::Overrides::default().seed(1)).unwrap();
+    lab.count_prior_draws();
     assert_eq!(claim("eq1", "==", "0").measure(&lab, &[]), Some(0.0), "no layer has elapsed");
     assert_eq!(claim("eq2", "==", "0.75").measure(&lab, &[]), Some(0.75));
     assert_eq!(claim("prior-rate", "==", "none").measure(&lab, &[]), None, "no step yet");

@@ -137,8 +137,8 @@ impl<D: Domain> Engine<D> {
 
     /// Counts the EA's mutations of the episode that drew an action an earlier layer's end had
     /// for the state (`DecisionCounters::prior_draws`), from the episode's marks.
-    fn count_prior_draws(&mut self) {
-        if self.setup.learner() != LearnerKind::Ea || self.layer_ends.is_empty() {
+    fn tally_prior_draws(&mut self) {
+        if !self.prior_draws || self.setup.learner() != LearnerKind::Ea || self.layer_ends.is_empty() {
             return;
         }
         let core = &mut self.core;
@@ -164,7 +164,7 @@ impl<D: Domain> Engine<D> {
     }
 
     fn end_episode(&mut self) {
-        self.count_prior_draws();
+        self.tally_prior_draws();
         let plan = self.plan();
         let (current, halt_at, budget) = (plan.subtask.index(), plan.halt_at, plan.episodes);
         let score = self.domain.score(&self.core.world);

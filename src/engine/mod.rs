@@ -58,6 +58,10 @@ pub struct Engine<D: Domain> {
     capture: Option<capture::Capture>,
     /// A prefix's tables at every non-final layer end, kept to fork it ([`fork`]).
     prefix_tables: Option<Vec<Vec<WorkingMemory>>>,
+    /// Whether the EA's mutations that draw a pair an earlier layer's end had are counted
+    /// (`DecisionCounters::prior_draws`): a scan of every state's marks after each episode,
+    /// which drivers that read the count ask for and batches do not pay.
+    prior_draws: bool,
 }
 
 impl<D: Domain> Engine<D> {
@@ -108,6 +112,7 @@ impl<D: Domain> Engine<D> {
             timeline: saved::Timeline::new(total_episodes),
             capture: None,
             prefix_tables: None,
+            prior_draws: false,
         };
         engine.pin();
         engine
@@ -140,6 +145,11 @@ impl<D: Domain> Engine<D> {
 
     pub fn layer_ends(&self) -> &[LayerEnd] {
         &self.layer_ends
+    }
+
+    /// Counts the EA's mutations that draw a pair an earlier layer's end had, from now on.
+    pub fn count_prior_draws(&mut self) {
+        self.prior_draws = true;
     }
 
     pub fn counters(&self) -> Counters {

@@ -41,7 +41,8 @@ pub struct DecisionCounters {
     /// Changes (EA mutations, Q-learning explorations) whose action came from long-term memory.
     pub ltm_draws: u64,
     /// EA mutations in training episodes whose drawn action is one an earlier layer's end had
-    /// for that state (counted when the episode ends), whether or not it changed the pair.
+    /// for that state (counted when the episode ends, by engines asked to count them), whether
+    /// or not it changed the pair.
     pub prior_draws: u64,
     /// Of those, the ones that changed the pair.
     pub prior_changes: u64,

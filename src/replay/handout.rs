@@ -53,10 +53,7 @@ pub fn handout(lesson: Lesson, size: (u16, u16)) -> Result<String> {
             break;
         }
         // On to the next step (past a question's answer, which the handout has printed).
-        while app.guide().and_then(|g| g.shown) == Some(i) && !app.lesson_done() {
-            app.update(Action::NextStep);
-        }
-        if app.guide().and_then(|g| g.shown) == Some(i) {
+        if !super::walkthrough::past_step(&mut app, i) {
             break;
         }
     }

@@ -69,10 +69,7 @@ pub fn check_lesson(lesson: crate::lesson::Lesson, out: &mut impl Write) -> Resu
             break;
         }
         // On to the next step, past a question's answer (its claims are printed already).
-        while app.guide().and_then(|g| g.shown) == Some(i) && !app.lesson_done() {
-            app.update(Action::NextStep);
-        }
-        if app.guide().and_then(|g| g.shown) == Some(i) {
+        if !past_step(&mut app, i) {
             break;
         }
     }
@@ -128,4 +125,13 @@ pub fn write_walkthrough(
             out.flush().map_err(Error::io("writing the output"))
         }
     }
+}
+
+/// Moves a lesson on from step `i`, past its question's answer if it asks one; false when no
+/// other step follows.
+pub(super) fn past_step(app: &mut App, i: usize) -> bool {
+    while app.guide().and_then(|g| g.shown) == Some(i) && !app.lesson_done() {
+        app.update(Action::NextStep);
+    }
+    app.guide().and_then(|g| g.shown) != Some(i)
 }

@@ -18,6 +18,7 @@ pub struct Side {
 impl Side {
     pub fn new(mut lab: Lab) -> Self {
         lab.navigate();
+        lab.count_prior_draws();
         let mut side = Self { lab, events: EventFinder::default() };
         side.refresh_events();
         side

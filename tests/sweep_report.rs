@@ -231,6 +231,39 @@ fn the_stability_plasticity_figure_has_a_line_per_learner_and_ll_as_reference() 
     std::fs::remove_dir_all(&d).unwrap();
 }
 
+/// An LL point beside a T grid names a T it never reads: it is drawn across the axis, as a
+/// reference, not as a dot at its T.
+#[test]
+fn an_ll_point_beside_a_t_grid_is_a_reference_line_across_the_axis() {
+    let d = dir("beside");
+    let sw = d.join("sw");
+    ok(&[
+        "sweep",
+        "lotz-8",
+        "--memory",
+        "cll",
+        "--grid",
+        "ltm_probability=0,0.5,1",
+        "--point",
+        "memory=ll,ltm_probability=0.75",
+        "--runs",
+        "3",
+        "--episodes",
+        "6",
+        "--out",
+        s(&sw),
+    ]);
+    let figures = d.join("figures");
+    ok(&["report", s(&sw), "--figures", s(&figures)]);
+    let svg = std::fs::read_to_string(figures.join("stability-plasticity_ltm_probability.svg")).unwrap();
+    let lines = plotted_lines(&svg);
+    let faint: Vec<_> = lines.iter().filter(|(_, o, _)| o == "0.45").collect();
+    assert_eq!(faint.len(), 2, "the LL reference in both panels: {lines:?}");
+    assert!(faint.iter().all(|(_, _, n)| *n == 2), "from one end of the axis to the other: {faint:?}");
+    assert_eq!(svg.matches("<circle").count(), 6, "markers for the three CLL points only, in both panels");
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
 #[test]
 fn the_sweep_table_compares_each_cll_point_with_its_ll_point_paired() {
     let d = dir("table");

@@ -121,10 +121,16 @@ fn panel(
     for line in lines {
         let (alpha, fill) = if line.reference { (0.45, 0.08) } else { (1.0, 0.15) };
         let color = line.color.mix(alpha);
-        // A row without the axis' setting stands for every value of it.
-        let stretched: Vec<(f64, &SweepRow)> = match line.points.as_slice() {
-            [(None, r)] => vec![(x_range.0, *r), (x_range.1, *r)],
-            points => points.iter().filter_map(|(x, r)| x.map(|x| (x, *r))).collect(),
+        // A row without the axis' setting stands for every value of it, and so does a lone LL
+        // row on the long-term-memory probability, which LL never reads.
+        let across = match line.points.as_slice() {
+            [(None, r)] => Some(*r),
+            [(Some(_), r)] if line.reference && path == "ltm_probability" => Some(*r),
+            _ => None,
+        };
+        let stretched: Vec<(f64, &SweepRow)> = match across {
+            Some(r) => vec![(x_range.0, r), (x_range.1, r)],
+            None => line.points.iter().filter_map(|(x, r)| x.map(|x| (x, *r))).collect(),
         };
         let mut band: Vec<(f64, f64)> =
             stretched.iter().map(|(x, r)| (*x, measure(r).1.map_or(measure(r).0, |i| i.high))).collect();
@@ -132,7 +138,7 @@ fn panel(
         chart.draw_series([Polygon::new(band, line.color.mix(fill).filled())]).map_err(failed)?;
         let means: Vec<(f64, f64)> = stretched.iter().map(|(x, r)| (*x, measure(r).0)).collect();
         chart.draw_series(LineSeries::new(means.clone(), color.stroke_width(2))).map_err(failed)?;
-        if !matches!(line.points.as_slice(), [(None, _)]) {
+        if across.is_none() {
             chart.draw_series(means.iter().map(|&p| Circle::new(p, 4, color.filled()))).map_err(failed)?;
         }
     }

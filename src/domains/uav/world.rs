@@ -337,6 +337,8 @@ fn survey_reward(pre: PreStep, action: ActionId) -> f64 {
     f64::from(u8::from(hit))
 }
 
+// Inlined into the step: out of line it costs the EA about 7 % of its instructions.
+#[inline(always)]
 fn reward(kind: TaskKind, pre: PreStep, action: ActionId) -> f64 {
     match kind {
         TaskKind::Refuel => refuel_reward(pre, action),

@@ -44,7 +44,8 @@ pub struct RunState {
     pub scores: Option<BTreeMap<&'static str, f64>>,
     /// Highest recorded score of every subtask so far (absent before the first episode).
     pub best: Option<BTreeMap<&'static str, f64>>,
-    /// Changed pairs that took their action from long-term memory.
+    /// Draws from long-term memory (EA mutations, Q-learning explorations), whether or not the
+    /// pair changed.
     pub reintroductions: u64,
     pub working_memory: Vec<AgentPairs>,
     pub long_term_memory: Vec<AgentEntries>,

@@ -299,3 +299,25 @@ fn the_slurm_script_runs_the_manifests_sweep_by_shards() {
     assert_eq!(written, ["point-2.shard-5-of-12.jsonl"]);
     std::fs::remove_dir_all(&d).unwrap();
 }
+
+#[test]
+fn a_one_layer_scenario_is_not_forked() {
+    let d = dir("mono");
+    let out = d.join("s");
+    let args = [
+        "sweep",
+        "uav-mono",
+        "--grid",
+        "memory=ll,cll",
+        "--runs",
+        "1",
+        "--episodes",
+        "3",
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    let (code, _, stderr) = cll(&args);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stderr.contains("2 points; 2 runs written") && !stderr.contains("forked"), "{stderr}");
+    std::fs::remove_dir_all(&d).unwrap();
+}

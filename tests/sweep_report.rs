@@ -166,6 +166,15 @@ fn a_sweep_folder_reports_its_points_by_their_settings_against_ll() {
 
 /// Every `<polyline>` of an SVG drawn with width 2 left of the legend column, as (colour,
 /// opacity, points).
+/// `cll report INPUTS --figures FIGURES` and its figure against T.
+fn t_figure(inputs: &[&str], figures: &Path) -> String {
+    let mut args = vec!["report"];
+    args.extend(inputs);
+    args.extend(["--figures", s(figures)]);
+    ok(&args);
+    std::fs::read_to_string(figures.join("stability-plasticity_ltm_probability.svg")).unwrap()
+}
+
 fn plotted_lines(svg: &str) -> Vec<(String, String, usize)> {
     let attr = |tag: &str, name: &str| -> String {
         let start = tag.find(&format!(" {name}=\"")).unwrap() + name.len() + 3;
@@ -197,8 +206,7 @@ fn the_stability_plasticity_figure_has_a_line_per_learner_and_ll_as_reference() 
     let d = dir("figure");
     let (sweep, [ea_ll, q_ll]) = uav_sweep(&d);
     let figures = d.join("figures");
-    ok(&["report", s(&sweep), s(&ea_ll), s(&q_ll), "--figures", s(&figures)]);
-    let svg = std::fs::read_to_string(figures.join("stability-plasticity_ltm_probability.svg")).unwrap();
+    let svg = t_figure(&[s(&sweep), s(&ea_ll), s(&q_ll)], &figures);
     assert!(
         !figures.join("stability-plasticity_learner.svg").exists(),
         "no curve against a setting that is not a number"
@@ -253,9 +261,7 @@ fn an_ll_point_beside_a_t_grid_is_a_reference_line_across_the_axis() {
         "--out",
         s(&sw),
     ]);
-    let figures = d.join("figures");
-    ok(&["report", s(&sw), "--figures", s(&figures)]);
-    let svg = std::fs::read_to_string(figures.join("stability-plasticity_ltm_probability.svg")).unwrap();
+    let svg = t_figure(&[s(&sw)], &d.join("figures"));
     let lines = plotted_lines(&svg);
     let faint: Vec<_> = lines.iter().filter(|(_, o, _)| o == "0.45").collect();
     assert_eq!(faint.len(), 2, "the LL reference in both panels: {lines:?}");

@@ -65,28 +65,23 @@ fn split_values(list: &str) -> Vec<String> {
 pub struct Beside(pub Vec<Setting>);
 
 impl Beside {
-    /// Parses `PATH=VALUE,PATH=VALUE,...`.
+    /// Parses `PATH=VALUE,PATH=VALUE,...` (commas inside brackets, braces or quotes belong to a
+    /// value); a path given twice is refused.
     pub fn parse(text: &str) -> Result<Self, String> {
-        parse_point(text).map(Self)
-    }
-}
-
-/// Parses a point beside the grid, `PATH=VALUE,PATH=VALUE,...` (commas inside brackets, braces
-/// or quotes belong to a value); a path given twice is refused.
-pub fn parse_point(text: &str) -> Result<Vec<Setting>, String> {
-    let mut settings: Vec<Setting> = Vec::new();
-    for part in split_values(text) {
-        let setting = Setting::parse(&part)
-            .map_err(|e| format!("expected PATH=VALUE,PATH=VALUE,... (one value for each field): {e}"))?;
-        if setting.value.trim().is_empty() {
-            return Err(format!("{}: has no value, in {text:?}", setting.path));
+        let mut settings: Vec<Setting> = Vec::new();
+        for part in split_values(text) {
+            let setting = Setting::parse(&part)
+                .map_err(|e| format!("expected PATH=VALUE,PATH=VALUE,... (one value for each field): {e}"))?;
+            if setting.value.trim().is_empty() {
+                return Err(format!("{}: has no value, in {text:?}", setting.path));
+            }
+            if settings.iter().any(|s| s.path == setting.path) {
+                return Err(format!("{}: is given twice, in {text:?}", setting.path));
+            }
+            settings.push(setting);
         }
-        if settings.iter().any(|s| s.path == setting.path) {
-            return Err(format!("{}: is given twice, in {text:?}", setting.path));
-        }
-        settings.push(setting);
+        Ok(Self(settings))
     }
-    Ok(settings)
 }
 
 /// The points of the grid, each as its settings (one per axis, in axis order; the first axis
@@ -164,7 +159,7 @@ mod tests {
     fn points_beside_the_grid_cross_the_axes_they_do_not_set() {
         let t = Axis::parse("ltm_probability=0,0.5").unwrap();
         let l = Axis::parse("learner=ea,q").unwrap();
-        let ll = parse_point("memory=ll,ltm_probability=0.75").unwrap();
+        let ll = Beside::parse("memory=ll,ltm_probability=0.75").unwrap().0;
         let all = points(&[t, l], &[ll]).unwrap();
         let names: Vec<String> =
             all.iter().map(|p| p.iter().map(Setting::to_string).collect::<Vec<_>>().join(" ")).collect();
@@ -173,8 +168,8 @@ mod tests {
             names[4..],
             ["learner=ea memory=ll ltm_probability=0.75", "learner=q memory=ll ltm_probability=0.75"]
         );
-        assert_eq!(parse_point("initial_policy=[1,2],seed=3").unwrap().len(), 2);
-        assert!(parse_point("memory=ll,memory=cll").is_err());
-        assert!(parse_point("memory").is_err() && parse_point("memory=").is_err());
+        assert_eq!(Beside::parse("initial_policy=[1,2],seed=3").unwrap().0.len(), 2);
+        assert!(Beside::parse("memory=ll,memory=cll").is_err());
+        assert!(Beside::parse("memory").is_err() && Beside::parse("memory=").is_err());
     }
 }

@@ -16,7 +16,7 @@ mod table;
 
 use std::path::{Path, PathBuf};
 
-pub use grid::{Axis, Beside, MAX_POINTS, parse_point, points};
+pub use grid::{Axis, Beside, MAX_POINTS, points};
 pub use manifest::{MANIFEST, Manifest, Point, SWEEP_SCHEMA};
 pub use run::{SweepSummary, run_sweep};
 pub use slurm::slurm_script;

@@ -109,11 +109,13 @@ pub fn run_sweep(sweep: &Sweep, options: &batch::Running, progress: &mut Progres
 }
 
 /// The points, in order, grouped by the run they share until the final layer
-/// ([`same_prefix`]); a group of several is forked.
+/// ([`same_prefix`]); a group of several is forked. A one-layer scenario shares nothing, so
+/// each of its points is a group of its own.
 fn prefix_groups(sweep: &Sweep) -> Vec<Vec<usize>> {
     let mut groups: Vec<Vec<usize>> = Vec::new();
     for (k, scenario) in sweep.scenarios.iter().enumerate() {
-        match groups.iter_mut().find(|g| same_prefix(&sweep.scenarios[g[0]], scenario)) {
+        let shared = scenario.layers.len() > 1;
+        match groups.iter_mut().find(|g| shared && same_prefix(&sweep.scenarios[g[0]], scenario)) {
             Some(group) => group.push(k),
             None => groups.push(vec![k]),
         }

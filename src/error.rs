@@ -31,18 +31,17 @@ impl InputError {
     pub fn one(file: &str, location: impl Into<String>, message: impl Into<String>) -> Self {
         Self { file: file.to_string(), problems: vec![Problem::new(location, message)] }
     }
+
+    /// One line per problem: `<file>: <location>: <message>`.
+    pub fn lines(&self) -> Vec<String> {
+        self.problems.iter().map(|p| format!("{}: {}: {}", self.file, p.location, p.message)).collect()
+    }
 }
 
 impl fmt::Display for InputError {
-    /// One line per problem: `<file>: <location>: <message>` (the caller adds `error: `).
+    /// One line per problem (the caller adds `error: `).
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        for (i, p) in self.problems.iter().enumerate() {
-            if i > 0 {
-                write!(f, "\nerror: ")?;
-            }
-            write!(f, "{}: {}: {}", self.file, p.location, p.message)?;
-        }
-        Ok(())
+        write!(f, "{}", self.lines().join("\nerror: "))
     }
 }
 
@@ -80,6 +79,22 @@ impl Error {
         }
     }
 
+    /// The message, one line per problem: each is printed as a line of its own, so that a
+    /// newline inside a path or value never passes for one.
+    pub fn lines(&self) -> Vec<String> {
+        match self {
+            Self::Input(input) => input.lines(),
+            other => vec![other.to_string()],
+        }
+    }
+
+    /// Whether this is stdout's reader having gone (`cll man | head -1`): the reader chose to stop
+    /// reading, which ends the command quietly. A file output that cannot be written, a FIFO's
+    /// included, is a failure.
+    pub fn is_output_reader_gone(&self) -> bool {
+        matches!(self, Self::Io { context, source } if context == OUTPUT && source.kind() == std::io::ErrorKind::BrokenPipe)
+    }
+
     /// A failed read or write of `context` (a path, or what was being written).
     pub fn io(context: impl Into<String>) -> impl FnOnce(std::io::Error) -> Self {
         let context = context.into();
@@ -88,3 +103,6 @@ impl Error {
 }
 
 pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+/// The context of a failed write to stdout, the command's output stream.
+pub const OUTPUT: &str = "writing the output";

@@ -6,14 +6,23 @@
 //! Writes never replace what they should not: a new file is written whole to a temporary file
 //! created beside it (never following a link), then moved into place only if nothing appeared
 //! there meanwhile; an existing regular file is replaced only when the user allowed it
-//! (`--force`); a device, FIFO or socket (`/dev/null`, `/dev/stdout`) is written in place,
-//! never replaced; a link to a regular file is refused, or with `--force` replaced itself (its
-//! target is left alone). No output may be one of the command's inputs.
+//! (`--force`); a device, FIFO or socket (`/dev/null`) is written in place, never replaced; a
+//! link to a regular file is refused, or with `--force` replaced itself (its target is left
+//! alone). No output may be one of the command's inputs.
+//!
+//! Where an output may go ([`place`]): an empty path is refused, a file is written only into a
+//! folder that exists, a folder of outputs is made unless a file or device stands where it
+//! would be, and a path that names one of the process's own descriptors (`/dev/stdout`,
+//! `/dev/fd/N`, `/proc/self/fd/N`) is written to that descriptor in place.
+
+mod place;
 
 use std::io::{BufRead, Read, Write};
 use std::path::{Path, PathBuf};
 
 use crate::error::{Error, InputError, Result};
+
+pub use place::{can_make_dir, closed_stdout_error, folder_of, note_stdout_closed};
 
 /// What a text file is, which decides how large it may be.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -182,13 +191,22 @@ enum Target {
     Replace,
     /// A device, FIFO or socket: written in place.
     InPlace,
+    /// One of the process's own descriptors (`/dev/stdout`): written to it in place.
+    Descriptor(place::Descriptor),
 }
 
 /// Decides what writing `path` means, or refuses.
 fn target(path: &Path, replace: Replace) -> Result<Target> {
     let file = path.display().to_string();
     let refuse = |message: &str| -> Error { Error::Usage(format!("{file}: {message}")) };
-    let Ok(own) = std::fs::symlink_metadata(path) else { return Ok(Target::New) };
+    place::refuse_empty(path)?;
+    if let Some(descriptor) = place::own_descriptor(path) {
+        return Ok(Target::Descriptor(descriptor));
+    }
+    let Ok(own) = std::fs::symlink_metadata(path) else {
+        place::can_be_in_its_folder(path)?;
+        return Ok(Target::New);
+    };
     if own.is_dir() {
         return Err(refuse("is a directory; name a file"));
     }
@@ -234,9 +252,30 @@ fn same_file(_a: &std::fs::Metadata, _b: &std::fs::Metadata) -> bool {
     false
 }
 
-/// Checks, before anything is written, that every one of `paths` may be written.
+/// Checks, before anything is written, that every one of `paths` may be written (their folder
+/// may still be missing: [`create`] refuses that, [`make_dir`] makes it).
 pub fn can_write_all(paths: &[PathBuf], replace: Replace) -> Result<()> {
-    paths.iter().try_for_each(|p| target(p, replace).map(|_| ()))
+    paths.iter().try_for_each(|p| match target(p, replace)? {
+        Target::Descriptor(d) if !d.open => place::open_descriptor(p, d).map(|_| ()),
+        _ => Ok(()),
+    })
+}
+
+/// Whether `path` names one of the process's own descriptors (`/dev/stdout`), which is
+/// written in place.
+pub fn names_a_descriptor(path: &Path) -> bool {
+    place::own_descriptor(path).is_some()
+}
+
+/// A file opened to append to, made if missing (a batch file): its folder must exist, and a
+/// path naming one of the process's descriptors is that descriptor.
+pub fn open_to_append(path: &Path) -> Result<std::fs::File> {
+    place::refuse_empty(path)?;
+    if let Some(descriptor) = place::own_descriptor(path) {
+        return place::open_descriptor(path, descriptor);
+    }
+    place::folder_of(path)?;
+    std::fs::OpenOptions::new().create(true).append(true).open(path).map_err(Error::io(path.display().to_string()))
 }
 
 /// A file being written as the module says: whole into a temporary file beside it, moved into
@@ -268,11 +307,9 @@ pub fn create(path: &Path, replace: Replace) -> Result<Writing> {
     let file = path.display().to_string();
     let to = match target(path, replace)? {
         Target::InPlace => Into::InPlace(std::fs::OpenOptions::new().write(true).open(path).map_err(Error::io(&file))?),
+        Target::Descriptor(descriptor) => Into::InPlace(place::open_descriptor(path, descriptor)?),
         target => {
-            let dir = match path.parent() {
-                Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-                _ => PathBuf::from("."),
-            };
+            let dir = place::folder_of(path)?;
             let mut builder = tempfile::Builder::new();
             builder.prefix(".cll-").suffix(".partial");
             #[cfg(unix)]
@@ -331,8 +368,10 @@ pub fn write_file(path: &Path, bytes: &[u8], replace: Replace) -> Result<()> {
     out.commit()
 }
 
-/// Creates a folder for outputs (and its parents); one that exists is fine.
+/// Creates a folder for outputs (and its parents); one that exists is fine, a file or a
+/// device where it would be is refused ([`can_make_dir`]).
 pub fn make_dir(dir: &Path) -> Result<()> {
+    can_make_dir(dir)?;
     std::fs::create_dir_all(dir).map_err(Error::io(dir.display().to_string()))
 }
 

@@ -19,9 +19,11 @@ pub fn printable(text: &str) -> String {
     text.chars().map(|c| if unsafe_to_print(c) && c != '\n' { '?' } else { c }).collect()
 }
 
-/// [`clean`] for a message of several lines: line breaks are kept, every line is clipped.
-pub fn clean_lines(text: &str) -> String {
-    text.split('\n').map(|line| clip(&clean(line))).collect::<Vec<_>>().join("\n")
+/// [`clean`] and [`clip`]: one line of a message, whatever it holds. A newline in a path or a
+/// value is a control character like the others and never starts a line of its own, so that no
+/// name can forge a second `error:` line; a message of several lines is printed line by line.
+pub fn one_line(text: &str) -> String {
+    clip(&clean(text))
 }
 
 /// Most characters of one value or line shown in a message.
@@ -58,8 +60,8 @@ mod tests {
     use super::*;
 
     #[test]
-    fn messages_keep_their_lines_and_clip_long_values() {
-        assert_eq!(clean_lines("a\u{1b}]0;x\u{7}\nb"), "a?]0;x?\nb");
+    fn a_message_is_one_line_with_long_values_clipped() {
+        assert_eq!(one_line("a\u{1b}]0;x\u{7}\nerror: b\r\n"), "a?]0;x??error: b??");
         let long = "x".repeat(CLIP + 5);
         assert!(clip(&long).ends_with("… (5 more characters)"));
     }

@@ -455,3 +455,83 @@ fn tui_refuses_batch_options_without_from_and_run_options_with_it() {
         assert!(stderr.contains(message), "{args:?}: {stderr}");
     }
 }
+
+// ---- one line per problem, whatever a name holds ----
+
+/// Runs `cll` in `dir`; returns the exit code, stdout and stderr.
+fn cll_in(dir: &std::path::Path, args: &[&str]) -> (i32, String, String) {
+    let output = Command::new(env!("CARGO_BIN_EXE_cll")).current_dir(dir).args(args).output().unwrap();
+    let code = output.status.code().expect("cll ended by a signal");
+    (code, String::from_utf8(output.stdout).unwrap(), String::from_utf8(output.stderr).unwrap())
+}
+
+/// A newline in a path or a value is a control character like the others: the error, the
+/// progress lines and the summary that name it stay one line each, and none passes for an
+/// `error:` line of its own.
+#[test]
+fn a_newline_in_a_name_never_starts_a_line() {
+    let (code, stderr) = cll(&["run", "bad\nerror: forged.json"]);
+    assert_eq!(code, 2, "{stderr}");
+    assert_eq!(stderr.lines().count(), 1, "{stderr}");
+    assert!(stderr.starts_with("error: bad?error: forged.json: file: no such file"), "{stderr}");
+    // Two problems of one file are still two lines, each naming the file cleaned.
+    let text = edited(|s| {
+        s["ltm_probability"] = json!(1.5);
+        s["ea"]["mutation_rate"] = json!(2);
+    });
+    let dir = std::env::temp_dir().join(format!("cll-cli-errors-newline-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("two\nerror: x.json"), &text).unwrap();
+    let (code, _, stderr) = cll_in(&dir, &["run", "two\nerror: x.json"]);
+    assert_eq!(code, 2, "{stderr}");
+    let lines: Vec<&str> = stderr.lines().collect();
+    assert_eq!(lines.len(), 2, "{stderr}");
+    assert!(lines.iter().all(|l| l.starts_with("error: two?error: x.json: ")), "{stderr}");
+    // A batch's progress and summary, of a scenario and an --out with newlines in their names;
+    // a layer's name in the printed table.
+    let named = edited(|s| s["layers"][0]["name"] = json!("Leading\nerror: ones"));
+    std::fs::write(dir.join("p\nerror: q.json"), &named).unwrap();
+    let (code, _, stderr) = cll_in(&dir, &["batch", "p\nerror: q.json", "--runs", "2", "--out", "o\nerror: b.jsonl"]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stderr.lines().all(|l| !l.starts_with("error")), "{stderr}");
+    assert!(stderr.contains("p?error: q.json: 2/2 runs"), "{stderr}");
+    assert!(stderr.contains("o?error: b.jsonl: 2 runs written"), "{stderr}");
+    let (code, stdout, stderr) = cll_in(&dir, &["run", "p\nerror: q.json"]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stdout.starts_with("p?error: q.json  seed 1"), "{stdout}");
+    assert!(stdout.lines().any(|l| l.starts_with("1 Leading?error: ones ")), "{stdout}");
+    assert!(stdout.lines().all(|l| !l.starts_with("error")), "{stdout}");
+    // A folder of outputs named with a newline, where a file stands.
+    std::fs::write(dir.join("f\nerror: y"), "keep").unwrap();
+    let (code, _, stderr) = cll_in(&dir, &["report", "o\nerror: b.jsonl", "--figures", "f\nerror: y"]);
+    assert_eq!(code, 2, "{stderr}");
+    assert_eq!(stderr.lines().count(), 1, "{stderr}");
+    assert!(stderr.starts_with("error: f?error: y: is a file, not a folder"), "{stderr}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// The command line's own errors quote what was given: a newline or an escape in it is
+/// replaced there too, and help and version are outputs like any other.
+#[test]
+fn the_command_lines_errors_quote_arguments_cleaned() {
+    for (args, quoted) in [
+        (&["run", "lotz-8", "--seed", "1\nerror: forged"][..], "'1?error: forged' for '--seed <SEED>'"),
+        (&["run", "lotz-8", "--seed=1\nerror: forged"], "'1?error: forged' for '--seed <SEED>'"),
+        (&["run", "lotz-8", "--format", "\u{1b}[2J"], "'?[2J' for '--format <FORMAT>'"),
+        (&["run", "lotz-8", "--se\ned"], "unexpected argument '--se?ed' found"),
+        (&["batch", "lotz-8", "--runs", "\u{1b}]0;pwned\u{7}", "--out", "b.jsonl"], "'?]0;pwned?' for '--runs <RUNS>'"),
+    ] {
+        let (code, stdout, stderr) = cll_output(args);
+        assert_eq!(code, 2, "{args:?}: {stderr}");
+        assert!(stdout.is_empty(), "{args:?}: {stdout}");
+        assert!(stderr.contains(quoted), "{args:?}: {stderr}");
+        assert!(stderr.lines().filter(|l| l.starts_with("error")).count() == 1, "{args:?}: {stderr}");
+        assert!(!stderr.contains('\u{1b}') && !stderr.contains('\u{7}'), "{args:?}: {stderr:?}");
+    }
+    // Arguments clap reads fine keep its usual messages.
+    let (code, _, stderr) = cll_output(&["run", "lotz-8", "--seed", "x"]);
+    assert_eq!(code, 2);
+    assert!(stderr.starts_with("error: invalid value 'x' for '--seed <SEED>'"), "{stderr}");
+    let (code, stdout, _) = cll_output(&["--version"]);
+    assert_eq!((code, stdout.trim()), (0, concat!("cll ", env!("CARGO_PKG_VERSION"))));
+}

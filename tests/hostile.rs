@@ -404,3 +404,259 @@ fn a_signal_during_a_write_leaves_nothing_half_written() {
     assert!(!d.join("long.cast").exists());
     std::fs::remove_dir_all(&d).unwrap();
 }
+
+/// `cll` with its stdout closed (`>&-`), as a shell closes it.
+fn cll_closed_stdout(dir: &Path, args: &[&str], stderr_too: bool) -> Ran {
+    let close = if stderr_too { ">&- 2>&-" } else { ">&-" };
+    let out = Command::new("sh")
+        .current_dir(dir)
+        .arg("-c")
+        .arg(format!("exec \"$0\" \"$@\" {close}"))
+        .arg(env!("CARGO_BIN_EXE_cll"))
+        .args(args)
+        .output()
+        .unwrap();
+    Ran {
+        code: out.status.code().unwrap_or(-1),
+        stdout: String::from_utf8_lossy(&out.stdout).into_owned(),
+        stderr: String::from_utf8_lossy(&out.stderr).into_owned(),
+    }
+}
+
+/// `cll` with its stdout redirected into `file` (`> file`); returns the run and what the file
+/// holds after it.
+fn cll_into(dir: &Path, args: &[&str], file: &str) -> (Ran, String) {
+    let into = std::fs::File::create(dir.join(file)).unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_cll")).current_dir(dir).args(args).stdout(into).output().unwrap();
+    let ran = Ran {
+        code: out.status.code().unwrap_or(-1),
+        stdout: String::new(),
+        stderr: String::from_utf8_lossy(&out.stderr).into_owned(),
+    };
+    (ran, std::fs::read_to_string(dir.join(file)).unwrap())
+}
+
+/// The names in a folder, sorted.
+fn listing(dir: &Path) -> Vec<String> {
+    let mut names: Vec<String> =
+        std::fs::read_dir(dir).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+    names.sort();
+    names
+}
+
+fn mkfifo(path: &Path) {
+    assert!(Command::new("mkfifo").arg(path).status().unwrap().success());
+}
+
+/// A folder of outputs where a file, a device or a FIFO stands, a file output whose folder is
+/// missing or is a file: a usage error (exit 2) naming the path and what it should be, before
+/// anything is written.
+#[test]
+fn outputs_go_only_into_folders() {
+    let d = dir("folders");
+    assert_eq!(cll_in(&d, &["batch", "lotz-8", "--runs", "2", "--out", "f.jsonl"]).code, 0);
+    std::fs::write(d.join("victim.txt"), "keep").unwrap();
+    std::fs::write(d.join("in.csv"), TABLE).unwrap();
+    std::fs::write(d.join("s.replay"), "scenario lotz-8\nsize 80x24\nsnapshot start\n").unwrap();
+    mkfifo(&d.join("fifo"));
+    let before = listing(&d);
+    let a_folder = "not a folder; name a folder for the outputs (one that is missing is made)";
+    let grid = ["sweep", "lotz-8", "--grid", "ltm_probability=0,0.5", "--runs", "1"];
+    for (args, message) in [
+        (&[&grid[..], &["--out", "victim.txt"]].concat()[..], format!("victim.txt: is a file, {a_folder}")),
+        (&[&grid[..], &["--out", "/dev/null", "--slurm"]].concat()[..], format!("/dev/null: is a device, {a_folder}")),
+        (&[&grid[..], &["--out", "fifo"]].concat()[..], format!("fifo: is a FIFO, {a_folder}")),
+        (&["report", "f.jsonl", "--figures", "victim.txt"][..], format!("victim.txt: is a file, {a_folder}")),
+        (&["report", "f.jsonl", "--figures", "/dev/null"], format!("/dev/null: is a device, {a_folder}")),
+        (&["report", "f.jsonl", "--curves", "victim.txt"], format!("victim.txt: is a file, {a_folder}")),
+        (
+            &["report", "f.jsonl", "--figures", "victim.txt/figures"],
+            "victim.txt: is a file, not a folder; the folder victim.txt/figures cannot be made in it".into(),
+        ),
+        (&["walkthrough", "--headless", "--out", "victim.txt"], format!("victim.txt: is a file, {a_folder}")),
+        (&["replay", "s.replay", "--out", "fifo"], format!("fifo: is a FIFO, {a_folder}")),
+        (&["replay", "s.replay", "--out", "/dev/null"], format!("/dev/null: is a device, {a_folder}")),
+        // A file output: its folder must exist, and be a folder.
+        (
+            &["batch", "lotz-8", "--runs", "1", "--out", "nope/x.jsonl"],
+            "nope: no such folder; make it first, or write nope/x.jsonl into a folder that exists".into(),
+        ),
+        (
+            &["batch", "lotz-8", "--runs", "1", "--out", "victim.txt/x.jsonl"],
+            "victim.txt: is a file, not a folder; victim.txt/x.jsonl cannot be written in it".into(),
+        ),
+        (&["check", "forgetting", "in.csv", "--series", "nope/s.csv"], "nope: no such folder".into()),
+        (&["check", "forgetting", "in.csv", "--series", "fifo/s.csv"], "fifo: is a FIFO, not a folder".into()),
+        (&["check", "forgetting", "in.csv", "--series", "s.csv/"], "s.csv/: ends in `/`, which names a folder".into()),
+        (&["walkthrough", "--handout", "nope/h.md"], "nope: no such folder".into()),
+        (&["replay", "s.replay", "--cast", "victim.txt/c.cast"], "victim.txt: is a file, not a folder".into()),
+        // The recording's folder is checked before the frames' folder is made.
+        (&["replay", "s.replay", "--out", "frames", "--cast", "nope/c.cast"], "nope: no such folder".into()),
+        (&["batch", "lotz-8", "--runs", "1", "--out", "/"], "/: is a folder; --out names the batch file".into()),
+        (&["check", "forgetting", "in.csv", "--series", "."], ".: is a directory; name a file".into()),
+    ] {
+        let ran = cll_in(&d, args);
+        assert_eq!(ran.code, 2, "{args:?}: {}", ran.stderr);
+        assert_eq!(ran.stderr.lines().count(), 1, "{args:?}: {}", ran.stderr);
+        assert!(ran.stderr.starts_with(&format!("error: {message}")), "{args:?}: {}", ran.stderr);
+        assert_eq!(listing(&d), before, "{args:?} left something");
+    }
+    assert_eq!(std::fs::read_to_string(d.join("victim.txt")).unwrap(), "keep");
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+/// An empty path names nothing: every option and argument that takes a path refuses it, and
+/// nothing is written into the current folder.
+#[test]
+fn empty_paths_are_refused_everywhere() {
+    let d = dir("empty");
+    assert_eq!(cll_in(&d, &["batch", "lotz-8", "--runs", "2", "--out", "f.jsonl"]).code, 0);
+    std::fs::write(d.join("in.csv"), TABLE).unwrap();
+    std::fs::write(d.join("s.replay"), "scenario lotz-8\nsize 80x24\nsnapshot start\n").unwrap();
+    let before = listing(&d);
+    for args in [
+        &["batch", "lotz-8", "--runs", "1", "--out", ""][..],
+        &["sweep", "lotz-8", "--grid", "ltm_probability=0,0.5", "--runs", "1", "--out", ""],
+        &["sweep", "lotz-8", "--grid", "ltm_probability=0,0.5", "--runs", "1", "--out", "", "--slurm"],
+        &["sweep", ""],
+        &["report", "f.jsonl", "--figures", ""],
+        &["report", "f.jsonl", "--curves", ""],
+        &["report", ""],
+        &["replay", "s.replay", "--out", ""],
+        &["replay", "s.replay", "--cast", ""],
+        &["replay", ""],
+        &["walkthrough", "--headless", "--out", ""],
+        &["walkthrough", "--handout", ""],
+        &["walkthrough", ""],
+        &["check", "forgetting", "in.csv", "--series", ""],
+        &["check", "forgetting", ""],
+        &["check", "reference", "--configs", ""],
+        &["run", ""],
+        &["explain", ""],
+        &["tui", "--from", "", "--run", "0"],
+        &[""],
+    ] {
+        let ran = cll_in(&d, args);
+        assert_eq!(ran.code, 2, "{args:?}: {}", ran.stderr);
+        assert!(ran.stderr.contains("an empty path names no file or folder"), "{args:?}: {}", ran.stderr);
+        assert_eq!(listing(&d), before, "{args:?} wrote something");
+    }
+    // The library refuses one too, whoever calls it.
+    let usage = |r: cll_lab::Result<()>| matches!(r, Err(cll_lab::Error::Usage(m)) if m.contains("an empty path"));
+    assert!(usage(cll_lab::fsio::write_file(Path::new(""), b"x", cll_lab::fsio::Replace::Yes)));
+    assert!(usage(cll_lab::fsio::make_dir(Path::new(""))));
+    assert!(usage(cll_lab::fsio::open_to_append(Path::new("")).map(|_| ())));
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+/// Output that cannot reach stdout is a failed write, exit 1 with a message, whether stdout is
+/// closed (`>&-`) or full; a command that prints nothing still succeeds, and its files hold no
+/// stray line. A reader that stops reading stdout ends a command quietly; one that stops reading
+/// a FIFO given as an output file is a failed write.
+#[test]
+fn output_that_cannot_reach_stdout_is_a_failure() {
+    let d = dir("stdout");
+    assert_eq!(cll_in(&d, &["batch", "lotz-8", "--runs", "2", "--out", "f.jsonl"]).code, 0);
+    std::fs::write(d.join("in.csv"), TABLE).unwrap();
+    std::fs::write(d.join("s.replay"), "scenario lotz-8\nsize 80x24\nsnapshot start\n").unwrap();
+    let grid = ["sweep", "lotz-8", "--grid", "ltm_probability=0,0.5", "--runs", "1", "--out", "sw"];
+    assert_eq!(cll_in(&d, &grid).code, 0);
+    let printing: [&[&str]; 15] = [
+        &["man"],
+        &["completions", "bash"],
+        &["scenarios"],
+        &["scenarios", "lotz-8"],
+        &["run", "lotz-8"],
+        &["report", "f.jsonl"],
+        &["explain", "lotz-8"],
+        &["replay", "s.replay"],
+        &["walkthrough", "--headless"],
+        &["check", "forgetting", "in.csv"],
+        &["check", "forgetting", "in.csv", "--series", "/dev/stdout"],
+        &["sweep", "sw", "--table"],
+        &["sweep", "sw", "--slurm"],
+        &["--help"],
+        &["--version"],
+    ];
+    for args in printing {
+        let ran = cll_closed_stdout(&d, args, false);
+        assert_eq!(ran.code, 1, "{args:?}: {}", ran.stderr);
+        assert!(ran.stderr.contains("stdout is closed; nothing can be written to it"), "{args:?}: {}", ran.stderr);
+        let full = std::fs::OpenOptions::new().write(true).open("/dev/full").unwrap();
+        let out = Command::new(env!("CARGO_BIN_EXE_cll")).current_dir(&d).args(args).stdout(full).output().unwrap();
+        assert_eq!(out.status.code(), Some(1), "{args:?} onto /dev/full");
+        assert!(String::from_utf8_lossy(&out.stderr).contains("No space left on device"), "{args:?}");
+    }
+    // A batch prints nothing: with stdout and stderr closed it completes, and no progress line
+    // lands in its file (which would otherwise take a closed descriptor's number).
+    let ran = cll_closed_stdout(&d, &["batch", "lotz-8", "--runs", "3", "--out", "closed.jsonl"], true);
+    assert_eq!(ran.code, 0, "{}", ran.stderr);
+    let records = std::fs::read_to_string(d.join("closed.jsonl")).unwrap();
+    assert_eq!(records.lines().count(), 3);
+    for line in records.lines() {
+        let record: serde_json::Value = serde_json::from_str(line).unwrap_or_else(|e| panic!("{e}: {line}"));
+        assert_eq!(record["record"], "cll-batch/1");
+    }
+    // The reader of stdout goes away: quiet, 0.
+    let mut child = Command::new(env!("CARGO_BIN_EXE_cll"))
+        .current_dir(&d)
+        .arg("man")
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    assert_eq!(String::from_utf8_lossy(&out.stderr), "");
+    // The reader of a FIFO the batch writes goes away: a failed write, 1.
+    mkfifo(&d.join("fifo"));
+    let fifo = d.join("fifo");
+    let reader = std::thread::spawn(move || {
+        use std::io::Read;
+        let mut first = [0u8; 10];
+        std::fs::File::open(fifo).unwrap().read_exact(&mut first).unwrap();
+    });
+    let ran = cll_in(&d, &["batch", "lotz-20", "--runs", "400", "--jobs", "1", "--out", "fifo"]);
+    reader.join().unwrap();
+    assert_eq!(ran.code, 1, "{}", ran.stderr);
+    assert!(ran.stderr.contains("error: fifo: Broken pipe"), "{}", ran.stderr);
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+/// A path naming one of the command's own descriptors is written to that descriptor in place,
+/// whatever stdout is (a file here): what the command writes there and what it prints follow
+/// each other, and `/dev/stdout` stays a link, even with `--force`.
+#[test]
+fn descriptors_of_the_command_are_written_in_place() {
+    let d = dir("descriptors");
+    std::fs::write(d.join("in.csv"), TABLE).unwrap();
+    for name in ["/dev/stdout", "/dev/fd/1", "/proc/self/fd/1"] {
+        for force in [false, true] {
+            let mut args = vec!["check", "forgetting", "in.csv", "--series", name];
+            if force {
+                args.push("--force");
+            }
+            let (ran, text) = cll_into(&d, &args, "out.txt");
+            assert_eq!(ran.code, 0, "{args:?}: {}", ran.stderr);
+            assert!(text.starts_with("g,PD,DFM_Even"), "{args:?}: {text}");
+            let summary = text.find("in.csv: 3 layers").unwrap_or_else(|| panic!("{args:?}: {text}"));
+            assert_eq!(text[..summary].lines().count(), 4, "{args:?}: the series, then the summary: {text}");
+        }
+    }
+    assert!(std::fs::symlink_metadata("/dev/stdout").unwrap().file_type().is_symlink());
+    assert_eq!(listing(&d), ["in.csv", "out.txt"]);
+    // A batch's records and a replay's recording.
+    let (ran, text) = cll_into(&d, &["batch", "lotz-8", "--runs", "2", "--out", "/dev/stdout"], "b.jsonl");
+    assert_eq!(ran.code, 0, "{}", ran.stderr);
+    assert_eq!(text.lines().count(), 2, "{text}");
+    assert!(cll_in(&d, &["report", "b.jsonl"]).stdout.contains("2 runs"));
+    std::fs::write(d.join("s.replay"), "scenario lotz-8\nsize 80x24\nsnapshot start\n").unwrap();
+    let (ran, text) = cll_into(&d, &["replay", "s.replay", "--cast", "/dev/stdout"], "c.txt");
+    assert_eq!(ran.code, 0, "{}", ran.stderr);
+    assert!(text.contains("── start ──") && text.contains("\"version\":2"), "{text}");
+    // A descriptor the command does not have open is named as such.
+    let ran = cll_in(&d, &["check", "forgetting", "in.csv", "--series", "/dev/fd/9"]);
+    refused(&ran, "/dev/fd/9: names descriptor 9 of this command, which is not open");
+    std::fs::remove_dir_all(&d).unwrap();
+}

@@ -21,6 +21,7 @@ pub struct Cli {
     #[command(subcommand)]
     pub command: Option<Command>,
     /// Scenario to open in the lab (built-in name or JSON file), when no command is given.
+    #[arg(value_parser = path)]
     pub scenario: Option<String>,
     /// The lab's choices, as `cll tui` takes them.
     #[command(flatten)]
@@ -61,13 +62,13 @@ pub enum Command {
     /// Open the interactive lab.
     Tui {
         /// Built-in scenario name or path to a scenario JSON file (default: uav-quick).
-        #[arg(conflicts_with = "from")]
+        #[arg(value_parser = path, conflicts_with = "from")]
         scenario: Option<String>,
         #[command(flatten)]
         choices: LabChoices,
         /// Open a run of a batch file instead (with --run or --line): its scenario, choices and
         /// seed, as the batch ran it.
-        #[arg(long, conflicts_with_all = ["seed", "learner", "profile", "memory", "episodes", "set"])]
+        #[arg(long, value_parser = path, conflicts_with_all = ["seed", "learner", "profile", "memory", "episodes", "set"])]
         from: Option<String>,
         /// The run of --from to open (its run number in the batch, from 0).
         #[arg(long, conflicts_with = "line")]
@@ -82,6 +83,7 @@ pub enum Command {
     /// Run a scenario to its end and print the scores at every layer end.
     Run {
         /// Built-in scenario name or path to a scenario JSON file.
+        #[arg(value_parser = path)]
         scenario: String,
         #[command(flatten)]
         choices: Choices,
@@ -96,17 +98,18 @@ pub enum Command {
     /// uav-refuel; or a lesson file).
     Walkthrough {
         /// The lesson (default: lotz).
+        #[arg(value_parser = path)]
         name: Option<String>,
         /// Write the frame of every narration step instead of opening the lab (to --out, or to
         /// the output stream).
         #[arg(long)]
         headless: bool,
         /// With --headless: the folder for the frames (NN-<trigger>.txt).
-        #[arg(long, requires = "headless", group = "written")]
+        #[arg(long, value_parser = path, requires = "headless", group = "written")]
         out: Option<String>,
         /// Write the lesson as a Markdown handout: every step's narration, its claims with their
         /// measured values, and its frame as text (no key hints).
-        #[arg(long, value_name = "FILE.md", group = "written", conflicts_with_all = ["headless", "check", "present"])]
+        #[arg(long, value_parser = path, value_name = "FILE.md", group = "written", conflicts_with_all = ["headless", "check", "present"])]
         handout: Option<String>,
         /// Replace frames (or a handout) that exist already.
         #[arg(long, requires = "written")]
@@ -126,12 +129,13 @@ pub enum Command {
     /// Run a scenario many times in parallel, one JSON line per finished run.
     Batch {
         /// Built-in scenario name or path to a scenario JSON file.
+        #[arg(value_parser = path)]
         scenario: String,
         /// Runs in the batch.
         #[arg(long, value_parser = clap::value_parser!(u64).range(1..=10_000_000))]
         runs: u64,
         /// The JSONL file to write (appended to with --resume).
-        #[arg(long)]
+        #[arg(long, value_parser = path)]
         out: String,
         #[command(flatten)]
         choices: Choices,
@@ -153,6 +157,7 @@ pub enum Command {
     Sweep {
         /// Built-in scenario name or scenario file; or a sweep folder (holding manifest.json)
         /// to run as its manifest says.
+        #[arg(value_parser = path)]
         target: String,
         /// An axis of the grid: a scenario field by its JSON path and its values
         /// (ltm_probability=0,0.25,0.5); repeatable, the first axis varying slowest.
@@ -166,7 +171,7 @@ pub enum Command {
         #[arg(long, value_parser = clap::value_parser!(u64).range(1..=10_000_000))]
         runs: Option<u64>,
         /// The sweep's folder (made if missing): manifest.json and one point-K.jsonl per point.
-        #[arg(long)]
+        #[arg(long, value_parser = path)]
         out: Option<String>,
         #[command(flatten)]
         choices: Choices,
@@ -203,16 +208,16 @@ pub enum Command {
     /// forgetting metrics, pair changes, transfer.
     Report {
         /// Batch files (JSONL from `cll batch`), or a sweep's folder (its point and shard files).
-        #[arg(required = true)]
+        #[arg(value_parser = path, required = true)]
         files: Vec<String>,
         #[arg(long, value_enum, default_value_t = ReportFormat::Md)]
         format: ReportFormat,
         /// Write SVG figures into this folder.
-        #[arg(long)]
+        #[arg(long, value_parser = path)]
         figures: Option<String>,
         /// Write every condition's run-averaged per-episode scores, one column per layer, as
         /// CSV into this folder (the layout `cll check forgetting` reads).
-        #[arg(long)]
+        #[arg(long, value_parser = path)]
         curves: Option<String>,
         /// Replace figures or curve tables that exist already.
         #[arg(long)]
@@ -230,6 +235,7 @@ pub enum Command {
     /// drop, and what restoring them gives back (or one pair's history with --pair).
     Explain {
         /// Built-in scenario name or path to a scenario JSON file.
+        #[arg(value_parser = path)]
         scenario: String,
         #[command(flatten)]
         choices: Choices,
@@ -260,19 +266,20 @@ pub enum Command {
     /// are listed in docs/lessons.md, "Writing replay scripts".
     Replay {
         /// The script (`*.replay`).
+        #[arg(value_parser = path)]
         script: String,
         /// Terminal size WxH, instead of the script's.
         #[arg(long, value_parser = parse_size)]
         size: Option<(u16, u16)>,
         /// Folder to write every snapshot into, as NAME.txt and NAME.json (without it, they go
         /// to stdout).
-        #[arg(long)]
+        #[arg(long, value_parser = path)]
         out: Option<String>,
         /// With --out, also write each snapshot with its styles as NAME.ansi.
         #[arg(long, requires = "out")]
         ansi: bool,
         /// Write an asciicast v2 recording of the whole session.
-        #[arg(long)]
+        #[arg(long, value_parser = path)]
         cast: Option<String>,
         /// Replace frames or a recording that exist already.
         #[arg(long)]
@@ -309,6 +316,7 @@ pub enum Command {
         /// A built-in scenario to print, or `import`.
         name: Option<String>,
         /// With `import`: the XML config to convert.
+        #[arg(value_parser = path)]
         file: Option<String>,
     },
 }
@@ -336,7 +344,7 @@ pub enum CheckCommand {
         profile: Profile,
         /// Folder holding the authors' XML configs (EA_4UAV_LL.xml, ...); without it the built-in
         /// uav-paper scenario stands in for them (the same world and schedule).
-        #[arg(long)]
+        #[arg(long, value_parser = path)]
         configs: Option<String>,
         #[arg(long, default_value_t = 1)]
         seed: u64,
@@ -346,9 +354,10 @@ pub enum CheckCommand {
     Forgetting {
         /// The table: a header row, an optional index column (episode, generation or g), then
         /// one column per layer.
+        #[arg(value_parser = path)]
         file: String,
         /// Also write the per-episode series of every metric as CSV to this file.
-        #[arg(long)]
+        #[arg(long, value_parser = path)]
         series: Option<String>,
         /// Replace the --series file if it exists.
         #[arg(long, requires = "series")]
@@ -462,4 +471,10 @@ pub(super) fn parse_pair(text: &str) -> Result<(String, u16), String> {
         return Err(bad());
     }
     Ok((agent.trim().to_string(), state))
+}
+
+/// The parser of every path the command line takes: an empty one names no file or folder (to
+/// one call the current folder, to another nothing) and is refused.
+pub(super) fn path(text: &str) -> Result<String, String> {
+    if text.is_empty() { Err("an empty path names no file or folder".into()) } else { Ok(text.to_string()) }
 }

@@ -175,6 +175,10 @@ pub fn kept_runs(scenario: &ValidScenario, runs: u64, out: &Path, resume: bool) 
 /// wherever it points).
 fn refuse_non_file(out: &Path) -> Result<()> {
     let file = out.display().to_string();
+    // `/dev/stdout` is a link, to the descriptor the batch writes in place.
+    if crate::fsio::names_a_descriptor(out) {
+        return Ok(());
+    }
     if out.is_dir() {
         return Err(Error::Usage(format!("{file}: is a folder; --out names the batch file to write")));
     }
@@ -184,16 +188,13 @@ fn refuse_non_file(out: &Path) -> Result<()> {
     Ok(())
 }
 
-/// `out` opened to append (created if need be) and locked: one batch writes a file at a time,
-/// and the lock lasts as long as the file handle. A folder or a link is refused first.
+/// `out` opened to append (created if need be, in a folder that exists) and locked: one batch
+/// writes a file at a time, and the lock lasts as long as the file handle. A folder or a link is
+/// refused first.
 pub fn open_locked(out: &Path) -> Result<std::fs::File> {
     let file = out.display().to_string();
     refuse_non_file(out)?;
-    let writer = std::fs::OpenOptions::new()
-        .create(true)
-        .append(true)
-        .open(out)
-        .map_err(|source| Error::Io { context: file.clone(), source })?;
+    let writer = crate::fsio::open_to_append(out)?;
     match writer.try_lock() {
         Ok(()) => Ok(writer),
         Err(std::fs::TryLockError::WouldBlock) => Err(Error::Usage(format!(

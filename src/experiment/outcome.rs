@@ -275,7 +275,7 @@ impl Outcome {
         let _ = writeln!(
             out,
             "{}  seed {}  learner {}  memory {}  profile {}  agent-steps {}",
-            self.scenario,
+            crate::text::clean(&self.scenario),
             self.seed,
             self.learner.name(),
             self.memory.name(),
@@ -284,11 +284,12 @@ impl Outcome {
         );
         let _ = write!(out, "{:<24} {:>9}", "layer end", "episodes");
         for s in &subtasks {
-            let _ = write!(out, " {s:>10}");
+            let _ = write!(out, " {:>10}", crate::text::clean(s));
         }
         out.push('\n');
         for (i, layer) in self.layers.iter().enumerate() {
-            let _ = write!(out, "{:<24} {:>9}", format!("{} {}", i + 1, layer.name), layer.episodes);
+            let _ =
+                write!(out, "{:<24} {:>9}", format!("{} {}", i + 1, crate::text::clean(&layer.name)), layer.episodes);
             for score in &layer.scores.0 {
                 let value = score.value;
                 let cell = if score.integral { format!("{value}") } else { format!("{value:.4}") };

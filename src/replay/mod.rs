@@ -160,11 +160,11 @@ struct ToStream<'a, W: Write>(&'a mut W);
 
 impl<W: Write> Sink for ToStream<'_, W> {
     fn frame(&mut self, frame: NamedFrame) -> Result<()> {
-        write!(self.0, "── {} ──\n{}", frame.name, frame.plain).map_err(Error::io("writing the output"))
+        write!(self.0, "── {} ──\n{}", frame.name, frame.plain).map_err(Error::io(crate::error::OUTPUT))
     }
 
     fn state(&mut self, name: &str, json: String) -> Result<()> {
-        write!(self.0, "── {name}.json ──\n{json}").map_err(Error::io("writing the output"))
+        write!(self.0, "── {name}.json ──\n{json}").map_err(Error::io(crate::error::OUTPUT))
     }
 }
 
@@ -296,6 +296,10 @@ pub fn replay_file(path: &Path, outputs: &Outputs, out: &mut impl Write) -> Resu
     let scenario = PathBuf::from(script::scenario_source(&script, path));
     let inputs = [path, scenario.as_path()];
     fsio::not_an_input(&cast_path.into_iter().collect::<Vec<_>>(), &inputs)?;
+    // The recording's folder must exist before the frames' folder is made.
+    if let Some(cast) = cast_path {
+        fsio::folder_of(cast)?;
+    }
     if let Some(dir) = &outputs.dir {
         let sink = ToDir { dir, ansi: outputs.ansi, replace: outputs.replace };
         let mut planned: Vec<PathBuf> = script
@@ -308,6 +312,7 @@ pub fn replay_file(path: &Path, outputs: &Outputs, out: &mut impl Write) -> Resu
             })
             .collect();
         planned.extend(cast_path.map(Path::to_path_buf));
+        fsio::can_make_dir(dir)?;
         fsio::can_write_all(&planned, outputs.replace)?;
         fsio::not_an_input(&planned.iter().map(PathBuf::as_path).collect::<Vec<_>>(), &inputs)?;
         fsio::make_dir(dir)?;
@@ -315,7 +320,7 @@ pub fn replay_file(path: &Path, outputs: &Outputs, out: &mut impl Write) -> Resu
     } else {
         fsio::can_write_all(&cast_path.map(Path::to_path_buf).into_iter().collect::<Vec<_>>(), outputs.replace)?;
         with_cast(cast_path, size, outputs.replace, |cast| run(&script, path, size, &mut ToStream(out), cast))?;
-        out.flush().map_err(Error::io("writing the output"))
+        out.flush().map_err(Error::io(crate::error::OUTPUT))
     }
 }
 

@@ -76,7 +76,7 @@ pub fn check_lesson(lesson: crate::lesson::Lesson, out: &mut impl Write) -> Resu
     if failed.is_empty() {
         report.push_str(&format!("{claims} claims, all hold\n"));
     }
-    out.write_all(report.as_bytes()).and_then(|()| out.flush()).map_err(Error::io("writing the output"))?;
+    out.write_all(report.as_bytes()).and_then(|()| out.flush()).map_err(Error::io(crate::error::OUTPUT))?;
     if failed.is_empty() {
         return Ok(());
     }
@@ -115,6 +115,7 @@ pub fn write_walkthrough(
         Some(dir) => {
             let sink = ToDir { dir, ansi: false, replace };
             let planned: Vec<_> = frame_names(&lesson).iter().flat_map(|n| sink.paths(n)).collect();
+            fsio::can_make_dir(dir)?;
             fsio::can_write_all(&planned, replace)?;
             fsio::not_an_input(&planned.iter().map(|p| p.as_path()).collect::<Vec<_>>(), inputs)?;
             fsio::make_dir(dir)?;
@@ -122,7 +123,7 @@ pub fn write_walkthrough(
         }
         None => {
             walkthrough(lesson, size, present, &mut ToStream(out))?;
-            out.flush().map_err(Error::io("writing the output"))
+            out.flush().map_err(Error::io(crate::error::OUTPUT))
         }
     }
 }

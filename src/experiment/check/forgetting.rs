@@ -39,9 +39,10 @@ impl ForgettingCheck {
     /// One line per metric, in full precision (the reference prints full doubles).
     pub fn to_text(&self, file: &str) -> String {
         let mut out = format!(
-            "{file}: {} layers ({}), {} rows\n{:<9} {:>24} {:>24}\n",
+            "{}: {} layers ({}), {} rows\n{:<9} {:>24} {:>24}\n",
+            crate::text::clean(file),
             self.layers.len(),
-            self.layers.join(", "),
+            crate::text::clean(&self.layers.join(", ")),
             self.rows,
             "metric",
             "AVG (mean over rows)",

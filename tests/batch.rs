@@ -141,6 +141,75 @@ fn resume_drops_a_torn_last_line_and_refuses_another_batch() {
     std::fs::remove_dir_all(&d).unwrap();
 }
 
+/// `cll tui --from` opens only a run its batch ran, as `--resume` keeps only those: a record
+/// whose seed is not `run_seed(base_seed, run)`, or whose run is not one of the batch's
+/// `runs`, is refused with exit 2 and its line, before the lab asks for a terminal (these
+/// commands have none), and the file is left as it was. A true record gets as far as that ask.
+#[test]
+fn tui_from_refuses_a_record_its_batch_never_ran() {
+    use cll_lab::rng::run_seed;
+    let d = dir("from-trust");
+    let good = d.join("good.jsonl");
+    cll_ok(&["batch", "uav-quick", "--runs", "3", "--episodes", "10", "--out", good.to_str().unwrap()]);
+    let text = std::fs::read_to_string(&good).unwrap();
+    let records: Vec<serde_json::Value> = text.lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    let at = |run: u64| records.iter().position(|r| r["run"] == run).unwrap();
+
+    // The true record of run 1: only the terminal is missing.
+    let (code, stderr) = cll(&["tui", "--from", good.to_str().unwrap(), "--run", "1"]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("the lab needs a terminal"), "{stderr}");
+
+    type Edit = fn(&mut serde_json::Value);
+    let cases: [(&str, Edit, u64, u64, &str); 5] = [
+        ("another seed", |r| r["provenance"]["seed"] = 12345.into(), 1, 12345, "runs 0 to 2 from base seed 1"),
+        ("runs 0", |r| r["provenance"]["runs"] = 0.into(), 1, run_seed(1, 1), "no runs from base seed 1"),
+        (
+            "run past runs",
+            |r| {
+                r["run"] = 5.into();
+                r["provenance"]["seed"] = run_seed(1, 5).into();
+            },
+            5,
+            run_seed(1, 5),
+            "runs 0 to 2 from base seed 1",
+        ),
+        ("another base seed", |r| r["provenance"]["base_seed"] = 2.into(), 1, run_seed(1, 1), "from base seed 2"),
+        ("another run's seed", |r| r["provenance"]["seed"] = run_seed(1, 2).into(), 1, run_seed(1, 2), "0 to 2"),
+    ];
+    for (what, edit, run, seed, batch) in cases {
+        let mut edited = records.clone();
+        edit(&mut edited[at(1)]);
+        let lines: Vec<String> = edited.iter().map(|r| serde_json::to_string(r).unwrap()).collect();
+        let file = d.join(format!("{}.jsonl", what.replace(' ', "-")));
+        std::fs::write(&file, lines.join("\n") + "\n").unwrap();
+        let before = std::fs::read(&file).unwrap();
+        let line = at(1) + 1;
+        for pick in [["--run", &run.to_string()], ["--line", &line.to_string()]] {
+            let (code, stderr) = cll(&["tui", "--from", file.to_str().unwrap(), pick[0], pick[1]]);
+            assert_eq!(code, 2, "{what} {pick:?}: {stderr}");
+            let expected = format!(
+                "error: {}: line {line}: run {run} with seed {seed} is not a run of its batch (",
+                file.display()
+            );
+            assert!(stderr.starts_with(&expected), "{what} {pick:?}: {stderr}");
+            assert!(stderr.contains(batch) && stderr.contains("the lab opens only the runs a batch ran"), "{stderr}");
+            assert_eq!(stderr.lines().count(), 1, "{what}: {stderr}");
+            assert_eq!(std::fs::read(&file).unwrap(), before, "{what}: the batch file was changed");
+        }
+    }
+    assert_eq!(std::fs::read_to_string(&good).unwrap(), text);
+    let left: Vec<String> =
+        std::fs::read_dir(&d).unwrap().map(|e| e.unwrap().file_name().into_string().unwrap()).collect();
+    assert_eq!(left.len(), 6, "only the batch files: {left:?}");
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+fn cll_ok(args: &[&str]) {
+    let (code, stderr) = cll(args);
+    assert_eq!(code, 0, "{args:?}: {stderr}");
+}
+
 #[test]
 fn report_reads_batches_and_prints_the_tables_in_every_format() {
     let d = dir("report");

@@ -146,7 +146,7 @@ pub fn kept_runs(scenario: &ValidScenario, runs: u64, out: &Path, resume: bool) 
                     "{file}: line {line}: written by another batch (scenario hash, seed or --runs differ); --resume needs the same command"
                 )));
             }
-            if r.run >= runs || p.seed != run_seed(scenario.seed, r.run) {
+            if !r.is_run_of(scenario.seed, runs) {
                 return Err(Error::Usage(format!(
                     "{file}: line {line}: run {} with seed {} is not a run of this batch (runs 0 to {}, seeds by rng::run_seed); --resume leaves the file alone",
                     r.run,

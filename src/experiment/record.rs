@@ -1,6 +1,7 @@
 //! The batch record (`"record": "cll-batch/1"`): one finished run of a batch, one JSON line.
 //! One type serves every direction: `cll batch` writes it, and `cll report`, `--resume` and the
-//! lab read it back through [`read`].
+//! lab read it back through [`read`]. Longer than 400 lines: the one record type with every
+//! check its writer and its readers make of it, in one place.
 //!
 //! A line is the run's [`Outcome`] with the record's own fields beside it, written with its keys
 //! in sorted order at every level (the canonical form of `serde_json::Value`), so equal records
@@ -81,6 +82,12 @@ impl BatchRecord {
             ltm_entries_per_layer: lab.layer_ends().iter().map(|e| e.ltm_entries.iter().sum()).collect(),
             curve: CompactCurve::encode(lab.curve(), &subtasks),
         }
+    }
+
+    /// A run its batch ran: its number one of the batch's `runs`, its seed the one
+    /// `run_seed(base_seed, run)` gives it. What `--resume` keeps and the lab reopens.
+    pub fn is_run_of(&self, base_seed: u64, runs: u64) -> bool {
+        self.run < runs && self.provenance.seed == crate::rng::run_seed(base_seed, self.run)
     }
 
     /// The record as one line (without the newline), keys sorted.
@@ -248,18 +255,19 @@ pub enum Pick {
 }
 
 /// A record of the batch file at `path`, ready to open again exactly: the record and its
-/// scenario (the record's scenario, choices and run seed). A scenario file named relative to
-/// the folder the batch ran in is looked for there and beside the batch file. A scenario whose
-/// hash is not the record's (the file changed since) is refused with both hashes.
+/// scenario (the record's scenario, choices and run seed). A record not a run of its batch is
+/// refused ([`BatchRecord::is_run_of`]). A scenario file named relative to the folder the batch
+/// ran in is looked for there and beside the batch file. A scenario whose hash is not the
+/// record's (the file changed since) is refused with both hashes.
 pub fn reopen(path: &Path, pick: Pick) -> Result<(crate::scenario::ValidScenario, BatchRecord)> {
     let file = crate::text::clean(&path.display().to_string());
     let records = read(path)?.records;
     if records.is_empty() {
         return Err(Error::Usage(format!("{file}: holds no batch record")));
     }
-    let record = match pick {
+    let (line, record) = match pick {
         Pick::Line(line) => match records.iter().find(|(l, _)| *l == line) {
-            Some((_, record)) => record,
+            Some((_, record)) => (line, record),
             None => {
                 let lines: Vec<usize> = records.iter().map(|(l, _)| *l).collect();
                 return Err(Error::Usage(format!(
@@ -271,7 +279,7 @@ pub fn reopen(path: &Path, pick: Pick) -> Result<(crate::scenario::ValidScenario
         Pick::Run(run) => {
             let matching: Vec<&(usize, BatchRecord)> = records.iter().filter(|(_, r)| r.run == run).collect();
             match matching.as_slice() {
-                [(_, record)] => record,
+                [(line, record)] => (*line, record),
                 [] => {
                     let mut held: Vec<usize> = records.iter().map(|(_, r)| r.run as usize).collect();
                     held.sort_unstable();
@@ -290,6 +298,13 @@ pub fn reopen(path: &Path, pick: Pick) -> Result<(crate::scenario::ValidScenario
         }
     };
     let p = &record.provenance;
+    if !record.is_run_of(p.base_seed, p.runs) {
+        let ran = p.runs.checked_sub(1).map_or_else(|| "no runs".to_string(), |last| format!("runs 0 to {last}"));
+        return Err(Error::Usage(format!(
+            "{file}: line {line}: run {} with seed {} is not a run of its batch ({ran} from base seed {}, seeds by rng::run_seed); the lab opens only the runs a batch ran",
+            record.run, p.seed, p.base_seed
+        )));
+    }
     let overrides = p.overrides.clone().seed(p.seed).learner(p.learner).memory(p.memory).profile(p.profile);
     let scenario = crate::scenario::open(&scenario_near(&p.scenario, path), &overrides)?;
     if scenario.hash() != p.scenario_hash {

@@ -3,10 +3,16 @@
 //! `e` finishes an episode (the status bar moves from `ep 0/180` to `ep 1/180`), `?` shows the
 //! help overlay, and `q` quits with exit code 0 after leaving the alternate screen, so the
 //! user's terminal is restored; so do the signals that end a process, and a stop (Ctrl-Z,
-//! SIGTSTP) gives the terminal back until SIGCONT redraws the lab.
+//! SIGTSTP) gives the terminal back until SIGCONT redraws the lab. A terminal that goes away
+//! (its master side closed, as a closed window, `tmux kill-session` or an ssh drop do) ends the
+//! lab within a second with exit 129, idle, training at full speed or replaying a batch's run,
+//! whether or not the kernel sends the hang-up signal; so do HUP and TERM in the middle of a
+//! long computation.
 
 use std::io::{Read, Write};
 use std::num::NonZeroU16;
+use std::os::fd::BorrowedFd;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
 use std::thread::{self, JoinHandle};
 use std::time::{Duration, Instant};
@@ -28,12 +34,26 @@ struct Session {
     master: Option<Box<dyn MasterPty + Send>>,
     output: Arc<Mutex<Vec<u8>>>,
     reader: Option<JoinHandle<()>>,
+    /// Asks the reader to stop and close its copy of the master side.
+    stop_reading: Arc<AtomicBool>,
     parser: vt100::Parser,
     parsed: usize,
 }
 
 impl Session {
+    /// `cll` in a pty that is its controlling terminal: closing the master hangs it up, and the
+    /// kernel sends it SIGHUP.
     fn spawn(args: &[&str]) -> Self {
+        Self::start(args, true)
+    }
+
+    /// `cll` in a pty that is not its controlling terminal (as under a shell that does not
+    /// pass the hang-up on): closing the master only ends its input and output.
+    fn spawn_without_hang_up_signal(args: &[&str]) -> Self {
+        Self::start(args, false)
+    }
+
+    fn start(args: &[&str], controlling: bool) -> Self {
         let pair = native_pty_system()
             .openpty(PtySize { rows: ROWS, cols: COLS, pixel_width: 0, pixel_height: 0 })
             .expect("opening a pty");
@@ -42,21 +62,35 @@ impl Session {
         cmd.cwd(env!("CARGO_MANIFEST_DIR"));
         cmd.env("TERM", "xterm-256color");
         cmd.env_remove("NO_COLOR");
+        cmd.set_controlling_tty(controlling);
         let child = pair.slave.spawn_command(cmd).expect("spawning cll in the pty");
         // Only the child keeps the slave side open, so the reader sees the end when it exits.
         drop(pair.slave);
 
+        // Reads that do not block let the reader stop when asked, so that the master side can
+        // be closed whole (every copy of it) while the child still runs.
+        let fd = pair.master.as_raw_fd().expect("the master's fd");
+        // SAFETY: `pair.master` owns the fd and outlives this call.
+        rustix::io::ioctl_fionbio(unsafe { BorrowedFd::borrow_raw(fd) }, true).expect("a non-blocking master");
         let mut source = pair.master.try_clone_reader().expect("cloning the pty reader");
         let writer = pair.master.take_writer().expect("taking the pty writer");
         let output = Arc::new(Mutex::new(Vec::new()));
         let sink = Arc::clone(&output);
+        let stop_reading = Arc::new(AtomicBool::new(false));
+        let stop = Arc::clone(&stop_reading);
         let reader = thread::spawn(move || {
             let mut chunk = [0u8; 8192];
             loop {
                 match source.read(&mut chunk) {
+                    Ok(n) if n > 0 => sink.lock().unwrap().extend_from_slice(&chunk[..n]),
+                    Err(e) if e.kind() == std::io::ErrorKind::WouldBlock => {
+                        if stop.load(Ordering::SeqCst) {
+                            break;
+                        }
+                        thread::sleep(Duration::from_millis(5));
+                    }
                     // EOF, or EIO once the slave side is closed on Linux.
-                    Ok(0) | Err(_) => break,
-                    Ok(n) => sink.lock().unwrap().extend_from_slice(&chunk[..n]),
+                    _ => break,
                 }
             }
         });
@@ -68,6 +102,7 @@ impl Session {
             master: Some(pair.master),
             output,
             reader: Some(reader),
+            stop_reading,
             parser: vt100::Parser::new(rows, cols, 0),
             parsed: 0,
         }
@@ -97,7 +132,11 @@ impl Session {
     /// Polls the parsed screen until `ready` holds; on timeout the child is killed and the test
     /// fails with the screen as it was.
     fn wait_for(&mut self, what: &str, ready: impl Fn(&vt100::Screen) -> bool) {
-        let deadline = Instant::now() + TIMEOUT;
+        self.wait_for_within(TIMEOUT, what, ready);
+    }
+
+    fn wait_for_within(&mut self, limit: Duration, what: &str, ready: impl Fn(&vt100::Screen) -> bool) {
+        let deadline = Instant::now() + limit;
         loop {
             self.pump();
             if ready(self.parser.screen()) {
@@ -105,7 +144,7 @@ impl Session {
             }
             if Instant::now() >= deadline {
                 let _ = self.child.kill();
-                panic!("timed out after {TIMEOUT:?} waiting for {what}\n{}", self.dump());
+                panic!("timed out after {limit:?} waiting for {what}\n{}", self.dump());
             }
             if let Ok(Some(status)) = self.child.try_wait() {
                 self.pump();
@@ -147,6 +186,39 @@ impl Session {
         self.master = None;
         self.pump();
         status
+    }
+}
+
+impl Session {
+    /// Closes the master side of the pty, every copy of it, as a closed terminal window,
+    /// `tmux kill-session` or a dropped ssh connection do; returns once it is closed.
+    fn hang_up(&mut self) {
+        // (portable-pty's writer sends a newline and an end-of-file as it goes: two keys more.)
+        self.writer = None;
+        self.master = None;
+        self.stop_reading.store(true, Ordering::SeqCst);
+        self.reader.take().expect("the reader is running").join().expect("the pty reader panicked");
+        self.pump();
+    }
+
+    /// The child's exit status and how long it took from now, failing after `limit`.
+    fn exit_within(&mut self, limit: Duration, what: &str) -> (portable_pty::ExitStatus, Duration) {
+        let start = Instant::now();
+        loop {
+            if let Some(status) = self.child.try_wait().expect("polling the child") {
+                return (status, start.elapsed());
+            }
+            if start.elapsed() > limit {
+                let state = std::fs::read_to_string(format!("/proc/{}/stat", self.child.process_id().unwrap()));
+                let _ = self.child.kill();
+                panic!("cll still runs {limit:?} after {what} ({state:?})\n{}", self.dump());
+            }
+            thread::sleep(Duration::from_millis(10));
+        }
+    }
+
+    fn running(&mut self) -> bool {
+        matches!(self.child.try_wait(), Ok(None))
     }
 }
 
@@ -265,5 +337,164 @@ fn a_stop_gives_the_terminal_back_and_a_continue_redraws() {
         let status = lab.wait_exit();
         assert_eq!(status.exit_code(), 0, "{stop}: {status}\n{}", lab.dump());
         assert!(!lab.parser.screen().alternate_screen());
+    }
+}
+
+/// How soon a lab must end once its terminal has gone or a signal came.
+const PROMPTLY: Duration = Duration::from_secs(1);
+
+/// Closes the terminal under `lab` and checks that it ends within [`PROMPTLY`] with 129.
+fn hang_up_ends(mut lab: Session, what: &str) {
+    assert!(lab.running(), "{what}: cll ended before the terminal was closed\n{}", lab.dump());
+    lab.hang_up();
+    let (status, took) = lab.exit_within(PROMPTLY, &format!("its terminal closed ({what})"));
+    assert_eq!(status.exit_code(), 129, "{what}: {status} after {took:?}");
+}
+
+type Spawn = fn(&[&str]) -> Session;
+
+/// Both ways a terminal goes: with the kernel's SIGHUP (the pty is the controlling terminal),
+/// and without it, when only the end of its input and output tells.
+const BOTH_WAYS: [(Spawn, &str); 2] =
+    [(Session::spawn, "hang-up signal"), (Session::spawn_without_hang_up_signal, "no hang-up signal")];
+
+#[test]
+fn closing_the_terminal_ends_an_idle_lab() {
+    for (spawn, how) in BOTH_WAYS {
+        let mut lab = spawn(&["tui", "uav-quick"]);
+        wait_for_panels(&mut lab);
+        // Paused, with a key answered: the lab waits for the next one.
+        lab.press(b"e");
+        lab.wait_for("`ep 1/180` after `e`", |screen| {
+            screen.rows(0, COLS).last().is_some_and(|line| line.contains("ep 1/180"))
+        });
+        hang_up_ends(lab, &format!("idle, {how}"));
+    }
+}
+
+/// The lab playing a long run at full speed, well into it (many slices drawn).
+fn training_at_full_speed(spawn: Spawn) -> Session {
+    let mut lab = spawn(&["tui", "uav-quick", "--episodes", "100000"]);
+    wait_for_panels(&mut lab);
+    lab.press(b"+++++ ");
+    lab.wait_for("full-speed play", |screen| {
+        screen.rows(0, COLS).last().is_some_and(|line| line.contains("full speed") && line.contains("playing"))
+    });
+    thread::sleep(Duration::from_millis(300));
+    lab
+}
+
+#[test]
+fn closing_the_terminal_ends_a_lab_training_at_full_speed() {
+    for (spawn, how) in BOTH_WAYS {
+        hang_up_ends(training_at_full_speed(spawn), &format!("training at full speed, {how}"));
+    }
+}
+
+#[test]
+fn an_ending_signal_ends_a_lab_training_at_full_speed() {
+    let mut lab = training_at_full_speed(Session::spawn);
+    let drawn = lab.parsed;
+    signal(&lab, "TERM");
+    let (status, took) = lab.exit_within(PROMPTLY, "SIGTERM at full speed");
+    assert_eq!(status.exit_code(), 143, "{status} after {took:?}");
+    lab.wait_exit();
+    assert!(rfind(&since(&lab, drawn), LEAVE_ALTERNATE_SCREEN).is_some(), "the alternate screen was not left");
+    assert!(!lab.parser.screen().alternate_screen() && !lab.parser.screen().hide_cursor());
+}
+
+/// The lab has taken the terminal (the alternate screen).
+fn drew(lab: &Session) -> bool {
+    rfind(&lab.output.lock().unwrap(), ENTER_ALTERNATE_SCREEN).is_some()
+}
+
+/// A batch file of one long run of uav-quick (seconds to replay), made once for the tests
+/// that replay it.
+fn long_batch() -> std::path::PathBuf {
+    static MADE: std::sync::OnceLock<std::path::PathBuf> = std::sync::OnceLock::new();
+    MADE.get_or_init(|| {
+        let file = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("tui_pty-long-uav-quick.jsonl");
+        let _ = std::fs::remove_file(&file);
+        let status = std::process::Command::new(env!("CARGO_BIN_EXE_cll"))
+            .args(["batch", "uav-quick", "--runs", "1", "--episodes", "6000", "--out", file.to_str().unwrap()])
+            .stderr(std::process::Stdio::null())
+            .status()
+            .unwrap();
+        assert!(status.success(), "the long batch: {status}");
+        file
+    })
+    .clone()
+}
+
+#[test]
+fn closing_the_terminal_ends_a_replay_of_a_batch_run() {
+    let file = long_batch();
+    let before = std::fs::read(&file).unwrap();
+    let args = ["tui", "--from", file.to_str().unwrap(), "--run", "0", "--event", "1"];
+    for (spawn, how) in BOTH_WAYS {
+        let lab = spawn(&args);
+        // Replaying the whole run to find its events, before the lab draws anything.
+        thread::sleep(Duration::from_millis(400));
+        assert!(!drew(&lab), "{how}: the replay ended before the terminal closed\n{}", lab.dump());
+        hang_up_ends(lab, &format!("replaying a batch's run, {how}"));
+    }
+    assert_eq!(std::fs::read(&file).unwrap(), before, "the batch file is left as it was");
+}
+
+/// An ending signal sent while the lab replays a batch's run (before it draws) ends it within
+/// a second, with 128 + the signal, and nothing drawn.
+#[test]
+fn ending_signals_end_a_replay_of_a_batch_run() {
+    let file = long_batch();
+    let before = std::fs::read(&file).unwrap();
+    for (name, number) in [("TERM", 15), ("HUP", 1)] {
+        let mut lab = Session::spawn(&["tui", "--from", file.to_str().unwrap(), "--run", "0", "--event", "1"]);
+        thread::sleep(Duration::from_millis(400));
+        assert!(lab.running(), "SIG{name}: the replay ended before the signal");
+        signal(&lab, name);
+        let (status, took) = lab.exit_within(PROMPTLY, &format!("SIG{name} during a replay"));
+        assert_eq!(status.exit_code(), 128 + number, "SIG{name}: {status} after {took:?}");
+        lab.wait_exit();
+        assert!(!drew(&lab), "SIG{name}: the lab drew before the replay was done\n{}", lab.dump());
+    }
+    assert_eq!(std::fs::read(&file).unwrap(), before, "the batch file is left as it was");
+}
+
+/// The lab at episode 130000 of a long run (well into its second layer), after a jump;
+/// returns how long the jump took (replaying that much again costs about as much).
+fn far_into_a_long_run() -> (Session, Duration) {
+    let mut lab = Session::spawn(&["tui", "uav-quick", "--episodes", "100000"]);
+    wait_for_panels(&mut lab);
+    let start = Instant::now();
+    lab.press(b"g130000\r");
+    lab.wait_for_within(6 * TIMEOUT, "episode 130000 after the jump", |screen| {
+        screen.rows(0, COLS).last().is_some_and(|line| line.contains("ep 130000/"))
+    });
+    (lab, start.elapsed())
+}
+
+/// A pair's history replays the run from its start at once, without a frame in between; an
+/// ending signal sent meanwhile ends the lab within a second all the same.
+#[test]
+fn ending_signals_end_a_long_history_at_once() {
+    for (name, number) in [("TERM", 15), ("HUP", 1)] {
+        let (mut lab, jump) = far_into_a_long_run();
+        // The history costs about two thirds of the jump: seconds more than PROMPTLY.
+        assert!(jump > PROMPTLY * 5 / 2, "the run is too short to tell: the jump took {jump:?}");
+        // A Working memory row selected (World, Agents, Working memory), then its history.
+        lab.press(b"\t\tj");
+        lab.wait_for("a selected Working memory row", |screen| screen.contents().contains("▸ #"));
+        let drawn = lab.parsed;
+        lab.press(b"h");
+        thread::sleep(Duration::from_millis(300));
+        signal(&lab, name);
+        let (status, took) = lab.exit_within(PROMPTLY, &format!("SIG{name} during a pair's history"));
+        assert_eq!(status.exit_code(), 128 + number, "SIG{name}: {status} after {took:?}");
+        lab.wait_exit();
+        assert!(
+            rfind(&since(&lab, drawn), LEAVE_ALTERNATE_SCREEN).is_some(),
+            "SIG{name}: the alternate screen was not left"
+        );
+        assert!(!lab.parser.screen().alternate_screen(), "SIG{name}: still on the alternate screen");
     }
 }

@@ -167,17 +167,18 @@ impl<D: Domain> Engine<D> {
         self.advance(true);
     }
 
-    /// Runs to the end of the current layer.
+    /// Runs to the end of the current layer (stopping early if the lab is ending,
+    /// [`crate::interrupt::is_ending`]).
     pub fn finish_layer(&mut self) {
         let layer = self.core.position.layer;
-        while !self.core.position.finished && self.core.position.layer == layer {
+        while !self.core.position.finished && self.core.position.layer == layer && !crate::interrupt::is_ending() {
             self.run_episode();
         }
     }
 
-    /// Runs every remaining layer.
+    /// Runs every remaining layer (stopping early if the lab is ending).
     pub fn run_to_end(&mut self) {
-        while !self.core.position.finished {
+        while !self.core.position.finished && !crate::interrupt::is_ending() {
             self.run_episode();
         }
     }

@@ -50,7 +50,8 @@ impl Probe {
 
 impl<D: Domain> Engine<D> {
     /// The measurement behind `subtask`'s score at curve row `row`, found by replaying the run
-    /// from the latest checkpoint before it; `None` for a row not reached yet.
+    /// from the latest checkpoint before it; `None` for a row not reached yet, or when the lab
+    /// is ending ([`crate::interrupt::is_ending`]) before the replay is done.
     pub fn probe(&self, row: usize, subtask: SubtaskId) -> Option<Probe> {
         let recorded = self.curve.episode(row).get(subtask.index()).copied()?;
         let end = Moment { episode: row as u64 + 1, time_step: 0 };
@@ -70,6 +71,9 @@ impl<D: Domain> Engine<D> {
         replay.capture = Some(Capture { subtask, row, trained, latest: None, taken: None });
         // Played, not skipped ahead: the capture must see the measurement happen.
         while !replay.core.position.finished && replay.moment() < end {
+            if crate::interrupt::is_ending() {
+                return None;
+            }
             replay.run_episode();
         }
         let (rng, played, training) = replay.capture.take()?.taken?;

@@ -128,11 +128,11 @@ impl<D: Domain> Engine<D> {
 
     /// Moves the run to `target`: backwards by restoring the latest checkpoint not after it and
     /// replaying; forwards by restoring a checkpoint kept from ahead (if the run had been there)
-    /// and stepping. Stops early at the end of the run.
+    /// and stepping. Stops early at the end of the run, or if the lab is ending.
     pub fn seek(&mut self, target: Moment) {
         self.rewind(target);
         self.fast_forward(target);
-        while !self.core.position.finished && self.moment() < target {
+        while !self.core.position.finished && self.moment() < target && !crate::interrupt::is_ending() {
             if target.episode > self.core.position.episode {
                 self.run_episode();
             } else {

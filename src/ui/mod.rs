@@ -6,6 +6,7 @@ pub mod action;
 pub mod app;
 pub mod bench;
 pub mod events;
+pub mod hangup;
 pub mod keymap;
 pub mod layout;
 pub mod render;
@@ -13,7 +14,7 @@ pub mod terminal;
 pub mod theme;
 pub mod view;
 
-use std::io::IsTerminal;
+use std::io::{IsTerminal, Write};
 use std::time::{Duration, Instant};
 
 use crossterm::event::Event;
@@ -149,6 +150,10 @@ pub fn open_from(path: &std::path::Path, pick: Pick, event: Option<usize>) -> Re
     let mut app = App::new(vec![Lab::new(scenario)], Budget::Unlimited { episodes_per_tick: 1 });
     if let Some(k) = event {
         app.update(Action::Jump(app.lead().setup().total_episodes()));
+        // The replay stopped early: the process is ending, and the run's events are not all found.
+        if let Some(signal) = crate::interrupt::ending() {
+            return Err(Error::Signal(signal));
+        }
         let n = app.listed_events().len();
         if k == 0 || k > n {
             return Err(Error::Usage(match n {
@@ -171,34 +176,67 @@ pub fn open_from(path: &std::path::Path, pick: Pick, event: Option<usize>) -> Re
 
 /// [`open_from`] in the terminal.
 pub fn run_from(path: &std::path::Path, pick: Pick, event: Option<usize>) -> Result<()> {
+    // From the start: a replay to `--event` can take minutes before the lab opens.
+    hangup::watch();
     run_app(open_from(path, pick, event)?.with_budget(Budget::Clock(app::SLICE)))
 }
 
 /// Opens a walkthrough of a lesson in the terminal.
 pub fn run_lesson(lesson: crate::lesson::Lesson, present: bool) -> Result<()> {
+    hangup::watch();
     run_app(App::guided(lesson, Budget::Clock(app::SLICE))?.with_present(present))
 }
 
 /// Runs a prepared app in the terminal (the lab, or a walkthrough).
 pub fn run_app(app: App) -> Result<()> {
+    // The terminal went while the lab was being prepared (a replay, a lesson's first step).
+    if let Some(signal) = crate::interrupt::ending() {
+        return Err(Error::Signal(signal));
+    }
     if !std::io::stdout().is_terminal() || !std::io::stdin().is_terminal() {
         return Err(Error::Usage(
             "the lab needs a terminal; `cll run SCENARIO` prints a run's results, `cll replay SCRIPT` renders frames"
                 .into(),
         ));
     }
+    hangup::watch();
     let mut app = app.with_color(std::env::var_os("NO_COLOR").is_none_or(|v| v.is_empty()));
     let mut events = terminal::TerminalEvents::install().map_err(Error::io("handling signals"))?;
     crate::interrupt::set_terminal_owned(true);
-    let size = crossterm::terminal::size().map_err(Error::io("reading the terminal's size"))?;
-    let area = drawn_area(size.0, size.1);
-    let options = ratatui::TerminalOptions { viewport: ratatui::Viewport::Fixed(area) };
-    // As `ratatui::try_init` (raw mode, the panic hook that restores), with a bounded viewport.
-    let mut terminal = ratatui::try_init_with_options(options).map_err(Error::io("opening the terminal"))?;
-    crossterm::execute!(std::io::stdout(), crossterm::terminal::EnterAlternateScreen)
-        .map_err(Error::io("opening the terminal"))?;
-    app.update(Action::Resize(area.width, area.height));
-    let result = event_loop(&mut terminal, &mut app, &mut events);
-    ratatui::try_restore().map_err(Error::io("restoring the terminal"))?;
-    result
+    let opened = crossterm::terminal::size().map_err(Error::io("reading the terminal's size")).and_then(|(w, h)| {
+        let area = drawn_area(w, h);
+        let options = ratatui::TerminalOptions { viewport: ratatui::Viewport::Fixed(area) };
+        Ok((terminal::open(options).map_err(Error::io("opening the terminal"))?, area))
+    });
+    let (mut terminal, area) = match opened {
+        Ok(opened) => opened,
+        Err(e) => return ended(Err(e), terminal::restore()),
+    };
+    let result = crossterm::execute!(std::io::stdout(), crossterm::terminal::EnterAlternateScreen)
+        .map_err(Error::io("opening the terminal"))
+        .and_then(|()| {
+            app.update(Action::Resize(area.width, area.height));
+            event_loop(&mut terminal, &mut app, &mut events)
+        });
+    let restored = terminal::restore();
+    drop(terminal);
+    crate::interrupt::set_terminal_owned(false);
+    ended(result, restored)
+}
+
+/// How the lab ended: a signal, or the terminal gone (exit 129, as a hang-up) before anything
+/// else; a failure to restore a terminal still there is reported after a clean quit.
+fn ended(result: Result<()>, restored: std::io::Result<()>) -> Result<()> {
+    if let Some(signal) = crate::interrupt::ending() {
+        return Err(Error::Signal(signal));
+    }
+    match result {
+        // Reading or writing the terminal failed: it is as good as gone.
+        Err(e @ Error::Io { .. }) => {
+            let _ = writeln!(std::io::stderr(), "error: {e}");
+            Err(Error::Signal(signal_hook::consts::SIGHUP))
+        }
+        Err(e) => Err(e),
+        Ok(()) => restored.map_err(Error::io("restoring the terminal")),
+    }
 }

@@ -185,7 +185,7 @@ fn restore(policy: &mut [WorkingMemory], from: &[WorkingMemory], agent: usize, s
 
 /// Replays the run from the reference's row to `drop_row`, episode by episode, and notes for
 /// each changed pair the last episode its pair changed, whether a layer's start changed it, and
-/// why.
+/// why. Stops early when the lab is ending ([`crate::interrupt::is_ending`]).
 fn trace_changes(
     lab: &Lab,
     reference: &Probe,
@@ -213,6 +213,9 @@ fn trace_changes(
     let mut previous: Vec<ActionMask> = changed.iter().map(|&(a, s)| mask(&reference.policy, a, s)).collect();
     note(&masks_now(&replay), &mut previous, reference.row, &|_, _| Cause::Averaging);
     for episode in reference.row + 1..=drop_row {
+        if crate::interrupt::is_ending() {
+            break;
+        }
         let ends_before = replay.layer_ends().len();
         replay.run_episode();
         let ended = replay.layer_ends().len() > ends_before;

@@ -73,7 +73,8 @@ pub struct PairHistory {
 }
 
 /// The history of `agent`'s pair in `state` over the part of the run `lab` has done, found by
-/// replaying it from its start. `None` for an agent or state the domain does not have.
+/// replaying it from its start. `None` for an agent or state the domain does not have, or when
+/// the lab is ending ([`crate::interrupt::is_ending`]) before the replay is done.
 pub fn pair_history(lab: &Lab, agent: usize, state: u16) -> Option<PairHistory> {
     let snap = lab.snapshot();
     let info = snap.info;
@@ -88,6 +89,9 @@ pub fn pair_history(lab: &Lab, agent: usize, state: u16) -> Option<PairHistory> 
     let mut previous = pair(&replay);
     let mut history = Vec::new();
     while !replay.is_finished() && replay.moment() < end {
+        if crate::interrupt::is_ending() {
+            return None;
+        }
         let ends_before = replay.layer_ends().len();
         replay.run_episode();
         let now = pair(&replay);

@@ -1,6 +1,7 @@
 //! Playing and running ahead, and their pacing, in one place: how much engine work a frame
 //! does, when the next slice is due, and when a goal (the end of an episode or a layer, a
-//! moment, the next event, a lesson's step) is reached.
+//! moment, the next event, a lesson's step) is reached. Every loop here stops at the next
+//! episode once the lab is ending ([`crate::interrupt::is_ending`]).
 
 use std::time::{Duration, Instant};
 
@@ -124,7 +125,7 @@ impl App {
         if let Some(goal) = self.goal {
             while !self.goal_reached(goal) {
                 self.advance_for(goal);
-                if deadline.is_some_and(|d| Instant::now() >= d) {
+                if deadline.is_some_and(|d| Instant::now() >= d) || crate::interrupt::is_ending() {
                     break;
                 }
             }
@@ -150,17 +151,23 @@ impl App {
                 }
                 Speed::Episodes(n) => {
                     for _ in 0..n {
+                        if crate::interrupt::is_ending() {
+                            break;
+                        }
                         self.each_side(super::Side::episode);
                     }
                 }
                 Speed::Full => match (deadline, self.budget) {
                     (Some(d), _) => {
-                        while !self.all_finished() && Instant::now() < d {
+                        while !self.all_finished() && Instant::now() < d && !crate::interrupt::is_ending() {
                             self.each_side(super::Side::episode);
                         }
                     }
                     (None, Budget::Unlimited { episodes_per_tick }) => {
                         for _ in 0..episodes_per_tick {
+                            if crate::interrupt::is_ending() {
+                                break;
+                            }
                             self.each_side(super::Side::episode);
                         }
                     }

@@ -31,6 +31,8 @@ pub enum Kind {
 
 /// Bytes a file of each kind may hold (docs/limits.md).
 pub const TEXT_CAP: u64 = 4 << 20;
+/// Bytes a sweep's manifest may hold, written or read.
+pub const MANIFEST_CAP: u64 = 4 << 20;
 pub const TABLE_CAP: u64 = 64 << 20;
 /// Bytes one line of a batch file may hold (a Q-learning record of `uav-paper` is ~250 KB).
 pub const RECORD_LINE_CAP: u64 = 16 << 20;
@@ -42,6 +44,7 @@ impl Kind {
     fn cap(self) -> u64 {
         match self {
             Self::Table => TABLE_CAP,
+            Self::Manifest => MANIFEST_CAP,
             _ => TEXT_CAP,
         }
     }

@@ -38,6 +38,62 @@ pub fn clip(text: &str) -> String {
     format!("{kept}… ({} more characters)", n - CLIP)
 }
 
+/// Where a text from outside lands in a generated shell script: each place reads it by rules
+/// of its own, so each has its own quoting, and a text that cannot be written safely there is
+/// refused rather than bent.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Shell {
+    /// One word of a command: the shell reads it back as itself, whatever it holds. A command
+    /// passed as one word (`sbatch --wrap CMD`) is quoted twice: its words, then itself.
+    Word,
+    /// The rest of a `#` comment line: shown as it is, but never ending the comment.
+    Comment,
+    /// The value of a `#SBATCH` line, which sbatch parses itself (whitespace splits, `'` and `"`
+    /// quote, `\` escapes the next character, `#` starts a comment, and old versions blank
+    /// out the word `packjob`).
+    Directive,
+}
+
+/// `text` written for `place` in a generated script, or why it cannot be. A control character
+/// (a newline ends a comment or a directive) or a bidirectional override (which makes the
+/// script read otherwise than it runs) is refused everywhere.
+pub fn shell(text: &str, place: Shell) -> Result<String, String> {
+    if let Some(c) = text.chars().find(|&c| unsafe_to_print(c)) {
+        return Err(format!("holds the character {c:?}, which a generated script cannot carry safely"));
+    }
+    match place {
+        Shell::Word => Ok(shell_word(text)),
+        Shell::Comment => Ok(text.to_string()),
+        Shell::Directive => directive(text),
+    }
+}
+
+/// A `#SBATCH` value, as sbatch reads it back: in double quotes unless it is plain (a
+/// backslash before a space would end the word), every ASCII character but a letter, a digit,
+/// a space or one of `-_./=:,%@+` escaped with a backslash (a `#` even in quotes ends an old
+/// sbatch's line).
+fn directive(text: &str) -> Result<String, String> {
+    if text.to_ascii_lowercase().contains("packjob") {
+        return Err("holds the word \"packjob\", which sbatch blanks out of a #SBATCH line".into());
+    }
+    if text.is_empty() {
+        return Err("is empty".into());
+    }
+    let plain = |c: char| c.is_ascii_alphanumeric() || "-_./=:,%@+".contains(c) || !c.is_ascii();
+    if text.chars().all(plain) {
+        return Ok(text.to_string());
+    }
+    let mut out = String::from('"');
+    for c in text.chars() {
+        if !plain(c) && c != ' ' {
+            out.push('\\');
+        }
+        out.push(c);
+    }
+    out.push('"');
+    Ok(out)
+}
+
 /// A word a POSIX shell reads back as itself: single-quoted unless it is plain.
 pub fn shell_word(word: &str) -> String {
     let plain = |c: char| c.is_ascii_alphanumeric() || "-_.,/=:+@%".contains(c);
@@ -62,6 +118,20 @@ mod tests {
         assert_eq!(clean_lines("a\u{1b}]0;x\u{7}\nb"), "a?]0;x?\nb");
         let long = "x".repeat(CLIP + 5);
         assert!(clip(&long).ends_with("… (5 more characters)"));
+    }
+
+    #[test]
+    fn generated_scripts_quote_for_the_place_or_refuse() {
+        assert_eq!(shell("it's $(x)", Shell::Word).unwrap(), "'it'\\''s $(x)'");
+        assert_eq!(shell("plain/dir-1", Shell::Word).unwrap(), "plain/dir-1");
+        assert_eq!(shell("a # b", Shell::Comment).unwrap(), "a # b");
+        assert_eq!(shell("--output=d/x-%A.log", Shell::Directive).unwrap(), "--output=d/x-%A.log");
+        assert_eq!(shell("--output=a b#'\"$", Shell::Directive).unwrap(), "\"--output=a b\\#\\'\\\"\\$\"");
+        for place in [Shell::Word, Shell::Comment, Shell::Directive] {
+            assert!(shell("a\nb", place).unwrap_err().contains("'\\n'"));
+            assert!(shell("a\u{202e}b", place).is_err());
+        }
+        assert!(shell("my packjob", Shell::Directive).unwrap_err().contains("packjob"));
     }
 
     #[test]

@@ -280,8 +280,9 @@ fn the_slurm_script_runs_the_manifests_sweep_by_shards() {
     let script = ok(&sweep_args(out, &["--slurm"]));
     assert!(script.starts_with("#!/bin/bash\n"), "{script}");
     assert!(script.contains("#SBATCH --array=1-4\n"), "{script}");
-    assert!(script.contains(&format!("cll sweep {out} --shard \"$SLURM_ARRAY_TASK_ID/4\" --resume")), "{script}");
-    assert!(script.contains(&format!("cll sweep {out} --table > {out}/table.md")), "{script}");
+    assert!(script.contains(&format!("\ndir={out}\n")), "{script}");
+    assert!(script.contains("cll sweep \"$dir\" --shard \"$SLURM_ARRAY_TASK_ID/4\" --resume"), "{script}");
+    assert!(script.contains(&format!("--wrap 'cll sweep {out} --table > {out}/table.md'")), "{script}");
     assert!(Path::new(out).join("manifest.json").is_file());
     assert!(!Path::new(out).join("point-1.jsonl").exists(), "--slurm runs nothing here");
     let again = ok(&["sweep", out, "--slurm", "--array-size", "12"]);
@@ -319,5 +320,559 @@ fn a_one_layer_scenario_is_not_forked() {
     let (code, _, stderr) = cll(&args);
     assert_eq!(code, 0, "{stderr}");
     assert!(stderr.contains("2 points; 2 runs written") && !stderr.contains("forked"), "{stderr}");
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+/// Runs `cll` in `dir`.
+fn cll_in(dir: &Path, args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_cll")).current_dir(dir).args(args).output().unwrap();
+    let text = |b: Vec<u8>| String::from_utf8(b).unwrap();
+    (out.status.code().unwrap_or(-1), text(out.stdout), text(out.stderr))
+}
+
+/// Every path under `dir`, relative to it, sorted.
+fn tree(dir: &Path) -> Vec<String> {
+    fn walk(root: &Path, here: &Path, out: &mut Vec<String>) {
+        for entry in std::fs::read_dir(here).unwrap() {
+            let path = entry.unwrap().path();
+            out.push(path.strip_prefix(root).unwrap().to_string_lossy().into_owned());
+            if path.is_dir() && !path.is_symlink() {
+                walk(root, &path, out);
+            }
+        }
+    }
+    let mut out = Vec::new();
+    walk(dir, dir, &mut out);
+    out.sort();
+    out
+}
+
+/// The words sbatch reads from a `#SBATCH` line, as its `_get_argument` reads them: whitespace
+/// ends a word unless quoted (even after a backslash), a backslash takes the next character as
+/// it is, an unescaped `#` ends the line. Today's sbatch quotes with `'` or `"` (a `#` inside
+/// them is kept); old ones with `"` only, and end the line at a `#` even inside them.
+fn sbatch_words(line: &str, old: bool) -> Vec<String> {
+    let chars: Vec<char> = line.chars().collect();
+    let mut words = Vec::new();
+    let mut at = 0;
+    loop {
+        while chars.get(at).is_some_and(|c| c.is_ascii_whitespace()) {
+            at += 1;
+        }
+        let (mut word, mut quote, mut escaped, mut ended) = (String::new(), None, false, false);
+        while let Some(&c) = chars.get(at) {
+            if quote.is_none() && c.is_ascii_whitespace() {
+                break;
+            }
+            at += 1;
+            if escaped {
+                escaped = false;
+                word.push(c);
+            } else if c == '\\' {
+                escaped = true;
+            } else if let Some(q) = quote.filter(|_| !old) {
+                if c == q {
+                    quote = None;
+                } else {
+                    word.push(c);
+                }
+            } else if c == '"' || (c == '\'' && !old) {
+                quote = if quote.is_some() { None } else { Some(c) };
+            } else if c == '#' {
+                ended = true;
+                break;
+            } else {
+                word.push(c);
+            }
+        }
+        assert!(quote.is_none(), "sbatch refuses an unmatched quote in {line:?}");
+        if !word.is_empty() {
+            words.push(word);
+        }
+        if ended || at >= chars.len() {
+            return words;
+        }
+    }
+}
+
+/// A stand-in for `name` on the path: it records its arguments, each ended by a NUL, in a file
+/// of its own under `$STUB_LOG` (numbered in call order), then runs `then`.
+fn stub(bin: &Path, name: &str, then: &str) {
+    let script = format!(
+        "#!/bin/sh\nn=$(ls \"$STUB_LOG\" | wc -l)\nf=\"$STUB_LOG/$(printf %03d \"$n\")-{name}\"\nfor a in \"$@\"; do printf '%s\\0' \"$a\"; done > \"$f\"\n{then}\n"
+    );
+    let path = bin.join(name);
+    std::fs::write(&path, script).unwrap();
+    use std::os::unix::fs::PermissionsExt;
+    std::fs::set_permissions(&path, std::fs::Permissions::from_mode(0o755)).unwrap();
+}
+
+/// The calls the stubs recorded since the last look, in order: (program, its arguments).
+fn calls(log: &Path) -> Vec<(String, Vec<String>)> {
+    let mut names: Vec<_> = std::fs::read_dir(log).unwrap().map(|e| e.unwrap().path()).collect();
+    names.sort();
+    let out = names
+        .iter()
+        .map(|p| {
+            let name = p.file_name().unwrap().to_str().unwrap().split_once('-').unwrap().1.to_string();
+            let bytes = std::fs::read(p).unwrap();
+            let args = bytes.split(|&b| b == 0).map(|a| String::from_utf8(a.to_vec()).unwrap()).collect::<Vec<_>>();
+            (name, args[..args.len() - 1].to_vec())
+        })
+        .collect();
+    for p in names {
+        std::fs::remove_file(p).unwrap();
+    }
+    out
+}
+
+/// Runs `bash script` (or `sh -c command`) in `dir` with the stubs first on the path.
+fn shell_in(dir: &Path, program: &str, args: &[&str], task: Option<&str>) -> (i32, String, String) {
+    let path = format!("{}:{}", dir.join("bin").display(), std::env::var("PATH").unwrap());
+    let mut command = Command::new(program);
+    command.current_dir(dir).args(args).env("PATH", path).env("STUB_LOG", dir.join("log"));
+    command.env("CLL_REAL", env!("CARGO_BIN_EXE_cll")).env_remove("SLURM_ARRAY_TASK_ID");
+    command.env_remove("SLURM_CPUS_PER_TASK");
+    if let Some(task) = task {
+        command.env("SLURM_ARRAY_TASK_ID", task).env("SLURM_CPUS_PER_TASK", "2");
+    }
+    let out = command.output().unwrap();
+    let text = |b: Vec<u8>| String::from_utf8(b).unwrap();
+    (out.status.code().unwrap_or(-1), text(out.stdout), text(out.stderr))
+}
+
+/// The folder names an adversary would try: each reaches sbatch and cll as itself, through the
+/// script's words, its `--wrap` command, its comments and its `#SBATCH` lines, and nothing
+/// else runs.
+const HOSTILE_NAMES: &[&str] = &[
+    "sl a b$(touch PWNED)",
+    "it's",
+    "say \"hi\" $(touch PWNED)",
+    "back`touch PWNED`tick",
+    "semi;touch PWNED",
+    "50% of %A_%a %j",
+    "-leading",
+    "--table",
+    "#hash # not a comment",
+    "a&b|c>d<e(f)",
+    "glob*?[x]{y,z}",
+    "~tilde $HOME ${PATH}",
+    "  spaces  around ",
+    "!bang !! 'x'\"y\"",
+    "ünïcode ✓",
+    "nested/sub dir;touch PWNED",
+];
+
+#[test]
+fn hostile_folder_names_reach_sbatch_and_cll_as_themselves() {
+    let base = dir("slurm-hostile");
+    for (n, name) in HOSTILE_NAMES.iter().enumerate() {
+        let d = base.join(n.to_string());
+        std::fs::create_dir_all(d.join("bin")).unwrap();
+        std::fs::create_dir_all(d.join("log")).unwrap();
+        stub(&d.join("bin"), "sbatch", "echo $((100 + n))");
+        stub(&d.join("bin"), "cll", "exec \"$CLL_REAL\" \"$@\"");
+        let out = format!("--out={name}");
+        let args =
+            ["sweep", "lotz-8", "--grid", "ltm_probability=0,0.5", "--runs", "2", "--episodes", "3", &out, "--slurm"];
+        let (code, script, stderr) = cll_in(&d, &args);
+        assert_eq!(code, 0, "{name:?}: {stderr}");
+        std::fs::write(d.join("s.sh"), &script).unwrap();
+        let (code, _, stderr) = shell_in(&d, "bash", &["-n", "s.sh"], None);
+        assert_eq!(code, 0, "{name:?}: bash -n: {stderr}\n{script}");
+        // The name as cll is to read it (`./` before a leading `-`), and in Slurm's file name
+        // patterns (`%` doubled).
+        let arg = if name.starts_with('-') { format!("./{name}") } else { name.to_string() };
+        let pattern = arg.replace('%', "%%");
+        for old in [false, true] {
+            let outputs: Vec<Vec<String>> = script
+                .lines()
+                .filter_map(|l| l.strip_prefix("#SBATCH"))
+                .map(|l| sbatch_words(l, old))
+                .filter(|w| w[0].starts_with("--output"))
+                .collect();
+            assert_eq!(outputs, [vec![format!("--output={pattern}/slurm-%A_%a.log")]], "{name:?}\n{script}");
+        }
+        // Every comment line stays one: a line that is not a comment is one of the script's own.
+        let code_lines = script.lines().filter(|l| !l.starts_with('#') && !l.trim().is_empty()).count();
+        assert_eq!(code_lines, 11, "{name:?}\n{script}");
+        // `bash` submits the array, then the table job.
+        let (code, stdout, stderr) = shell_in(&d, "bash", &["s.sh"], None);
+        assert_eq!(code, 0, "{name:?}: {stderr}");
+        assert_eq!(stdout, format!("submitted array 100 and table job 101 ({arg}/table.md)\n"), "{name:?}");
+        let submitted = calls(&d.join("log"));
+        let table_log = format!("--output={pattern}/slurm-table-%j.log");
+        let wrap = match submitted.as_slice() {
+            [(first, array), (second, table)] if first == "sbatch" && second == "sbatch" => {
+                assert_eq!(array, &["--parsable", "s.sh"], "{name:?}");
+                let fixed =
+                    ["--parsable", "--dependency=afterok:100", "--job-name=cll-sweep-table", &table_log, "--wrap"];
+                assert_eq!(table[..5], fixed, "{name:?}");
+                assert_eq!(table.len(), 6, "{name:?}: {table:?}");
+                table[5].clone()
+            }
+            other => panic!("{name:?}: expected two sbatch calls, got {other:?}"),
+        };
+        // Each array task runs its shard of the sweep.
+        for task in ["1", "2"] {
+            let (code, _, stderr) = shell_in(&d, "bash", &["s.sh"], Some(task));
+            assert_eq!(code, 0, "{name:?}: task {task}: {stderr}");
+            let shard = format!("{task}/2");
+            let expected = ["sweep", arg.as_str(), "--shard", &shard, "--resume", "--jobs", "2"];
+            assert_eq!(calls(&d.join("log")), [("cll".to_string(), expected.map(String::from).to_vec())], "{name:?}");
+        }
+        // The table job's command, as Slurm's `--wrap` runs it (with sh).
+        let (code, _, stderr) = shell_in(&d, "sh", &["-c", &wrap], None);
+        assert_eq!(code, 0, "{name:?}: {wrap}: {stderr}");
+        let expected = ["sweep", arg.as_str(), "--table"].map(String::from).to_vec();
+        assert_eq!(calls(&d.join("log")), [("cll".to_string(), expected)], "{name:?}");
+        let folder = d.join(name);
+        assert!(std::fs::read_to_string(folder.join("table.md")).unwrap().starts_with("| point | settings | runs"));
+        // Nothing else ran: the folder holds the sweep, and beside it only what the test made.
+        let mut expected: Vec<String> = ["bin", "bin/cll", "bin/sbatch", "log", "s.sh"].map(String::from).to_vec();
+        let mut parts = String::new();
+        for part in name.split('/') {
+            parts = if parts.is_empty() { part.to_string() } else { format!("{parts}/{part}") };
+            expected.push(parts.clone());
+        }
+        for file in [
+            "manifest.json",
+            "point-1.shard-1-of-2.jsonl",
+            "point-1.shard-2-of-2.jsonl",
+            "point-2.shard-1-of-2.jsonl",
+            "point-2.shard-2-of-2.jsonl",
+            "table.md",
+        ] {
+            expected.push(format!("{name}/{file}"));
+        }
+        expected.sort();
+        assert_eq!(tree(&d), expected, "{name:?}");
+    }
+    std::fs::remove_dir_all(&base).unwrap();
+}
+
+/// A name no script can carry safely (a control character ends a comment or a `#SBATCH` line,
+/// a backslash turns Slurm's file name patterns off) is refused, before anything is written.
+#[test]
+fn folder_names_a_script_cannot_carry_are_refused_before_anything_is_written() {
+    let d = dir("slurm-refused");
+    let refused = [
+        ("new\nline$(touch PWNED)", "holds the character '\\n'"),
+        ("car\rriage", "holds the character '\\r'"),
+        ("tab\tbed", "holds the character '\\t'"),
+        ("esc\u{1b}[2J", "holds the character '\\u{1b}'"),
+        ("bidi\u{202e}txt", "holds the character '\\u{202e}'"),
+        ("back\\slash", "holds a backslash"),
+        ("my-PackJob", "packjob"),
+    ];
+    for (name, why) in refused {
+        let out = format!("--out={name}");
+        let args = ["sweep", "lotz-8", "--grid", "ltm_probability=0,0.5", "--runs", "2", &out, "--slurm"];
+        let (code, stdout, stderr) = cll_in(&d, &args);
+        assert_eq!(code, 2, "{name:?}: {stderr}");
+        assert!(stderr.contains(why) && stderr.contains("--slurm needs a folder name a script can carry"), "{stderr}");
+        assert_eq!(stderr.lines().count(), 1, "{stderr:?}");
+        assert_eq!(stdout, "");
+        assert_eq!(tree(&d), Vec::<String>::new(), "{name:?}: nothing is written");
+    }
+    // A folder that holds a sweep already: refused the same, the folder left as it was.
+    let name = "new\nline";
+    let (code, _, stderr) = cll_in(
+        &d,
+        &["sweep", "lotz-8", "--grid", "ltm_probability=0,0.5", "--runs", "2", "--episodes", "3", "--out", name],
+    );
+    assert_eq!(code, 0, "{stderr}");
+    let before = tree(&d);
+    let (code, stdout, stderr) = cll_in(&d, &["sweep", name, "--slurm"]);
+    assert_eq!((code, stdout.as_str()), (2, ""), "{stderr}");
+    assert!(stderr.contains("new?line: holds the character '\\n'"), "{stderr}");
+    assert_eq!(tree(&d), before);
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+/// Runs `cll sweep` with `args` after the small test sweep's scenario and grid, in `dir`.
+fn small_sweep(dir: &Path, out: &str, extra: &[&str]) -> (i32, String, String) {
+    let mut args =
+        vec!["sweep", "lotz-8", "--grid", "ltm_probability=0,0.5", "--runs", "2", "--episodes", "3", "--out", out];
+    args.extend(extra);
+    cll_in(dir, &args)
+}
+
+/// A refused command writes nothing: every check is made before the first write.
+#[test]
+fn a_refused_sweep_leaves_nothing_behind() {
+    let d = dir("refused");
+    // No folder named (it would have been this one).
+    let (code, _, stderr) = small_sweep(&d, "", &["--slurm"]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("--out: is empty; name the sweep's folder"), "{stderr}");
+    assert_eq!(tree(&d), Vec::<String>::new());
+    // An array larger than the sweep's points × runs.
+    let (code, stdout, stderr) = small_sweep(&d, "s", &["--slurm", "--array-size", "99999"]);
+    assert_eq!((code, stdout.as_str()), (2, ""), "{stderr}");
+    assert!(
+        stderr.contains("--array-size: must be between 1 and 4 (the sweep's points × runs), got 99999"),
+        "{stderr}"
+    );
+    assert_eq!(tree(&d), Vec::<String>::new());
+    // A point file that is a folder, a link or a FIFO, or holds records already (without
+    // --resume): the sweep is refused before its manifest is written.
+    std::fs::create_dir_all(d.join("s/point-2.jsonl")).unwrap();
+    let (code, _, stderr) = small_sweep(&d, "s", &[]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("s/point-2.jsonl: is not a regular file"), "{stderr}");
+    std::fs::remove_dir(d.join("s/point-2.jsonl")).unwrap();
+    std::os::unix::fs::symlink("/etc/passwd", d.join("s/point-1.jsonl")).unwrap();
+    let (code, _, stderr) = small_sweep(&d, "s", &[]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("s/point-1.jsonl: is a symbolic link"), "{stderr}");
+    std::fs::remove_file(d.join("s/point-1.jsonl")).unwrap();
+    let fifo = Command::new("mkfifo").arg(d.join("s/point-1.jsonl")).status().unwrap();
+    assert!(fifo.success());
+    let (code, _, stderr) = small_sweep(&d, "s", &["--resume"]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("s/point-1.jsonl: is not a regular file"), "{stderr}");
+    std::fs::remove_file(d.join("s/point-1.jsonl")).unwrap();
+    std::fs::write(d.join("s/point-2.jsonl"), "mine\n").unwrap();
+    let (code, _, stderr) = small_sweep(&d, "s", &[]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("s/point-2.jsonl: already holds records; --resume completes the sweep"), "{stderr}");
+    assert_eq!(tree(&d), ["s", "s/point-2.jsonl"]);
+    assert_eq!(std::fs::read_to_string(d.join("s/point-2.jsonl")).unwrap(), "mine\n");
+    // With --resume the file is read (under its lock) and refused; the point before it, whose
+    // file was missing, gets none.
+    let (code, _, stderr) = small_sweep(&d, "s", &["--resume"]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("s/point-2.jsonl: line 1"), "{stderr}");
+    assert_eq!(tree(&d), ["s", "s/manifest.json", "s/point-2.jsonl"]);
+    assert_eq!(std::fs::read_to_string(d.join("s/point-2.jsonl")).unwrap(), "mine\n");
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+/// A sweep's own manifest is read back: one larger than a manifest may be is refused before it
+/// is written, and one read is checked for its runs and its point files.
+#[test]
+fn manifests_are_bounded_and_checked_both_ways() {
+    let d = dir("manifest");
+    // 100 long descriptions × 60 values of T: 6000 points of about 1 KB each.
+    let long: Vec<String> = (0..100).map(|k| format!("{k:03}{}", "x".repeat(1000))).collect();
+    let descriptions = format!("description={}", long.join(","));
+    let ts: Vec<String> = (0..60).map(|k| format!("{}", f64::from(k) / 100.0)).collect();
+    let t = format!("ltm_probability={}", ts.join(","));
+    let args = ["sweep", "lotz-8", "--grid", &descriptions, "--grid", &t, "--runs", "2", "--out", "big"];
+    let (code, _, stderr) = cll_in(&d, &args);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(
+        stderr.contains("the sweep's manifest would hold 7.1 MB, more than the 4 MB a manifest may have"),
+        "{stderr}"
+    );
+    let mut slurm = args.to_vec();
+    slurm.push("--slurm");
+    let (code, _, stderr) = cll_in(&d, &slurm);
+    assert_eq!(code, 2, "{stderr}");
+    assert_eq!(tree(&d), Vec::<String>::new());
+    // A manifest's runs are held to the command line's limit; a product that would not fit in
+    // 64 bits never comes to be.
+    assert_eq!(small_sweep(&d, "s", &["--slurm"]).0, 0);
+    let original = std::fs::read_to_string(d.join("s/manifest.json")).unwrap();
+    let edit = |from: &str, to: &str| {
+        assert!(original.contains(from));
+        std::fs::write(d.join("s/manifest.json"), original.replacen(from, to, 1)).unwrap();
+    };
+    for runs in ["0", "10000001", "1000000000000", "18446744073709551615"] {
+        edit("\"runs\": 2,", &format!("\"runs\": {runs},"));
+        for extra in [&["--resume"][..], &["--slurm"], &["--table"], &["--shard", "1/3", "--resume"]] {
+            let mut args = vec!["sweep", "s"];
+            args.extend(extra);
+            let (code, _, stderr) = cll_in(&d, &args);
+            assert_eq!(code, 2, "runs {runs} {extra:?}: {stderr}");
+            assert!(stderr.contains(&format!("runs: must be between 1 and 10000000, got {runs}")), "{stderr}");
+        }
+    }
+    // Two points on one file (even by case alone), or a file name no folder should hold.
+    let names = [
+        ("point-2.jsonl", "points[1].file: names the same file as points[0].file (\"point-1.jsonl\")"),
+        ("POINT-1.jsonl", "points[1].file: names the same file as points[0].file (\"point-1.jsonl\")"),
+        ("point-2\u{1b}[2J.jsonl", "points[1].file: must be a plain file name"),
+        ("point-2\n.jsonl", "points[1].file: must be a plain file name"),
+        ("point-1.shard-1-of-2.jsonl", "points[1].file: must be a plain file name"),
+        ("../point-2.jsonl", "points[1].file: must be a plain file name"),
+        (".point-2.jsonl", "points[1].file: must be a plain file name"),
+        ("point-2.json", "points[1].file: must be a plain file name"),
+    ];
+    for (name, message) in names {
+        let escaped = serde_json::to_string(name).unwrap();
+        edit("\"point-2.jsonl\"", if name == "point-2.jsonl" { "\"point-1.jsonl\"" } else { &escaped });
+        let (code, _, stderr) = cll_in(&d, &["sweep", "s", "--resume"]);
+        assert_eq!(code, 2, "{name:?}: {stderr}");
+        assert!(stderr.contains(message), "{name:?}: {stderr}");
+        assert!(!stderr.contains('\u{1b}'), "{stderr:?}");
+        assert_eq!(tree(&d), ["s", "s/manifest.json"], "{name:?}: nothing is written");
+    }
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+/// `-0` and `0` (or `0.5`, `0.50` and `5e-1`) are one number, so one scenario and one point.
+#[test]
+fn numbers_that_are_equal_are_one_point() {
+    let d = dir("numbers");
+    for (grid, message) in [
+        ("ltm_probability=0,-0", "point 2 (ltm_probability=-0) is the same scenario as point 1 (ltm_probability=0)"),
+        (
+            "ltm_probability=-0.0,0.0",
+            "point 2 (ltm_probability=0.0) is the same scenario as point 1 (ltm_probability=-0.0)",
+        ),
+        ("ltm_probability=0.5,5e-1", "point 2 (ltm_probability=5e-1) is the same scenario as point 1"),
+        (
+            "ea.mutation_rate=0.25,-0e3,0",
+            "point 3 (ea.mutation_rate=0) is the same scenario as point 2 (ea.mutation_rate=-0e3)",
+        ),
+    ] {
+        let (code, _, stderr) = cll_in(&d, &["sweep", "lotz-8", "--grid", grid, "--runs", "1", "--out", "s"]);
+        assert_eq!(code, 2, "{grid}: {stderr}");
+        assert!(stderr.contains(message), "{grid}: {stderr}");
+        assert_eq!(tree(&d), Vec::<String>::new());
+    }
+    // A batch of -0 is the batch of 0: one scenario hash, so one condition in a report.
+    let hash = |value: &str| {
+        let file = format!("b{value}.jsonl");
+        let set = format!("ltm_probability={value}");
+        let (code, _, stderr) =
+            cll_in(&d, &["batch", "lotz-8", "--set", &set, "--runs", "1", "--episodes", "2", "--out", &file]);
+        assert_eq!(code, 0, "{stderr}");
+        let line: serde_json::Value = serde_json::from_str(&lines(&d.join(&file))[0]).unwrap();
+        std::fs::remove_file(d.join(&file)).unwrap();
+        line["provenance"]["scenario_hash"].as_str().unwrap().to_string()
+    };
+    assert_eq!(hash("-0"), hash("0"));
+    assert_ne!(hash("0.25"), hash("0"));
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+/// A sweep of the documented most points sets up at once (each point's scenario hashed once,
+/// not once for every pair of points).
+#[test]
+fn ten_thousand_points_set_up_at_once() {
+    let d = dir("many");
+    let values =
+        |path: &str| format!("{path}={}", (1..=100).map(|k| format!("0.{k:03}")).collect::<Vec<_>>().join(","));
+    let (rates, ts) = (values("ea.mutation_rate"), values("ltm_probability"));
+    let start = std::time::Instant::now();
+    let (code, script, stderr) =
+        cll_in(&d, &["sweep", "lotz-8", "--grid", &rates, "--grid", &ts, "--runs", "3", "--out", "s", "--slurm"]);
+    let seconds = start.elapsed().as_secs_f64();
+    assert_eq!(code, 0, "{stderr}");
+    assert!(script.contains("#SBATCH --array=1-10000\n"));
+    let m = manifest(&d.join("s"));
+    assert_eq!(m["points"].as_array().unwrap().len(), 10_000);
+    assert_eq!(m["points"][9999]["file"], "point-10000.jsonl");
+    // Quadratic, it took minutes; a few seconds leave room for a loaded machine.
+    assert!(seconds < 20.0, "{seconds:.1} s");
+    let start = std::time::Instant::now();
+    let (code, _, stderr) = cll_in(&d, &["sweep", "s", "--slurm", "--array-size", "30000"]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(start.elapsed().as_secs_f64() < 20.0);
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+/// The peak memory of a running process, in kB (`VmHWM`).
+fn peak_kb(pid: u32) -> u64 {
+    let status = std::fs::read_to_string(format!("/proc/{pid}/status")).unwrap();
+    let line = status.lines().find(|l| l.starts_with("VmHWM:")).unwrap();
+    line.split_whitespace().nth(1).unwrap().parse().unwrap()
+}
+
+/// The jobs of a sweep are made as they are run: 4 points × 10,000,000 runs start at once, in
+/// little memory.
+#[test]
+fn a_long_sweep_starts_at_once_in_little_memory() {
+    let d = dir("long");
+    let args = ["sweep", "lotz-8", "--grid", "ltm_probability=0,0.5", "--grid", "memory=ll,cll", "--runs", "10000000"];
+    let mut child = Command::new(env!("CARGO_BIN_EXE_cll"))
+        .current_dir(&d)
+        .args(args)
+        .args(["--episodes", "1", "--jobs", "2", "--out", "s"])
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let start = std::time::Instant::now();
+    while lines(&d.join("s/point-4.jsonl")).len() < 3 {
+        assert!(start.elapsed().as_secs() < 60, "no run written in a minute");
+        assert!(child.try_wait().unwrap().is_none(), "the sweep ended");
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+    let peak = peak_kb(child.id());
+    child.kill().unwrap();
+    child.wait().unwrap();
+    assert!(peak < 200_000, "peak memory {peak} kB");
+    // The script of such a sweep counts its jobs without listing them.
+    let (code, script, stderr) = cll_in(&d, &["sweep", "s", "--slurm", "--array-size", "40000000"]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(script.contains("#SBATCH --array=1-40000000\n"));
+    let (code, _, stderr) = cll_in(&d, &["sweep", "s", "--slurm", "--array-size", "40000001"]);
+    assert_eq!(code, 2);
+    assert!(stderr.contains("must be between 1 and 40000000"), "{stderr}");
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+/// A point file is locked before it is read: while another holds it, `--resume` neither reads
+/// nor cuts its torn last line.
+#[test]
+fn resume_takes_a_point_files_lock_before_it_reads_it() {
+    let d = dir("lock");
+    assert_eq!(small_sweep(&d, "s", &[]).0, 0);
+    let file = d.join("s/point-2.jsonl");
+    let whole = lines(&file);
+    let torn = format!("{}\n{}", whole[0], &whole[1][..200]);
+    std::fs::write(&file, &torn).unwrap();
+    let held = std::fs::OpenOptions::new().append(true).open(&file).unwrap();
+    held.try_lock().unwrap();
+    let (code, _, stderr) = cll_in(&d, &["sweep", "s", "--resume"]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("s/point-2.jsonl: another batch is writing this file"), "{stderr}");
+    assert_eq!(std::fs::read_to_string(&file).unwrap(), torn, "the torn line is left to its writer");
+    held.unlock().unwrap();
+    drop(held);
+    let (code, _, stderr) = cll_in(&d, &["sweep", "s", "--resume"]);
+    assert_eq!(code, 0, "{stderr}");
+    assert_eq!(lines(&file), whole);
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+/// A sweep of more points than a process may hold files open (600 here) runs a part of its
+/// points at a time: every point gets its runs, and `--resume` completes one in parts too.
+#[test]
+fn a_sweep_of_more_points_than_open_files_runs_in_parts() {
+    let d = dir("parts");
+    let list =
+        |path: &str, n: usize| format!("{path}={}", (1..=n).map(|k| format!("0.{k:03}")).collect::<Vec<_>>().join(","));
+    let (rates, ts) = (list("ea.mutation_rate", 30), list("ltm_probability", 40));
+    let limited = |extra: &[&str]| {
+        let mut args = vec!["-c", "ulimit -n 600 && exec \"$0\" \"$@\"", env!("CARGO_BIN_EXE_cll")];
+        args.extend(extra);
+        let out = Command::new("sh").current_dir(&d).args(&args).output().unwrap();
+        (out.status.code().unwrap_or(-1), String::from_utf8(out.stderr).unwrap())
+    };
+    let sweep = ["sweep", "lotz-8", "--grid", &rates, "--grid", &ts, "--runs", "2", "--episodes", "1", "--out", "s"];
+    let (code, stderr) = limited(&sweep);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stderr.contains("1200 points; 2400 runs written, 0 kept"), "{stderr}");
+    let file = |k: usize| d.join(format!("s/point-{k:04}.jsonl"));
+    assert!((1..=1200).all(|k| lines(&file(k)).len() == 2));
+    // Cut short: a point with one run and a torn line, another with none.
+    let whole: Vec<Vec<String>> = [7, 1100].iter().map(|&k| lines(&file(k))).collect();
+    std::fs::write(file(7), format!("{}\n{}", whole[0][0], &whole[0][1][..100])).unwrap();
+    std::fs::remove_file(file(1100)).unwrap();
+    let (code, stderr) = limited(&["sweep", "s", "--resume", "--jobs", "2"]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stderr.contains("1200 points; 3 runs written, 2397 kept"), "{stderr}");
+    assert_eq!([lines(&file(7)), lines(&file(1100))], [whole[0].clone(), whole[1].clone()]);
+    // A file of another batch in the last part is refused before any part runs.
+    std::fs::remove_file(file(3)).unwrap();
+    std::fs::write(file(1199), "{}\n").unwrap();
+    let (code, stderr) = limited(&["sweep", "s", "--resume"]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("s/point-1199.jsonl: line 1"), "{stderr}");
+    assert!(!file(3).exists(), "nothing ran");
     std::fs::remove_dir_all(&d).unwrap();
 }

@@ -163,7 +163,7 @@ pub enum Command {
         #[arg(long, value_name = "PATH=V,...", value_parser = sweep::Beside::parse)]
         point: Vec<sweep::Beside>,
         /// Runs of every grid point.
-        #[arg(long, value_parser = clap::value_parser!(u64).range(1..=10_000_000))]
+        #[arg(long, value_parser = clap::value_parser!(u64).range(1..=sweep::MAX_RUNS))]
         runs: Option<u64>,
         /// The sweep's folder (made if missing): manifest.json and one point-K.jsonl per point.
         #[arg(long)]

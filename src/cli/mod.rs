@@ -106,8 +106,10 @@ pub fn run(cli: Cli, out: &mut impl Write) -> Result<()> {
                 );
             }
             if slurm {
+                // The script first: a sweep it cannot be written for leaves nothing behind.
+                let script = sweep::slurm_script(&plan, array_size)?;
                 plan.write_manifest()?;
-                return write_out(out, &sweep::slurm_script(&plan, array_size)?);
+                return write_out(out, &script);
             }
             let options = batch::Running { jobs: jobs.map(|j| j as usize), shard, resume };
             let mut progress = crate::experiment::progress::Reporter::new(&format!("sweep {}", plan.dir.display()));

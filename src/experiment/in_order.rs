@@ -2,8 +2,8 @@
 //! a sweep write the same file whatever the thread count.
 
 use std::collections::BTreeMap;
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
-use std::sync::mpsc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Mutex, mpsc};
 
 use crate::error::{Error, Result};
 
@@ -15,6 +15,18 @@ pub fn run_in_order<J: Sync, T: Send>(
     jobs: &[J],
     threads: Option<usize>,
     work: impl Fn(&J) -> Result<T> + Sync,
+    take: impl FnMut(usize, T) -> Result<()>,
+) -> Result<()> {
+    run_lazily_in_order(jobs.iter(), jobs.len(), threads, work, take)
+}
+
+/// [`run_in_order`] over jobs made one at a time as workers take them, so that a long list is
+/// never held whole; `most` bounds how many there are (no more workers start than that).
+pub fn run_lazily_in_order<J: Send, T: Send>(
+    jobs: impl Iterator<Item = J> + Send,
+    most: usize,
+    threads: Option<usize>,
+    work: impl Fn(J) -> Result<T> + Sync,
     mut take: impl FnMut(usize, T) -> Result<()>,
 ) -> Result<()> {
     let mut builder = rayon::ThreadPoolBuilder::new();
@@ -23,9 +35,10 @@ pub fn run_in_order<J: Sync, T: Send>(
     }
     let pool = builder.build().map_err(|e| Error::Failed(format!("starting the workers: {e}")))?;
     let (tx, rx) = mpsc::channel::<(usize, Result<T>)>();
-    let next = AtomicUsize::new(0);
+    // The next job and its index, taken together so that jobs go out in order.
+    let next = Mutex::new(jobs.enumerate());
     let stop = AtomicBool::new(false);
-    let workers = pool.current_num_threads().min(jobs.len()).max(1);
+    let workers = pool.current_num_threads().min(most).max(1);
     std::thread::scope(|scope| -> Result<()> {
         scope.spawn(|| {
             pool.scope(|s| {
@@ -34,8 +47,7 @@ pub fn run_in_order<J: Sync, T: Send>(
                     let (next, stop, work) = (&next, &stop, &work);
                     s.spawn(move |_| {
                         while !stop.load(Ordering::Relaxed) {
-                            let i = next.fetch_add(1, Ordering::Relaxed);
-                            let Some(job) = jobs.get(i) else { break };
+                            let Some((i, job)) = next.lock().ok().and_then(|mut jobs| jobs.next()) else { break };
                             if tx.send((i, work(job))).is_err() {
                                 break;
                             }

@@ -315,11 +315,29 @@ impl Scenario {
     }
 
     /// Hex SHA-256 of the scenario's canonical JSON with the seed left out: identifies the
-    /// setup of a result (runs of one batch share it; the seed is recorded beside it).
+    /// setup of a result (runs of one batch share it; the seed is recorded beside it). `-0` is
+    /// written `0`: the two are one number to every rule, so one scenario.
     pub fn hash(&self) -> String {
+        use serde::Serialize;
         use sha2::{Digest, Sha256};
         let unseeded = Self { seed: 0, ..self.clone() };
-        let canonical = serde_json::to_vec(&unseeded).unwrap_or_default();
+        let mut canonical = Vec::new();
+        if unseeded.serialize(&mut serde_json::Serializer::with_formatter(&mut canonical, Canonical)).is_err() {
+            canonical.clear();
+        }
         Sha256::digest(&canonical).iter().map(|b| format!("{b:02x}")).collect()
+    }
+}
+
+/// Compact JSON with negative zero written as zero.
+struct Canonical;
+
+impl serde_json::ser::Formatter for Canonical {
+    fn write_f64<W: ?Sized + std::io::Write>(&mut self, writer: &mut W, value: f64) -> std::io::Result<()> {
+        serde_json::ser::CompactFormatter.write_f64(writer, if value == 0.0 { 0.0 } else { value })
+    }
+
+    fn write_f32<W: ?Sized + std::io::Write>(&mut self, writer: &mut W, value: f32) -> std::io::Result<()> {
+        serde_json::ser::CompactFormatter.write_f32(writer, if value == 0.0 { 0.0 } else { value })
     }
 }

@@ -27,10 +27,9 @@ impl Axis {
         if let Some(k) = values.iter().position(|v| v.trim().is_empty()) {
             return Err(bad(format!("value {} is empty", k + 1)));
         }
-        for (k, v) in values.iter().enumerate() {
-            if values[..k].contains(v) {
-                return Err(bad(format!("{v:?} is given twice")));
-            }
+        let mut seen = std::collections::HashSet::with_capacity(values.len());
+        if let Some(v) = values.iter().find(|v| !seen.insert(v.as_str())) {
+            return Err(bad(format!("{v:?} is given twice")));
         }
         Ok(Self { path, values })
     }

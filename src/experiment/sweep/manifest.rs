@@ -1,6 +1,7 @@
 //! A sweep's manifest (`manifest.json`, schema `cll-sweep/1`): the scenario, the shared options,
 //! the grid, and each point's settings, batch file and scenario hash.
 
+use std::collections::HashMap;
 use std::path::Path;
 
 use serde::{Deserialize, Serialize};
@@ -13,6 +14,8 @@ use crate::scenario::{Overrides, Setting};
 pub const MANIFEST: &str = "manifest.json";
 /// Schema id of a manifest.
 pub const SWEEP_SCHEMA: &str = "cll-sweep/1";
+/// Bytes a manifest may hold: what is read back is what may be written.
+pub const MANIFEST_CAP: u64 = crate::fsio::MANIFEST_CAP;
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -68,19 +71,46 @@ impl Manifest {
         if manifest.points.is_empty() || manifest.points.len() > super::MAX_POINTS {
             return Err(InputError::one(&file, "points", format!("must list 1 to {} points", super::MAX_POINTS)).into());
         }
+        super::check_runs(manifest.runs).map_err(|why| InputError::one(&file, "runs", why))?;
+        // One file per point: two points on one file would interleave their runs.
+        let mut files: HashMap<String, usize> = HashMap::with_capacity(manifest.points.len());
         for (k, point) in manifest.points.iter().enumerate() {
-            let plain =
-                point.file.ends_with(".jsonl") && !point.file.contains(['/', '\\']) && !point.file.starts_with('.');
-            if !plain {
+            if !plain_file_name(&point.file) {
                 return Err(InputError::one(
                     &file,
                     format!("points[{k}].file"),
-                    "must be a plain *.jsonl file name in the folder",
+                    "must be a plain file name in the folder: letters, digits, '-', '_' and '.', ending in .jsonl, not starting with '.', without \".shard-\" (a shard file's name), at most 255 bytes",
+                )
+                .into());
+            }
+            // Some file systems do not tell case apart.
+            if let Some(first) = files.insert(point.file.to_ascii_lowercase(), k) {
+                return Err(InputError::one(
+                    &file,
+                    format!("points[{k}].file"),
+                    format!(
+                        "names the same file as points[{first}].file ({:?}); every point needs a file of its own",
+                        manifest.points[first].file
+                    ),
                 )
                 .into());
             }
         }
         Ok(manifest)
+    }
+
+    /// The manifest as it will be written, refused if it is larger than [`MANIFEST_CAP`] (it
+    /// could not be read back).
+    pub fn checked_text(&self) -> Result<String> {
+        let text = self.to_text()?;
+        if text.len() as u64 > MANIFEST_CAP {
+            return Err(Error::Usage(format!(
+                "the sweep's manifest would hold {:.1} MB, more than the {} MB a manifest may have (docs/limits.md); give fewer points or shorter values",
+                text.len() as f64 / f64::from(1 << 20),
+                MANIFEST_CAP >> 20
+            )));
+        }
+        Ok(text)
     }
 
     /// The manifest as written: indented JSON with a final newline.
@@ -106,10 +136,21 @@ impl Manifest {
         if path.exists() {
             return same_or_refuse(path);
         }
-        match crate::fsio::write_file(path, self.to_text()?.as_bytes(), crate::fsio::Replace::No) {
+        match crate::fsio::write_file(path, self.checked_text()?.as_bytes(), crate::fsio::Replace::No) {
             // Another shard wrote it meanwhile.
             Err(Error::Usage(_)) if path.exists() => same_or_refuse(path),
             other => other,
         }
     }
+}
+
+/// A point's file name as a sweep writes it (`point-K.jsonl`), or one like it: nothing that
+/// leaves the folder, hides, is a shard file's name, or carries a character a terminal or a
+/// script would read.
+fn plain_file_name(name: &str) -> bool {
+    name.len() <= 255
+        && name.ends_with(".jsonl")
+        && !name.starts_with('.')
+        && !name.contains(".shard-")
+        && name.bytes().all(|b| b.is_ascii_alphanumeric() || b"-_.".contains(&b))
 }

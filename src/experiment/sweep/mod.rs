@@ -4,9 +4,10 @@
 //! Every point's run `i` plays `run_seed(base, i)`, the seed its own batch would give it, so a
 //! point's file holds exactly the lines `cll batch` would write for it. `--shard I/N` owns the
 //! point × run pairs whose index (point × runs + run) is ≡ I − 1 mod N. The sweep runs them as
-//! one list of jobs (run-major), in parallel: one job per run and group of points that are the
-//! same run until the final layer ([`crate::engine::same_prefix`]), which runs the earlier
-//! layers once and forks into each point of the group.
+//! jobs (run-major, made as workers take them, never listed), in parallel: one job per run and
+//! group of points that are the same run until the final layer
+//! ([`crate::engine::same_prefix`]), which runs the earlier layers once and forks into each
+//! point of the group. A sweep of more points than it may hold files open runs in parts.
 
 mod grid;
 mod manifest;
@@ -14,10 +15,11 @@ mod run;
 mod slurm;
 mod table;
 
+use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
 pub use grid::{Axis, Beside, MAX_POINTS, points};
-pub use manifest::{MANIFEST, Manifest, Point, SWEEP_SCHEMA};
+pub use manifest::{MANIFEST, MANIFEST_CAP, Manifest, Point, SWEEP_SCHEMA};
 pub use run::{SweepSummary, run_sweep};
 pub use slurm::slurm_script;
 pub use table::{PointRow, SweepTable, TABLE_SCHEMA, batch_files, sweep_table};
@@ -25,6 +27,18 @@ pub use table::{PointRow, SweepTable, TABLE_SCHEMA, batch_files, sweep_table};
 use crate::error::{Error, Result};
 use crate::experiment::batch::Shard;
 use crate::scenario::{self, Overrides, Setting, ValidScenario};
+
+/// Most runs of every point (the command line's `--runs` and a manifest's `runs` alike).
+pub const MAX_RUNS: u64 = 10_000_000;
+
+/// Refuses runs outside 1 to [`MAX_RUNS`].
+fn check_runs(runs: u64) -> std::result::Result<(), String> {
+    if (1..=MAX_RUNS).contains(&runs) {
+        Ok(())
+    } else {
+        Err(format!("runs: must be between 1 and {MAX_RUNS}, got {runs}"))
+    }
+}
 
 /// A sweep ready to run: its folder, its manifest and each point's scenario.
 #[derive(Clone, Debug)]
@@ -76,6 +90,9 @@ impl Sweep {
         .map(|(name, _)| *name)
         .collect();
         match (request.runs, &request.out) {
+            (_, Some(out)) if out.is_empty() => {
+                Err(Error::Usage("--out: is empty; name the sweep's folder (. for this one)".into()))
+            }
             (Some(runs), Some(out)) if missing.is_empty() => {
                 Self::new(&request.target, &request.overrides, (&request.grid, &request.beside), runs, Path::new(out))
             }
@@ -88,7 +105,8 @@ impl Sweep {
     }
 
     /// A new sweep of `source` over the grid's axes and the points beside it, every point with
-    /// `overrides` under its settings. Two points that make the same scenario are refused.
+    /// `overrides` under its settings. Two points that make the same scenario are refused, and
+    /// so is a manifest larger than a manifest may be read back.
     pub fn new(
         source: &str,
         overrides: &Overrides,
@@ -96,27 +114,29 @@ impl Sweep {
         runs: u64,
         dir: &Path,
     ) -> Result<Self> {
+        check_runs(runs).map_err(Error::Usage)?;
         let grid = points(axes, beside).map_err(Error::Usage)?;
         let width = grid.len().to_string().len();
-        let mut scenarios = Vec::new();
-        let mut entries: Vec<Point> = Vec::new();
+        // The scenario is read once; each point is its settings on top of it.
+        let base = scenario::load(source)?;
+        let mut scenarios = Vec::with_capacity(grid.len());
+        let mut entries: Vec<Point> = Vec::with_capacity(grid.len());
+        let mut seen: HashMap<String, usize> = HashMap::with_capacity(grid.len());
         for (k, settings) in grid.into_iter().enumerate() {
-            let valid = scenario::open(source, &overrides.then(&Overrides::default().set(settings.clone())))?;
-            if let Some(same) = scenarios.iter().position(|s: &ValidScenario| s.hash() == valid.hash()) {
+            let valid = base.clone().with_overrides(&overrides.then(&Overrides::default().set(settings.clone())))?;
+            let hash = valid.hash();
+            if let Some(&same) = seen.get(&hash) {
                 let named = |p: &[Setting]| p.iter().map(Setting::to_string).collect::<Vec<_>>().join(" ");
                 return Err(Error::Usage(format!(
                     "point {} ({}) is the same scenario as point {} ({}); give each point once",
                     k + 1,
-                    named(&settings),
+                    crate::text::clip(&crate::text::clean(&named(&settings))),
                     same + 1,
-                    named(&entries[same].set)
+                    crate::text::clip(&crate::text::clean(&named(&entries[same].set)))
                 )));
             }
-            entries.push(Point {
-                file: format!("point-{:0width$}.jsonl", k + 1),
-                set: settings,
-                scenario_hash: valid.hash(),
-            });
+            seen.insert(hash.clone(), k);
+            entries.push(Point { file: format!("point-{:0width$}.jsonl", k + 1), set: settings, scenario_hash: hash });
             scenarios.push(valid);
         }
         let base_seed = scenarios.first().map_or(0, |s| s.seed);
@@ -130,6 +150,7 @@ impl Sweep {
             beside: beside.to_vec(),
             points: entries,
         };
+        manifest.checked_text()?;
         Ok(Self { dir: dir.to_path_buf(), manifest, scenarios })
     }
 
@@ -137,10 +158,11 @@ impl Sweep {
     /// manifest's hash (the scenario file changed) is refused.
     pub fn open(dir: &Path) -> Result<Self> {
         let manifest = Manifest::read(&dir.join(MANIFEST))?;
-        let mut scenarios = Vec::new();
+        let base = scenario::load(&manifest.scenario)?;
+        let mut scenarios = Vec::with_capacity(manifest.points.len());
         for point in &manifest.points {
             let set = Overrides::default().set(point.set.clone());
-            let valid = scenario::open(&manifest.scenario, &manifest.overrides.then(&set))?;
+            let valid = base.clone().with_overrides(&manifest.overrides.then(&set))?;
             if valid.hash() != point.scenario_hash {
                 return Err(Error::Usage(format!(
                     "{}: point {}: its scenario has changed since the sweep began (hash then {}, now {})",

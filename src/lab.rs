@@ -148,6 +148,11 @@ impl Lab {
         on_engine!(self, e => e.layer_ends())
     }
 
+    /// Every agent's policy as the latest curve row measured it ([`Engine::recorded_policies`]).
+    pub fn recorded_policies(&self) -> &[WorkingMemory] {
+        on_engine!(self, e => e.recorded_policies())
+    }
+
     /// Brings `finder` up to date with the run's forgetting events ([`crate::metrics::events`]).
     pub fn update_events(&self, finder: &mut EventFinder) {
         let setup = self.setup();

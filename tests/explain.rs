@@ -316,3 +316,307 @@ fn a_score_from_q_learnings_training_episode_is_said_to_be_and_matches_the_episo
         assert_eq!(row[0], episode_lo, "seed {seed}: the Scores' lo is the episode row's");
     }
 }
+
+/// A lotz run of Q-learning under CLL as its frames say, episode by episode: each row's greedy
+/// masks (agent 0's, by state) as the row measured them, the masks CLL's averaging left at the
+/// final layer's start, and each episode's marks. The rows up to the averaging layer's end come
+/// from the run's LL twin, the same run until then (checked), which never averages.
+struct Frames {
+    masks: Vec<Vec<u8>>,
+    averaged: Vec<u8>,
+    marks: Vec<Vec<u8>>,
+    /// The row of the averaging layer's last episode.
+    boundary: usize,
+}
+
+fn unfinished(source: &str, overrides: &Overrides) -> Lab {
+    let mut lab =
+        Lab::new(scenario::validate(scenario::open(source, overrides).unwrap().into_inner(), source).unwrap());
+    lab.navigate();
+    lab
+}
+
+/// Runs `cll` to its end and `ll` (its twin) to its final layer's start, noting the frames.
+fn frames(cll: &mut Lab, ll: &mut Lab) -> Frames {
+    let masks_of = |lab: &Lab| -> Vec<u8> {
+        let table = &lab.snapshot().policies[0];
+        (0..table.states()).map(|s| table.pair_mask(cll_lab::ids::StateId(s as u16))).collect()
+    };
+    let layers = cll.setup().layers.len();
+    let (mut masks, mut marks, mut averaged, mut boundary) = (Vec::new(), Vec::new(), Vec::new(), usize::MAX);
+    while !cll.is_finished() {
+        let before_final = cll.layer_ends().len() + 1 < layers;
+        cll.run_episode();
+        marks.push(cll.snapshot().marks[0].clone());
+        if before_final {
+            ll.run_episode();
+            assert_eq!(ll.curve().episode(ll.curve().len() - 1), cll.curve().episode(cll.curve().len() - 1));
+            masks.push(masks_of(ll));
+            if cll.layer_ends().len() + 1 == layers {
+                boundary = masks.len() - 1;
+                averaged = masks_of(cll);
+            } else {
+                assert_eq!(masks_of(ll), masks_of(cll), "the twins differ before the final layer");
+            }
+        } else {
+            masks.push(masks_of(cll));
+        }
+    }
+    Frames { masks, averaged, marks, boundary }
+}
+
+/// The truth of one pair's last change on the way from row `from` to row `to`: the episode, the
+/// layer whose start made it (CLL's averaging), the cause.
+fn last_change(
+    f: &Frames,
+    state: usize,
+    from: usize,
+    to: usize,
+    final_layer: usize,
+) -> (Option<usize>, Option<usize>, Option<String>) {
+    let mut out = (None, None, None);
+    let mut now = f.masks[from][state];
+    for e in from + 1..=to {
+        if e - 1 == f.boundary && f.averaged[state] != now {
+            out = (Some(e - 1), Some(final_layer), Some("averaging".to_string()));
+            now = f.averaged[state];
+        }
+        if f.masks[e][state] != now {
+            let flags = f.marks[e][state];
+            let cause = if flags & cll_lab::learners::marks::FROM_LTM != 0 {
+                "ltm"
+            } else if flags & cll_lab::learners::marks::NEW != 0 || now == 0 {
+                "first_visit"
+            } else {
+                "q_update"
+            };
+            out = (Some(e), None, Some(cause.to_string()));
+            now = f.masks[e][state];
+        }
+    }
+    out
+}
+
+fn bits_score(masks: &[u8], subtask: usize) -> Option<f64> {
+    let bits: Option<Vec<u8>> = masks
+        .iter()
+        .map(|m| match m {
+            0b01 => Some(0),
+            0b10 => Some(1),
+            _ => None,
+        })
+        .collect();
+    let bits = bits?;
+    let lo = bits.iter().take_while(|b| **b == 1).count();
+    let tz = bits.iter().rev().take_while(|b| **b == 0).count();
+    Some(match subtask {
+        0 => lo,
+        1 => tz,
+        _ => lo * tz,
+    } as f64)
+}
+
+fn mask_text(mask: u8) -> Option<String> {
+    let names: Vec<&str> = [(0b01, "0"), (0b10, "1")].iter().filter(|(m, _)| mask & m != 0).map(|(_, n)| *n).collect();
+    (!names.is_empty()).then(|| names.join("|"))
+}
+
+/// At the end of the layer before the final one, CLL averages stored Q-values back into the
+/// tables after that layer's last scores were measured. Every event whose reference, drop or
+/// lowest point is that layer's last row is explained against the frames: the pairs named are
+/// the states whose greedy action differs between the policy that earned the reference score
+/// and the policy at the moment explained, restoring them scores what the reference policy's
+/// bits say, each pair's last change is the episode and cause the frames show (averaging only
+/// where averaging changed the greedy action), and an event before the final layer is explained
+/// exactly as in the LL twin.
+#[test]
+fn explanations_at_the_averaging_boundary_match_the_frames() {
+    let mut counts = BTreeMap::<&str, usize>::new();
+    for (source, seeds) in [("lotz-8", 1..=240u64), ("lotz-20", 1..=30)] {
+        for seed in seeds {
+            let overrides = Overrides::default().learner(LearnerKind::Q).seed(seed);
+            let mut cll = unfinished(source, &overrides.clone().memory(MemoryKind::Cll));
+            let mut ll = unfinished(source, &overrides.memory(MemoryKind::Ll));
+            let f = frames(&mut cll, &mut ll);
+            let final_layer = cll.setup().layers.len();
+            let ll_events = events(&ll);
+            for (i, e) in events(&cll).iter().enumerate() {
+                let r0 = e.reference.episode;
+                for (at, moment) in [(At::Drop, e.drop), (At::Lowest, e.lowest)] {
+                    let r1 = moment.episode;
+                    if r0 != f.boundary && r1 != f.boundary {
+                        continue;
+                    }
+                    let what = format!("{source} seed {seed} event {} at {at:?}", i + 1);
+                    let x = explain_event(&cll, i + 1, e, at).unwrap();
+                    let truth: Vec<usize> =
+                        (0..f.masks[r0].len()).filter(|&s| f.masks[r0][s] != f.masks[r1][s]).collect();
+                    let mut named: Vec<usize> = x.pairs.iter().map(|p| usize::from(p.state)).collect();
+                    named.sort_unstable();
+                    assert_eq!(named, truth, "{what}: {x:?}");
+                    for p in &x.pairs {
+                        let s = usize::from(p.state);
+                        assert_eq!(
+                            (p.before.clone(), p.after.clone()),
+                            (mask_text(f.masks[r0][s]), mask_text(f.masks[r1][s])),
+                            "{what}: bit {s}"
+                        );
+                        let cause = p.cause.map(|c| cll_lab::named::Named::name(c).to_string());
+                        assert_eq!(
+                            (p.changed_at, p.at_layer_start, cause),
+                            last_change(&f, s, r0, r1, final_layer),
+                            "{what}: bit {s}"
+                        );
+                    }
+                    assert_eq!(x.unrestored_score, moment.score, "{what}");
+                    if let Some(score) = bits_score(&f.masks[r0], e.subtask) {
+                        assert_eq!(x.restored_all_score, score, "{what}");
+                        assert_eq!(x.reference_policy_score, score, "{what}");
+                        if x.reference_measured_by == cll_lab::experiment::explain::Measured::Evaluation {
+                            assert_eq!(score, e.reference.score, "{what}");
+                        }
+                        let given_back = if score == e.reference.score {
+                            "reference score given back"
+                        } else {
+                            "a training reference its bits do not score"
+                        };
+                        *counts.entry(given_back).or_default() += 1;
+                    }
+                    if e.layer + 1 < final_layer {
+                        // Before the final layer the twins are one run: the same explanation.
+                        let twin = ll_events.iter().position(|t| t == e).unwrap_or_else(|| panic!("{what}: not in LL"));
+                        assert_eq!(explain_event(&ll, twin + 1, e, at).as_ref(), Some(&x), "{what}");
+                        *counts.entry("before the final layer, as LL").or_default() += 1;
+                    }
+                    if r0 == f.boundary {
+                        *counts.entry("reference at the boundary").or_default() += 1;
+                    }
+                    if x.pairs.iter().any(|p| p.changed_at == Some(f.boundary) && p.at_layer_start.is_none()) {
+                        *counts.entry("changed on the boundary episode").or_default() += 1;
+                    }
+                    if x.pairs.iter().any(|p| p.at_layer_start.is_some()) {
+                        *counts.entry("changed by averaging").or_default() += 1;
+                    }
+                }
+            }
+        }
+    }
+    eprintln!("{counts:?}");
+    for (what, least) in [
+        ("reference at the boundary", 8),
+        ("changed on the boundary episode", 2),
+        ("changed by averaging", 2),
+        ("before the final layer, as LL", 2),
+        ("reference score given back", 8),
+    ] {
+        assert!(counts.get(what).copied().unwrap_or(0) >= least, "{what}: {counts:?}");
+    }
+}
+
+/// A pair's history under Q-learning with CLL is the frames' sequence of its greedy action:
+/// the averaging layer's last episode changes it as that episode's scores measured it, and the
+/// averaging after it is a change of its own at the final layer's start; the values it gives at
+/// the layer ends are the frames' there.
+#[test]
+fn a_pair_history_across_the_averaging_boundary_is_the_frames_sequence() {
+    let mut averaged = 0;
+    for seed in 1..=40u64 {
+        let overrides = Overrides::default().learner(LearnerKind::Q).seed(seed);
+        let mut cll = unfinished("lotz-8", &overrides.clone().memory(MemoryKind::Cll));
+        let mut ll = unfinished("lotz-8", &overrides.memory(MemoryKind::Ll));
+        let f = frames(&mut cll, &mut ll);
+        let final_layer = cll.setup().layers.len();
+        for state in 0..8u16 {
+            let s = usize::from(state);
+            let mut truth = Vec::new();
+            let mut now = 0u8;
+            for (e, masks) in f.masks.iter().enumerate() {
+                if masks[s] != now {
+                    let flags = f.marks[e][s];
+                    let cause = if flags & cll_lab::learners::marks::FROM_LTM != 0 {
+                        "ltm"
+                    } else if flags & cll_lab::learners::marks::NEW != 0 || now == 0 {
+                        "first_visit"
+                    } else {
+                        "q_update"
+                    };
+                    truth.push((e, None, mask_text(now), mask_text(masks[s]), cause));
+                    now = masks[s];
+                }
+                if e == f.boundary && f.averaged[s] != now {
+                    truth.push((e, Some(final_layer), mask_text(now), mask_text(f.averaged[s]), "averaging"));
+                    now = f.averaged[s];
+                    averaged += 1;
+                }
+            }
+            let history = cll_lab::experiment::explain::pair_history(&cll, 0, state).unwrap();
+            let got: Vec<_> = history
+                .history
+                .iter()
+                .map(|c| {
+                    (
+                        c.episode,
+                        c.at_layer_start,
+                        c.before.clone(),
+                        c.after.clone(),
+                        cll_lab::named::Named::name(c.cause),
+                    )
+                })
+                .collect();
+            assert_eq!(got, truth, "seed {seed} bit {state}");
+            let ends: Vec<Option<String>> =
+                cll.layer_ends().iter().map(|e| mask_text(f.masks[e.end_episode as usize - 1][s])).collect();
+            let said: Vec<Option<String>> = history.pair.layer_ends.iter().map(|e| e.action.clone()).collect();
+            assert_eq!(said, ends, "seed {seed} bit {state}");
+        }
+    }
+    assert!(averaged >= 10, "{averaged} changes by averaging");
+}
+
+/// The averaging boundary's known cases: on lotz-8, seed 665's second event (tz 4 → 1) is
+/// bit 6 alone, whose restoring gives tz 4 back; seed 552's first event (lo 4 → 0 on the last
+/// episode of the layer that averages) has the same causes and episodes under CLL as under LL,
+/// and the history of its bit 0 keeps that episode's change.
+#[test]
+fn the_known_averaging_boundary_cases_are_explained_by_their_frames() {
+    use cll_lab::experiment::explain::Request;
+    let run = |seed: u64, memory: MemoryKind| {
+        finished("lotz-8", &Overrides::default().learner(LearnerKind::Q).memory(memory).seed(seed), None)
+    };
+    let lab = run(665, MemoryKind::Cll);
+    let x = explain(&lab, &Request { event: Some(2), ..Default::default() }).unwrap().events.unwrap().remove(0);
+    assert_eq!((x.reference.episode, x.reference.score, x.drop.score), (1214, 4.0, 1.0));
+    assert_eq!(x.pairs.iter().map(|p| p.state).collect::<Vec<_>>(), vec![6], "{x:?}");
+    assert_eq!((x.restored_all_score, x.reference_policy_score), (4.0, 4.0));
+    assert_eq!(x.restoring.map(|r| r.pairs), Some(vec![(0, 6)]));
+    let markdown = explain(&lab, &Request { event: Some(2), ..Default::default() }).unwrap().to_markdown();
+    assert!(!markdown.contains("change of measure") && !markdown.contains("the same at both"), "{markdown}");
+
+    let causes = |lab: &Lab| {
+        let x = explain(lab, &Request { event: Some(1), ..Default::default() }).unwrap().events.unwrap().remove(0);
+        x.pairs.iter().map(|p| (p.state, p.changed_at, p.at_layer_start, p.cause)).collect::<Vec<_>>()
+    };
+    let (cll, ll) = (run(552, MemoryKind::Cll), run(552, MemoryKind::Ll));
+    let q = Some(cll_lab::experiment::explain::Cause::QUpdate);
+    assert_eq!(causes(&cll), vec![(0, Some(287), None, q), (5, Some(287), None, q)]);
+    assert_eq!(causes(&cll), causes(&ll));
+    let history = |lab: &Lab| {
+        let pair = Request { pair: Some(("0".into(), 0)), ..Default::default() };
+        explain(lab, &pair).unwrap().history.unwrap()
+    };
+    let (h_cll, h_ll) = (history(&cll), history(&ll));
+    let upto = |h: &cll_lab::experiment::explain::PairHistory| {
+        h.history.iter().filter(|c| c.episode <= 287 && c.at_layer_start.is_none()).cloned().collect::<Vec<_>>()
+    };
+    assert_eq!(upto(&h_cll), upto(&h_ll));
+    let at_287: Vec<_> =
+        h_cll.history.iter().filter(|c| c.episode == 287).map(|c| (c.at_layer_start, c.cause)).collect();
+    assert_eq!(
+        at_287,
+        vec![
+            (None, cll_lab::experiment::explain::Cause::QUpdate),
+            (Some(3), cll_lab::experiment::explain::Cause::Averaging)
+        ]
+    );
+    assert_eq!(h_cll.pair.layer_ends[1].action.as_deref(), Some("0"), "L2 ends on the change of episode 287");
+}

@@ -222,12 +222,15 @@ impl<D: Domain> Engine<D> {
             kept.push(self.core.parent.clone());
         }
         let cll = self.setup.memory() == MemoryKind::Cll && self.prefix_tables.is_none();
+        let mut before_averaging = None;
         if cll && !final_layer {
             let tag = u16::try_from(layer).unwrap_or(u16::MAX);
             for (ltm, table) in self.core.ltm.iter_mut().zip(&self.core.parent) {
                 ltm.store_layer(table, tag);
             }
             if !ea && layer + 2 == self.setup.layers.len() {
+                // Kept: the layer's last scores measured these tables, not the averaged ones.
+                before_averaging = Some(self.core.parent.clone());
                 for (table, ltm) in self.core.parent.iter_mut().zip(&self.core.ltm) {
                     average_from_long_term(table, ltm);
                 }
@@ -245,6 +248,7 @@ impl<D: Domain> Engine<D> {
             scores,
             reevaluated,
             policies,
+            before_averaging,
             ltm_entries: self.core.ltm.iter().map(LongTermMemory::len).collect(),
             counters: self.core.counters,
         });

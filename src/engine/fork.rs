@@ -95,7 +95,11 @@ impl<D: Domain> Engine<D> {
                 }
             }
         }
-        if q && !tables.is_empty() {
+        if let Some(last) = tables.last().filter(|_| q) {
+            let penultimate = tables.len() - 1;
+            if let Some(end) = self.layer_ends.iter_mut().find(|e| e.layer == penultimate) {
+                end.before_averaging = Some(last.clone());
+            }
             average_all(&mut self.core.parent, &ltm);
         }
         self.core.ltm = ltm;

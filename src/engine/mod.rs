@@ -147,6 +147,18 @@ impl<D: Domain> Engine<D> {
         &self.layer_ends
     }
 
+    /// Every agent's policy as the latest curve row measured it: the present one, but right
+    /// after the layer end at which CLL averaged Q-values back into the tables, the tables
+    /// before that averaging ([`LayerEnd::before_averaging`]).
+    pub fn recorded_policies(&self) -> &[WorkingMemory] {
+        let position = self.core.position;
+        self.layer_ends
+            .last()
+            .filter(|e| e.end_episode == position.episode && !position.in_episode)
+            .and_then(|e| e.before_averaging.as_deref())
+            .unwrap_or(&self.core.parent)
+    }
+
     /// Counts the EA's mutations that draw a pair an earlier layer's end had, from now on.
     pub fn count_prior_draws(&mut self) {
         self.prior_draws = true;

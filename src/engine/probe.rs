@@ -74,7 +74,8 @@ impl<D: Domain> Engine<D> {
         }
         let (rng, played, training) = replay.capture.take()?.taken?;
         let (policy, kind) = match training {
-            Some(training) => (at_row.core.parent.clone(), Kind::Training(training, at_row.core.ltm.clone())),
+            // The policy the episode left, before any averaging at its layer's end.
+            Some(training) => (at_row.recorded_policies().to_vec(), Kind::Training(training, at_row.core.ltm.clone())),
             None => (played.clone(), Kind::Evaluation),
         };
         Some(Probe { row, subtask, recorded, policy, played, rng, kind })

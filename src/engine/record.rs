@@ -105,6 +105,11 @@ pub struct LayerEnd {
     pub reevaluated: Option<Vec<f64>>,
     /// Every agent's policy at the layer's end.
     pub policies: Vec<PolicySnapshot>,
+    /// Q-learning under CLL, at the end of the layer before the final one: every agent's table
+    /// as the layer's last episode left it, before the stored values were averaged back into
+    /// it. That is the policy the layer's last scores measured; the run goes on from the
+    /// averaged one.
+    pub before_averaging: Option<Vec<WorkingMemory>>,
     /// Long-term memory size of every agent after the layer's store.
     pub ltm_entries: Vec<usize>,
     /// The run's totals when the layer ended.

@@ -134,6 +134,7 @@ mod tests {
             scores: vec![],
             reevaluated: None,
             policies: vec![PolicySnapshot { masks: masks.to_vec() }],
+            before_averaging: None,
             ltm_entries: vec![0],
             counters: Default::default(),
         }

@@ -185,7 +185,9 @@ fn restore(policy: &mut [WorkingMemory], from: &[WorkingMemory], agent: usize, s
 
 /// Replays the run from the reference's row to `drop_row`, episode by episode, and notes for
 /// each changed pair the last episode its pair changed, whether a layer's start changed it, and
-/// why.
+/// why. Each row is compared as it was measured: where CLL averaged Q-values back at the end of
+/// the layer before the final one, the layer's last episode is its own change and the averaging
+/// another, at the final layer's start.
 fn trace_changes(
     lab: &Lab,
     reference: &Probe,
@@ -193,32 +195,41 @@ fn trace_changes(
     changed: &[(usize, StateId)],
 ) -> Vec<(Option<usize>, Option<usize>, Option<Cause>)> {
     let mut out = vec![(None, None, None); changed.len()];
+    let masks = |policies: &[WorkingMemory]| -> Vec<ActionMask> {
+        changed.iter().map(|&(a, s)| mask(policies, a, s)).collect()
+    };
+    let mut note = |now: &[ActionMask],
+                    previous: &mut [ActionMask],
+                    at: (usize, Option<usize>),
+                    cause: &dyn Fn(usize, ActionMask) -> Cause| {
+        for (i, (&now, before)) in now.iter().zip(previous.iter_mut()).enumerate() {
+            if now != *before {
+                out[i] = (Some(at.0), at.1, Some(cause(i, *before)));
+                *before = now;
+            }
+        }
+    };
     let mut replay = lab.clone();
     replay.seek(Moment { episode: reference.row as u64 + 1, time_step: 0 });
-    let masks_now =
-        |lab: &Lab| -> Vec<ActionMask> { changed.iter().map(|&(a, s)| mask(lab.snapshot().policies, a, s)).collect() };
-    let final_layer = lab.setup().layers.len();
-    let mut note =
-        |now: &[ActionMask], previous: &mut Vec<ActionMask>, at: usize, cause: &dyn Fn(usize, ActionMask) -> Cause| {
-            for (i, (&now, before)) in now.iter().zip(previous.iter_mut()).enumerate() {
-                if now != *before {
-                    let cause = cause(i, *before);
-                    out[i] = (Some(at), (cause == Cause::Averaging).then_some(final_layer), Some(cause));
-                    *before = now;
-                }
-            }
-        };
-    // What the reference's evaluation played may differ from the policy after its row: CLL's
-    // Q-averaging runs after a layer's last evaluation, at the final layer's start.
-    let mut previous: Vec<ActionMask> = changed.iter().map(|&(a, s)| mask(&reference.policy, a, s)).collect();
-    note(&masks_now(&replay), &mut previous, reference.row, &|_, _| Cause::Averaging);
+    let mut previous = masks(&reference.policy);
     for episode in reference.row + 1..=drop_row {
-        let ends_before = replay.layer_ends().len();
+        if averaged_after(&replay, episode - 1) {
+            let layer = replay.position().layer + 1;
+            note(&masks(replay.snapshot().policies), &mut previous, (episode - 1, Some(layer)), &|_, _| {
+                Cause::Averaging
+            });
+        }
         replay.run_episode();
-        let ended = replay.layer_ends().len() > ends_before;
-        let now = masks_now(&replay);
-        let cause = |i: usize, before: ActionMask| Cause::of(&replay, changed[i].0, changed[i].1, before, ended);
-        note(&now, &mut previous, episode, &cause);
+        let now = masks(replay.recorded_policies());
+        let cause = |i: usize, before: ActionMask| Cause::of(&replay, changed[i].0, changed[i].1, before);
+        note(&now, &mut previous, (episode, None), &cause);
     }
     out
+}
+
+/// Whether `lab` stands just after episode `episode` (0-based) ended the layer at which CLL
+/// averaged stored Q-values back into the tables.
+pub(super) fn averaged_after(lab: &Lab, episode: usize) -> bool {
+    lab.layer_ends().last().is_some_and(|e| e.before_averaging.is_some() && e.end_episode == episode as u64 + 1)
+        && lab.moment() == Moment { episode: episode as u64 + 1, time_step: 0 }
 }

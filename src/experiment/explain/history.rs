@@ -84,31 +84,43 @@ pub fn pair_history(lab: &Lab, agent: usize, state: u16) -> Option<PairHistory> 
     let end = lab.moment();
     let mut replay = lab.clone();
     replay.rewind(crate::engine::Moment::default());
-    let pair = |lab: &Lab| -> ActionMask { lab.snapshot().policies.get(agent).map_or(0, |t| t.pair_mask(state_id)) };
-    let mut previous = pair(&replay);
+    let pair = |policies: &[crate::memory::WorkingMemory]| -> ActionMask {
+        policies.get(agent).map_or(0, |t| t.pair_mask(state_id))
+    };
+    let mut previous = pair(replay.snapshot().policies);
     let mut history = Vec::new();
     while !replay.is_finished() && replay.moment() < end {
-        let ends_before = replay.layer_ends().len();
         replay.run_episode();
-        let now = pair(&replay);
-        if now == previous {
-            continue;
-        }
-        let layer_started = replay.layer_ends().len() > ends_before;
-        let cause = Cause::of(&replay, agent, state_id, previous, layer_started);
         let snap = replay.snapshot();
         let episode = snap.curve.len().saturating_sub(1);
-        let scores =
+        let scores: Vec<(String, f64)> =
             info.subtasks.iter().zip(snap.curve.episode(episode)).map(|(s, v)| (s.id.to_string(), *v)).collect();
-        history.push(PairChange {
-            episode,
-            at_layer_start: (cause == Cause::Averaging).then(|| replay.layer_ends().len() + 1),
-            before: info.mask_text(previous),
-            after: info.mask_text(now),
-            cause,
-            scores,
-        });
-        previous = now;
+        // The episode's own change, as its scores measured it; then CLL's averaging at the end
+        // of the layer before the final one, which the final layer starts from.
+        let measured = pair(replay.recorded_policies());
+        if measured != previous {
+            history.push(PairChange {
+                episode,
+                at_layer_start: None,
+                before: info.mask_text(previous),
+                after: info.mask_text(measured),
+                cause: Cause::of(&replay, agent, state_id, previous),
+                scores: scores.clone(),
+            });
+            previous = measured;
+        }
+        let now = pair(snap.policies);
+        if now != previous && super::attribute::averaged_after(&replay, episode) {
+            history.push(PairChange {
+                episode,
+                at_layer_start: Some(replay.position().layer + 1),
+                before: info.mask_text(previous),
+                after: info.mask_text(now),
+                cause: Cause::Averaging,
+                scores,
+            });
+            previous = now;
+        }
     }
     let layer_ends = lab
         .layer_ends()

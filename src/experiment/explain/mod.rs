@@ -20,9 +20,9 @@ pub use history::{LayerEndValue, LongTermValue, Pair, PairChange, PairHistory, p
 use crate::ids::StateId;
 use crate::lab::Lab;
 use crate::learners::marks;
-use crate::memory::{ActionMask, PairOrigin};
+use crate::memory::ActionMask;
 use crate::metrics::events::Point;
-use crate::scenario::{LearnerKind, MemoryKind};
+use crate::scenario::LearnerKind;
 
 /// Schema id of `cll explain --format json`.
 pub const EXPLAIN_SCHEMA: &str = "cll-explain/1";
@@ -58,23 +58,16 @@ crate::named!(
 
 impl Cause {
     /// Why `agent`'s pair in `state` changed in the episode `lab` has just run, `before` being
-    /// its mask before; `layer_ended` says whether that episode ended a layer.
-    fn of(lab: &Lab, agent: usize, state: StateId, before: ActionMask, layer_ended: bool) -> Self {
-        let setup = lab.setup();
-        let q = setup.learner() == LearnerKind::Q;
-        // CLL's Q-averaging runs at the end of the layer before the final one.
-        let averaged =
-            q && setup.memory() == MemoryKind::Cll && layer_ended && lab.layer_ends().len() + 1 == setup.layers.len();
+    /// its mask before. CLL's averaging at a layer's end is not an episode's doing: the callers
+    /// tell it apart by comparing the recorded policy with the present one.
+    fn of(lab: &Lab, agent: usize, state: StateId, before: ActionMask) -> Self {
         let snap = lab.snapshot();
         let flags = snap.marks.get(agent).and_then(|m| m.get(state.index())).copied().unwrap_or(0);
-        let origin = snap.policies.get(agent).and_then(|t| t.origin(state));
-        if averaged && origin == Some(PairOrigin::LongTerm) {
-            Cause::Averaging
-        } else if flags & marks::FROM_LTM != 0 {
+        if flags & marks::FROM_LTM != 0 {
             Cause::Ltm
         } else if flags & marks::NEW != 0 || before == 0 {
             Cause::FirstVisit
-        } else if q {
+        } else if lab.setup().learner() == LearnerKind::Q {
             Cause::QUpdate
         } else {
             Cause::Mutation

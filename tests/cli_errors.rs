@@ -455,3 +455,24 @@ fn tui_refuses_batch_options_without_from_and_run_options_with_it() {
         assert!(stderr.contains(message), "{args:?}: {stderr}");
     }
 }
+
+/// Options of `explain` that belong together are refused apart (exit 2), naming what is needed.
+#[test]
+fn explain_refuses_batch_options_without_from_and_run_options_with_it() {
+    for (args, message) in [
+        (&["explain", "lotz-8", "--run", "2"][..], "--run and --line explain a run of a batch file"),
+        (&["explain", "--from", "b.jsonl"][..], "--from needs the run to explain: --run I or --line L"),
+        (&["explain", "--from", "b.jsonl", "--run", "0", "--seed", "5"][..], "cannot be used with"),
+        (&["explain", "--from", "b.jsonl", "--run", "0", "--memory", "cll"][..], "cannot be used with"),
+        (&["explain", "--from", "b.jsonl", "--run", "0", "lotz-8"][..], "cannot be used with"),
+        (&["explain", "--from", "b.jsonl", "--run", "0", "--line", "1"][..], "cannot be used with"),
+        (&["explain"][..], "<SCENARIO>"),
+        (&["explain", "lotz-8", "--pair", "bitstring:bit 30"][..], "no state \"bit 30\"; a state is its id (0 to 7)"),
+        (&["explain", "lotz-8", "--pair", "bitstring:"][..], "expected AGENT:STATE"),
+    ] {
+        let (code, stderr) = cll(args);
+        assert_eq!(code, 2, "{args:?}: {stderr}");
+        assert!(stderr.contains(message), "{args:?}: {stderr}");
+        assert!(!stderr.contains("panicked"), "{stderr}");
+    }
+}

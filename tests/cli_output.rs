@@ -110,3 +110,34 @@ fn the_readmes_shown_outputs_are_what_the_commands_print() {
     }
     assert!(checked >= 1);
 }
+
+/// `explain --from` explains a batch's run as the batch ran it: the same output as naming its
+/// scenario, choices and run seed; by `--line` too. `--pair` takes a state's words for its id.
+#[test]
+fn explain_from_a_batch_is_the_run_it_records_and_pairs_take_state_words() {
+    let dir = std::env::temp_dir().join(format!("cll-cli-output-explain-from-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("q.jsonl");
+    let file = file.to_str().unwrap();
+    cll(&["batch", "lotz-8", "--learner", "q", "--memory", "cll", "--runs", "2", "--out", file]);
+    let records: Vec<serde_json::Value> =
+        std::fs::read_to_string(file).unwrap().lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    for (line, record) in records.iter().enumerate() {
+        let (run, seed) = (record["run"].as_u64().unwrap().to_string(), record["seed"].as_u64().unwrap().to_string());
+        let direct =
+            cll(&["explain", "lotz-8", "--learner", "q", "--memory", "cll", "--seed", &seed, "--format", "json"]);
+        assert_eq!(cll(&["explain", "--from", file, "--run", &run, "--format", "json"]), direct, "run {run}");
+        let line = (line + 1).to_string();
+        assert_eq!(cll(&["explain", "--from", file, "--line", &line, "--format", "json"]), direct, "run {run}");
+    }
+    std::fs::remove_dir_all(&dir).ok();
+    assert_eq!(records.len(), 2);
+    let by_words = cll(&["explain", "lotz-8", "--memory", "ll", "--pair", "bitstring:BIT  3"]);
+    assert_eq!(by_words, cll(&["explain", "lotz-8", "--memory", "ll", "--pair", "0:3"]));
+    // States 1 and 17 are both "airborne low" in words (a buffer of none or of one cell); a UAV
+    // deciding is never without one, so the run meets only 17 (REFERENCE-SIM §3).
+    let uav = ["explain", "uav-quick", "--learner", "q", "--episodes", "20"];
+    let words = cll(&[&uav[..], &["--pair", "B:airborne low"]].concat());
+    assert!(words.contains("## History of B in state airborne low (17)"), "{words}");
+    assert_eq!(words, cll(&[&uav[..], &["--pair", "B:17"]].concat()));
+}

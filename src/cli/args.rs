@@ -230,12 +230,23 @@ pub enum Command {
     /// drop, and what restoring them gives back (or one pair's history with --pair).
     Explain {
         /// Built-in scenario name or path to a scenario JSON file.
-        scenario: String,
+        #[arg(required_unless_present = "from", conflicts_with = "from")]
+        scenario: Option<String>,
         #[command(flatten)]
         choices: Choices,
         /// Replace every layer's episode budget.
         #[arg(long, value_parser = clap::value_parser!(u64).range(1..=1_000_000_000))]
         episodes: Option<u64>,
+        /// Explain a run of a batch file instead (with --run or --line): its scenario, choices
+        /// and seed, as the batch ran it (the record checked as `tui --from` checks it).
+        #[arg(long, conflicts_with_all = ["seed", "learner", "profile", "memory", "episodes", "set"])]
+        from: Option<String>,
+        /// The run of --from to explain (its run number in the batch, from 0).
+        #[arg(long, conflicts_with = "line")]
+        run: Option<u64>,
+        /// The record of --from on this line (1-based), for a file that holds several batches.
+        #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
+        line: Option<u64>,
         /// Only events of this subtask.
         #[arg(long)]
         subtask: Option<String>,
@@ -245,9 +256,10 @@ pub enum Command {
         /// Only the K-th event of the run (1-based).
         #[arg(long)]
         event: Option<usize>,
-        /// The history of one pair instead: AGENT:STATE (agent name or index, state id).
+        /// The history of one pair instead: AGENT:STATE (agent name or index; state id or its
+        /// words as the lab shows them, `B:airborne low`).
         #[arg(long, value_parser = parse_pair, conflicts_with_all = ["subtask", "layer", "event", "at"])]
-        pair: Option<(String, u16)>,
+        pair: Option<(String, String)>,
         /// Compare the pairs at the drop's first episode or at its lowest score.
         #[arg(long, value_parser = named::<crate::experiment::explain::At>(), default_value = "drop")]
         at: crate::experiment::explain::At,
@@ -454,12 +466,11 @@ pub(super) fn parse_size(text: &str) -> std::result::Result<(u16, u16), String> 
     crate::replay::script::parse_size(text).ok_or_else(|| format!("expected {range}, got {text:?}"))
 }
 
-pub(super) fn parse_pair(text: &str) -> Result<(String, u16), String> {
-    let bad = || format!("expected AGENT:STATE (an agent name or index, a state id 0 to 65535), got {text:?}");
+pub(super) fn parse_pair(text: &str) -> Result<(String, String), String> {
+    let bad = || format!("expected AGENT:STATE (an agent name or index, a state id or its words), got {text:?}");
     let (agent, state) = text.split_once(':').ok_or_else(bad)?;
-    let state = state.trim().parse::<u16>().map_err(|_| bad())?;
-    if agent.trim().is_empty() {
+    if agent.trim().is_empty() || state.trim().is_empty() {
         return Err(bad());
     }
-    Ok((agent.trim().to_string(), state))
+    Ok((agent.trim().to_string(), state.trim().to_string()))
 }

@@ -190,12 +190,44 @@ pub fn run(cli: Cli, out: &mut impl Write) -> Result<()> {
                 crate::ui::run_lesson(lesson, present)
             }
         }
-        Some(Command::Explain { scenario, choices, episodes, subtask, layer, event, pair, at, format }) => {
-            let mut lab = Lab::open(&scenario, &choices.overrides(episodes))?;
-            lab.navigate();
-            lab.run_to_end();
-            let request = crate::experiment::explain::Request { subtask, layer, event, pair, at };
-            let explanation = crate::experiment::explain::explain(&lab, &request)?;
+        Some(Command::Explain {
+            scenario,
+            choices,
+            episodes,
+            from,
+            run,
+            line,
+            subtask,
+            layer,
+            event,
+            pair,
+            at,
+            format,
+        }) => {
+            let lab = match (scenario, from, run, line) {
+                (_, Some(file), Some(run), None) => {
+                    Lab::new(crate::experiment::record::reopen(Path::new(&file), Pick::Run(run))?.0)
+                }
+                (_, Some(file), None, Some(line)) => {
+                    Lab::new(crate::experiment::record::reopen(Path::new(&file), Pick::Line(line as usize))?.0)
+                }
+                (_, Some(_), ..) => {
+                    return Err(Error::Usage("--from needs the run to explain: --run I or --line L".into()));
+                }
+                (_, None, Some(_), _) | (_, None, _, Some(_)) => {
+                    return Err(Error::Usage(
+                        "--run and --line explain a run of a batch file: give it with --from FILE".into(),
+                    ));
+                }
+                (Some(scenario), None, None, None) => Lab::open(&scenario, &choices.overrides(episodes))?,
+                (None, None, None, None) => {
+                    return Err(Error::Usage(
+                        "explain: name a scenario, or a batch's run with --from FILE --run I".into(),
+                    ));
+                }
+            };
+            let request = crate::experiment::explain::Request { subtask, layer, event, pair: None, at };
+            let explanation = crate::experiment::explain::run_and_explain(lab, request, pair)?;
             let text = match format {
                 ExplainFormat::Json => pretty_json(&explanation)?,
                 ExplainFormat::Md => explanation.to_markdown(),

@@ -87,7 +87,11 @@ fn event_section(e: &ExplainedEvent) -> String {
             k => format!("all {k} changed pairs"),
         }
     );
-    let named = |r: &super::Restoring| r.pairs.iter().map(|(a, s)| format!("{a}:{s}")).collect::<Vec<_>>().join(" ");
+    // Agents by name, as the table names them (`B:17`).
+    let agent =
+        |a: usize| e.pairs.iter().find(|p| p.agent == a).map_or_else(|| a.to_string(), |p| p.agent_name.clone());
+    let named =
+        |r: &super::Restoring| r.pairs.iter().map(|&(a, s)| format!("{}:{s}", agent(a))).collect::<Vec<_>>().join(" ");
     out += &match &e.restoring {
         Some(r) if e.restored_all_score < e.ended_from => format!(
             ": restoring them all does not end the drop (the pairs interfere), but restoring {} ({}) does: {}.\n",

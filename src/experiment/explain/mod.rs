@@ -252,6 +252,91 @@ pub fn compact(actions: Option<&str>) -> String {
     }
 }
 
+/// The states `text` may name for `--pair`: its id, or every state its words name as the lab
+/// shows them (any case, spaces as they come; a domain may give unreachable states the words
+/// of a reachable one). An id the domain does not have is left for [`explain`] to refuse.
+pub fn states_named(lab: &Lab, text: &str) -> crate::error::Result<Vec<u16>> {
+    if let Ok(id) = text.trim().parse::<u16>() {
+        return Ok(vec![id]);
+    }
+    let words = |t: &str| t.split_whitespace().map(str::to_lowercase).collect::<Vec<_>>().join(" ");
+    let wanted = words(text);
+    let states = u16::try_from(lab.snapshot().info.states).unwrap_or(u16::MAX);
+    let labels: Vec<(u16, String)> = (0..states).map(|s| (s, lab.state_label(StateId(s)))).collect();
+    let named: Vec<u16> = labels.iter().filter(|(_, l)| words(l) == wanted).map(|(s, _)| *s).collect();
+    if !named.is_empty() {
+        return Ok(named);
+    }
+    let near: Vec<String> = labels
+        .iter()
+        .filter(|(_, l)| words(l).contains(&wanted))
+        .take(6)
+        .map(|(_, l)| format!("{:?}", crate::text::clean(l)))
+        .collect();
+    let shown = if near.is_empty() {
+        labels.iter().take(3).map(|(_, l)| format!("{:?}", crate::text::clean(l))).collect::<Vec<_>>().join(", ")
+    } else {
+        near.join(", ")
+    };
+    Err(crate::error::Error::Usage(format!(
+        "--pair: no state {:?}; a state is its id (0 to {}) or its words as the lab shows them ({}{})",
+        crate::text::clean(text),
+        states.saturating_sub(1),
+        if near.is_empty() { "such as " } else { "those with these words: " },
+        shown
+    )))
+}
+
+/// Of the states `text` named ([`states_named`]), the one the run met: the only one, or the
+/// only one any agent's policy held at a layer end or holds now.
+pub fn state_met(lab: &Lab, text: &str, named: &[u16]) -> crate::error::Result<u16> {
+    if let [only] = named {
+        return Ok(*only);
+    }
+    let snap = lab.snapshot();
+    let met = |s: u16| {
+        snap.policies.iter().any(|t| t.pair_mask(StateId(s)) != 0)
+            || lab
+                .layer_ends()
+                .iter()
+                .any(|e| e.policies.iter().any(|p| p.masks.get(usize::from(s)).is_some_and(|m| *m != 0)))
+    };
+    let met: Vec<u16> = named.iter().copied().filter(|&s| met(s)).collect();
+    match met.as_slice() {
+        [only] => Ok(*only),
+        _ => Err(crate::error::Error::Usage(format!(
+            "--pair: {:?} names states {} ({}); give the id",
+            crate::text::clean(text),
+            named.iter().map(u16::to_string).collect::<Vec<_>>().join(", "),
+            if met.is_empty() {
+                "the run met none of them".to_string()
+            } else {
+                format!("the run met {}", met.iter().map(u16::to_string).collect::<Vec<_>>().join(", "))
+            }
+        ))),
+    }
+}
+
+/// Runs `lab` to its end and explains it; `pair` (agent, state id or words) asks for a pair's
+/// history. Words that name no state are refused before the run, those that name several
+/// states the run met after it.
+pub fn run_and_explain(
+    mut lab: Lab,
+    mut request: Request,
+    pair: Option<(String, String)>,
+) -> crate::error::Result<Explanation> {
+    let named = match &pair {
+        Some((_, state)) => states_named(&lab, state)?,
+        None => Vec::new(),
+    };
+    lab.navigate();
+    lab.run_to_end();
+    if let Some((agent, state)) = pair {
+        request.pair = Some((agent, state_met(&lab, &state, &named)?));
+    }
+    explain(&lab, &request)
+}
+
 /// The explanation of a finished run's events (or of one pair's history).
 pub fn explain(lab: &Lab, request: &Request) -> crate::error::Result<Explanation> {
     use crate::error::Error;

@@ -6,6 +6,7 @@
 use serde::Deserialize;
 
 use crate::claim::Claim;
+use crate::claim::runs::Runs;
 use crate::error::{Error, InputError, Result};
 use crate::lab::Lab;
 use crate::metrics::ForgettingEvent;
@@ -242,7 +243,7 @@ pub fn parse(text: &str, file: &str) -> Result<Lesson> {
         for (j, text) in step.expect.iter().enumerate() {
             let at = format!("steps[{i}].expect[{j}]");
             let claim = parse_claim(text).map_err(|m| problem(file, &at, m))?;
-            crate::claim::runs::Runs::check(&claim, &run, request).map_err(|m| problem(file, &at, m))?;
+            Runs::check(&claim, &run, request).map_err(|m| problem(file, &at, m))?;
         }
         let layers = run.setup().layers.len();
         match &step.when {
@@ -270,7 +271,82 @@ pub fn parse(text: &str, file: &str) -> Result<Lesson> {
             _ => {}
         }
     }
+    plan(&lesson, file)?;
     Ok(lesson)
+}
+
+/// The runs a lesson's claims read besides those on screen, planned (none is run): what the
+/// guided lab measures them with.
+pub fn claim_runs(lesson: &Lesson) -> Runs {
+    // A lesson that loaded was planned once already, under the same limits.
+    plan(lesson, &lesson.name).unwrap_or_default()
+}
+
+/// Plans every run `lesson` opens or its claims read, step by step, and refuses it at the first
+/// run or claim that takes its cost over the limit (docs/limits.md): the estimate of every run,
+/// on screen or read by a claim, each counted once.
+fn plan(lesson: &Lesson, file: &str) -> Result<Runs> {
+    let limit = crate::limits::current().lesson_steps;
+    let mut runs = Runs::default();
+    let mut total = 0u64;
+    let over = |total: u64, at: String, what: String| {
+        problem(
+            file,
+            at,
+            format!(
+                "the lesson's runs may simulate up to {total} agent decisions with {what}, over the limit of {limit} for a lesson (--max-lesson-steps raises it)"
+            ),
+        )
+    };
+    let mut request = &lesson.run;
+    let mut on_screen = opened(request, "run", file)?;
+    total = total.saturating_add(on_screen.agent_steps);
+    if total > limit {
+        return Err(over(total, "run".into(), format!("its run ({})", on_screen.label)));
+    }
+    for (i, step) in lesson.steps.iter().enumerate() {
+        if let Some(open) = &step.open {
+            let at = format!("steps[{i}].open");
+            on_screen = opened(open, &at, file)?;
+            request = open;
+            total = total.saturating_add(on_screen.agent_steps);
+            if total > limit {
+                return Err(over(total, at, format!("this run ({})", on_screen.label)));
+            }
+        }
+        for (j, claim) in step.claims().iter().enumerate() {
+            let at = format!("steps[{i}].expect[{j}]");
+            let mut added = Vec::new();
+            for term in claim.terms().iter().filter(|t| !t.pick.is_on_screen(on_screen.memory, on_screen.learner)) {
+                added.push(runs.plan(request, term).map_err(|m| problem(file, &at, m))?);
+            }
+            total = added.iter().fold(total, |sum, a| sum.saturating_add(a.agent_steps()));
+            if total > limit {
+                let what: Vec<String> =
+                    added.iter().map(|a| format!("{} runs of {} up to {} each", a.runs, a.scenario, a.each)).collect();
+                return Err(over(total, at, format!("this claim's new runs ({})", what.join(", "))));
+            }
+        }
+    }
+    Ok(runs)
+}
+
+/// A run a lesson shows: what it may cost, and which of the runs a claim names it is.
+struct OnScreen {
+    agent_steps: u64,
+    label: String,
+    memory: MemoryKind,
+    learner: crate::scenario::LearnerKind,
+}
+
+fn opened(request: &Request, at: &str, file: &str) -> Result<OnScreen> {
+    let valid = request.open().map_err(|e| problem(file, at, e.to_string()))?;
+    Ok(OnScreen {
+        agent_steps: valid.agent_steps(),
+        label: valid.label(),
+        memory: valid.memory,
+        learner: valid.learner,
+    })
 }
 
 #[cfg(test)]

@@ -1,6 +1,7 @@
 //! What one run may cost, checked before it starts (docs/limits.md): the scores it records, the
-//! agent decisions it simulates, and the work of setting up its world. A scenario over a limit
-//! is refused with the limit named and the option that raises it.
+//! agent decisions it simulates, and the work of setting up its world; and what a lesson's runs
+//! may cost together. A scenario or lesson over a limit is refused with the limit named and the
+//! option that raises it.
 
 use std::sync::atomic::{AtomicU64, Ordering};
 
@@ -13,15 +14,21 @@ pub struct Limits {
     pub agent_steps: u64,
     /// Grid cells times depots of a UAV world's set-up, `--max-setup`.
     pub setup: u64,
+    /// Agent decisions of every run a lesson opens, its claims' runs included (the same upper
+    /// estimate), `--max-lesson-steps`.
+    pub lesson_steps: u64,
 }
 
 /// The defaults: 1 GB of scores, 10^12 agent decisions (hours of training), 10^9 cell-depot
-/// pairs (a second or two of set-up).
-pub const DEFAULT: Limits = Limits { curve_bytes: 1 << 30, agent_steps: 1_000_000_000_000, setup: 1_000_000_000 };
+/// pairs (a second or two of set-up), 10^10 agent decisions for a whole lesson (a few minutes:
+/// about ten runs of `uav-paper`).
+pub const DEFAULT: Limits =
+    Limits { curve_bytes: 1 << 30, agent_steps: 1_000_000_000_000, setup: 1_000_000_000, lesson_steps: 10_000_000_000 };
 
 static CURVE_BYTES: AtomicU64 = AtomicU64::new(DEFAULT.curve_bytes);
 static AGENT_STEPS: AtomicU64 = AtomicU64::new(DEFAULT.agent_steps);
 static SETUP: AtomicU64 = AtomicU64::new(DEFAULT.setup);
+static LESSON_STEPS: AtomicU64 = AtomicU64::new(DEFAULT.lesson_steps);
 
 /// The limits in force (the defaults unless the command line raised them).
 pub fn current() -> Limits {
@@ -29,6 +36,7 @@ pub fn current() -> Limits {
         curve_bytes: CURVE_BYTES.load(Ordering::Relaxed),
         agent_steps: AGENT_STEPS.load(Ordering::Relaxed),
         setup: SETUP.load(Ordering::Relaxed),
+        lesson_steps: LESSON_STEPS.load(Ordering::Relaxed),
     }
 }
 
@@ -37,4 +45,5 @@ pub fn set(limits: Limits) {
     CURVE_BYTES.store(limits.curve_bytes, Ordering::Relaxed);
     AGENT_STEPS.store(limits.agent_steps, Ordering::Relaxed);
     SETUP.store(limits.setup, Ordering::Relaxed);
+    LESSON_STEPS.store(limits.lesson_steps, Ordering::Relaxed);
 }

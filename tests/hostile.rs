@@ -404,3 +404,144 @@ fn a_signal_during_a_write_leaves_nothing_half_written() {
     assert!(!d.join("long.cast").exists());
     std::fs::remove_dir_all(&d).unwrap();
 }
+
+/// `cll` in `dir` with its address space capped at `kb` kilobytes: a command that allocates
+/// without bound aborts instead of passing.
+fn cll_capped(dir: &Path, kb: u64, args: &[&str]) -> Ran {
+    let mut words = vec!["-c", "ulimit -v \"$0\" && exec \"$@\""];
+    let cap = kb.to_string();
+    words.push(&cap);
+    words.push(env!("CARGO_BIN_EXE_cll"));
+    words.extend(args);
+    let out = Command::new("sh").current_dir(dir).args(&words).output().unwrap();
+    Ran {
+        code: out.status.code().unwrap_or(-1),
+        stdout: String::from_utf8_lossy(&out.stdout).into_owned(),
+        stderr: String::from_utf8_lossy(&out.stderr).into_owned(),
+    }
+}
+
+/// `cll` in `dir`, killed if it still runs after `secs` seconds (a failure: a lesson that should
+/// be refused at once must not run for half an hour instead).
+fn cll_within(dir: &Path, secs: u64, args: &[&str]) -> Ran {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_cll"))
+        .current_dir(dir)
+        .args(args)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let started = std::time::Instant::now();
+    while child.try_wait().unwrap().is_none() {
+        if started.elapsed() > std::time::Duration::from_secs(secs) {
+            child.kill().unwrap();
+            let _ = child.wait();
+            panic!("cll {args:?} still ran after {secs} s");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    let out = child.wait_with_output().unwrap();
+    Ran {
+        code: out.status.code().unwrap_or(-1),
+        stdout: String::from_utf8_lossy(&out.stdout).into_owned(),
+        stderr: String::from_utf8_lossy(&out.stderr).into_owned(),
+    }
+}
+
+fn names_in(dir: &Path) -> Vec<String> {
+    let mut names: Vec<String> =
+        std::fs::read_dir(dir).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+    names.sort();
+    names
+}
+
+/// What a lesson may cost is checked when it is loaded, before any of its runs starts: its own
+/// run, each step's, and every run its claims read over seeds (each counted once). The message
+/// names the lesson file, the run or claim that goes over, the limit and the option that raises
+/// it, and nothing is written.
+#[test]
+fn lessons_over_their_cost_are_refused_before_they_run() {
+    let d = dir("lesson-cost");
+    let write = |name: &str, run: &str, steps: serde_json::Value| {
+        let lesson = serde_json::json!({ "name": "l", "title": "t", "run": { "scenario": run }, "steps": steps });
+        std::fs::write(d.join(name), lesson.to_string()).unwrap();
+    };
+    let claims = |claims: &[String]| serde_json::json!([{ "when": "now", "say": "a", "expect": claims }]);
+    write("paper.json", "uav-paper", claims(&["seeds:1-100.end:1:refuel >= 0".into()]));
+    let paper = "paper.json: steps[0].expect[0]: the lesson's runs may simulate up to 96960000000 agent decisions \
+                 with this claim's new runs (100 runs of builtin:uav-paper up to 960000000 each), over the limit of \
+                 10000000000 for a lesson (--max-lesson-steps raises it)";
+    for how in [&["--check"][..], &["--handout", "h.md"], &["--headless", "--out", "frames"], &["--headless"]] {
+        let ran = cll_within(&d, 60, &[&["walkthrough", "paper.json"][..], how].concat());
+        refused(&ran, paper);
+        assert!(ran.stdout.is_empty(), "{how:?}: {}", ran.stdout);
+        assert_eq!(names_in(&d), ["paper.json"], "{how:?}: nothing written");
+    }
+    // The lesson's own run counts, and so does a step's: the first to go over is named.
+    refused(
+        &cll_in(&d, &["walkthrough", "paper.json", "--check", "--max-lesson-steps", "1000"]),
+        "paper.json: run: the lesson's runs may simulate up to 960000000 agent decisions with its run \
+         (builtin:uav-paper), over the limit of 1000 for a lesson (--max-lesson-steps raises it)",
+    );
+    let steps = serde_json::json!([
+        { "when": "now", "say": "a" },
+        { "when": "now", "open": { "scenario": "uav-quick" }, "say": "b" }
+    ]);
+    write("open.json", "lotz-8", steps);
+    refused(
+        &cll_in(&d, &["walkthrough", "open.json", "--check", "--max-lesson-steps", "1000000"]),
+        "open.json: steps[1].open: the lesson's runs may simulate up to 5856000 agent decisions with this run \
+         (builtin:uav-quick), over the limit of 1000000 for a lesson",
+    );
+    // Seeds already read cost nothing again: the second claim adds 50 runs, not 100.
+    write("lotz.json", "lotz-8", claims(&["seeds:1-50.lo >= 0".into(), "seeds:1-100.end:1:lo >= 0".into()]));
+    refused(
+        &cll_in(&d, &["walkthrough", "lotz.json", "--check", "--max-lesson-steps", "5000000"]),
+        "lotz.json: steps[0].expect[1]: the lesson's runs may simulate up to 9696000 agent decisions with this \
+         claim's new runs (50 runs of builtin:lotz-8 up to 96000 each), over the limit of 5000000",
+    );
+    let ran = cll_in(&d, &["walkthrough", "lotz.json", "--check"]);
+    assert_eq!(ran.code, 0, "{}", ran.stderr);
+    assert!(ran.stdout.ends_with("2 claims, all hold\n"), "{}", ran.stdout);
+    // More runs than a lesson may read, however cheap: refused by their number, none run.
+    let many: Vec<String> = (0..1001).map(|k| format!("seeds:{}-{}.lo >= 0", k * 100 + 1, k * 100 + 100)).collect();
+    write("many.json", "lotz-8", claims(&many));
+    refused(
+        &cll_within(&d, 60, &["walkthrough", "many.json", "--check"]),
+        "many.json: steps[0].expect[1000]: the lesson's claims would read 100100 runs or more (each seed of \
+         seeds:FROM-TO is one), over the 100000 a lesson may read",
+    );
+    assert_eq!(names_in(&d), ["lotz.json", "many.json", "open.json", "paper.json"]);
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+/// `cll check forgetting` holds the table's numbers and nothing in proportion besides: an 8 MB
+/// column of zeros (4 million rows) is checked, and its series written, in a 120 MB address
+/// space (it took some 200 MB with the series held); a table wider than a schedule is refused
+/// at its header, before its names are copied.
+#[test]
+fn check_forgetting_holds_only_the_tables_numbers() {
+    let d = dir("table-memory");
+    let rows = 4 << 20;
+    std::fs::write(d.join("zeros.csv"), format!("a\n{}", "0\n".repeat(rows))).unwrap();
+    let ran = cll_capped(&d, 120_000, &["check", "forgetting", "zeros.csv", "--series", "series.csv"]);
+    assert_eq!(ran.code, 0, "{}", ran.stderr);
+    assert!(ran.stdout.starts_with(&format!("zeros.csv: 1 layers (a), {rows} rows\n")), "{}", ran.stdout);
+    let series = std::fs::read_to_string(d.join("series.csv")).unwrap();
+    assert_eq!(series.lines().count(), 1 + rows);
+    assert!(series.starts_with("episode,PD,DFM_Even,MFM_Even,DFM_50,MFM_50\n1,0,0,0,0,0\n"), "{}", &series[..100]);
+    let wide = format!("g{}\n0{}\n", ",l".repeat(65), ",0".repeat(65));
+    std::fs::write(d.join("wide.csv"), wide).unwrap();
+    refused(
+        &cll_in(&d, &["check", "forgetting", "wide.csv", "--series", "wide-series.csv"]),
+        "wide.csv: line 1: 65 layer columns; a table has one per layer, at most 64 (as a schedule)",
+    );
+    // Two million columns: refused at the header, before the names are copied.
+    std::fs::write(d.join("wider.csv"), format!("g{}\n0\n", ",l".repeat(2_000_000))).unwrap();
+    refused(
+        &cll_capped(&d, 60_000, &["check", "forgetting", "wider.csv"]),
+        "wider.csv: line 1: 2000000 layer columns; a table has one per layer, at most 64",
+    );
+    assert_eq!(names_in(&d), ["series.csv", "wide.csv", "wider.csv", "zeros.csv"]);
+    std::fs::remove_dir_all(&d).unwrap();
+}

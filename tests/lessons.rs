@@ -322,3 +322,80 @@ fn a_handout_is_written_as_every_output_is() {
     let (code, _, _) = cll(&["walkthrough", "lotz", "--force"]);
     assert_eq!(code, 2);
 }
+
+fn temp_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("cll-lessons-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn write_lesson(dir: &std::path::Path, run: &str, steps: serde_json::Value) -> PathBuf {
+    let path = dir.join("l.json");
+    let lesson =
+        serde_json::json!({ "name": "l", "title": "t", "run": { "scenario": run, "seed": 1 }, "steps": steps });
+    std::fs::write(&path, lesson.to_string()).unwrap();
+    path
+}
+
+/// The runs a lesson's claims read are measured and dropped, not kept: 100 claims over 100
+/// seeds each, 10,000 runs of `lotz-8`, are checked in a 100 MB address space (every run kept,
+/// they took some 200 MB).
+#[test]
+fn the_runs_claims_read_over_seeds_are_measured_then_dropped() {
+    let dir = temp_dir("seeds");
+    let claims: Vec<String> =
+        (0..100).map(|k| format!("seeds:{}-{}.end:1:lo >= 0", k * 100 + 1, k * 100 + 100)).collect();
+    let path = write_lesson(&dir, "lotz-8", serde_json::json!([{ "when": "now", "say": "a", "expect": claims }]));
+    let out = Command::new("sh")
+        .args(["-c", "ulimit -v 100000 && exec \"$@\"", "sh", env!("CARGO_BIN_EXE_cll")])
+        .args(["walkthrough", path.to_str().unwrap(), "--check"])
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(out.status.code(), Some(0), "{stdout}{}", String::from_utf8_lossy(&out.stderr));
+    assert!(stdout.contains("  holds  seeds:9901-10000.end:1:lo >= 0  (measured 8)\n"), "{stdout}");
+    assert!(stdout.ends_with("100 claims, all hold\n"), "{stdout}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// A handout is written a step at a time as the lesson runs, never held whole: while the
+/// command runs, its temporary file beside the output already holds the first steps, and at
+/// the end the handout is in place with every step and nothing else is left.
+#[test]
+fn a_handout_is_written_step_by_step_as_the_lesson_runs() {
+    let dir = temp_dir("handout-stream");
+    let steps: Vec<serde_json::Value> = (1..=30)
+        .map(|k| serde_json::json!({ "when": { "episode": k * 2 }, "say": format!("Episode {}.", k * 2) }))
+        .collect();
+    let path = write_lesson(&dir, "uav-quick", serde_json::json!(steps));
+    let out = dir.join("h.md");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_cll"))
+        .args(["walkthrough", path.to_str().unwrap(), "--handout", out.to_str().unwrap(), "--size", "400x120"])
+        .spawn()
+        .unwrap();
+    let steps_in = |text: &str| text.matches("\n## Step ").count();
+    let mut seen_partway = None;
+    while child.try_wait().unwrap().is_none() {
+        for entry in std::fs::read_dir(&dir).unwrap() {
+            let name = entry.unwrap().file_name().to_string_lossy().into_owned();
+            if name.ends_with(".partial")
+                && let Ok(text) = std::fs::read_to_string(dir.join(&name))
+                && (1..30).contains(&steps_in(&text))
+            {
+                seen_partway = Some(steps_in(&text));
+            }
+        }
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    assert!(child.wait().unwrap().success());
+    assert!(seen_partway.is_some(), "the handout appeared only whole");
+    let text = std::fs::read_to_string(&out).unwrap();
+    assert_eq!(steps_in(&text), 30);
+    assert!(text.contains("\n## Step 30 of 30 · episode-60 (episode 60, time step 0)\n"), "{}", &text[..300]);
+    let mut names: Vec<String> =
+        std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+    names.sort();
+    assert_eq!(names, ["h.md", "l.json"]);
+    std::fs::remove_dir_all(&dir).unwrap();
+}

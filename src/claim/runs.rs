@@ -1,76 +1,183 @@
 //! The runs a lesson's claims name besides the one on screen: the step's run under another
 //! memory or learner (`cll.`, `q.`), or over a range of seeds (`seeds:1-10.`), each run to its
-//! end and read there; a range gives the mean over its seeds. Runs are opened once and kept.
+//! end and read there; a range gives the mean over its seeds.
+//!
+//! A lesson plans its runs before any of them runs ([`Runs::plan`]): which runs its claims read,
+//! what each is read for, and what they cost. Each run is then run once, when a claim first
+//! reads it; every quantity the lesson reads on it is measured at its end and the run dropped,
+//! so a lesson holds a few numbers per run, never the runs.
 
 use std::collections::BTreeMap;
 
-use super::{Claim, Pick, Term, Verdict, measure};
-use crate::error::Result;
+use super::{Claim, Pick, Quantity, Term, Verdict, measure};
 use crate::lab::Lab;
 use crate::metrics::ForgettingEvent;
 use crate::metrics::events::EventFinder;
 use crate::scenario::Request;
 
-/// A finished run and its forgetting events.
-#[derive(Clone, Debug)]
-struct Finished {
-    lab: Lab,
-    events: Vec<ForgettingEvent>,
-}
+/// Most runs a lesson's claims may read (each seed of a `seeds:` range is one): a run measured is
+/// kept as its values, a few bytes, but opening one costs its set-up whatever its length.
+pub const MAX_RUNS: usize = 100_000;
 
-/// The runs opened so far, by the request that opened them.
+/// The runs a lesson's claims read, by the run a claim's term starts from (the step's run with
+/// the term's memory and learner, the seed left out), then by seed.
 #[derive(Clone, Debug, Default)]
 pub struct Runs {
-    done: BTreeMap<String, Finished>,
+    groups: BTreeMap<String, Group>,
+    /// Runs planned or run, over every group.
+    count: usize,
+}
+
+/// Runs that differ only in their seed.
+#[derive(Clone, Debug)]
+struct Group {
+    /// The request of every run of the group, its seed left out.
+    request: Request,
+    /// Agent decisions one run may simulate, and the scenario's label, once planned.
+    cost: Option<(u64, String)>,
+    by_seed: BTreeMap<Option<u64>, Run>,
+}
+
+/// One run: what the lesson reads on it, and once it has run, those values at its end.
+#[derive(Clone, Debug, Default)]
+struct Run {
+    quantities: Vec<Quantity>,
+    values: Option<Vec<Option<f64>>>,
+}
+
+/// What planning a term added to a lesson's cost.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Added {
+    /// Runs not planned before.
+    pub runs: u64,
+    /// Agent decisions each of them may simulate.
+    pub each: u64,
+    /// Their scenario, as messages name it.
+    pub scenario: String,
+}
+
+impl Added {
+    /// Agent decisions the new runs may simulate together.
+    pub fn agent_steps(&self) -> u64 {
+        self.runs.saturating_mul(self.each)
+    }
+}
+
+/// The group `pick` names on top of `base` (its key and request) and the seeds of its runs: the
+/// range's, or the base's own.
+fn group_of(base: &Request, pick: &Pick) -> (String, Request, Vec<Option<u64>>) {
+    let mut overrides = base.overrides.clone();
+    if let Some(memory) = pick.memory {
+        overrides = overrides.memory(memory);
+    }
+    if let Some(learner) = pick.learner {
+        overrides = overrides.learner(learner);
+    }
+    let own = overrides.seed.take();
+    let request = Request { source: base.source.clone(), overrides };
+    let seeds = match pick.seeds {
+        Some((from, to)) => (from..=to).map(Some).collect(),
+        None => vec![own],
+    };
+    (format!("{request:?}"), request, seeds)
+}
+
+fn with_seed(request: &Request, seed: Option<u64>) -> Request {
+    Request { source: request.source.clone(), overrides: request.overrides.clone().seed(seed) }
 }
 
 /// The requests `pick` names on top of `base`: one, or one per seed of its range.
 pub fn requests(base: &Request, pick: &Pick) -> Vec<Request> {
-    let with = |seed: Option<u64>| {
-        let mut overrides = base.overrides.clone();
-        if let Some(memory) = pick.memory {
-            overrides = overrides.memory(memory);
-        }
-        if let Some(learner) = pick.learner {
-            overrides = overrides.learner(learner);
-        }
-        if let Some(seed) = seed {
-            overrides = overrides.seed(seed);
-        }
-        Request { source: base.source.clone(), overrides }
-    };
-    match pick.seeds {
-        Some((from, to)) => (from..=to).map(|s| with(Some(s))).collect(),
-        None => vec![with(None)],
-    }
+    let (_, request, seeds) = group_of(base, pick);
+    seeds.into_iter().map(|seed| with_seed(&request, seed)).collect()
+}
+
+/// `quantities` measured on the run of `request` at its end; none where it does not open.
+fn run_and_measure(request: &Request, quantities: &[Quantity]) -> Vec<Option<f64>> {
+    let Ok(scenario) = request.open() else { return vec![None; quantities.len()] };
+    let mut lab = Lab::new(scenario);
+    lab.count_prior_draws();
+    lab.run_to_end();
+    let mut finder = EventFinder::default();
+    lab.update_events(&mut finder);
+    let events: &[ForgettingEvent] = finder.up_to(lab.curve().len());
+    quantities.iter().map(|q| measure(q, &lab, events)).collect()
 }
 
 impl Runs {
-    /// The finished run of `request`, run now if it has not been.
-    fn finished(&mut self, request: &Request) -> Result<&Finished> {
-        let key = format!("{request:?}");
-        if !self.done.contains_key(&key) {
-            let mut lab = Lab::new(request.open()?);
-            lab.count_prior_draws();
-            lab.run_to_end();
-            let mut finder = EventFinder::default();
-            lab.update_events(&mut finder);
-            let events = finder.up_to(lab.curve().len()).to_vec();
-            self.done.insert(key.clone(), Finished { lab, events });
+    /// Runs planned so far.
+    pub fn count(&self) -> usize {
+        self.count
+    }
+
+    fn group(&mut self, key: String, request: Request) -> &mut Group {
+        self.groups.entry(key).or_insert_with(|| Group { request, cost: None, by_seed: BTreeMap::new() })
+    }
+
+    /// Plans the runs `term` reads on top of `base` (none is run): what they add to the lesson's
+    /// cost, or why they cannot be planned (a run that does not open, more than [`MAX_RUNS`]).
+    pub fn plan(&mut self, base: &Request, term: &Term) -> Result<Added, String> {
+        let (key, request, seeds) = group_of(base, &term.pick);
+        let group = self.group(key, request);
+        let (each, scenario) = match &group.cost {
+            Some(cost) => cost.clone(),
+            None => {
+                let valid = group.request.open().map_err(|e| format!("the run it names does not open: {e}"))?;
+                let cost = (valid.agent_steps(), valid.label());
+                group.cost = Some(cost.clone());
+                cost
+            }
+        };
+        let mut runs = 0;
+        for seed in seeds {
+            let run = group.by_seed.entry(seed).or_insert_with(|| {
+                runs += 1;
+                Run::default()
+            });
+            if !run.quantities.contains(&term.quantity) {
+                run.quantities.push(term.quantity.clone());
+            }
         }
-        self.done.get(&key).ok_or_else(|| crate::error::Error::Failed("a run was lost".into()))
+        self.count += runs;
+        if self.count > MAX_RUNS {
+            return Err(format!(
+                "the lesson's claims would read {} runs or more (each seed of seeds:FROM-TO is one), over the {MAX_RUNS} a lesson may read",
+                self.count
+            ));
+        }
+        Ok(Added { runs: runs as u64, each, scenario })
+    }
+
+    /// `quantity` at the end of the run of `request` with `seed`: run now (with every quantity
+    /// planned on it) if it has not been, then dropped.
+    fn value(&mut self, key: String, request: Request, seed: Option<u64>, quantity: &Quantity) -> Option<f64> {
+        let group = self.group(key, request);
+        let fresh = !group.by_seed.contains_key(&seed);
+        let run = group.by_seed.entry(seed).or_default();
+        if !run.quantities.contains(quantity) {
+            // Not planned (a caller that did not plan): measured with the rest, on a run again.
+            run.quantities.push(quantity.clone());
+            run.values = None;
+        }
+        if run.values.is_none() {
+            run.values = Some(run_and_measure(&with_seed(&group.request, seed), &run.quantities));
+        }
+        let at = run.quantities.iter().position(|q| q == quantity)?;
+        let value = run.values.as_ref().and_then(|v| v.get(at).copied().flatten());
+        self.count += usize::from(fresh);
+        value
     }
 
     /// `term` read on the runs it names on top of `base`, at their ends: the mean over its seeds;
     /// none if a run cannot be opened or one of them has no value.
     pub fn read(&mut self, base: &Request, term: &Term) -> Option<f64> {
-        let requests = requests(base, &term.pick);
+        let (key, request, seeds) = group_of(base, &term.pick);
+        let n = seeds.len();
         let mut sum = 0.0;
-        for request in &requests {
-            let run = self.finished(request).ok()?;
-            sum += measure(&term.quantity, &run.lab, &run.events)?;
+        for seed in seeds {
+            sum += self.value(key.clone(), request.clone(), seed, &term.quantity)?;
         }
-        Some(sum / requests.len() as f64)
+        Some(sum / n as f64)
     }
 
     /// `claim` judged: a term that reads the run on screen reads `lab` now (with `events`), any

@@ -105,3 +105,36 @@ fn claims_are_checked_against_the_run() {
     assert_eq!(claim("end:1:lo", "==", "8").judge(&lab, &[]).to_string(), "holds  end:1:lo == 8  (measured 8)");
     assert_eq!(claim("end:2:lo", "==", "8").judge(&lab, &[]).to_string(), "FAILS  end:2:lo == 8  (measured none)");
 }
+
+#[test]
+fn planned_runs_count_each_seed_once_and_read_every_quantity_from_one_run() {
+    use super::runs::Runs;
+    let base = crate::scenario::Request { source: "lotz-8".into(), overrides: Default::default() };
+    let term = |text: &str| claim(text, ">=", "0").terms().remove(0);
+    let mut runs = Runs::default();
+    let first = runs.plan(&base, &term("seeds:1-3.end:1:lo")).unwrap();
+    assert_eq!((first.runs, first.each, first.scenario.as_str()), (3, 96_000, "builtin:lotz-8"));
+    // The same seeds for another quantity, and two more: only those two are new.
+    assert_eq!(runs.plan(&base, &term("seeds:2-5.episode")).unwrap().runs, 2);
+    assert_eq!(runs.plan(&base, &term("q.episode")).unwrap().runs, 1);
+    assert_eq!(runs.count(), 6);
+    // Read, each run is run once and kept as its values: the mean over seeds of what a run
+    // of each seed measures on its own.
+    let alone = |seed: u64, q: &Quantity| {
+        let mut lab = Lab::new(crate::scenario::open("lotz-8", &Default::default()).unwrap().with_seed(seed));
+        lab.count_prior_draws();
+        lab.run_to_end();
+        measure(q, &lab, &[]).unwrap()
+    };
+    let episodes = runs.read(&base, &term("seeds:2-5.episode")).unwrap();
+    let want = (2..=5).map(|s| alone(s, &Quantity::Episode)).sum::<f64>() / 4.0;
+    assert_eq!(episodes, want);
+    assert_eq!(runs.read(&base, &term("seeds:1-3.end:1:lo")), Some(8.0));
+    // A quantity nobody planned is still measured (on a run again), and counted once.
+    assert_eq!(runs.read(&base, &term("seeds:9-9.layer")), Some(3.0));
+    assert_eq!(runs.count(), 7);
+    // A run that does not open cannot be planned; it reads as none.
+    let missing = crate::scenario::Request { source: "no-such-scenario".into(), overrides: Default::default() };
+    assert!(runs.plan(&missing, &term("seeds:1-2.lo")).unwrap_err().starts_with("the run it names does not open"));
+    assert_eq!(runs.read(&missing, &term("seeds:1-2.lo")), None);
+}

@@ -44,6 +44,10 @@ pub struct LimitOptions {
     #[arg(long, global = true, value_name = "N", default_value_t = crate::limits::DEFAULT.setup,
           value_parser = clap::value_parser!(u64).range(1..))]
     pub max_setup: u64,
+    /// Most agent decisions a lesson's runs may simulate together, its claims' runs included.
+    #[arg(long, global = true, value_name = "N", default_value_t = crate::limits::DEFAULT.lesson_steps,
+          value_parser = clap::value_parser!(u64).range(1..))]
+    pub max_lesson_steps: u64,
 }
 
 impl LimitOptions {
@@ -52,6 +56,7 @@ impl LimitOptions {
             curve_bytes: self.max_curve_mb << 20,
             agent_steps: self.max_agent_steps,
             setup: self.max_setup,
+            lesson_steps: self.max_lesson_steps,
         }
     }
 }

@@ -13,6 +13,10 @@ use crate::fsio::{self, Kind, Replace};
 /// Names accepted for the index column (first column only).
 const INDEX_NAMES: [&str; 3] = ["episode", "generation", "g"];
 
+/// Most layer columns a table may have: one per layer, and a schedule has at most this many.
+/// What a table holds is then 8 bytes a value, at most this many values a row.
+pub const MAX_COLUMNS: usize = crate::scenario::MAX_LAYERS;
+
 /// Per-layer score columns of equal length.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Averages {
@@ -44,23 +48,35 @@ pub fn read(path: &str) -> Result<Averages> {
 
 /// [`read`] of text already in memory; `path` names it in messages.
 pub fn parse(text: &str, path: &str) -> Result<Averages> {
+    // Too many columns is refused before the CSV reader copies the header (several times over).
+    let first = text.split([',', '\n']).next().unwrap_or_default().trim().trim_matches('"');
+    let layers = header_fields(text) - usize::from(INDEX_NAMES.contains(&first.to_lowercase().as_str()));
+    if layers > MAX_COLUMNS {
+        return Err(invalid(path, too_wide(layers)));
+    }
     let mut reader = csv::ReaderBuilder::new().has_headers(true).trim(csv::Trim::All).from_reader(text.as_bytes());
-    let header: Vec<String> =
-        reader.headers().map_err(|e| invalid(path, format!("line 1: {e}")))?.iter().map(str::to_string).collect();
-    if header.iter().all(|h| h.is_empty()) {
-        return Err(invalid(path, "is empty; expected a header row (an index column, then one name per layer)"));
-    }
-    if header.iter().all(|h| h.parse::<f64>().is_ok()) {
-        return Err(invalid(
-            path,
-            "line 1: holds numbers; the first row names the columns (e.g. episode,refuel,takeoff_survey,survey)",
-        ));
-    }
-    let indexed = INDEX_NAMES.contains(&header[0].to_lowercase().as_str());
+    let (indexed, header) = {
+        let names = reader.headers().map_err(|e| invalid(path, format!("line 1: {e}")))?;
+        if names.iter().all(|h| h.is_empty()) {
+            return Err(invalid(path, "is empty; expected a header row (an index column, then one name per layer)"));
+        }
+        if names.iter().all(|h| h.parse::<f64>().is_ok()) {
+            return Err(invalid(
+                path,
+                "line 1: holds numbers; the first row names the columns (e.g. episode,refuel,takeoff_survey,survey)",
+            ));
+        }
+        let indexed = INDEX_NAMES.contains(&names.get(0).unwrap_or_default().to_lowercase().as_str());
+        let count = names.len() - usize::from(indexed);
+        if count == 0 {
+            return Err(invalid(path, "line 1: needs at least one layer column after the index"));
+        }
+        if count > MAX_COLUMNS {
+            return Err(invalid(path, too_wide(count)));
+        }
+        (indexed, names.iter().map(str::to_string).collect::<Vec<String>>())
+    };
     let layers: Vec<String> = header.iter().skip(usize::from(indexed)).cloned().collect();
-    if layers.is_empty() {
-        return Err(invalid(path, "line 1: needs at least one layer column after the index"));
-    }
     let mut columns = vec![Vec::new(); layers.len()];
     let mut first_index = None;
     for (row, record) in reader.records().enumerate() {
@@ -112,6 +128,25 @@ pub fn parse(text: &str, path: &str) -> Result<Averages> {
         _ => ("episode".to_string(), 1),
     };
     Ok(Averages { index, layers, columns })
+}
+
+/// The fields of the first row, counted as the CSV reader splits them (a comma inside quotes is
+/// part of its field), without copying any.
+fn header_fields(text: &str) -> usize {
+    let (mut fields, mut quoted) = (1, false);
+    for byte in text.bytes() {
+        match byte {
+            b'"' => quoted = !quoted,
+            b',' if !quoted => fields += 1,
+            b'\n' if !quoted => break,
+            _ => {}
+        }
+    }
+    fields
+}
+
+fn too_wide(layers: usize) -> String {
+    format!("line 1: {layers} layer columns; a table has one per layer, at most {MAX_COLUMNS} (as a schedule)")
 }
 
 /// Largest magnitude a value may have: sums and differences of averages stay exact far beyond
@@ -169,6 +204,18 @@ mod tests {
         assert_eq!(message(""), "avg.csv: is empty; expected a header row (an index column, then one name per layer)");
         assert!(message("0,1\n").starts_with("avg.csv: line 1: holds numbers"));
         assert_eq!(message("g\n0\n"), "avg.csv: line 1: needs at least one layer column after the index");
+        let wide = format!("g{}\n", ",a".repeat(MAX_COLUMNS + 1));
+        assert_eq!(
+            message(&wide),
+            "avg.csv: line 1: 65 layer columns; a table has one per layer, at most 64 (as a schedule)"
+        );
+        // Without an index every column is a layer; a quoted comma is part of its name.
+        for extra in [0, 1] {
+            let wide = format!("a{}\n", ",a".repeat(MAX_COLUMNS + extra));
+            assert!(message(&wide).starts_with(&format!("avg.csv: line 1: {} layer columns", 65 + extra)));
+        }
+        let quoted = format!("g,\"{}\"\n0,1\n", ",".repeat(100));
+        assert_eq!(parse(&quoted, "avg.csv").map(|a| a.layers.len()).ok(), Some(1));
         assert_eq!(message("g,a\n"), "avg.csv: has a header but no rows");
         assert_eq!(message("g,a\n0,x\n"), "avg.csv: line 2, column a: \"x\" is not a number between -1e12 and 1e12");
         assert_eq!(

@@ -147,33 +147,77 @@ fn weights(layers: usize, final_weight: f64) -> Vec<f64> {
 
 /// The forgetting series of per-layer score curves `p[l][g]` (all of one length).
 pub fn forgetting_series<S: AsRef<[f64]>>(p: &[S]) -> ForgettingSeries {
-    let p: Vec<&[f64]> = p.iter().map(AsRef::as_ref).collect();
-    let layers = p.len();
-    let generations = p.first().map_or(0, |s| s.len());
-    let even = weights(layers, 1.0 / layers.max(1) as f64);
-    let half = weights(layers, 0.5);
     let mut out = ForgettingSeries::default();
-    let mut best: Vec<f64> = p.iter().map(|s| s.first().copied().unwrap_or(0.0)).collect();
-    for g in 0..generations {
-        if g == 0 {
-            for series in [&mut out.pd, &mut out.dfm_even, &mut out.mfm_even, &mut out.dfm_50, &mut out.mfm_50] {
-                series.push(0.0);
-            }
-            continue;
-        }
-        for (m, s) in best.iter_mut().zip(&p) {
-            *m = m.max(s[g - 1]);
-        }
-        let delta: Vec<f64> = p.iter().map(|s| s[g] - s[g - 1]).collect();
-        let below: Vec<f64> = p.iter().zip(&best).map(|(s, m)| s[g] - m).collect();
-        let dot = |w: &[f64], x: &[f64]| w.iter().zip(x).map(|(a, b)| a * b).sum::<f64>();
-        out.pd.push(delta.last().copied().unwrap_or(0.0));
-        out.dfm_even.push(dot(&even, &delta));
-        out.mfm_even.push(dot(&even, &below));
-        out.dfm_50.push(dot(&half, &delta));
-        out.mfm_50.push(dot(&half, &below));
+    for row in forgetting_rows(p) {
+        let [pd, dfm_even, mfm_even, dfm_50, mfm_50] = row;
+        out.pd.push(pd);
+        out.dfm_even.push(dfm_even);
+        out.mfm_even.push(mfm_even);
+        out.dfm_50.push(dfm_50);
+        out.mfm_50.push(mfm_50);
     }
     out
+}
+
+/// The forgetting series of `p[l][g]` one generation at a time, each row the five metrics in
+/// [`METRIC_NAMES`] order, computed as they are asked for: a table's metrics without holding
+/// their series.
+pub fn forgetting_rows<S: AsRef<[f64]>>(p: &[S]) -> impl Iterator<Item = [f64; 5]> + '_ {
+    let layers = p.len();
+    let generations = p.first().map_or(0, |s| s.as_ref().len());
+    let even = weights(layers, 1.0 / layers.max(1) as f64);
+    let half = weights(layers, 0.5);
+    let mut best: Vec<f64> = p.iter().map(|s| s.as_ref().first().copied().unwrap_or(0.0)).collect();
+    let (mut delta, mut below) = (vec![0.0; layers], vec![0.0; layers]);
+    (0..generations).map(move |g| {
+        if g == 0 {
+            return [0.0; 5];
+        }
+        for (l, s) in p.iter().enumerate() {
+            let s = s.as_ref();
+            best[l] = best[l].max(s[g - 1]);
+            delta[l] = s[g] - s[g - 1];
+            below[l] = s[g] - best[l];
+        }
+        let dot = |w: &[f64], x: &[f64]| w.iter().zip(x).map(|(a, b)| a * b).sum::<f64>();
+        [
+            delta.last().copied().unwrap_or(0.0),
+            dot(&even, &delta),
+            dot(&even, &below),
+            dot(&half, &delta),
+            dot(&half, &below),
+        ]
+    })
+}
+
+impl ForgettingSummary {
+    /// The summary of the series `rows` gives (called twice: the means, then the deviations
+    /// from them), equal to [`ForgettingSummary::of`] the series bit for bit without holding
+    /// them: the same sums in the same order.
+    pub fn of_rows<I: Iterator<Item = [f64; 5]>>(rows: impl Fn() -> I) -> Self {
+        // The sum of no values as `Iterator::sum` starts it, so every sum below is the same fold.
+        let zero: f64 = std::iter::empty::<f64>().sum();
+        let (mut sums, mut n) = ([zero; 5], 0usize);
+        for row in rows() {
+            for (sum, v) in sums.iter_mut().zip(row) {
+                *sum += v;
+            }
+            n += 1;
+        }
+        if n == 0 {
+            return Self::default();
+        }
+        let count = n as f64;
+        let means = sums.map(|s| s / count);
+        let mut squares = [zero; 5];
+        for row in rows() {
+            for ((square, v), mean) in squares.iter_mut().zip(row).zip(means) {
+                *square += (v - mean).powi(2);
+            }
+        }
+        let m = |k: usize| MeanSd { mean: means[k], sd: (squares[k] / count).sqrt() };
+        Self { pd: m(0), dfm_even: m(1), mfm_even: m(2), dfm_50: m(3), mfm_50: m(4) }
+    }
 }
 
 #[cfg(test)]
@@ -245,6 +289,23 @@ mod tests {
             let s = forgetting_series(&p);
             proptest::prop_assert!(s.mfm_even.iter().zip(&s.dfm_even).all(|(m, d)| *m <= d + 1e-12));
             proptest::prop_assert!(s.mfm_50.iter().zip(&s.dfm_50).all(|(m, d)| *m <= d + 1e-12));
+        }
+    }
+
+    proptest::proptest! {
+        /// The summary taken row by row is the one of the whole series, to the bit.
+        #[test]
+        fn the_summary_of_rows_is_the_summary_of_the_series(
+            p in proptest::collection::vec(proptest::collection::vec(-1.0f64..1.0, 0..40), 1..5),
+        ) {
+            let g = p.iter().map(Vec::len).min().unwrap_or(0);
+            let p: Vec<Vec<f64>> = p.into_iter().map(|mut c| { c.truncate(g); c }).collect();
+            let whole = ForgettingSummary::of(&forgetting_series(&p));
+            let rows = ForgettingSummary::of_rows(|| forgetting_rows(&p));
+            for ((_, a), (_, b)) in whole.named().into_iter().zip(rows.named()) {
+                proptest::prop_assert_eq!(a.mean.to_bits(), b.mean.to_bits());
+                proptest::prop_assert_eq!(a.sd.to_bits(), b.sd.to_bits());
+            }
         }
     }
 

@@ -10,5 +10,7 @@ pub mod stats;
 
 pub use continual::{ContinualMetrics, continual_metrics};
 pub use events::{EventFinder, ForgettingEvent};
-pub use forgetting::{CurveMean, ForgettingSeries, ForgettingSummary, METRIC_NAMES, MeanSd, forgetting_series};
+pub use forgetting::{
+    CurveMean, ForgettingSeries, ForgettingSummary, METRIC_NAMES, MeanSd, forgetting_rows, forgetting_series,
+};
 pub use pairs::{PairCounts, Reversions, compare, repaired_damaged, returns_at, reversions, reverted};

@@ -1,19 +1,30 @@
 //! `cll walkthrough NAME --handout FILE.md`: a lesson as a printable Markdown handout. Each step
 //! gives its moment, its question, its narration, its claims with the values measured when it
 //! was shown, and its frame as a text block, drawn without the narration pane (printed above it)
-//! and without key hints. The same lesson gives the same handout, byte for byte.
+//! and without key hints. The same lesson gives the same handout, byte for byte. Steps are
+//! written to the file as they are made, never kept.
 
+use std::io::Write;
 use std::path::Path;
 
 use super::frames;
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::fsio::{self, Replace};
 use crate::lesson::Lesson;
 use crate::text::clean;
 use crate::ui::{Action, App, Budget};
 
-/// The handout of `lesson`, its frames `size` large.
+/// The handout of `lesson`, its frames `size` large, kept (for tests and small lessons).
 pub fn handout(lesson: Lesson, size: (u16, u16)) -> Result<String> {
+    let mut bytes = Vec::new();
+    handout_to(lesson, size, &mut bytes, "the handout")?;
+    String::from_utf8(bytes).map_err(|e| Error::Failed(format!("the handout is not UTF-8: {e}")))
+}
+
+/// The handout of `lesson` onto `out` (`name` names it in errors), each step's text and frame
+/// written as it is made and never kept: a lesson of many steps at a large size holds one frame
+/// at a time.
+pub fn handout_to(lesson: Lesson, size: (u16, u16), out: &mut impl Write, name: &str) -> Result<()> {
     let steps = lesson.steps.len();
     let mut text = format!("# {}\n\n", clean(&lesson.title));
     text.push_str(&format!(
@@ -49,6 +60,8 @@ pub fn handout(lesson: Lesson, size: (u16, u16)) -> Result<String> {
         }
         let frame = frames::plain(&crate::ui::frame(&app, size));
         text.push_str(&format!("\n```text\n{}\n```\n", frame.trim_end_matches('\n')));
+        out.write_all(text.as_bytes()).map_err(Error::io(name))?;
+        text.clear();
         if app.lesson_done() {
             break;
         }
@@ -57,14 +70,17 @@ pub fn handout(lesson: Lesson, size: (u16, u16)) -> Result<String> {
             break;
         }
     }
-    Ok(text)
+    out.write_all(text.as_bytes()).map_err(Error::io(name))
 }
 
 /// Writes the handout to `path` as every output is written: never onto one of `inputs` (the
-/// lesson's file, the scenario files it names), never over a file unless `replace` allows it.
+/// lesson's file, the scenario files it names), never over a file unless `replace` allows it;
+/// the file appears whole when the last step is written, or not at all.
 pub fn write_handout(lesson: Lesson, size: (u16, u16), path: &Path, replace: Replace, inputs: &[&Path]) -> Result<()> {
     fsio::can_write_all(&[path.to_path_buf()], replace)?;
     fsio::not_an_input(&[path], inputs)?;
-    let text = handout(lesson, size)?;
-    fsio::write_file(path, text.as_bytes(), replace)
+    let file = path.display().to_string();
+    let mut out = std::io::BufWriter::new(fsio::create(path, replace)?);
+    handout_to(lesson, size, &mut out, &file)?;
+    out.into_inner().map_err(|e| Error::io(&file)(e.into_error()))?.commit()
 }

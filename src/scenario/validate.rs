@@ -72,6 +72,12 @@ impl ValidScenario {
         Ok(valid)
     }
 
+    /// The agent decisions a run may simulate, the upper estimate `--max-agent-steps` bounds
+    /// (the same for every seed).
+    pub fn agent_steps(&self) -> u64 {
+        agent_steps(&self.scenario, subtask_ids(&self.scenario.domain).len())
+    }
+
     /// The same scenario with another seed (no rule depends on the seed).
     pub fn with_seed(mut self, seed: u64) -> Self {
         self.scenario.seed = seed;
@@ -224,17 +230,7 @@ fn cost_problems(fail: &mut impl FnMut(String, String), scenario: &Scenario, sub
             ),
         );
     }
-    // Every episode trains once and may evaluate every subtask: an upper estimate.
-    let (agents, steps, cells, depots) = match &scenario.domain {
-        DomainConfig::Lotz(l) => (1, u64::from(l.bits), 0, 0),
-        DomainConfig::Uav(u) => {
-            let tasks = u.tasks.defined();
-            let steps = tasks.iter().map(|(_, t)| u64::from(t.time_steps)).max().unwrap_or(0);
-            let agents = tasks.first().map_or(0, |(_, t)| t.uavs.len() as u64);
-            (agents, steps, u64::from(u.width) * u64::from(u.height), u.depots.len() as u64)
-        }
-    };
-    let decisions = episodes.saturating_mul(1 + subtasks as u64).saturating_mul(agents).saturating_mul(steps);
+    let decisions = agent_steps(scenario, subtasks);
     if decisions > limits.agent_steps {
         fail(
             "layers[].episodes".into(),
@@ -244,6 +240,10 @@ fn cost_problems(fail: &mut impl FnMut(String, String), scenario: &Scenario, sub
             ),
         );
     }
+    let (cells, depots) = match &scenario.domain {
+        DomainConfig::Lotz(_) => (0, 0),
+        DomainConfig::Uav(u) => (u64::from(u.width) * u64::from(u.height), u.depots.len() as u64),
+    };
     let setup = cells.saturating_mul(depots);
     if setup > limits.setup {
         fail(
@@ -254,6 +254,21 @@ fn cost_problems(fail: &mut impl FnMut(String, String), scenario: &Scenario, sub
             ),
         );
     }
+}
+
+/// The agent decisions a run of `scenario` (of `subtasks` subtasks) may simulate: every episode
+/// trains once and may evaluate every subtask, an upper estimate.
+fn agent_steps(scenario: &Scenario, subtasks: usize) -> u64 {
+    let episodes: u64 = scenario.layers.iter().map(|l| l.episodes).sum();
+    let (agents, steps) = match &scenario.domain {
+        DomainConfig::Lotz(l) => (1, u64::from(l.bits)),
+        DomainConfig::Uav(u) => {
+            let tasks = u.tasks.defined();
+            let steps = tasks.iter().map(|(_, t)| u64::from(t.time_steps)).max().unwrap_or(0);
+            (tasks.first().map_or(0, |(_, t)| t.uavs.len() as u64), steps)
+        }
+    };
+    episodes.saturating_mul(1 + subtasks as u64).saturating_mul(agents).saturating_mul(steps)
 }
 
 /// Largest grid side.

@@ -23,7 +23,8 @@ pub struct Guide {
     target: Option<usize>,
     /// The shown step asks a question and its answer is not shown yet.
     pub asking: bool,
-    /// The runs the claims name besides the one on screen, run once.
+    /// The runs the claims name besides the one on screen, planned, each run once and kept as
+    /// its values.
     runs: crate::claim::runs::Runs,
 }
 
@@ -37,6 +38,7 @@ struct Stop {
 impl Guide {
     pub fn new(lesson: Lesson) -> Self {
         Self {
+            runs: crate::lesson::claim_runs(&lesson),
             lesson,
             shown: None,
             since: Since::default(),
@@ -44,7 +46,6 @@ impl Guide {
             stops: Vec::new(),
             target: None,
             asking: false,
-            runs: Default::default(),
         }
     }
 

@@ -6,6 +6,7 @@
 use serde::Deserialize;
 
 use crate::claim::Claim;
+use crate::claim::runs::Runs;
 use crate::error::{Error, InputError, Result};
 use crate::lab::Lab;
 use crate::metrics::ForgettingEvent;
@@ -242,7 +243,7 @@ pub fn parse(text: &str, file: &str) -> Result<Lesson> {
         for (j, text) in step.expect.iter().enumerate() {
             let at = format!("steps[{i}].expect[{j}]");
             let claim = parse_claim(text).map_err(|m| problem(file, &at, m))?;
-            crate::claim::runs::Runs::check(&claim, &run, request).map_err(|m| problem(file, &at, m))?;
+            Runs::check(&claim, &run, request).map_err(|m| problem(file, &at, m))?;
         }
         let layers = run.setup().layers.len();
         match &step.when {
@@ -270,66 +271,83 @@ pub fn parse(text: &str, file: &str) -> Result<Lesson> {
             _ => {}
         }
     }
+    plan(&lesson, file)?;
     Ok(lesson)
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
+/// The runs a lesson's claims read besides those on screen, planned (none is run): what the
+/// guided lab measures them with.
+pub fn claim_runs(lesson: &Lesson) -> Runs {
+    // A lesson that loaded was planned once already, under the same limits.
+    plan(lesson, &lesson.name).unwrap_or_default()
+}
 
-    #[test]
-    fn the_built_in_lessons_parse() {
-        for (name, _) in BUILTIN_LESSONS {
-            let lesson = load(name).unwrap_or_else(|e| panic!("{name}: {e}"));
-            assert_eq!(lesson.name, name);
+/// Plans every run `lesson` opens or its claims read, step by step, and refuses it at the first
+/// run or claim that takes its cost over the limit (docs/limits.md): the estimate of every run,
+/// on screen or read by a claim, each counted once.
+fn plan(lesson: &Lesson, file: &str) -> Result<Runs> {
+    let limit = crate::limits::current().lesson_steps;
+    let mut runs = Runs::default();
+    let mut total = 0u64;
+    let over = |total: u64, at: String, what: String| {
+        problem(
+            file,
+            at,
+            format!(
+                "the lesson's runs may simulate up to {total} agent decisions with {what}, over the limit of {limit} for a lesson (--max-lesson-steps raises it)"
+            ),
+        )
+    };
+    let mut request = &lesson.run;
+    let mut on_screen = opened(request, "run", file)?;
+    total = total.saturating_add(on_screen.agent_steps);
+    if total > limit {
+        return Err(over(total, "run".into(), format!("its run ({})", on_screen.label)));
+    }
+    for (i, step) in lesson.steps.iter().enumerate() {
+        if let Some(open) = &step.open {
+            let at = format!("steps[{i}].open");
+            on_screen = opened(open, &at, file)?;
+            request = open;
+            total = total.saturating_add(on_screen.agent_steps);
+            if total > limit {
+                return Err(over(total, at, format!("this run ({})", on_screen.label)));
+            }
+        }
+        for (j, claim) in step.claims().iter().enumerate() {
+            let at = format!("steps[{i}].expect[{j}]");
+            let mut added = Vec::new();
+            for term in claim.terms().iter().filter(|t| !t.pick.is_on_screen(on_screen.memory, on_screen.learner)) {
+                added.push(runs.plan(request, term).map_err(|m| problem(file, &at, m))?);
+            }
+            total = added.iter().fold(total, |sum, a| sum.saturating_add(a.agent_steps()));
+            if total > limit {
+                let what: Vec<String> =
+                    added.iter().map(|a| format!("{} runs of {} up to {} each", a.runs, a.scenario, a.each)).collect();
+                return Err(over(total, at, format!("this claim's new runs ({})", what.join(", "))));
+            }
         }
     }
-
-    #[test]
-    fn a_malformed_lesson_is_one_clear_error() {
-        let e = parse(
-            r#"{"name": "x", "title": "t", "run": {"scenario": "lotz-8"}, "steps": [{"when": "soon", "say": "a"}]}"#,
-            "l.json",
-        )
-        .unwrap_err()
-        .to_string();
-        assert!(e.starts_with("l.json: steps[0].when"), "{e}");
-        let e = parse(r#"{"name": "x", "title": "t", "run": {"scenario": "lotz-8"}, "steps": [{"when": {"optimum": "nope"}, "say": "a"}]}"#, "l.json")
-            .unwrap_err()
-            .to_string();
-        assert!(e.contains("steps[0].when: unknown subtask \"nope\"; allowed: lo, tz, lotz"), "{e}");
-        let e =
-            parse(r#"{"name": "x", "title": "t", "run": {"scenario": "lotz-8"}, "steps": [], "extra": 1}"#, "l.json")
-                .unwrap_err()
-                .to_string();
-        assert!(e.contains("extra"), "{e}");
-        let bad = |claim: &str| {
-            let text = format!(
-                r#"{{"name": "x", "title": "t", "run": {{"scenario": "lotz-8"}}, "steps": [{{"when": "now", "say": "a", "expect": ["{claim}"]}}]}}"#
-            );
-            parse(&text, "l.json").unwrap_err().to_string()
-        };
-        assert!(bad("lo == 8 now").contains("steps[0].expect[0]: \"lo == 8 now\" must be three words"));
-        assert!(bad("refuel < 1").contains("steps[0].expect[0]: unknown subtask \"refuel\""));
-        assert!(bad("q.seeds:1-3.prior-rate < 1").contains("steps[0].expect[0]: prior draws and the equations read"));
-        assert!(bad("seeds:5-1.lo == 1").contains("steps[0].expect[0]: \"seeds:5-1\" must be seeds:FROM-TO"));
-        assert!(bad("lo == cll.refuel").contains("steps[0].expect[0]: unknown subtask \"refuel\""));
-        let field = |field: &str| {
-            let text = format!(
-                r#"{{"name": "x", "title": "t", "run": {{"scenario": "lotz-8"}}, "steps": [{{"when": "now", "say": "a", {field}}}]}}"#
-            );
-            parse(&text, "l.json").map(|_| ()).map_err(|e| e.to_string())
-        };
-        assert_eq!(
-            field(r#""focus": "Wrld""#).unwrap_err(),
-            "l.json: steps[0].focus: unknown panel \"Wrld\"; allowed: World, Agents, Working memory, Long-term memory, Layer ends, Scores"
-        );
-        assert_eq!(field(r#""focus": "Working memory", "rows": [0, 7]"#), Ok(()));
-        assert_eq!(
-            field(r#""rows": [3, 8]"#).unwrap_err(),
-            "l.json: steps[0].rows[1]: state 8 does not exist; the run has states 0 to 7"
-        );
-        assert!(field(r#""ask": " ""#).unwrap_err().starts_with("l.json: steps[0].ask: must not be empty"));
-        assert_eq!(field(r#""ask": "What happens to LO?""#), Ok(()));
-    }
+    Ok(runs)
 }
+
+/// A run a lesson shows: what it may cost, and which of the runs a claim names it is.
+struct OnScreen {
+    agent_steps: u64,
+    label: String,
+    memory: MemoryKind,
+    learner: crate::scenario::LearnerKind,
+}
+
+fn opened(request: &Request, at: &str, file: &str) -> Result<OnScreen> {
+    let valid = request.open().map_err(|e| problem(file, at, e.to_string()))?;
+    Ok(OnScreen {
+        agent_steps: valid.agent_steps(),
+        label: valid.label(),
+        memory: valid.memory,
+        learner: valid.learner,
+    })
+}
+
+#[cfg(test)]
+mod tests;

@@ -605,7 +605,7 @@ fn a_refused_sweep_leaves_nothing_behind() {
     // No folder named (it would have been this one).
     let (code, _, stderr) = small_sweep(&d, "", &["--slurm"]);
     assert_eq!(code, 2, "{stderr}");
-    assert!(stderr.contains("--out: is empty; name the sweep's folder"), "{stderr}");
+    assert!(stderr.contains("invalid value '' for '--out <OUT>': an empty path names no file or folder"), "{stderr}");
     assert_eq!(tree(&d), Vec::<String>::new());
     // An array larger than the sweep's points × runs.
     let (code, stdout, stderr) = small_sweep(&d, "s", &["--slurm", "--array-size", "99999"]);

@@ -3,7 +3,7 @@
 
 use std::io::{IsTerminal, Write};
 
-use super::Cli;
+use super::args::Cli;
 use crate::error::{Error, Result};
 
 /// A line on stderr, whatever `text` holds (a newline in it is replaced as every control

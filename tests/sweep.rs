@@ -749,29 +749,24 @@ fn numbers_that_are_equal_are_one_point() {
     std::fs::remove_dir_all(&d).unwrap();
 }
 
-/// A sweep of the documented most points sets up at once (each point's scenario hashed once,
-/// not once for every pair of points).
+/// A sweep of the documented most points sets up, and its manifest reopens, whole. Its speed
+/// is measured outside the tests (release build: about a quarter of a second; it took minutes
+/// when every pair of points was hashed), not timed here.
 #[test]
-fn ten_thousand_points_set_up_at_once() {
+fn ten_thousand_points_set_up_and_reopen() {
     let d = dir("many");
     let values =
         |path: &str| format!("{path}={}", (1..=100).map(|k| format!("0.{k:03}")).collect::<Vec<_>>().join(","));
     let (rates, ts) = (values("ea.mutation_rate"), values("ltm_probability"));
-    let start = std::time::Instant::now();
     let (code, script, stderr) =
         cll_in(&d, &["sweep", "lotz-8", "--grid", &rates, "--grid", &ts, "--runs", "3", "--out", "s", "--slurm"]);
-    let seconds = start.elapsed().as_secs_f64();
     assert_eq!(code, 0, "{stderr}");
     assert!(script.contains("#SBATCH --array=1-10000\n"));
     let m = manifest(&d.join("s"));
     assert_eq!(m["points"].as_array().unwrap().len(), 10_000);
     assert_eq!(m["points"][9999]["file"], "point-10000.jsonl");
-    // Quadratic, it took minutes; a few seconds leave room for a loaded machine.
-    assert!(seconds < 20.0, "{seconds:.1} s");
-    let start = std::time::Instant::now();
     let (code, _, stderr) = cll_in(&d, &["sweep", "s", "--slurm", "--array-size", "30000"]);
     assert_eq!(code, 0, "{stderr}");
-    assert!(start.elapsed().as_secs_f64() < 20.0);
     std::fs::remove_dir_all(&d).unwrap();
 }
 

@@ -81,9 +81,11 @@ pub fn exit_now(signal: i32) -> ! {
     std::process::exit(128 + signal);
 }
 
-/// From now on, a signal that ends the command removes its temporary files first.
+/// From now on, a signal that ends the command removes its temporary files first. A signal
+/// ignored when the command began stays ignored (`nohup cll batch …` outlives its terminal).
 pub fn install() -> std::io::Result<()> {
-    let mut signals = signal_hook::iterator::Signals::new([SIGINT, SIGTERM, SIGHUP])?;
+    let handled: Vec<i32> = [SIGINT, SIGTERM, SIGHUP].into_iter().filter(|&s| !ignored_at_start(s)).collect();
+    let mut signals = signal_hook::iterator::Signals::new(handled)?;
     std::thread::spawn(move || {
         for signal in signals.forever() {
             if TERMINAL_OWNED.load(Ordering::SeqCst) {
@@ -93,4 +95,32 @@ pub fn install() -> std::io::Result<()> {
         }
     });
     Ok(())
+}
+
+/// Whether `signal` is ignored by this process, as `nohup` (SIGHUP) or a shell's background job
+/// (SIGINT) leave it: what the command found is kept, never handled. Read before any handler is
+/// installed, from the kernel's `SigIgn` mask (Linux); elsewhere every signal counts as handled.
+pub fn ignored_at_start(signal: i32) -> bool {
+    use std::io::Read;
+    let mut status = String::new();
+    let read = std::fs::File::open("/proc/self/status").and_then(|f| f.take(64 * 1024).read_to_string(&mut status));
+    if read.is_err() {
+        return false;
+    }
+    let mask = status
+        .lines()
+        .find_map(|line| line.strip_prefix("SigIgn:"))
+        .and_then(|hex| u64::from_str_radix(hex.trim(), 16).ok())
+        .unwrap_or(0);
+    (1..=64).contains(&signal) && mask & (1 << (signal - 1)) != 0
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn numbers_that_are_no_signal_are_never_ignored() {
+        assert!(!super::ignored_at_start(0));
+        assert!(!super::ignored_at_start(65));
+        assert!(!super::ignored_at_start(-1));
+    }
 }

@@ -2,9 +2,14 @@
 //! characters never reach a terminal.
 
 /// Whether a character may change how a terminal shows what follows it: a control character,
-/// or a bidirectional override or isolate (which can make text read backwards).
+/// a line or paragraph separator (which breaks a line as a newline does), or a bidirectional
+/// override, isolate or mark (which can make text read backwards).
 fn unsafe_to_print(c: char) -> bool {
-    c.is_control() || matches!(c, '\u{202A}'..='\u{202E}' | '\u{2066}'..='\u{2069}' | '\u{200E}' | '\u{200F}')
+    c.is_control()
+        || matches!(
+            c,
+            '\u{2028}' | '\u{2029}' | '\u{202A}'..='\u{202E}' | '\u{2066}'..='\u{2069}' | '\u{200E}' | '\u{200F}' | '\u{061C}'
+        )
 }
 
 /// `text` with every such character replaced by `?`: what every name, path or value from
@@ -140,5 +145,7 @@ mod tests {
     fn escapes_and_newlines_are_replaced() {
         assert_eq!(clean("a\u{1b}[2Jb\nc\u{7}"), "a?[2Jb?c?");
         assert_eq!(clean("Take-off ≥ 5"), "Take-off ≥ 5");
+        // Line and paragraph separators break a line as a newline does; U+061C is a bidi mark.
+        assert_eq!(clean("a\u{2028}b\u{2029}c\u{85}d\u{61C}e"), "a?b?c?d?e");
     }
 }

@@ -161,9 +161,8 @@ fn tui_from_refuses_a_record_its_batch_never_ran() {
     assert!(stderr.contains("the lab needs a terminal"), "{stderr}");
 
     type Edit = fn(&mut serde_json::Value);
-    let cases: [(&str, Edit, u64, u64, &str); 5] = [
+    let cases: [(&str, Edit, u64, u64, &str); 4] = [
         ("another seed", |r| r["provenance"]["seed"] = 12345.into(), 1, 12345, "runs 0 to 2 from base seed 1"),
-        ("runs 0", |r| r["provenance"]["runs"] = 0.into(), 1, run_seed(1, 1), "no runs from base seed 1"),
         (
             "run past runs",
             |r| {
@@ -198,10 +197,27 @@ fn tui_from_refuses_a_record_its_batch_never_ran() {
             assert_eq!(std::fs::read(&file).unwrap(), before, "{what}: the batch file was changed");
         }
     }
+    // A batch of no runs, or of more than a batch may have, is no batch: every reader refuses
+    // the record (the lab, the report), naming the field and its range.
+    for runs in [0, 10_000_001, u64::MAX] {
+        let mut edited = records.clone();
+        edited[at(1)]["provenance"]["runs"] = runs.into();
+        let lines: Vec<String> = edited.iter().map(|r| serde_json::to_string(r).unwrap()).collect();
+        let file = d.join(format!("runs-{runs}.jsonl"));
+        std::fs::write(&file, lines.join("\n") + "\n").unwrap();
+        for args in [&["tui", "--from", file.to_str().unwrap(), "--run", "1"][..], &["report", file.to_str().unwrap()]]
+        {
+            let (code, stderr) = cll(args);
+            assert_eq!(code, 2, "{args:?}: {stderr}");
+            let expected = format!("provenance.runs: must be between 1 and 10000000, got {runs}");
+            assert!(stderr.contains(&expected), "{args:?}: {stderr}");
+            assert_eq!(stderr.lines().count(), 1, "{args:?}: {stderr}");
+        }
+    }
     assert_eq!(std::fs::read_to_string(&good).unwrap(), text);
     let left: Vec<String> =
         std::fs::read_dir(&d).unwrap().map(|e| e.unwrap().file_name().into_string().unwrap()).collect();
-    assert_eq!(left.len(), 6, "only the batch files: {left:?}");
+    assert_eq!(left.len(), 8, "only the batch files: {left:?}");
     std::fs::remove_dir_all(&d).unwrap();
 }
 

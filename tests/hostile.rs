@@ -405,6 +405,51 @@ fn a_signal_during_a_write_leaves_nothing_half_written() {
     std::fs::remove_dir_all(&d).unwrap();
 }
 
+/// A hang-up ignored when the command began (`nohup`, `trap '' HUP`) stays ignored: the command
+/// goes on and finishes its output, while a TERM still ends it and cleans up.
+#[test]
+fn a_signal_ignored_at_start_stays_ignored() {
+    let d = dir("nohup");
+    let mut script = String::from("scenario uav-quick\nsize 80x24\n");
+    for i in 0..3_000 {
+        script += &format!("step\nsnapshot s{i}\n");
+    }
+    std::fs::write(d.join("long.replay"), script).unwrap();
+    let ignoring = |args: &[&str]| {
+        Command::new("sh")
+            .current_dir(&d)
+            .arg("-c")
+            .arg("trap '' HUP; exec \"$0\" \"$@\"")
+            .arg(env!("CARGO_BIN_EXE_cll"))
+            .args(args)
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .unwrap()
+    };
+    let started_writing = || {
+        let started = std::time::Instant::now();
+        while !std::fs::read_dir(&d).unwrap().any(|e| e.unwrap().file_name().to_string_lossy().ends_with(".partial")) {
+            assert!(started.elapsed() < std::time::Duration::from_secs(20), "no temporary file appeared");
+            std::thread::sleep(std::time::Duration::from_millis(5));
+        }
+    };
+    let mut child = ignoring(&["replay", "long.replay", "--cast", "kept.cast"]);
+    started_writing();
+    assert!(Command::new("kill").args(["-HUP", &child.id().to_string()]).status().unwrap().success());
+    assert_eq!(child.wait().unwrap().code(), Some(0), "a hang-up ended a command that ignores it");
+    // Every one of the 3000 frames is in the cast (a header line, then a line a frame).
+    let cast = std::fs::read_to_string(d.join("kept.cast")).unwrap();
+    assert!(cast.lines().count() > 3000, "{} lines", cast.lines().count());
+    // The other signals are still handled.
+    let mut child = ignoring(&["replay", "long.replay", "--cast", "ended.cast"]);
+    started_writing();
+    assert!(Command::new("kill").args(["-TERM", &child.id().to_string()]).status().unwrap().success());
+    assert_eq!(child.wait().unwrap().code(), Some(143));
+    assert!(!d.join("ended.cast").exists());
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
 /// `cll` with its stdout closed (`>&-`), as a shell closes it.
 fn cll_closed_stdout(dir: &Path, args: &[&str], stderr_too: bool) -> Ran {
     let close = if stderr_too { ">&- 2>&-" } else { ">&-" };

@@ -633,6 +633,24 @@ fn a_refused_sweep_leaves_nothing_behind() {
     assert_eq!(code, 2, "{stderr}");
     assert!(stderr.contains("s/point-1.jsonl: is not a regular file"), "{stderr}");
     std::fs::remove_file(d.join("s/point-1.jsonl")).unwrap();
+    // Two points on one file through a hard link, and a point file that is another file's
+    // second name: refused, and neither file is touched.
+    std::fs::write(d.join("outside.txt"), "keep\n").unwrap();
+    std::fs::hard_link(d.join("outside.txt"), d.join("s/point-1.jsonl")).unwrap();
+    std::fs::hard_link(d.join("outside.txt"), d.join("s/point-2.jsonl")).unwrap();
+    for extra in [&[][..], &["--resume"]] {
+        let (code, _, stderr) = small_sweep(&d, "s", extra);
+        assert_eq!(code, 2, "{stderr}");
+        assert!(
+            stderr.contains("s/point-1.jsonl: has 3 names (a hard link); each point needs a file of its own"),
+            "{stderr}"
+        );
+        assert_eq!(std::fs::read_to_string(d.join("outside.txt")).unwrap(), "keep\n");
+        assert!(!d.join("s/manifest.json").exists());
+    }
+    for name in ["outside.txt", "s/point-1.jsonl", "s/point-2.jsonl"] {
+        std::fs::remove_file(d.join(name)).unwrap();
+    }
     std::fs::write(d.join("s/point-2.jsonl"), "mine\n").unwrap();
     let (code, _, stderr) = small_sweep(&d, "s", &[]);
     assert_eq!(code, 2, "{stderr}");

@@ -137,7 +137,7 @@ pub enum Command {
         #[arg(value_parser = path)]
         scenario: String,
         /// Runs in the batch.
-        #[arg(long, value_parser = clap::value_parser!(u64).range(1..=10_000_000))]
+        #[arg(long, value_parser = clap::value_parser!(u64).range(1..=crate::experiment::batch::MAX_RUNS))]
         runs: u64,
         /// The JSONL file to write (appended to with --resume).
         #[arg(long, value_parser = path)]

@@ -117,6 +117,10 @@ impl BatchRecord {
         if self.record != RECORD_SCHEMA {
             return Err(format!("record: is {:?}, not {RECORD_SCHEMA:?}", self.record));
         }
+        let runs = self.provenance.runs;
+        if !(1..=super::batch::MAX_RUNS).contains(&runs) {
+            return Err(format!("provenance.runs: must be between 1 and {}, got {runs}", super::batch::MAX_RUNS));
+        }
         let layers = &self.outcome.layers;
         if layers.is_empty() || layers.len() > crate::scenario::MAX_LAYERS {
             return Err(format!("layers: must list 1 to {} layers, got {}", crate::scenario::MAX_LAYERS, layers.len()));

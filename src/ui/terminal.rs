@@ -35,7 +35,8 @@ impl TerminalEvents {
     /// computation, reads: [`crate::interrupt::ending`]).
     pub fn install() -> std::io::Result<Self> {
         let suspend = Arc::new(AtomicBool::new(false));
-        for signal in ENDING {
+        // A signal ignored when the lab began (`nohup`) stays ignored, as everywhere in `cll`.
+        for signal in ENDING.into_iter().filter(|&s| !crate::interrupt::ignored_at_start(s)) {
             signal_hook::flag::register_usize(signal, crate::interrupt::ending_flag(), signal as usize)?;
         }
         signal_hook::flag::register(SIGTSTP, Arc::clone(&suspend))?;

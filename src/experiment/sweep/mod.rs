@@ -29,7 +29,7 @@ use crate::experiment::batch::Shard;
 use crate::scenario::{self, Overrides, Setting, ValidScenario};
 
 /// Most runs of every point (the command line's `--runs` and a manifest's `runs` alike).
-pub const MAX_RUNS: u64 = 10_000_000;
+pub const MAX_RUNS: u64 = crate::experiment::batch::MAX_RUNS;
 
 /// Refuses runs outside 1 to [`MAX_RUNS`].
 fn check_runs(runs: u64) -> std::result::Result<(), String> {

@@ -180,7 +180,9 @@ fn owned_runs(k: usize, runs: u64, shard: Option<Shard>) -> u64 {
 }
 
 /// What can be known of a point's file before anything is written: a folder, a link or a
-/// device where it goes is refused, and so is a file that holds records without `--resume`.
+/// device where it goes is refused, and so is a file with other names (a hard link: two points
+/// on one file, or a point appending to a file elsewhere) and one that holds records without
+/// `--resume`.
 fn check_point_file(path: &Path, resume: bool) -> Result<()> {
     let file = crate::text::clean(&path.display().to_string());
     let Ok(meta) = std::fs::symlink_metadata(path) else { return Ok(()) };
@@ -189,6 +191,16 @@ fn check_point_file(path: &Path, resume: bool) -> Result<()> {
     }
     if !meta.is_file() {
         return Err(Error::Usage(format!("{file}: is not a regular file; a sweep writes its point files itself")));
+    }
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::MetadataExt;
+        if meta.nlink() > 1 {
+            return Err(Error::Usage(format!(
+                "{file}: has {} names (a hard link); each point needs a file of its own, which the sweep writes itself",
+                meta.nlink()
+            )));
+        }
     }
     if meta.len() > 0 && !resume {
         return Err(Error::Usage(format!(

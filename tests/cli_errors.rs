@@ -449,6 +449,8 @@ fn tui_refuses_batch_options_without_from_and_run_options_with_it() {
         (&["tui", "--from", "b.jsonl", "--run", "0", "--episodes", "3"][..], "cannot be used with"),
         (&["tui", "--from", "b.jsonl", "--run", "0", "--line", "1"][..], "cannot be used with"),
         (&["tui", "--from", "b.jsonl", "--line", "0"][..], "--line"),
+        (&["tui", "--from", "b.jsonl", "--run", "0", "--at", "lowest"][..], "--event"),
+        (&["tui", "--from", "b.jsonl", "--run", "0", "--event", "1", "--at", "now"][..], "drop, lowest"),
     ] {
         let (code, stderr) = cll(args);
         assert_eq!(code, 2, "{args:?}: {stderr}");

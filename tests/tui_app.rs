@@ -677,8 +677,17 @@ fn events_are_filtered_by_subtask_and_layer_and_visited_in_order() {
     app.update(Action::NextEvent);
     let (_, first) = app.listed_events()[0];
     assert_eq!(moment(&app), at(first.drop.episode as u64 + 1, 0));
-    assert_eq!(app.notice(), Some(app.describe_event(0, &first).as_str()));
-    assert!(app.notice().is_some_and(|n| n.contains(" → ") && n.ends_with("(L2)")), "{:?}", app.notice());
+    // The event by its onset and its lowest point, and the row that found it (the rule's lag).
+    let told = format!("{} · found at ep {}", app.describe_event(0, &first), first.drop.episode + 4);
+    assert_eq!(app.notice(), Some(told.as_str()));
+    assert_eq!(first.found, first.drop.episode + 4);
+    assert!(
+        app.notice().is_some_and(
+            |n| n.contains(&format!(", from ep {}, lowest ep {} (L2)", first.drop.episode, first.lowest.episode))
+        ),
+        "{:?}",
+        app.notice()
+    );
 }
 
 #[test]
@@ -717,6 +726,80 @@ fn the_inspector_selects_the_agent_and_rows_it_names_and_filters_them() {
     assert_eq!(vm.sides[0].working.pairs.iter().map(|p| p.state).collect::<Vec<_>>(), vec![7]);
 }
 
+/// `cll report`'s largest-drop links open their event explained at the lowest point the line
+/// reports, and the inspector there agrees pair for pair with `cll explain --at lowest`.
+#[test]
+fn the_reports_links_and_the_inspector_agree_with_explain_at_the_lowest_point() {
+    let dir = std::env::temp_dir().join(format!("cll-report-links-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let cll = |args: &[&str]| {
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_cll")).current_dir(&dir).args(args).output().unwrap();
+        assert!(out.status.success(), "{args:?}: {}", String::from_utf8_lossy(&out.stderr));
+        String::from_utf8(out.stdout).unwrap()
+    };
+    let mut checked = (0, 0);
+    for learner in ["ea", "q"] {
+        let file = format!("{learner}.jsonl");
+        cll(&["batch", "lotz-8", "--runs", "4", "--learner", learner, "--memory", "ll", "--out", &file]);
+        let report = cll(&["report", &file]);
+        for line in report.lines().filter(|l| l.contains("largest drop: ")) {
+            let word = |after: &str| -> usize {
+                let rest = &line[line.find(after).unwrap_or_else(|| panic!("no {after:?} in {line}")) + after.len()..];
+                rest.split(|c: char| !c.is_ascii_digit()).next().unwrap().parse().unwrap()
+            };
+            let (run, k, lowest, onset) = (word("--run "), word("--event "), word(", lowest ep "), word(", from ep "));
+            assert!(line.contains(&format!("--event {k} --at lowest`")), "{line}");
+            let app = cll_lab::ui::open_from(&dir.join(&file), Pick::Run(run as u64), Some(k)).unwrap();
+            let Some(cll_lab::ui::app::Overlay::Inspect { event, explained, moment, .. }) = app.overlays().last()
+            else {
+                panic!("no inspector: {line}")
+            };
+            assert_eq!(*moment, cll_lab::ui::app::EventMoment::Lowest);
+            assert_eq!((event.drop.episode, event.lowest.episode), (onset, lowest), "{line}");
+            assert_eq!(explained.explained, event.lowest, "{line}");
+            assert_eq!(app.lead().moment(), Moment { episode: lowest as u64 + 1, time_step: 0 });
+            let json = cll(&[
+                "explain",
+                "--from",
+                &file,
+                "--run",
+                &run.to_string(),
+                "--event",
+                &k.to_string(),
+                "--at",
+                "lowest",
+                "--format",
+                "json",
+            ]);
+            let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+            let e = &v["events"][0];
+            assert_eq!(e["explained_at"], "lowest");
+            assert_eq!(e["lowest"]["episode"], lowest);
+            assert_eq!(e["drop"]["episode"], onset);
+            let pairs: Vec<(u64, u64, f64)> = e["pairs"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|p| {
+                    (p["agent"].as_u64().unwrap(), p["state"].as_u64().unwrap(), p["restored_score"].as_f64().unwrap())
+                })
+                .collect();
+            let shown: Vec<(u64, u64, f64)> =
+                explained.pairs.iter().map(|p| (p.agent as u64, u64::from(p.state), p.restored_score)).collect();
+            assert_eq!(pairs, shown, "{line}");
+            assert_eq!(e["unrestored_score"].as_f64(), Some(explained.unrestored_score), "{line}");
+            let restoring = explained.restoring.as_ref().map(|r| r.pairs.len());
+            assert_eq!(e["restoring"]["pairs"].as_array().map(Vec::len), restoring, "{line}");
+            checked.0 += 1;
+            checked.1 += usize::from(lowest != onset);
+        }
+    }
+    // Both learners' links, some of them to a lowest point after the onset.
+    assert!(checked.0 >= 4 && checked.1 >= 1, "{checked:?}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
 #[test]
 fn a_batch_run_opens_in_the_lab_exactly_and_at_its_event() {
     let dir = std::env::temp_dir().join(format!("cll-tui-from-{}", std::process::id()));
@@ -731,7 +814,15 @@ fn a_batch_run_opens_in_the_lab_exactly_and_at_its_event() {
     let app = cll_lab::ui::open_from(&file, Pick::Run(2), Some(1)).unwrap();
     assert_eq!(app.lead().setup().seed(), cll_lab::rng::run_seed(1, 2));
     let Some(cll_lab::ui::app::Overlay::Inspect { event, .. }) = app.overlays().last() else { panic!() };
-    assert_eq!(moment(&app), at(event.drop.episode as u64 + 1, 0));
+    // Explained at its lowest point, the lab just after it; `--at drop` at its onset.
+    assert_eq!(moment(&app), at(event.lowest.episode as u64 + 1, 0));
+    let onset = event.drop.episode;
+    let app = cll_lab::ui::open_from_at(&file, Pick::Run(2), Some(1), cll_lab::experiment::explain::At::Drop).unwrap();
+    let Some(cll_lab::ui::app::Overlay::Inspect { explained, moment: shown, .. }) = app.overlays().last() else {
+        panic!()
+    };
+    assert_eq!((*shown, explained.explained.episode), (cll_lab::ui::app::EventMoment::Onset, onset));
+    assert_eq!(moment(&app), at(onset as u64 + 1, 0));
     for (pick, event, message) in [
         (Pick::Run(9), None, "holds no run 9 (it holds runs 0 to 2)"),
         (Pick::Line(4), None, "line 4 holds no record (records are on 1 to 3)"),

@@ -456,6 +456,22 @@ fn a_cut_state_label_is_marked_at_80x24() {
     assert!(complaints.is_empty(), "{complaints:#?}");
 }
 
+/// The inspector's three moments of one event, the title naming each: on a finished run it
+/// opens at the lowest point, `m` goes to the onset, then to the lab's moment when it opened.
+#[test]
+fn the_inspector_at_each_moment_of_an_event() {
+    let _guard = settings().bind_to_scope();
+    let mut lotz =
+        app("lotz-8", &Overrides { memory: Some(cll_lab::scenario::MemoryKind::Ll), ..overrides(None, None) }, None);
+    let end = lotz.lead().setup().total_episodes();
+    apply(&mut lotz, &[Action::Jump(end), Action::Events, Action::Select]);
+    snap_both("lotz-8_ll_inspector-lowest", &lotz);
+    apply(&mut lotz, &[Action::EventMoment]);
+    snap_both("lotz-8_ll_inspector-onset", &lotz);
+    apply(&mut lotz, &[Action::EventMoment]);
+    snap_both("lotz-8_ll_inspector-now", &lotz);
+}
+
 /// The overlays that explain forgetting, and the memory panels filtered, searched and with a
 /// selected row, at both sizes.
 #[test]

@@ -79,6 +79,10 @@ pub enum Command {
         /// With --from: open at the run's K-th forgetting event (1-based), explained.
         #[arg(long)]
         event: Option<usize>,
+        /// With --event: explain it at its lowest score (as the inspector opens) or at the drop's
+        /// first episode.
+        #[arg(long, requires = "event", value_parser = named::<crate::experiment::explain::At>(), default_value = "lowest")]
+        at: crate::experiment::explain::At,
     },
     /// Run a scenario to its end and print the scores at every layer end.
     Run {

@@ -38,9 +38,9 @@ pub fn run(cli: Cli, out: &mut impl Write) -> Result<()> {
             }
             tui(cli.scenario.as_deref(), Some(&cli.choices))
         }
-        Some(Command::Tui { scenario, choices, from, run, line, event }) => match (from, run, line) {
-            (Some(file), Some(run), None) => crate::ui::run_from(Path::new(&file), Pick::Run(run), event),
-            (Some(file), None, Some(line)) => crate::ui::run_from(Path::new(&file), Pick::Line(line as usize), event),
+        Some(Command::Tui { scenario, choices, from, run, line, event, at }) => match (from, run, line) {
+            (Some(file), Some(run), None) => crate::ui::run_from(Path::new(&file), Pick::Run(run), event, at),
+            (Some(file), None, Some(l)) => crate::ui::run_from(Path::new(&file), Pick::Line(l as usize), event, at),
             (Some(_), None, None) => Err(Error::Usage("--from needs the run to open: --run I or --line L".into())),
             (None, ..) if run.is_some() || line.is_some() || event.is_some() => Err(Error::Usage(
                 "--run, --line and --event open a run of a batch file: give it with --from FILE".into(),

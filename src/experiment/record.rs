@@ -321,7 +321,7 @@ pub fn reopen(path: &Path, pick: Pick) -> Result<(crate::scenario::ValidScenario
 
 /// `scenario` as the batch named it: a built-in name or a path that exists from here, else
 /// the same relative path beside the batch file (the batch may have run in that folder).
-fn scenario_near(scenario: &str, batch: &Path) -> String {
+pub(crate) fn scenario_near(scenario: &str, batch: &Path) -> String {
     let named = Path::new(scenario);
     if crate::scenario::builtin(scenario).is_some() || named.is_absolute() || named.exists() {
         return scenario.to_string();

@@ -56,19 +56,25 @@ pub struct ForgettingEvent {
     /// The lowest score of the drop (the first episode it was reached), until the subtask
     /// recovered or the run's latest episode.
     pub lowest: Point,
+    /// The row whose reading fired the event: `sustain` − 1 rows after the drop began, or the
+    /// layer's last row. Until then the lab cannot know of it.
+    #[serde(skip)]
+    pub found: usize,
 }
 
 impl ForgettingEvent {
-    /// The event in one line, `refuel 1.00 → 0.88 at ep 10006 (L2)` (whole numbers for a
-    /// subtask that counts, such as LO*TZ's).
+    /// The event in one line, from its reference to its lowest score, with the drop's onset and
+    /// its lowest point: `refuel 1.00 → 0.00, from ep 10006, lowest ep 10195 (L2)` (whole
+    /// numbers for a subtask that counts, such as LO*TZ's; episodes are curve rows, from 0).
     pub fn describe(&self, subtask: Option<&SubtaskInfo>) -> String {
         let shown = |x: f64| if subtask.is_some_and(|t| t.integral) { format!("{x:.0}") } else { format!("{x:.2}") };
         format!(
-            "{} {} → {} at ep {} (L{})",
+            "{} {} → {}, from ep {}, lowest ep {} (L{})",
             subtask.map_or("?", |t| t.id),
             shown(self.reference.score),
-            shown(self.drop.score),
+            shown(self.lowest.score),
             self.drop.episode,
+            self.lowest.episode,
             self.layer + 1
         )
     }
@@ -139,7 +145,7 @@ impl EventFinder {
                 let point = Point { episode, score: row.get(j).copied().unwrap_or(0.0) };
                 if let Some(event) = watch.read(point, threshold, rule.sustain) {
                     watch.open = Some(self.events.len());
-                    self.events.push(ForgettingEvent { subtask: j, layer: self.layer, ..event });
+                    self.events.push(ForgettingEvent { subtask: j, layer: self.layer, found: episode, ..event });
                 }
                 if let Some(event) = watch.open.and_then(|i| self.events.get_mut(i)) {
                     if watch.armed {
@@ -154,7 +160,7 @@ impl EventFinder {
             if ended {
                 for (j, watch) in self.watches.iter_mut().enumerate() {
                     if let Some(event) = watch.finish_layer() {
-                        self.events.push(ForgettingEvent { subtask: j, layer: self.layer, ..event });
+                        self.events.push(ForgettingEvent { subtask: j, layer: self.layer, found: episode, ..event });
                     }
                     // The lowest point of a drop is looked for within its layer.
                     watch.open = None;
@@ -236,7 +242,7 @@ impl Watch {
         self.armed = false;
         self.below = None;
         self.recovered = 0;
-        Some(ForgettingEvent { subtask: 0, layer: 0, reference, drop, lowest })
+        Some(ForgettingEvent { subtask: 0, layer: 0, reference, drop, lowest, found: 0 })
     }
 }
 
@@ -283,6 +289,21 @@ mod tests {
             [0.5, 0.0], // a second event
         ];
         assert_eq!(found(&rows, &[0, 1], &[2, 9]), vec![(0, 1, 1, 2), (0, 1, 6, 7)]);
+    }
+
+    #[test]
+    fn an_event_is_told_by_its_onset_and_its_lowest_point_and_found_after_its_lag() {
+        let rows = [[1.0, 0.0], [0.5, 0.0], [0.2, 0.0], [0.0, 0.0], [0.4, 0.0], [0.3, 0.0]];
+        let schedule =
+            Schedule { layer_subtasks: &[0, 1], layer_ends: &[1, 6], maxes: &[1.0, 1.0], explored_ends: &[] };
+        let events = EventFinder::all(&curve(&rows), schedule, QUICK);
+        let e = events.first().copied();
+        assert_eq!(e.map(|e| (e.drop.episode, e.lowest.episode, e.found)), Some((1, 3, 2)));
+        let info = SubtaskInfo { id: "refuel", name: "Refuel", max: 1.0, integral: false };
+        assert_eq!(
+            e.map(|e| e.describe(Some(&info))).as_deref(),
+            Some("refuel 1.00 → 0.00, from ep 1, lowest ep 3 (L2)")
+        );
     }
 
     #[test]

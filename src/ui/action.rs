@@ -40,6 +40,8 @@ pub enum Action {
     /// Explains the selected event (in the list) or the latest one up to now: the pairs behind
     /// the drop.
     Inspect,
+    /// In the inspector: the event at its next moment (lowest point, onset, the lab's present).
+    EventMoment,
     /// The history of the selected Working memory row's pair.
     History,
     /// Cycles which rows the memory panels show: all, changed, reverted, from long-term memory,

@@ -38,6 +38,7 @@ pub const BINDINGS: &[Binding] = &[
     bind(&[KeyCode::Char('f')], "f", Action::EventSubtask, "events of a subtask / all"),
     bind(&[KeyCode::Char('l')], "l", Action::EventLayer, "events of one layer / all"),
     bind(&[KeyCode::Char('i')], "i", Action::Inspect, "explain an event's pairs"),
+    bind(&[KeyCode::Char('m')], "m", Action::EventMoment, "inspector: lowest, onset, now"),
     bind(&[KeyCode::Char('h')], "h", Action::History, "history of selected pair"),
     bind(&[KeyCode::Char('F')], "F", Action::MemoryFilter, "memory rows: all, Δ, ↺, …"),
     bind(&[KeyCode::Char('/')], "/", Action::Search, "memory rows: search words"),

@@ -143,8 +143,18 @@ pub fn run_lab(scenario: &str, overrides: &Overrides, memory: Option<MemoryChoic
 }
 
 /// The lab on run `run` of a batch file, exactly as the batch ran it, at its `event`-th
-/// forgetting event (1-based) with that event explained.
+/// forgetting event (1-based) with that event explained at its lowest point.
 pub fn open_from(path: &std::path::Path, pick: Pick, event: Option<usize>) -> Result<App> {
+    open_from_at(path, pick, event, crate::experiment::explain::At::Lowest)
+}
+
+/// [`open_from`] with the event explained at `at`: its lowest point or its onset (`--at`).
+pub fn open_from_at(
+    path: &std::path::Path,
+    pick: Pick,
+    event: Option<usize>,
+    at: crate::experiment::explain::At,
+) -> Result<App> {
     let (scenario, record) = crate::experiment::record::reopen(path, pick)?;
     let run = record.run;
     let mut app = App::new(vec![Lab::new(scenario)], Budget::Unlimited { episodes_per_tick: 1 });
@@ -170,15 +180,23 @@ pub fn open_from(path: &std::path::Path, pick: Pick, event: Option<usize>) -> Re
             app.update(Action::ScrollDown);
         }
         app.update(Action::Select);
+        if at == crate::experiment::explain::At::Drop {
+            app.update(Action::EventMoment);
+        }
     }
     Ok(app)
 }
 
 /// [`open_from`] in the terminal.
-pub fn run_from(path: &std::path::Path, pick: Pick, event: Option<usize>) -> Result<()> {
+pub fn run_from(
+    path: &std::path::Path,
+    pick: Pick,
+    event: Option<usize>,
+    at: crate::experiment::explain::At,
+) -> Result<()> {
     // From the start: a replay to `--event` can take minutes before the lab opens.
     hangup::watch();
-    run_app(open_from(path, pick, event)?.with_budget(Budget::Clock(app::SLICE)))
+    run_app(open_from_at(path, pick, event, at)?.with_budget(Budget::Clock(app::SLICE)))
 }
 
 /// Opens a walkthrough of a lesson in the terminal.

@@ -50,15 +50,32 @@ pub fn explain_events(
 
 /// One event explained at `at`; `None` if the run has not reached that moment.
 pub fn explain_event(lab: &Lab, index: usize, event: &ForgettingEvent, at: At) -> Option<ExplainedEvent> {
-    let subtask = SubtaskId(u8::try_from(event.subtask).ok()?);
-    let moment = match at {
-        At::Drop => event.drop,
-        At::Lowest => event.lowest,
+    let row = match at {
+        At::Drop => event.drop.episode,
+        At::Lowest => event.lowest.episode,
     };
+    explain_event_at_row(lab, index, event, at, row)
+}
+
+/// One event explained at curve row `row` (any row after its reference: the lab's present, say),
+/// `at` naming the moment it is; `None` if the run has not reached that row or `row` is not
+/// after the reference.
+pub fn explain_event_at_row(
+    lab: &Lab,
+    index: usize,
+    event: &ForgettingEvent,
+    at: At,
+    row: usize,
+) -> Option<ExplainedEvent> {
+    let subtask = SubtaskId(u8::try_from(event.subtask).ok()?);
+    if row <= event.reference.episode {
+        return None;
+    }
     let reference = lab.probe(event.reference.episode, subtask)?;
-    let drop = lab.probe(moment.episode, subtask)?;
+    let drop = lab.probe(row, subtask)?;
+    let moment = crate::metrics::events::Point { episode: row, score: drop.recorded };
     let changed = changed_pairs(&reference.policy, &drop.policy);
-    let trace = trace_changes(lab, &reference, moment.episode, &changed);
+    let trace = trace_changes(lab, &reference, row, &changed);
     let (mut at_reference, mut at_drop) = (Visits::default(), Visits::default());
     lab.replay_probe(&reference, &reference.played, &mut at_reference);
     let unrestored = lab.replay_probe(&drop, &drop.played, &mut at_drop);
@@ -110,6 +127,7 @@ pub fn explain_event(lab: &Lab, index: usize, event: &ForgettingEvent, at: At) -
         drop: event.drop,
         lowest: event.lowest,
         explained_at: at,
+        explained: moment,
         pairs,
         restored_all_score,
         unrestored_score: unrestored,

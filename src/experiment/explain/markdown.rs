@@ -56,13 +56,14 @@ fn changed_at(episode: Option<usize>, at_layer_start: Option<usize>) -> String {
 fn event_section(e: &ExplainedEvent) -> String {
     let n = e.integral;
     let mut out = format!(
-        "## Event {}: {} {} → {} at ep {} (L{})\n\nReference: episode {}, score {} ({}). Drop: episode {}, score {}; \
-         lowest {} at episode {}. Pairs compared at the {}; the drop ends at {} or more.\n",
+        "## Event {}: {} {} → {}, from ep {}, lowest ep {} (L{})\n\nReference: episode {}, score {} ({}). Drop: \
+         episode {}, score {}; lowest {} at episode {}. Pairs compared at the {}; the drop ends at {} or more.\n",
         e.index,
         e.subtask,
         shown(e.reference.score, n),
-        shown(e.drop.score, n),
+        shown(e.lowest.score, n),
         e.drop.episode,
+        e.lowest.episode,
         e.layer,
         e.reference.episode,
         score(e.reference.score),

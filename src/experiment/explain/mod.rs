@@ -14,7 +14,7 @@ mod markdown;
 
 use serde::Serialize;
 
-pub use attribute::{explain_event, explain_events};
+pub use attribute::{explain_event, explain_event_at_row, explain_events};
 pub use history::{LayerEndValue, LongTermValue, Pair, PairChange, PairHistory, pair_history};
 
 use crate::ids::StateId;
@@ -147,6 +147,9 @@ pub struct ExplainedEvent {
     pub lowest: Point,
     /// The moment the pairs below are compared at (`drop` or `lowest`).
     pub explained_at: At,
+    /// Its curve row and recorded score.
+    #[serde(skip)]
+    pub explained: Point,
     pub pairs: Vec<ChangedPair>,
     /// The drop's evaluation replayed with every named pair restored, and with none.
     pub restored_all_score: f64,

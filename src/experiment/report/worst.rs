@@ -1,5 +1,5 @@
 //! The runs of a condition that forgot most, with the command that opens each in the lab at
-//! its event: the largest drop of a learned subtask (a forgetting event, from its reference to
+//! its event, explained at the moment the line reports (`--at lowest`): the largest drop of a learned subtask (a forgetting event, from its reference to
 //! its lowest score, as a fraction of the subtask's range) and the lowest per-run MFM-Even.
 
 use super::tables::WorstRun;
@@ -31,10 +31,9 @@ fn largest_drop(s: &Sourced) -> Option<(usize, String, f64)> {
             Some(*end)
         })
         .collect();
-    // A record does not say which layers halted, so Q-learning's exploring layer-end scores are
-    // references here (the lab, which knows, takes the next greedy score instead).
+    let explored = explored_ends(s);
     let schedule =
-        Schedule { layer_subtasks: &layer_subtasks?, layer_ends: &layer_ends, maxes: &maxes, explored_ends: &[] };
+        Schedule { layer_subtasks: &layer_subtasks?, layer_ends: &layer_ends, maxes: &maxes, explored_ends: &explored };
     let events = EventFinder::all(&curve, schedule, RULE);
     events
         .iter()
@@ -42,18 +41,40 @@ fn largest_drop(s: &Sourced) -> Option<(usize, String, f64)> {
         .map(|(i, e)| {
             let max = maxes.get(e.subtask).copied().filter(|m| *m > 0.0).unwrap_or(1.0);
             let size = (e.reference.score - e.lowest.score) / max;
+            // As the lab and `cll explain` tell an event: its onset and its lowest point.
             let words = format!(
-                "{} {:.2} → {:.2} (lowest, at ep {}) from ep {}, L{}",
+                "{} {:.2} → {:.2}, from ep {}, lowest ep {} (L{})",
                 ids.get(e.subtask).unwrap_or(&"?"),
                 e.reference.score,
                 e.lowest.score,
+                e.drop.episode,
                 e.lowest.episode,
-                e.reference.episode,
                 e.layer + 1
             );
             (i + 1, words, size)
         })
         .max_by(|a, b| a.2.total_cmp(&b.2))
+}
+
+/// Per layer of a Q-learning run: it halted before its budget, so its last row scored its
+/// subtask by an exploring training episode (as [`crate::lab::Lab::update_events`] tells them
+/// apart, so that the report's events are the lab's and its links open the event they name).
+/// A record holds the episodes each layer ran, not its budget: that is the scenario's, opened
+/// as `cll tui --from` opens it. Empty (every layer-end score a reference) where it cannot be
+/// opened or has changed since.
+fn explored_ends(s: &Sourced) -> Vec<bool> {
+    let p = &s.record.provenance;
+    if p.learner != crate::scenario::LearnerKind::Q {
+        return Vec::new();
+    }
+    let overrides = p.overrides.clone().seed(p.seed).learner(p.learner).memory(p.memory).profile(p.profile);
+    let source = crate::experiment::record::scenario_near(&p.scenario, std::path::Path::new(&s.file));
+    let Ok(scenario) = crate::scenario::open(&source, &overrides) else { return Vec::new() };
+    if scenario.hash() != p.scenario_hash {
+        return Vec::new();
+    }
+    let budgets = &scenario.scenario().layers;
+    s.record.outcome.layers.iter().zip(budgets).map(|(ran, layer)| ran.episodes < layer.episodes).collect()
 }
 
 /// The runs of one condition (with their per-run MFM-Even, in the same order) that forgot most.
@@ -70,7 +91,8 @@ pub fn worst_runs(runs: &[&Sourced], mfm_per_run: &[f64]) -> Vec<WorstRun> {
             run: s.record.run,
             seed: s.record.provenance.seed,
             why: format!("largest drop: {words} ({:.0} % of range)", size * 100.0),
-            command: format!("{} --event {k}", open(s)),
+            // The size is the lowest point's: the link opens the event explained there.
+            command: format!("{} --event {k} --at lowest", open(s)),
         })
         .collect();
     let mut by_mfm: Vec<(&Sourced, f64)> = runs.iter().copied().zip(mfm_per_run.iter().copied()).collect();

@@ -4,7 +4,7 @@
 
 use super::App;
 use crate::engine::Moment;
-use crate::experiment::explain::{At, ExplainedEvent, PairHistory, explain_event, pair_history};
+use crate::experiment::explain::{At, ExplainedEvent, PairHistory, explain_event_at_row, pair_history};
 use crate::metrics::ForgettingEvent;
 
 /// A list or view drawn over the panels; they stack (the inspector over the event list, a
@@ -13,8 +13,16 @@ use crate::metrics::ForgettingEvent;
 pub enum Overlay {
     /// The forgetting events that pass the filter, one selected.
     Events { selected: usize },
-    /// One event explained.
-    Inspect { side: usize, event: ForgettingEvent, explained: Box<ExplainedEvent>, selected: usize },
+    /// One event explained at one of its moments; `opened_at` is the lab's moment when the
+    /// inspector opened (its "now").
+    Inspect {
+        side: usize,
+        event: ForgettingEvent,
+        explained: Box<ExplainedEvent>,
+        selected: usize,
+        moment: EventMoment,
+        opened_at: Moment,
+    },
     /// One pair's history.
     History { history: Box<PairHistory>, scroll: usize },
 }
@@ -30,6 +38,47 @@ pub struct EventFilter {
 impl EventFilter {
     pub fn keeps(&self, event: &ForgettingEvent) -> bool {
         self.subtask.is_none_or(|j| j == event.subtask) && self.layer.is_none_or(|l| l == event.layer)
+    }
+}
+
+/// The moment of an event the inspector explains: `m` cycles them.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum EventMoment {
+    /// The drop's lowest score: the forgetting at its worst.
+    #[default]
+    Lowest,
+    /// The drop's first episode.
+    Onset,
+    /// The lab's moment when the inspector opened (its latest finished episode).
+    Now,
+}
+
+impl EventMoment {
+    fn next(self) -> Self {
+        match self {
+            Self::Lowest => Self::Onset,
+            Self::Onset => Self::Now,
+            Self::Now => Self::Lowest,
+        }
+    }
+
+    /// The inspector's title names it.
+    pub fn words(self) -> &'static str {
+        match self {
+            Self::Lowest => "at its lowest",
+            Self::Onset => "at its onset",
+            Self::Now => "now",
+        }
+    }
+
+    /// The curve row it is, for `event` with the lab at `now`; `None` for a present before
+    /// any episode ended.
+    fn row(self, event: &ForgettingEvent, now: Moment) -> Option<usize> {
+        match self {
+            Self::Lowest => Some(event.lowest.episode),
+            Self::Onset => Some(event.drop.episode),
+            Self::Now => usize::try_from(now.episode).ok()?.checked_sub(1),
+        }
     }
 }
 
@@ -77,7 +126,7 @@ impl App {
         self.all_events().into_iter().filter(|(_, e)| self.event_filter.keeps(e)).collect()
     }
 
-    /// An event in one line: `CLL refuel 1.00 → 0.88 at ep 10006 (L2)`.
+    /// An event in one line: `CLL refuel 1.00 → 0.00, from ep 10006, lowest ep 10195 (L2)`.
     pub fn describe_event(&self, side: usize, event: &ForgettingEvent) -> String {
         let Some(s) = self.sides.get(side) else { return String::new() };
         let snap = s.lab.snapshot();
@@ -204,27 +253,95 @@ impl App {
         }
     }
 
-    /// Opens the inspector of one event, at the moment after its drop.
+    /// Opens the inspector of one event, explained at its lowest point.
     fn inspect(&mut self, side: usize, event: ForgettingEvent) {
-        let target = Moment { episode: event.drop.episode as u64 + 1, time_step: 0 };
+        // The run has read on since the event was listed: its lowest point may be later now.
+        let event = self
+            .sides
+            .get(side)
+            .and_then(|s| {
+                s.events
+                    .events
+                    .iter()
+                    .find(|e| (e.subtask, e.layer, e.drop) == (event.subtask, event.layer, event.drop))
+            })
+            .copied()
+            .unwrap_or(event);
+        let opened_at = self.lead().moment();
+        if let Some(explained) = self.explain_at(side, &event, EventMoment::Lowest, opened_at) {
+            self.current_event = Some((side, event));
+            self.named = explained.pairs.iter().map(|p| (side, p.agent, p.state)).collect();
+            self.overlays.push(Overlay::Inspect {
+                side,
+                event,
+                explained: Box::new(explained),
+                selected: 0,
+                moment: EventMoment::Lowest,
+                opened_at,
+            });
+            self.follow_inspected_pair();
+        }
+    }
+
+    /// `m` in the inspector: the same event at its next moment (lowest, onset, now).
+    pub(super) fn cycle_event_moment(&mut self) {
+        let Some(Overlay::Inspect { side, event, moment, opened_at, .. }) = self.overlays.last() else {
+            self.notice =
+                Some("m switches the inspector between an event's lowest point, onset and now (i opens it)".into());
+            return;
+        };
+        let (side, event, opened_at) = (*side, *event, *opened_at);
+        let mut next = moment.next();
+        // A present at or before the reference has nothing to compare: on to the lowest point.
+        if next == EventMoment::Now && next.row(&event, opened_at).is_none_or(|r| r <= event.reference.episode) {
+            self.notice = Some(format!(
+                "now is not after the event's reference (ep {}): back to its lowest point",
+                event.reference.episode
+            ));
+            next = next.next();
+        }
+        if let Some(explained) = self.explain_at(side, &event, next, opened_at) {
+            self.named = explained.pairs.iter().map(|p| (side, p.agent, p.state)).collect();
+            if let Some(Overlay::Inspect { explained: shown, selected, moment, .. }) = self.overlays.last_mut() {
+                **shown = explained;
+                *selected = 0;
+                *moment = next;
+            }
+            self.follow_inspected_pair();
+        }
+    }
+
+    /// Moves the lab to `moment` of `event` (the start of the episode after its row; for now,
+    /// back to `opened_at`) and explains the event there; a notice when it cannot.
+    fn explain_at(
+        &mut self,
+        side: usize,
+        event: &ForgettingEvent,
+        moment: EventMoment,
+        opened_at: Moment,
+    ) -> Option<ExplainedEvent> {
+        let Some(row) = moment.row(event, opened_at) else {
+            self.notice = Some("no episode has ended yet".into());
+            return None;
+        };
+        let target = match moment {
+            EventMoment::Now => opened_at,
+            _ => Moment { episode: row as u64 + 1, time_step: 0 },
+        };
         if self.lead().moment() != target {
-            // At once, not in slices: the explanation needs the run at the drop.
+            // At once, not in slices: the explanation needs the run at that moment.
             self.stop();
             self.each_side(|side| side.lab.seek(target));
             self.refresh();
         }
-        self.current_event = Some((side, event));
         let index =
-            self.sides.get(side).map_or(0, |s| s.events.events.iter().position(|e| *e == event).unwrap_or(0) + 1);
-        let explained = self.sides.get(side).and_then(|s| explain_event(&s.lab, index, &event, At::Drop));
-        match explained {
-            Some(explained) => {
-                self.named = explained.pairs.iter().map(|p| (side, p.agent, p.state)).collect();
-                self.overlays.push(Overlay::Inspect { side, event, explained: Box::new(explained), selected: 0 });
-                self.follow_inspected_pair();
-            }
-            None => self.notice = Some("this event cannot be explained from here".into()),
+            self.sides.get(side).map_or(0, |s| s.events.events.iter().position(|e| e == event).unwrap_or(0) + 1);
+        let at = if moment == EventMoment::Onset { At::Drop } else { At::Lowest };
+        let explained = self.sides.get(side).and_then(|s| explain_event_at_row(&s.lab, index, event, at, row));
+        if explained.is_none() {
+            self.notice = Some("this event cannot be explained from here".into());
         }
+        explained
     }
 
     /// The lab's selection follows the inspector's selected pair: its agent, its row.

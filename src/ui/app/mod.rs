@@ -10,7 +10,7 @@ mod side;
 use std::time::Instant;
 
 pub use guide::Guide;
-pub use inspect::{EventFilter, Overlay, RowFilter};
+pub use inspect::{EventFilter, EventMoment, Overlay, RowFilter};
 pub use play::{Budget, FRAME, Goal, SLICE, SPEEDS, Speed};
 pub use side::Side;
 
@@ -341,6 +341,7 @@ impl App {
             Action::EventSubtask => self.cycle_event_subtask(),
             Action::EventLayer => self.cycle_event_layer(),
             Action::Inspect => self.inspect_key(),
+            Action::EventMoment => self.cycle_event_moment(),
             Action::History => self.history(),
             Action::MemoryFilter => self.cycle_row_filter(),
             Action::Select => self.select(),

@@ -87,7 +87,8 @@ impl App {
     pub(super) fn go_to_event(&mut self, side: usize, event: ForgettingEvent) {
         self.jump(Self::event_moment(&event));
         self.current_event = Some((side, event));
-        self.notice = Some(self.describe_event(side, &event));
+        // Shown from its onset, though the rule knew of it only rows later.
+        self.notice = Some(format!("{} · found at ep {}", self.describe_event(side, &event), event.found));
     }
 
     pub(super) fn next_event(&mut self) {

@@ -10,7 +10,7 @@ use super::panel::{fit, fit_state, visible};
 use crate::experiment::explain::{ExplainedEvent, Measured, PairHistory, compact};
 use crate::named::Named;
 use crate::text::count;
-use crate::ui::app::{App, Overlay};
+use crate::ui::app::{App, EventMoment, Overlay};
 use crate::ui::theme::Theme;
 
 /// The topmost explaining overlay, ready to draw.
@@ -62,19 +62,13 @@ impl OverlayView {
                 let info = app.lead().snapshot().info;
                 let subtask = filter.subtask.and_then(|j| info.subtasks.get(j)).map_or("every subtask", |s| s.id);
                 let layer = filter.layer.map_or("every layer".to_string(), |l| format!("layer {}", l + 1));
-                let so_far = if app.all_finished() { "" } else { " so far" };
+                // Lowest points move while the run reads on; an event is found a few rows
+                // after its onset (the rule's lag), and the list says when.
+                let so_far = if app.all_finished() { "" } else { ", lowest so far" };
                 let rows: Vec<String> = app
                     .listed_events()
                     .iter()
-                    .map(|(side, e)| {
-                        let integral = info.subtasks.get(e.subtask).is_some_and(|s| s.integral);
-                        format!(
-                            "{} · lowest{so_far} {} at ep {}",
-                            app.describe_event(*side, e),
-                            score(e.lowest.score, integral),
-                            e.lowest.episode
-                        )
-                    })
+                    .map(|(side, e)| format!("{} · found at ep {}{so_far}", app.describe_event(*side, e), e.found))
                     .collect();
                 let head = vec![format!("{} of {subtask}, {layer}", count(rows.len(), "event"))];
                 Self {
@@ -86,8 +80,8 @@ impl OverlayView {
                     hint: "j / k select · Enter explains · f subtask · l layer · Esc closes".into(),
                 }
             }
-            Overlay::Inspect { side, event, explained, selected } => {
-                inspector(app, theme, *side, event, explained, *selected, room)
+            Overlay::Inspect { side, event, explained, selected, moment, .. } => {
+                inspector(app, theme, (*side, event, *moment), explained, *selected, room)
             }
             Overlay::History { history, scroll } => history_view(theme, history, *scroll),
         };
@@ -98,8 +92,7 @@ impl OverlayView {
 fn inspector(
     app: &App,
     theme: Theme,
-    side: usize,
-    event: &crate::metrics::ForgettingEvent,
+    (side, event, moment): (usize, &crate::metrics::ForgettingEvent, EventMoment),
     e: &ExplainedEvent,
     selected: usize,
     room: usize,
@@ -126,9 +119,10 @@ fn inspector(
     let mut head = vec![
         summary,
         format!(
-            "{} changed since ep {}; all restored: {}",
+            "{} changed from ep {} to ep {}; all restored: {}",
             count(e.pairs.len(), "pair"),
             e.reference.episode,
+            e.explained.episode,
             score(e.restored_all_score, n)
         ),
     ];
@@ -191,13 +185,16 @@ fn inspector(
         .collect();
     OverlayView {
         theme,
-        title: format!("Event · {}", app.describe_event(side, event)),
+        // The moment first: a narrow screen cuts the title's end.
+        title: format!("Event {} (ep {}) · {}", moment.words(), e.explained.episode, app.describe_event(side, event)),
         head,
         rows,
         selected: Some(selected),
         hint: match e.restoring {
-            Some(_) => "! the smallest set that ends the drop · j / k select · Enter history · Esc closes".into(),
-            None => "j / k select · Enter history · Esc closes".into(),
+            Some(_) => {
+                "! the smallest set that ends the drop · m lowest/onset/now · j / k · Enter history · Esc".into()
+            }
+            None => "m lowest / onset / now · j / k select · Enter history · Esc closes".into(),
         },
     }
 }

@@ -18,7 +18,7 @@ fn centered(area: Rect, width: u16, height: u16) -> Rect {
 }
 
 /// What every mark and short word on screen means.
-pub const LEGEND: [&str; 7] = [
+pub const LEGEND: [&str; 8] = [
     " Marks: ▶ current state  Δ changed this layer  ↺ reverted  * mutated",
     " ▸ selected ! event's ≠ other run · Origin: r random m mutation L LTM g given",
     " unvisit/depot: closest unvisited cell/depot; +6: 6 more tie; …#17: state 17",
@@ -26,6 +26,7 @@ pub const LEGEND: [&str; 7] = [
     " World: A airborne a grounded ✗ out + target ▣ depot ▓░· seen all/some/none",
     " LO*TZ: L/T prefix/suffix ^ mutated ? tie offspr. offspring ▀ event",
     " Scores: 0.81~ scored by Q-learning's exploring episode (World: episode)",
+    " Events: ep k from 0, shown at ep k+1 t 0 (after it), found 5 episodes in",
 ];
 
 /// The help overlay: every binding, then the legend of marks.

@@ -623,6 +623,30 @@ fn lotz_ll() -> App {
     app_with("lotz-8", &Overrides { memory: Some(cll_lab::scenario::MemoryKind::Ll), ..overrides(None, None) }, None)
 }
 
+/// In the terminal (a clock budget) Enter in the inspector says at once that the pair's history
+/// is being replayed, and the next tick, after that frame, opens it.
+#[test]
+fn a_pair_history_is_announced_before_it_is_computed() {
+    let mut app = lotz_ll().with_budget(Budget::Clock(std::time::Duration::from_millis(20)));
+    app.update(Action::NextEvent);
+    while app.goal().is_some() {
+        app.update(Action::Tick);
+    }
+    app.update(Action::Inspect);
+    assert!(matches!(app.overlays().last(), Some(cll_lab::ui::app::Overlay::Inspect { .. })));
+    app.update(Action::Select);
+    assert!(
+        app.notice().is_some_and(|n| n.starts_with("replaying the run for the history of #")),
+        "{:?}",
+        app.notice()
+    );
+    assert!(matches!(app.overlays().last(), Some(cll_lab::ui::app::Overlay::Inspect { .. })));
+    assert_eq!(app.wait(std::time::Instant::now()), Some(std::time::Duration::ZERO), "a tick is due at once");
+    app.update(Action::Tick);
+    assert!(matches!(app.overlays().last(), Some(cll_lab::ui::app::Overlay::History { .. })), "{:?}", app.overlays());
+    assert_eq!(app.wait(std::time::Instant::now()), None, "then idle");
+}
+
 #[test]
 fn esc_closes_the_topmost_overlay_or_prompt_and_never_quits() {
     use cll_lab::ui::keymap::{Mode, action_for};
@@ -797,6 +821,53 @@ fn the_reports_links_and_the_inspector_agree_with_explain_at_the_lowest_point() 
     }
     // Both learners' links, some of them to a lowest point after the onset.
     assert!(checked.0 >= 4 && checked.1 >= 1, "{checked:?}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// Opening a batch's run at an event replays it first, in slices, telling its progress from
+/// the start: never a silent wait.
+#[test]
+fn opening_a_batch_run_at_an_event_tells_its_replay_from_the_start() {
+    let dir = std::env::temp_dir().join(format!("cll-tui-from-progress-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("b.jsonl");
+    let status = std::process::Command::new(env!("CARGO_BIN_EXE_cll"))
+        .args([
+            "batch",
+            "uav-quick",
+            "--runs",
+            "1",
+            "--learner",
+            "q",
+            "--memory",
+            "ll",
+            "--out",
+            file.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(status.status.success());
+    let mut told = Vec::new();
+    let app = cll_lab::ui::open_from_telling(
+        &file,
+        Pick::Run(0),
+        Some(1),
+        cll_lab::experiment::explain::At::Lowest,
+        |done, total| told.push((done, total)),
+    )
+    .unwrap();
+    let total = app.lead().setup().total_episodes();
+    assert_eq!(told.first(), Some(&(0, total)), "told at once");
+    assert!(told.len() >= 2 && told.windows(2).all(|w| w[0].0 <= w[1].0), "{told:?}");
+    assert!(matches!(app.overlays().last(), Some(cll_lab::ui::app::Overlay::Inspect { .. })));
+    // Without --event nothing is replayed, and nothing told.
+    let mut quiet = 0;
+    cll_lab::ui::open_from_telling(&file, Pick::Run(0), None, cll_lab::experiment::explain::At::Lowest, |_, _| {
+        quiet += 1
+    })
+    .unwrap();
+    assert_eq!(quiet, 0);
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

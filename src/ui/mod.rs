@@ -155,11 +155,29 @@ pub fn open_from_at(
     event: Option<usize>,
     at: crate::experiment::explain::At,
 ) -> Result<App> {
+    open_from_telling(path, pick, event, at, |_, _| {})
+}
+
+/// [`open_from_at`], telling `progress` (episodes replayed, of the run's) before the replay that
+/// finds the run's events and after every slice of it.
+pub fn open_from_telling(
+    path: &std::path::Path,
+    pick: Pick,
+    event: Option<usize>,
+    at: crate::experiment::explain::At,
+    mut progress: impl FnMut(u64, u64),
+) -> Result<App> {
     let (scenario, record) = crate::experiment::record::reopen(path, pick)?;
     let run = record.run;
-    let mut app = App::new(vec![Lab::new(scenario)], Budget::Unlimited { episodes_per_tick: 1 });
+    let mut app = App::new(vec![Lab::new(scenario)], Budget::Clock(app::SLICE));
     if let Some(k) = event {
-        app.update(Action::Jump(app.lead().setup().total_episodes()));
+        let total = app.lead().setup().total_episodes();
+        progress(0, total);
+        app.update(Action::Jump(total));
+        while app.goal().is_some() && crate::interrupt::ending().is_none() {
+            progress(app.lead().moment().episode, total);
+            app.update(Action::Tick);
+        }
         // The replay stopped early: the process is ending, and the run's events are not all found.
         if let Some(signal) = crate::interrupt::ending() {
             return Err(Error::Signal(signal));
@@ -184,7 +202,7 @@ pub fn open_from_at(
             app.update(Action::EventMoment);
         }
     }
-    Ok(app)
+    Ok(app.with_budget(Budget::Unlimited { episodes_per_tick: 1 }))
 }
 
 /// [`open_from`] in the terminal.
@@ -196,7 +214,20 @@ pub fn run_from(
 ) -> Result<()> {
     // From the start: a replay to `--event` can take minutes before the lab opens.
     hangup::watch();
-    run_app(open_from_at(path, pick, event, at)?.with_budget(Budget::Clock(app::SLICE)))
+    let told = std::io::stderr().is_terminal();
+    let mut last: Option<Instant> = None;
+    // Never silent: the replay's progress on stderr, at once and four times a second.
+    let tell = |done: u64, total: u64| {
+        if told && last.is_none_or(|t| t.elapsed() >= Duration::from_millis(250)) {
+            last = Some(Instant::now());
+            eprint!("\rreplaying the run to find its forgetting events: episode {done} of {total}\x1b[K");
+        }
+    };
+    let app = open_from_telling(path, pick, event, at, tell);
+    if told && event.is_some() {
+        eprint!("\r\x1b[K");
+    }
+    run_app(app?.with_budget(Budget::Clock(app::SLICE)))
 }
 
 /// Opens a walkthrough of a lesson in the terminal.

@@ -4,7 +4,7 @@
 
 use super::App;
 use crate::engine::Moment;
-use crate::experiment::explain::{At, ExplainedEvent, PairHistory, explain_event_at_row, pair_history};
+use crate::experiment::explain::{At, ExplainedEvent, PairHistory, explain_event_at_row};
 use crate::metrics::ForgettingEvent;
 
 /// A list or view drawn over the panels; they stack (the inspector over the event list, a
@@ -352,29 +352,6 @@ impl App {
             self.agent = pair.agent;
             self.selected = Some(pair.state);
             self.follow_selection();
-        }
-    }
-
-    /// `h` (or Enter in the inspector): the history of the selected pair.
-    pub(super) fn history(&mut self) {
-        let (side, agent, state) = match self.overlays.last() {
-            // One history at a time: `h` on it again would only stack a copy.
-            Some(Overlay::History { .. }) => return,
-            Some(Overlay::Inspect { side, explained, selected, .. }) => match explained.pairs.get(*selected) {
-                Some(p) => (*side, p.agent, p.state),
-                None => return,
-            },
-            _ => match self.selected {
-                Some(state) => (0, self.agent, state),
-                None => {
-                    self.notice = Some("select a Working memory row first (Tab to the panel, j / k)".into());
-                    return;
-                }
-            },
-        };
-        match self.sides.get(side).and_then(|s| pair_history(&s.lab, agent, state)) {
-            Some(history) => self.overlays.push(Overlay::History { history: Box::new(history), scroll: 0 }),
-            None => self.notice = Some("no such pair".into()),
         }
     }
 

@@ -2,6 +2,7 @@
 //! read it through the accessors below and change it only with actions.
 
 mod guide;
+mod history;
 mod inspect;
 mod navigate;
 mod play;
@@ -63,6 +64,9 @@ pub struct App {
     /// The pairs (side, agent, state) the inspected event names.
     named: Vec<(usize, usize, u16)>,
     goal: Option<Goal>,
+    /// A pair's history (side, agent, state) asked for, computed on the next tick, after a frame
+    /// has said so.
+    pending_history: Option<(usize, usize, u16)>,
     quit: bool,
     /// A one-line message for the status bar.
     notice: Option<String>,
@@ -99,6 +103,7 @@ impl App {
             selected: None,
             named: Vec::new(),
             goal: None,
+            pending_history: None,
             quit: false,
             notice: None,
             budget,

@@ -78,7 +78,7 @@ impl App {
     /// zero while running ahead, the rest of the frame while playing at a pace, `None` (until
     /// input) when paused.
     pub fn wait(&self, now: Instant) -> Option<Duration> {
-        if self.goal.is_some() || (self.playing && self.speed() == Speed::Full) {
+        if self.goal.is_some() || self.pending_history.is_some() || (self.playing && self.speed() == Speed::Full) {
             Some(Duration::ZERO)
         } else if self.playing {
             Some(self.next_frame.saturating_duration_since(now))
@@ -118,6 +118,9 @@ impl App {
 
     /// One slice of engine work toward the goal, or of play.
     pub(super) fn work(&mut self) {
+        if let Some((side, agent, state)) = self.pending_history.take() {
+            return self.open_history(side, agent, state);
+        }
         let deadline = match self.budget {
             Budget::Clock(d) => Some(Instant::now() + d),
             Budget::Unlimited { .. } => None,

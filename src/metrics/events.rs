@@ -64,7 +64,7 @@ pub struct ForgettingEvent {
 
 impl ForgettingEvent {
     /// The event in one line, from its reference to its lowest score, with the drop's onset and
-    /// its lowest point: `refuel 1.00 → 0.00, from ep 10006, lowest ep 10195 (L2)` (whole
+    /// its lowest point: `refuel 1.00 → 0.00, from ep 10006, lowest ep 10210 (L2)` (whole
     /// numbers for a subtask that counts, such as LO*TZ's; episodes are curve rows, from 0).
     pub fn describe(&self, subtask: Option<&SubtaskInfo>) -> String {
         let shown = |x: f64| if subtask.is_some_and(|t| t.integral) { format!("{x:.0}") } else { format!("{x:.2}") };

@@ -126,7 +126,7 @@ impl App {
         self.all_events().into_iter().filter(|(_, e)| self.event_filter.keeps(e)).collect()
     }
 
-    /// An event in one line: `CLL refuel 1.00 → 0.00, from ep 10006, lowest ep 10195 (L2)`.
+    /// An event in one line: `CLL refuel 1.00 → 0.00, from ep 10006, lowest ep 10210 (L2)`.
     pub fn describe_event(&self, side: usize, event: &ForgettingEvent) -> String {
         let Some(s) = self.sides.get(side) else { return String::new() };
         let snap = s.lab.snapshot();

@@ -4,6 +4,10 @@
 //! The engine ([`engine::Engine`], wrapped by [`lab::Lab`]) has no terminal code; the command
 //! line drives it through the same calls as every other driver.
 
+// `print!` and `eprint!` panic on a stream that went away (a closed terminal, a closed pipe):
+// the library writes through `Write` and decides what a failed write means.
+#![deny(clippy::print_stdout, clippy::print_stderr)]
+
 pub mod claim;
 pub mod cli;
 pub mod domains;

@@ -365,6 +365,17 @@ fn frames(cll: &mut Lab, ll: &mut Lab) -> Frames {
     Frames { masks, averaged, marks, boundary }
 }
 
+/// The cause a row's marks give a change of a pair that stood at `before` (0: never set).
+fn cause_of(flags: u8, before: u8) -> &'static str {
+    if flags & cll_lab::learners::marks::FROM_LTM != 0 {
+        "ltm"
+    } else if flags & cll_lab::learners::marks::NEW != 0 || before == 0 {
+        "first_visit"
+    } else {
+        "q_update"
+    }
+}
+
 /// The truth of one pair's last change on the way from row `from` to row `to`: the episode, the
 /// layer whose start made it (CLL's averaging), the cause.
 fn last_change(
@@ -382,14 +393,7 @@ fn last_change(
             now = f.averaged[state];
         }
         if f.masks[e][state] != now {
-            let flags = f.marks[e][state];
-            let cause = if flags & cll_lab::learners::marks::FROM_LTM != 0 {
-                "ltm"
-            } else if flags & cll_lab::learners::marks::NEW != 0 || now == 0 {
-                "first_visit"
-            } else {
-                "q_update"
-            };
+            let cause = cause_of(f.marks[e][state], now);
             out = (Some(e), None, Some(cause.to_string()));
             now = f.masks[e][state];
         }
@@ -532,14 +536,7 @@ fn a_pair_history_across_the_averaging_boundary_is_the_frames_sequence() {
             let mut now = 0u8;
             for (e, masks) in f.masks.iter().enumerate() {
                 if masks[s] != now {
-                    let flags = f.marks[e][s];
-                    let cause = if flags & cll_lab::learners::marks::FROM_LTM != 0 {
-                        "ltm"
-                    } else if flags & cll_lab::learners::marks::NEW != 0 || now == 0 {
-                        "first_visit"
-                    } else {
-                        "q_update"
-                    };
+                    let cause = cause_of(f.marks[e][s], now);
                     truth.push((e, None, mask_text(now), mask_text(masks[s]), cause));
                     now = masks[s];
                 }

@@ -460,16 +460,16 @@ fn ending_signals_end_a_replay_of_a_batch_run() {
     assert_eq!(std::fs::read(&file).unwrap(), before, "the batch file is left as it was");
 }
 
-/// The lab at episode 700000 of a long run (well into its third layer), after a jump;
+/// The lab at episode 500000 of a long run (well into its third layer), after a jump;
 /// returns how long the jump took (replaying that much again costs about as much). Long enough
 /// that a fast machine still takes seconds over it.
 fn far_into_a_long_run() -> (Session, Duration) {
-    let mut lab = Session::spawn(&["tui", "uav-quick", "--episodes", "300000"]);
+    let mut lab = Session::spawn(&["tui", "uav-quick", "--episodes", "200000"]);
     wait_for_panels(&mut lab);
     let start = Instant::now();
-    lab.press(b"g700000\r");
-    lab.wait_for_within(12 * TIMEOUT, "episode 700000 after the jump", |screen| {
-        screen.rows(0, COLS).last().is_some_and(|line| line.contains("ep 700000/"))
+    lab.press(b"g500000\r");
+    lab.wait_for_within(12 * TIMEOUT, "episode 500000 after the jump", |screen| {
+        screen.rows(0, COLS).last().is_some_and(|line| line.contains("ep 500000/"))
     });
     (lab, start.elapsed())
 }

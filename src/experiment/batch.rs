@@ -18,9 +18,7 @@ use crate::lab::Lab;
 use crate::rng::run_seed;
 use crate::scenario::ValidScenario;
 
-/// Most runs of a batch (`--runs`, a sweep point's runs, and the `runs` a record says its batch
-/// had).
-pub const MAX_RUNS: u64 = 10_000_000;
+pub use super::record::MAX_RUNS;
 
 /// Which runs of a batch this process runs: those whose index is ≡ `index − 1` mod `count`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -21,6 +21,10 @@ use crate::scenario::{LearnerKind, MemoryKind, Profile};
 /// Schema id of a batch line.
 pub const RECORD_SCHEMA: &str = "cll-batch/1";
 
+/// Most runs of a batch (`cll batch --runs`, a sweep point's runs, and the `runs` a record says
+/// its batch had).
+pub const MAX_RUNS: u64 = 10_000_000;
+
 /// Where a record came from: enough to rerun it alone (`cll run SCENARIO --seed <seed>` with the
 /// same choices) and to tell batches apart.
 #[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -118,8 +122,8 @@ impl BatchRecord {
             return Err(format!("record: is {:?}, not {RECORD_SCHEMA:?}", self.record));
         }
         let runs = self.provenance.runs;
-        if !(1..=super::batch::MAX_RUNS).contains(&runs) {
-            return Err(format!("provenance.runs: must be between 1 and {}, got {runs}", super::batch::MAX_RUNS));
+        if !(1..=MAX_RUNS).contains(&runs) {
+            return Err(format!("provenance.runs: must be between 1 and {}, got {runs}", MAX_RUNS));
         }
         let layers = &self.outcome.layers;
         if layers.is_empty() || layers.len() > crate::scenario::MAX_LAYERS {

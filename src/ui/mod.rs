@@ -216,16 +216,23 @@ pub fn run_from(
     hangup::watch();
     let told = std::io::stderr().is_terminal();
     let mut last: Option<Instant> = None;
+    // A terminal that refuses the line went away: the lab ends as on a hang-up, never panics.
+    let say = |text: &str| {
+        use std::io::Write;
+        if write!(std::io::stderr(), "{text}").is_err() {
+            crate::interrupt::end_as(signal_hook::consts::SIGHUP);
+        }
+    };
     // Never silent: the replay's progress on stderr, at once and four times a second.
     let tell = |done: u64, total: u64| {
         if told && last.is_none_or(|t| t.elapsed() >= Duration::from_millis(250)) {
             last = Some(Instant::now());
-            eprint!("\rreplaying the run to find its forgetting events: episode {done} of {total}\x1b[K");
+            say(&format!("\rreplaying the run to find its forgetting events: episode {done} of {total}\x1b[K"));
         }
     };
     let app = open_from_telling(path, pick, event, at, tell);
     if told && event.is_some() {
-        eprint!("\r\x1b[K");
+        say("\r\x1b[K");
     }
     run_app(app?.with_budget(Budget::Clock(app::SLICE)))
 }

@@ -871,3 +871,38 @@ fn a_sweep_of_more_points_than_open_files_runs_in_parts() {
     assert!(!file(3).exists(), "nothing ran");
     std::fs::remove_dir_all(&d).unwrap();
 }
+
+/// The table of a sweep of many points (150 mutation rates × LL and CLL, one run of one
+/// episode each): one row per point in the manifest's order, each CLL point against the LL point
+/// of its rate, the rows as the table has always given them (the snapshot).
+#[test]
+fn a_table_of_many_points_keeps_its_rows_and_their_order() {
+    let d = dir("many");
+    let out = d.join("s");
+    let rates = format!(
+        "ea.mutation_rate={}",
+        (1..=150).map(|k| format!("{}", k as f64 / 1000.0)).collect::<Vec<_>>().join(",")
+    );
+    let o = out.to_str().unwrap();
+    ok(&["sweep", "lotz-8", "--grid", &rates, "--grid", "memory=ll,cll", "--runs", "1", "--episodes", "1", "--out", o]);
+    let t: serde_json::Value = serde_json::from_str(&ok(&["sweep", o, "--table", "--format", "json"])).unwrap();
+    let rows = t["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), 300);
+    let points = manifest(&out)["points"].as_array().unwrap().clone();
+    for (row, point) in rows.iter().zip(&points) {
+        assert_eq!(row["file"], point["file"]);
+        assert_eq!(row["runs"], 1);
+    }
+    // Each CLL point is compared with the LL point of its rate, the one before it.
+    for (k, row) in rows.iter().enumerate().filter(|(_, r)| r["set"][1] == "memory=cll") {
+        let ll = rows[k - 1]["file"].as_str().unwrap().trim_end_matches(".jsonl");
+        assert_eq!(row["reference"], ll, "{row}");
+    }
+    let md = ok(&["sweep", o, "--table"]);
+    let mut settings = insta::Settings::clone_current();
+    settings.set_snapshot_path(concat!(env!("CARGO_MANIFEST_DIR"), "/snapshots"));
+    settings.set_omit_expression(true);
+    settings.set_prepend_module_to_snapshot(false);
+    settings.bind(|| insta::assert_snapshot!("sweep_table_300_points", md));
+    std::fs::remove_dir_all(&d).unwrap();
+}

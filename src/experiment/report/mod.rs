@@ -24,7 +24,7 @@ pub use tables::{
 use compare::{Sample, compare};
 use tables::summary;
 
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;
 
 use super::averages;
@@ -33,6 +33,7 @@ use crate::error::Result;
 use crate::fsio::{self, Replace};
 use crate::metrics::stats::{self, BootstrapMethod};
 use crate::metrics::{CurveMean, ForgettingSummary, MeanSd, forgetting_series};
+use crate::named::Named;
 use crate::scenario::MemoryKind;
 
 fn condition_of(r: &BatchRecord) -> Condition {
@@ -75,23 +76,51 @@ fn continual_row(runs: &[&BatchRecord], subtasks: &[String]) -> ContinualRow {
     }
 }
 
-/// A condition's settings that not every other condition of `same` (those of its name) has.
-fn own_settings(c: &Condition, same: &[Condition]) -> String {
-    let own: Vec<&str> =
-        c.settings.iter().filter(|s| !same.iter().all(|o| o.settings.contains(s))).map(String::as_str).collect();
-    own.join(" ")
-}
-
-/// What tells `c` from the other conditions of its name: the settings that differ, when they
-/// alone do; else the scenario hash and crate version too.
-fn distinguishing_words(c: &Condition, same: &[Condition]) -> String {
-    let words = own_settings(c, same);
-    let alone = !words.is_empty() && same.iter().filter(|o| *o != c).all(|o| own_settings(o, same) != words);
-    match (alone, words.is_empty()) {
-        (true, _) => words,
-        (false, true) => c.provenance_words(),
-        (false, false) => format!("{words}, {}", c.provenance_words()),
+/// What tells each condition of `keys` from the other conditions of its name, where there are
+/// others: the settings not every condition of the name has, when they alone tell it from the
+/// others; else the scenario hash and crate version too. Each name's settings are counted once.
+fn distinctions(keys: &[&Condition]) -> Vec<Option<String>> {
+    let mut by_name: BTreeMap<String, Vec<usize>> = BTreeMap::new();
+    for (i, c) in keys.iter().enumerate() {
+        by_name.entry(c.name()).or_default().push(i);
     }
+    let mut out = vec![None; keys.len()];
+    for members in by_name.values().filter(|m| m.len() > 1) {
+        // How many conditions of the name have each setting.
+        let mut holders: BTreeMap<&str, usize> = BTreeMap::new();
+        for &i in members {
+            let distinct: BTreeSet<&str> = keys[i].settings.iter().map(String::as_str).collect();
+            for s in distinct {
+                *holders.entry(s).or_default() += 1;
+            }
+        }
+        let own: Vec<String> = members
+            .iter()
+            .map(|&i| {
+                let words: Vec<&str> = keys[i]
+                    .settings
+                    .iter()
+                    .map(String::as_str)
+                    .filter(|s| holders.get(s).copied().unwrap_or(0) < members.len())
+                    .collect();
+                words.join(" ")
+            })
+            .collect();
+        let mut told: BTreeMap<&str, usize> = BTreeMap::new();
+        for words in &own {
+            *told.entry(words.as_str()).or_default() += 1;
+        }
+        for (&i, words) in members.iter().zip(&own) {
+            let alone = !words.is_empty() && told.get(words.as_str()).copied().unwrap_or(0) == 1;
+            let c = keys[i];
+            out[i] = Some(match (alone, words.is_empty()) {
+                (true, _) => words.clone(),
+                (false, true) => c.provenance_words(),
+                (false, false) => format!("{words}, {}", c.provenance_words()),
+            });
+        }
+    }
+    out
 }
 
 /// Settings an LL run ignores or its label already states: they do not keep a CLL condition
@@ -106,21 +135,61 @@ fn reference_settings(c: &Condition) -> Vec<&str> {
     out
 }
 
-/// The LL conditions `cll` is compared with, of those of its scenario, learner, profile and
-/// version: with no settings other than the CLL's own, all of them (as without settings); the
-/// one with exactly its other settings if there is one (a sweep that also sweeps T under LL has
-/// one LL point per T, the same runs); else the first with the same remaining settings.
-fn references<'a>(cll: &Condition, candidates: Vec<&'a ConditionReport>) -> Vec<&'a ConditionReport> {
-    let matching: Vec<&ConditionReport> =
-        candidates.into_iter().filter(|ll| reference_settings(&ll.condition) == reference_settings(cll)).collect();
-    let without_memory = |c: &Condition| -> Vec<String> {
-        let mut s: Vec<String> = c.settings.iter().filter(|s| path_of(s) != "memory").cloned().collect();
-        s.sort_unstable();
-        s
-    };
-    let exact: Vec<&ConditionReport> =
-        matching.iter().copied().filter(|ll| without_memory(&ll.condition) == without_memory(cll)).collect();
-    if !exact.is_empty() { exact } else { matching.into_iter().take(1).collect() }
+/// A condition's settings but its memory's, sorted.
+fn without_memory(c: &Condition) -> Vec<&str> {
+    let mut s: Vec<&str> = c.settings.iter().map(String::as_str).filter(|s| path_of(s) != "memory").collect();
+    s.sort_unstable();
+    s
+}
+
+/// What a CLL condition and its LL references share: scenario, learner, profile, version and
+/// the settings of [`reference_settings`].
+type ReferenceKey<'a> = (&'a str, &'static str, &'static str, &'a str, Vec<&'a str>);
+
+fn reference_key(c: &Condition) -> ReferenceKey<'_> {
+    (&c.scenario, c.learner.name(), c.profile.name(), &c.crate_version, reference_settings(c))
+}
+
+/// The LL conditions of one [`ReferenceKey`], in the report's order: all of them, and by their
+/// settings but the memory's.
+#[derive(Default)]
+struct ReferenceGroup<'a> {
+    all: Vec<usize>,
+    exact: BTreeMap<Vec<&'a str>, Vec<usize>>,
+}
+
+/// The LL conditions a CLL condition is compared with, of those of its scenario, learner,
+/// profile and version: with no settings other than the CLL's own, all of them (as without
+/// settings); the ones with exactly its other settings if there are any (a sweep that also
+/// sweeps T under LL has one LL point per T, the same runs); else the first with the same
+/// remaining settings. Indexes every LL condition once.
+struct References<'a> {
+    groups: BTreeMap<ReferenceKey<'a>, ReferenceGroup<'a>>,
+}
+
+impl<'a> References<'a> {
+    fn of(conditions: &'a [ConditionReport]) -> Self {
+        let mut groups: BTreeMap<ReferenceKey<'a>, ReferenceGroup<'a>> = BTreeMap::new();
+        for (i, c) in conditions.iter().enumerate() {
+            let c = &c.condition;
+            if c.memory != MemoryKind::Ll || c.monolithic {
+                continue;
+            }
+            let group = groups.entry(reference_key(c)).or_default();
+            group.all.push(i);
+            group.exact.entry(without_memory(c)).or_default().push(i);
+        }
+        References { groups }
+    }
+
+    /// The indices of the references of `cll`, in the report's order.
+    fn of_cll(&self, cll: &'a Condition) -> &[usize] {
+        let Some(group) = self.groups.get(&reference_key(cll)) else { return &[] };
+        match group.exact.get(&without_memory(cll)) {
+            Some(exact) if !exact.is_empty() => exact,
+            _ => group.all.get(..1).unwrap_or(&[]),
+        }
+    }
 }
 
 fn condition_report(condition: Condition, sourced: &[&Sourced], method: BootstrapMethod) -> ConditionReport {
@@ -267,61 +336,58 @@ pub fn build(sourced: &[Sourced]) -> Report {
 
 /// Builds the report of all records, with bootstrap intervals by `method`.
 pub fn build_with(sourced: &[Sourced], method: BootstrapMethod) -> Report {
-    let records: Vec<&BatchRecord> = sourced.iter().map(|s| &s.record).collect();
     let mut groups: BTreeMap<Condition, Vec<&Sourced>> = BTreeMap::new();
     for s in sourced {
         groups.entry(condition_of(&s.record)).or_default().push(s);
     }
-    let keys: Vec<Condition> = groups.keys().cloned().collect();
-    let conditions: Vec<ConditionReport> = groups
+    // Other conditions of the same name differ in their settings, scenario hash or crate
+    // version.
+    let distinguished = distinctions(&groups.keys().collect::<Vec<_>>());
+    // Each condition's report, and the maximum score of its final subtask in its first record.
+    let (conditions, maxes): (Vec<ConditionReport>, Vec<f64>) = groups
         .into_iter()
-        .map(|(mut c, mut runs)| {
-            // Other conditions of the same name differ in their settings, scenario hash or
-            // crate version.
-            let same: Vec<Condition> = keys.iter().filter(|k| k.name() == c.name()).cloned().collect();
-            if same.len() > 1 {
-                c.distinguished_by = Some(distinguishing_words(&c, &same));
-            }
+        .zip(distinguished)
+        .map(|((mut c, mut runs), distinguished_by)| {
+            c.distinguished_by = distinguished_by;
+            let first = runs.first().map(|s| &s.record);
             runs.sort_by_key(|s| s.record.run);
-            condition_report(c, &runs, method)
+            let report = condition_report(c, &runs, method);
+            let max = first
+                .and_then(|r| r.curve.series.iter().find(|s| s.subtask == report.final_subtask).map(|s| s.max))
+                .unwrap_or(1.0);
+            (report, max)
         })
-        .collect();
+        .unzip();
     let mut comparisons = Vec::new();
     let mut transfers = Vec::new();
     // CLL against every LL condition of its scenario, learner, profile and version (their
     // scenario hashes differ by the memory kind itself).
-    for cll in conditions.iter().filter(|c| c.condition.memory == MemoryKind::Cll && !c.condition.monolithic) {
-        let candidates = conditions
-            .iter()
-            .filter(|c| {
-                c.condition.memory == MemoryKind::Ll
-                    && !c.condition.monolithic
-                    && c.condition.scenario == cll.condition.scenario
-                    && c.condition.learner == cll.condition.learner
-                    && c.condition.profile == cll.condition.profile
-                    && c.condition.crate_version == cll.condition.crate_version
-            })
-            .collect();
-        for ll in references(&cll.condition, candidates) {
+    let references = References::of(&conditions);
+    for (cll, max) in
+        conditions.iter().zip(&maxes).filter(|(c, _)| c.condition.memory == MemoryKind::Cll && !c.condition.monolithic)
+    {
+        for ll in references.of_cll(&cll.condition).iter().filter_map(|&i| conditions.get(i)) {
             comparisons.push(compare("final task", (cll, ll), finals(cll), finals(ll), method));
             comparisons.push(compare("MFM-Even per run", (cll, ll), mfm(cll), mfm(ll), method));
-            let max = records
-                .iter()
-                .copied()
-                .find(|r| condition_of(r) == cll.condition)
-                .and_then(|r| r.curve.series.iter().find(|s| s.subtask == cll.final_subtask).map(|s| s.max))
-                .unwrap_or(1.0);
-            transfers.extend(transfer::transfer(cll, ll, max, method));
+            transfers.extend(transfer::transfer(cll, ll, *max, method));
         }
     }
+    // Every LL condition against the monolithic ones of its final subtask, learner, profile and
+    // version.
+    let mono_key = |c: &ConditionReport| {
+        (
+            c.final_subtask.clone(),
+            c.condition.learner.name(),
+            c.condition.profile.name(),
+            c.condition.crate_version.clone(),
+        )
+    };
+    let mut monos: BTreeMap<_, Vec<&ConditionReport>> = BTreeMap::new();
+    for m in conditions.iter().filter(|m| m.layers.len() == 1) {
+        monos.entry(mono_key(m)).or_default().push(m);
+    }
     for ll in conditions.iter().filter(|c| c.layers.len() > 1 && c.condition.memory == MemoryKind::Ll) {
-        for mono in conditions.iter().filter(|m| {
-            m.layers.len() == 1
-                && m.final_subtask == ll.final_subtask
-                && m.condition.learner == ll.condition.learner
-                && m.condition.profile == ll.condition.profile
-                && m.condition.crate_version == ll.condition.crate_version
-        }) {
+        for mono in monos.get(&mono_key(ll)).map_or(&[][..], Vec::as_slice) {
             comparisons.push(compare("final task", (ll, mono), finals(ll), finals(mono), method));
         }
     }
@@ -329,8 +395,9 @@ pub fn build_with(sourced: &[Sourced], method: BootstrapMethod) -> Report {
     let sweep = sweep::section(&conditions, &comparisons, method);
     // Conditions of one name in the order of their settings (a sweep's grid order).
     let axes = sweep.as_ref().map(|s| s.axes.clone()).unwrap_or_default();
+    let positions = sweep::Positions::of(&axes);
     let mut conditions = conditions;
-    conditions.sort_by_cached_key(|c| (c.condition.name(), sweep::position(&c.condition, &axes)));
+    conditions.sort_by_cached_key(|c| (c.condition.name(), positions.at(&c.condition)));
     Report {
         sweep,
         conditions,

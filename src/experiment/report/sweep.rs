@@ -5,6 +5,8 @@
 //! continual-learning metrics, long-term-memory draws, and each CLL point against its LL
 //! reference by the report's comparisons (paired on run seed where the seeds are shared).
 
+use std::collections::{BTreeMap, BTreeSet};
+
 use serde::Serialize;
 
 use super::compare::{Comparison, method_words};
@@ -85,20 +87,31 @@ pub fn number(value: &str) -> Option<f64> {
 /// the conditions' settings (a sweep's grid order).
 pub fn axes(conditions: &[&Condition]) -> Vec<SweepAxis> {
     let mut paths: Vec<&str> = Vec::new();
-    for s in conditions.iter().flat_map(|c| &c.settings) {
-        if !paths.contains(&path_of(s)) {
-            paths.push(path_of(s));
+    let mut met: BTreeSet<&str> = BTreeSet::new();
+    // Each path's values in the order first met.
+    let mut values: BTreeMap<&str, (Vec<&str>, BTreeSet<&str>)> = BTreeMap::new();
+    for c in conditions {
+        for s in &c.settings {
+            let path = path_of(s);
+            if met.insert(path) {
+                paths.push(path);
+            }
+        }
+        for s in &c.settings {
+            let path = path_of(s);
+            if let Some(v) = value_of(c, path) {
+                let (order, seen) = values.entry(path).or_default();
+                if seen.insert(v) {
+                    order.push(v);
+                }
+            }
         }
     }
     paths
         .into_iter()
         .filter_map(|path| {
-            let mut values: Vec<String> = Vec::new();
-            for v in conditions.iter().filter_map(|c| value_of(c, path)) {
-                if !values.iter().any(|x| x == v) {
-                    values.push(v.to_string());
-                }
-            }
+            let mut values: Vec<String> =
+                values.get(path).map_or(Vec::new(), |(order, _)| order.iter().map(|v| v.to_string()).collect());
             let numeric = values.iter().all(|v| number(v).is_some());
             if numeric {
                 values.sort_by(|a, b| number(a).unwrap_or(0.0).total_cmp(&number(b).unwrap_or(0.0)));
@@ -108,11 +121,33 @@ pub fn axes(conditions: &[&Condition]) -> Vec<SweepAxis> {
         .collect()
 }
 
-/// Where a condition stands on each axis (a condition without the setting comes last).
-pub(super) fn position(c: &Condition, axes: &[SweepAxis]) -> Vec<usize> {
-    axes.iter()
-        .map(|a| value_of(c, &a.path).and_then(|v| a.values.iter().position(|x| x == v)).unwrap_or(a.values.len()))
-        .collect()
+/// Each axis' values indexed, to place many conditions on the axes.
+pub(super) struct Positions<'a> {
+    axes: Vec<(&'a str, BTreeMap<&'a str, usize>, usize)>,
+}
+
+impl<'a> Positions<'a> {
+    pub(super) fn of(axes: &'a [SweepAxis]) -> Self {
+        let axes = axes
+            .iter()
+            .map(|a| {
+                let mut at = BTreeMap::new();
+                for (k, v) in a.values.iter().enumerate() {
+                    at.entry(v.as_str()).or_insert(k);
+                }
+                (a.path.as_str(), at, a.values.len())
+            })
+            .collect();
+        Positions { axes }
+    }
+
+    /// Where a condition stands on each axis (a condition without the setting comes last).
+    pub(super) fn at(&self, c: &Condition) -> Vec<usize> {
+        self.axes
+            .iter()
+            .map(|(path, at, len)| value_of(c, path).and_then(|v| at.get(v).copied()).unwrap_or(*len))
+            .collect()
+    }
 }
 
 fn against(c: Option<&Comparison>) -> Option<AgainstReference> {
@@ -147,16 +182,18 @@ pub fn section(
     if axes.is_empty() {
         return None;
     }
+    let positions = Positions::of(&axes);
     let mut order: Vec<&ConditionReport> = conditions.iter().collect();
-    order.sort_by_key(|c| position(&c.condition, &axes));
+    order.sort_by_cached_key(|c| positions.at(&c.condition));
+    // The first comparison of each measure and condition with an LL condition.
+    let mut against_ll: BTreeMap<(&str, &Condition), &Comparison> = BTreeMap::new();
+    for t in comparisons.iter().filter(|t| t.b.memory == MemoryKind::Ll && !t.b.monolithic) {
+        against_ll.entry((t.measure.as_ref(), &t.a)).or_insert(t);
+    }
     let rows = order
         .into_iter()
         .map(|c| {
-            let find = |measure: &str| {
-                comparisons.iter().find(|t| {
-                    t.measure == measure && t.a == c.condition && t.b.memory == MemoryKind::Ll && !t.b.monolithic
-                })
-            };
+            let find = |measure: &str| against_ll.get(&(measure, &c.condition)).copied();
             let last = c.layers.last();
             let at_end = c
                 .score_ids()
@@ -220,7 +257,8 @@ mod tests {
         assert_eq!(axes[0].values, ["0.25", "1", "10"]);
         assert_eq!((axes[1].path.as_str(), axes[1].numeric), ("learner", false));
         assert_eq!(axes[1].values, ["ea", "q"]);
-        assert_eq!(position(&cs[0], &axes), [1, 0]);
-        assert_eq!(position(&cs[3], &axes), [3, 2], "a condition without the settings comes last");
+        let positions = Positions::of(&axes);
+        assert_eq!(positions.at(&cs[0]), [1, 0]);
+        assert_eq!(positions.at(&cs[3]), [3, 2], "a condition without the settings comes last");
     }
 }

@@ -5,8 +5,10 @@
 //! sweep share their seeds), every subtask at the end, the continual-learning metrics,
 //! mutations and long-term-memory draws.
 
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, BTreeSet};
 use std::fmt::Write as _;
+use std::ops::Bound;
+use std::path::Path;
 
 use serde::Serialize;
 
@@ -56,20 +58,29 @@ pub struct PointRow {
 /// Schema id of the table's JSON.
 pub const TABLE_SCHEMA: &str = "cll-sweep-table/2";
 
-/// The records of point `k`: its file and its shard files, each run once; a record of another
-/// scenario (hash) or a run found twice is refused naming the files.
-fn point_records(sweep: &Sweep, k: usize) -> Result<Vec<BatchRecord>> {
-    let point = &sweep.manifest.points[k];
-    let stem = point.file.strip_suffix(".jsonl").unwrap_or(&point.file);
+/// The names of the files in `dir`, sorted; listed once for all the points.
+fn listing(dir: &Path) -> Result<BTreeSet<String>> {
+    let listing = std::fs::read_dir(dir).map_err(Error::io(dir.display().to_string()))?;
+    Ok(listing.filter_map(|e| e.ok().map(|e| e.file_name().to_string_lossy().into_owned())).collect())
+}
+
+/// The shard files of a point's file (`point.jsonl`: `point.shard-*.jsonl`) in `names`, sorted.
+fn shards<'a>(names: &'a BTreeSet<String>, point_file: &str) -> impl Iterator<Item = &'a String> {
+    let stem = point_file.strip_suffix(".jsonl").unwrap_or(point_file);
     let shard_prefix = format!("{stem}.shard-");
+    names
+        .range::<str, _>((Bound::Included(shard_prefix.as_str()), Bound::Unbounded))
+        .take_while(move |name| name.starts_with(&shard_prefix))
+        .filter(|name| name.ends_with(".jsonl"))
+}
+
+/// The records of point `k`: its file and its shard files (of the sweep folder's `names`), each
+/// run once; a record of another scenario (hash) or a run found twice is refused naming the
+/// files.
+fn point_records(sweep: &Sweep, names: &BTreeSet<String>, k: usize) -> Result<Vec<BatchRecord>> {
+    let point = &sweep.manifest.points[k];
     let mut files = vec![sweep.dir.join(&point.file)];
-    let listing = std::fs::read_dir(&sweep.dir).map_err(Error::io(sweep.dir.display().to_string()))?;
-    let mut shards: Vec<_> = listing
-        .filter_map(|e| e.ok().map(|e| e.file_name().to_string_lossy().into_owned()))
-        .filter(|name| name.starts_with(&shard_prefix) && name.ends_with(".jsonl"))
-        .collect();
-    shards.sort();
-    files.extend(shards.into_iter().map(|name| sweep.dir.join(name)));
+    files.extend(shards(names, &point.file).map(|name| sweep.dir.join(name)));
     let mut by_run: BTreeMap<u64, (String, BatchRecord)> = BTreeMap::new();
     for path in files.iter().filter(|p| p.is_file()) {
         let file = crate::text::clean(&path.display().to_string());
@@ -94,43 +105,54 @@ fn mean_of(values: &[f64]) -> Option<f64> {
 
 /// The batch files of the sweep in `dir`: every point's file and shard files that exist, in
 /// the manifest's order (what `cll report DIR` reads).
-pub fn batch_files(dir: &std::path::Path) -> Result<Vec<String>> {
+pub fn batch_files(dir: &Path) -> Result<Vec<String>> {
     let manifest = Manifest::read(&dir.join(MANIFEST))?;
-    let listing = std::fs::read_dir(dir).map_err(Error::io(dir.display().to_string()))?;
-    let mut names: Vec<String> =
-        listing.filter_map(|e| e.ok().map(|e| e.file_name().to_string_lossy().into_owned())).collect();
-    names.sort();
+    let names = listing(dir)?;
     let mut files = Vec::new();
     for point in &manifest.points {
-        let stem = point.file.strip_suffix(".jsonl").unwrap_or(&point.file);
-        let shard_prefix = format!("{stem}.shard-");
-        let own = names.iter().filter(|n| **n == point.file);
-        let shards = names.iter().filter(|n| n.starts_with(&shard_prefix) && n.ends_with(".jsonl"));
-        files.extend(own.chain(shards).map(|n| dir.join(n).display().to_string()));
+        let own = names.get(point.file.as_str());
+        files.extend(own.into_iter().chain(shards(&names, &point.file)).map(|n| dir.join(n).display().to_string()));
     }
     Ok(files)
 }
 
 /// The table of every point of the sweep.
 pub fn sweep_table(sweep: &Sweep) -> Result<SweepTable> {
+    let names = listing(&sweep.dir)?;
     let mut sourced = Vec::new();
     let mut per_point = Vec::new();
     for (k, point) in sweep.manifest.points.iter().enumerate() {
-        let records = point_records(sweep, k)?;
+        let records = point_records(sweep, &names, k)?;
         per_point.push(records.len());
         let file = sweep.dir.join(&point.file).display().to_string();
         sourced.extend(records.into_iter().map(|record| Sourced { file: file.clone(), line: 0, record }));
     }
     let built = report::build(&sourced);
     let section = built.sweep.as_ref();
+    // The records, sweep rows, conditions and points by scenario hash (the first of each).
+    let mut records_of: BTreeMap<&str, Vec<&BatchRecord>> = BTreeMap::new();
+    for r in sourced.iter().map(|s| &s.record) {
+        records_of.entry(r.provenance.scenario_hash.as_str()).or_default().push(r);
+    }
+    let mut row_of: BTreeMap<&str, &SweepRow> = BTreeMap::new();
+    for r in section.map_or(&[][..], |s| s.rows.as_slice()) {
+        row_of.entry(r.condition.scenario_hash.as_str()).or_insert(r);
+    }
+    let mut condition_of: BTreeMap<&str, &report::ConditionReport> = BTreeMap::new();
+    for c in &built.conditions {
+        condition_of.entry(c.condition.scenario_hash.as_str()).or_insert(c);
+    }
+    let mut point_of: BTreeMap<&str, &super::Point> = BTreeMap::new();
+    for p in &sweep.manifest.points {
+        point_of.entry(p.scenario_hash.as_str()).or_insert(p);
+    }
     let mut rows = Vec::new();
     for (k, point) in sweep.manifest.points.iter().enumerate() {
-        let records: Vec<&BatchRecord> =
-            sourced.iter().map(|s| &s.record).filter(|r| r.provenance.scenario_hash == point.scenario_hash).collect();
-        let row: Option<&SweepRow> =
-            section.and_then(|s| s.rows.iter().find(|r| r.condition.scenario_hash == point.scenario_hash));
+        let hash = point.scenario_hash.as_str();
+        let records: &[&BatchRecord] = records_of.get(hash).map_or(&[], Vec::as_slice);
+        let row: Option<&SweepRow> = row_of.get(hash).copied();
         // Without a sweep section (one point) the report's condition gives the same numbers.
-        let condition = built.conditions.iter().find(|c| c.condition.scenario_hash == point.scenario_hash);
+        let condition = condition_of.get(hash).copied();
         let final_subtask = sweep.scenarios[k].layers.last().map_or(String::new(), |l| l.subtask.clone());
         let over_runs =
             |f: fn(&BatchRecord) -> Option<f64>| mean_of(&records.iter().filter_map(|r| f(r)).collect::<Vec<_>>());
@@ -153,7 +175,7 @@ pub fn sweep_table(sweep: &Sweep) -> Result<SweepTable> {
             fwt: over_runs(|r| r.outcome.continual.fwt),
             average_forgetting: over_runs(|r| r.outcome.continual.average_forgetting),
             reference: row.and_then(|r| r.reference.as_ref()).map(|c| {
-                let point = sweep.manifest.points.iter().find(|p| p.scenario_hash == c.scenario_hash);
+                let point = point_of.get(c.scenario_hash.as_str());
                 point.map_or_else(|| c.label(), |p| p.file.trim_end_matches(".jsonl").to_string())
             }),
             final_against_reference: row.and_then(|r| r.final_against_reference.clone()),

@@ -532,6 +532,14 @@ fn cll_within(dir: &Path, secs: u64, args: &[&str]) -> Ran {
     }
 }
 
+/// The inputs the output tests read, in `d`: a batch file `f.jsonl`, a table `in.csv` and a
+/// replay script `s.replay`.
+fn with_inputs(d: &Path) {
+    assert_eq!(cll_in(d, &["batch", "lotz-8", "--runs", "2", "--out", "f.jsonl"]).code, 0);
+    std::fs::write(d.join("in.csv"), TABLE).unwrap();
+    std::fs::write(d.join("s.replay"), "scenario lotz-8\nsize 80x24\nsnapshot start\n").unwrap();
+}
+
 fn mkfifo(path: &Path) {
     assert!(Command::new("mkfifo").arg(path).status().unwrap().success());
 }
@@ -542,10 +550,8 @@ fn mkfifo(path: &Path) {
 #[test]
 fn outputs_go_only_into_folders() {
     let d = dir("folders");
-    assert_eq!(cll_in(&d, &["batch", "lotz-8", "--runs", "2", "--out", "f.jsonl"]).code, 0);
+    with_inputs(&d);
     std::fs::write(d.join("victim.txt"), "keep").unwrap();
-    std::fs::write(d.join("in.csv"), TABLE).unwrap();
-    std::fs::write(d.join("s.replay"), "scenario lotz-8\nsize 80x24\nsnapshot start\n").unwrap();
     mkfifo(&d.join("fifo"));
     let before = listing(&d);
     let a_folder = "not a folder; name a folder for the outputs (one that is missing is made)";
@@ -598,9 +604,7 @@ fn outputs_go_only_into_folders() {
 #[test]
 fn empty_paths_are_refused_everywhere() {
     let d = dir("empty");
-    assert_eq!(cll_in(&d, &["batch", "lotz-8", "--runs", "2", "--out", "f.jsonl"]).code, 0);
-    std::fs::write(d.join("in.csv"), TABLE).unwrap();
-    std::fs::write(d.join("s.replay"), "scenario lotz-8\nsize 80x24\nsnapshot start\n").unwrap();
+    with_inputs(&d);
     let before = listing(&d);
     for args in [
         &["batch", "lotz-8", "--runs", "1", "--out", ""][..],
@@ -644,9 +648,7 @@ fn empty_paths_are_refused_everywhere() {
 #[test]
 fn output_that_cannot_reach_stdout_is_a_failure() {
     let d = dir("stdout");
-    assert_eq!(cll_in(&d, &["batch", "lotz-8", "--runs", "2", "--out", "f.jsonl"]).code, 0);
-    std::fs::write(d.join("in.csv"), TABLE).unwrap();
-    std::fs::write(d.join("s.replay"), "scenario lotz-8\nsize 80x24\nsnapshot start\n").unwrap();
+    with_inputs(&d);
     let grid = ["sweep", "lotz-8", "--grid", "ltm_probability=0,0.5", "--runs", "1", "--out", "sw"];
     assert_eq!(cll_in(&d, &grid).code, 0);
     let printing: [&[&str]; 15] = [

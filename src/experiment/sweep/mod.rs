@@ -90,9 +90,6 @@ impl Sweep {
         .map(|(name, _)| *name)
         .collect();
         match (request.runs, &request.out) {
-            (_, Some(out)) if out.is_empty() => {
-                Err(Error::Usage("--out: is empty; name the sweep's folder (. for this one)".into()))
-            }
             (Some(runs), Some(out)) if missing.is_empty() => {
                 Self::new(&request.target, &request.overrides, (&request.grid, &request.beside), runs, Path::new(out))
             }

@@ -240,6 +240,38 @@ pub enum Command {
         #[arg(long, value_enum, default_value_t = BootstrapKind::Bca)]
         bootstrap: BootstrapKind,
     },
+    /// Which states forget across a batch's runs: every run is run again and its events of one
+    /// subtask explained; per state, the runs that name it, per agent, in the smallest
+    /// restoring set, the share given back alone, its actions, and (CLL) long-term memory's part.
+    Atlas {
+        /// Batch files (JSONL from `cll batch`) of one condition.
+        #[arg(value_parser = path, required = true)]
+        files: Vec<String>,
+        /// The subtask whose drops are explained (default: the first layer's).
+        #[arg(long)]
+        subtask: Option<String>,
+        /// Only drops during this layer (1-based).
+        #[arg(long)]
+        layer: Option<usize>,
+        /// Explain each drop at its lowest point or at its onset.
+        #[arg(long, value_parser = named::<crate::experiment::explain::At>(), default_value = "lowest")]
+        at: crate::experiment::explain::At,
+        #[arg(long, value_enum, default_value_t = ExplainFormat::Md)]
+        format: ExplainFormat,
+        /// Also draw the atlas (states × runs, coloured by the share given back) into this SVG.
+        #[arg(long, value_parser = path)]
+        figure: Option<String>,
+        /// Replace the figure if it exists.
+        #[arg(long)]
+        force: bool,
+        /// Keep the first of records that hold the same run twice (with a warning) instead of
+        /// refusing the files.
+        #[arg(long)]
+        dedupe: bool,
+        /// Worker threads (default: one per core). Results do not depend on it.
+        #[arg(long, value_parser = clap::value_parser!(u64).range(1..=4096))]
+        jobs: Option<u64>,
+    },
     /// Run a scenario and explain its forgetting events: the pairs whose change caused each
     /// drop, and what restoring them gives back (or one pair's history with --pair).
     Explain {

@@ -19,7 +19,7 @@ pub use output::{ClosedStdout, parse_failure, print_error, warn};
 
 use crate::error::{Error, Result};
 use crate::experiment::record::Pick;
-use crate::experiment::{Outcome, batch, check, sweep};
+use crate::experiment::{Outcome, atlas, batch, check, sweep};
 use crate::lab::Lab;
 use crate::scenario::{self, Overrides};
 
@@ -194,6 +194,32 @@ pub fn run(cli: Cli, out: &mut impl Write) -> Result<()> {
             } else {
                 crate::ui::run_lesson(lesson, present)
             }
+        }
+        Some(Command::Atlas { files, subtask, layer, at, format, figure, force, dedupe, jobs }) => {
+            let (records, warnings) = crate::experiment::record::read_records(&files, dedupe)?;
+            for warning in warnings {
+                warn(&format!("warning: {warning}"));
+            }
+            if let Some(path) = &figure {
+                let inputs: Vec<&Path> = files.iter().map(Path::new).collect();
+                crate::fsio::can_write_all(&[path.into()], replace(force))?;
+                crate::fsio::not_an_input(&[Path::new(path)], &inputs)?;
+            }
+            let request = atlas::Request { subtask, layer, at, threads: jobs.map(|j| j as usize) };
+            let mut progress = crate::experiment::progress::Reporter::new("atlas");
+            let built = atlas::build(&records, &request, &mut |done, total, steps, secs| {
+                progress.update(done, total, steps, secs)
+            });
+            progress.finish();
+            let built = built?;
+            if let Some(path) = &figure {
+                crate::fsio::write_file(Path::new(path), atlas::figure(&built)?.as_bytes(), replace(force))?;
+            }
+            let text = match format {
+                ExplainFormat::Json => pretty_json(&built)?,
+                ExplainFormat::Md => built.to_markdown(),
+            };
+            write_out(out, &text)
         }
         Some(Command::Explain {
             scenario,

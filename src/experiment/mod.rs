@@ -1,5 +1,6 @@
 //! Drivers that run whole experiments and shape their results.
 
+pub mod atlas;
 pub mod averages;
 pub mod batch;
 pub mod bench;

@@ -305,6 +305,13 @@ pub fn reopen(path: &Path, pick: Pick) -> Result<(crate::scenario::ValidScenario
             }
         }
     };
+    Ok((scenario_of(path, line, record)?, record.clone()))
+}
+
+/// The scenario that reopens `record` (on `line` of the batch file at `path`) exactly, with the
+/// checks [`reopen`] makes.
+pub fn scenario_of(path: &Path, line: usize, record: &BatchRecord) -> Result<crate::scenario::ValidScenario> {
+    let file = crate::text::clean(&path.display().to_string());
     let p = &record.provenance;
     if !record.is_run_of(p.base_seed, p.runs) {
         let ran = p.runs.checked_sub(1).map_or_else(|| "no runs".to_string(), |last| format!("runs 0 to {last}"));
@@ -324,7 +331,7 @@ pub fn reopen(path: &Path, pick: Pick) -> Result<(crate::scenario::ValidScenario
             scenario.hash()
         )));
     }
-    Ok((scenario, record.clone()))
+    Ok(scenario)
 }
 
 /// `scenario` as the batch named it: a built-in name or a path that exists from here, else

@@ -11,7 +11,7 @@ use crate::text::clean;
 
 /// Decisions per agent and state.
 #[derive(Clone, Debug, Default)]
-pub(super) struct Visits(Vec<Vec<u32>>);
+pub struct Visits(Vec<Vec<u32>>);
 
 impl Watch for Visits {
     fn visit(&mut self, agent: AgentId, state: StateId) {
@@ -30,6 +30,13 @@ impl Watch for Visits {
 impl Visits {
     fn of(&self, agent: usize, state: usize) -> u32 {
         self.0.get(agent).and_then(|r| r.get(state)).copied().unwrap_or(0)
+    }
+
+    /// Every state some agent decided in.
+    pub fn states(&self) -> impl Iterator<Item = u16> + '_ {
+        self.0
+            .iter()
+            .flat_map(|row| row.iter().enumerate().filter(|(_, n)| **n > 0).filter_map(|(s, _)| u16::try_from(s).ok()))
     }
 }
 

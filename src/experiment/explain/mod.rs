@@ -14,7 +14,7 @@ mod markdown;
 
 use serde::Serialize;
 
-pub use attribute::{explain_event, explain_event_at_row, explain_events};
+pub use attribute::{Visits, explain_event, explain_event_at_row, explain_events};
 pub use history::{LayerEndValue, LongTermValue, Pair, PairChange, PairHistory, pair_history};
 
 use crate::ids::StateId;

@@ -1,0 +1,122 @@
+//! The atlas as Markdown, for reading.
+
+use std::collections::BTreeMap;
+
+use super::{Atlas, AtlasState, RunSource};
+use crate::text::{clean, count, shell_word};
+
+/// The command that opens `source` in the lab at `event`, explained at `at`.
+pub fn open_command(source: &RunSource, event: usize, at: crate::experiment::explain::At) -> String {
+    format!("cll tui --from {} --line {} --event {event} --at {at}", shell_word(&source.file), source.line)
+}
+
+/// `depot×4, unvisit×1`: counts, largest first.
+fn counted(counts: &BTreeMap<String, u64>) -> String {
+    let mut items: Vec<(&String, &u64)> = counts.iter().collect();
+    items.sort_by(|a, b| b.1.cmp(a.1).then(a.0.cmp(b.0)));
+    items.iter().map(|(k, n)| format!("{}×{n}", clean(k))).collect::<Vec<_>>().join(", ")
+}
+
+fn optional(n: Option<u64>) -> String {
+    n.map_or_else(|| "–".into(), |n| n.to_string())
+}
+
+impl Atlas {
+    pub fn to_markdown(&self) -> String {
+        let layer = self.layer.map_or_else(|| "every layer".to_string(), |l| format!("layer {l}"));
+        let mut out = format!(
+            "# Forgetting atlas: {}, {layer}, explained at the {}\n\n{} · {} · {} · {} · {}, {} explained.\n\n",
+            clean(&self.subtask),
+            if self.at == crate::experiment::explain::At::Lowest { "lowest point" } else { "drop's onset" },
+            clean(&self.scenario),
+            self.learner,
+            self.memory,
+            self.profile,
+            count(self.runs, "run"),
+            count(self.events, "event"),
+        );
+        out += "Each run is run again exactly and its events explained as `cll explain --from FILE --line L` \
+                explains them. `runs`: runs in which an event names the state (any agent); `agents`: the same \
+                per agent; `in set`: runs in which it is in an event's smallest restoring set; `alone`: the mean \
+                share of the drop restoring the pair alone gives back (1 = all of it); `before → after`: runs \
+                per action at the reference and at the explained moment.";
+        if self.memory == crate::scenario::MemoryKind::Cll {
+            out += " `in LTM`: runs in which the action lost was in long-term memory (stored before the final \
+                    layer); `drawn`: runs in which an episode after the explained moment drew the state's action \
+                    from long-term memory while it held the lost one; `back`: runs in which the pair has its \
+                    reference value at the run's end.";
+        }
+        out += "\n\n";
+        if self.states.is_empty() {
+            out += &format!(
+                "No event of {} {} names a pair in these runs.\n",
+                clean(&self.subtask),
+                if self.layer.is_some() { format!("in {layer}") } else { String::new() }
+            );
+        } else {
+            out += &self.states_table();
+        }
+        out += &format!(
+            "\n## Never changed\n\nStates the {} evaluation visits (at each event's reference; in a run without \
+             one, at the end of {}) and no event names: {}.\n\n",
+            clean(&self.subtask),
+            if self.layer.is_some() { layer.clone() } else { "the run".into() },
+            self.never_changed.len()
+        );
+        if !self.never_changed.is_empty() {
+            out += "| state | label | runs |\n|---:|---|---:|\n";
+            for s in &self.never_changed {
+                out += &format!("| {} | {} | {}/{} |\n", s.state, clean(&s.state_label), s.runs, self.runs);
+            }
+        }
+        out += "\n## Runs\n\n| # | file | line | run | seed |\n|---:|---|---:|---:|---:|\n";
+        for (i, r) in self.run_list.iter().enumerate() {
+            out += &format!("| {i} | {} | {} | {} | {} |\n", clean(&r.file), r.line, r.run, r.seed);
+        }
+        out
+    }
+
+    fn states_table(&self) -> String {
+        let cll = self.memory == crate::scenario::MemoryKind::Cll;
+        let mut out = String::from("| state | label | runs | agents | in set | alone | before → after |");
+        if cll {
+            out += " in LTM | drawn | back |";
+        }
+        out += " mattered most |\n|---:|---|---:|---|---:|---:|---|";
+        if cll {
+            out += "---:|---:|---:|";
+        }
+        out += "---|\n";
+        for s in &self.states {
+            out += &self.state_row(s, cll);
+        }
+        out
+    }
+
+    fn state_row(&self, s: &AtlasState, cll: bool) -> String {
+        let mut row = format!(
+            "| {} | {} | {}/{} | {} | {} | {:.2} | {} → {} |",
+            s.state,
+            clean(&s.state_label),
+            s.runs,
+            self.runs,
+            counted(&s.agents),
+            s.in_restoring_set,
+            s.mean_restored_alone,
+            counted(&s.before),
+            counted(&s.after)
+        );
+        if cll {
+            row += &format!(" {} | {} | {} |", optional(s.in_ltm), optional(s.reintroduced), optional(s.recovered));
+        }
+        let m = &s.strongest;
+        row += &format!(
+            " {} alone, agent {}, run {}: `{}` |\n",
+            format_args!("{:.2}", m.restored_alone),
+            clean(&m.agent),
+            m.source.run,
+            open_command(&m.source, m.event, self.at)
+        );
+        row
+    }
+}

@@ -1,0 +1,336 @@
+//! `cll atlas`: which states forget, across a batch's runs. Every run of the batch files is run
+//! again exactly and its forgetting events of one subtask (and layer) are explained as `cll
+//! explain` explains them; the atlas counts, per state, the runs whose events name it, per
+//! agent, how often it is in the smallest restoring set, the share of the drop it gives back
+//! alone, its actions before and after, and under CLL what long-term memory did with it. The
+//! states the subtask's evaluation visits and no event names are listed as never changed.
+
+mod markdown;
+mod run;
+mod svg;
+
+use std::collections::{BTreeMap, BTreeSet};
+use std::path::Path;
+
+use serde::Serialize;
+
+pub use run::RunSource;
+use run::Selection;
+pub use svg::figure;
+
+use crate::error::{Error, Result};
+use crate::experiment::explain::At;
+use crate::experiment::record::{self, Sourced};
+use crate::lab::Lab;
+use crate::scenario::{LearnerKind, MemoryKind, Profile};
+
+/// Schema id of `cll atlas --format json`.
+pub const ATLAS_SCHEMA: &str = "cll-atlas/1";
+
+/// What `cll atlas` is asked for.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Request {
+    /// The subtask (its id); the first layer's subtask when `None`.
+    pub subtask: Option<String>,
+    /// Only events during this layer (1-based).
+    pub layer: Option<usize>,
+    /// The moment of each event explained.
+    pub at: At,
+    /// Worker threads (one per core when `None`).
+    pub threads: Option<usize>,
+}
+
+/// The run in which a state mattered most: where restoring it alone gave back the largest share.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Strongest {
+    #[serde(flatten)]
+    pub source: RunSource,
+    /// The event (1-based, among the run's) and the agent whose pair it was.
+    pub event: usize,
+    pub agent: String,
+    pub restored_alone: f64,
+}
+
+/// One state some selected event names.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct AtlasState {
+    pub state: u16,
+    pub state_label: String,
+    /// Runs in which an event names the state (any agent).
+    pub runs: u64,
+    /// Per agent (by name), the runs in which an event names its pair in the state.
+    pub agents: BTreeMap<String, u64>,
+    /// Runs in which the state is in an event's smallest restoring set.
+    pub in_restoring_set: u64,
+    /// The mean, over every named pair (an event's agent), of the share of the drop restoring
+    /// it alone gives back.
+    pub mean_restored_alone: f64,
+    /// Runs in which a named pair had this action at the reference moment, and at the drop.
+    pub before: BTreeMap<String, u64>,
+    pub after: BTreeMap<String, u64>,
+    /// CLL only (`null` under LL): runs in which a named pair's action before the drop was in
+    /// long-term memory, was drawn from it after the drop, and was back at the run's end.
+    pub in_ltm: Option<u64>,
+    pub reintroduced: Option<u64>,
+    pub recovered: Option<u64>,
+    pub strongest: Strongest,
+    /// The runs (indices into the atlas' `run_list`) in which an event names the state.
+    pub in_runs: Vec<usize>,
+    /// Per run of `in_runs`, the largest share restoring the state alone gave back.
+    #[serde(skip)]
+    pub shares: Vec<f64>,
+}
+
+/// A state the subtask's evaluation visits and no selected event names.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct NeverChanged {
+    pub state: u16,
+    pub state_label: String,
+    /// Runs in which the subtask's evaluation visits it.
+    pub runs: u64,
+}
+
+/// The JSON object of `cll atlas` (schema `cll-atlas/1`).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Atlas {
+    pub schema: &'static str,
+    pub version: &'static str,
+    pub scenario: String,
+    pub scenario_hash: String,
+    pub learner: LearnerKind,
+    pub memory: MemoryKind,
+    pub profile: Profile,
+    pub runs: usize,
+    /// Selected events explained, over every run.
+    pub events: usize,
+    pub subtask: String,
+    pub layer: Option<usize>,
+    pub at: At,
+    /// Every run, in the order of the files and their lines, with its seed.
+    pub run_list: Vec<RunSource>,
+    pub states: Vec<AtlasState>,
+    pub never_changed: Vec<NeverChanged>,
+}
+
+/// Progress after each run: (runs done, runs, agent-steps so far, seconds).
+pub type Progress<'a> = dyn FnMut(u64, u64, u64, f64) + 'a;
+
+/// The atlas of a batch's runs ([`record::read_records`] reads them from its files).
+pub fn build(records: &[Sourced], request: &Request, progress: &mut Progress<'_>) -> Result<Atlas> {
+    let first = records.first().ok_or_else(|| Error::Usage("no records in the files given".into()))?;
+    same_condition(records)?;
+    let scenarios = records
+        .iter()
+        .map(|s| record::scenario_of(Path::new(&s.file), s.line, &s.record))
+        .collect::<Result<Vec<_>>>()?;
+    let probe =
+        Lab::new(scenarios.first().cloned().ok_or_else(|| Error::Usage("no records in the files given".into()))?);
+    let selection = select(&probe, request)?;
+    let jobs: Vec<(usize, RunSource)> = records
+        .iter()
+        .enumerate()
+        .map(|(i, s)| {
+            let source =
+                RunSource { file: s.file.clone(), line: s.line, run: s.record.run, seed: s.record.provenance.seed };
+            (i, source)
+        })
+        .collect();
+    let start = std::time::Instant::now();
+    let total = jobs.len() as u64;
+    let (mut found, mut steps) = (Vec::with_capacity(jobs.len()), 0u64);
+    let work = |(i, source): &(usize, RunSource)| -> Result<run::RunFindings> {
+        run::findings(Lab::new(scenarios[*i].clone()), source.clone(), &selection)
+    };
+    crate::experiment::in_order::run_in_order(&jobs, request.threads, work, |_, f| {
+        steps += f.agent_steps;
+        found.push(f);
+        progress(found.len() as u64, total, steps, start.elapsed().as_secs_f64());
+        Ok(())
+    })?;
+    let info_lab = &probe;
+    let p = &first.record.provenance;
+    Ok(Atlas {
+        schema: ATLAS_SCHEMA,
+        version: env!("CARGO_PKG_VERSION"),
+        scenario: p.scenario.clone(),
+        scenario_hash: p.scenario_hash.clone(),
+        learner: p.learner,
+        memory: p.memory,
+        profile: p.profile,
+        runs: found.len(),
+        events: found.iter().map(|f| f.events).sum(),
+        subtask: info_lab.snapshot().info.subtasks.get(selection.subtask).map_or("?", |s| s.id).to_string(),
+        layer: selection.layer,
+        at: selection.at,
+        states: states(info_lab, &found),
+        never_changed: never_changed(info_lab, &found),
+        run_list: found.into_iter().map(|f| f.source).collect(),
+    })
+}
+
+/// Every record of one condition: the atlas counts runs of one scenario, learner, memory and
+/// profile with the same choices.
+fn same_condition(records: &[Sourced]) -> Result<()> {
+    let key = |s: &Sourced| {
+        let p = &s.record.provenance;
+        (p.scenario_hash.clone(), p.learner, p.memory, p.profile, p.overrides.clone().seed(None))
+    };
+    let Some(first) = records.first() else { return Ok(()) };
+    let describe = |s: &Sourced| {
+        let p = &s.record.provenance;
+        format!("{} --learner {} --memory {} --profile {}", p.scenario, p.learner, p.memory, p.profile)
+    };
+    match records.iter().find(|s| key(s) != key(first)) {
+        None => Ok(()),
+        Some(other) => Err(Error::Usage(crate::text::clean(&format!(
+            "{}:{}: run {} is of another condition ({}, scenario hash {}) than {}:{} ({}, scenario hash {}); an atlas is of one condition: give each its own",
+            other.file,
+            other.line,
+            other.record.run,
+            describe(other),
+            other.record.provenance.scenario_hash,
+            first.file,
+            first.line,
+            describe(first),
+            first.record.provenance.scenario_hash
+        )))),
+    }
+}
+
+/// The request checked against the run's domain and layers.
+fn select(lab: &Lab, request: &Request) -> Result<Selection> {
+    let info = lab.snapshot().info;
+    let setup = lab.setup();
+    let subtask = match &request.subtask {
+        Some(id) => info.subtask(id).map(|s| s.index()).ok_or_else(|| {
+            Error::Usage(format!(
+                "--subtask: unknown subtask {:?}; allowed: {}",
+                crate::text::clean(id),
+                info.subtask_ids().join(", ")
+            ))
+        })?,
+        None => setup.layers.first().map_or(0, |l| l.subtask.index()),
+    };
+    let layers = setup.layers.len();
+    if let Some(layer) = request.layer.filter(|l| !(1..=layers).contains(l)) {
+        return Err(Error::Usage(format!("--layer: no layer {layer}; the runs have layers 1 to {layers}")));
+    }
+    Ok(Selection { subtask, layer: request.layer, at: request.at })
+}
+
+/// Every state the runs' events name, most implicated first.
+fn states(lab: &Lab, found: &[run::RunFindings]) -> Vec<AtlasState> {
+    let info = lab.snapshot().info;
+    let cll = lab.setup().memory() == MemoryKind::Cll;
+    let named_states: BTreeSet<u16> = found.iter().flat_map(|f| f.named.iter().map(|p| p.state)).collect();
+    let agent_name = |a: usize| info.agent_names.get(a).cloned().unwrap_or_else(|| a.to_string());
+    let action = |t: &Option<String>| t.clone().unwrap_or_else(|| "(none)".into());
+    let mut out: Vec<AtlasState> = named_states
+        .into_iter()
+        .filter_map(|state| {
+            let mut s = AtlasState {
+                state,
+                state_label: crate::text::clean(&lab.state_label(crate::ids::StateId(state))),
+                runs: 0,
+                agents: BTreeMap::new(),
+                in_restoring_set: 0,
+                mean_restored_alone: 0.0,
+                before: BTreeMap::new(),
+                after: BTreeMap::new(),
+                in_ltm: cll.then_some(0),
+                reintroduced: cll.then_some(0),
+                recovered: cll.then_some(0),
+                strongest: Strongest {
+                    source: found.first()?.source.clone(),
+                    event: 0,
+                    agent: String::new(),
+                    restored_alone: f64::NEG_INFINITY,
+                },
+                in_runs: Vec::new(),
+                shares: Vec::new(),
+            };
+            let (mut sum, mut count) = (0.0, 0u64);
+            let mut strongest_in_set = false;
+            for (i, f) in found.iter().enumerate() {
+                let pairs: Vec<&run::NamedPair> = f.named.iter().filter(|p| p.state == state).collect();
+                if pairs.is_empty() {
+                    continue;
+                }
+                s.runs += 1;
+                s.in_runs.push(i);
+                let mut best = f64::NEG_INFINITY;
+                let once = |set: &mut BTreeMap<String, u64>, keys: BTreeSet<String>| {
+                    for k in keys {
+                        *set.entry(k).or_default() += 1;
+                    }
+                };
+                once(&mut s.agents, pairs.iter().map(|p| agent_name(p.agent)).collect());
+                once(&mut s.before, pairs.iter().map(|p| action(&p.before)).collect());
+                once(&mut s.after, pairs.iter().map(|p| action(&p.after)).collect());
+                s.in_restoring_set += u64::from(pairs.iter().any(|p| p.in_restoring_set));
+                let any =
+                    |test: fn(&run::LongTermFate) -> bool| pairs.iter().any(|p| p.long_term.as_ref().is_some_and(test));
+                for (field, test) in [
+                    (&mut s.in_ltm, (|t: &run::LongTermFate| t.in_ltm) as fn(&run::LongTermFate) -> bool),
+                    (&mut s.reintroduced, |t| t.reintroduced),
+                    (&mut s.recovered, |t| t.recovered),
+                ] {
+                    if let Some(n) = field.as_mut() {
+                        *n += u64::from(any(test));
+                    }
+                }
+                for p in &pairs {
+                    sum += p.restored_alone;
+                    count += 1;
+                    best = best.max(p.restored_alone);
+                    // The largest share; among equals, a pair of the smallest restoring set.
+                    let held = (p.restored_alone, p.in_restoring_set);
+                    if held.0 > s.strongest.restored_alone
+                        || (held.0 == s.strongest.restored_alone && held.1 && !strongest_in_set)
+                    {
+                        strongest_in_set = held.1;
+                        s.strongest = Strongest {
+                            source: f.source.clone(),
+                            event: p.event,
+                            agent: agent_name(p.agent),
+                            restored_alone: p.restored_alone,
+                        };
+                    }
+                }
+                s.shares.push(best);
+            }
+            s.mean_restored_alone = if count > 0 { sum / count as f64 } else { 0.0 };
+            Some(s)
+        })
+        .collect();
+    out.sort_by(|a, b| {
+        b.runs
+            .cmp(&a.runs)
+            .then(b.in_restoring_set.cmp(&a.in_restoring_set))
+            .then(b.mean_restored_alone.total_cmp(&a.mean_restored_alone))
+            .then(a.state.cmp(&b.state))
+    });
+    out
+}
+
+/// The states the subtask's evaluation visits in some run that no selected event names,
+/// visited in most runs first.
+fn never_changed(lab: &Lab, found: &[run::RunFindings]) -> Vec<NeverChanged> {
+    let named: BTreeSet<u16> = found.iter().flat_map(|f| f.named.iter().map(|p| p.state)).collect();
+    let mut visited: BTreeMap<u16, u64> = BTreeMap::new();
+    for f in found {
+        for &s in f.visited.iter().filter(|s| !named.contains(s)) {
+            *visited.entry(s).or_default() += 1;
+        }
+    }
+    let mut out: Vec<NeverChanged> = visited
+        .into_iter()
+        .map(|(state, runs)| NeverChanged {
+            state,
+            state_label: crate::text::clean(&lab.state_label(crate::ids::StateId(state))),
+            runs,
+        })
+        .collect();
+    out.sort_by(|a, b| b.runs.cmp(&a.runs).then(a.state.cmp(&b.state)));
+    out
+}

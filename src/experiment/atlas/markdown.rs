@@ -69,9 +69,29 @@ impl Atlas {
                 out += &format!("| {} | {} | {}/{} |\n", s.state, clean(&s.state_label), s.runs, self.runs);
             }
         }
-        out += "\n## Runs\n\n| # | file | line | run | seed |\n|---:|---|---:|---:|---:|\n";
+        let cll = self.memory == crate::scenario::MemoryKind::Cll;
+        out += "\n## Runs\n\n| # | file | line | run | seed | events | pairs named |";
+        out += if cll {
+            " in LTM | drawn | back |\n|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|\n"
+        } else {
+            "\n|---:|---|---:|---:|---:|---:|---:|\n"
+        };
         for (i, r) in self.run_list.iter().enumerate() {
-            out += &format!("| {i} | {} | {} | {} | {} |\n", clean(&r.file), r.line, r.run, r.seed);
+            let s = &r.source;
+            out += &format!(
+                "| {i} | {} | {} | {} | {} | {} | {} |",
+                clean(&s.file),
+                s.line,
+                s.run,
+                s.seed,
+                r.events,
+                r.pairs
+            );
+            if cll {
+                let n = |v: Option<usize>| v.map_or_else(|| "–".into(), |v| v.to_string());
+                out += &format!(" {} | {} | {} |", n(r.in_ltm), n(r.reintroduced), n(r.recovered));
+            }
+            out += "\n";
         }
         out
     }

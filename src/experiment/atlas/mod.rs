@@ -81,6 +81,37 @@ pub struct AtlasState {
     pub shares: Vec<f64>,
 }
 
+/// One run of the atlas: where it is, and the pairs its selected events name.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct RunSummary {
+    #[serde(flatten)]
+    pub source: RunSource,
+    pub events: usize,
+    /// Pairs named (an event's agent and state; a pair two events name counts twice).
+    pub pairs: usize,
+    /// CLL only: of those, the pairs whose lost action was in long-term memory, was drawn from
+    /// it after the drop, and was back at the run's end.
+    pub in_ltm: Option<usize>,
+    pub reintroduced: Option<usize>,
+    pub recovered: Option<usize>,
+}
+
+impl RunSummary {
+    fn of(f: &run::RunFindings) -> Self {
+        let fates: Vec<&run::LongTermFate> = f.named.iter().filter_map(|p| p.long_term.as_ref()).collect();
+        let cll = f.cll;
+        let counted = |test: fn(&run::LongTermFate) -> bool| cll.then(|| fates.iter().filter(|t| test(t)).count());
+        Self {
+            source: f.source.clone(),
+            events: f.events,
+            pairs: f.named.len(),
+            in_ltm: counted(|t| t.in_ltm),
+            reintroduced: counted(|t| t.reintroduced),
+            recovered: counted(|t| t.recovered),
+        }
+    }
+}
+
 /// A state the subtask's evaluation visits and no selected event names.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct NeverChanged {
@@ -106,8 +137,9 @@ pub struct Atlas {
     pub subtask: String,
     pub layer: Option<usize>,
     pub at: At,
-    /// Every run, in the order of the files and their lines, with its seed.
-    pub run_list: Vec<RunSource>,
+    /// Every run, in the order of the files and their lines, with its seed and what its
+    /// events named.
+    pub run_list: Vec<RunSummary>,
     pub states: Vec<AtlasState>,
     pub never_changed: Vec<NeverChanged>,
 }
@@ -164,7 +196,7 @@ pub fn build(records: &[Sourced], request: &Request, progress: &mut Progress<'_>
         at: selection.at,
         states: states(info_lab, &found),
         never_changed: never_changed(info_lab, &found),
-        run_list: found.into_iter().map(|f| f.source).collect(),
+        run_list: found.iter().map(RunSummary::of).collect(),
     })
 }
 

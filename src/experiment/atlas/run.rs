@@ -70,6 +70,8 @@ pub(super) struct RunFindings {
     pub visited: BTreeSet<u16>,
     /// Agent-steps the run took (for the progress line).
     pub agent_steps: u64,
+    /// The run has a long-term memory (CLL).
+    pub cll: bool,
 }
 
 /// Runs the record's scenario to its end and explains its selected events.
@@ -128,15 +130,14 @@ pub(super) fn findings(mut lab: Lab, source: RunSource, selection: &Selection) -
             visited.extend(visits.states());
         }
     }
-    if lab.setup().memory() == MemoryKind::Cll
-        && let Some(from) = earliest
-    {
+    let cll = lab.setup().memory() == MemoryKind::Cll;
+    if cll && let Some(from) = earliest {
         long_term_fates(&lab, &explained, from, &mut named).ok_or_else(stopped)?;
     }
     if crate::interrupt::is_ending() {
         return Err(stopped());
     }
-    Ok(RunFindings { source, events: explained.len(), named, visited, agent_steps: lab.counters().agent_steps })
+    Ok(RunFindings { source, events: explained.len(), named, visited, agent_steps: lab.counters().agent_steps, cll })
 }
 
 /// Fills in what long-term memory did with each named pair: replays the run from the earliest

@@ -558,3 +558,46 @@ fn explain_refuses_batch_options_without_from_and_run_options_with_it() {
         assert!(!stderr.contains("panicked"), "{stderr}");
     }
 }
+
+/// `cll atlas` refuses, with exit 2 and nothing written, what it cannot count: runs of two
+/// conditions, a subtask or layer the domain lacks, a figure that exists or is an input.
+#[test]
+fn atlas_refuses_mixed_conditions_unknown_choices_and_figures_it_may_not_write() {
+    let dir = std::env::temp_dir().join(format!("cll-cli-errors-atlas-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for (name, memory) in [("ll.jsonl", "ll"), ("cll.jsonl", "cll")] {
+        let (code, _, stderr) = cll_in(&dir, &["batch", "lotz-8", "--memory", memory, "--runs", "2", "--out", name]);
+        assert_eq!(code, 0, "{stderr}");
+    }
+    std::fs::write(dir.join("old.svg"), "kept").unwrap();
+    for (args, message) in [
+        (
+            &["atlas", "ll.jsonl", "cll.jsonl"][..],
+            "cll.jsonl:1: run 0 is of another condition (lotz-8 --learner ea --memory cll --profile paper) than ll.jsonl:1 (lotz-8 --learner ea --memory ll --profile paper); an atlas is of one condition",
+        ),
+        (
+            &["atlas", "ll.jsonl", "--subtask", "refuel"][..],
+            "--subtask: unknown subtask \"refuel\"; allowed: lo, tz, lotz",
+        ),
+        (&["atlas", "ll.jsonl", "--layer", "4"][..], "--layer: no layer 4; the runs have layers 1 to 3"),
+        (&["atlas", "ll.jsonl", "--at", "now"][..], "drop, lowest"),
+        (
+            &["atlas", "ll.jsonl", "ll.jsonl"][..],
+            "ll.jsonl:1 and ll.jsonl:1 hold the same run 0 of one batch; --dedupe keeps the first",
+        ),
+        (&["atlas", "missing.jsonl"][..], "missing.jsonl: file: cannot be read"),
+        (&["atlas", "ll.jsonl", "--figure", "old.svg"][..], "old.svg: already exists; --force replaces it"),
+        (&["atlas", "ll.jsonl", "--figure", "ll.jsonl", "--force"][..], "ll.jsonl: is also an input of this command"),
+        (&["atlas"][..], "FILES"),
+    ] {
+        let (code, stdout, stderr) = cll_in(&dir, args);
+        assert_eq!(code, 2, "{args:?}: {stderr}");
+        assert!(stderr.contains(message), "{args:?}: {stderr}");
+        assert!(!stderr.contains("panicked") && stdout.is_empty(), "{args:?}: {stderr}");
+    }
+    assert_eq!(std::fs::read_to_string(dir.join("old.svg")).unwrap(), "kept");
+    let (code, _, stderr) = cll_in(&dir, &["atlas", "ll.jsonl", "--figure", "old.svg", "--force"]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(std::fs::read_to_string(dir.join("old.svg")).unwrap().starts_with("<svg"));
+    std::fs::remove_dir_all(&dir).ok();
+}

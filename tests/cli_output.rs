@@ -1,6 +1,7 @@
 //! Snapshots of the command line's text output (kept in the top-level `snapshots/`).
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
+use std::collections::{BTreeMap, BTreeSet};
 use std::process::Command;
 
 fn cll(args: &[&str]) -> String {
@@ -140,4 +141,91 @@ fn explain_from_a_batch_is_the_run_it_records_and_pairs_take_state_words() {
     let words = cll(&[&uav[..], &["--pair", "B:airborne low"]].concat());
     assert!(words.contains("## History of B in state airborne low (17)"), "{words}");
     assert_eq!(words, cll(&[&uav[..], &["--pair", "B:17"]].concat()));
+}
+
+/// The states each run's events name, as `cll explain --from FILE --run I` names them, with the
+/// runs whose smallest restoring set holds each.
+fn explained_states(file: &str, run: u64, filters: &[&str]) -> (BTreeSet<u64>, BTreeSet<u64>) {
+    let run = run.to_string();
+    let args = [&["explain", "--from", file, "--run", &run, "--format", "json"][..], filters].concat();
+    let explained: serde_json::Value = serde_json::from_str(&cll(&args)).unwrap();
+    let (mut named, mut in_set) = (BTreeSet::new(), BTreeSet::new());
+    for event in explained["events"].as_array().unwrap() {
+        named.extend(event["pairs"].as_array().unwrap().iter().map(|p| p["state"].as_u64().unwrap()));
+        if let Some(pairs) = event["restoring"]["pairs"].as_array() {
+            in_set.extend(pairs.iter().map(|p| p[1].as_u64().unwrap()));
+        }
+    }
+    (named, in_set)
+}
+
+/// Over 20 lotz-20 EA LL runs (and a CLL batch, a subtask and a layer chosen), every state's
+/// run count, run list and restoring-set count are what `cll explain --from … --run I` names
+/// run by run; the never-changed states are named by no run; the JSON is the same whatever the
+/// thread count.
+#[test]
+fn the_atlas_counts_what_explain_names_run_by_run() {
+    let dir = std::env::temp_dir().join(format!("cll-cli-output-atlas-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for (memory, filters) in [("ll", &[][..]), ("cll", &["--subtask", "tz", "--layer", "3", "--at", "drop"][..])] {
+        let file = dir.join(format!("{memory}.jsonl"));
+        let file = file.to_str().unwrap();
+        cll(&["batch", "lotz-20", "--memory", memory, "--runs", "20", "--out", file]);
+        let atlas_args = [&["atlas", file, "--format", "json"][..], filters].concat();
+        let text = cll(&[&atlas_args[..], &["--jobs", "1"]].concat());
+        assert_eq!(text, cll(&[&atlas_args[..], &["--jobs", "2"]].concat()), "thread count");
+        let atlas: serde_json::Value = serde_json::from_str(&text).unwrap();
+        assert_eq!(atlas["schema"], "cll-atlas/1");
+        assert_eq!(atlas["runs"], 20);
+        let explain_filters: Vec<&str> =
+            if filters.is_empty() { vec!["--subtask", "lo", "--at", "lowest"] } else { filters.to_vec() };
+        let mut runs_of: BTreeMap<u64, Vec<u64>> = BTreeMap::new();
+        let mut in_set_of: BTreeMap<u64, u64> = BTreeMap::new();
+        for (index, run) in atlas["run_list"].as_array().unwrap().iter().enumerate() {
+            let (named, in_set) = explained_states(file, run["run"].as_u64().unwrap(), &explain_filters);
+            for s in named {
+                runs_of.entry(s).or_default().push(index as u64);
+            }
+            for s in in_set {
+                *in_set_of.entry(s).or_default() += 1;
+            }
+        }
+        let states = atlas["states"].as_array().unwrap();
+        assert!(!states.is_empty(), "{memory}: some state is named");
+        let listed: BTreeMap<u64, Vec<u64>> = states
+            .iter()
+            .map(|s| {
+                let runs: Vec<u64> = s["in_runs"].as_array().unwrap().iter().map(|r| r.as_u64().unwrap()).collect();
+                assert_eq!(s["runs"].as_u64().unwrap(), runs.len() as u64);
+                (s["state"].as_u64().unwrap(), runs)
+            })
+            .collect();
+        assert_eq!(listed, runs_of, "{memory}: runs per state");
+        for s in states {
+            let state = s["state"].as_u64().unwrap();
+            assert_eq!(s["in_restoring_set"].as_u64().unwrap(), in_set_of.get(&state).copied().unwrap_or(0));
+            assert_eq!(s["in_ltm"].is_null(), memory == "ll", "{memory}: long-term memory columns");
+        }
+        for s in atlas["never_changed"].as_array().unwrap() {
+            assert!(!runs_of.contains_key(&s["state"].as_u64().unwrap()), "{memory}: never changed yet named: {s}");
+        }
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn atlas_in_markdown() {
+    let dir = std::env::temp_dir().join(format!("cll-cli-output-atlas-md-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("b.jsonl");
+    cll(&["batch", "lotz-8", "--memory", "cll", "--runs", "4", "--out", file.to_str().unwrap()]);
+    // Paths in the output are the ones given: run from the folder so that they do not vary.
+    let output = Command::new(env!("CARGO_BIN_EXE_cll"))
+        .args(["atlas", "b.jsonl", "--subtask", "lo"])
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    settings().bind(|| insta::assert_snapshot!("cli_atlas_lotz-8_cll", String::from_utf8(output.stdout).unwrap()));
+    std::fs::remove_dir_all(&dir).ok();
 }

@@ -61,7 +61,7 @@ impl Atlas {
              one, at the end of {}) and no event names: {}.\n\n",
             clean(&self.subtask),
             if self.layer.is_some() { layer.clone() } else { "the run".into() },
-            self.never_changed.len()
+            if self.never_changed.is_empty() { "none".into() } else { count(self.never_changed.len(), "state") }
         );
         if !self.never_changed.is_empty() {
             out += "| state | label | runs |\n|---:|---|---:|\n";

@@ -212,21 +212,18 @@ fn same_condition(records: &[Sourced]) -> Result<()> {
         let p = &s.record.provenance;
         format!("{} --learner {} --memory {} --profile {}", p.scenario, p.learner, p.memory, p.profile)
     };
-    match records.iter().find(|s| key(s) != key(first)) {
-        None => Ok(()),
-        Some(other) => Err(Error::Usage(crate::text::clean(&format!(
-            "{}:{}: run {} is of another condition ({}, scenario hash {}) than {}:{} ({}, scenario hash {}); an atlas is of one condition: give each its own",
-            other.file,
-            other.line,
-            other.record.run,
-            describe(other),
-            other.record.provenance.scenario_hash,
-            first.file,
-            first.line,
-            describe(first),
-            first.record.provenance.scenario_hash
-        )))),
-    }
+    let Some(other) = records.iter().find(|s| key(s) != key(first)) else { return Ok(()) };
+    // Names alike: the scenario file or the choices differ, which the hashes tell.
+    let (a, b) = if describe(other) == describe(first) {
+        let short = |s: &Sourced| s.record.provenance.scenario_hash.chars().take(12).collect::<String>();
+        (format!("scenario hash {}…", short(other)), format!("scenario hash {}…", short(first)))
+    } else {
+        (describe(other), describe(first))
+    };
+    Err(Error::Usage(crate::text::clean(&format!(
+        "{}:{}: run {} is of another condition ({a}) than {}:{} ({b}); an atlas is of one condition: give each its own",
+        other.file, other.line, other.record.run, first.file, first.line
+    ))))
 }
 
 /// The request checked against the run's domain and layers.

@@ -98,7 +98,7 @@ pub(super) fn findings(mut lab: Lab, source: RunSource, selection: &Selection) -
     for event in &explained {
         let reference = lab.probe(event.reference.episode, subtask).ok_or_else(stopped)?;
         let mut visits = Visits::default();
-        lab.replay_probe(&reference, &reference.policy, &mut visits);
+        lab.replay_probe(&reference, &reference.played, &mut visits);
         visited.extend(visits.states());
         let drop = event.reference.score - event.unrestored_score;
         let in_set: BTreeSet<(usize, u16)> =
@@ -126,7 +126,7 @@ pub(super) fn findings(mut lab: Lab, source: RunSource, selection: &Selection) -
             && let Some(probe) = lab.probe(row, subtask)
         {
             let mut visits = Visits::default();
-            lab.replay_probe(&probe, &probe.policy, &mut visits);
+            lab.replay_probe(&probe, &probe.played, &mut visits);
             visited.extend(visits.states());
         }
     }

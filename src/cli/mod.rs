@@ -208,6 +208,13 @@ pub fn run(cli: Cli, out: &mut impl Write) -> Result<()> {
             let request = atlas::Request { subtask, layer, at, threads: jobs.map(|j| j as usize) };
             let mut progress = crate::experiment::progress::Reporter::new("atlas");
             let built = atlas::build(&records, &request, &mut |done, total, steps, secs| {
+                // The records checked, before the first run: said at once, whatever stderr is.
+                if done == 0 {
+                    warn(&format!(
+                        "atlas: running {} again to explain their events",
+                        crate::text::count(total as usize, "run")
+                    ));
+                }
                 progress.update(done, total, steps, secs)
             });
             progress.finish();

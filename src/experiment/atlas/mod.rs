@@ -169,6 +169,7 @@ pub fn build(records: &[Sourced], request: &Request, progress: &mut Progress<'_>
         .collect();
     let start = std::time::Instant::now();
     let total = jobs.len() as u64;
+    progress(0, total, 0, 0.0);
     let (mut found, mut steps) = (Vec::with_capacity(jobs.len()), 0u64);
     let work = |(i, source): &(usize, RunSource)| -> Result<run::RunFindings> {
         run::findings(Lab::new(scenarios[*i].clone()), source.clone(), &selection)

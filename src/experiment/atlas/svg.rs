@@ -16,11 +16,15 @@ const LABEL_WIDTH: u32 = 260;
 const LEGEND_HEIGHT: u32 = 70;
 const TOP: u32 = 50;
 
-/// The cell colour of a share: pale yellow at 0 to dark blue at 1 (shares beyond are clamped).
+/// The cell colour of a share: yellow at 0 through teal to dark blue at 1 (a sequential
+/// scale that reads in grey too; shares beyond are clamped).
 fn color(share: f64) -> RGBColor {
-    let t = if share.is_finite() { share.clamp(0.0, 1.0) } else { 0.0 };
-    let mix = |a: u8, b: u8| (f64::from(a) + (f64::from(b) - f64::from(a)) * t).round() as u8;
-    RGBColor(mix(255, 8), mix(237, 48), mix(160, 107))
+    const STOPS: [(f64, f64, f64); 3] = [(255.0, 237.0, 160.0), (65.0, 182.0, 196.0), (8.0, 48.0, 107.0)];
+    let t = if share.is_finite() { share.clamp(0.0, 1.0) } else { 0.0 } * 2.0;
+    let (i, f) = if t >= 1.0 { (1, t - 1.0) } else { (0, t) };
+    let (a, b) = (STOPS[i], STOPS[i + 1]);
+    let mix = |x: f64, y: f64| (x + (y - x) * f).round() as u8;
+    RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
 }
 
 /// The SVG text of `atlas`'s figure.
@@ -32,7 +36,7 @@ pub fn figure(atlas: &Atlas) -> Result<String> {
     let height = TOP + CELL_HEIGHT * rows.max(1) as u32 + LEGEND_HEIGHT;
     let mut svg = String::new();
     {
-        let root = SVGBackend::with_string(&mut svg, (width.max(480), height)).into_drawing_area();
+        let root = SVGBackend::with_string(&mut svg, (width.max(900), height)).into_drawing_area();
         root.fill(&WHITE).map_err(failed)?;
         let layer = atlas.layer.map_or_else(|| "every layer".to_string(), |l| format!("layer {l}"));
         let title = format!(

@@ -145,6 +145,20 @@ fn restoring_the_named_rows_gives_back_most_of_the_refuel_collapse() {
         let restoring = explained.restoring.as_ref().unwrap_or_else(|| panic!("seed {seed}: no restoring set"));
         assert!(restoring.score >= refuel.reference.score - 0.1, "seed {seed}");
         assert!(restoring.pairs.len() < explained.pairs.len(), "seed {seed}");
+        // The set by name too, in the same order: agents A–D and the state's words.
+        let names = &lab.snapshot().info.agent_names;
+        let named: Vec<(usize, u16)> = restoring.named.iter().map(|p| (p.agent, p.state)).collect();
+        assert_eq!(named, restoring.pairs, "seed {seed}");
+        for p in &restoring.named {
+            assert_eq!(p.agent_name, names[p.agent], "seed {seed}");
+            assert_eq!(p.state_label, lab.state_label(cll_lab::ids::StateId(p.state)), "seed {seed}");
+            assert!(["A", "B", "C", "D"].contains(&p.agent_name.as_str()), "seed {seed}: {p:?}");
+        }
+        let json = serde_json::to_value(&explained).unwrap();
+        let first = &json["restoring"]["named"][0];
+        assert_eq!(first["agent_name"], restoring.named[0].agent_name.as_str(), "seed {seed}: {json}");
+        assert_eq!(first["state_label"], restoring.named[0].state_label.as_str(), "seed {seed}");
+        assert_eq!(json["restoring"]["pairs"][0][0], restoring.pairs[0].0, "seed {seed}: the old field stays");
     }
 }
 
@@ -616,4 +630,45 @@ fn the_known_averaging_boundary_cases_are_explained_by_their_frames() {
         ]
     );
     assert_eq!(h_cll.pair.layer_ends[1].action.as_deref(), Some("0"), "L2 ends on the change of episode 287");
+}
+
+/// A pair's history replayed in slices (of 1, 7 and 1000 episodes) is the one-call history bit
+/// for bit, on both learners and memories and several seeds, with progress that only grows up
+/// to the run's episodes; a replay stopped halfway holds the changes up to there.
+#[test]
+fn a_pair_history_in_slices_is_the_one_call_history() {
+    use cll_lab::experiment::explain::{HistoryReplay, pair_history};
+    let mut compared = 0;
+    for (learner, memory, seed) in [
+        (LearnerKind::Ea, MemoryKind::Ll, 3),
+        (LearnerKind::Ea, MemoryKind::Cll, 4),
+        (LearnerKind::Q, MemoryKind::Cll, 665),
+        (LearnerKind::Q, MemoryKind::Ll, 552),
+    ] {
+        let overrides = Overrides::default().learner(learner).memory(memory).seed(seed);
+        let lab = finished("lotz-8", &overrides, None);
+        for state in [0u16, 3, 6] {
+            let whole = pair_history(&lab, 0, state).unwrap();
+            for slice in [1u64, 7, 1000] {
+                let mut replay = HistoryReplay::new(&lab, 0, state).unwrap();
+                let mut last = 0;
+                while !replay.is_done() {
+                    let p = replay.advance(slice);
+                    assert!(p.done > last && p.done - last <= slice, "{p:?} after {last}");
+                    assert_eq!(p.total, lab.moment().episode);
+                    last = p.done;
+                }
+                assert_eq!(last, lab.moment().episode);
+                assert_eq!(replay.finish(), whole, "{learner:?} {memory:?} seed {seed} state {state} slice {slice}");
+                compared += 1;
+            }
+            let mut half = HistoryReplay::new(&lab, 0, state).unwrap();
+            let middle = lab.moment().episode / 2;
+            half.advance(middle);
+            let before: Vec<_> = whole.history.iter().filter(|c| (c.episode as u64) < middle).cloned().collect();
+            assert_eq!(half.finish().history, before, "seed {seed} state {state}, halfway");
+        }
+    }
+    assert_eq!(compared, 4 * 3 * 3);
+    assert!(HistoryReplay::new(&finished("lotz-8", &Overrides::default().seed(1), None), 0, 8).is_none());
 }

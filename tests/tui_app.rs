@@ -623,28 +623,66 @@ fn lotz_ll() -> App {
     app_with("lotz-8", &Overrides { memory: Some(cll_lab::scenario::MemoryKind::Ll), ..overrides(None, None) }, None)
 }
 
-/// In the terminal (a clock budget) Enter in the inspector says at once that the pair's history
-/// is being replayed, and the next tick, after that frame, opens it.
+/// In the terminal (a clock budget) Enter in the inspector shows the pair history's progress at
+/// once and replays the run a slice per tick; keys are answered meanwhile, and the history opens
+/// once the replay is done.
 #[test]
-fn a_pair_history_is_announced_before_it_is_computed() {
-    let mut app = lotz_ll().with_budget(Budget::Clock(std::time::Duration::from_millis(20)));
+fn a_pair_history_shows_its_progress_and_is_replayed_in_slices() {
+    use cll_lab::ui::app::Overlay;
+    // A slice of no time: one episode a tick, whatever the machine's speed.
+    let mut app = lotz_ll().with_budget(Budget::Clock(std::time::Duration::ZERO));
     app.update(Action::NextEvent);
     while app.goal().is_some() {
         app.update(Action::Tick);
     }
     app.update(Action::Inspect);
-    assert!(matches!(app.overlays().last(), Some(cll_lab::ui::app::Overlay::Inspect { .. })));
+    assert!(matches!(app.overlays().last(), Some(Overlay::Inspect { .. })));
     app.update(Action::Select);
-    assert!(
-        app.notice().is_some_and(|n| n.starts_with("replaying the run for the history of #")),
-        "{:?}",
-        app.notice()
-    );
-    assert!(matches!(app.overlays().last(), Some(cll_lab::ui::app::Overlay::Inspect { .. })));
+    let told = |app: &App| app.history_progress().unwrap_or_default();
+    assert!(told(&app).starts_with("pair history of #"), "{:?}", told(&app));
+    assert!(app.notice().is_some_and(|n| n.contains(" of ") && n.contains("Esc cancels")), "{:?}", app.notice());
+    assert!(matches!(app.overlays().last(), Some(Overlay::Inspect { .. })));
     assert_eq!(app.wait(std::time::Instant::now()), Some(std::time::Duration::ZERO), "a tick is due at once");
-    app.update(Action::Tick);
-    assert!(matches!(app.overlays().last(), Some(cll_lab::ui::app::Overlay::History { .. })), "{:?}", app.overlays());
+    // A key meanwhile is answered, and the progress stays told.
+    let speed = app.speed();
+    app.update(Action::Faster);
+    assert_ne!(app.speed(), speed);
+    assert!(app.history_progress().is_some(), "the history goes on");
+    let mut ticks = 0;
+    let mut seen = Vec::new();
+    while app.history_progress().is_some() {
+        seen.push(told(&app));
+        app.update(Action::Tick);
+        ticks += 1;
+        assert!(ticks < 100_000, "the history never ended");
+    }
+    assert!(ticks > 1, "the replay took one tick: no slices to tell");
+    seen.dedup();
+    assert!(seen.len() > 1, "the progress never moved: {seen:?}");
+    assert!(matches!(app.overlays().last(), Some(Overlay::History { .. })), "{:?}", app.overlays());
     assert_eq!(app.wait(std::time::Instant::now()), None, "then idle");
+}
+
+/// `Esc` while a pair's history is replayed cancels it, and only it: the inspector stays.
+#[test]
+fn esc_cancels_a_pair_history_being_replayed() {
+    use cll_lab::ui::app::Overlay;
+    let mut app = lotz_ll().with_budget(Budget::Clock(std::time::Duration::ZERO));
+    app.update(Action::NextEvent);
+    while app.goal().is_some() {
+        app.update(Action::Tick);
+    }
+    app.update(Action::Inspect);
+    app.update(Action::Select);
+    app.update(Action::Tick);
+    assert!(app.history_progress().is_some());
+    app.update(Action::Close);
+    assert_eq!(app.history_progress(), None);
+    assert_eq!(app.notice(), Some("pair history cancelled"));
+    assert!(matches!(app.overlays().last(), Some(Overlay::Inspect { .. })), "{:?}", app.overlays());
+    app.update(Action::Tick);
+    assert!(matches!(app.overlays().last(), Some(Overlay::Inspect { .. })), "nothing opens after a cancel");
+    assert_eq!(app.wait(std::time::Instant::now()), None);
 }
 
 #[test]

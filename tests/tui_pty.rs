@@ -474,8 +474,9 @@ fn far_into_a_long_run() -> (Session, Duration) {
     (lab, start.elapsed())
 }
 
-/// A pair's history replays the run from its start at once, without a frame in between; an
-/// ending signal sent meanwhile ends the lab within a second all the same.
+/// A pair's history replays the run from its start in slices, its progress on screen at once
+/// and still moving while keys are answered; an ending signal sent meanwhile ends the lab
+/// within a second all the same.
 #[test]
 fn ending_signals_end_a_long_history_at_once() {
     for (name, number) in [("TERM", 15), ("HUP", 1)] {
@@ -487,6 +488,12 @@ fn ending_signals_end_a_long_history_at_once() {
         lab.wait_for("a selected Working memory row", |screen| screen.contents().contains("▸ #"));
         let drawn = lab.parsed;
         lab.press(b"h");
+        lab.wait_for_within(PROMPTLY, "the pair history's progress", |screen| {
+            screen.rows(0, COLS).last().is_some_and(|line| line.contains("pair history of #"))
+        });
+        // A key meanwhile is answered (help opens) while the replay goes on.
+        lab.press(b"?");
+        lab.wait_for_within(PROMPTLY, "the help over the replay", |screen| screen.contents().contains("Help"));
         thread::sleep(Duration::from_millis(300));
         signal(&lab, name);
         let (status, took) = lab.exit_within(PROMPTLY, &format!("SIG{name} during a pair's history"));

@@ -158,9 +158,33 @@ fn help_overlay() {
         snap_both("uav-quick_ea-cll_help", &app);
         let (w, h) = SIZES[0];
         let all = rows(screen(&app, w, h).backend().buffer()).join("\n");
-        assert!(all.contains("Help"), "{all}");
+        assert!(all.contains("Help 1/2"), "{all}");
         assert!(all.contains("finish the layer"), "{all}");
+        // At 80×24 `?` turns to the legends of the marks, the inspector's columns and the causes.
+        app.update(Action::Help);
+        let page = screen(&app, w, h);
+        insta::assert_snapshot!("tui_uav-quick_ea-cll_help-legend_80x24", text(&page));
+        let all = rows(page.backend().buffer()).join("\n");
+        for word in ["Help 2/2", "alone", "visits", "at ep", "mutation", "q_update", "first_visit", "given"] {
+            assert!(all.contains(word), "{word}: {all}");
+        }
+        app.update(Action::Help);
+        assert!(!app.help_open(), "? after the last page closes the help");
     });
+}
+
+/// At 160×48 the help is one page: the bindings, the marks and the inspector's legend, and `?`
+/// closes it.
+#[test]
+fn the_help_is_one_page_at_160x48() {
+    let mut app = app("uav-quick", &overrides(None, Some(6)), None);
+    apply(&mut app, &[Action::Resize(160, 48), Action::Help]);
+    let all = rows(screen(&app, 160, 48).backend().buffer()).join("\n");
+    for word in ["Help · ? or Esc closes", "finish the layer", "r random", "averaging", "given the scenario"] {
+        assert!(all.contains(word), "{word}: {all}");
+    }
+    app.update(Action::Help);
+    assert!(!app.help_open());
 }
 
 #[test]
@@ -332,16 +356,22 @@ fn the_status_bar_keeps_the_help_hint_at_80x24() {
     assert!(bar.contains("? help"), "{bar}");
 }
 
-/// The whole help, its last legend line included, fits the default screen. (It did not at first:
-/// one binding a line made it 25 rows; src/ui now switches to two columns on short screens.)
+/// The whole help, its last legend line included, fits the default screen: its second page has
+/// the legends. (It did not at first: one binding a line made it 25 rows; src/ui then switched
+/// to two columns on short screens, and the legends go on a page of their own.)
 #[test]
 fn the_help_overlay_fits_80x24() {
     let mut app = app("uav-quick", &overrides(None, Some(6)), None);
     app.update(Action::Help);
     let all = rows(screen(&app, 80, 24).backend().buffer()).join("\n");
-    assert!(all.contains("r random"), "{all}");
     assert!(all.contains("PgUp"), "{all}");
+    assert!(all.contains("walkthrough: go to step N"), "{all}");
     assert!(all.contains("Help"), "{all}");
+    assert!(all.lines().last().unwrap().contains("seed 1"), "{all}");
+    app.update(Action::Help);
+    let all = rows(screen(&app, 80, 24).backend().buffer()).join("\n");
+    assert!(all.contains("r random"), "{all}");
+    assert!(all.contains("given the scenario's start policy"), "{all}");
     // The status bar is not covered.
     assert!(all.lines().last().unwrap().contains("seed 1"), "{all}");
 }
@@ -505,4 +535,38 @@ fn explaining_overlays() {
     }
     apply(&mut uav, &[Action::PromptSubmit]);
     snap_both("uav-quick_q_search-low", &uav);
+}
+
+/// The inspector of a UAV event names each state once: its cell leads with the id and, cut on a
+/// narrow screen, ends in `…` (it printed `#112 airborn…#112` at 80×24).
+#[test]
+fn the_inspector_names_a_uav_state_once_at_both_sizes() {
+    let _guard = settings().bind_to_scope();
+    let mut uav = app("uav-quick", &overrides(Some(LearnerKind::Q), Some(300)), None);
+    uav.update(Action::NextEvent);
+    while uav.goal().is_some() {
+        uav.update(Action::Tick);
+    }
+    uav.update(Action::Inspect);
+    let Some(ui::app::Overlay::Inspect { explained, .. }) = uav.overlays().last() else {
+        panic!("no inspector: {:?} {:?}", uav.notice(), uav.overlays())
+    };
+    assert!(!explained.pairs.is_empty(), "{explained:?}");
+    let ids: Vec<String> = explained.pairs.iter().map(|p| format!("#{}", p.state)).collect();
+    snap_both("uav-quick_q_inspector", &uav);
+    for (w, h) in SIZES {
+        let lines = rows(screen(&uav, w, h).backend().buffer());
+        let mut seen = 0;
+        for line in &lines {
+            for id in &ids {
+                let at =
+                    |s: &str| s.match_indices(&format!("{id} ")).count() + s.match_indices(&format!("{id}…")).count();
+                assert!(at(line) <= 1, "{id} twice at {w}x{h}: {line}");
+                if line.contains(&format!("{id} ")) {
+                    seen += 1;
+                }
+            }
+        }
+        assert!(seen >= ids.len().min(5), "{seen} of {} ids at {w}x{h}:\n{}", ids.len(), lines.join("\n"));
+    }
 }

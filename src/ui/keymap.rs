@@ -22,7 +22,7 @@ const fn bind(keys: &'static [KeyCode], label: &'static str, action: Action, hel
 pub const BINDINGS: &[Binding] = &[
     bind(&[KeyCode::Char('q')], "q ^C", Action::Quit, "quit"),
     bind(&[KeyCode::Esc], "Esc", Action::Close, "close the topmost overlay"),
-    bind(&[KeyCode::Char('?')], "?", Action::Help, "show or hide help"),
+    bind(&[KeyCode::Char('?')], "?", Action::Help, "help, its next page, hide"),
     bind(&[KeyCode::Char(' ')], "space", Action::Play, "play / pause"),
     bind(&[KeyCode::Char('s'), KeyCode::Right], "s →", Action::Step, "one time step"),
     bind(&[KeyCode::Char('e')], "e", Action::FinishEpisode, "finish the episode"),

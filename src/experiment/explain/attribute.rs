@@ -1,6 +1,6 @@
 //! An event's pairs: which changed, when and why, and what restoring them gives back.
 
-use super::{At, Cause, ChangedPair, ExplainedEvent, Measured, Restoring};
+use super::{At, Cause, ChangedPair, ExplainedEvent, Measured, RestoredPair, Restoring};
 use crate::domains::Watch;
 use crate::engine::{Moment, Probe};
 use crate::ids::{AgentId, StateId, SubtaskId};
@@ -173,8 +173,18 @@ fn smallest_restoring(
             restore(&mut policy, &reference.policy, pair.agent, state);
         }
     }
-    let pairs = ranked.iter().zip(&kept).filter(|(_, k)| **k).map(|(p, _)| (p.agent, p.state)).collect();
-    Some(Restoring { pairs, score })
+    let members: Vec<&ChangedPair> = ranked.iter().zip(&kept).filter(|(_, k)| **k).map(|(p, _)| p).collect();
+    let pairs = members.iter().map(|p| (p.agent, p.state)).collect();
+    let named = members
+        .iter()
+        .map(|p| RestoredPair {
+            agent: p.agent,
+            agent_name: p.agent_name.clone(),
+            state: p.state,
+            state_label: p.state_label.clone(),
+        })
+        .collect();
+    Some(Restoring { pairs, named, score })
 }
 
 fn mask(policy: &[WorkingMemory], agent: usize, state: StateId) -> ActionMask {

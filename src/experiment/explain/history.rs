@@ -72,86 +72,164 @@ pub struct PairHistory {
     pub history: Vec<PairChange>,
 }
 
-/// The history of `agent`'s pair in `state` over the part of the run `lab` has done, found by
-/// replaying it from its start. `None` for an agent or state the domain does not have, or when
-/// the lab is ending ([`crate::interrupt::is_ending`]) before the replay is done.
-pub fn pair_history(lab: &Lab, agent: usize, state: u16) -> Option<PairHistory> {
-    let snap = lab.snapshot();
-    let info = snap.info;
-    if agent >= info.agents() || usize::from(state) >= info.states {
-        return None;
-    }
-    let state_id = StateId(state);
-    let end = lab.moment();
-    let mut replay = lab.clone();
-    replay.rewind(crate::engine::Moment::default());
-    let pair = |policies: &[crate::memory::WorkingMemory]| -> ActionMask {
-        policies.get(agent).map_or(0, |t| t.pair_mask(state_id))
-    };
-    let mut previous = pair(replay.snapshot().policies);
-    let mut history = Vec::new();
-    while !replay.is_finished() && replay.moment() < end {
-        if crate::interrupt::is_ending() {
+/// How far a [`HistoryReplay`] has come: episodes replayed of those it must replay.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Progress {
+    pub done: u64,
+    pub total: u64,
+}
+
+/// A pair's history found in slices: the run replayed from its start, a few episodes per
+/// [`HistoryReplay::advance`], up to the moment the lab stood at when it was asked. Run to its
+/// end in one go ([`pair_history`]) or a slice at a time (the lab, between frames): the result
+/// is the same.
+#[derive(Clone, Debug)]
+pub struct HistoryReplay {
+    replay: Box<Lab>,
+    agent: usize,
+    state: StateId,
+    /// The moment the history ends at.
+    end: crate::engine::Moment,
+    /// The pair's mask as last recorded.
+    previous: ActionMask,
+    history: Vec<PairChange>,
+    /// Where the pair stood at the layer ends and in long-term memory, read when asked.
+    pair: Pair,
+}
+
+impl HistoryReplay {
+    /// The replay of `lab`'s run for `agent`'s pair in `state`, not yet advanced. `None` for an
+    /// agent or state the domain does not have.
+    pub fn new(lab: &Lab, agent: usize, state: u16) -> Option<Self> {
+        let snap = lab.snapshot();
+        let info = snap.info;
+        if agent >= info.agents() || usize::from(state) >= info.states {
             return None;
         }
+        let state_id = StateId(state);
+        let layer_ends = lab
+            .layer_ends()
+            .iter()
+            .map(|e| LayerEndValue {
+                layer: e.layer + 1,
+                action: info.mask_text(
+                    e.policies.get(agent).and_then(|p| p.masks.get(usize::from(state))).copied().unwrap_or(0),
+                ),
+            })
+            .collect();
+        let long_term = snap
+            .ltm
+            .get(agent)
+            .map(|m| {
+                m.entries(state_id)
+                    .iter()
+                    .map(|e| LongTermValue {
+                        action: info.mask_label(1 << e.action.0),
+                        layer: usize::from(e.layer) + 1,
+                    })
+                    .collect()
+            })
+            .unwrap_or_default();
+        let pair = Pair {
+            agent,
+            agent_name: clean(info.agent_names.get(agent).map_or("?", String::as_str)),
+            state,
+            state_label: clean(&lab.state_label(state_id)),
+            layer_ends,
+            long_term,
+        };
+        let end = lab.moment();
+        let mut replay = Box::new(lab.clone());
+        replay.rewind(crate::engine::Moment::default());
+        let previous = mask_of(replay.snapshot().policies, agent, state_id);
+        Some(Self { replay, agent, state: state_id, end, previous, history: Vec::new(), pair })
+    }
+
+    /// Which pair it is, with its layer ends and long-term memory.
+    pub fn pair(&self) -> &Pair {
+        &self.pair
+    }
+
+    /// Episodes replayed, of those to replay.
+    pub fn progress(&self) -> Progress {
+        Progress { done: self.replay.moment().episode, total: self.end.episode }
+    }
+
+    /// Every episode up to the end is replayed.
+    pub fn is_done(&self) -> bool {
+        self.replay.is_finished() || self.replay.moment() >= self.end
+    }
+
+    /// Replays up to `episodes` more episodes (fewer at the end).
+    pub fn advance(&mut self, episodes: u64) -> Progress {
+        for _ in 0..episodes {
+            if self.is_done() {
+                break;
+            }
+            self.episode();
+        }
+        self.progress()
+    }
+
+    /// One episode replayed, and the pair's changes in it recorded.
+    fn episode(&mut self) {
+        let (agent, state) = (self.agent, self.state);
+        let replay = &mut self.replay;
         replay.run_episode();
         let snap = replay.snapshot();
+        let info = snap.info;
         let episode = snap.curve.len().saturating_sub(1);
         let scores: Vec<(String, f64)> =
             info.subtasks.iter().zip(snap.curve.episode(episode)).map(|(s, v)| (s.id.to_string(), *v)).collect();
         // The episode's own change, as its scores measured it; then CLL's averaging at the end
         // of the layer before the final one, which the final layer starts from.
-        let measured = pair(replay.recorded_policies());
-        if measured != previous {
-            history.push(PairChange {
+        let measured = mask_of(replay.recorded_policies(), agent, state);
+        if measured != self.previous {
+            self.history.push(PairChange {
                 episode,
                 at_layer_start: None,
-                before: info.mask_text(previous),
+                before: info.mask_text(self.previous),
                 after: info.mask_text(measured),
-                cause: Cause::of(&replay, agent, state_id, previous),
+                cause: Cause::of(replay, agent, state, self.previous),
                 scores: scores.clone(),
             });
-            previous = measured;
+            self.previous = measured;
         }
-        let now = pair(snap.policies);
-        if now != previous && super::attribute::averaged_after(&replay, episode) {
-            history.push(PairChange {
+        let now = mask_of(snap.policies, agent, state);
+        if now != self.previous && super::attribute::averaged_after(replay, episode) {
+            self.history.push(PairChange {
                 episode,
                 at_layer_start: Some(replay.position().layer + 1),
-                before: info.mask_text(previous),
+                before: info.mask_text(self.previous),
                 after: info.mask_text(now),
                 cause: Cause::Averaging,
                 scores,
             });
-            previous = now;
+            self.previous = now;
         }
     }
-    let layer_ends = lab
-        .layer_ends()
-        .iter()
-        .map(|e| LayerEndValue {
-            layer: e.layer + 1,
-            action: info
-                .mask_text(e.policies.get(agent).and_then(|p| p.masks.get(usize::from(state))).copied().unwrap_or(0)),
-        })
-        .collect();
-    let long_term = snap
-        .ltm
-        .get(agent)
-        .map(|m| {
-            m.entries(state_id)
-                .iter()
-                .map(|e| LongTermValue { action: info.mask_label(1 << e.action.0), layer: usize::from(e.layer) + 1 })
-                .collect()
-        })
-        .unwrap_or_default();
-    let pair = Pair {
-        agent,
-        agent_name: clean(info.agent_names.get(agent).map_or("?", String::as_str)),
-        state,
-        state_label: clean(&lab.state_label(state_id)),
-        layer_ends,
-        long_term,
-    };
-    Some(PairHistory { pair, history })
+
+    /// The history found so far (the whole history once [`Self::is_done`]).
+    pub fn finish(self) -> PairHistory {
+        PairHistory { pair: self.pair, history: self.history }
+    }
+}
+
+/// `agent`'s mask in `state` among `policies` (none for an agent they lack).
+fn mask_of(policies: &[crate::memory::WorkingMemory], agent: usize, state: StateId) -> ActionMask {
+    policies.get(agent).map_or(0, |t| t.pair_mask(state))
+}
+
+/// The history of `agent`'s pair in `state` over the part of the run `lab` has done, found by
+/// replaying it from its start in one go. `None` for an agent or state the domain does not
+/// have, or when the lab is ending ([`crate::interrupt::is_ending`]) before the replay is done.
+pub fn pair_history(lab: &Lab, agent: usize, state: u16) -> Option<PairHistory> {
+    let mut replay = HistoryReplay::new(lab, agent, state)?;
+    while !replay.is_done() {
+        if crate::interrupt::is_ending() {
+            return None;
+        }
+        replay.advance(1);
+    }
+    Some(replay.finish())
 }

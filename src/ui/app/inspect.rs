@@ -367,6 +367,8 @@ impl App {
     pub(super) fn close(&mut self) {
         if self.prompt.is_some() {
             self.prompt = None;
+        } else if self.cancel_history() {
+            // A history being replayed stops first; the inspector under it stays.
         } else if self.overlays.pop().is_some() {
             // The inspected event's rows stay marked (`!`) in the panels until another is.
         } else if self.help {

@@ -49,6 +49,8 @@ pub struct App {
     focus: Panel,
     scroll: [usize; PANELS.len()],
     help: bool,
+    /// The help's page on screen (0-based).
+    help_page: usize,
     /// The open prompt and what is typed in it.
     prompt: Option<Prompt>,
     /// Lists and views over the panels, the topmost last.
@@ -64,9 +66,8 @@ pub struct App {
     /// The pairs (side, agent, state) the inspected event names.
     named: Vec<(usize, usize, u16)>,
     goal: Option<Goal>,
-    /// A pair's history (side, agent, state) asked for, computed on the next tick, after a frame
-    /// has said so.
-    pending_history: Option<(usize, usize, u16)>,
+    /// A pair's history being replayed, a slice per tick, its progress in the status bar.
+    pending_history: Option<history::PendingHistory>,
     quit: bool,
     /// A one-line message for the status bar.
     notice: Option<String>,
@@ -94,6 +95,7 @@ impl App {
             focus: Panel::World,
             scroll: [0; PANELS.len()],
             help: false,
+            help_page: 0,
             prompt: None,
             overlays: Vec::new(),
             event_filter: EventFilter::default(),
@@ -168,6 +170,22 @@ impl App {
 
     pub fn help_open(&self) -> bool {
         self.help
+    }
+
+    /// The help's page on screen (0-based).
+    pub fn help_page(&self) -> usize {
+        self.help_page
+    }
+
+    /// `?`: opens the help, turns to its next page, and closes it after the last.
+    fn turn_help(&mut self) {
+        if !self.help {
+            (self.help, self.help_page) = (true, 0);
+        } else if self.help_page + 1 < crate::ui::view::help::pages(self.size.1) {
+            self.help_page += 1;
+        } else {
+            (self.help, self.help_page) = (false, 0);
+        }
     }
 
     /// The open prompt's text.
@@ -292,7 +310,7 @@ impl App {
         match action {
             Action::Quit => self.quit = true,
             Action::Close => self.close(),
-            Action::Help => self.help = !self.help,
+            Action::Help => self.turn_help(),
             Action::Play => {
                 if self.goal.take().is_some() {
                     self.playing = false;

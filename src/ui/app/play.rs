@@ -118,8 +118,8 @@ impl App {
 
     /// One slice of engine work toward the goal, or of play.
     pub(super) fn work(&mut self) {
-        if let Some((side, agent, state)) = self.pending_history.take() {
-            return self.open_history(side, agent, state);
+        if self.work_on_history() {
+            return;
         }
         let deadline = match self.budget {
             Budget::Clock(d) => Some(Instant::now() + d),

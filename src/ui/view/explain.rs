@@ -6,7 +6,7 @@ use ratatui::layout::Rect;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Block, Borders, Clear, Paragraph, Widget};
 
-use super::panel::{fit, fit_state, visible};
+use super::panel::{fit, visible};
 use crate::experiment::explain::{ExplainedEvent, Measured, PairHistory, compact};
 use crate::named::Named;
 use crate::text::count;
@@ -172,14 +172,12 @@ fn inspector(
         |row: &[String]| -> (Vec<String>, Vec<usize>) { columns.iter().map(|&c| (row[c].clone(), widths[c])).unzip() };
     let (names, name_widths) = pick(&titles.map(String::from));
     head.push(format!(" {}", cells(&names, &name_widths)));
+    // The state's cell leads with its id, so a cut one (`#112 airborne b…`) still tells the
+    // rows apart; it needs no id again at its end.
     let rows = table
         .iter()
-        .zip(&e.pairs)
-        .map(|(row, p)| {
-            let (mut values, widths) = pick(row);
-            if let Some(at) = columns.iter().position(|&c| c == 2) {
-                values[at] = fit_state(&row[2], p.state, widths[at]);
-            }
+        .map(|row| {
+            let (values, widths) = pick(row);
             cells(&values, &widths)
         })
         .collect();

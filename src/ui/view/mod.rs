@@ -4,6 +4,7 @@
 
 pub mod agents;
 pub mod explain;
+pub mod help;
 pub mod layer_ends;
 pub mod long_term;
 pub mod overlays;
@@ -14,9 +15,10 @@ pub mod working;
 pub mod world;
 
 use self::agents::AgentsPanel;
+use self::help::Help;
 use self::layer_ends::LayerEndsPanel;
 use self::long_term::LongTermPanel;
-use self::overlays::{Help, Narration, Prompt};
+use self::overlays::{Narration, Prompt};
 use self::panel::{PanelFrame, PanelInput, RowChoice};
 use self::scores::ScoresPanel;
 use self::status::StatusBar;
@@ -145,13 +147,14 @@ impl ViewModel {
                 app.sides().len(),
                 app.activity(),
                 app.speed().label(),
-                app.notice(),
+                // A pair history's progress stays on screen while a key's notice is not.
+                app.notice().map(str::to_string).or_else(|| app.history_progress()).as_deref(),
                 theme,
             )
             .without_hints(app.handout()),
             sides: mark_differences(sides),
             focus: app.focus(),
-            help: app.help_open().then(|| Help::new(theme)),
+            help: app.help_open().then(|| Help::new(theme, app.help_page())),
             overlay: explain::OverlayView::build(app, theme),
             prompt: app.prompt().zip(app.prompt_kind()).map(|(text, kind)| Prompt {
                 theme,

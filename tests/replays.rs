@@ -76,7 +76,7 @@ fn the_replays_show_what_they_are_named_after() {
     assert!(frame("uav-refuel-collapse-q.replay", "after-take-off-layer").contains("•refuel 0.000"));
     assert!(frame("side-by-side.replay", "both-in-the-final-layer").contains('≠'));
     // Back to episode 5000 of the paper's 30,000 after the first layer, and forward again.
-    assert!(frame("jump-anywhere.replay", "back-at-5000").contains("ep 5000/30000"));
+    assert!(frame("jump-anywhere.replay", "back-at-5000").contains("after ep 4999 of 30000"));
     assert_eq!(frame("jump-anywhere.replay", "after-layer-1"), frame("jump-anywhere.replay", "forward-at-10000"));
 }
 

@@ -81,7 +81,7 @@ fn finish_episode_advances_the_episode_by_one() {
     app.update(Action::FinishEpisode);
     assert_eq!(moment(&app), at(3, 0));
     assert_eq!(app.goal(), None);
-    assert_eq!(ViewModel::build(&app).status.episode, "3/18");
+    assert_eq!(ViewModel::build(&app).status.episode, "after ep 2 of 18");
 }
 
 #[test]
@@ -93,7 +93,8 @@ fn step_advances_the_time_step() {
     assert_eq!(moment(&app), at(0, 2));
     let vm = ViewModel::build(&app);
     assert_eq!(vm.status.time_step, "2/35");
-    assert_eq!(vm.status.episode, "0/18");
+    assert_eq!(vm.status.episode, "ep 0/18");
+    assert!(!vm.status.between);
     // The refuel layer's episodes last 35 steps: the 35th step ends the episode.
     times(&mut app, Action::Step, 33);
     assert_eq!(moment(&app), at(1, 0));
@@ -281,9 +282,21 @@ fn help_toggles() {
     assert!(app.help_open());
     let help = ViewModel::build(&app).help.unwrap();
     assert!(help.bindings.iter().any(|(keys, what)| keys == "L" && what == "finish the layer"), "{help:?}");
+    // At 80×24 the legends are on a second page: `?` turns to it, then closes the help.
+    assert_eq!(app.help_page(), 0);
+    app.update(Action::Help);
+    assert!(app.help_open());
+    assert_eq!(app.help_page(), 1);
+    assert_eq!(ViewModel::build(&app).help.map(|h| h.page), Some(1));
     app.update(Action::Help);
     assert!(!app.help_open());
     assert_eq!(ViewModel::build(&app).help, None);
+    // A screen with room for everything has one page: `?` shows and hides it.
+    app.update(Action::Resize(160, 48));
+    app.update(Action::Help);
+    assert!(app.help_open());
+    app.update(Action::Help);
+    assert!(!app.help_open());
 }
 
 #[test]
@@ -740,9 +753,14 @@ fn events_are_filtered_by_subtask_and_layer_and_visited_in_order() {
     let (_, first) = app.listed_events()[0];
     assert_eq!(moment(&app), at(first.drop.episode as u64 + 1, 0));
     // The event by its onset and its lowest point, and the row that found it (the rule's lag).
-    let told = format!("{} · found at ep {}", app.describe_event(0, &first), first.drop.episode + 4);
+    let told = format!("{} · found at ep {}, 4 after its onset", app.describe_event(0, &first), first.drop.episode + 4);
     assert_eq!(app.notice(), Some(told.as_str()));
     assert_eq!(first.found, first.drop.episode + 4);
+    // One numbering: the status line stands after the very episode the event names.
+    let total = app.lead().setup().total_episodes();
+    let status = ViewModel::build(&app).status;
+    assert_eq!(status.episode, format!("after ep {} of {total}", first.drop.episode));
+    assert!(status.between);
     assert!(
         app.notice().is_some_and(
             |n| n.contains(&format!(", from ep {}, lowest ep {} (L2)", first.drop.episode, first.lowest.episode))
@@ -750,6 +768,11 @@ fn events_are_filtered_by_subtask_and_layer_and_visited_in_order() {
         "{:?}",
         app.notice()
     );
+    // Inside the next episode the status names that episode, with its time step.
+    app.update(Action::Step);
+    let status = ViewModel::build(&app).status;
+    assert_eq!(status.episode, format!("ep {}/{total}", first.drop.episode + 1));
+    assert!(!status.between);
 }
 
 #[test]

@@ -1,6 +1,6 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 //! End to end in a real pseudo-terminal: `cll tui uav-quick` opens the lab with every panel,
-//! `e` finishes an episode (the status bar moves from `ep 0/180` to `ep 1/180`), `?` shows the
+//! `e` finishes an episode (the status bar moves from `ep 0/180` (episode 0 being played) to `after ep 0 of 180`), `?` shows the
 //! help overlay, and `q` quits with exit code 0 after leaving the alternate screen, so the
 //! user's terminal is restored; so do the signals that end a process, and a stop (Ctrl-Z,
 //! SIGTSTP) gives the terminal back until SIGCONT redraws the lab. A terminal that goes away
@@ -250,10 +250,10 @@ fn tui_opens_steps_shows_help_and_quits_cleanly() {
         screen.rows(0, COLS).last().is_some_and(|line| line.contains("ep 0/180"))
     });
     lab.press(b"e");
-    lab.wait_for("`ep 1/180` in the status bar after `e`", |screen| {
-        screen.rows(0, COLS).last().is_some_and(|line| line.contains("ep 1/180"))
+    lab.wait_for("`after ep 0 of 180` in the status bar after `e`", |screen| {
+        screen.rows(0, COLS).last().is_some_and(|line| line.contains("after ep 0 of 180"))
     });
-    assert!(lab.last_line().contains("ep 1/180"), "{}", lab.dump());
+    assert!(lab.last_line().contains("after ep 0 of 180"), "{}", lab.dump());
 
     lab.press(b"?");
     lab.wait_for("the help overlay after `?`", |screen| {
@@ -365,8 +365,8 @@ fn closing_the_terminal_ends_an_idle_lab() {
         wait_for_panels(&mut lab);
         // Paused, with a key answered: the lab waits for the next one.
         lab.press(b"e");
-        lab.wait_for("`ep 1/180` after `e`", |screen| {
-            screen.rows(0, COLS).last().is_some_and(|line| line.contains("ep 1/180"))
+        lab.wait_for("`after ep 0 of 180` after `e`", |screen| {
+            screen.rows(0, COLS).last().is_some_and(|line| line.contains("after ep 0 of 180"))
         });
         hang_up_ends(lab, &format!("idle, {how}"));
     }
@@ -469,7 +469,7 @@ fn far_into_a_long_run() -> (Session, Duration) {
     let start = Instant::now();
     lab.press(b"g500000\r");
     lab.wait_for_within(12 * TIMEOUT, "episode 500000 after the jump", |screen| {
-        screen.rows(0, COLS).last().is_some_and(|line| line.contains("ep 500000/"))
+        screen.rows(0, COLS).last().is_some_and(|line| line.contains("after ep 499999 of"))
     });
     (lab, start.elapsed())
 }

@@ -227,8 +227,8 @@ fn the_status_bar_shows_the_seed_and_the_episode() {
         let bar = lines.last().unwrap();
         assert!(bar.contains("uav-quick"), "{bar}");
         assert!(bar.contains("seed 7"), "{bar}");
-        assert!(bar.contains("ep 2/18"), "{bar}");
-        assert!(bar.contains("t 1/35"), "{bar}");
+        assert!(bar.contains("ep 2/18 t 1/35"), "{bar}");
+        assert!(bar.contains("L1/3 ep 2/18 t 1/35"), "{bar}");
         assert!(bar.contains("L1/3"), "{bar}");
     }
     // Both runs of `--memory both` share the bar.
@@ -238,7 +238,7 @@ fn the_status_bar_shows_the_seed_and_the_episode() {
     let bar = lines.last().unwrap();
     assert!(bar.contains("ll | cll"), "{bar}");
     assert!(bar.contains("seed 1"), "{bar}");
-    assert!(bar.contains("ep 1/18"), "{bar}");
+    assert!(bar.contains("after ep 0 of 18"), "{bar}");
 }
 
 fn app_both() -> App {

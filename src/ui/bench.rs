@@ -37,6 +37,16 @@ pub struct UiBench {
     pub back_steps: usize,
     pub back_step_mean_ms: f64,
     pub back_step_max_ms: f64,
+    /// A pair's history (Enter in the inspector) of a whole `uav-paper` run (Q-learning), at its
+    /// first event's lowest point: the episodes it replays, from the key to the first frame
+    /// showing its progress, and to the frame showing the history.
+    pub history_episodes: u64,
+    pub history_first_frame_ms: f64,
+    pub history_result_ms: f64,
+    /// `cll tui --from FILE --run 0 --event 1` on that run's record: to the first line of
+    /// progress, and until the event is explained (the lab's first frame).
+    pub from_first_frame_ms: f64,
+    pub from_explained_ms: f64,
 }
 
 impl UiBench {
@@ -47,7 +57,10 @@ impl UiBench {
              key to frame while training at full speed, {} keys: median {:.1} ms, max {:.1} ms \
              ({} episodes trained meanwhile; still training at the last key: {})\n\
              jump anywhere in a 30,000-episode run, {} jumps: median {:.1} ms, max {:.1} ms\n\
-             back one time step after stepping ahead, {} steps: mean {:.3} ms, max {:.3} ms\n",
+             back one time step after stepping ahead, {} steps: mean {:.3} ms, max {:.3} ms\n\
+             pair history in a 30,000-episode run ({} episodes replayed): first frame with progress \
+             {:.1} ms, history shown {:.1} ms\n\
+             tui --from a batch at an event: first frame with progress {:.1} ms, event explained {:.1} ms\n",
             self.frame_size.0,
             self.frame_size.1,
             self.frames,
@@ -63,7 +76,12 @@ impl UiBench {
             self.jump_max_ms,
             self.back_steps,
             self.back_step_mean_ms,
-            self.back_step_max_ms
+            self.back_step_max_ms,
+            self.history_episodes,
+            self.history_first_frame_ms,
+            self.history_result_ms,
+            self.from_first_frame_ms,
+            self.from_explained_ms
         )
     }
 }
@@ -169,8 +187,75 @@ fn bench_back_steps(steps: usize) -> Result<Vec<Duration>> {
         .collect())
 }
 
+/// Times of opening a batch's run at an event, and of a pair's history there.
+struct FromTimes {
+    first_frame: Duration,
+    explained: Duration,
+    history_episodes: u64,
+    history_first_frame: Duration,
+    history_result: Duration,
+}
+
+/// Writes the record of a whole `uav-paper` run (Q-learning) to a batch file of its own, opens
+/// it as `cll tui --from FILE --run 0 --event 1` does, then asks for the history of the
+/// inspector's first pair (Enter), drawing a frame of `size` after every slice as the terminal
+/// would.
+fn bench_from_and_history(size: (u16, u16)) -> Result<FromTimes> {
+    use crate::experiment::explain::At;
+    use crate::experiment::record::{BatchRecord, Pick};
+    let base_seed = 1;
+    let overrides =
+        Overrides::default().seed(crate::rng::run_seed(base_seed, 0)).learner(crate::scenario::LearnerKind::Q);
+    let mut labs = open_labs("uav-paper", &overrides, None)?;
+    let mut lab = labs.pop().ok_or_else(|| Error::Failed("uav-paper opened no run".into()))?;
+    lab.navigate();
+    lab.run_to_end();
+    let dir = tempfile::tempdir().map_err(Error::io("a directory for the bench's batch file"))?;
+    let file = dir.path().join("bench.jsonl");
+    let line = BatchRecord::of(&lab, 0, 1, base_seed).to_line()?;
+    std::fs::write(&file, format!("{line}\n")).map_err(Error::io(file.display().to_string()))?;
+    drop(lab);
+
+    let start = Instant::now();
+    let mut first = None;
+    let app = super::open_from_telling(&file, Pick::Run(0), Some(1), At::Lowest, |_, _| {
+        first.get_or_insert_with(|| start.elapsed());
+    })?;
+    let explained = start.elapsed();
+    let first_frame = first.unwrap_or(explained);
+
+    let mut app = app.with_budget(Budget::Clock(SLICE));
+    let mut terminal = Terminal::new(TestBackend::new(size.0, size.1)).map_err(failed)?;
+    let start = Instant::now();
+    app.update(Action::Select);
+    let history_episodes = app.lead().moment().episode;
+    let mut history_first_frame = None;
+    loop {
+        let vm = ViewModel::build(&app);
+        terminal.draw(|f| render::draw(f, &vm)).map_err(failed)?;
+        if vm.status.notice.as_deref().is_some_and(|n| n.starts_with("pair history")) {
+            history_first_frame.get_or_insert_with(|| start.elapsed());
+        }
+        if matches!(app.overlays().last(), Some(super::app::Overlay::History { .. })) {
+            break;
+        }
+        if app.history_progress().is_none() || crate::interrupt::is_ending() {
+            return Err(Error::Failed("the pair history did not open".into()));
+        }
+        app.update(Action::Tick);
+    }
+    let history_result = start.elapsed();
+    Ok(FromTimes {
+        first_frame,
+        explained,
+        history_episodes,
+        history_first_frame: history_first_frame.unwrap_or(history_result),
+        history_result,
+    })
+}
+
 /// Measures `frames` full frames at `size`, then `keys` keys during full-speed training, then
-/// jumps and steps back.
+/// jumps and steps back, then a pair's history and `tui --from` at an event.
 pub fn bench_ui(size: (u16, u16), frames: usize, keys: usize) -> Result<UiBench> {
     let app = busy_app()?;
     let mut terminal = Terminal::new(TestBackend::new(size.0, size.1)).map_err(failed)?;
@@ -204,6 +289,7 @@ pub fn bench_ui(size: (u16, u16), frames: usize, keys: usize) -> Result<UiBench>
     let mut jumps = bench_jumps(20)?;
     jumps.sort();
     let back = bench_back_steps(3000)?;
+    let from = bench_from_and_history(size)?;
     let mut latencies = source.latencies;
     latencies.sort();
     Ok(UiBench {
@@ -222,5 +308,10 @@ pub fn bench_ui(size: (u16, u16), frames: usize, keys: usize) -> Result<UiBench>
         back_steps: back.len(),
         back_step_mean_ms: ms(back.iter().sum::<Duration>()) / back.len().max(1) as f64,
         back_step_max_ms: back.iter().copied().max().map_or(0.0, ms),
+        history_episodes: from.history_episodes,
+        history_first_frame_ms: ms(from.history_first_frame),
+        history_result_ms: ms(from.history_result),
+        from_first_frame_ms: ms(from.first_frame),
+        from_explained_ms: ms(from.explained),
     })
 }

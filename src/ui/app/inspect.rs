@@ -135,6 +135,16 @@ impl App {
         format!("{tag}{}", event.describe(snap.info.subtasks.get(event.subtask)))
     }
 
+    /// When the rule found `event`, said as a moment apart from its onset:
+    /// `found at ep 10010, 4 after its onset`.
+    pub fn found_words(event: &ForgettingEvent) -> String {
+        let lag = event.found.saturating_sub(event.drop.episode);
+        match lag {
+            0 => format!("found at ep {}, its onset", event.found),
+            _ => format!("found at ep {}, {lag} after its onset", event.found),
+        }
+    }
+
     pub(super) fn toggle_events(&mut self) {
         if matches!(self.overlays.last(), Some(Overlay::Events { .. })) {
             self.overlays.pop();

@@ -88,7 +88,7 @@ impl App {
         self.jump(Self::event_moment(&event));
         self.current_event = Some((side, event));
         // Shown from its onset, though the rule knew of it only rows later.
-        self.notice = Some(format!("{} · found at ep {}", self.describe_event(side, &event), event.found));
+        self.notice = Some(format!("{} · {}", self.describe_event(side, &event), Self::found_words(&event)));
     }
 
     pub(super) fn next_event(&mut self) {

@@ -68,7 +68,7 @@ impl OverlayView {
                 let rows: Vec<String> = app
                     .listed_events()
                     .iter()
-                    .map(|(side, e)| format!("{} · found at ep {}{so_far}", app.describe_event(*side, e), e.found))
+                    .map(|(side, e)| format!("{} · {}{so_far}", app.describe_event(*side, e), App::found_words(e)))
                     .collect();
                 let head = vec![format!("{} of {subtask}, {layer}", count(rows.len(), "event"))];
                 Self {

@@ -28,7 +28,7 @@ impl Widget for &Prompt {
     /// Drawn centred in `area` (the whole screen).
     fn render(self, area: Rect, buf: &mut Buffer) {
         let (title, enter) = match self.kind {
-            PromptKind::Episode => (" Jump to episode ", "Enter jumps"),
+            PromptKind::Episode => (" Jump to the start of episode ", "Enter jumps"),
             PromptKind::Search => (" Search memory rows ", "Enter filters"),
             PromptKind::Step => (" Go to step ", "Enter goes"),
         };

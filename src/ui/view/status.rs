@@ -21,8 +21,14 @@ pub struct StatusBar {
     pub seed: u64,
     /// `2/3`.
     pub layer: String,
+    /// The lab's moment in the events' numbering (episodes from 0): `after ep 10006 of 30000`
+    /// between episodes, `ep 10007/30000` inside one (the episode being played, with
+    /// [`Self::time_step`]).
     pub episode: String,
+    /// `37/100`; shown only inside an episode.
     pub time_step: String,
+    /// The lab stands between two episodes (or at the run's end): no time step is shown.
+    pub between: bool,
     pub speed: String,
     /// playing, paused, finished, or what the lab is running to.
     pub activity: String,
@@ -53,13 +59,18 @@ impl StatusBar {
             memory,
             seed: setup.seed(),
             layer: format!("{}/{}", p.layer + 1, setup.layers.len()),
-            // A run that halted early has no more episodes than it played.
-            episode: if p.finished {
-                format!("{} (end)", p.episode)
-            } else {
-                format!("{}/{}", p.episode, setup.total_episodes())
+            // Between episodes the lab stands after the last one played, the row an event
+            // names; a run that halted early has no more episodes than it played.
+            episode: match (p.finished, p.episode.checked_sub(1)) {
+                (true, Some(last)) => format!("after ep {last} (end)"),
+                (true, None) => "ep 0 (end)".to_string(),
+                (false, Some(last)) if snap.time_step == 0 => {
+                    format!("after ep {last} of {}", setup.total_episodes())
+                }
+                (false, _) => format!("ep {}/{}", p.episode, setup.total_episodes()),
             },
             time_step: format!("{}/{}", snap.time_step, snap.episode_length),
+            between: p.finished || (snap.time_step == 0 && p.episode > 0),
             speed,
             activity,
             notice: notice.map(clean),
@@ -80,10 +91,13 @@ impl Widget for &StatusBar {
         let details = match &self.notice {
             // A notice takes the place of the run's details until the next action.
             Some(notice) => notice.clone(),
-            None => format!(
-                "{} {} {} seed {} │ L{} ep {} t {}",
-                self.learner, self.memory, self.profile, self.seed, self.layer, self.episode, self.time_step
-            ),
+            None => {
+                let t = if self.between { String::new() } else { format!(" t {}", self.time_step) };
+                format!(
+                    "{} {} {} seed {} │ L{} {}{t}",
+                    self.learner, self.memory, self.profile, self.seed, self.layer, self.episode
+                )
+            }
         };
         let scenario = format!(" {} ", self.scenario);
         let activity = format!(" {} ", self.activity);

@@ -1,6 +1,6 @@
 //! An event's pairs: which changed, when and why, and what restoring them gives back.
 
-use super::{At, Cause, ChangedPair, ExplainedEvent, Measured, RestoredPair, Restoring};
+use super::{At, Cause, ChangedPair, ExplainedEvent, Measured, Restoring};
 use crate::domains::Watch;
 use crate::engine::{Moment, Probe};
 use crate::ids::{AgentId, StateId, SubtaskId};
@@ -8,6 +8,15 @@ use crate::lab::Lab;
 use crate::memory::{ActionMask, WorkingMemory};
 use crate::metrics::ForgettingEvent;
 use crate::text::clean;
+
+/// One pair of a restoring set, named as the lab and the Markdown name it.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct RestoredPair {
+    pub agent: usize,
+    pub agent_name: String,
+    pub state: u16,
+    pub state_label: String,
+}
 
 /// Decisions per agent and state.
 #[derive(Clone, Debug, Default)]

@@ -14,7 +14,7 @@ mod markdown;
 
 use serde::Serialize;
 
-pub use attribute::{explain_event, explain_event_at_row, explain_events};
+pub use attribute::{RestoredPair, explain_event, explain_event_at_row, explain_events};
 pub use history::{HistoryReplay, LayerEndValue, LongTermValue, Pair, PairChange, PairHistory, Progress, pair_history};
 
 use crate::ids::StateId;
@@ -132,15 +132,6 @@ pub struct Restoring {
     /// The same pairs, in the same order, by name: the agent's and the state's words.
     pub named: Vec<RestoredPair>,
     pub score: f64,
-}
-
-/// One pair of a restoring set, named as the lab and the Markdown name it.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct RestoredPair {
-    pub agent: usize,
-    pub agent_name: String,
-    pub state: u16,
-    pub state_label: String,
 }
 
 /// One event with its pairs, ranked by the score restoring each gives back.

@@ -11,6 +11,7 @@ mod side;
 use std::time::Instant;
 
 pub use guide::Guide;
+pub use history::PendingHistory;
 pub use inspect::{EventFilter, EventMoment, Overlay, RowFilter};
 pub use play::{Budget, FRAME, Goal, SLICE, SPEEDS, Speed};
 pub use side::Side;
@@ -67,7 +68,7 @@ pub struct App {
     named: Vec<(usize, usize, u16)>,
     goal: Option<Goal>,
     /// A pair's history being replayed, a slice per tick, its progress in the status bar.
-    pending_history: Option<history::PendingHistory>,
+    pending_history: Option<PendingHistory>,
     quit: bool,
     /// A one-line message for the status bar.
     notice: Option<String>,
@@ -170,22 +171,6 @@ impl App {
 
     pub fn help_open(&self) -> bool {
         self.help
-    }
-
-    /// The help's page on screen (0-based).
-    pub fn help_page(&self) -> usize {
-        self.help_page
-    }
-
-    /// `?`: opens the help, turns to its next page, and closes it after the last.
-    fn turn_help(&mut self) {
-        if !self.help {
-            (self.help, self.help_page) = (true, 0);
-        } else if self.help_page + 1 < crate::ui::view::help::pages(self.size.1) {
-            self.help_page += 1;
-        } else {
-            (self.help, self.help_page) = (false, 0);
-        }
     }
 
     /// The open prompt's text.

@@ -11,6 +11,22 @@ use crate::ui::layout::{Panel, areas};
 const PAGE: usize = 10;
 
 impl App {
+    /// The help's page on screen (0-based).
+    pub fn help_page(&self) -> usize {
+        self.help_page
+    }
+
+    /// `?`: opens the help, turns to its next page, and closes it after the last.
+    pub(super) fn turn_help(&mut self) {
+        if !self.help {
+            (self.help, self.help_page) = (true, 0);
+        } else if self.help_page + 1 < crate::ui::view::help::pages(self.size.1) {
+            self.help_page += 1;
+        } else {
+            (self.help, self.help_page) = (false, 0);
+        }
+    }
+
     /// Acts on what was typed into the prompt, and closes it.
     pub(super) fn submit_prompt(&mut self) {
         match self.prompt.take() {

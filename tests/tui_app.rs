@@ -81,7 +81,7 @@ fn finish_episode_advances_the_episode_by_one() {
     app.update(Action::FinishEpisode);
     assert_eq!(moment(&app), at(3, 0));
     assert_eq!(app.goal(), None);
-    assert_eq!(ViewModel::build(&app).status.episode, "3/18");
+    assert_eq!(ViewModel::build(&app).status.episode, "after ep 2 of 18");
 }
 
 #[test]
@@ -93,7 +93,8 @@ fn step_advances_the_time_step() {
     assert_eq!(moment(&app), at(0, 2));
     let vm = ViewModel::build(&app);
     assert_eq!(vm.status.time_step, "2/35");
-    assert_eq!(vm.status.episode, "0/18");
+    assert_eq!(vm.status.episode, "ep 0/18");
+    assert!(!vm.status.between);
     // The refuel layer's episodes last 35 steps: the 35th step ends the episode.
     times(&mut app, Action::Step, 33);
     assert_eq!(moment(&app), at(1, 0));
@@ -281,9 +282,21 @@ fn help_toggles() {
     assert!(app.help_open());
     let help = ViewModel::build(&app).help.unwrap();
     assert!(help.bindings.iter().any(|(keys, what)| keys == "L" && what == "finish the layer"), "{help:?}");
+    // At 80×24 the legends are on a second page: `?` turns to it, then closes the help.
+    assert_eq!(app.help_page(), 0);
+    app.update(Action::Help);
+    assert!(app.help_open());
+    assert_eq!(app.help_page(), 1);
+    assert_eq!(ViewModel::build(&app).help.map(|h| h.page), Some(1));
     app.update(Action::Help);
     assert!(!app.help_open());
     assert_eq!(ViewModel::build(&app).help, None);
+    // A screen with room for everything has one page: `?` shows and hides it.
+    app.update(Action::Resize(160, 48));
+    app.update(Action::Help);
+    assert!(app.help_open());
+    app.update(Action::Help);
+    assert!(!app.help_open());
 }
 
 #[test]
@@ -623,28 +636,66 @@ fn lotz_ll() -> App {
     app_with("lotz-8", &Overrides { memory: Some(cll_lab::scenario::MemoryKind::Ll), ..overrides(None, None) }, None)
 }
 
-/// In the terminal (a clock budget) Enter in the inspector says at once that the pair's history
-/// is being replayed, and the next tick, after that frame, opens it.
+/// In the terminal (a clock budget) Enter in the inspector shows the pair history's progress at
+/// once and replays the run a slice per tick; keys are answered meanwhile, and the history opens
+/// once the replay is done.
 #[test]
-fn a_pair_history_is_announced_before_it_is_computed() {
-    let mut app = lotz_ll().with_budget(Budget::Clock(std::time::Duration::from_millis(20)));
+fn a_pair_history_shows_its_progress_and_is_replayed_in_slices() {
+    use cll_lab::ui::app::Overlay;
+    // A slice of no time: one episode a tick, whatever the machine's speed.
+    let mut app = lotz_ll().with_budget(Budget::Clock(std::time::Duration::ZERO));
     app.update(Action::NextEvent);
     while app.goal().is_some() {
         app.update(Action::Tick);
     }
     app.update(Action::Inspect);
-    assert!(matches!(app.overlays().last(), Some(cll_lab::ui::app::Overlay::Inspect { .. })));
+    assert!(matches!(app.overlays().last(), Some(Overlay::Inspect { .. })));
     app.update(Action::Select);
-    assert!(
-        app.notice().is_some_and(|n| n.starts_with("replaying the run for the history of #")),
-        "{:?}",
-        app.notice()
-    );
-    assert!(matches!(app.overlays().last(), Some(cll_lab::ui::app::Overlay::Inspect { .. })));
+    let told = |app: &App| app.history_progress().unwrap_or_default();
+    assert!(told(&app).starts_with("pair history of #"), "{:?}", told(&app));
+    assert!(app.notice().is_some_and(|n| n.contains(" of ") && n.contains("Esc cancels")), "{:?}", app.notice());
+    assert!(matches!(app.overlays().last(), Some(Overlay::Inspect { .. })));
     assert_eq!(app.wait(std::time::Instant::now()), Some(std::time::Duration::ZERO), "a tick is due at once");
-    app.update(Action::Tick);
-    assert!(matches!(app.overlays().last(), Some(cll_lab::ui::app::Overlay::History { .. })), "{:?}", app.overlays());
+    // A key meanwhile is answered, and the progress stays told.
+    let speed = app.speed();
+    app.update(Action::Faster);
+    assert_ne!(app.speed(), speed);
+    assert!(app.history_progress().is_some(), "the history goes on");
+    let mut ticks = 0;
+    let mut seen = Vec::new();
+    while app.history_progress().is_some() {
+        seen.push(told(&app));
+        app.update(Action::Tick);
+        ticks += 1;
+        assert!(ticks < 100_000, "the history never ended");
+    }
+    assert!(ticks > 1, "the replay took one tick: no slices to tell");
+    seen.dedup();
+    assert!(seen.len() > 1, "the progress never moved: {seen:?}");
+    assert!(matches!(app.overlays().last(), Some(Overlay::History { .. })), "{:?}", app.overlays());
     assert_eq!(app.wait(std::time::Instant::now()), None, "then idle");
+}
+
+/// `Esc` while a pair's history is replayed cancels it, and only it: the inspector stays.
+#[test]
+fn esc_cancels_a_pair_history_being_replayed() {
+    use cll_lab::ui::app::Overlay;
+    let mut app = lotz_ll().with_budget(Budget::Clock(std::time::Duration::ZERO));
+    app.update(Action::NextEvent);
+    while app.goal().is_some() {
+        app.update(Action::Tick);
+    }
+    app.update(Action::Inspect);
+    app.update(Action::Select);
+    app.update(Action::Tick);
+    assert!(app.history_progress().is_some());
+    app.update(Action::Close);
+    assert_eq!(app.history_progress(), None);
+    assert_eq!(app.notice(), Some("pair history cancelled"));
+    assert!(matches!(app.overlays().last(), Some(Overlay::Inspect { .. })), "{:?}", app.overlays());
+    app.update(Action::Tick);
+    assert!(matches!(app.overlays().last(), Some(Overlay::Inspect { .. })), "nothing opens after a cancel");
+    assert_eq!(app.wait(std::time::Instant::now()), None);
 }
 
 #[test]
@@ -702,9 +753,14 @@ fn events_are_filtered_by_subtask_and_layer_and_visited_in_order() {
     let (_, first) = app.listed_events()[0];
     assert_eq!(moment(&app), at(first.drop.episode as u64 + 1, 0));
     // The event by its onset and its lowest point, and the row that found it (the rule's lag).
-    let told = format!("{} · found at ep {}", app.describe_event(0, &first), first.drop.episode + 4);
+    let told = format!("{} · found at ep {}, 4 after its onset", app.describe_event(0, &first), first.drop.episode + 4);
     assert_eq!(app.notice(), Some(told.as_str()));
     assert_eq!(first.found, first.drop.episode + 4);
+    // One numbering: the status line stands after the very episode the event names.
+    let total = app.lead().setup().total_episodes();
+    let status = ViewModel::build(&app).status;
+    assert_eq!(status.episode, format!("after ep {} of {total}", first.drop.episode));
+    assert!(status.between);
     assert!(
         app.notice().is_some_and(
             |n| n.contains(&format!(", from ep {}, lowest ep {} (L2)", first.drop.episode, first.lowest.episode))
@@ -712,6 +768,11 @@ fn events_are_filtered_by_subtask_and_layer_and_visited_in_order() {
         "{:?}",
         app.notice()
     );
+    // Inside the next episode the status names that episode, with its time step.
+    app.update(Action::Step);
+    let status = ViewModel::build(&app).status;
+    assert_eq!(status.episode, format!("ep {}/{total}", first.drop.episode + 1));
+    assert!(!status.between);
 }
 
 #[test]

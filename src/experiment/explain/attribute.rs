@@ -9,6 +9,15 @@ use crate::memory::{ActionMask, WorkingMemory};
 use crate::metrics::ForgettingEvent;
 use crate::text::clean;
 
+/// One pair of a restoring set, named as the lab and the Markdown name it.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct RestoredPair {
+    pub agent: usize,
+    pub agent_name: String,
+    pub state: u16,
+    pub state_label: String,
+}
+
 /// Decisions per agent and state.
 #[derive(Clone, Debug, Default)]
 pub struct Visits(Vec<Vec<u32>>);
@@ -180,8 +189,18 @@ fn smallest_restoring(
             restore(&mut policy, &reference.policy, pair.agent, state);
         }
     }
-    let pairs = ranked.iter().zip(&kept).filter(|(_, k)| **k).map(|(p, _)| (p.agent, p.state)).collect();
-    Some(Restoring { pairs, score })
+    let members: Vec<&ChangedPair> = ranked.iter().zip(&kept).filter(|(_, k)| **k).map(|(p, _)| p).collect();
+    let pairs = members.iter().map(|p| (p.agent, p.state)).collect();
+    let named = members
+        .iter()
+        .map(|p| RestoredPair {
+            agent: p.agent,
+            agent_name: p.agent_name.clone(),
+            state: p.state,
+            state_label: p.state_label.clone(),
+        })
+        .collect();
+    Some(Restoring { pairs, named, score })
 }
 
 fn mask(policy: &[WorkingMemory], agent: usize, state: StateId) -> ActionMask {

@@ -11,6 +11,7 @@ mod side;
 use std::time::Instant;
 
 pub use guide::Guide;
+pub use history::PendingHistory;
 pub use inspect::{EventFilter, EventMoment, Overlay, RowFilter};
 pub use play::{Budget, FRAME, Goal, SLICE, SPEEDS, Speed};
 pub use side::Side;
@@ -49,6 +50,8 @@ pub struct App {
     focus: Panel,
     scroll: [usize; PANELS.len()],
     help: bool,
+    /// The help's page on screen (0-based).
+    help_page: usize,
     /// The open prompt and what is typed in it.
     prompt: Option<Prompt>,
     /// Lists and views over the panels, the topmost last.
@@ -64,9 +67,8 @@ pub struct App {
     /// The pairs (side, agent, state) the inspected event names.
     named: Vec<(usize, usize, u16)>,
     goal: Option<Goal>,
-    /// A pair's history (side, agent, state) asked for, computed on the next tick, after a frame
-    /// has said so.
-    pending_history: Option<(usize, usize, u16)>,
+    /// A pair's history being replayed, a slice per tick, its progress in the status bar.
+    pending_history: Option<PendingHistory>,
     quit: bool,
     /// A one-line message for the status bar.
     notice: Option<String>,
@@ -94,6 +96,7 @@ impl App {
             focus: Panel::World,
             scroll: [0; PANELS.len()],
             help: false,
+            help_page: 0,
             prompt: None,
             overlays: Vec::new(),
             event_filter: EventFilter::default(),
@@ -292,7 +295,7 @@ impl App {
         match action {
             Action::Quit => self.quit = true,
             Action::Close => self.close(),
-            Action::Help => self.help = !self.help,
+            Action::Help => self.turn_help(),
             Action::Play => {
                 if self.goal.take().is_some() {
                     self.playing = false;

@@ -11,6 +11,22 @@ use crate::ui::layout::{Panel, areas};
 const PAGE: usize = 10;
 
 impl App {
+    /// The help's page on screen (0-based).
+    pub fn help_page(&self) -> usize {
+        self.help_page
+    }
+
+    /// `?`: opens the help, turns to its next page, and closes it after the last.
+    pub(super) fn turn_help(&mut self) {
+        if !self.help {
+            (self.help, self.help_page) = (true, 0);
+        } else if self.help_page + 1 < crate::ui::view::help::pages(self.size.1) {
+            self.help_page += 1;
+        } else {
+            (self.help, self.help_page) = (false, 0);
+        }
+    }
+
     /// Acts on what was typed into the prompt, and closes it.
     pub(super) fn submit_prompt(&mut self) {
         match self.prompt.take() {
@@ -88,7 +104,7 @@ impl App {
         self.jump(Self::event_moment(&event));
         self.current_event = Some((side, event));
         // Shown from its onset, though the rule knew of it only rows later.
-        self.notice = Some(format!("{} · found at ep {}", self.describe_event(side, &event), event.found));
+        self.notice = Some(format!("{} · {}", self.describe_event(side, &event), Self::found_words(&event)));
     }
 
     pub(super) fn next_event(&mut self) {

@@ -506,3 +506,108 @@ fn explaining_overlays() {
     apply(&mut uav, &[Action::PromptSubmit]);
     snap_both("uav-quick_q_search-low", &uav);
 }
+
+// ---- the forgetting atlas (`cll tui --from BATCH…` without `--run`) ----
+
+/// A batch of 20 lotz-20 EA runs of `memory` (base seed 1), made by `cll batch` in a folder of
+/// its own.
+fn lotz20_batch(memory: &str, tag: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("cll-atlas-render-{tag}-{memory}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("b.jsonl");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_cll"))
+        .args(["batch", "lotz-20", "--runs", "20", "--learner", "ea", "--memory", memory, "--out"])
+        .arg(&file)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    file
+}
+
+/// The atlas of `file`'s runs (subtask lo, every layer, at the lowest point), its files named
+/// as `b.jsonl` so that frames do not depend on where the batch was made.
+fn lotz20_atlas(memory: &str, tag: &str) -> (cll_lab::experiment::atlas::Heading, cll_lab::experiment::atlas::Atlas) {
+    use cll_lab::experiment::{atlas, explain::At};
+    let file = lotz20_batch(memory, tag);
+    let (records, _) = cll_lab::experiment::record::read_records(&[file.to_str().unwrap().to_string()], false).unwrap();
+    let request = atlas::Request { subtask: None, layer: None, at: At::Lowest, threads: Some(1) };
+    let prepared = atlas::prepare(&records, &request).unwrap();
+    let mut built = prepared.build(&mut |_, _, _, _| {}, &std::sync::atomic::AtomicBool::new(false)).unwrap();
+    std::fs::remove_dir_all(file.parent().unwrap()).unwrap();
+    for s in &mut built.states {
+        s.strongest.source.file = "b.jsonl".into();
+    }
+    (prepared.heading().clone(), built)
+}
+
+fn atlas_screen(screen: &ui::atlas::AtlasScreen, w: u16, h: u16) -> Terminal<TestBackend> {
+    let mut screen = screen.clone();
+    screen.update(ui::atlas::AtlasAction::Resize(w, h));
+    let view = ui::atlas::view::AtlasView::build(&screen);
+    let mut terminal = Terminal::new(TestBackend::new(w, h)).unwrap();
+    terminal.draw(|f| ui::atlas::view::draw(f, &view)).unwrap();
+    terminal
+}
+
+fn snap_atlas(name: &str, screen: &ui::atlas::AtlasScreen) {
+    for (w, h) in SIZES {
+        insta::assert_snapshot!(format!("tui_atlas_{name}_{w}x{h}"), text(&atlas_screen(screen, w, h)));
+    }
+}
+
+/// While the atlas computes, the screen says how far it is at once, with an ETA, and takes keys.
+#[test]
+fn the_atlas_screen_while_it_computes() {
+    let (heading, _) = lotz20_atlas("ll", "computing");
+    let mut screen = ui::atlas::AtlasScreen::new(heading).with_color(false);
+    let first = text(&atlas_screen(&screen, 80, 24));
+    assert!(first.contains("atlas: run 1 of 20, 0 done"), "{first}");
+    screen.update(ui::atlas::AtlasAction::Progress { done: 2, total: 20, seconds: 4.0 });
+    // Keys are answered meanwhile: help opens, Enter says the atlas is not there yet.
+    screen.update(ui::atlas::AtlasAction::Open);
+    assert_eq!(screen.open_request(), None);
+    assert!(screen.notice().unwrap().contains("still being computed"));
+    settings().bind(|| snap_atlas("computing", &screen));
+    let frame = text(&atlas_screen(&screen, 80, 24));
+    assert!(frame.contains("atlas: run 3 of 20, 2 done · 4 s · ETA 36 s"), "{frame}");
+    screen.update(ui::atlas::AtlasAction::Help);
+    let help = text(&atlas_screen(&screen, 80, 24));
+    assert!(help.contains("Atlas help") && help.contains("in set: runs with it"), "{help}");
+    screen.update(ui::atlas::AtlasAction::Quit);
+    assert!(screen.quit());
+}
+
+/// The states table of 20 lotz-20 EA LL runs: most implicated first, scrollable, the
+/// selected state's strongest run below; and under CLL with its three long-term-memory columns.
+#[test]
+fn the_atlas_screen_of_lotz_20_ea_ll_and_cll() {
+    use ui::atlas::AtlasAction;
+    for memory in ["ll", "cll"] {
+        let (heading, atlas) = lotz20_atlas(memory, "table");
+        assert!(atlas.states.len() > 1, "{memory}: {} states", atlas.states.len());
+        let mut screen = ui::atlas::AtlasScreen::new(heading).with_color(false);
+        screen.update(AtlasAction::Built(Box::new(atlas.clone())));
+        settings().bind(|| snap_atlas(&format!("lotz-20_ea_{memory}"), &screen));
+        let frame = text(&atlas_screen(&screen, 160, 48));
+        assert!(frame.contains("Forgetting atlas · lotz-20 · ea"), "{frame}");
+        assert_eq!(frame.contains("in LTM"), memory == "cll", "{frame}");
+        let top = &atlas.states[0];
+        assert!(frame.contains(&format!("{}/20", top.runs)), "{frame}");
+        // The selection moves and the panel follows it; End and Home reach both ends.
+        screen.update(AtlasAction::Resize(80, 24));
+        screen.update(AtlasAction::End);
+        assert_eq!(screen.selected(), atlas.states.len() - 1);
+        let last = &atlas.states[atlas.states.len() - 1];
+        let frame = text(&atlas_screen(&screen, 80, 24));
+        assert!(frame.contains(&format!("state {} {}", last.state, last.state_label)), "{frame}");
+        screen.update(AtlasAction::Home);
+        screen.update(AtlasAction::Down);
+        assert_eq!(screen.selected_state(), atlas.states.get(1));
+        screen.update(AtlasAction::PageDown);
+        assert_eq!(screen.selected(), (1 + screen.page()).min(atlas.states.len() - 1));
+        assert!(screen.top() <= screen.selected() && screen.selected() < screen.top() + screen.page());
+        screen.update(AtlasAction::PageUp);
+        assert_eq!(screen.selected(), 1);
+    }
+}

@@ -65,6 +65,15 @@ impl LimitOptions {
 #[derive(Debug, Subcommand)]
 pub enum Command {
     /// Open the interactive lab.
+    ///
+    /// With --from FILE… and no --run or --line: the forgetting atlas of the files' runs (one
+    /// condition), as `cll atlas` computes it, shown while it computes (progress, keys answered,
+    /// q quits at once): every state the runs' events of one subtask name, most implicated first
+    /// (runs, agents, in the smallest restoring set, share given back alone, actions before →
+    /// after; under CLL in long-term memory, drawn back, back by the end). ↑/↓, PgUp/PgDn,
+    /// Home/End move; Enter opens the state's strongest run at its event, explained at --at, the
+    /// inspector on the state's pair; Backspace there comes back to the atlas; ? lists the keys
+    /// and the columns.
     Tui {
         /// Built-in scenario name or path to a scenario JSON file (default: uav-quick).
         #[arg(value_parser = path, conflicts_with = "from")]
@@ -72,9 +81,10 @@ pub enum Command {
         #[command(flatten)]
         choices: LabChoices,
         /// Open a run of a batch file instead (with --run or --line): its scenario, choices and
-        /// seed, as the batch ran it.
-        #[arg(long, value_parser = path, conflicts_with_all = ["seed", "learner", "profile", "memory", "episodes", "set"])]
-        from: Option<String>,
+        /// seed, as the batch ran it. Without --run or --line: the forgetting atlas of the runs
+        /// of one or more batch files of one condition.
+        #[arg(long, value_parser = path, num_args = 1.., value_name = "FILE", conflicts_with_all = ["seed", "learner", "profile", "memory", "episodes", "set"])]
+        from: Vec<String>,
         /// The run of --from to open (its run number in the batch, from 0).
         #[arg(long, conflicts_with = "line")]
         run: Option<u64>,
@@ -84,10 +94,17 @@ pub enum Command {
         /// With --from: open at the run's K-th forgetting event (1-based), explained.
         #[arg(long)]
         event: Option<usize>,
-        /// With --event: explain it at its lowest score (as the inspector opens) or at the drop's
-        /// first episode.
-        #[arg(long, requires = "event", value_parser = named::<crate::experiment::explain::At>(), default_value = "lowest")]
-        at: crate::experiment::explain::At,
+        /// With --event, and in the atlas: explain an event at its lowest score (as the
+        /// inspector opens; the default) or at the drop's first episode.
+        #[arg(long, value_parser = named::<crate::experiment::explain::At>())]
+        at: Option<crate::experiment::explain::At>,
+        /// The atlas (--from without --run): the subtask whose drops are explained (default:
+        /// the first layer's).
+        #[arg(long)]
+        subtask: Option<String>,
+        /// The atlas (--from without --run): only drops during this layer (1-based).
+        #[arg(long)]
+        layer: Option<usize>,
     },
     /// Run a scenario to its end and print the scores at every layer end.
     Run {

@@ -4,6 +4,7 @@
 
 pub mod action;
 pub mod app;
+pub mod atlas;
 pub mod bench;
 pub mod events;
 pub mod hangup;
@@ -82,20 +83,8 @@ where
     B::Error: std::error::Error + Send + Sync + 'static,
 {
     loop {
-        match events.request() {
-            Some(Request::End(signal)) => return Err(Error::Signal(signal)),
-            Some(Request::Suspend) => {
-                events.suspend().map_err(Error::io("suspending the lab"))?;
-                // The screen was cleared: with both buffers blank, the next frame is drawn whole.
-                terminal.swap_buffers();
-                terminal.swap_buffers();
-                if let Ok((w, h)) = crossterm::terminal::size() {
-                    let area = drawn_area(w, h);
-                    terminal.resize(area).map_err(|e| Error::io("resizing the lab")(std::io::Error::other(e)))?;
-                    app.update(Action::Resize(area.width, area.height));
-                }
-            }
-            None => {}
+        if let Some(area) = take_request(terminal, events)? {
+            app.update(Action::Resize(area.width, area.height));
         }
         let vm = ViewModel::build(app);
         terminal
@@ -108,9 +97,8 @@ where
         let mut answered = false;
         while let Some(mut event) = events.next(waited).map_err(Error::io("reading the terminal"))? {
             if let Event::Resize(w, h) = event {
-                let area = drawn_area(w, h);
-                terminal.resize(area).map_err(|e| Error::io("resizing the lab")(std::io::Error::other(e)))?;
-                event = Event::Resize(area.width, area.height);
+                let (w, h) = resized(terminal, w, h)?;
+                event = Event::Resize(w, h);
             }
             if let Some(action) = action_of(&event, app) {
                 app.update(action);
@@ -126,6 +114,38 @@ where
             app.update(Action::Tick);
         }
     }
+}
+
+/// Answers a request from outside: an ending signal is an error carrying it; after a stop and
+/// continue, the area the terminal has now (the next frame is drawn whole).
+pub(crate) fn take_request<B: Backend>(terminal: &mut Terminal<B>, events: &mut impl Events) -> Result<Option<ratatui::layout::Rect>>
+where
+    B::Error: std::error::Error + Send + Sync + 'static,
+{
+    match events.request() {
+        Some(Request::End(signal)) => Err(Error::Signal(signal)),
+        Some(Request::Suspend) => {
+            events.suspend().map_err(Error::io("suspending the lab"))?;
+            // The screen was cleared: with both buffers blank, the next frame is drawn whole.
+            terminal.swap_buffers();
+            terminal.swap_buffers();
+            let Ok((w, h)) = crossterm::terminal::size() else { return Ok(None) };
+            let area = drawn_area(w, h);
+            terminal.resize(area).map_err(|e| Error::io("resizing the lab")(std::io::Error::other(e)))?;
+            Ok(Some(area))
+        }
+        None => Ok(None),
+    }
+}
+
+/// A terminal's resize, to at most [`MAX_AREA`]: the terminal drawn to resized, and the size taken.
+pub(crate) fn resized<B: Backend>(terminal: &mut Terminal<B>, w: u16, h: u16) -> Result<(u16, u16)>
+where
+    B::Error: std::error::Error + Send + Sync + 'static,
+{
+    let area = drawn_area(w, h);
+    terminal.resize(area).map_err(|e| Error::io("resizing the lab")(std::io::Error::other(e)))?;
+    Ok((area.width, area.height))
 }
 
 /// The app's current frame at `size`, drawn off screen (replays, tests, handouts).
@@ -167,9 +187,7 @@ pub fn open_from_telling(
     at: crate::experiment::explain::At,
     mut progress: impl FnMut(u64, u64),
 ) -> Result<App> {
-    let (scenario, record) = crate::experiment::record::reopen(path, pick)?;
-    let run = record.run;
-    let mut app = App::new(vec![Lab::new(scenario)], Budget::Clock(app::SLICE));
+    let (mut app, run) = reopened(path, pick)?;
     if let Some(k) = event {
         let total = app.lead().setup().total_episodes();
         progress(0, total);
@@ -182,27 +200,46 @@ pub fn open_from_telling(
         if let Some(signal) = crate::interrupt::ending() {
             return Err(Error::Signal(signal));
         }
-        let n = app.listed_events().len();
-        if k == 0 || k > n {
-            return Err(Error::Usage(match n {
-                0 => format!("{}: run {run} has no forgetting event", path.display()),
-                _ => format!(
-                    "{}: run {run} has {n} forgetting event{}; --event takes 1 to {n}",
-                    path.display(),
-                    if n == 1 { "" } else { "s" }
-                ),
-            }));
-        }
-        app.update(Action::Events);
-        for _ in 1..k {
-            app.update(Action::ScrollDown);
-        }
-        app.update(Action::Select);
-        if at == crate::experiment::explain::At::Drop {
-            app.update(Action::EventMoment);
-        }
+        app = at_event(app, path, run, k, at)?;
     }
     Ok(app.with_budget(Budget::Unlimited { episodes_per_tick: 1 }))
+}
+
+/// The lab on a batch's run at its start, paced by the clock, and the run's number.
+pub(crate) fn reopened(path: &std::path::Path, pick: Pick) -> Result<(App, u64)> {
+    let (scenario, record) = crate::experiment::record::reopen(path, pick)?;
+    Ok((App::new(vec![Lab::new(scenario)], Budget::Clock(app::SLICE)), record.run))
+}
+
+/// A lab replayed to its end opened at its `k`-th event (1-based), the inspector explaining it
+/// at `at`: the event list, `k - 1` rows down, Enter, and for the onset `m`.
+pub(crate) fn at_event(
+    mut app: App,
+    path: &std::path::Path,
+    run: u64,
+    k: usize,
+    at: crate::experiment::explain::At,
+) -> Result<App> {
+    let n = app.listed_events().len();
+    if k == 0 || k > n {
+        return Err(Error::Usage(match n {
+            0 => format!("{}: run {run} has no forgetting event", path.display()),
+            _ => format!(
+                "{}: run {run} has {n} forgetting event{}; --event takes 1 to {n}",
+                path.display(),
+                if n == 1 { "" } else { "s" }
+            ),
+        }));
+    }
+    app.update(Action::Events);
+    for _ in 1..k {
+        app.update(Action::ScrollDown);
+    }
+    app.update(Action::Select);
+    if at == crate::experiment::explain::At::Drop {
+        app.update(Action::EventMoment);
+    }
+    Ok(app)
 }
 
 /// [`open_from`] in the terminal.
@@ -245,6 +282,23 @@ pub fn run_lesson(lesson: crate::lesson::Lesson, present: bool) -> Result<()> {
 
 /// Runs a prepared app in the terminal (the lab, or a walkthrough).
 pub fn run_app(app: App) -> Result<()> {
+    let mut app = app.with_color(color_wanted());
+    in_terminal(|terminal, events, area| {
+        app.update(Action::Resize(area.width, area.height));
+        event_loop(terminal, &mut app, events)
+    })
+}
+
+/// Colours unless `NO_COLOR` is set (and not empty).
+pub(crate) fn color_wanted() -> bool {
+    std::env::var_os("NO_COLOR").is_none_or(|v| v.is_empty())
+}
+
+/// Takes the terminal (raw mode, the alternate screen, the signals handled), runs `run` on it
+/// with the area drawn, and gives the terminal back on every way out.
+pub(crate) fn in_terminal(
+    run: impl FnOnce(&mut terminal::LabTerminal, &mut terminal::TerminalEvents, ratatui::layout::Rect) -> Result<()>,
+) -> Result<()> {
     // The terminal went while the lab was being prepared (a replay, a lesson's first step).
     if let Some(signal) = crate::interrupt::ending() {
         return Err(Error::Signal(signal));
@@ -256,7 +310,6 @@ pub fn run_app(app: App) -> Result<()> {
         ));
     }
     hangup::watch();
-    let mut app = app.with_color(std::env::var_os("NO_COLOR").is_none_or(|v| v.is_empty()));
     let mut events = terminal::TerminalEvents::install().map_err(Error::io("handling signals"))?;
     crate::interrupt::set_terminal_owned(true);
     let opened = crossterm::terminal::size().map_err(Error::io("reading the terminal's size")).and_then(|(w, h)| {
@@ -270,10 +323,7 @@ pub fn run_app(app: App) -> Result<()> {
     };
     let result = crossterm::execute!(std::io::stdout(), crossterm::terminal::EnterAlternateScreen)
         .map_err(Error::io("opening the terminal"))
-        .and_then(|()| {
-            app.update(Action::Resize(area.width, area.height));
-            event_loop(&mut terminal, &mut app, &mut events)
-        });
+        .and_then(|()| run(&mut terminal, &mut events, area));
     let restored = terminal::restore();
     drop(terminal);
     crate::interrupt::set_terminal_owned(false);

@@ -6,11 +6,13 @@
 //! states the subtask's evaluation visits and no event names are listed as never changed.
 
 mod markdown;
+pub use markdown::open_command;
 mod run;
 mod svg;
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 use serde::Serialize;
 
@@ -149,6 +151,13 @@ pub type Progress<'a> = dyn FnMut(u64, u64, u64, f64) + 'a;
 
 /// The atlas of a batch's runs ([`record::read_records`] reads them from its files).
 pub fn build(records: &[Sourced], request: &Request, progress: &mut Progress<'_>) -> Result<Atlas> {
+    prepare(records, request)?.build(progress, &AtomicBool::new(false))
+}
+
+/// The records checked (one condition, every record's scenario, the subtask and layer) and
+/// ready to run: what a caller checks before it commits to the build (the lab, before it takes
+/// the terminal).
+pub fn prepare(records: &[Sourced], request: &Request) -> Result<Prepared> {
     let first = records.first().ok_or_else(|| Error::Usage("no records in the files given".into()))?;
     same_condition(records)?;
     let scenarios = records
@@ -167,37 +176,97 @@ pub fn build(records: &[Sourced], request: &Request, progress: &mut Progress<'_>
             (i, source)
         })
         .collect();
-    let start = std::time::Instant::now();
-    let total = jobs.len() as u64;
-    let (mut found, mut steps) = (Vec::with_capacity(jobs.len()), 0u64);
-    let work = |(i, source): &(usize, RunSource)| -> Result<run::RunFindings> {
-        run::findings(Lab::new(scenarios[*i].clone()), source.clone(), &selection)
-    };
-    crate::experiment::in_order::run_in_order(&jobs, request.threads, work, |_, f| {
-        steps += f.agent_steps;
-        found.push(f);
-        progress(found.len() as u64, total, steps, start.elapsed().as_secs_f64());
-        Ok(())
-    })?;
-    let info_lab = &probe;
     let p = &first.record.provenance;
-    Ok(Atlas {
-        schema: ATLAS_SCHEMA,
-        version: env!("CARGO_PKG_VERSION"),
+    let heading = Heading {
         scenario: p.scenario.clone(),
-        scenario_hash: p.scenario_hash.clone(),
         learner: p.learner,
         memory: p.memory,
         profile: p.profile,
-        runs: found.len(),
-        events: found.iter().map(|f| f.events).sum(),
-        subtask: info_lab.snapshot().info.subtasks.get(selection.subtask).map_or("?", |s| s.id).to_string(),
+        runs: records.len(),
+        subtask: probe.snapshot().info.subtasks.get(selection.subtask).map_or("?", |s| s.id).to_string(),
         layer: selection.layer,
         at: selection.at,
-        states: states(info_lab, &found),
-        never_changed: never_changed(info_lab, &found),
-        run_list: found.iter().map(RunSummary::of).collect(),
+    };
+    Ok(Prepared {
+        scenarios,
+        selection,
+        jobs,
+        heading,
+        scenario_hash: p.scenario_hash.clone(),
+        threads: request.threads,
     })
+}
+
+/// What an atlas is of, known before it is built.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Heading {
+    pub scenario: String,
+    pub learner: LearnerKind,
+    pub memory: MemoryKind,
+    pub profile: Profile,
+    pub runs: usize,
+    pub subtask: String,
+    pub layer: Option<usize>,
+    pub at: At,
+}
+
+/// Records checked by [`prepare`], ready for [`Prepared::build`].
+#[derive(Clone, Debug)]
+pub struct Prepared {
+    scenarios: Vec<crate::scenario::ValidScenario>,
+    selection: Selection,
+    jobs: Vec<(usize, RunSource)>,
+    heading: Heading,
+    scenario_hash: String,
+    threads: Option<usize>,
+}
+
+impl Prepared {
+    pub fn heading(&self) -> &Heading {
+        &self.heading
+    }
+
+    /// Runs every run again and gathers the atlas. `cancel` is looked at before each run: once
+    /// set, no run starts and the build ends with an error saying so.
+    pub fn build(&self, progress: &mut Progress<'_>, cancel: &AtomicBool) -> Result<Atlas> {
+        let probe = Lab::new(
+            self.scenarios.first().cloned().ok_or_else(|| Error::Usage("no records in the files given".into()))?,
+        );
+        let start = std::time::Instant::now();
+        let total = self.jobs.len() as u64;
+        let (mut found, mut steps) = (Vec::with_capacity(self.jobs.len()), 0u64);
+        let work = |(i, source): &(usize, RunSource)| -> Result<run::RunFindings> {
+            if cancel.load(Ordering::Relaxed) {
+                return Err(Error::Failed("the atlas was stopped before its end".into()));
+            }
+            let scenario = self.scenarios.get(*i).cloned().ok_or_else(|| Error::Failed("a run without its scenario".into()))?;
+            run::findings(Lab::new(scenario), source.clone(), &self.selection)
+        };
+        crate::experiment::in_order::run_in_order(&self.jobs, self.threads, work, |_, f| {
+            steps += f.agent_steps;
+            found.push(f);
+            progress(found.len() as u64, total, steps, start.elapsed().as_secs_f64());
+            Ok(())
+        })?;
+        let h = &self.heading;
+        Ok(Atlas {
+            schema: ATLAS_SCHEMA,
+            version: env!("CARGO_PKG_VERSION"),
+            scenario: h.scenario.clone(),
+            scenario_hash: self.scenario_hash.clone(),
+            learner: h.learner,
+            memory: h.memory,
+            profile: h.profile,
+            runs: found.len(),
+            events: found.iter().map(|f| f.events).sum(),
+            subtask: h.subtask.clone(),
+            layer: self.selection.layer,
+            at: self.selection.at,
+            states: states(&probe, &found),
+            never_changed: never_changed(&probe, &found),
+            run_list: found.iter().map(RunSummary::of).collect(),
+        })
+    }
 }
 
 /// Every record of one condition: the atlas counts runs of one scenario, learner, memory and

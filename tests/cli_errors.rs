@@ -443,7 +443,13 @@ fn tui_refuses_batch_options_without_from_and_run_options_with_it() {
     for (args, message) in [
         (&["tui", "lotz-8", "--run", "2"][..], "--run, --line and --event open a run of a batch file"),
         (&["tui", "--event", "1"][..], "--run, --line and --event open a run of a batch file"),
-        (&["tui", "--from", "b.jsonl"][..], "--from needs the run to open: --run I or --line L"),
+        (&["tui", "--from", "b.jsonl"][..], "b.jsonl: file: cannot be read"),
+        (
+            &["tui", "--from", "b.jsonl", "--event", "1"][..],
+            "--from needs the run to open at --event: --run I or --line L",
+        ),
+        (&["tui", "lotz-8", "--subtask", "lo"][..], "--subtask, --layer and --at choose what the forgetting atlas"),
+        (&["tui", "--layer", "2"][..], "give them with --from FILE…"),
         (&["tui", "--from", "b.jsonl", "--run", "0", "--seed", "5"][..], "cannot be used with"),
         (&["tui", "--from", "b.jsonl", "--run", "0", "--memory", "cll"][..], "cannot be used with"),
         (&["tui", "--from", "b.jsonl", "--run", "0", "--episodes", "3"][..], "cannot be used with"),
@@ -456,6 +462,55 @@ fn tui_refuses_batch_options_without_from_and_run_options_with_it() {
         assert_eq!(code, 2, "{args:?}: {stderr}");
         assert!(stderr.contains(message), "{args:?}: {stderr}");
     }
+}
+
+/// `tui --from FILE…` without `--run` opens the atlas: its files, records, subtask and layer are
+/// checked as `cll atlas` checks them, before any terminal is needed, and its options are
+/// refused with a run.
+#[test]
+fn tui_atlas_checks_everything_before_the_terminal_and_refuses_its_options_with_a_run() {
+    let dir = std::env::temp_dir().join(format!("cll-tui-atlas-errors-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let run = |args: &[&str]| {
+        let out = Command::new(env!("CARGO_BIN_EXE_cll")).current_dir(&dir).args(args).output().unwrap();
+        (out.status.code().unwrap(), String::from_utf8(out.stderr).unwrap())
+    };
+    assert_eq!(run(&["batch", "lotz-8", "--runs", "2", "--out", "ll.jsonl"]).0, 0);
+    assert_eq!(run(&["batch", "lotz-8", "--runs", "2", "--memory", "cll", "--out", "cll.jsonl"]).0, 0);
+    std::fs::write(dir.join("empty.jsonl"), "").unwrap();
+    for (args, same_as_atlas) in [
+        (&["--subtask", "zz"][..], true),
+        (&["--layer", "9"][..], true),
+        (&["--layer", "0"][..], true),
+        (&[][..], false),
+    ] {
+        for files in [&["ll.jsonl", "cll.jsonl"][..], &["empty.jsonl"][..], &["ll.jsonl"][..]] {
+            let tui: Vec<&str> = ["tui", "--from"].iter().chain(files).chain(args).copied().collect();
+            let atlas: Vec<&str> = ["atlas"].iter().chain(files).chain(args).copied().collect();
+            let ((code, stderr), (atlas_code, atlas_stderr)) = (run(&tui), run(&atlas));
+            assert_eq!(code, 2, "{tui:?}: {stderr}");
+            if files == ["ll.jsonl"] && !same_as_atlas {
+                // Every check passed: only the terminal is missing.
+                assert!(stderr.contains("the lab needs a terminal"), "{tui:?}: {stderr}");
+            } else {
+                assert_eq!((code, stderr.as_str()), (atlas_code, atlas_stderr.as_str()), "{tui:?} against {atlas:?}");
+            }
+        }
+    }
+    for (args, message) in [
+        (&["--run", "0", "--subtask", "lo"][..], "--subtask and --layer choose what the atlas of --from FILE… shows"),
+        (&["--line", "1", "--layer", "2"][..], "--subtask and --layer choose what the atlas"),
+        (&["cll.jsonl", "--run", "0"][..], "--run and --line open a run of one batch file, and --from names 2"),
+        (&["--run", "0", "--at", "drop"][..], "--at explains the event --event K opens"),
+        (&["--at", "now"][..], "drop, lowest"),
+    ] {
+        let tui: Vec<&str> = ["tui", "--from", "ll.jsonl"].iter().chain(args).copied().collect();
+        let (code, stderr) = run(&tui);
+        assert_eq!(code, 2, "{tui:?}: {stderr}");
+        assert!(stderr.contains(message), "{tui:?}: {stderr}");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 // ---- one line per problem, whatever a name holds ----

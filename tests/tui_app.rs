@@ -967,3 +967,121 @@ fn a_terminal_claiming_a_huge_size_gets_a_bounded_frame() {
     assert_eq!(app.size(), ui::MAX_AREA);
     assert_eq!(moment(&app), at(1, 0));
 }
+
+/// The atlas of a batch in the lab: Enter on a state opens its strongest run at its event,
+/// explained at the atlas' moment, the inspector's selection on that agent's pair in that
+/// state, as `tui --from FILE --line L --event K` opens it; Backspace comes back to the atlas
+/// as it was (not computed again), Enter there shows the same run at once, and q quits.
+#[test]
+fn enter_on_an_atlas_state_opens_its_strongest_run_on_its_pair() {
+    use cll_lab::experiment::{atlas, explain::At};
+    use cll_lab::ui::atlas::Explorer;
+    use crossterm::event::{Event, KeyCode, KeyEvent, KeyModifiers};
+    let key = |code| Event::Key(KeyEvent::new(code, KeyModifiers::NONE));
+    let dir = std::env::temp_dir().join(format!("cll-atlas-open-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("b.jsonl");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_cll"))
+        .args(["batch", "lotz-20", "--runs", "20", "--learner", "ea", "--memory", "ll", "--out"])
+        .arg(&file)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let (records, _) = cll_lab::experiment::record::read_records(&[file.to_str().unwrap().into()], false).unwrap();
+    let mut moved = false;
+    for at in [At::Lowest, At::Drop] {
+        let request = atlas::Request { subtask: None, layer: None, at, threads: Some(1) };
+        let prepared = atlas::prepare(&records, &request).unwrap();
+        let built = prepared.build(&mut |_, _, _, _| {}, &std::sync::atomic::AtomicBool::new(false)).unwrap();
+        let mut explorer =
+            Explorer::built(prepared.heading().clone(), built.clone(), Budget::Unlimited { episodes_per_tick: 1 });
+        explorer.handle(&Event::Resize(80, 24));
+        // The third state: one whose strongest pair need not be the inspector's first row.
+        for _ in 0..2 {
+            explorer.handle(&key(KeyCode::Down));
+        }
+        let state = built.states[2].clone();
+        assert_eq!(explorer.screen().selected_state(), Some(&state));
+        explorer.handle(&key(KeyCode::Enter));
+        for _ in 0..10 {
+            explorer.take_news();
+            explorer.tick(std::time::Instant::now());
+            if explorer.run().is_some() {
+                break;
+            }
+        }
+        let m = &state.strongest;
+        let app = explorer.run().expect("the run opened");
+        assert_eq!(app.lead().setup().seed(), m.source.seed);
+        let Some(cll_lab::ui::app::Overlay::Inspect { event, explained, selected, moment, .. }) = app.overlays().last()
+        else {
+            panic!("no inspector")
+        };
+        // The same event and moment as `tui --from FILE --line L --event K --at …` opens.
+        let direct = cll_lab::ui::open_from_at(&file, Pick::Line(m.source.line), Some(m.event), at).unwrap();
+        let Some(cll_lab::ui::app::Overlay::Inspect { event: e2, moment: m2, explained: x2, .. }) =
+            direct.overlays().last()
+        else {
+            panic!("no inspector")
+        };
+        assert_eq!((event, moment, explained.pairs.len()), (e2, m2, x2.pairs.len()));
+        assert_eq!(direct.lead().moment(), app.lead().moment());
+        let pair = &explained.pairs[*selected];
+        assert_eq!((pair.agent, pair.state), (0, state.state), "the inspector is on the state's pair");
+        assert!((pair.restored_score - explained.unrestored_score) >= 0.0);
+        assert_eq!(app.selected(), Some(state.state), "the memory panels follow it");
+        moved |= *selected > 0;
+        let mut terminal = ratatui::Terminal::new(ratatui::backend::TestBackend::new(80, 24)).unwrap();
+        terminal.draw(|f| explorer.draw(f)).unwrap();
+        let frame = format!("{}", terminal.backend());
+        assert!(frame.lines().next().unwrap().contains("Backspace: atlas"), "{frame}");
+        let moment = if at == At::Lowest { "Event at its lowest" } else { "Event at its onset" };
+        assert!(frame.contains(moment) && frame.contains(&format!("▸ #{0} bit {0}:", state.state)), "{frame}");
+        // Backspace comes back to the atlas, its selection kept; Enter shows the run again at once.
+        explorer.handle(&key(KeyCode::Backspace));
+        assert!(explorer.run().is_none());
+        assert_eq!(explorer.screen().selected_state(), Some(&state));
+        assert_eq!(explorer.screen().atlas(), Some(&built));
+        explorer.handle(&key(KeyCode::Enter));
+        explorer.take_news();
+        assert!(explorer.run().is_some(), "the kept run is shown without a replay");
+        explorer.handle(&key(KeyCode::Char('q')));
+        assert!(explorer.quit());
+    }
+    assert!(moved, "the state's pair was never below the inspector's first row");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// The atlas' build looks at its stop flag before each run: once set, no run starts.
+#[test]
+fn an_atlas_told_to_stop_starts_no_run() {
+    use cll_lab::experiment::{atlas, explain::At};
+    let dir = std::env::temp_dir().join(format!("cll-atlas-stop-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("b.jsonl");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_cll"))
+        .args(["batch", "lotz-8", "--runs", "3", "--out"])
+        .arg(&file)
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let (records, _) = cll_lab::experiment::record::read_records(&[file.to_str().unwrap().into()], false).unwrap();
+    let request = atlas::Request { subtask: None, layer: None, at: At::Lowest, threads: Some(1) };
+    let prepared = atlas::prepare(&records, &request).unwrap();
+    let mut told = 0;
+    let e = prepared.build(&mut |_, _, _, _| told += 1, &std::sync::atomic::AtomicBool::new(true)).unwrap_err();
+    assert!(e.to_string().contains("stopped before its end"), "{e}");
+    assert_eq!(told, 0);
+    // The screen's worker: its progress comes as news, the atlas at the end.
+    let mut explorer =
+        cll_lab::ui::atlas::Explorer::start(prepared, Budget::Unlimited { episodes_per_tick: 1 }).unwrap();
+    let start = std::time::Instant::now();
+    while explorer.screen().atlas().is_none() && start.elapsed() < std::time::Duration::from_secs(60) {
+        explorer.take_news();
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
+    assert_eq!(explorer.screen().atlas().map(|a| a.runs), Some(3));
+    std::fs::remove_dir_all(&dir).unwrap();
+}

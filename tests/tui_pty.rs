@@ -499,3 +499,27 @@ fn ending_signals_end_a_long_history_at_once() {
         assert!(!lab.parser.screen().alternate_screen(), "SIG{name}: still on the alternate screen");
     }
 }
+
+/// `tui --from BATCH` without `--run` opens the atlas: its progress is on screen at once and
+/// keys are answered while the worker computes; `q` quits at once (exit 0, the terminal
+/// restored) and TERM ends it with 143, neither waiting for the run being explained.
+#[test]
+fn the_atlas_tells_its_progress_at_once_and_quits_while_it_computes() {
+    let file = long_batch();
+    let args = ["tui", "--from", file.to_str().unwrap()];
+    let mut lab = Session::spawn(&args);
+    lab.wait_for("the atlas' progress", |screen| screen.contents().contains("atlas: run 1 of 1"));
+    lab.press(b"?");
+    lab.wait_for("the atlas' help", |screen| screen.contents().contains("Atlas help"));
+    lab.press(b"q");
+    let (status, took) = lab.exit_within(PROMPTLY, "q while the atlas computes");
+    assert_eq!(status.exit_code(), 0, "{status} after {took:?}\n{}", lab.dump());
+    lab.wait_exit();
+    assert!(!lab.parser.screen().alternate_screen(), "the terminal is still on the alternate screen");
+    let mut lab = Session::spawn(&args);
+    lab.wait_for("the atlas' progress", |screen| screen.contents().contains("atlas: run 1 of 1"));
+    signal(&lab, "TERM");
+    let (status, took) = lab.exit_within(PROMPTLY, "SIGTERM while the atlas computes");
+    assert_eq!(status.exit_code(), 143, "{status} after {took:?}");
+    lab.wait_exit();
+}

@@ -9,6 +9,7 @@ use std::path::Path;
 mod args;
 mod generated;
 mod output;
+mod tui;
 
 pub use args::{
     BootstrapKind, CheckCommand, Choices, Cli, Command, Common, DEFAULT_SCENARIO, ExplainFormat, Format, LabChoices,
@@ -42,7 +43,7 @@ pub fn run(cli: Cli, out: &mut impl Write) -> Result<()> {
             tui(cli.scenario.as_deref(), Some(&cli.choices))
         }
         Some(Command::Tui { scenario, choices, from, run, line, event, at, subtask, layer }) => {
-            let lab = TuiChoices { from, run, line, event, at, subtask, layer };
+            let lab = tui::TuiChoices { from, run, line, event, at, subtask, layer };
             if lab.from.is_empty() && !lab.is_bare() {
                 lab.refused_without_from()
             } else if lab.from.is_empty() {
@@ -362,74 +363,6 @@ pub fn mistyped_command(word: &str) -> Option<String> {
         crate::text::clip(&crate::text::clean(word)),
         closest.1
     ))
-}
-
-/// The options of `cll tui` that open a batch's run or its atlas.
-struct TuiChoices {
-    from: Vec<String>,
-    run: Option<u64>,
-    line: Option<u64>,
-    event: Option<usize>,
-    at: Option<crate::experiment::explain::At>,
-    subtask: Option<String>,
-    layer: Option<usize>,
-}
-
-impl TuiChoices {
-    /// None of the options that need --from.
-    fn is_bare(&self) -> bool {
-        self.run.is_none()
-            && self.line.is_none()
-            && self.event.is_none()
-            && self.at.is_none()
-            && self.subtask.is_none()
-            && self.layer.is_none()
-    }
-
-    fn refused_without_from(&self) -> Result<()> {
-        Err(Error::Usage(if self.run.is_some() || self.line.is_some() || self.event.is_some() {
-            "--run, --line and --event open a run of a batch file: give it with --from FILE".into()
-        } else {
-            "--subtask, --layer and --at choose what the forgetting atlas of batch files shows: give them with --from FILE…"
-                .into()
-        }))
-    }
-
-    /// A run of --from (with --run or --line), else the atlas of every run of the files.
-    fn open(self) -> Result<()> {
-        let at = self.at.unwrap_or(crate::experiment::explain::At::Lowest);
-        let pick = match (self.run, self.line) {
-            (Some(run), _) => Some(Pick::Run(run)),
-            (None, Some(line)) => Some(Pick::Line(line as usize)),
-            (None, None) => None,
-        };
-        let Some(pick) = pick else {
-            if self.event.is_some() {
-                return Err(Error::Usage(
-                    "--from needs the run to open at --event: --run I or --line L (without --event, --from FILE… opens the atlas of the files' runs)"
-                        .into(),
-                ));
-            }
-            let request = atlas::Request { subtask: self.subtask, layer: self.layer, at, threads: None };
-            return crate::ui::atlas::run_atlas(&self.from, &request);
-        };
-        if self.subtask.is_some() || self.layer.is_some() {
-            return Err(Error::Usage(
-                "--subtask and --layer choose what the atlas of --from FILE… shows; with --run or --line a run opens (at --event K)"
-                    .into(),
-            ));
-        }
-        if self.at.is_some() && self.event.is_none() {
-            return Err(Error::Usage("--at explains the event --event K opens: give --event with it".into()));
-        }
-        match self.from.as_slice() {
-            [file] => crate::ui::run_from(Path::new(file), pick, self.event, at),
-            files => Err(Error::Usage(format!(
-                "--run and --line open a run of one batch file, and --from names {} (without --run or --line, --from FILE… opens the atlas of their runs)",
-                files.len()
-            ))),
-        }
-    }
 }
 
 fn tui(scenario: Option<&str>, choices: Option<&LabChoices>) -> Result<()> {

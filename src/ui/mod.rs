@@ -118,7 +118,10 @@ where
 
 /// Answers a request from outside: an ending signal is an error carrying it; after a stop and
 /// continue, the area the terminal has now (the next frame is drawn whole).
-pub(crate) fn take_request<B: Backend>(terminal: &mut Terminal<B>, events: &mut impl Events) -> Result<Option<ratatui::layout::Rect>>
+pub(crate) fn take_request<B: Backend>(
+    terminal: &mut Terminal<B>,
+    events: &mut impl Events,
+) -> Result<Option<ratatui::layout::Rect>>
 where
     B::Error: std::error::Error + Send + Sync + 'static,
 {

@@ -5,6 +5,7 @@
 //! alone, its actions before and after, and under CLL what long-term memory did with it. The
 //! states the subtask's evaluation visits and no event names are listed as never changed.
 
+mod checks;
 mod markdown;
 pub use markdown::open_command;
 mod run;
@@ -159,14 +160,14 @@ pub fn build(records: &[Sourced], request: &Request, progress: &mut Progress<'_>
 /// the terminal).
 pub fn prepare(records: &[Sourced], request: &Request) -> Result<Prepared> {
     let first = records.first().ok_or_else(|| Error::Usage("no records in the files given".into()))?;
-    same_condition(records)?;
+    checks::same_condition(records)?;
     let scenarios = records
         .iter()
         .map(|s| record::scenario_of(Path::new(&s.file), s.line, &s.record))
         .collect::<Result<Vec<_>>>()?;
     let probe =
         Lab::new(scenarios.first().cloned().ok_or_else(|| Error::Usage("no records in the files given".into()))?);
-    let selection = select(&probe, request)?;
+    let selection = checks::select(&probe, request.subtask.as_deref(), request.layer, request.at)?;
     let jobs: Vec<(usize, RunSource)> = records
         .iter()
         .enumerate()
@@ -239,7 +240,8 @@ impl Prepared {
             if cancel.load(Ordering::Relaxed) {
                 return Err(Error::Failed("the atlas was stopped before its end".into()));
             }
-            let scenario = self.scenarios.get(*i).cloned().ok_or_else(|| Error::Failed("a run without its scenario".into()))?;
+            let scenario =
+                self.scenarios.get(*i).cloned().ok_or_else(|| Error::Failed("a run without its scenario".into()))?;
             run::findings(Lab::new(scenario), source.clone(), &self.selection)
         };
         crate::experiment::in_order::run_in_order(&self.jobs, self.threads, work, |_, f| {
@@ -267,56 +269,6 @@ impl Prepared {
             run_list: found.iter().map(RunSummary::of).collect(),
         })
     }
-}
-
-/// Every record of one condition: the atlas counts runs of one scenario, learner, memory and
-/// profile with the same choices.
-fn same_condition(records: &[Sourced]) -> Result<()> {
-    let key = |s: &Sourced| {
-        let p = &s.record.provenance;
-        (p.scenario_hash.clone(), p.learner, p.memory, p.profile, p.overrides.clone().seed(None))
-    };
-    let Some(first) = records.first() else { return Ok(()) };
-    let describe = |s: &Sourced| {
-        let p = &s.record.provenance;
-        format!("{} --learner {} --memory {} --profile {}", p.scenario, p.learner, p.memory, p.profile)
-    };
-    match records.iter().find(|s| key(s) != key(first)) {
-        None => Ok(()),
-        Some(other) => Err(Error::Usage(crate::text::clean(&format!(
-            "{}:{}: run {} is of another condition ({}, scenario hash {}) than {}:{} ({}, scenario hash {}); an atlas is of one condition: give each its own",
-            other.file,
-            other.line,
-            other.record.run,
-            describe(other),
-            other.record.provenance.scenario_hash,
-            first.file,
-            first.line,
-            describe(first),
-            first.record.provenance.scenario_hash
-        )))),
-    }
-}
-
-/// The request checked against the run's domain and layers.
-fn select(lab: &Lab, request: &Request) -> Result<Selection> {
-    let info = lab.snapshot().info;
-    let setup = lab.setup();
-    let subtask = match &request.subtask {
-        Some(id) => info.subtask(id).map(|s| s.index()).ok_or_else(|| {
-            Error::Usage(format!(
-                "--subtask: unknown subtask {:?}; allowed: {}",
-                crate::text::clean(id),
-                info.subtask_ids().join(", ")
-            ))
-        })?,
-        None => setup.layers.first().map_or(0, |l| l.subtask.index()),
-    };
-    let layers = setup.layers.len();
-    if let Some(layer) = request.layer.filter(|l| !(1..=layers).contains(l)) {
-        return Err(Error::Usage(format!("--layer: no layer {layer}; the runs have layers 1 to {layers}")));
-    }
-    Ok(Selection { subtask, layer: request.layer, at: request.at })
 }
 
 /// Every state the runs' events name, most implicated first.

@@ -104,7 +104,15 @@ impl Explorer {
     }
 
     fn new(heading: Heading, budget: Budget) -> Self {
-        Self { screen: AtlasScreen::new(heading), worker: None, pending: None, run: None, shown: None, last: None, budget }
+        Self {
+            screen: AtlasScreen::new(heading),
+            worker: None,
+            pending: None,
+            run: None,
+            shown: None,
+            last: None,
+            budget,
+        }
     }
 
     pub fn with_color(mut self, color: bool) -> Self {
@@ -142,7 +150,10 @@ impl Explorer {
     }
 
     fn apps(&mut self) -> impl Iterator<Item = &mut App> {
-        self.run.iter_mut().chain(self.pending.iter_mut().map(|p| &mut p.app)).chain(self.last.iter_mut().map(|l| &mut l.1))
+        self.run
+            .iter_mut()
+            .chain(self.pending.iter_mut().map(|p| &mut p.app))
+            .chain(self.last.iter_mut().map(|l| &mut l.1))
     }
 
     fn key(&mut self, key: KeyEvent) -> bool {
@@ -221,7 +232,7 @@ impl Explorer {
                 let tag = " Backspace: atlas ";
                 let area = frame.area();
                 let width = tag.chars().count() as u16;
-                if area.width > width + 4 && app.mode() == Mode::Lab {
+                if area.width > width + 4 && matches!(app.mode(), Mode::Lab | Mode::List) {
                     let at = Rect::new(area.width - width - 2, 0, width, 1);
                     frame.render_widget(Paragraph::new(tag), at);
                 }
@@ -243,16 +254,17 @@ impl Explorer {
         };
         let m = &state.strongest;
         let key: Opened = (m.source.file.clone(), m.source.line, m.event);
-        if let Some((kept, mut app)) = self.last.take() {
-            if kept == key && matches!(app.overlays().last(), Some(Overlay::Inspect { .. })) {
-                let agent = agent_index(&app, &m.agent);
-                select_pair(&mut app, agent, state.state);
-                self.screen.update(AtlasAction::Opening { done: 0, total: 0 });
-                self.screen.update(AtlasAction::Opened);
-                self.shown = Some(key);
-                self.run = Some(app);
-                return;
-            }
+        // The run kept from the last Backspace, still on its event's inspector: shown again.
+        if let Some((kept, mut app)) = self.last.take()
+            && kept == key
+            && matches!(app.overlays().last(), Some(Overlay::Inspect { .. }))
+        {
+            let agent = agent_index(&app, &m.agent);
+            select_pair(&mut app, agent, state.state);
+            self.screen.update(AtlasAction::Opened);
+            self.shown = Some(key);
+            self.run = Some(app);
+            return;
         }
         let path = PathBuf::from(&m.source.file);
         match crate::ui::reopened(&path, Pick::Line(m.source.line)) {

@@ -30,11 +30,18 @@ pub enum AtlasAction {
     Open,
     Resize(u16, u16),
     /// The build's progress: runs done, of runs, seconds so far.
-    Progress { done: u64, total: u64, seconds: f64 },
+    Progress {
+        done: u64,
+        total: u64,
+        seconds: f64,
+    },
     Built(Box<Atlas>),
     Failed(String),
     /// The run being opened is replayed: episodes done, of the run's.
-    Opening { done: u64, total: u64 },
+    Opening {
+        done: u64,
+        total: u64,
+    },
     /// The run could not be opened (why).
     OpenFailed(String),
     /// The run opened, or the opening was given up: the screen takes keys again.
@@ -66,6 +73,10 @@ pub const KEYS: &[AtlasKey] = &[
     key(&[KeyCode::End], "End", AtlasAction::End, "last state"),
     key(&[KeyCode::Enter], "Enter", AtlasAction::Open, "open the run where the state mattered most"),
 ];
+
+/// Lines of the screen that are not rows of the states table: the title, the table's borders
+/// and header, the selected state's panel (two lines and borders) and the footer.
+pub const CHROME: usize = 1 + 3 + 4 + 1;
 
 /// The key that, in a run the atlas opened, comes back to the atlas.
 pub const BACK: KeyCode = KeyCode::Backspace;
@@ -99,7 +110,11 @@ pub fn action_for(key: KeyEvent) -> Option<AtlasAction> {
 #[derive(Clone, Debug, PartialEq)]
 pub enum Stage {
     /// Being built: runs done, of runs, seconds so far.
-    Computing { done: u64, total: u64, seconds: f64 },
+    Computing {
+        done: u64,
+        total: u64,
+        seconds: f64,
+    },
     Built(Box<Atlas>),
     Failed(String),
 }
@@ -215,7 +230,7 @@ impl AtlasScreen {
     /// Rows of the states table on screen: the screen less the title, the table's header and
     /// borders, the selected state's panel and the footer.
     pub fn page(&self) -> usize {
-        usize::from(self.size.1).saturating_sub(view::CHROME).max(1)
+        usize::from(self.size.1).saturating_sub(CHROME).max(1)
     }
 
     fn rows(&self) -> usize {
@@ -255,8 +270,10 @@ impl AtlasScreen {
             AtlasAction::Failed(why) => self.stage = Stage::Failed(why),
             AtlasAction::Opening { done, total } => {
                 if let Some(i) = self.open.take() {
-                    let (run, event) =
-                        self.atlas().and_then(|a| a.states.get(i)).map_or((0, 0), |s| (s.strongest.source.run, s.strongest.event));
+                    let (run, event) = self
+                        .atlas()
+                        .and_then(|a| a.states.get(i))
+                        .map_or((0, 0), |s| (s.strongest.source.run, s.strongest.event));
                     self.opening = Some(Opening { run, event, done, total });
                 } else if let Some(o) = &mut self.opening {
                     (o.done, o.total) = (done, total);
@@ -294,5 +311,51 @@ impl AtlasScreen {
             self.top = self.selected + 1 - page;
         }
         self.top = self.top.min(self.rows().saturating_sub(page));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_key_is_bound_once_and_backspace_is_free_in_the_lab() {
+        let mut seen = std::collections::BTreeSet::new();
+        for k in KEYS {
+            for code in k.keys {
+                assert!(seen.insert(format!("{code:?}")), "{code:?} bound twice");
+                assert_eq!(action_for(KeyEvent::new(*code, KeyModifiers::NONE)), Some(k.action.clone()));
+            }
+        }
+        assert!(!seen.contains(&format!("{BACK:?}")));
+        // The run's lab leaves Backspace to its prompts: outside them it comes back here.
+        assert!(crate::ui::keymap::BINDINGS.iter().all(|b| !b.keys.contains(&BACK)));
+        let ctrl_c = KeyEvent::new(KeyCode::Char('c'), KeyModifiers::CONTROL);
+        assert_eq!(action_for(ctrl_c), Some(AtlasAction::Quit));
+    }
+
+    #[test]
+    fn enter_before_the_atlas_is_built_and_a_failed_opening_say_why() {
+        let heading = Heading {
+            scenario: "lotz-8".into(),
+            learner: crate::scenario::LearnerKind::Ea,
+            memory: crate::scenario::MemoryKind::Ll,
+            profile: crate::scenario::Profile::Paper,
+            runs: 2,
+            subtask: "lo".into(),
+            layer: None,
+            at: crate::experiment::explain::At::Lowest,
+        };
+        let mut screen = AtlasScreen::new(heading);
+        screen.update(AtlasAction::Open);
+        assert_eq!(screen.open_request(), None);
+        assert!(screen.notice().is_some_and(|n| n.contains("still being computed")));
+        // News of the build leaves the notice; a key clears it.
+        screen.update(AtlasAction::Progress { done: 1, total: 2, seconds: 0.5 });
+        assert!(screen.notice().is_some());
+        screen.update(AtlasAction::Help);
+        assert!(screen.help_open());
+        screen.update(AtlasAction::OpenFailed("gone".into()));
+        assert_eq!((screen.opening(), screen.notice()), (None, Some("gone")));
     }
 }

@@ -16,10 +16,6 @@ use crate::scenario::MemoryKind;
 use crate::text::clean;
 use crate::ui::theme::Theme;
 
-/// Lines of the screen that are not rows of the states table: the title, the table's borders
-/// and header, the selected state's panel (two lines and borders) and the footer.
-pub const CHROME: usize = 1 + 3 + 4 + 1;
-
 /// What the table's body shows.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Body {
@@ -178,8 +174,7 @@ impl AtlasView {
             Stage::Computing { done, total, seconds } => (
                 Body::Progress(vec![
                     progress_line(*done, *total, *seconds),
-                    "each run is run again exactly and its events explained as `cll explain` explains them"
-                        .to_string(),
+                    "each run is run again exactly and its events explained as `cll explain` explains them".to_string(),
                     "keys work meanwhile: q quits at once, ? shows the columns' legend".to_string(),
                 ]),
                 vec!["the states table follows once every run is explained".to_string()],
@@ -233,7 +228,9 @@ impl AtlasView {
                 o.run, o.event, o.done, o.total
             ),
             (Some(notice), None) => format!(" {}", clean(notice)),
-            (None, None) => " ↑↓ PgUp PgDn Home End · Enter: open its run, Backspace: back · ? help · q quit".to_string(),
+            (None, None) => {
+                " ↑↓ PgUp PgDn Home End · Enter: open its run, Backspace: back · ? help · q quit".to_string()
+            }
         };
         Self {
             theme,
@@ -313,6 +310,7 @@ fn draw_help(frame: &mut Frame<'_>, theme: Theme) {
     let [rect] = Layout::horizontal([Constraint::Length(width)]).flex(Flex::Center).areas::<1>(row);
     let rect: Rect = rect;
     frame.render_widget(Clear, rect);
-    let block = Block::new().borders(Borders::ALL).border_style(theme.border(true)).title(" Atlas help · ? or Esc closes ");
+    let block =
+        Block::new().borders(Borders::ALL).border_style(theme.border(true)).title(" Atlas help · ? or Esc closes ");
     frame.render_widget(Paragraph::new(lines).block(block), rect);
 }

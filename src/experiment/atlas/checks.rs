@@ -1,0 +1,59 @@
+//! What an atlas is checked for before any run is run again: its records of one condition, and
+//! the subtask and layer asked for.
+
+use super::run::Selection;
+use crate::error::{Error, Result};
+use crate::experiment::explain::At;
+use crate::experiment::record::Sourced;
+use crate::lab::Lab;
+
+/// Every record of one condition: the atlas counts runs of one scenario, learner, memory and
+/// profile with the same choices.
+pub(super) fn same_condition(records: &[Sourced]) -> Result<()> {
+    let key = |s: &Sourced| {
+        let p = &s.record.provenance;
+        (p.scenario_hash.clone(), p.learner, p.memory, p.profile, p.overrides.clone().seed(None))
+    };
+    let Some(first) = records.first() else { return Ok(()) };
+    let describe = |s: &Sourced| {
+        let p = &s.record.provenance;
+        format!("{} --learner {} --memory {} --profile {}", p.scenario, p.learner, p.memory, p.profile)
+    };
+    match records.iter().find(|s| key(s) != key(first)) {
+        None => Ok(()),
+        Some(other) => Err(Error::Usage(crate::text::clean(&format!(
+            "{}:{}: run {} is of another condition ({}, scenario hash {}) than {}:{} ({}, scenario hash {}); an atlas is of one condition: give each its own",
+            other.file,
+            other.line,
+            other.record.run,
+            describe(other),
+            other.record.provenance.scenario_hash,
+            first.file,
+            first.line,
+            describe(first),
+            first.record.provenance.scenario_hash
+        )))),
+    }
+}
+
+/// The subtask (its id), layer (1-based) and moment asked for, checked against the run's
+/// domain and layers.
+pub(super) fn select(lab: &Lab, subtask: Option<&str>, layer: Option<usize>, at: At) -> Result<Selection> {
+    let info = lab.snapshot().info;
+    let setup = lab.setup();
+    let subtask = match subtask {
+        Some(id) => info.subtask(id).map(|s| s.index()).ok_or_else(|| {
+            Error::Usage(format!(
+                "--subtask: unknown subtask {:?}; allowed: {}",
+                crate::text::clean(id),
+                info.subtask_ids().join(", ")
+            ))
+        })?,
+        None => setup.layers.first().map_or(0, |l| l.subtask.index()),
+    };
+    let layers = setup.layers.len();
+    if let Some(layer) = layer.filter(|l| !(1..=layers).contains(l)) {
+        return Err(Error::Usage(format!("--layer: no layer {layer}; the runs have layers 1 to {layers}")));
+    }
+    Ok(Selection { subtask, layer, at })
+}

@@ -448,7 +448,11 @@ fn tui_refuses_batch_options_without_from_and_run_options_with_it() {
             &["tui", "--from", "b.jsonl", "--event", "1"][..],
             "--from needs the run to open at --event: --run I or --line L",
         ),
-        (&["tui", "lotz-8", "--subtask", "lo"][..], "--subtask, --layer and --at choose what the forgetting atlas"),
+        (
+            &["tui", "lotz-8", "--subtask", "lo"][..],
+            "--subtask, --layer, --at and --dedupe choose what the forgetting atlas",
+        ),
+        (&["tui", "--dedupe"][..], "give them with --from FILE…"),
         (&["tui", "--layer", "2"][..], "give them with --from FILE…"),
         (&["tui", "--from", "b.jsonl", "--run", "0", "--seed", "5"][..], "cannot be used with"),
         (&["tui", "--from", "b.jsonl", "--run", "0", "--memory", "cll"][..], "cannot be used with"),
@@ -485,7 +489,9 @@ fn tui_atlas_checks_everything_before_the_terminal_and_refuses_its_options_with_
         (&["--layer", "0"][..], true),
         (&[][..], false),
     ] {
-        for files in [&["ll.jsonl", "cll.jsonl"][..], &["empty.jsonl"][..], &["ll.jsonl"][..]] {
+        for files in
+            [&["ll.jsonl", "cll.jsonl"][..], &["empty.jsonl"][..], &["ll.jsonl", "ll.jsonl"][..], &["ll.jsonl"][..]]
+        {
             let tui: Vec<&str> = ["tui", "--from"].iter().chain(files).chain(args).copied().collect();
             let atlas: Vec<&str> = ["atlas"].iter().chain(files).chain(args).copied().collect();
             let ((code, stderr), (atlas_code, atlas_stderr)) = (run(&tui), run(&atlas));
@@ -498,9 +504,17 @@ fn tui_atlas_checks_everything_before_the_terminal_and_refuses_its_options_with_
             }
         }
     }
+    // The same run twice is refused as `cll atlas` refuses it, and kept once with --dedupe.
+    let (code, stderr) = run(&["tui", "--from", "ll.jsonl", "ll.jsonl", "--dedupe"]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("the first is kept") && stderr.contains("the lab needs a terminal"), "{stderr}");
     for (args, message) in [
-        (&["--run", "0", "--subtask", "lo"][..], "--subtask and --layer choose what the atlas of --from FILE… shows"),
-        (&["--line", "1", "--layer", "2"][..], "--subtask and --layer choose what the atlas"),
+        (
+            &["--run", "0", "--subtask", "lo"][..],
+            "--subtask, --layer and --dedupe choose what the atlas of --from FILE… shows",
+        ),
+        (&["--run", "0", "--dedupe"][..], "--subtask, --layer and --dedupe choose what the atlas"),
+        (&["--line", "1", "--layer", "2"][..], "--subtask, --layer and --dedupe choose what the atlas"),
         (&["cll.jsonl", "--run", "0"][..], "--run and --line open a run of one batch file, and --from names 2"),
         (&["--run", "0", "--at", "drop"][..], "--at explains the event --event K opens"),
         (&["--at", "now"][..], "drop, lowest"),

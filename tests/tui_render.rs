@@ -589,6 +589,14 @@ fn the_atlas_screen_of_lotz_20_ea_ll_and_cll() {
         let mut screen = ui::atlas::AtlasScreen::new(heading).with_color(false);
         screen.update(AtlasAction::Built(Box::new(atlas.clone())));
         settings().bind(|| snap_atlas(&format!("lotz-20_ea_{memory}"), &screen));
+        if memory == "ll" {
+            // `?`: the screen's keys and what its columns mean, over the table.
+            let mut help = screen.clone();
+            help.update(AtlasAction::Help);
+            settings().bind(|| snap_atlas("help", &help));
+            let frame = text(&atlas_screen(&help, 80, 24));
+            assert!(frame.contains("Atlas help") && frame.contains("Backspace back to the atlas"), "{frame}");
+        }
         let frame = text(&atlas_screen(&screen, 160, 48));
         assert!(frame.contains("Forgetting atlas · lotz-20 · ea"), "{frame}");
         assert_eq!(frame.contains("in LTM"), memory == "cll", "{frame}");

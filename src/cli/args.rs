@@ -105,6 +105,10 @@ pub enum Command {
         /// The atlas (--from without --run): only drops during this layer (1-based).
         #[arg(long)]
         layer: Option<usize>,
+        /// The atlas (--from without --run): keep the first of records that hold the same run
+        /// twice (with a warning) instead of refusing the files.
+        #[arg(long)]
+        dedupe: bool,
     },
     /// Run a scenario to its end and print the scores at every layer end.
     Run {

@@ -42,8 +42,8 @@ pub fn run(cli: Cli, out: &mut impl Write) -> Result<()> {
             }
             tui(cli.scenario.as_deref(), Some(&cli.choices))
         }
-        Some(Command::Tui { scenario, choices, from, run, line, event, at, subtask, layer }) => {
-            let lab = tui::TuiChoices { from, run, line, event, at, subtask, layer };
+        Some(Command::Tui { scenario, choices, from, run, line, event, at, subtask, layer, dedupe }) => {
+            let lab = tui::TuiChoices { from, run, line, event, at, subtask, layer, dedupe };
             if lab.from.is_empty() && !lab.is_bare() {
                 lab.refused_without_from()
             } else if lab.from.is_empty() {

@@ -16,6 +16,7 @@ pub struct TuiChoices {
     pub at: Option<crate::experiment::explain::At>,
     pub subtask: Option<String>,
     pub layer: Option<usize>,
+    pub dedupe: bool,
 }
 
 impl TuiChoices {
@@ -27,13 +28,14 @@ impl TuiChoices {
             && self.at.is_none()
             && self.subtask.is_none()
             && self.layer.is_none()
+            && !self.dedupe
     }
 
     pub fn refused_without_from(&self) -> Result<()> {
         Err(Error::Usage(if self.run.is_some() || self.line.is_some() || self.event.is_some() {
             "--run, --line and --event open a run of a batch file: give it with --from FILE".into()
         } else {
-            "--subtask, --layer and --at choose what the forgetting atlas of batch files shows: give them with --from FILE…"
+            "--subtask, --layer, --at and --dedupe choose what the forgetting atlas of batch files shows: give them with --from FILE…"
                 .into()
         }))
     }
@@ -54,11 +56,11 @@ impl TuiChoices {
                 ));
             }
             let request = atlas::Request { subtask: self.subtask, layer: self.layer, at, threads: None };
-            return crate::ui::atlas::run_atlas(&self.from, &request);
+            return crate::ui::atlas::run_atlas(&self.from, &request, self.dedupe);
         };
-        if self.subtask.is_some() || self.layer.is_some() {
+        if self.subtask.is_some() || self.layer.is_some() || self.dedupe {
             return Err(Error::Usage(
-                "--subtask and --layer choose what the atlas of --from FILE… shows; with --run or --line a run opens (at --event K)"
+                "--subtask, --layer and --dedupe choose what the atlas of --from FILE… shows; with --run or --line a run opens (at --event K)"
                     .into(),
             ));
         }

@@ -368,10 +368,10 @@ where
 
 /// `cll tui --from FILE…` without `--run`: the atlas of the files' runs in the terminal. Every
 /// check (the files, their records, the subtask and layer) is made before the terminal is taken.
-pub fn run_atlas(files: &[String], request: &atlas::Request) -> Result<()> {
+pub fn run_atlas(files: &[String], request: &atlas::Request, dedupe: bool) -> Result<()> {
     use std::io::Write;
     crate::ui::hangup::watch();
-    let (records, warnings) = crate::experiment::record::read_records(files, false)?;
+    let (records, warnings) = crate::experiment::record::read_records(files, dedupe)?;
     for warning in warnings {
         let _ = writeln!(std::io::stderr(), "warning: {warning}");
     }

@@ -1004,6 +1004,14 @@ fn enter_on_an_atlas_state_opens_its_strongest_run_on_its_pair() {
         let state = built.states[2].clone();
         assert_eq!(explorer.screen().selected_state(), Some(&state));
         explorer.handle(&key(KeyCode::Enter));
+        // Never silent: the replay that finds the run's events says so before its first slice.
+        let opening = explorer.screen().opening().cloned().expect("the run is being opened");
+        assert_eq!((opening.run, opening.event, opening.done), (state.strongest.source.run, state.strongest.event, 0));
+        let mut terminal = ratatui::Terminal::new(ratatui::backend::TestBackend::new(80, 24)).unwrap();
+        terminal.draw(|f| explorer.draw(f)).unwrap();
+        let frame = format!("{}", terminal.backend());
+        let told = format!("opening run {} at event {}: replaying", opening.run, opening.event);
+        assert!(frame.lines().last().unwrap().contains(&told), "{frame}");
         for _ in 0..10 {
             explorer.take_news();
             explorer.tick(std::time::Instant::now());

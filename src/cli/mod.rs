@@ -9,6 +9,7 @@ use std::path::Path;
 mod args;
 mod generated;
 mod output;
+mod tui;
 
 pub use args::{
     BootstrapKind, CheckCommand, Choices, Cli, Command, Common, DEFAULT_SCENARIO, ExplainFormat, Format, LabChoices,
@@ -41,15 +42,16 @@ pub fn run(cli: Cli, out: &mut impl Write) -> Result<()> {
             }
             tui(cli.scenario.as_deref(), Some(&cli.choices))
         }
-        Some(Command::Tui { scenario, choices, from, run, line, event, at }) => match (from, run, line) {
-            (Some(file), Some(run), None) => crate::ui::run_from(Path::new(&file), Pick::Run(run), event, at),
-            (Some(file), None, Some(l)) => crate::ui::run_from(Path::new(&file), Pick::Line(l as usize), event, at),
-            (Some(_), None, None) => Err(Error::Usage("--from needs the run to open: --run I or --line L".into())),
-            (None, ..) if run.is_some() || line.is_some() || event.is_some() => Err(Error::Usage(
-                "--run, --line and --event open a run of a batch file: give it with --from FILE".into(),
-            )),
-            _ => tui(scenario.as_deref(), Some(&choices)),
-        },
+        Some(Command::Tui { scenario, choices, from, run, line, event, at, subtask, layer, dedupe }) => {
+            let lab = tui::TuiChoices { from, run, line, event, at, subtask, layer, dedupe };
+            if lab.from.is_empty() && !lab.is_bare() {
+                lab.refused_without_from()
+            } else if lab.from.is_empty() {
+                tui(scenario.as_deref(), Some(&choices))
+            } else {
+                lab.open()
+            }
+        }
         Some(Command::Run { scenario, choices, episodes, format }) => {
             let mut lab = Lab::open(&scenario, &choices.overrides(episodes))?;
             lab.run_to_end();

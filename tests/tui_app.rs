@@ -1140,9 +1140,11 @@ fn an_atlas_told_to_stop_starts_no_run() {
     let request = atlas::Request { subtask: None, layer: None, at: At::Lowest, threads: Some(1) };
     let prepared = atlas::prepare(&records, &request).unwrap();
     let mut told = 0;
-    let e = prepared.build(&mut |_, _, _, _| told += 1, &std::sync::atomic::AtomicBool::new(true)).unwrap_err();
+    // Told once, before the first run (0 done); no run done after it.
+    let e =
+        prepared.build(&mut |done, _, _, _| told += 1 + done, &std::sync::atomic::AtomicBool::new(true)).unwrap_err();
     assert!(e.to_string().contains("stopped before its end"), "{e}");
-    assert_eq!(told, 0);
+    assert_eq!(told, 1);
     // The screen's worker: its progress comes as news, the atlas at the end.
     let mut explorer =
         cll_lab::ui::atlas::Explorer::start(prepared, Budget::Unlimited { episodes_per_tick: 1 }).unwrap();

@@ -223,6 +223,12 @@ pub(crate) fn at_event(
     k: usize,
     at: crate::experiment::explain::At,
 ) -> Result<App> {
+    open_event(&mut app, path, run, k, at)?;
+    Ok(app)
+}
+
+/// [`at_event`] in place.
+fn open_event(app: &mut App, path: &std::path::Path, run: u64, k: usize, at: crate::experiment::explain::At) -> Result<()> {
     let n = app.listed_events().len();
     if k == 0 || k > n {
         return Err(Error::Usage(match n {
@@ -242,39 +248,81 @@ pub(crate) fn at_event(
     if at == crate::experiment::explain::At::Drop {
         app.update(Action::EventMoment);
     }
-    Ok(app)
+    Ok(())
 }
 
-/// [`open_from`] in the terminal.
+/// [`open_from`] in the terminal. The lab opens at once on the run's start and replays it to
+/// its end in its own slices (the status line tells the episode; `q`, `?` and a resize are
+/// answered meanwhile, other keys wait), then opens the event as [`open_from`] does.
 pub fn run_from(
     path: &std::path::Path,
     pick: Pick,
     event: Option<usize>,
     at: crate::experiment::explain::At,
 ) -> Result<()> {
-    // From the start: a replay to `--event` can take minutes before the lab opens.
     hangup::watch();
-    let told = std::io::stderr().is_terminal();
-    let mut last: Option<Instant> = None;
-    // A terminal that refuses the line went away: the lab ends as on a hang-up, never panics.
-    let say = |text: &str| {
-        use std::io::Write;
-        if write!(std::io::stderr(), "{text}").is_err() {
-            crate::interrupt::end_as(signal_hook::consts::SIGHUP);
-        }
-    };
-    // Never silent: the replay's progress on stderr, at once and four times a second.
-    let tell = |done: u64, total: u64| {
-        if told && last.is_none_or(|t| t.elapsed() >= Duration::from_millis(250)) {
-            last = Some(Instant::now());
-            say(&format!("\rreplaying the run to find its forgetting events: episode {done} of {total}\x1b[K"));
-        }
-    };
-    let app = open_from_telling(path, pick, event, at, tell);
-    if told && event.is_some() {
-        say("\r\x1b[K");
+    let (mut app, run) = reopened(path, pick)?;
+    let opening = event.map(|k| Opening { path: path.to_path_buf(), run, k, at });
+    if opening.is_some() {
+        app.update(Action::Jump(app.lead().setup().total_episodes()));
     }
-    run_app(app?.with_budget(Budget::Clock(app::SLICE)))
+    in_terminal(move |terminal, events, area| {
+        let mut app = app.with_color(color_wanted());
+        app.update(Action::Resize(area.width, area.height));
+        opening_loop(terminal, &mut app, events, opening)
+    })
+}
+
+/// The event a lab opened on a batch's run goes to once its replay is done.
+struct Opening {
+    path: std::path::PathBuf,
+    run: u64,
+    k: usize,
+    at: crate::experiment::explain::At,
+}
+
+/// [`event_loop`] while the lab replays its run to open `opening`'s event: only quitting, the
+/// help and a resize are taken until then; an event the run does not have ends the lab with
+/// the message `cll explain --from` gives.
+fn opening_loop<B: Backend>(
+    terminal: &mut Terminal<B>,
+    app: &mut App,
+    events: &mut impl Events,
+    opening: Option<Opening>,
+) -> Result<()>
+where
+    B::Error: std::error::Error + Send + Sync + 'static,
+{
+    while let Some(o) = &opening {
+        if app.goal().is_none() {
+            open_event(app, &o.path, o.run, o.k, o.at)?;
+            break;
+        }
+        if let Some(area) = take_request(terminal, events)? {
+            app.update(Action::Resize(area.width, area.height));
+        }
+        let vm = ViewModel::build(app);
+        terminal
+            .draw(|frame| render::draw(frame, &vm))
+            .map_err(|e| Error::io("drawing the lab")(std::io::Error::other(e)))?;
+        if app.quit() {
+            return Ok(());
+        }
+        while let Some(mut event) = events.next(Duration::ZERO).map_err(Error::io("reading the terminal"))? {
+            if let Event::Resize(w, h) = event {
+                let (w, h) = resized(terminal, w, h)?;
+                event = Event::Resize(w, h);
+            }
+            match action_of(&event, app) {
+                Some(action @ (Action::Quit | Action::Help | Action::Close | Action::Resize(..))) => app.update(action),
+                _ => {}
+            }
+        }
+        if !app.quit() {
+            app.update(Action::Tick);
+        }
+    }
+    event_loop(terminal, app, events)
 }
 
 /// Opens a walkthrough of a lesson in the terminal.

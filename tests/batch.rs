@@ -397,7 +397,7 @@ fn final_task_comparison(files: &[&Path]) -> serde_json::Value {
 }
 
 #[test]
-fn report_pairs_conditions_only_when_every_run_seed_matches() {
+fn report_pairs_conditions_on_the_run_seeds_they_share() {
     let d = dir("design");
     let (ll, cll_same, cll_other) = (d.join("ll.jsonl"), d.join("cll.jsonl"), d.join("cll9.jsonl"));
     batch(&ll, &["--memory", "ll"]);
@@ -418,15 +418,27 @@ fn report_pairs_conditions_only_when_every_run_seed_matches() {
     assert_eq!(paired["mean_difference_95"]["method"], "BCa bootstrap resampling pairs");
     assert_eq!(paired["probability_of_improvement_over"], "pairs");
 
-    for files in [[ll.as_path(), cll_other.as_path()], [ll.as_path(), half_same.as_path()]] {
-        let unpaired = final_task_comparison(&files);
-        assert_eq!(unpaired["design"], "unpaired", "{files:?}");
-        assert_eq!(unpaired["tests"][0]["test"], "Welch t");
-        assert_eq!(unpaired["tests"][0]["headline"], true);
-        assert_eq!(unpaired["probability_of_improvement_over"], "all pairs of runs");
-    }
+    let unpaired = final_task_comparison(&[&ll, &cll_other]);
+    assert_eq!((unpaired["design"].as_str(), unpaired["n_pairs"].as_u64()), (Some("unpaired"), Some(0)));
+    assert_eq!(unpaired["design_words"], "unpaired (run seeds differ)");
+    assert_eq!(unpaired["tests"][0]["test"], "Welch t");
+    assert_eq!(unpaired["tests"][0]["headline"], true);
+    assert_eq!(unpaired["probability_of_improvement_over"], "all pairs of runs");
+    assert_eq!(unpaired["effect_sizes"][0]["name"], "hedges_g");
+    // An LL batch against a CLL shard of the same base seed shares three seeds: paired on
+    // them, with the LL runs left out said so, never called different seeds.
+    let shard = final_task_comparison(&[&ll, &half_same]);
+    assert_eq!((shard["design"].as_str(), shard["n_pairs"].as_u64()), (Some("paired_on_run_seed"), Some(3)), "{shard}");
+    assert_eq!(shard["design_words"], "paired on 3 shared run seeds (3 of b's 6 runs left out)");
+    assert_eq!((shard["n_a"].as_u64(), shard["n_b"].as_u64()), (Some(3), Some(6)));
+    assert_eq!(shard["tests"][0]["test"], "paired t");
+    assert_eq!(shard["tests"][0]["df"], 2.0, "df from the 3 pairs");
+    // Half the CLL runs of the same base seed and half of another: paired on the shared half.
     let mixed = final_task_comparison(&[&ll, &half_same, &half_other]);
-    assert_eq!((mixed["design"].as_str(), mixed["n_a"].as_u64()), (Some("unpaired"), Some(6)), "{mixed}");
+    assert_eq!((mixed["n_pairs"].as_u64(), mixed["n_a"].as_u64()), (Some(3), Some(6)), "{mixed}");
+    assert_eq!(mixed["design_words"], "paired on 3 shared run seeds (3 of a's 6 runs and 3 of b's 6 runs left out)");
+    let md = stdout_of(&["report", ll.to_str().unwrap(), half_same.to_str().unwrap()]);
+    assert!(md.contains("| paired on 3 shared run seeds (3 of b's 6 runs left out) | 3 pairs of 3 / 6 |"), "{md}");
 
     // Percentile intervals only when asked, and said so.
     let json: serde_json::Value = serde_json::from_str(&stdout_of(&[
@@ -576,5 +588,163 @@ fn report_markdown_cleans_names_from_records_and_json_keeps_them_exact() {
     let json: serde_json::Value =
         serde_json::from_str(&stdout_of(&["report", edited.to_str().unwrap(), "--format", "json"])).unwrap();
     assert_eq!(json["conditions"][0]["layers"][0]["name"], hostile);
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+/// `cll batch lotz-8 --runs N --learner L --memory M EXTRA` into `out`.
+fn lotz_batch(out: &Path, runs: &str, learner: &str, memory: &str, extra: &[&str]) {
+    let mut args = vec!["batch", "lotz-8", "--runs", runs, "--learner", learner, "--memory", memory];
+    args.extend(["--out", out.to_str().unwrap()]);
+    args.extend(extra);
+    let (code, stderr) = cll(&args);
+    assert_eq!(code, 0, "{stderr}");
+}
+
+fn report_json(files: &[&Path]) -> serde_json::Value {
+    let mut args = vec!["report"];
+    args.extend(files.iter().map(|f| f.to_str().unwrap()));
+    args.extend(["--format", "json"]);
+    serde_json::from_str(&stdout_of(&args)).unwrap()
+}
+
+#[test]
+fn report_says_what_happened_where_an_interval_would_have_no_width() {
+    let d = dir("degenerate");
+    // The EA with T = 0 repeats LL run by run: every difference is 0.
+    let (ll, same) = (d.join("ll.jsonl"), d.join("t0.jsonl"));
+    lotz_batch(&ll, "30", "ea", "ll", &[]);
+    lotz_batch(&same, "30", "ea", "cll", &["--set", "ltm_probability=0"]);
+    let json = report_json(&[&ll, &same]);
+    for c in json["comparisons"].as_array().unwrap() {
+        assert!(c["mean_difference_95"].is_null(), "{c}");
+        assert_eq!(c["no_interval_because"]["mean_difference_95"], "all 30 differences are 0", "{c}");
+        assert_eq!(c["no_interval_because"]["probability_of_improvement_95"], "all 30 differences are 0");
+        assert_eq!(c["probability_of_improvement"], 0.5);
+        assert_eq!(c["no_test_because"], "all 30 differences are 0: no spread to test against");
+        assert!(c["tests"].as_array().unwrap().iter().all(|t| !t["headline"].as_bool().unwrap()), "{c}");
+    }
+    let md = stdout_of(&["report", ll.to_str().unwrap(), same.to_str().unwrap()]);
+    assert!(md.contains("0.0000 (no interval: all 30 differences are 0)"), "{md}");
+    assert!(!md.contains("[0.0000, 0.0000]") && !md.contains("[0.5000, 0.5000]"), "{md}");
+
+    // Q-learning's LL reaches the ceiling (16) in every run, its CLL in most: IQM 16 for both.
+    let (q_ll, q_cll) = (d.join("q-ll.jsonl"), d.join("q-cll.jsonl"));
+    lotz_batch(&q_ll, "30", "q", "ll", &[]);
+    lotz_batch(&q_cll, "30", "q", "cll", &[]);
+    let json = report_json(&[&q_ll, &q_cll]);
+    let conditions = json["conditions"].as_array().unwrap();
+    let of = |memory: &str| conditions.iter().find(|c| c["condition"]["memory"] == memory).unwrap();
+    assert_eq!(of("ll")["final_scores"]["runs_sd"], 0.0);
+    assert!(of("ll")["final_iqm_95"].is_null());
+    assert_eq!(of("ll")["no_interval_because"]["final_iqm_95"], "all 30 runs score 16");
+    assert!(of("cll")["final_scores"]["runs_sd"].as_f64().unwrap() > 1.0, "CLL varies: {}", of("cll"));
+    assert_eq!(
+        of("cll")["no_interval_because"]["final_iqm_95"],
+        "every bootstrap resample gives 16: no spread to bound"
+    );
+    // Layers halt: no run-averaged curve, and the forgetting table says why in every row.
+    let md = stdout_of(&["report", q_ll.to_str().unwrap(), q_cll.to_str().unwrap()]);
+    for c in conditions {
+        assert!(c["forgetting"].is_null());
+        assert!(c["no_forgetting_curve_because"].as_str().unwrap().contains("a layer halted early"), "{c}");
+        assert_eq!(c["mfm_even_per_run"]["n"], 30);
+    }
+    assert_eq!(
+        md.matches("| 30 | – (no run-averaged curve: its runs' layers ran different numbers").count(),
+        2,
+        "{md}"
+    );
+
+    // One run, two runs: no interval, no test, and the report says which.
+    for (runs, interval, test) in [
+        ("1", "n = 1 pairs: too few for an interval", Some("n = 1 pairs: no test")),
+        ("2", "n = 2 pairs: too few for an interval", None),
+    ] {
+        let (a, b) = (d.join(format!("ll{runs}.jsonl")), d.join(format!("cll{runs}.jsonl")));
+        lotz_batch(&a, runs, "q", "ll", &[]);
+        lotz_batch(&b, runs, "q", "cll", &[]);
+        let json = report_json(&[&a, &b]);
+        let c = &json["comparisons"][0];
+        assert_eq!(c["n_pairs"].as_u64(), Some(runs.parse().unwrap()));
+        assert_eq!(c["no_interval_because"]["mean_difference_95"], interval, "{c}");
+        if let Some(test) = test {
+            assert_eq!(c["no_test_because"], test, "{c}");
+        }
+        let condition = &json["conditions"][0];
+        assert_eq!(
+            condition["no_interval_because"]["final_iqm_95"],
+            format!("n = {runs}: too few runs for an interval")
+        );
+        assert!(json["transfer"][0]["jumpstart_95"].is_null());
+        assert_eq!(json["transfer"][0]["no_interval_because"]["jumpstart_95"], interval);
+    }
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
+fn transfer_on_a_scenario_whose_layers_halt_uses_every_run_aligned_by_layer() {
+    let d = dir("halting-transfer");
+    let (ll, cll_file) = (d.join("q-ll.jsonl"), d.join("q-cll.jsonl"));
+    lotz_batch(&ll, "30", "q", "ll", &[]);
+    lotz_batch(&cll_file, "30", "q", "cll", &[]);
+    let json = report_json(&[&ll, &cll_file]);
+    let t = &json["transfer"][0];
+    assert_eq!((t["n_cll"].as_u64(), t["n_ll"].as_u64(), t["n_pairs"].as_u64()), (Some(30), Some(30), Some(30)), "{t}");
+    assert_eq!(t["design_words"], "paired on run seed");
+    // Every run's final layer from its own start: the longest is compared, the others held.
+    let records: Vec<serde_json::Value> = [&ll, &cll_file]
+        .iter()
+        .flat_map(|f| {
+            std::fs::read_to_string(f).unwrap().lines().map(|l| serde_json::from_str(l).unwrap()).collect::<Vec<_>>()
+        })
+        .collect();
+    let finals: Vec<u64> =
+        records.iter().map(|r| r["layers"].as_array().unwrap().last().unwrap()["episodes"].as_u64().unwrap()).collect();
+    let longest = *finals.iter().max().unwrap();
+    assert!(finals.iter().any(|&e| e != longest), "some final layers halted earlier: {finals:?}");
+    assert_eq!(t["episodes"].as_u64(), Some(longest));
+    assert_eq!(t["halted_runs"].as_u64(), Some(finals.iter().filter(|&&e| e < longest).count() as u64));
+    let md = stdout_of(&["report", ll.to_str().unwrap(), cll_file.to_str().unwrap()]);
+    assert!(md.contains("| paired on run seed | 30 pairs |"), "{md}");
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
+fn a_comparisons_holm_family_is_its_question_not_the_files_beside_it() {
+    let d = dir("family");
+    let (ll, cll_file) = (d.join("ll.jsonl"), d.join("cll.jsonl"));
+    batch(&ll, &["--memory", "ll", "--learner", "q"]);
+    batch(&cll_file, &["--memory", "cll", "--learner", "q"]);
+    let (lotz_ll, lotz_cll) = (d.join("lotz-ll.jsonl"), d.join("lotz-cll.jsonl"));
+    lotz_batch(&lotz_ll, "6", "q", "ll", &[]);
+    lotz_batch(&lotz_cll, "6", "q", "cll", &[]);
+    let holm = |json: &serde_json::Value| -> Vec<(String, serde_json::Value, serde_json::Value)> {
+        json["comparisons"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|c| c["a"]["scenario"] == "uav-quick")
+            .map(|c| {
+                let headline = c["tests"].as_array().unwrap().iter().find(|t| t["headline"] == true).unwrap();
+                (c["measure"].as_str().unwrap().to_string(), headline["p_holm"].clone(), c["holm_family_size"].clone())
+            })
+            .collect()
+    };
+    let alone = report_json(&[&ll, &cll_file]);
+    let beside = report_json(&[&ll, &cll_file, &lotz_ll, &lotz_cll]);
+    assert_eq!(holm(&alone).len(), 2);
+    assert_eq!(holm(&alone), holm(&beside));
+    assert!(holm(&alone).iter().all(|(_, p, m)| p.is_f64() && *m == 2), "{:?}", holm(&alone));
+    let families: Vec<&str> =
+        beside["multiplicity"]["families"].as_array().unwrap().iter().map(|f| f["name"].as_str().unwrap()).collect();
+    assert_eq!(families, ["lotz-8 q", "uav-quick q"]);
+    // Only the headline test is adjusted; the others are unadjusted sensitivity checks.
+    for c in beside["comparisons"].as_array().unwrap() {
+        for t in c["tests"].as_array().unwrap().iter().filter(|t| t["headline"] == false) {
+            assert!(t["p_holm"].is_null(), "{t}");
+        }
+    }
+    let md = stdout_of(&["report", ll.to_str().unwrap(), cll_file.to_str().unwrap()]);
+    assert!(md.contains("(uav-quick q, m = 2)") && md.contains("Families: uav-quick q: m = 2."), "{md}");
     std::fs::remove_dir_all(&d).unwrap();
 }

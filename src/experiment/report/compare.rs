@@ -1,29 +1,25 @@
-//! Comparisons of two conditions on one measure. The design comes first: when every run of one
-//! condition has the seed of the run at the same place in the other (common random numbers, as
-//! `cll batch` gives runs of one base seed), the runs are compared pair by pair; otherwise as
-//! independent samples. Each procedure's p-values are then Holm-adjusted over the report's
-//! comparisons.
+//! Comparisons of two conditions on one measure. The design comes first: runs that share their
+//! seed (common random numbers, as `cll batch` gives runs of one base seed) are compared pair by
+//! pair, on the seeds they share; runs that share none as independent samples. Each comparison
+//! has standardised effect sizes beside its tests; its headline test is Holm-adjusted over its
+//! family (`family.rs`).
 
 use serde::Serialize;
 
+use super::intervals::{self, NoInterval, keep};
+use super::pairing::{Pairing, pair};
 use super::tables::{Condition, ConditionReport, Design, Interval};
 use crate::metrics::stats::{self, BootstrapMethod};
-
-/// Paired on run seed exactly when both measures come from the same runs, in run order, with
-/// one seed each, and those seeds are equal place by place.
-pub fn design_of(a: &Sample, b: &Sample) -> Design {
-    let whole = |s: &Sample| s.values.len() == s.seeds.len();
-    if whole(a) && whole(b) && stats::paired_by_seed(a.seeds, b.seeds) {
-        Design::PairedOnRunSeed
-    } else {
-        Design::Unpaired
-    }
-}
 
 /// A measure's values of one condition, with its runs' seeds (in run order).
 pub struct Sample<'a> {
     pub values: &'a [f64],
     pub seeds: &'a [u64],
+}
+
+/// How the runs of two samples are compared.
+pub fn pairing_of(a: &Sample, b: &Sample) -> Pairing {
+    pair(a.seeds, a.values.len(), b.seeds, b.values.len())
 }
 
 /// The procedures a comparison may use, by the names the report prints.
@@ -32,8 +28,13 @@ pub const WILCOXON: &str = "Wilcoxon signed-rank";
 pub const WELCH_T: &str = "Welch t";
 pub const PAPER_Z: &str = "z-test as the paper computes it";
 
-/// One test of a comparison: `p_holm` is its p-value adjusted over every comparison of the
-/// report that made the same test.
+/// The two estimands printed as "P(a > b)".
+pub const PER_PAIR: &str = "P(a_i > b_i) + ½ P(a_i = b_i) over the pairs of one seed";
+pub const ALL_RUN_PAIRS: &str =
+    "P(a > b) + ½ P(a = b) over all n_a × n_b pairs of runs (rliable's probability of improvement)";
+
+/// One test of a comparison. Only the headline test is adjusted (over its Holm family); the
+/// others are unadjusted sensitivity checks, `p_holm` null.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct NamedTest {
     pub test: &'static str,
@@ -41,35 +42,21 @@ pub struct NamedTest {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub df: Option<f64>,
     pub p: f64,
-    pub p_holm: f64,
+    pub p_holm: Option<f64>,
     /// The test the report leads with: the paired t-test when paired, Welch's otherwise.
     pub headline: bool,
 }
 
-/// How an interval was found, in the words JSON and CSV print.
-pub fn method_words(method: BootstrapMethod, design: Design) -> &'static str {
-    match (method, design) {
-        (BootstrapMethod::Bca, Design::PairedOnRunSeed) => "BCa bootstrap resampling pairs",
-        (BootstrapMethod::Bca, Design::Unpaired) => "BCa bootstrap resampling each condition on its own",
-        (BootstrapMethod::Percentile, Design::PairedOnRunSeed) => "percentile bootstrap resampling pairs",
-        (BootstrapMethod::Percentile, Design::Unpaired) => "percentile bootstrap resampling each condition on its own",
-    }
-}
-
-/// The 95 % bootstrap interval of `statistic` of the values `a` and `b`: the pairs resampled
-/// when paired, each sample on its own otherwise.
-pub fn bootstrap_interval(
-    design: Design,
-    method: BootstrapMethod,
-    a: &[f64],
-    b: &[f64],
-    statistic: impl Fn(&[f64], &[f64]) -> f64,
-) -> Option<Interval> {
-    let bounds = match design {
-        Design::PairedOnRunSeed => stats::paired_bootstrap_ci_of(a, b, &statistic, method),
-        Design::Unpaired => stats::stratified_bootstrap_ci(&[a, b], |s| statistic(s[0], s[1]), method),
-    };
-    bounds.map(|(low, high)| Interval { method: method_words(method, design), low, high })
+/// A standardised effect size with its 95 % bootstrap interval, resampled by the design.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct EffectSize {
+    /// `d_z`, `d_av` (paired) or `hedges_g` (unpaired); docs/metrics.md.
+    pub name: &'static str,
+    pub value: Option<f64>,
+    pub interval_95: Option<Interval>,
+    /// Why there is no value or no interval.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub no_interval_because: Option<String>,
 }
 
 /// A test of condition `a` against condition `b` on one measure.
@@ -79,19 +66,41 @@ pub struct Comparison {
     pub a: Condition,
     pub b: Condition,
     pub design: Design,
+    /// The design in words, with the runs pairing left out.
+    pub design_words: String,
+    /// Runs of each condition with the measure.
     pub n_a: usize,
     pub n_b: usize,
-    /// mean(a) − mean(b); when paired, also the mean of the differences.
+    /// Pairs compared (0 when unpaired); the paired statistics are over these.
+    pub n_pairs: usize,
+    /// mean(a) − mean(b) over the values compared (the pairs, when paired).
     pub mean_difference: f64,
     pub mean_difference_95: Option<Interval>,
-    /// P(a > b) + ½ P(a = b): over the pairs when paired, over all pairs of runs otherwise.
+    /// P(a > b) + ½ P(a = b) by `probability_of_improvement_estimand`.
     pub probability_of_improvement: f64,
     pub probability_of_improvement_over: &'static str,
+    pub probability_of_improvement_estimand: &'static str,
     pub probability_of_improvement_95: Option<Interval>,
     /// Pearson's r of the pairs, when paired: how much pairing removes.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub pair_correlation: Option<f64>,
+    pub effect_sizes: Vec<EffectSize>,
     pub tests: Vec<NamedTest>,
+    /// Why the headline test could not be made.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub no_test_because: Option<String>,
+    /// The Holm family of the headline test (its scenario and learner) and its size.
+    pub holm_family: String,
+    pub holm_family_size: usize,
+    /// The comparison of the family with the same values, counted once.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub identical_to: Option<String>,
+    /// Why an interval is absent, by its field.
+    #[serde(skip_serializing_if = "NoInterval::is_empty")]
+    pub no_interval_because: NoInterval,
+    /// The values compared (the pairs', when paired), to tell identical hypotheses.
+    #[serde(skip)]
+    pub(super) compared: (Vec<f64>, Vec<f64>),
 }
 
 impl Comparison {
@@ -103,14 +112,58 @@ impl Comparison {
     pub fn test(&self, name: &str) -> Option<&NamedTest> {
         self.tests.iter().find(|t| t.test == name)
     }
+
+    /// `measure: a vs b`.
+    pub fn title(&self) -> String {
+        format!("{}: {} vs {}", self.measure, self.a.label(), self.b.label())
+    }
 }
 
 fn named(test: &'static str, headline: bool, result: Option<stats::TestResult>) -> Option<NamedTest> {
-    result.map(|r| NamedTest { test, statistic: r.statistic, df: r.df, p: r.p, p_holm: r.p, headline })
+    result.map(|r| NamedTest { test, statistic: r.statistic, df: r.df, p: r.p, p_holm: None, headline })
+}
+
+/// Why the headline test of `x` against `y` cannot be made.
+fn no_test_because(design: Design, x: &[f64], y: &[f64]) -> String {
+    let constant = |v: &[f64]| v.iter().all(|&e| e == v[0]);
+    match design {
+        Design::PairedOnRunSeed => {
+            let d: Vec<f64> = x.iter().zip(y).map(|(a, b)| a - b).collect();
+            if d.len() < 2 {
+                format!("n = {} pairs: no test", d.len())
+            } else if constant(&d) {
+                format!("all {} differences are {}: no spread to test against", d.len(), intervals::short(d[0]))
+            } else {
+                format!("the {} differences are constant within rounding: no spread to test against", d.len())
+            }
+        }
+        Design::Unpaired if x.len() < 2 || y.len() < 2 => format!("n = {} and {}: no test", x.len(), y.len()),
+        Design::Unpaired => "both conditions constant (within rounding): no spread to test against".into(),
+    }
 }
 
 /// A statistic of two samples.
 type Statistic = fn(&[f64], &[f64]) -> f64;
+
+fn effect(
+    name: &'static str,
+    f: fn(&[f64], &[f64]) -> Option<f64>,
+    ctx: (Design, BootstrapMethod),
+    x: &[f64],
+    y: &[f64],
+) -> EffectSize {
+    let (design, method) = ctx;
+    let value = f(x, y);
+    let interval = match value {
+        None => Err("undefined: no spread (exactly or within rounding)".to_string()),
+        Some(_) => intervals::two_sample(design, method, x, y, |a, b| f(a, b).unwrap_or(f64::NAN)),
+    };
+    let (interval_95, no_interval_because) = match interval {
+        Ok(i) => (Some(i), None),
+        Err(why) => (None, Some(why)),
+    };
+    EffectSize { name, value, interval_95, no_interval_because }
+}
 
 /// Compares `x` (of `a`) with `y` (of `b`) by the design their seeds allow, with intervals by
 /// `method`.
@@ -121,140 +174,73 @@ pub fn compare(
     y: Sample,
     method: BootstrapMethod,
 ) -> Comparison {
-    let design = design_of(&x, &y);
-    let (x, y) = (x.values, y.values);
+    let pairing = pairing_of(&x, &y);
+    let design = pairing.design;
+    let (all_x, all_y) = (x.values, y.values);
+    let (x, y) = match design {
+        Design::PairedOnRunSeed => pairing.apply(all_x, all_y),
+        Design::Unpaired => (all_x.to_vec(), all_y.to_vec()),
+    };
     let paired = design == Design::PairedOnRunSeed;
     let mut tests = Vec::new();
     let difference = |a: &[f64], b: &[f64]| stats::mean(a) - stats::mean(b);
-    let (improvement, over, correlation): (Statistic, _, _) = if paired {
-        tests.extend(named(PAIRED_T, true, stats::paired_t_test(x, y)));
-        tests.extend(named(WILCOXON, false, stats::wilcoxon_signed_rank(x, y)));
-        // Beside the paired tests, what ignoring the pairing would give.
-        tests.extend(named(WELCH_T, false, stats::welch_t_test(x, y)));
-        (|a, b| stats::probability_of_improvement_paired(a, b).unwrap_or(f64::NAN), "pairs", stats::pearson_r(x, y))
+    let ctx = (design, method);
+    let (improvement, over, estimand, correlation, effect_sizes): (Statistic, _, _, _, _) = if paired {
+        tests.extend(named(PAIRED_T, true, stats::paired_t_test(&x, &y)));
+        tests.extend(named(WILCOXON, false, stats::wilcoxon_signed_rank(&x, &y)));
+        // Beside the paired tests, what ignoring the pairing would give (all runs).
+        tests.extend(named(WELCH_T, false, stats::welch_t_test(all_x, all_y)));
+        (
+            |a, b| stats::probability_of_improvement_paired(a, b).unwrap_or(f64::NAN),
+            "pairs",
+            PER_PAIR,
+            stats::pearson_r(&x, &y),
+            vec![effect("d_z", stats::cohens_dz, ctx, &x, &y), effect("d_av", stats::cohens_dav, ctx, &x, &y)],
+        )
     } else {
-        tests.extend(named(WELCH_T, true, stats::welch_t_test(x, y)));
-        (stats::probability_of_improvement, "all pairs of runs", None)
+        tests.extend(named(WELCH_T, true, stats::welch_t_test(&x, &y)));
+        (
+            stats::probability_of_improvement,
+            "all pairs of runs",
+            ALL_RUN_PAIRS,
+            None,
+            vec![effect("hedges_g", stats::hedges_g, ctx, &x, &y)],
+        )
     };
-    tests.extend(named(PAPER_Z, false, stats::z_test(x, y)));
+    tests.extend(named(PAPER_Z, false, stats::z_test(all_x, all_y)));
+    let no_test = tests.iter().all(|t| !t.headline).then(|| no_test_because(design, &x, &y));
+    let mut no_interval = NoInterval::new();
+    let probability = improvement(&x, &y);
+    let mean_difference_95 =
+        keep(&mut no_interval, "mean_difference_95", intervals::two_sample(design, method, &x, &y, difference));
+    let probability_of_improvement_95 = keep(
+        &mut no_interval,
+        "probability_of_improvement_95",
+        intervals::win_rate(design, method, (&x, &y), probability, improvement),
+    );
     Comparison {
         measure: measure.to_string(),
         a: a.condition.clone(),
         b: b.condition.clone(),
         design,
-        n_a: x.len(),
-        n_b: y.len(),
-        mean_difference: difference(x, y),
-        mean_difference_95: bootstrap_interval(design, method, x, y, difference),
-        probability_of_improvement: improvement(x, y),
+        design_words: pairing.words(),
+        n_a: all_x.len(),
+        n_b: all_y.len(),
+        n_pairs: pairing.n_pairs(),
+        mean_difference: difference(&x, &y),
+        mean_difference_95,
+        probability_of_improvement: probability,
         probability_of_improvement_over: over,
-        probability_of_improvement_95: bootstrap_interval(design, method, x, y, improvement),
+        probability_of_improvement_estimand: estimand,
+        probability_of_improvement_95,
         pair_correlation: correlation,
+        effect_sizes,
         tests,
-    }
-}
-
-/// How many tests a report made, and how their p-values were adjusted.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct Multiplicity {
-    pub comparisons: usize,
-    pub tests: usize,
-    pub adjustment: &'static str,
-}
-
-pub const HOLM_WORDS: &str = "Holm per test over the comparisons that made it";
-
-/// Sets every test's `p_holm`: each test's p-values adjusted together over the comparisons.
-pub fn adjust(comparisons: &mut [Comparison]) -> Multiplicity {
-    for name in [PAIRED_T, WILCOXON, WELCH_T, PAPER_Z] {
-        let places: Vec<(usize, usize)> = comparisons
-            .iter()
-            .enumerate()
-            .flat_map(|(c, cmp)| cmp.tests.iter().position(|t| t.test == name).map(|t| (c, t)))
-            .collect();
-        let raw: Vec<f64> = places.iter().map(|&(c, t)| comparisons[c].tests[t].p).collect();
-        for (&(c, t), adjusted) in places.iter().zip(stats::holm(&raw)) {
-            comparisons[c].tests[t].p_holm = adjusted;
-        }
-    }
-    Multiplicity {
-        comparisons: comparisons.len(),
-        tests: comparisons.iter().map(|c| c.tests.len()).sum(),
-        adjustment: HOLM_WORDS,
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn test(name: &'static str, p: f64) -> NamedTest {
-        NamedTest { test: name, statistic: 0.0, df: None, p, p_holm: p, headline: false }
-    }
-
-    #[test]
-    fn paired_only_when_every_value_has_its_seed_and_the_seeds_match() {
-        let (x, y) = ([0.1, 0.2, 0.3], [0.2, 0.1, 0.4]);
-        let sample = |values: &'static [f64], seeds: &'static [u64]| Sample { values, seeds };
-        let same = design_of(&Sample { values: &x, seeds: &[1, 2, 3] }, &Sample { values: &y, seeds: &[1, 2, 3] });
-        assert_eq!(same, Design::PairedOnRunSeed);
-        let one_differs =
-            design_of(&Sample { values: &x, seeds: &[1, 2, 3] }, &Sample { values: &y, seeds: &[1, 2, 4] });
-        assert_eq!(one_differs, Design::Unpaired);
-        // A run without the measure leaves its seed out of the pairing: no pairs then.
-        assert_eq!(design_of(&sample(&[0.1, 0.2], &[1, 2, 3]), &sample(&[0.1, 0.2], &[1, 2, 3])), Design::Unpaired);
-        assert_eq!(design_of(&sample(&[], &[]), &sample(&[], &[])), Design::Unpaired);
-    }
-
-    // The same values as `holm_matches_statsmodels`: multipletests([0.01, 0.04, 0.03], 'holm')
-    // → [0.03, 0.06, 0.06]; the z-tests of the same comparisons form their own family.
-    #[test]
-    fn each_test_is_adjusted_over_the_comparisons_that_made_it() {
-        let mut comparisons: Vec<Comparison> = [0.01, 0.04, 0.03]
-            .iter()
-            .map(|&p| Comparison {
-                measure: "final task".into(),
-                a: Condition {
-                    scenario: "s".into(),
-                    learner: crate::scenario::LearnerKind::Ea,
-                    memory: crate::scenario::MemoryKind::Cll,
-                    profile: crate::scenario::Profile::Paper,
-                    monolithic: false,
-                    scenario_hash: "h".into(),
-                    crate_version: "v".into(),
-                    settings: Vec::new(),
-                    distinguished_by: None,
-                },
-                b: Condition {
-                    scenario: "s".into(),
-                    learner: crate::scenario::LearnerKind::Ea,
-                    memory: crate::scenario::MemoryKind::Ll,
-                    profile: crate::scenario::Profile::Paper,
-                    monolithic: false,
-                    scenario_hash: "h".into(),
-                    crate_version: "v".into(),
-                    settings: Vec::new(),
-                    distinguished_by: None,
-                },
-                design: Design::PairedOnRunSeed,
-                n_a: 3,
-                n_b: 3,
-                mean_difference: 0.0,
-                mean_difference_95: None,
-                probability_of_improvement: 0.5,
-                probability_of_improvement_over: "pairs",
-                probability_of_improvement_95: None,
-                pair_correlation: None,
-                tests: vec![test(PAIRED_T, p), test(PAPER_Z, 0.5)],
-            })
-            .collect();
-        let m = adjust(&mut comparisons);
-        assert_eq!((m.comparisons, m.tests), (3, 6));
-        let holm: Vec<f64> = comparisons.iter().map(|c| c.test(PAIRED_T).unwrap().p_holm).collect();
-        for (got, want) in holm.iter().zip([0.03, 0.06, 0.06]) {
-            assert!((got - want).abs() < 1e-12, "{holm:?}");
-        }
-        assert!(comparisons.iter().all(|c| c.test(PAPER_Z).unwrap().p_holm == 1.0));
-        assert_eq!(comparisons[0].test(PAIRED_T).unwrap().p, 0.01, "raw p kept beside the adjusted");
+        no_test_because: no_test,
+        holm_family: String::new(),
+        holm_family_size: 0,
+        identical_to: None,
+        no_interval_because: no_interval,
+        compared: (x, y),
     }
 }

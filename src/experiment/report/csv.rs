@@ -92,10 +92,18 @@ impl Report {
         for t in &self.comparisons {
             let label = format!("{} vs {}", t.a.label(), t.b.label());
             let place = ["test", label.as_str(), "", t.measure.as_str()];
-            let design = t.design.words();
+            let design = t.design_words.as_str();
             out.row(place, "paired", f64::from(u8::from(t.design == Design::PairedOnRunSeed)), design);
             out.row(place, "n_a", t.n_a as f64, design);
             out.row(place, "n_b", t.n_b as f64, design);
+            out.row(place, "n_pairs", t.n_pairs as f64, design);
+            out.row(place, "holm_family_size", t.holm_family_size as f64, &t.holm_family);
+            for e in &t.effect_sizes {
+                if let Some(v) = e.value {
+                    out.row(place, e.name, v, "");
+                }
+                out.interval(place, e.name, &e.interval_95);
+            }
             out.row(place, "mean_difference", t.mean_difference, "");
             out.interval(place, "mean_difference", &t.mean_difference_95);
             let over = format!("over {}", t.probability_of_improvement_over);
@@ -110,7 +118,9 @@ impl Report {
                     out.row(place, "df", df, test.test);
                 }
                 out.row(place, "p", test.p, test.test);
-                out.row(place, "p_holm", test.p_holm, test.test);
+                if let Some(holm) = test.p_holm {
+                    out.row(place, "p_holm", holm, test.test);
+                }
                 out.row(place, "headline", f64::from(u8::from(test.headline)), test.test);
             }
         }
@@ -123,7 +133,11 @@ impl Report {
             for (name, value) in t.named() {
                 out.row(place, name, value, "run-averaged curves");
             }
-            out.row(place, "paired", f64::from(u8::from(t.design == Design::PairedOnRunSeed)), t.design.words());
+            out.row(place, "paired", f64::from(u8::from(t.design == Design::PairedOnRunSeed)), &t.design_words);
+            out.row(place, "n_cll", t.n_cll as f64, "");
+            out.row(place, "n_ll", t.n_ll as f64, "");
+            out.row(place, "n_pairs", t.n_pairs as f64, &t.design_words);
+            out.row(place, "episodes", t.episodes as f64, "");
             for (name, i) in [
                 ("jumpstart", &t.jumpstart_95),
                 ("asymptotic", &t.asymptotic_95),

@@ -2,7 +2,8 @@
 
 use serde::Serialize;
 
-use super::compare::{Comparison, Multiplicity};
+use super::compare::Comparison;
+use super::family::Multiplicity;
 use super::sweep::SweepSection;
 use super::tables::{ConditionReport, Transfer};
 

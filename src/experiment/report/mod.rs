@@ -3,19 +3,25 @@
 //! changes, and transfer metrics of CLL against LL. The Markdown and CSV forms are written by
 //! `markdown.rs` and `csv.rs`.
 
+mod cells;
 mod compare;
 mod csv;
 mod document;
+mod family;
+mod intervals;
 mod markdown;
+mod pairing;
 mod references;
 mod sweep;
+mod sweep_markdown;
 mod tables;
 mod transfer;
 mod worst;
 
 pub use crate::experiment::record::{Sourced, read_records};
-pub use compare::{Comparison, Multiplicity, NamedTest};
+pub use compare::{Comparison, EffectSize, NamedTest};
 pub use document::Report;
+pub use family::{Family, Multiplicity};
 pub use sweep::{AgainstReference, SweepAxis, SweepRow, SweepSection, number, path_of};
 pub use tables::{
     Condition, ConditionReport, ContinualRow, Design, ForgettingRow, Interval, LayerForgetting, LayerRow, PairsRow,
@@ -34,7 +40,7 @@ use super::record::BatchRecord;
 use crate::error::Result;
 use crate::fsio::{self, Replace};
 use crate::metrics::stats::{self, BootstrapMethod};
-use crate::metrics::{CurveMean, ForgettingSummary, MeanSd, forgetting_series};
+use crate::metrics::{CurveMean, ForgettingSummary, forgetting_series};
 use crate::named::Named;
 use crate::scenario::MemoryKind;
 
@@ -149,36 +155,41 @@ fn condition_report(condition: Condition, sourced: &[&Sourced], method: Bootstra
             r.outcome.layers.last().and_then(|l| l.scores.get(&final_subtask)).map(|v| (v, r.provenance.seed))
         })
         .unzip();
-    // Run-averaged curves, over the episodes every run has.
-    // One run's curve decoded at a time: summed into the average, and its own MFM-Even taken.
+    // Run-averaged curves, over the episodes every run has; one run's curve decoded at a time.
     let ids: Vec<String> = first.curve.series.iter().map(|s| s.subtask.clone()).collect();
     let length = first.curve.episodes;
-    let layer_positions: Option<Vec<usize>> =
-        first_layers.iter().map(|l| ids.iter().position(|id| *id == l.subtask)).collect();
     let mut mean = CurveMean::default();
-    let (mut mfm_per_run, mut mfm_seeds) = (Vec::new(), Vec::new());
-    let final_position = ids.iter().position(|id| *id == final_subtask);
-    let final_start = first_layers.iter().rev().skip(1).map(|l| l.episodes).sum::<u64>() as usize;
     let mut final_layer_runs = Vec::new();
-    // A run of another length (a layer halted early) has its own MFM-Even, but no place in the
-    // run-averaged curve.
-    for (c, seed, common) in
-        runs.iter().filter_map(|r| r.curve.decode().map(|c| (c, r.provenance.seed, r.curve.episodes == length)))
-    {
-        if common {
-            mean.add(&c);
-            if let Some(curve) = final_position.and_then(|j| c[j].get(final_start..)) {
-                final_layer_runs.push((seed, curve.to_vec()));
-            }
+    let mut same_length = true;
+    for r in &runs {
+        let Some(c) = r.curve.decode() else { continue };
+        // Each run's final layer from its own start: a layer that halted early moves it.
+        let layers = &r.outcome.layers;
+        let own_start = layers.iter().rev().skip(1).map(|l| l.episodes).sum::<u64>() as usize;
+        let own_subtask = layers.last().map(|l| l.subtask.as_str());
+        let position = r.curve.series.iter().position(|s| Some(s.subtask.as_str()) == own_subtask);
+        if let Some(curve) = position.and_then(|j| c.get(j)?.get(own_start..)) {
+            final_layer_runs.push((r.provenance.seed, curve.to_vec()));
         }
-        if let Some(positions) = &layer_positions {
-            let per_layer: Vec<&[f64]> = positions.iter().map(|&j| c[j].as_slice()).collect();
-            mfm_per_run.push(MeanSd::of(&forgetting_series(&per_layer).mfm_even).mean);
-            mfm_seeds.push(seed);
+        // A run of another length (a layer halted early) has no place in the run-averaged curve.
+        if r.curve.episodes == length {
+            mean.add(&c);
+        } else {
+            same_length = false;
         }
     }
-    // Runs of other lengths (a layer halted early) have no run-averaged curve.
+    // One source for MFM-Even per run: each record's own, from its exact scores.
+    let (mfm_per_run, mfm_seeds): (Vec<f64>, Vec<u64>) =
+        runs.iter().map(|r| (r.outcome.forgetting.mfm_even.mean, r.provenance.seed)).unzip();
     let common_curve = length > 0 && mean.runs() == runs.len();
+    let no_forgetting_curve_because = (!common_curve).then(|| {
+        if same_length {
+            "no run-averaged curve: a run's curve could not be read".to_string()
+        } else {
+            "no run-averaged curve: its runs' layers ran different numbers of episodes (a layer halted early)"
+                .to_string()
+        }
+    });
     let curve_band = mean.half_width_95();
     let mean_curve: Vec<(String, Vec<f64>)> = ids.into_iter().zip(mean.mean()).collect();
     let mut changes = BTreeMap::new();
@@ -195,16 +206,21 @@ fn condition_report(condition: Condition, sourced: &[&Sourced], method: Bootstra
     let repaired = of(&|r| r.outcome.pairs.repaired.map(|v| v as f64));
     let damaged = of(&|r| r.outcome.pairs.permanently_damaged.map(|v| v as f64));
     let layer_subtasks: Vec<String> = first_layers.iter().map(|l| l.subtask.clone()).collect();
+    let mut no_interval_because = intervals::NoInterval::new();
+    let final_iqm_95 =
+        intervals::keep(&mut no_interval_because, "final_iqm_95", intervals::one_sample(method, &finals, stats::iqm));
     let mut report = ConditionReport {
         condition,
         runs: runs.len(),
         layers,
         final_scores: summary(&finals),
         final_iqm: stats::iqm(&finals),
-        final_iqm_95: stats::stratified_bootstrap_ci(&[&finals], |s| stats::iqm(s[0]), method)
-            .map(|(low, high)| Interval { method: compare::method_words(method, Design::Unpaired), low, high }),
+        final_iqm_95,
         final_subtask,
         forgetting: None,
+        no_forgetting_curve_because,
+        mfm_even_per_run: summary(&mfm_per_run),
+        no_interval_because,
         pairs: PairsRow {
             changes,
             reversions: summary(&of(&|r| Some(r.outcome.pairs.reversions.total as f64))),
@@ -215,11 +231,7 @@ fn condition_report(condition: Condition, sourced: &[&Sourced], method: Bootstra
         },
         continual: continual_row(&runs, &layer_subtasks),
         agent_steps: runs.iter().fold(0u64, |sum, r| sum.saturating_add(r.outcome.agent_steps)),
-        forgot_most: if mfm_per_run.len() == sourced.len() {
-            worst::worst_runs(sourced, &mfm_per_run)
-        } else {
-            worst::worst_runs(sourced, &[])
-        },
+        forgot_most: worst::worst_runs(sourced, &mfm_per_run),
         finals,
         final_seeds,
         mfm_per_run,
@@ -250,17 +262,17 @@ fn mfm(c: &ConditionReport) -> Sample<'_> {
 /// Notes printed with every report; docs/metrics.md defines each term with its formula and source.
 const NOTES: [&str; 8] = [
     "Definitions of every metric, weighting, count and test: docs/metrics.md. runs_mean, runs_sd: mean and sample standard deviation (n − 1) over runs; a cell computed from fewer runs than its heading states gives its n, and a single run has no SD. curve_mean, curve_sd_over_episodes: a forgetting metric of the run-averaged curve and its population SD over episodes, a spread over episodes, not over runs.",
-    "Design: two conditions are paired on run seed when they have the same number of runs and the same seed run by run (batches of one base seed); they are then compared by the paired t-test (the headline test), the Wilcoxon signed-rank test, a BCa bootstrap interval of the mean difference resampling the pairs, and P(a > b) + ½ P(a = b) over the pairs, with Welch's t-test beside them to show what ignoring the pairing would give. Otherwise they are unpaired: Welch's t-test (headline), a BCa bootstrap resampling each condition on its own, and P(a > b) over all pairs of runs. The z-test is shown as the paper computes it (sample variances, normal p-value), never as the headline.",
-    "Intervals are 95 % BCa bootstrap intervals (10,000 resamples, ChaCha8 seed 0x5EEDB007, so a report gives the same intervals every time). Holm p: each test's p-values adjusted together over the comparisons that made it; the Tests section states how many comparisons and tests the report made.",
+    "Design: two conditions are paired on run seed when their runs share seeds (batches of one base seed; a shard or fewer runs of one condition share some): the runs of the shared seeds are compared pair by pair, the others left out and said to be (n_pairs). They are then compared by the paired t-test (the headline test), the Wilcoxon signed-rank test, a BCa bootstrap interval of the mean difference resampling the pairs, the effect sizes d_z and d_av, and the win rate P(a_i > b_i) + ½ P(a_i = b_i) over the pairs of one seed, with Welch's t-test of all runs beside them to show what ignoring the pairing would give. Runs sharing no seed are unpaired: Welch's t-test (headline), a BCa bootstrap resampling each condition on its own, Hedges' g, and rliable's probability of improvement P(a > b) + ½ P(a = b) over all pairs of runs. The z-test is shown as the paper computes it (sample variances, normal p-value), never as the headline.",
+    "Intervals are 95 % BCa bootstrap intervals (10,000 resamples, ChaCha8 seed 0x5EEDB007, so a report gives the same intervals every time). Where the runs do not vary (every difference the same, every run at one score), or there are fewer than 3 runs or pairs, no interval is printed and the cell says why; a win rate over pairs at 0 or 1 has its exact Clopper–Pearson interval. Holm p: the headline test only, adjusted over its family (one scenario and learner: the measures and conditions it compares; identical comparisons counted once), stated in the Tests section; the other tests are unadjusted sensitivity checks.",
     "Layer weightings of DFM and MFM: 'Even' weights each of the L layers' subtasks 1/L; '50' weights the final layer's subtask ½ and the others (1 − ½)/(L − 1). They are weights, not episode intervals.",
-    "Transfer (CLL against LL, same scenario, learner and profile; final layer's subtask, run-averaged, over the final layer's episodes): jumpstart = first-episode difference; asymptotic = difference of the means of the last 10 % of episodes; transfer ratio = (area_CLL − area_LL) / area_LL (Taylor & Stone 2009). Each but the transfer regret has a 95 % BCa interval over runs, resampled by the comparisons' design.",
+    "Transfer (CLL against LL, same scenario, learner and profile; final layer's subtask, each run's final layer from its own start, every run, paired on shared seeds as the comparisons; a final layer that halted before the longest holds its last score to the end): jumpstart = first-episode difference; asymptotic = difference of the means of the last 10 % of episodes; transfer ratio = (area_CLL − area_LL) / area_LL (Taylor & Stone 2009). Each but the transfer regret has a 95 % BCa interval over runs, resampled by the comparisons' design.",
     "'Transfer regret' and 'calibrated transfer ratio' have no published definition; these are ours: transfer regret = the mean over the final layer's episodes of max(0, P_LL − P_CLL); calibrated transfer ratio = (area_CLL − area_LL) / (max × episodes − area_LL), the part of the possible improvement CLL realises.",
     "Monolithic baselines (labelled mono) are conditions with one layer training the same final subtask (e.g. uav-mono) and the same learner and profile.",
     "Forgetting events (Runs that forgot most, the lab, cll explain): a subtask trained by an earlier layer and not by the current one whose recorded score stays more than 10 % of its range below its reference for 5 episodes in a row (or is below it at the layer's last episode); the reference is its score at the previous layer's end, raised by any higher score since; one event per drop: a subtask is watched again only after 5 episodes back at the reference. A drop's size is reference minus its lowest score.",
 ];
 
 /// The third note when the intervals are percentile ones.
-const PERCENTILE_NOTE: &str = "Intervals are 95 % percentile bootstrap intervals, as asked (--bootstrap percentile; BCa, the default, corrects them for bias and skew) (10,000 resamples, ChaCha8 seed 0x5EEDB007, so a report gives the same intervals every time). Holm p: each test's p-values adjusted together over the comparisons that made it; the Tests section states how many comparisons and tests the report made.";
+const PERCENTILE_NOTE: &str = "Intervals are 95 % percentile bootstrap intervals, as asked (--bootstrap percentile; BCa, the default, corrects them for bias and skew) (10,000 resamples, ChaCha8 seed 0x5EEDB007, so a report gives the same intervals every time). Where the runs do not vary (every difference the same, every run at one score), or there are fewer than 3 runs or pairs, no interval is printed and the cell says why; a win rate over pairs at 0 or 1 has its exact Clopper–Pearson interval. Holm p: the headline test only, adjusted over its family (one scenario and learner: the measures and conditions it compares; identical comparisons counted once), stated in the Tests section; the other tests are unadjusted sensitivity checks.";
 
 /// Builds the report of all records, with BCa intervals.
 pub fn build(sourced: &[Sourced]) -> Report {
@@ -324,7 +336,7 @@ pub fn build_with(sourced: &[Sourced], method: BootstrapMethod) -> Report {
             comparisons.push(compare("final task", (ll, mono), finals(ll), finals(mono), method));
         }
     }
-    let multiplicity = compare::adjust(&mut comparisons);
+    let multiplicity = family::adjust(&mut comparisons);
     let sweep = sweep::section(&conditions, &comparisons, method);
     // Conditions of one name in the order of their settings (a sweep's grid order).
     let axes = sweep.as_ref().map(|s| s.axes.clone()).unwrap_or_default();

@@ -9,7 +9,8 @@ use std::collections::{BTreeMap, BTreeSet};
 
 use serde::Serialize;
 
-use super::compare::{Comparison, method_words};
+use super::compare::Comparison;
+use super::intervals::{self, NoInterval, keep};
 use super::tables::{Condition, ConditionReport, ContinualRow, Design, Interval, Summary};
 use crate::metrics::stats::{self, BootstrapMethod};
 use crate::scenario::MemoryKind;
@@ -27,6 +28,8 @@ pub struct SweepAxis {
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct AgainstReference {
     pub design: Design,
+    /// Pairs compared (0 when unpaired).
+    pub n_pairs: usize,
     /// mean(this) − mean(LL).
     pub mean_difference: f64,
     pub mean_difference_95: Option<Interval>,
@@ -35,6 +38,11 @@ pub struct AgainstReference {
     pub test: Option<&'static str>,
     pub p: Option<f64>,
     pub p_holm: Option<f64>,
+    /// Why the headline test or the interval is absent.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub no_test_because: Option<String>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub no_interval_because: Option<String>,
 }
 
 /// One condition of the sweep.
@@ -61,6 +69,9 @@ pub struct SweepRow {
     pub final_against_reference: Option<AgainstReference>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub mfm_even_against_reference: Option<AgainstReference>,
+    /// Why an interval is absent, by its field.
+    #[serde(skip_serializing_if = "NoInterval::is_empty")]
+    pub no_interval_because: NoInterval,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -155,20 +166,19 @@ fn against(c: Option<&Comparison>) -> Option<AgainstReference> {
     let headline = c.headline();
     Some(AgainstReference {
         design: c.design,
+        n_pairs: c.n_pairs,
         mean_difference: c.mean_difference,
         mean_difference_95: c.mean_difference_95.clone(),
         test: headline.map(|t| t.test),
         p: headline.map(|t| t.p),
-        p_holm: headline.map(|t| t.p_holm),
+        p_holm: headline.and_then(|t| t.p_holm),
+        no_test_because: c.no_test_because.clone(),
+        no_interval_because: c.no_interval_because.get("mean_difference_95").cloned(),
     })
 }
 
-fn mean_interval(values: &[f64], method: BootstrapMethod) -> Option<Interval> {
-    stats::stratified_bootstrap_ci(&[values], |s| stats::mean(s[0]), method).map(|(low, high)| Interval {
-        method: method_words(method, Design::Unpaired),
-        low,
-        high,
-    })
+fn mean_interval(values: &[f64], method: BootstrapMethod) -> Result<Interval, String> {
+    intervals::one_sample(method, values, stats::mean)
 }
 
 /// The sweep table of a report's conditions, if they differ in any setting.
@@ -200,6 +210,9 @@ pub fn section(
                 .into_iter()
                 .filter_map(|id| last.and_then(|l| l.scores.get(&id)).map(|s| (id, *s)))
                 .collect();
+            let mut no_interval = NoInterval::new();
+            let final_mean_95 = keep(&mut no_interval, "final_mean_95", mean_interval(&c.finals, method));
+            let mfm_even_mean_95 = keep(&mut no_interval, "mfm_even_mean_95", mean_interval(&c.mfm_per_run, method));
             SweepRow {
                 condition: c.condition.clone(),
                 settings: axes
@@ -209,15 +222,16 @@ pub fn section(
                 runs: c.runs,
                 final_subtask: c.final_subtask.clone(),
                 final_scores: c.final_scores,
-                final_mean_95: mean_interval(&c.finals, method),
-                mfm_even_per_run: super::tables::summary(&c.mfm_per_run),
-                mfm_even_mean_95: mean_interval(&c.mfm_per_run, method),
+                final_mean_95,
+                mfm_even_per_run: c.mfm_even_per_run,
+                mfm_even_mean_95,
                 at_end,
                 continual: c.continual.clone(),
                 ltm_draws: c.pairs.ltm_draws,
                 reference: find("final task").map(|t| t.b.clone()),
                 final_against_reference: against(find("final task")),
                 mfm_even_against_reference: against(find("MFM-Even per run")),
+                no_interval_because: no_interval,
             }
         })
         .collect();

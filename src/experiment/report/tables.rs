@@ -99,9 +99,10 @@ impl PartialOrd for Condition {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Design {
-    /// Same number of runs and the same seed run by run.
+    /// Compared pair by pair on the run seeds both conditions have (all of them, or the shared
+    /// ones; the comparison's `n_pairs` and `design_words` say which).
     PairedOnRunSeed,
-    /// Seeds differ somewhere (or the counts do): independent samples.
+    /// No run seed shared: independent samples.
     Unpaired,
 }
 
@@ -113,6 +114,9 @@ impl Design {
         }
     }
 }
+
+/// Why an interval of the report is absent, by the name of its field (`mean_difference_95`, …).
+pub type NoInterval = BTreeMap<&'static str, String>;
 
 /// A 95 % interval and how it was found.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -215,6 +219,15 @@ pub struct ConditionReport {
     pub final_iqm: f64,
     pub final_iqm_95: Option<Interval>,
     pub forgetting: Option<ForgettingRow>,
+    /// Why `forgetting` is absent.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub no_forgetting_curve_because: Option<String>,
+    /// Each run's own mean MFM-Even over its episodes (from its record's exact scores),
+    /// runs_mean (runs_sd) over runs.
+    pub mfm_even_per_run: Summary,
+    /// Why an interval is absent, by its field.
+    #[serde(skip_serializing_if = "NoInterval::is_empty")]
+    pub no_interval_because: NoInterval,
     pub pairs: PairsRow,
     pub continual: ContinualRow,
     pub agent_steps: u64,
@@ -235,7 +248,8 @@ pub struct ConditionReport {
     /// Per curve of `mean_curve` and episode, the half-width of its 95 % t interval over runs.
     #[serde(skip)]
     pub curve_band: Vec<Vec<f64>>,
-    /// Each run's seed and its final layer's own-subtask curve, for the transfer intervals.
+    /// Each run's seed and its final layer's own-subtask curve (from that run's own final-layer
+    /// start), for the transfer metrics.
     #[serde(skip)]
     pub(super) final_layer_runs: Vec<(u64, Vec<f64>)>,
     #[serde(skip)]
@@ -259,11 +273,23 @@ pub struct Transfer {
     pub calibrated_transfer_ratio: f64,
     /// How the runs behind the intervals were resampled (as the comparisons' design).
     pub design: Design,
+    pub design_words: String,
+    /// Runs of each condition, and the pairs compared (0 when unpaired).
+    pub n_cll: usize,
+    pub n_ll: usize,
+    pub n_pairs: usize,
+    /// Episodes compared: the longest final layer of the runs compared.
+    pub episodes: usize,
+    /// Runs whose final layer halted before that, their last score held to its end.
+    pub halted_runs: usize,
     /// 95 % BCa intervals over runs; transfer regret, not a function of per-run values, has none.
     pub jumpstart_95: Option<Interval>,
     pub asymptotic_95: Option<Interval>,
     pub transfer_ratio_95: Option<Interval>,
     pub calibrated_transfer_ratio_95: Option<Interval>,
+    /// Why an interval is absent, by its field.
+    #[serde(skip_serializing_if = "NoInterval::is_empty")]
+    pub no_interval_because: NoInterval,
 }
 
 /// One run that forgot much.

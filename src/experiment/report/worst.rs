@@ -1,6 +1,6 @@
 //! The runs of a condition that forgot most, with the command that opens each in the lab at
 //! its event, explained at the moment the line reports (`--at lowest`): the largest drop of a learned subtask (a forgetting event, from its reference to
-//! its lowest score, as a fraction of the subtask's range) and the lowest per-run MFM-Even.
+//! its lowest score, as a fraction of the subtask's range) and the lowest MFM-Even per run.
 
 use super::tables::WorstRun;
 use crate::engine::ScoreCurve;
@@ -77,22 +77,39 @@ fn explored_ends(s: &Sourced) -> Vec<bool> {
     s.record.outcome.layers.iter().zip(budgets).map(|(ran, layer)| ran.episodes < layer.episodes).collect()
 }
 
-/// The runs of one condition (with their per-run MFM-Even, in the same order) that forgot most.
+/// The runs of one condition (with their MFM-Even per run, in the same order) that forgot most:
+/// by the largest drop, ties broken by the lower MFM-Even per run, then the run index, and said
+/// to be ties; then by the lowest MFM-Even per run.
 pub fn worst_runs(runs: &[&Sourced], mfm_per_run: &[f64]) -> Vec<WorstRun> {
     let open = |s: &Sourced| format!("cll tui --from {} --run {}", s.file, s.record.run);
-    let mut drops: Vec<(&Sourced, usize, String, f64)> =
-        runs.iter().filter_map(|s| largest_drop(s).map(|(k, words, size)| (*s, k, words, size))).collect();
-    drops.sort_by(|a, b| b.3.total_cmp(&a.3).then(a.0.record.run.cmp(&b.0.record.run)));
+    let mfm = |i: usize| mfm_per_run.get(i).copied().unwrap_or(f64::NAN);
+    let mut drops: Vec<(&Sourced, usize, String, f64, f64)> = runs
+        .iter()
+        .enumerate()
+        .filter_map(|(i, s)| largest_drop(s).map(|(k, words, size)| (*s, k, words, size, mfm(i))))
+        .collect();
+    drops.sort_by(|a, b| b.3.total_cmp(&a.3).then(a.4.total_cmp(&b.4)).then(a.0.record.run.cmp(&b.0.record.run)));
+    // How many runs share each listed size: the printed percentage, as it reads.
+    let percent = |size: f64| format!("{:.0}", size * 100.0);
+    let tied = |size: f64| drops.iter().filter(|d| percent(d.3) == percent(size)).count();
     let mut out: Vec<WorstRun> = drops
-        .into_iter()
+        .iter()
         .take(LISTED)
-        .map(|(s, k, words, size)| WorstRun {
-            file: s.file.clone(),
-            run: s.record.run,
-            seed: s.record.provenance.seed,
-            why: format!("largest drop: {words} ({:.0} % of range)", size * 100.0),
-            // The size is the lowest point's: the link opens the event explained there.
-            command: format!("{} --event {k} --at lowest", open(s)),
+        .map(|(s, k, words, size, mfm)| {
+            let ties = tied(*size);
+            let tie = if ties > 1 {
+                format!(", a tie of {ties} runs at that size, ranked by MFM-Even per run {mfm:.4}")
+            } else {
+                String::new()
+            };
+            WorstRun {
+                file: s.file.clone(),
+                run: s.record.run,
+                seed: s.record.provenance.seed,
+                why: format!("largest drop: {words} ({} % of range{tie})", percent(*size)),
+                // The size is the lowest point's: the link opens the event explained there.
+                command: format!("{} --event {k} --at lowest", open(s)),
+            }
         })
         .collect();
     let mut by_mfm: Vec<(&Sourced, f64)> = runs.iter().copied().zip(mfm_per_run.iter().copied()).collect();
@@ -101,7 +118,7 @@ pub fn worst_runs(runs: &[&Sourced], mfm_per_run: &[f64]) -> Vec<WorstRun> {
         file: s.file.clone(),
         run: s.record.run,
         seed: s.record.provenance.seed,
-        why: format!("lowest MFM-Even: {mfm:.4}"),
+        why: format!("lowest MFM-Even per run: {mfm:.4}"),
         command: open(s),
     }));
     out

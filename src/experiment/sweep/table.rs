@@ -197,7 +197,7 @@ fn against(a: &Option<AgainstReference>) -> (String, String) {
     let p = |x: f64| if x < 1e-3 { format!("{x:.2e}") } else { format!("{x:.4}") };
     let test = match (a.test, a.p, a.p_holm) {
         (Some(test), Some(x), Some(holm)) => format!("{test} p {} (Holm {})", p(x), p(holm)),
-        _ => "– (every difference the same)".into(),
+        _ => format!("– ({})", a.no_test_because.as_deref().unwrap_or("no test")),
     };
     (format!("{:+.4} {interval} {design}", a.mean_difference), test)
 }

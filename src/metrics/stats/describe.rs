@@ -15,6 +15,18 @@ pub fn variance(x: &[f64]) -> f64 {
     x.iter().map(|v| (v - m).powi(2)).sum::<f64>() / (x.len() - 1) as f64
 }
 
+/// How small a spread is, relative to the values' scale, before it counts as none: below it a
+/// spread is rounding (0.01 − 0.01 computed from other values differs by 1e-17), and a
+/// statistic divided by it would be noise (SciPy warns of catastrophic cancellation there).
+pub const RELATIVE_TOLERANCE: f64 = 1e-12;
+
+/// True when `spread` is 0, NaN or below [`RELATIVE_TOLERANCE`] times the largest |value| of
+/// `samples`.
+pub fn negligible(spread: f64, samples: &[&[f64]]) -> bool {
+    let scale = samples.iter().flat_map(|s| s.iter()).fold(0.0_f64, |m, x| m.max(x.abs()));
+    spread.is_nan() || spread <= RELATIVE_TOLERANCE * scale
+}
+
 /// The interquartile mean: the mean of the values between the 25th and 75th percentiles (the
 /// sorted values with the lowest and highest quarter, ⌊n/4⌋ each, left out).
 pub fn iqm(x: &[f64]) -> f64 {

@@ -3,7 +3,7 @@
 use serde::Serialize;
 use statrs::distribution::{ContinuousCDF, Normal, StudentsT};
 
-use super::describe::{mean, variance};
+use super::describe::{mean, negligible, variance};
 
 /// A test statistic and its two-tailed p-value.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
@@ -19,7 +19,7 @@ pub struct TestResult {
 /// with sample variances, p from the standard normal. `None` when both samples are constant.
 pub fn z_test(a: &[f64], b: &[f64]) -> Option<TestResult> {
     let se = (variance(a) / a.len() as f64 + variance(b) / b.len() as f64).sqrt();
-    if se.is_nan() || se <= 0.0 || a.is_empty() || b.is_empty() {
+    if a.is_empty() || b.is_empty() || negligible(se, &[a, b]) {
         return None;
     }
     let z = (mean(a) - mean(b)) / se;
@@ -35,7 +35,7 @@ pub fn welch_t_test(a: &[f64], b: &[f64]) -> Option<TestResult> {
     }
     let (va, vb) = (variance(a) / na, variance(b) / nb);
     let se = (va + vb).sqrt();
-    if se.is_nan() || se <= 0.0 {
+    if negligible(se, &[a, b]) {
         return None;
     }
     let t = (mean(a) - mean(b)) / se;

@@ -7,6 +7,8 @@
 //!   by seed; `design` says whether two conditions are paired.
 //! - `bootstrap`: seeded bootstrap intervals (percentile or BCa), stratified for independent
 //!   samples or resampling pairs, of any statistic given as a closure.
+//! - `effect`: standardised effect sizes (Cohen's d_z and d_av, Hedges' g); `exact` the
+//!   Clopper–Pearson interval of a proportion.
 //! - `multiplicity`: Holm's adjustment of p-values for several comparisons.
 //!
 //! The tests of each file check it against SciPy's values for the same inputs.
@@ -14,6 +16,8 @@
 mod bootstrap;
 mod describe;
 mod design;
+mod effect;
+mod exact;
 mod independent;
 mod multiplicity;
 mod paired;
@@ -23,8 +27,13 @@ pub use bootstrap::{
     BOOTSTRAP_RESAMPLES, BOOTSTRAP_SEED, BootstrapMethod, bootstrap_ci, bootstrap_ci_bca, paired_bootstrap_ci,
     paired_bootstrap_ci_of, stratified_bootstrap_ci,
 };
-pub use describe::{iqm, mean, pearson_r, probability_of_improvement, probability_of_improvement_paired, variance};
+pub use describe::{
+    RELATIVE_TOLERANCE, iqm, mean, negligible, pearson_r, probability_of_improvement,
+    probability_of_improvement_paired, variance,
+};
 pub use design::paired_by_seed;
+pub use effect::{cohens_dav, cohens_dz, hedges_g};
+pub use exact::clopper_pearson;
 pub use independent::{TestResult, welch_t_test, z_test};
 pub use multiplicity::holm;
 pub use paired::paired_t_test;

@@ -2,7 +2,7 @@
 
 use statrs::distribution::{ContinuousCDF, StudentsT};
 
-use super::describe::{mean, variance};
+use super::describe::{mean, negligible, variance};
 use super::independent::TestResult;
 
 /// The differences `a[i] − b[i]`; `None` unless the samples have one length.
@@ -12,7 +12,8 @@ pub(super) fn differences(a: &[f64], b: &[f64]) -> Option<Vec<f64>> {
 
 /// The paired t-test: a one-sample t-test of the differences `a[i] − b[i]` against 0, df = n − 1,
 /// two-tailed (SciPy's `ttest_rel`). `None` for samples of different lengths, fewer than two
-/// pairs, or differences all equal (no spread to test against).
+/// pairs, or differences all equal, exactly or within rounding (no spread to test against:
+/// 0.01 ± 1e-17 would give t ≈ 1e15).
 pub fn paired_t_test(a: &[f64], b: &[f64]) -> Option<TestResult> {
     let d = differences(a, b)?;
     let first = *d.first()?;
@@ -20,8 +21,9 @@ pub fn paired_t_test(a: &[f64], b: &[f64]) -> Option<TestResult> {
         return None;
     }
     let n = d.len() as f64;
-    let se = (variance(&d) / n).sqrt();
-    if !se.is_finite() || se <= 0.0 {
+    let sd = variance(&d).sqrt();
+    let se = sd / n.sqrt();
+    if !se.is_finite() || negligible(sd, &[a, b]) {
         return None;
     }
     let t = mean(&d) / se;
@@ -64,5 +66,9 @@ mod tests {
         assert!(paired_t_test(&[1.0, 2.0], &[0.0]).is_none());
         assert!(paired_t_test(&[1.5, 2.5, 3.5], &[1.0, 2.0, 3.0]).is_none());
         assert!(paired_t_test(&[], &[]).is_none());
+        // Differences 0.01 within 1e-17: constant within rounding, no t of 1e15.
+        let a = [0.1, 0.7, 0.35, 0.93];
+        let b: Vec<f64> = a.iter().map(|x| x - 0.01).collect();
+        assert!(paired_t_test(&a, &b).is_none());
     }
 }

@@ -706,6 +706,36 @@ fn transfer_on_a_scenario_whose_layers_halt_uses_every_run_aligned_by_layer() {
     assert_eq!(t["halted_runs"].as_u64(), Some(finals.iter().filter(|&&e| e < longest).count() as u64));
     let md = stdout_of(&["report", ll.to_str().unwrap(), cll_file.to_str().unwrap()]);
     assert!(md.contains("| paired on run seed | 30 pairs |"), "{md}");
+    // Largest drops of one size are said to tie, and ranked by MFM-Even per run, lowest first.
+    let ties: Vec<f64> = md
+        .lines()
+        .filter(|l| l.contains("a tie of") && l.contains("q-cll.jsonl"))
+        .map(|l| l.split("ranked by MFM-Even per run ").nth(1).unwrap().split(')').next().unwrap().parse().unwrap())
+        .collect();
+    assert!(ties.len() > 1 && ties.windows(2).all(|w| w[0] <= w[1]), "{ties:?}\n{md}");
+    // MFM-Even per run has one source: each record's own value, under that name everywhere.
+    let mean_of = |file: &Path| -> f64 {
+        let values: Vec<f64> = std::fs::read_to_string(file)
+            .unwrap()
+            .lines()
+            .map(|l| {
+                serde_json::from_str::<serde_json::Value>(l).unwrap()["forgetting"]["mfm_even"]["mean"]
+                    .as_f64()
+                    .unwrap()
+            })
+            .collect();
+        values.iter().sum::<f64>() / values.len() as f64
+    };
+    let conditions = json["conditions"].as_array().unwrap();
+    for (file, memory) in [(&cll_file, "cll"), (&ll, "ll")] {
+        let c = conditions.iter().find(|c| c["condition"]["memory"] == memory).unwrap();
+        let reported = c["mfm_even_per_run"]["runs_mean"].as_f64().unwrap();
+        assert!((reported - mean_of(file)).abs() < 1e-12, "{memory}: {reported}");
+    }
+    let mfm = json["comparisons"].as_array().unwrap().iter().find(|c| c["measure"] == "MFM-Even per run").unwrap();
+    let difference = mfm["mean_difference"].as_f64().unwrap();
+    assert!((difference - (mean_of(&cll_file) - mean_of(&ll))).abs() < 1e-12, "{difference}");
+    assert!(!md.contains("lowest MFM-Even:") && md.contains("lowest MFM-Even per run:"), "{md}");
     std::fs::remove_dir_all(&d).unwrap();
 }
 

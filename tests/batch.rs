@@ -626,6 +626,8 @@ fn report_says_what_happened_where_an_interval_would_have_no_width() {
     let md = stdout_of(&["report", ll.to_str().unwrap(), same.to_str().unwrap()]);
     assert!(md.contains("0.0000 (no interval: all 30 differences are 0)"), "{md}");
     assert!(!md.contains("[0.0000, 0.0000]") && !md.contains("[0.5000, 0.5000]"), "{md}");
+    let csv = stdout_of(&["report", ll.to_str().unwrap(), same.to_str().unwrap(), "--format", "csv"]);
+    assert!(csv.contains(",final task,mean_difference_95_none,NaN,all 30 differences are 0\n"), "{csv}");
 
     // Q-learning's LL reaches the ceiling (16) in every run, its CLL in most: IQM 16 for both.
     let (q_ll, q_cll) = (d.join("q-ll.jsonl"), d.join("q-cll.jsonl"));

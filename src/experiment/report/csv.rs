@@ -1,10 +1,11 @@
 //! The report as CSV, one row per number: `section,condition,layer,subtask,statistic,value,method`.
 //! `method` names the test, interval or design a number comes from (empty for plain
 //! descriptions). Statistics are named as in the JSON: `runs_mean`/`runs_sd` over runs,
-//! `curve_mean`/`curve_sd_over_episodes` of the run-averaged curve.
+//! `curve_mean`/`curve_sd_over_episodes` of the run-averaged curve. An interval the report does
+//! not give is a row `<field>_none`, value NaN, with the reason as its method.
 
 use super::document::Report;
-use super::tables::{Design, Interval, Summary};
+use super::tables::{Design, Interval, NoInterval, Summary};
 
 /// A field as CSV: quoted when it holds a comma, a quote or a line break, text kept exact.
 fn field(text: &str) -> String {
@@ -24,6 +25,13 @@ impl Rows {
         self.row(place, &format!("{prefix}n"), s.n as f64, "");
         self.row(place, &format!("{prefix}runs_mean"), s.mean, "");
         self.row(place, &format!("{prefix}runs_sd"), s.sd, "");
+    }
+
+    /// Each absent interval: `<field>_none`, no value, and why in the method column.
+    fn absent(&mut self, place: [&str; 4], why: &NoInterval) {
+        for (field, reason) in why {
+            self.row(place, &format!("{field}_none"), f64::NAN, reason);
+        }
     }
 
     fn interval(&mut self, place: [&str; 4], name: &str, i: &Option<Interval>) {
@@ -51,6 +59,7 @@ impl Report {
             out.summary(place, "", &c.final_scores);
             out.row(place, "iqm", c.final_iqm, "");
             out.interval(place, "iqm", &c.final_iqm_95);
+            out.absent(place, &c.no_interval_because);
             if let Some(f) = &c.forgetting {
                 let place = ["forgetting", label.as_str(), "", ""];
                 for (name, m) in f.curve.named() {
@@ -109,6 +118,7 @@ impl Report {
             let over = format!("over {}", t.probability_of_improvement_over);
             out.row(place, "probability_of_improvement", t.probability_of_improvement, &over);
             out.interval(place, "probability_of_improvement", &t.probability_of_improvement_95);
+            out.absent(place, &t.no_interval_because);
             if let Some(r) = t.pair_correlation {
                 out.row(place, "pair_correlation", r, "Pearson r");
             }
@@ -146,6 +156,7 @@ impl Report {
             ] {
                 out.interval(place, name, i);
             }
+            out.absent(place, &t.no_interval_because);
         }
         if let Some(sweep) = &self.sweep {
             for r in &sweep.rows {

@@ -1,10 +1,11 @@
 //! The report as CSV, one row per number: `section,condition,layer,subtask,statistic,value,method`.
 //! `method` names the test, interval or design a number comes from (empty for plain
 //! descriptions). Statistics are named as in the JSON: `runs_mean`/`runs_sd` over runs,
-//! `curve_mean`/`curve_sd_over_episodes` of the run-averaged curve.
+//! `curve_mean`/`curve_sd_over_episodes` of the run-averaged curve. An interval the report does
+//! not give is a row `<field>_none`, value NaN, with the reason as its method.
 
 use super::document::Report;
-use super::tables::{Design, Interval, Summary};
+use super::tables::{Design, Interval, NoInterval, Summary};
 
 /// A field as CSV: quoted when it holds a comma, a quote or a line break, text kept exact.
 fn field(text: &str) -> String {
@@ -24,6 +25,13 @@ impl Rows {
         self.row(place, &format!("{prefix}n"), s.n as f64, "");
         self.row(place, &format!("{prefix}runs_mean"), s.mean, "");
         self.row(place, &format!("{prefix}runs_sd"), s.sd, "");
+    }
+
+    /// Each absent interval: `<field>_none`, no value, and why in the method column.
+    fn absent(&mut self, place: [&str; 4], why: &NoInterval) {
+        for (field, reason) in why {
+            self.row(place, &format!("{field}_none"), f64::NAN, reason);
+        }
     }
 
     fn interval(&mut self, place: [&str; 4], name: &str, i: &Option<Interval>) {
@@ -51,6 +59,7 @@ impl Report {
             out.summary(place, "", &c.final_scores);
             out.row(place, "iqm", c.final_iqm, "");
             out.interval(place, "iqm", &c.final_iqm_95);
+            out.absent(place, &c.no_interval_because);
             if let Some(f) = &c.forgetting {
                 let place = ["forgetting", label.as_str(), "", ""];
                 for (name, m) in f.curve.named() {
@@ -92,15 +101,24 @@ impl Report {
         for t in &self.comparisons {
             let label = format!("{} vs {}", t.a.label(), t.b.label());
             let place = ["test", label.as_str(), "", t.measure.as_str()];
-            let design = t.design.words();
+            let design = t.design_words.as_str();
             out.row(place, "paired", f64::from(u8::from(t.design == Design::PairedOnRunSeed)), design);
             out.row(place, "n_a", t.n_a as f64, design);
             out.row(place, "n_b", t.n_b as f64, design);
+            out.row(place, "n_pairs", t.n_pairs as f64, design);
+            out.row(place, "holm_family_size", t.holm_family_size as f64, &t.holm_family);
+            for e in &t.effect_sizes {
+                if let Some(v) = e.value {
+                    out.row(place, e.name, v, "");
+                }
+                out.interval(place, e.name, &e.interval_95);
+            }
             out.row(place, "mean_difference", t.mean_difference, "");
             out.interval(place, "mean_difference", &t.mean_difference_95);
             let over = format!("over {}", t.probability_of_improvement_over);
             out.row(place, "probability_of_improvement", t.probability_of_improvement, &over);
             out.interval(place, "probability_of_improvement", &t.probability_of_improvement_95);
+            out.absent(place, &t.no_interval_because);
             if let Some(r) = t.pair_correlation {
                 out.row(place, "pair_correlation", r, "Pearson r");
             }
@@ -110,7 +128,9 @@ impl Report {
                     out.row(place, "df", df, test.test);
                 }
                 out.row(place, "p", test.p, test.test);
-                out.row(place, "p_holm", test.p_holm, test.test);
+                if let Some(holm) = test.p_holm {
+                    out.row(place, "p_holm", holm, test.test);
+                }
                 out.row(place, "headline", f64::from(u8::from(test.headline)), test.test);
             }
         }
@@ -123,7 +143,11 @@ impl Report {
             for (name, value) in t.named() {
                 out.row(place, name, value, "run-averaged curves");
             }
-            out.row(place, "paired", f64::from(u8::from(t.design == Design::PairedOnRunSeed)), t.design.words());
+            out.row(place, "paired", f64::from(u8::from(t.design == Design::PairedOnRunSeed)), &t.design_words);
+            out.row(place, "n_cll", t.n_cll as f64, "");
+            out.row(place, "n_ll", t.n_ll as f64, "");
+            out.row(place, "n_pairs", t.n_pairs as f64, &t.design_words);
+            out.row(place, "episodes", t.episodes as f64, "");
             for (name, i) in [
                 ("jumpstart", &t.jumpstart_95),
                 ("asymptotic", &t.asymptotic_95),
@@ -132,6 +156,7 @@ impl Report {
             ] {
                 out.interval(place, name, i);
             }
+            out.absent(place, &t.no_interval_because);
         }
         if let Some(sweep) = &self.sweep {
             for r in &sweep.rows {

@@ -60,6 +60,45 @@ fn time_steps_episodes_and_layers_reach_the_same_run() {
     assert_eq!(whole.snapshot(), by_step.snapshot());
 }
 
+/// Q-learning's per-layer count of the pairs its training took: the states it met are exactly
+/// those the training episodes' marks show, every met state had at least one action tried, and
+/// a step-by-step run and a seek back count the same; the EA records no count.
+#[test]
+fn q_learning_counts_the_pairs_each_layer_tried() {
+    let mut s = lotz(8, &[("lo", 30), ("tz", 30), ("lo", 30)], MemoryKind::Cll, 3);
+    s.learner = scenario::LearnerKind::Q;
+    let mut run = lab(s.clone());
+    let actions = run.snapshot().info.actions();
+    let agents = run.snapshot().info.agents();
+    let mut met: Vec<Vec<std::collections::BTreeSet<usize>>> = vec![vec![Default::default(); agents]; 3];
+    while !run.is_finished() {
+        let layer = run.snapshot().position.layer;
+        run.run_episode();
+        for (agent, marks) in run.snapshot().marks.iter().enumerate() {
+            met[layer][agent].extend(marks.iter().enumerate().filter(|(_, m)| **m != 0).map(|(s, _)| s));
+        }
+    }
+    let outcome = Outcome::of(&run);
+    for (layer, out) in outcome.layers.iter().enumerate() {
+        let tried = out.pairs_tried.clone().unwrap();
+        let of_met = out.pairs_of_visited_states.clone().unwrap();
+        let truth: Vec<u64> = met[layer].iter().map(|m| (m.len() * actions) as u64).collect();
+        assert_eq!(of_met, truth, "layer {}", layer + 1);
+        for (t, (m, states)) in tried.iter().zip(of_met.iter().zip(&met[layer])) {
+            assert!(*t >= states.len() as u64 && t <= m && *t > 0, "layer {}: {t} of {m}", layer + 1);
+        }
+    }
+    let mut stepped = lab(s.clone());
+    stepped.seek(Moment { episode: 45, time_step: 0 });
+    stepped.seek(Moment { episode: 10, time_step: 0 });
+    stepped.run_to_end();
+    assert_eq!(Outcome::of(&stepped), outcome);
+    s.learner = scenario::LearnerKind::Ea;
+    let mut ea = lab(s);
+    ea.run_to_end();
+    assert!(Outcome::of(&ea).layers.iter().all(|l| l.pairs_tried.is_none() && l.pairs_of_visited_states.is_none()));
+}
+
 #[test]
 fn stepping_back_and_forward_returns_to_an_identical_snapshot() {
     let s = builtin("lotz-20").with_overrides(&Overrides { memory: Some(MemoryKind::Cll), ..Overrides::default() });

@@ -3,7 +3,7 @@
 use super::record::{Counters, EpisodeOutcome};
 use super::snapshot::Position;
 use crate::domains::Domain;
-use crate::learners::QTrace;
+use crate::learners::{QTrace, TriedPairs};
 use crate::memory::{LongTermMemory, WorkingMemory};
 use crate::rng::Rng;
 
@@ -27,6 +27,8 @@ pub(super) struct Core<D: Domain> {
     pub(super) position: Position,
     pub(super) last: Option<EpisodeOutcome>,
     pub(super) counters: Counters,
+    /// Q-learning: per agent, the pairs the running layer's training decisions took.
+    pub(super) tried: Vec<TriedPairs>,
 }
 
 /// How a subtask's recorded score was measured, and in which episode.

@@ -8,7 +8,7 @@ use super::setup::Setup;
 use crate::domains::{Chooser, Domain, Watch, Watched};
 use crate::ids::SubtaskId;
 use crate::learners::qlearning::average_from_long_term;
-use crate::learners::{DecisionCounters, EaActor, QActor, QTrace, ea, marks as ea_marks};
+use crate::learners::{DecisionCounters, EaActor, QActor, QTrace, TriedPairs, ea, marks as ea_marks};
 use crate::memory::LongTermMemory;
 use crate::memory::WorkingMemory;
 use crate::rng::Rng;
@@ -95,6 +95,7 @@ impl<D: Domain> Engine<D> {
             trace: &mut core.trace,
             rng: &mut core.rng,
             counters: &mut core.counters.decisions,
+            tried: Some(&mut core.tried),
         };
         play_training(domain, setup, training, episode, &core.ltm, &mut (), to_end)
     }
@@ -251,7 +252,9 @@ impl<D: Domain> Engine<D> {
             before_averaging,
             ltm_entries: self.core.ltm.iter().map(LongTermMemory::len).collect(),
             counters: self.core.counters,
+            tried: self.core.tried.iter().map(TriedPairs::count).collect(),
         });
+        self.core.tried.iter_mut().for_each(TriedPairs::clear);
         let position = &mut self.core.position;
         if final_layer {
             position.finished = true;
@@ -315,6 +318,7 @@ pub(super) fn play_evaluation<D: Domain, W: Watch>(
                 params: setup.q(),
                 ltm: None,
                 counters,
+                tried: None,
             };
             drive(domain, &mut scratch.world, &mut Watched { chooser, watch }, rng, true)
         }
@@ -330,6 +334,8 @@ pub(super) struct Episode<'a, W> {
     pub trace: &'a mut QTrace,
     pub rng: &'a mut Rng,
     pub counters: &'a mut DecisionCounters,
+    /// Q-learning: per agent, the pairs taken (the run's layer count; a replay's `None`).
+    pub tried: Option<&'a mut [TriedPairs]>,
 }
 
 /// One time step (or the rest) of a training episode: the one definition of how the learners
@@ -344,7 +350,7 @@ pub(super) fn play_training<D: Domain, W: Watch>(
     watch: &mut W,
     to_end: bool,
 ) -> u64 {
-    let Episode { world, tables, marks, trace, rng, counters } = episode;
+    let Episode { world, tables, marks, trace, rng, counters, tried } = episode;
     match setup.learner() {
         LearnerKind::Ea => {
             let ea = setup.ea();
@@ -369,6 +375,7 @@ pub(super) fn play_training<D: Domain, W: Watch>(
                 params: setup.q(),
                 ltm: sample.then_some((ltm, setup.scenario.ltm_probability)),
                 counters,
+                tried,
             };
             drive(domain, world, &mut Watched { chooser, watch }, rng, to_end)
         }

@@ -98,6 +98,10 @@ impl<D: Domain> Engine<D> {
             position: Position::default(),
             last: None,
             counters: Counters::default(),
+            tried: match setup.learner() {
+                LearnerKind::Q => vec![crate::learners::TriedPairs::new(info.states, info.actions()); info.agents()],
+                LearnerKind::Ea => Vec::new(),
+            },
         };
         let scratch = Scratch { tables, marks, trace: QTrace::new(info.agents()), world: domain.new_world() };
         let curve = ScoreCurve::new(info.subtasks.len());

@@ -120,6 +120,7 @@ impl<D: Domain> Engine<D> {
                     trace: &mut trace,
                     rng: &mut rng,
                     counters: &mut counters,
+                    tried: None,
                 };
                 play_training(&self.domain, &self.setup, *training, episode, ltm, watch, true);
                 self.domain.score(&world)

@@ -114,6 +114,9 @@ pub struct LayerEnd {
     pub ltm_entries: Vec<usize>,
     /// The run's totals when the layer ended.
     pub counters: Counters,
+    /// Q-learning (empty for the EA): per agent, the distinct pairs the layer's training
+    /// episodes took, and the pairs of the states they met.
+    pub tried: Vec<crate::learners::TriedCount>,
 }
 
 /// How the last finished episode went.

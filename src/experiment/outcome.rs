@@ -92,6 +92,12 @@ pub struct LayerOutcome {
     pub episodes: u64,
     /// Every subtask's recorded score at the layer's last episode.
     pub scores: ScoreMap,
+    /// Q-learning only: per agent, the distinct state–action pairs the layer's training
+    /// episodes took, and every pair (each action) of the states those episodes met.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pairs_tried: Option<Vec<u64>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pairs_of_visited_states: Option<Vec<u64>>,
 }
 
 /// Pair changes between two layer ends.
@@ -231,6 +237,7 @@ impl Outcome {
         let snapshot = lab.snapshot();
         let setup = snapshot.setup;
         let info = snapshot.info;
+        let tried = setup.learner() == LearnerKind::Q;
         let layers = lab
             .layer_ends()
             .iter()
@@ -241,6 +248,8 @@ impl Outcome {
                     subtask: info.subtasks.get(plan.subtask.index()).map_or("", |s| s.id).to_string(),
                     episodes: end.episodes,
                     scores: ScoreMap::new(info, &end.scores),
+                    pairs_tried: tried.then(|| end.tried.iter().map(|t| t.tried).collect()),
+                    pairs_of_visited_states: tried.then(|| end.tried.iter().map(|t| t.of_visited_states).collect()),
                 }
             })
             .collect();

@@ -4,7 +4,7 @@ pub mod ea;
 pub mod qlearning;
 
 pub use ea::{DecisionCounters, EaActor, EaParams, MutationDraw};
-pub use qlearning::{ExploitTest, QActor, QParams, QTrace, QUpdate};
+pub use qlearning::{ExploitTest, QActor, QParams, QTrace, QUpdate, TriedCount, TriedPairs};
 
 /// Per-state marks of the running episode, one byte per state and agent.
 pub mod marks {

@@ -59,6 +59,49 @@ impl QTrace {
     }
 }
 
+/// The distinct state–action pairs one agent's training decisions took in a layer: one bit a
+/// pair, so counting costs a bit set per decision.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct TriedPairs {
+    bits: Vec<u64>,
+    actions: usize,
+}
+
+/// What [`TriedPairs`] counted: the pairs taken, and all pairs of the states met (each of their
+/// actions), so that `tried / of_visited_states` is the share of the met states' pairs tried.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct TriedCount {
+    pub tried: u64,
+    pub of_visited_states: u64,
+}
+
+impl TriedPairs {
+    pub fn new(states: usize, actions: usize) -> Self {
+        Self { bits: vec![0; (states * actions).div_ceil(64)], actions }
+    }
+
+    #[inline]
+    pub fn mark(&mut self, state: StateId, action: ActionId) {
+        let i = state.index() * self.actions + action.index();
+        if let Some(word) = self.bits.get_mut(i / 64) {
+            *word |= 1 << (i % 64);
+        }
+    }
+
+    pub fn clear(&mut self) {
+        self.bits.fill(0);
+    }
+
+    pub fn count(&self) -> TriedCount {
+        let tried = self.bits.iter().map(|w| u64::from(w.count_ones())).sum();
+        let bit = |i: usize| self.bits.get(i / 64).is_some_and(|w| w & (1 << (i % 64)) != 0);
+        let states = (self.bits.len() * 64).checked_div(self.actions).unwrap_or(0);
+        // A state is met when one of its actions was taken: every decision takes one.
+        let met = (0..states).filter(|s| (0..self.actions).any(|a| bit(s * self.actions + a))).count();
+        TriedCount { tried, of_visited_states: (met * self.actions) as u64 }
+    }
+}
+
 /// The chooser of one Q-learning episode.
 pub struct QActor<'a> {
     pub tables: &'a mut [WorkingMemory],
@@ -73,6 +116,8 @@ pub struct QActor<'a> {
     /// this probability.
     pub ltm: Option<(&'a [LongTermMemory], f64)>,
     pub counters: &'a mut DecisionCounters,
+    /// Training only: per agent, the pairs the layer's decisions took.
+    pub tried: Option<&'a mut [TriedPairs]>,
 }
 
 /// A greedy action of a row: uniform among the actions whose value equals the maximum exactly
@@ -180,6 +225,9 @@ impl Chooser for QActor<'_> {
         if let Some(slot) = self.trace.last.get_mut(k) {
             *slot = Some((state, action));
         }
+        if let Some(tried) = self.tried.as_deref_mut().and_then(|t| t.get_mut(k)) {
+            tried.mark(state, action);
+        }
         if let Some(m) = self.marks.get_mut(k).and_then(|m| m.get_mut(state.index())) {
             *m |= marks::DECIDED;
         }
@@ -227,5 +275,67 @@ pub fn average_from_long_term(table: &mut WorkingMemory, ltm: &LongTermMemory) {
                 table.set_origin(state, PairOrigin::LongTerm);
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tried_pairs_count_distinct_pairs_over_the_met_states_actions() {
+        // 3 states of 5 actions: 15 bits, in one word; state 2's pairs run past bit 9.
+        let mut t = TriedPairs::new(3, 5);
+        assert_eq!(t.count(), TriedCount { tried: 0, of_visited_states: 0 });
+        t.mark(StateId(0), ActionId(4));
+        t.mark(StateId(0), ActionId(4));
+        t.mark(StateId(2), ActionId(0));
+        t.mark(StateId(2), ActionId(3));
+        assert_eq!(t.count(), TriedCount { tried: 3, of_visited_states: 10 });
+        t.clear();
+        assert_eq!(t.count(), TriedCount::default());
+    }
+
+    #[test]
+    fn tried_pairs_span_words() {
+        // 30 states of 7 actions: 210 bits over 4 words.
+        let mut t = TriedPairs::new(30, 7);
+        for s in [0u16, 9, 10, 29] {
+            for a in 0..7u8 {
+                t.mark(StateId(s), ActionId(a));
+            }
+        }
+        t.mark(StateId(20), ActionId(6));
+        assert_eq!(t.count(), TriedCount { tried: 29, of_visited_states: 35 });
+    }
+
+    #[test]
+    fn a_training_episode_marks_exactly_the_pairs_it_takes() {
+        let mut tables = vec![WorkingMemory::new(4, 3, crate::memory::TableKind::Values)];
+        let mut marks = vec![vec![0u8; 4]];
+        let mut trace = QTrace::new(1);
+        let mut counters = DecisionCounters::default();
+        let mut tried = vec![TriedPairs::new(4, 3)];
+        let params = QParams { alpha: 0.1, gamma: 0.9, exploit: ExploitTest::Fair, update: QUpdate::OneStep };
+        let mut rng = Rng::from_seed(7);
+        let mut taken = std::collections::BTreeSet::new();
+        let mut actor = QActor {
+            tables: &mut tables,
+            marks: &mut marks,
+            trace: &mut trace,
+            epsilon: 0.0,
+            learn: true,
+            params,
+            ltm: None,
+            counters: &mut counters,
+            tried: Some(&mut tried[..]),
+        };
+        for s in [1u16, 1, 3, 1, 3, 1, 1, 1] {
+            let a = actor.choose(AgentId(0), StateId(s), &mut rng);
+            actor.reward(AgentId(0), 1.0);
+            taken.insert((s, a.0));
+        }
+        let met = taken.iter().map(|(s, _)| s).collect::<std::collections::BTreeSet<_>>().len() as u64;
+        assert_eq!(tried[0].count(), TriedCount { tried: taken.len() as u64, of_visited_states: met * 3 });
     }
 }

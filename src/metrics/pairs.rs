@@ -137,6 +137,7 @@ mod tests {
             before_averaging: None,
             ltm_entries: vec![0],
             counters: Default::default(),
+            tried: vec![],
         }
     }
 

@@ -111,6 +111,7 @@ fn q_choose(
         params: QParams { alpha: 0.2, gamma: 0.1, exploit, update: QUpdate::AllActions },
         ltm: None,
         counters: &mut counters,
+        tried: None,
     };
     actor.choose(AgentId(0), s, rng)
 }

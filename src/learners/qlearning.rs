@@ -315,7 +315,7 @@ mod tests {
         let mut marks = vec![vec![0u8; 4]];
         let mut trace = QTrace::new(1);
         let mut counters = DecisionCounters::default();
-        let mut tried = vec![TriedPairs::new(4, 3)];
+        let mut tried = [TriedPairs::new(4, 3)];
         let params = QParams { alpha: 0.1, gamma: 0.9, exploit: ExploitTest::Fair, update: QUpdate::OneStep };
         let mut rng = Rng::from_seed(7);
         let mut taken = std::collections::BTreeSet::new();

@@ -120,6 +120,11 @@ def ea(ll_path, cll_path, atlases):
         none_before = sum(s["before"].get("(none)", 0) for s in atlas["states"])
         state_runs = sum(s["runs"] for s in atlas["states"])
         print(f"  state-runs named: {state_runs}; of them with no action before the drop (state new since the reference): {none_before}")
+        causal = [st for st in atlas["states"] if st["in_restoring_set"] >= 5]
+        for st in causal:
+            print(f"  {st['state_label']}: named in {st['runs']} runs, in the smallest restoring set in {st['in_restoring_set']}, "
+                  f"mean share alone {st['mean_restored_alone']:.3f}; runs with its lost action in long-term memory "
+                  f"{st['in_ltm']}, drawn back {st['reintroduced']}, back by the end {st['recovered']}")
         for share in ("reintroduced", "recovered"):
             x = [r[share] / r["pairs"] for r in with_pairs]
             m, lo, hi = mean_interval(x)
@@ -127,7 +132,7 @@ def ea(ll_path, cll_path, atlases):
             for sub in subtasks:
                 y = [final_scores(cll[r["seed"]])[sub] - final_scores(ll[r["seed"]])[sub] for r in with_pairs]
                 rho, p, lo, hi = spearman_test(x, y)
-                print(f"    Spearman with CLL - LL {sub} at the end: rho {rho:+.3f} [{lo:+.3f}, {hi:+.3f}], p {p:.3f}, n {len(x)}")
+                print(f"    Spearman with CLL - LL {sub} at the end: rho {rho:+.3f} [{lo:+.3f}, {hi:+.3f}], p {p:.4f}, n {len(x)}")
 
 
 def tried_share(record):
@@ -155,7 +160,7 @@ def q(sweep, atlases):
         print(f"{k} | {' '.join(point['set'])} | {len(recs)} | {sm:.4f} [{slo:.4f}, {shi:.4f}] "
               f"(pairs tried {tried:.1f} of {met:.1f}, all agents) | {vm:.4f} [{vlo:.4f}, {vhi:.4f}] | {draws:,.0f}")
         rho, p, lo, hi = spearman_test(shares, survey)
-        print(f"    within the point, Spearman(share tried, survey at end): rho {rho:+.3f} [{lo:+.3f}, {hi:+.3f}], p {p:.3f}, n {len(shares)}")
+        print(f"    within the point, Spearman(share tried, survey at end): rho {rho:+.3f} [{lo:+.3f}, {hi:+.3f}], p {p:.4f}, n {len(shares)}")
     ll = [v for v in by_point.values() if "memory=ll" in v[0]["set"]]
     if ll:
         ll = ll[0][1]
@@ -167,11 +172,11 @@ def q(sweep, atlases):
             y = [final_scores(r)["survey"] - final_scores(ll[s])["survey"] for s, r in recs.items() if s in ll]
             rho, p, lo, hi = spearman_test(x, y)
             print(f"{' '.join(point['set'])}: paired on seed, Spearman(CLL - LL share tried, CLL - LL survey): "
-                  f"rho {rho:+.3f} [{lo:+.3f}, {hi:+.3f}], p {p:.3f}, n {len(x)}")
+                  f"rho {rho:+.3f} [{lo:+.3f}, {hi:+.3f}], p {p:.4f}, n {len(x)}")
             dx += x
             dy += y
         rho, p, lo, hi = spearman_test(dx, dy)
-        print(f"pooled over those points: rho {rho:+.3f} [{lo:+.3f}, {hi:+.3f}], p {p:.3f}, n {len(dx)}")
+        print(f"pooled over those points: rho {rho:+.3f} [{lo:+.3f}, {hi:+.3f}], p {p:.4f}, n {len(dx)}")
     for path in atlases:
         with open(path) as f:
             atlas = json.load(f)
@@ -179,7 +184,8 @@ def q(sweep, atlases):
         pairs = sum(r["pairs"] for r in runs)
         line = (f"\n{path}: {atlas['memory']}, subtask {atlas['subtask']}, layer {atlas['layer']}: {atlas['runs']} runs, "
                 f"{atlas['events']} events, {sum(1 for r in runs if r['events'])} runs with events, {pairs} pairs named, "
-                f"{len(atlas['states'])} states, {len(atlas['never_changed'])} never changed")
+                f"{len(atlas['states'])} states, {len(atlas['never_changed'])} never changed; events per run "
+                f"{min(r['events'] for r in runs)} to {max(r['events'] for r in runs)}")
         print(line)
         if atlas["memory"] == "cll" and pairs:
             tot = {k: sum(r[k] for r in runs) for k in ("in_ltm", "reintroduced", "recovered")}

@@ -16,15 +16,23 @@ timed ea cll sweep uav-paper --profile paper --learner ea --grid memory=ll,cll -
 timed q cll sweep uav-paper --profile paper --learner q --memory cll \
     --grid ltm_probability=0,0.25,0.5,0.75,1 --point memory=ll,ltm_probability=0.75 \
     --runs "$q_runs" --jobs 1 --out q
-for memory in 1 2; do   # point-1 is LL, point-2 CLL
-    timed "atlas-ea-p$memory-refuel-l2" cll atlas ea/point-$memory.jsonl --subtask refuel --layer 2 --format json --jobs 1
-    timed "atlas-ea-p$memory-refuel-l3" cll atlas ea/point-$memory.jsonl --subtask refuel --layer 3 --format json --jobs 1
-    timed "atlas-ea-p$memory-takeoff-l3" cll atlas ea/point-$memory.jsonl --subtask takeoff_survey --layer 3 --format json --jobs 1
+# The CLL batch's layer-2 events are LL's (the runs are the same until the final layer), so only
+# the CLL batch is explained there; in layer 3 both are, to compare their drops.
+timed atlas-ea-cll-refuel-l2 cll atlas ea/point-2.jsonl --subtask refuel --layer 2 --format json --jobs 1
+for memory in cll ll; do
+    point=$([ "$memory" = cll ] && echo 2 || echo 1)   # point-1 is LL, point-2 CLL
+    timed "atlas-ea-$memory-refuel-l3" cll atlas "ea/point-$point.jsonl" --subtask refuel --layer 3 --format json --jobs 1
+    timed "atlas-ea-$memory-takeoff-l3" cll atlas "ea/point-$point.jsonl" --subtask takeoff_survey --layer 3 --format json --jobs 1
 done
-for k in 1 2 3 4 5 6; do
-    head -n "$q_atlas_runs" "q/point-$k.jsonl" > "q/first-point-$k.jsonl"
-    timed "atlas-q-survey-p$k" cll atlas "q/first-point-$k.jsonl" --subtask survey --layer 3 --format json --jobs 1
+for k in 1 4 6; do   # T = 0, T = 0.75, LL
+    head -n "$q_atlas_runs" "q/point-$k.jsonl" > "q/first10-point-$k.jsonl"
+    timed "atlas-q-survey-p$k" cll atlas "q/first10-point-$k.jsonl" --subtask survey --layer 3 --format json --jobs 1
 done
-python3 "$here/mechanisms.py" ea ea/point-1.jsonl ea/point-2.jsonl atlas-ea-p2-*.out > mechanisms-ea.txt
-python3 "$here/mechanisms.py" q q atlas-q-survey-p*.out > mechanisms-q.txt
+for k in 6 4; do
+    timed "atlas-q-refuel-l3-p$k" cll atlas "q/first10-point-$k.jsonl" --subtask refuel --layer 3 --format json --jobs 1
+done
+python3 "$here/mechanisms.py" ea ea/point-1.jsonl ea/point-2.jsonl \
+    atlas-ea-cll-refuel-l2.out atlas-ea-cll-refuel-l3.out atlas-ea-cll-takeoff-l3.out > mechanisms-ea.txt
+python3 "$here/mechanisms.py" q q atlas-q-survey-p1.out atlas-q-survey-p4.out atlas-q-survey-p6.out \
+    atlas-q-refuel-l3-p6.out atlas-q-refuel-l3-p4.out > mechanisms-q.txt
 cll sweep q --table > q-table.md

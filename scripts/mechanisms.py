@@ -106,9 +106,9 @@ def ea(ll_path, cll_path, atlases):
         runs = atlas["run_list"]
         with_pairs = [r for r in runs if r["pairs"] > 0]
         pairs = sum(r["pairs"] for r in runs)
-        print(f"\n{path}: subtask {atlas['subtask']}, layer {atlas['layer']}, at {atlas['at']}: "
+        print(f"\n{path}: {atlas['memory']}, subtask {atlas['subtask']}, layer {atlas['layer']}, at {atlas['at']}: "
               f"{atlas['runs']} runs, {atlas['events']} events, {len(with_pairs)} runs with named pairs, {pairs} pairs")
-        if pairs == 0:
+        if pairs == 0 or atlas["memory"] != "cll":
             continue
         tot = {k: sum(r[k] for r in runs) for k in ("in_ltm", "reintroduced", "recovered")}
         print(f"  of the {pairs} named pairs: in long-term memory {tot['in_ltm']} ({tot['in_ltm'] / pairs:.1%}), "

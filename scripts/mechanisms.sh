@@ -32,7 +32,8 @@ for k in 6 4; do
     timed "atlas-q-refuel-l3-p$k" cll atlas "q/first10-point-$k.jsonl" --subtask refuel --layer 3 --format json --jobs 1
 done
 python3 "$here/mechanisms.py" ea ea/point-1.jsonl ea/point-2.jsonl \
-    atlas-ea-cll-refuel-l2.out atlas-ea-cll-refuel-l3.out atlas-ea-cll-takeoff-l3.out > mechanisms-ea.txt
+    atlas-ea-cll-refuel-l2.out atlas-ea-cll-refuel-l3.out atlas-ea-cll-takeoff-l3.out \
+    atlas-ea-ll-refuel-l3.out atlas-ea-ll-takeoff-l3.out > mechanisms-ea.txt
 python3 "$here/mechanisms.py" q q atlas-q-survey-p1.out atlas-q-survey-p4.out atlas-q-survey-p6.out \
     atlas-q-refuel-l3-p6.out atlas-q-refuel-l3-p4.out > mechanisms-q.txt
 cll sweep q --table > q-table.md

@@ -432,17 +432,18 @@ fn closing_the_terminal_ends_a_replay_of_a_batch_run() {
     let before = std::fs::read(&file).unwrap();
     let args = ["tui", "--from", file.to_str().unwrap(), "--run", "0", "--event", "1"];
     for (spawn, how) in BOTH_WAYS {
-        let lab = spawn(&args);
-        // Replaying the whole run to find its events, before the lab draws anything.
+        let mut lab = spawn(&args);
+        // The lab is on screen at once while it replays the whole run to find its events.
         thread::sleep(Duration::from_millis(400));
-        assert!(!drew(&lab), "{how}: the replay ended before the terminal closed\n{}", lab.dump());
+        assert!(drew(&lab), "{how}: nothing on screen during the replay\n{}", lab.dump());
+        assert!(lab.running(), "{how}: the replay ended before the terminal closed\n{}", lab.dump());
         hang_up_ends(lab, &format!("replaying a batch's run, {how}"));
     }
     assert_eq!(std::fs::read(&file).unwrap(), before, "the batch file is left as it was");
 }
 
-/// An ending signal sent while the lab replays a batch's run (before it draws) ends it within
-/// a second, with 128 + the signal, and nothing drawn.
+/// An ending signal sent while the lab replays a batch's run (on screen at once, the event not
+/// yet opened) ends it within a second, with 128 + the signal.
 #[test]
 fn ending_signals_end_a_replay_of_a_batch_run() {
     let file = long_batch();
@@ -455,7 +456,7 @@ fn ending_signals_end_a_replay_of_a_batch_run() {
         let (status, took) = lab.exit_within(PROMPTLY, &format!("SIG{name} during a replay"));
         assert_eq!(status.exit_code(), 128 + number, "SIG{name}: {status} after {took:?}");
         lab.wait_exit();
-        assert!(!drew(&lab), "SIG{name}: the lab drew before the replay was done\n{}", lab.dump());
+        assert!(drew(&lab), "SIG{name}: nothing on screen during the replay\n{}", lab.dump());
     }
     assert_eq!(std::fs::read(&file).unwrap(), before, "the batch file is left as it was");
 }

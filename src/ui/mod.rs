@@ -228,7 +228,13 @@ pub(crate) fn at_event(
 }
 
 /// [`at_event`] in place.
-fn open_event(app: &mut App, path: &std::path::Path, run: u64, k: usize, at: crate::experiment::explain::At) -> Result<()> {
+fn open_event(
+    app: &mut App,
+    path: &std::path::Path,
+    run: u64,
+    k: usize,
+    at: crate::experiment::explain::At,
+) -> Result<()> {
     let n = app.listed_events().len();
     if k == 0 || k > n {
         return Err(Error::Usage(match n {
@@ -313,9 +319,10 @@ where
                 let (w, h) = resized(terminal, w, h)?;
                 event = Event::Resize(w, h);
             }
-            match action_of(&event, app) {
-                Some(action @ (Action::Quit | Action::Help | Action::Close | Action::Resize(..))) => app.update(action),
-                _ => {}
+            if let Some(action @ (Action::Quit | Action::Help | Action::Close | Action::Resize(..))) =
+                action_of(&event, app)
+            {
+                app.update(action);
             }
         }
         if !app.quit() {

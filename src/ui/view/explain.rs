@@ -260,8 +260,12 @@ impl Widget for &OverlayView {
         let width = inner.width as usize;
         let mut lines: Vec<Line<'_>> = self.head.iter().map(|l| Line::styled(fit(l, width), theme.dim())).collect();
         let room = inner.height.saturating_sub(lines.len() as u16 + 1);
-        // The selected row stays on screen.
-        let scroll = self.selected.map_or(0, |s| s.saturating_sub(room.saturating_sub(1) as usize));
+        // The selected row stays on screen, above the `↓ n more` line where rows follow it.
+        let (n, room_rows) = (self.rows.len(), room as usize);
+        let scroll = match self.selected {
+            Some(s) if n > room_rows => s.saturating_sub(room_rows.saturating_sub(2)).min(n - room_rows),
+            _ => 0,
+        };
         let rows: Vec<Line<'_>> = self
             .rows
             .iter()

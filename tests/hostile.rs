@@ -476,7 +476,9 @@ fn cll_capped(dir: &Path, kb: u64, args: &[&str]) -> Ran {
     words.push(&cap);
     words.push(env!("CARGO_BIN_EXE_cll"));
     words.extend(args);
-    let out = Command::new("sh").current_dir(dir).args(&words).output().unwrap();
+    // One malloc arena: glibc reserves 64 MB of address space for each further arena a thread
+    // (the signal watcher, say) gets under contention, which would make the cap a race.
+    let out = Command::new("sh").current_dir(dir).env("MALLOC_ARENA_MAX", "1").args(&words).output().unwrap();
     Ran {
         code: out.status.code().unwrap_or(-1),
         stdout: String::from_utf8_lossy(&out.stdout).into_owned(),

@@ -10,10 +10,7 @@ use ratatui::backend::Backend;
 use super::action::Action;
 use super::app::App;
 use super::events::Events;
-use super::view::ViewModel;
-use super::{
-    action_of, color_wanted, event_loop, hangup, in_terminal, open_event, render, reopened, resized, take_request,
-};
+use super::{action_of, color_wanted, draw_frame, event_loop, hangup, in_terminal, open_event, reopened, resized};
 use crate::error::{Error, Result};
 use crate::experiment::record::Pick;
 
@@ -64,14 +61,7 @@ where
             open_event(app, &o.path, o.run, o.k, o.at)?;
             break;
         }
-        if let Some(area) = take_request(terminal, events)? {
-            app.update(Action::Resize(area.width, area.height));
-        }
-        let vm = ViewModel::build(app);
-        terminal
-            .draw(|frame| render::draw(frame, &vm))
-            .map_err(|e| Error::io("drawing the lab")(std::io::Error::other(e)))?;
-        if app.quit() {
+        if draw_frame(terminal, app, events)? {
             return Ok(());
         }
         while let Some(mut event) = events.next(Duration::ZERO).map_err(Error::io("reading the terminal"))? {

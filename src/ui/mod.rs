@@ -85,14 +85,7 @@ where
     B::Error: std::error::Error + Send + Sync + 'static,
 {
     loop {
-        if let Some(area) = take_request(terminal, events)? {
-            app.update(Action::Resize(area.width, area.height));
-        }
-        let vm = ViewModel::build(app);
-        terminal
-            .draw(|frame| render::draw(frame, &vm))
-            .map_err(|e| Error::io("drawing the lab")(std::io::Error::other(e)))?;
-        if app.quit() {
+        if draw_frame(terminal, app, events)? {
             return Ok(());
         }
         let mut waited = app.wait(Instant::now()).unwrap_or(IDLE);
@@ -116,6 +109,22 @@ where
             app.update(Action::Tick);
         }
     }
+}
+
+/// One turn's frame: a request from outside answered ([`take_request`]), the app drawn; true
+/// when the app has quit.
+fn draw_frame<B: Backend>(terminal: &mut Terminal<B>, app: &mut App, events: &mut impl Events) -> Result<bool>
+where
+    B::Error: std::error::Error + Send + Sync + 'static,
+{
+    if let Some(area) = take_request(terminal, events)? {
+        app.update(Action::Resize(area.width, area.height));
+    }
+    let vm = ViewModel::build(app);
+    terminal
+        .draw(|frame| render::draw(frame, &vm))
+        .map_err(|e| Error::io("drawing the lab")(std::io::Error::other(e)))?;
+    Ok(app.quit())
 }
 
 /// Answers a request from outside: an ending signal is an error carrying it; after a stop and

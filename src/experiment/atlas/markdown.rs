@@ -10,14 +10,15 @@ pub fn open_command(source: &RunSource, event: usize, at: crate::experiment::exp
     format!("cll tui --from {} --line {} --event {event} --at {at}", shell_word(&source.file), source.line)
 }
 
-/// `depot×4, unvisit×1`: counts, largest first.
-fn counted(counts: &BTreeMap<String, u64>) -> String {
+/// `depot×4, unvisit×1` (with `separator` between): counts, largest first.
+pub fn counted(counts: &BTreeMap<String, u64>, separator: &str) -> String {
     let mut items: Vec<(&String, &u64)> = counts.iter().collect();
     items.sort_by(|a, b| b.1.cmp(a.1).then(a.0.cmp(b.0)));
-    items.iter().map(|(k, n)| format!("{}×{n}", clean(k))).collect::<Vec<_>>().join(", ")
+    items.iter().map(|(k, n)| format!("{}×{n}", clean(k))).collect::<Vec<_>>().join(separator)
 }
 
-fn optional(n: Option<u64>) -> String {
+/// A CLL count, `–` under LL.
+pub fn optional(n: Option<u64>) -> String {
     n.map_or_else(|| "–".into(), |n| n.to_string())
 }
 
@@ -120,11 +121,11 @@ impl Atlas {
             clean(&s.state_label),
             s.runs,
             self.runs,
-            counted(&s.agents),
+            counted(&s.agents, ", "),
             s.in_restoring_set,
             s.mean_restored_alone,
-            counted(&s.before),
-            counted(&s.after)
+            counted(&s.before, ", "),
+            counted(&s.after, ", ")
         );
         if cll {
             row += &format!(" {} | {} | {} |", optional(s.in_ltm), optional(s.reintroduced), optional(s.recovered));

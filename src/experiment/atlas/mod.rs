@@ -7,7 +7,7 @@
 
 mod checks;
 mod markdown;
-pub use markdown::open_command;
+pub use markdown::{counted, open_command, optional};
 mod run;
 mod svg;
 

@@ -1,8 +1,6 @@
 //! The atlas screen drawn: [`AtlasView`] gathers what a frame shows from the screen's state,
 //! [`draw`] draws it. A pure function of the state, so that a frame is a snapshot.
 
-use std::collections::BTreeMap;
-
 use ratatui::Frame;
 use ratatui::layout::{Constraint, Flex, Layout, Rect};
 use ratatui::style::Style;
@@ -10,7 +8,7 @@ use ratatui::text::{Line, Span};
 use ratatui::widgets::{Block, Borders, Cell, Clear, Paragraph, Row, Table, Wrap};
 
 use super::{AtlasScreen, KEYS, LEGEND, Stage};
-use crate::experiment::atlas::{Atlas, AtlasState, Heading, open_command};
+use crate::experiment::atlas::{Atlas, AtlasState, Heading, counted, open_command, optional};
 use crate::experiment::explain::At;
 use crate::scenario::MemoryKind;
 use crate::text::clean;
@@ -44,17 +42,6 @@ pub struct AtlasView {
     pub footer: String,
     pub help: bool,
     pub cll: bool,
-}
-
-/// `A×3 B×1`: counts, largest first.
-fn counted(counts: &BTreeMap<String, u64>) -> String {
-    let mut items: Vec<(&String, &u64)> = counts.iter().collect();
-    items.sort_by(|a, b| b.1.cmp(a.1).then(a.0.cmp(b.0)));
-    items.iter().map(|(k, n)| format!("{}×{n}", clean(k))).collect::<Vec<_>>().join(" ")
-}
-
-fn optional(n: Option<u64>) -> String {
-    n.map_or_else(|| "–".into(), |n| n.to_string())
 }
 
 fn moment_words(at: At) -> &'static str {
@@ -98,10 +85,10 @@ fn state_row(atlas: &Atlas, s: &AtlasState, cll: bool) -> Vec<String> {
         s.state.to_string(),
         clean(&s.state_label),
         format!("{}/{}", s.runs, atlas.runs),
-        counted(&s.agents),
+        counted(&s.agents, " "),
         s.in_restoring_set.to_string(),
         format!("{:.2}", s.mean_restored_alone),
-        format!("{} → {}", counted(&s.before), counted(&s.after)),
+        format!("{} → {}", counted(&s.before, " "), counted(&s.after, " ")),
     ];
     if cll {
         row.extend([optional(s.in_ltm), optional(s.reintroduced), optional(s.recovered)]);

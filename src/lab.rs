@@ -36,7 +36,8 @@ impl Lab {
                 Self::Lotz(Box::new(Engine::new(domain, Setup::new(scenario), None)))
             }
             DomainConfig::Uav(config) => {
-                let domain = Uav::new(config.spec(scenario.options().scan));
+                let options = scenario.options();
+                let domain = Uav::new(config.spec(options.scan, options.uav_identity));
                 let initial = scenario.initial_policy.as_deref().map(scenario::compile_policy);
                 Self::Uav(Box::new(Engine::new(domain, Setup::new(scenario), initial)))
             }

@@ -402,7 +402,7 @@ fn import_of_an_unsupported_subtask() {
 }
 
 #[test]
-fn import_of_uav_ids_the_simulator_cannot_tell_apart() {
+fn import_of_uav_ids_the_simulator_cannot_tell_apart_keeps_them_with_a_note() {
     let dir = std::env::temp_dir().join(format!("cll-cli-errors-ids-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("numbered.xml");
@@ -414,9 +414,15 @@ fn import_of_uav_ids_the_simulator_cannot_tell_apart() {
     let file = path.to_str().unwrap().to_string();
     let (code, stdout, stderr) = cll_output(&["scenarios", "import", &file]);
     std::fs::remove_dir_all(&dir).unwrap();
-    let line = assert_one_error(&file, code, &stderr, "layer[0].uav[1].id");
-    assert!(line.contains("\"U2\"") && line.contains("\"U1\"") && line.contains("first character"), "{line}");
-    assert!(stdout.is_empty(), "{stdout}");
+    assert_eq!(code, 0, "{stderr}");
+    let scenario: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    let uavs = &scenario["domain"]["uav"]["tasks"]["survey"]["uavs"];
+    assert_eq!((uavs[0]["id"].as_str(), uavs[1]["id"].as_str()), (Some("U1"), Some("U2")), "{stdout}");
+    let note = stderr.lines().find(|l| l.contains("share a first character")).unwrap_or_else(|| panic!("{stderr}"));
+    assert!(note.starts_with("note: layer[0] \"Survey\": UAV ids U1, U2"), "{note}");
+    assert!(note.contains("per sender: 0, 0 under compat-2014, 1 each under paper"), "{note}");
+    assert!(note.ends_with("(UAVs distinct whatever their ids)."), "{note}");
+    assert!(!stderr.contains("error"), "{stderr}");
 }
 
 #[test]

@@ -4,12 +4,16 @@
 //! own run-averaged curves (tests/data/avg-sheets).
 
 use cll_lab::Lab;
-use cll_lab::domains::uav::features::{MOVE_TO_UNVISITED, TAKE_OFF, TRANSMIT};
-use cll_lab::domains::uav::{ScanRule, UavWorld};
+use cll_lab::domains::uav::features::{MOVE_TO_UNVISITED, NOP, TAKE_OFF, TRANSMIT};
+use cll_lab::domains::uav::{ScanRule, UavIdentity, UavWorld};
 use cll_lab::domains::{Chooser, Domain, Uav};
 use cll_lab::ids::{ActionId, AgentId, StateId};
 use cll_lab::rng::Rng;
+use cll_lab::scenario::import::import_xml;
 use cll_lab::scenario::{self, DomainConfig, LearnerKind, Overrides, Profile, Setting};
+
+#[path = "support/original_configs.rs"]
+mod original_configs;
 
 /// The UAV of each task of uav-quick that starts first, alone.
 const ONE_UAV: [&str; 3] = [
@@ -25,7 +29,7 @@ fn one_uav() -> Overrides {
 fn domain(overrides: &Overrides) -> Uav {
     let scenario = scenario::open("uav-quick", overrides).unwrap();
     let DomainConfig::Uav(config) = scenario.into_inner().domain else { panic!("uav-quick is a UAV scenario") };
-    Uav::new(config.spec(ScanRule::Reference))
+    Uav::new(config.spec(ScanRule::Reference, UavIdentity::Distinct))
 }
 
 /// Takes off, then transmits whenever at least 10 cells are buffered and moves otherwise; keeps
@@ -148,4 +152,96 @@ fn check_forgetting_reproduces_every_number_the_reference_printed_for_its_avg_sh
             assert_eq!(got.to_bits(), want.to_bits(), "{learner} {metric} {stat}: {got} against the printed {want}");
         }
     }
+}
+
+// ---- UAV identity: the simulator compares UAVs by the first character of their id ----
+
+/// The world of the imported EA_4UAV_CLL with its UAVs `A` to `D` renamed `ids`, under `profile`.
+fn imported_world(ids: [&str; 4], profile: Profile) -> Uav {
+    let xml = ["A", "B", "C", "D"].iter().zip(ids).fold(original_configs::config_xml("EA_4UAV_CLL"), |xml, (a, b)| {
+        xml.replace(&format!("<uav id=\"{a}\">"), &format!("<uav id=\"{b}\">"))
+    });
+    let imported = import_xml(&xml, "renamed.xml").unwrap();
+    assert_eq!(imported.scenario.profile, Profile::Compat2014, "an import runs under compat-2014");
+    let scenario = imported.scenario.with_overrides(&Overrides::default().profile(profile));
+    let options = scenario.options();
+    let DomainConfig::Uav(config) = &scenario.domain else { panic!("an imported scenario is a UAV world") };
+    Uav::new(config.spec(options.scan, options.uav_identity))
+}
+
+/// UAV 0 takes `first` at every step, the others `nop` (they stay on their start cells); the
+/// team maps after 10 steps of the refuel task.
+fn team_maps_after(d: &Uav, first: ActionId) -> Vec<cll_lab::domains::uav::grid::CellMap> {
+    let mut w: UavWorld = d.new_world();
+    let mut rng = Rng::from_seed(3);
+    d.reset(&mut w, d.info().subtask("refuel").unwrap(), &mut rng);
+    let mut chooser = Fixed(first);
+    for _ in 0..10 {
+        d.step(&mut w, &mut chooser, &mut rng);
+    }
+    assert!(w.uavs.iter().all(|u| u.active), "every UAV still flies, so every one could receive");
+    w.team_maps
+}
+
+struct Fixed(ActionId);
+
+impl Chooser for Fixed {
+    fn choose(&mut self, agent: AgentId, _state: StateId, _rng: &mut Rng) -> ActionId {
+        if agent.index() == 0 { self.0 } else { NOP }
+    }
+}
+
+/// Which of UAVs 1 to 3 UAV 0's transmits reach: those whose map differs from the run where UAV 0
+/// does `nop` instead, and then holds UAV 0's cell.
+fn reached(ids: [&str; 4], profile: Profile) -> Vec<usize> {
+    let d = imported_world(ids, profile);
+    let (sent, silent) = (team_maps_after(&d, TRANSMIT), team_maps_after(&d, NOP));
+    let start = &d.spec().tasks[0].uavs[0];
+    assert!(!silent[1..].iter().any(|m| m.contains(start.x as usize, start.y as usize)), "UAV 0's cell is its own");
+    (1..4)
+        .filter(|&j| {
+            let changed = sent[j] != silent[j];
+            assert_eq!(changed, sent[j].contains(start.x as usize, start.y as usize), "UAV {j}");
+            changed
+        })
+        .collect()
+}
+
+#[test]
+fn under_compat_2014_a_transmit_reaches_only_uavs_whose_id_begins_differently() {
+    let numbered = ["U1", "U2", "U3", "U4"];
+    // A UAV that only transmits leaves every other UAV's team map unchanged: to the simulator
+    // they are all the sender.
+    assert_eq!(reached(numbered, Profile::Compat2014), Vec::<usize>::new());
+    // The authors' ids, and any ids under paper, reach every other UAV.
+    assert_eq!(reached(["A", "B", "C", "D"], Profile::Compat2014), [1, 2, 3]);
+    assert_eq!(reached(numbered, Profile::Paper), [1, 2, 3]);
+    assert_eq!(reached(["A", "B", "C", "D"], Profile::Paper), [1, 2, 3]);
+    // Only the first character counts.
+    assert_eq!(reached(["U1", "U2", "V1", "V2"], Profile::Compat2014), [2, 3]);
+    assert_eq!(reached(["Alpha", "Bravo", "Charlie", "Delta"], Profile::Compat2014), [1, 2, 3]);
+}
+
+#[test]
+fn the_uav_identity_option_overrides_the_profile() {
+    let mut json: serde_json::Value = serde_json::from_str(scenario::builtin("uav-quick").unwrap().text).unwrap();
+    for (k, uav) in json["domain"]["uav"]["tasks"]["refuel"]["uavs"].as_array_mut().unwrap().iter_mut().enumerate() {
+        uav["id"] = serde_json::json!(format!("U{k}"));
+    }
+    let options = |profile: &str, choice: Option<&str>| {
+        let mut json = json.clone();
+        json["profile"] = serde_json::json!(profile);
+        if let Some(choice) = choice {
+            json["options"]["uav_identity"] = serde_json::json!(choice);
+        }
+        scenario::parse(&json.to_string(), "ids.json").unwrap().options().uav_identity
+    };
+    assert_eq!(options("compat-2014", None), UavIdentity::FirstCharacter);
+    assert_eq!(options("paper", None), UavIdentity::Distinct);
+    assert_eq!(options("compat-2014", Some("distinct")), UavIdentity::Distinct);
+    assert_eq!(options("paper", Some("first_character")), UavIdentity::FirstCharacter);
+    json["options"]["uav_identity"] = serde_json::json!("by_name");
+    let e = scenario::parse(&json.to_string(), "ids.json").map(|_| ()).unwrap_err();
+    assert!(e.problems[0].location.starts_with("options.uav_identity"), "{e}");
+    assert!(e.problems[0].message.contains("distinct") && e.problems[0].message.contains("first_character"), "{e}");
 }

@@ -119,7 +119,13 @@ fn ea_cll_matches_the_uav_paper_builtin_in_world_and_layers() {
     let imp = imported("EA_4UAV_CLL");
     let builtin = scenario::builtin("uav-paper").unwrap();
     let paper = scenario::parse(builtin.text, builtin.name).unwrap();
-    assert_eq!(imp.scenario.domain, paper.domain);
+    // The import keeps the config's UAV ids (A to D), which the built-in leaves out.
+    let mut domain = imp.scenario.domain.clone();
+    let DomainConfig::Uav(uav) = &mut domain else { panic!("an imported scenario is a UAV world") };
+    for task in [&mut uav.tasks.refuel, &mut uav.tasks.takeoff_survey, &mut uav.tasks.survey].into_iter().flatten() {
+        task.uavs.iter_mut().for_each(|u| u.id = None);
+    }
+    assert_eq!(domain, paper.domain);
     let paper_schedule: Vec<(&str, u64)> = paper.layers.iter().map(|l| (l.subtask.as_str(), l.episodes)).collect();
     assert_eq!(schedule(&imp), paper_schedule);
     assert_eq!((imp.scenario.learner, imp.scenario.memory), (paper.learner, paper.memory));
@@ -330,30 +336,114 @@ fn per_layer_settings_and_zero_generation_layers() {
     assert_eq!(location, "layer");
 }
 
+/// `name`'s generated config with its UAVs `A` to `D` renamed `ids`.
+fn renamed(name: &str, ids: [&str; 4]) -> String {
+    ["A", "B", "C", "D"].iter().zip(ids).fold(config_xml(name), |xml, (from, to)| {
+        xml.replace(&format!("<uav id=\"{from}\">"), &format!("<uav id=\"{to}\">"))
+    })
+}
+
+fn id_notes(imported: &Imported) -> Vec<&String> {
+    imported.notes.iter().filter(|n| n.contains("share a first character")).collect()
+}
+
 #[test]
-fn uav_ids_must_differ_in_their_first_character() {
-    // The simulator compares UAVs by the first character of their id: with U1 and U2 each would
-    // skip the other when transmitting.
-    let numbered = small_with("<uav id=\"A\">", "<uav id=\"U1\">").replacen("<uav id=\"B\">", "<uav id=\"U2\">", 1);
-    let (location, message) = only_problem(&numbered);
-    assert_eq!(location, "layer[0].uav[1].id");
-    assert!(message.starts_with("is \"U2\" but UAV 0 of layer \"Survey\" has id \"U1\""), "{message}");
-    assert!(message.contains("first character of their id only ('U')"), "{message}");
-    assert!(message.contains("such as A, B, C, D"), "{message}");
-    let (location, message) = only_problem(&small_with("<uav id=\"B\">", "<uav>"));
-    assert_eq!(location, "layer[0].uav[1].id");
-    assert!(message.starts_with("is missing or empty for UAV 1 of layer \"Survey\""), "{message}");
-    let (location, _) = only_problem(&small_with("<uav id=\"B\">", "<uav id=\"\">"));
-    assert_eq!(location, "layer[0].uav[1].id");
-    // Ids that differ in the first character import, whatever follows it; a lone UAV has no one
-    // to be confused with.
-    import_xml(
-        &small_with("<uav id=\"A\">", "<uav id=\"Alpha\">").replacen("<uav id=\"B\">", "<uav id=\"B7\">", 1),
-        "ok.xml",
-    )
-    .unwrap();
+fn uav_ids_that_share_a_first_character_import_with_a_note() {
+    let imp = import_xml(&renamed("EA_4UAV_CLL", ["U1", "U2", "U3", "U4"]), "numbered.xml").unwrap();
+    for (task, config) in world(&imp).tasks.defined() {
+        let ids: Vec<Option<&str>> = config.uavs.iter().map(|u| u.id.as_deref()).collect();
+        assert_eq!(ids, [Some("U1"), Some("U2"), Some("U3"), Some("U4")], "{task}");
+    }
+    let notes = id_notes(&imp);
+    assert_eq!(notes.len(), 3, "one per layer: {:?}", imp.notes);
+    let note = notes[0];
+    assert!(note.starts_with("layer[0] \"DetectLowFuelAndRefuel\": UAV ids U1, U2, U3, U4 share"), "{note}");
+    assert!(note.contains("per sender: 0, 0, 0, 0 under compat-2014, 3 each under paper"), "{note}");
+    assert!(note.chars().count() <= cll_lab::text::CLIP, "{note}");
+    // Two pairs: each UAV still reaches the two of the other letter.
+    let pairs = import_xml(&renamed("EA_4UAV_CLL", ["A1", "A2", "B1", "B2"]), "pairs.xml").unwrap();
+    assert!(id_notes(&pairs)[0].contains("per sender: 2, 2, 2, 2 under compat-2014"), "{:?}", pairs.notes);
+    // Ids that differ in the first character, whatever follows it, need no note.
+    let distinct = import_xml(&renamed("EA_4UAV_CLL", ["Alpha", "B7", "Charlie", "D"]), "ok.xml").unwrap();
+    assert!(id_notes(&distinct).is_empty(), "{:?}", distinct.notes);
+    // A lone UAV has no one to be confused with.
     let second_uav = SMALL.find("    <uav id=\"B\">").unwrap();
     let end = SMALL[second_uav..].find("</uav>").unwrap() + second_uav + "</uav>\n".len();
     let alone = format!("{}{}", &SMALL[..second_uav], &SMALL[end..]).replacen("<uav id=\"A\">", "<uav id=\"U1\">", 1);
-    import_xml(&alone, "alone.xml").unwrap();
+    assert!(id_notes(&import_xml(&alone, "alone.xml").unwrap()).is_empty());
+}
+
+#[test]
+fn a_missing_or_empty_uav_id_is_refused() {
+    let (location, message) = only_problem(&small_with("<uav id=\"B\">", "<uav>"));
+    assert_eq!(location, "layer[0].uav[1].id");
+    assert!(message.starts_with("is missing or empty for UAV 1 of layer \"Survey\""), "{message}");
+    assert!(message.contains("first character of their id"), "{message}");
+    let (location, _) = only_problem(&small_with("<uav id=\"B\">", "<uav id=\"\">"));
+    assert_eq!(location, "layer[0].uav[1].id");
+    // Past the importer, the scenario's own check applies (here: a control character).
+    let (location, message) = only_problem(&small_with("<uav id=\"B\">", "<uav id=\"B&#9;\">"));
+    assert_eq!(location, "domain.uav.tasks.survey.uavs[1].id");
+    assert!(message.contains("control character '\\t'"), "{message}");
+}
+
+#[test]
+fn every_original_config_keeps_its_uav_ids() {
+    for name in config_names() {
+        let imp = imported(name);
+        for (task, config) in world(&imp).tasks.defined() {
+            let ids: Vec<Option<&str>> = config.uavs.iter().map(|u| u.id.as_deref()).collect();
+            assert_eq!(ids, [Some("A"), Some("B"), Some("C"), Some("D")], "{name}: {task}");
+        }
+        assert!(id_notes(&imp).is_empty(), "{name}: {:?}", imp.notes);
+    }
+}
+
+/// The scenario check's problems for `uav-quick` with its first refuel UAV's id set to `id`.
+fn id_problems(id: serde_json::Value) -> Vec<(String, String)> {
+    let mut json: serde_json::Value = serde_json::from_str(scenario::builtin("uav-quick").unwrap().text).unwrap();
+    json["domain"]["uav"]["tasks"]["refuel"]["uavs"][0]["id"] = id;
+    let e = scenario::parse(&json.to_string(), "ids.json").map(|_| ()).unwrap_err();
+    assert_eq!(e.file, "ids.json");
+    e.problems.iter().map(|p| (p.location.clone(), p.message.clone())).collect()
+}
+
+#[test]
+fn a_bad_uav_id_is_an_error_at_its_field() {
+    let at = "domain.uav.tasks.refuel.uavs[0].id";
+    let allowed = "allowed: 1 to 64 characters, none of them a control character";
+    for (id, start) in [
+        (serde_json::json!(""), "must not be empty or blank"),
+        (serde_json::json!("  "), "must not be empty or blank"),
+        (serde_json::json!("x".repeat(65)), "is 65 characters long"),
+        (serde_json::json!("A\nB"), "contains the control character '\\n'"),
+        (serde_json::json!("A\u{7f}"), "contains the control character '\\u{7f}'"),
+    ] {
+        let problems = id_problems(id.clone());
+        assert_eq!(problems.len(), 1, "{id}: {problems:?}");
+        assert_eq!(problems[0].0, at, "{id}");
+        assert!(problems[0].1.starts_with(start), "{id}: {}", problems[0].1);
+        assert!(problems[0].1.ends_with(allowed), "{id}: {}", problems[0].1);
+    }
+    let problems = id_problems(serde_json::json!(7));
+    assert!(problems[0].0.contains("uavs[0]"), "{problems:?}");
+    assert!(problems[0].1.contains("string"), "{problems:?}");
+    // 64 characters, any script, are fine.
+    let mut json: serde_json::Value = serde_json::from_str(scenario::builtin("uav-quick").unwrap().text).unwrap();
+    json["domain"]["uav"]["tasks"]["refuel"]["uavs"][0]["id"] = serde_json::json!("é".repeat(64));
+    scenario::parse(&json.to_string(), "ids.json").unwrap();
+}
+
+#[test]
+fn built_in_scenario_hashes_did_not_move() {
+    // A UAV without an id writes no `id`, so the built-in scenarios hash as before ids existed.
+    for (name, hash) in [
+        ("lotz-8", "b49154f7bb1db97f672f14d3cdf2e1ab1183b2071fa597c75d0f73d89c0a9b8e"),
+        ("lotz-20", "47559c27b5383c43ed4626e604db112a595b8e39e076ed330706dddb41ac6953"),
+        ("uav-paper", "2b95918e2b0c25bf8d3066e44a3adf8c0a815ab608162d8dcc1e64285af9387e"),
+        ("uav-quick", "37859546ff7a12a11ee49c6ca0028a7e2448288f3030aebf5d4adc29f9c2006d"),
+        ("uav-mono", "1af1fb276442950db4eaef68f8d2f0a69e6cd7395b1a0f14a9bf0875b45b9dda"),
+    ] {
+        assert_eq!(scenario::load(name).unwrap().hash(), hash, "{name}");
+    }
 }

@@ -7,7 +7,7 @@ use std::collections::{BTreeMap, BTreeSet};
 use std::sync::OnceLock;
 
 use cll_lab::domains::uav::features::{self, LAND, MOVE_TO_DEPOT, MOVE_TO_UNVISITED, NOP, REFUEL, TAKE_OFF, TRANSMIT};
-use cll_lab::domains::uav::{ScanRule, UavWorld};
+use cll_lab::domains::uav::{ScanRule, UavIdentity, UavWorld};
 use cll_lab::domains::{Chooser, Domain, Uav};
 use cll_lab::ids::{ActionId, AgentId, StateId};
 use cll_lab::learners::qlearning::update_all_actions;
@@ -26,7 +26,7 @@ fn domain() -> &'static Uav {
     DOMAIN.get_or_init(|| {
         let scenario = scenario::load("uav-paper").unwrap();
         let DomainConfig::Uav(config) = scenario.into_inner().domain else { panic!("uav-paper is not a UAV scenario") };
-        Uav::new(config.spec(ScanRule::Reference))
+        Uav::new(config.spec(ScanRule::Reference, UavIdentity::Distinct))
     })
 }
 

@@ -3,7 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::domains::uav::ScanRule;
+use crate::domains::uav::{ScanRule, UavIdentity};
 use crate::learners::{ExploitTest, QUpdate};
 
 /// A profile.
@@ -66,6 +66,8 @@ pub struct OptionChoices {
     pub q_cll: Option<QCll>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub pair_stats: Option<PairStats>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub uav_identity: Option<UavIdentity>,
 }
 
 /// Options in force for a run.
@@ -77,6 +79,9 @@ pub struct Options {
     pub evaluation: Evaluation,
     pub q_cll: QCll,
     pub pair_stats: PairStats,
+    /// Records written before this option had every UAV distinct.
+    #[serde(default)]
+    pub uav_identity: UavIdentity,
 }
 
 impl Options {
@@ -90,6 +95,7 @@ impl Options {
                 evaluation: Evaluation::Frozen,
                 q_cll: QCll::AverageAndSample,
                 pair_stats: PairStats::Raw,
+                uav_identity: UavIdentity::Distinct,
             },
             Profile::Compat2014 => Self {
                 scan: ScanRule::Reference,
@@ -98,6 +104,7 @@ impl Options {
                 evaluation: Evaluation::Learning,
                 q_cll: QCll::AverageOnly,
                 pair_stats: PairStats::UpdatedRow,
+                uav_identity: UavIdentity::FirstCharacter,
             },
         }
     }
@@ -112,6 +119,7 @@ impl Options {
             evaluation: choices.evaluation.unwrap_or(d.evaluation),
             q_cll: choices.q_cll.unwrap_or(d.q_cll),
             pair_stats: choices.pair_stats.unwrap_or(d.pair_stats),
+            uav_identity: choices.uav_identity.unwrap_or(d.uav_identity),
         }
     }
 }

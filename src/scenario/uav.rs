@@ -3,7 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::domains::uav::features::{FEATURE_IDS, action_by_name};
-use crate::domains::uav::{ScanRule, TaskKind, TaskSpec, UavSpec, UavStart};
+use crate::domains::uav::{ScanRule, TaskKind, TaskSpec, UavIdentity, UavSpec, UavStart};
 use crate::ids::ActionId;
 
 /// The world: grid, depots, and one environment per subtask.
@@ -74,6 +74,9 @@ pub struct UavStartConfig {
     /// Fuel burned per time step.
     #[serde(default = "default_depletion")]
     pub depletion: f64,
+    /// The UAV's name in the reference config it came from; only the `uav_identity` option reads it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub id: Option<String>,
 }
 
 fn default_max_fuel() -> f64 {
@@ -100,7 +103,7 @@ pub struct PolicyRule {
 
 impl UavConfig {
     /// The domain's description; the config must have been validated.
-    pub fn spec(&self, scan: ScanRule) -> UavSpec {
+    pub fn spec(&self, scan: ScanRule, identity: UavIdentity) -> UavSpec {
         let kinds = [TaskKind::Refuel, TaskKind::TakeoffSurvey, TaskKind::Survey];
         let configs = [&self.tasks.refuel, &self.tasks.takeoff_survey, &self.tasks.survey];
         let tasks = kinds
@@ -120,6 +123,7 @@ impl UavConfig {
                         max_fuel: u.max_fuel,
                         refuel_rate: u.refuel_rate,
                         depletion: u.depletion,
+                        tag: identity.tag(u.id.as_deref()),
                     })
                     .collect();
                 Some(TaskSpec { kind, time_steps: config.time_steps as usize, uavs })

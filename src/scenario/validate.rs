@@ -336,7 +336,28 @@ fn uav_problems(fail: &mut impl FnMut(String, String), uav: &UavConfig) {
             if !(-1000..=1000).contains(&u.z) {
                 fail(at(".z"), format!("must be between -1000 and 1000, got {}", u.z));
             }
+            if let Some(id) = &u.id
+                && let Some(message) = uav_id_problem(id)
+            {
+                fail(at(".id"), message);
+            }
         }
+    }
+}
+
+/// Longest UAV id, in characters.
+pub const MAX_UAV_ID: usize = 64;
+
+/// What is wrong with a UAV's id, if anything.
+fn uav_id_problem(id: &str) -> Option<String> {
+    let allowed = format!("allowed: 1 to {MAX_UAV_ID} characters, none of them a control character");
+    let length = id.chars().count();
+    if id.trim().is_empty() {
+        Some(format!("must not be empty or blank; {allowed}"))
+    } else if length > MAX_UAV_ID {
+        Some(format!("is {length} characters long; {allowed}"))
+    } else {
+        id.chars().find(|c| c.is_control()).map(|c| format!("contains the control character {c:?}; {allowed}"))
     }
 }
 

@@ -64,6 +64,31 @@ pub struct UavStart {
     pub max_fuel: f64,
     pub refuel_rate: f64,
     pub depletion: f64,
+    /// What `transmit` compares to tell this UAV from the sender: UAVs with the same tag do not
+    /// receive each other's cells ([`UavIdentity::FirstCharacter`]). `None`: distinct from all.
+    pub tag: Option<char>,
+}
+
+/// How `transmit` tells UAVs apart.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum UavIdentity {
+    /// Every UAV is distinct, whatever its id.
+    #[default]
+    Distinct,
+    /// As the reference: UAVs whose ids share their first character are the same UAV to
+    /// `transmit`, so it does not reach them (REFERENCE-SIM §4).
+    FirstCharacter,
+}
+
+impl UavIdentity {
+    /// The tag of a UAV with this id under this rule.
+    pub fn tag(self, id: Option<&str>) -> Option<char> {
+        match self {
+            Self::Distinct => None,
+            Self::FirstCharacter => id.and_then(|id| id.chars().next()),
+        }
+    }
 }
 
 /// The environment of one subtask.

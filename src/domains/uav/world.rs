@@ -28,6 +28,8 @@ pub struct UavState {
     pub max_fuel: f64,
     pub refuel_rate: f64,
     pub depletion: f64,
+    /// [`UavStart::tag`].
+    pub tag: Option<char>,
     pub grounded: bool,
     /// False once the fuel ran out; an inactive UAV makes no more decisions.
     pub active: bool,
@@ -50,6 +52,7 @@ impl UavState {
             max_fuel: start.max_fuel,
             refuel_rate: start.refuel_rate,
             depletion: start.depletion,
+            tag: start.tag,
             grounded: start.grounded,
             active: true,
             destination: None,
@@ -290,7 +293,9 @@ impl Uav {
             }
             TRANSMIT => {
                 let buffer = std::mem::take(&mut w.buffers[k]);
-                for j in (0..w.uavs.len()).filter(|&j| j != k && w.uavs[j].active) {
+                let tag = w.uavs[k].tag;
+                let other = |j: usize| j != k && (tag.is_none() || w.uavs[j].tag != tag);
+                for j in (0..w.uavs.len()).filter(|&j| other(j) && w.uavs[j].active) {
                     for &(cx, cy) in &buffer {
                         w.team_maps[j].insert(usize::from(cx), usize::from(cy));
                     }

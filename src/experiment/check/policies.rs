@@ -4,7 +4,7 @@
 use rayon::prelude::*;
 
 use super::{Comparison, two_sample_z};
-use crate::domains::uav::{ScanRule, Uav};
+use crate::domains::uav::{ScanRule, Uav, UavIdentity};
 use crate::domains::{Domain, DomainInfo};
 use crate::error::{Error, Result};
 use crate::ids::SubtaskId;
@@ -54,7 +54,7 @@ const FACT_16: [(&str, [(f64, f64); 3]); 4] = [
 
 fn paper_world() -> Result<Uav> {
     match &scenario::load("uav-paper")?.domain {
-        DomainConfig::Uav(config) => Ok(Uav::new(config.spec(ScanRule::Reference))),
+        DomainConfig::Uav(config) => Ok(Uav::new(config.spec(ScanRule::Reference, UavIdentity::Distinct))),
         DomainConfig::Lotz(_) => Err(Error::Usage("uav-paper is not a UAV scenario".into())),
     }
 }

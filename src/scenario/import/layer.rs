@@ -80,7 +80,7 @@ pub(super) fn read_layer(layer: &Element) -> Result<XmlLayer, Problem> {
     let greedy = layer.real("eGreedy")?;
     let elements = layer.children("uav");
     let uavs = elements.iter().enumerate().map(|(k, uav)| read_uav(uav, k, &name)).collect::<Result<Vec<_>, _>>()?;
-    distinct_ids(&elements, &name)?;
+    require_ids(&elements, &name)?;
     if uavs.is_empty() {
         return Err(problem(layer.at("uav"), "is required but missing: a layer needs at least one <uav>"));
     }
@@ -118,40 +118,42 @@ fn generations(layer: &Element) -> Result<u64, Problem> {
     Err(problem(layer.at("numberOfGenerations"), message))
 }
 
-/// The simulator tells two UAVs apart by the first character of their `id` attribute only:
-/// `transmit` skips every UAV that "equals" the sender, so UAVs whose ids share a first character
-/// (`U1`, `U2`, ...) never receive each other's cells, while the reward for transmitting still
-/// comes. A scenario's UAVs are always distinct, so such a layer is refused rather than run as
-/// something the simulator would not do; a missing or empty id, which the simulator cannot
-/// compare, is refused too.
-fn distinct_ids(uavs: &[Element], layer_name: &str) -> Result<(), Problem> {
-    let mut seen: Vec<(char, &str, usize)> = Vec::new();
+/// Every UAV needs an id: the simulator tells UAVs apart by its first character (a missing or
+/// empty one it cannot compare). Ids that share a first character are kept: `compat-2014`
+/// models what the simulator does with them.
+fn require_ids(uavs: &[Element], layer_name: &str) -> Result<(), Problem> {
     for (k, uav) in uavs.iter().enumerate() {
-        let id = uav.node.attribute("id").unwrap_or_default();
-        let Some(first) = id.chars().next() else {
+        if uav.node.attribute("id").unwrap_or_default().is_empty() {
             return Err(problem(
                 uav.at("id"),
                 format!(
                     "is missing or empty for UAV {k} of layer {layer_name:?}; the simulator tells UAVs apart by the \
-                     first character of their id; supported: an id attribute whose first character differs from \
-                     every other UAV's of the layer (such as A, B, C, D)"
-                ),
-            ));
-        };
-        if let Some(&(_, other, j)) = seen.iter().find(|(c, _, _)| *c == first) {
-            return Err(problem(
-                uav.at("id"),
-                format!(
-                    "is {id:?} but UAV {j} of layer {layer_name:?} has id {other:?}: the simulator tells UAVs apart by \
-                     the first character of their id only ({first:?}), so their transmits would reach neither of \
-                     them (and still be rewarded); supported: ids whose first characters differ (such as A, B, C, D, as \
-                     in the authors' configs)"
+                     first character of their id; supported: a non-empty id attribute (such as A, B, C, D)"
                 ),
             ));
         }
-        seen.push((first, id, k));
     }
     Ok(())
+}
+
+/// A sentence on ids that share a first character, when any do: then `transmit` reaches fewer
+/// UAVs under `compat-2014` than under `paper`.
+pub(super) fn shared_id_note(index: usize, name: &str, uavs: &[UavStartConfig]) -> Option<String> {
+    let tags: Vec<Option<char>> = uavs.iter().map(|u| u.id.as_deref().and_then(|id| id.chars().next())).collect();
+    let reached = |k: usize| tags.iter().enumerate().filter(|&(j, t)| j != k && *t != tags[k]).count();
+    let shared = (0..tags.len()).any(|k| reached(k) < tags.len() - 1);
+    if !shared {
+        return None;
+    }
+    let ids: Vec<&str> = uavs.iter().map(|u| u.id.as_deref().unwrap_or_default()).collect();
+    let counts: Vec<String> = (0..tags.len()).map(|k| reached(k).to_string()).collect();
+    Some(format!(
+        "layer[{index}] {name:?}: UAV ids {} share a first character, all the simulator compares; other UAVs a \
+         transmit reaches, per sender: {} under compat-2014, {} each under paper (UAVs distinct whatever their ids).",
+        ids.join(", "),
+        counts.join(", "),
+        tags.len() - 1
+    ))
 }
 
 /// How a UAV is named in messages: its display name, else its id, else its position.
@@ -190,6 +192,7 @@ fn read_uav(uav: &Element, k: usize, layer_name: &str) -> Result<UavStartConfig,
         max_fuel: uav.real("maxFuelLevel")?,
         refuel_rate: uav.real("refuelRate")?,
         depletion: uav.real("deplitionRate")?,
+        id: uav.node.attribute("id").map(str::to_string),
     })
 }
 

@@ -20,7 +20,7 @@ mod element;
 mod layer;
 
 use element::{Element, WHOLE, problem};
-use layer::{XmlLayer, read_layer};
+use layer::{XmlLayer, read_layer, shared_id_note};
 
 /// A converted config: the scenario, and plain sentences on what was left out or assumed.
 #[derive(Clone, Debug, PartialEq)]
@@ -82,6 +82,7 @@ fn convert(root: Node, file: &str) -> Result<Imported, Problem> {
     policy_count(&config, first.task.uavs.len())?;
     let tasks = tasks(&layers)?;
     let (schedule, mut notes) = schedule(&layers, memory, first.mutation_rate)?;
+    notes.extend(layers.iter().enumerate().filter_map(|(i, l)| shared_id_note(i, &l.name, &l.task.uavs)));
     notes.extend(ignored_configuration(&config, learner));
     notes.push(format!("The simulator is unseeded; the scenario's seed is {SEED} (choose another with --seed)."));
 

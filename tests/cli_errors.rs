@@ -413,8 +413,16 @@ fn import_of_uav_ids_the_simulator_cannot_tell_apart_keeps_them_with_a_note() {
     .unwrap();
     let file = path.to_str().unwrap().to_string();
     let (code, stdout, stderr) = cll_output(&["scenarios", "import", &file]);
-    std::fs::remove_dir_all(&dir).unwrap();
     assert_eq!(code, 0, "{stderr}");
+    // The imported scenario runs (under its profile, compat-2014).
+    let json = dir.join("numbered.json");
+    std::fs::write(&json, &stdout).unwrap();
+    let (ran, run_out, run_err) = cll_output(&["run", json.to_str().unwrap(), "--episodes", "2", "--format", "json"]);
+    std::fs::remove_dir_all(&dir).unwrap();
+    assert_eq!(ran, 0, "{run_err}");
+    let outcome: serde_json::Value = serde_json::from_str(&run_out).unwrap();
+    assert_eq!(outcome["profile"], "compat-2014", "{run_out}");
+    assert_eq!(outcome["options"]["uav_identity"], "first_character", "{run_out}");
     let scenario: serde_json::Value = serde_json::from_str(&stdout).unwrap();
     let uavs = &scenario["domain"]["uav"]["tasks"]["survey"]["uavs"];
     assert_eq!((uavs[0]["id"].as_str(), uavs[1]["id"].as_str()), (Some("U1"), Some("U2")), "{stdout}");

@@ -10,25 +10,13 @@
 
 pub mod claim;
 pub mod cli;
-pub mod domains;
-pub mod engine;
-pub mod error;
 pub mod experiment;
-pub mod fsio;
-pub mod ids;
-pub mod interrupt;
 pub mod lab;
-pub mod learners;
 pub mod lesson;
-pub mod limits;
-pub mod memory;
-pub mod metrics;
-pub mod named;
 pub mod replay;
-pub mod rng;
-pub mod scenario;
-pub mod text;
 pub mod ui;
 
-pub use error::{Error, Result};
+// The engine's modules, where the layers above have always found them (`crate::engine::…`).
+pub use cll_core::{domains, engine, error, fsio, ids, interrupt, learners, limits, memory, metrics, named, rng, scenario, text};
+pub use cll_core::{Error, Result};
 pub use lab::Lab;

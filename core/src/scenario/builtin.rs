@@ -9,7 +9,7 @@ pub struct Builtin {
 
 macro_rules! builtins {
     ($($name:literal),* $(,)?) => {
-        &[$(Builtin { name: $name, text: include_str!(concat!("../../scenarios/", $name, ".json")) }),*]
+        &[$(Builtin { name: $name, text: include_str!(concat!("../../../scenarios/", $name, ".json")) }),*]
     };
 }
 

@@ -1,3 +1,5 @@
+// A test binary of its own: a `#[global_allocator]` is the whole process's, so in the shared
+// binary (tests/it) its cap would hold every other test too, and its abort would end them all.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 //! Property tests over what comes from outside: batch records and replay scripts, mangled at
 //! random, are read without a panic and without any one allocation above a cap (a global

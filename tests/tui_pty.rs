@@ -1,3 +1,5 @@
+// A test binary of its own: these tests hold the lab to one-second deadlines, which the
+// simulations of the shared binary (tests/it), running beside them on every core, would break.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 //! End to end in a real pseudo-terminal: `cll tui uav-quick` opens the lab with every panel,
 //! `e` finishes an episode (the status bar moves from `ep 0/180` (episode 0 being played) to `after ep 0 of 180`), `?` shows the

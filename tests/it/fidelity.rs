@@ -12,8 +12,7 @@ use cll_lab::rng::Rng;
 use cll_lab::scenario::import::import_xml;
 use cll_lab::scenario::{self, DomainConfig, LearnerKind, Overrides, Profile, Setting};
 
-#[path = "support/original_configs.rs"]
-mod original_configs;
+use crate::support::original_configs;
 
 /// The UAV of each task of uav-quick that starts first, alone.
 const ONE_UAV: [&str; 3] = [

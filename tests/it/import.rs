@@ -5,12 +5,10 @@
 use cll_lab::scenario::import::{Imported, import_xml};
 use cll_lab::scenario::{self, DomainConfig, LearnerKind, MemoryKind, Profile, TaskConfig, UavConfig};
 
-#[path = "support/small_config.rs"]
-mod small_config;
+use crate::support::small_config;
 use small_config::SMALL;
 
-#[path = "support/original_configs.rs"]
-mod original_configs;
+use crate::support::original_configs;
 
 use original_configs::{config_names, config_xml};
 
@@ -189,7 +187,7 @@ fn generated_configs_import_like_the_authors_files() {
     }
 }
 
-// ---- errors, on variants of the small config (tests/support/small_config.rs) ----
+// ---- errors, on variants of the small config (tests/it/support/small_config.rs) ----
 
 /// SMALL with one replacement (which must apply).
 fn small_with(from: &str, to: &str) -> String {

@@ -6,12 +6,10 @@ use std::process::Command;
 
 use serde_json::{Value, json};
 
-#[path = "support/small_config.rs"]
-mod small_config;
+use crate::support::small_config;
 use small_config::SMALL;
 
-#[path = "support/original_configs.rs"]
-mod original_configs;
+use crate::support::original_configs;
 
 /// The built-in lotz-8 scenario as a JSON value, to change one thing in.
 fn lotz8() -> Value {

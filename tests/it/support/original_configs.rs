@@ -4,7 +4,7 @@
 //!
 //! Every config is a configuration block and a list of layers; a layer is one of three subtasks,
 //! each with one fixed environment (time steps and UAV starts), and a number of generations. The
-//! test `generated_configs_import_like_the_authors_files` in `tests/import.rs` checks, when the
+//! test `generated_configs_import_like_the_authors_files` in `tests/it/import.rs` checks, when the
 //! reference folder is present, that the text here imports exactly as the real files do.
 #![allow(dead_code)]
 

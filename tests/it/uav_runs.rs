@@ -9,8 +9,7 @@ use cll_lab::experiment::Outcome;
 use cll_lab::experiment::check::check_policies;
 use cll_lab::scenario::{self, LearnerKind, MemoryKind, Overrides, Profile};
 
-#[path = "support/original_configs.rs"]
-mod original_configs;
+use crate::support::original_configs;
 
 #[test]
 fn hand_policies_match_the_reference_means_within_3_standard_errors() {

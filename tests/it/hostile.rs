@@ -7,8 +7,7 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 
-#[path = "support/original_configs.rs"]
-mod original_configs;
+use crate::support::original_configs;
 
 struct Ran {
     code: i32,

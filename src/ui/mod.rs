@@ -39,6 +39,29 @@ use crate::scenario::{MemoryKind, Overrides};
 /// corner, so that no frame's buffers grow with what a terminal claims.
 pub const MAX_AREA: (u16, u16) = (1000, 1000);
 
+impl App {
+    /// Applies one action: the only place the lab's state changes. Scrolling needs the panels'
+    /// content, which the view measures on a frame's view model ([`view_model`]); only when the
+    /// app has no measure of its current state and the action needs one (or an earlier action
+    /// left a scroll to settle) is a view model built here for it. It lives here, where the app
+    /// and the view meet, so that the app never reads the view.
+    pub fn update(&mut self, action: Action) {
+        if self.needs_content(action) {
+            let (_, content) = ViewModel::measured(self);
+            self.settle(content);
+        }
+        self.act(action);
+    }
+}
+
+/// The frame's view model, built once: the app settles its scrolls on the content it measures
+/// and keeps that measure for the keys until its state changes.
+pub fn view_model(app: &mut App) -> ViewModel {
+    let (vm, content) = ViewModel::measured(app);
+    app.settle(content);
+    vm
+}
+
 fn drawn_area(width: u16, height: u16) -> ratatui::layout::Rect {
     ratatui::layout::Rect::new(0, 0, width.min(MAX_AREA.0), height.min(MAX_AREA.1))
 }
@@ -120,7 +143,7 @@ where
     if let Some(area) = take_request(terminal, events)? {
         app.update(Action::Resize(area.width, area.height));
     }
-    let vm = ViewModel::build(app);
+    let vm = view_model(app);
     terminal
         .draw(|frame| render::draw(frame, &vm))
         .map_err(|e| Error::io("drawing the lab")(std::io::Error::other(e)))?;

@@ -402,9 +402,36 @@ fn a_scroll_stays_inside_content_that_shrinks() {
     focus(&mut app, Panel::LayerEnds);
     times(&mut app, Action::ScrollDown, 500);
     assert!(app.scroll_of(Panel::LayerEnds) > 0);
-    // Back before any layer end: nothing to scroll.
+    // Back before any layer end: nothing to scroll, once the frame is built on it.
     app.update(Action::Jump(2));
     assert_eq!(content_lines(&app, Panel::LayerEnds), 0);
+    assert_eq!(ui::view_model(&mut app).scroll_of(Panel::LayerEnds), 0);
+    assert_eq!(app.scroll_of(Panel::LayerEnds), 0);
+}
+
+#[test]
+fn a_frame_measures_what_the_keys_after_it_scroll_by() {
+    let mut app = uav();
+    apply(&mut app, &[Action::FinishLayer, Action::FinishLayer]);
+    focus(&mut app, Panel::LayerEnds);
+    // Nothing measured on this state yet: a scroll needs the content, a tick does not.
+    assert!(app.needs_content(Action::ScrollDown));
+    assert!(!app.needs_content(Action::Tick));
+    let frame = ui::view_model(&mut app);
+    // The frame's measure serves the keys, and scrolling changes no content.
+    assert!(!app.needs_content(Action::ScrollDown));
+    times(&mut app, Action::ScrollDown, 500);
+    assert!(!app.needs_content(Action::ScrollDown));
+    let end = app.scroll_of(Panel::LayerEnds);
+    assert!(end > 0 && end < frame.sides[0].layer_ends.lines(), "{end}");
+    // A jump back may leave the scroll past the end: the next frame settles it, whatever
+    // the action after the jump.
+    app.update(Action::Jump(2));
+    assert!(app.needs_content(Action::Tick));
+    assert_eq!(app.scroll_of(Panel::LayerEnds), end);
+    assert_eq!(ViewModel::build(&app).scroll_of(Panel::LayerEnds), 0);
+    assert_eq!(ui::view_model(&mut app).scroll_of(Panel::LayerEnds), 0);
+    assert!(!app.needs_content(Action::Tick));
     assert_eq!(app.scroll_of(Panel::LayerEnds), 0);
 }
 

@@ -361,7 +361,8 @@ impl App {
         {
             self.agent = pair.agent;
             self.selected = Some(pair.state);
-            self.follow_selection();
+            // Another agent's rows: followed once they are measured.
+            self.unsettled.follow = true;
         }
     }
 

@@ -13,6 +13,7 @@ use std::time::Instant;
 pub use guide::Guide;
 pub use history::PendingHistory;
 pub use inspect::{EventFilter, EventMoment, Overlay, RowFilter};
+pub use navigate::Content;
 pub use play::{Budget, FRAME, Goal, SLICE, SPEEDS, Speed};
 pub use side::Side;
 
@@ -83,6 +84,9 @@ pub struct App {
     handout: bool,
     /// When the next frame of paced play is due.
     next_frame: Instant,
+    /// The panels' content as last measured, while the state it was measured on lasts.
+    content: Option<Content>,
+    unsettled: navigate::Unsettled,
 }
 
 impl App {
@@ -116,6 +120,8 @@ impl App {
             present: false,
             handout: false,
             next_frame: Instant::now(),
+            content: None,
+            unsettled: navigate::Unsettled::default(),
         }
     }
 
@@ -123,7 +129,7 @@ impl App {
     pub fn guided(lesson: Lesson, budget: Budget) -> crate::error::Result<Self> {
         let mut app = Self::new(vec![crate::lesson::open(&lesson.run)?], budget);
         app.guide = Some(Guide::new(lesson));
-        app.update(Action::NextStep);
+        app.act(Action::NextStep);
         Ok(app)
     }
 
@@ -267,28 +273,13 @@ impl App {
         }
     }
 
-    /// Applies one action. The only place the lab's state changes.
-    pub fn update(&mut self, action: Action) {
+    /// Applies one action, with the content measured when [`App::needs_content`] says so
+    /// ([`App::update`], where the view is at hand, does that).
+    pub(super) fn act(&mut self, action: Action) {
         self.notice = None;
+        let keeps_content = self.keeps_content(action);
         self.apply(action);
-        let shortens = matches!(
-            action,
-            Action::BackStep
-                | Action::BackEpisode
-                | Action::Jump(_)
-                | Action::PromptSubmit
-                | Action::NextEvent
-                | Action::PrevEvent
-                | Action::NextAgent
-                | Action::PrevAgent
-                | Action::NextStep
-                | Action::PrevStep
-                | Action::RestartLesson
-                | Action::GoToStep(_)
-        );
-        if shortens {
-            self.clamp_scrolls();
-        }
+        self.unsettle(action, keeps_content);
     }
 
     fn apply(&mut self, action: Action) {

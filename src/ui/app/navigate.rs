@@ -1,16 +1,121 @@
 //! Moving around: jumps to a moment or to a forgetting event, the focus among the panels on
-//! screen, and scrolling within them.
+//! screen, and scrolling within them. Scrolling needs to know what the panels hold: the view
+//! measures it on the frame's view model ([`Content`]), and the app keeps it; a scroll that an
+//! action may leave outside shorter content is settled against the next measure.
 
 use super::App;
 use super::play::Goal;
 use crate::engine::Moment;
 use crate::metrics::events::ForgettingEvent;
-use crate::ui::layout::{Panel, areas};
+use crate::ui::action::Action;
+use crate::ui::layout::{PANELS, Panel, areas};
 
 /// Lines a page scroll moves.
 const PAGE: usize = 10;
 
+/// What the panels on screen hold, as far as scrolling needs it, measured on a view model.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Content {
+    /// How many lines each panel's content has (by [`Panel::index`]), the longest over the
+    /// sides (they scroll together).
+    pub lines: [usize; PANELS.len()],
+    /// The states the lead side's Working memory shows, in order.
+    pub working_rows: Vec<u16>,
+    /// The states the lead side's Layer ends panel shows, in order.
+    pub layer_end_rows: Vec<u16>,
+    /// The help's pages at the screen's height.
+    pub help_pages: usize,
+}
+
+impl Content {
+    fn rows(&self, panel: Panel) -> &[u16] {
+        if panel == Panel::LayerEnds { &self.layer_end_rows } else { &self.working_rows }
+    }
+}
+
+/// What an action leaves to be done once the content is measured again.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub(super) struct Unsettled {
+    /// The selected row moved with the content (an inspected pair): scroll to show it.
+    pub(super) follow: bool,
+    /// The content may have shortened (back in time, another agent): keep scrolls inside it.
+    pub(super) clamp: bool,
+}
+
 impl App {
+    /// Whether `action` needs the panels' content measured first: something an earlier action
+    /// left unsettled, or a scroll (or the help's pages) with no measure of the current state.
+    pub fn needs_content(&self, action: Action) -> bool {
+        let reads =
+            matches!(action, Action::ScrollDown | Action::ScrollUp | Action::PageDown | Action::PageUp | Action::Help);
+        self.unsettled != Unsettled::default() || (reads && self.content.is_none())
+    }
+
+    /// Whether the content measured before `action` still holds after it: scrolling and moving
+    /// the focus or a memory row change no panel's content.
+    pub(super) fn keeps_content(&self, action: Action) -> bool {
+        self.overlays.is_empty()
+            && matches!(
+                action,
+                Action::ScrollDown
+                    | Action::ScrollUp
+                    | Action::PageDown
+                    | Action::PageUp
+                    | Action::FocusNext
+                    | Action::FocusPrev
+                    | Action::Help
+            )
+    }
+
+    /// After `action`: the content measured is dropped unless it still holds, and a scroll the
+    /// action may leave past the end of shorter content is clamped once it is measured.
+    pub(super) fn unsettle(&mut self, action: Action, keeps_content: bool) {
+        if !keeps_content {
+            self.content = None;
+        }
+        let shortens = matches!(
+            action,
+            Action::BackStep
+                | Action::BackEpisode
+                | Action::Jump(_)
+                | Action::PromptSubmit
+                | Action::NextEvent
+                | Action::PrevEvent
+                | Action::NextAgent
+                | Action::PrevAgent
+                | Action::NextStep
+                | Action::PrevStep
+                | Action::RestartLesson
+                | Action::GoToStep(_)
+        );
+        if shortens {
+            self.unsettled.clamp = true;
+        }
+    }
+
+    /// Takes the content measured on the current state: what was left unsettled is done
+    /// against it, and scrolling uses it until the state changes.
+    pub fn settle(&mut self, content: Content) {
+        self.scroll = self.settled_scrolls(&content);
+        self.unsettled = Unsettled::default();
+        self.content = Some(content);
+    }
+
+    /// Where the panels are scrolled to once what is unsettled is done against `content`.
+    pub fn settled_scrolls(&self, content: &Content) -> [usize; PANELS.len()] {
+        let mut scroll = self.scroll;
+        if self.unsettled.follow {
+            self.follow_selection_in(&mut scroll, content);
+        }
+        if self.unsettled.clamp {
+            for panel in PANELS {
+                let i = panel.index();
+                scroll[i] = scroll[i].min(content.lines[i].saturating_sub(1));
+            }
+        }
+        scroll
+    }
+
     /// The help's page on screen (0-based).
     pub fn help_page(&self) -> usize {
         self.help_page
@@ -20,7 +125,7 @@ impl App {
     pub(super) fn turn_help(&mut self) {
         if !self.help {
             (self.help, self.help_page) = (true, 0);
-        } else if self.help_page + 1 < crate::ui::view::help::pages(self.size.1) {
+        } else if self.help_page + 1 < self.content.as_ref().map_or(0, |c| c.help_pages) {
             self.help_page += 1;
         } else {
             (self.help, self.help_page) = (false, 0);
@@ -164,31 +269,34 @@ impl App {
 
     /// Moves the selected memory row and scrolls so that it is on screen.
     fn move_selection(&mut self, delta: isize) {
-        let rows = crate::ui::view::memory_rows(self, self.focus);
-        if rows.is_empty() {
-            return;
+        // The rows do not depend on which one is selected: the content measured still holds.
+        let Some(content) = self.content.take() else { return };
+        let rows = content.rows(self.focus);
+        if !rows.is_empty() {
+            let at = self.selected.and_then(|s| rows.iter().position(|r| *r == s));
+            let next = match at {
+                Some(i) => i.saturating_add_signed(delta).min(rows.len() - 1),
+                None => 0,
+            };
+            self.selected = Some(rows[next]);
+            let mut scroll = self.scroll;
+            self.follow_selection_in(&mut scroll, &content);
+            self.scroll = scroll;
         }
-        let at = self.selected.and_then(|s| rows.iter().position(|r| *r == s));
-        let next = match at {
-            Some(i) => i.saturating_add_signed(delta).min(rows.len() - 1),
-            None => 0,
-        };
-        self.selected = Some(rows[next]);
-        self.follow_selection();
+        self.content = Some(content);
     }
 
     /// Scrolls Working memory and Layer ends so that both show the selected state.
-    pub(super) fn follow_selection(&mut self) {
+    fn follow_selection_in(&self, scroll: &mut [usize; PANELS.len()], content: &Content) {
         let Some(state) = self.selected else { return };
         for panel in [Panel::WorkingMemory, Panel::LayerEnds] {
-            let rows = crate::ui::view::memory_rows(self, panel);
-            let Some(at) = rows.iter().position(|r| *r == state) else { continue };
+            let Some(at) = content.rows(panel).iter().position(|r| *r == state) else { continue };
             let height = self.visible_rows(panel).max(1);
             let i = panel.index();
-            if at < self.scroll[i] {
-                self.scroll[i] = at;
-            } else if at >= self.scroll[i] + height {
-                self.scroll[i] = at + 1 - height;
+            if at < scroll[i] {
+                scroll[i] = at;
+            } else if at >= scroll[i] + height {
+                scroll[i] = at + 1 - height;
             }
         }
     }
@@ -203,19 +311,9 @@ impl App {
     /// Scrolls the focused panel, within its content (the panel's own line count).
     pub(super) fn scroll_by(&mut self, delta: isize) {
         let i = self.focus.index();
-        let lines = crate::ui::view::content_lines(self, self.focus);
+        let Some(lines) = self.content.as_ref().map(|c| c.lines[i]) else { return };
         let at = self.scroll[i].min(lines.saturating_sub(1));
         self.scroll[i] = at.saturating_add_signed(delta).min(lines.saturating_sub(1));
-    }
-
-    /// Keeps every scroll inside its panel's content, after an action that can shorten it
-    /// (going back in time, another agent, another run).
-    pub(super) fn clamp_scrolls(&mut self) {
-        for panel in crate::ui::layout::PANELS {
-            let lines = crate::ui::view::content_lines(self, panel);
-            let i = panel.index();
-            self.scroll[i] = self.scroll[i].min(lines.saturating_sub(1));
-        }
     }
 
     pub(super) fn page(&mut self, down: bool) {

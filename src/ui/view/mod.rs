@@ -24,8 +24,8 @@ use self::scores::ScoresPanel;
 use self::status::StatusBar;
 use self::working::WorkingPanel;
 use self::world::WorldPanel;
-use super::app::App;
-use super::layout::{Panel, Shape};
+use super::app::{App, Content};
+use super::layout::{PANELS, Panel, Shape};
 use super::theme::Theme;
 use crate::memory::ActionMask;
 use crate::named::Named;
@@ -85,15 +85,6 @@ fn spotlit_panel(app: &App) -> Option<Panel> {
     shown_step(app).and_then(|s| s.focus.as_deref()).and_then(Panel::by_title)
 }
 
-/// The states the lead side's Working memory or Layer ends panel shows, in order.
-pub fn memory_rows(app: &App, panel: Panel) -> Vec<u16> {
-    let Some(input) = input(app, 0) else { return Vec::new() };
-    match panel {
-        Panel::LayerEnds => LayerEndsPanel::build(&input, PanelFrame::default()).rows.iter().map(|r| r.state).collect(),
-        _ => WorkingPanel::build(&input, PanelFrame::default()).pairs.iter().map(|p| p.state).collect(),
-    }
-}
-
 /// How many lines a panel's content has, the longest over the sides (they scroll together).
 pub fn content_lines(app: &App, panel: Panel) -> usize {
     (0..app.sides().len())
@@ -115,6 +106,51 @@ pub fn content_lines(app: &App, panel: Panel) -> usize {
 
 impl ViewModel {
     pub fn build(app: &App) -> Self {
+        Self::measured(app).0
+    }
+
+    /// The frame's view model and what it measures of the panels' content (for the app's
+    /// scrolling): the panels are built once, and their scrolls are those the app settles to
+    /// on this content.
+    pub fn measured(app: &App) -> (Self, Content) {
+        let mut vm = Self::unsettled(app);
+        let content = vm.content(app);
+        let scrolls = app.settled_scrolls(&content);
+        for side in &mut vm.sides {
+            for panel in PANELS {
+                side.frame_mut(panel).scroll = scrolls[panel.index()];
+            }
+        }
+        (vm, content)
+    }
+
+    /// What scrolling needs of the panels built.
+    fn content(&self, app: &App) -> Content {
+        let mut lines = [0; PANELS.len()];
+        for side in &self.sides {
+            for panel in PANELS {
+                let n = match panel {
+                    Panel::World => side.world.lines(),
+                    Panel::Agents => side.agents.lines(),
+                    Panel::WorkingMemory => side.working.lines(),
+                    Panel::LongTermMemory => side.long_term.lines(),
+                    Panel::LayerEnds => side.layer_ends.lines(),
+                    Panel::Scores => 0,
+                };
+                lines[panel.index()] = lines[panel.index()].max(n);
+            }
+        }
+        let lead = self.sides.first();
+        Content {
+            lines,
+            working_rows: lead.map(|s| s.working.pairs.iter().map(|p| p.state).collect()).unwrap_or_default(),
+            layer_end_rows: lead.map(|s| s.layer_ends.rows.iter().map(|r| r.state).collect()).unwrap_or_default(),
+            help_pages: help::pages(app.size().1),
+        }
+    }
+
+    /// The panels as the app has them, scrolled where it last left them.
+    fn unsettled(app: &App) -> Self {
         let theme = Theme { color: app.color() };
         let multi = app.sides().len() > 1;
         let sides = (0..app.sides().len())
@@ -196,15 +232,31 @@ impl ViewModel {
 
     /// Where a panel is scrolled to.
     pub fn scroll_of(&self, panel: Panel) -> usize {
-        let frame = self.sides.first().map(|s| match panel {
-            Panel::World => &s.world.frame,
-            Panel::Agents => &s.agents.frame,
-            Panel::WorkingMemory => &s.working.frame,
-            Panel::LongTermMemory => &s.long_term.frame,
-            Panel::LayerEnds => &s.layer_ends.frame,
-            Panel::Scores => &s.scores.frame,
-        });
-        frame.map_or(0, |f| f.scroll)
+        self.sides.first().map_or(0, |s| s.frame(panel).scroll)
+    }
+}
+
+impl SideView {
+    fn frame(&self, panel: Panel) -> &PanelFrame {
+        match panel {
+            Panel::World => &self.world.frame,
+            Panel::Agents => &self.agents.frame,
+            Panel::WorkingMemory => &self.working.frame,
+            Panel::LongTermMemory => &self.long_term.frame,
+            Panel::LayerEnds => &self.layer_ends.frame,
+            Panel::Scores => &self.scores.frame,
+        }
+    }
+
+    fn frame_mut(&mut self, panel: Panel) -> &mut PanelFrame {
+        match panel {
+            Panel::World => &mut self.world.frame,
+            Panel::Agents => &mut self.agents.frame,
+            Panel::WorkingMemory => &mut self.working.frame,
+            Panel::LongTermMemory => &mut self.long_term.frame,
+            Panel::LayerEnds => &mut self.layer_ends.frame,
+            Panel::Scores => &mut self.scores.frame,
+        }
     }
 }
 

@@ -1,8 +1,8 @@
 //! What a replay records of one subtask's measurements while a probe looks for one
 //! ([`super::probe`]).
 
-use super::core::Training;
 use crate::ids::SubtaskId;
+use crate::learners::Training;
 use crate::memory::WorkingMemory;
 use crate::rng::Rng;
 

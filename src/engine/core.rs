@@ -13,7 +13,8 @@ pub(super) struct Core<D: Domain> {
     pub(super) rng: Rng,
     /// Every agent's policy (the EA's parent; Q-learning trains it in place).
     pub(super) parent: Vec<WorkingMemory>,
-    /// The EA's offspring of the running generation.
+    /// The copy a learner that [`crate::learners::Learner::TRAINS_COPY`] trains in the running
+    /// episode (the EA's offspring).
     pub(super) offspring: Vec<WorkingMemory>,
     pub(super) marks: Vec<Vec<u8>>,
     pub(super) trace: QTrace,
@@ -27,7 +28,8 @@ pub(super) struct Core<D: Domain> {
     pub(super) position: Position,
     pub(super) last: Option<EpisodeOutcome>,
     pub(super) counters: Counters,
-    /// Q-learning: per agent, the pairs the running layer's training decisions took.
+    /// Per agent, the pairs the running layer's training decisions took (for learners that
+    /// count them; empty otherwise).
     pub(super) tried: Vec<TriedPairs>,
 }
 
@@ -48,14 +50,4 @@ pub(super) struct Scratch<D: Domain> {
     pub(super) marks: Vec<Vec<u8>>,
     pub(super) trace: QTrace,
     pub(super) world: D::World,
-}
-
-/// The settings of one training episode.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub(super) struct Training {
-    pub mutation_rate: f64,
-    /// Q-learning's exploitation parameter.
-    pub epsilon: f64,
-    /// The final layer of CLL: changes may come from long-term memory.
-    pub final_cll: bool,
 }

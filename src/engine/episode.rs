@@ -1,29 +1,18 @@
-//! What happens inside and at the ends of episodes and layers: the learners' decisions,
-//! acceptance, measuring every subtask, long-term memory, re-evaluation.
+//! What happens inside and at the ends of episodes and layers: training, acceptance, measuring
+//! every subtask, long-term memory, re-evaluation. What the learner decides in each of them is
+//! its own ([`crate::learners::Learner`]); this file names no learner.
 
 use super::Engine;
-use super::core::{Measure, Scratch, Training};
+use super::core::{Measure, Scratch};
 use super::record::{EpisodeOutcome, LayerEnd, PolicySnapshot};
 use super::setup::Setup;
-use crate::domains::{Chooser, Domain, Watch, Watched};
+use crate::domains::{Domain, Watch};
 use crate::ids::SubtaskId;
-use crate::learners::qlearning::average_from_long_term;
-use crate::learners::{DecisionCounters, EaActor, QActor, QTrace, TriedPairs, ea, marks as ea_marks};
+use crate::learners::{DecisionCounters, Episode, Training, TriedPairs, marks};
 use crate::memory::LongTermMemory;
 use crate::memory::WorkingMemory;
 use crate::rng::Rng;
-use crate::scenario::profile::{Evaluation, PairStats, QCll};
-use crate::scenario::{LearnerKind, MemoryKind};
-
-/// Runs one time step, or the rest of the episode, and tells the chooser when the episode ends.
-fn drive<D: Domain, C: Chooser>(domain: &D, world: &mut D::World, chooser: &mut C, rng: &mut Rng, to_end: bool) -> u64 {
-    let decisions =
-        if to_end { domain.run_to_end(world, chooser, rng) } else { u64::from(domain.step(world, chooser, rng)) };
-    if domain.is_finished(world) {
-        chooser.finish_episode();
-    }
-    decisions
-}
+use crate::scenario::MemoryKind;
 
 fn subtask_id(index: usize) -> SubtaskId {
     SubtaskId(u8::try_from(index).unwrap_or(u8::MAX))
@@ -55,9 +44,9 @@ impl<D: Domain> Engine<D> {
                 capture.seen_training(&self.core.rng, &self.core.parent, training);
             }
         }
-        let ea = self.setup.learner() == LearnerKind::Ea;
+        let copy = self.setup.learner().trains_copy();
         let core = &mut self.core;
-        if ea {
+        if copy {
             core.offspring.clone_from(&core.parent);
         }
         core.marks.iter_mut().for_each(|m| m.fill(0));
@@ -69,14 +58,11 @@ impl<D: Domain> Engine<D> {
     /// The settings of the running (or next) training episode.
     pub(super) fn training(&self) -> Training {
         let plan = self.plan();
-        let k = self.core.position.layer_episode;
-        // Q-learning's exploitation parameter (REFERENCE-SIM §7.5): the layer's fixed value or
-        // k / G, and 1 on the layer's last episode.
-        let epsilon =
-            if k + 1 >= plan.episodes { 1.0 } else { plan.epsilon.unwrap_or(k as f64 / plan.episodes as f64) };
         Training {
+            layer_episode: self.core.position.layer_episode,
+            layer_episodes: plan.episodes,
             mutation_rate: plan.mutation_rate,
-            epsilon,
+            epsilon: plan.epsilon,
             final_cll: self.is_final_layer() && self.setup.memory() == MemoryKind::Cll,
         }
     }
@@ -84,10 +70,7 @@ impl<D: Domain> Engine<D> {
     fn train(&mut self, to_end: bool) -> u64 {
         let training = self.training();
         let (setup, domain, core) = (&self.setup, &self.domain, &mut self.core);
-        let tables = match setup.learner() {
-            LearnerKind::Ea => &mut core.offspring,
-            LearnerKind::Q => &mut core.parent,
-        };
+        let tables = if setup.learner().trains_copy() { &mut core.offspring } else { &mut core.parent };
         let episode = Episode {
             world: &mut core.world,
             tables,
@@ -100,8 +83,8 @@ impl<D: Domain> Engine<D> {
         play_training(domain, setup, training, episode, &core.ltm, &mut (), to_end)
     }
 
-    /// Plays `subtask` greedily, without changing the policy: the EA on a throw-away copy with
-    /// mutation off; Q-learning frozen, or on a learning throw-away copy (`compat-2014`).
+    /// Plays `subtask` greedily, without changing the policy: the parent, or the copy the
+    /// running episode trained. An evaluation that writes plays a throw-away copy.
     fn evaluate(&mut self, from_parent: bool, subtask: SubtaskId) -> f64 {
         if let Some(capture) = self.capture.as_mut().filter(|c| c.subtask == subtask) {
             let source = if from_parent { &self.core.parent } else { &self.core.offspring };
@@ -114,14 +97,8 @@ impl<D: Domain> Engine<D> {
             *slot = Measure::Evaluated(during);
         }
         let (setup, domain, core, scratch) = (&self.setup, &self.domain, &mut self.core, &mut self.scratch);
-        let learning = setup.options.evaluation == Evaluation::Learning;
-        let source = match setup.learner() {
-            LearnerKind::Ea if from_parent => Source::Copy(&core.parent),
-            LearnerKind::Ea => Source::Copy(&core.offspring),
-            LearnerKind::Q if learning => Source::Copy(&core.parent),
-            // A frozen evaluation writes nothing: it plays the policy itself.
-            LearnerKind::Q => Source::InPlace(&mut core.parent),
-        };
+        let tables = if from_parent { &mut core.parent } else { &mut core.offspring };
+        let source = if setup.rule().evaluation_writes() { Source::Copy(tables) } else { Source::InPlace(tables) };
         let steps = play_evaluation(
             domain,
             setup,
@@ -136,16 +113,19 @@ impl<D: Domain> Engine<D> {
         domain.score(&scratch.world)
     }
 
-    /// Counts the EA's mutations of the episode that drew an action an earlier layer's end had
-    /// for the state (`DecisionCounters::prior_draws`), from the episode's marks.
+    /// Counts the episode's mutations that drew an action an earlier layer's end had for the
+    /// state (`DecisionCounters::prior_draws`), from the episode's marks, for learners that
+    /// mutate.
     fn tally_prior_draws(&mut self) {
-        if !self.prior_draws || self.setup.learner() != LearnerKind::Ea || self.layer_ends.is_empty() {
+        let learner = self.setup.learner();
+        if !self.prior_draws || !learner.mutates() || self.layer_ends.is_empty() {
             return;
         }
         let core = &mut self.core;
-        for (agent, (marks, table)) in core.marks.iter().zip(&core.offspring).enumerate() {
+        let trained = if learner.trains_copy() { &core.offspring } else { &core.parent };
+        for (agent, (marks, table)) in core.marks.iter().zip(trained).enumerate() {
             for (s, &m) in marks.iter().enumerate() {
-                if m & ea_marks::MUTATED == 0 {
+                if m & marks::MUTATED == 0 {
                     continue;
                 }
                 let Some(action) = table.action(crate::ids::StateId(s as u16)) else { continue };
@@ -156,7 +136,7 @@ impl<D: Domain> Engine<D> {
                     .any(|mask| mask & (1 << action.0) != 0);
                 if prior {
                     core.counters.decisions.prior_draws += 1;
-                    if m & ea_marks::CHANGED != 0 {
+                    if m & marks::CHANGED != 0 {
                         core.counters.decisions.prior_changes += 1;
                     }
                 }
@@ -169,20 +149,19 @@ impl<D: Domain> Engine<D> {
         let plan = self.plan();
         let (current, halt_at, budget) = (plan.subtask.index(), plan.halt_at, plan.episodes);
         let score = self.domain.score(&self.core.world);
-        let ea = self.setup.learner() == LearnerKind::Ea;
-        let accepted = !ea || {
-            let best = self.core.best.get(current).copied().unwrap_or(0.0);
-            self.core.position.episode == 0 || score > best || (self.setup.ea().accept_ties && score >= best)
-        };
+        let copy = self.setup.learner().trains_copy();
+        let best = self.core.best.get(current).copied().unwrap_or(0.0);
+        let accepted = self.setup.rule().accepts(score, best, self.core.position.episode == 0);
         if accepted {
             let mut scores = self.core.best.clone();
             for (j, slot) in scores.iter_mut().enumerate() {
-                *slot = if j == current { score } else { self.evaluate(!ea, subtask_id(j)) };
+                // The trained policy: the accepted copy, or the policy trained in place.
+                *slot = if j == current { score } else { self.evaluate(!copy, subtask_id(j)) };
             }
             if let Some(slot) = self.core.measured_at.get_mut(current) {
                 *slot = Measure::Trained(self.core.position.episode);
             }
-            if ea {
+            if copy {
                 std::mem::swap(&mut self.core.parent, &mut self.core.offspring);
             }
             self.core.best = scores;
@@ -208,15 +187,8 @@ impl<D: Domain> Engine<D> {
     fn end_layer(&mut self) {
         let layer = self.core.position.layer;
         let final_layer = self.is_final_layer();
-        let ea = self.setup.learner() == LearnerKind::Ea;
-        let q = self.setup.q();
-        let updated = !ea && self.setup.options.pair_stats == PairStats::UpdatedRow;
-        let policies = self
-            .core
-            .parent
-            .iter()
-            .map(|t| if updated { PolicySnapshot::after_update(t, q.alpha, q.gamma) } else { PolicySnapshot::of(t) })
-            .collect();
+        let learner = *self.setup.rule();
+        let policies = self.core.parent.iter().map(|t| PolicySnapshot::of(&learner.layer_end_reading(t))).collect();
         let scores = self.core.best.clone();
         // A prefix runs as LL and keeps the tables a fork into CLL stores ([`super::fork`]).
         if let Some(kept) = self.prefix_tables.as_mut().filter(|_| !final_layer) {
@@ -229,15 +201,15 @@ impl<D: Domain> Engine<D> {
             for (ltm, table) in self.core.ltm.iter_mut().zip(&self.core.parent) {
                 ltm.store_layer(table, tag);
             }
-            if !ea && layer + 2 == self.setup.layers.len() {
-                // Kept: the layer's last scores measured these tables, not the averaged ones.
+            if learner.kind().merges_long_term() && layer + 2 == self.setup.layers.len() {
+                // Kept: the layer's last scores measured these tables, not the merged ones.
                 before_averaging = Some(self.core.parent.clone());
                 for (table, ltm) in self.core.parent.iter_mut().zip(&self.core.ltm) {
-                    average_from_long_term(table, ltm);
+                    learner.merge_long_term(table, ltm);
                 }
             }
         }
-        let reevaluated = (ea && !final_layer).then(|| {
+        let reevaluated = (learner.kind().reevaluates_at_layer_end() && !final_layer).then(|| {
             let fresh: Vec<f64> = (0..self.core.best.len()).map(|j| self.evaluate(true, subtask_id(j))).collect();
             self.core.best.clone_from(&fresh);
             fresh
@@ -266,8 +238,8 @@ impl<D: Domain> Engine<D> {
     }
 }
 
-/// The policy an evaluation plays: a copy (the EA's, and Q-learning's that learns while it is
-/// measured), or the policy itself (a frozen Q-learning evaluation).
+/// The policy an evaluation plays: a copy (when the evaluation writes, as the EA's and a learning
+/// Q-learning evaluation do), or the policy itself (a frozen Q-learning evaluation).
 pub(super) enum Source<'a> {
     Copy(&'a [WorkingMemory]),
     InPlace(&'a mut [WorkingMemory]),
@@ -297,45 +269,16 @@ pub(super) fn play_evaluation<D: Domain, W: Watch>(
         }
         Source::InPlace(tables) => tables,
     };
-    match setup.learner() {
-        LearnerKind::Ea => ea::play_unmutated(
-            domain,
-            &mut scratch.world,
-            tables,
-            &mut scratch.marks,
-            setup.ea().draw,
-            counters,
-            rng,
-            watch,
-        ),
-        LearnerKind::Q => {
-            let chooser = QActor {
-                tables,
-                marks: &mut scratch.marks,
-                trace: &mut scratch.trace,
-                epsilon: 1.0,
-                learn: setup.options.evaluation == Evaluation::Learning,
-                params: setup.q(),
-                ltm: None,
-                counters,
-                tried: None,
-            };
-            drive(domain, &mut scratch.world, &mut Watched { chooser, watch }, rng, true)
-        }
-    }
-}
-
-/// The state an episode plays in.
-pub(super) struct Episode<'a, W> {
-    pub world: &'a mut W,
-    /// The policy it trains (the EA's offspring, Q-learning's table).
-    pub tables: &'a mut [WorkingMemory],
-    pub marks: &'a mut [Vec<u8>],
-    pub trace: &'a mut QTrace,
-    pub rng: &'a mut Rng,
-    pub counters: &'a mut DecisionCounters,
-    /// Q-learning: per agent, the pairs taken (the run's layer count; a replay's `None`).
-    pub tried: Option<&'a mut [TriedPairs]>,
+    let episode = Episode {
+        world: &mut scratch.world,
+        tables,
+        marks: &mut scratch.marks,
+        trace: &mut scratch.trace,
+        rng,
+        counters,
+        tried: None,
+    };
+    setup.rule().play_evaluation(domain, episode, watch)
 }
 
 /// One time step (or the rest) of a training episode: the one definition of how the learners
@@ -350,34 +293,5 @@ pub(super) fn play_training<D: Domain, W: Watch>(
     watch: &mut W,
     to_end: bool,
 ) -> u64 {
-    let Episode { world, tables, marks, trace, rng, counters, tried } = episode;
-    match setup.learner() {
-        LearnerKind::Ea => {
-            let ea = setup.ea();
-            let chooser = EaActor {
-                tables,
-                marks,
-                rate: training.mutation_rate,
-                draw: ea.draw,
-                ltm: training.final_cll.then_some((ltm, ea.ltm_probability)),
-                counters,
-            };
-            drive(domain, world, &mut Watched { chooser, watch }, rng, to_end)
-        }
-        LearnerKind::Q => {
-            let sample = training.final_cll && setup.options.q_cll == QCll::AverageAndSample;
-            let chooser = QActor {
-                tables,
-                marks,
-                trace,
-                epsilon: training.epsilon,
-                learn: true,
-                params: setup.q(),
-                ltm: sample.then_some((ltm, setup.scenario.ltm_probability)),
-                counters,
-                tried,
-            };
-            drive(domain, world, &mut Watched { chooser, watch }, rng, to_end)
-        }
-    }
+    setup.rule().play_training(domain, training, episode, ltm, watch, to_end)
 }

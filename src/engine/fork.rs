@@ -3,10 +3,10 @@
 //! runs that prefix once and forks it into each of them.
 //!
 //! Before the final layer the two memories differ only in bookkeeping: CLL stores every
-//! non-final layer's policy in long-term memory, and Q-learning averages the stored values back
-//! into the table at the penultimate layer's end; nothing read during those layers depends on
-//! it (the learners draw from long-term memory in the final layer only, and storing draws no
-//! random numbers). A prefix therefore runs as LL and keeps each non-final layer's tables; a
+//! non-final layer's policy in long-term memory, and a learner that merges long-term memory
+//! (Q-learning averages the stored values back) does so at the penultimate layer's end; nothing
+//! read during those layers depends on it (the learners draw from long-term memory in the final
+//! layer only, and storing draws no random numbers). A prefix therefore runs as LL and keeps each non-final layer's tables; a
 //! fork into CLL replays the stores and the averaging from them, into the present state, the
 //! layer ends' records and the pinned checkpoints, so that the fork is exactly the engine the
 //! other run would be at that moment (`tests/sweep.rs` and the tests below compare them).
@@ -17,9 +17,9 @@ use super::Engine;
 use super::saved::Tier;
 use super::setup::Setup;
 use crate::domains::Domain;
-use crate::learners::qlearning::average_from_long_term;
+use crate::learners::AnyLearner;
 use crate::memory::{LongTermMemory, WorkingMemory};
-use crate::scenario::{LearnerKind, MemoryKind, Scenario};
+use crate::scenario::{MemoryKind, Scenario};
 
 /// Whether runs of `a` and `b` are the same run until the final layer's start: the scenarios
 /// are equal but for the memory and the long-term-memory probability.
@@ -67,7 +67,7 @@ impl<D: Domain> Engine<D> {
         let mut fork = self.clone();
         fork.prefix_tables = None;
         if setup.memory() == MemoryKind::Cll {
-            fork.replay_stores(tables, setup.learner() == LearnerKind::Q);
+            fork.replay_stores(tables, setup.rule());
         }
         fork.setup = Arc::new(setup);
         Ok(fork)
@@ -75,8 +75,9 @@ impl<D: Domain> Engine<D> {
 
     /// What CLL did at every non-final layer end that LL did not: each layer's tables stored
     /// (the present, the layer ends' sizes, and every later layer's pinned start), and for
-    /// Q-learning the averaging at the penultimate layer's end.
-    fn replay_stores(&mut self, tables: &[Vec<WorkingMemory>], q: bool) {
+    /// a learner that merges long-term memory the merge at the penultimate layer's end.
+    fn replay_stores(&mut self, tables: &[Vec<WorkingMemory>], learner: &AnyLearner) {
+        let merges = learner.kind().merges_long_term();
         let agents = self.core.parent.len();
         let mut ltm = vec![LongTermMemory::new(self.domain.info().states); agents];
         for (layer, layer_tables) in tables.iter().enumerate() {
@@ -90,24 +91,24 @@ impl<D: Domain> Engine<D> {
             let final_start = layer + 2 == self.setup.layers.len();
             for checkpoint in self.timeline.checkpoints.iter_mut().filter(|c| c.core.position.layer == layer + 1) {
                 checkpoint.core.ltm.clone_from(&ltm);
-                if q && final_start {
-                    average_all(&mut checkpoint.core.parent, &ltm);
+                if merges && final_start {
+                    merge_all(learner, &mut checkpoint.core.parent, &ltm);
                 }
             }
         }
-        if let Some(last) = tables.last().filter(|_| q) {
+        if let Some(last) = tables.last().filter(|_| merges) {
             let penultimate = tables.len() - 1;
             if let Some(end) = self.layer_ends.iter_mut().find(|e| e.layer == penultimate) {
                 end.before_averaging = Some(last.clone());
             }
-            average_all(&mut self.core.parent, &ltm);
+            merge_all(learner, &mut self.core.parent, &ltm);
         }
         self.core.ltm = ltm;
     }
 }
 
-fn average_all(parent: &mut [WorkingMemory], ltm: &[LongTermMemory]) {
+fn merge_all(learner: &AnyLearner, parent: &mut [WorkingMemory], ltm: &[LongTermMemory]) {
     for (table, memory) in parent.iter_mut().zip(ltm) {
-        average_from_long_term(table, memory);
+        learner.merge_long_term(table, memory);
     }
 }

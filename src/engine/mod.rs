@@ -2,17 +2,12 @@
 //! a time, with checkpoints to step back. It owns the truth (policies, memories, scores); drivers
 //! read it through [`Engine::snapshot`].
 //!
-//! One EA episode is one generation (REFERENCE-SIM §8.3): the offspring (a copy of the parent with
-//! lazy first-visit mutation) plays the layer's subtask; it replaces the parent if its score beats
-//! the best so far (g = 0 is always accepted), and then every other subtask is measured on a
-//! throw-away copy, so measuring never changes the policy. The best vector is recorded after every
-//! episode. At the end of a non-final layer CLL stores every pair in long-term memory and the
-//! parent is re-evaluated on every subtask.
-//!
-//! One Q-learning episode (§7.5) trains the policy in place on the layer's subtask and then plays
-//! every other subtask greedily (frozen, or on a learning throw-away copy in `compat-2014`); the
-//! training episode's score and those evaluations are recorded. CLL averages stored Q-values back
-//! into the table before the final layer.
+//! One episode trains on the layer's subtask, the policy itself or a copy of it that replaces it
+//! when accepted; after an accepted episode every other subtask is measured, and the best vector
+//! is recorded after every episode. At the end of a non-final layer CLL stores every pair in
+//! long-term memory. How each of these goes for a learner is the learner's
+//! ([`crate::learners::Learner`]: the EA's in `learners/ea.rs`, Q-learning's in
+//! `learners/qlearning.rs`); the engine names no learner.
 
 mod capture;
 mod core;
@@ -31,9 +26,8 @@ use self::core::{Core, Measure, Scratch};
 use crate::domains::Domain;
 use crate::ids::{ActionId, StateId};
 use crate::learners::QTrace;
-use crate::memory::{LongTermMemory, PairOrigin, TableKind, WorkingMemory};
+use crate::memory::{LongTermMemory, PairOrigin, WorkingMemory};
 use crate::rng::Rng;
-use crate::scenario::LearnerKind;
 
 pub use fork::same_prefix;
 pub use probe::Probe;
@@ -66,15 +60,10 @@ pub struct Engine<D: Domain> {
 
 impl<D: Domain> Engine<D> {
     /// A run at its start. `initial` gives, per state, the action of a hand-written policy that
-    /// every agent starts from (EA only; validation refuses it for Q-learning).
+    /// every agent starts from (for learners that take one; validation refuses it for others).
     pub fn new(domain: D, setup: Setup, initial: Option<Vec<Option<ActionId>>>) -> Self {
         let info = domain.info();
-        let kind = match (setup.learner(), setup.options.q_update) {
-            (LearnerKind::Ea, _) => TableKind::Actions,
-            (LearnerKind::Q, crate::learners::QUpdate::OneStep) => TableKind::Values,
-            (LearnerKind::Q, crate::learners::QUpdate::AllActions) => TableKind::LinkedValues,
-        };
-        let mut table = WorkingMemory::new(info.states, info.actions(), kind);
+        let mut table = WorkingMemory::new(info.states, info.actions(), setup.rule().table_kind());
         if let Some(initial) = initial {
             for (s, action) in initial.iter().enumerate() {
                 if let Some(a) = action {
@@ -98,9 +87,10 @@ impl<D: Domain> Engine<D> {
             position: Position::default(),
             last: None,
             counters: Counters::default(),
-            tried: match setup.learner() {
-                LearnerKind::Q => vec![crate::learners::TriedPairs::new(info.states, info.actions()); info.agents()],
-                LearnerKind::Ea => Vec::new(),
+            tried: if setup.learner().counts_tried_pairs() {
+                vec![crate::learners::TriedPairs::new(info.states, info.actions()); info.agents()]
+            } else {
+                Vec::new()
             },
         };
         let scratch = Scratch { tables, marks, trace: QTrace::new(info.agents()), world: domain.new_world() };
@@ -163,7 +153,7 @@ impl<D: Domain> Engine<D> {
             .unwrap_or(&self.core.parent)
     }
 
-    /// Counts the EA's mutations that draw a pair an earlier layer's end had, from now on.
+    /// Counts the mutations that draw a pair an earlier layer's end had, from now on.
     pub fn count_prior_draws(&mut self) {
         self.prior_draws = true;
     }
@@ -202,7 +192,7 @@ impl<D: Domain> Engine<D> {
     /// A value drivers read: borrowed, so taking it costs nothing.
     pub fn snapshot(&self) -> Snapshot<'_> {
         let core = &self.core;
-        let ea = self.setup.learner() == LearnerKind::Ea;
+        let learner = self.setup.learner();
         Snapshot {
             setup: &self.setup,
             info: self.domain.info(),
@@ -210,7 +200,7 @@ impl<D: Domain> Engine<D> {
             time_step: if core.position.in_episode { self.domain.time_step(&core.world) } else { 0 },
             episode_length: self.domain.episode_length(self.plan().subtask),
             policies: &core.parent,
-            candidate: (ea && core.position.in_episode).then_some(&core.offspring[..]),
+            candidate: (learner.trains_copy() && core.position.in_episode).then_some(&core.offspring[..]),
             marks: &core.marks,
             ltm: &core.ltm,
             best: &core.best,
@@ -219,10 +209,10 @@ impl<D: Domain> Engine<D> {
             curve: &self.curve,
             layer_ends: &self.layer_ends,
             counters: core.counters,
-            scored_in_training: if ea {
-                None
-            } else {
+            scored_in_training: if learner.explores_in_training() {
                 core.recorded_measures.iter().position(|m| matches!(m, core::Measure::Trained(_)))
+            } else {
+                None
             },
         }
     }

@@ -5,12 +5,12 @@
 
 use super::Engine;
 use super::capture::Capture;
-use super::core::{Measure, Training};
-use super::episode::{Episode, Source, play_evaluation, play_training};
+use super::core::Measure;
+use super::episode::{Source, play_evaluation, play_training};
 use super::snapshot::Moment;
 use crate::domains::{Domain, Watch};
 use crate::ids::SubtaskId;
-use crate::learners::{DecisionCounters, QTrace};
+use crate::learners::{DecisionCounters, Episode, QTrace, Training};
 use crate::memory::{LongTermMemory, WorkingMemory};
 use crate::rng::Rng;
 

@@ -70,17 +70,6 @@ impl PolicySnapshot {
         Self { masks: (0..memory.states()).map(|s| memory.pair_mask(StateId(s as u16))).collect() }
     }
 
-    /// The reference's reading of a Q-table (REFERENCE-SIM §10.3): each known state's arg-max set
-    /// after one greedy-visit update, applied state by state to a copy of the table.
-    pub fn after_update(memory: &WorkingMemory, alpha: f64, gamma: f64) -> Self {
-        let mut copy = memory.clone();
-        let states: Vec<StateId> = copy.known_states().collect();
-        for s in states {
-            crate::learners::qlearning::update_all_actions(&mut copy, s, alpha, gamma);
-        }
-        Self::of(&copy)
-    }
-
     /// Known states.
     pub fn len(&self) -> usize {
         self.masks.iter().filter(|m| **m != 0).count()
@@ -101,11 +90,13 @@ pub struct LayerEnd {
     pub end_episode: u64,
     /// The recorded score of every subtask at the layer's last episode.
     pub scores: Vec<f64>,
-    /// The fresh scores of the re-evaluation that follows a non-final layer (EA).
+    /// The fresh scores of the re-evaluation that follows a non-final layer (for learners that
+    /// re-evaluate, the EA).
     pub reevaluated: Option<Vec<f64>>,
     /// Every agent's policy at the layer's end.
     pub policies: Vec<PolicySnapshot>,
-    /// Q-learning under CLL, at the end of the layer before the final one: every agent's table
+    /// CLL with a learner that merges long-term memory into its tables (Q-learning), at the end
+    /// of the layer before the final one: every agent's table
     /// as the layer's last episode left it, before the stored values were averaged back into
     /// it. That is the policy the layer's last scores measured; the run goes on from the
     /// averaged one.
@@ -114,7 +105,7 @@ pub struct LayerEnd {
     pub ltm_entries: Vec<usize>,
     /// The run's totals when the layer ended.
     pub counters: Counters,
-    /// Q-learning (empty for the EA): per agent, the distinct pairs the layer's training
+    /// For learners that count them (Q-learning; empty for the EA): per agent, the distinct pairs the layer's training
     /// episodes took, and the pairs of the states they met.
     pub tried: Vec<crate::learners::TriedCount>,
 }

@@ -1,7 +1,8 @@
 //! A run's resolved setup: the effective scenario and its layer schedule in domain terms.
 
 use crate::ids::SubtaskId;
-use crate::learners::{EaParams, QParams};
+use crate::learners::{AnyLearner, EaParams, QParams, Settings};
+use crate::scenario::profile::{Evaluation, PairStats, QCll};
 use crate::scenario::{LearnerKind, MemoryKind, Options, Overrides, Profile, Scenario, ValidScenario};
 
 /// One layer of the schedule, resolved.
@@ -30,6 +31,8 @@ pub struct Setup {
     /// The options in force (profile defaults and the scenario's choices).
     pub options: Options,
     pub layers: Vec<LayerPlan>,
+    /// The scenario's learner, made from these settings.
+    rule: AnyLearner,
 }
 
 impl Setup {
@@ -52,7 +55,22 @@ impl Setup {
                 epsilon: layer.epsilon,
             })
             .collect();
-        Self { source, hash: scenario.hash(), overrides, options: scenario.options(), scenario, layers }
+        let options = scenario.options();
+        let settings = Settings {
+            ea: ea_params(&scenario),
+            q: q_params(&scenario, &options),
+            ltm_probability: scenario.ltm_probability,
+            evaluation_learns: options.evaluation == Evaluation::Learning,
+            q_samples_long_term: options.q_cll == QCll::AverageAndSample,
+            q_reads_updated_rows: options.pair_stats == PairStats::UpdatedRow,
+        };
+        let rule = AnyLearner::new(scenario.learner, &settings);
+        Self { source, hash: scenario.hash(), overrides, options, scenario, layers, rule }
+    }
+
+    /// The run's learner: everything the engine does that depends on which learner it is.
+    pub fn rule(&self) -> &AnyLearner {
+        &self.rule
     }
 
     pub fn profile(&self) -> Profile {
@@ -60,12 +78,7 @@ impl Setup {
     }
 
     pub fn q(&self) -> QParams {
-        QParams {
-            alpha: self.scenario.q.alpha,
-            gamma: self.scenario.q.gamma,
-            exploit: self.options.exploit_test,
-            update: self.options.q_update,
-        }
+        q_params(&self.scenario, &self.options)
     }
 
     pub fn seed(&self) -> u64 {
@@ -81,15 +94,28 @@ impl Setup {
     }
 
     pub fn ea(&self) -> EaParams {
-        EaParams {
-            draw: self.scenario.ea.mutation_draw,
-            accept_ties: self.scenario.ea.accept_ties,
-            ltm_probability: self.scenario.ltm_probability,
-        }
+        ea_params(&self.scenario)
     }
 
     /// Total episode budget over all layers.
     pub fn total_episodes(&self) -> u64 {
         self.layers.iter().map(|l| l.episodes).sum()
+    }
+}
+
+fn ea_params(scenario: &Scenario) -> EaParams {
+    EaParams {
+        draw: scenario.ea.mutation_draw,
+        accept_ties: scenario.ea.accept_ties,
+        ltm_probability: scenario.ltm_probability,
+    }
+}
+
+fn q_params(scenario: &Scenario, options: &Options) -> QParams {
+    QParams {
+        alpha: scenario.q.alpha,
+        gamma: scenario.q.gamma,
+        exploit: options.exploit_test,
+        update: options.q_update,
     }
 }

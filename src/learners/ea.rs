@@ -1,12 +1,18 @@
-//! The (1+1) EA's decisions: lazy first-visit mutation, and CLL reintroduction from long-term
-//! memory in the final layer. Acceptance lives in the engine, which owns parent and offspring.
+//! The (1+1) EA (REFERENCE-SIM §8.3): one episode is one generation. The offspring, a copy of
+//! the parent with lazy first-visit mutation, plays the layer's subtask; it replaces the parent
+//! if its score beats the best so far (the run's first episode is always accepted), and then
+//! every other subtask is measured on a throw-away copy with mutation off, so measuring never
+//! changes the policy. At a non-final layer's end the parent is measured again on every subtask.
+//! In the final layer of CLL a mutation may take its action from long-term memory.
+
+use std::borrow::Cow;
 
 use serde::{Deserialize, Serialize};
 
-use super::marks;
+use super::{Change, Episode, Learner, Settings, Training, drive, marks};
 use crate::domains::{Chooser, Domain, Watch, Watched};
 use crate::ids::{ActionId, AgentId, StateId};
-use crate::memory::{LongTermMemory, PairOrigin, WorkingMemory};
+use crate::memory::{LongTermMemory, PairOrigin, TableKind, WorkingMemory};
 use crate::rng::Rng;
 
 /// How a mutation redraws an action.
@@ -125,6 +131,72 @@ impl Chooser for EaActor<'_> {
             *flags |= flags_now;
         }
         action
+    }
+}
+
+/// The (1+1) EA as a [`Learner`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Ea {
+    params: EaParams,
+}
+
+impl Learner for Ea {
+    const TRAINS_COPY: bool = true;
+    const EXPLORES_IN_TRAINING: bool = false;
+    const REEVALUATES_AT_LAYER_END: bool = true;
+    const COUNTS_TRIED_PAIRS: bool = false;
+    const MUTATES: bool = true;
+    const TAKES_INITIAL_POLICY: bool = true;
+    const MERGES_LONG_TERM: bool = false;
+    const CHANGE: Change = Change::Mutation;
+
+    fn new(settings: &Settings) -> Self {
+        Self { params: settings.ea }
+    }
+
+    fn table_kind(&self) -> TableKind {
+        TableKind::Actions
+    }
+
+    fn accepts(&self, score: f64, best: f64, first: bool) -> bool {
+        first || score > best || (self.params.accept_ties && score >= best)
+    }
+
+    /// An evaluation gives unknown states a random action.
+    fn evaluation_writes(&self) -> bool {
+        true
+    }
+
+    fn layer_end_reading<'t>(&self, table: &'t WorkingMemory) -> Cow<'t, WorkingMemory> {
+        Cow::Borrowed(table)
+    }
+
+    fn merge_long_term(&self, _table: &mut WorkingMemory, _ltm: &LongTermMemory) {}
+
+    fn play_training<D: Domain, W: Watch>(
+        &self,
+        domain: &D,
+        training: Training,
+        episode: Episode<'_, D::World>,
+        ltm: &[LongTermMemory],
+        watch: &mut W,
+        to_end: bool,
+    ) -> u64 {
+        let Episode { world, tables, marks, rng, counters, .. } = episode;
+        let chooser = EaActor {
+            tables,
+            marks,
+            rate: training.mutation_rate,
+            draw: self.params.draw,
+            ltm: training.final_cll.then_some((ltm, self.params.ltm_probability)),
+            counters,
+        };
+        drive(domain, world, &mut Watched { chooser, watch }, rng, to_end)
+    }
+
+    fn play_evaluation<D: Domain, W: Watch>(&self, domain: &D, episode: Episode<'_, D::World>, watch: &mut W) -> u64 {
+        let Episode { world, tables, marks, rng, counters, .. } = episode;
+        play_unmutated(domain, world, tables, marks, self.params.draw, counters, rng, watch)
     }
 }
 

@@ -2,13 +2,25 @@
 //! form (profile `compat-2014`, REFERENCE-SIM §7.4): an integer-coin exploit test, and on every
 //! greedy visit an in-place update of all actions of the state from their stored rewards and
 //! every successor state ever seen.
+//!
+//! One episode (§7.5) trains the policy in place on the layer's subtask, every one accepted, and
+//! then every other subtask is played greedily (frozen, or on a learning throw-away copy in
+//! `compat-2014`); the training episode's own score and those evaluations are recorded. Each
+//! layer counts the distinct pairs its training took. CLL averages stored Q-values back into the
+//! table before the final layer (§9.3).
+//!
+//! Longer than 400 lines: a learner is one file, so this holds Q-learning's whole rule (its
+//! chooser in both forms, the averaging, the tried-pair count, its `Learner` implementation) and
+//! their tests.
+
+use std::borrow::Cow;
 
 use serde::{Deserialize, Serialize};
 
-use super::{DecisionCounters, marks};
-use crate::domains::Chooser;
+use super::{Change, DecisionCounters, Episode, Learner, Settings, Training, drive, marks};
+use crate::domains::{Chooser, Domain, Watch, Watched};
 use crate::ids::{ActionId, AgentId, StateId};
-use crate::memory::{LongTermMemory, PairOrigin, WorkingMemory};
+use crate::memory::{LongTermMemory, PairOrigin, TableKind, WorkingMemory};
 use crate::rng::Rng;
 
 /// How the exploit test draws.
@@ -262,6 +274,122 @@ impl Chooser for QActor<'_> {
     }
 }
 
+/// Q-learning as a [`Learner`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct QLearning {
+    params: QParams,
+    ltm_probability: f64,
+    evaluation_learns: bool,
+    samples_long_term: bool,
+    reads_updated_rows: bool,
+}
+
+impl QLearning {
+    /// The exploitation parameter of a training episode (REFERENCE-SIM §7.5): the layer's fixed
+    /// value or k / G, and 1 on the layer's last episode.
+    fn epsilon(training: &Training) -> f64 {
+        let (k, episodes) = (training.layer_episode, training.layer_episodes);
+        if k + 1 >= episodes { 1.0 } else { training.epsilon.unwrap_or(k as f64 / episodes as f64) }
+    }
+}
+
+impl Learner for QLearning {
+    const TRAINS_COPY: bool = false;
+    const EXPLORES_IN_TRAINING: bool = true;
+    const REEVALUATES_AT_LAYER_END: bool = false;
+    const COUNTS_TRIED_PAIRS: bool = true;
+    const MUTATES: bool = false;
+    const TAKES_INITIAL_POLICY: bool = false;
+    const MERGES_LONG_TERM: bool = true;
+    const CHANGE: Change = Change::ValueUpdate;
+
+    fn new(settings: &Settings) -> Self {
+        Self {
+            params: settings.q,
+            ltm_probability: settings.ltm_probability,
+            evaluation_learns: settings.evaluation_learns,
+            samples_long_term: settings.q_samples_long_term,
+            reads_updated_rows: settings.q_reads_updated_rows,
+        }
+    }
+
+    fn table_kind(&self) -> TableKind {
+        match self.params.update {
+            QUpdate::OneStep => TableKind::Values,
+            QUpdate::AllActions => TableKind::LinkedValues,
+        }
+    }
+
+    fn accepts(&self, _score: f64, _best: f64, _first: bool) -> bool {
+        true
+    }
+
+    /// A frozen evaluation writes nothing: it plays the policy itself.
+    fn evaluation_writes(&self) -> bool {
+        self.evaluation_learns
+    }
+
+    /// The reference's reading of a Q-table (REFERENCE-SIM §10.3), when the profile asks for it:
+    /// each known state's arg-max set after one greedy-visit update, applied state by state to
+    /// a copy of the table.
+    fn layer_end_reading<'t>(&self, table: &'t WorkingMemory) -> Cow<'t, WorkingMemory> {
+        if !self.reads_updated_rows {
+            return Cow::Borrowed(table);
+        }
+        let mut copy = table.clone();
+        let states: Vec<StateId> = copy.known_states().collect();
+        for s in states {
+            update_all_actions(&mut copy, s, self.params.alpha, self.params.gamma);
+        }
+        Cow::Owned(copy)
+    }
+
+    fn merge_long_term(&self, table: &mut WorkingMemory, ltm: &LongTermMemory) {
+        average_from_long_term(table, ltm);
+    }
+
+    fn play_training<D: Domain, W: Watch>(
+        &self,
+        domain: &D,
+        training: Training,
+        episode: Episode<'_, D::World>,
+        ltm: &[LongTermMemory],
+        watch: &mut W,
+        to_end: bool,
+    ) -> u64 {
+        let Episode { world, tables, marks, trace, rng, counters, tried } = episode;
+        let sample = training.final_cll && self.samples_long_term;
+        let chooser = QActor {
+            tables,
+            marks,
+            trace,
+            epsilon: Self::epsilon(&training),
+            learn: true,
+            params: self.params,
+            ltm: sample.then_some((ltm, self.ltm_probability)),
+            counters,
+            tried,
+        };
+        drive(domain, world, &mut Watched { chooser, watch }, rng, to_end)
+    }
+
+    fn play_evaluation<D: Domain, W: Watch>(&self, domain: &D, episode: Episode<'_, D::World>, watch: &mut W) -> u64 {
+        let Episode { world, tables, marks, trace, rng, counters, .. } = episode;
+        let chooser = QActor {
+            tables,
+            marks,
+            trace,
+            epsilon: 1.0,
+            learn: self.evaluation_learns,
+            params: self.params,
+            ltm: None,
+            counters,
+            tried: None,
+        };
+        drive(domain, world, &mut Watched { chooser, watch }, rng, true)
+    }
+}
+
 /// CLL's Q averaging before the final layer (REFERENCE-SIM §9.3): every action stored in a
 /// state's long-term memory gets the mean of its stored values.
 pub fn average_from_long_term(table: &mut WorkingMemory, ltm: &LongTermMemory) {
@@ -281,6 +409,22 @@ pub fn average_from_long_term(table: &mut WorkingMemory, ltm: &LongTermMemory) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn exploitation_is_k_over_g_or_the_layers_value_and_greedy_on_the_layers_last_episode() {
+        let at = |k, epsilon| Training {
+            layer_episode: k,
+            layer_episodes: 4,
+            mutation_rate: 0.0,
+            epsilon,
+            final_cll: false,
+        };
+        assert_eq!(QLearning::epsilon(&at(0, None)), 0.0);
+        assert_eq!(QLearning::epsilon(&at(2, None)), 0.5);
+        assert_eq!(QLearning::epsilon(&at(2, Some(0.8))), 0.8);
+        assert_eq!(QLearning::epsilon(&at(3, Some(0.8))), 1.0);
+        assert_eq!(QLearning::epsilon(&at(3, None)), 1.0);
+    }
 
     #[test]
     fn tried_pairs_count_distinct_pairs_over_the_met_states_actions() {

@@ -16,22 +16,13 @@ use serde::{Deserialize, Serialize};
 
 use crate::learners::MutationDraw;
 
+pub use crate::learners::LearnerKind;
 pub use builtin::{BUILTINS, Builtin, builtin, label_of};
 pub use load::{listing, load, open, parse};
 pub use profile::{OptionChoices, Options, Profile};
 pub use set::Setting;
 pub use uav::{CellConfig, PolicyRule, TaskConfig, TasksConfig, UavConfig, UavStartConfig, compile_policy};
 pub use validate::{MAX_BITS, MAX_EPISODES, MAX_LAYERS, MAX_SIDE, MAX_TIME_STEPS, MAX_UAVS, ValidScenario, validate};
-
-/// Which learner trains the agents.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum LearnerKind {
-    /// The (1+1) evolutionary algorithm.
-    Ea,
-    /// Tabular Q-learning.
-    Q,
-}
 
 /// Standard layered learning, or complementary layered learning with a long-term memory.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -41,7 +32,6 @@ pub enum MemoryKind {
     Cll,
 }
 
-crate::named!(LearnerKind, "learner", LearnerKind::Ea => "ea", LearnerKind::Q => "q");
 crate::named!(MemoryKind, "memory", MemoryKind::Ll => "ll", MemoryKind::Cll => "cll");
 
 /// A scenario as written in its file.

@@ -149,7 +149,9 @@ fn parse_term(text: &str) -> Result<Term, String> {
     while let Some((word, after)) = rest.split_once('.') {
         match word {
             "ll" | "cll" if pick.memory.is_none() => pick.memory = MemoryKind::from_name(word).ok(),
-            "ea" | "q" if pick.learner.is_none() => pick.learner = LearnerKind::from_name(word).ok(),
+            _ if pick.learner.is_none() && LearnerKind::from_name(word).is_ok() => {
+                pick.learner = LearnerKind::from_name(word).ok();
+            }
             _ if word.starts_with("seeds:") && pick.seeds.is_none() => {
                 let range = word.trim_start_matches("seeds:");
                 let seeds = range

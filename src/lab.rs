@@ -160,15 +160,15 @@ impl Lab {
         let layer_subtasks: Vec<usize> = setup.layers.iter().map(|l| l.subtask.index()).collect();
         let layer_ends: Vec<u64> = self.layer_ends().iter().map(|e| e.end_episode).collect();
         let maxes: Vec<f64> = self.snapshot().info.subtasks.iter().map(|s| s.max).collect();
-        // Q-learning's layer that halted ended on an exploring training episode's score (a
-        // layer run to its budget ends on a fully greedy one).
-        let q = setup.learner() == crate::scenario::LearnerKind::Q;
+        // With a learner that explores in training (Q-learning), a layer that halted ended on an
+        // exploring training episode's score (a layer run to its budget ends on a greedy one).
+        let explores = setup.learner().explores_in_training();
         let explored_ends: Vec<bool> = layer_ends
             .iter()
             .enumerate()
             .map(|(i, &end)| {
                 let start = if i == 0 { 0 } else { layer_ends[i - 1] };
-                q && setup.layers.get(i).is_some_and(|l| end - start < l.episodes)
+                explores && setup.layers.get(i).is_some_and(|l| end - start < l.episodes)
             })
             .collect();
         finder.update(

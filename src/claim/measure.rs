@@ -3,12 +3,11 @@
 use super::Quantity;
 use crate::lab::Lab;
 use crate::metrics::ForgettingEvent;
-use crate::scenario::LearnerKind;
 
 /// Whether `quantity` can be measured on `lab`.
 pub(super) fn check_quantity(quantity: &Quantity, lab: &Lab) -> Result<(), String> {
     let snap = lab.snapshot();
-    let ea = lab.setup().learner() == LearnerKind::Ea;
+    let mutates = lab.setup().learner().mutates();
     match quantity {
         Quantity::PriorDraws
         | Quantity::PriorChanges
@@ -16,7 +15,7 @@ pub(super) fn check_quantity(quantity: &Quantity, lab: &Lab) -> Result<(), Strin
         | Quantity::PriorChangeRate
         | Quantity::Eq1
         | Quantity::Eq2
-            if !ea =>
+            if !mutates =>
         {
             Err("prior draws and the equations read the (1+1) EA's mutations; this run learns by Q-learning".into())
         }

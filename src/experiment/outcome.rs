@@ -237,7 +237,7 @@ impl Outcome {
         let snapshot = lab.snapshot();
         let setup = snapshot.setup;
         let info = snapshot.info;
-        let tried = setup.learner() == LearnerKind::Q;
+        let tried = setup.learner().counts_tried_pairs();
         let layers = lab
             .layer_ends()
             .iter()

@@ -2,7 +2,7 @@
 //! rule about a scenario lives here: what passes becomes a [`ValidScenario`], the only kind of
 //! scenario a run is made from, so the engine trusts what it gets.
 
-use super::{DomainConfig, LayerConfig, LearnerKind, Overrides, Scenario, UavConfig};
+use super::{DomainConfig, LayerConfig, Overrides, Scenario, UavConfig};
 use crate::domains::lotz;
 use crate::domains::uav::features::{ACTION_IDS, FEATURE_IDS, action_by_name};
 use crate::error::{InputError, Problem};
@@ -146,7 +146,7 @@ fn problems(scenario: &Scenario) -> Vec<Problem> {
         DomainConfig::Uav(uav) => uav_problems(&mut fail, uav),
     }
     let subtasks = subtask_ids(&scenario.domain);
-    if scenario.initial_policy.is_some() && scenario.learner == LearnerKind::Q {
+    if scenario.initial_policy.is_some() && !scenario.learner.takes_initial_policy() {
         fail("initial_policy".into(), "seeds the EA's policy; Q-learning starts from zero values".into());
     }
     if !(scenario.q.alpha > 0.0 && scenario.q.alpha <= 1.0) {

@@ -30,6 +30,9 @@ struct ReferenceCondition {
     mfm_even_24_runs: f64,
     /// AVG (STD) of every forgetting metric at 8 runs (§13.2).
     printed_8_runs: ForgettingSummary,
+    /// The reference's refuel score after the take-off layer is 0 (§13.3, the Q-learning
+    /// conditions): the check reports whether every run shows it.
+    refuel_collapses: bool,
 }
 
 const fn mean_sd(mean: f64, sd: f64) -> MeanSd {
@@ -65,6 +68,7 @@ const SECTION_13: [ReferenceCondition; 4] = [
             (2.56e-4, 1.57e-3),
             (-0.0385, 0.0214),
         ]),
+        refuel_collapses: false,
     },
     ReferenceCondition {
         name: "EA_4UAV_CLL",
@@ -83,6 +87,7 @@ const SECTION_13: [ReferenceCondition; 4] = [
             (3.33e-4, 1.69e-3),
             (-0.0228, 0.0139),
         ]),
+        refuel_collapses: false,
     },
     ReferenceCondition {
         name: "QL_4UAV_LL",
@@ -101,6 +106,7 @@ const SECTION_13: [ReferenceCondition; 4] = [
             (6.04e-4, 0.0233),
             (-0.2093, 0.0947),
         ]),
+        refuel_collapses: true,
     },
     ReferenceCondition {
         name: "QL_4UAV_CLL",
@@ -119,6 +125,7 @@ const SECTION_13: [ReferenceCondition; 4] = [
             (6.70e-4, 0.0238),
             (-0.1992, 0.1006),
         ]),
+        refuel_collapses: true,
     },
 ];
 
@@ -216,7 +223,7 @@ pub fn check_reference(
     let mut zero_refuel = Vec::new();
     let mut forgetting = Vec::new();
     for condition in &SECTION_13 {
-        let ReferenceCondition { name, learner, memory, layer_ends: table, .. } = *condition;
+        let ReferenceCondition { name, learner, memory, layer_ends: table, refuel_collapses, .. } = *condition;
         let base = condition_scenario(name, learner, memory, configs)?;
         let overrides = Overrides::default().episodes(episodes).profile(profile);
         let scenario = scenario::validate(base.with_overrides(&overrides), name)?;
@@ -251,7 +258,7 @@ pub fn check_reference(
                 });
             }
         }
-        if learner == LearnerKind::Q {
+        if refuel_collapses {
             let all_zero = reports.iter().all(|r| r.layers.get(1).and_then(|l| l.scores.get("refuel")) == Some(0.0));
             zero_refuel.push((name.to_string(), all_zero));
         }

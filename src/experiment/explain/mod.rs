@@ -19,10 +19,10 @@ pub use history::{HistoryReplay, LayerEndValue, LongTermValue, Pair, PairChange,
 
 use crate::ids::StateId;
 use crate::lab::Lab;
+use crate::learners::Change;
 use crate::learners::marks;
 use crate::memory::ActionMask;
 use crate::metrics::events::Point;
-use crate::scenario::LearnerKind;
 
 /// Schema id of `cll explain --format json`.
 pub const EXPLAIN_SCHEMA: &str = "cll-explain/1";
@@ -67,10 +67,11 @@ impl Cause {
             Cause::Ltm
         } else if flags & marks::NEW != 0 || before == 0 {
             Cause::FirstVisit
-        } else if lab.setup().learner() == LearnerKind::Q {
-            Cause::QUpdate
         } else {
-            Cause::Mutation
+            match lab.setup().learner().change() {
+                Change::ValueUpdate => Cause::QUpdate,
+                Change::Mutation => Cause::Mutation,
+            }
         }
     }
 }

@@ -56,7 +56,7 @@ fn largest_drop(s: &Sourced) -> Option<(usize, String, f64)> {
         .max_by(|a, b| a.2.total_cmp(&b.2))
 }
 
-/// Per layer of a Q-learning run: it halted before its budget, so its last row scored its
+/// Per layer of a run whose learner explores in training (Q-learning): it halted before its budget, so its last row scored its
 /// subtask by an exploring training episode (as [`crate::lab::Lab::update_events`] tells them
 /// apart, so that the report's events are the lab's and its links open the event they name).
 /// A record holds the episodes each layer ran, not its budget: that is the scenario's, opened
@@ -64,7 +64,7 @@ fn largest_drop(s: &Sourced) -> Option<(usize, String, f64)> {
 /// opened or has changed since.
 fn explored_ends(s: &Sourced) -> Vec<bool> {
     let p = &s.record.provenance;
-    if p.learner != crate::scenario::LearnerKind::Q {
+    if !p.learner.explores_in_training() {
         return Vec::new();
     }
     let overrides = p.overrides.clone().seed(p.seed).learner(p.learner).memory(p.memory).profile(p.profile);

@@ -12,8 +12,8 @@ use crate::domains::WorldView;
 use crate::ids::StateId;
 use crate::learners::marks;
 use crate::memory::ActionMask;
+use crate::memory::TableKind;
 use crate::metrics::reverted;
-use crate::scenario::LearnerKind;
 use crate::text::clean;
 use crate::ui::theme::Theme;
 
@@ -72,7 +72,7 @@ impl WorkingPanel {
         let info = snap.info;
         let agent = input.agent;
         let labels = &info.action_labels;
-        let q = snap.setup.learner() == LearnerKind::Q;
+        let q = snap.setup.rule().table_kind() != TableKind::Actions;
         let history = |s: usize| -> Vec<ActionMask> {
             snap.layer_ends
                 .iter()

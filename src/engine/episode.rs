@@ -8,7 +8,7 @@ use super::record::{EpisodeOutcome, LayerEnd, PolicySnapshot};
 use super::setup::Setup;
 use crate::domains::{Domain, Watch};
 use crate::ids::SubtaskId;
-use crate::learners::{DecisionCounters, Episode, Training, TriedPairs, marks};
+use crate::learners::{DecisionCounters, Episode, Training, TriedPairs, marks as episode_marks};
 use crate::memory::LongTermMemory;
 use crate::memory::WorkingMemory;
 use crate::rng::Rng;
@@ -125,7 +125,7 @@ impl<D: Domain> Engine<D> {
         let trained = if learner.trains_copy() { &core.offspring } else { &core.parent };
         for (agent, (marks, table)) in core.marks.iter().zip(trained).enumerate() {
             for (s, &m) in marks.iter().enumerate() {
-                if m & marks::MUTATED == 0 {
+                if m & episode_marks::MUTATED == 0 {
                     continue;
                 }
                 let Some(action) = table.action(crate::ids::StateId(s as u16)) else { continue };
@@ -136,7 +136,7 @@ impl<D: Domain> Engine<D> {
                     .any(|mask| mask & (1 << action.0) != 0);
                 if prior {
                     core.counters.decisions.prior_draws += 1;
-                    if m & marks::CHANGED != 0 {
+                    if m & episode_marks::CHANGED != 0 {
                         core.counters.decisions.prior_changes += 1;
                     }
                 }

@@ -47,7 +47,8 @@ pub struct Snapshot<'a> {
     pub episode_length: usize,
     /// Every agent's policy (the EA's parent).
     pub policies: &'a [WorkingMemory],
-    /// The policies being tried in the running EA episode (the offspring), if one is running.
+    /// The copy the running episode trains (the EA's offspring), for a learner that trains a
+    /// copy, while an episode runs.
     pub candidate: Option<&'a [WorkingMemory]>,
     /// Per agent and state, the marks of the running or last episode (see `learners::marks`).
     pub marks: &'a [Vec<u8>],
@@ -59,9 +60,9 @@ pub struct Snapshot<'a> {
     pub curve: &'a ScoreCurve,
     pub layer_ends: &'a [LayerEnd],
     pub counters: Counters,
-    /// Q-learning only: the subtask whose latest score is its training episode's own (that
-    /// episode explores; World's `episode` row shows what it played), not a greedy evaluation
-    /// of the policy the other panels show.
+    /// For a learner that explores in training (Q-learning): the subtask whose latest score is
+    /// its training episode's own (that episode explores; World's `episode` row shows what it
+    /// played), not a greedy evaluation of the policy the other panels show.
     pub scored_in_training: Option<usize>,
 }
 

@@ -227,7 +227,7 @@ fn the_world_shows_the_policy_the_scores_measured() {
                 let snap = app.lead().snapshot();
                 let side = &vm.sides[0];
                 assert_eq!(side.working.offspring, snap.candidate.is_some(), "{learner:?} {source} moment {i}");
-                if let WorldModel::Lotz(strip) = &side.world.world {
+                if let WorldModel::Bits(strip) = &side.world.world {
                     let parent = &snap.policies[0];
                     let bits: String = (0..strip.policy.len())
                         .map(|s| match parent.pair_mask(cll_lab::ids::StateId(s as u16)) {
@@ -244,7 +244,8 @@ fn the_world_shows_the_policy_the_scores_measured() {
                     // one Q-learning's training episode scored is said to be.
                     let row = snap.curve.episode(snap.curve.len() - 1);
                     if !snap.position.in_episode && !bits.contains('?') && !bits.contains('·') {
-                        for (j, expected) in [(0, strip.lo as f64), (1, strip.tz as f64)] {
+                        let region = |r: char| strip.regions.iter().filter(|c| **c == r).count() as f64;
+                        for (j, expected) in [(0, region('L')), (1, region('T'))] {
                             if snap.scored_in_training != Some(j) {
                                 assert_eq!(row[j], expected, "{learner:?} moment {i} subtask {j}: {bits}");
                             }
@@ -323,7 +324,7 @@ fn a_score_from_q_learnings_training_episode_is_said_to_be_and_matches_the_episo
         let vm = ViewModel::build(&app);
         let side = &vm.sides[0];
         assert!(side.scores.latest.get(j).is_some() && side.scores.scored_in_training == Some(j));
-        let WorldModel::Lotz(strip) = &side.world.world else { panic!() };
+        let WorldModel::Bits(strip) = &side.world.world else { panic!() };
         let row = snap.curve.episode(snap.curve.len() - 1);
         let episode_lo = strip.episode.iter().take_while(|b| **b == 1).count() as f64;
         assert_eq!(j, 0, "seed {seed}");

@@ -4,8 +4,10 @@
 //! decision per bit, in order; its scores are the leading ones (`lo`), the trailing zeros (`tz`)
 //! and their product (`lotz`), all as raw counts.
 
-use super::{Chooser, Domain, DomainInfo, SubtaskInfo, WorldView};
+use super::shape::{AgentFields, AgentReward, BitStrip, WorldShape, policy_bit};
+use super::{Chooser, Domain, DomainInfo, SubtaskInfo};
 use crate::ids::{AgentId, StateId, SubtaskId};
+use crate::memory::WorkingMemory;
 use crate::rng::Rng;
 
 /// Subtask ids, in the domain's order.
@@ -140,8 +142,26 @@ impl Domain for Lotz {
         format!("bit {}", state.0)
     }
 
-    fn view<'a>(&'a self, world: &'a LotzWorld) -> WorldView<'a> {
-        WorldView::Lotz(world)
+    fn shape(&self, world: &LotzWorld, policy: Option<&WorkingMemory>) -> WorldShape {
+        let n = world.bits.len();
+        let bits: Vec<char> = (0..n).map(|i| policy_bit(policy, i)).collect();
+        let lo = bits.iter().take_while(|b| **b == '1').count();
+        let tz = bits.iter().rev().take_while(|b| **b == '0').count();
+        let regions = (0..n).map(|i| if i < lo { 'L' } else if i >= n - tz { 'T' } else { ' ' }).collect();
+        let decided = world.bits.iter().filter(|b| **b != UNDECIDED).count();
+        let agent = AgentFields {
+            condition: String::new(),
+            fuel: None,
+            state: format!("{decided}/{n} bits decided"),
+            action: world.t.checked_sub(1).and_then(|i| world.bits.get(i)).map_or("-".into(), |b| b.to_string()),
+            reward: AgentReward::LastEpisode,
+            last_state: (world.t > 0).then(|| StateId((world.t - 1) as u16)),
+        };
+        WorldShape {
+            bits: Some(BitStrip { episode: world.bits.clone(), regions, note: format!("LO {lo}  TZ {tz}") }),
+            grid: None,
+            agents: vec![agent],
+        }
     }
 }
 

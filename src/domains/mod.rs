@@ -3,12 +3,15 @@
 //! subtask it defines.
 
 pub mod lotz;
+pub mod shape;
 pub mod uav;
 
 use crate::ids::{ActionId, AgentId, StateId, SubtaskId};
+use crate::memory::WorkingMemory;
 use crate::rng::Rng;
 
 pub use lotz::{Lotz, LotzWorld};
+pub use shape::{AgentFields, AgentReward, BitStrip, Grid, GridAgent, WorldShape};
 pub use uav::{Uav, UavWorld};
 
 /// What a subtask is called and how its score reads.
@@ -117,33 +120,52 @@ impl<C: Chooser, W: Watch> Chooser for Watched<'_, C, W> {
     }
 }
 
-/// A borrowed view of a world, for drivers that draw it.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum WorldView<'a> {
-    Lotz(&'a LotzWorld),
-    Uav(UavView<'a>),
+/// A world borrowed for drawing: its domain and the world, read as a [`WorldShape`] when a
+/// panel asks (snapshots stay free to take).
+#[derive(Clone, Copy)]
+pub struct WorldRef<'a> {
+    domain: &'a dyn DrawWorld,
+    world: &'a dyn std::any::Any,
 }
 
-/// A UAV episode with the fixed parts of its world.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct UavView<'a> {
-    pub world: &'a UavWorld,
-    /// Refuelling depots, in tie-breaking order.
-    pub depots: &'a [(i32, i32)],
+impl<'a> WorldRef<'a> {
+    pub fn new<D: Domain>(domain: &'a D, world: &'a D::World) -> Self {
+        Self { domain, world }
+    }
+
+    /// The world's shapes, with the bit strip's regions measured on `policy`.
+    pub fn shape(&self, policy: Option<&WorkingMemory>) -> WorldShape {
+        self.domain.draw(self.world, policy)
+    }
 }
 
-impl std::ops::Deref for UavView<'_> {
-    type Target = UavWorld;
+impl std::fmt::Debug for WorldRef<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_tuple("WorldRef").field(&self.shape(None)).finish()
+    }
+}
 
-    fn deref(&self) -> &UavWorld {
-        self.world
+impl PartialEq for WorldRef<'_> {
+    fn eq(&self, other: &Self) -> bool {
+        self.shape(None) == other.shape(None)
+    }
+}
+
+/// A domain that draws a world handed over as `Any` (the world of a [`WorldRef`]).
+trait DrawWorld {
+    fn draw(&self, world: &dyn std::any::Any, policy: Option<&WorkingMemory>) -> WorldShape;
+}
+
+impl<D: Domain> DrawWorld for D {
+    fn draw(&self, world: &dyn std::any::Any, policy: Option<&WorkingMemory>) -> WorldShape {
+        world.downcast_ref::<D::World>().map(|w| self.shape(w, policy)).unwrap_or_default()
     }
 }
 
 /// A world in which agents learn.
 pub trait Domain: Clone + Send + Sync + 'static {
     /// The state of one episode.
-    type World: Clone + Send + PartialEq + std::fmt::Debug;
+    type World: Clone + Send + PartialEq + std::fmt::Debug + 'static;
 
     fn info(&self) -> &DomainInfo;
 
@@ -172,7 +194,8 @@ pub trait Domain: Clone + Send + Sync + 'static {
     /// A state in words, for panels.
     fn state_label(&self, state: StateId) -> String;
 
-    fn view<'a>(&'a self, world: &'a Self::World) -> WorldView<'a>;
+    /// What the panels draw of `world`; `policy` is the policy shown beside it.
+    fn shape(&self, world: &Self::World, policy: Option<&WorkingMemory>) -> WorldShape;
 
     /// Runs the rest of the episode; returns the agent decisions made.
     fn run_to_end<C: Chooser>(&self, world: &mut Self::World, chooser: &mut C, rng: &mut Rng) -> u64 {

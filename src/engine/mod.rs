@@ -214,7 +214,7 @@ impl<D: Domain> Engine<D> {
             marks: &core.marks,
             ltm: &core.ltm,
             best: &core.best,
-            world: self.domain.view(&core.world),
+            world: crate::domains::WorldRef::new(&self.domain, &core.world),
             last: core.last,
             curve: &self.curve,
             layer_ends: &self.layer_ends,

@@ -2,7 +2,7 @@
 
 use super::record::{Counters, EpisodeOutcome, LayerEnd, ScoreCurve};
 use super::setup::Setup;
-use crate::domains::{DomainInfo, WorldView};
+use crate::domains::{DomainInfo, WorldRef};
 use crate::memory::{LongTermMemory, WorkingMemory};
 
 /// Where a run stands.
@@ -54,7 +54,7 @@ pub struct Snapshot<'a> {
     pub ltm: &'a [LongTermMemory],
     /// The best (recorded) score of every subtask.
     pub best: &'a [f64],
-    pub world: WorldView<'a>,
+    pub world: WorldRef<'a>,
     pub last: Option<EpisodeOutcome>,
     pub curve: &'a ScoreCurve,
     pub layer_ends: &'a [LayerEnd],

@@ -4,7 +4,6 @@
 
 use ratatui::layout::{Constraint, Layout as Split, Rect};
 
-use crate::domains::WorldView;
 use crate::lab::Lab;
 
 /// The panels, in focus order.
@@ -65,9 +64,9 @@ pub struct Shape {
 /// The world's own size, which decides the World panel's width.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum WorldSize {
-    /// A UAV grid this many cells wide.
+    /// A grid this many cells wide.
     Grid(usize),
-    /// A LO*TZ bitstring of this many bits.
+    /// A bitstring of this many bits (or no world drawn: 0).
     Bits(usize),
 }
 
@@ -75,9 +74,9 @@ impl Shape {
     /// The shape of a lab over `labs` (the first run decides the world).
     pub fn of(labs: &[&Lab], narration: bool, present: bool) -> Self {
         let snap = labs.first().map(|l| l.snapshot());
-        let world = match snap.as_ref().map(|s| s.world) {
-            Some(WorldView::Uav(w)) => WorldSize::Grid(w.width),
-            Some(WorldView::Lotz(w)) => WorldSize::Bits(w.bits.len()),
+        let world = match snap.as_ref().map(|s| s.world.shape(None)) {
+            Some(shape) if shape.grid.is_some() => WorldSize::Grid(shape.grid.map_or(0, |g| g.width)),
+            Some(shape) => WorldSize::Bits(shape.bits.map_or(0, |b| b.episode.len())),
             None => WorldSize::Bits(0),
         };
         Self {

@@ -6,8 +6,10 @@ pub mod grid;
 pub mod scan;
 pub mod world;
 
-use super::{Chooser, Domain, DomainInfo, SubtaskInfo, WorldView};
+use super::shape::{AgentFields, AgentReward, Grid, GridAgent, WorldShape};
+use super::{Chooser, Domain, DomainInfo, SubtaskInfo};
 use crate::ids::{StateId, SubtaskId};
+use crate::memory::WorkingMemory;
 use crate::rng::Rng;
 
 pub use scan::ScanRule;
@@ -243,7 +245,58 @@ impl Domain for Uav {
         features::describe(state)
     }
 
-    fn view<'a>(&'a self, world: &'a UavWorld) -> WorldView<'a> {
-        WorldView::Uav(super::UavView { world, depots: &self.spec.depots })
+    fn shape(&self, world: &UavWorld, _policy: Option<&WorkingMemory>) -> WorldShape {
+        let (width, height) = (world.width, world.height);
+        let mut seen = vec![false; width * height];
+        for y in 0..height {
+            for x in 0..width {
+                seen[y * width + x] = world.visited.contains(x, y);
+            }
+        }
+        let grid = Grid {
+            width,
+            height,
+            seen,
+            seen_count: world.visited_count,
+            stations: self.spec.depots.clone(),
+            agents: world
+                .uavs
+                .iter()
+                .map(|u| GridAgent { x: u.x, y: u.y, grounded: u.grounded, active: u.active, target: u.destination })
+                .collect(),
+            subtask: world.subtask,
+        };
+        let labels = &self.info.action_labels;
+        let agents = if world.uavs.is_empty() {
+            let waiting = AgentFields {
+                condition: String::new(),
+                fuel: None,
+                state: "waiting for the first episode".into(),
+                action: "-".into(),
+                reward: AgentReward::Step(None),
+                last_state: None,
+            };
+            vec![waiting; self.info.agents()]
+        } else {
+            world
+                .uavs
+                .iter()
+                .map(|u| AgentFields {
+                    condition: if !u.active {
+                        "out".into()
+                    } else if u.grounded {
+                        "gnd".into()
+                    } else {
+                        "air".into()
+                    },
+                    fuel: Some(u.fuel),
+                    state: u.last_state.map_or_else(|| "-".into(), |s| self.state_label(s)),
+                    action: u.last_action.map_or("-", |a| labels.get(a.index()).copied().unwrap_or("?")).to_string(),
+                    reward: AgentReward::Step(u.last_reward),
+                    last_state: u.last_state,
+                })
+                .collect()
+        };
+        WorldShape { bits: None, grid: Some(grid), agents }
     }
 }

@@ -6,8 +6,7 @@ use ratatui::text::{Line, Span};
 use ratatui::widgets::{Paragraph, Widget};
 
 use super::panel::{PanelFrame, PanelInput, fit, visible};
-use crate::domains::WorldView;
-use crate::domains::lotz::UNDECIDED;
+use crate::domains::AgentReward;
 use crate::text::clean;
 
 #[derive(Clone, Debug, PartialEq)]
@@ -20,7 +19,7 @@ pub struct AgentsPanel {
 pub struct AgentRow {
     pub name: String,
     pub selected: bool,
-    /// e.g. `air`, `gnd`, `out`; empty for LO*TZ.
+    /// e.g. `air`, `gnd`, `out`; empty for none.
     pub condition: String,
     pub fuel: Option<f64>,
     pub state: String,
@@ -40,56 +39,25 @@ impl AgentsPanel {
 
 fn rows(input: &PanelInput<'_>) -> Vec<AgentRow> {
     let (snap, selected) = (&input.snap, input.agent);
-    let labels = &snap.info.action_labels;
-    match snap.world {
-        WorldView::Uav(w) if w.uavs.is_empty() => snap
-            .info
-            .agent_names
-            .iter()
-            .enumerate()
-            .map(|(k, name)| AgentRow {
-                name: clean(name),
-                selected: k == selected,
-                condition: String::new(),
-                fuel: None,
-                state: "waiting for the first episode".into(),
-                action: "-".into(),
-                reward: None,
-            })
-            .collect(),
-        WorldView::Uav(w) => w
-            .uavs
-            .iter()
-            .enumerate()
-            .map(|(k, u)| AgentRow {
-                name: clean(snap.info.agent_names.get(k).map_or("?", String::as_str)),
-                selected: k == selected,
-                condition: if !u.active {
-                    "out".into()
-                } else if u.grounded {
-                    "gnd".into()
-                } else {
-                    "air".into()
-                },
-                fuel: Some(u.fuel),
-                state: u.last_state.map_or_else(|| "-".into(), |s| clean(&input.lab.state_label(s))),
-                action: u.last_action.map_or("-", |a| labels.get(a.index()).copied().unwrap_or("?")).to_string(),
-                reward: u.last_reward,
-            })
-            .collect(),
-        WorldView::Lotz(w) => {
-            let decided = w.bits.iter().filter(|b| **b != UNDECIDED).count();
-            vec![AgentRow {
-                name: clean(snap.info.agent_names.first().map_or("?", String::as_str)),
-                selected: true,
-                condition: String::new(),
-                fuel: None,
-                state: format!("{decided}/{} bits decided", w.bits.len()),
-                action: w.t.checked_sub(1).and_then(|i| w.bits.get(i)).map_or("-".into(), |b| b.to_string()),
-                reward: snap.last.map(|o| o.score),
-            }]
-        }
-    }
+    let names = &snap.info.agent_names;
+    snap.world
+        .shape(None)
+        .agents
+        .into_iter()
+        .enumerate()
+        .map(|(k, a)| AgentRow {
+            name: clean(names.get(k).map_or("?", String::as_str)),
+            selected: k == selected,
+            condition: a.condition,
+            fuel: a.fuel,
+            state: clean(&a.state),
+            action: a.action,
+            reward: match a.reward {
+                AgentReward::Step(reward) => reward,
+                AgentReward::LastEpisode => snap.last.map(|o| o.score),
+            },
+        })
+        .collect()
 }
 
 impl Widget for &AgentsPanel {

@@ -8,8 +8,6 @@ use ratatui::text::{Line, Span};
 use ratatui::widgets::{Paragraph, Widget};
 
 use super::panel::{PanelFrame, PanelInput, fit, fit_state, origin_char, visible};
-use crate::domains::WorldView;
-use crate::ids::StateId;
 use crate::learners::marks;
 use crate::memory::ActionMask;
 use crate::metrics::reverted;
@@ -79,10 +77,7 @@ impl WorkingPanel {
                 .map(|e| e.policies.get(agent).and_then(|p| p.masks.get(s)).copied().unwrap_or(0))
                 .collect()
         };
-        let current_state = match snap.world {
-            WorldView::Uav(w) => w.uavs.get(agent).and_then(|u| u.last_state),
-            WorldView::Lotz(w) => (w.t > 0).then(|| StateId((w.t - 1) as u16)),
-        };
+        let current_state = snap.world.shape(None).agents.get(agent).and_then(|a| a.last_state);
         let mut pairs = Vec::new();
         if let Some(policy) = input.shown_policy() {
             for s in policy.known_states() {

@@ -1,4 +1,4 @@
-//! The World panel: the UAV grid, scaled to fit, or the LO*TZ bitstring.
+//! The World panel: the world's grid, scaled to fit, or its bitstring, as the domain shapes it.
 
 use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
@@ -7,8 +7,7 @@ use ratatui::text::{Line, Span};
 use ratatui::widgets::{Paragraph, Widget};
 
 use super::panel::{PanelFrame, PanelInput, visible};
-use crate::domains::WorldView;
-use crate::ids::StateId;
+use crate::domains::shape::policy_bit;
 use crate::learners::marks;
 use crate::ui::theme::Theme;
 
@@ -20,24 +19,26 @@ pub struct WorldPanel {
 
 #[derive(Clone, Debug, PartialEq)]
 pub enum WorldModel {
-    Uav(UavGrid),
-    Lotz(LotzStrip),
+    Grid(GridModel),
+    Bits(BitsModel),
+    /// A world with neither shape.
+    Blank,
 }
 
 #[derive(Clone, Debug, PartialEq)]
-pub struct UavGrid {
+pub struct GridModel {
     pub width: usize,
     pub height: usize,
-    /// Row-major: cells any UAV occupied in this episode.
+    /// Row-major: cells any agent occupied in this episode.
     pub visited: Vec<bool>,
     pub visited_count: usize,
     pub depots: Vec<(i32, i32)>,
-    pub uavs: Vec<UavMark>,
+    pub agents: Vec<GridMark>,
     pub task: String,
 }
 
 #[derive(Clone, Debug, PartialEq)]
-pub struct UavMark {
+pub struct GridMark {
     pub letter: char,
     pub x: i32,
     pub y: i32,
@@ -47,18 +48,20 @@ pub struct UavMark {
 }
 
 #[derive(Clone, Debug, PartialEq)]
-pub struct LotzStrip {
+pub struct BitsModel {
     /// The policy's bit for every position, the one the Scores measure (the EA's parent,
     /// Q-learning's greedy bits): `0`, `1`, `?` when both actions are greedy, `·` not yet met.
     pub policy: Vec<char>,
     /// The EA's offspring of the running episode, when one is running.
     pub offspring: Option<Vec<char>>,
-    /// The running (or last) episode's bits; `lotz::UNDECIDED` for bits not reached yet.
+    /// The running (or last) episode's bits; above 1 for bits not reached yet.
     pub episode: Vec<u8>,
     /// Bits whose pair mutated in this episode.
     pub mutated: Vec<bool>,
-    pub lo: usize,
-    pub tz: usize,
+    /// Per position, the letter of the scored region the domain puts it in (`' '`: none).
+    pub regions: Vec<char>,
+    /// The domain's words on the regions, for the title.
+    pub note: String,
     /// Long-term memory: per layer of origin, the stored bit of every position.
     pub stored: Vec<(u16, Vec<Option<u8>>)>,
 }
@@ -71,102 +74,100 @@ impl WorldPanel {
     /// Lines the panel's content has (for scrolling).
     pub fn lines(&self) -> usize {
         match &self.world {
-            WorldModel::Lotz(strip) => lotz_lines(strip, self.frame.theme).len(),
-            WorldModel::Uav(_) => 0,
+            WorldModel::Bits(strip) => bits_lines(strip, self.frame.theme).len(),
+            WorldModel::Grid(_) | WorldModel::Blank => 0,
         }
     }
 }
 
 fn world_model(input: &PanelInput<'_>) -> WorldModel {
     let snap = &input.snap;
-    match snap.world {
-        WorldView::Uav(w) => {
-            let mut visited = vec![false; w.width * w.height];
-            for y in 0..w.height {
-                for x in 0..w.width {
-                    visited[y * w.width + x] = w.visited.contains(x, y);
-                }
-            }
-            let names = &snap.info.agent_names;
-            WorldModel::Uav(UavGrid {
-                width: w.width,
-                height: w.height,
-                visited,
-                visited_count: w.visited_count,
-                depots: w.depots.to_vec(),
-                uavs: w
-                    .uavs
-                    .iter()
-                    .enumerate()
-                    .map(|(k, u)| UavMark {
-                        letter: names.get(k).and_then(|n| n.chars().next()).unwrap_or('?'),
-                        x: u.x,
-                        y: u.y,
-                        grounded: u.grounded,
-                        active: u.active,
-                        target: u.destination,
-                    })
-                    .collect(),
-                task: snap.info.subtasks.get(w.subtask.index()).map_or("", |s| s.name).to_string(),
-            })
-        }
-        WorldView::Lotz(w) => {
-            let n = w.bits.len();
-            let bits = |memory: &crate::memory::WorkingMemory| -> Vec<char> {
-                (0..n).map(|i| bit(memory.pair_mask(StateId(i as u16)))).collect()
-            };
-            let policy = snap.policies.get(input.agent).map_or_else(|| vec!['·'; n], bits);
-            let offspring = snap.candidate.and_then(|c| c.get(input.agent)).map(bits);
-            let lo = policy.iter().take_while(|b| **b == '1').count();
-            let tz = policy.iter().rev().take_while(|b| **b == '0').count();
-            let marks = snap.marks.get(input.agent);
-            let mutated =
-                (0..n).map(|i| marks.and_then(|m| m.get(i)).is_some_and(|m| m & marks::MUTATED != 0)).collect();
-            let mut stored: Vec<(u16, Vec<Option<u8>>)> = Vec::new();
-            if let Some(memory) = snap.ltm.get(input.agent) {
-                for s in memory.states() {
-                    for e in memory.entries(s) {
-                        let row = match stored.iter().position(|(l, _)| *l == e.layer) {
-                            Some(i) => i,
-                            None => {
-                                stored.push((e.layer, vec![None; n]));
-                                stored.len() - 1
-                            }
-                        };
-                        if let Some(cell) = stored[row].1.get_mut(s.index()) {
-                            *cell = Some(e.action.0);
-                        }
+    let policy = snap.policies.get(input.agent);
+    let shape = snap.world.shape(policy);
+    if let Some(g) = shape.grid {
+        let names = &snap.info.agent_names;
+        return WorldModel::Grid(GridModel {
+            width: g.width,
+            height: g.height,
+            visited: g.seen,
+            visited_count: g.seen_count,
+            depots: g.stations,
+            agents: g
+                .agents
+                .iter()
+                .enumerate()
+                .map(|(k, u)| GridMark {
+                    letter: names.get(k).and_then(|n| n.chars().next()).unwrap_or('?'),
+                    x: u.x,
+                    y: u.y,
+                    grounded: u.grounded,
+                    active: u.active,
+                    target: u.target,
+                })
+                .collect(),
+            task: snap.info.subtasks.get(g.subtask.index()).map_or("", |s| s.name).to_string(),
+        });
+    }
+    let Some(strip) = shape.bits else { return WorldModel::Blank };
+    let n = strip.episode.len();
+    let bits = |memory: &crate::memory::WorkingMemory| -> Vec<char> { (0..n).map(|i| policy_bit(Some(memory), i)).collect() };
+    let policy = (0..n).map(|i| policy_bit(policy, i)).collect();
+    let offspring = snap.candidate.and_then(|c| c.get(input.agent)).map(bits);
+    let marks = snap.marks.get(input.agent);
+    let mutated = (0..n).map(|i| marks.and_then(|m| m.get(i)).is_some_and(|m| m & marks::MUTATED != 0)).collect();
+    let mut stored: Vec<(u16, Vec<Option<u8>>)> = Vec::new();
+    if let Some(memory) = snap.ltm.get(input.agent) {
+        for s in memory.states() {
+            for e in memory.entries(s) {
+                let row = match stored.iter().position(|(l, _)| *l == e.layer) {
+                    Some(i) => i,
+                    None => {
+                        stored.push((e.layer, vec![None; n]));
+                        stored.len() - 1
                     }
+                };
+                if let Some(cell) = stored[row].1.get_mut(s.index()) {
+                    *cell = Some(e.action.0);
                 }
             }
-            stored.sort_by_key(|(l, _)| *l);
-            WorldModel::Lotz(LotzStrip { policy, offspring, episode: w.bits.clone(), mutated, lo, tz, stored })
         }
     }
+    stored.sort_by_key(|(l, _)| *l);
+    WorldModel::Bits(BitsModel {
+        policy,
+        offspring,
+        episode: strip.episode,
+        mutated,
+        regions: strip.regions,
+        note: strip.note,
+        stored,
+    })
 }
 
 impl Widget for &WorldPanel {
     fn render(self, area: Rect, buf: &mut Buffer) {
         let theme = self.frame.theme;
         match &self.world {
-            WorldModel::Uav(grid) => {
+            WorldModel::Grid(grid) => {
                 let note = format!("{}/{} seen", grid.visited_count, grid.width * grid.height);
                 let inner = self.frame.draw(&note, area, buf);
-                let lines = uav_lines(grid, inner.width as usize, inner.height.saturating_sub(1) as usize, theme);
+                let lines = grid_lines(grid, inner.width as usize, inner.height.saturating_sub(1) as usize, theme);
                 Paragraph::new(lines).render(inner, buf);
             }
-            WorldModel::Lotz(strip) => {
-                let note = format!("LO {}  TZ {}", strip.lo, strip.tz);
-                let inner = self.frame.draw(&note, area, buf);
-                let lines = visible(lotz_lines(strip, theme), self.frame.scroll, inner.height, theme);
+            WorldModel::Bits(strip) => {
+                let inner = self.frame.draw(&strip.note, area, buf);
+                let lines = visible(bits_lines(strip, theme), self.frame.scroll, inner.height, theme);
                 Paragraph::new(lines).render(inner, buf);
+            }
+            WorldModel::Blank => {
+                self.frame.draw("", area, buf);
             }
         }
     }
 }
 
 /// The grid in `width` × `height` characters (each one a block of cells), then a legend line.
-fn uav_lines(grid: &UavGrid, width: usize, height: usize, theme: Theme) -> Vec<Line<'static>> {
+fn grid_lines(grid: &GridModel, width: usize, height: usize, theme: Theme) -> Vec<Line<'static>> {
     if width == 0 || height == 0 || grid.width == 0 || grid.height == 0 {
         return Vec::new();
     }
@@ -179,7 +180,7 @@ fn uav_lines(grid: &UavGrid, width: usize, height: usize, theme: Theme) -> Vec<L
         for cx in 0..cols {
             let (x0, y0) = (cx * sx, cy * sy);
             let inside = |x: i32, y: i32| x >= 0 && y >= 0 && (x as usize) / sx == cx && (y as usize) / sy == cy;
-            let (symbol, style) = if let Some(u) = grid.uavs.iter().find(|u| inside(u.x, u.y)) {
+            let (symbol, style) = if let Some(u) = grid.agents.iter().find(|u| inside(u.x, u.y)) {
                 let c = if !u.active {
                     '✗'
                 } else if u.grounded {
@@ -190,7 +191,7 @@ fn uav_lines(grid: &UavGrid, width: usize, height: usize, theme: Theme) -> Vec<L
                 (c, theme.agent())
             } else if grid.depots.iter().any(|&(x, y)| inside(x, y)) {
                 ('▣', theme.depot())
-            } else if grid.uavs.iter().any(|u| u.active && u.target.is_some_and(|(x, y)| inside(x, y))) {
+            } else if grid.agents.iter().any(|u| u.active && u.target.is_some_and(|(x, y)| inside(x, y))) {
                 ('+', theme.changed())
             } else {
                 let mut seen = 0;
@@ -216,38 +217,18 @@ fn uav_lines(grid: &UavGrid, width: usize, height: usize, theme: Theme) -> Vec<L
     lines
 }
 
-/// A bit's pair: its action, `?` when both tie, `·` when unknown.
-fn bit(mask: crate::memory::ActionMask) -> char {
-    match mask {
-        0b01 => '0',
-        0b10 => '1',
-        0 => '·',
-        _ => '?',
-    }
-}
-
-fn lotz_lines(strip: &LotzStrip, theme: Theme) -> Vec<Line<'static>> {
-    let n = strip.policy.len();
+fn bits_lines(strip: &BitsModel, theme: Theme) -> Vec<Line<'static>> {
     let spans: Vec<Span<'static>> = strip
         .policy
         .iter()
         .enumerate()
         .map(|(i, b)| {
-            let style = if i < strip.lo || i >= n - strip.tz { theme.agent() } else { Style::new() };
+            let scored = strip.regions.get(i).is_some_and(|r| *r != ' ');
+            let style = if scored { theme.agent() } else { Style::new() };
             Span::styled(b.to_string(), style)
         })
         .collect();
-    let regions: String = (0..n)
-        .map(|i| {
-            if i < strip.lo {
-                'L'
-            } else if i >= n - strip.tz {
-                'T'
-            } else {
-                ' '
-            }
-        })
-        .collect();
+    let regions: String = strip.regions.iter().collect();
     let episode: String = strip.episode.iter().map(|b| if *b > 1 { '·' } else { char::from(b'0' + *b) }).collect();
     let mutated: String = strip.mutated.iter().map(|m| if *m { '^' } else { ' ' }).collect();
     let mut lines = vec![

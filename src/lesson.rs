@@ -147,7 +147,7 @@ impl Trigger {
 
 /// The run a lesson (or one of its steps) asks for.
 pub fn open(request: &Request) -> Result<Lab> {
-    Ok(Lab::new(request.open()?))
+    Lab::new(request.open()?)
 }
 
 /// The built-in lessons, by name.

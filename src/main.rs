@@ -1,44 +1,10 @@
-//! The `cll` binary: parse the command line, run it, map errors to exit codes.
+//! The `cll` binary: the built-in domains handed to the command line ([`cll_lab::cli::main`]).
 
 use std::process::ExitCode;
 use std::sync::atomic::{AtomicBool, Ordering};
 
-use clap::Parser;
-
 fn main() -> ExitCode {
-    // Usage errors exit with 2, --help and --version with 0 (or 1 if they cannot be written).
-    if let Some(message) =
-        std::env::args_os().nth(1).and_then(|w| w.into_string().ok()).and_then(|w| cll_lab::cli::mistyped_command(&w))
-    {
-        cll_lab::cli::warn(&format!("error: {message}"));
-        return ExitCode::from(2);
-    }
-    let closed = STDOUT_CLOSED_AT_START.load(Ordering::Relaxed);
-    if closed {
-        cll_lab::fsio::note_stdout_closed();
-    }
-    let cli = match cll_lab::cli::Cli::try_parse() {
-        Ok(cli) => cli,
-        Err(e) if closed => return ExitCode::from(cll_lab::cli::parse_failure(e, &mut cll_lab::cli::ClosedStdout)),
-        Err(e) => return ExitCode::from(cll_lab::cli::parse_failure(e, &mut std::io::stdout().lock())),
-    };
-    if let Err(e) = cll_lab::interrupt::install() {
-        cll_lab::cli::warn(&format!("warning: signals: {e}"));
-    }
-    let result = if closed {
-        cll_lab::cli::run(cli, &mut cll_lab::cli::ClosedStdout)
-    } else {
-        cll_lab::cli::run(cli, &mut std::io::stdout().lock())
-    };
-    match result {
-        Ok(()) => ExitCode::SUCCESS,
-        // The reader of the output stopped reading (`cll man | head -1`).
-        Err(e) if e.is_output_reader_gone() => ExitCode::SUCCESS,
-        Err(e) => {
-            cll_lab::cli::print_error(&e);
-            ExitCode::from(e.exit_code())
-        }
-    }
+    cll_lab::cli::main(&cll_lab::scenario::Registry::builtin(), STDOUT_CLOSED_AT_START.load(Ordering::Relaxed))
 }
 
 /// Whether stdout was closed when the process began (`cll man >&-`). The Rust runtime opens

@@ -5,15 +5,15 @@
 use std::process::Command;
 
 use cll_lab::Lab;
-use cll_lab::scenario::{self, BUILTINS, Overrides};
+use cll_lab::scenario::{self, Overrides, Registry};
 
 #[test]
 fn every_builtin_parses_and_builds_a_run() {
-    for b in BUILTINS {
+    for b in Registry::builtin().builtins() {
         let parsed = scenario::parse(b.text, b.name).unwrap_or_else(|e| panic!("{e}"));
         assert_eq!(parsed.name, b.name, "a built-in's name matches its file name");
         assert!(!parsed.description.is_empty(), "{} has a description", b.name);
-        Lab::open(b.name, &Overrides::default()).unwrap();
+        Lab::open(&Registry::builtin(), b.name, &Overrides::default()).unwrap();
     }
 }
 
@@ -26,7 +26,7 @@ fn every_scenario_file_is_built_in() {
         .filter_map(|f| f.strip_suffix(".json").map(str::to_string))
         .collect();
     files.sort();
-    let mut names: Vec<String> = BUILTINS.iter().map(|b| b.name.to_string()).collect();
+    let mut names: Vec<String> = Registry::builtin().builtins().iter().map(|b| b.name.to_string()).collect();
     names.sort();
     assert_eq!(files, names);
 }
@@ -43,8 +43,8 @@ fn cll_scenarios_lists_and_prints_them() {
     let list = Command::new(env!("CARGO_BIN_EXE_cll")).arg("scenarios").output().unwrap();
     assert!(list.status.success());
     let text = String::from_utf8(list.stdout).unwrap();
-    assert_eq!(text.lines().count(), BUILTINS.len());
-    for b in BUILTINS {
+    assert_eq!(text.lines().count(), Registry::builtin().builtins().len());
+    for b in Registry::builtin().builtins() {
         assert!(text.lines().any(|l| l.starts_with(b.name)), "{} listed", b.name);
         let one = Command::new(env!("CARGO_BIN_EXE_cll")).args(["scenarios", b.name]).output().unwrap();
         assert!(one.status.success());

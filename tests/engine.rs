@@ -16,7 +16,7 @@ fn builtin(name: &str) -> Scenario {
 /// A LO*TZ scenario with the given layers `(subtask, episodes)` and no halting.
 fn lotz(bits: u32, layers: &[(&str, u64)], memory: MemoryKind, seed: u64) -> Scenario {
     let mut s = builtin("lotz-8");
-    s.domain = scenario::DomainConfig::Lotz(scenario::LotzConfig { bits });
+    s.domain = scenario::DomainConfig::new(scenario::LotzDomainSpec, scenario::LotzConfig { bits });
     s.memory = memory;
     s.seed = seed;
     s.ea.mutation_rate = 1.0 / f64::from(bits);
@@ -35,7 +35,7 @@ fn lotz(bits: u32, layers: &[(&str, u64)], memory: MemoryKind, seed: u64) -> Sce
 }
 
 fn lab(s: Scenario) -> Lab {
-    Lab::new(scenario::validate(s, "test").unwrap())
+    Lab::new(scenario::validate(s, "test").unwrap()).unwrap()
 }
 
 #[test]

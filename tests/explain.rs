@@ -17,7 +17,7 @@ fn finished(source: &str, overrides: &Overrides, layers: Option<usize>) -> Lab {
     if let Some(n) = layers {
         s.layers.truncate(n);
     }
-    let mut lab = Lab::new(scenario::validate(s, source).unwrap());
+    let mut lab = Lab::new(scenario::validate(s, source).unwrap()).unwrap();
     lab.navigate();
     lab.run_to_end();
     lab
@@ -210,7 +210,7 @@ fn the_world_shows_the_policy_the_scores_measured() {
         for source in ["lotz-8", "uav-quick"] {
             let overrides = Overrides::default().learner(learner).seed(1).episodes(40);
             let mut app = App::new(
-                cll_lab::ui::open_labs(source, &overrides, None).unwrap(),
+                cll_lab::ui::open_labs(&cll_lab::scenario::Registry::builtin(), source, &overrides, None).unwrap(),
                 Budget::Unlimited { episodes_per_tick: 1 },
             );
             for (i, actions) in [
@@ -313,7 +313,7 @@ fn a_score_from_q_learnings_training_episode_is_said_to_be_and_matches_the_episo
     for seed in 1..=3 {
         let overrides = Overrides::default().learner(LearnerKind::Q).seed(seed);
         let mut app = App::new(
-            cll_lab::ui::open_labs("lotz-8", &overrides, None).unwrap(),
+            cll_lab::ui::open_labs(&cll_lab::scenario::Registry::builtin(), "lotz-8", &overrides, None).unwrap(),
             Budget::Unlimited { episodes_per_tick: 1 },
         );
         app.update(Action::FinishLayer);
@@ -346,7 +346,7 @@ struct Frames {
 
 fn unfinished(source: &str, overrides: &Overrides) -> Lab {
     let mut lab =
-        Lab::new(scenario::validate(scenario::open(source, overrides).unwrap().into_inner(), source).unwrap());
+        Lab::new(scenario::validate(scenario::open(source, overrides).unwrap().into_inner(), source).unwrap()).unwrap();
     lab.navigate();
     lab
 }

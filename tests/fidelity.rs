@@ -10,7 +10,7 @@ use cll_lab::domains::{Chooser, Domain, Uav};
 use cll_lab::ids::{ActionId, AgentId, StateId};
 use cll_lab::rng::Rng;
 use cll_lab::scenario::import::import_xml;
-use cll_lab::scenario::{self, DomainConfig, LearnerKind, Overrides, Profile, Setting};
+use cll_lab::scenario::{self, LearnerKind, Overrides, Profile, Setting, UavConfig};
 
 #[path = "support/original_configs.rs"]
 mod original_configs;
@@ -28,7 +28,8 @@ fn one_uav() -> Overrides {
 
 fn domain(overrides: &Overrides) -> Uav {
     let scenario = scenario::open("uav-quick", overrides).unwrap();
-    let DomainConfig::Uav(config) = scenario.into_inner().domain else { panic!("uav-quick is a UAV scenario") };
+    let domain = scenario.into_inner().domain;
+    let Some(config) = domain.get::<UavConfig>().cloned() else { panic!("uav-quick is a UAV scenario") };
     Uav::new(config.spec(ScanRule::Reference, UavIdentity::Distinct))
 }
 
@@ -103,7 +104,7 @@ fn a_lone_uavs_q_table_never_stores_a_transmit_reward() {
     // The reward is the world's (no profile changes it); compat-2014's all-actions update keeps
     // the latest reward of every pair, so a whole run shows it: transmit's is 0 in every state.
     let overrides = one_uav().learner(LearnerKind::Q).profile(Profile::Compat2014).episodes(40);
-    let mut lab = Lab::open("uav-quick", &overrides).unwrap();
+    let mut lab = Lab::open(&cll_lab::scenario::Registry::builtin(), "uav-quick", &overrides).unwrap();
     lab.run_to_end();
     let snapshot = lab.snapshot();
     assert_eq!(snapshot.policies.len(), 1, "one policy");
@@ -165,7 +166,7 @@ fn imported_world(ids: [&str; 4], profile: Profile) -> Uav {
     assert_eq!(imported.scenario.profile, Profile::Compat2014, "an import runs under compat-2014");
     let scenario = imported.scenario.with_overrides(&Overrides::default().profile(profile));
     let options = scenario.options();
-    let DomainConfig::Uav(config) = &scenario.domain else { panic!("an imported scenario is a UAV world") };
+    let Some(config) = scenario.domain.get::<UavConfig>() else { panic!("an imported scenario is a UAV world") };
     Uav::new(config.spec(options.scan, options.uav_identity))
 }
 

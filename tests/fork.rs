@@ -43,10 +43,10 @@ fn cases() -> Vec<Vec<ValidScenario>> {
 #[test]
 fn a_fork_is_the_run_it_forks_into_at_the_fork_and_at_the_end() {
     for group in cases() {
-        let mut prefix = Lab::prefix(group[1].clone());
+        let mut prefix = Lab::prefix(group[1].clone()).unwrap();
         prefix.run_to_final_layer();
         for scenario in &group {
-            let mut direct = Lab::new(scenario.clone());
+            let mut direct = Lab::new(scenario.clone()).unwrap();
             direct.run_to_final_layer();
             let mut fork = prefix.fork(scenario.clone()).unwrap();
             assert_eq!(format!("{fork:?}"), format!("{direct:?}"), "{} at the fork", scenario.hash());
@@ -79,13 +79,13 @@ fn only_runs_equal_before_the_final_layer_fork() {
     let other_rate = point("lotz-8", &[("ea.mutation_rate", "0.5")]);
     let other_learner = point("lotz-8", &[("learner", "q")]);
     assert!(!same_prefix(&group[0], &other_rate) && !same_prefix(&group[0], &other_learner));
-    let mut prefix = Lab::prefix(group[0].clone());
+    let mut prefix = Lab::prefix(group[0].clone()).unwrap();
     let early = prefix.fork(group[1].clone()).unwrap_err().to_string();
     assert!(early.contains("final layer's start"), "{early}");
     prefix.run_to_final_layer();
     let refused = prefix.fork(other_rate).unwrap_err().to_string();
     assert!(refused.contains("differ before the final layer"), "{refused}");
-    let not_prefix = Lab::new(group[0].clone()).fork(group[1].clone()).unwrap_err().to_string();
+    let not_prefix = Lab::new(group[0].clone()).unwrap().fork(group[1].clone()).unwrap_err().to_string();
     assert!(not_prefix.contains("only a prefix"), "{not_prefix}");
 }
 
@@ -100,7 +100,7 @@ fn cll_at_t_zero_is_ll_for_the_ea_but_not_for_q_learning() {
         for seed in ["1", "2", "3"] {
             let run = |memory: &str| {
                 let settings = [("learner", learner), ("memory", memory), ("ltm_probability", "0"), ("seed", seed)];
-                let mut lab = Lab::new(point("uav-quick", &settings));
+                let mut lab = Lab::new(point("uav-quick", &settings)).unwrap();
                 lab.run_to_end();
                 let curve = lab.curve();
                 (0..curve.len()).map(|e| curve.episode(e).to_vec()).collect::<Vec<_>>()

@@ -3,7 +3,7 @@
 //! what a scenario cannot represent with an error at an XML path.
 
 use cll_lab::scenario::import::{Imported, import_xml};
-use cll_lab::scenario::{self, DomainConfig, LearnerKind, MemoryKind, Profile, TaskConfig, UavConfig};
+use cll_lab::scenario::{self, DomainConfig, LearnerKind, UavDomainSpec, MemoryKind, Profile, TaskConfig, UavConfig};
 
 #[path = "support/small_config.rs"]
 mod small_config;
@@ -27,9 +27,9 @@ fn imported(name: &str) -> Imported {
 }
 
 fn world(imported: &Imported) -> &UavConfig {
-    match &imported.scenario.domain {
-        DomainConfig::Uav(uav) => uav,
-        DomainConfig::Lotz(_) => panic!("an imported scenario is a UAV world"),
+    match imported.scenario.domain.get::<UavConfig>() {
+        Some(uav) => uav,
+        None => panic!("an imported scenario is a UAV world"),
     }
 }
 
@@ -120,12 +120,13 @@ fn ea_cll_matches_the_uav_paper_builtin_in_world_and_layers() {
     let builtin = scenario::builtin("uav-paper").unwrap();
     let paper = scenario::parse(builtin.text, builtin.name).unwrap();
     // The import keeps the config's UAV ids (A to D), which the built-in leaves out.
-    let mut domain = imp.scenario.domain.clone();
-    let DomainConfig::Uav(uav) = &mut domain else { panic!("an imported scenario is a UAV world") };
+    let Some(mut uav) = imp.scenario.domain.get::<UavConfig>().cloned() else {
+        panic!("an imported scenario is a UAV world")
+    };
     for task in [&mut uav.tasks.refuel, &mut uav.tasks.takeoff_survey, &mut uav.tasks.survey].into_iter().flatten() {
         task.uavs.iter_mut().for_each(|u| u.id = None);
     }
-    assert_eq!(domain, paper.domain);
+    assert_eq!(DomainConfig::new(UavDomainSpec, uav), paper.domain);
     let paper_schedule: Vec<(&str, u64)> = paper.layers.iter().map(|l| (l.subtask.as_str(), l.episodes)).collect();
     assert_eq!(schedule(&imp), paper_schedule);
     assert_eq!((imp.scenario.learner, imp.scenario.memory), (paper.learner, paper.memory));

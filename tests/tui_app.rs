@@ -14,7 +14,7 @@ fn overrides(learner: Option<LearnerKind>, episodes: Option<u64>) -> Overrides {
 }
 
 fn app_with(scenario: &str, overrides: &Overrides, memory: Option<MemoryChoice>) -> App {
-    let labs = ui::open_labs(scenario, overrides, memory).unwrap();
+    let labs = ui::open_labs(&cll_lab::scenario::Registry::builtin(), scenario, overrides, memory).unwrap();
     App::new(labs, Budget::Unlimited { episodes_per_tick: 10 }).with_color(false)
 }
 

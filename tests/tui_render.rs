@@ -26,7 +26,7 @@ fn overrides(learner: Option<LearnerKind>, episodes: Option<u64>) -> Overrides {
 
 /// A headless lab over `scenario`, colours off.
 fn app(scenario: &str, overrides: &Overrides, memory: Option<MemoryChoice>) -> App {
-    let labs = ui::open_labs(scenario, overrides, memory).unwrap();
+    let labs = ui::open_labs(&cll_lab::scenario::Registry::builtin(), scenario, overrides, memory).unwrap();
     App::new(labs, Budget::Unlimited { episodes_per_tick: 10 }).with_color(false)
 }
 
@@ -259,7 +259,7 @@ fn a_control_character_in_a_scenario_name_never_reaches_the_terminal() {
     let path = dir.join("evil.json");
     std::fs::write(&path, serde_json::to_string_pretty(&scenario).unwrap()).unwrap();
 
-    let labs = ui::open_labs(path.to_str().unwrap(), &Overrides::default(), None).unwrap();
+    let labs = ui::open_labs(&cll_lab::scenario::Registry::builtin(), path.to_str().unwrap(), &Overrides::default(), None).unwrap();
     let mut app = App::new(labs, Budget::Unlimited { episodes_per_tick: 10 }).with_color(false);
     apply(&mut app, &[Action::FinishEpisode, Action::Step]);
     for (w, h) in SIZES {

@@ -14,7 +14,7 @@ use cll_lab::learners::qlearning::update_all_actions;
 use cll_lab::learners::{DecisionCounters, ExploitTest, QActor, QParams, QTrace, QUpdate};
 use cll_lab::memory::{PairOrigin, TableKind, WorkingMemory};
 use cll_lab::rng::Rng;
-use cll_lab::scenario::{self, DomainConfig, PolicyRule, compile_policy};
+use cll_lab::scenario::{self, PolicyRule, UavConfig, compile_policy};
 use proptest::prelude::*;
 
 // ---------------------------------------------------------------------------------------------
@@ -25,7 +25,8 @@ fn domain() -> &'static Uav {
     static DOMAIN: OnceLock<Uav> = OnceLock::new();
     DOMAIN.get_or_init(|| {
         let scenario = scenario::load("uav-paper").unwrap();
-        let DomainConfig::Uav(config) = scenario.into_inner().domain else { panic!("uav-paper is not a UAV scenario") };
+        let domain = scenario.into_inner().domain;
+        let Some(config) = domain.get::<UavConfig>().cloned() else { panic!("uav-paper is not a UAV scenario") };
         Uav::new(config.spec(ScanRule::Reference, UavIdentity::Distinct))
     })
 }

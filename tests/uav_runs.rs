@@ -38,7 +38,7 @@ fn quick(learner: LearnerKind, memory: MemoryKind, profile: Profile, seed: u64) 
         episodes: Some(12),
         set: Vec::new(),
     };
-    Lab::open("uav-quick", &overrides).unwrap()
+    Lab::open(&cll_lab::scenario::Registry::builtin(), "uav-quick", &overrides).unwrap()
 }
 
 #[test]

@@ -95,7 +95,7 @@ pub fn requests(base: &Request, pick: &Pick) -> Vec<Request> {
 /// `quantities` measured on the run of `request` at its end; none where it does not open.
 fn run_and_measure(request: &Request, quantities: &[Quantity]) -> Vec<Option<f64>> {
     let Ok(scenario) = request.open() else { return vec![None; quantities.len()] };
-    let mut lab = Lab::new(scenario);
+    let Ok(mut lab) = Lab::new(scenario) else { return vec![None; quantities.len()] };
     lab.count_prior_draws();
     lab.run_to_end();
     let mut finder = EventFinder::default();
@@ -205,7 +205,7 @@ impl Runs {
             // One run of the pick is enough to know its subtasks, agents and states.
             let Some(request) = requests(base, &term.pick).into_iter().next() else { continue };
             let other = request.open().map_err(|e| format!("the run it names does not open: {e}"))?;
-            one.check_against(&Lab::new(other))?;
+            one.check_against(&Lab::new(other).map_err(|e| format!("the run it names does not open: {e}"))?)?;
         }
         Ok(())
     }

@@ -7,6 +7,7 @@ use clap::CommandFactory;
 use std::path::Path;
 
 mod args;
+mod entry;
 mod generated;
 mod output;
 mod tui;
@@ -15,6 +16,7 @@ pub use args::{
     BootstrapKind, CheckCommand, Choices, Cli, Command, Common, DEFAULT_SCENARIO, ExplainFormat, Format, LabChoices,
     ReportFormat,
 };
+pub use entry::main;
 use output::write_out;
 pub use output::{ClosedStdout, parse_failure, print_error, warn};
 
@@ -22,7 +24,7 @@ use crate::error::{Error, Result};
 use crate::experiment::record::Pick;
 use crate::experiment::{Outcome, atlas, batch, check, sweep};
 use crate::lab::Lab;
-use crate::scenario::{self, Overrides};
+use crate::scenario::{self, Overrides, Registry};
 
 /// A value as indented JSON with a final newline.
 fn pretty_json(value: &impl serde::Serialize) -> Result<String> {
@@ -32,28 +34,28 @@ fn pretty_json(value: &impl serde::Serialize) -> Result<String> {
     Ok(json)
 }
 
-/// Runs one command line; output goes to `out`.
-pub fn run(cli: Cli, out: &mut impl Write) -> Result<()> {
+/// Runs one command line on the domains of `registry`; output goes to `out`.
+pub fn run(cli: Cli, registry: &Registry, out: &mut impl Write) -> Result<()> {
     crate::limits::set(cli.limits.limits());
     match cli.command {
         None => {
-            if let Some(message) = cli.scenario.as_deref().and_then(mistyped_command) {
+            if let Some(message) = cli.scenario.as_deref().and_then(|w| mistyped_command(registry, w)) {
                 return Err(Error::Usage(message));
             }
-            tui(cli.scenario.as_deref(), Some(&cli.choices))
+            tui(registry, cli.scenario.as_deref(), Some(&cli.choices))
         }
         Some(Command::Tui { scenario, choices, from, run, line, event, at, subtask, layer, dedupe }) => {
             let lab = tui::TuiChoices { from, run, line, event, at, subtask, layer, dedupe };
             if lab.from.is_empty() && !lab.is_bare() {
                 lab.refused_without_from()
             } else if lab.from.is_empty() {
-                tui(scenario.as_deref(), Some(&choices))
+                tui(registry, scenario.as_deref(), Some(&choices))
             } else {
                 lab.open()
             }
         }
         Some(Command::Run { scenario, choices, episodes, format }) => {
-            let mut lab = Lab::open(&scenario, &choices.overrides(episodes))?;
+            let mut lab = Lab::open(registry, &scenario, &choices.overrides(episodes))?;
             lab.run_to_end();
             let outcome = Outcome::of(&lab);
             let text = match format {
@@ -63,7 +65,7 @@ pub fn run(cli: Cli, out: &mut impl Write) -> Result<()> {
             write_out(out, &text)
         }
         Some(Command::Batch { scenario, runs, out: file, choices, episodes, jobs, shard, resume }) => {
-            let scenario_value = scenario::open(&scenario, &choices.overrides(episodes))?;
+            let scenario_value = registry.open(&scenario, &choices.overrides(episodes))?;
             let options =
                 batch::BatchOptions { runs, running: batch::Running { jobs: jobs.map(|j| j as usize), shard, resume } };
             let mut progress = crate::experiment::progress::Reporter::new(&scenario);
@@ -246,10 +248,10 @@ pub fn run(cli: Cli, out: &mut impl Write) -> Result<()> {
         }) => {
             let lab = match (scenario, from, run, line) {
                 (_, Some(file), Some(run), None) => {
-                    Lab::new(crate::experiment::record::reopen(Path::new(&file), Pick::Run(run))?.0)
+                    Lab::new(crate::experiment::record::reopen(Path::new(&file), Pick::Run(run))?.0)?
                 }
                 (_, Some(file), None, Some(line)) => {
-                    Lab::new(crate::experiment::record::reopen(Path::new(&file), Pick::Line(line as usize))?.0)
+                    Lab::new(crate::experiment::record::reopen(Path::new(&file), Pick::Line(line as usize))?.0)?
                 }
                 (_, Some(_), ..) => {
                     return Err(Error::Usage("--from needs the run to explain: --run I or --line L".into()));
@@ -259,7 +261,7 @@ pub fn run(cli: Cli, out: &mut impl Write) -> Result<()> {
                         "--run and --line explain a run of a batch file: give it with --from FILE".into(),
                     ));
                 }
-                (Some(scenario), None, None, None) => Lab::open(&scenario, &choices.overrides(episodes))?,
+                (Some(scenario), None, None, None) => Lab::open(registry, &scenario, &choices.overrides(episodes))?,
                 (None, None, None, None) => {
                     return Err(Error::Usage(
                         "explain: name a scenario, or a batch's run with --from FILE --run I".into(),
@@ -282,7 +284,7 @@ pub fn run(cli: Cli, out: &mut impl Write) -> Result<()> {
                 cast: cast.map(Into::into),
                 replace: replace(force),
             };
-            crate::replay::replay_file(Path::new(&script), &options, out)
+            crate::replay::replay_file(registry, Path::new(&script), &options, out)
         }
         Some(Command::Bench { ui: true, .. }) => {
             write_out(out, &crate::ui::bench::bench_ui((160, 48), 200, 100)?.to_text())
@@ -307,13 +309,13 @@ pub fn run(cli: Cli, out: &mut impl Write) -> Result<()> {
         Some(Command::Scenarios { file: Some(file), .. }) => {
             Err(Error::Usage(format!("unexpected argument {file:?}; only `cll scenarios import FILE.xml` takes two")))
         }
-        Some(Command::Scenarios { name: None, .. }) => write_out(out, &scenario::listing()),
-        Some(Command::Scenarios { name: Some(name), file: None }) => match scenario::builtin(&name) {
+        Some(Command::Scenarios { name: None, .. }) => write_out(out, &registry.listing()),
+        Some(Command::Scenarios { name: Some(name), file: None }) => match registry.scenario(&name) {
             Some(b) => write_out(out, b.text),
-            None => {
-                let names: Vec<&str> = scenario::BUILTINS.iter().map(|b| b.name).collect();
-                Err(Error::Usage(format!("no built-in scenario {name:?} (built-ins: {})", names.join(", "))))
-            }
+            None => Err(Error::Usage(format!(
+                "no built-in scenario {name:?} (built-ins: {})",
+                registry.names().join(", ")
+            ))),
         },
     }
 }
@@ -351,8 +353,8 @@ fn run_check(what: CheckCommand, out: &mut impl Write) -> Result<()> {
 /// A first word that is neither a command, a scenario nor a file but close to a command's name
 /// is taken for a mistyped command: the message saying so. `main` asks before parsing, so that
 /// `cll bach lotz-8 --runs 3` gets it rather than clap's complaint about the words after.
-pub fn mistyped_command(word: &str) -> Option<String> {
-    if word.starts_with('-') || scenario::builtin(word).is_some() || Path::new(word).exists() {
+pub fn mistyped_command(registry: &Registry, word: &str) -> Option<String> {
+    if word.starts_with('-') || registry.scenario(word).is_some() || Path::new(word).exists() {
         return None;
     }
     let command = Cli::command();
@@ -372,10 +374,10 @@ pub fn mistyped_command(word: &str) -> Option<String> {
     ))
 }
 
-fn tui(scenario: Option<&str>, choices: Option<&LabChoices>) -> Result<()> {
+fn tui(registry: &Registry, scenario: Option<&str>, choices: Option<&LabChoices>) -> Result<()> {
     let name = scenario.unwrap_or(DEFAULT_SCENARIO);
     let overrides = choices.map_or_else(Overrides::default, |c| c.common.overrides(None, c.episodes));
-    crate::ui::run_lab(name, &overrides, choices.and_then(|c| c.memory))
+    crate::ui::run_lab(registry, name, &overrides, choices.and_then(|c| c.memory))
 }
 
 fn replace(force: bool) -> crate::fsio::Replace {

@@ -95,7 +95,7 @@ pub type Progress<'a> = dyn FnMut(u64, u64, u64, f64) + 'a;
 /// One run's record line (without the newline), and its agent-steps.
 pub fn record_line(scenario: &ValidScenario, runs: u64, run: u64) -> Result<(String, u64)> {
     let base_seed = scenario.seed;
-    let mut lab = Lab::new(scenario.clone().with_seed(run_seed(base_seed, run)));
+    let mut lab = Lab::new(scenario.clone().with_seed(run_seed(base_seed, run)))?;
     lab.run_to_end();
     let record = BatchRecord::of(&lab, run, runs, base_seed);
     Ok((record.to_line()?, record.outcome.agent_steps))
@@ -107,7 +107,7 @@ pub fn record_line(scenario: &ValidScenario, runs: u64, run: u64) -> Result<(Str
 pub fn forked_lines(scenarios: &[&ValidScenario], runs: u64, run: u64) -> Result<(Vec<String>, u64)> {
     let Some(first) = scenarios.first() else { return Ok((Vec::new(), 0)) };
     let seed = run_seed(first.seed, run);
-    let mut prefix = Lab::prefix((*first).clone().with_seed(seed));
+    let mut prefix = Lab::prefix((*first).clone().with_seed(seed))?;
     prefix.run_to_final_layer();
     let shared = prefix.counters().agent_steps;
     let mut simulated = shared;

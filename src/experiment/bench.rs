@@ -21,7 +21,7 @@ pub struct BenchRow {
 }
 
 fn timed(scenario: &str, overrides: &Overrides) -> Result<(u64, f64)> {
-    let mut lab = Lab::open(scenario, overrides)?;
+    let mut lab = Lab::open(&crate::scenario::Registry::builtin(), scenario, overrides)?;
     let start = Instant::now();
     lab.run_to_end();
     Ok((lab.counters().agent_steps, start.elapsed().as_secs_f64()))

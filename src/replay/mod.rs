@@ -18,6 +18,7 @@ use crate::named::Named;
 
 use crate::error::{Error, Result};
 use crate::fsio::{self, Kind, Replace};
+use crate::scenario::Registry;
 use crate::ui::app::Side;
 use crate::ui::{Action, App, Budget, open_labs};
 
@@ -40,21 +41,21 @@ impl NamedFrame {
 pub const CAST_STEP: f64 = 0.5;
 
 /// The app a script starts from, `source` being its scenario as `Lab::open` takes it.
-pub fn start(script: &Script, source: &str, size: (u16, u16)) -> Result<App> {
-    let mut app =
-        App::new(open_labs(source, &script.overrides, script.memory)?, Budget::Unlimited { episodes_per_tick: 1 });
+pub fn start(registry: &Registry, script: &Script, source: &str, size: (u16, u16)) -> Result<App> {
+    let labs = open_labs(registry, source, &script.overrides, script.memory)?;
+    let mut app = App::new(labs, Budget::Unlimited { episodes_per_tick: 1 });
     app.update(Action::Resize(size.0, size.1));
     Ok(app)
 }
 
 /// The app a script file starts from, once what can be known before running holds: the
 /// scenario exists, and every `jump` is within the run's budget.
-fn prepare(script: &Script, path: &Path, size: (u16, u16)) -> Result<App> {
+fn prepare(registry: &Registry, script: &Script, path: &Path, size: (u16, u16)) -> Result<App> {
     let file = path.display().to_string();
     let at = |line: usize, column: usize, message: String| ScriptError { file: file.clone(), line, column, message };
-    let source = script::scenario_source(script, path);
-    if crate::scenario::builtin(&source).is_none() && !Path::new(&source).exists() {
-        let names: Vec<&str> = crate::scenario::BUILTINS.iter().map(|b| b.name).collect();
+    let source = script::scenario_source(registry, script, path);
+    if registry.scenario(&source).is_none() && !Path::new(&source).exists() {
+        let names = registry.names();
         let message = format!(
             "unknown scenario {:?}: no built-in of that name (built-ins: {}) and no such file beside the script",
             script.scenario,
@@ -62,7 +63,7 @@ fn prepare(script: &Script, path: &Path, size: (u16, u16)) -> Result<App> {
         );
         return Err(at(script.scenario_line, script.scenario_column, message).into());
     }
-    let app = start(script, &source, size)?;
+    let app = start(registry, script, &source, size)?;
     let total = app.lead().setup().total_episodes();
     for command in &script.commands {
         match command {
@@ -171,13 +172,14 @@ impl<W: Write> Sink for ToStream<'_, W> {
 /// Runs `script` (read from `path`) at `size`, handing every snapshot to `sink` and, with
 /// `cast`, every frame to the recording.
 pub fn run<W: Write>(
+    registry: &Registry,
     script: &Script,
     path: &Path,
     size: (u16, u16),
     sink: &mut impl Sink,
     mut cast: Option<&mut frames::Cast<W>>,
 ) -> Result<()> {
-    let mut app = prepare(script, path, size)?;
+    let mut app = prepare(registry, script, path, size)?;
     let recording = |app: &App, cast: &mut Option<&mut frames::Cast<W>>| -> Result<()> {
         match cast {
             Some(cast) => cast.push(&crate::ui::frame(app, size)).map_err(Error::io("writing the recording")),
@@ -258,10 +260,10 @@ pub fn frames_of(script: &Script, path: &Path, size: (u16, u16)) -> Result<Vec<N
     Ok(session_of(script, path, size)?.frames)
 }
 
-/// Every frame and state of `script`, kept.
+/// Every frame and state of `script` (of a built-in domain), kept.
 pub fn session_of(script: &Script, path: &Path, size: (u16, u16)) -> Result<Kept> {
     let mut kept = Kept::default();
-    run::<Vec<u8>>(script, path, size, &mut kept, None)?;
+    run::<Vec<u8>>(&Registry::builtin(), script, path, size, &mut kept, None)?;
     Ok(kept)
 }
 
@@ -288,12 +290,12 @@ pub fn load(path: &Path) -> Result<Script> {
 
 /// `cll replay`: runs the script at `path` and writes what `outputs` asks for. Every file it
 /// would write is checked first, so a refused one leaves nothing half done.
-pub fn replay_file(path: &Path, outputs: &Outputs, out: &mut impl Write) -> Result<()> {
+pub fn replay_file(registry: &Registry, path: &Path, outputs: &Outputs, out: &mut impl Write) -> Result<()> {
     let script = load(path)?;
     let size = outputs.size.unwrap_or(script.size);
     let cast_path = outputs.cast.as_deref();
     // No output may be the script or the scenario file it names, --force or not.
-    let scenario = PathBuf::from(script::scenario_source(&script, path));
+    let scenario = PathBuf::from(script::scenario_source(registry, &script, path));
     let inputs = [path, scenario.as_path()];
     fsio::not_an_input(&cast_path.into_iter().collect::<Vec<_>>(), &inputs)?;
     // The recording's folder must exist before the frames' folder is made.
@@ -316,10 +318,10 @@ pub fn replay_file(path: &Path, outputs: &Outputs, out: &mut impl Write) -> Resu
         fsio::can_write_all(&planned, outputs.replace)?;
         fsio::not_an_input(&planned.iter().map(PathBuf::as_path).collect::<Vec<_>>(), &inputs)?;
         fsio::make_dir(dir)?;
-        with_cast(cast_path, size, outputs.replace, |cast| run(&script, path, size, &mut ToDir { ..sink }, cast))
+        with_cast(cast_path, size, outputs.replace, |cast| run(registry, &script, path, size, &mut ToDir { ..sink }, cast))
     } else {
         fsio::can_write_all(&cast_path.map(Path::to_path_buf).into_iter().collect::<Vec<_>>(), outputs.replace)?;
-        with_cast(cast_path, size, outputs.replace, |cast| run(&script, path, size, &mut ToStream(out), cast))?;
+        with_cast(cast_path, size, outputs.replace, |cast| run(registry, &script, path, size, &mut ToStream(out), cast))?;
         out.flush().map_err(Error::io(crate::error::OUTPUT))
     }
 }

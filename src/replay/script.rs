@@ -275,8 +275,8 @@ fn words(line: &str) -> Vec<(usize, &str)> {
 
 /// The scenario a script names, as `Lab::open` takes it: a built-in, or a path resolved against
 /// the script's folder.
-pub fn scenario_source(script: &Script, script_path: &Path) -> String {
-    if crate::scenario::builtin(&script.scenario).is_some() {
+pub fn scenario_source(registry: &crate::scenario::Registry, script: &Script, script_path: &Path) -> String {
+    if registry.scenario(&script.scenario).is_some() {
         return script.scenario.clone();
     }
     let relative = script_path.parent().map(|dir| dir.join(&script.scenario));

@@ -1,27 +1,28 @@
-//! The built-in scenarios: the files of `scenarios/`, embedded at build time.
+//! The built-in scenarios: files of `scenarios/` embedded at build time, each brought by its
+//! domain's [`super::Spec::builtins`] and listed by the [`super::Registry`].
 
 /// One embedded scenario file.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Builtin {
     pub name: &'static str,
     pub text: &'static str,
 }
 
-macro_rules! builtins {
+/// The named files of the top-level `scenarios/` folder, embedded.
+macro_rules! scenario_files {
     ($($name:literal),* $(,)?) => {
-        &[$(Builtin { name: $name, text: include_str!(concat!("../../scenarios/", $name, ".json")) }),*]
+        vec![$($crate::scenario::Builtin { name: $name, text: include_str!(concat!("../../scenarios/", $name, ".json")) }),*]
     };
 }
+pub(super) use scenario_files;
 
-/// Every built-in scenario, in the order `cll scenarios` lists them.
-pub const BUILTINS: &[Builtin] = builtins!["lotz-8", "lotz-20", "uav-paper", "uav-quick", "uav-mono"];
-
-/// How outputs and messages name a scenario: `builtin:NAME` for a built-in, else the path.
+/// How outputs and messages name a scenario of the built-in domains: `builtin:NAME` for a
+/// built-in, else the path ([`super::Registry::label_of`]).
 pub fn label_of(source: &str) -> String {
-    builtin(source).map_or_else(|| source.to_string(), |b| format!("builtin:{}", b.name))
+    super::Registry::builtin().label_of(source)
 }
 
-/// The built-in scenario of that name.
-pub fn builtin(name: &str) -> Option<&'static Builtin> {
-    BUILTINS.iter().find(|b| b.name == name)
+/// The built-in scenario of that name, among the built-in domains'.
+pub fn builtin(name: &str) -> Option<Builtin> {
+    super::Registry::builtin().scenario(name)
 }

@@ -6,22 +6,30 @@
 mod builtin;
 pub mod import;
 mod load;
+mod lotz;
 pub mod profile;
 mod read;
+mod registry;
 mod set;
+pub mod spec;
 mod uav;
 mod validate;
 
 use serde::{Deserialize, Serialize};
 
+use std::sync::Arc;
+
 use crate::learners::MutationDraw;
 
-pub use builtin::{BUILTINS, Builtin, builtin, label_of};
+pub use builtin::{Builtin, builtin, label_of};
 pub use load::{listing, load, open, parse};
+pub use lotz::{LotzConfig, LotzDomainSpec, MAX_BITS};
+pub use registry::Registry;
+pub use spec::{ConfigValue, Cost, DomainRules, DomainSpec, SetupCost, Spec};
 pub use profile::{OptionChoices, Options, Profile};
 pub use set::Setting;
-pub use uav::{CellConfig, PolicyRule, TaskConfig, TasksConfig, UavConfig, UavStartConfig, compile_policy};
-pub use validate::{MAX_BITS, MAX_EPISODES, MAX_LAYERS, MAX_SIDE, MAX_TIME_STEPS, MAX_UAVS, ValidScenario, validate};
+pub use uav::{CellConfig, PolicyRule, TaskConfig, TasksConfig, UavConfig, UavDomainSpec, UavStartConfig, compile_policy, MAX_SIDE, MAX_TIME_STEPS, MAX_UAVS, MAX_UAV_ID};
+pub use validate::{MAX_EPISODES, MAX_LAYERS, ValidScenario, validate, validate_in};
 
 /// Which learner trains the agents.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -44,10 +52,11 @@ pub enum MemoryKind {
 crate::named!(LearnerKind, "learner", LearnerKind::Ea => "ea", LearnerKind::Q => "q");
 crate::named!(MemoryKind, "memory", MemoryKind::Ll => "ll", MemoryKind::Cll => "cll");
 
-/// A scenario as written in its file.
+/// A scenario as written in its file. `D` is its domain's part: a [`DomainConfig`] once read,
+/// one domain's own config type while it is being read.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct Scenario {
+pub struct Scenario<D = DomainConfig> {
     /// Short name shown in the lab and recorded in outputs.
     pub name: String,
     /// One line on what the scenario shows.
@@ -55,7 +64,7 @@ pub struct Scenario {
     pub description: String,
     /// The seed used when the command line gives none.
     pub seed: u64,
-    pub domain: DomainConfig,
+    pub domain: D,
     pub learner: LearnerKind,
     pub memory: MemoryKind,
     /// Which defaults the options take: the paper's learners or the reference simulator's.
@@ -80,19 +89,63 @@ pub struct Scenario {
     pub layers: Vec<LayerConfig>,
 }
 
-/// The world and its size.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case", deny_unknown_fields)]
-pub enum DomainConfig {
-    Lotz(LotzConfig),
-    Uav(UavConfig),
+/// The world and its size: a domain's own config, with the domain it belongs to. Written as
+/// `{"KIND": CONFIG}`, the config as its own type writes it.
+#[derive(Clone)]
+pub struct DomainConfig {
+    spec: Arc<dyn DomainSpec>,
+    config: Arc<dyn ConfigValue>,
 }
 
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct LotzConfig {
-    /// Length of the bitstring.
-    pub bits: u32,
+impl DomainConfig {
+    /// `config` of the domain `spec`.
+    pub fn new<S: Spec + DomainSpec>(spec: S, config: S::Config) -> Self {
+        Self { spec: Arc::new(spec), config: Arc::new(config) }
+    }
+
+    /// A config already erased, with its domain.
+    pub fn of(spec: Arc<dyn DomainSpec>, config: Arc<dyn ConfigValue>) -> Self {
+        Self { spec, config }
+    }
+
+    /// The key the scenario names the domain by.
+    pub fn kind(&self) -> &'static str {
+        self.spec.kind()
+    }
+
+    pub fn spec(&self) -> &Arc<dyn DomainSpec> {
+        &self.spec
+    }
+
+    pub fn config(&self) -> &dyn ConfigValue {
+        &*self.config
+    }
+
+    /// The config as its own type, if it is one.
+    pub fn get<C: 'static>(&self) -> Option<&C> {
+        self.config.as_any().downcast_ref::<C>()
+    }
+}
+
+impl PartialEq for DomainConfig {
+    fn eq(&self, other: &Self) -> bool {
+        self.kind() == other.kind() && self.config.same_as(&*other.config)
+    }
+}
+
+impl std::fmt::Debug for DomainConfig {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_tuple(self.kind()).field(&self.config).finish()
+    }
+}
+
+impl Serialize for DomainConfig {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let mut map = serializer.serialize_map(Some(1))?;
+        map.serialize_entry(self.kind(), &*self.config)?;
+        map.end()
+    }
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -283,6 +336,27 @@ impl Overrides {
     pub fn profile(mut self, profile: impl Into<Option<Profile>>) -> Self {
         self.profile = profile.into();
         self
+    }
+}
+
+impl<D> Scenario<D> {
+    /// The same scenario with its domain's part turned into another form.
+    pub fn map_domain<E>(self, f: impl FnOnce(D) -> E) -> Scenario<E> {
+        Scenario {
+            name: self.name,
+            description: self.description,
+            seed: self.seed,
+            domain: f(self.domain),
+            learner: self.learner,
+            memory: self.memory,
+            profile: self.profile,
+            options: self.options,
+            ltm_probability: self.ltm_probability,
+            ea: self.ea,
+            q: self.q,
+            initial_policy: self.initial_policy,
+            layers: self.layers,
+        }
     }
 }
 

@@ -2,33 +2,166 @@
 //! file, the field and what is allowed: one reader for files and for files with settings
 //! written into them.
 
-use super::Scenario;
+use std::marker::PhantomData;
+
+use serde::de::{self, DeserializeOwned, Deserializer, EnumAccess, VariantAccess, Visitor};
+
+use super::spec::Spec;
+use super::{DomainConfig, Registry, Scenario};
 use crate::error::{InputError, Problem};
 
-/// Reads scenario text (not yet validated); `file` names it in errors.
-pub(super) fn from_text(text: &str, file: &str) -> Result<Scenario, InputError> {
+/// Reads scenario text (not yet validated) of any domain `registry` knows; `file` names it in
+/// errors.
+pub(super) fn from_text(text: &str, file: &str, registry: &Registry) -> Result<Scenario, InputError> {
     if text.trim().is_empty() {
         return Err(InputError::one(file, "file", "is empty; expected a scenario JSON object"));
     }
     let value: serde_json::Value = serde_json::from_str(text).map_err(|e| from_serde_json(file, "", &e))?;
-    let shape = shape_problems(&value);
+    let shape = shape_problems(&value, &registry.kinds());
     if !shape.is_empty() {
         return Err(InputError { file: file.to_string(), problems: shape });
     }
-    let mut de = serde_json::Deserializer::from_str(text);
-    let scenario: Scenario = serde_path_to_error::deserialize(&mut de).map_err(|e| from_serde(file, &e))?;
-    de.end().map_err(|e| from_serde_json(file, "", &e))?;
-    Ok(scenario)
+    match domain_kind(&value).and_then(|kind| registry.domain(kind)) {
+        Some(spec) => {
+            let scenario = spec.read_text(text, file)?;
+            Ok(scenario.map_domain(|config| DomainConfig::of(spec.clone(), config)))
+        }
+        None => Err(unknown_domain(read_text::<Scenario<UnknownDomain>>(text, file).err(), file, registry)),
+    }
 }
 
 /// A scenario from JSON already parsed (a file with `--set` written into it), read by the same
 /// rules as text.
-pub(super) fn from_value(value: serde_json::Value, file: &str) -> Result<Scenario, InputError> {
-    let shape = shape_problems(&value);
+pub(super) fn from_value(value: serde_json::Value, file: &str, registry: &Registry) -> Result<Scenario, InputError> {
+    let shape = shape_problems(&value, &registry.kinds());
     if !shape.is_empty() {
         return Err(InputError { file: file.to_string(), problems: shape });
     }
+    match domain_kind(&value).and_then(|kind| registry.domain(kind)) {
+        Some(spec) => {
+            let scenario = spec.read_value(value, file)?;
+            Ok(scenario.map_domain(|config| DomainConfig::of(spec.clone(), config)))
+        }
+        None => Err(unknown_domain(read_value::<Scenario<UnknownDomain>>(value, file).err(), file, registry)),
+    }
+}
+
+/// Scenario text whose domain is `S`'s.
+pub(super) fn from_text_as<S: Spec>(text: &str, file: &str) -> Result<Scenario<Tagged<S>>, InputError> {
+    read_text(text, file)
+}
+
+/// Parsed scenario JSON whose domain is `S`'s.
+pub(super) fn from_value_as<S: Spec>(value: serde_json::Value, file: &str) -> Result<Scenario<Tagged<S>>, InputError> {
+    read_value(value, file)
+}
+
+fn read_text<T: DeserializeOwned>(text: &str, file: &str) -> Result<T, InputError> {
+    let mut de = serde_json::Deserializer::from_str(text);
+    let read: T = serde_path_to_error::deserialize(&mut de).map_err(|e| from_serde(file, &e))?;
+    de.end().map_err(|e| from_serde_json(file, "", &e))?;
+    Ok(read)
+}
+
+fn read_value<T: DeserializeOwned>(value: serde_json::Value, file: &str) -> Result<T, InputError> {
     serde_path_to_error::deserialize(value).map_err(|e| from_serde(file, &e))
+}
+
+/// The one key of the scenario's `domain` object.
+fn domain_kind(value: &serde_json::Value) -> Option<&str> {
+    value.get("domain")?.as_object()?.keys().next().map(String::as_str)
+}
+
+/// The error of a scenario whose domain no registered one is: serde's own words (a missing
+/// `domain`, or an unknown variant), with the registry's kinds as the variants expected.
+fn unknown_domain(error: Option<InputError>, file: &str, registry: &Registry) -> InputError {
+    let mut error = error.unwrap_or_else(|| InputError::one(file, "domain", "names no known domain"));
+    let expected = format!("expected {}", one_of(&registry.kinds()));
+    for problem in &mut error.problems {
+        problem.message = problem.message.replace(NO_VARIANTS, &expected);
+    }
+    error
+}
+
+/// What serde says of an unknown variant when it was told of none.
+const NO_VARIANTS: &str = "there are no variants";
+
+/// Names as serde lists the variants it expected.
+fn one_of(names: &[&str]) -> String {
+    match names {
+        [] => NO_VARIANTS.to_string(),
+        [one] => format!("`{one}`"),
+        [a, b] => format!("`{a}` or `{b}`"),
+        _ => format!("one of {}", names.iter().map(|n| format!("`{n}`")).collect::<Vec<_>>().join(", ")),
+    }
+}
+
+/// A domain's part read as `{"KIND": CONFIG}`, exactly as serde reads an enum's variant.
+pub(super) struct Tagged<S: Spec>(pub S::Config);
+
+impl<'de, S: Spec> serde::Deserialize<'de> for Tagged<S> {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct Tag<S>(PhantomData<S>);
+        impl<'de, S: Spec> Visitor<'de> for Tag<S> {
+            type Value = Tagged<S>;
+
+            fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str("enum DomainConfig")
+            }
+
+            fn visit_enum<A: EnumAccess<'de>>(self, data: A) -> Result<Self::Value, A::Error> {
+                let (Kind, variant) = data.variant_seed(KindOf(&[S::KIND]))?;
+                variant.newtype_variant::<S::Config>().map(Tagged)
+            }
+        }
+        deserializer.deserialize_enum("DomainConfig", &[S::KIND], Tag::<S>(PhantomData))
+    }
+}
+
+/// The domain of a scenario whose domain no registered one is: reading it always fails.
+struct UnknownDomain;
+
+impl<'de> serde::Deserialize<'de> for UnknownDomain {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct Unknown;
+        impl<'de> Visitor<'de> for Unknown {
+            type Value = UnknownDomain;
+
+            fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str("enum DomainConfig")
+            }
+
+            fn visit_enum<A: EnumAccess<'de>>(self, data: A) -> Result<Self::Value, A::Error> {
+                let (Kind, _) = data.variant_seed(KindOf(&[]))?;
+                Err(de::Error::custom("names no known domain"))
+            }
+        }
+        deserializer.deserialize_enum("DomainConfig", &[], Unknown)
+    }
+}
+
+/// A variant name that is one of `0`.
+struct KindOf(&'static [&'static str]);
+struct Kind;
+
+impl<'de> de::DeserializeSeed<'de> for KindOf {
+    type Value = Kind;
+
+    fn deserialize<D: Deserializer<'de>>(self, deserializer: D) -> Result<Kind, D::Error> {
+        deserializer.deserialize_identifier(self)
+    }
+}
+
+impl<'de> Visitor<'de> for KindOf {
+    type Value = Kind;
+
+    fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("variant identifier")
+    }
+
+    fn visit_str<E: de::Error>(self, value: &str) -> Result<Kind, E> {
+        if self.0.contains(&value) { Ok(Kind) } else { Err(E::unknown_variant(value, self.0)) }
+    }
 }
 
 /// Fields whose value is a list of records; everywhere else a record must be a JSON object.
@@ -49,7 +182,7 @@ fn json_kind(value: &serde_json::Value) -> &'static str {
 
 /// Records written as lists (which serde would read by position) and a domain that is not
 /// exactly one named world.
-fn shape_problems(value: &serde_json::Value) -> Vec<Problem> {
+fn shape_problems(value: &serde_json::Value, kinds: &[&str]) -> Vec<Problem> {
     use serde_json::Value;
     fn walk(value: &Value, path: &str, in_list_field: bool, out: &mut Vec<Problem>) {
         match value {
@@ -91,20 +224,27 @@ fn shape_problems(value: &serde_json::Value) -> Vec<Problem> {
     if let Some(domain) = value.get("domain").filter(|d| !d.is_object()) {
         out.push(Problem {
             location: "domain".into(),
-            message: format!(
-                "must be an object naming one domain ({{\"lotz\": {{...}}}} or {{\"uav\": {{...}}}}), got {}",
-                json_kind(domain)
-            ),
+            message: format!("must be an object naming one domain ({}), got {}", examples(kinds), json_kind(domain)),
         });
     }
     if let Some(domain) = value.get("domain").and_then(Value::as_object).filter(|d| d.len() != 1) {
         let names: Vec<&str> = domain.keys().map(String::as_str).collect();
         out.push(Problem {
             location: "domain".into(),
-            message: format!("must name exactly one domain (allowed: lotz, uav), got {}", names.len()),
+            message: format!("must name exactly one domain (allowed: {}), got {}", kinds.join(", "), names.len()),
         });
     }
     out
+}
+
+/// `{"lotz": {...}} or {"uav": {...}}`: the domains as a scenario names them.
+fn examples(kinds: &[&str]) -> String {
+    let each: Vec<String> = kinds.iter().map(|k| format!("{{\"{k}\": {{...}}}}")).collect();
+    match each.split_last() {
+        None => String::new(),
+        Some((last, [])) => last.clone(),
+        Some((last, rest)) => format!("{} or {last}", rest.join(", ")),
+    }
 }
 
 fn from_serde(file: &str, e: &serde_path_to_error::Error<serde_json::Error>) -> InputError {

@@ -84,8 +84,13 @@ pub fn label_with(label: &str, settings: &[Setting]) -> String {
 
 /// The scenario with every setting written into it, in order, read again as a file is (not yet
 /// validated); `file` names it in errors.
-pub fn apply(scenario: &Scenario, settings: &[Setting], file: &str) -> Result<Scenario, InputError> {
-    super::read::from_value(write_into(scenario, settings, file)?, file)
+pub fn apply(
+    scenario: &Scenario,
+    settings: &[Setting],
+    file: &str,
+    registry: &super::Registry,
+) -> Result<Scenario, InputError> {
+    super::read::from_value(write_into(scenario, settings, file)?, file, registry)
 }
 
 /// The scenario as JSON with every setting written into it. A path through a value that has no

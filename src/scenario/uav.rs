@@ -1,9 +1,12 @@
-//! The scenario types of the UAV world.
+//! The UAV world as scenarios name it: `"domain": {"uav": {...}}`, its types and checks.
 
 use serde::{Deserialize, Serialize};
 
+use super::builtin::{Builtin, scenario_files};
+use super::spec::{Cost, SetupCost, Spec};
+use super::validate::ValidScenario;
 use crate::domains::uav::features::{FEATURE_IDS, action_by_name};
-use crate::domains::uav::{ScanRule, TaskKind, TaskSpec, UavIdentity, UavSpec, UavStart};
+use crate::domains::uav::{ScanRule, TaskKind, TaskSpec, Uav, UavIdentity, UavSpec, UavStart};
 use crate::ids::ActionId;
 
 /// The world: grid, depots, and one environment per subtask.
@@ -166,4 +169,150 @@ pub fn compile_policy(rules: &[PolicyRule]) -> Vec<Option<ActionId>> {
                 .and_then(|(_, action)| *action)
         })
         .collect()
+}
+
+/// Largest grid side.
+pub const MAX_SIDE: u32 = 1000;
+/// Most UAVs.
+pub const MAX_UAVS: usize = 64;
+/// Longest episode.
+pub const MAX_TIME_STEPS: u32 = 1_000_000;
+
+pub(super) fn uav_problems(fail: &mut impl FnMut(String, String), uav: &UavConfig) {
+    let (w, h) = (uav.width, uav.height);
+    let mut grid_valid = true;
+    for (field, side) in [("width", w), ("height", h)] {
+        if !(1..=MAX_SIDE).contains(&side) {
+            fail(format!("domain.uav.{field}"), format!("must be between 1 and {MAX_SIDE}, got {side}"));
+            grid_valid = false;
+        }
+    }
+    // Positions are only judged against a valid grid; otherwise the side's own line says it all.
+    let on_grid = |x: i32, y: i32| !grid_valid || (x >= 0 && y >= 0 && (x as u32) < w && (y as u32) < h);
+    let grid = format!("x 0..={}, y 0..={}", w.saturating_sub(1), h.saturating_sub(1));
+    if uav.depots.is_empty() {
+        fail("domain.uav.depots".into(), "must list at least one depot".into());
+    }
+    for (i, d) in uav.depots.iter().enumerate() {
+        if !on_grid(d.x, d.y) {
+            fail(format!("domain.uav.depots[{i}]"), format!("({}, {}) is outside the grid ({grid})", d.x, d.y));
+        }
+    }
+    let tasks = uav.tasks.defined();
+    if tasks.is_empty() {
+        fail("domain.uav.tasks".into(), "must define at least one of refuel, takeoff_survey, survey".into());
+    }
+    let uav_count = tasks.first().map_or(0, |(_, t)| t.uavs.len());
+    for (id, task) in tasks {
+        let at = |field: &str| format!("domain.uav.tasks.{id}.{field}");
+        if !(1..=MAX_TIME_STEPS).contains(&task.time_steps) {
+            fail(at("time_steps"), format!("must be between 1 and {MAX_TIME_STEPS}, got {}", task.time_steps));
+        }
+        if task.uavs.is_empty() || task.uavs.len() > MAX_UAVS {
+            fail(at("uavs"), format!("must list 1 to {MAX_UAVS} UAVs, got {}", task.uavs.len()));
+        } else if task.uavs.len() != uav_count {
+            fail(
+                at("uavs"),
+                format!("must list as many UAVs as every other task ({uav_count}), got {}", task.uavs.len()),
+            );
+        }
+        for (k, u) in task.uavs.iter().enumerate() {
+            let at = |field: &str| format!("domain.uav.tasks.{id}.uavs[{k}]{field}");
+            if !on_grid(u.x, u.y) {
+                fail(at(""), format!("starts at ({}, {}), outside the grid ({grid})", u.x, u.y));
+            }
+            if !(u.max_fuel.is_finite() && u.max_fuel > 0.0) {
+                fail(at(".max_fuel"), format!("must be above 0, got {}", u.max_fuel));
+            }
+            if !(u.fuel.is_finite() && u.fuel >= 0.0 && u.fuel <= u.max_fuel) {
+                fail(at(".fuel"), format!("must be between 0 and max_fuel ({}), got {}", u.max_fuel, u.fuel));
+            }
+            if !(u.depletion.is_finite() && u.depletion > 0.0) {
+                fail(at(".depletion"), format!("must be above 0, got {}", u.depletion));
+            }
+            if !(u.refuel_rate.is_finite() && u.refuel_rate >= 0.0) {
+                fail(at(".refuel_rate"), format!("must be 0 or more, got {}", u.refuel_rate));
+            }
+            if !(-1000..=1000).contains(&u.z) {
+                fail(at(".z"), format!("must be between -1000 and 1000, got {}", u.z));
+            }
+            if let Some(id) = &u.id
+                && let Some(message) = uav_id_problem(id)
+            {
+                fail(at(".id"), message);
+            }
+        }
+    }
+}
+
+/// Longest UAV id, in characters.
+pub const MAX_UAV_ID: usize = 64;
+
+/// What is wrong with a UAV's id, if anything.
+fn uav_id_problem(id: &str) -> Option<String> {
+    let allowed = format!("allowed: 1 to {MAX_UAV_ID} characters, none of them a control character");
+    let length = id.chars().count();
+    if id.trim().is_empty() {
+        Some(format!("must not be empty or blank; {allowed}"))
+    } else if length > MAX_UAV_ID {
+        Some(format!("is {length} characters long; {allowed}"))
+    } else {
+        id.chars().find(|c| c.is_control()).map(|c| format!("contains the control character {c:?}; {allowed}"))
+    }
+}
+
+
+/// The UAV world.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct UavDomainSpec;
+
+impl Spec for UavDomainSpec {
+    const KIND: &'static str = "uav";
+    type Config = UavConfig;
+    type Domain = Uav;
+
+    fn builtins(&self) -> Vec<Builtin> {
+        scenario_files!["uav-paper", "uav-quick", "uav-mono"]
+    }
+
+    fn problems(&self, config: &UavConfig, fail: &mut dyn FnMut(String, String)) {
+        uav_problems(&mut |path, message| fail(path, message), config);
+    }
+
+    fn takes_initial_policy(&self) -> bool {
+        true
+    }
+
+    fn subtask_ids(&self, config: &UavConfig) -> Vec<&'static str> {
+        config.tasks.defined().into_iter().map(|(id, _)| id).collect()
+    }
+
+    fn score_max(&self, config: &UavConfig, subtask: &str) -> Option<f64> {
+        let kind = TaskKind::ALL.into_iter().find(|k| k.id() == subtask)?;
+        let task = config.tasks.defined().into_iter().find(|(id, _)| *id == subtask)?.1;
+        (1..=MAX_TIME_STEPS).contains(&task.time_steps).then(|| kind.score_max(task.time_steps as usize))
+    }
+
+    fn cost(&self, config: &UavConfig) -> Cost {
+        let tasks = config.tasks.defined();
+        let steps = tasks.iter().map(|(_, t)| u64::from(t.time_steps)).max().unwrap_or(0);
+        Cost {
+            agents: tasks.first().map_or(0, |(_, t)| t.uavs.len() as u64),
+            steps,
+            setup: Some(SetupCost {
+                cells: u64::from(config.width) * u64::from(config.height),
+                depots: config.depots.len() as u64,
+                field: "domain.uav.depots",
+            }),
+        }
+    }
+
+    fn domain(&self, config: &UavConfig, scenario: &ValidScenario) -> Uav {
+        let options = scenario.options();
+        Uav::new(config.spec(options.scan, options.uav_identity))
+    }
+
+    fn initial_policy(&self, _config: &UavConfig, scenario: &ValidScenario) -> Option<Vec<Option<ActionId>>> {
+        scenario.initial_policy.as_deref().map(compile_policy)
+    }
 }

@@ -2,8 +2,7 @@
 //! rule about a scenario lives here: what passes becomes a [`ValidScenario`], the only kind of
 //! scenario a run is made from, so the engine trusts what it gets.
 
-use super::{DomainConfig, LayerConfig, LearnerKind, Overrides, Scenario, UavConfig};
-use crate::domains::lotz;
+use super::{LayerConfig, LearnerKind, Overrides, Registry, Scenario};
 use crate::domains::uav::features::{ACTION_IDS, FEATURE_IDS, action_by_name};
 use crate::error::{InputError, Problem};
 use crate::ids::SubtaskId;
@@ -18,6 +17,8 @@ pub struct ValidScenario {
     /// The choices applied over the file's own.
     overrides: Overrides,
     layer_subtasks: Vec<SubtaskId>,
+    /// The domains it was read with, to read it again with settings written in.
+    registry: Registry,
 }
 
 impl ValidScenario {
@@ -32,7 +33,12 @@ impl ValidScenario {
 
     /// How messages name the scenario (`builtin:NAME` or the path).
     pub fn label(&self) -> String {
-        super::builtin::label_of(&self.source)
+        self.registry.label_of(&self.source)
+    }
+
+    /// The domains the scenario was read with.
+    pub fn registry(&self) -> &Registry {
+        &self.registry
     }
 
     /// The choices applied over the file's own (the seed of a batch's run apart).
@@ -66,8 +72,8 @@ impl ValidScenario {
         let applied = self.overrides.then(overrides);
         let flagged = self.scenario.with_overrides(overrides);
         let scenario =
-            if overrides.set.is_empty() { flagged } else { super::set::apply(&flagged, &overrides.set, &label)? };
-        let mut valid = validate(scenario, &label)?.named(&source);
+            if overrides.set.is_empty() { flagged } else { super::set::apply(&flagged, &overrides.set, &label, &self.registry)? };
+        let mut valid = validate_in(scenario, &label, &self.registry)?.named(&source);
         valid.overrides = applied;
         Ok(valid)
     }
@@ -75,7 +81,7 @@ impl ValidScenario {
     /// The agent decisions a run may simulate, the upper estimate `--max-agent-steps` bounds
     /// (the same for every seed).
     pub fn agent_steps(&self) -> u64 {
-        agent_steps(&self.scenario, subtask_ids(&self.scenario.domain).len())
+        agent_steps(&self.scenario, subtask_ids(&self.scenario).len())
     }
 
     /// The same scenario with another seed (no rule depends on the seed).
@@ -93,13 +99,20 @@ impl std::ops::Deref for ValidScenario {
     }
 }
 
-/// Checks `scenario`; `file` names it in errors (and is its source).
+/// Checks `scenario`; `file` names it in errors (and is its source). It is read again (with
+/// settings written in) with the built-in domains and its own.
 pub fn validate(scenario: Scenario, file: &str) -> Result<ValidScenario, InputError> {
+    let registry = Registry::builtin().with_spec(scenario.domain.spec().clone());
+    validate_in(scenario, file, &registry)
+}
+
+/// Checks `scenario`, read with `registry`; `file` names it in errors (and is its source).
+pub fn validate_in(scenario: Scenario, file: &str, registry: &Registry) -> Result<ValidScenario, InputError> {
     let problems = problems(&scenario);
     if !problems.is_empty() {
         return Err(InputError { file: file.to_string(), problems });
     }
-    let subtasks = subtask_ids(&scenario.domain);
+    let subtasks = subtask_ids(&scenario);
     let layer_subtasks = scenario
         .layers
         .iter()
@@ -108,19 +121,19 @@ pub fn validate(scenario: Scenario, file: &str) -> Result<ValidScenario, InputEr
             SubtaskId(u8::try_from(index).unwrap_or(u8::MAX))
         })
         .collect();
-    Ok(ValidScenario { scenario, source: file.to_string(), overrides: Overrides::default(), layer_subtasks })
+    Ok(ValidScenario {
+        scenario,
+        source: file.to_string(),
+        overrides: Overrides::default(),
+        layer_subtasks,
+        registry: registry.clone(),
+    })
 }
 
 /// The subtasks a scenario's domain defines, in the domain's order.
-fn subtask_ids(domain: &DomainConfig) -> Vec<&'static str> {
-    match domain {
-        DomainConfig::Lotz(_) => lotz::SUBTASK_IDS.to_vec(),
-        DomainConfig::Uav(uav) => uav.tasks.defined().into_iter().map(|(id, _)| id).collect(),
-    }
+fn subtask_ids(scenario: &Scenario) -> Vec<&'static str> {
+    scenario.domain.spec().subtask_ids(scenario.domain.config())
 }
-
-/// Longest LO*TZ bitstring (state ids are 16-bit and panels must stay readable).
-pub const MAX_BITS: u32 = 4096;
 /// Largest episode budget of one layer.
 pub const MAX_EPISODES: u64 = 1_000_000_000;
 /// Most layers in a schedule.
@@ -134,18 +147,12 @@ fn problems(scenario: &Scenario) -> Vec<Problem> {
     if scenario.name.trim().is_empty() {
         fail("name".into(), "must not be empty".into());
     }
-    match &scenario.domain {
-        DomainConfig::Lotz(lotz) => {
-            if !(1..=MAX_BITS).contains(&lotz.bits) {
-                fail("domain.lotz.bits".into(), format!("must be between 1 and {MAX_BITS}, got {}", lotz.bits));
-            }
-            if scenario.initial_policy.is_some() {
-                fail("initial_policy".into(), "is only available for the uav domain".into());
-            }
-        }
-        DomainConfig::Uav(uav) => uav_problems(&mut fail, uav),
+    let spec = scenario.domain.spec();
+    spec.problems(scenario.domain.config(), &mut fail);
+    if scenario.initial_policy.is_some() && !spec.takes_initial_policy() {
+        fail("initial_policy".into(), "is only available for the uav domain".into());
     }
-    let subtasks = subtask_ids(&scenario.domain);
+    let subtasks = subtask_ids(scenario);
     if scenario.initial_policy.is_some() && scenario.learner == LearnerKind::Q {
         fail("initial_policy".into(), "seeds the EA's policy; Q-learning starts from zero values".into());
     }
@@ -182,7 +189,7 @@ fn problems(scenario: &Scenario) -> Vec<Problem> {
     }
     for (i, layer) in scenario.layers.iter().enumerate() {
         layer_problems(&mut fail, i, layer, &subtasks);
-        if let (Some(halt), Some(max)) = (layer.halt_at, score_max(&scenario.domain, &layer.subtask))
+        if let (Some(halt), Some(max)) = (layer.halt_at, spec.score_max(scenario.domain.config(), &layer.subtask))
             && halt > max
         {
             fail(
@@ -196,23 +203,6 @@ fn problems(scenario: &Scenario) -> Vec<Problem> {
         cost_problems(&mut |location, message| out.push(Problem { location, message }), scenario, subtasks.len());
     }
     out
-}
-
-/// The best score of a subtask; `None` where the domain's sizes are invalid (their own lines
-/// say so).
-fn score_max(domain: &DomainConfig, subtask: &str) -> Option<f64> {
-    match domain {
-        DomainConfig::Lotz(l) if !(1..=MAX_BITS).contains(&l.bits) => None,
-        DomainConfig::Lotz(l) => {
-            let index = lotz::SUBTASK_IDS.iter().position(|id| *id == subtask)?;
-            Some(lotz::score_max(l.bits as usize, index))
-        }
-        DomainConfig::Uav(u) => {
-            let kind = crate::domains::uav::TaskKind::ALL.into_iter().find(|k| k.id() == subtask)?;
-            let task = u.tasks.defined().into_iter().find(|(id, _)| *id == subtask)?.1;
-            (1..=MAX_TIME_STEPS).contains(&task.time_steps).then(|| kind.score_max(task.time_steps as usize))
-        }
-    }
 }
 
 /// What a run of the scenario would cost, against the limits in force (docs/limits.md).
@@ -240,14 +230,14 @@ fn cost_problems(fail: &mut impl FnMut(String, String), scenario: &Scenario, sub
             ),
         );
     }
-    let (cells, depots) = match &scenario.domain {
-        DomainConfig::Lotz(_) => (0, 0),
-        DomainConfig::Uav(u) => (u64::from(u.width) * u64::from(u.height), u.depots.len() as u64),
+    let Some(super::SetupCost { cells, depots, field }) = scenario.domain.spec().cost(scenario.domain.config()).setup
+    else {
+        return;
     };
     let setup = cells.saturating_mul(depots);
     if setup > limits.setup {
         fail(
-            "domain.uav.depots".into(),
+            field.into(),
             format!(
                 "{cells} cells times {depots} depots is {setup} to set up, over the limit of {} (--max-setup raises it)",
                 limits.setup
@@ -260,105 +250,9 @@ fn cost_problems(fail: &mut impl FnMut(String, String), scenario: &Scenario, sub
 /// trains once and may evaluate every subtask, an upper estimate.
 fn agent_steps(scenario: &Scenario, subtasks: usize) -> u64 {
     let episodes: u64 = scenario.layers.iter().map(|l| l.episodes).sum();
-    let (agents, steps) = match &scenario.domain {
-        DomainConfig::Lotz(l) => (1, u64::from(l.bits)),
-        DomainConfig::Uav(u) => {
-            let tasks = u.tasks.defined();
-            let steps = tasks.iter().map(|(_, t)| u64::from(t.time_steps)).max().unwrap_or(0);
-            (tasks.first().map_or(0, |(_, t)| t.uavs.len() as u64), steps)
-        }
-    };
+    let cost = scenario.domain.spec().cost(scenario.domain.config());
+    let (agents, steps) = (cost.agents, cost.steps);
     episodes.saturating_mul(1 + subtasks as u64).saturating_mul(agents).saturating_mul(steps)
-}
-
-/// Largest grid side.
-pub const MAX_SIDE: u32 = 1000;
-/// Most UAVs.
-pub const MAX_UAVS: usize = 64;
-/// Longest episode.
-pub const MAX_TIME_STEPS: u32 = 1_000_000;
-
-fn uav_problems(fail: &mut impl FnMut(String, String), uav: &UavConfig) {
-    let (w, h) = (uav.width, uav.height);
-    let mut grid_valid = true;
-    for (field, side) in [("width", w), ("height", h)] {
-        if !(1..=MAX_SIDE).contains(&side) {
-            fail(format!("domain.uav.{field}"), format!("must be between 1 and {MAX_SIDE}, got {side}"));
-            grid_valid = false;
-        }
-    }
-    // Positions are only judged against a valid grid; otherwise the side's own line says it all.
-    let on_grid = |x: i32, y: i32| !grid_valid || (x >= 0 && y >= 0 && (x as u32) < w && (y as u32) < h);
-    let grid = format!("x 0..={}, y 0..={}", w.saturating_sub(1), h.saturating_sub(1));
-    if uav.depots.is_empty() {
-        fail("domain.uav.depots".into(), "must list at least one depot".into());
-    }
-    for (i, d) in uav.depots.iter().enumerate() {
-        if !on_grid(d.x, d.y) {
-            fail(format!("domain.uav.depots[{i}]"), format!("({}, {}) is outside the grid ({grid})", d.x, d.y));
-        }
-    }
-    let tasks = uav.tasks.defined();
-    if tasks.is_empty() {
-        fail("domain.uav.tasks".into(), "must define at least one of refuel, takeoff_survey, survey".into());
-    }
-    let uav_count = tasks.first().map_or(0, |(_, t)| t.uavs.len());
-    for (id, task) in tasks {
-        let at = |field: &str| format!("domain.uav.tasks.{id}.{field}");
-        if !(1..=MAX_TIME_STEPS).contains(&task.time_steps) {
-            fail(at("time_steps"), format!("must be between 1 and {MAX_TIME_STEPS}, got {}", task.time_steps));
-        }
-        if task.uavs.is_empty() || task.uavs.len() > MAX_UAVS {
-            fail(at("uavs"), format!("must list 1 to {MAX_UAVS} UAVs, got {}", task.uavs.len()));
-        } else if task.uavs.len() != uav_count {
-            fail(
-                at("uavs"),
-                format!("must list as many UAVs as every other task ({uav_count}), got {}", task.uavs.len()),
-            );
-        }
-        for (k, u) in task.uavs.iter().enumerate() {
-            let at = |field: &str| format!("domain.uav.tasks.{id}.uavs[{k}]{field}");
-            if !on_grid(u.x, u.y) {
-                fail(at(""), format!("starts at ({}, {}), outside the grid ({grid})", u.x, u.y));
-            }
-            if !(u.max_fuel.is_finite() && u.max_fuel > 0.0) {
-                fail(at(".max_fuel"), format!("must be above 0, got {}", u.max_fuel));
-            }
-            if !(u.fuel.is_finite() && u.fuel >= 0.0 && u.fuel <= u.max_fuel) {
-                fail(at(".fuel"), format!("must be between 0 and max_fuel ({}), got {}", u.max_fuel, u.fuel));
-            }
-            if !(u.depletion.is_finite() && u.depletion > 0.0) {
-                fail(at(".depletion"), format!("must be above 0, got {}", u.depletion));
-            }
-            if !(u.refuel_rate.is_finite() && u.refuel_rate >= 0.0) {
-                fail(at(".refuel_rate"), format!("must be 0 or more, got {}", u.refuel_rate));
-            }
-            if !(-1000..=1000).contains(&u.z) {
-                fail(at(".z"), format!("must be between -1000 and 1000, got {}", u.z));
-            }
-            if let Some(id) = &u.id
-                && let Some(message) = uav_id_problem(id)
-            {
-                fail(at(".id"), message);
-            }
-        }
-    }
-}
-
-/// Longest UAV id, in characters.
-pub const MAX_UAV_ID: usize = 64;
-
-/// What is wrong with a UAV's id, if anything.
-fn uav_id_problem(id: &str) -> Option<String> {
-    let allowed = format!("allowed: 1 to {MAX_UAV_ID} characters, none of them a control character");
-    let length = id.chars().count();
-    if id.trim().is_empty() {
-        Some(format!("must not be empty or blank; {allowed}"))
-    } else if length > MAX_UAV_ID {
-        Some(format!("is {length} characters long; {allowed}"))
-    } else {
-        id.chars().find(|c| c.is_control()).map(|c| format!("contains the control character {c:?}; {allowed}"))
-    }
 }
 
 fn probability(fail: &mut impl FnMut(String, String), path: &str, value: f64) {

@@ -98,7 +98,7 @@ fn failed(e: impl std::fmt::Display) -> Error {
 fn busy_app() -> Result<App> {
     // Budgets large enough that the final layer is still training when the keys come.
     let overrides = Overrides::default().seed(1).episodes(60_000);
-    let mut app = App::new(open_labs("uav-paper", &overrides, None)?, Budget::Unlimited { episodes_per_tick: 1 });
+    let mut app = App::new(open_labs(&crate::scenario::Registry::builtin(), "uav-paper", &overrides, None)?, Budget::Unlimited { episodes_per_tick: 1 });
     app.update(Action::FinishLayer);
     app.update(Action::FinishLayer);
     for _ in 0..300 {
@@ -154,7 +154,7 @@ impl Events for TimedKeys {
 /// from a fixed seed; each is timed from the key to the lab standing at its episode.
 fn bench_jumps(jumps: usize) -> Result<Vec<Duration>> {
     let overrides = Overrides::default().seed(1).learner(crate::scenario::LearnerKind::Q);
-    let mut app = App::new(open_labs("uav-paper", &overrides, None)?, Budget::Unlimited { episodes_per_tick: 1 });
+    let mut app = App::new(open_labs(&crate::scenario::Registry::builtin(), "uav-paper", &overrides, None)?, Budget::Unlimited { episodes_per_tick: 1 });
     let total = app.lead().setup().total_episodes();
     app.update(Action::Jump(total));
     let mut rng = crate::rng::Rng::from_seed(7);
@@ -172,7 +172,7 @@ fn bench_jumps(jumps: usize) -> Result<Vec<Duration>> {
 /// back.
 fn bench_back_steps(steps: usize) -> Result<Vec<Duration>> {
     let overrides = Overrides::default().seed(1).episodes(20);
-    let mut app = App::new(open_labs("uav-paper", &overrides, None)?, Budget::Unlimited { episodes_per_tick: 1 });
+    let mut app = App::new(open_labs(&crate::scenario::Registry::builtin(), "uav-paper", &overrides, None)?, Budget::Unlimited { episodes_per_tick: 1 });
     app.update(Action::FinishLayer);
     app.update(Action::FinishLayer);
     for _ in 0..steps {
@@ -206,7 +206,7 @@ fn bench_from_and_history(size: (u16, u16)) -> Result<FromTimes> {
     let base_seed = 1;
     let overrides =
         Overrides::default().seed(crate::rng::run_seed(base_seed, 0)).learner(crate::scenario::LearnerKind::Q);
-    let mut labs = open_labs("uav-paper", &overrides, None)?;
+    let mut labs = open_labs(&crate::scenario::Registry::builtin(), "uav-paper", &overrides, None)?;
     let mut lab = labs.pop().ok_or_else(|| Error::Failed("uav-paper opened no run".into()))?;
     lab.navigate();
     lab.run_to_end();

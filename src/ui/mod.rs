@@ -33,7 +33,7 @@ pub use view::ViewModel;
 use crate::error::{Error, Result};
 use crate::experiment::record::Pick;
 use crate::lab::Lab;
-use crate::scenario::{MemoryKind, Overrides};
+use crate::scenario::{MemoryKind, Overrides, Registry};
 
 /// The largest area the lab draws: a terminal reporting more (`stty rows 20000`) gets this
 /// corner, so that no frame's buffers grow with what a terminal claims.
@@ -58,8 +58,13 @@ pub enum MemoryChoice {
 crate::named!(MemoryChoice, "memory", MemoryChoice::Ll => "ll", MemoryChoice::Cll => "cll", MemoryChoice::Both => "both");
 
 /// The runs of a lab: the scenario with the command line's choices, once or as LL and CLL.
-pub fn open_labs(scenario: &str, overrides: &Overrides, memory: Option<MemoryChoice>) -> Result<Vec<Lab>> {
-    let with = |memory| Lab::open(scenario, &overrides.clone().memory(memory));
+pub fn open_labs(
+    registry: &Registry,
+    scenario: &str,
+    overrides: &Overrides,
+    memory: Option<MemoryChoice>,
+) -> Result<Vec<Lab>> {
+    let with = |memory| Lab::open(registry, scenario, &overrides.clone().memory(memory));
     match memory {
         Some(MemoryChoice::Both) => Ok(vec![with(Some(MemoryKind::Ll))?, with(Some(MemoryKind::Cll))?]),
         Some(MemoryChoice::Ll) => Ok(vec![with(Some(MemoryKind::Ll))?]),
@@ -172,8 +177,8 @@ pub fn frame(app: &App, size: (u16, u16)) -> ratatui::buffer::Buffer {
 
 /// Opens the lab on a scenario in the terminal and runs it until the user quits. The terminal
 /// is restored on every way out, a panic included.
-pub fn run_lab(scenario: &str, overrides: &Overrides, memory: Option<MemoryChoice>) -> Result<()> {
-    run_app(App::new(open_labs(scenario, overrides, memory)?, Budget::Clock(app::SLICE)))
+pub fn run_lab(registry: &Registry, scenario: &str, overrides: &Overrides, memory: Option<MemoryChoice>) -> Result<()> {
+    run_app(App::new(open_labs(registry, scenario, overrides, memory)?, Budget::Clock(app::SLICE)))
 }
 
 /// The lab on run `run` of a batch file, exactly as the batch ran it, at its `event`-th
@@ -222,7 +227,7 @@ pub fn open_from_telling(
 /// The lab on a batch's run at its start, paced by the clock, and the run's number.
 pub(crate) fn reopened(path: &std::path::Path, pick: Pick) -> Result<(App, u64)> {
     let (scenario, record) = crate::experiment::record::reopen(path, pick)?;
-    Ok((App::new(vec![Lab::new(scenario)], Budget::Clock(app::SLICE)), record.run))
+    Ok((App::new(vec![Lab::new(scenario)?], Budget::Clock(app::SLICE)), record.run))
 }
 
 /// A lab replayed to its end opened at its `k`-th event (1-based), the inspector explaining it

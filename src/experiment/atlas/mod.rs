@@ -166,7 +166,7 @@ pub fn prepare(records: &[Sourced], request: &Request) -> Result<Prepared> {
         .map(|s| record::scenario_of(Path::new(&s.file), s.line, &s.record))
         .collect::<Result<Vec<_>>>()?;
     let probe =
-        Lab::new(scenarios.first().cloned().ok_or_else(|| Error::Usage("no records in the files given".into()))?);
+        Lab::new(scenarios.first().cloned().ok_or_else(|| Error::Usage("no records in the files given".into()))?)?;
     let selection = checks::select(&probe, request.subtask.as_deref(), request.layer, request.at)?;
     let jobs: Vec<(usize, RunSource)> = records
         .iter()
@@ -232,7 +232,7 @@ impl Prepared {
     pub fn build(&self, progress: &mut Progress<'_>, cancel: &AtomicBool) -> Result<Atlas> {
         let probe = Lab::new(
             self.scenarios.first().cloned().ok_or_else(|| Error::Usage("no records in the files given".into()))?,
-        );
+        )?;
         let start = std::time::Instant::now();
         let total = self.jobs.len() as u64;
         progress(0, total, 0, 0.0);
@@ -243,7 +243,7 @@ impl Prepared {
             }
             let scenario =
                 self.scenarios.get(*i).cloned().ok_or_else(|| Error::Failed("a run without its scenario".into()))?;
-            run::findings(Lab::new(scenario), source.clone(), &self.selection)
+            run::findings(Lab::new(scenario)?, source.clone(), &self.selection)
         };
         crate::experiment::in_order::run_in_order(&self.jobs, self.threads, work, |_, f| {
             steps += f.agent_steps;

@@ -12,7 +12,7 @@ use crate::learners::{DecisionCounters, MutationDraw, ea};
 use crate::memory::{PairOrigin, TableKind, WorkingMemory};
 use crate::metrics::MeanSd;
 use crate::rng::{Rng, run_seed};
-use crate::scenario::{self, DomainConfig, PolicyRule};
+use crate::scenario::{self, PolicyRule, UavConfig};
 
 /// The largest |z| a hand policy's mean may have against the table.
 pub const POLICY_BOUND: f64 = 3.0;
@@ -53,9 +53,9 @@ const FACT_16: [(&str, [(f64, f64); 3]); 4] = [
 ];
 
 fn paper_world() -> Result<Uav> {
-    match &scenario::load("uav-paper")?.domain {
-        DomainConfig::Uav(config) => Ok(Uav::new(config.spec(ScanRule::Reference, UavIdentity::Distinct))),
-        DomainConfig::Lotz(_) => Err(Error::Usage("uav-paper is not a UAV scenario".into())),
+    match scenario::load("uav-paper")?.domain.get::<UavConfig>() {
+        Some(config) => Ok(Uav::new(config.spec(ScanRule::Reference, UavIdentity::Distinct))),
+        None => Err(Error::Usage("uav-paper is not a UAV scenario".into())),
     }
 }
 

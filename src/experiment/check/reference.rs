@@ -223,11 +223,11 @@ pub fn check_reference(
         let reports: Vec<_> = (0..runs)
             .into_par_iter()
             .map(|i| {
-                let mut lab = Lab::new(scenario.clone().with_seed(run_seed(seed, i)));
+                let mut lab = Lab::new(scenario.clone().with_seed(run_seed(seed, i)))?;
                 lab.run_to_end();
-                (Outcome::of(&lab), layer_curves(&lab))
+                Ok((Outcome::of(&lab), layer_curves(&lab)))
             })
-            .collect();
+            .collect::<Result<_>>()?;
         let (reports, curves): (Vec<_>, Vec<_>) = reports.into_iter().unzip();
         // Runs cut short (a layer that halts at a target) have no common run-averaged curve.
         if curves.iter().all(|c| c.iter().map(Vec::len).eq(curves[0].iter().map(Vec::len))) {

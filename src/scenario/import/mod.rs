@@ -11,7 +11,7 @@ use roxmltree::{Document, Node};
 
 use super::{
     CellConfig, DomainConfig, EaConfig, LayerConfig, LearnerKind, MemoryKind, OptionChoices, Profile, QConfig,
-    Scenario, TaskConfig, TasksConfig, UavConfig,
+    Scenario, TaskConfig, TasksConfig, UavConfig, UavDomainSpec,
 };
 use crate::error::{InputError, Problem};
 use crate::learners::MutationDraw;
@@ -92,12 +92,10 @@ fn convert(root: Node, file: &str) -> Result<Imported, Problem> {
         name: if stem.is_empty() { "imported".to_string() } else { stem },
         description: format!("Imported from {file_name}, one of the authors' reference-simulator configs"),
         seed: SEED,
-        domain: DomainConfig::Uav(UavConfig {
-            width: first.width,
-            height: first.height,
-            depots: corner_depots(first.width, first.height),
-            tasks,
-        }),
+        domain: DomainConfig::new(
+            UavDomainSpec,
+            UavConfig { width: first.width, height: first.height, depots: corner_depots(first.width, first.height), tasks },
+        ),
         learner,
         memory,
         profile: Profile::Compat2014,

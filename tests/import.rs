@@ -3,7 +3,7 @@
 //! what a scenario cannot represent with an error at an XML path.
 
 use cll_lab::scenario::import::{Imported, import_xml};
-use cll_lab::scenario::{self, DomainConfig, LearnerKind, UavDomainSpec, MemoryKind, Profile, TaskConfig, UavConfig};
+use cll_lab::scenario::{self, DomainConfig, LearnerKind, MemoryKind, Profile, TaskConfig, UavConfig, UavDomainSpec};
 
 #[path = "support/small_config.rs"]
 mod small_config;

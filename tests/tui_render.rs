@@ -259,7 +259,9 @@ fn a_control_character_in_a_scenario_name_never_reaches_the_terminal() {
     let path = dir.join("evil.json");
     std::fs::write(&path, serde_json::to_string_pretty(&scenario).unwrap()).unwrap();
 
-    let labs = ui::open_labs(&cll_lab::scenario::Registry::builtin(), path.to_str().unwrap(), &Overrides::default(), None).unwrap();
+    let labs =
+        ui::open_labs(&cll_lab::scenario::Registry::builtin(), path.to_str().unwrap(), &Overrides::default(), None)
+            .unwrap();
     let mut app = App::new(labs, Budget::Unlimited { episodes_per_tick: 10 }).with_color(false);
     apply(&mut app, &[Action::FinishEpisode, Action::Step]);
     for (w, h) in SIZES {

@@ -53,7 +53,9 @@ fn claims_name_other_runs_compare_quantities_and_take_a_tolerance() {
 
 #[test]
 fn prior_draws_and_the_equations_are_measured_on_the_final_layer() {
-    let mut lab = Lab::open(&crate::scenario::Registry::builtin(), "lotz-8", &crate::scenario::Overrides::default().seed(1)).unwrap();
+    let mut lab =
+        Lab::open(&crate::scenario::Registry::builtin(), "lotz-8", &crate::scenario::Overrides::default().seed(1))
+            .unwrap();
     lab.count_prior_draws();
     assert_eq!(claim("eq1", "==", "0").measure(&lab, &[]), Some(0.0), "no layer has elapsed");
     assert_eq!(claim("eq2", "==", "0.75").measure(&lab, &[]), Some(0.75));
@@ -68,13 +70,20 @@ fn prior_draws_and_the_equations_are_measured_on_the_final_layer() {
     assert_eq!(claim("prior-rate", "==", "0").measure(&lab, &[]), Some(draws / steps));
     // Every mutation of the final layer draws a previous layer's action here (both are).
     assert_eq!(draws, lab.counters().decisions.mutations as f64 - mutations_before_layer_3(), "{draws}");
-    let q = Lab::open(&crate::scenario::Registry::builtin(), "lotz-8", &crate::scenario::Overrides::default().learner(LearnerKind::Q)).unwrap();
+    let q = Lab::open(
+        &crate::scenario::Registry::builtin(),
+        "lotz-8",
+        &crate::scenario::Overrides::default().learner(LearnerKind::Q),
+    )
+    .unwrap();
     assert!(claim("prior-rate", "<", "1").check_against(&q).unwrap_err().contains("Q-learning"));
 }
 
 /// The EA's mutations of lotz-8, seed 1, before its final layer.
 fn mutations_before_layer_3() -> f64 {
-    let mut lab = Lab::open(&crate::scenario::Registry::builtin(), "lotz-8", &crate::scenario::Overrides::default().seed(1)).unwrap();
+    let mut lab =
+        Lab::open(&crate::scenario::Registry::builtin(), "lotz-8", &crate::scenario::Overrides::default().seed(1))
+            .unwrap();
     lab.finish_layer();
     lab.finish_layer();
     lab.counters().decisions.mutations as f64
@@ -93,7 +102,8 @@ fn bad_claims_name_the_wrong_word() {
 
 #[test]
 fn claims_are_checked_against_the_run() {
-    let lab = Lab::open(&crate::scenario::Registry::builtin(), "lotz-8", &crate::scenario::Overrides::default()).unwrap();
+    let lab =
+        Lab::open(&crate::scenario::Registry::builtin(), "lotz-8", &crate::scenario::Overrides::default()).unwrap();
     assert!(claim("lo", "==", "8").check_against(&lab).is_ok());
     assert!(claim("refuel", "==", "1").check_against(&lab).unwrap_err().contains("lo, tz, lotz"));
     assert!(claim("action:0:8", "==", "1").check_against(&lab).unwrap_err().contains("states 0 to 7"));

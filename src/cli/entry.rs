@@ -6,7 +6,7 @@ use std::process::ExitCode;
 
 use clap::Parser;
 
-use super::{ClosedStdout, Cli, mistyped_command, parse_failure, print_error, run, warn};
+use super::{Cli, ClosedStdout, mistyped_command, parse_failure, print_error, run, warn};
 use crate::scenario::Registry;
 
 /// Runs the process's command line on `registry`'s domains. `stdout_closed`: whether stdout was

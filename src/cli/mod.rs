@@ -312,10 +312,9 @@ pub fn run(cli: Cli, registry: &Registry, out: &mut impl Write) -> Result<()> {
         Some(Command::Scenarios { name: None, .. }) => write_out(out, &registry.listing()),
         Some(Command::Scenarios { name: Some(name), file: None }) => match registry.scenario(&name) {
             Some(b) => write_out(out, b.text),
-            None => Err(Error::Usage(format!(
-                "no built-in scenario {name:?} (built-ins: {})",
-                registry.names().join(", ")
-            ))),
+            None => {
+                Err(Error::Usage(format!("no built-in scenario {name:?} (built-ins: {})", registry.names().join(", "))))
+            }
         },
     }
 }

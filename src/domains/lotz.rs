@@ -147,7 +147,17 @@ impl Domain for Lotz {
         let bits: Vec<char> = (0..n).map(|i| policy_bit(policy, i)).collect();
         let lo = bits.iter().take_while(|b| **b == '1').count();
         let tz = bits.iter().rev().take_while(|b| **b == '0').count();
-        let regions = (0..n).map(|i| if i < lo { 'L' } else if i >= n - tz { 'T' } else { ' ' }).collect();
+        let regions = (0..n)
+            .map(|i| {
+                if i < lo {
+                    'L'
+                } else if i >= n - tz {
+                    'T'
+                } else {
+                    ' '
+                }
+            })
+            .collect();
         let decided = world.bits.iter().filter(|b| **b != UNDECIDED).count();
         let agent = AgentFields {
             condition: String::new(),

@@ -38,9 +38,9 @@ use crate::rng::Rng;
 use crate::scenario::LearnerKind;
 
 pub use fork::same_prefix;
+pub use launch::launch;
 pub use probe::Probe;
 pub use record::{Counters, EpisodeOutcome, LayerEnd, PolicySnapshot, ScoreCurve};
-pub use launch::launch;
 pub use run::Run;
 pub use saved::{Checkpoint, Tier};
 pub use setup::{LayerPlan, Setup};

@@ -318,10 +318,14 @@ pub fn replay_file(registry: &Registry, path: &Path, outputs: &Outputs, out: &mu
         fsio::can_write_all(&planned, outputs.replace)?;
         fsio::not_an_input(&planned.iter().map(PathBuf::as_path).collect::<Vec<_>>(), &inputs)?;
         fsio::make_dir(dir)?;
-        with_cast(cast_path, size, outputs.replace, |cast| run(registry, &script, path, size, &mut ToDir { ..sink }, cast))
+        with_cast(cast_path, size, outputs.replace, |cast| {
+            run(registry, &script, path, size, &mut ToDir { ..sink }, cast)
+        })
     } else {
         fsio::can_write_all(&cast_path.map(Path::to_path_buf).into_iter().collect::<Vec<_>>(), outputs.replace)?;
-        with_cast(cast_path, size, outputs.replace, |cast| run(registry, &script, path, size, &mut ToStream(out), cast))?;
+        with_cast(cast_path, size, outputs.replace, |cast| {
+            run(registry, &script, path, size, &mut ToStream(out), cast)
+        })?;
         out.flush().map_err(Error::io(crate::error::OUTPUT))
     }
 }

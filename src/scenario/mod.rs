@@ -24,11 +24,14 @@ use crate::learners::MutationDraw;
 pub use builtin::{Builtin, builtin, label_of};
 pub use load::{listing, load, open, parse};
 pub use lotz::{LotzConfig, LotzDomainSpec, MAX_BITS};
-pub use registry::Registry;
-pub use spec::{ConfigValue, Cost, DomainRules, DomainSpec, SetupCost, Spec};
 pub use profile::{OptionChoices, Options, Profile};
+pub use registry::Registry;
 pub use set::Setting;
-pub use uav::{CellConfig, PolicyRule, TaskConfig, TasksConfig, UavConfig, UavDomainSpec, UavStartConfig, compile_policy, MAX_SIDE, MAX_TIME_STEPS, MAX_UAVS, MAX_UAV_ID};
+pub use spec::{ConfigValue, Cost, DomainRules, DomainSpec, SetupCost, Spec};
+pub use uav::{
+    CellConfig, MAX_SIDE, MAX_TIME_STEPS, MAX_UAV_ID, MAX_UAVS, PolicyRule, TaskConfig, TasksConfig, UavConfig,
+    UavDomainSpec, UavStartConfig, compile_policy,
+};
 pub use validate::{MAX_EPISODES, MAX_LAYERS, ValidScenario, validate, validate_in};
 
 /// Which learner trains the agents.

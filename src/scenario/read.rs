@@ -1,58 +1,59 @@
 //! Scenario JSON into a [`Scenario`] (not yet validated), strictly, with errors that name the
 //! file, the field and what is allowed: one reader for files and for files with settings
-//! written into them.
+//! written into them, for the domain each one names.
 
 use std::marker::PhantomData;
 
 use serde::de::{self, DeserializeOwned, Deserializer, EnumAccess, VariantAccess, Visitor};
 
-use super::spec::Spec;
-use super::{DomainConfig, Registry, Scenario};
+use super::Scenario;
 use crate::error::{InputError, Problem};
 
-/// Reads scenario text (not yet validated) of any domain `registry` knows; `file` names it in
-/// errors.
-pub(super) fn from_text(text: &str, file: &str, registry: &Registry) -> Result<Scenario, InputError> {
+/// A domain's part of a scenario, as the reader knows it: its key and its config's type.
+pub(super) trait Kind {
+    const KIND: &'static str;
+    type Config: DeserializeOwned;
+}
+
+/// Scenario text as JSON, once it is one JSON object with one domain among `kinds`' shapes;
+/// `file` names it in errors.
+pub(super) fn checked_text(text: &str, file: &str, kinds: &[&str]) -> Result<serde_json::Value, InputError> {
     if text.trim().is_empty() {
         return Err(InputError::one(file, "file", "is empty; expected a scenario JSON object"));
     }
     let value: serde_json::Value = serde_json::from_str(text).map_err(|e| from_serde_json(file, "", &e))?;
-    let shape = shape_problems(&value, &registry.kinds());
-    if !shape.is_empty() {
-        return Err(InputError { file: file.to_string(), problems: shape });
-    }
-    match domain_kind(&value).and_then(|kind| registry.domain(kind)) {
-        Some(spec) => {
-            let scenario = spec.read_text(text, file)?;
-            Ok(scenario.map_domain(|config| DomainConfig::of(spec.clone(), config)))
-        }
-        None => Err(unknown_domain(read_text::<Scenario<UnknownDomain>>(text, file).err(), file, registry)),
-    }
+    checked_value(&value, file, kinds)?;
+    Ok(value)
 }
 
-/// A scenario from JSON already parsed (a file with `--set` written into it), read by the same
-/// rules as text.
-pub(super) fn from_value(value: serde_json::Value, file: &str, registry: &Registry) -> Result<Scenario, InputError> {
-    let shape = shape_problems(&value, &registry.kinds());
-    if !shape.is_empty() {
-        return Err(InputError { file: file.to_string(), problems: shape });
-    }
-    match domain_kind(&value).and_then(|kind| registry.domain(kind)) {
-        Some(spec) => {
-            let scenario = spec.read_value(value, file)?;
-            Ok(scenario.map_domain(|config| DomainConfig::of(spec.clone(), config)))
-        }
-        None => Err(unknown_domain(read_value::<Scenario<UnknownDomain>>(value, file).err(), file, registry)),
-    }
+/// Parsed scenario JSON (a file with `--set` written into it), checked as text is.
+pub(super) fn checked_value(value: &serde_json::Value, file: &str, kinds: &[&str]) -> Result<(), InputError> {
+    let shape = shape_problems(value, kinds);
+    if shape.is_empty() { Ok(()) } else { Err(InputError { file: file.to_string(), problems: shape }) }
 }
 
-/// Scenario text whose domain is `S`'s.
-pub(super) fn from_text_as<S: Spec>(text: &str, file: &str) -> Result<Scenario<Tagged<S>>, InputError> {
+/// The one key of the scenario's `domain` object.
+pub(super) fn domain_kind(value: &serde_json::Value) -> Option<&str> {
+    value.get("domain")?.as_object()?.keys().next().map(String::as_str)
+}
+
+/// Why scenario text whose domain is none of `kinds` does not read.
+pub(super) fn unknown_in_text(text: &str, file: &str, kinds: &[&str]) -> InputError {
+    unknown_domain(read_text::<Scenario<UnknownDomain>>(text, file).err(), file, kinds)
+}
+
+/// Why parsed scenario JSON whose domain is none of `kinds` does not read.
+pub(super) fn unknown_in_value(value: serde_json::Value, file: &str, kinds: &[&str]) -> InputError {
+    unknown_domain(read_value::<Scenario<UnknownDomain>>(value, file).err(), file, kinds)
+}
+
+/// Scenario text whose domain is `K`'s (not yet validated), strictly.
+pub(super) fn from_text_as<K: Kind>(text: &str, file: &str) -> Result<Scenario<Tagged<K>>, InputError> {
     read_text(text, file)
 }
 
-/// Parsed scenario JSON whose domain is `S`'s.
-pub(super) fn from_value_as<S: Spec>(value: serde_json::Value, file: &str) -> Result<Scenario<Tagged<S>>, InputError> {
+/// Parsed scenario JSON whose domain is `K`'s, read by the same rules as text.
+pub(super) fn from_value_as<K: Kind>(value: serde_json::Value, file: &str) -> Result<Scenario<Tagged<K>>, InputError> {
     read_value(value, file)
 }
 
@@ -67,16 +68,11 @@ fn read_value<T: DeserializeOwned>(value: serde_json::Value, file: &str) -> Resu
     serde_path_to_error::deserialize(value).map_err(|e| from_serde(file, &e))
 }
 
-/// The one key of the scenario's `domain` object.
-fn domain_kind(value: &serde_json::Value) -> Option<&str> {
-    value.get("domain")?.as_object()?.keys().next().map(String::as_str)
-}
-
 /// The error of a scenario whose domain no registered one is: serde's own words (a missing
 /// `domain`, or an unknown variant), with the registry's kinds as the variants expected.
-fn unknown_domain(error: Option<InputError>, file: &str, registry: &Registry) -> InputError {
+fn unknown_domain(error: Option<InputError>, file: &str, kinds: &[&str]) -> InputError {
     let mut error = error.unwrap_or_else(|| InputError::one(file, "domain", "names no known domain"));
-    let expected = format!("expected {}", one_of(&registry.kinds()));
+    let expected = format!("expected {}", one_of(kinds));
     for problem in &mut error.problems {
         problem.message = problem.message.replace(NO_VARIANTS, &expected);
     }
@@ -97,12 +93,12 @@ fn one_of(names: &[&str]) -> String {
 }
 
 /// A domain's part read as `{"KIND": CONFIG}`, exactly as serde reads an enum's variant.
-pub(super) struct Tagged<S: Spec>(pub S::Config);
+pub(super) struct Tagged<S: Kind>(pub S::Config);
 
-impl<'de, S: Spec> serde::Deserialize<'de> for Tagged<S> {
+impl<'de, S: Kind> serde::Deserialize<'de> for Tagged<S> {
     fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
         struct Tag<S>(PhantomData<S>);
-        impl<'de, S: Spec> Visitor<'de> for Tag<S> {
+        impl<'de, S: Kind> Visitor<'de> for Tag<S> {
             type Value = Tagged<S>;
 
             fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
@@ -110,7 +106,7 @@ impl<'de, S: Spec> serde::Deserialize<'de> for Tagged<S> {
             }
 
             fn visit_enum<A: EnumAccess<'de>>(self, data: A) -> Result<Self::Value, A::Error> {
-                let (Kind, variant) = data.variant_seed(KindOf(&[S::KIND]))?;
+                let (Named, variant) = data.variant_seed(KindOf(&[S::KIND]))?;
                 variant.newtype_variant::<S::Config>().map(Tagged)
             }
         }
@@ -132,7 +128,7 @@ impl<'de> serde::Deserialize<'de> for UnknownDomain {
             }
 
             fn visit_enum<A: EnumAccess<'de>>(self, data: A) -> Result<Self::Value, A::Error> {
-                let (Kind, _) = data.variant_seed(KindOf(&[]))?;
+                let (Named, _) = data.variant_seed(KindOf(&[]))?;
                 Err(de::Error::custom("names no known domain"))
             }
         }
@@ -140,27 +136,27 @@ impl<'de> serde::Deserialize<'de> for UnknownDomain {
     }
 }
 
-/// A variant name that is one of `0`.
+/// A variant name that is one of `0`, and the name read.
 struct KindOf(&'static [&'static str]);
-struct Kind;
+struct Named;
 
 impl<'de> de::DeserializeSeed<'de> for KindOf {
-    type Value = Kind;
+    type Value = Named;
 
-    fn deserialize<D: Deserializer<'de>>(self, deserializer: D) -> Result<Kind, D::Error> {
+    fn deserialize<D: Deserializer<'de>>(self, deserializer: D) -> Result<Named, D::Error> {
         deserializer.deserialize_identifier(self)
     }
 }
 
 impl<'de> Visitor<'de> for KindOf {
-    type Value = Kind;
+    type Value = Named;
 
     fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.write_str("variant identifier")
     }
 
-    fn visit_str<E: de::Error>(self, value: &str) -> Result<Kind, E> {
-        if self.0.contains(&value) { Ok(Kind) } else { Err(E::unknown_variant(value, self.0)) }
+    fn visit_str<E: de::Error>(self, value: &str) -> Result<Named, E> {
+        if self.0.contains(&value) { Ok(Named) } else { Err(E::unknown_variant(value, self.0)) }
     }
 }
 

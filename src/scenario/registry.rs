@@ -1,13 +1,13 @@
 //! [`Registry`]: the domains a lab knows and the built-in scenarios they bring. The `cll`
 //! binary makes the built-in one; a program adds its own domains with [`Registry::with`] and
-//! hands the registry to the command line. Scenarios are opened through it, and remember it.
+//! hands the registry to the command line. Scenarios are read through it (opened in
+//! `load.rs`), and remember it.
 
 use std::sync::Arc;
 
 use super::builtin::Builtin;
 use super::spec::DomainSpec;
-use super::validate::{ValidScenario, validate_in};
-use super::{LotzDomainSpec, Overrides, UavDomainSpec, read};
+use super::{DomainConfig, LotzDomainSpec, Scenario, UavDomainSpec, read};
 use crate::error::InputError;
 
 /// The domains scenarios may name, in the order their built-ins are listed.
@@ -71,42 +71,31 @@ impl Registry {
         self.scenario(source).map_or_else(|| source.to_string(), |b| format!("builtin:{}", b.name))
     }
 
-    /// The one way a run's scenario is opened: a built-in name or a path, with the command
-    /// line's (or a lesson's, or a script's) choices applied, validated as a whole.
-    pub fn open(&self, source: &str, overrides: &Overrides) -> Result<ValidScenario, InputError> {
-        self.load(source)?.with_overrides(overrides)
-    }
-
-    /// A scenario by built-in name or by path, validated.
-    pub fn load(&self, source: &str) -> Result<ValidScenario, InputError> {
-        if let Some(b) = self.scenario(source) {
-            return self.parse(b.text, &self.label_of(source)).map(|s| s.named(source));
+    /// Reads scenario text (not yet validated) of any of these domains; `file` names it in
+    /// errors.
+    pub(super) fn read_text(&self, text: &str, file: &str) -> Result<Scenario, InputError> {
+        let kinds = self.kinds();
+        let value = read::checked_text(text, file, &kinds)?;
+        match read::domain_kind(&value).and_then(|kind| self.domain(kind)) {
+            Some(spec) => {
+                let scenario = spec.read_text(text, file)?;
+                Ok(scenario.map_domain(|config| DomainConfig::of(spec.clone(), config)))
+            }
+            None => Err(read::unknown_in_text(text, file, &kinds)),
         }
-        let path = std::path::Path::new(source);
-        if !path.exists() {
-            return Err(InputError::one(
-                source,
-                "file",
-                format!("no such file and no built-in scenario of that name (built-ins: {})", self.names().join(", ")),
-            ));
+    }
+
+    /// Reads parsed scenario JSON (a file with `--set` written into it) by the same rules.
+    pub(super) fn read_value(&self, value: serde_json::Value, file: &str) -> Result<Scenario, InputError> {
+        let kinds = self.kinds();
+        read::checked_value(&value, file, &kinds)?;
+        match read::domain_kind(&value).and_then(|kind| self.domain(kind)) {
+            Some(spec) => {
+                let scenario = spec.read_value(value, file)?;
+                Ok(scenario.map_domain(|config| DomainConfig::of(spec.clone(), config)))
+            }
+            None => Err(read::unknown_in_value(value, file, &kinds)),
         }
-        self.parse(&crate::fsio::read_text(path, crate::fsio::Kind::Scenario)?, source)
-    }
-
-    /// Parses and validates scenario text; `file` names it in errors.
-    pub fn parse(&self, text: &str, file: &str) -> Result<ValidScenario, InputError> {
-        validate_in(read::from_text(text, file, self)?, file, self)
-    }
-
-    /// `cll scenarios`: one line per built-in, its name and its description.
-    pub fn listing(&self) -> String {
-        self.builtins()
-            .iter()
-            .map(|b| {
-                let description = self.parse(b.text, b.name).map(|s| s.into_inner().description).unwrap_or_default();
-                format!("{:<12} {description}\n", b.name)
-            })
-            .collect()
     }
 }
 

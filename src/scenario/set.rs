@@ -90,7 +90,7 @@ pub fn apply(
     file: &str,
     registry: &super::Registry,
 ) -> Result<Scenario, InputError> {
-    super::read::from_value(write_into(scenario, settings, file)?, file, registry)
+    registry.read_value(write_into(scenario, settings, file)?, file)
 }
 
 /// The scenario as JSON with every setting written into it. A path through a value that has no

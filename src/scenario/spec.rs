@@ -103,9 +103,14 @@ pub trait DomainSpec: DomainRules {
     fn launch(&self, scenario: ValidScenario) -> Box<dyn Any + Send>;
 }
 
+impl<S: Spec> read::Kind for S {
+    const KIND: &'static str = <S as Spec>::KIND;
+    type Config = <S as Spec>::Config;
+}
+
 impl<S: Spec> DomainRules for S {
     fn kind(&self) -> &'static str {
-        S::KIND
+        <S as Spec>::KIND
     }
 
     fn builtins(&self) -> Vec<Builtin> {

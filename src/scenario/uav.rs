@@ -261,7 +261,6 @@ fn uav_id_problem(id: &str) -> Option<String> {
     }
 }
 
-
 /// The UAV world.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct UavDomainSpec;

@@ -71,8 +71,11 @@ impl ValidScenario {
         let source = self.source.clone();
         let applied = self.overrides.then(overrides);
         let flagged = self.scenario.with_overrides(overrides);
-        let scenario =
-            if overrides.set.is_empty() { flagged } else { super::set::apply(&flagged, &overrides.set, &label, &self.registry)? };
+        let scenario = if overrides.set.is_empty() {
+            flagged
+        } else {
+            super::set::apply(&flagged, &overrides.set, &label, &self.registry)?
+        };
         let mut valid = validate_in(scenario, &label, &self.registry)?.named(&source);
         valid.overrides = applied;
         Ok(valid)
@@ -230,10 +233,8 @@ fn cost_problems(fail: &mut impl FnMut(String, String), scenario: &Scenario, sub
             ),
         );
     }
-    let Some(super::SetupCost { cells, depots, field }) = scenario.domain.spec().cost(scenario.domain.config()).setup
-    else {
-        return;
-    };
+    let Some(cost) = scenario.domain.spec().cost(scenario.domain.config()).setup else { return };
+    let (cells, depots, field) = (cost.cells, cost.depots, cost.field);
     let setup = cells.saturating_mul(depots);
     if setup > limits.setup {
         fail(

@@ -98,7 +98,10 @@ fn failed(e: impl std::fmt::Display) -> Error {
 fn busy_app() -> Result<App> {
     // Budgets large enough that the final layer is still training when the keys come.
     let overrides = Overrides::default().seed(1).episodes(60_000);
-    let mut app = App::new(open_labs(&crate::scenario::Registry::builtin(), "uav-paper", &overrides, None)?, Budget::Unlimited { episodes_per_tick: 1 });
+    let mut app = App::new(
+        open_labs(&crate::scenario::Registry::builtin(), "uav-paper", &overrides, None)?,
+        Budget::Unlimited { episodes_per_tick: 1 },
+    );
     app.update(Action::FinishLayer);
     app.update(Action::FinishLayer);
     for _ in 0..300 {
@@ -154,7 +157,10 @@ impl Events for TimedKeys {
 /// from a fixed seed; each is timed from the key to the lab standing at its episode.
 fn bench_jumps(jumps: usize) -> Result<Vec<Duration>> {
     let overrides = Overrides::default().seed(1).learner(crate::scenario::LearnerKind::Q);
-    let mut app = App::new(open_labs(&crate::scenario::Registry::builtin(), "uav-paper", &overrides, None)?, Budget::Unlimited { episodes_per_tick: 1 });
+    let mut app = App::new(
+        open_labs(&crate::scenario::Registry::builtin(), "uav-paper", &overrides, None)?,
+        Budget::Unlimited { episodes_per_tick: 1 },
+    );
     let total = app.lead().setup().total_episodes();
     app.update(Action::Jump(total));
     let mut rng = crate::rng::Rng::from_seed(7);
@@ -172,7 +178,10 @@ fn bench_jumps(jumps: usize) -> Result<Vec<Duration>> {
 /// back.
 fn bench_back_steps(steps: usize) -> Result<Vec<Duration>> {
     let overrides = Overrides::default().seed(1).episodes(20);
-    let mut app = App::new(open_labs(&crate::scenario::Registry::builtin(), "uav-paper", &overrides, None)?, Budget::Unlimited { episodes_per_tick: 1 });
+    let mut app = App::new(
+        open_labs(&crate::scenario::Registry::builtin(), "uav-paper", &overrides, None)?,
+        Budget::Unlimited { episodes_per_tick: 1 },
+    );
     app.update(Action::FinishLayer);
     app.update(Action::FinishLayer);
     for _ in 0..steps {

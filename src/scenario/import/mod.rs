@@ -94,7 +94,12 @@ fn convert(root: Node, file: &str) -> Result<Imported, Problem> {
         seed: SEED,
         domain: DomainConfig::new(
             UavDomainSpec,
-            UavConfig { width: first.width, height: first.height, depots: corner_depots(first.width, first.height), tasks },
+            UavConfig {
+                width: first.width,
+                height: first.height,
+                depots: corner_depots(first.width, first.height),
+                tasks,
+            },
         ),
         learner,
         memory,

@@ -110,7 +110,8 @@ fn world_model(input: &PanelInput<'_>) -> WorldModel {
     }
     let Some(strip) = shape.bits else { return WorldModel::Blank };
     let n = strip.episode.len();
-    let bits = |memory: &crate::memory::WorkingMemory| -> Vec<char> { (0..n).map(|i| policy_bit(Some(memory), i)).collect() };
+    let bits =
+        |memory: &crate::memory::WorkingMemory| -> Vec<char> { (0..n).map(|i| policy_bit(Some(memory), i)).collect() };
     let policy = (0..n).map(|i| policy_bit(policy, i)).collect();
     let offspring = snap.candidate.and_then(|c| c.get(input.agent)).map(bits);
     let marks = snap.marks.get(input.agent);

@@ -33,7 +33,7 @@ impl Lab {
         Self::new(registry.open(source, overrides)?)
     }
 
-    /// A run made to be forked at its final layer's start ([`Engine::fork`]).
+    /// A run made to be forked at its final layer's start ([`crate::engine::Engine::fork`]).
     pub fn prefix(scenario: ValidScenario) -> Result<Self> {
         let mut lab = Self::new(scenario)?;
         lab.run.keep_prefix();
@@ -80,13 +80,13 @@ impl Lab {
         self.run.rewind(target)
     }
 
-    /// Keeps every moment of the run close for jumps and steps back ([`Engine::navigate`]).
+    /// Keeps every moment of the run close for jumps and steps back ([`crate::engine::Engine::navigate`]).
     pub fn navigate(&mut self) {
         self.run.navigate()
     }
 
     /// Counts the EA's mutations that draw a pair an earlier layer's end had
-    /// ([`Engine::count_prior_draws`]); the lab and lessons turn it on, batches leave it off.
+    /// ([`crate::engine::Engine::count_prior_draws`]); the lab and lessons turn it on, batches leave it off.
     pub fn count_prior_draws(&mut self) {
         self.run.count_prior_draws()
     }
@@ -128,7 +128,7 @@ impl Lab {
         self.run.layer_ends()
     }
 
-    /// Every agent's policy as the latest curve row measured it ([`Engine::recorded_policies`]).
+    /// Every agent's policy as the latest curve row measured it ([`crate::engine::Engine::recorded_policies`]).
     pub fn recorded_policies(&self) -> &[WorkingMemory] {
         self.run.recorded_policies()
     }
@@ -162,12 +162,12 @@ impl Lab {
         );
     }
 
-    /// The evaluation behind `subtask`'s recorded score at curve row `row` ([`Engine::probe`]).
+    /// The evaluation behind `subtask`'s recorded score at curve row `row` ([`crate::engine::Engine::probe`]).
     pub fn probe(&self, row: usize, subtask: SubtaskId) -> Option<Probe> {
         self.run.probe(row, subtask)
     }
 
-    /// A probe's evaluation replayed on another policy ([`Engine::replay_probe`]).
+    /// A probe's evaluation replayed on another policy ([`crate::engine::Engine::replay_probe`]).
     pub fn replay_probe<W: Watch + 'static>(&self, probe: &Probe, policy: &[WorkingMemory], watch: &mut W) -> f64 {
         // A replay nothing watches skips the watch's call per decision.
         let watched = std::any::TypeId::of::<W>() != std::any::TypeId::of::<()>();

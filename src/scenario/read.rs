@@ -136,7 +136,7 @@ impl<'de> serde::Deserialize<'de> for UnknownDomain {
     }
 }
 
-/// A variant name that is one of `0`, and the name read.
+/// Reads a variant's name, refusing any but the listed ones as serde's derived enums do.
 struct KindOf(&'static [&'static str]);
 struct Named;
 

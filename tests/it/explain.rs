@@ -17,7 +17,7 @@ fn finished(source: &str, overrides: &Overrides, layers: Option<usize>) -> Lab {
     if let Some(n) = layers {
         s.layers.truncate(n);
     }
-    let mut lab = Lab::new(scenario::validate(s, source).unwrap());
+    let mut lab = Lab::new(scenario::validate(s, source).unwrap()).unwrap();
     lab.navigate();
     lab.run_to_end();
     lab
@@ -210,7 +210,7 @@ fn the_world_shows_the_policy_the_scores_measured() {
         for source in ["lotz-8", "uav-quick"] {
             let overrides = Overrides::default().learner(learner).seed(1).episodes(40);
             let mut app = App::new(
-                cll_lab::ui::open_labs(source, &overrides, None).unwrap(),
+                cll_lab::ui::open_labs(&cll_lab::scenario::Registry::builtin(), source, &overrides, None).unwrap(),
                 Budget::Unlimited { episodes_per_tick: 1 },
             );
             for (i, actions) in [
@@ -227,7 +227,7 @@ fn the_world_shows_the_policy_the_scores_measured() {
                 let snap = app.lead().snapshot();
                 let side = &vm.sides[0];
                 assert_eq!(side.working.offspring, snap.candidate.is_some(), "{learner:?} {source} moment {i}");
-                if let WorldModel::Lotz(strip) = &side.world.world {
+                if let WorldModel::Bits(strip) = &side.world.world {
                     let parent = &snap.policies[0];
                     let bits: String = (0..strip.policy.len())
                         .map(|s| match parent.pair_mask(cll_lab::ids::StateId(s as u16)) {
@@ -244,7 +244,8 @@ fn the_world_shows_the_policy_the_scores_measured() {
                     // one Q-learning's training episode scored is said to be.
                     let row = snap.curve.episode(snap.curve.len() - 1);
                     if !snap.position.in_episode && !bits.contains('?') && !bits.contains('·') {
-                        for (j, expected) in [(0, strip.lo as f64), (1, strip.tz as f64)] {
+                        let region = |r: char| strip.regions.iter().filter(|c| **c == r).count() as f64;
+                        for (j, expected) in [(0, region('L')), (1, region('T'))] {
                             if snap.scored_in_training != Some(j) {
                                 assert_eq!(row[j], expected, "{learner:?} moment {i} subtask {j}: {bits}");
                             }
@@ -312,7 +313,7 @@ fn a_score_from_q_learnings_training_episode_is_said_to_be_and_matches_the_episo
     for seed in 1..=3 {
         let overrides = Overrides::default().learner(LearnerKind::Q).seed(seed);
         let mut app = App::new(
-            cll_lab::ui::open_labs("lotz-8", &overrides, None).unwrap(),
+            cll_lab::ui::open_labs(&cll_lab::scenario::Registry::builtin(), "lotz-8", &overrides, None).unwrap(),
             Budget::Unlimited { episodes_per_tick: 1 },
         );
         app.update(Action::FinishLayer);
@@ -323,7 +324,7 @@ fn a_score_from_q_learnings_training_episode_is_said_to_be_and_matches_the_episo
         let vm = ViewModel::build(&app);
         let side = &vm.sides[0];
         assert!(side.scores.latest.get(j).is_some() && side.scores.scored_in_training == Some(j));
-        let WorldModel::Lotz(strip) = &side.world.world else { panic!() };
+        let WorldModel::Bits(strip) = &side.world.world else { panic!() };
         let row = snap.curve.episode(snap.curve.len() - 1);
         let episode_lo = strip.episode.iter().take_while(|b| **b == 1).count() as f64;
         assert_eq!(j, 0, "seed {seed}");
@@ -345,7 +346,7 @@ struct Frames {
 
 fn unfinished(source: &str, overrides: &Overrides) -> Lab {
     let mut lab =
-        Lab::new(scenario::validate(scenario::open(source, overrides).unwrap().into_inner(), source).unwrap());
+        Lab::new(scenario::validate(scenario::open(source, overrides).unwrap().into_inner(), source).unwrap()).unwrap();
     lab.navigate();
     lab
 }

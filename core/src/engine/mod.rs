@@ -13,8 +13,10 @@ mod capture;
 mod core;
 mod episode;
 mod fork;
+mod launch;
 mod probe;
 mod record;
+mod run;
 mod saved;
 mod setup;
 mod snapshot;
@@ -30,8 +32,10 @@ use crate::memory::{LongTermMemory, PairOrigin, WorkingMemory};
 use crate::rng::Rng;
 
 pub use fork::same_prefix;
+pub use launch::launch;
 pub use probe::Probe;
 pub use record::{Counters, EpisodeOutcome, LayerEnd, PolicySnapshot, ScoreCurve};
+pub use run::Run;
 pub use saved::{Checkpoint, Tier};
 pub use setup::{LayerPlan, Setup};
 pub use snapshot::{Moment, Position, Snapshot};
@@ -204,7 +208,7 @@ impl<D: Domain> Engine<D> {
             marks: &core.marks,
             ltm: &core.ltm,
             best: &core.best,
-            world: self.domain.view(&core.world),
+            world: crate::domains::WorldRef::new(&self.domain, &core.world),
             last: core.last,
             curve: &self.curve,
             layer_ends: &self.layer_ends,

@@ -1,34 +1,163 @@
 //! Scenario JSON into a [`Scenario`] (not yet validated), strictly, with errors that name the
 //! file, the field and what is allowed: one reader for files and for files with settings
-//! written into them.
+//! written into them, for the domain each one names.
+
+use std::marker::PhantomData;
+
+use serde::de::{self, DeserializeOwned, Deserializer, EnumAccess, VariantAccess, Visitor};
 
 use super::Scenario;
 use crate::error::{InputError, Problem};
 
-/// Reads scenario text (not yet validated); `file` names it in errors.
-pub(super) fn from_text(text: &str, file: &str) -> Result<Scenario, InputError> {
+/// A domain's part of a scenario, as the reader knows it: its key and its config's type.
+pub(super) trait Kind {
+    const KIND: &'static str;
+    type Config: DeserializeOwned;
+}
+
+/// Scenario text as JSON, once it is one JSON object with one domain among `kinds`' shapes;
+/// `file` names it in errors.
+pub(super) fn checked_text(text: &str, file: &str, kinds: &[&str]) -> Result<serde_json::Value, InputError> {
     if text.trim().is_empty() {
         return Err(InputError::one(file, "file", "is empty; expected a scenario JSON object"));
     }
     let value: serde_json::Value = serde_json::from_str(text).map_err(|e| from_serde_json(file, "", &e))?;
-    let shape = shape_problems(&value);
-    if !shape.is_empty() {
-        return Err(InputError { file: file.to_string(), problems: shape });
-    }
-    let mut de = serde_json::Deserializer::from_str(text);
-    let scenario: Scenario = serde_path_to_error::deserialize(&mut de).map_err(|e| from_serde(file, &e))?;
-    de.end().map_err(|e| from_serde_json(file, "", &e))?;
-    Ok(scenario)
+    checked_value(&value, file, kinds)?;
+    Ok(value)
 }
 
-/// A scenario from JSON already parsed (a file with `--set` written into it), read by the same
-/// rules as text.
-pub(super) fn from_value(value: serde_json::Value, file: &str) -> Result<Scenario, InputError> {
-    let shape = shape_problems(&value);
-    if !shape.is_empty() {
-        return Err(InputError { file: file.to_string(), problems: shape });
-    }
+/// Parsed scenario JSON (a file with `--set` written into it), checked as text is.
+pub(super) fn checked_value(value: &serde_json::Value, file: &str, kinds: &[&str]) -> Result<(), InputError> {
+    let shape = shape_problems(value, kinds);
+    if shape.is_empty() { Ok(()) } else { Err(InputError { file: file.to_string(), problems: shape }) }
+}
+
+/// The one key of the scenario's `domain` object.
+pub(super) fn domain_kind(value: &serde_json::Value) -> Option<&str> {
+    value.get("domain")?.as_object()?.keys().next().map(String::as_str)
+}
+
+/// Why scenario text whose domain is none of `kinds` does not read.
+pub(super) fn unknown_in_text(text: &str, file: &str, kinds: &[&str]) -> InputError {
+    unknown_domain(read_text::<Scenario<UnknownDomain>>(text, file).err(), file, kinds)
+}
+
+/// Why parsed scenario JSON whose domain is none of `kinds` does not read.
+pub(super) fn unknown_in_value(value: serde_json::Value, file: &str, kinds: &[&str]) -> InputError {
+    unknown_domain(read_value::<Scenario<UnknownDomain>>(value, file).err(), file, kinds)
+}
+
+/// Scenario text whose domain is `K`'s (not yet validated), strictly.
+pub(super) fn from_text_as<K: Kind>(text: &str, file: &str) -> Result<Scenario<Tagged<K>>, InputError> {
+    read_text(text, file)
+}
+
+/// Parsed scenario JSON whose domain is `K`'s, read by the same rules as text.
+pub(super) fn from_value_as<K: Kind>(value: serde_json::Value, file: &str) -> Result<Scenario<Tagged<K>>, InputError> {
+    read_value(value, file)
+}
+
+fn read_text<T: DeserializeOwned>(text: &str, file: &str) -> Result<T, InputError> {
+    let mut de = serde_json::Deserializer::from_str(text);
+    let read: T = serde_path_to_error::deserialize(&mut de).map_err(|e| from_serde(file, &e))?;
+    de.end().map_err(|e| from_serde_json(file, "", &e))?;
+    Ok(read)
+}
+
+fn read_value<T: DeserializeOwned>(value: serde_json::Value, file: &str) -> Result<T, InputError> {
     serde_path_to_error::deserialize(value).map_err(|e| from_serde(file, &e))
+}
+
+/// The error of a scenario whose domain no registered one is: serde's own words (a missing
+/// `domain`, or an unknown variant), with the registry's kinds as the variants expected.
+fn unknown_domain(error: Option<InputError>, file: &str, kinds: &[&str]) -> InputError {
+    let mut error = error.unwrap_or_else(|| InputError::one(file, "domain", "names no known domain"));
+    let expected = format!("expected {}", one_of(kinds));
+    for problem in &mut error.problems {
+        problem.message = problem.message.replace(NO_VARIANTS, &expected);
+    }
+    error
+}
+
+/// What serde says of an unknown variant when it was told of none.
+const NO_VARIANTS: &str = "there are no variants";
+
+/// Names as serde lists the variants it expected.
+fn one_of(names: &[&str]) -> String {
+    match names {
+        [] => NO_VARIANTS.to_string(),
+        [one] => format!("`{one}`"),
+        [a, b] => format!("`{a}` or `{b}`"),
+        _ => format!("one of {}", names.iter().map(|n| format!("`{n}`")).collect::<Vec<_>>().join(", ")),
+    }
+}
+
+/// A domain's part read as `{"KIND": CONFIG}`, exactly as serde reads an enum's variant.
+pub(super) struct Tagged<S: Kind>(pub S::Config);
+
+impl<'de, S: Kind> serde::Deserialize<'de> for Tagged<S> {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct Tag<S>(PhantomData<S>);
+        impl<'de, S: Kind> Visitor<'de> for Tag<S> {
+            type Value = Tagged<S>;
+
+            fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str("enum DomainConfig")
+            }
+
+            fn visit_enum<A: EnumAccess<'de>>(self, data: A) -> Result<Self::Value, A::Error> {
+                let (Named, variant) = data.variant_seed(KindOf(&[S::KIND]))?;
+                variant.newtype_variant::<S::Config>().map(Tagged)
+            }
+        }
+        deserializer.deserialize_enum("DomainConfig", &[S::KIND], Tag::<S>(PhantomData))
+    }
+}
+
+/// The domain of a scenario whose domain no registered one is: reading it always fails.
+struct UnknownDomain;
+
+impl<'de> serde::Deserialize<'de> for UnknownDomain {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct Unknown;
+        impl<'de> Visitor<'de> for Unknown {
+            type Value = UnknownDomain;
+
+            fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str("enum DomainConfig")
+            }
+
+            fn visit_enum<A: EnumAccess<'de>>(self, data: A) -> Result<Self::Value, A::Error> {
+                let (Named, _) = data.variant_seed(KindOf(&[]))?;
+                Err(de::Error::custom("names no known domain"))
+            }
+        }
+        deserializer.deserialize_enum("DomainConfig", &[], Unknown)
+    }
+}
+
+/// Reads a variant's name, refusing any but the listed ones as serde's derived enums do.
+struct KindOf(&'static [&'static str]);
+struct Named;
+
+impl<'de> de::DeserializeSeed<'de> for KindOf {
+    type Value = Named;
+
+    fn deserialize<D: Deserializer<'de>>(self, deserializer: D) -> Result<Named, D::Error> {
+        deserializer.deserialize_identifier(self)
+    }
+}
+
+impl<'de> Visitor<'de> for KindOf {
+    type Value = Named;
+
+    fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("variant identifier")
+    }
+
+    fn visit_str<E: de::Error>(self, value: &str) -> Result<Named, E> {
+        if self.0.contains(&value) { Ok(Named) } else { Err(E::unknown_variant(value, self.0)) }
+    }
 }
 
 /// Fields whose value is a list of records; everywhere else a record must be a JSON object.
@@ -49,7 +178,7 @@ fn json_kind(value: &serde_json::Value) -> &'static str {
 
 /// Records written as lists (which serde would read by position) and a domain that is not
 /// exactly one named world.
-fn shape_problems(value: &serde_json::Value) -> Vec<Problem> {
+fn shape_problems(value: &serde_json::Value, kinds: &[&str]) -> Vec<Problem> {
     use serde_json::Value;
     fn walk(value: &Value, path: &str, in_list_field: bool, out: &mut Vec<Problem>) {
         match value {
@@ -91,20 +220,27 @@ fn shape_problems(value: &serde_json::Value) -> Vec<Problem> {
     if let Some(domain) = value.get("domain").filter(|d| !d.is_object()) {
         out.push(Problem {
             location: "domain".into(),
-            message: format!(
-                "must be an object naming one domain ({{\"lotz\": {{...}}}} or {{\"uav\": {{...}}}}), got {}",
-                json_kind(domain)
-            ),
+            message: format!("must be an object naming one domain ({}), got {}", examples(kinds), json_kind(domain)),
         });
     }
     if let Some(domain) = value.get("domain").and_then(Value::as_object).filter(|d| d.len() != 1) {
         let names: Vec<&str> = domain.keys().map(String::as_str).collect();
         out.push(Problem {
             location: "domain".into(),
-            message: format!("must name exactly one domain (allowed: lotz, uav), got {}", names.len()),
+            message: format!("must name exactly one domain (allowed: {}), got {}", kinds.join(", "), names.len()),
         });
     }
     out
+}
+
+/// `{"lotz": {...}} or {"uav": {...}}`: the domains as a scenario names them.
+fn examples(kinds: &[&str]) -> String {
+    let each: Vec<String> = kinds.iter().map(|k| format!("{{\"{k}\": {{...}}}}")).collect();
+    match each.split_last() {
+        None => String::new(),
+        Some((last, [])) => last.clone(),
+        Some((last, rest)) => format!("{} or {last}", rest.join(", ")),
+    }
 }
 
 fn from_serde(file: &str, e: &serde_path_to_error::Error<serde_json::Error>) -> InputError {

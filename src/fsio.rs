@@ -378,6 +378,25 @@ pub fn make_dir(dir: &Path) -> Result<()> {
     std::fs::create_dir_all(dir).map_err(Error::io(dir.display().to_string()))
 }
 
+/// Writes a command's output to its stream, flushed: a failed write is [`crate::error::OUTPUT`]'s
+/// (a reader that went away ends the command quietly, [`Error::is_output_reader_gone`]).
+pub fn write_out(out: &mut dyn Write, text: &str) -> Result<()> {
+    out.write_all(text.as_bytes()).and_then(|()| out.flush()).map_err(Error::io(crate::error::OUTPUT))
+}
+
+/// A line on stderr, whatever `text` holds (a newline in it is replaced as every control
+/// character is); a stderr that cannot be written is no reason to stop.
+pub fn warn(text: &str) {
+    let _ = writeln!(std::io::stderr(), "{}", crate::text::one_line(text));
+}
+
+/// A value as a command prints it in JSON: indented, with a final newline.
+pub fn pretty_json(value: &impl serde::Serialize) -> Result<String> {
+    let mut json = serde_json::to_string_pretty(value).map_err(Error::encode("cannot encode the output"))?;
+    json.push('\n');
+    Ok(json)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

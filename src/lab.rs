@@ -4,7 +4,7 @@
 use crate::domains::Watch;
 use crate::domains::{Domain, Lotz, Uav};
 use crate::engine::{Counters, Engine, LayerEnd, Moment, Position, Probe, ScoreCurve, Setup, Snapshot};
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::ids::SubtaskId;
 use crate::memory::WorkingMemory;
 use crate::metrics::events::{EventFinder, RULE, Schedule};
@@ -70,7 +70,7 @@ impl Lab {
             Lab::Lotz(e) => e.fork(setup).map(|f| Lab::Lotz(Box::new(f))),
             Lab::Uav(e) => e.fork(setup).map(|f| Lab::Uav(Box::new(f))),
         };
-        fork.map_err(Error::Failed)
+        Ok(fork?)
     }
 
     pub fn step(&mut self) {

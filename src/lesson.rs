@@ -9,6 +9,7 @@ use crate::claim::Claim;
 use crate::claim::runs::Runs;
 use crate::error::{Error, InputError, Result};
 use crate::lab::Lab;
+use crate::limits::Limits;
 use crate::metrics::ForgettingEvent;
 use crate::scenario::{MemoryKind, Request};
 
@@ -21,6 +22,10 @@ pub struct Lesson {
     /// The run the lesson starts on.
     pub run: Request,
     pub steps: Vec<Step>,
+    /// What the lesson's runs may cost, alone and together: those it was checked under, and
+    /// every run it opens carries.
+    #[serde(skip)]
+    pub limits: Limits,
 }
 
 /// One narration step.
@@ -159,8 +164,13 @@ pub const BUILTIN_LESSONS: [(&str, &str); 5] = [
     ("uav-refuel", include_str!("../scenarios/lessons/uav-refuel.json")),
 ];
 
-/// Loads a lesson by built-in name or path, and checks it.
+/// Loads a lesson by built-in name or path, and checks it under the default limits.
 pub fn load(name: &str) -> Result<Lesson> {
+    load_within(name, &Limits::default())
+}
+
+/// Loads a lesson by built-in name or path, and checks it under `limits`.
+pub fn load_within(name: &str, limits: &Limits) -> Result<Lesson> {
     let (file, text) = match BUILTIN_LESSONS.iter().find(|(n, _)| *n == name) {
         Some((n, text)) => (format!("builtin:lessons/{n}"), (*text).to_string()),
         None => {
@@ -177,20 +187,25 @@ pub fn load(name: &str) -> Result<Lesson> {
             (name.to_string(), text)
         }
     };
-    parse(&text, &file)
+    parse_within(&text, &file, limits)
 }
 
 fn problem(file: &str, location: impl Into<String>, message: impl Into<String>) -> Error {
     Error::Input(InputError::one(file, location, message))
 }
 
-/// Parses and checks lesson text; `file` names it in errors.
+/// Parses and checks lesson text under the default limits; `file` names it in errors.
 pub fn parse(text: &str, file: &str) -> Result<Lesson> {
+    parse_within(text, file, &Limits::default())
+}
+
+/// Parses and checks lesson text under `limits`; `file` names it in errors.
+pub fn parse_within(text: &str, file: &str, limits: &Limits) -> Result<Lesson> {
     if text.trim().is_empty() {
         return Err(problem(file, "file", "is empty; expected a lesson JSON object"));
     }
     let mut de = serde_json::Deserializer::from_str(text);
-    let lesson: Lesson = serde_path_to_error::deserialize(&mut de).map_err(|e| {
+    let mut lesson: Lesson = serde_path_to_error::deserialize(&mut de).map_err(|e| {
         let path = e.path().to_string();
         let inner = e.into_inner();
         let at = if inner.is_syntax() || inner.is_eof() || path == "." {
@@ -204,6 +219,12 @@ pub fn parse(text: &str, file: &str) -> Result<Lesson> {
     })?;
     if lesson.steps.is_empty() {
         return Err(problem(file, "steps", "must list at least one step"));
+    }
+    // Every run the lesson opens, and every run its claims read (made from these), is checked
+    // under the lesson's limits.
+    lesson.limits = *limits;
+    for request in std::iter::once(&mut lesson.run).chain(lesson.steps.iter_mut().filter_map(|s| s.open.as_mut())) {
+        request.overrides.limits = Some(*limits);
     }
     // Every run the lesson opens must load, and every optimum name one of its subtasks.
     let mut run = open(&lesson.run).map_err(|e| problem(file, "run", e.to_string()))?;
@@ -286,7 +307,7 @@ pub fn claim_runs(lesson: &Lesson) -> Runs {
 /// run or claim that takes its cost over the limit (docs/limits.md): the estimate of every run,
 /// on screen or read by a claim, each counted once.
 fn plan(lesson: &Lesson, file: &str) -> Result<Runs> {
-    let limit = crate::limits::current().lesson_steps;
+    let limit = lesson.limits.lesson_steps;
     let mut runs = Runs::default();
     let mut total = 0u64;
     let over = |total: u64, at: String, what: String| {

@@ -3,9 +3,9 @@
 //! may cost together. A scenario or lesson over a limit is refused with the limit named and the
 //! option that raises it.
 
-use std::sync::atomic::{AtomicU64, Ordering};
-
-/// The limits in force.
+/// What a run, and a lesson's runs, may cost. A command takes them from its options and hands
+/// them on with the scenario ([`crate::scenario::Overrides`]) or the records it reads; where no
+/// command gave any, they are [`DEFAULT`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Limits {
     /// Bytes of recorded scores (8 per subtask and episode), `--max-curve-mb`.
@@ -25,25 +25,8 @@ pub struct Limits {
 pub const DEFAULT: Limits =
     Limits { curve_bytes: 1 << 30, agent_steps: 1_000_000_000_000, setup: 1_000_000_000, lesson_steps: 10_000_000_000 };
 
-static CURVE_BYTES: AtomicU64 = AtomicU64::new(DEFAULT.curve_bytes);
-static AGENT_STEPS: AtomicU64 = AtomicU64::new(DEFAULT.agent_steps);
-static SETUP: AtomicU64 = AtomicU64::new(DEFAULT.setup);
-static LESSON_STEPS: AtomicU64 = AtomicU64::new(DEFAULT.lesson_steps);
-
-/// The limits in force (the defaults unless the command line raised them).
-pub fn current() -> Limits {
-    Limits {
-        curve_bytes: CURVE_BYTES.load(Ordering::Relaxed),
-        agent_steps: AGENT_STEPS.load(Ordering::Relaxed),
-        setup: SETUP.load(Ordering::Relaxed),
-        lesson_steps: LESSON_STEPS.load(Ordering::Relaxed),
+impl Default for Limits {
+    fn default() -> Self {
+        DEFAULT
     }
-}
-
-/// Sets the limits for the rest of the process (the command line, once, before any run).
-pub fn set(limits: Limits) {
-    CURVE_BYTES.store(limits.curve_bytes, Ordering::Relaxed);
-    AGENT_STEPS.store(limits.agent_steps, Ordering::Relaxed);
-    SETUP.store(limits.setup, Ordering::Relaxed);
-    LESSON_STEPS.store(limits.lesson_steps, Ordering::Relaxed);
 }

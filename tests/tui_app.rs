@@ -10,7 +10,7 @@ use cll_lab::ui::view::content_lines;
 use cll_lab::ui::{self, Action, App, Budget, MemoryChoice, Panel, ViewModel};
 
 fn overrides(learner: Option<LearnerKind>, episodes: Option<u64>) -> Overrides {
-    Overrides { seed: Some(1), learner, memory: None, episodes, profile: None, set: Vec::new() }
+    Overrides { seed: Some(1), learner, memory: None, episodes, profile: None, set: Vec::new(), limits: None }
 }
 
 fn app_with(scenario: &str, overrides: &Overrides, memory: Option<MemoryChoice>) -> App {
@@ -1052,7 +1052,7 @@ fn enter_on_an_atlas_state_opens_its_strongest_run_on_its_pair() {
     let (records, _) = cll_lab::experiment::record::read_records(&[file.to_str().unwrap().into()], false).unwrap();
     let mut moved = false;
     for at in [At::Lowest, At::Drop] {
-        let request = atlas::Request { subtask: None, layer: None, at, threads: Some(1) };
+        let request = atlas::Request { subtask: None, layer: None, at, threads: Some(1), ..Default::default() };
         let prepared = atlas::prepare(&records, &request).unwrap();
         let built = prepared.build(&mut |_, _, _, _| {}, &std::sync::atomic::AtomicBool::new(false)).unwrap();
         let mut explorer =
@@ -1137,7 +1137,7 @@ fn an_atlas_told_to_stop_starts_no_run() {
         .unwrap();
     assert!(out.status.success());
     let (records, _) = cll_lab::experiment::record::read_records(&[file.to_str().unwrap().into()], false).unwrap();
-    let request = atlas::Request { subtask: None, layer: None, at: At::Lowest, threads: Some(1) };
+    let request = atlas::Request { subtask: None, layer: None, at: At::Lowest, threads: Some(1), ..Default::default() };
     let prepared = atlas::prepare(&records, &request).unwrap();
     let mut told = 0;
     // Told once, before the first run (0 done); no run done after it.

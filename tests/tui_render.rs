@@ -21,7 +21,7 @@ fn settings() -> insta::Settings {
 }
 
 fn overrides(learner: Option<LearnerKind>, episodes: Option<u64>) -> Overrides {
-    Overrides { seed: Some(1), learner, memory: None, episodes, profile: None, set: Vec::new() }
+    Overrides { seed: Some(1), learner, memory: None, episodes, profile: None, set: Vec::new(), limits: None }
 }
 
 /// A headless lab over `scenario`, colours off.
@@ -595,7 +595,7 @@ fn lotz20_atlas(memory: &str, tag: &str) -> (cll_lab::experiment::atlas::Heading
     use cll_lab::experiment::{atlas, explain::At};
     let file = lotz20_batch(memory, tag);
     let (records, _) = cll_lab::experiment::record::read_records(&[file.to_str().unwrap().to_string()], false).unwrap();
-    let request = atlas::Request { subtask: None, layer: None, at: At::Lowest, threads: Some(1) };
+    let request = atlas::Request { subtask: None, layer: None, at: At::Lowest, threads: Some(1), ..Default::default() };
     let prepared = atlas::prepare(&records, &request).unwrap();
     let mut built = prepared.build(&mut |_, _, _, _| {}, &std::sync::atomic::AtomicBool::new(false)).unwrap();
     std::fs::remove_dir_all(file.parent().unwrap()).unwrap();

@@ -37,6 +37,7 @@ fn quick(learner: LearnerKind, memory: MemoryKind, profile: Profile, seed: u64) 
         profile: Some(profile),
         episodes: Some(12),
         set: Vec::new(),
+        limits: None,
     };
     Lab::open("uav-quick", &overrides).unwrap()
 }

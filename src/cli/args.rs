@@ -4,15 +4,14 @@
 //! the completions are generated from.
 
 use clap::builder::{PossibleValuesParser, TypedValueParser};
-use clap::{Parser, Subcommand, ValueEnum};
+use clap::{Parser, Subcommand};
 
-use crate::experiment::{batch, sweep};
+use crate::experiment::{ExplainFormat, Format, ReportFormat, batch, sweep};
+use crate::limits::Limits;
+use crate::metrics::stats::BootstrapMethod;
 use crate::named::Named;
 use crate::scenario::{LearnerKind, MemoryKind, Overrides, Profile, Setting};
 use crate::ui::MemoryChoice;
-
-/// The default scenario of the lab.
-pub const DEFAULT_SCENARIO: &str = "uav-quick";
 
 #[derive(Debug, Parser)]
 #[command(name = "cll", version, about = "Watch catastrophic forgetting in layered and complementary layered learning")]
@@ -52,8 +51,8 @@ pub struct LimitOptions {
 }
 
 impl LimitOptions {
-    pub fn limits(&self) -> crate::limits::Limits {
-        crate::limits::Limits {
+    pub fn limits(&self) -> Limits {
+        Limits {
             curve_bytes: self.max_curve_mb << 20,
             agent_steps: self.max_agent_steps,
             setup: self.max_setup,
@@ -121,7 +120,7 @@ pub enum Command {
         #[arg(long, value_parser = clap::value_parser!(u64).range(1..=1_000_000_000))]
         episodes: Option<u64>,
         /// Output format.
-        #[arg(long, value_enum, default_value_t = Format::Text)]
+        #[arg(long, value_parser = named::<Format>(), default_value = "text")]
         format: Format,
     },
     /// A guided, narrated run of a lesson (built-in: lotz, lotz-ll-cll, lotz-ea-q, lotz-reintroduction,
@@ -228,7 +227,7 @@ pub enum Command {
         #[arg(long, conflicts_with_all = ["slurm", "shard", "resume", "jobs"])]
         table: bool,
         /// With --table: Markdown or JSON.
-        #[arg(long, value_enum, default_value_t = ExplainFormat::Md, requires = "table")]
+        #[arg(long, value_parser = named::<ExplainFormat>(), default_value = "md", requires = "table")]
         format: ExplainFormat,
         /// With --slurm: array tasks (shards); default one per grid point.
         #[arg(long, requires = "slurm", value_parser = clap::value_parser!(u64).range(1..))]
@@ -240,7 +239,7 @@ pub enum Command {
         /// Batch files (JSONL from `cll batch`), or a sweep's folder (its point and shard files).
         #[arg(value_parser = path, required = true)]
         files: Vec<String>,
-        #[arg(long, value_enum, default_value_t = ReportFormat::Md)]
+        #[arg(long, value_parser = named::<ReportFormat>(), default_value = "md")]
         format: ReportFormat,
         /// Write SVG figures into this folder.
         #[arg(long, value_parser = path)]
@@ -258,8 +257,8 @@ pub enum Command {
         dedupe: bool,
         /// How bootstrap intervals are read off: bca (bias-corrected and accelerated, the
         /// default) or percentile.
-        #[arg(long, value_enum, default_value_t = BootstrapKind::Bca)]
-        bootstrap: BootstrapKind,
+        #[arg(long, value_parser = named::<BootstrapMethod>(), default_value = "bca")]
+        bootstrap: BootstrapMethod,
     },
     /// Which states forget across a batch's runs: every run is run again and its events of one
     /// subtask explained; per state, the runs that name it, per agent, in the smallest
@@ -277,7 +276,7 @@ pub enum Command {
         /// Explain each drop at its lowest point or at its onset.
         #[arg(long, value_parser = named::<crate::experiment::explain::At>(), default_value = "lowest")]
         at: crate::experiment::explain::At,
-        #[arg(long, value_enum, default_value_t = ExplainFormat::Md)]
+        #[arg(long, value_parser = named::<ExplainFormat>(), default_value = "md")]
         format: ExplainFormat,
         /// Also draw the atlas (states × runs, coloured by the share given back) into this SVG.
         #[arg(long, value_parser = path)]
@@ -330,7 +329,7 @@ pub enum Command {
         /// Compare the pairs at the drop's first episode or at its lowest score.
         #[arg(long, value_parser = named::<crate::experiment::explain::At>(), default_value = "drop")]
         at: crate::experiment::explain::At,
-        #[arg(long, value_enum, default_value_t = ExplainFormat::Md)]
+        #[arg(long, value_parser = named::<ExplainFormat>(), default_value = "md")]
         format: ExplainFormat,
     },
     /// Run a replay script headless and write the frames it snapshots.
@@ -435,7 +434,7 @@ pub enum CheckCommand {
         /// Replace the --series file if it exists.
         #[arg(long, requires = "series")]
         force: bool,
-        #[arg(long, value_enum, default_value_t = Format::Text)]
+        #[arg(long, value_parser = named::<Format>(), default_value = "text")]
         format: Format,
     },
 }
@@ -461,8 +460,9 @@ pub struct Common {
 
 impl Common {
     /// The one place the command line's choices become [`Overrides`].
-    pub(super) fn overrides(&self, memory: Option<MemoryKind>, episodes: Option<u64>) -> Overrides {
+    pub(super) fn overrides(&self, memory: Option<MemoryKind>, episodes: Option<u64>, limits: Limits) -> Overrides {
         Overrides::default()
+            .limits(limits)
             .seed(self.seed)
             .learner(self.learner)
             .memory(memory)
@@ -500,34 +500,9 @@ pub struct Choices {
     pub memory: Option<MemoryKind>,
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum BootstrapKind {
-    Bca,
-    Percentile,
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum ReportFormat {
-    Md,
-    Csv,
-    Json,
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum ExplainFormat {
-    Md,
-    Json,
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum Format {
-    Text,
-    Json,
-}
-
 impl Choices {
-    pub(super) fn overrides(&self, episodes: Option<u64>) -> Overrides {
-        self.common.overrides(self.memory, episodes)
+    pub(super) fn overrides(&self, episodes: Option<u64>, limits: Limits) -> Overrides {
+        self.common.overrides(self.memory, episodes, limits)
     }
 }
 

@@ -4,13 +4,10 @@
 use std::io::{IsTerminal, Write};
 
 use super::args::Cli;
-use crate::error::{Error, Result};
+use crate::error::Error;
 
-/// A line on stderr, whatever `text` holds (a newline in it is replaced as every control
-/// character is); a stderr that cannot be written is no reason to stop.
-pub fn warn(text: &str) {
-    let _ = writeln!(std::io::stderr(), "{}", crate::text::one_line(text));
-}
+pub use crate::fsio::warn;
+pub(super) use crate::fsio::write_out;
 
 /// An error on stderr: one `error: ` line per problem.
 pub fn print_error(error: &Error) {
@@ -68,10 +65,4 @@ impl Write for ClosedStdout {
     fn flush(&mut self) -> std::io::Result<()> {
         Ok(())
     }
-}
-
-pub(super) fn write_out(out: &mut impl Write, text: &str) -> Result<()> {
-    out.write_all(text.as_bytes())
-        .and_then(|()| out.flush())
-        .map_err(|source| Error::Io { context: crate::error::OUTPUT.into(), source })
 }

@@ -18,6 +18,27 @@ use super::saved::Tier;
 use super::setup::Setup;
 use crate::domains::Domain;
 use crate::learners::qlearning::average_from_long_term;
+
+/// Why a run cannot be forked into another.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum ForkRefused {
+    #[error("only a prefix (keep_prefix) can be forked")]
+    NotAPrefix,
+    #[error("a prefix forks at its final layer's start only")]
+    NotAtFinalLayerStart,
+    #[error("a prefix that was navigated cannot be forked")]
+    Navigated,
+    /// The two scenarios (as their sources name them) differ before the final layer.
+    #[error("{0} and {1} differ before the final layer")]
+    Differ(String, String),
+}
+
+impl From<ForkRefused> for crate::error::Error {
+    /// A fork the lab asked for and its own state refuses: the lab's doing, not the input's.
+    fn from(refused: ForkRefused) -> Self {
+        Self::Internal(refused.to_string())
+    }
+}
 use crate::memory::{LongTermMemory, WorkingMemory};
 use crate::scenario::{LearnerKind, MemoryKind, Scenario};
 
@@ -45,24 +66,20 @@ impl<D: Domain> Engine<D> {
     /// This prefix, at its final layer's start, as the run of `setup` would be at that moment.
     /// Refused unless this is a prefix at that moment (no navigation checkpoints) and `setup`
     /// differs from its own only in what the final layer does ([`same_prefix`]).
-    pub fn fork(&self, setup: Setup) -> Result<Self, String> {
-        let tables = self.prefix_tables.as_ref().ok_or("only a prefix (keep_prefix) can be forked")?;
+    pub fn fork(&self, setup: Setup) -> Result<Self, ForkRefused> {
+        let tables = self.prefix_tables.as_ref().ok_or(ForkRefused::NotAPrefix)?;
         let at_start = !self.core.position.finished
             && !self.core.position.in_episode
             && self.is_final_layer()
             && self.core.position.layer_episode == 0;
         if !at_start {
-            return Err("a prefix forks at its final layer's start only".into());
+            return Err(ForkRefused::NotAtFinalLayerStart);
         }
         if self.timeline.ahead.is_some() || self.timeline.checkpoints.iter().any(|c| c.tier != Tier::Pinned) {
-            return Err("a prefix that was navigated cannot be forked".into());
+            return Err(ForkRefused::Navigated);
         }
         if !same_prefix(&self.setup.scenario, &setup.scenario) {
-            return Err(format!(
-                "{} and {} differ before the final layer",
-                crate::text::clean(&self.setup.source),
-                crate::text::clean(&setup.source)
-            ));
+            return Err(ForkRefused::Differ(crate::text::clean(&self.setup.source), crate::text::clean(&setup.source)));
         }
         let mut fork = self.clone();
         fork.prefix_tables = None;

@@ -35,7 +35,7 @@ use crate::memory::{LongTermMemory, PairOrigin, TableKind, WorkingMemory};
 use crate::rng::Rng;
 use crate::scenario::LearnerKind;
 
-pub use fork::same_prefix;
+pub use fork::{ForkRefused, same_prefix};
 pub use probe::Probe;
 pub use record::{Counters, EpisodeOutcome, LayerEnd, PolicySnapshot, ScoreCurve};
 pub use saved::{Checkpoint, Tier};

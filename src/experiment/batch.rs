@@ -138,7 +138,7 @@ pub fn kept_runs(scenario: &ValidScenario, runs: u64, out: &Path, resume: bool) 
         )));
     }
     if exists {
-        let existing = record::read(out)?;
+        let existing = record::read(out, scenario.limits())?;
         let hash = scenario.hash();
         for (line, r) in &existing.records {
             let p = &r.provenance;
@@ -239,6 +239,28 @@ pub fn run_batch(
     })?;
     summary.seconds = start.elapsed().as_secs_f64();
     Ok(summary)
+}
+
+/// What `cll batch` is asked for.
+#[derive(Clone, Debug)]
+pub struct BatchCommand {
+    pub scenario: String,
+    pub overrides: crate::scenario::Overrides,
+    pub options: BatchOptions,
+    /// The JSONL file to write.
+    pub out: String,
+}
+
+/// `cll batch`: the batch run into its file, with progress and a summary line on stderr.
+pub fn batch_command(command: &BatchCommand) -> Result<()> {
+    let scenario = crate::scenario::open(&command.scenario, &command.overrides)?;
+    let mut progress = super::progress::Reporter::new(&command.scenario);
+    let summary = run_batch(&scenario, &command.options, Path::new(&command.out), &mut |done, total, steps, secs| {
+        progress.update(done, total, steps, secs)
+    })?;
+    progress.finish();
+    crate::fsio::warn(&format!("{}: {}", command.out, summary.describe(&command.options, scenario.seed)));
+    Ok(())
 }
 
 #[cfg(test)]

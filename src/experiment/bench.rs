@@ -94,3 +94,8 @@ pub fn to_text(rows: &[BenchRow]) -> String {
     }
     out
 }
+
+/// `cll bench`: the measured conditions' speeds written to `out`.
+pub fn bench_command(episodes: u64, full: bool, out: &mut dyn std::io::Write) -> Result<()> {
+    crate::fsio::write_out(out, &to_text(&bench(episodes, full)?))
+}

@@ -33,7 +33,8 @@ pub fn run_lazily_in_order<J: Send, T: Send>(
     if let Some(threads) = threads {
         builder = builder.num_threads(threads);
     }
-    let pool = builder.build().map_err(|e| Error::Failed(format!("starting the workers: {e}")))?;
+    let pool =
+        builder.build().map_err(|e| Error::Workers { context: "starting the workers".into(), source: Box::new(e) })?;
     let (tx, rx) = mpsc::channel::<(usize, Result<T>)>();
     // The next job and its index, taken together so that jobs go out in order.
     let next = Mutex::new(jobs.enumerate());

@@ -8,6 +8,7 @@ pub mod check;
 pub mod curve;
 pub mod explain;
 pub mod figures;
+pub mod form;
 pub mod in_order;
 pub mod outcome;
 mod plot;
@@ -17,5 +18,6 @@ pub mod report;
 pub mod sweep;
 mod sweep_figure;
 
+pub use form::{ExplainFormat, Format, ReportFormat};
 pub use outcome::Outcome;
 pub use record::BatchRecord;

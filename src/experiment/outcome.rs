@@ -339,3 +339,23 @@ impl Outcome {
         out
     }
 }
+
+/// What `cll run` is asked for.
+#[derive(Clone, Debug)]
+pub struct RunOptions {
+    pub scenario: String,
+    pub overrides: crate::scenario::Overrides,
+    pub format: super::Format,
+}
+
+/// `cll run`: the scenario run to its end, its outcome written to `out`.
+pub fn run_command(options: &RunOptions, out: &mut dyn std::io::Write) -> crate::error::Result<()> {
+    let mut lab = Lab::open(&options.scenario, &options.overrides)?;
+    lab.run_to_end();
+    let outcome = Outcome::of(&lab);
+    let text = match options.format {
+        super::Format::Text => crate::text::printable(&outcome.to_text()),
+        super::Format::Json => crate::fsio::pretty_json(&outcome)?,
+    };
+    crate::fsio::write_out(out, &text)
+}

@@ -18,7 +18,7 @@ pub(super) const COLORS: [RGBColor; 5] = [
 pub(super) type Area<'a> = DrawingArea<SVGBackend<'a>, Shift>;
 
 pub(super) fn failed(e: impl std::fmt::Display) -> Error {
-    Error::Failed(format!("drawing a figure: {e}"))
+    Error::Draw(format!("drawing a figure: {e}"))
 }
 
 /// A tick label with as many decimals as the axis' span needs, and never `-0`.

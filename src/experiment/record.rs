@@ -15,6 +15,7 @@ use super::curve::CompactCurve;
 use super::outcome::Outcome;
 use crate::error::{Error, InputError, Result};
 use crate::lab::Lab;
+use crate::limits::Limits;
 use crate::named::Named;
 use crate::scenario::{LearnerKind, MemoryKind, Profile};
 
@@ -96,13 +97,19 @@ impl BatchRecord {
 
     /// The record as one line (without the newline), keys sorted.
     pub fn to_line(&self) -> Result<String> {
-        let encode = |e: serde_json::Error| Error::Failed(format!("encoding run {}: {e}", self.run));
-        let value = serde_json::to_value(self).map_err(encode)?;
-        serde_json::to_string(&value).map_err(encode)
+        let encode = || Error::encode(format!("encoding run {}", self.run));
+        let value = serde_json::to_value(self).map_err(encode())?;
+        serde_json::to_string(&value).map_err(encode())
     }
 
-    /// A line of a batch file, checked as the writer writes it; the message names the field.
+    /// A line of a batch file, checked as the writer writes it under the default limits; the
+    /// message names the field.
     pub fn from_line(line: &str) -> std::result::Result<Self, String> {
+        Self::from_line_within(line, &Limits::default())
+    }
+
+    /// [`from_line`](Self::from_line), its sizes checked against `limits`.
+    pub fn from_line_within(line: &str, limits: &Limits) -> std::result::Result<Self, String> {
         let mut de = serde_json::Deserializer::from_str(line);
         let record: Self = serde_path_to_error::deserialize(&mut de).map_err(|e| {
             let path = e.path().to_string();
@@ -111,13 +118,13 @@ impl BatchRecord {
             if path == "." { inner } else { format!("{path}: {inner}") }
         })?;
         de.end().map_err(|e| e.to_string())?;
-        record.check()?;
+        record.check(limits)?;
         Ok(record)
     }
 
     /// What a record must be beyond its shape: the schema, sizes within the limits, scores within
     /// their subtasks' ranges.
-    fn check(&self) -> std::result::Result<(), String> {
+    fn check(&self, limits: &Limits) -> std::result::Result<(), String> {
         if self.record != RECORD_SCHEMA {
             return Err(format!("record: is {:?}, not {RECORD_SCHEMA:?}", self.record));
         }
@@ -138,7 +145,7 @@ impl BatchRecord {
             return Err(format!("curve.episodes: is {}, but the layers ran {episodes}", self.curve.episodes));
         }
         let bytes = (self.curve.episodes as u64).saturating_mul(series.len() as u64).saturating_mul(8);
-        let limit = crate::limits::current().curve_bytes;
+        let limit = limits.curve_bytes;
         if bytes > limit {
             return Err(format!(
                 "curve.episodes: {} episodes of {} subtasks is over the {} MB of scores a run may record (--max-curve-mb)",
@@ -223,8 +230,9 @@ fn torn(text: &str) -> bool {
 
 /// Reads a batch file. Blank lines are passed over; a last line without its newline is a record
 /// if it is one, and left out if it is the start of one cut off while being written; any other
-/// line that is not a record is an error naming the file, the line and the field.
-pub fn read(path: &Path) -> Result<RecordFile> {
+/// line that is not a record is an error naming the file, the line and the field. Sizes are
+/// checked against `limits`.
+pub fn read(path: &Path, limits: &Limits) -> Result<RecordFile> {
     let file = path.display().to_string();
     let mut out = RecordFile::default();
     crate::fsio::each_line(path, |line| {
@@ -232,7 +240,7 @@ pub fn read(path: &Path) -> Result<RecordFile> {
             out.whole_bytes = line.end;
             return Ok(());
         }
-        match BatchRecord::from_line(&line.text) {
+        match BatchRecord::from_line_within(&line.text, limits) {
             Ok(record) => {
                 out.records.push((line.number, record));
                 out.whole_bytes = line.end;
@@ -266,10 +274,19 @@ pub enum Pick {
 /// scenario (the record's scenario, choices and run seed). A record not a run of its batch is
 /// refused ([`BatchRecord::is_run_of`]). A scenario file named relative to the folder the batch
 /// ran in is looked for there and beside the batch file. A scenario whose hash is not the
-/// record's (the file changed since) is refused with both hashes.
+/// record's (the file changed since) is refused with both hashes. The default limits apply.
 pub fn reopen(path: &Path, pick: Pick) -> Result<(crate::scenario::ValidScenario, BatchRecord)> {
+    reopen_within(path, pick, &Limits::default())
+}
+
+/// [`reopen`], the record and its scenario checked against `limits`.
+pub fn reopen_within(
+    path: &Path,
+    pick: Pick,
+    limits: &Limits,
+) -> Result<(crate::scenario::ValidScenario, BatchRecord)> {
     let file = crate::text::clean(&path.display().to_string());
-    let records = read(path)?.records;
+    let records = read(path, limits)?.records;
     if records.is_empty() {
         return Err(Error::Usage(format!("{file}: holds no batch record")));
     }
@@ -305,12 +322,17 @@ pub fn reopen(path: &Path, pick: Pick) -> Result<(crate::scenario::ValidScenario
             }
         }
     };
-    Ok((scenario_of(path, line, record)?, record.clone()))
+    Ok((scenario_of(path, line, record, limits)?, record.clone()))
 }
 
 /// The scenario that reopens `record` (on `line` of the batch file at `path`) exactly, with the
-/// checks [`reopen`] makes.
-pub fn scenario_of(path: &Path, line: usize, record: &BatchRecord) -> Result<crate::scenario::ValidScenario> {
+/// checks [`reopen`] makes, validated under `limits`.
+pub fn scenario_of(
+    path: &Path,
+    line: usize,
+    record: &BatchRecord,
+    limits: &Limits,
+) -> Result<crate::scenario::ValidScenario> {
     let file = crate::text::clean(&path.display().to_string());
     let p = &record.provenance;
     if !record.is_run_of(p.base_seed, p.runs) {
@@ -320,7 +342,8 @@ pub fn scenario_of(path: &Path, line: usize, record: &BatchRecord) -> Result<cra
             record.run, p.seed, p.base_seed
         )));
     }
-    let overrides = p.overrides.clone().seed(p.seed).learner(p.learner).memory(p.memory).profile(p.profile);
+    let overrides =
+        p.overrides.clone().seed(p.seed).learner(p.learner).memory(p.memory).profile(p.profile).limits(*limits);
     let scenario = crate::scenario::open(&scenario_near(&p.scenario, path), &overrides)?;
     if scenario.hash() != p.scenario_hash {
         return Err(Error::Usage(format!(
@@ -382,13 +405,19 @@ pub struct Sourced {
 
 /// Reads every record of the files, in file order ([`read`]). The same run of the same batch
 /// twice (two batches that wrote one file, a file given twice) is refused with both places, or
-/// with `dedupe` kept once (the first), the others said in the warnings returned.
+/// with `dedupe` kept once (the first), the others said in the warnings returned. The default
+/// limits apply.
 pub fn read_records(paths: &[String], dedupe: bool) -> Result<(Vec<Sourced>, Vec<String>)> {
+    read_records_within(paths, dedupe, &Limits::default())
+}
+
+/// [`read_records`], every record's sizes checked against `limits`.
+pub fn read_records_within(paths: &[String], dedupe: bool, limits: &Limits) -> Result<(Vec<Sourced>, Vec<String>)> {
     let mut out: Vec<Sourced> = Vec::new();
     let mut warnings = Vec::new();
     let mut seen: std::collections::BTreeMap<String, (String, usize)> = std::collections::BTreeMap::new();
     for path in paths {
-        let file = read(Path::new(path))?;
+        let file = read(Path::new(path), limits)?;
         if let Some(line) = file.torn_line {
             warnings.push(format!(
                 "{}:{line}: a record cut off while being written is left out (`cll batch --resume` completes it)",

@@ -18,7 +18,7 @@ use crate::ui::{Action, App, Budget};
 pub fn handout(lesson: Lesson, size: (u16, u16)) -> Result<String> {
     let mut bytes = Vec::new();
     handout_to(lesson, size, &mut bytes, "the handout")?;
-    String::from_utf8(bytes).map_err(|e| Error::Failed(format!("the handout is not UTF-8: {e}")))
+    String::from_utf8(bytes).map_err(Error::not_text("the handout is not UTF-8"))
 }
 
 /// The handout of `lesson` onto `out` (`name` names it in errors), each step's text and frame

@@ -220,7 +220,7 @@ pub fn run<W: Write>(
 /// The lab's state as `snapshot-json` writes it.
 fn state_json(name: &str, app: &App) -> Result<String> {
     let mut json = serde_json::to_string_pretty(&state::LabState::of(name, app))
-        .map_err(|e| Error::Failed(format!("cannot encode the state {name:?}: {e}")))?;
+        .map_err(Error::encode(format!("cannot encode the state {name:?}")))?;
     json.push('\n');
     Ok(json)
 }
@@ -243,7 +243,7 @@ fn expect(claim: &Claim, app: &App, path: &Path, line: usize, column: usize) -> 
         return Ok(());
     }
     let m = app.lead().moment();
-    Err(Error::Failed(format!(
+    Err(Error::CheckFailed(format!(
         "{}: line {line}, column {column}: expected {}, got {} (after episode {}, time step {})",
         path.display(),
         claim.text,
@@ -278,6 +278,8 @@ pub struct Outputs {
     pub cast: Option<PathBuf>,
     /// Existing files may be replaced (`--force`).
     pub replace: Replace,
+    /// What the session's runs may cost.
+    pub limits: crate::limits::Limits,
 }
 
 /// Reads and parses a script file.
@@ -289,7 +291,8 @@ pub fn load(path: &Path) -> Result<Script> {
 /// `cll replay`: runs the script at `path` and writes what `outputs` asks for. Every file it
 /// would write is checked first, so a refused one leaves nothing half done.
 pub fn replay_file(path: &Path, outputs: &Outputs, out: &mut impl Write) -> Result<()> {
-    let script = load(path)?;
+    let mut script = load(path)?;
+    script.overrides = script.overrides.clone().limits(outputs.limits);
     let size = outputs.size.unwrap_or(script.size);
     let cast_path = outputs.cast.as_deref();
     // No output may be the script or the scenario file it names, --force or not.

@@ -3,17 +3,24 @@
 
 use super::Overrides;
 use super::builtin::{BUILTINS, builtin, label_of};
-use super::validate::{ValidScenario, validate};
+use super::validate::{ValidScenario, validate, validate_within};
 use crate::error::InputError;
+use crate::limits::Limits;
 
 /// The one way a run's scenario is opened: a built-in name or a path, with the command line's
 /// (or a lesson's, or a script's) choices applied, validated as a whole.
 pub fn open(source: &str, overrides: &Overrides) -> Result<ValidScenario, InputError> {
-    load(source)?.with_overrides(overrides)
+    load_within(source, &overrides.limits.unwrap_or_default())?.with_overrides(overrides)
 }
 
-/// A scenario by built-in name or by path, validated.
+/// A scenario by built-in name or by path, validated under the default limits.
 pub fn load(source: &str) -> Result<ValidScenario, InputError> {
+    load_within(source, &Limits::default())
+}
+
+/// A scenario by built-in name or by path, validated under `limits`.
+pub fn load_within(source: &str, limits: &Limits) -> Result<ValidScenario, InputError> {
+    let parse = |text: &str, file: &str| validate_within(super::read::from_text(text, file)?, file, limits);
     if let Some(b) = builtin(source) {
         return parse(b.text, &label_of(source)).map(|s| s.named(source));
     }
@@ -43,4 +50,59 @@ pub fn listing() -> String {
 /// Parses and validates scenario text; `file` names it in errors.
 pub fn parse(text: &str, file: &str) -> Result<ValidScenario, InputError> {
     validate(super::read::from_text(text, file)?, file)
+}
+
+/// `cll scenarios [NAME]` and `cll scenarios import FILE.xml`: the listing, a built-in's text,
+/// or the config converted to scenario JSON (its notes on stderr), written to `out`.
+pub fn scenarios_command(
+    name: Option<&str>,
+    file: Option<&str>,
+    out: &mut dyn std::io::Write,
+) -> crate::error::Result<()> {
+    use crate::error::Error;
+    match (name, file) {
+        (Some("import"), Some(file)) => {
+            let imported = super::import::import_file(file)?;
+            for note in &imported.notes {
+                crate::fsio::warn(&format!("note: {note}"));
+            }
+            crate::fsio::write_out(out, &crate::fsio::pretty_json(&imported.scenario)?)
+        }
+        (Some("import"), None) => {
+            Err(Error::Usage("scenarios import: name the XML config to convert (cll scenarios import FILE.xml)".into()))
+        }
+        (_, Some(file)) => {
+            Err(Error::Usage(format!("unexpected argument {file:?}; only `cll scenarios import FILE.xml` takes two")))
+        }
+        (None, None) => crate::fsio::write_out(out, &listing()),
+        (Some(name), None) => match builtin(name) {
+            Some(b) => crate::fsio::write_out(out, b.text),
+            None => {
+                let names: Vec<&str> = BUILTINS.iter().map(|b| b.name).collect();
+                Err(Error::Usage(format!("no built-in scenario {name:?} (built-ins: {})", names.join(", "))))
+            }
+        },
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_limits_travel_with_the_choices_and_stay_with_the_scenario() {
+        let long = Overrides::default().episodes(1_000_000_000);
+        let refused = open("uav-quick", &long).unwrap_err().to_string();
+        assert!(refused.contains("--max-agent-steps raises it"), "{refused}");
+        let raised = Limits { curve_bytes: u64::MAX, agent_steps: u64::MAX, ..Limits::default() };
+        let valid = open("uav-quick", &long.clone().limits(raised)).unwrap();
+        assert_eq!(*valid.limits(), raised);
+        // What a run records of its choices leaves the limits out.
+        assert_eq!(valid.overrides().limits, None);
+        assert_eq!(*valid.clone().with_overrides(&Overrides::default().seed(3)).unwrap().limits(), raised);
+        let lowered = Limits { agent_steps: 1000, ..Limits::default() };
+        let refused = open("uav-quick", &Overrides::default().limits(lowered)).unwrap_err().to_string();
+        assert!(refused.contains("over the limit of 1000"), "{refused}");
+        assert_eq!(*load("uav-quick").unwrap().limits(), Limits::default());
+    }
 }

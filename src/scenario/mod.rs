@@ -17,11 +17,13 @@ use serde::{Deserialize, Serialize};
 use crate::learners::MutationDraw;
 
 pub use builtin::{BUILTINS, Builtin, builtin, label_of};
-pub use load::{listing, load, open, parse};
+pub use load::{listing, load, load_within, open, parse, scenarios_command};
 pub use profile::{OptionChoices, Options, Profile};
 pub use set::Setting;
 pub use uav::{CellConfig, PolicyRule, TaskConfig, TasksConfig, UavConfig, UavStartConfig, compile_policy};
-pub use validate::{MAX_BITS, MAX_EPISODES, MAX_LAYERS, MAX_SIDE, MAX_TIME_STEPS, MAX_UAVS, ValidScenario, validate};
+pub use validate::{
+    MAX_BITS, MAX_EPISODES, MAX_LAYERS, MAX_SIDE, MAX_TIME_STEPS, MAX_UAVS, ValidScenario, validate, validate_within,
+};
 
 /// Which learner trains the agents.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -193,6 +195,10 @@ pub struct Overrides {
     /// Fields set by their JSON path (`--set PATH=VALUE`), in order, after the choices above.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub set: Vec<Setting>,
+    /// What a run may cost ([`crate::limits::DEFAULT`] when `None`): the command's, kept by the
+    /// [`ValidScenario`] and never written with the choices.
+    #[serde(skip)]
+    pub limits: Option<crate::limits::Limits>,
 }
 
 /// A scenario as a user asks for it: a built-in name or a path, and the choices that replace
@@ -252,7 +258,18 @@ impl Overrides {
             episodes: later.episodes.or(self.episodes),
             profile: later.profile.or(self.profile),
             set: self.set.iter().chain(&later.set).cloned().collect(),
+            limits: later.limits.or(self.limits),
         }
+    }
+
+    pub fn limits(mut self, limits: impl Into<Option<crate::limits::Limits>>) -> Self {
+        self.limits = limits.into();
+        self
+    }
+
+    /// These choices under other limits: those that change a scenario, without what it may cost.
+    pub fn choices(&self) -> Overrides {
+        self.clone().limits(None)
     }
 
     pub fn set(mut self, settings: Vec<Setting>) -> Self {

@@ -7,6 +7,7 @@ use crate::domains::lotz;
 use crate::domains::uav::features::{ACTION_IDS, FEATURE_IDS, action_by_name};
 use crate::error::{InputError, Problem};
 use crate::ids::SubtaskId;
+use crate::limits::Limits;
 
 /// A scenario that passed every check, with what the checks found out: each layer's subtask
 /// as the domain numbers it. Only [`validate`] makes one.
@@ -17,6 +18,8 @@ pub struct ValidScenario {
     source: String,
     /// The choices applied over the file's own.
     overrides: Overrides,
+    /// The limits it was checked under, which its run's records are read under.
+    limits: Limits,
     layer_subtasks: Vec<SubtaskId>,
 }
 
@@ -38,6 +41,11 @@ impl ValidScenario {
     /// The choices applied over the file's own (the seed of a batch's run apart).
     pub fn overrides(&self) -> &Overrides {
         &self.overrides
+    }
+
+    /// The limits the scenario was checked under (its run's records are read under them).
+    pub fn limits(&self) -> &Limits {
+        &self.limits
     }
 
     /// Each layer's subtask, in training order.
@@ -63,11 +71,12 @@ impl ValidScenario {
         // Errors name the settings with the file, since either may be at fault.
         let label = super::set::label_with(&self.label(), &overrides.set);
         let source = self.source.clone();
-        let applied = self.overrides.then(overrides);
+        let limits = overrides.limits.unwrap_or(self.limits);
+        let applied = self.overrides.then(&overrides.choices());
         let flagged = self.scenario.with_overrides(overrides);
         let scenario =
             if overrides.set.is_empty() { flagged } else { super::set::apply(&flagged, &overrides.set, &label)? };
-        let mut valid = validate(scenario, &label)?.named(&source);
+        let mut valid = validate_within(scenario, &label, &limits)?.named(&source);
         valid.overrides = applied;
         Ok(valid)
     }
@@ -93,9 +102,14 @@ impl std::ops::Deref for ValidScenario {
     }
 }
 
-/// Checks `scenario`; `file` names it in errors (and is its source).
+/// Checks `scenario` under the default limits; `file` names it in errors (and is its source).
 pub fn validate(scenario: Scenario, file: &str) -> Result<ValidScenario, InputError> {
-    let problems = problems(&scenario);
+    validate_within(scenario, file, &Limits::default())
+}
+
+/// Checks `scenario`, its cost under `limits`; `file` names it in errors (and is its source).
+pub fn validate_within(scenario: Scenario, file: &str, limits: &Limits) -> Result<ValidScenario, InputError> {
+    let problems = problems(&scenario, limits);
     if !problems.is_empty() {
         return Err(InputError { file: file.to_string(), problems });
     }
@@ -108,7 +122,13 @@ pub fn validate(scenario: Scenario, file: &str) -> Result<ValidScenario, InputEr
             SubtaskId(u8::try_from(index).unwrap_or(u8::MAX))
         })
         .collect();
-    Ok(ValidScenario { scenario, source: file.to_string(), overrides: Overrides::default(), layer_subtasks })
+    Ok(ValidScenario {
+        scenario,
+        source: file.to_string(),
+        overrides: Overrides::default(),
+        limits: *limits,
+        layer_subtasks,
+    })
 }
 
 /// The subtasks a scenario's domain defines, in the domain's order.
@@ -127,7 +147,7 @@ pub const MAX_EPISODES: u64 = 1_000_000_000;
 pub const MAX_LAYERS: usize = 64;
 
 /// Every problem of the scenario, in file order.
-fn problems(scenario: &Scenario) -> Vec<Problem> {
+fn problems(scenario: &Scenario, limits: &Limits) -> Vec<Problem> {
     let mut out = Vec::new();
     let mut fail = |path: String, message: String| out.push(Problem { location: path, message });
 
@@ -193,7 +213,12 @@ fn problems(scenario: &Scenario) -> Vec<Problem> {
     }
     // A scenario's cost is judged only once its sizes are valid.
     if out.is_empty() {
-        cost_problems(&mut |location, message| out.push(Problem { location, message }), scenario, subtasks.len());
+        cost_problems(
+            &mut |location, message| out.push(Problem { location, message }),
+            scenario,
+            subtasks.len(),
+            limits,
+        );
     }
     out
 }
@@ -215,9 +240,8 @@ fn score_max(domain: &DomainConfig, subtask: &str) -> Option<f64> {
     }
 }
 
-/// What a run of the scenario would cost, against the limits in force (docs/limits.md).
-fn cost_problems(fail: &mut impl FnMut(String, String), scenario: &Scenario, subtasks: usize) {
-    let limits = crate::limits::current();
+/// What a run of the scenario would cost, against `limits` (docs/limits.md).
+fn cost_problems(fail: &mut impl FnMut(String, String), scenario: &Scenario, subtasks: usize, limits: &Limits) {
     let episodes: u64 = scenario.layers.iter().map(|l| l.episodes).sum();
     let curve = episodes.saturating_mul(subtasks as u64).saturating_mul(8);
     if curve > limits.curve_bytes {

@@ -91,7 +91,7 @@ fn ms(d: Duration) -> f64 {
 }
 
 fn failed(e: impl std::fmt::Display) -> Error {
-    Error::Failed(format!("drawing into the test backend: {e}"))
+    Error::Draw(format!("drawing into the test backend: {e}"))
 }
 
 /// A lab in the middle of a CLL run of `uav-paper`, mid-episode, with memories filled.
@@ -207,7 +207,7 @@ fn bench_from_and_history(size: (u16, u16)) -> Result<FromTimes> {
     let overrides =
         Overrides::default().seed(crate::rng::run_seed(base_seed, 0)).learner(crate::scenario::LearnerKind::Q);
     let mut labs = open_labs("uav-paper", &overrides, None)?;
-    let mut lab = labs.pop().ok_or_else(|| Error::Failed("uav-paper opened no run".into()))?;
+    let mut lab = labs.pop().ok_or_else(|| Error::Internal("uav-paper opened no run".into()))?;
     lab.navigate();
     lab.run_to_end();
     let dir = tempfile::tempdir().map_err(Error::io("a directory for the bench's batch file"))?;
@@ -240,7 +240,7 @@ fn bench_from_and_history(size: (u16, u16)) -> Result<FromTimes> {
             break;
         }
         if app.history_progress().is_none() || crate::interrupt::is_ending() {
-            return Err(Error::Failed("the pair history did not open".into()));
+            return Err(Error::Internal("the pair history did not open".into()));
         }
         app.update(Action::Tick);
     }
@@ -314,4 +314,10 @@ pub fn bench_ui(size: (u16, u16), frames: usize, keys: usize) -> Result<UiBench>
         from_first_frame_ms: ms(from.first_frame),
         from_explained_ms: ms(from.explained),
     })
+}
+
+/// `cll bench --ui`: a full frame at 160×48 over 200 frames, and the wait of 100 keys, written
+/// to `out`.
+pub fn bench_command(out: &mut dyn std::io::Write) -> Result<()> {
+    crate::fsio::write_out(out, &bench_ui((160, 48), 200, 100)?.to_text())
 }

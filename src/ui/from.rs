@@ -22,9 +22,10 @@ pub fn run_from(
     pick: Pick,
     event: Option<usize>,
     at: crate::experiment::explain::At,
+    limits: &crate::limits::Limits,
 ) -> Result<()> {
     hangup::watch();
-    let (mut app, run) = reopened(path, pick)?;
+    let (mut app, run) = reopened(path, pick, limits)?;
     let opening = event.map(|k| Opening { path: path.to_path_buf(), run, k, at });
     if opening.is_some() {
         app.update(Action::Jump(app.lead().setup().total_episodes()));

@@ -11,6 +11,7 @@ mod from;
 pub mod hangup;
 pub mod keymap;
 pub mod layout;
+mod open;
 pub mod render;
 pub mod terminal;
 pub mod theme;
@@ -28,6 +29,7 @@ pub use app::{App, Budget};
 pub use events::{Events, Request};
 pub use from::run_from;
 pub use layout::Panel;
+pub use open::{DEFAULT_SCENARIO, TuiOptions, open_tui};
 pub use view::ViewModel;
 
 use crate::error::{Error, Result};
@@ -201,7 +203,7 @@ pub fn open_from_telling(
     at: crate::experiment::explain::At,
     mut progress: impl FnMut(u64, u64),
 ) -> Result<App> {
-    let (mut app, run) = reopened(path, pick)?;
+    let (mut app, run) = reopened(path, pick, &crate::limits::Limits::default())?;
     if let Some(k) = event {
         let total = app.lead().setup().total_episodes();
         progress(0, total);
@@ -220,8 +222,8 @@ pub fn open_from_telling(
 }
 
 /// The lab on a batch's run at its start, paced by the clock, and the run's number.
-pub(crate) fn reopened(path: &std::path::Path, pick: Pick) -> Result<(App, u64)> {
-    let (scenario, record) = crate::experiment::record::reopen(path, pick)?;
+pub(crate) fn reopened(path: &std::path::Path, pick: Pick, limits: &crate::limits::Limits) -> Result<(App, u64)> {
+    let (scenario, record) = crate::experiment::record::reopen_within(path, pick, limits)?;
     Ok((App::new(vec![Lab::new(scenario)], Budget::Clock(app::SLICE)), record.run))
 }
 

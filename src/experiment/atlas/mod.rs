@@ -6,6 +6,8 @@
 //! states the subtask's evaluation visits and no event names are listed as never changed.
 
 mod checks;
+mod command;
+pub use command::{AtlasOptions, atlas_command};
 mod markdown;
 pub use markdown::{counted, open_command, optional};
 mod run;
@@ -41,6 +43,8 @@ pub struct Request {
     pub at: At,
     /// Worker threads (one per core when `None`).
     pub threads: Option<usize>,
+    /// What a run may cost: the records and their scenarios are checked against them.
+    pub limits: crate::limits::Limits,
 }
 
 /// The run in which a state mattered most: where restoring it alone gave back the largest share.
@@ -163,7 +167,7 @@ pub fn prepare(records: &[Sourced], request: &Request) -> Result<Prepared> {
     checks::same_condition(records)?;
     let scenarios = records
         .iter()
-        .map(|s| record::scenario_of(Path::new(&s.file), s.line, &s.record))
+        .map(|s| record::scenario_of(Path::new(&s.file), s.line, &s.record, &request.limits))
         .collect::<Result<Vec<_>>>()?;
     let probe =
         Lab::new(scenarios.first().cloned().ok_or_else(|| Error::Usage("no records in the files given".into()))?);
@@ -195,6 +199,7 @@ pub fn prepare(records: &[Sourced], request: &Request) -> Result<Prepared> {
         heading,
         scenario_hash: p.scenario_hash.clone(),
         threads: request.threads,
+        limits: request.limits,
     })
 }
 
@@ -220,11 +225,17 @@ pub struct Prepared {
     heading: Heading,
     scenario_hash: String,
     threads: Option<usize>,
+    limits: crate::limits::Limits,
 }
 
 impl Prepared {
     pub fn heading(&self) -> &Heading {
         &self.heading
+    }
+
+    /// The limits the records were checked under.
+    pub fn limits(&self) -> &crate::limits::Limits {
+        &self.limits
     }
 
     /// Runs every run again and gathers the atlas. `cancel` is looked at before each run: once
@@ -239,10 +250,10 @@ impl Prepared {
         let (mut found, mut steps) = (Vec::with_capacity(self.jobs.len()), 0u64);
         let work = |(i, source): &(usize, RunSource)| -> Result<run::RunFindings> {
             if cancel.load(Ordering::Relaxed) {
-                return Err(Error::Failed("the atlas was stopped before its end".into()));
+                return Err(Error::Stopped("the atlas was stopped before its end".into()));
             }
             let scenario =
-                self.scenarios.get(*i).cloned().ok_or_else(|| Error::Failed("a run without its scenario".into()))?;
+                self.scenarios.get(*i).cloned().ok_or_else(|| Error::Internal("a run without its scenario".into()))?;
             run::findings(Lab::new(scenario), source.clone(), &self.selection)
         };
         crate::experiment::in_order::run_in_order(&self.jobs, self.threads, work, |_, f| {

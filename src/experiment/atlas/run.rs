@@ -79,7 +79,7 @@ pub(super) struct RunFindings {
 pub(super) fn findings(mut lab: Lab, source: RunSource, selection: &Selection) -> Result<RunFindings> {
     let stopped = || match crate::interrupt::ending() {
         Some(signal) => Error::Signal(signal),
-        None => Error::Failed(format!("{}:{}: run {} could not be replayed", source.file, source.line, source.run)),
+        None => Error::Internal(format!("{}:{}: run {} could not be replayed", source.file, source.line, source.run)),
     };
     lab.navigate();
     lab.run_to_end();

@@ -9,12 +9,14 @@
 //! - `forgetting`: the forgetting metrics of a table of per-episode averages, printed like the
 //!   reference's "AVG X" / "STD X" lines, so that its `Avg` sheet can be checked against them.
 
+mod command;
 mod forgetting;
 mod policies;
 mod reference;
 
 use crate::metrics::MeanSd;
 
+pub use command::{ForgettingOptions, ReferenceOptions, forgetting_command, policies_command, reference_command};
 pub use forgetting::{ForgettingCheck, forgetting_of};
 pub use policies::{POLICY_BOUND, check_policies, hand_policies, policies_verdict};
 pub use reference::{ForgettingComparison, REFERENCE_BOUND, ReferenceCheck, check_reference, forgetting_to_text};

@@ -132,7 +132,7 @@ pub fn check_policies(episodes: u64, seed: u64) -> Result<Vec<Comparison>> {
 pub fn policies_verdict(rows: &[Comparison]) -> Result<()> {
     let outside = rows.iter().filter(|r| r.z.abs() > POLICY_BOUND).count();
     if outside > 0 {
-        return Err(Error::Failed(format!("{outside} hand-policy means differ from the reference by over 3 SE")));
+        return Err(Error::CheckFailed(format!("{outside} hand-policy means differ from the reference by over 3 SE")));
     }
     Ok(())
 }

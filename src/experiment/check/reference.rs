@@ -285,7 +285,7 @@ impl ReferenceCheck {
             self.forgetting.iter().filter(|f| f.z.is_some_and(|z| z.abs() > REFERENCE_BOUND)).count();
         let refuel_ok = self.ql_refuel_zero_after_takeoff.iter().all(|(_, zero)| *zero);
         if outside > 0 || forgetting_outside > 0 || !refuel_ok {
-            return Err(Error::Failed(format!(
+            return Err(Error::CheckFailed(format!(
                 "{outside} layer-end means and {forgetting_outside} MFM Even means outside |z| <= 3.5; \
                  Q-learning refuel zero after take-off: {refuel_ok}"
             )));

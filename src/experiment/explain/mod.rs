@@ -9,12 +9,14 @@
 //! work for it.
 
 mod attribute;
+mod command;
 mod history;
 mod markdown;
 
 use serde::Serialize;
 
 pub use attribute::{RestoredPair, Visits, explain_event, explain_event_at_row, explain_events};
+pub use command::{ExplainOptions, explain_command};
 pub use history::{HistoryReplay, LayerEndValue, LongTermValue, Pair, PairChange, PairHistory, Progress, pair_history};
 
 use crate::ids::StateId;

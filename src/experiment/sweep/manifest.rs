@@ -115,8 +115,7 @@ impl Manifest {
 
     /// The manifest as written: indented JSON with a final newline.
     pub fn to_text(&self) -> Result<String> {
-        let mut text = serde_json::to_string_pretty(self)
-            .map_err(|e| Error::Failed(format!("cannot encode the manifest: {e}")))?;
+        let mut text = serde_json::to_string_pretty(self).map_err(Error::encode("cannot encode the manifest"))?;
         text.push('\n');
         Ok(text)
     }

@@ -71,14 +71,14 @@ impl Sweep {
                 || !request.beside.is_empty()
                 || request.runs.is_some()
                 || request.out.is_some()
-                || request.overrides != Overrides::default();
+                || request.overrides.choices() != Overrides::default();
             if extra {
                 return Err(Error::Usage(format!(
                     "{}: is a sweep folder; its manifest gives the scenario, grid, runs and options (give only --shard, --jobs, --resume or --slurm)",
                     crate::text::clean(&request.target)
                 )));
             }
-            return Self::open(dir);
+            return Self::open(dir, &request.overrides.limits.unwrap_or_default());
         }
         let missing: Vec<&str> = [
             ("--grid or --point", request.grid.is_empty() && request.beside.is_empty()),
@@ -115,7 +115,7 @@ impl Sweep {
         let grid = points(axes, beside).map_err(Error::Usage)?;
         let width = grid.len().to_string().len();
         // The scenario is read once; each point is its settings on top of it.
-        let base = scenario::load(source)?;
+        let base = scenario::load_within(source, &overrides.limits.unwrap_or_default())?;
         let mut scenarios = Vec::with_capacity(grid.len());
         let mut entries: Vec<Point> = Vec::with_capacity(grid.len());
         let mut seen: HashMap<String, usize> = HashMap::with_capacity(grid.len());
@@ -142,7 +142,7 @@ impl Sweep {
             scenario: source.to_string(),
             runs,
             base_seed,
-            overrides: overrides.clone(),
+            overrides: overrides.choices(),
             grid: axes.to_vec(),
             beside: beside.to_vec(),
             points: entries,
@@ -152,14 +152,15 @@ impl Sweep {
     }
 
     /// The sweep of a folder, as its manifest says; a point whose scenario no longer has the
-    /// manifest's hash (the scenario file changed) is refused.
-    pub fn open(dir: &Path) -> Result<Self> {
+    /// manifest's hash (the scenario file changed) is refused. Every point is checked against
+    /// `limits`.
+    pub fn open(dir: &Path, limits: &crate::limits::Limits) -> Result<Self> {
         let manifest = Manifest::read(&dir.join(MANIFEST))?;
-        let base = scenario::load(&manifest.scenario)?;
+        let base = scenario::load_within(&manifest.scenario, limits)?;
         let mut scenarios = Vec::with_capacity(manifest.points.len());
         for point in &manifest.points {
             let set = Overrides::default().set(point.set.clone());
-            let valid = base.clone().with_overrides(&manifest.overrides.then(&set))?;
+            let valid = base.clone().with_overrides(&manifest.overrides.then(&set).limits(*limits))?;
             if valid.hash() != point.scenario_hash {
                 return Err(Error::Usage(format!(
                     "{}: point {}: its scenario has changed since the sweep began (hash then {}, now {})",
@@ -192,4 +193,62 @@ impl Sweep {
         crate::fsio::make_dir(&self.dir)?;
         self.manifest.write_new(&self.dir.join(MANIFEST))
     }
+}
+
+/// What `cll sweep` is asked for: the sweep, and whether to run it, print its table or print
+/// its Slurm script.
+#[derive(Clone, Debug)]
+pub struct SweepCommand {
+    pub request: Request,
+    pub running: crate::experiment::batch::Running,
+    /// Print the table of the runs in the folder instead of running.
+    pub table: bool,
+    /// The table's form.
+    pub format: crate::experiment::ExplainFormat,
+    /// Write the manifest and print a Slurm job-array script instead of running.
+    pub slurm: bool,
+    /// The script's array tasks (default one per grid point).
+    pub array_size: Option<u64>,
+}
+
+/// `cll sweep`: the sweep run (progress and a summary line on stderr), or its table or its
+/// Slurm script written to `out`.
+pub fn sweep_command(command: &SweepCommand, out: &mut dyn std::io::Write) -> Result<()> {
+    let plan = Sweep::resolve(&command.request)?;
+    if command.table {
+        let table = sweep_table(&plan)?;
+        return crate::fsio::write_out(
+            out,
+            &match command.format {
+                crate::experiment::ExplainFormat::Md => table.to_markdown(plan.manifest.runs),
+                crate::experiment::ExplainFormat::Json => crate::fsio::pretty_json(&table)?,
+            },
+        );
+    }
+    if command.slurm {
+        // The script first: a sweep it cannot be written for leaves nothing behind.
+        let script = slurm_script(&plan, command.array_size)?;
+        plan.write_manifest()?;
+        return crate::fsio::write_out(out, &script);
+    }
+    let mut progress = crate::experiment::progress::Reporter::new(&format!("sweep {}", plan.dir.display()));
+    let summary =
+        run_sweep(&plan, &command.running, &mut |done, total, steps, secs| progress.update(done, total, steps, secs))?;
+    progress.finish();
+    crate::fsio::warn(&format!("{}: {}", plan.dir.display(), summary.describe(&command.running)));
+    Ok(())
+}
+
+/// The batch files `files` name: a sweep's folder stands for its point files and shard files.
+pub fn expand_folders(files: &[String]) -> Result<Vec<String>> {
+    let mut expanded = Vec::new();
+    for f in files {
+        let dir = Path::new(f);
+        if dir.join(MANIFEST).is_file() {
+            expanded.extend(batch_files(dir)?);
+        } else {
+            expanded.push(f.clone());
+        }
+    }
+    Ok(expanded)
 }

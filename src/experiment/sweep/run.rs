@@ -131,7 +131,7 @@ pub fn run_sweep(sweep: &Sweep, options: &batch::Running, progress: &mut Progres
         in_order::run_lazily_in_order(jobs, most, options.jobs, work, |_, (ks, lines, steps)| {
             for (k, line) in ks.into_iter().zip(lines) {
                 let Some(writer) = writers.get_mut(&k) else {
-                    return Err(Error::Failed(format!("point {}: its file was not opened", k + 1)));
+                    return Err(Error::Internal(format!("point {}: its file was not opened", k + 1)));
                 };
                 batch::append_line(writer, &paths[k], &line)?;
                 summary.written += 1;

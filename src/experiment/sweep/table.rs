@@ -84,7 +84,8 @@ fn point_records(sweep: &Sweep, names: &BTreeSet<String>, k: usize) -> Result<Ve
     let mut by_run: BTreeMap<u64, (String, BatchRecord)> = BTreeMap::new();
     for path in files.iter().filter(|p| p.is_file()) {
         let file = crate::text::clean(&path.display().to_string());
-        for (line, r) in record::read(path)?.records {
+        let limits = sweep.scenarios.get(k).map_or_else(Default::default, |s| *s.limits());
+        for (line, r) in record::read(path, &limits)?.records {
             if r.provenance.scenario_hash != point.scenario_hash {
                 return Err(Error::Usage(format!(
                     "{file}: line {line}: is not a record of this point (another scenario hash)"

@@ -27,6 +27,8 @@ pub enum BootstrapMethod {
     Bca,
 }
 
+crate::named!(BootstrapMethod, "bootstrap method", BootstrapMethod::Bca => "bca", BootstrapMethod::Percentile => "percentile");
+
 /// A statistic on the data, on each resample, and on each jackknife sample (one list of those per
 /// sample whose values are left out in turn; one list for pairs).
 struct Resampled {

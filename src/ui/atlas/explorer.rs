@@ -69,12 +69,15 @@ pub struct Explorer {
     /// The run last opened, kept when Backspace came back, and what it was opened for.
     last: Option<(Opened, App)>,
     budget: Budget,
+    /// The limits the records were read under, which a run opened is read under too.
+    limits: crate::limits::Limits,
 }
 
 impl Explorer {
     /// The atlas of `prepared` built on a worker thread, its runs opened with `budget`.
     pub fn start(prepared: Prepared, budget: Budget) -> Result<Self> {
         let mut explorer = Self::new(prepared.heading().clone(), budget);
+        explorer.limits = *prepared.limits();
         let cancel = Arc::new(AtomicBool::new(false));
         let (tell, news) = mpsc::channel();
         let stop = Arc::clone(&cancel);
@@ -91,7 +94,7 @@ impl Explorer {
                     Err(e) => AtlasAction::Failed(e.to_string()),
                 });
             })
-            .map_err(|e| Error::Failed(format!("starting the atlas' worker: {e}")))?;
+            .map_err(|e| Error::Workers { context: "starting the atlas' worker".into(), source: Box::new(e) })?;
         explorer.worker = Some(Worker { cancel, news });
         Ok(explorer)
     }
@@ -112,6 +115,7 @@ impl Explorer {
             shown: None,
             last: None,
             budget,
+            limits: crate::limits::Limits::default(),
         }
     }
 
@@ -267,7 +271,7 @@ impl Explorer {
             return;
         }
         let path = PathBuf::from(&m.source.file);
-        match crate::ui::reopened(&path, Pick::Line(m.source.line)) {
+        match crate::ui::reopened(&path, Pick::Line(m.source.line), &self.limits) {
             Err(e) => self.screen.update(AtlasAction::OpenFailed(format!("cannot open the run: {e}"))),
             Ok((app, run)) => {
                 let mut app = app.with_budget(self.budget).with_color(self.screen.color());
@@ -371,7 +375,7 @@ where
 pub fn run_atlas(files: &[String], request: &atlas::Request, dedupe: bool) -> Result<()> {
     use std::io::Write;
     crate::ui::hangup::watch();
-    let (records, warnings) = crate::experiment::record::read_records(files, dedupe)?;
+    let (records, warnings) = crate::experiment::record::read_records_within(files, dedupe, &request.limits)?;
     for warning in warnings {
         let _ = writeln!(std::io::stderr(), "warning: {warning}");
     }

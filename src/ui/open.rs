@@ -1,14 +1,24 @@
-//! `cll tui`'s options that open a batch's run, or the forgetting atlas of its runs: which
-//! combinations are refused, and where each goes.
+//! What `cll tui` opens: the lab on a scenario, a batch's run, or the forgetting atlas of its
+//! runs; which combinations of its options are refused, and where each goes.
 
 use std::path::Path;
 
 use crate::error::{Error, Result};
 use crate::experiment::atlas;
 use crate::experiment::record::Pick;
+use crate::scenario::Overrides;
 
-/// The options of `cll tui` that open a batch's run or its atlas.
-pub struct TuiChoices {
+/// The scenario the lab opens when none is named.
+pub const DEFAULT_SCENARIO: &str = "uav-quick";
+
+/// What `cll tui` (or `cll` without a command) is asked for.
+#[derive(Clone, Debug, Default)]
+pub struct TuiOptions {
+    /// The scenario to open ([`DEFAULT_SCENARIO`] when `None`), with `overrides` and `memory`.
+    pub scenario: Option<String>,
+    pub overrides: Overrides,
+    pub memory: Option<super::MemoryChoice>,
+    /// Batch files: one's run (`run` or `line`), or the atlas of their runs.
     pub from: Vec<String>,
     pub run: Option<u64>,
     pub line: Option<u64>,
@@ -19,9 +29,21 @@ pub struct TuiChoices {
     pub dedupe: bool,
 }
 
-impl TuiChoices {
+/// Opens what the options name in the terminal, until the user quits.
+pub fn open_tui(options: TuiOptions) -> Result<()> {
+    if !options.from.is_empty() {
+        options.open_from()
+    } else if !options.is_bare() {
+        options.refused_without_from()
+    } else {
+        let scenario = options.scenario.as_deref().unwrap_or(DEFAULT_SCENARIO);
+        super::run_lab(scenario, &options.overrides, options.memory)
+    }
+}
+
+impl TuiOptions {
     /// None of the options that need --from.
-    pub fn is_bare(&self) -> bool {
+    fn is_bare(&self) -> bool {
         self.run.is_none()
             && self.line.is_none()
             && self.event.is_none()
@@ -31,7 +53,7 @@ impl TuiChoices {
             && !self.dedupe
     }
 
-    pub fn refused_without_from(&self) -> Result<()> {
+    fn refused_without_from(&self) -> Result<()> {
         Err(Error::Usage(if self.run.is_some() || self.line.is_some() || self.event.is_some() {
             "--run, --line and --event open a run of a batch file: give it with --from FILE".into()
         } else {
@@ -41,7 +63,7 @@ impl TuiChoices {
     }
 
     /// A run of --from (with --run or --line), else the atlas of every run of the files.
-    pub fn open(self) -> Result<()> {
+    fn open_from(self) -> Result<()> {
         let at = self.at.unwrap_or(crate::experiment::explain::At::Lowest);
         let pick = match (self.run, self.line) {
             (Some(run), _) => Some(Pick::Run(run)),
@@ -55,8 +77,9 @@ impl TuiChoices {
                         .into(),
                 ));
             }
-            let request = atlas::Request { subtask: self.subtask, layer: self.layer, at, threads: None };
-            return crate::ui::atlas::run_atlas(&self.from, &request, self.dedupe);
+            let limits = self.overrides.limits.unwrap_or_default();
+            let request = atlas::Request { subtask: self.subtask, layer: self.layer, at, threads: None, limits };
+            return super::atlas::run_atlas(&self.from, &request, self.dedupe);
         };
         if self.subtask.is_some() || self.layer.is_some() || self.dedupe {
             return Err(Error::Usage(
@@ -68,7 +91,9 @@ impl TuiChoices {
             return Err(Error::Usage("--at explains the event --event K opens: give --event with it".into()));
         }
         match self.from.as_slice() {
-            [file] => crate::ui::run_from(Path::new(file), pick, self.event, at),
+            [file] => {
+                super::run_from(Path::new(file), pick, self.event, at, &self.overrides.limits.unwrap_or_default())
+            }
             files => Err(Error::Usage(format!(
                 "--run and --line open a run of one batch file, and --from names {} (without --run or --line, --from FILE… opens the atlas of their runs)",
                 files.len()

@@ -137,6 +137,11 @@ pub struct ClaimError {
     pub message: String,
 }
 
+/// Why a claim cannot be measured on a run, or the runs it reads cannot be planned.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("{0}")]
+pub struct Unmeasurable(pub String);
+
 /// Every quantity's form, for messages.
 pub const QUANTITIES: &str = "SUBTASK, best.SUBTASK, end:LAYER:SUBTASK, episode, layer, ltm-size, reintroductions, events, \
      action:AGENT:STATE, prior-draws, prior-changes, trained-steps, prior-rate, prior-change-rate, eq1, eq2 \
@@ -277,7 +282,7 @@ impl Claim {
     }
 
     /// Whether the claim can be measured on `lab`: its subtask, agent and state exist.
-    pub fn check_against(&self, lab: &Lab) -> Result<(), String> {
+    pub fn check_against(&self, lab: &Lab) -> Result<(), Unmeasurable> {
         self.terms().iter().try_for_each(|t| check_quantity(&t.quantity, lab))
     }
 

@@ -154,5 +154,18 @@ impl Error {
 
 pub type Result<T, E = Error> = std::result::Result<T, E>;
 
+/// Text that does not parse as the value it should be (an option's argument, a setting, a
+/// grid axis): what was expected, and what came.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("{0}")]
+pub struct BadValue(pub String);
+
+impl From<BadValue> for Error {
+    /// A value the user wrote: their input.
+    fn from(bad: BadValue) -> Self {
+        Self::Usage(bad.0)
+    }
+}
+
 /// The context of a failed write to stdout, the command's output stream.
 pub const OUTPUT: &str = "writing the output";

@@ -264,7 +264,7 @@ pub fn parse_within(text: &str, file: &str, limits: &Limits) -> Result<Lesson> {
         for (j, text) in step.expect.iter().enumerate() {
             let at = format!("steps[{i}].expect[{j}]");
             let claim = parse_claim(text).map_err(|m| problem(file, &at, m))?;
-            Runs::check(&claim, &run, request).map_err(|m| problem(file, &at, m))?;
+            Runs::check(&claim, &run, request).map_err(|m| problem(file, &at, m.to_string()))?;
         }
         let layers = run.setup().layers.len();
         match &step.when {
@@ -339,7 +339,7 @@ fn plan(lesson: &Lesson, file: &str) -> Result<Runs> {
             let at = format!("steps[{i}].expect[{j}]");
             let mut added = Vec::new();
             for term in claim.terms().iter().filter(|t| !t.pick.is_on_screen(on_screen.memory, on_screen.learner)) {
-                added.push(runs.plan(request, term).map_err(|m| problem(file, &at, m))?);
+                added.push(runs.plan(request, term).map_err(|m| problem(file, &at, m.to_string()))?);
             }
             total = added.iter().fold(total, |sum, a| sum.saturating_add(a.agent_steps()));
             if total > limit {

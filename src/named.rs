@@ -13,17 +13,27 @@ pub trait Named: Copy + PartialEq + Sized + 'static {
     fn name(self) -> &'static str;
 
     /// The value of a name; the error lists the allowed names.
-    fn from_name(text: &str) -> Result<Self, String> {
-        Self::ALL
-            .iter()
-            .copied()
-            .find(|v| v.name() == text)
-            .ok_or_else(|| format!("unknown {} {text:?}; allowed: {}", Self::WHAT, Self::names().join(", ")))
+    fn from_name(text: &str) -> Result<Self, UnknownName> {
+        Self::ALL.iter().copied().find(|v| v.name() == text).ok_or_else(|| UnknownName {
+            what: Self::WHAT,
+            text: text.to_string(),
+            allowed: Self::names(),
+        })
     }
 
     fn names() -> Vec<&'static str> {
         Self::ALL.iter().map(|v| v.name()).collect()
     }
+}
+
+/// A name that is none of a closed set's.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("unknown {what} {text:?}; allowed: {}", allowed.join(", "))]
+pub struct UnknownName {
+    /// What the values are (`learner`).
+    pub what: &'static str,
+    pub text: String,
+    pub allowed: Vec<&'static str>,
 }
 
 /// Implements [`Named`], `Display` and `FromStr` for a fieldless enum: `named!(Kind, "kind",
@@ -49,9 +59,9 @@ macro_rules! named {
         }
 
         impl std::str::FromStr for $ty {
-            type Err = String;
+            type Err = $crate::named::UnknownName;
 
-            fn from_str(text: &str) -> Result<Self, String> {
+            fn from_str(text: &str) -> Result<Self, $crate::named::UnknownName> {
                 <$ty as $crate::named::Named>::from_name(text)
             }
         }
@@ -76,6 +86,9 @@ mod tests {
         }
         assert_eq!("dark".parse::<Shade>(), Ok(Shade::Dark));
         assert_eq!(Shade::Light.to_string(), "light");
-        assert_eq!(Shade::from_name("grey"), Err("unknown shade \"grey\"; allowed: light, dark".to_string()));
+        assert_eq!(
+            Shade::from_name("grey").map_err(|e| e.to_string()),
+            Err("unknown shade \"grey\"; allowed: light, dark".to_string())
+        );
     }
 }

@@ -61,12 +61,26 @@ pub enum Shell {
     Directive,
 }
 
+/// Why a text cannot be written into a generated script.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum Unscriptable {
+    #[error("holds the character {0:?}, which a generated script cannot carry safely")]
+    Character(char),
+    #[error("holds the word \"packjob\", which sbatch blanks out of a #SBATCH line")]
+    Packjob,
+    #[error("is empty")]
+    Empty,
+    /// In a Slurm file name pattern (`--output`), a backslash turns every expansion off.
+    #[error("holds a backslash, which turns off Slurm's file name patterns (%A, %a, %j)")]
+    Backslash,
+}
+
 /// `text` written for `place` in a generated script, or why it cannot be. A control character
 /// (a newline ends a comment or a directive) or a bidirectional override (which makes the
 /// script read otherwise than it runs) is refused everywhere.
-pub fn shell(text: &str, place: Shell) -> Result<String, String> {
+pub fn shell(text: &str, place: Shell) -> Result<String, Unscriptable> {
     if let Some(c) = text.chars().find(|&c| unsafe_to_print(c)) {
-        return Err(format!("holds the character {c:?}, which a generated script cannot carry safely"));
+        return Err(Unscriptable::Character(c));
     }
     match place {
         Shell::Word => Ok(shell_word(text)),
@@ -79,12 +93,12 @@ pub fn shell(text: &str, place: Shell) -> Result<String, String> {
 /// backslash before a space would end the word), every ASCII character but a letter, a digit,
 /// a space or one of `-_./=:,%@+` escaped with a backslash (a `#` even in quotes ends an old
 /// sbatch's line).
-fn directive(text: &str) -> Result<String, String> {
+fn directive(text: &str) -> Result<String, Unscriptable> {
     if text.to_ascii_lowercase().contains("packjob") {
-        return Err("holds the word \"packjob\", which sbatch blanks out of a #SBATCH line".into());
+        return Err(Unscriptable::Packjob);
     }
     if text.is_empty() {
-        return Err("is empty".into());
+        return Err(Unscriptable::Empty);
     }
     let plain = |c: char| c.is_ascii_alphanumeric() || "-_./=:,%@+".contains(c) || !c.is_ascii();
     if text.chars().all(plain) {
@@ -135,10 +149,11 @@ mod tests {
         assert_eq!(shell("--output=d/x-%A.log", Shell::Directive).unwrap(), "--output=d/x-%A.log");
         assert_eq!(shell("--output=a b#'\"$", Shell::Directive).unwrap(), "\"--output=a b\\#\\'\\\"\\$\"");
         for place in [Shell::Word, Shell::Comment, Shell::Directive] {
-            assert!(shell("a\nb", place).unwrap_err().contains("'\\n'"));
+            assert_eq!(shell("a\nb", place), Err(Unscriptable::Character('\n')));
+            assert!(shell("a\nb", place).unwrap_err().to_string().contains("'\\n'"));
             assert!(shell("a\u{202e}b", place).is_err());
         }
-        assert!(shell("my packjob", Shell::Directive).unwrap_err().contains("packjob"));
+        assert_eq!(shell("my packjob", Shell::Directive), Err(Unscriptable::Packjob));
     }
 
     #[test]

@@ -127,7 +127,7 @@ fn a_batch_records_its_settings_and_resume_holds_to_them() {
         cll_lab::experiment::record::reopen(std::path::Path::new(out), cll_lab::experiment::record::Pick::Run(2))
             .unwrap();
     assert_eq!(scenario.ea.mutation_rate, 0.5);
-    assert_eq!(scenario.hash(), record.provenance.scenario_hash);
+    assert_eq!(scenario.hash(), record.provenance.run.scenario_hash);
     assert!(record.rerun_command().ends_with("--episodes 5 --set ea.mutation_rate=0.5"), "{}", record.rerun_command());
     // explain takes settings too, checked the same way.
     let (code, _, stderr) = cll(&["explain", "lotz-8", "--episodes", "5", "--set", "layers.9.episodes=1"]);

@@ -1,12 +1,12 @@
 //! What each quantity of a claim measures on a run, and whether a run can measure it.
 
-use super::Quantity;
+use super::{Quantity, Unmeasurable};
 use crate::lab::Lab;
 use crate::metrics::ForgettingEvent;
 use crate::scenario::LearnerKind;
 
 /// Whether `quantity` can be measured on `lab`.
-pub(super) fn check_quantity(quantity: &Quantity, lab: &Lab) -> Result<(), String> {
+pub(super) fn check_quantity(quantity: &Quantity, lab: &Lab) -> Result<(), Unmeasurable> {
     let snap = lab.snapshot();
     let ea = lab.setup().learner() == LearnerKind::Ea;
     match quantity {
@@ -18,22 +18,31 @@ pub(super) fn check_quantity(quantity: &Quantity, lab: &Lab) -> Result<(), Strin
         | Quantity::Eq2
             if !ea =>
         {
-            Err("prior draws and the equations read the (1+1) EA's mutations; this run learns by Q-learning".into())
+            Err(Unmeasurable(
+                "prior draws and the equations read the (1+1) EA's mutations; this run learns by Q-learning".into(),
+            ))
         }
         Quantity::Score(id) | Quantity::Best(id) | Quantity::LayerEnd { subtask: id, .. }
             if snap.info.subtask(id).is_none() =>
         {
-            Err(format!("unknown subtask {id:?}; allowed: {}", snap.info.subtask_ids().join(", ")))
+            Err(Unmeasurable(format!("unknown subtask {id:?}; allowed: {}", snap.info.subtask_ids().join(", "))))
         }
-        Quantity::LayerEnd { layer, .. } if *layer > lab.setup().layers.len() => {
-            Err(format!("layer {layer} does not exist; the run has layers 1 to {}", lab.setup().layers.len()))
-        }
+        Quantity::LayerEnd { layer, .. } if *layer > lab.setup().layers.len() => Err(Unmeasurable(format!(
+            "layer {layer} does not exist; the run has layers 1 to {}",
+            lab.setup().layers.len()
+        ))),
         Quantity::Action { agent, state } => {
             let (agents, states) = (snap.info.agents(), snap.info.states);
             if *agent >= agents {
-                Err(format!("agent {agent} does not exist; the run has agents 0 to {}", agents.saturating_sub(1)))
+                Err(Unmeasurable(format!(
+                    "agent {agent} does not exist; the run has agents 0 to {}",
+                    agents.saturating_sub(1)
+                )))
             } else if usize::from(*state) >= states {
-                Err(format!("state {state} does not exist; the run has states 0 to {}", states.saturating_sub(1)))
+                Err(Unmeasurable(format!(
+                    "state {state} does not exist; the run has states 0 to {}",
+                    states.saturating_sub(1)
+                )))
             } else {
                 Ok(())
             }

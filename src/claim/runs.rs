@@ -9,7 +9,7 @@
 
 use std::collections::BTreeMap;
 
-use super::{Claim, Pick, Quantity, Term, Verdict, measure};
+use super::{Claim, Pick, Quantity, Term, Unmeasurable, Verdict, measure};
 use crate::lab::Lab;
 use crate::metrics::ForgettingEvent;
 use crate::metrics::events::EventFinder;
@@ -116,13 +116,14 @@ impl Runs {
 
     /// Plans the runs `term` reads on top of `base` (none is run): what they add to the lesson's
     /// cost, or why they cannot be planned (a run that does not open, more than [`MAX_RUNS`]).
-    pub fn plan(&mut self, base: &Request, term: &Term) -> Result<Added, String> {
+    pub fn plan(&mut self, base: &Request, term: &Term) -> Result<Added, Unmeasurable> {
         let (key, request, seeds) = group_of(base, &term.pick);
         let group = self.group(key, request);
         let (each, scenario) = match &group.cost {
             Some(cost) => cost.clone(),
             None => {
-                let valid = group.request.open().map_err(|e| format!("the run it names does not open: {e}"))?;
+                let valid =
+                    group.request.open().map_err(|e| Unmeasurable(format!("the run it names does not open: {e}")))?;
                 let cost = (valid.agent_steps(), valid.label());
                 group.cost = Some(cost.clone());
                 cost
@@ -140,10 +141,10 @@ impl Runs {
         }
         self.count += runs;
         if self.count > MAX_RUNS {
-            return Err(format!(
+            return Err(Unmeasurable(format!(
                 "the lesson's claims would read {} runs or more (each seed of seeds:FROM-TO is one), over the {MAX_RUNS} a lesson may read",
                 self.count
-            ));
+            )));
         }
         Ok(Added { runs: runs as u64, each, scenario })
     }
@@ -194,7 +195,7 @@ impl Runs {
     }
 
     /// Whether every run `claim` names on top of `base` opens and can measure it.
-    pub fn check(claim: &Claim, lab: &Lab, base: &Request) -> std::result::Result<(), String> {
+    pub fn check(claim: &Claim, lab: &Lab, base: &Request) -> std::result::Result<(), Unmeasurable> {
         let (memory, learner) = (lab.setup().memory(), lab.setup().learner());
         for term in claim.terms() {
             let one = Claim { pick: Pick::default(), other: None, quantity: term.quantity.clone(), ..claim.clone() };
@@ -204,7 +205,7 @@ impl Runs {
             }
             // One run of the pick is enough to know its subtasks, agents and states.
             let Some(request) = requests(base, &term.pick).into_iter().next() else { continue };
-            let other = request.open().map_err(|e| format!("the run it names does not open: {e}"))?;
+            let other = request.open().map_err(|e| Unmeasurable(format!("the run it names does not open: {e}")))?;
             one.check_against(&Lab::new(other))?;
         }
         Ok(())

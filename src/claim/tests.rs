@@ -69,7 +69,7 @@ fn prior_draws_and_the_equations_are_measured_on_the_final_layer() {
     // Every mutation of the final layer draws a previous layer's action here (both are).
     assert_eq!(draws, lab.counters().decisions.mutations as f64 - mutations_before_layer_3(), "{draws}");
     let q = Lab::open("lotz-8", &crate::scenario::Overrides::default().learner(LearnerKind::Q)).unwrap();
-    assert!(claim("prior-rate", "<", "1").check_against(&q).unwrap_err().contains("Q-learning"));
+    assert!(claim("prior-rate", "<", "1").check_against(&q).unwrap_err().0.contains("Q-learning"));
 }
 
 /// The EA's mutations of lotz-8, seed 1, before its final layer.
@@ -95,11 +95,11 @@ fn bad_claims_name_the_wrong_word() {
 fn claims_are_checked_against_the_run() {
     let lab = Lab::open("lotz-8", &crate::scenario::Overrides::default()).unwrap();
     assert!(claim("lo", "==", "8").check_against(&lab).is_ok());
-    assert!(claim("refuel", "==", "1").check_against(&lab).unwrap_err().contains("lo, tz, lotz"));
-    assert!(claim("action:0:8", "==", "1").check_against(&lab).unwrap_err().contains("states 0 to 7"));
+    assert!(claim("refuel", "==", "1").check_against(&lab).unwrap_err().0.contains("lo, tz, lotz"));
+    assert!(claim("action:0:8", "==", "1").check_against(&lab).unwrap_err().0.contains("states 0 to 7"));
     assert_eq!(claim("lo", "==", "none").measure(&lab, &[]), None);
     assert_eq!(claim("layer", "==", "1").measure(&lab, &[]), Some(1.0));
-    assert!(claim("end:4:lo", "==", "1").check_against(&lab).unwrap_err().contains("layers 1 to 3"));
+    assert!(claim("end:4:lo", "==", "1").check_against(&lab).unwrap_err().0.contains("layers 1 to 3"));
     let mut lab = lab;
     lab.finish_layer();
     assert_eq!(claim("end:1:lo", "==", "8").judge(&lab, &[]).to_string(), "holds  end:1:lo == 8  (measured 8)");
@@ -135,6 +135,6 @@ fn planned_runs_count_each_seed_once_and_read_every_quantity_from_one_run() {
     assert_eq!(runs.count(), 7);
     // A run that does not open cannot be planned; it reads as none.
     let missing = crate::scenario::Request { source: "no-such-scenario".into(), overrides: Default::default() };
-    assert!(runs.plan(&missing, &term("seeds:1-2.lo")).unwrap_err().starts_with("the run it names does not open"));
+    assert!(runs.plan(&missing, &term("seeds:1-2.lo")).unwrap_err().0.starts_with("the run it names does not open"));
     assert_eq!(runs.read(&missing, &term("seeds:1-2.lo")), None);
 }

@@ -6,6 +6,7 @@
 use clap::builder::{PossibleValuesParser, TypedValueParser};
 use clap::{Parser, Subcommand};
 
+use crate::error::BadValue;
 use crate::experiment::{ExplainFormat, Format, ReportFormat, batch, sweep};
 use crate::limits::Limits;
 use crate::metrics::stats::BootstrapMethod;
@@ -506,13 +507,14 @@ impl Choices {
     }
 }
 
-pub(super) fn parse_size(text: &str) -> std::result::Result<(u16, u16), String> {
+pub(super) fn parse_size(text: &str) -> Result<(u16, u16), BadValue> {
     let range = crate::replay::script::size_range();
-    crate::replay::script::parse_size(text).ok_or_else(|| format!("expected {range}, got {text:?}"))
+    crate::replay::script::parse_size(text).ok_or_else(|| BadValue(format!("expected {range}, got {text:?}")))
 }
 
-pub(super) fn parse_pair(text: &str) -> Result<(String, String), String> {
-    let bad = || format!("expected AGENT:STATE (an agent name or index, a state id or its words), got {text:?}");
+pub(super) fn parse_pair(text: &str) -> Result<(String, String), BadValue> {
+    let bad =
+        || BadValue(format!("expected AGENT:STATE (an agent name or index, a state id or its words), got {text:?}"));
     let (agent, state) = text.split_once(':').ok_or_else(bad)?;
     if agent.trim().is_empty() || state.trim().is_empty() {
         return Err(bad());
@@ -522,6 +524,6 @@ pub(super) fn parse_pair(text: &str) -> Result<(String, String), String> {
 
 /// The parser of every path the command line takes: an empty one names no file or folder (to
 /// one call the current folder, to another nothing) and is refused.
-pub(super) fn path(text: &str) -> Result<String, String> {
-    if text.is_empty() { Err("an empty path names no file or folder".into()) } else { Ok(text.to_string()) }
+pub(super) fn path(text: &str) -> Result<String, BadValue> {
+    if text.is_empty() { Err(BadValue("an empty path names no file or folder".into())) } else { Ok(text.to_string()) }
 }

@@ -30,8 +30,8 @@ pub struct Shard {
 
 impl Shard {
     /// Parses `I/N` with 1 ≤ I ≤ N.
-    pub fn parse(text: &str) -> std::result::Result<Self, String> {
-        let bad = || format!("expected I/N with 1 <= I <= N, got {text:?}");
+    pub fn parse(text: &str) -> std::result::Result<Self, crate::error::BadValue> {
+        let bad = || crate::error::BadValue(format!("expected I/N with 1 <= I <= N, got {text:?}"));
         let (i, n) = text.split_once('/').ok_or_else(bad)?;
         let (index, count) = (i.trim().parse::<u64>().map_err(|_| bad())?, n.trim().parse::<u64>().map_err(|_| bad())?);
         if index == 0 || index > count {
@@ -142,7 +142,7 @@ pub fn kept_runs(scenario: &ValidScenario, runs: u64, out: &Path, resume: bool) 
         let hash = scenario.hash();
         for (line, r) in &existing.records {
             let p = &r.provenance;
-            let same = p.scenario_hash == hash && p.base_seed == scenario.seed && p.runs == runs;
+            let same = p.run.scenario_hash == hash && p.base_seed == scenario.seed && p.runs == runs;
             if !same {
                 return Err(Error::Usage(format!(
                     "{file}: line {line}: written by another batch (scenario hash, seed or --runs differ); --resume needs the same command"
@@ -152,7 +152,7 @@ pub fn kept_runs(scenario: &ValidScenario, runs: u64, out: &Path, resume: bool) 
                 return Err(Error::Usage(format!(
                     "{file}: line {line}: run {} with seed {} is not a run of this batch (runs 0 to {}, seeds by rng::run_seed); --resume leaves the file alone",
                     r.run,
-                    p.seed,
+                    p.run.seed,
                     runs - 1
                 )));
             }

@@ -9,6 +9,7 @@ pub mod curve;
 pub mod explain;
 pub mod figures;
 pub mod form;
+pub mod header;
 pub mod in_order;
 pub mod outcome;
 mod plot;
@@ -19,5 +20,6 @@ pub mod sweep;
 mod sweep_figure;
 
 pub use form::{ExplainFormat, Format, ReportFormat};
+pub use header::RunHeader;
 pub use outcome::Outcome;
 pub use record::BatchRecord;

@@ -12,7 +12,7 @@ use crate::lab::Lab;
 use crate::memory::{PairOrigin, WorkingMemory};
 use crate::metrics::{self, ForgettingSummary, PairCounts, Reversions};
 use crate::named::Named;
-use crate::scenario::{LearnerKind, MemoryKind, Options, Profile};
+use crate::scenario::{LearnerKind, Options};
 
 /// Schema id of `cll run --format json`.
 pub const RUN_SCHEMA: &str = "cll-run/1";
@@ -159,13 +159,10 @@ impl OriginCounts {
 pub struct Outcome {
     pub schema: String,
     pub version: String,
-    pub scenario: String,
-    pub scenario_hash: String,
-    pub seed: u64,
-    pub learner: LearnerKind,
-    pub memory: MemoryKind,
-    /// The profile and the options in force.
-    pub profile: Profile,
+    /// The scenario, seed, learner, memory and profile.
+    #[serde(flatten)]
+    pub run: super::RunHeader,
+    /// The options in force (the profile's, and the scenario's own).
     pub options: Options,
     /// The choices applied over the scenario file's own (command line, lesson, script).
     #[serde(default)]
@@ -257,12 +254,7 @@ impl Outcome {
         Self {
             schema: RUN_SCHEMA.to_string(),
             version: env!("CARGO_PKG_VERSION").to_string(),
-            scenario: setup.source.clone(),
-            scenario_hash: setup.hash.clone(),
-            seed: setup.seed(),
-            learner: setup.learner(),
-            memory: setup.memory(),
-            profile: setup.profile(),
+            run: super::RunHeader::of(lab),
             options: setup.options,
             overrides: setup.overrides.clone(),
             layers,
@@ -284,11 +276,11 @@ impl Outcome {
         let _ = writeln!(
             out,
             "{}  seed {}  learner {}  memory {}  profile {}  agent-steps {}",
-            crate::text::clean(&self.scenario),
-            self.seed,
-            self.learner.name(),
-            self.memory.name(),
-            self.profile.name(),
+            crate::text::clean(&self.run.scenario),
+            self.run.seed,
+            self.run.learner.name(),
+            self.run.memory.name(),
+            self.run.profile.name(),
             self.agent_steps
         );
         let _ = write!(out, "{:<24} {:>9}", "layer end", "episodes");

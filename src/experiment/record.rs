@@ -17,7 +17,6 @@ use crate::error::{Error, InputError, Result};
 use crate::lab::Lab;
 use crate::limits::Limits;
 use crate::named::Named;
-use crate::scenario::{LearnerKind, MemoryKind, Profile};
 
 /// Schema id of a batch line.
 pub const RECORD_SCHEMA: &str = "cll-batch/1";
@@ -31,14 +30,12 @@ pub const MAX_RUNS: u64 = 10_000_000;
 #[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Provenance {
     pub crate_version: String,
-    pub scenario: String,
-    pub scenario_hash: String,
-    pub learner: LearnerKind,
-    pub memory: MemoryKind,
-    pub profile: Profile,
+    /// The run's scenario, its own seed, learner, memory and profile (the record's keys are
+    /// sorted, so they stand among the others).
+    #[serde(flatten)]
+    pub run: super::RunHeader,
     /// The batch's base seed; the run's own seed is `run_seed(base_seed, run)`.
     pub base_seed: u64,
-    pub seed: u64,
     pub runs: u64,
     /// The choices the batch applied over the scenario file's own (its base seed apart).
     #[serde(default)]
@@ -69,13 +66,8 @@ impl BatchRecord {
         let subtasks: Vec<(&str, f64)> = snap.info.subtasks.iter().map(|t| (t.id, t.max)).collect();
         let provenance = Provenance {
             crate_version: env!("CARGO_PKG_VERSION").to_string(),
-            scenario: outcome.scenario.clone(),
-            scenario_hash: outcome.scenario_hash.clone(),
-            learner: outcome.learner,
-            memory: outcome.memory,
-            profile: outcome.profile,
+            run: outcome.run.clone(),
             base_seed,
-            seed: outcome.seed,
             runs,
             overrides: lab.setup().overrides.clone().seed(None),
         };
@@ -92,7 +84,7 @@ impl BatchRecord {
     /// A run its batch ran: its number one of the batch's `runs`, its seed the one
     /// `run_seed(base_seed, run)` gives it. What `--resume` keeps and the lab reopens.
     pub fn is_run_of(&self, base_seed: u64, runs: u64) -> bool {
-        self.run < runs && self.provenance.seed == crate::rng::run_seed(base_seed, self.run)
+        self.run < runs && self.provenance.run.seed == crate::rng::run_seed(base_seed, self.run)
     }
 
     /// The record as one line (without the newline), keys sorted.
@@ -104,21 +96,21 @@ impl BatchRecord {
 
     /// A line of a batch file, checked as the writer writes it under the default limits; the
     /// message names the field.
-    pub fn from_line(line: &str) -> std::result::Result<Self, String> {
+    pub fn from_line(line: &str) -> std::result::Result<Self, BadRecord> {
         Self::from_line_within(line, &Limits::default())
     }
 
     /// [`from_line`](Self::from_line), its sizes checked against `limits`.
-    pub fn from_line_within(line: &str, limits: &Limits) -> std::result::Result<Self, String> {
+    pub fn from_line_within(line: &str, limits: &Limits) -> std::result::Result<Self, BadRecord> {
         let mut de = serde_json::Deserializer::from_str(line);
         let record: Self = serde_path_to_error::deserialize(&mut de).map_err(|e| {
             let path = e.path().to_string();
             let inner = e.into_inner().to_string();
             let inner = inner.split(" at line ").next().unwrap_or(&inner).to_string();
-            if path == "." { inner } else { format!("{path}: {inner}") }
+            BadRecord(if path == "." { inner } else { format!("{path}: {inner}") })
         })?;
-        de.end().map_err(|e| e.to_string())?;
-        record.check(limits)?;
+        de.end().map_err(|e| BadRecord(e.to_string()))?;
+        record.check(limits).map_err(BadRecord)?;
         Ok(record)
     }
 
@@ -190,11 +182,11 @@ impl BatchRecord {
         let p = &self.provenance;
         let mut command = format!(
             "cll run {} --seed {} --learner {} --memory {} --profile {}",
-            crate::text::shell_word(&p.scenario),
-            p.seed,
-            p.learner.name(),
-            p.memory.name(),
-            p.profile.name()
+            crate::text::shell_word(&p.run.scenario),
+            p.run.seed,
+            p.run.learner.name(),
+            p.run.memory.name(),
+            p.run.profile.name()
         );
         if let Some(episodes) = p.overrides.episodes {
             command.push_str(&format!(" --episodes {episodes}"));
@@ -253,13 +245,18 @@ pub fn read(path: &Path, limits: &Limits) -> Result<RecordFile> {
                 Ok(())
             }
             Err(e) => {
-                let message = format!("not a {RECORD_SCHEMA} record: {}", crate::text::clip(&e));
+                let message = format!("not a {RECORD_SCHEMA} record: {}", crate::text::clip(&e.0));
                 Err(InputError::one(&file, format!("line {}", line.number), message).into())
             }
         }
     })?;
     Ok(out)
 }
+
+/// Why a line is not a batch record: the field and what is wrong with it.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("{0}")]
+pub struct BadRecord(pub String);
 
 /// Which record of a batch file to open again.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -339,18 +336,24 @@ pub fn scenario_of(
         let ran = p.runs.checked_sub(1).map_or_else(|| "no runs".to_string(), |last| format!("runs 0 to {last}"));
         return Err(Error::Usage(format!(
             "{file}: line {line}: run {} with seed {} is not a run of its batch ({ran} from base seed {}, seeds by rng::run_seed); the lab opens only the runs a batch ran",
-            record.run, p.seed, p.base_seed
+            record.run, p.run.seed, p.base_seed
         )));
     }
-    let overrides =
-        p.overrides.clone().seed(p.seed).learner(p.learner).memory(p.memory).profile(p.profile).limits(*limits);
-    let scenario = crate::scenario::open(&scenario_near(&p.scenario, path), &overrides)?;
-    if scenario.hash() != p.scenario_hash {
+    let overrides = p
+        .overrides
+        .clone()
+        .seed(p.run.seed)
+        .learner(p.run.learner)
+        .memory(p.run.memory)
+        .profile(p.run.profile)
+        .limits(*limits);
+    let scenario = crate::scenario::open(&scenario_near(&p.run.scenario, path), &overrides)?;
+    if scenario.hash() != p.run.scenario_hash {
         return Err(Error::Usage(format!(
             "{file}: run {}: its scenario {} has changed since the batch (hash then {}, now {})",
             record.run,
-            crate::text::clean(&format!("{:?}", p.scenario)),
-            p.scenario_hash,
+            crate::text::clean(&format!("{:?}", p.run.scenario)),
+            p.run.scenario_hash,
             scenario.hash()
         )));
     }

@@ -84,7 +84,7 @@ fn prepare(script: &Script, path: &Path, size: (u16, u16)) -> Result<App> {
                         return Err(at(*line, *column, message).into());
                     };
                     let one = Claim { other: None, quantity: term.quantity.clone(), ..claim.clone() };
-                    one.check_against(&side.lab).map_err(|message| at(*line, *column, message))?;
+                    one.check_against(&side.lab).map_err(|message| at(*line, *column, message.0))?;
                 }
             }
             _ => {}

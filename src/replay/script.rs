@@ -158,15 +158,17 @@ pub fn parse(text: &str, file: &str) -> Result<Script, ScriptError> {
             // The same names the command line takes, from the same types.
             "learner" => {
                 let (c, v) = argument("ea or q")?;
-                script.overrides = script.overrides.clone().learner(LearnerKind::from_name(v).map_err(|m| fail(c, m))?);
+                script.overrides =
+                    script.overrides.clone().learner(LearnerKind::from_name(v).map_err(|m| fail(c, m.to_string()))?);
             }
             "memory" => {
                 let (c, v) = argument("ll, cll or both")?;
-                script.memory = Some(MemoryChoice::from_name(v).map_err(|m| fail(c, m))?);
+                script.memory = Some(MemoryChoice::from_name(v).map_err(|m| fail(c, m.to_string()))?);
             }
             "profile" => {
                 let (c, v) = argument("paper or compat-2014")?;
-                script.overrides = script.overrides.clone().profile(Profile::from_name(v).map_err(|m| fail(c, m))?);
+                script.overrides =
+                    script.overrides.clone().profile(Profile::from_name(v).map_err(|m| fail(c, m.to_string()))?);
             }
             "episodes" => {
                 let (c, v) = argument("a whole number")?;

@@ -10,7 +10,7 @@ use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
 use super::Scenario;
-use crate::error::{InputError, Problem};
+use crate::error::{BadValue, InputError, Problem};
 
 /// One `PATH=VALUE`, as the user wrote it (path normalised to dots).
 #[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]
@@ -22,11 +22,11 @@ pub struct Setting {
 
 impl Setting {
     /// Parses `PATH=VALUE`; the path must name at least one field and no empty step.
-    pub fn parse(text: &str) -> Result<Self, String> {
+    pub fn parse(text: &str) -> Result<Self, BadValue> {
         let bad = |why: &str| {
-            format!(
+            BadValue(format!(
                 "expected PATH=VALUE (a scenario field by its JSON path, such as ltm_probability=0.5 or layers.2.episodes=500): {why}, got {text:?}"
-            )
+            ))
         };
         let (path, value) = text.split_once('=').ok_or_else(|| bad("no ="))?;
         let path = path.trim().replace('[', ".").replace(']', "");
@@ -60,9 +60,9 @@ impl std::fmt::Display for Setting {
 }
 
 impl TryFrom<String> for Setting {
-    type Error = String;
+    type Error = BadValue;
 
-    fn try_from(text: String) -> Result<Self, String> {
+    fn try_from(text: String) -> Result<Self, BadValue> {
         Self::parse(&text)
     }
 }

@@ -12,17 +12,17 @@ use crate::lab::Lab;
 pub(super) fn same_condition(records: &[Sourced]) -> Result<()> {
     let key = |s: &Sourced| {
         let p = &s.record.provenance;
-        (p.scenario_hash.clone(), p.learner, p.memory, p.profile, p.overrides.clone().seed(None))
+        (p.run.scenario_hash.clone(), p.run.learner, p.run.memory, p.run.profile, p.overrides.clone().seed(None))
     };
     let Some(first) = records.first() else { return Ok(()) };
     let describe = |s: &Sourced| {
         let p = &s.record.provenance;
-        format!("{} --learner {} --memory {} --profile {}", p.scenario, p.learner, p.memory, p.profile)
+        format!("{} --learner {} --memory {} --profile {}", p.run.scenario, p.run.learner, p.run.memory, p.run.profile)
     };
     let Some(other) = records.iter().find(|s| key(s) != key(first)) else { return Ok(()) };
     // Names alike: the scenario file or the choices differ, which the hashes tell.
     let (a, b) = if describe(other) == describe(first) {
-        let short = |s: &Sourced| s.record.provenance.scenario_hash.chars().take(12).collect::<String>();
+        let short = |s: &Sourced| s.record.provenance.run.scenario_hash.chars().take(12).collect::<String>();
         (format!("scenario hash {}…", short(other)), format!("scenario hash {}…", short(first)))
     } else {
         (describe(other), describe(first))

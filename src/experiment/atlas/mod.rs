@@ -177,16 +177,16 @@ pub fn prepare(records: &[Sourced], request: &Request) -> Result<Prepared> {
         .enumerate()
         .map(|(i, s)| {
             let source =
-                RunSource { file: s.file.clone(), line: s.line, run: s.record.run, seed: s.record.provenance.seed };
+                RunSource { file: s.file.clone(), line: s.line, run: s.record.run, seed: s.record.provenance.run.seed };
             (i, source)
         })
         .collect();
     let p = &first.record.provenance;
     let heading = Heading {
-        scenario: p.scenario.clone(),
-        learner: p.learner,
-        memory: p.memory,
-        profile: p.profile,
+        scenario: p.run.scenario.clone(),
+        learner: p.run.learner,
+        memory: p.run.memory,
+        profile: p.run.profile,
         runs: records.len(),
         subtask: probe.snapshot().info.subtasks.get(selection.subtask).map_or("?", |s| s.id).to_string(),
         layer: selection.layer,
@@ -197,7 +197,7 @@ pub fn prepare(records: &[Sourced], request: &Request) -> Result<Prepared> {
         selection,
         jobs,
         heading,
-        scenario_hash: p.scenario_hash.clone(),
+        scenario_hash: p.run.scenario_hash.clone(),
         threads: request.threads,
         limits: request.limits,
     })

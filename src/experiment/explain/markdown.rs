@@ -16,11 +16,11 @@ impl Explanation {
     pub fn to_markdown(&self) -> String {
         let mut out = format!(
             "# Explanation: {} (seed {}, {} {} {})\n\n",
-            crate::text::clean(&self.scenario),
-            self.seed,
-            self.learner,
-            self.memory,
-            self.profile
+            crate::text::clean(&self.run.scenario),
+            self.run.seed,
+            self.run.learner,
+            self.run.memory,
+            self.run.profile
         );
         if let Some(events) = &self.events {
             if events.is_empty() {

@@ -175,12 +175,9 @@ pub struct ExplainedEvent {
 pub struct Explanation {
     pub schema: &'static str,
     pub version: &'static str,
-    pub scenario: String,
-    pub scenario_hash: String,
-    pub seed: u64,
-    pub learner: crate::scenario::LearnerKind,
-    pub memory: crate::scenario::MemoryKind,
-    pub profile: crate::scenario::Profile,
+    /// The scenario, seed, learner, memory and profile.
+    #[serde(flatten)]
+    pub run: crate::experiment::RunHeader,
     /// Every forgetting event of the run, before any filter.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub events_in_run: Option<usize>,
@@ -197,16 +194,10 @@ pub struct Explanation {
 impl Explanation {
     /// The header of an explanation of `lab`'s run.
     pub fn of(lab: &Lab) -> Self {
-        let setup = lab.setup();
         Self {
             schema: EXPLAIN_SCHEMA,
             version: env!("CARGO_PKG_VERSION"),
-            scenario: setup.source.clone(),
-            scenario_hash: setup.hash.clone(),
-            seed: setup.seed(),
-            learner: setup.learner(),
-            memory: setup.memory(),
-            profile: setup.profile(),
+            run: crate::experiment::RunHeader::of(lab),
             events_in_run: None,
             events: None,
             history: None,

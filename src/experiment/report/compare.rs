@@ -155,12 +155,12 @@ fn effect(
     let (design, method) = ctx;
     let value = f(x, y);
     let interval = match value {
-        None => Err("undefined: no spread (exactly or within rounding)".to_string()),
+        None => Err("undefined: no spread (exactly or within rounding)".into()),
         Some(_) => intervals::two_sample(design, method, x, y, |a, b| f(a, b).unwrap_or(f64::NAN)),
     };
     let (interval_95, no_interval_because) = match interval {
         Ok(i) => (Some(i), None),
-        Err(why) => (None, Some(why)),
+        Err(why) => (None, Some(why.0)),
     };
     EffectSize { name, value, interval_95, no_interval_because }
 }

@@ -35,9 +35,24 @@ pub fn short(x: f64) -> String {
     }
 }
 
+/// Why a statistic has no interval (the report says so in its place).
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("{0}")]
+pub struct NoIntervalBecause(pub String);
+
+impl From<&str> for NoIntervalBecause {
+    fn from(why: &str) -> Self {
+        Self(why.to_string())
+    }
+}
+
 /// Keeps the interval, or files the reason under `field`.
-pub fn keep(no_interval: &mut NoInterval, field: &'static str, r: Result<Interval, String>) -> Option<Interval> {
-    r.map_err(|why| no_interval.insert(field, why)).ok()
+pub fn keep(
+    no_interval: &mut NoInterval,
+    field: &'static str,
+    r: Result<Interval, NoIntervalBecause>,
+) -> Option<Interval> {
+    r.map_err(|why| no_interval.insert(field, why.0)).ok()
 }
 
 fn all_equal(x: &[f64]) -> Option<f64> {
@@ -78,21 +93,31 @@ fn degenerate_two(design: Design, a: &[f64], b: &[f64]) -> Option<String> {
 }
 
 /// The bootstrap's bounds as an interval, or why there is none.
-fn from_bounds(bounds: Option<(f64, f64)>, method: BootstrapMethod, design: Design) -> Result<Interval, String> {
+fn from_bounds(
+    bounds: Option<(f64, f64)>,
+    method: BootstrapMethod,
+    design: Design,
+) -> Result<Interval, NoIntervalBecause> {
     match bounds {
-        None => Err(match method {
+        None => Err(NoIntervalBecause(match method {
             BootstrapMethod::Bca => "no BCa interval: the statistic is undefined on some resample, or the observed value lies outside their distribution".into(),
             BootstrapMethod::Percentile => "no interval: the statistic is undefined on some resample".into(),
-        }),
-        Some((low, high)) if low == high => Err(format!("every bootstrap resample gives {}: no spread to bound", short(low))),
+        })),
+        Some((low, high)) if low == high => {
+            Err(NoIntervalBecause(format!("every bootstrap resample gives {}: no spread to bound", short(low))))
+        }
         Some((low, high)) => Ok(Interval { method: method_words(method, design), low, high }),
     }
 }
 
 /// The 95 % bootstrap interval of `statistic` of one condition's runs.
-pub fn one_sample(method: BootstrapMethod, x: &[f64], statistic: impl Fn(&[f64]) -> f64) -> Result<Interval, String> {
+pub fn one_sample(
+    method: BootstrapMethod,
+    x: &[f64],
+    statistic: impl Fn(&[f64]) -> f64,
+) -> Result<Interval, NoIntervalBecause> {
     if let Some(why) = degenerate_one(x) {
-        return Err(why);
+        return Err(NoIntervalBecause(why));
     }
     from_bounds(stats::stratified_bootstrap_ci(&[x], |s| statistic(s[0]), method), method, Design::Unpaired)
 }
@@ -105,9 +130,9 @@ pub fn two_sample(
     a: &[f64],
     b: &[f64],
     statistic: impl Fn(&[f64], &[f64]) -> f64,
-) -> Result<Interval, String> {
+) -> Result<Interval, NoIntervalBecause> {
     if let Some(why) = degenerate_two(design, a, b) {
-        return Err(why);
+        return Err(NoIntervalBecause(why));
     }
     let bounds = match design {
         Design::PairedOnRunSeed => stats::paired_bootstrap_ci_of(a, b, &statistic, method),
@@ -126,7 +151,7 @@ pub fn win_rate(
     (a, b): (&[f64], &[f64]),
     value: f64,
     statistic: impl Fn(&[f64], &[f64]) -> f64,
-) -> Result<Interval, String> {
+) -> Result<Interval, NoIntervalBecause> {
     let at_bound = value == 0.0 || value == 1.0;
     match design {
         Design::PairedOnRunSeed if at_bound && !a.is_empty() => {
@@ -138,7 +163,7 @@ pub fn win_rate(
         }
         Design::Unpaired if at_bound && !a.is_empty() && !b.is_empty() => {
             let side = if value == 1.0 { "a beats every run of b" } else { "b beats every run of a" };
-            Err(format!("every run of {side}: the bootstrap has no spread"))
+            Err(NoIntervalBecause(format!("every run of {side}: the bootstrap has no spread")))
         }
         _ => two_sample(design, method, a, b, statistic),
     }

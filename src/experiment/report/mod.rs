@@ -48,17 +48,9 @@ use crate::scenario::MemoryKind;
 
 fn condition_of(r: &BatchRecord) -> Condition {
     let p = &r.provenance;
-    Condition {
-        scenario: p.scenario.clone(),
-        learner: p.learner,
-        memory: p.memory,
-        profile: p.profile,
-        monolithic: r.outcome.layers.len() == 1,
-        scenario_hash: p.scenario_hash.clone(),
-        crate_version: p.crate_version.clone(),
-        settings: p.overrides.set.iter().map(ToString::to_string).collect(),
-        distinguished_by: None,
-    }
+    let mut condition = Condition::of_run(&p.run, &p.crate_version, r.outcome.layers.len() == 1);
+    condition.settings = p.overrides.set.iter().map(ToString::to_string).collect();
+    condition
 }
 
 /// The continual-learning metrics of `runs`, over runs.
@@ -154,7 +146,7 @@ fn condition_report(condition: Condition, sourced: &[&Sourced], method: Bootstra
     let (finals, final_seeds): (Vec<f64>, Vec<u64>) = runs
         .iter()
         .filter_map(|r| {
-            r.outcome.layers.last().and_then(|l| l.scores.get(&final_subtask)).map(|v| (v, r.provenance.seed))
+            r.outcome.layers.last().and_then(|l| l.scores.get(&final_subtask)).map(|v| (v, r.provenance.run.seed))
         })
         .unzip();
     // Run-averaged curves, over the episodes every run has; one run's curve decoded at a time.
@@ -171,7 +163,7 @@ fn condition_report(condition: Condition, sourced: &[&Sourced], method: Bootstra
         let own_subtask = layers.last().map(|l| l.subtask.as_str());
         let position = r.curve.series.iter().position(|s| Some(s.subtask.as_str()) == own_subtask);
         if let Some(curve) = position.and_then(|j| c.get(j)?.get(own_start..)) {
-            final_layer_runs.push((r.provenance.seed, curve.to_vec()));
+            final_layer_runs.push((r.provenance.run.seed, curve.to_vec()));
         }
         // A run of another length (a layer halted early) has no place in the run-averaged curve.
         if r.curve.episodes == length {
@@ -182,7 +174,7 @@ fn condition_report(condition: Condition, sourced: &[&Sourced], method: Bootstra
     }
     // One source for MFM-Even per run: each record's own, from its exact scores.
     let (mfm_per_run, mfm_seeds): (Vec<f64>, Vec<u64>) =
-        runs.iter().map(|r| (r.outcome.forgetting.mfm_even.mean, r.provenance.seed)).unzip();
+        runs.iter().map(|r| (r.outcome.forgetting.mfm_even.mean, r.provenance.run.seed)).unzip();
     let common_curve = length > 0 && mean.runs() == runs.len();
     let no_forgetting_curve_because = (!common_curve).then(|| {
         if same_length {

@@ -177,7 +177,7 @@ fn against(c: Option<&Comparison>) -> Option<AgainstReference> {
     })
 }
 
-fn mean_interval(values: &[f64], method: BootstrapMethod) -> Result<Interval, String> {
+fn mean_interval(values: &[f64], method: BootstrapMethod) -> Result<Interval, intervals::NoIntervalBecause> {
     intervals::one_sample(method, values, stats::mean)
 }
 

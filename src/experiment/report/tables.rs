@@ -35,6 +35,22 @@ pub struct Condition {
 }
 
 impl Condition {
+    /// The condition a run of `header` (built by `crate_version`) belongs to: its header but
+    /// the seed, which tells the condition's runs apart. `monolithic` when it ran one layer.
+    pub fn of_run(header: &crate::experiment::RunHeader, crate_version: &str, monolithic: bool) -> Self {
+        Self {
+            scenario: header.scenario.clone(),
+            learner: header.learner,
+            memory: header.memory,
+            profile: header.profile,
+            monolithic,
+            scenario_hash: header.scenario_hash.clone(),
+            crate_version: crate_version.to_string(),
+            settings: Vec::new(),
+            distinguished_by: None,
+        }
+    }
+
     fn names(&self) -> (&str, &str, &str, &str) {
         let memory = if self.monolithic { "mono" } else { self.memory.name() };
         (&self.scenario, self.learner.name(), memory, self.profile.name())

@@ -64,13 +64,14 @@ fn largest_drop(s: &Sourced) -> Option<(usize, String, f64)> {
 /// opened or has changed since.
 fn explored_ends(s: &Sourced) -> Vec<bool> {
     let p = &s.record.provenance;
-    if p.learner != crate::scenario::LearnerKind::Q {
+    if p.run.learner != crate::scenario::LearnerKind::Q {
         return Vec::new();
     }
-    let overrides = p.overrides.clone().seed(p.seed).learner(p.learner).memory(p.memory).profile(p.profile);
-    let source = crate::experiment::record::scenario_near(&p.scenario, std::path::Path::new(&s.file));
+    let overrides =
+        p.overrides.clone().seed(p.run.seed).learner(p.run.learner).memory(p.run.memory).profile(p.run.profile);
+    let source = crate::experiment::record::scenario_near(&p.run.scenario, std::path::Path::new(&s.file));
     let Ok(scenario) = crate::scenario::open(&source, &overrides) else { return Vec::new() };
-    if scenario.hash() != p.scenario_hash {
+    if scenario.hash() != p.run.scenario_hash {
         return Vec::new();
     }
     let budgets = &scenario.scenario().layers;
@@ -105,7 +106,7 @@ pub fn worst_runs(runs: &[&Sourced], mfm_per_run: &[f64]) -> Vec<WorstRun> {
             WorstRun {
                 file: s.file.clone(),
                 run: s.record.run,
-                seed: s.record.provenance.seed,
+                seed: s.record.provenance.run.seed,
                 why: format!("largest drop: {words} ({} % of range{tie})", percent(*size)),
                 // The size is the lowest point's: the link opens the event explained there.
                 command: format!("{} --event {k} --at lowest", open(s)),
@@ -117,7 +118,7 @@ pub fn worst_runs(runs: &[&Sourced], mfm_per_run: &[f64]) -> Vec<WorstRun> {
     out.extend(by_mfm.into_iter().take(LISTED).map(|(s, mfm)| WorstRun {
         file: s.file.clone(),
         run: s.record.run,
-        seed: s.record.provenance.seed,
+        seed: s.record.provenance.run.seed,
         why: format!("lowest MFM-Even per run: {mfm:.4}"),
         command: open(s),
     }));

@@ -3,6 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::error::{BadValue, Error, Result};
 use crate::scenario::Setting;
 
 /// One axis: a scenario field by its JSON path and the values it takes, in the order given.
@@ -18,9 +19,10 @@ pub const MAX_POINTS: usize = 10_000;
 
 impl Axis {
     /// Parses `PATH=V1,V2,...`; commas inside brackets, braces or quotes belong to a value.
-    pub fn parse(text: &str) -> Result<Self, String> {
-        let bad =
-            |why: String| format!("expected PATH=V1,V2,... (a scenario field and its values): {why}, got {text:?}");
+    pub fn parse(text: &str) -> std::result::Result<Self, BadValue> {
+        let bad = |why: String| {
+            BadValue(format!("expected PATH=V1,V2,... (a scenario field and its values): {why}, got {text:?}"))
+        };
         let (path, list) = text.split_once('=').ok_or_else(|| bad("no =".into()))?;
         let path = Setting::parse(&format!("{path}=")).map_err(|_| bad("the path has an empty step".into()))?.path;
         let values = split_values(list);
@@ -66,16 +68,16 @@ pub struct Beside(pub Vec<Setting>);
 impl Beside {
     /// Parses `PATH=VALUE,PATH=VALUE,...` (commas inside brackets, braces or quotes belong to a
     /// value); a path given twice is refused.
-    pub fn parse(text: &str) -> Result<Self, String> {
+    pub fn parse(text: &str) -> std::result::Result<Self, BadValue> {
         let mut settings: Vec<Setting> = Vec::new();
         for part in split_values(text) {
             let setting = Setting::parse(&part)
-                .map_err(|e| format!("expected PATH=VALUE,PATH=VALUE,... (one value for each field): {e}"))?;
+                .map_err(|e| BadValue(format!("expected PATH=VALUE,PATH=VALUE,... (one value for each field): {e}")))?;
             if setting.value.trim().is_empty() {
-                return Err(format!("{}: has no value, in {text:?}", setting.path));
+                return Err(BadValue(format!("{}: has no value, in {text:?}", setting.path)));
             }
             if settings.iter().any(|s| s.path == setting.path) {
-                return Err(format!("{}: is given twice, in {text:?}", setting.path));
+                return Err(BadValue(format!("{}: is given twice, in {text:?}", setting.path)));
             }
             settings.push(setting);
         }
@@ -87,7 +89,7 @@ impl Beside {
 /// varies slowest), then every point beside it crossed with the axes whose paths it does not
 /// set (its own settings after theirs). An axis named twice, or more than [`MAX_POINTS`]
 /// points, is refused.
-pub fn points(axes: &[Axis], beside: &[Vec<Setting>]) -> Result<Vec<Vec<Setting>>, String> {
+pub fn points(axes: &[Axis], beside: &[Vec<Setting>]) -> Result<Vec<Vec<Setting>>> {
     let mut out = grid(axes)?;
     for extra in beside {
         let free: Vec<Axis> = axes.iter().filter(|a| extra.iter().all(|s| s.path != a.path)).cloned().collect();
@@ -96,21 +98,21 @@ pub fn points(axes: &[Axis], beside: &[Vec<Setting>]) -> Result<Vec<Vec<Setting>
             out.push(point);
         }
         if out.len() > MAX_POINTS {
-            return Err(format!("the sweep spans more than {MAX_POINTS} points"));
+            return Err(Error::Usage(format!("the sweep spans more than {MAX_POINTS} points")));
         }
     }
     Ok(out)
 }
 
-fn grid(axes: &[Axis]) -> Result<Vec<Vec<Setting>>, String> {
+fn grid(axes: &[Axis]) -> Result<Vec<Vec<Setting>>> {
     for (k, axis) in axes.iter().enumerate() {
         if axes[..k].iter().any(|a| a.path == axis.path) {
-            return Err(format!("--grid {}: is given twice; list every value in one --grid", axis.path));
+            return Err(Error::Usage(format!("--grid {}: is given twice; list every value in one --grid", axis.path)));
         }
     }
     let count = axes.iter().try_fold(1usize, |n, a| n.checked_mul(a.values.len()).filter(|&n| n <= MAX_POINTS));
     if count.is_none() {
-        return Err(format!("the grid spans more than {MAX_POINTS} points"));
+        return Err(Error::Usage(format!("the grid spans more than {MAX_POINTS} points")));
     }
     let mut out: Vec<Vec<Setting>> = vec![Vec::new()];
     for axis in axes {

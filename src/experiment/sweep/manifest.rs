@@ -71,7 +71,7 @@ impl Manifest {
         if manifest.points.is_empty() || manifest.points.len() > super::MAX_POINTS {
             return Err(InputError::one(&file, "points", format!("must list 1 to {} points", super::MAX_POINTS)).into());
         }
-        super::check_runs(manifest.runs).map_err(|why| InputError::one(&file, "runs", why))?;
+        super::check_runs(manifest.runs).map_err(|why| InputError::one(&file, "runs", why.0))?;
         // One file per point: two points on one file would interleave their runs.
         let mut files: HashMap<String, usize> = HashMap::with_capacity(manifest.points.len());
         for (k, point) in manifest.points.iter().enumerate() {

@@ -24,7 +24,7 @@ pub use run::{SweepSummary, run_sweep};
 pub use slurm::slurm_script;
 pub use table::{PointRow, SweepTable, TABLE_SCHEMA, batch_files, sweep_table};
 
-use crate::error::{Error, Result};
+use crate::error::{BadValue, Error, Result};
 use crate::experiment::batch::Shard;
 use crate::scenario::{self, Overrides, Setting, ValidScenario};
 
@@ -32,11 +32,11 @@ use crate::scenario::{self, Overrides, Setting, ValidScenario};
 pub const MAX_RUNS: u64 = crate::experiment::batch::MAX_RUNS;
 
 /// Refuses runs outside 1 to [`MAX_RUNS`].
-fn check_runs(runs: u64) -> std::result::Result<(), String> {
+fn check_runs(runs: u64) -> std::result::Result<(), BadValue> {
     if (1..=MAX_RUNS).contains(&runs) {
         Ok(())
     } else {
-        Err(format!("runs: must be between 1 and {MAX_RUNS}, got {runs}"))
+        Err(BadValue(format!("runs: must be between 1 and {MAX_RUNS}, got {runs}")))
     }
 }
 
@@ -111,8 +111,8 @@ impl Sweep {
         runs: u64,
         dir: &Path,
     ) -> Result<Self> {
-        check_runs(runs).map_err(Error::Usage)?;
-        let grid = points(axes, beside).map_err(Error::Usage)?;
+        check_runs(runs)?;
+        let grid = points(axes, beside)?;
         let width = grid.len().to_string().len();
         // The scenario is read once; each point is its settings on top of it.
         let base = scenario::load_within(source, &overrides.limits.unwrap_or_default())?;

@@ -8,7 +8,7 @@
 
 use super::Sweep;
 use crate::error::{Error, Result};
-use crate::text::{self, Shell};
+use crate::text::{self, Shell, Unscriptable};
 
 /// The script for `sweep` in `tasks` array tasks (default: one per point). `sbatch` runs the
 /// array alone; `bash` submits the array and a table job that waits for it.
@@ -25,7 +25,7 @@ pub fn slurm_script(sweep: &Sweep, tasks: Option<u64>) -> Result<String> {
         )));
     }
     let name = sweep.dir.display().to_string();
-    let refuse = |why: String| {
+    let refuse = |why: Unscriptable| {
         Error::Usage(format!("{}: {why}; --slurm needs a folder name a script can carry", text::clean(&name)))
     };
     // A name that starts with `-` would be read as an option.
@@ -69,9 +69,9 @@ cll sweep "$dir" --shard "$SLURM_ARRAY_TASK_ID/{tasks}" --resume --jobs "${{SLUR
 /// `dir` in a Slurm file name pattern (`--output`): `%` doubled, so that Slurm expands only
 /// the script's own `%A`, `%a` and `%j`. A backslash anywhere turns every expansion off, so a
 /// name that holds one is refused.
-fn file_pattern(dir: &str) -> std::result::Result<String, String> {
+fn file_pattern(dir: &str) -> std::result::Result<String, Unscriptable> {
     if dir.contains('\\') {
-        return Err("holds a backslash, which turns off Slurm's file name patterns (%A, %a, %j)".into());
+        return Err(Unscriptable::Backslash);
     }
     Ok(dir.replace('%', "%%"))
 }

@@ -86,7 +86,7 @@ fn point_records(sweep: &Sweep, names: &BTreeSet<String>, k: usize) -> Result<Ve
         let file = crate::text::clean(&path.display().to_string());
         let limits = sweep.scenarios.get(k).map_or_else(Default::default, |s| *s.limits());
         for (line, r) in record::read(path, &limits)?.records {
-            if r.provenance.scenario_hash != point.scenario_hash {
+            if r.provenance.run.scenario_hash != point.scenario_hash {
                 return Err(Error::Usage(format!(
                     "{file}: line {line}: is not a record of this point (another scenario hash)"
                 )));
@@ -133,7 +133,7 @@ pub fn sweep_table(sweep: &Sweep) -> Result<SweepTable> {
     // The records, sweep rows, conditions and points by scenario hash (the first of each).
     let mut records_of: BTreeMap<&str, Vec<&BatchRecord>> = BTreeMap::new();
     for r in sourced.iter().map(|s| &s.record) {
-        records_of.entry(r.provenance.scenario_hash.as_str()).or_default().push(r);
+        records_of.entry(r.provenance.run.scenario_hash.as_str()).or_default().push(r);
     }
     let mut row_of: BTreeMap<&str, &SweepRow> = BTreeMap::new();
     for r in section.map_or(&[][..], |s| s.rows.as_slice()) {

@@ -1,0 +1,35 @@
+//! The header of a run: what names it in every output that speaks of one run (`cll run`'s
+//! outcome, a batch record's provenance, an explanation) and what a report's condition is made
+//! of. Those outputs flatten it, so its fields stand at their top level, in this order.
+
+use serde::{Deserialize, Serialize};
+
+use crate::lab::Lab;
+use crate::scenario::{LearnerKind, MemoryKind, Profile};
+
+/// The scenario a run ran (as the user named it, and its hash), its seed, learner, memory and
+/// profile.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct RunHeader {
+    pub scenario: String,
+    pub scenario_hash: String,
+    pub seed: u64,
+    pub learner: LearnerKind,
+    pub memory: MemoryKind,
+    pub profile: Profile,
+}
+
+impl RunHeader {
+    /// The header of `lab`'s run.
+    pub fn of(lab: &Lab) -> Self {
+        let setup = lab.setup();
+        Self {
+            scenario: setup.source.clone(),
+            scenario_hash: setup.hash.clone(),
+            seed: setup.seed(),
+            learner: setup.learner(),
+            memory: setup.memory(),
+            profile: setup.profile(),
+        }
+    }
+}

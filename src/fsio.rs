@@ -1,4 +1,5 @@
-//! Every file the lab reads or writes goes through here.
+//! Every file the lab reads or writes goes through here. Longer than 400 lines: every read and
+//! write, with the checks that make it safe, in one place.
 //!
 //! Reads are bounded: a file is read up to the cap of its kind (docs/limits.md), as UTF-8 (a
 //! leading byte-order mark is dropped), and a batch file line by line, each line capped.

@@ -452,3 +452,19 @@ pub fn read_records_within(paths: &[String], dedupe: bool, limits: &Limits) -> R
     }
     Ok((out, warnings))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_record_is_read_under_the_limits_given() {
+        let mut lab = Lab::open("lotz-8", &crate::scenario::Overrides::default().seed(1)).unwrap();
+        lab.run_to_end();
+        let line = BatchRecord::of(&lab, 0, 1, 1).to_line().unwrap();
+        assert!(BatchRecord::from_line(&line).is_ok());
+        let tight = Limits { curve_bytes: 8, ..Limits::default() };
+        let refused = BatchRecord::from_line_within(&line, &tight).unwrap_err().0;
+        assert!(refused.starts_with("curve.episodes:") && refused.contains("(--max-curve-mb)"), "{refused}");
+    }
+}

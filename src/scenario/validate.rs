@@ -1,6 +1,7 @@
 //! Checks of a parsed scenario, each naming the field, what is wrong and what is allowed. Every
 //! rule about a scenario lives here: what passes becomes a [`ValidScenario`], the only kind of
-//! scenario a run is made from, so the engine trusts what it gets.
+//! scenario a run is made from, so the engine trusts what it gets. Longer than 400 lines: that is
+//! every rule, the cost a run may have under the limits it is checked against included.
 
 use super::{DomainConfig, LayerConfig, LearnerKind, Overrides, Scenario, UavConfig};
 use crate::domains::lotz;

@@ -225,17 +225,13 @@ pub struct Prepared {
     heading: Heading,
     scenario_hash: String,
     threads: Option<usize>,
-    limits: crate::limits::Limits,
+    /// The limits the records were checked under (a run the lab opens is read under them).
+    pub limits: crate::limits::Limits,
 }
 
 impl Prepared {
     pub fn heading(&self) -> &Heading {
         &self.heading
-    }
-
-    /// The limits the records were checked under.
-    pub fn limits(&self) -> &crate::limits::Limits {
-        &self.limits
     }
 
     /// Runs every run again and gathers the atlas. `cancel` is looked at before each run: once

@@ -77,7 +77,7 @@ impl Explorer {
     /// The atlas of `prepared` built on a worker thread, its runs opened with `budget`.
     pub fn start(prepared: Prepared, budget: Budget) -> Result<Self> {
         let mut explorer = Self::new(prepared.heading().clone(), budget);
-        explorer.limits = *prepared.limits();
+        explorer.limits = prepared.limits;
         let cancel = Arc::new(AtomicBool::new(false));
         let (tell, news) = mpsc::channel();
         let stop = Arc::clone(&cancel);

@@ -17,7 +17,7 @@ pub use output::{ClosedStdout, parse_failure, print_error, warn};
 use crate::error::{Error, Result};
 use crate::experiment::{atlas, batch, check, explain, outcome, report, sweep};
 use crate::limits::Limits;
-use crate::replay::walkthrough;
+use crate::replay::command::{WalkthroughOptions, walkthrough_command};
 use crate::scenario;
 use crate::ui::TuiOptions;
 
@@ -103,8 +103,8 @@ pub fn run(cli: Cli, out: &mut impl Write) -> Result<()> {
             out,
         ),
         Some(Command::Walkthrough { name, headless, out: dir, force, size, check, present, handout }) => {
-            walkthrough::walkthrough_command(
-                &walkthrough::WalkthroughOptions {
+            walkthrough_command(
+                &WalkthroughOptions {
                     name,
                     headless,
                     dir,

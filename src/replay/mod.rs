@@ -2,6 +2,7 @@
 //! keymap's actions and render with its own view code, into frames, styled frames and asciicast
 //! recordings. Frames are written as the script asks for them, never kept.
 
+pub mod command;
 pub mod frames;
 pub mod handout;
 pub mod script;

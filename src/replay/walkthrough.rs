@@ -128,46 +128,6 @@ pub fn write_walkthrough(
     }
 }
 
-/// What `cll walkthrough` is asked for.
-#[derive(Clone, Debug)]
-pub struct WalkthroughOptions {
-    /// The lesson, built-in or a file (the built-in `lotz` when `None`).
-    pub name: Option<String>,
-    /// Write every step's frame instead of opening the lab.
-    pub headless: bool,
-    /// With `headless`: the folder for the frames (the output stream without one).
-    pub dir: Option<String>,
-    pub replace: Replace,
-    pub size: (u16, u16),
-    /// Print every claim with its measured value instead.
-    pub check: bool,
-    /// The presenter layout.
-    pub present: bool,
-    /// Write the lesson as a Markdown handout into this file instead.
-    pub handout: Option<String>,
-    /// What the lesson's runs may cost.
-    pub limits: crate::limits::Limits,
-}
-
-/// `cll walkthrough`: the lesson as a handout, checked, its frames written, or in the lab.
-pub fn walkthrough_command(options: &WalkthroughOptions, mut out: &mut dyn Write) -> Result<()> {
-    let lesson = crate::lesson::load_within(options.name.as_deref().unwrap_or("lotz"), &options.limits)?;
-    // The lesson's file and every scenario file it opens are inputs.
-    let requests = std::iter::once(&lesson.run).chain(lesson.steps.iter().filter_map(|s| s.open.as_ref()));
-    let input_names: Vec<String> = options.name.iter().cloned().chain(requests.map(|r| r.source.clone())).collect();
-    let inputs: Vec<&Path> = input_names.iter().map(Path::new).collect();
-    if let Some(file) = &options.handout {
-        super::handout::write_handout(lesson, options.size, Path::new(file), options.replace, &inputs)
-    } else if options.check {
-        check_lesson(lesson, &mut out)
-    } else if options.headless {
-        let dir = options.dir.as_deref().map(Path::new);
-        write_walkthrough(lesson, options.size, options.present, dir, options.replace, &inputs, &mut out)
-    } else {
-        crate::ui::run_lesson(lesson, options.present)
-    }
-}
-
 /// Moves a lesson on from step `i`, past its question's answer if it asks one; false when no
 /// other step follows.
 pub(super) fn past_step(app: &mut App, i: usize) -> bool {

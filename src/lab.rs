@@ -3,7 +3,7 @@
 
 use crate::domains::Watch;
 use crate::engine::{Counters, LayerEnd, Moment, Position, Probe, Run, ScoreCurve, Setup, Snapshot};
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::ids::SubtaskId;
 use crate::memory::WorkingMemory;
 use crate::metrics::events::{EventFinder, RULE, Schedule};
@@ -49,7 +49,7 @@ impl Lab {
     /// ([`crate::engine::same_prefix`] with the prefix's scenario).
     pub fn fork(&self, scenario: ValidScenario) -> Result<Self> {
         let setup = Setup::new(scenario);
-        self.run.fork(setup).map(|run| Self { run }).map_err(Error::Failed)
+        Ok(self.run.fork(setup).map(|run| Self { run })?)
     }
 
     pub fn step(&mut self) {

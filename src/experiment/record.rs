@@ -15,8 +15,8 @@ use super::curve::CompactCurve;
 use super::outcome::Outcome;
 use crate::error::{Error, InputError, Result};
 use crate::lab::Lab;
+use crate::limits::Limits;
 use crate::named::Named;
-use crate::scenario::{LearnerKind, MemoryKind, Profile};
 
 /// Schema id of a batch line.
 pub const RECORD_SCHEMA: &str = "cll-batch/1";
@@ -30,14 +30,12 @@ pub const MAX_RUNS: u64 = 10_000_000;
 #[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Provenance {
     pub crate_version: String,
-    pub scenario: String,
-    pub scenario_hash: String,
-    pub learner: LearnerKind,
-    pub memory: MemoryKind,
-    pub profile: Profile,
+    /// The run's scenario, its own seed, learner, memory and profile (the record's keys are
+    /// sorted, so they stand among the others).
+    #[serde(flatten)]
+    pub run: super::RunHeader,
     /// The batch's base seed; the run's own seed is `run_seed(base_seed, run)`.
     pub base_seed: u64,
-    pub seed: u64,
     pub runs: u64,
     /// The choices the batch applied over the scenario file's own (its base seed apart).
     #[serde(default)]
@@ -68,13 +66,8 @@ impl BatchRecord {
         let subtasks: Vec<(&str, f64)> = snap.info.subtasks.iter().map(|t| (t.id, t.max)).collect();
         let provenance = Provenance {
             crate_version: env!("CARGO_PKG_VERSION").to_string(),
-            scenario: outcome.scenario.clone(),
-            scenario_hash: outcome.scenario_hash.clone(),
-            learner: outcome.learner,
-            memory: outcome.memory,
-            profile: outcome.profile,
+            run: outcome.run.clone(),
             base_seed,
-            seed: outcome.seed,
             runs,
             overrides: lab.setup().overrides.clone().seed(None),
         };
@@ -91,33 +84,39 @@ impl BatchRecord {
     /// A run its batch ran: its number one of the batch's `runs`, its seed the one
     /// `run_seed(base_seed, run)` gives it. What `--resume` keeps and the lab reopens.
     pub fn is_run_of(&self, base_seed: u64, runs: u64) -> bool {
-        self.run < runs && self.provenance.seed == crate::rng::run_seed(base_seed, self.run)
+        self.run < runs && self.provenance.run.seed == crate::rng::run_seed(base_seed, self.run)
     }
 
     /// The record as one line (without the newline), keys sorted.
     pub fn to_line(&self) -> Result<String> {
-        let encode = |e: serde_json::Error| Error::Failed(format!("encoding run {}: {e}", self.run));
-        let value = serde_json::to_value(self).map_err(encode)?;
-        serde_json::to_string(&value).map_err(encode)
+        let encode = || Error::encode(format!("encoding run {}", self.run));
+        let value = serde_json::to_value(self).map_err(encode())?;
+        serde_json::to_string(&value).map_err(encode())
     }
 
-    /// A line of a batch file, checked as the writer writes it; the message names the field.
-    pub fn from_line(line: &str) -> std::result::Result<Self, String> {
+    /// A line of a batch file, checked as the writer writes it under the default limits; the
+    /// message names the field.
+    pub fn from_line(line: &str) -> std::result::Result<Self, BadRecord> {
+        Self::from_line_within(line, &Limits::default())
+    }
+
+    /// [`from_line`](Self::from_line), its sizes checked against `limits`.
+    pub fn from_line_within(line: &str, limits: &Limits) -> std::result::Result<Self, BadRecord> {
         let mut de = serde_json::Deserializer::from_str(line);
         let record: Self = serde_path_to_error::deserialize(&mut de).map_err(|e| {
             let path = e.path().to_string();
             let inner = e.into_inner().to_string();
             let inner = inner.split(" at line ").next().unwrap_or(&inner).to_string();
-            if path == "." { inner } else { format!("{path}: {inner}") }
+            BadRecord(if path == "." { inner } else { format!("{path}: {inner}") })
         })?;
-        de.end().map_err(|e| e.to_string())?;
-        record.check()?;
+        de.end().map_err(|e| BadRecord(e.to_string()))?;
+        record.check(limits).map_err(BadRecord)?;
         Ok(record)
     }
 
     /// What a record must be beyond its shape: the schema, sizes within the limits, scores within
     /// their subtasks' ranges.
-    fn check(&self) -> std::result::Result<(), String> {
+    fn check(&self, limits: &Limits) -> std::result::Result<(), String> {
         if self.record != RECORD_SCHEMA {
             return Err(format!("record: is {:?}, not {RECORD_SCHEMA:?}", self.record));
         }
@@ -138,7 +137,7 @@ impl BatchRecord {
             return Err(format!("curve.episodes: is {}, but the layers ran {episodes}", self.curve.episodes));
         }
         let bytes = (self.curve.episodes as u64).saturating_mul(series.len() as u64).saturating_mul(8);
-        let limit = crate::limits::current().curve_bytes;
+        let limit = limits.curve_bytes;
         if bytes > limit {
             return Err(format!(
                 "curve.episodes: {} episodes of {} subtasks is over the {} MB of scores a run may record (--max-curve-mb)",
@@ -183,11 +182,11 @@ impl BatchRecord {
         let p = &self.provenance;
         let mut command = format!(
             "cll run {} --seed {} --learner {} --memory {} --profile {}",
-            crate::text::shell_word(&p.scenario),
-            p.seed,
-            p.learner.name(),
-            p.memory.name(),
-            p.profile.name()
+            crate::text::shell_word(&p.run.scenario),
+            p.run.seed,
+            p.run.learner.name(),
+            p.run.memory.name(),
+            p.run.profile.name()
         );
         if let Some(episodes) = p.overrides.episodes {
             command.push_str(&format!(" --episodes {episodes}"));
@@ -223,8 +222,9 @@ fn torn(text: &str) -> bool {
 
 /// Reads a batch file. Blank lines are passed over; a last line without its newline is a record
 /// if it is one, and left out if it is the start of one cut off while being written; any other
-/// line that is not a record is an error naming the file, the line and the field.
-pub fn read(path: &Path) -> Result<RecordFile> {
+/// line that is not a record is an error naming the file, the line and the field. Sizes are
+/// checked against `limits`.
+pub fn read(path: &Path, limits: &Limits) -> Result<RecordFile> {
     let file = path.display().to_string();
     let mut out = RecordFile::default();
     crate::fsio::each_line(path, |line| {
@@ -232,7 +232,7 @@ pub fn read(path: &Path) -> Result<RecordFile> {
             out.whole_bytes = line.end;
             return Ok(());
         }
-        match BatchRecord::from_line(&line.text) {
+        match BatchRecord::from_line_within(&line.text, limits) {
             Ok(record) => {
                 out.records.push((line.number, record));
                 out.whole_bytes = line.end;
@@ -245,13 +245,18 @@ pub fn read(path: &Path) -> Result<RecordFile> {
                 Ok(())
             }
             Err(e) => {
-                let message = format!("not a {RECORD_SCHEMA} record: {}", crate::text::clip(&e));
+                let message = format!("not a {RECORD_SCHEMA} record: {}", crate::text::clip(&e.0));
                 Err(InputError::one(&file, format!("line {}", line.number), message).into())
             }
         }
     })?;
     Ok(out)
 }
+
+/// Why a line is not a batch record: the field and what is wrong with it.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("{0}")]
+pub struct BadRecord(pub String);
 
 /// Which record of a batch file to open again.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -266,10 +271,19 @@ pub enum Pick {
 /// scenario (the record's scenario, choices and run seed). A record not a run of its batch is
 /// refused ([`BatchRecord::is_run_of`]). A scenario file named relative to the folder the batch
 /// ran in is looked for there and beside the batch file. A scenario whose hash is not the
-/// record's (the file changed since) is refused with both hashes.
+/// record's (the file changed since) is refused with both hashes. The default limits apply.
 pub fn reopen(path: &Path, pick: Pick) -> Result<(crate::scenario::ValidScenario, BatchRecord)> {
+    reopen_within(path, pick, &Limits::default())
+}
+
+/// [`reopen`], the record and its scenario checked against `limits`.
+pub fn reopen_within(
+    path: &Path,
+    pick: Pick,
+    limits: &Limits,
+) -> Result<(crate::scenario::ValidScenario, BatchRecord)> {
     let file = crate::text::clean(&path.display().to_string());
-    let records = read(path)?.records;
+    let records = read(path, limits)?.records;
     if records.is_empty() {
         return Err(Error::Usage(format!("{file}: holds no batch record")));
     }
@@ -305,29 +319,41 @@ pub fn reopen(path: &Path, pick: Pick) -> Result<(crate::scenario::ValidScenario
             }
         }
     };
-    Ok((scenario_of(path, line, record)?, record.clone()))
+    Ok((scenario_of(path, line, record, limits)?, record.clone()))
 }
 
 /// The scenario that reopens `record` (on `line` of the batch file at `path`) exactly, with the
-/// checks [`reopen`] makes.
-pub fn scenario_of(path: &Path, line: usize, record: &BatchRecord) -> Result<crate::scenario::ValidScenario> {
+/// checks [`reopen`] makes, validated under `limits`.
+pub fn scenario_of(
+    path: &Path,
+    line: usize,
+    record: &BatchRecord,
+    limits: &Limits,
+) -> Result<crate::scenario::ValidScenario> {
     let file = crate::text::clean(&path.display().to_string());
     let p = &record.provenance;
     if !record.is_run_of(p.base_seed, p.runs) {
         let ran = p.runs.checked_sub(1).map_or_else(|| "no runs".to_string(), |last| format!("runs 0 to {last}"));
         return Err(Error::Usage(format!(
             "{file}: line {line}: run {} with seed {} is not a run of its batch ({ran} from base seed {}, seeds by rng::run_seed); the lab opens only the runs a batch ran",
-            record.run, p.seed, p.base_seed
+            record.run, p.run.seed, p.base_seed
         )));
     }
-    let overrides = p.overrides.clone().seed(p.seed).learner(p.learner).memory(p.memory).profile(p.profile);
-    let scenario = crate::scenario::open(&scenario_near(&p.scenario, path), &overrides)?;
-    if scenario.hash() != p.scenario_hash {
+    let overrides = p
+        .overrides
+        .clone()
+        .seed(p.run.seed)
+        .learner(p.run.learner)
+        .memory(p.run.memory)
+        .profile(p.run.profile)
+        .limits(*limits);
+    let scenario = crate::scenario::open(&scenario_near(&p.run.scenario, path), &overrides)?;
+    if scenario.hash() != p.run.scenario_hash {
         return Err(Error::Usage(format!(
             "{file}: run {}: its scenario {} has changed since the batch (hash then {}, now {})",
             record.run,
-            crate::text::clean(&format!("{:?}", p.scenario)),
-            p.scenario_hash,
+            crate::text::clean(&format!("{:?}", p.run.scenario)),
+            p.run.scenario_hash,
             scenario.hash()
         )));
     }
@@ -382,13 +408,19 @@ pub struct Sourced {
 
 /// Reads every record of the files, in file order ([`read`]). The same run of the same batch
 /// twice (two batches that wrote one file, a file given twice) is refused with both places, or
-/// with `dedupe` kept once (the first), the others said in the warnings returned.
+/// with `dedupe` kept once (the first), the others said in the warnings returned. The default
+/// limits apply.
 pub fn read_records(paths: &[String], dedupe: bool) -> Result<(Vec<Sourced>, Vec<String>)> {
+    read_records_within(paths, dedupe, &Limits::default())
+}
+
+/// [`read_records`], every record's sizes checked against `limits`.
+pub fn read_records_within(paths: &[String], dedupe: bool, limits: &Limits) -> Result<(Vec<Sourced>, Vec<String>)> {
     let mut out: Vec<Sourced> = Vec::new();
     let mut warnings = Vec::new();
     let mut seen: std::collections::BTreeMap<String, (String, usize)> = std::collections::BTreeMap::new();
     for path in paths {
-        let file = read(Path::new(path))?;
+        let file = read(Path::new(path), limits)?;
         if let Some(line) = file.torn_line {
             warnings.push(format!(
                 "{}:{line}: a record cut off while being written is left out (`cll batch --resume` completes it)",
@@ -419,4 +451,20 @@ pub fn read_records(paths: &[String], dedupe: bool) -> Result<(Vec<Sourced>, Vec
         return Err(Error::Usage("no records in the files given".into()));
     }
     Ok((out, warnings))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_record_is_read_under_the_limits_given() {
+        let mut lab = Lab::open(&crate::scenario::Registry::builtin(), "lotz-8", &crate::scenario::Overrides::default().seed(1)).unwrap();
+        lab.run_to_end();
+        let line = BatchRecord::of(&lab, 0, 1, 1).to_line().unwrap();
+        assert!(BatchRecord::from_line(&line).is_ok());
+        let tight = Limits { curve_bytes: 8, ..Limits::default() };
+        let refused = BatchRecord::from_line_within(&line, &tight).unwrap_err().0;
+        assert!(refused.starts_with("curve.episodes:") && refused.contains("(--max-curve-mb)"), "{refused}");
+    }
 }

@@ -80,7 +80,7 @@ pub fn check_lesson(lesson: crate::lesson::Lesson, out: &mut impl Write) -> Resu
     if failed.is_empty() {
         return Ok(());
     }
-    Err(Error::Failed(crate::text::clean(&format!(
+    Err(Error::CheckFailed(crate::text::clean(&format!(
         "lesson {name}: {} of {claims} claims fail: {}",
         failed.len(),
         failed.join("; ")

@@ -36,6 +36,7 @@ fn quick(learner: LearnerKind, memory: MemoryKind, profile: Profile, seed: u64) 
         profile: Some(profile),
         episodes: Some(12),
         set: Vec::new(),
+        limits: None,
     };
     Lab::open(&cll_lab::scenario::Registry::builtin(), "uav-quick", &overrides).unwrap()
 }

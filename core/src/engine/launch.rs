@@ -26,5 +26,5 @@ pub fn launch(scenario: ValidScenario) -> Result<Box<dyn Run>> {
     spec.launch(scenario)
         .downcast::<Box<dyn Run>>()
         .map(|run| *run)
-        .map_err(|_| Error::Failed(format!("the {kind} domain could not start a run of its scenario")))
+        .map_err(|_| Error::Internal(format!("the {kind} domain could not start a run of its scenario")))
 }

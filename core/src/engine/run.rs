@@ -14,7 +14,7 @@ pub trait Run: Send + std::fmt::Debug {
     fn keep_prefix(&mut self);
     fn run_to_final_layer(&mut self);
     /// This prefix forked into the run of `setup` ([`Engine::fork`]).
-    fn fork(&self, setup: Setup) -> Result<Box<dyn Run>, String>;
+    fn fork(&self, setup: Setup) -> Result<Box<dyn Run>, super::ForkRefused>;
     fn step(&mut self);
     fn run_episode(&mut self);
     fn finish_layer(&mut self);
@@ -63,7 +63,7 @@ impl<D: Domain + std::fmt::Debug> Run for Engine<D> {
         Engine::run_to_final_layer(self);
     }
 
-    fn fork(&self, setup: Setup) -> Result<Box<dyn Run>, String> {
+    fn fork(&self, setup: Setup) -> Result<Box<dyn Run>, super::ForkRefused> {
         Engine::fork(self, setup).map(|f| Box::new(f) as Box<dyn Run>)
     }
 

@@ -5,19 +5,26 @@
 use super::Overrides;
 use super::Registry;
 use super::validate::{ValidScenario, validate_in};
-use crate::error::InputError;
+use crate::error::{Error, InputError};
+use crate::limits::Limits;
 
 impl Registry {
     /// The one way a run's scenario is opened: a built-in name or a path, with the command
     /// line's (or a lesson's, or a script's) choices applied, validated as a whole.
     pub fn open(&self, source: &str, overrides: &Overrides) -> Result<ValidScenario, InputError> {
-        self.load(source)?.with_overrides(overrides)
+        self.load_within(source, &overrides.limits.unwrap_or_default())?.with_overrides(overrides)
     }
 
-    /// A scenario by built-in name or by path, validated.
+    /// A scenario by built-in name or by path, validated under the default limits.
     pub fn load(&self, source: &str) -> Result<ValidScenario, InputError> {
+        self.load_within(source, &Limits::default())
+    }
+
+    /// A scenario by built-in name or by path, validated under `limits`.
+    pub fn load_within(&self, source: &str, limits: &Limits) -> Result<ValidScenario, InputError> {
+        let parse = |text: &str, file: &str| validate_in(self.read_text(text, file)?, file, self, limits);
         if let Some(b) = self.scenario(source) {
-            return self.parse(b.text, &self.label_of(source)).map(|s| s.named(source));
+            return parse(b.text, &self.label_of(source)).map(|s| s.named(source));
         }
         let path = std::path::Path::new(source);
         if !path.exists() {
@@ -27,12 +34,12 @@ impl Registry {
                 format!("no such file and no built-in scenario of that name (built-ins: {})", self.names().join(", ")),
             ));
         }
-        self.parse(&crate::fsio::read_text(path, crate::fsio::Kind::Scenario)?, source)
+        parse(&crate::fsio::read_text(path, crate::fsio::Kind::Scenario)?, source)
     }
 
-    /// Parses and validates scenario text; `file` names it in errors.
+    /// Parses and validates scenario text under the default limits; `file` names it in errors.
     pub fn parse(&self, text: &str, file: &str) -> Result<ValidScenario, InputError> {
-        validate_in(self.read_text(text, file)?, file, self)
+        validate_in(self.read_text(text, file)?, file, self, &Limits::default())
     }
 
     /// `cll scenarios`: one line per built-in, its name and its description.
@@ -47,6 +54,41 @@ impl Registry {
     }
 }
 
+impl Registry {
+    /// `cll scenarios [NAME]` and `cll scenarios import FILE.xml`: the listing, a built-in's
+    /// text, or the config converted to scenario JSON (its notes on stderr), written to `out`.
+    pub fn scenarios_command(
+        &self,
+        name: Option<&str>,
+        file: Option<&str>,
+        out: &mut dyn std::io::Write,
+    ) -> crate::error::Result<()> {
+        match (name, file) {
+            (Some("import"), Some(file)) => {
+                let imported = super::import::import_file(file)?;
+                for note in &imported.notes {
+                    crate::fsio::warn(&format!("note: {note}"));
+                }
+                crate::fsio::write_out(out, &crate::fsio::pretty_json(&imported.scenario)?)
+            }
+            (Some("import"), None) => Err(Error::Usage(
+                "scenarios import: name the XML config to convert (cll scenarios import FILE.xml)".into(),
+            )),
+            (_, Some(file)) => {
+                Err(Error::Usage(format!("unexpected argument {file:?}; only `cll scenarios import FILE.xml` takes two")))
+            }
+            (None, None) => crate::fsio::write_out(out, &self.listing()),
+            (Some(name), None) => match self.scenario(name) {
+                Some(b) => crate::fsio::write_out(out, b.text),
+                None => Err(Error::Usage(format!(
+                    "no built-in scenario {name:?} (built-ins: {})",
+                    self.names().join(", ")
+                ))),
+            },
+        }
+    }
+}
+
 /// [`Registry::open`] of the built-in domains.
 pub fn open(source: &str, overrides: &Overrides) -> Result<ValidScenario, InputError> {
     Registry::builtin().open(source, overrides)
@@ -57,6 +99,11 @@ pub fn load(source: &str) -> Result<ValidScenario, InputError> {
     Registry::builtin().load(source)
 }
 
+/// [`Registry::load_within`] of the built-in domains.
+pub fn load_within(source: &str, limits: &Limits) -> Result<ValidScenario, InputError> {
+    Registry::builtin().load_within(source, limits)
+}
+
 /// [`Registry::listing`] of the built-in domains.
 pub fn listing() -> String {
     Registry::builtin().listing()
@@ -65,4 +112,26 @@ pub fn listing() -> String {
 /// [`Registry::parse`] of the built-in domains.
 pub fn parse(text: &str, file: &str) -> Result<ValidScenario, InputError> {
     Registry::builtin().parse(text, file)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_limits_travel_with_the_choices_and_stay_with_the_scenario() {
+        let long = Overrides::default().episodes(1_000_000_000);
+        let refused = open("uav-quick", &long).unwrap_err().to_string();
+        assert!(refused.contains("--max-agent-steps raises it"), "{refused}");
+        let raised = Limits { curve_bytes: u64::MAX, agent_steps: u64::MAX, ..Limits::default() };
+        let valid = open("uav-quick", &long.clone().limits(raised)).unwrap();
+        assert_eq!(*valid.limits(), raised);
+        // What a run records of its choices leaves the limits out.
+        assert_eq!(valid.overrides().limits, None);
+        assert_eq!(*valid.clone().with_overrides(&Overrides::default().seed(3)).unwrap().limits(), raised);
+        let lowered = Limits { agent_steps: 1000, ..Limits::default() };
+        let refused = open("uav-quick", &Overrides::default().limits(lowered)).unwrap_err().to_string();
+        assert!(refused.contains("over the limit of 1000"), "{refused}");
+        assert_eq!(*load("uav-quick").unwrap().limits(), Limits::default());
+    }
 }

@@ -23,7 +23,7 @@ use crate::learners::MutationDraw;
 
 pub use crate::learners::LearnerKind;
 pub use builtin::{Builtin, builtin, label_of};
-pub use load::{listing, load, open, parse};
+pub use load::{listing, load, load_within, open, parse};
 pub use lotz::{LotzConfig, LotzDomainSpec, MAX_BITS};
 pub use profile::{OptionChoices, Options, Profile};
 pub use registry::Registry;
@@ -239,6 +239,10 @@ pub struct Overrides {
     /// Fields set by their JSON path (`--set PATH=VALUE`), in order, after the choices above.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub set: Vec<Setting>,
+    /// What a run may cost ([`crate::limits::DEFAULT`] when `None`): the command's, kept by the
+    /// [`ValidScenario`] and never written with the choices.
+    #[serde(skip)]
+    pub limits: Option<crate::limits::Limits>,
 }
 
 /// A scenario as a user asks for it: a built-in name or a path, and the choices that replace
@@ -298,7 +302,18 @@ impl Overrides {
             episodes: later.episodes.or(self.episodes),
             profile: later.profile.or(self.profile),
             set: self.set.iter().chain(&later.set).cloned().collect(),
+            limits: later.limits.or(self.limits),
         }
+    }
+
+    pub fn limits(mut self, limits: impl Into<Option<crate::limits::Limits>>) -> Self {
+        self.limits = limits.into();
+        self
+    }
+
+    /// These choices under other limits: those that change a scenario, without what it may cost.
+    pub fn choices(&self) -> Overrides {
+        self.clone().limits(None)
     }
 
     pub fn set(mut self, settings: Vec<Setting>) -> Self {

@@ -1,11 +1,13 @@
 //! Checks of a parsed scenario, each naming the field, what is wrong and what is allowed. Every
 //! rule about a scenario lives here: what passes becomes a [`ValidScenario`], the only kind of
-//! scenario a run is made from, so the engine trusts what it gets.
+//! scenario a run is made from, so the engine trusts what it gets. Longer than 400 lines: that is
+//! every rule, the cost a run may have under the limits it is checked against included.
 
 use super::{LayerConfig, Overrides, Registry, Scenario};
 use crate::domains::uav::features::{ACTION_IDS, FEATURE_IDS, action_by_name};
 use crate::error::{InputError, Problem};
 use crate::ids::SubtaskId;
+use crate::limits::Limits;
 
 /// A scenario that passed every check, with what the checks found out: each layer's subtask
 /// as the domain numbers it. Only [`validate`] makes one.
@@ -16,6 +18,8 @@ pub struct ValidScenario {
     source: String,
     /// The choices applied over the file's own.
     overrides: Overrides,
+    /// The limits it was checked under, which its run's records are read under.
+    limits: Limits,
     layer_subtasks: Vec<SubtaskId>,
     /// The domains it was read with, to read it again with settings written in.
     registry: Registry,
@@ -46,6 +50,11 @@ impl ValidScenario {
         &self.overrides
     }
 
+    /// The limits the scenario was checked under (its run's records are read under them).
+    pub fn limits(&self) -> &Limits {
+        &self.limits
+    }
+
     /// Each layer's subtask, in training order.
     pub fn layer_subtasks(&self) -> &[SubtaskId] {
         &self.layer_subtasks
@@ -69,14 +78,15 @@ impl ValidScenario {
         // Errors name the settings with the file, since either may be at fault.
         let label = super::set::label_with(&self.label(), &overrides.set);
         let source = self.source.clone();
-        let applied = self.overrides.then(overrides);
+        let limits = overrides.limits.unwrap_or(self.limits);
+        let applied = self.overrides.then(&overrides.choices());
         let flagged = self.scenario.with_overrides(overrides);
         let scenario = if overrides.set.is_empty() {
             flagged
         } else {
             super::set::apply(&flagged, &overrides.set, &label, &self.registry)?
         };
-        let mut valid = validate_in(scenario, &label, &self.registry)?.named(&source);
+        let mut valid = validate_in(scenario, &label, &self.registry, &limits)?.named(&source);
         valid.overrides = applied;
         Ok(valid)
     }
@@ -102,16 +112,22 @@ impl std::ops::Deref for ValidScenario {
     }
 }
 
-/// Checks `scenario`; `file` names it in errors (and is its source). It is read again (with
-/// settings written in) with the built-in domains and its own.
+/// Checks `scenario` under the default limits, read with the built-in domains and its own;
+/// `file` names it in errors (and is its source).
 pub fn validate(scenario: Scenario, file: &str) -> Result<ValidScenario, InputError> {
     let registry = Registry::builtin().with_spec(scenario.domain.spec().clone());
-    validate_in(scenario, file, &registry)
+    validate_in(scenario, file, &registry, &Limits::default())
 }
 
-/// Checks `scenario`, read with `registry`; `file` names it in errors (and is its source).
-pub fn validate_in(scenario: Scenario, file: &str, registry: &Registry) -> Result<ValidScenario, InputError> {
-    let problems = problems(&scenario);
+/// Checks `scenario`, read with `registry`, its cost under `limits`; `file` names it in errors
+/// (and is its source).
+pub fn validate_in(
+    scenario: Scenario,
+    file: &str,
+    registry: &Registry,
+    limits: &Limits,
+) -> Result<ValidScenario, InputError> {
+    let problems = problems(&scenario, limits);
     if !problems.is_empty() {
         return Err(InputError { file: file.to_string(), problems });
     }
@@ -128,6 +144,7 @@ pub fn validate_in(scenario: Scenario, file: &str, registry: &Registry) -> Resul
         scenario,
         source: file.to_string(),
         overrides: Overrides::default(),
+        limits: *limits,
         layer_subtasks,
         registry: registry.clone(),
     })
@@ -143,7 +160,7 @@ pub const MAX_EPISODES: u64 = 1_000_000_000;
 pub const MAX_LAYERS: usize = 64;
 
 /// Every problem of the scenario, in file order.
-fn problems(scenario: &Scenario) -> Vec<Problem> {
+fn problems(scenario: &Scenario, limits: &Limits) -> Vec<Problem> {
     let mut out = Vec::new();
     let mut fail = |path: String, message: String| out.push(Problem { location: path, message });
 
@@ -203,14 +220,18 @@ fn problems(scenario: &Scenario) -> Vec<Problem> {
     }
     // A scenario's cost is judged only once its sizes are valid.
     if out.is_empty() {
-        cost_problems(&mut |location, message| out.push(Problem { location, message }), scenario, subtasks.len());
+        cost_problems(
+            &mut |location, message| out.push(Problem { location, message }),
+            scenario,
+            subtasks.len(),
+            limits,
+        );
     }
     out
 }
 
-/// What a run of the scenario would cost, against the limits in force (docs/limits.md).
-fn cost_problems(fail: &mut impl FnMut(String, String), scenario: &Scenario, subtasks: usize) {
-    let limits = crate::limits::current();
+/// What a run of the scenario would cost, against `limits` (docs/limits.md).
+fn cost_problems(fail: &mut impl FnMut(String, String), scenario: &Scenario, subtasks: usize, limits: &Limits) {
     let episodes: u64 = scenario.layers.iter().map(|l| l.episodes).sum();
     let curve = episodes.saturating_mul(subtasks as u64).saturating_mul(8);
     if curve > limits.curve_bytes {

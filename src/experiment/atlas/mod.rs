@@ -6,6 +6,8 @@
 //! states the subtask's evaluation visits and no event names are listed as never changed.
 
 mod checks;
+mod command;
+pub use command::{AtlasOptions, atlas_command};
 mod markdown;
 pub use markdown::{counted, open_command, optional};
 mod run;
@@ -41,6 +43,8 @@ pub struct Request {
     pub at: At,
     /// Worker threads (one per core when `None`).
     pub threads: Option<usize>,
+    /// What a run may cost: the records and their scenarios are checked against them.
+    pub limits: crate::limits::Limits,
 }
 
 /// The run in which a state mattered most: where restoring it alone gave back the largest share.
@@ -163,7 +167,7 @@ pub fn prepare(records: &[Sourced], request: &Request) -> Result<Prepared> {
     checks::same_condition(records)?;
     let scenarios = records
         .iter()
-        .map(|s| record::scenario_of(Path::new(&s.file), s.line, &s.record))
+        .map(|s| record::scenario_of(Path::new(&s.file), s.line, &s.record, &request.limits))
         .collect::<Result<Vec<_>>>()?;
     let probe =
         Lab::new(scenarios.first().cloned().ok_or_else(|| Error::Usage("no records in the files given".into()))?)?;
@@ -173,16 +177,16 @@ pub fn prepare(records: &[Sourced], request: &Request) -> Result<Prepared> {
         .enumerate()
         .map(|(i, s)| {
             let source =
-                RunSource { file: s.file.clone(), line: s.line, run: s.record.run, seed: s.record.provenance.seed };
+                RunSource { file: s.file.clone(), line: s.line, run: s.record.run, seed: s.record.provenance.run.seed };
             (i, source)
         })
         .collect();
     let p = &first.record.provenance;
     let heading = Heading {
-        scenario: p.scenario.clone(),
-        learner: p.learner,
-        memory: p.memory,
-        profile: p.profile,
+        scenario: p.run.scenario.clone(),
+        learner: p.run.learner,
+        memory: p.run.memory,
+        profile: p.run.profile,
         runs: records.len(),
         subtask: probe.snapshot().info.subtasks.get(selection.subtask).map_or("?", |s| s.id).to_string(),
         layer: selection.layer,
@@ -193,8 +197,9 @@ pub fn prepare(records: &[Sourced], request: &Request) -> Result<Prepared> {
         selection,
         jobs,
         heading,
-        scenario_hash: p.scenario_hash.clone(),
+        scenario_hash: p.run.scenario_hash.clone(),
         threads: request.threads,
+        limits: request.limits,
     })
 }
 
@@ -220,6 +225,8 @@ pub struct Prepared {
     heading: Heading,
     scenario_hash: String,
     threads: Option<usize>,
+    /// The limits the records were checked under (a run the lab opens is read under them).
+    pub limits: crate::limits::Limits,
 }
 
 impl Prepared {
@@ -239,10 +246,10 @@ impl Prepared {
         let (mut found, mut steps) = (Vec::with_capacity(self.jobs.len()), 0u64);
         let work = |(i, source): &(usize, RunSource)| -> Result<run::RunFindings> {
             if cancel.load(Ordering::Relaxed) {
-                return Err(Error::Failed("the atlas was stopped before its end".into()));
+                return Err(Error::Stopped("the atlas was stopped before its end".into()));
             }
             let scenario =
-                self.scenarios.get(*i).cloned().ok_or_else(|| Error::Failed("a run without its scenario".into()))?;
+                self.scenarios.get(*i).cloned().ok_or_else(|| Error::Internal("a run without its scenario".into()))?;
             run::findings(Lab::new(scenario)?, source.clone(), &self.selection)
         };
         crate::experiment::in_order::run_in_order(&self.jobs, self.threads, work, |_, f| {

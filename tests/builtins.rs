@@ -81,10 +81,10 @@ mod registry {
         assert_eq!(two, ["domain: must name exactly one domain (allowed: lotz, uav), got 2"]);
         let unknown = problems(&Registry::builtin(), &with(r#"{"grid": {}}"#));
         assert!(unknown[0].ends_with("unknown variant `grid`, expected `lotz` or `uav`"), "{unknown:?}");
-        let list = problems(&Registry::builtin(), &with("[]"));
+        let number = problems(&Registry::builtin(), &with("3"));
         assert_eq!(
-            list,
-            [r#"domain: must be an object naming one domain ({"lotz": {...}} or {"uav": {...}}), got a list"#]
+            number,
+            [r#"domain: must be an object naming one domain ({"lotz": {...}} or {"uav": {...}}), got a number"#]
         );
         let lotz_only = problems(&Registry::empty().with(LotzDomainSpec), &with("3"));
         assert_eq!(lotz_only, [r#"domain: must be an object naming one domain ({"lotz": {...}}), got a number"#]);

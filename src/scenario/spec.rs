@@ -148,6 +148,65 @@ impl<S: Spec> DomainRules for S {
     }
 }
 
+/// The world and its size: a domain's own config, with the domain it belongs to. Written as
+/// `{"KIND": CONFIG}`, the config as its own type writes it.
+#[derive(Clone)]
+pub struct DomainConfig {
+    spec: Arc<dyn DomainSpec>,
+    config: Arc<dyn ConfigValue>,
+}
+
+impl DomainConfig {
+    /// `config` of the domain `spec`.
+    pub fn new<S: Spec + DomainSpec>(spec: S, config: S::Config) -> Self {
+        Self { spec: Arc::new(spec), config: Arc::new(config) }
+    }
+
+    /// A config already erased, with its domain.
+    pub fn of(spec: Arc<dyn DomainSpec>, config: Arc<dyn ConfigValue>) -> Self {
+        Self { spec, config }
+    }
+
+    /// The key the scenario names the domain by.
+    pub fn kind(&self) -> &'static str {
+        self.spec.kind()
+    }
+
+    pub fn spec(&self) -> &Arc<dyn DomainSpec> {
+        &self.spec
+    }
+
+    pub fn config(&self) -> &dyn ConfigValue {
+        &*self.config
+    }
+
+    /// The config as its own type, if it is one.
+    pub fn get<C: 'static>(&self) -> Option<&C> {
+        self.config.as_any().downcast_ref::<C>()
+    }
+}
+
+impl PartialEq for DomainConfig {
+    fn eq(&self, other: &Self) -> bool {
+        self.kind() == other.kind() && self.config.same_as(&*other.config)
+    }
+}
+
+impl std::fmt::Debug for DomainConfig {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_tuple(self.kind()).field(&self.config).finish()
+    }
+}
+
+impl Serialize for DomainConfig {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let mut map = serializer.serialize_map(Some(1))?;
+        map.serialize_entry(self.kind(), &*self.config)?;
+        map.end()
+    }
+}
+
 /// A domain's config with its type erased: compared, printed and written as JSON as itself.
 pub trait ConfigValue: Any + Debug + Send + Sync + erased_serde::Serialize {
     fn as_any(&self) -> &dyn Any;

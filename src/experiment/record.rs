@@ -459,7 +459,9 @@ mod tests {
 
     #[test]
     fn a_record_is_read_under_the_limits_given() {
-        let mut lab = Lab::open(&crate::scenario::Registry::builtin(), "lotz-8", &crate::scenario::Overrides::default().seed(1)).unwrap();
+        let mut lab =
+            Lab::open(&crate::scenario::Registry::builtin(), "lotz-8", &crate::scenario::Overrides::default().seed(1))
+                .unwrap();
         lab.run_to_end();
         let line = BatchRecord::of(&lab, 0, 1, 1).to_line().unwrap();
         assert!(BatchRecord::from_line(&line).is_ok());

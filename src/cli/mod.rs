@@ -17,7 +17,7 @@ use output::write_out;
 pub use output::{ClosedStdout, parse_failure, print_error, warn};
 
 use crate::error::{Error, Result};
-use crate::experiment::{atlas, batch, check, explain, outcome, report, sweep};
+use crate::experiment::{atlas, batch, check, explain, outcome, report_command, sweep};
 use crate::limits::Limits;
 use crate::replay::command::{WalkthroughOptions, walkthrough_command};
 use crate::scenario::Registry;
@@ -102,8 +102,8 @@ pub fn run(cli: Cli, registry: &Registry, out: &mut impl Write) -> Result<()> {
             },
             out,
         ),
-        Some(Command::Report { files, format, figures, curves, force, dedupe, bootstrap }) => report::report_command(
-            &report::ReportOptions {
+        Some(Command::Report { files, format, figures, curves, force, dedupe, bootstrap }) => report_command::report_command(
+            &report_command::ReportOptions {
                 files,
                 format,
                 figures,

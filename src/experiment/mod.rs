@@ -16,6 +16,7 @@ mod plot;
 pub mod progress;
 pub mod record;
 pub mod report;
+pub mod report_command;
 pub mod sweep;
 mod sweep_figure;
 

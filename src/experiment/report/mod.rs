@@ -4,7 +4,6 @@
 //! `markdown.rs` and `csv.rs`.
 
 mod cells;
-mod command;
 mod compare;
 mod csv;
 mod document;
@@ -20,7 +19,6 @@ mod transfer;
 mod worst;
 
 pub use crate::experiment::record::{Sourced, read_records};
-pub use command::{ReportOptions, report_command};
 pub use compare::{Comparison, EffectSize, NamedTest};
 pub use document::Report;
 pub use family::{Family, Multiplicity};

@@ -1,5 +1,6 @@
 //! `cll report`: the batch files (a sweep's folder for its files) read, the report built, its
-//! figures and curve tables written, and the document in the form asked for.
+//! figures and curve tables written, and the document in the form asked for. It sits beside
+//! `report` and `figures` because it uses both, and `figures` draws a `report::Report`.
 
 use std::path::Path;
 
@@ -29,11 +30,11 @@ pub struct ReportOptions {
 /// Writes the report to `out`; warnings go to stderr.
 pub fn report_command(options: &ReportOptions, out: &mut dyn std::io::Write) -> Result<()> {
     let files = crate::experiment::sweep::expand_folders(&options.files)?;
-    let (records, warnings) = super::read_records(&files, options.dedupe)?;
+    let (records, warnings) = super::report::read_records(&files, options.dedupe)?;
     for warning in warnings {
         fsio::warn(&format!("warning: {warning}"));
     }
-    let report = super::build_with(&records, options.bootstrap);
+    let report = super::report::build_with(&records, options.bootstrap);
     let inputs: Vec<&Path> = files.iter().map(Path::new).collect();
     if let Some(dir) = &options.figures {
         crate::experiment::figures::write_all(&report, Path::new(dir), options.replace, &inputs)?;

@@ -102,19 +102,21 @@ pub fn run(cli: Cli, registry: &Registry, out: &mut impl Write) -> Result<()> {
             },
             out,
         ),
-        Some(Command::Report { files, format, figures, curves, force, dedupe, bootstrap }) => report_command::report_command(
-            &report_command::ReportOptions {
-                files,
-                format,
-                figures,
-                curves,
-                replace: replace(force),
-                dedupe,
-                bootstrap,
-                to_terminal: std::io::stdout().is_terminal(),
-            },
-            out,
-        ),
+        Some(Command::Report { files, format, figures, curves, force, dedupe, bootstrap }) => {
+            report_command::report_command(
+                &report_command::ReportOptions {
+                    files,
+                    format,
+                    figures,
+                    curves,
+                    replace: replace(force),
+                    dedupe,
+                    bootstrap,
+                    to_terminal: std::io::stdout().is_terminal(),
+                },
+                out,
+            )
+        }
         Some(Command::Walkthrough { name, headless, out: dir, force, size, check, present, handout }) => {
             walkthrough_command(
                 &WalkthroughOptions {

@@ -7,52 +7,13 @@
 
 use std::borrow::Cow;
 
-use serde::{Deserialize, Serialize};
-
-use super::{Change, Episode, Learner, Settings, Training, drive, marks};
+use super::learner::{Change, Episode, Learner, Settings, Training, drive};
+use super::marks;
+use super::state::{DecisionCounters, EaParams, MutationDraw};
 use crate::domains::{Chooser, Domain, Watch, Watched};
 use crate::ids::{ActionId, AgentId, StateId};
 use crate::memory::{LongTermMemory, PairOrigin, TableKind, WorkingMemory};
 use crate::rng::Rng;
-
-/// How a mutation redraws an action.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "snake_case")]
-pub enum MutationDraw {
-    /// Uniform over all actions, the current one included (the reference simulator's rule).
-    #[default]
-    Any,
-    /// Uniform over the other actions, so a mutation always changes the pair (for two actions
-    /// this is the classic bit flip).
-    Other,
-}
-
-/// The EA's settings that do not vary by layer.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct EaParams {
-    pub draw: MutationDraw,
-    /// Accept an offspring that ties the parent's best score (the reference rejects ties).
-    pub accept_ties: bool,
-    /// Probability that a final-layer CLL mutation takes its action from long-term memory.
-    pub ltm_probability: f64,
-}
-
-/// Counts of how decisions were made, summed over a run (both learners).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
-pub struct DecisionCounters {
-    /// Unknown states that got a random action (training and evaluation episodes).
-    pub random_actions: u64,
-    /// Mutations that fired.
-    pub mutations: u64,
-    /// Changes (EA mutations, Q-learning explorations) whose action came from long-term memory.
-    pub ltm_draws: u64,
-    /// EA mutations in training episodes whose drawn action is one an earlier layer's end had
-    /// for that state (counted when the episode ends, by engines asked to count them), whether
-    /// or not it changed the pair.
-    pub prior_draws: u64,
-    /// Of those, the ones that changed the pair.
-    pub prior_changes: u64,
-}
 
 /// The chooser of one EA episode over a set of working memories (offspring or a throw-away copy).
 pub struct EaActor<'a> {

@@ -8,7 +8,7 @@
 
 use std::borrow::Cow;
 
-use super::{DecisionCounters, EaParams, QParams, QTrace, TriedPairs};
+use super::state::{DecisionCounters, EaParams, QParams, QTrace, TriedPairs};
 use crate::domains::{Chooser, Domain, Watch};
 use crate::memory::{LongTermMemory, TableKind, WorkingMemory};
 use crate::rng::Rng;

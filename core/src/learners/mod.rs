@@ -9,11 +9,15 @@ pub mod ea;
 mod learner;
 pub mod qlearning;
 mod registry;
+mod state;
 
-pub use ea::{DecisionCounters, Ea, EaActor, EaParams, MutationDraw};
+pub use ea::{Ea, EaActor};
 pub use learner::{Change, Episode, Learner, Settings, Training, drive};
-pub use qlearning::{ExploitTest, QActor, QLearning, QParams, QTrace, QUpdate, TriedCount, TriedPairs};
+pub use qlearning::{QActor, QLearning};
 pub use registry::{AnyLearner, LearnerKind};
+pub use state::{
+    DecisionCounters, EaParams, ExploitTest, MutationDraw, QParams, QTrace, QUpdate, TriedCount, TriedPairs,
+};
 
 /// Per-state marks of the running episode, one byte per state and agent.
 pub mod marks {

@@ -15,14 +15,3 @@ macro_rules! scenario_files {
     };
 }
 pub(super) use scenario_files;
-
-/// How outputs and messages name a scenario of the built-in domains: `builtin:NAME` for a
-/// built-in, else the path ([`super::Registry::label_of`]).
-pub fn label_of(source: &str) -> String {
-    super::Registry::builtin().label_of(source)
-}
-
-/// The built-in scenario of that name, among the built-in domains'.
-pub fn builtin(name: &str) -> Option<Builtin> {
-    super::Registry::builtin().scenario(name)
-}

@@ -4,7 +4,7 @@
 
 use super::Overrides;
 use super::Registry;
-use super::validate::{ValidScenario, validate_in};
+use super::spec::{ValidScenario, validate_in};
 use crate::error::{Error, InputError};
 use crate::limits::Limits;
 
@@ -86,6 +86,17 @@ impl Registry {
             },
         }
     }
+}
+
+/// How outputs and messages name a scenario of the built-in domains: `builtin:NAME` for a
+/// built-in, else the path ([`super::Registry::label_of`]).
+pub fn label_of(source: &str) -> String {
+    Registry::builtin().label_of(source)
+}
+
+/// The built-in scenario of that name, among the built-in domains'.
+pub fn builtin(name: &str) -> Option<super::Builtin> {
+    Registry::builtin().scenario(name)
 }
 
 /// [`Registry::open`] of the built-in domains.

@@ -3,8 +3,8 @@
 use serde::{Deserialize, Serialize};
 
 use super::builtin::{Builtin, scenario_files};
+use super::spec::ValidScenario;
 use super::spec::{Cost, Spec};
-use super::validate::ValidScenario;
 use crate::domains::lotz::{self, Lotz};
 
 /// Longest LO*TZ bitstring (state ids are 16-bit and panels must stay readable).

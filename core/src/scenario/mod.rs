@@ -9,29 +9,26 @@ mod load;
 mod lotz;
 pub mod profile;
 mod read;
-mod registry;
-mod set;
 pub mod spec;
 mod uav;
-mod validate;
 
 use serde::{Deserialize, Serialize};
 
 use crate::learners::MutationDraw;
 
 pub use crate::learners::LearnerKind;
-pub use builtin::{Builtin, builtin, label_of};
-pub use load::{listing, load, load_within, open, parse};
+pub use builtin::Builtin;
+pub use load::{builtin, label_of, listing, load, load_within, open, parse};
 pub use lotz::{LotzConfig, LotzDomainSpec, MAX_BITS};
 pub use profile::{OptionChoices, Options, Profile};
-pub use registry::Registry;
-pub use set::Setting;
-pub use spec::{ConfigValue, Cost, DomainConfig, DomainRules, DomainSpec, SetupCost, Spec};
+pub use spec::{
+    ConfigValue, Cost, DomainConfig, DomainRules, DomainSpec, MAX_EPISODES, MAX_LAYERS, Registry, Setting, SetupCost,
+    Spec, ValidScenario, validate, validate_in,
+};
 pub use uav::{
     CellConfig, MAX_SIDE, MAX_TIME_STEPS, MAX_UAV_ID, MAX_UAVS, PolicyRule, TaskConfig, TasksConfig, UavConfig,
     UavDomainSpec, UavStartConfig, compile_policy,
 };
-pub use validate::{MAX_EPISODES, MAX_LAYERS, ValidScenario, validate, validate_in};
 
 /// Standard layered learning, or complementary layered learning with a long-term memory.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -360,5 +357,12 @@ impl serde_json::ser::Formatter for Canonical {
 
     fn write_f32<W: ?Sized + std::io::Write>(&mut self, writer: &mut W, value: f32) -> std::io::Result<()> {
         serde_json::ser::CompactFormatter.write_f32(writer, if value == 0.0 { 0.0 } else { value })
+    }
+}
+
+impl Registry {
+    /// The lab's own domains: one line each.
+    pub fn builtin() -> Self {
+        Self::empty().with(LotzDomainSpec).with(UavDomainSpec)
     }
 }

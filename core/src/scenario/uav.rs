@@ -3,8 +3,8 @@
 use serde::{Deserialize, Serialize};
 
 use super::builtin::{Builtin, scenario_files};
+use super::spec::ValidScenario;
 use super::spec::{Cost, SetupCost, Spec};
-use super::validate::ValidScenario;
 use crate::domains::uav::features::{FEATURE_IDS, action_by_name};
 use crate::domains::uav::{ScanRule, TaskKind, TaskSpec, Uav, UavIdentity, UavSpec, UavStart};
 use crate::ids::ActionId;

@@ -3,7 +3,20 @@
 //! a run of it may cost, the built-in scenarios it brings, and how a run of it starts.
 //!
 //! A domain implements [`Spec`], with its own config type; the lab holds it as a
-//! [`DomainSpec`] (object-safe, implemented for every `Spec`), in a [`super::Registry`].
+//! [`DomainSpec`] (object-safe, implemented for every `Spec`), in a [`Registry`].
+//!
+//! The spec, the registry of specs (`registry`), the validated scenario that carries its
+//! registry to be read again with settings (`validate`, `set`) refer to each other, so they are
+//! one module: a spec starts a run of a `ValidScenario`, which keeps the `Registry` of specs it
+//! was read with.
+
+mod registry;
+mod set;
+mod validate;
+
+pub use registry::Registry;
+pub use set::Setting;
+pub use validate::{MAX_EPISODES, MAX_LAYERS, ValidScenario, validate, validate_in};
 
 use std::any::Any;
 use std::fmt::Debug;
@@ -13,7 +26,6 @@ use serde::Serialize;
 use serde::de::DeserializeOwned;
 
 use super::builtin::Builtin;
-use super::validate::ValidScenario;
 use super::{Scenario, read};
 use crate::domains::Domain;
 use crate::error::InputError;

@@ -3,11 +3,12 @@
 //! scenario a run is made from, so the engine trusts what it gets. Longer than 400 lines: that is
 //! every rule, the cost a run may have under the limits it is checked against included.
 
-use super::{LayerConfig, Overrides, Registry, Scenario};
+use super::Registry;
 use crate::domains::uav::features::{ACTION_IDS, FEATURE_IDS, action_by_name};
 use crate::error::{InputError, Problem};
 use crate::ids::SubtaskId;
 use crate::limits::Limits;
+use crate::scenario::{LayerConfig, Overrides, Scenario};
 
 /// A scenario that passed every check, with what the checks found out: each layer's subtask
 /// as the domain numbers it. Only [`validate`] makes one.
@@ -65,7 +66,7 @@ impl ValidScenario {
     }
 
     /// The same scenario under another name (the label of errors stays the file's).
-    pub(super) fn named(mut self, source: &str) -> Self {
+    pub(in crate::scenario) fn named(mut self, source: &str) -> Self {
         self.source = source.to_string();
         self
     }

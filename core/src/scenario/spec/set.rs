@@ -9,8 +9,8 @@
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
-use super::Scenario;
 use crate::error::{BadValue, InputError, Problem};
+use crate::scenario::Scenario;
 
 /// One `PATH=VALUE`, as the user wrote it (path normalised to dots).
 #[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]

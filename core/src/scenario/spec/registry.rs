@@ -5,10 +5,10 @@
 
 use std::sync::Arc;
 
-use super::builtin::Builtin;
-use super::spec::DomainSpec;
-use super::{DomainConfig, LotzDomainSpec, Scenario, UavDomainSpec, read};
+use super::{DomainConfig, DomainSpec};
 use crate::error::InputError;
+use crate::scenario::builtin::Builtin;
+use crate::scenario::{Scenario, read};
 
 /// The domains scenarios may name, in the order their built-ins are listed.
 #[derive(Clone)]
@@ -20,11 +20,6 @@ impl Registry {
     /// No domain at all.
     pub fn empty() -> Self {
         Self { domains: Vec::new() }
-    }
-
-    /// The lab's own domains: one line each.
-    pub fn builtin() -> Self {
-        Self::empty().with(LotzDomainSpec).with(UavDomainSpec)
     }
 
     /// This registry with `spec` added (in place of a domain of the same kind).
@@ -73,7 +68,7 @@ impl Registry {
 
     /// Reads scenario text (not yet validated) of any of these domains; `file` names it in
     /// errors.
-    pub(super) fn read_text(&self, text: &str, file: &str) -> Result<Scenario, InputError> {
+    pub(in crate::scenario) fn read_text(&self, text: &str, file: &str) -> Result<Scenario, InputError> {
         let kinds = self.kinds();
         let value = read::checked_text(text, file, &kinds)?;
         match read::domain_kind(&value).and_then(|kind| self.domain(kind)) {
@@ -86,7 +81,7 @@ impl Registry {
     }
 
     /// Reads parsed scenario JSON (a file with `--set` written into it) by the same rules.
-    pub(super) fn read_value(&self, value: serde_json::Value, file: &str) -> Result<Scenario, InputError> {
+    pub(in crate::scenario) fn read_value(&self, value: serde_json::Value, file: &str) -> Result<Scenario, InputError> {
         let kinds = self.kinds();
         read::checked_value(&value, file, &kinds)?;
         match read::domain_kind(&value).and_then(|kind| self.domain(kind)) {

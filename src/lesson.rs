@@ -1,4 +1,4 @@
-//! Lessons: guided runs for a class. A lesson names a scenario and a list of narration steps,
+//! Lessons: narrated runs for a class. A lesson names a scenario and a list of narration steps,
 //! each shown when its trigger first holds (a layer starts or ends, the first forgetting event,
 //! an optimum, a pair brought back from long-term memory, ...). Lessons are JSON files
 //! (`scenarios/lessons/*.json`, embedded), read as strictly as scenarios.
@@ -297,7 +297,7 @@ pub fn parse_within(text: &str, file: &str, limits: &Limits) -> Result<Lesson> {
 }
 
 /// The runs a lesson's claims read besides those on screen, planned (none is run): what the
-/// guided lab measures them with.
+/// lab following the lesson measures them with.
 pub fn claim_runs(lesson: &Lesson) -> Runs {
     // A lesson that loaded was planned once already, under the same limits.
     plan(lesson, &lesson.name).unwrap_or_default()

@@ -1,5 +1,5 @@
 //! `cll walkthrough`: which form of a lesson is asked for (a handout, its claims checked, its
-//! frames written, or the guided lab) and the lesson's inputs that no output may replace.
+//! frames written, or the lab following it) and the lesson's inputs that no output may replace.
 
 use std::io::Write;
 use std::path::Path;
@@ -38,10 +38,10 @@ pub fn walkthrough_command(options: &WalkthroughOptions, mut out: &mut dyn Write
     if let Some(file) = &options.handout {
         super::handout::write_handout(lesson, options.size, Path::new(file), options.replace, &inputs)
     } else if options.check {
-        super::walkthrough::check_lesson(lesson, &mut out)
+        super::lesson::check_lesson(lesson, &mut out)
     } else if options.headless {
         let dir = options.dir.as_deref().map(Path::new);
-        super::walkthrough::write_walkthrough(
+        super::lesson::write_lesson_frames(
             lesson,
             options.size,
             options.present,

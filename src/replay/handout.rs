@@ -34,11 +34,11 @@ pub fn handout_to(lesson: Lesson, size: (u16, u16), out: &mut impl Write, name: 
         size.0,
         size.1
     ));
-    let mut app = App::guided(lesson, Budget::Unlimited { episodes_per_tick: 1 })?.with_handout(true);
+    let mut app = App::following_lesson(lesson, Budget::Unlimited { episodes_per_tick: 1 })?.with_handout(true);
     app.update(Action::Resize(size.0, size.1));
-    while let Some(guide) = app.guide() {
-        let Some(i) = guide.shown else { break };
-        let step = &guide.lesson.steps[i];
+    while let Some(lesson_run) = app.lesson_run() {
+        let Some(i) = lesson_run.shown else { break };
+        let step = &lesson_run.lesson.steps[i];
         let m = app.lead().moment();
         text.push_str(&format!(
             "\n## Step {} of {steps} · {} (episode {}, time step {})\n\n",
@@ -51,9 +51,9 @@ pub fn handout_to(lesson: Lesson, size: (u16, u16), out: &mut impl Write, name: 
             text.push_str(&format!("**Question.** {}\n\n**Answer.** ", clean(question)));
         }
         text.push_str(&format!("{}\n", clean(&step.say)));
-        if !guide.verdicts.is_empty() {
+        if !lesson_run.verdicts.is_empty() {
             text.push_str("\n| Claim | Measured | |\n| --- | --- | --- |\n");
-            for v in &guide.verdicts {
+            for v in &lesson_run.verdicts {
                 let mark = if v.holds { "holds" } else { "**fails**" };
                 text.push_str(&format!("| `{}` | {} | {mark} |\n", clean(&v.claim), v.values()));
             }
@@ -66,7 +66,7 @@ pub fn handout_to(lesson: Lesson, size: (u16, u16), out: &mut impl Write, name: 
             break;
         }
         // On to the next step (past a question's answer, which the handout has printed).
-        if !super::walkthrough::past_step(&mut app, i) {
+        if !super::lesson::past_step(&mut app, i) {
             break;
         }
     }

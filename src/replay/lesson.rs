@@ -1,5 +1,6 @@
-//! Walkthroughs without a terminal: a lesson's frames, one per narration step, and
-//! `cll walkthrough --check`, which prints every claim the lesson makes with its measured value.
+//! Lessons without a terminal: a lesson's frames, one per narration step (`cll walkthrough
+//! --headless`), and `cll walkthrough --check`, which prints every claim the lesson makes with
+//! its measured value.
 
 use std::io::Write;
 use std::path::Path;
@@ -15,7 +16,7 @@ pub fn frame_name(lesson: &crate::lesson::Lesson, i: usize, question: bool) -> S
     format!("{:02}-{slug}{}", i + 1, if question { "-question" } else { "" })
 }
 
-/// Every frame name of a walkthrough, in order.
+/// Every frame name of a lesson, in order.
 pub fn frame_names(lesson: &crate::lesson::Lesson) -> Vec<String> {
     let mut names = Vec::new();
     for (i, step) in lesson.steps.iter().enumerate() {
@@ -27,13 +28,18 @@ pub fn frame_names(lesson: &crate::lesson::Lesson) -> Vec<String> {
     names
 }
 
-/// The frames of a walkthrough without a terminal: one after each narration step, named
+/// The frames of a lesson without a terminal: one after each narration step, named
 /// `NN-<trigger>` (and before it `NN-<trigger>-question` for a step that asks), handed to
 /// `sink` one at a time.
-pub fn walkthrough(lesson: crate::lesson::Lesson, size: (u16, u16), present: bool, sink: &mut impl Sink) -> Result<()> {
-    let mut app = App::guided(lesson, Budget::Unlimited { episodes_per_tick: 1 })?.with_present(present);
+pub fn lesson_frames_to(
+    lesson: crate::lesson::Lesson,
+    size: (u16, u16),
+    present: bool,
+    sink: &mut impl Sink,
+) -> Result<()> {
+    let mut app = App::following_lesson(lesson, Budget::Unlimited { episodes_per_tick: 1 })?.with_present(present);
     app.update(Action::Resize(size.0, size.1));
-    while let Some(name) = app.guide().and_then(|g| g.shown.map(|i| frame_name(&g.lesson, i, g.asking))) {
+    while let Some(name) = app.lesson_run().and_then(|run| run.shown.map(|i| frame_name(&run.lesson, i, run.asking))) {
         sink.frame(NamedFrame::of(name, &app, size))?;
         if app.lesson_done() {
             break;
@@ -48,17 +54,17 @@ pub fn walkthrough(lesson: crate::lesson::Lesson, size: (u16, u16), present: boo
 pub fn check_lesson(lesson: crate::lesson::Lesson, out: &mut impl Write) -> Result<()> {
     let name = lesson.name.clone();
     let mut report = format!("lesson {}: {}\n", crate::text::clean(&name), crate::text::clean(&lesson.title));
-    let mut app = App::guided(lesson, Budget::Unlimited { episodes_per_tick: 1 })?;
+    let mut app = App::following_lesson(lesson, Budget::Unlimited { episodes_per_tick: 1 })?;
     let (mut claims, mut failed) = (0, Vec::new());
-    while let Some(guide) = app.guide() {
-        let Some(i) = guide.shown else { break };
+    while let Some(lesson_run) = app.lesson_run() {
+        let Some(i) = lesson_run.shown else { break };
         let m = app.lead().moment();
-        let slug = guide.lesson.steps[i].when.slug();
+        let slug = lesson_run.lesson.steps[i].when.slug();
         report.push_str(&format!("step {} {slug} (episode {}, time step {})\n", i + 1, m.episode, m.time_step));
-        if let Some(question) = &guide.lesson.steps[i].ask {
+        if let Some(question) = &lesson_run.lesson.steps[i].ask {
             report.push_str(&format!("  asks   {}\n", crate::text::clean(question)));
         }
-        for verdict in &guide.verdicts {
+        for verdict in &lesson_run.verdicts {
             report.push_str(&format!("  {}\n", crate::text::clean(&verdict.to_string())));
             claims += 1;
             if !verdict.holds {
@@ -87,22 +93,22 @@ pub fn check_lesson(lesson: crate::lesson::Lesson, out: &mut impl Write) -> Resu
     ))))
 }
 
-/// The frames of a walkthrough, kept.
-pub fn walkthrough_frames(lesson: crate::lesson::Lesson, size: (u16, u16)) -> Result<Vec<NamedFrame>> {
+/// The frames of a lesson, kept.
+pub fn lesson_frames(lesson: crate::lesson::Lesson, size: (u16, u16)) -> Result<Vec<NamedFrame>> {
     presenter_frames(lesson, size, false)
 }
 
-/// The frames of a walkthrough in the presenter layout (or not), kept.
+/// The frames of a lesson in the presenter layout (or not), kept.
 pub fn presenter_frames(lesson: crate::lesson::Lesson, size: (u16, u16), present: bool) -> Result<Vec<NamedFrame>> {
     let mut kept = Kept::default();
-    walkthrough(lesson, size, present, &mut kept)?;
+    lesson_frames_to(lesson, size, present, &mut kept)?;
     Ok(kept.frames)
 }
 
 /// `cll walkthrough --headless`: the lesson's frames into `dir`, or onto `out` without one.
 /// No frame may land on one of `inputs` (the lesson's file, the scenario files it names).
 #[allow(clippy::too_many_arguments)]
-pub fn write_walkthrough(
+pub fn write_lesson_frames(
     lesson: crate::lesson::Lesson,
     size: (u16, u16),
     present: bool,
@@ -119,10 +125,10 @@ pub fn write_walkthrough(
             fsio::can_write_all(&planned, replace)?;
             fsio::not_an_input(&planned.iter().map(|p| p.as_path()).collect::<Vec<_>>(), inputs)?;
             fsio::make_dir(dir)?;
-            walkthrough(lesson, size, present, &mut ToDir { ..sink })
+            lesson_frames_to(lesson, size, present, &mut ToDir { ..sink })
         }
         None => {
-            walkthrough(lesson, size, present, &mut ToStream(out))?;
+            lesson_frames_to(lesson, size, present, &mut ToStream(out))?;
             out.flush().map_err(Error::io(crate::error::OUTPUT))
         }
     }
@@ -131,8 +137,8 @@ pub fn write_walkthrough(
 /// Moves a lesson on from step `i`, past its question's answer if it asks one; false when no
 /// other step follows.
 pub(super) fn past_step(app: &mut App, i: usize) -> bool {
-    while app.guide().and_then(|g| g.shown) == Some(i) && !app.lesson_done() {
+    while app.lesson_run().and_then(|run| run.shown) == Some(i) && !app.lesson_done() {
         app.update(Action::NextStep);
     }
-    app.guide().and_then(|g| g.shown) != Some(i)
+    app.lesson_run().and_then(|run| run.shown) != Some(i)
 }

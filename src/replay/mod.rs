@@ -5,9 +5,9 @@
 pub mod command;
 pub mod frames;
 pub mod handout;
+pub mod lesson;
 pub mod script;
 pub mod state;
-pub mod walkthrough;
 
 use std::io::Write;
 use std::path::{Path, PathBuf};

@@ -13,7 +13,7 @@
 //! finish-episode            # any action by its keymap name, with an optional count
 //! step 17
 //! jump 12                   # to the moment after 12 episodes
-//! go-to-step 3              # a walkthrough's step 3, as going forward shows it
+//! go-to-step 3              # a lesson's step 3, as going forward shows it
 //! snapshot mid-episode      # write a frame called mid-episode
 //! snapshot-json state       # write the lab's state as state.json
 //! expect lo >= 4            # stop with an error unless the claim holds

@@ -64,15 +64,15 @@ pub enum Action {
     PromptBackspace,
     PromptSubmit,
     PromptCancel,
-    /// Guided mode: run on to the lesson's next step.
+    /// Following a lesson: run on to the lesson's next step.
     NextStep,
-    /// Guided mode: back to the moment the previous step was shown.
+    /// Following a lesson: back to the moment the previous step was shown.
     PrevStep,
-    /// Guided mode: the lesson from its first step, on a fresh run.
+    /// Following a lesson: the lesson from its first step, on a fresh run.
     RestartLesson,
-    /// Guided mode: opens the prompt for a step number to go to.
+    /// Following a lesson: opens the prompt for a step number to go to.
     OpenGoToStep,
-    /// Guided mode: to step N (from 1) exactly as going forward shows it (`go-to-step N` in
+    /// Following a lesson: to step N (from 1) exactly as going forward shows it (`go-to-step N` in
     /// scripts).
     GoToStep(usize),
     /// Time passes: while playing, the engine does one slice of work.

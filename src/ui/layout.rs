@@ -53,7 +53,7 @@ pub const COMPARE_TALL: u16 = 40;
 pub struct Shape {
     /// Runs shown side by side (1 or 2).
     pub sides: usize,
-    /// A walkthrough's narration pane takes the bottom rows.
+    /// A lesson's narration pane takes the bottom rows.
     pub narration: bool,
     /// The presenter layout (`--present`): the narration pane takes two fifths of the screen.
     pub present: bool,
@@ -228,8 +228,8 @@ mod tests {
         let tall = areas(Rect::new(0, 0, 160, 41), &shape(2, false)).panels();
         assert!(tall.contains(&Panel::LayerEnds), "{tall:?}");
         // The narration pane takes rows from the columns, so the same screen can lose Layer ends.
-        let guided = areas(Rect::new(0, 0, 160, 41), &shape(2, true)).panels();
-        assert!(!guided.contains(&Panel::LayerEnds), "{guided:?}");
+        let narrated = areas(Rect::new(0, 0, 160, 41), &shape(2, true)).panels();
+        assert!(!narrated.contains(&Panel::LayerEnds), "{narrated:?}");
         // The presenter's pane is two fifths of the screen.
         let present = Shape { present: true, ..shape(1, true) };
         assert_eq!(areas(Rect::new(0, 0, 100, 40), &present).narration.map(|r| r.height), Some(16));

@@ -298,13 +298,13 @@ fn open_event(
     Ok(())
 }
 
-/// Opens a walkthrough of a lesson in the terminal.
+/// Opens the lab following a lesson in the terminal.
 pub fn run_lesson(lesson: crate::lesson::Lesson, present: bool) -> Result<()> {
     hangup::watch();
-    run_app(App::guided(lesson, Budget::Clock(app::SLICE))?.with_present(present))
+    run_app(App::following_lesson(lesson, Budget::Clock(app::SLICE))?.with_present(present))
 }
 
-/// Runs a prepared app in the terminal (the lab, or a walkthrough).
+/// Runs a prepared app in the terminal (the lab, or a lesson).
 pub fn run_app(app: App) -> Result<()> {
     let mut app = app.with_color(color_wanted());
     in_terminal(|terminal, events, area| {

@@ -71,7 +71,7 @@ fn a_false_claim_fails_the_check_by_name_and_value() {
 #[test]
 fn the_narration_says_plainly_when_a_claim_fails() {
     let lesson = lesson::load(false_lesson().to_str().unwrap()).unwrap();
-    let frames = cll_lab::replay::walkthrough::walkthrough_frames(lesson, (100, 32)).unwrap();
+    let frames = cll_lab::replay::lesson::lesson_frames(lesson, (100, 32)).unwrap();
     assert!(!frames[0].plain.contains("claim fails"), "{}", frames[0].plain);
     let last = frames[1].plain.replace(['│', '\n'], " ");
     let words: Vec<&str> = last.split_whitespace().collect();
@@ -87,9 +87,9 @@ fn screen(app: &cll_lab::ui::App) -> String {
 fn walk(app: &mut cll_lab::ui::App) -> Vec<String> {
     let mut seen = vec![screen(app)];
     while !app.lesson_done() {
-        let before = app.guide().unwrap().shown;
+        let before = app.lesson_run().unwrap().shown;
         app.update(cll_lab::ui::Action::NextStep);
-        if app.guide().unwrap().shown != before {
+        if app.lesson_run().unwrap().shown != before {
             seen.push(screen(app));
         }
     }
@@ -98,16 +98,17 @@ fn walk(app: &mut cll_lab::ui::App) -> Vec<String> {
 
 /// Enter until the next step is on screen (past a question's answer), or the lesson is over.
 fn next_step(app: &mut cll_lab::ui::App) {
-    let before = app.guide().unwrap().shown;
-    while app.guide().unwrap().shown == before && !app.lesson_done() {
+    let before = app.lesson_run().unwrap().shown;
+    while app.lesson_run().unwrap().shown == before && !app.lesson_done() {
         app.update(cll_lab::ui::Action::NextStep);
     }
 }
 
-fn guided(path: &str, present: bool) -> cll_lab::ui::App {
+fn following(path: &str, present: bool) -> cll_lab::ui::App {
     use cll_lab::ui::{Action, App, Budget};
     let lesson = lesson::load(path).unwrap();
-    let mut app = App::guided(lesson, Budget::Unlimited { episodes_per_tick: 1 }).unwrap().with_present(present);
+    let mut app =
+        App::following_lesson(lesson, Budget::Unlimited { episodes_per_tick: 1 }).unwrap().with_present(present);
     app.update(Action::Resize(100, 32));
     app
 }
@@ -123,12 +124,12 @@ fn every_lesson() -> Vec<String> {
 fn previous_step_and_restart_land_on_the_frames_seen_before() {
     use cll_lab::ui::Action;
     for name in every_lesson() {
-        let mut app = guided(&name, false);
+        let mut app = following(&name, false);
         let seen = walk(&mut app);
         // Back through every step to the first: each frame exactly as it was.
         for (i, frame) in seen.iter().enumerate().rev().skip(1) {
             app.update(Action::PrevStep);
-            assert_eq!(app.guide().unwrap().shown, Some(i), "{name}");
+            assert_eq!(app.lesson_run().unwrap().shown, Some(i), "{name}");
             assert_eq!(&screen(&app), frame, "{name}: back at step {}", i + 1);
         }
         app.update(Action::PrevStep);
@@ -146,14 +147,14 @@ fn previous_step_and_restart_land_on_the_frames_seen_before() {
 fn going_to_step_n_lands_on_the_frame_going_forward_shows() {
     use cll_lab::ui::Action;
     for name in every_lesson() {
-        let mut app = guided(&name, false);
+        let mut app = following(&name, false);
         let seen = walk(&mut app);
         let steps = seen.len();
         // From the first step straight to each step.
         for (i, frame) in seen.iter().enumerate() {
-            let mut fresh = guided(&name, false);
+            let mut fresh = following(&name, false);
             fresh.update(Action::GoToStep(i + 1));
-            assert_eq!(fresh.guide().unwrap().shown, Some(i), "{name}");
+            assert_eq!(fresh.lesson_run().unwrap().shown, Some(i), "{name}");
             assert_eq!(&screen(&fresh), frame, "{name}: went to step {}", i + 1);
         }
         // From the last step back to each, and on again from there to the last.
@@ -170,7 +171,7 @@ fn going_to_step_n_lands_on_the_frame_going_forward_shows() {
         assert_eq!(screen(&app), seen[1], "{name}: G 2 Enter");
         app.update(Action::GoToStep(steps + 1));
         assert!(app.notice().is_some_and(|n| n.contains(&format!("steps 1 to {steps}"))), "{name}");
-        assert_eq!(app.guide().unwrap().shown, Some(1), "{name}");
+        assert_eq!(app.lesson_run().unwrap().shown, Some(1), "{name}");
     }
 }
 
@@ -201,7 +202,7 @@ fn words(frame: &str) -> String {
 #[test]
 fn a_step_that_asks_shows_its_question_first_and_the_answer_on_the_next_key() {
     use cll_lab::ui::Action;
-    let mut app = guided(classroom_lesson().to_str().unwrap(), false);
+    let mut app = following(classroom_lesson().to_str().unwrap(), false);
     next_step(&mut app);
     let question = words(&screen(&app));
     assert!(question.contains("? What happens to LO in layer 2?"), "{question}");
@@ -210,7 +211,7 @@ fn a_step_that_asks_shows_its_question_first_and_the_answer_on_the_next_key() {
     assert!(!question.contains("Trailing zeros drove") && !question.contains("Claim fails"), "{question}");
     assert!(!app.lesson_done());
     app.update(Action::NextStep);
-    assert_eq!(app.guide().unwrap().shown, Some(1), "the answer is the same step");
+    assert_eq!(app.lesson_run().unwrap().shown, Some(1), "the answer is the same step");
     let answer = words(&screen(&app));
     assert!(answer.contains("? What happens to LO in layer 2?"), "{answer}");
     assert!(answer.contains("Trailing zeros drove every one out"), "{answer}");
@@ -218,7 +219,7 @@ fn a_step_that_asks_shows_its_question_first_and_the_answer_on_the_next_key() {
     assert!(app.lesson_done());
     // The headless frames: the question's, then the answer's; --check names the question.
     let lesson = lesson::load(classroom_lesson().to_str().unwrap()).unwrap();
-    let frames = cll_lab::replay::walkthrough::walkthrough_frames(lesson, (100, 32)).unwrap();
+    let frames = cll_lab::replay::lesson::lesson_frames(lesson, (100, 32)).unwrap();
     let names: Vec<&str> = frames.iter().map(|f| f.name.as_str()).collect();
     assert_eq!(names, ["01-layer-1-end", "02-layer-2-end-question", "02-layer-2-end"]);
     let (code, stdout, _) = cll(&["walkthrough", classroom_lesson().to_str().unwrap(), "--check"]);
@@ -233,7 +234,7 @@ fn a_step_that_asks_shows_its_question_first_and_the_answer_on_the_next_key() {
 
 #[test]
 fn the_presenter_layout_shows_the_narration_large_and_marks_the_panel_and_rows_a_step_names() {
-    let mut app = guided(classroom_lesson().to_str().unwrap(), true);
+    let mut app = following(classroom_lesson().to_str().unwrap(), true);
     next_step(&mut app);
     app.update(cll_lab::ui::Action::NextStep);
     let frame = screen(&app);
@@ -247,7 +248,7 @@ fn the_presenter_layout_shows_the_narration_large_and_marks_the_panel_and_rows_a
     let narration_rows = frame.lines().skip_while(|l| !l.contains("Narration")).count();
     assert_eq!(narration_rows, 32 * 2 / 5 + 1, "{frame}");
     // The normal layout marks the same panel and rows, with the narration pane small.
-    let mut plain = guided(classroom_lesson().to_str().unwrap(), false);
+    let mut plain = following(classroom_lesson().to_str().unwrap(), false);
     next_step(&mut plain);
     plain.update(cll_lab::ui::Action::NextStep);
     let small = screen(&plain);

@@ -1,6 +1,6 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 //! Replay scripts in `tests/replays/` as snapshot tests (one snapshot per `snapshot` line), the
-//! walkthrough's headless frames, and `cll replay` / `cll walkthrough` on the command line.
+//! lessons' headless frames, and `cll replay` / `cll walkthrough` on the command line.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -85,7 +85,7 @@ fn the_walkthroughs_write_a_frame_per_narration_step() {
     for name in ["lotz", "lotz-ll-cll", "uav-refuel"] {
         let lesson = cll_lab::lesson::load(name).unwrap();
         let steps = lesson.steps.len();
-        let frames = replay::walkthrough::walkthrough_frames(lesson, (100, 32)).unwrap();
+        let frames = replay::lesson::lesson_frames(lesson, (100, 32)).unwrap();
         assert_eq!(frames.len(), steps, "{name}");
         settings().bind(|| {
             for frame in &frames {

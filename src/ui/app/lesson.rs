@@ -1,4 +1,4 @@
-//! Guided mode: a lesson's steps, shown one at a time as their triggers hold.
+//! Following a lesson: its steps, shown one at a time as their triggers hold.
 
 use super::play::Goal;
 use super::{App, Side};
@@ -9,7 +9,7 @@ use crate::scenario::Request;
 
 /// The lesson and the step on screen.
 #[derive(Clone, Debug)]
-pub struct Guide {
+pub struct LessonRun {
     pub lesson: Lesson,
     /// The step whose narration is shown (none before the first).
     pub shown: Option<usize>,
@@ -35,7 +35,7 @@ struct Stop {
     verdicts: Vec<Verdict>,
 }
 
-impl Guide {
+impl LessonRun {
     pub fn new(lesson: Lesson) -> Self {
         Self {
             runs: crate::lesson::claim_runs(&lesson),
@@ -61,7 +61,7 @@ impl Guide {
 }
 
 impl App {
-    /// The same lab in the presenter layout (a walkthrough's narration large).
+    /// The same lab in the presenter layout (a lesson's narration large).
     pub fn with_present(mut self, present: bool) -> Self {
         self.present = present;
         self
@@ -85,7 +85,7 @@ impl App {
 
     /// Opens the prompt for a step to go to.
     pub(super) fn open_go_to_step(&mut self) {
-        if self.guide.is_some() {
+        if self.lesson_run.is_some() {
             self.prompt = Some(super::Prompt { kind: super::PromptKind::Step, text: String::new() });
         } else {
             self.notice = Some("G goes to a step of a walkthrough; this is not one".into());
@@ -94,24 +94,26 @@ impl App {
 
     /// Whether every step of the lesson has been shown (the last one's answer too).
     pub fn lesson_done(&self) -> bool {
-        self.guide.as_ref().is_some_and(|g| !g.asking && g.shown.is_some_and(|i| i + 1 >= g.lesson.steps.len()))
+        self.lesson_run
+            .as_ref()
+            .is_some_and(|run| !run.asking && run.shown.is_some_and(|i| i + 1 >= run.lesson.steps.len()))
     }
 
     /// Runs on to the lesson's next step (opening its run first if it names one).
     pub(super) fn advance_lesson(&mut self) {
-        let Some(guide) = &self.guide else {
+        let Some(lesson_run) = &self.lesson_run else {
             self.notice = Some("Enter moves a walkthrough on; this is not one (try cll walkthrough)".into());
             return;
         };
-        if guide.asking {
+        if lesson_run.asking {
             // The answer to the step's question: its narration and claims.
-            if let Some(guide) = &mut self.guide {
-                guide.asking = false;
+            if let Some(lesson_run) = &mut self.lesson_run {
+                lesson_run.asking = false;
             }
             return;
         }
-        let next = guide.shown.map_or(0, |i| i + 1);
-        let Some(open) = guide.lesson.steps.get(next).map(|s| s.open.clone()) else {
+        let next = lesson_run.shown.map_or(0, |i| i + 1);
+        let Some(open) = lesson_run.lesson.steps.get(next).map(|s| s.open.clone()) else {
             self.notice = Some("the lesson is over; q quits".into());
             return;
         };
@@ -130,52 +132,53 @@ impl App {
         }
         let since =
             Since { ltm_draws: self.lead().counters().decisions.ltm_draws, events: self.sides[0].events_now().len() };
-        if let Some(guide) = &mut self.guide {
-            guide.since = since;
+        if let Some(lesson_run) = &mut self.lesson_run {
+            lesson_run.since = since;
         }
         self.start_goal(Goal::Lesson(next));
     }
 
     /// Whether the trigger of step `i` holds (a missing step holds at once).
     pub(super) fn lesson_step_reached(&self, i: usize) -> bool {
-        self.guide
+        self.lesson_run
             .as_ref()
-            .and_then(|g| g.lesson.steps.get(i).map(|s| (g, s)))
-            .is_none_or(|(g, s)| s.when.holds(self.lead(), g.since, self.sides[0].events_now()))
+            .and_then(|run| run.lesson.steps.get(i).map(|s| (run, s)))
+            .is_none_or(|(run, s)| s.when.holds(self.lead(), run.since, self.sides[0].events_now()))
     }
 
     /// Whether the wait for step `i` goes a time step at a time.
     pub(super) fn lesson_step_by_time_step(&self, i: usize) -> bool {
-        self.guide.as_ref().and_then(|g| g.lesson.steps.get(i)).is_some_and(|s| s.when.by_time_step())
+        self.lesson_run.as_ref().and_then(|run| run.lesson.steps.get(i)).is_some_and(|s| s.when.by_time_step())
     }
 
     pub(super) fn show_lesson_step(&mut self, i: usize) {
-        let claims = self.guide.as_ref().and_then(|g| g.lesson.steps.get(i)).map(|s| s.claims()).unwrap_or_default();
+        let claims =
+            self.lesson_run.as_ref().and_then(|run| run.lesson.steps.get(i)).map(|s| s.claims()).unwrap_or_default();
         let mut verdicts: Vec<Verdict> = Vec::new();
-        if let Some(guide) = &mut self.guide {
-            let request = guide.run_of(guide.opener(i)).clone();
+        if let Some(lesson_run) = &mut self.lesson_run {
+            let request = lesson_run.run_of(lesson_run.opener(i)).clone();
             let (lab, events) = (&self.sides[0].lab, self.sides[0].events_now());
-            verdicts = claims.iter().map(|c| guide.runs.judge(c, lab, events, &request)).collect();
+            verdicts = claims.iter().map(|c| lesson_run.runs.judge(c, lab, events, &request)).collect();
         }
         let moment = self.lead().moment();
-        let asks = self.guide.as_ref().and_then(|g| g.lesson.steps.get(i)).is_some_and(|s| s.ask.is_some());
-        if let Some(guide) = &mut self.guide {
-            guide.shown = Some(i);
-            guide.asking = asks;
-            guide.stops.truncate(i);
-            guide.stops.push(Stop { moment, verdicts: verdicts.clone() });
-            guide.verdicts = verdicts;
+        let asks = self.lesson_run.as_ref().and_then(|run| run.lesson.steps.get(i)).is_some_and(|s| s.ask.is_some());
+        if let Some(lesson_run) = &mut self.lesson_run {
+            lesson_run.shown = Some(i);
+            lesson_run.asking = asks;
+            lesson_run.stops.truncate(i);
+            lesson_run.stops.push(Stop { moment, verdicts: verdicts.clone() });
+            lesson_run.verdicts = verdicts;
         }
         // Going to a later step shows every step on the way, as Enter would (a question's
         // answer too).
-        let onward = self.guide.as_ref().and_then(|g| g.target).is_some_and(|t| t > i);
+        let onward = self.lesson_run.as_ref().and_then(|run| run.target).is_some_and(|t| t > i);
         if onward {
-            if asks && let Some(guide) = &mut self.guide {
-                guide.asking = false;
+            if asks && let Some(lesson_run) = &mut self.lesson_run {
+                lesson_run.asking = false;
             }
             self.advance_lesson();
-        } else if let Some(guide) = &mut self.guide {
-            guide.target = None;
+        } else if let Some(lesson_run) = &mut self.lesson_run {
+            lesson_run.target = None;
         }
     }
 
@@ -196,11 +199,11 @@ impl App {
 
     /// Back to the moment the previous step was shown, on its run, with its claims as measured.
     pub(super) fn back_lesson_step(&mut self) {
-        let Some(guide) = &self.guide else {
+        let Some(lesson_run) = &self.lesson_run else {
             self.notice = Some("p goes back a step of a walkthrough; this is not one".into());
             return;
         };
-        let Some(i) = guide.shown.filter(|&i| i > 0) else {
+        let Some(i) = lesson_run.shown.filter(|&i| i > 0) else {
             self.notice = Some("this is the lesson's first step".into());
             return;
         };
@@ -209,10 +212,10 @@ impl App {
 
     /// Back to the moment step `i` (shown before the one on screen) was shown.
     fn back_to(&mut self, i: usize) {
-        let Some(guide) = &self.guide else { return };
-        let Some(stop) = guide.stops.get(i).cloned() else { return };
-        let asks = guide.lesson.steps.get(i).is_some_and(|s| s.ask.is_some());
-        let request = guide.run_of(guide.opener(i)).clone();
+        let Some(lesson_run) = &self.lesson_run else { return };
+        let Some(stop) = lesson_run.stops.get(i).cloned() else { return };
+        let asks = lesson_run.lesson.steps.get(i).is_some_and(|s| s.ask.is_some());
+        let request = lesson_run.run_of(lesson_run.opener(i)).clone();
         self.stop();
         // A fresh run, not a jump back in this one: this one knows events found after that
         // moment, and the step must look exactly as it did.
@@ -220,43 +223,43 @@ impl App {
             return;
         }
         self.jump(stop.moment);
-        if let Some(guide) = &mut self.guide {
-            guide.shown = Some(i);
-            guide.stops.truncate(i + 1);
-            guide.verdicts = stop.verdicts;
-            guide.target = None;
+        if let Some(lesson_run) = &mut self.lesson_run {
+            lesson_run.shown = Some(i);
+            lesson_run.stops.truncate(i + 1);
+            lesson_run.verdicts = stop.verdicts;
+            lesson_run.target = None;
             // A step is entered at its first frame: its question, when it asks one.
-            guide.asking = asks;
+            lesson_run.asking = asks;
         }
     }
 
     /// To step `n` (from 1): back to it if it was shown before, or on through every step up to
     /// it, so it looks exactly as going forward shows it.
     pub(super) fn go_to_step(&mut self, n: usize) {
-        let Some(guide) = &self.guide else {
+        let Some(lesson_run) = &self.lesson_run else {
             self.notice = Some("go-to-step moves within a walkthrough; this is not one".into());
             return;
         };
-        let steps = guide.lesson.steps.len();
+        let steps = lesson_run.lesson.steps.len();
         if !(1..=steps).contains(&n) {
             self.notice = Some(format!("the lesson has steps 1 to {steps}; there is no step {n}"));
             return;
         }
         let i = n - 1;
-        match guide.shown {
+        match lesson_run.shown {
             // Already there: to its first frame (its question, when it asks one).
             Some(shown) if shown == i => {
-                let asks = guide.lesson.steps.get(i).is_some_and(|s| s.ask.is_some());
-                if let Some(guide) = &mut self.guide {
-                    guide.asking = asks;
+                let asks = lesson_run.lesson.steps.get(i).is_some_and(|s| s.ask.is_some());
+                if let Some(lesson_run) = &mut self.lesson_run {
+                    lesson_run.asking = asks;
                 }
             }
             Some(shown) if i < shown => self.back_to(i),
             _ => {
-                if let Some(guide) = &mut self.guide {
-                    guide.target = Some(i);
+                if let Some(lesson_run) = &mut self.lesson_run {
+                    lesson_run.target = Some(i);
                     // On past the question of the step on screen.
-                    guide.asking = false;
+                    lesson_run.asking = false;
                 }
                 self.advance_lesson();
             }
@@ -265,21 +268,21 @@ impl App {
 
     /// The lesson from its first step, on a fresh copy of its run.
     pub(super) fn restart_lesson(&mut self) {
-        let Some(guide) = &self.guide else {
+        let Some(lesson_run) = &self.lesson_run else {
             self.notice = Some("r restarts a walkthrough; this is not one".into());
             return;
         };
-        let request = guide.lesson.run.clone();
+        let request = lesson_run.lesson.run.clone();
         self.stop();
         if !self.reopen(&request) {
             return;
         }
-        if let Some(guide) = &mut self.guide {
-            guide.shown = None;
-            guide.stops.clear();
-            guide.verdicts.clear();
-            guide.target = None;
-            guide.asking = false;
+        if let Some(lesson_run) = &mut self.lesson_run {
+            lesson_run.shown = None;
+            lesson_run.stops.clear();
+            lesson_run.verdicts.clear();
+            lesson_run.target = None;
+            lesson_run.asking = false;
         }
         self.advance_lesson();
     }

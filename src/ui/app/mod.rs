@@ -1,18 +1,18 @@
 //! The lab's state and its one way to change: [`App::update`]. The state is private; drivers
 //! read it through the accessors below and change it only with actions.
 
-mod guide;
 mod history;
 mod inspect;
+mod lesson;
 mod navigate;
 mod play;
 mod side;
 
 use std::time::Instant;
 
-pub use guide::Guide;
 pub use history::PendingHistory;
 pub use inspect::{EventFilter, EventMoment, Overlay, RowFilter};
+pub use lesson::LessonRun;
 pub use navigate::Content;
 pub use play::{Budget, FRAME, Goal, SLICE, SPEEDS, Speed};
 pub use side::Side;
@@ -30,7 +30,7 @@ pub enum PromptKind {
     Episode,
     /// Words the memory rows' states must contain.
     Search,
-    /// A walkthrough's step to go to.
+    /// A lesson's step to go to.
     Step,
 }
 
@@ -77,8 +77,9 @@ pub struct App {
     size: (u16, u16),
     /// Colours on (off with `NO_COLOR`); marks always carry a symbol too.
     color: bool,
-    guide: Option<Guide>,
-    /// The presenter layout of a walkthrough.
+    /// The lesson being followed, and its step on screen.
+    lesson_run: Option<LessonRun>,
+    /// The presenter layout of a lesson.
     present: bool,
     /// Frames for a printed handout: no narration pane (the handout prints it) and no key hints.
     handout: bool,
@@ -116,7 +117,7 @@ impl App {
             budget,
             size: (80, 24),
             color: true,
-            guide: None,
+            lesson_run: None,
             present: false,
             handout: false,
             next_frame: Instant::now(),
@@ -125,10 +126,10 @@ impl App {
         }
     }
 
-    /// A lab in guided mode, on the lesson's run, showing its first step.
-    pub fn guided(lesson: Lesson, budget: Budget) -> crate::error::Result<Self> {
+    /// A lab following a lesson, on the lesson's run, showing its first step.
+    pub fn following_lesson(lesson: Lesson, budget: Budget) -> crate::error::Result<Self> {
         let mut app = Self::new(vec![crate::lesson::open(&lesson.run)?], budget);
-        app.guide = Some(Guide::new(lesson));
+        app.lesson_run = Some(LessonRun::new(lesson));
         app.act(Action::NextStep);
         Ok(app)
     }
@@ -245,14 +246,15 @@ impl App {
         self.color
     }
 
-    pub fn guide(&self) -> Option<&Guide> {
-        self.guide.as_ref()
+    /// The lesson being followed, if any.
+    pub fn lesson_run(&self) -> Option<&LessonRun> {
+        self.lesson_run.as_ref()
     }
 
     /// What the layout depends on besides the screen's size.
     pub fn shape(&self) -> Shape {
         let labs: Vec<&Lab> = self.sides.iter().map(|s| &s.lab).collect();
-        Shape::of(&labs, self.guide.is_some() && !self.handout, self.present)
+        Shape::of(&labs, self.lesson_run.is_some() && !self.handout, self.present)
     }
 
     /// True while the engine has work to do without a key: playing or running to a goal.

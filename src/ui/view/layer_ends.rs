@@ -35,7 +35,7 @@ pub struct EndRow {
     pub cells: Vec<EndCell>,
     pub selected: bool,
     pub named: bool,
-    /// Named by the walkthrough's step.
+    /// Named by the lesson's step.
     pub spotlit: bool,
 }
 

@@ -45,7 +45,7 @@ pub struct ViewModel {
     /// The event list, an event's inspector or a pair's history: the topmost one open.
     pub overlay: Option<explain::OverlayView>,
     pub prompt: Option<Prompt>,
-    /// Guided mode: the narration on screen.
+    /// Following a lesson: the narration on screen.
     pub narration: Option<Narration>,
 }
 
@@ -75,12 +75,12 @@ fn input(app: &App, side: usize) -> Option<PanelInput<'_>> {
     Some(PanelInput::new(&s.lab, app.agent(), s.events_now(), rows))
 }
 
-/// The walkthrough's step on screen.
+/// The lesson's step on screen.
 fn shown_step(app: &App) -> Option<&crate::lesson::Step> {
-    app.guide().and_then(|g| g.shown.and_then(|i| g.lesson.steps.get(i)))
+    app.lesson_run().and_then(|run| run.shown.and_then(|i| run.lesson.steps.get(i)))
 }
 
-/// The panel the walkthrough's step on screen names.
+/// The panel the lesson's step on screen names.
 fn spotlit_panel(app: &App) -> Option<Panel> {
     shown_step(app).and_then(|s| s.focus.as_deref()).and_then(Panel::by_title)
 }
@@ -197,18 +197,18 @@ impl ViewModel {
                 kind,
                 text: text.to_string(),
             }),
-            narration: app.guide().filter(|_| !app.handout()).map(|g| {
+            narration: app.lesson_run().filter(|_| !app.handout()).map(|run| {
                 let step = shown_step(app);
                 let question = step.and_then(|s| s.ask.as_deref()).map(clean);
-                let mut text = if g.asking { String::new() } else { step.map_or(String::new(), |s| clean(&s.say)) };
+                let mut text = if run.asking { String::new() } else { step.map_or(String::new(), |s| clean(&s.say)) };
                 // A claim that does not hold is said plainly, never hidden (once the answer is shown).
-                for failed in g.verdicts.iter().filter(|v| !v.holds && !g.asking) {
+                for failed in run.verdicts.iter().filter(|v| !v.holds && !run.asking) {
                     let measured = failed.values();
                     text.push_str(&format!("\n✗ Claim fails here: {} (measured {measured})", clean(&failed.claim)));
                 }
                 let hint = if app.goal().is_some() {
                     "running to the next step…".to_string()
-                } else if g.asking {
+                } else if run.asking {
                     "Enter: the answer · think first".to_string()
                 } else if app.lesson_done() {
                     "the lesson is over · q quits".to_string()
@@ -217,11 +217,11 @@ impl ViewModel {
                 };
                 Narration {
                     theme,
-                    title: clean(&g.lesson.title),
-                    step: g.shown.map_or(0, |i| i + 1),
-                    steps: g.lesson.steps.len(),
+                    title: clean(&run.lesson.title),
+                    step: run.shown.map_or(0, |i| i + 1),
+                    steps: run.lesson.steps.len(),
                     question,
-                    asking: g.asking,
+                    asking: run.asking,
                     present: app.present(),
                     text,
                     hint,

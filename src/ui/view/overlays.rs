@@ -1,4 +1,4 @@
-//! What is drawn over or below the panels: the episode prompt and a walkthrough's narration
+//! What is drawn over or below the panels: the episode prompt and a lesson's narration
 //! pane (the help is in [`super::help`]).
 
 use ratatui::buffer::Buffer;
@@ -40,7 +40,7 @@ impl Widget for &Prompt {
     }
 }
 
-/// The walkthrough's narration pane.
+/// The lesson's narration pane.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Narration {
     pub theme: Theme,

@@ -34,7 +34,7 @@ pub struct RowChoice {
     pub search: Option<String>,
     pub selected: Option<u16>,
     pub named: Vec<u16>,
-    /// The states a walkthrough's step names (`rows`), marked `»`.
+    /// The states a lesson's step names (`rows`), marked `»`.
     pub spotlight: Vec<u16>,
 }
 
@@ -75,7 +75,7 @@ pub struct PanelFrame {
     pub focused: bool,
     pub scroll: usize,
     pub theme: Theme,
-    /// The panel a walkthrough's step names (`focus`): a thick border and `◆` in its title.
+    /// The panel a lesson's step names (`focus`): a thick border and `◆` in its title.
     pub spotlight: bool,
     /// Keys are named where they help (not in a printed handout).
     pub hints: bool,
@@ -94,7 +94,7 @@ impl PanelFrame {
         self
     }
 
-    /// The same frame, marked as the one a walkthrough's step names.
+    /// The same frame, marked as the one a lesson's step names.
     pub fn spotlit(mut self, on: bool) -> Self {
         self.spotlight = on;
         self

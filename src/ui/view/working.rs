@@ -59,7 +59,7 @@ pub struct PairRow {
     pub current: bool,
     /// Named by the inspected event.
     pub named: bool,
-    /// Named by the walkthrough's step.
+    /// Named by the lesson's step.
     pub spotlit: bool,
     pub selected: bool,
 }

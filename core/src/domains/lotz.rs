@@ -4,7 +4,7 @@
 //! decision per bit, in order; its scores are the leading ones (`lo`), the trailing zeros (`tz`)
 //! and their product (`lotz`), all as raw counts.
 
-use super::shape::{AgentFields, AgentReward, BitStrip, WorldShape, policy_bit};
+use super::shape::{AgentFields, AgentReward, BitStrip, WorldShape};
 use super::{Chooser, Domain, DomainInfo, SubtaskInfo};
 use crate::ids::{AgentId, StateId, SubtaskId};
 use crate::memory::WorkingMemory;
@@ -144,9 +144,9 @@ impl Domain for Lotz {
 
     fn shape(&self, world: &LotzWorld, policy: Option<&WorkingMemory>) -> WorldShape {
         let n = world.bits.len();
-        let bits: Vec<char> = (0..n).map(|i| policy_bit(policy, i)).collect();
-        let lo = bits.iter().take_while(|b| **b == '1').count();
-        let tz = bits.iter().rev().take_while(|b| **b == '0').count();
+        // Counted on the policy's values as the scores count them, not on the characters drawn.
+        let values: Vec<u8> = (0..n).map(|i| policy_value(policy, i)).collect();
+        let (lo, tz) = (leading_ones(&values), trailing_zeros(&values));
         let regions = (0..n)
             .map(|i| {
                 if i < lo {
@@ -175,6 +175,15 @@ impl Domain for Lotz {
     }
 }
 
+/// A bit of a policy as a value: its action, [`UNDECIDED`] when both tie or it is unknown.
+fn policy_value(policy: Option<&WorkingMemory>, state: usize) -> u8 {
+    match policy.map_or(0, |p| p.pair_mask(StateId(state as u16))) {
+        0b01 => 0,
+        0b10 => 1,
+        _ => UNDECIDED,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -194,5 +203,30 @@ mod tests {
         assert_eq!(Lotz::new(8).info().subtasks[2].max, 16.0);
         assert_eq!(Lotz::new(20).info().subtasks[2].max, 100.0);
         assert_eq!(Lotz::new(7).info().subtasks[2].max, 12.0);
+    }
+
+    /// The strip's LO and TZ are the policy's: an unknown bit or a tie stops the count.
+    #[test]
+    fn the_strips_lo_and_tz_stop_at_an_unknown_bit_or_a_tie() {
+        use crate::ids::ActionId;
+        use crate::memory::{PairOrigin, TableKind};
+        let lotz = Lotz::new(8);
+        let world = LotzWorld { bits: vec![UNDECIDED; 8], t: 0, subtask: LOTZ };
+        let note = |policy: &WorkingMemory| lotz.shape(&world, Some(policy)).bits.map(|b| b.note);
+        let mut policy = WorkingMemory::new(8, 2, TableKind::Actions);
+        for (state, bit) in [(0, 1), (1, 1), (3, 1), (4, 0), (5, 0), (6, 0), (7, 0)] {
+            policy.set(StateId(state), ActionId(bit), PairOrigin::Random);
+        }
+        assert_eq!(note(&policy).as_deref(), Some("LO 2  TZ 4"));
+        policy.set(StateId(2), ActionId(1), PairOrigin::Random);
+        assert_eq!(note(&policy).as_deref(), Some("LO 4  TZ 4"));
+        assert_eq!(lotz.shape(&world, None).bits.map(|b| b.note).as_deref(), Some("LO 0  TZ 0"));
+        // A table of values whose row ties decides neither bit.
+        let mut values = WorkingMemory::new(8, 2, TableKind::Values);
+        for state in 0..8 {
+            values.set(StateId(state), ActionId(0), PairOrigin::Random);
+            values.set_value(StateId(state), ActionId(1), if state == 1 { 0.0 } else { 1.0 });
+        }
+        assert_eq!(note(&values).as_deref(), Some("LO 1  TZ 0"));
     }
 }

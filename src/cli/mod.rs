@@ -31,23 +31,26 @@ pub fn run(cli: Cli, registry: &Registry, out: &mut impl Write) -> Result<()> {
     match cli.command {
         None => match cli.scenario.as_deref().and_then(|w| mistyped_command(registry, w)) {
             Some(message) => Err(Error::Usage(message)),
-            None => crate::ui::open_tui(registry, TuiOptions { scenario: cli.scenario, ..lab_options(&cli.choices, limits) }),
+            None => crate::ui::open_tui(
+                registry,
+                TuiOptions { scenario: cli.scenario, ..lab_options(&cli.choices, limits) },
+            ),
         },
         Some(Command::Tui { scenario, choices, from, run, line, event, at, subtask, layer, dedupe }) => {
             crate::ui::open_tui(
                 registry,
                 TuiOptions {
-                scenario,
-                from,
-                run,
-                line,
-                event,
-                at,
-                subtask,
-                layer,
-                dedupe,
-                ..lab_options(&choices, limits)
-            },
+                    scenario,
+                    from,
+                    run,
+                    line,
+                    event,
+                    at,
+                    subtask,
+                    layer,
+                    dedupe,
+                    ..lab_options(&choices, limits)
+                },
             )
         }
         Some(Command::Run { scenario, choices, episodes, format }) => outcome::run_command(
@@ -56,12 +59,15 @@ pub fn run(cli: Cli, registry: &Registry, out: &mut impl Write) -> Result<()> {
             out,
         ),
         Some(Command::Batch { scenario, runs, out: file, choices, episodes, jobs, shard, resume }) => {
-            batch::batch_command(registry, &batch::BatchCommand {
-                scenario,
-                overrides: choices.overrides(episodes, limits),
-                options: batch::BatchOptions { runs, running: running(jobs, shard, resume) },
-                out: file,
-            })
+            batch::batch_command(
+                registry,
+                &batch::BatchCommand {
+                    scenario,
+                    overrides: choices.overrides(episodes, limits),
+                    options: batch::BatchOptions { runs, running: running(jobs, shard, resume) },
+                    out: file,
+                },
+            )
         }
         Some(Command::Sweep {
             target,
@@ -79,6 +85,7 @@ pub fn run(cli: Cli, registry: &Registry, out: &mut impl Write) -> Result<()> {
             format,
             array_size,
         }) => sweep::sweep_command(
+            registry,
             &sweep::SweepCommand {
                 request: sweep::Request {
                     target,
@@ -97,6 +104,7 @@ pub fn run(cli: Cli, registry: &Registry, out: &mut impl Write) -> Result<()> {
             out,
         ),
         Some(Command::Report { files, format, figures, curves, force, dedupe, bootstrap }) => report::report_command(
+            registry,
             &report::ReportOptions {
                 files,
                 format,
@@ -127,6 +135,7 @@ pub fn run(cli: Cli, registry: &Registry, out: &mut impl Write) -> Result<()> {
         }
         Some(Command::Atlas { files, subtask, layer, at, format, figure, force, dedupe, jobs }) => {
             atlas::atlas_command(
+                registry,
                 &atlas::AtlasOptions {
                     files,
                     request: atlas::Request { subtask, layer, at, threads: jobs.map(|j| j as usize), limits },

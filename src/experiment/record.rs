@@ -17,6 +17,7 @@ use crate::error::{Error, InputError, Result};
 use crate::lab::Lab;
 use crate::limits::Limits;
 use crate::named::Named;
+use crate::scenario::Registry;
 
 /// Schema id of a batch line.
 pub const RECORD_SCHEMA: &str = "cll-batch/1";
@@ -272,12 +273,14 @@ pub enum Pick {
 /// refused ([`BatchRecord::is_run_of`]). A scenario file named relative to the folder the batch
 /// ran in is looked for there and beside the batch file. A scenario whose hash is not the
 /// record's (the file changed since) is refused with both hashes. The default limits apply.
+/// The built-in domains' convenience: [`reopen_within`] with [`Registry::builtin`].
 pub fn reopen(path: &Path, pick: Pick) -> Result<(crate::scenario::ValidScenario, BatchRecord)> {
-    reopen_within(path, pick, &Limits::default())
+    reopen_within(&Registry::builtin(), path, pick, &Limits::default())
 }
 
-/// [`reopen`], the record and its scenario checked against `limits`.
+/// [`reopen`] on `registry`'s domains, the record and its scenario checked against `limits`.
 pub fn reopen_within(
+    registry: &Registry,
     path: &Path,
     pick: Pick,
     limits: &Limits,
@@ -319,12 +322,13 @@ pub fn reopen_within(
             }
         }
     };
-    Ok((scenario_of(path, line, record, limits)?, record.clone()))
+    Ok((scenario_of(registry, path, line, record, limits)?, record.clone()))
 }
 
 /// The scenario that reopens `record` (on `line` of the batch file at `path`) exactly, with the
-/// checks [`reopen`] makes, validated under `limits`.
+/// checks [`reopen`] makes, opened on `registry`'s domains and validated under `limits`.
 pub fn scenario_of(
+    registry: &Registry,
     path: &Path,
     line: usize,
     record: &BatchRecord,
@@ -347,7 +351,7 @@ pub fn scenario_of(
         .memory(p.run.memory)
         .profile(p.run.profile)
         .limits(*limits);
-    let scenario = crate::scenario::open(&scenario_near(&p.run.scenario, path), &overrides)?;
+    let scenario = registry.open(&scenario_near(registry, &p.run.scenario, path), &overrides)?;
     if scenario.hash() != p.run.scenario_hash {
         return Err(Error::Usage(format!(
             "{file}: run {}: its scenario {} has changed since the batch (hash then {}, now {})",
@@ -362,9 +366,9 @@ pub fn scenario_of(
 
 /// `scenario` as the batch named it: a built-in name or a path that exists from here, else
 /// the same relative path beside the batch file (the batch may have run in that folder).
-pub(crate) fn scenario_near(scenario: &str, batch: &Path) -> String {
+pub(crate) fn scenario_near(registry: &Registry, scenario: &str, batch: &Path) -> String {
     let named = Path::new(scenario);
-    if crate::scenario::builtin(scenario).is_some() || named.is_absolute() || named.exists() {
+    if registry.scenario(scenario).is_some() || named.is_absolute() || named.exists() {
         return scenario.to_string();
     }
     match batch.parent().map(|dir| dir.join(named)) {
@@ -459,7 +463,9 @@ mod tests {
 
     #[test]
     fn a_record_is_read_under_the_limits_given() {
-        let mut lab = Lab::open(&crate::scenario::Registry::builtin(), "lotz-8", &crate::scenario::Overrides::default().seed(1)).unwrap();
+        let mut lab =
+            Lab::open(&crate::scenario::Registry::builtin(), "lotz-8", &crate::scenario::Overrides::default().seed(1))
+                .unwrap();
         lab.run_to_end();
         let line = BatchRecord::of(&lab, 0, 1, 1).to_line().unwrap();
         assert!(BatchRecord::from_line(&line).is_ok());

@@ -18,6 +18,7 @@ use crate::experiment::record::Pick;
 /// its end in its own slices (the status line tells the episode; `q`, `?` and a resize are
 /// answered meanwhile, other keys wait), then opens the event as [`open_from`] does.
 pub fn run_from(
+    registry: &crate::scenario::Registry,
     path: &std::path::Path,
     pick: Pick,
     event: Option<usize>,
@@ -25,7 +26,7 @@ pub fn run_from(
     limits: &crate::limits::Limits,
 ) -> Result<()> {
     hangup::watch();
-    let (mut app, run) = reopened(path, pick, limits)?;
+    let (mut app, run) = reopened(registry, path, pick, limits)?;
     let opening = event.map(|k| Opening { path: path.to_path_buf(), run, k, at });
     if opening.is_some() {
         app.update(Action::Jump(app.lead().setup().total_episodes()));

@@ -223,7 +223,8 @@ pub fn open_from_at(
 }
 
 /// [`open_from_at`], telling `progress` (episodes replayed, of the run's) before the replay that
-/// finds the run's events and after every slice of it.
+/// finds the run's events and after every slice of it. These three open a run of the built-in
+/// domains; `cll tui --from` opens one of the command line's.
 pub fn open_from_telling(
     path: &std::path::Path,
     pick: Pick,
@@ -231,7 +232,7 @@ pub fn open_from_telling(
     at: crate::experiment::explain::At,
     mut progress: impl FnMut(u64, u64),
 ) -> Result<App> {
-    let (mut app, run) = reopened(path, pick, &crate::limits::Limits::default())?;
+    let (mut app, run) = reopened(&Registry::builtin(), path, pick, &crate::limits::Limits::default())?;
     if let Some(k) = event {
         let total = app.lead().setup().total_episodes();
         progress(0, total);
@@ -249,9 +250,15 @@ pub fn open_from_telling(
     Ok(app.with_budget(Budget::Unlimited { episodes_per_tick: 1 }))
 }
 
-/// The lab on a batch's run at its start, paced by the clock, and the run's number.
-pub(crate) fn reopened(path: &std::path::Path, pick: Pick, limits: &crate::limits::Limits) -> Result<(App, u64)> {
-    let (scenario, record) = crate::experiment::record::reopen_within(path, pick, limits)?;
+/// The lab on a batch's run at its start (its scenario opened on `registry`'s domains), paced
+/// by the clock, and the run's number.
+pub(crate) fn reopened(
+    registry: &Registry,
+    path: &std::path::Path,
+    pick: Pick,
+    limits: &crate::limits::Limits,
+) -> Result<(App, u64)> {
+    let (scenario, record) = crate::experiment::record::reopen_within(registry, path, pick, limits)?;
     Ok((App::new(vec![Lab::new(scenario)?], Budget::Clock(app::SLICE)), record.run))
 }
 

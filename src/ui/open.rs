@@ -32,7 +32,7 @@ pub struct TuiOptions {
 /// Opens what the options name in the terminal, until the user quits.
 pub fn open_tui(registry: &crate::scenario::Registry, options: TuiOptions) -> Result<()> {
     if !options.from.is_empty() {
-        options.open_from()
+        options.open_from(registry)
     } else if !options.is_bare() {
         options.refused_without_from()
     } else {
@@ -63,7 +63,7 @@ impl TuiOptions {
     }
 
     /// A run of --from (with --run or --line), else the atlas of every run of the files.
-    fn open_from(self) -> Result<()> {
+    fn open_from(self, registry: &crate::scenario::Registry) -> Result<()> {
         let at = self.at.unwrap_or(crate::experiment::explain::At::Lowest);
         let pick = match (self.run, self.line) {
             (Some(run), _) => Some(Pick::Run(run)),
@@ -79,7 +79,7 @@ impl TuiOptions {
             }
             let limits = self.overrides.limits.unwrap_or_default();
             let request = atlas::Request { subtask: self.subtask, layer: self.layer, at, threads: None, limits };
-            return super::atlas::run_atlas(&self.from, &request, self.dedupe);
+            return super::atlas::run_atlas(registry, &self.from, &request, self.dedupe);
         };
         if self.subtask.is_some() || self.layer.is_some() || self.dedupe {
             return Err(Error::Usage(
@@ -91,9 +91,14 @@ impl TuiOptions {
             return Err(Error::Usage("--at explains the event --event K opens: give --event with it".into()));
         }
         match self.from.as_slice() {
-            [file] => {
-                super::run_from(Path::new(file), pick, self.event, at, &self.overrides.limits.unwrap_or_default())
-            }
+            [file] => super::run_from(
+                registry,
+                Path::new(file),
+                pick,
+                self.event,
+                at,
+                &self.overrides.limits.unwrap_or_default(),
+            ),
             files => Err(Error::Usage(format!(
                 "--run and --line open a run of one batch file, and --from names {} (without --run or --line, --from FILE… opens the atlas of their runs)",
                 files.len()

@@ -229,3 +229,119 @@ fn atlas_in_markdown() {
     settings().bind(|| insta::assert_snapshot!("cli_atlas_lotz-8_cll", String::from_utf8(output.stdout).unwrap()));
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// LO*TZ under a built-in name of its own, registered as a program outside the library
+/// registers its domain: only a registry holding it knows the scenario `mini`.
+mod outside {
+    use cll_lab::domains::Lotz;
+    use cll_lab::scenario::{Builtin, Cost, LotzConfig, LotzDomainSpec, Registry, Spec, ValidScenario};
+
+    const MINI: &str = r#"{
+  "name": "mini",
+  "description": "4-bit LO*TZ known only to the registry that holds it",
+  "seed": 3,
+  "domain": { "lotz": { "bits": 4 } },
+  "learner": "ea",
+  "memory": "cll",
+  "ltm_probability": 0.5,
+  "ea": { "mutation_rate": 0.25, "mutation_draw": "other" },
+  "layers": [
+    { "name": "Leading ones", "subtask": "lo", "episodes": 60 },
+    { "name": "Trailing zeros", "subtask": "tz", "episodes": 60 },
+    { "name": "LO*TZ", "subtask": "lotz", "episodes": 60 }
+  ]
+}
+"#;
+
+    struct MiniLotz;
+
+    impl Spec for MiniLotz {
+        const KIND: &'static str = "lotz";
+        type Config = LotzConfig;
+        type Domain = Lotz;
+
+        fn builtins(&self) -> Vec<Builtin> {
+            vec![Builtin { name: "mini", text: MINI }]
+        }
+
+        fn problems(&self, config: &LotzConfig, fail: &mut dyn FnMut(String, String)) {
+            <LotzDomainSpec as Spec>::problems(&LotzDomainSpec, config, fail)
+        }
+
+        fn subtask_ids(&self, config: &LotzConfig) -> Vec<&'static str> {
+            <LotzDomainSpec as Spec>::subtask_ids(&LotzDomainSpec, config)
+        }
+
+        fn score_max(&self, config: &LotzConfig, subtask: &str) -> Option<f64> {
+            <LotzDomainSpec as Spec>::score_max(&LotzDomainSpec, config, subtask)
+        }
+
+        fn cost(&self, config: &LotzConfig) -> Cost {
+            <LotzDomainSpec as Spec>::cost(&LotzDomainSpec, config)
+        }
+
+        fn domain(&self, config: &LotzConfig, scenario: &ValidScenario) -> Lotz {
+            <LotzDomainSpec as Spec>::domain(&LotzDomainSpec, config, scenario)
+        }
+    }
+
+    /// One command line run in this process on `registry`: its output, or its error's words.
+    fn run(registry: &Registry, args: &[&str]) -> Result<String, String> {
+        use clap::Parser;
+        let cli = cll_lab::cli::Cli::try_parse_from(std::iter::once("cll").chain(args.iter().copied()))
+            .map_err(|e| e.to_string())?;
+        let mut out = Vec::new();
+        cll_lab::cli::run(cli, registry, &mut out).map_err(|e| e.to_string())?;
+        Ok(String::from_utf8(out).unwrap())
+    }
+
+    #[test]
+    fn a_registrys_own_domain_reaches_every_command_that_reopens_its_scenario() {
+        let dir = std::env::temp_dir().join(format!("cll-outside-domain-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        let batch = dir.join("mini.jsonl").display().to_string();
+        let sweep = dir.join("sweep").display().to_string();
+        let registry = Registry::builtin().with(MiniLotz);
+        run(&registry, &["batch", "mini", "--runs", "3", "--out", &batch]).unwrap();
+
+        let explained = run(&registry, &["explain", "--from", &batch, "--run", "1"]).unwrap();
+        assert!(explained.contains("mini"), "{explained}");
+        let json = run(&registry, &["explain", "--from", &batch, "--line", "2", "--format", "json"]).unwrap();
+        assert_eq!(json, run(&registry, &["explain", "mini", "--seed", &seed_of_run(&batch, 1), "--format", "json"]).unwrap());
+        let atlas = run(&registry, &["atlas", &batch]).unwrap();
+        assert!(atlas.contains("mini") && atlas.contains("3 runs"), "{atlas}");
+        let report = run(&registry, &["report", &batch]).unwrap();
+        assert!(report.contains("### mini ea cll paper (3 runs)"), "{report}");
+        run(&registry, &["sweep", "mini", "--grid", "ea.mutation_rate=0.125,0.25", "--runs", "2", "--out", &sweep])
+            .unwrap();
+        let table = run(&registry, &["sweep", &sweep, "--table"]).unwrap();
+        assert!(table.contains("ea.mutation_rate=0.25"), "{table}");
+        let swept = run(&registry, &["report", &sweep]).unwrap();
+        assert!(swept.contains("mini"), "{swept}");
+
+        // The built-in domains alone do not know `mini`: each of these read it through the
+        // registry given, not the built-in one.
+        let builtin = Registry::builtin();
+        for args in [
+            vec!["explain", "--from", batch.as_str(), "--run", "0"],
+            vec!["atlas", batch.as_str()],
+            vec!["sweep", sweep.as_str(), "--table"],
+        ] {
+            let refused = run(&builtin, &args).unwrap_err();
+            assert!(refused.contains("mini") && refused.contains("no built-in scenario of that name"), "{args:?}: {refused}");
+        }
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    /// The run seed of run `run` of the batch file at `path`.
+    fn seed_of_run(path: &str, run: u64) -> String {
+        let text = std::fs::read_to_string(path).unwrap();
+        let record = text
+            .lines()
+            .map(|l| serde_json::from_str::<serde_json::Value>(l).unwrap())
+            .find(|r| r["run"] == run)
+            .unwrap();
+        record["seed"].to_string()
+    }
+}

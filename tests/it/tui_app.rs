@@ -1080,7 +1080,7 @@ fn enter_on_an_atlas_state_opens_its_strongest_run_on_its_pair() {
     let mut moved = false;
     for at in [At::Lowest, At::Drop] {
         let request = atlas::Request { subtask: None, layer: None, at, threads: Some(1), ..Default::default() };
-        let prepared = atlas::prepare(&records, &request).unwrap();
+        let prepared = atlas::prepare(&cll_lab::scenario::Registry::builtin(), &records, &request).unwrap();
         let built = prepared.build(&mut |_, _, _, _| {}, &std::sync::atomic::AtomicBool::new(false)).unwrap();
         let mut explorer =
             Explorer::built(prepared.heading().clone(), built.clone(), Budget::Unlimited { episodes_per_tick: 1 });
@@ -1165,7 +1165,7 @@ fn an_atlas_told_to_stop_starts_no_run() {
     assert!(out.status.success());
     let (records, _) = cll_lab::experiment::record::read_records(&[file.to_str().unwrap().into()], false).unwrap();
     let request = atlas::Request { subtask: None, layer: None, at: At::Lowest, threads: Some(1), ..Default::default() };
-    let prepared = atlas::prepare(&records, &request).unwrap();
+    let prepared = atlas::prepare(&cll_lab::scenario::Registry::builtin(), &records, &request).unwrap();
     let mut told = 0;
     // Told once, before the first run (0 done); no run done after it.
     let e =

@@ -598,7 +598,7 @@ fn lotz20_atlas(memory: &str, tag: &str) -> (cll_lab::experiment::atlas::Heading
     let file = lotz20_batch(memory, tag);
     let (records, _) = cll_lab::experiment::record::read_records(&[file.to_str().unwrap().to_string()], false).unwrap();
     let request = atlas::Request { subtask: None, layer: None, at: At::Lowest, threads: Some(1), ..Default::default() };
-    let prepared = atlas::prepare(&records, &request).unwrap();
+    let prepared = atlas::prepare(&cll_lab::scenario::Registry::builtin(), &records, &request).unwrap();
     let mut built = prepared.build(&mut |_, _, _, _| {}, &std::sync::atomic::AtomicBool::new(false)).unwrap();
     std::fs::remove_dir_all(file.parent().unwrap()).unwrap();
     for s in &mut built.states {

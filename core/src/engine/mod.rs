@@ -31,8 +31,8 @@ use crate::learners::QTrace;
 use crate::memory::{LongTermMemory, PairOrigin, WorkingMemory};
 use crate::rng::Rng;
 
-pub use launch::launch;
 pub use fork::{ForkRefused, same_prefix};
+pub use launch::launch;
 pub use probe::Probe;
 pub use record::{Counters, EpisodeOutcome, LayerEnd, PolicySnapshot, ScoreCurve};
 pub use run::Run;

@@ -74,16 +74,15 @@ impl Registry {
             (Some("import"), None) => Err(Error::Usage(
                 "scenarios import: name the XML config to convert (cll scenarios import FILE.xml)".into(),
             )),
-            (_, Some(file)) => {
-                Err(Error::Usage(format!("unexpected argument {file:?}; only `cll scenarios import FILE.xml` takes two")))
-            }
+            (_, Some(file)) => Err(Error::Usage(format!(
+                "unexpected argument {file:?}; only `cll scenarios import FILE.xml` takes two"
+            ))),
             (None, None) => crate::fsio::write_out(out, &self.listing()),
             (Some(name), None) => match self.scenario(name) {
                 Some(b) => crate::fsio::write_out(out, b.text),
-                None => Err(Error::Usage(format!(
-                    "no built-in scenario {name:?} (built-ins: {})",
-                    self.names().join(", ")
-                ))),
+                None => {
+                    Err(Error::Usage(format!("no built-in scenario {name:?} (built-ins: {})", self.names().join(", "))))
+                }
             },
         }
     }

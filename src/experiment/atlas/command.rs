@@ -22,7 +22,11 @@ pub struct AtlasOptions {
 }
 
 /// Writes the atlas to `out`; warnings and progress go to stderr.
-pub fn atlas_command(options: &AtlasOptions, out: &mut dyn std::io::Write) -> Result<()> {
+pub fn atlas_command(
+    registry: &crate::scenario::Registry,
+    options: &AtlasOptions,
+    out: &mut dyn std::io::Write,
+) -> Result<()> {
     let (records, warnings) =
         crate::experiment::record::read_records_within(&options.files, options.dedupe, &options.request.limits)?;
     for warning in warnings {
@@ -34,7 +38,7 @@ pub fn atlas_command(options: &AtlasOptions, out: &mut dyn std::io::Write) -> Re
         fsio::not_an_input(&[Path::new(path)], &inputs)?;
     }
     let mut progress = crate::experiment::progress::Reporter::new("atlas");
-    let built = super::build(&records, &options.request, &mut |done, total, steps, secs| {
+    let built = super::build(registry, &records, &options.request, &mut |done, total, steps, secs| {
         // The records checked, before the first run: said at once, whatever stderr is.
         if done == 0 {
             fsio::warn(&format!(

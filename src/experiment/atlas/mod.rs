@@ -27,7 +27,7 @@ use crate::error::{Error, Result};
 use crate::experiment::explain::At;
 use crate::experiment::record::{self, Sourced};
 use crate::lab::Lab;
-use crate::scenario::{LearnerKind, MemoryKind, Profile};
+use crate::scenario::{LearnerKind, MemoryKind, Profile, Registry};
 
 /// Schema id of `cll atlas --format json`.
 pub const ATLAS_SCHEMA: &str = "cll-atlas/1";
@@ -155,19 +155,24 @@ pub struct Atlas {
 pub type Progress<'a> = dyn FnMut(u64, u64, u64, f64) + 'a;
 
 /// The atlas of a batch's runs ([`record::read_records`] reads them from its files).
-pub fn build(records: &[Sourced], request: &Request, progress: &mut Progress<'_>) -> Result<Atlas> {
-    prepare(records, request)?.build(progress, &AtomicBool::new(false))
+pub fn build(
+    registry: &Registry,
+    records: &[Sourced],
+    request: &Request,
+    progress: &mut Progress<'_>,
+) -> Result<Atlas> {
+    prepare(registry, records, request)?.build(progress, &AtomicBool::new(false))
 }
 
 /// The records checked (one condition, every record's scenario, the subtask and layer) and
 /// ready to run: what a caller checks before it commits to the build (the lab, before it takes
 /// the terminal).
-pub fn prepare(records: &[Sourced], request: &Request) -> Result<Prepared> {
+pub fn prepare(registry: &Registry, records: &[Sourced], request: &Request) -> Result<Prepared> {
     let first = records.first().ok_or_else(|| Error::Usage("no records in the files given".into()))?;
     checks::same_condition(records)?;
     let scenarios = records
         .iter()
-        .map(|s| record::scenario_of(Path::new(&s.file), s.line, &s.record, &request.limits))
+        .map(|s| record::scenario_of(registry, Path::new(&s.file), s.line, &s.record, &request.limits))
         .collect::<Result<Vec<_>>>()?;
     let probe =
         Lab::new(scenarios.first().cloned().ok_or_else(|| Error::Usage("no records in the files given".into()))?)?;
@@ -200,6 +205,7 @@ pub fn prepare(records: &[Sourced], request: &Request) -> Result<Prepared> {
         scenario_hash: p.run.scenario_hash.clone(),
         threads: request.threads,
         limits: request.limits,
+        registry: registry.clone(),
     })
 }
 
@@ -227,6 +233,8 @@ pub struct Prepared {
     threads: Option<usize>,
     /// The limits the records were checked under (a run the lab opens is read under them).
     pub limits: crate::limits::Limits,
+    /// The domains the records' scenarios were opened on (a run the lab opens is too).
+    pub registry: Registry,
 }
 
 impl Prepared {

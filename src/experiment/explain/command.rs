@@ -32,7 +32,8 @@ pub fn explain_command(
     out: &mut dyn std::io::Write,
 ) -> Result<()> {
     let limits = options.overrides.limits.unwrap_or_default();
-    let reopen = |pick| record::reopen_within(Path::new(options.from.as_deref().unwrap_or_default()), pick, &limits);
+    let reopen =
+        |pick| record::reopen_within(registry, Path::new(options.from.as_deref().unwrap_or_default()), pick, &limits);
     let lab = match (&options.scenario, &options.from, options.run, options.line) {
         (_, Some(_), Some(run), None) => Lab::new(reopen(Pick::Run(run))?.0)?,
         (_, Some(_), None, Some(line)) => Lab::new(reopen(Pick::Line(line as usize))?.0)?,

@@ -26,14 +26,19 @@ pub struct ReportOptions {
     pub to_terminal: bool,
 }
 
-/// Writes the report to `out`; warnings go to stderr.
-pub fn report_command(options: &ReportOptions, out: &mut dyn std::io::Write) -> Result<()> {
+/// Writes the report to `out`; warnings go to stderr. A worst run's line reopens its scenario
+/// on `registry`'s domains.
+pub fn report_command(
+    registry: &crate::scenario::Registry,
+    options: &ReportOptions,
+    out: &mut dyn std::io::Write,
+) -> Result<()> {
     let files = crate::experiment::sweep::expand_folders(&options.files)?;
     let (records, warnings) = super::read_records(&files, options.dedupe)?;
     for warning in warnings {
         fsio::warn(&format!("warning: {warning}"));
     }
-    let report = super::build_with(&records, options.bootstrap);
+    let report = super::build_with(registry, &records, options.bootstrap);
     let inputs: Vec<&Path> = files.iter().map(Path::new).collect();
     if let Some(dir) = &options.figures {
         crate::experiment::figures::write_all(&report, Path::new(dir), options.replace, &inputs)?;

@@ -44,7 +44,7 @@ use crate::fsio::{self, Replace};
 use crate::metrics::stats::{self, BootstrapMethod};
 use crate::metrics::{CurveMean, ForgettingSummary, forgetting_series};
 use crate::named::Named;
-use crate::scenario::MemoryKind;
+use crate::scenario::{MemoryKind, Registry};
 
 fn condition_of(r: &BatchRecord) -> Condition {
     let p = &r.provenance;
@@ -125,7 +125,12 @@ fn distinctions(keys: &[&Condition]) -> Vec<Option<String>> {
     out
 }
 
-fn condition_report(condition: Condition, sourced: &[&Sourced], method: BootstrapMethod) -> ConditionReport {
+fn condition_report(
+    registry: &Registry,
+    condition: Condition,
+    sourced: &[&Sourced],
+    method: BootstrapMethod,
+) -> ConditionReport {
     let runs: Vec<&BatchRecord> = sourced.iter().map(|s| &s.record).collect();
     let first = runs[0];
     let first_layers = &first.outcome.layers;
@@ -225,7 +230,7 @@ fn condition_report(condition: Condition, sourced: &[&Sourced], method: Bootstra
         },
         continual: continual_row(&runs, &layer_subtasks),
         agent_steps: runs.iter().fold(0u64, |sum, r| sum.saturating_add(r.outcome.agent_steps)),
-        forgot_most: worst::worst_runs(sourced, &mfm_per_run),
+        forgot_most: worst::worst_runs(registry, sourced, &mfm_per_run),
         finals,
         final_seeds,
         mfm_per_run,
@@ -268,13 +273,15 @@ const NOTES: [&str; 8] = [
 /// The third note when the intervals are percentile ones.
 const PERCENTILE_NOTE: &str = "Intervals are 95 % percentile bootstrap intervals, as asked (--bootstrap percentile; BCa, the default, corrects them for bias and skew) (10,000 resamples, ChaCha8 seed 0x5EEDB007, so a report gives the same intervals every time). Where the runs do not vary (every difference the same, every run at one score), or there are fewer than 3 runs or pairs, no interval is printed and the cell says why; a win rate over pairs at 0 or 1 has its exact Clopper–Pearson interval. Holm p: the headline test only, adjusted over its family (one scenario and learner: the measures and conditions it compares; identical comparisons counted once), stated in the Tests section; the other tests are unadjusted sensitivity checks.";
 
-/// Builds the report of all records, with BCa intervals.
+/// Builds the report of all records, with BCa intervals, their scenarios (which a worst run's
+/// line reopens) on the built-in domains.
 pub fn build(sourced: &[Sourced]) -> Report {
-    build_with(sourced, BootstrapMethod::Bca)
+    build_with(&Registry::builtin(), sourced, BootstrapMethod::Bca)
 }
 
-/// Builds the report of all records, with bootstrap intervals by `method`.
-pub fn build_with(sourced: &[Sourced], method: BootstrapMethod) -> Report {
+/// Builds the report of all records, with bootstrap intervals by `method`, their scenarios on
+/// `registry`'s domains.
+pub fn build_with(registry: &Registry, sourced: &[Sourced], method: BootstrapMethod) -> Report {
     let mut groups: BTreeMap<Condition, Vec<&Sourced>> = BTreeMap::new();
     for s in sourced {
         groups.entry(condition_of(&s.record)).or_default().push(s);
@@ -290,7 +297,7 @@ pub fn build_with(sourced: &[Sourced], method: BootstrapMethod) -> Report {
             c.distinguished_by = distinguished_by;
             let first = runs.first().map(|s| &s.record);
             runs.sort_by_key(|s| s.record.run);
-            let report = condition_report(c, &runs, method);
+            let report = condition_report(registry, c, &runs, method);
             let max = first
                 .and_then(|r| r.curve.series.iter().find(|s| s.subtask == report.final_subtask).map(|s| s.max))
                 .unwrap_or(1.0);

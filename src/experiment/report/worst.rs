@@ -6,12 +6,13 @@ use super::tables::WorstRun;
 use crate::engine::ScoreCurve;
 use crate::experiment::record::Sourced;
 use crate::metrics::events::{EventFinder, RULE, Schedule};
+use crate::scenario::Registry;
 
 /// How many runs of each kind a condition lists.
 const LISTED: usize = 3;
 
 /// A run's largest drop: its event's 1-based index, words, and size as a fraction of range.
-fn largest_drop(s: &Sourced) -> Option<(usize, String, f64)> {
+fn largest_drop(registry: &Registry, s: &Sourced) -> Option<(usize, String, f64)> {
     let r = &s.record;
     let decoded = r.curve.decode()?;
     let ids: Vec<&str> = r.curve.series.iter().map(|e| e.subtask.as_str()).collect();
@@ -31,7 +32,7 @@ fn largest_drop(s: &Sourced) -> Option<(usize, String, f64)> {
             Some(*end)
         })
         .collect();
-    let explored = explored_ends(s);
+    let explored = explored_ends(registry, s);
     let schedule =
         Schedule { layer_subtasks: &layer_subtasks?, layer_ends: &layer_ends, maxes: &maxes, explored_ends: &explored };
     let events = EventFinder::all(&curve, schedule, RULE);
@@ -62,15 +63,15 @@ fn largest_drop(s: &Sourced) -> Option<(usize, String, f64)> {
 /// A record holds the episodes each layer ran, not its budget: that is the scenario's, opened
 /// as `cll tui --from` opens it. Empty (every layer-end score a reference) where it cannot be
 /// opened or has changed since.
-fn explored_ends(s: &Sourced) -> Vec<bool> {
+fn explored_ends(registry: &Registry, s: &Sourced) -> Vec<bool> {
     let p = &s.record.provenance;
     if !p.run.learner.explores_in_training() {
         return Vec::new();
     }
     let overrides =
         p.overrides.clone().seed(p.run.seed).learner(p.run.learner).memory(p.run.memory).profile(p.run.profile);
-    let source = crate::experiment::record::scenario_near(&p.run.scenario, std::path::Path::new(&s.file));
-    let Ok(scenario) = crate::scenario::open(&source, &overrides) else { return Vec::new() };
+    let source = crate::experiment::record::scenario_near(registry, &p.run.scenario, std::path::Path::new(&s.file));
+    let Ok(scenario) = registry.open(&source, &overrides) else { return Vec::new() };
     if scenario.hash() != p.run.scenario_hash {
         return Vec::new();
     }
@@ -81,13 +82,13 @@ fn explored_ends(s: &Sourced) -> Vec<bool> {
 /// The runs of one condition (with their MFM-Even per run, in the same order) that forgot most:
 /// by the largest drop, ties broken by the lower MFM-Even per run, then the run index, and said
 /// to be ties; then by the lowest MFM-Even per run.
-pub fn worst_runs(runs: &[&Sourced], mfm_per_run: &[f64]) -> Vec<WorstRun> {
+pub fn worst_runs(registry: &Registry, runs: &[&Sourced], mfm_per_run: &[f64]) -> Vec<WorstRun> {
     let open = |s: &Sourced| format!("cll tui --from {} --run {}", s.file, s.record.run);
     let mfm = |i: usize| mfm_per_run.get(i).copied().unwrap_or(f64::NAN);
     let mut drops: Vec<(&Sourced, usize, String, f64, f64)> = runs
         .iter()
         .enumerate()
-        .filter_map(|(i, s)| largest_drop(s).map(|(k, words, size)| (*s, k, words, size, mfm(i))))
+        .filter_map(|(i, s)| largest_drop(registry, s).map(|(k, words, size)| (*s, k, words, size, mfm(i))))
         .collect();
     drops.sort_by(|a, b| b.3.total_cmp(&a.3).then(a.4.total_cmp(&b.4)).then(a.0.record.run.cmp(&b.0.record.run)));
     // How many runs share each listed size: the printed percentage, as it reads.

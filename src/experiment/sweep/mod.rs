@@ -26,7 +26,7 @@ pub use table::{PointRow, SweepTable, TABLE_SCHEMA, batch_files, sweep_table};
 
 use crate::error::{BadValue, Error, Result};
 use crate::experiment::batch::Shard;
-use crate::scenario::{self, Overrides, Setting, ValidScenario};
+use crate::scenario::{Overrides, Registry, Setting, ValidScenario};
 
 /// Most runs of every point (the command line's `--runs` and a manifest's `runs` alike).
 pub const MAX_RUNS: u64 = crate::experiment::batch::MAX_RUNS;
@@ -63,7 +63,7 @@ pub struct Request {
 impl Sweep {
     /// The sweep a request names. A folder holding a manifest is that sweep (and takes no
     /// grid, runs, folder or run options); anything else is a scenario, which needs all three.
-    pub fn resolve(request: &Request) -> Result<Self> {
+    pub fn resolve(registry: &Registry, request: &Request) -> Result<Self> {
         let dir = Path::new(&request.target);
         let manifest_only = dir.join(MANIFEST).is_file();
         if manifest_only {
@@ -78,7 +78,7 @@ impl Sweep {
                     crate::text::clean(&request.target)
                 )));
             }
-            return Self::open(dir, &request.overrides.limits.unwrap_or_default());
+            return Self::open(registry, dir, &request.overrides.limits.unwrap_or_default());
         }
         let missing: Vec<&str> = [
             ("--grid or --point", request.grid.is_empty() && request.beside.is_empty()),
@@ -90,9 +90,14 @@ impl Sweep {
         .map(|(name, _)| *name)
         .collect();
         match (request.runs, &request.out) {
-            (Some(runs), Some(out)) if missing.is_empty() => {
-                Self::new(&request.target, &request.overrides, (&request.grid, &request.beside), runs, Path::new(out))
-            }
+            (Some(runs), Some(out)) if missing.is_empty() => Self::new(
+                registry,
+                &request.target,
+                &request.overrides,
+                (&request.grid, &request.beside),
+                runs,
+                Path::new(out),
+            ),
             _ => Err(Error::Usage(format!(
                 "sweep {}: needs {} (or name a sweep folder that holds {MANIFEST})",
                 crate::text::clean(&request.target),
@@ -105,6 +110,7 @@ impl Sweep {
     /// `overrides` under its settings. Two points that make the same scenario are refused, and
     /// so is a manifest larger than a manifest may be read back.
     pub fn new(
+        registry: &Registry,
         source: &str,
         overrides: &Overrides,
         (axes, beside): (&[Axis], &[Vec<Setting>]),
@@ -115,7 +121,7 @@ impl Sweep {
         let grid = points(axes, beside)?;
         let width = grid.len().to_string().len();
         // The scenario is read once; each point is its settings on top of it.
-        let base = scenario::load_within(source, &overrides.limits.unwrap_or_default())?;
+        let base = registry.load_within(source, &overrides.limits.unwrap_or_default())?;
         let mut scenarios = Vec::with_capacity(grid.len());
         let mut entries: Vec<Point> = Vec::with_capacity(grid.len());
         let mut seen: HashMap<String, usize> = HashMap::with_capacity(grid.len());
@@ -154,9 +160,9 @@ impl Sweep {
     /// The sweep of a folder, as its manifest says; a point whose scenario no longer has the
     /// manifest's hash (the scenario file changed) is refused. Every point is checked against
     /// `limits`.
-    pub fn open(dir: &Path, limits: &crate::limits::Limits) -> Result<Self> {
+    pub fn open(registry: &Registry, dir: &Path, limits: &crate::limits::Limits) -> Result<Self> {
         let manifest = Manifest::read(&dir.join(MANIFEST))?;
-        let base = scenario::load_within(&manifest.scenario, limits)?;
+        let base = registry.load_within(&manifest.scenario, limits)?;
         let mut scenarios = Vec::with_capacity(manifest.points.len());
         for point in &manifest.points {
             let set = Overrides::default().set(point.set.clone());
@@ -212,11 +218,11 @@ pub struct SweepCommand {
 }
 
 /// `cll sweep`: the sweep run (progress and a summary line on stderr), or its table or its
-/// Slurm script written to `out`.
-pub fn sweep_command(command: &SweepCommand, out: &mut dyn std::io::Write) -> Result<()> {
-    let plan = Sweep::resolve(&command.request)?;
+/// Slurm script written to `out`; its scenarios are opened on `registry`'s domains.
+pub fn sweep_command(registry: &Registry, command: &SweepCommand, out: &mut dyn std::io::Write) -> Result<()> {
+    let plan = Sweep::resolve(registry, &command.request)?;
     if command.table {
-        let table = sweep_table(&plan)?;
+        let table = sweep_table(registry, &plan)?;
         return crate::fsio::write_out(
             out,
             &match command.format {

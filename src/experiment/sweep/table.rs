@@ -117,8 +117,8 @@ pub fn batch_files(dir: &Path) -> Result<Vec<String>> {
     Ok(files)
 }
 
-/// The table of every point of the sweep.
-pub fn sweep_table(sweep: &Sweep) -> Result<SweepTable> {
+/// The table of every point of the sweep, its scenarios on `registry`'s domains.
+pub fn sweep_table(registry: &crate::scenario::Registry, sweep: &Sweep) -> Result<SweepTable> {
     let names = listing(&sweep.dir)?;
     let mut sourced = Vec::new();
     let mut per_point = Vec::new();
@@ -128,7 +128,7 @@ pub fn sweep_table(sweep: &Sweep) -> Result<SweepTable> {
         let file = sweep.dir.join(&point.file).display().to_string();
         sourced.extend(records.into_iter().map(|record| Sourced { file: file.clone(), line: 0, record }));
     }
-    let built = report::build(&sourced);
+    let built = report::build_with(registry, &sourced, crate::metrics::stats::BootstrapMethod::Bca);
     let section = built.sweep.as_ref();
     // The records, sweep rows, conditions and points by scenario hash (the first of each).
     let mut records_of: BTreeMap<&str, Vec<&BatchRecord>> = BTreeMap::new();

@@ -71,6 +71,8 @@ pub struct Explorer {
     budget: Budget,
     /// The limits the records were read under, which a run opened is read under too.
     limits: crate::limits::Limits,
+    /// The domains the records' scenarios were opened on, which a run opened is opened on too.
+    registry: crate::scenario::Registry,
 }
 
 impl Explorer {
@@ -78,6 +80,7 @@ impl Explorer {
     pub fn start(prepared: Prepared, budget: Budget) -> Result<Self> {
         let mut explorer = Self::new(prepared.heading().clone(), budget);
         explorer.limits = prepared.limits;
+        explorer.registry = prepared.registry.clone();
         let cancel = Arc::new(AtomicBool::new(false));
         let (tell, news) = mpsc::channel();
         let stop = Arc::clone(&cancel);
@@ -116,6 +119,7 @@ impl Explorer {
             last: None,
             budget,
             limits: crate::limits::Limits::default(),
+            registry: crate::scenario::Registry::builtin(),
         }
     }
 
@@ -271,7 +275,7 @@ impl Explorer {
             return;
         }
         let path = PathBuf::from(&m.source.file);
-        match crate::ui::reopened(&path, Pick::Line(m.source.line), &self.limits) {
+        match crate::ui::reopened(&self.registry, &path, Pick::Line(m.source.line), &self.limits) {
             Err(e) => self.screen.update(AtlasAction::OpenFailed(format!("cannot open the run: {e}"))),
             Ok((app, run)) => {
                 let mut app = app.with_budget(self.budget).with_color(self.screen.color());
@@ -372,14 +376,19 @@ where
 
 /// `cll tui --from FILE…` without `--run`: the atlas of the files' runs in the terminal. Every
 /// check (the files, their records, the subtask and layer) is made before the terminal is taken.
-pub fn run_atlas(files: &[String], request: &atlas::Request, dedupe: bool) -> Result<()> {
+pub fn run_atlas(
+    registry: &crate::scenario::Registry,
+    files: &[String],
+    request: &atlas::Request,
+    dedupe: bool,
+) -> Result<()> {
     use std::io::Write;
     crate::ui::hangup::watch();
     let (records, warnings) = crate::experiment::record::read_records_within(files, dedupe, &request.limits)?;
     for warning in warnings {
         let _ = writeln!(std::io::stderr(), "warning: {warning}");
     }
-    let prepared = atlas::prepare(&records, request)?;
+    let prepared = atlas::prepare(registry, &records, request)?;
     crate::ui::in_terminal(move |terminal, events, area| {
         let mut explorer =
             Explorer::start(prepared, Budget::Clock(crate::ui::app::SLICE))?.with_color(crate::ui::color_wanted());

@@ -308,7 +308,10 @@ mod outside {
         let explained = run(&registry, &["explain", "--from", &batch, "--run", "1"]).unwrap();
         assert!(explained.contains("mini"), "{explained}");
         let json = run(&registry, &["explain", "--from", &batch, "--line", "2", "--format", "json"]).unwrap();
-        assert_eq!(json, run(&registry, &["explain", "mini", "--seed", &seed_of_run(&batch, 1), "--format", "json"]).unwrap());
+        assert_eq!(
+            json,
+            run(&registry, &["explain", "mini", "--seed", &seed_of_run(&batch, 1), "--format", "json"]).unwrap()
+        );
         let atlas = run(&registry, &["atlas", &batch]).unwrap();
         assert!(atlas.contains("mini") && atlas.contains("3 runs"), "{atlas}");
         let report = run(&registry, &["report", &batch]).unwrap();
@@ -329,7 +332,10 @@ mod outside {
             vec!["sweep", sweep.as_str(), "--table"],
         ] {
             let refused = run(&builtin, &args).unwrap_err();
-            assert!(refused.contains("mini") && refused.contains("no built-in scenario of that name"), "{args:?}: {refused}");
+            assert!(
+                refused.contains("mini") && refused.contains("no built-in scenario of that name"),
+                "{args:?}: {refused}"
+            );
         }
         let _ = std::fs::remove_dir_all(&dir);
     }

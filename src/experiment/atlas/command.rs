@@ -38,15 +38,21 @@ pub fn atlas_command(
         fsio::not_an_input(&[Path::new(path)], &inputs)?;
     }
     let mut progress = crate::experiment::progress::Reporter::new("atlas");
-    let built = super::build(registry, &records, &options.request, &mut |done, total, steps, secs| {
-        // The records checked, before the first run: said at once, whatever stderr is.
-        if done == 0 {
-            fsio::warn(&format!(
-                "atlas: running {} again to explain their events",
-                crate::text::count(total as usize, "run")
-            ));
-        }
-        progress.update(done, total, steps, secs)
+    let built = super::prepare(registry, &records, &options.request).and_then(|prepared| {
+        let cancel = std::sync::atomic::AtomicBool::new(false);
+        prepared.build(
+            &mut |done, total, steps, secs| {
+                // The records checked, before the first run: said at once, whatever stderr is.
+                if done == 0 {
+                    fsio::warn(&format!(
+                        "atlas: running {} again to explain their events",
+                        crate::text::count(total as usize, "run")
+                    ));
+                }
+                progress.update(done, total, steps, secs)
+            },
+            &cancel,
+        )
     });
     progress.finish();
     let built = built?;

@@ -154,17 +154,8 @@ pub struct Atlas {
 /// Progress after each run: (runs done, runs, agent-steps so far, seconds).
 pub type Progress<'a> = dyn FnMut(u64, u64, u64, f64) + 'a;
 
-/// The atlas of a batch's runs ([`record::read_records`] reads them from its files).
-pub fn build(
-    registry: &Registry,
-    records: &[Sourced],
-    request: &Request,
-    progress: &mut Progress<'_>,
-) -> Result<Atlas> {
-    prepare(registry, records, request)?.build(progress, &AtomicBool::new(false))
-}
-
-/// The records checked (one condition, every record's scenario, the subtask and layer) and
+/// The records of a batch's runs ([`record::read_records`] reads them from its files) checked
+/// (one condition, every record's scenario, opened on `registry`, the subtask and layer) and
 /// ready to run: what a caller checks before it commits to the build (the lab, before it takes
 /// the terminal).
 pub fn prepare(registry: &Registry, records: &[Sourced], request: &Request) -> Result<Prepared> {

@@ -85,6 +85,7 @@ pub fn run(cli: Cli, registry: &Registry, out: &mut impl Write) -> Result<()> {
             format,
             array_size,
         }) => sweep::sweep_command(
+            registry,
             &sweep::SweepCommand {
                 request: sweep::Request {
                     target,
@@ -104,6 +105,7 @@ pub fn run(cli: Cli, registry: &Registry, out: &mut impl Write) -> Result<()> {
         ),
         Some(Command::Report { files, format, figures, curves, force, dedupe, bootstrap }) => {
             report_command::report_command(
+                registry,
                 &report_command::ReportOptions {
                     files,
                     format,
@@ -135,6 +137,7 @@ pub fn run(cli: Cli, registry: &Registry, out: &mut impl Write) -> Result<()> {
         }
         Some(Command::Atlas { files, subtask, layer, at, format, figure, force, dedupe, jobs }) => {
             atlas::atlas_command(
+                registry,
                 &atlas::AtlasOptions {
                     files,
                     request: atlas::Request { subtask, layer, at, threads: jobs.map(|j| j as usize), limits },

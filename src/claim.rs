@@ -8,23 +8,22 @@
 //! [`runs`] opens and measures the runs a lesson's claims name.
 
 mod measure;
-pub mod runs;
+pub(crate) mod runs;
 #[cfg(test)]
 mod tests;
 
 use measure::check_quantity;
-pub use measure::measure;
+pub(crate) use measure::measure;
 
 use std::fmt;
 
 use crate::lab::Lab;
-use crate::metrics::ForgettingEvent;
 use crate::named::Named;
 use crate::scenario::{LearnerKind, MemoryKind};
 
 /// What a claim measures.
 #[derive(Clone, Debug, PartialEq)]
-pub enum Quantity {
+pub(crate) enum Quantity {
     /// The latest evaluation score of a subtask (`lo`, `refuel`).
     Score(String),
     /// The highest recorded score of a subtask so far (`best.lo`).
@@ -64,37 +63,37 @@ pub enum Quantity {
 /// Which runs a quantity reads, besides the one on screen: its memory, its learner, and a mean
 /// over seeds `from..=to`.
 #[derive(Clone, Debug, Default, PartialEq)]
-pub struct Pick {
-    pub memory: Option<MemoryKind>,
-    pub learner: Option<LearnerKind>,
-    pub seeds: Option<(u64, u64)>,
+pub(crate) struct Pick {
+    pub(crate) memory: Option<MemoryKind>,
+    pub(crate) learner: Option<LearnerKind>,
+    pub(crate) seeds: Option<(u64, u64)>,
 }
 
 /// Most seeds a claim may average over.
-pub const MAX_SEEDS: u64 = 100;
+pub(crate) const MAX_SEEDS: u64 = 100;
 
 impl Pick {
     /// Whether the run on screen (of this memory and learner) is the one read.
-    pub fn is_on_screen(&self, memory: MemoryKind, learner: LearnerKind) -> bool {
+    pub(crate) fn is_on_screen(&self, memory: MemoryKind, learner: LearnerKind) -> bool {
         self.seeds.is_none() && self.memory.is_none_or(|m| m == memory) && self.learner.is_none_or(|l| l == learner)
     }
 
     /// Whether it names a learner or seeds: runs a replay does not have on screen.
-    pub fn names_other_runs(&self) -> bool {
+    pub(crate) fn names_other_runs(&self) -> bool {
         self.learner.is_some() || self.seeds.is_some()
     }
 }
 
 /// A quantity of some runs.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Term {
-    pub pick: Pick,
-    pub quantity: Quantity,
+pub(crate) struct Term {
+    pub(crate) pick: Pick,
+    pub(crate) quantity: Quantity,
 }
 
 /// How a measured value is compared.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Op {
+pub(crate) enum Op {
     Eq,
     Ne,
     Lt,
@@ -116,34 +115,34 @@ pub struct Claim {
     /// The run it reads when two are side by side (`ll.` or `cll.` before the quantity).
     pub side: Option<MemoryKind>,
     /// The runs the quantity reads (`side` is its memory).
-    pub pick: Pick,
-    pub quantity: Quantity,
-    pub op: Op,
+    pub(crate) pick: Pick,
+    pub(crate) quantity: Quantity,
+    pub(crate) op: Op,
     /// The value to compare with; `None` is written `none` (no score yet, an unknown state).
-    pub value: Option<f64>,
+    pub(crate) value: Option<f64>,
     /// A quantity to compare with instead of `value`.
-    pub other: Option<Term>,
+    pub(crate) other: Option<Term>,
     /// With `==` and `!=`: equal means within this much (`+-TOL` after the value).
-    pub within: f64,
+    pub(crate) within: f64,
     /// The claim as written, for messages.
-    pub text: String,
+    pub(crate) text: String,
 }
 
 /// Which of the three words of a claim is wrong, and why.
 #[derive(Clone, Debug, PartialEq)]
-pub struct ClaimError {
+pub(crate) struct ClaimError {
     /// 0 for the quantity, 1 the operator, 2 the value.
-    pub word: usize,
-    pub message: String,
+    pub(crate) word: usize,
+    pub(crate) message: String,
 }
 
 /// Why a claim cannot be measured on a run, or the runs it reads cannot be planned.
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
 #[error("{0}")]
-pub struct Unmeasurable(pub String);
+pub(crate) struct Unmeasurable(pub String);
 
 /// Every quantity's form, for messages.
-pub const QUANTITIES: &str = "SUBTASK, best.SUBTASK, end:LAYER:SUBTASK, episode, layer, ltm-size, reintroductions, events, \
+pub(crate) const QUANTITIES: &str = "SUBTASK, best.SUBTASK, end:LAYER:SUBTASK, episode, layer, ltm-size, reintroductions, events, \
      action:AGENT:STATE, prior-draws, prior-changes, trained-steps, prior-rate, prior-change-rate, eq1, eq2 \
      (each may start with runs: ll. cll. ea. q. seeds:FROM-TO.)";
 
@@ -228,7 +227,7 @@ fn is_word(text: &str) -> bool {
 
 impl Claim {
     /// A claim from its three words.
-    pub fn parse(quantity: &str, op: &str, value: &str) -> Result<Self, ClaimError> {
+    pub(crate) fn parse(quantity: &str, op: &str, value: &str) -> Result<Self, ClaimError> {
         let term = parse_term(quantity).map_err(|message| ClaimError { word: 0, message })?;
         let op_value = OPS.iter().find(|(name, _)| *name == op).map(|(_, o)| *o).ok_or_else(|| {
             let names: Vec<&str> = OPS.iter().map(|(n, _)| *n).collect();
@@ -272,34 +271,36 @@ impl Claim {
     }
 
     /// Every term the claim reads: its quantity, and the one it compares with.
-    pub fn terms(&self) -> Vec<Term> {
+    pub(crate) fn terms(&self) -> Vec<Term> {
         let mut terms = vec![Term { pick: self.pick.clone(), quantity: self.quantity.clone() }];
         terms.extend(self.other.clone());
         terms
     }
 
     /// Whether the claim reads runs other than those a replay shows (a learner, seeds).
-    pub fn names_other_runs(&self) -> bool {
+    pub(crate) fn names_other_runs(&self) -> bool {
         self.terms().iter().any(|t| t.pick.names_other_runs())
     }
 
     /// Whether the claim can be measured on `lab`: its subtask, agent and state exist.
-    pub fn check_against(&self, lab: &Lab) -> Result<(), Unmeasurable> {
+    pub(crate) fn check_against(&self, lab: &Lab) -> Result<(), Unmeasurable> {
         self.terms().iter().try_for_each(|t| check_quantity(&t.quantity, lab))
     }
 
     /// The claim's quantity on `lab` now; `events` are the run's forgetting events so far.
-    pub fn measure(&self, lab: &Lab, events: &[ForgettingEvent]) -> Option<f64> {
+    #[cfg(test)]
+    pub(crate) fn measure(&self, lab: &Lab, events: &[crate::metrics::ForgettingEvent]) -> Option<f64> {
         measure(&self.quantity, lab, events)
     }
 
     /// The claim measured on `lab` now (its other quantity too), and judged.
-    pub fn judge(&self, lab: &Lab, events: &[ForgettingEvent]) -> Verdict {
+    #[cfg(test)]
+    pub(crate) fn judge(&self, lab: &Lab, events: &[crate::metrics::ForgettingEvent]) -> Verdict {
         self.judge_with(|term| measure(&term.quantity, lab, events))
     }
 
     /// The claim judged on the values `read` gives its terms.
-    pub fn judge_with(&self, mut read: impl FnMut(&Term) -> Option<f64>) -> Verdict {
+    pub(crate) fn judge_with(&self, mut read: impl FnMut(&Term) -> Option<f64>) -> Verdict {
         let terms = self.terms();
         let measured = read(&terms[0]);
         let against = terms.get(1).map(&mut read);
@@ -308,7 +309,8 @@ impl Claim {
     }
 
     /// Whether `measured` satisfies the claim.
-    pub fn holds(&self, measured: Option<f64>) -> bool {
+    #[cfg(test)]
+    pub(crate) fn holds(&self, measured: Option<f64>) -> bool {
         self.compare(measured, self.value)
     }
 
@@ -339,16 +341,16 @@ impl Claim {
 
 /// A claim with the value it was measured at (and the value of the quantity it compares with).
 #[derive(Clone, Debug, PartialEq)]
-pub struct Verdict {
-    pub claim: String,
-    pub measured: Option<f64>,
-    pub against: Option<Option<f64>>,
-    pub holds: bool,
+pub(crate) struct Verdict {
+    pub(crate) claim: String,
+    pub(crate) measured: Option<f64>,
+    pub(crate) against: Option<Option<f64>>,
+    pub(crate) holds: bool,
 }
 
 impl Verdict {
     /// The measured values as messages show them: `8`, or `16 vs 12` for a comparison.
-    pub fn values(&self) -> String {
+    pub(crate) fn values(&self) -> String {
         match self.against {
             None => Shown(self.measured).to_string(),
             Some(other) => format!("{} vs {}", Shown(self.measured), Shown(other)),
@@ -364,12 +366,12 @@ impl fmt::Display for Verdict {
 }
 
 /// The highest recorded score of subtask `j` so far; none before the first episode.
-pub fn highest(curve: &crate::engine::ScoreCurve, j: usize) -> Option<f64> {
+pub(crate) fn highest(curve: &crate::engine::ScoreCurve, j: usize) -> Option<f64> {
     curve.series(j).max_by(f64::total_cmp)
 }
 
 /// A measured value as messages show it: `none`, or the shortest decimal that reads back.
-pub struct Shown(pub Option<f64>);
+pub(crate) struct Shown(pub Option<f64>);
 
 impl fmt::Display for Shown {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {

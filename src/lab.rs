@@ -72,11 +72,11 @@ impl Lab {
         self.run.seek(target)
     }
 
-    pub fn fast_forward(&mut self, target: Moment) {
+    pub(crate) fn fast_forward(&mut self, target: Moment) {
         self.run.fast_forward(target)
     }
 
-    pub fn rewind(&mut self, target: Moment) {
+    pub(crate) fn rewind(&mut self, target: Moment) {
         self.run.rewind(target)
     }
 
@@ -87,11 +87,11 @@ impl Lab {
 
     /// Counts the EA's mutations that draw a pair an earlier layer's end had
     /// ([`crate::engine::Engine::count_prior_draws`]); the lab and lessons turn it on, batches leave it off.
-    pub fn count_prior_draws(&mut self) {
+    pub(crate) fn count_prior_draws(&mut self) {
         self.run.count_prior_draws()
     }
 
-    pub fn remember(&mut self) {
+    pub(crate) fn remember(&mut self) {
         self.run.remember()
     }
 
@@ -129,7 +129,7 @@ impl Lab {
     }
 
     /// Every agent's policy as the latest curve row measured it ([`crate::engine::Engine::recorded_policies`]).
-    pub fn recorded_policies(&self) -> &[WorkingMemory] {
+    pub(crate) fn recorded_policies(&self) -> &[WorkingMemory] {
         self.run.recorded_policies()
     }
 

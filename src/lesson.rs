@@ -18,14 +18,14 @@ use crate::scenario::{MemoryKind, Request};
 #[serde(deny_unknown_fields)]
 pub struct Lesson {
     pub name: String,
-    pub title: String,
+    pub(crate) title: String,
     /// The run the lesson starts on.
-    pub run: Request,
+    pub(crate) run: Request,
     pub steps: Vec<Step>,
     /// What the lesson's runs may cost, alone and together: those it was checked under, and
     /// every run it opens carries.
     #[serde(skip)]
-    pub limits: Limits,
+    pub(crate) limits: Limits,
 }
 
 /// One narration step.
@@ -38,7 +38,7 @@ pub struct Step {
     pub say: String,
     /// Open another run before waiting for the trigger (the trigger then reads the new run).
     #[serde(default)]
-    pub open: Option<Request>,
+    pub(crate) open: Option<Request>,
     /// Claims that hold when the step is shown (`"lo == 8"`), as `cll walkthrough --check`
     /// measures them: what the narration says, checked on the run.
     #[serde(default)]
@@ -46,21 +46,22 @@ pub struct Step {
     /// A question shown before the narration: the step first asks, and the next key reveals
     /// the answer (its narration and claims).
     #[serde(default)]
-    pub ask: Option<String>,
+    pub(crate) ask: Option<String>,
     /// The panel the narration talks about, by its title (one of [`PANEL_NAMES`]).
     #[serde(default)]
-    pub focus: Option<String>,
+    pub(crate) focus: Option<String>,
     /// The rows (state ids) the narration talks about, marked in the memory panels.
     #[serde(default)]
-    pub rows: Vec<u16>,
+    pub(crate) rows: Vec<u16>,
 }
 
 /// The lab's panels by title: what a step's `focus` may name.
-pub const PANEL_NAMES: [&str; 6] = ["World", "Agents", "Working memory", "Long-term memory", "Layer ends", "Scores"];
+pub(crate) const PANEL_NAMES: [&str; 6] =
+    ["World", "Agents", "Working memory", "Long-term memory", "Layer ends", "Scores"];
 
 impl Step {
     /// The step's claims, parsed (a lesson that loaded has only valid ones).
-    pub fn claims(&self) -> Vec<Claim> {
+    pub(crate) fn claims(&self) -> Vec<Claim> {
         self.expect.iter().filter_map(|text| parse_claim(text).ok()).collect()
     }
 }
@@ -75,9 +76,9 @@ fn parse_claim(text: &str) -> std::result::Result<Claim, String> {
 
 /// Counts taken when a step's wait begins.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct Since {
-    pub ltm_draws: u64,
-    pub events: usize,
+pub(crate) struct Since {
+    pub(crate) ltm_draws: u64,
+    pub(crate) events: usize,
 }
 
 /// What a step waits for.
@@ -107,7 +108,7 @@ pub enum Trigger {
 
 impl Trigger {
     /// A short name for frame files and headings.
-    pub fn slug(&self) -> String {
+    pub(crate) fn slug(&self) -> String {
         match self {
             Trigger::Now => "now".into(),
             Trigger::LayerStart(k) => format!("layer-{k}-start"),
@@ -122,7 +123,7 @@ impl Trigger {
     }
 
     /// Whether the trigger holds for `lab`. `since` is what had happened when the wait began.
-    pub fn holds(&self, lab: &Lab, since: Since, events: &[ForgettingEvent]) -> bool {
+    pub(crate) fn holds(&self, lab: &Lab, since: Since, events: &[ForgettingEvent]) -> bool {
         let snap = lab.snapshot();
         let p = snap.position;
         match self {
@@ -145,13 +146,13 @@ impl Trigger {
     }
 
     /// Whether the wait should advance a time step at a time (to stop right at the moment).
-    pub fn by_time_step(&self) -> bool {
+    pub(crate) fn by_time_step(&self) -> bool {
         matches!(self, Trigger::LtmReintroduction)
     }
 }
 
 /// The run a lesson (or one of its steps) asks for.
-pub fn open(request: &Request) -> Result<Lab> {
+pub(crate) fn open(request: &Request) -> Result<Lab> {
     Lab::new(request.open()?)
 }
 
@@ -170,7 +171,7 @@ pub fn load(name: &str) -> Result<Lesson> {
 }
 
 /// Loads a lesson by built-in name or path, and checks it under `limits`.
-pub fn load_within(name: &str, limits: &Limits) -> Result<Lesson> {
+pub(crate) fn load_within(name: &str, limits: &Limits) -> Result<Lesson> {
     let (file, text) = match BUILTIN_LESSONS.iter().find(|(n, _)| *n == name) {
         Some((n, text)) => (format!("builtin:lessons/{n}"), (*text).to_string()),
         None => {
@@ -195,12 +196,13 @@ fn problem(file: &str, location: impl Into<String>, message: impl Into<String>) 
 }
 
 /// Parses and checks lesson text under the default limits; `file` names it in errors.
-pub fn parse(text: &str, file: &str) -> Result<Lesson> {
+#[cfg(test)]
+pub(crate) fn parse(text: &str, file: &str) -> Result<Lesson> {
     parse_within(text, file, &Limits::default())
 }
 
 /// Parses and checks lesson text under `limits`; `file` names it in errors.
-pub fn parse_within(text: &str, file: &str, limits: &Limits) -> Result<Lesson> {
+pub(crate) fn parse_within(text: &str, file: &str, limits: &Limits) -> Result<Lesson> {
     if text.trim().is_empty() {
         return Err(problem(file, "file", "is empty; expected a lesson JSON object"));
     }
@@ -298,7 +300,7 @@ pub fn parse_within(text: &str, file: &str, limits: &Limits) -> Result<Lesson> {
 
 /// The runs a lesson's claims read besides those on screen, planned (none is run): what the
 /// guided lab measures them with.
-pub fn claim_runs(lesson: &Lesson) -> Runs {
+pub(crate) fn claim_runs(lesson: &Lesson) -> Runs {
     // A lesson that loaded was planned once already, under the same limits.
     plan(lesson, &lesson.name).unwrap_or_default()
 }

@@ -8,7 +8,7 @@
 // the library writes through `Write` and decides what a failed write means.
 #![deny(clippy::print_stdout, clippy::print_stderr)]
 
-pub mod claim;
+pub(crate) mod claim;
 pub mod cli;
 pub mod experiment;
 pub mod lab;

@@ -12,7 +12,7 @@ pub struct Problem {
 }
 
 impl Problem {
-    pub fn new(location: impl Into<String>, message: impl Into<String>) -> Self {
+    pub(crate) fn new(location: impl Into<String>, message: impl Into<String>) -> Self {
         Self { location: location.into(), message: message.into() }
     }
 }
@@ -33,7 +33,7 @@ impl InputError {
     }
 
     /// One line per problem: `<file>: <location>: <message>`.
-    pub fn lines(&self) -> Vec<String> {
+    pub(crate) fn lines(&self) -> Vec<String> {
         self.problems.iter().map(|p| format!("{}: {}: {}", self.file, p.location, p.message)).collect()
     }
 }

@@ -40,15 +40,15 @@ pub enum Kind {
 }
 
 /// Bytes a file of each kind may hold (docs/limits.md).
-pub const TEXT_CAP: u64 = 4 << 20;
+pub(crate) const TEXT_CAP: u64 = 4 << 20;
 /// Bytes a sweep's manifest may hold, written or read.
 pub const MANIFEST_CAP: u64 = 4 << 20;
 pub const TABLE_CAP: u64 = 64 << 20;
 /// Bytes one line of a batch file may hold (a Q-learning record of `uav-paper` is ~250 KB).
-pub const RECORD_LINE_CAP: u64 = 16 << 20;
+pub(crate) const RECORD_LINE_CAP: u64 = 16 << 20;
 /// Bytes and lines a whole batch file may hold.
-pub const BATCH_FILE_CAP: u64 = 4 << 30;
-pub const BATCH_LINES_CAP: usize = 1_000_000;
+pub(crate) const BATCH_FILE_CAP: u64 = 4 << 30;
+pub(crate) const BATCH_LINES_CAP: usize = 1_000_000;
 
 impl Kind {
     fn cap(self) -> u64 {

@@ -22,10 +22,10 @@ static ENDING: LazyLock<Arc<AtomicUsize>> = LazyLock::new(|| Arc::new(AtomicUsiz
 
 /// A temporary file on the list of those removed if a signal ends the command; dropping it
 /// takes the file off the list (it was put in place, or removed).
-pub struct Registered(PathBuf);
+pub(crate) struct Registered(PathBuf);
 
 impl Registered {
-    pub fn new(path: PathBuf) -> Self {
+    pub(crate) fn new(path: PathBuf) -> Self {
         if let Ok(mut open) = OPEN.lock() {
             open.push(path.clone());
         }

@@ -32,8 +32,8 @@ pub trait Named: Copy + PartialEq + Sized + 'static {
 pub struct UnknownName {
     /// What the values are (`learner`).
     pub what: &'static str,
-    pub text: String,
-    pub allowed: Vec<&'static str>,
+    pub(crate) text: String,
+    pub(crate) allowed: Vec<&'static str>,
 }
 
 /// Implements [`Named`], `Display` and `FromStr` for a fieldless enum: `named!(Kind, "kind",

@@ -47,13 +47,13 @@ impl Rng {
     }
 
     /// A uniform real in `[0, 1)` with 53 random bits.
-    pub fn unit(&mut self) -> f64 {
+    pub(crate) fn unit(&mut self) -> f64 {
         (self.inner.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
     }
 
     /// True with probability `p` (the test `unit() < p`, as in the reference simulator). Certain
     /// outcomes (`p <= 0`, `p >= 1`) draw nothing.
-    pub fn chance(&mut self, p: f64) -> bool {
+    pub(crate) fn chance(&mut self, p: f64) -> bool {
         if p <= 0.0 || p >= 1.0 {
             return p >= 1.0;
         }

@@ -65,7 +65,7 @@ fn this_layer(lab: &Lab) -> crate::engine::Counters {
 }
 
 /// `quantity` on `lab` now; `events` are the run's forgetting events so far.
-pub fn measure(quantity: &Quantity, lab: &Lab, events: &[ForgettingEvent]) -> Option<f64> {
+pub(crate) fn measure(quantity: &Quantity, lab: &Lab, events: &[ForgettingEvent]) -> Option<f64> {
     let snap = lab.snapshot();
     let subtask = |id: &str| snap.info.subtask(id).map(|j| j.index());
     let per_step = |count: u64, steps: u64| (steps > 0).then(|| count as f64 / steps as f64);

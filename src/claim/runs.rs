@@ -17,12 +17,12 @@ use crate::scenario::Request;
 
 /// Most runs a lesson's claims may read (each seed of a `seeds:` range is one): a run measured is
 /// kept as its values, a few bytes, but opening one costs its set-up whatever its length.
-pub const MAX_RUNS: usize = 100_000;
+pub(crate) const MAX_RUNS: usize = 100_000;
 
 /// The runs a lesson's claims read, by the run a claim's term starts from (the step's run with
 /// the term's memory and learner, the seed left out), then by seed.
 #[derive(Clone, Debug, Default)]
-pub struct Runs {
+pub(crate) struct Runs {
     groups: BTreeMap<String, Group>,
     /// Runs planned or run, over every group.
     count: usize,
@@ -47,18 +47,18 @@ struct Run {
 
 /// What planning a term added to a lesson's cost.
 #[derive(Clone, Debug, PartialEq, Eq)]
-pub struct Added {
+pub(crate) struct Added {
     /// Runs not planned before.
-    pub runs: u64,
+    pub(crate) runs: u64,
     /// Agent decisions each of them may simulate.
-    pub each: u64,
+    pub(crate) each: u64,
     /// Their scenario, as messages name it.
-    pub scenario: String,
+    pub(crate) scenario: String,
 }
 
 impl Added {
     /// Agent decisions the new runs may simulate together.
-    pub fn agent_steps(&self) -> u64 {
+    pub(crate) fn agent_steps(&self) -> u64 {
         self.runs.saturating_mul(self.each)
     }
 }
@@ -87,7 +87,7 @@ fn with_seed(request: &Request, seed: Option<u64>) -> Request {
 }
 
 /// The requests `pick` names on top of `base`: one, or one per seed of its range.
-pub fn requests(base: &Request, pick: &Pick) -> Vec<Request> {
+pub(crate) fn requests(base: &Request, pick: &Pick) -> Vec<Request> {
     let (_, request, seeds) = group_of(base, pick);
     seeds.into_iter().map(|seed| with_seed(&request, seed)).collect()
 }
@@ -106,7 +106,8 @@ fn run_and_measure(request: &Request, quantities: &[Quantity]) -> Vec<Option<f64
 
 impl Runs {
     /// Runs planned so far.
-    pub fn count(&self) -> usize {
+    #[cfg(test)]
+    pub(crate) fn count(&self) -> usize {
         self.count
     }
 
@@ -116,7 +117,7 @@ impl Runs {
 
     /// Plans the runs `term` reads on top of `base` (none is run): what they add to the lesson's
     /// cost, or why they cannot be planned (a run that does not open, more than [`MAX_RUNS`]).
-    pub fn plan(&mut self, base: &Request, term: &Term) -> Result<Added, Unmeasurable> {
+    pub(crate) fn plan(&mut self, base: &Request, term: &Term) -> Result<Added, Unmeasurable> {
         let (key, request, seeds) = group_of(base, &term.pick);
         let group = self.group(key, request);
         let (each, scenario) = match &group.cost {
@@ -171,7 +172,7 @@ impl Runs {
 
     /// `term` read on the runs it names on top of `base`, at their ends: the mean over its seeds;
     /// none if a run cannot be opened or one of them has no value.
-    pub fn read(&mut self, base: &Request, term: &Term) -> Option<f64> {
+    pub(crate) fn read(&mut self, base: &Request, term: &Term) -> Option<f64> {
         let (key, request, seeds) = group_of(base, &term.pick);
         let n = seeds.len();
         let mut sum = 0.0;
@@ -183,7 +184,7 @@ impl Runs {
 
     /// `claim` judged: a term that reads the run on screen reads `lab` now (with `events`), any
     /// other the runs it names on top of `base` (the request `lab` was opened from).
-    pub fn judge(&mut self, claim: &Claim, lab: &Lab, events: &[ForgettingEvent], base: &Request) -> Verdict {
+    pub(crate) fn judge(&mut self, claim: &Claim, lab: &Lab, events: &[ForgettingEvent], base: &Request) -> Verdict {
         let (memory, learner) = (lab.setup().memory(), lab.setup().learner());
         claim.judge_with(|term| {
             if term.pick.is_on_screen(memory, learner) {
@@ -195,7 +196,7 @@ impl Runs {
     }
 
     /// Whether every run `claim` names on top of `base` opens and can measure it.
-    pub fn check(claim: &Claim, lab: &Lab, base: &Request) -> std::result::Result<(), Unmeasurable> {
+    pub(crate) fn check(claim: &Claim, lab: &Lab, base: &Request) -> std::result::Result<(), Unmeasurable> {
         let (memory, learner) = (lab.setup().memory(), lab.setup().learner());
         for term in claim.terms() {
             let one = Claim { pick: Pick::default(), other: None, quantity: term.quantity.clone(), ..claim.clone() };

@@ -19,40 +19,40 @@ use crate::ui::MemoryChoice;
 #[command(args_conflicts_with_subcommands = true)]
 pub struct Cli {
     #[command(subcommand)]
-    pub command: Option<Command>,
+    pub(crate) command: Option<Command>,
     /// Scenario to open in the lab (built-in name or JSON file), when no command is given.
     #[arg(value_parser = path)]
-    pub scenario: Option<String>,
+    pub(crate) scenario: Option<String>,
     /// The lab's choices, as `cll tui` takes them.
     #[command(flatten)]
-    pub choices: LabChoices,
+    pub(crate) choices: LabChoices,
     #[command(flatten)]
-    pub limits: LimitOptions,
+    pub(crate) limits: LimitOptions,
 }
 
 /// What one run may cost before it is refused (docs/limits.md); every command takes them.
 #[derive(Debug, Clone, clap::Args)]
-pub struct LimitOptions {
+pub(crate) struct LimitOptions {
     /// Most megabytes of recorded scores a run may hold (8 bytes per subtask and episode).
     #[arg(long, global = true, value_name = "MB", default_value_t = crate::limits::DEFAULT.curve_bytes >> 20,
           value_parser = clap::value_parser!(u64).range(1..=1 << 24))]
-    pub max_curve_mb: u64,
+    pub(crate) max_curve_mb: u64,
     /// Most agent decisions a run may simulate (an upper estimate, evaluations included).
     #[arg(long, global = true, value_name = "N", default_value_t = crate::limits::DEFAULT.agent_steps,
           value_parser = clap::value_parser!(u64).range(1..))]
-    pub max_agent_steps: u64,
+    pub(crate) max_agent_steps: u64,
     /// Most grid cells times depots a UAV world may set up.
     #[arg(long, global = true, value_name = "N", default_value_t = crate::limits::DEFAULT.setup,
           value_parser = clap::value_parser!(u64).range(1..))]
-    pub max_setup: u64,
+    pub(crate) max_setup: u64,
     /// Most agent decisions a lesson's runs may simulate together, its claims' runs included.
     #[arg(long, global = true, value_name = "N", default_value_t = crate::limits::DEFAULT.lesson_steps,
           value_parser = clap::value_parser!(u64).range(1..))]
-    pub max_lesson_steps: u64,
+    pub(crate) max_lesson_steps: u64,
 }
 
 impl LimitOptions {
-    pub fn limits(&self) -> Limits {
+    pub(crate) fn limits(&self) -> Limits {
         Limits {
             curve_bytes: self.max_curve_mb << 20,
             agent_steps: self.max_agent_steps,
@@ -445,18 +445,18 @@ pub enum CheckCommand {
 pub struct Common {
     /// Seed of the run (a u64); the scenario's seed when absent.
     #[arg(long)]
-    pub seed: Option<u64>,
+    pub(crate) seed: Option<u64>,
     /// Learner: the (1+1) EA or Q-learning.
     #[arg(long, value_parser = named::<LearnerKind>())]
-    pub learner: Option<LearnerKind>,
+    pub(crate) learner: Option<LearnerKind>,
     /// Learner semantics: the paper's description or the reference simulator's (compat-2014).
     #[arg(long, value_parser = named::<Profile>())]
-    pub profile: Option<Profile>,
+    pub(crate) profile: Option<Profile>,
     /// Set a scenario field by its JSON path, as the scenario format names it
     /// (ltm_probability=0.5, ea.mutation_rate=0.1, layers.2.episodes=500); repeatable, applied
     /// in order after the options above, and checked like the file.
     #[arg(long = "set", value_name = "PATH=VALUE", value_parser = Setting::parse)]
-    pub set: Vec<Setting>,
+    pub(crate) set: Vec<Setting>,
 }
 
 impl Common {
@@ -482,23 +482,23 @@ fn named<T: Named + Clone + Send + Sync>() -> impl TypedValueParser<Value = T> {
 #[derive(Debug, Clone, clap::Args)]
 pub struct LabChoices {
     #[command(flatten)]
-    pub common: Common,
+    pub(crate) common: Common,
     /// Memory: LL, CLL, or both side by side from the same seed.
     #[arg(long, value_parser = named::<MemoryChoice>())]
-    pub memory: Option<MemoryChoice>,
+    pub(crate) memory: Option<MemoryChoice>,
     /// Replace every layer's episode budget.
     #[arg(long, value_parser = clap::value_parser!(u64).range(1..=1_000_000_000))]
-    pub episodes: Option<u64>,
+    pub(crate) episodes: Option<u64>,
 }
 
 /// Choices that replace the scenario's own.
 #[derive(Debug, Clone, clap::Args)]
 pub struct Choices {
     #[command(flatten)]
-    pub common: Common,
+    pub(crate) common: Common,
     /// Memory: standard layered learning or complementary layered learning.
     #[arg(long, value_parser = named::<MemoryKind>())]
-    pub memory: Option<MemoryKind>,
+    pub(crate) memory: Option<MemoryKind>,
 }
 
 impl Choices {

@@ -14,7 +14,7 @@ mod output;
 pub use args::{CheckCommand, Choices, Cli, Command, Common, LabChoices};
 pub use entry::main;
 use output::write_out;
-pub use output::{ClosedStdout, parse_failure, print_error, warn};
+pub(crate) use output::{ClosedStdout, parse_failure, print_error, warn};
 
 use crate::error::{Error, Result};
 use crate::experiment::{atlas, batch, check, explain, outcome, report, sweep};
@@ -26,7 +26,7 @@ use crate::ui::TuiOptions;
 /// Runs one command line on the domains of `registry`; output goes to `out`. Each command's
 /// options become the options value of the code that carries it out, which decides everything
 /// else.
-pub fn run(cli: Cli, registry: &Registry, out: &mut impl Write) -> Result<()> {
+pub(crate) fn run(cli: Cli, registry: &Registry, out: &mut impl Write) -> Result<()> {
     let limits = cli.limits.limits();
     match cli.command {
         None => match cli.scenario.as_deref().and_then(|w| mistyped_command(registry, w)) {
@@ -206,7 +206,7 @@ fn run_check(what: CheckCommand, out: &mut impl Write) -> Result<()> {
 /// A first word that is neither a command, a scenario nor a file but close to a command's name
 /// is taken for a mistyped command: the message saying so. `main` asks before parsing, so that
 /// `cll bach lotz-8 --runs 3` gets it rather than clap's complaint about the words after.
-pub fn mistyped_command(registry: &Registry, word: &str) -> Option<String> {
+pub(crate) fn mistyped_command(registry: &Registry, word: &str) -> Option<String> {
     if word.starts_with('-') || registry.scenario(word).is_some() || Path::new(word).exists() {
         return None;
     }

@@ -6,11 +6,11 @@ use std::io::{IsTerminal, Write};
 use super::args::Cli;
 use crate::error::Error;
 
-pub use crate::fsio::warn;
+pub(crate) use crate::fsio::warn;
 pub(super) use crate::fsio::write_out;
 
 /// An error on stderr: one `error: ` line per problem.
-pub fn print_error(error: &Error) {
+pub(crate) fn print_error(error: &Error) {
     for line in error.lines() {
         warn(&format!("error: {line}"));
     }
@@ -21,7 +21,7 @@ pub fn print_error(error: &Error) {
 /// an argument holds a control character (a newline could forge a line of its own, an escape
 /// would reach the terminal raw) it is the error of the same command line with those
 /// characters replaced.
-pub fn parse_failure(error: clap::Error, out: &mut impl Write) -> u8 {
+pub(crate) fn parse_failure(error: clap::Error, out: &mut impl Write) -> u8 {
     if !error.use_stderr() {
         let help = error.render();
         // Styled as clap styles it: on a terminal, unless NO_COLOR asks for none.
@@ -55,7 +55,7 @@ pub fn parse_failure(error: clap::Error, out: &mut impl Write) -> u8 {
 
 /// The output stream of a process whose stdout was closed when it began (`cll man >&-`):
 /// every write fails, as one to a full disk does, and the command exits 1.
-pub struct ClosedStdout;
+pub(crate) struct ClosedStdout;
 
 impl Write for ClosedStdout {
     fn write(&mut self, _: &[u8]) -> std::io::Result<usize> {

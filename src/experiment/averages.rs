@@ -15,21 +15,21 @@ const INDEX_NAMES: [&str; 3] = ["episode", "generation", "g"];
 
 /// Most layer columns a table may have: one per layer, and a schedule has at most this many.
 /// What a table holds is then 8 bytes a value, at most this many values a row.
-pub const MAX_COLUMNS: usize = crate::scenario::MAX_LAYERS;
+pub(crate) const MAX_COLUMNS: usize = crate::scenario::MAX_LAYERS;
 
 /// Per-layer score columns of equal length.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Averages {
+pub(crate) struct Averages {
     /// The index column's name and first value (`episode` from 1 when the table has none).
-    pub index: (String, usize),
+    pub(crate) index: (String, usize),
     /// Column names, one per layer.
-    pub layers: Vec<String>,
+    pub(crate) layers: Vec<String>,
     /// `columns[l][g]`: the average score of layer `l`'s subtask at row `g`.
-    pub columns: Vec<Vec<f64>>,
+    pub(crate) columns: Vec<Vec<f64>>,
 }
 
 impl Averages {
-    pub fn rows(&self) -> usize {
+    pub(crate) fn rows(&self) -> usize {
         self.columns.first().map_or(0, Vec::len)
     }
 }
@@ -41,13 +41,13 @@ fn invalid(path: &str, what: impl std::fmt::Display) -> Error {
 /// Reads an averages table. The first row names the columns; a first column named `episode`,
 /// `generation` or `g` is an index that must count up by one from 0 or 1; every other column is
 /// a layer. Values are finite numbers.
-pub fn read(path: &str) -> Result<Averages> {
+pub(crate) fn read(path: &str) -> Result<Averages> {
     let text = fsio::read_text(Path::new(path), Kind::Table)?;
     parse(&text, path)
 }
 
 /// [`read`] of text already in memory; `path` names it in messages.
-pub fn parse(text: &str, path: &str) -> Result<Averages> {
+pub(crate) fn parse(text: &str, path: &str) -> Result<Averages> {
     // Too many columns is refused before the CSV reader copies the header (several times over).
     let first = text.split([',', '\n']).next().unwrap_or_default().trim().trim_matches('"');
     let layers = header_fields(text) - usize::from(INDEX_NAMES.contains(&first.to_lowercase().as_str()));
@@ -160,7 +160,13 @@ fn number(cell: &str) -> Option<f64> {
 /// Writes `columns` (one per name) after an index column named `index.0` counting from
 /// `index.1`, whole or not at all. Values are written in full precision, so that reading the file
 /// back gives the same numbers.
-pub fn write(path: &Path, index: (&str, usize), names: &[String], columns: &[&[f64]], replace: Replace) -> Result<()> {
+pub(crate) fn write(
+    path: &Path,
+    index: (&str, usize),
+    names: &[String],
+    columns: &[&[f64]],
+    replace: Replace,
+) -> Result<()> {
     let io = |source: std::io::Error| Error::Io { context: path.display().to_string(), source };
     let mut writer = csv::Writer::from_writer(Vec::new());
     writer.write_record(std::iter::once(index.0).chain(names.iter().map(String::as_str))).map_err(|e| io(e.into()))?;

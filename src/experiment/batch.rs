@@ -18,19 +18,19 @@ use crate::lab::Lab;
 use crate::rng::run_seed;
 use crate::scenario::ValidScenario;
 
-pub use super::record::MAX_RUNS;
+pub(crate) use super::record::MAX_RUNS;
 
 /// Which runs of a batch this process runs: those whose index is ≡ `index − 1` mod `count`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Shard {
     /// 1-based.
     pub index: u64,
-    pub count: u64,
+    pub(crate) count: u64,
 }
 
 impl Shard {
     /// Parses `I/N` with 1 ≤ I ≤ N.
-    pub fn parse(text: &str) -> std::result::Result<Self, crate::error::BadValue> {
+    pub(crate) fn parse(text: &str) -> std::result::Result<Self, crate::error::BadValue> {
         let bad = || crate::error::BadValue(format!("expected I/N with 1 <= I <= N, got {text:?}"));
         let (i, n) = text.split_once('/').ok_or_else(bad)?;
         let (index, count) = (i.trim().parse::<u64>().map_err(|_| bad())?, n.trim().parse::<u64>().map_err(|_| bad())?);
@@ -40,42 +40,42 @@ impl Shard {
         Ok(Self { index, count })
     }
 
-    pub fn includes(self, run: u64) -> bool {
+    pub(crate) fn includes(self, run: u64) -> bool {
         run % self.count == self.index - 1
     }
 }
 
 /// How runs are carried out, by a batch or a sweep: none of it changes a record.
 #[derive(Clone, Copy, Debug, Default)]
-pub struct Running {
+pub(crate) struct Running {
     /// Worker threads (default: one per core).
-    pub jobs: Option<usize>,
-    pub shard: Option<Shard>,
-    pub resume: bool,
+    pub(crate) jobs: Option<usize>,
+    pub(crate) shard: Option<Shard>,
+    pub(crate) resume: bool,
 }
 
 /// How a batch is run.
 #[derive(Clone, Debug)]
-pub struct BatchOptions {
-    pub runs: u64,
-    pub running: Running,
+pub(crate) struct BatchOptions {
+    pub(crate) runs: u64,
+    pub(crate) running: Running,
 }
 
 /// What a batch did.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct BatchSummary {
+pub(crate) struct BatchSummary {
     /// Runs this shard owns.
-    pub wanted: u64,
+    pub(crate) wanted: u64,
     /// Of those, already in the file before (with `--resume`).
-    pub kept: u64,
-    pub written: u64,
-    pub agent_steps: u64,
-    pub seconds: f64,
+    pub(crate) kept: u64,
+    pub(crate) written: u64,
+    pub(crate) agent_steps: u64,
+    pub(crate) seconds: f64,
 }
 
 impl BatchSummary {
     /// One line for stderr: what was written and kept, how fast, from which base seed.
-    pub fn describe(&self, options: &BatchOptions, base_seed: u64) -> String {
+    pub(crate) fn describe(&self, options: &BatchOptions, base_seed: u64) -> String {
         format!(
             "{} runs written, {} kept, {} of {} in this {}; {:.1} s, {:.2} M agent-steps/s; base seed {base_seed}",
             self.written,
@@ -126,7 +126,7 @@ pub fn forked_lines(scenarios: &[&ValidScenario], runs: u64, run: u64) -> Result
 /// that holds records is refused without `resume`, and with it unless every line is a record of
 /// this batch (a run it has, once, with its seed); a torn last record is dropped so that
 /// appending continues the file. Nothing is changed in a file refused.
-pub fn kept_runs(scenario: &ValidScenario, runs: u64, out: &Path, resume: bool) -> Result<BTreeSet<u64>> {
+pub(crate) fn kept_runs(scenario: &ValidScenario, runs: u64, out: &Path, resume: bool) -> Result<BTreeSet<u64>> {
     let file = out.display().to_string();
     let io = |source| Error::Io { context: file.clone(), source };
     let mut done = BTreeSet::new();
@@ -193,7 +193,7 @@ fn refuse_non_file(out: &Path) -> Result<()> {
 /// `out` opened to append (created if need be, in a folder that exists) and locked: one batch
 /// writes a file at a time, and the lock lasts as long as the file handle. A folder or a link is
 /// refused first.
-pub fn open_locked(out: &Path) -> Result<std::fs::File> {
+pub(crate) fn open_locked(out: &Path) -> Result<std::fs::File> {
     let file = out.display().to_string();
     refuse_non_file(out)?;
     let writer = crate::fsio::open_to_append(out)?;
@@ -208,14 +208,14 @@ pub fn open_locked(out: &Path) -> Result<std::fs::File> {
 
 /// Appends one record line to a batch file and flushes it, so that an interrupted batch loses at
 /// most the line being written.
-pub fn append_line(writer: &mut std::fs::File, path: &Path, line: &str) -> Result<()> {
+pub(crate) fn append_line(writer: &mut std::fs::File, path: &Path, line: &str) -> Result<()> {
     let io = |source| Error::Io { context: path.display().to_string(), source };
     writer.write_all(format!("{line}\n").as_bytes()).map_err(io)?;
     writer.flush().map_err(io)
 }
 
 /// Runs the batch into `out`. `progress` hears of every finished run.
-pub fn run_batch(
+pub(crate) fn run_batch(
     scenario: &ValidScenario,
     options: &BatchOptions,
     out: &Path,
@@ -243,16 +243,16 @@ pub fn run_batch(
 
 /// What `cll batch` is asked for.
 #[derive(Clone, Debug)]
-pub struct BatchCommand {
-    pub scenario: String,
-    pub overrides: crate::scenario::Overrides,
-    pub options: BatchOptions,
+pub(crate) struct BatchCommand {
+    pub(crate) scenario: String,
+    pub(crate) overrides: crate::scenario::Overrides,
+    pub(crate) options: BatchOptions,
     /// The JSONL file to write.
-    pub out: String,
+    pub(crate) out: String,
 }
 
 /// `cll batch`: the batch run into its file, with progress and a summary line on stderr.
-pub fn batch_command(registry: &crate::scenario::Registry, command: &BatchCommand) -> Result<()> {
+pub(crate) fn batch_command(registry: &crate::scenario::Registry, command: &BatchCommand) -> Result<()> {
     let scenario = registry.open(&command.scenario, &command.overrides)?;
     let mut progress = super::progress::Reporter::new(&command.scenario);
     let summary = run_batch(&scenario, &command.options, Path::new(&command.out), &mut |done, total, steps, secs| {

@@ -11,13 +11,13 @@ use crate::scenario::{LearnerKind, MemoryKind, Overrides, Profile};
 
 /// One measured workload.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
-pub struct BenchRow {
-    pub name: String,
-    pub agent_steps: u64,
-    pub seconds: f64,
-    pub steps_per_second: f64,
+pub(crate) struct BenchRow {
+    pub(crate) name: String,
+    pub(crate) agent_steps: u64,
+    pub(crate) seconds: f64,
+    pub(crate) steps_per_second: f64,
     /// Throughput relative to the baseline row.
-    pub ratio_to_baseline: f64,
+    pub(crate) ratio_to_baseline: f64,
 }
 
 fn timed(scenario: &str, overrides: &Overrides) -> Result<(u64, f64)> {
@@ -40,7 +40,7 @@ fn generator_baseline() -> (u64, f64) {
 }
 
 /// The workloads: `episodes` per layer of `uav-paper` (CLL), or whole runs with `full`.
-pub fn bench(episodes: u64, full: bool) -> Result<Vec<BenchRow>> {
+pub(crate) fn bench(episodes: u64, full: bool) -> Result<Vec<BenchRow>> {
     let budget = if full { None } else { Some(episodes) };
     let condition = |learner, profile| {
         Overrides::default().learner(learner).memory(MemoryKind::Cll).profile(profile).episodes(budget).seed(1)
@@ -68,7 +68,7 @@ pub fn bench(episodes: u64, full: bool) -> Result<Vec<BenchRow>> {
 }
 
 /// Peak resident memory of this process in bytes (Linux; `None` elsewhere).
-pub fn peak_memory_bytes() -> Option<u64> {
+pub(crate) fn peak_memory_bytes() -> Option<u64> {
     let status = std::fs::read_to_string("/proc/self/status").ok()?;
     let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
     let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
@@ -76,7 +76,7 @@ pub fn peak_memory_bytes() -> Option<u64> {
 }
 
 /// The bench table as text.
-pub fn to_text(rows: &[BenchRow]) -> String {
+pub(crate) fn to_text(rows: &[BenchRow]) -> String {
     let mut out =
         format!("{:<48} {:>14} {:>9} {:>12} {:>9}\n", "workload", "agent-steps", "seconds", "M steps/s", "ratio");
     for r in rows {
@@ -96,6 +96,6 @@ pub fn to_text(rows: &[BenchRow]) -> String {
 }
 
 /// `cll bench`: the measured conditions' speeds written to `out`.
-pub fn bench_command(episodes: u64, full: bool, out: &mut dyn std::io::Write) -> Result<()> {
+pub(crate) fn bench_command(episodes: u64, full: bool, out: &mut dyn std::io::Write) -> Result<()> {
     crate::fsio::write_out(out, &to_text(&bench(episodes, full)?))
 }

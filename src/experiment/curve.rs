@@ -13,27 +13,27 @@ use serde::{Deserialize, Serialize};
 use crate::engine::ScoreCurve;
 
 /// The encoding's name, recorded with every curve.
-pub const ENCODING: &str = "u16-rle-base64";
+pub(crate) const ENCODING: &str = "u16-rle-base64";
 
 /// A run's score curve, as batch records carry it.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct CompactCurve {
     pub encoding: String,
-    pub episodes: usize,
+    pub(crate) episodes: usize,
     /// Per subtask: its id, its highest score (the quantisation range) and its encoded series.
-    pub series: Vec<EncodedSeries>,
+    pub(crate) series: Vec<EncodedSeries>,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct EncodedSeries {
-    pub subtask: String,
-    pub max: f64,
+pub(crate) struct EncodedSeries {
+    pub(crate) subtask: String,
+    pub(crate) max: f64,
     /// Run-length pairs (true) or one value per episode (false).
     #[serde(default = "run_length")]
-    pub rle: bool,
-    pub data: String,
+    pub(crate) rle: bool,
+    pub(crate) data: String,
 }
 
 fn run_length() -> bool {
@@ -49,7 +49,7 @@ fn quantise(value: f64, max: f64) -> u16 {
 
 impl CompactCurve {
     /// Encodes `curve`; `subtasks` gives each subtask's id and highest score.
-    pub fn encode(curve: &ScoreCurve, subtasks: &[(&str, f64)]) -> Self {
+    pub(crate) fn encode(curve: &ScoreCurve, subtasks: &[(&str, f64)]) -> Self {
         let series = subtasks
             .iter()
             .enumerate()

@@ -26,7 +26,7 @@ fn thin(series: &[f64]) -> Vec<(f64, f64)> {
 
 /// Writes every figure of `report` into `dir`; returns the files written. Nothing is written if
 /// any of them may not be.
-pub fn write_all(report: &Report, dir: &Path, replace: Replace, inputs: &[&Path]) -> Result<Vec<String>> {
+pub(crate) fn write_all(report: &Report, dir: &Path, replace: Replace, inputs: &[&Path]) -> Result<Vec<String>> {
     fsio::make_dir(dir)?;
     let mut figures = Vec::new();
     for c in &report.conditions {

@@ -13,15 +13,15 @@ use crate::scenario::{LearnerKind, MemoryKind, Profile};
 pub struct RunHeader {
     pub scenario: String,
     pub scenario_hash: String,
-    pub seed: u64,
-    pub learner: LearnerKind,
-    pub memory: MemoryKind,
-    pub profile: Profile,
+    pub(crate) seed: u64,
+    pub(crate) learner: LearnerKind,
+    pub(crate) memory: MemoryKind,
+    pub(crate) profile: Profile,
 }
 
 impl RunHeader {
     /// The header of `lab`'s run.
-    pub fn of(lab: &Lab) -> Self {
+    pub(crate) fn of(lab: &Lab) -> Self {
         let setup = lab.setup();
         Self {
             scenario: setup.source.clone(),

@@ -11,7 +11,7 @@ use crate::error::{Error, Result};
 /// to `take` in job order. Workers take jobs in order, so at most one per worker waits to be
 /// taken. On the first error (of `work` or of `take`) the workers finish the job in hand and
 /// take no other, and the error is returned.
-pub fn run_in_order<J: Sync, T: Send>(
+pub(crate) fn run_in_order<J: Sync, T: Send>(
     jobs: &[J],
     threads: Option<usize>,
     work: impl Fn(&J) -> Result<T> + Sync,
@@ -22,7 +22,7 @@ pub fn run_in_order<J: Sync, T: Send>(
 
 /// [`run_in_order`] over jobs made one at a time as workers take them, so that a long list is
 /// never held whole; `most` bounds how many there are (no more workers start than that).
-pub fn run_lazily_in_order<J: Send, T: Send>(
+pub(crate) fn run_lazily_in_order<J: Send, T: Send>(
     jobs: impl Iterator<Item = J> + Send,
     most: usize,
     threads: Option<usize>,

@@ -15,7 +15,7 @@ use crate::named::Named;
 use crate::scenario::Options;
 
 /// Schema id of `cll run --format json`.
-pub const RUN_SCHEMA: &str = "cll-run/1";
+pub(crate) const RUN_SCHEMA: &str = "cll-run/1";
 
 /// Scores of every subtask, in the domain's order (a record read back keeps the file's order);
 /// whole numbers for counting subtasks.
@@ -26,9 +26,9 @@ pub struct ScoreMap(pub Vec<Score>);
 #[derive(Clone, Debug, PartialEq)]
 pub struct Score {
     pub subtask: String,
-    pub value: f64,
+    pub(crate) value: f64,
     /// A raw count, written as a whole number.
-    pub integral: bool,
+    pub(crate) integral: bool,
 }
 
 impl ScoreMap {
@@ -87,9 +87,9 @@ impl<'de> Deserialize<'de> for ScoreMap {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct LayerOutcome {
     pub name: String,
-    pub subtask: String,
+    pub(crate) subtask: String,
     /// Episodes the layer ran.
-    pub episodes: u64,
+    pub(crate) episodes: u64,
     /// Every subtask's recorded score at the layer's last episode.
     pub scores: ScoreMap,
     /// Q-learning only: per agent, the distinct state–action pairs the layer's training
@@ -103,37 +103,37 @@ pub struct LayerOutcome {
 /// Pair changes between two layer ends.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct PairChange {
-    pub from: usize,
-    pub to: usize,
+    pub(crate) from: usize,
+    pub(crate) to: usize,
     #[serde(flatten)]
-    pub total: PairCounts,
-    pub per_agent: Vec<PairCounts>,
+    pub(crate) total: PairCounts,
+    pub(crate) per_agent: Vec<PairCounts>,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct PairsOutcome {
+pub(crate) struct PairsOutcome {
     /// Every pair of layer ends `from < to`.
-    pub between: Vec<PairChange>,
-    pub reversions: Reversions,
+    pub(crate) between: Vec<PairChange>,
+    pub(crate) reversions: Reversions,
     /// REFERENCE-SIM §10.4's counts (runs of at least 3 layers).
-    pub repaired: Option<u64>,
-    pub permanently_damaged: Option<u64>,
+    pub(crate) repaired: Option<u64>,
+    pub(crate) permanently_damaged: Option<u64>,
     /// Known pairs of the final policies, summed over agents.
-    pub final_pairs: usize,
+    pub(crate) final_pairs: usize,
     /// Long-term memory entries at the end, summed over agents.
-    pub ltm_entries: usize,
+    pub(crate) ltm_entries: usize,
     /// Where the final policies' pairs came from, summed over agents.
-    pub origins: OriginCounts,
+    pub(crate) origins: OriginCounts,
 }
 
 /// Pairs counted by where their action came from.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
-pub struct OriginCounts {
-    pub random: usize,
-    pub mutation: usize,
-    pub long_term: usize,
+pub(crate) struct OriginCounts {
+    pub(crate) random: usize,
+    pub(crate) mutation: usize,
+    pub(crate) long_term: usize,
     /// Written by the scenario's initial policy and never changed.
-    pub given: usize,
+    pub(crate) given: usize,
 }
 
 impl OriginCounts {
@@ -157,29 +157,29 @@ impl OriginCounts {
 /// The JSON object of `cll run` (schema `cll-run/1`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Outcome {
-    pub schema: String,
-    pub version: String,
+    pub(crate) schema: String,
+    pub(crate) version: String,
     /// The scenario, seed, learner, memory and profile.
     #[serde(flatten)]
-    pub run: super::RunHeader,
+    pub(crate) run: super::RunHeader,
     /// The options in force (the profile's, and the scenario's own).
-    pub options: Options,
+    pub(crate) options: Options,
     /// The choices applied over the scenario file's own (command line, lesson, script).
     #[serde(default)]
-    pub overrides: crate::scenario::Overrides,
+    pub(crate) overrides: crate::scenario::Overrides,
     pub layers: Vec<LayerOutcome>,
-    pub pairs: PairsOutcome,
-    pub forgetting: ForgettingSummary,
-    pub agent_steps: u64,
+    pub(crate) pairs: PairsOutcome,
+    pub(crate) forgetting: ForgettingSummary,
+    pub(crate) agent_steps: u64,
     /// Mutations that fired, and how many took their action from long-term memory.
     #[serde(default)]
-    pub mutations: u64,
+    pub(crate) mutations: u64,
     #[serde(default)]
-    pub ltm_draws: u64,
+    pub(crate) ltm_draws: u64,
     /// Average accuracy, BWT, FWT and per-layer forgetting of the layer-end scores, each score
     /// as a fraction of its subtask's best (docs/continual.md).
     #[serde(default)]
-    pub continual: metrics::ContinualMetrics,
+    pub(crate) continual: metrics::ContinualMetrics,
 }
 
 /// The layer-end score matrix as fractions of each subtask's best (`r[j][i]`: layer `i`'s
@@ -223,7 +223,7 @@ fn pairs_outcome(ends: &[LayerEnd], policies: &[WorkingMemory]) -> PairsOutcome 
 
 /// Per layer, the per-episode score of that layer's subtask over the whole run (the `P_l` of
 /// the forgetting metrics).
-pub fn layer_curves(lab: &Lab) -> Vec<Vec<f64>> {
+pub(crate) fn layer_curves(lab: &Lab) -> Vec<Vec<f64>> {
     let curve = lab.curve();
     lab.setup().layers.iter().map(|plan| curve.series(plan.subtask.index()).collect()).collect()
 }
@@ -268,7 +268,7 @@ impl Outcome {
     }
 
     /// The text form: one row per layer end and one column per subtask, then pair changes.
-    pub fn to_text(&self) -> String {
+    pub(crate) fn to_text(&self) -> String {
         use std::fmt::Write as _;
         let mut out = String::new();
         let subtasks: Vec<&str> =
@@ -334,14 +334,14 @@ impl Outcome {
 
 /// What `cll run` is asked for.
 #[derive(Clone, Debug)]
-pub struct RunOptions {
-    pub scenario: String,
-    pub overrides: crate::scenario::Overrides,
-    pub format: super::Format,
+pub(crate) struct RunOptions {
+    pub(crate) scenario: String,
+    pub(crate) overrides: crate::scenario::Overrides,
+    pub(crate) format: super::Format,
 }
 
 /// `cll run`: the scenario run to its end, its outcome written to `out`.
-pub fn run_command(
+pub(crate) fn run_command(
     registry: &crate::scenario::Registry,
     options: &RunOptions,
     out: &mut dyn std::io::Write,

@@ -6,7 +6,7 @@ use std::io::{IsTerminal, Write};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 /// Reports a batch's progress.
-pub struct Reporter {
+pub(crate) struct Reporter {
     label: String,
     bar: Option<ProgressBar>,
     last_line: f64,
@@ -14,12 +14,12 @@ pub struct Reporter {
 }
 
 impl Reporter {
-    pub fn new(label: &str) -> Self {
+    pub(crate) fn new(label: &str) -> Self {
         Self { label: label.to_string(), bar: None, last_line: 0.0, last_tenth: 0 }
     }
 
     /// After each finished run.
-    pub fn update(&mut self, done: u64, total: u64, agent_steps: u64, seconds: f64) {
+    pub(crate) fn update(&mut self, done: u64, total: u64, agent_steps: u64, seconds: f64) {
         let rate = agent_steps as f64 / seconds.max(1e-9) / 1e6;
         let eta = if done > 0 { seconds / done as f64 * (total - done) as f64 } else { 0.0 };
         if std::io::stderr().is_terminal() {
@@ -47,7 +47,7 @@ impl Reporter {
         }
     }
 
-    pub fn finish(&mut self) {
+    pub(crate) fn finish(&mut self) {
         if let Some(bar) = self.bar.take() {
             bar.finish_and_clear();
         }

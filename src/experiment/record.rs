@@ -19,11 +19,11 @@ use crate::limits::Limits;
 use crate::named::Named;
 
 /// Schema id of a batch line.
-pub const RECORD_SCHEMA: &str = "cll-batch/1";
+pub(crate) const RECORD_SCHEMA: &str = "cll-batch/1";
 
 /// Most runs of a batch (`cll batch --runs`, a sweep point's runs, and the `runs` a record says
 /// its batch had).
-pub const MAX_RUNS: u64 = 10_000_000;
+pub(crate) const MAX_RUNS: u64 = 10_000_000;
 
 /// Where a record came from: enough to rerun it alone (`cll run SCENARIO --seed <seed>` with the
 /// same choices) and to tell batches apart.
@@ -35,11 +35,11 @@ pub struct Provenance {
     #[serde(flatten)]
     pub run: super::RunHeader,
     /// The batch's base seed; the run's own seed is `run_seed(base_seed, run)`.
-    pub base_seed: u64,
-    pub runs: u64,
+    pub(crate) base_seed: u64,
+    pub(crate) runs: u64,
     /// The choices the batch applied over the scenario file's own (its base seed apart).
     #[serde(default)]
-    pub overrides: crate::scenario::Overrides,
+    pub(crate) overrides: crate::scenario::Overrides,
 }
 
 /// One batch line.
@@ -48,12 +48,12 @@ pub struct BatchRecord {
     /// Always [`RECORD_SCHEMA`].
     pub record: String,
     /// The run's index in its batch (0-based).
-    pub run: u64,
+    pub(crate) run: u64,
     pub provenance: Provenance,
     #[serde(flatten)]
-    pub outcome: Outcome,
+    pub(crate) outcome: Outcome,
     /// Long-term memory size (summed over agents) at each layer end.
-    pub ltm_entries_per_layer: Vec<usize>,
+    pub(crate) ltm_entries_per_layer: Vec<usize>,
     /// Every subtask's score after every episode.
     pub curve: CompactCurve,
 }
@@ -83,7 +83,7 @@ impl BatchRecord {
 
     /// A run its batch ran: its number one of the batch's `runs`, its seed the one
     /// `run_seed(base_seed, run)` gives it. What `--resume` keeps and the lab reopens.
-    pub fn is_run_of(&self, base_seed: u64, runs: u64) -> bool {
+    pub(crate) fn is_run_of(&self, base_seed: u64, runs: u64) -> bool {
         self.run < runs && self.provenance.run.seed == crate::rng::run_seed(base_seed, self.run)
     }
 
@@ -101,7 +101,7 @@ impl BatchRecord {
     }
 
     /// [`from_line`](Self::from_line), its sizes checked against `limits`.
-    pub fn from_line_within(line: &str, limits: &Limits) -> std::result::Result<Self, BadRecord> {
+    pub(crate) fn from_line_within(line: &str, limits: &Limits) -> std::result::Result<Self, BadRecord> {
         let mut de = serde_json::Deserializer::from_str(line);
         let record: Self = serde_path_to_error::deserialize(&mut de).map_err(|e| {
             let path = e.path().to_string();
@@ -200,15 +200,15 @@ impl BatchRecord {
 
 /// The records of one batch file, in file order.
 #[derive(Clone, Debug, Default)]
-pub struct RecordFile {
+pub(crate) struct RecordFile {
     /// Each record with its 1-based line number.
-    pub records: Vec<(usize, BatchRecord)>,
+    pub(crate) records: Vec<(usize, BatchRecord)>,
     /// Bytes of the file that hold whole records (what `--resume` keeps).
-    pub whole_bytes: u64,
+    pub(crate) whole_bytes: u64,
     /// The last line had no newline but was a whole record.
-    pub unterminated: bool,
+    pub(crate) unterminated: bool,
     /// The line of a record cut off while being written, left out.
-    pub torn_line: Option<usize>,
+    pub(crate) torn_line: Option<usize>,
 }
 
 /// How every record line begins (the writer sorts keys, and this is the first).
@@ -224,7 +224,7 @@ fn torn(text: &str) -> bool {
 /// if it is one, and left out if it is the start of one cut off while being written; any other
 /// line that is not a record is an error naming the file, the line and the field. Sizes are
 /// checked against `limits`.
-pub fn read(path: &Path, limits: &Limits) -> Result<RecordFile> {
+pub(crate) fn read(path: &Path, limits: &Limits) -> Result<RecordFile> {
     let file = path.display().to_string();
     let mut out = RecordFile::default();
     crate::fsio::each_line(path, |line| {
@@ -277,7 +277,7 @@ pub fn reopen(path: &Path, pick: Pick) -> Result<(crate::scenario::ValidScenario
 }
 
 /// [`reopen`], the record and its scenario checked against `limits`.
-pub fn reopen_within(
+pub(crate) fn reopen_within(
     path: &Path,
     pick: Pick,
     limits: &Limits,
@@ -324,7 +324,7 @@ pub fn reopen_within(
 
 /// The scenario that reopens `record` (on `line` of the batch file at `path`) exactly, with the
 /// checks [`reopen`] makes, validated under `limits`.
-pub fn scenario_of(
+pub(crate) fn scenario_of(
     path: &Path,
     line: usize,
     record: &BatchRecord,
@@ -415,7 +415,11 @@ pub fn read_records(paths: &[String], dedupe: bool) -> Result<(Vec<Sourced>, Vec
 }
 
 /// [`read_records`], every record's sizes checked against `limits`.
-pub fn read_records_within(paths: &[String], dedupe: bool, limits: &Limits) -> Result<(Vec<Sourced>, Vec<String>)> {
+pub(crate) fn read_records_within(
+    paths: &[String],
+    dedupe: bool,
+    limits: &Limits,
+) -> Result<(Vec<Sourced>, Vec<String>)> {
     let mut out: Vec<Sourced> = Vec::new();
     let mut warnings = Vec::new();
     let mut seen: std::collections::BTreeMap<String, (String, usize)> = std::collections::BTreeMap::new();

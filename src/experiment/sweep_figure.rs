@@ -14,7 +14,7 @@ use crate::named::Named;
 use crate::scenario::MemoryKind;
 
 /// Width and height of the figure: two panels above each other.
-pub const SIZE: (u32, u32) = (960, 760);
+pub(crate) const SIZE: (u32, u32) = (960, 760);
 
 /// One line of the figure: its rows in axis order, or one row drawn across the axis.
 struct Line<'a> {
@@ -146,7 +146,7 @@ fn panel(
 }
 
 /// The figures of a report's sweep: `(file name, SVG)` per numeric axis.
-pub fn stability_plasticity(report: &Report) -> Result<Vec<(String, String)>> {
+pub(crate) fn stability_plasticity(report: &Report) -> Result<Vec<(String, String)>> {
     let Some(sweep) = &report.sweep else { return Ok(Vec::new()) };
     let mut out = Vec::new();
     for axis in sweep.axes.iter().filter(|a| a.numeric) {

@@ -9,27 +9,27 @@ use crate::fsio::Replace;
 
 /// What `cll walkthrough` is asked for.
 #[derive(Clone, Debug)]
-pub struct WalkthroughOptions {
+pub(crate) struct WalkthroughOptions {
     /// The lesson, built-in or a file (the built-in `lotz` when `None`).
-    pub name: Option<String>,
+    pub(crate) name: Option<String>,
     /// Write every step's frame instead of opening the lab.
-    pub headless: bool,
+    pub(crate) headless: bool,
     /// With `headless`: the folder for the frames (the output stream without one).
-    pub dir: Option<String>,
-    pub replace: Replace,
-    pub size: (u16, u16),
+    pub(crate) dir: Option<String>,
+    pub(crate) replace: Replace,
+    pub(crate) size: (u16, u16),
     /// Print every claim with its measured value instead.
-    pub check: bool,
+    pub(crate) check: bool,
     /// The presenter layout.
-    pub present: bool,
+    pub(crate) present: bool,
     /// Write the lesson as a Markdown handout into this file instead.
-    pub handout: Option<String>,
+    pub(crate) handout: Option<String>,
     /// What the lesson's runs may cost.
-    pub limits: crate::limits::Limits,
+    pub(crate) limits: crate::limits::Limits,
 }
 
 /// `cll walkthrough`: the lesson as a handout, checked, its frames written, or in the lab.
-pub fn walkthrough_command(options: &WalkthroughOptions, mut out: &mut dyn Write) -> Result<()> {
+pub(crate) fn walkthrough_command(options: &WalkthroughOptions, mut out: &mut dyn Write) -> Result<()> {
     let lesson = crate::lesson::load_within(options.name.as_deref().unwrap_or("lotz"), &options.limits)?;
     // The lesson's file and every scenario file it opens are inputs.
     let requests = std::iter::once(&lesson.run).chain(lesson.steps.iter().filter_map(|s| s.open.as_ref()));

@@ -67,7 +67,7 @@ fn sgr(fg: Color, bg: Color, modifier: Modifier) -> String {
 
 /// The screen with its styles as ANSI escape sequences, one line per row, each line ending with
 /// a reset.
-pub fn ansi(buffer: &Buffer) -> String {
+pub(crate) fn ansi(buffer: &Buffer) -> String {
     let width = buffer.area.width as usize;
     let mut out = String::new();
     let mut current = String::new();
@@ -88,7 +88,7 @@ pub fn ansi(buffer: &Buffer) -> String {
 
 /// An asciicast v2 recording written as it is made: a header line, then one output event per
 /// frame on a fixed clock, so that two recordings of the same session are byte-identical.
-pub struct Cast<W: std::io::Write> {
+pub(crate) struct Cast<W: std::io::Write> {
     out: W,
     /// Seconds between frames.
     step: f64,
@@ -97,7 +97,7 @@ pub struct Cast<W: std::io::Write> {
 
 impl<W: std::io::Write> Cast<W> {
     /// A recording of a `width` × `height` screen into `out`.
-    pub fn new(width: u16, height: u16, step: f64, mut out: W) -> std::io::Result<Self> {
+    pub(crate) fn new(width: u16, height: u16, step: f64, mut out: W) -> std::io::Result<Self> {
         let header = serde_json::json!({
             "version": 2,
             "width": width,
@@ -109,7 +109,7 @@ impl<W: std::io::Write> Cast<W> {
     }
 
     /// Adds a frame: the whole screen, redrawn from the top left.
-    pub fn push(&mut self, buffer: &Buffer) -> std::io::Result<()> {
+    pub(crate) fn push(&mut self, buffer: &Buffer) -> std::io::Result<()> {
         let mut data = String::from("\u{1b}[H\u{1b}[2J");
         data.push_str(&ansi(buffer).replace('\n', "\r\n"));
         let time = self.frames as f64 * self.step;
@@ -119,7 +119,7 @@ impl<W: std::io::Write> Cast<W> {
     }
 
     /// The writer, flushed.
-    pub fn finish(mut self) -> std::io::Result<W> {
+    pub(crate) fn finish(mut self) -> std::io::Result<W> {
         self.out.flush()?;
         Ok(self.out)
     }

@@ -24,7 +24,7 @@ pub fn handout(lesson: Lesson, size: (u16, u16)) -> Result<String> {
 /// The handout of `lesson` onto `out` (`name` names it in errors), each step's text and frame
 /// written as it is made and never kept: a lesson of many steps at a large size holds one frame
 /// at a time.
-pub fn handout_to(lesson: Lesson, size: (u16, u16), out: &mut impl Write, name: &str) -> Result<()> {
+pub(crate) fn handout_to(lesson: Lesson, size: (u16, u16), out: &mut impl Write, name: &str) -> Result<()> {
     let steps = lesson.steps.len();
     let mut text = format!("# {}\n\n", clean(&lesson.title));
     text.push_str(&format!(
@@ -76,7 +76,13 @@ pub fn handout_to(lesson: Lesson, size: (u16, u16), out: &mut impl Write, name: 
 /// Writes the handout to `path` as every output is written: never onto one of `inputs` (the
 /// lesson's file, the scenario files it names), never over a file unless `replace` allows it;
 /// the file appears whole when the last step is written, or not at all.
-pub fn write_handout(lesson: Lesson, size: (u16, u16), path: &Path, replace: Replace, inputs: &[&Path]) -> Result<()> {
+pub(crate) fn write_handout(
+    lesson: Lesson,
+    size: (u16, u16),
+    path: &Path,
+    replace: Replace,
+    inputs: &[&Path],
+) -> Result<()> {
     fsio::can_write_all(&[path.to_path_buf()], replace)?;
     fsio::not_an_input(&[path], inputs)?;
     let file = path.display().to_string();

@@ -2,11 +2,11 @@
 //! keymap's actions and render with its own view code, into frames, styled frames and asciicast
 //! recordings. Frames are written as the script asks for them, never kept.
 
-pub mod command;
+pub(crate) mod command;
 pub mod frames;
 pub mod handout;
 pub mod script;
-pub mod state;
+pub(crate) mod state;
 pub mod walkthrough;
 
 use std::io::Write;
@@ -28,7 +28,7 @@ use crate::ui::{Action, App, Budget, open_labs};
 pub struct NamedFrame {
     pub name: String,
     pub plain: String,
-    pub ansi: String,
+    pub(crate) ansi: String,
 }
 
 impl NamedFrame {
@@ -39,10 +39,10 @@ impl NamedFrame {
 }
 
 /// Seconds between the frames of a recording.
-pub const CAST_STEP: f64 = 0.5;
+pub(crate) const CAST_STEP: f64 = 0.5;
 
 /// The app a script starts from, `source` being its scenario as `Lab::open` takes it.
-pub fn start(registry: &Registry, script: &Script, source: &str, size: (u16, u16)) -> Result<App> {
+pub(crate) fn start(registry: &Registry, script: &Script, source: &str, size: (u16, u16)) -> Result<App> {
     let labs = open_labs(registry, source, &script.overrides, script.memory)?;
     let mut app = App::new(labs, Budget::Unlimited { episodes_per_tick: 1 });
     app.update(Action::Resize(size.0, size.1));
@@ -96,7 +96,7 @@ fn prepare(registry: &Registry, script: &Script, path: &Path, size: (u16, u16)) 
 }
 
 /// Where a session's frames and states go, one at a time.
-pub trait Sink {
+pub(crate) trait Sink {
     fn frame(&mut self, frame: NamedFrame) -> Result<()>;
     /// A `snapshot-json` state, as indented JSON with a final newline.
     fn state(&mut self, name: &str, json: String) -> Result<()>;
@@ -172,7 +172,7 @@ impl<W: Write> Sink for ToStream<'_, W> {
 
 /// Runs `script` (read from `path`) at `size`, handing every snapshot to `sink` and, with
 /// `cast`, every frame to the recording.
-pub fn run<W: Write>(
+pub(crate) fn run<W: Write>(
     registry: &Registry,
     script: &Script,
     path: &Path,
@@ -256,11 +256,6 @@ fn expect(claim: &Claim, app: &App, path: &Path, line: usize, column: usize) -> 
     )))
 }
 
-/// Every snapshot of `script`, kept (for tests and small scripts).
-pub fn frames_of(script: &Script, path: &Path, size: (u16, u16)) -> Result<Vec<NamedFrame>> {
-    Ok(session_of(script, path, size)?.frames)
-}
-
 /// Every frame and state of `script` (of a built-in domain), kept.
 pub fn session_of(script: &Script, path: &Path, size: (u16, u16)) -> Result<Kept> {
     let mut kept = Kept::default();
@@ -270,19 +265,19 @@ pub fn session_of(script: &Script, path: &Path, size: (u16, u16)) -> Result<Kept
 
 /// Where a session's frames go.
 #[derive(Clone, Debug, Default)]
-pub struct Outputs {
+pub(crate) struct Outputs {
     /// Terminal size, instead of the script's.
-    pub size: Option<(u16, u16)>,
+    pub(crate) size: Option<(u16, u16)>,
     /// Folder for the frames (`NAME.txt`); without it they go to the output stream.
-    pub dir: Option<PathBuf>,
+    pub(crate) dir: Option<PathBuf>,
     /// Also write each frame with its styles as `NAME.ansi`.
-    pub ansi: bool,
+    pub(crate) ansi: bool,
     /// An asciicast v2 recording of the whole session.
-    pub cast: Option<PathBuf>,
+    pub(crate) cast: Option<PathBuf>,
     /// Existing files may be replaced (`--force`).
-    pub replace: Replace,
+    pub(crate) replace: Replace,
     /// What the session's runs may cost.
-    pub limits: crate::limits::Limits,
+    pub(crate) limits: crate::limits::Limits,
 }
 
 /// Reads and parses a script file.
@@ -293,7 +288,7 @@ pub fn load(path: &Path) -> Result<Script> {
 
 /// `cll replay`: runs the script at `path` and writes what `outputs` asks for. Every file it
 /// would write is checked first, so a refused one leaves nothing half done.
-pub fn replay_file(registry: &Registry, path: &Path, outputs: &Outputs, out: &mut impl Write) -> Result<()> {
+pub(crate) fn replay_file(registry: &Registry, path: &Path, outputs: &Outputs, out: &mut impl Write) -> Result<()> {
     let mut script = load(path)?;
     script.overrides = script.overrides.clone().limits(outputs.limits);
     let size = outputs.size.unwrap_or(script.size);

@@ -33,16 +33,16 @@ use crate::ui::{Action, MemoryChoice};
 /// A parsed script.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Script {
-    pub scenario: String,
+    pub(crate) scenario: String,
     /// The line and column that name the scenario.
-    pub scenario_line: usize,
-    pub scenario_column: usize,
+    pub(crate) scenario_line: usize,
+    pub(crate) scenario_column: usize,
     /// The header's seed, learner, profile and episodes.
-    pub overrides: Overrides,
+    pub(crate) overrides: Overrides,
     /// One memory, or both side by side.
-    pub memory: Option<MemoryChoice>,
+    pub(crate) memory: Option<MemoryChoice>,
     pub size: (u16, u16),
-    pub commands: Vec<Command>,
+    pub(crate) commands: Vec<Command>,
 }
 
 /// One command line.
@@ -62,10 +62,10 @@ pub enum Command {
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 #[error("{file}: line {line}, column {column}: {message}")]
 pub struct ScriptError {
-    pub file: String,
-    pub line: usize,
-    pub column: usize,
-    pub message: String,
+    pub(crate) file: String,
+    pub(crate) line: usize,
+    pub(crate) column: usize,
+    pub(crate) message: String,
 }
 
 impl From<ScriptError> for crate::error::Error {
@@ -76,21 +76,21 @@ impl From<ScriptError> for crate::error::Error {
 }
 
 /// Default terminal size of a replay.
-pub const DEFAULT_SIZE: (u16, u16) = (80, 24);
+pub(crate) const DEFAULT_SIZE: (u16, u16) = (80, 24);
 /// Largest count of one command, and largest terminal side.
 const MAX_COUNT: u32 = 1_000_000;
 const MAX_SIDE: u16 = 1000;
 
 /// Parses `WxH`, from the lab's smallest layout (below it every frame would only say the
 /// terminal is too small) to [`MAX_SIDE`].
-pub fn parse_size(text: &str) -> Option<(u16, u16)> {
+pub(crate) fn parse_size(text: &str) -> Option<(u16, u16)> {
     let (w, h) = text.split_once(['x', 'X'])?;
     let (w, h) = (w.parse::<u16>().ok()?, h.parse::<u16>().ok()?);
     ((MIN_WIDTH..=MAX_SIDE).contains(&w) && (MIN_HEIGHT..=MAX_SIDE).contains(&h)).then_some((w, h))
 }
 
 /// What `parse_size` accepts, for error messages.
-pub fn size_range() -> String {
+pub(crate) fn size_range() -> String {
     format!("WxH from {MIN_WIDTH}x{MIN_HEIGHT} to {MAX_SIDE}x{MAX_SIDE}")
 }
 
@@ -277,7 +277,7 @@ fn words(line: &str) -> Vec<(usize, &str)> {
 
 /// The scenario a script names, as `Lab::open` takes it: a built-in, or a path resolved against
 /// the script's folder.
-pub fn scenario_source(registry: &crate::scenario::Registry, script: &Script, script_path: &Path) -> String {
+pub(crate) fn scenario_source(registry: &crate::scenario::Registry, script: &Script, script_path: &Path) -> String {
     if registry.scenario(&script.scenario).is_some() {
         return script.scenario.clone();
     }

@@ -14,94 +14,94 @@ use crate::named::Named;
 use crate::ui::App;
 
 /// The schema's name and version.
-pub const SCHEMA: &str = "cll-lab/replay-state/1";
+pub(crate) const SCHEMA: &str = "cll-lab/replay-state/1";
 
 #[derive(Debug, Serialize)]
-pub struct LabState {
-    pub schema: &'static str,
-    pub name: String,
-    pub scenario: String,
-    pub seed: u64,
-    pub moment: MomentState,
-    pub runs: Vec<RunState>,
+pub(crate) struct LabState {
+    pub(crate) schema: &'static str,
+    pub(crate) name: String,
+    pub(crate) scenario: String,
+    pub(crate) seed: u64,
+    pub(crate) moment: MomentState,
+    pub(crate) runs: Vec<RunState>,
 }
 
 #[derive(Debug, Serialize)]
-pub struct MomentState {
+pub(crate) struct MomentState {
     /// Episodes done in the whole run.
-    pub episode: u64,
+    pub(crate) episode: u64,
     /// Time steps done in the running episode (0 between episodes).
-    pub time_step: usize,
+    pub(crate) time_step: usize,
     /// The current layer, from 1.
-    pub layer: usize,
-    pub finished: bool,
+    pub(crate) layer: usize,
+    pub(crate) finished: bool,
 }
 
 #[derive(Debug, Serialize)]
-pub struct RunState {
-    pub memory: &'static str,
+pub(crate) struct RunState {
+    pub(crate) memory: &'static str,
     /// Latest evaluation score of every subtask (absent before the first episode).
-    pub scores: Option<BTreeMap<&'static str, f64>>,
+    pub(crate) scores: Option<BTreeMap<&'static str, f64>>,
     /// Highest recorded score of every subtask so far (absent before the first episode).
-    pub best: Option<BTreeMap<&'static str, f64>>,
+    pub(crate) best: Option<BTreeMap<&'static str, f64>>,
     /// Draws from long-term memory (EA mutations, Q-learning explorations), whether or not the
     /// pair changed.
-    pub reintroductions: u64,
-    pub working_memory: Vec<AgentPairs>,
-    pub long_term_memory: Vec<AgentEntries>,
-    pub events: Vec<EventState>,
-    pub layer_ends: Vec<LayerEndState>,
+    pub(crate) reintroductions: u64,
+    pub(crate) working_memory: Vec<AgentPairs>,
+    pub(crate) long_term_memory: Vec<AgentEntries>,
+    pub(crate) events: Vec<EventState>,
+    pub(crate) layer_ends: Vec<LayerEndState>,
 }
 
 #[derive(Debug, Serialize)]
-pub struct AgentPairs {
-    pub agent: String,
+pub(crate) struct AgentPairs {
+    pub(crate) agent: String,
     /// Known states only, by state id.
-    pub pairs: Vec<PairState>,
+    pub(crate) pairs: Vec<PairState>,
 }
 
 #[derive(Debug, Serialize)]
-pub struct PairState {
-    pub state: u16,
-    pub label: String,
-    pub action: u8,
-    pub action_name: &'static str,
-    pub origin: &'static str,
+pub(crate) struct PairState {
+    pub(crate) state: u16,
+    pub(crate) label: String,
+    pub(crate) action: u8,
+    pub(crate) action_name: &'static str,
+    pub(crate) origin: &'static str,
 }
 
 #[derive(Debug, Serialize)]
-pub struct AgentEntries {
-    pub agent: String,
-    pub entries: Vec<EntryState>,
+pub(crate) struct AgentEntries {
+    pub(crate) agent: String,
+    pub(crate) entries: Vec<EntryState>,
 }
 
 #[derive(Debug, Serialize)]
-pub struct EntryState {
-    pub state: u16,
-    pub action: u8,
+pub(crate) struct EntryState {
+    pub(crate) state: u16,
+    pub(crate) action: u8,
     /// The layer (from 1) whose end stored it.
-    pub layer: u16,
-    pub value: f64,
+    pub(crate) layer: u16,
+    pub(crate) value: f64,
 }
 
 #[derive(Debug, Serialize)]
-pub struct EventState {
-    pub subtask: &'static str,
+pub(crate) struct EventState {
+    pub(crate) subtask: &'static str,
     /// The layer (from 1) the drop happened in.
-    pub layer: usize,
+    pub(crate) layer: usize,
     /// The score it fell from, the drop's first episode and its lowest point (episodes index
     /// the run's score curve, from 0).
-    pub reference: Point,
-    pub drop: Point,
-    pub lowest: Point,
+    pub(crate) reference: Point,
+    pub(crate) drop: Point,
+    pub(crate) lowest: Point,
 }
 
 #[derive(Debug, Serialize)]
-pub struct LayerEndState {
-    pub layer: usize,
-    pub end_episode: u64,
-    pub scores: BTreeMap<&'static str, f64>,
-    pub ltm_entries: Vec<usize>,
+pub(crate) struct LayerEndState {
+    pub(crate) layer: usize,
+    pub(crate) end_episode: u64,
+    pub(crate) scores: BTreeMap<&'static str, f64>,
+    pub(crate) ltm_entries: Vec<usize>,
 }
 
 fn origin_name(origin: PairOrigin) -> &'static str {
@@ -115,7 +115,7 @@ fn origin_name(origin: PairOrigin) -> &'static str {
 
 impl LabState {
     /// The state of every run of `app`, under `name`.
-    pub fn of(name: &str, app: &App) -> Self {
+    pub(crate) fn of(name: &str, app: &App) -> Self {
         let lead = app.lead().snapshot();
         let moment = MomentState {
             episode: lead.position.episode,

@@ -10,13 +10,13 @@ use crate::fsio::{self, Replace};
 use crate::ui::{Action, App, Budget};
 
 /// The name of step `i`'s frame (`NN-<trigger>`), or of its question's (`NN-<trigger>-question`).
-pub fn frame_name(lesson: &crate::lesson::Lesson, i: usize, question: bool) -> String {
+pub(crate) fn frame_name(lesson: &crate::lesson::Lesson, i: usize, question: bool) -> String {
     let slug = lesson.steps.get(i).map_or_else(String::new, |s| s.when.slug());
     format!("{:02}-{slug}{}", i + 1, if question { "-question" } else { "" })
 }
 
 /// Every frame name of a walkthrough, in order.
-pub fn frame_names(lesson: &crate::lesson::Lesson) -> Vec<String> {
+pub(crate) fn frame_names(lesson: &crate::lesson::Lesson) -> Vec<String> {
     let mut names = Vec::new();
     for (i, step) in lesson.steps.iter().enumerate() {
         if step.ask.is_some() {
@@ -30,7 +30,12 @@ pub fn frame_names(lesson: &crate::lesson::Lesson) -> Vec<String> {
 /// The frames of a walkthrough without a terminal: one after each narration step, named
 /// `NN-<trigger>` (and before it `NN-<trigger>-question` for a step that asks), handed to
 /// `sink` one at a time.
-pub fn walkthrough(lesson: crate::lesson::Lesson, size: (u16, u16), present: bool, sink: &mut impl Sink) -> Result<()> {
+pub(crate) fn walkthrough(
+    lesson: crate::lesson::Lesson,
+    size: (u16, u16),
+    present: bool,
+    sink: &mut impl Sink,
+) -> Result<()> {
     let mut app = App::guided(lesson, Budget::Unlimited { episodes_per_tick: 1 })?.with_present(present);
     app.update(Action::Resize(size.0, size.1));
     while let Some(name) = app.guide().and_then(|g| g.shown.map(|i| frame_name(&g.lesson, i, g.asking))) {
@@ -45,7 +50,7 @@ pub fn walkthrough(lesson: crate::lesson::Lesson, size: (u16, u16), present: boo
 
 /// `cll walkthrough --check`: runs the lesson without a terminal and prints every step's claims
 /// with the values measured when the step is shown; fails naming each claim that does not hold.
-pub fn check_lesson(lesson: crate::lesson::Lesson, out: &mut impl Write) -> Result<()> {
+pub(crate) fn check_lesson(lesson: crate::lesson::Lesson, out: &mut impl Write) -> Result<()> {
     let name = lesson.name.clone();
     let mut report = format!("lesson {}: {}\n", crate::text::clean(&name), crate::text::clean(&lesson.title));
     let mut app = App::guided(lesson, Budget::Unlimited { episodes_per_tick: 1 })?;
@@ -93,7 +98,11 @@ pub fn walkthrough_frames(lesson: crate::lesson::Lesson, size: (u16, u16)) -> Re
 }
 
 /// The frames of a walkthrough in the presenter layout (or not), kept.
-pub fn presenter_frames(lesson: crate::lesson::Lesson, size: (u16, u16), present: bool) -> Result<Vec<NamedFrame>> {
+pub(crate) fn presenter_frames(
+    lesson: crate::lesson::Lesson,
+    size: (u16, u16),
+    present: bool,
+) -> Result<Vec<NamedFrame>> {
     let mut kept = Kept::default();
     walkthrough(lesson, size, present, &mut kept)?;
     Ok(kept.frames)
@@ -102,7 +111,7 @@ pub fn presenter_frames(lesson: crate::lesson::Lesson, size: (u16, u16), present
 /// `cll walkthrough --headless`: the lesson's frames into `dir`, or onto `out` without one.
 /// No frame may land on one of `inputs` (the lesson's file, the scenario files it names).
 #[allow(clippy::too_many_arguments)]
-pub fn write_walkthrough(
+pub(crate) fn write_walkthrough(
     lesson: crate::lesson::Lesson,
     size: (u16, u16),
     present: bool,

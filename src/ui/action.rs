@@ -83,7 +83,7 @@ pub enum Action {
 
 impl Action {
     /// The script name of an action.
-    pub fn name(self) -> &'static str {
+    pub(crate) fn name(self) -> &'static str {
         self.into()
     }
 
@@ -103,12 +103,12 @@ impl Action {
     }
 
     /// The action of a script name.
-    pub fn by_name(name: &str) -> Option<Self> {
+    pub(crate) fn by_name(name: &str) -> Option<Self> {
         name.parse().ok().filter(|a: &Self| a.is_scripted())
     }
 
     /// Every action a script can name by itself, in declaration order.
-    pub fn scripted() -> impl Iterator<Item = Self> {
+    pub(crate) fn scripted() -> impl Iterator<Item = Self> {
         Self::iter().filter(|a| a.is_scripted())
     }
 }

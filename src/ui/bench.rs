@@ -15,43 +15,43 @@ use crate::scenario::Overrides;
 
 /// Timing of the UI, in milliseconds.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
-pub struct UiBench {
-    pub frame_size: (u16, u16),
-    pub frames: usize,
+pub(crate) struct UiBench {
+    pub(crate) frame_size: (u16, u16),
+    pub(crate) frames: usize,
     /// Building the view model and drawing one full frame.
-    pub frame_mean_ms: f64,
-    pub frame_max_ms: f64,
-    pub keys: usize,
+    pub(crate) frame_mean_ms: f64,
+    pub(crate) frame_max_ms: f64,
+    pub(crate) keys: usize,
     /// From a key becoming readable to the end of the frame that answers it.
-    pub latency_median_ms: f64,
-    pub latency_max_ms: f64,
+    pub(crate) latency_median_ms: f64,
+    pub(crate) latency_max_ms: f64,
     /// Episodes trained during the latency measurement.
-    pub episodes_trained: u64,
+    pub(crate) episodes_trained: u64,
     /// The lab was still training when the last key came (so every key met a busy loop).
-    pub busy_throughout: bool,
+    pub(crate) busy_throughout: bool,
     /// Jumps to random episodes of a whole `uav-paper` run (Q-learning) once it has been run.
-    pub jumps: usize,
-    pub jump_median_ms: f64,
-    pub jump_max_ms: f64,
+    pub(crate) jumps: usize,
+    pub(crate) jump_median_ms: f64,
+    pub(crate) jump_max_ms: f64,
     /// Steps back after stepping far ahead, one time step at a time.
-    pub back_steps: usize,
-    pub back_step_mean_ms: f64,
-    pub back_step_max_ms: f64,
+    pub(crate) back_steps: usize,
+    pub(crate) back_step_mean_ms: f64,
+    pub(crate) back_step_max_ms: f64,
     /// A pair's history (Enter in the inspector) of a whole `uav-paper` run (Q-learning), at its
     /// first event's lowest point: the episodes it replays, from the key to the first frame
     /// showing its progress, and to the frame showing the history.
-    pub history_episodes: u64,
-    pub history_first_frame_ms: f64,
-    pub history_result_ms: f64,
+    pub(crate) history_episodes: u64,
+    pub(crate) history_first_frame_ms: f64,
+    pub(crate) history_result_ms: f64,
     /// `cll tui --from FILE --run 0 --event 1` on that run's record: to the first line of
     /// progress, and until the event is explained (the lab's first frame).
-    pub from_first_frame_ms: f64,
-    pub from_explained_ms: f64,
+    pub(crate) from_first_frame_ms: f64,
+    pub(crate) from_explained_ms: f64,
 }
 
 impl UiBench {
     /// The measurements as lines of text.
-    pub fn to_text(&self) -> String {
+    pub(crate) fn to_text(&self) -> String {
         format!(
             "full frame {}x{} (view model + draw), {} frames: mean {:.3} ms, max {:.3} ms\n\
              key to frame while training at full speed, {} keys: median {:.1} ms, max {:.1} ms \
@@ -265,7 +265,7 @@ fn bench_from_and_history(size: (u16, u16)) -> Result<FromTimes> {
 
 /// Measures `frames` full frames at `size`, then `keys` keys during full-speed training, then
 /// jumps and steps back, then a pair's history and `tui --from` at an event.
-pub fn bench_ui(size: (u16, u16), frames: usize, keys: usize) -> Result<UiBench> {
+pub(crate) fn bench_ui(size: (u16, u16), frames: usize, keys: usize) -> Result<UiBench> {
     let app = busy_app()?;
     let mut terminal = Terminal::new(TestBackend::new(size.0, size.1)).map_err(failed)?;
     let mut times = Vec::with_capacity(frames);
@@ -327,6 +327,6 @@ pub fn bench_ui(size: (u16, u16), frames: usize, keys: usize) -> Result<UiBench>
 
 /// `cll bench --ui`: a full frame at 160×48 over 200 frames, and the wait of 100 keys, written
 /// to `out`.
-pub fn bench_command(out: &mut dyn std::io::Write) -> Result<()> {
+pub(crate) fn bench_command(out: &mut dyn std::io::Write) -> Result<()> {
     crate::fsio::write_out(out, &bench_ui((160, 48), 200, 100)?.to_text())
 }

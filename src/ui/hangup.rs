@@ -20,7 +20,7 @@ const GRACE: Duration = Duration::from_millis(500);
 
 /// What a wait for the terminal's input found.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Input {
+pub(crate) enum Input {
     /// Bytes to read.
     Ready,
     /// Nothing yet (the time passed, or a signal came).
@@ -35,7 +35,7 @@ fn gone(revents: PollFlags) -> bool {
 }
 
 /// Waits at most `timeout` for the terminal's input (standard input, which the lab reads).
-pub fn wait_for_input(timeout: Duration) -> std::io::Result<Input> {
+pub(crate) fn wait_for_input(timeout: Duration) -> std::io::Result<Input> {
     let stdin = std::io::stdin();
     let mut fds = [PollFd::from_borrowed_fd(stdin.as_fd(), PollFlags::IN)];
     let timeout = Timespec::try_from(timeout).map_err(std::io::Error::other)?;
@@ -50,7 +50,7 @@ pub fn wait_for_input(timeout: Duration) -> std::io::Result<Input> {
 /// Watches the terminal from now on (once per process, and only when standard input is one):
 /// when it goes, the lab is ended as by a hang-up ([`crate::interrupt::end_as`]), and if it
 /// has not ended itself after [`GRACE`], the process exits with 129.
-pub fn watch() {
+pub(crate) fn watch() {
     static STARTED: Once = Once::new();
     if !std::io::stdin().is_terminal() {
         return;

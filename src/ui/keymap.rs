@@ -7,11 +7,11 @@ use super::action::Action;
 
 /// One binding: the keys, how help shows them, and what they do.
 #[derive(Clone, Copy, Debug)]
-pub struct Binding {
-    pub keys: &'static [KeyCode],
-    pub label: &'static str,
-    pub action: Action,
-    pub help: &'static str,
+pub(crate) struct Binding {
+    pub(crate) keys: &'static [KeyCode],
+    pub(crate) label: &'static str,
+    pub(crate) action: Action,
+    pub(crate) help: &'static str,
 }
 
 const fn bind(keys: &'static [KeyCode], label: &'static str, action: Action, help: &'static str) -> Binding {
@@ -19,7 +19,7 @@ const fn bind(keys: &'static [KeyCode], label: &'static str, action: Action, hel
 }
 
 /// Every binding outside the prompt, in the order help lists them. Ctrl-C quits too.
-pub const BINDINGS: &[Binding] = &[
+pub(crate) const BINDINGS: &[Binding] = &[
     bind(&[KeyCode::Char('q')], "q ^C", Action::Quit, "quit"),
     bind(&[KeyCode::Esc], "Esc", Action::Close, "close the topmost overlay"),
     bind(&[KeyCode::Char('?')], "?", Action::Help, "help, its next page, hide"),

@@ -32,38 +32,38 @@ impl Panel {
         }
     }
 
-    pub fn index(self) -> usize {
+    pub(crate) fn index(self) -> usize {
         PANELS.iter().position(|p| *p == self).unwrap_or(0)
     }
 
     /// The panel of a title, as a lesson step's `focus` names it.
-    pub fn by_title(title: &str) -> Option<Self> {
+    pub(crate) fn by_title(title: &str) -> Option<Self> {
         PANELS.into_iter().find(|p| p.title() == title)
     }
 }
 
 /// The smallest terminal the layout is drawn in.
-pub const MIN_WIDTH: u16 = 60;
-pub const MIN_HEIGHT: u16 = 18;
+pub(crate) const MIN_WIDTH: u16 = 60;
+pub(crate) const MIN_HEIGHT: u16 = 18;
 /// Rows from which the side-by-side columns also show Layer ends.
-pub const COMPARE_TALL: u16 = 40;
+pub(crate) const COMPARE_TALL: u16 = 40;
 
 /// What the layout depends on besides the screen's size.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Shape {
+pub(crate) struct Shape {
     /// Runs shown side by side (1 or 2).
-    pub sides: usize,
+    pub(crate) sides: usize,
     /// A walkthrough's narration pane takes the bottom rows.
-    pub narration: bool,
+    pub(crate) narration: bool,
     /// The presenter layout (`--present`): the narration pane takes two fifths of the screen.
-    pub present: bool,
-    pub world: WorldSize,
-    pub agents: usize,
+    pub(crate) present: bool,
+    pub(crate) world: WorldSize,
+    pub(crate) agents: usize,
 }
 
 /// The world's own size, which decides the World panel's width.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum WorldSize {
+pub(crate) enum WorldSize {
     /// A grid this many cells wide.
     Grid(usize),
     /// A bitstring of this many bits (or no world drawn: 0).
@@ -72,7 +72,7 @@ pub enum WorldSize {
 
 impl Shape {
     /// The shape of a lab over `labs` (the first run decides the world).
-    pub fn of(labs: &[&Lab], narration: bool, present: bool) -> Self {
+    pub(crate) fn of(labs: &[&Lab], narration: bool, present: bool) -> Self {
         let snap = labs.first().map(|l| l.snapshot());
         let world = match snap.as_ref().map(|s| s.world.shape(None)) {
             Some(shape) if shape.grid.is_some() => WorldSize::Grid(shape.grid.map_or(0, |g| g.width)),
@@ -91,18 +91,18 @@ impl Shape {
 
 /// The areas of one frame.
 #[derive(Clone, Debug, PartialEq, Eq)]
-pub struct Areas {
+pub(crate) struct Areas {
     /// Below the minimum size nothing but a message is drawn.
-    pub too_small: bool,
-    pub status: Rect,
-    pub narration: Option<Rect>,
+    pub(crate) too_small: bool,
+    pub(crate) status: Rect,
+    pub(crate) narration: Option<Rect>,
     /// Per side, the panels it shows and where, in focus order.
-    pub sides: Vec<Vec<(Panel, Rect)>>,
+    pub(crate) sides: Vec<Vec<(Panel, Rect)>>,
 }
 
 impl Areas {
     /// The panels on screen, in focus order.
-    pub fn panels(&self) -> Vec<Panel> {
+    pub(crate) fn panels(&self) -> Vec<Panel> {
         let mut on: Vec<Panel> = self.sides.iter().flatten().map(|(p, _)| *p).collect();
         on.sort();
         on.dedup();
@@ -110,7 +110,7 @@ impl Areas {
     }
 
     /// Where side `side` shows `panel`, if it does.
-    pub fn area(&self, side: usize, panel: Panel) -> Option<Rect> {
+    pub(crate) fn area(&self, side: usize, panel: Panel) -> Option<Rect> {
         self.sides.get(side)?.iter().find(|(p, _)| *p == panel).map(|(_, r)| *r)
     }
 }
@@ -126,7 +126,7 @@ fn narration_height(area: Rect, present: bool) -> u16 {
 }
 
 /// The areas of every panel in `area` for a lab of this shape.
-pub fn areas(area: Rect, shape: &Shape) -> Areas {
+pub(crate) fn areas(area: Rect, shape: &Shape) -> Areas {
     let too_small = area.width < MIN_WIDTH || area.height < MIN_HEIGHT;
     let [body, status] = Split::vertical([Constraint::Min(0), Constraint::Length(1)]).areas(area);
     let (body, narration) = if shape.narration {

@@ -2,19 +2,19 @@
 //! [`ViewModel`] gathers what a frame shows, [`layout`] places the panels and [`render`] draws
 //! them. Only this module (and the replay frame writer) touches the terminal.
 
-pub mod action;
+pub(crate) mod action;
 pub mod app;
 pub mod atlas;
 pub mod bench;
-pub mod events;
+pub(crate) mod events;
 mod from;
-pub mod hangup;
+pub(crate) mod hangup;
 pub mod keymap;
 pub mod layout;
 mod open;
 pub mod render;
-pub mod terminal;
-pub mod theme;
+pub(crate) mod terminal;
+pub(crate) mod theme;
 pub mod view;
 
 use std::io::{IsTerminal, Write};
@@ -99,7 +99,7 @@ pub fn open_labs(
 }
 
 /// The action of a terminal event, if any.
-pub fn action_of(event: &Event, app: &App) -> Option<Action> {
+pub(crate) fn action_of(event: &Event, app: &App) -> Option<Action> {
     match event {
         Event::Key(key) => keymap::action_for(*key, app.mode()),
         Event::Resize(w, h) => Some(Action::Resize(*w, *h)),
@@ -202,7 +202,12 @@ pub fn frame(app: &App, size: (u16, u16)) -> ratatui::buffer::Buffer {
 
 /// Opens the lab on a scenario in the terminal and runs it until the user quits. The terminal
 /// is restored on every way out, a panic included.
-pub fn run_lab(registry: &Registry, scenario: &str, overrides: &Overrides, memory: Option<MemoryChoice>) -> Result<()> {
+pub(crate) fn run_lab(
+    registry: &Registry,
+    scenario: &str,
+    overrides: &Overrides,
+    memory: Option<MemoryChoice>,
+) -> Result<()> {
     run_app(App::new(open_labs(registry, scenario, overrides, memory)?, Budget::Clock(app::SLICE)))
 }
 
@@ -299,13 +304,13 @@ fn open_event(
 }
 
 /// Opens a walkthrough of a lesson in the terminal.
-pub fn run_lesson(lesson: crate::lesson::Lesson, present: bool) -> Result<()> {
+pub(crate) fn run_lesson(lesson: crate::lesson::Lesson, present: bool) -> Result<()> {
     hangup::watch();
     run_app(App::guided(lesson, Budget::Clock(app::SLICE))?.with_present(present))
 }
 
 /// Runs a prepared app in the terminal (the lab, or a walkthrough).
-pub fn run_app(app: App) -> Result<()> {
+pub(crate) fn run_app(app: App) -> Result<()> {
     let mut app = app.with_color(color_wanted());
     in_terminal(|terminal, events, area| {
         app.update(Action::Resize(area.width, area.height));

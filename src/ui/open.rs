@@ -15,18 +15,18 @@ pub const DEFAULT_SCENARIO: &str = "uav-quick";
 #[derive(Clone, Debug, Default)]
 pub struct TuiOptions {
     /// The scenario to open ([`DEFAULT_SCENARIO`] when `None`), with `overrides` and `memory`.
-    pub scenario: Option<String>,
-    pub overrides: Overrides,
-    pub memory: Option<super::MemoryChoice>,
+    pub(crate) scenario: Option<String>,
+    pub(crate) overrides: Overrides,
+    pub(crate) memory: Option<super::MemoryChoice>,
     /// Batch files: one's run (`run` or `line`), or the atlas of their runs.
-    pub from: Vec<String>,
-    pub run: Option<u64>,
-    pub line: Option<u64>,
-    pub event: Option<usize>,
-    pub at: Option<crate::experiment::explain::At>,
-    pub subtask: Option<String>,
-    pub layer: Option<usize>,
-    pub dedupe: bool,
+    pub(crate) from: Vec<String>,
+    pub(crate) run: Option<u64>,
+    pub(crate) line: Option<u64>,
+    pub(crate) event: Option<usize>,
+    pub(crate) at: Option<crate::experiment::explain::At>,
+    pub(crate) subtask: Option<String>,
+    pub(crate) layer: Option<usize>,
+    pub(crate) dedupe: bool,
 }
 
 /// Opens what the options name in the terminal, until the user quits.

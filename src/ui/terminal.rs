@@ -26,14 +26,14 @@ const ENDING: [i32; 12] =
     [SIGTERM, SIGHUP, SIGINT, SIGQUIT, SIGUSR1, SIGUSR2, SIGALRM, SIGXCPU, SIGXFSZ, SIGVTALRM, SIGPROF, SIGSYS];
 
 /// The terminal's events, with the signals that arrived since the last look.
-pub struct TerminalEvents {
+pub(crate) struct TerminalEvents {
     suspend: Arc<AtomicBool>,
 }
 
 impl TerminalEvents {
     /// Handles the signals from now on (the handlers only set flags the loop, and every long
     /// computation, reads: [`crate::interrupt::ending`]).
-    pub fn install() -> std::io::Result<Self> {
+    pub(crate) fn install() -> std::io::Result<Self> {
         let suspend = Arc::new(AtomicBool::new(false));
         // A signal ignored when the lab began (`nohup`) stays ignored, as everywhere in `cll`.
         for signal in ENDING.into_iter().filter(|&s| !crate::interrupt::ignored_at_start(s)) {
@@ -118,7 +118,7 @@ impl Events for TerminalEvents {
 /// it refuses (it went away) ends the lab as a hang-up, and from then on output is dropped:
 /// no one is there to read it, and a failing write would only fail the frame, and the cursor
 /// shown at the end, once more.
-pub struct TerminalOutput {
+pub(crate) struct TerminalOutput {
     failed: bool,
 }
 
@@ -156,11 +156,11 @@ impl Write for TerminalOutput {
 }
 
 /// The lab's terminal, drawn on [`TerminalOutput`].
-pub type LabTerminal = Terminal<CrosstermBackend<TerminalOutput>>;
+pub(crate) type LabTerminal = Terminal<CrosstermBackend<TerminalOutput>>;
 
 /// Raw mode on, and a terminal over `options`, restored by a panic too (as `ratatui::try_init`,
 /// whose restoring would report a failure on the terminal that just failed, and panic there).
-pub fn open(options: ratatui::TerminalOptions) -> std::io::Result<LabTerminal> {
+pub(crate) fn open(options: ratatui::TerminalOptions) -> std::io::Result<LabTerminal> {
     static HOOK: Once = Once::new();
     HOOK.call_once(|| {
         let hook = std::panic::take_hook();
@@ -175,7 +175,7 @@ pub fn open(options: ratatui::TerminalOptions) -> std::io::Result<LabTerminal> {
 
 /// The user's terminal back: cooked mode, the main screen, the cursor shown. Each is tried
 /// whether or not the one before failed.
-pub fn restore() -> std::io::Result<()> {
+pub(crate) fn restore() -> std::io::Result<()> {
     let raw = crossterm::terminal::disable_raw_mode();
     let screen =
         crossterm::execute!(std::io::stdout(), crossterm::terminal::LeaveAlternateScreen, crossterm::cursor::Show);

@@ -19,11 +19,11 @@ impl Theme {
         if self.color { Style::new().fg(color) } else { Style::new() }
     }
 
-    pub fn border(self, focused: bool) -> Style {
+    pub(crate) fn border(self, focused: bool) -> Style {
         if focused { self.fg(Color::Yellow).add_modifier(Modifier::BOLD) } else { self.fg(Color::DarkGray) }
     }
 
-    pub fn title(self, focused: bool) -> Style {
+    pub(crate) fn title(self, focused: bool) -> Style {
         if focused {
             self.fg(Color::Yellow).add_modifier(Modifier::BOLD)
         } else {
@@ -31,40 +31,40 @@ impl Theme {
         }
     }
 
-    pub fn dim(self) -> Style {
+    pub(crate) fn dim(self) -> Style {
         self.fg(Color::DarkGray)
     }
 
-    pub fn changed(self) -> Style {
+    pub(crate) fn changed(self) -> Style {
         self.fg(Color::Yellow)
     }
 
-    pub fn reverted(self) -> Style {
+    pub(crate) fn reverted(self) -> Style {
         self.fg(Color::Magenta).add_modifier(Modifier::BOLD)
     }
 
-    pub fn long_term(self) -> Style {
+    pub(crate) fn long_term(self) -> Style {
         self.fg(Color::Cyan)
     }
 
-    pub fn selected(self) -> Style {
+    pub(crate) fn selected(self) -> Style {
         Style::new().add_modifier(Modifier::REVERSED)
     }
 
-    pub fn agent(self) -> Style {
+    pub(crate) fn agent(self) -> Style {
         self.fg(Color::LightGreen).add_modifier(Modifier::BOLD)
     }
 
-    pub fn depot(self) -> Style {
+    pub(crate) fn depot(self) -> Style {
         self.fg(Color::LightBlue)
     }
 
-    pub fn warning(self) -> Style {
+    pub(crate) fn warning(self) -> Style {
         self.fg(Color::LightRed).add_modifier(Modifier::BOLD)
     }
 
     /// The colour of subtask `j`'s curve.
-    pub fn subtask(self, j: usize) -> Style {
+    pub(crate) fn subtask(self, j: usize) -> Style {
         const COLORS: [Color; 4] = [Color::LightRed, Color::LightGreen, Color::LightCyan, Color::LightMagenta];
         self.fg(COLORS[j % COLORS.len()])
     }

@@ -11,15 +11,15 @@ use crate::memory::WorkingMemory;
 use crate::rng::Rng;
 
 /// Subtask ids, in the domain's order.
-pub const LO: SubtaskId = SubtaskId(0);
-pub const TZ: SubtaskId = SubtaskId(1);
-pub const LOTZ: SubtaskId = SubtaskId(2);
+pub(crate) const LO: SubtaskId = SubtaskId(0);
+pub(crate) const TZ: SubtaskId = SubtaskId(1);
+pub(crate) const LOTZ: SubtaskId = SubtaskId(2);
 
 /// The subtasks' ids, in the domain's order.
-pub const SUBTASK_IDS: [&str; 3] = ["lo", "tz", "lotz"];
+pub(crate) const SUBTASK_IDS: [&str; 3] = ["lo", "tz", "lotz"];
 
 /// A bit not decided yet in the running episode.
-pub const UNDECIDED: u8 = 2;
+pub(crate) const UNDECIDED: u8 = 2;
 
 /// The LO*TZ domain for one bitstring length.
 #[derive(Clone, Debug)]
@@ -33,13 +33,13 @@ pub struct LotzWorld {
     /// Bit values; [`UNDECIDED`] for bits the episode has not reached yet.
     pub bits: Vec<u8>,
     /// Bits decided so far (the time step).
-    pub t: usize,
+    pub(crate) t: usize,
     /// The subtask the episode is scored on.
-    pub subtask: SubtaskId,
+    pub(crate) subtask: SubtaskId,
 }
 
 impl Lotz {
-    pub fn new(bits: usize) -> Self {
+    pub(crate) fn new(bits: usize) -> Self {
         Self {
             info: DomainInfo {
                 kind: "lotz",
@@ -56,13 +56,13 @@ impl Lotz {
         }
     }
 
-    pub fn bits(&self) -> usize {
+    pub(crate) fn bits(&self) -> usize {
         self.info.states
     }
 }
 
 /// The best score of subtask `index` (`SUBTASK_IDS` order) on `bits` bits.
-pub fn score_max(bits: usize, index: usize) -> f64 {
+pub(crate) fn score_max(bits: usize, index: usize) -> f64 {
     let n = bits as f64;
     match index {
         2 => (n / 2.0).floor() * (n / 2.0).ceil(),
@@ -71,17 +71,17 @@ pub fn score_max(bits: usize, index: usize) -> f64 {
 }
 
 /// Leading ones of a bitstring (undecided bits stop the count).
-pub fn leading_ones(bits: &[u8]) -> usize {
+pub(crate) fn leading_ones(bits: &[u8]) -> usize {
     bits.iter().take_while(|&&b| b == 1).count()
 }
 
 /// Trailing zeros of a bitstring (undecided bits stop the count).
-pub fn trailing_zeros(bits: &[u8]) -> usize {
+pub(crate) fn trailing_zeros(bits: &[u8]) -> usize {
     bits.iter().rev().take_while(|&&b| b == 0).count()
 }
 
 /// The score of a bitstring on one LO*TZ subtask.
-pub fn score_bits(bits: &[u8], subtask: SubtaskId) -> f64 {
+pub(crate) fn score_bits(bits: &[u8], subtask: SubtaskId) -> f64 {
     let (lo, tz) = (leading_ones(bits), trailing_zeros(bits));
     match subtask {
         LO => lo as f64,

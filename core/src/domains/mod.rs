@@ -2,7 +2,7 @@
 //! episodes one time step at a time, asking a [`Chooser`] for every decision, and scores every
 //! subtask it defines.
 
-pub mod lotz;
+pub(crate) mod lotz;
 pub mod shape;
 pub mod uav;
 
@@ -10,7 +10,6 @@ use crate::ids::{ActionId, AgentId, StateId, SubtaskId};
 use crate::memory::WorkingMemory;
 use crate::rng::Rng;
 
-pub use lotz::{Lotz, LotzWorld};
 pub use shape::{AgentFields, AgentReward, BitStrip, Grid, GridAgent, WorldShape};
 pub use uav::{Uav, UavWorld};
 
@@ -100,9 +99,9 @@ impl Watch for () {
 }
 
 /// A chooser whose decisions a [`Watch`] sees.
-pub struct Watched<'w, C, W> {
-    pub chooser: C,
-    pub watch: &'w mut W,
+pub(crate) struct Watched<'w, C, W> {
+    pub(crate) chooser: C,
+    pub(crate) watch: &'w mut W,
 }
 
 impl<C: Chooser, W: Watch> Chooser for Watched<'_, C, W> {
@@ -129,7 +128,7 @@ pub struct WorldRef<'a> {
 }
 
 impl<'a> WorldRef<'a> {
-    pub fn new<D: Domain>(domain: &'a D, world: &'a D::World) -> Self {
+    pub(crate) fn new<D: Domain>(domain: &'a D, world: &'a D::World) -> Self {
         Self { domain, world }
     }
 

@@ -51,12 +51,12 @@ pub fn same_prefix(a: &Scenario, b: &Scenario) -> bool {
 impl<D: Domain> Engine<D> {
     /// Makes this run a prefix to fork: until its final layer it runs as LL and keeps every
     /// non-final layer's tables. Call it at the run's start.
-    pub fn keep_prefix(&mut self) {
+    pub(crate) fn keep_prefix(&mut self) {
         self.prefix_tables = Some(Vec::new());
     }
 
     /// Runs to the final layer's start (a prefix's fork point).
-    pub fn run_to_final_layer(&mut self) {
+    pub(crate) fn run_to_final_layer(&mut self) {
         while !self.core.position.finished && !self.is_final_layer() {
             self.run_episode();
         }
@@ -65,7 +65,7 @@ impl<D: Domain> Engine<D> {
     /// This prefix, at its final layer's start, as the run of `setup` would be at that moment.
     /// Refused unless this is a prefix at that moment (no navigation checkpoints) and `setup`
     /// differs from its own only in what the final layer does ([`same_prefix`]).
-    pub fn fork(&self, setup: Setup) -> Result<Self, ForkRefused> {
+    pub(crate) fn fork(&self, setup: Setup) -> Result<Self, ForkRefused> {
         let tables = self.prefix_tables.as_ref().ok_or(ForkRefused::NotAPrefix)?;
         let at_start = !self.core.position.finished
             && !self.core.position.in_episode

@@ -42,7 +42,7 @@ pub use snapshot::{Moment, Position, Snapshot};
 
 /// One run of a scenario.
 #[derive(Clone, Debug)]
-pub struct Engine<D: Domain> {
+pub(crate) struct Engine<D: Domain> {
     domain: D,
     setup: Arc<Setup>,
     core: Core<D>,
@@ -65,7 +65,7 @@ pub struct Engine<D: Domain> {
 impl<D: Domain> Engine<D> {
     /// A run at its start. `initial` gives, per state, the action of a hand-written policy that
     /// every agent starts from (for learners that take one; validation refuses it for others).
-    pub fn new(domain: D, setup: Setup, initial: Option<Vec<Option<ActionId>>>) -> Self {
+    pub(crate) fn new(domain: D, setup: Setup, initial: Option<Vec<Option<ActionId>>>) -> Self {
         let info = domain.info();
         let mut table = WorkingMemory::new(info.states, info.actions(), setup.rule().table_kind());
         if let Some(initial) = initial {
@@ -116,39 +116,39 @@ impl<D: Domain> Engine<D> {
         engine
     }
 
-    pub fn domain(&self) -> &D {
+    pub(crate) fn domain(&self) -> &D {
         &self.domain
     }
 
-    pub fn setup(&self) -> &Setup {
+    pub(crate) fn setup(&self) -> &Setup {
         &self.setup
     }
 
-    pub fn position(&self) -> Position {
+    pub(crate) fn position(&self) -> Position {
         self.core.position
     }
 
     /// The current moment (episode and time step).
-    pub fn moment(&self) -> Moment {
+    pub(crate) fn moment(&self) -> Moment {
         self.core.position.at(self.domain.time_step(&self.core.world))
     }
 
-    pub fn is_finished(&self) -> bool {
+    pub(crate) fn is_finished(&self) -> bool {
         self.core.position.finished
     }
 
-    pub fn curve(&self) -> &ScoreCurve {
+    pub(crate) fn curve(&self) -> &ScoreCurve {
         &self.curve
     }
 
-    pub fn layer_ends(&self) -> &[LayerEnd] {
+    pub(crate) fn layer_ends(&self) -> &[LayerEnd] {
         &self.layer_ends
     }
 
     /// Every agent's policy as the latest curve row measured it: the present one, but right
     /// after the layer end at which CLL averaged Q-values back into the tables, the tables
     /// before that averaging ([`LayerEnd::before_averaging`]).
-    pub fn recorded_policies(&self) -> &[WorkingMemory] {
+    pub(crate) fn recorded_policies(&self) -> &[WorkingMemory] {
         let position = self.core.position;
         self.layer_ends
             .last()
@@ -158,28 +158,28 @@ impl<D: Domain> Engine<D> {
     }
 
     /// Counts the mutations that draw a pair an earlier layer's end had, from now on.
-    pub fn count_prior_draws(&mut self) {
+    pub(crate) fn count_prior_draws(&mut self) {
         self.prior_draws = true;
     }
 
-    pub fn counters(&self) -> Counters {
+    pub(crate) fn counters(&self) -> Counters {
         self.core.counters
     }
 
     /// Runs one time step of the current episode (starting the next episode first if none is
     /// running). Finishes the episode, and the layer, when that step was their last.
-    pub fn step(&mut self) {
+    pub(crate) fn step(&mut self) {
         self.advance(false);
     }
 
     /// Runs to the end of the current (or next) episode.
-    pub fn run_episode(&mut self) {
+    pub(crate) fn run_episode(&mut self) {
         self.advance(true);
     }
 
     /// Runs to the end of the current layer (stopping early if the lab is ending,
     /// [`crate::interrupt::is_ending`]).
-    pub fn finish_layer(&mut self) {
+    pub(crate) fn finish_layer(&mut self) {
         let layer = self.core.position.layer;
         while !self.core.position.finished && self.core.position.layer == layer && !crate::interrupt::is_ending() {
             self.run_episode();
@@ -187,14 +187,14 @@ impl<D: Domain> Engine<D> {
     }
 
     /// Runs every remaining layer (stopping early if the lab is ending).
-    pub fn run_to_end(&mut self) {
+    pub(crate) fn run_to_end(&mut self) {
         while !self.core.position.finished && !crate::interrupt::is_ending() {
             self.run_episode();
         }
     }
 
     /// A value drivers read: borrowed, so taking it costs nothing.
-    pub fn snapshot(&self) -> Snapshot<'_> {
+    pub(crate) fn snapshot(&self) -> Snapshot<'_> {
         let core = &self.core;
         let learner = self.setup.learner();
         Snapshot {

@@ -28,7 +28,7 @@ enum Kind {
 #[derive(Clone, Debug)]
 pub struct Probe {
     pub row: usize,
-    pub subtask: SubtaskId,
+    pub(crate) subtask: SubtaskId,
     /// The score the curve holds.
     pub recorded: f64,
     /// The policy whose score it is (every agent's).
@@ -52,7 +52,7 @@ impl<D: Domain> Engine<D> {
     /// The measurement behind `subtask`'s score at curve row `row`, found by replaying the run
     /// from the latest checkpoint before it; `None` for a row not reached yet, or when the lab
     /// is ending ([`crate::interrupt::is_ending`]) before the replay is done.
-    pub fn probe(&self, row: usize, subtask: SubtaskId) -> Option<Probe> {
+    pub(crate) fn probe(&self, row: usize, subtask: SubtaskId) -> Option<Probe> {
         let recorded = self.curve.episode(row).get(subtask.index()).copied()?;
         let end = Moment { episode: row as u64 + 1, time_step: 0 };
         let mut at_row = self.clone();
@@ -87,7 +87,7 @@ impl<D: Domain> Engine<D> {
 
     /// The probe's episode played again from `played` instead of the probe's own starting
     /// policy (which gives the recorded score), with `watch` seeing every decision.
-    pub fn replay_probe<W: Watch>(&self, probe: &Probe, played: &[WorkingMemory], watch: &mut W) -> f64 {
+    pub(crate) fn replay_probe<W: Watch>(&self, probe: &Probe, played: &[WorkingMemory], watch: &mut W) -> f64 {
         let mut rng = probe.rng.clone();
         let mut counters = DecisionCounters::default();
         match &probe.kind {

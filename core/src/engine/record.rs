@@ -33,7 +33,7 @@ impl ScoreCurve {
         self.values.is_empty()
     }
 
-    pub fn subtasks(&self) -> usize {
+    pub(crate) fn subtasks(&self) -> usize {
         self.subtasks
     }
 
@@ -49,12 +49,12 @@ impl ScoreCurve {
     }
 
     /// Removes the rows from `episodes` on and returns their values.
-    pub fn split_off(&mut self, episodes: usize) -> Vec<f64> {
+    pub(crate) fn split_off(&mut self, episodes: usize) -> Vec<f64> {
         self.values.split_off((episodes * self.subtasks).min(self.values.len()))
     }
 
     /// Appends whole rows of values (as [`ScoreCurve::split_off`] returned them).
-    pub fn extend(&mut self, values: &[f64]) {
+    pub(crate) fn extend(&mut self, values: &[f64]) {
         self.values.extend_from_slice(values);
     }
 }
@@ -66,7 +66,7 @@ pub struct PolicySnapshot {
 }
 
 impl PolicySnapshot {
-    pub fn of(memory: &WorkingMemory) -> Self {
+    pub(crate) fn of(memory: &WorkingMemory) -> Self {
         Self { masks: (0..memory.states()).map(|s| memory.pair_mask(StateId(s as u16))).collect() }
     }
 
@@ -92,7 +92,7 @@ pub struct LayerEnd {
     pub scores: Vec<f64>,
     /// The fresh scores of the re-evaluation that follows a non-final layer (for learners that
     /// re-evaluate, the EA).
-    pub reevaluated: Option<Vec<f64>>,
+    pub(crate) reevaluated: Option<Vec<f64>>,
     /// Every agent's policy at the layer's end.
     pub policies: Vec<PolicySnapshot>,
     /// CLL with a learner that merges long-term memory into its tables (Q-learning), at the end
@@ -113,8 +113,8 @@ pub struct LayerEnd {
 /// How the last finished episode went.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct EpisodeOutcome {
-    pub episode: u64,
-    pub layer: usize,
+    pub(crate) episode: u64,
+    pub(crate) layer: usize,
     /// The episode's score on its layer's subtask.
     pub score: f64,
     /// Whether the EA kept the offspring (always true for Q-learning).

@@ -7,11 +7,11 @@ use super::snapshot::Moment;
 use crate::domains::Domain;
 
 /// Sparse checkpoints over a whole run.
-pub const SPARSE: u64 = 64;
+pub(crate) const SPARSE: u64 = 64;
 /// Recent checkpoints a driver's [`Engine::remember`] keeps.
-pub const RECENT: usize = 32;
+pub(crate) const RECENT: usize = 32;
 /// Time steps between step checkpoints.
-pub const STEP_SPACING: usize = 64;
+pub(crate) const STEP_SPACING: usize = 64;
 
 /// Why a checkpoint was saved, which decides how long it is kept.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -32,15 +32,7 @@ pub struct Checkpoint<D: Domain> {
     pub(super) tier: Tier,
 }
 
-impl<D: Domain> Checkpoint<D> {
-    pub fn moment(&self) -> Moment {
-        self.moment
-    }
-
-    pub fn tier(&self) -> Tier {
-        self.tier
-    }
-}
+impl<D: Domain> Checkpoint<D> {}
 
 /// What the run had recorded beyond the present before it went back.
 #[derive(Clone, Debug)]
@@ -57,7 +49,7 @@ pub(super) struct Ahead<D: Domain> {
 
 /// The checkpoints of a run, and what lies ahead of its present.
 #[derive(Clone, Debug)]
-pub struct Timeline<D: Domain> {
+pub(crate) struct Timeline<D: Domain> {
     pub(super) checkpoints: Vec<Checkpoint<D>>,
     pub(super) ahead: Option<Ahead<D>>,
     /// Sparse and step checkpoints are saved (a driver that moves through the run asked).
@@ -66,7 +58,7 @@ pub struct Timeline<D: Domain> {
 }
 
 impl<D: Domain> Timeline<D> {
-    pub fn new(total_episodes: u64) -> Self {
+    pub(crate) fn new(total_episodes: u64) -> Self {
         Self {
             checkpoints: Vec::new(),
             ahead: None,

@@ -14,7 +14,7 @@ pub struct LayerPlan {
     pub halt_at: Option<f64>,
     pub mutation_rate: f64,
     /// Q-learning's fixed exploitation parameter, if the layer sets one.
-    pub epsilon: Option<f64>,
+    pub(crate) epsilon: Option<f64>,
 }
 
 /// Everything a run is made from. Cheap to share; never changes during the run.
@@ -77,10 +77,6 @@ impl Setup {
         self.scenario.profile
     }
 
-    pub fn q(&self) -> QParams {
-        q_params(&self.scenario, &self.options)
-    }
-
     pub fn seed(&self) -> u64 {
         self.scenario.seed
     }
@@ -91,10 +87,6 @@ impl Setup {
 
     pub fn memory(&self) -> MemoryKind {
         self.scenario.memory
-    }
-
-    pub fn ea(&self) -> EaParams {
-        ea_params(&self.scenario)
     }
 
     /// Total episode budget over all layers.

@@ -30,7 +30,7 @@ pub struct Moment {
 
 impl Position {
     /// The moment of this position, given the time step of the running episode.
-    pub fn at(self, time_step: usize) -> Moment {
+    pub(crate) fn at(self, time_step: usize) -> Moment {
         Moment { episode: self.episode, time_step: if self.in_episode { time_step } else { 0 } }
     }
 }
@@ -54,7 +54,7 @@ pub struct Snapshot<'a> {
     pub marks: &'a [Vec<u8>],
     pub ltm: &'a [LongTermMemory],
     /// The best (recorded) score of every subtask.
-    pub best: &'a [f64],
+    pub(crate) best: &'a [f64],
     pub world: WorldRef<'a>,
     pub last: Option<EpisodeOutcome>,
     pub curve: &'a ScoreCurve,

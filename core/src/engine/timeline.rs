@@ -22,13 +22,13 @@ use crate::domains::Domain;
 
 impl<D: Domain> Engine<D> {
     /// Turns on the checkpoints that keep every moment of the run close (see the module's doc).
-    pub fn navigate(&mut self) {
+    pub(crate) fn navigate(&mut self) {
         self.timeline.navigation = true;
     }
 
     /// Saves the current moment so that [`Engine::seek`] can return to it quickly; the latest
     /// [`RECENT`] such moments are kept.
-    pub fn remember(&mut self) {
+    pub(crate) fn remember(&mut self) {
         self.save(Tier::Recent);
         let recent: Vec<usize> = self
             .timeline
@@ -94,15 +94,10 @@ impl<D: Domain> Engine<D> {
         checkpoints.insert(at, checkpoint);
     }
 
-    /// Checkpoints kept, in time order.
-    pub fn checkpoints(&self) -> &[Checkpoint<D>] {
-        &self.timeline.checkpoints
-    }
-
     /// Returns the run to the latest checkpoint not after `target` (if `target` is earlier than
     /// now), keeping what it had recorded beyond it; stepping forward from there reaches `target`
     /// exactly.
-    pub fn rewind(&mut self, target: Moment) {
+    pub(crate) fn rewind(&mut self, target: Moment) {
         if target >= self.moment() {
             return;
         }
@@ -129,7 +124,7 @@ impl<D: Domain> Engine<D> {
     /// Moves the run to `target`: backwards by restoring the latest checkpoint not after it and
     /// replaying; forwards by restoring a checkpoint kept from ahead (if the run had been there)
     /// and stepping. Stops early at the end of the run, or if the lab is ending.
-    pub fn seek(&mut self, target: Moment) {
+    pub(crate) fn seek(&mut self, target: Moment) {
         self.rewind(target);
         self.fast_forward(target);
         while !self.core.position.finished && self.moment() < target && !crate::interrupt::is_ending() {
@@ -143,7 +138,7 @@ impl<D: Domain> Engine<D> {
 
     /// Jumps to the latest checkpoint kept from ahead that is not after `target` (if the run
     /// had been there), so that stepping from it reaches `target` without training again.
-    pub fn fast_forward(&mut self, target: Moment) {
+    pub(crate) fn fast_forward(&mut self, target: Moment) {
         let now = self.moment();
         let Some(ahead) = &mut self.timeline.ahead else { return };
         let Some(at) = ahead.checkpoints.iter().rposition(|c| c.moment <= target && c.moment > now) else { return };

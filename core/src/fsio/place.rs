@@ -10,7 +10,7 @@ use crate::error::{Error, Result};
 
 /// An empty path names no file or folder (it would mean the current folder to some calls and
 /// nothing to others): refused.
-pub fn refuse_empty(path: &Path) -> Result<()> {
+pub(crate) fn refuse_empty(path: &Path) -> Result<()> {
     if path.as_os_str().is_empty() {
         return Err(Error::Usage("an empty path names no file or folder; give the output a name".into()));
     }
@@ -86,7 +86,7 @@ fn parent_of(path: &Path) -> PathBuf {
 
 /// Checks that nothing but folders stands on the way to `path`'s folder (which may still be
 /// missing: a command checks its outputs before it makes their folder).
-pub fn can_be_in_its_folder(path: &Path) -> Result<()> {
+pub(crate) fn can_be_in_its_folder(path: &Path) -> Result<()> {
     refuse_empty(path)?;
     if path.to_string_lossy().ends_with('/') {
         return Err(Error::Usage(format!("{}: ends in `/`, which names a folder; name a file", path.display())));
@@ -119,10 +119,10 @@ pub fn folder_of(path: &Path) -> Result<PathBuf> {
 
 /// A descriptor of this process that a path names.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Descriptor {
-    pub number: u32,
+pub(crate) struct Descriptor {
+    pub(crate) number: u32,
     /// The process has it open (`/dev/fd/7` names descriptor 7 whether it is open or not).
-    pub open: bool,
+    pub(crate) open: bool,
 }
 
 /// Most links followed to find whether a path names a descriptor (the kernel's own limit).
@@ -132,7 +132,7 @@ const MAX_LINKS: usize = 40;
 /// or through links (`/dev/stdout`, a link to it), found by following its links one at a time:
 /// the last of them is the process's own, and following it would lead to the file behind the
 /// descriptor instead.
-pub fn own_descriptor(path: &Path) -> Option<Descriptor> {
+pub(crate) fn own_descriptor(path: &Path) -> Option<Descriptor> {
     // The process's folder under /proc, by the name the kernel gives it (not by the number the
     // process knows itself by, which differs in another PID namespace).
     let own = std::fs::canonicalize("/proc/self").ok();
@@ -176,7 +176,7 @@ pub fn note_stdout_closed() {
 }
 
 /// Whether stdout was closed when the process began.
-pub fn stdout_closed() -> bool {
+pub(crate) fn stdout_closed() -> bool {
     STDOUT_CLOSED.load(Ordering::Relaxed)
 }
 
@@ -188,7 +188,7 @@ pub fn closed_stdout_error() -> std::io::Error {
 /// The open descriptor `path` names, to write to in place: stdout and stderr as the process
 /// holds them (a copy of the descriptor, sharing its offset, so that what the command prints
 /// and what it writes there follow each other), any other by opening the path to append.
-pub fn open_descriptor(path: &Path, descriptor: Descriptor) -> Result<std::fs::File> {
+pub(crate) fn open_descriptor(path: &Path, descriptor: Descriptor) -> Result<std::fs::File> {
     let file = path.display().to_string();
     if !descriptor.open {
         return Err(Error::Usage(format!(

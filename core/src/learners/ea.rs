@@ -30,18 +30,18 @@ pub enum MutationDraw {
 /// The EA's settings that do not vary by layer.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct EaParams {
-    pub draw: MutationDraw,
+    pub(crate) draw: MutationDraw,
     /// Accept an offspring that ties the parent's best score (the reference rejects ties).
-    pub accept_ties: bool,
+    pub(crate) accept_ties: bool,
     /// Probability that a final-layer CLL mutation takes its action from long-term memory.
-    pub ltm_probability: f64,
+    pub(crate) ltm_probability: f64,
 }
 
 /// Counts of how decisions were made, summed over a run (both learners).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
 pub struct DecisionCounters {
     /// Unknown states that got a random action (training and evaluation episodes).
-    pub random_actions: u64,
+    pub(crate) random_actions: u64,
     /// Mutations that fired.
     pub mutations: u64,
     /// Changes (EA mutations, Q-learning explorations) whose action came from long-term memory.
@@ -56,15 +56,15 @@ pub struct DecisionCounters {
 
 /// The chooser of one EA episode over a set of working memories (offspring or a throw-away copy).
 pub struct EaActor<'a> {
-    pub tables: &'a mut [WorkingMemory],
+    pub(crate) tables: &'a mut [WorkingMemory],
     /// Per agent and state, this episode's [`marks`].
-    pub marks: &'a mut [Vec<u8>],
+    pub(crate) marks: &'a mut [Vec<u8>],
     /// Mutation rate of this episode (0 for evaluations).
-    pub rate: f64,
-    pub draw: MutationDraw,
+    pub(crate) rate: f64,
+    pub(crate) draw: MutationDraw,
     /// Long-term memory and its probability, in the final layer of CLL.
-    pub ltm: Option<(&'a [LongTermMemory], f64)>,
-    pub counters: &'a mut DecisionCounters,
+    pub(crate) ltm: Option<(&'a [LongTermMemory], f64)>,
+    pub(crate) counters: &'a mut DecisionCounters,
 }
 
 impl EaActor<'_> {

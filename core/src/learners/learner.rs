@@ -16,44 +16,44 @@ use crate::rng::Rng;
 /// The settings a learner is made from: the scenario's, resolved by its profile.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Settings {
-    pub ea: EaParams,
-    pub q: QParams,
+    pub(crate) ea: EaParams,
+    pub(crate) q: QParams,
     /// Probability that a final-layer CLL change takes its action from long-term memory.
-    pub ltm_probability: f64,
+    pub(crate) ltm_probability: f64,
     /// Evaluations learn on a throw-away copy (`compat-2014`) instead of playing frozen.
-    pub evaluation_learns: bool,
+    pub(crate) evaluation_learns: bool,
     /// Q-learning's final CLL layer samples exploration from long-term memory (after averaging).
-    pub q_samples_long_term: bool,
+    pub(crate) q_samples_long_term: bool,
     /// Layer ends read a Q-table after one greedy-visit update of every state (`compat-2014`).
-    pub q_reads_updated_rows: bool,
+    pub(crate) q_reads_updated_rows: bool,
 }
 
 /// The settings of one training episode, as the layer schedule gives them.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Training {
     /// Episodes finished in the layer before this one, and the layer's budget.
-    pub layer_episode: u64,
-    pub layer_episodes: u64,
+    pub(crate) layer_episode: u64,
+    pub(crate) layer_episodes: u64,
     /// The layer's mutation rate (the EA's).
-    pub mutation_rate: f64,
+    pub(crate) mutation_rate: f64,
     /// The layer's fixed exploitation parameter, if it sets one (Q-learning's).
-    pub epsilon: Option<f64>,
+    pub(crate) epsilon: Option<f64>,
     /// The final layer of CLL: changes may come from long-term memory.
-    pub final_cll: bool,
+    pub(crate) final_cll: bool,
 }
 
 /// The state an episode plays in.
 pub struct Episode<'a, W> {
-    pub world: &'a mut W,
+    pub(crate) world: &'a mut W,
     /// The policy it plays: a training episode's trained tables, an evaluation's copy or policy.
-    pub tables: &'a mut [WorkingMemory],
-    pub marks: &'a mut [Vec<u8>],
-    pub trace: &'a mut QTrace,
-    pub rng: &'a mut Rng,
-    pub counters: &'a mut DecisionCounters,
+    pub(crate) tables: &'a mut [WorkingMemory],
+    pub(crate) marks: &'a mut [Vec<u8>],
+    pub(crate) trace: &'a mut QTrace,
+    pub(crate) rng: &'a mut Rng,
+    pub(crate) counters: &'a mut DecisionCounters,
     /// Per agent, the pairs taken, for learners that count them (the run's layer count; `None`
     /// for evaluations and replays).
-    pub tried: Option<&'a mut [TriedPairs]>,
+    pub(crate) tried: Option<&'a mut [TriedPairs]>,
 }
 
 /// What changes a known pair within an episode when the change is not a draw from long-term

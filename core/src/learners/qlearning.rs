@@ -56,8 +56,8 @@ pub struct QParams {
 /// Per-agent memory of the running episode: the last decision and its reward.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct QTrace {
-    pub last: Vec<Option<(StateId, ActionId)>>,
-    pub reward: Vec<Option<f64>>,
+    pub(crate) last: Vec<Option<(StateId, ActionId)>>,
+    pub(crate) reward: Vec<Option<f64>>,
 }
 
 impl QTrace {
@@ -65,7 +65,7 @@ impl QTrace {
         Self { last: vec![None; agents], reward: vec![None; agents] }
     }
 
-    pub fn clear(&mut self) {
+    pub(crate) fn clear(&mut self) {
         self.last.fill(None);
         self.reward.fill(None);
     }
@@ -88,23 +88,23 @@ pub struct TriedCount {
 }
 
 impl TriedPairs {
-    pub fn new(states: usize, actions: usize) -> Self {
+    pub(crate) fn new(states: usize, actions: usize) -> Self {
         Self { bits: vec![0; (states * actions).div_ceil(64)], actions }
     }
 
     #[inline]
-    pub fn mark(&mut self, state: StateId, action: ActionId) {
+    pub(crate) fn mark(&mut self, state: StateId, action: ActionId) {
         let i = state.index() * self.actions + action.index();
         if let Some(word) = self.bits.get_mut(i / 64) {
             *word |= 1 << (i % 64);
         }
     }
 
-    pub fn clear(&mut self) {
+    pub(crate) fn clear(&mut self) {
         self.bits.fill(0);
     }
 
-    pub fn count(&self) -> TriedCount {
+    pub(crate) fn count(&self) -> TriedCount {
         let tried = self.bits.iter().map(|w| u64::from(w.count_ones())).sum();
         let bit = |i: usize| self.bits.get(i / 64).is_some_and(|w| w & (1 << (i % 64)) != 0);
         let states = (self.bits.len() * 64).checked_div(self.actions).unwrap_or(0);
@@ -392,7 +392,7 @@ impl Learner for QLearning {
 
 /// CLL's Q averaging before the final layer (REFERENCE-SIM §9.3): every action stored in a
 /// state's long-term memory gets the mean of its stored values.
-pub fn average_from_long_term(table: &mut WorkingMemory, ltm: &LongTermMemory) {
+pub(crate) fn average_from_long_term(table: &mut WorkingMemory, ltm: &LongTermMemory) {
     for state in ltm.states().collect::<Vec<_>>() {
         let entries = ltm.entries(state);
         for a in 0..table.num_actions() {

@@ -23,7 +23,7 @@ macro_rules! learners {
 
         impl LearnerKind {
             /// [`Learner::TRAINS_COPY`].
-            pub fn trains_copy(self) -> bool {
+            pub(crate) fn trains_copy(self) -> bool {
                 match self { $(Self::$variant => <$learner as Learner>::TRAINS_COPY),+ }
             }
 
@@ -33,7 +33,7 @@ macro_rules! learners {
             }
 
             /// [`Learner::REEVALUATES_AT_LAYER_END`].
-            pub fn reevaluates_at_layer_end(self) -> bool {
+            pub(crate) fn reevaluates_at_layer_end(self) -> bool {
                 match self { $(Self::$variant => <$learner as Learner>::REEVALUATES_AT_LAYER_END),+ }
             }
 
@@ -48,12 +48,12 @@ macro_rules! learners {
             }
 
             /// [`Learner::TAKES_INITIAL_POLICY`].
-            pub fn takes_initial_policy(self) -> bool {
+            pub(crate) fn takes_initial_policy(self) -> bool {
                 match self { $(Self::$variant => <$learner as Learner>::TAKES_INITIAL_POLICY),+ }
             }
 
             /// [`Learner::MERGES_LONG_TERM`].
-            pub fn merges_long_term(self) -> bool {
+            pub(crate) fn merges_long_term(self) -> bool {
                 match self { $(Self::$variant => <$learner as Learner>::MERGES_LONG_TERM),+ }
             }
 
@@ -65,11 +65,11 @@ macro_rules! learners {
 
         impl AnyLearner {
             /// The learner `kind` names, made from `settings`.
-            pub fn new(kind: LearnerKind, settings: &Settings) -> Self {
+            pub(crate) fn new(kind: LearnerKind, settings: &Settings) -> Self {
                 match kind { $(LearnerKind::$variant => Self::$variant(<$learner as Learner>::new(settings))),+ }
             }
 
-            pub fn kind(&self) -> LearnerKind {
+            pub(crate) fn kind(&self) -> LearnerKind {
                 match self { $(Self::$variant(_) => LearnerKind::$variant),+ }
             }
 
@@ -79,17 +79,17 @@ macro_rules! learners {
             }
 
             /// [`Learner::accepts`].
-            pub fn accepts(&self, score: f64, best: f64, first: bool) -> bool {
+            pub(crate) fn accepts(&self, score: f64, best: f64, first: bool) -> bool {
                 match self { $(Self::$variant(l) => l.accepts(score, best, first)),+ }
             }
 
             /// [`Learner::evaluation_writes`].
-            pub fn evaluation_writes(&self) -> bool {
+            pub(crate) fn evaluation_writes(&self) -> bool {
                 match self { $(Self::$variant(l) => l.evaluation_writes()),+ }
             }
 
             /// [`Learner::layer_end_reading`].
-            pub fn layer_end_reading<'t>(
+            pub(crate) fn layer_end_reading<'t>(
                 &self,
                 table: &'t $crate::memory::WorkingMemory,
             ) -> std::borrow::Cow<'t, $crate::memory::WorkingMemory> {
@@ -97,7 +97,7 @@ macro_rules! learners {
             }
 
             /// [`Learner::merge_long_term`].
-            pub fn merge_long_term(
+            pub(crate) fn merge_long_term(
                 &self,
                 table: &mut $crate::memory::WorkingMemory,
                 ltm: &$crate::memory::LongTermMemory,
@@ -106,7 +106,7 @@ macro_rules! learners {
             }
 
             /// [`Learner::play_training`].
-            pub fn play_training<D: $crate::domains::Domain, W: $crate::domains::Watch>(
+            pub(crate) fn play_training<D: $crate::domains::Domain, W: $crate::domains::Watch>(
                 &self,
                 domain: &D,
                 training: Training,
@@ -119,7 +119,7 @@ macro_rules! learners {
             }
 
             /// [`Learner::play_evaluation`].
-            pub fn play_evaluation<D: $crate::domains::Domain, W: $crate::domains::Watch>(
+            pub(crate) fn play_evaluation<D: $crate::domains::Domain, W: $crate::domains::Watch>(
                 &self,
                 domain: &D,
                 episode: Episode<'_, D::World>,

@@ -23,13 +23,13 @@ pub struct LongTermMemory {
 }
 
 impl LongTermMemory {
-    pub fn new(states: usize) -> Self {
+    pub(crate) fn new(states: usize) -> Self {
         Self { entries: vec![Vec::new(); states], total: 0 }
     }
 
     /// Appends the pairs of every known state at the end of `layer`: the state's action, or its
     /// arg-max set. A state whose actions are all equally good holds no knowledge and is skipped.
-    pub fn store_layer(&mut self, memory: &WorkingMemory, layer: u16) {
+    pub(crate) fn store_layer(&mut self, memory: &WorkingMemory, layer: u16) {
         for state in memory.known_states() {
             let mask = memory.pair_mask(state);
             if mask.count_ones() as usize >= memory.num_actions() {

@@ -7,7 +7,7 @@ mod long_term;
 mod row;
 mod working;
 
-pub use long_term::{LongTermMemory, LtmEntry};
+pub(crate) use long_term::LongTermMemory;
 pub use working::WorkingMemory;
 
 /// Where the action of a pair came from.
@@ -27,9 +27,6 @@ pub enum PairOrigin {
 /// The set of actions a pair stands for, as a bit mask (bit `a` for action `a`): one action for
 /// the EA, the arg-max set for Q-learning. 0 means the state is unknown.
 pub type ActionMask = u8;
-
-/// The most actions a domain may have (masks are 8 bits wide).
-pub const MAX_ACTIONS: usize = 8;
 
 /// What a working memory keeps per state.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

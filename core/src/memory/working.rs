@@ -105,7 +105,7 @@ impl WorkingMemory {
     /// stored reward, the largest value of any state that followed (s, a))`, each pair seeing the
     /// writes before it (a state may follow itself). The same as a `set_value` per action from
     /// `value`, `stored_reward` and `max_over_successors`, with the row looked up once.
-    pub fn update_row(&mut self, state: StateId, mut update: impl FnMut(f64, f64, f64) -> f64) {
+    pub(crate) fn update_row(&mut self, state: StateId, mut update: impl FnMut(f64, f64, f64) -> f64) {
         let (s, n) = (state.index(), self.num_actions);
         let pairs = s * n..s * n + n;
         let Some(row) = self.values.get_mut(pairs.clone()) else { return };
@@ -137,7 +137,7 @@ impl WorkingMemory {
     }
 
     /// max over actions of Q(s, ·) (0 for a state never met: its row is all zeros).
-    pub fn max_value(&self, state: StateId) -> f64 {
+    pub(crate) fn max_value(&self, state: StateId) -> f64 {
         self.row_max.get(state.index()).copied().unwrap_or(0.0)
     }
 
@@ -168,7 +168,7 @@ impl WorkingMemory {
         self.successors.get(self.pair(state, action)).map_or(0.0, |set| successor_max(set, &self.row_max))
     }
 
-    pub fn set_origin(&mut self, state: StateId, origin: PairOrigin) {
+    pub(crate) fn set_origin(&mut self, state: StateId, origin: PairOrigin) {
         if let Some(o) = self.origins.get_mut(state.index()) {
             *o = origin;
             self.touch(state.index());
@@ -179,20 +179,22 @@ impl WorkingMemory {
         self.actions.len()
     }
 
-    pub fn num_actions(&self) -> usize {
+    pub(crate) fn num_actions(&self) -> usize {
         self.num_actions
     }
 
     /// Number of known states (pairs).
-    pub fn len(&self) -> usize {
+    #[cfg(test)]
+    pub(crate) fn len(&self) -> usize {
         self.known
     }
 
-    pub fn is_empty(&self) -> bool {
+    #[cfg(test)]
+    pub(crate) fn is_empty(&self) -> bool {
         self.known == 0
     }
 
-    pub fn is_known(&self, state: StateId) -> bool {
+    pub(crate) fn is_known(&self, state: StateId) -> bool {
         self.actions.get(state.index()).is_some_and(|&a| a != UNSET)
     }
 
@@ -263,7 +265,7 @@ impl WorkingMemory {
         self.values.get(start..start + self.num_actions).unwrap_or(&[])
     }
 
-    pub fn has_values(&self) -> bool {
+    pub(crate) fn has_values(&self) -> bool {
         !self.values.is_empty()
     }
 

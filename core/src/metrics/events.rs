@@ -29,7 +29,7 @@ pub struct EventRule {
     /// Fraction of the subtask's highest score the score must fall below the reference.
     pub drop: f64,
     /// Episodes in a row the score must stay down (and, after an event, back up).
-    pub sustain: usize,
+    pub(crate) sustain: usize,
 }
 
 /// The rule the lab, `cll explain` and the report use.

@@ -50,6 +50,12 @@ pub struct ForgettingSummary {
 }
 
 impl ForgettingSummary {
+    /// The five metrics by their printed names, in the reference's order.
+    pub fn named(&self) -> [(&'static str, MeanSd); 5] {
+        let values = [self.pd, self.dfm_even, self.mfm_even, self.dfm_50, self.mfm_50];
+        std::array::from_fn(|i| (METRIC_NAMES[i], values[i]))
+    }
+
     pub fn of(f: &ForgettingSeries) -> Self {
         Self {
             pd: MeanSd::of(&f.pd),
@@ -59,24 +65,12 @@ impl ForgettingSummary {
             mfm_50: MeanSd::of(&f.mfm_50),
         }
     }
-
-    /// The five metrics by their printed names, in the reference's order.
-    pub fn named(&self) -> [(&'static str, MeanSd); 5] {
-        let values = [self.pd, self.dfm_even, self.mfm_even, self.dfm_50, self.mfm_50];
-        std::array::from_fn(|i| (METRIC_NAMES[i], values[i]))
-    }
 }
 
 /// The metrics' printed names, in the reference's order (the fields' order).
 pub const METRIC_NAMES: [&str; 5] = ["PD", "DFM Even", "MFM Even", "DFM 50", "MFM 50"];
 
-impl ForgettingSeries {
-    /// The series by their printed names, in the reference's order.
-    pub fn named(&self) -> [(&'static str, &[f64]); 5] {
-        let series = [&self.pd, &self.dfm_even, &self.mfm_even, &self.dfm_50, &self.mfm_50];
-        std::array::from_fn(|i| (METRIC_NAMES[i], series[i].as_slice()))
-    }
-}
+impl ForgettingSeries {}
 
 /// The average over runs of per-run curves `run[k][g]` (every run of one shape): the
 /// run-averaged curves the forgetting metrics are taken on, and how far each episode's mean may

@@ -2,10 +2,10 @@
 //! metrics (PD, DFM, MFM) of score curves, and the continual-learning metrics of the
 //! layer-end score matrix.
 
-pub mod continual;
+pub(crate) mod continual;
 pub mod events;
 pub mod forgetting;
-pub mod pairs;
+pub(crate) mod pairs;
 pub mod stats;
 
 pub use continual::{ContinualMetrics, continual_metrics};

@@ -45,9 +45,9 @@ pub fn compare(from: &PolicySnapshot, to: &PolicySnapshot) -> PairCounts {
 #[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Reversions {
     pub total: u64,
-    pub per_agent: Vec<u64>,
+    pub(crate) per_agent: Vec<u64>,
     /// By the layer whose pair came back.
-    pub per_layer: Vec<u64>,
+    pub(crate) per_layer: Vec<u64>,
 }
 
 /// The reversion rule, the one every count and every mark uses: action `a` (a member of a pair's

@@ -7,11 +7,11 @@ mod builtin;
 pub mod import;
 mod load;
 mod lotz;
-pub mod profile;
+pub(crate) mod profile;
 mod read;
 mod registry;
 mod set;
-pub mod spec;
+pub(crate) mod spec;
 mod uav;
 mod validate;
 
@@ -88,7 +88,7 @@ pub struct EaConfig {
     pub mutation_rate: f64,
     /// How a mutation redraws the action.
     #[serde(default)]
-    pub mutation_draw: MutationDraw,
+    pub(crate) mutation_draw: MutationDraw,
     /// Accept an offspring that only ties its parent.
     #[serde(default)]
     pub accept_ties: bool,
@@ -288,7 +288,7 @@ impl Overrides {
 
 impl<D> Scenario<D> {
     /// The same scenario with its domain's part turned into another form.
-    pub fn map_domain<E>(self, f: impl FnOnce(D) -> E) -> Scenario<E> {
+    pub(crate) fn map_domain<E>(self, f: impl FnOnce(D) -> E) -> Scenario<E> {
         Scenario {
             name: self.name,
             description: self.description,

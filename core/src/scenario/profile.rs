@@ -23,7 +23,7 @@ crate::named!(Profile, "profile", Profile::Paper => "paper", Profile::Compat2014
 /// How subtasks other than the layer's are measured with Q-learning.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
-pub enum Evaluation {
+pub(crate) enum Evaluation {
     /// Greedy, with the table frozen.
     Frozen,
     /// Greedy, on a throw-away copy that keeps learning during the episode (the reference).
@@ -33,7 +33,7 @@ pub enum Evaluation {
 /// What CLL does with Q-learning.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
-pub enum QCll {
+pub(crate) enum QCll {
     /// Average Q-values from long-term memory before the final layer, and explore from it.
     AverageAndSample,
     /// Average only (the reference: its long-term-memory sampling is unreachable).
@@ -43,7 +43,7 @@ pub enum QCll {
 /// How pairs of Q-learning policies are read for pair statistics.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
-pub enum PairStats {
+pub(crate) enum PairStats {
     /// The arg-max set of the stored values.
     Raw,
     /// The arg-max set after one greedy-visit update of the row (the reference's reading).
@@ -55,19 +55,19 @@ pub enum PairStats {
 #[serde(deny_unknown_fields)]
 pub struct OptionChoices {
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub scan: Option<ScanRule>,
+    pub(crate) scan: Option<ScanRule>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub exploit_test: Option<ExploitTest>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub q_update: Option<QUpdate>,
+    pub(crate) q_update: Option<QUpdate>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub evaluation: Option<Evaluation>,
+    pub(crate) evaluation: Option<Evaluation>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub q_cll: Option<QCll>,
+    pub(crate) q_cll: Option<QCll>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub pair_stats: Option<PairStats>,
+    pub(crate) pair_stats: Option<PairStats>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub uav_identity: Option<UavIdentity>,
+    pub(crate) uav_identity: Option<UavIdentity>,
 }
 
 /// Options in force for a run.
@@ -76,9 +76,9 @@ pub struct Options {
     pub scan: ScanRule,
     pub exploit_test: ExploitTest,
     pub q_update: QUpdate,
-    pub evaluation: Evaluation,
-    pub q_cll: QCll,
-    pub pair_stats: PairStats,
+    pub(crate) evaluation: Evaluation,
+    pub(crate) q_cll: QCll,
+    pub(crate) pair_stats: PairStats,
     /// Records written before this option had every UAV distinct.
     #[serde(default)]
     pub uav_identity: UavIdentity,
@@ -110,7 +110,7 @@ impl Options {
     }
 
     /// The profile's defaults with a scenario's own choices on top.
-    pub fn resolve(profile: Profile, choices: &OptionChoices) -> Self {
+    pub(crate) fn resolve(profile: Profile, choices: &OptionChoices) -> Self {
         let d = Self::of(profile);
         Self {
             scan: choices.scan.unwrap_or(d.scan),

@@ -33,7 +33,7 @@ impl Registry {
     }
 
     /// This registry with an erased `spec` added (in place of a domain of the same kind).
-    pub fn with_spec(mut self, spec: Arc<dyn DomainSpec>) -> Self {
+    pub(crate) fn with_spec(mut self, spec: Arc<dyn DomainSpec>) -> Self {
         match self.domains.iter().position(|d| d.kind() == spec.kind()) {
             Some(i) => self.domains[i] = spec,
             None => self.domains.push(spec),
@@ -42,7 +42,7 @@ impl Registry {
     }
 
     /// The domain of that kind.
-    pub fn domain(&self, kind: &str) -> Option<&Arc<dyn DomainSpec>> {
+    pub(crate) fn domain(&self, kind: &str) -> Option<&Arc<dyn DomainSpec>> {
         self.domains.iter().find(|d| d.kind() == kind)
     }
 

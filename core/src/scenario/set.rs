@@ -74,7 +74,7 @@ impl From<Setting> for String {
 }
 
 /// How error messages name a scenario with settings applied.
-pub fn label_with(label: &str, settings: &[Setting]) -> String {
+pub(crate) fn label_with(label: &str, settings: &[Setting]) -> String {
     if settings.is_empty() {
         return label.to_string();
     }
@@ -84,7 +84,7 @@ pub fn label_with(label: &str, settings: &[Setting]) -> String {
 
 /// The scenario with every setting written into it, in order, read again as a file is (not yet
 /// validated); `file` names it in errors.
-pub fn apply(
+pub(crate) fn apply(
     scenario: &Scenario,
     settings: &[Setting],
     file: &str,

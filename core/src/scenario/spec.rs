@@ -33,10 +33,10 @@ pub struct Cost {
 /// Work done once per run, before the first episode.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct SetupCost {
-    pub cells: u64,
-    pub depots: u64,
+    pub(crate) cells: u64,
+    pub(crate) depots: u64,
     /// The field errors name (`domain.uav.depots`).
-    pub field: &'static str,
+    pub(crate) field: &'static str,
 }
 
 /// A domain, as its author writes it: the typed side.
@@ -163,7 +163,7 @@ impl DomainConfig {
     }
 
     /// A config already erased, with its domain.
-    pub fn of(spec: Arc<dyn DomainSpec>, config: Arc<dyn ConfigValue>) -> Self {
+    pub(crate) fn of(spec: Arc<dyn DomainSpec>, config: Arc<dyn ConfigValue>) -> Self {
         Self { spec, config }
     }
 
@@ -172,11 +172,11 @@ impl DomainConfig {
         self.spec.kind()
     }
 
-    pub fn spec(&self) -> &Arc<dyn DomainSpec> {
+    pub(crate) fn spec(&self) -> &Arc<dyn DomainSpec> {
         &self.spec
     }
 
-    pub fn config(&self) -> &dyn ConfigValue {
+    pub(crate) fn config(&self) -> &dyn ConfigValue {
         &*self.config
     }
 
@@ -226,6 +226,6 @@ impl<T: Serialize + Debug + PartialEq + Send + Sync + 'static> ConfigValue for T
 erased_serde::serialize_trait_object!(ConfigValue);
 
 /// The config of `S` inside an erased one.
-pub fn config_of<S: Spec>(config: &dyn ConfigValue) -> Option<&S::Config> {
+pub(crate) fn config_of<S: Spec>(config: &dyn ConfigValue) -> Option<&S::Config> {
     config.as_any().downcast_ref::<S::Config>()
 }

@@ -31,18 +31,13 @@ impl ValidScenario {
     }
 
     /// The scenario as the user named it; outputs record it.
-    pub fn source(&self) -> &str {
+    pub(crate) fn source(&self) -> &str {
         &self.source
     }
 
     /// How messages name the scenario (`builtin:NAME` or the path).
     pub fn label(&self) -> String {
         self.registry.label_of(&self.source)
-    }
-
-    /// The domains the scenario was read with.
-    pub fn registry(&self) -> &Registry {
-        &self.registry
     }
 
     /// The choices applied over the file's own (the seed of a batch's run apart).
@@ -56,7 +51,7 @@ impl ValidScenario {
     }
 
     /// Each layer's subtask, in training order.
-    pub fn layer_subtasks(&self) -> &[SubtaskId] {
+    pub(crate) fn layer_subtasks(&self) -> &[SubtaskId] {
         &self.layer_subtasks
     }
 

@@ -9,20 +9,20 @@ use crate::fsio::{self, Replace};
 
 /// What `cll atlas` is asked for.
 #[derive(Clone, Debug)]
-pub struct AtlasOptions {
+pub(crate) struct AtlasOptions {
     /// Batch files of one condition.
-    pub files: Vec<String>,
-    pub request: super::Request,
-    pub format: ExplainFormat,
+    pub(crate) files: Vec<String>,
+    pub(crate) request: super::Request,
+    pub(crate) format: ExplainFormat,
     /// The SVG to draw the atlas into.
-    pub figure: Option<String>,
-    pub replace: Replace,
+    pub(crate) figure: Option<String>,
+    pub(crate) replace: Replace,
     /// Keep the first of records that hold the same run twice.
-    pub dedupe: bool,
+    pub(crate) dedupe: bool,
 }
 
 /// Writes the atlas to `out`; warnings and progress go to stderr.
-pub fn atlas_command(options: &AtlasOptions, out: &mut dyn std::io::Write) -> Result<()> {
+pub(crate) fn atlas_command(options: &AtlasOptions, out: &mut dyn std::io::Write) -> Result<()> {
     let (records, warnings) =
         crate::experiment::record::read_records_within(&options.files, options.dedupe, &options.request.limits)?;
     for warning in warnings {

@@ -6,24 +6,24 @@ use super::{Atlas, AtlasState, RunSource};
 use crate::text::{clean, count, shell_word};
 
 /// The command that opens `source` in the lab at `event`, explained at `at`.
-pub fn open_command(source: &RunSource, event: usize, at: crate::experiment::explain::At) -> String {
+pub(crate) fn open_command(source: &RunSource, event: usize, at: crate::experiment::explain::At) -> String {
     format!("cll tui --from {} --line {} --event {event} --at {at}", shell_word(&source.file), source.line)
 }
 
 /// `depot×4, unvisit×1` (with `separator` between): counts, largest first.
-pub fn counted(counts: &BTreeMap<String, u64>, separator: &str) -> String {
+pub(crate) fn counted(counts: &BTreeMap<String, u64>, separator: &str) -> String {
     let mut items: Vec<(&String, &u64)> = counts.iter().collect();
     items.sort_by(|a, b| b.1.cmp(a.1).then(a.0.cmp(b.0)));
     items.iter().map(|(k, n)| format!("{}×{n}", clean(k))).collect::<Vec<_>>().join(separator)
 }
 
 /// A CLL count, `–` under LL.
-pub fn optional(n: Option<u64>) -> String {
+pub(crate) fn optional(n: Option<u64>) -> String {
     n.map_or_else(|| "–".into(), |n| n.to_string())
 }
 
 impl Atlas {
-    pub fn to_markdown(&self) -> String {
+    pub(crate) fn to_markdown(&self) -> String {
         let layer = self.layer.map_or_else(|| "every layer".to_string(), |l| format!("layer {l}"));
         let mut out = format!(
             "# Forgetting atlas: {}, {layer}, explained at the {}\n\n{} · {} · {} · {} · {}, {} explained.\n\n",

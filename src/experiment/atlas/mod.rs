@@ -7,9 +7,9 @@
 
 mod checks;
 mod command;
-pub use command::{AtlasOptions, atlas_command};
+pub(crate) use command::{AtlasOptions, atlas_command};
 mod markdown;
-pub use markdown::{counted, open_command, optional};
+pub(crate) use markdown::{counted, open_command, optional};
 mod run;
 mod svg;
 
@@ -19,9 +19,9 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 use serde::Serialize;
 
-pub use run::RunSource;
+pub(crate) use run::RunSource;
 use run::Selection;
-pub use svg::figure;
+pub(crate) use svg::figure;
 
 use crate::error::{Error, Result};
 use crate::experiment::explain::At;
@@ -30,7 +30,7 @@ use crate::lab::Lab;
 use crate::scenario::{LearnerKind, MemoryKind, Profile};
 
 /// Schema id of `cll atlas --format json`.
-pub const ATLAS_SCHEMA: &str = "cll-atlas/1";
+pub(crate) const ATLAS_SCHEMA: &str = "cll-atlas/1";
 
 /// What `cll atlas` is asked for.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -54,8 +54,8 @@ pub struct Strongest {
     pub source: RunSource,
     /// The event (1-based, among the run's) and the agent whose pair it was.
     pub event: usize,
-    pub agent: String,
-    pub restored_alone: f64,
+    pub(crate) agent: String,
+    pub(crate) restored_alone: f64,
 }
 
 /// One state some selected event names.
@@ -66,41 +66,41 @@ pub struct AtlasState {
     /// Runs in which an event names the state (any agent).
     pub runs: u64,
     /// Per agent (by name), the runs in which an event names its pair in the state.
-    pub agents: BTreeMap<String, u64>,
+    pub(crate) agents: BTreeMap<String, u64>,
     /// Runs in which the state is in an event's smallest restoring set.
-    pub in_restoring_set: u64,
+    pub(crate) in_restoring_set: u64,
     /// The mean, over every named pair (an event's agent), of the share of the drop restoring
     /// it alone gives back.
-    pub mean_restored_alone: f64,
+    pub(crate) mean_restored_alone: f64,
     /// Runs in which a named pair had this action at the reference moment, and at the drop.
-    pub before: BTreeMap<String, u64>,
-    pub after: BTreeMap<String, u64>,
+    pub(crate) before: BTreeMap<String, u64>,
+    pub(crate) after: BTreeMap<String, u64>,
     /// CLL only (`null` under LL): runs in which a named pair's action before the drop was in
     /// long-term memory, was drawn from it after the drop, and was back at the run's end.
-    pub in_ltm: Option<u64>,
-    pub reintroduced: Option<u64>,
-    pub recovered: Option<u64>,
+    pub(crate) in_ltm: Option<u64>,
+    pub(crate) reintroduced: Option<u64>,
+    pub(crate) recovered: Option<u64>,
     pub strongest: Strongest,
     /// The runs (indices into the atlas' `run_list`) in which an event names the state.
-    pub in_runs: Vec<usize>,
+    pub(crate) in_runs: Vec<usize>,
     /// Per run of `in_runs`, the largest share restoring the state alone gave back.
     #[serde(skip)]
-    pub shares: Vec<f64>,
+    pub(crate) shares: Vec<f64>,
 }
 
 /// One run of the atlas: where it is, and the pairs its selected events name.
 #[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct RunSummary {
+pub(crate) struct RunSummary {
     #[serde(flatten)]
-    pub source: RunSource,
-    pub events: usize,
+    pub(crate) source: RunSource,
+    pub(crate) events: usize,
     /// Pairs named (an event's agent and state; a pair two events name counts twice).
-    pub pairs: usize,
+    pub(crate) pairs: usize,
     /// CLL only: of those, the pairs whose lost action was in long-term memory, was drawn from
     /// it after the drop, and was back at the run's end.
-    pub in_ltm: Option<usize>,
-    pub reintroduced: Option<usize>,
-    pub recovered: Option<usize>,
+    pub(crate) in_ltm: Option<usize>,
+    pub(crate) reintroduced: Option<usize>,
+    pub(crate) recovered: Option<usize>,
 }
 
 impl RunSummary {
@@ -121,41 +121,41 @@ impl RunSummary {
 
 /// A state the subtask's evaluation visits and no selected event names.
 #[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct NeverChanged {
-    pub state: u16,
-    pub state_label: String,
+pub(crate) struct NeverChanged {
+    pub(crate) state: u16,
+    pub(crate) state_label: String,
     /// Runs in which the subtask's evaluation visits it.
-    pub runs: u64,
+    pub(crate) runs: u64,
 }
 
 /// The JSON object of `cll atlas` (schema `cll-atlas/1`).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Atlas {
-    pub schema: &'static str,
-    pub version: &'static str,
-    pub scenario: String,
-    pub scenario_hash: String,
-    pub learner: LearnerKind,
-    pub memory: MemoryKind,
-    pub profile: Profile,
+    pub(crate) schema: &'static str,
+    pub(crate) version: &'static str,
+    pub(crate) scenario: String,
+    pub(crate) scenario_hash: String,
+    pub(crate) learner: LearnerKind,
+    pub(crate) memory: MemoryKind,
+    pub(crate) profile: Profile,
     pub runs: usize,
     /// Selected events explained, over every run.
-    pub events: usize,
-    pub subtask: String,
-    pub layer: Option<usize>,
-    pub at: At,
+    pub(crate) events: usize,
+    pub(crate) subtask: String,
+    pub(crate) layer: Option<usize>,
+    pub(crate) at: At,
     /// Every run, in the order of the files and their lines, with its seed and what its
     /// events named.
-    pub run_list: Vec<RunSummary>,
+    pub(crate) run_list: Vec<RunSummary>,
     pub states: Vec<AtlasState>,
-    pub never_changed: Vec<NeverChanged>,
+    pub(crate) never_changed: Vec<NeverChanged>,
 }
 
 /// Progress after each run: (runs done, runs, agent-steps so far, seconds).
 pub type Progress<'a> = dyn FnMut(u64, u64, u64, f64) + 'a;
 
 /// The atlas of a batch's runs ([`record::read_records`] reads them from its files).
-pub fn build(records: &[Sourced], request: &Request, progress: &mut Progress<'_>) -> Result<Atlas> {
+pub(crate) fn build(records: &[Sourced], request: &Request, progress: &mut Progress<'_>) -> Result<Atlas> {
     prepare(records, request)?.build(progress, &AtomicBool::new(false))
 }
 
@@ -206,14 +206,14 @@ pub fn prepare(records: &[Sourced], request: &Request) -> Result<Prepared> {
 /// What an atlas is of, known before it is built.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Heading {
-    pub scenario: String,
-    pub learner: LearnerKind,
-    pub memory: MemoryKind,
-    pub profile: Profile,
-    pub runs: usize,
-    pub subtask: String,
-    pub layer: Option<usize>,
-    pub at: At,
+    pub(crate) scenario: String,
+    pub(crate) learner: LearnerKind,
+    pub(crate) memory: MemoryKind,
+    pub(crate) profile: Profile,
+    pub(crate) runs: usize,
+    pub(crate) subtask: String,
+    pub(crate) layer: Option<usize>,
+    pub(crate) at: At,
 }
 
 /// Records checked by [`prepare`], ready for [`Prepared::build`].
@@ -226,7 +226,7 @@ pub struct Prepared {
     scenario_hash: String,
     threads: Option<usize>,
     /// The limits the records were checked under (a run the lab opens is read under them).
-    pub limits: crate::limits::Limits,
+    pub(crate) limits: crate::limits::Limits,
 }
 
 impl Prepared {

@@ -17,9 +17,9 @@ use crate::scenario::MemoryKind;
 /// (1-based) and the moment explained.
 #[derive(Clone, Debug, PartialEq)]
 pub(super) struct Selection {
-    pub subtask: usize,
-    pub layer: Option<usize>,
-    pub at: crate::experiment::explain::At,
+    pub(crate) subtask: usize,
+    pub(crate) layer: Option<usize>,
+    pub(crate) at: crate::experiment::explain::At,
 }
 
 /// A run of a batch file, as the atlas names it (and `cll tui --from FILE --line L` opens it).
@@ -36,42 +36,42 @@ pub struct RunSource {
 #[derive(Clone, Debug, PartialEq)]
 pub(super) struct NamedPair {
     /// 1-based, among all the run's events (as `cll explain --event` counts them).
-    pub event: usize,
-    pub agent: usize,
-    pub state: u16,
-    pub before: Option<String>,
-    pub after: Option<String>,
-    pub in_restoring_set: bool,
+    pub(crate) event: usize,
+    pub(crate) agent: usize,
+    pub(crate) state: u16,
+    pub(crate) before: Option<String>,
+    pub(crate) after: Option<String>,
+    pub(crate) in_restoring_set: bool,
     /// What restoring the pair alone gives back, as a share of the drop.
-    pub restored_alone: f64,
+    pub(crate) restored_alone: f64,
     /// CLL only: the action it had before the drop is in long-term memory (stored by a layer
     /// before the final one); after the explained moment an episode drew the state's action from
     /// long-term memory while it held that action; the pair has its reference value at the end.
-    pub long_term: Option<LongTermFate>,
+    pub(crate) long_term: Option<LongTermFate>,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(super) struct LongTermFate {
-    pub in_ltm: bool,
-    pub reintroduced: bool,
-    pub recovered: bool,
+    pub(crate) in_ltm: bool,
+    pub(crate) reintroduced: bool,
+    pub(crate) recovered: bool,
 }
 
 /// What one run gives the atlas.
 #[derive(Clone, Debug, PartialEq)]
 pub(super) struct RunFindings {
-    pub source: RunSource,
+    pub(crate) source: RunSource,
     /// Selected events explained.
-    pub events: usize,
-    pub named: Vec<NamedPair>,
+    pub(crate) events: usize,
+    pub(crate) named: Vec<NamedPair>,
     /// States the subtask's evaluation visits (any agent) at the moments it is learned: each
     /// selected event's reference, or, in a run without one, the end of the selected layer (the
     /// run's end when no layer is selected).
-    pub visited: BTreeSet<u16>,
+    pub(crate) visited: BTreeSet<u16>,
     /// Agent-steps the run took (for the progress line).
-    pub agent_steps: u64,
+    pub(crate) agent_steps: u64,
     /// The run has a long-term memory (CLL).
-    pub cll: bool,
+    pub(crate) cll: bool,
 }
 
 /// Runs the record's scenario to its end and explains its selected events.

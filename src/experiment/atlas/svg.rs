@@ -28,7 +28,7 @@ fn color(share: f64) -> RGBColor {
 }
 
 /// The SVG text of `atlas`'s figure.
-pub fn figure(atlas: &Atlas) -> Result<String> {
+pub(crate) fn figure(atlas: &Atlas) -> Result<String> {
     let rows = atlas.states.len().min(MAX_ROWS);
     let runs = atlas.runs.clamp(1, MAX_COLUMNS);
     let cell_width = (640 / runs as u32).clamp(1, 24);

@@ -9,7 +9,7 @@ use crate::fsio::{self, Replace};
 use crate::scenario::Profile;
 
 /// `cll check policies`: the hand policies' table, then its verdict.
-pub fn policies_command(episodes: u64, seed: u64, out: &mut dyn std::io::Write) -> Result<()> {
+pub(crate) fn policies_command(episodes: u64, seed: u64, out: &mut dyn std::io::Write) -> Result<()> {
     let rows = super::check_policies(episodes, seed)?;
     fsio::write_out(out, &super::comparisons_to_text(&rows, super::POLICY_BOUND))?;
     super::policies_verdict(&rows)
@@ -17,17 +17,17 @@ pub fn policies_command(episodes: u64, seed: u64, out: &mut dyn std::io::Write) 
 
 /// What `cll check reference` is asked for.
 #[derive(Clone, Debug)]
-pub struct ReferenceOptions {
-    pub runs: u64,
-    pub episodes: u64,
-    pub profile: Profile,
+pub(crate) struct ReferenceOptions {
+    pub(crate) runs: u64,
+    pub(crate) episodes: u64,
+    pub(crate) profile: Profile,
     /// The folder of the authors' XML configs (the built-in stands in without it).
-    pub configs: Option<String>,
-    pub seed: u64,
+    pub(crate) configs: Option<String>,
+    pub(crate) seed: u64,
 }
 
 /// `cll check reference`: the comparison with the reference, then its verdict.
-pub fn reference_command(options: &ReferenceOptions, out: &mut dyn std::io::Write) -> Result<()> {
+pub(crate) fn reference_command(options: &ReferenceOptions, out: &mut dyn std::io::Write) -> Result<()> {
     let result = super::check_reference(
         options.runs,
         options.episodes,
@@ -41,17 +41,17 @@ pub fn reference_command(options: &ReferenceOptions, out: &mut dyn std::io::Writ
 
 /// What `cll check forgetting` is asked for.
 #[derive(Clone, Debug)]
-pub struct ForgettingOptions {
+pub(crate) struct ForgettingOptions {
     /// The table of per-episode averages.
-    pub file: String,
+    pub(crate) file: String,
     /// The CSV for every metric's per-episode series.
-    pub series: Option<String>,
-    pub replace: Replace,
-    pub format: Format,
+    pub(crate) series: Option<String>,
+    pub(crate) replace: Replace,
+    pub(crate) format: Format,
 }
 
 /// `cll check forgetting`: the metrics of the table, its series written if asked for.
-pub fn forgetting_command(options: &ForgettingOptions, out: &mut dyn std::io::Write) -> Result<()> {
+pub(crate) fn forgetting_command(options: &ForgettingOptions, out: &mut dyn std::io::Write) -> Result<()> {
     if let Some(path) = &options.series {
         fsio::not_an_input(&[Path::new(path)], &[Path::new(&options.file)])?;
     }

@@ -13,14 +13,14 @@ use crate::metrics::{ForgettingSummary, METRIC_NAMES, forgetting_rows};
 
 /// The forgetting metrics of a table of per-episode averages.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
-pub struct ForgettingCheck {
-    pub layers: Vec<String>,
-    pub rows: usize,
+pub(crate) struct ForgettingCheck {
+    pub(crate) layers: Vec<String>,
+    pub(crate) rows: usize,
     /// Mean and population SD over the rows of every series.
-    pub summary: ForgettingSummary,
+    pub(crate) summary: ForgettingSummary,
 }
 
-pub fn forgetting_of(averages: &Averages) -> ForgettingCheck {
+pub(crate) fn forgetting_of(averages: &Averages) -> ForgettingCheck {
     ForgettingCheck {
         layers: averages.layers.clone(),
         rows: averages.rows(),
@@ -31,7 +31,7 @@ pub fn forgetting_of(averages: &Averages) -> ForgettingCheck {
 impl ForgettingCheck {
     /// Writes the per-row series of every metric as CSV, indexed like the table they came from,
     /// a row at a time; the file appears whole or not at all.
-    pub fn write_series(&self, table: &Averages, path: &Path, replace: crate::fsio::Replace) -> Result<()> {
+    pub(crate) fn write_series(&self, table: &Averages, path: &Path, replace: crate::fsio::Replace) -> Result<()> {
         let file = path.display().to_string();
         let io = |e: std::io::Error| Error::io(&file)(e);
         let mut out = csv::Writer::from_writer(std::io::BufWriter::new(crate::fsio::create(path, replace)?));
@@ -48,7 +48,7 @@ impl ForgettingCheck {
     }
 
     /// One line per metric, in full precision (the reference prints full doubles).
-    pub fn to_text(&self, file: &str) -> String {
+    pub(crate) fn to_text(&self, file: &str) -> String {
         let mut out = format!(
             "{}: {} layers ({}), {} rows\n{:<9} {:>24} {:>24}\n",
             crate::text::clean(file),

@@ -16,8 +16,10 @@ mod reference;
 
 use crate::metrics::MeanSd;
 
-pub use command::{ForgettingOptions, ReferenceOptions, forgetting_command, policies_command, reference_command};
-pub use forgetting::{ForgettingCheck, forgetting_of};
+pub(crate) use command::{
+    ForgettingOptions, ReferenceOptions, forgetting_command, policies_command, reference_command,
+};
+pub(crate) use forgetting::forgetting_of;
 pub use policies::{POLICY_BOUND, check_policies, hand_policies, policies_verdict};
 pub use reference::{ForgettingComparison, REFERENCE_BOUND, ReferenceCheck, check_reference, forgetting_to_text};
 
@@ -34,7 +36,7 @@ pub struct Comparison {
 
 /// z of the difference of two means with population SDs over `n1` and `n2` samples; a
 /// difference between two constant samples is infinite, no difference is 0.
-pub fn two_sample_z(a: MeanSd, n1: f64, b: MeanSd, n2: f64) -> f64 {
+pub(crate) fn two_sample_z(a: MeanSd, n1: f64, b: MeanSd, n2: f64) -> f64 {
     let se = (a.sd * a.sd / n1 + b.sd * b.sd / n2).sqrt();
     let diff = a.mean - b.mean;
     // Constant samples can show a rounding-sized SD; below 1e-9 it is no spread at all.
@@ -49,7 +51,7 @@ pub fn two_sample_z(a: MeanSd, n1: f64, b: MeanSd, n2: f64) -> f64 {
 }
 
 /// A comparison table as text, with the largest |z|.
-pub fn comparisons_to_text(rows: &[Comparison], bound: f64) -> String {
+pub(crate) fn comparisons_to_text(rows: &[Comparison], bound: f64) -> String {
     let mut out = format!(
         "{:<14} {:<8} {:<15} {:>17} {:>17} {:>8}\n",
         "condition", "row", "subtask", "ours mean (sd)", "reference", "z"

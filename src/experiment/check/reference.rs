@@ -146,7 +146,7 @@ pub struct ForgettingComparison {
     /// z of ours against it, taking the reference's standard error to be ours.
     pub z: Option<f64>,
     /// Everything the reference printed at 8 runs (§13.2), for orientation.
-    pub printed_8_runs: ForgettingSummary,
+    pub(crate) printed_8_runs: ForgettingSummary,
 }
 
 fn compare_forgetting(reference: &ReferenceCondition, curves: &[Vec<Vec<f64>>], seed: u64) -> ForgettingComparison {
@@ -268,7 +268,7 @@ pub fn check_reference(
 
 impl ReferenceCheck {
     /// The whole check as text: every cell, the forgetting metrics, the refuel collapse.
-    pub fn to_text(&self, profile: Profile) -> String {
+    pub(crate) fn to_text(&self, profile: Profile) -> String {
         let mut text = comparisons_to_text(&self.rows, REFERENCE_BOUND);
         text.push_str(&forgetting_to_text(&self.forgetting));
         for (name, zero) in &self.ql_refuel_zero_after_takeoff {
@@ -283,7 +283,7 @@ impl ReferenceCheck {
     /// The verdict: under `compat-2014` every layer-end mean and MFM Even within
     /// [`REFERENCE_BOUND`], and Q-learning's refuel 0 after the take-off layer; under `paper` a
     /// finding, always passed.
-    pub fn verdict(&self, profile: Profile) -> Result<()> {
+    pub(crate) fn verdict(&self, profile: Profile) -> Result<()> {
         if profile != Profile::Compat2014 {
             return Ok(());
         }

@@ -42,7 +42,7 @@ impl Visits {
     }
 
     /// Every state some agent decided in.
-    pub fn states(&self) -> impl Iterator<Item = u16> + '_ {
+    pub(crate) fn states(&self) -> impl Iterator<Item = u16> + '_ {
         self.0
             .iter()
             .flat_map(|row| row.iter().enumerate().filter(|(_, n)| **n > 0).filter_map(|(s, _)| u16::try_from(s).ok()))

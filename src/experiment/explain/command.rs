@@ -13,16 +13,16 @@ use crate::scenario::Overrides;
 #[derive(Clone, Debug)]
 pub struct ExplainOptions {
     /// The scenario to run, with `overrides`.
-    pub scenario: Option<String>,
-    pub overrides: Overrides,
+    pub(crate) scenario: Option<String>,
+    pub(crate) overrides: Overrides,
     /// A batch file whose run (`run`, or the record on `line`) is explained instead.
-    pub from: Option<String>,
-    pub run: Option<u64>,
-    pub line: Option<u64>,
-    pub request: super::Request,
+    pub(crate) from: Option<String>,
+    pub(crate) run: Option<u64>,
+    pub(crate) line: Option<u64>,
+    pub(crate) request: super::Request,
     /// A pair's history instead of events: the agent and the state's id or words.
-    pub pair: Option<(String, String)>,
-    pub format: ExplainFormat,
+    pub(crate) pair: Option<(String, String)>,
+    pub(crate) format: ExplainFormat,
 }
 
 /// Runs the lab the options name, explains it and writes the explanation to `out`.

@@ -24,7 +24,7 @@ pub struct PairChange {
     pub cause: Cause,
     /// Every subtask's recorded score after that episode, by id, in the domain's order.
     #[serde(serialize_with = "in_order")]
-    pub scores: Vec<(String, f64)>,
+    pub(crate) scores: Vec<(String, f64)>,
 }
 
 /// Scores as a JSON object whose keys keep the domain's order.
@@ -41,28 +41,28 @@ fn in_order<S: serde::Serializer>(scores: &[(String, f64)], serializer: S) -> Re
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct LayerEndValue {
     /// 1-based.
-    pub layer: usize,
+    pub(crate) layer: usize,
     pub action: Option<String>,
 }
 
 /// One long-term memory entry for the pair's state.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct LongTermValue {
-    pub action: String,
+    pub(crate) action: String,
     /// The layer (1-based) that stored it.
-    pub layer: usize,
+    pub(crate) layer: usize,
 }
 
 /// Which pair, and where it stood at the layer ends and in long-term memory.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Pair {
-    pub agent: usize,
-    pub agent_name: String,
-    pub state: u16,
-    pub state_label: String,
+    pub(crate) agent: usize,
+    pub(crate) agent_name: String,
+    pub(crate) state: u16,
+    pub(crate) state_label: String,
     pub layer_ends: Vec<LayerEndValue>,
     /// Long-term memory's entries for the state at the moment explained.
-    pub long_term: Vec<LongTermValue>,
+    pub(crate) long_term: Vec<LongTermValue>,
 }
 
 /// Every change of one agent's pair in one state.
@@ -146,12 +146,12 @@ impl HistoryReplay {
     }
 
     /// Which pair it is, with its layer ends and long-term memory.
-    pub fn pair(&self) -> &Pair {
+    pub(crate) fn pair(&self) -> &Pair {
         &self.pair
     }
 
     /// Episodes replayed, of those to replay.
-    pub fn progress(&self) -> Progress {
+    pub(crate) fn progress(&self) -> Progress {
         Progress { done: self.replay.moment().episode, total: self.end.episode }
     }
 

@@ -27,7 +27,7 @@ use crate::memory::ActionMask;
 use crate::metrics::events::Point;
 
 /// Schema id of `cll explain --format json`.
-pub const EXPLAIN_SCHEMA: &str = "cll-explain/1";
+pub(crate) const EXPLAIN_SCHEMA: &str = "cll-explain/1";
 
 /// Why a pair changed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize)]
@@ -82,9 +82,9 @@ impl Cause {
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct ChangedPair {
     pub agent: usize,
-    pub agent_name: String,
+    pub(crate) agent_name: String,
     pub state: u16,
-    pub state_label: String,
+    pub(crate) state_label: String,
     /// The action (or tied greedy actions, `a|b`) at the reference moment, and at the drop;
     /// `None` where the policy held no action for the state.
     pub before: Option<String>,
@@ -96,8 +96,8 @@ pub struct ChangedPair {
     pub at_layer_start: Option<usize>,
     pub cause: Option<Cause>,
     /// Decisions in the state during the dropped subtask's evaluation at each moment.
-    pub visits_reference: u32,
-    pub visits_drop: u32,
+    pub(crate) visits_reference: u32,
+    pub(crate) visits_drop: u32,
     /// The drop's evaluation replayed with this pair alone restored.
     pub restored_score: f64,
 }
@@ -144,14 +144,14 @@ pub struct ExplainedEvent {
     pub index: usize,
     pub subtask: String,
     /// 1-based layer during which the drop happened.
-    pub layer: usize,
+    pub(crate) layer: usize,
     pub reference: Point,
     /// How the reference score was measured.
     pub reference_measured_by: Measured,
     pub drop: Point,
-    pub lowest: Point,
+    pub(crate) lowest: Point,
     /// The moment the pairs below are compared at (`drop` or `lowest`).
-    pub explained_at: At,
+    pub(crate) explained_at: At,
     /// Its curve row and recorded score.
     #[serde(skip)]
     pub explained: Point,
@@ -168,20 +168,20 @@ pub struct ExplainedEvent {
     pub restoring: Option<Restoring>,
     /// Scores are whole numbers (LO*TZ counts).
     #[serde(skip)]
-    pub integral: bool,
+    pub(crate) integral: bool,
 }
 
 /// The JSON object of `cll explain` (schema `cll-explain/1`).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Explanation {
     pub schema: &'static str,
-    pub version: &'static str,
+    pub(crate) version: &'static str,
     /// The scenario, seed, learner, memory and profile.
     #[serde(flatten)]
-    pub run: crate::experiment::RunHeader,
+    pub(crate) run: crate::experiment::RunHeader,
     /// Every forgetting event of the run, before any filter.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub events_in_run: Option<usize>,
+    pub(crate) events_in_run: Option<usize>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub events: Option<Vec<ExplainedEvent>>,
     /// With `--pair`: `pair` (the pair at the layer ends and in long-term memory) and `history`.
@@ -189,12 +189,12 @@ pub struct Explanation {
     pub history: Option<PairHistory>,
     /// The filters asked for, as the command line gives them (for "no event matches").
     #[serde(skip)]
-    pub filters: Vec<String>,
+    pub(crate) filters: Vec<String>,
 }
 
 impl Explanation {
     /// The header of an explanation of `lab`'s run.
-    pub fn of(lab: &Lab) -> Self {
+    pub(crate) fn of(lab: &Lab) -> Self {
         Self {
             schema: EXPLAIN_SCHEMA,
             version: env!("CARGO_PKG_VERSION"),
@@ -241,7 +241,7 @@ impl Request {
 
 /// A pair's value for narrow columns: one action, or the first tied one and how many more
 /// (`unvisit+6`); `·` for none.
-pub fn compact(actions: Option<&str>) -> String {
+pub(crate) fn compact(actions: Option<&str>) -> String {
     match actions {
         None => "·".into(),
         Some(text) => match text.split_once('|') {
@@ -254,7 +254,7 @@ pub fn compact(actions: Option<&str>) -> String {
 /// The states `text` may name for `--pair`: its id, or every state its words name as the lab
 /// shows them (any case, spaces as they come; a domain may give unreachable states the words
 /// of a reachable one). An id the domain does not have is left for [`explain`] to refuse.
-pub fn states_named(lab: &Lab, text: &str) -> crate::error::Result<Vec<u16>> {
+pub(crate) fn states_named(lab: &Lab, text: &str) -> crate::error::Result<Vec<u16>> {
     if let Ok(id) = text.trim().parse::<u16>() {
         return Ok(vec![id]);
     }
@@ -288,7 +288,7 @@ pub fn states_named(lab: &Lab, text: &str) -> crate::error::Result<Vec<u16>> {
 
 /// Of the states `text` named ([`states_named`]), the one the run met: the only one, or the
 /// only one any agent's policy held at a layer end or holds now.
-pub fn state_met(lab: &Lab, text: &str, named: &[u16]) -> crate::error::Result<u16> {
+pub(crate) fn state_met(lab: &Lab, text: &str, named: &[u16]) -> crate::error::Result<u16> {
     if let [only] = named {
         return Ok(*only);
     }
@@ -319,7 +319,7 @@ pub fn state_met(lab: &Lab, text: &str, named: &[u16]) -> crate::error::Result<u
 /// Runs `lab` to its end and explains it; `pair` (agent, state id or words) asks for a pair's
 /// history. Words that name no state are refused before the run, those that name several
 /// states the run met after it.
-pub fn run_and_explain(
+pub(crate) fn run_and_explain(
     mut lab: Lab,
     mut request: Request,
     pair: Option<(String, String)>,

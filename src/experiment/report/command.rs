@@ -10,24 +10,24 @@ use crate::metrics::stats::BootstrapMethod;
 
 /// What `cll report` is asked for.
 #[derive(Clone, Debug)]
-pub struct ReportOptions {
+pub(crate) struct ReportOptions {
     /// Batch files, or sweep folders standing for theirs.
-    pub files: Vec<String>,
-    pub format: ReportFormat,
+    pub(crate) files: Vec<String>,
+    pub(crate) format: ReportFormat,
     /// The folder for SVG figures.
-    pub figures: Option<String>,
+    pub(crate) figures: Option<String>,
     /// The folder for run-averaged curve tables.
-    pub curves: Option<String>,
-    pub replace: Replace,
+    pub(crate) curves: Option<String>,
+    pub(crate) replace: Replace,
     /// Keep the first of records that hold the same run twice.
-    pub dedupe: bool,
-    pub bootstrap: BootstrapMethod,
+    pub(crate) dedupe: bool,
+    pub(crate) bootstrap: BootstrapMethod,
     /// Whether the output goes to a terminal: a CSV stays exact unless it does.
-    pub to_terminal: bool,
+    pub(crate) to_terminal: bool,
 }
 
 /// Writes the report to `out`; warnings go to stderr.
-pub fn report_command(options: &ReportOptions, out: &mut dyn std::io::Write) -> Result<()> {
+pub(crate) fn report_command(options: &ReportOptions, out: &mut dyn std::io::Write) -> Result<()> {
     let files = crate::experiment::sweep::expand_folders(&options.files)?;
     let (records, warnings) = super::read_records(&files, options.dedupe)?;
     for warning in warnings {

@@ -12,92 +12,92 @@ use super::tables::{Condition, ConditionReport, Design, Interval};
 use crate::metrics::stats::{self, BootstrapMethod};
 
 /// A measure's values of one condition, with its runs' seeds (in run order).
-pub struct Sample<'a> {
-    pub values: &'a [f64],
-    pub seeds: &'a [u64],
+pub(crate) struct Sample<'a> {
+    pub(crate) values: &'a [f64],
+    pub(crate) seeds: &'a [u64],
 }
 
 /// How the runs of two samples are compared.
-pub fn pairing_of(a: &Sample, b: &Sample) -> Pairing {
+pub(crate) fn pairing_of(a: &Sample, b: &Sample) -> Pairing {
     pair(a.seeds, a.values.len(), b.seeds, b.values.len())
 }
 
 /// The procedures a comparison may use, by the names the report prints.
-pub const PAIRED_T: &str = "paired t";
-pub const WILCOXON: &str = "Wilcoxon signed-rank";
-pub const WELCH_T: &str = "Welch t";
-pub const PAPER_Z: &str = "z-test as the paper computes it";
+pub(crate) const PAIRED_T: &str = "paired t";
+pub(crate) const WILCOXON: &str = "Wilcoxon signed-rank";
+pub(crate) const WELCH_T: &str = "Welch t";
+pub(crate) const PAPER_Z: &str = "z-test as the paper computes it";
 
 /// The two estimands printed as "P(a > b)".
-pub const PER_PAIR: &str = "P(a_i > b_i) + ½ P(a_i = b_i) over the pairs of one seed";
-pub const ALL_RUN_PAIRS: &str =
+pub(crate) const PER_PAIR: &str = "P(a_i > b_i) + ½ P(a_i = b_i) over the pairs of one seed";
+pub(crate) const ALL_RUN_PAIRS: &str =
     "P(a > b) + ½ P(a = b) over all n_a × n_b pairs of runs (rliable's probability of improvement)";
 
 /// One test of a comparison. Only the headline test is adjusted (over its Holm family); the
 /// others are unadjusted sensitivity checks, `p_holm` null.
 #[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct NamedTest {
-    pub test: &'static str,
-    pub statistic: f64,
+pub(crate) struct NamedTest {
+    pub(crate) test: &'static str,
+    pub(crate) statistic: f64,
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub df: Option<f64>,
-    pub p: f64,
-    pub p_holm: Option<f64>,
+    pub(crate) df: Option<f64>,
+    pub(crate) p: f64,
+    pub(crate) p_holm: Option<f64>,
     /// The test the report leads with: the paired t-test when paired, Welch's otherwise.
-    pub headline: bool,
+    pub(crate) headline: bool,
 }
 
 /// A standardised effect size with its 95 % bootstrap interval, resampled by the design.
 #[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct EffectSize {
+pub(crate) struct EffectSize {
     /// `d_z`, `d_av` (paired) or `hedges_g` (unpaired); docs/metrics.md.
-    pub name: &'static str,
-    pub value: Option<f64>,
-    pub interval_95: Option<Interval>,
+    pub(crate) name: &'static str,
+    pub(crate) value: Option<f64>,
+    pub(crate) interval_95: Option<Interval>,
     /// Why there is no value or no interval.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub no_interval_because: Option<String>,
+    pub(crate) no_interval_because: Option<String>,
 }
 
 /// A test of condition `a` against condition `b` on one measure.
 #[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct Comparison {
-    pub measure: String,
-    pub a: Condition,
-    pub b: Condition,
-    pub design: Design,
+pub(crate) struct Comparison {
+    pub(crate) measure: String,
+    pub(crate) a: Condition,
+    pub(crate) b: Condition,
+    pub(crate) design: Design,
     /// The design in words, with the runs pairing left out.
-    pub design_words: String,
+    pub(crate) design_words: String,
     /// Runs of each condition with the measure.
-    pub n_a: usize,
-    pub n_b: usize,
+    pub(crate) n_a: usize,
+    pub(crate) n_b: usize,
     /// Pairs compared (0 when unpaired); the paired statistics are over these.
-    pub n_pairs: usize,
+    pub(crate) n_pairs: usize,
     /// mean(a) − mean(b) over the values compared (the pairs, when paired).
-    pub mean_difference: f64,
-    pub mean_difference_95: Option<Interval>,
+    pub(crate) mean_difference: f64,
+    pub(crate) mean_difference_95: Option<Interval>,
     /// P(a > b) + ½ P(a = b) by `probability_of_improvement_estimand`.
-    pub probability_of_improvement: f64,
-    pub probability_of_improvement_over: &'static str,
-    pub probability_of_improvement_estimand: &'static str,
-    pub probability_of_improvement_95: Option<Interval>,
+    pub(crate) probability_of_improvement: f64,
+    pub(crate) probability_of_improvement_over: &'static str,
+    pub(crate) probability_of_improvement_estimand: &'static str,
+    pub(crate) probability_of_improvement_95: Option<Interval>,
     /// Pearson's r of the pairs, when paired: how much pairing removes.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub pair_correlation: Option<f64>,
-    pub effect_sizes: Vec<EffectSize>,
-    pub tests: Vec<NamedTest>,
+    pub(crate) pair_correlation: Option<f64>,
+    pub(crate) effect_sizes: Vec<EffectSize>,
+    pub(crate) tests: Vec<NamedTest>,
     /// Why the headline test could not be made.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub no_test_because: Option<String>,
+    pub(crate) no_test_because: Option<String>,
     /// The Holm family of the headline test (its scenario and learner) and its size.
-    pub holm_family: String,
-    pub holm_family_size: usize,
+    pub(crate) holm_family: String,
+    pub(crate) holm_family_size: usize,
     /// The comparison of the family with the same values, counted once.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub identical_to: Option<String>,
+    pub(crate) identical_to: Option<String>,
     /// Why an interval is absent, by its field.
     #[serde(skip_serializing_if = "NoInterval::is_empty")]
-    pub no_interval_because: NoInterval,
+    pub(crate) no_interval_because: NoInterval,
     /// The values compared (the pairs', when paired), to tell identical hypotheses.
     #[serde(skip)]
     pub(super) compared: (Vec<f64>, Vec<f64>),
@@ -105,16 +105,16 @@ pub struct Comparison {
 
 impl Comparison {
     /// The test the report leads with.
-    pub fn headline(&self) -> Option<&NamedTest> {
+    pub(crate) fn headline(&self) -> Option<&NamedTest> {
         self.tests.iter().find(|t| t.headline)
     }
 
-    pub fn test(&self, name: &str) -> Option<&NamedTest> {
+    pub(crate) fn test(&self, name: &str) -> Option<&NamedTest> {
         self.tests.iter().find(|t| t.test == name)
     }
 
     /// `measure: a vs b`.
-    pub fn title(&self) -> String {
+    pub(crate) fn title(&self) -> String {
         format!("{}: {} vs {}", self.measure, self.a.label(), self.b.label())
     }
 }
@@ -167,7 +167,7 @@ fn effect(
 
 /// Compares `x` (of `a`) with `y` (of `b`) by the design their seeds allow, with intervals by
 /// `method`.
-pub fn compare(
+pub(crate) fn compare(
     measure: &str,
     (a, b): (&ConditionReport, &ConditionReport),
     x: Sample,

@@ -10,11 +10,11 @@ use super::tables::{ConditionReport, Transfer};
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Report {
     pub conditions: Vec<ConditionReport>,
-    pub comparisons: Vec<Comparison>,
-    pub multiplicity: Multiplicity,
-    pub transfer: Vec<Transfer>,
+    pub(crate) comparisons: Vec<Comparison>,
+    pub(crate) multiplicity: Multiplicity,
+    pub(crate) transfer: Vec<Transfer>,
     /// When the conditions differ in their settings (a sweep): one row per condition.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub sweep: Option<SweepSection>,
-    pub notes: Vec<String>,
+    pub(crate) sweep: Option<SweepSection>,
+    pub(crate) notes: Vec<String>,
 }

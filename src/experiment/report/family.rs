@@ -16,29 +16,29 @@ use crate::named::Named;
 
 /// One Holm family.
 #[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct Family {
-    pub name: String,
+pub(crate) struct Family {
+    pub(crate) name: String,
     /// Distinct hypotheses with a headline test: Holm's m.
-    pub hypotheses: usize,
+    pub(crate) hypotheses: usize,
     /// Comparisons of the family's values counted once.
-    pub identical_dropped: usize,
+    pub(crate) identical_dropped: usize,
     /// Comparisons without a headline test (no spread to test against).
-    pub without_test: usize,
+    pub(crate) without_test: usize,
 }
 
 /// How many tests a report made, and how their p-values were adjusted.
 #[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct Multiplicity {
-    pub comparisons: usize,
-    pub tests: usize,
-    pub adjustment: &'static str,
-    pub families: Vec<Family>,
+pub(crate) struct Multiplicity {
+    pub(crate) comparisons: usize,
+    pub(crate) tests: usize,
+    pub(crate) adjustment: &'static str,
+    pub(crate) families: Vec<Family>,
 }
 
-pub const HOLM_WORDS: &str = "Holm over each family (one scenario and learner: the measures and conditions it compares) on headline tests only with identical comparisons counted once; the other tests unadjusted";
+pub(crate) const HOLM_WORDS: &str = "Holm over each family (one scenario and learner: the measures and conditions it compares) on headline tests only with identical comparisons counted once; the other tests unadjusted";
 
 /// The family a comparison belongs to.
-pub fn family_of(c: &Comparison) -> String {
+pub(crate) fn family_of(c: &Comparison) -> String {
     format!("{} {}", c.a.scenario, c.a.learner.name())
 }
 
@@ -51,7 +51,7 @@ fn same_hypothesis(x: &Comparison, y: &Comparison) -> bool {
 }
 
 /// Sets every headline test's `p_holm` over its family, and each comparison's family.
-pub fn adjust(comparisons: &mut [Comparison]) -> Multiplicity {
+pub(crate) fn adjust(comparisons: &mut [Comparison]) -> Multiplicity {
     let mut by_family: BTreeMap<String, Vec<usize>> = BTreeMap::new();
     for (i, c) in comparisons.iter().enumerate() {
         by_family.entry(family_of(c)).or_default().push(i);

@@ -3,19 +3,19 @@
 //! zero width or of no coverage: the report says why there is none rather than printing it. A
 //! proportion of pairs at 0 or 1 gets its exact (Clopper–Pearson) interval.
 
-pub use super::tables::NoInterval;
+pub(crate) use super::tables::NoInterval;
 use super::tables::{Design, Interval};
 use crate::metrics::stats::{self, BootstrapMethod};
 
 /// Fewer runs (or pairs) than this give no bootstrap interval: the bootstrap distribution of
 /// two values has three points, and its interval is their range, a 50 % interval of the median.
-pub const MIN_RUNS: usize = 3;
+pub(crate) const MIN_RUNS: usize = 3;
 
 /// How the exact interval of a proportion of pairs is named.
-pub const CLOPPER_PEARSON: &str = "exact Clopper–Pearson interval over the pairs (every pair favours one side)";
+pub(crate) const CLOPPER_PEARSON: &str = "exact Clopper–Pearson interval over the pairs (every pair favours one side)";
 
 /// How an interval was found, in the words JSON and CSV print.
-pub fn method_words(method: BootstrapMethod, design: Design) -> &'static str {
+pub(crate) fn method_words(method: BootstrapMethod, design: Design) -> &'static str {
     match (method, design) {
         (BootstrapMethod::Bca, Design::PairedOnRunSeed) => "BCa bootstrap resampling pairs",
         (BootstrapMethod::Bca, Design::Unpaired) => "BCa bootstrap resampling each condition on its own",
@@ -25,7 +25,7 @@ pub fn method_words(method: BootstrapMethod, design: Design) -> &'static str {
 }
 
 /// A number in words: whole numbers without decimals, others to six significant places.
-pub fn short(x: f64) -> String {
+pub(crate) fn short(x: f64) -> String {
     if x == x.trunc() && x.abs() < 1e15 {
         format!("{}", x as i64)
     } else {
@@ -38,7 +38,7 @@ pub fn short(x: f64) -> String {
 /// Why a statistic has no interval (the report says so in its place).
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
 #[error("{0}")]
-pub struct NoIntervalBecause(pub String);
+pub(crate) struct NoIntervalBecause(pub String);
 
 impl From<&str> for NoIntervalBecause {
     fn from(why: &str) -> Self {
@@ -47,7 +47,7 @@ impl From<&str> for NoIntervalBecause {
 }
 
 /// Keeps the interval, or files the reason under `field`.
-pub fn keep(
+pub(crate) fn keep(
     no_interval: &mut NoInterval,
     field: &'static str,
     r: Result<Interval, NoIntervalBecause>,
@@ -111,7 +111,7 @@ fn from_bounds(
 }
 
 /// The 95 % bootstrap interval of `statistic` of one condition's runs.
-pub fn one_sample(
+pub(crate) fn one_sample(
     method: BootstrapMethod,
     x: &[f64],
     statistic: impl Fn(&[f64]) -> f64,
@@ -124,7 +124,7 @@ pub fn one_sample(
 
 /// The 95 % bootstrap interval of `statistic` of the values `a` and `b`: the pairs resampled
 /// when paired (a and b then the pairs' values), each sample on its own otherwise.
-pub fn two_sample(
+pub(crate) fn two_sample(
     design: Design,
     method: BootstrapMethod,
     a: &[f64],
@@ -145,7 +145,7 @@ pub fn two_sample(
 /// pair favours one side, the exact binomial interval of that proportion; at 0 or 1 over all
 /// pairs of runs, none (every run of one condition beats every run of the other); else the
 /// bootstrap's.
-pub fn win_rate(
+pub(crate) fn win_rate(
     design: Design,
     method: BootstrapMethod,
     (a, b): (&[f64], &[f64]),

@@ -19,15 +19,13 @@ mod tables;
 mod transfer;
 mod worst;
 
-pub use crate::experiment::record::{Sourced, read_records};
-pub use command::{ReportOptions, report_command};
-pub use compare::{Comparison, EffectSize, NamedTest};
-pub use document::Report;
-pub use family::{Family, Multiplicity};
-pub use sweep::{AgainstReference, SweepAxis, SweepRow, SweepSection, number, path_of};
-pub use tables::{
+pub(crate) use crate::experiment::record::{Sourced, read_records};
+pub(crate) use command::{ReportOptions, report_command};
+pub(crate) use document::Report;
+pub(crate) use sweep::{AgainstReference, SweepRow, SweepSection, number, path_of};
+pub(crate) use tables::{
     Condition, ConditionReport, ContinualRow, Design, ForgettingRow, Interval, LayerForgetting, LayerRow, PairsRow,
-    Summary, Transfer, WorstRun,
+    Summary,
 };
 
 use compare::{Sample, compare};
@@ -274,7 +272,7 @@ pub fn build(sourced: &[Sourced]) -> Report {
 }
 
 /// Builds the report of all records, with bootstrap intervals by `method`.
-pub fn build_with(sourced: &[Sourced], method: BootstrapMethod) -> Report {
+pub(crate) fn build_with(sourced: &[Sourced], method: BootstrapMethod) -> Report {
     let mut groups: BTreeMap<Condition, Vec<&Sourced>> = BTreeMap::new();
     for s in sourced {
         groups.entry(condition_of(&s.record)).or_default().push(s);
@@ -355,7 +353,7 @@ pub fn build_with(sourced: &[Sourced], method: BootstrapMethod) -> Report {
 impl Report {
     /// Writes `curves_<condition>.csv` into `dir` for every condition: the run-averaged score of
     /// every layer's subtask per episode, one column per layer. Returns the files written.
-    pub fn write_curves(&self, dir: &Path, replace: Replace, inputs: &[&Path]) -> Result<Vec<String>> {
+    pub(crate) fn write_curves(&self, dir: &Path, replace: Replace, inputs: &[&Path]) -> Result<Vec<String>> {
         fsio::make_dir(dir)?;
         let path = |c: &ConditionReport| dir.join(format!("curves_{}.csv", c.condition.slug()));
         let with_curves: Vec<&ConditionReport> =

@@ -14,11 +14,11 @@ const MIN_PAIRS: usize = 1;
 /// How two conditions' runs are compared: the pairs `(index in a, index in b)` when paired, in
 /// a's run order.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Pairing {
-    pub design: Design,
-    pub pairs: Vec<(usize, usize)>,
-    pub n_a: usize,
-    pub n_b: usize,
+pub(crate) struct Pairing {
+    pub(crate) design: Design,
+    pub(crate) pairs: Vec<(usize, usize)>,
+    pub(crate) n_a: usize,
+    pub(crate) n_b: usize,
 }
 
 /// Seed → index of the seeds that occur exactly once.
@@ -32,7 +32,7 @@ fn once(seeds: &[u64]) -> BTreeMap<u64, usize> {
 
 /// Pairs the runs of `a` and `b` (their seeds, one per value) on the seeds both have once.
 /// Values without a seed each (a run without the measure) cannot be placed: unpaired then.
-pub fn pair(seeds_a: &[u64], values_a: usize, seeds_b: &[u64], values_b: usize) -> Pairing {
+pub(crate) fn pair(seeds_a: &[u64], values_a: usize, seeds_b: &[u64], values_b: usize) -> Pairing {
     let unpaired = Pairing { design: Design::Unpaired, pairs: Vec::new(), n_a: values_a, n_b: values_b };
     if seeds_a.len() != values_a || seeds_b.len() != values_b {
         return unpaired;
@@ -52,17 +52,17 @@ pub fn pair(seeds_a: &[u64], values_a: usize, seeds_b: &[u64], values_b: usize) 
 }
 
 impl Pairing {
-    pub fn n_pairs(&self) -> usize {
+    pub(crate) fn n_pairs(&self) -> usize {
         self.pairs.len()
     }
 
     /// The values of the pairs, `a`'s and `b`'s, in a's run order.
-    pub fn apply<T: Clone>(&self, a: &[T], b: &[T]) -> (Vec<T>, Vec<T>) {
+    pub(crate) fn apply<T: Clone>(&self, a: &[T], b: &[T]) -> (Vec<T>, Vec<T>) {
         self.pairs.iter().map(|&(i, j)| (a[i].clone(), b[j].clone())).unzip()
     }
 
     /// The design in words, with what pairing left out.
-    pub fn words(&self) -> String {
+    pub(crate) fn words(&self) -> String {
         match self.design {
             Design::PairedOnRunSeed => {
                 let n = self.n_pairs();

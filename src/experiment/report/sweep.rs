@@ -17,71 +17,71 @@ use crate::scenario::MemoryKind;
 
 /// A field the conditions set to more than one value.
 #[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct SweepAxis {
-    pub path: String,
+pub(crate) struct SweepAxis {
+    pub(crate) path: String,
     /// In the table's order: numerically when every value is a number.
-    pub values: Vec<String>,
-    pub numeric: bool,
+    pub(crate) values: Vec<String>,
+    pub(crate) numeric: bool,
 }
 
 /// A condition against its LL reference on one measure (from the report's comparisons).
 #[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct AgainstReference {
-    pub design: Design,
+pub(crate) struct AgainstReference {
+    pub(crate) design: Design,
     /// Pairs compared (0 when unpaired).
-    pub n_pairs: usize,
+    pub(crate) n_pairs: usize,
     /// mean(this) − mean(LL).
-    pub mean_difference: f64,
-    pub mean_difference_95: Option<Interval>,
+    pub(crate) mean_difference: f64,
+    pub(crate) mean_difference_95: Option<Interval>,
     /// The headline test: the paired t-test when paired, Welch's otherwise; none when it
     /// cannot be computed (every difference the same, as when both conditions give equal runs).
-    pub test: Option<&'static str>,
-    pub p: Option<f64>,
-    pub p_holm: Option<f64>,
+    pub(crate) test: Option<&'static str>,
+    pub(crate) p: Option<f64>,
+    pub(crate) p_holm: Option<f64>,
     /// Why the headline test or the interval is absent.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub no_test_because: Option<String>,
+    pub(crate) no_test_because: Option<String>,
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub no_interval_because: Option<String>,
+    pub(crate) no_interval_because: Option<String>,
 }
 
 /// One condition of the sweep.
 #[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct SweepRow {
-    pub condition: Condition,
+pub(crate) struct SweepRow {
+    pub(crate) condition: Condition,
     /// `path=value` of every axis this condition sets, in the axes' order.
-    pub settings: Vec<String>,
-    pub runs: usize,
-    pub final_subtask: String,
-    pub final_scores: Summary,
+    pub(crate) settings: Vec<String>,
+    pub(crate) runs: usize,
+    pub(crate) final_subtask: String,
+    pub(crate) final_scores: Summary,
     /// 95 % bootstrap interval of the mean over runs.
-    pub final_mean_95: Option<Interval>,
-    pub mfm_even_per_run: Summary,
-    pub mfm_even_mean_95: Option<Interval>,
+    pub(crate) final_mean_95: Option<Interval>,
+    pub(crate) mfm_even_per_run: Summary,
+    pub(crate) mfm_even_mean_95: Option<Interval>,
     /// Every subtask at the end of the run, in training order.
-    pub at_end: Vec<(String, Summary)>,
-    pub continual: ContinualRow,
-    pub ltm_draws: Summary,
+    pub(crate) at_end: Vec<(String, Summary)>,
+    pub(crate) continual: ContinualRow,
+    pub(crate) ltm_draws: Summary,
     /// The LL condition it is compared with (CLL conditions only), and the comparisons.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub reference: Option<Condition>,
+    pub(crate) reference: Option<Condition>,
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub final_against_reference: Option<AgainstReference>,
+    pub(crate) final_against_reference: Option<AgainstReference>,
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub mfm_even_against_reference: Option<AgainstReference>,
+    pub(crate) mfm_even_against_reference: Option<AgainstReference>,
     /// Why an interval is absent, by its field.
     #[serde(skip_serializing_if = "NoInterval::is_empty")]
-    pub no_interval_because: NoInterval,
+    pub(crate) no_interval_because: NoInterval,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct SweepSection {
-    pub axes: Vec<SweepAxis>,
-    pub rows: Vec<SweepRow>,
+pub(crate) struct SweepSection {
+    pub(crate) axes: Vec<SweepAxis>,
+    pub(crate) rows: Vec<SweepRow>,
 }
 
 /// The path of a `path=value` setting.
-pub fn path_of(setting: &str) -> &str {
+pub(crate) fn path_of(setting: &str) -> &str {
     setting.split_once('=').map_or(setting, |(p, _)| p)
 }
 
@@ -90,13 +90,13 @@ fn value_of<'a>(c: &'a Condition, path: &str) -> Option<&'a str> {
 }
 
 /// A setting's value as a number, for ordering and plotting.
-pub fn number(value: &str) -> Option<f64> {
+pub(crate) fn number(value: &str) -> Option<f64> {
     value.trim().parse::<f64>().ok().filter(|v| v.is_finite())
 }
 
 /// The fields set to more than one value over `conditions`, in the order they are first met in
 /// the conditions' settings (a sweep's grid order).
-pub fn axes(conditions: &[&Condition]) -> Vec<SweepAxis> {
+pub(crate) fn axes(conditions: &[&Condition]) -> Vec<SweepAxis> {
     let mut paths: Vec<&str> = Vec::new();
     let mut met: BTreeSet<&str> = BTreeSet::new();
     // Each path's values in the order first met.
@@ -182,7 +182,7 @@ fn mean_interval(values: &[f64], method: BootstrapMethod) -> Result<Interval, in
 }
 
 /// The sweep table of a report's conditions, if they differ in any setting.
-pub fn section(
+pub(crate) fn section(
     conditions: &[ConditionReport],
     comparisons: &[Comparison],
     method: BootstrapMethod,

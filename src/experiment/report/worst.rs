@@ -81,7 +81,7 @@ fn explored_ends(s: &Sourced) -> Vec<bool> {
 /// The runs of one condition (with their MFM-Even per run, in the same order) that forgot most:
 /// by the largest drop, ties broken by the lower MFM-Even per run, then the run index, and said
 /// to be ties; then by the lowest MFM-Even per run.
-pub fn worst_runs(runs: &[&Sourced], mfm_per_run: &[f64]) -> Vec<WorstRun> {
+pub(crate) fn worst_runs(runs: &[&Sourced], mfm_per_run: &[f64]) -> Vec<WorstRun> {
     let open = |s: &Sourced| format!("cll tui --from {} --run {}", s.file, s.record.run);
     let mfm = |i: usize| mfm_per_run.get(i).copied().unwrap_or(f64::NAN);
     let mut drops: Vec<(&Sourced, usize, String, f64, f64)> = runs

@@ -11,15 +11,15 @@ use crate::scenario::Setting;
 #[serde(deny_unknown_fields)]
 pub struct Axis {
     pub path: String,
-    pub values: Vec<String>,
+    pub(crate) values: Vec<String>,
 }
 
 /// Most points a grid may span.
-pub const MAX_POINTS: usize = 10_000;
+pub(crate) const MAX_POINTS: usize = 10_000;
 
 impl Axis {
     /// Parses `PATH=V1,V2,...`; commas inside brackets, braces or quotes belong to a value.
-    pub fn parse(text: &str) -> std::result::Result<Self, BadValue> {
+    pub(crate) fn parse(text: &str) -> std::result::Result<Self, BadValue> {
         let bad = |why: String| {
             BadValue(format!("expected PATH=V1,V2,... (a scenario field and its values): {why}, got {text:?}"))
         };
@@ -68,7 +68,7 @@ pub struct Beside(pub Vec<Setting>);
 impl Beside {
     /// Parses `PATH=VALUE,PATH=VALUE,...` (commas inside brackets, braces or quotes belong to a
     /// value); a path given twice is refused.
-    pub fn parse(text: &str) -> std::result::Result<Self, BadValue> {
+    pub(crate) fn parse(text: &str) -> std::result::Result<Self, BadValue> {
         let mut settings: Vec<Setting> = Vec::new();
         for part in split_values(text) {
             let setting = Setting::parse(&part)
@@ -89,7 +89,7 @@ impl Beside {
 /// varies slowest), then every point beside it crossed with the axes whose paths it does not
 /// set (its own settings after theirs). An axis named twice, or more than [`MAX_POINTS`]
 /// points, is refused.
-pub fn points(axes: &[Axis], beside: &[Vec<Setting>]) -> Result<Vec<Vec<Setting>>> {
+pub(crate) fn points(axes: &[Axis], beside: &[Vec<Setting>]) -> Result<Vec<Vec<Setting>>> {
     let mut out = grid(axes)?;
     for extra in beside {
         let free: Vec<Axis> = axes.iter().filter(|a| extra.iter().all(|s| s.path != a.path)).cloned().collect();

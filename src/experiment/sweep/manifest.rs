@@ -11,48 +11,48 @@ use crate::error::{Error, InputError, Result};
 use crate::scenario::{Overrides, Setting};
 
 /// The manifest's name in a sweep folder.
-pub const MANIFEST: &str = "manifest.json";
+pub(crate) const MANIFEST: &str = "manifest.json";
 /// Schema id of a manifest.
-pub const SWEEP_SCHEMA: &str = "cll-sweep/1";
+pub(crate) const SWEEP_SCHEMA: &str = "cll-sweep/1";
 /// Bytes a manifest may hold: what is read back is what may be written.
-pub const MANIFEST_CAP: u64 = crate::fsio::MANIFEST_CAP;
+pub(crate) const MANIFEST_CAP: u64 = crate::fsio::MANIFEST_CAP;
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct Manifest {
+pub(crate) struct Manifest {
     /// Always [`SWEEP_SCHEMA`].
-    pub schema: String,
+    pub(crate) schema: String,
     /// The scenario as the user named it (a built-in name or a path).
-    pub scenario: String,
+    pub(crate) scenario: String,
     /// Runs of every point.
-    pub runs: u64,
+    pub(crate) runs: u64,
     /// The base seed of every point's batch.
-    pub base_seed: u64,
+    pub(crate) base_seed: u64,
     /// The options every point shares (settings of its own come after them).
-    pub overrides: Overrides,
-    pub grid: Vec<Axis>,
+    pub(crate) overrides: Overrides,
+    pub(crate) grid: Vec<Axis>,
     /// Points beside the grid (`--point`), each crossed with the axes it does not set.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    pub beside: Vec<Vec<Setting>>,
+    pub(crate) beside: Vec<Vec<Setting>>,
     /// Every point: the grid's, first axis slowest, then those beside it.
-    pub points: Vec<Point>,
+    pub(crate) points: Vec<Point>,
 }
 
 /// One grid point.
 #[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct Point {
+pub(crate) struct Point {
     /// Its batch file in the folder (shards write `<stem>.shard-I-of-N.jsonl` beside it).
-    pub file: String,
+    pub(crate) file: String,
     /// Its settings, one per axis.
-    pub set: Vec<Setting>,
+    pub(crate) set: Vec<Setting>,
     /// The hash of its scenario (every record of the point carries it).
-    pub scenario_hash: String,
+    pub(crate) scenario_hash: String,
 }
 
 impl Manifest {
     /// Reads a manifest; errors name the file and the field.
-    pub fn read(path: &Path) -> Result<Self> {
+    pub(crate) fn read(path: &Path) -> Result<Self> {
         let file = path.display().to_string();
         let text = crate::fsio::read_text(path, crate::fsio::Kind::Manifest)?;
         let mut de = serde_json::Deserializer::from_str(&text);
@@ -101,7 +101,7 @@ impl Manifest {
 
     /// The manifest as it will be written, refused if it is larger than [`MANIFEST_CAP`] (it
     /// could not be read back).
-    pub fn checked_text(&self) -> Result<String> {
+    pub(crate) fn checked_text(&self) -> Result<String> {
         let text = self.to_text()?;
         if text.len() as u64 > MANIFEST_CAP {
             return Err(Error::Usage(format!(
@@ -114,7 +114,7 @@ impl Manifest {
     }
 
     /// The manifest as written: indented JSON with a final newline.
-    pub fn to_text(&self) -> Result<String> {
+    pub(crate) fn to_text(&self) -> Result<String> {
         let mut text = serde_json::to_string_pretty(self).map_err(Error::encode("cannot encode the manifest"))?;
         text.push('\n');
         Ok(text)
@@ -122,7 +122,7 @@ impl Manifest {
 
     /// Writes the manifest to `path` unless it is there already; one there that is not this
     /// sweep's is refused (two sweeps never share a folder).
-    pub fn write_new(&self, path: &Path) -> Result<()> {
+    pub(crate) fn write_new(&self, path: &Path) -> Result<()> {
         let same_or_refuse = |path: &Path| -> Result<()> {
             if Self::read(path)? == *self {
                 return Ok(());

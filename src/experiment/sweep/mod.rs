@@ -18,18 +18,18 @@ mod table;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
-pub use grid::{Axis, Beside, MAX_POINTS, points};
-pub use manifest::{MANIFEST, MANIFEST_CAP, Manifest, Point, SWEEP_SCHEMA};
-pub use run::{SweepSummary, run_sweep};
-pub use slurm::slurm_script;
-pub use table::{PointRow, SweepTable, TABLE_SCHEMA, batch_files, sweep_table};
+pub(crate) use grid::{Axis, Beside, MAX_POINTS, points};
+pub(crate) use manifest::{MANIFEST, Manifest, Point, SWEEP_SCHEMA};
+pub(crate) use run::run_sweep;
+pub(crate) use slurm::slurm_script;
+pub(crate) use table::{batch_files, sweep_table};
 
 use crate::error::{BadValue, Error, Result};
 use crate::experiment::batch::Shard;
 use crate::scenario::{self, Overrides, Setting, ValidScenario};
 
 /// Most runs of every point (the command line's `--runs` and a manifest's `runs` alike).
-pub const MAX_RUNS: u64 = crate::experiment::batch::MAX_RUNS;
+pub(crate) const MAX_RUNS: u64 = crate::experiment::batch::MAX_RUNS;
 
 /// Refuses runs outside 1 to [`MAX_RUNS`].
 fn check_runs(runs: u64) -> std::result::Result<(), BadValue> {
@@ -42,28 +42,28 @@ fn check_runs(runs: u64) -> std::result::Result<(), BadValue> {
 
 /// A sweep ready to run: its folder, its manifest and each point's scenario.
 #[derive(Clone, Debug)]
-pub struct Sweep {
-    pub dir: PathBuf,
-    pub manifest: Manifest,
-    pub scenarios: Vec<ValidScenario>,
+pub(crate) struct Sweep {
+    pub(crate) dir: PathBuf,
+    pub(crate) manifest: Manifest,
+    pub(crate) scenarios: Vec<ValidScenario>,
 }
 
 /// What the command line asks for: a new sweep, or the one a folder's manifest describes.
 #[derive(Clone, Debug, Default)]
 pub struct Request {
-    pub target: String,
-    pub grid: Vec<Axis>,
+    pub(crate) target: String,
+    pub(crate) grid: Vec<Axis>,
     /// Points beside the grid (`--point`).
-    pub beside: Vec<Vec<Setting>>,
-    pub runs: Option<u64>,
-    pub out: Option<String>,
+    pub(crate) beside: Vec<Vec<Setting>>,
+    pub(crate) runs: Option<u64>,
+    pub(crate) out: Option<String>,
     pub overrides: Overrides,
 }
 
 impl Sweep {
     /// The sweep a request names. A folder holding a manifest is that sweep (and takes no
     /// grid, runs, folder or run options); anything else is a scenario, which needs all three.
-    pub fn resolve(request: &Request) -> Result<Self> {
+    pub(crate) fn resolve(request: &Request) -> Result<Self> {
         let dir = Path::new(&request.target);
         let manifest_only = dir.join(MANIFEST).is_file();
         if manifest_only {
@@ -104,7 +104,7 @@ impl Sweep {
     /// A new sweep of `source` over the grid's axes and the points beside it, every point with
     /// `overrides` under its settings. Two points that make the same scenario are refused, and
     /// so is a manifest larger than a manifest may be read back.
-    pub fn new(
+    pub(crate) fn new(
         source: &str,
         overrides: &Overrides,
         (axes, beside): (&[Axis], &[Vec<Setting>]),
@@ -154,7 +154,7 @@ impl Sweep {
     /// The sweep of a folder, as its manifest says; a point whose scenario no longer has the
     /// manifest's hash (the scenario file changed) is refused. Every point is checked against
     /// `limits`.
-    pub fn open(dir: &Path, limits: &crate::limits::Limits) -> Result<Self> {
+    pub(crate) fn open(dir: &Path, limits: &crate::limits::Limits) -> Result<Self> {
         let manifest = Manifest::read(&dir.join(MANIFEST))?;
         let base = scenario::load_within(&manifest.scenario, limits)?;
         let mut scenarios = Vec::with_capacity(manifest.points.len());
@@ -176,7 +176,7 @@ impl Sweep {
     }
 
     /// The batch file of point `k` (0-based) that this shard writes.
-    pub fn point_path(&self, k: usize, shard: Option<Shard>) -> PathBuf {
+    pub(crate) fn point_path(&self, k: usize, shard: Option<Shard>) -> PathBuf {
         let file = &self.manifest.points[k].file;
         match shard {
             None => self.dir.join(file),
@@ -189,7 +189,7 @@ impl Sweep {
 
     /// Writes the manifest into the folder (made if missing); a manifest there already must
     /// be this sweep's, and is left as it is.
-    pub fn write_manifest(&self) -> Result<()> {
+    pub(crate) fn write_manifest(&self) -> Result<()> {
         crate::fsio::make_dir(&self.dir)?;
         self.manifest.write_new(&self.dir.join(MANIFEST))
     }
@@ -198,22 +198,22 @@ impl Sweep {
 /// What `cll sweep` is asked for: the sweep, and whether to run it, print its table or print
 /// its Slurm script.
 #[derive(Clone, Debug)]
-pub struct SweepCommand {
-    pub request: Request,
-    pub running: crate::experiment::batch::Running,
+pub(crate) struct SweepCommand {
+    pub(crate) request: Request,
+    pub(crate) running: crate::experiment::batch::Running,
     /// Print the table of the runs in the folder instead of running.
-    pub table: bool,
+    pub(crate) table: bool,
     /// The table's form.
-    pub format: crate::experiment::ExplainFormat,
+    pub(crate) format: crate::experiment::ExplainFormat,
     /// Write the manifest and print a Slurm job-array script instead of running.
-    pub slurm: bool,
+    pub(crate) slurm: bool,
     /// The script's array tasks (default one per grid point).
-    pub array_size: Option<u64>,
+    pub(crate) array_size: Option<u64>,
 }
 
 /// `cll sweep`: the sweep run (progress and a summary line on stderr), or its table or its
 /// Slurm script written to `out`.
-pub fn sweep_command(command: &SweepCommand, out: &mut dyn std::io::Write) -> Result<()> {
+pub(crate) fn sweep_command(command: &SweepCommand, out: &mut dyn std::io::Write) -> Result<()> {
     let plan = Sweep::resolve(&command.request)?;
     if command.table {
         let table = sweep_table(&plan)?;
@@ -240,7 +240,7 @@ pub fn sweep_command(command: &SweepCommand, out: &mut dyn std::io::Write) -> Re
 }
 
 /// The batch files `files` name: a sweep's folder stands for its point files and shard files.
-pub fn expand_folders(files: &[String]) -> Result<Vec<String>> {
+pub(crate) fn expand_folders(files: &[String]) -> Result<Vec<String>> {
     let mut expanded = Vec::new();
     for f in files {
         let dir = Path::new(f);

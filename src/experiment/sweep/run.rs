@@ -14,23 +14,23 @@ use crate::scenario::MemoryKind;
 
 /// What a sweep did.
 #[derive(Clone, Debug, PartialEq)]
-pub struct SweepSummary {
-    pub points: usize,
+pub(crate) struct SweepSummary {
+    pub(crate) points: usize,
     /// Point × run jobs this shard owns.
-    pub wanted: u64,
+    pub(crate) wanted: u64,
     /// Of those, already in the files before (with `--resume`).
-    pub kept: u64,
-    pub written: u64,
+    pub(crate) kept: u64,
+    pub(crate) written: u64,
     /// Agent-steps simulated (the layers a group of points shares counted once).
-    pub agent_steps: u64,
-    pub seconds: f64,
+    pub(crate) agent_steps: u64,
+    pub(crate) seconds: f64,
     /// The groups of points (0-based) forked from one prefix per run.
-    pub forked: Vec<Vec<usize>>,
+    pub(crate) forked: Vec<Vec<usize>>,
 }
 
 impl SweepSummary {
     /// One line for stderr.
-    pub fn describe(&self, options: &batch::Running) -> String {
+    pub(crate) fn describe(&self, options: &batch::Running) -> String {
         let forked = if self.forked.is_empty() {
             String::new()
         } else {
@@ -61,7 +61,7 @@ const FILES_AT_ONCE: usize = 500;
 /// is written, then each point file this shard writes is locked before it is read (so that
 /// nothing else writes it between the reading and the appending). Jobs are made as workers
 /// take them, never listed whole. `progress` hears of every finished run of the whole sweep.
-pub fn run_sweep(sweep: &Sweep, options: &batch::Running, progress: &mut Progress<'_>) -> Result<SweepSummary> {
+pub(crate) fn run_sweep(sweep: &Sweep, options: &batch::Running, progress: &mut Progress<'_>) -> Result<SweepSummary> {
     let runs = sweep.manifest.runs;
     let points = sweep.scenarios.len();
     // Every job index, point × runs + run, fits: the manifest's limits keep the product small.

@@ -12,7 +12,7 @@ use crate::text::{self, Shell, Unscriptable};
 
 /// The script for `sweep` in `tasks` array tasks (default: one per point). `sbatch` runs the
 /// array alone; `bash` submits the array and a table job that waits for it.
-pub fn slurm_script(sweep: &Sweep, tasks: Option<u64>) -> Result<String> {
+pub(crate) fn slurm_script(sweep: &Sweep, tasks: Option<u64>) -> Result<String> {
     let points = sweep.manifest.points.len() as u64;
     let runs = sweep.manifest.runs;
     let jobs = points.checked_mul(runs).ok_or_else(|| {

@@ -19,44 +19,44 @@ use crate::experiment::report::{self, AgainstReference, Design, SweepRow};
 use crate::metrics::stats;
 /// The table of a sweep.
 #[derive(Clone, Debug, Serialize)]
-pub struct SweepTable {
-    pub schema: String,
-    pub rows: Vec<PointRow>,
+pub(crate) struct SweepTable {
+    pub(crate) schema: String,
+    pub(crate) rows: Vec<PointRow>,
 }
 
 /// One grid point's row.
 #[derive(Clone, Debug, Serialize)]
-pub struct PointRow {
-    pub file: String,
-    pub set: Vec<String>,
+pub(crate) struct PointRow {
+    pub(crate) file: String,
+    pub(crate) set: Vec<String>,
     /// Runs found (of the manifest's runs).
-    pub runs: usize,
+    pub(crate) runs: usize,
     /// The final layer's subtask.
-    pub final_subtask: String,
-    pub final_mean: Option<f64>,
+    pub(crate) final_subtask: String,
+    pub(crate) final_mean: Option<f64>,
     /// 95 % percentile bootstrap interval of the mean over runs.
-    pub final_ci_95: Option<(f64, f64)>,
+    pub(crate) final_ci_95: Option<(f64, f64)>,
     /// Mean over runs of each run's mean MFM-Even.
-    pub mfm_even: Option<f64>,
+    pub(crate) mfm_even: Option<f64>,
     /// Every subtask's mean score at the end of the run, in training order.
-    pub at_end: Vec<(String, f64)>,
+    pub(crate) at_end: Vec<(String, f64)>,
     /// 95 % bootstrap interval of the mean of MFM-Even per run.
-    pub mfm_even_ci_95: Option<(f64, f64)>,
-    pub mutations_mean: Option<f64>,
-    pub ltm_draws_mean: Option<f64>,
+    pub(crate) mfm_even_ci_95: Option<(f64, f64)>,
+    pub(crate) mutations_mean: Option<f64>,
+    pub(crate) ltm_draws_mean: Option<f64>,
     /// The LL point a CLL point is compared with, and the comparisons (the report's).
-    pub reference: Option<String>,
-    pub final_against_reference: Option<AgainstReference>,
-    pub mfm_even_against_reference: Option<AgainstReference>,
+    pub(crate) reference: Option<String>,
+    pub(crate) final_against_reference: Option<AgainstReference>,
+    pub(crate) mfm_even_against_reference: Option<AgainstReference>,
     /// Means over runs of the continual-learning metrics (docs/continual.md).
-    pub average_accuracy: Option<f64>,
-    pub bwt: Option<f64>,
-    pub fwt: Option<f64>,
-    pub average_forgetting: Option<f64>,
+    pub(crate) average_accuracy: Option<f64>,
+    pub(crate) bwt: Option<f64>,
+    pub(crate) fwt: Option<f64>,
+    pub(crate) average_forgetting: Option<f64>,
 }
 
 /// Schema id of the table's JSON.
-pub const TABLE_SCHEMA: &str = "cll-sweep-table/2";
+pub(crate) const TABLE_SCHEMA: &str = "cll-sweep-table/2";
 
 /// The names of the files in `dir`, sorted; listed once for all the points.
 fn listing(dir: &Path) -> Result<BTreeSet<String>> {
@@ -106,7 +106,7 @@ fn mean_of(values: &[f64]) -> Option<f64> {
 
 /// The batch files of the sweep in `dir`: every point's file and shard files that exist, in
 /// the manifest's order (what `cll report DIR` reads).
-pub fn batch_files(dir: &Path) -> Result<Vec<String>> {
+pub(crate) fn batch_files(dir: &Path) -> Result<Vec<String>> {
     let manifest = Manifest::read(&dir.join(MANIFEST))?;
     let names = listing(dir)?;
     let mut files = Vec::new();
@@ -118,7 +118,7 @@ pub fn batch_files(dir: &Path) -> Result<Vec<String>> {
 }
 
 /// The table of every point of the sweep.
-pub fn sweep_table(sweep: &Sweep) -> Result<SweepTable> {
+pub(crate) fn sweep_table(sweep: &Sweep) -> Result<SweepTable> {
     let names = listing(&sweep.dir)?;
     let mut sourced = Vec::new();
     let mut per_point = Vec::new();
@@ -205,7 +205,7 @@ fn against(a: &Option<AgainstReference>) -> (String, String) {
 
 impl SweepTable {
     /// A Markdown table, one row per point, with a note on every column.
-    pub fn to_markdown(&self, runs: u64) -> String {
+    pub(crate) fn to_markdown(&self, runs: u64) -> String {
         let mut out = String::new();
         let subtasks: Vec<&str> = self
             .rows

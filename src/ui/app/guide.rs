@@ -16,13 +16,13 @@ pub struct Guide {
     /// What had happened when the wait for the next step began.
     since: Since,
     /// The shown step's claims, measured when it was shown.
-    pub verdicts: Vec<Verdict>,
+    pub(crate) verdicts: Vec<Verdict>,
     /// Where each step shown so far was shown, by step: going back returns there.
     stops: Vec<Stop>,
     /// A step further on that going to a step runs on to, a step at a time.
     target: Option<usize>,
     /// The shown step asks a question and its answer is not shown yet.
-    pub asking: bool,
+    pub(crate) asking: bool,
     /// The runs the claims name besides the one on screen, planned, each run once and kept as
     /// its values.
     runs: crate::claim::runs::Runs,
@@ -36,7 +36,7 @@ struct Stop {
 }
 
 impl Guide {
-    pub fn new(lesson: Lesson) -> Self {
+    pub(crate) fn new(lesson: Lesson) -> Self {
         Self {
             runs: crate::lesson::claim_runs(&lesson),
             lesson,
@@ -68,18 +68,18 @@ impl App {
     }
 
     /// The same lab drawn for a printed handout: no narration pane, no key hints.
-    pub fn with_handout(mut self, handout: bool) -> Self {
+    pub(crate) fn with_handout(mut self, handout: bool) -> Self {
         self.handout = handout;
         self
     }
 
     /// Whether frames are drawn for a handout.
-    pub fn handout(&self) -> bool {
+    pub(crate) fn handout(&self) -> bool {
         self.handout
     }
 
     /// Whether the presenter layout is on.
-    pub fn present(&self) -> bool {
+    pub(crate) fn present(&self) -> bool {
         self.present
     }
 

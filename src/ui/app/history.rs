@@ -9,7 +9,7 @@ use crate::experiment::explain::HistoryReplay;
 
 /// A pair's history being replayed, a slice per tick.
 #[derive(Clone, Debug)]
-pub struct PendingHistory {
+pub(crate) struct PendingHistory {
     replay: Box<HistoryReplay>,
 }
 

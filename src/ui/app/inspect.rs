@@ -30,13 +30,13 @@ pub enum Overlay {
 /// Which events the list, `n` and `N` show.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct EventFilter {
-    pub subtask: Option<usize>,
+    pub(crate) subtask: Option<usize>,
     /// 0-based layer.
-    pub layer: Option<usize>,
+    pub(crate) layer: Option<usize>,
 }
 
 impl EventFilter {
-    pub fn keeps(&self, event: &ForgettingEvent) -> bool {
+    pub(crate) fn keeps(&self, event: &ForgettingEvent) -> bool {
         self.subtask.is_none_or(|j| j == event.subtask) && self.layer.is_none_or(|l| l == event.layer)
     }
 }
@@ -63,7 +63,7 @@ impl EventMoment {
     }
 
     /// The inspector's title names it.
-    pub fn words(self) -> &'static str {
+    pub(crate) fn words(self) -> &'static str {
         match self {
             Self::Lowest => "at its lowest",
             Self::Onset => "at its onset",
@@ -98,7 +98,7 @@ pub enum RowFilter {
 }
 
 impl RowFilter {
-    pub fn label(self) -> &'static str {
+    pub(crate) fn label(self) -> &'static str {
         match self {
             Self::All => "",
             Self::Changed => "only Δ",
@@ -137,7 +137,7 @@ impl App {
 
     /// When the rule found `event`, said as a moment apart from its onset:
     /// `found at ep 10010, 4 after its onset`.
-    pub fn found_words(event: &ForgettingEvent) -> String {
+    pub(crate) fn found_words(event: &ForgettingEvent) -> String {
         let lag = event.found.saturating_sub(event.drop.episode);
         match lag {
             0 => format!("found at ep {}, its onset", event.found),
@@ -192,7 +192,7 @@ impl App {
     }
 
     /// The filter in words, for messages: empty when every event is listed.
-    pub fn filter_words(&self) -> String {
+    pub(crate) fn filter_words(&self) -> String {
         let info = self.lead().snapshot().info;
         let mut parts = Vec::new();
         if let Some(s) = self.event_filter.subtask.and_then(|j| info.subtasks.get(j)) {

@@ -10,8 +10,8 @@ mod side;
 
 use std::time::Instant;
 
-pub use guide::Guide;
-pub use history::PendingHistory;
+pub(crate) use guide::Guide;
+pub(crate) use history::PendingHistory;
 pub use inspect::{EventFilter, EventMoment, Overlay, RowFilter};
 pub use navigate::Content;
 pub use play::{Budget, FRAME, Goal, SLICE, SPEEDS, Speed};
@@ -25,7 +25,7 @@ use crate::lesson::Lesson;
 
 /// What a prompt asks for.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum PromptKind {
+pub(crate) enum PromptKind {
     /// An episode to jump to.
     Episode,
     /// Words the memory rows' states must contain.
@@ -184,7 +184,7 @@ impl App {
         self.prompt.as_ref().map(|p| p.text.as_str())
     }
 
-    pub fn prompt_kind(&self) -> Option<PromptKind> {
+    pub(crate) fn prompt_kind(&self) -> Option<PromptKind> {
         self.prompt.as_ref().map(|p| p.kind)
     }
 
@@ -192,7 +192,7 @@ impl App {
         &self.overlays
     }
 
-    pub fn event_filter(&self) -> EventFilter {
+    pub(crate) fn event_filter(&self) -> EventFilter {
         self.event_filter
     }
 
@@ -200,7 +200,7 @@ impl App {
         self.row_filter
     }
 
-    pub fn search(&self) -> Option<&str> {
+    pub(crate) fn search(&self) -> Option<&str> {
         self.search.as_deref()
     }
 
@@ -215,7 +215,7 @@ impl App {
     }
 
     /// Who takes the keys now.
-    pub fn mode(&self) -> super::keymap::Mode {
+    pub(crate) fn mode(&self) -> super::keymap::Mode {
         use super::keymap::Mode;
         match self.prompt_kind() {
             Some(PromptKind::Episode | PromptKind::Step) => Mode::Digits,
@@ -241,7 +241,7 @@ impl App {
         self.size
     }
 
-    pub fn color(&self) -> bool {
+    pub(crate) fn color(&self) -> bool {
         self.color
     }
 
@@ -250,18 +250,13 @@ impl App {
     }
 
     /// What the layout depends on besides the screen's size.
-    pub fn shape(&self) -> Shape {
+    pub(crate) fn shape(&self) -> Shape {
         let labs: Vec<&Lab> = self.sides.iter().map(|s| &s.lab).collect();
         Shape::of(&labs, self.guide.is_some() && !self.handout, self.present)
     }
 
-    /// True while the engine has work to do without a key: playing or running to a goal.
-    pub fn is_busy(&self) -> bool {
-        self.goal.is_some() || self.playing
-    }
-
     /// playing, paused, finished, or what the lab is running to.
-    pub fn activity(&self) -> String {
+    pub(crate) fn activity(&self) -> String {
         if let Some(goal) = self.goal {
             format!("{}…", goal.label())
         } else if self.all_finished() {

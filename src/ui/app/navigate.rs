@@ -18,13 +18,13 @@ const PAGE: usize = 10;
 pub struct Content {
     /// How many lines each panel's content has (by [`Panel::index`]), the longest over the
     /// sides (they scroll together).
-    pub lines: [usize; PANELS.len()],
+    pub(crate) lines: [usize; PANELS.len()],
     /// The states the lead side's Working memory shows, in order.
-    pub working_rows: Vec<u16>,
+    pub(crate) working_rows: Vec<u16>,
     /// The states the lead side's Layer ends panel shows, in order.
-    pub layer_end_rows: Vec<u16>,
+    pub(crate) layer_end_rows: Vec<u16>,
     /// The help's pages at the screen's height.
-    pub help_pages: usize,
+    pub(crate) help_pages: usize,
 }
 
 impl Content {
@@ -95,14 +95,14 @@ impl App {
 
     /// Takes the content measured on the current state: what was left unsettled is done
     /// against it, and scrolling uses it until the state changes.
-    pub fn settle(&mut self, content: Content) {
+    pub(crate) fn settle(&mut self, content: Content) {
         self.scroll = self.settled_scrolls(&content);
         self.unsettled = Unsettled::default();
         self.content = Some(content);
     }
 
     /// Where the panels are scrolled to once what is unsettled is done against `content`.
-    pub fn settled_scrolls(&self, content: &Content) -> [usize; PANELS.len()] {
+    pub(crate) fn settled_scrolls(&self, content: &Content) -> [usize; PANELS.len()] {
         let mut scroll = self.scroll;
         if self.unsettled.follow {
             self.follow_selection_in(&mut scroll, content);
@@ -194,7 +194,7 @@ impl App {
     }
 
     /// The run's last episode, if the run ended (a layer halted early) before `episode`.
-    pub fn reached_end_before(&self, episode: u64) -> Option<u64> {
+    pub(crate) fn reached_end_before(&self, episode: u64) -> Option<u64> {
         let m = self.lead().moment();
         (self.all_finished() && m.episode < episode).then_some(m.episode)
     }
@@ -243,7 +243,7 @@ impl App {
     }
 
     /// The panels on screen, in focus order ([`crate::ui::layout`] decides).
-    pub fn panels_on_screen(&self) -> Vec<Panel> {
+    pub(crate) fn panels_on_screen(&self) -> Vec<Panel> {
         let (w, h) = self.size;
         areas(ratatui::layout::Rect::new(0, 0, w, h), &self.shape()).panels()
     }

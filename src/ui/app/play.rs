@@ -27,7 +27,7 @@ pub const SPEEDS: [Speed; 6] =
     [Speed::Steps(1), Speed::Steps(10), Speed::Episodes(1), Speed::Episodes(10), Speed::Episodes(100), Speed::Full];
 
 impl Speed {
-    pub fn label(self) -> String {
+    pub(crate) fn label(self) -> String {
         match self {
             Speed::Steps(1) => "1 step/f".into(),
             Speed::Steps(n) => format!("{n} steps/f"),
@@ -62,7 +62,7 @@ pub enum Goal {
 }
 
 impl Goal {
-    pub fn label(self) -> String {
+    pub(crate) fn label(self) -> String {
         match self {
             Goal::EndOfEpisode(_) => "finishing the episode".into(),
             Goal::EndOfLayer(l) => format!("finishing layer {}", l + 1),

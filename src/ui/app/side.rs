@@ -12,11 +12,11 @@ const CHECKPOINT_EVERY: u64 = 10;
 #[derive(Clone, Debug)]
 pub struct Side {
     pub lab: Lab,
-    pub events: EventFinder,
+    pub(crate) events: EventFinder,
 }
 
 impl Side {
-    pub fn new(mut lab: Lab) -> Self {
+    pub(crate) fn new(mut lab: Lab) -> Self {
         lab.navigate();
         lab.count_prior_draws();
         let mut side = Self { lab, events: EventFinder::default() };
@@ -33,7 +33,7 @@ impl Side {
         self.events.up_to(self.lab.curve().len())
     }
 
-    pub fn memory(&self) -> MemoryKind {
+    pub(crate) fn memory(&self) -> MemoryKind {
         self.lab.setup().memory()
     }
 

@@ -119,7 +119,7 @@ impl Explorer {
         }
     }
 
-    pub fn with_color(mut self, color: bool) -> Self {
+    pub(crate) fn with_color(mut self, color: bool) -> Self {
         self.screen = self.screen.with_color(color);
         self
     }
@@ -216,7 +216,7 @@ impl Explorer {
     }
 
     /// How long the loop may wait for a key.
-    pub fn wait(&self, now: Instant) -> Duration {
+    pub(crate) fn wait(&self, now: Instant) -> Duration {
         if self.pending.is_some() {
             Duration::ZERO
         } else if let Some(app) = &self.run {
@@ -331,7 +331,7 @@ fn select_pair(app: &mut App, agent: usize, state: u16) {
 }
 
 /// Draws, waits for input and does the work due, until the screen or the run opened quits.
-pub fn explorer_loop<B: Backend>(
+pub(crate) fn explorer_loop<B: Backend>(
     terminal: &mut Terminal<B>,
     explorer: &mut Explorer,
     events: &mut impl Events,

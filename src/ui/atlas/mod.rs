@@ -4,7 +4,7 @@
 //! and Backspace there comes back. [`AtlasScreen`] is the screen's state, changed only by
 //! [`AtlasScreen::update`]; [`view`] draws it; [`explorer`] drives it and the run it opens.
 
-pub mod explorer;
+pub(crate) mod explorer;
 pub mod view;
 
 use crossterm::event::{KeyCode, KeyEvent, KeyEventKind, KeyModifiers};
@@ -49,11 +49,11 @@ pub enum AtlasAction {
 }
 
 /// One key of the screen: the keys, how help shows them, what they do.
-pub struct AtlasKey {
-    pub keys: &'static [KeyCode],
-    pub label: &'static str,
-    pub action: AtlasAction,
-    pub help: &'static str,
+pub(crate) struct AtlasKey {
+    pub(crate) keys: &'static [KeyCode],
+    pub(crate) label: &'static str,
+    pub(crate) action: AtlasAction,
+    pub(crate) help: &'static str,
 }
 
 const fn key(keys: &'static [KeyCode], label: &'static str, action: AtlasAction, help: &'static str) -> AtlasKey {
@@ -61,7 +61,7 @@ const fn key(keys: &'static [KeyCode], label: &'static str, action: AtlasAction,
 }
 
 /// The screen's keys, in the order help lists them. Ctrl-C quits too.
-pub const KEYS: &[AtlasKey] = &[
+pub(crate) const KEYS: &[AtlasKey] = &[
     key(&[KeyCode::Char('q')], "q ^C", AtlasAction::Quit, "quit (the atlas' work is stopped)"),
     key(&[KeyCode::Char('?')], "?", AtlasAction::Help, "show or hide this help"),
     key(&[KeyCode::Esc], "Esc", AtlasAction::Close, "close the help"),
@@ -76,13 +76,13 @@ pub const KEYS: &[AtlasKey] = &[
 
 /// Lines of the screen that are not rows of the states table: the title, the table's borders
 /// and header, the selected state's panel (two lines and borders) and the footer.
-pub const CHROME: usize = 1 + 3 + 4 + 1;
+pub(crate) const CHROME: usize = 1 + 3 + 4 + 1;
 
 /// The key that, in a run the atlas opened, comes back to the atlas.
-pub const BACK: KeyCode = KeyCode::Backspace;
+pub(crate) const BACK: KeyCode = KeyCode::Backspace;
 
 /// What the columns of the states table mean (help's legend).
-pub const LEGEND: [&str; 10] = [
+pub(crate) const LEGEND: [&str; 10] = [
     " States most implicated first: by runs, then in set, then alone",
     " runs: runs in which an event names the state (any agent), of the runs",
     " agents: the same per agent · in set: runs with it in a smallest restoring set",
@@ -96,7 +96,7 @@ pub const LEGEND: [&str; 10] = [
 ];
 
 /// The action of a key on the atlas screen, or `None` for a key that does nothing.
-pub fn action_for(key: KeyEvent) -> Option<AtlasAction> {
+pub(crate) fn action_for(key: KeyEvent) -> Option<AtlasAction> {
     if key.kind == KeyEventKind::Release {
         return None;
     }
@@ -108,7 +108,7 @@ pub fn action_for(key: KeyEvent) -> Option<AtlasAction> {
 
 /// Where the atlas' work is.
 #[derive(Clone, Debug, PartialEq)]
-pub enum Stage {
+pub(crate) enum Stage {
     /// Being built: runs done, of runs, seconds so far.
     Computing {
         done: u64,
@@ -125,7 +125,7 @@ pub struct Opening {
     pub run: u64,
     pub event: usize,
     pub done: u64,
-    pub total: u64,
+    pub(crate) total: u64,
 }
 
 /// The atlas screen's state.
@@ -170,11 +170,11 @@ impl AtlasScreen {
         self
     }
 
-    pub fn heading(&self) -> &Heading {
+    pub(crate) fn heading(&self) -> &Heading {
         &self.heading
     }
 
-    pub fn stage(&self) -> &Stage {
+    pub(crate) fn stage(&self) -> &Stage {
         &self.stage
     }
 
@@ -198,7 +198,7 @@ impl AtlasScreen {
         self.top
     }
 
-    pub fn help_open(&self) -> bool {
+    pub(crate) fn help_open(&self) -> bool {
         self.help
     }
 
@@ -214,11 +214,11 @@ impl AtlasScreen {
         self.notice.as_deref()
     }
 
-    pub fn size(&self) -> (u16, u16) {
+    pub(crate) fn size(&self) -> (u16, u16) {
         self.size
     }
 
-    pub fn color(&self) -> bool {
+    pub(crate) fn color(&self) -> bool {
         self.color
     }
 

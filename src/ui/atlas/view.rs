@@ -16,7 +16,7 @@ use crate::ui::theme::Theme;
 
 /// What the table's body shows.
 #[derive(Clone, Debug, PartialEq)]
-pub enum Body {
+pub(crate) enum Body {
     /// The build's progress, in lines.
     Progress(Vec<String>),
     /// A message in place of the table (a failure, no state).
@@ -34,14 +34,14 @@ pub enum Body {
 /// Everything one frame of the atlas screen shows.
 #[derive(Clone, Debug, PartialEq)]
 pub struct AtlasView {
-    pub theme: Theme,
-    pub title: String,
-    pub body: Body,
+    pub(crate) theme: Theme,
+    pub(crate) title: String,
+    pub(crate) body: Body,
     /// The selected state's "mattered most", in lines.
-    pub detail: Vec<String>,
-    pub footer: String,
-    pub help: bool,
-    pub cll: bool,
+    pub(crate) detail: Vec<String>,
+    pub(crate) footer: String,
+    pub(crate) help: bool,
+    pub(crate) cll: bool,
 }
 
 fn moment_words(at: At) -> &'static str {
@@ -71,7 +71,7 @@ fn title(h: &Heading, built: Option<&Atlas>) -> String {
 }
 
 /// `atlas: run 3 of 100, 2 done · 14 s · ETA 690 s`.
-pub fn progress_line(done: u64, total: u64, seconds: f64) -> String {
+pub(crate) fn progress_line(done: u64, total: u64, seconds: f64) -> String {
     let eta = if done > 0 && done <= total {
         format!("ETA {:.0} s", seconds / done as f64 * (total - done) as f64)
     } else {

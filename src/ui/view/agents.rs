@@ -20,19 +20,19 @@ pub struct AgentRow {
     pub name: String,
     pub selected: bool,
     /// e.g. `air`, `gnd`, `out`; empty for none.
-    pub condition: String,
-    pub fuel: Option<f64>,
+    pub(crate) condition: String,
+    pub(crate) fuel: Option<f64>,
     pub state: String,
-    pub action: String,
-    pub reward: Option<f64>,
+    pub(crate) action: String,
+    pub(crate) reward: Option<f64>,
 }
 
 impl AgentsPanel {
-    pub fn build(input: &PanelInput<'_>, frame: PanelFrame) -> Self {
+    pub(crate) fn build(input: &PanelInput<'_>, frame: PanelFrame) -> Self {
         Self { frame, rows: rows(input) }
     }
 
-    pub fn lines(&self) -> usize {
+    pub(crate) fn lines(&self) -> usize {
         self.rows.len()
     }
 }

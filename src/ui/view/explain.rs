@@ -15,15 +15,15 @@ use crate::ui::theme::Theme;
 
 /// The topmost explaining overlay, ready to draw.
 #[derive(Clone, Debug, PartialEq)]
-pub struct OverlayView {
-    pub theme: Theme,
-    pub title: String,
+pub(crate) struct OverlayView {
+    pub(crate) theme: Theme,
+    pub(crate) title: String,
     /// Lines above the rows (a summary), always shown.
-    pub head: Vec<String>,
-    pub rows: Vec<String>,
+    pub(crate) head: Vec<String>,
+    pub(crate) rows: Vec<String>,
     /// The selected row, if the rows are a list to choose from.
-    pub selected: Option<usize>,
-    pub hint: String,
+    pub(crate) selected: Option<usize>,
+    pub(crate) hint: String,
 }
 
 fn score(x: f64, integral: bool) -> String {
@@ -54,7 +54,7 @@ fn cells(values: &[String], widths: &[usize]) -> String {
 }
 
 impl OverlayView {
-    pub fn build(app: &App, theme: Theme) -> Option<Self> {
+    pub(crate) fn build(app: &App, theme: Theme) -> Option<Self> {
         let room = row_room(app.size());
         let view = match app.overlays().last()? {
             Overlay::Events { selected } => {

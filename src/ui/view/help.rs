@@ -13,7 +13,7 @@ use crate::ui::keymap::BINDINGS;
 use crate::ui::theme::Theme;
 
 /// What every mark and short word on screen means.
-pub const LEGEND: [&str; 8] = [
+pub(crate) const LEGEND: [&str; 8] = [
     " Marks: ▶ current state  Δ changed this layer  ↺ reverted  * mutated",
     " ▸ selected ! event's ≠ other run · Origin: r random m mutation L LTM g given",
     " unvisit/depot: closest unvisited cell/depot; +6: 6 more tie; …#17: state 17",
@@ -25,7 +25,7 @@ pub const LEGEND: [&str; 8] = [
 ];
 
 /// What the inspector's columns, its history's and the causes of a change mean.
-pub const INSPECTOR_LEGEND: [&str; 12] = [
+pub(crate) const INSPECTOR_LEGEND: [&str; 12] = [
     " Inspector (i): a row a pair changed from the reference to the moment shown",
     "  alone   the drop's score replayed with only this pair restored; ! in the",
     "          smallest set whose restoring ends the drop",
@@ -83,7 +83,7 @@ fn paginate(lengths: &[usize], room: usize) -> Vec<Range<usize>> {
 }
 
 /// How many pages the help has on a screen `screen_height` high.
-pub fn pages(screen_height: u16) -> usize {
+pub(crate) fn pages(screen_height: u16) -> usize {
     let room = room(screen_height);
     paginate(&section_lengths(BINDINGS.len(), columns(BINDINGS.len(), room)), room).len()
 }
@@ -99,7 +99,7 @@ pub struct Help {
 }
 
 impl Help {
-    pub fn new(theme: Theme, page: usize) -> Self {
+    pub(crate) fn new(theme: Theme, page: usize) -> Self {
         Self { theme, bindings: BINDINGS.iter().map(|b| (b.label.to_string(), b.help.to_string())).collect(), page }
     }
 

@@ -31,19 +31,19 @@ pub struct LayerEndsPanel {
 #[derive(Clone, Debug, PartialEq)]
 pub struct EndRow {
     pub state: u16,
-    pub label: String,
-    pub cells: Vec<EndCell>,
-    pub selected: bool,
-    pub named: bool,
+    pub(crate) label: String,
+    pub(crate) cells: Vec<EndCell>,
+    pub(crate) selected: bool,
+    pub(crate) named: bool,
     /// Named by the walkthrough's step.
-    pub spotlit: bool,
+    pub(crate) spotlit: bool,
 }
 
 #[derive(Clone, Debug, PartialEq)]
-pub struct EndCell {
-    pub action: String,
-    pub changed: bool,
-    pub reverted: bool,
+pub(crate) struct EndCell {
+    pub(crate) action: String,
+    pub(crate) changed: bool,
+    pub(crate) reverted: bool,
 }
 
 /// The states known at any layer end of `agent`, in id order.
@@ -53,7 +53,7 @@ fn layer_end_states(ends: &[LayerEnd], agent: usize) -> Vec<usize> {
 }
 
 impl LayerEndsPanel {
-    pub fn build(input: &PanelInput<'_>, frame: PanelFrame) -> Self {
+    pub(crate) fn build(input: &PanelInput<'_>, frame: PanelFrame) -> Self {
         let (ends, agent) = (input.snap.layer_ends, input.agent);
         let info = input.snap.info;
         let headers = ends.iter().map(|e| format!("L{}", e.layer + 1)).collect();

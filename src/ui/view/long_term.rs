@@ -13,8 +13,8 @@ use crate::text::clean;
 #[derive(Clone, Debug, PartialEq)]
 pub struct LongTermPanel {
     pub frame: PanelFrame,
-    pub memory: MemoryKind,
-    pub agent_name: String,
+    pub(crate) memory: MemoryKind,
+    pub(crate) agent_name: String,
     pub rows: Vec<LtmRow>,
 }
 
@@ -22,11 +22,11 @@ pub struct LongTermPanel {
 pub struct LtmRow {
     pub label: String,
     /// `action@layer` per stored entry, in storing order.
-    pub entries: Vec<String>,
+    pub(crate) entries: Vec<String>,
 }
 
 impl LongTermPanel {
-    pub fn build(input: &PanelInput<'_>, frame: PanelFrame) -> Self {
+    pub(crate) fn build(input: &PanelInput<'_>, frame: PanelFrame) -> Self {
         let snap = &input.snap;
         let labels = &snap.info.action_labels;
         let rows = snap
@@ -80,7 +80,7 @@ impl LongTermPanel {
             .collect()
     }
 
-    pub fn lines(&self) -> usize {
+    pub(crate) fn lines(&self) -> usize {
         if self.rows.is_empty() { 0 } else { self.content().len() }
     }
 }

@@ -2,16 +2,16 @@
 //! state. Rendering reads only this. Each panel's model, its builder, its line count and its
 //! widget live side by side in one file of this folder.
 
-pub mod agents;
-pub mod explain;
-pub mod help;
-pub mod layer_ends;
-pub mod long_term;
-pub mod overlays;
-pub mod panel;
-pub mod scores;
-pub mod status;
-pub mod working;
+pub(crate) mod agents;
+pub(crate) mod explain;
+pub(crate) mod help;
+pub(crate) mod layer_ends;
+pub(crate) mod long_term;
+pub(crate) mod overlays;
+pub(crate) mod panel;
+pub(crate) mod scores;
+pub(crate) mod status;
+pub(crate) mod working;
 pub mod world;
 
 use self::agents::AgentsPanel;
@@ -35,18 +35,18 @@ use crate::text::clean;
 /// One frame's worth of data.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ViewModel {
-    pub shape: Shape,
-    pub theme: Theme,
+    pub(crate) shape: Shape,
+    pub(crate) theme: Theme,
     pub status: StatusBar,
     pub sides: Vec<SideView>,
     pub focus: Panel,
     /// The help overlay, when open.
     pub help: Option<Help>,
     /// The event list, an event's inspector or a pair's history: the topmost one open.
-    pub overlay: Option<explain::OverlayView>,
+    pub(crate) overlay: Option<explain::OverlayView>,
     pub prompt: Option<Prompt>,
     /// Guided mode: the narration on screen.
-    pub narration: Option<Narration>,
+    pub(crate) narration: Option<Narration>,
 }
 
 /// One run's panels.
@@ -112,7 +112,7 @@ impl ViewModel {
     /// The frame's view model and what it measures of the panels' content (for the app's
     /// scrolling): the panels are built once, and their scrolls are those the app settles to
     /// on this content.
-    pub fn measured(app: &App) -> (Self, Content) {
+    pub(crate) fn measured(app: &App) -> (Self, Content) {
         let mut vm = Self::unsettled(app);
         let content = vm.content(app);
         let scrolls = app.settled_scrolls(&content);

@@ -20,7 +20,7 @@ fn centered(area: Rect, width: u16, height: u16) -> Rect {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Prompt {
     pub theme: Theme,
-    pub kind: PromptKind,
+    pub(crate) kind: PromptKind,
     pub text: String,
 }
 
@@ -42,21 +42,21 @@ impl Widget for &Prompt {
 
 /// The walkthrough's narration pane.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Narration {
-    pub theme: Theme,
-    pub title: String,
+pub(crate) struct Narration {
+    pub(crate) theme: Theme,
+    pub(crate) title: String,
     /// 1-based step on screen (0 before the first).
-    pub step: usize,
-    pub steps: usize,
+    pub(crate) step: usize,
+    pub(crate) steps: usize,
     /// The step's question (`ask`), shown above its answer.
-    pub question: Option<String>,
+    pub(crate) question: Option<String>,
     /// The question is on screen and its answer not yet.
-    pub asking: bool,
+    pub(crate) asking: bool,
     /// The presenter layout: the text in bold, with a margin.
-    pub present: bool,
-    pub text: String,
+    pub(crate) present: bool,
+    pub(crate) text: String,
     /// What Enter does now.
-    pub hint: String,
+    pub(crate) hint: String,
 }
 
 impl Widget for &Narration {

@@ -16,31 +16,31 @@ use crate::ui::theme::Theme;
 
 /// The state one side's panels are built from.
 #[derive(Clone)]
-pub struct PanelInput<'a> {
-    pub lab: &'a Lab,
-    pub snap: Snapshot<'a>,
+pub(crate) struct PanelInput<'a> {
+    pub(crate) lab: &'a Lab,
+    pub(crate) snap: Snapshot<'a>,
     /// The selected agent, within the run's agents.
-    pub agent: usize,
-    pub events: &'a [ForgettingEvent],
+    pub(crate) agent: usize,
+    pub(crate) events: &'a [ForgettingEvent],
     /// Which memory rows to show, and which is selected.
-    pub rows: RowChoice,
+    pub(crate) rows: RowChoice,
 }
 
 /// Which rows the memory panels show: the filter, the search words, the selected state and the
 /// states the inspected event names (of the selected agent).
 #[derive(Clone, Debug, Default, PartialEq)]
-pub struct RowChoice {
-    pub filter: RowFilter,
-    pub search: Option<String>,
-    pub selected: Option<u16>,
-    pub named: Vec<u16>,
+pub(crate) struct RowChoice {
+    pub(crate) filter: RowFilter,
+    pub(crate) search: Option<String>,
+    pub(crate) selected: Option<u16>,
+    pub(crate) named: Vec<u16>,
     /// The states a walkthrough's step names (`rows`), marked `»`.
-    pub spotlight: Vec<u16>,
+    pub(crate) spotlight: Vec<u16>,
 }
 
 impl RowChoice {
     /// Whether a row passes the search (case apart) and the filter, given what it is.
-    pub fn keeps(&self, state: u16, label: &str, changed: bool, reverted: bool, from_ltm: bool) -> bool {
+    pub(crate) fn keeps(&self, state: u16, label: &str, changed: bool, reverted: bool, from_ltm: bool) -> bool {
         let found = self.search.as_ref().is_none_or(|w| label.to_lowercase().contains(&w.to_lowercase()));
         found
             && match self.filter {
@@ -54,7 +54,7 @@ impl RowChoice {
 }
 
 impl<'a> PanelInput<'a> {
-    pub fn new(lab: &'a Lab, agent: usize, events: &'a [ForgettingEvent], rows: RowChoice) -> Self {
+    pub(crate) fn new(lab: &'a Lab, agent: usize, events: &'a [ForgettingEvent], rows: RowChoice) -> Self {
         let snap = lab.snapshot();
         let agent = agent.min(snap.info.agents().saturating_sub(1));
         Self { lab, snap, agent, events, rows }
@@ -62,7 +62,7 @@ impl<'a> PanelInput<'a> {
 
     /// The policy the selected agent is playing: the offspring during an EA episode, else the
     /// parent.
-    pub fn shown_policy(&self) -> Option<&'a WorkingMemory> {
+    pub(crate) fn shown_policy(&self) -> Option<&'a WorkingMemory> {
         self.snap.candidate.and_then(|c| c.get(self.agent)).or_else(|| self.snap.policies.get(self.agent))
     }
 }
@@ -72,37 +72,37 @@ impl<'a> PanelInput<'a> {
 #[derive(Clone, Debug, PartialEq, Default)]
 pub struct PanelFrame {
     pub title: String,
-    pub focused: bool,
-    pub scroll: usize,
-    pub theme: Theme,
+    pub(crate) focused: bool,
+    pub(crate) scroll: usize,
+    pub(crate) theme: Theme,
     /// The panel a walkthrough's step names (`focus`): a thick border and `◆` in its title.
-    pub spotlight: bool,
+    pub(crate) spotlight: bool,
     /// Keys are named where they help (not in a printed handout).
-    pub hints: bool,
+    pub(crate) hints: bool,
 }
 
 impl PanelFrame {
     /// The frame of `panel`; `tag` names the side when two are shown.
-    pub fn new(panel: Panel, tag: &str, focused: bool, scroll: usize, theme: Theme) -> Self {
+    pub(crate) fn new(panel: Panel, tag: &str, focused: bool, scroll: usize, theme: Theme) -> Self {
         let title = if tag.is_empty() { panel.title().to_string() } else { format!("{} · {tag}", panel.title()) };
         Self { title, focused, scroll, theme, spotlight: false, hints: true }
     }
 
     /// The same frame without key hints (`off`), for print.
-    pub fn without_hints(mut self, off: bool) -> Self {
+    pub(crate) fn without_hints(mut self, off: bool) -> Self {
         self.hints = !off;
         self
     }
 
     /// The same frame, marked as the one a walkthrough's step names.
-    pub fn spotlit(mut self, on: bool) -> Self {
+    pub(crate) fn spotlit(mut self, on: bool) -> Self {
         self.spotlight = on;
         self
     }
 
     /// Draws the panel's bordered block, with an extra note in its title, and returns the area
     /// inside it.
-    pub fn draw(&self, note: &str, area: Rect, buf: &mut Buffer) -> Rect {
+    pub(crate) fn draw(&self, note: &str, area: Rect, buf: &mut Buffer) -> Rect {
         let block = self.block(note);
         let inner = block.inner(area);
         block.render(area, buf);
@@ -123,7 +123,7 @@ impl PanelFrame {
 }
 
 /// Lines `scroll..` that fit in `height`, with a `↓ n more` last line when some are cut.
-pub fn visible<'a>(mut lines: Vec<Line<'a>>, scroll: usize, height: u16, theme: Theme) -> Vec<Line<'a>> {
+pub(crate) fn visible<'a>(mut lines: Vec<Line<'a>>, scroll: usize, height: u16, theme: Theme) -> Vec<Line<'a>> {
     let height = height as usize;
     let start = scroll.min(lines.len().saturating_sub(1));
     lines.drain(..start);
@@ -137,7 +137,7 @@ pub fn visible<'a>(mut lines: Vec<Line<'a>>, scroll: usize, height: u16, theme: 
 
 /// `text` padded or cut to `width` characters; a cut ends in `…`, so a shortened label never
 /// reads as another one.
-pub fn fit(text: &str, width: usize) -> String {
+pub(crate) fn fit(text: &str, width: usize) -> String {
     let len = text.chars().count();
     if len <= width {
         let mut out = text.to_string();
@@ -152,7 +152,7 @@ pub fn fit(text: &str, width: usize) -> String {
 
 /// A state's label fitted to `width`; a cut one ends in `…#id`, so two cut rows never read
 /// alike.
-pub fn fit_state(label: &str, state: u16, width: usize) -> String {
+pub(crate) fn fit_state(label: &str, state: u16, width: usize) -> String {
     if label.chars().count() <= width {
         return fit(label, width);
     }
@@ -166,7 +166,7 @@ pub fn fit_state(label: &str, state: u16, width: usize) -> String {
 }
 
 /// The origin letter of a pair.
-pub fn origin_char(origin: Option<PairOrigin>) -> char {
+pub(crate) fn origin_char(origin: Option<PairOrigin>) -> char {
     match origin {
         Some(PairOrigin::Random) => 'r',
         Some(PairOrigin::Mutation) => 'm',

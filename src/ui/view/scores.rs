@@ -21,18 +21,18 @@ const EVENT_ROW: f64 = 1.08;
 pub struct ScoresPanel {
     pub frame: PanelFrame,
     /// Subtask ids, in curve order.
-    pub subtasks: Vec<String>,
+    pub(crate) subtasks: Vec<String>,
     /// Per subtask, (episode, score as a fraction of the subtask's highest).
-    pub series: Vec<Vec<(f64, f64)>>,
+    pub(crate) series: Vec<Vec<(f64, f64)>>,
     /// Episodes at which a layer ends (planned, from the schedule and the layers run so far).
-    pub boundaries: Vec<f64>,
+    pub(crate) boundaries: Vec<f64>,
     /// (episode, subtask, fraction) of every forgetting event.
-    pub events: Vec<(f64, usize, f64)>,
+    pub(crate) events: Vec<(f64, usize, f64)>,
     /// The latest event in words.
-    pub latest_event: Option<String>,
-    pub total_episodes: f64,
+    pub(crate) latest_event: Option<String>,
+    pub(crate) total_episodes: f64,
     /// The running layer, as `L2 Take-off and survey`.
-    pub layer: String,
+    pub(crate) layer: String,
     /// The latest recorded score of every subtask, as shown (raw counts for LO*TZ).
     pub latest: Vec<String>,
     /// The subtask whose latest score is a Q-learning training episode's, marked `~`.
@@ -40,7 +40,7 @@ pub struct ScoresPanel {
 }
 
 impl ScoresPanel {
-    pub fn build(input: &PanelInput<'_>, frame: PanelFrame) -> Self {
+    pub(crate) fn build(input: &PanelInput<'_>, frame: PanelFrame) -> Self {
         let snap = &input.snap;
         let curve = snap.curve;
         let subtasks = &snap.info.subtasks;

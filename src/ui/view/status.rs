@@ -14,11 +14,11 @@ use crate::ui::theme::Theme;
 #[derive(Clone, Debug, PartialEq)]
 pub struct StatusBar {
     pub theme: Theme,
-    pub scenario: String,
-    pub profile: String,
-    pub learner: String,
+    pub(crate) scenario: String,
+    pub(crate) profile: String,
+    pub(crate) learner: String,
     pub memory: String,
-    pub seed: u64,
+    pub(crate) seed: u64,
     /// `2/3`.
     pub layer: String,
     /// The lab's moment in the events' numbering (episodes from 0): `after ep 10006 of 30000`
@@ -32,14 +32,14 @@ pub struct StatusBar {
     pub speed: String,
     /// playing, paused, finished, or what the lab is running to.
     pub activity: String,
-    pub notice: Option<String>,
+    pub(crate) notice: Option<String>,
     /// The play speed and the help key are shown (not in a printed handout).
-    pub hints: bool,
+    pub(crate) hints: bool,
 }
 
 impl StatusBar {
     /// The bar of a lab led by `lead` over `sides` runs.
-    pub fn build(
+    pub(crate) fn build(
         lead: &Lab,
         sides: usize,
         activity: String,
@@ -79,7 +79,7 @@ impl StatusBar {
     }
 
     /// The same bar without the play speed and the help key (`on`), for print.
-    pub fn without_hints(mut self, on: bool) -> Self {
+    pub(crate) fn without_hints(mut self, on: bool) -> Self {
         self.hints = !on;
         self
     }

@@ -25,14 +25,14 @@ pub struct WorkingPanel {
     pub frame: PanelFrame,
     pub agent_name: String,
     /// Q-learning: the short action names heading the value columns.
-    pub q_actions: Option<Vec<String>>,
+    pub(crate) q_actions: Option<Vec<String>>,
     pub pairs: Vec<PairRow>,
     /// The policy shown is the offspring of the running EA episode, not the parent.
     pub offspring: bool,
     /// The filter or search in force, in words (empty: every row).
-    pub filter: String,
+    pub(crate) filter: String,
     /// The selected row in full: its state in words, id, action and origin.
-    pub detail: Option<String>,
+    pub(crate) detail: Option<String>,
 }
 
 /// One known state of the selected agent's working memory.
@@ -43,29 +43,29 @@ pub struct PairRow {
     /// The action (EA) or the greedy actions (Q-learning), by short name.
     pub action: String,
     /// Q-learning: the row of values; the greedy ones are in `greedy`.
-    pub values: Option<Vec<f64>>,
-    pub greedy: ActionMask,
+    pub(crate) values: Option<Vec<f64>>,
+    pub(crate) greedy: ActionMask,
     /// Differs from the pair at the start of the layer.
-    pub changed: bool,
+    pub(crate) changed: bool,
     /// Back to an earlier layer end's pair after a later layer end had lost it
     /// ([`crate::metrics::reverted`]).
-    pub reverted: bool,
+    pub(crate) reverted: bool,
     /// Mutated (or redrawn) in the running episode.
-    pub mutated: bool,
+    pub(crate) mutated: bool,
     /// Differs from the other run's pair (`--memory both`).
-    pub differs: bool,
-    pub origin: char,
+    pub(crate) differs: bool,
+    pub(crate) origin: char,
     /// The selected agent's latest state.
-    pub current: bool,
+    pub(crate) current: bool,
     /// Named by the inspected event.
     pub named: bool,
     /// Named by the walkthrough's step.
-    pub spotlit: bool,
+    pub(crate) spotlit: bool,
     pub selected: bool,
 }
 
 impl WorkingPanel {
-    pub fn build(input: &PanelInput<'_>, frame: PanelFrame) -> Self {
+    pub(crate) fn build(input: &PanelInput<'_>, frame: PanelFrame) -> Self {
         let snap = &input.snap;
         let info = snap.info;
         let agent = input.agent;
@@ -125,7 +125,7 @@ impl WorkingPanel {
         }
     }
 
-    pub fn lines(&self) -> usize {
+    pub(crate) fn lines(&self) -> usize {
         self.pairs.len()
     }
 }

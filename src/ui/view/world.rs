@@ -28,23 +28,23 @@ pub enum WorldModel {
 #[derive(Clone, Debug, PartialEq)]
 pub struct GridModel {
     pub width: usize,
-    pub height: usize,
+    pub(crate) height: usize,
     /// Row-major: cells any agent occupied in this episode.
-    pub visited: Vec<bool>,
-    pub visited_count: usize,
-    pub depots: Vec<(i32, i32)>,
-    pub agents: Vec<GridMark>,
-    pub task: String,
+    pub(crate) visited: Vec<bool>,
+    pub(crate) visited_count: usize,
+    pub(crate) depots: Vec<(i32, i32)>,
+    pub(crate) agents: Vec<GridMark>,
+    pub(crate) task: String,
 }
 
 #[derive(Clone, Debug, PartialEq)]
-pub struct GridMark {
-    pub letter: char,
-    pub x: i32,
-    pub y: i32,
-    pub grounded: bool,
-    pub active: bool,
-    pub target: Option<(i32, i32)>,
+pub(crate) struct GridMark {
+    pub(crate) letter: char,
+    pub(crate) x: i32,
+    pub(crate) y: i32,
+    pub(crate) grounded: bool,
+    pub(crate) active: bool,
+    pub(crate) target: Option<(i32, i32)>,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -57,22 +57,22 @@ pub struct BitsModel {
     /// The running (or last) episode's bits; above 1 for bits not reached yet.
     pub episode: Vec<u8>,
     /// Bits whose pair mutated in this episode.
-    pub mutated: Vec<bool>,
+    pub(crate) mutated: Vec<bool>,
     /// Per position, the letter of the scored region the domain puts it in (`' '`: none).
     pub regions: Vec<char>,
     /// The domain's words on the regions, for the title.
-    pub note: String,
+    pub(crate) note: String,
     /// Long-term memory: per layer of origin, the stored bit of every position.
-    pub stored: Vec<(u16, Vec<Option<u8>>)>,
+    pub(crate) stored: Vec<(u16, Vec<Option<u8>>)>,
 }
 
 impl WorldPanel {
-    pub fn build(input: &PanelInput<'_>, frame: PanelFrame) -> Self {
+    pub(crate) fn build(input: &PanelInput<'_>, frame: PanelFrame) -> Self {
         Self { frame, world: world_model(input) }
     }
 
     /// Lines the panel's content has (for scrolling).
-    pub fn lines(&self) -> usize {
+    pub(crate) fn lines(&self) -> usize {
         match &self.world {
             WorldModel::Bits(strip) => bits_lines(strip, self.frame.theme).len(),
             WorldModel::Grid(_) | WorldModel::Blank => 0,

@@ -3,11 +3,11 @@
 use crate::ids::{ActionId, StateId};
 
 /// Actions in canonical order (the index is the action id).
-pub const ACTION_IDS: [&str; 7] =
+pub(crate) const ACTION_IDS: [&str; 7] =
     ["move_to_unvisited", "take_off", "land", "nop", "move_to_depot", "refuel", "transmit"];
 
 /// The reference simulator's names of the actions, in the same order.
-pub const ACTION_NAMES: [&str; 7] = [
+pub(crate) const ACTION_NAMES: [&str; 7] = [
     "moveToClosestUnvisitedCoordinate",
     "takeOff",
     "land",
@@ -18,7 +18,7 @@ pub const ACTION_NAMES: [&str; 7] = [
 ];
 
 /// Short names of the actions, for narrow panels.
-pub const ACTION_LABELS: [&str; 7] = ["unvisit", "takeoff", "land", "nop", "depot", "refuel", "transmit"];
+pub(crate) const ACTION_LABELS: [&str; 7] = ["unvisit", "takeoff", "land", "nop", "depot", "refuel", "transmit"];
 
 pub const MOVE_TO_UNVISITED: ActionId = ActionId(0);
 pub const TAKE_OFF: ActionId = ActionId(1);
@@ -29,7 +29,7 @@ pub const REFUEL: ActionId = ActionId(5);
 pub const TRANSMIT: ActionId = ActionId(6);
 
 /// Feature names in bit order (bit i has value 2^i in the state id).
-pub const FEATURE_IDS: [&str; 8] =
+pub(crate) const FEATURE_IDS: [&str; 8] =
     ["fuel_low", "grounded", "at_depot", "fuel_above_90", "buffer_1", "buffer_5", "buffer_10", "buffer_20"];
 
 /// Short words for panels, in bit order.
@@ -54,7 +54,7 @@ pub fn state_id(fuel_low: bool, grounded: bool, at_depot: bool, above_90: bool, 
 /// A state id in words: `airborne` or `grounded`, the fuel and depot features that hold, and
 /// the largest buffer threshold reached (the thresholds are nested; `buf≥1` always holds at a
 /// decision, so it is left out).
-pub fn describe(state: StateId) -> String {
+pub(crate) fn describe(state: StateId) -> String {
     let mut parts: Vec<&str> = vec![if state.0 & GROUNDED == 0 { "airborne" } else { "grounded" }];
     parts.extend([0, 2, 3].into_iter().filter(|b| state.0 & (1 << b) != 0).map(|b| FEATURE_WORDS[b]));
     if let Some(b) = (5..8).rev().find(|b| state.0 & (1 << b) != 0) {
@@ -64,7 +64,7 @@ pub fn describe(state: StateId) -> String {
 }
 
 /// The action with this id (snake_case) or reference name.
-pub fn action_by_name(name: &str) -> Option<ActionId> {
+pub(crate) fn action_by_name(name: &str) -> Option<ActionId> {
     ACTION_IDS.iter().chain(&ACTION_NAMES).position(|n| *n == name).map(|i| ActionId((i % 7) as u8))
 }
 

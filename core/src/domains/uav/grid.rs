@@ -9,17 +9,17 @@ pub struct Bitmap {
 }
 
 impl Bitmap {
-    pub fn new(width: usize, height: usize) -> Self {
+    pub(crate) fn new(width: usize, height: usize) -> Self {
         let words_per_row = width.div_ceil(64).max(1);
         Self { words_per_row, words: vec![0; words_per_row * height] }
     }
 
-    pub fn clear(&mut self) {
+    pub(crate) fn clear(&mut self) {
         self.words.fill(0);
     }
 
     /// Sets a cell; returns true if it was not set before.
-    pub fn insert(&mut self, x: usize, y: usize) -> bool {
+    pub(crate) fn insert(&mut self, x: usize, y: usize) -> bool {
         let i = y * self.words_per_row + x / 64;
         let bit = 1u64 << (x % 64);
         match self.words.get_mut(i) {
@@ -36,7 +36,7 @@ impl Bitmap {
     }
 
     /// Cells not in the set on row `y` between columns `c0` and `c1` inclusive.
-    pub fn count_clear(&self, y: usize, c0: usize, c1: usize) -> u32 {
+    pub(crate) fn count_clear(&self, y: usize, c0: usize, c1: usize) -> u32 {
         if let Some(free) = self.clear_in_one_word(y, c0, c1) {
             // Most segments a search looks at are all visited, and without a popcnt instruction
             // (the baseline x86-64 target) a count takes a dozen.
@@ -51,7 +51,7 @@ impl Bitmap {
     }
 
     /// The column of the `k`-th (0-based) cell not in the set on row `y` in `c0..=c1`.
-    pub fn nth_clear(&self, y: usize, c0: usize, c1: usize, mut k: u32) -> Option<usize> {
+    pub(crate) fn nth_clear(&self, y: usize, c0: usize, c1: usize, mut k: u32) -> Option<usize> {
         if let Some(free) = self.clear_in_one_word(y, c0, c1) {
             return nth_bit(free, k).map(|bit| c0 / 64 * 64 + bit);
         }
@@ -120,16 +120,16 @@ pub struct CellMap {
 }
 
 impl CellMap {
-    pub fn new(width: usize, height: usize) -> Self {
+    pub(crate) fn new(width: usize, height: usize) -> Self {
         Self { rows: Bitmap::new(width, height), cols: Bitmap::new(height, width) }
     }
 
-    pub fn clear(&mut self) {
+    pub(crate) fn clear(&mut self) {
         self.rows.clear();
         self.cols.clear();
     }
 
-    pub fn insert(&mut self, x: usize, y: usize) {
+    pub(crate) fn insert(&mut self, x: usize, y: usize) {
         if self.rows.insert(x, y) {
             self.cols.insert(y, x);
         }
@@ -140,28 +140,28 @@ impl CellMap {
     }
 
     /// Cells not in the set on row `y`, columns `c0..=c1`.
-    pub fn clear_in_row(&self, y: usize, c0: usize, c1: usize) -> u32 {
+    pub(crate) fn clear_in_row(&self, y: usize, c0: usize, c1: usize) -> u32 {
         self.rows.count_clear(y, c0, c1)
     }
 
     /// Cells not in the set in column `x`, rows `r0..=r1`.
-    pub fn clear_in_column(&self, x: usize, r0: usize, r1: usize) -> u32 {
+    pub(crate) fn clear_in_column(&self, x: usize, r0: usize, r1: usize) -> u32 {
         self.cols.count_clear(x, r0, r1)
     }
 
     /// The `k`-th clear cell of a row segment: its column.
-    pub fn nth_clear_in_row(&self, y: usize, c0: usize, c1: usize, k: u32) -> Option<usize> {
+    pub(crate) fn nth_clear_in_row(&self, y: usize, c0: usize, c1: usize, k: u32) -> Option<usize> {
         self.rows.nth_clear(y, c0, c1, k)
     }
 
     /// The `k`-th clear cell of a column segment: its row.
-    pub fn nth_clear_in_column(&self, x: usize, r0: usize, r1: usize, k: u32) -> Option<usize> {
+    pub(crate) fn nth_clear_in_column(&self, x: usize, r0: usize, r1: usize, k: u32) -> Option<usize> {
         self.cols.nth_clear(x, r0, r1, k)
     }
 }
 
 /// One step toward a point: each coordinate moves by the sign of its difference (8-neighbourhood).
-pub fn step_toward(x: i32, y: i32, tx: i32, ty: i32) -> (i32, i32) {
+pub(crate) fn step_toward(x: i32, y: i32, tx: i32, ty: i32) -> (i32, i32) {
     (x + (tx - x).signum(), y + (ty - y).signum())
 }
 

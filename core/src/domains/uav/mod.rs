@@ -4,7 +4,7 @@
 pub mod features;
 pub mod grid;
 pub mod scan;
-pub mod world;
+pub(crate) mod world;
 
 use super::shape::{AgentFields, AgentReward, Grid, GridAgent, WorldShape};
 use super::{Chooser, Domain, DomainInfo, SubtaskInfo};
@@ -27,17 +27,17 @@ pub enum TaskKind {
 }
 
 impl TaskKind {
-    pub const ALL: [TaskKind; 3] = [TaskKind::Refuel, TaskKind::TakeoffSurvey, TaskKind::Survey];
+    pub(crate) const ALL: [TaskKind; 3] = [TaskKind::Refuel, TaskKind::TakeoffSurvey, TaskKind::Survey];
 
     /// The best score an episode of `time_steps` steps allows.
-    pub fn score_max(self, time_steps: usize) -> f64 {
+    pub(crate) fn score_max(self, time_steps: usize) -> f64 {
         match self {
             TaskKind::TakeoffSurvey => time_steps as f64 / time_steps.saturating_sub(1).max(1) as f64,
             _ => 1.0,
         }
     }
 
-    pub fn id(self) -> &'static str {
+    pub(crate) fn id(self) -> &'static str {
         match self {
             Self::Refuel => "refuel",
             Self::TakeoffSurvey => "takeoff_survey",
@@ -60,15 +60,15 @@ pub struct UavStart {
     pub x: i32,
     pub y: i32,
     /// Altitude; it adds z² to every UAV-to-depot squared distance.
-    pub z: i32,
-    pub fuel: f64,
-    pub grounded: bool,
-    pub max_fuel: f64,
-    pub refuel_rate: f64,
-    pub depletion: f64,
+    pub(crate) z: i32,
+    pub(crate) fuel: f64,
+    pub(crate) grounded: bool,
+    pub(crate) max_fuel: f64,
+    pub(crate) refuel_rate: f64,
+    pub(crate) depletion: f64,
     /// What `transmit` compares to tell this UAV from the sender: UAVs with the same tag do not
     /// receive each other's cells ([`UavIdentity::FirstCharacter`]). `None`: distinct from all.
-    pub tag: Option<char>,
+    pub(crate) tag: Option<char>,
 }
 
 /// How `transmit` tells UAVs apart.
@@ -85,7 +85,7 @@ pub enum UavIdentity {
 
 impl UavIdentity {
     /// The tag of a UAV with this id under this rule.
-    pub fn tag(self, id: Option<&str>) -> Option<char> {
+    pub(crate) fn tag(self, id: Option<&str>) -> Option<char> {
         match self {
             Self::Distinct => None,
             Self::FirstCharacter => id.and_then(|id| id.chars().next()),
@@ -97,7 +97,7 @@ impl UavIdentity {
 #[derive(Clone, Debug, PartialEq)]
 pub struct TaskSpec {
     pub kind: TaskKind,
-    pub time_steps: usize,
+    pub(crate) time_steps: usize,
     pub uavs: Vec<UavStart>,
 }
 
@@ -105,12 +105,12 @@ pub struct TaskSpec {
 #[derive(Clone, Debug, PartialEq)]
 pub struct UavSpec {
     pub width: usize,
-    pub height: usize,
+    pub(crate) height: usize,
     /// Depots in the order first-match rules use.
-    pub depots: Vec<(i32, i32)>,
+    pub(crate) depots: Vec<(i32, i32)>,
     /// One environment per measured subtask, in [`TaskKind`] order.
     pub tasks: Vec<TaskSpec>,
-    pub scan: ScanRule,
+    pub(crate) scan: ScanRule,
 }
 
 /// The UAV domain: its spec and per-cell lookup tables.

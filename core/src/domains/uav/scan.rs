@@ -86,7 +86,7 @@ fn clear_cells(map: &CellMap, piece: Piece) -> u32 {
 
 /// Chooses an unvisited cell for a UAV at (x, y) with team map `map`; `None` if the search finds
 /// none.
-pub fn find_unvisited(
+pub(crate) fn find_unvisited(
     map: &CellMap,
     rule: ScanRule,
     at: (i32, i32),

@@ -11,11 +11,11 @@ use crate::ids::{ActionId, AgentId, StateId, SubtaskId};
 use crate::rng::Rng;
 
 /// Refuel stage flags (REFERENCE-SIM §6.1), sticky within an episode.
-pub mod stage {
-    pub const ARRIVED: u8 = 1;
-    pub const LANDED: u8 = 2;
-    pub const REFUELED: u8 = 4;
-    pub const ABOVE_90: u8 = 8;
+pub(crate) mod stage {
+    pub(crate) const ARRIVED: u8 = 1;
+    pub(crate) const LANDED: u8 = 2;
+    pub(crate) const REFUELED: u8 = 4;
+    pub(crate) const ABOVE_90: u8 = 8;
 }
 
 /// One UAV during an episode.
@@ -26,20 +26,20 @@ pub struct UavState {
     pub z: i32,
     pub fuel: f64,
     pub max_fuel: f64,
-    pub refuel_rate: f64,
-    pub depletion: f64,
+    pub(crate) refuel_rate: f64,
+    pub(crate) depletion: f64,
     /// [`UavStart::tag`].
-    pub tag: Option<char>,
+    pub(crate) tag: Option<char>,
     pub grounded: bool,
     /// False once the fuel ran out; an inactive UAV makes no more decisions.
     pub active: bool,
     pub destination: Option<(i32, i32)>,
     /// [`stage`] flags.
-    pub stages: u8,
+    pub(crate) stages: u8,
     /// The state, action and reward of the UAV's latest decision.
-    pub last_state: Option<StateId>,
-    pub last_action: Option<ActionId>,
-    pub last_reward: Option<f64>,
+    pub(crate) last_state: Option<StateId>,
+    pub(crate) last_action: Option<ActionId>,
+    pub(crate) last_reward: Option<f64>,
 }
 
 impl UavState {
@@ -64,7 +64,7 @@ impl UavState {
     }
 
     /// The per-UAV credit of the refuel subtask.
-    pub fn refuel_credit(&self) -> f64 {
+    pub(crate) fn refuel_credit(&self) -> f64 {
         use stage::*;
         let s = self.stages;
         let has = |f: u8| s & f == f;
@@ -85,13 +85,13 @@ impl UavState {
 /// The state of one episode.
 #[derive(Clone, Debug, PartialEq)]
 pub struct UavWorld {
-    pub kind: TaskKind,
-    pub subtask: SubtaskId,
+    pub(crate) kind: TaskKind,
+    pub(crate) subtask: SubtaskId,
     /// Time steps done.
-    pub t: usize,
+    pub(crate) t: usize,
     pub time_steps: usize,
-    pub width: usize,
-    pub height: usize,
+    pub(crate) width: usize,
+    pub(crate) height: usize,
     pub uavs: Vec<UavState>,
     /// Cells any UAV occupied after a step (the score's set).
     pub visited: Bitmap,
@@ -115,7 +115,7 @@ struct PreStep {
 }
 
 impl UavWorld {
-    pub fn new(width: usize, height: usize, agents: usize) -> Self {
+    pub(crate) fn new(width: usize, height: usize, agents: usize) -> Self {
         Self {
             kind: TaskKind::Survey,
             subtask: SubtaskId(0),
@@ -132,7 +132,7 @@ impl UavWorld {
     }
 
     /// Starts an episode with the UAVs at their starts.
-    pub fn reset(&mut self, kind: TaskKind, subtask: SubtaskId, time_steps: usize, starts: &[UavStart]) {
+    pub(crate) fn reset(&mut self, kind: TaskKind, subtask: SubtaskId, time_steps: usize, starts: &[UavStart]) {
         self.kind = kind;
         self.subtask = subtask;
         self.t = 0;
@@ -151,7 +151,7 @@ impl UavWorld {
     }
 
     /// The subtask score of the episode so far.
-    pub fn score(&self) -> f64 {
+    pub(crate) fn score(&self) -> f64 {
         let n = self.uavs.len().max(1) as f64;
         match self.kind {
             TaskKind::Refuel => self.uavs.iter().map(UavState::refuel_credit).sum::<f64>() / n,
@@ -178,7 +178,7 @@ impl Uav {
         !(margin >= 0.0 && margin * margin > nearest)
     }
 
-    pub fn at_depot(&self, x: i32, y: i32) -> bool {
+    pub(crate) fn at_depot(&self, x: i32, y: i32) -> bool {
         self.is_depot.get(self.cell(x, y)).copied().unwrap_or(false)
     }
 
@@ -188,18 +188,6 @@ impl Uav {
 
     fn min_depot_d2(&self, x: i32, y: i32) -> f64 {
         self.min_d2.get(self.cell(x, y)).copied().unwrap_or(f64::INFINITY)
-    }
-
-    /// The state id of UAV `k` as it decides (its buffer already holds the current cell).
-    pub fn observe(&self, world: &UavWorld, k: usize) -> StateId {
-        let u = &world.uavs[k];
-        features::state_id(
-            self.fuel_low(u),
-            u.grounded,
-            self.at_depot(u.x, u.y),
-            u.fuel / u.max_fuel > 0.9,
-            world.buffers[k].len(),
-        )
     }
 
     /// One UAV's part of a time step (UAVs step in order within a time step). Returns whether it

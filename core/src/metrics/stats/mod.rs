@@ -4,7 +4,7 @@
 //!   pairs of runs, or of runs paired by seed) and Pearson's r.
 //! - `independent`: the paper's two-tailed z-test and Welch's t-test, for independent samples.
 //! - `paired`: the paired t-test, and `wilcoxon` the Wilcoxon signed-rank test, for runs paired
-//!   by seed; `design` says whether two conditions are paired.
+//!   by seed.
 //! - `bootstrap`: seeded bootstrap intervals (percentile or BCa), stratified for independent
 //!   samples or resampling pairs, of any statistic given as a closure.
 //! - `effect`: standardised effect sizes (Cohen's d_z and d_av, Hedges' g); `exact` the
@@ -15,7 +15,6 @@
 
 mod bootstrap;
 mod describe;
-mod design;
 mod effect;
 mod exact;
 mod independent;
@@ -31,7 +30,6 @@ pub use describe::{
     RELATIVE_TOLERANCE, iqm, mean, negligible, pearson_r, probability_of_improvement,
     probability_of_improvement_paired, variance,
 };
-pub use design::paired_by_seed;
 pub use effect::{cohens_dav, cohens_dz, hedges_g};
 pub use exact::clopper_pearson;
 pub use independent::{TestResult, welch_t_test, z_test};

@@ -29,12 +29,12 @@ pub enum WilcoxonMethod {
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Wilcoxon {
     /// `statistic` is min(W+, W−), SciPy's two-sided `statistic`; `p` two-sided; no `df`.
-    pub result: TestResult,
-    pub method: WilcoxonMethod,
+    pub(crate) result: TestResult,
+    pub(crate) method: WilcoxonMethod,
     /// Pairs with a non-zero difference (the ones ranked).
-    pub nonzero: usize,
+    pub(crate) nonzero: usize,
     /// The normal deviate −|z| (SciPy's `zstatistic`), for the normal approximation only.
-    pub z: Option<f64>,
+    pub(crate) z: Option<f64>,
 }
 
 /// The Wilcoxon signed-rank test of `a` against `b` ([`wilcoxon_signed_rank_detailed`]).

@@ -47,7 +47,7 @@ pub fn import_xml(text: &str, file: &str) -> Result<Imported, InputError> {
 }
 
 /// Reads and converts the config at `path`.
-pub fn import_file(path: &str) -> Result<Imported, InputError> {
+pub(crate) fn import_file(path: &str) -> Result<Imported, InputError> {
     let text = crate::fsio::read_text(std::path::Path::new(path), crate::fsio::Kind::Xml)?;
     import_xml(&text, path)
 }

@@ -11,7 +11,7 @@ use crate::fsio::{self, Replace};
 use crate::ui::{Action, App, Budget};
 
 /// The name of step `i`'s frame (`NN-<trigger>`), or of its question's (`NN-<trigger>-question`).
-pub fn frame_name(lesson: &crate::lesson::Lesson, i: usize, question: bool) -> String {
+pub(crate) fn frame_name(lesson: &crate::lesson::Lesson, i: usize, question: bool) -> String {
     let slug = lesson.steps.get(i).map_or_else(String::new, |s| s.when.slug());
     format!("{:02}-{slug}{}", i + 1, if question { "-question" } else { "" })
 }
@@ -51,7 +51,7 @@ pub fn lesson_frames_to(
 
 /// `cll walkthrough --check`: runs the lesson without a terminal and prints every step's claims
 /// with the values measured when the step is shown; fails naming each claim that does not hold.
-pub fn check_lesson(lesson: crate::lesson::Lesson, out: &mut impl Write) -> Result<()> {
+pub(crate) fn check_lesson(lesson: crate::lesson::Lesson, out: &mut impl Write) -> Result<()> {
     let name = lesson.name.clone();
     let mut report = format!("lesson {}: {}\n", crate::text::clean(&name), crate::text::clean(&lesson.title));
     let mut app = App::following_lesson(lesson, Budget::Unlimited { episodes_per_tick: 1 })?;

@@ -17,15 +17,15 @@ use crate::rng::Rng;
 
 /// The chooser of one EA episode over a set of working memories (offspring or a throw-away copy).
 pub struct EaActor<'a> {
-    pub tables: &'a mut [WorkingMemory],
+    pub(crate) tables: &'a mut [WorkingMemory],
     /// Per agent and state, this episode's [`marks`].
-    pub marks: &'a mut [Vec<u8>],
+    pub(crate) marks: &'a mut [Vec<u8>],
     /// Mutation rate of this episode (0 for evaluations).
-    pub rate: f64,
-    pub draw: MutationDraw,
+    pub(crate) rate: f64,
+    pub(crate) draw: MutationDraw,
     /// Long-term memory and its probability, in the final layer of CLL.
-    pub ltm: Option<(&'a [LongTermMemory], f64)>,
-    pub counters: &'a mut DecisionCounters,
+    pub(crate) ltm: Option<(&'a [LongTermMemory], f64)>,
+    pub(crate) counters: &'a mut DecisionCounters,
 }
 
 impl EaActor<'_> {

@@ -301,7 +301,7 @@ impl Learner for QLearning {
 
 /// CLL's Q averaging before the final layer (REFERENCE-SIM §9.3): every action stored in a
 /// state's long-term memory gets the mean of its stored values.
-pub fn average_from_long_term(table: &mut WorkingMemory, ltm: &LongTermMemory) {
+pub(crate) fn average_from_long_term(table: &mut WorkingMemory, ltm: &LongTermMemory) {
     for state in ltm.states().collect::<Vec<_>>() {
         let entries = ltm.entries(state);
         for a in 0..table.num_actions() {

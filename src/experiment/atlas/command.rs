@@ -9,16 +9,16 @@ use crate::fsio::{self, Replace};
 
 /// What `cll atlas` is asked for.
 #[derive(Clone, Debug)]
-pub struct AtlasOptions {
+pub(crate) struct AtlasOptions {
     /// Batch files of one condition.
-    pub files: Vec<String>,
-    pub request: super::Request,
-    pub format: ExplainFormat,
+    pub(crate) files: Vec<String>,
+    pub(crate) request: super::Request,
+    pub(crate) format: ExplainFormat,
     /// The SVG to draw the atlas into.
-    pub figure: Option<String>,
-    pub replace: Replace,
+    pub(crate) figure: Option<String>,
+    pub(crate) replace: Replace,
     /// Keep the first of records that hold the same run twice.
-    pub dedupe: bool,
+    pub(crate) dedupe: bool,
 }
 
 /// Writes the atlas to `out`; warnings and progress go to stderr.

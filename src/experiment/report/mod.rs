@@ -25,7 +25,7 @@ pub use family::{Family, Multiplicity};
 pub use sweep::{AgainstReference, SweepAxis, SweepRow, SweepSection, number, path_of};
 pub use tables::{
     Condition, ConditionReport, ContinualRow, Design, ForgettingRow, Interval, LayerForgetting, LayerRow, PairsRow,
-    Summary, Transfer, WorstRun,
+    Summary,
 };
 
 use compare::{Sample, compare};
@@ -360,7 +360,7 @@ pub fn build_with(registry: &Registry, sourced: &[Sourced], method: BootstrapMet
 impl Report {
     /// Writes `curves_<condition>.csv` into `dir` for every condition: the run-averaged score of
     /// every layer's subtask per episode, one column per layer. Returns the files written.
-    pub fn write_curves(&self, dir: &Path, replace: Replace, inputs: &[&Path]) -> Result<Vec<String>> {
+    pub(crate) fn write_curves(&self, dir: &Path, replace: Replace, inputs: &[&Path]) -> Result<Vec<String>> {
         fsio::make_dir(dir)?;
         let path = |c: &ConditionReport| dir.join(format!("curves_{}.csv", c.condition.slug()));
         let with_curves: Vec<&ConditionReport> =

@@ -22,7 +22,7 @@ pub(crate) const MAX_RUNS: usize = 100_000;
 /// The runs a lesson's claims read, by the run a claim's term starts from (the step's run with
 /// the term's memory and learner, the seed left out), then by seed.
 #[derive(Clone, Debug, Default)]
-pub(crate) struct Runs {
+pub struct Runs {
     groups: BTreeMap<String, Group>,
     /// Runs planned or run, over every group.
     count: usize,

@@ -26,7 +26,7 @@ use crate::ui::TuiOptions;
 /// Runs one command line on the domains of `registry`; output goes to `out`. Each command's
 /// options become the options value of the code that carries it out, which decides everything
 /// else.
-pub(crate) fn run(cli: Cli, registry: &Registry, out: &mut impl Write) -> Result<()> {
+pub fn run(cli: Cli, registry: &Registry, out: &mut impl Write) -> Result<()> {
     let limits = cli.limits.limits();
     match cli.command {
         None => match cli.scenario.as_deref().and_then(|w| mistyped_command(registry, w)) {

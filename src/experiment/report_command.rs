@@ -11,9 +11,9 @@ use crate::metrics::stats::BootstrapMethod;
 
 /// What `cll report` is asked for.
 #[derive(Clone, Debug)]
-pub(crate) struct ReportOptions {
+pub struct ReportOptions {
     /// Batch files, or sweep folders standing for theirs.
-    pub(crate) files: Vec<String>,
+    pub files: Vec<String>,
     pub(crate) format: ReportFormat,
     /// The folder for SVG figures.
     pub(crate) figures: Option<String>,

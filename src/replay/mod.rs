@@ -96,7 +96,7 @@ fn prepare(registry: &Registry, script: &Script, path: &Path, size: (u16, u16)) 
 }
 
 /// Where a session's frames and states go, one at a time.
-pub(crate) trait Sink {
+pub trait Sink {
     fn frame(&mut self, frame: NamedFrame) -> Result<()>;
     /// A `snapshot-json` state, as indented JSON with a final newline.
     fn state(&mut self, name: &str, json: String) -> Result<()>;

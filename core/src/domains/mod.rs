@@ -10,6 +10,7 @@ use crate::ids::{ActionId, AgentId, StateId, SubtaskId};
 use crate::memory::WorkingMemory;
 use crate::rng::Rng;
 
+pub use lotz::Lotz;
 pub use shape::{AgentFields, AgentReward, BitStrip, Grid, GridAgent, WorldShape};
 pub use uav::{Uav, UavWorld};
 

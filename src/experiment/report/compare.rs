@@ -36,7 +36,7 @@ pub(crate) const ALL_RUN_PAIRS: &str =
 /// One test of a comparison. Only the headline test is adjusted (over its Holm family); the
 /// others are unadjusted sensitivity checks, `p_holm` null.
 #[derive(Clone, Debug, PartialEq, Serialize)]
-pub(crate) struct NamedTest {
+pub struct NamedTest {
     pub(crate) test: &'static str,
     pub(crate) statistic: f64,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -49,7 +49,7 @@ pub(crate) struct NamedTest {
 
 /// A standardised effect size with its 95 % bootstrap interval, resampled by the design.
 #[derive(Clone, Debug, PartialEq, Serialize)]
-pub(crate) struct EffectSize {
+pub struct EffectSize {
     /// `d_z`, `d_av` (paired) or `hedges_g` (unpaired); docs/metrics.md.
     pub(crate) name: &'static str,
     pub(crate) value: Option<f64>,
@@ -61,7 +61,7 @@ pub(crate) struct EffectSize {
 
 /// A test of condition `a` against condition `b` on one measure.
 #[derive(Clone, Debug, PartialEq, Serialize)]
-pub(crate) struct Comparison {
+pub struct Comparison {
     pub(crate) measure: String,
     pub(crate) a: Condition,
     pub(crate) b: Condition,

@@ -16,7 +16,7 @@ use crate::named::Named;
 
 /// One Holm family.
 #[derive(Clone, Debug, PartialEq, Serialize)]
-pub(crate) struct Family {
+pub struct Family {
     pub(crate) name: String,
     /// Distinct hypotheses with a headline test: Holm's m.
     pub(crate) hypotheses: usize,
@@ -28,7 +28,7 @@ pub(crate) struct Family {
 
 /// How many tests a report made, and how their p-values were adjusted.
 #[derive(Clone, Debug, PartialEq, Serialize)]
-pub(crate) struct Multiplicity {
+pub struct Multiplicity {
     pub(crate) comparisons: usize,
     pub(crate) tests: usize,
     pub(crate) adjustment: &'static str,

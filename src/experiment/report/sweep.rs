@@ -17,7 +17,7 @@ use crate::scenario::MemoryKind;
 
 /// A field the conditions set to more than one value.
 #[derive(Clone, Debug, PartialEq, Serialize)]
-pub(crate) struct SweepAxis {
+pub struct SweepAxis {
     pub(crate) path: String,
     /// In the table's order: numerically when every value is a number.
     pub(crate) values: Vec<String>,
@@ -26,7 +26,7 @@ pub(crate) struct SweepAxis {
 
 /// A condition against its LL reference on one measure (from the report's comparisons).
 #[derive(Clone, Debug, PartialEq, Serialize)]
-pub(crate) struct AgainstReference {
+pub struct AgainstReference {
     pub(crate) design: Design,
     /// Pairs compared (0 when unpaired).
     pub(crate) n_pairs: usize,
@@ -47,7 +47,7 @@ pub(crate) struct AgainstReference {
 
 /// One condition of the sweep.
 #[derive(Clone, Debug, PartialEq, Serialize)]
-pub(crate) struct SweepRow {
+pub struct SweepRow {
     pub(crate) condition: Condition,
     /// `path=value` of every axis this condition sets, in the axes' order.
     pub(crate) settings: Vec<String>,
@@ -75,13 +75,13 @@ pub(crate) struct SweepRow {
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize)]
-pub(crate) struct SweepSection {
+pub struct SweepSection {
     pub(crate) axes: Vec<SweepAxis>,
     pub(crate) rows: Vec<SweepRow>,
 }
 
 /// The path of a `path=value` setting.
-pub(crate) fn path_of(setting: &str) -> &str {
+pub fn path_of(setting: &str) -> &str {
     setting.split_once('=').map_or(setting, |(p, _)| p)
 }
 
@@ -90,7 +90,7 @@ fn value_of<'a>(c: &'a Condition, path: &str) -> Option<&'a str> {
 }
 
 /// A setting's value as a number, for ordering and plotting.
-pub(crate) fn number(value: &str) -> Option<f64> {
+pub fn number(value: &str) -> Option<f64> {
     value.trim().parse::<f64>().ok().filter(|v| v.is_finite())
 }
 

@@ -114,7 +114,7 @@ impl PartialOrd for Condition {
 /// How two conditions' runs are compared.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
-pub(crate) enum Design {
+pub enum Design {
     /// Compared pair by pair on the run seeds both conditions have (all of them, or the shared
     /// ones; the comparison's `n_pairs` and `design_words` say which).
     PairedOnRunSeed,
@@ -136,7 +136,7 @@ pub(crate) type NoInterval = BTreeMap<&'static str, String>;
 
 /// A 95 % interval and how it was found.
 #[derive(Clone, Debug, PartialEq, Serialize)]
-pub(crate) struct Interval {
+pub struct Interval {
     pub(crate) method: &'static str,
     pub(crate) low: f64,
     pub(crate) high: f64,
@@ -145,7 +145,7 @@ pub(crate) struct Interval {
 /// Mean and sample SD (n − 1) over runs, for tables; named `runs_mean` and `runs_sd` wherever
 /// printed, so that they are never taken for the spread over episodes of a run-averaged curve.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-pub(crate) struct Summary {
+pub struct Summary {
     pub(crate) n: usize,
     #[serde(rename = "runs_mean")]
     pub(crate) mean: f64,
@@ -158,7 +158,7 @@ pub(super) fn summary(x: &[f64]) -> Summary {
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize)]
-pub(crate) struct LayerRow {
+pub struct LayerRow {
     pub(crate) layer: usize,
     pub(crate) name: String,
     /// Per subtask id.
@@ -168,7 +168,7 @@ pub(crate) struct LayerRow {
 /// Serialized as `{"pd": {"curve_mean", "curve_sd_over_episodes"}, …, "mfm_even_per_run":
 /// {"n", "runs_mean", "runs_sd"}}`.
 #[derive(Clone, Debug, PartialEq)]
-pub(crate) struct ForgettingRow {
+pub struct ForgettingRow {
     /// On the run-averaged curve (REFERENCE-SIM §10.2): mean and population SD over episodes.
     pub(crate) curve: ForgettingSummary,
     /// Spread over runs of each run's own mean MFM-Even.
@@ -194,7 +194,7 @@ impl Serialize for ForgettingRow {
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize)]
-pub(crate) struct PairsRow {
+pub struct PairsRow {
     /// Changes between consecutive layer ends, `L{i}->L{i+1}`.
     pub(crate) changes: BTreeMap<String, Summary>,
     pub(crate) reversions: Summary,
@@ -207,7 +207,7 @@ pub(crate) struct PairsRow {
 /// The continual-learning metrics of docs/continual.md, runs_mean (runs_sd) over runs; a
 /// metric no run has (BWT, FWT and forgetting with one layer) is absent.
 #[derive(Clone, Debug, PartialEq, Serialize)]
-pub(crate) struct ContinualRow {
+pub struct ContinualRow {
     pub(crate) average_accuracy: Summary,
     pub(crate) bwt: Option<Summary>,
     pub(crate) fwt: Option<Summary>,
@@ -217,7 +217,7 @@ pub(crate) struct ContinualRow {
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize)]
-pub(crate) struct LayerForgetting {
+pub struct LayerForgetting {
     pub(crate) layer: usize,
     pub(crate) subtask: String,
     pub(crate) forgetting: Summary,

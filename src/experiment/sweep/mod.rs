@@ -204,8 +204,8 @@ impl Sweep {
 /// What `cll sweep` is asked for: the sweep, and whether to run it, print its table or print
 /// its Slurm script.
 #[derive(Clone, Debug)]
-pub(crate) struct SweepCommand {
-    pub(crate) request: Request,
+pub struct SweepCommand {
+    pub request: Request,
     pub(crate) running: crate::experiment::batch::Running,
     /// Print the table of the runs in the folder instead of running.
     pub(crate) table: bool,

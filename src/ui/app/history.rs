@@ -9,7 +9,7 @@ use crate::experiment::explain::HistoryReplay;
 
 /// A pair's history being replayed, a slice per tick.
 #[derive(Clone, Debug)]
-pub(crate) struct PendingHistory {
+pub struct PendingHistory {
     replay: Box<HistoryReplay>,
 }
 

@@ -40,8 +40,8 @@ pub struct EndRow {
 }
 
 #[derive(Clone, Debug, PartialEq)]
-pub(crate) struct EndCell {
-    pub(crate) action: String,
+pub struct EndCell {
+    pub action: String,
     pub(crate) changed: bool,
     pub(crate) reverted: bool,
 }

@@ -42,8 +42,8 @@ impl Widget for &Prompt {
 
 /// The lesson's narration pane.
 #[derive(Clone, Debug, PartialEq)]
-pub(crate) struct Narration {
-    pub(crate) theme: Theme,
+pub struct Narration {
+    pub theme: Theme,
     pub(crate) title: String,
     /// 1-based step on screen (0 before the first).
     pub(crate) step: usize,

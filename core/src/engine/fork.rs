@@ -9,7 +9,7 @@
 //! layer only, and storing draws no random numbers). A prefix therefore runs as LL and keeps each non-final layer's tables; a
 //! fork into CLL replays the stores and the averaging from them, into the present state, the
 //! layer ends' records and the pinned checkpoints, so that the fork is exactly the engine the
-//! other run would be at that moment (`tests/sweep.rs` and the tests below compare them).
+//! other run would be at that moment (`tests/it/sweep.rs` and the tests below compare them).
 
 use std::sync::Arc;
 

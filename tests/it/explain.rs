@@ -80,10 +80,11 @@ fn the_pairs_behind_a_lost_lo_are_prefix_bits_turned_to_zero() {
             let explained = explain_event(&lab, index + 1, first, At::Drop).unwrap();
             assert!(!explained.pairs.is_empty(), "{source} seed {seed}");
             let lo = first.reference.score as u16;
+            let info = lab.snapshot().info;
             for p in &explained.pairs {
                 assert!(p.state < lo.min(bits), "{source} seed {seed}: bit {} outside the LO prefix {lo}", p.state);
                 assert_eq!(
-                    (p.before.as_deref(), p.after.as_deref()),
+                    (info.mask_text(p.before).as_deref(), info.mask_text(p.after).as_deref()),
                     (Some("1"), Some("0")),
                     "{source} seed {seed}: bit {}",
                     p.state
@@ -154,7 +155,8 @@ fn restoring_the_named_rows_gives_back_most_of_the_refuel_collapse() {
             assert_eq!(p.state_label, lab.state_label(cll_lab::ids::StateId(p.state)), "seed {seed}");
             assert!(["A", "B", "C", "D"].contains(&p.agent_name.as_str()), "seed {seed}: {p:?}");
         }
-        let json = serde_json::to_value(&explained).unwrap();
+        let printed = cll_lab::experiment::explain::Printed::new(&explained, lab.snapshot().info);
+        let json = serde_json::to_value(&printed).unwrap();
         let first = &json["restoring"]["named"][0];
         assert_eq!(first["agent_name"], restoring.named[0].agent_name.as_str(), "seed {seed}: {json}");
         assert_eq!(first["state_label"], restoring.named[0].state_label.as_str(), "seed {seed}");
@@ -435,11 +437,6 @@ fn bits_score(masks: &[u8], subtask: usize) -> Option<f64> {
     } as f64)
 }
 
-fn mask_text(mask: u8) -> Option<String> {
-    let names: Vec<&str> = [(0b01, "0"), (0b10, "1")].iter().filter(|(m, _)| mask & m != 0).map(|(_, n)| *n).collect();
-    (!names.is_empty()).then(|| names.join("|"))
-}
-
 /// At the end of the layer before the final one, CLL averages stored Q-values back into the
 /// tables after that layer's last scores were measured. Every event whose reference, drop or
 /// lowest point is that layer's last row is explained against the frames: the pairs named are
@@ -477,7 +474,7 @@ fn explanations_at_the_averaging_boundary_match_the_frames() {
                         let s = usize::from(p.state);
                         assert_eq!(
                             (p.before.clone(), p.after.clone()),
-                            (mask_text(f.masks[r0][s]), mask_text(f.masks[r1][s])),
+                            (f.masks[r0][s], f.masks[r1][s]),
                             "{what}: bit {s}"
                         );
                         let cause = p.cause.map(|c| cll_lab::named::Named::name(c).to_string());
@@ -552,11 +549,11 @@ fn a_pair_history_across_the_averaging_boundary_is_the_frames_sequence() {
             for (e, masks) in f.masks.iter().enumerate() {
                 if masks[s] != now {
                     let cause = cause_of(f.marks[e][s], now);
-                    truth.push((e, None, mask_text(now), mask_text(masks[s]), cause));
+                    truth.push((e, None, now, masks[s], cause));
                     now = masks[s];
                 }
                 if e == f.boundary && f.averaged[s] != now {
-                    truth.push((e, Some(final_layer), mask_text(now), mask_text(f.averaged[s]), "averaging"));
+                    truth.push((e, Some(final_layer), now, f.averaged[s], "averaging"));
                     now = f.averaged[s];
                     averaged += 1;
                 }
@@ -565,20 +562,11 @@ fn a_pair_history_across_the_averaging_boundary_is_the_frames_sequence() {
             let got: Vec<_> = history
                 .history
                 .iter()
-                .map(|c| {
-                    (
-                        c.episode,
-                        c.at_layer_start,
-                        c.before.clone(),
-                        c.after.clone(),
-                        cll_lab::named::Named::name(c.cause),
-                    )
-                })
+                .map(|c| (c.episode, c.at_layer_start, c.before, c.after, cll_lab::named::Named::name(c.cause)))
                 .collect();
             assert_eq!(got, truth, "seed {seed} bit {state}");
-            let ends: Vec<Option<String>> =
-                cll.layer_ends().iter().map(|e| mask_text(f.masks[e.end_episode as usize - 1][s])).collect();
-            let said: Vec<Option<String>> = history.pair.layer_ends.iter().map(|e| e.action.clone()).collect();
+            let ends: Vec<u8> = cll.layer_ends().iter().map(|e| f.masks[e.end_episode as usize - 1][s]).collect();
+            let said: Vec<u8> = history.pair.layer_ends.iter().map(|e| e.action).collect();
             assert_eq!(said, ends, "seed {seed} bit {state}");
         }
     }
@@ -601,7 +589,8 @@ fn the_known_averaging_boundary_cases_are_explained_by_their_frames() {
     assert_eq!(x.pairs.iter().map(|p| p.state).collect::<Vec<_>>(), vec![6], "{x:?}");
     assert_eq!((x.restored_all_score, x.reference_policy_score), (4.0, 4.0));
     assert_eq!(x.restoring.map(|r| r.pairs), Some(vec![(0, 6)]));
-    let markdown = explain(&lab, &Request { event: Some(2), ..Default::default() }).unwrap().to_markdown();
+    let whole = explain(&lab, &Request { event: Some(2), ..Default::default() }).unwrap();
+    let markdown = cll_lab::experiment::explain::Printed::new(&whole, lab.snapshot().info).to_markdown();
     assert!(!markdown.contains("change of measure") && !markdown.contains("the same at both"), "{markdown}");
 
     let causes = |lab: &Lab| {
@@ -630,7 +619,7 @@ fn the_known_averaging_boundary_cases_are_explained_by_their_frames() {
             (Some(3), cll_lab::experiment::explain::Cause::Averaging)
         ]
     );
-    assert_eq!(h_cll.pair.layer_ends[1].action.as_deref(), Some("0"), "L2 ends on the change of episode 287");
+    assert_eq!(h_cll.pair.layer_ends[1].action, 0b01, "L2 ends on the change of episode 287 (action 0)");
 }
 
 /// A pair's history replayed in slices (of 1, 7 and 1000 episodes) is the one-call history bit
@@ -672,4 +661,82 @@ fn a_pair_history_in_slices_is_the_one_call_history() {
     }
     assert_eq!(compared, 4 * 3 * 3);
     assert!(HistoryReplay::new(&finished("lotz-8", &Overrides::default().seed(1), None), 0, 8).is_none());
+}
+
+/// The two printers of a pair's action mask, for every mask of both built-in domains: the narrow
+/// form is the first action's short name and how many more (`·` for none), the full form every
+/// name joined by `|` (`None` for none); bits past the domain's actions are not printed; and the
+/// full form reads back into the mask.
+mod mask_printers {
+    use proptest::prelude::*;
+
+    use super::{Lab, finished};
+    use cll_lab::scenario::{LearnerKind, Overrides};
+
+    fn domains() -> Vec<cll_lab::domains::DomainInfo> {
+        ["lotz-8", "uav-quick"]
+            .iter()
+            .map(|s| {
+                finished(s, &Overrides::default().learner(LearnerKind::Q).episodes(1), None).snapshot().info.clone()
+            })
+            .collect()
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(256))]
+        #[test]
+        fn the_printers_name_every_action_of_a_mask(mask in any::<u8>()) {
+            for info in domains() {
+                let names: Vec<&str> =
+                    (0..info.actions()).filter(|a| mask & (1 << a) != 0).map(|a| info.action_labels[a]).collect();
+                let narrow = match names.len() {
+                    0 => "·".to_string(),
+                    1 => names[0].to_string(),
+                    n => format!("{}+{}", names[0], n - 1),
+                };
+                prop_assert_eq!(info.mask_label(mask), narrow);
+                let full = info.mask_text(mask);
+                prop_assert_eq!(full.clone(), (!names.is_empty()).then(|| names.join("|")));
+                let known = (0..info.actions()).fold(0u8, |m, a| m | (1 << a));
+                prop_assert_eq!(info.mask_named(full.as_deref()), Ok(mask & known));
+            }
+        }
+    }
+
+    /// Reading a name that is none of the domain's actions is an error that names it and the
+    /// allowed names; an empty name too.
+    #[test]
+    fn reading_an_unknown_action_name_is_an_error_naming_the_allowed_ones() {
+        let lotz = &domains()[0];
+        assert_eq!(lotz.mask_named(None), Ok(0));
+        assert_eq!(lotz.mask_named(Some("1|0")), Ok(0b11));
+        let e = lotz.mask_named(Some("0|fly")).unwrap_err();
+        assert_eq!(e.to_string(), "unknown action \"fly\"; allowed: 0, 1");
+        assert!(lotz.mask_named(Some("")).unwrap_err().to_string().starts_with("unknown action \"\""));
+        let uav = &domains()[1];
+        let e = uav.mask_named(Some("refuel|0")).unwrap_err().to_string();
+        assert!(e.contains("\"0\"") && uav.action_labels.iter().all(|l| e.contains(l)), "{e}");
+    }
+
+    /// `cll explain --format json` writes each pair's value by name: read back, the names are
+    /// the explanation's masks.
+    #[test]
+    fn explain_json_names_read_back_into_the_masks() {
+        let overrides = Overrides::default().learner(LearnerKind::Q).seed(3).episodes(80);
+        let lab: Lab = finished("uav-quick", &overrides, None);
+        let info = lab.snapshot().info;
+        let x = cll_lab::experiment::explain::explain(&lab, &Default::default()).unwrap();
+        let json = serde_json::to_value(cll_lab::experiment::explain::Printed::new(&x, info)).unwrap();
+        let events = x.events.as_ref().unwrap();
+        let mut pairs = 0;
+        for (e, je) in events.iter().zip(json["events"].as_array().unwrap()) {
+            for (p, jp) in e.pairs.iter().zip(je["pairs"].as_array().unwrap()) {
+                for (mask, field) in [(p.before, &jp["before"]), (p.after, &jp["after"])] {
+                    assert_eq!(info.mask_named(field.as_str()), Ok(mask), "{field}");
+                }
+                pairs += 1;
+            }
+        }
+        assert!(pairs >= 2, "{pairs} pairs");
+    }
 }

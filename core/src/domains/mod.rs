@@ -7,7 +7,8 @@ pub mod shape;
 pub mod uav;
 
 use crate::ids::{ActionId, AgentId, StateId, SubtaskId};
-use crate::memory::WorkingMemory;
+use crate::memory::{ActionMask, WorkingMemory};
+use crate::named::UnknownName;
 use crate::rng::Rng;
 
 pub use lotz::Lotz;
@@ -54,23 +55,37 @@ impl DomainInfo {
         self.subtasks.iter().position(|s| s.id == id).and_then(|i| u8::try_from(i).ok()).map(SubtaskId)
     }
 
-    /// A pair's action mask by short action names: one name, or the first and how many more tie
-    /// with it (`unvisit+6`); `·` for an unknown state.
-    pub fn mask_label(&self, mask: u8) -> String {
-        let names: Vec<&str> =
-            (0..8).filter(|a| mask & (1 << a) != 0).filter_map(|a| self.action_labels.get(a).copied()).collect();
-        match names.as_slice() {
+    /// The short names of `mask`'s actions, in action order (bits the domain has no action for
+    /// are left out).
+    fn mask_names(&self, mask: ActionMask) -> Vec<&'static str> {
+        (0..8).filter(|a| mask & (1 << a) != 0).filter_map(|a| self.action_labels.get(a).copied()).collect()
+    }
+
+    /// A pair's action mask printed narrow, by short action names: one name, or the first and
+    /// how many more tie with it (`unvisit+6`); `·` for an unknown state.
+    pub fn mask_label(&self, mask: ActionMask) -> String {
+        match self.mask_names(mask).as_slice() {
             [] => "·".into(),
             [one] => one.to_string(),
-            [first, ..] => format!("{first}+{}", names.len() - 1),
+            [first, rest @ ..] => format!("{first}+{}", rest.len()),
         }
     }
 
-    /// Every action of `mask` by name, joined by `|` (tied greedy actions); `None` for no action.
-    pub fn mask_text(&self, mask: u8) -> Option<String> {
-        let names: Vec<&str> =
-            (0..8).filter(|a| mask & (1 << a) != 0).filter_map(|a| self.action_labels.get(a).copied()).collect();
+    /// A pair's action mask printed in full: every action by short name, joined by `|` (tied
+    /// greedy actions); `None` for no action. [`Self::mask_named`] reads it back.
+    pub fn mask_text(&self, mask: ActionMask) -> Option<String> {
+        let names = self.mask_names(mask);
         (!names.is_empty()).then(|| names.join("|"))
+    }
+
+    /// The mask [`Self::mask_text`] printed: `None` is no action; a name that is none of the
+    /// domain's short action names is an error listing them (the caller adds where it was read).
+    pub fn mask_named(&self, text: Option<&str>) -> Result<ActionMask, UnknownName> {
+        let Some(text) = text else { return Ok(0) };
+        text.split('|').try_fold(0, |mask, name| match self.action_labels.iter().position(|l| *l == name) {
+            Some(a) if a < 8 => Ok(mask | (1 << a)),
+            _ => Err(UnknownName { what: "action", text: name.to_string(), allowed: self.action_labels.clone() }),
+        })
     }
 
     pub fn subtask_ids(&self) -> Vec<&'static str> {

@@ -40,7 +40,7 @@ pub fn atlas_command(
     let mut progress = crate::experiment::progress::Reporter::new("atlas");
     let built = super::prepare(registry, &records, &options.request).and_then(|prepared| {
         let cancel = std::sync::atomic::AtomicBool::new(false);
-        prepared.build(
+        let atlas = prepared.build(
             &mut |done, total, steps, secs| {
                 // The records checked, before the first run: said at once, whatever stderr is.
                 if done == 0 {
@@ -52,16 +52,18 @@ pub fn atlas_command(
                 progress.update(done, total, steps, secs)
             },
             &cancel,
-        )
+        );
+        atlas.map(|atlas| (atlas, prepared))
     });
     progress.finish();
-    let built = built?;
+    let (built, prepared) = built?;
     if let Some(path) = &options.figure {
         fsio::write_file(Path::new(path), super::figure(&built)?.as_bytes(), options.replace)?;
     }
+    let printed = crate::experiment::explain::Printed::new(&built, &prepared.heading().domain);
     let text = match options.format {
-        ExplainFormat::Json => fsio::pretty_json(&built)?,
-        ExplainFormat::Md => built.to_markdown(),
+        ExplainFormat::Json => fsio::pretty_json(&printed)?,
+        ExplainFormat::Md => printed.to_markdown(),
     };
     fsio::write_out(out, &text)
 }

@@ -8,6 +8,8 @@
 mod checks;
 mod command;
 pub(crate) use command::{AtlasOptions, atlas_command};
+mod json;
+pub(crate) use json::actions_named;
 mod markdown;
 pub(crate) use markdown::{counted, open_command, optional};
 mod run;
@@ -27,6 +29,7 @@ use crate::error::{Error, Result};
 use crate::experiment::explain::At;
 use crate::experiment::record::{self, Sourced};
 use crate::lab::Lab;
+use crate::memory::ActionMask;
 use crate::scenario::{LearnerKind, MemoryKind, Profile, Registry};
 
 /// Schema id of `cll atlas --format json`.
@@ -58,8 +61,8 @@ pub struct Strongest {
     pub(crate) restored_alone: f64,
 }
 
-/// One state some selected event names.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+/// One state some selected event names (as JSON: [`crate::experiment::explain::Printed`]).
+#[derive(Clone, Debug, PartialEq)]
 pub struct AtlasState {
     pub state: u16,
     pub state_label: String,
@@ -72,9 +75,9 @@ pub struct AtlasState {
     /// The mean, over every named pair (an event's agent), of the share of the drop restoring
     /// it alone gives back.
     pub(crate) mean_restored_alone: f64,
-    /// Runs in which a named pair had this action at the reference moment, and at the drop.
-    pub(crate) before: BTreeMap<String, u64>,
-    pub(crate) after: BTreeMap<String, u64>,
+    /// Runs in which a named pair had this action mask (0: none) at the reference, and at the drop.
+    pub(crate) before: BTreeMap<ActionMask, u64>,
+    pub(crate) after: BTreeMap<ActionMask, u64>,
     /// CLL only (`null` under LL): runs in which a named pair's action before the drop was in
     /// long-term memory, was drawn from it after the drop, and was back at the run's end.
     pub(crate) in_ltm: Option<u64>,
@@ -84,7 +87,6 @@ pub struct AtlasState {
     /// The runs (indices into the atlas' `run_list`) in which an event names the state.
     pub(crate) in_runs: Vec<usize>,
     /// Per run of `in_runs`, the largest share restoring the state alone gave back.
-    #[serde(skip)]
     pub(crate) shares: Vec<f64>,
 }
 
@@ -128,8 +130,8 @@ pub(crate) struct NeverChanged {
     pub(crate) runs: u64,
 }
 
-/// The JSON object of `cll atlas` (schema `cll-atlas/1`).
-#[derive(Clone, Debug, PartialEq, Serialize)]
+/// What `cll atlas` finds; its JSON (schema `cll-atlas/1`) is [`crate::experiment::explain::Printed`].
+#[derive(Clone, Debug, PartialEq)]
 pub struct Atlas {
     pub(crate) schema: &'static str,
     pub(crate) version: &'static str,
@@ -187,6 +189,7 @@ pub fn prepare(registry: &Registry, records: &[Sourced], request: &Request) -> R
         subtask: probe.snapshot().info.subtasks.get(selection.subtask).map_or("?", |s| s.id).to_string(),
         layer: selection.layer,
         at: selection.at,
+        domain: probe.snapshot().info.clone(),
     };
     Ok(Prepared {
         scenarios,
@@ -211,6 +214,8 @@ pub struct Heading {
     pub(crate) subtask: String,
     pub(crate) layer: Option<usize>,
     pub(crate) at: At,
+    /// The runs' domain, whose names print the atlas' action masks.
+    pub(crate) domain: crate::domains::DomainInfo,
 }
 
 /// Records checked by [`prepare`], ready for [`Prepared::build`].
@@ -284,7 +289,6 @@ fn states(lab: &Lab, found: &[run::RunFindings]) -> Vec<AtlasState> {
     let cll = lab.setup().memory() == MemoryKind::Cll;
     let named_states: BTreeSet<u16> = found.iter().flat_map(|f| f.named.iter().map(|p| p.state)).collect();
     let agent_name = |a: usize| info.agent_names.get(a).cloned().unwrap_or_else(|| a.to_string());
-    let action = |t: &Option<String>| t.clone().unwrap_or_else(|| "(none)".into());
     let mut out: Vec<AtlasState> = named_states
         .into_iter()
         .filter_map(|state| {
@@ -319,14 +323,9 @@ fn states(lab: &Lab, found: &[run::RunFindings]) -> Vec<AtlasState> {
                 s.runs += 1;
                 s.in_runs.push(i);
                 let mut best = f64::NEG_INFINITY;
-                let once = |set: &mut BTreeMap<String, u64>, keys: BTreeSet<String>| {
-                    for k in keys {
-                        *set.entry(k).or_default() += 1;
-                    }
-                };
-                once(&mut s.agents, pairs.iter().map(|p| agent_name(p.agent)).collect());
-                once(&mut s.before, pairs.iter().map(|p| action(&p.before)).collect());
-                once(&mut s.after, pairs.iter().map(|p| action(&p.after)).collect());
+                count_once(&mut s.agents, pairs.iter().map(|p| agent_name(p.agent)).collect());
+                count_once(&mut s.before, pairs.iter().map(|p| p.before).collect());
+                count_once(&mut s.after, pairs.iter().map(|p| p.after).collect());
                 s.in_restoring_set += u64::from(pairs.iter().any(|p| p.in_restoring_set));
                 let any =
                     |test: fn(&run::LongTermFate) -> bool| pairs.iter().any(|p| p.long_term.as_ref().is_some_and(test));
@@ -371,6 +370,11 @@ fn states(lab: &Lab, found: &[run::RunFindings]) -> Vec<AtlasState> {
             .then(a.state.cmp(&b.state))
     });
     out
+}
+
+/// One more run for each of `keys` (each counted once however often the run has it).
+fn count_once<K: Ord>(counts: &mut BTreeMap<K, u64>, keys: BTreeSet<K>) {
+    keys.into_iter().for_each(|k| *counts.entry(k).or_default() += 1);
 }
 
 /// The states the subtask's evaluation visits in some run that no selected event names,

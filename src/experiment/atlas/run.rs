@@ -39,8 +39,9 @@ pub(super) struct NamedPair {
     pub(crate) event: usize,
     pub(crate) agent: usize,
     pub(crate) state: u16,
-    pub(crate) before: Option<String>,
-    pub(crate) after: Option<String>,
+    /// Its action mask at the reference moment and at the explained one (0 for no action).
+    pub(crate) before: ActionMask,
+    pub(crate) after: ActionMask,
     pub(crate) in_restoring_set: bool,
     /// What restoring the pair alone gives back, as a share of the drop.
     pub(crate) restored_alone: f64,
@@ -109,8 +110,8 @@ pub(super) fn findings(mut lab: Lab, source: RunSource, selection: &Selection) -
                 event: event.index,
                 agent: pair.agent,
                 state: pair.state,
-                before: pair.before.clone(),
-                after: pair.after.clone(),
+                before: pair.before,
+                after: pair.after,
                 in_restoring_set: in_set.contains(&(pair.agent, pair.state)),
                 restored_alone: if drop > 0.0 { (pair.restored_score - event.unrestored_score) / drop } else { 0.0 },
                 long_term: None,
@@ -149,20 +150,18 @@ fn long_term_fates(
     named: &mut [NamedPair],
 ) -> Option<()> {
     let snap = lab.snapshot();
-    let info = snap.info;
     let final_layer = lab.setup().layers.len().saturating_sub(1);
     let explained_at = |event: usize| explained.iter().find(|e| e.index == event).map(|e| e.explained.episode);
     // The lost action's bits, and whether a layer before the final one stored one of them.
     let lost: Vec<(ActionMask, bool)> = named
         .iter()
         .map(|p| {
-            let mask = mask_of(info, p.before.as_deref());
             let stored = snap.ltm.get(p.agent).is_some_and(|m| {
                 m.entries(StateId(p.state))
                     .iter()
-                    .any(|e| usize::from(e.layer) < final_layer && mask & (1 << e.action.0) != 0)
+                    .any(|e| usize::from(e.layer) < final_layer && p.before & (1 << e.action.0) != 0)
             });
-            (mask, stored)
+            (p.before, stored)
         })
         .collect();
     let mut drawn = vec![false; named.len()];
@@ -190,11 +189,4 @@ fn long_term_fates(
             Some(LongTermFate { in_ltm: lost[i].1, reintroduced: drawn[i], recovered: now == lost[i].0 && now != 0 });
     }
     Some(())
-}
-
-/// The mask of a pair's value as [`crate::domains::DomainInfo::mask_text`] wrote it.
-fn mask_of(info: &crate::domains::DomainInfo, text: Option<&str>) -> ActionMask {
-    text.map_or(0, |t| {
-        t.split('|').filter_map(|name| info.action_labels.iter().position(|l| *l == name)).fold(0, |m, a| m | (1 << a))
-    })
 }

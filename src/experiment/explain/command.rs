@@ -50,10 +50,12 @@ pub fn explain_command(
             return Err(Error::Usage("explain: name a scenario, or a batch's run with --from FILE --run I".into()));
         }
     };
+    let info = lab.snapshot().info.clone();
     let explanation = super::run_and_explain(lab, options.request.clone(), options.pair.clone())?;
+    let printed = super::Printed::new(&explanation, &info);
     let text = match options.format {
-        ExplainFormat::Json => crate::fsio::pretty_json(&explanation)?,
-        ExplainFormat::Md => explanation.to_markdown(),
+        ExplainFormat::Json => crate::fsio::pretty_json(&printed)?,
+        ExplainFormat::Md => printed.to_markdown(),
     };
     crate::fsio::write_out(out, &text)
 }

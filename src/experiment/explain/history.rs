@@ -1,8 +1,6 @@
 //! One pair's history over a run: every change of its action, when and why, with the subtask
 //! scores around it, and its value at every layer end and in long-term memory.
 
-use serde::Serialize;
-
 use super::Cause;
 use crate::ids::StateId;
 use crate::lab::Lab;
@@ -10,51 +8,41 @@ use crate::memory::ActionMask;
 use crate::text::clean;
 
 /// One change of the pair.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct PairChange {
     /// The episode (0-based) after which the pair had its new value.
     pub episode: usize,
     /// The layer (1-based) whose start made the change (CLL's Q-averaging), if one did: the
     /// pair then still had its old value at the end of the episode's layer.
-    #[serde(skip_serializing_if = "Option::is_none")]
     pub at_layer_start: Option<usize>,
-    /// The action (or tied greedy actions, `a|b`) before and after; `None` for no action.
-    pub before: Option<String>,
-    pub after: Option<String>,
+    /// The action (or tied greedy actions) before and after; 0 for no action.
+    pub before: ActionMask,
+    pub after: ActionMask,
     pub cause: Cause,
     /// Every subtask's recorded score after that episode, by id, in the domain's order.
-    #[serde(serialize_with = "in_order")]
     pub(crate) scores: Vec<(String, f64)>,
 }
 
-/// Scores as a JSON object whose keys keep the domain's order.
-fn in_order<S: serde::Serializer>(scores: &[(String, f64)], serializer: S) -> Result<S::Ok, S::Error> {
-    use serde::ser::SerializeMap;
-    let mut map = serializer.serialize_map(Some(scores.len()))?;
-    for (id, value) in scores {
-        map.serialize_entry(id, value)?;
-    }
-    map.end()
-}
-
 /// The pair's value at one layer end.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct LayerEndValue {
     /// 1-based.
     pub(crate) layer: usize,
-    pub action: Option<String>,
+    /// 0 for no action.
+    pub action: ActionMask,
 }
 
 /// One long-term memory entry for the pair's state.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct LongTermValue {
-    pub(crate) action: String,
+    /// The stored action's bit.
+    pub(crate) action: ActionMask,
     /// The layer (1-based) that stored it.
     pub(crate) layer: usize,
 }
 
 /// Which pair, and where it stood at the layer ends and in long-term memory.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Pair {
     pub(crate) agent: usize,
     pub(crate) agent_name: String,
@@ -66,7 +54,7 @@ pub struct Pair {
 }
 
 /// Every change of one agent's pair in one state.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct PairHistory {
     pub pair: Pair,
     pub history: Vec<PairChange>,
@@ -112,9 +100,7 @@ impl HistoryReplay {
             .iter()
             .map(|e| LayerEndValue {
                 layer: e.layer + 1,
-                action: info.mask_text(
-                    e.policies.get(agent).and_then(|p| p.masks.get(usize::from(state))).copied().unwrap_or(0),
-                ),
+                action: e.policies.get(agent).and_then(|p| p.masks.get(usize::from(state))).copied().unwrap_or(0),
             })
             .collect();
         let long_term = snap
@@ -123,10 +109,7 @@ impl HistoryReplay {
             .map(|m| {
                 m.entries(state_id)
                     .iter()
-                    .map(|e| LongTermValue {
-                        action: info.mask_label(1 << e.action.0),
-                        layer: usize::from(e.layer) + 1,
-                    })
+                    .map(|e| LongTermValue { action: 1 << e.action.0, layer: usize::from(e.layer) + 1 })
                     .collect()
             })
             .unwrap_or_default();
@@ -188,8 +171,8 @@ impl HistoryReplay {
             self.history.push(PairChange {
                 episode,
                 at_layer_start: None,
-                before: info.mask_text(self.previous),
-                after: info.mask_text(measured),
+                before: self.previous,
+                after: measured,
                 cause: Cause::of(replay, agent, state, self.previous),
                 scores: scores.clone(),
             });
@@ -200,8 +183,8 @@ impl HistoryReplay {
             self.history.push(PairChange {
                 episode,
                 at_layer_start: Some(replay.position().layer + 1),
-                before: info.mask_text(self.previous),
-                after: info.mask_text(now),
+                before: self.previous,
+                after: now,
                 cause: Cause::Averaging,
                 scores,
             });

@@ -1,6 +1,7 @@
 //! The explanation as Markdown, for reading.
 
-use super::{ExplainedEvent, Explanation, Measured, PairHistory, compact};
+use super::{ExplainedEvent, Explanation, Measured, PairHistory, Printed};
+use crate::domains::DomainInfo;
 use crate::text::count;
 
 fn score(x: f64) -> String {
@@ -12,33 +13,34 @@ fn shown(x: f64, integral: bool) -> String {
     if integral { format!("{x:.0}") } else { format!("{x:.2}") }
 }
 
-impl Explanation {
+impl Printed<'_, Explanation> {
     pub fn to_markdown(&self) -> String {
+        let (x, info) = (self.of, self.info);
         let mut out = format!(
             "# Explanation: {} (seed {}, {} {} {})\n\n",
-            crate::text::clean(&self.run.scenario),
-            self.run.seed,
-            self.run.learner,
-            self.run.memory,
-            self.run.profile
+            crate::text::clean(&x.run.scenario),
+            x.run.seed,
+            x.run.learner,
+            x.run.memory,
+            x.run.profile
         );
-        if let Some(events) = &self.events {
+        if let Some(events) = &x.events {
             if events.is_empty() {
-                out += &match self.events_in_run {
+                out += &match x.events_in_run {
                     Some(n) if n > 0 => format!(
                         "No event matches {} (the run has {}; `cll explain` without filters lists them).\n",
-                        self.filters.join(" "),
+                        x.filters.join(" "),
                         count(n, "forgetting event")
                     ),
                     _ => "No forgetting event in this run.\n".into(),
                 };
             }
             for e in events {
-                out += &event_section(e);
+                out += &event_section(e, info);
             }
         }
-        if let Some(h) = &self.history {
-            out += &history_section(h);
+        if let Some(h) = &x.history {
+            out += &history_section(h, info);
         }
         out
     }
@@ -53,7 +55,7 @@ fn changed_at(episode: Option<usize>, at_layer_start: Option<usize>) -> String {
     }
 }
 
-fn event_section(e: &ExplainedEvent) -> String {
+fn event_section(e: &ExplainedEvent, info: &DomainInfo) -> String {
     let n = e.integral;
     let mut out = format!(
         "## Event {}: {} {} → {}, from ep {}, lowest ep {} (L{})\n\nReference: episode {}, score {} ({}). Drop: \
@@ -137,8 +139,8 @@ fn event_section(e: &ExplainedEvent) -> String {
             p.agent_name,
             p.state_label,
             p.state,
-            compact(p.before.as_deref()),
-            compact(p.after.as_deref()),
+            info.mask_label(p.before),
+            info.mask_label(p.after),
             changed_at(p.changed_at, p.at_layer_start),
             p.cause.map_or("–", crate::named::Named::name),
             p.visits_reference,
@@ -148,7 +150,7 @@ fn event_section(e: &ExplainedEvent) -> String {
     out + "\n"
 }
 
-fn history_section(h: &PairHistory) -> String {
+fn history_section(h: &PairHistory, info: &DomainInfo) -> String {
     let p = &h.pair;
     let mut out = format!("## History of {} in state {} ({})\n\n", p.agent_name, p.state_label, p.state);
     if h.history.is_empty() {
@@ -160,17 +162,18 @@ fn history_section(h: &PairHistory) -> String {
             out += &format!(
                 "| {} | {} → {} | {} | {} |\n",
                 changed_at(Some(c.episode), c.at_layer_start),
-                compact(c.before.as_deref()),
-                compact(c.after.as_deref()),
+                info.mask_label(c.before),
+                info.mask_label(c.after),
                 crate::named::Named::name(c.cause),
                 scores.join(", ")
             );
         }
     }
     let ends: Vec<String> =
-        p.layer_ends.iter().map(|v| format!("L{} {}", v.layer, compact(v.action.as_deref()))).collect();
+        p.layer_ends.iter().map(|v| format!("L{} {}", v.layer, info.mask_label(v.action))).collect();
     out += &format!("\nAt the layer ends: {}.\n", if ends.is_empty() { "none yet".into() } else { ends.join(", ") });
-    let stored: Vec<String> = p.long_term.iter().map(|v| format!("{}@L{}", v.action, v.layer)).collect();
+    let stored: Vec<String> =
+        p.long_term.iter().map(|v| format!("{}@L{}", info.mask_label(v.action), v.layer)).collect();
     out += &format!("In long-term memory: {}.\n", if stored.is_empty() { "nothing".into() } else { stored.join(" ") });
     out
 }

@@ -11,6 +11,7 @@
 mod attribute;
 mod command;
 mod history;
+mod json;
 mod markdown;
 
 use serde::Serialize;
@@ -18,6 +19,7 @@ use serde::Serialize;
 pub use attribute::{RestoredPair, Visits, explain_event, explain_event_at_row, explain_events};
 pub use command::{ExplainOptions, explain_command};
 pub use history::{HistoryReplay, LayerEndValue, LongTermValue, Pair, PairChange, PairHistory, Progress, pair_history};
+pub use json::Printed;
 
 use crate::ids::StateId;
 use crate::lab::Lab;
@@ -78,21 +80,20 @@ impl Cause {
     }
 }
 
-/// A pair that changed between an event's reference moment and its drop.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+/// A pair that changed between an event's reference moment and its drop (as JSON: [`Printed`]).
+#[derive(Clone, Debug, PartialEq)]
 pub struct ChangedPair {
     pub agent: usize,
     pub(crate) agent_name: String,
     pub state: u16,
     pub(crate) state_label: String,
-    /// The action (or tied greedy actions, `a|b`) at the reference moment, and at the drop;
-    /// `None` where the policy held no action for the state.
-    pub before: Option<String>,
-    pub after: Option<String>,
+    /// The action (or tied greedy actions) at the reference moment, and at the drop; 0 where
+    /// the policy held no action for the state.
+    pub before: ActionMask,
+    pub after: ActionMask,
     /// The episode (0-based) after which the pair last changed to its drop value.
     pub changed_at: Option<usize>,
     /// The layer (1-based) whose start made that change (CLL's Q-averaging), if one did.
-    #[serde(skip_serializing_if = "Option::is_none")]
     pub at_layer_start: Option<usize>,
     pub cause: Option<Cause>,
     /// Decisions in the state during the dropped subtask's evaluation at each moment.
@@ -137,8 +138,8 @@ pub struct Restoring {
     pub score: f64,
 }
 
-/// One event with its pairs, ranked by the score restoring each gives back.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+/// One event with its pairs, ranked by the score restoring each gives back (as JSON: [`Printed`]).
+#[derive(Clone, Debug, PartialEq)]
 pub struct ExplainedEvent {
     /// 1-based, in the order of the run's events.
     pub index: usize,
@@ -153,7 +154,6 @@ pub struct ExplainedEvent {
     /// The moment the pairs below are compared at (`drop` or `lowest`).
     pub(crate) explained_at: At,
     /// Its curve row and recorded score.
-    #[serde(skip)]
     pub explained: Point,
     pub pairs: Vec<ChangedPair>,
     /// The drop's evaluation replayed with every named pair restored, and with none.
@@ -167,28 +167,22 @@ pub struct ExplainedEvent {
     /// The smallest set that ends the drop; `None` when restoring every changed pair does not.
     pub restoring: Option<Restoring>,
     /// Scores are whole numbers (LO*TZ counts).
-    #[serde(skip)]
     pub(crate) integral: bool,
 }
 
-/// The JSON object of `cll explain` (schema `cll-explain/1`).
-#[derive(Clone, Debug, PartialEq, Serialize)]
+/// What `cll explain` finds; its JSON object (schema `cll-explain/1`) is [`Printed`].
+#[derive(Clone, Debug, PartialEq)]
 pub struct Explanation {
     pub schema: &'static str,
     pub(crate) version: &'static str,
     /// The scenario, seed, learner, memory and profile.
-    #[serde(flatten)]
     pub(crate) run: crate::experiment::RunHeader,
     /// Every forgetting event of the run, before any filter.
-    #[serde(skip_serializing_if = "Option::is_none")]
     pub(crate) events_in_run: Option<usize>,
-    #[serde(skip_serializing_if = "Option::is_none")]
     pub events: Option<Vec<ExplainedEvent>>,
     /// With `--pair`: `pair` (the pair at the layer ends and in long-term memory) and `history`.
-    #[serde(flatten, skip_serializing_if = "Option::is_none")]
     pub history: Option<PairHistory>,
     /// The filters asked for, as the command line gives them (for "no event matches").
-    #[serde(skip)]
     pub(crate) filters: Vec<String>,
 }
 
@@ -236,18 +230,6 @@ impl Request {
             out.push(format!("--layer {l}"));
         }
         out
-    }
-}
-
-/// A pair's value for narrow columns: one action, or the first tied one and how many more
-/// (`unvisit+6`); `·` for none.
-pub(crate) fn compact(actions: Option<&str>) -> String {
-    match actions {
-        None => "·".into(),
-        Some(text) => match text.split_once('|') {
-            None => text.to_string(),
-            Some((first, rest)) => format!("{first}+{}", rest.split('|').count()),
-        },
     }
 }
 

@@ -345,6 +345,15 @@ mod tests {
             subtask: "lo".into(),
             layer: None,
             at: crate::experiment::explain::At::Lowest,
+            domain: crate::lab::Lab::open(
+                &crate::scenario::Registry::builtin(),
+                "lotz-8",
+                &crate::scenario::Overrides::default(),
+            )
+            .unwrap()
+            .snapshot()
+            .info
+            .clone(),
         };
         let mut screen = AtlasScreen::new(heading);
         screen.update(AtlasAction::Open);

@@ -8,7 +8,8 @@ use ratatui::text::{Line, Span};
 use ratatui::widgets::{Block, Borders, Cell, Clear, Paragraph, Row, Table, Wrap};
 
 use super::{AtlasScreen, KEYS, LEGEND, Stage};
-use crate::experiment::atlas::{Atlas, AtlasState, Heading, counted, open_command, optional};
+use crate::domains::DomainInfo;
+use crate::experiment::atlas::{Atlas, AtlasState, Heading, actions_named, counted, open_command, optional};
 use crate::experiment::explain::At;
 use crate::scenario::MemoryKind;
 use crate::text::clean;
@@ -80,7 +81,7 @@ pub(crate) fn progress_line(done: u64, total: u64, seconds: f64) -> String {
     format!("atlas: run {} of {total}, {done} done · {seconds:.0} s · {eta}", (done + 1).min(total))
 }
 
-fn state_row(atlas: &Atlas, s: &AtlasState, cll: bool) -> Vec<String> {
+fn state_row(atlas: &Atlas, info: &DomainInfo, s: &AtlasState, cll: bool) -> Vec<String> {
     let mut row = vec![
         s.state.to_string(),
         clean(&s.state_label),
@@ -88,7 +89,7 @@ fn state_row(atlas: &Atlas, s: &AtlasState, cll: bool) -> Vec<String> {
         counted(&s.agents, " "),
         s.in_restoring_set.to_string(),
         format!("{:.2}", s.mean_restored_alone),
-        format!("{} → {}", counted(&s.before, " "), counted(&s.after, " ")),
+        format!("{} → {}", counted(&actions_named(&s.before, info), " "), counted(&actions_named(&s.after, info), " ")),
     ];
     if cll {
         row.extend([optional(s.in_ltm), optional(s.reintroduced), optional(s.recovered)]);
@@ -177,8 +178,13 @@ impl AtlasView {
             ),
             Stage::Built(atlas) => {
                 let page = screen.page();
-                let shown: Vec<Vec<String>> =
-                    atlas.states.iter().skip(screen.top()).take(page).map(|s| state_row(atlas, s, cll)).collect();
+                let shown: Vec<Vec<String>> = atlas
+                    .states
+                    .iter()
+                    .skip(screen.top())
+                    .take(page)
+                    .map(|s| state_row(atlas, &h.domain, s, cll))
+                    .collect();
                 let mut header = vec!["state", "label", "runs", "agents", "in set", "alone", "before → after"];
                 if cll {
                     header.extend(["in LTM", "drawn", "back"]);

@@ -7,7 +7,8 @@ use ratatui::text::{Line, Span};
 use ratatui::widgets::{Block, Borders, Clear, Paragraph, Widget};
 
 use super::panel::{fit, visible};
-use crate::experiment::explain::{ExplainedEvent, Measured, PairHistory, compact};
+use crate::domains::DomainInfo;
+use crate::experiment::explain::{ExplainedEvent, Measured, PairHistory};
 use crate::named::Named;
 use crate::text::count;
 use crate::ui::app::{App, EventMoment, Overlay};
@@ -83,7 +84,7 @@ impl OverlayView {
             Overlay::Inspect { side, event, explained, selected, moment, .. } => {
                 inspector(app, theme, (*side, event, *moment), explained, *selected, room)
             }
-            Overlay::History { history, scroll } => history_view(theme, history, *scroll),
+            Overlay::History { history, scroll } => history_view(theme, app.lead().snapshot().info, history, *scroll),
         };
         Some(view)
     }
@@ -133,6 +134,8 @@ fn inspector(
             score(e.reference_policy_score, n)
         ));
     }
+    let lab = app.sides().get(side).map_or(app.lead(), |s| &s.lab);
+    let info = lab.snapshot().info;
     let table: Vec<[String; 7]> = e
         .pairs
         .iter()
@@ -142,7 +145,7 @@ fn inspector(
                 format!("{}{}", score(p.restored_score, n), if member { "!" } else { "" }),
                 p.agent_name.clone(),
                 format!("#{} {}", p.state, p.state_label),
-                format!("{} → {}", compact(p.before.as_deref()), compact(p.after.as_deref())),
+                format!("{} → {}", info.mask_label(p.before), info.mask_label(p.after)),
                 match (p.changed_at, p.at_layer_start) {
                     (None, _) => "–".into(),
                     (Some(c), None) => c.to_string(),
@@ -197,11 +200,12 @@ fn inspector(
     }
 }
 
-fn history_view(theme: Theme, h: &PairHistory, scroll: usize) -> OverlayView {
+fn history_view(theme: Theme, info: &DomainInfo, h: &PairHistory, scroll: usize) -> OverlayView {
     let p = &h.pair;
     let ends: Vec<String> =
-        p.layer_ends.iter().map(|v| format!("L{} {}", v.layer, compact(v.action.as_deref()))).collect();
-    let stored: Vec<String> = p.long_term.iter().map(|v| format!("{}@L{}", v.action, v.layer)).collect();
+        p.layer_ends.iter().map(|v| format!("L{} {}", v.layer, info.mask_label(v.action))).collect();
+    let stored: Vec<String> =
+        p.long_term.iter().map(|v| format!("{}@L{}", info.mask_label(v.action), v.layer)).collect();
     let ids: Vec<&str> =
         h.history.first().map(|c| c.scores.iter().map(|(id, _)| id.as_str()).collect()).unwrap_or_default();
     let table: Vec<Vec<String>> = h
@@ -213,7 +217,7 @@ fn history_view(theme: Theme, h: &PairHistory, scroll: usize) -> OverlayView {
                     None => c.episode.to_string(),
                     Some(l) => format!("{}→L{l}", c.episode),
                 },
-                format!("{} → {}", compact(c.before.as_deref()), compact(c.after.as_deref())),
+                format!("{} → {}", info.mask_label(c.before), info.mask_label(c.after)),
                 c.cause.name().to_string(),
             ];
             row.extend(

@@ -472,11 +472,7 @@ fn explanations_at_the_averaging_boundary_match_the_frames() {
                     assert_eq!(named, truth, "{what}: {x:?}");
                     for p in &x.pairs {
                         let s = usize::from(p.state);
-                        assert_eq!(
-                            (p.before.clone(), p.after.clone()),
-                            (f.masks[r0][s], f.masks[r1][s]),
-                            "{what}: bit {s}"
-                        );
+                        assert_eq!((p.before, p.after), (f.masks[r0][s], f.masks[r1][s]), "{what}: bit {s}");
                         let cause = p.cause.map(|c| cll_lab::named::Named::name(c).to_string());
                         assert_eq!(
                             (p.changed_at, p.at_layer_start, cause),

@@ -479,35 +479,43 @@ fn far_into_a_long_run() -> (Session, Duration) {
 
 /// A pair's history replays the run from its start in slices, its progress on screen at once
 /// and still moving while keys are answered; an ending signal sent meanwhile ends the lab
-/// within a second all the same.
+/// within a second all the same. One test per signal: each costs seconds of simulation, and
+/// the harness runs them side by side.
 #[test]
-fn ending_signals_end_a_long_history_at_once() {
-    for (name, number) in [("TERM", 15), ("HUP", 1)] {
-        let (mut lab, jump) = far_into_a_long_run();
-        // The history costs about two thirds of the jump: seconds more than PROMPTLY.
-        assert!(jump > PROMPTLY * 5 / 2, "the run is too short to tell: the jump took {jump:?}");
-        // A Working memory row selected (World, Agents, Working memory), then its history.
-        lab.press(b"\t\tj");
-        lab.wait_for("a selected Working memory row", |screen| screen.contents().contains("▸ #"));
-        let drawn = lab.parsed;
-        lab.press(b"h");
-        lab.wait_for_within(PROMPTLY, "the pair history's progress", |screen| {
-            screen.rows(0, COLS).last().is_some_and(|line| line.contains("pair history of #"))
-        });
-        // A key meanwhile is answered (help opens) while the replay goes on.
-        lab.press(b"?");
-        lab.wait_for_within(PROMPTLY, "the help over the replay", |screen| screen.contents().contains("Help"));
-        thread::sleep(Duration::from_millis(300));
-        signal(&lab, name);
-        let (status, took) = lab.exit_within(PROMPTLY, &format!("SIG{name} during a pair's history"));
-        assert_eq!(status.exit_code(), 128 + number, "SIG{name}: {status} after {took:?}");
-        lab.wait_exit();
-        assert!(
-            rfind(&since(&lab, drawn), LEAVE_ALTERNATE_SCREEN).is_some(),
-            "SIG{name}: the alternate screen was not left"
-        );
-        assert!(!lab.parser.screen().alternate_screen(), "SIG{name}: still on the alternate screen");
-    }
+fn sigterm_ends_a_long_history_at_once() {
+    an_ending_signal_ends_a_long_history_at_once("TERM", 15);
+}
+
+#[test]
+fn sighup_ends_a_long_history_at_once() {
+    an_ending_signal_ends_a_long_history_at_once("HUP", 1);
+}
+
+fn an_ending_signal_ends_a_long_history_at_once(name: &str, number: u32) {
+    let (mut lab, jump) = far_into_a_long_run();
+    // The history costs about two thirds of the jump: seconds more than PROMPTLY.
+    assert!(jump > PROMPTLY * 5 / 2, "the run is too short to tell: the jump took {jump:?}");
+    // A Working memory row selected (World, Agents, Working memory), then its history.
+    lab.press(b"\t\tj");
+    lab.wait_for("a selected Working memory row", |screen| screen.contents().contains("▸ #"));
+    let drawn = lab.parsed;
+    lab.press(b"h");
+    lab.wait_for_within(PROMPTLY, "the pair history's progress", |screen| {
+        screen.rows(0, COLS).last().is_some_and(|line| line.contains("pair history of #"))
+    });
+    // A key meanwhile is answered (help opens) while the replay goes on.
+    lab.press(b"?");
+    lab.wait_for_within(PROMPTLY, "the help over the replay", |screen| screen.contents().contains("Help"));
+    thread::sleep(Duration::from_millis(300));
+    signal(&lab, name);
+    let (status, took) = lab.exit_within(PROMPTLY, &format!("SIG{name} during a pair's history"));
+    assert_eq!(status.exit_code(), 128 + number, "SIG{name}: {status} after {took:?}");
+    lab.wait_exit();
+    assert!(
+        rfind(&since(&lab, drawn), LEAVE_ALTERNATE_SCREEN).is_some(),
+        "SIG{name}: the alternate screen was not left"
+    );
+    assert!(!lab.parser.screen().alternate_screen(), "SIG{name}: still on the alternate screen");
 }
 
 /// `tui --from BATCH` without `--run` opens the atlas: its progress is on screen at once and

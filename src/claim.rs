@@ -11,6 +11,7 @@ mod measure;
 pub(crate) mod runs;
 #[cfg(test)]
 mod tests;
+mod words;
 
 use measure::check_quantity;
 pub(crate) use measure::measure;
@@ -42,6 +43,9 @@ pub(crate) enum Quantity {
     Action { agent: usize, state: u16 },
     /// A subtask's score at the end of layer N, from 1 (`end:2:lo`); none before that end.
     LayerEnd { layer: usize, subtask: String },
+    /// The action index of an agent's pair at the end of layer N (`end:1:action:0:49`); none
+    /// before that end or while the state was unknown then (the lowest of tied actions).
+    LayerEndAction { layer: usize, agent: usize, state: u16 },
     /// The (1+1) EA's mutations in the current layer's training episodes whose drawn action is
     /// one an earlier layer's end had for that state (a previous layer's pair drawn again).
     PriorDraws,
@@ -143,7 +147,7 @@ pub(crate) struct Unmeasurable(pub String);
 
 /// Every quantity's form, for messages.
 pub(crate) const QUANTITIES: &str = "SUBTASK, best.SUBTASK, end:LAYER:SUBTASK, episode, layer, ltm-size, reintroductions, events, \
-     action:AGENT:STATE, prior-draws, prior-changes, trained-steps, prior-rate, prior-change-rate, eq1, eq2 \
+     action:AGENT:STATE, end:LAYER:action:AGENT:STATE, prior-draws, prior-changes, trained-steps, prior-rate, prior-change-rate, eq1, eq2 \
      (each may start with runs: ll. cll. ea. q. seeds:FROM-TO.)";
 
 /// A quantity with the runs it reads before it (`seeds:1-10.cll.prior-rate`).
@@ -190,6 +194,15 @@ fn parse_quantity(text: &str, whole: &str) -> Result<Quantity, String> {
         "ltm-size" => Quantity::LtmSize,
         "reintroductions" => Quantity::Reintroductions,
         "events" => Quantity::Events,
+        _ if text.starts_with("end:") && text.split(':').nth(2) == Some("action") => {
+            let bad = || format!("{text:?} must be end:LAYER:action:AGENT:STATE (a layer from 1, two whole numbers)");
+            let parts: Vec<&str> = text.split(':').collect();
+            let [_, layer, _, agent, state] = parts.as_slice() else { return Err(bad()) };
+            match (layer.parse::<usize>(), agent.parse::<usize>(), state.parse::<u16>()) {
+                (Ok(layer), Ok(agent), Ok(state)) if layer >= 1 => Quantity::LayerEndAction { layer, agent, state },
+                _ => return Err(bad()),
+            }
+        }
         _ if text.starts_with("end:") => {
             let bad = || format!("{text:?} must be end:LAYER:SUBTASK (a layer from 1, a subtask id)");
             let mut parts = text.split(':').skip(1);
@@ -305,7 +318,7 @@ impl Claim {
         let measured = read(&terms[0]);
         let against = terms.get(1).map(&mut read);
         let holds = self.compare(measured, against.unwrap_or(self.value));
-        Verdict { claim: self.text.clone(), measured, against, holds }
+        Verdict { claim: self.text.clone(), measured, against, holds, on_screen: true }
     }
 
     /// Whether `measured` satisfies the claim.
@@ -346,6 +359,9 @@ pub(crate) struct Verdict {
     pub(crate) measured: Option<f64>,
     pub(crate) against: Option<Option<f64>>,
     pub(crate) holds: bool,
+    /// Whether every run the claim reads is the one on screen (a lesson's judge says; others
+    /// take it as so).
+    pub(crate) on_screen: bool,
 }
 
 impl Verdict {

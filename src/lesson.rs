@@ -2,6 +2,9 @@
 //! each shown when its trigger first holds (a layer starts or ends, the first forgetting event,
 //! an optimum, a pair brought back from long-term memory, ...). Lessons are JSON files
 //! (`scenarios/lessons/*.json`, embedded), read as strictly as scenarios.
+//!
+//! Longer than 400 lines: the format, the checks made when a lesson loads and the plan of what
+//! its runs cost are one reading of the same file, in the order a loading lesson meets them.
 
 use serde::Deserialize;
 
@@ -18,7 +21,7 @@ use crate::scenario::{MemoryKind, Request};
 #[serde(deny_unknown_fields)]
 pub struct Lesson {
     pub name: String,
-    pub(crate) title: String,
+    pub title: String,
     /// The run the lesson starts on.
     pub(crate) run: Request,
     pub steps: Vec<Step>,
@@ -43,10 +46,20 @@ pub struct Step {
     /// measures them: what the narration says, checked on the run.
     #[serde(default)]
     pub expect: Vec<String>,
-    /// A question shown before the narration: the step first asks, and the next key reveals
-    /// the answer (its narration and claims).
+    /// A question asked before the run is played to the step: the screen stays where the step
+    /// before left it (or on the step's new run, not yet played), and the next key runs to the
+    /// trigger and reveals the answer (its narration and claims).
     #[serde(default)]
     pub(crate) ask: Option<String>,
+    /// Claims that are the question's answer: measured with `expect` when the answer is shown,
+    /// and, so that the question comes before the run shows its answer, none of those that read
+    /// the run on screen may hold yet when it is asked (`cll walkthrough --check` checks both).
+    #[serde(default)]
+    pub(crate) answer: Vec<String>,
+    /// Opens the event inspector on the latest forgetting event of this subtask, explained at
+    /// its lowest point, when the step is shown (its claims are measured there).
+    #[serde(default)]
+    pub(crate) inspect: Option<String>,
     /// The panel the narration talks about, by its title (one of [`PANEL_NAMES`]).
     #[serde(default)]
     pub(crate) focus: Option<String>,
@@ -60,14 +73,34 @@ pub(crate) const PANEL_NAMES: [&str; 6] =
     ["World", "Agents", "Working memory", "Long-term memory", "Layer ends", "Scores"];
 
 impl Step {
-    /// The step's claims, parsed (a lesson that loaded has only valid ones).
+    /// The step's claims, its answer's last, parsed (a lesson that loaded has only valid ones).
     pub(crate) fn claims(&self) -> Vec<Claim> {
-        self.expect.iter().filter_map(|text| parse_claim(text).ok()).collect()
+        self.expect.iter().chain(&self.answer).filter_map(|text| parse_claim(text).ok()).collect()
+    }
+
+    /// The claims that answer the step's question, parsed.
+    pub(crate) fn answers(&self) -> Vec<Claim> {
+        self.answer.iter().filter_map(|text| parse_claim(text).ok()).collect()
+    }
+
+    /// The step's claims as written, its answer's last.
+    pub fn claim_texts(&self) -> impl Iterator<Item = &String> {
+        self.expect.iter().chain(&self.answer)
+    }
+
+    /// Whether the step opens a run of its own.
+    pub fn opens_a_run(&self) -> bool {
+        self.open.is_some()
+    }
+
+    /// The step's question, if it asks one.
+    pub fn question(&self) -> Option<&str> {
+        self.ask.as_deref()
     }
 }
 
 /// A claim written as one string of three words.
-fn parse_claim(text: &str) -> std::result::Result<Claim, String> {
+pub(crate) fn parse_claim(text: &str) -> std::result::Result<Claim, String> {
     match text.split_whitespace().collect::<Vec<_>>().as_slice() {
         [quantity, op, value] => Claim::parse(quantity, op, value).map_err(|e| e.message),
         _ => Err(format!("{text:?} must be three words: QUANTITY OP VALUE (e.g. \"lo == 8\")")),
@@ -246,6 +279,9 @@ pub(crate) fn parse_within(text: &str, file: &str, limits: &Limits) -> Result<Le
                 "must not be empty; leave it out for a step that asks nothing",
             ));
         }
+        if step.ask.is_none() && !step.answer.is_empty() {
+            return Err(problem(file, format!("steps[{i}].answer"), "answers a question: the step must `ask` one"));
+        }
         if let Some(focus) = step.focus.as_ref().filter(|f| !PANEL_NAMES.contains(&f.as_str())) {
             return Err(problem(
                 file,
@@ -263,10 +299,22 @@ pub(crate) fn parse_within(text: &str, file: &str, limits: &Limits) -> Result<Le
                 ));
             }
         }
-        for (j, text) in step.expect.iter().enumerate() {
-            let at = format!("steps[{i}].expect[{j}]");
+        let written = step.expect.iter().enumerate().map(|(j, t)| (format!("steps[{i}].expect[{j}]"), t));
+        let answers = step.answer.iter().enumerate().map(|(j, t)| (format!("steps[{i}].answer[{j}]"), t));
+        for (at, text) in written.chain(answers) {
             let claim = parse_claim(text).map_err(|m| problem(file, &at, m))?;
             Runs::check(&claim, &run, request).map_err(|m| problem(file, &at, m.to_string()))?;
+        }
+        if let Some(id) = step.inspect.as_ref().filter(|id| run.snapshot().info.subtask(id).is_none()) {
+            return Err(problem(
+                file,
+                format!("steps[{i}].inspect"),
+                format!(
+                    "unknown subtask {:?}; allowed: {}",
+                    crate::text::clean(id),
+                    run.snapshot().info.subtask_ids().join(", ")
+                ),
+            ));
         }
         let layers = run.setup().layers.len();
         match &step.when {
@@ -338,7 +386,10 @@ fn plan(lesson: &Lesson, file: &str) -> Result<Runs> {
             }
         }
         for (j, claim) in step.claims().iter().enumerate() {
-            let at = format!("steps[{i}].expect[{j}]");
+            let at = match j.checked_sub(step.expect.len()) {
+                Some(k) => format!("steps[{i}].answer[{k}]"),
+                None => format!("steps[{i}].expect[{j}]"),
+            };
             let mut added = Vec::new();
             for term in claim.terms().iter().filter(|t| !t.pick.is_on_screen(on_screen.memory, on_screen.learner)) {
                 added.push(runs.plan(request, term).map_err(|m| problem(file, &at, m.to_string()))?);

@@ -26,11 +26,15 @@ pub(super) fn check_quantity(quantity: &Quantity, lab: &Lab) -> Result<(), Unmea
         {
             Err(Unmeasurable(format!("unknown subtask {id:?}; allowed: {}", snap.info.subtask_ids().join(", "))))
         }
-        Quantity::LayerEnd { layer, .. } if *layer > lab.setup().layers.len() => Err(Unmeasurable(format!(
-            "layer {layer} does not exist; the run has layers 1 to {}",
-            lab.setup().layers.len()
-        ))),
-        Quantity::Action { agent, state } => {
+        Quantity::LayerEnd { layer, .. } | Quantity::LayerEndAction { layer, .. }
+            if *layer > lab.setup().layers.len() =>
+        {
+            Err(Unmeasurable(format!(
+                "layer {layer} does not exist; the run has layers 1 to {}",
+                lab.setup().layers.len()
+            )))
+        }
+        Quantity::Action { agent, state } | Quantity::LayerEndAction { agent, state, .. } => {
             let (agents, states) = (snap.info.agents(), snap.info.states);
             if *agent >= agents {
                 Err(Unmeasurable(format!(
@@ -91,6 +95,11 @@ pub(crate) fn measure(quantity: &Quantity, lab: &Lab, events: &[ForgettingEvent]
         Quantity::LayerEnd { layer, subtask: id } => {
             let j = subtask(id)?;
             snap.layer_ends.iter().find(|end| end.layer + 1 == *layer).and_then(|end| end.scores.get(j).copied())
+        }
+        Quantity::LayerEndAction { layer, agent, state } => {
+            let end = snap.layer_ends.iter().find(|end| end.layer + 1 == *layer)?;
+            let mask = *end.policies.get(*agent)?.masks.get(usize::from(*state))?;
+            (mask != 0).then(|| f64::from(mask.trailing_zeros()))
         }
         Quantity::PriorDraws => Some(this_layer(lab).decisions.prior_draws as f64),
         Quantity::PriorChanges => Some(this_layer(lab).decisions.prior_changes as f64),

@@ -137,16 +137,25 @@ pub enum Command {
         /// With --headless: the folder for the frames (NN-<trigger>.txt).
         #[arg(long, value_parser = path, requires = "headless", group = "written")]
         out: Option<String>,
-        /// Write the lesson as a Markdown handout: every step's narration, its claims with their
-        /// measured values, and its frame as text (no key hints).
+        /// Write the lesson as a Markdown handout: every step's narration, what it checks with
+        /// the measured values, its frame as text (no key hints), the score curves as SVG figures
+        /// beside it (FILE-scores-N.svg) and a glossary of the frames' marks.
         #[arg(long, value_parser = path, value_name = "FILE.md", group = "written", conflicts_with_all = ["headless", "check", "present"])]
         handout: Option<String>,
+        /// With --handout: a student's handout: the questions with room to answer, without their
+        /// answers, keys or checks.
+        #[arg(long, requires = "handout")]
+        student: bool,
+        /// List the built-in lessons with their titles.
+        #[arg(long, conflicts_with_all = ["name", "headless", "handout", "check", "present"])]
+        list: bool,
         /// Replace frames (or a handout) that exist already.
         #[arg(long, requires = "written")]
         force: bool,
-        /// With --headless or --handout: terminal size WxH.
-        #[arg(long, value_parser = parse_size, default_value = "100x32")]
-        size: (u16, u16),
+        /// With --headless or --handout: terminal size WxH (100x32 for --headless, 160x48 for a
+        /// handout, wide enough that no panel's line is cut).
+        #[arg(long, value_parser = parse_size)]
+        size: Option<(u16, u16)>,
         /// Run the lesson without a terminal and print every claim its steps make with the value
         /// measured; exit 1 if one does not hold.
         #[arg(long, conflicts_with_all = ["headless", "out"])]

@@ -119,22 +119,33 @@ pub fn run(cli: Cli, registry: &Registry, out: &mut impl Write) -> Result<()> {
                 out,
             )
         }
-        Some(Command::Walkthrough { name, headless, out: dir, force, size, check, present, handout }) => {
-            walkthrough_command(
-                &WalkthroughOptions {
-                    name,
-                    headless,
-                    dir,
-                    replace: replace(force),
-                    size,
-                    check,
-                    present,
-                    handout,
-                    limits,
-                },
-                out,
-            )
-        }
+        Some(Command::Walkthrough {
+            name,
+            headless,
+            out: dir,
+            force,
+            size,
+            check,
+            present,
+            handout,
+            student,
+            list,
+        }) => walkthrough_command(
+            &WalkthroughOptions {
+                name,
+                headless,
+                dir,
+                replace: replace(force),
+                size,
+                check,
+                present,
+                handout,
+                student,
+                list,
+                limits,
+            },
+            out,
+        ),
         Some(Command::Atlas { files, subtask, layer, at, format, figure, force, dedupe, jobs }) => {
             atlas::atlas_command(
                 registry,

@@ -28,6 +28,33 @@ pub fn frame_names(lesson: &crate::lesson::Lesson) -> Vec<String> {
     names
 }
 
+/// Walks the lesson on `app` to its end, calling `at` once for every frame a class sees first:
+/// a step's question (`asking`), then the step; Enter's other work (the rest of a long
+/// narration) is passed over.
+pub(super) fn each_frame(app: &mut App, mut at: impl FnMut(&App, usize, bool) -> Result<()>) -> Result<()> {
+    let mut last = None;
+    let mut same = 0;
+    while let Some(state) = app.lesson_run().and_then(|run| run.shown.map(|i| (i, run.asking))) {
+        if last != Some(state) {
+            at(app, state.0, state.1)?;
+            (last, same) = (Some(state), 0);
+        }
+        if app.lesson_done() {
+            break;
+        }
+        same += 1;
+        // A lesson that no longer moves (its run cannot be opened) ends the walk.
+        if same > STILL {
+            break;
+        }
+        app.update(Action::NextStep);
+    }
+    Ok(())
+}
+
+/// Enter presses after which a lesson that shows nothing new has stopped moving.
+const STILL: usize = 10_000;
+
 /// The frames of a lesson without a terminal: one after each narration step, named
 /// `NN-<trigger>` (and before it `NN-<trigger>-question` for a step that asks), handed to
 /// `sink` one at a time.
@@ -39,31 +66,58 @@ pub fn lesson_frames_to(
 ) -> Result<()> {
     let mut app = App::following_lesson(lesson, Budget::Unlimited { episodes_per_tick: 1 })?.with_present(present);
     app.update(Action::Resize(size.0, size.1));
-    while let Some(name) = app.lesson_run().and_then(|run| run.shown.map(|i| frame_name(&run.lesson, i, run.asking))) {
-        sink.frame(NamedFrame::of(name, &app, size))?;
-        if app.lesson_done() {
-            break;
-        }
-        app.update(Action::NextStep);
-    }
-    Ok(())
+    let name_of = |app: &App, i: usize, asking: bool| {
+        app.lesson_run().map_or_else(String::new, |run| frame_name(&run.lesson, i, asking))
+    };
+    each_frame(&mut app, |app, i, asking| sink.frame(NamedFrame::of(name_of(app, i, asking), app, size)))
 }
 
 /// `cll walkthrough --check`: runs the lesson without a terminal and prints every step's claims
-/// with the values measured when the step is shown; fails naming each claim that does not hold.
+/// with the values measured when the step is shown, and for a step that asks, its answer's
+/// claims as measured when the question was asked: none that reads the run on screen may hold
+/// then (the screen would show the answer). Fails naming each claim that does not hold.
 pub(crate) fn check_lesson(lesson: crate::lesson::Lesson, out: &mut impl Write) -> Result<()> {
     let name = lesson.name.clone();
     let mut report = format!("lesson {}: {}\n", crate::text::clean(&name), crate::text::clean(&lesson.title));
     let mut app = App::following_lesson(lesson, Budget::Unlimited { episodes_per_tick: 1 })?;
-    let (mut claims, mut failed) = (0, Vec::new());
-    while let Some(lesson_run) = app.lesson_run() {
-        let Some(i) = lesson_run.shown else { break };
+    let (mut claims, mut failed, mut asked) = (0, Vec::new(), String::new());
+    each_frame(&mut app, |app, i, asking| {
+        let Some(lesson_run) = app.lesson_run() else { return Ok(()) };
         let m = app.lead().moment();
-        let slug = lesson_run.lesson.steps[i].when.slug();
-        report.push_str(&format!("step {} {slug} (episode {}, time step {})\n", i + 1, m.episode, m.time_step));
-        if let Some(question) = &lesson_run.lesson.steps[i].ask {
-            report.push_str(&format!("  asks   {}\n", crate::text::clean(question)));
+        let step = &lesson_run.lesson.steps[i];
+        if asking {
+            asked = format!(
+                "  asks   {} (asked at episode {}, time step {})\n",
+                crate::text::clean(step.question().unwrap_or_default()),
+                m.episode,
+                m.time_step
+            );
+            for verdict in &lesson_run.unseen {
+                let values = verdict.values();
+                let claim = crate::text::clean(&verdict.claim);
+                if !verdict.on_screen {
+                    asked.push_str(&format!("  off    {claim}  (not on screen; measured {values})\n"));
+                } else if verdict.holds {
+                    asked.push_str(&format!("  SHOWN  {claim}  (holds when asked: measured {values})\n"));
+                    failed.push(format!(
+                        "step {}: the answer {} holds when the question is asked",
+                        i + 1,
+                        verdict.claim
+                    ));
+                } else {
+                    asked.push_str(&format!("  unseen {claim}  (measured {values} when asked)\n"));
+                }
+            }
+            return Ok(());
         }
+        report.push_str(&format!(
+            "step {} {} (episode {}, time step {})\n",
+            i + 1,
+            step.when.slug(),
+            m.episode,
+            m.time_step
+        ));
+        report.push_str(&std::mem::take(&mut asked));
         for verdict in &lesson_run.verdicts {
             report.push_str(&format!("  {}\n", crate::text::clean(&verdict.to_string())));
             claims += 1;
@@ -71,14 +125,8 @@ pub(crate) fn check_lesson(lesson: crate::lesson::Lesson, out: &mut impl Write) 
                 failed.push(format!("step {}: {} (measured {})", i + 1, verdict.claim, verdict.values()));
             }
         }
-        if app.lesson_done() {
-            break;
-        }
-        // On to the next step, past a question's answer (its claims are printed already).
-        if !past_step(&mut app, i) {
-            break;
-        }
-    }
+        Ok(())
+    })?;
     if failed.is_empty() {
         report.push_str(&format!("{claims} claims, all hold\n"));
     }
@@ -132,13 +180,4 @@ pub fn write_lesson_frames(
             out.flush().map_err(Error::io(crate::error::OUTPUT))
         }
     }
-}
-
-/// Moves a lesson on from step `i`, past its question's answer if it asks one; false when no
-/// other step follows.
-pub(super) fn past_step(app: &mut App, i: usize) -> bool {
-    while app.lesson_run().and_then(|run| run.shown) == Some(i) && !app.lesson_done() {
-        app.update(Action::NextStep);
-    }
-    app.lesson_run().and_then(|run| run.shown) != Some(i)
 }

@@ -3,7 +3,9 @@
 //! recordings. Frames are written as the script asks for them, never kept.
 
 pub(crate) mod command;
+mod figure;
 pub mod frames;
+pub mod glossary;
 pub mod handout;
 pub mod lesson;
 pub mod script;

@@ -59,6 +59,8 @@ pub(crate) struct Shape {
     pub(crate) present: bool,
     pub(crate) world: WorldSize,
     pub(crate) agents: usize,
+    /// In the presenter layout, the panels the step is about, drawn large; the rest hidden.
+    pub(crate) presented: [Option<Panel>; 2],
 }
 
 /// The world's own size, which decides the World panel's width.
@@ -85,7 +87,14 @@ impl Shape {
             present: narration && present,
             world,
             agents: snap.map_or(0, |s| s.info.agents()),
+            presented: [None, None],
         }
+    }
+
+    /// The same shape with the panels a presenter shows.
+    pub(crate) fn presenting(mut self, panels: [Option<Panel>; 2]) -> Self {
+        self.presented = panels;
+        self
     }
 }
 
@@ -137,7 +146,13 @@ pub(crate) fn areas(area: Rect, shape: &Shape) -> Areas {
     } else {
         (body, None)
     };
-    let sides = if shape.sides <= 1 {
+    let presented: Vec<Panel> = shape.presented.iter().flatten().copied().collect();
+    let sides = if shape.present && shape.sides <= 1 && !presented.is_empty() {
+        // A presenter's screen: the step's panels side by side, large.
+        let columns =
+            Split::horizontal(vec![Constraint::Ratio(1, presented.len() as u32); presented.len()]).split(body);
+        vec![presented.into_iter().zip(columns.iter().copied()).collect()]
+    } else if shape.sides <= 1 {
         vec![single(body, shape)]
     } else {
         let columns = Split::horizontal(vec![Constraint::Ratio(1, shape.sides as u32); shape.sides]).split(body);
@@ -208,7 +223,7 @@ mod tests {
     use super::*;
 
     fn shape(sides: usize, narration: bool) -> Shape {
-        Shape { sides, narration, present: false, world: WorldSize::Grid(50), agents: 4 }
+        Shape { sides, narration, present: false, world: WorldSize::Grid(50), agents: 4, presented: [None, None] }
     }
 
     #[test]

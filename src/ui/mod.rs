@@ -52,6 +52,11 @@ impl App {
             let (_, content) = ViewModel::measured(self);
             self.settle(content);
         }
+        // Enter first shows the rest of a narration longer than its pane.
+        if matches!(action, Action::NextStep) {
+            let rest = view::overlays::narration_rest(self);
+            self.note_narration_rest(rest);
+        }
         self.act(action);
     }
 }

@@ -30,10 +30,12 @@ pub fn draw(frame: &mut Frame<'_>, vm: &ViewModel) {
         }
     }
     vm.status.render(layout.status, buf);
-    // Overlays keep the status bar in sight.
+    // Overlays keep the status bar in sight, and the event list and inspector a lesson's
+    // narration too.
     let above = Rect { height: area.height.saturating_sub(layout.status.height), ..area };
+    let narrated = layout.narration.map_or(0, |pane| pane.height);
     if let Some(overlay) = &vm.overlay {
-        overlay.render(above, buf);
+        overlay.render(Rect { height: above.height.saturating_sub(narrated), ..above }, buf);
     }
     if let Some(help) = &vm.help {
         help.render(above, buf);

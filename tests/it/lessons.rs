@@ -18,7 +18,7 @@ fn every_built_in_lesson_checks_and_prints_every_claim() {
         let (code, stdout, stderr) = cll(&["walkthrough", name, "--check"]);
         assert_eq!(code, 0, "{name}: {stdout}{stderr}");
         let lesson = lesson::load(name).unwrap();
-        let claims: Vec<&String> = lesson.steps.iter().flat_map(|s| &s.expect).collect();
+        let claims: Vec<&String> = lesson.steps.iter().flat_map(|s| s.claim_texts()).collect();
         // Every step says something checked.
         assert!(lesson.steps.iter().all(|s| !s.expect.is_empty()), "{name}: a step without claims");
         let held: Vec<&str> = stdout.lines().filter(|l| l.starts_with("  holds  ")).collect();
@@ -206,7 +206,9 @@ fn a_step_that_asks_shows_its_question_first_and_the_answer_on_the_next_key() {
     next_step(&mut app);
     let question = words(&screen(&app));
     assert!(question.contains("? What happens to LO in layer 2?"), "{question}");
-    assert!(question.contains("Enter: the answer"), "{question}");
+    assert!(question.contains("Enter: run on to the answer"), "{question}");
+    // Asked where step 1 left the run, before layer 2 is played.
+    assert!(question.contains("L2/3 after ep 53 of"), "{question}");
     // Neither the narration nor its claims (one of them false) before the answer.
     assert!(!question.contains("Trailing zeros drove") && !question.contains("Claim fails"), "{question}");
     assert!(!app.lesson_done());
@@ -226,7 +228,7 @@ fn a_step_that_asks_shows_its_question_first_and_the_answer_on_the_next_key() {
     assert_eq!(code, 1);
     assert!(
         stdout.contains(
-            "step 2 layer-2-end (episode 149, time step 0)\n  asks   What happens to LO in layer 2?\n  holds  lo == 0"
+            "step 2 layer-2-end (episode 149, time step 0)\n  asks   What happens to LO in layer 2? (asked at episode 54, time step 0)\n  holds  lo == 0"
         ),
         "{stdout}"
     );
@@ -272,16 +274,26 @@ fn the_handouts_of_the_lessons_are_their_steps_claims_and_frames_without_key_hin
         let text = cll_lab::replay::handout::handout(lesson.clone(), (100, 32)).unwrap();
         // Deterministic: the same lesson, the same handout.
         assert_eq!(text, cll_lab::replay::handout::handout(lesson.clone(), (100, 32)).unwrap(), "{name}");
-        // Every step with its narration and claims, every claim with its value, a frame each.
+        // Every step with its narration and checks in words, each with its value; a frame for
+        // each step and each question.
         assert_eq!(text.matches("\n## Step ").count(), lesson.steps.len(), "{name}");
+        let questions = lesson.steps.iter().filter(|s| s.question().is_some()).count();
         for step in &lesson.steps {
             assert!(text.contains(&step.say), "{name}: {}", step.say);
-            for claim in &step.expect {
-                assert!(text.contains(&format!("| `{claim}` | ")), "{name}: {claim}");
-            }
         }
-        assert_eq!(text.matches("```text\n").count(), lesson.steps.len(), "{name}");
+        let checks = lesson.steps.iter().flat_map(|s| s.claim_texts()).count();
+        assert_eq!(text.matches(" | holds |\n").count(), checks, "{name}");
+        assert_eq!(text.matches("**Answer.** ").count(), questions, "{name}");
+        // No claim notation and no key names.
+        for claim in lesson.steps.iter().flat_map(|s| s.claim_texts()) {
+            assert!(!text.contains(claim.as_str()), "{name}: {claim}");
+        }
+        for notation in [" == ", "end:", "seeds:", "Enter", "Press"] {
+            assert!(!text.contains(notation), "{name}: {notation:?} in the handout");
+        }
+        assert_eq!(text.matches("```text\n").count(), lesson.steps.len() + questions, "{name}");
         assert!(!text.contains("**fails**"), "{name}");
+        assert!(text.contains("\n## Glossary\n"), "{name}");
         // No key hints in the frames: neither the narration pane's (the handout prints the
         // narration itself) nor the status bar's nor a panel's.
         let frames: Vec<&str> = text.split("```text\n").skip(1).map(|f| f.split("```").next().unwrap()).collect();
@@ -397,6 +409,244 @@ fn a_handout_is_written_step_by_step_as_the_lesson_runs() {
     let mut names: Vec<String> =
         std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
     names.sort();
-    assert_eq!(names, ["h.md", "l.json"]);
+    assert_eq!(names, ["h-scores-1.svg", "h.md", "l.json"]);
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// The status line of a frame: where the run stands.
+fn status_line(frame: &str) -> &str {
+    frame.lines().last().unwrap_or_default()
+}
+
+/// Predict before you see: every built-in lesson asks at least two questions, each before the
+/// run is played to what answers it. Its frame shows the run where the step before left it (or
+/// a run just opened, not yet played), and none of its answer's claims that read the run on
+/// screen holds yet; `--check` says so for each.
+#[test]
+fn every_built_in_lesson_asks_two_questions_before_the_run_shows_their_answers() {
+    for (name, _) in BUILTIN_LESSONS {
+        let lesson = lesson::load(name).unwrap();
+        let asking: Vec<_> = lesson.steps.iter().filter(|s| s.question().is_some()).collect();
+        assert!(asking.len() >= 2, "{name}: {} questions", asking.len());
+        let frames = cll_lab::replay::lesson::lesson_frames(lesson.clone(), (100, 32)).unwrap();
+        for (k, frame) in frames.iter().enumerate().filter(|(_, f)| f.name.ends_with("-question")) {
+            let step: usize = frame.name[..2].parse().unwrap();
+            let opens = lesson.steps[step - 1].opens_a_run();
+            let status = status_line(&frame.plain);
+            if opens {
+                assert!(status.contains(" ep 0/"), "{name} {}: {status}", frame.name);
+            } else {
+                assert_eq!(status, status_line(&frames[k - 1].plain), "{name} {}: the run moved", frame.name);
+            }
+            // The answer is not in the narration yet.
+            assert!(!words(&frame.plain).contains(&lesson.steps[step - 1].say[..40]), "{name} {}", frame.name);
+        }
+        let (code, stdout, stderr) = cll(&["walkthrough", name, "--check"]);
+        assert_eq!(code, 0, "{name}: {stdout}{stderr}");
+        assert!(!stdout.contains("  SHOWN  "), "{name}: {stdout}");
+        assert_eq!(stdout.matches("  asks   ").count(), asking.len(), "{name}: {stdout}");
+        // Every question's answer is measured: at least one claim of the run on screen, unseen
+        // when asked.
+        for question in stdout.split("  asks   ").skip(1) {
+            let until_next = question.split("\nstep ").next().unwrap();
+            assert!(until_next.contains("\n  unseen "), "{name}: {question}");
+        }
+    }
+}
+
+/// A question asked where the screen already shows its answer fails the check by name.
+#[test]
+fn a_question_whose_answer_is_on_screen_fails_the_check() {
+    let dir = temp_dir("shown-answer");
+    let path = write_lesson(
+        &dir,
+        "lotz-8",
+        serde_json::json!([
+            { "when": { "layer_end": 1 }, "say": "Layer 1 ends.", "expect": ["lo == 8"] },
+            { "when": "now", "ask": "How many leading ones?", "say": "Eight.", "answer": ["lo == 8"] }
+        ]),
+    );
+    let (code, stdout, stderr) = cll(&["walkthrough", path.to_str().unwrap(), "--check"]);
+    assert_eq!(code, 1, "{stdout}{stderr}");
+    assert!(stdout.contains("  SHOWN  lo == 8  (holds when asked: measured 8)"), "{stdout}");
+    assert!(stderr.contains("step 2: the answer lo == 8 holds when the question is asked"), "{stderr}");
+    // In the lab, the narration says so while the question is on screen.
+    let mut app = following(path.to_str().unwrap(), false);
+    next_step(&mut app);
+    assert!(words(&screen(&app)).contains("✗ The screen shows the answer already: lo == 8 holds"));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// No lesson's narration or question names a key: the pane's hint line says what Enter does,
+/// and a handout has no keys to press.
+#[test]
+fn no_built_in_lesson_names_a_key_in_its_text() {
+    for (name, _) in BUILTIN_LESSONS {
+        let lesson = lesson::load(name).unwrap();
+        for step in &lesson.steps {
+            for text in std::iter::once(step.say.as_str()).chain(step.question()) {
+                for key in ["Enter", "Press", "press", "Esc", "key"] {
+                    assert!(!text.contains(key), "{name}: {key:?} in {text:?}");
+                }
+            }
+        }
+    }
+}
+
+/// The student's handout of every built-in lesson: its questions with room to answer, without
+/// their answers, keys or claim notation, frames whole, the curves as figures, and a glossary
+/// that explains every mark its frames use.
+#[test]
+fn the_student_handouts_ask_without_answering_and_explain_every_mark() {
+    use cll_lab::replay::handout::{HANDOUT_SIZE, Reader, handout_for};
+    let mut settings = insta::Settings::clone_current();
+    settings.set_snapshot_path(concat!(env!("CARGO_MANIFEST_DIR"), "/snapshots"));
+    settings.set_omit_expression(true);
+    settings.set_prepend_module_to_snapshot(false);
+    for (name, _) in BUILTIN_LESSONS {
+        let lesson = lesson::load(name).unwrap();
+        let text = handout_for(lesson.clone(), HANDOUT_SIZE, Reader::Student).unwrap();
+        let questions: Vec<_> = lesson.steps.iter().filter(|s| s.question().is_some()).collect();
+        assert_eq!(text.matches("**Your answer:**").count(), questions.len(), "{name}");
+        for step in &lesson.steps {
+            match step.question() {
+                Some(q) => {
+                    assert!(text.contains(q), "{name}: {q}");
+                    assert!(!text.contains(&step.say), "{name}: an answer in the handout: {}", step.say);
+                }
+                None => assert!(text.contains(&step.say), "{name}: {}", step.say),
+            }
+        }
+        for claim in lesson.steps.iter().flat_map(|s| s.claim_texts()) {
+            assert!(!text.contains(claim.as_str()), "{name}: {claim}");
+        }
+        for word in [
+            "Enter",
+            "Press",
+            "Esc",
+            "? help",
+            "q quits",
+            "PgDn",
+            "Tab",
+            " == ",
+            "end:",
+            "| holds |",
+            "**Answer",
+            "Claim",
+        ] {
+            assert!(!text.contains(word), "{name}: {word:?} in the student's handout");
+        }
+        // One figure a run, each named beside the handout.
+        let runs = 1 + lesson.steps.iter().filter(|s| s.opens_a_run()).count();
+        for run in 1..=runs {
+            assert!(text.contains(&format!("]({name}-scores-{run}.svg)\n")), "{name}: run {run}'s figure");
+        }
+        // Frames whole: no panel's rows cut short, every mark in the glossary.
+        let frames: Vec<&str> = text.split("```text\n").skip(1).map(|f| f.split("```").next().unwrap()).collect();
+        assert_eq!(frames.len(), lesson.steps.len(), "{name}: a frame a step (a question's, for one that asks)");
+        let glossary = text.split("\n## Glossary\n").nth(1).unwrap_or_else(|| panic!("{name}: no glossary"));
+        for frame in &frames {
+            assert_eq!(cll_lab::replay::glossary::unexplained(frame), Vec::<char>::new(), "{name}");
+        }
+        for mark in ["Δ", "↺", "▶", "LO", "ep"] {
+            if frames.iter().any(|f| f.contains(mark)) {
+                assert!(glossary.contains(&format!("| `{mark}` |")), "{name}: {mark} not in the glossary");
+            }
+        }
+        settings.bind(|| insta::assert_snapshot!(format!("handout_student_{name}"), text));
+    }
+}
+
+/// A mark the glossary does not explain is found.
+#[test]
+fn a_mark_without_a_glossary_entry_is_named() {
+    assert_eq!(cll_lab::replay::glossary::unexplained("│▶ bit 0 Δ1 ↺ ⡇⣀ ok"), Vec::<char>::new());
+    assert_eq!(cll_lab::replay::glossary::unexplained("│▶ bit 0 ☂ Δ1 ♠"), vec!['☂', '♠']);
+}
+
+#[test]
+fn a_student_handout_is_written_with_its_figures_beside_it() {
+    let dir = temp_dir("student");
+    let file = dir.join("class.md");
+    let (code, stdout, stderr) =
+        cll(&["walkthrough", "lotz-ll-cll", "--handout", file.to_str().unwrap(), "--student", "--size", "100x32"]);
+    assert_eq!((code, stdout.as_str(), stderr.as_str()), (0, "", ""));
+    let text = std::fs::read_to_string(&file).unwrap();
+    assert!(text.contains("](class-scores-1.svg)") && text.contains("](class-scores-2.svg)"), "{text}");
+    for run in 1..=2 {
+        let svg = std::fs::read_to_string(dir.join(format!("class-scores-{run}.svg"))).unwrap();
+        assert!(svg.starts_with("<svg") && svg.contains("episode"), "{svg}");
+    }
+    // --student needs a handout.
+    let (code, _, _) = cll(&["walkthrough", "lotz", "--student"]);
+    assert_eq!(code, 2);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn walkthrough_list_names_every_lesson_with_its_title() {
+    let (code, stdout, stderr) = cll(&["walkthrough", "--list"]);
+    assert_eq!(code, 0, "{stderr}");
+    assert_eq!(stdout.lines().count(), BUILTIN_LESSONS.len(), "{stdout}");
+    for ((name, _), line) in BUILTIN_LESSONS.iter().zip(stdout.lines()) {
+        let lesson = lesson::load(name).unwrap();
+        assert!(line.starts_with(&format!("{name} ")) && line.ends_with(&lesson.title), "{line}");
+    }
+}
+
+fn screen_at(app: &cll_lab::ui::App, size: (u16, u16)) -> String {
+    cll_lab::replay::frames::plain(&cll_lab::ui::frame(app, size))
+}
+
+/// At 80×24 a narration longer than its pane says that it continues, Enter shows the rest
+/// before moving on, and the title keeps the step counter whole, cutting the lesson's title.
+#[test]
+fn a_long_narration_at_80_by_24_is_marked_and_enter_shows_the_rest() {
+    use cll_lab::ui::{Action, App, Budget};
+    let lesson = lesson::load("uav-refuel").unwrap();
+    let steps = lesson.steps.len();
+    let mut app = App::following_lesson(lesson, Budget::Unlimited { episodes_per_tick: 1 }).unwrap();
+    app.update(Action::Resize(80, 24));
+    let first = screen_at(&app, (80, 24));
+    assert!(first.contains(&format!("step 1/{steps} · UAVs")), "{first}");
+    assert!(first.contains("… ┐") || first.contains("… ─"), "the cut title is marked: {first}");
+    assert!(first.contains("▼ ") && first.contains("Enter: the rest"), "{first}");
+    assert!(!words(&first).contains("Next: the layer trains."), "{first}");
+    app.update(Action::NextStep);
+    assert_eq!(app.lesson_run().unwrap().shown, Some(0), "Enter shows the rest first");
+    let rest = screen_at(&app, (80, 24));
+    assert!(words(&rest).contains("Next: the layer trains."), "{rest}");
+    assert!(rest.contains("Enter: next step"), "{rest}");
+    app.update(Action::NextStep);
+    assert_eq!(app.lesson_run().unwrap().shown, Some(1));
+    let mut settings = insta::Settings::clone_current();
+    settings.set_snapshot_path(concat!(env!("CARGO_MANIFEST_DIR"), "/snapshots"));
+    settings.set_omit_expression(true);
+    settings.set_prepend_module_to_snapshot(false);
+    settings.bind(|| {
+        insta::assert_snapshot!("walkthrough_uav-refuel_01-now_80x24", first);
+        insta::assert_snapshot!("walkthrough_uav-refuel_01-now_80x24_rest", rest);
+    });
+}
+
+/// The presenter layout shows the narration and the panels the step is about, large, and
+/// hides the rest; its marks need no colour.
+#[test]
+fn the_presenter_shows_the_steps_panels_large_and_hides_the_rest() {
+    use cll_lab::ui::{Action, App, Budget};
+    let lesson = lesson::load("lotz-ea-q").unwrap();
+    let mut app = App::following_lesson(lesson, Budget::Unlimited { episodes_per_tick: 1 })
+        .unwrap()
+        .with_present(true)
+        .with_color(false);
+    app.update(Action::Resize(100, 32));
+    app.update(Action::GoToStep(3));
+    let frame = screen(&app);
+    // Step 3 is about Layer ends: it and Scores, nothing else.
+    assert!(frame.contains("┏ ◆ Layer ends"), "{frame}");
+    assert!(frame.contains("Scores"), "{frame}");
+    for hidden in ["World", "Agents", "Working memory", "Long-term memory"] {
+        assert!(!frame.contains(&format!("┌ {hidden}")), "{hidden} shown: {frame}");
+    }
+    assert!(frame.contains("Narration · step 3/"), "{frame}");
 }

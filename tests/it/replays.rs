@@ -84,9 +84,10 @@ fn the_replays_show_what_they_are_named_after() {
 fn the_walkthroughs_write_a_frame_per_narration_step() {
     for name in ["lotz", "lotz-ll-cll", "uav-refuel"] {
         let lesson = cll_lab::lesson::load(name).unwrap();
-        let steps = lesson.steps.len();
+        let names = replay::lesson::frame_names(&lesson);
         let frames = replay::lesson::lesson_frames(lesson, (100, 32)).unwrap();
-        assert_eq!(frames.len(), steps, "{name}");
+        let made: Vec<&str> = frames.iter().map(|f| f.name.as_str()).collect();
+        assert_eq!(made, names, "{name}");
         settings().bind(|| {
             for frame in &frames {
                 assert!(frame.plain.contains("Narration"), "{name} {}", frame.name);
@@ -213,7 +214,8 @@ fn cll_walkthrough_headless_writes_every_step() {
     let (code, _, stderr) = cll(&["walkthrough", "lotz", "--headless", "--out", dir.to_str().unwrap()]);
     assert_eq!(code, 0, "{stderr}");
     let names: Vec<String> = files(&dir).into_iter().map(|(n, _)| n).collect();
-    assert_eq!(names.len(), cll_lab::lesson::load("lotz").unwrap().steps.len(), "{names:?}");
+    let frames = replay::lesson::frame_names(&cll_lab::lesson::load("lotz").unwrap());
+    assert_eq!(names.len(), frames.len(), "{names:?}");
     assert_eq!(names[0], "01-now.txt");
     std::fs::remove_dir_all(&dir).unwrap();
 }
@@ -341,8 +343,8 @@ fn replay_and_walkthrough_headless_both_write_to_the_output_stream_without_out()
     let (code, stdout, stderr) = cll(&["walkthrough", "lotz", "--headless"]);
     assert_eq!(code, 0, "{stderr}");
     assert!(stdout.starts_with("── 01-now ──\n"), "{stdout}");
-    let steps = cll_lab::lesson::load("lotz").unwrap().steps.len();
-    assert_eq!(stdout.lines().filter(|l| l.starts_with("── ")).count(), steps);
+    let frames = replay::lesson::frame_names(&cll_lab::lesson::load("lotz").unwrap()).len();
+    assert_eq!(stdout.lines().filter(|l| l.starts_with("── ")).count(), frames);
     let (code, _, stderr) = cll(&["walkthrough", "lotz", "--headless", "--size", "59x18"]);
     assert_eq!(code, 2, "{stderr}");
 }

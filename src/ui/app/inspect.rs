@@ -263,6 +263,17 @@ impl App {
         }
     }
 
+    /// Opens the inspector of the latest event of subtask `id` on the first run, explained at
+    /// its lowest point (a lesson's step asks for it); a notice when there is none.
+    pub(super) fn inspect_latest_of(&mut self, id: &str) {
+        let subtask = self.lead().snapshot().info.subtask(id).map(|j| j.index());
+        let latest = self.sides.first().and_then(|s| s.events.events.iter().rfind(|e| Some(e.subtask) == subtask));
+        match latest.copied() {
+            Some(event) => self.inspect(0, event),
+            None => self.notice = Some(format!("no forgetting event of {} to explain yet", crate::text::clean(id))),
+        }
+    }
+
     /// Opens the inspector of one event, explained at its lowest point.
     fn inspect(&mut self, side: usize, event: ForgettingEvent) {
         // The run has read on since the event was listed: its lowest point may be later now.

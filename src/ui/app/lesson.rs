@@ -1,4 +1,8 @@
-//! Following a lesson: its steps, shown one at a time as their triggers hold.
+//! Following a lesson: its steps, shown one at a time as their triggers hold; a step that asks
+//! shows its question first, before the run is played to it.
+//!
+//! Longer than 400 lines: every move through a lesson (on, back, to a step, restart) reads and
+//! writes the same stops and question state; split, each part would need the others' insides.
 
 use super::play::Goal;
 use super::{App, Side};
@@ -6,6 +10,7 @@ use crate::claim::Verdict;
 use crate::engine::Moment;
 use crate::lesson::{Lesson, Since};
 use crate::scenario::Request;
+use crate::ui::layout::Panel;
 
 /// The lesson and the step on screen.
 #[derive(Clone, Debug)]
@@ -23,14 +28,23 @@ pub struct LessonRun {
     target: Option<usize>,
     /// The shown step asks a question and its answer is not shown yet.
     pub(crate) asking: bool,
+    /// The answer's claims as measured when the question was asked (none of those reading the
+    /// run on screen may hold yet).
+    pub(crate) unseen: Vec<Verdict>,
+    /// Lines of the narration scrolled past (Enter shows the rest of a long one).
+    pub(crate) narration_scroll: usize,
+    /// Rows of the narration below its pane, as measured before the key now acted on.
+    narration_rest: Option<usize>,
     /// The runs the claims name besides the one on screen, planned, each run once and kept as
     /// its values.
     runs: crate::claim::runs::Runs,
 }
 
-/// The moment a step was shown, and its claims as measured then.
+/// The moment a step's trigger held, the moment it was shown (its inspector may move the run),
+/// and its claims as measured then.
 #[derive(Clone, Debug)]
 struct Stop {
+    reached: Moment,
     moment: Moment,
     verdicts: Vec<Verdict>,
 }
@@ -46,6 +60,9 @@ impl LessonRun {
             stops: Vec::new(),
             target: None,
             asking: false,
+            unseen: Vec::new(),
+            narration_scroll: 0,
+            narration_rest: None,
         }
     }
 
@@ -78,6 +95,30 @@ impl App {
         self.handout
     }
 
+    /// The panels a presenter's screen shows: the one the step on screen is about and Scores
+    /// beside it (World and Scores for a step about none); none outside the presenter layout.
+    pub(crate) fn presented_panels(&self) -> [Option<Panel>; 2] {
+        if !self.present {
+            return [None, None];
+        }
+        let focus = self
+            .lesson_run
+            .as_ref()
+            .and_then(|run| run.shown.and_then(|i| run.lesson.steps.get(i)))
+            .and_then(|s| s.focus.as_deref())
+            .and_then(Panel::by_title);
+        match focus {
+            Some(Panel::Scores) => [Some(Panel::World), Some(Panel::Scores)],
+            Some(panel) => [Some(panel), Some(Panel::Scores)],
+            None => [Some(Panel::World), Some(Panel::Scores)],
+        }
+    }
+
+    /// Whether a list or the inspector is open over the panels.
+    pub(crate) fn has_overlay(&self) -> bool {
+        !self.overlays.is_empty()
+    }
+
     /// Whether the presenter layout is on.
     pub(crate) fn present(&self) -> bool {
         self.present
@@ -99,43 +140,121 @@ impl App {
             .is_some_and(|run| !run.asking && run.shown.is_some_and(|i| i + 1 >= run.lesson.steps.len()))
     }
 
-    /// Runs on to the lesson's next step (opening its run first if it names one).
+    /// Runs on to the lesson's next step (opening its run first if it names one). A step that
+    /// asks shows its question first, before the run is played to it; the next key runs to the
+    /// step and shows the answer. A narration longer than its pane shows its rest first.
     pub(super) fn advance_lesson(&mut self) {
         let Some(lesson_run) = &self.lesson_run else {
             self.notice = Some("Enter moves a walkthrough on; this is not one (try cll walkthrough)".into());
             return;
         };
-        if lesson_run.asking {
-            // The answer to the step's question: its narration and claims.
+        // A narration longer than its pane shows its rest first (not on the way to a step).
+        if self.goal.is_none()
+            && lesson_run.target.is_none()
+            && let Some(rest) = lesson_run.narration_rest
+        {
             if let Some(lesson_run) = &mut self.lesson_run {
-                lesson_run.asking = false;
+                lesson_run.narration_scroll += rest;
+                lesson_run.narration_rest = None;
+            }
+            return;
+        }
+        if lesson_run.asking {
+            // The question is on screen: on to the moment that answers it.
+            if let Some(i) = lesson_run.shown {
+                self.stop();
+                self.wait_for_step(i);
             }
             return;
         }
         let next = lesson_run.shown.map_or(0, |i| i + 1);
-        let Some(open) = lesson_run.lesson.steps.get(next).map(|s| s.open.clone()) else {
+        let Some((open, asks)) = lesson_run.lesson.steps.get(next).map(|s| (s.open.clone(), s.ask.is_some())) else {
             self.notice = Some("the lesson is over; q quits".into());
             return;
         };
+        // Going on to a step further on passes the questions on the way.
+        let ask_first = asks && lesson_run.target.is_none_or(|t| t <= next);
         self.stop();
-        if let Some(open) = open {
-            match crate::lesson::open(&open) {
-                Ok(lab) => {
-                    self.sides = vec![Side::new(lab)];
-                    self.agent = 0;
-                }
-                Err(e) => {
-                    self.notice = Some(e.to_string());
-                    return;
-                }
-            }
+        self.close_step_overlays();
+        if let Some(open) = open
+            && !self.reopen(&open)
+        {
+            return;
         }
+        if ask_first { self.ask_step(next) } else { self.wait_for_step(next) }
+    }
+
+    /// Step `i`'s question on screen, the run where it stands: the answer's claims measured
+    /// now, when none that reads the run on screen may hold yet.
+    fn ask_step(&mut self, i: usize) {
+        let claims = self.lesson_run.as_ref().and_then(|run| run.lesson.steps.get(i)).map(|s| s.answers());
+        let unseen = self.judge(i, &claims.unwrap_or_default());
+        if let Some(lesson_run) = &mut self.lesson_run {
+            lesson_run.shown = Some(i);
+            lesson_run.asking = true;
+            lesson_run.verdicts.clear();
+            lesson_run.unseen = unseen;
+            lesson_run.stops.truncate(i);
+            lesson_run.target = None;
+            lesson_run.narration_scroll = 0;
+        }
+    }
+
+    /// Runs on until step `i`'s trigger holds, counting from what has happened so far.
+    fn wait_for_step(&mut self, i: usize) {
         let since =
             Since { ltm_draws: self.lead().counters().decisions.ltm_draws, events: self.sides[0].events_now().len() };
         if let Some(lesson_run) = &mut self.lesson_run {
             lesson_run.since = since;
         }
-        self.start_goal(Goal::Lesson(next));
+        self.start_goal(Goal::Lesson(i));
+    }
+
+    /// `claims` of step `i` judged on the run on screen now; claims that read other runs are
+    /// judged too (on their own runs), marked by [`Verdict::on_screen`] false.
+    fn judge(&mut self, i: usize, claims: &[crate::claim::Claim]) -> Vec<Verdict> {
+        let Some(lesson_run) = &mut self.lesson_run else { return Vec::new() };
+        let request = lesson_run.run_of(lesson_run.opener(i)).clone();
+        let (lab, events) = (&self.sides[0].lab, self.sides[0].events_now());
+        let (memory, learner) = (lab.setup().memory(), lab.setup().learner());
+        claims
+            .iter()
+            .map(|c| {
+                let mut verdict = lesson_run.runs.judge(c, lab, events, &request);
+                verdict.on_screen = c.terms().iter().all(|t| t.pick.is_on_screen(memory, learner));
+                verdict
+            })
+            .collect()
+    }
+
+    /// Closes what a step opened over the panels (its inspector, and the pair it selected)
+    /// when the lesson moves on, so that a step looks the same however it is reached.
+    fn close_step_overlays(&mut self) {
+        if !self.overlays.is_empty() {
+            self.overlays.clear();
+            self.named.clear();
+            self.selected = None;
+            self.current_event = None;
+            self.agent = 0;
+            self.scroll = Default::default();
+            self.unsettled.follow = false;
+        }
+    }
+
+    /// Opens the inspector a step asks for, if it asks.
+    fn open_step_inspector(&mut self, i: usize) {
+        let subtask = self.lesson_run.as_ref().and_then(|run| run.lesson.steps.get(i)).and_then(|s| s.inspect.clone());
+        if let Some(subtask) = subtask {
+            self.inspect_latest_of(&subtask);
+        }
+    }
+
+    /// Notes the rows of the narration below its pane as the view measured them before Enter
+    /// (none when it fits or no pane is drawn): Enter scrolls that far before moving on.
+    pub(crate) fn note_narration_rest(&mut self, rest: Option<usize>) {
+        if let Some(lesson_run) = &mut self.lesson_run {
+            lesson_run.narration_rest = rest;
+        }
     }
 
     /// Whether the trigger of step `i` holds (a missing step holds at once).
@@ -152,30 +271,23 @@ impl App {
     }
 
     pub(super) fn show_lesson_step(&mut self, i: usize) {
+        let reached = self.lead().moment();
+        self.open_step_inspector(i);
         let claims =
             self.lesson_run.as_ref().and_then(|run| run.lesson.steps.get(i)).map(|s| s.claims()).unwrap_or_default();
-        let mut verdicts: Vec<Verdict> = Vec::new();
-        if let Some(lesson_run) = &mut self.lesson_run {
-            let request = lesson_run.run_of(lesson_run.opener(i)).clone();
-            let (lab, events) = (&self.sides[0].lab, self.sides[0].events_now());
-            verdicts = claims.iter().map(|c| lesson_run.runs.judge(c, lab, events, &request)).collect();
-        }
+        let verdicts = self.judge(i, &claims);
         let moment = self.lead().moment();
-        let asks = self.lesson_run.as_ref().and_then(|run| run.lesson.steps.get(i)).is_some_and(|s| s.ask.is_some());
         if let Some(lesson_run) = &mut self.lesson_run {
             lesson_run.shown = Some(i);
-            lesson_run.asking = asks;
+            lesson_run.asking = false;
+            lesson_run.narration_scroll = 0;
             lesson_run.stops.truncate(i);
-            lesson_run.stops.push(Stop { moment, verdicts: verdicts.clone() });
+            lesson_run.stops.push(Stop { reached, moment, verdicts: verdicts.clone() });
             lesson_run.verdicts = verdicts;
         }
-        // Going to a later step shows every step on the way, as Enter would (a question's
-        // answer too).
+        // Going to a later step shows every step on the way, as Enter would.
         let onward = self.lesson_run.as_ref().and_then(|run| run.target).is_some_and(|t| t > i);
         if onward {
-            if asks && let Some(lesson_run) = &mut self.lesson_run {
-                lesson_run.asking = false;
-            }
             self.advance_lesson();
         } else if let Some(lesson_run) = &mut self.lesson_run {
             lesson_run.target = None;
@@ -210,31 +322,46 @@ impl App {
         self.back_to(i - 1);
     }
 
-    /// Back to the moment step `i` (shown before the one on screen) was shown.
+    /// Back to step `i` (shown before the one on screen) as it was first shown: its question
+    /// where it was asked, when it asks one, else the moment it was shown.
     fn back_to(&mut self, i: usize) {
         let Some(lesson_run) = &self.lesson_run else { return };
         let Some(stop) = lesson_run.stops.get(i).cloned() else { return };
-        let asks = lesson_run.lesson.steps.get(i).is_some_and(|s| s.ask.is_some());
+        let step = lesson_run.lesson.steps.get(i);
+        let asks = step.is_some_and(|s| s.ask.is_some());
+        // A question is asked where the step before left its run, or on the step's new run.
+        let asked_at = match (i.checked_sub(1), step.is_some_and(|s| s.open.is_some())) {
+            (Some(before), false) => lesson_run.stops.get(before).map(|s| s.moment),
+            _ => None,
+        };
         let request = lesson_run.run_of(lesson_run.opener(i)).clone();
         self.stop();
+        self.close_step_overlays();
         // A fresh run, not a jump back in this one: this one knows events found after that
         // moment, and the step must look exactly as it did.
         if !self.reopen(&request) {
             return;
         }
-        self.jump(stop.moment);
+        if asks {
+            if let Some(moment) = asked_at {
+                self.jump(moment);
+            }
+            return self.ask_step(i);
+        }
+        self.jump(stop.reached);
+        self.open_step_inspector(i);
         if let Some(lesson_run) = &mut self.lesson_run {
             lesson_run.shown = Some(i);
+            lesson_run.asking = false;
+            lesson_run.narration_scroll = 0;
             lesson_run.stops.truncate(i + 1);
             lesson_run.verdicts = stop.verdicts;
             lesson_run.target = None;
-            // A step is entered at its first frame: its question, when it asks one.
-            lesson_run.asking = asks;
         }
     }
 
     /// To step `n` (from 1): back to it if it was shown before, or on through every step up to
-    /// it, so it looks exactly as going forward shows it.
+    /// it, so it looks exactly as going forward shows it (its question, when it asks one).
     pub(super) fn go_to_step(&mut self, n: usize) {
         let Some(lesson_run) = &self.lesson_run else {
             self.notice = Some("go-to-step moves within a walkthrough; this is not one".into());
@@ -246,22 +373,28 @@ impl App {
             return;
         }
         let i = n - 1;
+        let asks = lesson_run.lesson.steps.get(i).is_some_and(|s| s.ask.is_some());
         match lesson_run.shown {
             // Already there: to its first frame (its question, when it asks one).
             Some(shown) if shown == i => {
-                let asks = lesson_run.lesson.steps.get(i).is_some_and(|s| s.ask.is_some());
-                if let Some(lesson_run) = &mut self.lesson_run {
-                    lesson_run.asking = asks;
+                if asks && !lesson_run.asking {
+                    self.back_to(i);
                 }
             }
             Some(shown) if i < shown => self.back_to(i),
-            _ => {
+            shown => {
+                let asking = lesson_run.asking;
                 if let Some(lesson_run) = &mut self.lesson_run {
                     lesson_run.target = Some(i);
-                    // On past the question of the step on screen.
-                    lesson_run.asking = false;
                 }
-                self.advance_lesson();
+                match shown {
+                    // On past the question of the step on screen: to its answer first.
+                    Some(s) if asking => {
+                        self.stop();
+                        self.wait_for_step(s);
+                    }
+                    _ => self.advance_lesson(),
+                }
             }
         }
     }
@@ -283,7 +416,9 @@ impl App {
             lesson_run.verdicts.clear();
             lesson_run.target = None;
             lesson_run.asking = false;
+            lesson_run.narration_scroll = 0;
         }
+        self.close_step_overlays();
         self.advance_lesson();
     }
 }

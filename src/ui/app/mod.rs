@@ -254,7 +254,7 @@ impl App {
     /// What the layout depends on besides the screen's size.
     pub(crate) fn shape(&self) -> Shape {
         let labs: Vec<&Lab> = self.sides.iter().map(|s| &s.lab).collect();
-        Shape::of(&labs, self.lesson_run.is_some() && !self.handout, self.present)
+        Shape::of(&labs, self.lesson_run.is_some() && !self.handout, self.present).presenting(self.presented_panels())
     }
 
     /// playing, paused, finished, or what the lab is running to.

@@ -30,7 +30,6 @@ use super::theme::Theme;
 use crate::memory::ActionMask;
 use crate::named::Named;
 use crate::scenario::MemoryKind;
-use crate::text::clean;
 
 /// One frame's worth of data.
 #[derive(Clone, Debug, PartialEq)]
@@ -191,42 +190,20 @@ impl ViewModel {
             sides: mark_differences(sides),
             focus: app.focus(),
             help: app.help_open().then(|| Help::new(theme, app.help_page())),
-            overlay: explain::OverlayView::build(app, theme),
+            overlay: explain::OverlayView::build(app, theme).map(|mut overlay| {
+                // A printed handout has no keys to press: only the hint's legend (`! …`) stays.
+                if app.handout() {
+                    overlay.hint =
+                        overlay.hint.split(" · ").filter(|part| part.starts_with('!')).collect::<Vec<_>>().join(" · ");
+                }
+                overlay
+            }),
             prompt: app.prompt().zip(app.prompt_kind()).map(|(text, kind)| Prompt {
                 theme,
                 kind,
                 text: text.to_string(),
             }),
-            narration: app.lesson_run().filter(|_| !app.handout()).map(|run| {
-                let step = shown_step(app);
-                let question = step.and_then(|s| s.ask.as_deref()).map(clean);
-                let mut text = if run.asking { String::new() } else { step.map_or(String::new(), |s| clean(&s.say)) };
-                // A claim that does not hold is said plainly, never hidden (once the answer is shown).
-                for failed in run.verdicts.iter().filter(|v| !v.holds && !run.asking) {
-                    let measured = failed.values();
-                    text.push_str(&format!("\n✗ Claim fails here: {} (measured {measured})", clean(&failed.claim)));
-                }
-                let hint = if app.goal().is_some() {
-                    "running to the next step…".to_string()
-                } else if run.asking {
-                    "Enter: the answer · think first".to_string()
-                } else if app.lesson_done() {
-                    "the lesson is over · q quits".to_string()
-                } else {
-                    "Enter: next step · the usual keys still work".to_string()
-                };
-                Narration {
-                    theme,
-                    title: clean(&run.lesson.title),
-                    step: run.shown.map_or(0, |i| i + 1),
-                    steps: run.lesson.steps.len(),
-                    question,
-                    asking: run.asking,
-                    present: app.present(),
-                    text,
-                    hint,
-                }
-            }),
+            narration: overlays::narration(app, theme),
         }
     }
 

@@ -179,8 +179,12 @@ impl Widget for &Narration {
         self.paragraph().scroll((scroll, 0)).render(text, buf);
         // What is below the pane is marked, and Enter shows it before moving on.
         let more = self.rows(text.width).saturating_sub(self.scroll + usize::from(text.height));
-        let hint_text = if more > 0 && !self.hint.starts_with("running") {
-            format!("▼ {more} more line{} · Enter: the rest", if more == 1 { "" } else { "s" })
+        let lines = if more == 1 { "line" } else { "lines" };
+        let hint_text = if more > 0 && self.hint.starts_with("Esc") {
+            // Enter acts on the inspector while it is open.
+            format!("▼ {more} more {lines} · Esc closes the inspector, then Enter: the rest")
+        } else if more > 0 && !self.hint.starts_with("running") {
+            format!("▼ {more} more {lines} · Enter: the rest")
         } else {
             self.hint.clone()
         };

@@ -178,9 +178,11 @@ pub(crate) fn load_within(name: &str, limits: &Limits) -> Result<Lesson> {
             let path = std::path::Path::new(name);
             if !path.exists() {
                 let names: Vec<&str> = BUILTIN_LESSONS.iter().map(|(n, _)| *n).collect();
+                let guess = crate::named::did_you_mean(name, names.iter().copied()).map(|d| format!("; {d}"));
                 return Err(Error::Usage(format!(
-                    "{}: file: no such file and no built-in lesson of that name (built-in lessons: {})",
+                    "{}: file: no such file and no built-in lesson of that name{} (built-in lessons: {})",
                     crate::text::clean(name),
+                    guess.unwrap_or_default(),
                     names.join(", ")
                 )));
             }

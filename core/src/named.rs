@@ -28,12 +28,43 @@ pub trait Named: Copy + PartialEq + Sized + 'static {
 
 /// A name that is none of a closed set's.
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
-#[error("unknown {what} {text:?}; allowed: {}", allowed.join(", "))]
+#[error("unknown {what} {text:?}; {}allowed: {}", guess(text, allowed), allowed.join(", "))]
 pub struct UnknownName {
     /// What the values are (`learner`).
     pub what: &'static str,
     pub(crate) text: String,
     pub(crate) allowed: Vec<&'static str>,
+}
+
+/// The name of `names` that `word` most likely misspells: one typo away per three characters
+/// (a letter wrong, missing, extra, or two neighbours swapped: `rnu` for `run`), or the start of
+/// it (`walk` for `walkthrough`); `None` when none is that close. Every "did you mean" of the
+/// command line, the scenario and lesson names and the closed sets of names asks it.
+pub fn closest<'a>(word: &str, names: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
+    let length = word.chars().count();
+    names
+        .into_iter()
+        .filter(|name| *name != word)
+        .filter_map(|name| {
+            let typos = strsim::osa_distance(word, name);
+            let longer = length.max(name.chars().count());
+            // Never every letter wrong: `x` is no typo of `q`.
+            let within = typos <= (longer / 3).max(1) && typos < longer;
+            let similar = strsim::jaro_winkler(word, name);
+            (within || (length >= 3 && similar >= 0.85)).then_some((typos, similar, name))
+        })
+        .min_by(|a, b| a.0.cmp(&b.0).then(b.1.total_cmp(&a.1)))
+        .map(|(_, _, name)| name)
+}
+
+/// `did you mean `NAME`?` for the name of `names` that `word` most likely misspells.
+pub fn did_you_mean<'a>(word: &str, names: impl IntoIterator<Item = &'a str>) -> Option<String> {
+    closest(word, names).map(|name| format!("did you mean `{name}`?"))
+}
+
+/// `did you mean `NAME`? ` before the allowed names of an [`UnknownName`], or nothing.
+fn guess(text: &str, allowed: &[&str]) -> String {
+    did_you_mean(text, allowed.iter().copied()).map(|d| format!("{d} ")).unwrap_or_default()
 }
 
 /// Implements [`Named`], `Display` and `FromStr` for a fieldless enum: `named!(Kind, "kind",
@@ -90,5 +121,31 @@ mod tests {
             Shade::from_name("grey").map_err(|e| e.to_string()),
             Err("unknown shade \"grey\"; allowed: light, dark".to_string())
         );
+    }
+
+    #[test]
+    fn the_closest_name_is_a_typo_away_or_its_start() {
+        let commands = ["tui", "run", "batch", "sweep", "report", "walkthrough", "replay", "man"];
+        for (word, meant) in
+            [("rnu", "run"), ("bach", "batch"), ("walk", "walkthrough"), ("sweeep", "sweep"), ("rn", "run")]
+        {
+            assert_eq!(super::closest(word, commands), Some(meant), "{word}");
+        }
+        let scenarios = ["lotz-8", "lotz-20", "uav-paper", "uav-quick", "uav-mono"];
+        for (word, meant) in
+            [("lotz8", "lotz-8"), ("uav-papr", "uav-paper"), ("lotz-2", "lotz-20"), ("uav-mon", "uav-mono")]
+        {
+            assert_eq!(super::closest(word, scenarios), Some(meant), "{word}");
+        }
+        for far in ["x", "q", "zzz", "hello", "uav", ""] {
+            assert_eq!(super::closest(far, ["ea", "lotz-8"]), None, "{far}");
+        }
+        assert_eq!(super::closest("lotz-8", ["lotz-8"]), None, "a name is not its own misspelling");
+        assert_eq!(super::closest("qq", ["ea", "q"]), Some("q"));
+        assert_eq!(
+            Shade::from_name("drak").map_err(|e| e.to_string()),
+            Err("unknown shade \"drak\"; did you mean `dark`? allowed: light, dark".to_string())
+        );
+        assert_eq!(super::did_you_mean("lots", ["lotz", "uav-refuel"]).as_deref(), Some("did you mean `lotz`?"));
     }
 }

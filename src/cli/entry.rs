@@ -13,9 +13,8 @@ use crate::scenario::Registry;
 /// closed when the process began (what the command prints would vanish: a failed write).
 pub fn main(registry: &Registry, stdout_closed: bool) -> ExitCode {
     // Usage errors exit with 2, --help and --version with 0 (or 1 if they cannot be written).
-    if let Some(message) =
-        std::env::args_os().nth(1).and_then(|w| w.into_string().ok()).and_then(|w| mistyped_command(registry, &w))
-    {
+    let words: Vec<String> = std::env::args_os().skip(1).map_while(|w| w.into_string().ok()).take(2).collect();
+    if let Some(message) = mistyped_command(registry, &words) {
         warn(&format!("error: {message}"));
         return ExitCode::from(2);
     }

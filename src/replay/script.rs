@@ -94,10 +94,11 @@ pub(crate) fn size_range() -> String {
     format!("WxH from {MIN_WIDTH}x{MIN_HEIGHT} to {MAX_SIDE}x{MAX_SIDE}")
 }
 
-fn allowed_actions() -> String {
+fn allowed_actions(name: &str) -> String {
     let mut names: Vec<&str> = Action::scripted().map(Action::name).collect();
     names.extend(["jump", "go-to-step", "snapshot", "snapshot-json", "expect"]);
-    names.join(", ")
+    let guess = crate::named::did_you_mean(name, names.iter().copied()).map(|d| format!("{d} ")).unwrap_or_default();
+    format!("{guess}allowed: {}", names.join(", "))
 }
 
 /// Parses script text; `file` names it in errors.
@@ -224,7 +225,7 @@ pub fn parse(text: &str, file: &str) -> Result<Script, ScriptError> {
             }
             name => {
                 let action = Action::by_name(name)
-                    .ok_or_else(|| fail(col, format!("unknown action {name:?}; allowed: {}", allowed_actions())))?;
+                    .ok_or_else(|| fail(col, format!("unknown action {name:?}; {}", allowed_actions(name))))?;
                 let count = match words.as_slice() {
                     [_] => 1,
                     [_, (c, v)] => v

@@ -31,10 +31,19 @@ impl Registry {
             return Err(InputError::one(
                 source,
                 "file",
-                format!("no such file and no built-in scenario of that name (built-ins: {})", self.names().join(", ")),
+                format!(
+                    "no such file and no built-in scenario of that name{} (built-ins: {})",
+                    self.guess(source),
+                    self.names().join(", ")
+                ),
             ));
         }
         parse(&crate::fsio::read_text(path, crate::fsio::Kind::Scenario)?, source)
+    }
+
+    /// `; did you mean `NAME`?` for the built-in that `word` most likely misspells, or nothing.
+    fn guess(&self, word: &str) -> String {
+        crate::named::did_you_mean(word, self.names()).map(|d| format!("; {d}")).unwrap_or_default()
     }
 
     /// Parses and validates scenario text under the default limits; `file` names it in errors.
@@ -80,9 +89,11 @@ impl Registry {
             (None, None) => crate::fsio::write_out(out, &self.listing()),
             (Some(name), None) => match self.scenario(name) {
                 Some(b) => crate::fsio::write_out(out, b.text),
-                None => {
-                    Err(Error::Usage(format!("no built-in scenario {name:?} (built-ins: {})", self.names().join(", "))))
-                }
+                None => Err(Error::Usage(format!(
+                    "no built-in scenario {name:?}{} (built-ins: {})",
+                    self.guess(name),
+                    self.names().join(", ")
+                ))),
             },
         }
     }

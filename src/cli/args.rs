@@ -3,7 +3,7 @@
 //! Longer than 400 lines: every command's options in one place, which is what the help and
 //! the completions are generated from.
 
-use clap::builder::{PossibleValuesParser, TypedValueParser};
+use clap::builder::TypedValueParser;
 use clap::{Parser, Subcommand};
 
 use crate::error::BadValue;
@@ -30,23 +30,24 @@ pub struct Cli {
     pub(crate) limits: LimitOptions,
 }
 
-/// What one run may cost before it is refused (docs/limits.md); every command takes them.
+/// What one run may cost before it is refused (docs/limits.md); the lab and every command that
+/// runs something take them, the others (`man`, `completions`, `report`, ...) do not.
 #[derive(Debug, Clone, clap::Args)]
-pub(crate) struct LimitOptions {
+pub struct LimitOptions {
     /// Most megabytes of recorded scores a run may hold (8 bytes per subtask and episode).
-    #[arg(long, global = true, value_name = "MB", default_value_t = crate::limits::DEFAULT.curve_bytes >> 20,
+    #[arg(long, value_name = "MB", default_value_t = crate::limits::DEFAULT.curve_bytes >> 20,
           value_parser = clap::value_parser!(u64).range(1..=1 << 24))]
     pub(crate) max_curve_mb: u64,
     /// Most agent decisions a run may simulate (an upper estimate, evaluations included).
-    #[arg(long, global = true, value_name = "N", default_value_t = crate::limits::DEFAULT.agent_steps,
+    #[arg(long, value_name = "N", default_value_t = crate::limits::DEFAULT.agent_steps,
           value_parser = clap::value_parser!(u64).range(1..))]
     pub(crate) max_agent_steps: u64,
     /// Most grid cells times depots a UAV world may set up.
-    #[arg(long, global = true, value_name = "N", default_value_t = crate::limits::DEFAULT.setup,
+    #[arg(long, value_name = "N", default_value_t = crate::limits::DEFAULT.setup,
           value_parser = clap::value_parser!(u64).range(1..))]
     pub(crate) max_setup: u64,
     /// Most agent decisions a lesson's runs may simulate together, its claims' runs included.
-    #[arg(long, global = true, value_name = "N", default_value_t = crate::limits::DEFAULT.lesson_steps,
+    #[arg(long, value_name = "N", default_value_t = crate::limits::DEFAULT.lesson_steps,
           value_parser = clap::value_parser!(u64).range(1..))]
     pub(crate) max_lesson_steps: u64,
 }
@@ -109,6 +110,8 @@ pub enum Command {
         /// twice (with a warning) instead of refusing the files.
         #[arg(long)]
         dedupe: bool,
+        #[command(flatten)]
+        limits: LimitOptions,
     },
     /// Run a scenario to its end and print the scores at every layer end.
     Run {
@@ -123,6 +126,8 @@ pub enum Command {
         /// Output format.
         #[arg(long, value_parser = named::<Format>(), default_value = "text")]
         format: Format,
+        #[command(flatten)]
+        limits: LimitOptions,
     },
     /// A guided, narrated run of a lesson (built-in: lotz, lotz-ll-cll, lotz-ea-q, lotz-reintroduction,
     /// uav-refuel; or a lesson file).
@@ -155,6 +160,8 @@ pub enum Command {
         /// panel and rows each step names marked.
         #[arg(long, conflicts_with = "check")]
         present: bool,
+        #[command(flatten)]
+        limits: LimitOptions,
     },
     /// Run a scenario many times in parallel, one JSON line per finished run.
     Batch {
@@ -181,6 +188,8 @@ pub enum Command {
         /// Keep the whole records already in --out and run only the missing runs.
         #[arg(long)]
         resume: bool,
+        #[command(flatten)]
+        limits: LimitOptions,
     },
     /// Run a grid of settings: one batch file per grid point in a folder, with a manifest
     /// naming each point's settings; or run (or resume, or shard) the sweep of a folder.
@@ -233,6 +242,8 @@ pub enum Command {
         /// With --slurm: array tasks (shards); default one per grid point.
         #[arg(long, requires = "slurm", value_parser = clap::value_parser!(u64).range(1..))]
         array_size: Option<u64>,
+        #[command(flatten)]
+        limits: LimitOptions,
     },
     /// The paper's tables from batch files: layer-end scores, the final task with its tests,
     /// forgetting metrics, pair changes, transfer.
@@ -292,6 +303,8 @@ pub enum Command {
         /// Worker threads (default: one per core). Results do not depend on it.
         #[arg(long, value_parser = clap::value_parser!(u64).range(1..=4096))]
         jobs: Option<u64>,
+        #[command(flatten)]
+        limits: LimitOptions,
     },
     /// Run a scenario and explain its forgetting events: the pairs whose change caused each
     /// drop, and what restoring them gives back (or one pair's history with --pair).
@@ -332,6 +345,8 @@ pub enum Command {
         at: crate::experiment::explain::At,
         #[arg(long, value_parser = named::<ExplainFormat>(), default_value = "md")]
         format: ExplainFormat,
+        #[command(flatten)]
+        limits: LimitOptions,
     },
     /// Run a replay script headless and write the frames it snapshots.
     ///
@@ -357,6 +372,8 @@ pub enum Command {
         /// Replace frames or a recording that exist already.
         #[arg(long)]
         force: bool,
+        #[command(flatten)]
+        limits: LimitOptions,
     },
     /// Measure the engine's speed (agent-steps per second, single thread).
     Bench {
@@ -376,8 +393,13 @@ pub enum Command {
         /// The shell.
         shell: clap_complete::Shell,
     },
-    /// Print the man page (roff): `cll man > cll.1; man ./cll.1`.
-    Man,
+    /// Print the man page (roff) of `cll` or of one command: `cll man > cll.1; man ./cll.1`,
+    /// `cll man tui` (the lab's options and keys), `cll man check policies`.
+    Man {
+        /// The command whose page to print (its words, as after `cll`); without it, `cll`'s.
+        #[arg(value_name = "COMMAND")]
+        command: Vec<String>,
+    },
     /// Compare the lab with the reference simulator's measured behaviour.
     Check {
         #[command(subcommand)]
@@ -473,9 +495,44 @@ impl Common {
     }
 }
 
-/// The parser of a closed set of names (the core types know nothing of clap).
-fn named<T: Named + Clone + Send + Sync>() -> impl TypedValueParser<Value = T> {
-    PossibleValuesParser::new(T::names()).try_map(|name| T::from_name(&name))
+/// The parser of a closed set of names (the core types know nothing of clap): clap's error for
+/// a value that is none of them, its "similar value" the one [`crate::named::closest`] finds,
+/// as every other "did you mean" of the command line.
+fn named<T: Named + Clone + Send + Sync>() -> NamedParser<T> {
+    NamedParser(std::marker::PhantomData)
+}
+
+#[derive(Clone)]
+struct NamedParser<T>(std::marker::PhantomData<T>);
+
+impl<T: Named + Clone + Send + Sync> TypedValueParser for NamedParser<T> {
+    type Value = T;
+
+    fn parse_ref(
+        &self,
+        cmd: &clap::Command,
+        arg: Option<&clap::Arg>,
+        value: &std::ffi::OsStr,
+    ) -> Result<T, clap::Error> {
+        let text = value.to_string_lossy();
+        T::from_name(&text).map_err(|_| {
+            use clap::error::{ContextKind, ContextValue, ErrorKind};
+            let names = T::names();
+            let mut error = clap::Error::new(ErrorKind::InvalidValue).with_cmd(cmd);
+            let shown = arg.map_or_else(|| "...".to_string(), ToString::to_string);
+            error.insert(ContextKind::InvalidArg, ContextValue::String(shown));
+            error.insert(ContextKind::InvalidValue, ContextValue::String(text.to_string()));
+            if let Some(closest) = crate::named::closest(&text, names.iter().copied()) {
+                error.insert(ContextKind::SuggestedValue, ContextValue::String(closest.to_string()));
+            }
+            error.insert(ContextKind::ValidValue, ContextValue::Strings(names.iter().map(|n| n.to_string()).collect()));
+            error
+        })
+    }
+
+    fn possible_values(&self) -> Option<Box<dyn Iterator<Item = clap::builder::PossibleValue> + '_>> {
+        Some(Box::new(T::names().into_iter().map(clap::builder::PossibleValue::new)))
+    }
 }
 
 /// The lab's choices: those of a run, with `both` memories side by side.

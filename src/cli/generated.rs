@@ -1,18 +1,187 @@
-//! Shell completions and the man page, generated from the clap definitions, so neither can
-//! drift from the options the binary takes.
+//! Shell completions and the man pages, generated from the clap definitions, so neither can
+//! drift from the options the binary takes; the lab's page lists its keys from the keymap.
 
 use crate::error::{Error, Result};
 
-/// The completion script of `shell` for the command line `cli` (`cll`).
-pub(crate) fn completions(shell: clap_complete::Shell, mut cli: clap::Command) -> Result<String> {
-    let mut bytes = Vec::new();
-    clap_complete::generate(shell, &mut cli, "cll", &mut bytes);
-    String::from_utf8(bytes).map_err(Error::not_text("the completion script is not text"))
+/// The names a command line's arguments take besides files: built-in scenarios and lessons.
+pub(crate) struct Names<'a> {
+    pub(crate) scenarios: Vec<&'a str>,
+    pub(crate) lessons: Vec<&'a str>,
 }
 
-/// The man page of the command line `cli` (roff, section 1).
-pub(crate) fn man_page(cli: clap::Command) -> Result<String> {
+/// The completion script of `shell` for the command line `cli` (`cll`): its commands and
+/// options, and the built-in names where a scenario, a lesson or a command is named (files too,
+/// where a file is taken).
+pub(crate) fn completions(shell: clap_complete::Shell, cli: clap::Command, names: &Names) -> Result<String> {
+    let commands: Vec<&str> = cli.get_subcommands().map(|c| c.get_name()).collect();
+    let lists = Lists {
+        scenarios: names.scenarios.join(" "),
+        lessons: names.lessons.join(" "),
+        listed: format!("{} import", names.scenarios.join(" ")),
+        commands: commands.join(" "),
+    };
+    let mut cli = with_candidates(cli.clone(), &lists);
     let mut bytes = Vec::new();
-    clap_mangen::Man::new(cli).render(&mut bytes).map_err(Error::io("writing the man page"))?;
-    String::from_utf8(bytes).map_err(Error::not_text("the man page is not text"))
+    clap_complete::generate(shell, &mut cli, "cll", &mut bytes);
+    let script = String::from_utf8(bytes).map_err(Error::not_text("the completion script is not text"))?;
+    Ok(with_files_too(shell, script, &lists))
+}
+
+/// The names offered, space-separated as the scripts write them.
+struct Lists {
+    scenarios: String,
+    lessons: String,
+    /// What `cll scenarios` takes: a built-in, or `import`.
+    listed: String,
+    commands: String,
+}
+
+/// Where names are offered: the command (`""`: `cll` itself), its argument, which names, and
+/// whether a file is taken there too.
+fn places(lists: &Lists) -> [(&'static str, &'static str, &str, bool); 9] {
+    [
+        ("", "scenario", &lists.scenarios, true),
+        ("tui", "scenario", &lists.scenarios, true),
+        ("run", "scenario", &lists.scenarios, true),
+        ("batch", "scenario", &lists.scenarios, true),
+        ("explain", "scenario", &lists.scenarios, true),
+        ("sweep", "target", &lists.scenarios, true),
+        ("walkthrough", "name", &lists.lessons, true),
+        ("scenarios", "name", &lists.listed, false),
+        ("man", "command", &lists.commands, false),
+    ]
+}
+
+/// `cli` with the built-in names as the possible values of the arguments that take them. Only
+/// the completions see them: the parser takes any scenario or lesson file as well.
+fn with_candidates(mut cli: clap::Command, lists: &Lists) -> clap::Command {
+    for (command, arg, names, _) in places(lists) {
+        let values: Vec<String> = names.split(' ').map(str::to_string).collect();
+        let offer = |a: clap::Arg| a.value_parser(clap::builder::PossibleValuesParser::new(values));
+        cli = if command.is_empty() {
+            cli.mut_arg(arg, offer)
+        } else {
+            cli.mut_subcommand(command, |c| c.mut_arg(arg, offer))
+        };
+    }
+    cli
+}
+
+/// The script with files offered beside the names where a file is taken: bash falls back to
+/// file names by itself; zsh offers both; fish, whose script clap gives no positional
+/// arguments, gets a line for each place.
+fn with_files_too(shell: clap_complete::Shell, mut script: String, lists: &Lists) -> String {
+    match shell {
+        clap_complete::Shell::Zsh => {
+            for names in [&lists.scenarios, &lists.lessons] {
+                let both = format!(r#":{{_alternative "names:built-in:({names})" "files:file:_files"}}'"#);
+                script = script.replace(&format!(":({names})'"), &both);
+            }
+            script
+        }
+        clap_complete::Shell::Fish => {
+            for (command, _, names, files) in places(lists) {
+                let when = if command.is_empty() {
+                    "__fish_cll_needs_command".to_string()
+                } else {
+                    format!("__fish_cll_using_subcommand {command}")
+                };
+                let only = if files { "" } else { " -f" };
+                script += &format!("complete -c cll -n \"{when}\"{only} -a \"{names}\"\n");
+            }
+            script
+        }
+        _ => script,
+    }
+}
+
+/// The man page (roff, section 1) of `cll`, or of the command at `path` (`["check",
+/// "policies"]`); a name that is no command is a usage error naming the closest.
+pub(crate) fn man_page(cli: clap::Command, path: &[String]) -> Result<String> {
+    let mut page = cli.disable_help_subcommand(true);
+    page.build();
+    for name in path {
+        let names: Vec<String> = page.get_subcommands().map(|c| c.get_name().to_string()).collect();
+        let Some(found) = page.find_subcommand(name).cloned() else {
+            let shown = crate::text::clip(&crate::text::clean(name));
+            let guess = crate::named::did_you_mean(name, names.iter().map(String::as_str)).map(|d| format!("; {d}"));
+            let within = page.get_bin_name().unwrap_or("cll").to_string();
+            return Err(Error::Usage(if names.is_empty() {
+                format!("man: `{within}` has no commands, so no page {shown:?}")
+            } else {
+                format!(
+                    "man: no command {shown:?} of `{within}`{} (commands: {})",
+                    guess.unwrap_or_default(),
+                    names.join(", ")
+                )
+            }));
+        };
+        page = found;
+    }
+    let keys = path.is_empty() || path == ["tui"] || path == ["walkthrough"];
+    render(page, keys)
+}
+
+/// One page: clap_mangen's sections, with the lab's keys (on the pages of the commands that open it)
+/// and, on a page with commands, where each command's own page comes from.
+fn render(cmd: clap::Command, keys: bool) -> Result<String> {
+    let mut bytes = Vec::new();
+    sections(&cmd, keys, &mut bytes).map_err(Error::io("writing the man page"))?;
+    let page = String::from_utf8(bytes).map_err(Error::not_text("the man page is not text"))?;
+    // Each section rendered alone opens with the same two-line preamble: once is enough.
+    let mut lines = page.lines();
+    let preamble: Vec<&str> = lines.by_ref().take(2).collect();
+    let rest: Vec<&str> = lines.filter(|l| !preamble.contains(l)).collect();
+    Ok(preamble.into_iter().chain(rest).map(|l| format!("{l}\n")).collect())
+}
+
+fn sections(cmd: &clap::Command, keys: bool, bytes: &mut Vec<u8>) -> std::io::Result<()> {
+    let man = clap_mangen::Man::new(cmd.clone()).source(format!("cll {}", env!("CARGO_PKG_VERSION")));
+    man.render_title(bytes)?;
+    man.render_name_section(bytes)?;
+    man.render_synopsis_section(bytes)?;
+    man.render_description_section(bytes)?;
+    if cmd.get_arguments().any(|a| !a.is_hide_set()) {
+        man.render_options_section(bytes)?;
+    }
+    if cmd.has_subcommands() {
+        man.render_subcommands_section(bytes)?;
+    }
+    if keys {
+        bytes.extend(keys_section().into_bytes());
+    }
+    let display = cmd.get_display_name().unwrap_or(cmd.get_name());
+    let sees: Vec<String> = cmd
+        .get_subcommands()
+        .filter(|c| !c.is_hide_set())
+        .map(|c| escape(&format!("{display}-{}(1)", c.get_name())))
+        .collect();
+    if !sees.is_empty() {
+        let path = cmd.get_bin_name().unwrap_or(cmd.get_name());
+        let words: String = path.split(' ').skip(1).map(|w| format!("{w} ")).collect();
+        let how = format!("Each is printed by \\fBcll man {}COMMAND\\fR.", escape(&words));
+        bytes.extend(format!(".SH \"SEE ALSO\"\n{}\n.PP\n{how}\n", sees.join(", ")).into_bytes());
+    }
+    if cmd.get_version().is_some() {
+        man.render_version_section(bytes)?;
+    }
+    Ok(())
+}
+
+/// The KEYS section: every binding of the keymap, in the order the lab's help lists them.
+fn keys_section() -> String {
+    let mut roff = String::from(".SH KEYS\nIn the lab (\\fBcll\\fR, \\fBcll tui\\fR, \\fBcll walkthrough\\fR):\n");
+    for (keys, what) in crate::ui::keymap::listing() {
+        roff.push_str(&format!(".TP\n\\fB{}\\fR\n{}\n", escape(keys), escape(what)));
+    }
+    roff.push_str(
+        ".PP\nIn a prompt (\\fBg\\fR, \\fB/\\fR, \\fBG\\fR): Enter submits, Backspace deletes, Esc cancels.\n",
+    );
+    roff
+}
+
+/// Text as roff shows it literally: backslashes and dashes escaped, no line taken for a request.
+fn escape(text: &str) -> String {
+    let escaped = text.replace('\\', "\\e").replace('-', "\\-");
+    if escaped.starts_with(['.', '\'']) { format!("\\&{escaped}") } else { escaped }
 }

@@ -11,7 +11,7 @@ mod entry;
 mod generated;
 mod output;
 
-pub use args::{CheckCommand, Choices, Cli, Command, Common, LabChoices};
+pub use args::{CheckCommand, Choices, Cli, Command, Common, LabChoices, LimitOptions};
 pub use entry::main;
 use output::write_out;
 pub(crate) use output::{ClosedStdout, parse_failure, print_error, warn};
@@ -27,16 +27,15 @@ use crate::ui::TuiOptions;
 /// options become the options value of the code that carries it out, which decides everything
 /// else.
 pub fn run(cli: Cli, registry: &Registry, out: &mut impl Write) -> Result<()> {
-    let limits = cli.limits.limits();
     match cli.command {
-        None => match cli.scenario.as_deref().and_then(|w| mistyped_command(registry, w)) {
+        None => match cli.scenario.clone().and_then(|w| mistyped_command(registry, &[w])) {
             Some(message) => Err(Error::Usage(message)),
             None => crate::ui::open_tui(
                 registry,
-                TuiOptions { scenario: cli.scenario, ..lab_options(&cli.choices, limits) },
+                TuiOptions { scenario: cli.scenario, ..lab_options(&cli.choices, cli.limits.limits()) },
             ),
         },
-        Some(Command::Tui { scenario, choices, from, run, line, event, at, subtask, layer, dedupe }) => {
+        Some(Command::Tui { scenario, choices, from, run, line, event, at, subtask, layer, dedupe, limits }) => {
             crate::ui::open_tui(
                 registry,
                 TuiOptions {
@@ -49,21 +48,21 @@ pub fn run(cli: Cli, registry: &Registry, out: &mut impl Write) -> Result<()> {
                     subtask,
                     layer,
                     dedupe,
-                    ..lab_options(&choices, limits)
+                    ..lab_options(&choices, limits.limits())
                 },
             )
         }
-        Some(Command::Run { scenario, choices, episodes, format }) => outcome::run_command(
+        Some(Command::Run { scenario, choices, episodes, format, limits }) => outcome::run_command(
             registry,
-            &outcome::RunOptions { scenario, overrides: choices.overrides(episodes, limits), format },
+            &outcome::RunOptions { scenario, overrides: choices.overrides(episodes, limits.limits()), format },
             out,
         ),
-        Some(Command::Batch { scenario, runs, out: file, choices, episodes, jobs, shard, resume }) => {
+        Some(Command::Batch { scenario, runs, out: file, choices, episodes, jobs, shard, resume, limits }) => {
             batch::batch_command(
                 registry,
                 &batch::BatchCommand {
                     scenario,
-                    overrides: choices.overrides(episodes, limits),
+                    overrides: choices.overrides(episodes, limits.limits()),
                     options: batch::BatchOptions { runs, running: running(jobs, shard, resume) },
                     out: file,
                 },
@@ -84,6 +83,7 @@ pub fn run(cli: Cli, registry: &Registry, out: &mut impl Write) -> Result<()> {
             table,
             format,
             array_size,
+            limits,
         }) => sweep::sweep_command(
             registry,
             &sweep::SweepCommand {
@@ -93,7 +93,7 @@ pub fn run(cli: Cli, registry: &Registry, out: &mut impl Write) -> Result<()> {
                     beside: point.into_iter().map(|p| p.0).collect(),
                     runs,
                     out: dir,
-                    overrides: choices.overrides(episodes, limits),
+                    overrides: choices.overrides(episodes, limits.limits()),
                 },
                 running: running(jobs, shard, resume),
                 table,
@@ -119,7 +119,7 @@ pub fn run(cli: Cli, registry: &Registry, out: &mut impl Write) -> Result<()> {
                 out,
             )
         }
-        Some(Command::Walkthrough { name, headless, out: dir, force, size, check, present, handout }) => {
+        Some(Command::Walkthrough { name, headless, out: dir, force, size, check, present, handout, limits }) => {
             walkthrough_command(
                 &WalkthroughOptions {
                     name,
@@ -130,17 +130,23 @@ pub fn run(cli: Cli, registry: &Registry, out: &mut impl Write) -> Result<()> {
                     check,
                     present,
                     handout,
-                    limits,
+                    limits: limits.limits(),
                 },
                 out,
             )
         }
-        Some(Command::Atlas { files, subtask, layer, at, format, figure, force, dedupe, jobs }) => {
+        Some(Command::Atlas { files, subtask, layer, at, format, figure, force, dedupe, jobs, limits }) => {
             atlas::atlas_command(
                 registry,
                 &atlas::AtlasOptions {
                     files,
-                    request: atlas::Request { subtask, layer, at, threads: jobs.map(|j| j as usize), limits },
+                    request: atlas::Request {
+                        subtask,
+                        layer,
+                        at,
+                        threads: jobs.map(|j| j as usize),
+                        limits: limits.limits(),
+                    },
                     format,
                     figure,
                     replace: replace(force),
@@ -162,11 +168,12 @@ pub fn run(cli: Cli, registry: &Registry, out: &mut impl Write) -> Result<()> {
             pair,
             at,
             format,
+            limits,
         }) => explain::explain_command(
             registry,
             &explain::ExplainOptions {
                 scenario,
-                overrides: choices.overrides(episodes, limits),
+                overrides: choices.overrides(episodes, limits.limits()),
                 from,
                 run,
                 line,
@@ -176,22 +183,28 @@ pub fn run(cli: Cli, registry: &Registry, out: &mut impl Write) -> Result<()> {
             },
             out,
         ),
-        Some(Command::Replay { script, size, out: dir, ansi, cast, force }) => {
+        Some(Command::Replay { script, size, out: dir, ansi, cast, force, limits }) => {
             let options = crate::replay::Outputs {
                 size,
                 dir: dir.map(Into::into),
                 ansi,
                 cast: cast.map(Into::into),
                 replace: replace(force),
-                limits,
+                limits: limits.limits(),
             };
             crate::replay::replay_file(registry, Path::new(&script), &options, out)
         }
         Some(Command::Bench { ui: true, .. }) => crate::ui::bench::bench_command(out),
         Some(Command::Bench { episodes, full, .. }) => crate::experiment::bench::bench_command(episodes, full, out),
         Some(Command::Check { what }) => run_check(what, out),
-        Some(Command::Completions { shell }) => write_out(out, &generated::completions(shell, Cli::command())?),
-        Some(Command::Man) => write_out(out, &generated::man_page(Cli::command())?),
+        Some(Command::Completions { shell }) => {
+            let names = generated::Names {
+                scenarios: registry.names(),
+                lessons: crate::lesson::BUILTIN_LESSONS.iter().map(|(name, _)| *name).collect(),
+            };
+            write_out(out, &generated::completions(shell, Cli::command(), &names)?)
+        }
+        Some(Command::Man { command }) => write_out(out, &generated::man_page(Cli::command(), &command)?),
         Some(Command::Scenarios { name, file }) => registry.scenarios_command(name.as_deref(), file.as_deref(), out),
     }
 }
@@ -210,26 +223,28 @@ fn run_check(what: CheckCommand, out: &mut impl Write) -> Result<()> {
 
 /// A first word that is neither a command, a scenario nor a file but close to a command's name
 /// is taken for a mistyped command: the message saying so. `main` asks before parsing, so that
-/// `cll bach lotz-8 --runs 3` gets it rather than clap's complaint about the words after.
-pub(crate) fn mistyped_command(registry: &Registry, word: &str) -> Option<String> {
+/// `cll bach lotz-8 --runs 3` gets it rather than clap's complaint about the words after; and a
+/// word close to nothing that other words follow (`cll frobnicate lotz-8`) is named with the
+/// commands, as no scenario of the lab takes further words.
+pub(crate) fn mistyped_command(registry: &Registry, words: &[String]) -> Option<String> {
+    let word = words.first()?;
     if word.starts_with('-') || registry.scenario(word).is_some() || Path::new(word).exists() {
         return None;
     }
     let command = Cli::command();
-    if command.get_subcommands().any(|c| c.get_name() == word) {
+    let names: Vec<&str> = command.get_subcommands().map(|c| c.get_name()).collect();
+    if names.contains(&word.as_str()) {
         return None;
     }
-    let closest = command
-        .get_subcommands()
-        .map(|c| c.get_name())
-        .map(|name| (strsim::jaro_winkler(word, name), name))
-        .filter(|(score, _)| *score > 0.8)
-        .max_by(|a, b| a.0.total_cmp(&b.0))?;
-    Some(format!(
-        "{}: no such command, scenario or file; did you mean `cll {}`?",
-        crate::text::clip(&crate::text::clean(word)),
-        closest.1
-    ))
+    let shown = crate::text::clip(&crate::text::clean(word));
+    if let Some(closest) = crate::named::closest(word, names.iter().copied()) {
+        return Some(format!("{shown}: no such command, scenario or file; did you mean `cll {closest}`?"));
+    }
+    if !words.get(1).is_some_and(|next| !next.starts_with('-')) {
+        return None;
+    }
+    let scenario = crate::named::did_you_mean(word, registry.names()).map(|d| format!("; {d}")).unwrap_or_default();
+    Some(format!("{shown}: no such command, scenario or file{scenario} (commands: {})", names.join(", ")))
 }
 
 /// The lab's choices as the options of `cll tui`.

@@ -88,6 +88,12 @@ pub fn action_for(key: KeyEvent, mode: Mode) -> Option<Action> {
     }
 }
 
+/// Every binding as help lists it: its keys as shown, and what they do (the lab's man page
+/// lists them from here).
+pub fn listing() -> impl Iterator<Item = (&'static str, &'static str)> {
+    BINDINGS.iter().map(|b| (b.label, b.help))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

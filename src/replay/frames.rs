@@ -118,6 +118,11 @@ impl<W: std::io::Write> Cast<W> {
         writeln!(self.out, "{event}")
     }
 
+    /// The frames recorded so far.
+    pub(crate) fn frames(&self) -> usize {
+        self.frames
+    }
+
     /// The writer, flushed.
     pub(crate) fn finish(mut self) -> std::io::Result<W> {
         self.out.flush()?;

@@ -170,6 +170,45 @@ impl<W: Write> Sink for ToStream<'_, W> {
     }
 }
 
+/// A sink that counts what it is handed on to `inner` (`None`: nothing is kept), for the
+/// summary `cll replay` prints when its snapshots go to files or only to a recording.
+struct Counted<S> {
+    inner: Option<S>,
+    frames: usize,
+    states: usize,
+}
+
+impl<S: Sink> Sink for Counted<S> {
+    fn frame(&mut self, frame: NamedFrame) -> Result<()> {
+        self.frames += 1;
+        self.inner.as_mut().map_or(Ok(()), |inner| inner.frame(frame))
+    }
+
+    fn state(&mut self, name: &str, json: String) -> Result<()> {
+        self.states += 1;
+        self.inner.as_mut().map_or(Ok(()), |inner| inner.state(name, json))
+    }
+}
+
+/// The line `cll replay` prints instead of the frames when it writes them elsewhere: what went
+/// where, and how many.
+fn summary<S>(counted: &Counted<S>, dir: Option<&Path>, cast: Option<(&Path, usize)>, size: (u16, u16)) -> String {
+    let many = |n: usize, one: &str| if n == 1 { format!("1 {one}") } else { format!("{n} {one}s") };
+    let mut parts = Vec::new();
+    if let Some(dir) = dir {
+        let mut what = many(counted.frames, "snapshot");
+        if counted.states > 0 {
+            what += &format!(" and {}", many(counted.states, "state"));
+        }
+        parts.push(format!("{what} into {}", dir.display()));
+    }
+    if let Some((file, frames)) = cast {
+        let (w, h) = size;
+        parts.push(format!("a recording of {} into {} (asciicast v2, {w}x{h})", many(frames, "frame"), file.display()));
+    }
+    format!("wrote {}\n", parts.join("; "))
+}
+
 /// Runs `script` (read from `path`) at `size`, handing every snapshot to `sink` and, with
 /// `cast`, every frame to the recording.
 pub(crate) fn run<W: Write>(
@@ -317,31 +356,39 @@ pub(crate) fn replay_file(registry: &Registry, path: &Path, outputs: &Outputs, o
         fsio::can_write_all(&planned, outputs.replace)?;
         fsio::not_an_input(&planned.iter().map(PathBuf::as_path).collect::<Vec<_>>(), &inputs)?;
         fsio::make_dir(dir)?;
-        with_cast(cast_path, size, outputs.replace, |cast| {
-            run(registry, &script, path, size, &mut ToDir { ..sink }, cast)
-        })
-    } else {
-        fsio::can_write_all(&cast_path.map(Path::to_path_buf).into_iter().collect::<Vec<_>>(), outputs.replace)?;
-        with_cast(cast_path, size, outputs.replace, |cast| {
-            run(registry, &script, path, size, &mut ToStream(out), cast)
+        let mut counted = Counted { inner: Some(sink), frames: 0, states: 0 };
+        let recorded =
+            with_cast(cast_path, size, outputs.replace, |cast| run(registry, &script, path, size, &mut counted, cast))?;
+        let line = summary(&counted, Some(dir), cast_path.zip(recorded), size);
+        fsio::write_out(out, &line)
+    } else if let Some(cast) = cast_path {
+        fsio::can_write_all(&[cast.to_path_buf()], outputs.replace)?;
+        let mut counted = Counted::<ToDir> { inner: None, frames: 0, states: 0 };
+        let recorded = with_cast(Some(cast), size, outputs.replace, |recording| {
+            run(registry, &script, path, size, &mut counted, recording)
         })?;
+        fsio::write_out(out, &summary(&counted, None, Some(cast).zip(recorded), size))
+    } else {
+        run::<Vec<u8>>(registry, &script, path, size, &mut ToStream(out), None)?;
         out.flush().map_err(Error::io(crate::error::OUTPUT))
     }
 }
 
 /// Runs `body` with a recording into `path` (if any), which is written whole at the end or not
-/// at all.
+/// at all; the frames it holds.
 fn with_cast(
     path: Option<&Path>,
     size: (u16, u16),
     replace: Replace,
     body: impl FnOnce(Option<&mut frames::Cast<std::io::BufWriter<fsio::Writing>>>) -> Result<()>,
-) -> Result<()> {
-    let Some(path) = path else { return body(None) };
+) -> Result<Option<usize>> {
+    let Some(path) = path else { return body(None).map(|()| None) };
     let file = path.display().to_string();
     let out = std::io::BufWriter::new(fsio::create(path, replace)?);
     let mut cast = frames::Cast::new(size.0, size.1, CAST_STEP, out).map_err(Error::io(&file))?;
     body(Some(&mut cast))?;
+    let frames = cast.frames();
     let out = cast.finish().map_err(Error::io(&file))?;
-    out.into_inner().map_err(|e| Error::io(&file)(e.into_error()))?.commit()
+    out.into_inner().map_err(|e| Error::io(&file)(e.into_error()))?.commit()?;
+    Ok(Some(frames))
 }

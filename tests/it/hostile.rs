@@ -745,7 +745,11 @@ fn descriptors_of_the_command_are_written_in_place() {
     std::fs::write(d.join("s.replay"), "scenario lotz-8\nsize 80x24\nsnapshot start\n").unwrap();
     let (ran, text) = cll_into(&d, &["replay", "s.replay", "--cast", "/dev/stdout"], "c.txt");
     assert_eq!(ran.code, 0, "{}", ran.stderr);
-    assert!(text.contains("── start ──") && text.contains("\"version\":2"), "{text}");
+    let summary = text.find("wrote a recording of 2 frames into /dev/stdout").unwrap_or_else(|| panic!("{text}"));
+    assert!(
+        text[..summary].starts_with("{\"version\":2") && !text.contains("── start ──"),
+        "the recording, then the summary: {text}"
+    );
     // A descriptor the command does not have open is named as such.
     let ran = cll_in(&d, &["check", "forgetting", "in.csv", "--series", "/dev/fd/9"]);
     refused(&ran, "/dev/fd/9: names descriptor 9 of this command, which is not open");

@@ -11,6 +11,7 @@ mod cli_errors;
 mod cli_output;
 mod completions;
 mod continual;
+mod conventions;
 mod engine;
 mod explain;
 mod fidelity;

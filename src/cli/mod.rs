@@ -240,7 +240,7 @@ pub(crate) fn mistyped_command(registry: &Registry, words: &[String]) -> Option<
     if let Some(closest) = crate::named::closest(word, names.iter().copied()) {
         return Some(format!("{shown}: no such command, scenario or file; did you mean `cll {closest}`?"));
     }
-    if !words.get(1).is_some_and(|next| !next.starts_with('-')) {
+    if words.get(1).is_none_or(|next| next.starts_with('-')) {
         return None;
     }
     let scenario = crate::named::did_you_mean(word, registry.names()).map(|d| format!("; {d}")).unwrap_or_default();

@@ -57,9 +57,11 @@ fn prepare(registry: &Registry, script: &Script, path: &Path, size: (u16, u16)) 
     let source = script::scenario_source(registry, script, path);
     if registry.scenario(&source).is_none() && !Path::new(&source).exists() {
         let names = registry.names();
+        let guess = crate::named::did_you_mean(&script.scenario, names.iter().copied()).map(|d| format!("; {d}"));
         let message = format!(
-            "unknown scenario {:?}: no built-in of that name (built-ins: {}) and no such file beside the script",
+            "unknown scenario {:?}: no built-in of that name{} (built-ins: {}) and no such file beside the script",
             script.scenario,
+            guess.unwrap_or_default(),
             names.join(", ")
         );
         return Err(at(script.scenario_line, script.scenario_column, message).into());

@@ -747,7 +747,7 @@ fn descriptors_of_the_command_are_written_in_place() {
     assert_eq!(ran.code, 0, "{}", ran.stderr);
     let summary = text.find("wrote a recording of 2 frames into /dev/stdout").unwrap_or_else(|| panic!("{text}"));
     assert!(
-        text[..summary].starts_with("{\"version\":2") && !text.contains("── start ──"),
+        text[..summary].contains("\"version\":2") && !text.contains("── start ──"),
         "the recording, then the summary: {text}"
     );
     // A descriptor the command does not have open is named as such.

@@ -6,7 +6,7 @@ use ratatui::layout::{Constraint, Layout as Split, Rect};
 
 use crate::lab::Lab;
 
-/// The panels, in focus order.
+/// The panels (Tab moves among those on screen in screen order, [`Areas::panels`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
 pub enum Panel {
     World,
@@ -101,12 +101,18 @@ pub(crate) struct Areas {
 }
 
 impl Areas {
-    /// The panels on screen, in focus order.
+    /// The panels on screen, in focus order: screen order, left to right and top to bottom by
+    /// each panel's top-left corner (its first side's, when two runs show it).
     pub(crate) fn panels(&self) -> Vec<Panel> {
-        let mut on: Vec<Panel> = self.sides.iter().flatten().map(|(p, _)| *p).collect();
+        let mut on: Vec<(u16, u16, Panel)> = Vec::new();
+        for (panel, rect) in self.sides.iter().flatten() {
+            match on.iter_mut().find(|(_, _, p)| p == panel) {
+                Some(seen) => (seen.0, seen.1) = (seen.0.min(rect.y), seen.1.min(rect.x)),
+                None => on.push((rect.y, rect.x, *panel)),
+            }
+        }
         on.sort();
-        on.dedup();
-        on
+        on.into_iter().map(|(_, _, p)| p).collect()
     }
 
     /// Where side `side` shows `panel`, if it does.
@@ -160,8 +166,8 @@ fn single(area: Rect, shape: &Shape) -> Vec<(Panel, Rect)> {
     let [top, bottom] = Split::vertical([Constraint::Percentage(54), Constraint::Percentage(46)]).areas(area);
     let [world, right] =
         Split::horizontal([Constraint::Length(world_width(shape.world, top)), Constraint::Min(0)]).areas(top);
-    // The agents first, as long as the scores keep room for a chart.
-    let agents_height = (shape.agents as u16 + 2).min(right.height.saturating_sub(5)).max(3);
+    // The agents and their header line first, as long as the scores keep room for a chart.
+    let agents_height = (shape.agents as u16 + 3).min(right.height.saturating_sub(5)).max(3);
     let [agents, scores] = Split::vertical([Constraint::Length(agents_height), Constraint::Min(0)]).areas(right);
     let [wm, ltm, ends] =
         Split::horizontal([Constraint::Percentage(42), Constraint::Percentage(24), Constraint::Percentage(34)])
@@ -222,7 +228,7 @@ mod tests {
     #[test]
     fn one_run_shows_every_panel_and_two_runs_drop_agents_and_short_of_rows_layer_ends() {
         let all = areas(Rect::new(0, 0, 80, 24), &shape(1, false)).panels();
-        assert_eq!(all, PANELS.to_vec());
+        assert_eq!(all.len(), PANELS.len());
         let short = areas(Rect::new(0, 0, 160, 40), &shape(2, false)).panels();
         assert!(!short.contains(&Panel::Agents) && !short.contains(&Panel::LayerEnds), "{short:?}");
         let tall = areas(Rect::new(0, 0, 160, 41), &shape(2, false)).panels();
@@ -234,5 +240,19 @@ mod tests {
         let present = Shape { present: true, ..shape(1, true) };
         assert_eq!(areas(Rect::new(0, 0, 100, 40), &present).narration.map(|r| r.height), Some(16));
         assert_eq!(areas(Rect::new(0, 0, 100, 40), &shape(1, true)).narration.map(|r| r.height), Some(8));
+    }
+
+    /// Tab follows the screen: left to right along a row of panels, then the row below.
+    #[test]
+    fn focus_order_is_screen_order_at_both_layouts() {
+        use Panel::*;
+        for (w, h) in [(80, 24), (160, 48)] {
+            let single = areas(Rect::new(0, 0, w, h), &shape(1, false)).panels();
+            assert_eq!(single, vec![World, Agents, Scores, WorkingMemory, LongTermMemory, LayerEnds], "{w}x{h}");
+        }
+        let short = areas(Rect::new(0, 0, 160, 24), &shape(2, false)).panels();
+        assert_eq!(short, vec![World, Scores, WorkingMemory, LongTermMemory]);
+        let tall = areas(Rect::new(0, 0, 160, 48), &shape(2, false)).panels();
+        assert_eq!(tall, vec![World, Scores, WorkingMemory, LongTermMemory, LayerEnds]);
     }
 }

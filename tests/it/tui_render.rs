@@ -173,6 +173,61 @@ fn help_overlay() {
     });
 }
 
+/// At 80×24 the help scrolls with the keys every panel scrolls with, says so, and marks that
+/// more is below; at either end it stays open.
+#[test]
+fn the_help_scrolls_at_80x24() {
+    let _guard = settings().bind_to_scope();
+    let mut app = app("uav-quick", &overrides(None, Some(6)), None);
+    apply(&mut app, &[Action::FinishLayer, Action::Resize(80, 24), Action::Help, Action::ScrollUp]);
+    let top = rows(screen(&app, 80, 24).backend().buffer()).join("\n");
+    insta::assert_snapshot!("tui_uav-quick_ea-cll_help-top_80x24", top);
+    assert!(top.contains("j/k PgUp/PgDn scroll") && top.contains("↓ more below"), "{top}");
+    let pages = app.help_pages();
+    for _ in 0..pages + 2 {
+        app.update(Action::ScrollDown);
+    }
+    assert!(app.help_open(), "scrolling past the end keeps the help open");
+    assert_eq!(app.help_page() + 1, pages);
+    let bottom = rows(screen(&app, 80, 24).backend().buffer()).join("\n");
+    insta::assert_snapshot!("tui_uav-quick_ea-cll_help-bottom_80x24", bottom);
+    assert!(!bottom.contains("↓ more below"), "{bottom}");
+    for word in ["World: 11/2500 seen", "LO*TZ", "Scores: 0.81~", "1 step/f", "1:1×5", "given the scenario"] {
+        let mut a = app.clone();
+        let shown = (0..pages).any(|_| {
+            let page = rows(screen(&a, 80, 24).backend().buffer()).join("\n");
+            a.update(Action::PageUp);
+            page.contains(word)
+        });
+        assert!(shown, "{word} on no page of the help at 80x24");
+    }
+    apply(&mut app, &[Action::PageUp, Action::ScrollUp, Action::PageUp]);
+    assert_eq!(app.help_page(), (pages - 1).saturating_sub(3));
+    assert!(app.help_open());
+}
+
+/// Every Agents row reads apart from the others at 80×24, a cut state keeping its id, and the
+/// header says which moment each column is.
+#[test]
+fn agents_rows_are_unique_at_80x24() {
+    let _guard = settings().bind_to_scope();
+    for (scenario, layers) in [("uav-quick", 2), ("lotz-8", 3)] {
+        let mut app = app(scenario, &overrides(None, Some(6)), None);
+        apply(&mut app, &repeat(Action::FinishLayer, layers));
+        let agents = rows(panel(&app, Panel::Agents, 0, 48, 7).backend().buffer());
+        let screen_rows = rows(screen(&app, 80, 24).backend().buffer());
+        let top = screen_rows.iter().position(|l| l.contains("Agents")).unwrap();
+        let from = column_of(&screen_rows, top, "Agents");
+        let n = app.lead().snapshot().info.agents();
+        let header: String = screen_rows[top + 1].chars().skip(from).collect();
+        assert!(header.contains("state before") && header.contains("→ action"), "{header}");
+        let shown: Vec<String> = (0..n).map(|i| screen_rows[top + 2 + i].chars().skip(from).collect()).collect();
+        let unique: std::collections::BTreeSet<&String> = shown.iter().collect();
+        assert_eq!(unique.len(), n, "{scenario}: rows alike in {shown:#?}");
+        insta::assert_snapshot!(format!("tui_{scenario}_agents_80x24"), agents.join("\n"));
+    }
+}
+
 /// At 160×48 the help is one page: the bindings, the marks and the inspector's legend, and `?`
 /// closes it.
 #[test]
@@ -476,7 +531,8 @@ fn a_cut_state_label_is_marked_at_80x24() {
     for (i, agent) in vm.sides[0].agents.rows.iter().enumerate() {
         let top = lines.iter().position(|l| l.contains("Agents")).unwrap();
         let from = column_of(&lines, top, "Agents");
-        let row: String = lines[top + 1 + i].chars().skip(from).collect();
+        // Below the header line.
+        let row: String = lines[top + 2 + i].chars().skip(from).collect();
         complaints.extend(cut_without_mark(&row, &agent.state));
     }
     let top = lines.iter().position(|l| l.contains("Working memory")).unwrap();

@@ -121,6 +121,11 @@ impl App {
         self.help_page
     }
 
+    /// How many pages the help has at the screen's height.
+    pub fn help_pages(&self) -> usize {
+        crate::ui::view::help::pages(self.size.1)
+    }
+
     /// `?`: opens the help, turns to its next page, and closes it after the last.
     pub(super) fn turn_help(&mut self) {
         if !self.help {
@@ -130,6 +135,12 @@ impl App {
         } else {
             (self.help, self.help_page) = (false, 0);
         }
+    }
+
+    /// The scroll keys in the help: its next or previous page, staying open at either end.
+    fn scroll_help(&mut self, down: bool) {
+        let last = self.content.as_ref().map_or(0, |c| c.help_pages).saturating_sub(1);
+        self.help_page = if down { (self.help_page + 1).min(last) } else { self.help_page.saturating_sub(1) };
     }
 
     /// Acts on what was typed into the prompt, and closes it.
@@ -255,10 +266,12 @@ impl App {
         self.focus = panels[(at + step).rem_euclid(n) as usize];
     }
 
-    /// `j` / `k`: moves the topmost list's selection, the selected memory row (Working memory
+    /// `j` / `k`: turns the help's pages when it is open, else moves the topmost list's selection, the selected memory row (Working memory
     /// and Layer ends share it), or scrolls the focused panel.
     pub(super) fn move_by(&mut self, delta: isize) {
-        if !self.overlays.is_empty() {
+        if self.help {
+            self.scroll_help(delta > 0);
+        } else if !self.overlays.is_empty() {
             self.move_in_overlay(delta);
         } else if matches!(self.focus, Panel::WorkingMemory | Panel::LayerEnds) {
             self.move_selection(delta);

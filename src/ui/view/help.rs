@@ -1,6 +1,7 @@
 //! The help overlay: every binding (generated from the keymap), the legend of the marks, and
 //! the legend of the inspector's columns and causes. What does not fit the screen goes on a
-//! further page; `?` turns the pages and closes the help after the last.
+//! further page; `?` turns the pages and closes the help after the last, the scroll keys
+//! (j/k, arrows, PgUp/PgDn) turn them both ways.
 
 use std::ops::Range;
 
@@ -13,14 +14,18 @@ use crate::ui::keymap::BINDINGS;
 use crate::ui::theme::Theme;
 
 /// What every mark and short word on screen means.
-pub(crate) const LEGEND: [&str; 8] = [
+pub(crate) const LEGEND: [&str; 12] = [
     " Marks: ▶ current state  Δ changed this layer  ↺ reverted  * mutated",
     " ▸ selected ! event's ≠ other run · Origin: r random m mutation L LTM g given",
+    " ● focused panel (Tab)  ◆ the step's panel  » the step's rows  ↓ 3 more: j/k",
     " unvisit/depot: closest unvisited cell/depot; +6: 6 more tie; …#17: state 17",
     " low, >90%: fuel; depot: at one; buf≥5: 5+ cells buffered; air/gnd/out",
+    " Agents: now, fuel: after its last action; state before: where it chose it",
     " World: A airborne a grounded ✗ out + target ▣ depot ▓░· seen all/some/none",
+    " World: 11/2500 seen: cells seen of all; 1:1×5: a mark is 1 column×5 rows",
     " LO*TZ: L/T prefix/suffix ^ mutated ? tie offspr. offspring ▀ event",
     " Scores: 0.81~ scored by Q-learning's exploring episode (World: episode)",
+    " Speed (+ -): 1 step/f one time step a frame, 10 ep/f 10 episodes; full speed",
     " Episodes from 0 everywhere; an event is found 4 episodes after its onset",
 ];
 
@@ -150,15 +155,17 @@ impl Widget for &Help {
         let width = all.iter().map(|l| l.width() as u16).max().unwrap_or(20) + 2;
         let page = self.page.min(pages.len().saturating_sub(1));
         let lines: Vec<Line<'_>> = pages.get(page).map_or_else(Vec::new, |r| all[r.clone()].to_vec());
-        let title = if pages.len() > 1 && page + 1 < pages.len() {
-            format!(" Help {}/{} · ? next page, Esc closes ", page + 1, pages.len())
-        } else if pages.len() > 1 {
-            format!(" Help {}/{} · ? or Esc closes ", page + 1, pages.len())
+        let more = page + 1 < pages.len();
+        let title = if pages.len() > 1 {
+            format!(" Help {}/{} · j/k PgUp/PgDn scroll · ? next · Esc closes ", page + 1, pages.len())
         } else {
             " Help · ? or Esc closes ".to_string()
         };
         let rect = centered(area, width, lines.len() as u16 + 2);
-        let block = Block::new().borders(Borders::ALL).border_style(theme.border(true)).title(title);
+        let mut block = Block::new().borders(Borders::ALL).border_style(theme.border(true)).title(title);
+        if more {
+            block = block.title_bottom(Line::styled(" ↓ more below: j, ↓ or PgDn ", theme.dim()));
+        }
         Clear.render(rect, buf);
         Paragraph::new(lines).block(block).render(rect, buf);
     }
@@ -181,6 +188,33 @@ mod tests {
     fn the_legends_fit_80_columns() {
         for line in LEGEND.iter().chain(&INSPECTOR_LEGEND) {
             assert!(line.chars().count() <= 77, "{line:?} is {} long", line.chars().count());
+        }
+    }
+
+    /// Every mark and short word the panels print has its entry: the marks of the pairs and
+    /// frames, the origins, the speeds' units.
+    #[test]
+    fn every_mark_the_panels_print_is_in_the_legend() {
+        use crate::memory::PairOrigin;
+        use crate::ui::app::SPEEDS;
+        let text = LEGEND.join("\n");
+        let origins = [PairOrigin::Random, PairOrigin::Mutation, PairOrigin::LongTerm, PairOrigin::Given];
+        for origin in origins {
+            let mark = crate::ui::view::panel::origin_char(Some(origin));
+            assert!(text.contains(&format!(" {mark} ")), "origin {mark}");
+        }
+        for speed in SPEEDS {
+            let label = speed.label();
+            let unit = label.trim_start_matches(|c: char| c.is_ascii_digit() || c == ' ').replace("steps/", "step/");
+            assert!(text.contains(&unit), "speed {label}");
+        }
+        for mark in ["▶", "Δ", "↺", "*", "≠", "!", "▸", "●", "◆", "»", "↓", "…#", "+6", "~", "^", "?", "▀", "▣", "✗"]
+        {
+            assert!(text.contains(mark), "mark {mark}");
+        }
+        for word in ["step/f", "ep/f", "seen", "1:1×5", "unvisit", "buf≥5", "air", "gnd", "out", "state before", "now"]
+        {
+            assert!(text.contains(word), "word {word}");
         }
     }
 

@@ -72,9 +72,10 @@ impl<'a> PanelInput<'a> {
 #[derive(Clone, Debug, PartialEq, Default)]
 pub struct PanelFrame {
     pub title: String,
-    pub focused: bool,
     pub scroll: usize,
     pub theme: Theme,
+    /// Has the focus: `●` before its title.
+    pub focused: bool,
     /// The panel a lesson's step names (`focus`): a thick border and `◆` in its title.
     pub spotlight: bool,
     /// Keys are named where they help (not in a printed handout).
@@ -109,10 +110,22 @@ impl PanelFrame {
         inner
     }
 
+    /// The first of `notes` (longest first) that fits the title of a panel `width` wide, else
+    /// the last: a title keeps its words whole where a shorter form says the same.
+    pub(crate) fn fitting_note<'n>(&self, notes: &'n [String], width: u16) -> &'n str {
+        let name =
+            self.title.chars().count() + 2 + if self.focused { 2 } else { 0 } + if self.spotlight { 2 } else { 0 };
+        let room = usize::from(width).saturating_sub(name + 3);
+        notes.iter().find(|n| n.chars().count() < room).or(notes.last()).map_or("", String::as_str)
+    }
+
     fn block<'a>(&self, note: &str) -> Block<'a> {
         let theme = self.theme;
         let lit = self.focused || self.spotlight;
-        let name = if self.spotlight { format!(" ◆ {} ", self.title) } else { format!(" {} ", self.title) };
+        // The focus is marked by a symbol too, so that it shows without colour.
+        let focus = if self.focused { "● " } else { "" };
+        let spot = if self.spotlight { "◆ " } else { "" };
+        let name = format!(" {focus}{spot}{} ", self.title);
         let mut title = vec![Span::styled(name, theme.title(lit))];
         if !note.is_empty() {
             title.push(Span::styled(format!("{note} "), theme.dim()));

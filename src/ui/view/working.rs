@@ -160,8 +160,15 @@ impl Widget for &WorkingPanel {
         let theme = self.frame.theme;
         let whose = if self.offspring { " · offspring" } else { "" };
         let shown = if self.filter.is_empty() { String::new() } else { format!(" · {}", self.filter) };
-        let note = format!("{}{whose} · {} pairs{shown}", self.agent_name, self.pairs.len());
-        let inner = self.frame.draw(&note, area, buf);
+        let (name, n) = (&self.agent_name, self.pairs.len());
+        let notes = [
+            format!("{name}{whose} · {n} pairs{shown}"),
+            format!("{name}{whose} · {n}{shown}"),
+            format!("{name}{whose}{shown}"),
+            format!("{name}{shown}"),
+        ];
+        let note = self.frame.fitting_note(&notes, area.width);
+        let inner = self.frame.draw(note, area, buf);
         let width = inner.width as usize;
         let mut lines = Vec::new();
         let show_values = self.q_actions.as_ref().filter(|a| width >= MARKS_WIDTH + 14 + a.len() * VALUE_WIDTH);

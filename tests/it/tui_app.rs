@@ -288,7 +288,10 @@ fn help_toggles() {
     assert!(app.help_open());
     assert_eq!(app.help_page(), 1);
     assert_eq!(ViewModel::build(&app).help.map(|h| h.page), Some(1));
-    app.update(Action::Help);
+    // `?` after the last page closes it.
+    for _ in 1..app.help_pages() {
+        app.update(Action::Help);
+    }
     assert!(!app.help_open());
     assert_eq!(ViewModel::build(&app).help, None);
     // A screen with room for everything has one page: `?` shows and hides it.
@@ -349,11 +352,14 @@ fn focus_next_cycles_the_six_panels() {
         seen.push(app.focus());
         app.update(Action::FocusNext);
     }
-    assert_eq!(seen, PANELS.to_vec());
+    // Screen order: the top row left to right (World, Agents, Scores below Agents), then the
+    // memories' row.
+    use Panel::*;
+    assert_eq!(seen, vec![World, Agents, Scores, WorkingMemory, LongTermMemory, LayerEnds]);
     assert_eq!(app.focus(), Panel::World);
     app.update(Action::FocusPrev);
-    assert_eq!(app.focus(), Panel::Scores);
-    assert_eq!(ViewModel::build(&app).focus, Panel::Scores);
+    assert_eq!(app.focus(), Panel::LayerEnds, "Shift-Tab from the first goes to the last on screen");
+    assert_eq!(ViewModel::build(&app).focus, Panel::LayerEnds);
 }
 
 fn focus(app: &mut App, panel: Panel) {

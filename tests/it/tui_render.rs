@@ -158,14 +158,17 @@ fn help_overlay() {
         snap_both("uav-quick_ea-cll_help", &app);
         let (w, h) = SIZES[0];
         let all = rows(screen(&app, w, h).backend().buffer()).join("\n");
-        assert!(all.contains("Help 1/2"), "{all}");
+        assert!(all.contains("Help 1/3"), "{all}");
         assert!(all.contains("finish the layer"), "{all}");
         // At 80×24 `?` turns to the legends of the marks, the inspector's columns and the causes.
         app.update(Action::Help);
         let page = screen(&app, w, h);
         insta::assert_snapshot!("tui_uav-quick_ea-cll_help-legend_80x24", text(&page));
         let all = rows(page.backend().buffer()).join("\n");
-        for word in ["Help 2/2", "alone", "visits", "at ep", "mutation", "q_update", "first_visit", "given"] {
+        assert!(all.contains("Help 2/3") && all.contains("Scores: 0.81~") && all.contains("↓ more below"), "{all}");
+        app.update(Action::Help);
+        let all = rows(screen(&app, w, h).backend().buffer()).join("\n");
+        for word in ["Help 3/3", "alone", "visits", "at ep", "mutation", "q_update", "first_visit", "given"] {
             assert!(all.contains(word), "{word}: {all}");
         }
         app.update(Action::Help);
@@ -428,6 +431,8 @@ fn the_help_overlay_fits_80x24() {
     app.update(Action::Help);
     let all = rows(screen(&app, 80, 24).backend().buffer()).join("\n");
     assert!(all.contains("r random"), "{all}");
+    app.update(Action::Help);
+    let all = rows(screen(&app, 80, 24).backend().buffer()).join("\n");
     assert!(all.contains("given the scenario's start policy"), "{all}");
     // The status bar is not covered.
     assert!(all.lines().last().unwrap().contains("seed 1"), "{all}");

@@ -495,8 +495,8 @@ fn an_ending_signal_ends_a_long_history_at_once(name: &str, number: u32) {
     let (mut lab, jump) = far_into_a_long_run();
     // The history costs about two thirds of the jump: seconds more than PROMPTLY.
     assert!(jump > PROMPTLY * 5 / 2, "the run is too short to tell: the jump took {jump:?}");
-    // A Working memory row selected (World, Agents, Working memory), then its history.
-    lab.press(b"\t\tj");
+    // A Working memory row selected (World, Agents, Scores, Working memory), then its history.
+    lab.press(b"\t\t\tj");
     lab.wait_for("a selected Working memory row", |screen| screen.contents().contains("▸ #"));
     let drawn = lab.parsed;
     lab.press(b"h");

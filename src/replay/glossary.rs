@@ -39,6 +39,7 @@ pub(crate) const ENTRIES: &[Entry] = &[
     entry("◆", "the panel the narration talks about (its border is thick too)"),
     entry("!", "a pair the inspected forgetting event names"),
     entry("▸", "the selected row"),
+    entry("●", "the panel the keys act on (before its title)"),
     entry("≠", "the two runs side by side differ on this pair"),
     entry("…", "text cut to fit; …#17 ends the words of state 17"),
     entry("#", "#17: state 17, by its number"),

@@ -121,16 +121,16 @@ impl App {
         self.help_page
     }
 
-    /// How many pages the help has at the screen's height.
+    /// How many pages the help has at the screen's height (as last measured by `ui::update`).
     pub fn help_pages(&self) -> usize {
-        crate::ui::view::help::pages(self.size.1)
+        self.content.as_ref().map_or(0, |c| c.help_pages)
     }
 
     /// `?`: opens the help, turns to its next page, and closes it after the last.
     pub(super) fn turn_help(&mut self) {
         if !self.help {
             (self.help, self.help_page) = (true, 0);
-        } else if self.help_page + 1 < self.content.as_ref().map_or(0, |c| c.help_pages) {
+        } else if self.help_page + 1 < self.help_pages() {
             self.help_page += 1;
         } else {
             (self.help, self.help_page) = (false, 0);
@@ -139,7 +139,7 @@ impl App {
 
     /// The scroll keys in the help: its next or previous page, staying open at either end.
     fn scroll_help(&mut self, down: bool) {
-        let last = self.content.as_ref().map_or(0, |c| c.help_pages).saturating_sub(1);
+        let last = self.help_pages().saturating_sub(1);
         self.help_page = if down { (self.help_page + 1).min(last) } else { self.help_page.saturating_sub(1) };
     }
 

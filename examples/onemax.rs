@@ -89,7 +89,6 @@ impl Onemax {
     fn new(bits: usize) -> Self {
         Self {
             info: DomainInfo {
-                kind: "onemax",
                 agent_names: vec!["bitstring".to_string()],
                 states: bits,
                 action_names: vec!["0", "1"],

@@ -37,7 +37,7 @@ static ALLOCATOR: Capped = Capped;
 fn record_line() -> &'static str {
     static LINE: OnceLock<String> = OnceLock::new();
     LINE.get_or_init(|| {
-        let scenario = cll_lab::scenario::open("lotz-8", &Default::default()).unwrap();
+        let scenario = cll_lab::builtin::open("lotz-8", &Default::default()).unwrap();
         let mut lab = cll_lab::lab::Lab::new(scenario).unwrap();
         lab.run_to_end();
         cll_lab::experiment::record::BatchRecord::of(&lab, 0, 1, 1).to_line().unwrap()

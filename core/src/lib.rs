@@ -1,7 +1,7 @@
 //! cll-core: the engine of cll-lab, without a terminal or a command line. Ids, the one seeded
-//! generator, the error type, memories, the domains (LO*TZ and the UAV world), the learners
-//! (the (1+1) EA and Q-learning), scenarios, the engine that runs a layer schedule, and the
-//! metrics of forgetting.
+//! generator, the error type, memories, the domain trait, the learners (the (1+1) EA and
+//! Q-learning), scenarios, the built-in domains (LO*TZ and the UAV world, one folder each), the
+//! engine that runs a layer schedule, and the metrics of forgetting.
 //!
 //! This crate has no terminal, drawing or argument-parsing dependency: the layers above it (the
 //! lab, the experiments, the TUI, the command line) live in the `cll-lab` crate, and Cargo keeps
@@ -11,6 +11,7 @@
 // the library writes through `Write` and decides what a failed write means.
 #![deny(clippy::print_stdout, clippy::print_stderr)]
 
+pub mod builtin;
 pub mod domains;
 pub mod engine;
 pub mod error;

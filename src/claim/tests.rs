@@ -131,7 +131,7 @@ fn planned_runs_count_each_seed_once_and_read_every_quantity_from_one_run() {
     // Read, each run is run once and kept as its values: the mean over seeds of what a run
     // of each seed measures on its own.
     let alone = |seed: u64, q: &Quantity| {
-        let mut lab = Lab::new(crate::scenario::open("lotz-8", &Default::default()).unwrap().with_seed(seed)).unwrap();
+        let mut lab = Lab::new(crate::builtin::open("lotz-8", &Default::default()).unwrap().with_seed(seed)).unwrap();
         lab.count_prior_draws();
         lab.run_to_end();
         measure(q, &lab, &[]).unwrap()

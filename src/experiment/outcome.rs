@@ -255,7 +255,7 @@ impl Outcome {
             schema: RUN_SCHEMA.to_string(),
             version: env!("CARGO_PKG_VERSION").to_string(),
             run: super::RunHeader::of(lab),
-            options: setup.options,
+            options: setup.options.clone(),
             overrides: setup.overrides.clone(),
             layers,
             pairs: pairs_outcome(lab.layer_ends(), snapshot.policies),

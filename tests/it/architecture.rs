@@ -34,7 +34,7 @@ fn layers() -> BTreeMap<String, usize> {
     let block = doc.split("<!-- layers:begin -->").nth(1).unwrap().split("<!-- layers:end -->").next().unwrap();
     let mut out = BTreeMap::new();
     for line in block.lines() {
-        // `| 3 | `engine` | ... |`: the layer number, then the modules in backticks.
+        // `| 4 | `engine` | ... |`: the layer number, then the modules in backticks.
         let cells: Vec<&str> = line.split('|').map(str::trim).collect();
         let Some(Ok(layer)) = cells.get(1).map(|c| c.parse::<usize>()) else { continue };
         for module in cells[2].split('`').skip(1).step_by(2) {
@@ -650,10 +650,10 @@ fn a_long_file_says_why_it_is_long() {
 // ---------------------------------------------------------------------------------------------
 // The checker on small crates, one per form a dependency can take.
 
-/// `engine` (layer 3) under `ui` (layer 6), with `ui::draw` to reach for.
+/// `engine` (layer 4) under `ui` (layer 7), with `ui::draw` to reach for.
 fn case(files: &[(&str, &str)]) -> Findings {
     let layers: BTreeMap<String, usize> =
-        [("ids", 0), ("engine", 3), ("ui", 6)].into_iter().map(|(m, l)| (m.to_string(), l)).collect();
+        [("ids", 0), ("engine", 4), ("ui", 7)].into_iter().map(|(m, l)| (m.to_string(), l)).collect();
     let mut sources = vec![Source::new("src/ui/mod.rs".into(), Path::new("ui/mod.rs"), "pub fn draw() {}".into())];
     for (path, text) in files {
         sources.push(Source::new(format!("src/{path}"), Path::new(path), text.to_string()));
@@ -666,7 +666,7 @@ fn caught_upward(findings: &Findings, line: usize) {
     assert_eq!(findings.upward.len(), 1, "{findings:?}");
     let found = &findings.upward[0];
     assert!(found.contains(&format!(":{line}: ")), "{found}");
-    assert!(found.contains("`engine` (layer 3) depends on `ui` (layer 6)"), "{found}");
+    assert!(found.contains("`engine` (layer 4) depends on `ui` (layer 7)"), "{found}");
 }
 
 #[test]

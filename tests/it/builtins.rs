@@ -5,12 +5,13 @@
 use std::process::Command;
 
 use cll_lab::Lab;
-use cll_lab::scenario::{self, Overrides, Registry};
+use cll_lab::builtin;
+use cll_lab::scenario::{Overrides, Registry};
 
 #[test]
 fn every_builtin_parses_and_builds_a_run() {
     for b in Registry::builtin().builtins() {
-        let parsed = scenario::parse(b.text, b.name).unwrap_or_else(|e| panic!("{e}"));
+        let parsed = builtin::parse(b.text, b.name).unwrap_or_else(|e| panic!("{e}"));
         assert_eq!(parsed.name, b.name, "a built-in's name matches its file name");
         assert!(!parsed.description.is_empty(), "{} has a description", b.name);
         Lab::open(&Registry::builtin(), b.name, &Overrides::default()).unwrap();
@@ -34,7 +35,7 @@ fn every_scenario_file_is_built_in() {
 #[test]
 fn the_interface_names_exist() {
     for name in ["lotz-8", "lotz-20"] {
-        assert!(scenario::builtin(name).is_some(), "{name}");
+        assert!(builtin::builtin(name).is_some(), "{name}");
     }
 }
 
@@ -53,7 +54,9 @@ fn cll_scenarios_lists_and_prints_them() {
 }
 
 mod registry {
-    use cll_lab::scenario::{LotzConfig, LotzDomainSpec, Registry, UavDomainSpec};
+    use cll_lab::builtin::lotz::{LotzConfig, LotzDomainSpec};
+    use cll_lab::builtin::uav::UavDomainSpec;
+    use cll_lab::scenario::Registry;
 
     const LOTZ: &str = r#"{"name": "x", "seed": 1, "domain": {"lotz": {"bits": 4}}, "learner": "ea", "memory": "ll",
         "layers": [{"name": "a", "subtask": "lo", "episodes": 5}]}"#;

@@ -442,7 +442,7 @@ fn import_of_an_original_config_parses_back() {
     assert_eq!(code, 0, "{stderr}");
     assert!(!stderr.contains("panicked"), "panic: {stderr}");
     assert!(stderr.lines().all(|l| l.starts_with("note: ")), "{stderr}");
-    let scenario = cll_lab::scenario::parse(&stdout, "imported").unwrap_or_else(|e| panic!("{e}\n{stdout}"));
+    let scenario = cll_lab::builtin::parse(&stdout, "imported").unwrap_or_else(|e| panic!("{e}\n{stdout}"));
     assert_eq!(scenario.name, "EA_4UAV_CLL");
     assert_eq!(scenario.profile, cll_lab::scenario::Profile::Compat2014);
     let subtasks: Vec<&str> = scenario.layers.iter().map(|l| l.subtask.as_str()).collect();

@@ -233,8 +233,8 @@ fn atlas_in_markdown() {
 /// LO*TZ under a built-in name of its own, registered as a program outside the library
 /// registers its domain: only a registry holding it knows the scenario `mini`.
 mod outside {
-    use cll_lab::domains::Lotz;
-    use cll_lab::scenario::{Builtin, Cost, LotzConfig, LotzDomainSpec, Registry, Spec, ValidScenario};
+    use cll_lab::builtin::lotz::{Lotz, LotzConfig, LotzDomainSpec};
+    use cll_lab::scenario::{Builtin, Cost, Registry, Spec, ValidScenario};
 
     const MINI: &str = r#"{
   "name": "mini",

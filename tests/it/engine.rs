@@ -6,17 +6,18 @@ use cll_lab::Lab;
 use cll_lab::engine::Moment;
 use cll_lab::experiment::Outcome;
 use cll_lab::ids::StateId;
+use cll_lab::builtin::{self, lotz};
 use cll_lab::scenario::{self, MemoryKind, Overrides, Scenario};
 use proptest::prelude::*;
 
 fn builtin(name: &str) -> Scenario {
-    scenario::load(name).unwrap().into_inner()
+    builtin::load(name).unwrap().into_inner()
 }
 
 /// A LO*TZ scenario with the given layers `(subtask, episodes)` and no halting.
 fn lotz(bits: u32, layers: &[(&str, u64)], memory: MemoryKind, seed: u64) -> Scenario {
     let mut s = builtin("lotz-8");
-    s.domain = scenario::DomainConfig::new(scenario::LotzDomainSpec, scenario::LotzConfig { bits });
+    s.domain = scenario::DomainConfig::new(lotz::LotzDomainSpec, lotz::LotzConfig { bits });
     s.memory = memory;
     s.seed = seed;
     s.ea.mutation_rate = 1.0 / f64::from(bits);
@@ -35,7 +36,7 @@ fn lotz(bits: u32, layers: &[(&str, u64)], memory: MemoryKind, seed: u64) -> Sce
 }
 
 fn lab(s: Scenario) -> Lab {
-    Lab::new(scenario::validate(s, "test").unwrap()).unwrap()
+    Lab::new(builtin::validate(s, "test").unwrap()).unwrap()
 }
 
 #[test]

@@ -10,14 +10,15 @@ use cll_lab::experiment::explain::{At, explain, explain_event};
 use cll_lab::ids::SubtaskId;
 use cll_lab::lab::Lab;
 use cll_lab::metrics::{EventFinder, ForgettingEvent};
-use cll_lab::scenario::{self, LearnerKind, MemoryKind, Overrides, Profile};
+use cll_lab::builtin;
+use cll_lab::scenario::{LearnerKind, MemoryKind, Overrides, Profile};
 
 fn finished(source: &str, overrides: &Overrides, layers: Option<usize>) -> Lab {
-    let mut s = scenario::open(source, overrides).unwrap().into_inner();
+    let mut s = builtin::open(source, overrides).unwrap().into_inner();
     if let Some(n) = layers {
         s.layers.truncate(n);
     }
-    let mut lab = Lab::new(scenario::validate(s, source).unwrap()).unwrap();
+    let mut lab = Lab::new(builtin::validate(s, source).unwrap()).unwrap();
     lab.navigate();
     lab.run_to_end();
     lab
@@ -348,7 +349,7 @@ struct Frames {
 
 fn unfinished(source: &str, overrides: &Overrides) -> Lab {
     let mut lab =
-        Lab::new(scenario::validate(scenario::open(source, overrides).unwrap().into_inner(), source).unwrap()).unwrap();
+        Lab::new(builtin::validate(builtin::open(source, overrides).unwrap().into_inner(), source).unwrap()).unwrap();
     lab.navigate();
     lab
 }

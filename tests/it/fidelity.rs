@@ -4,13 +4,14 @@
 //! own run-averaged curves (tests/data/avg-sheets).
 
 use cll_lab::Lab;
-use cll_lab::domains::uav::features::{MOVE_TO_UNVISITED, NOP, TAKE_OFF, TRANSMIT};
-use cll_lab::domains::uav::{ScanRule, UavIdentity, UavWorld};
-use cll_lab::domains::{Chooser, Domain, Uav};
+use cll_lab::builtin::uav::features::{MOVE_TO_UNVISITED, NOP, TAKE_OFF, TRANSMIT};
+use cll_lab::builtin::uav::{ScanRule, Uav, UavConfig, UavIdentity, UavWorld};
+use cll_lab::domains::{Chooser, Domain};
 use cll_lab::ids::{ActionId, AgentId, StateId};
 use cll_lab::rng::Rng;
-use cll_lab::scenario::import::import_xml;
-use cll_lab::scenario::{self, LearnerKind, Overrides, Profile, Setting, UavConfig};
+use cll_lab::builtin::uav::import::import_xml;
+use cll_lab::builtin;
+use cll_lab::scenario::{LearnerKind, Overrides, Profile, Setting};
 
 use crate::support::original_configs;
 
@@ -26,7 +27,7 @@ fn one_uav() -> Overrides {
 }
 
 fn domain(overrides: &Overrides) -> Uav {
-    let scenario = scenario::open("uav-quick", overrides).unwrap();
+    let scenario = builtin::open("uav-quick", overrides).unwrap();
     let domain = scenario.into_inner().domain;
     let Some(config) = domain.get::<UavConfig>().cloned() else { panic!("uav-quick is a UAV scenario") };
     Uav::new(config.spec(ScanRule::Reference, UavIdentity::Distinct))
@@ -163,15 +164,16 @@ fn imported_world(ids: [&str; 4], profile: Profile) -> Uav {
     });
     let imported = import_xml(&xml, "renamed.xml").unwrap();
     assert_eq!(imported.scenario.profile, Profile::Compat2014, "an import runs under compat-2014");
-    let scenario = imported.scenario.with_overrides(&Overrides::default().profile(profile));
+    let scenario =
+        builtin::validate(imported.scenario.with_overrides(&Overrides::default().profile(profile)), "renamed.xml").unwrap();
     let options = scenario.options();
     let Some(config) = scenario.domain.get::<UavConfig>() else { panic!("an imported scenario is a UAV world") };
-    Uav::new(config.spec(options.scan, options.uav_identity))
+    Uav::new(config.spec(options.domain_option("scan"), options.domain_option("uav_identity")))
 }
 
 /// UAV 0 takes `first` at every step, the others `nop` (they stay on their start cells); the
 /// team maps after 10 steps of the refuel task.
-fn team_maps_after(d: &Uav, first: ActionId) -> Vec<cll_lab::domains::uav::grid::CellMap> {
+fn team_maps_after(d: &Uav, first: ActionId) -> Vec<cll_lab::builtin::uav::grid::CellMap> {
     let mut w: UavWorld = d.new_world();
     let mut rng = Rng::from_seed(3);
     d.reset(&mut w, d.info().subtask("refuel").unwrap(), &mut rng);
@@ -224,7 +226,7 @@ fn under_compat_2014_a_transmit_reaches_only_uavs_whose_id_begins_differently() 
 
 #[test]
 fn the_uav_identity_option_overrides_the_profile() {
-    let mut json: serde_json::Value = serde_json::from_str(scenario::builtin("uav-quick").unwrap().text).unwrap();
+    let mut json: serde_json::Value = serde_json::from_str(builtin::builtin("uav-quick").unwrap().text).unwrap();
     for (k, uav) in json["domain"]["uav"]["tasks"]["refuel"]["uavs"].as_array_mut().unwrap().iter_mut().enumerate() {
         uav["id"] = serde_json::json!(format!("U{k}"));
     }
@@ -234,14 +236,14 @@ fn the_uav_identity_option_overrides_the_profile() {
         if let Some(choice) = choice {
             json["options"]["uav_identity"] = serde_json::json!(choice);
         }
-        scenario::parse(&json.to_string(), "ids.json").unwrap().options().uav_identity
+        builtin::parse(&json.to_string(), "ids.json").unwrap().options().domain_option::<UavIdentity>("uav_identity")
     };
     assert_eq!(options("compat-2014", None), UavIdentity::FirstCharacter);
     assert_eq!(options("paper", None), UavIdentity::Distinct);
     assert_eq!(options("compat-2014", Some("distinct")), UavIdentity::Distinct);
     assert_eq!(options("paper", Some("first_character")), UavIdentity::FirstCharacter);
     json["options"]["uav_identity"] = serde_json::json!("by_name");
-    let e = scenario::parse(&json.to_string(), "ids.json").map(|_| ()).unwrap_err();
+    let e = builtin::parse(&json.to_string(), "ids.json").map(|_| ()).unwrap_err();
     assert!(e.problems[0].location.starts_with("options.uav_identity"), "{e}");
     assert!(e.problems[0].message.contains("distinct") && e.problems[0].message.contains("first_character"), "{e}");
 }

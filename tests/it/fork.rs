@@ -6,17 +6,18 @@
 use cll_lab::Lab;
 use cll_lab::engine::same_prefix;
 use cll_lab::experiment::batch::{forked_lines, record_line};
-use cll_lab::scenario::{self, Overrides, Setting, ValidScenario};
+use cll_lab::builtin;
+use cll_lab::scenario::{Overrides, Setting, ValidScenario};
 
 fn point(source: &str, settings: &[(&str, &str)]) -> ValidScenario {
     let set = settings.iter().map(|(p, v)| Setting { path: p.to_string(), value: v.to_string() }).collect();
-    scenario::open(source, &Overrides::default().set(set)).unwrap()
+    builtin::open(source, &Overrides::default().set(set)).unwrap()
 }
 
 /// The points of one prefix: LL and CLL at several T, for one learner and profile, every layer
 /// `episodes` long.
 fn points(source: &str, learner: &str, profile: &str, episodes: &str) -> Vec<ValidScenario> {
-    let layers = scenario::open(source, &Overrides::default()).unwrap().layers.len();
+    let layers = builtin::open(source, &Overrides::default()).unwrap().layers.len();
     let budgets: Vec<String> = (0..layers).map(|k| format!("layers.{k}.episodes")).collect();
     [("ll", "0.75"), ("cll", "0"), ("cll", "0.75"), ("cll", "1")]
         .iter()

@@ -1,9 +1,11 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
-//! `scenario::import::import_xml` converts the authors' XML configs into scenarios, and rejects
+//! `builtin::uav::import::import_xml` converts the authors' XML configs into scenarios, and rejects
 //! what a scenario cannot represent with an error at an XML path.
 
-use cll_lab::scenario::import::{Imported, import_xml};
-use cll_lab::scenario::{self, DomainConfig, LearnerKind, MemoryKind, Profile, TaskConfig, UavConfig, UavDomainSpec};
+use cll_lab::builtin::uav::import::{Imported, import_xml};
+use cll_lab::builtin;
+use cll_lab::builtin::uav::{TaskConfig, UavConfig, UavDomainSpec};
+use cll_lab::scenario::{DomainConfig, LearnerKind, MemoryKind, Profile};
 
 use crate::support::small_config;
 use small_config::SMALL;
@@ -115,8 +117,8 @@ fn ea_cll_is_the_papers_protocol_in_the_simulators_semantics() {
 #[test]
 fn ea_cll_matches_the_uav_paper_builtin_in_world_and_layers() {
     let imp = imported("EA_4UAV_CLL");
-    let builtin = scenario::builtin("uav-paper").unwrap();
-    let paper = scenario::parse(builtin.text, builtin.name).unwrap();
+    let builtin = builtin::builtin("uav-paper").unwrap();
+    let paper = builtin::parse(builtin.text, builtin.name).unwrap();
     // The import keeps the config's UAV ids (A to D), which the built-in leaves out.
     let Some(mut uav) = imp.scenario.domain.get::<UavConfig>().cloned() else {
         panic!("an imported scenario is a UAV world")
@@ -158,7 +160,7 @@ fn imported_scenarios_survive_a_json_round_trip() {
     for name in config_names() {
         let imp = imported(name);
         let json = serde_json::to_string(&imp.scenario).unwrap();
-        let back = scenario::parse(&json, name).unwrap_or_else(|e| panic!("{e}"));
+        let back = builtin::parse(&json, name).unwrap_or_else(|e| panic!("{e}"));
         assert_eq!(back.into_inner(), imp.scenario, "{name}");
     }
 }
@@ -400,9 +402,9 @@ fn every_original_config_keeps_its_uav_ids() {
 
 /// The scenario check's problems for `uav-quick` with its first refuel UAV's id set to `id`.
 fn id_problems(id: serde_json::Value) -> Vec<(String, String)> {
-    let mut json: serde_json::Value = serde_json::from_str(scenario::builtin("uav-quick").unwrap().text).unwrap();
+    let mut json: serde_json::Value = serde_json::from_str(builtin::builtin("uav-quick").unwrap().text).unwrap();
     json["domain"]["uav"]["tasks"]["refuel"]["uavs"][0]["id"] = id;
-    let e = scenario::parse(&json.to_string(), "ids.json").map(|_| ()).unwrap_err();
+    let e = builtin::parse(&json.to_string(), "ids.json").map(|_| ()).unwrap_err();
     assert_eq!(e.file, "ids.json");
     e.problems.iter().map(|p| (p.location.clone(), p.message.clone())).collect()
 }
@@ -428,9 +430,9 @@ fn a_bad_uav_id_is_an_error_at_its_field() {
     assert!(problems[0].0.contains("uavs[0]"), "{problems:?}");
     assert!(problems[0].1.contains("string"), "{problems:?}");
     // 64 characters, any script, are fine.
-    let mut json: serde_json::Value = serde_json::from_str(scenario::builtin("uav-quick").unwrap().text).unwrap();
+    let mut json: serde_json::Value = serde_json::from_str(builtin::builtin("uav-quick").unwrap().text).unwrap();
     json["domain"]["uav"]["tasks"]["refuel"]["uavs"][0]["id"] = serde_json::json!("é".repeat(64));
-    scenario::parse(&json.to_string(), "ids.json").unwrap();
+    builtin::parse(&json.to_string(), "ids.json").unwrap();
 }
 
 #[test]
@@ -443,6 +445,6 @@ fn built_in_scenario_hashes_did_not_move() {
         ("uav-quick", "37859546ff7a12a11ee49c6ca0028a7e2448288f3030aebf5d4adc29f9c2006d"),
         ("uav-mono", "1af1fb276442950db4eaef68f8d2f0a69e6cd7395b1a0f14a9bf0875b45b9dda"),
     ] {
-        assert_eq!(scenario::load(name).unwrap().hash(), hash, "{name}");
+        assert_eq!(builtin::load(name).unwrap().hash(), hash, "{name}");
     }
 }

@@ -999,7 +999,7 @@ fn a_batch_run_opens_in_the_lab_exactly_and_at_its_event() {
     }
     // A scenario file changed since the batch is refused with both hashes.
     let scenario = dir.join("s.json");
-    std::fs::write(&scenario, cll_lab::scenario::builtin("lotz-8").unwrap().text).unwrap();
+    std::fs::write(&scenario, cll_lab::builtin::builtin("lotz-8").unwrap().text).unwrap();
     let other = dir.join("c.jsonl");
     let ok = std::process::Command::new(env!("CARGO_BIN_EXE_cll"))
         .args(["batch", scenario.to_str().unwrap(), "--runs", "1", "--out", other.to_str().unwrap()])
@@ -1029,7 +1029,7 @@ fn a_batch_run_opens_in_the_lab_exactly_and_at_its_event() {
     // A scenario named relative to the folder the batch ran in is found beside the batch file.
     let nested = dir.join("nested");
     std::fs::create_dir_all(&nested).unwrap();
-    std::fs::write(nested.join("mine.json"), cll_lab::scenario::builtin("lotz-8").unwrap().text).unwrap();
+    std::fs::write(nested.join("mine.json"), cll_lab::builtin::builtin("lotz-8").unwrap().text).unwrap();
     let ran = std::process::Command::new(env!("CARGO_BIN_EXE_cll"))
         .current_dir(&nested)
         .args(["batch", "mine.json", "--runs", "1", "--out", "m.jsonl"])

@@ -6,15 +6,16 @@
 use std::collections::{BTreeMap, BTreeSet};
 use std::sync::OnceLock;
 
-use cll_lab::domains::uav::features::{self, LAND, MOVE_TO_DEPOT, MOVE_TO_UNVISITED, NOP, REFUEL, TAKE_OFF, TRANSMIT};
-use cll_lab::domains::uav::{ScanRule, UavIdentity, UavWorld};
-use cll_lab::domains::{Chooser, Domain, Uav};
+use cll_lab::builtin::uav::features::{self, LAND, MOVE_TO_DEPOT, MOVE_TO_UNVISITED, NOP, REFUEL, TAKE_OFF, TRANSMIT};
+use cll_lab::builtin::uav::{ScanRule, Uav, UavConfig, UavIdentity, UavWorld, compile_policy};
+use cll_lab::domains::{Chooser, Domain};
 use cll_lab::ids::{ActionId, AgentId, StateId};
 use cll_lab::learners::qlearning::update_all_actions;
 use cll_lab::learners::{DecisionCounters, ExploitTest, QActor, QParams, QTrace, QUpdate};
 use cll_lab::memory::{PairOrigin, TableKind, WorkingMemory};
 use cll_lab::rng::Rng;
-use cll_lab::scenario::{self, PolicyRule, UavConfig, compile_policy};
+use cll_lab::builtin;
+use cll_lab::scenario::PolicyRule;
 use proptest::prelude::*;
 
 // ---------------------------------------------------------------------------------------------
@@ -24,7 +25,7 @@ use proptest::prelude::*;
 fn domain() -> &'static Uav {
     static DOMAIN: OnceLock<Uav> = OnceLock::new();
     DOMAIN.get_or_init(|| {
-        let scenario = scenario::load("uav-paper").unwrap();
+        let scenario = builtin::load("uav-paper").unwrap();
         let domain = scenario.into_inner().domain;
         let Some(config) = domain.get::<UavConfig>().cloned() else { panic!("uav-paper is not a UAV scenario") };
         Uav::new(config.spec(ScanRule::Reference, UavIdentity::Distinct))

@@ -7,7 +7,9 @@ use std::process::Command;
 use cll_lab::Lab;
 use cll_lab::experiment::Outcome;
 use cll_lab::experiment::check::check_policies;
-use cll_lab::scenario::{self, LearnerKind, MemoryKind, Overrides, Profile};
+use cll_lab::builtin;
+use cll_lab::builtin::uav::UavDomainSpec;
+use cll_lab::scenario::{self, LearnerKind, MemoryKind, Overrides, Profile, Spec};
 
 use crate::support::original_configs;
 
@@ -106,12 +108,13 @@ fn q_learning_forgets_refuelling_in_the_take_off_layer() {
 
 #[test]
 fn the_profile_sets_option_defaults_and_the_scenario_can_override_one() {
-    let mut s = scenario::load("uav-quick").unwrap().into_inner();
+    let mut s = builtin::load("uav-quick").unwrap().into_inner();
     s.profile = Profile::Compat2014;
-    let compat = s.options();
-    assert_eq!(compat, scenario::Options::of(Profile::Compat2014));
+    let compat = builtin::validate(s.clone(), "uav-quick").unwrap().options();
+    assert_eq!(compat, scenario::Options::of(Profile::Compat2014, &Spec::options(&UavDomainSpec)));
+    assert_eq!(compat.domain["uav_identity"], "first_character", "the UAV world's own option follows the profile");
     s.options.exploit_test = Some(cll_lab::learners::ExploitTest::Fair);
-    let mixed = s.options();
+    let mixed = builtin::validate(s, "uav-quick").unwrap().options();
     assert_eq!(mixed.exploit_test, cll_lab::learners::ExploitTest::Fair);
     assert_eq!(mixed.q_update, compat.q_update);
 }

@@ -2,18 +2,14 @@
 //! episodes one time step at a time, asking a [`Chooser`] for every decision, and scores every
 //! subtask it defines.
 
-pub(crate) mod lotz;
 pub mod shape;
-pub mod uav;
 
 use crate::ids::{ActionId, AgentId, StateId, SubtaskId};
 use crate::memory::{ActionMask, WorkingMemory};
 use crate::named::UnknownName;
 use crate::rng::Rng;
 
-pub use lotz::Lotz;
 pub use shape::{AgentFields, AgentReward, BitStrip, Grid, GridAgent, WorldShape};
-pub use uav::{Uav, UavWorld};
 
 /// What a subtask is called and how its score reads.
 #[derive(Clone, Debug, PartialEq)]
@@ -28,11 +24,9 @@ pub struct SubtaskInfo {
     pub max: f64,
 }
 
-/// The static shape of a domain: its sizes and names.
+/// The static shape of a domain: its sizes and names (its kind is its spec's, `scenario::Spec::KIND`).
 #[derive(Clone, Debug, PartialEq)]
 pub struct DomainInfo {
-    /// `lotz` or `uav`.
-    pub kind: &'static str,
     pub agent_names: Vec<String>,
     pub states: usize,
     pub action_names: Vec<&'static str>,

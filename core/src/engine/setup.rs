@@ -41,6 +41,7 @@ impl Setup {
         let source = valid.source().to_string();
         let overrides = valid.overrides().clone();
         let subtasks = valid.layer_subtasks().to_vec();
+        let options = valid.options();
         let scenario = valid.into_inner();
         let layers = scenario
             .layers
@@ -55,7 +56,6 @@ impl Setup {
                 epsilon: layer.epsilon,
             })
             .collect();
-        let options = scenario.options();
         let settings = Settings {
             ea: ea_params(&scenario),
             q: q_params(&scenario, &options),

@@ -8,10 +8,11 @@ pub struct Builtin {
     pub text: &'static str,
 }
 
-/// The named files of the top-level `scenarios/` folder, embedded.
+/// The named files of the top-level `scenarios/` folder, embedded; the folder is given as a path
+/// from the file that names them (as `include_str!` reads it).
 macro_rules! scenario_files {
-    ($($name:literal),* $(,)?) => {
-        vec![$($crate::scenario::Builtin { name: $name, text: include_str!(concat!("../../../scenarios/", $name, ".json")) }),*]
+    ($folder:literal: $($name:literal),* $(,)?) => {
+        vec![$($crate::scenario::Builtin { name: $name, text: include_str!(concat!($folder, $name, ".json")) }),*]
     };
 }
-pub(super) use scenario_files;
+pub(crate) use scenario_files;

@@ -1,6 +1,5 @@
 //! Opening a scenario through a [`Registry`]: a built-in name or a path, read, validated, with
-//! errors that name the file, the field and what is allowed. The free functions open with the
-//! built-in domains, for code that knows no other.
+//! errors that name the file, the field and what is allowed.
 
 use super::Overrides;
 use super::Registry;
@@ -74,7 +73,7 @@ impl Registry {
     ) -> crate::error::Result<()> {
         match (name, file) {
             (Some("import"), Some(file)) => {
-                let imported = super::import::import_file(file)?;
+                let imported = self.import(file)?;
                 for note in &imported.notes {
                     crate::fsio::warn(&format!("note: {note}"));
                 }
@@ -96,63 +95,5 @@ impl Registry {
                 ))),
             },
         }
-    }
-}
-
-/// How outputs and messages name a scenario of the built-in domains: `builtin:NAME` for a
-/// built-in, else the path ([`super::Registry::label_of`]).
-pub fn label_of(source: &str) -> String {
-    Registry::builtin().label_of(source)
-}
-
-/// The built-in scenario of that name, among the built-in domains'.
-pub fn builtin(name: &str) -> Option<super::Builtin> {
-    Registry::builtin().scenario(name)
-}
-
-/// [`Registry::open`] of the built-in domains.
-pub fn open(source: &str, overrides: &Overrides) -> Result<ValidScenario, InputError> {
-    Registry::builtin().open(source, overrides)
-}
-
-/// [`Registry::load`] of the built-in domains.
-pub fn load(source: &str) -> Result<ValidScenario, InputError> {
-    Registry::builtin().load(source)
-}
-
-/// [`Registry::load_within`] of the built-in domains.
-pub fn load_within(source: &str, limits: &Limits) -> Result<ValidScenario, InputError> {
-    Registry::builtin().load_within(source, limits)
-}
-
-/// [`Registry::listing`] of the built-in domains.
-pub fn listing() -> String {
-    Registry::builtin().listing()
-}
-
-/// [`Registry::parse`] of the built-in domains.
-pub fn parse(text: &str, file: &str) -> Result<ValidScenario, InputError> {
-    Registry::builtin().parse(text, file)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn the_limits_travel_with_the_choices_and_stay_with_the_scenario() {
-        let long = Overrides::default().episodes(1_000_000_000);
-        let refused = open("uav-quick", &long).unwrap_err().to_string();
-        assert!(refused.contains("--max-agent-steps raises it"), "{refused}");
-        let raised = Limits { curve_bytes: u64::MAX, agent_steps: u64::MAX, ..Limits::default() };
-        let valid = open("uav-quick", &long.clone().limits(raised)).unwrap();
-        assert_eq!(*valid.limits(), raised);
-        // What a run records of its choices leaves the limits out.
-        assert_eq!(valid.overrides().limits, None);
-        assert_eq!(*valid.clone().with_overrides(&Overrides::default().seed(3)).unwrap().limits(), raised);
-        let lowered = Limits { agent_steps: 1000, ..Limits::default() };
-        let refused = open("uav-quick", &Overrides::default().limits(lowered)).unwrap_err().to_string();
-        assert!(refused.contains("over the limit of 1000"), "{refused}");
-        assert_eq!(*load("uav-quick").unwrap().limits(), Limits::default());
     }
 }

@@ -4,13 +4,10 @@
 //! user sees every problem of a file at once. The format is documented in `docs/scenarios.md`.
 
 mod builtin;
-pub mod import;
 mod load;
-mod lotz;
 pub(crate) mod profile;
 mod read;
 pub mod spec;
-mod uav;
 
 use serde::{Deserialize, Serialize};
 
@@ -18,16 +15,11 @@ use crate::learners::MutationDraw;
 
 pub use crate::learners::LearnerKind;
 pub use builtin::Builtin;
-pub use load::{builtin, label_of, listing, load, load_within, open, parse};
-pub use lotz::{LotzConfig, LotzDomainSpec, MAX_BITS};
-pub use profile::{OptionChoices, Options, Profile};
+pub(crate) use builtin::scenario_files;
+pub use profile::{DomainOption, OptionChoices, Options, Profile};
 pub use spec::{
-    ConfigValue, Cost, DomainConfig, DomainRules, DomainSpec, MAX_EPISODES, MAX_LAYERS, Registry, Setting, SetupCost,
-    Spec, ValidScenario, validate, validate_in,
-};
-pub use uav::{
-    CellConfig, MAX_SIDE, MAX_TIME_STEPS, MAX_UAV_ID, MAX_UAVS, PolicyRule, TaskConfig, TasksConfig, UavConfig,
-    UavDomainSpec, UavStartConfig, compile_policy,
+    ConfigValue, Cost, DomainConfig, DomainRules, DomainSpec, Imported, MAX_EPISODES, MAX_LAYERS, Registry, Setting,
+    SetupCost, Spec, ValidScenario, validate_in,
 };
 
 /// Standard layered learning, or complementary layered learning with a long-term memory.
@@ -70,11 +62,23 @@ pub struct Scenario<D = DomainConfig> {
     /// Settings of Q-learning.
     #[serde(default)]
     pub q: QConfig,
-    /// Rules that fill every agent's working memory before the first layer (UAV world).
+    /// Rules that fill every agent's working memory before the first layer (in a domain whose
+    /// spec takes them, [`Spec::takes_initial_policy`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub initial_policy: Option<Vec<PolicyRule>>,
     /// The layers in training order.
     pub layers: Vec<LayerConfig>,
+}
+
+/// A hand-written rule: in every state where all `when` features hold (`!name` for one that must
+/// not), take `action`. The first matching rule wins; the domain's spec names the features and
+/// actions ([`Spec::policy_problems`]).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PolicyRule {
+    #[serde(default)]
+    pub when: Vec<String>,
+    pub action: String,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -221,13 +225,6 @@ impl From<RequestFields> for Request {
     }
 }
 
-impl Request {
-    /// Opens the scenario ([`open`]).
-    pub fn open(&self) -> Result<ValidScenario, crate::error::InputError> {
-        open(&self.source, &self.overrides)
-    }
-}
-
 impl Overrides {
     /// These choices with `later`'s on top.
     pub fn then(&self, later: &Overrides) -> Overrides {
@@ -327,11 +324,6 @@ impl Scenario {
         self
     }
 
-    /// The options in force: the profile's defaults with the scenario's own choices on top.
-    pub fn options(&self) -> Options {
-        Options::resolve(self.profile, &self.options)
-    }
-
     /// Hex SHA-256 of the scenario's canonical JSON with the seed left out: identifies the
     /// setup of a result (runs of one batch share it; the seed is recorded beside it). `-0` is
     /// written `0`: the two are one number to every rule, so one scenario.
@@ -357,12 +349,5 @@ impl serde_json::ser::Formatter for Canonical {
 
     fn write_f32<W: ?Sized + std::io::Write>(&mut self, writer: &mut W, value: f32) -> std::io::Result<()> {
         serde_json::ser::CompactFormatter.write_f32(writer, if value == 0.0 { 0.0 } else { value })
-    }
-}
-
-impl Registry {
-    /// The lab's own domains: one line each.
-    pub fn builtin() -> Self {
-        Self::empty().with(LotzDomainSpec).with(UavDomainSpec)
     }
 }

@@ -1,9 +1,12 @@
 //! Profiles: named sets of defaults for the options where the paper's description and the
 //! reference simulator differ (REFERENCE-SIM §15). Every option can also be set on its own.
+//! The learners' options are listed here; a domain adds its own ([`DomainOption`], from its
+//! spec), and the options in force list those of every domain the scenario was read with.
+
+use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
-use crate::domains::uav::{ScanRule, UavIdentity};
 use crate::learners::{ExploitTest, QUpdate};
 
 /// A profile.
@@ -50,12 +53,22 @@ pub(crate) enum PairStats {
     UpdatedRow,
 }
 
+/// The learners' options, by their names in a scenario's `options`.
+pub(crate) const LEARNER_OPTIONS: [&str; 5] = ["exploit_test", "q_update", "evaluation", "q_cll", "pair_stats"];
+
+/// An option a domain adds to a scenario's `options`: its name, its values, and its default
+/// under each profile.
+#[derive(Clone, Copy, Debug)]
+pub struct DomainOption {
+    pub name: &'static str,
+    /// Every value, the first the one written when a profile gives none.
+    pub values: &'static [&'static str],
+    pub default: fn(Profile) -> &'static str,
+}
+
 /// Options as a scenario writes them: any left out come from the profile.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
 pub struct OptionChoices {
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub(crate) scan: Option<ScanRule>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub exploit_test: Option<ExploitTest>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -66,60 +79,74 @@ pub struct OptionChoices {
     pub(crate) q_cll: Option<QCll>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub(crate) pair_stats: Option<PairStats>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub(crate) uav_identity: Option<UavIdentity>,
+    /// The domains' own options by name, and any unknown field: validation checks them against
+    /// the domains' [`DomainOption`]s.
+    #[serde(flatten)]
+    pub(crate) domain: BTreeMap<String, serde_json::Value>,
 }
 
 /// Options in force for a run.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Options {
-    pub scan: ScanRule,
     pub exploit_test: ExploitTest,
     pub q_update: QUpdate,
     pub(crate) evaluation: Evaluation,
     pub(crate) q_cll: QCll,
     pub(crate) pair_stats: PairStats,
-    /// Records written before this option had every UAV distinct.
-    #[serde(default)]
-    pub uav_identity: UavIdentity,
+    /// The domains' own options by name (a record lacks those added after it was written).
+    #[serde(flatten)]
+    pub domain: BTreeMap<String, String>,
 }
 
 impl Options {
-    /// The defaults of a profile.
-    pub fn of(profile: Profile) -> Self {
+    /// The defaults of a profile, for the domains' options `domain`.
+    pub fn of(profile: Profile, domain: &[DomainOption]) -> Self {
+        let domain = domain.iter().map(|o| (o.name.to_string(), (o.default)(profile).to_string())).collect();
         match profile {
             Profile::Paper => Self {
-                scan: ScanRule::Reference,
                 exploit_test: ExploitTest::Fair,
                 q_update: QUpdate::OneStep,
                 evaluation: Evaluation::Frozen,
                 q_cll: QCll::AverageAndSample,
                 pair_stats: PairStats::Raw,
-                uav_identity: UavIdentity::Distinct,
+                domain,
             },
             Profile::Compat2014 => Self {
-                scan: ScanRule::Reference,
                 exploit_test: ExploitTest::IntegerCoin,
                 q_update: QUpdate::AllActions,
                 evaluation: Evaluation::Learning,
                 q_cll: QCll::AverageOnly,
                 pair_stats: PairStats::UpdatedRow,
-                uav_identity: UavIdentity::FirstCharacter,
+                domain,
             },
         }
     }
 
-    /// The profile's defaults with a scenario's own choices on top.
-    pub(crate) fn resolve(profile: Profile, choices: &OptionChoices) -> Self {
-        let d = Self::of(profile);
+    /// The profile's defaults with a scenario's own choices on top (choices validated against
+    /// `domain`).
+    pub(crate) fn resolve(profile: Profile, choices: &OptionChoices, domain: &[DomainOption]) -> Self {
+        let mut d = Self::of(profile, domain);
+        for (name, value) in &mut d.domain {
+            if let Some(chosen) = choices.domain.get(name).and_then(|v| v.as_str()) {
+                *value = chosen.to_string();
+            }
+        }
         Self {
-            scan: choices.scan.unwrap_or(d.scan),
             exploit_test: choices.exploit_test.unwrap_or(d.exploit_test),
             q_update: choices.q_update.unwrap_or(d.q_update),
             evaluation: choices.evaluation.unwrap_or(d.evaluation),
             q_cll: choices.q_cll.unwrap_or(d.q_cll),
             pair_stats: choices.pair_stats.unwrap_or(d.pair_stats),
-            uav_identity: choices.uav_identity.unwrap_or(d.uav_identity),
+            domain: d.domain,
         }
+    }
+
+    /// The value of a domain's option `name`, read as its own type (a fieldless enum serde
+    /// reads by name); its default where the option is unknown or the value does not read.
+    pub fn domain_option<T: serde::de::DeserializeOwned + Default>(&self, name: &str) -> T {
+        self.domain
+            .get(name)
+            .and_then(|v| serde_json::from_value(serde_json::Value::String(v.clone())).ok())
+            .unwrap_or_default()
     }
 }

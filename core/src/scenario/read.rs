@@ -17,18 +17,28 @@ pub(super) trait Kind {
 
 /// Scenario text as JSON, once it is one JSON object with one domain among `kinds`' shapes;
 /// `file` names it in errors.
-pub(super) fn checked_text(text: &str, file: &str, kinds: &[&str]) -> Result<serde_json::Value, InputError> {
+pub(super) fn checked_text(
+    text: &str,
+    file: &str,
+    kinds: &[&str],
+    lists: &Lists,
+) -> Result<serde_json::Value, InputError> {
     if text.trim().is_empty() {
         return Err(InputError::one(file, "file", "is empty; expected a scenario JSON object"));
     }
     let value: serde_json::Value = serde_json::from_str(text).map_err(|e| from_serde_json(file, "", &e))?;
-    checked_value(&value, file, kinds)?;
+    checked_value(&value, file, kinds, lists)?;
     Ok(value)
 }
 
 /// Parsed scenario JSON (a file with `--set` written into it), checked as text is.
-pub(super) fn checked_value(value: &serde_json::Value, file: &str, kinds: &[&str]) -> Result<(), InputError> {
-    let shape = shape_problems(value, kinds);
+pub(super) fn checked_value(
+    value: &serde_json::Value,
+    file: &str,
+    kinds: &[&str],
+    lists: &Lists,
+) -> Result<(), InputError> {
+    let shape = shape_problems(value, kinds, lists);
     if shape.is_empty() { Ok(()) } else { Err(InputError { file: file.to_string(), problems: shape }) }
 }
 
@@ -83,7 +93,7 @@ fn unknown_domain(error: Option<InputError>, file: &str, kinds: &[&str]) -> Inpu
 const NO_VARIANTS: &str = "there are no variants";
 
 /// Names as serde lists the variants it expected.
-fn one_of(names: &[&str]) -> String {
+pub(in crate::scenario) fn one_of(names: &[&str]) -> String {
     match names {
         [] => NO_VARIANTS.to_string(),
         [one] => format!("`{one}`"),
@@ -160,10 +170,21 @@ impl<'de> Visitor<'de> for KindOf {
     }
 }
 
-/// Fields whose value is a list of records; everywhere else a record must be a JSON object.
-const LIST_FIELDS: &[&str] = &["layers", "depots", "uavs", "initial_policy"];
-/// Fields whose value is a list of plain values (their types are checked when the file is read).
-const VALUE_LIST_FIELDS: &[&str] = &["when"];
+/// The fields whose values are lists, by name: of records, where everywhere else a record must be
+/// a JSON object, and of plain values (their types are checked when the file is read). The
+/// scenario's own, and those its domains' configs add ([`super::Spec::lists`]).
+#[derive(Clone, Debug, Default)]
+pub(super) struct Lists {
+    pub(super) records: Vec<&'static str>,
+    pub(super) values: Vec<&'static str>,
+}
+
+impl Lists {
+    /// The scenario's own list fields.
+    pub(super) fn scenario() -> Self {
+        Self { records: vec!["layers", "initial_policy"], values: vec!["when"] }
+    }
+}
 
 fn json_kind(value: &serde_json::Value) -> &'static str {
     match value {
@@ -178,24 +199,24 @@ fn json_kind(value: &serde_json::Value) -> &'static str {
 
 /// Records written as lists (which serde would read by position) and a domain that is not
 /// exactly one named world.
-fn shape_problems(value: &serde_json::Value, kinds: &[&str]) -> Vec<Problem> {
+fn shape_problems(value: &serde_json::Value, kinds: &[&str], lists: &Lists) -> Vec<Problem> {
     use serde_json::Value;
-    fn walk(value: &Value, path: &str, in_list_field: bool, out: &mut Vec<Problem>) {
+    fn walk(value: &Value, path: &str, in_list_field: bool, lists: &Lists, out: &mut Vec<Problem>) {
         match value {
             Value::Object(fields) => {
                 for (key, v) in fields {
-                    if VALUE_LIST_FIELDS.contains(&key.as_str()) {
+                    if lists.values.contains(&key.as_str()) {
                         continue;
                     }
                     let child = if path.is_empty() { key.clone() } else { format!("{path}.{key}") };
-                    walk(v, &child, LIST_FIELDS.contains(&key.as_str()), out);
+                    walk(v, &child, lists.records.contains(&key.as_str()), lists, out);
                 }
             }
             Value::Array(items) if in_list_field => {
                 for (i, item) in items.iter().enumerate() {
                     let child = format!("{path}[{i}]");
                     if item.is_object() {
-                        walk(item, &child, false, out);
+                        walk(item, &child, false, lists, out);
                     } else {
                         out.push(Problem {
                             location: child,
@@ -216,7 +237,7 @@ fn shape_problems(value: &serde_json::Value, kinds: &[&str]) -> Vec<Problem> {
         out.push(Problem { location: "file".into(), message: "must hold one JSON object (the scenario)".into() });
         return out;
     }
-    walk(value, "", false, &mut out);
+    walk(value, "", false, lists, &mut out);
     if let Some(domain) = value.get("domain").filter(|d| !d.is_object()) {
         out.push(Problem {
             location: "domain".into(),

@@ -4,7 +4,7 @@
 use rayon::prelude::*;
 
 use super::{Comparison, two_sample_z};
-use crate::domains::uav::{ScanRule, Uav, UavIdentity};
+use crate::builtin::uav::{ScanRule, Uav, UavConfig, UavIdentity};
 use crate::domains::{Domain, DomainInfo};
 use crate::error::{Error, Result};
 use crate::ids::SubtaskId;
@@ -12,7 +12,8 @@ use crate::learners::{DecisionCounters, MutationDraw, ea};
 use crate::memory::{PairOrigin, TableKind, WorkingMemory};
 use crate::metrics::MeanSd;
 use crate::rng::{Rng, run_seed};
-use crate::scenario::{self, PolicyRule, UavConfig};
+use crate::builtin::{self, uav};
+use crate::scenario::PolicyRule;
 
 /// The largest |z| a hand policy's mean may have against the table.
 pub const POLICY_BOUND: f64 = 3.0;
@@ -53,7 +54,7 @@ const FACT_16: [(&str, [(f64, f64); 3]); 4] = [
 ];
 
 fn paper_world() -> Result<Uav> {
-    match scenario::load("uav-paper")?.domain.get::<UavConfig>() {
+    match builtin::load("uav-paper")?.domain.get::<UavConfig>() {
         Some(config) => Ok(Uav::new(config.spec(ScanRule::Reference, UavIdentity::Distinct))),
         None => Err(Error::Usage("uav-paper is not a UAV scenario".into())),
     }
@@ -88,7 +89,7 @@ fn play_fixed(domain: &Uav, policy: &[WorkingMemory], subtask: SubtaskId, episod
 
 fn policy_tables(info: &DomainInfo, rules: &[PolicyRule]) -> Vec<WorkingMemory> {
     let mut table = WorkingMemory::new(info.states, info.actions(), TableKind::Actions);
-    for (s, action) in scenario::compile_policy(rules).into_iter().enumerate() {
+    for (s, action) in uav::compile_policy(rules).into_iter().enumerate() {
         if let Some(a) = action {
             table.set(crate::ids::StateId(s as u16), a, PairOrigin::Given);
         }

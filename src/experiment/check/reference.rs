@@ -10,7 +10,8 @@ use crate::experiment::outcome::{Outcome, layer_curves};
 use crate::lab::Lab;
 use crate::metrics::{CurveMean, ForgettingSummary, MeanSd, forgetting_series};
 use crate::rng::{Rng, run_seed};
-use crate::scenario::{self, LearnerKind, MemoryKind, Overrides, Profile, Scenario};
+use crate::builtin;
+use crate::scenario::{LearnerKind, MemoryKind, Overrides, Profile, Scenario};
 
 /// The largest |z| a layer-end mean or an MFM Even may have under `compat-2014`.
 pub const REFERENCE_BOUND: f64 = 3.5;
@@ -195,9 +196,9 @@ fn condition_scenario(name: &str, learner: LearnerKind, memory: MemoryKind, conf
         Some(dir) => {
             let path = format!("{}/{name}.xml", dir.trim_end_matches('/'));
             let text = crate::fsio::read_text(std::path::Path::new(&path), crate::fsio::Kind::Xml)?;
-            Ok(scenario::import::import_xml(&text, &path)?.scenario)
+            Ok(builtin::uav::import::import_xml(&text, &path)?.scenario)
         }
-        None => Ok(scenario::load("uav-paper")?
+        None => Ok(builtin::load("uav-paper")?
             .into_inner()
             .with_overrides(&Overrides::default().learner(learner).memory(memory))),
     }
@@ -226,7 +227,7 @@ pub fn check_reference(
         let ReferenceCondition { name, learner, memory, layer_ends: table, refuel_collapses, .. } = *condition;
         let base = condition_scenario(name, learner, memory, configs)?;
         let overrides = Overrides::default().episodes(episodes).profile(profile);
-        let scenario = scenario::validate(base.with_overrides(&overrides), name)?;
+        let scenario = builtin::validate(base.with_overrides(&overrides), name)?;
         let reports: Vec<_> = (0..runs)
             .into_par_iter()
             .map(|i| {

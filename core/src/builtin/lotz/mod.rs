@@ -4,11 +4,15 @@
 //! decision per bit, in order; its scores are the leading ones (`lo`), the trailing zeros (`tz`)
 //! and their product (`lotz`), all as raw counts.
 
-use super::shape::{AgentFields, AgentReward, BitStrip, WorldShape};
-use super::{Chooser, Domain, DomainInfo, SubtaskInfo};
+mod spec;
+
+use crate::domains::shape::{AgentFields, AgentReward, BitStrip, WorldShape};
+use crate::domains::{Chooser, Domain, DomainInfo, SubtaskInfo};
 use crate::ids::{AgentId, StateId, SubtaskId};
 use crate::memory::WorkingMemory;
 use crate::rng::Rng;
+
+pub use spec::{LotzConfig, LotzDomainSpec, MAX_BITS};
 
 /// Subtask ids, in the domain's order.
 pub(crate) const LO: SubtaskId = SubtaskId(0);
@@ -42,7 +46,6 @@ impl Lotz {
     pub(crate) fn new(bits: usize) -> Self {
         Self {
             info: DomainInfo {
-                kind: "lotz",
                 agent_names: vec!["bitstring".to_string()],
                 states: bits,
                 action_names: vec!["0", "1"],

@@ -2,10 +2,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::builtin::{Builtin, scenario_files};
-use super::spec::ValidScenario;
-use super::spec::{Cost, Spec};
-use crate::domains::lotz::{self, Lotz};
+use super::Lotz;
+use crate::scenario::{Builtin, Cost, Spec, ValidScenario, scenario_files};
 
 /// Longest LO*TZ bitstring (state ids are 16-bit and panels must stay readable).
 pub const MAX_BITS: u32 = 4096;
@@ -27,7 +25,7 @@ impl Spec for LotzDomainSpec {
     type Domain = Lotz;
 
     fn builtins(&self) -> Vec<Builtin> {
-        scenario_files!["lotz-8", "lotz-20"]
+        scenario_files!["../../../../scenarios/": "lotz-8", "lotz-20"]
     }
 
     fn problems(&self, config: &LotzConfig, fail: &mut dyn FnMut(String, String)) {
@@ -37,15 +35,15 @@ impl Spec for LotzDomainSpec {
     }
 
     fn subtask_ids(&self, _config: &LotzConfig) -> Vec<&'static str> {
-        lotz::SUBTASK_IDS.to_vec()
+        super::SUBTASK_IDS.to_vec()
     }
 
     fn score_max(&self, config: &LotzConfig, subtask: &str) -> Option<f64> {
         if !(1..=MAX_BITS).contains(&config.bits) {
             return None;
         }
-        let index = lotz::SUBTASK_IDS.iter().position(|id| *id == subtask)?;
-        Some(lotz::score_max(config.bits as usize, index))
+        let index = super::SUBTASK_IDS.iter().position(|id| *id == subtask)?;
+        Some(super::score_max(config.bits as usize, index))
     }
 
     fn cost(&self, config: &LotzConfig) -> Cost {

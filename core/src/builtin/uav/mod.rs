@@ -3,16 +3,22 @@
 
 pub mod features;
 pub mod grid;
+pub mod import;
 pub mod scan;
+mod spec;
 pub(crate) mod world;
 
-use super::shape::{AgentFields, AgentReward, Grid, GridAgent, WorldShape};
-use super::{Chooser, Domain, DomainInfo, SubtaskInfo};
+use crate::domains::shape::{AgentFields, AgentReward, Grid, GridAgent, WorldShape};
+use crate::domains::{Chooser, Domain, DomainInfo, SubtaskInfo};
 use crate::ids::{StateId, SubtaskId};
 use crate::memory::WorkingMemory;
 use crate::rng::Rng;
 
 pub use scan::ScanRule;
+pub use spec::{
+    CellConfig, MAX_SIDE, MAX_TIME_STEPS, MAX_UAV_ID, MAX_UAVS, TaskConfig, TasksConfig, UavConfig,
+    UavDomainSpec, UavStartConfig, compile_policy,
+};
 pub use world::{UavState, UavWorld};
 
 /// The three subtasks.
@@ -139,7 +145,6 @@ impl Uav {
             })
             .collect();
         let info = DomainInfo {
-            kind: "uav",
             agent_names: (0..agents).map(agent_name).collect(),
             states: 256,
             action_names: features::ACTION_NAMES.to_vec(),

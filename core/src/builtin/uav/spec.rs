@@ -2,12 +2,13 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::builtin::{Builtin, scenario_files};
-use super::spec::ValidScenario;
-use super::spec::{Cost, SetupCost, Spec};
-use crate::domains::uav::features::{FEATURE_IDS, action_by_name};
-use crate::domains::uav::{ScanRule, TaskKind, TaskSpec, Uav, UavIdentity, UavSpec, UavStart};
+use super::features::{ACTION_IDS, FEATURE_IDS, action_by_name};
+use crate::error::InputError;
+use super::{ScanRule, TaskKind, TaskSpec, Uav, UavIdentity, UavSpec, UavStart};
 use crate::ids::ActionId;
+use crate::scenario::{
+    Builtin, Cost, DomainOption, Imported, PolicyRule, Profile, SetupCost, Spec, ValidScenario, scenario_files,
+};
 
 /// The world: grid, depots, and one environment per subtask.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -94,16 +95,6 @@ fn default_depletion() -> f64 {
     1.0
 }
 
-/// A hand-written rule: in every state where all `when` features hold (`!name` for one that must
-/// not), take `action`. The first matching rule wins.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct PolicyRule {
-    #[serde(default)]
-    pub when: Vec<String>,
-    pub action: String,
-}
-
 impl UavConfig {
     /// The domain's description; the config must have been validated.
     pub fn spec(&self, scan: ScanRule, identity: UavIdentity) -> UavSpec {
@@ -178,7 +169,7 @@ pub const MAX_UAVS: usize = 64;
 /// Longest episode.
 pub const MAX_TIME_STEPS: u32 = 1_000_000;
 
-pub(super) fn uav_problems(fail: &mut impl FnMut(String, String), uav: &UavConfig) {
+fn uav_problems(fail: &mut impl FnMut(String, String), uav: &UavConfig) {
     let (w, h) = (uav.width, uav.height);
     let mut grid_valid = true;
     for (field, side) in [("width", w), ("height", h)] {
@@ -271,7 +262,7 @@ impl Spec for UavDomainSpec {
     type Domain = Uav;
 
     fn builtins(&self) -> Vec<Builtin> {
-        scenario_files!["uav-paper", "uav-quick", "uav-mono"]
+        scenario_files!["../../../../scenarios/": "uav-paper", "uav-quick", "uav-mono"]
     }
 
     fn problems(&self, config: &UavConfig, fail: &mut dyn FnMut(String, String)) {
@@ -280,6 +271,28 @@ impl Spec for UavDomainSpec {
 
     fn takes_initial_policy(&self) -> bool {
         true
+    }
+
+    fn policy_problems(&self, rules: &[PolicyRule], fail: &mut dyn FnMut(String, String)) {
+        for (i, rule) in rules.iter().enumerate() {
+            for (j, feature) in rule.when.iter().enumerate() {
+                if !FEATURE_IDS.contains(&feature.strip_prefix('!').unwrap_or(feature)) {
+                    fail(
+                        format!("initial_policy[{i}].when[{j}]"),
+                        format!(
+                            "unknown feature {feature:?}; allowed: {} (each may start with one !)",
+                            FEATURE_IDS.join(", ")
+                        ),
+                    );
+                }
+            }
+            if action_by_name(&rule.action).is_none() {
+                fail(
+                    format!("initial_policy[{i}].action"),
+                    format!("unknown action {:?}; allowed: {}", rule.action, ACTION_IDS.join(", ")),
+                );
+            }
+        }
     }
 
     fn subtask_ids(&self, config: &UavConfig) -> Vec<&'static str> {
@@ -306,12 +319,57 @@ impl Spec for UavDomainSpec {
         }
     }
 
+    fn lists(&self) -> (&'static [&'static str], &'static [&'static str]) {
+        (&["depots", "uavs"], &[])
+    }
+
+    fn options(&self) -> Vec<DomainOption> {
+        vec![
+            DomainOption { name: "scan", values: &["reference", "ring"], default: |_| "reference" },
+            DomainOption {
+                name: "uav_identity",
+                values: &["distinct", "first_character"],
+                default: |profile| match profile {
+                    Profile::Paper => "distinct",
+                    Profile::Compat2014 => "first_character",
+                },
+            },
+        ]
+    }
+
     fn domain(&self, config: &UavConfig, scenario: &ValidScenario) -> Uav {
         let options = scenario.options();
-        Uav::new(config.spec(options.scan, options.uav_identity))
+        Uav::new(config.spec(options.domain_option("scan"), options.domain_option("uav_identity")))
     }
 
     fn initial_policy(&self, _config: &UavConfig, scenario: &ValidScenario) -> Option<Vec<Option<ActionId>>> {
         scenario.initial_policy.as_deref().map(compile_policy)
+    }
+
+    fn import(&self, path: &str) -> Option<Result<Imported, InputError>> {
+        Some(super::import::import_file(path))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_value_of_the_options_reads_as_its_rule_and_the_defaults_are_values() {
+        for option in UavDomainSpec.options() {
+            for profile in [Profile::Paper, Profile::Compat2014] {
+                assert!(option.values.contains(&(option.default)(profile)), "{} under {profile:?}", option.name);
+            }
+            for value in option.values {
+                let value = serde_json::Value::String(value.to_string());
+                let reads = match option.name {
+                    "scan" => serde_json::from_value::<ScanRule>(value).is_ok(),
+                    "uav_identity" => serde_json::from_value::<UavIdentity>(value).is_ok(),
+                    other => panic!("an option no rule reads: {other}"),
+                };
+                assert!(reads, "{} does not read a value it lists", option.name);
+            }
+        }
     }
 }

@@ -16,7 +16,7 @@ mod validate;
 
 pub use registry::Registry;
 pub use set::Setting;
-pub use validate::{MAX_EPISODES, MAX_LAYERS, ValidScenario, validate, validate_in};
+pub use validate::{MAX_EPISODES, MAX_LAYERS, ValidScenario, validate_in};
 
 use std::any::Any;
 use std::fmt::Debug;
@@ -26,7 +26,8 @@ use serde::Serialize;
 use serde::de::DeserializeOwned;
 
 use super::builtin::Builtin;
-use super::{Scenario, read};
+use super::profile::DomainOption;
+use super::{PolicyRule, Scenario, read};
 use crate::domains::Domain;
 use crate::error::InputError;
 use crate::ids::ActionId;
@@ -68,10 +69,27 @@ pub trait Spec: Send + Sync + 'static {
     /// Every problem of the config, each with its field path (`domain.KIND.FIELD`).
     fn problems(&self, config: &Self::Config, fail: &mut dyn FnMut(String, String));
 
+    /// The fields of its config whose values are lists, by name: of records (each an object)
+    /// and of plain values. Any other list in a scenario is refused, as serde would read a
+    /// record from a list by position.
+    fn lists(&self) -> (&'static [&'static str], &'static [&'static str]) {
+        (&[], &[])
+    }
+
+    /// The options the domain adds to a scenario's `options`, with their defaults under each
+    /// profile.
+    fn options(&self) -> Vec<DomainOption> {
+        Vec::new()
+    }
+
     /// Whether a scenario's `initial_policy` applies to the domain.
     fn takes_initial_policy(&self) -> bool {
         false
     }
+
+    /// Every problem of a scenario's `initial_policy` rules (the names of its features and
+    /// actions), each with its field path (`initial_policy[I].FIELD`).
+    fn policy_problems(&self, _rules: &[PolicyRule], _fail: &mut dyn FnMut(String, String)) {}
 
     /// The subtasks the config defines, in the domain's order.
     fn subtask_ids(&self, config: &Self::Config) -> Vec<&'static str>;
@@ -90,6 +108,20 @@ pub trait Spec: Send + Sync + 'static {
     fn initial_policy(&self, _config: &Self::Config, _scenario: &ValidScenario) -> Option<Vec<Option<ActionId>>> {
         None
     }
+
+    /// A file of another program (`cll scenarios import FILE`) as a scenario of this domain;
+    /// `None`: the domain reads no such file.
+    fn import(&self, _path: &str) -> Option<Result<Imported, InputError>> {
+        None
+    }
+}
+
+/// A file of another program converted: the scenario, and plain sentences on what was left out
+/// or assumed.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Imported {
+    pub scenario: Scenario,
+    pub notes: Vec<String>,
 }
 
 /// A domain as the lab holds it: [`Spec`] with its types erased. Every `Spec` is one (this
@@ -102,7 +134,11 @@ pub trait DomainRules: Send + Sync {
     /// Reads parsed scenario JSON whose domain is this one (a file with settings written in).
     fn read_value(&self, value: serde_json::Value, file: &str) -> Result<Scenario<Arc<dyn ConfigValue>>, InputError>;
     fn problems(&self, config: &dyn ConfigValue, fail: &mut dyn FnMut(String, String));
+    fn lists(&self) -> (&'static [&'static str], &'static [&'static str]);
+    fn options(&self) -> Vec<DomainOption>;
     fn takes_initial_policy(&self) -> bool;
+    fn policy_problems(&self, rules: &[PolicyRule], fail: &mut dyn FnMut(String, String));
+    fn import(&self, path: &str) -> Option<Result<Imported, InputError>>;
     fn subtask_ids(&self, config: &dyn ConfigValue) -> Vec<&'static str>;
     fn score_max(&self, config: &dyn ConfigValue, subtask: &str) -> Option<f64>;
     fn cost(&self, config: &dyn ConfigValue) -> Cost;
@@ -143,8 +179,24 @@ impl<S: Spec> DomainRules for S {
         }
     }
 
+    fn lists(&self) -> (&'static [&'static str], &'static [&'static str]) {
+        Spec::lists(self)
+    }
+
+    fn options(&self) -> Vec<DomainOption> {
+        Spec::options(self)
+    }
+
     fn takes_initial_policy(&self) -> bool {
         Spec::takes_initial_policy(self)
+    }
+
+    fn policy_problems(&self, rules: &[PolicyRule], fail: &mut dyn FnMut(String, String)) {
+        Spec::policy_problems(self, rules, fail);
+    }
+
+    fn import(&self, path: &str) -> Option<Result<Imported, InputError>> {
+        Spec::import(self, path)
     }
 
     fn subtask_ids(&self, config: &dyn ConfigValue) -> Vec<&'static str> {

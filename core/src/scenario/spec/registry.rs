@@ -46,6 +46,44 @@ impl Registry {
         self.domains.iter().map(|d| d.kind()).collect()
     }
 
+    /// The list fields of scenarios and of every domain's config.
+    fn lists(&self) -> read::Lists {
+        let mut lists = read::Lists::scenario();
+        for domain in &self.domains {
+            let (records, values) = domain.lists();
+            lists.records.extend(records);
+            lists.values.extend(values);
+        }
+        lists
+    }
+
+    /// Every domain's own options, in order (the first of a name where two share one).
+    pub(crate) fn options(&self) -> Vec<crate::scenario::profile::DomainOption> {
+        let mut out: Vec<crate::scenario::profile::DomainOption> = Vec::new();
+        for option in self.domains.iter().flat_map(|d| d.options()) {
+            if !out.iter().any(|o| o.name == option.name) {
+                out.push(option);
+            }
+        }
+        out
+    }
+
+    /// The kinds of the domains that take an `initial_policy`, in order.
+    pub(crate) fn taking_initial_policy(&self) -> Vec<&'static str> {
+        self.domains.iter().filter(|d| d.takes_initial_policy()).map(|d| d.kind()).collect()
+    }
+
+    /// A file of another program as a scenario, converted by the first domain that reads it.
+    pub(crate) fn import(&self, path: &str) -> crate::error::Result<super::Imported> {
+        match self.domains.iter().find_map(|d| d.import(path)) {
+            Some(imported) => Ok(imported?),
+            None => Err(crate::error::Error::Usage(format!(
+                "scenarios import: none of the domains ({}) converts files of other programs",
+                self.kinds().join(", ")
+            ))),
+        }
+    }
+
     /// Every built-in scenario, in the order `cll scenarios` lists them.
     pub fn builtins(&self) -> Vec<Builtin> {
         self.domains.iter().flat_map(|d| d.builtins()).collect()
@@ -70,7 +108,7 @@ impl Registry {
     /// errors.
     pub(in crate::scenario) fn read_text(&self, text: &str, file: &str) -> Result<Scenario, InputError> {
         let kinds = self.kinds();
-        let value = read::checked_text(text, file, &kinds)?;
+        let value = read::checked_text(text, file, &kinds, &self.lists())?;
         match read::domain_kind(&value).and_then(|kind| self.domain(kind)) {
             Some(spec) => {
                 let scenario = spec.read_text(text, file)?;
@@ -83,7 +121,7 @@ impl Registry {
     /// Reads parsed scenario JSON (a file with `--set` written into it) by the same rules.
     pub(in crate::scenario) fn read_value(&self, value: serde_json::Value, file: &str) -> Result<Scenario, InputError> {
         let kinds = self.kinds();
-        read::checked_value(&value, file, &kinds)?;
+        read::checked_value(&value, file, &kinds, &self.lists())?;
         match read::domain_kind(&value).and_then(|kind| self.domain(kind)) {
             Some(spec) => {
                 let scenario = spec.read_value(value, file)?;

@@ -4,11 +4,11 @@
 //! every rule, the cost a run may have under the limits it is checked against included.
 
 use super::Registry;
-use crate::domains::uav::features::{ACTION_IDS, FEATURE_IDS, action_by_name};
 use crate::error::{InputError, Problem};
 use crate::ids::SubtaskId;
 use crate::limits::Limits;
-use crate::scenario::{LayerConfig, Overrides, Scenario};
+use crate::scenario::profile::{DomainOption, LEARNER_OPTIONS};
+use crate::scenario::{LayerConfig, Options, Overrides, Scenario};
 
 /// A scenario that passed every check, with what the checks found out: each layer's subtask
 /// as the domain numbers it. Only [`validate`] makes one.
@@ -54,6 +54,12 @@ impl ValidScenario {
     /// Each layer's subtask, in training order.
     pub(crate) fn layer_subtasks(&self) -> &[SubtaskId] {
         &self.layer_subtasks
+    }
+
+    /// The options in force: the profile's defaults with the scenario's own choices on top, for
+    /// the learners and every domain it was read with.
+    pub fn options(&self) -> Options {
+        Options::resolve(self.scenario.profile, &self.scenario.options, &self.registry.options())
     }
 
     pub fn into_inner(self) -> Scenario {
@@ -108,13 +114,6 @@ impl std::ops::Deref for ValidScenario {
     }
 }
 
-/// Checks `scenario` under the default limits, read with the built-in domains and its own;
-/// `file` names it in errors (and is its source).
-pub fn validate(scenario: Scenario, file: &str) -> Result<ValidScenario, InputError> {
-    let registry = Registry::builtin().with_spec(scenario.domain.spec().clone());
-    validate_in(scenario, file, &registry, &Limits::default())
-}
-
 /// Checks `scenario`, read with `registry`, its cost under `limits`; `file` names it in errors
 /// (and is its source).
 pub fn validate_in(
@@ -123,7 +122,7 @@ pub fn validate_in(
     registry: &Registry,
     limits: &Limits,
 ) -> Result<ValidScenario, InputError> {
-    let problems = problems(&scenario, limits);
+    let problems = problems(&scenario, registry, limits);
     if !problems.is_empty() {
         return Err(InputError { file: file.to_string(), problems });
     }
@@ -156,17 +155,18 @@ pub const MAX_EPISODES: u64 = 1_000_000_000;
 pub const MAX_LAYERS: usize = 64;
 
 /// Every problem of the scenario, in file order.
-fn problems(scenario: &Scenario, limits: &Limits) -> Vec<Problem> {
+fn problems(scenario: &Scenario, registry: &Registry, limits: &Limits) -> Vec<Problem> {
     let mut out = Vec::new();
     let mut fail = |path: String, message: String| out.push(Problem { location: path, message });
 
     if scenario.name.trim().is_empty() {
         fail("name".into(), "must not be empty".into());
     }
+    option_problems(&mut fail, scenario, &registry.options());
     let spec = scenario.domain.spec();
     spec.problems(scenario.domain.config(), &mut fail);
     if scenario.initial_policy.is_some() && !spec.takes_initial_policy() {
-        fail("initial_policy".into(), "is only available for the uav domain".into());
+        fail("initial_policy".into(), policy_domains(registry));
     }
     let subtasks = subtask_ids(scenario);
     if scenario.initial_policy.is_some() && !scenario.learner.takes_initial_policy() {
@@ -176,24 +176,8 @@ fn problems(scenario: &Scenario, limits: &Limits) -> Vec<Problem> {
         fail("q.alpha".into(), format!("must be above 0 and at most 1, got {}", scenario.q.alpha));
     }
     probability(&mut fail, "q.gamma", scenario.q.gamma);
-    for (i, rule) in scenario.initial_policy.iter().flatten().enumerate() {
-        for (j, feature) in rule.when.iter().enumerate() {
-            if !FEATURE_IDS.contains(&feature.strip_prefix('!').unwrap_or(feature)) {
-                fail(
-                    format!("initial_policy[{i}].when[{j}]"),
-                    format!(
-                        "unknown feature {feature:?}; allowed: {} (each may start with one !)",
-                        FEATURE_IDS.join(", ")
-                    ),
-                );
-            }
-        }
-        if action_by_name(&rule.action).is_none() {
-            fail(
-                format!("initial_policy[{i}].action"),
-                format!("unknown action {:?}; allowed: {}", rule.action, ACTION_IDS.join(", ")),
-            );
-        }
+    if let Some(rules) = &scenario.initial_policy {
+        spec.policy_problems(rules, &mut fail);
     }
     probability(&mut fail, "ltm_probability", scenario.ltm_probability);
     probability(&mut fail, "ea.mutation_rate", scenario.ea.mutation_rate);
@@ -271,6 +255,33 @@ fn agent_steps(scenario: &Scenario, subtasks: usize) -> u64 {
     let cost = scenario.domain.spec().cost(scenario.domain.config());
     let (agents, steps) = (cost.agents, cost.steps);
     episodes.saturating_mul(1 + subtasks as u64).saturating_mul(agents).saturating_mul(steps)
+}
+
+/// The domains' options a scenario chooses, against `options`: unknown ones and unknown values.
+fn option_problems(fail: &mut impl FnMut(String, String), scenario: &Scenario, options: &[DomainOption]) {
+    for (name, value) in &scenario.options.domain {
+        let at = format!("options.{name}");
+        let Some(option) = options.iter().find(|o| o.name == name) else {
+            let names: Vec<&str> = LEARNER_OPTIONS.iter().copied().chain(options.iter().map(|o| o.name)).collect();
+            fail(at, format!("is not a known field (allowed: {})", crate::scenario::read::one_of(&names)));
+            continue;
+        };
+        let expected = crate::scenario::read::one_of(option.values);
+        match value.as_str() {
+            Some(text) if option.values.contains(&text) => {}
+            Some(text) => fail(at, format!("unknown variant `{text}`, expected {expected}")),
+            None => fail(at, format!("is {value}, expected the name {expected}")),
+        }
+    }
+}
+
+/// Which domains an `initial_policy` is for, as the message to a scenario of another.
+fn policy_domains(registry: &Registry) -> String {
+    match registry.taking_initial_policy().as_slice() {
+        [] => "is not available for any domain".into(),
+        [one] => format!("is only available for the {one} domain"),
+        many => format!("is only available for the {} domains", many.join(", ")),
+    }
 }
 
 fn probability(fail: &mut impl FnMut(String, String), path: &str, value: f64) {

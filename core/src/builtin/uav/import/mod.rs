@@ -9,11 +9,13 @@ use std::path::Path;
 
 use roxmltree::{Document, Node};
 
-use super::{
-    CellConfig, DomainConfig, EaConfig, LayerConfig, LearnerKind, MemoryKind, OptionChoices, Profile, QConfig,
-    Scenario, TaskConfig, TasksConfig, UavConfig, UavDomainSpec,
+use super::{CellConfig, TaskConfig, TasksConfig, UavConfig, UavDomainSpec};
+use crate::scenario::{
+    DomainConfig, EaConfig, LayerConfig, LearnerKind, MemoryKind, OptionChoices, Profile, QConfig, Scenario,
+    validate_in,
 };
 use crate::error::{InputError, Problem};
+use crate::limits::Limits;
 use crate::learners::MutationDraw;
 
 mod element;
@@ -22,12 +24,7 @@ mod layer;
 use element::{Element, WHOLE, problem};
 use layer::{XmlLayer, read_layer, shared_id_note};
 
-/// A converted config: the scenario, and plain sentences on what was left out or assumed.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Imported {
-    pub scenario: Scenario,
-    pub notes: Vec<String>,
-}
+pub use crate::scenario::Imported;
 
 /// Probability that CLL takes a final-layer change from long-term memory (hard-coded, §9.2).
 const LTM_PROBABILITY: f64 = 0.75;
@@ -42,7 +39,8 @@ pub fn import_xml(text: &str, file: &str) -> Result<Imported, InputError> {
     let fail = |problem: Problem| InputError { file: file.to_string(), problems: vec![problem] };
     let doc = Document::parse(text).map_err(|e| fail(syntax_problem(&e, text)))?;
     let imported = convert(doc.root_element(), file).map_err(fail)?;
-    super::validate(imported.scenario.clone(), file)?;
+    let uav = crate::scenario::Registry::empty().with(UavDomainSpec);
+    validate_in(imported.scenario.clone(), file, &uav, &Limits::default())?;
     Ok(imported)
 }
 

@@ -19,6 +19,7 @@ pub mod ui;
 // The engine's modules, where the layers above have always found them (`crate::engine::…`).
 pub use cll_core::{Error, Result};
 pub use cll_core::{
-    builtin, domains, engine, error, fsio, ids, interrupt, learners, limits, memory, metrics, named, rng, scenario, text,
+    builtin, domains, engine, error, fsio, ids, interrupt, learners, limits, memory, metrics, named, rng, scenario,
+    text,
 };
 pub use lab::Lab;

@@ -621,6 +621,14 @@ fn every_import_points_down_the_layers() {
 }
 
 #[test]
+fn the_built_in_domains_sit_above_the_scenario_types_with_the_domain_trait_below() {
+    let layers = layers();
+    let at = |m: &str| layers.get(m).copied().unwrap_or_else(|| panic!("`{m}` is not in the layer table"));
+    assert!(at("domains") < at("scenario"), "{layers:?}");
+    assert!(at("scenario") < at("builtin") && at("builtin") < at("engine"), "{layers:?}");
+}
+
+#[test]
 fn no_two_modules_depend_on_each_other() {
     if let Some(cycle) = &findings().cycle {
         panic!("modules that depend on each other:\n{}", cycle.join("\n"));

@@ -3,10 +3,10 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use cll_lab::Lab;
+use cll_lab::builtin::{self, lotz};
 use cll_lab::engine::Moment;
 use cll_lab::experiment::Outcome;
 use cll_lab::ids::StateId;
-use cll_lab::builtin::{self, lotz};
 use cll_lab::scenario::{self, MemoryKind, Overrides, Scenario};
 use proptest::prelude::*;
 

@@ -5,12 +5,12 @@
 
 use std::collections::BTreeMap;
 
+use cll_lab::builtin;
 use cll_lab::engine::Moment;
 use cll_lab::experiment::explain::{At, explain, explain_event};
 use cll_lab::ids::SubtaskId;
 use cll_lab::lab::Lab;
 use cll_lab::metrics::{EventFinder, ForgettingEvent};
-use cll_lab::builtin;
 use cll_lab::scenario::{LearnerKind, MemoryKind, Overrides, Profile};
 
 fn finished(source: &str, overrides: &Overrides, layers: Option<usize>) -> Lab {

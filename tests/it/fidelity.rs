@@ -4,13 +4,13 @@
 //! own run-averaged curves (tests/data/avg-sheets).
 
 use cll_lab::Lab;
+use cll_lab::builtin;
 use cll_lab::builtin::uav::features::{MOVE_TO_UNVISITED, NOP, TAKE_OFF, TRANSMIT};
+use cll_lab::builtin::uav::import_xml;
 use cll_lab::builtin::uav::{ScanRule, Uav, UavConfig, UavIdentity, UavWorld};
 use cll_lab::domains::{Chooser, Domain};
 use cll_lab::ids::{ActionId, AgentId, StateId};
 use cll_lab::rng::Rng;
-use cll_lab::builtin::uav::import::import_xml;
-use cll_lab::builtin;
 use cll_lab::scenario::{LearnerKind, Overrides, Profile, Setting};
 
 use crate::support::original_configs;
@@ -165,7 +165,8 @@ fn imported_world(ids: [&str; 4], profile: Profile) -> Uav {
     let imported = import_xml(&xml, "renamed.xml").unwrap();
     assert_eq!(imported.scenario.profile, Profile::Compat2014, "an import runs under compat-2014");
     let scenario =
-        builtin::validate(imported.scenario.with_overrides(&Overrides::default().profile(profile)), "renamed.xml").unwrap();
+        builtin::validate(imported.scenario.with_overrides(&Overrides::default().profile(profile)), "renamed.xml")
+            .unwrap();
     let options = scenario.options();
     let Some(config) = scenario.domain.get::<UavConfig>() else { panic!("an imported scenario is a UAV world") };
     Uav::new(config.spec(options.domain_option("scan"), options.domain_option("uav_identity")))

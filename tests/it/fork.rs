@@ -4,9 +4,9 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use cll_lab::Lab;
+use cll_lab::builtin;
 use cll_lab::engine::same_prefix;
 use cll_lab::experiment::batch::{forked_lines, record_line};
-use cll_lab::builtin;
 use cll_lab::scenario::{Overrides, Setting, ValidScenario};
 
 fn point(source: &str, settings: &[(&str, &str)]) -> ValidScenario {

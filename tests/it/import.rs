@@ -1,10 +1,11 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
-//! `builtin::uav::import::import_xml` converts the authors' XML configs into scenarios, and rejects
+//! `builtin::uav::import_xml` converts the authors' XML configs into scenarios, and rejects
 //! what a scenario cannot represent with an error at an XML path.
 
-use cll_lab::builtin::uav::import::{Imported, import_xml};
 use cll_lab::builtin;
+use cll_lab::builtin::uav::import_xml;
 use cll_lab::builtin::uav::{TaskConfig, UavConfig, UavDomainSpec};
+use cll_lab::scenario::Imported;
 use cll_lab::scenario::{DomainConfig, LearnerKind, MemoryKind, Profile};
 
 use crate::support::small_config;

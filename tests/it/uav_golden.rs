@@ -6,6 +6,7 @@
 use std::collections::{BTreeMap, BTreeSet};
 use std::sync::OnceLock;
 
+use cll_lab::builtin;
 use cll_lab::builtin::uav::features::{self, LAND, MOVE_TO_DEPOT, MOVE_TO_UNVISITED, NOP, REFUEL, TAKE_OFF, TRANSMIT};
 use cll_lab::builtin::uav::{ScanRule, Uav, UavConfig, UavIdentity, UavWorld, compile_policy};
 use cll_lab::domains::{Chooser, Domain};
@@ -14,7 +15,6 @@ use cll_lab::learners::qlearning::update_all_actions;
 use cll_lab::learners::{DecisionCounters, ExploitTest, QActor, QParams, QTrace, QUpdate};
 use cll_lab::memory::{PairOrigin, TableKind, WorkingMemory};
 use cll_lab::rng::Rng;
-use cll_lab::builtin;
 use cll_lab::scenario::PolicyRule;
 use proptest::prelude::*;
 

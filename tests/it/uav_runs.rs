@@ -5,10 +5,10 @@
 use std::process::Command;
 
 use cll_lab::Lab;
-use cll_lab::experiment::Outcome;
-use cll_lab::experiment::check::check_policies;
 use cll_lab::builtin;
 use cll_lab::builtin::uav::UavDomainSpec;
+use cll_lab::experiment::Outcome;
+use cll_lab::experiment::check::check_policies;
 use cll_lab::scenario::{self, LearnerKind, MemoryKind, Overrides, Profile, Spec};
 
 use crate::support::original_configs;

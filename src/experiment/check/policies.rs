@@ -5,6 +5,7 @@ use rayon::prelude::*;
 
 use super::{Comparison, two_sample_z};
 use crate::builtin::uav::{ScanRule, Uav, UavConfig, UavIdentity};
+use crate::builtin::{self, uav};
 use crate::domains::{Domain, DomainInfo};
 use crate::error::{Error, Result};
 use crate::ids::SubtaskId;
@@ -12,7 +13,6 @@ use crate::learners::{DecisionCounters, MutationDraw, ea};
 use crate::memory::{PairOrigin, TableKind, WorkingMemory};
 use crate::metrics::MeanSd;
 use crate::rng::{Rng, run_seed};
-use crate::builtin::{self, uav};
 use crate::scenario::PolicyRule;
 
 /// The largest |z| a hand policy's mean may have against the table.

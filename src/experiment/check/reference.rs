@@ -5,12 +5,12 @@
 use rayon::prelude::*;
 
 use super::{Comparison, comparisons_to_text, two_sample_z};
+use crate::builtin;
 use crate::error::{Error, Result};
 use crate::experiment::outcome::{Outcome, layer_curves};
 use crate::lab::Lab;
 use crate::metrics::{CurveMean, ForgettingSummary, MeanSd, forgetting_series};
 use crate::rng::{Rng, run_seed};
-use crate::builtin;
 use crate::scenario::{LearnerKind, MemoryKind, Overrides, Profile, Scenario};
 
 /// The largest |z| a layer-end mean or an MFM Even may have under `compat-2014`.
@@ -196,7 +196,7 @@ fn condition_scenario(name: &str, learner: LearnerKind, memory: MemoryKind, conf
         Some(dir) => {
             let path = format!("{}/{name}.xml", dir.trim_end_matches('/'));
             let text = crate::fsio::read_text(std::path::Path::new(&path), crate::fsio::Kind::Xml)?;
-            Ok(builtin::uav::import::import_xml(&text, &path)?.scenario)
+            Ok(builtin::uav::import_xml(&text, &path)?.scenario)
         }
         None => Ok(builtin::load("uav-paper")?
             .into_inner()

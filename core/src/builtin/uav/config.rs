@@ -1,14 +1,12 @@
-//! The UAV world as scenarios name it: `"domain": {"uav": {...}}`, its types and checks.
+//! The UAV world's part of a scenario, `"domain": {"uav": {...}}`: its types and checks, and
+//! the policy its `initial_policy` rules make.
 
 use serde::{Deserialize, Serialize};
 
-use super::features::{ACTION_IDS, FEATURE_IDS, action_by_name};
-use crate::error::InputError;
-use super::{ScanRule, TaskKind, TaskSpec, Uav, UavIdentity, UavSpec, UavStart};
+use super::features::{FEATURE_IDS, action_by_name};
+use super::{ScanRule, TaskKind, TaskSpec, UavIdentity, UavSpec, UavStart};
 use crate::ids::ActionId;
-use crate::scenario::{
-    Builtin, Cost, DomainOption, Imported, PolicyRule, Profile, SetupCost, Spec, ValidScenario, scenario_files,
-};
+use crate::scenario::PolicyRule;
 
 /// The world: grid, depots, and one environment per subtask.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -169,7 +167,7 @@ pub const MAX_UAVS: usize = 64;
 /// Longest episode.
 pub const MAX_TIME_STEPS: u32 = 1_000_000;
 
-fn uav_problems(fail: &mut impl FnMut(String, String), uav: &UavConfig) {
+pub(super) fn uav_problems(fail: &mut impl FnMut(String, String), uav: &UavConfig) {
     let (w, h) = (uav.width, uav.height);
     let mut grid_valid = true;
     for (field, side) in [("width", w), ("height", h)] {
@@ -249,127 +247,5 @@ fn uav_id_problem(id: &str) -> Option<String> {
         Some(format!("is {length} characters long; {allowed}"))
     } else {
         id.chars().find(|c| c.is_control()).map(|c| format!("contains the control character {c:?}; {allowed}"))
-    }
-}
-
-/// The UAV world.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct UavDomainSpec;
-
-impl Spec for UavDomainSpec {
-    const KIND: &'static str = "uav";
-    type Config = UavConfig;
-    type Domain = Uav;
-
-    fn builtins(&self) -> Vec<Builtin> {
-        scenario_files!["../../../../scenarios/": "uav-paper", "uav-quick", "uav-mono"]
-    }
-
-    fn problems(&self, config: &UavConfig, fail: &mut dyn FnMut(String, String)) {
-        uav_problems(&mut |path, message| fail(path, message), config);
-    }
-
-    fn takes_initial_policy(&self) -> bool {
-        true
-    }
-
-    fn policy_problems(&self, rules: &[PolicyRule], fail: &mut dyn FnMut(String, String)) {
-        for (i, rule) in rules.iter().enumerate() {
-            for (j, feature) in rule.when.iter().enumerate() {
-                if !FEATURE_IDS.contains(&feature.strip_prefix('!').unwrap_or(feature)) {
-                    fail(
-                        format!("initial_policy[{i}].when[{j}]"),
-                        format!(
-                            "unknown feature {feature:?}; allowed: {} (each may start with one !)",
-                            FEATURE_IDS.join(", ")
-                        ),
-                    );
-                }
-            }
-            if action_by_name(&rule.action).is_none() {
-                fail(
-                    format!("initial_policy[{i}].action"),
-                    format!("unknown action {:?}; allowed: {}", rule.action, ACTION_IDS.join(", ")),
-                );
-            }
-        }
-    }
-
-    fn subtask_ids(&self, config: &UavConfig) -> Vec<&'static str> {
-        config.tasks.defined().into_iter().map(|(id, _)| id).collect()
-    }
-
-    fn score_max(&self, config: &UavConfig, subtask: &str) -> Option<f64> {
-        let kind = TaskKind::ALL.into_iter().find(|k| k.id() == subtask)?;
-        let task = config.tasks.defined().into_iter().find(|(id, _)| *id == subtask)?.1;
-        (1..=MAX_TIME_STEPS).contains(&task.time_steps).then(|| kind.score_max(task.time_steps as usize))
-    }
-
-    fn cost(&self, config: &UavConfig) -> Cost {
-        let tasks = config.tasks.defined();
-        let steps = tasks.iter().map(|(_, t)| u64::from(t.time_steps)).max().unwrap_or(0);
-        Cost {
-            agents: tasks.first().map_or(0, |(_, t)| t.uavs.len() as u64),
-            steps,
-            setup: Some(SetupCost {
-                cells: u64::from(config.width) * u64::from(config.height),
-                depots: config.depots.len() as u64,
-                field: "domain.uav.depots",
-            }),
-        }
-    }
-
-    fn lists(&self) -> (&'static [&'static str], &'static [&'static str]) {
-        (&["depots", "uavs"], &[])
-    }
-
-    fn options(&self) -> Vec<DomainOption> {
-        vec![
-            DomainOption { name: "scan", values: &["reference", "ring"], default: |_| "reference" },
-            DomainOption {
-                name: "uav_identity",
-                values: &["distinct", "first_character"],
-                default: |profile| match profile {
-                    Profile::Paper => "distinct",
-                    Profile::Compat2014 => "first_character",
-                },
-            },
-        ]
-    }
-
-    fn domain(&self, config: &UavConfig, scenario: &ValidScenario) -> Uav {
-        let options = scenario.options();
-        Uav::new(config.spec(options.domain_option("scan"), options.domain_option("uav_identity")))
-    }
-
-    fn initial_policy(&self, _config: &UavConfig, scenario: &ValidScenario) -> Option<Vec<Option<ActionId>>> {
-        scenario.initial_policy.as_deref().map(compile_policy)
-    }
-
-    fn import(&self, path: &str) -> Option<Result<Imported, InputError>> {
-        Some(super::import::import_file(path))
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn every_value_of_the_options_reads_as_its_rule_and_the_defaults_are_values() {
-        for option in UavDomainSpec.options() {
-            for profile in [Profile::Paper, Profile::Compat2014] {
-                assert!(option.values.contains(&(option.default)(profile)), "{} under {profile:?}", option.name);
-            }
-            for value in option.values {
-                let value = serde_json::Value::String(value.to_string());
-                let reads = match option.name {
-                    "scan" => serde_json::from_value::<ScanRule>(value).is_ok(),
-                    "uav_identity" => serde_json::from_value::<UavIdentity>(value).is_ok(),
-                    other => panic!("an option no rule reads: {other}"),
-                };
-                assert!(reads, "{} does not read a value it lists", option.name);
-            }
-        }
     }
 }

@@ -1,9 +1,10 @@
 //! The UAV surveying world of the reference simulator (REFERENCE-SIM §1–§6): UAVs on a grid with
 //! refuelling depots, learning to refuel, to take off and survey, and to survey the whole grid.
 
+mod config;
 pub mod features;
 pub mod grid;
-pub mod import;
+mod import;
 pub mod scan;
 mod spec;
 pub(crate) mod world;
@@ -15,10 +16,11 @@ use crate::memory::WorkingMemory;
 use crate::rng::Rng;
 
 pub use scan::ScanRule;
-pub use spec::{
-    CellConfig, MAX_SIDE, MAX_TIME_STEPS, MAX_UAV_ID, MAX_UAVS, TaskConfig, TasksConfig, UavConfig,
-    UavDomainSpec, UavStartConfig, compile_policy,
+pub use config::{
+    CellConfig, MAX_SIDE, MAX_TIME_STEPS, MAX_UAV_ID, MAX_UAVS, TaskConfig, TasksConfig, UavConfig, UavStartConfig,
+    compile_policy,
 };
+pub use spec::{UavDomainSpec, import_xml};
 pub use world::{UavState, UavWorld};
 
 /// The three subtasks.

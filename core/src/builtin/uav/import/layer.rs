@@ -2,7 +2,7 @@
 
 use super::element::{Element, INTEGER, WHOLE, problem};
 use crate::error::Problem;
-use crate::builtin::uav::{MAX_SIDE, TaskConfig, TasksConfig, UavStartConfig};
+use crate::builtin::uav::config::{MAX_SIDE, TaskConfig, TasksConfig, UavStartConfig};
 
 /// The subtasks the lab has, by their simulator names (`ScoreCriteriaEnum`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -9,13 +9,9 @@ use std::path::Path;
 
 use roxmltree::{Document, Node};
 
-use super::{CellConfig, TaskConfig, TasksConfig, UavConfig, UavDomainSpec};
-use crate::scenario::{
-    DomainConfig, EaConfig, LayerConfig, LearnerKind, MemoryKind, OptionChoices, Profile, QConfig, Scenario,
-    validate_in,
-};
+use super::config::{CellConfig, TaskConfig, TasksConfig, UavConfig};
+use crate::scenario::{EaConfig, LayerConfig, LearnerKind, MemoryKind, OptionChoices, Profile, QConfig, Scenario};
 use crate::error::{InputError, Problem};
-use crate::limits::Limits;
 use crate::learners::MutationDraw;
 
 mod element;
@@ -23,8 +19,6 @@ mod layer;
 
 use element::{Element, WHOLE, problem};
 use layer::{XmlLayer, read_layer, shared_id_note};
-
-pub use crate::scenario::Imported;
 
 /// Probability that CLL takes a final-layer change from long-term memory (hard-coded, §9.2).
 const LTM_PROBABILITY: f64 = 0.75;
@@ -34,20 +28,12 @@ const GAMMA: f64 = 0.1;
 /// The simulator is unseeded; the scenario needs a seed.
 const SEED: u64 = 1;
 
-/// Converts the XML text of a config; `file` names it in errors and gives the scenario its name.
-pub fn import_xml(text: &str, file: &str) -> Result<Imported, InputError> {
+/// Converts the XML text of a config, not yet validated, with the notes on what was left out or
+/// assumed; `file` names it in errors and gives the scenario its name.
+pub(super) fn convert_xml(text: &str, file: &str) -> Result<(Scenario<UavConfig>, Vec<String>), InputError> {
     let fail = |problem: Problem| InputError { file: file.to_string(), problems: vec![problem] };
     let doc = Document::parse(text).map_err(|e| fail(syntax_problem(&e, text)))?;
-    let imported = convert(doc.root_element(), file).map_err(fail)?;
-    let uav = crate::scenario::Registry::empty().with(UavDomainSpec);
-    validate_in(imported.scenario.clone(), file, &uav, &Limits::default())?;
-    Ok(imported)
-}
-
-/// Reads and converts the config at `path`.
-pub(crate) fn import_file(path: &str) -> Result<Imported, InputError> {
-    let text = crate::fsio::read_text(std::path::Path::new(path), crate::fsio::Kind::Xml)?;
-    import_xml(&text, path)
+    convert(doc.root_element(), file).map_err(fail)
 }
 
 /// The parser's message at its line and column.
@@ -66,7 +52,7 @@ fn syntax_problem(e: &roxmltree::Error, text: &str) -> Problem {
     problem(format!("line {}, column {}", pos.row, pos.col), format!("malformed XML: {message}"))
 }
 
-fn convert(root: Node, file: &str) -> Result<Imported, Problem> {
+fn convert(root: Node, file: &str) -> Result<(Scenario<UavConfig>, Vec<String>), Problem> {
     let root = Element::root(root)?;
     let config = root.child("configuration")?;
     let learner = learner_kind(&config)?;
@@ -90,15 +76,12 @@ fn convert(root: Node, file: &str) -> Result<Imported, Problem> {
         name: if stem.is_empty() { "imported".to_string() } else { stem },
         description: format!("Imported from {file_name}, one of the authors' reference-simulator configs"),
         seed: SEED,
-        domain: DomainConfig::new(
-            UavDomainSpec,
-            UavConfig {
-                width: first.width,
-                height: first.height,
-                depots: corner_depots(first.width, first.height),
-                tasks,
-            },
-        ),
+        domain: UavConfig {
+            width: first.width,
+            height: first.height,
+            depots: corner_depots(first.width, first.height),
+            tasks,
+        },
         learner,
         memory,
         profile: Profile::Compat2014,
@@ -109,7 +92,7 @@ fn convert(root: Node, file: &str) -> Result<Imported, Problem> {
         initial_policy: None,
         layers: schedule,
     };
-    Ok(Imported { scenario, notes })
+    Ok((scenario, notes))
 }
 
 fn learner_kind(config: &Element) -> Result<LearnerKind, Problem> {

@@ -64,6 +64,9 @@ pub struct DomainOption {
     /// Every value, the first the one written when a profile gives none.
     pub values: &'static [&'static str],
     pub default: fn(Profile) -> &'static str,
+    /// Written before the learners' options in the options in force (where records have always
+    /// had it), else after them.
+    pub leads: bool,
 }
 
 /// Options as a scenario writes them: any left out come from the profile.
@@ -86,7 +89,7 @@ pub struct OptionChoices {
 }
 
 /// Options in force for a run.
-#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Eq, Deserialize)]
 pub struct Options {
     pub exploit_test: ExploitTest,
     pub q_update: QUpdate,
@@ -96,11 +99,35 @@ pub struct Options {
     /// The domains' own options by name (a record lacks those added after it was written).
     #[serde(flatten)]
     pub domain: BTreeMap<String, String>,
+    /// The domain options written before the learners' ([`DomainOption::leads`]).
+    #[serde(skip)]
+    leading: Vec<&'static str>,
+}
+
+impl Serialize for Options {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let mut map = serializer.serialize_map(None)?;
+        let leads = |name: &str| self.leading.contains(&name);
+        for (name, value) in self.domain.iter().filter(|(name, _)| leads(name)) {
+            map.serialize_entry(name, value)?;
+        }
+        map.serialize_entry("exploit_test", &self.exploit_test)?;
+        map.serialize_entry("q_update", &self.q_update)?;
+        map.serialize_entry("evaluation", &self.evaluation)?;
+        map.serialize_entry("q_cll", &self.q_cll)?;
+        map.serialize_entry("pair_stats", &self.pair_stats)?;
+        for (name, value) in self.domain.iter().filter(|(name, _)| !leads(name)) {
+            map.serialize_entry(name, value)?;
+        }
+        map.end()
+    }
 }
 
 impl Options {
     /// The defaults of a profile, for the domains' options `domain`.
     pub fn of(profile: Profile, domain: &[DomainOption]) -> Self {
+        let leading = domain.iter().filter(|o| o.leads).map(|o| o.name).collect();
         let domain = domain.iter().map(|o| (o.name.to_string(), (o.default)(profile).to_string())).collect();
         match profile {
             Profile::Paper => Self {
@@ -110,6 +137,7 @@ impl Options {
                 q_cll: QCll::AverageAndSample,
                 pair_stats: PairStats::Raw,
                 domain,
+                leading,
             },
             Profile::Compat2014 => Self {
                 exploit_test: ExploitTest::IntegerCoin,
@@ -118,6 +146,7 @@ impl Options {
                 q_cll: QCll::AverageOnly,
                 pair_stats: PairStats::UpdatedRow,
                 domain,
+                leading,
             },
         }
     }
@@ -138,6 +167,7 @@ impl Options {
             q_cll: choices.q_cll.unwrap_or(d.q_cll),
             pair_stats: choices.pair_stats.unwrap_or(d.pair_stats),
             domain: d.domain,
+            leading: d.leading,
         }
     }
 

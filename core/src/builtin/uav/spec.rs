@@ -100,7 +100,7 @@ impl Spec for UavDomainSpec {
 
     fn options(&self) -> Vec<DomainOption> {
         vec![
-            DomainOption { name: "scan", values: &["reference", "ring"], default: |_| "reference" },
+            DomainOption { name: "scan", values: &["reference", "ring"], default: |_| "reference", leads: true },
             DomainOption {
                 name: "uav_identity",
                 values: &["distinct", "first_character"],
@@ -108,6 +108,7 @@ impl Spec for UavDomainSpec {
                     Profile::Paper => "distinct",
                     Profile::Compat2014 => "first_character",
                 },
+                leads: false,
             },
         ]
     }

@@ -349,6 +349,12 @@ fn uav_tasks_with_different_uav_counts() {
 fn uav_unknown_option_value() {
     let line = assert_uav_edit_fails("uav_scan", "options.scan", |s| s["options"] = json!({ "scan": "spiral" }));
     assert!(line.contains("spiral") && line.contains("`reference` or `ring`"), "{line}");
+    // Where it stands in the file, as for a learner's option.
+    assert!(line.contains("options.scan (line ") && line.contains(", column "), "{line}");
+    let line = assert_uav_edit_fails("uav_identity", "options.uav_identity", |s| {
+        s["options"] = json!({ "exploit_test": "fair", "uav_identity": 3 })
+    });
+    assert!(line.contains("(line ") && line.contains("integer `3`") && line.contains("`first_character`"), "{line}");
 }
 
 #[test]

@@ -437,6 +437,51 @@ fn a_bad_uav_id_is_an_error_at_its_field() {
 }
 
 #[test]
+fn scenarios_choosing_options_hash_as_before_domains_brought_their_own() {
+    // The UAV world's options are its spec's now; a scenario naming them, in any order and
+    // beside the learners', is the scenario it was (`--resume` finds its batch). A null is an
+    // option left out, as it always was.
+    let one_episode = |name: &str, options: serde_json::Value| {
+        let mut json: serde_json::Value = serde_json::from_str(builtin::builtin(name).unwrap().text).unwrap();
+        json["options"] = options;
+        for layer in json["layers"].as_array_mut().unwrap() {
+            layer["episodes"] = serde_json::json!(1);
+        }
+        builtin::parse(&json.to_string(), "options.json").unwrap().hash()
+    };
+    use serde_json::json;
+    for (name, options, hash) in [
+        (
+            "uav-quick",
+            json!({ "uav_identity": "first_character", "scan": "ring", "q_update": "all_actions", "exploit_test": "fair" }),
+            "80e4b9bdde5e004803ec6aecc126d4f7bd2434870e1f15ba235ba0ffc0ee75f8",
+        ),
+        (
+            "uav-quick",
+            json!({ "pair_stats": "updated_row", "uav_identity": "distinct" }),
+            "5d575b9992ffd490213e0845eb0e68b4693798b787ca53616e781e991d8efa2a",
+        ),
+        (
+            "uav-quick",
+            json!({ "scan": null, "q_cll": "average_only" }),
+            "979e73c5b5b754a6a6411076919addd6e302f20482bad365220ed3bab8bd92fe",
+        ),
+        (
+            "uav-quick",
+            json!({ "q_cll": "average_only" }),
+            "979e73c5b5b754a6a6411076919addd6e302f20482bad365220ed3bab8bd92fe",
+        ),
+        (
+            "lotz-8",
+            json!({ "exploit_test": "integer_coin", "evaluation": "learning" }),
+            "de0151b1cf483252ba2f47ae687b675470d41498d422cc6cf5afac14c6654324",
+        ),
+    ] {
+        assert_eq!(one_episode(name, options.clone()), hash, "{name} {options}");
+    }
+}
+
+#[test]
 fn built_in_scenario_hashes_did_not_move() {
     // A UAV without an id writes no `id`, so the built-in scenarios hash as before ids existed.
     for (name, hash) in [

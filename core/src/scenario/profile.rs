@@ -5,6 +5,7 @@
 
 use std::collections::BTreeMap;
 
+use serde::ser::SerializeMap;
 use serde::{Deserialize, Serialize};
 
 use crate::learners::{ExploitTest, QUpdate};
@@ -69,8 +70,13 @@ pub struct DomainOption {
     pub leads: bool,
 }
 
+/// The names of the options among `domain` written before the learners'.
+pub(crate) fn leading(domain: &[DomainOption]) -> Vec<&'static str> {
+    domain.iter().filter(|o| o.leads).map(|o| o.name).collect()
+}
+
 /// Options as a scenario writes them: any left out come from the profile.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, Deserialize)]
 pub struct OptionChoices {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub exploit_test: Option<ExploitTest>,
@@ -86,6 +92,62 @@ pub struct OptionChoices {
     /// the domains' [`DomainOption`]s.
     #[serde(flatten)]
     pub(crate) domain: BTreeMap<String, serde_json::Value>,
+    /// The domain options written before the learners' ([`DomainOption::leads`]), known once
+    /// the scenario is validated: a scenario's hash is of this order, as it always was.
+    #[serde(skip)]
+    pub(crate) leading: Vec<&'static str>,
+}
+
+impl OptionChoices {
+    /// The choices as validation leaves them, against the domains' options `domain`: a null
+    /// is an option left out (as it is among the learners'), and the leading ones are known.
+    pub(crate) fn settle(&mut self, domain: &[DomainOption]) {
+        self.domain.retain(|_, value| !value.is_null());
+        self.leading = leading(domain);
+    }
+}
+
+impl PartialEq for OptionChoices {
+    fn eq(&self, other: &Self) -> bool {
+        // The written order is not a choice.
+        (self.exploit_test, self.q_update, self.evaluation, self.q_cll, self.pair_stats, &self.domain)
+            == (other.exploit_test, other.q_update, other.evaluation, other.q_cll, other.pair_stats, &other.domain)
+    }
+}
+
+impl Serialize for OptionChoices {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        fn chosen<M: SerializeMap, T: Serialize>(map: &mut M, name: &str, value: &Option<T>) -> Result<(), M::Error> {
+            value.as_ref().map_or(Ok(()), |v| map.serialize_entry(name, v))
+        }
+        around_domain(serializer, &self.leading, &self.domain, |map| {
+            chosen(map, "exploit_test", &self.exploit_test)?;
+            chosen(map, "q_update", &self.q_update)?;
+            chosen(map, "evaluation", &self.evaluation)?;
+            chosen(map, "q_cll", &self.q_cll)?;
+            chosen(map, "pair_stats", &self.pair_stats)
+        })
+    }
+}
+
+/// Options as one map: the leading domain options, the learners' (written by `learners`), then
+/// the other domain options.
+fn around_domain<S: serde::Serializer, V: Serialize>(
+    serializer: S,
+    leading: &[&str],
+    domain: &BTreeMap<String, V>,
+    learners: impl FnOnce(&mut S::SerializeMap) -> Result<(), S::Error>,
+) -> Result<S::Ok, S::Error> {
+    let mut map = serializer.serialize_map(None)?;
+    let leads = |name: &String| leading.contains(&name.as_str());
+    for (name, value) in domain.iter().filter(|(name, _)| leads(name)) {
+        map.serialize_entry(name, value)?;
+    }
+    learners(&mut map)?;
+    for (name, value) in domain.iter().filter(|(name, _)| !leads(name)) {
+        map.serialize_entry(name, value)?;
+    }
+    map.end()
 }
 
 /// Options in force for a run.
@@ -106,28 +168,20 @@ pub struct Options {
 
 impl Serialize for Options {
     fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
-        use serde::ser::SerializeMap;
-        let mut map = serializer.serialize_map(None)?;
-        let leads = |name: &str| self.leading.contains(&name);
-        for (name, value) in self.domain.iter().filter(|(name, _)| leads(name)) {
-            map.serialize_entry(name, value)?;
-        }
-        map.serialize_entry("exploit_test", &self.exploit_test)?;
-        map.serialize_entry("q_update", &self.q_update)?;
-        map.serialize_entry("evaluation", &self.evaluation)?;
-        map.serialize_entry("q_cll", &self.q_cll)?;
-        map.serialize_entry("pair_stats", &self.pair_stats)?;
-        for (name, value) in self.domain.iter().filter(|(name, _)| !leads(name)) {
-            map.serialize_entry(name, value)?;
-        }
-        map.end()
+        around_domain(serializer, &self.leading, &self.domain, |map| {
+            map.serialize_entry("exploit_test", &self.exploit_test)?;
+            map.serialize_entry("q_update", &self.q_update)?;
+            map.serialize_entry("evaluation", &self.evaluation)?;
+            map.serialize_entry("q_cll", &self.q_cll)?;
+            map.serialize_entry("pair_stats", &self.pair_stats)
+        })
     }
 }
 
 impl Options {
     /// The defaults of a profile, for the domains' options `domain`.
     pub fn of(profile: Profile, domain: &[DomainOption]) -> Self {
-        let leading = domain.iter().filter(|o| o.leads).map(|o| o.name).collect();
+        let leading = leading(domain);
         let domain = domain.iter().map(|o| (o.name.to_string(), (o.default)(profile).to_string())).collect();
         match profile {
             Profile::Paper => Self {

@@ -111,6 +111,7 @@ impl Registry {
         let value = read::checked_text(text, file, &kinds, &self.lists())?;
         match read::domain_kind(&value).and_then(|kind| self.domain(kind)) {
             Some(spec) => {
+                read::domain_option_values(text, file, &self.options())?;
                 let scenario = spec.read_text(text, file)?;
                 Ok(scenario.map_domain(|config| DomainConfig::of(spec.clone(), config)))
             }

@@ -117,7 +117,7 @@ impl std::ops::Deref for ValidScenario {
 /// Checks `scenario`, read with `registry`, its cost under `limits`; `file` names it in errors
 /// (and is its source).
 pub fn validate_in(
-    scenario: Scenario,
+    mut scenario: Scenario,
     file: &str,
     registry: &Registry,
     limits: &Limits,
@@ -126,6 +126,7 @@ pub fn validate_in(
     if !problems.is_empty() {
         return Err(InputError { file: file.to_string(), problems });
     }
+    scenario.options.settle(&registry.options());
     let subtasks = subtask_ids(&scenario);
     let layer_subtasks = scenario
         .layers
@@ -262,7 +263,13 @@ fn option_problems(fail: &mut impl FnMut(String, String), scenario: &Scenario, o
     for (name, value) in &scenario.options.domain {
         let at = format!("options.{name}");
         let Some(option) = options.iter().find(|o| o.name == name) else {
-            let names: Vec<&str> = LEARNER_OPTIONS.iter().copied().chain(options.iter().map(|o| o.name)).collect();
+            let (leading, trailing): (Vec<&DomainOption>, Vec<_>) = options.iter().partition(|o| o.leads);
+            let names: Vec<&str> = leading
+                .iter()
+                .map(|o| o.name)
+                .chain(LEARNER_OPTIONS.iter().copied())
+                .chain(trailing.iter().map(|o| o.name))
+                .collect();
             fail(at, format!("is not a known field (allowed: {})", crate::scenario::read::one_of(&names)));
             continue;
         };
@@ -270,6 +277,7 @@ fn option_problems(fail: &mut impl FnMut(String, String), scenario: &Scenario, o
         match value.as_str() {
             Some(text) if option.values.contains(&text) => {}
             Some(text) => fail(at, format!("unknown variant `{text}`, expected {expected}")),
+            None if value.is_null() => {}
             None => fail(at, format!("is {value}, expected the name {expected}")),
         }
     }

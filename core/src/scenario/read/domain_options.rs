@@ -9,7 +9,11 @@ use crate::scenario::profile::DomainOption;
 /// Checks the values of the domains' own options in scenario text where they stand, so that a
 /// wrong one is named with its line and column, as serde names a wrong learner option (the
 /// domains' options are read as plain JSON, their names and values known only to the specs).
-pub(in crate::scenario) fn domain_option_values(text: &str, file: &str, options: &[DomainOption]) -> Result<(), InputError> {
+pub(in crate::scenario) fn domain_option_values(
+    text: &str,
+    file: &str,
+    options: &[DomainOption],
+) -> Result<(), InputError> {
     let mut de = serde_json::Deserializer::from_str(text);
     let mut track = serde_path_to_error::Track::new();
     de::DeserializeSeed::deserialize(TopFields(options), serde_path_to_error::Deserializer::new(&mut de, &mut track))

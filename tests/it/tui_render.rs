@@ -88,8 +88,9 @@ fn panel_slug(which: Panel) -> &'static str {
     }
 }
 
-const ALL_PANELS: [Panel; 6] =
-    [Panel::World, Panel::Agents, Panel::WorkingMemory, Panel::LongTermMemory, Panel::LayerEnds, Panel::Scores];
+/// Every panel, as the lab lists them: a new one is drawn alone and its title looked for
+/// without a list here to keep up.
+const ALL_PANELS: [Panel; ui::layout::PANELS.len()] = ui::layout::PANELS;
 
 // ---------------------------------------------------------------------------------------------
 // Whole screens

@@ -49,7 +49,25 @@ impl EaActor<'_> {
 }
 
 impl Chooser for EaActor<'_> {
+    /// A state decided before in the episode keeps its action and draws nothing: most decisions
+    /// are that lookup, inlined into the step; the first decision in a state takes the rest.
+    #[inline]
     fn choose(&mut self, agent: AgentId, state: StateId, rng: &mut Rng) -> ActionId {
+        let a = agent.index();
+        let known = self.tables.get(a).and_then(|t| t.action(state));
+        let decided = self.marks.get(a).and_then(|m| m.get(state.index())).is_some_and(|f| f & marks::DECIDED != 0);
+        match known {
+            Some(action) if decided => action,
+            _ => self.first_decision(agent, state, rng),
+        }
+    }
+}
+
+impl EaActor<'_> {
+    /// A decision in a state not yet decided in this episode: a random action if the state is
+    /// unknown, then the mutation test.
+    #[inline(never)]
+    fn first_decision(&mut self, agent: AgentId, state: StateId, rng: &mut Rng) -> ActionId {
         let a = agent.index();
         let Some(table) = self.tables.get_mut(a) else {
             return ActionId(0);

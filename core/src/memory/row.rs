@@ -33,17 +33,18 @@ pub(super) fn successor_max(set: &[u64; 4], row_max: &[f64]) -> f64 {
         // Most pairs of a row were never taken.
         return 0.0;
     }
-    let mut best: Option<f64> = None;
+    // `f64::max` returns its other operand when one is NaN, so a fold from NaN takes the first
+    // value as it is, as "the first one's, then the maximum" does, without asking which is first.
+    let mut best = f64::NAN;
     for (w, &word) in set.iter().enumerate() {
         let mut bits = word;
         while bits != 0 {
             let s = w * 64 + bits.trailing_zeros() as usize;
             bits &= bits - 1;
-            let v = row_max.get(s).copied().unwrap_or(0.0);
-            best = Some(best.map_or(v, |b: f64| b.max(v)));
+            best = best.max(row_max.get(s).copied().unwrap_or(0.0));
         }
     }
-    best.unwrap_or(0.0)
+    best
 }
 
 /// A row's maximum the way it was always defined: a fold of `f64::max` from −∞ (NaN values are

@@ -111,10 +111,11 @@ impl WorkingMemory {
         let Some(row) = self.values.get_mut(pairs.clone()) else { return };
         let (rewards, successors) = (self.rewards.get(pairs.clone()), self.successors.get(pairs));
         for a in 0..n {
-            let m = successors.and_then(|sets| sets.get(a)).map_or(0.0, |set| successor_max(set, &self.row_max));
-            let r = rewards.and_then(|r| r.get(a)).copied().unwrap_or(0.0);
-            let (Some(&q), Some(max)) = (row.get(a), self.row_max.get_mut(s)) else { return };
-            write_keeping_max(row, max, a, update(q, r, m), self.refold_always);
+            // The three slices hold the row's `n` pairs, so `a` is in all of them.
+            let m = successors.map_or(0.0, |sets| successor_max(&sets[a], &self.row_max));
+            let r = rewards.map_or(0.0, |r| r[a]);
+            let Some(max) = self.row_max.get_mut(s) else { return };
+            write_keeping_max(row, max, a, update(row[a], r, m), self.refold_always);
         }
         self.touch(s);
     }

@@ -41,15 +41,32 @@ pub const AT_DEPOT: u16 = 4;
 pub const ABOVE_90: u16 = 8;
 
 /// The state id of a UAV from its features and buffer length.
+#[inline]
 pub fn state_id(fuel_low: bool, grounded: bool, at_depot: bool, above_90: bool, buffer: usize) -> StateId {
-    let mut id = u16::from(fuel_low) | u16::from(grounded) << 1 | u16::from(at_depot) << 2 | u16::from(above_90) << 3;
-    for (bit, threshold) in [(4, 1), (5, 5), (6, 10), (7, 20)] {
-        if buffer >= threshold {
-            id |= 1 << bit;
-        }
-    }
-    StateId(id)
+    let id = u16::from(fuel_low) | u16::from(grounded) << 1 | u16::from(at_depot) << 2 | u16::from(above_90) << 3;
+    StateId(id | BUFFER_BITS[buffer.min(BUFFER_BITS.len() - 1)])
 }
+
+/// The buffer thresholds: bit 4 + i of the state id holds from `BUFFER_THRESHOLDS[i]` cells on.
+const BUFFER_THRESHOLDS: [usize; 4] = [1, 5, 10, 20];
+
+/// Bits 4–7 of the state id by buffer length, up to the largest threshold (longer buffers have
+/// the last entry's): a lookup instead of four comparisons a step.
+const BUFFER_BITS: [u16; 21] = {
+    let mut bits = [0u16; 21];
+    let mut len = 0;
+    while len < bits.len() {
+        let mut i = 0;
+        while i < BUFFER_THRESHOLDS.len() {
+            if len >= BUFFER_THRESHOLDS[i] {
+                bits[len] |= 1 << (4 + i);
+            }
+            i += 1;
+        }
+        len += 1;
+    }
+    bits
+};
 
 /// A state id in words: `airborne` or `grounded`, the fuel and depot features that hold, and
 /// the largest buffer threshold reached (the thresholds are nested; `buf≥1` always holds at a
@@ -79,6 +96,29 @@ mod tests {
         // Take-off and survey start: grounded on a depot, full -> 30.
         assert_eq!(state_id(false, true, true, true, 1), StateId(30));
         assert_eq!(state_id(false, false, false, false, 20), StateId(16 + 32 + 64 + 128));
+    }
+
+    /// The state id as the features define it, threshold by threshold.
+    fn plain_state_id(fuel_low: bool, grounded: bool, at_depot: bool, above_90: bool, buffer: usize) -> StateId {
+        let mut id = u16::from(fuel_low) | u16::from(grounded) << 1 | u16::from(at_depot) << 2 | u16::from(above_90) << 3;
+        for (bit, threshold) in [(4, 1), (5, 5), (6, 10), (7, 20)] {
+            if buffer >= threshold {
+                id |= 1 << bit;
+            }
+        }
+        StateId(id)
+    }
+
+    #[test]
+    fn the_looked_up_state_id_is_the_thresholds_one() {
+        // Every feature combination and every buffer length up to well past the last threshold.
+        for flags in 0..16u8 {
+            let f = |b: u8| flags & (1 << b) != 0;
+            for buffer in (0..200).chain([1000, usize::MAX]) {
+                let want = plain_state_id(f(0), f(1), f(2), f(3), buffer);
+                assert_eq!(state_id(f(0), f(1), f(2), f(3), buffer), want, "flags {flags} buffer {buffer}");
+            }
+        }
     }
 
     #[test]

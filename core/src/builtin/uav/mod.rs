@@ -1,6 +1,7 @@
 //! The UAV surveying world of the reference simulator (REFERENCE-SIM §1–§6): UAVs on a grid with
 //! refuelling depots, learning to refuel, to take off and survey, and to survey the whole grid.
 
+mod cells;
 mod config;
 pub mod features;
 pub mod grid;
@@ -72,6 +73,8 @@ pub struct UavStart {
     pub(crate) fuel: f64,
     pub(crate) grounded: bool,
     pub(crate) max_fuel: f64,
+    /// Derived from `max_fuel` ([`world::above_90_from`]), once per spec.
+    pub(crate) above_90_from: f64,
     pub(crate) refuel_rate: f64,
     pub(crate) depletion: f64,
     /// What `transmit` compares to tell this UAV from the sender: UAVs with the same tag do not
@@ -126,11 +129,8 @@ pub struct UavSpec {
 pub struct Uav {
     spec: UavSpec,
     info: DomainInfo,
-    is_depot: Vec<bool>,
-    /// Per cell: the smallest squared distance to a depot in the plane.
-    min_d2: Vec<f64>,
-    /// Per cell: the index of the nearest depot (first in depot order on ties).
-    nearest: Vec<usize>,
+    /// Per cell: depot, nearest depot and its squared distance.
+    cells: cells::CellTable,
 }
 
 impl Uav {
@@ -153,26 +153,8 @@ impl Uav {
             action_labels: features::ACTION_LABELS.to_vec(),
             subtasks,
         };
-        let cells = spec.width * spec.height;
-        let mut is_depot = vec![false; cells];
-        let mut min_d2 = vec![f64::INFINITY; cells];
-        let mut nearest = vec![0; cells];
-        for y in 0..spec.height {
-            for x in 0..spec.width {
-                let c = y * spec.width + x;
-                for (i, &(dx, dy)) in spec.depots.iter().enumerate() {
-                    let d2 = f64::from((dx - x as i32).pow(2) + (dy - y as i32).pow(2));
-                    if d2 < min_d2[c] {
-                        min_d2[c] = d2;
-                        nearest[c] = i;
-                    }
-                    if (dx, dy) == (x as i32, y as i32) {
-                        is_depot[c] = true;
-                    }
-                }
-            }
-        }
-        Self { spec, info, is_depot, min_d2, nearest }
+        let cells = cells::CellTable::new(spec.width, spec.height, &spec.depots);
+        Self { spec, info, cells }
     }
 
     pub fn spec(&self) -> &UavSpec {

@@ -3,12 +3,16 @@
 //! decision, action, fuel burn, deactivation, reward and stage flags, visited set).
 
 use super::features::{self, LAND, MOVE_TO_DEPOT, MOVE_TO_UNVISITED, NOP, REFUEL, TAKE_OFF, TRANSMIT};
+use super::cells::CellFacts;
 use super::grid::{Bitmap, CellMap, step_toward};
 use super::scan::find_unvisited;
 use super::{TaskKind, Uav, UavStart};
 use crate::domains::Chooser;
 use crate::ids::{ActionId, AgentId, StateId, SubtaskId};
 use crate::rng::Rng;
+
+#[cfg(test)]
+mod plain;
 
 /// Refuel stage flags (REFERENCE-SIM §6.1), sticky within an episode.
 pub(crate) mod stage {
@@ -26,6 +30,8 @@ pub struct UavState {
     pub z: i32,
     pub fuel: f64,
     pub max_fuel: f64,
+    /// [`above_90_from`] of `max_fuel`.
+    pub(crate) above_90_from: f64,
     pub(crate) refuel_rate: f64,
     pub(crate) depletion: f64,
     /// [`UavStart::tag`].
@@ -50,6 +56,7 @@ impl UavState {
             z: start.z,
             fuel: start.fuel,
             max_fuel: start.max_fuel,
+            above_90_from: start.above_90_from,
             refuel_rate: start.refuel_rate,
             depletion: start.depletion,
             tag: start.tag,
@@ -172,54 +179,56 @@ impl UavWorld {
 impl Uav {
     /// Fuel is low unless some depot is reachable with a margin of five steps (REFERENCE-SIM §3).
     pub fn fuel_low(&self, u: &UavState) -> bool {
-        // Division is slow in the step loop and depletion is almost always 1.
-        let margin = if u.depletion == 1.0 { u.fuel } else { u.fuel / u.depletion } - 5.0;
-        let nearest = self.min_depot_d2(u.x, u.y) + f64::from(u.z * u.z);
-        !(margin >= 0.0 && margin * margin > nearest)
+        fuel_low(u, self.cells.get(u.x, u.y).map_or(f64::INFINITY, |c| c.depot_d2))
     }
 
     pub(crate) fn at_depot(&self, x: i32, y: i32) -> bool {
-        self.is_depot.get(self.cell(x, y)).copied().unwrap_or(false)
-    }
-
-    fn cell(&self, x: i32, y: i32) -> usize {
-        y as usize * self.spec.width + x as usize
-    }
-
-    fn min_depot_d2(&self, x: i32, y: i32) -> f64 {
-        self.min_d2.get(self.cell(x, y)).copied().unwrap_or(f64::INFINITY)
+        self.cells.get(x, y).is_some_and(|c| c.is_depot)
     }
 
     /// One UAV's part of a time step (UAVs step in order within a time step). Returns whether it
     /// made a decision.
+    #[inline(always)]
     pub fn step_uav<C: Chooser>(&self, w: &mut UavWorld, k: usize, chooser: &mut C, rng: &mut Rng) -> bool {
-        let u = &w.uavs[k];
+        let team = w.uavs.len() > 1;
+        let (Some(u), Some(buffer), Some(map)) = (w.uavs.get_mut(k), w.buffers.get_mut(k), w.team_maps.get_mut(k))
+        else {
+            return false;
+        };
         if !u.active {
             // The reference still appends an inactive UAV's cell to its buffer and maps, but
             // nothing reads them again: it cannot transmit, and its cell is already visited.
             return false;
         }
         let (x, y) = (u.x, u.y);
+        let here = self.cells.get(x, y).copied();
         // Position, fuel and grounding do not change before the decision, so these flags are
         // both the pre-step flags and the state's features.
         let pre = PreStep {
-            at_depot: self.at_depot(x, y),
-            low: self.fuel_low(u),
-            above_90: u.fuel / u.max_fuel > 0.9,
+            at_depot: here.is_some_and(|c| c.is_depot),
+            low: fuel_low(u, here.map_or(f64::INFINITY, |c| c.depot_d2)),
+            above_90: above_90(u),
             grounded: u.grounded,
-            buffer_5: w.buffers[k].len() >= 5,
-            team: w.uavs.len() > 1,
+            buffer_5: buffer.len() >= 5,
+            team,
         };
-        w.team_maps[k].insert(x as usize, y as usize);
-        w.buffers[k].push((x as u16, y as u16));
-        if w.uavs[k].destination == Some((x, y)) {
-            w.uavs[k].destination = None;
+        map.insert(x as usize, y as usize);
+        buffer.push((x as u16, y as u16));
+        if u.destination == Some((x, y)) {
+            u.destination = None;
         }
-        let state = features::state_id(pre.low, pre.grounded, pre.at_depot, pre.above_90, w.buffers[k].len());
+        let state = features::state_id(pre.low, pre.grounded, pre.at_depot, pre.above_90, buffer.len());
         let action = chooser.choose(AgentId(k as u8), state, rng);
-        self.execute(w, k, action, rng);
-        let u = &mut w.uavs[k];
-        if !(u.grounded && self.at_depot(u.x, u.y)) {
+        if action == TRANSMIT {
+            transmit(w, k);
+        } else {
+            self.act(u, map, action, here, pre.at_depot, rng);
+        }
+        let Some(u) = w.uavs.get_mut(k) else { return true };
+        // A grounded UAV did not move this step (every move needs it airborne, and landing does
+        // not move it), so it stands where the pre-step flags were read.
+        debug_assert!(!u.grounded || ((u.x, u.y) == (x, y) && self.at_depot(x, y) == pre.at_depot));
+        if !(u.grounded && pre.at_depot) {
             u.fuel -= u.depletion;
         }
         if u.fuel <= 0.0 {
@@ -240,60 +249,108 @@ impl Uav {
         true
     }
 
-    fn execute(&self, w: &mut UavWorld, k: usize, action: ActionId, rng: &mut Rng) {
-        let (width, height) = (self.spec.width as i32, self.spec.height as i32);
+    /// Every action but `transmit`, on the UAV alone: `here` is its cell's facts and `on_depot`
+    /// whether that cell holds a depot (the UAV has not moved since they were read).
+    #[inline(always)]
+    fn act(
+        &self,
+        u: &mut UavState,
+        map: &CellMap,
+        action: ActionId,
+        here: Option<CellFacts>,
+        on_depot: bool,
+        rng: &mut Rng,
+    ) {
         match action {
-            MOVE_TO_UNVISITED => {
-                let u = &w.uavs[k];
-                let target = u
-                    .destination
-                    .or_else(|| find_unvisited(&w.team_maps[k], self.spec.scan, (u.x, u.y), (width, height), rng));
-                let u = &mut w.uavs[k];
-                match target {
-                    Some(t) => {
-                        u.destination = Some(t);
-                        if !u.grounded {
-                            (u.x, u.y) = step_toward(u.x, u.y, t.0, t.1);
-                        }
-                    }
-                    None if !u.grounded => (u.x, u.y) = random_move(u.x, u.y, width, height, rng),
-                    None => {}
-                }
-            }
-            TAKE_OFF => w.uavs[k].grounded = false,
-            LAND => w.uavs[k].grounded = true,
-            NOP => w.uavs[k].destination = None,
+            MOVE_TO_UNVISITED => self.move_to_unvisited(u, map, rng),
+            TAKE_OFF => u.grounded = false,
+            LAND => u.grounded = true,
+            NOP => u.destination = None,
             MOVE_TO_DEPOT => {
-                let u = &mut w.uavs[k];
                 if !u.grounded
-                    && let Some(&(dx, dy)) =
-                        self.nearest.get(self.cell(u.x, u.y)).and_then(|&i| self.spec.depots.get(i))
+                    && let Some((dx, dy)) = here.and_then(|c| c.nearest)
                 {
                     (u.x, u.y) = step_toward(u.x, u.y, dx, dy);
                 }
             }
-            REFUEL => {
-                let on_depot = self.at_depot(w.uavs[k].x, w.uavs[k].y);
-                let u = &mut w.uavs[k];
-                if u.grounded && on_depot {
-                    u.fuel = (u.fuel + u.refuel_rate).min(u.max_fuel);
-                }
-            }
-            TRANSMIT => {
-                let buffer = std::mem::take(&mut w.buffers[k]);
-                let tag = w.uavs[k].tag;
-                let other = |j: usize| j != k && (tag.is_none() || w.uavs[j].tag != tag);
-                for j in (0..w.uavs.len()).filter(|&j| other(j) && w.uavs[j].active) {
-                    for &(cx, cy) in &buffer {
-                        w.team_maps[j].insert(usize::from(cx), usize::from(cy));
-                    }
-                }
-                // Keep the allocation for the next buffer.
-                w.buffers[k] = buffer;
-                w.buffers[k].clear();
-            }
+            REFUEL if u.grounded && on_depot => u.fuel = (u.fuel + u.refuel_rate).min(u.max_fuel),
             _ => {}
         }
+    }
+
+    fn move_to_unvisited(&self, u: &mut UavState, map: &CellMap, rng: &mut Rng) {
+        let (width, height) = (self.spec.width as i32, self.spec.height as i32);
+        let target = u.destination.or_else(|| find_unvisited(map, self.spec.scan, (u.x, u.y), (width, height), rng));
+        match target {
+            Some(t) => {
+                u.destination = Some(t);
+                if !u.grounded {
+                    (u.x, u.y) = step_toward(u.x, u.y, t.0, t.1);
+                }
+            }
+            None if !u.grounded => (u.x, u.y) = random_move(u.x, u.y, width, height, rng),
+            None => {}
+        }
+    }
+}
+
+/// [`Uav::fuel_low`] of a UAV whose cell's nearest depot is `depot_d2` away (squared, in the plane).
+#[inline(always)]
+fn fuel_low(u: &UavState, depot_d2: f64) -> bool {
+    // Division is slow in the step loop and depletion is almost always 1.
+    let margin = if u.depletion == 1.0 { u.fuel } else { u.fuel / u.depletion } - 5.0;
+    let nearest = depot_d2 + f64::from(u.z * u.z);
+    !(margin >= 0.0 && margin * margin > nearest)
+}
+
+/// Whether the UAV's fuel is above 90 % of its maximum: `fuel / max_fuel > 0.9`, read as a
+/// comparison with the least fuel for which it holds ([`above_90_from`]): the division sat on
+/// the path from the UAV's fuel to its decision.
+#[inline(always)]
+fn above_90(u: &UavState) -> bool {
+    if u.above_90_from.is_nan() { u.fuel / u.max_fuel > 0.9 } else { u.fuel >= u.above_90_from }
+}
+
+/// The least fuel whose share of `max_fuel` is above 0.9, so that `fuel / max_fuel > 0.9` holds
+/// exactly when `fuel >= above_90_from(max_fuel)`, for every fuel: for a positive divisor the
+/// rounded quotient never decreases as the fuel grows, so the fuels it holds for are those from
+/// one value on, found by bisection over the ordered bits of the positive numbers (NaN fuel
+/// fails both tests). NaN when `max_fuel` is not a positive finite number: then the step
+/// divides.
+pub(crate) fn above_90_from(max_fuel: f64) -> f64 {
+    if !(max_fuel.is_finite() && max_fuel > 0.0) {
+        return f64::NAN;
+    }
+    let holds = |bits: u64| f64::from_bits(bits) / max_fuel > 0.9;
+    // holds(lo) is false (0 / m = 0) and holds(hi) true (∞ / m = ∞) throughout.
+    let (mut lo, mut hi) = (0f64.to_bits(), f64::INFINITY.to_bits());
+    while hi - lo > 1 {
+        let mid = lo + (hi - lo) / 2;
+        if holds(mid) {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    f64::from_bits(hi)
+}
+
+/// `transmitCoordinateBuffer`: UAV `k`'s buffered cells go into the map of every other active UAV
+/// it is distinct from, and the buffer empties.
+fn transmit(w: &mut UavWorld, k: usize) {
+    let Some(buffer) = w.buffers.get_mut(k).map(std::mem::take) else { return };
+    let tag = w.uavs.get(k).and_then(|u| u.tag);
+    // Which UAVs receive is not predictable: the tests are combined without branches.
+    let receives = |j: usize| (j != k) & (tag.is_none() | (w.uavs[j].tag != tag)) & w.uavs[j].active;
+    for j in (0..w.uavs.len()).filter(|&j| receives(j)) {
+        for &(cx, cy) in &buffer {
+            w.team_maps[j].insert(usize::from(cx), usize::from(cy));
+        }
+    }
+    // Keep the allocation for the next buffer.
+    if let Some(slot) = w.buffers.get_mut(k) {
+        *slot = buffer;
+        slot.clear();
     }
 }
 

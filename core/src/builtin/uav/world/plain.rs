@@ -1,0 +1,257 @@
+//! The step rules in their plain form, depot by depot and feature by feature, as they read
+//! before the per-cell table, the looked-up state id and the threshold tests: the property tests
+//! below hold the fast step to them over random worlds.
+
+use super::super::features::{LAND, MOVE_TO_DEPOT, MOVE_TO_UNVISITED, NOP, REFUEL, TAKE_OFF, TRANSMIT};
+use super::super::grid::step_toward;
+use super::super::scan::find_unvisited;
+use super::{PreStep, UavState, UavWorld, next_stages, random_move, reward};
+use crate::builtin::uav::Uav;
+use crate::domains::Chooser;
+use crate::ids::{ActionId, AgentId, StateId};
+use crate::rng::Rng;
+
+fn at_depot(d: &Uav, x: i32, y: i32) -> bool {
+    d.spec.depots.contains(&(x, y))
+}
+
+/// The nearest depot (first on ties) and its squared distance in the plane.
+fn nearest_depot(d: &Uav, x: i32, y: i32) -> Option<((i32, i32), f64)> {
+    let mut best: Option<((i32, i32), f64)> = None;
+    for &(dx, dy) in &d.spec.depots {
+        let d2 = f64::from((dx - x).pow(2) + (dy - y).pow(2));
+        if best.is_none_or(|(_, b)| d2 < b) {
+            best = Some(((dx, dy), d2));
+        }
+    }
+    best
+}
+
+fn fuel_low(d: &Uav, u: &UavState) -> bool {
+    let margin = u.fuel / u.depletion - 5.0;
+    let nearest = nearest_depot(d, u.x, u.y).map_or(f64::INFINITY, |(_, d2)| d2) + f64::from(u.z * u.z);
+    !(margin >= 0.0 && margin * margin > nearest)
+}
+
+fn state_id(fuel_low: bool, grounded: bool, at_depot: bool, above_90: bool, buffer: usize) -> StateId {
+    let mut id = u16::from(fuel_low) | u16::from(grounded) << 1 | u16::from(at_depot) << 2 | u16::from(above_90) << 3;
+    for (bit, threshold) in [(4, 1), (5, 5), (6, 10), (7, 20)] {
+        if buffer >= threshold {
+            id |= 1 << bit;
+        }
+    }
+    StateId(id)
+}
+
+/// One time step of every UAV.
+pub(super) fn step<C: Chooser>(d: &Uav, w: &mut UavWorld, chooser: &mut C, rng: &mut Rng) {
+    if w.t >= w.time_steps {
+        return;
+    }
+    for k in 0..w.uavs.len() {
+        step_uav(d, w, k, chooser, rng);
+    }
+    w.t += 1;
+}
+
+fn step_uav<C: Chooser>(d: &Uav, w: &mut UavWorld, k: usize, chooser: &mut C, rng: &mut Rng) {
+    let u = &w.uavs[k];
+    if !u.active {
+        return;
+    }
+    let (x, y) = (u.x, u.y);
+    let pre = PreStep {
+        at_depot: at_depot(d, x, y),
+        low: fuel_low(d, u),
+        above_90: u.fuel / u.max_fuel > 0.9,
+        grounded: u.grounded,
+        buffer_5: w.buffers[k].len() >= 5,
+        team: w.uavs.len() > 1,
+    };
+    w.team_maps[k].insert(x as usize, y as usize);
+    w.buffers[k].push((x as u16, y as u16));
+    if w.uavs[k].destination == Some((x, y)) {
+        w.uavs[k].destination = None;
+    }
+    let state = state_id(pre.low, pre.grounded, pre.at_depot, pre.above_90, w.buffers[k].len());
+    let action = chooser.choose(AgentId(k as u8), state, rng);
+    execute(d, w, k, action, rng);
+    let u = &mut w.uavs[k];
+    if !(u.grounded && at_depot(d, u.x, u.y)) {
+        u.fuel -= u.depletion;
+    }
+    if u.fuel <= 0.0 {
+        u.active = false;
+    }
+    u.last_state = Some(state);
+    u.last_action = Some(action);
+    if u.active {
+        let reward = reward(w.kind, pre, action);
+        u.last_reward = Some(reward);
+        u.stages = next_stages(u.stages, pre, action);
+        chooser.reward(AgentId(k as u8), reward);
+    } else {
+        u.last_reward = None;
+    }
+    let (nx, ny) = (u.x as usize, u.y as usize);
+    if !w.visited.contains(nx, ny) {
+        w.visited.insert(nx, ny);
+        w.visited_count += 1;
+    }
+}
+
+fn execute(d: &Uav, w: &mut UavWorld, k: usize, action: ActionId, rng: &mut Rng) {
+    let (width, height) = (d.spec.width as i32, d.spec.height as i32);
+    match action {
+        MOVE_TO_UNVISITED => {
+            let u = &w.uavs[k];
+            let target =
+                u.destination.or_else(|| find_unvisited(&w.team_maps[k], d.spec.scan, (u.x, u.y), (width, height), rng));
+            let u = &mut w.uavs[k];
+            match target {
+                Some(t) => {
+                    u.destination = Some(t);
+                    if !u.grounded {
+                        (u.x, u.y) = step_toward(u.x, u.y, t.0, t.1);
+                    }
+                }
+                None if !u.grounded => (u.x, u.y) = random_move(u.x, u.y, width, height, rng),
+                None => {}
+            }
+        }
+        TAKE_OFF => w.uavs[k].grounded = false,
+        LAND => w.uavs[k].grounded = true,
+        NOP => w.uavs[k].destination = None,
+        MOVE_TO_DEPOT => {
+            let u = &mut w.uavs[k];
+            if !u.grounded
+                && let Some(((dx, dy), _)) = nearest_depot(d, u.x, u.y)
+            {
+                (u.x, u.y) = step_toward(u.x, u.y, dx, dy);
+            }
+        }
+        REFUEL => {
+            let on_depot = at_depot(d, w.uavs[k].x, w.uavs[k].y);
+            let u = &mut w.uavs[k];
+            if u.grounded && on_depot {
+                u.fuel = (u.fuel + u.refuel_rate).min(u.max_fuel);
+            }
+        }
+        TRANSMIT => {
+            let buffer = std::mem::take(&mut w.buffers[k]);
+            let tag = w.uavs[k].tag;
+            for j in 0..w.uavs.len() {
+                let distinct = tag.is_none() || w.uavs[j].tag != tag;
+                if j != k && distinct && w.uavs[j].active {
+                    for &(cx, cy) in &buffer {
+                        w.team_maps[j].insert(usize::from(cx), usize::from(cy));
+                    }
+                }
+            }
+        }
+        _ => {}
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::above_90_from;
+    use super::*;
+    use crate::builtin::uav::{ScanRule, TaskKind, TaskSpec, UavSpec, UavStart};
+    use crate::domains::Domain;
+    use crate::ids::SubtaskId;
+    use proptest::prelude::{prop_assert, prop_assert_eq, proptest};
+
+    /// Chooses from its own stream (so both steps see the same actions) and logs what it is told.
+    struct Logging {
+        rng: Rng,
+        log: Vec<(u8, u16, u8)>,
+        rewards: Vec<(u8, u64)>,
+    }
+
+    impl Chooser for Logging {
+        fn choose(&mut self, agent: AgentId, state: StateId, _rng: &mut Rng) -> ActionId {
+            let action = ActionId(self.rng.below(7) as u8);
+            self.log.push((agent.0, state.0, action.0));
+            action
+        }
+
+        fn reward(&mut self, agent: AgentId, reward: f64) {
+            self.rewards.push((agent.0, reward.to_bits()));
+        }
+    }
+
+    /// A random world: its size, depots and UAVs drawn from `seed`, fuels near the 90 % and low
+    /// thresholds as often as anywhere.
+    fn world_of(seed: u64, kind: TaskKind, time_steps: usize) -> Uav {
+        let mut r = Rng::from_seed(seed);
+        let (width, height) = (1 + r.below(20) as usize, 1 + r.below(20) as usize);
+        let cell = |r: &mut Rng| (r.below(width as u32) as i32, r.below(height as u32) as i32);
+        let depots = (0..r.below(5)).map(|_| cell(&mut r)).collect();
+        let uavs = (0..1 + r.below(4))
+            .map(|_| {
+                let (x, y) = cell(&mut r);
+                let max_fuel = [100.0, 1.0, 37.3, 0.1, 7.0, 1e-3][r.index(6)];
+                let share = [0.9, 1.0, 0.2, 0.05, 0.91, 0.89, r.unit()][r.index(7)];
+                UavStart {
+                    x,
+                    y,
+                    z: r.below(5) as i32 - 2,
+                    fuel: max_fuel * share,
+                    grounded: r.below(2) == 0,
+                    max_fuel,
+                    above_90_from: above_90_from(max_fuel),
+                    refuel_rate: [10.0, 0.1, 3.3, max_fuel * 0.01][r.index(4)],
+                    depletion: [1.0, 0.5, 2.0, max_fuel * 0.013][r.index(4)],
+                    tag: [None, Some('A'), Some('B')][r.index(3)],
+                }
+            })
+            .collect();
+        let scan = if r.below(2) == 0 { ScanRule::Reference } else { ScanRule::Ring };
+        Uav::new(UavSpec { width, height, depots, tasks: vec![TaskSpec { kind, time_steps, uavs }], scan })
+    }
+
+    proptest! {
+        #[test]
+        fn the_fast_step_is_the_plain_rules_step(seed: u64, kind in 0usize..3, steps in 1usize..150) {
+            let kind = TaskKind::ALL[kind];
+            let d = world_of(seed, kind, steps);
+            let (mut fast, mut plain) = (d.new_world(), d.new_world());
+            let mut rngs = (Rng::from_seed(seed ^ 1), Rng::from_seed(seed ^ 1));
+            d.reset(&mut fast, SubtaskId(0), &mut rngs.0);
+            d.reset(&mut plain, SubtaskId(0), &mut rngs.1);
+            let chooser = || Logging { rng: Rng::from_seed(seed ^ 2), log: Vec::new(), rewards: Vec::new() };
+            let (mut a, mut b) = (chooser(), chooser());
+            for _ in 0..steps {
+                d.step(&mut fast, &mut a, &mut rngs.0);
+                step(&d, &mut plain, &mut b, &mut rngs.1);
+                prop_assert_eq!(&fast, &plain);
+            }
+            prop_assert_eq!(&a.log, &b.log);
+            prop_assert_eq!(&a.rewards, &b.rewards);
+            prop_assert_eq!(&rngs.0, &rngs.1);
+        }
+
+        #[test]
+        fn the_90_percent_threshold_is_the_division(
+            max_bits in 1u64..0x7FF0_0000_0000_0000, simple in 0usize..8, offset in -4i64..5, share: f64,
+        ) {
+            // Any positive finite maximum, and everyday ones.
+            let max_fuel = [f64::from_bits(max_bits), 100.0, 1.0, 37.3, 0.1, 7.0, 1e-300, 1e300][simple];
+            let from = above_90_from(max_fuel);
+            prop_assert!(from > 0.0);
+            // Fuels next to the threshold, bit by bit, and anywhere between 0 and twice the maximum.
+            let near = f64::from_bits((from.to_bits() as i64 + offset) as u64);
+            for fuel in [near, max_fuel * 0.9, max_fuel * share.abs().fract() * 2.0, max_fuel, 0.0, f64::INFINITY, f64::NAN, -1.0] {
+                prop_assert_eq!(fuel >= from, fuel / max_fuel > 0.9, "fuel {} of {}", fuel, max_fuel);
+            }
+        }
+    }
+
+    #[test]
+    fn a_maximum_that_is_no_positive_number_has_no_threshold() {
+        for max_fuel in [0.0, -0.0, -1.0, f64::INFINITY, f64::NAN] {
+            assert!(above_90_from(max_fuel).is_nan());
+        }
+    }
+}

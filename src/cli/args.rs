@@ -386,12 +386,26 @@ pub enum Command {
     },
     /// Measure the engine's speed (agent-steps per second, single thread).
     Bench {
-        /// Episodes per layer of uav-paper for each measured condition.
-        #[arg(long, default_value_t = 300, value_parser = clap::value_parser!(u64).range(1..=1_000_000))]
-        episodes: u64,
-        /// Run whole uav-paper runs (10,000 episodes a layer) instead.
+        /// Episodes per layer of uav-paper for each measured condition (300 when absent); with
+        /// SCENARIO arguments it replaces their budgets too, even under --full.
+        #[arg(long, value_parser = clap::value_parser!(u64).range(1..=1_000_000))]
+        episodes: Option<u64>,
+        /// Run whole uav-paper runs (10,000 episodes a layer) instead; SCENARIO arguments then
+        /// keep their own budgets unless --episodes is given.
         #[arg(long)]
         full: bool,
+        /// Scenarios to measure after uav-paper's conditions (built-in names or scenario JSON
+        /// files, such as `cll scenarios import` writes), each with its own learner and memory,
+        /// as `cll batch` runs them: the original configs' workload is `cll bench --full
+        /// EA_4UAV_LL.json QL_4UAV_LL.json --episodes 300 --runs 4`.
+        #[arg(value_name = "SCENARIO", conflicts_with = "ui")]
+        scenarios: Vec<String>,
+        /// With SCENARIO arguments: runs of each, with the seeds `cll batch --runs N` gives them.
+        #[arg(long, default_value_t = 1, requires = "scenarios", value_parser = clap::value_parser!(u64).range(1..=10_000))]
+        runs: u64,
+        /// With SCENARIO arguments: replace their profile.
+        #[arg(long, value_parser = named::<Profile>(), requires = "scenarios")]
+        profile: Option<Profile>,
         /// Measure the interactive lab instead: a full frame at 160×48, and the wait of a key
         /// for its frame while training at full speed.
         #[arg(long, conflicts_with = "full")]

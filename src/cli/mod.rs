@@ -207,7 +207,10 @@ pub fn run(cli: Cli, registry: &Registry, out: &mut impl Write) -> Result<()> {
             crate::replay::replay_file(registry, Path::new(&script), &options, out)
         }
         Some(Command::Bench { ui: true, .. }) => crate::ui::bench::bench_command(out),
-        Some(Command::Bench { episodes, full, .. }) => crate::experiment::bench::bench_command(episodes, full, out),
+        Some(Command::Bench { episodes, full, scenarios, runs, profile, .. }) => {
+            let workload = crate::experiment::bench::ScenarioWorkload { sources: scenarios, runs, profile };
+            crate::experiment::bench::bench_command(episodes, full, &workload, out)
+        }
         Some(Command::Check { what }) => run_check(what, out),
         Some(Command::Completions { shell }) => {
             let names = generated::Names {

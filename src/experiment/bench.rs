@@ -1,6 +1,8 @@
 //! `cll bench`: throughput of the engine in agent-steps per second, single thread, for each
 //! learner and profile on the UAV world, next to a baseline workload measured in the same
-//! command (so that a slow or busy machine shows up as a low baseline, not as a regression).
+//! command (so that a slow or busy machine shows up as a low baseline, not as a regression);
+//! then, if named, whole scenarios (the reference simulator's imported configs, for instance)
+//! as a batch would run them.
 
 use crate::named::Named;
 use std::time::Instant;
@@ -39,8 +41,51 @@ fn generator_baseline() -> (u64, f64) {
     (draws, start.elapsed().as_secs_f64())
 }
 
-/// The workloads: `episodes` per layer of `uav-paper` (CLL), or whole runs with `full`.
-pub(crate) fn bench(episodes: u64, full: bool) -> Result<Vec<BenchRow>> {
+/// Scenarios measured after the built-in conditions, each as its batch would run them.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub(crate) struct ScenarioWorkload {
+    /// Built-in names or scenario files.
+    pub(crate) sources: Vec<String>,
+    /// Runs of each, with the seeds `cll batch` gives them.
+    pub(crate) runs: u64,
+    /// Replaces each scenario's profile.
+    pub(crate) profile: Option<Profile>,
+}
+
+/// `runs` runs of `source` (seeds as a batch's) with every layer's budget replaced by
+/// `episodes` when given: its row's name, agent-steps and seconds.
+fn timed_scenario(
+    source: &str,
+    episodes: Option<u64>,
+    runs: u64,
+    profile: Option<Profile>,
+) -> Result<(String, u64, f64)> {
+    let overrides = Overrides::default().profile(profile).episodes(episodes);
+    let scenario = crate::scenario::Registry::builtin().open(source, &overrides)?;
+    let s = scenario.scenario();
+    let budget = match episodes {
+        Some(n) => format!("{n} episodes a layer"),
+        None => "its budgets".to_string(),
+    };
+    let name =
+        format!("{}: {} {} {} ({budget}, {runs} runs)", s.name, s.learner.name(), s.profile.name(), s.memory.name());
+    let (mut steps, mut seconds) = (0, 0.0);
+    for run in 0..runs {
+        let mut lab = Lab::new(scenario.clone().with_seed(crate::rng::run_seed(scenario.seed, run)))?;
+        let start = Instant::now();
+        lab.run_to_end();
+        seconds += start.elapsed().as_secs_f64();
+        steps += lab.counters().agent_steps;
+    }
+    Ok((name, steps, seconds))
+}
+
+/// The workloads: `episodes` per layer of `uav-paper` (CLL), or whole runs with `full`; then
+/// `scenarios`, under `episodes` a layer when it is given or `full` is not (300 by default),
+/// else under their own budgets.
+pub(crate) fn bench(episodes: Option<u64>, full: bool, scenarios: &ScenarioWorkload) -> Result<Vec<BenchRow>> {
+    let scenario_budget = if full { episodes } else { Some(episodes.unwrap_or(DEFAULT_EPISODES)) };
+    let episodes = episodes.unwrap_or(DEFAULT_EPISODES);
     let budget = if full { None } else { Some(episodes) };
     let condition = |learner, profile| {
         Overrides::default().learner(learner).memory(MemoryKind::Cll).profile(profile).episodes(budget).seed(1)
@@ -57,6 +102,9 @@ pub(crate) fn bench(episodes: u64, full: bool) -> Result<Vec<BenchRow>> {
     {
         let (steps, secs) = timed("uav-paper", &condition(learner, profile))?;
         rows.push((format!("{} {} ({size})", learner.name(), profile.name()), steps, secs));
+    }
+    for source in &scenarios.sources {
+        rows.push(timed_scenario(source, scenario_budget, scenarios.runs, scenarios.profile)?);
     }
     Ok(rows
         .into_iter()
@@ -95,7 +143,15 @@ pub(crate) fn to_text(rows: &[BenchRow]) -> String {
     out
 }
 
+/// Episodes a layer when `--episodes` is not given (and `--full` is not, for the scenarios).
+pub(crate) const DEFAULT_EPISODES: u64 = 300;
+
 /// `cll bench`: the measured conditions' speeds written to `out`.
-pub(crate) fn bench_command(episodes: u64, full: bool, out: &mut dyn std::io::Write) -> Result<()> {
-    crate::fsio::write_out(out, &to_text(&bench(episodes, full)?))
+pub(crate) fn bench_command(
+    episodes: Option<u64>,
+    full: bool,
+    scenarios: &ScenarioWorkload,
+    out: &mut dyn std::io::Write,
+) -> Result<()> {
+    crate::fsio::write_out(out, &to_text(&bench(episodes, full, scenarios)?))
 }

@@ -351,3 +351,39 @@ mod outside {
         record["seed"].to_string()
     }
 }
+
+/// `cll bench` with scenarios: the built-in conditions' lines as ever, then one line per named
+/// scenario (an imported original config here) at the budget and runs asked for.
+#[test]
+fn bench_measures_named_scenarios_after_the_built_in_conditions() {
+    let dir = std::env::temp_dir().join(format!("cll-bench-scenarios-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let xml = dir.join("EA_4UAV_LL.xml");
+    std::fs::write(&xml, crate::support::original_configs::config_xml("EA_4UAV_LL")).unwrap();
+    let json = dir.join("EA_4UAV_LL.json");
+    std::fs::write(&json, cll(&["scenarios", "import", xml.to_str().unwrap()])).unwrap();
+    let args = ["bench", "--episodes", "2", json.to_str().unwrap(), "lotz-8", "--runs", "2", "--profile", "paper"];
+    let out = cll(&args);
+    std::fs::remove_dir_all(&dir).unwrap();
+    let names: Vec<&str> = out.lines().map(|l| l.split("  ").next().unwrap_or("")).collect();
+    assert_eq!(
+        names[..7],
+        [
+            "workload",
+            "baseline: 20M generator draws",
+            "ea paper (uav-paper, 2 episodes a layer)",
+            "q paper (uav-paper, 2 episodes a layer)",
+            "q compat-2014 (uav-paper, 2 episodes a layer)",
+            "EA_4UAV_LL: ea paper ll (2 episodes a layer, 2 runs)",
+            "lotz-8: ea paper ll (2 episodes a layer, 2 runs)",
+        ],
+        "{out}"
+    );
+    for line in &out.lines().collect::<Vec<_>>()[5..7] {
+        let steps: u64 = line.split_whitespace().rev().nth(3).unwrap().parse().unwrap();
+        assert!(steps > 0, "{line}");
+    }
+    // Scenario options need scenarios.
+    let alone = Command::new(env!("CARGO_BIN_EXE_cll")).args(["bench", "--runs", "2"]).output().unwrap();
+    assert_eq!(alone.status.code(), Some(2), "{}", String::from_utf8_lossy(&alone.stderr));
+}

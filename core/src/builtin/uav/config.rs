@@ -113,7 +113,7 @@ impl UavConfig {
                         fuel: u.fuel,
                         grounded: u.grounded,
                         max_fuel: u.max_fuel,
-                        above_90_from: super::world::above_90_from(u.max_fuel),
+                        above_90_from: super::features::above_90_from(u.max_fuel),
                         refuel_rate: u.refuel_rate,
                         depletion: u.depletion,
                         tag: identity.tag(u.id.as_deref()),

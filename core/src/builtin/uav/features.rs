@@ -68,6 +68,30 @@ const BUFFER_BITS: [u16; 21] = {
     bits
 };
 
+/// The least fuel whose share of `max_fuel` is above 0.9, so that `fuel / max_fuel > 0.9` holds
+/// exactly when `fuel >= above_90_from(max_fuel)`, for every fuel: for a positive divisor the
+/// rounded quotient never decreases as the fuel grows, so the fuels it holds for are those from
+/// one value on, found by bisection over the ordered bits of the positive numbers (NaN fuel
+/// fails both tests). NaN when `max_fuel` is not a positive finite number: then the step
+/// divides.
+pub(crate) fn above_90_from(max_fuel: f64) -> f64 {
+    if !(max_fuel.is_finite() && max_fuel > 0.0) {
+        return f64::NAN;
+    }
+    let holds = |bits: u64| f64::from_bits(bits) / max_fuel > 0.9;
+    // holds(lo) is false (0 / m = 0) and holds(hi) true (∞ / m = ∞) throughout.
+    let (mut lo, mut hi) = (0f64.to_bits(), f64::INFINITY.to_bits());
+    while hi - lo > 1 {
+        let mid = lo + (hi - lo) / 2;
+        if holds(mid) {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    f64::from_bits(hi)
+}
+
 /// A state id in words: `airborne` or `grounded`, the fuel and depot features that hold, and
 /// the largest buffer threshold reached (the thresholds are nested; `buf≥1` always holds at a
 /// decision, so it is left out).
@@ -88,6 +112,32 @@ pub(crate) fn action_by_name(name: &str) -> Option<ActionId> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use proptest::prelude::{prop_assert, prop_assert_eq, proptest};
+
+    proptest! {
+        #[test]
+        fn the_90_percent_threshold_is_the_division(
+            max_bits in 1u64..0x7FF0_0000_0000_0000, simple in 0usize..8, offset in -4i64..5, share: f64,
+        ) {
+            // Any positive finite maximum, and everyday ones.
+            let max_fuel = [f64::from_bits(max_bits), 100.0, 1.0, 37.3, 0.1, 7.0, 1e-300, 1e300][simple];
+            let from = above_90_from(max_fuel);
+            prop_assert!(from > 0.0);
+            // Fuels next to the threshold, bit by bit, and anywhere between 0 and twice the maximum.
+            let near = f64::from_bits((from.to_bits() as i64 + offset) as u64);
+            for fuel in [near, max_fuel * 0.9, max_fuel * share.abs().fract() * 2.0, max_fuel, 0.0, f64::INFINITY, f64::NAN, -1.0] {
+                prop_assert_eq!(fuel >= from, fuel / max_fuel > 0.9, "fuel {} of {}", fuel, max_fuel);
+            }
+        }
+    }
+
+    #[test]
+    fn a_maximum_that_is_no_positive_number_has_no_threshold() {
+        for max_fuel in [0.0, -0.0, -1.0, f64::INFINITY, f64::NAN] {
+            assert!(above_90_from(max_fuel).is_nan());
+        }
+    }
+
 
     #[test]
     fn initial_states_of_the_reference() {

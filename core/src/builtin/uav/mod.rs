@@ -73,7 +73,7 @@ pub struct UavStart {
     pub(crate) fuel: f64,
     pub(crate) grounded: bool,
     pub(crate) max_fuel: f64,
-    /// Derived from `max_fuel` ([`world::above_90_from`]), once per spec.
+    /// Derived from `max_fuel` ([`features::above_90_from`]), once per spec.
     pub(crate) above_90_from: f64,
     pub(crate) refuel_rate: f64,
     pub(crate) depletion: f64,

@@ -30,7 +30,7 @@ pub struct UavState {
     pub z: i32,
     pub fuel: f64,
     pub max_fuel: f64,
-    /// [`above_90_from`] of `max_fuel`.
+    /// [`features::above_90_from`] of `max_fuel`.
     pub(crate) above_90_from: f64,
     pub(crate) refuel_rate: f64,
     pub(crate) depletion: f64,
@@ -304,35 +304,11 @@ fn fuel_low(u: &UavState, depot_d2: f64) -> bool {
 }
 
 /// Whether the UAV's fuel is above 90 % of its maximum: `fuel / max_fuel > 0.9`, read as a
-/// comparison with the least fuel for which it holds ([`above_90_from`]): the division sat on
+/// comparison with the least fuel for which it holds ([`features::above_90_from`]): the division sat on
 /// the path from the UAV's fuel to its decision.
 #[inline(always)]
 fn above_90(u: &UavState) -> bool {
     if u.above_90_from.is_nan() { u.fuel / u.max_fuel > 0.9 } else { u.fuel >= u.above_90_from }
-}
-
-/// The least fuel whose share of `max_fuel` is above 0.9, so that `fuel / max_fuel > 0.9` holds
-/// exactly when `fuel >= above_90_from(max_fuel)`, for every fuel: for a positive divisor the
-/// rounded quotient never decreases as the fuel grows, so the fuels it holds for are those from
-/// one value on, found by bisection over the ordered bits of the positive numbers (NaN fuel
-/// fails both tests). NaN when `max_fuel` is not a positive finite number: then the step
-/// divides.
-pub(crate) fn above_90_from(max_fuel: f64) -> f64 {
-    if !(max_fuel.is_finite() && max_fuel > 0.0) {
-        return f64::NAN;
-    }
-    let holds = |bits: u64| f64::from_bits(bits) / max_fuel > 0.9;
-    // holds(lo) is false (0 / m = 0) and holds(hi) true (∞ / m = ∞) throughout.
-    let (mut lo, mut hi) = (0f64.to_bits(), f64::INFINITY.to_bits());
-    while hi - lo > 1 {
-        let mid = lo + (hi - lo) / 2;
-        if holds(mid) {
-            hi = mid;
-        } else {
-            lo = mid;
-        }
-    }
-    f64::from_bits(hi)
 }
 
 /// `transmitCoordinateBuffer`: UAV `k`'s buffered cells go into the map of every other active UAV

@@ -155,12 +155,12 @@ fn execute(d: &Uav, w: &mut UavWorld, k: usize, action: ActionId, rng: &mut Rng)
 
 #[cfg(test)]
 mod tests {
-    use super::super::above_90_from;
+    use super::super::super::features::above_90_from;
     use super::*;
     use crate::builtin::uav::{ScanRule, TaskKind, TaskSpec, UavSpec, UavStart};
     use crate::domains::Domain;
     use crate::ids::SubtaskId;
-    use proptest::prelude::{prop_assert, prop_assert_eq, proptest};
+    use proptest::prelude::{prop_assert_eq, proptest};
 
     /// Chooses from its own stream (so both steps see the same actions) and logs what it is told.
     struct Logging {
@@ -230,28 +230,6 @@ mod tests {
             prop_assert_eq!(&a.log, &b.log);
             prop_assert_eq!(&a.rewards, &b.rewards);
             prop_assert_eq!(&rngs.0, &rngs.1);
-        }
-
-        #[test]
-        fn the_90_percent_threshold_is_the_division(
-            max_bits in 1u64..0x7FF0_0000_0000_0000, simple in 0usize..8, offset in -4i64..5, share: f64,
-        ) {
-            // Any positive finite maximum, and everyday ones.
-            let max_fuel = [f64::from_bits(max_bits), 100.0, 1.0, 37.3, 0.1, 7.0, 1e-300, 1e300][simple];
-            let from = above_90_from(max_fuel);
-            prop_assert!(from > 0.0);
-            // Fuels next to the threshold, bit by bit, and anywhere between 0 and twice the maximum.
-            let near = f64::from_bits((from.to_bits() as i64 + offset) as u64);
-            for fuel in [near, max_fuel * 0.9, max_fuel * share.abs().fract() * 2.0, max_fuel, 0.0, f64::INFINITY, f64::NAN, -1.0] {
-                prop_assert_eq!(fuel >= from, fuel / max_fuel > 0.9, "fuel {} of {}", fuel, max_fuel);
-            }
-        }
-    }
-
-    #[test]
-    fn a_maximum_that_is_no_positive_number_has_no_threshold() {
-        for max_fuel in [0.0, -0.0, -1.0, f64::INFINITY, f64::NAN] {
-            assert!(above_90_from(max_fuel).is_nan());
         }
     }
 }

@@ -41,14 +41,55 @@ pub const AT_DEPOT: u16 = 4;
 pub const ABOVE_90: u16 = 8;
 
 /// The state id of a UAV from its features and buffer length.
+#[inline]
 pub fn state_id(fuel_low: bool, grounded: bool, at_depot: bool, above_90: bool, buffer: usize) -> StateId {
-    let mut id = u16::from(fuel_low) | u16::from(grounded) << 1 | u16::from(at_depot) << 2 | u16::from(above_90) << 3;
-    for (bit, threshold) in [(4, 1), (5, 5), (6, 10), (7, 20)] {
-        if buffer >= threshold {
-            id |= 1 << bit;
+    let id = u16::from(fuel_low) | u16::from(grounded) << 1 | u16::from(at_depot) << 2 | u16::from(above_90) << 3;
+    StateId(id | BUFFER_BITS[buffer.min(BUFFER_BITS.len() - 1)])
+}
+
+/// The buffer thresholds: bit 4 + i of the state id holds from `BUFFER_THRESHOLDS[i]` cells on.
+const BUFFER_THRESHOLDS: [usize; 4] = [1, 5, 10, 20];
+
+/// Bits 4–7 of the state id by buffer length, up to the largest threshold (longer buffers have
+/// the last entry's): a lookup instead of four comparisons a step.
+const BUFFER_BITS: [u16; 21] = {
+    let mut bits = [0u16; 21];
+    let mut len = 0;
+    while len < bits.len() {
+        let mut i = 0;
+        while i < BUFFER_THRESHOLDS.len() {
+            if len >= BUFFER_THRESHOLDS[i] {
+                bits[len] |= 1 << (4 + i);
+            }
+            i += 1;
+        }
+        len += 1;
+    }
+    bits
+};
+
+/// The least fuel whose share of `max_fuel` is above 0.9, so that `fuel / max_fuel > 0.9` holds
+/// exactly when `fuel >= above_90_from(max_fuel)`, for every fuel: for a positive divisor the
+/// rounded quotient never decreases as the fuel grows, so the fuels it holds for are those from
+/// one value on, found by bisection over the ordered bits of the positive numbers (NaN fuel
+/// fails both tests). NaN when `max_fuel` is not a positive finite number: then the step
+/// divides.
+pub(crate) fn above_90_from(max_fuel: f64) -> f64 {
+    if !(max_fuel.is_finite() && max_fuel > 0.0) {
+        return f64::NAN;
+    }
+    let holds = |bits: u64| f64::from_bits(bits) / max_fuel > 0.9;
+    // holds(lo) is false (0 / m = 0) and holds(hi) true (∞ / m = ∞) throughout.
+    let (mut lo, mut hi) = (0f64.to_bits(), f64::INFINITY.to_bits());
+    while hi - lo > 1 {
+        let mid = lo + (hi - lo) / 2;
+        if holds(mid) {
+            hi = mid;
+        } else {
+            lo = mid;
         }
     }
-    StateId(id)
+    f64::from_bits(hi)
 }
 
 /// A state id in words: `airborne` or `grounded`, the fuel and depot features that hold, and
@@ -71,6 +112,32 @@ pub(crate) fn action_by_name(name: &str) -> Option<ActionId> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use proptest::prelude::{prop_assert, prop_assert_eq, proptest};
+
+    proptest! {
+        #[test]
+        fn the_90_percent_threshold_is_the_division(
+            max_bits in 1u64..0x7FF0_0000_0000_0000, simple in 0usize..8, offset in -4i64..5, share: f64,
+        ) {
+            // Any positive finite maximum, and everyday ones.
+            let max_fuel = [f64::from_bits(max_bits), 100.0, 1.0, 37.3, 0.1, 7.0, 1e-300, 1e300][simple];
+            let from = above_90_from(max_fuel);
+            prop_assert!(from > 0.0);
+            // Fuels next to the threshold, bit by bit, and anywhere between 0 and twice the maximum.
+            let near = f64::from_bits((from.to_bits() as i64 + offset) as u64);
+            for fuel in [near, max_fuel * 0.9, max_fuel * share.abs().fract() * 2.0, max_fuel, 0.0, f64::INFINITY, f64::NAN, -1.0] {
+                prop_assert_eq!(fuel >= from, fuel / max_fuel > 0.9, "fuel {} of {}", fuel, max_fuel);
+            }
+        }
+    }
+
+    #[test]
+    fn a_maximum_that_is_no_positive_number_has_no_threshold() {
+        for max_fuel in [0.0, -0.0, -1.0, f64::INFINITY, f64::NAN] {
+            assert!(above_90_from(max_fuel).is_nan());
+        }
+    }
+
 
     #[test]
     fn initial_states_of_the_reference() {
@@ -79,6 +146,29 @@ mod tests {
         // Take-off and survey start: grounded on a depot, full -> 30.
         assert_eq!(state_id(false, true, true, true, 1), StateId(30));
         assert_eq!(state_id(false, false, false, false, 20), StateId(16 + 32 + 64 + 128));
+    }
+
+    /// The state id as the features define it, threshold by threshold.
+    fn plain_state_id(fuel_low: bool, grounded: bool, at_depot: bool, above_90: bool, buffer: usize) -> StateId {
+        let mut id = u16::from(fuel_low) | u16::from(grounded) << 1 | u16::from(at_depot) << 2 | u16::from(above_90) << 3;
+        for (bit, threshold) in [(4, 1), (5, 5), (6, 10), (7, 20)] {
+            if buffer >= threshold {
+                id |= 1 << bit;
+            }
+        }
+        StateId(id)
+    }
+
+    #[test]
+    fn the_looked_up_state_id_is_the_thresholds_one() {
+        // Every feature combination and every buffer length up to well past the last threshold.
+        for flags in 0..16u8 {
+            let f = |b: u8| flags & (1 << b) != 0;
+            for buffer in (0..200).chain([1000, usize::MAX]) {
+                let want = plain_state_id(f(0), f(1), f(2), f(3), buffer);
+                assert_eq!(state_id(f(0), f(1), f(2), f(3), buffer), want, "flags {flags} buffer {buffer}");
+            }
+        }
     }
 
     #[test]

@@ -59,6 +59,10 @@ pub enum Action {
     ScrollUp,
     PageDown,
     PageUp,
+    /// Home: the top of the help, the first row of the list or memory panel, the panel's top.
+    ScrollTop,
+    /// End: the bottom of the help, the last row, the panel's end.
+    ScrollBottom,
     /// A character typed into the open prompt.
     PromptChar(char),
     PromptBackspace,

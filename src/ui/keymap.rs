@@ -50,6 +50,8 @@ pub(crate) const BINDINGS: &[Binding] = &[
     bind(&[KeyCode::Char('k'), KeyCode::Up], "k ↑", Action::ScrollUp, "previous row / scroll up"),
     bind(&[KeyCode::PageDown], "PgDn", Action::PageDown, "page down"),
     bind(&[KeyCode::PageUp], "PgUp", Action::PageUp, "page up"),
+    bind(&[KeyCode::Home], "Home", Action::ScrollTop, "first row / top"),
+    bind(&[KeyCode::End], "End", Action::ScrollBottom, "last row / bottom"),
     bind(&[KeyCode::Enter], "Enter", Action::NextStep, "open selected / next step"),
     bind(&[KeyCode::Char('p')], "p", Action::PrevStep, "walkthrough: previous step"),
     bind(&[KeyCode::Char('r')], "r", Action::RestartLesson, "walkthrough: restart"),

@@ -282,18 +282,39 @@ fn help_toggles() {
     assert!(app.help_open());
     let help = ViewModel::build(&app).help.unwrap();
     assert!(help.bindings.iter().any(|(keys, what)| keys == "L" && what == "finish the layer"), "{help:?}");
-    // At 80×24 the legends are on a second page: `?` turns to it, then closes the help.
-    assert_eq!(app.help_page(), 0);
+    // At 80×24 the help is longer than the screen: `?` turns a page, then closes the help.
+    let extent = app.help_extent();
+    assert!(extent.lines > extent.page && extent.page == 21, "{extent:?}");
+    assert_eq!(app.help_top(), 0);
     app.update(Action::Help);
     assert!(app.help_open());
-    assert_eq!(app.help_page(), 1);
-    assert_eq!(ViewModel::build(&app).help.map(|h| h.page), Some(1));
-    // `?` after the last page closes it.
-    for _ in 1..app.help_pages() {
+    assert_eq!(app.help_top(), extent.page.min(extent.last_top()));
+    assert_eq!(ViewModel::build(&app).help.map(|h| h.top), Some(app.help_top()));
+    // `?` on the last page closes it.
+    while app.help_top() < extent.last_top() {
         app.update(Action::Help);
     }
+    app.update(Action::Help);
     assert!(!app.help_open());
     assert_eq!(ViewModel::build(&app).help, None);
+    // The scroll keys move a line, a page, or to either end, and keep the help open.
+    app.update(Action::Help);
+    app.update(Action::ScrollDown);
+    assert_eq!(app.help_top(), 1);
+    app.update(Action::PageDown);
+    assert_eq!(app.help_top(), (1 + extent.page).min(extent.last_top()));
+    app.update(Action::ScrollBottom);
+    assert_eq!(app.help_top(), extent.last_top());
+    app.update(Action::ScrollDown);
+    assert_eq!(app.help_top(), extent.last_top(), "no further than the last page");
+    app.update(Action::ScrollUp);
+    assert_eq!(app.help_top(), extent.last_top() - 1);
+    app.update(Action::ScrollTop);
+    assert_eq!(app.help_top(), 0);
+    app.update(Action::PageUp);
+    assert!(app.help_open() && app.help_top() == 0);
+    app.update(Action::Close);
+    assert!(!app.help_open());
     // A screen with room for everything has one page: `?` shows and hides it.
     app.update(Action::Resize(160, 48));
     app.update(Action::Help);

@@ -158,26 +158,28 @@ fn help_overlay() {
         snap_both("uav-quick_ea-cll_help", &app);
         let (w, h) = SIZES[0];
         let all = rows(screen(&app, w, h).backend().buffer()).join("\n");
-        assert!(all.contains("Help 1/3"), "{all}");
+        assert!(all.contains("Help 1–21 of") && all.contains("Home/End scroll"), "{all}");
         assert!(all.contains("finish the layer"), "{all}");
-        // At 80×24 `?` turns to the legends of the marks, the inspector's columns and the causes.
+        // At 80×24 `?` turns a page: the legends of the marks, the inspector's columns, the causes.
         app.update(Action::Help);
         let page = screen(&app, w, h);
         insta::assert_snapshot!("tui_uav-quick_ea-cll_help-legend_80x24", text(&page));
         let all = rows(page.backend().buffer()).join("\n");
-        assert!(all.contains("Help 2/3") && all.contains("Scores: 0.81~") && all.contains("↓ more below"), "{all}");
+        assert!(all.contains("Help 22–") && all.contains("Scores:") && all.contains("more below"), "{all}");
         app.update(Action::Help);
         let all = rows(screen(&app, w, h).backend().buffer()).join("\n");
-        for word in ["Help 3/3", "alone", "visits", "at ep", "mutation", "q_update", "first_visit", "given"] {
+        for word in ["alone", "visits", "at ep", "mutation", "q_update", "first_visit", "given"] {
             assert!(all.contains(word), "{word}: {all}");
         }
+        assert!(!all.contains("more below"), "{all}");
         app.update(Action::Help);
-        assert!(!app.help_open(), "? after the last page closes the help");
+        assert!(!app.help_open(), "? on the last page closes the help");
     });
 }
 
-/// At 80×24 the help scrolls with the keys every panel scrolls with, says so, and marks that
-/// more is below; at either end it stays open.
+/// At 80×24 the help scrolls with the keys every panel scrolls with — a line (j/k, arrows), a
+/// page (PgUp/PgDn), to either end (Home/End) — says so, and marks how much is below; at
+/// either end it stays open.
 #[test]
 fn the_help_scrolls_at_80x24() {
     let _guard = settings().bind_to_scope();
@@ -185,27 +187,34 @@ fn the_help_scrolls_at_80x24() {
     apply(&mut app, &[Action::FinishLayer, Action::Resize(80, 24), Action::Help, Action::ScrollUp]);
     let top = rows(screen(&app, 80, 24).backend().buffer()).join("\n");
     insta::assert_snapshot!("tui_uav-quick_ea-cll_help-top_80x24", top);
-    assert!(top.contains("j/k PgUp/PgDn scroll") && top.contains("↓ more below"), "{top}");
-    let pages = app.help_pages();
-    for _ in 0..pages + 2 {
-        app.update(Action::ScrollDown);
-    }
+    assert!(top.contains("j/k PgUp/PgDn Home/End scroll") && top.contains("more below"), "{top}");
+    // Three lines down: the first three lines are gone, the fourth is on top.
+    let first_lines: Vec<String> = rows(screen(&app, 80, 24).backend().buffer())[2..6].to_vec();
+    apply(&mut app, &repeat(Action::ScrollDown, 3));
+    let scrolled = rows(screen(&app, 80, 24).backend().buffer());
+    insta::assert_snapshot!("tui_uav-quick_ea-cll_help-scrolled-3_80x24", scrolled.join("\n"));
+    assert!(scrolled.join("\n").contains("Help 4–24 of"), "{scrolled:#?}");
+    assert_eq!(scrolled[2], first_lines[3], "a line at a time");
+    let extent = app.help_extent();
+    apply(&mut app, &[Action::ScrollBottom, Action::ScrollDown, Action::PageDown]);
     assert!(app.help_open(), "scrolling past the end keeps the help open");
-    assert_eq!(app.help_page() + 1, pages);
+    assert_eq!(app.help_top(), extent.last_top());
     let bottom = rows(screen(&app, 80, 24).backend().buffer()).join("\n");
     insta::assert_snapshot!("tui_uav-quick_ea-cll_help-bottom_80x24", bottom);
-    assert!(!bottom.contains("↓ more below"), "{bottom}");
-    for word in ["World: 11/2500 seen", "LO*TZ", "Scores: 0.81~", "1 step/f", "1:1×5", "given the scenario"] {
+    assert!(!bottom.contains("more below"), "{bottom}");
+    for word in ["11/2500 seen", "LO*TZ", "0.81~", "1 step/f", "1:1×5", "given the scenario"] {
         let mut a = app.clone();
-        let shown = (0..pages).any(|_| {
+        let shown = (0..extent.lines).any(|_| {
             let page = rows(screen(&a, 80, 24).backend().buffer()).join("\n");
-            a.update(Action::PageUp);
+            a.update(Action::ScrollUp);
             page.contains(word)
         });
         assert!(shown, "{word} on no page of the help at 80x24");
     }
-    apply(&mut app, &[Action::PageUp, Action::ScrollUp, Action::PageUp]);
-    assert_eq!(app.help_page(), (pages - 1).saturating_sub(3));
+    apply(&mut app, &[Action::PageUp, Action::ScrollUp]);
+    assert_eq!(app.help_top(), extent.last_top() - extent.page.min(extent.last_top()) - 1);
+    apply(&mut app, &[Action::ScrollTop]);
+    assert_eq!(app.help_top(), 0);
     assert!(app.help_open());
 }
 
@@ -430,8 +439,8 @@ fn the_help_overlay_fits_80x24() {
     assert!(all.lines().last().unwrap().contains("seed 1"), "{all}");
     app.update(Action::Help);
     let all = rows(screen(&app, 80, 24).backend().buffer()).join("\n");
-    assert!(all.contains("r random"), "{all}");
-    app.update(Action::Help);
+    assert!(all.contains("Panels: ● focused"), "{all}");
+    app.update(Action::ScrollBottom);
     let all = rows(screen(&app, 80, 24).backend().buffer()).join("\n");
     assert!(all.contains("given the scenario's start policy"), "{all}");
     // The status bar is not covered.
@@ -744,5 +753,196 @@ fn the_atlas_screen_of_lotz_20_ea_ll_and_cll() {
         assert!(screen.top() <= screen.selected() && screen.selected() < screen.top() + screen.page());
         screen.update(AtlasAction::PageUp);
         assert_eq!(screen.selected(), 1);
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// The help's legend against what the panels draw
+
+/// Characters that draw rather than mark: letters and digits, blank space, borders, and the
+/// plain punctuation of words and numbers.
+fn draws(c: char) -> bool {
+    c.is_ascii_alphanumeric()
+        || c.is_whitespace()
+        || ('\u{2500}'..='\u{257F}').contains(&c)
+        || ".,:;()'\"-/`=_[]".contains(c)
+}
+
+/// A mark as the legend writes it: braille dots are the curves (⡇), whichever dots they are
+/// (⣿, the third subtask's mark, has its own); every number is `9`.
+fn shape_of(mark: &str) -> String {
+    let mut out = String::new();
+    for c in mark.chars() {
+        let c = if ('\u{2800}'..='\u{28FF}').contains(&c) && c != '⣿' { '⡇' } else { c };
+        if c.is_ascii_digit() || (c == '.' && out.ends_with('9')) {
+            if !out.ends_with('9') {
+                out.push('9');
+            }
+        } else {
+            out.push(c);
+        }
+    }
+    out.replace("9.9", "9").replace("9.", "9")
+}
+
+/// The marks a frame shows, each with a sample of where: every character that is no letter,
+/// digit, border or plain punctuation; every lone letter (an origin, an agent, `t`); every word
+/// with a number and a mark in it (`+6`, `buf≥5`, `1:1×5`, `0.81~`, `nop@L1`) or a unit after
+/// a slash (`1 step/f`). Agents' letters are one mark, `A` (the World writes a grounded one
+/// small); cut words (`l…#49`) are no letters.
+fn marks_in(frame: &str, agents: &str) -> Vec<(String, String)> {
+    let mut found = Vec::new();
+    for line in frame.lines() {
+        for c in line.chars().filter(|c| !draws(*c)) {
+            found.push((shape_of(&c.to_string()), line.to_string()));
+        }
+        let words: Vec<&str> = line
+            .split(|c: char| c.is_whitespace() || ('\u{2500}'..='\u{257F}').contains(&c))
+            .map(|w| {
+                w.trim_start_matches(['▶', 'Δ', '↺', '*', '≠', '▸', '!', '»', '('])
+                    .trim_end_matches([',', ')', ':', ';'])
+            })
+            .collect();
+        let mut mark = |m: String| found.push((m, line.to_string()));
+        for (i, word) in words.iter().enumerate() {
+            let digits = word.chars().any(|c| c.is_ascii_digit());
+            if word.len() == 1 && word.chars().all(|c| c.is_ascii_alphabetic()) {
+                mark(if agents.contains(&word.to_uppercase()) { "A".to_string() } else { word.to_string() });
+            } else if let Some((_, layer)) = word.split_once('@') {
+                mark(format!("9@{}", shape_of(layer)));
+            } else if let Some((_, more)) = word.split_once('+').filter(|(a, m)| {
+                a.chars().all(|c| c.is_ascii_alphabetic()) && !m.is_empty() && m.chars().all(|c| c.is_ascii_digit())
+            }) {
+                mark(format!("+{}", shape_of(more)));
+            } else if digits && word.chars().any(|c| "+≥×~%>:".contains(c)) {
+                mark(shape_of(word));
+            } else if let Some((_, unit)) =
+                word.split_once('/').filter(|(_, u)| !u.is_empty() && u.chars().all(|c| c.is_ascii_alphabetic()))
+            {
+                let number = i
+                    .checked_sub(1)
+                    .and_then(|j| words.get(j))
+                    .is_some_and(|w| !w.is_empty() && w.chars().all(|c| c.is_ascii_digit()));
+                let _ = unit;
+                mark(format!("{}{}", if number { "9 " } else { "" }, shape_of(word)));
+            }
+        }
+    }
+    found
+}
+
+/// The legend's entry for a mark: the one whose mark it is, or (for a character) the one
+/// whose mark has it, or (for a word) the one whose mark has the word in it.
+fn entries_for(mark: &str) -> Vec<&'static str> {
+    use cll_lab::ui::view::help::LEGEND;
+    let all: Vec<&'static str> = LEGEND.iter().flat_map(|(_, marks)| marks.iter().map(|m| m.mark)).collect();
+    let exact: Vec<&'static str> = all.iter().copied().filter(|m| shape_of(m) == mark).collect();
+    if !exact.is_empty() || mark.chars().count() > 1 {
+        return exact;
+    }
+    all.into_iter().filter(|m| shape_of(m).contains(mark)).collect()
+}
+
+/// Every mark the screen shows, in the states that show them all (both scenarios, both
+/// learners, both memories side by side, mid-episode, an inspected event's rows, the events
+/// list, a lesson's spotlit panel and rows, at 80×24 and 160×48), has one meaning in the help's
+/// legend: the marks are read off the rendered frames, not listed by hand.
+#[test]
+fn every_mark_the_screen_shows_has_one_meaning_in_the_help() {
+    let mut frames: Vec<(String, String)> = Vec::new();
+    let keep = |name: &str, app: &App, frames: &mut Vec<(String, String)>| {
+        // The status bar's key hints are keys, not marks: the handout's frames drop them too.
+        for (w, h) in SIZES {
+            let mut screen_rows = rows(screen(app, w, h).backend().buffer());
+            if let Some(status) = screen_rows.last_mut() {
+                *status = status.split(" │ ? help").next().unwrap_or_default().to_string();
+            }
+            frames.push((format!("{name} {w}x{h}"), screen_rows.join("\n")));
+        }
+    };
+    let mut uav = app("uav-quick", &overrides(None, Some(6)), None);
+    apply(&mut uav, &[Action::FinishLayer]);
+    keep("uav ea after layer 1", &uav, &mut frames);
+    apply(&mut uav, &[Action::FinishEpisode, Action::Step, Action::Step, Action::Step]);
+    keep("uav ea mid-episode", &uav, &mut frames);
+    apply(&mut uav, &[Action::FinishLayer, Action::Faster, Action::Faster, Action::Faster]);
+    keep("uav ea after layer 2, faster", &uav, &mut frames);
+    for _ in 0..10 {
+        uav.update(Action::Faster);
+    }
+    keep("uav ea full speed", &uav, &mut frames);
+    let mut q = app("uav-quick", &overrides(Some(LearnerKind::Q), Some(6)), None);
+    apply(&mut q, &[Action::FinishLayer, Action::FinishEpisode, Action::Step]);
+    keep("uav q mid-layer 2", &q, &mut frames);
+    // Side by side, LL and CLL differ on some pairs (≠) in the final layer.
+    let mut both = app("uav-quick", &overrides(None, Some(20)), Some(MemoryChoice::Both));
+    apply(&mut both, &[Action::FinishLayer, Action::FinishLayer]);
+    keep("uav both", &both, &mut frames);
+    apply(&mut both, &repeat(Action::FinishEpisode, 10));
+    apply(&mut both, &repeat(Action::Step, 40));
+    keep("uav both in the final layer", &both, &mut frames);
+    let mut lotz = app("lotz-8", &overrides(None, None), Some(MemoryChoice::Both));
+    apply(&mut lotz, &[Action::FinishLayer, Action::FinishLayer, Action::FinishLayer]);
+    keep("lotz both", &lotz, &mut frames);
+    let mut lotz = app("lotz-8", &overrides(None, None), None);
+    apply(&mut lotz, &[Action::FinishLayer, Action::FinishEpisode, Action::Step, Action::Step]);
+    keep("lotz cll mid-episode", &lotz, &mut frames);
+    // An inspected event names its pairs in the memory panels (drawn without the overlay).
+    let mut ll = app("lotz-8", &overrides(None, None), Some(MemoryChoice::Ll));
+    apply(&mut ll, &[Action::FinishLayer, Action::FinishLayer, Action::FinishLayer, Action::Inspect]);
+    for which in [Panel::WorkingMemory, Panel::LayerEnds] {
+        let drawn = rows(panel(&ll, which, 0, 60, 16).backend().buffer()).join("\n");
+        frames.push((format!("lotz ll inspected {which:?}"), drawn));
+    }
+    // A lesson spotlights a panel and rows (its narration is prose, not marks: left out).
+    let lesson = cll_lab::lesson::load("lotz-reintroduction").unwrap();
+    let mut taught = App::following_lesson(lesson, Budget::Unlimited { episodes_per_tick: 1 }).unwrap();
+    let mut step = 0;
+    while !taught.lesson_done() {
+        let frame = cll_lab::replay::frames::plain(&cll_lab::ui::frame(&taught, (100, 32)));
+        let mut narration = false;
+        let panels: Vec<&str> = frame
+            .lines()
+            .take(31)
+            .filter(|l| {
+                let inside = narration || l.contains("┌ Narration");
+                narration = inside && !l.starts_with('└');
+                !inside
+            })
+            .collect();
+        frames.push((format!("lesson lotz-reintroduction at {step}"), panels.join("\n")));
+        taught.update(Action::NextStep);
+        step += 1;
+    }
+
+    let mut missing = Vec::new();
+    let mut shown = std::collections::BTreeSet::new();
+    for (name, frame) in &frames {
+        for (mark, line) in marks_in(frame, "ABCD") {
+            let entries = entries_for(&mark);
+            if entries.len() != 1 {
+                missing.push(format!("{mark:?} has {} meanings {entries:?} ({name}: {line:?})", entries.len()));
+            }
+            shown.insert(mark);
+        }
+    }
+    missing.sort();
+    missing.dedup_by(|a, b| a.split(" (").next() == b.split(" (").next());
+    assert!(missing.is_empty(), "marks the help does not explain once:\n{}", missing.join("\n"));
+    // The frames showed the marks the issue names, so the test checks something.
+    for mark in [
+        "Δ", "↺", "~", "▶", "*", "r", "m", "L", "A", "9 step/f", "+9", "9:9×9", "buf≥9", "9@L9", "•", "▀", "◆", "»",
+        "!", "≠",
+    ] {
+        assert!(shown.contains(mark), "no frame showed {mark}: {shown:?}");
+    }
+    // And every entry is on the help as it is drawn, on a screen tall enough for all of it.
+    let mut tall = uav.clone();
+    apply(&mut tall, &[Action::Resize(120, 80), Action::Help]);
+    let help = rows(screen(&tall, 120, 80).backend().buffer()).join("\n");
+    for (_, marks) in cll_lab::ui::view::help::LEGEND {
+        for m in *marks {
+            assert!(help.contains(&format!("{} {}", m.mark, m.meaning)), "{} {} not on the help", m.mark, m.meaning);
+        }
     }
 }

@@ -13,7 +13,7 @@ use std::time::Instant;
 pub use history::PendingHistory;
 pub use inspect::{EventFilter, EventMoment, Overlay, RowFilter};
 pub use lesson::LessonRun;
-pub use navigate::Content;
+pub use navigate::{Content, HelpExtent};
 pub use play::{Budget, FRAME, Goal, SLICE, SPEEDS, Speed};
 pub use side::Side;
 
@@ -51,8 +51,8 @@ pub struct App {
     focus: Panel,
     scroll: [usize; PANELS.len()],
     help: bool,
-    /// The help's page on screen (0-based).
-    help_page: usize,
+    /// The help's first line on screen (0-based).
+    help_top: usize,
     /// The open prompt and what is typed in it.
     prompt: Option<Prompt>,
     /// Lists and views over the panels, the topmost last.
@@ -101,7 +101,7 @@ impl App {
             focus: Panel::World,
             scroll: [0; PANELS.len()],
             help: false,
-            help_page: 0,
+            help_top: 0,
             prompt: None,
             overlays: Vec::new(),
             event_filter: EventFilter::default(),
@@ -352,6 +352,8 @@ impl App {
             Action::ScrollUp => self.move_by(-1),
             Action::PageDown => self.page(true),
             Action::PageUp => self.page(false),
+            Action::ScrollTop => self.scroll_to_end(false),
+            Action::ScrollBottom => self.scroll_to_end(true),
             Action::NextStep => self.advance_lesson(),
             Action::PrevStep => self.back_lesson_step(),
             Action::RestartLesson => self.restart_lesson(),

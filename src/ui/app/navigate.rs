@@ -23,8 +23,22 @@ pub struct Content {
     pub(crate) working_rows: Vec<u16>,
     /// The states the lead side's Layer ends panel shows, in order.
     pub(crate) layer_end_rows: Vec<u16>,
-    /// The help's pages at the screen's height.
-    pub(crate) help_pages: usize,
+    /// How far the help scrolls at the screen's height.
+    pub(crate) help: HelpExtent,
+}
+
+/// How far the help scrolls: all its lines, and a page's at the screen's height.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct HelpExtent {
+    pub lines: usize,
+    pub page: usize,
+}
+
+impl HelpExtent {
+    /// The first line shown when the last page is at the bottom.
+    pub fn last_top(self) -> usize {
+        self.lines.saturating_sub(self.page)
+    }
 }
 
 impl Content {
@@ -46,8 +60,16 @@ impl App {
     /// Whether `action` needs the panels' content measured first: something an earlier action
     /// left unsettled, or a scroll (or the help's pages) with no measure of the current state.
     pub fn needs_content(&self, action: Action) -> bool {
-        let reads =
-            matches!(action, Action::ScrollDown | Action::ScrollUp | Action::PageDown | Action::PageUp | Action::Help);
+        let reads = matches!(
+            action,
+            Action::ScrollDown
+                | Action::ScrollUp
+                | Action::PageDown
+                | Action::PageUp
+                | Action::ScrollTop
+                | Action::ScrollBottom
+                | Action::Help
+        );
         self.unsettled != Unsettled::default() || (reads && self.content.is_none())
     }
 
@@ -61,6 +83,8 @@ impl App {
                     | Action::ScrollUp
                     | Action::PageDown
                     | Action::PageUp
+                    | Action::ScrollTop
+                    | Action::ScrollBottom
                     | Action::FocusNext
                     | Action::FocusPrev
                     | Action::Help
@@ -116,31 +140,33 @@ impl App {
         scroll
     }
 
-    /// The help's page on screen (0-based).
-    pub fn help_page(&self) -> usize {
-        self.help_page
+    /// The help's first line on screen (0-based).
+    pub fn help_top(&self) -> usize {
+        self.help_top
     }
 
-    /// How many pages the help has at the screen's height (as last measured by `ui::update`).
-    pub fn help_pages(&self) -> usize {
-        self.content.as_ref().map_or(0, |c| c.help_pages)
+    /// How far the help scrolls at the screen's height (as last measured by `ui::update`).
+    pub fn help_extent(&self) -> HelpExtent {
+        self.content.as_ref().map_or_else(HelpExtent::default, |c| c.help)
     }
 
     /// `?`: opens the help, turns to its next page, and closes it after the last.
     pub(super) fn turn_help(&mut self) {
+        let extent = self.help_extent();
         if !self.help {
-            (self.help, self.help_page) = (true, 0);
-        } else if self.help_page + 1 < self.help_pages() {
-            self.help_page += 1;
+            (self.help, self.help_top) = (true, 0);
+        } else if self.help_top < extent.last_top() {
+            self.help_top = (self.help_top + extent.page).min(extent.last_top());
         } else {
-            (self.help, self.help_page) = (false, 0);
+            (self.help, self.help_top) = (false, 0);
         }
     }
 
-    /// The scroll keys in the help: its next or previous page, staying open at either end.
-    fn scroll_help(&mut self, down: bool) {
-        let last = self.help_pages().saturating_sub(1);
-        self.help_page = if down { (self.help_page + 1).min(last) } else { self.help_page.saturating_sub(1) };
+    /// The scroll keys in the help: `delta` lines down (up when negative), staying open at
+    /// either end.
+    fn scroll_help(&mut self, delta: isize) {
+        let last = self.help_extent().last_top();
+        self.help_top = self.help_top.min(last).saturating_add_signed(delta).min(last);
     }
 
     /// Acts on what was typed into the prompt, and closes it.
@@ -266,11 +292,11 @@ impl App {
         self.focus = panels[(at + step).rem_euclid(n) as usize];
     }
 
-    /// `j` / `k`: turns the help's pages when it is open, else moves the topmost list's selection, the selected memory row (Working memory
+    /// `j` / `k`: scrolls the help when it is open, else moves the topmost list's selection, the selected memory row (Working memory
     /// and Layer ends share it), or scrolls the focused panel.
     pub(super) fn move_by(&mut self, delta: isize) {
         if self.help {
-            self.scroll_help(delta > 0);
+            self.scroll_help(delta);
         } else if !self.overlays.is_empty() {
             self.move_in_overlay(delta);
         } else if matches!(self.focus, Panel::WorkingMemory | Panel::LayerEnds) {
@@ -329,7 +355,14 @@ impl App {
         self.scroll[i] = at.saturating_add_signed(delta).min(lines.saturating_sub(1));
     }
 
+    /// PgDn / PgUp: a page of the help (its height on screen) or [`PAGE`] rows elsewhere.
     pub(super) fn page(&mut self, down: bool) {
-        self.move_by(if down { PAGE as isize } else { -(PAGE as isize) });
+        let page = if self.help { self.help_extent().page.max(1) } else { PAGE } as isize;
+        self.move_by(if down { page } else { -page });
+    }
+
+    /// End / Home: as far down or up as the help, the list, the rows or the panel go.
+    pub(super) fn scroll_to_end(&mut self, down: bool) {
+        self.move_by(if down { isize::MAX } else { -isize::MAX });
     }
 }

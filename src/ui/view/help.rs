@@ -1,33 +1,118 @@
 //! The help overlay: every binding (generated from the keymap), the legend of the marks, and
-//! the legend of the inspector's columns and causes. What does not fit the screen goes on a
-//! further page; `?` turns the pages and closes the help after the last, the scroll keys
-//! (j/k, arrows, PgUp/PgDn) turn them both ways.
-
-use std::ops::Range;
+//! the legend of the inspector's columns and causes. What does not fit the screen scrolls: j/k
+//! and the arrows move a line, PgUp/PgDn a page, Home/End to either end, and `?` turns a page
+//! and closes the help after the last; the title says which lines are shown and how to scroll.
 
 use ratatui::buffer::Buffer;
 use ratatui::layout::{Constraint, Flex, Layout, Rect};
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Block, Borders, Clear, Paragraph, Widget};
 
+use crate::ui::app::HelpExtent as Extent;
 use crate::ui::keymap::BINDINGS;
 use crate::ui::theme::Theme;
 
-/// What every mark and short word on screen means.
-pub(crate) const LEGEND: [&str; 12] = [
-    " Marks: ▶ current state  Δ changed this layer  ↺ reverted  * mutated",
-    " ▸ selected ! event's ≠ other run · Origin: r random m mutation L LTM g given",
-    " ● focused panel (Tab)  ◆ the step's panel  » the step's rows  ↓ 3 more: j/k",
-    " unvisit/depot: closest unvisited cell/depot; +6: 6 more tie; …#17: state 17",
-    " low, >90%: fuel; depot: at one; buf≥5: 5+ cells buffered; air/gnd/out",
-    " Agents: now, fuel: after its last action; state before: where it chose it",
-    " World: A airborne a grounded ✗ out + target ▣ depot ▓░· seen all/some/none",
-    " World: 11/2500 seen: cells seen of all; 1:1×5: a mark is 1 column×5 rows",
-    " LO*TZ: L/T prefix/suffix ^ mutated ? tie offspr. offspring ▀ event",
-    " Scores: 0.81~ scored by Q-learning's exploring episode (World: episode)",
-    " Speed (+ -): 1 step/f one time step a frame, 10 ep/f 10 episodes; full speed",
-    " Episodes from 0 everywhere; an event is found 4 episodes after its onset",
+/// A mark or a short word the panels draw, and its one meaning.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Mark {
+    /// As the panels draw it; digits stand for any number (`+6`, `1:1×5`).
+    pub mark: &'static str,
+    pub meaning: &'static str,
+}
+
+const fn mark(mark: &'static str, meaning: &'static str) -> Mark {
+    Mark { mark, meaning }
+}
+
+/// What every mark and short word on screen means, in groups under a heading: one meaning a
+/// mark, and every mark the panels draw has its entry (a test renders the panels and checks).
+pub const LEGEND: &[(&str, &[Mark])] = &[
+    (
+        "Pairs",
+        &[
+            mark("▶", "current state"),
+            mark("Δ", "changed this layer"),
+            mark("↺", "reverted"),
+            mark("*", "mutated"),
+            mark("▸", "selected"),
+            mark("!", "named by the event"),
+            mark("≠", "differs in the other run"),
+        ],
+    ),
+    ("Origin", &[mark("r", "random"), mark("m", "mutation"), mark("L", "long-term memory"), mark("g", "given")]),
+    (
+        "Panels",
+        &[
+            mark("●", "focused (Tab)"),
+            mark("◆", "the step's panel"),
+            mark("»", "the step's rows"),
+            mark("↓", "more below (j/k)"),
+            mark("…", "cut to fit"),
+            mark("#", "…#17: state 17"),
+            mark("L1", "layer 1"),
+            mark("1@L1", "action 1 kept at L1's end"),
+            mark("→", "action, or before → after"),
+            mark("|", "ll | cll: both runs"),
+        ],
+    ),
+    (
+        "UAV",
+        &[
+            mark("unvisit", "to the closest unvisited cell"),
+            mark("depot", "to, or at, the closest depot"),
+            mark("+6", "6 more actions tie"),
+            mark("low", "fuel low"),
+            mark(">90%", "fuel above 90%"),
+            mark("buf≥5", "5 or more cells buffered"),
+            mark("air", "airborne"),
+            mark("gnd", "grounded"),
+            mark("out", "out of fuel"),
+        ],
+    ),
+    ("Agents", &[mark("now", "fuel: after its last action"), mark("state before", "where it chose the action")]),
+    (
+        "World",
+        &[
+            mark("A", "agent A airborne, a grounded"),
+            mark("✗", "out of fuel"),
+            mark("+", "target"),
+            mark("▣", "depot"),
+            mark("▓", "seen by all"),
+            mark("░", "by some"),
+            mark("·", "by none; a bit not yet decided"),
+            mark("11/2500 seen", "cells seen of all"),
+            mark("1:1×5", "a mark is 1 column×5 rows"),
+        ],
+    ),
+    (
+        "LO*TZ",
+        &[mark("└──┘", "the bits LO, TZ count"), mark("^", "mutated"), mark("?", "tie"), mark("offspr.", "offspring")],
+    ),
+    (
+        "Scores",
+        &[
+            mark("•", "subtask 1"),
+            mark("▄", "subtask 2"),
+            mark("⣿", "subtask 3"),
+            mark("⡇", "its curve, in dots"),
+            mark("½", "half the score's range"),
+            mark("▀", "forgetting event"),
+            mark("0.81~", "scored by Q-learning's exploring episode (World: episode)"),
+        ],
+    ),
+    (
+        "Speed (+ -)",
+        &[
+            mark("1 step/f", "one time step a frame"),
+            mark("10 ep/f", "10 episodes a frame"),
+            mark("full speed", "as fast as it runs"),
+        ],
+    ),
+    ("Status", &[mark("ep", "episode, from 0 everywhere"), mark("t", "time step"), mark("q", "Q-learning, ea the EA")]),
 ];
+
+/// What the legend says beyond its marks.
+const LEGEND_NOTES: [&str; 1] = [" A forgetting event is found 4 episodes after its onset"];
 
 /// What the inspector's columns, its history's and the causes of a change mean.
 pub(crate) const INSPECTOR_LEGEND: [&str; 12] = [
@@ -45,67 +130,82 @@ pub(crate) const INSPECTOR_LEGEND: [&str; 12] = [
     "  averaging CLL's Q-averaging moved it · given the scenario's start policy",
 ];
 
-/// Rows a help page has on a screen `screen_height` high (less the status bar and a border).
+/// The narrowest the legend wraps to: the help fits an 80-column screen.
+const LINE_WIDTH: usize = 77;
+
+/// The widest the legend wraps to on a wide screen (then it takes fewer lines).
+const WIDE_LINE_WIDTH: usize = 150;
+
+/// How wide the legend's lines get on a screen `screen_width` wide.
+fn line_width(screen_width: u16) -> usize {
+    usize::from(screen_width).saturating_sub(4).clamp(LINE_WIDTH, WIDE_LINE_WIDTH)
+}
+
+/// The legend's lines at `width`: each group's heading and its marks one after another, a new
+/// line where the next would not fit (a group's first mark stays with its heading).
+pub(crate) fn legend_lines(width: usize) -> Vec<String> {
+    let mut lines = Vec::new();
+    let mut line = String::new();
+    // A line starts one space in, and a group's marks continued on it three.
+    let mut push = |line: &mut String, entry: &str, first: bool| {
+        if !line.is_empty() && line.chars().count() + 2 + entry.chars().count() > width {
+            lines.push(std::mem::take(line));
+        }
+        line.push_str(match (line.is_empty(), first) {
+            (false, _) => "  ",
+            (true, true) => " ",
+            (true, false) => "   ",
+        });
+        line.push_str(entry);
+    };
+    for (heading, marks) in LEGEND {
+        for (i, m) in marks.iter().enumerate() {
+            let entry = if i == 0 {
+                format!("{heading}: {} {}", m.mark, m.meaning)
+            } else {
+                format!("{} {}", m.mark, m.meaning)
+            };
+            push(&mut line, &entry, i == 0);
+        }
+    }
+    if !line.is_empty() {
+        lines.push(line);
+    }
+    lines.extend(LEGEND_NOTES.iter().map(|l| l.to_string()));
+    lines
+}
+
+/// Lines a help page has on a screen `screen_height` high (less the status bar and a border).
 fn room(screen_height: u16) -> usize {
     usize::from(screen_height.saturating_sub(3)).max(1)
 }
 
 /// The bindings in one column when everything then fits one page, else in two.
-fn columns(bindings: usize, room: usize) -> usize {
-    if bindings + LEGEND.len() + INSPECTOR_LEGEND.len() <= room { 1 } else { 2 }
+fn columns(bindings: usize, legend: usize, room: usize) -> usize {
+    if bindings + legend + INSPECTOR_LEGEND.len() <= room { 1 } else { 2 }
 }
 
-/// The help's sections (bindings, marks, inspector), in lines, for `columns` columns.
-fn section_lengths(bindings: usize, columns: usize) -> [usize; 3] {
-    [bindings.div_ceil(columns.max(1)), LEGEND.len(), INSPECTOR_LEGEND.len()]
+/// The help's extent on a screen `size` (width, height) large.
+pub(crate) fn extent(size: (u16, u16)) -> Extent {
+    let page = room(size.1);
+    let legend = legend_lines(line_width(size.0)).len();
+    let bindings = BINDINGS.len().div_ceil(columns(BINDINGS.len(), legend, page));
+    Extent { lines: bindings + legend + INSPECTOR_LEGEND.len(), page }
 }
 
-/// The pages, as ranges of the sections' lines one after another: a section starts a new page
-/// when it fits a page but not the rest of this one; a section longer than a page is split.
-fn paginate(lengths: &[usize], room: usize) -> Vec<Range<usize>> {
-    let room = room.max(1);
-    let mut pages = Vec::new();
-    let (mut start, mut used, mut at) = (0, 0, 0);
-    for &n in lengths {
-        if used > 0 && used + n > room && n <= room {
-            pages.push(start..at);
-            (start, used) = (at, 0);
-        }
-        let mut left = n;
-        while left > 0 {
-            if used == room {
-                pages.push(start..at);
-                (start, used) = (at, 0);
-            }
-            let take = left.min(room - used);
-            (used, left, at) = (used + take, left - take, at + take);
-        }
-    }
-    if at > start || pages.is_empty() {
-        pages.push(start..at);
-    }
-    pages
-}
-
-/// How many pages the help has on a screen `screen_height` high.
-pub(crate) fn pages(screen_height: u16) -> usize {
-    let room = room(screen_height);
-    paginate(&section_lengths(BINDINGS.len(), columns(BINDINGS.len(), room)), room).len()
-}
-
-/// The help overlay at one of its pages.
+/// The help overlay, scrolled to a line.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Help {
     pub theme: Theme,
     /// (keys, what they do), in the keymap's order.
     pub bindings: Vec<(String, String)>,
-    /// 0-based; past the last page, the last.
-    pub page: usize,
+    /// The first line shown (0-based); past the last page, the last page.
+    pub top: usize,
 }
 
 impl Help {
-    pub(crate) fn new(theme: Theme, page: usize) -> Self {
-        Self { theme, bindings: BINDINGS.iter().map(|b| (b.label.to_string(), b.help.to_string())).collect(), page }
+    pub(crate) fn new(theme: Theme, top: usize) -> Self {
+        Self { theme, bindings: BINDINGS.iter().map(|b| (b.label.to_string(), b.help.to_string())).collect(), top }
     }
 
     /// The bindings' lines, in `columns` columns side by side.
@@ -148,23 +248,24 @@ impl Widget for &Help {
         let theme = self.theme;
         // `area` is the screen less its status bar: `room` counts from the screen's height.
         let room = room(area.height.saturating_add(1));
-        let columns = columns(self.bindings.len(), room);
-        let mut all = self.binding_lines(columns);
-        all.extend(LEGEND.iter().chain(&INSPECTOR_LEGEND).map(|l| Line::styled(*l, theme.dim())));
-        let pages = paginate(&section_lengths(self.bindings.len(), columns), room);
+        let legend = legend_lines(line_width(area.width));
+        let mut all = self.binding_lines(columns(self.bindings.len(), legend.len(), room));
+        all.extend(legend.into_iter().map(|l| Line::styled(l, theme.dim())));
+        all.extend(INSPECTOR_LEGEND.iter().map(|l| Line::styled(*l, theme.dim())));
         let width = all.iter().map(|l| l.width() as u16).max().unwrap_or(20) + 2;
-        let page = self.page.min(pages.len().saturating_sub(1));
-        let lines: Vec<Line<'_>> = pages.get(page).map_or_else(Vec::new, |r| all[r.clone()].to_vec());
-        let more = page + 1 < pages.len();
-        let title = if pages.len() > 1 {
-            format!(" Help {}/{} · j/k PgUp/PgDn scroll · ? next · Esc closes ", page + 1, pages.len())
+        let top = self.top.min(all.len().saturating_sub(room));
+        let shown = all.len().min(top + room) - top;
+        let below = all.len() - top - shown;
+        let lines: Vec<Line<'_>> = all[top..top + shown].to_vec();
+        let title = if all.len() > room {
+            format!(" Help {}–{} of {} · j/k PgUp/PgDn Home/End scroll · Esc closes ", top + 1, top + shown, all.len())
         } else {
             " Help · ? or Esc closes ".to_string()
         };
         let rect = centered(area, width, lines.len() as u16 + 2);
         let mut block = Block::new().borders(Borders::ALL).border_style(theme.border(true)).title(title);
-        if more {
-            block = block.title_bottom(Line::styled(" ↓ more below: j, ↓ or PgDn ", theme.dim()));
+        if below > 0 {
+            block = block.title_bottom(Line::styled(format!(" ↓ {below} more below: j, PgDn, End or ? "), theme.dim()));
         }
         Clear.render(rect, buf);
         Paragraph::new(lines).block(block).render(rect, buf);
@@ -176,46 +277,52 @@ mod tests {
     use super::*;
 
     #[test]
-    fn sections_start_a_page_when_they_fit_one_and_long_ones_are_split() {
-        assert_eq!(paginate(&[17, 8, 12], 21), vec![0..17, 17..37]);
-        assert_eq!(paginate(&[17, 8, 12], 45), vec![0..37]);
-        assert_eq!(paginate(&[30, 8], 21), vec![0..21, 21..38]);
-        assert_eq!(paginate(&[3], 1), vec![0..1, 1..2, 2..3]);
-        assert_eq!(paginate(&[21, 30], 21), vec![0..21, 21..42, 42..51]);
-    }
-
-    #[test]
     fn the_legends_fit_80_columns() {
-        for line in LEGEND.iter().chain(&INSPECTOR_LEGEND) {
-            assert!(line.chars().count() <= 77, "{line:?} is {} long", line.chars().count());
+        for line in legend_lines(line_width(80)).iter().map(String::as_str).chain(INSPECTOR_LEGEND) {
+            assert!(line.chars().count() <= LINE_WIDTH, "{line:?} is {} long", line.chars().count());
         }
     }
 
-    /// Every mark and short word the panels print has its entry: the marks of the pairs and
-    /// frames, the origins, the speeds' units.
     #[test]
-    fn every_mark_the_panels_print_is_in_the_legend() {
+    fn every_mark_has_one_meaning() {
+        let mut seen = std::collections::BTreeSet::new();
+        for m in LEGEND.iter().flat_map(|(_, marks)| *marks) {
+            assert!(seen.insert(m.mark), "{} has two entries", m.mark);
+        }
+        let text = legend_lines(LINE_WIDTH).join("\n");
+        for m in LEGEND.iter().flat_map(|(_, marks)| *marks) {
+            assert!(text.contains(&format!("{} {}", m.mark, m.meaning)), "{} is not on the help", m.mark);
+        }
+    }
+
+    /// The origins and the speeds come from the code that draws them.
+    #[test]
+    fn every_origin_and_speed_is_in_the_legend() {
         use crate::memory::PairOrigin;
         use crate::ui::app::SPEEDS;
-        let text = LEGEND.join("\n");
+        let marks: Vec<&str> = LEGEND.iter().flat_map(|(_, marks)| marks.iter().map(|m| m.mark)).collect();
         let origins = [PairOrigin::Random, PairOrigin::Mutation, PairOrigin::LongTerm, PairOrigin::Given];
         for origin in origins {
-            let mark = crate::ui::view::panel::origin_char(Some(origin));
-            assert!(text.contains(&format!(" {mark} ")), "origin {mark}");
+            let mark = crate::ui::view::panel::origin_char(Some(origin)).to_string();
+            assert!(marks.contains(&mark.as_str()), "origin {mark}");
         }
+        let text = legend_lines(LINE_WIDTH).join("\n");
         for speed in SPEEDS {
             let label = speed.label();
             let unit = label.trim_start_matches(|c: char| c.is_ascii_digit() || c == ' ').replace("steps/", "step/");
             assert!(text.contains(&unit), "speed {label}");
         }
-        for mark in ["▶", "Δ", "↺", "*", "≠", "!", "▸", "●", "◆", "»", "↓", "…#", "+6", "~", "^", "?", "▀", "▣", "✗"]
-        {
-            assert!(text.contains(mark), "mark {mark}");
-        }
-        for word in ["step/f", "ep/f", "seen", "1:1×5", "unvisit", "buf≥5", "air", "gnd", "out", "state before", "now"]
-        {
-            assert!(text.contains(word), "word {word}");
-        }
+    }
+
+    #[test]
+    fn the_extent_counts_every_line_and_a_page_of_the_screen() {
+        let small = extent((80, 24));
+        assert_eq!(small.page, 21);
+        assert_eq!(small.lines, BINDINGS.len().div_ceil(2) + legend_lines(77).len() + INSPECTOR_LEGEND.len());
+        assert_eq!(small.last_top(), small.lines - 21);
+        assert_eq!(extent((80, 200)).last_top(), 0, "a tall screen shows it all");
+        assert_eq!(extent((160, 48)).last_top(), 0, "so does a large one");
+        assert!(legend_lines(150).len() < legend_lines(77).len(), "a wide one wraps the legend wider");
     }
 
     #[test]

@@ -6,7 +6,7 @@ use ratatui::layout::Rect;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Paragraph, Widget};
 
-use super::panel::{PanelFrame, PanelInput, visible};
+use super::panel::{PanelFrame, PanelInput, fit, fit_state, visible};
 use crate::scenario::MemoryKind;
 use crate::text::clean;
 
@@ -21,6 +21,8 @@ pub struct LongTermPanel {
 #[derive(Clone, Debug, PartialEq)]
 pub struct LtmRow {
     pub label: String,
+    /// The state's number, for a label cut to fit (`…#17`).
+    pub(crate) state: u16,
     /// `action@layer` per stored entry, in storing order.
     pub(crate) entries: Vec<String>,
 }
@@ -43,6 +45,7 @@ impl LongTermPanel {
                     })
                     .map(|s| LtmRow {
                         label: clean(&input.lab.state_label(s)),
+                        state: s.0,
                         entries: memory
                             .entries(s)
                             .iter()
@@ -62,26 +65,35 @@ impl LongTermPanel {
         }
     }
 
-    /// The content's lines: two a state, the state and then its entries.
-    fn content(&self) -> Vec<Line<'static>> {
+    /// The content's lines at `width`: two a state, the state and then its entries, each cut
+    /// with a mark (`…#17`, `…`) where it is wider.
+    fn content(&self, width: usize) -> Vec<Line<'static>> {
         let theme = self.frame.theme;
+        let cut = |text: &str| if text.chars().count() <= width { text.to_string() } else { fit(text, width) };
         if self.memory == MemoryKind::Ll {
-            return vec![Line::styled("none: LL keeps no long-term memory", theme.dim())];
+            return vec![Line::styled(cut("none: LL keeps no long-term memory"), theme.dim())];
         }
         if self.rows.is_empty() {
-            return vec![Line::styled("empty until a layer ends", theme.dim())];
+            return vec![Line::styled(cut("empty until a layer ends"), theme.dim())];
         }
         self.rows
             .iter()
             .flat_map(|r| {
-                let entries = Span::styled(r.entries.join(" "), theme.long_term());
-                [Line::raw(r.label.clone()), Line::from(vec![Span::raw("  "), entries])]
+                let entries = r.entries.join(" ");
+                let label = if r.label.chars().count() <= width {
+                    r.label.clone()
+                } else {
+                    fit_state(&r.label, r.state, width)
+                };
+                let entries =
+                    if entries.chars().count() + 2 <= width { entries } else { fit(&entries, width.saturating_sub(2)) };
+                [Line::raw(label), Line::from(vec![Span::raw("  "), Span::styled(entries, theme.long_term())])]
             })
             .collect()
     }
 
     pub(crate) fn lines(&self) -> usize {
-        if self.rows.is_empty() { 0 } else { self.content().len() }
+        if self.rows.is_empty() { 0 } else { self.content(usize::MAX).len() }
     }
 }
 
@@ -91,7 +103,7 @@ impl Widget for &LongTermPanel {
         let note =
             if self.memory == MemoryKind::Cll { format!("{} · {total}", self.agent_name) } else { String::new() };
         let inner = self.frame.draw(&note, area, buf);
-        let lines = visible(self.content(), self.frame.scroll, inner.height, self.frame.theme);
+        let lines = visible(self.content(usize::from(inner.width)), self.frame.scroll, inner.height, self.frame.theme);
         Paragraph::new(lines).render(inner, buf);
     }
 }

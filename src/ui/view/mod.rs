@@ -4,7 +4,7 @@
 
 pub(crate) mod agents;
 pub(crate) mod explain;
-pub(crate) mod help;
+pub mod help;
 pub(crate) mod layer_ends;
 pub(crate) mod long_term;
 pub(crate) mod overlays;
@@ -144,7 +144,7 @@ impl ViewModel {
             lines,
             working_rows: lead.map(|s| s.working.pairs.iter().map(|p| p.state).collect()).unwrap_or_default(),
             layer_end_rows: lead.map(|s| s.layer_ends.rows.iter().map(|r| r.state).collect()).unwrap_or_default(),
-            help_pages: help::pages(app.size().1),
+            help: help::extent(app.size()),
         }
     }
 
@@ -189,7 +189,7 @@ impl ViewModel {
             .without_hints(app.handout()),
             sides: mark_differences(sides),
             focus: app.focus(),
-            help: app.help_open().then(|| Help::new(theme, app.help_page())),
+            help: app.help_open().then(|| Help::new(theme, app.help_top())),
             overlay: explain::OverlayView::build(app, theme).map(|mut overlay| {
                 // A printed handout has no keys to press: only the hint's legend (`! …`) stays.
                 if app.handout() {

@@ -7,7 +7,7 @@ use ratatui::symbols::Marker;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Axis, Chart, Dataset, GraphType, Paragraph, Widget};
 
-use super::panel::{PanelFrame, PanelInput};
+use super::panel::{PanelFrame, PanelInput, fit};
 use crate::text::clean;
 
 /// Most points a score series keeps (the chart is never wider).
@@ -179,18 +179,21 @@ impl Widget for &ScoresPanel {
         if events_line == 0 {
             return;
         }
+        // A line wider than the panel is cut with a mark, never mid-word without one.
+        let width = usize::from(events_area.width);
+        let cut = |text: &str| if text.chars().count() <= width { text.to_string() } else { fit(text, width) };
         let text = match &self.latest_event {
             None => Span::styled(
-                "no forgetting event yet (a learned subtask 10 % of its range below its best, 5 episodes)",
+                cut("no forgetting event yet (a learned subtask 10 % of its range below its best, 5 episodes)"),
                 theme.dim(),
             ),
             Some(latest) => Span::styled(
-                format!(
+                cut(&format!(
                     "▀ {} forgetting event{}; latest {latest}{}",
                     self.events.len(),
                     if self.events.len() == 1 { "" } else { "s" },
                     if self.frame.hints { " (n / N, v lists)" } else { "" },
-                ),
+                )),
                 theme.warning(),
             ),
         };

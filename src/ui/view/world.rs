@@ -218,6 +218,27 @@ fn grid_lines(grid: &GridModel, width: usize, height: usize, theme: Theme) -> Ve
     lines
 }
 
+/// The regions as brackets under the bits each counts (`└──┘`), so that no letter takes a
+/// second meaning: the leading one is LO's, the trailing one TZ's.
+fn brackets(regions: &[char]) -> String {
+    let mut out = String::new();
+    let mut i = 0;
+    while i < regions.len() {
+        let run = regions[i..].iter().take_while(|r| **r == regions[i]).count();
+        if regions[i] == ' ' {
+            out.extend(std::iter::repeat_n(' ', run));
+        } else if run == 1 {
+            out.push('┴');
+        } else {
+            out.push('└');
+            out.extend(std::iter::repeat_n('─', run - 2));
+            out.push('┘');
+        }
+        i += run;
+    }
+    out
+}
+
 fn bits_lines(strip: &BitsModel, theme: Theme) -> Vec<Line<'static>> {
     let spans: Vec<Span<'static>> = strip
         .policy
@@ -229,7 +250,7 @@ fn bits_lines(strip: &BitsModel, theme: Theme) -> Vec<Line<'static>> {
             Span::styled(b.to_string(), style)
         })
         .collect();
-    let regions: String = strip.regions.iter().collect();
+    let regions = brackets(&strip.regions);
     let episode: String = strip.episode.iter().map(|b| if *b > 1 { '·' } else { char::from(b'0' + *b) }).collect();
     let mutated: String = strip.mutated.iter().map(|m| if *m { '^' } else { ' ' }).collect();
     let mut lines = vec![

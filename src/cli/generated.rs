@@ -77,7 +77,7 @@ fn with_files_too(shell: clap_complete::Shell, mut script: String, lists: &Lists
                 let both = format!(r#":{{_alternative "names:built-in:({names})" "files:file:_files"}}'"#);
                 script = script.replace(&format!(":({names})'"), &both);
             }
-            script
+            commands_or_a_scenario(&script, &lists.scenarios)
         }
         clap_complete::Shell::Fish => {
             for (command, _, names, files) in places(lists) {
@@ -93,6 +93,36 @@ fn with_files_too(shell: clap_complete::Shell, mut script: String, lists: &Lists
         }
         _ => script,
     }
+}
+
+/// The zsh script with `cll`'s first word either a command or a scenario. clap writes the
+/// optional scenario as a position of its own before the commands', so zsh took `run` in
+/// `cll run uav-` for the scenario and completed the command's arguments as `cll`'s: one
+/// position offers both, and the command is dispatched on from the first word.
+fn commands_or_a_scenario(script: &str, scenarios: &str) -> String {
+    let mut out = String::with_capacity(script.len());
+    let mut lines = script.lines().peekable();
+    let mut merged = false;
+    while let Some(line) = lines.next() {
+        let next = lines.peek().copied().unwrap_or_default();
+        if !merged && line.starts_with("'::scenario -- ") && next == "\":: :_cll_commands\" \\" {
+            lines.next();
+            out.push_str(&format!(
+                "\":: :{{_alternative 'commands:command:_cll_commands' 'names:built-in:({scenarios})' 'files:file:_files'}}\" \\\n"
+            ));
+            merged = true;
+            continue;
+        }
+        out.push_str(line);
+        out.push('\n');
+    }
+    if merged {
+        // The command is now the first word the positions hold, not the second.
+        for dispatch in ["words=($line[2] ", "cll-command-$line[2]:", "case $line[2] in"] {
+            out = out.replacen(dispatch, &dispatch.replace("$line[2]", "$line[1]"), 1);
+        }
+    }
+    out
 }
 
 /// The man page (roff, section 1) of `cll`, or of the command at `path` (`["check",

@@ -406,6 +406,10 @@ fn scrolling_is_clamped_to_the_content() {
         assert_eq!(app.scroll_of(panel), lines.saturating_sub(4), "{panel:?} after 3 up");
         times(&mut app, Action::PageUp, 50);
         assert_eq!(app.scroll_of(panel), 0, "{panel:?} after paging up");
+        app.update(Action::ScrollBottom);
+        assert_eq!(app.scroll_of(panel), lines.saturating_sub(1), "{panel:?} after End");
+        app.update(Action::ScrollTop);
+        assert_eq!(app.scroll_of(panel), 0, "{panel:?} after Home");
     }
     // The working memory's rows are the selected agent's pairs: j / k move the selected one, and
     // the panel scrolls to keep it on screen, down to the last and back up to the first.
@@ -420,6 +424,16 @@ fn scrolling_is_clamped_to_the_content() {
     times(&mut app, Action::PageUp, 20);
     assert_eq!(app.selected(), pairs.first().map(|p| p.state));
     assert_eq!(app.scroll_of(Panel::WorkingMemory), 0);
+    // End and Home: the last row and the first, from no selection too.
+    app.update(Action::ScrollBottom);
+    assert_eq!(app.selected(), pairs.last().map(|p| p.state));
+    app.update(Action::ScrollTop);
+    assert_eq!(app.selected(), pairs.first().map(|p| p.state));
+    let mut fresh = app_with("uav-quick", &overrides(None, Some(6)), None);
+    apply(&mut fresh, &[Action::FinishLayer, Action::FinishLayer]);
+    focus(&mut fresh, Panel::WorkingMemory);
+    fresh.update(Action::ScrollBottom);
+    assert_eq!(fresh.selected(), pairs.last().map(|p| p.state), "End with no row selected");
 }
 
 #[test]

@@ -315,7 +315,8 @@ impl App {
             let at = self.selected.and_then(|s| rows.iter().position(|r| *r == s));
             let next = match at {
                 Some(i) => i.saturating_add_signed(delta).min(rows.len() - 1),
-                None => 0,
+                // From no selection, the first row is one move: j selects it, End the last.
+                None => delta.unsigned_abs().saturating_sub(1).min(rows.len() - 1) * usize::from(delta > 0),
             };
             self.selected = Some(rows[next]);
             let mut scroll = self.scroll;

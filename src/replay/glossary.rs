@@ -51,7 +51,7 @@ pub(crate) const ENTRIES: &[Entry] = &[
     entry("%", "per cent"),
     entry("|", "ll | cll: both runs, side by side"),
     entry("LO", "leading ones: the 1 bits before the first 0 (└──┘ under them in World)"),
-    entry("TZ", "trailing zeros: the 0 bits after the last 1 (└──┘ under them in World)"),
+    entry("TZ", "trailing zeros: the 0 bits after the last 1 (╘══╛ under them in World)"),
     entry("L1", "layer 1 (L2, L3: layers 2 and 3), or the action stored at its end"),
     entry("LTM", "long-term memory"),
     entry("ep", "episode (counted from 0)"),

@@ -86,7 +86,13 @@ pub const LEGEND: &[(&str, &[Mark])] = &[
     ),
     (
         "LO*TZ",
-        &[mark("└──┘", "the bits LO, TZ count"), mark("^", "mutated"), mark("?", "tie"), mark("offspr.", "offspring")],
+        &[
+            mark("└──┘", "the bits LO counts"),
+            mark("╘══╛", "those TZ counts"),
+            mark("^", "mutated"),
+            mark("?", "tie"),
+            mark("offspr.", "offspring"),
+        ],
     ),
     (
         "Scores",

@@ -218,21 +218,23 @@ fn grid_lines(grid: &GridModel, width: usize, height: usize, theme: Theme) -> Ve
     lines
 }
 
-/// The regions as brackets under the bits each counts (`└──┘`), so that no letter takes a
-/// second meaning: the leading one is LO's, the trailing one TZ's.
+/// The regions as brackets under the bits each counts, so that no letter takes a second
+/// meaning: LO's single-lined (`└──┘`), TZ's double-lined (`╘══╛`), told apart however long.
 fn brackets(regions: &[char]) -> String {
     let mut out = String::new();
     let mut i = 0;
     while i < regions.len() {
         let run = regions[i..].iter().take_while(|r| **r == regions[i]).count();
+        let (left, line, right, one) =
+            if regions[i] == 'T' { ('╘', '═', '╛', '╧') } else { ('└', '─', '┘', '┴') };
         if regions[i] == ' ' {
             out.extend(std::iter::repeat_n(' ', run));
         } else if run == 1 {
-            out.push('┴');
+            out.push(one);
         } else {
-            out.push('└');
-            out.extend(std::iter::repeat_n('─', run - 2));
-            out.push('┘');
+            out.push(left);
+            out.extend(std::iter::repeat_n(line, run - 2));
+            out.push(right);
         }
         i += run;
     }

@@ -65,9 +65,7 @@ fn the_zsh_script_completes_a_command_s_arguments_after_the_command() {
     let first = script.lines().find(|l| l.contains("_cll_commands'")).unwrap_or_default();
     assert!(first.contains("names:built-in:(lotz-8 lotz-20 uav-paper uav-quick uav-mono)"), "{first}");
     assert!(script.contains("case $line[1] in") && !script.contains("$line[2]"), "dispatched on the first word");
-    for lessons in ["lotz lotz-ll-cll lotz-ea-q lotz-reintroduction uav-refuel"] {
-        assert!(script.contains(lessons), "no lessons");
-    }
+    assert!(script.contains("lotz lotz-ll-cll lotz-ea-q lotz-reintroduction uav-refuel"), "no lessons");
 }
 
 /// Where the shells are installed, the scripts load and complete the built-in names (zsh is

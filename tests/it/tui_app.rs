@@ -282,18 +282,39 @@ fn help_toggles() {
     assert!(app.help_open());
     let help = ViewModel::build(&app).help.unwrap();
     assert!(help.bindings.iter().any(|(keys, what)| keys == "L" && what == "finish the layer"), "{help:?}");
-    // At 80×24 the legends are on a second page: `?` turns to it, then closes the help.
-    assert_eq!(app.help_page(), 0);
+    // At 80×24 the help is longer than the screen: `?` turns a page, then closes the help.
+    let extent = app.help_extent();
+    assert!(extent.lines > extent.page && extent.page == 21, "{extent:?}");
+    assert_eq!(app.help_top(), 0);
     app.update(Action::Help);
     assert!(app.help_open());
-    assert_eq!(app.help_page(), 1);
-    assert_eq!(ViewModel::build(&app).help.map(|h| h.page), Some(1));
-    // `?` after the last page closes it.
-    for _ in 1..app.help_pages() {
+    assert_eq!(app.help_top(), extent.page.min(extent.last_top()));
+    assert_eq!(ViewModel::build(&app).help.map(|h| h.top), Some(app.help_top()));
+    // `?` on the last page closes it.
+    while app.help_top() < extent.last_top() {
         app.update(Action::Help);
     }
+    app.update(Action::Help);
     assert!(!app.help_open());
     assert_eq!(ViewModel::build(&app).help, None);
+    // The scroll keys move a line, a page, or to either end, and keep the help open.
+    app.update(Action::Help);
+    app.update(Action::ScrollDown);
+    assert_eq!(app.help_top(), 1);
+    app.update(Action::PageDown);
+    assert_eq!(app.help_top(), (1 + extent.page).min(extent.last_top()));
+    app.update(Action::ScrollBottom);
+    assert_eq!(app.help_top(), extent.last_top());
+    app.update(Action::ScrollDown);
+    assert_eq!(app.help_top(), extent.last_top(), "no further than the last page");
+    app.update(Action::ScrollUp);
+    assert_eq!(app.help_top(), extent.last_top() - 1);
+    app.update(Action::ScrollTop);
+    assert_eq!(app.help_top(), 0);
+    app.update(Action::PageUp);
+    assert!(app.help_open() && app.help_top() == 0);
+    app.update(Action::Close);
+    assert!(!app.help_open());
     // A screen with room for everything has one page: `?` shows and hides it.
     app.update(Action::Resize(160, 48));
     app.update(Action::Help);
@@ -385,6 +406,10 @@ fn scrolling_is_clamped_to_the_content() {
         assert_eq!(app.scroll_of(panel), lines.saturating_sub(4), "{panel:?} after 3 up");
         times(&mut app, Action::PageUp, 50);
         assert_eq!(app.scroll_of(panel), 0, "{panel:?} after paging up");
+        app.update(Action::ScrollBottom);
+        assert_eq!(app.scroll_of(panel), lines.saturating_sub(1), "{panel:?} after End");
+        app.update(Action::ScrollTop);
+        assert_eq!(app.scroll_of(panel), 0, "{panel:?} after Home");
     }
     // The working memory's rows are the selected agent's pairs: j / k move the selected one, and
     // the panel scrolls to keep it on screen, down to the last and back up to the first.
@@ -399,6 +424,16 @@ fn scrolling_is_clamped_to_the_content() {
     times(&mut app, Action::PageUp, 20);
     assert_eq!(app.selected(), pairs.first().map(|p| p.state));
     assert_eq!(app.scroll_of(Panel::WorkingMemory), 0);
+    // End and Home: the last row and the first, from no selection too.
+    app.update(Action::ScrollBottom);
+    assert_eq!(app.selected(), pairs.last().map(|p| p.state));
+    app.update(Action::ScrollTop);
+    assert_eq!(app.selected(), pairs.first().map(|p| p.state));
+    let mut fresh = app_with("uav-quick", &overrides(None, Some(6)), None);
+    apply(&mut fresh, &[Action::FinishLayer, Action::FinishLayer]);
+    focus(&mut fresh, Panel::WorkingMemory);
+    fresh.update(Action::ScrollBottom);
+    assert_eq!(fresh.selected(), pairs.last().map(|p| p.state), "End with no row selected");
 }
 
 #[test]

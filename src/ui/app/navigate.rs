@@ -56,39 +56,31 @@ pub(super) struct Unsettled {
     pub(super) clamp: bool,
 }
 
+/// Whether `action` moves a scroll (the help's too), which reads the panels' measured content.
+fn scrolls(action: Action) -> bool {
+    matches!(
+        action,
+        Action::ScrollDown
+            | Action::ScrollUp
+            | Action::PageDown
+            | Action::PageUp
+            | Action::ScrollTop
+            | Action::ScrollBottom
+            | Action::Help
+    )
+}
+
 impl App {
     /// Whether `action` needs the panels' content measured first: something an earlier action
     /// left unsettled, or a scroll (or the help's pages) with no measure of the current state.
     pub fn needs_content(&self, action: Action) -> bool {
-        let reads = matches!(
-            action,
-            Action::ScrollDown
-                | Action::ScrollUp
-                | Action::PageDown
-                | Action::PageUp
-                | Action::ScrollTop
-                | Action::ScrollBottom
-                | Action::Help
-        );
-        self.unsettled != Unsettled::default() || (reads && self.content.is_none())
+        self.unsettled != Unsettled::default() || (scrolls(action) && self.content.is_none())
     }
 
     /// Whether the content measured before `action` still holds after it: scrolling and moving
     /// the focus or a memory row change no panel's content.
     pub(super) fn keeps_content(&self, action: Action) -> bool {
-        self.overlays.is_empty()
-            && matches!(
-                action,
-                Action::ScrollDown
-                    | Action::ScrollUp
-                    | Action::PageDown
-                    | Action::PageUp
-                    | Action::ScrollTop
-                    | Action::ScrollBottom
-                    | Action::FocusNext
-                    | Action::FocusPrev
-                    | Action::Help
-            )
+        self.overlays.is_empty() && (scrolls(action) || matches!(action, Action::FocusNext | Action::FocusPrev))
     }
 
     /// After `action`: the content measured is dropped unless it still holds, and a scroll the

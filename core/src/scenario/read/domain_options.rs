@@ -16,14 +16,22 @@ pub(in crate::scenario) fn domain_option_values(
 ) -> Result<(), InputError> {
     let mut de = serde_json::Deserializer::from_str(text);
     let mut track = serde_path_to_error::Track::new();
-    de::DeserializeSeed::deserialize(TopFields(options), serde_path_to_error::Deserializer::new(&mut de, &mut track))
-        .map_err(|e| from_serde_json(file, &track.path().to_string(), &e))
+    de::DeserializeSeed::deserialize(
+        Fields { options, in_options: false },
+        serde_path_to_error::Deserializer::new(&mut de, &mut track),
+    )
+    .map_err(|e| from_serde_json(file, &track.path().to_string(), &e))
 }
 
-/// A scenario's top-level fields, of which only `options` is looked at.
-struct TopFields<'a>(&'a [DomainOption]);
+/// A scenario's top-level fields, of which only `options` is looked at, or (`in_options`) its
+/// `options`, of which the domains' are checked (the learners' are serde's).
+#[derive(Clone, Copy)]
+struct Fields<'a> {
+    options: &'a [DomainOption],
+    in_options: bool,
+}
 
-impl<'de> de::DeserializeSeed<'de> for TopFields<'_> {
+impl<'de> de::DeserializeSeed<'de> for Fields<'_> {
     type Value = ();
 
     fn deserialize<D: Deserializer<'de>>(self, deserializer: D) -> Result<(), D::Error> {
@@ -31,48 +39,21 @@ impl<'de> de::DeserializeSeed<'de> for TopFields<'_> {
     }
 }
 
-impl<'de> Visitor<'de> for TopFields<'_> {
+impl<'de> Visitor<'de> for Fields<'_> {
     type Value = ();
 
     fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str("a scenario object")
+        f.write_str(if self.in_options { "an object of options" } else { "a scenario object" })
     }
 
     fn visit_map<A: de::MapAccess<'de>>(self, mut map: A) -> Result<(), A::Error> {
         while let Some(key) = map.next_key::<String>()? {
-            if key == "options" {
-                map.next_value_seed(DomainOptions(self.0))?;
-            } else {
-                map.next_value::<de::IgnoredAny>()?;
-            }
-        }
-        Ok(())
-    }
-}
-
-/// A scenario's `options`, of which the domains' are checked (the learners' are serde's).
-struct DomainOptions<'a>(&'a [DomainOption]);
-
-impl<'de> de::DeserializeSeed<'de> for DomainOptions<'_> {
-    type Value = ();
-
-    fn deserialize<D: Deserializer<'de>>(self, deserializer: D) -> Result<(), D::Error> {
-        deserializer.deserialize_map(self)
-    }
-}
-
-impl<'de> Visitor<'de> for DomainOptions<'_> {
-    type Value = ();
-
-    fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str("an object of options")
-    }
-
-    fn visit_map<A: de::MapAccess<'de>>(self, mut map: A) -> Result<(), A::Error> {
-        while let Some(key) = map.next_key::<String>()? {
-            match self.0.iter().find(|o| o.name == key) {
-                Some(option) => map.next_value_seed(OptionValue(option.values))?,
-                None => {
+            match self.options.iter().find(|o| o.name == key) {
+                _ if !self.in_options && key == "options" => {
+                    map.next_value_seed(Fields { in_options: true, ..self })?;
+                }
+                Some(option) if self.in_options => map.next_value_seed(OptionValue(option.values))?,
+                _ => {
                     map.next_value::<de::IgnoredAny>()?;
                 }
             }

@@ -414,6 +414,7 @@ pub enum Command {
     /// Print a shell completion script (source it, or put it where the shell loads completions).
     Completions {
         /// The shell.
+        #[arg(value_parser = suggesting::<clap_complete::Shell>())]
         shell: clap_complete::Shell,
     },
     /// Print the man page (roff) of `cll` or of one command: `cll man > cll.1; man ./cll.1`,
@@ -538,23 +539,56 @@ impl<T: Named + Clone + Send + Sync> TypedValueParser for NamedParser<T> {
         value: &std::ffi::OsStr,
     ) -> Result<T, clap::Error> {
         let text = value.to_string_lossy();
-        T::from_name(&text).map_err(|_| {
-            use clap::error::{ContextKind, ContextValue, ErrorKind};
-            let names = T::names();
-            let mut error = clap::Error::new(ErrorKind::InvalidValue).with_cmd(cmd);
-            let shown = arg.map_or_else(|| "...".to_string(), ToString::to_string);
-            error.insert(ContextKind::InvalidArg, ContextValue::String(shown));
-            error.insert(ContextKind::InvalidValue, ContextValue::String(text.to_string()));
-            if let Some(closest) = crate::named::closest(&text, names.iter().copied()) {
-                error.insert(ContextKind::SuggestedValue, ContextValue::String(closest.to_string()));
-            }
-            error.insert(ContextKind::ValidValue, ContextValue::Strings(names.iter().map(|n| n.to_string()).collect()));
-            error
-        })
+        T::from_name(&text).map_err(|_| unknown_value(cmd, arg, &text, &T::names()))
     }
 
     fn possible_values(&self) -> Option<Box<dyn Iterator<Item = clap::builder::PossibleValue> + '_>> {
         Some(Box::new(T::names().into_iter().map(clap::builder::PossibleValue::new)))
+    }
+}
+
+/// clap's error for `text`, none of `names`, with the closest as its "similar value".
+fn unknown_value(cmd: &clap::Command, arg: Option<&clap::Arg>, text: &str, names: &[&str]) -> clap::Error {
+    use clap::error::{ContextKind, ContextValue, ErrorKind};
+    let mut error = clap::Error::new(ErrorKind::InvalidValue).with_cmd(cmd);
+    let shown = arg.map_or_else(|| "...".to_string(), ToString::to_string);
+    error.insert(ContextKind::InvalidArg, ContextValue::String(shown));
+    error.insert(ContextKind::InvalidValue, ContextValue::String(text.to_string()));
+    if let Some(closest) = crate::named::closest(text, names.iter().copied()) {
+        error.insert(ContextKind::SuggestedValue, ContextValue::String(closest.to_string()));
+    }
+    error.insert(ContextKind::ValidValue, ContextValue::Strings(names.iter().map(|n| n.to_string()).collect()));
+    error
+}
+
+/// clap's parser of a [`clap::ValueEnum`] (a shell), with the suggestion every other name of
+/// the command line gets: clap's own finds none for a swapped pair of letters (`zhs`).
+fn suggesting<T: clap::ValueEnum + Clone + Send + Sync + 'static>() -> SuggestingParser<T> {
+    SuggestingParser(std::marker::PhantomData)
+}
+
+#[derive(Clone)]
+struct SuggestingParser<T>(std::marker::PhantomData<T>);
+
+impl<T: clap::ValueEnum + Clone + Send + Sync + 'static> TypedValueParser for SuggestingParser<T> {
+    type Value = T;
+
+    fn parse_ref(
+        &self,
+        cmd: &clap::Command,
+        arg: Option<&clap::Arg>,
+        value: &std::ffi::OsStr,
+    ) -> Result<T, clap::Error> {
+        let text = value.to_string_lossy();
+        T::from_str(&text, false).map_err(|_| {
+            let values: Vec<_> = T::value_variants().iter().filter_map(T::to_possible_value).collect();
+            let names: Vec<&str> = values.iter().filter(|v| !v.is_hide_set()).map(|v| v.get_name()).collect();
+            unknown_value(cmd, arg, &text, &names)
+        })
+    }
+
+    fn possible_values(&self) -> Option<Box<dyn Iterator<Item = clap::builder::PossibleValue> + '_>> {
+        Some(Box::new(T::value_variants().iter().filter_map(T::to_possible_value)))
     }
 }
 

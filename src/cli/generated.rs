@@ -13,14 +13,12 @@ pub(crate) struct Names<'a> {
 /// options, and the built-in names where a scenario, a lesson or a command is named (files too,
 /// where a file is taken).
 pub(crate) fn completions(shell: clap_complete::Shell, cli: clap::Command, names: &Names) -> Result<String> {
-    let commands: Vec<&str> = cli.get_subcommands().map(|c| c.get_name()).collect();
     let lists = Lists {
         scenarios: names.scenarios.join(" "),
         lessons: names.lessons.join(" "),
         listed: format!("{} import", names.scenarios.join(" ")),
-        commands: commands.join(" "),
     };
-    let mut cli = with_candidates(cli.clone(), &lists);
+    let mut cli = with_pages(with_candidates(cli, &lists));
     let mut bytes = Vec::new();
     clap_complete::generate(shell, &mut cli, "cll", &mut bytes);
     let script = String::from_utf8(bytes).map_err(Error::not_text("the completion script is not text"))?;
@@ -33,12 +31,11 @@ struct Lists {
     lessons: String,
     /// What `cll scenarios` takes: a built-in, or `import`.
     listed: String,
-    commands: String,
 }
 
 /// Where names are offered: the command (`""`: `cll` itself), its argument, which names, and
 /// whether a file is taken there too.
-fn places(lists: &Lists) -> [(&'static str, &'static str, &str, bool); 9] {
+fn places(lists: &Lists) -> [(&'static str, &'static str, &str, bool); 8] {
     [
         ("", "scenario", &lists.scenarios, true),
         ("tui", "scenario", &lists.scenarios, true),
@@ -48,8 +45,34 @@ fn places(lists: &Lists) -> [(&'static str, &'static str, &str, bool); 9] {
         ("sweep", "target", &lists.scenarios, true),
         ("walkthrough", "name", &lists.lessons, true),
         ("scenarios", "name", &lists.listed, false),
-        ("man", "command", &lists.commands, false),
     ]
+}
+
+/// `cli` with `man`'s words as a tree of commands, the shape of `cli`'s own, so that each
+/// word is completed from the names that may follow the words before it: `cll man check <Tab>`
+/// offers `policies reference forgetting`, `cll man run <Tab>` nothing. Only the completions
+/// see the tree; the parser reads the words as one list.
+fn with_pages(cli: clap::Command) -> clap::Command {
+    fn pages(cmd: &clap::Command) -> Vec<clap::Command> {
+        cmd.get_subcommands()
+            .map(|c| {
+                let page = clap::Command::new(c.get_name().to_string()).disable_help_flag(true).subcommands(pages(c));
+                match c.get_about() {
+                    Some(about) => page.about(about.clone()),
+                    None => page,
+                }
+            })
+            .collect()
+    }
+    let tree = pages(&cli);
+    // A new `man` in place of the parser's: zsh would take a first page for its list of words.
+    cli.mut_subcommand("man", |man| {
+        let pages = clap::Command::new("man").disable_help_subcommand(true).subcommands(tree);
+        match man.get_about() {
+            Some(about) => pages.about(about.clone()),
+            None => pages,
+        }
+    })
 }
 
 /// `cli` with the built-in names as the possible values of the arguments that take them. Only
@@ -89,10 +112,30 @@ fn with_files_too(shell: clap_complete::Shell, mut script: String, lists: &Lists
                 let only = if files { "" } else { " -f" };
                 script += &format!("complete -c cll -n \"{when}\"{only} -a \"{names}\"\n");
             }
-            script
+            pages_in_fish(script)
         }
         _ => script,
     }
+}
+
+/// The fish script with `man`'s words offered as bash and zsh offer them: clap lists the
+/// pages under `man` with `man` itself among them, and asks that none of them was seen yet, a
+/// test the word `man` always fails; and no file is a page.
+fn pages_in_fish(script: String) -> String {
+    let unseen = "__fish_cll_using_subcommand man; and not __fish_seen_subcommand_from ";
+    let mut out: String = script
+        .lines()
+        .map(|line| match line.split_once(unseen) {
+            Some((before, after)) => {
+                let (names, rest) = after.split_once('"').unwrap_or((after, ""));
+                let others: Vec<&str> = names.split(' ').filter(|name| *name != "man").collect();
+                format!("{before}{unseen}{}\"{rest}\n", others.join(" "))
+            }
+            None => format!("{line}\n"),
+        })
+        .collect();
+    out += "complete -c cll -n \"__fish_cll_using_subcommand man\" -f\n";
+    out
 }
 
 /// The zsh script with `cll`'s first word either a command or a scenario. clap writes the

@@ -156,8 +156,7 @@ fn completions_offer_the_built_in_scenarios_and_lessons() {
     let fish = cll(&["completions", "fish"]).1;
     let run = format!("complete -c cll -n \"__fish_cll_using_subcommand run\" -a \"{}\"", scenarios.join(" "));
     assert!(fish.contains(&run), "fish: the scenarios of run, files not excluded");
-    let man = fish.lines().find(|l| l.contains("__fish_cll_using_subcommand man\" -f -a")).expect("man's commands");
-    assert!(man.contains("-a \"tui run ") && man.contains(" walkthrough "), "{man}");
+    // `man`'s words: `completions::man_completes_each_word_from_the_commands_under_the_words_before`.
 }
 
 #[test]

@@ -522,14 +522,29 @@ impl Common {
 /// The parser of a closed set of names (the core types know nothing of clap): clap's error for
 /// a value that is none of them, its "similar value" the one [`crate::named::closest`] finds,
 /// as every other "did you mean" of the command line.
-fn named<T: Named + Clone + Send + Sync>() -> NamedParser<T> {
-    NamedParser(std::marker::PhantomData)
+fn named<T: Named + Clone + Send + Sync>() -> ChoiceParser<T> {
+    ChoiceParser { parse: |text| T::from_name(text).ok(), names: || T::names().iter().map(|n| n.to_string()).collect() }
+}
+
+/// [`named`] for a [`clap::ValueEnum`] (a shell): clap's own suggestion finds none for a swapped
+/// pair of letters (`zhs`).
+fn suggesting<T: clap::ValueEnum + Clone + Send + Sync + 'static>() -> ChoiceParser<T> {
+    ChoiceParser {
+        parse: |text| T::from_str(text, false).ok(),
+        names: || {
+            let values = T::value_variants().iter().filter_map(T::to_possible_value);
+            values.filter(|v| !v.is_hide_set()).map(|v| v.get_name().to_string()).collect()
+        },
+    }
 }
 
 #[derive(Clone)]
-struct NamedParser<T>(std::marker::PhantomData<T>);
+struct ChoiceParser<T> {
+    parse: fn(&str) -> Option<T>,
+    names: fn() -> Vec<String>,
+}
 
-impl<T: Named + Clone + Send + Sync> TypedValueParser for NamedParser<T> {
+impl<T: Clone + Send + Sync + 'static> TypedValueParser for ChoiceParser<T> {
     type Value = T;
 
     fn parse_ref(
@@ -538,57 +553,24 @@ impl<T: Named + Clone + Send + Sync> TypedValueParser for NamedParser<T> {
         arg: Option<&clap::Arg>,
         value: &std::ffi::OsStr,
     ) -> Result<T, clap::Error> {
+        use clap::error::{ContextKind, ContextValue, ErrorKind};
         let text = value.to_string_lossy();
-        T::from_name(&text).map_err(|_| unknown_value(cmd, arg, &text, &T::names()))
-    }
-
-    fn possible_values(&self) -> Option<Box<dyn Iterator<Item = clap::builder::PossibleValue> + '_>> {
-        Some(Box::new(T::names().into_iter().map(clap::builder::PossibleValue::new)))
-    }
-}
-
-/// clap's error for `text`, none of `names`, with the closest as its "similar value".
-fn unknown_value(cmd: &clap::Command, arg: Option<&clap::Arg>, text: &str, names: &[&str]) -> clap::Error {
-    use clap::error::{ContextKind, ContextValue, ErrorKind};
-    let mut error = clap::Error::new(ErrorKind::InvalidValue).with_cmd(cmd);
-    let shown = arg.map_or_else(|| "...".to_string(), ToString::to_string);
-    error.insert(ContextKind::InvalidArg, ContextValue::String(shown));
-    error.insert(ContextKind::InvalidValue, ContextValue::String(text.to_string()));
-    if let Some(closest) = crate::named::closest(text, names.iter().copied()) {
-        error.insert(ContextKind::SuggestedValue, ContextValue::String(closest.to_string()));
-    }
-    error.insert(ContextKind::ValidValue, ContextValue::Strings(names.iter().map(|n| n.to_string()).collect()));
-    error
-}
-
-/// clap's parser of a [`clap::ValueEnum`] (a shell), with the suggestion every other name of
-/// the command line gets: clap's own finds none for a swapped pair of letters (`zhs`).
-fn suggesting<T: clap::ValueEnum + Clone + Send + Sync + 'static>() -> SuggestingParser<T> {
-    SuggestingParser(std::marker::PhantomData)
-}
-
-#[derive(Clone)]
-struct SuggestingParser<T>(std::marker::PhantomData<T>);
-
-impl<T: clap::ValueEnum + Clone + Send + Sync + 'static> TypedValueParser for SuggestingParser<T> {
-    type Value = T;
-
-    fn parse_ref(
-        &self,
-        cmd: &clap::Command,
-        arg: Option<&clap::Arg>,
-        value: &std::ffi::OsStr,
-    ) -> Result<T, clap::Error> {
-        let text = value.to_string_lossy();
-        T::from_str(&text, false).map_err(|_| {
-            let values: Vec<_> = T::value_variants().iter().filter_map(T::to_possible_value).collect();
-            let names: Vec<&str> = values.iter().filter(|v| !v.is_hide_set()).map(|v| v.get_name()).collect();
-            unknown_value(cmd, arg, &text, &names)
+        (self.parse)(&text).ok_or_else(|| {
+            let names = (self.names)();
+            let mut error = clap::Error::new(ErrorKind::InvalidValue).with_cmd(cmd);
+            let shown = arg.map_or_else(|| "...".to_string(), ToString::to_string);
+            error.insert(ContextKind::InvalidArg, ContextValue::String(shown));
+            error.insert(ContextKind::InvalidValue, ContextValue::String(text.to_string()));
+            if let Some(closest) = crate::named::closest(&text, names.iter().map(String::as_str)) {
+                error.insert(ContextKind::SuggestedValue, ContextValue::String(closest.to_string()));
+            }
+            error.insert(ContextKind::ValidValue, ContextValue::Strings(names));
+            error
         })
     }
 
     fn possible_values(&self) -> Option<Box<dyn Iterator<Item = clap::builder::PossibleValue> + '_>> {
-        Some(Box::new(T::value_variants().iter().filter_map(T::to_possible_value)))
+        Some(Box::new((self.names)().into_iter().map(clap::builder::PossibleValue::new)))
     }
 }
 

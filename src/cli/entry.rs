@@ -6,15 +6,16 @@ use std::process::ExitCode;
 
 use clap::Parser;
 
-use super::{Cli, ClosedStdout, mistyped_command, parse_failure, print_error, run, warn};
+use super::{Cli, ClosedStdout, mistyped_command, options_before_command, parse_failure, print_error, run, warn};
 use crate::scenario::Registry;
 
 /// Runs the process's command line on `registry`'s domains. `stdout_closed`: whether stdout was
 /// closed when the process began (what the command prints would vanish: a failed write).
 pub fn main(registry: &Registry, stdout_closed: bool) -> ExitCode {
     // Usage errors exit with 2, --help and --version with 0 (or 1 if they cannot be written).
-    let words: Vec<String> = std::env::args_os().skip(1).map_while(|w| w.into_string().ok()).take(2).collect();
-    if let Some(message) = mistyped_command(registry, &words) {
+    // Bounded: the checks read the words up to the first command's name.
+    let words: Vec<String> = std::env::args_os().skip(1).map_while(|w| w.into_string().ok()).take(64).collect();
+    if let Some(message) = mistyped_command(registry, &words).or_else(|| options_before_command(&words)) {
         warn(&format!("error: {message}"));
         return ExitCode::from(2);
     }

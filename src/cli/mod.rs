@@ -262,6 +262,58 @@ pub(crate) fn mistyped_command(registry: &Registry, words: &[String]) -> Option<
     Some(format!("{shown}: no such command, scenario or file{scenario} (commands: {})", names.join(", ")))
 }
 
+/// Options written before a command's name (`cll --seed 5 run lotz-8`) are the lab's, which
+/// takes no command after them, and clap's complaint names the wrong word: the message saying
+/// where they go instead, with the line as it would run. `--help` and `--version` keep clap's
+/// answer.
+pub(crate) fn options_before_command(words: &[String]) -> Option<String> {
+    let command = Cli::command();
+    let names: Vec<&str> = command.get_subcommands().map(|c| c.get_name()).collect();
+    let takes_value = |word: &str| {
+        let long = word.strip_prefix("--").filter(|l| !l.contains('='));
+        let short = word.strip_prefix('-').filter(|s| s.len() == 1).and_then(|s| s.chars().next());
+        command.get_arguments().any(|a| {
+            (long.is_some() && a.get_long() == long || short.is_some() && a.get_short() == short)
+                && a.get_action().takes_values()
+        })
+    };
+    // The first word that is neither an option nor an option's value.
+    let mut at = 0;
+    while let Some(word) = words.get(at) {
+        if word == "--" || !word.starts_with('-') {
+            break;
+        }
+        at += if takes_value(word) { 2 } else { 1 };
+    }
+    if at == 0 || !words.get(at).is_some_and(|w| names.contains(&w.as_str())) {
+        return None;
+    }
+    let (before, after) = words.split_at(at);
+    let (name, rest) = after.split_first()?;
+    let asks_for_help = |w: &String| matches!(w.as_str(), "-h" | "--help" | "-V" | "--version");
+    if before.iter().any(asks_for_help) {
+        return None;
+    }
+    if Path::new(name).exists() {
+        return None;
+    }
+    let sub = command.find_subcommand(name)?;
+    let option_of = |word: &str| {
+        let long = word.strip_prefix("--").map(|l| l.split_once('=').map_or(l, |(l, _)| l));
+        let short = word.strip_prefix('-').filter(|s| !s.starts_with('-')).and_then(|s| s.chars().next());
+        sub.get_arguments().any(|a| long.is_some() && a.get_long() == long || short.is_some() && a.get_short() == short)
+    };
+    if let Some(foreign) = before.iter().find(|w| w.starts_with('-') && !option_of(w)) {
+        let shown = crate::text::clip(&crate::text::clean(foreign));
+        return Some(format!("{shown} is an option of the lab (`cll [OPTIONS] [SCENARIO]`), not of `cll {name}`"));
+    }
+    let shown =
+        |ws: &[String]| ws.iter().map(|w| crate::text::clip(&crate::text::clean(w))).collect::<Vec<_>>().join(" ");
+    let options = shown(before);
+    let line = [name.clone()].iter().chain(before).chain(rest).cloned().collect::<Vec<_>>();
+    Some(format!("{options}: options of `cll {name}` come after its name: `cll {}`", shown(&line)))
+}
+
 /// The lab's choices as the options of `cll tui`.
 fn lab_options(choices: &LabChoices, limits: Limits) -> TuiOptions {
     TuiOptions {

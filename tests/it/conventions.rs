@@ -180,6 +180,34 @@ fn run_limits_are_options_of_the_commands_that_run() {
     assert!(!man_page.contains("max\\-curve"), "{man_page}");
 }
 
+/// Options before a command's name are the lab's: the error says where they go (the line as it
+/// would run) or that the command has no such option; an option's value that is a command's
+/// name, `--help` and `--version` keep clap's answers.
+#[test]
+fn options_before_a_command_say_where_they_go() {
+    let cases: [(&[&str], i32, &str); 6] = [
+        (
+            &["--max-curve-mb", "5", "run", "lotz-8"],
+            2,
+            "--max-curve-mb 5: options of `cll run` come after its name: `cll run --max-curve-mb 5 lotz-8`",
+        ),
+        (&["--seed=3", "-h", "batch"], 0, "Usage: cll"),
+        (
+            &["--seed", "3", "report", "x.jsonl"],
+            2,
+            "--seed is an option of the lab (`cll [OPTIONS] [SCENARIO]`), not of `cll report`",
+        ),
+        (&["--learner", "run", "lotz-8"], 2, "invalid value 'run' for '--learner <LEARNER>'"),
+        (&["--episodes=2", "--learner", "q", "batch", "lotz-8"], 2, "`cll batch --episodes=2 --learner q lotz-8`"),
+        (&["--version", "run"], 0, "cll "),
+    ];
+    for (args, code, expected) in cases {
+        let (got, stdout, stderr) = cll(args);
+        assert_eq!(got, code, "{args:?}: {stderr}");
+        assert!(stdout.contains(expected) || stderr.contains(expected), "{args:?}: {stdout}{stderr}");
+    }
+}
+
 #[test]
 fn a_replay_that_writes_its_frames_elsewhere_prints_one_summary_line() {
     let d = temp_dir("replay");

@@ -365,7 +365,7 @@ fn lotz_has_one_agent_to_cycle() {
 }
 
 #[test]
-fn focus_next_cycles_the_six_panels() {
+fn focus_next_cycles_the_panels_in_screen_order() {
     let mut app = uav();
     assert_eq!(app.focus(), Panel::World);
     let mut seen = Vec::new();

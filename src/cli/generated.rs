@@ -18,11 +18,56 @@ pub(crate) fn completions(shell: clap_complete::Shell, cli: clap::Command, names
         lessons: names.lessons.join(" "),
         listed: format!("{} import", names.scenarios.join(" ")),
     };
+    let cli = with_hints(cli);
+    let fixed = fixed_positionals(&cli, &lists);
     let mut cli = with_pages(with_candidates(cli, &lists));
     let mut bytes = Vec::new();
     clap_complete::generate(shell, &mut cli, "cll", &mut bytes);
-    let script = String::from_utf8(bytes).map_err(Error::not_text("the completion script is not text"))?;
+    let mut script = String::from_utf8(bytes).map_err(Error::not_text("the completion script is not text"))?;
+    if shell == clap_complete::Shell::Fish {
+        script += &fixed;
+    }
     Ok(with_files_too(shell, script, &lists))
+}
+
+/// The options that name a file or a folder; every other option's value is a number, a
+/// setting or a name, where no shell should offer files.
+const FILE_OPTIONS: [&str; 9] = ["from", "out", "handout", "figures", "curves", "figure", "cast", "configs", "series"];
+
+/// `cli`, every command's included, with each option's value hinted: a path where a file is
+/// named, nothing to offer where a value is typed (`--set`, `--seed`, `--size` …). clap hints
+/// neither, as every value is read as text, so the shells offered files everywhere.
+fn with_hints(cli: clap::Command) -> clap::Command {
+    let hinted = cli.mut_args(|a| {
+        let typed = a.get_long().is_some() && a.get_action().takes_values() && a.get_possible_values().is_empty();
+        match a.get_long() {
+            Some(long) if typed && FILE_OPTIONS.contains(&long) => a.value_hint(clap::ValueHint::AnyPath),
+            Some(_) if typed => a.value_hint(clap::ValueHint::Other),
+            _ => a,
+        }
+    });
+    hinted.mut_subcommands(with_hints)
+}
+
+/// fish lines for the commands' positional arguments of fixed values that are not built-in
+/// names (`cll completions SHELL`): clap's fish script completes no positional argument.
+fn fixed_positionals(cli: &clap::Command, lists: &Lists) -> String {
+    let named: Vec<(&str, &str)> = places(lists).iter().map(|(c, a, _, _)| (*c, *a)).collect();
+    let mut lines = String::new();
+    for command in cli.get_subcommands() {
+        for arg in command.get_positionals() {
+            let values: Vec<String> = arg.get_possible_values().iter().map(|v| v.get_name().to_string()).collect();
+            if values.is_empty() || named.contains(&(command.get_name(), arg.get_id().as_str())) {
+                continue;
+            }
+            lines += &format!(
+                "complete -c cll -n \"__fish_cll_using_subcommand {}\" -f -a \"{}\"\n",
+                command.get_name(),
+                values.join(" ")
+            );
+        }
+    }
+    lines
 }
 
 /// The names offered, space-separated as the scripts write them.

@@ -169,3 +169,95 @@ fn a_mistyped_shell_is_a_usage_error_naming_the_closest() {
     assert!(error.contains("a similar value exists: 'zsh'"), "{error}");
     assert!(error.contains("[possible values: bash, elvish, fish, powershell, zsh]"), "{error}");
 }
+
+/// Only where a file is named are files offered: an option that takes a number, a setting or
+/// a name (`--set`, `--seed`, `--size`) offers nothing in bash, zsh or fish; `--cast`, `--out`
+/// and `--handout` offer the files there.
+#[test]
+fn files_are_offered_only_where_a_file_is_named() {
+    let dir = std::env::temp_dir().join(format!("cll-completions-files-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("notes.txt"), "").unwrap();
+    let (_, bash) = cll(&["completions", "bash"]);
+    std::fs::write(dir.join("cll.bash"), &bash).unwrap();
+    let (_, fish) = cll(&["completions", "fish"]);
+    std::fs::write(dir.join("cll.fish"), &fish).unwrap();
+    let (_, zsh) = cll(&["completions", "zsh"]);
+    let zsh_lines =
+        |option: &str| -> Vec<&str> { zsh.lines().filter(|l| l.contains(&format!("--{option}=["))).collect() };
+    for option in ["set", "seed", "episodes", "size", "max-curve-mb"] {
+        let lines = zsh_lines(option);
+        assert!(
+            !lines.is_empty() && lines.iter().all(|l| !l.contains("_default") && !l.contains("_files")),
+            "zsh: {lines:?}"
+        );
+    }
+    for option in ["cast", "handout", "out"] {
+        let lines = zsh_lines(option);
+        assert!(!lines.is_empty() && lines.iter().all(|l| l.contains("_files")), "zsh: {lines:?}");
+    }
+    let fish_offers = |line: &str| -> Option<Vec<String>> {
+        let script = format!("source {}; complete -C '{line}'", dir.join("cll.fish").display());
+        let out = Command::new("fish").args(["--no-config", "-c", &script]).current_dir(&dir).output().ok()?;
+        Some(String::from_utf8_lossy(&out.stdout).lines().map(|l| l.split('\t').next().unwrap().to_string()).collect())
+    };
+    for (line, files) in [
+        ("cll run lotz-8 --set ", false),
+        ("cll run lotz-8 --seed ", false),
+        ("cll walkthrough lotz --size ", false),
+        ("cll batch lotz-8 --runs ", false),
+        ("cll replay x.replay --cast ", true),
+        ("cll batch lotz-8 --out ", true),
+        ("cll walkthrough lotz --handout ", true),
+    ] {
+        let offered = bash_offers_in(&dir, &dir.join("cll.bash"), line);
+        assert_eq!(offered.iter().any(|o| o == "notes.txt"), files, "bash, {line}: {offered:?}");
+        match fish_offers(line) {
+            Some(offered) => assert_eq!(offered.iter().any(|o| o == "notes.txt"), files, "fish, {line}: {offered:?}"),
+            None => eprintln!("fish is not installed: `{line}` is not tried in it"),
+        }
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// What bash offers after `line` in `dir`, with bash's own fallback to file names (`-o
+/// bashdefault -o default`, as the script registers itself) when the function offers none.
+fn bash_offers_in(dir: &std::path::Path, script: &std::path::Path, line: &str) -> Vec<String> {
+    let driver = format!(
+        r#"source {script}
+line="$1"; read -ra COMP_WORDS <<< "$line"; [[ "$line" == *" " ]] && COMP_WORDS+=("")
+COMP_CWORD=$(( ${{#COMP_WORDS[@]}} - 1 )); COMP_LINE="$line"; COMP_POINT=${{#line}}
+_cll cll "${{COMP_WORDS[COMP_CWORD]}}" "${{COMP_WORDS[COMP_CWORD-1]}}"
+if [[ ${{#COMPREPLY[@]}} -eq 0 ]]; then COMPREPLY=($(compgen -f -- "${{COMP_WORDS[COMP_CWORD]}}")); fi
+printf '%s\n' "${{COMPREPLY[@]}}""#,
+        script = script.display()
+    );
+    let out = Command::new("bash").args(["-c", &driver, "bash", line]).current_dir(dir).output().unwrap();
+    assert!(out.status.success(), "bash, {line}: {}", String::from_utf8_lossy(&out.stderr));
+    String::from_utf8_lossy(&out.stdout).lines().filter(|l| !l.is_empty()).map(str::to_string).collect()
+}
+
+/// fish, whose script clap writes with no positional argument, offers the shells after `cll
+/// completions` as bash and zsh do.
+#[test]
+fn fish_offers_the_shells_after_completions() {
+    let dir = std::env::temp_dir().join(format!("cll-completions-shellnames-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (_, fish) = cll(&["completions", "fish"]);
+    assert!(
+        fish.contains("__fish_cll_using_subcommand completions\" -f -a \"bash elvish fish powershell zsh\""),
+        "{fish}"
+    );
+    std::fs::write(dir.join("cll.fish"), &fish).unwrap();
+    let script = format!("source {}; complete -C 'cll completions '", dir.join("cll.fish").display());
+    if let Ok(out) = Command::new("fish").args(["--no-config", "-c", &script]).current_dir(&dir).output() {
+        let offered: Vec<String> =
+            String::from_utf8_lossy(&out.stdout).lines().map(|l| l.split('\t').next().unwrap().to_string()).collect();
+        for shell in ["bash", "fish", "zsh"] {
+            assert!(offered.iter().any(|o| o == shell), "fish: no {shell}: {offered:?}");
+        }
+    } else {
+        eprintln!("fish is not installed: its completions are not tried");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -248,6 +248,14 @@ pub(crate) fn mistyped_command(registry: &Registry, words: &[String]) -> Option<
     }
     let command = Cli::command();
     let names: Vec<&str> = command.get_subcommands().map(|c| c.get_name()).collect();
+    // `help` is clap's own command (`cll help run`), never among the ones defined; clap names a
+    // mistyped command after it without a guess.
+    if word == "help" {
+        let next = words.get(1).filter(|w| !w.starts_with('-') && !names.contains(&w.as_str()))?;
+        let closest = crate::named::closest(next, names.iter().copied())?;
+        let shown = crate::text::clip(&crate::text::clean(next));
+        return Some(format!("help: no command {shown:?}; did you mean `cll help {closest}`?"));
+    }
     if names.contains(&word.as_str()) {
         return None;
     }

@@ -203,3 +203,21 @@ fn a_replay_that_writes_its_frames_elsewhere_prints_one_summary_line() {
     assert!(stdout.starts_with("── start ──\n") && stdout.contains("── two ──\n"), "{stdout}");
     std::fs::remove_dir_all(&d).unwrap();
 }
+
+/// `cll help COMMAND` is clap's help of that command, as in every clap tool; a mistyped
+/// command after it gets clap's suggestion, never taken for a mistyped `help`.
+#[test]
+fn help_of_a_command_is_that_command_s_help() {
+    let (code, stdout, stderr) = cll(&["help", "run"]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stdout.contains("Usage: cll run"), "{stdout}");
+    let (code, stdout, _) = cll(&["help", "check", "policies"]);
+    assert_eq!(code, 0);
+    assert!(stdout.contains("Usage: cll check policies"), "{stdout}");
+    let (code, _, stderr) = cll(&["help", "rnu"]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("did you mean `cll help run`?"), "{stderr}");
+    let (code, _, stderr) = cll(&["help", "zzzz"]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("unrecognized subcommand 'zzzz'"), "{stderr}");
+}

@@ -237,7 +237,23 @@ pub(crate) fn man_page(cli: clap::Command, path: &[String]) -> Result<String> {
         page = found;
     }
     let keys = path.is_empty() || path == ["tui"] || path == ["walkthrough"];
-    render(page, keys)
+    let actions = path == ["replay"];
+    render(page, keys).map(|page| if actions { with_actions(&page) } else { page })
+}
+
+/// The replay page with its ACTIONS section before SEE ALSO or VERSION: every command a
+/// script's body may hold, the list an unknown action's error points to.
+fn with_actions(page: &str) -> String {
+    let names: Vec<String> =
+        crate::replay::script::body_commands().iter().map(|n| format!("\\fB{}\\fR", escape(n))).collect();
+    let section = format!(
+        ".SH ACTIONS\nThe commands of a script, after its header (each described in docs/lessons.md, \"Writing replay scripts\"):\n{}\n",
+        names.join(", ")
+    );
+    match page.find(".SH VERSION") {
+        Some(at) => format!("{}{section}{}", &page[..at], &page[at..]),
+        None => format!("{page}{section}"),
+    }
 }
 
 /// One page: clap_mangen's sections, with the lab's keys (on the pages of the commands that open it)

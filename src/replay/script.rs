@@ -94,11 +94,18 @@ pub(crate) fn size_range() -> String {
     format!("WxH from {MIN_WIDTH}x{MIN_HEIGHT} to {MAX_SIDE}x{MAX_SIDE}")
 }
 
-fn allowed_actions(name: &str) -> String {
+/// Every command a script's body may hold: the lab's actions, then the script's own.
+pub(crate) fn body_commands() -> Vec<&'static str> {
     let mut names: Vec<&str> = Action::scripted().map(Action::name).collect();
     names.extend(["jump", "go-to-step", "snapshot", "snapshot-json", "expect"]);
-    let guess = crate::named::did_you_mean(name, names.iter().copied()).map(|d| format!("{d} ")).unwrap_or_default();
-    format!("{guess}allowed: {}", names.join(", "))
+    names
+}
+
+/// The closest command to `name`, and where all of them are listed: the list itself is longer
+/// than a line of an error may be, so `cll man replay` holds it.
+fn allowed_actions(name: &str) -> String {
+    let guess = crate::named::did_you_mean(name, body_commands()).map(|d| format!("{d} ")).unwrap_or_default();
+    format!("{guess}(every action: `cll man replay`, ACTIONS)")
 }
 
 /// Parses script text; `file` names it in errors.
@@ -318,7 +325,10 @@ mod tests {
     fn errors_name_the_line_and_column() {
         let e = parse("scenario lotz-8\n  fly 3\n", "t.replay").unwrap_err();
         assert_eq!((e.line, e.column), (2, 3));
-        assert!(e.message.contains("unknown action \"fly\"") && e.message.contains("finish-episode"), "{e}");
+        assert!(e.message.contains("unknown action \"fly\"") && e.message.contains("`cll man replay`"), "{e}");
+        let e = parse("scenario lotz-8\nstpe 3\n", "t.replay").unwrap_err();
+        assert!(e.message.contains("did you mean `step`?"), "{e}");
+        assert!(e.to_string().chars().count() < crate::text::CLIP, "the whole message is shown: {e}");
         let e = parse("scenario lotz-8\nstep x\n", "t.replay").unwrap_err();
         assert_eq!((e.line, e.column), (2, 6));
         let e = parse("scenario lotz-8\nstep\nseed 2\n", "t.replay").unwrap_err();

@@ -261,3 +261,17 @@ fn fish_offers_the_shells_after_completions() {
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// `cll man replay` lists every command a script may hold: the list an unknown action's error
+/// points to, as the error's one line cannot hold it.
+#[test]
+fn the_replay_page_lists_every_script_action() {
+    let (code, page) = cll(&["man", "replay"]);
+    assert_eq!(code, 0);
+    let actions = page.split(".SH ACTIONS\n").nth(1).expect("an ACTIONS section");
+    for action in ["step", "finish\\-episode", "open\\-jump", "go\\-to\\-step", "snapshot\\-json", "expect"] {
+        assert!(actions.contains(&format!("\\fB{action}\\fR")), "{action}: {actions}");
+    }
+    let (_, tui) = cll(&["man", "tui"]);
+    assert!(!tui.contains(".SH ACTIONS"), "only the replay page lists them");
+}

@@ -64,7 +64,10 @@ fn names_in_scripts_get_a_suggestion_too() {
     for (script, suggestion) in [
         ("scenario lotz8\nsize 80x24\nsnapshot a\n", "did you mean `lotz-8`?"),
         ("scenario lotz-8\nlearner qq\nsize 80x24\nsnapshot a\n", "did you mean `q`? allowed: ea, q"),
-        ("scenario lotz-8\nsize 80x24\nfinsh-episode\n", "did you mean `finish-episode`? allowed: "),
+        (
+            "scenario lotz-8\nsize 80x24\nfinsh-episode\n",
+            "did you mean `finish-episode`? (every action: `cll man replay`",
+        ),
     ] {
         std::fs::write(d.join("s.replay"), script).unwrap();
         let (code, _, stderr) = cll_in(&d, &["replay", "s.replay"]);

@@ -548,9 +548,17 @@ fn the_student_handouts_ask_without_answering_and_explain_every_mark() {
         for frame in &frames {
             assert_eq!(cll_lab::replay::glossary::unexplained(frame), Vec::<char>::new(), "{name}");
         }
-        for mark in ["Δ", "↺", "▶", "LO", "ep"] {
+        for mark in ["Δ", "↺", "▶", "LO", "ep", "½"] {
             if frames.iter().any(|f| f.contains(mark)) {
                 assert!(glossary.contains(&format!("| `{mark}` |")), "{name}: {mark} not in the glossary");
+            }
+        }
+        // Marks drawn as box lines are explained too: a single bit's LO or TZ mark, and an
+        // undecided bit of LO*TZ.
+        for (mark, entry) in [("┴", "LO"), ("╧", "TZ"), ("········", "·")] {
+            if frames.iter().any(|f| f.contains(mark)) {
+                let line = glossary.lines().find(|l| l.starts_with(&format!("| `{entry}` |"))).unwrap_or_default();
+                assert!(line.contains(mark) || line.contains("a bit not yet decided"), "{name}: {mark}: {line}");
             }
         }
         settings.bind(|| insta::assert_snapshot!(format!("handout_student_{name}"), text));

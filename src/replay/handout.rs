@@ -3,9 +3,10 @@
 //! at), its narration, what it checks in words with the values measured when it was shown, and
 //! its frame as a text block, drawn without the narration pane (printed above it) and without
 //! key hints. The student's gives the questions with room to answer and neither the answers
-//! nor what is checked. Both end with the score curves of every run as a figure (an SVG written
-//! beside the Markdown) and a glossary of the marks the frames use. The same lesson gives the
-//! same handout, byte for byte. Steps are written to the file as they are made, never kept.
+//! nor what is checked. Both end with the score curves of every run they show played as a
+//! figure (an SVG written beside the Markdown) and a glossary of the marks the frames use. The
+//! same lesson gives the same handout, byte for byte. Steps are written to the file as they are
+//! made, never kept.
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -109,6 +110,9 @@ pub(crate) fn handout_to(
         let frame = frames::plain(&crate::ui::frame(app, size));
         if shown_to_reader {
             seen.add(&frame);
+        }
+        // A run shown only before its first episode has no curve to draw: it gets no figure.
+        if shown_to_reader && !app.lead().snapshot().curve.is_empty() {
             figure = Some(Figure {
                 run,
                 caption: caption(app, run),

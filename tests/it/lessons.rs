@@ -536,10 +536,17 @@ fn the_student_handouts_ask_without_answering_and_explain_every_mark() {
         ] {
             assert!(!text.contains(word), "{name}: {word:?} in the student's handout");
         }
-        // One figure a run, each named beside the handout.
+        // One figure for each run the student sees played, named beside the handout; a run
+        // shown only before its first episode (its questions asked first) has no curve to draw.
         let runs = 1 + lesson.steps.iter().filter(|s| s.opens_a_run()).count();
         for run in 1..=runs {
-            assert!(text.contains(&format!("]({name}-scores-{run}.svg)\n")), "{name}: run {run}'s figure");
+            let figure = format!("]({name}-scores-{run}.svg)\n");
+            let caption = text.split(&figure).next().and_then(|t| t.rsplit("![").next()).unwrap_or_default();
+            assert!(run > 1 || text.contains(&figure), "{name}: run 1's figure");
+            assert!(
+                !text.contains(&figure) || !caption.ends_with("scores to episode 0"),
+                "{name}: run {run}: {caption}"
+            );
         }
         // Frames whole: no panel's rows cut short, every mark in the glossary.
         let frames: Vec<&str> = text.split("```text\n").skip(1).map(|f| f.split("```").next().unwrap()).collect();

@@ -33,6 +33,11 @@ pub(super) fn successor_max(set: &[u64; 4], row_max: &[f64]) -> f64 {
         // Most pairs of a row were never taken.
         return 0.0;
     }
+    successor_fold(set, row_max)
+}
+
+/// [`successor_max`]'s fold itself: NaN for an empty set.
+pub(super) fn successor_fold(set: &[u64; 4], row_max: &[f64]) -> f64 {
     // `f64::max` returns its other operand when one is NaN, so a fold from NaN takes the first
     // value as it is, as "the first one's, then the maximum" does, without asking which is first.
     let mut best = f64::NAN;

@@ -5,6 +5,8 @@ use super::row::{copy_range, fold_max, for_each_run, successor_max, write_keepin
 use super::{ActionMask, PairOrigin, TableKind};
 use crate::ids::{ActionId, StateId};
 
+mod row_update;
+
 /// Marks a state that has no action yet.
 const UNSET: u8 = u8::MAX;
 
@@ -21,6 +23,9 @@ pub struct WorkingMemory {
     rewards: Vec<f64>,
     /// Per pair, the set of successor states as a 256-bit set (linked tables only).
     successors: Vec<[u64; 4]>,
+    /// Per state, bit `a` set once the pair (state, a) has a successor (linked tables, actions
+    /// below 8): a row update reads only those pairs' sets.
+    linked: Vec<u8>,
     num_actions: usize,
     known: usize,
     /// Per state, one bit: set once any of the state's rows is written. A state without it still
@@ -40,9 +45,9 @@ impl WorkingMemory {
             TableKind::Actions => (Vec::new(), Vec::new()),
             _ => (vec![0.0; pairs], vec![0.0; states]),
         };
-        let (rewards, successors) = match kind {
-            TableKind::LinkedValues => (vec![0.0; pairs], vec![[0u64; 4]; pairs]),
-            _ => (Vec::new(), Vec::new()),
+        let (rewards, successors, linked) = match kind {
+            TableKind::LinkedValues => (vec![0.0; pairs], vec![[0u64; 4]; pairs], vec![0; states]),
+            _ => (Vec::new(), Vec::new(), Vec::new()),
         };
         Self {
             actions: vec![UNSET; states],
@@ -51,6 +56,7 @@ impl WorkingMemory {
             row_max,
             rewards,
             successors,
+            linked,
             num_actions,
             known: 0,
             touched: vec![0; states.div_ceil(64)],
@@ -101,25 +107,6 @@ impl WorkingMemory {
         self.touch(s);
     }
 
-    /// Rewrites every value of `state` in action order: Q(s, a) becomes `update(Q(s, a), its
-    /// stored reward, the largest value of any state that followed (s, a))`, each pair seeing the
-    /// writes before it (a state may follow itself). The same as a `set_value` per action from
-    /// `value`, `stored_reward` and `max_over_successors`, with the row looked up once.
-    pub(crate) fn update_row(&mut self, state: StateId, mut update: impl FnMut(f64, f64, f64) -> f64) {
-        let (s, n) = (state.index(), self.num_actions);
-        let pairs = s * n..s * n + n;
-        let Some(row) = self.values.get_mut(pairs.clone()) else { return };
-        let (rewards, successors) = (self.rewards.get(pairs.clone()), self.successors.get(pairs));
-        for a in 0..n {
-            // The three slices hold the row's `n` pairs, so `a` is in all of them.
-            let m = successors.map_or(0.0, |sets| successor_max(&sets[a], &self.row_max));
-            let r = rewards.map_or(0.0, |r| r[a]);
-            let Some(max) = self.row_max.get_mut(s) else { return };
-            write_keeping_max(row, max, a, update(row[a], r, m), self.refold_always);
-        }
-        self.touch(s);
-    }
-
     /// A write past the end of a row (no learner makes one) lands in a later row, whose maximum
     /// it leaves as it was, so that maximum need not be its fold any more: from now on every
     /// write folds its row again, as all writes once did.
@@ -160,7 +147,24 @@ impl WorkingMemory {
         if let Some(set) = self.successors.get_mut(i) {
             let n = next.index() & 255;
             set[n / 64] |= 1 << (n % 64);
+            if action.index() < self.num_actions.min(8) {
+                if let Some(mask) = self.linked.get_mut(state.index()) {
+                    *mask |= 1 << action.0;
+                }
+            } else {
+                self.link_past_row(i);
+            }
             self.touch_pair(state, action);
+        }
+    }
+
+    /// Marks pair slot `i`, linked by an action at or past its row's end (rows of more than 8
+    /// actions, or a pair no learner makes), in its own row's mask.
+    #[cold]
+    fn link_past_row(&mut self, i: usize) {
+        let (row, a) = (i / self.num_actions, i % self.num_actions);
+        if let (Some(mask), true) = (self.linked.get_mut(row), a < 8) {
+            *mask |= 1 << a;
         }
     }
 
@@ -248,6 +252,9 @@ impl WorkingMemory {
         if let (Some(to), Some(from)) = (self.successors.get_mut(row.clone()), other.successors.get(row)) {
             to.copy_from_slice(from);
         }
+        if let (Some(to), Some(from)) = (self.linked.get_mut(i), other.linked.get(i)) {
+            *to = *from;
+        }
         if let (Some(to), Some(from)) = (self.row_max.get_mut(i), other.row_max.get(i)) {
             *to = *from;
         }
@@ -294,6 +301,7 @@ impl Clone for WorkingMemory {
             row_max: self.row_max.clone(),
             rewards: self.rewards.clone(),
             successors: self.successors.clone(),
+            linked: self.linked.clone(),
             num_actions: self.num_actions,
             known: self.known,
             touched: self.touched.clone(),
@@ -309,6 +317,7 @@ impl Clone for WorkingMemory {
             && self.values.len() == source.values.len()
             && self.rewards.len() == source.rewards.len()
             && self.successors.len() == source.successors.len()
+            && self.linked.len() == source.linked.len()
             && self.touched.len() == source.touched.len();
         if !same_shape {
             *self = source.clone();
@@ -322,6 +331,7 @@ impl Clone for WorkingMemory {
             copy_range(&mut self.values, &source.values, start * n, end * n);
             copy_range(&mut self.rewards, &source.rewards, start * n, end * n);
             copy_range(&mut self.successors, &source.successors, start * n, end * n);
+            copy_range(&mut self.linked, &source.linked, start, end);
         });
         self.touched.copy_from_slice(&source.touched);
         self.known = source.known;
@@ -329,8 +339,8 @@ impl Clone for WorkingMemory {
     }
 }
 
-/// Equality of what the tables hold (which states were touched, and whether writes fold again,
-/// is bookkeeping: tables of equal contents go on alike).
+/// Equality of what the tables hold (which states were touched, which pairs have successors, and
+/// whether writes fold again, is bookkeeping: tables of equal contents go on alike).
 impl PartialEq for WorkingMemory {
     fn eq(&self, other: &Self) -> bool {
         self.actions == other.actions

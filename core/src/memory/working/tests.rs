@@ -191,3 +191,83 @@ fn restoring_a_state_copies_its_whole_row_known_or_not() {
     copy.clone_from(&after);
     assert_eq!(copy, before);
 }
+
+/// The successor mask a linked table keeps, as its sets give it.
+fn linked_from_sets(wm: &WorkingMemory) -> Vec<u8> {
+    let n = wm.num_actions();
+    (0..wm.states())
+        .map(|s| (0..n.min(8)).filter(|a| wm.successors[s * n + a] != [0; 4]).fold(0, |m, a| m | (1 << a)))
+        .collect()
+}
+
+proptest! {
+    #[test]
+    fn the_fast_row_update_is_the_plain_one(
+        states in 2u16..300,
+        steps in proptest::collection::vec((0u8..9, 0u16..300, 0u8..7, 0usize..10), 1..300),
+        alpha_gamma in 0usize..3,
+    ) {
+        // Rows of 7 actions as the UAV world's, few states (a state often follows itself) or
+        // more than a successor set holds (sets then name a state's slot modulo 256).
+        let (alpha, gamma) = [(0.2, 0.9), (0.1, 0.95), (1.0, 0.0)][alpha_gamma];
+        let f = move |q: f64, r: f64, m: f64| q + alpha * ((gamma * m + r) - q);
+        let mut fast = WorkingMemory::new(usize::from(states), 7, TableKind::LinkedValues);
+        let mut plain = fast.clone();
+        let mut saved = fast.clone();
+        for (op, s, a, v) in steps {
+            let state = StateId(s % states);
+            match op {
+                3 => {
+                    // A third of the links lead back to the state itself.
+                    let next = StateId((s % states + v as u16 % 3) % states);
+                    fast.link_successor(state, ActionId(a), next);
+                    plain.link_successor(state, ActionId(a), next);
+                }
+                0..=4 => {
+                    write(&mut fast, (op, s, a, v));
+                    write(&mut plain, (op, s, a, v));
+                }
+                5 | 6 => {
+                    fast.update_row(state, f);
+                    plain.update_row_in_order(state, f);
+                }
+                7 => {
+                    // Copies carry the successor mask along.
+                    fast.restore_state_from(&saved, state);
+                    plain.restore_state_from(&saved, state);
+                }
+                _ => {
+                    saved.clone_from(&fast);
+                    fast.clone_from(&plain);
+                    plain.clone_from(&saved);
+                }
+            }
+            let signless = |wm: &WorkingMemory| {
+                let c = contents(wm);
+                Contents { values: unsigned(c.values), row_max: unsigned(c.row_max), rewards: unsigned(c.rewards), ..c }
+            };
+            prop_assert_eq!(signless(&fast), signless(&plain));
+            prop_assert_eq!(&fast.linked, &linked_from_sets(&fast));
+            prop_assert_eq!(&fast.touched, &plain.touched);
+        }
+    }
+}
+
+#[test]
+fn a_state_that_follows_itself_sees_its_row_move_within_the_update() {
+    let mut wm = WorkingMemory::new(2, 2, TableKind::LinkedValues);
+    wm.set_value(StateId(0), ActionId(0), 1.0);
+    wm.set_value(StateId(1), ActionId(0), 3.0);
+    wm.set_stored_reward(StateId(0), ActionId(0), 2.0);
+    // Action 1 of state 0 leads back to state 0 and to state 1.
+    wm.link_successor(StateId(0), ActionId(1), StateId(0));
+    wm.link_successor(StateId(0), ActionId(1), StateId(1));
+    wm.update_row(StateId(0), |q, r, m| q + 0.5 * ((m + r) - q));
+    // Q(0, 0) = 1 + 0.5 · (2 − 1) = 1.5, then Q(0, 1) = 0 + 0.5 · max(1.5, 3) = 1.5.
+    assert_eq!(wm.values(StateId(0)), &[1.5, 1.5]);
+    assert_eq!(wm.max_value(StateId(0)), 1.5);
+    wm.update_row(StateId(0), |q, r, m| q + 0.5 * ((m + r) - q));
+    // Q(0, 0) = 1.5 + 0.5 · (2 − 1.5) = 1.75, then Q(0, 1) = 1.5 + 0.5 · (3 − 1.5) = 2.25.
+    assert_eq!(wm.values(StateId(0)), &[1.75, 2.25]);
+    assert_eq!(wm.max_value(StateId(0)), 2.25);
+}

@@ -45,6 +45,12 @@ impl Registry {
         crate::named::did_you_mean(word, self.names()).map(|d| format!("; {d}")).unwrap_or_default()
     }
 
+    /// [`Self::guess`] among the built-ins and `import`, the words `cll scenarios` takes.
+    fn guess_with_import(&self, word: &str) -> String {
+        let words = self.names().into_iter().chain(["import"]);
+        crate::named::did_you_mean(word, words).map(|d| format!("; {d}")).unwrap_or_default()
+    }
+
     /// Parses and validates scenario text under the default limits; `file` names it in errors.
     pub fn parse(&self, text: &str, file: &str) -> Result<ValidScenario, InputError> {
         validate_in(self.read_text(text, file)?, file, self, &Limits::default())
@@ -82,15 +88,19 @@ impl Registry {
             (Some("import"), None) => Err(Error::Usage(
                 "scenarios import: name the XML config to convert (cll scenarios import FILE.xml)".into(),
             )),
-            (_, Some(file)) => Err(Error::Usage(format!(
+            (Some(name), Some(file)) => Err(Error::Usage(match crate::named::did_you_mean(name, ["import"]) {
+                Some(guess) => format!("{name:?}: {guess} (only `cll scenarios import FILE.xml` takes two arguments)"),
+                None => format!("unexpected argument {file:?}; only `cll scenarios import FILE.xml` takes two"),
+            })),
+            (None, Some(file)) => Err(Error::Usage(format!(
                 "unexpected argument {file:?}; only `cll scenarios import FILE.xml` takes two"
             ))),
             (None, None) => crate::fsio::write_out(out, &self.listing()),
             (Some(name), None) => match self.scenario(name) {
                 Some(b) => crate::fsio::write_out(out, b.text),
                 None => Err(Error::Usage(format!(
-                    "no built-in scenario {name:?}{} (built-ins: {})",
-                    self.guess(name),
+                    "no built-in scenario {name:?}{} (built-ins: {}; or `import FILE.xml`)",
+                    self.guess_with_import(name),
                     self.names().join(", ")
                 ))),
             },

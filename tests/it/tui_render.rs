@@ -805,6 +805,9 @@ fn marks_in(frame: &str, agents: &str) -> Vec<(String, String)> {
             })
             .collect();
         let mut mark = |m: String| found.push((m, line.to_string()));
+        for bracket in brackets_in(line) {
+            mark(bracket);
+        }
         for (i, word) in words.iter().enumerate() {
             let digits = word.chars().any(|c| c.is_ascii_digit());
             if word.len() == 1 && word.chars().all(|c| c.is_ascii_alphabetic()) {
@@ -834,6 +837,34 @@ fn marks_in(frame: &str, agents: &str) -> Vec<(String, String)> {
 
 /// The legend's entry for a mark: the one whose mark it is, or (for a character) the one
 /// whose mark has it, or (for a word) the one whose mark has the word in it.
+/// The LO*TZ brackets of a line, as the legend writes them (`└──┘`, `╘══╛`, or a single bit's
+/// `┴`, `╧`): a panel's row (between two `│`) indented and holding bracket glyphs only. Other
+/// box-drawing characters are the panels' borders.
+fn brackets_in(line: &str) -> Vec<String> {
+    let inner: Vec<&str> = line.split('│').collect();
+    let rows = inner.get(1..inner.len().saturating_sub(1)).unwrap_or_default();
+    let glyphs = "└─┘╘═╛┴╧";
+    let mut found = Vec::new();
+    for row in rows.iter().filter(|r| r.starts_with(' ') && r.trim().chars().all(|c| glyphs.contains(c) || c == ' ')) {
+        let mut chars = row.trim().chars().filter(|c| *c != ' ').peekable();
+        while let Some(c) = chars.next() {
+            let bracket = match c {
+                '└' | '╘' => {
+                    let end = if c == '└' { '┘' } else { '╛' };
+                    while chars.next_if(|n| *n != end).is_some() {}
+                    chars.next();
+                    if c == '└' { "└──┘" } else { "╘══╛" }
+                }
+                '┴' => "┴",
+                '╧' => "╧",
+                _ => "?bracket",
+            };
+            found.push(bracket.to_string());
+        }
+    }
+    found
+}
+
 fn entries_for(mark: &str) -> Vec<&'static str> {
     use cll_lab::ui::view::help::LEGEND;
     let all: Vec<&'static str> = LEGEND.iter().flat_map(|(_, marks)| marks.iter().map(|m| m.mark)).collect();
@@ -888,6 +919,21 @@ fn every_mark_the_screen_shows_has_one_meaning_in_the_help() {
     let mut lotz = app("lotz-8", &overrides(None, None), None);
     apply(&mut lotz, &[Action::FinishLayer, Action::FinishEpisode, Action::Step, Action::Step]);
     keep("lotz cll mid-episode", &lotz, &mut frames);
+    // A single bit counted draws its own bracket: stepped until LO and TZ have each shown one.
+    let mut single = app("lotz-8", &overrides(None, None), None);
+    let mut shown_single = (false, false);
+    for _ in 0..3000 {
+        let world = rows(panel(&single, Panel::World, 0, 40, 10).backend().buffer()).join("\n");
+        let (lo, tz) = (world.contains('┴'), world.contains('╧'));
+        if (lo && !shown_single.0) || (tz && !shown_single.1) {
+            frames.push(("lotz a single bit counted".to_string(), world));
+            shown_single = (shown_single.0 || lo, shown_single.1 || tz);
+        }
+        if shown_single == (true, true) || single.all_finished() {
+            break;
+        }
+        single.update(Action::FinishEpisode);
+    }
     // An inspected event names its pairs in the memory panels (drawn without the overlay).
     let mut ll = app("lotz-8", &overrides(None, None), Some(MemoryChoice::Ll));
     apply(&mut ll, &[Action::FinishLayer, Action::FinishLayer, Action::FinishLayer, Action::Inspect]);
@@ -932,8 +978,30 @@ fn every_mark_the_screen_shows_has_one_meaning_in_the_help() {
     assert!(missing.is_empty(), "marks the help does not explain once:\n{}", missing.join("\n"));
     // The frames showed the marks the issue names, so the test checks something.
     for mark in [
-        "Δ", "↺", "~", "▶", "*", "r", "m", "L", "A", "9 step/f", "+9", "9:9×9", "buf≥9", "9@L9", "•", "▀", "◆", "»",
-        "!", "≠",
+        "Δ",
+        "↺",
+        "~",
+        "▶",
+        "*",
+        "r",
+        "m",
+        "L",
+        "A",
+        "9 step/f",
+        "+9",
+        "9:9×9",
+        "buf≥9",
+        "9@L9",
+        "•",
+        "▀",
+        "◆",
+        "»",
+        "!",
+        "≠",
+        "└──┘",
+        "╘══╛",
+        "┴",
+        "╧",
     ] {
         assert!(shown.contains(mark), "no frame showed {mark}: {shown:?}");
     }
@@ -946,4 +1014,31 @@ fn every_mark_the_screen_shows_has_one_meaning_in_the_help() {
             assert!(help.contains(&format!("{} {}", m.mark, m.meaning)), "{} {} not on the help", m.mark, m.meaning);
         }
     }
+}
+
+/// However short the Agents panel, it shows an agent: with room for two lines, one agent's row
+/// and how many more there are, not the columns' names and a line saying that every row is cut;
+/// with more room, the header is back over the rows.
+#[test]
+fn a_short_agents_panel_shows_an_agent_and_how_many_more() {
+    let mut app = app("uav-quick", &overrides(None, Some(6)), None);
+    apply(&mut app, &[Action::FinishEpisode, Action::Step]);
+    let short = rows(panel(&app, Panel::Agents, 0, 60, 4).backend().buffer());
+    assert!(short[1].starts_with("│▶A "), "{short:#?}");
+    assert!(short[2].starts_with("│↓ 3 more"), "{short:#?}");
+    let taller = rows(panel(&app, Panel::Agents, 0, 60, 5).backend().buffer());
+    assert!(taller[1].contains("state before"), "{taller:#?}");
+    assert!(taller[2].starts_with("│▶A ") && taller[3].starts_with("│↓ 3 more"), "{taller:#?}");
+}
+
+/// A panel's title too long for its border is cut with `…`, its note before its name.
+#[test]
+fn a_cut_title_ends_in_an_ellipsis() {
+    let app = app("uav-quick", &overrides(None, Some(6)), None);
+    let narrow = rows(panel(&app, Panel::LongTermMemory, 0, 14, 4).backend().buffer());
+    assert_eq!(narrow[0], "┌ Long-term…─┐", "{narrow:#?}");
+    let scores = rows(panel(&app, Panel::Scores, 0, 16, 6).backend().buffer());
+    assert_eq!(scores[0], "┌ Scores L1 Re…┐", "{scores:#?}");
+    let wide = rows(panel(&app, Panel::LongTermMemory, 0, 40, 4).backend().buffer());
+    assert!(wide[0].starts_with("┌ Long-term memory A · 0 ─") && !wide[0].contains('…'), "{wide:#?}");
 }

@@ -136,6 +136,13 @@ impl Widget for &AgentsPanel {
             lines.push(Line::from(spans));
         }
         let rows = lines.split_off(keep);
+        let height = usize::from(inner.height);
+        if keep > 0 && height <= keep + 1 && rows.len() > height.saturating_sub(keep) {
+            // Room for the header and one line only: that line would say `↓ N more` and show
+            // no agent; an agent's row and the mark say more than the columns' names.
+            lines.clear();
+        }
+        let keep = lines.len();
         lines.extend(visible(rows, self.frame.scroll, inner.height.saturating_sub(keep as u16), theme));
         Paragraph::new(lines).render(inner, buf);
     }

@@ -88,7 +88,9 @@ pub const LEGEND: &[(&str, &[Mark])] = &[
         "LO*TZ",
         &[
             mark("└──┘", "the bits LO counts"),
+            mark("┴", "the one bit LO counts"),
             mark("╘══╛", "those TZ counts"),
+            mark("╧", "the one bit TZ counts"),
             mark("^", "mutated"),
             mark("?", "tie"),
             mark("offspr.", "offspring"),

@@ -104,7 +104,7 @@ impl PanelFrame {
     /// Draws the panel's bordered block, with an extra note in its title, and returns the area
     /// inside it.
     pub(crate) fn draw(&self, note: &str, area: Rect, buf: &mut Buffer) -> Rect {
-        let block = self.block(note);
+        let block = self.block(note, usize::from(area.width.saturating_sub(2)));
         let inner = block.inner(area);
         block.render(area, buf);
         inner
@@ -119,16 +119,50 @@ impl PanelFrame {
         notes.iter().find(|n| n.chars().count() < room).or(notes.last()).map_or("", String::as_str)
     }
 
-    fn block<'a>(&self, note: &str) -> Block<'a> {
+    /// The block, its title within `room` characters: a cut title ends in `…`, the note cut
+    /// before the name.
+    fn block<'a>(&self, note: &str, room: usize) -> Block<'a> {
         let theme = self.theme;
         let lit = self.focused || self.spotlight;
         // The focus is marked by a symbol too, so that it shows without colour.
         let focus = if self.focused { "● " } else { "" };
         let spot = if self.spotlight { "◆ " } else { "" };
-        let name = format!(" {focus}{spot}{} ", self.title);
+        let mut name = format!(" {focus}{spot}{} ", self.title);
+        let mut note = if note.is_empty() { String::new() } else { format!("{note} ") };
+        let named = name.chars().count();
+        // Cut, a word's end kept next to the `…` rather than a space.
+        let cut = |text: &str, room: usize| {
+            let kept: String = text.chars().take(room.saturating_sub(1)).collect();
+            format!("{}…", kept.trim_end())
+        };
+        let noted = note.chars().count();
+        if named + noted == room + 1 {
+            // Only the closing space is too many.
+            if note.is_empty() {
+                name.pop()
+            } else {
+                note.pop()
+            };
+        } else if named > room + 1 {
+            name = cut(&name, room);
+            note.clear();
+        } else if named + noted > room {
+            name = name.trim_end().to_string();
+            let left = room.saturating_sub(name.chars().count() + 1);
+            if left >= 2 {
+                note = format!(" {}", cut(&note, left));
+            } else {
+                // No room for a word of the note: the name, whole, says that the title goes
+                // on where one more character fits (the name matters more than the mark).
+                if name.chars().count() < room {
+                    name.push('…');
+                }
+                note.clear();
+            }
+        }
         let mut title = vec![Span::styled(name, theme.title(lit))];
         if !note.is_empty() {
-            title.push(Span::styled(format!("{note} "), theme.dim()));
+            title.push(Span::styled(note, theme.dim()));
         }
         let kind = if self.spotlight { BorderType::Thick } else { BorderType::Plain };
         Block::new().borders(Borders::ALL).border_type(kind).border_style(theme.border(lit)).title(Line::from(title))

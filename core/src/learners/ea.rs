@@ -26,6 +26,31 @@ pub struct EaActor<'a> {
     /// Long-term memory and its probability, in the final layer of CLL.
     pub(crate) ltm: Option<(&'a [LongTermMemory], f64)>,
     pub(crate) counters: &'a mut DecisionCounters,
+    /// Per agent (rows of `stride` states), the action of each state decided so far in this
+    /// actor's part of the episode, [`UNDECIDED`] elsewhere: a repeat decision is one lookup
+    /// instead of one in the agent's table and one in its marks.
+    repeats: Vec<u8>,
+    stride: usize,
+}
+
+/// A state the actor has not seen decided.
+const UNDECIDED: u8 = u8::MAX;
+
+impl<'a> EaActor<'a> {
+    pub(crate) fn new(
+        tables: &'a mut [WorkingMemory],
+        marks: &'a mut [Vec<u8>],
+        rate: f64,
+        draw: MutationDraw,
+        ltm: Option<(&'a [LongTermMemory], f64)>,
+        counters: &'a mut DecisionCounters,
+    ) -> Self {
+        // Empty at first: a state decided before this actor was made is found by the first
+        // decision's reading of the marks, and remembered then.
+        let stride = marks.first().map_or(0, Vec::len);
+        let repeats = vec![UNDECIDED; marks.len() * stride];
+        Self { tables, marks, rate, draw, ltm, counters, repeats, stride }
+    }
 }
 
 impl EaActor<'_> {
@@ -53,21 +78,40 @@ impl Chooser for EaActor<'_> {
     /// are that lookup, inlined into the step; the first decision in a state takes the rest.
     #[inline]
     fn choose(&mut self, agent: AgentId, state: StateId, rng: &mut Rng) -> ActionId {
-        let a = agent.index();
-        let known = self.tables.get(a).and_then(|t| t.action(state));
-        let decided = self.marks.get(a).and_then(|m| m.get(state.index())).is_some_and(|f| f & marks::DECIDED != 0);
+        let s = state.index();
+        // A state past the stride would read another agent's row.
+        let known = if s < self.stride { self.repeats.get(agent.index() * self.stride + s) } else { None };
         match known {
-            Some(action) if decided => action,
+            Some(&action) if action != UNDECIDED => ActionId(action),
             _ => self.first_decision(agent, state, rng),
         }
     }
 }
 
 impl EaActor<'_> {
-    /// A decision in a state not yet decided in this episode: a random action if the state is
-    /// unknown, then the mutation test.
+    /// [`Self::decide`], remembering the action once the state is decided with it, exactly when
+    /// the tables and marks give a repeat decision that action without a draw: nothing else
+    /// changes a decided state's action during the episode.
     #[inline(never)]
     fn first_decision(&mut self, agent: AgentId, state: StateId, rng: &mut Rng) -> ActionId {
+        let action = self.decide(agent, state, rng);
+        let (a, s) = (agent.index(), state.index());
+        let decided = self.marks.get(a).and_then(|m| m.get(s)).is_some_and(|f| f & marks::DECIDED != 0);
+        let kept = self.tables.get(a).and_then(|t| t.action(state)) == Some(action);
+        if decided
+            && kept
+            && s < self.stride
+            && action.0 != UNDECIDED
+            && let Some(slot) = self.repeats.get_mut(a * self.stride + s)
+        {
+            *slot = action.0;
+        }
+        action
+    }
+
+    /// A decision in a state not yet decided in this episode: a random action if the state is
+    /// unknown, then the mutation test.
+    fn decide(&mut self, agent: AgentId, state: StateId, rng: &mut Rng) -> ActionId {
         let a = agent.index();
         let Some(table) = self.tables.get_mut(a) else {
             return ActionId(0);
@@ -162,14 +206,14 @@ impl Learner for Ea {
         to_end: bool,
     ) -> u64 {
         let Episode { world, tables, marks, rng, counters, .. } = episode;
-        let chooser = EaActor {
+        let chooser = EaActor::new(
             tables,
             marks,
-            rate: training.mutation_rate,
-            draw: self.params.draw,
-            ltm: training.final_cll.then_some((ltm, self.params.ltm_probability)),
+            training.mutation_rate,
+            self.params.draw,
+            training.final_cll.then_some((ltm, self.params.ltm_probability)),
             counters,
-        };
+        );
         drive(domain, world, &mut Watched { chooser, watch }, rng, to_end)
     }
 
@@ -193,7 +237,7 @@ pub fn play_unmutated<D: Domain, W: Watch>(
     rng: &mut Rng,
     watch: &mut W,
 ) -> u64 {
-    let chooser = EaActor { tables, marks, rate: 0.0, draw, ltm: None, counters };
+    let chooser = EaActor::new(tables, marks, 0.0, draw, None, counters);
     domain.run_to_end(world, &mut Watched { chooser, watch }, rng)
 }
 
@@ -201,6 +245,77 @@ pub fn play_unmutated<D: Domain, W: Watch>(
 mod tests {
     use super::*;
     use crate::memory::TableKind;
+    use proptest::prelude::{prop_assert_eq, proptest};
+
+    /// The decision as the tables and marks give it, without the actor's remembered actions.
+    fn plain_choose(actor: &mut EaActor, agent: AgentId, state: StateId, rng: &mut Rng) -> ActionId {
+        let a = agent.index();
+        let known = actor.tables.get(a).and_then(|t| t.action(state));
+        let decided = actor.marks.get(a).and_then(|m| m.get(state.index())).is_some_and(|f| f & marks::DECIDED != 0);
+        match known {
+            Some(action) if decided => action,
+            _ => actor.decide(agent, state, rng),
+        }
+    }
+
+    /// Tables of `agents` agents over `states` states, some states known and some decided
+    /// before the actor is made, drawn from `seed`.
+    fn setup(agents: usize, states: usize, seed: u64) -> (Vec<WorkingMemory>, Vec<Vec<u8>>, Vec<LongTermMemory>) {
+        let mut r = Rng::from_seed(seed);
+        let mut tables: Vec<_> = (0..agents).map(|_| WorkingMemory::new(states, 7, TableKind::Actions)).collect();
+        let mut marks = vec![vec![0u8; states]; agents];
+        for (t, m) in tables.iter_mut().zip(&mut marks) {
+            for (s, mark) in m.iter_mut().enumerate() {
+                if r.below(2) == 0 {
+                    t.set(StateId(s as u16), ActionId(r.below(7) as u8), PairOrigin::Random);
+                    if r.below(3) == 0 {
+                        *mark = marks::DECIDED;
+                    }
+                }
+            }
+        }
+        let ltm = tables
+            .iter()
+            .map(|t| {
+                let mut l = LongTermMemory::new(states);
+                l.store_layer(t, 0);
+                l
+            })
+            .collect();
+        (tables, marks, ltm)
+    }
+
+    proptest! {
+        #[test]
+        fn remembered_decisions_are_the_tables_decisions(
+            seed: u64, agents in 1usize..4, states in 1usize..40, rate in 0usize..4, other: bool, use_ltm: bool,
+            decisions in proptest::collection::vec((0usize..5, 0u16..48), 0..400),
+        ) {
+            let rate = [0.0, 0.05, 0.5, 1.0][rate];
+            let draw = if other { MutationDraw::Other } else { MutationDraw::Any };
+            let (mut t1, mut m1, ltm) = setup(agents, states, seed);
+            let (mut t2, mut m2, _) = setup(agents, states, seed);
+            let ltm = use_ltm.then_some((&ltm[..], 0.5));
+            let (mut c1, mut c2) = (DecisionCounters::default(), DecisionCounters::default());
+            let (mut r1, mut r2) = (Rng::from_seed(seed ^ 7), Rng::from_seed(seed ^ 7));
+            let mut fast = EaActor::new(&mut t1, &mut m1, rate, draw, ltm, &mut c1);
+            let mut plain = EaActor::new(&mut t2, &mut m2, rate, draw, ltm, &mut c2);
+            // Agents and states past the tables too.
+            for &(agent, state) in &decisions {
+                let (agent, state) = (AgentId(agent as u8), StateId(state));
+                prop_assert_eq!(fast.choose(agent, state, &mut r1), plain_choose(&mut plain, agent, state, &mut r2));
+            }
+            drop((fast, plain));
+            prop_assert_eq!(&r1, &r2);
+            prop_assert_eq!(c1, c2);
+            prop_assert_eq!(&m1, &m2);
+            for (a, b) in t1.iter().zip(&t2) {
+                for s in (0..states as u16).map(StateId) {
+                    prop_assert_eq!((a.action(s), a.origin(s)), (b.action(s), b.origin(s)));
+                }
+            }
+        }
+    }
 
     fn actor_run(
         rate: f64,
@@ -213,7 +328,7 @@ mod tests {
         let mut marks = vec![vec![0u8; 4]];
         let mut counters = DecisionCounters::default();
         let mut rng = Rng::from_seed(seed);
-        let mut actor = EaActor { tables: &mut tables, marks: &mut marks, rate, draw, ltm, counters: &mut counters };
+        let mut actor = EaActor::new(&mut tables, &mut marks, rate, draw, ltm, &mut counters);
         for _ in 0..3 {
             actor.choose(AgentId(0), StateId(0), &mut rng);
         }
@@ -234,14 +349,7 @@ mod tests {
         let mut marks = vec![vec![0u8; 4]];
         let mut counters = DecisionCounters::default();
         let mut rng = Rng::from_seed(9);
-        let mut actor = EaActor {
-            tables: &mut tables,
-            marks: &mut marks,
-            rate: 0.0,
-            draw: MutationDraw::Any,
-            ltm: None,
-            counters: &mut counters,
-        };
+        let mut actor = EaActor::new(&mut tables, &mut marks, 0.0, MutationDraw::Any, None, &mut counters);
         let first = actor.choose(AgentId(0), StateId(3), &mut rng);
         assert_eq!(actor.choose(AgentId(0), StateId(3), &mut rng), first);
         assert_eq!(counters.random_actions, 1);

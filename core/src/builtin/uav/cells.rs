@@ -34,7 +34,23 @@ impl CellTable {
     /// step rules always did (`None` past the table).
     #[inline]
     pub(crate) fn get(&self, x: i32, y: i32) -> Option<&CellFacts> {
-        self.facts.get((y as usize).wrapping_mul(self.width).wrapping_add(x as usize))
+        self.at(self.index(x, y))
+    }
+
+    /// The index [`Self::get`] reads for cell (x, y).
+    #[inline(always)]
+    pub(crate) fn index(&self, x: i32, y: i32) -> usize {
+        (y as usize).wrapping_mul(self.width).wrapping_add(x as usize)
+    }
+
+    /// The facts at index `i` (`None` past the table).
+    #[inline(always)]
+    pub(crate) fn at(&self, i: usize) -> Option<&CellFacts> {
+        self.facts.get(i)
+    }
+
+    pub(crate) fn len(&self) -> usize {
+        self.facts.len()
     }
 }
 

@@ -6,6 +6,7 @@ mod config;
 pub mod features;
 pub mod grid;
 mod import;
+mod low;
 pub mod scan;
 mod spec;
 pub(crate) mod world;
@@ -131,6 +132,10 @@ pub struct Uav {
     info: DomainInfo,
     /// Per cell: depot, nearest depot and its squared distance.
     cells: cells::CellTable,
+    /// The reward and stage rules as tables.
+    rules: world::RuleTables,
+    /// Per UAV kind and cell, the least fuel that is not low there.
+    low: low::LowTable,
 }
 
 impl Uav {
@@ -154,7 +159,8 @@ impl Uav {
             subtasks,
         };
         let cells = cells::CellTable::new(spec.width, spec.height, &spec.depots);
-        Self { spec, info, cells }
+        let low = low::LowTable::new(&spec.tasks, cells.len(), |i| cells.at(i).map_or(f64::INFINITY, |c| c.depot_d2));
+        Self { spec, info, cells, rules: world::RuleTables::new(), low }
     }
 
     pub fn spec(&self) -> &UavSpec {
@@ -186,6 +192,9 @@ impl Domain for Uav {
     fn reset(&self, world: &mut UavWorld, subtask: SubtaskId, _rng: &mut Rng) {
         if let Some(task) = self.task(subtask) {
             world.reset(task.kind, subtask, task.time_steps, &task.uavs);
+            for (k, u) in world.uavs.iter_mut().enumerate() {
+                u.low_base = self.low.base(subtask.index(), k);
+            }
         }
     }
 

@@ -13,6 +13,11 @@ use crate::rng::Rng;
 
 #[cfg(test)]
 mod plain;
+mod rules;
+
+pub(crate) use rules::RuleTables;
+#[cfg(test)]
+use rules::{PreStep, next_stages, reward};
 
 /// Refuel stage flags (REFERENCE-SIM §6.1), sticky within an episode.
 pub(crate) mod stage {
@@ -46,6 +51,8 @@ pub struct UavState {
     pub(crate) last_state: Option<StateId>,
     pub(crate) last_action: Option<ActionId>,
     pub(crate) last_reward: Option<f64>,
+    /// Where the UAV's kind's thresholds start in the domain's fuel-low table.
+    pub(crate) low_base: usize,
 }
 
 impl UavState {
@@ -67,6 +74,7 @@ impl UavState {
             last_state: None,
             last_action: None,
             last_reward: None,
+            low_base: 0,
         }
     }
 
@@ -107,18 +115,6 @@ pub struct UavWorld {
     pub team_maps: Vec<CellMap>,
     /// Each UAV's buffered cells `(x, y)`, duplicates kept.
     pub buffers: Vec<Vec<(u16, u16)>>,
-}
-
-/// What held before a UAV's step; rewards and stage flags read these.
-#[derive(Clone, Copy, Debug)]
-struct PreStep {
-    at_depot: bool,
-    low: bool,
-    above_90: bool,
-    grounded: bool,
-    buffer_5: bool,
-    /// More than one UAV flies: only then is `transmit` rewarded (REFERENCE-SIM §7.3).
-    team: bool,
 }
 
 impl UavWorld {
@@ -201,34 +197,37 @@ impl Uav {
             return false;
         }
         let (x, y) = (u.x, u.y);
-        let here = self.cells.get(x, y).copied();
+        let cell = self.cells.index(x, y);
+        // Read where needed, not copied: most steps read only whether the cell holds a depot.
+        let here = self.cells.at(cell);
         // Position, fuel and grounding do not change before the decision, so these flags are
-        // both the pre-step flags and the state's features.
-        let pre = PreStep {
-            at_depot: here.is_some_and(|c| c.is_depot),
-            low: fuel_low(u, here.map_or(f64::INFINITY, |c| c.depot_d2)),
-            above_90: above_90(u),
-            grounded: u.grounded,
-            buffer_5: buffer.len() >= 5,
-            team,
+        // both the pre-step flags and the state's features; the rules read them from the state.
+        let at_depot = here.is_some_and(|c| c.is_depot);
+        // Within the cell table, the UAV's kind's table holds the cell's threshold.
+        let not_low_from = self.low.get(u.low_base.wrapping_add(cell));
+        let low = if here.is_some() && !not_low_from.is_nan() {
+            super::low::below(u.fuel, not_low_from)
+        } else {
+            fuel_low(u, here.map_or(f64::INFINITY, |c| c.depot_d2))
         };
+        let buffer_5 = buffer.len() >= 5;
         map.insert(x as usize, y as usize);
         buffer.push((x as u16, y as u16));
         if u.destination == Some((x, y)) {
             u.destination = None;
         }
-        let state = features::state_id(pre.low, pre.grounded, pre.at_depot, pre.above_90, buffer.len());
+        let state = features::state_id(low, u.grounded, at_depot, above_90(u), buffer.len());
         let action = chooser.choose(AgentId(k as u8), state, rng);
         if action == TRANSMIT {
             transmit(w, k);
         } else {
-            self.act(u, map, action, here, pre.at_depot, rng);
+            self.act(u, map, action, here, at_depot, rng);
         }
         let Some(u) = w.uavs.get_mut(k) else { return true };
         // A grounded UAV did not move this step (every move needs it airborne, and landing does
         // not move it), so it stands where the pre-step flags were read.
-        debug_assert!(!u.grounded || ((u.x, u.y) == (x, y) && self.at_depot(x, y) == pre.at_depot));
-        if !(u.grounded && pre.at_depot) {
+        debug_assert!(!u.grounded || ((u.x, u.y) == (x, y) && self.at_depot(x, y) == at_depot));
+        if !(u.grounded && at_depot) {
             u.fuel -= u.depletion;
         }
         if u.fuel <= 0.0 {
@@ -237,9 +236,9 @@ impl Uav {
         u.last_state = Some(state);
         u.last_action = Some(action);
         if u.active {
-            let reward = reward(w.kind, pre, action);
+            let reward = self.rules.reward(w.kind, team, buffer_5, state, action);
             u.last_reward = Some(reward);
-            u.stages = next_stages(u.stages, pre, action);
+            u.stages = self.rules.next_stages(u.stages, state, action);
             chooser.reward(AgentId(k as u8), reward);
         } else {
             u.last_reward = None;
@@ -257,12 +256,18 @@ impl Uav {
         u: &mut UavState,
         map: &CellMap,
         action: ActionId,
-        here: Option<CellFacts>,
+        here: Option<&CellFacts>,
         on_depot: bool,
         rng: &mut Rng,
     ) {
         match action {
-            MOVE_TO_UNVISITED => self.move_to_unvisited(u, map, rng),
+            // A destination kept from an earlier step needs no search: the step toward it is
+            // inlined, the search is not.
+            MOVE_TO_UNVISITED => match u.destination {
+                Some((tx, ty)) if !u.grounded => (u.x, u.y) = step_toward(u.x, u.y, tx, ty),
+                Some(_) => {}
+                None => self.move_to_unvisited(u, map, rng),
+            },
             TAKE_OFF => u.grounded = false,
             LAND => u.grounded = true,
             NOP => u.destination = None,
@@ -297,10 +302,7 @@ impl Uav {
 /// [`Uav::fuel_low`] of a UAV whose cell's nearest depot is `depot_d2` away (squared, in the plane).
 #[inline(always)]
 fn fuel_low(u: &UavState, depot_d2: f64) -> bool {
-    // Division is slow in the step loop and depletion is almost always 1.
-    let margin = if u.depletion == 1.0 { u.fuel } else { u.fuel / u.depletion } - 5.0;
-    let nearest = depot_d2 + f64::from(u.z * u.z);
-    !(margin >= 0.0 && margin * margin > nearest)
+    super::low::low(u.fuel, u.depletion, depot_d2 + f64::from(u.z * u.z))
 }
 
 /// Whether the UAV's fuel is above 90 % of its maximum: `fuel / max_fuel > 0.9`, read as a
@@ -337,58 +339,5 @@ fn random_move(x: i32, y: i32, width: i32, height: i32, rng: &mut Rng) -> (i32, 
         if (0..width).contains(&nx) && (0..height).contains(&ny) {
             return (nx, ny);
         }
-    }
-}
-
-/// The refuel subtask's reward rule (REFERENCE-SIM §7.3), 0 when no condition applies.
-fn refuel_reward(pre: PreStep, action: ActionId) -> f64 {
-    let hit = if pre.low && !pre.at_depot && !pre.grounded {
-        action == MOVE_TO_DEPOT
-    } else if pre.low && pre.at_depot && !pre.grounded {
-        action == LAND
-    } else if pre.at_depot && pre.grounded && !pre.above_90 {
-        action == REFUEL
-    } else {
-        false
-    };
-    f64::from(u8::from(hit))
-}
-
-/// The take-off-and-survey subtask's reward rule. A lone UAV has nobody to transmit to, and the
-/// reference never rewards its `transmit` (it tests the number of UAVs first).
-fn survey_reward(pre: PreStep, action: ActionId) -> f64 {
-    let hit = (pre.team && pre.buffer_5 && action == TRANSMIT)
-        || (!pre.grounded && action == MOVE_TO_UNVISITED)
-        || (pre.grounded && action == TAKE_OFF);
-    f64::from(u8::from(hit))
-}
-
-// Inlined into the step: out of line it costs the EA about 7 % of its instructions.
-#[inline(always)]
-fn reward(kind: TaskKind, pre: PreStep, action: ActionId) -> f64 {
-    match kind {
-        TaskKind::Refuel => refuel_reward(pre, action),
-        TaskKind::TakeoffSurvey => survey_reward(pre, action),
-        TaskKind::Survey => {
-            let r = refuel_reward(pre, action);
-            if r == 0.0 && !pre.low { survey_reward(pre, action) } else { r }
-        }
-    }
-}
-
-/// The refuel stage flags after a step: the first matching row fires (REFERENCE-SIM §6.1).
-fn next_stages(s: u8, pre: PreStep, action: ActionId) -> u8 {
-    use stage::*;
-    let has = |f: u8| s & f == f;
-    if has(ARRIVED | LANDED | REFUELED) && pre.above_90 {
-        s | ABOVE_90
-    } else if has(ARRIVED | LANDED) && action == REFUEL {
-        s | REFUELED
-    } else if pre.at_depot && action == LAND {
-        s | LANDED
-    } else if pre.at_depot {
-        s | ARRIVED
-    } else {
-        s
     }
 }

@@ -51,8 +51,10 @@ pub struct UavState {
     pub(crate) last_state: Option<StateId>,
     pub(crate) last_action: Option<ActionId>,
     pub(crate) last_reward: Option<f64>,
-    /// Where the UAV's kind's thresholds start in the domain's fuel-low table.
+    /// Where the thresholds of the UAV's kind start in the domain's fuel-low table, and the
+    /// altitude they were made for (a UAV whose altitude was changed since computes the rule).
     pub(crate) low_base: usize,
+    pub(crate) low_z: i32,
 }
 
 impl UavState {
@@ -75,6 +77,7 @@ impl UavState {
             last_action: None,
             last_reward: None,
             low_base: 0,
+            low_z: start.z,
         }
     }
 
@@ -205,7 +208,7 @@ impl Uav {
         let at_depot = here.is_some_and(|c| c.is_depot);
         // Within the cell table, the UAV's kind's table holds the cell's threshold.
         let not_low_from = self.low.get(u.low_base.wrapping_add(cell));
-        let low = if here.is_some() && !not_low_from.is_nan() {
+        let low = if here.is_some() && u.z == u.low_z && !not_low_from.is_nan() {
             super::low::below(u.fuel, not_low_from)
         } else {
             fuel_low(u, here.map_or(f64::INFINITY, |c| c.depot_d2))

@@ -213,7 +213,9 @@ mod tests {
 
     proptest! {
         #[test]
-        fn the_fast_step_is_the_plain_rules_step(seed: u64, kind in 0usize..3, steps in 1usize..150) {
+        fn the_fast_step_is_the_plain_rules_step(
+            seed: u64, kind in 0usize..3, steps in 1usize..150, new_z in proptest::option::of(-3i32..4),
+        ) {
             let kind = TaskKind::ALL[kind];
             let d = world_of(seed, kind, steps);
             let (mut fast, mut plain) = (d.new_world(), d.new_world());
@@ -222,7 +224,12 @@ mod tests {
             d.reset(&mut plain, SubtaskId(0), &mut rngs.1);
             let chooser = || Logging { rng: Rng::from_seed(seed ^ 2), log: Vec::new(), rewards: Vec::new() };
             let (mut a, mut b) = (chooser(), chooser());
-            for _ in 0..steps {
+            for t in 0..steps {
+                // An altitude changed during the episode (as a test may place a UAV).
+                if let Some(z) = new_z.filter(|_| t == steps / 2) {
+                    fast.uavs[0].z = z;
+                    plain.uavs[0].z = z;
+                }
                 d.step(&mut fast, &mut a, &mut rngs.0);
                 step(&d, &mut plain, &mut b, &mut rngs.1);
                 prop_assert_eq!(&fast, &plain);

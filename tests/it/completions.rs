@@ -106,24 +106,10 @@ fn the_scripts_load_in_their_shells_and_complete_the_names() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
-/// What bash offers after `line`: the script sourced, the words set as bash sets them, its
-/// function called.
-fn bash_offers(script: &std::path::Path, line: &str) -> Vec<String> {
-    let driver = format!(
-        r#"source {script}
-line="$1"; read -ra COMP_WORDS <<< "$line"; [[ "$line" == *" " ]] && COMP_WORDS+=("")
-COMP_CWORD=$(( ${{#COMP_WORDS[@]}} - 1 )); COMP_LINE="$line"; COMP_POINT=${{#line}}
-_cll cll "${{COMP_WORDS[COMP_CWORD]}}" "${{COMP_WORDS[COMP_CWORD-1]}}"; printf '%s\n' "${{COMPREPLY[@]}}""#,
-        script = script.display()
-    );
-    let out = Command::new("bash").args(["-c", &driver, "bash", line]).output().unwrap();
-    assert!(out.status.success(), "bash, {line}: {}", String::from_utf8_lossy(&out.stderr));
-    String::from_utf8_lossy(&out.stdout).lines().filter(|l| !l.is_empty()).map(str::to_string).collect()
-}
-
 /// Each of `man`'s words is completed from the names that may follow the words before it, in
-/// bash and (where installed) fish: a command's own commands after it, nothing after a command
-/// that has none, never the top-level names again.
+/// bash and (where installed) fish: a command's own commands after it, no page after a command
+/// that has none (bash falls back to files there, as it does wherever nothing is offered),
+/// never the top-level names again.
 #[test]
 fn man_completes_each_word_from_the_commands_under_the_words_before() {
     let dir = std::env::temp_dir().join(format!("cll-completions-man-{}", std::process::id()));
@@ -137,13 +123,16 @@ fn man_completes_each_word_from_the_commands_under_the_words_before() {
         let out = Command::new("fish").args(["--no-config", "-c", &script]).current_dir(&dir).output().ok()?;
         Some(String::from_utf8_lossy(&out.stdout).lines().map(|l| l.split('\t').next().unwrap().to_string()).collect())
     };
+    let mut commands = subcommands();
+    commands.sort();
+    let pages = ["forgetting", "policies", "reference"];
+    // The pages among what is offered (not options, not the folder's files).
     let names = |offered: &[String]| -> Vec<String> {
-        let mut names: Vec<String> = offered.iter().filter(|n| !n.starts_with('-')).cloned().collect();
+        let page = |n: &&String| commands.contains(n) || pages.contains(&n.as_str());
+        let mut names: Vec<String> = offered.iter().filter(page).cloned().collect();
         names.sort();
         names
     };
-    let mut commands = subcommands();
-    commands.sort();
     for (line, expected) in [
         ("cll man ", commands.clone()),
         ("cll man check ", vec!["forgetting".to_string(), "policies".to_string(), "reference".to_string()]),
@@ -151,7 +140,7 @@ fn man_completes_each_word_from_the_commands_under_the_words_before() {
         ("cll man run ", vec![]),
         ("cll man walkthrough ", vec![]),
     ] {
-        assert_eq!(names(&bash_offers(&dir.join("cll.bash"), line)), expected, "bash, {line}");
+        assert_eq!(names(&bash_offers_in(&dir, &dir.join("cll.bash"), line)), expected, "bash, {line}");
         match fish_offers(line) {
             Some(offered) => assert_eq!(names(&offered), expected, "fish, {line}"),
             None => eprintln!("fish is not installed: `{line}` is not tried in it"),

@@ -78,12 +78,18 @@ pub(crate) fn above_90_from(max_fuel: f64) -> f64 {
     if !(max_fuel.is_finite() && max_fuel > 0.0) {
         return f64::NAN;
     }
-    let holds = |bits: u64| f64::from_bits(bits) / max_fuel > 0.9;
-    // holds(lo) is false (0 / m = 0) and holds(hi) true (∞ / m = ∞) throughout.
+    // It fails at 0 (0 / m = 0) and holds at ∞ (∞ / m = ∞).
+    least_fuel_where(|fuel| fuel / max_fuel > 0.9)
+}
+
+/// The least non-negative number for which `holds`, a test that fails at 0, holds at ∞ and
+/// never fails again once it held: bisection over the bits of the non-negative numbers, which
+/// are ordered as the numbers are.
+pub(crate) fn least_fuel_where(holds: impl Fn(f64) -> bool) -> f64 {
     let (mut lo, mut hi) = (0f64.to_bits(), f64::INFINITY.to_bits());
     while hi - lo > 1 {
         let mid = lo + (hi - lo) / 2;
-        if holds(mid) {
+        if holds(f64::from_bits(mid)) {
             hi = mid;
         } else {
             lo = mid;

@@ -24,18 +24,8 @@ pub(crate) fn not_low_from(depletion: f64, nearest: f64) -> f64 {
     if !(depletion.is_finite() && depletion > 0.0) || low(f64::INFINITY, depletion, nearest) {
         return f64::NAN;
     }
-    let enough = |bits: u64| !low(f64::from_bits(bits), depletion, nearest);
-    // enough(lo) is false (a margin of -5) and enough(hi) true throughout.
-    let (mut lo, mut hi) = (0f64.to_bits(), f64::INFINITY.to_bits());
-    while hi - lo > 1 {
-        let mid = lo + (hi - lo) / 2;
-        if enough(mid) {
-            hi = mid;
-        } else {
-            lo = mid;
-        }
-    }
-    f64::from_bits(hi)
+    // Not enough at 0 (a margin of -5), enough at ∞.
+    super::features::least_fuel_where(|fuel| !low(fuel, depletion, nearest))
 }
 
 /// [`low`] read against its threshold [`not_low_from`] (not NaN): the fuel is below it, or NaN.

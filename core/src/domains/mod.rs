@@ -89,6 +89,9 @@ impl DomainInfo {
 
 /// The learner's side of an episode: picks actions and hears rewards.
 pub trait Chooser {
+    /// Whether [`Self::reward`] reads its rewards: a domain need not compute them for a chooser
+    /// that ignores them.
+    const READS_REWARDS: bool = true;
     /// The action of `agent` in `state`.
     fn choose(&mut self, agent: AgentId, state: StateId, rng: &mut Rng) -> ActionId;
     /// The reward of the action `agent` just took (only while the agent is active).
@@ -115,6 +118,8 @@ pub(crate) struct Watched<'w, C, W> {
 }
 
 impl<C: Chooser, W: Watch> Chooser for Watched<'_, C, W> {
+    const READS_REWARDS: bool = C::READS_REWARDS;
+
     fn choose(&mut self, agent: AgentId, state: StateId, rng: &mut Rng) -> ActionId {
         self.watch.visit(agent, state);
         self.chooser.choose(agent, state, rng)

@@ -74,6 +74,9 @@ impl EaActor<'_> {
 }
 
 impl Chooser for EaActor<'_> {
+    /// The EA scores whole episodes, not steps.
+    const READS_REWARDS: bool = false;
+
     /// A state decided before in the episode keeps its action and draws nothing: most decisions
     /// are that lookup, inlined into the step; the first decision in a state takes the rest.
     #[inline]

@@ -18,16 +18,22 @@ impl Bitmap {
         self.words.fill(0);
     }
 
+    /// How many rows the set has.
+    fn rows(&self) -> usize {
+        self.words.len() / self.words_per_row
+    }
+
     /// Sets a cell; returns true if it was not set before.
     pub(crate) fn insert(&mut self, x: usize, y: usize) -> bool {
         let i = y * self.words_per_row + x / 64;
         let bit = 1u64 << (x % 64);
         match self.words.get_mut(i) {
-            Some(w) if *w & bit == 0 => {
+            Some(w) => {
+                let new = *w & bit == 0;
                 *w |= bit;
-                true
+                new
             }
-            _ => false,
+            None => false,
         }
     }
 
@@ -130,8 +136,26 @@ impl CellMap {
     }
 
     pub(crate) fn insert(&mut self, x: usize, y: usize) {
-        if self.rows.insert(x, y) {
-            self.cols.insert(y, x);
+        // Both sets, whether the cell was new or not (setting a bit twice keeps it): a cell on
+        // the grid has one bit in each, and whether it is new is not predictable.
+        debug_assert!(x < self.cols.rows() && y < self.rows.rows(), "({x}, {y}) is off the map");
+        self.rows.insert(x, y);
+        self.cols.insert(y, x);
+    }
+
+    /// [`Self::insert`] of every cell of `cells`, in a loop of its own.
+    pub(crate) fn insert_all(&mut self, cells: &[(u16, u16)]) {
+        let (row_words, col_words) = (self.rows.words_per_row, self.cols.words_per_row);
+        // Slices in locals: the words' addresses are not read again after each write.
+        let (rows, cols) = (self.rows.words.as_mut_slice(), self.cols.words.as_mut_slice());
+        for &(x, y) in cells {
+            let (x, y) = (usize::from(x), usize::from(y));
+            if let Some(w) = rows.get_mut(y * row_words + x / 64) {
+                *w |= 1 << (x % 64);
+            }
+            if let Some(w) = cols.get_mut(x * col_words + y / 64) {
+                *w |= 1 << (y % 64);
+            }
         }
     }
 
@@ -195,6 +219,40 @@ mod tests {
                 prop_assert_eq!(b.nth_clear(y, c0, c1, k), clear.get(k as usize).copied());
             }
             prop_assert_eq!(b.nth_clear(y, c0, c1, u32::MAX), None);
+        }
+    }
+
+    proptest! {
+        #[test]
+        fn inserting_a_buffer_at_once_is_inserting_its_cells_one_by_one(
+            width in 1usize..140, height in 1usize..70, seed: u64, len in 0usize..40,
+        ) {
+            let mut rng = crate::rng::Rng::from_seed(seed);
+            let cells: Vec<(u16, u16)> = (0..len)
+                .map(|_| (rng.below(width as u32) as u16, rng.below(height as u32) as u16))
+                .collect();
+            let mut start = CellMap::new(width, height);
+            let mut set = std::collections::BTreeSet::new();
+            for _ in 0..len / 2 {
+                let (x, y) = (rng.below(width as u32) as usize, rng.below(height as u32) as usize);
+                start.insert(x, y);
+                set.insert((x, y));
+            }
+            let (mut at_once, mut one_by_one) = (start.clone(), start);
+            at_once.insert_all(&cells);
+            for &(x, y) in &cells {
+                one_by_one.insert(usize::from(x), usize::from(y));
+                set.insert((usize::from(x), usize::from(y)));
+            }
+            prop_assert_eq!(&at_once, &one_by_one);
+            // Both the rows and the transposed columns hold exactly the cells inserted.
+            for x in 0..width {
+                let in_column = set.iter().filter(|&&(cx, _)| cx == x).count();
+                prop_assert_eq!(at_once.clear_in_column(x, 0, height - 1) as usize, height - in_column);
+                for y in 0..height {
+                    prop_assert_eq!(at_once.contains(x, y), set.contains(&(x, y)));
+                }
+            }
         }
     }
 

@@ -199,28 +199,11 @@ impl Domain for Uav {
     }
 
     fn step<C: Chooser>(&self, world: &mut UavWorld, chooser: &mut C, rng: &mut Rng) -> u32 {
-        if world.t >= world.time_steps {
-            return 0;
-        }
-        let mut decisions = 0;
-        for k in 0..world.uavs.len() {
-            decisions += u32::from(self.step_uav(world, k, chooser, rng));
-        }
-        world.t += 1;
-        decisions
+        self.run_steps(world, 1, false, chooser, rng) as u32
     }
 
     fn run_to_end<C: Chooser>(&self, world: &mut UavWorld, chooser: &mut C, rng: &mut Rng) -> u64 {
-        let mut decisions = 0u64;
-        while world.t < world.time_steps {
-            if world.uavs.iter().all(|u| !u.active) {
-                // The rest of the episode changes nothing: every UAV is out of fuel.
-                world.t = world.time_steps;
-                break;
-            }
-            decisions += u64::from(self.step(world, chooser, rng));
-        }
-        decisions
+        self.run_steps(world, usize::MAX, true, chooser, rng)
     }
 
     fn is_finished(&self, world: &UavWorld) -> bool {
@@ -279,7 +262,8 @@ impl Domain for Uav {
             world
                 .uavs
                 .iter()
-                .map(|u| AgentFields {
+                .enumerate()
+                .map(|(k, u)| AgentFields {
                     condition: if !u.active {
                         "out".into()
                     } else if u.grounded {
@@ -290,7 +274,7 @@ impl Domain for Uav {
                     fuel: Some(u.fuel),
                     state: u.last_state.map_or_else(|| "-".into(), |s| self.state_label(s)),
                     action: u.last_action.map_or("-", |a| labels.get(a.index()).copied().unwrap_or("?")).to_string(),
-                    reward: AgentReward::Step(u.last_reward),
+                    reward: AgentReward::Step(self.last_reward(world, k)),
                     last_state: u.last_state,
                 })
                 .collect()

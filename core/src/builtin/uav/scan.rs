@@ -60,13 +60,21 @@ fn for_new_pieces(square: Square, before: Square, mut f: impl FnMut(Piece) -> bo
     let overlap = before.r0 <= before.r1 && before.c0 <= before.c1;
     let (shared0, shared1) = if overlap { (r0.max(before.r0), r1.min(before.r1)) } else { (1, 0) };
     let row = |y: i32| Piece::Row { y: y as usize, c0: square.c0 as usize, c1: square.c1 as usize };
-    for y in r0..=r1 {
-        if (y < shared0 || y > shared1) && f(row(y)) {
+    if shared0 > shared1 {
+        // No row in common: every row is new, and no column piece is left.
+        for y in r0..=r1 {
+            if f(row(y)) {
+                return;
+            }
+        }
+        return;
+    }
+    // The rows above the shared ones, then those below: the rows of the square in order, less
+    // the shared ones, without passing by them.
+    for y in (r0..shared0).chain(shared1 + 1..=r1) {
+        if f(row(y)) {
             return;
         }
-    }
-    if shared0 > shared1 {
-        return;
     }
     let left = square.c0..=(before.c0 - 1).min(square.c1);
     let right = (before.c1 + 1).max(square.c0)..=square.c1;

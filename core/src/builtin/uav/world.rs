@@ -2,19 +2,21 @@
 //! §2–§6, in the reference's order (pre-step flags, buffer append, destination check, state,
 //! decision, action, fuel burn, deactivation, reward and stage flags, visited set).
 
-use super::features::{self, LAND, MOVE_TO_DEPOT, MOVE_TO_UNVISITED, NOP, REFUEL, TAKE_OFF, TRANSMIT};
-use super::cells::CellFacts;
-use super::grid::{Bitmap, CellMap, step_toward};
-use super::scan::find_unvisited;
+use super::features::{self, TRANSMIT};
+use super::grid::{Bitmap, CellMap};
 use super::{TaskKind, Uav, UavStart};
 use crate::domains::Chooser;
 use crate::ids::{ActionId, AgentId, StateId, SubtaskId};
 use crate::rng::Rng;
 
+mod actions;
 #[cfg(test)]
 mod plain;
 mod rules;
 
+use actions::transmit;
+#[cfg(test)]
+use actions::random_move;
 pub(crate) use rules::RuleTables;
 #[cfg(test)]
 use rules::{PreStep, next_stages, reward};
@@ -45,12 +47,13 @@ pub struct UavState {
     /// False once the fuel ran out; an inactive UAV makes no more decisions.
     pub active: bool,
     pub destination: Option<(i32, i32)>,
-    /// [`stage`] flags.
+    /// [`stage`] flags, kept in the refuel task (the only one that scores them).
     pub(crate) stages: u8,
-    /// The state, action and reward of the UAV's latest decision.
+    /// The state and action of the UAV's latest decision, and whether its buffer held five cells
+    /// before it: with the task, all its reward reads ([`Uav::last_reward`]).
     pub(crate) last_state: Option<StateId>,
     pub(crate) last_action: Option<ActionId>,
-    pub(crate) last_reward: Option<f64>,
+    pub(crate) last_buffer_5: bool,
     /// Where the thresholds of the UAV's kind start in the domain's fuel-low table, and the
     /// altitude they were made for (a UAV whose altitude was changed since computes the rule).
     pub(crate) low_base: usize,
@@ -75,7 +78,7 @@ impl UavState {
             stages: 0,
             last_state: None,
             last_action: None,
-            last_reward: None,
+            last_buffer_5: false,
             low_base: 0,
             low_z: start.z,
         }
@@ -167,10 +170,31 @@ impl UavWorld {
             TaskKind::Survey => self.visited_count as f64 / (self.width * self.height).max(1) as f64,
         }
     }
+}
 
-    fn mark_visited(&mut self, x: i32, y: i32) {
-        if self.visited.insert(x as usize, y as usize) {
-            self.visited_count += 1;
+/// The parts of an episode a time step changes, borrowed apart once for a run of steps: held in
+/// locals, their addresses stay in registers instead of being read again after every write to a
+/// UAV.
+struct Parts<'w> {
+    kind: TaskKind,
+    time_steps: usize,
+    uavs: &'w mut [UavState],
+    buffers: &'w mut [Vec<(u16, u16)>],
+    maps: &'w mut [CellMap],
+    visited: &'w mut Bitmap,
+    visited_count: usize,
+}
+
+impl<'w> Parts<'w> {
+    fn of(w: &'w mut UavWorld) -> Self {
+        Self {
+            kind: w.kind,
+            time_steps: w.time_steps,
+            uavs: &mut w.uavs,
+            buffers: &mut w.buffers,
+            maps: &mut w.team_maps,
+            visited: &mut w.visited,
+            visited_count: w.visited_count,
         }
     }
 }
@@ -187,18 +211,63 @@ impl Uav {
 
     /// One UAV's part of a time step (UAVs step in order within a time step). Returns whether it
     /// made a decision.
-    #[inline(always)]
     pub fn step_uav<C: Chooser>(&self, w: &mut UavWorld, k: usize, chooser: &mut C, rng: &mut Rng) -> bool {
-        let team = w.uavs.len() > 1;
-        let (Some(u), Some(buffer), Some(map)) = (w.uavs.get_mut(k), w.buffers.get_mut(k), w.team_maps.get_mut(k))
-        else {
-            return false;
-        };
-        if !u.active {
-            // The reference still appends an inactive UAV's cell to its buffer and maps, but
-            // nothing reads them again: it cannot transmit, and its cell is already visited.
-            return false;
+        let mut parts = Parts::of(w);
+        let decided = parts.uavs.get(k).is_some_and(|u| u.active) && self.decide(&mut parts, k, chooser, rng).is_some();
+        let counted = parts.visited_count;
+        w.visited_count = counted;
+        decided
+    }
+
+    /// Up to `steps` time steps of every UAV, fewer if the episode ends first; with `stop_idle`,
+    /// the episode also ends once no UAV is active (the rest changes nothing). Returns the
+    /// decisions made.
+    #[inline(always)]
+    pub(crate) fn run_steps<C: Chooser>(
+        &self,
+        w: &mut UavWorld,
+        steps: usize,
+        stop_idle: bool,
+        chooser: &mut C,
+        rng: &mut Rng,
+    ) -> u64 {
+        let (mut t, end) = (w.t, w.time_steps.min(w.t.saturating_add(steps)));
+        let mut decisions = 0u64;
+        let mut parts = Parts::of(w);
+        // Whether any UAV is active after the step before: an inactive UAV stays so.
+        let mut any_active = parts.uavs.iter().any(|u| u.active);
+        while t < end {
+            if stop_idle && !any_active {
+                t = parts.time_steps;
+                break;
+            }
+            any_active = false;
+            for k in 0..parts.uavs.len() {
+                // The reference still appends an inactive UAV's cell to its buffer and maps, but
+                // nothing reads them again: it cannot transmit, and its cell is already visited.
+                if parts.uavs[k].active
+                    && let Some(still_active) = self.decide(&mut parts, k, chooser, rng)
+                {
+                    decisions += 1;
+                    any_active |= still_active;
+                }
+            }
+            t += 1;
         }
+        let counted = parts.visited_count;
+        w.visited_count = counted;
+        w.t = t;
+        decisions
+    }
+
+    /// The step of active UAV `k`: whether the UAV is still active after it, `None` if there is
+    /// no UAV `k`.
+    #[inline(always)]
+    fn decide<C: Chooser>(&self, w: &mut Parts<'_>, k: usize, chooser: &mut C, rng: &mut Rng) -> Option<bool> {
+        let team = w.uavs.len() > 1;
+        let (Some(u), Some(buffer), Some(map)) = (w.uavs.get_mut(k), w.buffers.get_mut(k), w.maps.get_mut(k)) else {
+            return None;
+        };
         let (x, y) = (u.x, u.y);
         let cell = self.cells.index(x, y);
         // Read where needed, not copied: most steps read only whether the cell holds a depot.
@@ -222,11 +291,11 @@ impl Uav {
         let state = features::state_id(low, u.grounded, at_depot, above_90(u), buffer.len());
         let action = chooser.choose(AgentId(k as u8), state, rng);
         if action == TRANSMIT {
-            transmit(w, k);
+            transmit(w.uavs, w.buffers, w.maps, k);
         } else {
             self.act(u, map, action, here, at_depot, rng);
         }
-        let Some(u) = w.uavs.get_mut(k) else { return true };
+        let u = w.uavs.get_mut(k)?;
         // A grounded UAV did not move this step (every move needs it airborne, and landing does
         // not move it), so it stands where the pre-step flags were read.
         debug_assert!(!u.grounded || ((u.x, u.y) == (x, y) && self.at_depot(x, y) == at_depot));
@@ -238,67 +307,27 @@ impl Uav {
         }
         u.last_state = Some(state);
         u.last_action = Some(action);
+        u.last_buffer_5 = buffer_5;
         if u.active {
-            let reward = self.rules.reward(w.kind, team, buffer_5, state, action);
-            u.last_reward = Some(reward);
-            u.stages = self.rules.next_stages(u.stages, state, action);
-            chooser.reward(AgentId(k as u8), reward);
-        } else {
-            u.last_reward = None;
+            // Only the refuel task scores the stages.
+            if w.kind == TaskKind::Refuel {
+                u.stages = self.rules.next_stages(u.stages, state, action);
+            }
+            if C::READS_REWARDS {
+                chooser.reward(AgentId(k as u8), self.rules.reward(w.kind, team, buffer_5, state, action));
+            }
         }
-        let (nx, ny) = (u.x, u.y);
-        w.mark_visited(nx, ny);
-        true
+        // Whether a UAV's cell is new is not predictable: counted, not branched on.
+        w.visited_count += usize::from(w.visited.insert(u.x as usize, u.y as usize));
+        Some(u.active)
     }
 
-    /// Every action but `transmit`, on the UAV alone: `here` is its cell's facts and `on_depot`
-    /// whether that cell holds a depot (the UAV has not moved since they were read).
-    #[inline(always)]
-    fn act(
-        &self,
-        u: &mut UavState,
-        map: &CellMap,
-        action: ActionId,
-        here: Option<&CellFacts>,
-        on_depot: bool,
-        rng: &mut Rng,
-    ) {
-        match action {
-            // A destination kept from an earlier step needs no search: the step toward it is
-            // inlined, the search is not.
-            MOVE_TO_UNVISITED => match u.destination {
-                Some((tx, ty)) if !u.grounded => (u.x, u.y) = step_toward(u.x, u.y, tx, ty),
-                Some(_) => {}
-                None => self.move_to_unvisited(u, map, rng),
-            },
-            TAKE_OFF => u.grounded = false,
-            LAND => u.grounded = true,
-            NOP => u.destination = None,
-            MOVE_TO_DEPOT => {
-                if !u.grounded
-                    && let Some((dx, dy)) = here.and_then(|c| c.nearest)
-                {
-                    (u.x, u.y) = step_toward(u.x, u.y, dx, dy);
-                }
-            }
-            REFUEL if u.grounded && on_depot => u.fuel = (u.fuel + u.refuel_rate).min(u.max_fuel),
-            _ => {}
-        }
-    }
-
-    fn move_to_unvisited(&self, u: &mut UavState, map: &CellMap, rng: &mut Rng) {
-        let (width, height) = (self.spec.width as i32, self.spec.height as i32);
-        let target = u.destination.or_else(|| find_unvisited(map, self.spec.scan, (u.x, u.y), (width, height), rng));
-        match target {
-            Some(t) => {
-                u.destination = Some(t);
-                if !u.grounded {
-                    (u.x, u.y) = step_toward(u.x, u.y, t.0, t.1);
-                }
-            }
-            None if !u.grounded => (u.x, u.y) = random_move(u.x, u.y, width, height, rng),
-            None => {}
-        }
+    /// The reward of UAV `k`'s latest decision, while it is active (an inactive UAV's last
+    /// decision earned none).
+    pub(crate) fn last_reward(&self, w: &UavWorld, k: usize) -> Option<f64> {
+        let u = w.uavs.get(k).filter(|u| u.active)?;
+        let (state, action) = (u.last_state?, u.last_action?);
+        Some(self.rules.reward(w.kind, w.uavs.len() > 1, u.last_buffer_5, state, action))
     }
 }
 
@@ -314,33 +343,4 @@ fn fuel_low(u: &UavState, depot_d2: f64) -> bool {
 #[inline(always)]
 fn above_90(u: &UavState) -> bool {
     if u.above_90_from.is_nan() { u.fuel / u.max_fuel > 0.9 } else { u.fuel >= u.above_90_from }
-}
-
-/// `transmitCoordinateBuffer`: UAV `k`'s buffered cells go into the map of every other active UAV
-/// it is distinct from, and the buffer empties.
-fn transmit(w: &mut UavWorld, k: usize) {
-    let Some(buffer) = w.buffers.get_mut(k).map(std::mem::take) else { return };
-    let tag = w.uavs.get(k).and_then(|u| u.tag);
-    // Which UAVs receive is not predictable: the tests are combined without branches.
-    let receives = |j: usize| (j != k) & (tag.is_none() | (w.uavs[j].tag != tag)) & w.uavs[j].active;
-    for j in (0..w.uavs.len()).filter(|&j| receives(j)) {
-        for &(cx, cy) in &buffer {
-            w.team_maps[j].insert(usize::from(cx), usize::from(cy));
-        }
-    }
-    // Keep the allocation for the next buffer.
-    if let Some(slot) = w.buffers.get_mut(k) {
-        *slot = buffer;
-        slot.clear();
-    }
-}
-
-/// A random move: dx, dy uniform in {-1, 0, 1} until the cell is on the grid.
-fn random_move(x: i32, y: i32, width: i32, height: i32, rng: &mut Rng) -> (i32, i32) {
-    loop {
-        let (nx, ny) = (x + rng.below(3) as i32 - 1, y + rng.below(3) as i32 - 1);
-        if (0..width).contains(&nx) && (0..height).contains(&ny) {
-            return (nx, ny);
-        }
-    }
 }

@@ -6,7 +6,7 @@ use super::super::features::{LAND, MOVE_TO_DEPOT, MOVE_TO_UNVISITED, NOP, REFUEL
 use super::super::grid::step_toward;
 use super::super::scan::find_unvisited;
 use super::{PreStep, UavState, UavWorld, next_stages, random_move, reward};
-use crate::builtin::uav::Uav;
+use crate::builtin::uav::{TaskKind, Uav};
 use crate::domains::Chooser;
 use crate::ids::{ActionId, AgentId, StateId};
 use crate::rng::Rng;
@@ -43,21 +43,21 @@ fn state_id(fuel_low: bool, grounded: bool, at_depot: bool, above_90: bool, buff
     StateId(id)
 }
 
-/// One time step of every UAV.
-pub(super) fn step<C: Chooser>(d: &Uav, w: &mut UavWorld, chooser: &mut C, rng: &mut Rng) {
+/// One time step of every UAV: for each UAV that decided, the reward of its decision (none if
+/// the decision left it inactive).
+pub(super) fn step<C: Chooser>(d: &Uav, w: &mut UavWorld, chooser: &mut C, rng: &mut Rng) -> Vec<Option<Option<f64>>> {
     if w.t >= w.time_steps {
-        return;
+        return vec![None; w.uavs.len()];
     }
-    for k in 0..w.uavs.len() {
-        step_uav(d, w, k, chooser, rng);
-    }
+    let rewards = (0..w.uavs.len()).map(|k| step_uav(d, w, k, chooser, rng)).collect();
     w.t += 1;
+    rewards
 }
 
-fn step_uav<C: Chooser>(d: &Uav, w: &mut UavWorld, k: usize, chooser: &mut C, rng: &mut Rng) {
+fn step_uav<C: Chooser>(d: &Uav, w: &mut UavWorld, k: usize, chooser: &mut C, rng: &mut Rng) -> Option<Option<f64>> {
     let u = &w.uavs[k];
     if !u.active {
-        return;
+        return None;
     }
     let (x, y) = (u.x, u.y);
     let pre = PreStep {
@@ -85,19 +85,20 @@ fn step_uav<C: Chooser>(d: &Uav, w: &mut UavWorld, k: usize, chooser: &mut C, rn
     }
     u.last_state = Some(state);
     u.last_action = Some(action);
-    if u.active {
-        let reward = reward(w.kind, pre, action);
-        u.last_reward = Some(reward);
-        u.stages = next_stages(u.stages, pre, action);
+    u.last_buffer_5 = pre.buffer_5;
+    let reward = u.active.then(|| reward(w.kind, pre, action));
+    if let Some(reward) = reward {
+        if w.kind == TaskKind::Refuel {
+            u.stages = next_stages(u.stages, pre, action);
+        }
         chooser.reward(AgentId(k as u8), reward);
-    } else {
-        u.last_reward = None;
     }
     let (nx, ny) = (u.x as usize, u.y as usize);
     if !w.visited.contains(nx, ny) {
         w.visited.insert(nx, ny);
         w.visited_count += 1;
     }
+    Some(reward)
 }
 
 fn execute(d: &Uav, w: &mut UavWorld, k: usize, action: ActionId, rng: &mut Rng) {
@@ -157,10 +158,10 @@ fn execute(d: &Uav, w: &mut UavWorld, k: usize, action: ActionId, rng: &mut Rng)
 mod tests {
     use super::super::super::features::above_90_from;
     use super::*;
-    use crate::builtin::uav::{ScanRule, TaskKind, TaskSpec, UavSpec, UavStart};
+    use crate::builtin::uav::{ScanRule, TaskSpec, UavSpec, UavStart};
     use crate::domains::Domain;
     use crate::ids::SubtaskId;
-    use proptest::prelude::{prop_assert_eq, proptest};
+    use proptest::prelude::{prop_assert, prop_assert_eq, proptest};
 
     /// Chooses from its own stream (so both steps see the same actions) and logs what it is told.
     struct Logging {
@@ -178,6 +179,21 @@ mod tests {
 
         fn reward(&mut self, agent: AgentId, reward: f64) {
             self.rewards.push((agent.0, reward.to_bits()));
+        }
+    }
+
+    /// [`Logging`] that says it ignores rewards, as the EA does: the step computes none for it.
+    struct Deaf(Logging);
+
+    impl Chooser for Deaf {
+        const READS_REWARDS: bool = false;
+
+        fn choose(&mut self, agent: AgentId, state: StateId, rng: &mut Rng) -> ActionId {
+            self.0.choose(agent, state, rng)
+        }
+
+        fn reward(&mut self, agent: AgentId, reward: f64) {
+            self.0.reward(agent, reward);
         }
     }
 
@@ -224,19 +240,45 @@ mod tests {
             d.reset(&mut plain, SubtaskId(0), &mut rngs.1);
             let chooser = || Logging { rng: Rng::from_seed(seed ^ 2), log: Vec::new(), rewards: Vec::new() };
             let (mut a, mut b) = (chooser(), chooser());
+            // A third world stepped for a chooser that ignores rewards.
+            let (mut deaf_world, mut deaf) = (d.new_world(), Deaf(chooser()));
+            let mut deaf_rng = Rng::from_seed(seed ^ 1);
+            d.reset(&mut deaf_world, SubtaskId(0), &mut deaf_rng);
+            let mut last_rewards = vec![None; fast.uavs.len()];
+            // A fourth run in one call, when no altitude changes on the way.
+            let mut whole = (d.new_world(), chooser(), Rng::from_seed(seed ^ 1));
+            d.reset(&mut whole.0, SubtaskId(0), &mut whole.2);
+            let whole_decisions = d.run_to_end(&mut whole.0, &mut whole.1, &mut whole.2);
+            let mut decisions = 0;
             for t in 0..steps {
                 // An altitude changed during the episode (as a test may place a UAV).
                 if let Some(z) = new_z.filter(|_| t == steps / 2) {
                     fast.uavs[0].z = z;
                     plain.uavs[0].z = z;
+                    deaf_world.uavs[0].z = z;
                 }
-                d.step(&mut fast, &mut a, &mut rngs.0);
-                step(&d, &mut plain, &mut b, &mut rngs.1);
+                decisions += u64::from(d.step(&mut fast, &mut a, &mut rngs.0));
+                d.step(&mut deaf_world, &mut deaf, &mut deaf_rng);
+                for (k, decided) in step(&d, &mut plain, &mut b, &mut rngs.1).into_iter().enumerate() {
+                    if let Some(reward) = decided {
+                        last_rewards[k] = reward.map(f64::to_bits);
+                    }
+                }
                 prop_assert_eq!(&fast, &plain);
+                prop_assert_eq!(&deaf_world, &plain);
+                // The reward the lab shows for each UAV is the one its latest decision earned.
+                let shown: Vec<_> = (0..fast.uavs.len()).map(|k| d.last_reward(&fast, k).map(f64::to_bits)).collect();
+                prop_assert_eq!(&shown, &last_rewards);
             }
             prop_assert_eq!(&a.log, &b.log);
+            prop_assert_eq!(&a.log, &deaf.0.log);
             prop_assert_eq!(&a.rewards, &b.rewards);
+            prop_assert!(deaf.0.rewards.is_empty());
             prop_assert_eq!(&rngs.0, &rngs.1);
+            prop_assert_eq!(&rngs.0, &deaf_rng);
+            if new_z.is_none() {
+                prop_assert_eq!((&whole.0, whole_decisions, &whole.1.log, &whole.2), (&fast, decisions, &a.log, &rngs.0));
+            }
         }
     }
 }

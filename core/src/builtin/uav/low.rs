@@ -74,7 +74,12 @@ impl LowTable {
         for &(z, depletion) in &kinds {
             // As the step adds it: the altitude's square in wrapping integer arithmetic.
             let z2 = f64::from(z.wrapping_mul(z));
-            from.extend((0..cells).map(|i| not_low_from(f64::from_bits(depletion), depot_d2(i) + z2)));
+            // Cells at the same distance share a threshold: one search per distance.
+            let mut found = std::collections::BTreeMap::new();
+            from.extend((0..cells).map(|i| {
+                let nearest = depot_d2(i) + z2;
+                *found.entry(nearest.to_bits()).or_insert_with(|| not_low_from(f64::from_bits(depletion), nearest))
+            }));
         }
         Self { from, bases }
     }

@@ -187,12 +187,15 @@ struct Parts<'w> {
 
 impl<'w> Parts<'w> {
     fn of(w: &'w mut UavWorld) -> Self {
+        // One length for the three (they have one since the episode's reset), so that a UAV's
+        // index checked in one holds in the others.
+        let n = w.uavs.len().min(w.buffers.len()).min(w.team_maps.len());
         Self {
             kind: w.kind,
             time_steps: w.time_steps,
-            uavs: &mut w.uavs,
-            buffers: &mut w.buffers,
-            maps: &mut w.team_maps,
+            uavs: &mut w.uavs[..n],
+            buffers: &mut w.buffers[..n],
+            maps: &mut w.team_maps[..n],
             visited: &mut w.visited,
             visited_count: w.visited_count,
         }

@@ -6,7 +6,7 @@ use super::super::features::{LAND, MOVE_TO_DEPOT, MOVE_TO_UNVISITED, NOP, REFUEL
 use super::super::grid::step_toward;
 use super::super::scan::find_unvisited;
 use super::{PreStep, UavState, UavWorld, next_stages, random_move, reward};
-use crate::builtin::uav::{TaskKind, Uav};
+use crate::builtin::uav::Uav;
 use crate::domains::Chooser;
 use crate::ids::{ActionId, AgentId, StateId};
 use crate::rng::Rng;
@@ -88,9 +88,7 @@ fn step_uav<C: Chooser>(d: &Uav, w: &mut UavWorld, k: usize, chooser: &mut C, rn
     u.last_buffer_5 = pre.buffer_5;
     let reward = u.active.then(|| reward(w.kind, pre, action));
     if let Some(reward) = reward {
-        if w.kind == TaskKind::Refuel {
-            u.stages = next_stages(u.stages, pre, action);
-        }
+        u.stages = next_stages(u.stages, pre, action);
         chooser.reward(AgentId(k as u8), reward);
     }
     let (nx, ny) = (u.x as usize, u.y as usize);
@@ -158,7 +156,7 @@ fn execute(d: &Uav, w: &mut UavWorld, k: usize, action: ActionId, rng: &mut Rng)
 mod tests {
     use super::super::super::features::above_90_from;
     use super::*;
-    use crate::builtin::uav::{ScanRule, TaskSpec, UavSpec, UavStart};
+    use crate::builtin::uav::{ScanRule, TaskKind, TaskSpec, UavSpec, UavStart};
     use crate::domains::Domain;
     use crate::ids::SubtaskId;
     use proptest::prelude::{prop_assert, prop_assert_eq, proptest};
@@ -264,8 +262,13 @@ mod tests {
                         last_rewards[k] = reward.map(f64::to_bits);
                     }
                 }
-                prop_assert_eq!(&fast, &plain);
-                prop_assert_eq!(&deaf_world, &plain);
+                // The fast step keeps the stage flags only in the task that scores them.
+                let mut scored = plain.clone();
+                if kind != TaskKind::Refuel {
+                    scored.uavs.iter_mut().for_each(|u| u.stages = 0);
+                }
+                prop_assert_eq!(&fast, &scored);
+                prop_assert_eq!(&deaf_world, &scored);
                 // The reward the lab shows for each UAV is the one its latest decision earned.
                 let shown: Vec<_> = (0..fast.uavs.len()).map(|k| d.last_reward(&fast, k).map(f64::to_bits)).collect();
                 prop_assert_eq!(&shown, &last_rewards);

@@ -106,7 +106,7 @@ impl Bitmap {
 }
 
 /// The position of the `k`-th (0-based) set bit of `bits`.
-fn nth_bit(mut bits: u64, k: u32) -> Option<usize> {
+pub(crate) fn nth_bit(mut bits: u64, k: u32) -> Option<usize> {
     for _ in 0..k {
         if bits == 0 {
             return None;
@@ -171,6 +171,13 @@ impl CellMap {
     /// Cells not in the set in column `x`, rows `r0..=r1`.
     pub(crate) fn clear_in_column(&self, x: usize, r0: usize, r1: usize) -> u32 {
         self.cols.count_clear(x, r0, r1)
+    }
+
+    /// The clear cells of a row segment that lies within one word: the word's first column and
+    /// the mask of those cells in it (`None` for an empty or a wider segment).
+    #[inline]
+    pub(crate) fn clear_word_in_row(&self, y: usize, c0: usize, c1: usize) -> Option<(usize, u64)> {
+        self.rows.clear_in_one_word(y, c0, c1).map(|free| (c0 / 64 * 64, free))
     }
 
     /// The `k`-th clear cell of a row segment: its column.

@@ -11,7 +11,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::grid::CellMap;
+use super::grid::{CellMap, nth_bit};
 use crate::rng::Rng;
 
 /// Which cells the search looks at.
@@ -85,6 +85,39 @@ fn for_new_pieces(square: Square, before: Square, mut f: impl FnMut(Piece) -> bo
     }
 }
 
+/// A row of the first square: its clear cells as a mask of the word whose first column is
+/// `base`, and how many they are.
+#[derive(Clone, Copy, Debug, Default)]
+struct FirstRow {
+    y: usize,
+    base: usize,
+    free: u64,
+    count: u32,
+}
+
+/// The first square's rows (all new), when there are at most three of them and each is at most
+/// three cells within one word (rows past them hold no clear cell): most searches end at radius
+/// 1, and this reads each of its rows once. `None` otherwise.
+fn first_rows(map: &CellMap, square: Square) -> Option<[FirstRow; 3]> {
+    let (r0, r1) = (square.r0, square.r1);
+    if square.c0 < 0 || r0 < 0 || r1 - r0 >= 3 || square.c1 - square.c0 >= 3 {
+        return None;
+    }
+    let (c0, c1) = (square.c0 as usize, square.c1 as usize);
+    // Set bits among three in a row, counted by table: the baseline x86-64 target has no
+    // instruction for a count, and its dozen would be paid on every row of most searches.
+    const COUNT_OF_3: [u32; 8] = [0, 1, 1, 2, 1, 2, 2, 3];
+    let mut rows = [FirstRow::default(); 3];
+    for (slot, y) in rows.iter_mut().zip(r0..=r1) {
+        let (base, free) = map.clear_word_in_row(y as usize, c0, c1)?;
+        // The mask's bits lie within columns c0..=c1 of its word, at most three from c0 on.
+        let count = COUNT_OF_3[(free >> (c0 - base) & 7) as usize];
+        debug_assert_eq!(count, free.count_ones());
+        *slot = FirstRow { y: y as usize, base, free, count };
+    }
+    Some(rows)
+}
+
 fn clear_cells(map: &CellMap, piece: Piece) -> u32 {
     match piece {
         Piece::Row { y, c0, c1 } => map.clear_in_row(y, c0, c1),
@@ -101,11 +134,12 @@ pub(crate) fn find_unvisited(
     size: (i32, i32),
     rng: &mut Rng,
 ) -> Option<(i32, i32)> {
-    nth_candidate(map, rule, at, size, |total| rng.below(total))
+    nth_candidate::<true>(map, rule, at, size, |total| rng.below(total))
 }
 
-/// The candidate numbered `pick(number of candidates)` of the first square with any.
-fn nth_candidate(
+/// The candidate numbered `pick(number of candidates)` of the first square with any; with
+/// `FIRST_ROWS`, radius 1 reads its rows at once where [`first_rows`] can.
+fn nth_candidate<const FIRST_ROWS: bool>(
     map: &CellMap,
     rule: ScanRule,
     (x, y): (i32, i32),
@@ -117,6 +151,24 @@ fn nth_candidate(
     for d in 1..=max_radius {
         let square = Square::at(rule, x, y, d, width, height);
         if square == before {
+            return None;
+        }
+        if FIRST_ROWS
+            && d == 1
+            && let Some(rows) = first_rows(map, square)
+        {
+            let total = rows.iter().map(|r| r.count).sum::<u32>();
+            if total == 0 {
+                before = square;
+                continue;
+            }
+            let mut k = pick(total);
+            for row in rows {
+                if k < row.count {
+                    return nth_bit(row.free, k).map(|bit| ((row.base + bit) as i32, row.y as i32));
+                }
+                k -= row.count;
+            }
             return None;
         }
         let mut total = 0;
@@ -177,14 +229,19 @@ mod tests {
         BTreeSet::new()
     }
 
-    /// Every candidate the fast search can return, by enumerating its pick.
-    fn fast_candidates(map: &CellMap, rule: ScanRule, at: (i32, i32), size: (i32, i32)) -> BTreeSet<(i32, i32)> {
+    /// Every candidate the fast search can return, in the order of its pick.
+    fn fast_candidates<const FIRST_ROWS: bool>(
+        map: &CellMap,
+        rule: ScanRule,
+        at: (i32, i32),
+        size: (i32, i32),
+    ) -> Vec<Option<(i32, i32)>> {
         let mut total = 0;
-        nth_candidate(map, rule, at, size, |n| {
+        nth_candidate::<FIRST_ROWS>(map, rule, at, size, |n| {
             total = n;
             0
         });
-        (0..total).filter_map(|k| nth_candidate(map, rule, at, size, |_| k)).collect()
+        (0..total).map(|k| nth_candidate::<FIRST_ROWS>(map, rule, at, size, |_| k)).collect()
     }
 
     proptest! {
@@ -205,13 +262,12 @@ mod tests {
                 }
             }
             map.insert(at.0 as usize, at.1 as usize);
-            let fast = fast_candidates(&map, rule, at, (w, h));
-            prop_assert_eq!(fast.len(), {
-                let mut total = 0;
-                nth_candidate(&map, rule, at, (w, h), |n| { total = n; 0 });
-                total as usize
-            });
-            prop_assert_eq!(fast, naive_candidates(&map, rule, at, (w, h)));
+            let fast = fast_candidates::<true>(&map, rule, at, (w, h));
+            // Radius 1 read row by row names the cell the pieces name, pick by pick.
+            prop_assert_eq!(&fast, &fast_candidates::<false>(&map, rule, at, (w, h)));
+            let offered: BTreeSet<(i32, i32)> = fast.iter().map(|c| c.expect("every pick names a cell")).collect();
+            prop_assert_eq!(offered.len(), fast.len());
+            prop_assert_eq!(offered, naive_candidates(&map, rule, at, (w, h)));
         }
     }
 

@@ -27,7 +27,7 @@ pub fn printable(text: &str) -> String {
 /// [`clean`] and [`clip`]: one line of a message, whatever it holds. A newline in a path or a
 /// value is a control character like the others and never starts a line of its own, so that no
 /// name can forge a second `error:` line; a message of several lines is printed line by line.
-pub(crate) fn one_line(text: &str) -> String {
+pub fn one_line(text: &str) -> String {
     clip(&clean(text))
 }
 

@@ -221,7 +221,7 @@ pub(crate) fn man_page(cli: clap::Command, path: &[String]) -> Result<String> {
     for name in path {
         let names: Vec<String> = page.get_subcommands().map(|c| c.get_name().to_string()).collect();
         let Some(found) = page.find_subcommand(name).cloned() else {
-            let shown = crate::text::clip(&crate::text::clean(name));
+            let shown = crate::text::one_line(name);
             let guess = crate::named::did_you_mean(name, names.iter().map(String::as_str)).map(|d| format!("; {d}"));
             let within = page.get_bin_name().unwrap_or("cll").to_string();
             return Err(Error::Usage(if names.is_empty() {

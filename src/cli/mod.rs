@@ -253,13 +253,13 @@ pub(crate) fn mistyped_command(registry: &Registry, words: &[String]) -> Option<
     if word == "help" {
         let next = words.get(1).filter(|w| !w.starts_with('-') && !names.contains(&w.as_str()))?;
         let closest = crate::named::closest(next, names.iter().copied())?;
-        let shown = crate::text::clip(&crate::text::clean(next));
+        let shown = crate::text::one_line(next);
         return Some(format!("help: no command {shown:?}; did you mean `cll help {closest}`?"));
     }
     if names.contains(&word.as_str()) {
         return None;
     }
-    let shown = crate::text::clip(&crate::text::clean(word));
+    let shown = crate::text::one_line(word);
     if let Some(closest) = crate::named::closest(word, names.iter().copied()) {
         return Some(format!("{shown}: no such command, scenario or file; did you mean `cll {closest}`?"));
     }
@@ -270,6 +270,27 @@ pub(crate) fn mistyped_command(registry: &Registry, words: &[String]) -> Option<
     Some(format!("{shown}: no such command, scenario or file{scenario} (commands: {})", names.join(", ")))
 }
 
+/// The option a word names, long (`--seed`, `--seed=5`) or short (`-s`), and whether its value
+/// is in the word itself.
+fn option_named(word: &str) -> Option<(Result<&str, char>, bool)> {
+    if let Some(long) = word.strip_prefix("--").filter(|l| !l.is_empty()) {
+        return Some(match long.split_once('=') {
+            Some((name, _)) => (Ok(name), true),
+            None => (Ok(long), false),
+        });
+    }
+    let mut short = word.strip_prefix('-')?.chars();
+    short.next().map(|c| (Err(c), short.next().is_some()))
+}
+
+/// Whether `arg` is the option `name`.
+fn is_option(arg: &clap::Arg, name: Result<&str, char>) -> bool {
+    match name {
+        Ok(long) => arg.get_long() == Some(long),
+        Err(short) => arg.get_short() == Some(short),
+    }
+}
+
 /// Options written before a command's name (`cll --seed 5 run lotz-8`) are the lab's, which
 /// takes no command after them, and clap's complaint names the wrong word: the message saying
 /// where they go instead, with the line as it would run. `--help` and `--version` keep clap's
@@ -277,12 +298,10 @@ pub(crate) fn mistyped_command(registry: &Registry, words: &[String]) -> Option<
 pub(crate) fn options_before_command(words: &[String]) -> Option<String> {
     let command = Cli::command();
     let names: Vec<&str> = command.get_subcommands().map(|c| c.get_name()).collect();
+    // A value follows its option's word unless the word holds it.
     let takes_value = |word: &str| {
-        let long = word.strip_prefix("--").filter(|l| !l.contains('='));
-        let short = word.strip_prefix('-').filter(|s| s.len() == 1).and_then(|s| s.chars().next());
-        command.get_arguments().any(|a| {
-            (long.is_some() && a.get_long() == long || short.is_some() && a.get_short() == short)
-                && a.get_action().takes_values()
+        option_named(word).is_some_and(|(name, inline)| {
+            !inline && command.get_arguments().any(|a| is_option(a, name) && a.get_action().takes_values())
         })
     };
     // The first word that is neither an option nor an option's value.
@@ -293,7 +312,9 @@ pub(crate) fn options_before_command(words: &[String]) -> Option<String> {
         }
         at += if takes_value(word) { 2 } else { 1 };
     }
-    if at == 0 || !words.get(at).is_some_and(|w| names.contains(&w.as_str())) {
+    // clap's own `help` (`cll --seed 3 help run`) takes no options either.
+    let is_command = |w: &String| names.contains(&w.as_str()) || w == "help";
+    if at == 0 || !words.get(at).is_some_and(is_command) {
         return None;
     }
     let (before, after) = words.split_at(at);
@@ -305,19 +326,17 @@ pub(crate) fn options_before_command(words: &[String]) -> Option<String> {
     if Path::new(name).exists() {
         return None;
     }
+    let shown = |ws: &[String]| ws.iter().map(|w| crate::text::one_line(w)).collect::<Vec<_>>().join(" ");
+    let options = shown(before);
+    if name == "help" {
+        return Some(format!("{options}: `cll help` takes no options: `cll {}`", shown(after)));
+    }
     let sub = command.find_subcommand(name)?;
-    let option_of = |word: &str| {
-        let long = word.strip_prefix("--").map(|l| l.split_once('=').map_or(l, |(l, _)| l));
-        let short = word.strip_prefix('-').filter(|s| !s.starts_with('-')).and_then(|s| s.chars().next());
-        sub.get_arguments().any(|a| long.is_some() && a.get_long() == long || short.is_some() && a.get_short() == short)
-    };
+    let option_of = |word: &str| option_named(word).is_some_and(|(n, _)| sub.get_arguments().any(|a| is_option(a, n)));
     if let Some(foreign) = before.iter().find(|w| w.starts_with('-') && !option_of(w)) {
-        let shown = crate::text::clip(&crate::text::clean(foreign));
+        let shown = crate::text::one_line(foreign);
         return Some(format!("{shown} is an option of the lab (`cll [OPTIONS] [SCENARIO]`), not of `cll {name}`"));
     }
-    let shown =
-        |ws: &[String]| ws.iter().map(|w| crate::text::clip(&crate::text::clean(w))).collect::<Vec<_>>().join(" ");
-    let options = shown(before);
     let line = [name.clone()].iter().chain(before).chain(rest).cloned().collect::<Vec<_>>();
     Some(format!("{options}: options of `cll {name}` come after its name: `cll {}`", shown(&line)))
 }

@@ -191,7 +191,7 @@ fn run_limits_are_options_of_the_commands_that_run() {
 /// name, `--help` and `--version` keep clap's answers.
 #[test]
 fn options_before_a_command_say_where_they_go() {
-    let cases: [(&[&str], i32, &str); 6] = [
+    let cases: [(&[&str], i32, &str); 7] = [
         (
             &["--max-curve-mb", "5", "run", "lotz-8"],
             2,
@@ -206,6 +206,7 @@ fn options_before_a_command_say_where_they_go() {
         (&["--learner", "run", "lotz-8"], 2, "invalid value 'run' for '--learner <LEARNER>'"),
         (&["--episodes=2", "--learner", "q", "batch", "lotz-8"], 2, "`cll batch --episodes=2 --learner q lotz-8`"),
         (&["--version", "run"], 0, "cll "),
+        (&["--seed", "3", "help", "run"], 2, "--seed 3: `cll help` takes no options: `cll help run`"),
     ];
     for (args, code, expected) in cases {
         let (got, stdout, stderr) = cll(args);

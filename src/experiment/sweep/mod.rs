@@ -133,9 +133,9 @@ impl Sweep {
                 return Err(Error::Usage(format!(
                     "point {} ({}) is the same scenario as point {} ({}); give each point once",
                     k + 1,
-                    crate::text::clip(&crate::text::clean(&named(&settings))),
+                    crate::text::one_line(&named(&settings)),
                     same + 1,
-                    crate::text::clip(&crate::text::clean(&named(&entries[same].set)))
+                    crate::text::one_line(&named(&entries[same].set))
                 )));
             }
             seen.insert(hash.clone(), k);

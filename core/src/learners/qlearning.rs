@@ -90,7 +90,13 @@ impl QActor<'_> {
 /// order and in place, from its stored reward and the best value of any successor ever seen.
 /// The arithmetic order (γ·m, + r, − Q, · α, Q +) is the reference's, so exact ties stay ties.
 pub fn update_all_actions(table: &mut WorkingMemory, s: StateId, alpha: f64, gamma: f64) {
-    table.update_row(s, |q, r, m| q + alpha * ((gamma * m + r) - q));
+    table.update_row(s, |q, r, m| greedy_visit_value(q, r, m, alpha, gamma));
+}
+
+/// A pair's value after the greedy-visit update, from its value `q`, stored reward `r` and best
+/// successor value `m`.
+fn greedy_visit_value(q: f64, r: f64, m: f64, alpha: f64, gamma: f64) -> f64 {
+    q + alpha * ((gamma * m + r) - q)
 }
 
 impl Chooser for QActor<'_> {
@@ -334,6 +340,26 @@ mod tests {
         assert_eq!(QLearning::epsilon(&at(2, Some(0.8))), 0.8);
         assert_eq!(QLearning::epsilon(&at(3, Some(0.8))), 1.0);
         assert_eq!(QLearning::epsilon(&at(3, None)), 1.0);
+    }
+
+    #[test]
+    fn the_greedy_visit_update_passes_on_no_sign_of_a_zero_successor_value() {
+        // The row update's fast fold may give −0 where the plain one gives +0, or the other way
+        // round: every q and r, ordinary or not, and every α and γ a scenario accepts (numbers
+        // in [0, 1]) must give the same bits for both.
+        let numbers = [0.0, -0.0, 1.0, -1.0, 0.5, 0.2, 0.9, -2.5, 1e-300, f64::INFINITY, f64::NEG_INFINITY, f64::NAN];
+        let probabilities = [0.0, -0.0, 1e-300, 0.1, 0.2, 0.5, 0.9, 0.95, 1.0];
+        for q in numbers {
+            for r in numbers {
+                for alpha in probabilities {
+                    for gamma in probabilities {
+                        let (plus, minus) =
+                            (greedy_visit_value(q, r, 0.0, alpha, gamma), greedy_visit_value(q, r, -0.0, alpha, gamma));
+                        assert_eq!(plus.to_bits(), minus.to_bits(), "q {q} r {r} alpha {alpha} gamma {gamma}");
+                    }
+                }
+            }
+        }
     }
 
     #[test]

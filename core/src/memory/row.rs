@@ -52,6 +52,25 @@ pub(super) fn successor_fold(set: &[u64; 4], row_max: &[f64]) -> f64 {
     best
 }
 
+/// [`successor_fold`] compared with `>` from −∞: row maxima are folds from −∞, never NaN, so
+/// the two differ only in which of two equal zeros they return, and the chain of comparisons is
+/// one instruction long where `f64::max` takes five.
+#[inline(always)]
+pub(super) fn successor_best(set: &[u64; 4], row_max: &[f64]) -> f64 {
+    let mut best = f64::NEG_INFINITY;
+    for (w, &word) in set.iter().enumerate() {
+        let mut bits = word;
+        while bits != 0 {
+            let s = w * 64 + bits.trailing_zeros() as usize;
+            bits &= bits - 1;
+            let v = row_max.get(s).copied().unwrap_or(0.0);
+            debug_assert!(!v.is_nan(), "row maximum of state {s} is NaN");
+            best = if v > best { v } else { best };
+        }
+    }
+    best
+}
+
 /// A row's maximum the way it was always defined: a fold of `f64::max` from −∞ (NaN values are
 /// passed over; a row of NaN gives −∞).
 pub(super) fn fold_max(row: &[f64]) -> f64 {
@@ -104,6 +123,21 @@ mod tests {
             // Between equal zeros f64::max may return either (see the working memory's tests).
             let same = got.to_bits() == want.to_bits() || (got == 0.0 && want == 0.0) || (got.is_nan() && want.is_nan());
             prop_assert!(same, "{got} {want}");
+        }
+
+        #[test]
+        fn the_compared_successor_best_is_the_fold_of_row_maxima(
+            set: [u64; 4], thin in 0u32..4, row_max in proptest::collection::vec(0usize..9, 0..300),
+        ) {
+            let set = set.map(|w| (0..thin).fold(w, |w, i| w & w.rotate_left(7 + i)));
+            // Row maxima as a table holds them: any number but NaN.
+            let row_max: Vec<f64> = row_max.into_iter().map(|i| PALETTE[i]).filter(|v| !v.is_nan()).collect();
+            let (got, want) = (successor_best(&set, &row_max), successor_fold(&set, &row_max));
+            if set == [0; 4] {
+                prop_assert_eq!(got, f64::NEG_INFINITY);
+            } else {
+                prop_assert!(got.to_bits() == want.to_bits() || (got == 0.0 && want == 0.0), "{got} {want}");
+            }
         }
 
         #[test]

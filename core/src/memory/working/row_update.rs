@@ -4,7 +4,7 @@
 
 use super::WorkingMemory;
 use crate::ids::StateId;
-use crate::memory::row::{successor_fold, successor_max, write_keeping_max};
+use crate::memory::row::{successor_best, successor_max, write_keeping_max};
 
 /// Rows up to this many actions take the fast form (one bit per action in `linked`).
 const FAST_ACTIONS: usize = 8;
@@ -14,7 +14,9 @@ impl WorkingMemory {
     /// stored reward, the largest value of any state that followed (s, a))`, each pair seeing the
     /// writes before it (a state may follow itself). The same as a `set_value` per action from
     /// `value`, `stored_reward` and `max_over_successors`, with the row looked up once and the
-    /// pairs never followed (most of a row) told by the state's mask, not by their sets.
+    /// pairs never followed (most of a row) told by the state's mask, not by their sets. The
+    /// successors' best is found by comparisons, not `f64::max`: it may be a zero of the other
+    /// sign than the plain form's, which Q-learning's update does not pass on.
     pub(crate) fn update_row(&mut self, state: StateId, mut update: impl FnMut(f64, f64, f64) -> f64) {
         let (s, n) = (state.index(), self.num_actions);
         let pairs = s * n..s * n + n;
@@ -30,7 +32,7 @@ impl WorkingMemory {
         };
         for a in 0..n {
             // The three slices hold the row's `n` pairs, so `a` is in all of them.
-            let m = if linked & (1 << a) != 0 { successor_fold(&sets[a], &self.row_max) } else { 0.0 };
+            let m = if linked & (1 << a) != 0 { successor_best(&sets[a], &self.row_max) } else { 0.0 };
             let Some(max) = self.row_max.get_mut(s) else { return };
             write_keeping_max(row, max, a, update(row[a], rewards[a], m), self.refold_always);
         }

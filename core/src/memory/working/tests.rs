@@ -242,11 +242,9 @@ proptest! {
                     plain.clone_from(&saved);
                 }
             }
-            let signless = |wm: &WorkingMemory| {
-                let c = contents(wm);
-                Contents { values: unsigned(c.values), row_max: unsigned(c.row_max), rewards: unsigned(c.rewards), ..c }
-            };
-            prop_assert_eq!(signless(&fast), signless(&plain));
+            // Bit for bit: the fast fold may differ from the plain one in a zero's sign, which
+            // the update does not pass on (`qlearning::tests`).
+            prop_assert_eq!(contents(&fast), contents(&plain));
             prop_assert_eq!(&fast.linked, &linked_from_sets(&fast));
             prop_assert_eq!(&fast.touched, &plain.touched);
         }

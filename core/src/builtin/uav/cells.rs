@@ -1,6 +1,7 @@
 //! What a cell of the grid is to the step rules, computed once per world: whether it holds a
-//! depot, the squared distance to the nearest depot in the plane and that depot. One lookup per
-//! step replaces a distance computation per depot, and the three facts share a cache line.
+//! depot, the squared distance to the nearest depot in the plane and that depot. A lookup
+//! replaces a distance computation per depot; the step itself reads the smaller fuel-low table
+//! (`low.rs`), these facts only for a move toward a depot and where that table has no threshold.
 
 /// The facts of one cell.
 #[derive(Clone, Copy, Debug, PartialEq)]

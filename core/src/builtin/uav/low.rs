@@ -1,6 +1,6 @@
 //! The fuel-low test (REFERENCE-SIM §3) as one comparison a step: for each UAV kind (altitude
-//! and depletion) and cell, the least fuel at which the UAV is not low there, computed once per
-//! world. The test's arithmetic (a division, a square, the altitude's square) sat on the path
+//! and depletion) and each distance from a cell to its nearest depot, the least fuel at which
+//! the UAV is not low there, computed once per world. The test's arithmetic (a division, a square, the altitude's square) sat on the path
 //! from the UAV's fuel to its decision.
 
 use super::TaskSpec;
@@ -37,20 +37,42 @@ pub(crate) fn below(fuel: f64, not_low_from: f64) -> bool {
 /// Table entries at most: past it a world keeps one table of NaN and every step computes.
 const BUDGET: usize = 1 << 18;
 
-/// The thresholds of every UAV kind of a spec, one table of `cells` entries (in the cell
-/// table's order) after another, and where each task's UAVs find theirs.
+/// A cell's entry's bit for "holds a depot"; the bits below it are its distance class.
+pub(crate) const DEPOT: u32 = 1 << 31;
+
+/// What the step reads of a cell, small enough to stay in the processor's nearest cache with
+/// the UAVs' maps: per cell one word (whether it holds a depot, and which of the grid's
+/// distinct distances to a nearest depot it has), and per UAV kind a threshold per distance
+/// (273 distances on a 50 × 50 grid with depots at the corners, against 2,500 cells).
 #[derive(Clone, Debug)]
 pub(crate) struct LowTable {
+    /// Per cell (in the cell table's order): [`DEPOT`] and the distance class.
+    cells: Vec<u32>,
+    /// Per UAV kind, one threshold per distance class.
     from: Vec<f64>,
-    /// Per task, per UAV: the first entry of its kind's table.
+    /// Per task, per UAV: the first entry of its kind's thresholds.
     bases: Vec<Vec<usize>>,
 }
 
 impl LowTable {
-    /// `depot_d2(i)`: the squared distance in the plane from cell `i` to its nearest depot.
-    pub(crate) fn new(tasks: &[TaskSpec], cells: usize, depot_d2: impl Fn(usize) -> f64) -> Self {
+    /// `depot(i)`: the squared distance in the plane from cell `i` to its nearest depot, and
+    /// whether the cell holds one.
+    pub(crate) fn new(tasks: &[TaskSpec], cells: usize, depot: impl Fn(usize) -> (f64, bool)) -> Self {
+        // The distinct distances, each the class of the cells at it.
+        let mut classes = std::collections::BTreeMap::new();
+        let mut distances = Vec::new();
+        let mut entries: Vec<u32> = (0..cells)
+            .map(|i| {
+                let (d2, is_depot) = depot(i);
+                let class = *classes.entry(d2.to_bits()).or_insert_with(|| {
+                    distances.push(d2);
+                    distances.len() - 1
+                });
+                (class as u32 & !DEPOT) | if is_depot { DEPOT } else { 0 }
+            })
+            .collect();
         let mut kinds: Vec<(i32, u64)> = Vec::new();
-        let bases = tasks
+        let mut bases: Vec<Vec<usize>> = tasks
             .iter()
             .map(|t| {
                 t.uavs
@@ -61,38 +83,42 @@ impl LowTable {
                             kinds.push(kind);
                             kinds.len() - 1
                         });
-                        k * cells
+                        k * distances.len()
                     })
                     .collect()
             })
             .collect();
-        if kinds.len().saturating_mul(cells) > BUDGET {
-            let bases = tasks.iter().map(|t| vec![0; t.uavs.len()]).collect();
-            return Self { from: vec![f64::NAN; cells], bases };
+        if kinds.len().saturating_mul(distances.len()) > BUDGET || distances.len() > (DEPOT - 1) as usize {
+            // One class of NaN: every step computes the rule.
+            entries.iter_mut().for_each(|e| *e &= DEPOT);
+            bases.iter_mut().flatten().for_each(|b| *b = 0);
+            return Self { cells: entries, from: vec![f64::NAN], bases };
         }
-        let mut from = Vec::with_capacity(kinds.len() * cells);
+        let mut from = Vec::with_capacity(kinds.len() * distances.len());
         for &(z, depletion) in &kinds {
             // As the step adds it: the altitude's square in wrapping integer arithmetic.
             let z2 = f64::from(z.wrapping_mul(z));
-            // Cells at the same distance share a threshold: one search per distance.
-            let mut found = std::collections::BTreeMap::new();
-            from.extend((0..cells).map(|i| {
-                let nearest = depot_d2(i) + z2;
-                *found.entry(nearest.to_bits()).or_insert_with(|| not_low_from(f64::from_bits(depletion), nearest))
-            }));
+            from.extend(distances.iter().map(|&d2| not_low_from(f64::from_bits(depletion), d2 + z2)));
         }
-        Self { from, bases }
+        Self { cells: entries, from, bases }
     }
 
-    /// The first entry of the table of UAV `k` of task `task`.
+    /// The first threshold of UAV `k` of task `task`.
     pub(crate) fn base(&self, task: usize, k: usize) -> usize {
         self.bases.get(task).and_then(|b| b.get(k)).copied().unwrap_or(0)
     }
 
-    /// The threshold at entry `i` (NaN past the tables).
+    /// Cell `i`'s entry (`None` past the table).
     #[inline(always)]
-    pub(crate) fn get(&self, i: usize) -> f64 {
-        self.from.get(i).copied().unwrap_or(f64::NAN)
+    pub(crate) fn cell(&self, i: usize) -> Option<u32> {
+        self.cells.get(i).copied()
+    }
+
+    /// The threshold of a cell's `entry` for the UAV kind whose thresholds start at `base` (NaN
+    /// past the tables).
+    #[inline(always)]
+    pub(crate) fn threshold(&self, base: usize, entry: u32) -> f64 {
+        self.from.get(base.wrapping_add((entry & !DEPOT) as usize)).copied().unwrap_or(f64::NAN)
     }
 }
 
@@ -119,6 +145,43 @@ mod tests {
                 let got = if from.is_nan() { want } else { below(fuel, from) };
                 prop_assert_eq!(got, want, "fuel {} depletion {} nearest {}", fuel, depletion, nearest);
             }
+        }
+    }
+
+    proptest! {
+        #[test]
+        fn every_cell_reads_its_own_distance_s_threshold(
+            distances in proptest::collection::vec((0u8..6, proptest::bool::ANY), 1..120),
+            kinds in proptest::collection::vec((-2i32..3, 0usize..3), 1..5),
+        ) {
+            // Few distinct distances, shared by many cells (as on a grid), and UAVs of repeated
+            // and distinct kinds in two tasks.
+            let depot = |i: usize| {
+                let (d, at) = distances[i];
+                if at { (0.0, true) } else { (f64::from(d) * 1.5, false) }
+            };
+            let uav = |&(z, d): &(i32, usize)| super::super::UavStart {
+                x: 0, y: 0, z, fuel: 10.0, grounded: false, max_fuel: 10.0, above_90_from: 9.0,
+                refuel_rate: 1.0, depletion: [1.0, 0.5, 2.0][d], tag: None,
+            };
+            let task = |uavs: &[(i32, usize)]| TaskSpec {
+                kind: super::super::TaskKind::Survey, time_steps: 5, uavs: uavs.iter().map(uav).collect(),
+            };
+            let tasks = [task(&kinds), task(&kinds[kinds.len() / 2..])];
+            let table = LowTable::new(&tasks, distances.len(), depot);
+            for (t, spec) in tasks.iter().enumerate() {
+                for (k, u) in spec.uavs.iter().enumerate() {
+                    for i in 0..distances.len() {
+                        let entry = table.cell(i).expect("every cell has an entry");
+                        let (d2, at) = depot(i);
+                        prop_assert_eq!(entry & DEPOT != 0, at);
+                        let got = table.threshold(table.base(t, k), entry);
+                        let want = not_low_from(u.depletion, d2 + f64::from(u.z * u.z));
+                        prop_assert!(got.to_bits() == want.to_bits(), "cell {} UAV {}: {} {}", i, k, got, want);
+                    }
+                }
+            }
+            prop_assert_eq!(table.cell(distances.len()), None);
         }
     }
 

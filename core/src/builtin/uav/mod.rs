@@ -134,7 +134,8 @@ pub struct Uav {
     cells: cells::CellTable,
     /// The reward and stage rules as tables.
     rules: world::RuleTables,
-    /// Per UAV kind and cell, the least fuel that is not low there.
+    /// Per cell whether it holds a depot and its distance class; per UAV kind and distance, the
+    /// least fuel that is not low there.
     low: low::LowTable,
 }
 
@@ -159,7 +160,7 @@ impl Uav {
             subtasks,
         };
         let cells = cells::CellTable::new(spec.width, spec.height, &spec.depots);
-        let low = low::LowTable::new(&spec.tasks, cells.len(), |i| cells.at(i).map_or(f64::INFINITY, |c| c.depot_d2));
+        let low = low::LowTable::new(&spec.tasks, cells.len(), |i| cells.at(i).map_or((f64::INFINITY, false), |c| (c.depot_d2, c.is_depot)));
         Self { spec, info, cells, rules: world::RuleTables::new(), low }
     }
 

@@ -273,17 +273,17 @@ impl Uav {
         };
         let (x, y) = (u.x, u.y);
         let cell = self.cells.index(x, y);
-        // Read where needed, not copied: most steps read only whether the cell holds a depot.
-        let here = self.cells.at(cell);
+        // The small table, not the cell facts: most steps read only whether the cell holds a
+        // depot and the UAV kind's threshold at the cell's distance from one.
+        let entry = self.low.cell(cell);
         // Position, fuel and grounding do not change before the decision, so these flags are
         // both the pre-step flags and the state's features; the rules read them from the state.
-        let at_depot = here.is_some_and(|c| c.is_depot);
-        // Within the cell table, the UAV's kind's table holds the cell's threshold.
-        let not_low_from = self.low.get(u.low_base.wrapping_add(cell));
-        let low = if here.is_some() && u.z == u.low_z && !not_low_from.is_nan() {
+        let at_depot = entry.is_some_and(|e| e & super::low::DEPOT != 0);
+        let not_low_from = entry.map_or(f64::NAN, |e| self.low.threshold(u.low_base, e));
+        let low = if u.z == u.low_z && !not_low_from.is_nan() {
             super::low::below(u.fuel, not_low_from)
         } else {
-            fuel_low(u, here.map_or(f64::INFINITY, |c| c.depot_d2))
+            fuel_low(u, self.cells.at(cell).map_or(f64::INFINITY, |c| c.depot_d2))
         };
         let buffer_5 = buffer.len() >= 5;
         map.insert(x as usize, y as usize);
@@ -296,7 +296,7 @@ impl Uav {
         if action == TRANSMIT {
             transmit(w.uavs, w.buffers, w.maps, k);
         } else {
-            self.act(u, map, action, here, at_depot, rng);
+            self.act(u, map, action, at_depot, rng);
         }
         let u = w.uavs.get_mut(k)?;
         // A grounded UAV did not move this step (every move needs it airborne, and landing does

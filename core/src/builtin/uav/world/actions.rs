@@ -1,7 +1,6 @@
 //! The actions of a UAV's decision (REFERENCE-SIM §4): the moves, take-off and landing, refuelling,
 //! and `transmit`, which reaches the other UAVs' maps.
 
-use super::super::cells::CellFacts;
 use super::super::features::{LAND, MOVE_TO_DEPOT, MOVE_TO_UNVISITED, NOP, REFUEL, TAKE_OFF};
 use super::super::grid::{CellMap, step_toward};
 use super::super::scan::find_unvisited;
@@ -11,18 +10,10 @@ use crate::ids::ActionId;
 use crate::rng::Rng;
 
 impl Uav {
-    /// Every action but `transmit`, on the UAV alone: `here` is its cell's facts and `on_depot`
-    /// whether that cell holds a depot (the UAV has not moved since they were read).
+    /// Every action but `transmit`, on the UAV alone: `on_depot` is whether its cell holds a
+    /// depot.
     #[inline(always)]
-    pub(super) fn act(
-        &self,
-        u: &mut UavState,
-        map: &CellMap,
-        action: ActionId,
-        here: Option<&CellFacts>,
-        on_depot: bool,
-        rng: &mut Rng,
-    ) {
+    pub(super) fn act(&self, u: &mut UavState, map: &CellMap, action: ActionId, on_depot: bool, rng: &mut Rng) {
         match action {
             // A destination kept from an earlier step needs no search: the step toward it is
             // inlined, the search is not.
@@ -36,7 +27,7 @@ impl Uav {
             NOP => u.destination = None,
             MOVE_TO_DEPOT => {
                 if !u.grounded
-                    && let Some((dx, dy)) = here.and_then(|c| c.nearest)
+                    && let Some((dx, dy)) = self.cells.get(u.x, u.y).and_then(|c| c.nearest)
                 {
                     (u.x, u.y) = step_toward(u.x, u.y, dx, dy);
                 }

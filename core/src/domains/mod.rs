@@ -94,6 +94,12 @@ pub trait Chooser {
     const READS_REWARDS: bool = true;
     /// The action of `agent` in `state`.
     fn choose(&mut self, agent: AgentId, state: StateId, rng: &mut Rng) -> ActionId;
+    /// `Some(a)` only if every later [`Self::choose`] of `agent` in `state` in this episode
+    /// returns `a` and does nothing else (no draw, no record): a domain may then leave those
+    /// calls out. `None` promises nothing.
+    fn repeat(&self, _agent: AgentId, _state: StateId) -> Option<ActionId> {
+        None
+    }
     /// The reward of the action `agent` just took (only while the agent is active).
     fn reward(&mut self, _agent: AgentId, _reward: f64) {}
     /// The episode has ended.
@@ -104,9 +110,19 @@ pub trait Chooser {
 /// visits wrap a chooser in [`Watched`]; `()` watches nothing and costs nothing.
 pub trait Watch {
     fn visit(&mut self, agent: AgentId, state: StateId);
+    /// False for a watch that ignores [`Self::visit`]: decisions it would not see may be left
+    /// out ([`Chooser::repeat`]).
+    fn sees_visits(&self) -> bool {
+        true
+    }
 }
 
 impl Watch for () {
+    #[inline(always)]
+    fn sees_visits(&self) -> bool {
+        false
+    }
+
     #[inline(always)]
     fn visit(&mut self, _agent: AgentId, _state: StateId) {}
 }
@@ -123,6 +139,12 @@ impl<C: Chooser, W: Watch> Chooser for Watched<'_, C, W> {
     fn choose(&mut self, agent: AgentId, state: StateId, rng: &mut Rng) -> ActionId {
         self.watch.visit(agent, state);
         self.chooser.choose(agent, state, rng)
+    }
+
+    /// A decision left out is a visit unseen: only for a watch that sees none.
+    #[inline(always)]
+    fn repeat(&self, agent: AgentId, state: StateId) -> Option<ActionId> {
+        if self.watch.sees_visits() { None } else { self.chooser.repeat(agent, state) }
     }
 
     fn reward(&mut self, agent: AgentId, reward: f64) {

@@ -81,13 +81,19 @@ impl Chooser for EaActor<'_> {
     /// are that lookup, inlined into the step; the first decision in a state takes the rest.
     #[inline]
     fn choose(&mut self, agent: AgentId, state: StateId, rng: &mut Rng) -> ActionId {
+        match self.repeat(agent, state) {
+            Some(action) => action,
+            None => self.first_decision(agent, state, rng),
+        }
+    }
+
+    /// A state decided in this actor's part of the episode keeps its action to the end.
+    #[inline(always)]
+    fn repeat(&self, agent: AgentId, state: StateId) -> Option<ActionId> {
         let s = state.index();
         // A state past the stride would read another agent's row.
         let known = if s < self.stride { self.repeats.get(agent.index() * self.stride + s) } else { None };
-        match known {
-            Some(&action) if action != UNDECIDED => ActionId(action),
-            _ => self.first_decision(agent, state, rng),
-        }
+        known.filter(|&&a| a != UNDECIDED).map(|&a| ActionId(a))
     }
 }
 

@@ -50,6 +50,9 @@ pub fn state_id(fuel_low: bool, grounded: bool, at_depot: bool, above_90: bool, 
 /// The buffer thresholds: bit 4 + i of the state id holds from `BUFFER_THRESHOLDS[i]` cells on.
 const BUFFER_THRESHOLDS: [usize; 4] = [1, 5, 10, 20];
 
+/// From this many buffered cells on, a longer buffer changes no state.
+pub(crate) const BUFFER_PAST_THRESHOLDS: usize = BUFFER_THRESHOLDS[BUFFER_THRESHOLDS.len() - 1];
+
 /// Bits 4–7 of the state id by buffer length, up to the largest threshold (longer buffers have
 /// the last entry's): a lookup instead of four comparisons a step.
 const BUFFER_BITS: [u16; 21] = {

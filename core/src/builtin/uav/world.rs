@@ -13,6 +13,7 @@ mod actions;
 #[cfg(test)]
 mod plain;
 mod rules;
+mod settled;
 
 use actions::transmit;
 #[cfg(test)]
@@ -172,6 +173,12 @@ impl UavWorld {
     }
 }
 
+#[cfg(test)]
+thread_local! {
+    /// UAVs found settled on this thread, for the tests to see that runs leave steps out.
+    static SETTLED: std::cell::Cell<u64> = const { std::cell::Cell::new(0) };
+}
+
 /// The parts of an episode a time step changes, borrowed apart once for a run of steps: held in
 /// locals, their addresses stay in registers instead of being read again after every write to a
 /// UAV.
@@ -239,23 +246,53 @@ impl Uav {
         let mut parts = Parts::of(w);
         // Whether any UAV is active after the step before: an inactive UAV stays so.
         let mut any_active = parts.uavs.iter().any(|u| u.active);
+        // The UAVs (of the first 64) found settled in this run of steps: they stay so.
+        let mut settled = 0u64;
         while t < end {
             if stop_idle && !any_active {
                 t = parts.time_steps;
                 break;
             }
             any_active = false;
+            // Whether some active UAV is not settled after this time step.
+            let mut moving = false;
             for k in 0..parts.uavs.len() {
                 // The reference still appends an inactive UAV's cell to its buffer and maps, but
                 // nothing reads them again: it cannot transmit, and its cell is already visited.
-                if parts.uavs[k].active
-                    && let Some(still_active) = self.decide(&mut parts, k, chooser, rng)
-                {
+                if !parts.uavs[k].active {
+                    continue;
+                }
+                if settled >> k & 1 != 0 {
+                    // Its step is its cell appended to its buffer, and a decision.
+                    if let (Some(u), Some(buffer)) = (parts.uavs.get(k), parts.buffers.get_mut(k)) {
+                        settled::repeat_settled(u, buffer, 1);
+                    }
+                    decisions += 1;
+                    any_active = true;
+                    continue;
+                }
+                if let Some(still_active) = self.decide(&mut parts, k, chooser, rng) {
                     decisions += 1;
                     any_active |= still_active;
+                    if k < 64 && self.settles(&parts, k, chooser) {
+                        settled |= 1 << k;
+                        #[cfg(test)]
+                        SETTLED.set(SETTLED.get() + 1);
+                    } else {
+                        moving |= still_active;
+                    }
                 }
             }
             t += 1;
+            if any_active && !moving {
+                // Every active UAV is settled: the rest of the run is theirs repeated.
+                let rest = end - t;
+                for (u, buffer) in parts.uavs.iter().zip(parts.buffers.iter_mut()).filter(|(u, _)| u.active) {
+                    settled::repeat_settled(u, buffer, rest);
+                    decisions += rest as u64;
+                }
+                t = end;
+            }
         }
         let counted = parts.visited_count;
         w.visited_count = counted;
@@ -272,26 +309,16 @@ impl Uav {
             return None;
         };
         let (x, y) = (u.x, u.y);
-        let cell = self.cells.index(x, y);
-        // The small table, not the cell facts: most steps read only whether the cell holds a
-        // depot and the UAV kind's threshold at the cell's distance from one.
-        let entry = self.low.cell(cell);
-        // Position, fuel and grounding do not change before the decision, so these flags are
-        // both the pre-step flags and the state's features; the rules read them from the state.
-        let at_depot = entry.is_some_and(|e| e & super::low::DEPOT != 0);
-        let not_low_from = entry.map_or(f64::NAN, |e| self.low.threshold(u.low_base, e));
-        let low = if u.z == u.low_z && !not_low_from.is_nan() {
-            super::low::below(u.fuel, not_low_from)
-        } else {
-            fuel_low(u, self.cells.at(cell).map_or(f64::INFINITY, |c| c.depot_d2))
-        };
+        // Position, fuel and grounding do not change before the decision, so the state's
+        // features are the pre-step flags too; the rules read them from the state.
+        let state = self.state_of(u, buffer.len() + 1);
+        let at_depot = state.0 & features::AT_DEPOT != 0;
         let buffer_5 = buffer.len() >= 5;
         map.insert(x as usize, y as usize);
         buffer.push((x as u16, y as u16));
         if u.destination == Some((x, y)) {
             u.destination = None;
         }
-        let state = features::state_id(low, u.grounded, at_depot, above_90(u), buffer.len());
         let action = chooser.choose(AgentId(k as u8), state, rng);
         if action == TRANSMIT {
             transmit(w.uavs, w.buffers, w.maps, k);
@@ -323,6 +350,24 @@ impl Uav {
         // Whether a UAV's cell is new is not predictable: counted, not branched on.
         w.visited_count += usize::from(w.visited.insert(u.x as usize, u.y as usize));
         Some(u.active)
+    }
+
+    /// The state a UAV decides in (REFERENCE-SIM §3) where it stands, its buffer holding
+    /// `buffered` cells.
+    #[inline(always)]
+    fn state_of(&self, u: &UavState, buffered: usize) -> StateId {
+        let cell = self.cells.index(u.x, u.y);
+        // The small table, not the cell facts: most steps read only whether the cell holds a
+        // depot and the UAV kind's threshold at the cell's distance from one.
+        let entry = self.low.cell(cell);
+        let at_depot = entry.is_some_and(|e| e & super::low::DEPOT != 0);
+        let not_low_from = entry.map_or(f64::NAN, |e| self.low.threshold(u.low_base, e));
+        let low = if u.z == u.low_z && !not_low_from.is_nan() {
+            super::low::below(u.fuel, not_low_from)
+        } else {
+            fuel_low(u, self.cells.at(cell).map_or(f64::INFINITY, |c| c.depot_d2))
+        };
+        features::state_id(low, u.grounded, at_depot, above_90(u), buffered)
     }
 
     /// The reward of UAV `k`'s latest decision, while it is active (an inactive UAV's last

@@ -284,4 +284,71 @@ mod tests {
             }
         }
     }
+
+    /// Like the EA: a state's first decision draws its action from the episode's generator, and
+    /// every later one repeats it without a draw, as it reports ([`Chooser::repeat`]).
+    struct Repeating {
+        actions: Vec<Option<u8>>,
+    }
+
+    impl Repeating {
+        fn slot(agent: AgentId, state: StateId) -> usize {
+            agent.index() * 256 + state.index()
+        }
+    }
+
+    impl Chooser for Repeating {
+        const READS_REWARDS: bool = false;
+
+        fn choose(&mut self, agent: AgentId, state: StateId, rng: &mut Rng) -> ActionId {
+            ActionId(*self.actions[Self::slot(agent, state)].get_or_insert_with(|| rng.below(7) as u8))
+        }
+
+        fn repeat(&self, agent: AgentId, state: StateId) -> Option<ActionId> {
+            self.actions[Self::slot(agent, state)].map(ActionId)
+        }
+    }
+
+    #[test]
+    fn a_run_that_leaves_settled_uavs_out_is_the_plain_rules_run() {
+        let mut settling_runs = 0;
+        for seed in 0..600u64 {
+            let kind = TaskKind::ALL[(seed % 3) as usize];
+            let steps = 1 + (seed as usize * 7) % 90;
+            // Most UAVs start grounded on a depot, where they settle.
+            let mut spec = world_of(seed, kind, steps).spec().clone();
+            let mut r = Rng::from_seed(seed ^ 3);
+            for u in &mut spec.tasks[0].uavs {
+                if !spec.depots.is_empty() && r.below(4) != 0 {
+                    (u.x, u.y) = spec.depots[r.index(spec.depots.len())];
+                    u.grounded = r.below(4) != 0;
+                }
+            }
+            let d = Uav::new(spec);
+            let (mut fast, mut plain) = (d.new_world(), d.new_world());
+            let (mut fast_rng, mut plain_rng) = (Rng::from_seed(seed ^ 1), Rng::from_seed(seed ^ 1));
+            d.reset(&mut fast, SubtaskId(0), &mut fast_rng);
+            d.reset(&mut plain, SubtaskId(0), &mut plain_rng);
+            // Half the states decided before the episode, as an EA's earlier layers leave them.
+            let mut known = Rng::from_seed(seed ^ 4);
+            let actions: Vec<Option<u8>> =
+                (0..256 * fast.uavs.len()).map(|_| (known.below(2) == 0).then(|| known.below(7) as u8)).collect();
+            let chooser = || Repeating { actions: actions.clone() };
+            let (mut a, mut b) = (chooser(), chooser());
+            let skipped_before = super::super::SETTLED.get();
+            let fast_decisions = d.run_to_end(&mut fast, &mut a, &mut fast_rng);
+            settling_runs += usize::from(super::super::SETTLED.get() > skipped_before);
+            let mut plain_decisions = 0;
+            for _ in 0..steps {
+                plain_decisions += step(&d, &mut plain, &mut b, &mut plain_rng).iter().flatten().count() as u64;
+            }
+            if kind != TaskKind::Refuel {
+                plain.uavs.iter_mut().for_each(|u| u.stages = 0);
+            }
+            assert_eq!(fast, plain, "seed {seed}");
+            assert_eq!((fast_decisions, &fast_rng, &a.actions), (plain_decisions, &plain_rng, &b.actions), "seed {seed}");
+        }
+        // The runs do leave steps out.
+        assert!(settling_runs > 100, "{settling_runs} runs with a settled UAV");
+    }
 }

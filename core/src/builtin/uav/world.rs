@@ -246,14 +246,30 @@ impl Uav {
         let mut parts = Parts::of(w);
         // Whether any UAV is active after the step before: an inactive UAV stays so.
         let mut any_active = parts.uavs.iter().any(|u| u.active);
-        // The UAVs (of the first 64) found settled in this run of steps: they stay so.
+        // The UAVs (of the first 64) found settled in this run of steps: they stay so. Only a
+        // chooser that asks for no reward can have them (the settled steps would earn some).
         let mut settled = 0u64;
+        let settling = !C::READS_REWARDS;
         while t < end {
             if stop_idle && !any_active {
                 t = parts.time_steps;
                 break;
             }
             any_active = false;
+            if !settling {
+                // The loop below without the settled UAVs' tests, which cost the compiled loop
+                // some 4 % of a Q-learning run's instructions even where they cannot hold.
+                for k in 0..parts.uavs.len() {
+                    if parts.uavs[k].active
+                        && let Some(still_active) = self.decide(&mut parts, k, chooser, rng)
+                    {
+                        decisions += 1;
+                        any_active |= still_active;
+                    }
+                }
+                t += 1;
+                continue;
+            }
             // Whether some active UAV is not settled after this time step.
             let mut moving = false;
             for k in 0..parts.uavs.len() {
@@ -262,7 +278,7 @@ impl Uav {
                 if !parts.uavs[k].active {
                     continue;
                 }
-                if settled >> k & 1 != 0 {
+                if settling && settled >> k & 1 != 0 {
                     // Its step is its cell appended to its buffer, and a decision.
                     if let (Some(u), Some(buffer)) = (parts.uavs.get(k), parts.buffers.get_mut(k)) {
                         settled::repeat_settled(u, buffer, 1);
@@ -274,7 +290,7 @@ impl Uav {
                 if let Some(still_active) = self.decide(&mut parts, k, chooser, rng) {
                     decisions += 1;
                     any_active |= still_active;
-                    if k < 64 && self.settles(&parts, k, chooser) {
+                    if settling && k < 64 && self.settles(&parts, k, chooser) {
                         settled |= 1 << k;
                         #[cfg(test)]
                         SETTLED.set(SETTLED.get() + 1);
@@ -284,7 +300,7 @@ impl Uav {
                 }
             }
             t += 1;
-            if any_active && !moving {
+            if settling && any_active && !moving {
                 // Every active UAV is settled: the rest of the run is theirs repeated.
                 let rest = end - t;
                 for (u, buffer) in parts.uavs.iter().zip(parts.buffers.iter_mut()).filter(|(u, _)| u.active) {
@@ -311,14 +327,14 @@ impl Uav {
         let (x, y) = (u.x, u.y);
         // Position, fuel and grounding do not change before the decision, so the state's
         // features are the pre-step flags too; the rules read them from the state.
-        let state = self.state_of(u, buffer.len() + 1);
-        let at_depot = state.0 & features::AT_DEPOT != 0;
         let buffer_5 = buffer.len() >= 5;
         map.insert(x as usize, y as usize);
         buffer.push((x as u16, y as u16));
         if u.destination == Some((x, y)) {
             u.destination = None;
         }
+        let state = self.state_of(u, buffer.len());
+        let at_depot = state.0 & features::AT_DEPOT != 0;
         let action = chooser.choose(AgentId(k as u8), state, rng);
         if action == TRANSMIT {
             transmit(w.uavs, w.buffers, w.maps, k);

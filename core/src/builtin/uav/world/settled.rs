@@ -12,7 +12,8 @@ use crate::ids::AgentId;
 impl Uav {
     /// Whether UAV `k`'s next step, and so every later one of the episode, is the step it just
     /// made with nothing changed: the same state and a repeat of the same action (no draw), no
-    /// fuel burnt (grounded on a depot), no reward asked for, and an action without effect there.
+    /// fuel burnt (grounded on a depot) and an action without effect there. For a chooser that
+    /// asks for no reward (the run of steps asks no other).
     /// Its cell is already in its map, the visited set and (after a `transmit`) the receivers'
     /// maps, and nothing another UAV does reaches its features or buffer.
     #[inline(always)]
@@ -26,7 +27,7 @@ impl Uav {
         let settled_buffer =
             if u.last_action == Some(TRANSMIT) { buffered == 1 } else { buffered >= BUFFER_PAST_THRESHOLDS };
         // Most steps fail these tests: told apart here, the rest is read out of line.
-        !C::READS_REWARDS && u.grounded && u.active && on_depot && settled_buffer && self.settles_there(w, k, chooser)
+        u.grounded && u.active && on_depot && settled_buffer && self.settles_there(w, k, chooser)
     }
 
     /// [`Self::settles`] for a UAV grounded on a depot with a buffer that changes no state.

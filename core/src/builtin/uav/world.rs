@@ -278,7 +278,7 @@ impl Uav {
                 if !parts.uavs[k].active {
                     continue;
                 }
-                if settling && settled >> k & 1 != 0 {
+                if settled >> k & 1 != 0 {
                     // Its step is its cell appended to its buffer, and a decision.
                     if let (Some(u), Some(buffer)) = (parts.uavs.get(k), parts.buffers.get_mut(k)) {
                         settled::repeat_settled(u, buffer, 1);
@@ -290,7 +290,7 @@ impl Uav {
                 if let Some(still_active) = self.decide(&mut parts, k, chooser, rng) {
                     decisions += 1;
                     any_active |= still_active;
-                    if settling && k < 64 && self.settles(&parts, k, chooser) {
+                    if k < 64 && self.settles(&parts, k, chooser) {
                         settled |= 1 << k;
                         #[cfg(test)]
                         SETTLED.set(SETTLED.get() + 1);
@@ -300,7 +300,7 @@ impl Uav {
                 }
             }
             t += 1;
-            if settling && any_active && !moving {
+            if any_active && !moving {
                 // Every active UAV is settled: the rest of the run is theirs repeated.
                 let rest = end - t;
                 for (u, buffer) in parts.uavs.iter().zip(parts.buffers.iter_mut()).filter(|(u, _)| u.active) {
@@ -325,14 +325,14 @@ impl Uav {
             return None;
         };
         let (x, y) = (u.x, u.y);
-        // Position, fuel and grounding do not change before the decision, so the state's
-        // features are the pre-step flags too; the rules read them from the state.
         let buffer_5 = buffer.len() >= 5;
         map.insert(x as usize, y as usize);
         buffer.push((x as u16, y as u16));
         if u.destination == Some((x, y)) {
             u.destination = None;
         }
+        // Position, fuel and grounding do not change before the decision, so the state's
+        // features are the pre-step flags too; the rules read them from the state.
         let state = self.state_of(u, buffer.len());
         let at_depot = state.0 & features::AT_DEPOT != 0;
         let action = chooser.choose(AgentId(k as u8), state, rng);

@@ -14,8 +14,10 @@ mod actions;
 mod plain;
 mod rules;
 mod settled;
+mod state;
 
 use actions::transmit;
+use state::fuel_low;
 #[cfg(test)]
 use actions::random_move;
 pub(crate) use rules::RuleTables;
@@ -368,24 +370,6 @@ impl Uav {
         Some(u.active)
     }
 
-    /// The state a UAV decides in (REFERENCE-SIM §3) where it stands, its buffer holding
-    /// `buffered` cells.
-    #[inline(always)]
-    fn state_of(&self, u: &UavState, buffered: usize) -> StateId {
-        let cell = self.cells.index(u.x, u.y);
-        // The small table, not the cell facts: most steps read only whether the cell holds a
-        // depot and the UAV kind's threshold at the cell's distance from one.
-        let entry = self.low.cell(cell);
-        let at_depot = entry.is_some_and(|e| e & super::low::DEPOT != 0);
-        let not_low_from = entry.map_or(f64::NAN, |e| self.low.threshold(u.low_base, e));
-        let low = if u.z == u.low_z && !not_low_from.is_nan() {
-            super::low::below(u.fuel, not_low_from)
-        } else {
-            fuel_low(u, self.cells.at(cell).map_or(f64::INFINITY, |c| c.depot_d2))
-        };
-        features::state_id(low, u.grounded, at_depot, above_90(u), buffered)
-    }
-
     /// The reward of UAV `k`'s latest decision, while it is active (an inactive UAV's last
     /// decision earned none).
     pub(crate) fn last_reward(&self, w: &UavWorld, k: usize) -> Option<f64> {
@@ -393,18 +377,4 @@ impl Uav {
         let (state, action) = (u.last_state?, u.last_action?);
         Some(self.rules.reward(w.kind, w.uavs.len() > 1, u.last_buffer_5, state, action))
     }
-}
-
-/// [`Uav::fuel_low`] of a UAV whose cell's nearest depot is `depot_d2` away (squared, in the plane).
-#[inline(always)]
-fn fuel_low(u: &UavState, depot_d2: f64) -> bool {
-    super::low::low(u.fuel, u.depletion, depot_d2 + f64::from(u.z * u.z))
-}
-
-/// Whether the UAV's fuel is above 90 % of its maximum: `fuel / max_fuel > 0.9`, read as a
-/// comparison with the least fuel for which it holds ([`features::above_90_from`]): the division sat on
-/// the path from the UAV's fuel to its decision.
-#[inline(always)]
-fn above_90(u: &UavState) -> bool {
-    if u.above_90_from.is_nan() { u.fuel / u.max_fuel > 0.9 } else { u.fuel >= u.above_90_from }
 }

@@ -246,21 +246,17 @@ impl Uav {
         let (mut t, end) = (w.t, w.time_steps.min(w.t.saturating_add(steps)));
         let mut decisions = 0u64;
         let mut parts = Parts::of(w);
-        // Whether any UAV is active after the step before: an inactive UAV stays so.
-        let mut any_active = parts.uavs.iter().any(|u| u.active);
-        // The UAVs (of the first 64) found settled in this run of steps: they stay so. Only a
-        // chooser that asks for no reward can have them (the settled steps would earn some).
-        let mut settled = 0u64;
-        let settling = !C::READS_REWARDS;
-        while t < end {
-            if stop_idle && !any_active {
-                t = parts.time_steps;
-                break;
-            }
-            any_active = false;
-            if !settling {
-                // The loop below without the settled UAVs' tests, which cost the compiled loop
-                // some 4 % of a Q-learning run's instructions even where they cannot hold.
+        if C::READS_REWARDS || parts.uavs.len() > 64 {
+            // Without the settled UAVs' tests, which cost the compiled loop some 4 % of a
+            // Q-learning run's instructions even where they cannot hold (a chooser that asks for
+            // rewards has no settled UAVs: their steps would earn some).
+            let mut any_active = parts.uavs.iter().any(|u| u.active);
+            while t < end {
+                if stop_idle && !any_active {
+                    t = parts.time_steps;
+                    break;
+                }
+                any_active = false;
                 for k in 0..parts.uavs.len() {
                     if parts.uavs[k].active
                         && let Some(still_active) = self.decide(&mut parts, k, chooser, rng)
@@ -270,46 +266,56 @@ impl Uav {
                     }
                 }
                 t += 1;
-                continue;
             }
-            // Whether some active UAV is not settled after this time step.
-            let mut moving = false;
-            for k in 0..parts.uavs.len() {
-                // The reference still appends an inactive UAV's cell to its buffer and maps, but
-                // nothing reads them again: it cannot transmit, and its cell is already visited.
-                if !parts.uavs[k].active {
-                    continue;
+        } else {
+            // The active UAVs, and of them those found settled in this run of steps, as masks
+            // (at most 64 UAVs here): an inactive UAV stays so and a settled one settled, and the
+            // loop over the mask's bits passes over the inactive ones at no cost. (The reference
+            // still appends an inactive UAV's cell to its buffer and maps, but nothing reads them
+            // again: it cannot transmit, and its cell is visited.)
+            let mut active = parts.uavs.iter().enumerate().fold(0u64, |m, (k, u)| m | u64::from(u.active) << k);
+            let mut settled = 0u64;
+            while t < end {
+                if stop_idle && active == 0 {
+                    t = parts.time_steps;
+                    break;
                 }
-                if settled >> k & 1 != 0 {
-                    // Its step is its cell appended to its buffer, and a decision.
-                    if let (Some(u), Some(buffer)) = (parts.uavs.get(k), parts.buffers.get_mut(k)) {
-                        settled::repeat_settled(u, buffer, 1);
+                // Whether some active UAV is not settled after this time step.
+                let mut moving = false;
+                let mut left = active;
+                while left != 0 {
+                    let k = left.trailing_zeros() as usize;
+                    left &= left - 1;
+                    if settled >> k & 1 != 0 {
+                        // Its step is its cell appended to its buffer, and a decision.
+                        if let (Some(u), Some(buffer)) = (parts.uavs.get(k), parts.buffers.get_mut(k)) {
+                            settled::repeat_settled(u, buffer, 1);
+                        }
+                        decisions += 1;
+                        continue;
                     }
+                    let Some(still_active) = self.decide(&mut parts, k, chooser, rng) else { continue };
                     decisions += 1;
-                    any_active = true;
-                    continue;
-                }
-                if let Some(still_active) = self.decide(&mut parts, k, chooser, rng) {
-                    decisions += 1;
-                    any_active |= still_active;
-                    if k < 64 && self.settles(&parts, k, chooser) {
+                    if !still_active {
+                        active &= !(1 << k);
+                    } else if self.settles(&parts, k, chooser) {
                         settled |= 1 << k;
                         #[cfg(test)]
                         SETTLED.set(SETTLED.get() + 1);
                     } else {
-                        moving |= still_active;
+                        moving = true;
                     }
                 }
-            }
-            t += 1;
-            if any_active && !moving {
-                // Every active UAV is settled: the rest of the run is theirs repeated.
-                let rest = end - t;
-                for (u, buffer) in parts.uavs.iter().zip(parts.buffers.iter_mut()).filter(|(u, _)| u.active) {
-                    settled::repeat_settled(u, buffer, rest);
-                    decisions += rest as u64;
+                t += 1;
+                if active != 0 && !moving {
+                    // Every active UAV is settled: the rest of the run is theirs repeated.
+                    let rest = end - t;
+                    for (u, buffer) in parts.uavs.iter().zip(parts.buffers.iter_mut()).filter(|(u, _)| u.active) {
+                        settled::repeat_settled(u, buffer, rest);
+                        decisions += rest as u64;
+                    }
+                    t = end;
                 }
-                t = end;
             }
         }
         let counted = parts.visited_count;

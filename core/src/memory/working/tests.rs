@@ -218,16 +218,20 @@ proptest! {
             let state = StateId(s % states);
             match op {
                 3 => {
-                    // A third of the links lead back to the state itself.
-                    let next = StateId((s % states + v as u16 % 3) % states);
-                    fast.link_successor(state, ActionId(a), next);
-                    plain.link_successor(state, ActionId(a), next);
+                    // A third of the links lead back to the state itself; the pairs of a few
+                    // states take most links, so that many have several successors.
+                    let state = if v < 5 { StateId(s % states.min(3)) } else { state };
+                    let next = if v % 3 == 0 { state } else { StateId((s % states + v as u16) % states) };
+                    let action = ActionId(if v < 5 { a % 3 } else { a });
+                    fast.link_successor(state, action, next);
+                    plain.link_successor(state, action, next);
                 }
                 0..=4 => {
                     write(&mut fast, (op, s, a, v));
                     write(&mut plain, (op, s, a, v));
                 }
                 5 | 6 => {
+                    let state = if op == 5 { StateId(s % states.min(3)) } else { state };
                     fast.update_row(state, f);
                     plain.update_row_in_order(state, f);
                 }

@@ -12,8 +12,8 @@ use crate::ids::AgentId;
 impl Uav {
     /// Whether UAV `k`'s next step, and so every later one of the episode, is the step it just
     /// made with nothing changed: the same state and a repeat of the same action (no draw), no
-    /// fuel burnt (grounded on a depot) and an action without effect there. For a chooser that
-    /// asks for no reward (the run of steps asks no other).
+    /// fuel burnt (grounded on a depot) and an action without effect there. Only the run of steps
+    /// of a chooser that asks for no reward calls it: the skipped steps' rewards go unread.
     /// Its cell is already in its map, the visited set and (after a `transmit`) the receivers'
     /// maps, and nothing another UAV does reaches its features or buffer.
     #[inline(always)]

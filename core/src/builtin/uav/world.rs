@@ -246,10 +246,11 @@ impl Uav {
         let (mut t, end) = (w.t, w.time_steps.min(w.t.saturating_add(steps)));
         let mut decisions = 0u64;
         let mut parts = Parts::of(w);
-        if C::READS_REWARDS || parts.uavs.len() > 64 {
-            // Without the settled UAVs' tests, which cost the compiled loop some 4 % of a
-            // Q-learning run's instructions even where they cannot hold (a chooser that asks for
-            // rewards has no settled UAVs: their steps would earn some).
+        // The masks below hold one bit a UAV.
+        if C::READS_REWARDS || parts.uavs.len() > u64::BITS as usize {
+            // A chooser that asks for rewards has no settled UAVs (their steps would earn some),
+            // and for it the mask loop below saves nothing: Q-learning `paper` at 200 episodes
+            // ran 628,841,264 instructions with it against 622,556,436 with this one.
             let mut any_active = parts.uavs.iter().any(|u| u.active);
             while t < end {
                 if stop_idle && !any_active {
@@ -268,8 +269,8 @@ impl Uav {
                 t += 1;
             }
         } else {
-            // The active UAVs, and of them those found settled in this run of steps, as masks
-            // (at most 64 UAVs here): an inactive UAV stays so and a settled one settled, and the
+            // The active UAVs, and of them those found settled in this run of steps, as masks:
+            // an inactive UAV stays so and a settled one settled, and the
             // loop over the mask's bits passes over the inactive ones at no cost. (The reference
             // still appends an inactive UAV's cell to its buffer and maps, but nothing reads them
             // again: it cannot transmit, and its cell is visited.)

@@ -27,13 +27,20 @@ impl Uav {
         let settled_buffer =
             if u.last_action == Some(TRANSMIT) { buffered == 1 } else { buffered >= BUFFER_PAST_THRESHOLDS };
         // Most steps fail these tests: told apart here, the rest is read out of line.
-        u.grounded && u.active && on_depot && settled_buffer && self.settles_there(w, k, chooser)
+        u.grounded && u.active && on_depot && settled_buffer && self.settles_there(w.kind, u, buffer, k, chooser)
     }
 
-    /// [`Self::settles`] for a UAV grounded on a depot with a buffer that changes no state.
+    /// [`Self::settles`] for UAV `k` (`u`, holding `buffer`) grounded on a depot with a buffer
+    /// that changes no state.
     #[inline(never)]
-    fn settles_there<C: Chooser>(&self, w: &Parts<'_>, k: usize, chooser: &C) -> bool {
-        let (Some(u), Some(buffer)) = (w.uavs.get(k), w.buffers.get(k)) else { return false };
+    fn settles_there<C: Chooser>(
+        &self,
+        kind: TaskKind,
+        u: &UavState,
+        buffer: &[(u16, u16)],
+        k: usize,
+        chooser: &C,
+    ) -> bool {
         let (Some(state), Some(action)) = (u.last_state, u.last_action) else { return false };
         // The step cleared a destination it stood on, and a search finds no cell it stands on.
         debug_assert_ne!(u.destination, Some((u.x, u.y)));
@@ -43,7 +50,7 @@ impl Uav {
         }
         // With the buffer's state bits unchanged, so is whether it held five before the step.
         debug_assert_eq!(u.last_buffer_5, buffer.len() >= 5);
-        if w.kind == TaskKind::Refuel && self.rules.next_stages(u.stages, state, action) != u.stages {
+        if kind == TaskKind::Refuel && self.rules.next_stages(u.stages, state, action) != u.stages {
             return false;
         }
         match action {

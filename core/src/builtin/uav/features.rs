@@ -50,8 +50,11 @@ pub fn state_id(fuel_low: bool, grounded: bool, at_depot: bool, above_90: bool, 
 /// The buffer thresholds: bit 4 + i of the state id holds from `BUFFER_THRESHOLDS[i]` cells on.
 const BUFFER_THRESHOLDS: [usize; 4] = [1, 5, 10, 20];
 
-/// From this many buffered cells on, a longer buffer changes no state.
-pub(crate) const BUFFER_PAST_THRESHOLDS: usize = BUFFER_THRESHOLDS[BUFFER_THRESHOLDS.len() - 1];
+/// The least buffer length above `len` whose state bits differ from `len`'s (`None` past the
+/// largest threshold, from where a longer buffer changes no state).
+pub(crate) fn next_buffer_threshold(len: usize) -> Option<usize> {
+    BUFFER_THRESHOLDS.iter().copied().find(|&t| t > len)
+}
 
 /// Bits 4–7 of the state id by buffer length, up to the largest threshold (longer buffers have
 /// the last entry's): a lookup instead of four comparisons a step.
@@ -178,6 +181,16 @@ mod tests {
                 assert_eq!(state_id(f(0), f(1), f(2), f(3), buffer), want, "flags {flags} buffer {buffer}");
             }
         }
+    }
+
+    #[test]
+    fn the_next_threshold_is_where_the_state_bits_first_change() {
+        for len in 0..200 {
+            let bits = |l: usize| plain_state_id(false, false, false, false, l);
+            let first_change = (len + 1..=len + 50).find(|&l| bits(l) != bits(len));
+            assert_eq!(next_buffer_threshold(len), first_change, "buffer {len}");
+        }
+        assert_eq!(next_buffer_threshold(usize::MAX), None);
     }
 
     #[test]

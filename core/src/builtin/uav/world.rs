@@ -179,6 +179,8 @@ impl UavWorld {
 thread_local! {
     /// UAVs found settled on this thread, for the tests to see that runs leave steps out.
     static SETTLED: std::cell::Cell<u64> = const { std::cell::Cell::new(0) };
+    /// Settled UAVs that decided again on this thread (their state changed with the buffer).
+    static WOKEN: std::cell::Cell<u64> = const { std::cell::Cell::new(0) };
 }
 
 /// The parts of an episode a time step changes, borrowed apart once for a run of steps: held in
@@ -270,12 +272,14 @@ impl Uav {
             }
         } else {
             // The active UAVs, and of them those found settled in this run of steps, as masks:
-            // an inactive UAV stays so and a settled one settled, and the
+            // an inactive UAV stays so, a settled one settled until its wake time step, and the
             // loop over the mask's bits passes over the inactive ones at no cost. (The reference
             // still appends an inactive UAV's cell to its buffer and maps, but nothing reads them
             // again: it cannot transmit, and its cell is visited.)
             let mut active = parts.uavs.iter().enumerate().fold(0u64, |m, (k, u)| m | u64::from(u.active) << k);
             let mut settled = 0u64;
+            // The time step at which each settled UAV decides again (its state changes then).
+            let mut wake = [usize::MAX; u64::BITS as usize];
             while t < end {
                 if stop_idle && active == 0 {
                     t = parts.time_steps;
@@ -288,19 +292,27 @@ impl Uav {
                     let k = left.trailing_zeros() as usize;
                     left &= left - 1;
                     if settled >> k & 1 != 0 {
-                        // Its step is its cell appended to its buffer, and a decision.
-                        if let (Some(u), Some(buffer)) = (parts.uavs.get(k), parts.buffers.get_mut(k)) {
-                            settled::repeat_settled(u, buffer, 1);
+                        if wake.get(k).is_some_and(|&at| t < at) {
+                            // Its step is its cell appended to its buffer, and a decision.
+                            if let (Some(u), Some(buffer)) = (parts.uavs.get_mut(k), parts.buffers.get_mut(k)) {
+                                settled::repeat_settled(u, buffer, 1);
+                            }
+                            decisions += 1;
+                            continue;
                         }
-                        decisions += 1;
-                        continue;
+                        settled &= !(1 << k);
+                        #[cfg(test)]
+                        WOKEN.set(WOKEN.get() + 1);
                     }
                     let Some(still_active) = self.decide(&mut parts, k, chooser, rng) else { continue };
                     decisions += 1;
                     if !still_active {
                         active &= !(1 << k);
-                    } else if self.settles(&parts, k, chooser) {
+                    } else if let Some(repeats) = self.settles(&parts, k, chooser)
+                        && let Some(at) = wake.get_mut(k)
+                    {
                         settled |= 1 << k;
+                        *at = (t + 1).saturating_add(repeats);
                         #[cfg(test)]
                         SETTLED.set(SETTLED.get() + 1);
                     } else {
@@ -309,13 +321,20 @@ impl Uav {
                 }
                 t += 1;
                 if active != 0 && !moving {
-                    // Every active UAV is settled: the rest of the run is theirs repeated.
-                    let rest = end - t;
-                    for (u, buffer) in parts.uavs.iter().zip(parts.buffers.iter_mut()).filter(|(u, _)| u.active) {
-                        settled::repeat_settled(u, buffer, rest);
-                        decisions += rest as u64;
+                    // Every active UAV is settled: the steps until the first of them wakes are
+                    // theirs repeated.
+                    let until = (0..parts.uavs.len())
+                        .filter(|&k| active >> k & 1 != 0)
+                        .filter_map(|k| wake.get(k).copied())
+                        .fold(end, usize::min);
+                    let rest = until.saturating_sub(t);
+                    for (k, (u, buffer)) in parts.uavs.iter_mut().zip(parts.buffers.iter_mut()).enumerate() {
+                        if active >> k & 1 != 0 {
+                            settled::repeat_settled(u, buffer, rest);
+                            decisions += rest as u64;
+                        }
                     }
-                    t = end;
+                    t += rest;
                 }
             }
         }

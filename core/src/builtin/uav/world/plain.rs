@@ -311,7 +311,7 @@ mod tests {
 
     #[test]
     fn a_run_that_leaves_settled_uavs_out_is_the_plain_rules_run() {
-        let mut settling_runs = 0;
+        let (mut settling_runs, mut waking_runs) = (0, 0);
         for seed in 0..600u64 {
             let kind = TaskKind::ALL[(seed % 3) as usize];
             let steps = 1 + (seed as usize * 7) % 90;
@@ -335,10 +335,15 @@ mod tests {
                 (0..256 * fast.uavs.len()).map(|_| (known.below(2) == 0).then(|| known.below(7) as u8)).collect();
             let chooser = || Repeating { actions: actions.clone() };
             let (mut a, mut b) = (chooser(), chooser());
-            let skipped_before = super::super::SETTLED.get();
-            let fast_decisions = d.run_to_end(&mut fast, &mut a, &mut fast_rng);
-            settling_runs += usize::from(super::super::SETTLED.get() > skipped_before);
-            let mut plain_decisions = 0;
+            // Some steps one by one first (as the lab makes them), then the rest in one run.
+            let (mut fast_decisions, mut plain_decisions) = (0, 0);
+            for _ in 0..(seed as usize * 5) % (steps + 1) {
+                fast_decisions += u64::from(d.step(&mut fast, &mut a, &mut fast_rng));
+            }
+            let (settled_before, woken_before) = (super::super::SETTLED.get(), super::super::WOKEN.get());
+            fast_decisions += d.run_to_end(&mut fast, &mut a, &mut fast_rng);
+            settling_runs += usize::from(super::super::SETTLED.get() > settled_before);
+            waking_runs += usize::from(super::super::WOKEN.get() > woken_before);
             for _ in 0..steps {
                 plain_decisions += step(&d, &mut plain, &mut b, &mut plain_rng).iter().flatten().count() as u64;
             }
@@ -348,7 +353,8 @@ mod tests {
             assert_eq!(fast, plain, "seed {seed}");
             assert_eq!((fast_decisions, &fast_rng, &a.actions), (plain_decisions, &plain_rng, &b.actions), "seed {seed}");
         }
-        // The runs do leave steps out.
+        // The runs do leave steps out, and UAVs settled until a buffer threshold do wake.
         assert!(settling_runs > 100, "{settling_runs} runs with a settled UAV");
+        assert!(waking_runs > 50, "{waking_runs} runs with a settled UAV that decided again");
     }
 }

@@ -340,7 +340,7 @@ fn fact12_transmit_marks_every_buffered_cell_in_the_others_maps() {
     let mut w = world("takeoff_survey");
     assert_eq!((w.uavs[0].x, w.uavs[0].y, w.uavs[1].x, w.uavs[1].y), (0, 0, 0, 49));
     // (0,0) is appended by the step itself.
-    w.buffers[0] = vec![cell(5, 5), cell(6, 6)];
+    w.buffers[0] = [cell(5, 5), cell(5, 5), cell(6, 6)].into_iter().collect();
     let sent = [(0, 0), (5, 5), (6, 6)];
     for k in 1..4 {
         assert!(sent.iter().all(|&(x, y)| !w.team_maps[k].contains(x, y)));

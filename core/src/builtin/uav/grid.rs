@@ -144,11 +144,11 @@ impl CellMap {
     }
 
     /// [`Self::insert`] of every cell of `cells`, in a loop of its own.
-    pub(crate) fn insert_all(&mut self, cells: &[(u16, u16)]) {
+    pub(crate) fn insert_all(&mut self, cells: impl IntoIterator<Item = (u16, u16)>) {
         let (row_words, col_words) = (self.rows.words_per_row, self.cols.words_per_row);
         // Slices in locals: the words' addresses are not read again after each write.
         let (rows, cols) = (self.rows.words.as_mut_slice(), self.cols.words.as_mut_slice());
-        for &(x, y) in cells {
+        for (x, y) in cells {
             let (x, y) = (usize::from(x), usize::from(y));
             if let Some(w) = rows.get_mut(y * row_words + x / 64) {
                 *w |= 1 << (x % 64);
@@ -246,7 +246,7 @@ mod tests {
                 set.insert((x, y));
             }
             let (mut at_once, mut one_by_one) = (start.clone(), start);
-            at_once.insert_all(&cells);
+            at_once.insert_all(cells.iter().copied());
             for &(x, y) in &cells {
                 one_by_one.insert(usize::from(x), usize::from(y));
                 set.insert((usize::from(x), usize::from(y)));

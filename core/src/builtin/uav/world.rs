@@ -10,6 +10,7 @@ use crate::ids::{ActionId, AgentId, StateId, SubtaskId};
 use crate::rng::Rng;
 
 mod actions;
+mod buffer;
 #[cfg(test)]
 mod plain;
 mod rules;
@@ -17,6 +18,7 @@ mod settled;
 mod state;
 
 use actions::transmit;
+pub use buffer::CellBuffer;
 use state::fuel_low;
 #[cfg(test)]
 use actions::random_move;
@@ -123,7 +125,7 @@ pub struct UavWorld {
     /// Each UAV's own map of visited cells (its position and what others transmitted).
     pub team_maps: Vec<CellMap>,
     /// Each UAV's buffered cells `(x, y)`, duplicates kept.
-    pub buffers: Vec<Vec<(u16, u16)>>,
+    pub buffers: Vec<CellBuffer>,
 }
 
 impl UavWorld {
@@ -139,7 +141,7 @@ impl UavWorld {
             visited: Bitmap::new(width, height),
             visited_count: 0,
             team_maps: vec![CellMap::new(width, height); agents],
-            buffers: vec![Vec::new(); agents],
+            buffers: vec![CellBuffer::default(); agents],
         }
     }
 
@@ -158,8 +160,8 @@ impl UavWorld {
             self.team_maps.resize(starts.len(), CellMap::new(self.width, self.height));
         }
         self.team_maps.iter_mut().for_each(CellMap::clear);
-        self.buffers.resize(starts.len(), Vec::new());
-        self.buffers.iter_mut().for_each(Vec::clear);
+        self.buffers.resize(starts.len(), CellBuffer::default());
+        self.buffers.iter_mut().for_each(CellBuffer::clear);
     }
 
     /// The subtask score of the episode so far.
@@ -190,7 +192,7 @@ struct Parts<'w> {
     kind: TaskKind,
     time_steps: usize,
     uavs: &'w mut [UavState],
-    buffers: &'w mut [Vec<(u16, u16)>],
+    buffers: &'w mut [CellBuffer],
     maps: &'w mut [CellMap],
     visited: &'w mut Bitmap,
     visited_count: usize,

@@ -5,7 +5,7 @@ use super::super::features::{LAND, MOVE_TO_DEPOT, MOVE_TO_UNVISITED, NOP, REFUEL
 use super::super::grid::{CellMap, step_toward};
 use super::super::scan::find_unvisited;
 use super::super::Uav;
-use super::UavState;
+use super::{CellBuffer, UavState};
 use crate::ids::ActionId;
 use crate::rng::Rng;
 
@@ -55,13 +55,13 @@ impl Uav {
 
 /// `transmitCoordinateBuffer`: UAV `k`'s buffered cells go into the map of every other active UAV
 /// it is distinct from, and the buffer empties.
-pub(super) fn transmit(uavs: &[UavState], buffers: &mut [Vec<(u16, u16)>], maps: &mut [CellMap], k: usize) {
+pub(super) fn transmit(uavs: &[UavState], buffers: &mut [CellBuffer], maps: &mut [CellMap], k: usize) {
     let Some(buffer) = buffers.get_mut(k) else { return };
     let tag = uavs.get(k).and_then(|u| u.tag);
     for (j, (other, map)) in uavs.iter().zip(maps.iter_mut()).enumerate() {
         // Which UAVs receive is not predictable: the tests are combined without branches.
         if (j != k) & (tag.is_none() | (other.tag != tag)) & other.active {
-            map.insert_all(buffer);
+            map.insert_all(buffer.cells());
         }
     }
     // The allocation stays for the next buffer.

@@ -142,7 +142,7 @@ fn execute(d: &Uav, w: &mut UavWorld, k: usize, action: ActionId, rng: &mut Rng)
             for j in 0..w.uavs.len() {
                 let distinct = tag.is_none() || w.uavs[j].tag != tag;
                 if j != k && distinct && w.uavs[j].active {
-                    for &(cx, cy) in &buffer {
+                    for (cx, cy) in buffer.to_vec() {
                         w.team_maps[j].insert(usize::from(cx), usize::from(cy));
                     }
                 }

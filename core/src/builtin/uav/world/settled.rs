@@ -6,7 +6,7 @@
 
 use super::super::TaskKind;
 use super::super::features::{LAND, MOVE_TO_DEPOT, MOVE_TO_UNVISITED, NOP, REFUEL, TRANSMIT, next_buffer_threshold};
-use super::{Parts, Uav, UavState};
+use super::{CellBuffer, Parts, Uav, UavState};
 use crate::domains::Chooser;
 use crate::ids::AgentId;
 
@@ -33,7 +33,7 @@ impl Uav {
         &self,
         kind: TaskKind,
         u: &UavState,
-        buffer: &[(u16, u16)],
+        buffer: &CellBuffer,
         k: usize,
         chooser: &C,
     ) -> Option<usize> {
@@ -70,9 +70,9 @@ impl Uav {
 /// `times` steps of a settled UAV: its cell appended to its buffer as often (a UAV that
 /// transmits appends and empties it each step), and whether the buffer held five cells before
 /// the last of them.
-pub(super) fn repeat_settled(u: &mut UavState, buffer: &mut Vec<(u16, u16)>, times: usize) {
+pub(super) fn repeat_settled(u: &mut UavState, buffer: &mut CellBuffer, times: usize) {
     if u.last_action != Some(TRANSMIT) {
-        buffer.extend(std::iter::repeat_n((u.x as u16, u.y as u16), times));
+        buffer.push_n((u.x as u16, u.y as u16), times);
         u.last_buffer_5 = buffer.len() > 5;
     }
 }

@@ -274,47 +274,56 @@ impl Uav {
             }
         } else {
             // The active UAVs, and of them those found settled in this run of steps, as masks:
-            // an inactive UAV stays so, a settled one settled until its wake time step, and the
-            // loop over the mask's bits passes over the inactive ones at no cost. (The reference
-            // still appends an inactive UAV's cell to its buffer and maps, but nothing reads them
-            // again: it cannot transmit, and its cell is visited.)
+            // an inactive UAV stays so, and the loop over the mask's bits passes over it at no
+            // cost. (The reference still appends an inactive UAV's cell to its buffer and maps,
+            // but nothing reads them again: it cannot transmit, and its cell is visited.)
             let mut active = parts.uavs.iter().enumerate().fold(0u64, |m, (k, u)| m | u64::from(u.active) << k);
+            // A settled UAV's steps from the time step `since` on are left out of the loop too,
+            // and made at once when it decides again, at `wake` (its state changes then), or
+            // when the run of steps ends; `next_wake` is the first of the wake time steps.
             let mut settled = 0u64;
-            // The time step at which each settled UAV decides again (its state changes then).
-            let mut wake = [usize::MAX; u64::BITS as usize];
+            let (mut since, mut wake) = ([0usize; u64::BITS as usize], [usize::MAX; u64::BITS as usize]);
+            let mut next_wake = usize::MAX;
             while t < end {
                 if stop_idle && active == 0 {
                     t = parts.time_steps;
                     break;
                 }
+                if t >= next_wake {
+                    next_wake = usize::MAX;
+                    let mut left = settled;
+                    while left != 0 {
+                        let k = left.trailing_zeros() as usize;
+                        left &= left - 1;
+                        match (since.get(k), wake.get(k)) {
+                            (Some(&from), Some(&at)) if at <= t => {
+                                decisions += settled::repeat_settled(&mut parts, k, t - from);
+                                settled &= !(1 << k);
+                                #[cfg(test)]
+                                WOKEN.set(WOKEN.get() + 1);
+                            }
+                            (_, Some(&at)) => next_wake = next_wake.min(at),
+                            _ => {}
+                        }
+                    }
+                }
                 // Whether some active UAV is not settled after this time step.
                 let mut moving = false;
-                let mut left = active;
+                let mut left = active & !settled;
                 while left != 0 {
                     let k = left.trailing_zeros() as usize;
                     left &= left - 1;
-                    if settled >> k & 1 != 0 {
-                        if wake.get(k).is_some_and(|&at| t < at) {
-                            // Its step is its cell appended to its buffer, and a decision.
-                            if let (Some(u), Some(buffer)) = (parts.uavs.get_mut(k), parts.buffers.get_mut(k)) {
-                                settled::repeat_settled(u, buffer, 1);
-                            }
-                            decisions += 1;
-                            continue;
-                        }
-                        settled &= !(1 << k);
-                        #[cfg(test)]
-                        WOKEN.set(WOKEN.get() + 1);
-                    }
                     let Some(still_active) = self.decide(&mut parts, k, chooser, rng) else { continue };
                     decisions += 1;
                     if !still_active {
                         active &= !(1 << k);
                     } else if let Some(repeats) = self.settles(&parts, k, chooser)
-                        && let Some(at) = wake.get_mut(k)
+                        && let (Some(from), Some(at)) = (since.get_mut(k), wake.get_mut(k))
                     {
                         settled |= 1 << k;
+                        *from = t + 1;
                         *at = (t + 1).saturating_add(repeats);
+                        next_wake = next_wake.min(*at);
                         #[cfg(test)]
                         SETTLED.set(SETTLED.get() + 1);
                     } else {
@@ -323,20 +332,17 @@ impl Uav {
                 }
                 t += 1;
                 if active != 0 && !moving {
-                    // Every active UAV is settled: the steps until the first of them wakes are
-                    // theirs repeated.
-                    let until = (0..parts.uavs.len())
-                        .filter(|&k| active >> k & 1 != 0)
-                        .filter_map(|k| wake.get(k).copied())
-                        .fold(end, usize::min);
-                    let rest = until.saturating_sub(t);
-                    for (k, (u, buffer)) in parts.uavs.iter_mut().zip(parts.buffers.iter_mut()).enumerate() {
-                        if active >> k & 1 != 0 {
-                            settled::repeat_settled(u, buffer, rest);
-                            decisions += rest as u64;
-                        }
-                    }
-                    t += rest;
+                    // Every active UAV is settled: nothing changes until the first of them wakes.
+                    t = t.max(next_wake.min(end));
+                }
+            }
+            // The settled UAVs' steps up to here.
+            let mut left = settled;
+            while left != 0 {
+                let k = left.trailing_zeros() as usize;
+                left &= left - 1;
+                if let Some(&from) = since.get(k) {
+                    decisions += settled::repeat_settled(&mut parts, k, t - from);
                 }
             }
         }

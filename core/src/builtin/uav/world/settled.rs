@@ -1,8 +1,9 @@
 //! UAVs at a fixed point: grounded on a depot, deciding in the same state every step an action
 //! that changes nothing there. Such a UAV's next steps change nothing but its buffer, which
 //! grows by its cell, until the buffer's length reaches a threshold of the state (never, past
-//! the last one or for a UAV that transmits): a run of steps leaves them out, and every time step
-//! in which all active UAVs are settled.
+//! the last one or for a UAV that transmits): a run of steps leaves them out of its loop and
+//! makes them at once, in a count, when the UAV decides again or the run ends; a time step in
+//! which every active UAV is settled is not gone through at all.
 
 use super::super::TaskKind;
 use super::super::features::{LAND, MOVE_TO_DEPOT, MOVE_TO_UNVISITED, NOP, REFUEL, TRANSMIT, next_buffer_threshold};
@@ -67,12 +68,15 @@ impl Uav {
     }
 }
 
-/// `times` steps of a settled UAV: its cell appended to its buffer as often (a UAV that
-/// transmits appends and empties it each step), and whether the buffer held five cells before
-/// the last of them.
-pub(super) fn repeat_settled(u: &mut UavState, buffer: &mut CellBuffer, times: usize) {
-    if u.last_action != Some(TRANSMIT) {
+/// `times` steps of settled UAV `k`, made at once: its cell appended to its buffer as often (a
+/// UAV that transmits appends and empties it each step), and whether the buffer held five cells
+/// before the last of them. Returns the decisions they are.
+pub(super) fn repeat_settled(w: &mut Parts<'_>, k: usize, times: usize) -> u64 {
+    if let (Some(u), Some(buffer)) = (w.uavs.get_mut(k), w.buffers.get_mut(k))
+        && u.last_action != Some(TRANSMIT)
+    {
         buffer.push_n((u.x as u16, u.y as u16), times);
         u.last_buffer_5 = buffer.len() > 5;
     }
+    times as u64
 }

@@ -215,6 +215,18 @@ impl<'w> Parts<'w> {
     }
 }
 
+/// The indices of `mask`'s set bits, lowest first.
+#[inline(always)]
+fn set_bits(mut mask: u64) -> impl Iterator<Item = usize> {
+    std::iter::from_fn(move || {
+        (mask != 0).then(|| {
+            let k = mask.trailing_zeros() as usize;
+            mask &= mask - 1;
+            k
+        })
+    })
+}
+
 impl Uav {
     /// Fuel is low unless some depot is reachable with a margin of five steps (REFERENCE-SIM §3).
     pub fn fuel_low(&self, u: &UavState) -> bool {
@@ -291,10 +303,7 @@ impl Uav {
                 }
                 if t >= next_wake {
                     next_wake = usize::MAX;
-                    let mut left = settled;
-                    while left != 0 {
-                        let k = left.trailing_zeros() as usize;
-                        left &= left - 1;
+                    for k in set_bits(settled) {
                         match (since.get(k), wake.get(k)) {
                             (Some(&from), Some(&at)) if at <= t => {
                                 decisions += settled::repeat_settled(&mut parts, k, t - from);
@@ -309,10 +318,7 @@ impl Uav {
                 }
                 // Whether some active UAV is not settled after this time step.
                 let mut moving = false;
-                let mut left = active & !settled;
-                while left != 0 {
-                    let k = left.trailing_zeros() as usize;
-                    left &= left - 1;
+                for k in set_bits(active & !settled) {
                     let Some(still_active) = self.decide(&mut parts, k, chooser, rng) else { continue };
                     decisions += 1;
                     if !still_active {
@@ -337,10 +343,7 @@ impl Uav {
                 }
             }
             // The settled UAVs' steps up to here.
-            let mut left = settled;
-            while left != 0 {
-                let k = left.trailing_zeros() as usize;
-                left &= left - 1;
+            for k in set_bits(settled) {
                 if let Some(&from) = since.get(k) {
                     decisions += settled::repeat_settled(&mut parts, k, t - from);
                 }

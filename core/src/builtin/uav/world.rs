@@ -177,14 +177,6 @@ impl UavWorld {
     }
 }
 
-#[cfg(test)]
-thread_local! {
-    /// UAVs found settled on this thread, for the tests to see that runs leave steps out.
-    static SETTLED: std::cell::Cell<u64> = const { std::cell::Cell::new(0) };
-    /// Settled UAVs that decided again on this thread (their state changed with the buffer).
-    static WOKEN: std::cell::Cell<u64> = const { std::cell::Cell::new(0) };
-}
-
 /// The parts of an episode a time step changes, borrowed apart once for a run of steps: held in
 /// locals, their addresses stay in registers instead of being read again after every write to a
 /// UAV.
@@ -213,18 +205,6 @@ impl<'w> Parts<'w> {
             visited_count: w.visited_count,
         }
     }
-}
-
-/// The indices of `mask`'s set bits, lowest first.
-#[inline(always)]
-fn set_bits(mut mask: u64) -> impl Iterator<Item = usize> {
-    std::iter::from_fn(move || {
-        (mask != 0).then(|| {
-            let k = mask.trailing_zeros() as usize;
-            mask &= mask - 1;
-            k
-        })
-    })
 }
 
 impl Uav {
@@ -262,11 +242,11 @@ impl Uav {
         let (mut t, end) = (w.t, w.time_steps.min(w.t.saturating_add(steps)));
         let mut decisions = 0u64;
         let mut parts = Parts::of(w);
-        // The masks below hold one bit a UAV.
+        // The masks of `run_settling` hold one bit a UAV.
         if C::READS_REWARDS || parts.uavs.len() > u64::BITS as usize {
             // A chooser that asks for rewards has no settled UAVs (their steps would earn some),
-            // and for it the mask loop below saves nothing: Q-learning `paper` at 200 episodes
-            // ran 628,841,264 instructions with it against 622,556,436 with this one.
+            // and for it the mask loop saves nothing: Q-learning `paper` at 200 episodes ran
+            // 628,841,264 instructions with it against 622,556,436 with this one (at e7f8933).
             let mut any_active = parts.uavs.iter().any(|u| u.active);
             while t < end {
                 if stop_idle && !any_active {
@@ -285,69 +265,7 @@ impl Uav {
                 t += 1;
             }
         } else {
-            // The active UAVs, and of them those found settled in this run of steps, as masks:
-            // an inactive UAV stays so, and the loop over the mask's bits passes over it at no
-            // cost. (The reference still appends an inactive UAV's cell to its buffer and maps,
-            // but nothing reads them again: it cannot transmit, and its cell is visited.)
-            let mut active = parts.uavs.iter().enumerate().fold(0u64, |m, (k, u)| m | u64::from(u.active) << k);
-            // A settled UAV's steps from the time step `since` on are left out of the loop too,
-            // and made at once when it decides again, at `wake` (its state changes then), or
-            // when the run of steps ends; `next_wake` is the first of the wake time steps.
-            let mut settled = 0u64;
-            let (mut since, mut wake) = ([0usize; u64::BITS as usize], [usize::MAX; u64::BITS as usize]);
-            let mut next_wake = usize::MAX;
-            while t < end {
-                if stop_idle && active == 0 {
-                    t = parts.time_steps;
-                    break;
-                }
-                if t >= next_wake {
-                    next_wake = usize::MAX;
-                    for k in set_bits(settled) {
-                        match (since.get(k), wake.get(k)) {
-                            (Some(&from), Some(&at)) if at <= t => {
-                                decisions += settled::repeat_settled(&mut parts, k, t - from);
-                                settled &= !(1 << k);
-                                #[cfg(test)]
-                                WOKEN.set(WOKEN.get() + 1);
-                            }
-                            (_, Some(&at)) => next_wake = next_wake.min(at),
-                            _ => {}
-                        }
-                    }
-                }
-                // Whether some active UAV is not settled after this time step.
-                let mut moving = false;
-                for k in set_bits(active & !settled) {
-                    let Some(still_active) = self.decide(&mut parts, k, chooser, rng) else { continue };
-                    decisions += 1;
-                    if !still_active {
-                        active &= !(1 << k);
-                    } else if let Some(repeats) = self.settles(&parts, k, chooser)
-                        && let (Some(from), Some(at)) = (since.get_mut(k), wake.get_mut(k))
-                    {
-                        settled |= 1 << k;
-                        *from = t + 1;
-                        *at = (t + 1).saturating_add(repeats);
-                        next_wake = next_wake.min(*at);
-                        #[cfg(test)]
-                        SETTLED.set(SETTLED.get() + 1);
-                    } else {
-                        moving = true;
-                    }
-                }
-                t += 1;
-                if active != 0 && !moving {
-                    // Every active UAV is settled: nothing changes until the first of them wakes.
-                    t = t.max(next_wake.min(end));
-                }
-            }
-            // The settled UAVs' steps up to here.
-            for k in set_bits(settled) {
-                if let Some(&from) = since.get(k) {
-                    decisions += settled::repeat_settled(&mut parts, k, t - from);
-                }
-            }
+            (t, decisions) = self.run_settling(&mut parts, t, end, stop_idle, chooser, rng);
         }
         let counted = parts.visited_count;
         w.visited_count = counted;

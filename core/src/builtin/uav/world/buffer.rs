@@ -4,11 +4,13 @@
 //! keeps runs of one cell with their counts: a transmit inserts each run's cell once (the maps
 //! are sets) and a settled UAV's steps only add to a count.
 
-/// One cell appended `count` times in a row.
+/// One cell appended `count` times in a row: 8 bytes, twice a cell's, so that a UAV that moves at
+/// every step holds at most twice what a list of its cells would. A count is at most an
+/// episode's time steps (`config::MAX_TIME_STEPS`, a million).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 struct Run {
     cell: (u16, u16),
-    count: usize,
+    count: u32,
 }
 
 /// The cells appended since the buffer was last emptied, in order.
@@ -42,9 +44,10 @@ impl CellBuffer {
         if times == 0 {
             return;
         }
+        let count = u32::try_from(times).unwrap_or(u32::MAX);
         match self.runs.last_mut() {
-            Some(run) if run.cell == cell => run.count += times,
-            _ => self.runs.push(Run { cell, count: times }),
+            Some(run) if run.cell == cell => run.count = run.count.saturating_add(count),
+            _ => self.runs.push(Run { cell, count }),
         }
         self.len += times;
     }
@@ -62,7 +65,7 @@ impl CellBuffer {
 
     /// Every cell it holds, in order, duplicates repeated.
     pub fn to_vec(&self) -> Vec<(u16, u16)> {
-        self.runs.iter().flat_map(|run| std::iter::repeat_n(run.cell, run.count)).collect()
+        self.runs.iter().flat_map(|run| std::iter::repeat_n(run.cell, run.count as usize)).collect()
     }
 }
 
@@ -108,6 +111,11 @@ mod tests {
                 prop_assert_eq!(buffer.cells().collect::<Vec<_>>(), distinct);
             }
         }
+    }
+
+    #[test]
+    fn a_run_takes_two_cells_room() {
+        assert_eq!(std::mem::size_of::<Run>(), 2 * std::mem::size_of::<(u16, u16)>());
     }
 
     #[test]

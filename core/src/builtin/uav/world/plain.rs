@@ -340,10 +340,10 @@ mod tests {
             for _ in 0..(seed as usize * 5) % (steps + 1) {
                 fast_decisions += u64::from(d.step(&mut fast, &mut a, &mut fast_rng));
             }
-            let (settled_before, woken_before) = (super::super::SETTLED.get(), super::super::WOKEN.get());
+            let (settled_before, woken_before) = (super::super::settled::SETTLED.get(), super::super::settled::WOKEN.get());
             fast_decisions += d.run_to_end(&mut fast, &mut a, &mut fast_rng);
-            settling_runs += usize::from(super::super::SETTLED.get() > settled_before);
-            waking_runs += usize::from(super::super::WOKEN.get() > woken_before);
+            settling_runs += usize::from(super::super::settled::SETTLED.get() > settled_before);
+            waking_runs += usize::from(super::super::settled::WOKEN.get() > woken_before);
             for _ in 0..steps {
                 plain_decisions += step(&d, &mut plain, &mut b, &mut plain_rng).iter().flatten().count() as u64;
             }

@@ -10,8 +10,110 @@ use super::super::features::{LAND, MOVE_TO_DEPOT, MOVE_TO_UNVISITED, NOP, REFUEL
 use super::{CellBuffer, Parts, Uav, UavState};
 use crate::domains::Chooser;
 use crate::ids::AgentId;
+use crate::rng::Rng;
+
+#[cfg(test)]
+thread_local! {
+    /// UAVs found settled on this thread, for the tests to see that runs leave steps out.
+    pub(super) static SETTLED: std::cell::Cell<u64> = const { std::cell::Cell::new(0) };
+    /// Settled UAVs that decided again on this thread (their state changed with the buffer).
+    pub(super) static WOKEN: std::cell::Cell<u64> = const { std::cell::Cell::new(0) };
+}
+
+/// The indices of `mask`'s set bits, lowest first.
+#[inline(always)]
+fn set_bits(mut mask: u64) -> impl Iterator<Item = usize> {
+    std::iter::from_fn(move || {
+        (mask != 0).then(|| {
+            let k = mask.trailing_zeros() as usize;
+            mask &= mask - 1;
+            k
+        })
+    })
+}
 
 impl Uav {
+    /// [`Self::run_steps`] from time step `t` to `end` for a chooser that asks for no reward, in
+    /// a world of at most 64 UAVs (the masks' width): the time step reached and the decisions
+    /// made.
+    #[inline(always)]
+    pub(super) fn run_settling<C: Chooser>(
+        &self,
+        parts: &mut Parts<'_>,
+        mut t: usize,
+        end: usize,
+        stop_idle: bool,
+        chooser: &mut C,
+        rng: &mut Rng,
+    ) -> (usize, u64) {
+        debug_assert!(!C::READS_REWARDS && parts.uavs.len() <= u64::BITS as usize);
+        let mut decisions = 0u64;
+        // The active UAVs, and of them those found settled in this run of steps, as masks:
+        // an inactive UAV stays so, and the loop over the mask's bits passes over it at no
+        // cost. (The reference still appends an inactive UAV's cell to its buffer and maps,
+        // but nothing reads them again: it cannot transmit, and its cell is visited.)
+        let mut active = parts.uavs.iter().enumerate().fold(0u64, |m, (k, u)| m | u64::from(u.active) << k);
+        // A settled UAV's steps from the time step `since` on are left out of the loop too,
+        // and made at once when it decides again, at `wake` (its state changes then), or
+        // when the run of steps ends; `next_wake` is the first of the wake time steps.
+        let mut settled = 0u64;
+        let (mut since, mut wake) = ([0usize; u64::BITS as usize], [usize::MAX; u64::BITS as usize]);
+        let mut next_wake = usize::MAX;
+        while t < end {
+            if stop_idle && active == 0 {
+                t = parts.time_steps;
+                break;
+            }
+            if t >= next_wake {
+                next_wake = usize::MAX;
+                for k in set_bits(settled) {
+                    match (since.get(k), wake.get(k)) {
+                        (Some(&from), Some(&at)) if at <= t => {
+                            decisions += repeat_settled(parts, k, t - from);
+                            settled &= !(1 << k);
+                            #[cfg(test)]
+                            WOKEN.set(WOKEN.get() + 1);
+                        }
+                        (_, Some(&at)) => next_wake = next_wake.min(at),
+                        _ => {}
+                    }
+                }
+            }
+            // Whether some active UAV is not settled after this time step.
+            let mut moving = false;
+            for k in set_bits(active & !settled) {
+                let Some(still_active) = self.decide(parts, k, chooser, rng) else { continue };
+                decisions += 1;
+                if !still_active {
+                    active &= !(1 << k);
+                } else if let Some(repeats) = self.settles(parts, k, chooser)
+                    && let (Some(from), Some(at)) = (since.get_mut(k), wake.get_mut(k))
+                {
+                    settled |= 1 << k;
+                    *from = t + 1;
+                    *at = (t + 1).saturating_add(repeats);
+                    next_wake = next_wake.min(*at);
+                    #[cfg(test)]
+                    SETTLED.set(SETTLED.get() + 1);
+                } else {
+                    moving = true;
+                }
+            }
+            t += 1;
+            if active != 0 && !moving {
+                // Every active UAV is settled: nothing changes until the first of them wakes.
+                t = t.max(next_wake.min(end));
+            }
+        }
+        // The settled UAVs' steps up to here.
+        for k in set_bits(settled) {
+            if let Some(&from) = since.get(k) {
+                decisions += repeat_settled(parts, k, t - from);
+            }
+        }
+        (t, decisions)
+    }
+
     /// How many of UAV `k`'s next steps are the step it just made with nothing changed but its
     /// buffer (`usize::MAX`: every later one of the episode), `None` if not the next: the same
     /// state and a repeat of the same action (no draw), no fuel burnt (grounded on a depot) and an

@@ -44,6 +44,7 @@ impl CellBuffer {
         if times == 0 {
             return;
         }
+        debug_assert!(u32::try_from(times).is_ok(), "{times} cells at once: more than an episode's steps");
         let count = u32::try_from(times).unwrap_or(u32::MAX);
         match self.runs.last_mut() {
             Some(run) if run.cell == cell => run.count = run.count.saturating_add(count),

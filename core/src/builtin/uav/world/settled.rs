@@ -67,15 +67,14 @@ impl Uav {
             if t >= next_wake {
                 next_wake = usize::MAX;
                 for k in set_bits(settled) {
-                    match (since.get(k), wake.get(k)) {
-                        (Some(&from), Some(&at)) if at <= t => {
-                            decisions += repeat_settled(parts, k, t - from);
-                            settled &= !(1 << k);
-                            #[cfg(test)]
-                            WOKEN.set(WOKEN.get() + 1);
-                        }
-                        (_, Some(&at)) => next_wake = next_wake.min(at),
-                        _ => {}
+                    let (Some(&from), Some(&at)) = (since.get(k), wake.get(k)) else { continue };
+                    if at <= t {
+                        decisions += repeat_settled(parts, k, t - from);
+                        settled &= !(1 << k);
+                        #[cfg(test)]
+                        WOKEN.set(WOKEN.get() + 1);
+                    } else {
+                        next_wake = next_wake.min(at);
                     }
                 }
             }
@@ -115,7 +114,7 @@ impl Uav {
     }
 
     /// How many of UAV `k`'s next steps are the step it just made with nothing changed but its
-    /// buffer (`usize::MAX`: every later one of the episode), `None` if not the next: the same
+    /// buffer (`usize::MAX`: every later one of the episode), `None` if not even the next: the same
     /// state and a repeat of the same action (no draw), no fuel burnt (grounded on a depot) and an
     /// action without effect there. Only the run of steps of a chooser that asks for no reward
     /// calls it: the skipped steps' rewards go unread. Its cell is already in its map, the

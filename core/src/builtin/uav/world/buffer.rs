@@ -44,7 +44,8 @@ impl CellBuffer {
         if times == 0 {
             return;
         }
-        debug_assert!(u32::try_from(times).is_ok(), "{times} cells at once: more than an episode's steps");
+        // A run's count is at most the buffer's length, so a length that fits holds every count.
+        debug_assert!(u32::try_from(self.len + times).is_ok(), "{} cells: more than an episode's steps", self.len + times);
         let count = u32::try_from(times).unwrap_or(u32::MAX);
         match self.runs.last_mut() {
             Some(run) if run.cell == cell => run.count = run.count.saturating_add(count),

@@ -121,7 +121,7 @@ impl Uav {
     /// visited set and (after a `transmit`) the receivers' maps, and nothing another UAV does
     /// reaches its features or buffer.
     #[inline(always)]
-    pub(super) fn settles<C: Chooser>(&self, w: &Parts<'_>, k: usize, chooser: &C) -> Option<usize> {
+    fn settles<C: Chooser>(&self, w: &Parts<'_>, k: usize, chooser: &C) -> Option<usize> {
         let (Some(u), Some(buffer)) = (w.uavs.get(k), w.buffers.get(k)) else { return None };
         // A grounded UAV did not move: the state's depot flag is its cell's.
         let on_depot = u.last_state.is_some_and(|s| s.0 & super::features::AT_DEPOT != 0);
@@ -172,7 +172,7 @@ impl Uav {
 /// `times` steps of settled UAV `k`, made at once: its cell appended to its buffer as often (a
 /// UAV that transmits appends and empties it each step), and whether the buffer held five cells
 /// before the last of them. Returns the decisions they are.
-pub(super) fn repeat_settled(w: &mut Parts<'_>, k: usize, times: usize) -> u64 {
+fn repeat_settled(w: &mut Parts<'_>, k: usize, times: usize) -> u64 {
     if let (Some(u), Some(buffer)) = (w.uavs.get_mut(k), w.buffers.get_mut(k))
         && u.last_action != Some(TRANSMIT)
     {

@@ -410,15 +410,15 @@ fn drew(lab: &Session) -> bool {
     rfind(&lab.output.lock().unwrap(), ENTER_ALTERNATE_SCREEN).is_some()
 }
 
-/// A batch file of one long run of uav-quick (seconds to replay), made once for the tests
-/// that replay it.
+/// A batch file of one long run of uav-quick (seconds to replay, on a machine twice as fast as
+/// well), made once for the tests that replay it.
 fn long_batch() -> std::path::PathBuf {
     static MADE: std::sync::OnceLock<std::path::PathBuf> = std::sync::OnceLock::new();
     MADE.get_or_init(|| {
         let file = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("tui_pty-long-uav-quick.jsonl");
         let _ = std::fs::remove_file(&file);
         let status = std::process::Command::new(env!("CARGO_BIN_EXE_cll"))
-            .args(["batch", "uav-quick", "--runs", "1", "--episodes", "6000", "--out", file.to_str().unwrap()])
+            .args(["batch", "uav-quick", "--runs", "1", "--episodes", "30000", "--out", file.to_str().unwrap()])
             .stderr(std::process::Stdio::null())
             .status()
             .unwrap();

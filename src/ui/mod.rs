@@ -247,8 +247,13 @@ pub fn open_from_telling(
         let total = app.lead().setup().total_episodes();
         progress(0, total);
         app.update(Action::Jump(total));
-        while app.goal().is_some() && crate::interrupt::ending().is_none() {
+        // Told after every slice, the last one too: a replay done in its first slice still
+        // says it reached the end.
+        loop {
             progress(app.lead().moment().episode, total);
+            if app.goal().is_none() || crate::interrupt::ending().is_some() {
+                break;
+            }
             app.update(Action::Tick);
         }
         // The replay stopped early: the process is ending, and the run's events are not all found.

@@ -81,8 +81,10 @@ fn a_killed_batch_leaves_whole_lines_and_resume_completes_it() {
             "uav-quick".into(),
             "--runs".into(),
             "16".into(),
+            // Runs of a tenth of a second or so: killed after three lines, most are still to
+            // come however fast the machine.
             "--episodes".into(),
-            "40".into(),
+            "1000".into(),
             "--jobs".into(),
             "2".into(),
             "--out".into(),

@@ -988,6 +988,8 @@ fn opening_a_batch_run_at_an_event_tells_its_replay_from_the_start() {
     .unwrap();
     let total = app.lead().setup().total_episodes();
     assert_eq!(told.first(), Some(&(0, total)), "told at once");
+    // However fast the machine, and so however few the slices, the replay's end is told.
+    assert_eq!(told.last(), Some(&(total, total)), "told at its end");
     assert!(told.len() >= 2 && told.windows(2).all(|w| w[0].0 <= w[1].0), "{told:?}");
     assert!(matches!(app.overlays().last(), Some(cll_lab::ui::app::Overlay::Inspect { .. })));
     // Without --event nothing is replayed, and nothing told.

@@ -41,9 +41,46 @@ pub struct QActor<'a> {
     pub tried: Option<&'a mut [TriedPairs]>,
 }
 
-/// A greedy action of a row: uniform among the actions whose value equals the maximum exactly
-/// (a draw only when there is a tie).
-fn greedy(row: &[f64], rng: &mut Rng) -> ActionId {
+/// A greedy action of a row whose maximum is `max` (the fold of the row): uniform among the
+/// actions whose value equals it exactly (a draw only when there is a tie). The ties are found
+/// by comparing each value with it: the same ties as [`greedy_by_scan`]'s when the maximum is a
+/// number, as the fold passes over NaN and equal values compare equal whatever a zero's sign.
+fn greedy(row: &[f64], max: f64, rng: &mut Rng) -> ActionId {
+    let mut ties = if max > f64::NEG_INFINITY { ties_of(row, max) } else { 0 };
+    if ties == 0 {
+        return greedy_by_scan(row, rng);
+    }
+    let count = ties.count_ones();
+    if count > 1 {
+        for _ in 0..rng.below(count) {
+            ties &= ties - 1;
+        }
+    }
+    ActionId(ties.trailing_zeros() as u8)
+}
+
+/// The actions of a row of up to 8 whose value equals `max`, as a mask (0 for longer rows).
+/// Compared at the row's fixed width, so that the comparisons need no loop.
+fn ties_of(row: &[f64], max: f64) -> u32 {
+    fn at<const N: usize>(row: &[f64], max: f64) -> u32 {
+        let Some(row) = row.first_chunk::<N>() else { return 0 };
+        row.iter().enumerate().fold(0, |mask, (a, &v)| mask | u32::from(v == max) << a)
+    }
+    match row.len() {
+        1 => at::<1>(row, max),
+        2 => at::<2>(row, max),
+        3 => at::<3>(row, max),
+        4 => at::<4>(row, max),
+        5 => at::<5>(row, max),
+        6 => at::<6>(row, max),
+        7 => at::<7>(row, max),
+        8 => at::<8>(row, max),
+        _ => 0,
+    }
+}
+
+/// [`greedy`] in its plain form, from the row alone.
+fn greedy_by_scan(row: &[f64], rng: &mut Rng) -> ActionId {
     let (mut best, mut ties, mut first) = (f64::NEG_INFINITY, 0u32, 0usize);
     for (a, &v) in row.iter().enumerate() {
         if v > best {
@@ -125,7 +162,10 @@ impl Chooser for QActor<'_> {
                 update_all_actions(table, state, alpha, gamma);
             }
             if table.is_known(state) {
-                greedy(table.values(state), rng)
+                match table.folded_max(state) {
+                    Some(max) => greedy(table.values(state), max, rng),
+                    None => greedy_by_scan(table.values(state), rng),
+                }
             } else {
                 // An unseen state's values are all 0: every action ties.
                 ActionId(rng.below(table.num_actions() as u32) as u8)
@@ -325,6 +365,23 @@ pub(crate) fn average_from_long_term(table: &mut WorkingMemory, ltm: &LongTermMe
 mod tests {
     use super::*;
     use crate::learners::TriedCount;
+    use proptest::prelude::{prop_assert_eq, proptest};
+
+    proptest! {
+        #[test]
+        fn the_greedy_pick_from_the_kept_maximum_is_the_scans(
+            row in proptest::collection::vec(0usize..10, 0..11), seed: u64,
+        ) {
+            // Ties, NaN, infinities and zeros of both signs; rows past 8 actions as well.
+            let palette = [0.0, -0.0, 1.0, 1.0, -1.0, 0.5, f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 2.0];
+            let row: Vec<f64> = row.into_iter().map(|i| palette[i]).collect();
+            let folded = row.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            let (mut fast, mut plain) = (Rng::from_seed(seed), Rng::from_seed(seed));
+            prop_assert_eq!(greedy(&row, folded, &mut fast), greedy_by_scan(&row, &mut plain));
+            // The same draws, so what follows draws alike.
+            prop_assert_eq!(fast, plain);
+        }
+    }
 
     #[test]
     fn exploitation_is_k_over_g_or_the_layers_value_and_greedy_on_the_layers_last_episode() {

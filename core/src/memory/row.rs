@@ -63,7 +63,10 @@ pub(super) fn successor_best(set: &[u64; 4], row_max: &[f64]) -> f64 {
         while bits != 0 {
             let s = w * 64 + bits.trailing_zeros() as usize;
             bits &= bits - 1;
-            let v = row_max.get(s).copied().unwrap_or(0.0);
+            let v = match row_max.first_chunk::<256>() {
+                Some(all) => all[s & 255],
+                None => row_max.get(s).copied().unwrap_or(0.0),
+            };
             debug_assert!(!v.is_nan(), "row maximum of state {s} is NaN");
             best = if v > best { v } else { best };
         }

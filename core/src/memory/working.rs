@@ -129,6 +129,12 @@ impl WorkingMemory {
         self.row_max.get(state.index()).copied().unwrap_or(0.0)
     }
 
+    /// [`WorkingMemory::max_value`] when it is the fold of the state's row itself: always, unless
+    /// a value was once written past a row's end (which leaves that row's maximum behind).
+    pub(crate) fn folded_max(&self, state: StateId) -> Option<f64> {
+        (!self.refold_always).then(|| self.max_value(state))
+    }
+
     pub fn stored_reward(&self, state: StateId, action: ActionId) -> f64 {
         self.rewards.get(self.pair(state, action)).copied().unwrap_or(0.0)
     }

@@ -25,7 +25,8 @@ impl WorkingMemory {
             self.rewards.get(pairs.clone()),
             self.successors.get(pairs),
             self.linked.get(s),
-            n <= FAST_ACTIONS,
+            // A table whose writes all fold again keeps to the plain form.
+            n <= FAST_ACTIONS && !self.refold_always,
         ) else {
             self.update_row_in_order(state, update);
             return;
@@ -34,7 +35,7 @@ impl WorkingMemory {
             // The three slices hold the row's `n` pairs, so `a` is in all of them.
             let m = if linked & (1 << a) != 0 { successor_best(&sets[a], &self.row_max) } else { 0.0 };
             let Some(max) = self.row_max.get_mut(s) else { return };
-            write_keeping_max(row, max, a, update(row[a], rewards[a], m), self.refold_always);
+            write_keeping_max(row, max, a, update(row[a], rewards[a], m), false);
         }
         self.touch(s);
     }

@@ -63,6 +63,8 @@ pub(super) fn successor_best(set: &[u64; 4], row_max: &[f64]) -> f64 {
         while bits != 0 {
             let s = w * 64 + bits.trailing_zeros() as usize;
             bits &= bits - 1;
+            // A set's slots are below 256, so with 256 row maxima or more no lookup is out of
+            // range and none needs a bounds check.
             let v = match row_max.first_chunk::<256>() {
                 Some(all) => all[s & 255],
                 None => row_max.get(s).copied().unwrap_or(0.0),

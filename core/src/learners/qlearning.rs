@@ -20,7 +20,7 @@ use super::marks;
 use super::state::{DecisionCounters, ExploitTest, QParams, QTrace, QUpdate, TriedPairs};
 use crate::domains::{Chooser, Domain, Watch, Watched};
 use crate::ids::{ActionId, AgentId, StateId};
-use crate::memory::{LongTermMemory, PairOrigin, TableKind, WorkingMemory};
+use crate::memory::{LongTermMemory, PairOrigin, TableKind, WorkingMemory, tie_mask};
 use crate::rng::Rng;
 
 /// The chooser of one Q-learning episode.
@@ -46,7 +46,7 @@ pub struct QActor<'a> {
 /// by comparing each value with it: the same ties as [`greedy_by_scan`]'s when the maximum is a
 /// number, as the fold passes over NaN and equal values compare equal whatever a zero's sign.
 fn greedy(row: &[f64], max: f64, rng: &mut Rng) -> ActionId {
-    let mut ties = if max > f64::NEG_INFINITY { ties_of(row, max) } else { 0 };
+    let mut ties = if max > f64::NEG_INFINITY { tie_mask(row, max) } else { 0 };
     if ties == 0 {
         return greedy_by_scan(row, rng);
     }
@@ -57,26 +57,6 @@ fn greedy(row: &[f64], max: f64, rng: &mut Rng) -> ActionId {
         }
     }
     ActionId(ties.trailing_zeros() as u8)
-}
-
-/// The actions of a row of up to 8 whose value equals `max`, as a mask (0 for longer rows).
-/// Compared at the row's fixed width, so that the comparisons need no loop.
-fn ties_of(row: &[f64], max: f64) -> u32 {
-    fn at<const N: usize>(row: &[f64], max: f64) -> u32 {
-        let Some(row) = row.first_chunk::<N>() else { return 0 };
-        row.iter().enumerate().fold(0, |mask, (a, &v)| mask | u32::from(v == max) << a)
-    }
-    match row.len() {
-        1 => at::<1>(row, max),
-        2 => at::<2>(row, max),
-        3 => at::<3>(row, max),
-        4 => at::<4>(row, max),
-        5 => at::<5>(row, max),
-        6 => at::<6>(row, max),
-        7 => at::<7>(row, max),
-        8 => at::<8>(row, max),
-        _ => 0,
-    }
 }
 
 /// [`greedy`] in its plain form, from the row alone.
@@ -370,7 +350,7 @@ mod tests {
     proptest! {
         #[test]
         fn the_greedy_pick_from_the_kept_maximum_is_the_scans(
-            row in proptest::collection::vec(0usize..10, 0..11), seed: u64,
+            row in proptest::collection::vec(0usize..10, 0..40), seed: u64,
         ) {
             // Ties, NaN, infinities and zeros of both signs; rows past 8 actions as well.
             let palette = [0.0, -0.0, 1.0, 1.0, -1.0, 0.5, f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 2.0];

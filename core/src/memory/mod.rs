@@ -8,6 +8,7 @@ mod row;
 mod working;
 
 pub(crate) use long_term::LongTermMemory;
+pub(crate) use row::tie_mask;
 pub use working::WorkingMemory;
 
 /// Where the action of a pair came from.

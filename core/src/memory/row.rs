@@ -76,6 +76,26 @@ pub(super) fn successor_best(set: &[u64; 4], row_max: &[f64]) -> f64 {
     best
 }
 
+/// The actions of a row of up to 8 whose value equals `max`, as a mask: bit `a` for action `a`
+/// (0 for longer rows). Compared at the row's fixed width, so that the comparisons need no loop.
+pub(crate) fn tie_mask(row: &[f64], max: f64) -> u32 {
+    fn at<const N: usize>(row: &[f64], max: f64) -> u32 {
+        let Some(row) = row.first_chunk::<N>() else { return 0 };
+        row.iter().enumerate().fold(0, |mask, (a, &v)| mask | u32::from(v == max) << a)
+    }
+    match row.len() {
+        1 => at::<1>(row, max),
+        2 => at::<2>(row, max),
+        3 => at::<3>(row, max),
+        4 => at::<4>(row, max),
+        5 => at::<5>(row, max),
+        6 => at::<6>(row, max),
+        7 => at::<7>(row, max),
+        8 => at::<8>(row, max),
+        _ => 0,
+    }
+}
+
 /// A row's maximum the way it was always defined: a fold of `f64::max` from −∞ (NaN values are
 /// passed over; a row of NaN gives −∞).
 pub(super) fn fold_max(row: &[f64]) -> f64 {
@@ -143,6 +163,17 @@ mod tests {
             } else {
                 prop_assert!(got.to_bits() == want.to_bits() || (got == 0.0 && want == 0.0), "{got} {want}");
             }
+        }
+
+        #[test]
+        fn the_tie_mask_marks_the_actions_equal_to_the_maximum(
+            row in proptest::collection::vec(0usize..9, 0..12), at_max: bool, other in 0usize..9,
+        ) {
+            let row: Vec<f64> = row.into_iter().map(|i| PALETTE[i]).collect();
+            // The row's own maximum, or any number (NaN too).
+            let max = if at_max { fold_max(&row) } else { PALETTE[other] };
+            let plain = row.iter().enumerate().filter(|(_, v)| **v == max).fold(0u32, |mask, (a, _)| mask | 1 << a);
+            prop_assert_eq!(tie_mask(&row, max), if row.len() <= 8 { plain } else { 0 });
         }
 
         #[test]

@@ -1,7 +1,7 @@
 //! One agent's working memory: an action per state, and for Q-learning a row of values per
 //! state with its maximum kept current, the latest rewards and the successors seen.
 
-use super::row::{copy_range, fold_max, for_each_run, successor_max, write_keeping_max};
+use super::row::{copy_range, fold_max, for_each_run, successor_max, tie_mask, write_keeping_max};
 use super::{ActionMask, PairOrigin, TableKind};
 use crate::ids::{ActionId, StateId};
 
@@ -293,8 +293,8 @@ impl WorkingMemory {
             return 1 << action.0;
         }
         let row = self.values(state);
-        let best = fold_max(row);
-        row.iter().enumerate().filter(|(_, v)| **v == best).fold(0, |mask, (a, _)| mask | (1 << a))
+        // A mask holds 8 actions: a longer row shows its first 8.
+        tie_mask(row.get(..8).unwrap_or(row), fold_max(row)) as ActionMask
     }
 }
 

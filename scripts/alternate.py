@@ -27,8 +27,10 @@ def cpu_seconds(build, args, scratch, run):
     except OSError as e:
         sys.exit(f"alternate.py: cannot run {build}: {e.strerror}")
     _, status, usage = os.wait4(child.pid, 0)
-    if os.waitstatus_to_exitcode(status) != 0:
-        sys.exit(f"alternate.py: {' '.join(argv)} failed (status {os.waitstatus_to_exitcode(status)})")
+    # Reaped here, for its resource usage: the Popen object must not wait for it again.
+    child.returncode = os.waitstatus_to_exitcode(status)
+    if child.returncode != 0:
+        sys.exit(f"alternate.py: {' '.join(argv)} failed (status {child.returncode})")
     if os.path.exists(out):
         os.remove(out)
     return usage.ru_utime + usage.ru_stime
@@ -67,18 +69,20 @@ def main():
         print("alternate.py: needs ROUNDS (2 or more), at least one BUILD and ARGS", file=sys.stderr)
         print(__doc__, file=sys.stderr)
         sys.exit(2)
-    times = {b: [] for b in builds}
+    # By position, so that a build may be given twice (a build against itself shows the noise).
+    times = [[] for _ in builds]
     with tempfile.TemporaryDirectory() as scratch:
         for r in range(rounds):
             for i, b in enumerate(builds):
-                times[b].append(cpu_seconds(b, args, scratch, r * len(builds) + i))
-    for b in builds:
-        print(f"{b}: {' '.join(f'{t:.2f}' for t in times[b])}")
-        print(f"{b}: min / q1 / median {' / '.join(f'{t:.2f}' for t in spread(times[b]))} (n={rounds})")
-    first = builds[0]
-    for b in builds[1:]:
-        total, low, high = ratio_interval(times[first], times[b])
-        print(f"{first} over {b}: totals' ratio {total:.3f}, 95 % interval {low:.3f}-{high:.3f}")
+                times[i].append(cpu_seconds(b, args, scratch, r * len(builds) + i))
+    for b, t in zip(builds, times):
+        print(f"{b}: {' '.join(f'{x:.2f}' for x in t)}")
+        print(f"{b}: min / q1 / median {' / '.join(f'{x:.2f}' for x in spread(t))} (n={rounds})")
+    if len(builds) > 1 and min(min(t) for t in times) <= 0:
+        sys.exit("alternate.py: a round took no measurable time; give the command more work")
+    for b, t in zip(builds[1:], times[1:]):
+        total, low, high = ratio_interval(times[0], t)
+        print(f"{builds[0]} over {b}: totals' ratio {total:.3f}, 95 % interval {low:.3f}-{high:.3f}")
 
 
 if __name__ == "__main__":

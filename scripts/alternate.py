@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
-"""Times builds of `cll` on one command, the builds alternating round by round, so that a machine
-whose speed drifts slows them alike. Prints each build's user + system seconds per round and
-their minimum / first quartile / median, and for each build after the first the first's time
+"""Times builds of `cll` on one command, the builds alternating round by round (every other round
+in reverse order), so that a machine whose speed drifts slows them alike. Prints each build's
+user + system seconds per round and their minimum / first quartile / median, and for each build after the first the first's time
 over its own: the totals' ratio, with a 95 % bootstrap interval over the paired rounds.
 
 Usage: scripts/alternate.py ROUNDS BUILD... -- ARGS...
@@ -73,8 +73,10 @@ def main():
     times = [[] for _ in builds]
     with tempfile.TemporaryDirectory() as scratch:
         for r in range(rounds):
-            for i, b in enumerate(builds):
-                times[i].append(cpu_seconds(b, args, scratch, r * len(builds) + i))
+            # Every other round in reverse order, so that coming first or last favours no build.
+            order = range(len(builds)) if r % 2 == 0 else reversed(range(len(builds)))
+            for i in order:
+                times[i].append(cpu_seconds(builds[i], args, scratch, r * len(builds) + i))
     for b, t in zip(builds, times):
         print(f"{b}: {' '.join(f'{x:.2f}' for x in t)}")
         print(f"{b}: min / q1 / median {' / '.join(f'{x:.2f}' for x in spread(t))} (n={rounds})")

@@ -7,7 +7,8 @@ over its own: the totals' ratio, with a 95 % bootstrap interval over the paired 
 Usage: scripts/alternate.py ROUNDS BUILD... -- ARGS...
   scripts/alternate.py 40 ./old/cll target/release/cll -- batch QL_4UAV_LL.json --runs 4 \\
       --jobs 1 --episodes 300 --profile compat-2014 --out {out}
-Each `{out}` in ARGS becomes a new path in a temporary directory, removed after the round.
+Each `{out}` in ARGS becomes a new path in a temporary directory, removed after the round. An
+even ROUNDS gives every build each place equally often.
 """
 import os
 import random
@@ -26,7 +27,14 @@ def cpu_seconds(build, args, scratch, run):
         child = subprocess.Popen(argv, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     except OSError as e:
         sys.exit(f"alternate.py: cannot run {build}: {e.strerror}")
-    _, status, usage = os.wait4(child.pid, 0)
+    try:
+        _, status, usage = os.wait4(child.pid, 0)
+    except KeyboardInterrupt:
+        # Interrupted alone (not by a terminal's Ctrl-C, which reaches the build too): the
+        # build stops as well, before its temporary directory goes.
+        child.kill()
+        child.wait()
+        raise
     # Reaped here, for its resource usage: the Popen object must not wait for it again.
     child.returncode = os.waitstatus_to_exitcode(status)
     if child.returncode != 0:
@@ -88,4 +96,8 @@ def main():
 
 
 if __name__ == "__main__":
-    main()
+    try:
+        main()
+    except KeyboardInterrupt:
+        # The running build is stopped and the temporary directory removed by now.
+        sys.exit("alternate.py: interrupted, nothing printed")

@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
 """Times builds of `cll` on one command, the builds alternating round by round (every other round
 in reverse order), so that a machine whose speed drifts slows them alike. Prints each build's
-user + system seconds per round and their minimum / first quartile / median, and for each build after the first the first's time
-over its own: the totals' ratio, with a 95 % bootstrap interval over the paired rounds.
+user + system seconds per round and their minimum / first quartile / median, and for each build
+after the first the first's time over its own: the totals' ratio, with a 95 % bootstrap interval
+over the paired rounds (`scripts/pool.py` pools several such sets).
 
 Usage: scripts/alternate.py ROUNDS BUILD... -- ARGS...
   scripts/alternate.py 40 ./old/cll target/release/cll -- batch QL_4UAV_LL.json --runs 4 \\
